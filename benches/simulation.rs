@@ -1,0 +1,59 @@
+//! Speed of the simulation core: one 6-DOF right-hand side, one 65 s turn in 3-DOF and 6-DOF, and the thesis-sized
+//! sweep (10 rudder × 21 fin angles × 5 fin positions). Medians go to docs/performance.md.
+
+use std::hint::black_box;
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use dorsal::maneuver::sweep::{run_sweep, SweepAxes};
+use dorsal::maneuver::turn::{run_turn, TurnSpec};
+use dorsal::model::motion::{Dof, Model, State};
+use dorsal::model::vehicle::Vehicle;
+
+fn rhs(c: &mut Criterion) {
+    let model = Model::new(&Vehicle::default_remus());
+    let mut state = State::straight(1.3);
+    state.velocity_m_s.y = -0.05;
+    state.rate_rad_s.z = 0.2;
+    state.attitude_rad.x = 0.05;
+    let y = state.to_array6();
+    let controls = model.controls(0.17);
+    c.bench_function("rhs_6dof", |b| {
+        b.iter(|| model.derivative_6dof(black_box(&y), black_box(&controls)))
+    });
+}
+
+fn turns(c: &mut Criterion) {
+    let model = Model::new(&Vehicle::default_remus());
+    for (name, dof) in [("turn_65s_3dof", Dof::Three), ("turn_65s_6dof", Dof::Six)] {
+        let spec = TurnSpec {
+            rudder_deg: 10.0,
+            dof,
+            ..Default::default()
+        };
+        c.bench_function(name, |b| {
+            b.iter(|| run_turn(black_box(&model), black_box(&spec)).unwrap())
+        });
+    }
+}
+
+fn sweep(c: &mut Criterion) {
+    let base = Vehicle::default_remus();
+    let axes = SweepAxes {
+        rudder_deg: (1..=10).map(f64::from).collect(),
+        dorsal_angle_deg: Some((-10..=10).map(|a| 2.0 * f64::from(a)).collect()),
+        dorsal_x_m: Some(vec![0.0, 0.1, 0.2, 0.3, 0.4]),
+        ..Default::default()
+    };
+    let points = axes.points();
+    assert_eq!(points.len(), 1050);
+    let spec = TurnSpec::default();
+    let mut group = c.benchmark_group("sweep");
+    group.sample_size(10);
+    group.bench_function("sweep_1050_turns_3dof", |b| {
+        b.iter(|| run_sweep(&base, &points, &spec, &|| {}).unwrap())
+    });
+    group.finish();
+}
+
+criterion_group!(benches, rhs, turns, sweep);
+criterion_main!(benches);

@@ -1,0 +1,110 @@
+//! Command-line arguments shared by the subcommands: the vehicle and the dorsal-fin flags.
+
+use std::path::Path;
+
+use anyhow::{bail, Context, Result};
+use clap::Args;
+
+use crate::model::vehicle::{DorsalOverride, Vehicle, VehicleError, DEFAULT_PRESET};
+
+/// Parses a finite number (NaN and infinities are rejected with the flag's name by clap).
+pub fn finite(text: &str) -> Result<f64, String> {
+    let value: f64 = text.trim().parse().map_err(|_| format!("`{text}` is not a number"))?;
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(format!("`{text}` is not a finite number"))
+    }
+}
+
+/// Parses a positive finite number.
+pub fn positive(text: &str) -> Result<f64, String> {
+    let value = finite(text)?;
+    if value > 0.0 {
+        Ok(value)
+    } else {
+        Err(format!("`{text}` must be greater than 0"))
+    }
+}
+
+/// The vehicle and its dorsal fin.
+#[derive(Debug, Clone, Args)]
+pub struct VehicleArgs {
+    /// Vehicle file (TOML) or preset name: remus100-trakht2019 (default), remus100-trakht2019-published,
+    /// remus100-prestero2001.
+    #[arg(long, value_name = "FILE|PRESET", default_value = DEFAULT_PRESET)]
+    pub vehicle: String,
+    /// x of the dorsal fin's centre in the body frame (m, positive forward of the CG); deploys the fin.
+    #[arg(long, value_name = "M", value_parser = finite, allow_negative_numbers = true)]
+    pub dorsal_x: Option<f64>,
+    /// Dorsal-fin planform area (m²); deploys the fin.
+    #[arg(long, value_name = "M2", value_parser = positive)]
+    pub dorsal_area: Option<f64>,
+    /// Dorsal-fin angle (deg, positive as a positive rudder); deploys the fin.
+    #[arg(long, value_name = "DEG", value_parser = finite, allow_negative_numbers = true)]
+    pub dorsal_angle: Option<f64>,
+    /// Retract the dorsal fin.
+    #[arg(long, conflicts_with_all = ["dorsal_x", "dorsal_area", "dorsal_angle"])]
+    pub no_dorsal: bool,
+}
+
+impl VehicleArgs {
+    /// The dorsal-fin override these flags ask for.
+    pub fn dorsal_override(&self) -> DorsalOverride {
+        DorsalOverride {
+            x_m: self.dorsal_x,
+            area_m2: self.dorsal_area,
+            angle_deg: self.dorsal_angle,
+            retract: self.no_dorsal,
+        }
+    }
+
+    /// Loads the base vehicle (preset or file), without the dorsal flags.
+    pub fn base_vehicle(&self) -> Result<Vehicle> {
+        load_vehicle(&self.vehicle)
+    }
+
+    /// Loads the vehicle and applies the dorsal flags, naming the flag whose value is out of range.
+    pub fn vehicle(&self) -> Result<Vehicle> {
+        let base = self.base_vehicle()?;
+        apply_dorsal(&self.dorsal_override(), &base)
+    }
+}
+
+/// Applies dorsal-fin flags, reporting a range error under the flag's name.
+pub fn apply_dorsal(dorsal: &DorsalOverride, base: &Vehicle) -> Result<Vehicle> {
+    dorsal.apply(base).map_err(|e| match &e {
+        VehicleError::OutOfRange { field, value, allowed } => {
+            let flag = match field.as_str() {
+                "dorsal_fin.x_m" => "--dorsal-x",
+                "dorsal_fin.area_m2" => "--dorsal-area",
+                "dorsal_fin.angle_deg" => "--dorsal-angle",
+                _ => return anyhow::Error::new(e.clone()),
+            };
+            anyhow::anyhow!("{flag} {value}: out of range, allowed {allowed}")
+        }
+        _ => anyhow::Error::new(e.clone()),
+    })
+}
+
+/// A preset by name, or a TOML file by path.
+pub fn load_vehicle(name_or_path: &str) -> Result<Vehicle> {
+    if let Ok(vehicle) = Vehicle::preset(name_or_path) {
+        return Ok(vehicle);
+    }
+    let path = Path::new(name_or_path);
+    if !path.exists() {
+        return Err(VehicleError::UnknownPreset(name_or_path.to_string()).into());
+    }
+    let text = std::fs::read_to_string(path).with_context(|| format!("--vehicle {}: cannot read", path.display()))?;
+    Vehicle::from_toml_str(&text).with_context(|| format!("--vehicle {}", path.display()))
+}
+
+/// Checks a rudder angle against the vehicle's limit, naming the flag.
+pub fn check_rudder(flag: &str, rudder_deg: f64, vehicle: &Vehicle) -> Result<()> {
+    let limit = vehicle.limits.max_rudder_deg;
+    if !rudder_deg.is_finite() || rudder_deg.abs() > limit {
+        bail!("{flag} {rudder_deg}: beyond the vehicle's rudder limit ±{limit}° (limits.max_rudder_deg)");
+    }
+    Ok(())
+}

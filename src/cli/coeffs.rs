@@ -1,0 +1,64 @@
+//! `dorsal coeffs`: every derived coefficient, with units and Prestero's published value.
+
+use anyhow::Result;
+use clap::Args;
+
+use super::args::VehicleArgs;
+use crate::model::motion::Model;
+use crate::model::table::coefficient_table;
+
+/// Flags of `dorsal coeffs`.
+#[derive(Debug, Clone, Args)]
+pub struct CoeffsArgs {
+    #[command(flatten)]
+    vehicle: VehicleArgs,
+    /// Print one JSON object (SI units, angles in rad) instead of a table.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Runs `dorsal coeffs`.
+pub fn run(args: &CoeffsArgs) -> Result<()> {
+    let vehicle = args.vehicle.vehicle()?;
+    let model = Model::new(&vehicle);
+    let table = coefficient_table(&model);
+    if args.json {
+        let object: serde_json::Map<String, serde_json::Value> = table
+            .iter()
+            .map(|e| (e.key.to_string(), serde_json::json!(e.value)))
+            .collect();
+        println!("{}", serde_json::to_string_pretty(&object)?);
+        return Ok(());
+    }
+    println!("{}", vehicle.name);
+    let fin = &vehicle.dorsal_fin;
+    if fin.deployed {
+        println!(
+            "dorsal fin: deployed, x = {:+.3} m, area = {:.5} m², angle = {:+.1}°, chord = {:.4} m",
+            fin.x_m,
+            fin.area_m2,
+            fin.angle_deg,
+            fin.chord_m()
+        );
+    } else {
+        println!("dorsal fin: retracted");
+    }
+    let o = &vehicle.model;
+    println!(
+        "model readings: first-moment sign {:?}, Munk added mass {:?}, Xu̇ {:?}, fin tip {:?}, fin inflow {:?}",
+        o.first_moment_sign, o.munk_added_mass, o.axial_added_mass, o.fin_tip_height, o.fin_inflow_speed
+    );
+    println!();
+    println!(
+        "{:<18} {:>14} {:<12} {:>12}  description",
+        "coefficient", "value", "unit", "Prestero"
+    );
+    for e in &table {
+        let published = e.prestero.map_or(String::from("—"), |p| format!("{p:.4}"));
+        println!(
+            "{:<18} {:>14.5} {:<12} {:>12}  {}",
+            e.key, e.value, e.unit, published, e.description
+        );
+    }
+    Ok(())
+}

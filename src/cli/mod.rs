@@ -1,0 +1,53 @@
+//! The `dorsal` command line: subcommands, flags and JSON keys are a contract that outside scripts rely on.
+
+pub mod args;
+pub mod coeffs;
+pub mod output;
+pub mod sweep;
+pub mod turn;
+
+use clap::{Parser, Subcommand};
+
+/// dorsal: the REMUS 100 AUV with a retractable, rotatable dorsal fin (Trakht 2019 / Prestero 2001).
+#[derive(Debug, Parser)]
+#[command(name = "dorsal", version, about, long_about = None)]
+pub struct Cli {
+    /// What to do; with none, a headless 10° turning circle is run and summarised.
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Print every derived hydrodynamic coefficient with units, beside Prestero's published value.
+    Coeffs(coeffs::CoeffsArgs),
+    /// Run a constant-rudder turning circle and report its steady and transient metrics and force balance.
+    Turn(turn::TurnArgs),
+    /// Run turning circles over a product of rudder angle and dorsal-fin angle, x and area, in parallel.
+    Sweep(sweep::SweepArgs),
+}
+
+/// Runs the command line; returns the process exit code (0, or 2 on any error, with the message on stderr).
+pub fn main() -> std::process::ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let _ = e.print();
+            return std::process::ExitCode::from(if e.use_stderr() { 2 } else { 0 });
+        }
+    };
+    let result = match cli.command {
+        Some(Command::Coeffs(a)) => coeffs::run(&a),
+        Some(Command::Turn(a)) => turn::run(&a),
+        Some(Command::Sweep(a)) => sweep::run(&a),
+        None => turn::run_default(),
+    };
+    match result {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            std::process::ExitCode::from(2)
+        }
+    }
+}

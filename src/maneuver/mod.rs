@@ -1,0 +1,6 @@
+//! Maneuvering studies built on the model: turning circles, their metrics, and sweeps over fin and rudder.
+
+pub mod balance;
+pub mod metrics;
+pub mod sweep;
+pub mod turn;

@@ -1,0 +1,177 @@
+//! Sweeps of turning circles over any product of rudder angle, dorsal-fin angle, x and area, and the area ratios of
+//! the thesis's Table 5, run in parallel.
+
+use std::collections::HashMap;
+
+use rayon::prelude::*;
+
+use crate::model::integrate::IntegrationError;
+use crate::model::motion::Model;
+use crate::model::vehicle::{DorsalOverride, Vehicle, VehicleError};
+
+use super::metrics::TurnMetrics;
+use super::turn::{run_turn, TurnSpec};
+
+/// The axes of a sweep; `None` leaves that parameter to the vehicle file.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SweepAxes {
+    /// Rudder angles (deg).
+    pub rudder_deg: Vec<f64>,
+    /// Dorsal-fin angles (deg).
+    pub dorsal_angle_deg: Option<Vec<f64>>,
+    /// Dorsal-fin centre x (m).
+    pub dorsal_x_m: Option<Vec<f64>>,
+    /// Dorsal-fin areas (m²).
+    pub dorsal_area_m2: Option<Vec<f64>>,
+    /// Dorsal-fin area as a multiple of one rudder fin's area (Table 5).
+    pub dorsal_area_ratio: Option<Vec<f64>>,
+    /// Rudder area as a multiple of the vehicle file's (Table 5); the span is kept, the chord scales.
+    pub rudder_area_ratio: Option<Vec<f64>>,
+}
+
+/// One point of a sweep.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SweepPoint {
+    /// Rudder angle (deg).
+    pub rudder_deg: f64,
+    /// Dorsal-fin changes (any given value deploys the fin).
+    pub dorsal: DorsalOverride,
+    /// Dorsal area as a multiple of the rudder fin's area, if swept that way.
+    pub dorsal_area_ratio: Option<f64>,
+    /// Rudder area multiple (1 = the vehicle file's).
+    pub rudder_area_ratio: f64,
+}
+
+impl SweepAxes {
+    /// Every combination, rudder angle varying fastest.
+    pub fn points(&self) -> Vec<SweepPoint> {
+        let opt = |axis: &Option<Vec<f64>>| -> Vec<Option<f64>> {
+            axis.as_ref()
+                .map_or(vec![None], |values| values.iter().copied().map(Some).collect())
+        };
+        let mut points = Vec::new();
+        for rudder_ratio in opt(&self.rudder_area_ratio) {
+            for area in opt(&self.dorsal_area_m2) {
+                for area_ratio in opt(&self.dorsal_area_ratio) {
+                    for x in opt(&self.dorsal_x_m) {
+                        for angle in opt(&self.dorsal_angle_deg) {
+                            for &rudder in &self.rudder_deg {
+                                points.push(SweepPoint {
+                                    rudder_deg: rudder,
+                                    dorsal: DorsalOverride {
+                                        x_m: x,
+                                        area_m2: area,
+                                        angle_deg: angle,
+                                        retract: false,
+                                    },
+                                    dorsal_area_ratio: area_ratio,
+                                    rudder_area_ratio: rudder_ratio.unwrap_or(1.0),
+                                });
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        points
+    }
+}
+
+impl SweepPoint {
+    /// The vehicle of this point: the base with the rudder scaled and the dorsal changes applied.
+    pub fn vehicle(&self, base: &Vehicle) -> Result<Vehicle, VehicleError> {
+        let mut vehicle = base.clone();
+        vehicle.rudder.area_m2 *= self.rudder_area_ratio;
+        let mut dorsal = self.dorsal;
+        if let Some(ratio) = self.dorsal_area_ratio {
+            dorsal.area_m2 = Some(ratio * base.rudder.area_m2);
+        }
+        dorsal.apply(&vehicle)
+    }
+
+    /// A key for the vehicle of this point (everything but the rudder angle, which is a control).
+    fn vehicle_key(&self) -> [u64; 5] {
+        let bits = |v: Option<f64>| v.map_or(u64::MAX, f64::to_bits);
+        [
+            bits(self.dorsal.x_m),
+            bits(self.dorsal.area_m2),
+            bits(self.dorsal.angle_deg),
+            bits(self.dorsal_area_ratio),
+            self.rudder_area_ratio.to_bits(),
+        ]
+    }
+}
+
+/// A sweep's failure at one point.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SweepError {
+    /// The point's vehicle is invalid.
+    #[error(transparent)]
+    Vehicle(#[from] VehicleError),
+    /// The point's simulation diverged.
+    #[error("rudder {rudder_deg}°: {source}")]
+    Diverged {
+        /// Rudder angle of the failing point (deg).
+        rudder_deg: f64,
+        /// The divergence.
+        source: IntegrationError,
+    },
+}
+
+/// One row of a sweep's results.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SweepRow {
+    /// The point.
+    pub point: SweepPoint,
+    /// Whether the dorsal fin was deployed.
+    pub dorsal_deployed: bool,
+    /// The dorsal angle used (deg).
+    pub dorsal_angle_deg: f64,
+    /// The dorsal x used (m).
+    pub dorsal_x_m: f64,
+    /// The dorsal area used (m²).
+    pub dorsal_area_m2: f64,
+    /// The turn's metrics.
+    pub metrics: TurnMetrics,
+}
+
+/// Runs every point in parallel (one model per distinct vehicle), calling `progress` after each run.
+pub fn run_sweep(
+    base: &Vehicle,
+    points: &[SweepPoint],
+    spec: &TurnSpec,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Vec<SweepRow>, SweepError> {
+    let mut vehicles: HashMap<[u64; 5], SweepPoint> = HashMap::new();
+    for p in points {
+        vehicles.entry(p.vehicle_key()).or_insert(*p);
+    }
+    let models: HashMap<[u64; 5], Model> = vehicles
+        .into_par_iter()
+        .map(|(key, p)| Ok((key, Model::new(&p.vehicle(base)?))))
+        .collect::<Result<_, VehicleError>>()?;
+    points
+        .par_iter()
+        .map(|p| {
+            let model = &models[&p.vehicle_key()];
+            let turn_spec = TurnSpec {
+                rudder_deg: p.rudder_deg,
+                ..*spec
+            };
+            let turn = run_turn(model, &turn_spec).map_err(|source| SweepError::Diverged {
+                rudder_deg: p.rudder_deg,
+                source,
+            })?;
+            progress();
+            let fin = &model.vehicle.dorsal_fin;
+            Ok(SweepRow {
+                point: *p,
+                dorsal_deployed: fin.deployed,
+                dorsal_angle_deg: turn.controls.dorsal_rad.to_degrees(),
+                dorsal_x_m: fin.x_m,
+                dorsal_area_m2: fin.area_m2,
+                metrics: turn.metrics,
+            })
+        })
+        .collect()
+}

@@ -1,0 +1,262 @@
+//! Every hydrodynamic coefficient of the model, derived from the vehicle's geometry (thesis ch. 3, Table 4).
+
+use std::f64::consts::PI;
+
+use nalgebra::Vector3;
+
+use super::added_mass::AddedMass;
+use super::conventions::rad_from_deg;
+use super::fin::LiftingSurface;
+use super::hull::Spheroid;
+use super::quadrature;
+use super::vehicle::{FinInflowSpeed, MunkAddedMass, RollDragRadius, Vehicle};
+
+/// Gauss nodes per hull piece for the cross-flow drag integral evaluated at every step.
+const CROSSFLOW_NODES_PER_PIECE: usize = 16;
+
+/// One strip of the hull for the cross-flow drag integral: its station and ½ρ·Cdc·2R(x)·dx.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CrossflowStrip {
+    /// Body x of the strip (m).
+    pub x_m: f64,
+    /// ½ρ·Cdc·2R(x)·w, the strip's drag per unit of v_a|v_a| (kg/m).
+    pub drag_factor_kg_m: f64,
+}
+
+/// The dorsal fin as the force model sees it (when deployed).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DorsalSurface {
+    /// Planform, lift slope and station of the fin.
+    pub surface: LiftingSurface,
+    /// Body z of the fin's centre of pressure, above the hull (m, negative: z is down).
+    pub z_m: f64,
+    /// Cross-flow drag coefficient Cdf.
+    pub crossflow_cd: f64,
+    /// Default fin angle from the vehicle file (rad).
+    pub angle_rad: f64,
+}
+
+/// Pure-motion reductions of the cross-flow drag integral, for the coefficient tables (Prestero's Yvv, …).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DragReductions {
+    /// Yvv (kg/m).
+    pub yvv: f64,
+    /// Yrr (kg·m/rad²).
+    pub yrr: f64,
+    /// Nvv (kg).
+    pub nvv: f64,
+    /// Nrr (kg·m²/rad²).
+    pub nrr: f64,
+    /// Zww (kg/m).
+    pub zww: f64,
+    /// Zqq (kg·m/rad²).
+    pub zqq: f64,
+    /// Mww (kg).
+    pub mww: f64,
+    /// Mqq (kg·m²/rad²).
+    pub mqq: f64,
+}
+
+/// The complete, derived model of one vehicle configuration.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Coefficients {
+    /// Water density ρ (kg/m³).
+    pub density_kg_m3: f64,
+    /// Mass m = W/g (kg).
+    pub mass_kg: f64,
+    /// Weight W (N).
+    pub weight_n: f64,
+    /// Buoyancy B (N).
+    pub buoyancy_n: f64,
+    /// Principal inertias (Ixx, Iyy, Izz) about the origin (kg·m²).
+    pub inertia_kg_m2: Vector3<f64>,
+    /// Centre of gravity r_G (m).
+    pub center_of_gravity_m: Vector3<f64>,
+    /// Centre of buoyancy r_B (m).
+    pub center_of_buoyancy_m: Vector3<f64>,
+    /// Strip-theory and spheroid added mass.
+    pub added_mass: AddedMass,
+    /// Munk moment coefficient Nuv_a = −(Xu̇ − Yv̇) (kg), eq. 32, with the Yv̇ the model options choose.
+    pub nuv_munk: f64,
+    /// Munk moment coefficient Muw_a = −(Zẇ − Xu̇) (kg).
+    pub muw_munk: f64,
+    /// Frontal area Af = π·R_max² (m²), eq. 33.
+    pub frontal_area_m2: f64,
+    /// Axial drag Xuu = −½ρ·Cd·Af (kg/m), eq. 34.
+    pub xuu: f64,
+    /// Hoerner body-lift slope Cyβ (per rad), eq. 47.
+    pub cy_beta_per_rad: f64,
+    /// Body lift Yuv_b = −½·Cyβ·ρ·d·l (kg/m), eq. 48–50.
+    pub yuv_body: f64,
+    /// Body lift Zuw_b = Yuv_b (kg/m).
+    pub zuw_body: f64,
+    /// Body-lift centre of pressure x_cp = x_nose − f·l (m), eq. 51.
+    pub x_cp_m: f64,
+    /// One rudder fin's lifting surface (the pair uses twice the area).
+    pub rudder: LiftingSurface,
+    /// One stern plane's lifting surface.
+    pub stern_plane: LiftingSurface,
+    /// Rudder cross-flow drag coefficient Cdf.
+    pub rudder_crossflow_cd: f64,
+    /// Stern-plane cross-flow drag coefficient Cdf.
+    pub stern_plane_crossflow_cd: f64,
+    /// The dorsal fin, when deployed.
+    pub dorsal: Option<DorsalSurface>,
+    /// Effective fin inflow speed reading (flag 8).
+    pub fin_inflow_speed: FinInflowSpeed,
+    /// Strips of the hull cross-flow drag integral.
+    pub crossflow_strips: Vec<CrossflowStrip>,
+    /// Roll drag Kpp = −2ρ·Cdf·S·r_mean³ (kg·m²/rad²), eq. 38–40.
+    pub kpp: f64,
+    /// Mean fin radius used for Kpp (m).
+    pub roll_drag_radius_m: f64,
+    /// Constant thrust X_prop = −Xuu·u_c² (N), eq. 84.
+    pub x_prop_n: f64,
+    /// Propeller torque K_prop = z_G·W·sin φ_ss (N·m), eq. 85.
+    pub k_prop_nm: f64,
+    /// Plan area ∫2R dx between the stations (m²).
+    pub plan_area_m2: f64,
+    /// Hull volume ∫πR² dx between the stations (m³).
+    pub volume_m3: f64,
+    /// Hull length l (m).
+    pub length_m: f64,
+    /// Maximum diameter d (m).
+    pub diameter_m: f64,
+    /// Pure-motion reductions of the cross-flow drag.
+    pub drag_reductions: DragReductions,
+}
+
+impl Coefficients {
+    /// Derives every coefficient from the vehicle's geometry and inputs.
+    pub fn derive(vehicle: &Vehicle) -> Self {
+        let rho = vehicle.environment.water_density_kg_m3;
+        let hull = &vehicle.hull;
+        let st = &vehicle.stations;
+        let mass = &vehicle.mass;
+        let added_mass = AddedMass::of(vehicle);
+
+        let (munk_y_vdot, munk_z_wdot) = match vehicle.model.munk_added_mass {
+            MunkAddedMass::HullOnly => (added_mass.y_vdot_hull, added_mass.z_wdot_hull),
+            MunkAddedMass::WithFins => (added_mass.y_vdot, added_mass.z_wdot),
+        };
+        let x_udot = added_mass.x_udot;
+
+        let r_max = hull.max_radius_m();
+        let frontal_area_m2 = PI * r_max * r_max;
+        let xuu = -0.5 * rho * vehicle.drag.axial_cd * frontal_area_m2;
+
+        let length_m = hull.length_m();
+        let cy_beta_per_rad = vehicle.body_lift.cy_beta_per_deg * 180.0 / PI;
+        let yuv_body = -0.5 * cy_beta_per_rad * rho * hull.diameter_m * length_m;
+        let x_cp_m = hull.nose_x_m - vehicle.body_lift.center_of_pressure_fraction * length_m;
+
+        let cdc = vehicle.drag.hull_crossflow_cd;
+        let crossflow_strips: Vec<CrossflowStrip> = quadrature::composite_nodes(
+            st.tail_end_x_m,
+            st.nose_tip_x_m,
+            &hull.kinks_x_m(),
+            CROSSFLOW_NODES_PER_PIECE,
+        )
+        .into_iter()
+        .map(|(x, w)| CrossflowStrip {
+            x_m: x,
+            drag_factor_kg_m: 0.5 * rho * cdc * 2.0 * hull.radius_m(x) * w,
+        })
+        .collect();
+
+        let rudder = vehicle.rudder.lifting_surface();
+        let stern_plane = vehicle.stern_plane.lifting_surface();
+        let d = &vehicle.dorsal_fin;
+        let dorsal = d.deployed.then(|| DorsalSurface {
+            surface: LiftingSurface::from_planform(d.area_m2, d.span_m, d.lift_slope_a0, d.cd0, d.x_m),
+            z_m: -(hull.radius_m(d.x_m) + 0.5 * d.span_m),
+            crossflow_cd: d.crossflow_cd,
+            angle_rad: rad_from_deg(d.angle_deg),
+        });
+
+        let roll_drag_radius_m = match vehicle.model.roll_drag_radius {
+            RollDragRadius::FinMidSpan => hull.radius_m(vehicle.rudder.x_m) + 0.5 * vehicle.rudder.span_m,
+            RollDragRadius::Fixed { radius_m } => radius_m,
+        };
+        let kpp = -2.0 * rho * vehicle.rudder.crossflow_cd * vehicle.rudder.area_m2 * roll_drag_radius_m.powi(3);
+
+        let x_prop_n = -xuu * vehicle.propulsion.cruise_speed_m_s.powi(2);
+        let k_prop_nm =
+            mass.center_of_gravity_m[2] * mass.weight_n * rad_from_deg(vehicle.propulsion.steady_roll_deg).sin();
+
+        let hull_moment =
+            |power: fn(f64) -> f64| -> f64 { crossflow_strips.iter().map(|s| s.drag_factor_kg_m * power(s.x_m)).sum() };
+        let fin_pair = |cd: f64, area: f64| 2.0 * 0.5 * rho * cd * area;
+        let rudder_pair = fin_pair(vehicle.rudder.crossflow_cd, vehicle.rudder.area_m2);
+        let stern_pair = fin_pair(vehicle.stern_plane.crossflow_cd, vehicle.stern_plane.area_m2);
+        let (xr, xs) = (vehicle.rudder.x_m, vehicle.stern_plane.x_m);
+        let (dorsal_factor, xd) = match &dorsal {
+            Some(fin) => (0.5 * rho * fin.crossflow_cd * fin.surface.area_m2, fin.surface.x_m),
+            None => (0.0, 0.0),
+        };
+        let h0 = hull_moment(|_| 1.0);
+        let h1 = hull_moment(|x| x);
+        let h_sq = hull_moment(|x| x * x.abs());
+        let h3 = hull_moment(|x| x.abs().powi(3));
+        let drag_reductions = DragReductions {
+            yvv: -h0 - rudder_pair - dorsal_factor,
+            yrr: -h_sq - rudder_pair * xr * xr.abs() - dorsal_factor * xd * xd.abs(),
+            nvv: -h1 - rudder_pair * xr - dorsal_factor * xd,
+            nrr: -h3 - rudder_pair * xr.abs().powi(3) - dorsal_factor * xd.abs().powi(3),
+            zww: -h0 - stern_pair,
+            zqq: h_sq + stern_pair * xs * xs.abs(),
+            mww: h1 + stern_pair * xs,
+            mqq: -h3 - stern_pair * xs.abs().powi(3),
+        };
+
+        Self {
+            density_kg_m3: rho,
+            mass_kg: mass.weight_n / vehicle.environment.gravity_m_s2,
+            weight_n: mass.weight_n,
+            buoyancy_n: mass.buoyancy_n,
+            inertia_kg_m2: Vector3::new(mass.ixx_kg_m2, mass.iyy_kg_m2, mass.izz_kg_m2),
+            center_of_gravity_m: Vector3::from(mass.center_of_gravity_m),
+            center_of_buoyancy_m: Vector3::from(mass.center_of_buoyancy_m),
+            added_mass,
+            nuv_munk: -(x_udot - munk_y_vdot),
+            muw_munk: -(munk_z_wdot - x_udot),
+            frontal_area_m2,
+            xuu,
+            cy_beta_per_rad,
+            yuv_body,
+            zuw_body: yuv_body,
+            x_cp_m,
+            rudder,
+            stern_plane,
+            rudder_crossflow_cd: vehicle.rudder.crossflow_cd,
+            stern_plane_crossflow_cd: vehicle.stern_plane.crossflow_cd,
+            dorsal,
+            fin_inflow_speed: vehicle.model.fin_inflow_speed,
+            crossflow_strips,
+            kpp,
+            roll_drag_radius_m,
+            x_prop_n,
+            k_prop_nm,
+            plan_area_m2: hull.plan_area_m2(st.tail_end_x_m, st.nose_tip_x_m),
+            volume_m3: hull.volume_m3(st.tail_end_x_m, st.nose_tip_x_m),
+            length_m,
+            diameter_m: hull.diameter_m,
+            drag_reductions,
+        }
+    }
+
+    /// The spheroid fitted to the hull for Xu̇ (thesis Fig. 7).
+    pub fn ellipsoid(&self) -> Spheroid {
+        self.added_mass.ellipsoid
+    }
+
+    /// Body-lift yaw moment coefficient Nuv_b = x_cp·Yuv_b (kg), eq. 52.
+    pub fn nuv_body(&self) -> f64 {
+        self.x_cp_m * self.yuv_body
+    }
+
+    /// Body-lift pitch moment coefficient Muw_b = −x_cp·Zuw_b (kg), eq. 52.
+    pub fn muw_body(&self) -> f64 {
+        -self.x_cp_m * self.zuw_body
+    }
+}

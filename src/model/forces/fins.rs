@@ -1,0 +1,81 @@
+//! Lift and drag of the rudder pair, the stern-plane pair and the dorsal fin from their effective angle of
+//! attack (thesis eq. 53–73, equations note §8–9; the dorsal fin as §15 reads chapter 5).
+
+use super::{wrench, Kinematics, Wrench};
+use crate::model::coefficients::Coefficients;
+use crate::model::fin::LiftingSurface;
+use crate::model::vehicle::FinInflowSpeed;
+
+/// A fin's force in its own plane: the axial part X and the cross part F (along +y for a vertical fin, +z for a
+/// horizontal one), both in N.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct InPlaneForce {
+    /// Axial force X (N).
+    pub axial_n: f64,
+    /// Cross force along the fin's normal axis (N).
+    pub cross_n: f64,
+}
+
+/// Lift and drag of a fin of total area `area_m2` meeting the inflow (u, V) at deflection δ (eq. 56–68):
+/// β = atan2(V, u), α = β + δ, CL = CLα·sin α, L = ½ρ·A·Ve²·CL, D = ½ρ·A·Ve²·(CD0 + CL²/(π·AR)),
+/// X = L·sin β − D·cos β, F = −L·cos β − D·sin β. Ve² = u² + V² (or u² with the `surge` reading, flag 8).
+pub fn in_plane(
+    c: &Coefficients,
+    surface: &LiftingSurface,
+    area_m2: f64,
+    u: f64,
+    cross_velocity: f64,
+    deflection_rad: f64,
+) -> InPlaneForce {
+    let speed_sq = u * u + cross_velocity * cross_velocity;
+    if speed_sq == 0.0 {
+        return InPlaneForce {
+            axial_n: 0.0,
+            cross_n: 0.0,
+        };
+    }
+    let effective_speed_sq = match c.fin_inflow_speed {
+        FinInflowSpeed::Total => speed_sq,
+        FinInflowSpeed::Surge => u * u,
+    };
+    let speed = speed_sq.sqrt();
+    let (sin_beta, cos_beta) = (cross_velocity / speed, u / speed);
+    let alpha = cross_velocity.atan2(u) + deflection_rad;
+    let cl = surface.lift_coefficient(alpha);
+    let dynamic = 0.5 * c.density_kg_m3 * area_m2 * effective_speed_sq;
+    let lift = dynamic * cl;
+    let drag = dynamic * surface.drag_coefficient(cl);
+    InPlaneForce {
+        axial_n: lift * sin_beta - drag * cos_beta,
+        cross_n: -lift * cos_beta - drag * sin_beta,
+    }
+}
+
+/// The rudder pair (upper and lower fin, area 2S) at x_r with V_f = v + r·x_r (eq. 54–68): X, Y and N = x_r·Y.
+pub fn rudder_pair(c: &Coefficients, k: &Kinematics, rudder_rad: f64) -> Wrench {
+    let s = &c.rudder;
+    let (u, v, r) = (k.velocity_m_s.x, k.velocity_m_s.y, k.rate_rad_s.z);
+    let f = in_plane(c, s, 2.0 * s.area_m2, u, v + r * s.x_m, rudder_rad);
+    wrench(f.axial_n, f.cross_n, 0.0, 0.0, 0.0, s.x_m * f.cross_n)
+}
+
+/// The stern-plane pair (area 2S) at x_s with W_f = w − q·x_s (eq. 69–73): X, Z and M = −x_s·Z. The drag's
+/// z-part follows first principles (flag 9).
+pub fn stern_plane_pair(c: &Coefficients, k: &Kinematics, stern_plane_rad: f64) -> Wrench {
+    let s = &c.stern_plane;
+    let (u, w, q) = (k.velocity_m_s.x, k.velocity_m_s.z, k.rate_rad_s.y);
+    let f = in_plane(c, s, 2.0 * s.area_m2, u, w - q * s.x_m, stern_plane_rad);
+    wrench(f.axial_n, 0.0, f.cross_n, 0.0, -s.x_m * f.cross_n, 0.0)
+}
+
+/// The dorsal fin (one fin, area S_d) at x_d with V = v + r·x_d and α = β + δd (ch. 5, flag 11): X, Y, N = x_d·Y,
+/// and the roll moment K = −z_d·Y of a fin standing above the axis. Zero when retracted.
+pub fn dorsal(c: &Coefficients, k: &Kinematics, dorsal_rad: f64) -> Wrench {
+    let Some(fin) = &c.dorsal else {
+        return Wrench::zeros();
+    };
+    let s = &fin.surface;
+    let (u, v, r) = (k.velocity_m_s.x, k.velocity_m_s.y, k.rate_rad_s.z);
+    let f = in_plane(c, s, s.area_m2, u, v + r * s.x_m, dorsal_rad);
+    wrench(f.axial_n, f.cross_n, 0.0, -fin.z_m * f.cross_n, 0.0, s.x_m * f.cross_n)
+}

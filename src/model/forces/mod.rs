@@ -1,0 +1,166 @@
+//! External and inertial force families acting on the vehicle, one function per family (thesis eq. 86–96),
+//! gathered into a named breakdown that later layers show.
+//!
+//! Every family returns a [`Wrench`] (X, Y, Z in N; K, M, N in N·m) in the body frame, as it appears on the
+//! right-hand side M·ν̇ = Σ families; the acceleration terms of the rigid body and the added mass are in the
+//! mass matrix (see `motion`).
+
+pub mod added_mass;
+pub mod body_lift;
+pub mod drag;
+pub mod fins;
+pub mod hydrostatics;
+pub mod propulsion;
+pub mod rigid_body;
+
+use nalgebra::{Vector3, Vector6};
+use serde::Serialize;
+
+use super::coefficients::Coefficients;
+
+/// A body-frame force and moment (X, Y, Z in N; K, M, N in N·m).
+pub type Wrench = Vector6<f64>;
+
+/// The motion the forces depend on: body velocities and attitude.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Kinematics {
+    /// Linear body velocity (u, v, w) (m/s).
+    pub velocity_m_s: Vector3<f64>,
+    /// Angular body rate (p, q, r) (rad/s).
+    pub rate_rad_s: Vector3<f64>,
+    /// Roll φ (rad).
+    pub roll_rad: f64,
+    /// Pitch θ (rad).
+    pub pitch_rad: f64,
+}
+
+/// Control-surface angles (rad), signs as in [`crate::model::conventions`].
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct Controls {
+    /// Rudder angle δr (rad).
+    pub rudder_rad: f64,
+    /// Stern-plane angle δs (rad).
+    pub stern_plane_rad: f64,
+    /// Dorsal-fin angle δd (rad); ignored when the fin is retracted.
+    pub dorsal_rad: f64,
+}
+
+/// The force families of the model, in a fixed order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Family {
+    /// Rigid-body Coriolis / centripetal terms (gyroscopic), eq. 14–18.
+    Gyroscopic,
+    /// Added-mass Coriolis and Munk terms, eq. 32.
+    AddedMass,
+    /// Hoerner body lift, eq. 41–52.
+    BodyLift,
+    /// Axial hull drag Xuu·u|u|, eq. 33–34.
+    AxialDrag,
+    /// Hull and fin cross-flow drag and roll drag, eq. 35–40.
+    CrossflowDrag,
+    /// The rudder pair, eq. 53–68.
+    Rudder,
+    /// The stern-plane pair, eq. 69–73.
+    SternPlanes,
+    /// The dorsal fin (ch. 5).
+    DorsalFin,
+    /// Weight and buoyancy, eq. 75–83.
+    Hydrostatics,
+    /// Thrust and propeller torque, eq. 84–85.
+    Propulsion,
+}
+
+impl Family {
+    /// Every family, in display order.
+    pub const ALL: [Family; 10] = [
+        Family::Gyroscopic,
+        Family::AddedMass,
+        Family::BodyLift,
+        Family::AxialDrag,
+        Family::CrossflowDrag,
+        Family::Rudder,
+        Family::SternPlanes,
+        Family::DorsalFin,
+        Family::Hydrostatics,
+        Family::Propulsion,
+    ];
+
+    /// A snake_case name for files, entity paths and keys.
+    pub fn key(self) -> &'static str {
+        match self {
+            Family::Gyroscopic => "gyroscopic",
+            Family::AddedMass => "added_mass",
+            Family::BodyLift => "body_lift",
+            Family::AxialDrag => "axial_drag",
+            Family::CrossflowDrag => "crossflow_drag",
+            Family::Rudder => "rudder",
+            Family::SternPlanes => "stern_planes",
+            Family::DorsalFin => "dorsal_fin",
+            Family::Hydrostatics => "hydrostatics",
+            Family::Propulsion => "propulsion",
+        }
+    }
+
+    /// A human-readable label.
+    pub fn label(self) -> &'static str {
+        match self {
+            Family::Gyroscopic => "gyroscopic",
+            Family::AddedMass => "added mass / Munk",
+            Family::BodyLift => "body lift",
+            Family::AxialDrag => "axial drag",
+            Family::CrossflowDrag => "cross-flow drag",
+            Family::Rudder => "rudder",
+            Family::SternPlanes => "stern planes",
+            Family::DorsalFin => "dorsal fin",
+            Family::Hydrostatics => "hydrostatics",
+            Family::Propulsion => "propulsion",
+        }
+    }
+}
+
+/// Every family's wrench at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ForceBreakdown {
+    /// Wrenches in the order of [`Family::ALL`].
+    pub wrenches: [Wrench; 10],
+}
+
+impl ForceBreakdown {
+    /// Evaluates every force family at the given motion and controls.
+    pub fn evaluate(coefficients: &Coefficients, kinematics: &Kinematics, controls: &Controls) -> Self {
+        let c = coefficients;
+        let k = kinematics;
+        Self {
+            wrenches: [
+                rigid_body::gyroscopic(c, k),
+                added_mass::coriolis_and_munk(c, k),
+                body_lift::hoerner(c, k),
+                drag::axial(c, k),
+                drag::crossflow(c, k),
+                fins::rudder_pair(c, k, controls.rudder_rad),
+                fins::stern_plane_pair(c, k, controls.stern_plane_rad),
+                fins::dorsal(c, k, controls.dorsal_rad),
+                hydrostatics::restoring(c, k),
+                propulsion::thrust_and_torque(c),
+            ],
+        }
+    }
+
+    /// The wrench of one family.
+    pub fn get(&self, family: Family) -> Wrench {
+        self.wrenches[Family::ALL
+            .iter()
+            .position(|&f| f == family)
+            .expect("every family is listed")]
+    }
+
+    /// The sum of all families: the right-hand side of M·ν̇ = τ.
+    pub fn total(&self) -> Wrench {
+        self.wrenches.iter().sum()
+    }
+}
+
+/// Builds a wrench from its six components (N, N·m).
+pub fn wrench(x: f64, y: f64, z: f64, k: f64, m: f64, n: f64) -> Wrench {
+    Wrench::new(x, y, z, k, m, n)
+}

@@ -1,0 +1,328 @@
+//! Time integration: adaptive Dormand–Prince 5(4) with dense output sampled at a fixed interval (as MATLAB's
+//! ode45, which the thesis uses with abs/rel tolerance 1e-6), and fixed-step classical RK4 for real-time stepping.
+
+/// Absolute and relative error tolerances of the adaptive integrator.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tolerances {
+    /// Absolute tolerance (state units).
+    pub absolute: f64,
+    /// Relative tolerance (dimensionless).
+    pub relative: f64,
+}
+
+impl Default for Tolerances {
+    /// 1e-6 / 1e-6, the thesis's ode45 setting.
+    fn default() -> Self {
+        Self {
+            absolute: 1e-6,
+            relative: 1e-6,
+        }
+    }
+}
+
+/// Work done by one integration.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Stats {
+    /// Accepted steps.
+    pub accepted_steps: usize,
+    /// Rejected steps.
+    pub rejected_steps: usize,
+    /// Right-hand-side evaluations.
+    pub evaluations: usize,
+}
+
+/// Why an integration stopped early.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum IntegrationError {
+    /// The solution blew up, left the admissible range or needed an ever smaller step.
+    #[error("simulation diverged at t = {time_s:.4} s ({reason}); state = {state:?}")]
+    Diverged {
+        /// Simulation time of the last good state (s).
+        time_s: f64,
+        /// The last good state.
+        state: Vec<f64>,
+        /// What went wrong.
+        reason: String,
+    },
+}
+
+/// Settings of the adaptive integrator.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DormandPrince {
+    /// Error tolerances.
+    pub tolerances: Tolerances,
+    /// Largest admissible magnitude of any state component; beyond it the run is declared diverged.
+    pub state_limit: f64,
+    /// Largest number of steps before giving up.
+    pub max_steps: usize,
+}
+
+impl Default for DormandPrince {
+    fn default() -> Self {
+        Self {
+            tolerances: Tolerances::default(),
+            state_limit: 1e6,
+            max_steps: 1_000_000,
+        }
+    }
+}
+
+// Butcher tableau of Dormand & Prince (1980), with Hairer's dense-output coefficients.
+const C2: f64 = 1.0 / 5.0;
+const C3: f64 = 3.0 / 10.0;
+const C4: f64 = 4.0 / 5.0;
+const C5: f64 = 8.0 / 9.0;
+const A21: f64 = 1.0 / 5.0;
+const A31: f64 = 3.0 / 40.0;
+const A32: f64 = 9.0 / 40.0;
+const A41: f64 = 44.0 / 45.0;
+const A42: f64 = -56.0 / 15.0;
+const A43: f64 = 32.0 / 9.0;
+const A51: f64 = 19372.0 / 6561.0;
+const A52: f64 = -25360.0 / 2187.0;
+const A53: f64 = 64448.0 / 6561.0;
+const A54: f64 = -212.0 / 729.0;
+const A61: f64 = 9017.0 / 3168.0;
+const A62: f64 = -355.0 / 33.0;
+const A63: f64 = 46732.0 / 5247.0;
+const A64: f64 = 49.0 / 176.0;
+const A65: f64 = -5103.0 / 18656.0;
+const A71: f64 = 35.0 / 384.0;
+const A73: f64 = 500.0 / 1113.0;
+const A74: f64 = 125.0 / 192.0;
+const A75: f64 = -2187.0 / 6784.0;
+const A76: f64 = 11.0 / 84.0;
+const E1: f64 = 71.0 / 57600.0;
+const E3: f64 = -71.0 / 16695.0;
+const E4: f64 = 71.0 / 1920.0;
+const E5: f64 = -17253.0 / 339200.0;
+const E6: f64 = 22.0 / 525.0;
+const E7: f64 = -1.0 / 40.0;
+const D1: f64 = -12715105075.0 / 11282082432.0;
+const D3: f64 = 87487479700.0 / 32700410799.0;
+const D4: f64 = -10690763975.0 / 1880347072.0;
+const D5: f64 = 701980252875.0 / 199316789632.0;
+const D6: f64 = -1453857185.0 / 822651844.0;
+const D7: f64 = 69997945.0 / 29380423.0;
+
+/// y + h·Σ aᵢ·kᵢ for one stage.
+fn stage<const N: usize>(y: &[f64; N], h: f64, terms: &[(f64, &[f64; N])]) -> [f64; N] {
+    let mut out = *y;
+    for &(a, k) in terms {
+        for i in 0..N {
+            out[i] += h * a * k[i];
+        }
+    }
+    out
+}
+
+impl DormandPrince {
+    /// Integrates ẏ = f(t, y) from (t0, y0) to t_end, calling `sample` at t0, t0 + Δ, … and t_end with the
+    /// dense-output (4th-order) interpolant. Returns the final state and the work done.
+    pub fn integrate<const N: usize>(
+        &self,
+        mut f: impl FnMut(f64, &[f64; N]) -> [f64; N],
+        t0: f64,
+        y0: [f64; N],
+        t_end: f64,
+        sample_interval_s: f64,
+        mut sample: impl FnMut(f64, &[f64; N]),
+    ) -> Result<([f64; N], Stats), IntegrationError> {
+        let tol = self.tolerances;
+        let mut stats = Stats::default();
+        let mut t = t0;
+        let mut y = y0;
+        let mut k1 = f(t, &y);
+        stats.evaluations += 1;
+        let diverged = |t: f64, y: &[f64; N], reason: &str| IntegrationError::Diverged {
+            time_s: t,
+            state: y.to_vec(),
+            reason: reason.to_string(),
+        };
+        if y.iter().chain(k1.iter()).any(|v| !v.is_finite()) {
+            return Err(diverged(t, &y, "non-finite initial state or derivative"));
+        }
+        let span = t_end - t0;
+        let mut next_sample_index = 0usize;
+        let sample_time = |i: usize| (t0 + i as f64 * sample_interval_s).min(t_end);
+        let sample_count = (span / sample_interval_s - 1e-9).ceil().max(0.0) as usize + 1;
+        sample(t, &y);
+        next_sample_index += 1;
+
+        // Initial step (Hairer's heuristic, simplified).
+        let scale = |a: f64, b: f64| tol.absolute + tol.relative * a.abs().max(b.abs());
+        let d0 = rms((0..N).map(|i| y[i] / scale(y[i], y[i])));
+        let d1 = rms((0..N).map(|i| k1[i] / scale(y[i], y[i])));
+        let mut h = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 };
+        h = h.min(span.max(1e-12)).max(1e-10);
+
+        while t < t_end {
+            if stats.accepted_steps + stats.rejected_steps >= self.max_steps {
+                return Err(diverged(t, &y, "too many steps"));
+            }
+            let last = t + h >= t_end;
+            if last {
+                h = t_end - t;
+            }
+            let k2 = f(t + C2 * h, &stage(&y, h, &[(A21, &k1)]));
+            let k3 = f(t + C3 * h, &stage(&y, h, &[(A31, &k1), (A32, &k2)]));
+            let k4 = f(t + C4 * h, &stage(&y, h, &[(A41, &k1), (A42, &k2), (A43, &k3)]));
+            let k5 = f(
+                t + C5 * h,
+                &stage(&y, h, &[(A51, &k1), (A52, &k2), (A53, &k3), (A54, &k4)]),
+            );
+            let k6 = f(
+                t + h,
+                &stage(&y, h, &[(A61, &k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)]),
+            );
+            let y_new = stage(&y, h, &[(A71, &k1), (A73, &k3), (A74, &k4), (A75, &k5), (A76, &k6)]);
+            let k7 = f(t + h, &y_new);
+            stats.evaluations += 6;
+            let err = rms((0..N).map(|i| {
+                let e = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
+                e / scale(y[i], y_new[i])
+            }));
+            let finite = err.is_finite() && y_new.iter().chain(k7.iter()).all(|v| v.is_finite());
+            if !finite || err > 1.0 {
+                stats.rejected_steps += 1;
+                h *= if finite { (0.9 * err.powf(-0.2)).max(0.2) } else { 0.25 };
+                if h < 1e-12 * (1.0 + t.abs()) {
+                    return Err(diverged(t, &y, "step size underflow"));
+                }
+                continue;
+            }
+            stats.accepted_steps += 1;
+            if y_new.iter().any(|v| v.abs() > self.state_limit) {
+                return Err(diverged(t, &y, "state exceeded its admissible range"));
+            }
+            // Dense output over [t, t + h].
+            while next_sample_index < sample_count && sample_time(next_sample_index) <= t + h + 1e-12 * h {
+                let ts = sample_time(next_sample_index);
+                let theta = ((ts - t) / h).clamp(0.0, 1.0);
+                let mut ys = [0.0; N];
+                for i in 0..N {
+                    let r2 = y_new[i] - y[i];
+                    let r3 = h * k1[i] - r2;
+                    let r4 = r2 - h * k7[i] - r3;
+                    let r5 = h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
+                    ys[i] = y[i] + theta * (r2 + (1.0 - theta) * (r3 + theta * (r4 + (1.0 - theta) * r5)));
+                }
+                sample(ts, &ys);
+                next_sample_index += 1;
+            }
+            t = if last { t_end } else { t + h };
+            y = y_new;
+            k1 = k7;
+            let factor = if err == 0.0 {
+                5.0
+            } else {
+                (0.9 * err.powf(-0.2)).clamp(0.2, 5.0)
+            };
+            h *= factor;
+        }
+        Ok((y, stats))
+    }
+}
+
+fn rms(values: impl Iterator<Item = f64>) -> f64 {
+    let (sum, n) = values.fold((0.0, 0usize), |(s, n), v| (s + v * v, n + 1));
+    (sum / n.max(1) as f64).sqrt()
+}
+
+/// One classical fourth-order Runge–Kutta step of size h (for real-time stepping at a fixed frame rate).
+pub fn rk4_step<const N: usize>(
+    mut f: impl FnMut(f64, &[f64; N]) -> [f64; N],
+    t: f64,
+    y: &[f64; N],
+    h: f64,
+) -> [f64; N] {
+    let k1 = f(t, y);
+    let k2 = f(t + 0.5 * h, &stage(y, h, &[(0.5, &k1)]));
+    let k3 = f(t + 0.5 * h, &stage(y, h, &[(0.5, &k2)]));
+    let k4 = f(t + h, &stage(y, h, &[(1.0, &k3)]));
+    stage(
+        y,
+        h,
+        &[(1.0 / 6.0, &k1), (1.0 / 3.0, &k2), (1.0 / 3.0, &k3), (1.0 / 6.0, &k4)],
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// ẏ = [y₁, −y₀]: the harmonic oscillator, y = [sin t, cos t].
+    fn oscillator(_t: f64, y: &[f64; 2]) -> [f64; 2] {
+        [y[1], -y[0]]
+    }
+
+    #[test]
+    fn adaptive_integrator_meets_its_tolerance_on_a_known_solution() {
+        for tol in [1e-4, 1e-6, 1e-8] {
+            let integrator = DormandPrince {
+                tolerances: Tolerances {
+                    absolute: tol,
+                    relative: tol,
+                },
+                ..Default::default()
+            };
+            let mut worst: f64 = 0.0;
+            let (end, stats) = integrator
+                .integrate(oscillator, 0.0, [0.0, 1.0], 20.0, 0.1, |t, y| {
+                    worst = worst.max((y[0] - t.sin()).abs()).max((y[1] - t.cos()).abs());
+                })
+                .unwrap();
+            // Global error over ~3 periods stays within a small multiple of the local tolerance.
+            assert!(worst < 50.0 * tol, "tol {tol}: worst sampled error {worst}");
+            assert!((end[0] - 20f64.sin()).abs() < 50.0 * tol);
+            assert!(stats.rejected_steps < stats.accepted_steps);
+        }
+    }
+
+    #[test]
+    fn dense_output_samples_every_interval_including_both_ends() {
+        let mut times = Vec::new();
+        DormandPrince::default()
+            .integrate(
+                |_, y: &[f64; 1]| [-y[0]],
+                0.0,
+                [1.0],
+                1.0,
+                0.25,
+                |t, y| {
+                    times.push(t);
+                    assert!((y[0] - (-t).exp()).abs() < 1e-6, "exp at {t}: {}", y[0]);
+                },
+            )
+            .unwrap();
+        assert_eq!(times, vec![0.0, 0.25, 0.5, 0.75, 1.0]);
+    }
+
+    #[test]
+    fn blow_up_is_reported_with_time_and_state() {
+        // ẏ = y², y(0) = 1 blows up at t = 1.
+        let err = DormandPrince::default()
+            .integrate(|_, y: &[f64; 1]| [y[0] * y[0]], 0.0, [1.0], 2.0, 0.1, |_, _| {})
+            .unwrap_err();
+        let IntegrationError::Diverged { time_s, state, .. } = err;
+        assert!(time_s > 0.9 && time_s < 1.0, "{time_s}");
+        assert!(state[0] > 10.0);
+    }
+
+    #[test]
+    fn rk4_is_fourth_order() {
+        let error = |h: f64| {
+            let mut y = [0.0, 1.0];
+            let steps = (1.0 / h).round() as usize;
+            for i in 0..steps {
+                y = rk4_step(oscillator, i as f64 * h, &y, h);
+            }
+            (y[0] - 1f64.sin()).abs()
+        };
+        let ratio = error(0.1) / error(0.05);
+        assert!(
+            ratio > 14.0 && ratio < 18.0,
+            "halving h should cut the error ~16×, got {ratio}"
+        );
+    }
+}

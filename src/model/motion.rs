@@ -1,0 +1,235 @@
+//! Equations of motion: the nonlinear 6-DOF model (12 states) and the thesis's 3-DOF horizontal reduction as a
+//! constraint on the same forces (thesis eq. 86–98, §4.2; equations note §12–13).
+
+use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
+
+use super::coefficients::Coefficients;
+use super::conventions::{euler_rates_from_body_rates, world_from_body};
+use super::forces::{Controls, ForceBreakdown, Kinematics};
+use super::vehicle::Vehicle;
+
+/// Degrees of freedom of a simulation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum Dof {
+    /// Horizontal plane: surge, sway, yaw (w = p = q = 0, φ = θ = 0), as the thesis's §4.2.
+    Three,
+    /// The full nonlinear model.
+    Six,
+}
+
+/// The full state: earth position and Euler angles η, body velocities ν (thesis eq. T97).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct State {
+    /// Earth-frame position (x, y, z) (m).
+    pub position_m: Vector3<f64>,
+    /// Euler angles (φ, θ, ψ) (rad).
+    pub attitude_rad: Vector3<f64>,
+    /// Body linear velocity (u, v, w) (m/s).
+    pub velocity_m_s: Vector3<f64>,
+    /// Body angular rate (p, q, r) (rad/s).
+    pub rate_rad_s: Vector3<f64>,
+}
+
+impl State {
+    /// Straight, level motion at surge speed u along +x.
+    pub fn straight(surge_m_s: f64) -> Self {
+        Self {
+            position_m: Vector3::zeros(),
+            attitude_rad: Vector3::zeros(),
+            velocity_m_s: Vector3::new(surge_m_s, 0.0, 0.0),
+            rate_rad_s: Vector3::zeros(),
+        }
+    }
+
+    /// Packs the 12 states [x, y, z, φ, θ, ψ, u, v, w, p, q, r].
+    pub fn to_array6(&self) -> [f64; 12] {
+        let mut y = [0.0; 12];
+        y[0..3].copy_from_slice(self.position_m.as_slice());
+        y[3..6].copy_from_slice(self.attitude_rad.as_slice());
+        y[6..9].copy_from_slice(self.velocity_m_s.as_slice());
+        y[9..12].copy_from_slice(self.rate_rad_s.as_slice());
+        y
+    }
+
+    /// Unpacks the 12 states.
+    pub fn from_array6(y: &[f64; 12]) -> Self {
+        Self {
+            position_m: Vector3::new(y[0], y[1], y[2]),
+            attitude_rad: Vector3::new(y[3], y[4], y[5]),
+            velocity_m_s: Vector3::new(y[6], y[7], y[8]),
+            rate_rad_s: Vector3::new(y[9], y[10], y[11]),
+        }
+    }
+
+    /// Packs the 6 horizontal states [x, y, ψ, u, v, r].
+    pub fn to_array3(&self) -> [f64; 6] {
+        [
+            self.position_m.x,
+            self.position_m.y,
+            self.attitude_rad.z,
+            self.velocity_m_s.x,
+            self.velocity_m_s.y,
+            self.rate_rad_s.z,
+        ]
+    }
+
+    /// Unpacks the 6 horizontal states; the others are zero.
+    pub fn from_array3(y: &[f64; 6]) -> Self {
+        Self {
+            position_m: Vector3::new(y[0], y[1], 0.0),
+            attitude_rad: Vector3::new(0.0, 0.0, y[2]),
+            velocity_m_s: Vector3::new(y[3], y[4], 0.0),
+            rate_rad_s: Vector3::new(0.0, 0.0, y[5]),
+        }
+    }
+
+    /// The motion the forces depend on.
+    pub fn kinematics(&self) -> Kinematics {
+        Kinematics {
+            velocity_m_s: self.velocity_m_s,
+            rate_rad_s: self.rate_rad_s,
+            roll_rad: self.attitude_rad.x,
+            pitch_rad: self.attitude_rad.y,
+        }
+    }
+
+    /// Total speed through the water (m/s).
+    pub fn speed_m_s(&self) -> f64 {
+        self.velocity_m_s.norm()
+    }
+}
+
+/// A vehicle ready to simulate: its derived coefficients and its mass matrix, factorised once.
+#[derive(Debug, Clone)]
+pub struct Model {
+    /// The derived coefficients.
+    pub coefficients: Coefficients,
+    /// The vehicle it was derived from.
+    pub vehicle: Vehicle,
+    mass_matrix: Matrix6<f64>,
+    inverse_mass_6dof: Matrix6<f64>,
+    inverse_mass_3dof: Matrix3<f64>,
+}
+
+/// Index of (u, v, r) in the 6-DOF velocity vector.
+const HORIZONTAL: [usize; 3] = [0, 1, 5];
+
+impl Model {
+    /// Derives the coefficients and factorises the mass matrix (thesis eq. 86–91).
+    pub fn new(vehicle: &Vehicle) -> Self {
+        let coefficients = Coefficients::derive(vehicle);
+        let mass_matrix = mass_matrix(&coefficients);
+        let inverse_mass_6dof = mass_matrix
+            .lu()
+            .try_inverse()
+            .expect("the mass matrix is positive definite");
+        let horizontal = Matrix3::from_fn(|i, j| mass_matrix[(HORIZONTAL[i], HORIZONTAL[j])]);
+        let inverse_mass_3dof = horizontal
+            .lu()
+            .try_inverse()
+            .expect("the horizontal mass matrix is positive definite");
+        Self {
+            coefficients,
+            vehicle: vehicle.clone(),
+            mass_matrix,
+            inverse_mass_6dof,
+            inverse_mass_3dof,
+        }
+    }
+
+    /// The 6×6 mass matrix M_RB + M_A (kg, kg·m, kg·m²), equations note §12.
+    pub fn mass_matrix(&self) -> &Matrix6<f64> {
+        &self.mass_matrix
+    }
+
+    /// Controls with the dorsal angle taken from the vehicle file.
+    pub fn controls(&self, rudder_rad: f64) -> Controls {
+        Controls {
+            rudder_rad,
+            stern_plane_rad: 0.0,
+            dorsal_rad: self.coefficients.dorsal.map_or(0.0, |d| d.angle_rad),
+        }
+    }
+
+    /// Every force family at a state.
+    pub fn forces(&self, state: &State, controls: &Controls) -> ForceBreakdown {
+        ForceBreakdown::evaluate(&self.coefficients, &state.kinematics(), controls)
+    }
+
+    /// Body accelerations ν̇ = M⁻¹·τ of the full model (m/s², rad/s²).
+    pub fn acceleration_6dof(&self, state: &State, controls: &Controls) -> Vector6<f64> {
+        self.inverse_mass_6dof * self.forces(state, controls).total()
+    }
+
+    /// Right-hand side of the 6-DOF model, ẏ for y = [η; ν] (eq. T98).
+    pub fn derivative_6dof(&self, y: &[f64; 12], controls: &Controls) -> [f64; 12] {
+        let state = State::from_array6(y);
+        let (phi, theta, psi) = (y[3], y[4], y[5]);
+        let position_rate = world_from_body(phi, theta, psi) * state.velocity_m_s;
+        let attitude_rate = euler_rates_from_body_rates(phi, theta, state.rate_rad_s);
+        let accel = self.acceleration_6dof(&state, controls);
+        let mut out = [0.0; 12];
+        out[0..3].copy_from_slice(position_rate.as_slice());
+        out[3..6].copy_from_slice(attitude_rate.as_slice());
+        out[6..12].copy_from_slice(accel.as_slice());
+        out
+    }
+
+    /// Right-hand side of the 3-DOF reduction, ẏ for y = [x, y, ψ, u, v, r] (thesis §4.2): the same forces at
+    /// w = p = q = 0, φ = θ = 0, their X, Y, N rows, and the (u, v, r) block of the mass matrix. The propeller
+    /// torque and every K, Z, M load act only on the constrained states, so they drop out.
+    pub fn derivative_3dof(&self, y: &[f64; 6], controls: &Controls) -> [f64; 6] {
+        let state = State::from_array3(y);
+        let tau = self.forces(&state, controls).total();
+        let accel = self.inverse_mass_3dof * Vector3::new(tau[0], tau[1], tau[5]);
+        let (s, c) = y[2].sin_cos();
+        let (u, v, r) = (y[3], y[4], y[5]);
+        [u * c - v * s, u * s + v * c, r, accel.x, accel.y, accel.z]
+    }
+
+    /// The zero-rudder straight-run speed: the u at which thrust balances axial, skin and induced drag (m/s),
+    /// found by bisection on the model's own surge force (validation-public §1: 1.4390 m/s).
+    pub fn steady_speed_m_s(&self) -> f64 {
+        let controls = self.controls(0.0);
+        let surge_force = |u: f64| self.forces(&State::straight(u), &controls).total()[0];
+        let (mut lo, mut hi) = (1e-6, 1.0);
+        while surge_force(hi) > 0.0 && hi < 100.0 {
+            hi *= 2.0;
+        }
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if surge_force(mid) > 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        0.5 * (lo + hi)
+    }
+}
+
+/// M_tot = M_RB + M_A (equations note §12): M_RB = [m·I, −m·S(r_G); m·S(r_G), I_o] and
+/// M_A = −diag-blocks of (Xu̇; Yv̇, Yṙ; Zẇ, Zq̇; Kṗ; Mẇ, Mq̇; Nv̇, Nṙ).
+fn mass_matrix(c: &Coefficients) -> Matrix6<f64> {
+    let m = c.mass_kg;
+    let rg = c.center_of_gravity_m;
+    let skew = rg.cross_matrix();
+    let mut mm = Matrix6::zeros();
+    mm.fixed_view_mut::<3, 3>(0, 0).copy_from(&(Matrix3::identity() * m));
+    mm.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-m * skew));
+    mm.fixed_view_mut::<3, 3>(3, 0).copy_from(&(m * skew));
+    mm.fixed_view_mut::<3, 3>(3, 3)
+        .copy_from(&Matrix3::from_diagonal(&c.inertia_kg_m2));
+    let a = &c.added_mass;
+    mm[(0, 0)] -= a.x_udot;
+    mm[(1, 1)] -= a.y_vdot;
+    mm[(1, 5)] -= a.y_rdot;
+    mm[(2, 2)] -= a.z_wdot;
+    mm[(2, 4)] -= a.z_qdot;
+    mm[(3, 3)] -= a.k_pdot;
+    mm[(4, 2)] -= a.m_wdot;
+    mm[(4, 4)] -= a.m_qdot;
+    mm[(5, 1)] -= a.n_vdot;
+    mm[(5, 5)] -= a.n_rdot;
+    mm
+}

@@ -1,0 +1,236 @@
+//! The command line as outside scripts see it: flags, JSON keys, exit codes and clean failures.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn dorsal(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_dorsal"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).to_string()
+}
+
+fn json(o: &Output) -> serde_json::Value {
+    assert!(o.status.success(), "failed: {}", stderr(o));
+    serde_json::from_slice(&o.stdout).expect("stdout is JSON")
+}
+
+#[test]
+fn coeffs_json_has_every_contract_key() {
+    let v = json(&dorsal(&["coeffs", "--json"]));
+    for key in [
+        "Xudot",
+        "Yvdot",
+        "Zwdot",
+        "Yrdot",
+        "Nvdot",
+        "Zqdot",
+        "Mwdot",
+        "Mqdot",
+        "Nrdot",
+        "Kpdot",
+        "Xuu",
+        "Yuv_body",
+        "Zuw_body",
+        "x_cp",
+        "Nuv_munk",
+        "Muw_munk",
+        "Yvv",
+        "Yrr",
+        "Nvv",
+        "Nrr",
+        "Kpp",
+        "X_prop",
+        "K_prop",
+        "fin_aspect_ratio",
+        "fin_lift_slope",
+        "plan_area",
+        "volume",
+        "ellipsoid_a",
+        "ellipsoid_b",
+        "ellipsoid_e",
+        "steady_speed",
+    ] {
+        assert!(v[key].is_f64(), "missing key {key}");
+    }
+    assert!((v["steady_speed"].as_f64().unwrap() - 1.439).abs() < 5e-4);
+}
+
+#[test]
+fn coeffs_dorsal_flags_change_the_model_and_presets_load_by_name() {
+    let bare = json(&dorsal(&["coeffs", "--json"]));
+    let fin = json(&dorsal(&["coeffs", "--json", "--dorsal-x", "0.15"]));
+    assert!(fin["Yvdot"].as_f64() < bare["Yvdot"].as_f64());
+    let published = json(&dorsal(&[
+        "coeffs",
+        "--json",
+        "--vehicle",
+        "remus100-trakht2019-published",
+    ]));
+    assert_eq!(published["Yrdot"].as_f64().unwrap(), -bare["Yrdot"].as_f64().unwrap());
+    let retracted = json(&dorsal(&["coeffs", "--json", "--no-dorsal"]));
+    assert_eq!(retracted, bare);
+    let text = dorsal(&["coeffs"]);
+    assert!(text.status.success() && String::from_utf8_lossy(&text.stdout).contains("Prestero"));
+}
+
+#[test]
+fn turn_json_has_every_contract_key() {
+    let v = json(&dorsal(&["turn", "--rudder", "10", "--json"]));
+    for key in [
+        "radius_m",
+        "radius_u_over_r_m",
+        "yaw_rate_deg_s",
+        "drift_deg",
+        "surge_m_s",
+        "speed_m_s",
+        "advance_m",
+        "transfer_m",
+        "tactical_diameter_m",
+        "settle_time_s",
+        "rise_time_s",
+        "overshoot_pct",
+    ] {
+        assert!(v.get(key).is_some(), "missing key {key}");
+    }
+    for family in [
+        "rudder",
+        "dorsal_fin",
+        "drag",
+        "hydrodynamic",
+        "gyroscopic",
+        "propulsion",
+    ] {
+        for axis in ["X", "Y", "N"] {
+            assert!(v["forces"][family][axis].is_f64(), "missing forces.{family}.{axis}");
+        }
+    }
+    assert!(v["yaw_rate_deg_s"].as_f64().unwrap() > 0.0);
+    let mirrored = json(&dorsal(&["turn", "--rudder", "-10", "--json"]));
+    assert!((mirrored["yaw_rate_deg_s"].as_f64().unwrap() + v["yaw_rate_deg_s"].as_f64().unwrap()).abs() < 1e-9);
+}
+
+fn assert_fails_naming(args: &[&str], needle: &str) {
+    let o = dorsal(args);
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "{args:?} should exit 2; stderr: {}",
+        stderr(&o)
+    );
+    assert!(
+        stderr(&o).contains(needle),
+        "{args:?}: stderr should name `{needle}`: {}",
+        stderr(&o)
+    );
+    assert!(!stderr(&o).contains("panicked"), "{args:?} panicked");
+}
+
+#[test]
+fn bad_flags_fail_with_exit_code_2_naming_the_flag() {
+    assert_fails_naming(&["turn", "--rudder", "nan"], "--rudder");
+    assert_fails_naming(&["turn", "--rudder", "45"], "--rudder");
+    assert_fails_naming(&["turn", "--rudder", "5", "--dof", "4"], "--dof");
+    assert_fails_naming(&["turn", "--rudder", "5", "--bogus"], "--bogus");
+    assert_fails_naming(&["turn", "--rudder", "5", "--duration", "-1"], "--duration");
+    assert_fails_naming(&["coeffs", "--dorsal-angle", "80"], "--dorsal-angle");
+    assert_fails_naming(&["coeffs", "--dorsal-x", "2.0"], "--dorsal-x");
+    assert_fails_naming(&["coeffs", "--dorsal-area", "0"], "--dorsal-area");
+    assert_fails_naming(&["coeffs", "--no-dorsal", "--dorsal-angle", "5"], "--no-dorsal");
+    assert_fails_naming(&["coeffs", "--vehicle", "no-such-vehicle"], "no-such-vehicle");
+    assert_fails_naming(&["sweep", "--rudder", "1:10:0"], "--rudder");
+    assert_fails_naming(&["sweep", "--rudder", "10:1:1"], "--rudder");
+    assert_fails_naming(&["sweep", "--rudder", "1,x"], "--rudder");
+    assert_fails_naming(
+        &["sweep", "--rudder", "5", "--dorsal-angle", "-90:0:10"],
+        "--dorsal-angle",
+    );
+}
+
+fn vehicle_file_with(dir: &Path, from: &str, to: &str) -> String {
+    let text = std::fs::read_to_string("assets/vehicles/remus100-trakht2019.toml").unwrap();
+    assert!(text.contains(from), "fixture text `{from}` not in the default file");
+    let path = dir.join(format!("v{}.toml", text.len() + to.len() + from.len()));
+    std::fs::write(&path, text.replacen(from, to, 1)).unwrap();
+    path.to_string_lossy().to_string()
+}
+
+#[test]
+fn bad_vehicle_files_fail_naming_the_field_and_range() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases = [
+        ("diameter_m = 0.191", "diameter_m = -0.191", "hull.diameter_m"),
+        ("diameter_m = 0.191", "diameter_m = 0.0", "hull.diameter_m"),
+        ("weight_n = 299.0", "weight_n = nan", "mass.weight_n"),
+        ("gravity_m_s2 = 9.81", "gravity_m_s2 = 99.0", "environment.gravity_m_s2"),
+        ("cd0 = 0.02", "cd0 = 7.0", "rudder.cd0"),
+        ("[hull]", "[hull]\nfairing_m = 1.0", "fairing_m"),
+        ("tail_offset_m = 0.0368", "", "tail_offset_m"),
+        (
+            "first_moment_sign = \"strip_theory\"",
+            "first_moment_sign = \"sideways\"",
+            "first_moment_sign",
+        ),
+    ];
+    for (from, to, needle) in cases {
+        let path = vehicle_file_with(dir.path(), from, to);
+        assert_fails_naming(&["coeffs", "--vehicle", &path], needle);
+    }
+    let path = vehicle_file_with(dir.path(), "diameter_m = 0.191", "diameter_m = -0.191");
+    let o = dorsal(&["coeffs", "--vehicle", &path]);
+    assert!(stderr(&o).contains("allowed (0, 2] m"), "{}", stderr(&o));
+}
+
+#[test]
+fn unwritable_output_fails_before_work_and_leaves_no_file() {
+    let o = dorsal(&["turn", "--rudder", "5", "--csv", "/nonexistent-dir/out.csv"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--csv"), "{}", stderr(&o));
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("turn.csv");
+    let o = dorsal(&[
+        "turn",
+        "--rudder",
+        "5",
+        "--duration",
+        "10",
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert_eq!(text.lines().count(), 1 + 501, "header + 10 s at 50 Hz");
+    let leftovers: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(leftovers.len(), 1, "only the CSV remains: {leftovers:?}");
+}
+
+#[test]
+fn sweep_writes_one_row_per_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("sweep.csv");
+    let o = dorsal(&[
+        "sweep",
+        "--rudder",
+        "5,10",
+        "--dorsal-angle",
+        "-10:10:10",
+        "--dorsal-x",
+        "0.15",
+        "--duration",
+        "30",
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), 1 + 6);
+    assert!(lines[0].starts_with("rudder_deg,dorsal_deployed,dorsal_angle_deg"));
+}
