@@ -50,7 +50,7 @@ fn sweep(c: &mut Criterion) {
     let mut group = c.benchmark_group("sweep");
     group.sample_size(10);
     group.bench_function("sweep_1050_turns_3dof", |b| {
-        b.iter(|| run_sweep(&base, &points, &spec, &|| {}).unwrap())
+        b.iter(|| run_sweep(&base, &points, &spec, &|_, _, _| {}).unwrap())
     });
     group.finish();
 }

@@ -6,4 +6,7 @@
 
 pub mod cli;
 pub mod maneuver;
+pub mod mesh;
 pub mod model;
+pub mod record;
+pub mod style;

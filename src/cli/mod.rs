@@ -3,6 +3,7 @@
 pub mod args;
 pub mod coeffs;
 pub mod output;
+pub mod recording;
 pub mod sweep;
 pub mod turn;
 

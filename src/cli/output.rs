@@ -49,6 +49,12 @@ impl AtomicOutput {
     /// Renames the (already written) temporary file into place.
     pub fn commit(self) -> Result<()> {
         let target = self.target.clone();
+        // Temporary files are private (0600); a finished output gets the usual 0644.
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            let _ = std::fs::set_permissions(self.temp.path(), std::fs::Permissions::from_mode(0o644));
+        }
         self.temp
             .persist(&target)
             .map_err(|e| anyhow::anyhow!("cannot write {}: {}", target.display(), e.error))?;

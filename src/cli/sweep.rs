@@ -8,11 +8,13 @@ use clap::Args;
 
 use super::args::{apply_dorsal, check_rudder, load_vehicle, positive};
 use super::output::AtomicOutput;
+use super::recording::RecordingArgs;
 use super::turn::parse_dof;
 use crate::maneuver::sweep::{run_sweep, SweepAxes, SweepRow};
 use crate::maneuver::turn::TurnSpec;
 use crate::model::motion::Dof;
 use crate::model::vehicle::{DorsalOverride, DEFAULT_PRESET};
+use crate::record;
 
 /// Flags of `dorsal sweep`. Each axis is `START:STOP:STEP` (inclusive) or a comma list.
 #[derive(Debug, Clone, Args)]
@@ -50,6 +52,11 @@ pub struct SweepArgs {
     /// Write the CSV here (default: standard output).
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
+    /// Output sample rate (Hz) of the recorded time histories.
+    #[arg(long, value_name = "HZ", default_value_t = 50.0, value_parser = positive, allow_negative_numbers = true)]
+    pub sample_rate: f64,
+    #[command(flatten)]
+    pub recording: RecordingArgs,
 }
 
 /// Most runs one sweep may ask for.
@@ -142,6 +149,15 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         .as_deref()
         .map(|p| AtomicOutput::reserve(p, "--csv"))
         .transpose()?;
+    if args.sample_rate > 1000.0 {
+        bail!("--sample-rate {}: at most 1000 Hz", args.sample_rate);
+    }
+    let rrd = args.recording.reserve()?;
+    let recording = match args.recording.wanted() {
+        true => Some(args.recording.open(rrd, rerun::blueprint::Blueprint::auto())?),
+        false => None,
+    };
+    let record_errors = std::sync::Mutex::new(Vec::new());
     let bar = indicatif::ProgressBar::new(points.len() as u64);
     bar.set_style(
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {elapsed} elapsed, ETA {eta}")
@@ -150,10 +166,25 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     let spec = TurnSpec {
         dof: args.dof,
         duration_s: args.duration,
+        sample_interval_s: 1.0 / args.sample_rate,
         ..Default::default()
     };
-    let rows = run_sweep(&base, &points, &spec, &|| bar.inc(1))?;
+    let rows = run_sweep(&base, &points, &spec, &|point, model, turn| {
+        if let Some(rec) = &recording {
+            let prefix = format!("runs/{}", point.path(&axes));
+            if let Err(e) = record::log_turn(&rec.stream, &prefix, model, turn) {
+                record_errors.lock().expect("no poisoned lock").push(e.to_string());
+            }
+        }
+        bar.inc(1);
+    })?;
     bar.finish_and_clear();
+    if let Some(e) = record_errors.into_inner().expect("no poisoned lock").into_iter().next() {
+        bail!("--rrd: recording failed: {e}");
+    }
+    if let Some(rec) = recording {
+        rec.finish()?;
+    }
     let text = sweep_csv(&rows);
     match out {
         Some(out) => out.write_all(text.as_bytes())?,

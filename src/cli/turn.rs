@@ -8,11 +8,13 @@ use clap::Args;
 
 use super::args::{check_rudder, finite, positive, VehicleArgs};
 use super::output::AtomicOutput;
+use super::recording::RecordingArgs;
 use crate::maneuver::balance::grouped;
 use crate::maneuver::metrics::TurnMetrics;
 use crate::maneuver::turn::{run_turn, Turn, TurnSpec};
 use crate::model::motion::{Dof, Model};
 use crate::model::vehicle::Vehicle;
+use crate::record;
 
 /// Flags of `dorsal turn`.
 #[derive(Debug, Clone, Args)]
@@ -37,6 +39,8 @@ pub struct TurnArgs {
     /// Write the time history as CSV.
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
+    #[command(flatten)]
+    pub recording: RecordingArgs,
 }
 
 /// Parses `--dof`.
@@ -66,6 +70,7 @@ pub fn run(args: &TurnArgs) -> Result<()> {
         .as_deref()
         .map(|p| AtomicOutput::reserve(p, "--csv"))
         .transpose()?;
+    let rrd = args.recording.reserve()?;
     let model = Model::new(&vehicle);
     let spec = TurnSpec {
         rudder_deg: args.rudder,
@@ -77,6 +82,11 @@ pub fn run(args: &TurnArgs) -> Result<()> {
     let turn = run_turn(&model, &spec)?;
     if let Some(out) = csv {
         out.write_all(time_history_csv(&model, &turn).as_bytes())?;
+    }
+    if args.recording.wanted() {
+        let recording = args.recording.open(rrd, record::blueprint(""))?;
+        record::log_turn(&recording.stream, "", &model, &turn)?;
+        recording.finish()?;
     }
     if args.json {
         println!("{}", serde_json::to_string_pretty(&turn_json(&model, &turn))?);

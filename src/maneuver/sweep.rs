@@ -10,7 +10,7 @@ use crate::model::motion::Model;
 use crate::model::vehicle::{DorsalOverride, Vehicle, VehicleError};
 
 use super::metrics::TurnMetrics;
-use super::turn::{run_turn, TurnSpec};
+use super::turn::{run_turn, Turn, TurnSpec};
 
 /// The axes of a sweep; `None` leaves that parameter to the vehicle file.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -89,6 +89,28 @@ impl SweepPoint {
         dorsal.apply(&vehicle)
     }
 
+    /// An entity-path-friendly name of this point, naming the swept axes (`rudder_10/fin_-10/x_0.15`).
+    pub fn path(&self, axes: &SweepAxes) -> String {
+        let mut parts = vec![format!("rudder_{}", self.rudder_deg)];
+        let d = &self.dorsal;
+        if let (Some(_), Some(a)) = (&axes.dorsal_angle_deg, d.angle_deg) {
+            parts.push(format!("fin_{a}"));
+        }
+        if let (Some(_), Some(x)) = (&axes.dorsal_x_m, d.x_m) {
+            parts.push(format!("x_{x}"));
+        }
+        if let (Some(_), Some(area)) = (&axes.dorsal_area_m2, d.area_m2) {
+            parts.push(format!("area_{area}"));
+        }
+        if let (Some(_), Some(ratio)) = (&axes.dorsal_area_ratio, self.dorsal_area_ratio) {
+            parts.push(format!("fin_area_ratio_{ratio}"));
+        }
+        if axes.rudder_area_ratio.is_some() {
+            parts.push(format!("rudder_area_ratio_{}", self.rudder_area_ratio));
+        }
+        parts.join("/")
+    }
+
     /// A key for the vehicle of this point (everything but the rudder angle, which is a control).
     fn vehicle_key(&self) -> [u64; 5] {
         let bits = |v: Option<f64>| v.map_or(u64::MAX, f64::to_bits);
@@ -135,12 +157,15 @@ pub struct SweepRow {
     pub metrics: TurnMetrics,
 }
 
-/// Runs every point in parallel (one model per distinct vehicle), calling `progress` after each run.
+/// Called after each run of a sweep (from any worker thread): progress bars, recordings.
+pub type SweepObserver<'a> = &'a (dyn Fn(&SweepPoint, &Model, &Turn) + Sync);
+
+/// Runs every point in parallel (one model per distinct vehicle), calling `observer` after each run.
 pub fn run_sweep(
     base: &Vehicle,
     points: &[SweepPoint],
     spec: &TurnSpec,
-    progress: &(dyn Fn() + Sync),
+    observer: SweepObserver,
 ) -> Result<Vec<SweepRow>, SweepError> {
     let mut vehicles: HashMap<[u64; 5], SweepPoint> = HashMap::new();
     for p in points {
@@ -162,7 +187,7 @@ pub fn run_sweep(
                 rudder_deg: p.rudder_deg,
                 source,
             })?;
-            progress();
+            observer(p, model, &turn);
             let fin = &model.vehicle.dorsal_fin;
             Ok(SweepRow {
                 point: *p,

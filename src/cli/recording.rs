@@ -1,0 +1,78 @@
+//! Where a recording goes: an `.rrd` file (written atomically), a spawned rerun viewer, or a running one.
+
+use std::path::PathBuf;
+
+use anyhow::{Context, Result};
+use clap::Args;
+use rerun::RecordingStream;
+
+use super::output::AtomicOutput;
+
+/// The recording flags shared by `turn` and `sweep`.
+#[derive(Debug, Clone, Args)]
+pub struct RecordingArgs {
+    /// Save a rerun recording (.rrd) of the maneuver.
+    #[arg(long, value_name = "FILE")]
+    pub rrd: Option<PathBuf>,
+    /// Stream the recording to a newly spawned rerun viewer (needs `rerun` on PATH).
+    #[arg(long, conflicts_with = "connect")]
+    pub spawn: bool,
+    /// Stream the recording to a running rerun viewer, e.g. rerun+http://127.0.0.1:9876/proxy.
+    #[arg(long, value_name = "ADDR")]
+    pub connect: Option<String>,
+}
+
+/// An open recording and, for a file, the reservation that becomes the file on [`Recording::finish`].
+pub struct Recording {
+    /// The stream to log into.
+    pub stream: RecordingStream,
+    file: Option<AtomicOutput>,
+}
+
+impl RecordingArgs {
+    /// Whether any recording was asked for.
+    pub fn wanted(&self) -> bool {
+        self.rrd.is_some() || self.spawn || self.connect.is_some()
+    }
+
+    /// Reserves the output before any work, so an unwritable `--rrd` path fails first.
+    pub fn reserve(&self) -> Result<Option<AtomicOutput>> {
+        self.rrd
+            .as_deref()
+            .map(|p| AtomicOutput::reserve(p, "--rrd"))
+            .transpose()
+    }
+
+    /// Opens the stream with `blueprint` as its default layout.
+    pub fn open(&self, file: Option<AtomicOutput>, blueprint: rerun::blueprint::Blueprint) -> Result<Recording> {
+        let builder = rerun::RecordingStreamBuilder::new("dorsal").with_blueprint(blueprint);
+        let stream = if let Some(out) = &file {
+            builder
+                .save(out.temp_path())
+                .context("--rrd: cannot open the recording")?
+        } else if self.spawn {
+            builder
+                .spawn()
+                .context("--spawn: cannot start a rerun viewer (is `rerun` on PATH?)")?
+        } else if let Some(addr) = &self.connect {
+            builder
+                .connect_grpc_opts(addr.clone())
+                .with_context(|| format!("--connect {addr}"))?
+        } else {
+            anyhow::bail!("no recording target");
+        };
+        Ok(Recording { stream, file })
+    }
+}
+
+impl Recording {
+    /// Flushes the stream and, for a file, renames it into place.
+    pub fn finish(self) -> Result<()> {
+        self.stream.flush_blocking().context("flushing the recording")?;
+        drop(self.stream);
+        if let Some(file) = self.file {
+            file.commit()?;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,290 @@
+//! Rerun recordings of maneuvers: the 3D scene (hull, fins, pose, trajectory, force arrows), the time series and the
+//! run's parameters, with a default blueprint. Depends on the model and the maneuvers; nothing depends on it.
+//!
+//! Entity paths, under an optional prefix (`runs/rudder_10/...` in a sweep):
+//! `world` (FRD axes), `world/trajectory`, `world/vehicle` (pose on the `sim_time` timeline, body axes),
+//! `world/vehicle/hull`, `world/vehicle/fins/<fin>`, `world/vehicle/forces/<family>` (arrows in the body frame,
+//! [`FORCE_ARROW_N_PER_M`] newtons per metre), `plots/motion`, `plots/forces/{X,Y,N}`, `info/parameters`.
+
+use rerun::{RecordingStream, RecordingStreamResult};
+
+use crate::maneuver::turn::Turn;
+use crate::mesh::{self, FinMount};
+use crate::model::forces::{Family, ForceBreakdown, Wrench};
+use crate::model::motion::Model;
+use crate::model::table::coefficient_table;
+use crate::style::{family_color, DORSAL_COLOR, FIN_COLOR, FORCE_ARROW_N_PER_M, HULL_COLOR};
+
+/// The timeline every sample is logged on (a duration, seconds from the rudder step).
+pub const TIMELINE: &str = "sim_time";
+
+/// Names of the motion series in `plots/motion`, in order, with their units.
+pub const MOTION_SERIES: [&str; 9] = [
+    "u (m/s)",
+    "v (m/s)",
+    "r (rad/s)",
+    "yaw rate (deg/s)",
+    "drift (deg)",
+    "heading (deg)",
+    "speed (m/s)",
+    "rudder (deg)",
+    "dorsal fin (deg)",
+];
+
+fn join(prefix: &str, path: &str) -> String {
+    if prefix.is_empty() {
+        path.to_string()
+    } else {
+        format!("{}/{path}", prefix.trim_end_matches('/'))
+    }
+}
+
+fn rgb(c: [u8; 3]) -> rerun::Color {
+    rerun::Color::from_rgb(c[0], c[1], c[2])
+}
+
+fn mesh3d(m: &mesh::Mesh, color: [u8; 3]) -> rerun::Mesh3D {
+    rerun::Mesh3D::new(m.positions.clone())
+        .with_vertex_normals(m.normals.clone())
+        .with_triangle_indices(m.triangles.iter().map(|t| rerun::TriangleIndices::from(*t)))
+        .with_albedo_factor(rerun::Rgba32::from_rgb(color[0], color[1], color[2]))
+}
+
+/// Where each family's arrow starts, in the body frame (m): its point of application.
+pub fn application_point(model: &Model, family: Family, wrench: &Wrench) -> [f64; 3] {
+    let c = &model.coefficients;
+    let v = &model.vehicle;
+    let (aft, fwd) = (v.stations.tail_end_x_m, v.stations.nose_tip_x_m);
+    let lateral_centre = || {
+        if wrench[1].abs() > 1e-9 {
+            (wrench[5] / wrench[1]).clamp(aft, fwd)
+        } else {
+            0.0
+        }
+    };
+    let cg = c.center_of_gravity_m;
+    match family {
+        Family::Rudder => [c.rudder.x_m, 0.0, 0.0],
+        Family::SternPlanes => [c.stern_plane.x_m, 0.0, 0.0],
+        Family::DorsalFin => c.dorsal.map_or([0.0; 3], |d| [d.surface.x_m, 0.0, d.z_m]),
+        Family::BodyLift => [c.x_cp_m, 0.0, 0.0],
+        Family::CrossflowDrag | Family::AddedMass => [lateral_centre(), 0.0, 0.0],
+        Family::Gyroscopic | Family::Hydrostatics => [cg.x, cg.y, cg.z],
+        Family::Propulsion => [aft, 0.0, 0.0],
+        Family::AxialDrag => [fwd, 0.0, 0.0],
+    }
+}
+
+/// The arrow of a family's force, scaled to [`FORCE_ARROW_N_PER_M`] (m).
+pub fn arrow_vector(wrench: &Wrench) -> [f32; 3] {
+    let s = FORCE_ARROW_N_PER_M;
+    [(wrench[0] / s) as f32, (wrench[1] / s) as f32, (wrench[2] / s) as f32]
+}
+
+/// The default layout: the 3D scene beside the motion and force plots, and the parameters.
+pub fn blueprint(prefix: &str) -> rerun::blueprint::Blueprint {
+    use rerun::blueprint::{Blueprint, Horizontal, Spatial3DView, TextDocumentView, TimeSeriesView, Vertical};
+    let scene = Spatial3DView::new("vehicle and trajectory").with_origin(join(prefix, "world"));
+    let motion = TimeSeriesView::new("motion").with_origin(join(prefix, "plots/motion"));
+    let forces_y = TimeSeriesView::new("Y forces (N)").with_origin(join(prefix, "plots/forces/Y"));
+    let forces_n = TimeSeriesView::new("N moments (N·m)").with_origin(join(prefix, "plots/forces/N"));
+    let text = TextDocumentView::new("parameters").with_origin(join(prefix, "info/parameters"));
+    Blueprint::new(Horizontal::new([
+        scene.into(),
+        Vertical::new([motion.into(), forces_y.into(), forces_n.into(), text.into()]).into(),
+    ]))
+}
+
+/// The run's parameters and derived coefficients as Markdown.
+pub fn parameters_markdown(model: &Model, turn: &Turn) -> String {
+    let v = &model.vehicle;
+    let fin = &v.dorsal_fin;
+    let mut s = format!("# {}\n\n", v.name);
+    s += &format!(
+        "* rudder: {:+.2}°\n* dorsal fin: {}\n* {:?}-DOF, {:.1} s, sampled every {:.3} s\n* force arrows: {} N per m\n\n",
+        turn.spec.rudder_deg,
+        if fin.deployed {
+            format!("x = {:+.3} m, area {:.5} m², angle {:+.1}°", fin.x_m, fin.area_m2, turn.controls.dorsal_rad.to_degrees())
+        } else {
+            "retracted".to_string()
+        },
+        turn.spec.dof,
+        turn.spec.duration_s,
+        turn.spec.sample_interval_s,
+        FORCE_ARROW_N_PER_M
+    );
+    let m = &turn.metrics;
+    s += &format!(
+        "## Steady turn\n\n| metric | value |\n|---|---|\n| radius (fit) | {} m |\n| yaw rate | {:.3} deg/s |\n| drift | {:.3} deg |\n| surge | {:.4} m/s |\n\n",
+        m.radius_m.map_or("—".to_string(), |r| format!("{r:.3}")),
+        m.yaw_rate_deg_s,
+        m.drift_deg,
+        m.surge_m_s
+    );
+    s += "## Derived coefficients\n\n| coefficient | value | unit | Prestero |\n|---|---|---|---|\n";
+    for e in coefficient_table(model) {
+        let p = e.prestero.map_or("—".to_string(), |p| format!("{p}"));
+        s += &format!("| {} | {:.5} | {} | {} |\n", e.key, e.value, e.unit, p);
+    }
+    s
+}
+
+/// Logs the static scene of a vehicle under `prefix`: axes, hull, fin meshes, series styles.
+pub fn log_static_scene(rec: &RecordingStream, prefix: &str, model: &Model) -> RecordingStreamResult<()> {
+    rec.log_static(join(prefix, "world"), &rerun::ViewCoordinates::FRD())?;
+    rec.log_static(join(prefix, "world/vehicle"), &rerun::TransformAxes3D::new(0.25))?;
+    rec.log_static(
+        join(prefix, "world/vehicle/hull"),
+        &mesh3d(&mesh::hull(&model.vehicle.hull), HULL_COLOR),
+    )?;
+    for mount in fin_mounts(model) {
+        let color = if mount.name == "dorsal" {
+            DORSAL_COLOR
+        } else {
+            FIN_COLOR
+        };
+        rec.log_static(
+            join(prefix, &format!("world/vehicle/fins/{}", mount.name)),
+            &mesh3d(&mesh::fin_plate(mount.chord_m, mount.span_m), color),
+        )?;
+    }
+    for family in Family::ALL {
+        rec.log_static(
+            join(prefix, &format!("world/vehicle/forces/{}", family.key())),
+            &rerun::Arrows3D::update_fields()
+                .with_colors([rgb(family_color(family))])
+                .with_labels([family.label()]),
+        )?;
+    }
+    rec.log_static(
+        join(prefix, "plots/motion"),
+        &rerun::SeriesLines::new().with_names(MOTION_SERIES),
+    )?;
+    for axis in ["X", "Y", "N"] {
+        rec.log_static(
+            join(prefix, &format!("plots/forces/{axis}")),
+            &rerun::SeriesLines::new()
+                .with_names(Family::ALL.map(|f| f.label()))
+                .with_colors(Family::ALL.map(|f| rgb(family_color(f)))),
+        )?;
+    }
+    Ok(())
+}
+
+/// The fins shown: the four tail fins, and the dorsal fin when deployed.
+fn fin_mounts(model: &Model) -> Vec<FinMount> {
+    mesh::fin_mounts(&model.vehicle)
+        .into_iter()
+        .filter(|m| m.name != "dorsal" || model.coefficients.dorsal.is_some())
+        .collect()
+}
+
+/// Logs a finished turn under `prefix`: the static scene, then every sample in columns on [`TIMELINE`].
+pub fn log_turn(rec: &RecordingStream, prefix: &str, model: &Model, turn: &Turn) -> RecordingStreamResult<()> {
+    log_static_scene(rec, prefix, model)?;
+    rec.log_static(
+        join(prefix, "info/parameters"),
+        &rerun::TextDocument::from_markdown(parameters_markdown(model, turn)),
+    )?;
+    let times: Vec<f64> = turn.samples.iter().map(|s| s.time_s).collect();
+    let timeline = || [rerun::TimeColumn::new_duration_secs(TIMELINE, times.iter().copied())];
+    let breakdowns: Vec<ForceBreakdown> = (0..turn.samples.len()).map(|i| turn.forces_at(model, i)).collect();
+
+    let positions: Vec<[f32; 3]> = turn
+        .samples
+        .iter()
+        .map(|s| s.state.position_m.cast::<f32>().into())
+        .collect();
+    rec.log_static(
+        join(prefix, "world/trajectory"),
+        &rerun::LineStrips3D::new([positions.clone()]).with_colors([rgb([40, 120, 220])]),
+    )?;
+    let rotations: Vec<rerun::Quaternion> = turn
+        .samples
+        .iter()
+        .map(|s| {
+            let a = s.state.attitude_rad;
+            let q = nalgebra::UnitQuaternion::from_euler_angles(a.x, a.y, a.z);
+            rerun::Quaternion::from_xyzw([q.i as f32, q.j as f32, q.k as f32, q.w as f32])
+        })
+        .collect();
+    rec.send_columns(
+        join(prefix, "world/vehicle"),
+        timeline(),
+        rerun::Transform3D::update_fields()
+            .with_many_translation(positions)
+            .with_many_quaternion(rotations)
+            .columns_of_unit_batches()?,
+    )?;
+
+    for mount in fin_mounts(model) {
+        let deflection = match mount.name {
+            "rudder_upper" | "rudder_lower" => turn.controls.rudder_rad,
+            "dorsal" => turn.controls.dorsal_rad,
+            _ => turn.controls.stern_plane_rad,
+        };
+        let n = times.len();
+        let root = mount.root_m.map(|v| v as f32);
+        let q = mesh::body_from_fin_rotation(&mount, deflection);
+        rec.send_columns(
+            join(prefix, &format!("world/vehicle/fins/{}", mount.name)),
+            timeline(),
+            rerun::Transform3D::update_fields()
+                .with_many_translation(vec![root; n])
+                .with_many_quaternion(vec![rerun::Quaternion::from_xyzw(q); n])
+                .columns_of_unit_batches()?,
+        )?;
+    }
+
+    for family in Family::ALL {
+        let wrenches: Vec<Wrench> = breakdowns.iter().map(|b| b.get(family)).collect();
+        let vectors: Vec<[f32; 3]> = wrenches.iter().map(arrow_vector).collect();
+        let origins: Vec<[f32; 3]> = wrenches
+            .iter()
+            .map(|w| application_point(model, family, w).map(|v| v as f32))
+            .collect();
+        rec.send_columns(
+            join(prefix, &format!("world/vehicle/forces/{}", family.key())),
+            timeline(),
+            rerun::Arrows3D::from_vectors(vectors)
+                .with_origins(origins)
+                .columns_of_unit_batches()?,
+        )?;
+    }
+
+    let per_sample = MOTION_SERIES.len();
+    let mut motion = Vec::with_capacity(times.len() * per_sample);
+    for s in &turn.samples {
+        let (v, r) = (s.state.velocity_m_s, s.state.rate_rad_s.z);
+        motion.extend([
+            v.x,
+            v.y,
+            r,
+            r.to_degrees(),
+            (-v.y.atan2(v.x)).to_degrees(),
+            s.state.attitude_rad.z.to_degrees(),
+            s.state.speed_m_s(),
+            turn.controls.rudder_rad.to_degrees(),
+            turn.controls.dorsal_rad.to_degrees(),
+        ]);
+    }
+    let lengths = vec![per_sample; times.len()];
+    rec.send_columns(
+        join(prefix, "plots/motion"),
+        timeline(),
+        rerun::Scalars::new(motion).columns(lengths)?,
+    )?;
+    for (axis_name, axis) in [("X", 0), ("Y", 1), ("N", 5)] {
+        let values: Vec<f64> = breakdowns
+            .iter()
+            .flat_map(|b| b.wrenches.iter().map(move |w| w[axis]))
+            .collect();
+        let lengths = vec![Family::ALL.len(); times.len()];
+        rec.send_columns(
+            join(prefix, &format!("plots/forces/{axis_name}")),
+            timeline(),
+            rerun::Scalars::new(values).columns(lengths)?,
+        )?;
+    }
+    Ok(())
+}

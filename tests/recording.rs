@@ -1,0 +1,219 @@
+//! Headless tests through recordings: record a maneuver, decode it, and check what a viewer would show.
+
+use std::collections::BTreeMap;
+
+use dorsal::maneuver::turn::{run_turn, Turn, TurnSpec};
+use dorsal::model::forces::Family;
+use dorsal::model::motion::Model;
+use dorsal::model::vehicle::{DorsalOverride, Vehicle};
+use dorsal::record::{self, arrow_vector, MOTION_SERIES};
+use rerun::log::{Chunk, LogMsg};
+
+fn finned_turn() -> (Model, Turn) {
+    let vehicle = DorsalOverride {
+        x_m: Some(0.15),
+        angle_deg: Some(-10.0),
+        ..Default::default()
+    }
+    .apply(&Vehicle::default_remus())
+    .unwrap();
+    let model = Model::new(&vehicle);
+    let turn = run_turn(
+        &model,
+        &TurnSpec {
+            rudder_deg: 10.0,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    (model, turn)
+}
+
+/// Decoded recording: data chunks by entity path, and whether a blueprint store was sent.
+struct Decoded {
+    chunks: BTreeMap<String, Vec<Chunk>>,
+    has_blueprint: bool,
+}
+
+fn decode(messages: impl IntoIterator<Item = LogMsg>) -> Decoded {
+    let mut chunks: BTreeMap<String, Vec<Chunk>> = BTreeMap::new();
+    let mut has_blueprint = false;
+    for msg in messages {
+        if let LogMsg::ArrowMsg(store, arrow) = &msg {
+            if store.kind() == rerun::StoreKind::Blueprint {
+                has_blueprint = true;
+                continue;
+            }
+            let chunk = Chunk::from_arrow_msg(arrow).expect("a valid chunk");
+            chunks.entry(chunk.entity_path().to_string()).or_default().push(chunk);
+        }
+    }
+    Decoded { chunks, has_blueprint }
+}
+
+fn record_in_memory(model: &Model, turn: &Turn) -> Decoded {
+    let (rec, storage) = rerun::RecordingStreamBuilder::new("dorsal-test")
+        .with_blueprint(record::blueprint(""))
+        .memory()
+        .unwrap();
+    record::log_turn(&rec, "", model, turn).unwrap();
+    rec.flush_blocking().unwrap();
+    decode(storage.take())
+}
+
+fn temporal_rows(chunks: &[Chunk]) -> usize {
+    chunks.iter().filter(|c| !c.is_static()).map(Chunk::num_rows).sum()
+}
+
+#[test]
+fn recording_holds_the_scene_the_series_and_a_blueprint() {
+    let (model, turn) = finned_turn();
+    let decoded = record_in_memory(&model, &turn);
+    let paths: Vec<&String> = decoded.chunks.keys().collect();
+    for expected in [
+        "/world",
+        "/world/trajectory",
+        "/world/vehicle",
+        "/world/vehicle/hull",
+        "/world/vehicle/fins/rudder_upper",
+        "/world/vehicle/fins/stern_port",
+        "/world/vehicle/fins/dorsal",
+        "/plots/motion",
+        "/plots/forces/X",
+        "/plots/forces/Y",
+        "/plots/forces/N",
+        "/info/parameters",
+    ] {
+        assert!(
+            decoded.chunks.contains_key(expected),
+            "missing {expected}; have {paths:?}"
+        );
+    }
+    for family in Family::ALL {
+        let path = format!("/world/vehicle/forces/{}", family.key());
+        let chunks = decoded.chunks.get(&path).unwrap_or_else(|| panic!("missing {path}"));
+        assert_eq!(
+            temporal_rows(chunks),
+            turn.samples.len(),
+            "{path}: one arrow per sample"
+        );
+    }
+    assert_eq!(temporal_rows(&decoded.chunks["/world/vehicle"]), turn.samples.len());
+    assert!(
+        decoded.has_blueprint,
+        "the default blueprint travels with the recording"
+    );
+    // The hull mesh has normals.
+    let hull = &decoded.chunks["/world/vehicle/hull"];
+    let normals = rerun::Mesh3D::descriptor_vertex_normals().component;
+    assert!(hull.iter().any(|c| c
+        .iter_component::<rerun::components::Vector3D>(normals)
+        .next()
+        .is_some()));
+}
+
+#[test]
+fn recorded_arrows_equal_the_force_breakdown() {
+    let (model, turn) = finned_turn();
+    let decoded = record_in_memory(&model, &turn);
+    let vectors = rerun::Arrows3D::descriptor_vectors().component;
+    for family in [
+        Family::Rudder,
+        Family::DorsalFin,
+        Family::Gyroscopic,
+        Family::CrossflowDrag,
+    ] {
+        let chunks = &decoded.chunks[&format!("/world/vehicle/forces/{}", family.key())];
+        let recorded: Vec<[f32; 3]> = chunks
+            .iter()
+            .filter(|c| !c.is_static())
+            .flat_map(|c| {
+                c.iter_component::<rerun::components::Vector3D>(vectors)
+                    .map(|batch| batch[0].0.into())
+                    .collect::<Vec<[f32; 3]>>()
+            })
+            .collect();
+        assert_eq!(recorded.len(), turn.samples.len());
+        for i in [0, 10, turn.samples.len() / 2, turn.samples.len() - 1] {
+            let expected = arrow_vector(&turn.forces_at(&model, i).get(family));
+            assert_eq!(recorded[i], expected, "{family:?} arrow at sample {i}");
+        }
+    }
+    // The dorsal fin pushes to starboard when counter-rotated: its arrow has y > 0 at the end.
+    let end = arrow_vector(&turn.forces_at(&model, turn.samples.len() - 1).get(Family::DorsalFin));
+    assert!(end[1] > 0.0);
+}
+
+#[test]
+fn recorded_trajectory_ends_at_the_final_state_and_series_have_every_sample() {
+    let (model, turn) = finned_turn();
+    let decoded = record_in_memory(&model, &turn);
+    let strips = rerun::LineStrips3D::descriptor_strips().component;
+    let strip = decoded.chunks["/world/trajectory"]
+        .iter()
+        .find_map(|c| {
+            c.iter_component::<rerun::components::LineStrip3D>(strips)
+                .next()
+                .map(|b| b[0].clone())
+        })
+        .expect("a trajectory strip");
+    assert_eq!(strip.0.len(), turn.samples.len());
+    let end = strip.0.last().unwrap();
+    let p = turn.last().state.position_m;
+    assert!((end.x() as f64 - p.x).abs() < 1e-4 && (end.y() as f64 - p.y).abs() < 1e-4);
+
+    let scalars = rerun::Scalars::descriptor_scalars().component;
+    let motion: Vec<Vec<f64>> = decoded.chunks["/plots/motion"]
+        .iter()
+        .filter(|c| !c.is_static())
+        .flat_map(|c| c.iter_slices::<f64>(scalars).map(|s| s.to_vec()).collect::<Vec<_>>())
+        .collect();
+    assert_eq!(motion.len(), turn.samples.len());
+    assert_eq!(motion[0].len(), MOTION_SERIES.len());
+    let last = motion.last().unwrap();
+    assert!(
+        (last[3] - turn.last().state.rate_rad_s.z.to_degrees()).abs() < 1e-9,
+        "yaw-rate series"
+    );
+}
+
+#[test]
+fn cli_writes_a_decodable_rrd_file_and_reports_an_unwritable_path_before_running() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("turn.rrd");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_dorsal"))
+        .args([
+            "turn",
+            "--rudder",
+            "10",
+            "--dorsal-x",
+            "0.15",
+            "--rrd",
+            path.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let size = std::fs::metadata(&path).unwrap().len();
+    assert!(size < 5_000_000, "a 65 s turn at 50 Hz is under 5 MB, got {size}");
+    let file = std::io::BufReader::new(std::fs::File::open(&path).unwrap());
+    let messages = rerun::external::re_log_encoding::DecoderApp::decode_lazy(file).map(|m| m.unwrap());
+    let decoded = decode(messages);
+    assert!(decoded.has_blueprint);
+    assert_eq!(
+        temporal_rows(&decoded.chunks["/world/vehicle/forces/dorsal_fin"]),
+        65 * 50 + 1
+    );
+    assert_eq!(
+        std::fs::read_dir(dir.path()).unwrap().count(),
+        1,
+        "no temporary file left behind"
+    );
+
+    let bad = std::process::Command::new(env!("CARGO_BIN_EXE_dorsal"))
+        .args(["turn", "--rudder", "10", "--rrd", "/nonexistent-dir/x.rrd"])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("--rrd"));
+}
