@@ -8,5 +8,7 @@ pub mod cli;
 pub mod maneuver;
 pub mod mesh;
 pub mod model;
+pub mod output;
 pub mod record;
+pub mod report;
 pub mod style;

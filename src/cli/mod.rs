@@ -2,8 +2,8 @@
 
 pub mod args;
 pub mod coeffs;
-pub mod output;
 pub mod recording;
+pub mod report;
 pub mod sweep;
 pub mod turn;
 
@@ -27,6 +27,8 @@ pub enum Command {
     Turn(turn::TurnArgs),
     /// Run turning circles over a product of rudder angle and dorsal-fin angle, x and area, in parallel.
     Sweep(sweep::SweepArgs),
+    /// Regenerate the thesis's studies for both models as PNG plots and a Markdown report.
+    Report(report::ReportArgs),
 }
 
 /// Runs the command line; returns the process exit code (0, or 2 on any error, with the message on stderr).
@@ -42,6 +44,7 @@ pub fn main() -> std::process::ExitCode {
         Some(Command::Coeffs(a)) => coeffs::run(&a),
         Some(Command::Turn(a)) => turn::run(&a),
         Some(Command::Sweep(a)) => sweep::run(&a),
+        Some(Command::Report(a)) => report::run(&a),
         None => turn::run_default(),
     };
     match result {

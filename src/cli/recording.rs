@@ -6,7 +6,7 @@ use anyhow::{Context, Result};
 use clap::Args;
 use rerun::RecordingStream;
 
-use super::output::AtomicOutput;
+use crate::output::AtomicOutput;
 
 /// The recording flags shared by `turn` and `sweep`.
 #[derive(Debug, Clone, Args)]

@@ -7,13 +7,13 @@ use anyhow::{bail, Result};
 use clap::Args;
 
 use super::args::{apply_dorsal, check_rudder, load_vehicle, positive};
-use super::output::AtomicOutput;
 use super::recording::RecordingArgs;
 use super::turn::parse_dof;
 use crate::maneuver::sweep::{run_sweep, SweepAxes, SweepRow};
 use crate::maneuver::turn::TurnSpec;
 use crate::model::motion::Dof;
 use crate::model::vehicle::{DorsalOverride, DEFAULT_PRESET};
+use crate::output::AtomicOutput;
 use crate::record;
 
 /// Flags of `dorsal sweep`. Each axis is `START:STOP:STEP` (inclusive) or a comma list.
@@ -90,7 +90,10 @@ pub fn parse_range(flag: &str, text: &str) -> Result<Vec<f64>> {
         if count > MAX_RUNS {
             bail!("{flag} {text}: {count} values, at most {MAX_RUNS}");
         }
-        (0..count).map(|i| start + i as f64 * step).collect()
+        // Rounded to 12 decimals so that 0:0.4:0.1 gives 0.3, not 0.30000000000000004.
+        (0..count)
+            .map(|i| ((start + i as f64 * step) * 1e12).round() / 1e12)
+            .collect()
     } else {
         text.split(',').map(number).collect::<Result<Vec<_>>>()?
     };

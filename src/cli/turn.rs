@@ -7,13 +7,13 @@ use anyhow::Result;
 use clap::Args;
 
 use super::args::{check_rudder, finite, positive, VehicleArgs};
-use super::output::AtomicOutput;
 use super::recording::RecordingArgs;
 use crate::maneuver::balance::grouped;
 use crate::maneuver::metrics::TurnMetrics;
 use crate::maneuver::turn::{run_turn, Turn, TurnSpec};
 use crate::model::motion::{Dof, Model};
 use crate::model::vehicle::Vehicle;
+use crate::output::AtomicOutput;
 use crate::record;
 
 /// Flags of `dorsal turn`.

@@ -5,6 +5,7 @@ use std::collections::HashMap;
 
 use rayon::prelude::*;
 
+use crate::model::forces::ForceBreakdown;
 use crate::model::integrate::IntegrationError;
 use crate::model::motion::Model;
 use crate::model::vehicle::{DorsalOverride, Vehicle, VehicleError};
@@ -155,6 +156,8 @@ pub struct SweepRow {
     pub dorsal_area_m2: f64,
     /// The turn's metrics.
     pub metrics: TurnMetrics,
+    /// The force breakdown at the end of the run (the steady turn).
+    pub steady_forces: ForceBreakdown,
 }
 
 /// Called after each run of a sweep (from any worker thread): progress bars, recordings.
@@ -196,6 +199,7 @@ pub fn run_sweep(
                 dorsal_x_m: fin.x_m,
                 dorsal_area_m2: fin.area_m2,
                 metrics: turn.metrics,
+                steady_forces: turn.forces_at(model, turn.samples.len() - 1),
             })
         })
         .collect()

@@ -22,9 +22,13 @@ impl AtomicOutput {
         if target.is_dir() {
             anyhow::bail!("{flag} {}: is a directory", target.display());
         }
+        // Keep the extension last, so encoders that go by it (PNG) still know the format.
+        let suffix = target
+            .extension()
+            .map_or(".partial".to_string(), |e| format!(".partial.{}", e.to_string_lossy()));
         let temp = tempfile::Builder::new()
             .prefix(".dorsal-")
-            .suffix(".partial")
+            .suffix(&suffix)
             .tempfile_in(&dir)
             .with_context(|| format!("{flag} {}: cannot write in {}", target.display(), dir.display()))?;
         Ok(Self {

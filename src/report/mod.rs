@@ -1,0 +1,53 @@
+//! `dorsal report`: the thesis's studies (chapters 4–5, Appendix A, Table 5) regenerated as PNG plots and a Markdown
+//! report, for the physically consistent default model and the thesis as published, side by side.
+
+pub mod markdown;
+pub mod plots;
+pub mod studies;
+
+use std::path::Path;
+
+use anyhow::Result;
+use rayon::prelude::*;
+
+use crate::output::AtomicOutput;
+use studies::{run_studies, Studies, StudyGrid};
+
+/// The two models every study runs for: the default (strip-theory sign) and the thesis as published.
+pub const PRESETS: [&str; 2] = ["remus100-trakht2019", "remus100-trakht2019-published"];
+
+/// Runs every study for both models.
+pub fn run_all(grid: &StudyGrid) -> Result<Vec<Studies>> {
+    Ok(PRESETS
+        .par_iter()
+        .map(|p| run_studies(p, grid))
+        .collect::<Result<Vec<_>, _>>()?)
+}
+
+/// Writes the report (`report.md` and its PNG figures) into `dir`, each file atomically; returns the studies.
+pub fn write_report(dir: &Path, grid: &StudyGrid) -> Result<Vec<Studies>> {
+    std::fs::create_dir_all(dir).map_err(|e| anyhow::anyhow!("--out {}: {e}", dir.display()))?;
+    // Fail before any work if the directory is not writable.
+    drop(AtomicOutput::reserve(&dir.join("report.md"), "--out")?);
+    let all = run_all(grid)?;
+    let refs: Vec<&Studies> = all.iter().collect();
+    plots::circles(&dir.join("circles.png"), &refs)?;
+    plots::rudder_summary(&dir.join("rudder_summary.png"), &refs)?;
+    plots::force_balance(&dir.join("force_balance.png"), &refs)?;
+    plots::yaw_rate_histories(&dir.join("yaw_rate_histories.png"), &refs)?;
+    for s in &all {
+        plots::fin_location(
+            &dir.join(format!("fin_location_{}.png", s.preset)),
+            s,
+            &plots::STEADY_METRICS,
+        )?;
+        plots::fin_angle_maps(&dir.join(format!("fin_angle_maps_{}.png", s.preset)), s)?;
+        plots::fin_location(
+            &dir.join(format!("transient_{}.png", s.preset)),
+            s,
+            &plots::TRANSIENT_METRICS,
+        )?;
+    }
+    AtomicOutput::reserve(&dir.join("report.md"), "--out")?.write_all(markdown::report(&refs).as_bytes())?;
+    Ok(all)
+}
