@@ -197,8 +197,14 @@ fn metric_series(
     }
 }
 
+/// A metric of a turn with its axis label.
+pub type LabelledMetric = (&'static str, fn(&TurnMetrics) -> f64);
+
+/// A named value over the (rudder, fin angle) plane.
+type MapValue<'a> = (&'static str, Box<dyn Fn(f64, f64) -> f64 + 'a>);
+
 /// The four steady-turn metrics of the thesis, with their axis labels.
-pub const STEADY_METRICS: [(&str, fn(&TurnMetrics) -> f64); 4] = [
+pub const STEADY_METRICS: [LabelledMetric; 4] = [
     ("turning radius (m)", |m| m.radius_m.unwrap_or(f64::NAN)),
     ("yaw rate (deg/s)", |m| m.yaw_rate_deg_s),
     ("drift angle (deg)", |m| m.drift_deg),
@@ -206,7 +212,7 @@ pub const STEADY_METRICS: [(&str, fn(&TurnMetrics) -> f64); 4] = [
 ];
 
 /// The four transient metrics (Fig. 38), with their axis labels.
-pub const TRANSIENT_METRICS: [(&str, fn(&TurnMetrics) -> f64); 4] = [
+pub const TRANSIENT_METRICS: [LabelledMetric; 4] = [
     ("rise time to 90 % (s)", |m| m.rise_time_s.unwrap_or(f64::NAN)),
     ("yaw-rate overshoot (%)", |m| m.overshoot_pct),
     ("settling time to 2 % (s)", |m| m.settle_time_s.unwrap_or(f64::NAN)),
@@ -296,7 +302,7 @@ pub fn force_balance(path: &Path, studies: &[&Studies]) -> Result<()> {
 }
 
 /// A 2 × 2 figure of metrics against rudder angle, one line for the bare vehicle and one per fin x (angle 0).
-pub fn fin_location(path: &Path, s: &Studies, metrics: &[(&str, fn(&TurnMetrics) -> f64); 4]) -> Result<()> {
+pub fn fin_location(path: &Path, s: &Studies, metrics: &[LabelledMetric; 4]) -> Result<()> {
     figure(path, 2, 2, &|panels| {
         for (panel, (label, metric)) in panels.iter().zip(metrics) {
             let mut series = vec![metric_series(
@@ -330,7 +336,7 @@ pub fn fin_angle_maps(path: &Path, s: &Studies) -> Result<()> {
     let x = s.grid.table_x_m;
     let at = |r: f64, a: f64| s.finned_at(r, a, x).map(|row| row.metrics);
     figure(path, 2, 2, &|panels| {
-        let maps: [(&str, Box<dyn Fn(f64, f64) -> f64>); 4] = [
+        let maps: [MapValue; 4] = [
             (
                 "yaw-rate gain over bare (%)",
                 Box::new(|r, a| {
