@@ -10,5 +10,7 @@ pub mod mesh;
 pub mod model;
 pub mod output;
 pub mod record;
+#[cfg(feature = "viewer")]
+pub mod render;
 pub mod report;
 pub mod style;

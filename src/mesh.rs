@@ -93,6 +93,50 @@ pub fn fin_plate(chord_m: f64, span_m: f64) -> Mesh {
     mesh
 }
 
+/// A unit arrow along +x from the origin to (1, 0, 0): a shaft of radius 0.012 and a cone head 0.15 long of
+/// radius 0.035 (scale its x to the arrow's length).
+pub fn arrow() -> Mesh {
+    const SEGMENTS: usize = 16;
+    let (shaft_r, head_r, head_start) = (0.012f32, 0.035f32, 0.85f32);
+    let mut mesh = Mesh::default();
+    let ring = |x: f32, r: f32, normal_x: f32, mesh: &mut Mesh| -> u32 {
+        let start = mesh.positions.len() as u32;
+        for j in 0..SEGMENTS {
+            let phi = 2.0 * std::f32::consts::PI * j as f32 / SEGMENTS as f32;
+            let (s, c) = phi.sin_cos();
+            mesh.positions.push([x, r * c, r * s]);
+            let n = normalize([normal_x as f64, c as f64, s as f64]);
+            mesh.normals.push(n);
+        }
+        start
+    };
+    let band = |a: u32, b: u32, mesh: &mut Mesh| {
+        for j in 0..SEGMENTS as u32 {
+            let k = (j + 1) % SEGMENTS as u32;
+            mesh.triangles.push([a + j, a + k, b + k]);
+            mesh.triangles.push([a + j, b + k, b + j]);
+        }
+    };
+    let s0 = ring(0.0, shaft_r, 0.0, &mut mesh);
+    let s1 = ring(head_start, shaft_r, 0.0, &mut mesh);
+    band(s0, s1, &mut mesh);
+    let h0 = ring(head_start, head_r, 0.3, &mut mesh);
+    let tip = mesh.positions.len() as u32;
+    mesh.positions.push([1.0, 0.0, 0.0]);
+    mesh.normals.push([1.0, 0.0, 0.0]);
+    for j in 0..SEGMENTS as u32 {
+        mesh.triangles.push([h0 + j, h0 + (j + 1) % SEGMENTS as u32, tip]);
+    }
+    // The back of the head.
+    let back = mesh.positions.len() as u32;
+    mesh.positions.push([head_start, 0.0, 0.0]);
+    mesh.normals.push([-1.0, 0.0, 0.0]);
+    for j in 0..SEGMENTS as u32 {
+        mesh.triangles.push([back, h0 + (j + 1) % SEGMENTS as u32, h0 + j]);
+    }
+    mesh
+}
+
 /// Where a fin sits on the vehicle: its root centre in the body frame and the rotation that stands it on the hull.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FinMount {

@@ -1,7 +1,8 @@
 //! Presentation constants shared by the recordings, the report and the viewer: one colour per force family and the
 //! force-arrow length scale.
 
-use crate::model::forces::Family;
+use crate::model::forces::{Family, Wrench};
+use crate::model::motion::Model;
 
 /// Force arrows are drawn 1 m long per this many newtons (10 N per m: the vehicle is 1.33 m long and the steady-turn
 /// forces are a few newtons).
@@ -31,3 +32,34 @@ pub const FIN_COLOR: [u8; 3] = [60, 60, 66];
 
 /// Dorsal-fin colour.
 pub const DORSAL_COLOR: [u8; 3] = [200, 40, 50];
+
+/// Where each family's arrow starts, in the body frame (m): its point of application.
+pub fn application_point(model: &Model, family: Family, wrench: &Wrench) -> [f64; 3] {
+    let c = &model.coefficients;
+    let v = &model.vehicle;
+    let (aft, fwd) = (v.stations.tail_end_x_m, v.stations.nose_tip_x_m);
+    let lateral_centre = || {
+        if wrench[1].abs() > 1e-9 {
+            (wrench[5] / wrench[1]).clamp(aft, fwd)
+        } else {
+            0.0
+        }
+    };
+    let cg = c.center_of_gravity_m;
+    match family {
+        Family::Rudder => [c.rudder.x_m, 0.0, 0.0],
+        Family::SternPlanes => [c.stern_plane.x_m, 0.0, 0.0],
+        Family::DorsalFin => c.dorsal.map_or([0.0; 3], |d| [d.surface.x_m, 0.0, d.z_m]),
+        Family::BodyLift => [c.x_cp_m, 0.0, 0.0],
+        Family::CrossflowDrag | Family::AddedMass => [lateral_centre(), 0.0, 0.0],
+        Family::Gyroscopic | Family::Hydrostatics => [cg.x, cg.y, cg.z],
+        Family::Propulsion => [aft, 0.0, 0.0],
+        Family::AxialDrag => [fwd, 0.0, 0.0],
+    }
+}
+
+/// The arrow of a family's force, scaled to [`FORCE_ARROW_N_PER_M`] (m).
+pub fn arrow_vector(wrench: &Wrench) -> [f32; 3] {
+    let s = FORCE_ARROW_N_PER_M;
+    [(wrench[0] / s) as f32, (wrench[1] / s) as f32, (wrench[2] / s) as f32]
+}

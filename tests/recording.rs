@@ -6,7 +6,8 @@ use dorsal::maneuver::turn::{run_turn, Turn, TurnSpec};
 use dorsal::model::forces::Family;
 use dorsal::model::motion::Model;
 use dorsal::model::vehicle::{DorsalOverride, Vehicle};
-use dorsal::record::{self, arrow_vector, MOTION_SERIES};
+use dorsal::record::{self, MOTION_SERIES};
+use dorsal::style::arrow_vector;
 use rerun::log::{Chunk, LogMsg};
 
 fn finned_turn() -> (Model, Turn) {

@@ -4,6 +4,8 @@ pub mod args;
 pub mod coeffs;
 pub mod recording;
 pub mod report;
+#[cfg(feature = "viewer")]
+pub mod screenshot;
 pub mod sweep;
 pub mod turn;
 
@@ -29,6 +31,9 @@ pub enum Command {
     Sweep(sweep::SweepArgs),
     /// Regenerate the thesis's studies for both models as PNG plots and a Markdown report.
     Report(report::ReportArgs),
+    /// Render one frame of the 3D scene offscreen to a PNG (no window needed).
+    #[cfg(feature = "viewer")]
+    Screenshot(screenshot::ScreenshotArgs),
 }
 
 /// Runs the command line; returns the process exit code (0, or 2 on any error, with the message on stderr).
@@ -45,6 +50,8 @@ pub fn main() -> std::process::ExitCode {
         Some(Command::Turn(a)) => turn::run(&a),
         Some(Command::Sweep(a)) => sweep::run(&a),
         Some(Command::Report(a)) => report::run(&a),
+        #[cfg(feature = "viewer")]
+        Some(Command::Screenshot(a)) => screenshot::run(&a),
         None => turn::run_default(),
     };
     match result {

@@ -13,7 +13,9 @@ use crate::mesh::{self, FinMount};
 use crate::model::forces::{Family, ForceBreakdown, Wrench};
 use crate::model::motion::Model;
 use crate::model::table::coefficient_table;
-use crate::style::{family_color, DORSAL_COLOR, FIN_COLOR, FORCE_ARROW_N_PER_M, HULL_COLOR};
+use crate::style::{
+    application_point, arrow_vector, family_color, DORSAL_COLOR, FIN_COLOR, FORCE_ARROW_N_PER_M, HULL_COLOR,
+};
 
 /// The timeline every sample is logged on (a duration, seconds from the rudder step).
 pub const TIMELINE: &str = "sim_time";
@@ -48,37 +50,6 @@ fn mesh3d(m: &mesh::Mesh, color: [u8; 3]) -> rerun::Mesh3D {
         .with_vertex_normals(m.normals.clone())
         .with_triangle_indices(m.triangles.iter().map(|t| rerun::TriangleIndices::from(*t)))
         .with_albedo_factor(rerun::Rgba32::from_rgb(color[0], color[1], color[2]))
-}
-
-/// Where each family's arrow starts, in the body frame (m): its point of application.
-pub fn application_point(model: &Model, family: Family, wrench: &Wrench) -> [f64; 3] {
-    let c = &model.coefficients;
-    let v = &model.vehicle;
-    let (aft, fwd) = (v.stations.tail_end_x_m, v.stations.nose_tip_x_m);
-    let lateral_centre = || {
-        if wrench[1].abs() > 1e-9 {
-            (wrench[5] / wrench[1]).clamp(aft, fwd)
-        } else {
-            0.0
-        }
-    };
-    let cg = c.center_of_gravity_m;
-    match family {
-        Family::Rudder => [c.rudder.x_m, 0.0, 0.0],
-        Family::SternPlanes => [c.stern_plane.x_m, 0.0, 0.0],
-        Family::DorsalFin => c.dorsal.map_or([0.0; 3], |d| [d.surface.x_m, 0.0, d.z_m]),
-        Family::BodyLift => [c.x_cp_m, 0.0, 0.0],
-        Family::CrossflowDrag | Family::AddedMass => [lateral_centre(), 0.0, 0.0],
-        Family::Gyroscopic | Family::Hydrostatics => [cg.x, cg.y, cg.z],
-        Family::Propulsion => [aft, 0.0, 0.0],
-        Family::AxialDrag => [fwd, 0.0, 0.0],
-    }
-}
-
-/// The arrow of a family's force, scaled to [`FORCE_ARROW_N_PER_M`] (m).
-pub fn arrow_vector(wrench: &Wrench) -> [f32; 3] {
-    let s = FORCE_ARROW_N_PER_M;
-    [(wrench[0] / s) as f32, (wrench[1] / s) as f32, (wrench[2] / s) as f32]
 }
 
 /// The default layout: the 3D scene beside the motion and force plots, and the parameters.

@@ -1,0 +1,275 @@
+//! What one frame shows, computed on the CPU from the simulation: object transforms, arrows and line vertices.
+//! The GPU side only uploads these.
+
+use glam::{Mat4, Quat, Vec3};
+
+use super::camera::OrbitCamera;
+use crate::mesh::{body_from_fin_rotation, fin_mounts};
+use crate::model::forces::{Controls, Family, ForceBreakdown};
+use crate::model::motion::{Model, State};
+use crate::style::{application_point, family_color, DORSAL_COLOR, FIN_COLOR, HULL_COLOR};
+
+/// Which mesh an object draws.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MeshKind {
+    /// The revolved hull (built once per hull).
+    Hull,
+    /// The unit fin plate (scaled per fin).
+    Fin,
+    /// The unit arrow (scaled per force).
+    Arrow,
+}
+
+/// One mesh instance.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Object {
+    /// The mesh.
+    pub mesh: MeshKind,
+    /// world_from_local.
+    pub world_from_local: Mat4,
+    /// Linear RGBA colour.
+    pub color: [f32; 4],
+}
+
+/// One vertex of a line list.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct LineVertex {
+    /// Earth-frame position (m).
+    pub position: [f32; 3],
+    /// Linear RGBA colour.
+    pub color: [f32; 4],
+}
+
+/// Everything the renderer needs for one frame.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Frame {
+    /// clip_from_world.
+    pub clip_from_world: Mat4,
+    /// Camera position (m).
+    pub camera_m: Vec3,
+    /// Mesh instances.
+    pub objects: Vec<Object>,
+    /// Line-list vertices (pairs).
+    pub lines: Vec<LineVertex>,
+}
+
+/// What to show of the forces.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ArrowOptions {
+    /// Visible families, in the order of [`Family::ALL`].
+    pub visible: [bool; 10],
+    /// Newtons per metre of arrow.
+    pub newtons_per_m: f64,
+}
+
+/// The inputs of one frame.
+pub struct FrameInput<'a> {
+    /// The model (geometry for the fins and force points).
+    pub model: &'a Model,
+    /// The vehicle's state.
+    pub state: &'a State,
+    /// The control angles.
+    pub controls: &'a Controls,
+    /// Dorsal-fin deployment, 0 (retracted) to 1 (erect), animated by the caller.
+    pub dorsal_deploy: f32,
+    /// Forces to draw, if any.
+    pub forces: Option<(&'a ForceBreakdown, ArrowOptions)>,
+    /// The trail (earth frame, m).
+    pub trail: &'a [[f64; 3]],
+    /// The camera.
+    pub camera: &'a OrbitCamera,
+    /// Viewport width / height.
+    pub aspect: f32,
+}
+
+/// sRGB byte colour to linear RGBA.
+pub fn linear(c: [u8; 3], alpha: f32) -> [f32; 4] {
+    let f = |v: u8| {
+        let s = v as f32 / 255.0;
+        if s <= 0.04045 {
+            s / 12.92
+        } else {
+            ((s + 0.055) / 1.055).powf(2.4)
+        }
+    };
+    [f(c[0]), f(c[1]), f(c[2]), alpha]
+}
+
+/// world_from_body of a state: translation, then the ZYX Euler rotation.
+pub fn world_from_body(state: &State) -> Mat4 {
+    let a = state.attitude_rad;
+    let q = Quat::from_euler(glam::EulerRot::ZYX, a.z as f32, a.y as f32, a.x as f32);
+    let p = state.position_m;
+    Mat4::from_rotation_translation(q, Vec3::new(p.x as f32, p.y as f32, p.z as f32))
+}
+
+/// Depth of the seabed grid below the vehicle's start (m, z down).
+pub const SEABED_DEPTH_M: f32 = 6.0;
+
+/// Builds a frame.
+pub fn build(input: &FrameInput) -> Frame {
+    let body = world_from_body(input.state);
+    let mut objects = vec![Object {
+        mesh: MeshKind::Hull,
+        world_from_local: body,
+        color: linear(HULL_COLOR, 1.0),
+    }];
+    for mount in fin_mounts(&input.model.vehicle) {
+        let is_dorsal = mount.name == "dorsal";
+        let deploy = if is_dorsal { input.dorsal_deploy } else { 1.0 };
+        if deploy <= 0.01 {
+            continue;
+        }
+        let deflection = match mount.name {
+            "rudder_upper" | "rudder_lower" => input.controls.rudder_rad,
+            "dorsal" => input.controls.dorsal_rad,
+            _ => input.controls.stern_plane_rad,
+        };
+        let q = body_from_fin_rotation(&mount, deflection);
+        let root = Vec3::new(mount.root_m[0] as f32, mount.root_m[1] as f32, mount.root_m[2] as f32);
+        let chord = mount.chord_m as f32;
+        let local = Mat4::from_scale_rotation_translation(
+            Vec3::new(chord, chord, mount.span_m as f32 * deploy),
+            Quat::from_xyzw(q[0], q[1], q[2], q[3]),
+            root,
+        );
+        let color = if is_dorsal {
+            linear(DORSAL_COLOR, 1.0)
+        } else {
+            linear(FIN_COLOR, 1.0)
+        };
+        objects.push(Object {
+            mesh: MeshKind::Fin,
+            world_from_local: body * local,
+            color,
+        });
+    }
+    if let Some((forces, options)) = input.forces {
+        for (i, family) in Family::ALL.iter().enumerate() {
+            if !options.visible[i] {
+                continue;
+            }
+            let w = forces.get(*family);
+            let vector = Vec3::new(w[0] as f32, w[1] as f32, w[2] as f32) / options.newtons_per_m as f32;
+            let length = vector.length();
+            if length < 1e-3 {
+                continue;
+            }
+            let p = application_point(input.model, *family, &w);
+            let origin = Vec3::new(p[0] as f32, p[1] as f32, p[2] as f32);
+            let rotation = Quat::from_rotation_arc(Vec3::X, vector / length);
+            let local = Mat4::from_scale_rotation_translation(Vec3::new(length, 1.0, 1.0), rotation, origin);
+            objects.push(Object {
+                mesh: MeshKind::Arrow,
+                world_from_local: body * local,
+                color: linear(family_color(*family), 1.0),
+            });
+        }
+    }
+
+    let mut lines = Vec::new();
+    let trail_color = linear([60, 170, 255], 1.0);
+    for pair in input.trail.windows(2) {
+        for p in pair {
+            lines.push(LineVertex {
+                position: [p[0] as f32, p[1] as f32, p[2] as f32],
+                color: trail_color,
+            });
+        }
+    }
+    // Seabed grid around the vehicle (5 m cells) and a drop line from the vehicle to it: the depth cue.
+    let centre = input.state.position_m;
+    let (cx, cy) = (
+        (centre.x / 5.0).round() as f32 * 5.0,
+        (centre.y / 5.0).round() as f32 * 5.0,
+    );
+    let grid_color = linear([70, 110, 130], 1.0);
+    let half = 60.0;
+    let mut k = -half;
+    while k <= half {
+        for (a, b) in [
+            ([cx + k, cy - half], [cx + k, cy + half]),
+            ([cx - half, cy + k], [cx + half, cy + k]),
+        ] {
+            lines.push(LineVertex {
+                position: [a[0], a[1], SEABED_DEPTH_M],
+                color: grid_color,
+            });
+            lines.push(LineVertex {
+                position: [b[0], b[1], SEABED_DEPTH_M],
+                color: grid_color,
+            });
+        }
+        k += 5.0;
+    }
+    let drop_color = linear([200, 220, 230], 0.6);
+    let v = [centre.x as f32, centre.y as f32, centre.z as f32];
+    lines.push(LineVertex {
+        position: v,
+        color: drop_color,
+    });
+    lines.push(LineVertex {
+        position: [v[0], v[1], SEABED_DEPTH_M],
+        color: drop_color,
+    });
+
+    Frame {
+        clip_from_world: input.camera.clip_from_world(input.aspect),
+        camera_m: input.camera.eye_m(),
+        objects,
+        lines,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::vehicle::{DorsalOverride, Vehicle};
+
+    #[test]
+    fn frame_holds_hull_fins_arrows_and_trail() {
+        let vehicle = DorsalOverride {
+            x_m: Some(0.15),
+            ..Default::default()
+        }
+        .apply(&Vehicle::default_remus())
+        .unwrap();
+        let model = Model::new(&vehicle);
+        let mut state = State::straight(1.4);
+        state.velocity_m_s.y = -0.1;
+        state.rate_rad_s.z = 0.2;
+        let controls = model.controls(0.15);
+        let forces = model.forces(&state, &controls);
+        let camera = OrbitCamera::default();
+        let trail = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [2.0, 0.1, 0.0]];
+        let options = ArrowOptions {
+            visible: [true; 10],
+            newtons_per_m: 10.0,
+        };
+        let input = FrameInput {
+            model: &model,
+            state: &state,
+            controls: &controls,
+            dorsal_deploy: 1.0,
+            forces: Some((&forces, options)),
+            trail: &trail,
+            camera: &camera,
+            aspect: 16.0 / 9.0,
+        };
+        let frame = build(&input);
+        let count = |k: MeshKind| frame.objects.iter().filter(|o| o.mesh == k).count();
+        assert_eq!(count(MeshKind::Hull), 1);
+        assert_eq!(count(MeshKind::Fin), 5, "four tail fins and the dorsal fin");
+        assert!(count(MeshKind::Arrow) >= 6);
+        assert_eq!(frame.lines.len() % 2, 0);
+        // Retracted: no dorsal fin drawn; arrows off: none drawn.
+        let frame = build(&FrameInput {
+            dorsal_deploy: 0.0,
+            forces: None,
+            ..input
+        });
+        assert_eq!(frame.objects.iter().filter(|o| o.mesh == MeshKind::Fin).count(), 4);
+        assert_eq!(frame.objects.iter().filter(|o| o.mesh == MeshKind::Arrow).count(), 0);
+    }
+}

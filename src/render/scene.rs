@@ -1,0 +1,409 @@
+//! The GPU side of the scene: pipelines (lit meshes and line lists, WGSL in `shaders/`), the meshes uploaded once,
+//! MSAA and depth targets sized to the output, and per-frame uploads of transforms, arrows and the trail.
+
+use wgpu::util::DeviceExt;
+
+use super::frame::{Frame, LineVertex, MeshKind};
+use crate::mesh::{self, Mesh};
+use crate::model::hull::MyringHull;
+
+/// Multisampling of the 3D scene.
+pub const MSAA_SAMPLES: u32 = 4;
+
+/// Background colour (linear): deep water.
+pub const BACKGROUND: wgpu::Color = wgpu::Color {
+    r: 0.006,
+    g: 0.03,
+    b: 0.06,
+    a: 1.0,
+};
+
+const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct Globals {
+    clip_from_world: [[f32; 4]; 4],
+    camera_position: [f32; 4],
+    light_direction: [f32; 4],
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct ObjectUniform {
+    world_from_local: [[f32; 4]; 4],
+    color: [f32; 4],
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct MeshVertex {
+    position: [f32; 3],
+    normal: [f32; 3],
+}
+
+struct GpuMesh {
+    vertices: wgpu::Buffer,
+    indices: wgpu::Buffer,
+    index_count: u32,
+}
+
+impl GpuMesh {
+    fn upload(device: &wgpu::Device, mesh: &Mesh, label: &str) -> Self {
+        let vertices: Vec<MeshVertex> = mesh
+            .positions
+            .iter()
+            .zip(&mesh.normals)
+            .map(|(&position, &normal)| MeshVertex { position, normal })
+            .collect();
+        let indices: Vec<u32> = mesh.triangles.iter().flatten().copied().collect();
+        Self {
+            vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents: bytemuck::cast_slice(&vertices),
+                usage: wgpu::BufferUsages::VERTEX,
+            }),
+            indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents: bytemuck::cast_slice(&indices),
+                usage: wgpu::BufferUsages::INDEX,
+            }),
+            index_count: indices.len() as u32,
+        }
+    }
+}
+
+struct Targets {
+    size: (u32, u32),
+    color: wgpu::TextureView,
+    depth: wgpu::TextureView,
+}
+
+/// The scene renderer for one output format.
+pub struct SceneRenderer {
+    format: wgpu::TextureFormat,
+    mesh_pipeline: wgpu::RenderPipeline,
+    line_pipeline: wgpu::RenderPipeline,
+    globals: wgpu::Buffer,
+    globals_group: wgpu::BindGroup,
+    object_layout: wgpu::BindGroupLayout,
+    objects: wgpu::Buffer,
+    objects_group: wgpu::BindGroup,
+    object_capacity: usize,
+    object_stride: u64,
+    lines: wgpu::Buffer,
+    line_capacity: usize,
+    hull: GpuMesh,
+    fin: GpuMesh,
+    arrow: GpuMesh,
+    targets: Option<Targets>,
+}
+
+fn uniform_layout(device: &wgpu::Device, dynamic: bool, size: u64) -> wgpu::BindGroupLayout {
+    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("uniforms"),
+        entries: &[wgpu::BindGroupLayoutEntry {
+            binding: 0,
+            visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+            ty: wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Uniform,
+                has_dynamic_offset: dynamic,
+                min_binding_size: wgpu::BufferSize::new(size),
+            },
+            count: None,
+        }],
+    })
+}
+
+impl SceneRenderer {
+    /// Builds the pipelines and uploads the meshes (hull of `hull`, unit fin, unit arrow) once.
+    pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat, hull: &MyringHull) -> Self {
+        let globals_layout = uniform_layout(device, false, std::mem::size_of::<Globals>() as u64);
+        let object_layout = uniform_layout(device, true, std::mem::size_of::<ObjectUniform>() as u64);
+        let mesh_shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("mesh.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(include_str!("../../shaders/mesh.wgsl").into()),
+        });
+        let line_shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("lines.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(include_str!("../../shaders/lines.wgsl").into()),
+        });
+        let depth_stencil = Some(wgpu::DepthStencilState {
+            format: DEPTH_FORMAT,
+            depth_write_enabled: Some(true),
+            depth_compare: Some(wgpu::CompareFunction::Less),
+            stencil: wgpu::StencilState::default(),
+            bias: wgpu::DepthBiasState::default(),
+        });
+        let multisample = wgpu::MultisampleState {
+            count: MSAA_SAMPLES,
+            ..Default::default()
+        };
+        let color_target = [Some(wgpu::ColorTargetState {
+            format,
+            blend: Some(wgpu::BlendState::ALPHA_BLENDING),
+            write_mask: wgpu::ColorWrites::ALL,
+        })];
+        let mesh_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("mesh"),
+            bind_group_layouts: &[Some(&globals_layout), Some(&object_layout)],
+            immediate_size: 0,
+        });
+        let mesh_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("mesh"),
+            layout: Some(&mesh_layout),
+            vertex: wgpu::VertexState {
+                module: &mesh_shader,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[Some(wgpu::VertexBufferLayout {
+                    array_stride: std::mem::size_of::<MeshVertex>() as u64,
+                    step_mode: wgpu::VertexStepMode::Vertex,
+                    attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
+                })],
+            },
+            fragment: Some(wgpu::FragmentState {
+                module: &mesh_shader,
+                entry_point: Some("fs_main"),
+                compilation_options: Default::default(),
+                targets: &color_target,
+            }),
+            primitive: wgpu::PrimitiveState {
+                cull_mode: None,
+                ..Default::default()
+            },
+            depth_stencil: depth_stencil.clone(),
+            multisample,
+            multiview_mask: None,
+            cache: None,
+        });
+        let line_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("lines"),
+            bind_group_layouts: &[Some(&globals_layout)],
+            immediate_size: 0,
+        });
+        let line_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("lines"),
+            layout: Some(&line_layout),
+            vertex: wgpu::VertexState {
+                module: &line_shader,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[Some(wgpu::VertexBufferLayout {
+                    array_stride: std::mem::size_of::<LineVertex>() as u64,
+                    step_mode: wgpu::VertexStepMode::Vertex,
+                    attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x4],
+                })],
+            },
+            fragment: Some(wgpu::FragmentState {
+                module: &line_shader,
+                entry_point: Some("fs_main"),
+                compilation_options: Default::default(),
+                targets: &color_target,
+            }),
+            primitive: wgpu::PrimitiveState {
+                topology: wgpu::PrimitiveTopology::LineList,
+                ..Default::default()
+            },
+            depth_stencil,
+            multisample,
+            multiview_mask: None,
+            cache: None,
+        });
+        let globals = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("globals"),
+            size: std::mem::size_of::<Globals>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let globals_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("globals"),
+            layout: &globals_layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: globals.as_entire_binding(),
+            }],
+        });
+        let alignment = device.limits().min_uniform_buffer_offset_alignment as u64;
+        let object_stride = (std::mem::size_of::<ObjectUniform>() as u64).div_ceil(alignment) * alignment;
+        let object_capacity = 32;
+        let (objects, objects_group) = Self::object_buffer(device, &object_layout, object_capacity, object_stride);
+        let line_capacity = 4096;
+        let lines = Self::line_buffer(device, line_capacity);
+        Self {
+            format,
+            mesh_pipeline,
+            line_pipeline,
+            globals,
+            globals_group,
+            object_layout,
+            objects,
+            objects_group,
+            object_capacity,
+            object_stride,
+            lines,
+            line_capacity,
+            hull: GpuMesh::upload(device, &mesh::hull(hull), "hull"),
+            fin: GpuMesh::upload(device, &mesh::fin_plate(1.0, 1.0), "fin"),
+            arrow: GpuMesh::upload(device, &mesh::arrow(), "arrow"),
+            targets: None,
+        }
+    }
+
+    /// Replaces the hull mesh (a different vehicle file).
+    pub fn set_hull(&mut self, device: &wgpu::Device, hull: &MyringHull) {
+        self.hull = GpuMesh::upload(device, &mesh::hull(hull), "hull");
+    }
+
+    fn object_buffer(
+        device: &wgpu::Device,
+        layout: &wgpu::BindGroupLayout,
+        capacity: usize,
+        stride: u64,
+    ) -> (wgpu::Buffer, wgpu::BindGroup) {
+        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("objects"),
+            size: capacity as u64 * stride,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("objects"),
+            layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                    buffer: &buffer,
+                    offset: 0,
+                    size: wgpu::BufferSize::new(std::mem::size_of::<ObjectUniform>() as u64),
+                }),
+            }],
+        });
+        (buffer, group)
+    }
+
+    fn line_buffer(device: &wgpu::Device, capacity: usize) -> wgpu::Buffer {
+        device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("lines"),
+            size: (capacity * std::mem::size_of::<LineVertex>()) as u64,
+            usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        })
+    }
+
+    fn ensure_targets(&mut self, device: &wgpu::Device, size: (u32, u32)) {
+        if self.targets.as_ref().is_some_and(|t| t.size == size) {
+            return;
+        }
+        let make = |format, label| {
+            device
+                .create_texture(&wgpu::TextureDescriptor {
+                    label: Some(label),
+                    size: wgpu::Extent3d {
+                        width: size.0,
+                        height: size.1,
+                        depth_or_array_layers: 1,
+                    },
+                    mip_level_count: 1,
+                    sample_count: MSAA_SAMPLES,
+                    dimension: wgpu::TextureDimension::D2,
+                    format,
+                    usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+                    view_formats: &[],
+                })
+                .create_view(&Default::default())
+        };
+        self.targets = Some(Targets {
+            size,
+            color: make(self.format, "msaa colour"),
+            depth: make(DEPTH_FORMAT, "depth"),
+        });
+    }
+
+    /// Draws `frame` into `target` (size in pixels, non-zero), clearing it first.
+    pub fn render(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &wgpu::TextureView,
+        size: (u32, u32),
+        frame: &Frame,
+    ) {
+        self.ensure_targets(device, size);
+        let globals = Globals {
+            clip_from_world: frame.clip_from_world.to_cols_array_2d(),
+            camera_position: frame.camera_m.extend(1.0).to_array(),
+            light_direction: [0.3, 0.2, 1.0, 0.0],
+        };
+        queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
+        if frame.objects.len() > self.object_capacity {
+            self.object_capacity = frame.objects.len().next_power_of_two();
+            (self.objects, self.objects_group) =
+                Self::object_buffer(device, &self.object_layout, self.object_capacity, self.object_stride);
+        }
+        let mut bytes = vec![0u8; frame.objects.len() * self.object_stride as usize];
+        for (i, o) in frame.objects.iter().enumerate() {
+            let u = ObjectUniform {
+                world_from_local: o.world_from_local.to_cols_array_2d(),
+                color: o.color,
+            };
+            let start = i * self.object_stride as usize;
+            bytes[start..start + std::mem::size_of::<ObjectUniform>()].copy_from_slice(bytemuck::bytes_of(&u));
+        }
+        queue.write_buffer(&self.objects, 0, &bytes);
+        if frame.lines.len() > self.line_capacity {
+            self.line_capacity = frame.lines.len().next_power_of_two();
+            self.lines = Self::line_buffer(device, self.line_capacity);
+        }
+        queue.write_buffer(&self.lines, 0, bytemuck::cast_slice(&frame.lines));
+
+        let targets = self.targets.as_ref().expect("targets were just ensured");
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("scene"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: &targets.color,
+                depth_slice: None,
+                resolve_target: Some(target),
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(BACKGROUND),
+                    store: wgpu::StoreOp::Discard,
+                },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &targets.depth,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Discard,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(&self.mesh_pipeline);
+        pass.set_bind_group(0, &self.globals_group, &[]);
+        for (i, o) in frame.objects.iter().enumerate() {
+            let mesh = match o.mesh {
+                MeshKind::Hull => &self.hull,
+                MeshKind::Fin => &self.fin,
+                MeshKind::Arrow => &self.arrow,
+            };
+            pass.set_bind_group(1, &self.objects_group, &[(i as u64 * self.object_stride) as u32]);
+            pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+            pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+            pass.draw_indexed(0..mesh.index_count, 0, 0..1);
+        }
+        if !frame.lines.is_empty() {
+            pass.set_pipeline(&self.line_pipeline);
+            pass.set_bind_group(0, &self.globals_group, &[]);
+            pass.set_vertex_buffer(
+                0,
+                self.lines
+                    .slice(..(frame.lines.len() * std::mem::size_of::<LineVertex>()) as u64),
+            );
+            pass.draw(0..frame.lines.len() as u32, 0..1);
+        }
+    }
+}
