@@ -14,3 +14,7 @@ pub mod record;
 pub mod render;
 pub mod report;
 pub mod style;
+#[cfg(feature = "viewer")]
+pub mod ui;
+#[cfg(feature = "viewer")]
+pub mod viewer;

@@ -8,6 +8,8 @@ pub mod report;
 pub mod screenshot;
 pub mod sweep;
 pub mod turn;
+#[cfg(feature = "viewer")]
+pub mod view;
 
 use clap::{Parser, Subcommand};
 
@@ -15,7 +17,8 @@ use clap::{Parser, Subcommand};
 #[derive(Debug, Parser)]
 #[command(name = "dorsal", version, about, long_about = None)]
 pub struct Cli {
-    /// What to do; with none, a headless 10° turning circle is run and summarised.
+    /// What to do; with none, the viewer opens where there is a display, else a headless 10° turning circle is run
+    /// and summarised.
     #[command(subcommand)]
     pub command: Option<Command>,
 }
@@ -31,9 +34,24 @@ pub enum Command {
     Sweep(sweep::SweepArgs),
     /// Regenerate the thesis's studies for both models as PNG plots and a Markdown report.
     Report(report::ReportArgs),
+    /// Open the interactive 3D viewer (the default with a display).
+    #[cfg(feature = "viewer")]
+    View(view::ViewArgs),
     /// Render one frame of the 3D scene offscreen to a PNG (no window needed).
     #[cfg(feature = "viewer")]
     Screenshot(screenshot::ScreenshotArgs),
+}
+
+/// The main job: the viewer where there is a display (and the viewer is built), else a headless turn.
+fn default_job() -> anyhow::Result<()> {
+    #[cfg(feature = "viewer")]
+    if crate::viewer::display_available() {
+        use crate::model::vehicle::Vehicle;
+        let vehicle = Vehicle::default_remus();
+        let settings = crate::ui::settings::ViewerSettings::from_vehicle(&vehicle, 10.0);
+        return crate::viewer::run(vehicle, settings, (1600, 900), None);
+    }
+    turn::run_default()
 }
 
 /// Runs the command line; returns the process exit code (0, or 2 on any error, with the message on stderr).
@@ -52,7 +70,9 @@ pub fn main() -> std::process::ExitCode {
         Some(Command::Report(a)) => report::run(&a),
         #[cfg(feature = "viewer")]
         Some(Command::Screenshot(a)) => screenshot::run(&a),
-        None => turn::run_default(),
+        #[cfg(feature = "viewer")]
+        Some(Command::View(a)) => view::run(&a),
+        None => default_job(),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

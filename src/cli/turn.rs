@@ -102,7 +102,9 @@ pub fn run_default() -> Result<()> {
     let model = Model::new(&vehicle);
     let turn = run_turn(&model, &TurnSpec::default())?;
     print!("{}", summary(&vehicle, &model, &turn));
-    println!("\n(no viewer in this build: see `dorsal --help` for coeffs, turn, sweep and report)");
+    println!(
+        "\n(no display or no viewer in this build: `dorsal --help` lists coeffs, turn, sweep, report and screenshot)"
+    );
     Ok(())
 }
 

@@ -19,6 +19,8 @@ pub struct LiveSample {
     pub state: State,
     /// Controls at that time.
     pub controls: Controls,
+    /// Every force family at that time.
+    pub forces: ForceBreakdown,
 }
 
 /// A running simulation whose controls and vehicle may change between steps.
@@ -120,10 +122,12 @@ impl LiveSim {
     fn record_point(&mut self) {
         self.last_trail_time_s = self.time_s;
         self.trail.push(self.state.position_m.into());
+        let forces = self.forces();
         self.history.push_back(LiveSample {
             time_s: self.time_s,
             state: self.state,
             controls: self.controls,
+            forces,
         });
         while self.history.len() > self.history_capacity {
             self.history.pop_front();

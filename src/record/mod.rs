@@ -8,10 +8,11 @@
 
 use rerun::{RecordingStream, RecordingStreamResult};
 
+use crate::maneuver::live::LiveSample;
 use crate::maneuver::turn::Turn;
 use crate::mesh::{self, FinMount};
-use crate::model::forces::{Family, ForceBreakdown, Wrench};
-use crate::model::motion::Model;
+use crate::model::forces::{Controls, Family, ForceBreakdown, Wrench};
+use crate::model::motion::{Model, State};
 use crate::model::table::coefficient_table;
 use crate::style::{
     application_point, arrow_vector, family_color, DORSAL_COLOR, FIN_COLOR, FORCE_ARROW_N_PER_M, HULL_COLOR,
@@ -150,31 +151,79 @@ fn fin_mounts(model: &Model) -> Vec<FinMount> {
         .collect()
 }
 
+/// A sampled maneuver to record: times with the state, controls and forces at each.
+#[derive(Debug, Clone, Default)]
+pub struct Track {
+    /// Sample times (s).
+    pub times_s: Vec<f64>,
+    /// States.
+    pub states: Vec<State>,
+    /// Controls in force at each sample.
+    pub controls: Vec<Controls>,
+    /// Force breakdown at each sample.
+    pub forces: Vec<ForceBreakdown>,
+}
+
+impl Track {
+    /// The track of a finished turn.
+    pub fn of_turn(model: &Model, turn: &Turn) -> Self {
+        Self {
+            times_s: turn.samples.iter().map(|s| s.time_s).collect(),
+            states: turn.samples.iter().map(|s| s.state).collect(),
+            controls: vec![turn.controls; turn.samples.len()],
+            forces: (0..turn.samples.len()).map(|i| turn.forces_at(model, i)).collect(),
+        }
+    }
+
+    /// The track of a live session.
+    pub fn of_live(samples: &[LiveSample]) -> Self {
+        Self {
+            times_s: samples.iter().map(|s| s.time_s).collect(),
+            states: samples.iter().map(|s| s.state).collect(),
+            controls: samples.iter().map(|s| s.controls).collect(),
+            forces: samples.iter().map(|s| s.forces).collect(),
+        }
+    }
+}
+
 /// Logs a finished turn under `prefix`: the static scene, then every sample in columns on [`TIMELINE`].
 pub fn log_turn(rec: &RecordingStream, prefix: &str, model: &Model, turn: &Turn) -> RecordingStreamResult<()> {
+    log_track(
+        rec,
+        prefix,
+        model,
+        &Track::of_turn(model, turn),
+        &parameters_markdown(model, turn),
+    )
+}
+
+/// Logs any track under `prefix` with a parameters document.
+pub fn log_track(
+    rec: &RecordingStream,
+    prefix: &str,
+    model: &Model,
+    track: &Track,
+    parameters: &str,
+) -> RecordingStreamResult<()> {
     log_static_scene(rec, prefix, model)?;
     rec.log_static(
         join(prefix, "info/parameters"),
-        &rerun::TextDocument::from_markdown(parameters_markdown(model, turn)),
+        &rerun::TextDocument::from_markdown(parameters),
     )?;
-    let times: Vec<f64> = turn.samples.iter().map(|s| s.time_s).collect();
+    let times = &track.times_s;
     let timeline = || [rerun::TimeColumn::new_duration_secs(TIMELINE, times.iter().copied())];
-    let breakdowns: Vec<ForceBreakdown> = (0..turn.samples.len()).map(|i| turn.forces_at(model, i)).collect();
+    let breakdowns = &track.forces;
 
-    let positions: Vec<[f32; 3]> = turn
-        .samples
-        .iter()
-        .map(|s| s.state.position_m.cast::<f32>().into())
-        .collect();
+    let positions: Vec<[f32; 3]> = track.states.iter().map(|s| s.position_m.cast::<f32>().into()).collect();
     rec.log_static(
         join(prefix, "world/trajectory"),
         &rerun::LineStrips3D::new([positions.clone()]).with_colors([rgb([40, 120, 220])]),
     )?;
-    let rotations: Vec<rerun::Quaternion> = turn
-        .samples
+    let rotations: Vec<rerun::Quaternion> = track
+        .states
         .iter()
         .map(|s| {
-            let a = s.state.attitude_rad;
+            let a = s.attitude_rad;
             let q = nalgebra::UnitQuaternion::from_euler_angles(a.x, a.y, a.z);
             rerun::Quaternion::from_xyzw([q.i as f32, q.j as f32, q.k as f32, q.w as f32])
         })
@@ -189,20 +238,25 @@ pub fn log_turn(rec: &RecordingStream, prefix: &str, model: &Model, turn: &Turn)
     )?;
 
     for mount in fin_mounts(model) {
-        let deflection = match mount.name {
-            "rudder_upper" | "rudder_lower" => turn.controls.rudder_rad,
-            "dorsal" => turn.controls.dorsal_rad,
-            _ => turn.controls.stern_plane_rad,
-        };
-        let n = times.len();
         let root = mount.root_m.map(|v| v as f32);
-        let q = mesh::body_from_fin_rotation(&mount, deflection);
+        let rotations: Vec<rerun::Quaternion> = track
+            .controls
+            .iter()
+            .map(|c| {
+                let deflection = match mount.name {
+                    "rudder_upper" | "rudder_lower" => c.rudder_rad,
+                    "dorsal" => c.dorsal_rad,
+                    _ => c.stern_plane_rad,
+                };
+                rerun::Quaternion::from_xyzw(mesh::body_from_fin_rotation(&mount, deflection))
+            })
+            .collect();
         rec.send_columns(
             join(prefix, &format!("world/vehicle/fins/{}", mount.name)),
             timeline(),
             rerun::Transform3D::update_fields()
-                .with_many_translation(vec![root; n])
-                .with_many_quaternion(vec![rerun::Quaternion::from_xyzw(q); n])
+                .with_many_translation(vec![root; times.len()])
+                .with_many_quaternion(rotations)
                 .columns_of_unit_batches()?,
         )?;
     }
@@ -225,18 +279,18 @@ pub fn log_turn(rec: &RecordingStream, prefix: &str, model: &Model, turn: &Turn)
 
     let per_sample = MOTION_SERIES.len();
     let mut motion = Vec::with_capacity(times.len() * per_sample);
-    for s in &turn.samples {
-        let (v, r) = (s.state.velocity_m_s, s.state.rate_rad_s.z);
+    for (state, controls) in track.states.iter().zip(&track.controls) {
+        let (v, r) = (state.velocity_m_s, state.rate_rad_s.z);
         motion.extend([
             v.x,
             v.y,
             r,
             r.to_degrees(),
             (-v.y.atan2(v.x)).to_degrees(),
-            s.state.attitude_rad.z.to_degrees(),
-            s.state.speed_m_s(),
-            turn.controls.rudder_rad.to_degrees(),
-            turn.controls.dorsal_rad.to_degrees(),
+            state.attitude_rad.z.to_degrees(),
+            state.speed_m_s(),
+            controls.rudder_rad.to_degrees(),
+            controls.dorsal_rad.to_degrees(),
         ]);
     }
     let lengths = vec![per_sample; times.len()];

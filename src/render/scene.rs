@@ -320,7 +320,7 @@ impl SceneRenderer {
         });
     }
 
-    /// Draws `frame` into `target` (size in pixels, non-zero), clearing it first.
+    /// Draws `frame` into the whole of `target` (size in pixels, non-zero), clearing it first.
     pub fn render(
         &mut self,
         device: &wgpu::Device,
@@ -328,6 +328,21 @@ impl SceneRenderer {
         encoder: &mut wgpu::CommandEncoder,
         target: &wgpu::TextureView,
         size: (u32, u32),
+        frame: &Frame,
+    ) {
+        self.render_in(device, queue, encoder, target, size, None, frame);
+    }
+
+    /// Draws `frame` into `target`, confined to `viewport` ([x, y, width, height] in pixels) when given.
+    #[allow(clippy::too_many_arguments)]
+    pub fn render_in(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &wgpu::TextureView,
+        size: (u32, u32),
+        viewport: Option<[f32; 4]>,
         frame: &Frame,
     ) {
         self.ensure_targets(device, size);
@@ -382,6 +397,9 @@ impl SceneRenderer {
             occlusion_query_set: None,
             multiview_mask: None,
         });
+        if let Some([x, y, w, h]) = viewport {
+            pass.set_viewport(x, y, w, h, 0.0, 1.0);
+        }
         pass.set_pipeline(&self.mesh_pipeline);
         pass.set_bind_group(0, &self.globals_group, &[]);
         for (i, o) in frame.objects.iter().enumerate() {

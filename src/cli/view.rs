@@ -1,0 +1,58 @@
+//! `dorsal view`: the interactive 3D viewer.
+
+use anyhow::{bail, Result};
+use clap::Args;
+
+use super::args::{check_rudder, finite, VehicleArgs};
+use super::screenshot::parse_size;
+use super::turn::parse_dof;
+use crate::model::motion::Dof;
+use crate::ui::settings::ViewerSettings;
+use crate::viewer::{self, Script};
+
+/// Flags of `dorsal view`.
+#[derive(Debug, Clone, Args)]
+pub struct ViewArgs {
+    #[command(flatten)]
+    pub vehicle: VehicleArgs,
+    /// Initial rudder angle (deg).
+    #[arg(long, value_name = "DEG", default_value_t = 0.0, value_parser = finite, allow_negative_numbers = true)]
+    pub rudder: f64,
+    /// Degrees of freedom: 3 or 6.
+    #[arg(long, value_name = "3|6", default_value = "3", value_parser = parse_dof)]
+    pub dof: Dof,
+    /// Window size, WIDTHxHEIGHT pixels.
+    #[arg(long, value_name = "WxH", default_value = "1600x900", value_parser = parse_size)]
+    pub size: (u32, u32),
+    /// Scripted check: set the rudder to this angle (deg) through the UI state at --script-at, close at --exit-after,
+    /// and print the final heading and position as JSON.
+    #[arg(long, value_name = "DEG", value_parser = finite, allow_negative_numbers = true, requires = "exit_after")]
+    pub script_rudder: Option<f64>,
+    /// Simulated time of the scripted rudder change (s).
+    #[arg(long, value_name = "S", default_value_t = 2.0, value_parser = finite)]
+    pub script_at: f64,
+    /// Close the window after this much simulated time (s).
+    #[arg(long, value_name = "S", value_parser = finite)]
+    pub exit_after: Option<f64>,
+}
+
+/// Runs `dorsal view`.
+pub fn run(args: &ViewArgs) -> Result<()> {
+    let vehicle = args.vehicle.vehicle()?;
+    check_rudder("--rudder", args.rudder, &vehicle)?;
+    if let Some(r) = args.script_rudder {
+        check_rudder("--script-rudder", r, &vehicle)?;
+    }
+    let script = match args.exit_after {
+        Some(t) if t <= 0.0 => bail!("--exit-after {t}: must be greater than 0"),
+        Some(t) => Some(Script {
+            rudder_at_s: args.script_at,
+            rudder_deg: args.script_rudder.unwrap_or(args.rudder),
+            exit_after_s: t,
+        }),
+        None => None,
+    };
+    let mut settings = ViewerSettings::from_vehicle(&vehicle, args.rudder);
+    settings.six_dof = args.dof == Dof::Six;
+    viewer::run(args.vehicle.base_vehicle()?, settings, args.size, script)
+}
