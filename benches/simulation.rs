@@ -55,5 +55,43 @@ fn sweep(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, rhs, turns, sweep);
+fn prediction(c: &mut Criterion) {
+    use dorsal::maneuver::prediction::predict;
+    use dorsal::model::vehicle::DorsalOverride;
+    let vehicle = DorsalOverride {
+        x_m: Some(0.15),
+        angle_deg: Some(-10.0),
+        ..Default::default()
+    }
+    .apply(&Vehicle::default_remus())
+    .unwrap();
+    // What one slider change costs the viewer: two models built and two 65 s turns run (with and without the fin).
+    c.bench_function("prediction_per_slider_change", |b| {
+        b.iter(|| predict(black_box(&vehicle), 10.0, Dof::Three).unwrap())
+    });
+}
+
+fn recording(c: &mut Criterion) {
+    use dorsal::record;
+    let model = Model::new(&Vehicle::default_remus());
+    let turn = run_turn(
+        &model,
+        &TurnSpec {
+            rudder_deg: 10.0,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    // The cost recording adds to a 65 s turn at 50 Hz: the scene, 3251 samples of every entity, encoded in memory.
+    c.bench_function("record_turn_65s_50hz", |b| {
+        b.iter(|| {
+            let (rec, storage) = rerun::RecordingStreamBuilder::new("bench").memory().unwrap();
+            record::log_turn(&rec, "", &model, &turn).unwrap();
+            rec.flush_blocking().unwrap();
+            black_box(storage.take().len())
+        })
+    });
+}
+
+criterion_group!(benches, rhs, turns, sweep, prediction, recording);
 criterion_main!(benches);

@@ -82,38 +82,22 @@ pub fn run_turn(model: &Model, spec: &TurnSpec) -> Result<Turn, IntegrationError
     let capacity = (spec.duration_s / spec.sample_interval_s).ceil() as usize + 2;
     let mut samples = Vec::with_capacity(capacity);
     let stats = match spec.dof {
-        Dof::Three => {
-            let (_, stats) = integrator.integrate(
-                |_, y| model.derivative_3dof(y, &controls),
-                0.0,
-                initial.to_array3(),
-                spec.duration_s,
-                spec.sample_interval_s,
-                |t, y| {
-                    samples.push(Sample {
-                        time_s: t,
-                        state: State::from_array3(y),
-                    })
-                },
-            )?;
-            stats
-        }
-        Dof::Six => {
-            let (_, stats) = integrator.integrate(
-                |_, y| model.derivative_6dof(y, &controls),
-                0.0,
-                initial.to_array6(),
-                spec.duration_s,
-                spec.sample_interval_s,
-                |t, y| {
-                    samples.push(Sample {
-                        time_s: t,
-                        state: State::from_array6(y),
-                    })
-                },
-            )?;
-            stats
-        }
+        Dof::Three => integrate(
+            &integrator,
+            spec,
+            initial.to_array3(),
+            &mut samples,
+            State::from_array3,
+            |y| model.derivative_3dof(y, &controls),
+        )?,
+        Dof::Six => integrate(
+            &integrator,
+            spec,
+            initial.to_array6(),
+            &mut samples,
+            State::from_array6,
+            |y| model.derivative_6dof(y, &controls),
+        )?,
     };
     check_physical(&samples)?;
     let metrics = TurnMetrics::from_samples(&samples);
@@ -124,6 +108,32 @@ pub fn run_turn(model: &Model, spec: &TurnSpec) -> Result<Turn, IntegrationError
         stats,
         metrics,
     })
+}
+
+/// Integrates one state layout from t = 0 to the spec's duration, pushing a sample at every output time.
+fn integrate<const N: usize>(
+    integrator: &DormandPrince,
+    spec: &TurnSpec,
+    initial: [f64; N],
+    samples: &mut Vec<Sample>,
+    unpack: fn(&[f64; N]) -> State,
+    derivative: impl Fn(&[f64; N]) -> [f64; N],
+) -> Result<Stats, IntegrationError> {
+    let push = |t: f64, y: &[f64; N]| {
+        samples.push(Sample {
+            time_s: t,
+            state: unpack(y),
+        })
+    };
+    let (_, stats) = integrator.integrate(
+        |_, y| derivative(y),
+        0.0,
+        initial,
+        spec.duration_s,
+        spec.sample_interval_s,
+        push,
+    )?;
+    Ok(stats)
 }
 
 /// Largest plausible speed of the vehicle (m/s); faster means the model left its domain.

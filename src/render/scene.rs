@@ -115,101 +115,101 @@ fn uniform_layout(device: &wgpu::Device, dynamic: bool, size: u64) -> wgpu::Bind
     })
 }
 
-impl SceneRenderer {
-    /// Builds the pipelines and uploads the meshes (hull of `hull`, unit fin, unit arrow) once.
-    pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat, hull: &MyringHull) -> Self {
-        let globals_layout = uniform_layout(device, false, std::mem::size_of::<Globals>() as u64);
-        let object_layout = uniform_layout(device, true, std::mem::size_of::<ObjectUniform>() as u64);
-        let mesh_shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("mesh.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(include_str!("../../shaders/mesh.wgsl").into()),
-        });
-        let line_shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("lines.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(include_str!("../../shaders/lines.wgsl").into()),
-        });
-        let depth_stencil = Some(wgpu::DepthStencilState {
+/// What differs between the scene's two pipelines.
+struct PipelineSpec<'a> {
+    label: &'a str,
+    source: &'a str,
+    layouts: &'a [Option<&'a wgpu::BindGroupLayout>],
+    vertex_stride: u64,
+    attributes: &'a [wgpu::VertexAttribute],
+    topology: wgpu::PrimitiveTopology,
+}
+
+/// A depth-tested, multisampled, alpha-blended pipeline with entry points `vs_main` / `fs_main`.
+fn pipeline(device: &wgpu::Device, format: wgpu::TextureFormat, spec: PipelineSpec) -> wgpu::RenderPipeline {
+    let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some(spec.label),
+        source: wgpu::ShaderSource::Wgsl(spec.source.into()),
+    });
+    let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some(spec.label),
+        bind_group_layouts: spec.layouts,
+        immediate_size: 0,
+    });
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(spec.label),
+        layout: Some(&layout),
+        vertex: wgpu::VertexState {
+            module: &shader,
+            entry_point: Some("vs_main"),
+            compilation_options: Default::default(),
+            buffers: &[Some(wgpu::VertexBufferLayout {
+                array_stride: spec.vertex_stride,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: spec.attributes,
+            })],
+        },
+        fragment: Some(wgpu::FragmentState {
+            module: &shader,
+            entry_point: Some("fs_main"),
+            compilation_options: Default::default(),
+            targets: &[Some(wgpu::ColorTargetState {
+                format,
+                blend: Some(wgpu::BlendState::ALPHA_BLENDING),
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
+        }),
+        // No culling: the fin plates are seen from both sides.
+        primitive: wgpu::PrimitiveState {
+            topology: spec.topology,
+            cull_mode: None,
+            ..Default::default()
+        },
+        depth_stencil: Some(wgpu::DepthStencilState {
             format: DEPTH_FORMAT,
             depth_write_enabled: Some(true),
             depth_compare: Some(wgpu::CompareFunction::Less),
             stencil: wgpu::StencilState::default(),
             bias: wgpu::DepthBiasState::default(),
-        });
-        let multisample = wgpu::MultisampleState {
+        }),
+        multisample: wgpu::MultisampleState {
             count: MSAA_SAMPLES,
             ..Default::default()
-        };
-        let color_target = [Some(wgpu::ColorTargetState {
+        },
+        multiview_mask: None,
+        cache: None,
+    })
+}
+
+impl SceneRenderer {
+    /// Builds the pipelines and uploads the meshes (hull of `hull`, unit fin, unit arrow) once.
+    pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat, hull: &MyringHull) -> Self {
+        let globals_layout = uniform_layout(device, false, std::mem::size_of::<Globals>() as u64);
+        let object_layout = uniform_layout(device, true, std::mem::size_of::<ObjectUniform>() as u64);
+        let mesh_pipeline = pipeline(
+            device,
             format,
-            blend: Some(wgpu::BlendState::ALPHA_BLENDING),
-            write_mask: wgpu::ColorWrites::ALL,
-        })];
-        let mesh_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("mesh"),
-            bind_group_layouts: &[Some(&globals_layout), Some(&object_layout)],
-            immediate_size: 0,
-        });
-        let mesh_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("mesh"),
-            layout: Some(&mesh_layout),
-            vertex: wgpu::VertexState {
-                module: &mesh_shader,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[Some(wgpu::VertexBufferLayout {
-                    array_stride: std::mem::size_of::<MeshVertex>() as u64,
-                    step_mode: wgpu::VertexStepMode::Vertex,
-                    attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
-                })],
+            PipelineSpec {
+                label: "mesh",
+                source: include_str!("../../shaders/mesh.wgsl"),
+                layouts: &[Some(&globals_layout), Some(&object_layout)],
+                vertex_stride: std::mem::size_of::<MeshVertex>() as u64,
+                attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
+                topology: wgpu::PrimitiveTopology::TriangleList,
             },
-            fragment: Some(wgpu::FragmentState {
-                module: &mesh_shader,
-                entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
-                targets: &color_target,
-            }),
-            primitive: wgpu::PrimitiveState {
-                cull_mode: None,
-                ..Default::default()
-            },
-            depth_stencil: depth_stencil.clone(),
-            multisample,
-            multiview_mask: None,
-            cache: None,
-        });
-        let line_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("lines"),
-            bind_group_layouts: &[Some(&globals_layout)],
-            immediate_size: 0,
-        });
-        let line_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("lines"),
-            layout: Some(&line_layout),
-            vertex: wgpu::VertexState {
-                module: &line_shader,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[Some(wgpu::VertexBufferLayout {
-                    array_stride: std::mem::size_of::<LineVertex>() as u64,
-                    step_mode: wgpu::VertexStepMode::Vertex,
-                    attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x4],
-                })],
-            },
-            fragment: Some(wgpu::FragmentState {
-                module: &line_shader,
-                entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
-                targets: &color_target,
-            }),
-            primitive: wgpu::PrimitiveState {
+        );
+        let line_pipeline = pipeline(
+            device,
+            format,
+            PipelineSpec {
+                label: "lines",
+                source: include_str!("../../shaders/lines.wgsl"),
+                layouts: &[Some(&globals_layout)],
+                vertex_stride: std::mem::size_of::<LineVertex>() as u64,
+                attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x4],
                 topology: wgpu::PrimitiveTopology::LineList,
-                ..Default::default()
             },
-            depth_stencil,
-            multisample,
-            multiview_mask: None,
-            cache: None,
-        });
+        );
         let globals = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("globals"),
             size: std::mem::size_of::<Globals>() as u64,

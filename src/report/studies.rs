@@ -162,74 +162,41 @@ pub fn run_studies(preset: &str, grid: &StudyGrid) -> Result<Studies, SweepError
     let bare_turns: Vec<Turn> = grid
         .rudders_deg
         .iter()
-        .map(|&rudder| {
-            run_turn(
-                &bare_model,
-                &TurnSpec {
-                    rudder_deg: rudder,
-                    ..spec
-                },
-            )
+        .map(|&rudder_deg| {
+            run_turn(&bare_model, &TurnSpec { rudder_deg, ..spec })
+                .map_err(|source| SweepError::Diverged { rudder_deg, source })
         })
-        .collect::<Result<_, _>>()
-        .map_err(|source| SweepError::Diverged {
-            rudder_deg: 0.0,
-            source,
-        })?;
-    let quiet = &|_: &_, _: &_, _: &_| {};
-    let bare = run_sweep(
-        &base,
-        &SweepAxes {
-            rudder_deg: grid.rudders_deg.clone(),
-            ..Default::default()
-        }
-        .points(),
-        &spec,
-        quiet,
-    )?;
-    let finned = run_sweep(
-        &base,
-        &SweepAxes {
-            rudder_deg: grid.rudders_deg.clone(),
-            dorsal_angle_deg: Some(grid.fin_angles_deg.clone()),
-            dorsal_x_m: Some(grid.fin_xs_m.clone()),
-            ..Default::default()
-        }
-        .points(),
-        &spec,
-        quiet,
-    )?;
+        .collect::<Result<_, _>>()?;
+    let sweep = |axes: SweepAxes| run_sweep(&base, &axes.points(), &spec, &|_, _, _| {});
+    let bare = sweep(SweepAxes {
+        rudder_deg: grid.rudders_deg.clone(),
+        ..Default::default()
+    })?;
+    let finned = sweep(SweepAxes {
+        rudder_deg: grid.rudders_deg.clone(),
+        dorsal_angle_deg: Some(grid.fin_angles_deg.clone()),
+        dorsal_x_m: Some(grid.fin_xs_m.clone()),
+        ..Default::default()
+    })?;
 
     let table_rudder = *grid.rudders_deg.last().expect("at least one rudder angle");
+    let bare_by_rudder_area = sweep(SweepAxes {
+        rudder_deg: vec![table_rudder],
+        rudder_area_ratio: Some(grid.area_ratios.clone()),
+        ..Default::default()
+    })?;
     let mut area_table = Vec::new();
     for &fin_angle in &[0.0, -table_rudder] {
-        let rows = run_sweep(
-            &base,
-            &SweepAxes {
-                rudder_deg: vec![table_rudder],
-                dorsal_angle_deg: Some(vec![fin_angle]),
-                dorsal_x_m: Some(vec![grid.table_x_m]),
-                dorsal_area_ratio: Some(grid.area_ratios.clone()),
-                rudder_area_ratio: Some(grid.area_ratios.clone()),
-                ..Default::default()
-            }
-            .points(),
-            &spec,
-            quiet,
-        )?;
-        let bare_rows = run_sweep(
-            &base,
-            &SweepAxes {
-                rudder_deg: vec![table_rudder],
-                rudder_area_ratio: Some(grid.area_ratios.clone()),
-                ..Default::default()
-            }
-            .points(),
-            &spec,
-            quiet,
-        )?;
+        let rows = sweep(SweepAxes {
+            rudder_deg: vec![table_rudder],
+            dorsal_angle_deg: Some(vec![fin_angle]),
+            dorsal_x_m: Some(vec![grid.table_x_m]),
+            dorsal_area_ratio: Some(grid.area_ratios.clone()),
+            rudder_area_ratio: Some(grid.area_ratios.clone()),
+            ..Default::default()
+        })?;
         for row in rows {
-            let bare = bare_rows
+            let bare = bare_by_rudder_area
                 .iter()
                 .find(|b| b.point.rudder_area_ratio == row.point.rudder_area_ratio)
                 .expect("a bare run per rudder area");

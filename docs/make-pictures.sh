@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Regenerates every picture in the README and docs/ from the code (nothing is drawn by hand).
+# Needs: a release build, the CPU Vulkan driver and Xvfb (the packages of .ci/run), ImageMagick's `import`,
+# and for the recording picture the rerun viewer (python3 -m venv v && v/bin/pip install rerun-sdk==0.36.3;
+# pass its path as RERUN=v/bin/rerun).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cargo build --release
+bin=target/release/dorsal
+export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-$(mktemp -d)}
+chmod 700 "$XDG_RUNTIME_DIR"
+
+# The thesis's studies, both models (docs/report/*.png and report.md).
+$bin report --out docs/report
+
+# The 3D scene, offscreen: a 10° turn with the fin 0.15 m forward, counter-rotated to −10°.
+$bin screenshot --out docs/images/scene.png --rudder 10 --dorsal-x 0.15 --dorsal-angle -10 --size 1280x720
+
+# The interactive viewer in a window under Xvfb.
+xvfb-run -a -s "-screen 0 1600x900x24" bash -c "
+  $bin view --rudder 10 --dorsal-x 0.15 --dorsal-angle -10 --size 1600x900 & pid=\$!
+  sleep 12; import -window root docs/images/viewer.png; kill \$pid; wait \$pid || true"
+
+# A recording in the rerun viewer under Xvfb.
+if [ -n "${RERUN:-}" ]; then
+  tmp=$(mktemp -d)
+  $bin turn --rudder 10 --dorsal-x 0.15 --dorsal-angle -10 --rrd "$tmp/turn.rrd" > /dev/null
+  XDG_CONFIG_HOME="$tmp/config" XDG_DATA_HOME="$tmp/data" xvfb-run -a -s "-screen 0 1600x900x24" bash -c "
+    $RERUN $tmp/turn.rrd & pid=\$!
+    sleep 20; import -window root docs/images/rerun.png; kill \$pid; wait \$pid || true"
+fi
