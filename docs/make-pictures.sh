@@ -21,11 +21,11 @@ xvfb-run -a -s "-screen 0 1600x900x24" bash -c "
   $bin view --rudder 10 --dorsal-x 0.15 --dorsal-angle -10 --size 1600x900 & pid=\$!
   sleep 12; import -window root docs/images/viewer.png; kill \$pid; wait \$pid || true"
 
-# A recording in the rerun viewer under Xvfb.
+# A recording in the rerun viewer under Xvfb (rerun's own --screenshot-to; halved from its 2x HiDPI capture).
 if [ -n "${RERUN:-}" ]; then
   tmp=$(mktemp -d)
   $bin turn --rudder 10 --dorsal-x 0.15 --dorsal-angle -10 --rrd "$tmp/turn.rrd" > /dev/null
-  XDG_CONFIG_HOME="$tmp/config" XDG_DATA_HOME="$tmp/data" xvfb-run -a -s "-screen 0 1600x900x24" bash -c "
-    $RERUN $tmp/turn.rrd & pid=\$!
-    sleep 20; import -window root docs/images/rerun.png; kill \$pid; wait \$pid || true"
+  XDG_CONFIG_HOME="$tmp/config" XDG_DATA_HOME="$tmp/data" xvfb-run -a -s "-screen 0 1600x900x24" \
+    "$RERUN" "$tmp/turn.rrd" --window-size 1600x900 --screenshot-to "$tmp/rerun.png"
+  convert "$tmp/rerun.png" -resize 50% docs/images/rerun.png
 fi

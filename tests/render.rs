@@ -182,3 +182,38 @@ fn force_arrows_are_drawn() {
     assert!(changed > 300, "arrows add pixels: {changed}");
     assert_eq!(&with.to_png()[1..4], b"PNG");
 }
+
+#[test]
+fn no_usable_adapter_is_a_clear_error_that_points_to_the_headless_subcommands() {
+    // No Metal on Linux: wgpu finds no adapter, as on a machine without any driver.
+    let dir = tempfile::tempdir().unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_dorsal"))
+        .args(["screenshot", "--out", dir.path().join("x.png").to_str().unwrap()])
+        .env("WGPU_BACKEND", "metal")
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("no usable graphics adapter") && stderr.contains("dorsal turn"),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("panicked"));
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0, "no file left behind");
+}
+
+#[test]
+fn the_viewer_without_a_display_says_so_and_suggests_the_headless_subcommands() {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_dorsal"))
+        .arg("view")
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("no display") && stderr.contains("dorsal turn"),
+        "{stderr}"
+    );
+}

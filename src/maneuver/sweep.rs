@@ -195,7 +195,7 @@ pub fn run_sweep(
             Ok(SweepRow {
                 point: *p,
                 dorsal_deployed: fin.deployed,
-                dorsal_angle_deg: turn.controls.dorsal_rad.to_degrees(),
+                dorsal_angle_deg: if fin.deployed { fin.angle_deg } else { 0.0 },
                 dorsal_x_m: fin.x_m,
                 dorsal_area_m2: fin.area_m2,
                 metrics: turn.metrics,
