@@ -11,8 +11,22 @@ use super::hull::Spheroid;
 use super::quadrature;
 use super::vehicle::{FinInflowSpeed, MunkAddedMass, RollDragRadius, Vehicle};
 
-/// Gauss nodes per hull piece for the cross-flow drag integral evaluated at every step.
-const CROSSFLOW_NODES_PER_PIECE: usize = 16;
+/// Gauss nodes of the cross-flow drag integral over the tail and over the nose, evaluated at every step (the
+/// parallel mid-body is integrated exactly, see [`ParallelMidbody`]).
+const CROSSFLOW_TAIL_NODES: usize = 12;
+const CROSSFLOW_NOSE_NODES: usize = 8;
+
+/// The parallel mid-body as one cross-flow strip of constant radius: there v_a|v_a| is piecewise quadratic in x,
+/// so its integral is exact with two Gauss points on each side of the zero of v_a.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ParallelMidbody {
+    /// Aft end (m).
+    pub aft_x_m: f64,
+    /// Forward end (m).
+    pub fwd_x_m: f64,
+    /// ½ρ·Cdc·2R_max, drag per unit length and unit of v_a|v_a| (kg/m²).
+    pub drag_factor_kg_m2: f64,
+}
 
 /// One strip of the hull for the cross-flow drag integral: its station and ½ρ·Cdc·2R(x)·dx.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -104,8 +118,10 @@ pub struct Coefficients {
     pub dorsal: Option<DorsalSurface>,
     /// Effective fin inflow speed reading (flag 8).
     pub fin_inflow_speed: FinInflowSpeed,
-    /// Strips of the hull cross-flow drag integral.
+    /// Gauss strips of the hull cross-flow drag integral over the tail and the nose.
     pub crossflow_strips: Vec<CrossflowStrip>,
+    /// The parallel mid-body of the cross-flow drag integral.
+    pub midbody: ParallelMidbody,
     /// Roll drag Kpp = −2ρ·Cdf·S·r_mean³ (kg·m²/rad²), eq. 38–40.
     pub kpp: f64,
     /// Mean fin radius used for Kpp (m).
@@ -151,18 +167,31 @@ impl Coefficients {
         let x_cp_m = hull.nose_x_m - vehicle.body_lift.center_of_pressure_fraction * length_m;
 
         let cdc = vehicle.drag.hull_crossflow_cd;
-        let crossflow_strips: Vec<CrossflowStrip> = quadrature::composite_nodes(
-            st.tail_end_x_m,
-            st.nose_tip_x_m,
-            &hull.kinks_x_m(),
-            CROSSFLOW_NODES_PER_PIECE,
-        )
-        .into_iter()
-        .map(|(x, w)| CrossflowStrip {
+        let (mid_aft, mid_fwd) = (
+            hull.tail_start_x_m().max(st.tail_end_x_m),
+            hull.nose_end_x_m().min(st.nose_tip_x_m),
+        );
+        let midbody = ParallelMidbody {
+            aft_x_m: mid_aft,
+            fwd_x_m: mid_fwd.max(mid_aft),
+            drag_factor_kg_m2: 0.5 * rho * cdc * 2.0 * hull.max_radius_m(),
+        };
+        let strip = |(x, w): (f64, f64)| CrossflowStrip {
             x_m: x,
             drag_factor_kg_m: 0.5 * rho * cdc * 2.0 * hull.radius_m(x) * w,
-        })
-        .collect();
+        };
+        let crossflow_strips: Vec<CrossflowStrip> =
+            quadrature::composite_nodes(st.tail_end_x_m, midbody.aft_x_m, &[], CROSSFLOW_TAIL_NODES)
+                .into_iter()
+                .chain(quadrature::composite_nodes(
+                    midbody.fwd_x_m,
+                    st.nose_tip_x_m,
+                    &[],
+                    CROSSFLOW_NOSE_NODES,
+                ))
+                .filter(|&(_, w)| w > 0.0)
+                .map(strip)
+                .collect();
 
         let rudder = vehicle.rudder.lifting_surface();
         let stern_plane = vehicle.stern_plane.lifting_surface();
@@ -184,8 +213,13 @@ impl Coefficients {
         let k_prop_nm =
             mass.center_of_gravity_m[2] * mass.weight_n * rad_from_deg(vehicle.propulsion.steady_roll_deg).sin();
 
-        let hull_moment =
-            |power: fn(f64) -> f64| -> f64 { crossflow_strips.iter().map(|s| s.drag_factor_kg_m * power(s.x_m)).sum() };
+        let mut breaks = hull.kinks_x_m().to_vec();
+        breaks.push(0.0);
+        let hull_moment = |power: fn(f64) -> f64| -> f64 {
+            quadrature::integrate(st.tail_end_x_m, st.nose_tip_x_m, &breaks, |x| {
+                0.5 * rho * cdc * 2.0 * hull.radius_m(x) * power(x)
+            })
+        };
         let fin_pair = |cd: f64, area: f64| 2.0 * 0.5 * rho * cd * area;
         let rudder_pair = fin_pair(vehicle.rudder.crossflow_cd, vehicle.rudder.area_m2);
         let stern_pair = fin_pair(vehicle.stern_plane.crossflow_cd, vehicle.stern_plane.area_m2);
@@ -233,6 +267,7 @@ impl Coefficients {
             dorsal,
             fin_inflow_speed: vehicle.model.fin_inflow_speed,
             crossflow_strips,
+            midbody,
             kpp,
             roll_drag_radius_m,
             x_prop_n,

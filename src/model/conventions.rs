@@ -19,34 +19,53 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-/// Body-to-earth rotation R1(φ, θ, ψ) (thesis eq. T8, equations note §3): `world_from_body`.
-pub fn world_from_body(roll_rad: f64, pitch_rad: f64, yaw_rad: f64) -> Matrix3<f64> {
-    let (sp, cp) = roll_rad.sin_cos();
-    let (st, ct) = pitch_rad.sin_cos();
-    let (ss, cs) = yaw_rad.sin_cos();
-    Matrix3::new(
-        cs * ct,
-        -ss * cp + cs * st * sp,
-        ss * sp + cs * cp * st,
-        ss * ct,
-        cs * cp + sp * st * ss,
-        -cs * sp + st * ss * cp,
-        -st,
-        ct * sp,
-        ct * cp,
-    )
+/// Sines and cosines of the Euler angles, computed once per evaluation and shared by R1, R2 and the hydrostatics.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AttitudeTrig {
+    /// sin φ, cos φ.
+    pub roll: (f64, f64),
+    /// sin θ, cos θ.
+    pub pitch: (f64, f64),
+    /// sin ψ, cos ψ.
+    pub yaw: (f64, f64),
 }
 
-/// Body rates to Euler-angle rates R2(φ, θ) (thesis eq. T10, equations note §3); singular at θ = ±90°.
-pub fn euler_rates_from_body_rates(roll_rad: f64, pitch_rad: f64, rates: Vector3<f64>) -> Vector3<f64> {
-    let (sp, cp) = roll_rad.sin_cos();
-    let (st, ct) = pitch_rad.sin_cos();
-    let tt = st / ct;
-    Vector3::new(
-        rates.x + sp * tt * rates.y + cp * tt * rates.z,
-        cp * rates.y - sp * rates.z,
-        (sp * rates.y + cp * rates.z) / ct,
-    )
+impl AttitudeTrig {
+    /// The trigonometry of (φ, θ, ψ) in rad.
+    pub fn new(roll_rad: f64, pitch_rad: f64, yaw_rad: f64) -> Self {
+        Self {
+            roll: roll_rad.sin_cos(),
+            pitch: pitch_rad.sin_cos(),
+            yaw: yaw_rad.sin_cos(),
+        }
+    }
+
+    /// Body-to-earth rotation R1(φ, θ, ψ) (thesis eq. T8, equations note §3): `world_from_body`.
+    pub fn world_from_body(&self) -> Matrix3<f64> {
+        let ((sp, cp), (st, ct), (ss, cs)) = (self.roll, self.pitch, self.yaw);
+        Matrix3::new(
+            cs * ct,
+            -ss * cp + cs * st * sp,
+            ss * sp + cs * cp * st,
+            ss * ct,
+            cs * cp + sp * st * ss,
+            -cs * sp + st * ss * cp,
+            -st,
+            ct * sp,
+            ct * cp,
+        )
+    }
+
+    /// Body rates to Euler-angle rates R2(φ, θ) (thesis eq. T10, equations note §3); singular at θ = ±90°.
+    pub fn euler_rates_from_body_rates(&self, rates: Vector3<f64>) -> Vector3<f64> {
+        let ((sp, cp), (st, ct)) = (self.roll, self.pitch);
+        let tt = st / ct;
+        Vector3::new(
+            rates.x + sp * tt * rates.y + cp * tt * rates.z,
+            cp * rates.y - sp * rates.z,
+            (sp * rates.y + cp * rates.z) / ct,
+        )
+    }
 }
 
 /// Converts degrees (the unit of vehicle files and flags) to radians (the unit of the model).
@@ -60,32 +79,32 @@ mod tests {
 
     #[test]
     fn positive_yaw_points_the_nose_to_starboard() {
-        let nose = world_from_body(0.0, 0.0, 30f64.to_radians()) * Vector3::x();
+        let nose = AttitudeTrig::new(0.0, 0.0, 30f64.to_radians()).world_from_body() * Vector3::x();
         assert!(nose.y > 0.0 && nose.x > 0.0);
     }
 
     #[test]
     fn positive_pitch_raises_the_nose() {
-        let nose = world_from_body(0.0, 10f64.to_radians(), 0.0) * Vector3::x();
+        let nose = AttitudeTrig::new(0.0, 10f64.to_radians(), 0.0).world_from_body() * Vector3::x();
         assert!(nose.z < 0.0, "z is down, so a raised nose has z < 0");
     }
 
     #[test]
     fn positive_roll_puts_the_starboard_side_down() {
-        let starboard = world_from_body(10f64.to_radians(), 0.0, 0.0) * Vector3::y();
+        let starboard = AttitudeTrig::new(10f64.to_radians(), 0.0, 0.0).world_from_body() * Vector3::y();
         assert!(starboard.z > 0.0);
     }
 
     #[test]
     fn rotation_is_orthonormal() {
-        let r = world_from_body(0.3, -0.2, 1.1);
+        let r = AttitudeTrig::new(0.3, -0.2, 1.1).world_from_body();
         assert!((r * r.transpose() - Matrix3::identity()).norm() < 1e-14);
         assert!((r.determinant() - 1.0).abs() < 1e-14);
     }
 
     #[test]
     fn level_yaw_rate_is_heading_rate() {
-        let rates = euler_rates_from_body_rates(0.0, 0.0, Vector3::new(0.0, 0.0, 0.2));
+        let rates = AttitudeTrig::new(0.0, 0.0, 0.0).euler_rates_from_body_rates(Vector3::new(0.0, 0.0, 0.2));
         assert_eq!(rates, Vector3::new(0.0, 0.0, 0.2));
     }
 }

@@ -50,11 +50,6 @@ impl LiftingSurface {
         }
     }
 
-    /// Lift coefficient CL = CLα·sin α (eq. 60).
-    pub fn lift_coefficient(&self, alpha_rad: f64) -> f64 {
-        self.lift_slope_per_rad * alpha_rad.sin()
-    }
-
     /// Drag coefficient CD = CD0 + CL²/(π·AR) (eq. 64–65): skin friction plus induced drag.
     pub fn drag_coefficient(&self, lift_coefficient: f64) -> f64 {
         self.cd0 + lift_coefficient * lift_coefficient / (std::f64::consts::PI * self.aspect_ratio)

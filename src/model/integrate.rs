@@ -156,6 +156,7 @@ impl DormandPrince {
         let mut h = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 };
         h = h.min(span.max(1e-12)).max(1e-10);
 
+        let (mut previous_err, mut rejected_last) = (1e-4f64, false);
         while t < t_end {
             if stats.accepted_steps + stats.rejected_steps >= self.max_steps {
                 return Err(diverged(t, &y, "too many steps"));
@@ -185,6 +186,7 @@ impl DormandPrince {
             let finite = err.is_finite() && y_new.iter().chain(k7.iter()).all(|v| v.is_finite());
             if !finite || err > 1.0 {
                 stats.rejected_steps += 1;
+                rejected_last = true;
                 h *= if finite { (0.9 * err.powf(-0.2)).max(0.2) } else { 0.25 };
                 if h < 1e-12 * (1.0 + t.abs()) {
                     return Err(diverged(t, &y, "step size underflow"));
@@ -195,29 +197,42 @@ impl DormandPrince {
             if y_new.iter().any(|v| v.abs() > self.state_limit) {
                 return Err(diverged(t, &y, "state exceeded its admissible range"));
             }
-            // Dense output over [t, t + h].
-            while next_sample_index < sample_count && sample_time(next_sample_index) <= t + h + 1e-12 * h {
-                let ts = sample_time(next_sample_index);
-                let theta = ((ts - t) / h).clamp(0.0, 1.0);
-                let mut ys = [0.0; N];
+            // Dense output over [t, t + h]: Hairer's continuous extension, its coefficients built once per step.
+            if next_sample_index < sample_count && sample_time(next_sample_index) <= t + h + 1e-12 * h {
+                let mut dense = [[0.0; N]; 4];
                 for i in 0..N {
                     let r2 = y_new[i] - y[i];
                     let r3 = h * k1[i] - r2;
-                    let r4 = r2 - h * k7[i] - r3;
-                    let r5 = h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
-                    ys[i] = y[i] + theta * (r2 + (1.0 - theta) * (r3 + theta * (r4 + (1.0 - theta) * r5)));
+                    dense[0][i] = r2;
+                    dense[1][i] = r3;
+                    dense[2][i] = r2 - h * k7[i] - r3;
+                    dense[3][i] = h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
                 }
-                sample(ts, &ys);
-                next_sample_index += 1;
+                while next_sample_index < sample_count && sample_time(next_sample_index) <= t + h + 1e-12 * h {
+                    let ts = sample_time(next_sample_index);
+                    let theta = ((ts - t) / h).clamp(0.0, 1.0);
+                    let mut ys = [0.0; N];
+                    for i in 0..N {
+                        let [r2, r3, r4, r5] = [dense[0][i], dense[1][i], dense[2][i], dense[3][i]];
+                        ys[i] = y[i] + theta * (r2 + (1.0 - theta) * (r3 + theta * (r4 + (1.0 - theta) * r5)));
+                    }
+                    sample(ts, &ys);
+                    next_sample_index += 1;
+                }
             }
             t = if last { t_end } else { t + h };
             y = y_new;
             k1 = k7;
+            // Hairer's PI step control (DOPRI5: exponents 0.2 − 0.75β and β = 0.04), no growth right after a
+            // rejection; it cuts rejected steps on the lightly damped roll mode of the 6-DOF model.
+            let max_growth = if rejected_last { 1.0 } else { 10.0 };
             let factor = if err == 0.0 {
-                5.0
+                max_growth
             } else {
-                (0.9 * err.powf(-0.2)).clamp(0.2, 5.0)
+                (0.9 * err.powf(-0.17) * previous_err.powf(0.04)).clamp(0.2, max_growth)
             };
+            previous_err = err.max(1e-4);
+            rejected_last = false;
             h *= factor;
         }
         Ok((y, stats))

@@ -1,10 +1,10 @@
 //! Equations of motion: the nonlinear 6-DOF model (12 states) and the thesis's 3-DOF horizontal reduction as a
 //! constraint on the same forces (thesis eq. 86–98, §4.2; equations note §12–13).
 
-use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
+use nalgebra::{Matrix3, Matrix6, Vector3};
 
 use super::coefficients::Coefficients;
-use super::conventions::{euler_rates_from_body_rates, world_from_body};
+use super::conventions::AttitudeTrig;
 use super::forces::{Controls, ForceBreakdown, Kinematics};
 use super::vehicle::Vehicle;
 
@@ -88,8 +88,7 @@ impl State {
         Kinematics {
             velocity_m_s: self.velocity_m_s,
             rate_rad_s: self.rate_rad_s,
-            roll_rad: self.attitude_rad.x,
-            pitch_rad: self.attitude_rad.y,
+            attitude: AttitudeTrig::new(self.attitude_rad.x, self.attitude_rad.y, self.attitude_rad.z),
         }
     }
 
@@ -156,18 +155,14 @@ impl Model {
         ForceBreakdown::evaluate(&self.coefficients, &state.kinematics(), controls)
     }
 
-    /// Body accelerations ν̇ = M⁻¹·τ of the full model (m/s², rad/s²).
-    pub fn acceleration_6dof(&self, state: &State, controls: &Controls) -> Vector6<f64> {
-        self.inverse_mass_6dof * self.forces(state, controls).total()
-    }
-
-    /// Right-hand side of the 6-DOF model, ẏ for y = [η; ν] (eq. T98).
+    /// Right-hand side of the 6-DOF model, ẏ for y = [η; ν] (eq. T98): η̇ = J(η)·ν, ν̇ = M⁻¹·τ.
     pub fn derivative_6dof(&self, y: &[f64; 12], controls: &Controls) -> [f64; 12] {
         let state = State::from_array6(y);
-        let (phi, theta, psi) = (y[3], y[4], y[5]);
-        let position_rate = world_from_body(phi, theta, psi) * state.velocity_m_s;
-        let attitude_rate = euler_rates_from_body_rates(phi, theta, state.rate_rad_s);
-        let accel = self.acceleration_6dof(&state, controls);
+        let kinematics = state.kinematics();
+        let position_rate = kinematics.attitude.world_from_body() * state.velocity_m_s;
+        let attitude_rate = kinematics.attitude.euler_rates_from_body_rates(state.rate_rad_s);
+        let accel =
+            self.inverse_mass_6dof * ForceBreakdown::evaluate(&self.coefficients, &kinematics, controls).total();
         let mut out = [0.0; 12];
         out[0..3].copy_from_slice(position_rate.as_slice());
         out[3..6].copy_from_slice(attitude_rate.as_slice());

@@ -40,8 +40,9 @@ pub fn in_plane(
     };
     let speed = speed_sq.sqrt();
     let (sin_beta, cos_beta) = (cross_velocity / speed, u / speed);
-    let alpha = cross_velocity.atan2(u) + deflection_rad;
-    let cl = surface.lift_coefficient(alpha);
+    // sin α = sin(β + δ) without the atan2: β = atan2(V, u) has sin β = V/U, cos β = u/U.
+    let (sin_delta, cos_delta) = deflection_rad.sin_cos();
+    let cl = surface.lift_slope_per_rad * (sin_beta * cos_delta + cos_beta * sin_delta);
     let dynamic = 0.5 * c.density_kg_m3 * area_m2 * effective_speed_sq;
     let lift = dynamic * cl;
     let drag = dynamic * surface.drag_coefficient(cl);

@@ -17,6 +17,7 @@ use nalgebra::{Vector3, Vector6};
 use serde::Serialize;
 
 use super::coefficients::Coefficients;
+use super::conventions::AttitudeTrig;
 
 /// A body-frame force and moment (X, Y, Z in N; K, M, N in N·m).
 pub type Wrench = Vector6<f64>;
@@ -28,10 +29,8 @@ pub struct Kinematics {
     pub velocity_m_s: Vector3<f64>,
     /// Angular body rate (p, q, r) (rad/s).
     pub rate_rad_s: Vector3<f64>,
-    /// Roll φ (rad).
-    pub roll_rad: f64,
-    /// Pitch θ (rad).
-    pub pitch_rad: f64,
+    /// Sines and cosines of the attitude (φ, θ, ψ).
+    pub attitude: AttitudeTrig,
 }
 
 /// Control-surface angles (rad), signs as in [`crate::model::conventions`].
