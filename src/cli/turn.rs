@@ -245,7 +245,7 @@ pub fn time_history_csv(model: &Model, turn: &Turn) -> String {
             w.y.to_degrees(),
             w.z.to_degrees(),
             st.speed_m_s(),
-            (-v.y.atan2(v.x)).to_degrees()
+            st.drift_rad().to_degrees()
         );
         for (_, f) in grouped(&turn.forces_at(model, i)) {
             let _ = write!(s, ",{:.6},{:.6},{:.6}", f[0], f[1], f[5]);

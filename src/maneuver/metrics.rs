@@ -102,7 +102,7 @@ impl TurnMetrics {
                 f64::INFINITY
             },
             yaw_rate_deg_s: r_ss.to_degrees(),
-            drift_deg: -last.velocity_m_s.y.atan2(last.velocity_m_s.x).to_degrees(),
+            drift_deg: last.drift_rad().to_degrees(),
             surge_m_s: last.velocity_m_s.x,
             speed_m_s: speed,
             advance_m: at_90.map(|a| a.1),

@@ -96,6 +96,11 @@ impl State {
     pub fn speed_m_s(&self) -> f64 {
         self.velocity_m_s.norm()
     }
+
+    /// Drift angle β_d = −atan2(v, u) (rad): from the velocity to the heading, positive in a starboard turn.
+    pub fn drift_rad(&self) -> f64 {
+        -self.velocity_m_s.y.atan2(self.velocity_m_s.x)
+    }
 }
 
 /// A vehicle ready to simulate: its derived coefficients and its mass matrix, factorised once.

@@ -180,9 +180,7 @@ pub fn plot_panel(ui: &mut egui::Ui, sim: &LiveSim) {
         .show(ui, |ui| {
             let series: [LiveSeries; 4] = [
                 ("yaw rate (deg/s)", |s| s.state.rate_rad_s.z.to_degrees()),
-                ("drift (deg)", |s| {
-                    (-s.state.velocity_m_s.y.atan2(s.state.velocity_m_s.x)).to_degrees()
-                }),
+                ("drift (deg)", |s| s.state.drift_rad().to_degrees()),
                 ("speed (m/s)", |s| s.state.speed_m_s()),
                 ("heading (deg)", |s| s.state.attitude_rad.z.to_degrees()),
             ];
