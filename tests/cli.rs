@@ -234,3 +234,15 @@ fn sweep_writes_one_row_per_run() {
     assert_eq!(lines.len(), 1 + 6);
     assert!(lines[0].starts_with("rudder_deg,dorsal_deployed,dorsal_angle_deg"));
 }
+
+#[test]
+fn streaming_to_a_missing_or_malformed_viewer_fails_naming_the_flag() {
+    assert_fails_naming(&["turn", "--rudder", "5", "--connect", "bogus://x"], "--connect");
+    let o = Command::new(env!("CARGO_BIN_EXE_dorsal"))
+        .args(["turn", "--rudder", "5", "--spawn"])
+        .env("PATH", "/nonexistent")
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--spawn"), "{}", stderr(&o));
+}
