@@ -262,3 +262,29 @@ fn steady_turn_forces_balance() {
         assert!(total[i].abs() < 1e-3, "residual {i}: {}", total[i]);
     }
 }
+
+#[test]
+fn convective_added_mass_reading_is_an_option_that_matters() {
+    // Equations note §15: hull-only values in the convective terms change the 10° yaw rate by 15–37 %.
+    use dorsal::model::vehicle::ConvectiveAddedMass;
+    let base = Vehicle::preset("remus100-trakht2019-published").unwrap();
+    let mut hull_only = base.clone();
+    hull_only.model.convective_added_mass = ConvectiveAddedMass::HullOnly;
+    let spec = TurnSpec {
+        rudder_deg: 10.0,
+        ..Default::default()
+    };
+    let a = run_turn(&Model::new(&base), &spec).unwrap().metrics.yaw_rate_deg_s;
+    let b = run_turn(&Model::new(&hull_only), &spec).unwrap().metrics.yaw_rate_deg_s;
+    let change = (b / a - 1.0).abs();
+    assert!(
+        change > 0.05,
+        "hull-only convective terms change the yaw rate by {change}"
+    );
+    let (ma, mb) = (Model::new(&base), Model::new(&hull_only));
+    assert_eq!(
+        ma.mass_matrix(),
+        mb.mass_matrix(),
+        "the mass matrix keeps the fin sections"
+    );
+}

@@ -45,8 +45,15 @@ pub fn run(args: &CoeffsArgs) -> Result<()> {
     }
     let o = &vehicle.model;
     println!(
-        "model readings: first-moment sign {:?}, Munk added mass {:?}, Xu̇ {:?}, fin tip {:?}, fin inflow {:?}",
-        o.first_moment_sign, o.munk_added_mass, o.axial_added_mass, o.fin_tip_height, o.fin_inflow_speed
+        "model readings: first-moment sign {:?}, Munk added mass {:?}, convective added mass {:?}, Xu̇ {:?}, fin tip {:?}, \
+         fin inflow {:?}, roll-drag radius {:?}",
+        o.first_moment_sign,
+        o.munk_added_mass,
+        o.convective_added_mass,
+        o.axial_added_mass,
+        o.fin_tip_height,
+        o.fin_inflow_speed,
+        o.roll_drag_radius
     );
     println!();
     println!(

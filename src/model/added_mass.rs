@@ -63,6 +63,10 @@ pub struct AddedMass {
     pub y_vdot_hull: f64,
     /// Zẇ of the hull alone (kg).
     pub z_wdot_hull: f64,
+    /// Yṙ of the hull alone (kg·m/rad), same sign convention as `y_rdot`.
+    pub y_rdot_hull: f64,
+    /// Zq̇ of the hull alone (kg·m/rad).
+    pub z_qdot_hull: f64,
     /// The spheroid fitted to the hull (thesis Fig. 7).
     pub ellipsoid: Spheroid,
     /// The eccentricity Xu̇ used (the fitted one unless the vehicle file gives another).
@@ -133,6 +137,7 @@ impl AddedMass {
         }
 
         let hull_only = -integral(&hull_section);
+        let hull_first = integral(&|x| x * hull_section(x));
         let ellipsoid = hull.ellipsoid_fit(aft, fwd);
         let (x_udot, eccentricity) = match vehicle.model.axial_added_mass {
             AxialAddedMass::SpheroidFit => {
@@ -160,6 +165,8 @@ impl AddedMass {
             k_pdot,
             y_vdot_hull: hull_only,
             z_wdot_hull: hull_only,
+            y_rdot_hull: -sign * hull_first,
+            z_qdot_hull: sign * hull_first,
             ellipsoid,
             eccentricity,
         }

@@ -9,7 +9,7 @@ use super::conventions::rad_from_deg;
 use super::fin::LiftingSurface;
 use super::hull::Spheroid;
 use super::quadrature;
-use super::vehicle::{FinInflowSpeed, MunkAddedMass, RollDragRadius, Vehicle};
+use super::vehicle::{self, FinInflowSpeed, MunkAddedMass, RollDragRadius, Vehicle};
 
 /// Gauss nodes of the cross-flow drag integral over the tail and over the nose, evaluated at every step (the
 /// parallel mid-body is integrated exactly, see [`ParallelMidbody`]).
@@ -35,6 +35,19 @@ pub struct CrossflowStrip {
     pub x_m: f64,
     /// ½ρ·Cdc·2R(x)·w, the strip's drag per unit of v_a|v_a| (kg/m).
     pub drag_factor_kg_m: f64,
+}
+
+/// The added mass the convective (Coriolis) terms use, chosen by the model options (flag 5).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ConvectiveAddedMass {
+    /// Yv̇ in Xvr = −Yv̇ and Zvp = Yv̇ (kg).
+    pub y_vdot: f64,
+    /// Zẇ in Xwq = Zẇ and Ywp = −Zẇ (kg).
+    pub z_wdot: f64,
+    /// Yṙ in Xrr = −Yṙ, Nur_a = Yṙ, Zrp, Mvp (kg·m/rad).
+    pub y_rdot: f64,
+    /// Zq̇ in Xqq = Zq̇, Muq_a = −Zq̇, Ypq, Nwp (kg·m/rad).
+    pub z_qdot: f64,
 }
 
 /// The dorsal fin as the force model sees it (when deployed).
@@ -90,6 +103,8 @@ pub struct Coefficients {
     pub center_of_buoyancy_m: Vector3<f64>,
     /// Strip-theory and spheroid added mass.
     pub added_mass: AddedMass,
+    /// Added mass of the convective terms.
+    pub convective: ConvectiveAddedMass,
     /// Munk moment coefficient Nuv_a = −(Xu̇ − Yv̇) (kg), eq. 32, with the Yv̇ the model options choose.
     pub nuv_munk: f64,
     /// Munk moment coefficient Muw_a = −(Zẇ − Xu̇) (kg).
@@ -156,6 +171,21 @@ impl Coefficients {
             MunkAddedMass::WithFins => (added_mass.y_vdot, added_mass.z_wdot),
         };
         let x_udot = added_mass.x_udot;
+        let a = &added_mass;
+        let convective = match vehicle.model.convective_added_mass {
+            vehicle::ConvectiveAddedMass::WithFins => ConvectiveAddedMass {
+                y_vdot: a.y_vdot,
+                z_wdot: a.z_wdot,
+                y_rdot: a.y_rdot,
+                z_qdot: a.z_qdot,
+            },
+            vehicle::ConvectiveAddedMass::HullOnly => ConvectiveAddedMass {
+                y_vdot: a.y_vdot_hull,
+                z_wdot: a.z_wdot_hull,
+                y_rdot: a.y_rdot_hull,
+                z_qdot: a.z_qdot_hull,
+            },
+        };
 
         let r_max = hull.max_radius_m();
         let frontal_area_m2 = PI * r_max * r_max;
@@ -252,6 +282,7 @@ impl Coefficients {
             center_of_gravity_m: Vector3::from(mass.center_of_gravity_m),
             center_of_buoyancy_m: Vector3::from(mass.center_of_buoyancy_m),
             added_mass,
+            convective,
             nuv_munk: -(x_udot - munk_y_vdot),
             muw_munk: -(munk_z_wdot - x_udot),
             frontal_area_m2,

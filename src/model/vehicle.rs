@@ -161,6 +161,17 @@ pub enum MunkAddedMass {
     WithFins,
 }
 
+/// Which added mass the convective (Coriolis) added-mass terms other than the Munk moments use: Xvr = −Yv̇,
+/// Xrr = −Yṙ, Nur_a = Yṙ and their heave/pitch twins (flag 5, second half).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ConvectiveAddedMass {
+    /// With the fin sections, as the mass matrix (thesis Table 4, eq. 74; the default).
+    WithFins,
+    /// The hull alone, as the thesis's Munk rule.
+    HullOnly,
+}
+
 /// How the axial added mass Xu̇ is obtained (eq. 25–28, flag 3).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "method", rename_all = "snake_case", deny_unknown_fields)]
@@ -223,6 +234,8 @@ pub struct ModelOptions {
     pub first_moment_sign: FirstMomentSign,
     /// Added mass of the Munk moments (flag 5).
     pub munk_added_mass: MunkAddedMass,
+    /// Added mass of the other convective terms (flag 5).
+    pub convective_added_mass: ConvectiveAddedMass,
     /// Axial added mass model (flag 3).
     pub axial_added_mass: AxialAddedMass,
     /// Tail-fin tip height in the circle-plus-fin section.
