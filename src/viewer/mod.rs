@@ -85,6 +85,7 @@ struct App {
     dragging: bool,
     cursor: Option<(f64, f64)>,
     error: Option<anyhow::Error>,
+    frames_presented: u64,
 }
 
 impl App {
@@ -113,6 +114,7 @@ impl App {
             dragging: false,
             cursor: None,
             error: None,
+            frames_presented: 0,
         })
     }
 
@@ -230,7 +232,7 @@ impl App {
                         "x_m": s.position_m.x,
                         "y_m": s.position_m.y,
                         "rudder_deg": self.settings.rudder_deg,
-                        "frames_drawn": true,
+                        "frames_presented": self.frames_presented,
                     })
                 );
                 event_loop.exit();
@@ -363,6 +365,7 @@ impl App {
         }
         g.gpu.queue.submit(extra.into_iter().chain([encoder.finish()]));
         g.gpu.queue.present(frame);
+        self.frames_presented += 1;
         to_free.iter().for_each(|id| g.egui_renderer.free_texture(id));
 
         if actions.changed {
