@@ -93,7 +93,7 @@ impl Offscreen {
             label: Some("offscreen"),
         });
         self.scene
-            .render(device, &self.gpu.queue, &mut encoder, &view, self.size, frame);
+            .render(device, &self.gpu.queue, &mut encoder, &view, self.size, None, frame);
         encoder.copy_texture_to_buffer(
             self.texture.as_image_copy(),
             wgpu::TexelCopyBufferInfo {

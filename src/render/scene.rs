@@ -320,22 +320,10 @@ impl SceneRenderer {
         });
     }
 
-    /// Draws `frame` into the whole of `target` (size in pixels, non-zero), clearing it first.
-    pub fn render(
-        &mut self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        encoder: &mut wgpu::CommandEncoder,
-        target: &wgpu::TextureView,
-        size: (u32, u32),
-        frame: &Frame,
-    ) {
-        self.render_in(device, queue, encoder, target, size, None, frame);
-    }
-
-    /// Draws `frame` into `target`, confined to `viewport` ([x, y, width, height] in pixels) when given.
+    /// Draws `frame` into `target` (size in pixels, non-zero), clearing it first, confined to `viewport`
+    /// ([x, y, width, height] in pixels) when given.
     #[allow(clippy::too_many_arguments)]
-    pub fn render_in(
+    pub fn render(
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,

@@ -326,7 +326,7 @@ impl App {
             camera: &self.camera,
             aspect: viewport[2] / viewport[3],
         });
-        g.scene.render_in(
+        g.scene.render(
             &g.gpu.device,
             &g.gpu.queue,
             &mut encoder,
