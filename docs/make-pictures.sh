@@ -26,6 +26,8 @@ if [ -n "${RERUN:-}" ]; then
   tmp=$(mktemp -d)
   $bin turn --rudder 10 --dorsal-x 0.15 --dorsal-angle -10 --rrd "$tmp/turn.rrd" > /dev/null
   XDG_CONFIG_HOME="$tmp/config" XDG_DATA_HOME="$tmp/data" xvfb-run -a -s "-screen 0 1600x900x24" \
-    "$RERUN" "$tmp/turn.rrd" --window-size 1600x900 --screenshot-to "$tmp/rerun.png"
+    "$RERUN" "$tmp/turn.rrd" --window-size 1600x900 --screenshot-to "$tmp/rerun.png" ||
+    true # rerun 0.36.3 saves the screenshot, then panics while quitting
+  test -s "$tmp/rerun.png"
   convert "$tmp/rerun.png" -resize 50% docs/images/rerun.png
 fi
