@@ -6,7 +6,7 @@ use dorsal::maneuver::turn::{run_turn, TurnSpec};
 use dorsal::model::motion::Model;
 use dorsal::model::vehicle::{DorsalOverride, Vehicle};
 use dorsal::render::camera::OrbitCamera;
-use dorsal::render::frame::{build, ArrowOptions, FrameInput};
+use dorsal::render::frame::turn_end;
 use dorsal::render::gpu::Gpu;
 use dorsal::render::offscreen::Offscreen;
 
@@ -33,33 +33,16 @@ fn frame(c: &mut Criterion) {
         },
     )
     .unwrap();
-    let state = turn.last().state;
-    let trail: Vec<[f64; 3]> = turn.samples.iter().map(|s| s.state.position_m.into()).collect();
-    let forces = model.forces(&state, &turn.controls);
     let mut offscreen = Offscreen::new(gpu, (1280, 720), &vehicle.hull);
-    let camera = OrbitCamera::default();
+    let p = turn.last().state.position_m;
+    let camera = OrbitCamera {
+        target_m: glam::Vec3::new(p.x as f32, p.y as f32, p.z as f32),
+        ..Default::default()
+    };
     let mut group = c.benchmark_group("frame");
     group.sample_size(20);
     group.bench_function("offscreen_frame_1280x720", |b| {
-        b.iter(|| {
-            let f = build(&FrameInput {
-                model: &model,
-                state: &state,
-                controls: &turn.controls,
-                dorsal_deploy: 1.0,
-                forces: Some((
-                    &forces,
-                    ArrowOptions {
-                        visible: [true; 10],
-                        newtons_per_m: 10.0,
-                    },
-                )),
-                trail: &trail,
-                camera: &camera,
-                aspect: 1280.0 / 720.0,
-            });
-            offscreen.render(&f)
-        })
+        b.iter(|| offscreen.render(&turn_end(&model, &turn, &camera, 1280.0 / 720.0)))
     });
     group.finish();
 }

@@ -31,18 +31,7 @@ pub fn run(args: &CoeffsArgs) -> Result<()> {
         return Ok(());
     }
     println!("{}", vehicle.name);
-    let fin = &vehicle.dorsal_fin;
-    if fin.deployed {
-        println!(
-            "dorsal fin: deployed, x = {:+.3} m, area = {:.5} m², angle = {:+.1}°, chord = {:.4} m",
-            fin.x_m,
-            fin.area_m2,
-            fin.angle_deg,
-            fin.chord_m()
-        );
-    } else {
-        println!("dorsal fin: retracted");
-    }
+    println!("dorsal fin: {}", vehicle.dorsal_fin.describe());
     let o = &vehicle.model;
     println!(
         "model readings: first-moment sign {:?}, Munk added mass {:?}, convective added mass {:?}, Xu̇ {:?}, fin tip {:?}, \

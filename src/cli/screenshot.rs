@@ -10,10 +10,9 @@ use crate::maneuver::turn::{run_turn, TurnSpec};
 use crate::model::motion::Model;
 use crate::output::AtomicOutput;
 use crate::render::camera::OrbitCamera;
-use crate::render::frame::{build, ArrowOptions, FrameInput};
+use crate::render::frame::turn_end;
 use crate::render::gpu::Gpu;
 use crate::render::offscreen::Offscreen;
-use crate::style::FORCE_ARROW_N_PER_M;
 
 /// Flags of `dorsal screenshot`.
 #[derive(Debug, Clone, Args)]
@@ -72,33 +71,13 @@ pub fn run(args: &ScreenshotArgs) -> Result<()> {
     let gpu = Gpu::headless()?;
     let mut offscreen = Offscreen::new(gpu, args.size, &vehicle.hull);
     let state = turn.last().state;
-    let trail: Vec<[f64; 3]> = turn.samples.iter().map(|s| s.state.position_m.into()).collect();
-    let forces = model.forces(&state, &turn.controls);
+    let p = state.position_m;
     let camera = OrbitCamera {
-        target_m: glam::Vec3::new(
-            state.position_m.x as f32,
-            state.position_m.y as f32,
-            state.position_m.z as f32,
-        ),
+        target_m: glam::Vec3::new(p.x as f32, p.y as f32, p.z as f32),
         azimuth_rad: state.attitude_rad.z as f32 + 2.4,
         ..Default::default()
     };
-    let frame = build(&FrameInput {
-        model: &model,
-        state: &state,
-        controls: &turn.controls,
-        dorsal_deploy: 1.0,
-        forces: Some((
-            &forces,
-            ArrowOptions {
-                visible: [true; 10],
-                newtons_per_m: FORCE_ARROW_N_PER_M,
-            },
-        )),
-        trail: &trail,
-        camera: &camera,
-        aspect: args.size.0 as f32 / args.size.1 as f32,
-    });
+    let frame = turn_end(&model, &turn, &camera, args.size.0 as f32 / args.size.1 as f32);
     let image = offscreen.render(&frame);
     out.write_all(&image.to_png())?;
     eprintln!(

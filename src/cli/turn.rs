@@ -134,7 +134,7 @@ pub fn turn_json(model: &Model, turn: &Turn) -> serde_json::Value {
         "rudder_deg": turn.spec.rudder_deg,
         "dorsal_deployed": model.coefficients.dorsal.is_some(),
         "dorsal_angle_deg": turn.controls.dorsal_rad.to_degrees(),
-        "dof": match turn.spec.dof { Dof::Three => 3, Dof::Six => 6 },
+        "dof": turn.spec.dof.count(),
         "duration_s": turn.spec.duration_s,
         "vehicle": model.vehicle.name,
     })
@@ -152,21 +152,8 @@ fn fmt_opt(value: Option<f64>, unit: &str) -> String {
 pub fn summary(vehicle: &Vehicle, model: &Model, turn: &Turn) -> String {
     let m: &TurnMetrics = &turn.metrics;
     let mut s = String::new();
-    let fin = &vehicle.dorsal_fin;
-    let dorsal = if fin.deployed {
-        format!(
-            "dorsal fin at x = {:+.2} m, {:.4} m², {:+.1}°",
-            fin.x_m,
-            fin.area_m2,
-            turn.controls.dorsal_rad.to_degrees()
-        )
-    } else {
-        "dorsal fin retracted".to_string()
-    };
-    let dof = match turn.spec.dof {
-        Dof::Three => "3-DOF",
-        Dof::Six => "6-DOF",
-    };
+    let dorsal = format!("dorsal fin {}", vehicle.dorsal_fin.describe());
+    let dof = format!("{}-DOF", turn.spec.dof.count());
     let _ = writeln!(
         s,
         "{} — rudder {:+.1}°, {dorsal}, {dof}, {:.0} s",

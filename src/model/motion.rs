@@ -17,6 +17,16 @@ pub enum Dof {
     Six,
 }
 
+impl Dof {
+    /// 3 or 6.
+    pub fn count(self) -> u8 {
+        match self {
+            Dof::Three => 3,
+            Dof::Six => 6,
+        }
+    }
+}
+
 /// The full state: earth position and Euler angles η, body velocities ν (thesis eq. T97).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct State {

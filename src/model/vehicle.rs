@@ -139,6 +139,21 @@ impl DorsalFin {
     pub fn chord_m(&self) -> f64 {
         self.area_m2 / self.span_m
     }
+
+    /// One line for summaries and recordings: where the fin is, or that it is retracted.
+    pub fn describe(&self) -> String {
+        if self.deployed {
+            format!(
+                "erected at x = {:+.3} m, area {:.5} m², angle {:+.1}°, chord {:.4} m",
+                self.x_m,
+                self.area_m2,
+                self.angle_deg,
+                self.chord_m()
+            )
+        } else {
+            "retracted".to_string()
+        }
+    }
 }
 
 /// Sign of the first-moment strip integrals Yṙ = Nv̇, Zq̇ = Mẇ (flag 2).

@@ -12,7 +12,7 @@ use crate::maneuver::live::LiveSample;
 use crate::maneuver::turn::Turn;
 use crate::mesh::{self, FinMount};
 use crate::model::forces::{Controls, Family, ForceBreakdown, Wrench};
-use crate::model::motion::{Dof, Model, State};
+use crate::model::motion::{Model, State};
 use crate::model::table::coefficient_table;
 use crate::style::{
     application_point, arrow_vector, family_color, DORSAL_COLOR, FIN_COLOR, FORCE_ARROW_N_PER_M, HULL_COLOR,
@@ -70,25 +70,12 @@ pub fn blueprint(prefix: &str) -> rerun::blueprint::Blueprint {
 /// The run's parameters and derived coefficients as Markdown.
 pub fn parameters_markdown(model: &Model, turn: &Turn) -> String {
     let v = &model.vehicle;
-    let fin = &v.dorsal_fin;
     let mut s = format!("# {}\n\n", v.name);
     s += &format!(
         "* rudder: {:+.2}°\n* dorsal fin: {}\n* {}-DOF, {:.1} s, sampled every {:.3} s\n* force arrows: {} N per m\n\n",
         turn.spec.rudder_deg,
-        if fin.deployed {
-            format!(
-                "x = {:+.3} m, area {:.5} m², angle {:+.1}°",
-                fin.x_m,
-                fin.area_m2,
-                turn.controls.dorsal_rad.to_degrees()
-            )
-        } else {
-            "retracted".to_string()
-        },
-        match turn.spec.dof {
-            Dof::Three => 3,
-            Dof::Six => 6,
-        },
+        v.dorsal_fin.describe(),
+        turn.spec.dof.count(),
         turn.spec.duration_s,
         turn.spec.sample_interval_s,
         FORCE_ARROW_N_PER_M

@@ -4,10 +4,11 @@
 use glam::{Mat4, Quat, Vec3};
 
 use super::camera::OrbitCamera;
+use crate::maneuver::turn::Turn;
 use crate::mesh::{body_from_fin_rotation, fin_mounts};
 use crate::model::forces::{Controls, Family, ForceBreakdown};
 use crate::model::motion::{Model, State};
-use crate::style::{application_point, family_color, DORSAL_COLOR, FIN_COLOR, HULL_COLOR};
+use crate::style::{application_point, family_color, DORSAL_COLOR, FIN_COLOR, FORCE_ARROW_N_PER_M, HULL_COLOR};
 
 /// Which mesh an object draws.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -102,6 +103,30 @@ pub fn world_from_body(state: &State) -> Mat4 {
     let q = Quat::from_euler(glam::EulerRot::ZYX, a.z as f32, a.y as f32, a.x as f32);
     let p = state.position_m;
     Mat4::from_rotation_translation(q, Vec3::new(p.x as f32, p.y as f32, p.z as f32))
+}
+
+/// The last instant of a finished turn, every force arrow shown at the standard scale, the whole track as trail, seen
+/// by `camera` (for screenshots and the frame benchmark).
+pub fn turn_end(model: &Model, turn: &Turn, camera: &OrbitCamera, aspect: f32) -> Frame {
+    let state = turn.last().state;
+    let trail: Vec<[f64; 3]> = turn.samples.iter().map(|s| s.state.position_m.into()).collect();
+    let forces = model.forces(&state, &turn.controls);
+    build(&FrameInput {
+        model,
+        state: &state,
+        controls: &turn.controls,
+        dorsal_deploy: 1.0,
+        forces: Some((
+            &forces,
+            ArrowOptions {
+                visible: [true; 10],
+                newtons_per_m: FORCE_ARROW_N_PER_M,
+            },
+        )),
+        trail: &trail,
+        camera,
+        aspect,
+    })
 }
 
 /// Depth of the seabed grid below the vehicle's start (m, z down).
