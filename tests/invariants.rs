@@ -37,8 +37,8 @@ fn rudder_minus_delta_mirrors_plus_delta() {
             },
         )
         .unwrap();
-        assert_eq!(plus.samples.len(), minus.samples.len());
-        for (a, b) in plus.samples.iter().zip(&minus.samples) {
+        assert_eq!(plus.samples().len(), minus.samples().len());
+        for (a, b) in plus.samples().iter().zip(minus.samples()) {
             let (sa, sb) = (&a.state, &b.state);
             for (name, x, y) in [
                 ("y", sa.position_m.y, sb.position_m.y),
@@ -75,7 +75,7 @@ fn zero_rudder_goes_straight_at_the_steady_speed() {
         },
     )
     .unwrap();
-    for s in &turn.samples {
+    for s in turn.samples() {
         assert_eq!(s.state.position_m.y, 0.0);
         assert_eq!(s.state.rate_rad_s.z, 0.0);
         assert!(
@@ -111,7 +111,7 @@ fn retracted_dorsal_fin_equals_a_vehicle_without_one() {
         ..Default::default()
     };
     let (ta, tb) = (run_turn(&a, &spec).unwrap(), run_turn(&b, &spec).unwrap());
-    assert_eq!(ta.samples, tb.samples);
+    assert_eq!(ta.samples(), tb.samples());
 }
 
 #[test]
@@ -133,15 +133,23 @@ fn three_dof_agrees_with_six_dof_held_in_the_plane() {
         tolerances,
         ..Default::default()
     };
-    let spec6 = TurnSpec { dof: Dof::Six, ..spec3 };
+    // At 10 m, with the depth autopilot on: it has nothing to correct, so the planes stay at zero.
+    let spec6 = TurnSpec {
+        dof: Dof::Six,
+        depth_m: Some(10.0),
+        ..spec3
+    };
     let (t3, t6) = (run_turn(&model, &spec3).unwrap(), run_turn(&model, &spec6).unwrap());
-    for (a, b) in t3.samples.iter().zip(&t6.samples) {
-        let d = (a.state.position_m - b.state.position_m).norm()
+    for (a, b) in t3.samples().iter().zip(t6.samples()) {
+        assert!(b.state.position_m.z == 10.0 && b.actual.stern_plane_rad.abs() < 1e-12);
+        let mut b_position = b.state.position_m;
+        b_position.z = 0.0;
+        let d = (a.state.position_m - b_position).norm()
             + (a.state.velocity_m_s - b.state.velocity_m_s).norm()
             + (a.state.rate_rad_s - b.state.rate_rad_s).norm()
             + (a.state.attitude_rad - b.state.attitude_rad).norm();
         assert!(d < 1e-6, "t = {}: 3-DOF and 6-DOF differ by {d}", a.time_s);
-        assert!(b.state.position_m.z.abs() < 1e-12 && b.state.attitude_rad.x.abs() < 1e-12);
+        assert!(b.state.attitude_rad.x.abs() < 1e-12);
     }
     // And the derivatives agree exactly at a turning state.
     let mut state = State::straight(1.3);
@@ -257,7 +265,7 @@ fn steady_turn_forces_balance() {
         },
     )
     .unwrap();
-    let total = turn.forces_at(&model, turn.samples.len() - 1).total();
+    let total = turn.forces_at(&model, turn.samples().len() - 1).total();
     for i in [0, 1, 5] {
         assert!(total[i].abs() < 1e-3, "residual {i}: {}", total[i]);
     }

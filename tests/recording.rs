@@ -95,11 +95,11 @@ fn recording_holds_the_scene_the_series_and_a_blueprint() {
         let chunks = decoded.chunks.get(&path).unwrap_or_else(|| panic!("missing {path}"));
         assert_eq!(
             temporal_rows(chunks),
-            turn.samples.len(),
+            turn.samples().len(),
             "{path}: one arrow per sample"
         );
     }
-    assert_eq!(temporal_rows(&decoded.chunks["/world/vehicle"]), turn.samples.len());
+    assert_eq!(temporal_rows(&decoded.chunks["/world/vehicle"]), turn.samples().len());
     assert!(
         decoded.has_blueprint,
         "the default blueprint travels with the recording"
@@ -134,14 +134,14 @@ fn recorded_arrows_equal_the_force_breakdown() {
                     .collect::<Vec<[f32; 3]>>()
             })
             .collect();
-        assert_eq!(recorded.len(), turn.samples.len());
-        for i in [0, 10, turn.samples.len() / 2, turn.samples.len() - 1] {
+        assert_eq!(recorded.len(), turn.samples().len());
+        for i in [0, 10, turn.samples().len() / 2, turn.samples().len() - 1] {
             let expected = arrow_vector(&turn.forces_at(&model, i).get(family));
             assert_eq!(recorded[i], expected, "{family:?} arrow at sample {i}");
         }
     }
     // The dorsal fin pushes to starboard when counter-rotated: its arrow has y > 0 at the end.
-    let end = arrow_vector(&turn.forces_at(&model, turn.samples.len() - 1).get(Family::DorsalFin));
+    let end = arrow_vector(&turn.forces_at(&model, turn.samples().len() - 1).get(Family::DorsalFin));
     assert!(end[1] > 0.0);
 }
 
@@ -158,7 +158,7 @@ fn recorded_trajectory_ends_at_the_final_state_and_series_have_every_sample() {
                 .map(|b| b[0].clone())
         })
         .expect("a trajectory strip");
-    assert_eq!(strip.0.len(), turn.samples.len());
+    assert_eq!(strip.0.len(), turn.samples().len());
     let end = strip.0.last().unwrap();
     let p = turn.last().state.position_m;
     assert!((end.x() as f64 - p.x).abs() < 1e-4 && (end.y() as f64 - p.y).abs() < 1e-4);
@@ -169,7 +169,7 @@ fn recorded_trajectory_ends_at_the_final_state_and_series_have_every_sample() {
         .filter(|c| !c.is_static())
         .flat_map(|c| c.iter_slices::<f64>(scalars).map(|s| s.to_vec()).collect::<Vec<_>>())
         .collect();
-    assert_eq!(motion.len(), turn.samples.len());
+    assert_eq!(motion.len(), turn.samples().len());
     assert_eq!(motion[0].len(), MOTION_SERIES.len());
     let last = motion.last().unwrap();
     assert!(

@@ -111,7 +111,7 @@ pub fn run_default() -> Result<()> {
 /// The `--json` object of a turn: the metrics and the steady force balance by group.
 pub fn turn_json(model: &Model, turn: &Turn) -> serde_json::Value {
     let m = &turn.metrics;
-    let breakdown = turn.forces_at(model, turn.samples.len() - 1);
+    let breakdown = turn.forces_at(model, turn.samples().len() - 1);
     let forces: serde_json::Map<String, serde_json::Value> = grouped(&breakdown)
         .into_iter()
         .map(|(name, w)| (name.to_string(), serde_json::json!({ "X": w[0], "Y": w[1], "N": w[5] })))
@@ -133,7 +133,7 @@ pub fn turn_json(model: &Model, turn: &Turn) -> serde_json::Value {
         "forces": forces,
         "rudder_deg": turn.spec.rudder_deg,
         "dorsal_deployed": model.coefficients.dorsal.is_some(),
-        "dorsal_angle_deg": turn.controls.dorsal_rad.to_degrees(),
+        "dorsal_angle_deg": turn.controls().dorsal_rad.to_degrees(),
         "dof": turn.spec.dof.count(),
         "duration_s": turn.spec.duration_s,
         "vehicle": model.vehicle.name,
@@ -185,7 +185,7 @@ pub fn summary(vehicle: &Vehicle, model: &Model, turn: &Turn) -> String {
     );
     let _ = writeln!(s, "  steady force balance (N, N·m):");
     let _ = writeln!(s, "    {:<14} {:>10} {:>10} {:>10}", "group", "X", "Y", "N");
-    let breakdown = turn.forces_at(model, turn.samples.len() - 1);
+    let breakdown = turn.forces_at(model, turn.samples().len() - 1);
     for (name, w) in grouped(&breakdown) {
         let _ = writeln!(s, "    {:<14} {:>10.4} {:>10.4} {:>10.4}", name, w[0], w[1], w[5]);
     }
@@ -209,10 +209,10 @@ pub fn time_history_csv(model: &Model, turn: &Turn) -> String {
     }
     s.push('\n');
     let (rudder, dorsal) = (
-        turn.controls.rudder_rad.to_degrees(),
-        turn.controls.dorsal_rad.to_degrees(),
+        turn.controls().rudder_rad.to_degrees(),
+        turn.controls().dorsal_rad.to_degrees(),
     );
-    for (i, sample) in turn.samples.iter().enumerate() {
+    for (i, sample) in turn.samples().iter().enumerate() {
         let st = &sample.state;
         let (p, a, v, w) = (st.position_m, st.attitude_rad, st.velocity_m_s, st.rate_rad_s);
         let _ = write!(

@@ -1,4 +1,4 @@
-//! Steady-turn and transient metrics of a turning-circle run (thesis §4.2 and Fig. 38).
+//! Steady-turn and transient metrics of a turning-circle run (thesis §4.2 and Fig. 38), computed on the dense output.
 //!
 //! Definitions (also in `docs/metrics.md`):
 //! * steady yaw rate r_ss: mean r over the last 10 % of the run;
@@ -11,7 +11,8 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::turn::Sample;
+use super::engine::RunResult;
+use crate::model::motion::{Dof, State};
 
 /// Metrics of one turn (SI, angles in degrees where the name says so). `None` when the run never got there.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -42,58 +43,69 @@ pub struct TurnMetrics {
     pub rise_time_s: Option<f64>,
     /// Yaw-rate overshoot (%).
     pub overshoot_pct: f64,
+    /// 6-DOF: largest |z − z(0)| over the run (m).
+    pub max_depth_deviation_m: Option<f64>,
+    /// 6-DOF: largest |θ| over the run (deg).
+    pub max_pitch_deg: Option<f64>,
 }
 
 impl TurnMetrics {
-    /// Computes every metric from a run's samples.
-    pub fn from_samples(samples: &[Sample]) -> Self {
-        let n = samples.len();
-        let last = samples[n - 1].state;
-        let tail_start = n - (n / 10).max(1);
-        let r_ss = samples[tail_start..].iter().map(|s| s.state.rate_rad_s.z).sum::<f64>() / (n - tail_start) as f64;
-        let r = |i: usize| samples[i].state.rate_rad_s.z;
+    /// Computes every metric from a run's dense output (so they do not depend on the output sample rate).
+    pub fn from_run(run: &RunResult) -> Self {
+        let traj = &run.trajectory;
+        let (start, end) = (traj.start_s(), run.end_time_s);
+        let span = end - start;
+        let last = traj.state_at(end);
+        let tail_start = end - 0.1 * span;
+        let r_ss = traj.mean(tail_start, end, |s| s.rate_rad_s.z);
         let turning = r_ss.abs() > 1e-9;
+        let ratio = |s: &State| s.rate_rad_s.z / r_ss;
 
         let rise_time_s = turning
-            .then(|| {
-                (0..n)
-                    .find(|&i| r(i) / r_ss >= 0.9)
-                    .map(|i| interpolate_crossing(samples, i, |s| s.state.rate_rad_s.z / r_ss, 0.9))
-            })
+            .then(|| traj.first_crossing(start, end, |s| ratio(s) - 0.9))
             .flatten();
         let overshoot_pct = if turning {
-            let peak = (0..n).map(|i| r(i) / r_ss).fold(f64::MIN, f64::max);
+            let peak = traj.max(start, end, ratio).map_or(1.0, |(_, v)| v);
             ((peak - 1.0) * 100.0).max(0.0)
         } else {
             0.0
         };
         let settle_time_s = turning
             .then(|| {
-                let outside = (0..n).rev().find(|&i| ((r(i) - r_ss) / r_ss).abs() > 0.02);
-                match outside {
-                    None => Some(0.0),
-                    Some(i) if i + 1 < n - (n / 10).max(1) => Some(samples[i + 1].time_s),
+                let mut edges = traj.crossings(start, end, |s| ratio(s) - 1.02);
+                edges.extend(traj.crossings(start, end, |s| ratio(s) - 0.98));
+                let outside_at_start = (ratio(&traj.state_at(start)) - 1.0).abs() > 0.02;
+                match edges.into_iter().reduce(f64::max) {
+                    Some(t) if t < tail_start => Some(t),
                     Some(_) => None,
+                    None if outside_at_start => None,
+                    None => Some(0.0),
                 }
             })
             .flatten();
 
+        let heading0 = run.initial_heading_rad;
         let heading_change = |deg: f64| -> Option<(f64, f64, f64)> {
             let target = deg.to_radians();
-            let i = (0..n).find(|&i| samples[i].state.attitude_rad.z.abs() >= target)?;
-            let t = interpolate_crossing(samples, i, |s| s.state.attitude_rad.z.abs(), target);
-            let at = |f: &dyn Fn(&Sample) -> f64| interpolate_at(samples, i, t, f);
-            Some((t, at(&|s| s.state.position_m.x), at(&|s| s.state.position_m.y).abs()))
+            let t = traj.first_crossing(start, end, |s| (s.attitude_rad.z - heading0).abs() - target)?;
+            let s = traj.state_at(t);
+            Some((t, s.position_m.x, s.position_m.y.abs()))
         };
         let at_90 = heading_change(90.0);
         let at_180 = heading_change(180.0);
 
         let settled_from = settle_time_s
-            .and_then(|ts| samples.iter().position(|s| s.time_s >= ts))
-            .filter(|&i| n - i >= 20)
-            .unwrap_or(n - (3 * n / 10).max(1));
-        let radius_m = turning.then(|| fit_circle_radius(&samples[settled_from..])).flatten();
+            .filter(|&ts| (end - ts) / CIRCLE_FIT_INTERVAL_S >= 20.0)
+            .unwrap_or(end - 0.3 * span);
+        let track: Vec<(f64, f64)> = traj
+            .grid(settled_from, end, CIRCLE_FIT_INTERVAL_S)
+            .iter()
+            .map(|s| (s.position_m.x, s.position_m.y))
+            .collect();
+        let radius_m = turning.then(|| fit_circle_radius(&track)).flatten();
         let speed = last.speed_m_s();
+        let six_dof = run.maneuver.dof() == Dof::Six;
+        let depth0 = traj.state_at(start).position_m.z;
         Self {
             radius_m,
             radius_u_over_r_m: if turning {
@@ -112,55 +124,36 @@ impl TurnMetrics {
             settle_time_s,
             rise_time_s,
             overshoot_pct,
+            max_depth_deviation_m: six_dof
+                .then(|| traj.max(start, end, |s| (s.position_m.z - depth0).abs()).map(|m| m.1))
+                .flatten(),
+            max_pitch_deg: six_dof
+                .then(|| {
+                    traj.max(start, end, |s| s.attitude_rad.y.abs())
+                        .map(|m| m.1.to_degrees())
+                })
+                .flatten(),
         }
     }
 }
 
-/// The time at which `value` crosses `level` between samples i − 1 and i (linear interpolation).
-fn interpolate_crossing(samples: &[Sample], i: usize, value: impl Fn(&Sample) -> f64, level: f64) -> f64 {
-    if i == 0 {
-        return samples[0].time_s;
-    }
-    let (a, b) = (&samples[i - 1], &samples[i]);
-    let (va, vb) = (value(a), value(b));
-    let fraction = if vb == va {
-        1.0
-    } else {
-        ((level - va) / (vb - va)).clamp(0.0, 1.0)
-    };
-    a.time_s + fraction * (b.time_s - a.time_s)
-}
+/// Spacing of the dense-output points the circle is fitted through (s).
+const CIRCLE_FIT_INTERVAL_S: f64 = 0.05;
 
-/// A quantity at time t between samples i − 1 and i (linear interpolation).
-fn interpolate_at(samples: &[Sample], i: usize, t: f64, value: &dyn Fn(&Sample) -> f64) -> f64 {
-    if i == 0 {
-        return value(&samples[0]);
-    }
-    let (a, b) = (&samples[i - 1], &samples[i]);
-    let fraction = if b.time_s == a.time_s {
-        1.0
-    } else {
-        (t - a.time_s) / (b.time_s - a.time_s)
-    };
-    value(a) + fraction * (value(b) - value(a))
-}
-
-/// Kåsa's algebraic least-squares circle through the track: minimises Σ(x² + y² + Dx + Ey + F)²;
+/// Kåsa's algebraic least-squares circle through the track points (x, y): minimises Σ(x² + y² + Dx + Ey + F)²;
 /// radius √(D²/4 + E²/4 − F). `None` for a (nearly) straight track.
-pub fn fit_circle_radius(samples: &[Sample]) -> Option<f64> {
-    if samples.len() < 3 {
+pub fn fit_circle_radius(points: &[(f64, f64)]) -> Option<f64> {
+    if points.len() < 3 {
         return None;
     }
     // Centre the points first for conditioning.
-    let count = samples.len() as f64;
-    let (mx, my) = samples.iter().fold((0.0, 0.0), |(a, b), s| {
-        (a + s.state.position_m.x, b + s.state.position_m.y)
-    });
+    let count = points.len() as f64;
+    let (mx, my) = points.iter().fold((0.0, 0.0), |(a, b), p| (a + p.0, b + p.1));
     let (mx, my) = (mx / count, my / count);
     let mut normal = Matrix3::zeros();
     let mut rhs = Vector3::zeros();
-    for s in samples {
-        let (x, y) = (s.state.position_m.x - mx, s.state.position_m.y - my);
+    for p in points {
+        let (x, y) = (p.0 - mx, p.1 - my);
         let row = Vector3::new(x, y, 1.0);
         normal += row * row.transpose();
         rhs -= row * (x * x + y * y);
@@ -174,22 +167,15 @@ pub fn fit_circle_radius(samples: &[Sample]) -> Option<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::motion::State;
 
     #[test]
     fn circle_fit_recovers_a_known_circle_from_an_arc() {
-        let samples: Vec<Sample> = (0..50)
+        let points: Vec<(f64, f64)> = (0..50)
             .map(|i| {
                 let angle = i as f64 * 0.02;
-                let mut state = State::straight(1.0);
-                state.position_m.x = 3.0 + 40.0 * angle.cos();
-                state.position_m.y = -7.0 + 40.0 * angle.sin();
-                Sample {
-                    time_s: i as f64,
-                    state,
-                }
+                (3.0 + 40.0 * angle.cos(), -7.0 + 40.0 * angle.sin())
             })
             .collect();
-        assert!((fit_circle_radius(&samples).unwrap() - 40.0).abs() < 1e-6);
+        assert!((fit_circle_radius(&points).unwrap() - 40.0).abs() < 1e-6);
     }
 }

@@ -1,8 +1,13 @@
-//! Maneuvering studies built on the model: turning circles, their metrics, and sweeps over fin and rudder.
+//! Maneuvering studies built on the model: the maneuver engine (programs, events, autopilots, actuators), the
+//! standard maneuvers and their metrics, sweeps over fin and rudder, live stepping and prediction.
 
+pub mod autopilot;
 pub mod balance;
+pub mod engine;
 pub mod live;
 pub mod metrics;
 pub mod prediction;
+pub mod program;
 pub mod sweep;
+pub mod trajectory;
 pub mod turn;

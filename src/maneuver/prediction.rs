@@ -1,7 +1,7 @@
 //! The steady turn a configuration settles into, with the dorsal fin and without it: what the viewer's prediction
 //! panel shows on every slider change.
 
-use crate::model::integrate::{IntegrationError, Tolerances};
+use super::engine::RunError;
 use crate::model::motion::{Dof, Model};
 use crate::model::vehicle::{DorsalOverride, Vehicle, VehicleError};
 
@@ -25,7 +25,7 @@ pub enum PredictionError {
     Vehicle(#[from] VehicleError),
     /// The run diverged.
     #[error(transparent)]
-    Diverged(#[from] IntegrationError),
+    Diverged(#[from] RunError),
 }
 
 impl Prediction {
@@ -42,7 +42,6 @@ pub fn predict(vehicle: &Vehicle, rudder_deg: f64, dof: Dof) -> Result<Predictio
         rudder_deg,
         dof,
         sample_interval_s: 0.1,
-        tolerances: Tolerances::default(),
         ..Default::default()
     };
     let with_fin = run_turn(&Model::new(vehicle), &spec)?.metrics;

@@ -5,8 +5,8 @@ use std::collections::HashMap;
 
 use rayon::prelude::*;
 
+use super::engine::RunError;
 use crate::model::forces::ForceBreakdown;
-use crate::model::integrate::IntegrationError;
 use crate::model::motion::Model;
 use crate::model::vehicle::{DorsalOverride, Vehicle, VehicleError};
 
@@ -137,7 +137,7 @@ pub enum SweepError {
         /// Rudder angle of the failing point (deg).
         rudder_deg: f64,
         /// The divergence.
-        source: IntegrationError,
+        source: RunError,
     },
 }
 
@@ -199,7 +199,7 @@ pub fn run_sweep(
                 dorsal_x_m: fin.x_m,
                 dorsal_area_m2: fin.area_m2,
                 metrics: turn.metrics,
-                steady_forces: turn.forces_at(model, turn.samples.len() - 1),
+                steady_forces: turn.forces_at(model, turn.samples().len() - 1),
             })
         })
         .collect()

@@ -1,4 +1,4 @@
-//! Time integration: adaptive Dormand–Prince 5(4) with dense output sampled at a fixed interval (as MATLAB's
+//! Time integration: adaptive Dormand–Prince 5(4) in segments with dense output for sampling and event location (as MATLAB's
 //! ode45, which the thesis uses with abs/rel tolerance 1e-6), and fixed-step classical RK4 for real-time stepping.
 
 /// Absolute and relative error tolerances of the adaptive integrator.
@@ -116,20 +116,78 @@ fn stage<const N: usize>(y: &[f64; N], h: f64, terms: &[(f64, &[f64; N])]) -> [f
     out
 }
 
+/// One accepted step's continuous extension over [t, t + h]: Hairer's 4th-order dense output of DOPRI5, its
+/// coefficients built once per step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DenseStep<const N: usize> {
+    /// Start of the step (s).
+    pub start_s: f64,
+    /// Step size h (s).
+    pub size_s: f64,
+    /// The state at the start.
+    pub start: [f64; N],
+    /// The state at the end (the 5th-order solution).
+    pub end: [f64; N],
+    /// Hairer's continuous-extension coefficients r₂…r₅.
+    pub coefficients: [[f64; N]; 4],
+}
+
+impl<const N: usize> DenseStep<N> {
+    /// End of the step (s).
+    pub fn end_s(&self) -> f64 {
+        self.start_s + self.size_s
+    }
+
+    /// The interpolated state at time t inside the step: y + θ(r₂ + (1 − θ)(r₃ + θ(r₄ + (1 − θ)r₅))), θ = (t − t₀)/h.
+    pub fn state_at(&self, t: f64) -> [f64; N] {
+        let theta = ((t - self.start_s) / self.size_s).clamp(0.0, 1.0);
+        let c = &self.coefficients;
+        let mut out = [0.0; N];
+        for (i, value) in out.iter_mut().enumerate() {
+            let [r2, r3, r4, r5] = [c[0][i], c[1][i], c[2][i], c[3][i]];
+            *value = self.start[i] + theta * (r2 + (1.0 - theta) * (r3 + theta * (r4 + (1.0 - theta) * r5)));
+        }
+        out
+    }
+}
+
+/// What the caller of [`DormandPrince::integrate_segment`] wants after an accepted step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum StepVerdict {
+    /// Go on to the next step.
+    Continue,
+    /// End the segment at this time inside the step just taken (an event located on the dense output).
+    StopAt(f64),
+}
+
+/// Where a segment ended: its time and state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SegmentEnd<const N: usize> {
+    /// End time (s).
+    pub time_s: f64,
+    /// State there.
+    pub state: [f64; N],
+    /// Whether the caller stopped it (an event) rather than reaching the segment's end time.
+    pub stopped: bool,
+}
+
 impl DormandPrince {
-    /// Integrates ẏ = f(t, y) from (t0, y0) to t_end, calling `sample` at t0, t0 + Δ, … and t_end with the
-    /// dense-output (4th-order) interpolant. Returns the final state and the work done.
-    pub fn integrate<const N: usize>(
+    /// Integrates ẏ = f(t, y) from (t0, y0) towards t_end, handing every accepted step's dense output to `on_step`,
+    /// which may stop the segment at a time inside that step. The error norm is the RMS over the components whose
+    /// `error_weight` is true (the others are integrated but do not steer the step size). Each call starts afresh
+    /// (a new first stage, no first-same-as-last reuse), so a discontinuity belongs between two calls.
+    #[allow(clippy::too_many_arguments)]
+    pub fn integrate_segment<const N: usize>(
         &self,
-        mut f: impl FnMut(f64, &[f64; N]) -> [f64; N],
+        f: impl Fn(f64, &[f64; N]) -> [f64; N],
         t0: f64,
         y0: [f64; N],
         t_end: f64,
-        sample_interval_s: f64,
-        mut sample: impl FnMut(f64, &[f64; N]),
-    ) -> Result<([f64; N], Stats), IntegrationError> {
+        error_weight: &[bool; N],
+        stats: &mut Stats,
+        mut on_step: impl FnMut(&DenseStep<N>) -> StepVerdict,
+    ) -> Result<SegmentEnd<N>, IntegrationError> {
         let tol = self.tolerances;
-        let mut stats = Stats::default();
         let mut t = t0;
         let mut y = y0;
         let mut k1 = f(t, &y);
@@ -143,22 +201,26 @@ impl DormandPrince {
             return Err(diverged(t, &y, "non-finite initial state or derivative"));
         }
         let span = t_end - t0;
-        let mut next_sample_index = 0usize;
-        let sample_time = |i: usize| (t0 + i as f64 * sample_interval_s).min(t_end);
-        let sample_count = (span / sample_interval_s - 1e-9).ceil().max(0.0) as usize + 1;
-        sample(t, &y);
-        next_sample_index += 1;
+        if span <= 0.0 {
+            return Ok(SegmentEnd {
+                time_s: t0,
+                state: y0,
+                stopped: false,
+            });
+        }
+        let weighted = |values: &dyn Fn(usize) -> f64| rms((0..N).filter(|&i| error_weight[i]).map(values));
 
         // Initial step (Hairer's heuristic, simplified).
         let scale = |a: f64, b: f64| tol.absolute + tol.relative * a.abs().max(b.abs());
-        let d0 = rms((0..N).map(|i| y[i] / scale(y[i], y[i])));
-        let d1 = rms((0..N).map(|i| k1[i] / scale(y[i], y[i])));
+        let d0 = weighted(&|i| y[i] / scale(y[i], y[i]));
+        let d1 = weighted(&|i| k1[i] / scale(y[i], y[i]));
         let mut h = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 };
         h = h.min(span.max(1e-12)).max(1e-10);
 
         let (mut previous_err, mut rejected_last) = (1e-4f64, false);
+        let max_steps = stats.accepted_steps + stats.rejected_steps + self.max_steps;
         while t < t_end {
-            if stats.accepted_steps + stats.rejected_steps >= self.max_steps {
+            if stats.accepted_steps + stats.rejected_steps >= max_steps {
                 return Err(diverged(t, &y, "too many steps"));
             }
             let last = t + h >= t_end;
@@ -179,10 +241,10 @@ impl DormandPrince {
             let y_new = stage(&y, h, &[(A71, &k1), (A73, &k3), (A74, &k4), (A75, &k5), (A76, &k6)]);
             let k7 = f(t + h, &y_new);
             stats.evaluations += 6;
-            let err = rms((0..N).map(|i| {
+            let err = weighted(&|i| {
                 let e = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
                 e / scale(y[i], y_new[i])
-            }));
+            });
             let finite = err.is_finite() && y_new.iter().chain(k7.iter()).all(|v| v.is_finite());
             if !finite || err > 1.0 {
                 stats.rejected_steps += 1;
@@ -197,28 +259,29 @@ impl DormandPrince {
             if y_new.iter().any(|v| v.abs() > self.state_limit) {
                 return Err(diverged(t, &y, "state exceeded its admissible range"));
             }
-            // Dense output over [t, t + h]: Hairer's continuous extension, its coefficients built once per step.
-            if next_sample_index < sample_count && sample_time(next_sample_index) <= t + h + 1e-12 * h {
-                let mut dense = [[0.0; N]; 4];
-                for i in 0..N {
-                    let r2 = y_new[i] - y[i];
-                    let r3 = h * k1[i] - r2;
-                    dense[0][i] = r2;
-                    dense[1][i] = r3;
-                    dense[2][i] = r2 - h * k7[i] - r3;
-                    dense[3][i] = h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
-                }
-                while next_sample_index < sample_count && sample_time(next_sample_index) <= t + h + 1e-12 * h {
-                    let ts = sample_time(next_sample_index);
-                    let theta = ((ts - t) / h).clamp(0.0, 1.0);
-                    let mut ys = [0.0; N];
-                    for i in 0..N {
-                        let [r2, r3, r4, r5] = [dense[0][i], dense[1][i], dense[2][i], dense[3][i]];
-                        ys[i] = y[i] + theta * (r2 + (1.0 - theta) * (r3 + theta * (r4 + (1.0 - theta) * r5)));
-                    }
-                    sample(ts, &ys);
-                    next_sample_index += 1;
-                }
+            let mut dense = DenseStep {
+                start_s: t,
+                size_s: h,
+                start: y,
+                end: y_new,
+                coefficients: [[0.0; N]; 4],
+            };
+            for i in 0..N {
+                let r2 = y_new[i] - y[i];
+                let r3 = h * k1[i] - r2;
+                dense.coefficients[0][i] = r2;
+                dense.coefficients[1][i] = r3;
+                dense.coefficients[2][i] = r2 - h * k7[i] - r3;
+                dense.coefficients[3][i] =
+                    h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
+            }
+            if let StepVerdict::StopAt(t_stop) = on_step(&dense) {
+                let t_stop = t_stop.clamp(t, t + h);
+                return Ok(SegmentEnd {
+                    time_s: t_stop,
+                    state: dense.state_at(t_stop),
+                    stopped: true,
+                });
             }
             t = if last { t_end } else { t + h };
             y = y_new;
@@ -235,7 +298,11 @@ impl DormandPrince {
             rejected_last = false;
             h *= factor;
         }
-        Ok((y, stats))
+        Ok(SegmentEnd {
+            time_s: t,
+            state: y,
+            stopped: false,
+        })
     }
 }
 
@@ -271,6 +338,31 @@ mod tests {
         [y[1], -y[0]]
     }
 
+    /// Integrates from t0 to t_end, calling `sample` at t0, t0 + Δ, … and t_end on the dense output.
+    fn sampled<const N: usize>(
+        integrator: &DormandPrince,
+        f: impl Fn(f64, &[f64; N]) -> [f64; N],
+        y0: [f64; N],
+        t_end: f64,
+        interval: f64,
+        mut sample: impl FnMut(f64, &[f64; N]),
+    ) -> Result<([f64; N], Stats), IntegrationError> {
+        let mut stats = Stats::default();
+        sample(0.0, &y0);
+        let mut next = 1usize;
+        let end = integrator.integrate_segment(f, 0.0, y0, t_end, &[true; N], &mut stats, |step| {
+            while (next as f64 * interval).min(t_end) <= step.end_s() + 1e-12
+                && next as f64 * interval < t_end + interval - 1e-9
+            {
+                let t = (next as f64 * interval).min(t_end);
+                sample(t, &step.state_at(t));
+                next += 1;
+            }
+            StepVerdict::Continue
+        })?;
+        Ok((end.state, stats))
+    }
+
     #[test]
     fn adaptive_integrator_meets_its_tolerance_on_a_known_solution() {
         for tol in [1e-4, 1e-6, 1e-8] {
@@ -282,11 +374,10 @@ mod tests {
                 ..Default::default()
             };
             let mut worst: f64 = 0.0;
-            let (end, stats) = integrator
-                .integrate(oscillator, 0.0, [0.0, 1.0], 20.0, 0.1, |t, y| {
-                    worst = worst.max((y[0] - t.sin()).abs()).max((y[1] - t.cos()).abs());
-                })
-                .unwrap();
+            let (end, stats) = sampled(&integrator, oscillator, [0.0, 1.0], 20.0, 0.1, |t, y| {
+                worst = worst.max((y[0] - t.sin()).abs()).max((y[1] - t.cos()).abs());
+            })
+            .unwrap();
             // Global error over ~3 periods stays within a small multiple of the local tolerance.
             assert!(worst < 50.0 * tol, "tol {tol}: worst sampled error {worst}");
             assert!((end[0] - 20f64.sin()).abs() < 50.0 * tol);
@@ -297,28 +388,57 @@ mod tests {
     #[test]
     fn dense_output_samples_every_interval_including_both_ends() {
         let mut times = Vec::new();
-        DormandPrince::default()
-            .integrate(
-                |_, y: &[f64; 1]| [-y[0]],
+        sampled(
+            &DormandPrince::default(),
+            |_, y: &[f64; 1]| [-y[0]],
+            [1.0],
+            1.0,
+            0.25,
+            |t, y| {
+                times.push(t);
+                assert!((y[0] - (-t).exp()).abs() < 1e-6, "exp at {t}: {}", y[0]);
+            },
+        )
+        .unwrap();
+        assert_eq!(times, vec![0.0, 0.25, 0.5, 0.75, 1.0]);
+    }
+
+    #[test]
+    fn a_segment_stops_where_the_caller_locates_an_event() {
+        // ẏ = 1: stop at the step containing t = 0.3, at exactly 0.3.
+        let mut stats = Stats::default();
+        let end = DormandPrince::default()
+            .integrate_segment(
+                |_, _: &[f64; 1]| [1.0],
                 0.0,
-                [1.0],
+                [0.0],
                 1.0,
-                0.25,
-                |t, y| {
-                    times.push(t);
-                    assert!((y[0] - (-t).exp()).abs() < 1e-6, "exp at {t}: {}", y[0]);
+                &[true],
+                &mut stats,
+                |step| {
+                    if step.end_s() >= 0.3 {
+                        StepVerdict::StopAt(0.3)
+                    } else {
+                        StepVerdict::Continue
+                    }
                 },
             )
             .unwrap();
-        assert_eq!(times, vec![0.0, 0.25, 0.5, 0.75, 1.0]);
+        assert!(end.stopped && end.time_s == 0.3 && (end.state[0] - 0.3).abs() < 1e-12);
     }
 
     #[test]
     fn blow_up_is_reported_with_time_and_state() {
         // ẏ = y², y(0) = 1 blows up at t = 1.
-        let err = DormandPrince::default()
-            .integrate(|_, y: &[f64; 1]| [y[0] * y[0]], 0.0, [1.0], 2.0, 0.1, |_, _| {})
-            .unwrap_err();
+        let err = sampled(
+            &DormandPrince::default(),
+            |_, y: &[f64; 1]| [y[0] * y[0]],
+            [1.0],
+            2.0,
+            0.1,
+            |_, _| {},
+        )
+        .unwrap_err();
         let IntegrationError::Diverged { time_s, state, .. } = err;
         assert!(time_s > 0.9 && time_s < 1.0, "{time_s}");
         assert!(state[0] > 10.0);

@@ -172,29 +172,19 @@ impl Model {
 
     /// Right-hand side of the 6-DOF model, ẏ for y = [η; ν] (eq. T98): η̇ = J(η)·ν, ν̇ = M⁻¹·τ.
     pub fn derivative_6dof(&self, y: &[f64; 12], controls: &Controls) -> [f64; 12] {
-        let state = State::from_array6(y);
-        let kinematics = state.kinematics();
-        let position_rate = kinematics.attitude.world_from_body() * state.velocity_m_s;
-        let attitude_rate = kinematics.attitude.euler_rates_from_body_rates(state.rate_rad_s);
-        let accel =
-            self.inverse_mass_6dof * ForceBreakdown::evaluate(&self.coefficients, &kinematics, controls).total();
-        let mut out = [0.0; 12];
-        out[0..3].copy_from_slice(position_rate.as_slice());
-        out[3..6].copy_from_slice(attitude_rate.as_slice());
-        out[6..12].copy_from_slice(accel.as_slice());
-        out
+        rates_6dof(y, |kinematics| {
+            self.inverse_mass_6dof * ForceBreakdown::evaluate(&self.coefficients, kinematics, controls).total()
+        })
     }
 
     /// Right-hand side of the 3-DOF reduction, ẏ for y = [x, y, ψ, u, v, r] (thesis §4.2): the same forces at
     /// w = p = q = 0, φ = θ = 0, their X, Y, N rows, and the (u, v, r) block of the mass matrix. The propeller
     /// torque and every K, Z, M load act only on the constrained states, so they drop out.
     pub fn derivative_3dof(&self, y: &[f64; 6], controls: &Controls) -> [f64; 6] {
-        let state = State::from_array3(y);
-        let tau = self.forces(&state, controls).total();
-        let accel = self.inverse_mass_3dof * Vector3::new(tau[0], tau[1], tau[5]);
-        let (s, c) = y[2].sin_cos();
-        let (u, v, r) = (y[3], y[4], y[5]);
-        [u * c - v * s, u * s + v * c, r, accel.x, accel.y, accel.z]
+        rates_3dof(y, |state| {
+            let tau = self.forces(state, controls).total();
+            self.inverse_mass_3dof * Vector3::new(tau[0], tau[1], tau[5])
+        })
     }
 
     /// The zero-rudder straight-run speed: the u at which thrust balances axial, skin and induced drag (m/s),
@@ -215,6 +205,146 @@ impl Model {
             }
         }
         0.5 * (lo + hi)
+    }
+}
+
+/// ẏ of the 12 states from ν̇ = `acceleration(kinematics)`: η̇ = J(η)·ν (eq. T98).
+fn rates_6dof(y: &[f64; 12], acceleration: impl FnOnce(&Kinematics) -> nalgebra::Vector6<f64>) -> [f64; 12] {
+    let state = State::from_array6(y);
+    let kinematics = state.kinematics();
+    let position_rate = kinematics.attitude.world_from_body() * state.velocity_m_s;
+    let attitude_rate = kinematics.attitude.euler_rates_from_body_rates(state.rate_rad_s);
+    let accel = acceleration(&kinematics);
+    let mut out = [0.0; 12];
+    out[0..3].copy_from_slice(position_rate.as_slice());
+    out[3..6].copy_from_slice(attitude_rate.as_slice());
+    out[6..12].copy_from_slice(accel.as_slice());
+    out
+}
+
+/// ẏ of the 6 horizontal states from (u̇, v̇, ṙ) = `acceleration(state)`: ẋ = u cos ψ − v sin ψ, ẏ = u sin ψ + v cos ψ.
+fn rates_3dof(y: &[f64; 6], acceleration: impl FnOnce(&State) -> Vector3<f64>) -> [f64; 6] {
+    let state = State::from_array3(y);
+    let accel = acceleration(&state);
+    let (s, c) = y[2].sin_cos();
+    let (u, v, r) = (y[3], y[4], y[5]);
+    [u * c - v * s, u * s + v * c, r, accel.x, accel.y, accel.z]
+}
+
+/// A vehicle whose dorsal fin may be part-way erected: the model with the fin retracted and the model with it
+/// erected, mixed by the erected span fraction f ∈ [0, 1]. Every force family and the mass matrix are
+/// (1 − f)·retracted + f·erected: the fin's lift, drag and added mass scale with its span (an assumption of
+/// dorsal's, exact at f = 0 and f = 1, where the pure models are used).
+#[derive(Debug, Clone)]
+pub struct FinnedModel {
+    retracted: Option<Model>,
+    erected: Option<Model>,
+}
+
+impl FinnedModel {
+    /// The models a vehicle needs: only the one of its file's fin state, or both when the fin will `move`.
+    pub fn new(vehicle: &Vehicle, moves: bool) -> Self {
+        let with_fin = |deployed: bool| {
+            let mut v = vehicle.clone();
+            v.dorsal_fin.deployed = deployed;
+            Model::new(&v)
+        };
+        let deployed = vehicle.dorsal_fin.deployed;
+        Self {
+            retracted: (moves || !deployed).then(|| with_fin(false)),
+            erected: (moves || deployed).then(|| with_fin(true)),
+        }
+    }
+
+    /// A vehicle whose fin stays as its model has it.
+    pub fn fixed(model: Model) -> Self {
+        let erected = model.coefficients.dorsal.is_some();
+        Self {
+            retracted: (!erected).then(|| model.clone()),
+            erected: erected.then_some(model),
+        }
+    }
+
+    /// The pure model at f = 0 or 1, or `None` part-way.
+    fn pure(&self, fraction: f64) -> Option<&Model> {
+        match (&self.retracted, &self.erected) {
+            (Some(m), None) | (None, Some(m)) => Some(m),
+            (Some(r), Some(e)) => {
+                if fraction <= 0.0 {
+                    Some(r)
+                } else if fraction >= 1.0 {
+                    Some(e)
+                } else {
+                    None
+                }
+            }
+            (None, None) => unreachable!("a finned model has at least one model"),
+        }
+    }
+
+    /// Both models, when the fin moves.
+    fn pair(&self) -> (&Model, &Model) {
+        match (&self.retracted, &self.erected) {
+            (Some(r), Some(e)) => (r, e),
+            _ => unreachable!("a part-way fin has both models"),
+        }
+    }
+
+    /// The model that describes the vehicle at this fraction, for tables, speeds and pictures (erected from ½ up).
+    pub fn nearest(&self, fraction: f64) -> &Model {
+        match (&self.retracted, &self.erected) {
+            (_, Some(e)) if fraction >= 0.5 => e,
+            (Some(r), _) => r,
+            (None, Some(e)) => e,
+            (None, None) => unreachable!("a finned model has at least one model"),
+        }
+    }
+
+    /// Every force family at a state with the fin erected to `fraction`.
+    pub fn forces(&self, state: &State, controls: &Controls, fraction: f64) -> ForceBreakdown {
+        if let Some(model) = self.pure(fraction) {
+            return model.forces(state, controls);
+        }
+        let (retracted, erected) = self.pair();
+        let (a, b) = (retracted.forces(state, controls), erected.forces(state, controls));
+        ForceBreakdown {
+            wrenches: std::array::from_fn(|i| a.wrenches[i] * (1.0 - fraction) + b.wrenches[i] * fraction),
+        }
+    }
+
+    fn mixed_mass(&self, fraction: f64) -> Matrix6<f64> {
+        let (retracted, erected) = self.pair();
+        retracted.mass_matrix * (1.0 - fraction) + erected.mass_matrix * fraction
+    }
+
+    /// The 6-DOF right-hand side with the fin erected to `fraction`.
+    pub fn derivative_6dof(&self, y: &[f64; 12], controls: &Controls, fraction: f64) -> [f64; 12] {
+        if let Some(model) = self.pure(fraction) {
+            return model.derivative_6dof(y, controls);
+        }
+        let mass = self.mixed_mass(fraction);
+        rates_6dof(y, |_| {
+            let tau = self.forces(&State::from_array6(y), controls, fraction).total();
+            mass.lu()
+                .solve(&tau)
+                .expect("the mixed mass matrix is positive definite")
+        })
+    }
+
+    /// The 3-DOF right-hand side with the fin erected to `fraction`.
+    pub fn derivative_3dof(&self, y: &[f64; 6], controls: &Controls, fraction: f64) -> [f64; 6] {
+        if let Some(model) = self.pure(fraction) {
+            return model.derivative_3dof(y, controls);
+        }
+        let mass = self.mixed_mass(fraction);
+        let horizontal = Matrix3::from_fn(|i, j| mass[(HORIZONTAL[i], HORIZONTAL[j])]);
+        rates_3dof(y, |state| {
+            let tau = self.forces(state, controls, fraction).total();
+            horizontal
+                .lu()
+                .solve(&Vector3::new(tau[0], tau[1], tau[5]))
+                .expect("the mixed mass matrix is positive definite")
+        })
     }
 }
 

@@ -36,6 +36,9 @@ pub struct Vehicle {
     pub model: ModelOptions,
     /// Actuator limits.
     pub limits: Limits,
+    /// Actuator dynamics: rate limits and the dorsal fin's deploy time (optional table; defaults as the thesis).
+    #[serde(default)]
+    pub actuators: Actuators,
 }
 
 /// Water and gravity.
@@ -46,6 +49,13 @@ pub struct Environment {
     pub water_density_kg_m3: f64,
     /// Gravitational acceleration g (m/s²); mass m = W/g.
     pub gravity_m_s2: f64,
+    /// Depth at which 6-DOF maneuvers start and the depth autopilot holds (m, z down; default 10 m, assumed).
+    #[serde(default = "default_depth_m")]
+    pub default_depth_m: f64,
+}
+
+fn default_depth_m() -> f64 {
+    10.0
 }
 
 /// Body-x stations of the strip integrals (Trakht Table 3).
@@ -271,6 +281,35 @@ pub struct Limits {
     pub max_dorsal_angle_deg: f64,
 }
 
+/// Actuator dynamics. The presets keep the thesis's instantaneous steps (no rate limits); the deploy time of the
+/// dorsal fin is an assumption (the thesis moves the fin only between runs).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Actuators {
+    /// Largest rudder rate (deg/s); 0 = instantaneous.
+    pub rudder_rate_deg_s: f64,
+    /// Largest stern-plane rate (deg/s); 0 = instantaneous.
+    pub stern_plane_rate_deg_s: f64,
+    /// Largest dorsal-fin rotation rate (deg/s); 0 = instantaneous.
+    pub dorsal_rate_deg_s: f64,
+    /// Time constant of a rate-limited servo near its target (s): δ̇ = clamp((δc − δ)/τ, ±rate).
+    pub servo_time_constant_s: f64,
+    /// Time to erect (or retract) the dorsal fin fully (s; assumed 2 s); 0 = instantaneous.
+    pub dorsal_deploy_time_s: f64,
+}
+
+impl Default for Actuators {
+    fn default() -> Self {
+        Self {
+            rudder_rate_deg_s: 0.0,
+            stern_plane_rate_deg_s: 0.0,
+            dorsal_rate_deg_s: 0.0,
+            servo_time_constant_s: 0.05,
+            dorsal_deploy_time_s: 2.0,
+        }
+    }
+}
+
 /// A vehicle file that cannot be used, naming the field and what it allows.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum VehicleError {
@@ -454,6 +493,17 @@ impl Vehicle {
 
         Range::open_closed(0.0, 60.0, "deg").check("limits.max_rudder_deg", self.limits.max_rudder_deg)?;
         Range::open_closed(0.0, 90.0, "deg").check("limits.max_dorsal_angle_deg", self.limits.max_dorsal_angle_deg)?;
+        Range::closed(0.0, 11_000.0, "m").check("environment.default_depth_m", env.default_depth_m)?;
+        let a = &self.actuators;
+        Range::closed(0.0, 1000.0, "deg/s (0 = instantaneous)")
+            .check("actuators.rudder_rate_deg_s", a.rudder_rate_deg_s)?;
+        Range::closed(0.0, 1000.0, "deg/s (0 = instantaneous)")
+            .check("actuators.stern_plane_rate_deg_s", a.stern_plane_rate_deg_s)?;
+        Range::closed(0.0, 1000.0, "deg/s (0 = instantaneous)")
+            .check("actuators.dorsal_rate_deg_s", a.dorsal_rate_deg_s)?;
+        Range::closed(0.001, 10.0, "s").check("actuators.servo_time_constant_s", a.servo_time_constant_s)?;
+        Range::closed(0.0, 600.0, "s (0 = instantaneous)")
+            .check("actuators.dorsal_deploy_time_s", a.dorsal_deploy_time_s)?;
 
         let d = &self.dorsal_fin;
         Range::open_closed(0.0, 1.0, "m²").check("dorsal_fin.area_m2", d.area_m2)?;

@@ -163,10 +163,10 @@ impl Track {
     /// The track of a finished turn.
     pub fn of_turn(model: &Model, turn: &Turn) -> Self {
         Self {
-            times_s: turn.samples.iter().map(|s| s.time_s).collect(),
-            states: turn.samples.iter().map(|s| s.state).collect(),
-            controls: vec![turn.controls; turn.samples.len()],
-            forces: (0..turn.samples.len()).map(|i| turn.forces_at(model, i)).collect(),
+            times_s: turn.samples().iter().map(|s| s.time_s).collect(),
+            states: turn.samples().iter().map(|s| s.state).collect(),
+            controls: vec![turn.controls(); turn.samples().len()],
+            forces: (0..turn.samples().len()).map(|i| turn.forces_at(model, i)).collect(),
         }
     }
 

@@ -109,12 +109,12 @@ pub fn world_from_body(state: &State) -> Mat4 {
 /// by `camera` (for screenshots and the frame benchmark).
 pub fn turn_end(model: &Model, turn: &Turn, camera: &OrbitCamera, aspect: f32) -> Frame {
     let state = turn.last().state;
-    let trail: Vec<[f64; 3]> = turn.samples.iter().map(|s| s.state.position_m.into()).collect();
-    let forces = model.forces(&state, &turn.controls);
+    let trail: Vec<[f64; 3]> = turn.samples().iter().map(|s| s.state.position_m.into()).collect();
+    let forces = model.forces(&state, &turn.controls());
     build(&FrameInput {
         model,
         state: &state,
-        controls: &turn.controls,
+        controls: &turn.controls(),
         dorsal_deploy: 1.0,
         forces: Some((
             &forces,

@@ -229,7 +229,7 @@ pub fn circles(path: &Path, studies: &[&Studies]) -> Result<()> {
                 .map(|t| Series {
                     name: format!("δr = {}°", t.spec.rudder_deg),
                     points: t
-                        .samples
+                        .samples()
                         .iter()
                         .map(|p| (p.state.position_m.y, p.state.position_m.x))
                         .collect(),

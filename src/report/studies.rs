@@ -211,7 +211,7 @@ pub fn run_studies(preset: &str, grid: &StudyGrid) -> Result<Studies, SweepError
     }
 
     let history = |turn: &Turn| -> Vec<(f64, f64)> {
-        turn.samples
+        turn.samples()
             .iter()
             .filter(|s| s.time_s <= 30.0)
             .map(|s| (s.time_s, s.state.rate_rad_s.z.to_degrees()))

@@ -1,0 +1,820 @@
+//! The maneuver engine: one general run of a [`Maneuver`] (command program + events + autopilots + actuators) on
+//! the model, giving one [`RunResult`] that metrics, CSV, recordings, the report and the viewer all read.
+//!
+//! * The integrator (adaptive Dormand–Prince, [`crate::model::integrate`]) runs in segments between
+//!   discontinuities: a program step, a time trigger, the end of a fin deployment. Each segment restarts the
+//!   integrator (no first-same-as-last reuse across a discontinuity).
+//! * State triggers (heading change, pitch, depth, yaw or pitch rate crossing a value, yaw rate steady) and the
+//!   ends of the run (broaching: the hull's top above z = 0; the seabed) are located on the dense output by root
+//!   finding to ~1e-12 s.
+//! * The integrated state is the vehicle's (6 states in 3-DOF, 12 in 6-DOF) followed by [`EXTRA_STATES`]: the three
+//!   servo angles of rate-limited surfaces and the four autopilot integrators. Only the components in use steer
+//!   the step size, so a plain constant-rudder turn takes exactly the steps it took before the engine existed.
+
+use crate::model::conventions::rad_from_deg;
+use crate::model::forces::{Controls, ForceBreakdown};
+use crate::model::integrate::{DenseStep, DormandPrince, IntegrationError, Stats, StepVerdict, Tolerances};
+use crate::model::motion::{Dof, FinnedModel, State};
+use crate::model::vehicle::Vehicle;
+
+use super::autopilot::{heading_error_rad, pid, Gains};
+use super::program::{FinCommand, Maneuver, ProgramError, Step, Trigger};
+use super::trajectory::{illinois, Trajectory};
+
+/// Servo and integrator states appended to the vehicle's.
+pub const EXTRA_STATES: usize = 7;
+const SERVO_RUDDER: usize = 0;
+const SERVO_PLANE: usize = 1;
+const SERVO_DORSAL: usize = 2;
+const INT_HEADING: usize = 3;
+const INT_DEPTH: usize = 4;
+const INT_PITCH: usize = 5;
+const INT_YAW_RATE: usize = 6;
+
+/// Largest plausible speed of the vehicle (m/s); faster means the model left its domain.
+const MAX_PLAUSIBLE_SPEED_M_S: f64 = 20.0;
+
+/// What the rudder follows.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum RudderMode {
+    Fixed(f64),
+    Heading(f64),
+    YawRate(f64),
+}
+
+/// What the stern planes follow.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum PlaneMode {
+    Fixed(f64),
+    Depth(f64),
+    Pitch(f64),
+}
+
+/// The program's state between discontinuities.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Mode {
+    rudder: RudderMode,
+    plane: PlaneMode,
+    dorsal_rad: f64,
+    deploy_from: f64,
+    deploy_target: f64,
+    deploy_start_s: f64,
+}
+
+/// Autopilot setpoints in force (None: that autopilot is off).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Setpoints {
+    /// Heading setpoint (rad).
+    pub heading_rad: Option<f64>,
+    /// Yaw-rate setpoint (rad/s).
+    pub yaw_rate_rad_s: Option<f64>,
+    /// Depth setpoint (m).
+    pub depth_m: Option<f64>,
+    /// Pitch setpoint, given or commanded by the depth loop (rad).
+    pub pitch_rad: Option<f64>,
+}
+
+/// One output sample of a run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunSample {
+    /// Simulation time (s).
+    pub time_s: f64,
+    /// The full state (3-DOF runs have the out-of-plane states at zero).
+    pub state: State,
+    /// Control angles asked for (by the program or an autopilot, saturated) (rad).
+    pub commanded: Controls,
+    /// Control angles the surfaces have (after their rate limits) (rad).
+    pub actual: Controls,
+    /// Erected fraction of the dorsal fin's span (0 retracted, 1 erected).
+    pub fin_fraction: f64,
+    /// Autopilot setpoints.
+    pub setpoints: Setpoints,
+}
+
+/// A program step that fired.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FiredEvent {
+    /// When (s).
+    pub time_s: f64,
+    /// Index of the step in the program.
+    pub step: usize,
+    /// The step's label, or its trigger in words.
+    pub label: String,
+    /// The state at that instant (on the dense output).
+    pub state: State,
+}
+
+/// How a run ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EndedBy {
+    /// It ran its whole duration.
+    Duration,
+    /// A `stop` step.
+    Stop,
+    /// The hull's top broke the surface (z = 0).
+    Broached,
+    /// The hull touched the seabed.
+    Seabed,
+}
+
+impl EndedBy {
+    /// The JSON value of `ended_by`.
+    pub fn key(self) -> &'static str {
+        match self {
+            EndedBy::Duration => "duration",
+            EndedBy::Stop => "stop",
+            EndedBy::Broached => "broached",
+            EndedBy::Seabed => "seabed",
+        }
+    }
+}
+
+/// The common result of every maneuver.
+#[derive(Debug, Clone)]
+pub struct RunResult {
+    /// The maneuver run.
+    pub maneuver: Maneuver,
+    /// Samples at the fixed output interval from t = 0, and one at the end.
+    pub samples: Vec<RunSample>,
+    /// The program steps that fired, in order.
+    pub events: Vec<FiredEvent>,
+    /// How the run ended.
+    pub ended_by: EndedBy,
+    /// When it ended (s).
+    pub end_time_s: f64,
+    /// The continuous solution, for metrics.
+    pub trajectory: Trajectory,
+    /// Heading at t = 0 (rad).
+    pub initial_heading_rad: f64,
+    /// Integrator work.
+    pub stats: Stats,
+}
+
+impl RunResult {
+    /// The force breakdown at one sample (with the fin at its erected fraction).
+    pub fn forces_at(&self, models: &FinnedModel, index: usize) -> ForceBreakdown {
+        let s = &self.samples[index];
+        models.forces(&s.state, &s.actual, s.fin_fraction)
+    }
+
+    /// The final sample.
+    pub fn last(&self) -> &RunSample {
+        self.samples.last().expect("a run has at least its initial sample")
+    }
+
+    /// The event times of the steps whose index is in `steps`.
+    pub fn event_times(&self, steps: std::ops::Range<usize>) -> Vec<f64> {
+        self.events
+            .iter()
+            .filter(|e| steps.contains(&e.step))
+            .map(|e| e.time_s)
+            .collect()
+    }
+
+    /// One line: how and when the run ended.
+    pub fn ending_line(&self) -> String {
+        match self.ended_by {
+            EndedBy::Duration => format!("ended: ran its {:.1} s", self.end_time_s),
+            EndedBy::Stop => format!("ended: stop step at t = {:.3} s", self.end_time_s),
+            EndedBy::Broached => format!(
+                "ended: BROACHED (hull above the surface) at t = {:.3} s",
+                self.end_time_s
+            ),
+            EndedBy::Seabed => format!("ended: HIT THE SEABED at t = {:.3} s", self.end_time_s),
+        }
+    }
+}
+
+/// Why a maneuver could not be run.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RunError {
+    /// The maneuver asks for something the vehicle cannot do.
+    #[error(transparent)]
+    Program(#[from] ProgramError),
+    /// The simulation diverged.
+    #[error(transparent)]
+    Integration(#[from] IntegrationError),
+}
+
+/// Which models a maneuver needs: the erected one when the fin starts erected or any step deploys it.
+pub fn models_for(vehicle: &Vehicle, maneuver: &Maneuver) -> FinnedModel {
+    let deploys = maneuver.steps.iter().any(|s| s.dorsal.is_some());
+    FinnedModel::new(vehicle, deploys)
+}
+
+/// The vehicle's fixed numbers the engine needs, in SI.
+struct Engine<'a> {
+    models: &'a FinnedModel,
+    dof: Dof,
+    gains: Gains,
+    max_rudder_rad: f64,
+    max_dorsal_rad: f64,
+    rates_rad_s: [f64; 3],
+    servo_time_constant_s: f64,
+    deploy_time_s: f64,
+    heading0_rad: f64,
+    hull_radius_m: f64,
+    hull_reach_m: f64,
+}
+
+/// Controls, setpoints and the extra states' rates at one instant.
+struct Evaluation {
+    commanded: Controls,
+    actual: Controls,
+    fraction: f64,
+    setpoints: Setpoints,
+    extra_rates: [f64; EXTRA_STATES],
+}
+
+impl Engine<'_> {
+    fn vehicle_states(&self) -> usize {
+        match self.dof {
+            Dof::Three => 6,
+            Dof::Six => 12,
+        }
+    }
+
+    fn state_of(&self, y: &[f64]) -> State {
+        match self.dof {
+            Dof::Three => State::from_array3(y[..6].try_into().expect("6 states")),
+            Dof::Six => State::from_array6(y[..12].try_into().expect("12 states")),
+        }
+    }
+
+    /// The erected fraction of the fin at time t: a ramp at 1/deploy_time from where it was.
+    fn fraction(&self, mode: &Mode, t: f64) -> f64 {
+        if self.deploy_time_s <= 0.0 || mode.deploy_from == mode.deploy_target {
+            return mode.deploy_target;
+        }
+        let moved = (t - mode.deploy_start_s) / self.deploy_time_s;
+        if mode.deploy_target > mode.deploy_from {
+            (mode.deploy_from + moved).min(mode.deploy_target)
+        } else {
+            (mode.deploy_from - moved).max(mode.deploy_target)
+        }
+    }
+
+    /// When the fin's ramp ends (s), if one is under way after t.
+    fn deploy_arrival_s(&self, mode: &Mode, t: f64) -> Option<f64> {
+        if self.deploy_time_s <= 0.0 {
+            return None;
+        }
+        let arrival = mode.deploy_start_s + (mode.deploy_target - mode.deploy_from).abs() * self.deploy_time_s;
+        (arrival > t + 1e-12).then_some(arrival)
+    }
+
+    fn evaluate(&self, mode: &Mode, t: f64, y: &[f64], state: &State) -> Evaluation {
+        let extras = &y[self.vehicle_states()..];
+        let g = &self.gains;
+        let mut rates = [0.0; EXTRA_STATES];
+        let mut setpoints = Setpoints::default();
+        let (heading, r) = (state.attitude_rad.z, state.rate_rad_s.z);
+        let rudder = match mode.rudder {
+            RudderMode::Fixed(d) => d.clamp(-self.max_rudder_rad, self.max_rudder_rad),
+            RudderMode::Heading(sp) => {
+                setpoints.heading_rad = Some(sp);
+                let e = heading_error_rad(heading, sp);
+                let out = pid(
+                    e,
+                    r,
+                    extras[INT_HEADING],
+                    g.heading_kp,
+                    g.heading_kd,
+                    g.heading_ki,
+                    self.max_rudder_rad,
+                );
+                rates[INT_HEADING] = out.integrator_rate;
+                out.output
+            }
+            RudderMode::YawRate(sp) => {
+                setpoints.yaw_rate_rad_s = Some(sp);
+                let out = pid(
+                    r - sp,
+                    0.0,
+                    extras[INT_YAW_RATE],
+                    g.yaw_rate_kp,
+                    0.0,
+                    g.yaw_rate_ki,
+                    self.max_rudder_rad,
+                );
+                rates[INT_YAW_RATE] = out.integrator_rate;
+                out.output
+            }
+        };
+        let (z, pitch, q) = (state.position_m.z, state.attitude_rad.y, state.rate_rad_s.y);
+        let pitch_setpoint = match mode.plane {
+            PlaneMode::Fixed(_) => None,
+            PlaneMode::Pitch(sp) => Some(sp),
+            PlaneMode::Depth(sp) => {
+                setpoints.depth_m = Some(sp);
+                // θd = kp·(z − zd) + ki·∫(z − zd): deeper than wanted → nose up.
+                let limit = rad_from_deg(g.max_pitch_command_deg);
+                let out = pid(sp - z, 0.0, extras[INT_DEPTH], g.depth_kp, 0.0, g.depth_ki, limit);
+                rates[INT_DEPTH] = out.integrator_rate;
+                Some(out.output)
+            }
+        };
+        let plane = match (mode.plane, pitch_setpoint) {
+            (PlaneMode::Fixed(d), _) => d.clamp(-self.max_rudder_rad, self.max_rudder_rad),
+            (_, Some(sp)) => {
+                setpoints.pitch_rad = Some(sp);
+                // δs = kp·(θ − θd) + kd·q + ki·∫(θ − θd): nose below the setpoint → planes up (δs < 0).
+                let out = pid(
+                    sp - pitch,
+                    -q,
+                    extras[INT_PITCH],
+                    g.pitch_kp,
+                    g.pitch_kd,
+                    g.pitch_ki,
+                    self.max_rudder_rad,
+                );
+                rates[INT_PITCH] = out.integrator_rate;
+                out.output
+            }
+            (_, None) => 0.0,
+        };
+        let commanded = Controls {
+            rudder_rad: rudder,
+            stern_plane_rad: plane,
+            dorsal_rad: mode.dorsal_rad.clamp(-self.max_dorsal_rad, self.max_dorsal_rad),
+        };
+        let command = [commanded.rudder_rad, commanded.stern_plane_rad, commanded.dorsal_rad];
+        let mut actual = command;
+        for i in [SERVO_RUDDER, SERVO_PLANE, SERVO_DORSAL] {
+            let rate = self.rates_rad_s[i];
+            if rate > 0.0 {
+                actual[i] = extras[i];
+                rates[i] = ((command[i] - extras[i]) / self.servo_time_constant_s).clamp(-rate, rate);
+            }
+        }
+        Evaluation {
+            commanded,
+            actual: Controls {
+                rudder_rad: actual[0],
+                stern_plane_rad: actual[1],
+                dorsal_rad: actual[2],
+            },
+            fraction: self.fraction(mode, t),
+            setpoints,
+            extra_rates: rates,
+        }
+    }
+
+    fn derivative<const N: usize>(&self, mode: &Mode, t: f64, y: &[f64; N]) -> [f64; N] {
+        let state = self.state_of(y);
+        let e = self.evaluate(mode, t, y, &state);
+        let mut out = [0.0; N];
+        let v = self.vehicle_states();
+        match self.dof {
+            Dof::Three => {
+                let d = self
+                    .models
+                    .derivative_3dof(y[..6].try_into().expect("6 states"), &e.actual, e.fraction);
+                out[..6].copy_from_slice(&d);
+            }
+            Dof::Six => {
+                let d = self
+                    .models
+                    .derivative_6dof(y[..12].try_into().expect("12 states"), &e.actual, e.fraction);
+                out[..12].copy_from_slice(&d);
+            }
+        }
+        out[v..].copy_from_slice(&e.extra_rates);
+        out
+    }
+
+    /// Which components steer the step size: the vehicle's, the servos of rate-limited surfaces, the integrators
+    /// of the autopilots in use.
+    fn error_weights<const N: usize>(&self, mode: &Mode) -> [bool; N] {
+        let v = self.vehicle_states();
+        let mut w = [false; N];
+        w[..v].iter_mut().for_each(|x| *x = true);
+        for i in [SERVO_RUDDER, SERVO_PLANE, SERVO_DORSAL] {
+            w[v + i] = self.rates_rad_s[i] > 0.0;
+        }
+        w[v + INT_HEADING] = matches!(mode.rudder, RudderMode::Heading(_));
+        w[v + INT_YAW_RATE] = matches!(mode.rudder, RudderMode::YawRate(_));
+        w[v + INT_DEPTH] = matches!(mode.plane, PlaneMode::Depth(_));
+        w[v + INT_PITCH] = !matches!(mode.plane, PlaneMode::Fixed(_));
+        w
+    }
+
+    /// The state trigger's function g (a crossing of 0 fires it), for state triggers.
+    fn trigger_value<const N: usize>(&self, trigger: &Trigger, mode: &Mode, t: f64, y: &[f64; N]) -> Option<f64> {
+        let s = self.state_of(y);
+        Some(match *trigger {
+            Trigger::TimeS(_) | Trigger::AfterS(_) => return None,
+            Trigger::HeadingChangeDeg(v) => s.attitude_rad.z - self.heading0_rad - rad_from_deg(v),
+            Trigger::PitchDeg(v) => s.attitude_rad.y - rad_from_deg(v),
+            Trigger::DepthM(v) => s.position_m.z - v,
+            Trigger::YawRateDegS(v) => s.rate_rad_s.z - rad_from_deg(v),
+            Trigger::PitchRateDegS(v) => s.rate_rad_s.y - rad_from_deg(v),
+            Trigger::YawRateSteady { tolerance_deg_s2, .. } => {
+                let index = if self.dof == Dof::Three { 5 } else { 11 };
+                self.derivative(mode, t, y)[index].abs().to_degrees() - tolerance_deg_s2
+            }
+        })
+    }
+
+    /// Clearance of the hull's top below the surface (m): > 0 submerged (6-DOF).
+    fn surface_clearance(&self, s: &State) -> f64 {
+        s.position_m.z - self.hull_radius_m - self.hull_reach_m * s.attitude_rad.y.sin().abs()
+    }
+}
+
+/// What one segment watches for on the dense output.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Watch {
+    Step,
+    Broach,
+    Seabed(f64),
+}
+
+/// Runs a maneuver on a vehicle. `models` must come from [`models_for`] of the same vehicle and maneuver.
+pub fn run(vehicle: &Vehicle, models: &FinnedModel, maneuver: &Maneuver) -> Result<RunResult, RunError> {
+    maneuver.validate()?;
+    maneuver.check_limits(vehicle.limits.max_rudder_deg, vehicle.limits.max_dorsal_angle_deg)?;
+    match maneuver.dof() {
+        Dof::Three => simulate::<{ 6 + EXTRA_STATES }>(vehicle, models, maneuver),
+        Dof::Six => simulate::<{ 12 + EXTRA_STATES }>(vehicle, models, maneuver),
+    }
+}
+
+fn simulate<const N: usize>(
+    vehicle: &Vehicle,
+    models: &FinnedModel,
+    maneuver: &Maneuver,
+) -> Result<RunResult, RunError> {
+    let a = &vehicle.actuators;
+    let hull = &vehicle.hull;
+    let engine = Engine {
+        models,
+        dof: maneuver.dof(),
+        gains: maneuver.autopilot.gains,
+        max_rudder_rad: rad_from_deg(vehicle.limits.max_rudder_deg),
+        max_dorsal_rad: rad_from_deg(vehicle.limits.max_dorsal_angle_deg),
+        rates_rad_s: [a.rudder_rate_deg_s, a.stern_plane_rate_deg_s, a.dorsal_rate_deg_s].map(rad_from_deg),
+        servo_time_constant_s: a.servo_time_constant_s,
+        deploy_time_s: a.dorsal_deploy_time_s,
+        heading0_rad: rad_from_deg(maneuver.initial.heading_deg),
+        hull_radius_m: 0.5 * hull.diameter_m,
+        hull_reach_m: hull.nose_x_m.abs().max(hull.tail_x_m().abs()),
+    };
+    let v = engine.vehicle_states();
+    let duration = maneuver.duration_s;
+    let interval = 1.0 / maneuver.sample_rate_hz;
+
+    // Initial state and mode.
+    let fin0 = if vehicle.dorsal_fin.deployed { 1.0 } else { 0.0 };
+    let speed = maneuver
+        .initial
+        .speed_m_s
+        .unwrap_or_else(|| models.nearest(fin0).steady_speed_m_s());
+    let mut initial = State::straight(speed);
+    initial.attitude_rad.z = engine.heading0_rad;
+    let depth0 = maneuver.initial.depth_m.unwrap_or(vehicle.environment.default_depth_m);
+    if engine.dof == Dof::Six {
+        initial.position_m.z = depth0;
+        if engine.surface_clearance(&initial) <= 0.0 {
+            return Err(ProgramError {
+                field: "initial.depth_m".into(),
+                reason: format!(
+                    "{depth0} m: the hull (radius {:.3} m) breaks the surface; start deeper",
+                    engine.hull_radius_m
+                ),
+            }
+            .into());
+        }
+        if let Some(seabed) = maneuver.seabed_depth_m {
+            if seabed - depth0 <= engine.hull_radius_m {
+                return Err(ProgramError {
+                    field: "seabed_depth_m".into(),
+                    reason: format!("{seabed} m: the vehicle starts at {depth0} m, on or below it"),
+                }
+                .into());
+            }
+        }
+    }
+    let mut mode = Mode {
+        rudder: if maneuver.autopilot.heading_hold {
+            RudderMode::Heading(engine.heading0_rad)
+        } else {
+            RudderMode::Fixed(0.0)
+        },
+        plane: if maneuver.depth_hold_at_start() {
+            PlaneMode::Depth(depth0)
+        } else {
+            PlaneMode::Fixed(0.0)
+        },
+        // A fin that is never erected has no angle to show.
+        dorsal_rad: if fin0 > 0.0 || maneuver.steps.iter().any(|s| s.dorsal.is_some()) {
+            rad_from_deg(vehicle.dorsal_fin.angle_deg)
+        } else {
+            0.0
+        },
+        deploy_from: fin0,
+        deploy_target: fin0,
+        deploy_start_s: 0.0,
+    };
+    let mut y = [0.0; N];
+    match engine.dof {
+        Dof::Three => y[..6].copy_from_slice(&initial.to_array3()),
+        Dof::Six => y[..12].copy_from_slice(&initial.to_array6()),
+    }
+    y[v + SERVO_DORSAL] = mode.dorsal_rad;
+
+    let integrator = DormandPrince {
+        tolerances: Tolerances {
+            absolute: maneuver.tolerance,
+            relative: maneuver.tolerance,
+        },
+        state_limit: 1e7,
+        ..Default::default()
+    };
+    let sample_count = (duration / interval - 1e-9).ceil().max(0.0) as usize + 1;
+    let sample_time = |i: usize| (i as f64 * interval).min(duration);
+    let mut samples = Vec::with_capacity(sample_count + 1);
+    let mut trajectory = Trajectory::default();
+    let mut events = Vec::new();
+    let mut stats = Stats::default();
+    let sample_at = |t: f64, y: &[f64], mode: &Mode| {
+        let state = engine.state_of(y);
+        let e = engine.evaluate(mode, t, y, &state);
+        RunSample {
+            time_s: t,
+            state,
+            commanded: e.commanded,
+            actual: e.actual,
+            fin_fraction: e.fraction,
+            setpoints: e.setpoints,
+        }
+    };
+    samples.push(sample_at(0.0, &y, &mode));
+    let mut next_sample = 1usize;
+    let mut t = 0.0;
+    let mut cursor = 0usize;
+    let mut last_fire_s = 0.0;
+    let ended_by;
+
+    'run: loop {
+        // Fire every step that is due now.
+        while let Some(step) = maneuver.steps.get(cursor) {
+            let due = match step.when {
+                Trigger::TimeS(at) => at <= t + 1e-9,
+                Trigger::AfterS(after) => last_fire_s + after <= t + 1e-9,
+                _ => false,
+            };
+            if !due {
+                break;
+            }
+            if fire(&engine, &mut mode, &mut y, step, t) {
+                events.push(event(cursor, step, t, &engine, &y));
+                ended_by = EndedBy::Stop;
+                break 'run;
+            }
+            events.push(event(cursor, step, t, &engine, &y));
+            cursor += 1;
+            last_fire_s = t;
+        }
+        if t >= duration - 1e-12 {
+            ended_by = EndedBy::Duration;
+            break;
+        }
+        // The segment ends at the next discontinuity in time.
+        let mut segment_end = duration;
+        let pending = maneuver.steps.get(cursor);
+        let mut armed = pending.is_some();
+        match pending.map(|s| s.when) {
+            Some(Trigger::TimeS(at)) => {
+                segment_end = segment_end.min(at);
+                armed = false;
+            }
+            Some(Trigger::AfterS(after)) => {
+                segment_end = segment_end.min(last_fire_s + after);
+                armed = false;
+            }
+            Some(Trigger::YawRateSteady { min_s, .. }) if last_fire_s + min_s > t + 1e-9 => {
+                segment_end = segment_end.min(last_fire_s + min_s);
+                armed = false;
+            }
+            _ => {}
+        }
+        if let Some(arrival) = engine.deploy_arrival_s(&mode, t) {
+            segment_end = segment_end.min(arrival);
+        }
+
+        let mut watches: Vec<(Watch, f64)> = Vec::new();
+        if armed {
+            let trigger = pending.expect("armed means pending").when;
+            let g0 = engine.trigger_value(&trigger, &mode, t, &y).expect("a state trigger");
+            if matches!(trigger, Trigger::YawRateSteady { .. }) && g0 <= 0.0 {
+                // Already steady when it became armed: fire now.
+                let step = &maneuver.steps[cursor];
+                let stop = fire(&engine, &mut mode, &mut y, step, t);
+                events.push(event(cursor, step, t, &engine, &y));
+                if stop {
+                    ended_by = EndedBy::Stop;
+                    break;
+                }
+                cursor += 1;
+                last_fire_s = t;
+                continue;
+            }
+            watches.push((Watch::Step, g0));
+        }
+        if engine.dof == Dof::Six {
+            let s = engine.state_of(&y);
+            watches.push((Watch::Broach, engine.surface_clearance(&s)));
+            if let Some(seabed) = maneuver.seabed_depth_m {
+                watches.push((Watch::Seabed(seabed), seabed_gap(&engine, &s, seabed)));
+            }
+        }
+        let watch_value = |watch: Watch, time: f64, y: &[f64; N]| -> f64 {
+            match watch {
+                Watch::Step => engine
+                    .trigger_value(&maneuver.steps[cursor].when, &mode, time, y)
+                    .expect("a state trigger"),
+                Watch::Broach => engine.surface_clearance(&engine.state_of(y)),
+                Watch::Seabed(depth) => seabed_gap(&engine, &engine.state_of(y), depth),
+            }
+        };
+
+        let mut fired: Option<(Watch, f64)> = None;
+        let mut diverged: Option<IntegrationError> = None;
+        let segment_mode = mode;
+        let end = integrator.integrate_segment(
+            |time, y| engine.derivative(&segment_mode, time, y),
+            t,
+            y,
+            segment_end,
+            &engine.error_weights::<N>(&segment_mode),
+            &mut stats,
+            |step: &DenseStep<N>| {
+                // Events in this step: the earliest crossing wins.
+                let mut stop_at: Option<(Watch, f64)> = None;
+                for (watch, g_start) in watches.iter_mut() {
+                    let g_end = watch_value(*watch, step.end_s(), &step.end);
+                    let crossed = match watch {
+                        Watch::Step => (*g_start != 0.0 && g_start.signum() != g_end.signum()) || g_end == 0.0,
+                        _ => g_end <= 0.0,
+                    };
+                    if crossed {
+                        let te = if g_end == 0.0 {
+                            step.end_s()
+                        } else {
+                            illinois(
+                                |time| watch_value(*watch, time, &step.state_at(time)),
+                                step.start_s,
+                                step.end_s(),
+                                *g_start,
+                                g_end,
+                            )
+                        };
+                        if stop_at.is_none_or(|(_, t0)| te < t0) {
+                            stop_at = Some((*watch, te));
+                        }
+                    }
+                    *g_start = g_end;
+                }
+                let until = stop_at.map_or(step.end_s(), |(_, te)| te);
+                let s = engine.state_of(&step.end);
+                if s.speed_m_s() > MAX_PLAUSIBLE_SPEED_M_S || s.velocity_m_s.x < 0.0 {
+                    diverged = Some(IntegrationError::Diverged {
+                        time_s: step.start_s,
+                        state: engine.state_of(&step.start).to_array6().to_vec(),
+                        reason: if s.velocity_m_s.x < 0.0 {
+                            "surge reversed".into()
+                        } else {
+                            "speed above 20 m/s".into()
+                        },
+                    });
+                    return StepVerdict::StopAt(step.start_s);
+                }
+                trajectory.push(step, v, until);
+                let slack = 1e-12 * step.size_s;
+                while next_sample < sample_count && sample_time(next_sample) <= until + slack {
+                    let ts = sample_time(next_sample);
+                    if stop_at.is_some() && ts > until {
+                        break;
+                    }
+                    samples.push(sample_at(ts, &step.state_at(ts), &segment_mode));
+                    next_sample += 1;
+                }
+                match stop_at {
+                    Some(found) => {
+                        fired = Some(found);
+                        StepVerdict::StopAt(found.1)
+                    }
+                    None => StepVerdict::Continue,
+                }
+            },
+        )?;
+        if let Some(error) = diverged {
+            return Err(error.into());
+        }
+        t = end.time_s;
+        y = end.state;
+        match fired {
+            Some((Watch::Step, _)) => {
+                let step = &maneuver.steps[cursor];
+                let stop = fire(&engine, &mut mode, &mut y, step, t);
+                events.push(event(cursor, step, t, &engine, &y));
+                if stop {
+                    ended_by = EndedBy::Stop;
+                    break;
+                }
+                cursor += 1;
+                last_fire_s = t;
+            }
+            Some((Watch::Broach, _)) => {
+                ended_by = EndedBy::Broached;
+                break;
+            }
+            Some((Watch::Seabed(_), _)) => {
+                ended_by = EndedBy::Seabed;
+                break;
+            }
+            None => {}
+        }
+    }
+    if samples.last().is_none_or(|s| s.time_s < t - 1e-12) {
+        samples.push(sample_at(t, &y, &mode));
+    }
+    Ok(RunResult {
+        maneuver: maneuver.clone(),
+        samples,
+        events,
+        ended_by,
+        end_time_s: t,
+        trajectory,
+        initial_heading_rad: engine.heading0_rad,
+        stats,
+    })
+}
+
+/// Clearance of the hull's bottom above the seabed (m): > 0 clear.
+fn seabed_gap(engine: &Engine, s: &State, seabed_m: f64) -> f64 {
+    seabed_m - s.position_m.z - engine.hull_radius_m - engine.hull_reach_m * s.attitude_rad.y.sin().abs()
+}
+
+fn event(index: usize, step: &Step, t: f64, engine: &Engine, y: &[f64]) -> FiredEvent {
+    FiredEvent {
+        time_s: t,
+        step: index,
+        label: step.label.clone().unwrap_or_else(|| step.when.describe()),
+        state: engine.state_of(y),
+    }
+}
+
+/// Applies a step's commands to the mode (resetting an autopilot's integrators when it is engaged afresh);
+/// returns whether the step stops the run.
+fn fire(engine: &Engine, mode: &mut Mode, y: &mut [f64], step: &Step, t: f64) -> bool {
+    let v = engine.vehicle_states();
+    if let Some(d) = step.rudder_deg {
+        mode.rudder = RudderMode::Fixed(rad_from_deg(d));
+    }
+    if let Some(h) = step.heading_hold_deg {
+        if !matches!(mode.rudder, RudderMode::Heading(_)) {
+            y[v + INT_HEADING] = 0.0;
+        }
+        mode.rudder = RudderMode::Heading(rad_from_deg(h));
+    }
+    if let Some(r) = step.yaw_rate_hold_deg_s {
+        if !matches!(mode.rudder, RudderMode::YawRate(_)) {
+            y[v + INT_YAW_RATE] = 0.0;
+        }
+        mode.rudder = RudderMode::YawRate(rad_from_deg(r));
+    }
+    let engaged_plane = !matches!(mode.plane, PlaneMode::Fixed(_));
+    if let Some(d) = step.stern_plane_deg {
+        mode.plane = PlaneMode::Fixed(rad_from_deg(d));
+    }
+    if let Some(z) = step.depth_hold_m {
+        if !matches!(mode.plane, PlaneMode::Depth(_)) {
+            y[v + INT_DEPTH] = 0.0;
+        }
+        if !engaged_plane {
+            y[v + INT_PITCH] = 0.0;
+        }
+        mode.plane = PlaneMode::Depth(z);
+    }
+    if let Some(p) = step.pitch_hold_deg {
+        if !engaged_plane {
+            y[v + INT_PITCH] = 0.0;
+        }
+        mode.plane = PlaneMode::Pitch(rad_from_deg(p));
+    }
+    if let Some(d) = step.dorsal_angle_deg {
+        mode.dorsal_rad = rad_from_deg(d);
+    }
+    if let Some(command) = step.dorsal {
+        let now = engine.fraction(mode, t);
+        mode.deploy_from = now;
+        mode.deploy_target = match command {
+            FinCommand::Deploy => 1.0,
+            FinCommand::Retract => 0.0,
+        };
+        mode.deploy_start_s = t;
+    }
+    step.stop
+}

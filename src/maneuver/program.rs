@@ -1,0 +1,484 @@
+//! A maneuver: initial conditions, autopilot settings and a command program (steps fired in order, each by a time
+//! or by an event on the state), as written in a maneuver file (`docs/maneuvers.md`) or built by the standard
+//! maneuvers. Pure data with its validation; [`super::engine`] runs it.
+
+use serde::{Deserialize, Serialize};
+
+use super::autopilot::Gains;
+use crate::model::motion::Dof;
+
+/// Longest simulated time of one maneuver (s).
+pub const MAX_DURATION_S: f64 = 7200.0;
+/// Highest output sample rate (Hz).
+pub const MAX_SAMPLE_RATE_HZ: f64 = 1000.0;
+/// Most steps in one program.
+pub const MAX_STEPS: usize = 10_000;
+
+/// A complete maneuver, as in a maneuver file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Maneuver {
+    /// What it is called in summaries and recordings.
+    pub name: String,
+    /// The vehicle (preset or file) and its dorsal fin; used by `dorsal run`.
+    #[serde(default)]
+    pub vehicle: VehicleChoice,
+    /// Degrees of freedom: 3 (the horizontal plane) or 6.
+    pub dof: u8,
+    /// Simulated time (s); the run ends earlier on a `stop` step, a broach or the seabed.
+    pub duration_s: f64,
+    /// Output sample rate of the time history, CSV and recording (Hz); metrics do not depend on it.
+    #[serde(default = "default_sample_rate_hz")]
+    pub sample_rate_hz: f64,
+    /// Absolute and relative error tolerance of the integrator (the thesis's ode45: 1e-6).
+    #[serde(default = "default_tolerance")]
+    pub tolerance: f64,
+    /// The state at t = 0.
+    #[serde(default)]
+    pub initial: Initial,
+    /// Autopilots on at t = 0, and their gains.
+    #[serde(default)]
+    pub autopilot: AutopilotSettings,
+    /// Depth of the seabed (m, z down); hitting it ends the run. None: no seabed.
+    #[serde(default)]
+    pub seabed_depth_m: Option<f64>,
+    /// The command program, fired in order.
+    #[serde(default, rename = "step")]
+    pub steps: Vec<Step>,
+}
+
+fn default_sample_rate_hz() -> f64 {
+    50.0
+}
+
+fn default_tolerance() -> f64 {
+    1e-6
+}
+
+/// The vehicle a maneuver file runs: a preset name or a TOML path, and the dorsal-fin settings of the flags.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VehicleChoice {
+    /// Preset name or vehicle-file path (relative to the maneuver file).
+    pub preset: String,
+    /// Dorsal-fin centre x (m); deploys the fin.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dorsal_x_m: Option<f64>,
+    /// Dorsal-fin area (m²); deploys the fin.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dorsal_area_m2: Option<f64>,
+    /// Dorsal-fin angle (deg); deploys the fin.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dorsal_angle_deg: Option<f64>,
+    /// Whether the fin starts erected (overrides the vehicle file's `dorsal_fin.deployed`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dorsal_deployed: Option<bool>,
+}
+
+impl Default for VehicleChoice {
+    fn default() -> Self {
+        Self {
+            preset: crate::model::vehicle::DEFAULT_PRESET.to_string(),
+            dorsal_x_m: None,
+            dorsal_area_m2: None,
+            dorsal_angle_deg: None,
+            dorsal_deployed: None,
+        }
+    }
+}
+
+/// The state at t = 0: the straight run at its steady speed unless told otherwise.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Initial {
+    /// Surge speed (m/s); default the zero-rudder steady speed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed_m_s: Option<f64>,
+    /// Depth (m, z down; 6-DOF); default the vehicle file's `environment.default_depth_m`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub depth_m: Option<f64>,
+    /// Heading (deg).
+    #[serde(default)]
+    pub heading_deg: f64,
+}
+
+/// Which autopilots are on at t = 0, and the gains of all of them.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AutopilotSettings {
+    /// Hold the initial depth with the stern planes (default: on in 6-DOF, off in 3-DOF where there is no depth).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub depth_hold: Option<bool>,
+    /// Hold the initial heading with the rudder (default off: the rudder is the program's).
+    #[serde(default)]
+    pub heading_hold: bool,
+    /// Controller gains.
+    #[serde(default)]
+    pub gains: Gains,
+}
+
+/// One step of the program: it waits for its trigger, then applies its commands.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Step {
+    /// A name for the event log.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub label: Option<String>,
+    /// What fires it.
+    pub when: Trigger,
+    /// Rudder angle (deg); switches the heading and yaw-rate autopilots off.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rudder_deg: Option<f64>,
+    /// Stern-plane angle (deg); switches the depth and pitch autopilots off.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stern_plane_deg: Option<f64>,
+    /// Dorsal-fin angle (deg).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dorsal_angle_deg: Option<f64>,
+    /// Erect or retract the dorsal fin (over the vehicle's deploy time).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dorsal: Option<FinCommand>,
+    /// Hold this heading (deg, absolute) with the heading autopilot.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub heading_hold_deg: Option<f64>,
+    /// Hold this yaw rate (deg/s) with the yaw-rate autopilot (the reverse spiral's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub yaw_rate_hold_deg_s: Option<f64>,
+    /// Hold this depth (m) with the depth autopilot (6-DOF).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub depth_hold_m: Option<f64>,
+    /// Hold this pitch (deg) with the pitch autopilot (6-DOF).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pitch_hold_deg: Option<f64>,
+    /// End the run here.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub stop: bool,
+}
+
+/// Erect or retract the dorsal fin.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FinCommand {
+    /// Erect it.
+    Deploy,
+    /// Retract it.
+    Retract,
+}
+
+/// What fires a step. Time triggers fire exactly; state triggers are located on the integrator's dense output
+/// when their quantity crosses the value (from either side).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum Trigger {
+    /// At this simulation time (s).
+    TimeS(f64),
+    /// This long after the previous step fired (s).
+    AfterS(f64),
+    /// When the heading change ψ − ψ(0) crosses this value (deg).
+    HeadingChangeDeg(f64),
+    /// When the pitch θ crosses this value (deg, nose up positive).
+    PitchDeg(f64),
+    /// When the depth z crosses this value (m).
+    DepthM(f64),
+    /// When the yaw rate r crosses this value (deg/s); 0 marks a heading extreme.
+    YawRateDegS(f64),
+    /// When the pitch rate q crosses this value (deg/s); 0 marks a pitch extreme.
+    PitchRateDegS(f64),
+    /// When the yaw rate is steady: |ṙ| falls below the tolerance, at least `min_s` after the previous step.
+    YawRateSteady {
+        /// |ṙ| below this (deg/s²).
+        tolerance_deg_s2: f64,
+        /// Not before this long after the previous step (s).
+        min_s: f64,
+    },
+}
+
+impl Default for Trigger {
+    fn default() -> Self {
+        Trigger::TimeS(0.0)
+    }
+}
+
+impl Trigger {
+    /// A short description for the event log.
+    pub fn describe(&self) -> String {
+        match *self {
+            Trigger::TimeS(t) => format!("t = {t} s"),
+            Trigger::AfterS(t) => format!("{t} s after the previous step"),
+            Trigger::HeadingChangeDeg(v) => format!("heading change crosses {v}°"),
+            Trigger::PitchDeg(v) => format!("pitch crosses {v}°"),
+            Trigger::DepthM(v) => format!("depth crosses {v} m"),
+            Trigger::YawRateDegS(v) => format!("yaw rate crosses {v} deg/s"),
+            Trigger::PitchRateDegS(v) => format!("pitch rate crosses {v} deg/s"),
+            Trigger::YawRateSteady { tolerance_deg_s2, .. } => {
+                format!("yaw rate steady (|ṙ| < {tolerance_deg_s2} deg/s²)")
+            }
+        }
+    }
+
+    /// Whether the trigger is a quantity of the vertical plane, which a 3-DOF run does not have.
+    fn is_vertical(&self) -> bool {
+        matches!(
+            self,
+            Trigger::PitchDeg(_) | Trigger::DepthM(_) | Trigger::PitchRateDegS(_)
+        )
+    }
+}
+
+/// A maneuver that cannot be run, naming the field and why.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("maneuver field `{field}`: {reason}")]
+pub struct ProgramError {
+    /// Dotted path of the field, e.g. `step[2].when.time_s`.
+    pub field: String,
+    /// What is wrong and what is allowed.
+    pub reason: String,
+}
+
+fn bad(field: impl Into<String>, reason: impl Into<String>) -> ProgramError {
+    ProgramError {
+        field: field.into(),
+        reason: reason.into(),
+    }
+}
+
+fn check_range(field: &str, value: f64, min: f64, max: f64, unit: &str) -> Result<(), ProgramError> {
+    if value.is_finite() && value >= min && value <= max {
+        Ok(())
+    } else {
+        Err(bad(
+            field,
+            format!("{value} is out of range, allowed [{min}, {max}] {unit}"),
+        ))
+    }
+}
+
+impl Maneuver {
+    /// Parses a maneuver file, rejecting unknown fields (the message names the line and the key).
+    pub fn from_toml_str(text: &str) -> Result<Self, ProgramError> {
+        let maneuver: Maneuver = toml::from_str(text).map_err(|e| bad("(file)", e.to_string().trim_end()))?;
+        maneuver.validate()?;
+        Ok(maneuver)
+    }
+
+    /// The maneuver as a maneuver file.
+    pub fn to_toml_string(&self) -> String {
+        toml::to_string(self).expect("a maneuver always serialises")
+    }
+
+    /// Degrees of freedom.
+    pub fn dof(&self) -> Dof {
+        if self.dof == 6 {
+            Dof::Six
+        } else {
+            Dof::Three
+        }
+    }
+
+    /// Whether the depth autopilot is on at t = 0.
+    pub fn depth_hold_at_start(&self) -> bool {
+        self.dof() == Dof::Six && self.autopilot.depth_hold.unwrap_or(true)
+    }
+
+    /// Checks every number and the order of the time triggers, naming the first field that fails. Control
+    /// angles are checked against the vehicle's limits by [`Maneuver::check_limits`].
+    pub fn validate(&self) -> Result<(), ProgramError> {
+        if self.dof != 3 && self.dof != 6 {
+            return Err(bad("dof", format!("{}: expected 3 or 6", self.dof)));
+        }
+        check_range("duration_s", self.duration_s, 1e-3, MAX_DURATION_S, "s")?;
+        check_range("sample_rate_hz", self.sample_rate_hz, 0.01, MAX_SAMPLE_RATE_HZ, "Hz")?;
+        check_range("tolerance", self.tolerance, 1e-12, 1e-2, "")?;
+        if let Some(speed) = self.initial.speed_m_s {
+            check_range("initial.speed_m_s", speed, 0.05, 10.0, "m/s")?;
+        }
+        if let Some(depth) = self.initial.depth_m {
+            check_range("initial.depth_m", depth, 0.0, 11_000.0, "m")?;
+        }
+        check_range("initial.heading_deg", self.initial.heading_deg, -360.0, 360.0, "deg")?;
+        if let Some(seabed) = self.seabed_depth_m {
+            check_range("seabed_depth_m", seabed, 0.1, 11_000.0, "m")?;
+        }
+        self.autopilot.gains.validate()?;
+        if self.steps.len() > MAX_STEPS {
+            return Err(bad("step", format!("{} steps: at most {MAX_STEPS}", self.steps.len())));
+        }
+        let mut last_time_s = 0.0;
+        for (i, step) in self.steps.iter().enumerate() {
+            let field = |name: &str| format!("step[{i}].{name}");
+            match step.when {
+                Trigger::TimeS(t) => {
+                    check_range(
+                        &field("when.time_s"),
+                        t,
+                        0.0,
+                        self.duration_s,
+                        "s (within the duration)",
+                    )?;
+                    if t < last_time_s {
+                        return Err(bad(
+                            field("when.time_s"),
+                            format!("{t} s is in the past: an earlier step fires at {last_time_s} s"),
+                        ));
+                    }
+                    last_time_s = t;
+                }
+                Trigger::AfterS(t) => {
+                    check_range(&field("when.after_s"), t, 0.0, self.duration_s, "s")?;
+                    last_time_s += t;
+                }
+                Trigger::HeadingChangeDeg(v) => check_range(&field("when.heading_change_deg"), v, -1e5, 1e5, "deg")?,
+                Trigger::PitchDeg(v) => check_range(&field("when.pitch_deg"), v, -89.0, 89.0, "deg")?,
+                Trigger::DepthM(v) => check_range(&field("when.depth_m"), v, 0.0, 11_000.0, "m")?,
+                Trigger::YawRateDegS(v) => check_range(&field("when.yaw_rate_deg_s"), v, -360.0, 360.0, "deg/s")?,
+                Trigger::PitchRateDegS(v) => check_range(&field("when.pitch_rate_deg_s"), v, -360.0, 360.0, "deg/s")?,
+                Trigger::YawRateSteady {
+                    tolerance_deg_s2,
+                    min_s,
+                } => {
+                    check_range(
+                        &field("when.yaw_rate_steady.tolerance_deg_s2"),
+                        tolerance_deg_s2,
+                        1e-9,
+                        100.0,
+                        "deg/s²",
+                    )?;
+                    check_range(&field("when.yaw_rate_steady.min_s"), min_s, 0.0, self.duration_s, "s")?;
+                }
+            }
+            if step.when.is_vertical() && self.dof() == Dof::Three {
+                return Err(bad(field("when"), "a pitch or depth trigger needs dof = 6"));
+            }
+            if step.rudder_deg.is_some() as u8
+                + step.heading_hold_deg.is_some() as u8
+                + step.yaw_rate_hold_deg_s.is_some() as u8
+                > 1
+            {
+                return Err(bad(
+                    field("rudder_deg"),
+                    "give at most one of rudder_deg, heading_hold_deg and yaw_rate_hold_deg_s",
+                ));
+            }
+            if step.stern_plane_deg.is_some() as u8
+                + step.depth_hold_m.is_some() as u8
+                + step.pitch_hold_deg.is_some() as u8
+                > 1
+            {
+                return Err(bad(
+                    field("stern_plane_deg"),
+                    "give at most one of stern_plane_deg, depth_hold_m and pitch_hold_deg",
+                ));
+            }
+            if self.dof() == Dof::Three {
+                for (name, given) in [
+                    ("stern_plane_deg", step.stern_plane_deg.is_some()),
+                    ("depth_hold_m", step.depth_hold_m.is_some()),
+                    ("pitch_hold_deg", step.pitch_hold_deg.is_some()),
+                ] {
+                    if given {
+                        return Err(bad(field(name), "the vertical plane needs dof = 6"));
+                    }
+                }
+            }
+            for (name, value, min, max, unit) in [
+                ("rudder_deg", step.rudder_deg, -90.0, 90.0, "deg"),
+                ("stern_plane_deg", step.stern_plane_deg, -90.0, 90.0, "deg"),
+                ("dorsal_angle_deg", step.dorsal_angle_deg, -90.0, 90.0, "deg"),
+                ("heading_hold_deg", step.heading_hold_deg, -1e5, 1e5, "deg"),
+                ("yaw_rate_hold_deg_s", step.yaw_rate_hold_deg_s, -90.0, 90.0, "deg/s"),
+                ("depth_hold_m", step.depth_hold_m, 0.0, 11_000.0, "m"),
+                ("pitch_hold_deg", step.pitch_hold_deg, -60.0, 60.0, "deg"),
+            ] {
+                if let Some(v) = value {
+                    check_range(&field(name), v, min, max, unit)?;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Checks the program's control angles against the vehicle's limits.
+    pub fn check_limits(&self, max_rudder_deg: f64, max_dorsal_deg: f64) -> Result<(), ProgramError> {
+        for (i, step) in self.steps.iter().enumerate() {
+            for (name, value, limit, field) in [
+                ("rudder_deg", step.rudder_deg, max_rudder_deg, "limits.max_rudder_deg"),
+                (
+                    "stern_plane_deg",
+                    step.stern_plane_deg,
+                    max_rudder_deg,
+                    "limits.max_rudder_deg",
+                ),
+                (
+                    "dorsal_angle_deg",
+                    step.dorsal_angle_deg,
+                    max_dorsal_deg,
+                    "limits.max_dorsal_angle_deg",
+                ),
+            ] {
+                if let Some(v) = value {
+                    if v.abs() > limit {
+                        return Err(bad(
+                            format!("step[{i}].{name}"),
+                            format!("{v}° is beyond the vehicle's limit ±{limit}° ({field})"),
+                        ));
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const ZIGZAG: &str = r#"
+name = "zig-zag 10/10"
+dof = 3
+duration_s = 60.0
+
+[[step]]
+when = { time_s = 0.0 }
+rudder_deg = 10.0
+
+[[step]]
+when = { heading_change_deg = 10.0 }
+rudder_deg = -10.0
+
+[[step]]
+when = { yaw_rate_steady = { tolerance_deg_s2 = 0.01, min_s = 5.0 } }
+dorsal = "deploy"
+"#;
+
+    #[test]
+    fn a_file_round_trips_through_toml() {
+        let m = Maneuver::from_toml_str(ZIGZAG).unwrap();
+        assert_eq!(m.steps.len(), 3);
+        assert_eq!(m.steps[1].when, Trigger::HeadingChangeDeg(10.0));
+        assert_eq!(m.steps[2].dorsal, Some(FinCommand::Deploy));
+        assert_eq!(Maneuver::from_toml_str(&m.to_toml_string()).unwrap(), m);
+    }
+
+    #[test]
+    fn errors_name_the_field() {
+        let unknown = ZIGZAG.replace("rudder_deg = -10.0", "ruder_deg = -10.0");
+        let e = Maneuver::from_toml_str(&unknown).unwrap_err().to_string();
+        assert!(e.contains("ruder_deg") && e.contains("line"), "{e}");
+        let missing = ZIGZAG.replace("duration_s = 60.0", "");
+        assert!(Maneuver::from_toml_str(&missing)
+            .unwrap_err()
+            .to_string()
+            .contains("duration_s"));
+        let bad_event = ZIGZAG.replace("heading_change_deg = 10.0", "heading_cange_deg = 10.0");
+        assert!(Maneuver::from_toml_str(&bad_event)
+            .unwrap_err()
+            .to_string()
+            .contains("heading_cange_deg"));
+        let past = format!("{ZIGZAG}\n[[step]]\nwhen = {{ time_s = 20.0 }}\nrudder_deg = 0.0\n[[step]]\nwhen = {{ time_s = 10.0 }}\nstop = true\n");
+        let e = Maneuver::from_toml_str(&past).unwrap_err();
+        assert_eq!(e.field, "step[4].when.time_s", "{e}");
+        let vertical = ZIGZAG.replace("heading_change_deg = 10.0", "pitch_deg = 5.0");
+        assert_eq!(Maneuver::from_toml_str(&vertical).unwrap_err().field, "step[1].when");
+    }
+}

@@ -1,0 +1,220 @@
+//! The continuous solution of a run: the integrator's dense output, one polynomial piece per accepted step, so that
+//! metrics (crossings, extremes, means) are computed on the solution itself, independently of the output sample rate.
+
+use crate::model::integrate::DenseStep;
+use crate::model::motion::State;
+
+/// One accepted step's 4th-order interpolant over [start_s, end_s], in the 12-state layout.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Piece {
+    start_s: f64,
+    size_s: f64,
+    end_s: f64,
+    start: [f64; 12],
+    coefficients: [[f64; 12]; 4],
+}
+
+/// Where the horizontal states [x, y, ψ, u, v, r] sit in the 12-state layout.
+const HORIZONTAL_IN_12: [usize; 6] = [0, 1, 5, 6, 7, 11];
+
+/// The whole run's continuous solution (vehicle states only).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Trajectory {
+    pieces: Vec<Piece>,
+}
+
+impl Trajectory {
+    /// Appends a step of the integrator, whose first `vehicle_states` components are the vehicle's (6 for the
+    /// 3-DOF layout, 12 for 6-DOF), valid up to `end_s` (the step's end, or an event inside it).
+    pub fn push<const N: usize>(&mut self, step: &DenseStep<N>, vehicle_states: usize, end_s: f64) {
+        let mut piece = Piece {
+            start_s: step.start_s,
+            size_s: step.size_s,
+            end_s,
+            start: [0.0; 12],
+            coefficients: [[0.0; 12]; 4],
+        };
+        for i in 0..vehicle_states {
+            let j = if vehicle_states == 6 { HORIZONTAL_IN_12[i] } else { i };
+            piece.start[j] = step.start[i];
+            for k in 0..4 {
+                piece.coefficients[k][j] = step.coefficients[k][i];
+            }
+        }
+        self.pieces.push(piece);
+    }
+
+    /// First time covered (s).
+    pub fn start_s(&self) -> f64 {
+        self.pieces.first().map_or(0.0, |p| p.start_s)
+    }
+
+    /// Last time covered (s).
+    pub fn end_s(&self) -> f64 {
+        self.pieces.last().map_or(0.0, |p| p.end_s)
+    }
+
+    fn piece_index(&self, t: f64) -> usize {
+        self.pieces
+            .partition_point(|p| p.end_s < t)
+            .min(self.pieces.len().saturating_sub(1))
+    }
+
+    fn eval(piece: &Piece, t: f64) -> State {
+        let theta = ((t - piece.start_s) / piece.size_s).clamp(0.0, 1.0);
+        let c = &piece.coefficients;
+        let y: [f64; 12] = std::array::from_fn(|i| {
+            let [r2, r3, r4, r5] = [c[0][i], c[1][i], c[2][i], c[3][i]];
+            piece.start[i] + theta * (r2 + (1.0 - theta) * (r3 + theta * (r4 + (1.0 - theta) * r5)))
+        });
+        State::from_array6(&y)
+    }
+
+    /// The state at time t (clamped to the covered span).
+    pub fn state_at(&self, t: f64) -> State {
+        if self.pieces.is_empty() {
+            return State::straight(0.0);
+        }
+        Self::eval(&self.pieces[self.piece_index(t)], t)
+    }
+
+    /// The pieces overlapping [from_s, to_s], each clipped to it.
+    fn spans(&self, from_s: f64, to_s: f64) -> impl Iterator<Item = (&Piece, f64, f64)> {
+        let first = self.piece_index(from_s);
+        self.pieces[first.min(self.pieces.len())..]
+            .iter()
+            .take_while(move |p| p.start_s < to_s)
+            .filter_map(move |p| {
+                let (a, b) = (p.start_s.max(from_s), p.end_s.min(to_s));
+                (b > a).then_some((p, a, b))
+            })
+    }
+
+    /// Every time in [from_s, to_s] at which g(state) changes sign, located by the Illinois method to ~1e-12 s.
+    pub fn crossings(&self, from_s: f64, to_s: f64, g: impl Fn(&State) -> f64) -> Vec<f64> {
+        let mut out = Vec::new();
+        for (piece, a, b) in self.spans(from_s, to_s) {
+            let ga = g(&Self::eval(piece, a));
+            let gb = g(&Self::eval(piece, b));
+            if ga == 0.0 && out.last() != Some(&a) {
+                out.push(a);
+            } else if ga * gb < 0.0 {
+                out.push(illinois(|t| g(&Self::eval(piece, t)), a, b, ga, gb));
+            }
+        }
+        out
+    }
+
+    /// The first sign change of g in [from_s, to_s].
+    pub fn first_crossing(&self, from_s: f64, to_s: f64, g: impl Fn(&State) -> f64) -> Option<f64> {
+        for (piece, a, b) in self.spans(from_s, to_s) {
+            let ga = g(&Self::eval(piece, a));
+            let gb = g(&Self::eval(piece, b));
+            if ga == 0.0 {
+                return Some(a);
+            }
+            if ga * gb < 0.0 {
+                return Some(illinois(|t| g(&Self::eval(piece, t)), a, b, ga, gb));
+            }
+        }
+        None
+    }
+
+    /// The time mean of g over [from_s, to_s] (3-point Gauss–Legendre on each piece: exact for the interpolant's
+    /// degree in a linear g).
+    pub fn mean(&self, from_s: f64, to_s: f64, g: impl Fn(&State) -> f64) -> f64 {
+        const NODES: [(f64, f64); 3] = [
+            (-0.774_596_669_241_483_4, 5.0 / 9.0),
+            (0.0, 8.0 / 9.0),
+            (0.774_596_669_241_483_4, 5.0 / 9.0),
+        ];
+        let (mut sum, mut span) = (0.0, 0.0);
+        for (piece, a, b) in self.spans(from_s, to_s) {
+            let (mid, half) = (0.5 * (a + b), 0.5 * (b - a));
+            sum += NODES
+                .iter()
+                .map(|&(x, w)| w * g(&Self::eval(piece, mid + half * x)))
+                .sum::<f64>()
+                * half;
+            span += b - a;
+        }
+        if span > 0.0 {
+            sum / span
+        } else {
+            g(&self.state_at(from_s))
+        }
+    }
+
+    /// The largest value of g over [from_s, to_s] and its time: each piece scanned at 16 points, the best refined by
+    /// golden-section search.
+    pub fn max(&self, from_s: f64, to_s: f64, g: impl Fn(&State) -> f64) -> Option<(f64, f64)> {
+        let mut best: Option<(f64, f64, &Piece, f64, f64)> = None;
+        for (piece, a, b) in self.spans(from_s, to_s) {
+            for k in 0..=16 {
+                let t = a + (b - a) * k as f64 / 16.0;
+                let v = g(&Self::eval(piece, t));
+                if best.is_none_or(|(_, bv, ..)| v > bv) {
+                    let step = (b - a) / 16.0;
+                    best = Some((t, v, piece, (t - step).max(a), (t + step).min(b)));
+                }
+            }
+        }
+        let (_, _, piece, mut lo, mut hi) = best?;
+        let ratio = 0.5 * (5f64.sqrt() - 1.0);
+        for _ in 0..60 {
+            let (m1, m2) = (hi - ratio * (hi - lo), lo + ratio * (hi - lo));
+            if g(&Self::eval(piece, m1)) < g(&Self::eval(piece, m2)) {
+                lo = m1;
+            } else {
+                hi = m2;
+            }
+        }
+        let t = 0.5 * (lo + hi);
+        let v = g(&Self::eval(piece, t));
+        let (bt, bv, ..) = best?;
+        Some(if v >= bv { (t, v) } else { (bt, bv) })
+    }
+
+    /// States on a regular grid from from_s to to_s (both included).
+    pub fn grid(&self, from_s: f64, to_s: f64, interval_s: f64) -> Vec<State> {
+        let count = ((to_s - from_s) / interval_s).floor().max(0.0) as usize;
+        (0..=count)
+            .map(|i| self.state_at(from_s + i as f64 * interval_s))
+            .chain(std::iter::once(self.state_at(to_s)))
+            .collect()
+    }
+}
+
+/// The Illinois variant of regula falsi: a root of g in [a, b] with g(a)·g(b) < 0, to ~1e-12 s.
+pub fn illinois(g: impl Fn(f64) -> f64, mut a: f64, mut b: f64, mut ga: f64, mut gb: f64) -> f64 {
+    for _ in 0..200 {
+        if (b - a).abs() <= 1e-12 * (1.0 + a.abs()) {
+            break;
+        }
+        let c = b - gb * (b - a) / (gb - ga);
+        let gc = g(c);
+        if gc == 0.0 {
+            return c;
+        }
+        if gc * gb < 0.0 {
+            a = b;
+            ga = gb;
+        } else {
+            ga *= 0.5;
+        }
+        b = c;
+        gb = gc;
+    }
+    b
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn illinois_finds_a_root_to_machine_precision() {
+        let root = illinois(|t| t * t - 2.0, 1.0, 2.0, -1.0, 2.0);
+        assert!((root - 2f64.sqrt()).abs() < 1e-11, "{root}");
+    }
+}
