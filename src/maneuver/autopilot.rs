@@ -42,17 +42,17 @@ pub struct Gains {
 impl Default for Gains {
     fn default() -> Self {
         Self {
-            heading_kp: 0.6,
-            heading_kd: 0.3,
-            heading_ki: 0.02,
+            heading_kp: 0.5,
+            heading_kd: 0.8,
+            heading_ki: 0.01,
             yaw_rate_kp: 1.0,
             yaw_rate_ki: 1.0,
-            depth_kp: 0.12,
-            depth_ki: 0.004,
-            max_pitch_command_deg: 20.0,
-            pitch_kp: 2.0,
-            pitch_kd: 1.0,
-            pitch_ki: 0.3,
+            depth_kp: 0.5,
+            depth_ki: 0.05,
+            max_pitch_command_deg: 25.0,
+            pitch_kp: 5.0,
+            pitch_kd: 3.0,
+            pitch_ki: 1.0,
         }
     }
 }

@@ -3,11 +3,15 @@
 
 pub mod autopilot;
 pub mod balance;
+pub mod depth_change;
 pub mod engine;
 pub mod live;
 pub mod metrics;
 pub mod prediction;
+pub mod pullout;
 pub mod program;
+pub mod spiral;
 pub mod sweep;
 pub mod trajectory;
 pub mod turn;
+pub mod zigzag;

@@ -1,0 +1,121 @@
+//! A depth change in 6-DOF with the depth autopilot (reference `maneuvering-tests.md` §5; definitions in
+//! `docs/metrics.md`): the depth setpoint steps from the start depth to the target at t = 0.
+
+use serde::Serialize;
+
+use super::engine::RunResult;
+use super::program::{Maneuver, Step, Trigger, VehicleChoice};
+
+/// A depth change to run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DepthChangeSpec {
+    /// Start depth (m); None: the vehicle file's default depth.
+    pub from_m: Option<f64>,
+    /// Target depth (m).
+    pub to_m: f64,
+    /// Simulated time (s).
+    pub duration_s: f64,
+    /// Output sample rate (Hz).
+    pub sample_rate_hz: f64,
+}
+
+/// The settling band: ±max(2 % of the change, 0.1 m).
+pub fn settle_band_m(change_m: f64) -> f64 {
+    (0.02 * change_m.abs()).max(0.1)
+}
+
+impl DepthChangeSpec {
+    /// The depth change as a maneuver file.
+    pub fn maneuver(&self, vehicle: VehicleChoice) -> Maneuver {
+        let mut m = Maneuver {
+            name: format!("depth change to {} m", self.to_m),
+            vehicle,
+            dof: 6,
+            duration_s: self.duration_s,
+            sample_rate_hz: self.sample_rate_hz,
+            tolerance: 1e-6,
+            initial: Default::default(),
+            autopilot: Default::default(),
+            seabed_depth_m: None,
+            steps: vec![Step {
+                label: Some("new depth setpoint".into()),
+                when: Trigger::TimeS(0.0),
+                depth_hold_m: Some(self.to_m),
+                ..Default::default()
+            }],
+        };
+        m.initial.depth_m = self.from_m;
+        m
+    }
+}
+
+/// The depth change's metrics.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DepthChangeMetrics {
+    /// Start depth (m).
+    pub from_m: f64,
+    /// Target depth (m).
+    pub to_m: f64,
+    /// Largest excursion beyond the target, in the direction of the change (m, ≥ 0).
+    pub depth_overshoot_m: f64,
+    /// The same as a percentage of the change.
+    pub depth_overshoot_pct: f64,
+    /// Largest |θ| (deg).
+    pub max_pitch_deg: f64,
+    /// Largest |θ| beyond the depth loop's pitch-command limit (deg, ≥ 0).
+    pub pitch_overshoot_deg: f64,
+    /// From 10 % to 90 % of the change (s).
+    pub rise_time_s: Option<f64>,
+    /// Time after which the depth stays within the band (s); None if it never settles.
+    pub settling_time_s: Option<f64>,
+    /// The settling band (± m).
+    pub settle_band_m: f64,
+    /// Depth at the end (m).
+    pub final_depth_m: f64,
+    /// Stern-plane angle once a second: [time (s), angle (deg)].
+    pub stern_plane_history: Vec<[f64; 2]>,
+}
+
+impl DepthChangeMetrics {
+    /// Computes the metrics from the run's dense output and samples.
+    pub fn from_run(run: &RunResult, spec: &DepthChangeSpec) -> Self {
+        let traj = &run.trajectory;
+        let (start, end) = (traj.start_s(), run.end_time_s);
+        let from = traj.state_at(start).position_m.z;
+        let change = spec.to_m - from;
+        let direction = change.signum();
+        let fraction = |z: f64| if change == 0.0 { 1.0 } else { (z - from) / change };
+        let overshoot = traj
+            .max(start, end, |s| direction * (s.position_m.z - spec.to_m))
+            .map_or(0.0, |m| m.1.max(0.0));
+        let max_pitch = traj.max(start, end, |s| s.attitude_rad.y.abs()).map_or(0.0, |m| m.1.to_degrees());
+        let t10 = traj.first_crossing(start, end, |s| fraction(s.position_m.z) - 0.1);
+        let t90 = traj.first_crossing(start, end, |s| fraction(s.position_m.z) - 0.9);
+        let band = settle_band_m(change);
+        let mut edges = traj.crossings(start, end, |s| s.position_m.z - spec.to_m - band);
+        edges.extend(traj.crossings(start, end, |s| s.position_m.z - spec.to_m + band));
+        let inside_at_end = (traj.state_at(end).position_m.z - spec.to_m).abs() <= band;
+        let settling_time_s = inside_at_end.then(|| edges.into_iter().fold(start, f64::max));
+        let mut next_second = 0.0;
+        let mut history = Vec::new();
+        for s in &run.samples {
+            if s.time_s >= next_second - 1e-9 {
+                history.push([s.time_s, s.actual.stern_plane_rad.to_degrees()]);
+                next_second += 1.0;
+            }
+        }
+        Self {
+            from_m: from,
+            to_m: spec.to_m,
+            depth_overshoot_m: overshoot,
+            depth_overshoot_pct: if change == 0.0 { 0.0 } else { 100.0 * overshoot / change.abs() },
+            max_pitch_deg: max_pitch,
+            pitch_overshoot_deg: (max_pitch - run.maneuver.autopilot.gains.max_pitch_command_deg).max(0.0),
+            rise_time_s: t10.zip(t90).map(|(a, b)| b - a),
+            settling_time_s,
+            settle_band_m: band,
+            final_depth_m: traj.state_at(end).position_m.z,
+            stern_plane_history: history,
+        }
+    }
+}

@@ -1,0 +1,182 @@
+//! Spiral tests (reference `maneuvering-tests.md` §3; definitions in `docs/metrics.md`): Dieudonné's direct spiral
+//! (the rudder stepped from the first angle to the last and back, each held until the yaw rate is steady) and
+//! Bech's reverse spiral (a yaw-rate autopilot holds each commanded yaw rate; the mean rudder it needs is recorded).
+
+use serde::Serialize;
+
+use super::engine::RunResult;
+use super::program::{Maneuver, Step, Trigger, VehicleChoice};
+use crate::model::motion::Dof;
+
+/// A spiral to run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpiralSpec {
+    /// Rudder angles of the first branch, in order (deg); the second branch runs them back.
+    pub rudder_deg: Vec<f64>,
+    /// How long each angle (or yaw rate) is held (s).
+    pub hold_s: f64,
+    /// Degrees of freedom.
+    pub dof: Dof,
+    /// Output sample rate (Hz); the metrics do not depend on it.
+    pub sample_rate_hz: f64,
+}
+
+/// One point of a spiral curve.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SpiralPoint {
+    /// Rudder angle (deg): held (direct) or the mean needed (reverse).
+    pub rudder_deg: f64,
+    /// Steady yaw rate (deg/s): reached (direct) or held (reverse).
+    pub yaw_rate_deg_s: f64,
+    /// `down` and `up` for the direct spiral's branches, `reverse` for Bech's.
+    pub branch: &'static str,
+}
+
+impl SpiralSpec {
+    /// The direct spiral's rudder sequence: the first branch, then back without repeating its last angle.
+    pub fn sequence(&self) -> Vec<(f64, &'static str)> {
+        let mut out: Vec<(f64, &'static str)> = self.rudder_deg.iter().map(|&d| (d, "down")).collect();
+        out.extend(self.rudder_deg.iter().rev().skip(1).map(|&d| (d, "up")));
+        out
+    }
+
+    fn held(&self, name: String, vehicle: VehicleChoice, steps: Vec<Step>) -> Maneuver {
+        Maneuver {
+            name,
+            vehicle,
+            dof: self.dof.count(),
+            duration_s: self.hold_s * steps.len() as f64,
+            sample_rate_hz: self.sample_rate_hz,
+            tolerance: 1e-6,
+            initial: Default::default(),
+            autopilot: Default::default(),
+            seabed_depth_m: None,
+            steps,
+        }
+    }
+
+    /// The direct spiral as a maneuver file: one step per rudder angle, each held for `hold_s`.
+    pub fn direct(&self, vehicle: VehicleChoice) -> Maneuver {
+        let steps = self
+            .sequence()
+            .into_iter()
+            .enumerate()
+            .map(|(i, (rudder, branch))| Step {
+                label: Some(format!("{branch} {rudder:+}°")),
+                when: Trigger::TimeS(i as f64 * self.hold_s),
+                rudder_deg: Some(rudder),
+                ..Default::default()
+            })
+            .collect();
+        self.held("direct spiral".into(), vehicle, steps)
+    }
+
+    /// Bech's reverse spiral: the yaw-rate autopilot holds each of `yaw_rates_deg_s` for `hold_s`.
+    pub fn reverse(&self, vehicle: VehicleChoice, yaw_rates_deg_s: &[f64]) -> Maneuver {
+        let steps = yaw_rates_deg_s
+            .iter()
+            .enumerate()
+            .map(|(i, &rate)| Step {
+                label: Some(format!("hold {rate:+.3} deg/s")),
+                when: Trigger::TimeS(i as f64 * self.hold_s),
+                yaw_rate_hold_deg_s: Some(rate),
+                ..Default::default()
+            })
+            .collect();
+        self.held("reverse spiral".into(), vehicle, steps)
+    }
+
+    /// The direct spiral's points: the mean yaw rate over the last 10 % of each hold (dense output).
+    pub fn direct_points(&self, run: &RunResult) -> Vec<SpiralPoint> {
+        self.sequence()
+            .into_iter()
+            .enumerate()
+            .filter_map(|(i, (rudder, branch))| {
+                let end = (i + 1) as f64 * self.hold_s;
+                (end <= run.end_time_s + 1e-9).then(|| SpiralPoint {
+                    rudder_deg: rudder,
+                    yaw_rate_deg_s: run
+                        .trajectory
+                        .mean(end - 0.1 * self.hold_s, end, |s| s.rate_rad_s.z)
+                        .to_degrees(),
+                    branch,
+                })
+            })
+            .collect()
+    }
+
+    /// The reverse spiral's points: the mean rudder over the samples of the last 10 % of each hold.
+    pub fn reverse_points(&self, run: &RunResult, yaw_rates_deg_s: &[f64]) -> Vec<SpiralPoint> {
+        yaw_rates_deg_s
+            .iter()
+            .enumerate()
+            .map(|(i, &rate)| {
+                let end = (i + 1) as f64 * self.hold_s;
+                let start = end - 0.1 * self.hold_s;
+                let held: Vec<f64> = run
+                    .samples
+                    .iter()
+                    .filter(|s| s.time_s >= start && s.time_s <= end)
+                    .map(|s| s.actual.rudder_rad.to_degrees())
+                    .collect();
+                SpiralPoint {
+                    rudder_deg: held.iter().sum::<f64>() / held.len().max(1) as f64,
+                    yaw_rate_deg_s: rate,
+                    branch: "reverse",
+                }
+            })
+            .collect()
+    }
+}
+
+/// The direct spiral's hysteresis: the rudder span over which the two branches' yaw rates have opposite signs,
+/// plus one rudder step (0 when they agree everywhere: a stable vehicle).
+pub fn loop_width_deg(points: &[SpiralPoint]) -> f64 {
+    let down: Vec<&SpiralPoint> = points.iter().filter(|p| p.branch == "down").collect();
+    let disagreeing: Vec<f64> = points
+        .iter()
+        .filter(|p| p.branch == "up")
+        .filter_map(|up| {
+            let d = down.iter().find(|d| (d.rudder_deg - up.rudder_deg).abs() < 1e-9)?;
+            (d.yaw_rate_deg_s * up.yaw_rate_deg_s < 0.0).then_some(up.rudder_deg)
+        })
+        .collect();
+    if disagreeing.is_empty() {
+        return 0.0;
+    }
+    let step = down
+        .windows(2)
+        .map(|w| (w[1].rudder_deg - w[0].rudder_deg).abs())
+        .fold(f64::INFINITY, f64::min);
+    let (lo, hi) = disagreeing
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &d| (a.min(d), b.max(d)));
+    hi - lo + if step.is_finite() { step } else { 0.0 }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn point(rudder_deg: f64, yaw_rate_deg_s: f64, branch: &'static str) -> SpiralPoint {
+        SpiralPoint {
+            rudder_deg,
+            yaw_rate_deg_s,
+            branch,
+        }
+    }
+
+    #[test]
+    fn the_loop_width_spans_the_angles_where_the_branches_disagree() {
+        let stable = [point(1.0, 2.0, "down"), point(0.0, 0.0, "down"), point(-1.0, -2.0, "down"), point(0.0, 0.0, "up"), point(1.0, 2.0, "up")];
+        assert_eq!(loop_width_deg(&stable), 0.0);
+        let unstable = [
+            point(1.0, 2.0, "down"),
+            point(0.0, 1.5, "down"),
+            point(-1.0, -2.0, "down"),
+            point(0.0, -1.5, "up"),
+            point(1.0, 2.0, "up"),
+        ];
+        assert_eq!(loop_width_deg(&unstable), 1.0);
+    }
+}
