@@ -82,11 +82,12 @@ fn recording(c: &mut Criterion) {
         },
     )
     .unwrap();
+    let models = dorsal::model::motion::FinnedModel::fixed(model.clone());
     // The cost recording adds to a 65 s turn at 50 Hz: the scene, 3251 samples of every entity, encoded in memory.
     c.bench_function("record_turn_65s_50hz", |b| {
         b.iter(|| {
             let (rec, storage) = rerun::RecordingStreamBuilder::new("bench").memory().unwrap();
-            record::log_turn(&rec, "", &model, &turn).unwrap();
+            record::log_run(&rec, "", &models, &turn.run).unwrap();
             rec.flush_blocking().unwrap();
             black_box(storage.take().len())
         })

@@ -50,6 +50,13 @@ impl AtomicOutput {
         self.commit()
     }
 
+    /// Appends to the temporary file (for outputs written piece by piece; [`AtomicOutput::commit`] finishes).
+    pub fn append(&mut self, bytes: &[u8]) -> Result<()> {
+        self.temp
+            .write_all(bytes)
+            .with_context(|| format!("writing {}", self.target.display()))
+    }
+
     /// Renames the (already written) temporary file into place.
     pub fn commit(self) -> Result<()> {
         let target = self.target.clone();

@@ -4,7 +4,7 @@ use std::collections::BTreeMap;
 
 use dorsal::maneuver::turn::{run_turn, Turn, TurnSpec};
 use dorsal::model::forces::Family;
-use dorsal::model::motion::Model;
+use dorsal::model::motion::{FinnedModel, Model};
 use dorsal::model::vehicle::{DorsalOverride, Vehicle};
 use dorsal::record::{self, MOTION_SERIES};
 use dorsal::style::arrow_vector;
@@ -57,7 +57,7 @@ fn record_in_memory(model: &Model, turn: &Turn) -> Decoded {
         .with_blueprint(record::blueprint(""))
         .memory()
         .unwrap();
-    record::log_turn(&rec, "", model, turn).unwrap();
+    record::log_run(&rec, "", &FinnedModel::fixed(model.clone()), &turn.run).unwrap();
     rec.flush_blocking().unwrap();
     decode(storage.take())
 }

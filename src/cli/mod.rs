@@ -2,14 +2,21 @@
 
 pub mod args;
 pub mod coeffs;
+pub mod depth_change;
+pub mod history;
+pub mod maneuver;
+pub mod pullout;
 pub mod recording;
 pub mod report;
+pub mod run_file;
 #[cfg(feature = "viewer")]
 pub mod screenshot;
+pub mod spiral;
 pub mod sweep;
 pub mod turn;
 #[cfg(feature = "viewer")]
 pub mod view;
+pub mod zigzag;
 
 use clap::{Parser, Subcommand};
 
@@ -30,6 +37,16 @@ pub enum Command {
     Coeffs(coeffs::CoeffsArgs),
     /// Run a constant-rudder turning circle and report its steady and transient metrics and force balance.
     Turn(turn::TurnArgs),
+    /// Run a zig-zag Z δ/ψs (horizontal, or vertical in 6-DOF) and report its overshoots, switch times and period.
+    Zigzag(zigzag::ZigzagArgs),
+    /// Run Bech's pull-out from starboard and port turns and report the yaw-rate decay and residual.
+    Pullout(pullout::PulloutArgs),
+    /// Run Dieudonné's direct spiral (and Bech's reverse spiral) and report the curve and its loop.
+    Spiral(spiral::SpiralArgs),
+    /// Run a 6-DOF depth change with the depth autopilot and report overshoot, rise and settling.
+    DepthChange(depth_change::DepthChangeArgs),
+    /// Run a maneuver file (TOML: initial state, timed and event-triggered commands; docs/maneuvers.md).
+    Run(run_file::RunArgs),
     /// Run turning circles over a product of rudder angle and dorsal-fin angle, x and area, in parallel.
     Sweep(sweep::SweepArgs),
     /// Regenerate the thesis's studies for both models as PNG plots and a Markdown report.
@@ -66,6 +83,11 @@ pub fn main() -> std::process::ExitCode {
     let result = match cli.command {
         Some(Command::Coeffs(a)) => coeffs::run(&a),
         Some(Command::Turn(a)) => turn::run(&a),
+        Some(Command::Zigzag(a)) => zigzag::run(&a),
+        Some(Command::Pullout(a)) => pullout::run(&a),
+        Some(Command::Spiral(a)) => spiral::run(&a),
+        Some(Command::DepthChange(a)) => depth_change::run(&a),
+        Some(Command::Run(a)) => run_file::run(&a),
         Some(Command::Sweep(a)) => sweep::run(&a),
         Some(Command::Report(a)) => report::run(&a),
         #[cfg(feature = "viewer")]

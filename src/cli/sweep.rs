@@ -1,17 +1,21 @@
-//! `dorsal sweep`: turning circles over a product of parameters, in parallel, as CSV (one row per run).
+//! `dorsal sweep`: turns, zig-zags or pull-outs over a product of parameters, in parallel, as CSV (one row per
+//! run, streamed chunk by chunk).
 
-use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use anyhow::{bail, Result};
-use clap::Args;
+use clap::{Args, ValueEnum};
 
-use super::args::{apply_dorsal, check_rudder, load_vehicle, positive};
+use super::args::{apply_dorsal, check_rudder, finite, load_vehicle, positive};
 use super::recording::RecordingArgs;
 use super::turn::parse_dof;
-use crate::maneuver::sweep::{run_sweep, SweepAxes, SweepRow};
-use crate::maneuver::turn::TurnSpec;
-use crate::model::motion::Dof;
+use crate::maneuver::engine::{self, RunError, RunResult};
+use crate::maneuver::program::{VehicleChoice, MAX_DURATION_S};
+use crate::maneuver::pullout::{PulloutMetrics, PulloutSpec};
+use crate::maneuver::sweep::{for_each_point, turn_row, SweepAxes, SweepError, SweepPoint, SweepRow};
+use crate::maneuver::turn::{run_turn, TurnSpec};
+use crate::maneuver::zigzag::{ZigzagMetrics, ZigzagSpec};
+use crate::model::motion::{Dof, FinnedModel, Model};
 use crate::model::vehicle::{DorsalOverride, DEFAULT_PRESET};
 use crate::output::AtomicOutput;
 use crate::record;
@@ -55,9 +59,42 @@ pub struct SweepArgs {
     /// Output sample rate (Hz) of the recorded time histories.
     #[arg(long, value_name = "HZ", default_value_t = 50.0, value_parser = positive, allow_negative_numbers = true)]
     pub sample_rate: f64,
+    /// The maneuver run at every point: a turn (the default), a zig-zag (the rudder axis is δ) or a pull-out.
+    #[arg(long, value_enum, default_value = "turn")]
+    pub maneuver: SweptManeuver,
+    /// Zig-zag: the switching heading change ψs (deg, in (0, 180)).
+    #[arg(long, value_name = "DEG", default_value_t = 10.0, value_parser = finite, allow_negative_numbers = true)]
+    pub switch: f64,
+    /// Zig-zag: the number of switches (1 to 100).
+    #[arg(long, value_name = "N", default_value_t = 4)]
+    pub switches: usize,
+    /// Pull-out: the turn's length before the release (s).
+    #[arg(long, value_name = "S", default_value_t = 60.0, value_parser = positive, allow_negative_numbers = true)]
+    pub turn_duration: f64,
+    /// Pull-out: the time after the release (s, at least 10).
+    #[arg(long, value_name = "S", default_value_t = 60.0, value_parser = positive, allow_negative_numbers = true)]
+    pub after: f64,
     #[command(flatten)]
     pub recording: RecordingArgs,
 }
+
+/// The maneuver of a sweep.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum SweptManeuver {
+    /// A constant-rudder turn (the turn metrics).
+    Turn,
+    /// A zig-zag δ/ψs (its overshoots and times).
+    Zigzag,
+    /// A pull-out from a starboard turn (its decay and residual).
+    Pullout,
+}
+
+/// The metric columns of a zig-zag sweep.
+const ZIGZAG_COLUMNS: &str =
+    "overshoot_1_deg,overshoot_2_deg,initial_turning_time_s,time_to_check_1_s,period_s,max_yaw_rate_deg_s";
+/// The metric columns of a pull-out sweep.
+const PULLOUT_COLUMNS: &str =
+    "yaw_rate_steady_deg_s,yaw_rate_after_10s_deg_s,residual_yaw_rate_deg_s,decay_time_constant_s,stable";
 
 /// Most runs one sweep may ask for.
 const MAX_RUNS: usize = 200_000;
@@ -147,7 +184,26 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         apply_dorsal(&dorsal, &base)?;
         p.vehicle(&base)?;
     }
-    let out = args
+    if args.duration > MAX_DURATION_S {
+        bail!("--duration {}: at most {MAX_DURATION_S} s", args.duration);
+    }
+    match args.maneuver {
+        SweptManeuver::Zigzag if !(args.switch > 0.0 && args.switch < 180.0) => {
+            bail!("--switch {}: allowed (0, 180) deg", args.switch)
+        }
+        SweptManeuver::Zigzag if !(1..=100).contains(&args.switches) => {
+            bail!("--switches {}: allowed 1 to 100", args.switches)
+        }
+        SweptManeuver::Zigzag | SweptManeuver::Pullout if axes.rudder_deg.contains(&0.0) => {
+            bail!("--rudder: a zig-zag or pull-out needs a rudder angle, not 0")
+        }
+        SweptManeuver::Pullout if args.after < 10.0 => bail!("--after {}: at least 10 s", args.after),
+        SweptManeuver::Pullout if args.turn_duration + args.after > MAX_DURATION_S => {
+            bail!("--turn-duration + --after: at most {MAX_DURATION_S} s")
+        }
+        _ => {}
+    }
+    let mut out = args
         .csv
         .as_deref()
         .map(|p| AtomicOutput::reserve(p, "--csv"))
@@ -166,21 +222,98 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {elapsed} elapsed, ETA {eta}")
             .expect("the template is valid"),
     );
-    let spec = TurnSpec {
-        dof: args.dof,
-        duration_s: args.duration,
-        sample_interval_s: 1.0 / args.sample_rate,
-        ..Default::default()
-    };
-    let rows = run_sweep(&base, &points, &spec, &|point, model, turn| {
+    let observe = |point: &SweepPoint, models: &FinnedModel, run: &RunResult| {
         if let Some(rec) = &recording {
             let prefix = format!("runs/{}", point.path(&axes));
-            if let Err(e) = record::log_turn(&rec.stream, &prefix, model, turn) {
+            if let Err(e) = record::log_run(&rec.stream, &prefix, models, run) {
                 record_errors.lock().expect("no poisoned lock").push(e.to_string());
             }
         }
         bar.inc(1);
-    })?;
+    };
+    let columns = match args.maneuver {
+        SweptManeuver::Turn => TURN_COLUMNS,
+        SweptManeuver::Zigzag => ZIGZAG_COLUMNS,
+        SweptManeuver::Pullout => PULLOUT_COLUMNS,
+    };
+    let mut write = |text: &str| -> Result<(), SweepError> {
+        match out.as_mut() {
+            Some(out) => out.append(text.as_bytes()).map_err(|e| SweepError::Output(format!("--csv: {e:#}"))),
+            None => {
+                print!("{text}");
+                Ok(())
+            }
+        }
+    };
+    write(&format!("{PARAMETER_COLUMNS},{columns}\n"))?;
+    let each = |p: &SweepPoint, model: &Model| -> Result<String, SweepError> {
+        let diverged = |source: RunError| SweepError::Diverged {
+            rudder_deg: p.rudder_deg,
+            source,
+        };
+        let models = FinnedModel::fixed(model.clone());
+        let run_maneuver = |maneuver| engine::run(&model.vehicle, &models, &maneuver).map_err(diverged);
+        let cells = match args.maneuver {
+            SweptManeuver::Turn => {
+                let spec = TurnSpec {
+                    rudder_deg: p.rudder_deg,
+                    dof: args.dof,
+                    duration_s: args.duration,
+                    sample_interval_s: 1.0 / args.sample_rate,
+                    ..Default::default()
+                };
+                let turn = run_turn(model, &spec).map_err(diverged)?;
+                observe(p, &models, &turn.run);
+                return Ok(row_csv(&turn_row(p, model, &turn)));
+            }
+            SweptManeuver::Zigzag => {
+                let spec = ZigzagSpec {
+                    rudder_deg: p.rudder_deg,
+                    switch_deg: args.switch,
+                    switches: args.switches,
+                    dof: args.dof,
+                    sample_rate_hz: args.sample_rate,
+                    ..Default::default()
+                };
+                let run = run_maneuver(spec.maneuver(VehicleChoice::default()))?;
+                observe(p, &models, &run);
+                let m = ZigzagMetrics::from_run(&run, &spec);
+                [
+                    m.overshoot_deg.first().copied(),
+                    m.overshoot_deg.get(1).copied(),
+                    m.initial_turning_time_s,
+                    m.time_to_check_s.first().copied(),
+                    m.period_s,
+                    Some(m.max_rate_deg_s),
+                ]
+                .map(cell)
+                .join(",")
+            }
+            SweptManeuver::Pullout => {
+                let spec = PulloutSpec {
+                    rudder_deg: p.rudder_deg,
+                    turn_duration_s: args.turn_duration,
+                    after_s: args.after,
+                    dof: args.dof,
+                    sample_rate_hz: args.sample_rate,
+                };
+                let run = run_maneuver(spec.maneuver(VehicleChoice::default()))?;
+                observe(p, &models, &run);
+                let m = PulloutMetrics::from_run(&run, &spec);
+                let numbers = [
+                    Some(m.yaw_rate_steady_deg_s),
+                    m.yaw_rate_after_10s_deg_s,
+                    Some(m.residual_yaw_rate_deg_s),
+                    m.decay_time_constant_s,
+                ]
+                .map(cell)
+                .join(",");
+                format!("{numbers},{}", m.stable)
+            }
+        };
+        Ok(format!("{},{cells}\n", parameter_cells(p, model)))
+    };
+    for_each_point(&base, &points, &each, &mut |rows| write(&rows.concat()))?;
     bar.finish_and_clear();
     if let Some(e) = record_errors.into_inner().expect("no poisoned lock").into_iter().next() {
         bail!("--rrd: recording failed: {e}");
@@ -188,45 +321,59 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     if let Some(rec) = recording {
         rec.finish()?;
     }
-    let text = sweep_csv(&rows);
-    match out {
-        Some(out) => out.write_all(text.as_bytes())?,
-        None => print!("{text}"),
+    if let Some(out) = out {
+        out.commit()?;
     }
     Ok(())
 }
 
-/// The sweep's CSV: the parameters and the turn metrics as columns (empty cells where not reached).
-pub fn sweep_csv(rows: &[SweepRow]) -> String {
-    let mut s = String::from(
-        "rudder_deg,dorsal_deployed,dorsal_angle_deg,dorsal_x_m,dorsal_area_m2,rudder_area_ratio,radius_m,radius_u_over_r_m,yaw_rate_deg_s,drift_deg,surge_m_s,speed_m_s,advance_m,transfer_m,time_to_90_deg_s,tactical_diameter_m,settle_time_s,rise_time_s,overshoot_pct\n",
-    );
-    let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.6}"));
-    for r in rows {
-        let m = &r.metrics;
-        let _ = writeln!(
-            s,
-            "{},{},{},{},{},{},{},{:.6},{:.6},{:.6},{:.6},{:.6},{},{},{},{},{},{},{:.4}",
-            r.point.rudder_deg,
-            r.dorsal_deployed,
-            r.dorsal_angle_deg,
-            r.dorsal_x_m,
-            r.dorsal_area_m2,
-            r.point.rudder_area_ratio,
-            opt(m.radius_m),
-            m.radius_u_over_r_m,
-            m.yaw_rate_deg_s,
-            m.drift_deg,
-            m.surge_m_s,
-            m.speed_m_s,
-            opt(m.advance_m),
-            opt(m.transfer_m),
-            opt(m.time_to_90_deg_s),
-            opt(m.tactical_diameter_m),
-            opt(m.settle_time_s),
-            opt(m.rise_time_s),
-            m.overshoot_pct
-        );
-    }
-    s
+/// A number cell (empty when not reached).
+fn cell(v: Option<f64>) -> String {
+    v.map_or(String::new(), |v| format!("{v:.6}"))
+}
+
+/// The parameter columns every sweep row starts with.
+const PARAMETER_COLUMNS: &str = "rudder_deg,dorsal_deployed,dorsal_angle_deg,dorsal_x_m,dorsal_area_m2,rudder_area_ratio";
+/// The metric columns of a turn sweep.
+const TURN_COLUMNS: &str = "radius_m,radius_u_over_r_m,yaw_rate_deg_s,drift_deg,surge_m_s,speed_m_s,advance_m,transfer_m,time_to_90_deg_s,tactical_diameter_m,settle_time_s,rise_time_s,overshoot_pct";
+
+/// The parameter cells of a point: the rudder, the fin as the point's model has it, the rudder area ratio.
+fn parameter_cells(p: &SweepPoint, model: &Model) -> String {
+    let fin = &model.vehicle.dorsal_fin;
+    format!(
+        "{},{},{},{},{},{}",
+        p.rudder_deg,
+        fin.deployed,
+        if fin.deployed { fin.angle_deg } else { 0.0 },
+        fin.x_m,
+        fin.area_m2,
+        p.rudder_area_ratio
+    )
+}
+
+/// One CSV row of a turn sweep: the parameters and the turn metrics (empty cells where not reached).
+pub fn row_csv(r: &SweepRow) -> String {
+    let m = &r.metrics;
+    format!(
+        "{},{},{},{},{},{},{},{:.6},{:.6},{:.6},{:.6},{:.6},{},{},{},{},{},{},{:.4}\n",
+        r.point.rudder_deg,
+        r.dorsal_deployed,
+        r.dorsal_angle_deg,
+        r.dorsal_x_m,
+        r.dorsal_area_m2,
+        r.point.rudder_area_ratio,
+        cell(m.radius_m),
+        m.radius_u_over_r_m,
+        m.yaw_rate_deg_s,
+        m.drift_deg,
+        m.surge_m_s,
+        m.speed_m_s,
+        cell(m.advance_m),
+        cell(m.transfer_m),
+        cell(m.time_to_90_deg_s),
+        cell(m.tactical_diameter_m),
+        cell(m.settle_time_s),
+        cell(m.rise_time_s),
+        m.overshoot_pct
+    )
 }

@@ -129,8 +129,13 @@ impl SpiralSpec {
     }
 }
 
-/// The direct spiral's hysteresis: the rudder span over which the two branches' yaw rates have opposite signs,
-/// plus one rudder step (0 when they agree everywhere: a stable vehicle).
+/// Yaw rates smaller than this (deg/s) count as zero when the branches are compared: the residue of a decay that
+/// a finite hold leaves (0.085 deg/s after 40 s at 0° for the default vehicle), not a loop.
+pub const LOOP_YAW_RATE_TOLERANCE_DEG_S: f64 = 0.25;
+
+/// The direct spiral's hysteresis: the rudder span over which the two branches' yaw rates have opposite signs
+/// (each beyond [`LOOP_YAW_RATE_TOLERANCE_DEG_S`]), plus one rudder step (0 when they agree everywhere: a stable
+/// vehicle).
 pub fn loop_width_deg(points: &[SpiralPoint]) -> f64 {
     let down: Vec<&SpiralPoint> = points.iter().filter(|p| p.branch == "down").collect();
     let disagreeing: Vec<f64> = points
@@ -138,7 +143,9 @@ pub fn loop_width_deg(points: &[SpiralPoint]) -> f64 {
         .filter(|p| p.branch == "up")
         .filter_map(|up| {
             let d = down.iter().find(|d| (d.rudder_deg - up.rudder_deg).abs() < 1e-9)?;
-            (d.yaw_rate_deg_s * up.yaw_rate_deg_s < 0.0).then_some(up.rudder_deg)
+            let clear = |r: f64| r.abs() > LOOP_YAW_RATE_TOLERANCE_DEG_S;
+            (d.yaw_rate_deg_s * up.yaw_rate_deg_s < 0.0 && clear(d.yaw_rate_deg_s) && clear(up.yaw_rate_deg_s))
+                .then_some(up.rudder_deg)
         })
         .collect();
     if disagreeing.is_empty() {

@@ -1,4 +1,4 @@
-//! Sweeps of turning circles over any product of rudder angle, dorsal-fin angle, x and area, and the area ratios of
+//! Sweeps of maneuvers (turning circles by default) over any product of rudder angle, dorsal-fin angle, x and area, and the area ratios of
 //! the thesis's Table 5, run in parallel.
 
 use std::collections::HashMap;
@@ -128,6 +128,9 @@ impl SweepPoint {
 /// A sweep's failure at one point.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SweepError {
+    /// The output of a chunk could not be written.
+    #[error("{0}")]
+    Output(String),
     /// The point's vehicle is invalid.
     #[error(transparent)]
     Vehicle(#[from] VehicleError),
@@ -160,16 +163,21 @@ pub struct SweepRow {
     pub steady_forces: ForceBreakdown,
 }
 
-/// Called after each run of a sweep (from any worker thread): progress bars, recordings.
+/// Called after each turn of a sweep (from any worker thread): progress bars, recordings.
 pub type SweepObserver<'a> = &'a (dyn Fn(&SweepPoint, &Model, &Turn) + Sync);
 
-/// Runs every point in parallel (one model per distinct vehicle), calling `observer` after each run.
-pub fn run_sweep(
+/// Points per chunk of [`for_each_point`]: a chunk's results are handed on before the next chunk starts, so a
+/// sweep's memory is bounded by one chunk whatever its size.
+pub const CHUNK_POINTS: usize = 512;
+
+/// Runs `each` on every point in parallel (one model per distinct vehicle, derived once), chunk by chunk, and
+/// hands each chunk's results, in point order, to `sink`.
+pub fn for_each_point<T: Send>(
     base: &Vehicle,
     points: &[SweepPoint],
-    spec: &TurnSpec,
-    observer: SweepObserver,
-) -> Result<Vec<SweepRow>, SweepError> {
+    each: &(dyn Fn(&SweepPoint, &Model) -> Result<T, SweepError> + Sync),
+    sink: &mut dyn FnMut(Vec<T>) -> Result<(), SweepError>,
+) -> Result<(), SweepError> {
     let mut vehicles: HashMap<[u64; 5], SweepPoint> = HashMap::new();
     for p in points {
         vehicles.entry(p.vehicle_key()).or_insert(*p);
@@ -178,10 +186,42 @@ pub fn run_sweep(
         .into_par_iter()
         .map(|(key, p)| Ok((key, Model::new(&p.vehicle(base)?))))
         .collect::<Result<_, VehicleError>>()?;
-    points
-        .par_iter()
-        .map(|p| {
-            let model = &models[&p.vehicle_key()];
+    for chunk in points.chunks(CHUNK_POINTS) {
+        let results = chunk
+            .par_iter()
+            .map(|p| each(p, &models[&p.vehicle_key()]))
+            .collect::<Result<Vec<T>, SweepError>>()?;
+        sink(results)?;
+    }
+    Ok(())
+}
+
+/// The row of a finished turn.
+pub fn turn_row(point: &SweepPoint, model: &Model, turn: &Turn) -> SweepRow {
+    let fin = &model.vehicle.dorsal_fin;
+    SweepRow {
+        point: *point,
+        dorsal_deployed: fin.deployed,
+        dorsal_angle_deg: if fin.deployed { fin.angle_deg } else { 0.0 },
+        dorsal_x_m: fin.x_m,
+        dorsal_area_m2: fin.area_m2,
+        metrics: turn.metrics,
+        steady_forces: turn.forces_at(model, turn.samples().len() - 1),
+    }
+}
+
+/// Runs a turn at every point in parallel, calling `observer` after each run.
+pub fn run_sweep(
+    base: &Vehicle,
+    points: &[SweepPoint],
+    spec: &TurnSpec,
+    observer: SweepObserver,
+) -> Result<Vec<SweepRow>, SweepError> {
+    let mut rows = Vec::with_capacity(points.len());
+    for_each_point(
+        base,
+        points,
+        &|p, model| {
             let turn_spec = TurnSpec {
                 rudder_deg: p.rudder_deg,
                 ..*spec
@@ -191,16 +231,12 @@ pub fn run_sweep(
                 source,
             })?;
             observer(p, model, &turn);
-            let fin = &model.vehicle.dorsal_fin;
-            Ok(SweepRow {
-                point: *p,
-                dorsal_deployed: fin.deployed,
-                dorsal_angle_deg: if fin.deployed { fin.angle_deg } else { 0.0 },
-                dorsal_x_m: fin.x_m,
-                dorsal_area_m2: fin.area_m2,
-                metrics: turn.metrics,
-                steady_forces: turn.forces_at(model, turn.samples().len() - 1),
-            })
-        })
-        .collect()
+            Ok(turn_row(p, model, &turn))
+        },
+        &mut |chunk| {
+            rows.extend(chunk);
+            Ok(())
+        },
+    )?;
+    Ok(rows)
 }

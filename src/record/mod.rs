@@ -9,10 +9,10 @@
 use rerun::{RecordingStream, RecordingStreamResult};
 
 use crate::maneuver::live::LiveSample;
-use crate::maneuver::turn::Turn;
+use crate::maneuver::engine::RunResult;
 use crate::mesh::{self, FinMount};
 use crate::model::forces::{Controls, Family, ForceBreakdown, Wrench};
-use crate::model::motion::{Model, State};
+use crate::model::motion::{Dof, FinnedModel, Model, State};
 use crate::model::table::coefficient_table;
 use crate::style::{
     application_point, arrow_vector, family_color, DORSAL_COLOR, FIN_COLOR, FORCE_ARROW_N_PER_M, HULL_COLOR,
@@ -67,28 +67,25 @@ pub fn blueprint(prefix: &str) -> rerun::blueprint::Blueprint {
     ]))
 }
 
-/// The run's parameters and derived coefficients as Markdown.
-pub fn parameters_markdown(model: &Model, turn: &Turn) -> String {
+/// The run's parameters, the events that fired and the derived coefficients as Markdown.
+pub fn parameters_markdown(model: &Model, run: &RunResult) -> String {
     let v = &model.vehicle;
-    let mut s = format!("# {}\n\n", v.name);
+    let m = &run.maneuver;
+    let mut s = format!("# {}: {}\n\n", m.name, v.name);
     s += &format!(
-        "* rudder: {:+.2}°\n* dorsal fin: {}\n* {}-DOF, {:.1} s, sampled every {:.3} s\n* force arrows: {} N per m\n\n",
-        turn.spec.rudder_deg,
+        "* dorsal fin: {}\n* {}-DOF, {:.1} s, sampled every {:.3} s\n* {}\n* force arrows: {} N per m\n\n",
         v.dorsal_fin.describe(),
-        turn.spec.dof.count(),
-        turn.spec.duration_s,
-        turn.spec.sample_interval_s,
+        m.dof,
+        run.end_time_s,
+        1.0 / m.sample_rate_hz,
+        run.ending_line(),
         FORCE_ARROW_N_PER_M
     );
-    let m = &turn.metrics;
-    s += &format!(
-        "## Steady turn\n\n| metric | value |\n|---|---|\n| radius (fit) | {} m |\n| yaw rate | {:.3} deg/s |\n| drift | {:.3} deg |\n| surge | {:.4} m/s |\n\n",
-        m.radius_m.map_or("—".to_string(), |r| format!("{r:.3}")),
-        m.yaw_rate_deg_s,
-        m.drift_deg,
-        m.surge_m_s
-    );
-    s += "## Derived coefficients\n\n| coefficient | value | unit | Prestero |\n|---|---|---|---|\n";
+    s += "## Events\n\n| t (s) | event |\n|---|---|\n";
+    for event in &run.events {
+        s += &format!("| {:.4} | {} |\n", event.time_s, event.label);
+    }
+    s += "\n## Derived coefficients\n\n| coefficient | value | unit | Prestero |\n|---|---|---|---|\n";
     for e in coefficient_table(model) {
         let p = e.prestero.map_or("—".to_string(), |p| format!("{p}"));
         s += &format!("| {} | {:.5} | {} | {} |\n", e.key, e.value, e.unit, p);
@@ -157,16 +154,19 @@ pub struct Track {
     pub controls: Vec<Controls>,
     /// Force breakdown at each sample.
     pub forces: Vec<ForceBreakdown>,
+    /// Erected fraction of the dorsal fin's span at each sample (its mesh's span follows it).
+    pub fin_fractions: Vec<f64>,
 }
 
 impl Track {
-    /// The track of a finished turn.
-    pub fn of_turn(model: &Model, turn: &Turn) -> Self {
+    /// The track of a finished run (the actual control angles, the fin at its erected fraction).
+    pub fn of_run(models: &FinnedModel, run: &RunResult) -> Self {
         Self {
-            times_s: turn.samples().iter().map(|s| s.time_s).collect(),
-            states: turn.samples().iter().map(|s| s.state).collect(),
-            controls: vec![turn.controls(); turn.samples().len()],
-            forces: (0..turn.samples().len()).map(|i| turn.forces_at(model, i)).collect(),
+            times_s: run.samples.iter().map(|s| s.time_s).collect(),
+            states: run.samples.iter().map(|s| s.state).collect(),
+            controls: run.samples.iter().map(|s| s.actual).collect(),
+            forces: (0..run.samples.len()).map(|i| run.forces_at(models, i)).collect(),
+            fin_fractions: run.samples.iter().map(|s| s.fin_fraction).collect(),
         }
     }
 
@@ -177,19 +177,86 @@ impl Track {
             states: samples.iter().map(|s| s.state).collect(),
             controls: samples.iter().map(|s| s.controls).collect(),
             forces: samples.iter().map(|s| s.forces).collect(),
+            fin_fractions: vec![1.0; samples.len()],
         }
     }
 }
 
-/// Logs a finished turn under `prefix`: the static scene, then every sample in columns on [`TIMELINE`].
-pub fn log_turn(rec: &RecordingStream, prefix: &str, model: &Model, turn: &Turn) -> RecordingStreamResult<()> {
-    log_track(
-        rec,
-        prefix,
-        model,
-        &Track::of_turn(model, turn),
-        &parameters_markdown(model, turn),
-    )
+/// Names of the control series in `plots/controls`, in order.
+pub const CONTROL_SERIES: [&str; 11] = [
+    "rudder commanded (deg)",
+    "rudder (deg)",
+    "stern planes commanded (deg)",
+    "stern planes (deg)",
+    "dorsal fin commanded (deg)",
+    "dorsal fin erected fraction",
+    "heading setpoint (deg)",
+    "yaw-rate setpoint (deg/s)",
+    "depth setpoint (m)",
+    "pitch setpoint (deg)",
+    "depth (m)",
+];
+
+/// Logs a finished run under `prefix`: the scene and series of [`log_track`], the commanded and actual control
+/// angles, setpoints and fin fraction, the events as text on [`TIMELINE`], and in 6-DOF the water surface.
+pub fn log_run(rec: &RecordingStream, prefix: &str, models: &FinnedModel, run: &RunResult) -> RecordingStreamResult<()> {
+    let erected = run.samples.iter().any(|s| s.fin_fraction > 0.0);
+    let model = models.nearest(if erected { 1.0 } else { 0.0 });
+    let track = Track::of_run(models, run);
+    log_track(rec, prefix, model, &track, &parameters_markdown(model, run))?;
+    rec.log_static(
+        join(prefix, "plots/controls"),
+        &rerun::SeriesLines::new().with_names(CONTROL_SERIES),
+    )?;
+    let nan = f64::NAN;
+    let deg = |v: Option<f64>| v.map_or(nan, f64::to_degrees);
+    let mut values = Vec::with_capacity(run.samples.len() * CONTROL_SERIES.len());
+    for s in &run.samples {
+        values.extend([
+            s.commanded.rudder_rad.to_degrees(),
+            s.actual.rudder_rad.to_degrees(),
+            s.commanded.stern_plane_rad.to_degrees(),
+            s.actual.stern_plane_rad.to_degrees(),
+            s.commanded.dorsal_rad.to_degrees(),
+            s.fin_fraction,
+            deg(s.setpoints.heading_rad),
+            deg(s.setpoints.yaw_rate_rad_s),
+            s.setpoints.depth_m.unwrap_or(nan),
+            deg(s.setpoints.pitch_rad),
+            s.state.position_m.z,
+        ]);
+    }
+    rec.send_columns(
+        join(prefix, "plots/controls"),
+        [rerun::TimeColumn::new_duration_secs(TIMELINE, track.times_s.iter().copied())],
+        rerun::Scalars::new(values).columns(vec![CONTROL_SERIES.len(); run.samples.len()])?,
+    )?;
+    for event in &run.events {
+        rec.set_duration_secs(TIMELINE, event.time_s);
+        rec.log(
+            join(prefix, "events"),
+            &rerun::TextLog::new(format!("t = {:.4} s: {}", event.time_s, event.label)),
+        )?;
+    }
+    rec.set_duration_secs(TIMELINE, run.end_time_s);
+    rec.log(join(prefix, "events"), &rerun::TextLog::new(run.ending_line()))?;
+    rec.reset_time();
+    if run.maneuver.dof() == Dof::Six {
+        let (x0, x1, y0, y1) = track.states.iter().fold(
+            (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY),
+            |(a, b, c, d), s| (a.min(s.position_m.x), b.max(s.position_m.x), c.min(s.position_m.y), d.max(s.position_m.y)),
+        );
+        let margin = 10.0;
+        let corners = [[x0 - margin, y0 - margin], [x1 + margin, y0 - margin], [x1 + margin, y1 + margin], [x0 - margin, y1 + margin]]
+            .map(|[x, y]| [x as f32, y as f32, 0.0]);
+        rec.log_static(
+            join(prefix, "world/surface"),
+            &rerun::Mesh3D::new(corners)
+                .with_triangle_indices([[0u32, 1, 2], [0, 2, 3]].map(rerun::TriangleIndices::from))
+                .with_albedo_factor(rerun::Rgba32::from_unmultiplied_rgba(70, 150, 220, 70)),
+        )?;
+    }
+    Ok(())
 }
 
 /// Logs any track under `prefix` with a parameters document.
@@ -246,12 +313,19 @@ pub fn log_track(
                 rerun::Quaternion::from_xyzw(mesh::body_from_fin_rotation(&mount, deflection))
             })
             .collect();
+        // The dorsal fin's span (the plate's local y) follows its erected fraction.
+        let spans: Vec<[f32; 3]> = track
+            .fin_fractions
+            .iter()
+            .map(|&f| [1.0, if mount.name == "dorsal" { f.max(1e-3) as f32 } else { 1.0 }, 1.0])
+            .collect();
         rec.send_columns(
             join(prefix, &format!("world/vehicle/fins/{}", mount.name)),
             timeline(),
             rerun::Transform3D::update_fields()
                 .with_many_translation(vec![root; times.len()])
                 .with_many_quaternion(rotations)
+                .with_many_scale(spans)
                 .columns_of_unit_batches()?,
         )?;
     }

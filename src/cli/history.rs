@@ -1,0 +1,66 @@
+//! The time history of any run as CSV: the state, the control angles, the setpoints and each force group's
+//! X, Y, N at every output sample.
+
+use std::fmt::Write as _;
+
+use crate::maneuver::balance::grouped;
+use crate::maneuver::engine::RunResult;
+use crate::model::motion::FinnedModel;
+
+/// The CSV text: one header line, one row per sample. The first columns are those of the constant-rudder turn
+/// (`rudder_deg`, `dorsal_deg` are the actual angles); commanded angles, setpoints and the fin fraction follow
+/// the force groups. An autopilot that is off leaves its setpoint cell empty.
+pub fn run_csv(models: &FinnedModel, run: &RunResult) -> String {
+    let mut s = String::from(
+        "time_s,x_m,y_m,z_m,roll_deg,pitch_deg,heading_deg,u_m_s,v_m_s,w_m_s,p_deg_s,q_deg_s,r_deg_s,speed_m_s,drift_deg,rudder_deg,dorsal_deg",
+    );
+    let groups = grouped(&run.forces_at(models, 0));
+    for (name, _) in &groups {
+        let _ = write!(s, ",{name}_X_n,{name}_Y_n,{name}_N_nm");
+    }
+    s.push_str(",stern_plane_deg,rudder_cmd_deg,stern_plane_cmd_deg,dorsal_cmd_deg,fin_fraction,heading_setpoint_deg,yaw_rate_setpoint_deg_s,depth_setpoint_m,pitch_setpoint_deg\n");
+    let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.6}"));
+    for (i, sample) in run.samples.iter().enumerate() {
+        let st = &sample.state;
+        let (p, a, v, w) = (st.position_m, st.attitude_rad, st.velocity_m_s, st.rate_rad_s);
+        let _ = write!(
+            s,
+            "{:.4},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{},{}",
+            sample.time_s,
+            p.x,
+            p.y,
+            p.z,
+            a.x.to_degrees(),
+            a.y.to_degrees(),
+            a.z.to_degrees(),
+            v.x,
+            v.y,
+            v.z,
+            w.x.to_degrees(),
+            w.y.to_degrees(),
+            w.z.to_degrees(),
+            st.speed_m_s(),
+            st.drift_rad().to_degrees(),
+            sample.actual.rudder_rad.to_degrees(),
+            sample.actual.dorsal_rad.to_degrees(),
+        );
+        for (_, f) in grouped(&run.forces_at(models, i)) {
+            let _ = write!(s, ",{:.6},{:.6},{:.6}", f[0], f[1], f[5]);
+        }
+        let sp = &sample.setpoints;
+        let _ = writeln!(
+            s,
+            ",{:.6},{:.6},{:.6},{:.6},{:.4},{},{},{},{}",
+            sample.actual.stern_plane_rad.to_degrees(),
+            sample.commanded.rudder_rad.to_degrees(),
+            sample.commanded.stern_plane_rad.to_degrees(),
+            sample.commanded.dorsal_rad.to_degrees(),
+            sample.fin_fraction,
+            opt(sp.heading_rad.map(f64::to_degrees)),
+            opt(sp.yaw_rate_rad_s.map(f64::to_degrees)),
+            opt(sp.depth_m),
+            opt(sp.pitch_rad.map(f64::to_degrees)),
+        );
+    }
+    s
+}

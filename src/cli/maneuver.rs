@@ -1,0 +1,275 @@
+//! What every maneuver subcommand shares: the flags (vehicle and fin, DOF, depth, autopilot, outputs, `--compare`,
+//! `--print-maneuver`) and one executor that runs a [`Study`] (one or more maneuvers) and writes its JSON, text,
+//! CSV and recording.
+
+use std::path::PathBuf;
+
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use serde_json::Value;
+
+use super::args::{finite, positive, VehicleArgs};
+use super::history::run_csv;
+use super::recording::RecordingArgs;
+use super::turn::parse_dof;
+use crate::maneuver::engine::{self, models_for, RunResult};
+use crate::maneuver::program::{Maneuver, VehicleChoice, MAX_SAMPLE_RATE_HZ};
+use crate::model::motion::{Dof, FinnedModel};
+use crate::model::vehicle::Vehicle;
+use crate::output::AtomicOutput;
+use crate::record;
+
+/// The flags of every maneuver subcommand.
+#[derive(Debug, Clone, Args)]
+pub struct ManeuverFlags {
+    #[command(flatten)]
+    pub vehicle: VehicleArgs,
+    /// Degrees of freedom: 3 (horizontal plane) or 6 (at depth, the depth autopilot on).
+    #[arg(long, value_name = "3|6", value_parser = parse_dof)]
+    pub dof: Option<Dof>,
+    /// 6-DOF: the start depth that the depth autopilot holds (m, 0 to 11000; default the vehicle file's).
+    #[arg(long, value_name = "M", value_parser = finite, allow_negative_numbers = true)]
+    pub depth: Option<f64>,
+    /// 6-DOF: run open loop (no depth autopilot; the stern planes stay at 0).
+    #[arg(long)]
+    pub no_autopilot: bool,
+    /// Output sample rate (Hz, at most 1000) of the time history, CSV and recording; metrics do not depend on it.
+    #[arg(long, value_name = "HZ", default_value_t = 50.0, value_parser = positive, allow_negative_numbers = true)]
+    pub sample_rate: f64,
+    /// Print one JSON object instead of the text summary.
+    #[arg(long)]
+    pub json: bool,
+    /// Write the (first run's) time history as CSV.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+    #[command(flatten)]
+    pub recording: RecordingArgs,
+    /// Also run without the dorsal fin; print both and the difference (%).
+    #[arg(long)]
+    pub compare: bool,
+    /// Print the equivalent maneuver file (TOML, for `dorsal run`) and exit.
+    #[arg(long)]
+    pub print_maneuver: bool,
+}
+
+/// One run of a study: its label, its models and its result.
+pub struct LabelledRun {
+    /// A path-safe label (`starboard`, `direct`, …).
+    pub label: String,
+    /// The models it ran on.
+    pub models: FinnedModel,
+    /// The result.
+    pub run: RunResult,
+}
+
+/// A maneuver subcommand's work: its maneuvers, how to run them, and what to report.
+pub trait Study {
+    /// The study's first maneuver, before the flags are applied.
+    fn primary(&self, vehicle: VehicleChoice) -> Maneuver;
+    /// Runs the study on a vehicle (each maneuver passed through [`ManeuverFlags::apply`]).
+    fn run(&self, vehicle: &Vehicle, flags: &ManeuverFlags) -> Result<Vec<LabelledRun>>;
+    /// The metrics as JSON (the subcommand's keys).
+    fn metrics(&self, runs: &[LabelledRun]) -> Value;
+    /// The text summary; by default the metrics, one per line.
+    fn summary(&self, vehicle: &Vehicle, _runs: &[LabelledRun], metrics: &Value) -> String {
+        let mut s = format!("{}\n", vehicle.name);
+        lines(&mut s, "", metrics);
+        s
+    }
+}
+
+fn lines(out: &mut String, indent: &str, value: &Value) {
+    if let Value::Object(map) = value {
+        for (key, v) in map {
+            match v {
+                Value::Object(_) => {
+                    out.push_str(&format!("{indent}  {key}:\n"));
+                    lines(out, &format!("{indent}  "), v);
+                }
+                _ => out.push_str(&format!("{indent}  {key:<28} {}\n", short(v))),
+            }
+        }
+    }
+}
+
+/// A JSON value in a few characters: numbers to 4 significant decimals, arrays inline.
+fn short(v: &Value) -> String {
+    match v {
+        Value::Number(n) => n.as_f64().map_or(n.to_string(), |f| format!("{f:.4}")),
+        Value::Array(items) if items.len() > 12 => format!("[{} values]", items.len()),
+        Value::Array(items) => format!("[{}]", items.iter().map(short).collect::<Vec<_>>().join(", ")),
+        Value::Null => "—".to_string(),
+        other => other.to_string(),
+    }
+}
+
+impl ManeuverFlags {
+    /// The vehicle choice these flags make (for maneuver files).
+    pub fn choice(&self) -> VehicleChoice {
+        VehicleChoice {
+            preset: self.vehicle.vehicle.clone(),
+            dorsal_x_m: self.vehicle.dorsal_x,
+            dorsal_area_m2: self.vehicle.dorsal_area,
+            dorsal_angle_deg: self.vehicle.dorsal_angle,
+            dorsal_deployed: self.vehicle.no_dorsal.then_some(false),
+        }
+    }
+
+    /// Checks the flags that every study shares.
+    pub fn check(&self) -> Result<()> {
+        if self.sample_rate > MAX_SAMPLE_RATE_HZ {
+            bail!("--sample-rate {}: at most {MAX_SAMPLE_RATE_HZ} Hz", self.sample_rate);
+        }
+        if let Some(depth) = self.depth {
+            if !(0.0..=11_000.0).contains(&depth) {
+                bail!("--depth {depth}: allowed [0, 11000] m");
+            }
+        }
+        if (self.depth.is_some() || self.no_autopilot) && self.dof == Some(Dof::Three) {
+            bail!("--depth and --no-autopilot need --dof 6");
+        }
+        Ok(())
+    }
+
+    /// Applies the flags to a maneuver: DOF (when given), sample rate, depth, autopilot.
+    pub fn apply(&self, mut maneuver: Maneuver) -> Maneuver {
+        if let Some(dof) = self.dof {
+            maneuver.dof = dof.count();
+        }
+        maneuver.sample_rate_hz = self.sample_rate;
+        if self.depth.is_some() {
+            maneuver.initial.depth_m = self.depth;
+        }
+        if self.no_autopilot {
+            maneuver.autopilot.depth_hold = Some(false);
+        }
+        maneuver
+    }
+}
+
+/// Runs one maneuver on a vehicle, labelled, with a message naming the maneuver if it fails.
+pub fn run_one(vehicle: &Vehicle, maneuver: &Maneuver, label: &str) -> Result<LabelledRun> {
+    let models = models_for(vehicle, maneuver);
+    let run = engine::run(vehicle, &models, maneuver).with_context(|| format!("{}", maneuver.name))?;
+    Ok(LabelledRun {
+        label: label.to_string(),
+        models,
+        run,
+    })
+}
+
+/// 100·(a − b)/|b| for every number of `with` that `without` has too (arrays element by element).
+pub fn difference_pct(with: &Value, without: &Value) -> Value {
+    match (with, without) {
+        (Value::Number(a), Value::Number(b)) => {
+            let (a, b) = (a.as_f64().unwrap_or(f64::NAN), b.as_f64().unwrap_or(f64::NAN));
+            let d = 100.0 * (a - b) / b.abs();
+            if d.is_finite() {
+                Value::from(d)
+            } else {
+                Value::Null
+            }
+        }
+        (Value::Array(a), Value::Array(b)) => Value::Array(a.iter().zip(b).map(|(x, y)| difference_pct(x, y)).collect()),
+        (Value::Object(a), Value::Object(b)) => Value::Object(
+            a.iter()
+                .filter_map(|(k, v)| {
+                    let d = difference_pct(v, b.get(k)?);
+                    (!d.is_null() && d != Value::Object(Default::default())).then(|| (k.clone(), d))
+                })
+                .collect(),
+        ),
+        _ => Value::Null,
+    }
+}
+
+/// The metrics of a study with `ended_by` and `end_time_s` of its first run.
+fn metrics_with_ending(study: &dyn Study, runs: &[LabelledRun]) -> Value {
+    let mut metrics = study.metrics(runs);
+    if let (Value::Object(map), Some(first)) = (&mut metrics, runs.first()) {
+        map.insert("ended_by".into(), Value::from(first.run.ended_by.key()));
+        map.insert("end_time_s".into(), Value::from(first.run.end_time_s));
+    }
+    metrics
+}
+
+/// Runs a study with the shared flags: prints the maneuver file, or runs it (and without the fin for
+/// `--compare`), then writes the CSV, the recording and the JSON or text summary.
+pub fn execute(study: &dyn Study, flags: &ManeuverFlags) -> Result<()> {
+    flags.check()?;
+    let vehicle = flags.vehicle.vehicle()?;
+    if flags.print_maneuver {
+        let maneuver = flags.apply(study.primary(flags.choice()));
+        maneuver.validate()?;
+        print!("{}", maneuver.to_toml_string());
+        return Ok(());
+    }
+    let csv = flags
+        .csv
+        .as_deref()
+        .map(|p| AtomicOutput::reserve(p, "--csv"))
+        .transpose()?;
+    let rrd = flags.recording.reserve()?;
+    let runs = study.run(&vehicle, flags)?;
+    let bare_runs = if flags.compare {
+        let mut bare = vehicle.clone();
+        bare.dorsal_fin.deployed = false;
+        Some((bare.clone(), study.run(&bare, flags)?))
+    } else {
+        None
+    };
+    if let (Some(out), Some(first)) = (csv, runs.first()) {
+        out.write_all(run_csv(&first.models, &first.run).as_bytes())?;
+    }
+    if flags.recording.wanted() {
+        let single = runs.len() == 1 && bare_runs.is_none();
+        let blueprint = if single {
+            record::blueprint("")
+        } else {
+            rerun::blueprint::Blueprint::auto()
+        };
+        let recording = flags.recording.open(rrd, blueprint)?;
+        let groups = std::iter::once(("with_fin", &runs)).chain(bare_runs.iter().map(|(_, r)| ("without_fin", r)));
+        for (group, group_runs) in groups {
+            for r in group_runs {
+                let prefix = if single {
+                    String::new()
+                } else if flags.compare {
+                    format!("{group}/{}", r.label)
+                } else {
+                    r.label.clone()
+                };
+                record::log_run(&recording.stream, &prefix, &r.models, &r.run)?;
+            }
+        }
+        recording.finish()?;
+    }
+    let metrics = metrics_with_ending(study, &runs);
+    match &bare_runs {
+        None if flags.json => println!("{}", serde_json::to_string_pretty(&metrics)?),
+        None => {
+            print!("{}", study.summary(&vehicle, &runs, &metrics));
+            for r in &runs {
+                println!("  {} ({})", r.run.ending_line(), r.label);
+            }
+        }
+        Some((bare, bare_runs)) => {
+            let without = metrics_with_ending(study, bare_runs);
+            let difference = difference_pct(&metrics, &without);
+            if flags.json {
+                let all = serde_json::json!({ "with_fin": metrics, "without_fin": without, "difference_pct": difference });
+                println!("{}", serde_json::to_string_pretty(&all)?);
+            } else {
+                println!("== with the dorsal fin ({})", vehicle.dorsal_fin.describe());
+                print!("{}", study.summary(&vehicle, &runs, &metrics));
+                println!("== without the fin");
+                print!("{}", study.summary(bare, bare_runs, &without));
+                println!("== difference, with vs without (%)");
+                let mut s = String::new();
+                lines(&mut s, "", &difference);
+                print!("{s}");
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,81 @@
+//! `dorsal pullout`: Bech's pull-out from a starboard turn and from the mirrored port turn.
+
+use anyhow::{bail, Result};
+use clap::Args;
+use serde_json::Value;
+
+use super::args::{check_rudder, finite, positive};
+use super::maneuver::{run_one, LabelledRun, ManeuverFlags, Study};
+use crate::maneuver::program::{Maneuver, VehicleChoice, MAX_DURATION_S};
+use crate::maneuver::pullout::{PulloutMetrics, PulloutSpec};
+use crate::model::motion::Dof;
+use crate::model::vehicle::Vehicle;
+
+/// Flags of `dorsal pullout`.
+#[derive(Debug, Clone, Args)]
+pub struct PulloutArgs {
+    /// Rudder angle of the turn (deg, within the vehicle's limit, not 0).
+    #[arg(long, value_name = "DEG", default_value_t = 10.0, value_parser = finite, allow_negative_numbers = true)]
+    pub rudder: f64,
+    /// Length of the turn before the rudder returns to 0 (s).
+    #[arg(long, value_name = "S", default_value_t = 60.0, value_parser = positive, allow_negative_numbers = true)]
+    pub turn_duration: f64,
+    /// Time simulated after the release (s, at least 10; turn + after at most 7200).
+    #[arg(long, value_name = "S", default_value_t = 60.0, value_parser = positive, allow_negative_numbers = true)]
+    pub after: f64,
+    #[command(flatten)]
+    pub flags: ManeuverFlags,
+}
+
+impl PulloutArgs {
+    fn spec(&self) -> PulloutSpec {
+        PulloutSpec {
+            rudder_deg: self.rudder.abs(),
+            turn_duration_s: self.turn_duration,
+            after_s: self.after,
+            dof: self.flags.dof.unwrap_or(Dof::Three),
+            sample_rate_hz: self.flags.sample_rate,
+        }
+    }
+}
+
+fn side_json(run: &LabelledRun, spec: &PulloutSpec) -> Value {
+    serde_json::to_value(PulloutMetrics::from_run(&run.run, spec)).expect("metrics serialise")
+}
+
+impl Study for PulloutArgs {
+    fn primary(&self, vehicle: VehicleChoice) -> Maneuver {
+        self.spec().maneuver(vehicle)
+    }
+
+    fn run(&self, vehicle: &Vehicle, flags: &ManeuverFlags) -> Result<Vec<LabelledRun>> {
+        let spec = self.spec();
+        let starboard = flags.apply(spec.maneuver(flags.choice()));
+        let port = flags.apply(spec.mirrored().maneuver(flags.choice()));
+        Ok(vec![run_one(vehicle, &starboard, "starboard")?, run_one(vehicle, &port, "port")?])
+    }
+
+    fn metrics(&self, runs: &[LabelledRun]) -> Value {
+        let spec = self.spec();
+        let mut top = side_json(&runs[0], &spec);
+        let port = side_json(&runs[1], &spec.mirrored());
+        top.as_object_mut().expect("an object").insert("port".into(), port);
+        top
+    }
+}
+
+/// Runs `dorsal pullout`.
+pub fn run(args: &PulloutArgs) -> Result<()> {
+    let vehicle = args.flags.vehicle.vehicle()?;
+    if args.rudder == 0.0 {
+        bail!("--rudder 0: a pull-out needs a turn");
+    }
+    check_rudder("--rudder", args.rudder, &vehicle)?;
+    if args.after < 10.0 {
+        bail!("--after {}: at least 10 s (the yaw rate 10 s after the release is reported)", args.after);
+    }
+    if args.turn_duration + args.after > MAX_DURATION_S {
+        bail!("--turn-duration + --after = {} s: at most {MAX_DURATION_S} s", args.turn_duration + args.after);
+    }
+    super::maneuver::execute(args, &args.flags)
+}

@@ -1,0 +1,139 @@
+//! `dorsal run FILE.toml`: a maneuver written by the user (`docs/maneuvers.md`): its events, how it ended, the
+//! final state, and the CSV and recording of the standard maneuvers.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use serde_json::json;
+
+use super::args::{apply_dorsal, load_vehicle};
+use super::history::run_csv;
+use super::recording::RecordingArgs;
+use crate::maneuver::engine::{self, models_for, RunResult};
+use crate::maneuver::metrics::TurnMetrics;
+use crate::maneuver::program::Maneuver;
+use crate::model::vehicle::{DorsalOverride, Vehicle, VehicleError};
+use crate::output::AtomicOutput;
+use crate::record;
+
+/// Flags of `dorsal run`.
+#[derive(Debug, Clone, Args)]
+pub struct RunArgs {
+    /// The maneuver file (TOML).
+    #[arg(value_name = "FILE.toml")]
+    pub file: PathBuf,
+    /// Print one JSON object instead of the text summary.
+    #[arg(long)]
+    pub json: bool,
+    /// Write the time history as CSV.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+    #[command(flatten)]
+    pub recording: RecordingArgs,
+}
+
+/// The vehicle a maneuver file names, its fin settings applied; a relative vehicle path is read from beside the
+/// maneuver file.
+pub fn maneuver_vehicle(maneuver: &Maneuver, file: &Path) -> Result<Vehicle> {
+    let choice = &maneuver.vehicle;
+    let base = match Vehicle::preset(&choice.preset) {
+        Ok(v) => v,
+        Err(_) => {
+            let path = Path::new(&choice.preset);
+            let path = if path.is_relative() {
+                file.parent().unwrap_or(Path::new(".")).join(path)
+            } else {
+                path.to_path_buf()
+            };
+            load_vehicle(&path.to_string_lossy()).context("maneuver field `vehicle.preset`")?
+        }
+    };
+    let dorsal = DorsalOverride {
+        x_m: choice.dorsal_x_m,
+        area_m2: choice.dorsal_area_m2,
+        angle_deg: choice.dorsal_angle_deg,
+        retract: choice.dorsal_deployed == Some(false),
+    };
+    if dorsal.retract && (dorsal.x_m.is_some() || dorsal.area_m2.is_some() || dorsal.angle_deg.is_some()) {
+        bail!("maneuver field `vehicle.dorsal_deployed` = false conflicts with the dorsal-fin fields beside it");
+    }
+    let mut vehicle = dorsal.apply(&base).map_err(|e| match e {
+        VehicleError::OutOfRange { field, value, allowed } => anyhow::anyhow!(
+            "maneuver field `vehicle.{}` = {value}: out of range, allowed {allowed}",
+            field.replace("dorsal_fin.", "dorsal_")
+        ),
+        other => anyhow::Error::new(other),
+    })?;
+    if choice.dorsal_deployed == Some(true) {
+        vehicle = apply_dorsal(&DorsalOverride::default(), &vehicle)?;
+        vehicle.dorsal_fin.deployed = true;
+    }
+    Ok(vehicle)
+}
+
+/// The `--json` object of a run: the events with the state at each, how it ended, the final state.
+pub fn run_json(run: &RunResult) -> serde_json::Value {
+    let heading0 = run.initial_heading_rad;
+    let state_json = |s: &crate::model::motion::State| {
+        json!({
+            "x_m": s.position_m.x, "y_m": s.position_m.y, "depth_m": s.position_m.z,
+            "heading_change_deg": (s.attitude_rad.z - heading0).to_degrees(),
+            "pitch_deg": s.attitude_rad.y.to_degrees(), "roll_deg": s.attitude_rad.x.to_degrees(),
+            "speed_m_s": s.speed_m_s(), "yaw_rate_deg_s": s.rate_rad_s.z.to_degrees(),
+        })
+    };
+    let events: Vec<serde_json::Value> = run
+        .events
+        .iter()
+        .map(|e| json!({ "time_s": e.time_s, "step": e.step, "label": e.label, "state": state_json(&e.state) }))
+        .collect();
+    let m = TurnMetrics::from_run(run);
+    json!({
+        "name": run.maneuver.name,
+        "dof": run.maneuver.dof,
+        "ended_by": run.ended_by.key(),
+        "end_time_s": run.end_time_s,
+        "events": events,
+        "final": state_json(&run.last().state),
+        "max_depth_deviation_m": m.max_depth_deviation_m,
+        "max_pitch_deg": m.max_pitch_deg,
+    })
+}
+
+/// Runs `dorsal run`.
+pub fn run(args: &RunArgs) -> Result<()> {
+    let text = std::fs::read_to_string(&args.file).with_context(|| format!("{}: cannot read", args.file.display()))?;
+    let maneuver = Maneuver::from_toml_str(&text).with_context(|| format!("{}", args.file.display()))?;
+    let vehicle = maneuver_vehicle(&maneuver, &args.file).with_context(|| format!("{}", args.file.display()))?;
+    let csv = args.csv.as_deref().map(|p| AtomicOutput::reserve(p, "--csv")).transpose()?;
+    let rrd = args.recording.reserve()?;
+    let models = models_for(&vehicle, &maneuver);
+    let result = engine::run(&vehicle, &models, &maneuver).with_context(|| format!("{}", args.file.display()))?;
+    if let Some(out) = csv {
+        out.write_all(run_csv(&models, &result).as_bytes())?;
+    }
+    if args.recording.wanted() {
+        let recording = args.recording.open(rrd, record::blueprint(""))?;
+        record::log_run(&recording.stream, "", &models, &result)?;
+        recording.finish()?;
+    }
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&run_json(&result))?);
+    } else {
+        println!("{} — {}, {}-DOF", maneuver.name, vehicle.name, maneuver.dof);
+        for e in &result.events {
+            let s = &e.state;
+            println!(
+                "  t = {:9.4} s  {:<40} heading change {:+8.3}°  yaw rate {:+7.3} deg/s  depth {:.2} m",
+                e.time_s,
+                e.label,
+                (s.attitude_rad.z - result.initial_heading_rad).to_degrees(),
+                s.rate_rad_s.z.to_degrees(),
+                s.position_m.z
+            );
+        }
+        println!("  {}", result.ending_line());
+    }
+    Ok(())
+}

@@ -1,0 +1,129 @@
+//! `dorsal spiral`: Dieudonné's direct spiral (both branches) and, with `--reverse`, Bech's reverse spiral.
+
+use anyhow::{bail, Result};
+use clap::Args;
+use serde_json::{json, Value};
+
+use super::args::{check_rudder, positive};
+use super::maneuver::{run_one, LabelledRun, ManeuverFlags, Study};
+use crate::maneuver::program::{Maneuver, VehicleChoice, MAX_DURATION_S};
+use crate::maneuver::spiral::{loop_width_deg, SpiralPoint, SpiralSpec};
+use crate::model::motion::Dof;
+use crate::model::vehicle::Vehicle;
+
+/// Flags of `dorsal spiral`.
+#[derive(Debug, Clone, Args)]
+pub struct SpiralArgs {
+    /// The first branch's rudder angles, START:STOP:STEP (deg; STEP > 0 walks from START towards STOP) or a list.
+    #[arg(long, value_name = "START:STOP:STEP", default_value = "25:-25:2.5", allow_hyphen_values = true)]
+    pub rudder: String,
+    /// How long each angle is held (s, at most 3600; the run is at most 7200 s).
+    #[arg(long, value_name = "S", default_value_t = 60.0, value_parser = positive, allow_negative_numbers = true)]
+    pub hold: f64,
+    /// Also run Bech's reverse spiral over the yaw rates the direct spiral reached.
+    #[arg(long)]
+    pub reverse: bool,
+    #[command(flatten)]
+    pub flags: ManeuverFlags,
+}
+
+/// Parses a spiral's rudder sequence: `START:STOP:STEP` in either direction, or a comma list; at least 2 angles.
+pub fn parse_sequence(text: &str) -> Result<Vec<f64>> {
+    let flag = "--rudder";
+    let number = |s: &str| -> Result<f64> {
+        let v: f64 = s.trim().parse().map_err(|_| anyhow::anyhow!("{flag} {text}: `{s}` is not a number"))?;
+        if !v.is_finite() {
+            bail!("{flag} {text}: `{s}` is not a finite number");
+        }
+        Ok(v)
+    };
+    let values: Vec<f64> = if text.contains(':') {
+        let parts: Vec<&str> = text.split(':').collect();
+        if parts.len() != 3 {
+            bail!("{flag} {text}: a range is START:STOP:STEP");
+        }
+        let (start, stop, step) = (number(parts[0])?, number(parts[1])?, number(parts[2])?);
+        if !(step > 0.0) {
+            bail!("{flag} {text}: STEP must be greater than 0");
+        }
+        let count = ((stop - start).abs() / step + 1e-9).floor();
+        if count > 1000.0 {
+            bail!("{flag} {text}: {count} angles, at most 1000");
+        }
+        let direction = (stop - start).signum();
+        (0..=count as usize)
+            .map(|i| ((start + direction * i as f64 * step) * 1e12).round() / 1e12)
+            .collect()
+    } else {
+        text.split(',').map(number).collect::<Result<_>>()?
+    };
+    if values.len() < 2 {
+        bail!("{flag} {text}: a spiral needs at least two rudder angles (the range is empty or a single angle)");
+    }
+    Ok(values)
+}
+
+impl SpiralArgs {
+    fn spec(&self) -> Result<SpiralSpec> {
+        Ok(SpiralSpec {
+            rudder_deg: parse_sequence(&self.rudder)?,
+            hold_s: self.hold,
+            dof: self.flags.dof.unwrap_or(Dof::Three),
+            sample_rate_hz: self.flags.sample_rate,
+        })
+    }
+
+    /// The yaw rates the reverse spiral holds: as many as the direct branch has angles, over the range it reached.
+    fn reverse_rates(spec: &SpiralSpec, direct: &[SpiralPoint]) -> Vec<f64> {
+        let (lo, hi) = direct
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p.yaw_rate_deg_s), b.max(p.yaw_rate_deg_s)));
+        let n = spec.rudder_deg.len();
+        (0..n).map(|i| hi - (hi - lo) * i as f64 / (n - 1) as f64).collect()
+    }
+}
+
+impl Study for SpiralArgs {
+    fn primary(&self, vehicle: VehicleChoice) -> Maneuver {
+        self.spec().expect("checked before").direct(vehicle)
+    }
+
+    fn run(&self, vehicle: &Vehicle, flags: &ManeuverFlags) -> Result<Vec<LabelledRun>> {
+        let spec = self.spec()?;
+        let direct = run_one(vehicle, &flags.apply(spec.direct(flags.choice())), "direct")?;
+        let mut runs = vec![direct];
+        if self.reverse {
+            let rates = Self::reverse_rates(&spec, &spec.direct_points(&runs[0].run));
+            runs.push(run_one(vehicle, &flags.apply(spec.reverse(flags.choice(), &rates)), "reverse")?);
+        }
+        Ok(runs)
+    }
+
+    fn metrics(&self, runs: &[LabelledRun]) -> Value {
+        let spec = self.spec().expect("checked before");
+        let mut points = spec.direct_points(&runs[0].run);
+        let width = loop_width_deg(&points);
+        if let Some(reverse) = runs.get(1) {
+            let rates = Self::reverse_rates(&spec, &points);
+            points.extend(spec.reverse_points(&reverse.run, &rates));
+        }
+        json!({ "points": points, "loop_width_deg": width, "stable": width == 0.0 })
+    }
+}
+
+/// Runs `dorsal spiral`.
+pub fn run(args: &SpiralArgs) -> Result<()> {
+    let vehicle = args.flags.vehicle.vehicle()?;
+    let spec = args.spec()?;
+    for &d in &spec.rudder_deg {
+        check_rudder("--rudder", d, &vehicle)?;
+    }
+    if args.hold > 3600.0 {
+        bail!("--hold {}: at most 3600 s", args.hold);
+    }
+    let total = args.hold * spec.sequence().len() as f64 * if args.reverse { 1.5 } else { 1.0 };
+    if total > MAX_DURATION_S {
+        bail!("--hold {} × {} angles = {total} s: at most {MAX_DURATION_S} s", args.hold, spec.sequence().len());
+    }
+    super::maneuver::execute(args, &args.flags)
+}

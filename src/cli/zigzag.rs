@@ -1,0 +1,122 @@
+//! `dorsal zigzag`: the zig-zag Z δ/ψs, horizontal (3-DOF by default) or vertical (6-DOF).
+
+use anyhow::{bail, Result};
+use clap::{Args, ValueEnum};
+use serde_json::{json, Value};
+
+use super::args::{check_rudder, finite, positive};
+use super::maneuver::{run_one, LabelledRun, ManeuverFlags, Study};
+use crate::maneuver::program::{Maneuver, VehicleChoice, MAX_DURATION_S};
+use crate::maneuver::zigzag::{Plane, ZigzagMetrics, ZigzagSpec};
+use crate::model::motion::Dof;
+use crate::model::vehicle::Vehicle;
+
+/// The plane of a zig-zag, as a flag value.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum PlaneArg {
+    /// Rudder, switching on the heading change.
+    Horizontal,
+    /// Stern planes, switching on the pitch (6-DOF).
+    Vertical,
+}
+
+/// Flags of `dorsal zigzag`.
+#[derive(Debug, Clone, Args)]
+pub struct ZigzagArgs {
+    /// Rudder (or stern-plane) angle δ (deg, within the vehicle's limit, not 0); its sign picks the first side.
+    #[arg(long, value_name = "DEG", default_value_t = 10.0, value_parser = finite, allow_negative_numbers = true)]
+    pub rudder: f64,
+    /// Switching heading change (or pitch) ψs (deg, in (0, 180); at most 60 for the vertical plane).
+    #[arg(long, value_name = "DEG", default_value_t = 10.0, value_parser = finite, allow_negative_numbers = true)]
+    pub switch: f64,
+    /// Plane of the zig-zag.
+    #[arg(long, value_enum, default_value = "horizontal")]
+    pub plane: PlaneArg,
+    /// Number of switches (1 to 100).
+    #[arg(long, value_name = "N", default_value_t = 4)]
+    pub switches: usize,
+    /// Run this long (s, at most 7200) instead of stopping at the check of yaw after the last switch.
+    #[arg(long, value_name = "S", value_parser = positive, allow_negative_numbers = true)]
+    pub duration: Option<f64>,
+    #[command(flatten)]
+    pub flags: ManeuverFlags,
+}
+
+impl ZigzagArgs {
+    fn spec(&self) -> ZigzagSpec {
+        let plane = match self.plane {
+            PlaneArg::Horizontal => Plane::Horizontal,
+            PlaneArg::Vertical => Plane::Vertical,
+        };
+        ZigzagSpec {
+            rudder_deg: self.rudder,
+            switch_deg: self.switch,
+            plane,
+            switches: self.switches,
+            dof: self.flags.dof.unwrap_or(if plane == Plane::Vertical { Dof::Six } else { Dof::Three }),
+            duration_s: self.duration,
+            sample_rate_hz: self.flags.sample_rate,
+        }
+    }
+}
+
+/// The JSON of a zig-zag's metrics (keys of the issue; pitch-plane names for the vertical zig-zag).
+pub fn zigzag_json(m: &ZigzagMetrics, plane: Plane) -> Value {
+    let mut v = json!({
+        "overshoot_deg": m.overshoot_deg,
+        "switch_times_s": m.switch_times_s,
+        "initial_turning_time_s": m.initial_turning_time_s,
+        "time_to_check_s": m.time_to_check_s,
+        "period_s": m.period_s,
+    });
+    let map = v.as_object_mut().expect("an object");
+    match plane {
+        Plane::Horizontal => {
+            map.insert("max_yaw_rate_deg_s".into(), json!(m.max_rate_deg_s));
+        }
+        Plane::Vertical => {
+            map.insert("max_pitch_rate_deg_s".into(), json!(m.max_rate_deg_s));
+            map.insert("depth_overshoot_m".into(), json!(m.depth_overshoot_m));
+        }
+    }
+    v
+}
+
+impl Study for ZigzagArgs {
+    fn primary(&self, vehicle: VehicleChoice) -> Maneuver {
+        self.spec().maneuver(vehicle)
+    }
+
+    fn run(&self, vehicle: &Vehicle, flags: &ManeuverFlags) -> Result<Vec<LabelledRun>> {
+        let maneuver = flags.apply(self.primary(flags.choice()));
+        Ok(vec![run_one(vehicle, &maneuver, "zigzag")?])
+    }
+
+    fn metrics(&self, runs: &[LabelledRun]) -> Value {
+        let spec = self.spec();
+        zigzag_json(&ZigzagMetrics::from_run(&runs[0].run, &spec), spec.plane)
+    }
+}
+
+/// Runs `dorsal zigzag`.
+pub fn run(args: &ZigzagArgs) -> Result<()> {
+    let vehicle = args.flags.vehicle.vehicle()?;
+    if args.rudder == 0.0 {
+        bail!("--rudder 0: a zig-zag needs a rudder angle");
+    }
+    check_rudder("--rudder", args.rudder, &vehicle)?;
+    let max_switch = if args.plane == PlaneArg::Vertical { 60.0 } else { 180.0 };
+    if !(args.switch > 0.0 && args.switch < max_switch) {
+        bail!("--switch {}: allowed (0, {max_switch}) deg", args.switch);
+    }
+    if !(1..=100).contains(&args.switches) {
+        bail!("--switches {}: allowed 1 to 100", args.switches);
+    }
+    if args.duration.is_some_and(|d| d > MAX_DURATION_S) {
+        bail!("--duration {}: at most {MAX_DURATION_S} s", args.duration.unwrap_or_default());
+    }
+    if args.plane == PlaneArg::Vertical && args.flags.dof == Some(Dof::Three) {
+        bail!("--plane vertical needs --dof 6");
+    }
+    super::maneuver::execute(args, &args.flags)
+}
