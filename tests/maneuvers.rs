@@ -59,3 +59,342 @@ fn the_turn_through_the_engine_reproduces_the_recorded_3dof_history_to_1e_9() {
     }
     assert_eq!(checked, 393);
 }
+
+use dorsal::maneuver::depth_change::{DepthChangeMetrics, DepthChangeSpec};
+use dorsal::maneuver::engine::{self, models_for, EndedBy, RunResult};
+use dorsal::maneuver::metrics::TurnMetrics;
+use dorsal::maneuver::program::{FinCommand, Maneuver, Step, Trigger};
+use dorsal::maneuver::pullout::{PulloutMetrics, PulloutSpec};
+use dorsal::maneuver::zigzag::{ZigzagMetrics, ZigzagSpec};
+use dorsal::model::motion::Dof;
+
+fn run(vehicle: &Vehicle, maneuver: &Maneuver) -> RunResult {
+    engine::run(vehicle, &models_for(vehicle, maneuver), maneuver).unwrap()
+}
+
+fn zigzag(vehicle: &Vehicle, spec: &ZigzagSpec) -> (RunResult, ZigzagMetrics) {
+    let r = run(vehicle, &spec.maneuver(Default::default()));
+    let m = ZigzagMetrics::from_run(&r, spec);
+    (r, m)
+}
+
+#[test]
+fn zigzag_switches_land_on_the_switching_heading_whatever_the_sample_rate() {
+    let vehicle = Vehicle::default_remus();
+    let mut reference: Option<ZigzagMetrics> = None;
+    for rate in [50.0, 1.0, 0.1] {
+        let spec = ZigzagSpec {
+            sample_rate_hz: rate,
+            ..Default::default()
+        };
+        let (r, m) = zigzag(&vehicle, &spec);
+        assert_eq!(m.switch_times_s.len(), 4);
+        for (k, e) in r.events.iter().filter(|e| (1..=4).contains(&e.step)).enumerate() {
+            let expected = if k % 2 == 0 { 10.0 } else { -10.0 };
+            let heading = (e.state.attitude_rad.z - r.initial_heading_rad).to_degrees();
+            assert!(
+                (heading - expected).abs() < 1e-6,
+                "rate {rate} switch {k}: heading {heading}"
+            );
+        }
+        // The switch's command acts from the switch on: the next sample after it has the reversed rudder.
+        assert_eq!(r.ended_by, EndedBy::Stop);
+        match &reference {
+            None => reference = Some(m),
+            Some(first) => {
+                for (a, b) in first.switch_times_s.iter().zip(&m.switch_times_s) {
+                    assert!(
+                        (a - b).abs() < 1e-9,
+                        "switch times depend on the sample rate: {a} vs {b}"
+                    );
+                }
+                for (a, b) in first.overshoot_deg.iter().zip(&m.overshoot_deg) {
+                    assert!((a - b).abs() < 1e-9, "overshoots depend on the sample rate: {a} vs {b}");
+                }
+            }
+        }
+    }
+    let m = reference.unwrap();
+    // 10/10 of the default vehicle: the first overshoot is smaller than the later ones (it starts from rest).
+    assert!(
+        m.overshoot_deg[0] > 1.0 && m.overshoot_deg[0] < m.overshoot_deg[1],
+        "{:?}",
+        m.overshoot_deg
+    );
+    assert!((m.period_s.unwrap() - (m.switch_times_s[2] - m.switch_times_s[0])).abs() < 1e-12);
+}
+
+#[test]
+fn zigzags_of_opposite_rudder_mirror_each_other() {
+    let vehicle = fin(0.15, 0.0).apply(&Vehicle::default_remus()).unwrap();
+    let plus = ZigzagSpec::default();
+    let minus = ZigzagSpec {
+        rudder_deg: -10.0,
+        ..plus
+    };
+    let ((rp, mp), (rm, mm)) = (zigzag(&vehicle, &plus), zigzag(&vehicle, &minus));
+    for (a, b) in mp.overshoot_deg.iter().zip(&mm.overshoot_deg) {
+        assert!((a - b).abs() < 1e-9, "{a} vs {b}");
+    }
+    for (a, b) in mp.switch_times_s.iter().zip(&mm.switch_times_s) {
+        assert!((a - b).abs() < 1e-9);
+    }
+    for (a, b) in rp.samples.iter().zip(&rm.samples) {
+        assert!((a.state.attitude_rad.z + b.state.attitude_rad.z).abs() < 1e-9);
+        assert!((a.state.position_m.y + b.state.position_m.y).abs() < 1e-9);
+        assert!((a.actual.rudder_rad + b.actual.rudder_rad).abs() < 1e-12);
+    }
+}
+
+#[test]
+fn turn_metrics_do_not_depend_on_the_sample_rate() {
+    let model = Model::new(&Vehicle::default_remus());
+    let at = |hz: f64| {
+        run_turn(
+            &model,
+            &TurnSpec {
+                sample_interval_s: 1.0 / hz,
+                ..Default::default()
+            },
+        )
+        .unwrap()
+        .metrics
+    };
+    let (fine, coarse) = (at(50.0), at(0.5));
+    for (name, a, b) in [
+        ("advance", fine.advance_m, coarse.advance_m),
+        (
+            "tactical diameter",
+            fine.tactical_diameter_m,
+            coarse.tactical_diameter_m,
+        ),
+        ("rise time", fine.rise_time_s, coarse.rise_time_s),
+        ("settling", fine.settle_time_s, coarse.settle_time_s),
+        ("radius", fine.radius_m, coarse.radius_m),
+    ] {
+        let (a, b) = (a.unwrap(), b.unwrap());
+        assert!(
+            (a - b).abs() < 1e-9 * (1.0 + a.abs()),
+            "{name}: {a} at 50 Hz, {b} at 0.5 Hz"
+        );
+    }
+    assert!((fine.yaw_rate_deg_s - coarse.yaw_rate_deg_s).abs() < 1e-12);
+}
+
+/// The slow sway–yaw time constant (s) of the 3-DOF model's own Jacobian at the straight run, by central
+/// differences: the eigenvalue of ∂(v̇, ṙ)/∂(v, r) nearest zero.
+fn slow_sway_yaw_time_constant_s(model: &Model) -> f64 {
+    let u0 = model.steady_speed_m_s();
+    let controls = model.controls(0.0);
+    let rates = |v: f64, r: f64| {
+        let d = model.derivative_3dof(&[0.0, 0.0, 0.0, u0, v, r], &controls);
+        (d[4], d[5])
+    };
+    let h = 1e-6;
+    let column = |dv: f64, dr: f64| {
+        let (a, b) = (rates(dv, dr), rates(-dv, -dr));
+        ((a.0 - b.0) / (2.0 * h), (a.1 - b.1) / (2.0 * h))
+    };
+    let (j00, j10) = column(h, 0.0);
+    let (j01, j11) = column(0.0, h);
+    let (trace, det) = (j00 + j11, j00 * j11 - j01 * j10);
+    let disc = trace * trace - 4.0 * det;
+    assert!(disc > 0.0, "real sway–yaw eigenvalues expected");
+    let slow = 0.5 * (trace + disc.sqrt());
+    assert!(slow < 0.0, "the default vehicle is straight-line stable: λ = {slow}");
+    -1.0 / slow
+}
+
+#[test]
+fn the_pullout_decays_with_the_slow_sway_yaw_time_constant() {
+    let vehicle = Vehicle::default_remus();
+    let tau = slow_sway_yaw_time_constant_s(&Model::new(&vehicle));
+    for spec in [PulloutSpec::default(), PulloutSpec::default().mirrored()] {
+        let r = run(&vehicle, &spec.maneuver(Default::default()));
+        let m = PulloutMetrics::from_run(&r, &spec);
+        assert!(m.stable, "{m:?}");
+        assert!(m.residual_yaw_rate_deg_s.abs() < 0.02 * m.yaw_rate_steady_deg_s.abs());
+        assert!(m.yaw_rate_after_10s_deg_s.unwrap().abs() < 0.2 * m.yaw_rate_steady_deg_s.abs());
+        let fitted = m.decay_time_constant_s.unwrap();
+        assert!(
+            (fitted - tau).abs() < 0.1 * tau,
+            "fitted decay {fitted:.3} s vs slow eigenvalue's {tau:.3} s"
+        );
+    }
+}
+
+#[test]
+fn a_depth_change_settles_within_its_band() {
+    let vehicle = Vehicle::default_remus();
+    for (from, to) in [(10.0, 20.0), (20.0, 10.0), (10.0, 11.0)] {
+        let spec = DepthChangeSpec {
+            from_m: Some(from),
+            to_m: to,
+            duration_s: 120.0,
+            sample_rate_hz: 10.0,
+        };
+        let r = run(&vehicle, &spec.maneuver(Default::default()));
+        let m = DepthChangeMetrics::from_run(&r, &spec);
+        assert_eq!(r.ended_by, EndedBy::Duration);
+        let settled = m
+            .settling_time_s
+            .unwrap_or_else(|| panic!("{from} → {to} never settles: {m:?}"));
+        assert!(settled < 60.0, "{from} → {to}: settles at {settled} s");
+        for s in r.samples.iter().filter(|s| s.time_s >= settled) {
+            assert!((s.state.position_m.z - to).abs() <= m.settle_band_m + 1e-9);
+        }
+        assert!(m.depth_overshoot_pct < 5.0, "{m:?}");
+        assert!((m.final_depth_m - to).abs() < 0.05);
+    }
+}
+
+#[test]
+fn a_tight_6dof_turn_holds_its_depth_and_stays_submerged_for_600_s() {
+    let vehicle = Vehicle::default_remus();
+    for rudder in [30.0, -30.0] {
+        let spec = TurnSpec {
+            rudder_deg: rudder,
+            dof: Dof::Six,
+            duration_s: 600.0,
+            sample_interval_s: 0.1,
+            ..Default::default()
+        };
+        let r = run(&vehicle, &spec.maneuver(Default::default()));
+        assert_eq!(r.ended_by, EndedBy::Duration);
+        assert!((r.end_time_s - 600.0).abs() < 1e-9);
+        let m = TurnMetrics::from_run(&r);
+        assert!(m.max_depth_deviation_m.unwrap() < 0.5, "rudder {rudder}: {m:?}");
+        assert!(m.yaw_rate_deg_s.abs() > 15.0);
+    }
+    // Open loop, the positively buoyant vehicle rises out of its depth and broaches.
+    let open = TurnSpec {
+        rudder_deg: 30.0,
+        dof: Dof::Six,
+        duration_s: 600.0,
+        open_loop: true,
+        ..Default::default()
+    };
+    let r = run(&vehicle, &open.maneuver(Default::default()));
+    assert_eq!(r.ended_by, EndedBy::Broached, "ended at {} s", r.end_time_s);
+    let top = r.trajectory.state_at(r.end_time_s);
+    assert!(
+        (top.position_m.z - 0.5 * vehicle.hull.diameter_m).abs() < 0.5,
+        "{top:?}"
+    );
+}
+
+#[test]
+fn a_rudder_rate_limit_delays_the_switch_as_computed_by_hand() {
+    let mut vehicle = Vehicle::default_remus();
+    vehicle.actuators.rudder_rate_deg_s = 10.0;
+    let spec = ZigzagSpec {
+        sample_rate_hz: 1000.0,
+        ..Default::default()
+    };
+    let (r, m) = zigzag(&vehicle, &spec);
+    // The first deflection ramps at 10 deg/s: 5° at 0.5 s, exactly, while far from the target.
+    let at = |t: f64| r.samples[(t * 1000.0).round() as usize].actual.rudder_rad.to_degrees();
+    assert!((at(0.5) - 5.0).abs() < 1e-3, "{}", at(0.5));
+    assert!(r.samples[500].commanded.rudder_rad.to_degrees() == 10.0);
+    // After the first switch the rudder runs from its angle then to −10° at 10 deg/s: it crosses 0 after
+    // (angle at the switch)/rate.
+    let t1 = m.switch_times_s[0];
+    let angle_at_switch = at(t1);
+    let crossing = r
+        .samples
+        .windows(2)
+        .find(|w| w[0].time_s >= t1 && w[0].actual.rudder_rad > 0.0 && w[1].actual.rudder_rad <= 0.0)
+        .unwrap()[1]
+        .time_s;
+    let by_hand = t1 + angle_at_switch / 10.0;
+    assert!(
+        (crossing - by_hand).abs() < 2e-3,
+        "crossing at {crossing} s, by hand {by_hand} s"
+    );
+    // And the heading's response is slower than with the instantaneous rudder: a later first switch, larger overshoot.
+    let (_, instant) = zigzag(&Vehicle::default_remus(), &spec);
+    assert!(m.switch_times_s[0] > instant.switch_times_s[0] + 0.2);
+    assert!(m.overshoot_deg[0] > instant.overshoot_deg[0]);
+}
+
+#[test]
+fn deploying_the_fin_mid_turn_changes_the_yaw_rate_continuously_over_the_deploy_time() {
+    let vehicle = fin(0.15, -10.0).apply(&Vehicle::default_remus()).unwrap();
+    let mut bare = vehicle.clone();
+    bare.dorsal_fin.deployed = false;
+    let mut m = TurnSpec {
+        sample_interval_s: 0.001,
+        ..Default::default()
+    }
+    .maneuver(Default::default());
+    m.steps.push(Step {
+        label: Some("erect the fin".into()),
+        when: Trigger::TimeS(30.0),
+        dorsal: Some(FinCommand::Deploy),
+        ..Default::default()
+    });
+    let r = run(&bare, &m);
+    let deploy = bare.actuators.dorsal_deploy_time_s;
+    let sample = |t: f64| &r.samples[(t / 0.001).round() as usize];
+    assert_eq!(sample(29.999).fin_fraction, 0.0);
+    assert!((sample(30.0 + 0.5 * deploy).fin_fraction - 0.5).abs() < 1e-9);
+    assert_eq!(sample(30.0 + deploy).fin_fraction, 1.0);
+    // Continuous: no jump between consecutive samples larger than the turn's own smooth changes.
+    let worst_jump = r
+        .samples
+        .windows(2)
+        .filter(|w| w[0].time_s > 29.0 && w[1].time_s < 34.0)
+        .map(|w| (w[1].state.rate_rad_s.z - w[0].state.rate_rad_s.z).abs())
+        .fold(0.0, f64::max);
+    assert!(
+        worst_jump.to_degrees() < 0.01,
+        "yaw rate jumps by {} deg/s",
+        worst_jump.to_degrees()
+    );
+    // The turn ends as the erected vehicle's steady turn: the counter-rotated fin speeds it up.
+    let bare_steady = run_turn(&Model::new(&bare), &TurnSpec::default())
+        .unwrap()
+        .metrics
+        .yaw_rate_deg_s;
+    let fin_steady = run_turn(&Model::new(&vehicle), &TurnSpec::default())
+        .unwrap()
+        .metrics
+        .yaw_rate_deg_s;
+    let end = r.last().state.rate_rad_s.z.to_degrees();
+    assert!(fin_steady > bare_steady + 0.5);
+    assert!(
+        (end - fin_steady).abs() < 0.05,
+        "end {end}, erected steady {fin_steady}, bare {bare_steady}"
+    );
+    let before = sample(29.9).state.rate_rad_s.z.to_degrees();
+    assert!((before - bare_steady).abs() < 0.05);
+}
+
+#[test]
+fn the_heading_autopilot_steps_without_much_overshoot() {
+    let vehicle = Vehicle::default_remus();
+    for dof in [Dof::Three, Dof::Six] {
+        let mut m = TurnSpec {
+            rudder_deg: 0.0,
+            dof,
+            duration_s: 60.0,
+            sample_interval_s: 0.1,
+            ..Default::default()
+        }
+        .maneuver(Default::default());
+        m.steps = vec![Step {
+            when: Trigger::TimeS(0.0),
+            heading_hold_deg: Some(30.0),
+            ..Default::default()
+        }];
+        let r = run(&vehicle, &m);
+        let peak = r
+            .trajectory
+            .max(0.0, 60.0, |s| s.attitude_rad.z.to_degrees())
+            .unwrap()
+            .1;
+        assert!(peak < 30.0 * 1.06, "{dof:?}: heading peaks at {peak}°");
+        let end = r.last().state.attitude_rad.z.to_degrees();
+        assert!((end - 30.0).abs() < 0.6, "{dof:?}: heading {end}° after 60 s");
+    }
+}

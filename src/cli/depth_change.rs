@@ -39,6 +39,10 @@ impl DepthChangeArgs {
 }
 
 impl Study for DepthChangeArgs {
+    fn default_dof(&self) -> Dof {
+        Dof::Six
+    }
+
     fn primary(&self, vehicle: VehicleChoice) -> Maneuver {
         self.spec().maneuver(vehicle)
     }

@@ -64,6 +64,10 @@ pub struct LabelledRun {
 
 /// A maneuver subcommand's work: its maneuvers, how to run them, and what to report.
 pub trait Study {
+    /// The DOF when `--dof` is not given.
+    fn default_dof(&self) -> Dof {
+        Dof::Three
+    }
     /// The study's first maneuver, before the flags are applied.
     fn primary(&self, vehicle: VehicleChoice) -> Maneuver;
     /// Runs the study on a vehicle (each maneuver passed through [`ManeuverFlags::apply`]).
@@ -115,8 +119,8 @@ impl ManeuverFlags {
         }
     }
 
-    /// Checks the flags that every study shares.
-    pub fn check(&self) -> Result<()> {
+    /// Checks the flags that every study shares (`default_dof`: the study's DOF without `--dof`).
+    pub fn check(&self, default_dof: Dof) -> Result<()> {
         if self.sample_rate > MAX_SAMPLE_RATE_HZ {
             bail!("--sample-rate {}: at most {MAX_SAMPLE_RATE_HZ} Hz", self.sample_rate);
         }
@@ -125,7 +129,7 @@ impl ManeuverFlags {
                 bail!("--depth {depth}: allowed [0, 11000] m");
             }
         }
-        if (self.depth.is_some() || self.no_autopilot) && self.dof == Some(Dof::Three) {
+        if (self.depth.is_some() || self.no_autopilot) && self.dof.unwrap_or(default_dof) == Dof::Three {
             bail!("--depth and --no-autopilot need --dof 6");
         }
         Ok(())
@@ -150,7 +154,7 @@ impl ManeuverFlags {
 /// Runs one maneuver on a vehicle, labelled, with a message naming the maneuver if it fails.
 pub fn run_one(vehicle: &Vehicle, maneuver: &Maneuver, label: &str) -> Result<LabelledRun> {
     let models = models_for(vehicle, maneuver);
-    let run = engine::run(vehicle, &models, maneuver).with_context(|| format!("{}", maneuver.name))?;
+    let run = engine::run(vehicle, &models, maneuver).with_context(|| maneuver.name.clone())?;
     Ok(LabelledRun {
         label: label.to_string(),
         models,
@@ -170,7 +174,9 @@ pub fn difference_pct(with: &Value, without: &Value) -> Value {
                 Value::Null
             }
         }
-        (Value::Array(a), Value::Array(b)) => Value::Array(a.iter().zip(b).map(|(x, y)| difference_pct(x, y)).collect()),
+        (Value::Array(a), Value::Array(b)) => {
+            Value::Array(a.iter().zip(b).map(|(x, y)| difference_pct(x, y)).collect())
+        }
         (Value::Object(a), Value::Object(b)) => Value::Object(
             a.iter()
                 .filter_map(|(k, v)| {
@@ -196,7 +202,7 @@ fn metrics_with_ending(study: &dyn Study, runs: &[LabelledRun]) -> Value {
 /// Runs a study with the shared flags: prints the maneuver file, or runs it (and without the fin for
 /// `--compare`), then writes the CSV, the recording and the JSON or text summary.
 pub fn execute(study: &dyn Study, flags: &ManeuverFlags) -> Result<()> {
-    flags.check()?;
+    flags.check(study.default_dof())?;
     let vehicle = flags.vehicle.vehicle()?;
     if flags.print_maneuver {
         let maneuver = flags.apply(study.primary(flags.choice()));
@@ -257,7 +263,8 @@ pub fn execute(study: &dyn Study, flags: &ManeuverFlags) -> Result<()> {
             let without = metrics_with_ending(study, bare_runs);
             let difference = difference_pct(&metrics, &without);
             if flags.json {
-                let all = serde_json::json!({ "with_fin": metrics, "without_fin": without, "difference_pct": difference });
+                let all =
+                    serde_json::json!({ "with_fin": metrics, "without_fin": without, "difference_pct": difference });
                 println!("{}", serde_json::to_string_pretty(&all)?);
             } else {
                 println!("== with the dorsal fin ({})", vehicle.dorsal_fin.describe());

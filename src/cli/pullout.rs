@@ -52,7 +52,10 @@ impl Study for PulloutArgs {
         let spec = self.spec();
         let starboard = flags.apply(spec.maneuver(flags.choice()));
         let port = flags.apply(spec.mirrored().maneuver(flags.choice()));
-        Ok(vec![run_one(vehicle, &starboard, "starboard")?, run_one(vehicle, &port, "port")?])
+        Ok(vec![
+            run_one(vehicle, &starboard, "starboard")?,
+            run_one(vehicle, &port, "port")?,
+        ])
     }
 
     fn metrics(&self, runs: &[LabelledRun]) -> Value {
@@ -72,10 +75,16 @@ pub fn run(args: &PulloutArgs) -> Result<()> {
     }
     check_rudder("--rudder", args.rudder, &vehicle)?;
     if args.after < 10.0 {
-        bail!("--after {}: at least 10 s (the yaw rate 10 s after the release is reported)", args.after);
+        bail!(
+            "--after {}: at least 10 s (the yaw rate 10 s after the release is reported)",
+            args.after
+        );
     }
     if args.turn_duration + args.after > MAX_DURATION_S {
-        bail!("--turn-duration + --after = {} s: at most {MAX_DURATION_S} s", args.turn_duration + args.after);
+        bail!(
+            "--turn-duration + --after = {} s: at most {MAX_DURATION_S} s",
+            args.turn_duration + args.after
+        );
     }
     super::maneuver::execute(args, &args.flags)
 }

@@ -7,7 +7,7 @@ use anyhow::{bail, Context, Result};
 use clap::Args;
 use serde_json::json;
 
-use super::args::{apply_dorsal, load_vehicle};
+use super::args::load_vehicle;
 use super::history::run_csv;
 use super::recording::RecordingArgs;
 use crate::maneuver::engine::{self, models_for, RunResult};
@@ -53,11 +53,8 @@ pub fn maneuver_vehicle(maneuver: &Maneuver, file: &Path) -> Result<Vehicle> {
         x_m: choice.dorsal_x_m,
         area_m2: choice.dorsal_area_m2,
         angle_deg: choice.dorsal_angle_deg,
-        retract: choice.dorsal_deployed == Some(false),
+        retract: false,
     };
-    if dorsal.retract && (dorsal.x_m.is_some() || dorsal.area_m2.is_some() || dorsal.angle_deg.is_some()) {
-        bail!("maneuver field `vehicle.dorsal_deployed` = false conflicts with the dorsal-fin fields beside it");
-    }
     let mut vehicle = dorsal.apply(&base).map_err(|e| match e {
         VehicleError::OutOfRange { field, value, allowed } => anyhow::anyhow!(
             "maneuver field `vehicle.{}` = {value}: out of range, allowed {allowed}",
@@ -65,9 +62,8 @@ pub fn maneuver_vehicle(maneuver: &Maneuver, file: &Path) -> Result<Vehicle> {
         ),
         other => anyhow::Error::new(other),
     })?;
-    if choice.dorsal_deployed == Some(true) {
-        vehicle = apply_dorsal(&DorsalOverride::default(), &vehicle)?;
-        vehicle.dorsal_fin.deployed = true;
+    if let Some(deployed) = choice.dorsal_deployed {
+        vehicle.dorsal_fin.deployed = deployed;
     }
     Ok(vehicle)
 }
@@ -106,7 +102,11 @@ pub fn run(args: &RunArgs) -> Result<()> {
     let text = std::fs::read_to_string(&args.file).with_context(|| format!("{}: cannot read", args.file.display()))?;
     let maneuver = Maneuver::from_toml_str(&text).with_context(|| format!("{}", args.file.display()))?;
     let vehicle = maneuver_vehicle(&maneuver, &args.file).with_context(|| format!("{}", args.file.display()))?;
-    let csv = args.csv.as_deref().map(|p| AtomicOutput::reserve(p, "--csv")).transpose()?;
+    let csv = args
+        .csv
+        .as_deref()
+        .map(|p| AtomicOutput::reserve(p, "--csv"))
+        .transpose()?;
     let rrd = args.recording.reserve()?;
     let models = models_for(&vehicle, &maneuver);
     let result = engine::run(&vehicle, &models, &maneuver).with_context(|| format!("{}", args.file.display()))?;
@@ -133,6 +133,15 @@ pub fn run(args: &RunArgs) -> Result<()> {
                 s.position_m.z
             );
         }
+        let last = &result.last().state;
+        println!(
+            "  final: heading change {:+.3}°, yaw rate {:+.3} deg/s, speed {:.4} m/s, depth {:.3} m, pitch {:+.2}°",
+            (last.attitude_rad.z - result.initial_heading_rad).to_degrees(),
+            last.rate_rad_s.z.to_degrees(),
+            last.speed_m_s(),
+            last.position_m.z,
+            last.attitude_rad.y.to_degrees()
+        );
         println!("  {}", result.ending_line());
     }
     Ok(())

@@ -15,7 +15,12 @@ use crate::model::vehicle::Vehicle;
 #[derive(Debug, Clone, Args)]
 pub struct SpiralArgs {
     /// The first branch's rudder angles, START:STOP:STEP (deg; STEP > 0 walks from START towards STOP) or a list.
-    #[arg(long, value_name = "START:STOP:STEP", default_value = "25:-25:2.5", allow_hyphen_values = true)]
+    #[arg(
+        long,
+        value_name = "START:STOP:STEP",
+        default_value = "25:-25:2.5",
+        allow_hyphen_values = true
+    )]
     pub rudder: String,
     /// How long each angle is held (s, at most 3600; the run is at most 7200 s).
     #[arg(long, value_name = "S", default_value_t = 60.0, value_parser = positive, allow_negative_numbers = true)]
@@ -31,7 +36,10 @@ pub struct SpiralArgs {
 pub fn parse_sequence(text: &str) -> Result<Vec<f64>> {
     let flag = "--rudder";
     let number = |s: &str| -> Result<f64> {
-        let v: f64 = s.trim().parse().map_err(|_| anyhow::anyhow!("{flag} {text}: `{s}` is not a number"))?;
+        let v: f64 = s
+            .trim()
+            .parse()
+            .map_err(|_| anyhow::anyhow!("{flag} {text}: `{s}` is not a number"))?;
         if !v.is_finite() {
             bail!("{flag} {text}: `{s}` is not a finite number");
         }
@@ -43,7 +51,7 @@ pub fn parse_sequence(text: &str) -> Result<Vec<f64>> {
             bail!("{flag} {text}: a range is START:STOP:STEP");
         }
         let (start, stop, step) = (number(parts[0])?, number(parts[1])?, number(parts[2])?);
-        if !(step > 0.0) {
+        if step.is_nan() || step <= 0.0 {
             bail!("{flag} {text}: STEP must be greater than 0");
         }
         let count = ((stop - start).abs() / step + 1e-9).floor();
@@ -75,9 +83,9 @@ impl SpiralArgs {
 
     /// The yaw rates the reverse spiral holds: as many as the direct branch has angles, over the range it reached.
     fn reverse_rates(spec: &SpiralSpec, direct: &[SpiralPoint]) -> Vec<f64> {
-        let (lo, hi) = direct
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p.yaw_rate_deg_s), b.max(p.yaw_rate_deg_s)));
+        let (lo, hi) = direct.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+            (a.min(p.yaw_rate_deg_s), b.max(p.yaw_rate_deg_s))
+        });
         let n = spec.rudder_deg.len();
         (0..n).map(|i| hi - (hi - lo) * i as f64 / (n - 1) as f64).collect()
     }
@@ -94,7 +102,11 @@ impl Study for SpiralArgs {
         let mut runs = vec![direct];
         if self.reverse {
             let rates = Self::reverse_rates(&spec, &spec.direct_points(&runs[0].run));
-            runs.push(run_one(vehicle, &flags.apply(spec.reverse(flags.choice(), &rates)), "reverse")?);
+            runs.push(run_one(
+                vehicle,
+                &flags.apply(spec.reverse(flags.choice(), &rates)),
+                "reverse",
+            )?);
         }
         Ok(runs)
     }
@@ -123,7 +135,11 @@ pub fn run(args: &SpiralArgs) -> Result<()> {
     }
     let total = args.hold * spec.sequence().len() as f64 * if args.reverse { 1.5 } else { 1.0 };
     if total > MAX_DURATION_S {
-        bail!("--hold {} × {} angles = {total} s: at most {MAX_DURATION_S} s", args.hold, spec.sequence().len());
+        bail!(
+            "--hold {} × {} angles = {total} s: at most {MAX_DURATION_S} s",
+            args.hold,
+            spec.sequence().len()
+        );
     }
     super::maneuver::execute(args, &args.flags)
 }

@@ -238,7 +238,9 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     };
     let mut write = |text: &str| -> Result<(), SweepError> {
         match out.as_mut() {
-            Some(out) => out.append(text.as_bytes()).map_err(|e| SweepError::Output(format!("--csv: {e:#}"))),
+            Some(out) => out
+                .append(text.as_bytes())
+                .map_err(|e| SweepError::Output(format!("--csv: {e:#}"))),
             None => {
                 print!("{text}");
                 Ok(())
@@ -333,7 +335,8 @@ fn cell(v: Option<f64>) -> String {
 }
 
 /// The parameter columns every sweep row starts with.
-const PARAMETER_COLUMNS: &str = "rudder_deg,dorsal_deployed,dorsal_angle_deg,dorsal_x_m,dorsal_area_m2,rudder_area_ratio";
+const PARAMETER_COLUMNS: &str =
+    "rudder_deg,dorsal_deployed,dorsal_angle_deg,dorsal_x_m,dorsal_area_m2,rudder_area_ratio";
 /// The metric columns of a turn sweep.
 const TURN_COLUMNS: &str = "radius_m,radius_u_over_r_m,yaw_rate_deg_s,drift_deg,surge_m_s,speed_m_s,advance_m,transfer_m,time_to_90_deg_s,tactical_diameter_m,settle_time_s,rise_time_s,overshoot_pct";
 

@@ -46,7 +46,11 @@ impl Study for TurnArgs {
     }
 
     fn run(&self, vehicle: &Vehicle, flags: &ManeuverFlags) -> Result<Vec<LabelledRun>> {
-        Ok(vec![run_one(vehicle, &flags.apply(self.primary(flags.choice())), "turn")?])
+        Ok(vec![run_one(
+            vehicle,
+            &flags.apply(self.primary(flags.choice())),
+            "turn",
+        )?])
     }
 
     fn metrics(&self, runs: &[LabelledRun]) -> serde_json::Value {
@@ -85,7 +89,10 @@ pub fn run_default() -> Result<()> {
     let vehicle = Vehicle::default_remus();
     let model = Model::new(&vehicle);
     let turn = run_turn(&model, &TurnSpec::default())?;
-    print!("{}", summary(&vehicle, &FinnedModel::fixed(model), &turn.run, turn.spec.rudder_deg));
+    print!(
+        "{}",
+        summary(&vehicle, &FinnedModel::fixed(model), &turn.run, turn.spec.rudder_deg)
+    );
     println!(
         "\n(no display or no viewer in this build: `dorsal --help` lists the maneuvers, coeffs, sweep, report and screenshot)"
     );
@@ -127,9 +134,15 @@ pub fn turn_json(models: &FinnedModel, run: &RunResult, rudder_deg: f64) -> serd
     if run.maneuver.dof() == Dof::Six {
         let map = json.as_object_mut().expect("an object");
         map.insert("depth_m".into(), serde_json::json!(last.state.position_m.z));
-        map.insert("max_depth_deviation_m".into(), serde_json::json!(m.max_depth_deviation_m));
+        map.insert(
+            "max_depth_deviation_m".into(),
+            serde_json::json!(m.max_depth_deviation_m),
+        );
         map.insert("max_pitch_deg".into(), serde_json::json!(m.max_pitch_deg));
-        map.insert("depth_autopilot".into(), serde_json::json!(run.maneuver.depth_hold_at_start()));
+        map.insert(
+            "depth_autopilot".into(),
+            serde_json::json!(run.maneuver.depth_hold_at_start()),
+        );
     }
     json
 }
@@ -178,7 +191,8 @@ pub fn summary(vehicle: &Vehicle, models: &FinnedModel, run: &RunResult, rudder_
         fmt_opt(m.settle_time_s, "s")
     );
     if let (Some(depth), Some(pitch)) = (m.max_depth_deviation_m, m.max_pitch_deg) {
-        let _ = writeln!(
+        let _ =
+            writeln!(
             s,
             "  depth            {:.3} m at the end, largest deviation {depth:.3} m, largest |pitch| {pitch:.2}° ({})",
             run.last().state.position_m.z,
@@ -199,4 +213,3 @@ pub fn summary(vehicle: &Vehicle, models: &FinnedModel, run: &RunResult, rudder_
     );
     s
 }
-

@@ -53,7 +53,10 @@ impl ZigzagArgs {
             switch_deg: self.switch,
             plane,
             switches: self.switches,
-            dof: self.flags.dof.unwrap_or(if plane == Plane::Vertical { Dof::Six } else { Dof::Three }),
+            dof: self
+                .flags
+                .dof
+                .unwrap_or(if plane == Plane::Vertical { Dof::Six } else { Dof::Three }),
             duration_s: self.duration,
             sample_rate_hz: self.flags.sample_rate,
         }
@@ -83,6 +86,10 @@ pub fn zigzag_json(m: &ZigzagMetrics, plane: Plane) -> Value {
 }
 
 impl Study for ZigzagArgs {
+    fn default_dof(&self) -> Dof {
+        self.spec().dof
+    }
+
     fn primary(&self, vehicle: VehicleChoice) -> Maneuver {
         self.spec().maneuver(vehicle)
     }
@@ -113,7 +120,10 @@ pub fn run(args: &ZigzagArgs) -> Result<()> {
         bail!("--switches {}: allowed 1 to 100", args.switches);
     }
     if args.duration.is_some_and(|d| d > MAX_DURATION_S) {
-        bail!("--duration {}: at most {MAX_DURATION_S} s", args.duration.unwrap_or_default());
+        bail!(
+            "--duration {}: at most {MAX_DURATION_S} s",
+            args.duration.unwrap_or_default()
+        );
     }
     if args.plane == PlaneArg::Vertical && args.flags.dof == Some(Dof::Three) {
         bail!("--plane vertical needs --dof 6");

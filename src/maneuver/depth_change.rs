@@ -88,7 +88,9 @@ impl DepthChangeMetrics {
         let overshoot = traj
             .max(start, end, |s| direction * (s.position_m.z - spec.to_m))
             .map_or(0.0, |m| m.1.max(0.0));
-        let max_pitch = traj.max(start, end, |s| s.attitude_rad.y.abs()).map_or(0.0, |m| m.1.to_degrees());
+        let max_pitch = traj
+            .max(start, end, |s| s.attitude_rad.y.abs())
+            .map_or(0.0, |m| m.1.to_degrees());
         let t10 = traj.first_crossing(start, end, |s| fraction(s.position_m.z) - 0.1);
         let t90 = traj.first_crossing(start, end, |s| fraction(s.position_m.z) - 0.9);
         let band = settle_band_m(change);
@@ -108,7 +110,11 @@ impl DepthChangeMetrics {
             from_m: from,
             to_m: spec.to_m,
             depth_overshoot_m: overshoot,
-            depth_overshoot_pct: if change == 0.0 { 0.0 } else { 100.0 * overshoot / change.abs() },
+            depth_overshoot_pct: if change == 0.0 {
+                0.0
+            } else {
+                100.0 * overshoot / change.abs()
+            },
             max_pitch_deg: max_pitch,
             pitch_overshoot_deg: (max_pitch - run.maneuver.autopilot.gains.max_pitch_command_deg).max(0.0),
             rise_time_s: t10.zip(t90).map(|(a, b)| b - a),

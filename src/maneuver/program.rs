@@ -70,7 +70,7 @@ pub struct VehicleChoice {
     /// Dorsal-fin angle (deg); deploys the fin.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub dorsal_angle_deg: Option<f64>,
-    /// Whether the fin starts erected (overrides the vehicle file's `dorsal_fin.deployed`).
+    /// Whether the fin starts erected, after the fields above (false keeps their geometry for a later `deploy`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub dorsal_deployed: Option<bool>,
 }

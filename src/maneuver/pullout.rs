@@ -86,8 +86,9 @@ pub struct PulloutMetrics {
     pub yaw_rate_after_10s_deg_s: Option<f64>,
     /// Yaw rate at the end of the run (deg/s).
     pub residual_yaw_rate_deg_s: f64,
-    /// Time constant of the late decay: −1/slope of ln|r| while |r| falls from 20 % to 1 % of its value at the
-    /// release (s); None when it does not decay that far.
+    /// Time constant of the late, linear decay: −1/slope of ln|r| while |r| falls from 2 % to 0.1 % of its value
+    /// at the release (s; earlier, the quadratic cross-flow damping and the speed's recovery make the decay
+    /// faster); None when it does not decay that far.
     pub decay_time_constant_s: Option<f64>,
     /// |residual| below [`STABLE_RESIDUAL_DEG_S`].
     pub stable: bool,
@@ -107,10 +108,10 @@ impl PulloutMetrics {
         let mut t = release;
         while t <= end {
             let value = r(t).abs();
-            if value <= 0.2 * at_release && value >= 0.01 * at_release {
+            if value <= 0.02 * at_release && value >= 0.001 * at_release {
                 points.push((t, value.ln()));
             }
-            if value < 0.01 * at_release {
+            if value < 0.001 * at_release {
                 break;
             }
             t += step;
@@ -119,9 +120,9 @@ impl PulloutMetrics {
             .then(|| {
                 let n = points.len() as f64;
                 let (mt, my) = points.iter().fold((0.0, 0.0), |(a, b), p| (a + p.0 / n, b + p.1 / n));
-                let (sxy, sxx) = points
-                    .iter()
-                    .fold((0.0, 0.0), |(a, b), p| (a + (p.0 - mt) * (p.1 - my), b + (p.0 - mt).powi(2)));
+                let (sxy, sxx) = points.iter().fold((0.0, 0.0), |(a, b), p| {
+                    (a + (p.0 - mt) * (p.1 - my), b + (p.0 - mt).powi(2))
+                });
                 let slope = sxy / sxx;
                 (slope < 0.0).then(|| -1.0 / slope)
             })

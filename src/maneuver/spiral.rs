@@ -175,7 +175,13 @@ mod tests {
 
     #[test]
     fn the_loop_width_spans_the_angles_where_the_branches_disagree() {
-        let stable = [point(1.0, 2.0, "down"), point(0.0, 0.0, "down"), point(-1.0, -2.0, "down"), point(0.0, 0.0, "up"), point(1.0, 2.0, "up")];
+        let stable = [
+            point(1.0, 2.0, "down"),
+            point(0.0, 0.0, "down"),
+            point(-1.0, -2.0, "down"),
+            point(0.0, 0.0, "up"),
+            point(1.0, 2.0, "up"),
+        ];
         assert_eq!(loop_width_deg(&stable), 0.0);
         let unstable = [
             point(1.0, 2.0, "down"),

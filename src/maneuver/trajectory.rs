@@ -16,6 +16,8 @@ struct Piece {
 
 /// Where the horizontal states [x, y, ψ, u, v, r] sit in the 12-state layout.
 const HORIZONTAL_IN_12: [usize; 6] = [0, 1, 5, 6, 7, 11];
+/// The 12-state layout itself.
+const ALL_12: [usize; 12] = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11];
 
 /// The whole run's continuous solution (vehicle states only).
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -34,8 +36,8 @@ impl Trajectory {
             start: [0.0; 12],
             coefficients: [[0.0; 12]; 4],
         };
-        for i in 0..vehicle_states {
-            let j = if vehicle_states == 6 { HORIZONTAL_IN_12[i] } else { i };
+        let layout: &[usize] = if vehicle_states == 6 { &HORIZONTAL_IN_12 } else { &ALL_12 };
+        for (i, &j) in layout.iter().enumerate() {
             piece.start[j] = step.start[i];
             for k in 0..4 {
                 piece.coefficients[k][j] = step.coefficients[k][i];

@@ -178,7 +178,9 @@ impl ZigzagMetrics {
                 let z0 = at_switch.position_m.z;
                 // Nose up (θ > 0 at the switch) means the vehicle was rising: the excursion is upwards.
                 let direction = -sign;
-                let excursion = traj.max(ts, next, |s| direction * (s.position_m.z - z0)).map_or(0.0, |m| m.1);
+                let excursion = traj
+                    .max(ts, next, |s| direction * (s.position_m.z - z0))
+                    .map_or(0.0, |m| m.1);
                 depth_overshoot_m.push(excursion.max(0.0));
             }
         }

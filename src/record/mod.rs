@@ -8,8 +8,8 @@
 
 use rerun::{RecordingStream, RecordingStreamResult};
 
-use crate::maneuver::live::LiveSample;
 use crate::maneuver::engine::RunResult;
+use crate::maneuver::live::LiveSample;
 use crate::mesh::{self, FinMount};
 use crate::model::forces::{Controls, Family, ForceBreakdown, Wrench};
 use crate::model::motion::{Dof, FinnedModel, Model, State};
@@ -199,7 +199,12 @@ pub const CONTROL_SERIES: [&str; 11] = [
 
 /// Logs a finished run under `prefix`: the scene and series of [`log_track`], the commanded and actual control
 /// angles, setpoints and fin fraction, the events as text on [`TIMELINE`], and in 6-DOF the water surface.
-pub fn log_run(rec: &RecordingStream, prefix: &str, models: &FinnedModel, run: &RunResult) -> RecordingStreamResult<()> {
+pub fn log_run(
+    rec: &RecordingStream,
+    prefix: &str,
+    models: &FinnedModel,
+    run: &RunResult,
+) -> RecordingStreamResult<()> {
     let erected = run.samples.iter().any(|s| s.fin_fraction > 0.0);
     let model = models.nearest(if erected { 1.0 } else { 0.0 });
     let track = Track::of_run(models, run);
@@ -228,7 +233,10 @@ pub fn log_run(rec: &RecordingStream, prefix: &str, models: &FinnedModel, run: &
     }
     rec.send_columns(
         join(prefix, "plots/controls"),
-        [rerun::TimeColumn::new_duration_secs(TIMELINE, track.times_s.iter().copied())],
+        [rerun::TimeColumn::new_duration_secs(
+            TIMELINE,
+            track.times_s.iter().copied(),
+        )],
         rerun::Scalars::new(values).columns(vec![CONTROL_SERIES.len(); run.samples.len()])?,
     )?;
     for event in &run.events {
@@ -244,11 +252,23 @@ pub fn log_run(rec: &RecordingStream, prefix: &str, models: &FinnedModel, run: &
     if run.maneuver.dof() == Dof::Six {
         let (x0, x1, y0, y1) = track.states.iter().fold(
             (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY),
-            |(a, b, c, d), s| (a.min(s.position_m.x), b.max(s.position_m.x), c.min(s.position_m.y), d.max(s.position_m.y)),
+            |(a, b, c, d), s| {
+                (
+                    a.min(s.position_m.x),
+                    b.max(s.position_m.x),
+                    c.min(s.position_m.y),
+                    d.max(s.position_m.y),
+                )
+            },
         );
         let margin = 10.0;
-        let corners = [[x0 - margin, y0 - margin], [x1 + margin, y0 - margin], [x1 + margin, y1 + margin], [x0 - margin, y1 + margin]]
-            .map(|[x, y]| [x as f32, y as f32, 0.0]);
+        let corners = [
+            [x0 - margin, y0 - margin],
+            [x1 + margin, y0 - margin],
+            [x1 + margin, y1 + margin],
+            [x0 - margin, y1 + margin],
+        ]
+        .map(|[x, y]| [x as f32, y as f32, 0.0]);
         rec.log_static(
             join(prefix, "world/surface"),
             &rerun::Mesh3D::new(corners)
@@ -317,7 +337,17 @@ pub fn log_track(
         let spans: Vec<[f32; 3]> = track
             .fin_fractions
             .iter()
-            .map(|&f| [1.0, if mount.name == "dorsal" { f.max(1e-3) as f32 } else { 1.0 }, 1.0])
+            .map(|&f| {
+                [
+                    1.0,
+                    if mount.name == "dorsal" {
+                        f.max(1e-3) as f32
+                    } else {
+                        1.0
+                    },
+                    1.0,
+                ]
+            })
             .collect();
         rec.send_columns(
             join(prefix, &format!("world/vehicle/fins/{}", mount.name)),
