@@ -1,5 +1,6 @@
-//! Speed of the simulation core: one 6-DOF right-hand side, one 65 s turn in 3-DOF and 6-DOF, and the thesis-sized
-//! sweep (10 rudder × 21 fin angles × 5 fin positions). Medians go to docs/performance.md.
+//! Speed of the simulation core: one 6-DOF right-hand side, one 65 s turn in 3-DOF and 6-DOF (at depth, with the
+//! depth autopilot), the thesis-sized sweep (10 rudder × 21 fin angles × 5 fin positions), the standard maneuvers
+//! (zig-zag, direct spiral) and a 1,000-run zig-zag sweep. Medians go to docs/performance.md.
 
 use std::hint::black_box;
 
@@ -24,7 +25,11 @@ fn rhs(c: &mut Criterion) {
 
 fn turns(c: &mut Criterion) {
     let model = Model::new(&Vehicle::default_remus());
-    for (name, dof) in [("turn_65s_3dof", Dof::Three), ("turn_65s_6dof", Dof::Six)] {
+    // The 6-DOF turn runs at the vehicle file's depth (10 m) with the depth autopilot holding it.
+    for (name, dof) in [
+        ("turn_65s_3dof", Dof::Three),
+        ("turn_65s_6dof_depth_autopilot", Dof::Six),
+    ] {
         let spec = TurnSpec {
             rudder_deg: 10.0,
             dof,
@@ -34,6 +39,16 @@ fn turns(c: &mut Criterion) {
             b.iter(|| run_turn(black_box(&model), black_box(&spec)).unwrap())
         });
     }
+    // The same 6-DOF turn open loop (stern planes at 0), what the 6-DOF turn was before the autopilot.
+    let open = TurnSpec {
+        rudder_deg: 10.0,
+        dof: Dof::Six,
+        open_loop: true,
+        ..Default::default()
+    };
+    c.bench_function("turn_65s_6dof_open_loop", |b| {
+        b.iter(|| run_turn(black_box(&model), black_box(&open)).unwrap())
+    });
 }
 
 fn sweep(c: &mut Criterion) {
@@ -51,6 +66,76 @@ fn sweep(c: &mut Criterion) {
     group.sample_size(10);
     group.bench_function("sweep_1050_turns_3dof", |b| {
         b.iter(|| run_sweep(&base, &points, &spec, &|_, _, _| {}).unwrap())
+    });
+    group.finish();
+}
+
+fn maneuvers(c: &mut Criterion) {
+    use dorsal::maneuver::engine::{self, models_for};
+    use dorsal::maneuver::spiral::SpiralSpec;
+    use dorsal::maneuver::zigzag::{ZigzagMetrics, ZigzagSpec};
+    let vehicle = Vehicle::default_remus();
+    let zigzag = ZigzagSpec::default();
+    let zigzag_maneuver = zigzag.maneuver(Default::default());
+    let models = models_for(&vehicle, &zigzag_maneuver);
+    // A 3-DOF 10/10 zig-zag with 4 switches, stopped at the check after the last, sampled at 50 Hz, with metrics.
+    c.bench_function("zigzag_10_10_3dof_4_switches", |b| {
+        b.iter(|| {
+            let run = engine::run(&vehicle, &models, black_box(&zigzag_maneuver)).unwrap();
+            ZigzagMetrics::from_run(&run, &zigzag)
+        })
+    });
+    // The direct spiral of 21 rudder angles (+25° to −25° and back: 41 holds of 60 s), sampled at 1 Hz.
+    let spiral = SpiralSpec {
+        rudder_deg: (0..21).map(|i| 25.0 - 2.5 * f64::from(i)).collect(),
+        hold_s: 60.0,
+        dof: Dof::Three,
+        sample_rate_hz: 1.0,
+    };
+    let direct = spiral.direct(Default::default());
+    c.bench_function("spiral_direct_21_steps", |b| {
+        b.iter(|| {
+            let run = engine::run(&vehicle, &models, black_box(&direct)).unwrap();
+            spiral.direct_points(&run)
+        })
+    });
+    // 1,000 zig-zags over fin angle × x × rudder, in parallel on the machine's cores, metrics only.
+    use dorsal::maneuver::sweep::for_each_point;
+    use dorsal::model::motion::FinnedModel;
+    let axes = SweepAxes {
+        rudder_deg: (1..=10).map(|r| 2.0 * f64::from(r)).collect(),
+        dorsal_angle_deg: Some((-5..5).map(|a| 4.0 * f64::from(a)).collect()),
+        dorsal_x_m: Some((0..10).map(|x| 0.04 * f64::from(x)).collect()),
+        ..Default::default()
+    };
+    let points = axes.points();
+    assert_eq!(points.len(), 1000);
+    let mut group = c.benchmark_group("sweep");
+    group.sample_size(10);
+    group.bench_function("sweep_1000_zigzags_3dof", |b| {
+        b.iter(|| {
+            let mut rows = 0;
+            for_each_point(
+                &vehicle,
+                &points,
+                &|p, model| {
+                    let spec = ZigzagSpec {
+                        rudder_deg: p.rudder_deg,
+                        sample_rate_hz: 10.0,
+                        ..Default::default()
+                    };
+                    let models = FinnedModel::fixed(model.clone());
+                    let run = engine::run(&model.vehicle, &models, &spec.maneuver(Default::default())).unwrap();
+                    Ok(ZigzagMetrics::from_run(&run, &spec).overshoot_deg.len())
+                },
+                &mut |chunk| {
+                    rows += chunk.len();
+                    Ok(())
+                },
+            )
+            .unwrap();
+            rows
+        })
     });
     group.finish();
 }
@@ -94,5 +179,5 @@ fn recording(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, rhs, turns, sweep, prediction, recording);
+criterion_group!(benches, rhs, turns, sweep, maneuvers, prediction, recording);
 criterion_main!(benches);

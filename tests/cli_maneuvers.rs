@@ -24,7 +24,11 @@ fn json(o: &Output) -> serde_json::Value {
 fn fails_naming(args: &[&str], name: &str) {
     let o = dorsal(args);
     assert_eq!(o.status.code(), Some(2), "{args:?} should fail with 2: {}", stderr(&o));
-    assert!(stderr(&o).contains(name), "{args:?}: the message should name {name}: {}", stderr(&o));
+    assert!(
+        stderr(&o).contains(name),
+        "{args:?}: the message should name {name}: {}",
+        stderr(&o)
+    );
     assert!(!stderr(&o).contains("panicked"), "{}", stderr(&o));
 }
 
@@ -44,7 +48,9 @@ fn zigzag_json_has_the_contract_keys() {
         assert!(v.get(key).is_some(), "missing {key}: {v}");
     }
     assert_eq!(v["overshoot_deg"].as_array().unwrap().len(), 4);
-    let vertical = json(&dorsal(&["zigzag", "--plane", "vertical", "--rudder", "10", "--switch", "5", "--json"]));
+    let vertical = json(&dorsal(&[
+        "zigzag", "--plane", "vertical", "--rudder", "10", "--switch", "5", "--json",
+    ]));
     assert!(vertical.get("max_pitch_rate_deg_s").is_some() && vertical.get("depth_overshoot_m").is_some());
 }
 
@@ -61,14 +67,25 @@ fn pullout_json_has_both_sides() {
         assert!(v.get(key).is_some(), "missing {key}");
         assert!(v["port"].get(key).is_some(), "missing port.{key}");
     }
-    let (starboard, port) = (v["yaw_rate_steady_deg_s"].as_f64().unwrap(), v["port"]["yaw_rate_steady_deg_s"].as_f64().unwrap());
+    let (starboard, port) = (
+        v["yaw_rate_steady_deg_s"].as_f64().unwrap(),
+        v["port"]["yaw_rate_steady_deg_s"].as_f64().unwrap(),
+    );
     assert!((starboard + port).abs() < 1e-6 && starboard > 15.0);
     assert_eq!(v["stable"], serde_json::Value::Bool(true));
 }
 
 #[test]
 fn spiral_json_has_points_both_branches_and_the_reverse() {
-    let v = json(&dorsal(&["spiral", "--rudder", "10:-10:5", "--hold", "60", "--reverse", "--json"]));
+    let v = json(&dorsal(&[
+        "spiral",
+        "--rudder",
+        "10:-10:5",
+        "--hold",
+        "60",
+        "--reverse",
+        "--json",
+    ]));
     let points = v["points"].as_array().unwrap();
     let count = |b: &str| points.iter().filter(|p| p["branch"] == b).count();
     assert_eq!((count("down"), count("up"), count("reverse")), (5, 4, 5));
@@ -76,18 +93,43 @@ fn spiral_json_has_points_both_branches_and_the_reverse() {
     assert_eq!(v["stable"], serde_json::Value::Bool(true));
     // The reverse spiral's mean rudder for the largest yaw rate is the direct spiral's +10°, within a degree.
     let reverse_first = points.iter().find(|p| p["branch"] == "reverse").unwrap();
-    assert!((reverse_first["rudder_deg"].as_f64().unwrap() - 10.0).abs() < 1.0, "{reverse_first}");
+    assert!(
+        (reverse_first["rudder_deg"].as_f64().unwrap() - 10.0).abs() < 1.0,
+        "{reverse_first}"
+    );
 }
 
 #[test]
 fn depth_change_and_the_6dof_turn_report_depth() {
     let v = json(&dorsal(&["depth-change", "--to", "15", "--json"]));
-    for key in ["depth_overshoot_m", "max_pitch_deg", "rise_time_s", "settling_time_s", "stern_plane_history"] {
+    for key in [
+        "depth_overshoot_m",
+        "max_pitch_deg",
+        "rise_time_s",
+        "settling_time_s",
+        "stern_plane_history",
+    ] {
         assert!(v.get(key).is_some(), "missing {key}");
     }
     assert!((v["final_depth_m"].as_f64().unwrap() - 15.0).abs() < 0.1);
-    let t = json(&dorsal(&["turn", "--rudder", "20", "--dof", "6", "--duration", "60", "--json"]));
-    for key in ["radius_m", "yaw_rate_deg_s", "max_depth_deviation_m", "max_pitch_deg", "ended_by", "end_time_s"] {
+    let t = json(&dorsal(&[
+        "turn",
+        "--rudder",
+        "20",
+        "--dof",
+        "6",
+        "--duration",
+        "60",
+        "--json",
+    ]));
+    for key in [
+        "radius_m",
+        "yaw_rate_deg_s",
+        "max_depth_deviation_m",
+        "max_pitch_deg",
+        "ended_by",
+        "end_time_s",
+    ] {
         assert!(t.get(key).is_some(), "missing {key}");
     }
     assert!(t["max_depth_deviation_m"].as_f64().unwrap() < 0.5);
@@ -97,7 +139,13 @@ fn depth_change_and_the_6dof_turn_report_depth() {
 #[test]
 fn compare_prints_both_and_the_difference() {
     let v = json(&dorsal(&[
-        "zigzag", "--dorsal-x", "0.15", "--dorsal-angle", "-10", "--compare", "--json",
+        "zigzag",
+        "--dorsal-x",
+        "0.15",
+        "--dorsal-angle",
+        "-10",
+        "--compare",
+        "--json",
     ]));
     let (with, without) = (&v["with_fin"], &v["without_fin"]);
     let a = with["max_yaw_rate_deg_s"].as_f64().unwrap();
@@ -123,7 +171,12 @@ fn print_maneuver_round_trips_through_run() {
         .filter(|e| e["label"].as_str().unwrap().starts_with("switch"))
         .map(|e| e["time_s"].as_f64().unwrap())
         .collect();
-    let expected: Vec<f64> = direct["switch_times_s"].as_array().unwrap().iter().map(|t| t.as_f64().unwrap()).collect();
+    let expected: Vec<f64> = direct["switch_times_s"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| t.as_f64().unwrap())
+        .collect();
     assert_eq!(switch_times, expected);
     assert_eq!(run["ended_by"], "stop");
 }
@@ -144,7 +197,9 @@ fn the_shipped_maneuver_files_run() {
 #[test]
 fn bad_maneuver_files_fail_naming_the_field_and_write_nothing() {
     let dir = tempfile::tempdir().unwrap();
-    let good = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/maneuvers/zigzag-10-10.toml")).unwrap();
+    let good =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/maneuvers/zigzag-10-10.toml"))
+            .unwrap();
     let csv = dir.path().join("out.csv");
     let cases = [
         (good.replace("rudder_deg = -10.0", "ruder_deg = -10.0"), "ruder_deg"),
@@ -161,7 +216,11 @@ fn bad_maneuver_files_fail_naming_the_field_and_write_nothing() {
         fails_naming(&["run", file.to_str().unwrap(), "--csv", csv.to_str().unwrap()], name);
         assert!(!csv.exists(), "case {i} left a CSV");
     }
-    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), cases.len(), "no temporary file left");
+    assert_eq!(
+        std::fs::read_dir(dir.path()).unwrap().count(),
+        cases.len(),
+        "no temporary file left"
+    );
 }
 
 #[test]
@@ -182,8 +241,14 @@ fn bad_maneuver_flags_fail_naming_the_flag() {
     fails_naming(&["depth-change", "--to", "0"], "--to");
     fails_naming(&["depth-change", "--to", "20", "--dof", "3"], "--dof");
     fails_naming(&["turn", "--rudder", "10", "--depth", "20"], "--depth");
-    fails_naming(&["turn", "--rudder", "10", "--dof", "6", "--depth", "0"], "initial.depth_m");
-    fails_naming(&["sweep", "--rudder", "5,10", "--maneuver", "zigzag", "--switch", "200"], "--switch");
+    fails_naming(
+        &["turn", "--rudder", "10", "--dof", "6", "--depth", "0"],
+        "initial.depth_m",
+    );
+    fails_naming(
+        &["sweep", "--rudder", "5,10", "--maneuver", "zigzag", "--switch", "200"],
+        "--switch",
+    );
     fails_naming(&["run", "/nonexistent/file.toml"], "/nonexistent/file.toml");
 }
 
@@ -192,13 +257,24 @@ fn a_zigzag_sweep_streams_one_row_per_point() {
     let dir = tempfile::tempdir().unwrap();
     let csv = dir.path().join("zz.csv");
     let o = dorsal(&[
-        "sweep", "--maneuver", "zigzag", "--rudder", "10,20", "--dorsal-x", "0,0.3", "--dorsal-angle", "-10,0",
-        "--csv", csv.to_str().unwrap(),
+        "sweep",
+        "--maneuver",
+        "zigzag",
+        "--rudder",
+        "10,20",
+        "--dorsal-x",
+        "0,0.3",
+        "--dorsal-angle",
+        "-10,0",
+        "--csv",
+        csv.to_str().unwrap(),
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let text = std::fs::read_to_string(&csv).unwrap();
     let lines: Vec<&str> = text.lines().collect();
     assert!(lines[0].starts_with("rudder_deg,dorsal_deployed") && lines[0].contains("overshoot_1_deg"));
     assert_eq!(lines.len(), 1 + 8);
-    assert!(lines[1..].iter().all(|l| l.split(',').count() == lines[0].split(',').count()));
+    assert!(lines[1..]
+        .iter()
+        .all(|l| l.split(',').count() == lines[0].split(',').count()));
 }

@@ -264,7 +264,12 @@ impl Engine<'_> {
     }
 
     fn evaluate(&self, mode: &Mode, t: f64, y: &[f64], state: &State) -> Evaluation {
-        let extras = &y[self.vehicle_states()..];
+        // Without extra states (no autopilot, no rate limit) nothing below reads them.
+        let extras: &[f64] = if y.len() > self.vehicle_states() {
+            &y[self.vehicle_states()..]
+        } else {
+            &[0.0; EXTRA_STATES]
+        };
         let g = &self.gains;
         let mut rates = [0.0; EXTRA_STATES];
         let mut setpoints = Setpoints::default();
@@ -379,7 +384,7 @@ impl Engine<'_> {
                 out[..12].copy_from_slice(&d);
             }
         }
-        out[v..].copy_from_slice(&e.extra_rates);
+        out[v..].copy_from_slice(&e.extra_rates[..N - v]);
         out
     }
 
@@ -389,6 +394,9 @@ impl Engine<'_> {
         let v = self.vehicle_states();
         let mut w = [false; N];
         w[..v].iter_mut().for_each(|x| *x = true);
+        if N == v {
+            return w;
+        }
         for i in [SERVO_RUDDER, SERVO_PLANE, SERVO_DORSAL] {
             w[v + i] = self.rates_rad_s[i] > 0.0;
         }
@@ -435,9 +443,27 @@ pub fn run(vehicle: &Vehicle, models: &FinnedModel, maneuver: &Maneuver) -> Resu
     maneuver.validate()?;
     maneuver.check_limits(vehicle.limits.max_rudder_deg, vehicle.limits.max_dorsal_angle_deg)?;
     match maneuver.dof() {
+        // A maneuver with neither autopilots nor rate-limited surfaces integrates the vehicle's states alone.
+        Dof::Three if !needs_extra_states(vehicle, maneuver) => simulate::<6>(vehicle, models, maneuver),
         Dof::Three => simulate::<{ 6 + EXTRA_STATES }>(vehicle, models, maneuver),
+        Dof::Six if !needs_extra_states(vehicle, maneuver) => simulate::<12>(vehicle, models, maneuver),
         Dof::Six => simulate::<{ 12 + EXTRA_STATES }>(vehicle, models, maneuver),
     }
+}
+
+/// Whether a maneuver uses a servo or an autopilot integrator at any time.
+fn needs_extra_states(vehicle: &Vehicle, maneuver: &Maneuver) -> bool {
+    let a = &vehicle.actuators;
+    let rate_limited = a.rudder_rate_deg_s > 0.0 || a.stern_plane_rate_deg_s > 0.0 || a.dorsal_rate_deg_s > 0.0;
+    let autopilot = maneuver.autopilot.heading_hold
+        || maneuver.depth_hold_at_start()
+        || maneuver.steps.iter().any(|s| {
+            s.heading_hold_deg.is_some()
+                || s.yaw_rate_hold_deg_s.is_some()
+                || s.depth_hold_m.is_some()
+                || s.pitch_hold_deg.is_some()
+        });
+    rate_limited || autopilot
 }
 
 fn simulate<const N: usize>(
@@ -521,7 +547,9 @@ fn simulate<const N: usize>(
         Dof::Three => y[..6].copy_from_slice(&initial.to_array3()),
         Dof::Six => y[..12].copy_from_slice(&initial.to_array6()),
     }
-    y[v + SERVO_DORSAL] = mode.dorsal_rad;
+    if N > v {
+        y[v + SERVO_DORSAL] = mode.dorsal_rad;
+    }
 
     let integrator = DormandPrince {
         tolerances: Tolerances {

@@ -36,7 +36,11 @@ impl Trajectory {
             start: [0.0; 12],
             coefficients: [[0.0; 12]; 4],
         };
-        let layout: &[usize] = if vehicle_states == 6 { &HORIZONTAL_IN_12 } else { &ALL_12 };
+        let layout: &[usize] = if vehicle_states == 6 {
+            &HORIZONTAL_IN_12
+        } else {
+            &ALL_12
+        };
         for (i, &j) in layout.iter().enumerate() {
             piece.start[j] = step.start[i];
             for k in 0..4 {
@@ -95,31 +99,46 @@ impl Trajectory {
     /// Every time in [from_s, to_s] at which g(state) changes sign, located by the Illinois method to ~1e-12 s.
     pub fn crossings(&self, from_s: f64, to_s: f64, g: impl Fn(&State) -> f64) -> Vec<f64> {
         let mut out = Vec::new();
-        for (piece, a, b) in self.spans(from_s, to_s) {
-            let ga = g(&Self::eval(piece, a));
-            let gb = g(&Self::eval(piece, b));
-            if ga == 0.0 && out.last() != Some(&a) {
-                out.push(a);
-            } else if ga * gb < 0.0 {
-                out.push(illinois(|t| g(&Self::eval(piece, t)), a, b, ga, gb));
-            }
-        }
+        self.scan_crossings(from_s, to_s, &g, &mut |t| {
+            out.push(t);
+            true
+        });
         out
     }
 
     /// The first sign change of g in [from_s, to_s].
     pub fn first_crossing(&self, from_s: f64, to_s: f64, g: impl Fn(&State) -> f64) -> Option<f64> {
+        let mut first = None;
+        self.scan_crossings(from_s, to_s, &g, &mut |t| {
+            first = Some(t);
+            false
+        });
+        first
+    }
+
+    /// Hands every sign change of g to `found` (which returns whether to go on); g is evaluated once per piece end.
+    fn scan_crossings(&self, from_s: f64, to_s: f64, g: &dyn Fn(&State) -> f64, found: &mut dyn FnMut(f64) -> bool) {
+        let mut previous: Option<(f64, f64)> = None;
         for (piece, a, b) in self.spans(from_s, to_s) {
-            let ga = g(&Self::eval(piece, a));
+            let ga = match previous {
+                Some((t, v)) if t == a => v,
+                _ => g(&Self::eval(piece, a)),
+            };
             let gb = g(&Self::eval(piece, b));
-            if ga == 0.0 {
-                return Some(a);
-            }
-            if ga * gb < 0.0 {
-                return Some(illinois(|t| g(&Self::eval(piece, t)), a, b, ga, gb));
+            previous = Some((b, gb));
+            let root = if ga == 0.0 {
+                Some(a)
+            } else if ga * gb < 0.0 {
+                Some(illinois(|t| g(&Self::eval(piece, t)), a, b, ga, gb))
+            } else {
+                None
+            };
+            if let Some(t) = root {
+                if !found(t) {
+                    return;
+                }
             }
         }
-        None
     }
 
     /// The time mean of g over [from_s, to_s] (3-point Gauss–Legendre on each piece: exact for the interpolant's
@@ -147,34 +166,40 @@ impl Trajectory {
         }
     }
 
-    /// The largest value of g over [from_s, to_s] and its time: each piece scanned at 16 points, the best refined by
-    /// golden-section search.
+    /// The largest value of g over [from_s, to_s] and its time: g at every piece's ends and middle, the best of
+    /// those refined by golden-section search over the pieces around it.
     pub fn max(&self, from_s: f64, to_s: f64, g: impl Fn(&State) -> f64) -> Option<(f64, f64)> {
-        let mut best: Option<(f64, f64, &Piece, f64, f64)> = None;
-        for (piece, a, b) in self.spans(from_s, to_s) {
-            for k in 0..=16 {
-                let t = a + (b - a) * k as f64 / 16.0;
+        let spans: Vec<(&Piece, f64, f64)> = self.spans(from_s, to_s).collect();
+        let mut best: Option<(f64, f64, usize)> = None;
+        for (i, &(piece, a, b)) in spans.iter().enumerate() {
+            let candidates: &[f64] = if i == 0 { &[0.0, 0.5, 1.0] } else { &[0.5, 1.0] };
+            for &f in candidates {
+                let t = a + f * (b - a);
                 let v = g(&Self::eval(piece, t));
-                if best.is_none_or(|(_, bv, ..)| v > bv) {
-                    let step = (b - a) / 16.0;
-                    best = Some((t, v, piece, (t - step).max(a), (t + step).min(b)));
+                if best.is_none_or(|(_, bv, _)| v > bv) {
+                    best = Some((t, v, i));
                 }
             }
         }
-        let (_, _, piece, mut lo, mut hi) = best?;
+        let (mut bt, mut bv, i) = best?;
         let ratio = 0.5 * (5f64.sqrt() - 1.0);
-        for _ in 0..60 {
-            let (m1, m2) = (hi - ratio * (hi - lo), lo + ratio * (hi - lo));
-            if g(&Self::eval(piece, m1)) < g(&Self::eval(piece, m2)) {
-                lo = m1;
-            } else {
-                hi = m2;
+        for &(piece, a, b) in &spans[i.saturating_sub(1)..(i + 2).min(spans.len())] {
+            let (mut lo, mut hi) = (a, b);
+            for _ in 0..50 {
+                let (m1, m2) = (hi - ratio * (hi - lo), lo + ratio * (hi - lo));
+                if g(&Self::eval(piece, m1)) < g(&Self::eval(piece, m2)) {
+                    lo = m1;
+                } else {
+                    hi = m2;
+                }
+            }
+            let t = 0.5 * (lo + hi);
+            let v = g(&Self::eval(piece, t));
+            if v > bv {
+                (bt, bv) = (t, v);
             }
         }
-        let t = 0.5 * (lo + hi);
-        let v = g(&Self::eval(piece, t));
-        let (bt, bv, ..) = best?;
-        Some(if v >= bv { (t, v) } else { (bt, bv) })
+        Some((bt, bv))
     }
 
     /// States on a regular grid from from_s to to_s (both included).

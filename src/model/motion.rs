@@ -196,7 +196,8 @@ impl Model {
         while surge_force(hi) > 0.0 && hi < 100.0 {
             hi *= 2.0;
         }
-        for _ in 0..200 {
+        // Bisection to the last bit: about 52 halvings of the bracket.
+        while hi - lo > f64::EPSILON * hi {
             let mid = 0.5 * (lo + hi);
             if surge_force(mid) > 0.0 {
                 lo = mid;

@@ -1,6 +1,8 @@
-//! `dorsal report`: the thesis's studies (chapters 4–5, Appendix A, Table 5) regenerated as PNG plots and a Markdown
-//! report, for the physically consistent default model and the thesis as published, side by side.
+//! `dorsal report`: the thesis's studies (chapters 4–5, Appendix A, Table 5) and the standard maneuvers regenerated as
+//! PNG plots and a Markdown report, for the physically consistent default model and the thesis as published, side by
+//! side.
 
+pub mod maneuvers;
 pub mod markdown;
 pub mod plots;
 pub mod studies;
@@ -31,6 +33,14 @@ pub fn write_report(dir: &Path, grid: &StudyGrid) -> Result<Vec<Studies>> {
     drop(AtomicOutput::reserve(&dir.join("report.md"), "--out")?);
     let all = run_all(grid)?;
     let refs: Vec<&Studies> = all.iter().collect();
+    let maneuvers = PRESETS
+        .par_iter()
+        .map(|p| maneuvers::run_maneuver_studies(p))
+        .collect::<Result<Vec<_>, _>>()?;
+    let maneuver_refs: Vec<&maneuvers::ManeuverStudies> = maneuvers.iter().collect();
+    maneuvers::zigzag_figure(&dir.join("zigzag.png"), &maneuver_refs)?;
+    maneuvers::pullout_spiral_figure(&dir.join("pullout_spiral.png"), &maneuver_refs)?;
+    maneuvers::depth_figure(&dir.join("depth.png"), &maneuver_refs)?;
     plots::circles(&dir.join("circles.png"), &refs)?;
     plots::rudder_summary(&dir.join("rudder_summary.png"), &refs)?;
     plots::force_balance(&dir.join("force_balance.png"), &refs)?;
@@ -48,6 +58,7 @@ pub fn write_report(dir: &Path, grid: &StudyGrid) -> Result<Vec<Studies>> {
             &plots::TRANSIENT_METRICS,
         )?;
     }
-    AtomicOutput::reserve(&dir.join("report.md"), "--out")?.write_all(markdown::report(&refs).as_bytes())?;
+    let text = markdown::report(&refs) + "\n" + &maneuvers::markdown(&maneuver_refs);
+    AtomicOutput::reserve(&dir.join("report.md"), "--out")?.write_all(text.as_bytes())?;
     Ok(all)
 }
