@@ -218,3 +218,56 @@ fn cli_writes_a_decodable_rrd_file_and_reports_an_unwritable_path_before_running
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("--rrd"));
 }
+
+#[test]
+fn a_maneuver_recording_holds_controls_setpoints_events_and_the_surface() {
+    use dorsal::maneuver::engine::{self, models_for};
+    use dorsal::maneuver::zigzag::{Plane, ZigzagSpec};
+    use dorsal::model::motion::Dof;
+    use dorsal::record::CONTROL_SERIES;
+    let vehicle = Vehicle::default_remus();
+    // A 6-DOF horizontal zig-zag: rudder switches (events), the depth autopilot (setpoints), the surface.
+    let spec = ZigzagSpec {
+        plane: Plane::Horizontal,
+        dof: Dof::Six,
+        ..Default::default()
+    };
+    let maneuver = spec.maneuver(Default::default());
+    let models = models_for(&vehicle, &maneuver);
+    let run = engine::run(&vehicle, &models, &maneuver).unwrap();
+    let (rec, storage) = rerun::RecordingStreamBuilder::new("dorsal-test").memory().unwrap();
+    record::log_run(&rec, "", &models, &run).unwrap();
+    rec.flush_blocking().unwrap();
+    let decoded = decode(storage.take());
+    assert!(
+        decoded.chunks.contains_key("/world/surface"),
+        "6-DOF runs show the water surface"
+    );
+    let texts = rerun::TextLog::descriptor_text().component;
+    let logged: Vec<String> = decoded.chunks["/events"]
+        .iter()
+        .flat_map(|c| {
+            c.iter_component::<rerun::components::Text>(texts)
+                .flat_map(|batch| batch.iter().map(|t| t.as_str().to_string()).collect::<Vec<_>>())
+                .collect::<Vec<_>>()
+        })
+        .collect();
+    assert_eq!(logged.len(), run.events.len() + 1, "{logged:?}");
+    assert!(logged.iter().any(|t| t.contains("switch 1")) && logged.last().unwrap().contains("ended"));
+    let scalars = rerun::Scalars::descriptor_scalars().component;
+    let controls: Vec<Vec<f64>> = decoded.chunks["/plots/controls"]
+        .iter()
+        .filter(|c| !c.is_static())
+        .flat_map(|c| c.iter_slices::<f64>(scalars).map(|s| s.to_vec()).collect::<Vec<_>>())
+        .collect();
+    assert_eq!(controls.len(), run.samples.len());
+    assert_eq!(controls[0].len(), CONTROL_SERIES.len());
+    let i = run.samples.len() / 2;
+    let s = &run.samples[i];
+    assert!((controls[i][0] - s.commanded.rudder_rad.to_degrees()).abs() < 1e-9);
+    assert!((controls[i][3] - s.actual.stern_plane_rad.to_degrees()).abs() < 1e-9);
+    assert!(
+        (controls[i][8] - s.setpoints.depth_m.unwrap()).abs() < 1e-12,
+        "the depth setpoint"
+    );
+}

@@ -166,13 +166,13 @@ impl Trajectory {
         }
     }
 
-    /// The largest value of g over [from_s, to_s] and its time: g at every piece's ends and middle, the best of
-    /// those refined by golden-section search over the pieces around it.
+    /// The largest value of g over [from_s, to_s] and its time: g at every piece's ends (the integrator's steps),
+    /// the best of those refined by golden-section search over the pieces on either side of it.
     pub fn max(&self, from_s: f64, to_s: f64, g: impl Fn(&State) -> f64) -> Option<(f64, f64)> {
         let spans: Vec<(&Piece, f64, f64)> = self.spans(from_s, to_s).collect();
         let mut best: Option<(f64, f64, usize)> = None;
         for (i, &(piece, a, b)) in spans.iter().enumerate() {
-            let candidates: &[f64] = if i == 0 { &[0.0, 0.5, 1.0] } else { &[0.5, 1.0] };
+            let candidates: &[f64] = if i == 0 { &[0.0, 1.0] } else { &[1.0] };
             for &f in candidates {
                 let t = a + f * (b - a);
                 let v = g(&Self::eval(piece, t));

@@ -373,7 +373,7 @@ pub fn markdown(all: &[&ManeuverStudies]) -> String {
             bare.pullout.1.decay_time_constant_s,
         );
         let verdict = match (fin.pullout.1.stable, loop_width_deg(&fin.spiral)) {
-            (true, w) if w == 0.0 => "stays straight-line stable (no spiral loop)".to_string(),
+            (true, 0.0) => "stays straight-line stable (no spiral loop)".to_string(),
             (_, w) => format!("loses straight-line stability (spiral loop {w:.1}° wide)"),
         };
         let why = match (a, b) {
