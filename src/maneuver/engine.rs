@@ -577,7 +577,6 @@ fn simulate<const N: usize>(
             setpoints: e.setpoints,
         }
     };
-    samples.push(sample_at(0.0, &y, &mode));
     let mut next_sample = 1usize;
     let mut t = 0.0;
     let mut cursor = 0usize;
@@ -603,6 +602,10 @@ fn simulate<const N: usize>(
             events.push(event(cursor, step, t, &engine, &y));
             cursor += 1;
             last_fire_s = t;
+        }
+        if samples.is_empty() {
+            // The first sample shows the commands of the steps at t = 0 (a rudder step acts from t = 0 on).
+            samples.push(sample_at(t, &y, &mode));
         }
         if t >= duration - 1e-12 {
             ended_by = EndedBy::Duration;
