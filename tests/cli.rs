@@ -1,23 +1,11 @@
 //! The command line as outside scripts see it: flags, JSON keys, exit codes and clean failures.
 
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Command;
 
-fn dorsal(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_dorsal"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
+mod common;
 
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).to_string()
-}
-
-fn json(o: &Output) -> serde_json::Value {
-    assert!(o.status.success(), "failed: {}", stderr(o));
-    serde_json::from_slice(&o.stdout).expect("stdout is JSON")
-}
+use common::{dorsal, json, stderr};
 
 #[test]
 fn coeffs_json_has_every_contract_key() {

@@ -3,23 +3,10 @@
 //! written).
 
 use std::path::Path;
-use std::process::{Command, Output};
 
-fn dorsal(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_dorsal"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
+mod common;
 
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).to_string()
-}
-
-fn json(o: &Output) -> serde_json::Value {
-    assert!(o.status.success(), "failed: {}", stderr(o));
-    serde_json::from_slice(&o.stdout).expect("stdout is JSON")
-}
+use common::{dorsal, json, stderr};
 
 fn fails_naming(args: &[&str], name: &str) {
     let o = dorsal(args);

@@ -27,6 +27,19 @@ pub fn positive(text: &str) -> Result<f64, String> {
     }
 }
 
+/// One number of a range or list flag (`--rudder 25:-25:2.5`), naming the flag and its whole value when the part
+/// is not a finite number.
+pub fn range_number(flag: &str, text: &str, part: &str) -> Result<f64> {
+    let v: f64 = part
+        .trim()
+        .parse()
+        .map_err(|_| anyhow::anyhow!("{flag} {text}: `{part}` is not a number"))?;
+    if !v.is_finite() {
+        bail!("{flag} {text}: `{part}` is not a finite number");
+    }
+    Ok(v)
+}
+
 /// The vehicle and its dorsal fin.
 #[derive(Debug, Clone, Args)]
 pub struct VehicleArgs {

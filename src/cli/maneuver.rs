@@ -36,6 +36,19 @@ pub struct ManeuverFlags {
     /// Output sample rate (Hz, at most 1000) of the time history, CSV and recording; metrics do not depend on it.
     #[arg(long, value_name = "HZ", default_value_t = 50.0, value_parser = positive, allow_negative_numbers = true)]
     pub sample_rate: f64,
+    #[command(flatten)]
+    pub output: OutputArgs,
+    /// Also run without the dorsal fin; print both and the difference (%).
+    #[arg(long)]
+    pub compare: bool,
+    /// Print the equivalent maneuver file (TOML, for `dorsal run`) and exit.
+    #[arg(long)]
+    pub print_maneuver: bool,
+}
+
+/// Where a run's results go: JSON or text on standard output, a CSV time history, a recording.
+#[derive(Debug, Clone, Args)]
+pub struct OutputArgs {
     /// Print one JSON object instead of the text summary.
     #[arg(long)]
     pub json: bool,
@@ -44,12 +57,6 @@ pub struct ManeuverFlags {
     pub csv: Option<PathBuf>,
     #[command(flatten)]
     pub recording: RecordingArgs,
-    /// Also run without the dorsal fin; print both and the difference (%).
-    #[arg(long)]
-    pub compare: bool,
-    /// Print the equivalent maneuver file (TOML, for `dorsal run`) and exit.
-    #[arg(long)]
-    pub print_maneuver: bool,
 }
 
 /// One run of a study: its label, its models and its result.
@@ -211,11 +218,12 @@ pub fn execute(study: &dyn Study, flags: &ManeuverFlags) -> Result<()> {
         return Ok(());
     }
     let csv = flags
+        .output
         .csv
         .as_deref()
         .map(|p| AtomicOutput::reserve(p, "--csv"))
         .transpose()?;
-    let rrd = flags.recording.reserve()?;
+    let rrd = flags.output.recording.reserve()?;
     let runs = study.run(&vehicle, flags)?;
     let bare_runs = if flags.compare {
         let mut bare = vehicle.clone();
@@ -227,14 +235,14 @@ pub fn execute(study: &dyn Study, flags: &ManeuverFlags) -> Result<()> {
     if let (Some(out), Some(first)) = (csv, runs.first()) {
         out.write_all(run_csv(&first.models, &first.run).as_bytes())?;
     }
-    if flags.recording.wanted() {
+    if flags.output.recording.wanted() {
         let single = runs.len() == 1 && bare_runs.is_none();
         let blueprint = if single {
             record::blueprint("")
         } else {
             rerun::blueprint::Blueprint::auto()
         };
-        let recording = flags.recording.open(rrd, blueprint)?;
+        let recording = flags.output.recording.open(rrd, blueprint)?;
         let groups = std::iter::once(("with_fin", &runs)).chain(bare_runs.iter().map(|(_, r)| ("without_fin", r)));
         for (group, group_runs) in groups {
             for r in group_runs {
@@ -252,7 +260,7 @@ pub fn execute(study: &dyn Study, flags: &ManeuverFlags) -> Result<()> {
     }
     let metrics = metrics_with_ending(study, &runs);
     match &bare_runs {
-        None if flags.json => println!("{}", serde_json::to_string_pretty(&metrics)?),
+        None if flags.output.json => println!("{}", serde_json::to_string_pretty(&metrics)?),
         None => {
             print!("{}", study.summary(&vehicle, &runs, &metrics));
             for r in &runs {
@@ -262,7 +270,7 @@ pub fn execute(study: &dyn Study, flags: &ManeuverFlags) -> Result<()> {
         Some((bare, bare_runs)) => {
             let without = metrics_with_ending(study, bare_runs);
             let difference = difference_pct(&metrics, &without);
-            if flags.json {
+            if flags.output.json {
                 let all =
                     serde_json::json!({ "with_fin": metrics, "without_fin": without, "difference_pct": difference });
                 println!("{}", serde_json::to_string_pretty(&all)?);

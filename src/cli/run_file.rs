@@ -9,7 +9,7 @@ use serde_json::json;
 
 use super::args::load_vehicle;
 use super::history::run_csv;
-use super::recording::RecordingArgs;
+use super::maneuver::OutputArgs;
 use crate::maneuver::engine::{self, models_for, RunResult};
 use crate::maneuver::metrics::TurnMetrics;
 use crate::maneuver::program::Maneuver;
@@ -23,14 +23,8 @@ pub struct RunArgs {
     /// The maneuver file (TOML).
     #[arg(value_name = "FILE.toml")]
     pub file: PathBuf,
-    /// Print one JSON object instead of the text summary.
-    #[arg(long)]
-    pub json: bool,
-    /// Write the time history as CSV.
-    #[arg(long, value_name = "FILE")]
-    pub csv: Option<PathBuf>,
     #[command(flatten)]
-    pub recording: RecordingArgs,
+    pub output: OutputArgs,
 }
 
 /// The vehicle a maneuver file names, its fin settings applied; a relative vehicle path is read from beside the
@@ -103,22 +97,23 @@ pub fn run(args: &RunArgs) -> Result<()> {
     let maneuver = Maneuver::from_toml_str(&text).with_context(|| format!("{}", args.file.display()))?;
     let vehicle = maneuver_vehicle(&maneuver, &args.file).with_context(|| format!("{}", args.file.display()))?;
     let csv = args
+        .output
         .csv
         .as_deref()
         .map(|p| AtomicOutput::reserve(p, "--csv"))
         .transpose()?;
-    let rrd = args.recording.reserve()?;
+    let rrd = args.output.recording.reserve()?;
     let models = models_for(&vehicle, &maneuver);
     let result = engine::run(&vehicle, &models, &maneuver).with_context(|| format!("{}", args.file.display()))?;
     if let Some(out) = csv {
         out.write_all(run_csv(&models, &result).as_bytes())?;
     }
-    if args.recording.wanted() {
-        let recording = args.recording.open(rrd, record::blueprint(""))?;
+    if args.output.recording.wanted() {
+        let recording = args.output.recording.open(rrd, record::blueprint(""))?;
         record::log_run(&recording.stream, "", &models, &result)?;
         recording.finish()?;
     }
-    if args.json {
+    if args.output.json {
         println!("{}", serde_json::to_string_pretty(&run_json(&result))?);
     } else {
         println!("{} — {}, {}-DOF", maneuver.name, vehicle.name, maneuver.dof);

@@ -4,7 +4,7 @@ use anyhow::{bail, Result};
 use clap::Args;
 use serde_json::{json, Value};
 
-use super::args::{check_rudder, positive};
+use super::args::{check_rudder, positive, range_number};
 use super::maneuver::{run_one, LabelledRun, ManeuverFlags, Study};
 use crate::maneuver::program::{Maneuver, VehicleChoice, MAX_DURATION_S};
 use crate::maneuver::spiral::{loop_width_deg, SpiralPoint, SpiralSpec};
@@ -35,16 +35,7 @@ pub struct SpiralArgs {
 /// Parses a spiral's rudder sequence: `START:STOP:STEP` in either direction, or a comma list; at least 2 angles.
 pub fn parse_sequence(text: &str) -> Result<Vec<f64>> {
     let flag = "--rudder";
-    let number = |s: &str| -> Result<f64> {
-        let v: f64 = s
-            .trim()
-            .parse()
-            .map_err(|_| anyhow::anyhow!("{flag} {text}: `{s}` is not a number"))?;
-        if !v.is_finite() {
-            bail!("{flag} {text}: `{s}` is not a finite number");
-        }
-        Ok(v)
-    };
+    let number = |s: &str| range_number(flag, text, s);
     let values: Vec<f64> = if text.contains(':') {
         let parts: Vec<&str> = text.split(':').collect();
         if parts.len() != 3 {

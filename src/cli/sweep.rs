@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use anyhow::{bail, Result};
 use clap::{Args, ValueEnum};
 
-use super::args::{apply_dorsal, check_rudder, finite, load_vehicle, positive};
+use super::args::{apply_dorsal, check_rudder, finite, load_vehicle, positive, range_number};
 use super::recording::RecordingArgs;
 use super::turn::parse_dof;
 use crate::maneuver::engine::{self, RunError, RunResult};
@@ -101,16 +101,7 @@ const MAX_RUNS: usize = 200_000;
 
 /// Parses `START:STOP:STEP` (inclusive of STOP within rounding) or `a,b,c` or a single number.
 pub fn parse_range(flag: &str, text: &str) -> Result<Vec<f64>> {
-    let number = |s: &str| -> Result<f64> {
-        let v: f64 = s
-            .trim()
-            .parse()
-            .map_err(|_| anyhow::anyhow!("{flag} {text}: `{s}` is not a number"))?;
-        if !v.is_finite() {
-            bail!("{flag} {text}: `{s}` is not a finite number");
-        }
-        Ok(v)
-    };
+    let number = |s: &str| range_number(flag, text, s);
     let values = if text.contains(':') {
         let parts: Vec<&str> = text.split(':').collect();
         if parts.len() != 3 {

@@ -5,6 +5,7 @@ use serde::Serialize;
 
 use super::engine::RunResult;
 use super::program::{Maneuver, Step, Trigger, VehicleChoice};
+use crate::model::motion::Dof;
 
 /// A depth change to run.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -27,23 +28,21 @@ pub fn settle_band_m(change_m: f64) -> f64 {
 impl DepthChangeSpec {
     /// The depth change as a maneuver file.
     pub fn maneuver(&self, vehicle: VehicleChoice) -> Maneuver {
-        let mut m = Maneuver {
-            name: format!("depth change to {} m", self.to_m),
-            vehicle,
-            dof: 6,
-            duration_s: self.duration_s,
-            sample_rate_hz: self.sample_rate_hz,
-            tolerance: 1e-6,
-            initial: Default::default(),
-            autopilot: Default::default(),
-            seabed_depth_m: None,
-            steps: vec![Step {
-                label: Some("new depth setpoint".into()),
-                when: Trigger::TimeS(0.0),
-                depth_hold_m: Some(self.to_m),
-                ..Default::default()
-            }],
+        let step = Step {
+            label: Some("new depth setpoint".into()),
+            when: Trigger::TimeS(0.0),
+            depth_hold_m: Some(self.to_m),
+            ..Default::default()
         };
+        let name = format!("depth change to {} m", self.to_m);
+        let mut m = Maneuver::new(
+            name,
+            vehicle,
+            Dof::Six,
+            self.duration_s,
+            self.sample_rate_hz,
+            vec![step],
+        );
         m.initial.depth_m = self.from_m;
         m
     }

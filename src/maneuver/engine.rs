@@ -594,14 +594,18 @@ fn simulate<const N: usize>(
             if !due {
                 break;
             }
-            if fire(&engine, &mut mode, &mut y, step, t) {
-                events.push(event(cursor, step, t, &engine, &y));
+            if fire_next(
+                &engine,
+                &mut mode,
+                &mut y,
+                &maneuver.steps,
+                (&mut cursor, &mut last_fire_s),
+                t,
+                &mut events,
+            ) {
                 ended_by = EndedBy::Stop;
                 break 'run;
             }
-            events.push(event(cursor, step, t, &engine, &y));
-            cursor += 1;
-            last_fire_s = t;
         }
         if samples.is_empty() {
             // The first sample shows the commands of the steps at t = 0 (a rudder step acts from t = 0 on).
@@ -640,15 +644,18 @@ fn simulate<const N: usize>(
             let g0 = engine.trigger_value(&trigger, &mode, t, &y).expect("a state trigger");
             if matches!(trigger, Trigger::YawRateSteady { .. }) && g0 <= 0.0 {
                 // Already steady when it became armed: fire now.
-                let step = &maneuver.steps[cursor];
-                let stop = fire(&engine, &mut mode, &mut y, step, t);
-                events.push(event(cursor, step, t, &engine, &y));
-                if stop {
+                if fire_next(
+                    &engine,
+                    &mut mode,
+                    &mut y,
+                    &maneuver.steps,
+                    (&mut cursor, &mut last_fire_s),
+                    t,
+                    &mut events,
+                ) {
                     ended_by = EndedBy::Stop;
                     break;
                 }
-                cursor += 1;
-                last_fire_s = t;
                 continue;
             }
             watches.push((Watch::Step, g0));
@@ -745,27 +752,18 @@ fn simulate<const N: usize>(
         }
         t = end.time_s;
         y = end.state;
-        match fired {
+        let ending = match fired {
             Some((Watch::Step, _)) => {
-                let step = &maneuver.steps[cursor];
-                let stop = fire(&engine, &mut mode, &mut y, step, t);
-                events.push(event(cursor, step, t, &engine, &y));
-                if stop {
-                    ended_by = EndedBy::Stop;
-                    break;
-                }
-                cursor += 1;
-                last_fire_s = t;
+                let cursor = (&mut cursor, &mut last_fire_s);
+                fire_next(&engine, &mut mode, &mut y, &maneuver.steps, cursor, t, &mut events).then_some(EndedBy::Stop)
             }
-            Some((Watch::Broach, _)) => {
-                ended_by = EndedBy::Broached;
-                break;
-            }
-            Some((Watch::Seabed(_), _)) => {
-                ended_by = EndedBy::Seabed;
-                break;
-            }
-            None => {}
+            Some((Watch::Broach, _)) => Some(EndedBy::Broached),
+            Some((Watch::Seabed(_), _)) => Some(EndedBy::Seabed),
+            None => None,
+        };
+        if let Some(end) = ending {
+            ended_by = end;
+            break;
         }
     }
     if samples.last().is_none_or(|s| s.time_s < t - 1e-12) {
@@ -786,6 +784,26 @@ fn simulate<const N: usize>(
 /// Clearance of the hull's bottom above the seabed (m): > 0 clear.
 fn seabed_gap(engine: &Engine, s: &State, seabed_m: f64) -> f64 {
     seabed_m - s.position_m.z - engine.hull_radius_m - engine.hull_reach_m * s.attitude_rad.y.sin().abs()
+}
+
+/// Fires the program's next step at t: applies its commands, logs the event, advances the cursor (the next step's
+/// index and the time the last one fired); returns whether the step stops the run.
+fn fire_next(
+    engine: &Engine,
+    mode: &mut Mode,
+    y: &mut [f64],
+    steps: &[Step],
+    cursor: (&mut usize, &mut f64),
+    t: f64,
+    events: &mut Vec<FiredEvent>,
+) -> bool {
+    let (next, last_fire_s) = cursor;
+    let step = &steps[*next];
+    let stop = fire(engine, mode, y, step, t);
+    events.push(event(*next, step, t, engine, y));
+    *next += 1;
+    *last_fire_s = t;
+    stop
 }
 
 fn event(index: usize, step: &Step, t: f64, engine: &Engine, y: &[f64]) -> FiredEvent {

@@ -254,6 +254,29 @@ fn check_range(field: &str, value: f64, min: f64, max: f64, unit: &str) -> Resul
 }
 
 impl Maneuver {
+    /// A maneuver from the straight run with the default autopilots (depth hold in 6-DOF) and tolerance, no seabed.
+    pub fn new(
+        name: String,
+        vehicle: VehicleChoice,
+        dof: Dof,
+        duration_s: f64,
+        sample_rate_hz: f64,
+        steps: Vec<Step>,
+    ) -> Self {
+        Self {
+            name,
+            vehicle,
+            dof: dof.count(),
+            duration_s,
+            sample_rate_hz,
+            tolerance: default_tolerance(),
+            initial: Initial::default(),
+            autopilot: AutopilotSettings::default(),
+            seabed_depth_m: None,
+            steps,
+        }
+    }
+
     /// Parses a maneuver file, rejecting unknown fields (the message names the line and the key).
     pub fn from_toml_str(text: &str) -> Result<Self, ProgramError> {
         let maneuver: Maneuver = toml::from_str(text).map_err(|e| bad("(file)", e.to_string().trim_end()))?;

@@ -41,17 +41,13 @@ pub const STABLE_RESIDUAL_DEG_S: f64 = 0.05;
 impl PulloutSpec {
     /// The pull-out as a maneuver file.
     pub fn maneuver(&self, vehicle: VehicleChoice) -> Maneuver {
-        Maneuver {
-            name: format!("pull-out from rudder {:+}°", self.rudder_deg),
+        Maneuver::new(
+            format!("pull-out from rudder {:+}°", self.rudder_deg),
             vehicle,
-            dof: self.dof.count(),
-            duration_s: self.turn_duration_s + self.after_s,
-            sample_rate_hz: self.sample_rate_hz,
-            tolerance: 1e-6,
-            initial: Default::default(),
-            autopilot: Default::default(),
-            seabed_depth_m: None,
-            steps: vec![
+            self.dof,
+            self.turn_duration_s + self.after_s,
+            self.sample_rate_hz,
+            vec![
                 Step {
                     label: Some("turn".into()),
                     when: Trigger::TimeS(0.0),
@@ -65,7 +61,7 @@ impl PulloutSpec {
                     ..Default::default()
                 },
             ],
-        }
+        )
     }
 
     /// The same pull-out from the mirrored turn.

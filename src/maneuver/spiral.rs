@@ -41,18 +41,8 @@ impl SpiralSpec {
     }
 
     fn held(&self, name: String, vehicle: VehicleChoice, steps: Vec<Step>) -> Maneuver {
-        Maneuver {
-            name,
-            vehicle,
-            dof: self.dof.count(),
-            duration_s: self.hold_s * steps.len() as f64,
-            sample_rate_hz: self.sample_rate_hz,
-            tolerance: 1e-6,
-            initial: Default::default(),
-            autopilot: Default::default(),
-            seabed_depth_m: None,
-            steps,
-        }
+        let duration_s = self.hold_s * steps.len() as f64;
+        Maneuver::new(name, vehicle, self.dof, duration_s, self.sample_rate_hz, steps)
     }
 
     /// The direct spiral as a maneuver file: one step per rudder angle, each held for `hold_s`.

@@ -45,23 +45,22 @@ impl Default for TurnSpec {
 impl TurnSpec {
     /// The turn as a maneuver: rudder to δ at t = 0, held for the duration.
     pub fn maneuver(&self, vehicle: VehicleChoice) -> Maneuver {
-        let mut m = Maneuver {
-            name: format!("turn, rudder {:+}°", self.rudder_deg),
-            vehicle,
-            dof: self.dof.count(),
-            duration_s: self.duration_s,
-            sample_rate_hz: 1.0 / self.sample_interval_s,
-            tolerance: self.tolerances.relative,
-            initial: Default::default(),
-            autopilot: Default::default(),
-            seabed_depth_m: None,
-            steps: vec![Step {
-                label: Some("rudder step".into()),
-                when: Trigger::TimeS(0.0),
-                rudder_deg: Some(self.rudder_deg),
-                ..Default::default()
-            }],
+        let step = Step {
+            label: Some("rudder step".into()),
+            when: Trigger::TimeS(0.0),
+            rudder_deg: Some(self.rudder_deg),
+            ..Default::default()
         };
+        let name = format!("turn, rudder {:+}°", self.rudder_deg);
+        let mut m = Maneuver::new(
+            name,
+            vehicle,
+            self.dof,
+            self.duration_s,
+            1.0 / self.sample_interval_s,
+            vec![step],
+        );
+        m.tolerance = self.tolerances.relative;
         m.initial.depth_m = self.depth_m;
         if self.open_loop {
             m.autopilot.depth_hold = Some(false);

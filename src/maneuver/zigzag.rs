@@ -107,18 +107,9 @@ impl ZigzagSpec {
             });
         }
         let plane = if vertical { "vertical " } else { "" };
-        let mut maneuver = Maneuver {
-            name: format!("{plane}zig-zag {}/{}", self.rudder_deg, self.switch_deg),
-            vehicle,
-            dof: self.dof.count(),
-            duration_s: self.duration_s.unwrap_or(OPEN_DURATION_S),
-            sample_rate_hz: self.sample_rate_hz,
-            tolerance: 1e-6,
-            initial: Default::default(),
-            autopilot: Default::default(),
-            seabed_depth_m: None,
-            steps,
-        };
+        let name = format!("{plane}zig-zag {}/{}", self.rudder_deg, self.switch_deg);
+        let duration_s = self.duration_s.unwrap_or(OPEN_DURATION_S);
+        let mut maneuver = Maneuver::new(name, vehicle, self.dof, duration_s, self.sample_rate_hz, steps);
         if vertical {
             maneuver.autopilot.depth_hold = Some(false);
         }
