@@ -9,7 +9,75 @@ use anyhow::{Context, Result};
 /// An output file reserved before any work, so an unwritable path fails first.
 pub struct AtomicOutput {
     target: PathBuf,
+    flag: String,
     temp: tempfile::NamedTempFile,
+}
+
+/// What an existing output path is, when it is not a regular file that may be replaced.
+fn special_kind(path: &Path) -> Option<&'static str> {
+    let meta = std::fs::symlink_metadata(path).ok()?;
+    let kind = meta.file_type();
+    if kind.is_file() {
+        return None;
+    }
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        if kind.is_fifo() {
+            return Some("a FIFO");
+        }
+        if kind.is_char_device() || kind.is_block_device() {
+            return Some("a device");
+        }
+        if kind.is_socket() {
+            return Some("a socket");
+        }
+    }
+    Some(if kind.is_symlink() {
+        "a symbolic link"
+    } else if kind.is_dir() {
+        "a directory"
+    } else {
+        "not a regular file"
+    })
+}
+
+/// Refuses `-` (standard output) for a file output of a subcommand whose standard output carries its summary.
+pub fn refuse_stdout(flag: &str, path: Option<&Path>) -> Result<()> {
+    if path.is_some_and(|p| p.as_os_str() == "-") {
+        anyhow::bail!("{flag} -: standard output carries the summary here; give a file");
+    }
+    Ok(())
+}
+
+/// Refuses two outputs that name the same file (after resolving the directories), naming both flags.
+pub fn check_distinct(outputs: &[(&str, Option<&Path>)]) -> Result<()> {
+    let resolve = |p: &Path| -> PathBuf {
+        let dir = match p.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+            _ => PathBuf::from("."),
+        };
+        let dir = dir.canonicalize().unwrap_or(dir);
+        dir.join(p.file_name().unwrap_or_default())
+    };
+    let given: Vec<(&str, &Path, PathBuf)> = outputs
+        .iter()
+        .filter_map(|(flag, p)| p.map(|p| (*flag, p, resolve(p))))
+        .collect();
+    for (i, a) in given.iter().enumerate() {
+        for b in &given[i + 1..] {
+            if a.2 == b.2 {
+                anyhow::bail!(
+                    "{} {} and {} {}: the same file; give each output its own path",
+                    a.0,
+                    a.1.display(),
+                    b.0,
+                    b.1.display()
+                );
+            }
+        }
+    }
+    Ok(())
 }
 
 impl AtomicOutput {
@@ -19,8 +87,12 @@ impl AtomicOutput {
             Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
             _ => PathBuf::from("."),
         };
-        if target.is_dir() {
-            anyhow::bail!("{flag} {}: is a directory", target.display());
+        // Only a new path or a regular file is replaced: never a device, a FIFO, a directory or a link.
+        if let Some(kind) = special_kind(target) {
+            anyhow::bail!(
+                "{flag} {}: is {kind}; an output must be a new path or a regular file",
+                target.display()
+            );
         }
         // Keep the extension last, so encoders that go by it (PNG) still know the format.
         let suffix = target
@@ -33,6 +105,7 @@ impl AtomicOutput {
             .with_context(|| format!("{flag} {}: cannot write in {}", target.display(), dir.display()))?;
         Ok(Self {
             target: target.to_path_buf(),
+            flag: flag.to_string(),
             temp,
         })
     }
@@ -46,7 +119,7 @@ impl AtomicOutput {
     pub fn write_all(mut self, bytes: &[u8]) -> Result<()> {
         self.temp
             .write_all(bytes)
-            .with_context(|| format!("writing {}", self.target.display()))?;
+            .with_context(|| format!("{} {}: cannot write", self.flag, self.target.display()))?;
         self.commit()
     }
 
@@ -54,12 +127,13 @@ impl AtomicOutput {
     pub fn append(&mut self, bytes: &[u8]) -> Result<()> {
         self.temp
             .write_all(bytes)
-            .with_context(|| format!("writing {}", self.target.display()))
+            .with_context(|| format!("{} {}: cannot write", self.flag, self.target.display()))
     }
 
     /// Renames the (already written) temporary file into place.
     pub fn commit(self) -> Result<()> {
         let target = self.target.clone();
+        let flag = self.flag.clone();
         // Temporary files are private (0600); a finished output gets the usual 0644.
         #[cfg(unix)]
         {
@@ -68,7 +142,7 @@ impl AtomicOutput {
         }
         self.temp
             .persist(&target)
-            .map_err(|e| anyhow::anyhow!("cannot write {}: {}", target.display(), e.error))?;
+            .map_err(|e| anyhow::anyhow!("{flag} {}: cannot write: {}", target.display(), e.error))?;
         Ok(())
     }
 }

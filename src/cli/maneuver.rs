@@ -16,7 +16,7 @@ use crate::maneuver::engine::{self, models_for, RunResult};
 use crate::maneuver::program::{Maneuver, VehicleChoice, MAX_SAMPLE_RATE_HZ};
 use crate::model::motion::{Dof, FinnedModel};
 use crate::model::vehicle::Vehicle;
-use crate::output::AtomicOutput;
+use crate::output::{check_distinct, refuse_stdout, AtomicOutput};
 use crate::record;
 
 /// The flags of every maneuver subcommand.
@@ -217,6 +217,10 @@ pub fn execute(study: &dyn Study, flags: &ManeuverFlags) -> Result<()> {
         print!("{}", maneuver.to_toml_string());
         return Ok(());
     }
+    let out = &flags.output;
+    refuse_stdout("--csv", out.csv.as_deref())?;
+    refuse_stdout("--rrd", out.recording.rrd.as_deref())?;
+    check_distinct(&[("--csv", out.csv.as_deref()), ("--rrd", out.recording.rrd.as_deref())])?;
     let csv = flags
         .output
         .csv

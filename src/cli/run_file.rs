@@ -14,7 +14,7 @@ use crate::maneuver::engine::{self, models_for, RunResult};
 use crate::maneuver::metrics::TurnMetrics;
 use crate::maneuver::program::Maneuver;
 use crate::model::vehicle::{DorsalOverride, Vehicle, VehicleError};
-use crate::output::AtomicOutput;
+use crate::output::{check_distinct, refuse_stdout, AtomicOutput};
 use crate::record;
 
 /// Flags of `dorsal run`.
@@ -96,6 +96,10 @@ pub fn run(args: &RunArgs) -> Result<()> {
     let text = std::fs::read_to_string(&args.file).with_context(|| format!("{}: cannot read", args.file.display()))?;
     let maneuver = Maneuver::from_toml_str(&text).with_context(|| format!("{}", args.file.display()))?;
     let vehicle = maneuver_vehicle(&maneuver, &args.file).with_context(|| format!("{}", args.file.display()))?;
+    let out = &args.output;
+    refuse_stdout("--csv", out.csv.as_deref())?;
+    refuse_stdout("--rrd", out.recording.rrd.as_deref())?;
+    check_distinct(&[("--csv", out.csv.as_deref()), ("--rrd", out.recording.rrd.as_deref())])?;
     let csv = args
         .output
         .csv

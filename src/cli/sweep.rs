@@ -17,7 +17,7 @@ use crate::maneuver::turn::{run_turn, TurnSpec};
 use crate::maneuver::zigzag::{ZigzagMetrics, ZigzagSpec};
 use crate::model::motion::{Dof, FinnedModel, Model};
 use crate::model::vehicle::{DorsalOverride, DEFAULT_PRESET};
-use crate::output::AtomicOutput;
+use crate::output::{check_distinct, refuse_stdout, AtomicOutput};
 use crate::record;
 
 /// Flags of `dorsal sweep`. Each axis is `START:STOP:STEP` (inclusive) or a comma list.
@@ -53,7 +53,7 @@ pub struct SweepArgs {
     /// Simulated time of each run (s).
     #[arg(long, value_name = "S", default_value_t = 65.0, value_parser = positive, allow_negative_numbers = true)]
     pub duration: f64,
-    /// Write the CSV here (default: standard output).
+    /// Write the CSV here (default, or `-`: standard output).
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
     /// Output sample rate (Hz) of the recorded time histories.
@@ -194,11 +194,11 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         }
         _ => {}
     }
-    let mut out = args
-        .csv
-        .as_deref()
-        .map(|p| AtomicOutput::reserve(p, "--csv"))
-        .transpose()?;
+    // `--csv -` is standard output, as no --csv.
+    let csv_path = args.csv.as_deref().filter(|p| p.as_os_str() != "-");
+    refuse_stdout("--rrd", args.recording.rrd.as_deref())?;
+    check_distinct(&[("--csv", csv_path), ("--rrd", args.recording.rrd.as_deref())])?;
+    let mut out = csv_path.map(|p| AtomicOutput::reserve(p, "--csv")).transpose()?;
     if args.sample_rate > 1000.0 {
         bail!("--sample-rate {}: at most 1000 Hz", args.sample_rate);
     }

@@ -1,0 +1,133 @@
+//! Output targets (issue 11, item 3): only a new path or a regular file is written; a device, a FIFO, a directory
+//! or a symbolic link is refused with exit 2 naming the flag and left as it was; two outputs naming one file are
+//! refused; `sweep --csv -` is standard output; a regular file is replaced whole.
+
+use std::os::unix::fs::FileTypeExt;
+use std::path::Path;
+
+mod common;
+
+use common::{dorsal, json, stderr};
+
+fn refused(args: &[&str], flag: &str, what: &str) {
+    let o = dorsal(args);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+    let message = stderr(&o);
+    assert!(message.contains(flag) && message.contains(what), "{args:?}: {message}");
+}
+
+#[test]
+fn special_files_are_refused_and_left_alone() {
+    let dir = tempfile::tempdir().unwrap();
+    // A device.
+    refused(
+        &["turn", "--rudder", "5", "--duration", "2", "--csv", "/dev/null"],
+        "--csv",
+        "a device",
+    );
+    assert!(std::fs::metadata("/dev/null").unwrap().file_type().is_char_device());
+    // A FIFO.
+    let fifo = dir.path().join("pipe");
+    let made = std::process::Command::new("mkfifo").arg(&fifo).status().unwrap();
+    assert!(made.success());
+    refused(&["zigzag", "--csv", fifo.to_str().unwrap()], "--csv", "a FIFO");
+    assert!(std::fs::symlink_metadata(&fifo).unwrap().file_type().is_fifo());
+    // A symbolic link, to a file that must not change.
+    let target = dir.path().join("precious.txt");
+    std::fs::write(&target, "keep me").unwrap();
+    let link = dir.path().join("link.rrd");
+    std::os::unix::fs::symlink(&target, &link).unwrap();
+    refused(
+        &[
+            "turn",
+            "--rudder",
+            "5",
+            "--duration",
+            "2",
+            "--rrd",
+            link.to_str().unwrap(),
+        ],
+        "--rrd",
+        "a symbolic link",
+    );
+    assert_eq!(std::fs::read_to_string(&target).unwrap(), "keep me");
+    assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
+    // A directory.
+    refused(
+        &["pullout", "--csv", dir.path().to_str().unwrap()],
+        "--csv",
+        "a directory",
+    );
+    // Nothing else appeared.
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 3);
+}
+
+#[test]
+fn two_outputs_naming_one_file_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let same = dir.path().join("out.dat");
+    let other_spelling = dir.path().join(".").join("out.dat");
+    refused(
+        &[
+            "turn",
+            "--rudder",
+            "5",
+            "--csv",
+            same.to_str().unwrap(),
+            "--rrd",
+            other_spelling.to_str().unwrap(),
+        ],
+        "--csv",
+        "the same file",
+    );
+    refused(
+        &[
+            "sweep",
+            "--rudder",
+            "5",
+            "--csv",
+            same.to_str().unwrap(),
+            "--rrd",
+            same.to_str().unwrap(),
+        ],
+        "--rrd",
+        "the same file",
+    );
+    assert!(!same.exists());
+}
+
+#[test]
+fn standard_output_is_a_csv_target_only_where_it_carries_nothing_else() {
+    let o = dorsal(&["sweep", "--rudder", "5,10", "--csv", "-"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.starts_with("rudder_deg,") && text.lines().count() == 3, "{text}");
+    assert!(!Path::new("-").exists());
+    refused(&["zigzag", "--csv", "-"], "--csv -", "standard output");
+    assert!(!Path::new("-").exists());
+}
+
+#[test]
+fn a_regular_file_is_replaced_whole() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("old.csv");
+    std::fs::write(&csv, "stale").unwrap();
+    let v = json(&dorsal(&[
+        "turn",
+        "--rudder",
+        "5",
+        "--duration",
+        "2",
+        "--csv",
+        csv.to_str().unwrap(),
+        "--json",
+    ]));
+    assert!(v["yaw_rate_deg_s"].as_f64().unwrap() > 0.0);
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert!(text.starts_with("time_s,") && text.lines().count() == 1 + 101);
+    assert_eq!(
+        std::fs::read_dir(dir.path()).unwrap().count(),
+        1,
+        "no temporary file left"
+    );
+}
