@@ -234,3 +234,26 @@ fn streaming_to_a_missing_or_malformed_viewer_fails_naming_the_flag() {
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("--spawn"), "{}", stderr(&o));
 }
+
+#[test]
+fn messages_name_the_flag_the_user_gave() {
+    // A fin area whose chord cannot fit on the hull names the area, not the x that was never given.
+    let o = dorsal(&["turn", "--rudder", "5", "--dorsal-area", "1.0"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("--dorsal-area 1") && !stderr(&o).contains("--dorsal-x"),
+        "{}",
+        stderr(&o)
+    );
+    let o = dorsal(&["sweep", "--rudder", "5", "--dorsal-area-ratio", "0"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--dorsal-area-ratio 0"), "{}", stderr(&o));
+    // A step so small that the count overflows says so, and does not panic.
+    let o = dorsal(&["sweep", "--rudder", "0:1:1e-320"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("too small") && !stderr(&o).contains("panicked"),
+        "{}",
+        stderr(&o)
+    );
+}

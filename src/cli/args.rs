@@ -87,6 +87,23 @@ impl VehicleArgs {
 /// Applies dorsal-fin flags, reporting a range error under the flag's name.
 pub fn apply_dorsal(dorsal: &DorsalOverride, base: &Vehicle) -> Result<Vehicle> {
     dorsal.apply(base).map_err(|e| match &e {
+        // The fin's x is checked against its chord (area/span): a larger area than the hull can carry makes the
+        // x range empty, and the flag to blame is the area's when x was not given.
+        VehicleError::OutOfRange { field, .. }
+            if field == "dorsal_fin.x_m" && (dorsal.x_m.is_none() || chord_exceeds_hull(dorsal, base)) =>
+        {
+            let area = dorsal.area_m2.unwrap_or(base.dorsal_fin.area_m2);
+            let chord = area / base.dorsal_fin.span_m;
+            let flag = if dorsal.area_m2.is_some() {
+                "--dorsal-area"
+            } else {
+                "the vehicle file's dorsal_fin.area_m2"
+            };
+            anyhow::anyhow!(
+                "{flag} {area}: the fin's chord (area / span = {chord:.4} m) does not fit on the hull at x = {} m",
+                dorsal.x_m.unwrap_or(base.dorsal_fin.x_m)
+            )
+        }
         VehicleError::OutOfRange { field, value, allowed } => {
             let flag = match field.as_str() {
                 "dorsal_fin.x_m" => "--dorsal-x",
@@ -98,6 +115,12 @@ pub fn apply_dorsal(dorsal: &DorsalOverride, base: &Vehicle) -> Result<Vehicle> 
         }
         _ => anyhow::Error::new(e.clone()),
     })
+}
+
+/// Whether the fin's chord (area / span) is longer than the stretch of hull the strip integrals cover.
+fn chord_exceeds_hull(dorsal: &DorsalOverride, base: &Vehicle) -> bool {
+    let area = dorsal.area_m2.unwrap_or(base.dorsal_fin.area_m2);
+    area / base.dorsal_fin.span_m >= base.stations.nose_tip_x_m - base.stations.tail_end_x_m
 }
 
 /// A preset by name, or a TOML file by path.

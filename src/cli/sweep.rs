@@ -114,10 +114,12 @@ pub fn parse_range(flag: &str, text: &str) -> Result<Vec<f64>> {
         if stop < start {
             bail!("{flag} {text}: STOP is below START (the sweep would be empty)");
         }
-        let count = ((stop - start) / step + 1e-9).floor() as usize + 1;
-        if count > MAX_RUNS {
-            bail!("{flag} {text}: {count} values, at most {MAX_RUNS}");
+        // Counted in floating point first: a tiny STEP must not overflow the count.
+        let count = ((stop - start) / step + 1e-9).floor() + 1.0;
+        if count.is_nan() || count > MAX_RUNS as f64 {
+            bail!("{flag} {text}: {count:.3e} values, at most {MAX_RUNS} (STEP {step:e} is too small)");
         }
+        let count = count as usize;
         // Rounded to 12 decimals so that 0:0.4:0.1 gives 0.3, not 0.30000000000000004.
         (0..count)
             .map(|i| ((start + i as f64 * step) * 1e12).round() / 1e12)
@@ -149,14 +151,12 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     for &r in &axes.rudder_deg {
         check_rudder("--rudder", r, &base)?;
     }
-    for ratio in axes
-        .rudder_area_ratio
-        .iter()
-        .flatten()
-        .chain(axes.dorsal_area_ratio.iter().flatten())
-    {
-        if *ratio <= 0.0 || *ratio > 20.0 {
-            bail!("area ratio {ratio}: allowed (0, 20]");
+    for (flag, ratios) in [
+        ("--rudder-area-ratio", &axes.rudder_area_ratio),
+        ("--dorsal-area-ratio", &axes.dorsal_area_ratio),
+    ] {
+        if let Some(bad) = ratios.iter().flatten().find(|r| !(**r > 0.0 && **r <= 20.0)) {
+            bail!("{flag} {bad}: allowed (0, 20] (a multiple of the vehicle file's rudder-fin area)");
         }
     }
     let points = axes.points();
