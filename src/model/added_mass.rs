@@ -82,7 +82,7 @@ impl AddedMass {
         let (aft, fwd) = (st.tail_end_x_m, st.nose_tip_x_m);
         let in_fin_section = |x: f64| x >= st.fin_section_aft_x_m && x <= st.fin_section_fwd_x_m;
         let tip_height = |x: f64, span_m: f64| match vehicle.model.fin_tip_height {
-            FinTipHeight::HullRadiusPlusSpan => hull.radius_m(x) + span_m,
+            FinTipHeight::HullRadiusPlusSpan {} => hull.radius_m(x) + span_m,
             FinTipHeight::Fixed { height_m } => height_m,
         };
         let dorsal = &vehicle.dorsal_fin;
@@ -140,7 +140,7 @@ impl AddedMass {
         let hull_first = integral(&|x| x * hull_section(x));
         let ellipsoid = hull.ellipsoid_fit(aft, fwd);
         let (x_udot, eccentricity) = match vehicle.model.axial_added_mass {
-            AxialAddedMass::SpheroidFit => {
+            AxialAddedMass::SpheroidFit {} => {
                 let e = ellipsoid.eccentricity();
                 (spheroid_axial_kg(rho, ellipsoid, e), e)
             }

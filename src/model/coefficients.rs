@@ -234,7 +234,7 @@ impl Coefficients {
         });
 
         let roll_drag_radius_m = match vehicle.model.roll_drag_radius {
-            RollDragRadius::FinMidSpan => hull.radius_m(vehicle.rudder.x_m) + 0.5 * vehicle.rudder.span_m,
+            RollDragRadius::FinMidSpan {} => hull.radius_m(vehicle.rudder.x_m) + 0.5 * vehicle.rudder.span_m,
             RollDragRadius::Fixed { radius_m } => radius_m,
         };
         let kpp = -2.0 * rho * vehicle.rudder.crossflow_cd * vehicle.rudder.area_m2 * roll_drag_radius_m.powi(3);

@@ -87,9 +87,18 @@ pub struct MassProperties {
     /// Yaw inertia Izz (kg·m²).
     pub izz_kg_m2: f64,
     /// Centre of gravity r_G = (x_G, y_G, z_G) in the body frame (m).
+    #[serde(deserialize_with = "exactly_three")]
     pub center_of_gravity_m: [f64; 3],
     /// Centre of buoyancy r_B in the body frame (m); (0, 0, 0) when the origin is the CB.
+    #[serde(deserialize_with = "exactly_three")]
     pub center_of_buoyancy_m: [f64; 3],
+}
+
+/// A point (x, y, z): exactly three numbers, a longer or shorter array rejected with its length.
+fn exactly_three<'de, D: serde::Deserializer<'de>>(deserializer: D) -> Result<[f64; 3], D::Error> {
+    let values = Vec::<f64>::deserialize(deserializer)?;
+    <[f64; 3]>::try_from(values.as_slice())
+        .map_err(|_| serde::de::Error::invalid_length(values.len(), &"exactly 3 numbers (x, y, z)"))
 }
 
 /// Axial and cross-flow drag coefficients.
@@ -201,8 +210,9 @@ pub enum ConvectiveAddedMass {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "method", rename_all = "snake_case", deny_unknown_fields)]
 pub enum AxialAddedMass {
-    /// Lamb's prolate spheroid on the least-squares ellipsoid fit, e from the fitted a and b (default).
-    SpheroidFit,
+    /// Lamb's prolate spheroid on the least-squares ellipsoid fit, e from the fitted a and b (default). (An empty
+    /// struct variant, so that an unknown key beside `method` is rejected.)
+    SpheroidFit {},
     /// The fitted spheroid, but with the eccentricity given (the thesis prints 0.98).
     SpheroidEccentricity {
         /// Eccentricity e used in α0 (dimensionless).
@@ -220,7 +230,7 @@ pub enum AxialAddedMass {
 #[serde(tag = "method", rename_all = "snake_case", deny_unknown_fields)]
 pub enum FinTipHeight {
     /// Local hull radius R(x) plus the fin span (default).
-    HullRadiusPlusSpan,
+    HullRadiusPlusSpan {},
     /// A fixed height above the centreline (Prestero 0.131 m).
     Fixed {
         /// Tip height a_f (m).
@@ -243,7 +253,7 @@ pub enum FinInflowSpeed {
 #[serde(tag = "method", rename_all = "snake_case", deny_unknown_fields)]
 pub enum RollDragRadius {
     /// The local hull radius at the rudder station plus half the fin span (default).
-    FinMidSpan,
+    FinMidSpan {},
     /// A fixed radius (m).
     Fixed {
         /// r_mean (m).
@@ -523,7 +533,7 @@ impl Vehicle {
 
         let o = &self.model;
         match o.axial_added_mass {
-            AxialAddedMass::SpheroidFit => {}
+            AxialAddedMass::SpheroidFit {} => {}
             AxialAddedMass::SpheroidEccentricity { eccentricity } => {
                 Range::open_closed(0.0, 0.999_999, "").check("model.axial_added_mass.eccentricity", eccentricity)?
             }
@@ -592,6 +602,28 @@ impl DorsalOverride {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn inline_tables_and_points_reject_unknown_keys_and_wrong_lengths() {
+        let text = preset_toml(DEFAULT_PRESET).unwrap();
+        let unknown = text.replace(
+            r#"axial_added_mass = { method = "spheroid_fit" }"#,
+            r#"axial_added_mass = { method = "spheroid_fit", foo = 1 }"#,
+        );
+        assert_ne!(unknown, text);
+        let e = Vehicle::from_toml_str(&unknown).unwrap_err().to_string();
+        assert!(e.contains("foo"), "{e}");
+        let long = text.replace(
+            "center_of_gravity_m = [0.0, 0.0, 0.0196]",
+            "center_of_gravity_m = [0.0, 0.0, 0.0196, 0.5]",
+        );
+        assert_ne!(long, text);
+        let e = Vehicle::from_toml_str(&long).unwrap_err().to_string();
+        assert!(e.contains("center_of_gravity_m") && e.contains("length 4"), "{e}");
+        // The defaults still round-trip.
+        let v = Vehicle::default_remus();
+        assert_eq!(Vehicle::from_toml_str(&v.to_toml_string()).unwrap(), v);
+    }
 
     #[test]
     fn every_preset_parses_and_validates() {
