@@ -11,6 +11,38 @@ pub struct AtomicOutput {
     target: PathBuf,
     flag: String,
     temp: tempfile::NamedTempFile,
+    _pending: Pending,
+}
+
+/// The temporary files of the outputs not yet complete, for [`remove_pending`] on an interrupt.
+static PENDING: std::sync::Mutex<Vec<PathBuf>> = std::sync::Mutex::new(Vec::new());
+
+/// A temporary path listed in [`PENDING`] while it lives.
+struct Pending(PathBuf);
+
+impl Pending {
+    fn new(path: &Path) -> Self {
+        PENDING
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .push(path.to_path_buf());
+        Self(path.to_path_buf())
+    }
+}
+
+impl Drop for Pending {
+    fn drop(&mut self) {
+        PENDING
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .retain(|p| p != &self.0);
+    }
+}
+
+/// Removes the temporary file of every output not yet complete (on SIGINT or SIGTERM); returns how many.
+pub fn remove_pending() -> usize {
+    let pending = PENDING.lock().unwrap_or_else(|e| e.into_inner());
+    pending.iter().filter(|p| std::fs::remove_file(p).is_ok()).count()
 }
 
 /// What an existing output path is, when it is not a regular file that may be replaced.
@@ -106,6 +138,7 @@ impl AtomicOutput {
         Ok(Self {
             target: target.to_path_buf(),
             flag: flag.to_string(),
+            _pending: Pending::new(temp.path()),
             temp,
         })
     }

@@ -73,6 +73,7 @@ fn default_job() -> anyhow::Result<()> {
 
 /// Runs the command line; returns the process exit code (0, or 2 on any error, with the message on stderr).
 pub fn main() -> std::process::ExitCode {
+    crate::interrupt::install();
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => {

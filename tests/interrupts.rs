@@ -1,0 +1,63 @@
+//! Clean interrupts (issue 11, item 4): SIGINT and SIGTERM during a long sweep stop it, remove its unfinished
+//! output files and exit with 130 and 143, saying so in one line.
+
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+fn interrupted_sweep_leaves_nothing(signal: i32, expected_code: i32) {
+    let dir = tempfile::tempdir().unwrap();
+    let (csv, rrd) = (dir.path().join("sweep.csv"), dir.path().join("sweep.rrd"));
+    let child = Command::new(env!("CARGO_BIN_EXE_dorsal"))
+        .args([
+            "sweep",
+            "--rudder",
+            "1:30:0.25",
+            "--dorsal-angle",
+            "-20:20:1",
+            "--duration",
+            "600",
+        ])
+        .arg("--csv")
+        .arg(&csv)
+        .arg("--rrd")
+        .arg(&rrd)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Wait until both temporary files exist, then interrupt.
+    let start = Instant::now();
+    while std::fs::read_dir(dir.path()).unwrap().count() < 2 {
+        assert!(
+            start.elapsed() < Duration::from_secs(60),
+            "the sweep never reserved its outputs"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    std::thread::sleep(Duration::from_millis(300));
+    unsafe {
+        libc::kill(child.id() as i32, signal);
+    }
+    let output = child.wait_with_output().unwrap();
+    assert_eq!(output.status.code(), Some(expected_code));
+    let message = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        message.contains("interrupted by") && message.contains("removed"),
+        "{message}"
+    );
+    let left: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert!(left.is_empty(), "left behind: {left:?}");
+}
+
+#[test]
+fn sigint_removes_the_unfinished_outputs_and_exits_130() {
+    interrupted_sweep_leaves_nothing(libc::SIGINT, 130);
+}
+
+#[test]
+fn sigterm_removes_the_unfinished_outputs_and_exits_143() {
+    interrupted_sweep_leaves_nothing(libc::SIGTERM, 143);
+}
