@@ -248,6 +248,15 @@ fn messages_name_the_flag_the_user_gave() {
     let o = dorsal(&["sweep", "--rudder", "5", "--dorsal-area-ratio", "0"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--dorsal-area-ratio 0"), "{}", stderr(&o));
+    // Huge numbers are printed short, not as 301 digits; ranges with at most 6 significant digits.
+    let o = dorsal(&["turn", "--rudder", "5", "--dorsal-x", "1e300"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("--dorsal-x 1e300") && stderr(&o).contains("[-0.688126, 0.577126]"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(stderr(&o).len() < 200, "{}", stderr(&o));
     // A step so small that the count overflows says so, and does not panic.
     let o = dorsal(&["sweep", "--rudder", "0:1:1e-320"]);
     assert_eq!(o.status.code(), Some(2));

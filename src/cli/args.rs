@@ -5,7 +5,7 @@ use std::path::Path;
 use anyhow::{bail, Context, Result};
 use clap::Args;
 
-use crate::model::vehicle::{DorsalOverride, Vehicle, VehicleError, DEFAULT_PRESET};
+use crate::model::vehicle::{short_number, DorsalOverride, Vehicle, VehicleError, DEFAULT_PRESET};
 
 /// Parses a finite number (NaN and infinities are rejected with the flag's name by clap).
 pub fn finite(text: &str) -> Result<f64, String> {
@@ -111,7 +111,7 @@ pub fn apply_dorsal(dorsal: &DorsalOverride, base: &Vehicle) -> Result<Vehicle> 
                 "dorsal_fin.angle_deg" => "--dorsal-angle",
                 _ => return anyhow::Error::new(e.clone()),
             };
-            anyhow::anyhow!("{flag} {value}: out of range, allowed {allowed}")
+            anyhow::anyhow!("{flag} {}: out of range, allowed {allowed}", short_number(*value))
         }
         _ => anyhow::Error::new(e.clone()),
     })
@@ -140,7 +140,10 @@ pub fn load_vehicle(name_or_path: &str) -> Result<Vehicle> {
 pub fn check_rudder(flag: &str, rudder_deg: f64, vehicle: &Vehicle) -> Result<()> {
     let limit = vehicle.limits.max_rudder_deg;
     if !rudder_deg.is_finite() || rudder_deg.abs() > limit {
-        bail!("{flag} {rudder_deg}: beyond the vehicle's rudder limit ±{limit}° (limits.max_rudder_deg)");
+        bail!(
+            "{flag} {}: beyond the vehicle's rudder limit ±{limit}° (limits.max_rudder_deg)",
+            short_number(rudder_deg)
+        );
     }
     Ok(())
 }

@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use super::autopilot::Gains;
 use crate::model::motion::Dof;
+use crate::model::vehicle::short_number;
 
 /// Longest simulated time of one maneuver (s).
 pub const MAX_DURATION_S: f64 = 7200.0;
@@ -248,7 +249,12 @@ fn check_range(field: &str, value: f64, min: f64, max: f64, unit: &str) -> Resul
     } else {
         Err(bad(
             field,
-            format!("{value} is out of range, allowed [{min}, {max}] {unit}"),
+            format!(
+                "{} is out of range, allowed [{}, {}] {unit}",
+                short_number(value),
+                short_number(min),
+                short_number(max)
+            ),
         ))
     }
 }

@@ -320,6 +320,28 @@ impl Default for Actuators {
     }
 }
 
+/// A number for a message: at most 6 significant digits, in exponent form when very large or small (1e300, not
+/// 301 digits).
+pub fn short_number(value: f64) -> String {
+    if value == 0.0 || !value.is_finite() {
+        return format!("{value}");
+    }
+    let magnitude = value.abs().log10().floor();
+    if !(-4.0..6.0).contains(&magnitude) {
+        let text = format!("{value:.5e}");
+        let (mantissa, exponent) = text.split_once('e').unwrap_or((&text, "0"));
+        let mantissa = mantissa.trim_end_matches('0').trim_end_matches('.');
+        return format!("{mantissa}e{exponent}");
+    }
+    let decimals = (5.0 - magnitude).max(0.0) as usize;
+    let text = format!("{value:.decimals$}");
+    if text.contains('.') {
+        text.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        text
+    }
+}
+
 /// A vehicle file that cannot be used, naming the field and what it allows.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum VehicleError {
@@ -327,7 +349,7 @@ pub enum VehicleError {
     #[error("vehicle file: {0}")]
     Parse(String),
     /// A number is NaN, infinite or outside its allowed range.
-    #[error("vehicle file: field `{field}` = {value} is out of range: allowed {allowed}")]
+    #[error("vehicle file: field `{field}` = {} is out of range: allowed {allowed}", short_number(*.value))]
     OutOfRange {
         /// Dotted path of the field, e.g. `hull.diameter_m`.
         field: String,
@@ -401,9 +423,14 @@ impl Range {
         Err(VehicleError::OutOfRange {
             field: field.to_string(),
             value,
-            allowed: format!("{open}{}, {}] {}", self.min, self.max, self.unit)
-                .trim_end()
-                .to_string(),
+            allowed: format!(
+                "{open}{}, {}] {}",
+                short_number(self.min),
+                short_number(self.max),
+                self.unit
+            )
+            .trim_end()
+            .to_string(),
         })
     }
 }
@@ -602,6 +629,17 @@ impl DorsalOverride {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn short_numbers_have_at_most_six_significant_digits() {
+        assert_eq!(short_number(1e300), "1e300");
+        assert_eq!(short_number(-1.5e-300), "-1.5e-300");
+        assert_eq!(short_number(0.5771261930010604), "0.577126");
+        assert_eq!(short_number(30.0), "30");
+        assert_eq!(short_number(123456.7), "123457");
+        assert_eq!(short_number(1234567.8), "1.23457e6");
+        assert_eq!(short_number(0.0), "0");
+    }
 
     #[test]
     fn inline_tables_and_points_reject_unknown_keys_and_wrong_lengths() {
