@@ -60,6 +60,12 @@ fn pullout_json_has_both_sides() {
     );
     assert!((starboard + port).abs() < 1e-6 && starboard > 15.0);
     assert_eq!(v["stable"], serde_json::Value::Bool(true));
+    // The fitted decay and the linear model's slow time constant agree within 10 %.
+    let (fitted, linear) = (
+        v["decay_time_constant_s"].as_f64().unwrap(),
+        v["linear_time_constant_s"].as_f64().unwrap(),
+    );
+    assert!((fitted - linear).abs() < 0.1 * linear, "{fitted} vs {linear}");
 }
 
 #[test]

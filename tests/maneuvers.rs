@@ -65,6 +65,7 @@ use dorsal::maneuver::engine::{self, models_for, EndedBy, RunResult};
 use dorsal::maneuver::metrics::TurnMetrics;
 use dorsal::maneuver::program::{FinCommand, Maneuver, Step, Trigger};
 use dorsal::maneuver::pullout::{PulloutMetrics, PulloutSpec};
+use dorsal::maneuver::stability::HorizontalStability;
 use dorsal::maneuver::zigzag::{ZigzagMetrics, ZigzagSpec};
 use dorsal::model::motion::Dof;
 
@@ -181,34 +182,16 @@ fn turn_metrics_do_not_depend_on_the_sample_rate() {
     assert!((fine.yaw_rate_deg_s - coarse.yaw_rate_deg_s).abs() < 1e-12);
 }
 
-/// The slow sway–yaw time constant (s) of the 3-DOF model's own Jacobian at the straight run, by central
-/// differences: the eigenvalue of ∂(v̇, ṙ)/∂(v, r) nearest zero.
-fn slow_sway_yaw_time_constant_s(model: &Model) -> f64 {
-    let u0 = model.steady_speed_m_s();
-    let controls = model.controls(0.0);
-    let rates = |v: f64, r: f64| {
-        let d = model.derivative_3dof(&[0.0, 0.0, 0.0, u0, v, r], &controls);
-        (d[4], d[5])
-    };
-    let h = 1e-6;
-    let column = |dv: f64, dr: f64| {
-        let (a, b) = (rates(dv, dr), rates(-dv, -dr));
-        ((a.0 - b.0) / (2.0 * h), (a.1 - b.1) / (2.0 * h))
-    };
-    let (j00, j10) = column(h, 0.0);
-    let (j01, j11) = column(0.0, h);
-    let (trace, det) = (j00 + j11, j00 * j11 - j01 * j10);
-    let disc = trace * trace - 4.0 * det;
-    assert!(disc > 0.0, "real sway–yaw eigenvalues expected");
-    let slow = 0.5 * (trace + disc.sqrt());
-    assert!(slow < 0.0, "the default vehicle is straight-line stable: λ = {slow}");
-    -1.0 / slow
-}
-
 #[test]
 fn the_pullout_decays_with_the_slow_sway_yaw_time_constant() {
     let vehicle = Vehicle::default_remus();
-    let tau = slow_sway_yaw_time_constant_s(&Model::new(&vehicle));
+    let model = Model::new(&vehicle);
+    let linear = HorizontalStability::at(&model, model.steady_speed_m_s());
+    assert!(
+        linear.stable() && linear.criterion > 0.0,
+        "the default vehicle is straight-line stable"
+    );
+    let tau = linear.slow_time_constant_s();
     for spec in [PulloutSpec::default(), PulloutSpec::default().mirrored()] {
         let r = run(&vehicle, &spec.maneuver(Default::default()));
         let m = PulloutMetrics::from_run(&r, &spec);

@@ -8,6 +8,7 @@ use super::args::{check_rudder, finite, positive};
 use super::maneuver::{run_one, LabelledRun, ManeuverFlags, Study};
 use crate::maneuver::program::{Maneuver, VehicleChoice, MAX_DURATION_S};
 use crate::maneuver::pullout::{PulloutMetrics, PulloutSpec};
+use crate::maneuver::stability::HorizontalStability;
 use crate::model::motion::Dof;
 use crate::model::vehicle::Vehicle;
 
@@ -62,7 +63,15 @@ impl Study for PulloutArgs {
         let spec = self.spec();
         let mut top = side_json(&runs[0], &spec);
         let port = side_json(&runs[1], &spec.mirrored());
-        top.as_object_mut().expect("an object").insert("port".into(), port);
+        let map = top.as_object_mut().expect("an object");
+        map.insert("port".into(), port);
+        // What the linear model predicts for the decay: the slow sway–yaw eigenvalue's time constant.
+        let model = runs[0].models.nearest(runs[0].run.last().fin_fraction);
+        let linear = HorizontalStability::at(model, model.steady_speed_m_s());
+        map.insert(
+            "linear_time_constant_s".into(),
+            Value::from(linear.slow_time_constant_s()),
+        );
         top
     }
 }

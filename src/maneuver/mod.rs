@@ -11,6 +11,7 @@ pub mod prediction;
 pub mod program;
 pub mod pullout;
 pub mod spiral;
+pub mod stability;
 pub mod sweep;
 pub mod trajectory;
 pub mod turn;

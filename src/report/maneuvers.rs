@@ -14,6 +14,7 @@ use crate::maneuver::metrics::TurnMetrics;
 use crate::maneuver::program::Maneuver;
 use crate::maneuver::pullout::{PulloutMetrics, PulloutSpec};
 use crate::maneuver::spiral::{loop_width_deg, SpiralPoint, SpiralSpec};
+use crate::maneuver::stability::HorizontalStability;
 use crate::maneuver::turn::TurnSpec;
 use crate::maneuver::zigzag::{ZigzagMetrics, ZigzagSpec};
 use crate::model::motion::Dof;
@@ -36,6 +37,8 @@ pub struct ManeuverSet {
     pub pullout: (RunResult, PulloutMetrics),
     /// The direct spiral's points.
     pub spiral: Vec<SpiralPoint>,
+    /// The slow sway–yaw eigenvalue's time constant of the linearised straight run (s).
+    pub linear_time_constant_s: f64,
     /// 6-DOF turn at 20° at depth with the depth autopilot: run and metrics.
     pub turn_6dof: (RunResult, TurnMetrics),
     /// Depth change 10 → 20 m: run and metrics.
@@ -114,6 +117,10 @@ fn set(label: &'static str, vehicle: &Vehicle) -> Result<ManeuverSet, ManeuverSt
             (pull_run, m)
         },
         spiral: spiral.direct_points(&spiral_run),
+        linear_time_constant_s: {
+            let model = crate::model::motion::Model::new(vehicle);
+            HorizontalStability::at(&model, model.steady_speed_m_s()).slow_time_constant_s()
+        },
         turn_6dof: {
             let m = TurnMetrics::from_run(&turn_run);
             (turn_run, m)
@@ -347,19 +354,20 @@ pub fn markdown(all: &[&ManeuverStudies]) -> String {
         s,
         "\n### Pull-out and direct spiral\n\n![pull-out and spiral](pullout_spiral.png)\n"
     );
-    let _ = writeln!(s, "| model | fin | steady yaw rate (deg/s) | 10 s after release (deg/s) | residual (deg/s) | decay time constant (s) | stable | spiral loop width (deg) |\n|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(s, "| model | fin | steady yaw rate (deg/s) | 10 s after release (deg/s) | residual (deg/s) | decay time constant (s) | slow eigenvalue's time constant (s) | stable | spiral loop width (deg) |\n|---|---|---|---|---|---|---|---|---|");
     for st in all {
         for set in &st.sets {
             let m = &set.pullout.1;
             let _ = writeln!(
                 s,
-                "| {} | {} | {:.2} | {} | {:.4} | {} | {} | {:.1} |",
+                "| {} | {} | {:.2} | {} | {:.4} | {} | {:.2} | {} | {:.1} |",
                 st.preset,
                 set.label,
                 m.yaw_rate_steady_deg_s,
                 opt(m.yaw_rate_after_10s_deg_s),
                 m.residual_yaw_rate_deg_s,
                 opt(m.decay_time_constant_s),
+                set.linear_time_constant_s,
                 if m.stable { "yes" } else { "no" },
                 loop_width_deg(&set.spiral)
             );
