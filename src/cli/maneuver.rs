@@ -59,6 +59,26 @@ pub struct OutputArgs {
     pub recording: RecordingArgs,
 }
 
+/// The reserved CSV file and recording file of [`OutputArgs`].
+pub type ReservedOutputs = (Option<AtomicOutput>, Option<AtomicOutput>);
+
+impl OutputArgs {
+    /// Checks the targets (files only: standard output carries the summary; two outputs never one file) and
+    /// reserves them before any work.
+    pub fn reserve(&self) -> Result<ReservedOutputs> {
+        let rrd_path = self.recording.rrd.as_deref();
+        refuse_stdout("--csv", self.csv.as_deref())?;
+        refuse_stdout("--rrd", rrd_path)?;
+        check_distinct(&[("--csv", self.csv.as_deref()), ("--rrd", rrd_path)])?;
+        let csv = self
+            .csv
+            .as_deref()
+            .map(|p| AtomicOutput::reserve(p, "--csv"))
+            .transpose()?;
+        Ok((csv, self.recording.reserve()?))
+    }
+}
+
 /// One run of a study: its label, its models and its result.
 pub struct LabelledRun {
     /// A path-safe label (`starboard`, `direct`, …).
@@ -217,17 +237,7 @@ pub fn execute(study: &dyn Study, flags: &ManeuverFlags) -> Result<()> {
         print!("{}", maneuver.to_toml_string());
         return Ok(());
     }
-    let out = &flags.output;
-    refuse_stdout("--csv", out.csv.as_deref())?;
-    refuse_stdout("--rrd", out.recording.rrd.as_deref())?;
-    check_distinct(&[("--csv", out.csv.as_deref()), ("--rrd", out.recording.rrd.as_deref())])?;
-    let csv = flags
-        .output
-        .csv
-        .as_deref()
-        .map(|p| AtomicOutput::reserve(p, "--csv"))
-        .transpose()?;
-    let rrd = flags.output.recording.reserve()?;
+    let (csv, rrd) = flags.output.reserve()?;
     let runs = study.run(&vehicle, flags)?;
     let bare_runs = if flags.compare {
         let mut bare = vehicle.clone();

@@ -14,7 +14,6 @@ use crate::maneuver::engine::{self, models_for, RunResult};
 use crate::maneuver::metrics::TurnMetrics;
 use crate::maneuver::program::Maneuver;
 use crate::model::vehicle::{DorsalOverride, Vehicle, VehicleError};
-use crate::output::{check_distinct, refuse_stdout, AtomicOutput};
 use crate::record;
 
 /// Flags of `dorsal run`.
@@ -96,17 +95,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
     let text = std::fs::read_to_string(&args.file).with_context(|| format!("{}: cannot read", args.file.display()))?;
     let maneuver = Maneuver::from_toml_str(&text).with_context(|| format!("{}", args.file.display()))?;
     let vehicle = maneuver_vehicle(&maneuver, &args.file).with_context(|| format!("{}", args.file.display()))?;
-    let out = &args.output;
-    refuse_stdout("--csv", out.csv.as_deref())?;
-    refuse_stdout("--rrd", out.recording.rrd.as_deref())?;
-    check_distinct(&[("--csv", out.csv.as_deref()), ("--rrd", out.recording.rrd.as_deref())])?;
-    let csv = args
-        .output
-        .csv
-        .as_deref()
-        .map(|p| AtomicOutput::reserve(p, "--csv"))
-        .transpose()?;
-    let rrd = args.output.recording.reserve()?;
+    let (csv, rrd) = args.output.reserve()?;
     let models = models_for(&vehicle, &maneuver);
     let result = engine::run(&vehicle, &models, &maneuver).with_context(|| format!("{}", args.file.display()))?;
     if let Some(out) = csv {
