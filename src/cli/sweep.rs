@@ -50,13 +50,13 @@ pub struct SweepArgs {
     /// Degrees of freedom: 3 or 6.
     #[arg(long, value_name = "3|6", default_value = "3", value_parser = parse_dof)]
     pub dof: Dof,
-    /// Simulated time of each run (s).
+    /// Simulated time of each run (s, at most 3600).
     #[arg(long, value_name = "S", default_value_t = 65.0, value_parser = positive, allow_negative_numbers = true)]
     pub duration: f64,
     /// Write the CSV here (default, or `-`: standard output).
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
-    /// Output sample rate (Hz) of the recorded time histories.
+    /// Output sample rate (Hz, at most 1000) of the recorded time histories.
     #[arg(long, value_name = "HZ", default_value_t = 50.0, value_parser = positive, allow_negative_numbers = true)]
     pub sample_rate: f64,
     /// The maneuver run at every point: a turn (the default), a zig-zag (the rudder axis is δ) or a pull-out.
