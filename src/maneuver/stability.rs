@@ -130,22 +130,11 @@ impl HorizontalStability {
         self.eigenvalues.iter().all(|e| e.re < 0.0)
     }
 
-    /// Time constants −1/Re(λ) of the eigenvalues (s; infinite or negative for an unstable mode).
-    pub fn time_constants_s(&self) -> [f64; 2] {
-        self.eigenvalues.map(|e| -1.0 / e.re)
-    }
-
     /// The slow mode's time constant (s): the eigenvalue nearest zero.
     pub fn slow_time_constant_s(&self) -> f64 {
         let [a, b] = self.eigenvalues;
         let slow = if a.re.abs() < b.re.abs() { a } else { b };
         -1.0 / slow.re
-    }
-
-    /// First-order Nomoto time constant T = T1 + T2 − T3 (s).
-    pub fn nomoto_t_s(&self) -> f64 {
-        let [t1, t2, t3] = self.nomoto_t1_t2_t3_s;
-        t1 + t2 - t3
     }
 }
 

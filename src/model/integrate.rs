@@ -167,8 +167,6 @@ pub struct SegmentEnd<const N: usize> {
     pub time_s: f64,
     /// State there.
     pub state: [f64; N],
-    /// Whether the caller stopped it (an event) rather than reaching the segment's end time.
-    pub stopped: bool,
 }
 
 impl DormandPrince {
@@ -202,11 +200,7 @@ impl DormandPrince {
         }
         let span = t_end - t0;
         if span <= 0.0 {
-            return Ok(SegmentEnd {
-                time_s: t0,
-                state: y0,
-                stopped: false,
-            });
+            return Ok(SegmentEnd { time_s: t0, state: y0 });
         }
         let weighted = |values: &dyn Fn(usize) -> f64| rms((0..N).filter(|&i| error_weight[i]).map(values));
 
@@ -280,7 +274,6 @@ impl DormandPrince {
                 return Ok(SegmentEnd {
                     time_s: t_stop,
                     state: dense.state_at(t_stop),
-                    stopped: true,
                 });
             }
             t = if last { t_end } else { t + h };
@@ -298,11 +291,7 @@ impl DormandPrince {
             rejected_last = false;
             h *= factor;
         }
-        Ok(SegmentEnd {
-            time_s: t,
-            state: y,
-            stopped: false,
-        })
+        Ok(SegmentEnd { time_s: t, state: y })
     }
 }
 
@@ -424,7 +413,7 @@ mod tests {
                 },
             )
             .unwrap();
-        assert!(end.stopped && end.time_s == 0.3 && (end.state[0] - 0.3).abs() < 1e-12);
+        assert!(end.time_s == 0.3 && (end.state[0] - 0.3).abs() < 1e-12);
     }
 
     #[test]

@@ -9,7 +9,7 @@ use anyhow::Result;
 
 use super::plots::{figure, line_panel, Series};
 use crate::maneuver::depth_change::{DepthChangeMetrics, DepthChangeSpec};
-use crate::maneuver::engine::{self, models_for, RunError, RunResult};
+use crate::maneuver::engine::{self, RunError, RunResult};
 use crate::maneuver::metrics::TurnMetrics;
 use crate::maneuver::program::Maneuver;
 use crate::maneuver::pullout::{PulloutMetrics, PulloutSpec};
@@ -17,7 +17,7 @@ use crate::maneuver::spiral::{loop_width_deg, SpiralPoint, SpiralSpec};
 use crate::maneuver::stability::HorizontalStability;
 use crate::maneuver::turn::TurnSpec;
 use crate::maneuver::zigzag::{ZigzagMetrics, ZigzagSpec};
-use crate::model::motion::Dof;
+use crate::model::motion::{Dof, FinnedModel};
 use crate::model::vehicle::{DorsalOverride, Vehicle, VehicleError};
 
 /// The fin of the maneuver sections: erected at x = 0.15 m (Table 5's station) and not deflected, so that it
@@ -65,11 +65,10 @@ pub enum ManeuverStudyError {
     Run(#[from] RunError),
 }
 
-fn simulate(vehicle: &Vehicle, maneuver: &Maneuver) -> Result<RunResult, RunError> {
-    engine::run(vehicle, &models_for(vehicle, maneuver), maneuver)
-}
-
 fn set(label: &'static str, vehicle: &Vehicle) -> Result<ManeuverSet, ManeuverStudyError> {
+    // No maneuver here moves the fin: one model, derived once, serves them all.
+    let models = FinnedModel::new(vehicle, false);
+    let simulate = |maneuver: &Maneuver| engine::run(vehicle, &models, maneuver);
     let zig = |delta: f64| -> Result<(RunResult, ZigzagMetrics), RunError> {
         let spec = ZigzagSpec {
             rudder_deg: delta,
@@ -77,7 +76,7 @@ fn set(label: &'static str, vehicle: &Vehicle) -> Result<ManeuverSet, ManeuverSt
             sample_rate_hz: 20.0,
             ..Default::default()
         };
-        let run = simulate(vehicle, &spec.maneuver(Default::default()))?;
+        let run = simulate(&spec.maneuver(Default::default()))?;
         let m = ZigzagMetrics::from_run(&run, &spec);
         Ok((run, m))
     };
@@ -85,14 +84,14 @@ fn set(label: &'static str, vehicle: &Vehicle) -> Result<ManeuverSet, ManeuverSt
         sample_rate_hz: 10.0,
         ..Default::default()
     };
-    let pull_run = simulate(vehicle, &pull.maneuver(Default::default()))?;
+    let pull_run = simulate(&pull.maneuver(Default::default()))?;
     let spiral = SpiralSpec {
         rudder_deg: (0..21).map(|i| 25.0 - 2.5 * f64::from(i)).collect(),
         hold_s: 60.0,
         dof: Dof::Three,
         sample_rate_hz: 1.0,
     };
-    let spiral_run = simulate(vehicle, &spiral.direct(Default::default()))?;
+    let spiral_run = simulate(&spiral.direct(Default::default()))?;
     let turn = TurnSpec {
         rudder_deg: 20.0,
         dof: Dof::Six,
@@ -100,14 +99,14 @@ fn set(label: &'static str, vehicle: &Vehicle) -> Result<ManeuverSet, ManeuverSt
         sample_interval_s: 0.1,
         ..Default::default()
     };
-    let turn_run = simulate(vehicle, &turn.maneuver(Default::default()))?;
+    let turn_run = simulate(&turn.maneuver(Default::default()))?;
     let depth = DepthChangeSpec {
         from_m: Some(10.0),
         to_m: 20.0,
         duration_s: 90.0,
         sample_rate_hz: 10.0,
     };
-    let depth_run = simulate(vehicle, &depth.maneuver(Default::default()))?;
+    let depth_run = simulate(&depth.maneuver(Default::default()))?;
     Ok(ManeuverSet {
         label,
         zigzag_10: zig(10.0)?,
@@ -118,8 +117,8 @@ fn set(label: &'static str, vehicle: &Vehicle) -> Result<ManeuverSet, ManeuverSt
         },
         spiral: spiral.direct_points(&spiral_run),
         linear_time_constant_s: {
-            let model = crate::model::motion::Model::new(vehicle);
-            HorizontalStability::at(&model, model.steady_speed_m_s()).slow_time_constant_s()
+            let model = models.nearest(if vehicle.dorsal_fin.deployed { 1.0 } else { 0.0 });
+            HorizontalStability::at(model, model.steady_speed_m_s()).slow_time_constant_s()
         },
         turn_6dof: {
             let m = TurnMetrics::from_run(&turn_run);
