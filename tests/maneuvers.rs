@@ -186,7 +186,7 @@ fn turn_metrics_do_not_depend_on_the_sample_rate() {
 fn the_pullout_decays_with_the_slow_sway_yaw_time_constant() {
     let vehicle = Vehicle::default_remus();
     let model = Model::new(&vehicle);
-    let linear = HorizontalStability::at(&model, model.steady_speed_m_s());
+    let linear = HorizontalStability::of_straight_run(&model).unwrap();
     assert!(
         linear.stable() && linear.criterion > 0.0,
         "the default vehicle is straight-line stable"

@@ -12,6 +12,7 @@ pub mod run_file;
 #[cfg(feature = "viewer")]
 pub mod screenshot;
 pub mod spiral;
+pub mod stability;
 pub mod sweep;
 pub mod turn;
 #[cfg(feature = "viewer")]
@@ -47,6 +48,9 @@ pub enum Command {
     DepthChange(depth_change::DepthChangeArgs),
     /// Run a maneuver file (TOML: initial state, timed and event-triggered commands; docs/maneuvers.md).
     Run(run_file::RunArgs),
+    /// Trim the straight run and report its linear stability: eigenvalues and modes, criteria, neutral point,
+    /// Nomoto K and T, the linear derivatives; ranges of fin x, area, angle and speed give one row per point.
+    Stability(stability::StabilityArgs),
     /// Run turning circles over a product of rudder angle and dorsal-fin angle, x and area, in parallel.
     Sweep(sweep::SweepArgs),
     /// Regenerate the thesis's studies for both models as PNG plots and a Markdown report.
@@ -90,6 +94,7 @@ pub fn main() -> std::process::ExitCode {
         Some(Command::DepthChange(a)) => depth_change::run(&a),
         Some(Command::Run(a)) => run_file::run(&a),
         Some(Command::Sweep(a)) => sweep::run(&a),
+        Some(Command::Stability(a)) => stability::run(&a),
         Some(Command::Report(a)) => report::run(&a),
         #[cfg(feature = "viewer")]
         Some(Command::Screenshot(a)) => screenshot::run(&a),

@@ -67,10 +67,11 @@ impl Study for PulloutArgs {
         map.insert("port".into(), port);
         // What the linear model predicts for the decay: the slow sway–yaw eigenvalue's time constant.
         let model = runs[0].models.nearest(runs[0].run.last().fin_fraction);
-        let linear = HorizontalStability::at(model, model.steady_speed_m_s());
+        // (null where the fin's angle leaves no straight-run trim within the rudder's limits).
+        let linear = HorizontalStability::of_straight_run(model).ok();
         map.insert(
             "linear_time_constant_s".into(),
-            Value::from(linear.slow_time_constant_s()),
+            Value::from(linear.map(|l| l.slow_time_constant_s())),
         );
         top
     }

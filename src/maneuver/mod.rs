@@ -14,5 +14,6 @@ pub mod spiral;
 pub mod stability;
 pub mod sweep;
 pub mod trajectory;
+pub mod trim;
 pub mod turn;
 pub mod zigzag;

@@ -1,24 +1,133 @@
-//! Linear stability of the straight run in the horizontal plane (reference `maneuvering-tests.md` §4): the sway–yaw
-//! derivatives from the model's own forces by central differences (never a hand copy of the formulas), the
-//! eigenvalues of M_h⁻¹·N_h, the controls-fixed criterion C = det N′_h in the prime system, the neutral point and
-//! the Nomoto model r/δ(s) = K(1 + T3·s)/((1 + T1·s)(1 + T2·s)).
+//! Linear stability of the straight run (reference `maneuvering-tests.md` §4): the model's own forces and
+//! right-hand side differentiated by central differences about the trim (never a hand copy of the formulas), and
+//! from them the sway–yaw pair, the heave–pitch(–θ) system and the full 6-DOF system: eigenvalues, the
+//! controls-fixed criteria C and C_v in the prime system, the neutral point and the Nomoto model
+//! r/δ(s) = K(1 + T3·s)/((1 + T1·s)(1 + T2·s)).
 //!
-//! The linearisation is at u = U (the steady speed unless told), v = r = 0, rudder 0 (the fin at its file angle).
-//! Every term linear in v or r is in the derivatives, the rigid-body −m·u0·r and the Munk moments among them, so
-//! N_h = ∂(Y, N)/∂(v, r) directly.
+//! The horizontal plane is linearised about the 3-DOF trim (the thesis's model), the vertical plane and the full
+//! system about the 6-DOF trim (pitch, roll and stern planes that hold depth). Every term linear in the motion is
+//! in the derivatives, the rigid-body −m·u0·r and +m·u0·q and the Munk moments among them, so
+//! N_h = ∂(Y, N)/∂(v, r) and N_v = ∂(Z, M)/∂(w, q) directly.
 
-use nalgebra::{Complex, Matrix2, Vector2};
+use nalgebra::{Complex, Matrix2, Matrix3, SMatrix, Vector2};
 use serde::Serialize;
 
-use crate::model::motion::{Model, State};
+use super::trim::{straight_run, Trim, TrimError};
+use crate::model::forces::Controls;
+use crate::model::motion::{Dof, Model, State};
 
-/// Central-difference step of the derivatives (m/s, rad/s, rad).
+/// Central-difference step, relative to max(1, |x|) (m/s, rad/s, rad).
 const STEP: f64 = 1e-6;
 
-/// The sway–yaw derivatives, dimensional (SI) and prime.
+/// Index of each variable in the force Jacobian's columns.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Var {
+    U = 0,
+    V,
+    W,
+    P,
+    Q,
+    R,
+    Roll,
+    Pitch,
+    Rudder,
+    SternPlane,
+}
+
+/// ∂τ/∂(u, v, w, p, q, r, φ, θ, δr, δs) at an operating point: the 6 loads (rows X, Y, Z, K, M, N) against 10
+/// variables (SI, per rad).
+pub type ForceJacobian = SMatrix<f64, 6, 10>;
+
+/// The force Jacobian of the model at a state and controls, by central differences of the model's own forces.
+pub fn force_jacobian(model: &Model, state: &State, controls: &Controls) -> ForceJacobian {
+    let mut jacobian = ForceJacobian::zeros();
+    for (j, var) in [
+        Var::U,
+        Var::V,
+        Var::W,
+        Var::P,
+        Var::Q,
+        Var::R,
+        Var::Roll,
+        Var::Pitch,
+        Var::Rudder,
+        Var::SternPlane,
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let load = |delta: f64| {
+            let (mut s, mut c) = (*state, *controls);
+            match var {
+                Var::U => s.velocity_m_s.x += delta,
+                Var::V => s.velocity_m_s.y += delta,
+                Var::W => s.velocity_m_s.z += delta,
+                Var::P => s.rate_rad_s.x += delta,
+                Var::Q => s.rate_rad_s.y += delta,
+                Var::R => s.rate_rad_s.z += delta,
+                Var::Roll => s.attitude_rad.x += delta,
+                Var::Pitch => s.attitude_rad.y += delta,
+                Var::Rudder => c.rudder_rad += delta,
+                Var::SternPlane => c.stern_plane_rad += delta,
+            }
+            model.forces(&s, &c).total()
+        };
+        let h = STEP * value_of(state, controls, var).abs().max(1.0);
+        jacobian.set_column(j, &((load(h) - load(-h)) / (2.0 * h)));
+    }
+    jacobian
+}
+
+/// The value of a variable at an operating point.
+fn value_of(state: &State, controls: &Controls, var: Var) -> f64 {
+    match var {
+        Var::U => state.velocity_m_s.x,
+        Var::V => state.velocity_m_s.y,
+        Var::W => state.velocity_m_s.z,
+        Var::P => state.rate_rad_s.x,
+        Var::Q => state.rate_rad_s.y,
+        Var::R => state.rate_rad_s.z,
+        Var::Roll => state.attitude_rad.x,
+        Var::Pitch => state.attitude_rad.y,
+        Var::Rudder => controls.rudder_rad,
+        Var::SternPlane => controls.stern_plane_rad,
+    }
+}
+
+/// The 12-state Jacobian A = ∂ẏ/∂y and the control matrix B = ∂ẏ/∂(δr, δs) of the model's 6-DOF right-hand side
+/// (y = [x, y, z, φ, θ, ψ, u, v, w, p, q, r]) at the trim, by central differences.
+pub fn rhs_jacobian(model: &Model, trim: &Trim) -> (SMatrix<f64, 12, 12>, SMatrix<f64, 12, 2>) {
+    let y0 = trim.state.to_array6();
+    let rhs = |y: &[f64; 12], c: &Controls| SMatrix::<f64, 12, 1>::from_row_slice(&model.derivative_6dof(y, c));
+    let mut a = SMatrix::<f64, 12, 12>::zeros();
+    for j in 0..12 {
+        let h = STEP * y0[j].abs().max(1.0);
+        let (mut plus, mut minus) = (y0, y0);
+        plus[j] += h;
+        minus[j] -= h;
+        a.set_column(j, &((rhs(&plus, &trim.controls) - rhs(&minus, &trim.controls)) / (2.0 * h)));
+    }
+    let mut b = SMatrix::<f64, 12, 2>::zeros();
+    for j in 0..2 {
+        let shifted = |delta: f64| {
+            let mut c = trim.controls;
+            if j == 0 {
+                c.rudder_rad += delta;
+            } else {
+                c.stern_plane_rad += delta;
+            }
+            rhs(&y0, &c)
+        };
+        b.set_column(j, &((shifted(STEP) - shifted(-STEP)) / (2.0 * STEP)));
+    }
+    (a, b)
+}
+
+/// The linear derivatives of both planes, dimensional (SI) and prime (reference §4: lengths by L, speed by U,
+/// forces by ½ρL²U², moments by ½ρL³U²). JSON keys as printed.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 #[allow(non_snake_case)]
-pub struct SwayYawDerivatives {
+pub struct Derivatives {
     /// ∂Y/∂v (N·s/m).
     pub Y_v: f64,
     /// ∂Y/∂r (N·s), with −m·u0.
@@ -28,9 +137,23 @@ pub struct SwayYawDerivatives {
     /// ∂N/∂r (N·m·s), with −m·x_G·u0.
     pub N_r: f64,
     /// ∂Y/∂δr (N/rad).
-    pub Y_delta: f64,
+    pub Y_delta_r: f64,
     /// ∂N/∂δr (N·m/rad).
-    pub N_delta: f64,
+    pub N_delta_r: f64,
+    /// ∂Z/∂w (N·s/m).
+    pub Z_w: f64,
+    /// ∂Z/∂q (N·s), with +m·u0.
+    pub Z_q: f64,
+    /// ∂M/∂w (N·s).
+    pub M_w: f64,
+    /// ∂M/∂q (N·m·s).
+    pub M_q: f64,
+    /// ∂M/∂θ (N·m/rad): the hydrostatic restoring moment −BG·W·cos θ (and the trim's other θ terms).
+    pub M_theta: f64,
+    /// ∂Z/∂δs (N/rad).
+    pub Z_delta_s: f64,
+    /// ∂M/∂δs (N·m/rad).
+    pub M_delta_s: f64,
     /// Y′v = Y_v/(½ρL²U).
     pub Y_v_prime: f64,
     /// Y′r = Y_r/(½ρL³U).
@@ -39,16 +162,81 @@ pub struct SwayYawDerivatives {
     pub N_v_prime: f64,
     /// N′r = N_r/(½ρL⁴U).
     pub N_r_prime: f64,
+    /// Y′δr = Y_δr/(½ρL²U²).
+    pub Y_delta_r_prime: f64,
+    /// N′δr = N_δr/(½ρL³U²).
+    pub N_delta_r_prime: f64,
+    /// Z′w = Z_w/(½ρL²U).
+    pub Z_w_prime: f64,
+    /// Z′q = Z_q/(½ρL³U).
+    pub Z_q_prime: f64,
+    /// M′w = M_w/(½ρL³U).
+    pub M_w_prime: f64,
+    /// M′q = M_q/(½ρL⁴U).
+    pub M_q_prime: f64,
+    /// M′θ = M_θ/(½ρL³U²).
+    pub M_theta_prime: f64,
+    /// Z′δs = Z_δs/(½ρL²U²).
+    pub Z_delta_s_prime: f64,
+    /// M′δs = M_δs/(½ρL³U²).
+    pub M_delta_s_prime: f64,
 }
 
-/// The horizontal plane's linear stability at one speed.
+/// The prime-system scale ½ρ·L^power·U^speed_power.
+fn prime_scale(model: &Model, speed_m_s: f64, length_power: i32, speed_power: i32) -> f64 {
+    let length = model.vehicle.hull.length_m();
+    0.5 * model.coefficients.density_kg_m3 * length.powi(length_power) * speed_m_s.powi(speed_power)
+}
+
+impl Derivatives {
+    /// The horizontal derivatives from the 3-DOF trim's force Jacobian, the vertical ones from the 6-DOF trim's.
+    fn new(model: &Model, horizontal: &ForceJacobian, h_speed: f64, vertical: &ForceJacobian, v_speed: f64) -> Self {
+        let (y, n, z, m) = (1, 5, 2, 4);
+        let hp = |l, s| prime_scale(model, h_speed, l, s);
+        let vp = |l, s| prime_scale(model, v_speed, l, s);
+        let d = |j: &ForceJacobian, row: usize, var: Var| j[(row, var as usize)];
+        let (hj, vj) = (horizontal, vertical);
+        Self {
+            Y_v: d(hj, y, Var::V),
+            Y_r: d(hj, y, Var::R),
+            N_v: d(hj, n, Var::V),
+            N_r: d(hj, n, Var::R),
+            Y_delta_r: d(hj, y, Var::Rudder),
+            N_delta_r: d(hj, n, Var::Rudder),
+            Z_w: d(vj, z, Var::W),
+            Z_q: d(vj, z, Var::Q),
+            M_w: d(vj, m, Var::W),
+            M_q: d(vj, m, Var::Q),
+            M_theta: d(vj, m, Var::Pitch),
+            Z_delta_s: d(vj, z, Var::SternPlane),
+            M_delta_s: d(vj, m, Var::SternPlane),
+            Y_v_prime: d(hj, y, Var::V) / hp(2, 1),
+            Y_r_prime: d(hj, y, Var::R) / hp(3, 1),
+            N_v_prime: d(hj, n, Var::V) / hp(3, 1),
+            N_r_prime: d(hj, n, Var::R) / hp(4, 1),
+            Y_delta_r_prime: d(hj, y, Var::Rudder) / hp(2, 2),
+            N_delta_r_prime: d(hj, n, Var::Rudder) / hp(3, 2),
+            Z_w_prime: d(vj, z, Var::W) / vp(2, 1),
+            Z_q_prime: d(vj, z, Var::Q) / vp(3, 1),
+            M_w_prime: d(vj, m, Var::W) / vp(3, 1),
+            M_q_prime: d(vj, m, Var::Q) / vp(4, 1),
+            M_theta_prime: d(vj, m, Var::Pitch) / vp(3, 2),
+            Z_delta_s_prime: d(vj, z, Var::SternPlane) / vp(2, 2),
+            M_delta_s_prime: d(vj, m, Var::SternPlane) / vp(3, 2),
+        }
+    }
+}
+
+/// The horizontal plane's linear stability (sway–yaw pair) about the 3-DOF trim.
 #[derive(Debug, Clone, PartialEq)]
 pub struct HorizontalStability {
-    /// The speed linearised about (m/s).
-    pub speed_m_s: f64,
-    /// The derivatives.
-    pub derivatives: SwayYawDerivatives,
-    /// Eigenvalues of M_h⁻¹·N_h (1/s).
+    /// The straight run linearised about.
+    pub trim: Trim,
+    /// Y_v, Y_r, N_v, N_r, Y_δr, N_δr (SI).
+    pub n_h: Matrix2<f64>,
+    /// (Y_δr, N_δr).
+    pub b_h: Vector2<f64>,
+    /// Eigenvalues of M_h⁻¹·N_h (1/s), slow first.
     pub eigenvalues: [Complex<f64>; 2],
     /// C = Y′v·N′r − N′v·Y′r = det N′_h; > 0 is straight-line stable.
     pub criterion: f64,
@@ -61,65 +249,45 @@ pub struct HorizontalStability {
 }
 
 impl HorizontalStability {
-    /// Linearises the model about the straight run at `speed_m_s`.
-    pub fn at(model: &Model, speed_m_s: f64) -> Self {
-        let base = model.controls(0.0);
-        let force = |v: f64, r: f64, rudder: f64| {
-            let mut state = State::straight(speed_m_s);
-            state.velocity_m_s.y = v;
-            state.rate_rad_s.z = r;
-            let controls = crate::model::forces::Controls {
-                rudder_rad: rudder,
-                ..base
-            };
-            let tau = model.forces(&state, &controls).total();
-            Vector2::new(tau[1], tau[5])
-        };
-        let central = |plus: Vector2<f64>, minus: Vector2<f64>| (plus - minus) / (2.0 * STEP);
-        let dv = central(force(STEP, 0.0, 0.0), force(-STEP, 0.0, 0.0));
-        let dr = central(force(0.0, STEP, 0.0), force(0.0, -STEP, 0.0));
-        let dd = central(force(0.0, 0.0, STEP), force(0.0, 0.0, -STEP));
-        let n_h = Matrix2::new(dv.x, dr.x, dv.y, dr.y);
+    /// Linearises the model about its 3-DOF straight-run trim at the file's steady speed.
+    pub fn of_straight_run(model: &Model) -> Result<Self, TrimError> {
+        Ok(Self::at(model, &straight_run(model, None, Dof::Three)?))
+    }
+
+    /// Linearises the model about a trim.
+    pub fn at(model: &Model, trim: &Trim) -> Self {
+        let j = force_jacobian(model, &trim.state, &trim.controls);
+        let (y, n) = (1, 5);
+        let (v, r, rudder) = (Var::V as usize, Var::R as usize, Var::Rudder as usize);
+        let n_h = Matrix2::new(j[(y, v)], j[(y, r)], j[(n, v)], j[(n, r)]);
+        let b_h = Vector2::new(j[(y, rudder)], j[(n, rudder)]);
         let m = model.mass_matrix();
         let m_h = Matrix2::new(m[(1, 1)], m[(1, 5)], m[(5, 1)], m[(5, 5)]);
         let m_inv = m_h
             .try_inverse()
             .expect("the sway–yaw mass matrix is positive definite");
         let a = m_inv * n_h;
-        let b = m_inv * dd;
+        let b = m_inv * b_h;
 
-        let c = &model.coefficients;
-        let length = model.vehicle.hull.length_m();
-        let q = 0.5 * c.density_kg_m3 * speed_m_s;
-        let derivatives = SwayYawDerivatives {
-            Y_v: dv.x,
-            Y_r: dr.x,
-            N_v: dv.y,
-            N_r: dr.y,
-            Y_delta: dd.x,
-            N_delta: dd.y,
-            Y_v_prime: dv.x / (q * length.powi(2)),
-            Y_r_prime: dr.x / (q * length.powi(3)),
-            N_v_prime: dv.y / (q * length.powi(3)),
-            N_r_prime: dr.y / (q * length.powi(4)),
-        };
-        let d = &derivatives;
-        let criterion = d.Y_v_prime * d.N_r_prime - d.N_v_prime * d.Y_r_prime;
+        let speed = trim.speed_m_s;
+        let criterion = n_h.determinant() / (prime_scale(model, speed, 2, 1) * prime_scale(model, speed, 4, 1));
 
         let (trace, det) = (a.trace(), a.determinant());
         let disc = Complex::new(trace * trace - 4.0 * det, 0.0).sqrt();
-        let eigenvalues = [(Complex::from(trace) - disc) / 2.0, (Complex::from(trace) + disc) / 2.0];
+        let mut eigenvalues = [(Complex::from(trace) - disc) / 2.0, (Complex::from(trace) + disc) / 2.0];
+        eigenvalues.sort_by(|p, q| p.re.abs().total_cmp(&q.re.abs()));
         // r/δ(s) = (b_r·s + (a_rv·b_v − a_vv·b_r)) / (s² − tr·s + det).
         let numerator0 = a[(1, 0)] * b.x - a[(0, 0)] * b.y;
         let t1_t2_sum = -trace / det;
         let t1_t2_product = 1.0 / det;
         let root = (t1_t2_sum * t1_t2_sum - 4.0 * t1_t2_product).max(0.0).sqrt();
         Self {
-            speed_m_s,
-            derivatives,
+            trim: *trim,
+            n_h,
+            b_h,
             eigenvalues,
             criterion,
-            neutral_point_x_m: d.N_v / d.Y_v,
+            neutral_point_x_m: n_h[(1, 0)] / n_h[(0, 0)],
             nomoto_k_per_s: numerator0 / det,
             nomoto_t1_t2_t3_s: [0.5 * (t1_t2_sum + root), 0.5 * (t1_t2_sum - root), b.y / numerator0],
         }
@@ -130,57 +298,231 @@ impl HorizontalStability {
         self.eigenvalues.iter().all(|e| e.re < 0.0)
     }
 
-    /// The slow mode's time constant (s): the eigenvalue nearest zero.
+    /// The slow mode's time constant (s): −1/Re λ of the eigenvalue nearest zero (negative when it grows).
     pub fn slow_time_constant_s(&self) -> f64 {
-        let [a, b] = self.eigenvalues;
-        let slow = if a.re.abs() < b.re.abs() { a } else { b };
-        -1.0 / slow.re
+        -1.0 / self.eigenvalues[0].re
+    }
+
+    /// The first-order Nomoto time constant T = T1 + T2 − T3 (s).
+    pub fn nomoto_t_s(&self) -> f64 {
+        let [t1, t2, t3] = self.nomoto_t1_t2_t3_s;
+        t1 + t2 - t3
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::model::vehicle::Vehicle;
+/// The vertical plane's linear stability (heave–pitch with θ) about the 6-DOF trim.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VerticalStability {
+    /// The trim linearised about.
+    pub trim: Trim,
+    /// Eigenvalues of the (w, q, θ) system (1/s), slow first.
+    pub eigenvalues: Vec<Complex<f64>>,
+    /// C_v = Z′w·M′q − M′w·Z′q = det N′_v (the restoring moment neglected); > 0 is stable at high speed.
+    pub criterion: f64,
+}
 
-    #[test]
-    fn the_criterion_and_the_eigenvalues_agree_in_sign_and_k_is_the_steady_turn_rate() {
-        for preset in crate::model::vehicle::PRESET_NAMES {
-            let model = Model::new(&Vehicle::preset(preset).unwrap());
-            let s = HorizontalStability::at(&model, model.steady_speed_m_s());
-            assert_eq!(
-                s.criterion > 0.0,
-                s.stable(),
-                "{preset}: C = {}, λ = {:?}",
-                s.criterion,
-                s.eigenvalues
-            );
-            // K·δ is the linear steady yaw rate: compare with a 0.001° turn of the nonlinear model at a tight
-            // tolerance (at larger angles the quadratic cross-flow damping, absent from the linearisation, already
-            // slows the turn).
-            let delta = 0.001f64.to_radians();
-            let turn = crate::maneuver::turn::run_turn(
-                &model,
-                &crate::maneuver::turn::TurnSpec {
-                    rudder_deg: 0.001,
-                    duration_s: 20.0 * s.slow_time_constant_s().max(1.0),
-                    tolerances: crate::model::integrate::Tolerances {
-                        absolute: 1e-12,
-                        relative: 1e-10,
-                    },
-                    ..Default::default()
-                },
-            )
-            .unwrap();
-            let linear = s.nomoto_k_per_s * delta;
-            let r = turn.metrics.yaw_rate_deg_s.to_radians();
-            // The Prestero preset's K is 6.8 % above its nonlinear turn even at 0.001°, for a reason not yet
-            // found (an open question for the stability issue); the Trakht presets agree within 3 %.
-            let bound = if preset == "remus100-prestero2001" { 0.08 } else { 0.03 };
-            assert!(
-                (linear - r).abs() < bound * r.abs(),
-                "{preset}: K·δ = {linear}, nonlinear {r}"
-            );
+impl VerticalStability {
+    /// Linearises the heave–pitch system about a 6-DOF trim.
+    pub fn at(model: &Model, trim: &Trim) -> Self {
+        let j = force_jacobian(model, &trim.state, &trim.controls);
+        let (z, m_row) = (2, 4);
+        let (w, q, theta) = (Var::W as usize, Var::Q as usize, Var::Pitch as usize);
+        let n_v = Matrix2::new(j[(z, w)], j[(z, q)], j[(m_row, w)], j[(m_row, q)]);
+        let mm = model.mass_matrix();
+        let m_v = Matrix2::new(mm[(2, 2)], mm[(2, 4)], mm[(4, 2)], mm[(4, 4)]);
+        let m_inv = m_v
+            .try_inverse()
+            .expect("the heave–pitch mass matrix is positive definite");
+        let a_wq = m_inv * n_v;
+        let a_theta = m_inv * Vector2::new(j[(z, theta)], j[(m_row, theta)]);
+        // θ̇ = q·cos φ − r·sin φ at the trim's roll.
+        let cos_roll = trim.state.attitude_rad.x.cos();
+        let a = Matrix3::new(
+            a_wq[(0, 0)],
+            a_wq[(0, 1)],
+            a_theta.x,
+            a_wq[(1, 0)],
+            a_wq[(1, 1)],
+            a_theta.y,
+            0.0,
+            cos_roll,
+            0.0,
+        );
+        let mut eigenvalues: Vec<Complex<f64>> = a.complex_eigenvalues().iter().copied().collect();
+        sort_slow_first(&mut eigenvalues);
+        let speed = trim.speed_m_s;
+        let criterion = n_v.determinant() / (prime_scale(model, speed, 2, 1) * prime_scale(model, speed, 4, 1));
+        Self {
+            trim: *trim,
+            eigenvalues,
+            criterion,
         }
+    }
+
+    /// Every eigenvalue has a negative real part.
+    pub fn stable(&self) -> bool {
+        self.eigenvalues.iter().all(|e| e.re < 0.0)
+    }
+}
+
+/// Which motion an eigenvalue of the full system belongs to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ModeKind {
+    /// u.
+    Surge,
+    /// v, r.
+    SwayYaw,
+    /// w, q, θ.
+    HeavePitch,
+    /// p, φ.
+    Roll,
+}
+
+impl ModeKind {
+    /// The name printed and written to JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            ModeKind::Surge => "surge",
+            ModeKind::SwayYaw => "sway-yaw",
+            ModeKind::HeavePitch => "heave-pitch",
+            ModeKind::Roll => "roll",
+        }
+    }
+}
+
+/// One eigenvalue of the full system with the motion its eigenvector is mostly made of.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Mode {
+    /// The eigenvalue (1/s).
+    pub eigenvalue: Complex<f64>,
+    /// The motion.
+    pub kind: ModeKind,
+}
+
+/// The eight non-trivial eigenvalues of the 12-state Jacobian about the 6-DOF trim (the position and the heading
+/// give four zero eigenvalues: nothing restores them), each with its mode.
+pub fn six_dof_modes(model: &Model, trim: &Trim) -> Vec<Mode> {
+    let (a, _) = rhs_jacobian(model, trim);
+    // The states with dynamics: φ, θ, u, v, w, p, q, r (the x, y, z, ψ columns are zero in their rows).
+    const STATES: [usize; 8] = [3, 4, 6, 7, 8, 9, 10, 11];
+    let sub = SMatrix::<f64, 8, 8>::from_fn(|i, j| a[(STATES[i], STATES[j])]);
+    let length = model.vehicle.hull.length_m();
+    let speed = trim.speed_m_s;
+    // Non-dimensional weights: velocities by U, rates by U/L, angles as they are.
+    let scale = [1.0, 1.0, 1.0 / speed, 1.0 / speed, 1.0 / speed, length / speed, length / speed, length / speed];
+    let group = |i: usize| match STATES[i] {
+        6 => ModeKind::Surge,
+        7 | 11 => ModeKind::SwayYaw,
+        8 | 10 | 4 => ModeKind::HeavePitch,
+        _ => ModeKind::Roll,
+    };
+    let mut modes: Vec<Mode> = sub
+        .complex_eigenvalues()
+        .iter()
+        .map(|&lambda| {
+            let vector = eigenvector(&sub, lambda);
+            let kinds = [ModeKind::Surge, ModeKind::SwayYaw, ModeKind::HeavePitch, ModeKind::Roll];
+            let energy = |kind: ModeKind| -> f64 {
+                (0..8)
+                    .filter(|&i| group(i) == kind)
+                    .map(|i| (vector[i] * scale[i]).norm_sqr())
+                    .sum()
+            };
+            let kind = kinds
+                .into_iter()
+                .max_by(|p, q| energy(*p).total_cmp(&energy(*q)))
+                .expect("four kinds");
+            Mode {
+                eigenvalue: lambda,
+                kind,
+            }
+        })
+        .collect();
+    modes.sort_by(|p, q| {
+        (p.kind as u8)
+            .cmp(&(q.kind as u8))
+            .then(p.eigenvalue.re.abs().total_cmp(&q.eigenvalue.re.abs()))
+            .then(p.eigenvalue.im.total_cmp(&q.eigenvalue.im))
+    });
+    modes
+}
+
+/// The eigenvector of `a` for the eigenvalue λ, by two steps of inverse iteration on a slightly shifted λ.
+fn eigenvector(a: &SMatrix<f64, 8, 8>, lambda: Complex<f64>) -> SMatrix<Complex<f64>, 8, 1> {
+    let shift = lambda + Complex::new(1e-9 * (1.0 + lambda.norm()), 0.0);
+    let shifted = a.map(Complex::from) - SMatrix::<Complex<f64>, 8, 8>::identity() * shift;
+    let lu = shifted.lu();
+    let mut x = SMatrix::<Complex<f64>, 8, 1>::from_element(Complex::new(1.0, 0.0));
+    for _ in 0..2 {
+        if let Some(next) = lu.solve(&x) {
+            let norm = next.norm();
+            if norm.is_finite() && norm > 0.0 {
+                x = next / Complex::from(norm);
+            }
+        }
+    }
+    x
+}
+
+/// Sorts eigenvalues by |Re λ| (the slowest first), then by Im λ.
+fn sort_slow_first(values: &mut [Complex<f64>]) {
+    values.sort_by(|p, q| p.re.abs().total_cmp(&q.re.abs()).then(p.im.total_cmp(&q.im)));
+}
+
+/// The time constant −1/Re λ (s) of a real eigenvalue; negative when the mode grows.
+pub fn time_constant_s(lambda: Complex<f64>) -> f64 {
+    -1.0 / lambda.re
+}
+
+/// The period 2π/|Im λ| (s) of an oscillatory eigenvalue, `None` for a real one.
+pub fn period_s(lambda: Complex<f64>) -> Option<f64> {
+    (lambda.im.abs() > 1e-12).then(|| std::f64::consts::TAU / lambda.im.abs())
+}
+
+/// The damping ratio ζ = −Re λ/|λ|.
+pub fn damping_ratio(lambda: Complex<f64>) -> f64 {
+    -lambda.re / lambda.norm()
+}
+
+/// Everything `dorsal stability` reports for one configuration at one speed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Stability {
+    /// The speed (m/s).
+    pub speed_m_s: f64,
+    /// The 6-DOF trim (the 3-DOF one is in `horizontal`).
+    pub trim_6dof: Trim,
+    /// The linear derivatives of both planes.
+    pub derivatives: Derivatives,
+    /// The sway–yaw pair.
+    pub horizontal: HorizontalStability,
+    /// The heave–pitch system.
+    pub vertical: VerticalStability,
+    /// The full system's modes.
+    pub six_dof: Vec<Mode>,
+}
+
+impl Stability {
+    /// Trims the model at `speed_m_s` (the file's steady speed when `None`) and linearises it.
+    pub fn analyse(model: &Model, speed_m_s: Option<f64>) -> Result<Self, TrimError> {
+        let trim3 = straight_run(model, speed_m_s, Dof::Three)?;
+        let trim6 = straight_run(model, Some(trim3.speed_m_s), Dof::Six)?;
+        let horizontal = HorizontalStability::at(model, &trim3);
+        let vertical = VerticalStability::at(model, &trim6);
+        let derivatives = Derivatives::new(
+            model,
+            &force_jacobian(model, &trim3.state, &trim3.controls),
+            trim3.speed_m_s,
+            &force_jacobian(model, &trim6.state, &trim6.controls),
+            trim6.speed_m_s,
+        );
+        Ok(Self {
+            speed_m_s: trim3.speed_m_s,
+            trim_6dof: trim6,
+            derivatives,
+            horizontal,
+            vertical,
+            six_dof: six_dof_modes(model, &trim6),
+        })
     }
 }

@@ -1,0 +1,347 @@
+//! `dorsal stability`: the straight run's trim and linear stability (eigenvalues and modes, criteria C and C_v,
+//! neutral point, Nomoto K and T, the linear derivatives), for one configuration or one row per point of a
+//! product of dorsal-fin x, area, angle and speed (the fin's root locus).
+
+use std::path::PathBuf;
+
+use anyhow::{bail, Result};
+use clap::Args;
+use nalgebra::Complex;
+use rayon::prelude::*;
+use serde_json::{json, Value};
+
+use super::args::{apply_dorsal, load_vehicle};
+use super::sweep::parse_range;
+use crate::maneuver::stability::{damping_ratio, period_s, time_constant_s, Stability};
+use crate::maneuver::trim::Trim;
+use crate::model::motion::Model;
+use crate::model::vehicle::{DorsalOverride, Vehicle, DEFAULT_PRESET};
+use crate::output::{check_distinct, AtomicOutput};
+
+/// Flags of `dorsal stability`. Each fin flag and `--speed` takes one value, `START:STOP:STEP` or a comma list.
+#[derive(Debug, Clone, Args)]
+pub struct StabilityArgs {
+    /// Vehicle file (TOML) or preset name.
+    #[arg(long, value_name = "FILE|PRESET", default_value = DEFAULT_PRESET)]
+    pub vehicle: String,
+    /// Dorsal-fin centre x (m, positive forward of the CG); deploys the fin.
+    #[arg(long, value_name = "M|RANGE", allow_hyphen_values = true)]
+    pub dorsal_x: Option<String>,
+    /// Dorsal-fin planform area (m²); deploys the fin.
+    #[arg(long, value_name = "M2|RANGE")]
+    pub dorsal_area: Option<String>,
+    /// Dorsal-fin angle (deg); deploys the fin.
+    #[arg(long, value_name = "DEG|RANGE", allow_hyphen_values = true)]
+    pub dorsal_angle: Option<String>,
+    /// Retract the dorsal fin.
+    #[arg(long, conflicts_with_all = ["dorsal_x", "dorsal_area", "dorsal_angle"])]
+    pub no_dorsal: bool,
+    /// Speed of the straight run (m/s, in (0, 10]); default the vehicle's steady speed. The thrust is trimmed to suit.
+    #[arg(long, value_name = "M_S|RANGE")]
+    pub speed: Option<String>,
+    /// Print JSON (one object, or an array with one object per point).
+    #[arg(long)]
+    pub json: bool,
+    /// Write one CSV row per point here.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+}
+
+/// Most points one call may ask for.
+const MAX_POINTS: usize = 100_000;
+/// Fastest speed a trim is sought at (m/s).
+const MAX_SPEED_M_S: f64 = 10.0;
+
+/// One configuration: the fin's settings and the speed (`None`: the vehicle's steady speed).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Point {
+    /// The dorsal-fin changes.
+    pub dorsal: DorsalOverride,
+    /// The speed (m/s).
+    pub speed_m_s: Option<f64>,
+}
+
+/// The CSV header of the rows.
+pub const CSV_HEADER: &str = "dorsal_deployed,dorsal_x_m,dorsal_area_m2,dorsal_angle_deg,speed_m_s,criterion,stable,\
+slow_eigenvalue_re,slow_eigenvalue_im,fast_eigenvalue_re,fast_eigenvalue_im,slow_time_constant_s,neutral_point_x_m,\
+nomoto_K_per_s,nomoto_T_s,trim_rudder_deg,vertical_criterion,vertical_stable,vertical_slowest_re,vertical_slowest_im";
+
+/// Runs `dorsal stability`.
+pub fn run(args: &StabilityArgs) -> Result<()> {
+    let base = load_vehicle(&args.vehicle)?;
+    let axis = |flag: &str, v: &Option<String>| -> Result<Vec<Option<f64>>> {
+        Ok(match v {
+            Some(text) => parse_range(flag, text)?.into_iter().map(Some).collect(),
+            None => vec![None],
+        })
+    };
+    let (xs, areas, angles, speeds) = (
+        axis("--dorsal-x", &args.dorsal_x)?,
+        axis("--dorsal-area", &args.dorsal_area)?,
+        axis("--dorsal-angle", &args.dorsal_angle)?,
+        axis("--speed", &args.speed)?,
+    );
+    if let Some(bad) = speeds.iter().flatten().find(|s| !(**s > 0.0 && **s <= MAX_SPEED_M_S)) {
+        bail!("--speed {bad}: allowed (0, {MAX_SPEED_M_S}] m/s");
+    }
+    let count = xs.len() * areas.len() * angles.len() * speeds.len();
+    if count > MAX_POINTS {
+        bail!("the axes ask for {count} points, at most {MAX_POINTS}");
+    }
+    let mut points = Vec::with_capacity(count);
+    for &area_m2 in &areas {
+        for &x_m in &xs {
+            for &angle_deg in &angles {
+                for &speed_m_s in &speeds {
+                    points.push(Point {
+                        dorsal: DorsalOverride {
+                            x_m,
+                            area_m2,
+                            angle_deg,
+                            retract: args.no_dorsal,
+                        },
+                        speed_m_s,
+                    });
+                }
+            }
+        }
+    }
+    // Every point's vehicle is checked before any work, naming the flag of a bad value.
+    let vehicles = points
+        .iter()
+        .map(|p| apply_dorsal(&p.dorsal, &base))
+        .collect::<Result<Vec<_>>>()?;
+    check_distinct(&[("--csv", args.csv.as_deref())])?;
+    let csv = args.csv.as_deref().map(|p| AtomicOutput::reserve(p, "--csv")).transpose()?;
+
+    let results = points
+        .par_iter()
+        .zip(&vehicles)
+        .map(|(point, vehicle)| {
+            let model = Model::new(vehicle);
+            Stability::analyse(&model, point.speed_m_s).map(|s| (s, vehicle))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+
+    if let Some(out) = csv {
+        let mut text = String::from(CSV_HEADER);
+        text.push('\n');
+        for (s, vehicle) in &results {
+            text.push_str(&csv_row(s, vehicle));
+            text.push('\n');
+        }
+        out.write_all(text.as_bytes())?;
+    }
+    if args.json {
+        let objects: Vec<Value> = results.iter().map(|(s, v)| stability_json(s, v)).collect();
+        let value = if objects.len() == 1 {
+            objects.into_iter().next().expect("one")
+        } else {
+            Value::Array(objects)
+        };
+        println!("{}", serde_json::to_string_pretty(&value)?);
+    } else if results.len() == 1 {
+        print_report(&results[0].0, results[0].1);
+    } else if args.csv.is_none() {
+        println!("{CSV_HEADER}");
+        for (s, vehicle) in &results {
+            println!("{}", csv_row(s, vehicle));
+        }
+    }
+    Ok(())
+}
+
+/// An eigenvalue as `[re, im]` (1/s).
+fn pair(lambda: &Complex<f64>) -> Value {
+    json!([lambda.re, lambda.im])
+}
+
+/// Time constant (real eigenvalue) or period and damping ratio (complex pair) of each eigenvalue.
+fn describe(values: &[Complex<f64>]) -> Value {
+    Value::Array(
+        values
+            .iter()
+            .map(|&l| match period_s(l) {
+                Some(period) => json!({"period_s": period, "damping_ratio": damping_ratio(l)}),
+                None => json!({"time_constant_s": time_constant_s(l)}),
+            })
+            .collect(),
+    )
+}
+
+/// The fin's settings as written to JSON and CSV.
+fn dorsal_json(vehicle: &Vehicle) -> Value {
+    let d = &vehicle.dorsal_fin;
+    json!({"deployed": d.deployed, "x_m": d.x_m, "area_m2": d.area_m2, "angle_deg": d.angle_deg})
+}
+
+/// A trim's state and controls in degrees.
+fn trim_json(trim: &Trim) -> Value {
+    let s = &trim.state;
+    json!({
+        "thrust_n": trim.thrust_n,
+        "surge_m_s": s.velocity_m_s.x,
+        "sway_m_s": s.velocity_m_s.y,
+        "heave_m_s": s.velocity_m_s.z,
+        "roll_deg": s.attitude_rad.x.to_degrees(),
+        "pitch_deg": s.attitude_rad.y.to_degrees(),
+        "rudder_deg": trim.controls.rudder_rad.to_degrees(),
+        "stern_plane_deg": trim.controls.stern_plane_rad.to_degrees(),
+    })
+}
+
+/// The JSON object of one configuration (the contract keys of the stability issue).
+pub fn stability_json(s: &Stability, vehicle: &Vehicle) -> Value {
+    let h = &s.horizontal;
+    let [t1, t2, t3] = h.nomoto_t1_t2_t3_s;
+    let six: Vec<Complex<f64>> = s.six_dof.iter().map(|m| m.eigenvalue).collect();
+    json!({
+        "vehicle": vehicle.name,
+        "dorsal": dorsal_json(vehicle),
+        "speed_m_s": s.speed_m_s,
+        "trim": {"three_dof": trim_json(&h.trim), "six_dof": trim_json(&s.trim_6dof)},
+        "horizontal": {
+            "eigenvalues": h.eigenvalues.iter().map(pair).collect::<Vec<_>>(),
+            "time_constants_s": h.eigenvalues.iter().map(|&l| time_constant_s(l)).collect::<Vec<_>>(),
+            "criterion": h.criterion,
+            "stable": h.stable(),
+            "neutral_point_x_m": h.neutral_point_x_m,
+            "nomoto_K_per_s": h.nomoto_k_per_s,
+            "nomoto_T_s": h.nomoto_t_s(),
+            "nomoto_T1_s": t1,
+            "nomoto_T2_s": t2,
+            "nomoto_T3_s": t3,
+        },
+        "vertical": {
+            "eigenvalues": s.vertical.eigenvalues.iter().map(pair).collect::<Vec<_>>(),
+            "modes": describe(&s.vertical.eigenvalues),
+            "criterion": s.vertical.criterion,
+            "stable": s.vertical.stable(),
+        },
+        "six_dof": {
+            "eigenvalues": six.iter().map(pair).collect::<Vec<_>>(),
+            "modes": s.six_dof.iter().map(|m| m.kind.name()).collect::<Vec<_>>(),
+            "details": describe(&six),
+            "stable": six.iter().all(|l| l.re < 0.0),
+        },
+        "derivatives": s.derivatives,
+    })
+}
+
+/// One CSV row (the columns of [`CSV_HEADER`]).
+pub fn csv_row(s: &Stability, vehicle: &Vehicle) -> String {
+    let h = &s.horizontal;
+    let d = &vehicle.dorsal_fin;
+    let [slow, fast] = h.eigenvalues;
+    let vslow = s.vertical.eigenvalues[0];
+    format!(
+        "{},{},{},{},{},{:e},{},{},{},{},{},{},{},{},{},{},{:e},{},{},{}",
+        d.deployed,
+        d.x_m,
+        d.area_m2,
+        d.angle_deg,
+        s.speed_m_s,
+        h.criterion,
+        h.stable(),
+        slow.re,
+        slow.im,
+        fast.re,
+        fast.im,
+        h.slow_time_constant_s(),
+        h.neutral_point_x_m,
+        h.nomoto_k_per_s,
+        h.nomoto_t_s(),
+        h.trim.controls.rudder_rad.to_degrees(),
+        s.vertical.criterion,
+        s.vertical.stable(),
+        vslow.re,
+        vslow.im
+    )
+}
+
+/// Formats an eigenvalue with its time constant or period and damping.
+fn eigen_text(l: Complex<f64>) -> String {
+    match period_s(l) {
+        Some(period) => format!(
+            "{:+.4} {:+.4}i 1/s  (period {period:.2} s, damping ratio {:.3})",
+            l.re,
+            l.im,
+            damping_ratio(l)
+        ),
+        None => format!("{:+.4} 1/s          (time constant {:.2} s)", l.re, time_constant_s(l)),
+    }
+}
+
+/// The human-readable report of one configuration.
+fn print_report(s: &Stability, vehicle: &Vehicle) {
+    let h = &s.horizontal;
+    let verdict = |stable: bool| if stable { "stable" } else { "UNSTABLE" };
+    println!("{}", vehicle.name);
+    println!("dorsal fin: {}", vehicle.dorsal_fin.describe());
+    println!("straight run at {:.4} m/s", s.speed_m_s);
+    let t6 = &s.trim_6dof;
+    println!(
+        "  trim (3-DOF): rudder {:+.3}°, sway {:+.4} m/s; (6-DOF): pitch {:+.3}°, roll {:+.3}°, stern planes {:+.3}°, \
+         rudder {:+.3}°, thrust {:.3} N",
+        h.trim.controls.rudder_rad.to_degrees(),
+        h.trim.state.velocity_m_s.y,
+        t6.state.attitude_rad.y.to_degrees(),
+        t6.state.attitude_rad.x.to_degrees(),
+        t6.controls.stern_plane_rad.to_degrees(),
+        t6.controls.rudder_rad.to_degrees(),
+        t6.thrust_n
+    );
+    println!();
+    println!("horizontal plane (sway–yaw):");
+    for l in h.eigenvalues {
+        println!("  λ = {}", eigen_text(l));
+    }
+    println!(
+        "  C = Y′v·N′r − N′v·Y′r = {:+.4e}  → {} (C > 0 is straight-line stable)",
+        h.criterion,
+        verdict(h.criterion > 0.0)
+    );
+    println!("  neutral point x_np = N_v/Y_v = {:+.4} m", h.neutral_point_x_m);
+    let [t1, t2, t3] = h.nomoto_t1_t2_t3_s;
+    println!(
+        "  Nomoto: K = {:.4} 1/s, T = T1 + T2 − T3 = {:.3} s (T1 {t1:.3} s, T2 {t2:.3} s, T3 {t3:.3} s)",
+        h.nomoto_k_per_s,
+        h.nomoto_t_s()
+    );
+    println!();
+    println!("vertical plane (heave–pitch with θ):");
+    for &l in &s.vertical.eigenvalues {
+        println!("  λ = {}", eigen_text(l));
+    }
+    println!(
+        "  C_v = Z′w·M′q − M′w·Z′q = {:+.4e}  → {} at high speed; with the restoring moment: {}",
+        s.vertical.criterion,
+        verdict(s.vertical.criterion > 0.0),
+        verdict(s.vertical.stable())
+    );
+    println!();
+    println!("full 6-DOF system (the position and heading add four zero eigenvalues):");
+    for m in &s.six_dof {
+        println!("  {:<12} λ = {}", m.kind.name(), eigen_text(m.eigenvalue));
+    }
+    println!();
+    let d = &s.derivatives;
+    println!("linear derivatives (dimensional SI | prime):");
+    for (name, dim, prime) in [
+        ("Y_v", d.Y_v, d.Y_v_prime),
+        ("Y_r", d.Y_r, d.Y_r_prime),
+        ("N_v", d.N_v, d.N_v_prime),
+        ("N_r", d.N_r, d.N_r_prime),
+        ("Y_δr", d.Y_delta_r, d.Y_delta_r_prime),
+        ("N_δr", d.N_delta_r, d.N_delta_r_prime),
+        ("Z_w", d.Z_w, d.Z_w_prime),
+        ("Z_q", d.Z_q, d.Z_q_prime),
+        ("M_w", d.M_w, d.M_w_prime),
+        ("M_q", d.M_q, d.M_q_prime),
+        ("M_θ", d.M_theta, d.M_theta_prime),
+        ("Z_δs", d.Z_delta_s, d.Z_delta_s_prime),
+        ("M_δs", d.M_delta_s, d.M_delta_s_prime),
+    ] {
+        println!("  {name:<5} {dim:>12.4} | {prime:>+12.5e}");
+    }
+}
