@@ -16,8 +16,10 @@ use super::trim::{straight_run, Trim, TrimError};
 use crate::model::forces::Controls;
 use crate::model::motion::{Dof, Model, State};
 
-/// Central-difference step, relative to max(1, |x|) (m/s, rad/s, rad).
-const STEP: f64 = 1e-6;
+/// Central-difference step, relative to max(1, |x|) (m/s, rad/s, rad). The cross-flow terms v|v| have a kink in
+/// their second derivative at 0, where a central difference is off by (their coefficient)·h instead of O(h²):
+/// 1e-7 keeps that bias near 1e-7 of Y_v while the rounding error stays as small.
+const STEP: f64 = 1e-7;
 
 /// Index of each variable in the force Jacobian's columns.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -1,0 +1,261 @@
+//! The linearisation against the nonlinear model and against independent expectations: the small-rudder response,
+//! a decaying perturbation, the criterion's sign over fin configurations, analytic derivatives, a retracted fin.
+
+use dorsal::maneuver::stability::{force_jacobian, rhs_jacobian, HorizontalStability, Stability};
+use dorsal::maneuver::trim::straight_run;
+use dorsal::maneuver::turn::{run_turn, TurnSpec};
+use dorsal::model::forces::Controls;
+use dorsal::model::integrate::{rk4_step, Tolerances};
+use dorsal::model::motion::{Dof, Model, State};
+use dorsal::model::vehicle::{DorsalOverride, Vehicle, PRESET_NAMES};
+use nalgebra::{Matrix2, Vector2};
+
+fn model(preset: &str) -> Model {
+    Model::new(&Vehicle::preset(preset).unwrap())
+}
+
+fn with_fin(preset: &str, x_m: f64, angle_deg: f64) -> Model {
+    let dorsal = DorsalOverride {
+        x_m: Some(x_m),
+        angle_deg: Some(angle_deg),
+        ..Default::default()
+    };
+    Model::new(&dorsal.apply(&Vehicle::preset(preset).unwrap()).unwrap())
+}
+
+/// The relative gap between K·δ and the nonlinear model's steady yaw rate at δ.
+fn gain_gap(model: &Model, s: &HorizontalStability, rudder_deg: f64) -> f64 {
+    let turn = run_turn(
+        model,
+        &TurnSpec {
+            rudder_deg,
+            duration_s: 40.0 * s.slow_time_constant_s(),
+            tolerances: Tolerances {
+                absolute: 1e-14,
+                relative: 1e-11,
+            },
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let r = turn.metrics.yaw_rate_deg_s.to_radians();
+    (s.nomoto_k_per_s * rudder_deg.to_radians() - r) / r
+}
+
+#[test]
+fn k_delta_is_the_small_rudder_limit_of_the_nonlinear_turn() {
+    // The presets are only weakly straight-line stable (C′ of order 1e-5), so the quadratic cross-flow damping,
+    // absent from the linearisation, already slows a 0.5° turn to a fraction of K·δ (0.41 for the default
+    // vehicle). The linear model is the limit δ → 0: its gap to the nonlinear turn shrinks in proportion to δ
+    // (the first neglected term is v|v|), and at 0.0001° it is within 1 % for every preset, bare and with a fin.
+    for preset in PRESET_NAMES {
+        for m in [model(preset), with_fin(preset, 0.15, 0.0)] {
+            let s = HorizontalStability::of_straight_run(&m).unwrap();
+            let coarse = gain_gap(&m, &s, 1e-3);
+            let fine = gain_gap(&m, &s, 1e-4);
+            assert!(fine.abs() < 0.01, "{preset}: K·δ off by {fine} at 0.0001°");
+            let ratio = coarse / fine;
+            assert!((7.0..13.0).contains(&ratio), "{preset}: gap {coarse} at 0.001°, {fine} at 0.0001°");
+        }
+    }
+}
+
+#[test]
+fn a_small_sway_perturbation_decays_as_the_eigenvalues_say() {
+    for preset in PRESET_NAMES {
+        let m = model(preset);
+        let s = HorizontalStability::of_straight_run(&m).unwrap();
+        let mass = m.mass_matrix();
+        let m_h = Matrix2::new(mass[(1, 1)], mass[(1, 5)], mass[(5, 1)], mass[(5, 5)]);
+        let a = m_h.try_inverse().unwrap() * s.n_h;
+        let u0 = s.trim.speed_m_s;
+        let x0 = Vector2::new(1e-5 * u0, 0.0);
+        let mut y = State::straight(u0).to_array3();
+        y[4] = x0.x;
+        let controls = m.controls(0.0);
+        let h = 0.002;
+        let mut t = 0.0;
+        for check_s in [0.5, 2.0, 10.0, 30.0] {
+            while t < check_s - 1e-9 {
+                y = rk4_step(|_, y| m.derivative_3dof(y, &controls), t, &y, h);
+                t += h;
+            }
+            let linear = (a * t).exp() * x0;
+            for (name, nonlinear, lin, scale) in [
+                ("v", y[4], linear.x, x0.x),
+                ("r", y[5], linear.y, x0.x / 0.1),
+            ] {
+                assert!(
+                    (nonlinear - lin).abs() < 2e-3 * scale,
+                    "{preset} at {t} s: {name} {nonlinear:e} vs linear {lin:e}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn the_criterion_is_positive_exactly_when_both_sway_yaw_eigenvalues_are_negative() {
+    let mut checked = 0;
+    let mut unstable = Vec::new();
+    for preset in PRESET_NAMES {
+        let base = Vehicle::preset(preset).unwrap();
+        for area_m2 in [0.002, 0.005, 0.01, 0.02, 0.04] {
+            // Fin positions across the hull stretch its chord fits on.
+            let chord = area_m2 / base.dorsal_fin.span_m;
+            let (aft, fwd) = (base.stations.tail_end_x_m + chord / 2.0, base.stations.nose_tip_x_m - chord / 2.0);
+            for i in 0..=12 {
+                for angle_deg in [-10.0, 0.0, 10.0] {
+                    let x_m = aft + (fwd - aft) * f64::from(i) / 12.0;
+                    let dorsal = DorsalOverride {
+                        x_m: Some(x_m.clamp(aft + 1e-3, fwd - 1e-3)),
+                        area_m2: Some(area_m2),
+                        angle_deg: Some(angle_deg),
+                        retract: false,
+                    };
+                    let Ok(vehicle) = dorsal.apply(&base) else { continue };
+                    let m = Model::new(&vehicle);
+                    let Ok(s) = HorizontalStability::of_straight_run(&m) else { continue };
+                    assert_eq!(
+                        s.criterion > 0.0,
+                        s.stable(),
+                        "{preset}, fin {area_m2} m² at {x_m} m, {angle_deg}°: C = {}, λ = {:?}",
+                        s.criterion,
+                        s.eigenvalues
+                    );
+                    checked += 1;
+                    if !s.stable() {
+                        unstable.push((preset, area_m2, x_m, angle_deg));
+                    }
+                }
+            }
+        }
+    }
+    assert!(checked > 500, "only {checked} configurations trimmed");
+    // Every configuration within the limits is straight-line stable: a fin adds sway damping wherever it sits, and
+    // its N_v is outweighed by Y_v·N_r (see docs/stability.md).
+    println!("{checked} configurations, unstable: {unstable:?}");
+}
+
+#[test]
+fn numerical_derivatives_equal_the_analytic_linear_terms_of_the_force_families() {
+    for preset in PRESET_NAMES {
+        for m in [model(preset), with_fin(preset, 0.15, 0.0)] {
+            let c = &m.coefficients;
+            let u = m.steady_speed_m_s();
+            let state = State::straight(u);
+            let j = force_jacobian(&m, &state, &Controls::default());
+            let half_rho = 0.5 * c.density_kg_m3;
+            // Each fin at 0°, V = 0: F = −½ρA·u·(CLα + CD0)·V_f and −½ρA·u²·CLα per rad.
+            let fin = |s: &dorsal::model::fin::LiftingSurface, area: f64| {
+                (-half_rho * area * u * (s.lift_slope_per_rad + s.cd0), -half_rho * area * u * u * s.lift_slope_per_rad)
+            };
+            let (kr, kr_delta) = fin(&c.rudder, 2.0 * c.rudder.area_m2);
+            let (ks, ks_delta) = fin(&c.stern_plane, 2.0 * c.stern_plane.area_m2);
+            let (xr, xs) = (c.rudder.x_m, c.stern_plane.x_m);
+            let (kd, xd) = c
+                .dorsal
+                .as_ref()
+                .map_or((0.0, 0.0), |d| (fin(&d.surface, d.surface.area_m2).0, d.surface.x_m));
+            let mass = c.mass_kg;
+            let a = &c.added_mass;
+            let expected = [
+                // (row, column, value): Y, N against v, r, δr; Z, M against w, q, θ, δs.
+                ("Y_v", 1, 1, c.yuv_body * u + kr + kd),
+                ("Y_r", 1, 5, -mass * u + a.x_udot * u + xr * kr + xd * kd),
+                ("N_v", 5, 1, c.x_cp_m * c.yuv_body * u + c.nuv_munk * u + xr * kr + xd * kd),
+                ("N_r", 5, 5, c.convective.y_rdot * u + xr * xr * kr + xd * xd * kd),
+                ("Y_δr", 1, 8, kr_delta),
+                ("N_δr", 5, 8, xr * kr_delta),
+                ("Z_w", 2, 2, c.zuw_body * u + ks),
+                ("Z_q", 2, 4, mass * u - a.x_udot * u - xs * ks),
+                ("M_w", 4, 2, -c.x_cp_m * c.zuw_body * u + c.muw_munk * u - xs * ks),
+                ("M_q", 4, 4, -c.convective.z_qdot * u + xs * xs * ks),
+                // M = −(z_G·W − z_B·B)·sin θ − (x_G·W − x_B·B)·cos θ·cos φ: at θ = 0 only the first term varies.
+                (
+                    "M_θ",
+                    4,
+                    7,
+                    -(c.center_of_gravity_m.z * c.weight_n - c.center_of_buoyancy_m.z * c.buoyancy_n),
+                ),
+                ("Z_δs", 2, 9, ks_delta),
+                ("M_δs", 4, 9, -xs * ks_delta),
+            ];
+            for (name, row, col, value) in expected {
+                let numerical = j[(row, col)];
+                assert!(
+                    (numerical - value).abs() < 1e-6 * value.abs().max(1.0),
+                    "{preset}: {name} numerical {numerical} vs analytic {value}"
+                );
+            }
+            // The right-hand side's Jacobian is M⁻¹ times the force Jacobian in the velocity block.
+            let trim = straight_run(&m, None, Dof::Six).unwrap();
+            let (a12, _) = rhs_jacobian(&m, &trim);
+            let forces = force_jacobian(&m, &trim.state, &trim.controls);
+            let inverse = m.mass_matrix().try_inverse().unwrap();
+            for (col, state_col) in [(0, 6), (1, 7), (2, 8), (3, 9), (4, 10), (5, 11)] {
+                let expected = inverse * forces.column(col);
+                for row in 0..6 {
+                    let got = a12[(6 + row, state_col)];
+                    assert!(
+                        (got - expected[row]).abs() < 1e-6 * expected[row].abs().max(1.0),
+                        "{preset}: A[{}, {state_col}] = {got} vs M⁻¹·∂τ/∂ν = {}",
+                        6 + row,
+                        expected[row]
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn a_retracted_fin_leaves_every_eigenvalue_identical() {
+    for preset in PRESET_NAMES {
+        let bare = Stability::analyse(&model(preset), None).unwrap();
+        let mut vehicle = Vehicle::preset(preset).unwrap();
+        vehicle.dorsal_fin.x_m = 0.3;
+        vehicle.dorsal_fin.angle_deg = 15.0;
+        vehicle.dorsal_fin.area_m2 *= 2.0;
+        vehicle.dorsal_fin.deployed = false;
+        let retracted = Stability::analyse(&Model::new(&vehicle), None).unwrap();
+        assert_eq!(bare, retracted, "{preset}");
+        // And an erected fin does change them.
+        let erected = Stability::analyse(&with_fin(preset, 0.15, 0.0), None).unwrap();
+        assert_ne!(bare.horizontal.eigenvalues, erected.horizontal.eigenvalues);
+    }
+}
+
+#[test]
+fn mirrored_fin_angles_mirror_the_trim_and_keep_the_eigenvalues() {
+    for preset in PRESET_NAMES {
+        let plus = Stability::analyse(&with_fin(preset, 0.15, 8.0), None).unwrap();
+        let minus = Stability::analyse(&with_fin(preset, 0.15, -8.0), None).unwrap();
+        let (tp, tm) = (&plus.horizontal.trim, &minus.horizontal.trim);
+        assert!(tp.controls.rudder_rad.abs() > 1e-3, "an angled fin needs a rudder trim");
+        assert!((tp.controls.rudder_rad + tm.controls.rudder_rad).abs() < 1e-9);
+        assert!((tp.state.velocity_m_s.y + tm.state.velocity_m_s.y).abs() < 1e-9);
+        for (p, m) in plus.horizontal.eigenvalues.iter().zip(&minus.horizontal.eigenvalues) {
+            assert!((p - m).norm() < 1e-6 * p.norm(), "{preset}: {p} vs {m}");
+        }
+    }
+}
+
+#[test]
+fn the_6dof_system_has_the_decoupled_sway_yaw_and_heave_pitch_eigenvalues_nearby() {
+    // The full system couples the planes through z_G and the trim's roll; each decoupled eigenvalue should have a
+    // 6-DOF eigenvalue within 15 %. (Where a sway–yaw and a heave–pitch eigenvalue nearly coincide, as the fast
+    // pair of the published preset, the coupling mixes their eigenvectors, so the labels are not asserted.)
+    for preset in PRESET_NAMES {
+        let s = Stability::analyse(&model(preset), None).unwrap();
+        assert_eq!(s.six_dof.len(), 8);
+        for d in s.horizontal.eigenvalues.iter().chain(&s.vertical.eigenvalues) {
+            assert!(
+                s.six_dof.iter().any(|m| (m.eigenvalue - d).norm() < 0.15 * d.norm()),
+                "{preset}: no 6-DOF eigenvalue near {d}: {:?}",
+                s.six_dof
+            );
+        }
+        assert!(s.six_dof.iter().any(|m| m.kind.name() == "roll" && m.eigenvalue.im.abs() > 1.0));
+    }
+}
