@@ -259,3 +259,26 @@ fn the_6dof_system_has_the_decoupled_sway_yaw_and_heave_pitch_eigenvalues_nearby
         assert!(s.six_dof.iter().any(|m| m.kind.name() == "roll" && m.eigenvalue.im.abs() > 1.0));
     }
 }
+
+#[test]
+fn sway_yaw_eigenvalues_match_an_independent_implementation() {
+    // From a separate Python script (kept outside the project, described in docs/stability.md): the classic linear
+    // derivatives written out by hand from the force families, the fin lift slopes computed from the planform, the
+    // hull's added-mass integrals from `dorsal coeffs --json`, the 2×2 eigenvalues from the characteristic
+    // polynomial. The fin is the vehicle file's, erected at x = 0.15 m, 0°.
+    let independent = [
+        ("remus100-trakht2019", false, [-0.09192, -2.04322]),
+        ("remus100-trakht2019", true, [-0.14580, -2.23908]),
+        ("remus100-trakht2019-published", false, [-0.48842, -2.16115]),
+        ("remus100-trakht2019-published", true, [-0.54388, -2.26013]),
+        ("remus100-prestero2001", false, [-0.03110, -2.35804]),
+        ("remus100-prestero2001", true, [-0.03371, -2.63532]),
+    ];
+    for (preset, fin, expected) in independent {
+        let m = if fin { with_fin(preset, 0.15, 0.0) } else { model(preset) };
+        let s = HorizontalStability::of_straight_run(&m).unwrap();
+        for (got, want) in s.eigenvalues.iter().zip(expected) {
+            assert!(got.im == 0.0 && (got.re - want).abs() < 0.01 * want.abs(), "{preset} fin {fin}: {got} vs {want}");
+        }
+    }
+}
