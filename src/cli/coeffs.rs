@@ -23,10 +23,15 @@ pub fn run(args: &CoeffsArgs) -> Result<()> {
     let model = Model::new(&vehicle);
     let table = coefficient_table(&model);
     if args.json {
-        let object: serde_json::Map<String, serde_json::Value> = table
+        let mut object: serde_json::Map<String, serde_json::Value> = table
             .iter()
             .map(|e| (e.key.to_string(), serde_json::json!(e.value)))
             .collect();
+        // The names a `[coefficients]` table set (the values above are the overridden ones).
+        object.insert(
+            "overridden".into(),
+            serde_json::json!(vehicle.coefficients.keys().collect::<Vec<_>>()),
+        );
         println!("{}", serde_json::to_string_pretty(&object)?);
         return Ok(());
     }
@@ -46,14 +51,19 @@ pub fn run(args: &CoeffsArgs) -> Result<()> {
     );
     println!();
     println!(
-        "{:<18} {:>14} {:<12} {:>12}  description",
-        "coefficient", "value", "unit", "Prestero"
+        "{:<18} {:>14} {:<12} {:>12}  {:<10}  description",
+        "coefficient", "value", "unit", "Prestero", "origin"
     );
     for e in &table {
         let published = e.prestero.map_or(String::from("—"), |p| format!("{p:.4}"));
+        let origin = if vehicle.coefficients.contains_key(e.key) {
+            "overridden"
+        } else {
+            "derived"
+        };
         println!(
-            "{:<18} {:>14.5} {:<12} {:>12}  {}",
-            e.key, e.value, e.unit, published, e.description
+            "{:<18} {:>14.5} {:<12} {:>12}  {:<10}  {}",
+            e.key, e.value, e.unit, published, origin, e.description
         );
     }
     Ok(())

@@ -157,6 +157,33 @@ pub struct Coefficients {
     pub drag_reductions: DragReductions,
 }
 
+/// The `coeffs --json` names a vehicle file's `[coefficients]` table may set: the values the force families and the
+/// mass matrix read. The others (the cross-flow reductions Yvv…Mqq, areas, the spheroid) are reductions the forces
+/// do not read; their inputs are overridden instead (see [`not_overridable_reason`]).
+pub const OVERRIDABLE: [&str; 21] = [
+    "Xudot", "Yvdot", "Zwdot", "Yrdot", "Nvdot", "Zqdot", "Mwdot", "Mqdot", "Nrdot", "Kpdot", "Xuu", "Yuv_body",
+    "Zuw_body", "x_cp", "Nuv_munk", "Muw_munk", "Kpp", "X_prop", "K_prop", "fin_lift_slope", "mass",
+];
+
+/// Why a table name that is not in [`OVERRIDABLE`] cannot be overridden, if it is a table name at all.
+pub fn not_overridable_reason(key: &str) -> Option<&'static str> {
+    Some(match key {
+        "Yvv" | "Yrr" | "Nvv" | "Nrr" | "Zww" | "Zqq" | "Mww" | "Mqq" => {
+            "a pure-motion reduction of the cross-flow strip integral, which the forces integrate themselves: \
+             change drag.hull_crossflow_cd (or the fins' crossflow_cd) instead"
+        }
+        "Nuv_body" | "Muw_body" => "the product x_cp·Yuv_body: override x_cp or Yuv_body / Zuw_body instead",
+        "Yvdot_hull" => "the hull part of Yvdot that the model options may use for the Munk moment: override \
+             Nuv_munk / Muw_munk instead",
+        "fin_aspect_ratio" => "an input of fin_lift_slope: override fin_lift_slope instead",
+        "plan_area" | "volume" | "frontal_area" | "ellipsoid_a" | "ellipsoid_b" | "ellipsoid_e" => {
+            "a property of the hull geometry: change the hull's inputs instead"
+        }
+        "steady_speed" => "a result of the model, not a coefficient: change X_prop or Xuu instead",
+        _ => return None,
+    })
+}
+
 impl Coefficients {
     /// Derives every coefficient from the vehicle's geometry and inputs.
     pub fn derive(vehicle: &Vehicle) -> Self {
@@ -273,7 +300,7 @@ impl Coefficients {
             mqq: -h3 - stern_pair * xs.abs().powi(3),
         };
 
-        Self {
+        let mut coefficients = Self {
             density_kg_m3: rho,
             mass_kg: mass.weight_n / vehicle.environment.gravity_m_s2,
             weight_n: mass.weight_n,
@@ -308,6 +335,58 @@ impl Coefficients {
             length_m,
             diameter_m: hull.diameter_m,
             drag_reductions,
+        };
+        coefficients.apply_overrides(vehicle);
+        coefficients
+    }
+
+    /// The value a `[coefficients]` override of `key` sets (the `coeffs --json` names of [`OVERRIDABLE`]).
+    fn overridable_mut(&mut self, key: &str) -> Option<&mut f64> {
+        let a = &mut self.added_mass;
+        Some(match key {
+            "Xudot" => &mut a.x_udot,
+            "Yvdot" => &mut a.y_vdot,
+            "Zwdot" => &mut a.z_wdot,
+            "Yrdot" => &mut a.y_rdot,
+            "Nvdot" => &mut a.n_vdot,
+            "Zqdot" => &mut a.z_qdot,
+            "Mwdot" => &mut a.m_wdot,
+            "Mqdot" => &mut a.m_qdot,
+            "Nrdot" => &mut a.n_rdot,
+            "Kpdot" => &mut a.k_pdot,
+            "Xuu" => &mut self.xuu,
+            "Yuv_body" => &mut self.yuv_body,
+            "Zuw_body" => &mut self.zuw_body,
+            "x_cp" => &mut self.x_cp_m,
+            "Nuv_munk" => &mut self.nuv_munk,
+            "Muw_munk" => &mut self.muw_munk,
+            "Kpp" => &mut self.kpp,
+            "X_prop" => &mut self.x_prop_n,
+            "K_prop" => &mut self.k_prop_nm,
+            "fin_lift_slope" => &mut self.rudder.lift_slope_per_rad,
+            "mass" => &mut self.mass_kg,
+            _ => return None,
+        })
+    }
+
+    /// Sets each overridden coefficient (a name of [`OVERRIDABLE`], checked when the vehicle is loaded). An override
+    /// sets that value only; what is derived from it is not re-derived, with two exceptions that are the same
+    /// quantity: the convective terms follow an overridden Yv̇, Zẇ, Yṙ or Zq̇ when the model options give them the
+    /// with-fins added mass, and `fin_lift_slope` sets the stern planes' CLα with the rudder's.
+    fn apply_overrides(&mut self, vehicle: &Vehicle) {
+        for (key, &value) in &vehicle.coefficients {
+            if let Some(slot) = self.overridable_mut(key) {
+                *slot = value;
+            }
+            let follows = vehicle.model.convective_added_mass == vehicle::ConvectiveAddedMass::WithFins;
+            match key.as_str() {
+                "Yvdot" if follows => self.convective.y_vdot = value,
+                "Zwdot" if follows => self.convective.z_wdot = value,
+                "Yrdot" if follows => self.convective.y_rdot = value,
+                "Zqdot" if follows => self.convective.z_qdot = value,
+                "fin_lift_slope" => self.stern_plane.lift_slope_per_rad = value,
+                _ => {}
+            }
         }
     }
 

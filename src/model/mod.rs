@@ -8,6 +8,7 @@ pub mod conventions;
 pub mod fin;
 pub mod forces;
 pub mod hull;
+pub mod inputs;
 pub mod integrate;
 pub mod motion;
 pub mod quadrature;

@@ -1,8 +1,11 @@
 //! The vehicle file: every input of the model (geometry, mass, fins, the dorsal fin and the readings of the thesis's
 //! ambiguities), parsed from TOML with unknown fields rejected and every number range-checked by name.
 
+use std::collections::BTreeMap;
+
 use serde::{Deserialize, Serialize};
 
+use super::coefficients::{not_overridable_reason, OVERRIDABLE};
 use super::fin::TailFin;
 use super::hull::MyringHull;
 
@@ -39,6 +42,12 @@ pub struct Vehicle {
     /// Actuator dynamics: rate limits and the dorsal fin's deploy time (optional table; defaults as the thesis).
     #[serde(default)]
     pub actuators: Actuators,
+    /// Overrides of derived coefficients by their `coeffs --json` name (e.g. from CFD or a tow tank); optional.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub coefficients: BTreeMap<String, f64>,
+    /// Input distributions for `dorsal uncertainty`, by vehicle-file path or coefficient name; optional.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub uncertainty: BTreeMap<String, InputDistribution>,
 }
 
 /// Water and gravity.
@@ -358,6 +367,14 @@ pub enum VehicleError {
         /// The allowed range in words, with units.
         allowed: String,
     },
+    /// A `[coefficients]` or `[uncertainty]` entry names nothing it can act on.
+    #[error("vehicle file: `{field}`: {reason}")]
+    BadEntry {
+        /// The table and key, e.g. `coefficients.Yvv`.
+        field: String,
+        /// Why.
+        reason: String,
+    },
     /// No preset of this name, and no such file.
     #[error("unknown vehicle `{0}`: give a path to a TOML file or one of the presets {presets}", presets = PRESET_NAMES.join(", "))]
     UnknownPreset(String),
@@ -575,6 +592,30 @@ impl Vehicle {
         if let RollDragRadius::Fixed { radius_m } = o.roll_drag_radius {
             Range::open_closed(0.0, 2.0, "m").check("model.roll_drag_radius.radius_m", radius_m)?;
         }
+        for (key, &value) in &self.coefficients {
+            let field = format!("coefficients.{key}");
+            if !OVERRIDABLE.contains(&key.as_str()) {
+                let reason = not_overridable_reason(key).map_or_else(
+                    || format!("unknown coefficient; overridable: {}", OVERRIDABLE.join(", ")),
+                    |why| format!("cannot be overridden: {why}"),
+                );
+                return Err(VehicleError::BadEntry { field, reason });
+            }
+            Range::closed(-1e6, 1e6, "(SI)").check(&field, value)?;
+        }
+        for (key, distribution) in &self.uncertainty {
+            let field = format!("uncertainty.{key}");
+            if !super::inputs::is_known(self, key) {
+                return Err(VehicleError::BadEntry {
+                    field,
+                    reason: "unknown input: name a number of the vehicle file by its path (e.g. \
+                             drag.hull_crossflow_cd, mass.center_of_gravity_m[2]) or an overridable coefficient \
+                             (e.g. coefficients.Yvdot)"
+                        .into(),
+                });
+            }
+            distribution.check(&field)?;
+        }
         Ok(())
     }
 }
@@ -738,5 +779,41 @@ mod tests {
         .apply(&v)
         .unwrap_err();
         assert!(err.to_string().contains("dorsal_fin.x_m"), "{err}");
+    }
+}
+
+/// How one input of the model is uncertain: a distribution about its nominal value, with its source.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InputDistribution {
+    /// `normal` (spread = one standard deviation, truncated at ±3) or `uniform` (spread = half-width).
+    pub distribution: Distribution,
+    /// The spread relative to the nominal value (%, ≥ 0).
+    pub spread_pct: f64,
+    /// Where the spread comes from, or "assumed".
+    pub source: String,
+}
+
+/// The shape of an input's distribution.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Distribution {
+    /// Normal about the nominal value, truncated at ±3 standard deviations.
+    Normal,
+    /// Uniform on nominal·(1 ± spread).
+    Uniform,
+}
+
+impl InputDistribution {
+    /// Checks the spread and the source, naming the entry.
+    fn check(&self, field: &str) -> Result<(), VehicleError> {
+        Range::closed(0.0, 100.0, "%").check(&format!("{field}.spread_pct"), self.spread_pct)?;
+        if self.source.trim().is_empty() {
+            return Err(VehicleError::BadEntry {
+                field: format!("{field}.source"),
+                reason: "give where the spread comes from, or \"assumed\"".into(),
+            });
+        }
+        Ok(())
     }
 }
