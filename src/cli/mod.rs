@@ -11,10 +11,12 @@ pub mod report;
 pub mod run_file;
 #[cfg(feature = "viewer")]
 pub mod screenshot;
+pub mod sensitivity;
 pub mod spiral;
 pub mod stability;
 pub mod sweep;
 pub mod turn;
+pub mod uncertainty;
 #[cfg(feature = "viewer")]
 pub mod view;
 pub mod zigzag;
@@ -51,6 +53,10 @@ pub enum Command {
     /// Trim the straight run and report its linear stability: eigenvalues and modes, criteria, neutral point,
     /// Nomoto K and T, the linear derivatives; ranges of fin x, area, angle and speed give one row per point.
     Stability(stability::StabilityArgs),
+    /// The elasticity of a turn's, zig-zag's or stability's outputs to every input and derived coefficient.
+    Sensitivity(sensitivity::SensitivityArgs),
+    /// Monte Carlo over the vehicle's input distributions: the bands of the outputs and of the fin's gain.
+    Uncertainty(uncertainty::UncertaintyArgs),
     /// Run turning circles over a product of rudder angle and dorsal-fin angle, x and area, in parallel.
     Sweep(sweep::SweepArgs),
     /// Regenerate the thesis's studies for both models as PNG plots and a Markdown report.
@@ -95,6 +101,8 @@ pub fn main() -> std::process::ExitCode {
         Some(Command::Run(a)) => run_file::run(&a),
         Some(Command::Sweep(a)) => sweep::run(&a),
         Some(Command::Stability(a)) => stability::run(&a),
+        Some(Command::Sensitivity(a)) => sensitivity::run(&a),
+        Some(Command::Uncertainty(a)) => uncertainty::run(&a),
         Some(Command::Report(a)) => report::run(&a),
         #[cfg(feature = "viewer")]
         Some(Command::Screenshot(a)) => screenshot::run(&a),

@@ -120,13 +120,19 @@ impl MyringHull {
         };
         let half_extent = aft_x_m.abs().max(fwd_x_m.abs());
         let (mut lo, mut hi) = (half_extent, 3.0 * half_extent);
+        // Golden-section search, one new evaluation per iteration.
         let golden = 0.5 * (5f64.sqrt() - 1.0);
+        let (mut a1, mut a2) = (hi - golden * (hi - lo), lo + golden * (hi - lo));
+        let (mut f1, mut f2) = (best_minor_for(a1).1, best_minor_for(a2).1);
         for _ in 0..60 {
-            let (a1, a2) = (hi - golden * (hi - lo), lo + golden * (hi - lo));
-            if best_minor_for(a1).1 < best_minor_for(a2).1 {
-                hi = a2;
+            if f1 < f2 {
+                (hi, a2, f2) = (a2, a1, f1);
+                a1 = hi - golden * (hi - lo);
+                f1 = best_minor_for(a1).1;
             } else {
-                lo = a1;
+                (lo, a1, f1) = (a1, a2, f2);
+                a2 = lo + golden * (hi - lo);
+                f2 = best_minor_for(a2).1;
             }
         }
         let major = 0.5 * (lo + hi);

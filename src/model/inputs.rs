@@ -103,29 +103,38 @@ fn locate<'a>(tree: &'a Value, name: &str) -> Option<&'a Value> {
 /// The vehicle with one input set to `value`: a file number by its path, or a coefficient as an override. The
 /// result is validated again (a value out of range is an error naming the field).
 pub fn with_input(vehicle: &Vehicle, name: &str, value: f64) -> Result<Vehicle, String> {
-    if let Some(key) = name.strip_prefix(COEFFICIENT_PREFIX) {
-        let mut v = vehicle.clone();
-        v.coefficients.insert(key.to_string(), value);
-        v.validate().map_err(|e| e.to_string())?;
-        return Ok(v);
-    }
+    with_inputs(vehicle, &[(name, value)])
+}
+
+/// The vehicle with several inputs set at once (one round trip through the file's tree, one validation).
+pub fn with_inputs(vehicle: &Vehicle, changes: &[(&str, f64)]) -> Result<Vehicle, String> {
+    let mut coefficients = Vec::new();
     let mut tree = serde_json::to_value(vehicle).map_err(|e| e.to_string())?;
-    let mut node = &mut tree;
-    for part in name.split('.') {
-        let (key, index) = match part.split_once('[') {
-            Some((key, rest)) => (key, rest.strip_suffix(']').and_then(|i| i.parse::<usize>().ok())),
-            None => (part, None),
-        };
-        node = node.get_mut(key).ok_or_else(|| format!("{name}: no such input"))?;
-        if let Some(i) = index {
-            node = node.get_mut(i).ok_or_else(|| format!("{name}: no such input"))?;
+    for &(name, value) in changes {
+        if let Some(key) = name.strip_prefix(COEFFICIENT_PREFIX) {
+            coefficients.push((key, value));
+            continue;
         }
+        let mut node = &mut tree;
+        for part in name.split('.') {
+            let (key, index) = match part.split_once('[') {
+                Some((key, rest)) => (key, rest.strip_suffix(']').and_then(|i| i.parse::<usize>().ok())),
+                None => (part, None),
+            };
+            node = node.get_mut(key).ok_or_else(|| format!("{name}: no such input"))?;
+            if let Some(i) = index {
+                node = node.get_mut(i).ok_or_else(|| format!("{name}: no such input"))?;
+            }
+        }
+        if !node.is_number() {
+            return Err(format!("{name}: not a number"));
+        }
+        *node = Value::from(value);
     }
-    if !node.is_number() {
-        return Err(format!("{name}: not a number"));
+    let mut v: Vehicle = serde_json::from_value(tree).map_err(|e| e.to_string())?;
+    for (key, value) in coefficients {
+        v.coefficients.insert(key.to_string(), value);
     }
-    *node = Value::from(value);
-    let v: Vehicle = serde_json::from_value(tree).map_err(|e| e.to_string())?;
     v.validate().map_err(|e| e.to_string())?;
     Ok(v)
 }

@@ -39,7 +39,15 @@ pub fn composite_nodes(start: f64, end: f64, breakpoints: &[f64], nodes_per_piec
         .collect();
     cuts.sort_by(f64::total_cmp);
     cuts.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
-    let rule = gauss_legendre(nodes_per_piece);
+    // The model's integrals all use the same rule: compute it once per process.
+    static DEFAULT_RULE: std::sync::OnceLock<Vec<(f64, f64)>> = std::sync::OnceLock::new();
+    let computed;
+    let rule: &[(f64, f64)] = if nodes_per_piece == DEFAULT_NODES {
+        DEFAULT_RULE.get_or_init(|| gauss_legendre(DEFAULT_NODES))
+    } else {
+        computed = gauss_legendre(nodes_per_piece);
+        &computed
+    };
     let mut nodes = Vec::with_capacity(rule.len() * (cuts.len() - 1));
     for piece in cuts.windows(2) {
         let (lo, hi) = (piece[0], piece[1]);
@@ -50,12 +58,15 @@ pub fn composite_nodes(start: f64, end: f64, breakpoints: &[f64], nodes_per_piec
     nodes
 }
 
+/// Nodes per piece of [`integrate`].
+const DEFAULT_NODES: usize = 24;
+
 /// ∫ f(x) dx over `[start, end]` with a composite rule split at `breakpoints`.
 pub fn integrate(start: f64, end: f64, breakpoints: &[f64], f: impl Fn(f64) -> f64) -> f64 {
     if end <= start {
         return 0.0;
     }
-    composite_nodes(start, end, breakpoints, 24)
+    composite_nodes(start, end, breakpoints, DEFAULT_NODES)
         .iter()
         .map(|&(x, w)| w * f(x))
         .sum()

@@ -1,0 +1,172 @@
+//! `dorsal sensitivity`: the elasticity of a study's outputs to every vehicle-file input and every derived
+//! coefficient, bare and with the fin, the most influential first.
+
+use std::path::PathBuf;
+
+use anyhow::{anyhow, bail, Result};
+use clap::{Args, ValueEnum};
+use serde_json::{json, Value};
+
+use super::args::{check_rudder, finite, positive, VehicleArgs};
+use crate::maneuver::sensitivity::{sensitivity, Elasticities, Measured};
+use crate::model::vehicle::Vehicle;
+use crate::output::{check_distinct, AtomicOutput};
+
+/// The study a sensitivity or uncertainty run measures.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum StudyKind {
+    /// A 3-DOF turn: steady yaw rate, radius, drift, surge.
+    Turn,
+    /// A 3-DOF zig-zag δ/δ: first and second overshoot.
+    Zigzag,
+    /// The straight run's linear stability: slow eigenvalue, criterion C.
+    Stability,
+}
+
+/// The flags `sensitivity` and `uncertainty` share.
+#[derive(Debug, Clone, Args)]
+pub struct StudyFlags {
+    #[command(flatten)]
+    pub vehicle: VehicleArgs,
+    /// What is measured.
+    #[arg(long, value_enum, default_value = "turn")]
+    pub maneuver: StudyKind,
+    /// Rudder angle of the turn or zig-zag (deg, within the vehicle's limit; not 0).
+    #[arg(long, value_name = "DEG", default_value_t = 10.0, value_parser = finite, allow_negative_numbers = true)]
+    pub rudder: f64,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    pub json: bool,
+    /// Write a CSV here.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+}
+
+impl StudyFlags {
+    /// The bare vehicle and the same vehicle with its fin erected (the fin flags applied).
+    pub fn vehicles(&self) -> Result<(Vehicle, Vehicle)> {
+        if self.vehicle.no_dorsal {
+            bail!("--no-dorsal: the study compares the bare vehicle with the fin; give the fin's flags instead");
+        }
+        let mut with_fin = self.vehicle.vehicle()?;
+        with_fin.dorsal_fin.deployed = true;
+        let mut bare = with_fin.clone();
+        bare.dorsal_fin.deployed = false;
+        Ok((bare, with_fin))
+    }
+
+    /// The measured study, its rudder checked.
+    pub fn measured(&self, vehicle: &Vehicle) -> Result<Measured> {
+        if self.maneuver != StudyKind::Stability {
+            check_rudder("--rudder", self.rudder, vehicle)?;
+            if self.rudder == 0.0 {
+                bail!("--rudder 0: a turn or zig-zag needs a rudder angle");
+            }
+        }
+        Ok(match self.maneuver {
+            StudyKind::Turn => Measured::Turn {
+                rudder_deg: self.rudder,
+            },
+            StudyKind::Zigzag => Measured::Zigzag {
+                rudder_deg: self.rudder,
+            },
+            StudyKind::Stability => Measured::Stability,
+        })
+    }
+}
+
+/// Flags of `dorsal sensitivity`.
+#[derive(Debug, Clone, Args)]
+pub struct SensitivityArgs {
+    #[command(flatten)]
+    pub study: StudyFlags,
+    /// The relative step of the central differences (%, in (0, 20]).
+    #[arg(long, value_name = "PCT", default_value_t = 1.0, value_parser = positive, allow_negative_numbers = true)]
+    pub step: f64,
+}
+
+/// Runs `dorsal sensitivity`.
+pub fn run(args: &SensitivityArgs) -> Result<()> {
+    if args.step > 20.0 {
+        bail!("--step {}: allowed (0, 20] %", args.step);
+    }
+    let (bare, with_fin) = args.study.vehicles()?;
+    let measured = args.study.measured(&bare)?;
+    check_distinct(&[("--csv", args.study.csv.as_deref())])?;
+    let csv = args.study.csv.as_deref().map(|p| AtomicOutput::reserve(p, "--csv")).transpose()?;
+    let step = args.step / 100.0;
+    let s = sensitivity(measured, &bare, &with_fin, step).map_err(|e| anyhow!(e))?;
+    let outputs = measured.outputs();
+    let by_output = |values: &[f64]| -> Value {
+        Value::Object(outputs.iter().zip(values).map(|(k, v)| (k.to_string(), json!(v))).collect())
+    };
+    let config = |r: &Result<Elasticities, String>| match r {
+        Ok(e) => by_output(&e.central),
+        Err(why) => json!({"error": why}),
+    };
+    if let Some(out) = csv {
+        let mut text = String::from("name,kind,value,configuration");
+        for o in outputs {
+            text.push_str(&format!(",{o}"));
+        }
+        text.push('\n');
+        for row in &s.inputs {
+            for (label, r) in [("bare", &row.bare), ("with_fin", &row.with_fin)] {
+                text.push_str(&format!("{},{:?},{},{label}", row.input.name, row.input.kind, row.input.value).to_lowercase());
+                match r {
+                    Ok(e) => e.central.iter().for_each(|v| text.push_str(&format!(",{v}"))),
+                    Err(_) => outputs.iter().for_each(|_| text.push(',')),
+                }
+                text.push('\n');
+            }
+        }
+        out.write_all(text.as_bytes())?;
+    }
+    if args.study.json {
+        let inputs: Vec<Value> = s
+            .inputs
+            .iter()
+            .map(|row| {
+                json!({
+                    "name": row.input.name,
+                    "kind": row.input.kind,
+                    "value": row.input.value,
+                    "elasticity": config(&row.bare),
+                    "elasticity_with_fin": config(&row.with_fin),
+                    "fin_gain_pp_per_pct": row.gain_sensitivity_pp(step).map(|g| by_output(&g)),
+                })
+            })
+            .collect();
+        let value = json!({
+            "outputs": outputs,
+            "step_pct": args.step,
+            "nominal": by_output(&s.nominal[0]),
+            "nominal_with_fin": by_output(&s.nominal[1]),
+            "inputs": inputs,
+            "skipped_zero": s.skipped_zero,
+        });
+        println!("{}", serde_json::to_string_pretty(&value)?);
+        return Ok(());
+    }
+    if args.study.csv.is_some() {
+        return Ok(());
+    }
+    println!("{} — fin: {}", bare.name, with_fin.dorsal_fin.describe());
+    println!("elasticity (∂y/∂p)·(p/y) by ±{} % central differences, bare | with the fin", args.step);
+    print!("{:<44}", "input");
+    for o in outputs {
+        print!(" {o:>22}");
+    }
+    println!();
+    for row in s.inputs.iter().filter(|r| r.largest() >= 1e-3) {
+        print!("{:<44}", row.input.name);
+        for i in 0..outputs.len() {
+            let cell = |r: &Result<Elasticities, String>| r.as_ref().map_or("—".to_string(), |e| format!("{:+.3}", e.central[i]));
+            print!(" {:>22}", format!("{} | {}", cell(&row.bare), cell(&row.with_fin)));
+        }
+        println!();
+    }
+    let quiet = s.inputs.iter().filter(|r| r.largest() < 1e-3).count();
+    println!("({quiet} inputs with |e| < 0.001 not shown; {} inputs at 0 not perturbed; --json lists all)", s.skipped_zero.len());
+    Ok(())
+}

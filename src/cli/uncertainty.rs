@@ -1,0 +1,132 @@
+//! `dorsal uncertainty`: Monte Carlo over the vehicle's stated input distributions, the bands of a study's outputs,
+//! bare and with the fin, and of the fin's gain on paired samples.
+
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+
+use anyhow::{anyhow, bail, Context, Result};
+use clap::Args;
+use serde_json::{json, Value};
+
+use super::sensitivity::StudyFlags;
+use crate::maneuver::uncertainty::{monte_carlo, Band};
+use crate::model::vehicle::{InputDistribution, Vehicle};
+use crate::output::{check_distinct, AtomicOutput};
+
+/// Flags of `dorsal uncertainty`.
+#[derive(Debug, Clone, Args)]
+pub struct UncertaintyArgs {
+    #[command(flatten)]
+    pub study: StudyFlags,
+    /// Number of paired samples (1 to 100000).
+    #[arg(long, value_name = "N")]
+    pub samples: usize,
+    /// Seed of the random draws (the same seed gives the same result).
+    #[arg(long, value_name = "S", default_value_t = 1)]
+    pub seed: u64,
+    /// A TOML file whose `[uncertainty]` table replaces the vehicle file's.
+    #[arg(long, value_name = "FILE")]
+    pub uncertainty: Option<PathBuf>,
+}
+
+/// Most samples one run may ask for.
+const MAX_SAMPLES: usize = 100_000;
+
+/// A file holding only an `[uncertainty]` table.
+#[derive(Debug, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct UncertaintyFile {
+    uncertainty: BTreeMap<String, InputDistribution>,
+}
+
+/// The distributions: the `--uncertainty` file's, checked against the vehicle, or the vehicle file's.
+fn distributions(args: &UncertaintyArgs, vehicle: &Vehicle) -> Result<BTreeMap<String, InputDistribution>> {
+    let Some(path) = &args.uncertainty else {
+        if vehicle.uncertainty.is_empty() {
+            bail!("the vehicle file has no [uncertainty] table: add one or give --uncertainty FILE (docs/stability.md)");
+        }
+        return Ok(vehicle.uncertainty.clone());
+    };
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("--uncertainty {}: cannot read", path.display()))?;
+    let file: UncertaintyFile =
+        toml::from_str(&text).map_err(|e| anyhow!("--uncertainty {}: {e}", path.display()))?;
+    let mut checked = vehicle.clone();
+    checked.uncertainty = file.uncertainty;
+    checked.validate().map_err(|e| anyhow!("--uncertainty {}: {e}", path.display()))?;
+    Ok(checked.uncertainty)
+}
+
+/// Runs `dorsal uncertainty`.
+pub fn run(args: &UncertaintyArgs) -> Result<()> {
+    if !(1..=MAX_SAMPLES).contains(&args.samples) {
+        bail!("--samples {}: allowed 1 to {MAX_SAMPLES}", args.samples);
+    }
+    let (bare, with_fin) = args.study.vehicles()?;
+    let measured = args.study.measured(&bare)?;
+    let spread = distributions(args, &bare)?;
+    check_distinct(&[("--csv", args.study.csv.as_deref())])?;
+    let csv = args.study.csv.as_deref().map(|p| AtomicOutput::reserve(p, "--csv")).transpose()?;
+    let u = monte_carlo(measured, &bare, &with_fin, &spread, args.samples, args.seed).map_err(|e| anyhow!(e))?;
+    let outputs = measured.outputs();
+    let labels = ["bare", "with_fin", "fin_gain_pct"];
+    if let Some(out) = csv {
+        let mut text = String::from("output,configuration,nominal,p05,median,p95\n");
+        for (k, o) in outputs.iter().enumerate() {
+            for (c, label) in labels.iter().enumerate() {
+                let b = u.bands[c][k];
+                let nominal = match c {
+                    0 | 1 => u.nominal[c][k],
+                    _ => 100.0 * (u.nominal[1][k] / u.nominal[0][k] - 1.0),
+                };
+                text.push_str(&format!("{o},{label},{nominal},{},{},{}\n", b.p05, b.median, b.p95));
+            }
+        }
+        out.write_all(text.as_bytes())?;
+    }
+    let gain_nominal: Vec<f64> = (0..outputs.len()).map(|k| 100.0 * (u.nominal[1][k] / u.nominal[0][k] - 1.0)).collect();
+    if args.study.json {
+        let bands = |c: usize| -> Value {
+            Value::Object(outputs.iter().zip(&u.bands[c]).map(|(o, b)| (o.to_string(), json!(b))).collect())
+        };
+        let value = json!({
+            "outputs": outputs,
+            "samples": u.samples,
+            "failed": u.failed,
+            "seed": u.seed,
+            "inputs": spread,
+            "nominal": {"bare": u.nominal[0], "with_fin": u.nominal[1], "fin_gain_pct": gain_nominal},
+            "bare": bands(0),
+            "with_fin": bands(1),
+            "fin_gain_pct": bands(2),
+        });
+        println!("{}", serde_json::to_string_pretty(&value)?);
+        return Ok(());
+    }
+    if args.study.csv.is_some() {
+        return Ok(());
+    }
+    println!("{} — fin: {}", bare.name, with_fin.dorsal_fin.describe());
+    println!(
+        "{} paired samples (seed {}, {} failed) over {} uncertain inputs",
+        u.samples,
+        u.seed,
+        u.failed,
+        spread.len()
+    );
+    println!("{:<22} {:<14} {:>12} {:>12} {:>12} {:>12}", "output", "", "nominal", "5 %", "median", "95 %");
+    for (k, o) in outputs.iter().enumerate() {
+        for (c, label) in ["bare", "with fin", "fin gain (%)"].iter().enumerate() {
+            let b: Band = u.bands[c][k];
+            let nominal = if c < 2 { u.nominal[c][k] } else { gain_nominal[k] };
+            println!(
+                "{:<22} {label:<14} {nominal:>12.4} {:>12.4} {:>12.4} {:>12.4}",
+                if c == 0 { o } else { &"" },
+                b.p05,
+                b.median,
+                b.p95
+            );
+        }
+    }
+    Ok(())
+}
