@@ -28,7 +28,7 @@ pub struct StabilityArgs {
     #[arg(long, value_name = "M|RANGE", allow_hyphen_values = true)]
     pub dorsal_x: Option<String>,
     /// Dorsal-fin planform area (m²); deploys the fin.
-    #[arg(long, value_name = "M2|RANGE")]
+    #[arg(long, value_name = "M2|RANGE", allow_hyphen_values = true)]
     pub dorsal_area: Option<String>,
     /// Dorsal-fin angle (deg); deploys the fin.
     #[arg(long, value_name = "DEG|RANGE", allow_hyphen_values = true)]
@@ -37,7 +37,7 @@ pub struct StabilityArgs {
     #[arg(long, conflicts_with_all = ["dorsal_x", "dorsal_area", "dorsal_angle"])]
     pub no_dorsal: bool,
     /// Speed of the straight run (m/s, in (0, 10]); default the vehicle's steady speed. The thrust is trimmed to suit.
-    #[arg(long, value_name = "M_S|RANGE")]
+    #[arg(long, value_name = "M_S|RANGE", allow_hyphen_values = true)]
     pub speed: Option<String>,
     /// Print JSON (one object, or an array with one object per point).
     #[arg(long)]
