@@ -179,5 +179,59 @@ fn recording(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, rhs, turns, sweep, maneuvers, prediction, recording);
+fn stability(c: &mut Criterion) {
+    use dorsal::maneuver::sensitivity::{sensitivity, Measured};
+    use dorsal::maneuver::stability::Stability;
+    use dorsal::maneuver::uncertainty::monte_carlo;
+    use dorsal::model::vehicle::DorsalOverride;
+    use rayon::prelude::*;
+    let bare = Vehicle::default_remus();
+    let mut fin = bare.clone();
+    fin.dorsal_fin.deployed = true;
+    // One configuration: the model derived from its file, both trims, every linearisation (what `dorsal stability`
+    // computes per point).
+    c.bench_function("stability_one_configuration", |b| {
+        b.iter(|| Stability::analyse(&Model::new(black_box(&fin)), None).unwrap())
+    });
+    // The fin's root locus: 100 fin positions, in parallel as the CLI runs them.
+    let locus: Vec<Vehicle> = (0..100)
+        .map(|i| {
+            DorsalOverride {
+                x_m: Some(-0.45 + 0.008 * f64::from(i)),
+                ..Default::default()
+            }
+            .apply(&bare)
+            .unwrap()
+        })
+        .collect();
+    c.bench_function("root_locus_100_points", |b| {
+        b.iter(|| {
+            locus
+                .par_iter()
+                .map(|v| Stability::analyse(&Model::new(v), None).unwrap().horizontal.criterion)
+                .sum::<f64>()
+        })
+    });
+    let mut group = c.benchmark_group("studies");
+    group.sample_size(10);
+    group.bench_function("sensitivity_turn_10deg", |b| {
+        b.iter(|| sensitivity(Measured::Turn { rudder_deg: 10.0 }, &bare, &fin, 0.01).unwrap())
+    });
+    group.bench_function("monte_carlo_1000_turns", |b| {
+        b.iter(|| {
+            monte_carlo(
+                Measured::Turn { rudder_deg: 10.0 },
+                &bare,
+                &fin,
+                &bare.uncertainty,
+                500,
+                1,
+            )
+            .unwrap()
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, rhs, turns, sweep, maneuvers, prediction, recording, stability);
 criterion_main!(benches);

@@ -47,13 +47,25 @@ fn central_differences_are_symmetric_and_unused_inputs_have_zero_sensitivity() {
     }
     assert!(compared > 40, "{compared}");
     assert!(kinked.is_empty(), "{kinked:#?}");
-    let find = |name: &str| s.inputs.iter().find(|r| r.input.name == name).unwrap_or_else(|| panic!("{name}"));
+    let find = |name: &str| {
+        s.inputs
+            .iter()
+            .find(|r| r.input.name == name)
+            .unwrap_or_else(|| panic!("{name}"))
+    };
     // A 3-DOF turn never reads the 6-DOF start depth, and the bare vehicle never reads its retracted fin.
-    for (name, bare_only) in [("environment.default_depth_m", false), ("dorsal_fin.x_m", true), ("dorsal_fin.span_m", true)] {
+    for (name, bare_only) in [
+        ("environment.default_depth_m", false),
+        ("dorsal_fin.x_m", true),
+        ("dorsal_fin.span_m", true),
+    ] {
         let row = find(name);
         assert!(row.bare.as_ref().unwrap().central.iter().all(|e| *e == 0.0), "{name}");
         if !bare_only {
-            assert!(row.with_fin.as_ref().unwrap().central.iter().all(|e| *e == 0.0), "{name}");
+            assert!(
+                row.with_fin.as_ref().unwrap().central.iter().all(|e| *e == 0.0),
+                "{name}"
+            );
         }
     }
     // The fin's own inputs move the vehicle with the fin.
@@ -74,7 +86,9 @@ fn an_override_at_the_derived_value_changes_nothing_and_others_change_the_model(
     // Without the destabilising Munk moment the neutral point moves aft and the criterion grows.
     assert!(b.horizontal.neutral_point_x_m < a.horizontal.neutral_point_x_m - 0.2);
     assert!(b.horizontal.criterion > a.horizontal.criterion);
-    assert!(inputs::with_input(&bare, "coefficients.Yvv", 1.0).unwrap_err().contains("coefficients.Yvv"));
+    assert!(inputs::with_input(&bare, "coefficients.Yvv", 1.0)
+        .unwrap_err()
+        .contains("coefficients.Yvv"));
 }
 
 fn spread(scale: f64) -> BTreeMap<String, InputDistribution> {
@@ -95,7 +109,11 @@ fn monte_carlo_is_reproducible_for_a_seed_and_its_band_shrinks_with_the_spread()
     let run = |scale: f64, seed: u64| monte_carlo(measured, &bare, &fin, &spread(scale), 120, seed).unwrap();
     let a = run(1.0, 7);
     let single = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
-    assert_eq!(a, single.install(|| run(1.0, 7)), "the same seed gives the same result on any thread count");
+    assert_eq!(
+        a,
+        single.install(|| run(1.0, 7)),
+        "the same seed gives the same result on any thread count"
+    );
     assert_ne!(a.bands, run(1.0, 8).bands);
     let narrow = run(0.25, 7);
     for k in 0..4 {

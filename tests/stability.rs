@@ -55,7 +55,10 @@ fn k_delta_is_the_small_rudder_limit_of_the_nonlinear_turn() {
             let fine = gain_gap(&m, &s, 1e-4);
             assert!(fine.abs() < 0.01, "{preset}: K·δ off by {fine} at 0.0001°");
             let ratio = coarse / fine;
-            assert!((7.0..13.0).contains(&ratio), "{preset}: gap {coarse} at 0.001°, {fine} at 0.0001°");
+            assert!(
+                (7.0..13.0).contains(&ratio),
+                "{preset}: gap {coarse} at 0.001°, {fine} at 0.0001°"
+            );
         }
     }
 }
@@ -81,10 +84,7 @@ fn a_small_sway_perturbation_decays_as_the_eigenvalues_say() {
                 t += h;
             }
             let linear = (a * t).exp() * x0;
-            for (name, nonlinear, lin, scale) in [
-                ("v", y[4], linear.x, x0.x),
-                ("r", y[5], linear.y, x0.x / 0.1),
-            ] {
+            for (name, nonlinear, lin, scale) in [("v", y[4], linear.x, x0.x), ("r", y[5], linear.y, x0.x / 0.1)] {
                 assert!(
                     (nonlinear - lin).abs() < 2e-3 * scale,
                     "{preset} at {t} s: {name} {nonlinear:e} vs linear {lin:e}"
@@ -103,7 +103,10 @@ fn the_criterion_is_positive_exactly_when_both_sway_yaw_eigenvalues_are_negative
         for area_m2 in [0.002, 0.005, 0.01, 0.02, 0.04] {
             // Fin positions across the hull stretch its chord fits on.
             let chord = area_m2 / base.dorsal_fin.span_m;
-            let (aft, fwd) = (base.stations.tail_end_x_m + chord / 2.0, base.stations.nose_tip_x_m - chord / 2.0);
+            let (aft, fwd) = (
+                base.stations.tail_end_x_m + chord / 2.0,
+                base.stations.nose_tip_x_m - chord / 2.0,
+            );
             for i in 0..=12 {
                 for angle_deg in [-10.0, 0.0, 10.0] {
                     let x_m = aft + (fwd - aft) * f64::from(i) / 12.0;
@@ -115,7 +118,9 @@ fn the_criterion_is_positive_exactly_when_both_sway_yaw_eigenvalues_are_negative
                     };
                     let Ok(vehicle) = dorsal.apply(&base) else { continue };
                     let m = Model::new(&vehicle);
-                    let Ok(s) = HorizontalStability::of_straight_run(&m) else { continue };
+                    let Ok(s) = HorizontalStability::of_straight_run(&m) else {
+                        continue;
+                    };
                     assert_eq!(
                         s.criterion > 0.0,
                         s.stable(),
@@ -148,7 +153,10 @@ fn numerical_derivatives_equal_the_analytic_linear_terms_of_the_force_families()
             let half_rho = 0.5 * c.density_kg_m3;
             // Each fin at 0°, V = 0: F = −½ρA·u·(CLα + CD0)·V_f and −½ρA·u²·CLα per rad.
             let fin = |s: &dorsal::model::fin::LiftingSurface, area: f64| {
-                (-half_rho * area * u * (s.lift_slope_per_rad + s.cd0), -half_rho * area * u * u * s.lift_slope_per_rad)
+                (
+                    -half_rho * area * u * (s.lift_slope_per_rad + s.cd0),
+                    -half_rho * area * u * u * s.lift_slope_per_rad,
+                )
             };
             let (kr, kr_delta) = fin(&c.rudder, 2.0 * c.rudder.area_m2);
             let (ks, ks_delta) = fin(&c.stern_plane, 2.0 * c.stern_plane.area_m2);
@@ -163,7 +171,12 @@ fn numerical_derivatives_equal_the_analytic_linear_terms_of_the_force_families()
                 // (row, column, value): Y, N against v, r, δr; Z, M against w, q, θ, δs.
                 ("Y_v", 1, 1, c.yuv_body * u + kr + kd),
                 ("Y_r", 1, 5, -mass * u + a.x_udot * u + xr * kr + xd * kd),
-                ("N_v", 5, 1, c.x_cp_m * c.yuv_body * u + c.nuv_munk * u + xr * kr + xd * kd),
+                (
+                    "N_v",
+                    5,
+                    1,
+                    c.x_cp_m * c.yuv_body * u + c.nuv_munk * u + xr * kr + xd * kd,
+                ),
                 ("N_r", 5, 5, c.convective.y_rdot * u + xr * xr * kr + xd * xd * kd),
                 ("Y_δr", 1, 8, kr_delta),
                 ("N_δr", 5, 8, xr * kr_delta),
@@ -256,7 +269,10 @@ fn the_6dof_system_has_the_decoupled_sway_yaw_and_heave_pitch_eigenvalues_nearby
                 s.six_dof
             );
         }
-        assert!(s.six_dof.iter().any(|m| m.kind.name() == "roll" && m.eigenvalue.im.abs() > 1.0));
+        assert!(s
+            .six_dof
+            .iter()
+            .any(|m| m.kind.name() == "roll" && m.eigenvalue.im.abs() > 1.0));
     }
 }
 
@@ -275,10 +291,17 @@ fn sway_yaw_eigenvalues_match_an_independent_implementation() {
         ("remus100-prestero2001", true, [-0.03371, -2.63532]),
     ];
     for (preset, fin, expected) in independent {
-        let m = if fin { with_fin(preset, 0.15, 0.0) } else { model(preset) };
+        let m = if fin {
+            with_fin(preset, 0.15, 0.0)
+        } else {
+            model(preset)
+        };
         let s = HorizontalStability::of_straight_run(&m).unwrap();
         for (got, want) in s.eigenvalues.iter().zip(expected) {
-            assert!(got.im == 0.0 && (got.re - want).abs() < 0.01 * want.abs(), "{preset} fin {fin}: {got} vs {want}");
+            assert!(
+                got.im == 0.0 && (got.re - want).abs() < 0.01 * want.abs(),
+                "{preset} fin {fin}: {got} vs {want}"
+            );
         }
     }
 }

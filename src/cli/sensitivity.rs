@@ -93,12 +93,23 @@ pub fn run(args: &SensitivityArgs) -> Result<()> {
     let (bare, with_fin) = args.study.vehicles()?;
     let measured = args.study.measured(&bare)?;
     check_distinct(&[("--csv", args.study.csv.as_deref())])?;
-    let csv = args.study.csv.as_deref().map(|p| AtomicOutput::reserve(p, "--csv")).transpose()?;
+    let csv = args
+        .study
+        .csv
+        .as_deref()
+        .map(|p| AtomicOutput::reserve(p, "--csv"))
+        .transpose()?;
     let step = args.step / 100.0;
     let s = sensitivity(measured, &bare, &with_fin, step).map_err(|e| anyhow!(e))?;
     let outputs = measured.outputs();
     let by_output = |values: &[f64]| -> Value {
-        Value::Object(outputs.iter().zip(values).map(|(k, v)| (k.to_string(), json!(v))).collect())
+        Value::Object(
+            outputs
+                .iter()
+                .zip(values)
+                .map(|(k, v)| (k.to_string(), json!(v)))
+                .collect(),
+        )
     };
     let config = |r: &Result<Elasticities, String>| match r {
         Ok(e) => by_output(&e.central),
@@ -112,7 +123,9 @@ pub fn run(args: &SensitivityArgs) -> Result<()> {
         text.push('\n');
         for row in &s.inputs {
             for (label, r) in [("bare", &row.bare), ("with_fin", &row.with_fin)] {
-                text.push_str(&format!("{},{:?},{},{label}", row.input.name, row.input.kind, row.input.value).to_lowercase());
+                text.push_str(
+                    &format!("{},{:?},{},{label}", row.input.name, row.input.kind, row.input.value).to_lowercase(),
+                );
                 match r {
                     Ok(e) => e.central.iter().for_each(|v| text.push_str(&format!(",{v}"))),
                     Err(_) => outputs.iter().for_each(|_| text.push(',')),
@@ -152,7 +165,10 @@ pub fn run(args: &SensitivityArgs) -> Result<()> {
         return Ok(());
     }
     println!("{} — fin: {}", bare.name, with_fin.dorsal_fin.describe());
-    println!("elasticity (∂y/∂p)·(p/y) by ±{} % central differences, bare | with the fin", args.step);
+    println!(
+        "elasticity (∂y/∂p)·(p/y) by ±{} % central differences, bare | with the fin",
+        args.step
+    );
     print!("{:<44}", "input");
     for o in outputs {
         print!(" {o:>22}");
@@ -161,12 +177,17 @@ pub fn run(args: &SensitivityArgs) -> Result<()> {
     for row in s.inputs.iter().filter(|r| r.largest() >= 1e-3) {
         print!("{:<44}", row.input.name);
         for i in 0..outputs.len() {
-            let cell = |r: &Result<Elasticities, String>| r.as_ref().map_or("—".to_string(), |e| format!("{:+.3}", e.central[i]));
+            let cell = |r: &Result<Elasticities, String>| {
+                r.as_ref().map_or("—".to_string(), |e| format!("{:+.3}", e.central[i]))
+            };
             print!(" {:>22}", format!("{} | {}", cell(&row.bare), cell(&row.with_fin)));
         }
         println!();
     }
     let quiet = s.inputs.iter().filter(|r| r.largest() < 1e-3).count();
-    println!("({quiet} inputs with |e| < 0.001 not shown; {} inputs at 0 not perturbed; --json lists all)", s.skipped_zero.len());
+    println!(
+        "({quiet} inputs with |e| < 0.001 not shown; {} inputs at 0 not perturbed; --json lists all)",
+        s.skipped_zero.len()
+    );
     Ok(())
 }

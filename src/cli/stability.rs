@@ -112,7 +112,11 @@ pub fn run(args: &StabilityArgs) -> Result<()> {
         .map(|p| apply_dorsal(&p.dorsal, &base))
         .collect::<Result<Vec<_>>>()?;
     check_distinct(&[("--csv", args.csv.as_deref())])?;
-    let csv = args.csv.as_deref().map(|p| AtomicOutput::reserve(p, "--csv")).transpose()?;
+    let csv = args
+        .csv
+        .as_deref()
+        .map(|p| AtomicOutput::reserve(p, "--csv"))
+        .transpose()?;
 
     let results = points
         .par_iter()

@@ -43,17 +43,20 @@ struct UncertaintyFile {
 fn distributions(args: &UncertaintyArgs, vehicle: &Vehicle) -> Result<BTreeMap<String, InputDistribution>> {
     let Some(path) = &args.uncertainty else {
         if vehicle.uncertainty.is_empty() {
-            bail!("the vehicle file has no [uncertainty] table: add one or give --uncertainty FILE (docs/stability.md)");
+            bail!(
+                "the vehicle file has no [uncertainty] table: add one or give --uncertainty FILE (docs/stability.md)"
+            );
         }
         return Ok(vehicle.uncertainty.clone());
     };
     let text =
         std::fs::read_to_string(path).with_context(|| format!("--uncertainty {}: cannot read", path.display()))?;
-    let file: UncertaintyFile =
-        toml::from_str(&text).map_err(|e| anyhow!("--uncertainty {}: {e}", path.display()))?;
+    let file: UncertaintyFile = toml::from_str(&text).map_err(|e| anyhow!("--uncertainty {}: {e}", path.display()))?;
     let mut checked = vehicle.clone();
     checked.uncertainty = file.uncertainty;
-    checked.validate().map_err(|e| anyhow!("--uncertainty {}: {e}", path.display()))?;
+    checked
+        .validate()
+        .map_err(|e| anyhow!("--uncertainty {}: {e}", path.display()))?;
     Ok(checked.uncertainty)
 }
 
@@ -66,7 +69,12 @@ pub fn run(args: &UncertaintyArgs) -> Result<()> {
     let measured = args.study.measured(&bare)?;
     let spread = distributions(args, &bare)?;
     check_distinct(&[("--csv", args.study.csv.as_deref())])?;
-    let csv = args.study.csv.as_deref().map(|p| AtomicOutput::reserve(p, "--csv")).transpose()?;
+    let csv = args
+        .study
+        .csv
+        .as_deref()
+        .map(|p| AtomicOutput::reserve(p, "--csv"))
+        .transpose()?;
     let u = monte_carlo(measured, &bare, &with_fin, &spread, args.samples, args.seed).map_err(|e| anyhow!(e))?;
     let outputs = measured.outputs();
     let labels = ["bare", "with_fin", "fin_gain_pct"];
@@ -84,10 +92,18 @@ pub fn run(args: &UncertaintyArgs) -> Result<()> {
         }
         out.write_all(text.as_bytes())?;
     }
-    let gain_nominal: Vec<f64> = (0..outputs.len()).map(|k| 100.0 * (u.nominal[1][k] / u.nominal[0][k] - 1.0)).collect();
+    let gain_nominal: Vec<f64> = (0..outputs.len())
+        .map(|k| 100.0 * (u.nominal[1][k] / u.nominal[0][k] - 1.0))
+        .collect();
     if args.study.json {
         let bands = |c: usize| -> Value {
-            Value::Object(outputs.iter().zip(&u.bands[c]).map(|(o, b)| (o.to_string(), json!(b))).collect())
+            Value::Object(
+                outputs
+                    .iter()
+                    .zip(&u.bands[c])
+                    .map(|(o, b)| (o.to_string(), json!(b)))
+                    .collect(),
+            )
         };
         let value = json!({
             "outputs": outputs,
@@ -114,7 +130,10 @@ pub fn run(args: &UncertaintyArgs) -> Result<()> {
         u.failed,
         spread.len()
     );
-    println!("{:<22} {:<14} {:>12} {:>12} {:>12} {:>12}", "output", "", "nominal", "5 %", "median", "95 %");
+    println!(
+        "{:<22} {:<14} {:>12} {:>12} {:>12} {:>12}",
+        "output", "", "nominal", "5 %", "median", "95 %"
+    );
     for (k, o) in outputs.iter().enumerate() {
         for (c, label) in ["bare", "with fin", "fin gain (%)"].iter().enumerate() {
             let b: Band = u.bands[c][k];

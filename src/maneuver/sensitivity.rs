@@ -143,7 +143,9 @@ pub struct Sensitivity {
 /// erected), each perturbed by ±`step` (relative).
 pub fn sensitivity(measured: Measured, bare: &Vehicle, with_fin: &Vehicle, step: f64) -> Result<Sensitivity, String> {
     let nominal_bare = measured.evaluate(bare).map_err(|e| format!("the bare vehicle: {e}"))?;
-    let nominal_fin = measured.evaluate(with_fin).map_err(|e| format!("the vehicle with its fin: {e}"))?;
+    let nominal_fin = measured
+        .evaluate(with_fin)
+        .map_err(|e| format!("the vehicle with its fin: {e}"))?;
     let all = inputs::all(bare, &Model::new(bare));
     let (moving, zero): (Vec<NamedInput>, Vec<NamedInput>) = all.into_iter().partition(|i| i.value != 0.0);
     // A coefficient is perturbed about the value each configuration derives, a file input about its own.

@@ -107,7 +107,10 @@ pub fn rhs_jacobian(model: &Model, trim: &Trim) -> (SMatrix<f64, 12, 12>, SMatri
         let (mut plus, mut minus) = (y0, y0);
         plus[j] += h;
         minus[j] -= h;
-        a.set_column(j, &((rhs(&plus, &trim.controls) - rhs(&minus, &trim.controls)) / (2.0 * h)));
+        a.set_column(
+            j,
+            &((rhs(&plus, &trim.controls) - rhs(&minus, &trim.controls)) / (2.0 * h)),
+        );
     }
     let mut b = SMatrix::<f64, 12, 2>::zeros();
     for j in 0..2 {
@@ -412,7 +415,16 @@ pub fn six_dof_modes(model: &Model, trim: &Trim) -> Vec<Mode> {
     let length = model.vehicle.hull.length_m();
     let speed = trim.speed_m_s;
     // Non-dimensional weights: velocities by U, rates by U/L, angles as they are.
-    let scale = [1.0, 1.0, 1.0 / speed, 1.0 / speed, 1.0 / speed, length / speed, length / speed, length / speed];
+    let scale = [
+        1.0,
+        1.0,
+        1.0 / speed,
+        1.0 / speed,
+        1.0 / speed,
+        length / speed,
+        length / speed,
+        length / speed,
+    ];
     let group = |i: usize| match STATES[i] {
         6 => ModeKind::Surge,
         7 | 11 => ModeKind::SwayYaw,

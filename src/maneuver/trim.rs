@@ -148,7 +148,10 @@ pub fn straight_run(model: &Model, speed_m_s: Option<f64>, dof: Dof) -> Result<T
             }
             scale *= 0.5;
             if scale < 1e-6 {
-                return Err(not_found(format!("Newton's method stalled at a residual of {:.3e}", r.amax())));
+                return Err(not_found(format!(
+                    "Newton's method stalled at a residual of {:.3e}",
+                    r.amax()
+                )));
             }
         }
         if x[1].hypot(if dof == Dof::Six { x[2] } else { 0.0 }) >= speed {

@@ -65,6 +65,9 @@ pub struct Uncertainty {
     pub bands: [Vec<Band>; 3],
 }
 
+/// One sample's outputs: bare and with the fin.
+type PairedOutputs = (Vec<f64>, Vec<f64>);
+
 /// One draw's relative factor (1 + spread·z) for each distribution, in the map's order.
 fn draw(distributions: &BTreeMap<String, InputDistribution>, rng: &mut ChaCha8Rng) -> Vec<f64> {
     distributions
@@ -86,7 +89,11 @@ fn draw(distributions: &BTreeMap<String, InputDistribution>, rng: &mut ChaCha8Rn
 
 /// The vehicle with each input scaled by its factor (coefficients about the value this vehicle derives).
 fn perturbed(vehicle: &Vehicle, nominal: &BTreeMap<String, f64>, factors: &[f64]) -> Result<Vehicle, String> {
-    let changes: Vec<(&str, f64)> = nominal.iter().zip(factors).map(|((n, v), f)| (n.as_str(), v * f)).collect();
+    let changes: Vec<(&str, f64)> = nominal
+        .iter()
+        .zip(factors)
+        .map(|((n, v), f)| (n.as_str(), v * f))
+        .collect();
     inputs::with_inputs(vehicle, &changes)
 }
 
@@ -101,7 +108,9 @@ pub fn monte_carlo(
     seed: u64,
 ) -> Result<Uncertainty, String> {
     let nominal_bare = measured.evaluate(bare).map_err(|e| format!("the bare vehicle: {e}"))?;
-    let nominal_fin = measured.evaluate(with_fin).map_err(|e| format!("the vehicle with its fin: {e}"))?;
+    let nominal_fin = measured
+        .evaluate(with_fin)
+        .map_err(|e| format!("the vehicle with its fin: {e}"))?;
     // The nominal value of each entry per configuration (a coefficient's is the one that vehicle derives), in the
     // order of the distributions, as the factors are drawn.
     let nominal_of = |v: &Vehicle| -> Result<BTreeMap<String, f64>, String> {
@@ -117,7 +126,7 @@ pub fn monte_carlo(
             .collect()
     };
     let nominal = [nominal_of(bare)?, nominal_of(with_fin)?];
-    let outcomes: Vec<Option<(Vec<f64>, Vec<f64>)>> = (0..samples)
+    let outcomes: Vec<Option<PairedOutputs>> = (0..samples)
         .into_par_iter()
         .map(|i| {
             let mut rng = ChaCha8Rng::seed_from_u64(seed);
@@ -130,16 +139,18 @@ pub fn monte_carlo(
             Some((one(0, bare)?, one(1, with_fin)?))
         })
         .collect();
-    let good: Vec<(Vec<f64>, Vec<f64>)> = outcomes.into_iter().flatten().collect();
+    let good: Vec<PairedOutputs> = outcomes.into_iter().flatten().collect();
     if good.is_empty() {
         return Err("no sample could be evaluated: the spreads draw values out of range".into());
     }
     let outputs = nominal_bare.len();
-    let column = |f: &dyn Fn(&(Vec<f64>, Vec<f64>)) -> f64| Band::of(good.iter().map(f).collect());
+    let column = |f: &dyn Fn(&PairedOutputs) -> f64| Band::of(good.iter().map(f).collect());
     let bands = [
         (0..outputs).map(|k| column(&|s| s.0[k])).collect(),
         (0..outputs).map(|k| column(&|s| s.1[k])).collect(),
-        (0..outputs).map(|k| column(&|s| 100.0 * (s.1[k] / s.0[k] - 1.0))).collect(),
+        (0..outputs)
+            .map(|k| column(&|s| 100.0 * (s.1[k] / s.0[k] - 1.0)))
+            .collect(),
     ];
     Ok(Uncertainty {
         measured,

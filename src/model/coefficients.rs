@@ -161,8 +161,27 @@ pub struct Coefficients {
 /// mass matrix read. The others (the cross-flow reductions Yvv…Mqq, areas, the spheroid) are reductions the forces
 /// do not read; their inputs are overridden instead (see [`not_overridable_reason`]).
 pub const OVERRIDABLE: [&str; 21] = [
-    "Xudot", "Yvdot", "Zwdot", "Yrdot", "Nvdot", "Zqdot", "Mwdot", "Mqdot", "Nrdot", "Kpdot", "Xuu", "Yuv_body",
-    "Zuw_body", "x_cp", "Nuv_munk", "Muw_munk", "Kpp", "X_prop", "K_prop", "fin_lift_slope", "mass",
+    "Xudot",
+    "Yvdot",
+    "Zwdot",
+    "Yrdot",
+    "Nvdot",
+    "Zqdot",
+    "Mwdot",
+    "Mqdot",
+    "Nrdot",
+    "Kpdot",
+    "Xuu",
+    "Yuv_body",
+    "Zuw_body",
+    "x_cp",
+    "Nuv_munk",
+    "Muw_munk",
+    "Kpp",
+    "X_prop",
+    "K_prop",
+    "fin_lift_slope",
+    "mass",
 ];
 
 /// Why a table name that is not in [`OVERRIDABLE`] cannot be overridden, if it is a table name at all.
@@ -173,8 +192,10 @@ pub fn not_overridable_reason(key: &str) -> Option<&'static str> {
              change drag.hull_crossflow_cd (or the fins' crossflow_cd) instead"
         }
         "Nuv_body" | "Muw_body" => "the product x_cp·Yuv_body: override x_cp or Yuv_body / Zuw_body instead",
-        "Yvdot_hull" => "the hull part of Yvdot that the model options may use for the Munk moment: override \
-             Nuv_munk / Muw_munk instead",
+        "Yvdot_hull" => {
+            "the hull part of Yvdot that the model options may use for the Munk moment: override \
+             Nuv_munk / Muw_munk instead"
+        }
         "fin_aspect_ratio" => "an input of fin_lift_slope: override fin_lift_slope instead",
         "plan_area" | "volume" | "frontal_area" | "ellipsoid_a" | "ellipsoid_b" | "ellipsoid_e" => {
             "a property of the hull geometry: change the hull's inputs instead"

@@ -102,6 +102,26 @@ impl MyringHull {
     /// origin (thesis Fig. 7), used for the axial added mass. Radial residuals on evenly spaced points: for a given a
     /// the best b is linear, and a is found by golden-section search. (The thesis prints a = 0.744, b = 0.1026.)
     pub fn ellipsoid_fit(&self, aft_x_m: f64, fwd_x_m: f64) -> Spheroid {
+        // Studies that vary one input at a time (sensitivity, uncertainty, root loci) derive many models of one hull:
+        // each thread remembers its last fit, a pure function of these arguments.
+        thread_local! {
+            static LAST: std::cell::RefCell<Option<(MyringHull, f64, f64, Spheroid)>> =
+                const { std::cell::RefCell::new(None) };
+        }
+        let remembered = LAST.with_borrow(|last| match last {
+            Some((hull, aft, fwd, fit)) if hull == self && *aft == aft_x_m && *fwd == fwd_x_m => Some(*fit),
+            _ => None,
+        });
+        if let Some(fit) = remembered {
+            return fit;
+        }
+        let fit = self.fit_ellipsoid(aft_x_m, fwd_x_m);
+        LAST.set(Some((self.clone(), aft_x_m, fwd_x_m, fit)));
+        fit
+    }
+
+    /// The fit itself (see [`MyringHull::ellipsoid_fit`]).
+    fn fit_ellipsoid(&self, aft_x_m: f64, fwd_x_m: f64) -> Spheroid {
         const SAMPLES: usize = 401;
         let points: Vec<(f64, f64)> = (0..SAMPLES)
             .map(|i| {

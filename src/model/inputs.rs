@@ -40,7 +40,11 @@ pub fn all(vehicle: &Vehicle, model: &Model) -> Vec<NamedInput> {
     walk(&tree, String::new(), &mut out);
     let table = super::table::coefficient_table(model);
     for key in OVERRIDABLE {
-        let value = table.iter().find(|e| e.key == key).map(|e| e.value).expect("an overridable key is in the table");
+        let value = table
+            .iter()
+            .find(|e| e.key == key)
+            .map(|e| e.value)
+            .expect("an overridable key is in the table");
         out.push(NamedInput {
             name: format!("{COEFFICIENT_PREFIX}{key}"),
             kind: InputKind::Coefficient,
@@ -67,7 +71,11 @@ fn walk(value: &Value, path: String, out: &mut Vec<NamedInput>) {
                 if path.is_empty() && (key == "coefficients" || key == "uncertainty") {
                     continue;
                 }
-                let child = if path.is_empty() { key.clone() } else { format!("{path}.{key}") };
+                let child = if path.is_empty() {
+                    key.clone()
+                } else {
+                    format!("{path}.{key}")
+                };
                 walk(item, child, out);
             }
         }

@@ -118,8 +118,7 @@ fn set(label: &'static str, vehicle: &Vehicle) -> Result<ManeuverSet, ManeuverSt
         spiral: spiral.direct_points(&spiral_run),
         linear_time_constant_s: {
             let model = models.nearest(if vehicle.dorsal_fin.deployed { 1.0 } else { 0.0 });
-            HorizontalStability::of_straight_run(model)
-                .map_or(f64::NAN, |l| l.slow_time_constant_s())
+            HorizontalStability::of_straight_run(model).map_or(f64::NAN, |l| l.slow_time_constant_s())
         },
         turn_6dof: {
             let m = TurnMetrics::from_run(&turn_run);

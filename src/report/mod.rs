@@ -5,6 +5,7 @@
 pub mod maneuvers;
 pub mod markdown;
 pub mod plots;
+pub mod stability;
 pub mod studies;
 
 use std::path::Path;
@@ -41,6 +42,11 @@ pub fn write_report(dir: &Path, grid: &StudyGrid) -> Result<Vec<Studies>> {
     maneuvers::zigzag_figure(&dir.join("zigzag.png"), &maneuver_refs)?;
     maneuvers::pullout_spiral_figure(&dir.join("pullout_spiral.png"), &maneuver_refs)?;
     maneuvers::depth_figure(&dir.join("depth.png"), &maneuver_refs)?;
+    let loci = PRESETS
+        .par_iter()
+        .map(|p| stability::root_locus(p))
+        .collect::<Result<Vec<_>>>()?;
+    stability::root_locus_figure(&dir.join("root_locus.png"), &loci)?;
     plots::circles(&dir.join("circles.png"), &refs)?;
     plots::rudder_summary(&dir.join("rudder_summary.png"), &refs)?;
     plots::force_balance(&dir.join("force_balance.png"), &refs)?;
@@ -58,7 +64,8 @@ pub fn write_report(dir: &Path, grid: &StudyGrid) -> Result<Vec<Studies>> {
             &plots::TRANSIENT_METRICS,
         )?;
     }
-    let text = markdown::report(&refs) + "\n" + &maneuvers::markdown(&maneuver_refs);
+    let text =
+        markdown::report(&refs) + "\n" + &maneuvers::markdown(&maneuver_refs) + "\n" + &stability::markdown(&loci)?;
     AtomicOutput::reserve(&dir.join("report.md"), "--out")?.write_all(text.as_bytes())?;
     Ok(all)
 }
