@@ -51,6 +51,11 @@ fn k_delta_is_the_small_rudder_limit_of_the_nonlinear_turn() {
     for preset in PRESET_NAMES {
         for m in [model(preset), with_fin(preset, 0.15, 0.0)] {
             let s = HorizontalStability::of_straight_run(&m).unwrap();
+            if !s.stable() {
+                // Prestero's published table is straight-line unstable: no steady small-rudder turn to compare.
+                assert!(s.criterion < 0.0 && preset.ends_with("-table"), "{preset}");
+                continue;
+            }
             let coarse = gain_gap(&m, &s, 1e-3);
             let fine = gain_gap(&m, &s, 1e-4);
             assert!(fine.abs() < 0.01, "{preset}: K·δ off by {fine} at 0.0001°");
@@ -78,7 +83,13 @@ fn a_small_sway_perturbation_decays_as_the_eigenvalues_say() {
         let controls = m.controls(0.0);
         let h = 0.002;
         let mut t = 0.0;
-        for check_s in [0.5, 2.0, 10.0, 30.0] {
+        // An unstable vehicle's perturbation grows out of the linear range: compare its first seconds.
+        let checks: &[f64] = if s.stable() {
+            &[0.5, 2.0, 10.0, 30.0]
+        } else {
+            &[0.5, 1.0, 2.0]
+        };
+        for &check_s in checks {
             while t < check_s - 1e-9 {
                 y = rk4_step(|_, y| m.derivative_3dof(y, &controls), t, &y, h);
                 t += h;
@@ -147,6 +158,36 @@ fn numerical_derivatives_equal_the_analytic_linear_terms_of_the_force_families()
     for preset in PRESET_NAMES {
         for m in [model(preset), with_fin(preset, 0.15, 0.0)] {
             let c = &m.coefficients;
+            if let Some(t) = &c.published_table {
+                // Prestero's form: Y_v = Yuv·u, Y_r = (Yur − m)·u, N_v = Nuv·u, N_r = Nur·u, Y_δ = −Yuudr·u²
+                // (his δr is −δr), plus the dorsal fin's lift when it is erected.
+                let u = m.steady_speed_m_s();
+                let j = force_jacobian(&m, &State::straight(u), &Controls::default());
+                let fin = c.dorsal.as_ref().map_or((0.0, 0.0), |d| {
+                    let k =
+                        -0.5 * c.density_kg_m3 * d.surface.area_m2 * u * (d.surface.lift_slope_per_rad + d.surface.cd0);
+                    (k, d.surface.x_m)
+                });
+                for (name, row, col, value) in [
+                    ("Y_v", 1, 1, t.Yuv * u + fin.0),
+                    ("Y_r", 1, 5, (t.Yur - c.mass_kg) * u + fin.1 * fin.0),
+                    ("N_v", 5, 1, t.Nuv * u + fin.1 * fin.0),
+                    ("N_r", 5, 5, t.Nur * u + fin.1 * fin.1 * fin.0),
+                    ("Y_δr", 1, 8, -t.Yuudr * u * u),
+                    ("N_δr", 5, 8, -t.Nuudr * u * u),
+                    ("Z_w", 2, 2, t.Zuw * u),
+                    ("M_q", 4, 4, t.Muq * u),
+                ] {
+                    // The central difference of Nrr·r|r| is off by Nrr·h = 9.4e-6 (Nrr = −94): the bound allows it.
+                    let bound = 2e-5 * value.abs().max(1.0);
+                    assert!(
+                        (j[(row, col)] - value).abs() < bound,
+                        "{preset}: {name} {} vs {value}",
+                        j[(row, col)]
+                    );
+                }
+                continue;
+            }
             let u = m.steady_speed_m_s();
             let state = State::straight(u);
             let j = force_jacobian(&m, &state, &Controls::default());
@@ -262,6 +303,10 @@ fn the_6dof_system_has_the_decoupled_sway_yaw_and_heave_pitch_eigenvalues_nearby
     for preset in PRESET_NAMES {
         let s = Stability::analyse(&model(preset), None).unwrap();
         assert_eq!(s.six_dof.len(), 8);
+        if !(s.horizontal.stable() && s.vertical.stable()) {
+            // The published table's unstable modes couple strongly through the trim's roll and planes.
+            continue;
+        }
         for d in s.horizontal.eigenvalues.iter().chain(&s.vertical.eigenvalues) {
             assert!(
                 s.six_dof.iter().any(|m| (m.eigenvalue - d).norm() < 0.15 * d.norm()),

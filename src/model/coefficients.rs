@@ -7,6 +7,7 @@ use nalgebra::Vector3;
 use super::added_mass::AddedMass;
 use super::conventions::rad_from_deg;
 use super::fin::LiftingSurface;
+use super::forces::table::PublishedTable;
 use super::hull::Spheroid;
 use super::quadrature;
 use super::vehicle::{self, FinInflowSpeed, MunkAddedMass, RollDragRadius, Vehicle};
@@ -131,6 +132,9 @@ pub struct Coefficients {
     pub stern_plane_crossflow_cd: f64,
     /// The dorsal fin, when deployed.
     pub dorsal: Option<DorsalSurface>,
+    /// Prestero's published table, when the vehicle file gives one: it replaces the added-mass cross terms, the
+    /// lift, the cross-flow drag and the tail fins' families (`forces::table`).
+    pub published_table: Option<PublishedTable>,
     /// Effective fin inflow speed reading (flag 8).
     pub fin_inflow_speed: FinInflowSpeed,
     /// Gauss strips of the hull cross-flow drag integral over the tail and the nose.
@@ -344,6 +348,7 @@ impl Coefficients {
             rudder_crossflow_cd: vehicle.rudder.crossflow_cd,
             stern_plane_crossflow_cd: vehicle.stern_plane.crossflow_cd,
             dorsal,
+            published_table: vehicle.published_table,
             fin_inflow_speed: vehicle.model.fin_inflow_speed,
             crossflow_strips,
             midbody,

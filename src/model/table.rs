@@ -22,7 +22,12 @@ pub struct Entry {
 pub fn coefficient_table(model: &Model) -> Vec<Entry> {
     let c = &model.coefficients;
     let a = &c.added_mass;
-    let d = &c.drag_reductions;
+    // A published-table model reports its table's cross-flow coefficients instead of the strip reductions.
+    let mut d = c.drag_reductions;
+    if let Some(t) = &c.published_table {
+        (d.yvv, d.yrr, d.nvv, d.nrr) = (t.Yvv, t.Yrr, t.Nvv, t.Nrr);
+        (d.zww, d.zqq, d.mww, d.mqq) = (t.Zww, t.Zqq, t.Mww, t.Mqq);
+    }
     let e = |key, description, value, unit, prestero| Entry {
         key,
         description,

@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use super::coefficients::{not_overridable_reason, OVERRIDABLE};
 use super::fin::TailFin;
+use super::forces::table::PublishedTable;
 use super::hull::MyringHull;
 
 /// A complete vehicle description, as stored in `assets/vehicles/*.toml`.
@@ -45,6 +46,9 @@ pub struct Vehicle {
     /// Overrides of derived coefficients by their `coeffs --json` name (e.g. from CFD or a tow tank); optional.
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub coefficients: BTreeMap<String, f64>,
+    /// Prestero's published coefficient table, replacing the geometry-derived force families it covers; optional.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub published_table: Option<PublishedTable>,
     /// Input distributions for `dorsal uncertainty`, by vehicle-file path or coefficient name; optional.
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub uncertainty: BTreeMap<String, InputDistribution>,
@@ -381,10 +385,11 @@ pub enum VehicleError {
 }
 
 /// The preset vehicle names, selectable by `--vehicle NAME`.
-pub const PRESET_NAMES: [&str; 3] = [
+pub const PRESET_NAMES: [&str; 4] = [
     "remus100-trakht2019",
     "remus100-trakht2019-published",
     "remus100-prestero2001",
+    "remus100-prestero2001-table",
 ];
 
 /// The default preset: the thesis's model with the physically consistent added-mass sign.
@@ -398,6 +403,7 @@ pub fn preset_toml(name: &str) -> Option<&'static str> {
             Some(include_str!("../../assets/vehicles/remus100-trakht2019-published.toml"))
         }
         "remus100-prestero2001" => Some(include_str!("../../assets/vehicles/remus100-prestero2001.toml")),
+        "remus100-prestero2001-table" => Some(include_str!("../../assets/vehicles/remus100-prestero2001-table.toml")),
         _ => None,
     }
 }

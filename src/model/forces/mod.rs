@@ -12,6 +12,7 @@ pub mod fins;
 pub mod hydrostatics;
 pub mod propulsion;
 pub mod rigid_body;
+pub mod table;
 
 use nalgebra::{Vector3, Vector6};
 use serde::Serialize;
@@ -129,6 +130,23 @@ impl ForceBreakdown {
     pub fn evaluate(coefficients: &Coefficients, kinematics: &Kinematics, controls: &Controls) -> Self {
         let c = coefficients;
         let k = kinematics;
+        if let Some(t) = &c.published_table {
+            // Prestero's published model: his table's families, dorsal's rigid body, hydrostatics, thrust and fin.
+            return Self {
+                wrenches: [
+                    rigid_body::gyroscopic(c, k),
+                    table::added_mass(t, k),
+                    table::lift(t, k),
+                    drag::axial(c, k),
+                    table::crossflow(t, c.kpp, k),
+                    table::rudder(t, k, controls.rudder_rad),
+                    table::stern_planes(t, k, controls.stern_plane_rad),
+                    fins::dorsal(c, k, controls.dorsal_rad),
+                    hydrostatics::restoring(c, k),
+                    propulsion::thrust_and_torque(c),
+                ],
+            };
+        }
         Self {
             wrenches: [
                 rigid_body::gyroscopic(c, k),
