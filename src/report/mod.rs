@@ -47,6 +47,21 @@ pub fn write_report(dir: &Path, grid: &StudyGrid) -> Result<Vec<Studies>> {
         .map(|p| stability::root_locus(p))
         .collect::<Result<Vec<_>>>()?;
     stability::root_locus_figure(&dir.join("root_locus.png"), &loci)?;
+    let sweeps = PRESETS
+        .par_iter()
+        .map(|p| stability::fin_sweeps(p))
+        .collect::<Result<Vec<_>>>()?;
+    stability::fin_sweeps_figure(&dir.join("fin_area_angle.png"), &sweeps)?;
+    let sensitivity = stability::turn_sensitivity()?;
+    stability::tornado_figure(&dir.join("tornado.png"), &sensitivity)?;
+    let mut bands = Vec::new();
+    for p in PRESETS {
+        bands.extend(stability::gain_bands(p)?);
+    }
+    let models = ["remus100-prestero2001", "remus100-prestero2001-table"]
+        .into_iter()
+        .map(stability::model_summary)
+        .collect::<Result<Vec<_>>>()?;
     plots::circles(&dir.join("circles.png"), &refs)?;
     plots::rudder_summary(&dir.join("rudder_summary.png"), &refs)?;
     plots::force_balance(&dir.join("force_balance.png"), &refs)?;
@@ -64,8 +79,12 @@ pub fn write_report(dir: &Path, grid: &StudyGrid) -> Result<Vec<Studies>> {
             &plots::TRANSIENT_METRICS,
         )?;
     }
-    let text =
-        markdown::report(&refs) + "\n" + &maneuvers::markdown(&maneuver_refs) + "\n" + &stability::markdown(&loci)?;
+    let text = markdown::report(&refs)
+        + "\n"
+        + &maneuvers::markdown(&maneuver_refs)
+        + "\n"
+        + &stability::markdown(&loci)?
+        + &stability::markdown_more(&sensitivity, &bands, &models)?;
     AtomicOutput::reserve(&dir.join("report.md"), "--out")?.write_all(text.as_bytes())?;
     Ok(all)
 }

@@ -37,7 +37,8 @@ pub struct Series {
     pub points: Vec<(f64, f64)>,
 }
 
-type Area<'a> = DrawingArea<BitMapBackend<'a>, Shift>;
+/// One panel of a figure.
+pub type Area<'a> = DrawingArea<BitMapBackend<'a>, Shift>;
 
 fn bounds(values: impl Iterator<Item = f64>) -> (f64, f64) {
     let (lo, hi) = values
@@ -48,6 +49,41 @@ fn bounds(values: impl Iterator<Item = f64>) -> (f64, f64) {
     }
     let pad = ((hi - lo) * 0.06).max(1e-6 * (1.0 + hi.abs()));
     (lo - pad, hi + pad)
+}
+
+/// A horizontal bar chart ("tornado") in one panel: one bar per label, in the given order from the top, negative
+/// to the left; the labels stand in the left part of the panel.
+pub fn bar_panel(area: &Area, title: &str, x_label: &str, bars: &[(String, f64)]) -> Result<()> {
+    let extent = bars.iter().fold(1e-9f64, |m, (_, v)| m.max(v.abs())) * 1.1;
+    let n = bars.len() as f64;
+    let mut chart = ChartBuilder::on(area)
+        .caption(title, ("sans-serif", 20))
+        .margin(10)
+        .x_label_area_size(40)
+        .y_label_area_size(10)
+        .build_cartesian_2d(-2.6 * extent..extent, 0.0..n)?;
+    chart
+        .configure_mesh()
+        .x_desc(x_label)
+        .disable_y_mesh()
+        .y_labels(0)
+        .label_style(("sans-serif", 13))
+        .draw()?;
+    chart.draw_series(bars.iter().enumerate().map(|(i, (_, v))| {
+        let top = n - i as f64 - 0.1;
+        let color = if *v >= 0.0 { PALETTE[5] } else { PALETTE[4] };
+        Rectangle::new([(0.0, top - 0.8), (*v, top)], color.filled())
+    }))?;
+    chart.draw_series(bars.iter().enumerate().map(|(i, (label, v))| {
+        let y = n - i as f64 - 0.5;
+        Text::new(
+            format!("{label} ({v:+.2})"),
+            (-2.55 * extent, y),
+            ("sans-serif", 13).into_font(),
+        )
+    }))?;
+    chart.draw_series(std::iter::once(PathElement::new(vec![(0.0, 0.0), (0.0, n)], BLACK)))?;
+    Ok(())
 }
 
 /// A line chart in one panel.
