@@ -148,9 +148,15 @@ fn the_criterion_is_positive_exactly_when_both_sway_yaw_eigenvalues_are_negative
         }
     }
     assert!(checked > 500, "only {checked} configurations trimmed");
-    // Every configuration within the limits is straight-line stable: a fin adds sway damping wherever it sits, and
-    // its N_v is outweighed by Y_v·N_r (see docs/stability.md).
-    println!("{checked} configurations, unstable: {unstable:?}");
+    // Unstable configurations exist, so the agreement is checked on both sides: Prestero's published table is
+    // unstable everywhere, and his geometry with a large fin (≥ 0.02 m²) at some positions. Trakht's vehicles stay
+    // stable wherever the fin sits: it adds sway damping, and its N_v is outweighed by Y_v·N_r (docs/stability.md).
+    assert!(unstable.iter().any(|u| u.0 == "remus100-prestero2001-table"));
+    assert!(unstable.iter().any(|u| u.0 == "remus100-prestero2001"));
+    assert!(
+        unstable.iter().all(|u| !u.0.starts_with("remus100-trakht")),
+        "{unstable:?}"
+    );
 }
 
 #[test]
