@@ -87,6 +87,15 @@ impl VehicleArgs {
 /// Applies dorsal-fin flags, reporting a range error under the flag's name.
 pub fn apply_dorsal(dorsal: &DorsalOverride, base: &Vehicle) -> Result<Vehicle> {
     dorsal.apply(base).map_err(|e| match &e {
+        // A chord longer than the hull: the area given on the command line is to blame.
+        VehicleError::Inconsistent { fields, reason }
+            if fields.starts_with("dorsal_fin.area_m2") && dorsal.area_m2.is_some() =>
+        {
+            anyhow::anyhow!(
+                "--dorsal-area {}: {reason}",
+                short_number(dorsal.area_m2.unwrap_or_default())
+            )
+        }
         // The fin's x is checked against its chord (area/span): a larger area than the hull can carry makes the
         // x range empty, and the flag to blame is the area's when x was not given.
         VehicleError::OutOfRange { field, .. }

@@ -4,6 +4,7 @@
 
 pub mod added_mass;
 pub mod coefficients;
+pub mod consistency;
 pub mod conventions;
 pub mod fin;
 pub mod forces;

@@ -379,6 +379,14 @@ pub enum VehicleError {
         /// Why.
         reason: String,
     },
+    /// Values each in range that make no physical sense together.
+    #[error("vehicle file: {fields}: {reason}")]
+    Inconsistent {
+        /// The input fields the problem comes from.
+        fields: String,
+        /// What is wrong.
+        reason: String,
+    },
     /// No preset of this name, and no such file.
     #[error("unknown vehicle `{0}`: give a path to a TOML file or one of the presets {presets}", presets = PRESET_NAMES.join(", "))]
     UnknownPreset(String),
@@ -463,6 +471,7 @@ impl Vehicle {
     pub fn from_toml_str(text: &str) -> Result<Self, VehicleError> {
         let vehicle: Vehicle = toml::from_str(text).map_err(|e| VehicleError::Parse(e.to_string()))?;
         vehicle.validate()?;
+        super::consistency::check(&vehicle)?;
         Ok(vehicle)
     }
 
@@ -572,6 +581,16 @@ impl Vehicle {
         Range::closed(0.0, 5.0, "").check("dorsal_fin.crossflow_cd", d.crossflow_cd)?;
         Range::closed(0.0, 1.0, "").check("dorsal_fin.cd0", d.cd0)?;
         let half_chord = 0.5 * d.chord_m();
+        if 2.0 * half_chord >= s.nose_tip_x_m - s.tail_end_x_m {
+            return Err(VehicleError::Inconsistent {
+                fields: "dorsal_fin.area_m2, dorsal_fin.span_m".into(),
+                reason: format!(
+                    "the fin's chord area/span = {} m is longer than the hull between the stations ({} m)",
+                    short_number(2.0 * half_chord),
+                    short_number(s.nose_tip_x_m - s.tail_end_x_m)
+                ),
+            });
+        }
         Range::closed(
             s.tail_end_x_m + half_chord,
             s.nose_tip_x_m - half_chord,
@@ -669,6 +688,7 @@ impl DorsalOverride {
             fin.deployed = false;
         }
         out.validate()?;
+        super::consistency::check(&out)?;
         Ok(out)
     }
 }
