@@ -3,11 +3,14 @@
 
 mod common;
 
-use common::{dorsal, stderr};
+use common::{dorsal, json, stderr};
 
 fn preset_with(from: &str, to: &str) -> String {
-    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/vehicles/remus100-trakht2019.toml"))
-        .unwrap();
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/assets/vehicles/remus100-trakht2019.toml"
+    ))
+    .unwrap();
     assert!(text.contains(from), "{from}");
     text.replacen(from, to, 1)
 }
@@ -26,7 +29,10 @@ fn inconsistent_vehicles_exit_2_naming_the_fields() {
         let path = dir.path().join("v.toml");
         std::fs::write(&path, preset_with(from, to)).unwrap();
         let p = path.to_str().unwrap();
-        for args in [vec!["coeffs", "--vehicle", p, "--json"], vec!["turn", "--rudder", "10", "--vehicle", p]] {
+        for args in [
+            vec!["coeffs", "--vehicle", p, "--json"],
+            vec!["turn", "--rudder", "10", "--vehicle", p],
+        ] {
             let o = dorsal(&args);
             assert_eq!(o.status.code(), Some(2), "{to}: {args:?}: {}", stderr(&o));
             assert!(stderr(&o).contains(needle), "{to}: {}", stderr(&o));
@@ -40,7 +46,7 @@ fn every_preset_is_consistent_and_coeffs_prints_only_finite_numbers() {
     for preset in dorsal::model::vehicle::PRESET_NAMES {
         let o = dorsal(&["coeffs", "--vehicle", preset, "--json"]);
         assert!(o.status.success(), "{preset}: {}", stderr(&o));
-        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        let v = json(&o);
         for (key, value) in v.as_object().unwrap() {
             assert!(value.is_f64() || key == "overridden", "{preset}: {key} = {value}");
         }
