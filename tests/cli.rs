@@ -266,3 +266,31 @@ fn messages_name_the_flag_the_user_gave() {
         stderr(&o)
     );
 }
+
+#[test]
+fn sweep_work_is_bounded_before_it_starts() {
+    for (args, needle) in [
+        (
+            vec!["sweep", "--rudder", "10", "--duration", "3600", "--sample-rate", "1000"],
+            "samples per run, at most 1e6",
+        ),
+        (
+            vec![
+                "sweep",
+                "--rudder",
+                "1:10:0.0001",
+                "--duration",
+                "3600",
+                "--sample-rate",
+                "10",
+            ],
+            "samples, at most 1e9",
+        ),
+        (vec!["sweep", "--rudder", "10", "--duration", "1e9"], "--duration"),
+    ] {
+        let o = dorsal(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        assert!(stderr(&o).contains(needle), "{args:?}: {}", stderr(&o));
+        assert!(o.stdout.is_empty(), "{args:?}: nothing written before the check");
+    }
+}

@@ -271,3 +271,59 @@ fn a_maneuver_recording_holds_controls_setpoints_events_and_the_surface() {
         "the depth setpoint"
     );
 }
+
+#[test]
+fn a_sweep_recording_holds_decimated_trajectories_and_metrics_per_run_unless_asked_for_everything() {
+    let dir = tempfile::tempdir().unwrap();
+    let sweep = |name: &str, extra: &[&str]| {
+        let path = dir.path().join(name);
+        let mut args = vec![
+            "sweep",
+            "--rudder",
+            "2:20:2",
+            "--dorsal-angle",
+            "-10,0,10",
+            "--dorsal-x",
+            "0.1,0.2",
+        ];
+        args.extend(["--csv", "-", "--rrd", path.to_str().unwrap()]);
+        args.extend(extra);
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_dorsal"))
+            .args(&args)
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        assert!(
+            String::from_utf8_lossy(&out.stderr).contains("recording: about"),
+            "the size estimate is said"
+        );
+        let size = std::fs::metadata(&path).unwrap().len();
+        let file = std::io::BufReader::new(std::fs::File::open(&path).unwrap());
+        let messages = rerun::external::re_log_encoding::DecoderApp::decode_lazy(file).map(|m| m.unwrap());
+        (size, decode(messages))
+    };
+    let (compact_size, compact) = sweep("compact.rrd", &[]);
+    let runs = 10 * 3 * 2;
+    assert_eq!(temporal_rows(&compact.chunks["/sweep/metrics/yaw_rate_deg_s"]), runs);
+    let trajectories = compact
+        .chunks
+        .keys()
+        .filter(|p| p.starts_with("/sweep/trajectories/"))
+        .count();
+    assert_eq!(trajectories, runs);
+    assert!(
+        compact.chunks.keys().all(|p| !p.starts_with("/runs/")),
+        "no per-sample data by default"
+    );
+    // Well under the 100 MB a 2,730-run sweep may take: about 5 kB per run.
+    assert!(
+        compact_size < 15_000 * runs as u64,
+        "{compact_size} bytes for {runs} runs"
+    );
+    let (full_size, full) = sweep("full.rrd", &["--rrd-full", "--sample-rate", "5"]);
+    assert!(full
+        .chunks
+        .keys()
+        .any(|p| p.ends_with("/world/vehicle/forces/dorsal_fin")));
+    assert!(full_size > compact_size);
+}

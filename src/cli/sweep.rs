@@ -76,6 +76,10 @@ pub struct SweepArgs {
     pub after: f64,
     #[command(flatten)]
     pub recording: RecordingArgs,
+    /// Record every run's full time series, scene and forces (as `turn --rrd` does) instead of each run's decimated
+    /// trajectory and metrics; about 0.7 kB per sample, so large for big sweeps.
+    #[arg(long)]
+    pub rrd_full: bool,
 }
 
 /// The maneuver of a sweep.
@@ -98,6 +102,14 @@ const PULLOUT_COLUMNS: &str =
 
 /// Most runs one sweep may ask for.
 const MAX_RUNS: usize = 200_000;
+/// Most samples one run of a sweep may hold (--duration × --sample-rate): about 224 MB per worker thread.
+const MAX_SAMPLES_PER_RUN: f64 = 1e6;
+/// Most samples a whole sweep may compute (runs × samples per run).
+const MAX_SWEEP_SAMPLES: f64 = 1e9;
+/// Recording size per sample of a full run (bytes), measured on a 65 s turn (2.1 MB for 3251 samples).
+const FULL_BYTES_PER_SAMPLE: f64 = 650.0;
+/// Recording size per run of a compact sweep recording (bytes): trajectory, metrics, index; measured.
+const COMPACT_BYTES_PER_RUN: f64 = 6_000.0;
 
 /// Parses `START:STOP:STEP` (inclusive of STOP within rounding) or `a,b,c` or a single number.
 pub fn parse_range(flag: &str, text: &str) -> Result<Vec<f64>> {
@@ -163,8 +175,31 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     if points.len() > MAX_RUNS {
         bail!("the sweep asks for {} runs, at most {MAX_RUNS}", points.len());
     }
-    // Check every point's vehicle before any work, naming the flag of a bad value.
-    for p in &points {
+    if args.duration > MAX_DURATION_S {
+        bail!("--duration {}: at most {MAX_DURATION_S} s", args.duration);
+    }
+    // Bounded work: the samples of one run are held in memory, and the whole sweep's are computed.
+    let per_run = match args.maneuver {
+        SweptManeuver::Pullout => args.turn_duration + args.after,
+        _ => args.duration,
+    } * args.sample_rate
+        + 1.0;
+    if per_run > MAX_SAMPLES_PER_RUN {
+        bail!(
+            "--duration × --sample-rate: {per_run:.3e} samples per run, at most {MAX_SAMPLES_PER_RUN:e} (lower \
+             --sample-rate; the metrics do not depend on it)"
+        );
+    }
+    let total = per_run * points.len() as f64;
+    if total > MAX_SWEEP_SAMPLES {
+        bail!(
+            "the sweep asks for {} runs × {per_run:.3e} samples = {total:.3e} samples, at most {MAX_SWEEP_SAMPLES:e}",
+            points.len()
+        );
+    }
+    // Check every distinct vehicle of the points before any work, naming the flag of a bad value.
+    let mut checked = std::collections::HashSet::new();
+    for p in points.iter().filter(|p| checked.insert(p.vehicle_key())) {
         let mut dorsal = p.dorsal;
         if let Some(ratio) = p.dorsal_area_ratio {
             dorsal = DorsalOverride {
@@ -174,9 +209,6 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         }
         apply_dorsal(&dorsal, &base)?;
         p.vehicle(&base)?;
-    }
-    if args.duration > MAX_DURATION_S {
-        bail!("--duration {}: at most {MAX_DURATION_S} s", args.duration);
     }
     match args.maneuver {
         SweptManeuver::Zigzag if !(args.switch > 0.0 && args.switch < 180.0) => {
@@ -203,6 +235,23 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         bail!("--sample-rate {}: at most 1000 Hz", args.sample_rate);
     }
     let rrd = args.recording.reserve()?;
+    if args.recording.wanted() {
+        let bytes = if args.rrd_full {
+            total * FULL_BYTES_PER_SAMPLE
+        } else {
+            points.len() as f64 * COMPACT_BYTES_PER_RUN
+        };
+        eprintln!(
+            "recording: about {:.1} MB ({} runs, {})",
+            bytes / 1e6,
+            points.len(),
+            if args.rrd_full {
+                "full time series"
+            } else {
+                "decimated trajectories and metrics; --rrd-full for every sample"
+            }
+        );
+    }
     let recording = match args.recording.wanted() {
         true => Some(args.recording.open(rrd, rerun::blueprint::Blueprint::auto())?),
         false => None,
@@ -213,20 +262,25 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {elapsed} elapsed, ETA {eta}")
             .expect("the template is valid"),
     );
-    let observe = |point: &SweepPoint, models: &FinnedModel, run: &RunResult| {
+    let header: Vec<&str> = PARAMETER_COLUMNS
+        .split(',')
+        .chain(columns_of(args.maneuver).split(','))
+        .collect();
+    let observe = |point: &SweepPoint, models: &FinnedModel, run: &RunResult, row: &str| {
         if let Some(rec) = &recording {
-            let prefix = format!("runs/{}", point.path(&axes));
-            if let Err(e) = record::log_run(&rec.stream, &prefix, models, run) {
+            let path = point.path(&axes);
+            let logged = if args.rrd_full {
+                record::log_run(&rec.stream, &format!("runs/{path}"), models, run)
+            } else {
+                record::log_sweep_run(&rec.stream, point.index, &path, run, &header, row)
+            };
+            if let Err(e) = logged {
                 record_errors.lock().expect("no poisoned lock").push(e.to_string());
             }
         }
         bar.inc(1);
     };
-    let columns = match args.maneuver {
-        SweptManeuver::Turn => TURN_COLUMNS,
-        SweptManeuver::Zigzag => ZIGZAG_COLUMNS,
-        SweptManeuver::Pullout => PULLOUT_COLUMNS,
-    };
+    let columns = columns_of(args.maneuver);
     let mut write = |text: &str| -> Result<(), SweepError> {
         match out.as_mut() {
             Some(out) => out
@@ -246,7 +300,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         };
         let models = FinnedModel::fixed(model.clone());
         let run_maneuver = |maneuver| engine::run(&model.vehicle, &models, &maneuver).map_err(diverged);
-        let cells = match args.maneuver {
+        let (run, cells) = match args.maneuver {
             SweptManeuver::Turn => {
                 let spec = TurnSpec {
                     rudder_deg: p.rudder_deg,
@@ -256,8 +310,9 @@ pub fn run(args: &SweepArgs) -> Result<()> {
                     ..Default::default()
                 };
                 let turn = run_turn(model, &spec).map_err(diverged)?;
-                observe(p, &models, &turn.run);
-                return Ok(row_csv(&turn_row(p, model, &turn)));
+                let row = row_csv(&turn_row(p, model, &turn));
+                observe(p, &models, &turn.run, &row);
+                return Ok(row);
             }
             SweptManeuver::Zigzag => {
                 let spec = ZigzagSpec {
@@ -269,9 +324,8 @@ pub fn run(args: &SweepArgs) -> Result<()> {
                     ..Default::default()
                 };
                 let run = run_maneuver(spec.maneuver(VehicleChoice::default()))?;
-                observe(p, &models, &run);
                 let m = ZigzagMetrics::from_run(&run, &spec);
-                [
+                let cells = [
                     m.overshoot_deg.first().copied(),
                     m.overshoot_deg.get(1).copied(),
                     m.initial_turning_time_s,
@@ -280,7 +334,8 @@ pub fn run(args: &SweepArgs) -> Result<()> {
                     Some(m.max_rate_deg_s),
                 ]
                 .map(cell)
-                .join(",")
+                .join(",");
+                (run, cells)
             }
             SweptManeuver::Pullout => {
                 let spec = PulloutSpec {
@@ -291,7 +346,6 @@ pub fn run(args: &SweepArgs) -> Result<()> {
                     sample_rate_hz: args.sample_rate,
                 };
                 let run = run_maneuver(spec.maneuver(VehicleChoice::default()))?;
-                observe(p, &models, &run);
                 let m = PulloutMetrics::from_run(&run, &spec);
                 let numbers = [
                     Some(m.yaw_rate_steady_deg_s),
@@ -301,10 +355,12 @@ pub fn run(args: &SweepArgs) -> Result<()> {
                 ]
                 .map(cell)
                 .join(",");
-                format!("{numbers},{}", m.stable)
+                (run, format!("{numbers},{}", m.stable))
             }
         };
-        Ok(format!("{},{cells}\n", parameter_cells(p, model)))
+        let row = format!("{},{cells}\n", parameter_cells(p, model));
+        observe(p, &models, &run, &row);
+        Ok(row)
     };
     for_each_point(&base, &points, &each, &mut |rows| write(&rows.concat()))?;
     bar.finish_and_clear();
@@ -318,6 +374,15 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         out.commit()?;
     }
     Ok(())
+}
+
+/// The metric columns of a swept maneuver.
+fn columns_of(maneuver: SweptManeuver) -> &'static str {
+    match maneuver {
+        SweptManeuver::Turn => TURN_COLUMNS,
+        SweptManeuver::Zigzag => ZIGZAG_COLUMNS,
+        SweptManeuver::Pullout => PULLOUT_COLUMNS,
+    }
 }
 
 /// A number cell (empty when not reached).

@@ -33,6 +33,8 @@ pub struct SweepAxes {
 /// One point of a sweep.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SweepPoint {
+    /// Position in the sweep (0-based, rudder angle varying fastest).
+    pub index: usize,
     /// Rudder angle (deg).
     pub rudder_deg: f64,
     /// Dorsal-fin changes (any given value deploys the fin).
@@ -58,6 +60,7 @@ impl SweepAxes {
                         for angle in opt(&self.dorsal_angle_deg) {
                             for &rudder in &self.rudder_deg {
                                 points.push(SweepPoint {
+                                    index: points.len(),
                                     rudder_deg: rudder,
                                     dorsal: DorsalOverride {
                                         x_m: x,
@@ -113,7 +116,7 @@ impl SweepPoint {
     }
 
     /// A key for the vehicle of this point (everything but the rudder angle, which is a control).
-    fn vehicle_key(&self) -> [u64; 5] {
+    pub fn vehicle_key(&self) -> [u64; 5] {
         let bits = |v: Option<f64>| v.map_or(u64::MAX, f64::to_bits);
         [
             bits(self.dorsal.x_m),

@@ -279,6 +279,48 @@ pub fn log_run(
     Ok(())
 }
 
+/// Most trajectory points a sweep recording keeps per run.
+const SWEEP_TRAJECTORY_POINTS: usize = 200;
+
+/// Logs one run of a sweep compactly, so that a sweep's recording grows with its runs, not their samples: the
+/// run's trajectory decimated to at most 200 points as static data under `sweep/trajectories/{path}`, and each
+/// numeric cell of its CSV row on the `run` sequence timeline (the point's index) under `sweep/metrics/{column}`.
+pub fn log_sweep_run(
+    rec: &RecordingStream,
+    index: usize,
+    path: &str,
+    run: &RunResult,
+    columns: &[&str],
+    row: &str,
+) -> RecordingStreamResult<()> {
+    let stride = run.samples.len().div_ceil(SWEEP_TRAJECTORY_POINTS).max(1);
+    let mut points: Vec<[f32; 3]> = run
+        .samples
+        .iter()
+        .step_by(stride)
+        .map(|s| s.state.position_m.cast::<f32>().into())
+        .collect();
+    if let Some(last) = run.samples.last() {
+        points.push(last.state.position_m.cast::<f32>().into());
+    }
+    rec.log_static(
+        join("sweep/trajectories", path),
+        &rerun::LineStrips3D::new([points]).with_colors([rgb([40, 120, 220])]),
+    )?;
+    rec.set_time_sequence(SWEEP_TIMELINE, index as i64);
+    for (column, cell) in columns.iter().zip(row.trim_end().split(',')) {
+        if let Ok(value) = cell.parse::<f64>() {
+            rec.log(join("sweep/metrics", column), &rerun::Scalars::single(value))?;
+        }
+    }
+    rec.log("sweep/runs", &rerun::TextLog::new(path.to_string()))?;
+    rec.reset_time();
+    Ok(())
+}
+
+/// The timeline of a sweep recording's metrics: the run's index.
+pub const SWEEP_TIMELINE: &str = "run";
+
 /// Logs any track under `prefix` with a parameters document.
 pub fn log_track(
     rec: &RecordingStream,
