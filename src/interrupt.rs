@@ -13,7 +13,7 @@ pub fn install() {
         if let Some(signal) = signals.forever().next() {
             let removed = crate::output::remove_pending();
             let name = if signal == SIGINT { "SIGINT" } else { "SIGTERM" };
-            eprintln!("interrupted by {name}: stopped, {removed} unfinished output file(s) removed");
+            eprintln!("interrupted by {name}: stopped; unfinished outputs discarded ({removed} named temporary file(s) removed)");
             std::process::exit(128 + signal);
         }
     });

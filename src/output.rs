@@ -1,5 +1,7 @@
-//! Output files written atomically: a temporary file beside the target, renamed over it only when complete, so an
-//! error or Ctrl-C never leaves a half-written file under the final name.
+//! Output files written atomically: a temporary file beside the target, put in place only when complete, so an
+//! error or Ctrl-C never leaves a half-written file under the final name. On Linux the temporary file has no name
+//! until it is complete (O_TMPFILE, then linked into place), so even SIGKILL leaves nothing behind; elsewhere, and
+//! for writers that go by the file's extension (PNG), it is a hidden named file removed on SIGINT and SIGTERM.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -10,8 +12,42 @@ use anyhow::{Context, Result};
 pub struct AtomicOutput {
     target: PathBuf,
     flag: String,
-    temp: tempfile::NamedTempFile,
-    _pending: Pending,
+    temp: Temp,
+}
+
+/// The temporary file of an output.
+enum Temp {
+    /// A hidden named file beside the target, listed for removal on an interrupt.
+    Named(tempfile::NamedTempFile, Pending),
+    /// An unnamed file in the target's directory (Linux O_TMPFILE) and its `/proc/self/fd` path.
+    #[cfg(target_os = "linux")]
+    Unnamed(std::fs::File, PathBuf),
+}
+
+impl Temp {
+    fn file(&mut self) -> &mut std::fs::File {
+        match self {
+            Temp::Named(t, _) => t.as_file_mut(),
+            #[cfg(target_os = "linux")]
+            Temp::Unnamed(f, _) => f,
+        }
+    }
+}
+
+/// An unnamed file in `dir` (O_TMPFILE), if the file system supports it.
+#[cfg(target_os = "linux")]
+fn unnamed_in(dir: &Path) -> Option<(std::fs::File, PathBuf)> {
+    use std::os::unix::fs::OpenOptionsExt;
+    use std::os::unix::io::AsRawFd;
+    let file = std::fs::OpenOptions::new()
+        .write(true)
+        .read(true)
+        .custom_flags(libc::O_TMPFILE)
+        .mode(0o644)
+        .open(dir)
+        .ok()?;
+    let proc_path = PathBuf::from(format!("/proc/self/fd/{}", file.as_raw_fd()));
+    Some((file, proc_path))
 }
 
 /// The temporary files of the outputs not yet complete, for [`remove_pending`] on an interrupt.
@@ -112,13 +148,30 @@ pub fn check_distinct(outputs: &[(&str, Option<&Path>)]) -> Result<()> {
     Ok(())
 }
 
+/// The directory an output path lies in.
+fn directory_of(target: &Path) -> PathBuf {
+    match target.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    }
+}
+
 impl AtomicOutput {
-    /// Reserves `target` by creating a temporary file in its directory; fails if the directory is not writable.
+    /// Reserves `target` by creating a temporary file in its directory (unnamed where the system allows); fails if
+    /// the directory is not writable.
     pub fn reserve(target: &Path, flag: &str) -> Result<Self> {
-        let dir = match target.parent() {
-            Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-            _ => PathBuf::from("."),
-        };
+        let mut out = Self::reserve_named(target, flag)?;
+        #[cfg(target_os = "linux")]
+        if let Some((file, proc_path)) = unnamed_in(&directory_of(target)) {
+            out.temp = Temp::Unnamed(file, proc_path);
+        }
+        Ok(out)
+    }
+
+    /// Reserves `target` with a named temporary file that keeps the target's extension, for writers that choose the
+    /// format by it (a PNG encoder).
+    pub fn reserve_named(target: &Path, flag: &str) -> Result<Self> {
+        let dir = directory_of(target);
         // Only a new path or a regular file is replaced: never a device, a FIFO, a directory or a link.
         if let Some(kind) = special_kind(target) {
             anyhow::bail!(
@@ -135,22 +188,28 @@ impl AtomicOutput {
             .suffix(&suffix)
             .tempfile_in(&dir)
             .with_context(|| format!("{flag} {}: cannot write in {}", target.display(), dir.display()))?;
+        let pending = Pending::new(temp.path());
         Ok(Self {
             target: target.to_path_buf(),
             flag: flag.to_string(),
-            _pending: Pending::new(temp.path()),
-            temp,
+            temp: Temp::Named(temp, pending),
         })
     }
 
-    /// The temporary path (for writers that want a path, e.g. a PNG encoder or a recording sink).
+    /// The temporary path (for writers that want a path, e.g. a PNG encoder or a recording sink); for an unnamed
+    /// file, its `/proc/self/fd` link.
     pub fn temp_path(&self) -> &Path {
-        self.temp.path()
+        match &self.temp {
+            Temp::Named(t, _) => t.path(),
+            #[cfg(target_os = "linux")]
+            Temp::Unnamed(_, proc_path) => proc_path,
+        }
     }
 
     /// Writes the whole content and renames it into place.
     pub fn write_all(mut self, bytes: &[u8]) -> Result<()> {
         self.temp
+            .file()
             .write_all(bytes)
             .with_context(|| format!("{} {}: cannot write", self.flag, self.target.display()))?;
         self.commit()
@@ -159,23 +218,53 @@ impl AtomicOutput {
     /// Appends to the temporary file (for outputs written piece by piece; [`AtomicOutput::commit`] finishes).
     pub fn append(&mut self, bytes: &[u8]) -> Result<()> {
         self.temp
+            .file()
             .write_all(bytes)
             .with_context(|| format!("{} {}: cannot write", self.flag, self.target.display()))
     }
 
-    /// Renames the (already written) temporary file into place.
+    /// Puts the (already written) temporary file into place: renames a named one; links an unnamed one under a
+    /// fresh hidden name and renames that over the target (a rename replaces atomically, a link cannot).
     pub fn commit(self) -> Result<()> {
-        let target = self.target.clone();
-        let flag = self.flag.clone();
-        // Temporary files are private (0600); a finished output gets the usual 0644.
-        #[cfg(unix)]
-        {
-            use std::os::unix::fs::PermissionsExt;
-            let _ = std::fs::set_permissions(self.temp.path(), std::fs::Permissions::from_mode(0o644));
+        let (target, flag) = (self.target, self.flag);
+        let failed = |e: &dyn std::fmt::Display| anyhow::anyhow!("{flag} {}: cannot write: {e}", target.display());
+        match self.temp {
+            Temp::Named(temp, _pending) => {
+                // Temporary files are private (0600); a finished output gets the usual 0644.
+                #[cfg(unix)]
+                {
+                    use std::os::unix::fs::PermissionsExt;
+                    let _ = std::fs::set_permissions(temp.path(), std::fs::Permissions::from_mode(0o644));
+                }
+                temp.persist(&target).map_err(|e| failed(&e.error))?;
+            }
+            #[cfg(target_os = "linux")]
+            Temp::Unnamed(file, proc_path) => {
+                file.sync_data().map_err(|e| failed(&e))?;
+                let dir = directory_of(&target);
+                let name = target.file_name().unwrap_or_default().to_string_lossy().into_owned();
+                let link = dir.join(format!(".dorsal-{}-{name}.partial", std::process::id()));
+                let c = |p: &Path| std::ffi::CString::new(p.as_os_str().as_encoded_bytes()).map_err(|e| failed(&e));
+                let (from, to) = (c(&proc_path)?, c(&link)?);
+                // SAFETY: both paths are valid NUL-terminated strings that outlive the call.
+                let linked = unsafe {
+                    libc::linkat(
+                        libc::AT_FDCWD,
+                        from.as_ptr(),
+                        libc::AT_FDCWD,
+                        to.as_ptr(),
+                        libc::AT_SYMLINK_FOLLOW,
+                    )
+                };
+                if linked != 0 {
+                    return Err(failed(&std::io::Error::last_os_error()));
+                }
+                if let Err(e) = std::fs::rename(&link, &target) {
+                    let _ = std::fs::remove_file(&link);
+                    return Err(failed(&e));
+                }
+            }
         }
-        self.temp
-            .persist(&target)
-            .map_err(|e| anyhow::anyhow!("{flag} {}: cannot write: {}", target.display(), e.error))?;
         Ok(())
     }
 }

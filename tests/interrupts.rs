@@ -1,10 +1,11 @@
 //! Clean interrupts (issue 11, item 4): SIGINT and SIGTERM during a long sweep stop it, remove its unfinished
-//! output files and exit with 130 and 143, saying so in one line.
+//! output files and exit with 130 and 143, saying so in one line; on Linux even SIGKILL leaves no file (the
+//! temporary files have no name until complete).
 
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-fn interrupted_sweep_leaves_nothing(signal: i32, expected_code: i32) {
+fn interrupted_sweep_leaves_nothing(signal: i32, expected_code: Option<i32>) {
     let dir = tempfile::tempdir().unwrap();
     let (csv, rrd) = (dir.path().join("sweep.csv"), dir.path().join("sweep.rrd"));
     let child = Command::new(env!("CARGO_BIN_EXE_dorsal"))
@@ -25,26 +26,25 @@ fn interrupted_sweep_leaves_nothing(signal: i32, expected_code: i32) {
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    // Wait until both temporary files exist, then interrupt.
+    // Let the sweep reserve its outputs and start writing (it runs for minutes), then interrupt.
+    std::thread::sleep(Duration::from_millis(1500));
     let start = Instant::now();
-    while std::fs::read_dir(dir.path()).unwrap().count() < 2 {
-        assert!(
-            start.elapsed() < Duration::from_secs(60),
-            "the sweep never reserved its outputs"
-        );
-        std::thread::sleep(Duration::from_millis(20));
-    }
-    std::thread::sleep(Duration::from_millis(300));
     unsafe {
         libc::kill(child.id() as i32, signal);
     }
     let output = child.wait_with_output().unwrap();
-    assert_eq!(output.status.code(), Some(expected_code));
-    let message = String::from_utf8_lossy(&output.stderr);
     assert!(
-        message.contains("interrupted by") && message.contains("removed"),
-        "{message}"
+        start.elapsed() < Duration::from_secs(30),
+        "the signal stopped the sweep"
     );
+    assert_eq!(output.status.code(), expected_code);
+    if expected_code.is_some() {
+        let message = String::from_utf8_lossy(&output.stderr);
+        assert!(
+            message.contains("interrupted by") && message.contains("removed"),
+            "{message}"
+        );
+    }
     let left: Vec<_> = std::fs::read_dir(dir.path())
         .unwrap()
         .map(|e| e.unwrap().file_name())
@@ -54,10 +54,17 @@ fn interrupted_sweep_leaves_nothing(signal: i32, expected_code: i32) {
 
 #[test]
 fn sigint_removes_the_unfinished_outputs_and_exits_130() {
-    interrupted_sweep_leaves_nothing(libc::SIGINT, 130);
+    interrupted_sweep_leaves_nothing(libc::SIGINT, Some(130));
 }
 
 #[test]
 fn sigterm_removes_the_unfinished_outputs_and_exits_143() {
-    interrupted_sweep_leaves_nothing(libc::SIGTERM, 143);
+    interrupted_sweep_leaves_nothing(libc::SIGTERM, Some(143));
+}
+
+#[cfg(target_os = "linux")]
+#[test]
+fn sigkill_leaves_no_file_on_linux() {
+    // Killed without a chance to clean up: the unnamed temporary files vanish with the process.
+    interrupted_sweep_leaves_nothing(libc::SIGKILL, None);
 }

@@ -57,7 +57,7 @@ pub fn run(args: &ScreenshotArgs) -> Result<()> {
     if args.time <= 0.0 || args.time > 600.0 {
         bail!("--time {}: allowed (0, 600] s", args.time);
     }
-    let out = AtomicOutput::reserve(&args.out, "--out")?;
+    let out = AtomicOutput::reserve_named(&args.out, "--out")?;
     let model = Model::new(&vehicle);
     let turn = run_turn(
         &model,

@@ -211,7 +211,7 @@ pub fn heatmap_panel(
 
 /// Renders a figure of `rows × cols` panels into `path`, written atomically.
 pub fn figure(path: &Path, rows: usize, cols: usize, draw: &dyn Fn(&[Area]) -> Result<()>) -> Result<()> {
-    let out = AtomicOutput::reserve(path, "report")?;
+    let out = AtomicOutput::reserve_named(path, "report")?;
     {
         let root = BitMapBackend::new(out.temp_path(), SIZE).into_drawing_area();
         root.fill(&WHITE)?;
