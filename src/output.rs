@@ -196,6 +196,11 @@ impl AtomicOutput {
         })
     }
 
+    /// The final path.
+    pub fn target(&self) -> &Path {
+        &self.target
+    }
+
     /// The temporary path (for writers that want a path, e.g. a PNG encoder or a recording sink); for an unnamed
     /// file, its `/proc/self/fd` link.
     pub fn temp_path(&self) -> &Path {

@@ -131,3 +131,39 @@ fn a_regular_file_is_replaced_whole() {
         "no temporary file left"
     );
 }
+
+#[test]
+fn a_full_disk_names_the_flag_and_the_path_and_leaves_no_file() {
+    // A 256 kB tmpfs stands in for a full disk; mounting it needs root (as CI runs), elsewhere the test says so.
+    let dir = tempfile::tempdir().unwrap();
+    let mounted = std::process::Command::new("mount")
+        .args(["-t", "tmpfs", "-o", "size=256k", "tmpfs"])
+        .arg(dir.path())
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !mounted {
+        eprintln!("skipped: cannot mount a tmpfs here (needs root)");
+        return;
+    }
+    let full = |flag: &str, name: &str| {
+        let path = dir.path().join(name);
+        let o = dorsal(&["turn", "--rudder", "10", flag, path.to_str().unwrap()]);
+        (o, path)
+    };
+    for (flag, name) in [("--rrd", "t.rrd"), ("--csv", "t.csv")] {
+        let (o, path) = full(flag, name);
+        assert_eq!(o.status.code(), Some(2), "{flag}: {}", stderr(&o));
+        let message = stderr(&o);
+        assert!(
+            message.contains(flag) && message.contains(path.to_str().unwrap()),
+            "{message}"
+        );
+        assert!(!message.contains("panicked"));
+    }
+    let left: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    let _ = std::process::Command::new("umount").arg(dir.path()).status();
+    assert!(left.is_empty(), "left behind: {left:?}");
+}

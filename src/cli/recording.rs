@@ -27,6 +27,8 @@ pub struct Recording {
     /// The stream to log into.
     pub stream: RecordingStream,
     file: Option<AtomicOutput>,
+    /// The flag (and path or address) it writes to, for messages.
+    target: String,
 }
 
 impl RecordingArgs {
@@ -61,14 +63,23 @@ impl RecordingArgs {
         } else {
             anyhow::bail!("no recording target");
         };
-        Ok(Recording { stream, file })
+        let target = match (&file, &self.connect) {
+            (Some(out), _) => format!("--rrd {}", out.target().display()),
+            (None, Some(addr)) => format!("--connect {addr}"),
+            (None, None) => "--spawn".to_string(),
+        };
+        Ok(Recording { stream, file, target })
     }
 }
 
 impl Recording {
     /// Flushes the stream and, for a file, renames it into place.
     pub fn finish(self) -> Result<()> {
-        self.stream.flush_blocking().context("flushing the recording")?;
+        // A sink that failed (a full disk, a closed viewer) shows here: name the flag and the path.
+        let target = &self.target;
+        self.stream.flush_blocking().map_err(|e| {
+            anyhow::anyhow!("{target}: cannot write the recording (is the disk full or the viewer gone?): {e}")
+        })?;
         drop(self.stream);
         if let Some(file) = self.file {
             file.commit()?;
