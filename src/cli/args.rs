@@ -44,16 +44,18 @@ pub fn range_number(flag: &str, text: &str, part: &str) -> Result<f64> {
 #[derive(Debug, Clone, Args)]
 pub struct VehicleArgs {
     /// Vehicle file (TOML) or preset name: remus100-trakht2019 (default), remus100-trakht2019-published,
-    /// remus100-prestero2001.
+    /// remus100-prestero2001, remus100-prestero2001-table.
     #[arg(long, value_name = "FILE|PRESET", default_value = DEFAULT_PRESET)]
     pub vehicle: String,
-    /// x of the dorsal fin's centre in the body frame (m, positive forward of the CG); deploys the fin.
+    /// x of the dorsal fin's centre in the body frame (m, positive forward of the CG; the fin's chord must lie
+    /// between the hull's stations, about −0.69 … +0.58 m for the default vehicle); deploys the fin.
     #[arg(long, value_name = "M", value_parser = finite, allow_negative_numbers = true)]
     pub dorsal_x: Option<f64>,
-    /// Dorsal-fin planform area (m²); deploys the fin.
+    /// Dorsal-fin planform area (m², in (0, 1]; its chord area/span must fit on the hull); deploys the fin.
     #[arg(long, value_name = "M2", value_parser = positive)]
     pub dorsal_area: Option<f64>,
-    /// Dorsal-fin angle (deg, positive as a positive rudder); deploys the fin.
+    /// Dorsal-fin angle (deg, positive as a positive rudder; within the vehicle's limit, ±45° for the presets);
+    /// deploys the fin.
     #[arg(long, value_name = "DEG", value_parser = finite, allow_negative_numbers = true)]
     pub dorsal_angle: Option<f64>,
     /// Retract the dorsal fin.

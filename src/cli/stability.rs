@@ -24,13 +24,13 @@ pub struct StabilityArgs {
     /// Vehicle file (TOML) or preset name.
     #[arg(long, value_name = "FILE|PRESET", default_value = DEFAULT_PRESET)]
     pub vehicle: String,
-    /// Dorsal-fin centre x (m, positive forward of the CG); deploys the fin.
+    /// Dorsal-fin centre x (m, positive forward of the CG; the chord must lie on the hull); deploys the fin.
     #[arg(long, value_name = "M|RANGE", allow_hyphen_values = true)]
     pub dorsal_x: Option<String>,
-    /// Dorsal-fin planform area (m²); deploys the fin.
+    /// Dorsal-fin planform area (m², in (0, 1]; the chord must fit on the hull); deploys the fin.
     #[arg(long, value_name = "M2|RANGE", allow_hyphen_values = true)]
     pub dorsal_area: Option<String>,
-    /// Dorsal-fin angle (deg); deploys the fin.
+    /// Dorsal-fin angle (deg, within the vehicle's limit, ±45° for the presets); deploys the fin.
     #[arg(long, value_name = "DEG|RANGE", allow_hyphen_values = true)]
     pub dorsal_angle: Option<String>,
     /// Retract the dorsal fin.

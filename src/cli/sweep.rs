@@ -23,22 +23,22 @@ use crate::record;
 /// Flags of `dorsal sweep`. Each axis is `START:STOP:STEP` (inclusive) or a comma list.
 #[derive(Debug, Clone, Args)]
 pub struct SweepArgs {
-    /// Rudder angles (deg).
+    /// Rudder angles (deg, within the vehicle's limit, ±30° for the presets).
     #[arg(long, value_name = "RANGE", allow_hyphen_values = true)]
     pub rudder: String,
-    /// Dorsal-fin angles (deg); deploys the fin.
+    /// Dorsal-fin angles (deg, within the vehicle's limit, ±45° for the presets); deploys the fin.
     #[arg(long, value_name = "RANGE", allow_hyphen_values = true)]
     pub dorsal_angle: Option<String>,
-    /// Dorsal-fin centre x (m, positive forward of the CG); deploys the fin.
+    /// Dorsal-fin centre x (m, positive forward of the CG; the chord must lie on the hull); deploys the fin.
     #[arg(long, value_name = "RANGE", allow_hyphen_values = true)]
     pub dorsal_x: Option<String>,
-    /// Dorsal-fin areas (m²); deploys the fin.
+    /// Dorsal-fin areas (m², in (0, 1]; the chord must fit on the hull); deploys the fin.
     #[arg(long, value_name = "RANGE", conflicts_with = "dorsal_area_ratio")]
     pub dorsal_area: Option<String>,
-    /// Dorsal-fin area as a multiple of one rudder fin's area (Table 5); deploys the fin.
+    /// Dorsal-fin area as a multiple of one rudder fin's area (Table 5; in (0, 20]); deploys the fin.
     #[arg(long, value_name = "RANGE")]
     pub dorsal_area_ratio: Option<String>,
-    /// Rudder area as a multiple of the vehicle file's (Table 5).
+    /// Rudder area as a multiple of the vehicle file's (Table 5; in (0, 20]).
     #[arg(long, value_name = "RANGE")]
     pub rudder_area_ratio: Option<String>,
     /// Retract the dorsal fin.

@@ -21,7 +21,7 @@ pub struct UncertaintyArgs {
     /// Number of paired samples (1 to 100000).
     #[arg(long, value_name = "N")]
     pub samples: usize,
-    /// Seed of the random draws (the same seed gives the same result).
+    /// Seed of the random draws (0 to 2⁶⁴ − 1; the same seed gives the same result).
     #[arg(long, value_name = "S", default_value_t = 1)]
     pub seed: u64,
     /// A TOML file whose `[uncertainty]` table replaces the vehicle file's.
