@@ -75,6 +75,15 @@ def flag_cases():
     for flag in ["--switch", "--rudder"]:
         for value in FLAG_VALUES:
             yield f"zigzag {flag}={value}", ["zigzag", flag, value, "--json"]
+    for sub, flag in [("pullout", "--rudder"), ("pullout", "--after"), ("pullout", "--turn-duration"),
+                      ("spiral", "--step"), ("spiral", "--hold"), ("depth-change", "--to"),
+                      ("depth-change", "--depth"), ("turn", "--rudder-area-ratio")]:
+        for value in FLAG_VALUES:
+            yield f"{sub} {flag}={value}", [sub, flag, value, "--json"]
+    for flag in ["--dorsal-angle", "--dorsal-x", "--dorsal-area", "--dorsal-area-ratio", "--switch", "--duration"]:
+        for value in FLAG_VALUES + ["0:1:1e-300", "1:0:0.1", "1,2,x", "nan:1:0.1"]:
+            yield f"sweep {flag}={value}", ["sweep", "--rudder", "5", flag, value, "--duration", "5",
+                                            "--sample-rate", "1"]
     for value in FLAG_VALUES:
         yield f"sweep --rudder={value}", ["sweep", "--rudder", value, "--duration", "5", "--sample-rate", "1"]
         yield f"uncertainty --samples={value}", ["uncertainty", "--samples", value, "--json"]
