@@ -153,6 +153,8 @@ def main():
     parser.add_argument("--short", type=int, default=0, help="run a seeded sample of this many cases")
     parser.add_argument("--seed", type=int, default=1)
     args = parser.parse_args()
+    # The runs work in a temporary directory: resolve the binary first.
+    args.dorsal = os.path.abspath(args.dorsal)
     rng = random.Random(args.seed)
     text = open(PRESET).read()
     with tempfile.TemporaryDirectory() as workdir:
