@@ -66,7 +66,7 @@ use dorsal::maneuver::metrics::TurnMetrics;
 use dorsal::maneuver::program::{FinCommand, Maneuver, Step, Trigger};
 use dorsal::maneuver::pullout::{PulloutMetrics, PulloutSpec};
 use dorsal::maneuver::stability::HorizontalStability;
-use dorsal::maneuver::zigzag::{ZigzagMetrics, ZigzagSpec};
+use dorsal::maneuver::zigzag::{nomoto_fit, ZigzagMetrics, ZigzagSpec};
 use dorsal::model::motion::Dof;
 
 fn run(vehicle: &Vehicle, maneuver: &Maneuver) -> RunResult {
@@ -379,5 +379,47 @@ fn the_heading_autopilot_steps_without_much_overshoot() {
         assert!(peak < 30.0 * 1.06, "{dof:?}: heading peaks at {peak}°");
         let end = r.last().state.attitude_rad.z.to_degrees();
         assert!((end - 30.0).abs() < 0.6, "{dof:?}: heading {end}° after 60 s");
+    }
+}
+
+#[test]
+fn the_nomoto_model_fitted_to_a_zigzag_reproduces_its_heading() {
+    // T·ṙ + r = K·δ fitted by least squares to the 10/10 zig-zag, then integrated under the same rudder history: it
+    // follows the full model's heading and yaw rate to within a quarter of their swing (17 % and 14 % for the default,
+    // 10 % for the published preset). Its K, T are not the linear model's: the zig-zag is far outside the linear
+    // range (docs/stability.md).
+    for vehicle in [
+        Vehicle::default_remus(),
+        Vehicle::preset("remus100-trakht2019-published").unwrap(),
+    ] {
+        let spec = ZigzagSpec::default();
+        let r = run(&vehicle, &spec.maneuver(Default::default()));
+        let (k, t) = nomoto_fit(&r).expect("a fit");
+        assert!(k > 0.0 && t > 0.0, "K = {k}, T = {t}");
+        let (mut yaw_rate, mut heading, mut worst, mut swing) = (0.0, 0.0, 0.0f64, 0.0f64);
+        let (mut worst_rate, mut peak_rate) = (0.0f64, 0.0f64);
+        for pair in r.samples.windows(2) {
+            let dt = pair[1].time_s - pair[0].time_s;
+            // Exact step of the first-order lag for the rudder held over the interval.
+            let target = k * pair[0].actual.rudder_rad;
+            let decay = (-dt / t).exp();
+            heading += target * dt + (yaw_rate - target) * t * (1.0 - decay);
+            yaw_rate = target + (yaw_rate - target) * decay;
+            let actual = pair[1].state.attitude_rad.z - r.initial_heading_rad;
+            worst = worst.max((heading - actual).abs());
+            swing = swing.max(actual.abs());
+            worst_rate = worst_rate.max((yaw_rate - pair[1].state.rate_rad_s.z).abs());
+            peak_rate = peak_rate.max(pair[1].state.rate_rad_s.z.abs());
+        }
+        assert!(
+            worst < 0.25 * swing,
+            "{}: worst heading error {worst} of a {swing} rad swing",
+            vehicle.name
+        );
+        assert!(
+            worst_rate < 0.25 * peak_rate,
+            "{}: worst yaw-rate error {worst_rate} of {peak_rate}",
+            vehicle.name
+        );
     }
 }

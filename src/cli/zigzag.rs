@@ -7,7 +7,8 @@ use serde_json::{json, Value};
 use super::args::{check_rudder, finite, positive};
 use super::maneuver::{run_one, LabelledRun, ManeuverFlags, Study};
 use crate::maneuver::program::{Maneuver, VehicleChoice, MAX_DURATION_S};
-use crate::maneuver::zigzag::{Plane, ZigzagMetrics, ZigzagSpec};
+use crate::maneuver::stability::HorizontalStability;
+use crate::maneuver::zigzag::{nomoto_fit, Plane, ZigzagMetrics, ZigzagSpec};
 use crate::model::motion::Dof;
 use crate::model::vehicle::Vehicle;
 
@@ -101,7 +102,27 @@ impl Study for ZigzagArgs {
 
     fn metrics(&self, runs: &[LabelledRun]) -> Value {
         let spec = self.spec();
-        zigzag_json(&ZigzagMetrics::from_run(&runs[0].run, &spec), spec.plane)
+        let mut v = zigzag_json(&ZigzagMetrics::from_run(&runs[0].run, &spec), spec.plane);
+        if spec.plane == Plane::Horizontal {
+            // Nomoto K, T fitted to this zig-zag beside the linear model's (reference §4): their gap is how far the
+            // maneuver is from the linear range.
+            let map = v.as_object_mut().expect("an object");
+            let fit = nomoto_fit(&runs[0].run);
+            map.insert(
+                "nomoto_fit".into(),
+                fit.map_or(Value::Null, |(k, t)| json!({"K_per_s": k, "T_s": t})),
+            );
+            let model = runs[0].models.nearest(runs[0].run.last().fin_fraction);
+            let linear = HorizontalStability::of_straight_run(model).ok();
+            map.insert(
+                "nomoto_linear".into(),
+                linear.map_or(
+                    Value::Null,
+                    |l| json!({"K_per_s": l.nomoto_k_per_s, "T_s": l.nomoto_t_s()}),
+                ),
+            );
+        }
+        v
     }
 }
 

@@ -189,3 +189,30 @@ impl ZigzagMetrics {
         }
     }
 }
+
+/// First-order Nomoto model T·ṙ + r = K·δ fitted by least squares to a horizontal run (reference §4, as ShipMMG
+/// fits it to a zig-zag): ṙ = a·r + b·δ over the samples, ṙ from the dense trajectory, δ the rudder the surface has;
+/// K = −b/a (1/s), T = −1/a (s). `None` when the run has no rudder motion to fit.
+pub fn nomoto_fit(run: &RunResult) -> Option<(f64, f64)> {
+    let traj = &run.trajectory;
+    let h = 1e-5;
+    let (start, end) = (traj.start_s() + h, run.end_time_s - h);
+    let (mut srr, mut srd, mut sdd, mut syr, mut syd) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for s in run.samples.iter().filter(|s| s.time_s > start && s.time_s < end) {
+        let r = s.state.rate_rad_s.z;
+        let delta = s.actual.rudder_rad;
+        let r_dot = (traj.state_at(s.time_s + h).rate_rad_s.z - traj.state_at(s.time_s - h).rate_rad_s.z) / (2.0 * h);
+        srr += r * r;
+        srd += r * delta;
+        sdd += delta * delta;
+        syr += r_dot * r;
+        syd += r_dot * delta;
+    }
+    let det = srr * sdd - srd * srd;
+    if det.abs() < 1e-300 || sdd == 0.0 {
+        return None;
+    }
+    let a = (syr * sdd - syd * srd) / det;
+    let b = (srr * syd - srd * syr) / det;
+    (a < 0.0).then(|| (-b / a, -1.0 / a))
+}
