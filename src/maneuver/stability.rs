@@ -261,7 +261,11 @@ impl HorizontalStability {
 
     /// Linearises the model about a trim.
     pub fn at(model: &Model, trim: &Trim) -> Self {
-        let j = force_jacobian(model, &trim.state, &trim.controls);
+        Self::from_jacobian(model, trim, &force_jacobian(model, &trim.state, &trim.controls))
+    }
+
+    /// The sway–yaw system from the force Jacobian at the trim.
+    fn from_jacobian(model: &Model, trim: &Trim, j: &ForceJacobian) -> Self {
         let (y, n) = (1, 5);
         let (v, r, rudder) = (Var::V as usize, Var::R as usize, Var::Rudder as usize);
         let n_h = Matrix2::new(j[(y, v)], j[(y, r)], j[(n, v)], j[(n, r)]);
@@ -329,7 +333,11 @@ pub struct VerticalStability {
 impl VerticalStability {
     /// Linearises the heave–pitch system about a 6-DOF trim.
     pub fn at(model: &Model, trim: &Trim) -> Self {
-        let j = force_jacobian(model, &trim.state, &trim.controls);
+        Self::from_jacobian(model, trim, &force_jacobian(model, &trim.state, &trim.controls))
+    }
+
+    /// The heave–pitch system from the force Jacobian at the trim.
+    fn from_jacobian(model: &Model, trim: &Trim, j: &ForceJacobian) -> Self {
         let (z, m_row) = (2, 4);
         let (w, q, theta) = (Var::W as usize, Var::Q as usize, Var::Pitch as usize);
         let n_v = Matrix2::new(j[(z, w)], j[(z, q)], j[(m_row, w)], j[(m_row, q)]);
@@ -521,15 +529,12 @@ impl Stability {
     pub fn analyse(model: &Model, speed_m_s: Option<f64>) -> Result<Self, TrimError> {
         let trim3 = straight_run(model, speed_m_s, Dof::Three)?;
         let trim6 = straight_run(model, Some(trim3.speed_m_s), Dof::Six)?;
-        let horizontal = HorizontalStability::at(model, &trim3);
-        let vertical = VerticalStability::at(model, &trim6);
-        let derivatives = Derivatives::new(
-            model,
-            &force_jacobian(model, &trim3.state, &trim3.controls),
-            trim3.speed_m_s,
-            &force_jacobian(model, &trim6.state, &trim6.controls),
-            trim6.speed_m_s,
-        );
+        // One force Jacobian per trim serves its plane's system and the derivatives.
+        let j3 = force_jacobian(model, &trim3.state, &trim3.controls);
+        let j6 = force_jacobian(model, &trim6.state, &trim6.controls);
+        let horizontal = HorizontalStability::from_jacobian(model, &trim3, &j3);
+        let vertical = VerticalStability::from_jacobian(model, &trim6, &j6);
+        let derivatives = Derivatives::new(model, &j3, trim3.speed_m_s, &j6, trim6.speed_m_s);
         Ok(Self {
             speed_m_s: trim3.speed_m_s,
             trim_6dof: trim6,

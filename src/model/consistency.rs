@@ -5,7 +5,6 @@
 
 use nalgebra::Matrix6;
 
-use super::coefficients::Coefficients;
 use super::motion::{Model, State};
 use super::table::coefficient_table;
 use super::vehicle::{Vehicle, VehicleError};
@@ -44,8 +43,8 @@ pub fn check(vehicle: &Vehicle) -> Result<(), VehicleError> {
             ));
         }
     }
-    let c = Coefficients::derive(vehicle);
-    let spheroid = c.added_mass.ellipsoid;
+    let model = Model::new(vehicle);
+    let spheroid = model.coefficients.added_mass.ellipsoid;
     if !(spheroid.semi_minor_m > 0.0 && spheroid.semi_minor_m < spheroid.semi_major_m) {
         return Err(inconsistent(
             "hull.diameter_m, hull.nose_length_m, hull.midbody_length_m, hull.tail_length_m, stations",
@@ -56,7 +55,6 @@ pub fn check(vehicle: &Vehicle) -> Result<(), VehicleError> {
             ),
         ));
     }
-    let model = Model::new(vehicle);
     if let Some(bad) = coefficient_table(&model)
         .iter()
         .find(|e| !e.value.is_finite() && e.key != "steady_speed")

@@ -92,17 +92,35 @@ pub fn is_known(vehicle: &Vehicle, name: &str) -> bool {
     locate(&tree, name).is_some_and(Value::is_number)
 }
 
-/// The JSON node at a dotted path with `[i]` indices.
+/// The parts of a dotted path with `[i]` indices (`mass.center_of_gravity_m[2]`), `None` if malformed.
+fn parts(name: &str) -> Option<Vec<(&str, Option<usize>)>> {
+    name.split('.')
+        .map(|part| match part.split_once('[') {
+            Some((key, rest)) => Some((key, Some(rest.strip_suffix(']')?.parse::<usize>().ok()?))),
+            None => Some((part, None)),
+        })
+        .collect()
+}
+
+/// The JSON node at a dotted path.
 fn locate<'a>(tree: &'a Value, name: &str) -> Option<&'a Value> {
     let mut node = tree;
-    for part in name.split('.') {
-        let (key, index) = match part.split_once('[') {
-            Some((key, rest)) => (key, Some(rest.strip_suffix(']')?.parse::<usize>().ok()?)),
-            None => (part, None),
-        };
+    for (key, index) in parts(name)? {
         node = node.get(key)?;
         if let Some(i) = index {
             node = node.get(i)?;
+        }
+    }
+    Some(node)
+}
+
+/// The JSON node at a dotted path, for writing.
+fn locate_mut<'a>(tree: &'a mut Value, name: &str) -> Option<&'a mut Value> {
+    let mut node = tree;
+    for (key, index) in parts(name)? {
+        node = node.get_mut(key)?;
+        if let Some(i) = index {
+            node = node.get_mut(i)?;
         }
     }
     Some(node)
@@ -123,17 +141,7 @@ pub fn with_inputs(vehicle: &Vehicle, changes: &[(&str, f64)]) -> Result<Vehicle
             coefficients.push((key, value));
             continue;
         }
-        let mut node = &mut tree;
-        for part in name.split('.') {
-            let (key, index) = match part.split_once('[') {
-                Some((key, rest)) => (key, rest.strip_suffix(']').and_then(|i| i.parse::<usize>().ok())),
-                None => (part, None),
-            };
-            node = node.get_mut(key).ok_or_else(|| format!("{name}: no such input"))?;
-            if let Some(i) = index {
-                node = node.get_mut(i).ok_or_else(|| format!("{name}: no such input"))?;
-            }
-        }
+        let node = locate_mut(&mut tree, name).ok_or_else(|| format!("{name}: no such input"))?;
         if !node.is_number() {
             return Err(format!("{name}: not a number"));
         }
