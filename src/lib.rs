@@ -6,6 +6,7 @@
 
 pub mod cli;
 pub mod interrupt;
+pub mod lab;
 pub mod maneuver;
 pub mod mesh;
 pub mod model;

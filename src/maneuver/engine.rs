@@ -157,6 +157,36 @@ impl RunResult {
         models.forces(&s.state, &s.actual, s.fin_fraction)
     }
 
+    /// The run as it stood at `t_s` (samples, events and solution up to then; ended by its duration when cut
+    /// short): the metrics of a run in progress.
+    pub fn until(&self, t_s: f64) -> Self {
+        if t_s >= self.end_time_s {
+            return self.clone();
+        }
+        let t_s = t_s.max(0.0);
+        let kept = self.samples.partition_point(|s| s.time_s <= t_s).max(1);
+        let mut samples = self.samples[..kept].to_vec();
+        let trajectory = self.trajectory.until(t_s);
+        if samples.last().is_some_and(|s| s.time_s < t_s) {
+            let last = *samples.last().expect("non-empty");
+            samples.push(RunSample {
+                time_s: t_s,
+                state: trajectory.state_at(t_s),
+                ..last
+            });
+        }
+        Self {
+            maneuver: self.maneuver.clone(),
+            samples,
+            events: self.events.iter().filter(|e| e.time_s <= t_s).cloned().collect(),
+            ended_by: EndedBy::Duration,
+            end_time_s: t_s,
+            trajectory,
+            initial_heading_rad: self.initial_heading_rad,
+            stats: self.stats,
+        }
+    }
+
     /// The final sample.
     pub fn last(&self) -> &RunSample {
         self.samples.last().expect("a run has at least its initial sample")

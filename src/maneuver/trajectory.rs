@@ -60,6 +60,20 @@ impl Trajectory {
         self.pieces.last().map_or(0.0, |p| p.end_s)
     }
 
+    /// The solution up to `t_s` only (what was known at that instant).
+    pub fn until(&self, t_s: f64) -> Self {
+        let pieces = self
+            .pieces
+            .iter()
+            .take_while(|p| p.start_s < t_s || p.start_s == self.start_s())
+            .map(|p| Piece {
+                end_s: p.end_s.min(t_s),
+                ..*p
+            })
+            .collect();
+        Self { pieces }
+    }
+
     fn piece_index(&self, t: f64) -> usize {
         self.pieces
             .partition_point(|p| p.end_s < t)

@@ -1,0 +1,77 @@
+//! Lessons shipped in `assets/scenarios/`: a maneuver file (the `[maneuver]` table, the format of `dorsal run`)
+//! with a title, a caption of two or three sentences and what the ghost shows.
+
+use serde::Deserialize;
+
+use crate::maneuver::program::{Maneuver, ProgramError, VehicleChoice};
+
+/// What a scenario's ghost is.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "kebab-case")]
+pub enum ScenarioGhost {
+    /// The same vehicle without its dorsal fin.
+    WithoutFin,
+    /// Another vehicle (preset or file, and its fin).
+    Vehicle(VehicleChoice),
+}
+
+/// One lesson.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// The menu entry.
+    pub title: String,
+    /// What to look at, in two or three sentences.
+    pub caption: String,
+    /// The ghost, if the lesson has one.
+    #[serde(default)]
+    pub ghost: Option<ScenarioGhost>,
+    /// The maneuver (its `vehicle` table names the vehicle).
+    pub maneuver: Maneuver,
+}
+
+/// The scenarios shipped with dorsal, embedded at build time (file name, text).
+pub const SHIPPED: [(&str, &str); 5] = [
+    (
+        "counter-rotated-fin.toml",
+        include_str!("../../assets/scenarios/counter-rotated-fin.toml"),
+    ),
+    (
+        "sign-of-yrdot.toml",
+        include_str!("../../assets/scenarios/sign-of-yrdot.toml"),
+    ),
+    (
+        "zigzag-overshoot.toml",
+        include_str!("../../assets/scenarios/zigzag-overshoot.toml"),
+    ),
+    (
+        "fin-deployed-mid-turn.toml",
+        include_str!("../../assets/scenarios/fin-deployed-mid-turn.toml"),
+    ),
+    (
+        "depth-keeping-in-a-tight-turn.toml",
+        include_str!("../../assets/scenarios/depth-keeping-in-a-tight-turn.toml"),
+    ),
+];
+
+impl Scenario {
+    /// Parses a scenario file (unknown fields refused, the maneuver validated).
+    pub fn from_toml_str(text: &str) -> Result<Self, ProgramError> {
+        let scenario: Scenario = toml::from_str(text).map_err(|e| ProgramError {
+            field: "(scenario)".into(),
+            reason: e.to_string().trim_end().to_string(),
+        })?;
+        scenario.maneuver.validate()?;
+        Ok(scenario)
+    }
+
+    /// Every shipped scenario.
+    pub fn shipped() -> Vec<Scenario> {
+        SHIPPED
+            .iter()
+            .map(|(name, text)| {
+                Self::from_toml_str(text).unwrap_or_else(|e| panic!("shipped scenario {name} is valid: {e}"))
+            })
+            .collect()
+    }
+}

@@ -1,0 +1,251 @@
+//! The viewer's lab logic without a window: the picker builds the engine's maneuvers, the session runs them (and
+//! the user's commands) through the engine for the vehicle and the ghost, scrubbing shows the recorded state, the
+//! stability panel agrees with `dorsal stability`, the scenarios load and run.
+
+mod common;
+
+use common::{dorsal, json, stderr};
+use dorsal::lab::choice::{ManeuverChoice, ManeuverKind, FREE_RUN_HORIZON_S};
+use dorsal::lab::metrics::live_metrics;
+use dorsal::lab::scenario::{Scenario, ScenarioGhost};
+use dorsal::lab::session::{GhostSpec, Session};
+use dorsal::maneuver::engine::{self, models_for};
+use dorsal::maneuver::program::{Step, VehicleChoice};
+use dorsal::maneuver::zigzag::ZigzagSpec;
+use dorsal::model::vehicle::{DorsalOverride, Vehicle};
+
+fn finned() -> Vehicle {
+    DorsalOverride {
+        x_m: Some(0.15),
+        ..Default::default()
+    }
+    .apply(&Vehicle::default_remus())
+    .unwrap()
+}
+
+fn session(kind: ManeuverKind, vehicle: Vehicle, ghost: Option<GhostSpec>) -> Session {
+    let choice = ManeuverChoice {
+        kind,
+        rudder_deg: if kind == ManeuverKind::FreeRun { 0.0 } else { 10.0 },
+        ..Default::default()
+    };
+    Session::start(
+        vehicle,
+        choice.maneuver(VehicleChoice::default()),
+        kind == ManeuverKind::FreeRun,
+        ghost,
+    )
+    .unwrap()
+}
+
+#[test]
+fn picking_the_zigzag_builds_and_runs_the_engines_zigzag() {
+    let choice = ManeuverChoice {
+        kind: ManeuverKind::Zigzag,
+        ..Default::default()
+    };
+    let m = choice.maneuver(VehicleChoice::default());
+    let expected = ZigzagSpec {
+        sample_rate_hz: 20.0,
+        ..Default::default()
+    }
+    .maneuver(VehicleChoice::default());
+    assert_eq!(m, expected);
+    let vehicle = Vehicle::default_remus();
+    let s = Session::start(vehicle.clone(), m.clone(), false, None).unwrap();
+    let direct = engine::run(&vehicle, &models_for(&vehicle, &m), &m).unwrap();
+    assert_eq!(s.main.run.end_time_s, direct.end_time_s);
+    assert_eq!(s.main.run.last().state, direct.last().state);
+    // The rudder switches sign where the heading has changed by +10°.
+    let switch = &s.main.run.events[1];
+    assert!((switch.state.attitude_rad.z.to_degrees() - 10.0).abs() < 1e-6);
+    let before = s.main.sample_at(switch.time_s - 0.1).commanded.rudder_rad;
+    let after = s.main.sample_at(switch.time_s + 0.1).commanded.rudder_rad;
+    assert!(before > 0.0 && after < 0.0, "{before} → {after}");
+}
+
+#[test]
+fn every_kind_runs_and_its_metrics_appear_as_they_become_known() {
+    for kind in ManeuverKind::ALL {
+        let s = session(kind, Vehicle::default_remus(), None);
+        let choice = ManeuverChoice {
+            kind,
+            ..Default::default()
+        };
+        assert!(live_metrics(Some(&choice), &s.main.run, 0.1).is_empty(), "{kind:?}");
+        let end = s.main.run.end_time_s;
+        let early = live_metrics(Some(&choice), &s.main.run, 0.2 * end);
+        let late = live_metrics(Some(&choice), &s.main.run, end);
+        let known = |rows: &[(String, Option<String>)]| rows.iter().filter(|r| r.1.is_some()).count();
+        assert!(
+            known(&late) >= known(&early) && known(&late) >= 1,
+            "{kind:?}: {early:?} / {late:?}"
+        );
+    }
+    let s = session(ManeuverKind::Zigzag, Vehicle::default_remus(), None);
+    let choice = ManeuverChoice {
+        kind: ManeuverKind::Zigzag,
+        ..Default::default()
+    };
+    let overshoots = |t: f64| {
+        live_metrics(Some(&choice), &s.main.run, t)
+            .into_iter()
+            .find(|r| r.0 == "overshoots")
+            .and_then(|r| r.1)
+    };
+    let first_check = s.main.run.events[1].time_s;
+    assert_eq!(
+        overshoots(first_check - 0.5),
+        None,
+        "no overshoot before the first check"
+    );
+    assert!(overshoots(s.main.run.end_time_s).unwrap().matches(',').count() >= 2);
+}
+
+#[test]
+fn scrubbing_shows_the_state_recorded_then_and_a_command_keeps_the_past() {
+    let mut s = session(ManeuverKind::FreeRun, Vehicle::default_remus(), None);
+    s.advance(12.0).unwrap();
+    let recorded = s.main.run.trajectory.state_at(5.0);
+    s.seek(5.0);
+    assert_eq!(s.state(), recorded);
+    assert_eq!(s.main.sample_at(5.0).time_s, 5.0);
+    // A rudder command at t = 5 s: the past is kept, the future changes.
+    let at_4 = s.main.sample_at(4.0).state;
+    s.command(Step {
+        rudder_deg: Some(-20.0),
+        ..Default::default()
+    })
+    .unwrap();
+    let d = (s.main.sample_at(4.0).state.position_m - at_4.position_m).norm();
+    assert!(d < 1e-6, "the past moved by {d} m");
+    s.advance(10.0).unwrap();
+    assert!(
+        s.state().rate_rad_s.z < -0.05,
+        "turning to port: {}",
+        s.state().rate_rad_s.z
+    );
+    assert!(s.main.run.end_time_s >= s.time_s);
+}
+
+#[test]
+fn a_free_run_at_zero_rudder_goes_straight_and_is_extended_as_it_plays() {
+    let mut s = session(ManeuverKind::FreeRun, Vehicle::default_remus(), None);
+    let u0 = s.state().velocity_m_s.x;
+    for _ in 0..100 {
+        s.advance(1.0).unwrap();
+    }
+    assert!((s.time_s - 100.0).abs() < 1e-9, "{}", s.time_s);
+    assert!(s.main.run.end_time_s > 100.0 && s.main.run.end_time_s <= 100.0 + FREE_RUN_HORIZON_S + 1e-9);
+    let st = s.state();
+    assert!(st.position_m.y.abs() < 1e-6 && (st.velocity_m_s.x - u0).abs() < 1e-6);
+    assert!((st.position_m.x - 100.0 * u0).abs() < 1e-3);
+}
+
+#[test]
+fn dragging_a_slider_while_running_merges_its_commands() {
+    let mut s = session(ManeuverKind::FreeRun, Vehicle::default_remus(), None);
+    for i in 0..60 {
+        s.advance(1.0 / 60.0).unwrap();
+        s.command(Step {
+            rudder_deg: Some(i as f64 / 4.0),
+            ..Default::default()
+        })
+        .unwrap();
+    }
+    let user = s
+        .maneuver
+        .steps
+        .iter()
+        .filter(|st| st.label.as_deref() == Some("user"))
+        .count();
+    assert!((3..=6).contains(&user), "{user} steps for one second of dragging");
+    assert_eq!(s.maneuver.steps.last().unwrap().rudder_deg, Some(59.0 / 4.0));
+}
+
+#[test]
+fn the_ghost_without_the_fin_is_the_bare_vehicle_and_parts_from_a_finned_one() {
+    // A vehicle with no fin: the ghost runs the very same vehicle.
+    let mut s = session(
+        ManeuverKind::Turn,
+        Vehicle::default_remus(),
+        Some(GhostSpec::WithoutFin),
+    );
+    s.advance(30.0).unwrap();
+    let g = s.ghost.as_ref().unwrap();
+    assert_eq!(g.sample_at(30.0).state, s.main.sample_at(30.0).state);
+    // A counter-rotated fin: the two trails part.
+    let vehicle = DorsalOverride {
+        x_m: Some(0.15),
+        angle_deg: Some(-10.0),
+        ..Default::default()
+    }
+    .apply(&Vehicle::default_remus())
+    .unwrap();
+    let mut s = session(ManeuverKind::Turn, vehicle, Some(GhostSpec::WithoutFin));
+    s.advance(30.0).unwrap();
+    let g = s.ghost.as_ref().unwrap();
+    let apart = (g.sample_at(30.0).state.position_m - s.main.sample_at(30.0).state.position_m).norm();
+    assert!(apart > 1.0, "{apart} m apart");
+    assert!(g.models.nearest(1.0).coefficients.dorsal.is_none());
+    assert_eq!(g.trail_until(30.0).len(), s.main.trail_until(30.0).len());
+}
+
+#[test]
+fn the_stability_panel_agrees_with_dorsal_stability() {
+    let s = session(ManeuverKind::FreeRun, finned(), None);
+    let o = dorsal(&["stability", "--json", "--dorsal-x", "0.15"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v = json(&o);
+    let panel = s.stability.current(1.0).as_ref().unwrap();
+    let cli = v["horizontal"]["eigenvalues"].as_array().unwrap();
+    for (l, c) in panel.horizontal.eigenvalues.iter().zip(cli) {
+        assert!((l.re - c[0].as_f64().unwrap()).abs() < 1e-9 * l.re.abs().max(1.0));
+        assert!((l.im - c[1].as_f64().unwrap()).abs() < 1e-9);
+    }
+    let c = v["horizontal"]["criterion"].as_f64().unwrap();
+    assert!((panel.horizontal.criterion - c).abs() < 1e-12 * c.abs().max(1e-9));
+    // The bare analysis is the retracted vehicle's.
+    let o = dorsal(&["stability", "--json"]);
+    let bare = json(&o)["horizontal"]["eigenvalues"][0][0].as_f64().unwrap();
+    let panel_bare = s.stability.bare.as_ref().unwrap().horizontal.eigenvalues[0].re;
+    assert!((panel_bare - bare).abs() < 1e-9, "{panel_bare} vs {bare}");
+}
+
+#[test]
+fn the_shipped_scenarios_load_and_run_with_their_ghosts() {
+    let scenarios = Scenario::shipped();
+    assert_eq!(scenarios.len(), 5);
+    for sc in scenarios {
+        let words = sc.caption.split_whitespace().count();
+        assert!((25..=90).contains(&words), "{}: {words} words", sc.title);
+        let file = std::path::Path::new("assets/scenarios/x.toml");
+        let vehicle = dorsal::cli::run_file::maneuver_vehicle(&sc.maneuver, file).unwrap();
+        let ghost = match &sc.ghost {
+            Some(ScenarioGhost::WithoutFin) => Some(GhostSpec::WithoutFin),
+            Some(ScenarioGhost::Vehicle(choice)) => {
+                let m = dorsal::maneuver::program::Maneuver {
+                    vehicle: choice.clone(),
+                    ..sc.maneuver.clone()
+                };
+                Some(GhostSpec::Vehicle(
+                    dorsal::cli::run_file::maneuver_vehicle(&m, file).unwrap(),
+                ))
+            }
+            None => None,
+        };
+        assert!(ghost.is_some(), "{}: every lesson compares", sc.title);
+        let mut s = Session::start(vehicle, sc.maneuver.clone(), false, ghost).unwrap();
+        s.advance(1e9).unwrap();
+        assert!(s.finished(), "{}", sc.title);
+        let (a, b) = (
+            s.main.sample_at(s.time_s),
+            s.ghost.as_ref().unwrap().sample_at(s.time_s),
+        );
+        assert!(
+            (a.state.position_m - b.state.position_m).norm() > 0.1,
+            "{}: the ghost shows a difference",
+            sc.title
+        );
+    }
+}
