@@ -1,7 +1,10 @@
-//! Offscreen frame time of the viewer's scene at 1280×720 (on whatever adapter the machine has; on CI machines the
-//! CPU Vulkan driver). Medians go to docs/performance.md.
+//! Offscreen frame time of the viewer at 1280×720 (on whatever adapter the machine has; on CI machines the CPU
+//! Vulkan driver): the 3-D scene alone, and the whole lab window (a zig-zag with the ghost, both trails, the force
+//! arrows, the free-body diagram, the stability window, the plots and the panels), with its parts timed apart.
+//! Medians go to docs/performance.md.
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use dorsal::lab::choice::ManeuverKind;
 use dorsal::maneuver::turn::{run_turn, TurnSpec};
 use dorsal::model::motion::Model;
 use dorsal::model::vehicle::{DorsalOverride, Vehicle};
@@ -9,6 +12,30 @@ use dorsal::render::camera::OrbitCamera;
 use dorsal::render::frame::turn_end;
 use dorsal::render::gpu::Gpu;
 use dorsal::render::offscreen::Offscreen;
+use dorsal::ui::settings::{GhostSetting, ViewerSettings};
+use dorsal::viewer::lab::Lab;
+use dorsal::viewer::paint::{layout, LabCapture};
+
+fn vehicle() -> Vehicle {
+    DorsalOverride {
+        x_m: Some(0.15),
+        angle_deg: Some(-10.0),
+        ..Default::default()
+    }
+    .apply(&Vehicle::default_remus())
+    .unwrap()
+}
+
+fn lab() -> Lab {
+    let v = vehicle();
+    let mut settings = ViewerSettings::from_vehicle(&v, 10.0);
+    settings.choice.kind = ManeuverKind::Zigzag;
+    settings.ghost = GhostSetting::WithoutFin;
+    let mut lab = Lab::new(v, "remus100-trakht2019".into(), settings).unwrap();
+    lab.session.advance(8.0).unwrap();
+    lab.refresh_metrics();
+    lab
+}
 
 fn frame(c: &mut Criterion) {
     let Ok(gpu) = Gpu::headless() else {
@@ -16,13 +43,7 @@ fn frame(c: &mut Criterion) {
         return;
     };
     eprintln!("adapter: {}", gpu.describe());
-    let vehicle = DorsalOverride {
-        x_m: Some(0.15),
-        angle_deg: Some(-10.0),
-        ..Default::default()
-    }
-    .apply(&Vehicle::default_remus())
-    .unwrap();
+    let vehicle = vehicle();
     let model = Model::new(&vehicle);
     let turn = run_turn(
         &model,
@@ -33,7 +54,6 @@ fn frame(c: &mut Criterion) {
         },
     )
     .unwrap();
-    let mut offscreen = Offscreen::new(gpu, (1280, 720), &vehicle.hull);
     let p = turn.last().state.position_m;
     let camera = OrbitCamera {
         target_m: glam::Vec3::new(p.x as f32, p.y as f32, p.z as f32),
@@ -41,8 +61,36 @@ fn frame(c: &mut Criterion) {
     };
     let mut group = c.benchmark_group("frame");
     group.sample_size(20);
-    group.bench_function("offscreen_frame_1280x720", |b| {
-        b.iter(|| offscreen.render(&turn_end(&model, &turn, &camera, 1280.0 / 720.0)))
+    {
+        let mut offscreen = Offscreen::new(Gpu::headless().unwrap(), (1280, 720), &vehicle.hull);
+        group.bench_function("offscreen_frame_1280x720", |b| {
+            b.iter(|| offscreen.render(&turn_end(&model, &turn, &camera, 1280.0 / 720.0)))
+        });
+    }
+    let mut lab = lab();
+    let camera = dorsal::cli::screenshot::camera(&lab);
+    let mut capture = LabCapture::new(&gpu, &lab, (1280, 720));
+    group.bench_function("lab_frame_1280x720_ghost_panels", |b| {
+        b.iter(|| capture.paint(&gpu, &mut lab, &camera, false))
+    });
+    group.bench_function("lab_frame_1280x720_panel_refresh", |b| {
+        b.iter(|| capture.paint(&gpu, &mut lab, &camera, true))
+    });
+    group.bench_function("lab_frame_readback_1280x720", |b| b.iter(|| capture.read(&gpu)));
+    group.bench_function("lab_scene_frame_build", |b| b.iter(|| lab.frame(&camera, 1.6)));
+    let ctx = egui::Context::default();
+    let raw = || egui::RawInput {
+        screen_rect: Some(egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(1280.0, 720.0))),
+        ..Default::default()
+    };
+    for _ in 0..3 {
+        layout(&ctx, raw(), &mut lab, (1280, 720));
+    }
+    group.bench_function("lab_ui_layout_and_tessellation", |b| {
+        b.iter(|| layout(&ctx, raw(), &mut lab, (1280, 720)))
+    });
+    group.bench_function("stability_recompute", |b| {
+        b.iter(|| dorsal::lab::session::StabilityPair::of(&lab.session.main.vehicle))
     });
     group.finish();
 }

@@ -15,9 +15,10 @@ pub struct Mesh {
     pub triangles: Vec<[u32; 3]>,
 }
 
-/// Stations along the hull and segments around it of the revolved hull mesh.
-const HULL_STATIONS: usize = 96;
-const HULL_SEGMENTS: usize = 48;
+/// Stations along the hull (cosine-spaced: dense at the nose and tail) and segments around it of the revolved
+/// hull mesh: ~3,000 triangles, smooth with interpolated normals and cheap on the CPU driver.
+const HULL_STATIONS: usize = 48;
+const HULL_SEGMENTS: usize = 32;
 
 /// The hull surface of revolution r = R(x), closed at both ends, with normals from the profile's slope.
 pub fn hull(hull: &MyringHull) -> Mesh {

@@ -2,13 +2,19 @@
 //! Without an adapter these tests say they skipped; with `DORSAL_REQUIRE_RENDER=1` a missing adapter fails them.
 #![cfg(feature = "viewer")]
 
+use dorsal::lab::choice::ManeuverKind;
+use dorsal::lab::free_body::{plan_forces, PlanLayout};
 use dorsal::model::forces::Controls;
+use dorsal::model::forces::Family;
 use dorsal::model::motion::{Model, State};
 use dorsal::model::vehicle::{DorsalOverride, Vehicle};
 use dorsal::render::camera::OrbitCamera;
-use dorsal::render::frame::{build, ArrowOptions, Frame, FrameInput};
+use dorsal::render::frame::{build, ArrowOptions, Frame, FrameInput, GhostInput};
 use dorsal::render::gpu::Gpu;
 use dorsal::render::offscreen::{Image, Offscreen};
+use dorsal::ui::settings::{GhostSetting, ViewerSettings};
+use dorsal::viewer::lab::Lab;
+use dorsal::viewer::paint::LabCapture;
 
 const SIZE: (u32, u32) = (480, 320);
 
@@ -53,6 +59,9 @@ fn frame(model: &Model, controls: Controls, camera: &OrbitCamera, arrows: bool, 
         trail: &[],
         camera,
         aspect: SIZE.0 as f32 / SIZE.1 as f32,
+        ghost: None,
+        water_surface: false,
+        highlight: None,
     })
 }
 
@@ -181,6 +190,155 @@ fn force_arrows_are_drawn() {
     let changed = differing(&without, &with, (SIZE.0 as f32 / 2.0, SIZE.1 as f32 / 2.0), 200);
     assert!(changed > 300, "arrows add pixels: {changed}");
     assert_eq!(&with.to_png()[1..4], b"PNG");
+}
+
+#[test]
+fn the_ghost_draws_a_second_translucent_hull_where_its_state_says() {
+    let (vehicle, model) = finned();
+    let Some(mut r) = offscreen(&vehicle) else { return };
+    let state = State::straight(1.4);
+    let mut ghost_state = state;
+    ghost_state.position_m.y = 1.0;
+    ghost_state.attitude_rad.z = 0.3;
+    let camera = OrbitCamera {
+        elevation_rad: 1.1,
+        distance_m: 4.0,
+        target_m: glam::Vec3::new(0.0, 0.5, 0.0),
+        ..Default::default()
+    };
+    let alone = frame(&model, Controls::default(), &camera, false, &state);
+    let controls = Controls::default();
+    let with = build(&FrameInput {
+        model: &model,
+        state: &state,
+        controls: &controls,
+        dorsal_deploy: 1.0,
+        forces: None,
+        trail: &[],
+        camera: &camera,
+        aspect: SIZE.0 as f32 / SIZE.1 as f32,
+        ghost: Some(GhostInput {
+            model: &model,
+            state: &ghost_state,
+            controls: &controls,
+            dorsal_deploy: 1.0,
+            trail: &[[-3.0, 1.0, 0.0], [0.0, 1.0, 0.0]],
+        }),
+        water_surface: false,
+        highlight: None,
+    });
+    let (a, b) = (r.render(&alone), r.render(&with));
+    let ghost_px = project(&with, &ghost_state, [0.3, 0.0, 0.0]);
+    let main_px = project(&with, &state, [0.3, 0.0, 0.0]);
+    assert!(
+        differing(&a, &b, ghost_px, 4) > 40,
+        "a hull where the ghost's state puts it"
+    );
+    assert_eq!(differing(&a, &b, main_px, 4), 0, "the vehicle itself is unchanged");
+    // Translucent and tinted: the water shows through a pink cast, unlike the opaque yellow hull.
+    let (g, m) = (
+        b.pixel(ghost_px.0 as u32, ghost_px.1 as u32),
+        b.pixel(main_px.0 as u32, main_px.1 as u32),
+    );
+    assert!(g[2] > g[1] && m[1] > m[2], "ghost {g:?}, vehicle {m:?}");
+    // Its trail is drawn too (`state` sits at the origin unrotated, so its body frame is the world's).
+    let trail_px = project(&with, &state, [-1.3, 1.0, 0.0]);
+    assert!(differing(&a, &b, trail_px, 6) > 0, "{trail_px:?}");
+}
+
+fn lab_at(kind: ManeuverKind, t_s: f64, visible: Option<&[Family]>) -> Lab {
+    let (vehicle, _) = finned();
+    let vehicle = DorsalOverride {
+        angle_deg: Some(-10.0),
+        ..Default::default()
+    }
+    .apply(&vehicle)
+    .unwrap();
+    let mut settings = ViewerSettings::from_vehicle(&vehicle, 10.0);
+    settings.choice.kind = kind;
+    settings.ghost = GhostSetting::WithoutFin;
+    if let Some(families) = visible {
+        settings.visible_forces = Family::ALL.map(|f| families.contains(&f));
+        settings.free_body_numbers = false;
+        settings.show_stability = false;
+    }
+    let mut lab = Lab::new(vehicle, "remus100-trakht2019".into(), settings).unwrap();
+    lab.session.advance(t_s).unwrap();
+    lab
+}
+
+#[test]
+fn the_panel_option_draws_the_panels_around_the_scene() {
+    let (vehicle, _) = finned();
+    let Some(r) = offscreen(&vehicle) else { return };
+    let gpu = r.gpu;
+    let mut lab = lab_at(ManeuverKind::Turn, 12.0, None);
+    let camera = dorsal::cli::screenshot::camera(&lab);
+    let size = (1280, 720);
+    let (panel, _) = LabCapture::new(&gpu, &lab, size).render(&gpu, &mut lab, &camera, 3);
+    let mut scene = Offscreen::new(gpu, size, &vehicle.hull);
+    let bare = scene.render(&lab.frame(&camera, size.0 as f32 / size.1 as f32));
+    // The right-hand panel: egui's grey, not the water.
+    let p = panel.pixel(1250, 690);
+    let w = bare.pixel(1250, 690);
+    assert!(p[0].abs_diff(p[2]) < 6 && p[0] < 60, "panel grey: {p:?}");
+    assert!(w[2] > w[0] + 10, "water behind it without --panel: {w:?}");
+    let changed = differing(&panel, &bare, (1100.0, 360.0), 150);
+    assert!(changed > 20_000, "the panel covers the right: {changed}");
+}
+
+#[test]
+fn the_free_body_arrows_point_and_scale_as_the_force_breakdown() {
+    let (vehicle, _) = finned();
+    let Some(r) = offscreen(&vehicle) else { return };
+    let gpu = r.gpu;
+    let families = [Family::Rudder, Family::DorsalFin];
+    let mut lab = lab_at(ManeuverKind::Turn, 12.0, Some(&families));
+    let camera = dorsal::cli::screenshot::camera(&lab);
+    let mut capture = LabCapture::new(&gpu, &lab, (1280, 720));
+    let (image, _) = capture.render(&gpu, &mut lab, &camera, 3);
+    let rect = dorsal::ui::diagram_rect(capture.context()).expect("the diagram was drawn");
+    // The breakdown at the playhead, laid out as the panel does.
+    let run = &lab.session.main;
+    let t = lab.session.time_s;
+    let model = run.models.nearest(run.sample_at(t).fin_fraction);
+    let forces = run.forces_at(t);
+    let visible = Family::ALL.map(|f| families.contains(&f));
+    let plan = plan_forces(model, &forces, &visible);
+    let stations = &model.vehicle.stations;
+    let layout = PlanLayout::fit(
+        stations.tail_end_x_m,
+        stations.nose_tip_x_m,
+        &plan,
+        [rect.min.x, rect.min.y, rect.width(), rect.height()],
+    );
+    let near = |p: [f32; 2], c: [u8; 3]| {
+        (-2..=2).any(|dy| {
+            (-2..=2).any(|dx| {
+                let q = image.pixel((p[0] as i32 + dx) as u32, (p[1] as i32 + dy) as u32);
+                (0..3).all(|k| q[k].abs_diff(c[k]) < 45)
+            })
+        })
+    };
+    let mut lengths = Vec::new();
+    for f in &plan {
+        let (tail, head) = layout.arrow_px(f);
+        let along = |s: f32| [tail[0] + s * (head[0] - tail[0]), tail[1] + s * (head[1] - tail[1])];
+        let length = (head[0] - tail[0]).hypot(head[1] - tail[1]);
+        assert!(length > 30.0, "{:?}: {length} px", f.family);
+        let c = dorsal::style::family_color(f.family);
+        for s in [0.5, 0.7, 0.9] {
+            assert!(near(along(s), c), "{:?}: its colour at {s} of the arrow", f.family);
+        }
+        // Not drawn the other way, nor longer than its force.
+        let mirrored = [tail[0] - 0.7 * (head[0] - tail[0]), tail[1] - 0.7 * (head[1] - tail[1])];
+        assert!(!near(mirrored, c), "{:?}: nothing the other way", f.family);
+        assert!(!near(along(1.3), c), "{:?}: nothing beyond its head", f.family);
+        lengths.push((length, f.force_n[0].hypot(f.force_n[1])));
+    }
+    // One scale: pixel lengths compare as the forces do.
+    let (a, b) = (lengths[0], lengths[1]);
+    assert!(((a.0 / b.0) as f64 / (a.1 / b.1) - 1.0).abs() < 0.01, "{lengths:?}");
 }
 
 #[test]

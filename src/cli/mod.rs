@@ -73,10 +73,11 @@ pub enum Command {
 fn default_job() -> anyhow::Result<()> {
     #[cfg(feature = "viewer")]
     if crate::viewer::display_available() {
-        use crate::model::vehicle::Vehicle;
+        use crate::model::vehicle::{Vehicle, DEFAULT_PRESET};
         let vehicle = Vehicle::default_remus();
         let settings = crate::ui::settings::ViewerSettings::from_vehicle(&vehicle, 10.0);
-        return crate::viewer::run(vehicle, settings, (1600, 900), None);
+        let lab = crate::viewer::lab::Lab::new(vehicle, DEFAULT_PRESET.to_string(), settings)?;
+        return crate::viewer::run(lab, (1600, 900), None);
     }
     turn::run_default()
 }

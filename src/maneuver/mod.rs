@@ -5,7 +5,6 @@ pub mod autopilot;
 pub mod balance;
 pub mod depth_change;
 pub mod engine;
-pub mod live;
 pub mod metrics;
 pub mod prediction;
 pub mod program;

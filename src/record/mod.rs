@@ -8,8 +8,8 @@
 
 use rerun::{RecordingStream, RecordingStreamResult};
 
+use crate::lab::session::Session;
 use crate::maneuver::engine::RunResult;
-use crate::maneuver::live::LiveSample;
 use crate::mesh::{self, FinMount};
 use crate::model::forces::{Controls, Family, ForceBreakdown, Wrench};
 use crate::model::motion::{Dof, FinnedModel, Model, State};
@@ -169,17 +169,6 @@ impl Track {
             fin_fractions: run.samples.iter().map(|s| s.fin_fraction).collect(),
         }
     }
-
-    /// The track of a live session.
-    pub fn of_live(samples: &[LiveSample]) -> Self {
-        Self {
-            times_s: samples.iter().map(|s| s.time_s).collect(),
-            states: samples.iter().map(|s| s.state).collect(),
-            controls: samples.iter().map(|s| s.controls).collect(),
-            forces: samples.iter().map(|s| s.forces).collect(),
-            fin_fractions: vec![1.0; samples.len()],
-        }
-    }
 }
 
 /// Names of the control series in `plots/controls`, in order.
@@ -196,6 +185,21 @@ pub const CONTROL_SERIES: [&str; 11] = [
     "pitch setpoint (deg)",
     "depth (m)",
 ];
+
+/// Logs a lab session: the vehicle's run under `vehicle/`, the ghost's under `ghost/`, and the session's program
+/// as a maneuver file (`maneuver`, Markdown) that `dorsal run` replays.
+pub fn log_session(rec: &RecordingStream, session: &Session, maneuver_toml: &str) -> RecordingStreamResult<()> {
+    log_run(rec, "vehicle", &session.main.models, &session.main.run)?;
+    if let Some(g) = &session.ghost {
+        log_run(rec, "ghost", &g.models, &g.run)?;
+    }
+    rec.log_static(
+        "maneuver",
+        &rerun::TextDocument::from_markdown(format!(
+            "# The session's maneuver file\n\nRun it again with `dorsal run FILE`.\n\n```toml\n{maneuver_toml}```\n"
+        )),
+    )
+}
 
 /// Logs a finished run under `prefix`: the scene and series of [`log_track`], the commanded and actual control
 /// angles, setpoints and fin fraction, the events as text on [`TIMELINE`], and in 6-DOF the water surface.

@@ -30,6 +30,8 @@ pub struct Object {
     pub world_from_local: Mat4,
     /// Linear RGBA colour.
     pub color: [f32; 4],
+    /// The force family an arrow draws (None for the hull and fins).
+    pub family: Option<Family>,
 }
 
 /// One vertex of a line list.
@@ -64,6 +66,28 @@ pub struct ArrowOptions {
     pub newtons_per_m: f64,
 }
 
+/// A second vehicle drawn translucent beside the first, with its own trail (the lab's ghost).
+#[derive(Clone, Copy)]
+pub struct GhostInput<'a> {
+    /// Its model (geometry for the fins).
+    pub model: &'a Model,
+    /// Its state.
+    pub state: &'a State,
+    /// Its control angles.
+    pub controls: &'a Controls,
+    /// Its dorsal fin's erected fraction (0 … 1).
+    pub dorsal_deploy: f32,
+    /// Its trail (earth frame, m).
+    pub trail: &'a [[f64; 3]],
+}
+
+/// Opacity of the ghost vehicle.
+pub const GHOST_ALPHA: f32 = 0.35;
+/// Colour of the vehicle's trail (sRGB).
+pub const TRAIL_COLOR: [u8; 3] = [60, 170, 255];
+/// Colour of the ghost's hull and trail (sRGB).
+pub const GHOST_COLOR: [u8; 3] = [235, 150, 255];
+
 /// The inputs of one frame.
 pub struct FrameInput<'a> {
     /// The model (geometry for the fins and force points).
@@ -82,6 +106,12 @@ pub struct FrameInput<'a> {
     pub camera: &'a OrbitCamera,
     /// Viewport width / height.
     pub aspect: f32,
+    /// The ghost vehicle, if shown.
+    pub ghost: Option<GhostInput<'a>>,
+    /// Draw the water surface (z = 0) above the vehicle (6-DOF).
+    pub water_surface: bool,
+    /// A force family to highlight (the others' arrows are dimmed).
+    pub highlight: Option<Family>,
 }
 
 /// sRGB byte colour to linear RGBA.
@@ -126,30 +156,44 @@ pub fn turn_end(model: &Model, turn: &Turn, camera: &OrbitCamera, aspect: f32) -
         trail: &trail,
         camera,
         aspect,
+        ghost: None,
+        water_surface: false,
+        highlight: None,
     })
 }
 
 /// Depth of the seabed grid below the vehicle's start (m, z down).
 pub const SEABED_DEPTH_M: f32 = 6.0;
 
-/// Builds a frame.
-pub fn build(input: &FrameInput) -> Frame {
-    let body = world_from_body(input.state);
+/// The hull and fins of one vehicle (its fins deflected by `controls`, the dorsal fin at `dorsal_deploy`).
+fn vehicle_objects(
+    model: &Model,
+    state: &State,
+    controls: &Controls,
+    dorsal_deploy: f32,
+    tint: Option<([u8; 3], f32)>,
+) -> Vec<Object> {
+    let body = world_from_body(state);
+    let color = |base: [u8; 3]| match tint {
+        Some((c, alpha)) => linear(c, alpha),
+        None => linear(base, 1.0),
+    };
     let mut objects = vec![Object {
         mesh: MeshKind::Hull,
         world_from_local: body,
-        color: linear(HULL_COLOR, 1.0),
+        color: color(HULL_COLOR),
+        family: None,
     }];
-    for mount in fin_mounts(&input.model.vehicle) {
+    for mount in fin_mounts(&model.vehicle) {
         let is_dorsal = mount.name == "dorsal";
-        let deploy = if is_dorsal { input.dorsal_deploy } else { 1.0 };
+        let deploy = if is_dorsal { dorsal_deploy } else { 1.0 };
         if deploy <= 0.01 {
             continue;
         }
         let deflection = match mount.name {
-            "rudder_upper" | "rudder_lower" => input.controls.rudder_rad,
-            "dorsal" => input.controls.dorsal_rad,
-            _ => input.controls.stern_plane_rad,
+            "rudder_upper" | "rudder_lower" => controls.rudder_rad,
+            "dorsal" => controls.dorsal_rad,
+            _ => controls.stern_plane_rad,
         };
         let q = body_from_fin_rotation(&mount, deflection);
         let root = Vec3::new(mount.root_m[0] as f32, mount.root_m[1] as f32, mount.root_m[2] as f32);
@@ -159,17 +203,55 @@ pub fn build(input: &FrameInput) -> Frame {
             Quat::from_xyzw(q[0], q[1], q[2], q[3]),
             root,
         );
-        let color = if is_dorsal {
-            linear(DORSAL_COLOR, 1.0)
-        } else {
-            linear(FIN_COLOR, 1.0)
-        };
         objects.push(Object {
             mesh: MeshKind::Fin,
             world_from_local: body * local,
-            color,
+            color: color(if is_dorsal { DORSAL_COLOR } else { FIN_COLOR }),
+            family: None,
         });
     }
+    objects
+}
+
+/// Line-list vertices of a polyline.
+fn polyline(points: &[[f64; 3]], color: [f32; 4], lines: &mut Vec<LineVertex>) {
+    for pair in points.windows(2) {
+        for p in pair {
+            lines.push(LineVertex {
+                position: [p[0] as f32, p[1] as f32, p[2] as f32],
+                color,
+            });
+        }
+    }
+}
+
+/// A square grid of 5 m cells, 120 m across, at depth `z`, centred near (x, y).
+fn grid(x: f64, y: f64, z: f32, color: [f32; 4], lines: &mut Vec<LineVertex>) {
+    let (cx, cy) = ((x / 5.0).round() as f32 * 5.0, (y / 5.0).round() as f32 * 5.0);
+    let half = 60.0;
+    let mut k = -half;
+    while k <= half {
+        for (a, b) in [
+            ([cx + k, cy - half], [cx + k, cy + half]),
+            ([cx - half, cy + k], [cx + half, cy + k]),
+        ] {
+            lines.push(LineVertex {
+                position: [a[0], a[1], z],
+                color,
+            });
+            lines.push(LineVertex {
+                position: [b[0], b[1], z],
+                color,
+            });
+        }
+        k += 5.0;
+    }
+}
+
+/// Builds a frame.
+pub fn build(input: &FrameInput) -> Frame {
+    let body = world_from_body(input.state);
+    let mut objects = vehicle_objects(input.model, input.state, input.controls, input.dorsal_deploy, None);
     if let Some((forces, options)) = input.forces {
         for (i, family) in Family::ALL.iter().enumerate() {
             if !options.visible[i] {
@@ -185,57 +267,49 @@ pub fn build(input: &FrameInput) -> Frame {
             let origin = Vec3::new(p[0] as f32, p[1] as f32, p[2] as f32);
             let rotation = Quat::from_rotation_arc(Vec3::X, vector / length);
             let local = Mat4::from_scale_rotation_translation(Vec3::new(length, 1.0, 1.0), rotation, origin);
+            let dimmed = input.highlight.is_some_and(|h| h != *family);
             objects.push(Object {
                 mesh: MeshKind::Arrow,
                 world_from_local: body * local,
-                color: linear(family_color(*family), 1.0),
+                color: linear(family_color(*family), if dimmed { 0.2 } else { 1.0 }),
+                family: Some(*family),
             });
         }
     }
 
     let mut lines = Vec::new();
-    let trail_color = linear([60, 170, 255], 1.0);
-    for pair in input.trail.windows(2) {
-        for p in pair {
-            lines.push(LineVertex {
-                position: [p[0] as f32, p[1] as f32, p[2] as f32],
-                color: trail_color,
-            });
-        }
+    polyline(input.trail, linear(TRAIL_COLOR, 1.0), &mut lines);
+    if let Some(g) = &input.ghost {
+        objects.extend(vehicle_objects(
+            g.model,
+            g.state,
+            g.controls,
+            g.dorsal_deploy,
+            Some((GHOST_COLOR, GHOST_ALPHA)),
+        ));
+        polyline(g.trail, linear(GHOST_COLOR, 1.0), &mut lines);
     }
-    // Seabed grid around the vehicle (5 m cells) and a drop line from the vehicle to it: the depth cue.
+    // Seabed grid around the vehicle and a drop line from the vehicle to it: the depth cue.
     let centre = input.state.position_m;
-    let (cx, cy) = (
-        (centre.x / 5.0).round() as f32 * 5.0,
-        (centre.y / 5.0).round() as f32 * 5.0,
+    grid(
+        centre.x,
+        centre.y,
+        SEABED_DEPTH_M,
+        linear([70, 110, 130], 1.0),
+        &mut lines,
     );
-    let grid_color = linear([70, 110, 130], 1.0);
-    let half = 60.0;
-    let mut k = -half;
-    while k <= half {
-        for (a, b) in [
-            ([cx + k, cy - half], [cx + k, cy + half]),
-            ([cx - half, cy + k], [cx + half, cy + k]),
-        ] {
-            lines.push(LineVertex {
-                position: [a[0], a[1], SEABED_DEPTH_M],
-                color: grid_color,
-            });
-            lines.push(LineVertex {
-                position: [b[0], b[1], SEABED_DEPTH_M],
-                color: grid_color,
-            });
-        }
-        k += 5.0;
+    if input.water_surface {
+        grid(centre.x, centre.y, 0.0, linear([150, 210, 235], 0.5), &mut lines);
     }
     let drop_color = linear([200, 220, 230], 0.6);
     let v = [centre.x as f32, centre.y as f32, centre.z as f32];
+    let top = if input.water_surface { 0.0 } else { v[2] };
     lines.push(LineVertex {
-        position: v,
+        position: [v[0], v[1], top],
         color: drop_color,
     });
     lines.push(LineVertex {
-        position: [v[0], v[1], SEABED_DEPTH_M],
+        position: [v[0], v[1], SEABED_DEPTH_M.max(v[2])],
         color: drop_color,
     });
 
@@ -245,6 +319,34 @@ pub fn build(input: &FrameInput) -> Frame {
         objects,
         lines,
     }
+}
+
+/// The force family whose arrow passes within `radius_px` of `cursor_px` in a viewport of `size_px`, if any.
+pub fn pick_arrow(frame: &Frame, cursor_px: [f32; 2], size_px: [f32; 2], radius_px: f32) -> Option<Family> {
+    let to_px = |p: Vec3| {
+        let clip = frame.clip_from_world * p.extend(1.0);
+        (clip.w > 0.0).then(|| {
+            let ndc = clip / clip.w;
+            glam::Vec2::new((ndc.x + 1.0) * 0.5 * size_px[0], (1.0 - ndc.y) * 0.5 * size_px[1])
+        })
+    };
+    let cursor = glam::Vec2::from(cursor_px);
+    frame
+        .objects
+        .iter()
+        .filter_map(|o| {
+            let family = o.family?;
+            let (a, b) = (
+                to_px(o.world_from_local.transform_point3(Vec3::ZERO))?,
+                to_px(o.world_from_local.transform_point3(Vec3::X))?,
+            );
+            let ab = b - a;
+            let t = ((cursor - a).dot(ab) / ab.length_squared().max(1e-6)).clamp(0.0, 1.0);
+            let d = (a + t * ab - cursor).length();
+            (d <= radius_px).then_some((family, d))
+        })
+        .min_by(|x, y| x.1.total_cmp(&y.1))
+        .map(|(f, _)| f)
 }
 
 #[cfg(test)]
@@ -281,6 +383,9 @@ mod tests {
             trail: &trail,
             camera: &camera,
             aspect: 16.0 / 9.0,
+            ghost: None,
+            water_surface: false,
+            highlight: None,
         };
         let frame = build(&input);
         let count = |k: MeshKind| frame.objects.iter().filter(|o| o.mesh == k).count();

@@ -56,6 +56,16 @@ impl Gpu {
         })
     }
 
+    /// How many samples the 3-D scene takes: [`MSAA_SAMPLES`](super::scene::MSAA_SAMPLES) on a GPU, 1 on a CPU
+    /// driver (where resolving the multisampled target dominates the frame).
+    pub fn scene_samples(&self) -> u32 {
+        if self.adapter.get_info().device_type == wgpu::DeviceType::Cpu {
+            1
+        } else {
+            super::scene::MSAA_SAMPLES
+        }
+    }
+
     /// The adapter's name and backend, for logs.
     pub fn describe(&self) -> String {
         let info = self.adapter.get_info();

@@ -1,9 +1,10 @@
-//! The wgpu renderer of the 3D scene: the vehicle, its fins, the trajectory trail, a seabed grid and the force
-//! arrows. It draws into any colour target (a window's surface or an offscreen texture); it knows nothing of egui
-//! or winit.
+//! The wgpu renderer: the 3D scene (the vehicle, its fins, the trajectory trails, the seabed grid and water surface,
+//! the force arrows) and the egui panels' tessellated triangles. It draws into any colour target (a window's
+//! surface or an offscreen texture); it knows nothing of winit.
 
 pub mod camera;
 pub mod frame;
 pub mod gpu;
 pub mod offscreen;
+pub mod panels;
 pub mod scene;

@@ -52,29 +52,9 @@ impl Image {
 impl Offscreen {
     /// A renderer of `size` pixels on a headless device.
     pub fn new(gpu: Gpu, size: (u32, u32), hull: &MyringHull) -> Self {
-        let scene = SceneRenderer::new(&gpu.device, FORMAT, hull);
-        let texture = gpu.device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("offscreen"),
-            size: wgpu::Extent3d {
-                width: size.0,
-                height: size.1,
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: FORMAT,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-            view_formats: &[],
-        });
-        let padded_row_bytes =
-            (size.0 * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
-        let readback = gpu.device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("readback"),
-            size: (padded_row_bytes * size.1) as u64,
-            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-            mapped_at_creation: false,
-        });
+        let scene = SceneRenderer::new(&gpu.device, FORMAT, hull, gpu.scene_samples());
+        let texture = target_texture(&gpu.device, size, FORMAT, &[]);
+        let (readback, padded_row_bytes) = readback_buffer(&gpu.device, size);
         Self {
             gpu,
             scene,
@@ -94,40 +74,88 @@ impl Offscreen {
         });
         self.scene
             .render(device, &self.gpu.queue, &mut encoder, &view, self.size, None, frame);
-        encoder.copy_texture_to_buffer(
-            self.texture.as_image_copy(),
-            wgpu::TexelCopyBufferInfo {
-                buffer: &self.readback,
-                layout: wgpu::TexelCopyBufferLayout {
-                    offset: 0,
-                    bytes_per_row: Some(self.padded_row_bytes),
-                    rows_per_image: Some(self.size.1),
-                },
-            },
-            wgpu::Extent3d {
-                width: self.size.0,
-                height: self.size.1,
-                depth_or_array_layers: 1,
-            },
-        );
         self.gpu.queue.submit([encoder.finish()]);
-        let slice = self.readback.slice(..);
-        slice.map_async(wgpu::MapMode::Read, |_| {});
-        device
-            .poll(wgpu::PollType::wait_indefinitely())
-            .expect("the device answers");
-        let mut rgba = Vec::with_capacity((self.size.0 * self.size.1 * 4) as usize);
-        {
-            let data = slice.get_mapped_range().expect("the readback buffer is mapped");
-            for row in data.chunks(self.padded_row_bytes as usize).take(self.size.1 as usize) {
-                rgba.extend_from_slice(&row[..(self.size.0 * 4) as usize]);
-            }
-        }
-        self.readback.unmap();
-        Image {
-            width: self.size.0,
-            height: self.size.1,
-            rgba,
+        read_back(&self.gpu, &self.texture, &self.readback, self.padded_row_bytes)
+    }
+}
+
+/// A colour texture that can be rendered into and read back, of `size` pixels, viewable as `view_formats` too.
+pub fn target_texture(
+    device: &wgpu::Device,
+    size: (u32, u32),
+    format: wgpu::TextureFormat,
+    view_formats: &[wgpu::TextureFormat],
+) -> wgpu::Texture {
+    device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("offscreen"),
+        size: wgpu::Extent3d {
+            width: size.0,
+            height: size.1,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC | wgpu::TextureUsages::COPY_DST,
+        view_formats,
+    })
+}
+
+/// A mappable buffer for [`read_back`] of a texture `size` pixels (4 bytes each), and its padded row length.
+pub fn readback_buffer(device: &wgpu::Device, size: (u32, u32)) -> (wgpu::Buffer, u32) {
+    let padded_row_bytes =
+        (size.0 * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+    let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("readback"),
+        size: (padded_row_bytes * size.1) as u64,
+        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    });
+    (buffer, padded_row_bytes)
+}
+
+/// Copies `texture` (4 bytes a pixel, RGBA or BGRA) into `buffer` and reads it as RGBA rows, top to bottom.
+pub fn read_back(gpu: &Gpu, texture: &wgpu::Texture, buffer: &wgpu::Buffer, padded_row_bytes: u32) -> Image {
+    let (width, height) = (texture.width(), texture.height());
+    let mut encoder = gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+        label: Some("readback"),
+    });
+    encoder.copy_texture_to_buffer(
+        texture.as_image_copy(),
+        wgpu::TexelCopyBufferInfo {
+            buffer,
+            layout: wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(padded_row_bytes),
+                rows_per_image: Some(height),
+            },
+        },
+        wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        },
+    );
+    gpu.queue.submit([encoder.finish()]);
+    let slice = buffer.slice(..);
+    slice.map_async(wgpu::MapMode::Read, |_| {});
+    gpu.device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .expect("the device answers");
+    let mut rgba = Vec::with_capacity((width * height * 4) as usize);
+    {
+        let data = slice.get_mapped_range().expect("the readback buffer is mapped");
+        for row in data.chunks(padded_row_bytes as usize).take(height as usize) {
+            rgba.extend_from_slice(&row[..(width * 4) as usize]);
         }
     }
+    buffer.unmap();
+    if matches!(
+        texture.format(),
+        wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Bgra8UnormSrgb
+    ) {
+        rgba.chunks_exact_mut(4).for_each(|p| p.swap(0, 2));
+    }
+    Image { width, height, rgba }
 }

@@ -7,7 +7,8 @@ use super::frame::{Frame, LineVertex, MeshKind};
 use crate::mesh::{self, Mesh};
 use crate::model::hull::MyringHull;
 
-/// Multisampling of the 3D scene.
+/// Multisampling of the 3D scene on a GPU. The CPU driver (llvmpipe) draws without it: resolving a 4× target
+/// there costs more than the rest of the scene (docs/performance.md).
 pub const MSAA_SAMPLES: u32 = 4;
 
 /// Background colour (linear): deep water.
@@ -75,13 +76,15 @@ impl GpuMesh {
 
 struct Targets {
     size: (u32, u32),
-    color: wgpu::TextureView,
+    /// The multisampled colour target (None without MSAA).
+    color: Option<wgpu::TextureView>,
     depth: wgpu::TextureView,
 }
 
 /// The scene renderer for one output format.
 pub struct SceneRenderer {
     format: wgpu::TextureFormat,
+    samples: u32,
     mesh_pipeline: wgpu::RenderPipeline,
     line_pipeline: wgpu::RenderPipeline,
     globals: wgpu::Buffer,
@@ -126,7 +129,12 @@ struct PipelineSpec<'a> {
 }
 
 /// A depth-tested, multisampled, alpha-blended pipeline with entry points `vs_main` / `fs_main`.
-fn pipeline(device: &wgpu::Device, format: wgpu::TextureFormat, spec: PipelineSpec) -> wgpu::RenderPipeline {
+fn pipeline(
+    device: &wgpu::Device,
+    format: wgpu::TextureFormat,
+    samples: u32,
+    spec: PipelineSpec,
+) -> wgpu::RenderPipeline {
     let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some(spec.label),
         source: wgpu::ShaderSource::Wgsl(spec.source.into()),
@@ -173,7 +181,7 @@ fn pipeline(device: &wgpu::Device, format: wgpu::TextureFormat, spec: PipelineSp
             bias: wgpu::DepthBiasState::default(),
         }),
         multisample: wgpu::MultisampleState {
-            count: MSAA_SAMPLES,
+            count: samples,
             ..Default::default()
         },
         multiview_mask: None,
@@ -182,13 +190,15 @@ fn pipeline(device: &wgpu::Device, format: wgpu::TextureFormat, spec: PipelineSp
 }
 
 impl SceneRenderer {
-    /// Builds the pipelines and uploads the meshes (hull of `hull`, unit fin, unit arrow) once.
-    pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat, hull: &MyringHull) -> Self {
+    /// Builds the pipelines (multisampled `samples` times: 1 or [`MSAA_SAMPLES`]) and uploads the meshes (hull of
+    /// `hull`, unit fin, unit arrow) once.
+    pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat, hull: &MyringHull, samples: u32) -> Self {
         let globals_layout = uniform_layout(device, false, std::mem::size_of::<Globals>() as u64);
         let object_layout = uniform_layout(device, true, std::mem::size_of::<ObjectUniform>() as u64);
         let mesh_pipeline = pipeline(
             device,
             format,
+            samples,
             PipelineSpec {
                 label: "mesh",
                 source: include_str!("../../shaders/mesh.wgsl"),
@@ -201,6 +211,7 @@ impl SceneRenderer {
         let line_pipeline = pipeline(
             device,
             format,
+            samples,
             PipelineSpec {
                 label: "lines",
                 source: include_str!("../../shaders/lines.wgsl"),
@@ -232,6 +243,7 @@ impl SceneRenderer {
         let lines = Self::line_buffer(device, line_capacity);
         Self {
             format,
+            samples,
             mesh_pipeline,
             line_pipeline,
             globals,
@@ -305,7 +317,7 @@ impl SceneRenderer {
                         depth_or_array_layers: 1,
                     },
                     mip_level_count: 1,
-                    sample_count: MSAA_SAMPLES,
+                    sample_count: self.samples,
                     dimension: wgpu::TextureDimension::D2,
                     format,
                     usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
@@ -315,7 +327,7 @@ impl SceneRenderer {
         };
         self.targets = Some(Targets {
             size,
-            color: make(self.format, "msaa colour"),
+            color: (self.samples > 1).then(|| make(self.format, "msaa colour")),
             depth: make(DEPTH_FORMAT, "depth"),
         });
     }
@@ -362,15 +374,20 @@ impl SceneRenderer {
         queue.write_buffer(&self.lines, 0, bytemuck::cast_slice(&frame.lines));
 
         let targets = self.targets.as_ref().expect("targets were just ensured");
+        // Multisampled: draw into the MSAA target and resolve into `target`; else draw into `target` itself.
+        let (view, resolve_target, store) = match &targets.color {
+            Some(msaa) => (msaa, Some(target), wgpu::StoreOp::Discard),
+            None => (target, None, wgpu::StoreOp::Store),
+        };
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("scene"),
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: &targets.color,
+                view,
                 depth_slice: None,
-                resolve_target: Some(target),
+                resolve_target,
                 ops: wgpu::Operations {
                     load: wgpu::LoadOp::Clear(BACKGROUND),
-                    store: wgpu::StoreOp::Discard,
+                    store,
                 },
             })],
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {

@@ -1,205 +1,222 @@
-//! The egui panels of the viewer: controls, the steady-turn prediction, the force legend, the coefficient table and
-//! the live plots. They edit [`settings::ViewerSettings`] and report actions; they never touch the model directly.
+//! The egui panels of the viewer lab: controls and the maneuver picker, live plots with the timeline, the
+//! free-body diagram, the stability panel, the 6-DOF instruments and the shortcuts. They edit
+//! [`settings::ViewerSettings`] and report [`Actions`]; they never touch the session or the model directly.
 
+mod controls;
+mod free_body;
+pub use free_body::diagram_rect;
+mod instruments;
+mod plots;
 pub mod settings;
+mod stability;
 
-use egui_plot::{Line, Plot};
+use std::path::PathBuf;
 
-use crate::maneuver::live::LiveSim;
+use crate::lab::metrics::MetricRow;
+use crate::lab::scenario::Scenario;
+use crate::lab::session::Session;
 use crate::maneuver::prediction::Prediction;
+use crate::maneuver::program::{FinCommand, Step};
 use crate::model::forces::Family;
 use crate::model::table::Entry;
-use crate::style::family_color;
-use settings::ViewerSettings;
+use settings::{GhostSetting, ViewerSettings};
 
 /// What the panels show besides the settings.
-pub struct PanelView<'a> {
-    /// The running simulation.
-    pub sim: &'a LiveSim,
-    /// The latest prediction, or why there is none.
+pub struct LabView<'a> {
+    /// The running session.
+    pub session: &'a Session,
+    /// The steady-turn prediction at the free run's rudder, or why there is none.
     pub prediction: &'a Result<Prediction, String>,
     /// The derived coefficients of the current vehicle.
     pub coefficients: &'a [Entry],
     /// A status line (recording saved, errors).
     pub status: &'a str,
+    /// The running scenario's title and caption.
+    pub caption: Option<(&'a str, &'a str)>,
+    /// The running maneuver's metrics known so far.
+    pub metrics: &'a [MetricRow],
+    /// The shipped scenarios.
+    pub scenarios: &'a [Scenario],
+    /// The vehicle's name or file.
+    pub vehicle_name: &'a str,
+    /// The force family hovered last frame (here or in 3-D).
+    pub hovered: Option<Family>,
 }
 
 /// What the user asked for this frame, besides changing settings.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct Actions {
-    /// Some setting changed.
-    pub changed: bool,
-    /// Restart from the straight run.
-    pub reset: bool,
+    /// The vehicle's geometry or speed changed (the program runs again on it).
+    pub vehicle_changed: bool,
+    /// The ghost changed.
+    pub ghost_changed: bool,
+    /// Restart the running maneuver from t = 0.
+    pub restart: bool,
+    /// The picker's maneuver or its parameters changed: run it from t = 0.
+    pub pick: bool,
+    /// Commands at the playhead (rudder, setpoints, fin).
+    pub commands: Vec<Step>,
+    /// Move the playhead here (s).
+    pub seek_s: Option<f64>,
+    /// Advance one output sample (paused).
+    pub single_step: bool,
     /// Save the session as a rerun recording.
     pub record: bool,
+    /// Save a screenshot of the window.
+    pub screenshot: bool,
+    /// Save the session's program as a maneuver file.
+    pub save_maneuver: bool,
+    /// Run a shipped scenario (its index).
+    pub scenario: Option<usize>,
+    /// Open a vehicle, maneuver or scenario file.
+    pub open_path: Option<PathBuf>,
+    /// Switch to a preset vehicle.
+    pub preset: Option<String>,
+    /// The force family under the pointer in a panel.
+    pub hovered: Option<Family>,
 }
 
-/// A labelled metric of a steady turn.
-type MetricRow = (&'static str, fn(&crate::maneuver::metrics::TurnMetrics) -> Option<f64>);
-
-/// A labelled quantity of a live sample.
-type LiveSeries = (&'static str, fn(&crate::maneuver::live::LiveSample) -> f64);
-
+/// sRGB bytes as an egui colour.
 fn color32(c: [u8; 3]) -> egui::Color32 {
     egui::Color32::from_rgb(c[0], c[1], c[2])
 }
 
-/// The right-hand control panel.
-pub fn control_panel(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &PanelView) -> Actions {
-    let mut actions = Actions::default();
-    let mut changed = false;
-    egui::Panel::right("controls")
-        .default_size(360.0)
-        .resizable(true)
-        .show(ui, |ui| {
-            egui::ScrollArea::vertical().show(ui, |ui| {
-                ui.heading("dorsal — REMUS 100");
-                ui.label(format!("t = {:.1} s", view.sim.time_s));
-                ui.separator();
-                ui.strong("Controls");
-                changed |= ui
-                    .add(egui::Slider::new(&mut settings.rudder_deg, -30.0..=30.0).text("rudder (deg)"))
-                    .changed();
-                changed |= ui
-                    .checkbox(&mut settings.dorsal_deployed, "dorsal fin erected")
-                    .changed();
-                ui.add_enabled_ui(settings.dorsal_deployed, |ui| {
-                    changed |= ui
-                        .add(egui::Slider::new(&mut settings.dorsal_angle_deg, -45.0..=45.0).text("fin angle (deg)"))
-                        .changed();
-                    changed |= ui
-                        .add(egui::Slider::new(&mut settings.dorsal_x_m, -0.5..=0.5).text("fin x (m fwd of CG)"))
-                        .changed();
-                    changed |= ui
-                        .add(
-                            egui::Slider::new(&mut settings.dorsal_area_m2, 0.001..=0.03)
-                                .logarithmic(true)
-                                .text("fin area (m²)"),
-                        )
-                        .changed();
-                });
-                changed |= ui
-                    .add(egui::Slider::new(&mut settings.cruise_speed_m_s, 0.5..=2.5).text("cruise speed (m/s)"))
-                    .changed();
-                ui.horizontal(|ui| {
-                    changed |= ui.radio_value(&mut settings.six_dof, false, "3-DOF").changed();
-                    changed |= ui.radio_value(&mut settings.six_dof, true, "6-DOF").changed();
-                });
-                ui.horizontal(|ui| {
-                    let label = if settings.paused { "Run" } else { "Pause" };
-                    if ui.button(label).clicked() {
-                        settings.paused = !settings.paused;
-                    }
-                    actions.reset = ui.button("Reset").clicked();
-                    actions.record = ui
-                        .button("Save .rrd")
-                        .on_hover_text("the session so far, as a rerun recording")
-                        .clicked();
-                });
-                ui.add(egui::Slider::new(&mut settings.time_scale, 1.0..=20.0).text("time ×"));
-                ui.checkbox(&mut settings.follow_camera, "camera follows the vehicle");
-                if !view.status.is_empty() {
-                    ui.label(view.status);
-                }
-                ui.separator();
-                prediction_panel(ui, view.prediction);
-                ui.separator();
-                ui.strong("Force arrows");
-                ui.add(
-                    egui::Slider::new(&mut settings.newtons_per_m, 2.0..=50.0)
-                        .logarithmic(true)
-                        .text("N per m"),
-                );
-                for (i, family) in Family::ALL.iter().enumerate() {
-                    ui.horizontal(|ui| {
-                        let (rect, _) = ui.allocate_exact_size(egui::vec2(14.0, 14.0), egui::Sense::hover());
-                        ui.painter().rect_filled(rect, 2.0, color32(family_color(*family)));
-                        ui.checkbox(&mut settings.visible_forces[i], family.label());
-                    });
-                }
-                ui.separator();
-                egui::CollapsingHeader::new("Derived coefficients").show(ui, |ui| {
-                    egui::Grid::new("coefficients").striped(true).show(ui, |ui| {
-                        ui.strong("coefficient");
-                        ui.strong("value");
-                        ui.strong("Prestero");
-                        ui.end_row();
-                        for e in view.coefficients {
-                            ui.label(e.key).on_hover_text(e.description);
-                            ui.label(format!("{:.4} {}", e.value, e.unit));
-                            ui.label(e.prestero.map_or("—".to_string(), |p| format!("{p}")));
-                            ui.end_row();
-                        }
-                    });
-                });
-            });
-        });
-    actions.changed = changed;
-    actions
+/// Colour of the vehicle's lines in the plots (the 3-D trail's).
+const MAIN_COLOR: egui::Color32 = egui::Color32::from_rgb(60, 170, 255);
+/// Colour of the ghost's lines (its hull's).
+const GHOST_COLOR: egui::Color32 = egui::Color32::from_rgb(235, 150, 255);
+
+/// The keyboard shortcuts, as the help window lists them.
+pub const SHORTCUTS: [(&str, &str); 9] = [
+    ("Space", "pause / run"),
+    ("R", "restart the maneuver"),
+    ("← / →", "rudder 1° to port / starboard (a command at the playhead)"),
+    ("F", "erect / fold the dorsal fin"),
+    ("G", "ghost on / off (the vehicle without its fin)"),
+    (".", "one step (paused)"),
+    ("Home", "back to t = 0 (paused)"),
+    ("H", "this help"),
+    ("drag / wheel", "orbit / zoom the camera"),
+];
+
+/// Sets up a context for the lab's panels: windows and popups are opaque rectangles, without drop shadows or
+/// rounded corners, so that the painter can keep them in a layer and copy them (`viewer::paint`).
+pub fn configure(ctx: &egui::Context) {
+    ctx.global_style_mut(|style| {
+        let v = &mut style.visuals;
+        v.window_shadow = egui::Shadow::NONE;
+        v.popup_shadow = egui::Shadow::NONE;
+        v.window_corner_radius = egui::CornerRadius::ZERO;
+        v.menu_corner_radius = egui::CornerRadius::ZERO;
+    });
 }
 
-/// The steady turn with the fin and without it, and the difference.
-fn prediction_panel(ui: &mut egui::Ui, prediction: &Result<Prediction, String>) {
-    ui.strong("Predicted steady turn");
-    match prediction {
-        Err(e) => {
-            ui.colored_label(egui::Color32::LIGHT_RED, e);
-        }
-        Ok(p) => {
-            egui::Grid::new("prediction").striped(true).show(ui, |ui| {
-                ui.label("");
-                ui.strong("with fin");
-                ui.strong("without");
-                ui.strong("Δ");
-                ui.end_row();
-                let rows: [MetricRow; 4] = [
-                    ("radius (m)", |m| m.radius_m),
-                    ("yaw rate (deg/s)", |m| Some(m.yaw_rate_deg_s)),
-                    ("drift (deg)", |m| Some(m.drift_deg)),
-                    ("surge (m/s)", |m| Some(m.surge_m_s)),
-                ];
-                for (name, metric) in rows {
-                    ui.label(name);
-                    let fmt = |v: Option<f64>| v.map_or("—".to_string(), |v| format!("{v:.3}"));
-                    ui.label(fmt(metric(&p.with_fin)));
-                    ui.label(fmt(metric(&p.without_fin)));
-                    ui.label(p.change_pct(metric).map_or("—".to_string(), |d| format!("{d:+.1} %")));
-                    ui.end_row();
-                }
+/// Draws the whole lab UI; returns the actions and the rectangle left for the 3-D scene (points).
+pub fn draw(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabView) -> (Actions, egui::Rect) {
+    let mut actions = Actions::default();
+    shortcuts(ui.ctx(), settings, view, &mut actions);
+    controls::panel(ui, settings, view, &mut actions);
+    plots::panel(ui, settings, view, &mut actions);
+    let scene = ui.available_rect_before_wrap();
+    let ctx = ui.ctx().clone();
+    if settings.show_free_body {
+        free_body::window(&ctx, settings, view, scene, &mut actions);
+    }
+    if settings.show_stability {
+        stability::window(&ctx, view, scene);
+    }
+    instruments::overlay(&ctx, view, scene);
+    if let Some((title, caption)) = view.caption {
+        egui::Area::new(egui::Id::unique("caption"))
+            .fixed_pos(scene.center_bottom() + egui::vec2(-260.0, -96.0))
+            .fade_in(false)
+            .show(&ctx, |ui| {
+                egui::Frame::popup(ui.style()).show(ui, |ui| {
+                    ui.set_max_width(520.0);
+                    ui.strong(title);
+                    ui.label(caption);
+                });
             });
-        }
+    }
+    if settings.show_help {
+        egui::Window::new("Keyboard shortcuts")
+            .open(&mut settings.show_help)
+            .collapsible(false)
+            .fade_in(false)
+            .show(&ctx, |ui| {
+                egui::Grid::new("shortcuts").striped(true).show(ui, |ui| {
+                    for (key, what) in SHORTCUTS {
+                        ui.strong(key);
+                        ui.label(what);
+                        ui.end_row();
+                    }
+                });
+            });
+    }
+    (actions, scene)
+}
+
+/// The rudder command of a free run: the rudder slider's angle.
+fn rudder_command(settings: &ViewerSettings) -> Step {
+    Step {
+        rudder_deg: Some(settings.rudder_deg),
+        ..Default::default()
     }
 }
 
-/// The bottom panel of live plots: yaw rate, drift, speed and heading against time.
-pub fn plot_panel(ui: &mut egui::Ui, sim: &LiveSim) {
-    egui::Panel::bottom("plots")
-        .default_size(190.0)
-        .resizable(true)
-        .show(ui, |ui| {
-            let series: [LiveSeries; 4] = [
-                ("yaw rate (deg/s)", |s| s.state.rate_rad_s.z.to_degrees()),
-                ("drift (deg)", |s| s.state.drift_rad().to_degrees()),
-                ("speed (m/s)", |s| s.state.speed_m_s()),
-                ("heading (deg)", |s| s.state.attitude_rad.z.to_degrees()),
-            ];
-            let width = (ui.available_width() / 4.0 - 8.0).max(60.0);
-            let height = (ui.available_height() - 24.0).max(60.0);
-            ui.horizontal(|ui| {
-                for (name, value) in series {
-                    ui.vertical(|ui| {
-                        ui.label(name);
-                        let points: Vec<[f64; 2]> = sim.history.iter().map(|s| [s.time_s, value(s)]).collect();
-                        Plot::new(name)
-                            .width(width)
-                            .height(height)
-                            .allow_scroll(false)
-                            .show(ui, |plot| {
-                                plot.line(Line::new(name, points));
-                            });
-                    });
-                }
-            });
-        });
+/// The fin command that erects or folds it as the checkbox now says.
+fn fin_command(settings: &ViewerSettings) -> Step {
+    Step {
+        dorsal: Some(if settings.dorsal_deployed {
+            FinCommand::Deploy
+        } else {
+            FinCommand::Retract
+        }),
+        ..Default::default()
+    }
+}
+
+/// Keyboard shortcuts (ignored while a text field has the keyboard).
+fn shortcuts(ctx: &egui::Context, settings: &mut ViewerSettings, view: &LabView, actions: &mut Actions) {
+    if ctx.egui_wants_keyboard_input() {
+        return;
+    }
+    use egui::Key;
+    let pressed = |k: Key| ctx.input(|i| i.key_pressed(k));
+    if pressed(Key::Space) {
+        settings.paused = !settings.paused;
+    }
+    if pressed(Key::R) {
+        actions.restart = true;
+    }
+    let limit = view.session.main.vehicle.limits.max_rudder_deg;
+    for (key, delta) in [(Key::ArrowLeft, -1.0), (Key::ArrowRight, 1.0)] {
+        if pressed(key) {
+            settings.rudder_deg = (settings.rudder_deg + delta).clamp(-limit, limit);
+            actions.commands.push(rudder_command(settings));
+        }
+    }
+    if pressed(Key::F) {
+        settings.dorsal_deployed = !settings.dorsal_deployed;
+        actions.commands.push(fin_command(settings));
+    }
+    if pressed(Key::G) {
+        settings.ghost = if settings.ghost == GhostSetting::Off {
+            GhostSetting::WithoutFin
+        } else {
+            GhostSetting::Off
+        };
+        actions.ghost_changed = true;
+    }
+    if pressed(Key::H) {
+        settings.show_help = !settings.show_help;
+    }
+    if pressed(Key::Period) {
+        settings.paused = true;
+        actions.single_step = true;
+    }
+    if pressed(Key::Home) {
+        settings.paused = true;
+        actions.seek_s = Some(0.0);
+    }
 }

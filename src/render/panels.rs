@@ -1,0 +1,290 @@
+//! The renderer of the egui panels: tessellated egui meshes drawn with one small pipeline into a non-sRGB view of
+//! the target. egui-wgpu's renderer carries a software texture-filtering path in its fragment shader that the CPU
+//! driver (llvmpipe) executes for every pixel: one full-screen panel rectangle cost 69 ms there, against 6 ms for
+//! this shader (docs/performance.md). Paint callbacks are not supported (the lab's panels use none).
+
+use std::collections::HashMap;
+
+use wgpu::util::DeviceExt;
+
+/// The uniform: the screen size in points.
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct Screen {
+    size_points: [f32; 2],
+    _pad: [f32; 2],
+}
+
+/// One egui texture on the GPU.
+struct PanelTexture {
+    texture: wgpu::Texture,
+    group: wgpu::BindGroup,
+}
+
+/// Draws egui's clipped primitives.
+pub struct PanelRenderer {
+    pipeline: wgpu::RenderPipeline,
+    screen: wgpu::Buffer,
+    screen_group: wgpu::BindGroup,
+    texture_layout: wgpu::BindGroupLayout,
+    textures: HashMap<egui::TextureId, PanelTexture>,
+}
+
+/// What one frame draws: the buffers and, per primitive, its scissor, index range and texture.
+pub struct PanelBatch {
+    vertices: wgpu::Buffer,
+    indices: wgpu::Buffer,
+    draws: Vec<([u32; 4], std::ops::Range<u32>, i32, egui::TextureId)>,
+}
+
+impl PanelRenderer {
+    /// A renderer for targets of `format` (a non-sRGB format: egui's colours are gamma-encoded).
+    pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat) -> Self {
+        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("panels"),
+            source: wgpu::ShaderSource::Wgsl(include_str!("../../shaders/panels.wgsl").into()),
+        });
+        let screen_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("panels screen"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::VERTEX,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                count: None,
+            }],
+        });
+        let texture_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("panels texture"),
+            entries: &[
+                wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                    count: None,
+                },
+            ],
+        });
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("panels"),
+            bind_group_layouts: &[Some(&screen_layout), Some(&texture_layout)],
+            immediate_size: 0,
+        });
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("panels"),
+            layout: Some(&layout),
+            vertex: wgpu::VertexState {
+                module: &shader,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[Some(wgpu::VertexBufferLayout {
+                    array_stride: std::mem::size_of::<egui::epaint::Vertex>() as u64,
+                    step_mode: wgpu::VertexStepMode::Vertex,
+                    attributes: &wgpu::vertex_attr_array![0 => Float32x2, 1 => Float32x2, 2 => Unorm8x4],
+                })],
+            },
+            fragment: Some(wgpu::FragmentState {
+                module: &shader,
+                entry_point: Some("fs_main"),
+                compilation_options: Default::default(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format,
+                    blend: Some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING),
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            // egui's winding order is not consistent: no culling.
+            primitive: wgpu::PrimitiveState::default(),
+            depth_stencil: None,
+            multisample: wgpu::MultisampleState::default(),
+            multiview_mask: None,
+            cache: None,
+        });
+        let screen = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("panels screen"),
+            size: std::mem::size_of::<Screen>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let screen_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("panels screen"),
+            layout: &screen_layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: screen.as_entire_binding(),
+            }],
+        });
+        Self {
+            pipeline,
+            screen,
+            screen_group,
+            texture_layout,
+            textures: HashMap::new(),
+        }
+    }
+
+    /// Applies one of egui's texture changes (a whole texture, or a patch of one).
+    pub fn update_texture(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        id: egui::TextureId,
+        delta: &egui::epaint::ImageDelta,
+    ) {
+        let egui::ImageData::Color(image) = &delta.image;
+        let [w, h] = image.size;
+        let size = wgpu::Extent3d {
+            width: w as u32,
+            height: h as u32,
+            depth_or_array_layers: 1,
+        };
+        if delta.pos.is_none() {
+            let texture = device.create_texture(&wgpu::TextureDescriptor {
+                label: Some("panel texture"),
+                size,
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: wgpu::TextureFormat::Rgba8Unorm,
+                usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+                view_formats: &[],
+            });
+            let filter = |f: egui::TextureFilter| match f {
+                egui::TextureFilter::Nearest => wgpu::FilterMode::Nearest,
+                egui::TextureFilter::Linear => wgpu::FilterMode::Linear,
+            };
+            let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+                label: Some("panel texture"),
+                mag_filter: filter(delta.options.magnification),
+                min_filter: filter(delta.options.minification),
+                ..Default::default()
+            });
+            let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("panel texture"),
+                layout: &self.texture_layout,
+                entries: &[
+                    wgpu::BindGroupEntry {
+                        binding: 0,
+                        resource: wgpu::BindingResource::TextureView(&texture.create_view(&Default::default())),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 1,
+                        resource: wgpu::BindingResource::Sampler(&sampler),
+                    },
+                ],
+            });
+            self.textures.insert(id, PanelTexture { texture, group });
+        }
+        let Some(target) = self.textures.get(&id) else { return };
+        let [x, y] = delta.pos.unwrap_or([0, 0]);
+        queue.write_texture(
+            wgpu::TexelCopyTextureInfo {
+                texture: &target.texture,
+                mip_level: 0,
+                origin: wgpu::Origin3d {
+                    x: x as u32,
+                    y: y as u32,
+                    z: 0,
+                },
+                aspect: wgpu::TextureAspect::All,
+            },
+            bytemuck::cast_slice(&image.pixels),
+            wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(4 * w as u32),
+                rows_per_image: Some(h as u32),
+            },
+            size,
+        );
+    }
+
+    /// Forgets a texture egui freed.
+    pub fn free_texture(&mut self, id: &egui::TextureId) {
+        self.textures.remove(id);
+    }
+
+    /// Uploads a frame's primitives (`pixels_per_point`, a target of `size_px`) into one vertex and one index
+    /// buffer.
+    pub fn prepare(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        jobs: &[egui::ClippedPrimitive],
+        pixels_per_point: f32,
+        size_px: (u32, u32),
+    ) -> PanelBatch {
+        let screen = Screen {
+            size_points: [size_px.0 as f32 / pixels_per_point, size_px.1 as f32 / pixels_per_point],
+            _pad: [0.0; 2],
+        };
+        queue.write_buffer(&self.screen, 0, bytemuck::bytes_of(&screen));
+        let mut vertices: Vec<egui::epaint::Vertex> = Vec::new();
+        let mut indices: Vec<u32> = Vec::new();
+        let mut draws = Vec::new();
+        for job in jobs {
+            let egui::epaint::Primitive::Mesh(mesh) = &job.primitive else {
+                continue;
+            };
+            let clip = job.clip_rect;
+            let to_px = |v: f32, max: u32| ((v * pixels_per_point).round().max(0.0) as u32).min(max);
+            let (x0, y0) = (to_px(clip.min.x, size_px.0), to_px(clip.min.y, size_px.1));
+            let (x1, y1) = (to_px(clip.max.x, size_px.0), to_px(clip.max.y, size_px.1));
+            if x1 <= x0 || y1 <= y0 || mesh.indices.is_empty() {
+                continue;
+            }
+            let first = indices.len() as u32;
+            let base = vertices.len() as i32;
+            vertices.extend_from_slice(&mesh.vertices);
+            indices.extend_from_slice(&mesh.indices);
+            draws.push((
+                [x0, y0, x1 - x0, y1 - y0],
+                first..indices.len() as u32,
+                base,
+                mesh.texture_id,
+            ));
+        }
+        // A buffer is never empty (wgpu refuses a zero-sized one).
+        vertices.push(egui::epaint::Vertex::default());
+        indices.push(0);
+        PanelBatch {
+            vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("panel vertices"),
+                contents: bytemuck::cast_slice(&vertices),
+                usage: wgpu::BufferUsages::VERTEX,
+            }),
+            indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("panel indices"),
+                contents: bytemuck::cast_slice(&indices),
+                usage: wgpu::BufferUsages::INDEX,
+            }),
+            draws,
+        }
+    }
+
+    /// Draws a prepared frame into `pass`.
+    pub fn render(&self, pass: &mut wgpu::RenderPass<'_>, batch: &PanelBatch) {
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(0, &self.screen_group, &[]);
+        pass.set_vertex_buffer(0, batch.vertices.slice(..));
+        pass.set_index_buffer(batch.indices.slice(..), wgpu::IndexFormat::Uint32);
+        for ([x, y, w, h], range, base, texture) in &batch.draws {
+            let Some(t) = self.textures.get(texture) else { continue };
+            pass.set_scissor_rect(*x, *y, *w, *h);
+            pass.set_bind_group(1, &t.group, &[]);
+            pass.draw_indexed(range.clone(), *base, 0..1);
+        }
+    }
+}

@@ -1,0 +1,351 @@
+//! The right-hand panel: vehicle and maneuver pickers with their parameters, the free run's commands, the fin,
+//! the ghost, the metrics of the running maneuver, the steady-turn prediction, the force legend and the
+//! coefficient table.
+
+use super::settings::{GhostSetting, ViewerSettings};
+use super::{color32, fin_command, rudder_command, Actions, LabView};
+use crate::lab::choice::{ManeuverChoice, ManeuverKind};
+use crate::lab::free_body::explanation;
+use crate::maneuver::prediction::Prediction;
+use crate::maneuver::program::Step;
+use crate::model::forces::Family;
+use crate::model::vehicle::PRESET_NAMES;
+use crate::style::family_color;
+
+/// A labelled metric of a steady turn.
+type MetricRow = (&'static str, fn(&crate::maneuver::metrics::TurnMetrics) -> Option<f64>);
+
+/// The right-hand control panel.
+pub fn panel(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabView, actions: &mut Actions) {
+    egui::Panel::right("controls")
+        .default_size(370.0)
+        .resizable(true)
+        .show(ui, |ui| {
+            egui::ScrollArea::vertical().show(ui, |ui| {
+                ui.heading("dorsal — maneuvering lab");
+                vehicle_picker(ui, view, actions);
+                ui.separator();
+                maneuver_picker(ui, settings, view, actions);
+                ui.separator();
+                commands(ui, settings, view, actions);
+                ui.separator();
+                fin_and_ghost(ui, settings, actions);
+                ui.separator();
+                ui.horizontal_wrapped(|ui| {
+                    actions.record = ui
+                        .button("Save .rrd")
+                        .on_hover_text("the session (vehicle, ghost, maneuver) as a rerun recording")
+                        .clicked();
+                    actions.save_maneuver = ui
+                        .button("Save maneuver")
+                        .on_hover_text("the program so far, as a maneuver file for `dorsal run`")
+                        .clicked();
+                    actions.screenshot = ui.button("Screenshot").clicked();
+                });
+                ui.add(
+                    egui::Slider::new(&mut settings.time_scale, 0.1..=20.0)
+                        .logarithmic(true)
+                        .text("time ×"),
+                );
+                ui.checkbox(&mut settings.follow_camera, "camera follows the vehicle");
+                ui.horizontal(|ui| {
+                    ui.checkbox(&mut settings.show_free_body, "free-body diagram");
+                    ui.checkbox(&mut settings.show_stability, "stability");
+                    ui.checkbox(&mut settings.show_help, "help (H)");
+                });
+                if !view.status.is_empty() {
+                    ui.colored_label(egui::Color32::LIGHT_YELLOW, view.status);
+                }
+                ui.separator();
+                metrics(ui, view);
+                ui.separator();
+                prediction_panel(ui, view.prediction);
+                ui.separator();
+                force_legend(ui, settings, view, actions);
+                ui.separator();
+                egui::CollapsingHeader::new("Derived coefficients").show(ui, |ui| {
+                    egui::Grid::new("coefficients").striped(true).show(ui, |ui| {
+                        ui.strong("coefficient");
+                        ui.strong("value");
+                        ui.strong("Prestero");
+                        ui.end_row();
+                        for e in view.coefficients {
+                            ui.label(e.key).on_hover_text(e.description);
+                            ui.label(format!("{:.4} {}", e.value, e.unit));
+                            ui.label(e.prestero.map_or("—".to_string(), |p| format!("{p}")));
+                            ui.end_row();
+                        }
+                    });
+                });
+            });
+        });
+}
+
+fn vehicle_picker(ui: &mut egui::Ui, view: &LabView, actions: &mut Actions) {
+    ui.horizontal(|ui| {
+        ui.label("vehicle");
+        egui::ComboBox::from_id_salt("vehicle")
+            .selected_text(view.vehicle_name)
+            .width(230.0)
+            .show_ui(ui, |ui| {
+                for name in PRESET_NAMES {
+                    if ui.selectable_label(view.vehicle_name == name, name).clicked() {
+                        actions.preset = Some(name.to_string());
+                    }
+                }
+            });
+    });
+    let id = egui::Id::unique("open path");
+    let mut path: String = ui.data_mut(|d| d.get_temp(id).unwrap_or_default());
+    ui.horizontal(|ui| {
+        ui.add(
+            egui::TextEdit::singleline(&mut path)
+                .hint_text("vehicle, maneuver or scenario .toml")
+                .desired_width(230.0),
+        );
+        if ui
+            .button("Open")
+            .on_hover_text("or drop a .toml file on the window")
+            .clicked()
+            && !path.trim().is_empty()
+        {
+            actions.open_path = Some(path.trim().into());
+        }
+    });
+    ui.data_mut(|d| d.insert_temp(id, path));
+}
+
+fn maneuver_picker(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabView, actions: &mut Actions) {
+    let c: &mut ManeuverChoice = &mut settings.choice;
+    ui.horizontal(|ui| {
+        ui.strong("Maneuver");
+        let before = c.kind;
+        egui::ComboBox::from_id_salt("maneuver")
+            .selected_text(c.kind.key())
+            .show_ui(ui, |ui| {
+                for k in ManeuverKind::ALL {
+                    ui.selectable_value(&mut c.kind, k, k.key());
+                }
+            });
+        actions.pick |= c.kind != before;
+        egui::ComboBox::from_id_salt("scenarios")
+            .selected_text("Scenarios…")
+            .width(120.0)
+            .show_ui(ui, |ui| {
+                for (i, s) in view.scenarios.iter().enumerate() {
+                    if ui.selectable_label(false, &s.title).on_hover_text(&s.caption).clicked() {
+                        actions.scenario = Some(i);
+                    }
+                }
+            });
+    });
+    ui.horizontal(|ui| {
+        let mut six = c.six_dof || c.kind == ManeuverKind::DepthChange;
+        ui.add_enabled_ui(c.kind != ManeuverKind::DepthChange, |ui| {
+            actions.pick |= ui.radio_value(&mut six, false, "3-DOF").changed();
+            actions.pick |= ui.radio_value(&mut six, true, "6-DOF").changed();
+        });
+        if c.kind != ManeuverKind::DepthChange {
+            c.six_dof = six;
+        }
+        actions.restart |= ui.button("Restart (R)").clicked();
+    });
+    ui.label(egui::RichText::new(&view.session.maneuver.name).italics());
+    let edit = |ui: &mut egui::Ui, value: &mut f64, range: std::ops::RangeInclusive<f64>, text: &str| {
+        let r = ui.add(egui::Slider::new(value, range).text(text));
+        r.drag_stopped() || (r.changed() && !r.dragged())
+    };
+    let changed = match c.kind {
+        ManeuverKind::FreeRun => false,
+        ManeuverKind::Turn => {
+            edit(ui, &mut c.rudder_deg, -30.0..=30.0, "rudder (deg)")
+                | edit(ui, &mut c.turn_duration_s, 5.0..=600.0, "duration (s)")
+        }
+        ManeuverKind::Zigzag => {
+            let mut switches = c.switches as f64;
+            let s = edit(ui, &mut switches, 1.0..=12.0, "switches");
+            c.switches = switches.round() as usize;
+            edit(ui, &mut c.rudder_deg, -30.0..=30.0, "rudder (deg)")
+                | edit(ui, &mut c.switch_deg, 1.0..=45.0, "switch heading (deg)")
+                | s
+        }
+        ManeuverKind::Pullout => {
+            edit(ui, &mut c.rudder_deg, -30.0..=30.0, "rudder (deg)")
+                | edit(ui, &mut c.pullout_turn_s, 5.0..=300.0, "turn (s)")
+                | edit(ui, &mut c.pullout_after_s, 5.0..=300.0, "after release (s)")
+        }
+        ManeuverKind::Spiral => {
+            edit(ui, &mut c.spiral_max_deg, 2.0..=30.0, "largest rudder (deg)")
+                | edit(ui, &mut c.spiral_step_deg, 1.0..=10.0, "rudder step (deg)")
+                | edit(ui, &mut c.spiral_hold_s, 10.0..=120.0, "hold (s)")
+        }
+        ManeuverKind::DepthChange => {
+            edit(ui, &mut c.depth_to_m, 1.0..=100.0, "new depth (m)")
+                | edit(ui, &mut c.depth_duration_s, 10.0..=600.0, "duration (s)")
+        }
+    };
+    actions.pick |= changed;
+}
+
+fn commands(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabView, actions: &mut Actions) {
+    ui.strong("Commands (at the playhead)");
+    let limit = view.session.main.vehicle.limits.max_rudder_deg;
+    if ui
+        .add(egui::Slider::new(&mut settings.rudder_deg, -limit..=limit).text("rudder (deg)"))
+        .changed()
+    {
+        actions.commands.push(rudder_command(settings));
+    }
+    if view.session.maneuver.dof == 6 {
+        if ui
+            .add(egui::Slider::new(&mut settings.heading_setpoint_deg, -180.0..=180.0).text("heading setpoint (deg)"))
+            .on_hover_text("the heading autopilot steers to it (the rudder slider takes over again)")
+            .changed()
+        {
+            actions.commands.push(Step {
+                heading_hold_deg: Some(settings.heading_setpoint_deg),
+                ..Default::default()
+            });
+        }
+        if ui
+            .add(egui::Slider::new(&mut settings.depth_setpoint_m, 1.0..=100.0).text("depth setpoint (m)"))
+            .changed()
+        {
+            actions.commands.push(Step {
+                depth_hold_m: Some(settings.depth_setpoint_m),
+                ..Default::default()
+            });
+        }
+    }
+}
+
+fn fin_and_ghost(ui: &mut egui::Ui, settings: &mut ViewerSettings, actions: &mut Actions) {
+    ui.strong("Dorsal fin");
+    if ui.checkbox(&mut settings.dorsal_deployed, "erected (F)").changed() {
+        actions.commands.push(fin_command(settings));
+    }
+    if ui
+        .add(egui::Slider::new(&mut settings.dorsal_angle_deg, -45.0..=45.0).text("fin angle (deg)"))
+        .on_hover_text("a command: the fin turns to it at the playhead")
+        .changed()
+    {
+        actions.commands.push(Step {
+            dorsal_angle_deg: Some(settings.dorsal_angle_deg),
+            ..Default::default()
+        });
+    }
+    let geometry = "the vehicle's geometry: the run so far is simulated again with it";
+    actions.vehicle_changed |= ui
+        .add(egui::Slider::new(&mut settings.dorsal_x_m, -0.5..=0.5).text("fin x (m fwd of CG)"))
+        .on_hover_text(geometry)
+        .changed();
+    actions.vehicle_changed |= ui
+        .add(
+            egui::Slider::new(&mut settings.dorsal_area_m2, 0.001..=0.03)
+                .logarithmic(true)
+                .text("fin area (m²)"),
+        )
+        .on_hover_text(geometry)
+        .changed();
+    actions.vehicle_changed |= ui
+        .add(egui::Slider::new(&mut settings.cruise_speed_m_s, 0.5..=2.5).text("cruise speed (m/s)"))
+        .on_hover_text(geometry)
+        .changed();
+    ui.horizontal(|ui| {
+        ui.strong("Ghost (G)");
+        for (value, label) in [
+            (GhostSetting::Off, "off"),
+            (GhostSetting::WithoutFin, "without fin"),
+            (GhostSetting::OtherFin, "other fin"),
+        ] {
+            actions.ghost_changed |= ui.radio_value(&mut settings.ghost, value, label).changed();
+        }
+    });
+    if settings.ghost == GhostSetting::OtherFin {
+        let [x, area, angle] = &mut settings.ghost_fin;
+        actions.ghost_changed |= ui
+            .add(egui::Slider::new(x, -0.5..=0.5).text("ghost fin x (m)"))
+            .changed();
+        actions.ghost_changed |= ui
+            .add(
+                egui::Slider::new(area, 0.001..=0.03)
+                    .logarithmic(true)
+                    .text("ghost fin area (m²)"),
+            )
+            .changed();
+        actions.ghost_changed |= ui
+            .add(egui::Slider::new(angle, -45.0..=45.0).text("ghost fin angle (deg)"))
+            .changed();
+    }
+}
+
+fn metrics(ui: &mut egui::Ui, view: &LabView) {
+    ui.strong("Metrics so far");
+    egui::Grid::new("metrics").striped(true).show(ui, |ui| {
+        for (name, value) in view.metrics {
+            ui.label(name);
+            ui.label(value.as_deref().unwrap_or("…"));
+            ui.end_row();
+        }
+    });
+}
+
+/// The steady turn with the fin and without it, and the difference.
+fn prediction_panel(ui: &mut egui::Ui, prediction: &Result<Prediction, String>) {
+    ui.strong("Predicted steady turn at this rudder");
+    match prediction {
+        Err(e) => {
+            ui.colored_label(egui::Color32::LIGHT_RED, e);
+        }
+        Ok(p) => {
+            egui::Grid::new("prediction").striped(true).show(ui, |ui| {
+                ui.label("");
+                ui.strong("with fin");
+                ui.strong("without");
+                ui.strong("Δ");
+                ui.end_row();
+                let rows: [MetricRow; 4] = [
+                    ("radius (m)", |m| m.radius_m),
+                    ("yaw rate (deg/s)", |m| Some(m.yaw_rate_deg_s)),
+                    ("drift (deg)", |m| Some(m.drift_deg)),
+                    ("surge (m/s)", |m| Some(m.surge_m_s)),
+                ];
+                for (name, metric) in rows {
+                    ui.label(name);
+                    let fmt = |v: Option<f64>| v.map_or("—".to_string(), |v| format!("{v:.3}"));
+                    ui.label(fmt(metric(&p.with_fin)));
+                    ui.label(fmt(metric(&p.without_fin)));
+                    ui.label(p.change_pct(metric).map_or("—".to_string(), |d| format!("{d:+.1} %")));
+                    ui.end_row();
+                }
+            });
+        }
+    }
+}
+
+fn force_legend(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabView, actions: &mut Actions) {
+    ui.strong("Force arrows");
+    ui.add(
+        egui::Slider::new(&mut settings.newtons_per_m, 2.0..=50.0)
+            .logarithmic(true)
+            .text("N per m"),
+    );
+    for (i, family) in Family::ALL.iter().enumerate() {
+        let row = ui.horizontal(|ui| {
+            let (rect, _) = ui.allocate_exact_size(egui::vec2(14.0, 14.0), egui::Sense::hover());
+            ui.painter().rect_filled(rect, 2.0, color32(family_color(*family)));
+            let label = if view.hovered == Some(*family) {
+                egui::RichText::new(family.label()).strong().underline()
+            } else {
+                egui::RichText::new(family.label())
+            };
+            ui.checkbox(&mut settings.visible_forces[i], label)
+        });
+        if row.response.hovered() || row.inner.hovered() {
+            actions.hovered = Some(*family);
+        }
+        if view.hovered == Some(*family) {
+            ui.label(egui::RichText::new(explanation(*family)).small().weak());
+        }
+    }
+}

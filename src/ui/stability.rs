@@ -1,0 +1,87 @@
+//! The stability window: the sway–yaw eigenvalues of the vehicle bare and with its fin in the complex plane,
+//! the criterion C′ and its verdict, the neutral point and Nomoto's K and T, from [`crate::maneuver::stability`]
+//! (recomputed when the vehicle changes).
+
+use egui_plot::{Legend, Plot, Points, VLine};
+
+use super::{LabView, GHOST_COLOR, MAIN_COLOR};
+use crate::maneuver::stability::Stability;
+
+/// The window, at the bottom left of the scene.
+pub fn window(ctx: &egui::Context, view: &LabView, scene: egui::Rect) {
+    egui::Window::new("Straight-line stability (sway–yaw)")
+        .default_pos(scene.right_bottom() + egui::vec2(-340.0, -330.0))
+        .default_width(330.0)
+        .fade_in(false)
+        .show(ctx, |ui| {
+            let pair = &view.session.stability;
+            let fraction = view.session.main.sample_at(view.session.time_s).fin_fraction;
+            let points = |s: &Result<Stability, String>| -> Vec<[f64; 2]> {
+                s.as_ref()
+                    .map(|s| s.horizontal.eigenvalues.iter().map(|l| [l.re, l.im]).collect())
+                    .unwrap_or_default()
+            };
+            Plot::new("eigenvalues")
+                .height(80.0)
+                .legend(Legend::default())
+                .include_x(0.0)
+                .include_y(-0.5)
+                .include_y(0.5)
+                .allow_scroll(false)
+                .show(ui, |plot| {
+                    plot.vline(VLine::new("Re = 0", 0.0).color(egui::Color32::DARK_GRAY));
+                    plot.points(Points::new("bare", points(&pair.bare)).radius(5.0).color(GHOST_COLOR));
+                    plot.points(
+                        Points::new("fin erected", points(&pair.finned))
+                            .radius(4.0)
+                            .color(MAIN_COLOR),
+                    );
+                });
+            egui::Grid::new("stability").striped(true).show(ui, |ui| {
+                ui.label("");
+                ui.strong("bare");
+                ui.strong("fin erected");
+                ui.end_row();
+                type Row = (&'static str, fn(&Stability) -> String);
+                let rows: [Row; 6] = [
+                    ("λ slow, fast (1/s)", |s| {
+                        let [a, b] = s.horizontal.eigenvalues;
+                        format!("{:.4}, {:.3}", a.re, b.re)
+                    }),
+                    ("C' = Y'v N'r - N'v Y'r", |s| format!("{:.3e}", s.horizontal.criterion)),
+                    ("verdict", |s| {
+                        if s.horizontal.criterion > 0.0 {
+                            "stable"
+                        } else {
+                            "UNSTABLE"
+                        }
+                        .to_string()
+                    }),
+                    ("neutral point x (m)", |s| {
+                        format!("{:+.3}", s.horizontal.neutral_point_x_m)
+                    }),
+                    ("Nomoto K (1/s)", |s| format!("{:.2}", s.horizontal.nomoto_k_per_s)),
+                    ("Nomoto T (s)", |s| {
+                        let [t1, t2, t3] = s.horizontal.nomoto_t1_t2_t3_s;
+                        format!("{:.2}", t1 + t2 - t3)
+                    }),
+                ];
+                for (name, f) in rows {
+                    ui.label(name);
+                    for s in [&pair.bare, &pair.finned] {
+                        ui.label(s.as_ref().map_or_else(|e| e.clone(), f));
+                    }
+                    ui.end_row();
+                }
+            });
+            ui.label(
+                egui::RichText::new(format!(
+                    "shown: {} (the fin is {:.0} % erected)",
+                    if fraction >= 0.5 { "fin erected" } else { "bare" },
+                    100.0 * fraction
+                ))
+                .small()
+                .weak(),
+            );
+        });
+}

@@ -1,0 +1,418 @@
+//! The viewer lab's state, shared by the window and `dorsal screenshot`: the settings, the session, what the
+//! panels show, and how the user's actions become session commands, vehicles and ghosts. No window here.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{anyhow, Context, Result};
+
+use crate::lab::choice::ManeuverKind;
+use crate::lab::metrics::{live_metrics, MetricRow};
+use crate::lab::scenario::{Scenario, ScenarioGhost};
+use crate::lab::session::{GhostSpec, Session};
+use crate::maneuver::prediction::Prediction;
+use crate::maneuver::program::{Maneuver, VehicleChoice};
+use crate::model::forces::Family;
+use crate::model::table::{coefficient_table, Entry};
+use crate::model::vehicle::Vehicle;
+use crate::render::camera::OrbitCamera;
+use crate::render::frame::{build, ArrowOptions, Frame, FrameInput, GhostInput};
+use crate::ui::settings::{GhostSetting, ViewerSettings};
+use crate::ui::{Actions, LabView};
+
+/// Where the running maneuver came from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Source {
+    /// The maneuver picker.
+    Picker,
+    /// A maneuver file.
+    File(PathBuf, Maneuver),
+    /// A scenario (its title, caption and maneuver).
+    Scenario(Box<Scenario>),
+}
+
+/// How often the metrics panel is recomputed (s of simulated time).
+const METRICS_INTERVAL_S: f64 = 0.25;
+
+/// The lab: everything the window shows, without the window.
+pub struct Lab {
+    /// The vehicle file the sliders start from.
+    pub base: Vehicle,
+    /// Its preset name or path (for maneuver files and the picker).
+    pub base_name: String,
+    /// The panel's state.
+    pub settings: ViewerSettings,
+    /// The running session.
+    pub session: Session,
+    /// Where the maneuver came from.
+    pub source: Source,
+    /// A ghost vehicle set by a scenario (another preset), until the user changes the ghost.
+    pub ghost_override: Option<Vehicle>,
+    /// The steady-turn prediction.
+    pub prediction: Result<Prediction, String>,
+    /// The derived coefficients of the vehicle.
+    pub coefficients: Vec<Entry>,
+    /// The running maneuver's metrics known at `metrics_time_s`.
+    pub metrics: Vec<MetricRow>,
+    metrics_time_s: f64,
+    /// A status line.
+    pub status: String,
+    /// The force family under the pointer.
+    pub hovered: Option<Family>,
+    /// The shipped scenarios.
+    pub scenarios: Vec<Scenario>,
+}
+
+impl Lab {
+    /// A lab on `base` (named `base_name`) with `settings`, running the picked maneuver.
+    pub fn new(base: Vehicle, base_name: String, settings: ViewerSettings) -> Result<Self> {
+        let vehicle = settings.vehicle(&base)?;
+        let maneuver = settings.choice.maneuver(VehicleChoice::default());
+        let session = Session::start(vehicle, maneuver, true, None)?;
+        let mut lab = Self {
+            base,
+            base_name,
+            settings,
+            session,
+            source: Source::Picker,
+            ghost_override: None,
+            prediction: Err(String::new()),
+            coefficients: Vec::new(),
+            metrics: Vec::new(),
+            metrics_time_s: f64::NEG_INFINITY,
+            status: String::new(),
+            hovered: None,
+            scenarios: Scenario::shipped(),
+        };
+        lab.restart()?;
+        Ok(lab)
+    }
+
+    /// The vehicle choice of a maneuver file that reproduces the vehicle.
+    fn vehicle_choice(&self) -> VehicleChoice {
+        let s = &self.settings;
+        VehicleChoice {
+            preset: self.base_name.clone(),
+            dorsal_x_m: Some(s.dorsal_x_m),
+            dorsal_area_m2: Some(s.dorsal_area_m2),
+            dorsal_angle_deg: Some(s.dorsal_angle_deg),
+            dorsal_deployed: Some(s.dorsal_deployed),
+        }
+    }
+
+    fn ghost(&self) -> Result<Option<GhostSpec>> {
+        if let Some(v) = &self.ghost_override {
+            return Ok(Some(GhostSpec::Vehicle(v.clone())));
+        }
+        Ok(self.settings.ghost_spec(&self.session.main.vehicle)?)
+    }
+
+    /// Starts the current maneuver again from t = 0 (the picker's with its parameters, or the file's).
+    pub fn restart(&mut self) -> Result<()> {
+        let vehicle = self.settings.vehicle(&self.base)?;
+        let (maneuver, open_ended) = match &self.source {
+            Source::Picker => {
+                let c = &self.settings.choice;
+                let mut m = c.maneuver(self.vehicle_choice());
+                if c.kind == ManeuverKind::FreeRun && c.dof() == crate::model::motion::Dof::Six {
+                    m.initial.depth_m = Some(self.settings.depth_setpoint_m);
+                    self.settings.heading_setpoint_deg = 0.0;
+                }
+                (m, c.kind == ManeuverKind::FreeRun)
+            }
+            Source::File(_, m) => (m.clone(), false),
+            Source::Scenario(s) => (s.maneuver.clone(), false),
+        };
+        let mut session = Session::start(vehicle.clone(), maneuver, open_ended, None)?;
+        session.ghost_spec = None;
+        self.session = session;
+        let ghost = self.ghost()?;
+        self.session.set_ghost(ghost)?;
+        self.vehicle_changed();
+        Ok(())
+    }
+
+    fn vehicle_changed(&mut self) {
+        self.coefficients = coefficient_table(self.session.main.models.nearest(1.0));
+        self.prediction = self.settings.predict(&self.base).map_err(|e| e.to_string());
+        self.metrics_time_s = f64::NEG_INFINITY;
+    }
+
+    /// Applies one frame's actions; an error goes to the status line (the session keeps running).
+    pub fn apply(&mut self, actions: Actions) {
+        if let Err(e) = self.try_apply(actions) {
+            self.status = format!("{e:#}");
+        }
+    }
+
+    fn try_apply(&mut self, actions: Actions) -> Result<()> {
+        self.hovered = actions.hovered;
+        if let Some(i) = actions.scenario {
+            let scenario = self.scenarios[i].clone();
+            self.load_scenario(scenario, Path::new("assets/scenarios/scenario.toml"))?;
+            return Ok(());
+        }
+        if let Some(name) = actions.preset {
+            self.set_base(Vehicle::preset(&name)?, name)?;
+        }
+        if let Some(path) = actions.open_path {
+            self.open(&path)?;
+            return Ok(());
+        }
+        if actions.pick {
+            self.pick()?;
+            self.status.clear();
+        } else if actions.restart {
+            self.restart()?;
+            self.status.clear();
+        }
+        if actions.vehicle_changed {
+            let vehicle = self.settings.vehicle(&self.base)?;
+            self.session.set_vehicle(vehicle)?;
+            let ghost = self.ghost()?;
+            self.session.set_ghost(ghost)?;
+            self.vehicle_changed();
+        }
+        if actions.ghost_changed {
+            self.ghost_override = None;
+            let ghost = self.ghost()?;
+            self.session.set_ghost(ghost)?;
+        }
+        for step in actions.commands {
+            self.session.command(step)?;
+        }
+        if let Some(t) = actions.seek_s {
+            self.session.seek(t);
+        }
+        if actions.single_step {
+            self.session.advance(1.0 / self.session.maneuver.sample_rate_hz)?;
+        }
+        if actions.record {
+            let path = PathBuf::from(format!("dorsal-session-{}.rrd", stamp()));
+            self.save_recording(&path)?;
+            self.status = format!("saved {}", path.display());
+        }
+        if actions.save_maneuver {
+            let path = PathBuf::from(format!("dorsal-session-{}.toml", stamp()));
+            let mut m = self.session.maneuver.clone();
+            m.vehicle = self.vehicle_choice();
+            let out = crate::output::AtomicOutput::reserve(&path, "maneuver file")?;
+            out.write_all(m.to_toml_string().as_bytes())?;
+            self.status = format!("saved {} (run it with `dorsal run {}`)", path.display(), path.display());
+        }
+        Ok(())
+    }
+
+    /// Picks the maneuver picker's choice (leaving a file or scenario).
+    pub fn pick(&mut self) -> Result<()> {
+        self.source = Source::Picker;
+        self.ghost_override = None;
+        self.restart()
+    }
+
+    fn set_base(&mut self, base: Vehicle, name: String) -> Result<()> {
+        let keep = self.settings.clone();
+        self.settings = ViewerSettings {
+            choice: keep.choice,
+            ghost: keep.ghost,
+            visible_forces: keep.visible_forces,
+            newtons_per_m: keep.newtons_per_m,
+            time_scale: keep.time_scale,
+            show_free_body: keep.show_free_body,
+            show_stability: keep.show_stability,
+            ..ViewerSettings::from_vehicle(&base, keep.rudder_deg)
+        };
+        self.base = base;
+        self.base_name = name;
+        self.restart()
+    }
+
+    /// Opens a scenario, maneuver or vehicle file (what it is, is read from its contents).
+    pub fn open(&mut self, path: &Path) -> Result<()> {
+        let text = std::fs::read_to_string(path).with_context(|| format!("{}: cannot read", path.display()))?;
+        if let Ok(scenario) = Scenario::from_toml_str(&text) {
+            return self.load_scenario(scenario, path);
+        }
+        let maneuver_error = match Maneuver::from_toml_str(&text) {
+            Ok(maneuver) => {
+                let vehicle = crate::cli::run_file::maneuver_vehicle(&maneuver, path)?;
+                self.adopt_vehicle(vehicle, maneuver.vehicle.preset.clone());
+                self.source = Source::File(path.to_path_buf(), maneuver);
+                self.ghost_override = None;
+                self.restart()?;
+                self.status = format!("opened maneuver {}", path.display());
+                return Ok(());
+            }
+            Err(e) => e,
+        };
+        match Vehicle::from_toml_str(&text) {
+            Ok(vehicle) => {
+                self.set_base(vehicle, path.display().to_string())?;
+                self.status = format!("opened vehicle {}", path.display());
+                Ok(())
+            }
+            Err(vehicle_error) => Err(anyhow!(
+                "{}: neither a maneuver file ({maneuver_error}) nor a vehicle file ({vehicle_error})",
+                path.display()
+            )),
+        }
+    }
+
+    /// Makes `vehicle` (a maneuver's or scenario's) the base, its fin on the sliders.
+    fn adopt_vehicle(&mut self, vehicle: Vehicle, name: String) {
+        let keep = self.settings.clone();
+        self.settings = ViewerSettings {
+            choice: keep.choice,
+            visible_forces: keep.visible_forces,
+            newtons_per_m: keep.newtons_per_m,
+            show_free_body: keep.show_free_body,
+            show_stability: keep.show_stability,
+            ghost: keep.ghost,
+            ..ViewerSettings::from_vehicle(&vehicle, keep.rudder_deg)
+        };
+        self.base = vehicle;
+        self.base_name = name;
+    }
+
+    /// Runs a scenario (`beside` resolves a relative vehicle path).
+    pub fn load_scenario(&mut self, scenario: Scenario, beside: &Path) -> Result<()> {
+        let vehicle = crate::cli::run_file::maneuver_vehicle(&scenario.maneuver, beside)?;
+        self.adopt_vehicle(vehicle, scenario.maneuver.vehicle.preset.clone());
+        self.ghost_override = None;
+        match &scenario.ghost {
+            Some(ScenarioGhost::WithoutFin) => self.settings.ghost = GhostSetting::WithoutFin,
+            Some(ScenarioGhost::Vehicle(choice)) => {
+                let m = Maneuver {
+                    vehicle: choice.clone(),
+                    ..scenario.maneuver.clone()
+                };
+                self.ghost_override = Some(crate::cli::run_file::maneuver_vehicle(&m, beside)?);
+            }
+            None => self.settings.ghost = GhostSetting::Off,
+        }
+        self.source = Source::Scenario(Box::new(scenario));
+        self.restart()?;
+        self.status.clear();
+        Ok(())
+    }
+
+    /// Moves the session on by `real_dt_s` of wall time (scaled; nothing while paused) and refreshes the metrics.
+    pub fn tick(&mut self, real_dt_s: f64) {
+        if !self.settings.paused && !self.session.finished() {
+            if let Err(e) = self.session.advance(real_dt_s * self.settings.time_scale) {
+                self.status = format!("{e}");
+                self.settings.paused = true;
+            }
+        }
+        self.refresh_metrics();
+        self.sync_controls();
+    }
+
+    /// Puts the command sliders where the program has the controls at the playhead (a zig-zag's rudder flips on
+    /// its slider; a scenario's rudder shows), so that a command starts from what the vehicle is doing.
+    pub fn sync_controls(&mut self) {
+        let s = self.session.main.sample_at(self.session.time_s);
+        let settings = &mut self.settings;
+        settings.rudder_deg = s.commanded.rudder_rad.to_degrees();
+        if let Some(h) = s.setpoints.heading_rad {
+            settings.heading_setpoint_deg = h.to_degrees();
+        }
+        if let Some(z) = s.setpoints.depth_m {
+            settings.depth_setpoint_m = z;
+        }
+        if s.fin_fraction > 0.0 {
+            settings.dorsal_angle_deg = s.commanded.dorsal_rad.to_degrees();
+        }
+    }
+
+    /// Recomputes the metrics panel when the playhead has moved enough.
+    pub fn refresh_metrics(&mut self) {
+        let t = self.session.time_s;
+        if (t - self.metrics_time_s).abs() < METRICS_INTERVAL_S {
+            return;
+        }
+        self.metrics_time_s = t;
+        let standard = matches!(self.source, Source::Picker) && !self.session.maneuver.name.ends_with("then free run");
+        let choice = standard.then_some(&self.settings.choice);
+        self.metrics = live_metrics(choice, &self.session.main.run, t);
+    }
+
+    /// The settings for the panels to edit, beside what they show.
+    pub fn split(&mut self) -> (&mut ViewerSettings, LabView<'_>) {
+        let view = LabView {
+            session: &self.session,
+            prediction: &self.prediction,
+            coefficients: &self.coefficients,
+            status: &self.status,
+            caption: match &self.source {
+                Source::Scenario(s) => Some((s.title.as_str(), s.caption.as_str())),
+                _ => None,
+            },
+            metrics: &self.metrics,
+            scenarios: &self.scenarios,
+            vehicle_name: &self.base_name,
+            hovered: self.hovered,
+        };
+        (&mut self.settings, view)
+    }
+
+    /// The 3-D frame at the playhead, seen by `camera`.
+    pub fn frame(&self, camera: &OrbitCamera, aspect: f32) -> Frame {
+        let t = self.session.time_s;
+        let main = &self.session.main;
+        let sample = main.sample_at(t);
+        let model = main.models.nearest(sample.fin_fraction);
+        let forces = main.forces_at(t);
+        let trail = main.trail_until(t);
+        let ghost = self
+            .session
+            .ghost
+            .as_ref()
+            .map(|g| (g, g.sample_at(t), g.trail_until(t)));
+        build(&FrameInput {
+            model,
+            state: &sample.state,
+            controls: &sample.actual,
+            dorsal_deploy: sample.fin_fraction as f32,
+            forces: Some((
+                &forces,
+                ArrowOptions {
+                    visible: self.settings.visible_forces,
+                    newtons_per_m: self.settings.newtons_per_m,
+                },
+            )),
+            trail: &trail,
+            camera,
+            aspect,
+            ghost: ghost.as_ref().map(|(g, s, trail)| GhostInput {
+                model: g.models.nearest(s.fin_fraction),
+                state: &s.state,
+                controls: &s.actual,
+                dorsal_deploy: s.fin_fraction as f32,
+                trail,
+            }),
+            water_surface: self.session.maneuver.dof == 6,
+            highlight: self.hovered,
+        })
+    }
+
+    /// Saves the session (vehicle, ghost and the maneuver file) as a rerun recording.
+    pub fn save_recording(&self, path: &Path) -> Result<()> {
+        let out = crate::output::AtomicOutput::reserve(path, "recording")?;
+        let rec = rerun::RecordingStreamBuilder::new("dorsal")
+            .with_blueprint(rerun::blueprint::Blueprint::auto())
+            .save(out.temp_path())?;
+        let mut maneuver = self.session.maneuver.clone();
+        maneuver.vehicle = self.vehicle_choice();
+        crate::record::log_session(&rec, &self.session, &maneuver.to_toml_string())?;
+        rec.flush_blocking()?;
+        drop(rec);
+        out.commit()
+    }
+}
+
+/// Seconds since the Unix epoch, for file names.
+fn stamp() -> u64 {
+    std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs())
+}

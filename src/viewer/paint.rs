@@ -1,0 +1,392 @@
+//! One lab frame onto a colour target, for the window, `dorsal screenshot --panel` and the frame benchmark: the UI
+//! laid out (egui), the 3-D scene in the rectangle the panels leave, the panels over it.
+//!
+//! The panels are drawn into a layer of their own, refreshed when the user acts or every
+//! [`PANEL_REFRESH_INTERVAL_S`]; every frame draws the scene and copies the panels' rectangles from the layer. On
+//! the CPU driver the panels cost three times the scene (docs/performance.md), and plots refreshed 15 times a
+//! second read as smoothly as at 60. Panels and windows are opaque rectangles (no shadows, square corners:
+//! [`ui::configure`]), so the copy is exact.
+
+use crate::render::camera::OrbitCamera;
+use crate::render::panels::PanelRenderer;
+use crate::render::scene::SceneRenderer;
+use crate::ui::{self, Actions};
+
+use super::lab::Lab;
+
+/// Longest time between two refreshes of the panel layer while nothing is touched (s).
+pub const PANEL_REFRESH_INTERVAL_S: f64 = 1.0 / 15.0;
+
+/// The scene renderer and the panels' renderer for one target format. The scene draws through the target's sRGB
+/// view (its shaders work in linear colour); the panels through its plain view (egui blends in gamma space, as it
+/// is designed to).
+pub struct LabPainter {
+    /// The 3-D scene.
+    pub scene: SceneRenderer,
+    /// The panels.
+    pub panels: PanelRenderer,
+    layer: Option<PanelLayer>,
+}
+
+/// The panels as last drawn, and where they are.
+struct PanelLayer {
+    texture: wgpu::Texture,
+    size_px: (u32, u32),
+    /// The opaque rectangles the panels and windows cover: [x, y, width, height] (px).
+    rects_px: Vec<[u32; 4]>,
+}
+
+/// What one painted frame produced besides pixels.
+pub struct Painted {
+    /// The user's actions this frame.
+    pub actions: Actions,
+    /// egui's platform output (cursor, clipboard) for the window.
+    pub platform: egui::PlatformOutput,
+    /// The scene's viewport (px): [x, y, width, height].
+    pub viewport_px: [f32; 4],
+}
+
+/// The view formats a lab target of `format` must allow: its other srgb-ness.
+pub fn view_formats(format: wgpu::TextureFormat) -> Vec<wgpu::TextureFormat> {
+    [format.add_srgb_suffix(), format.remove_srgb_suffix()]
+        .into_iter()
+        .filter(|f| *f != format)
+        .collect()
+}
+
+/// A frame's UI, laid out and tessellated (CPU only), ready to encode.
+pub struct Laid {
+    /// The actions, platform output and scene viewport.
+    pub painted: Painted,
+    /// egui's triangles.
+    pub jobs: Vec<egui::ClippedPrimitive>,
+    /// Points to pixels.
+    pub pixels_per_point: f32,
+    /// The opaque rectangles of the panels and windows (px).
+    pub rects_px: Vec<[u32; 4]>,
+    texture_sets: Vec<(egui::TextureId, egui::epaint::ImageDelta)>,
+    texture_frees: Vec<egui::TextureId>,
+}
+
+/// Runs the lab's UI on `raw_input` and tessellates it for a target of `size_px`.
+pub fn layout(ctx: &egui::Context, raw_input: egui::RawInput, lab: &mut Lab, size_px: (u32, u32)) -> Laid {
+    let mut actions = Actions::default();
+    let mut scene_rect = egui::Rect::NOTHING;
+    let (settings, view) = lab.split();
+    let output = ctx.run_ui(raw_input, |ui| {
+        let (a, rect) = ui::draw(ui, settings, &view);
+        actions = a;
+        scene_rect = rect;
+    });
+    let ppp = output.pixels_per_point;
+    let (w, h) = size_px;
+    let viewport_px = [
+        (scene_rect.min.x * ppp).clamp(0.0, w as f32),
+        (scene_rect.min.y * ppp).clamp(0.0, h as f32),
+        (scene_rect.width() * ppp).clamp(1.0, w as f32),
+        (scene_rect.height() * ppp).clamp(1.0, h as f32),
+    ];
+    // The panels: everything outside the scene (right of it, below it); the windows and popups: their areas.
+    let screen = ctx.content_rect();
+    let mut rects = vec![
+        egui::Rect::from_min_max(egui::pos2(scene_rect.max.x, screen.min.y), screen.max),
+        egui::Rect::from_min_max(
+            egui::pos2(screen.min.x, scene_rect.max.y),
+            egui::pos2(scene_rect.max.x, screen.max.y),
+        ),
+        egui::Rect::from_min_max(screen.min, egui::pos2(scene_rect.min.x, scene_rect.max.y)),
+        egui::Rect::from_min_max(screen.min, egui::pos2(scene_rect.max.x, scene_rect.min.y)),
+    ];
+    ctx.memory(|m| {
+        for layer in m.areas().visible_layer_ids() {
+            if layer.order != egui::Order::Background {
+                rects.extend(m.area_rect(layer.id));
+            }
+        }
+    });
+    let rects_px = rects
+        .into_iter()
+        .filter_map(|r| {
+            let x0 = (r.min.x * ppp).floor().clamp(0.0, w as f32) as u32;
+            let y0 = (r.min.y * ppp).floor().clamp(0.0, h as f32) as u32;
+            let x1 = (r.max.x * ppp).ceil().clamp(0.0, w as f32) as u32;
+            let y1 = (r.max.y * ppp).ceil().clamp(0.0, h as f32) as u32;
+            (x1 > x0 && y1 > y0).then_some([x0, y0, x1 - x0, y1 - y0])
+        })
+        .collect();
+    let jobs = ctx.tessellate(output.shapes, ppp);
+    // egui's texture changes are taken every frame (an unapplied delta is a bug).
+    let mut textures = output.textures_delta;
+    let texture_sets = textures
+        .set
+        .drain()
+        .flat_map(|(id, deltas)| deltas.into_iter().map(move |d| (id, d)))
+        .collect();
+    let texture_frees = textures.free.drain().collect();
+    Laid {
+        painted: Painted {
+            actions,
+            platform: output.platform_output,
+            viewport_px,
+        },
+        jobs,
+        pixels_per_point: ppp,
+        rects_px,
+        texture_sets,
+        texture_frees,
+    }
+}
+
+impl LabPainter {
+    /// Renderers on `gpu` for targets of `format` (either srgb-ness; the target must allow a view of the other,
+    /// see [`view_formats`]), with the hull of the lab's vehicle.
+    pub fn new(gpu: &crate::render::gpu::Gpu, format: wgpu::TextureFormat, lab: &Lab) -> Self {
+        let device = &gpu.device;
+        let hull = &lab.session.main.vehicle.hull;
+        Self {
+            scene: SceneRenderer::new(device, format.add_srgb_suffix(), hull, gpu.scene_samples()),
+            panels: PanelRenderer::new(device, format.remove_srgb_suffix()),
+            layer: None,
+        }
+    }
+
+    /// Runs the UI on `raw_input`, then encodes the frame into `target` (`size_px`), redrawing the panel layer
+    /// when `refresh_panels`; returns the command buffers to submit.
+    #[allow(clippy::too_many_arguments)]
+    pub fn paint(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        ctx: &egui::Context,
+        raw_input: egui::RawInput,
+        lab: &mut Lab,
+        camera: &OrbitCamera,
+        target: &wgpu::Texture,
+        refresh_panels: bool,
+    ) -> (Painted, Vec<wgpu::CommandBuffer>) {
+        let size_px = (target.width(), target.height());
+        let laid = layout(ctx, raw_input, lab, size_px);
+        let buffers = self.encode(device, queue, &laid, lab, camera, target, refresh_panels);
+        (laid.painted, buffers)
+    }
+
+    /// Encodes a laid-out frame: egui's texture changes, the scene in its viewport, the panels over it (drawn into
+    /// the layer first when `refresh_panels`, or the layer is missing or stale; drawn straight onto a target that
+    /// cannot be copied into).
+    #[allow(clippy::too_many_arguments)]
+    pub fn encode(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        laid: &Laid,
+        lab: &Lab,
+        camera: &OrbitCamera,
+        target: &wgpu::Texture,
+        refresh_panels: bool,
+    ) -> Vec<wgpu::CommandBuffer> {
+        let size_px = (target.width(), target.height());
+        for (id, delta) in &laid.texture_sets {
+            self.panels.update_texture(device, queue, *id, delta);
+        }
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("lab") });
+        let viewport = laid.painted.viewport_px;
+        let frame = lab.frame(camera, viewport[2] / viewport[3]);
+        let scene_view = target.create_view(&wgpu::TextureViewDescriptor {
+            format: Some(target.format().add_srgb_suffix()),
+            ..Default::default()
+        });
+        self.scene.render(
+            device,
+            queue,
+            &mut encoder,
+            &scene_view,
+            size_px,
+            Some(viewport),
+            &frame,
+        );
+        let plain = target.format().remove_srgb_suffix();
+        if target.usage().contains(wgpu::TextureUsages::COPY_DST) {
+            let stale = self.layer.as_ref().is_none_or(|l| l.size_px != size_px);
+            if stale {
+                self.layer = Some(PanelLayer {
+                    texture: device.create_texture(&wgpu::TextureDescriptor {
+                        label: Some("panel layer"),
+                        size: wgpu::Extent3d {
+                            width: size_px.0,
+                            height: size_px.1,
+                            depth_or_array_layers: 1,
+                        },
+                        mip_level_count: 1,
+                        sample_count: 1,
+                        dimension: wgpu::TextureDimension::D2,
+                        format: plain,
+                        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+                        view_formats: &[],
+                    }),
+                    size_px,
+                    rects_px: Vec::new(),
+                });
+            }
+            let layer = self.layer.as_mut().expect("just made");
+            if refresh_panels || stale {
+                let view = layer.texture.create_view(&Default::default());
+                draw_panels(&self.panels, device, queue, &mut encoder, &view, laid, size_px, true);
+                layer.rects_px = laid.rects_px.clone();
+            }
+            for &[x, y, w, h] in &layer.rects_px {
+                let origin = wgpu::Origin3d { x, y, z: 0 };
+                encoder.copy_texture_to_texture(
+                    wgpu::TexelCopyTextureInfo {
+                        texture: &layer.texture,
+                        mip_level: 0,
+                        origin,
+                        aspect: wgpu::TextureAspect::All,
+                    },
+                    wgpu::TexelCopyTextureInfo {
+                        texture: target,
+                        mip_level: 0,
+                        origin,
+                        aspect: wgpu::TextureAspect::All,
+                    },
+                    wgpu::Extent3d {
+                        width: w,
+                        height: h,
+                        depth_or_array_layers: 1,
+                    },
+                );
+            }
+        } else {
+            let view = target.create_view(&wgpu::TextureViewDescriptor {
+                format: Some(plain),
+                ..Default::default()
+            });
+            draw_panels(&self.panels, device, queue, &mut encoder, &view, laid, size_px, false);
+        }
+        for id in &laid.texture_frees {
+            self.panels.free_texture(id);
+        }
+        vec![encoder.finish()]
+    }
+}
+
+/// Draws the laid-out panels into `view` (cleared to transparent first when `clear`).
+#[allow(clippy::too_many_arguments)]
+fn draw_panels(
+    panels: &PanelRenderer,
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    encoder: &mut wgpu::CommandEncoder,
+    view: &wgpu::TextureView,
+    laid: &Laid,
+    size_px: (u32, u32),
+    clear: bool,
+) {
+    let batch = panels.prepare(device, queue, &laid.jobs, laid.pixels_per_point, size_px);
+    let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some("panels"),
+        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+            view,
+            depth_slice: None,
+            resolve_target: None,
+            ops: wgpu::Operations {
+                load: if clear {
+                    wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT)
+                } else {
+                    wgpu::LoadOp::Load
+                },
+                store: wgpu::StoreOp::Store,
+            },
+        })],
+        depth_stencil_attachment: None,
+        timestamp_writes: None,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    });
+    panels.render(&mut pass, &batch);
+}
+
+/// The whole lab window (panels and scene) rendered offscreen and read back: `dorsal screenshot --panel`, the
+/// render tests and the frame benchmark. Its own egui context and painter, so a window's are not disturbed.
+pub struct LabCapture {
+    painter: LabPainter,
+    ctx: egui::Context,
+    texture: wgpu::Texture,
+    buffer: wgpu::Buffer,
+    padded_row_bytes: u32,
+}
+
+impl LabCapture {
+    /// A capture of `size_px` pixels on `gpu`.
+    pub fn new(gpu: &crate::render::gpu::Gpu, lab: &Lab, size_px: (u32, u32)) -> Self {
+        use crate::render::offscreen::{readback_buffer, target_texture, FORMAT};
+        let (buffer, padded_row_bytes) = readback_buffer(&gpu.device, size_px);
+        let ctx = egui::Context::default();
+        ui::configure(&ctx);
+        Self {
+            painter: LabPainter::new(gpu, FORMAT, lab),
+            ctx,
+            texture: target_texture(&gpu.device, size_px, FORMAT, &view_formats(FORMAT)),
+            buffer,
+            padded_row_bytes,
+        }
+    }
+
+    /// The egui context the capture draws with (its memory holds the panels' layout).
+    pub fn context(&self) -> &egui::Context {
+        &self.ctx
+    }
+
+    /// Paints `passes` frames (the first lay the panels out) and reads the last back; the actions of the last.
+    pub fn render(
+        &mut self,
+        gpu: &crate::render::gpu::Gpu,
+        lab: &mut Lab,
+        camera: &OrbitCamera,
+        passes: usize,
+    ) -> (crate::render::offscreen::Image, Actions) {
+        let mut actions = Actions::default();
+        for _ in 0..passes.max(1) {
+            actions = self.paint(gpu, lab, camera, true);
+        }
+        (self.read(gpu), actions)
+    }
+
+    /// Paints one frame (the panel layer redrawn when `refresh_panels`) and waits for the device to finish it:
+    /// what a window's frame costs, without the readback.
+    pub fn paint(
+        &mut self,
+        gpu: &crate::render::gpu::Gpu,
+        lab: &mut Lab,
+        camera: &OrbitCamera,
+        refresh_panels: bool,
+    ) -> Actions {
+        let (w, h) = (self.texture.width(), self.texture.height());
+        let raw = egui::RawInput {
+            screen_rect: Some(egui::Rect::from_min_size(
+                egui::Pos2::ZERO,
+                egui::vec2(w as f32, h as f32),
+            )),
+            ..Default::default()
+        };
+        let (painted, buffers) = self.painter.paint(
+            &gpu.device,
+            &gpu.queue,
+            &self.ctx,
+            raw,
+            lab,
+            camera,
+            &self.texture,
+            refresh_panels,
+        );
+        gpu.queue.submit(buffers);
+        gpu.device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .expect("the device answers");
+        painted.actions
+    }
+
+    /// Reads the last painted frame back.
+    pub fn read(&self, gpu: &crate::render::gpu::Gpu) -> crate::render::offscreen::Image {
+        crate::render::offscreen::read_back(gpu, &self.texture, &self.buffer, self.padded_row_bytes)
+    }
+}
