@@ -312,15 +312,21 @@ impl Lab {
     pub fn sync_controls(&mut self) {
         let s = self.session.main.sample_at(self.session.time_s);
         let settings = &mut self.settings;
-        settings.rudder_deg = s.commanded.rudder_rad.to_degrees();
+        // A slider keeps the value the user typed unless the program's differs by more than the degree round trip.
+        let follow = |slider: &mut f64, value: f64| {
+            if (*slider - value).abs() > 1e-9 {
+                *slider = value;
+            }
+        };
+        follow(&mut settings.rudder_deg, s.commanded.rudder_rad.to_degrees());
         if let Some(h) = s.setpoints.heading_rad {
-            settings.heading_setpoint_deg = h.to_degrees();
+            follow(&mut settings.heading_setpoint_deg, h.to_degrees());
         }
         if let Some(z) = s.setpoints.depth_m {
-            settings.depth_setpoint_m = z;
+            follow(&mut settings.depth_setpoint_m, z);
         }
         if s.fin_fraction > 0.0 {
-            settings.dorsal_angle_deg = s.commanded.dorsal_rad.to_degrees();
+            follow(&mut settings.dorsal_angle_deg, s.commanded.dorsal_rad.to_degrees());
         }
     }
 
