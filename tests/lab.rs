@@ -228,9 +228,8 @@ fn the_shipped_scenarios_load_and_run_with_their_ghosts() {
                     vehicle: choice.clone(),
                     ..sc.maneuver.clone()
                 };
-                Some(GhostSpec::Vehicle(
-                    dorsal::cli::run_file::maneuver_vehicle(&m, file).unwrap(),
-                ))
+                let ghost = dorsal::cli::run_file::maneuver_vehicle(&m, file).unwrap();
+                Some(GhostSpec::Vehicle(Box::new(ghost)))
             }
             None => None,
         };

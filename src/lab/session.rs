@@ -28,7 +28,7 @@ pub enum GhostSpec {
     /// The same vehicle with its dorsal fin retracted throughout (the program's fin commands left out).
     WithoutFin,
     /// Another vehicle (a second fin configuration, another preset) running the same program.
-    Vehicle(Vehicle),
+    Vehicle(Box<Vehicle>),
 }
 
 /// One vehicle's run in a session.
@@ -182,7 +182,7 @@ impl Session {
                 }
                 Some((vehicle, m))
             }
-            GhostSpec::Vehicle(v) => Some((v.clone(), self.maneuver.clone())),
+            GhostSpec::Vehicle(v) => Some(((**v).clone(), self.maneuver.clone())),
         }
     }
 

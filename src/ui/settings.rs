@@ -135,7 +135,7 @@ impl ViewerSettings {
                 v.dorsal_fin.area_m2 = area;
                 v.dorsal_fin.angle_deg = angle;
                 v.validate()?;
-                Some(GhostSpec::Vehicle(v))
+                Some(GhostSpec::Vehicle(Box::new(v)))
             }
         })
     }

@@ -25,7 +25,7 @@ pub enum Source {
     /// The maneuver picker.
     Picker,
     /// A maneuver file.
-    File(PathBuf, Maneuver),
+    File(PathBuf, Box<Maneuver>),
     /// A scenario (its title, caption and maneuver).
     Scenario(Box<Scenario>),
 }
@@ -101,7 +101,7 @@ impl Lab {
 
     fn ghost(&self) -> Result<Option<GhostSpec>> {
         if let Some(v) = &self.ghost_override {
-            return Ok(Some(GhostSpec::Vehicle(v.clone())));
+            return Ok(Some(GhostSpec::Vehicle(Box::new(v.clone()))));
         }
         Ok(self.settings.ghost_spec(&self.session.main.vehicle)?)
     }
@@ -119,7 +119,7 @@ impl Lab {
                 }
                 (m, c.kind == ManeuverKind::FreeRun)
             }
-            Source::File(_, m) => (m.clone(), false),
+            Source::File(_, m) => ((**m).clone(), false),
             Source::Scenario(s) => (s.maneuver.clone(), false),
         };
         let mut session = Session::start(vehicle.clone(), maneuver, open_ended, None)?;
@@ -236,7 +236,7 @@ impl Lab {
             Ok(maneuver) => {
                 let vehicle = crate::cli::run_file::maneuver_vehicle(&maneuver, path)?;
                 self.adopt_vehicle(vehicle, maneuver.vehicle.preset.clone());
-                self.source = Source::File(path.to_path_buf(), maneuver);
+                self.source = Source::File(path.to_path_buf(), Box::new(maneuver));
                 self.ghost_override = None;
                 self.restart()?;
                 self.status = format!("opened maneuver {}", path.display());
