@@ -327,3 +327,48 @@ fn a_sweep_recording_holds_decimated_trajectories_and_metrics_per_run_unless_ask
         .any(|p| p.ends_with("/world/vehicle/forces/dorsal_fin")));
     assert!(full_size > compact_size);
 }
+
+#[test]
+fn a_lab_session_records_the_vehicle_the_ghost_and_the_maneuver_file() {
+    use dorsal::lab::choice::{ManeuverChoice, ManeuverKind};
+    use dorsal::lab::session::{GhostSpec, Session};
+    let vehicle = DorsalOverride {
+        x_m: Some(0.15),
+        ..Default::default()
+    }
+    .apply(&Vehicle::default_remus())
+    .unwrap();
+    let choice = ManeuverChoice {
+        kind: ManeuverKind::Zigzag,
+        ..Default::default()
+    };
+    let maneuver = choice.maneuver(Default::default());
+    let mut session = Session::start(vehicle, maneuver, false, Some(GhostSpec::WithoutFin)).unwrap();
+    session.advance(5.0).unwrap();
+    let (rec, storage) = rerun::RecordingStreamBuilder::new("dorsal-test").memory().unwrap();
+    let toml = session.maneuver.to_toml_string();
+    record::log_session(&rec, &session, &toml).unwrap();
+    rec.flush_blocking().unwrap();
+    let decoded = decode(storage.take());
+    for path in [
+        "/vehicle/world/vehicle/hull",
+        "/ghost/world/vehicle/hull",
+        "/ghost/world/trajectory",
+        "/maneuver",
+    ] {
+        assert!(
+            decoded.chunks.contains_key(path),
+            "{path} in {:?}",
+            decoded.chunks.keys()
+        );
+    }
+    // The maneuver file recorded replays: it parses back to the session's program.
+    let parsed = dorsal::maneuver::program::Maneuver::from_toml_str(&toml).unwrap();
+    assert_eq!(parsed, session.maneuver);
+    let vehicle_rows = temporal_rows(&decoded.chunks["/vehicle/world/vehicle"]);
+    let ghost_rows = temporal_rows(&decoded.chunks["/ghost/world/vehicle"]);
+    assert!(
+        vehicle_rows > 100 && vehicle_rows == ghost_rows,
+        "{vehicle_rows} vs {ghost_rows}"
+    );
+}

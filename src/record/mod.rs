@@ -186,12 +186,13 @@ pub const CONTROL_SERIES: [&str; 11] = [
     "depth (m)",
 ];
 
-/// Logs a lab session: the vehicle's run under `vehicle/`, the ghost's under `ghost/`, and the session's program
-/// as a maneuver file (`maneuver`, Markdown) that `dorsal run` replays.
+/// Logs a lab session up to its playhead: the vehicle's run under `vehicle/`, the ghost's under `ghost/`, and the
+/// session's program as a maneuver file (`maneuver`, Markdown) that `dorsal run` replays.
 pub fn log_session(rec: &RecordingStream, session: &Session, maneuver_toml: &str) -> RecordingStreamResult<()> {
-    log_run(rec, "vehicle", &session.main.models, &session.main.run)?;
+    let t = session.time_s;
+    log_run(rec, "vehicle", &session.main.models, &session.main.run.until(t))?;
     if let Some(g) = &session.ghost {
-        log_run(rec, "ghost", &g.models, &g.run)?;
+        log_run(rec, "ghost", &g.models, &g.run.until(t))?;
     }
     rec.log_static(
         "maneuver",

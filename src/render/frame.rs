@@ -402,4 +402,49 @@ mod tests {
         assert_eq!(frame.objects.iter().filter(|o| o.mesh == MeshKind::Fin).count(), 4);
         assert_eq!(frame.objects.iter().filter(|o| o.mesh == MeshKind::Arrow).count(), 0);
     }
+
+    #[test]
+    fn the_arrow_under_the_pointer_names_its_family() {
+        let model = Model::new(&Vehicle::default_remus());
+        let mut state = State::straight(1.4);
+        state.rate_rad_s.z = 0.2;
+        let controls = model.controls(0.3);
+        let forces = model.forces(&state, &controls);
+        let camera = OrbitCamera {
+            elevation_rad: 1.4,
+            distance_m: 3.0,
+            ..Default::default()
+        };
+        let only_rudder = Family::ALL.map(|f| f == Family::Rudder);
+        let frame = build(&FrameInput {
+            model: &model,
+            state: &state,
+            controls: &controls,
+            dorsal_deploy: 0.0,
+            forces: Some((
+                &forces,
+                ArrowOptions {
+                    visible: only_rudder,
+                    newtons_per_m: 5.0,
+                },
+            )),
+            trail: &[],
+            camera: &camera,
+            aspect: 1.5,
+            ghost: None,
+            water_surface: false,
+            highlight: None,
+        });
+        let arrow = frame.objects.iter().find(|o| o.family == Some(Family::Rudder)).unwrap();
+        let size = [600.0, 400.0];
+        let clip = frame.clip_from_world
+            * arrow
+                .world_from_local
+                .transform_point3(Vec3::new(0.5, 0.0, 0.0))
+                .extend(1.0);
+        let ndc = clip / clip.w;
+        let mid = [(ndc.x + 1.0) * 0.5 * size[0], (1.0 - ndc.y) * 0.5 * size[1]];
+        assert_eq!(pick_arrow(&frame, mid, size, 4.0), Some(Family::Rudder));
+        assert_eq!(pick_arrow(&frame, [mid[0] + 60.0, mid[1] + 60.0], size, 4.0), None);
+    }
 }

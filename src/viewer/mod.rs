@@ -78,6 +78,8 @@ struct Graphics {
     config: wgpu::SurfaceConfiguration,
     painter: LabPainter,
     egui_state: egui_winit::State,
+    /// The hull the scene's mesh was built from (a new vehicle rebuilds it).
+    hull: crate::model::hull::MyringHull,
 }
 
 struct App {
@@ -174,6 +176,7 @@ impl App {
             config,
             painter,
             egui_state,
+            hull: self.lab.session.main.vehicle.hull.clone(),
         });
         Ok(())
     }
@@ -316,13 +319,33 @@ impl App {
                 actions.hovered = pick_arrow(&frame, [x as f32 - vx, y as f32 - vy], [vw, vh], 8.0);
             }
         }
-        if actions.screenshot {
-            actions.screenshot = false;
-            self.lab.status =
-                "screenshots: `dorsal screenshot --panel --out FILE.png` (the same frame, headless)".into();
+        if std::mem::take(&mut actions.screenshot) {
+            let size = (g.config.width, g.config.height);
+            self.lab.status = match save_screenshot(&g.gpu, &mut self.lab, &self.camera, size) {
+                Ok(path) => format!("saved {}", path.display()),
+                Err(e) => format!("screenshot failed: {e:#}"),
+            };
+        }
+        let hull = &self.lab.session.main.vehicle.hull;
+        if *hull != g.hull {
+            g.painter.scene.set_hull(&g.gpu.device, hull);
+            g.hull = hull.clone();
         }
         self.pending = actions;
     }
+}
+
+/// The window's picture (the panels and the scene at the playhead) rendered offscreen on the window's device and
+/// saved as `dorsal-screenshot-<seconds>.png` in the working directory.
+fn save_screenshot(gpu: &Gpu, lab: &mut Lab, camera: &OrbitCamera, size: (u32, u32)) -> Result<std::path::PathBuf> {
+    let stamp = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs());
+    let path = std::path::PathBuf::from(format!("dorsal-screenshot-{stamp}.png"));
+    let out = crate::output::AtomicOutput::reserve_named(&path, "screenshot")?;
+    let (image, _) = paint::LabCapture::new(gpu, lab, size).render(gpu, lab, camera, 3);
+    out.write_all(&image.to_png())?;
+    Ok(path)
 }
 
 impl ApplicationHandler for App {
