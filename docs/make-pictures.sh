@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Regenerates every picture in the README and docs/ from the code (nothing is drawn by hand).
-# Needs: a release build, the CPU Vulkan driver and Xvfb (the packages of .ci/run), ImageMagick's `import`,
+# Needs: a release build, the CPU Vulkan driver and Xvfb (the packages of .ci/run), ImageMagick's `convert`,
 # and for the recording picture the rerun viewer (python3 -m venv v && v/bin/pip install rerun-sdk==0.36.3;
 # pass its path as RERUN=v/bin/rerun).
 set -euo pipefail
@@ -16,10 +16,10 @@ $bin report --out docs/report
 # The 3D scene, offscreen: a 10° turn with the fin 0.15 m forward, counter-rotated to −10°.
 $bin screenshot --out docs/images/scene.png --rudder 10 --dorsal-x 0.15 --dorsal-angle -10 --size 1280x720
 
-# The interactive viewer in a window under Xvfb.
-xvfb-run -a -s "-screen 0 1600x900x24" bash -c "
-  $bin view --rudder 10 --dorsal-x 0.15 --dorsal-angle -10 --size 1600x900 & pid=\$!
-  sleep 12; import -window root docs/images/viewer.png; kill \$pid; wait \$pid || true"
+# The viewer lab, whole window (panels included), offscreen: a 10/10 zig-zag with the counter-rotated fin, the ghost
+# without it, 8 s in.
+$bin screenshot --panel --maneuver zigzag --ghost --at 8 --dorsal-x 0.15 --dorsal-angle -10 --size 1600x900 \
+  --out docs/images/viewer.png
 
 # A recording in the rerun viewer under Xvfb (rerun's own --screenshot-to; halved from its 2x HiDPI capture).
 if [ -n "${RERUN:-}" ]; then
