@@ -305,13 +305,7 @@ fn the_free_body_arrows_point_and_scale_as_the_force_breakdown() {
     let forces = run.forces_at(t);
     let visible = Family::ALL.map(|f| families.contains(&f));
     let plan = plan_forces(model, &forces, &visible);
-    let stations = &model.vehicle.stations;
-    let layout = PlanLayout::fit(
-        stations.tail_end_x_m,
-        stations.nose_tip_x_m,
-        &plan,
-        [rect.min.x, rect.min.y, rect.width(), rect.height()],
-    );
+    let layout = PlanLayout::for_model(model, &plan, [rect.min.x, rect.min.y, rect.width(), rect.height()]);
     let near = |p: [f32; 2], c: [u8; 3]| {
         (-2..=2).any(|dy| {
             (-2..=2).any(|dx| {

@@ -1,11 +1,11 @@
 //! The viewer in a real window under Xvfb: it opens, draws, takes a rudder change through the UI state, bends the
-//! trajectory and exits cleanly. Skipped without `xvfb-run` unless `DORSAL_REQUIRE_RENDER=1`.
+//! trajectory, runs a zig-zag with the ghost, and exits cleanly. Skipped without `xvfb-run` unless `DORSAL_REQUIRE_RENDER=1`.
 #![cfg(feature = "viewer")]
 
 use std::process::Command;
 
-#[test]
-fn scripted_rudder_change_bends_the_trajectory_and_the_window_closes_cleanly() {
+/// Runs `dorsal view ARGS` under Xvfb at 1280×720 and returns its JSON summary; None (skipped) without `xvfb-run`.
+fn scripted_view(args: &[&str]) -> Option<serde_json::Value> {
     if Command::new("xvfb-run").arg("--help").output().is_err() {
         assert_ne!(
             std::env::var("DORSAL_REQUIRE_RENDER").as_deref(),
@@ -13,22 +13,13 @@ fn scripted_rudder_change_bends_the_trajectory_and_the_window_closes_cleanly() {
             "DORSAL_REQUIRE_RENDER=1 but no xvfb-run"
         );
         eprintln!("skipped: xvfb-run not found");
-        return;
+        return None;
     }
     let runtime = tempfile::tempdir().unwrap();
     let out = Command::new("xvfb-run")
         .args(["-a", "-s", "-screen 0 1280x720x24", env!("CARGO_BIN_EXE_dorsal")])
-        .args([
-            "view",
-            "--size",
-            "1280x720",
-            "--script-rudder",
-            "15",
-            "--script-at",
-            "2",
-            "--exit-after",
-            "6",
-        ])
+        .args(["view", "--size", "1280x720"])
+        .args(args)
         .env("XDG_RUNTIME_DIR", runtime.path())
         .output()
         .unwrap();
@@ -36,8 +27,14 @@ fn scripted_rudder_change_bends_the_trajectory_and_the_window_closes_cleanly() {
     assert!(out.status.success(), "the viewer failed: {stderr}");
     assert!(!stderr.contains("panicked"), "{stderr}");
     let json = String::from_utf8_lossy(&out.stdout);
-    let line = json.lines().last().expect("a JSON summary");
-    let v: serde_json::Value = serde_json::from_str(line).unwrap();
+    Some(serde_json::from_str(json.lines().last().expect("a JSON summary")).unwrap())
+}
+
+#[test]
+fn scripted_rudder_change_bends_the_trajectory_and_the_window_closes_cleanly() {
+    let Some(v) = scripted_view(&["--script-rudder", "15", "--script-at", "2", "--exit-after", "6"]) else {
+        return;
+    };
     assert_eq!(
         v["rudder_deg"].as_f64(),
         Some(15.0),
@@ -49,41 +46,20 @@ fn scripted_rudder_change_bends_the_trajectory_and_the_window_closes_cleanly() {
 
 #[test]
 fn scripted_zigzag_switches_the_rudder_at_the_switching_heading_and_the_ghost_trail_parts() {
-    if Command::new("xvfb-run").arg("--help").output().is_err() {
-        assert_ne!(
-            std::env::var("DORSAL_REQUIRE_RENDER").as_deref(),
-            Ok("1"),
-            "DORSAL_REQUIRE_RENDER=1 but no xvfb-run"
-        );
-        eprintln!("skipped: xvfb-run not found");
+    let Some(v) = scripted_view(&[
+        "--dorsal-x",
+        "0.15",
+        "--dorsal-angle",
+        "-10",
+        "--script-maneuver",
+        "zigzag",
+        "--script-ghost-at",
+        "1",
+        "--exit-after",
+        "9",
+    ]) else {
         return;
-    }
-    let runtime = tempfile::tempdir().unwrap();
-    let out = Command::new("xvfb-run")
-        .args(["-a", "-s", "-screen 0 1280x720x24", env!("CARGO_BIN_EXE_dorsal")])
-        .args([
-            "view",
-            "--size",
-            "1280x720",
-            "--dorsal-x",
-            "0.15",
-            "--dorsal-angle",
-            "-10",
-            "--script-maneuver",
-            "zigzag",
-            "--script-ghost-at",
-            "1",
-            "--exit-after",
-            "9",
-        ])
-        .env("XDG_RUNTIME_DIR", runtime.path())
-        .output()
-        .unwrap();
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(out.status.success(), "the viewer failed: {stderr}");
-    assert!(!stderr.contains("panicked"), "{stderr}");
-    let json = String::from_utf8_lossy(&out.stdout);
-    let v: serde_json::Value = serde_json::from_str(json.lines().last().expect("a JSON summary")).unwrap();
+    };
     assert!(v["maneuver"].as_str().unwrap().contains("zig-zag"), "{v}");
     // The rudder switched sign each time the heading passed ±10° (seen frame by frame, 0.05 s apart).
     let switches = v["rudder_switches"].as_array().unwrap();

@@ -84,6 +84,12 @@ impl PlanLayout {
         }
     }
 
+    /// [`Self::fit`] for `model`'s hull, from its tail to its nose.
+    pub fn for_model(model: &Model, forces: &[PlanForce], rect: [f32; 4]) -> Self {
+        let stations = &model.vehicle.stations;
+        Self::fit(stations.tail_end_x_m, stations.nose_tip_x_m, forces, rect)
+    }
+
     /// The panel pixel of a body point (x, y; m).
     pub fn point_px(&self, p: [f64; 2]) -> [f32; 2] {
         [

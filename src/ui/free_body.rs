@@ -48,16 +48,11 @@ fn diagram(ui: &mut egui::Ui, settings: &ViewerSettings, view: &LabView, actions
     let rect = response.rect;
     ui.ctx().data_mut(|d| d.insert_temp(diagram_id(), rect));
     painter.rect_filled(rect, 4.0, egui::Color32::from_rgb(8, 22, 34));
-    let stations = &model.vehicle.stations;
-    let layout = PlanLayout::fit(
-        stations.tail_end_x_m,
-        stations.nose_tip_x_m,
-        &plan,
-        [rect.min.x, rect.min.y, rect.width(), rect.height()],
-    );
+    let layout = PlanLayout::for_model(model, &plan, [rect.min.x, rect.min.y, rect.width(), rect.height()]);
     let pos = |p: [f32; 2]| egui::pos2(p[0], p[1]);
     // The hull outline (its widest diameter) and the CG.
     let radius = 0.5 * model.vehicle.hull.diameter_m;
+    let stations = &model.vehicle.stations;
     let (a, b) = (
         layout.point_px([stations.tail_end_x_m, -radius]),
         layout.point_px([stations.nose_tip_x_m, radius]),

@@ -210,19 +210,7 @@ impl Lab {
     }
 
     fn set_base(&mut self, base: Vehicle, name: String) -> Result<()> {
-        let keep = self.settings.clone();
-        self.settings = ViewerSettings {
-            choice: keep.choice,
-            ghost: keep.ghost,
-            visible_forces: keep.visible_forces,
-            newtons_per_m: keep.newtons_per_m,
-            time_scale: keep.time_scale,
-            show_free_body: keep.show_free_body,
-            show_stability: keep.show_stability,
-            ..ViewerSettings::from_vehicle(&base, keep.rudder_deg)
-        };
-        self.base = base;
-        self.base_name = name;
+        self.adopt_vehicle(base, name);
         self.restart()
     }
 
@@ -257,16 +245,20 @@ impl Lab {
         }
     }
 
-    /// Makes `vehicle` (a maneuver's or scenario's) the base, its fin on the sliders.
+    /// Makes `vehicle` (a preset, a file, a maneuver's or a scenario's) the base: its fin and speed on the sliders,
+    /// the user's choices of view (maneuver, ghost, arrows, windows, time scale) kept.
     fn adopt_vehicle(&mut self, vehicle: Vehicle, name: String) {
         let keep = self.settings.clone();
         self.settings = ViewerSettings {
             choice: keep.choice,
+            ghost: keep.ghost,
             visible_forces: keep.visible_forces,
             newtons_per_m: keep.newtons_per_m,
+            time_scale: keep.time_scale,
+            follow_camera: keep.follow_camera,
             show_free_body: keep.show_free_body,
+            free_body_numbers: keep.free_body_numbers,
             show_stability: keep.show_stability,
-            ghost: keep.ghost,
             ..ViewerSettings::from_vehicle(&vehicle, keep.rudder_deg)
         };
         self.base = vehicle;
