@@ -70,10 +70,23 @@ fn frame(c: &mut Criterion) {
     let mut lab = lab();
     let camera = dorsal::cli::screenshot::camera(&lab);
     let mut capture = LabCapture::new(&gpu, &lab, (1280, 720));
-    group.bench_function("lab_frame_1280x720_ghost_panels", |b| {
+    group.bench_function("lab_frame_1280x720_ghost_panels_unchanged", |b| {
         b.iter(|| capture.paint(&gpu, &mut lab, &camera, false))
     });
-    group.bench_function("lab_frame_1280x720_panel_refresh", |b| {
+    // Playing: the playhead moves a frame (1/60 s) each time, so the plots, the timeline, the free-body diagram and
+    // the scene change, as in a window during a run (restarted at the end of the zig-zag).
+    group.bench_function("lab_frame_1280x720_ghost_panels_playing", |b| {
+        b.iter(|| {
+            if lab.session.finished() {
+                lab.session.seek(1.0);
+            }
+            lab.session.advance(1.0 / 60.0).unwrap();
+            lab.refresh_metrics();
+            lab.sync_controls();
+            capture.paint(&gpu, &mut lab, &camera, false)
+        })
+    });
+    group.bench_function("lab_frame_1280x720_panels_redrawn_whole", |b| {
         b.iter(|| capture.paint(&gpu, &mut lab, &camera, true))
     });
     group.bench_function("lab_frame_readback_1280x720", |b| b.iter(|| capture.read(&gpu)));

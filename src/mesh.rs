@@ -16,9 +16,9 @@ pub struct Mesh {
 }
 
 /// Stations along the hull (cosine-spaced: dense at the nose and tail) and segments around it of the revolved
-/// hull mesh: ~3,000 triangles, smooth with interpolated normals and cheap on the CPU driver.
-const HULL_STATIONS: usize = 48;
-const HULL_SEGMENTS: usize = 32;
+/// hull mesh: ~2,200 triangles, smooth with interpolated normals and cheap on the CPU driver.
+const HULL_STATIONS: usize = 40;
+const HULL_SEGMENTS: usize = 28;
 
 /// The hull surface of revolution r = R(x), closed at both ends, with normals from the profile's slope.
 pub fn hull(hull: &MyringHull) -> Mesh {

@@ -288,6 +288,32 @@ fn the_panel_option_draws_the_panels_around_the_scene() {
 }
 
 #[test]
+fn redrawing_only_what_changed_gives_the_whole_redraw() {
+    let (vehicle, _) = finned();
+    let Some(r) = offscreen(&vehicle) else { return };
+    let gpu = r.gpu;
+    let mut lab = lab_at(ManeuverKind::Zigzag, 4.0, None);
+    let camera = dorsal::cli::screenshot::camera(&lab);
+    let mut partial = LabCapture::new(&gpu, &lab, (1280, 720));
+    partial.render(&gpu, &mut lab, &camera, 3);
+    for _ in 0..5 {
+        lab.session.advance(0.05).unwrap();
+        lab.refresh_metrics();
+        partial.paint(&gpu, &mut lab, &camera, false);
+    }
+    // The same state once more, through the partial path and then through the whole redraw.
+    partial.paint(&gpu, &mut lab, &camera, false);
+    let a = partial.read(&gpu);
+    partial.paint(&gpu, &mut lab, &camera, true);
+    let b = partial.read(&gpu);
+    let differ = a.rgba.chunks(4).zip(b.rgba.chunks(4)).filter(|(p, q)| p != q).count();
+    assert!(
+        differ < 200,
+        "{differ} pixels differ between the partial and the whole redraw"
+    );
+}
+
+#[test]
 fn the_free_body_arrows_point_and_scale_as_the_force_breakdown() {
     let (vehicle, _) = finned();
     let Some(r) = offscreen(&vehicle) else { return };

@@ -274,17 +274,151 @@ impl PanelRenderer {
         }
     }
 
-    /// Draws a prepared frame into `pass`.
-    pub fn render(&self, pass: &mut wgpu::RenderPass<'_>, batch: &PanelBatch) {
+    /// Draws a prepared frame into `pass`: everything (`regions` None), or only within `regions` ([x, y, width,
+    /// height] px; each primitive clipped to each region it meets, in egui's order).
+    pub fn render(&self, pass: &mut wgpu::RenderPass<'_>, batch: &PanelBatch, regions: Option<&[[u32; 4]]>) {
         pass.set_pipeline(&self.pipeline);
         pass.set_bind_group(0, &self.screen_group, &[]);
         pass.set_vertex_buffer(0, batch.vertices.slice(..));
         pass.set_index_buffer(batch.indices.slice(..), wgpu::IndexFormat::Uint32);
-        for ([x, y, w, h], range, base, texture) in &batch.draws {
-            let Some(t) = self.textures.get(texture) else { continue };
-            pass.set_scissor_rect(*x, *y, *w, *h);
-            pass.set_bind_group(1, &t.group, &[]);
-            pass.draw_indexed(range.clone(), *base, 0..1);
+        let everything = [[0, 0, u32::MAX, u32::MAX]];
+        let regions = regions.unwrap_or(&everything);
+        for region in regions {
+            for (scissor, range, base, texture) in &batch.draws {
+                let Some([x, y, w, h]) = intersect(*scissor, *region) else {
+                    continue;
+                };
+                let Some(t) = self.textures.get(texture) else { continue };
+                pass.set_scissor_rect(x, y, w, h);
+                pass.set_bind_group(1, &t.group, &[]);
+                pass.draw_indexed(range.clone(), *base, 0..1);
+            }
         }
+    }
+}
+
+/// The overlap of two rectangles [x, y, width, height] (px), if they overlap.
+pub fn intersect(a: [u32; 4], b: [u32; 4]) -> Option<[u32; 4]> {
+    let (x0, y0) = (a[0].max(b[0]), a[1].max(b[1]));
+    let x1 = a[0].saturating_add(a[2]).min(b[0].saturating_add(b[2]));
+    let y1 = a[1].saturating_add(a[3]).min(b[1].saturating_add(b[3]));
+    (x1 > x0 && y1 > y0).then(|| [x0, y0, x1 - x0, y1 - y0])
+}
+
+/// What a primitive looks like, to tell frame to frame which parts of the panels changed: where it draws (its
+/// triangles' bounds within its clip rectangle, px) and a hash of its clip, texture and mesh.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct PrimitiveKey {
+    /// [x, y, width, height] (px).
+    pub region_px: [u32; 4],
+    /// The hash of its clip rectangle, texture and triangles.
+    pub hash: u64,
+}
+
+/// The keys of a frame's primitives (those that draw anything).
+pub fn primitive_keys(jobs: &[egui::ClippedPrimitive], pixels_per_point: f32) -> Vec<PrimitiveKey> {
+    use std::hash::{Hash, Hasher};
+    jobs.iter()
+        .filter_map(|job| {
+            let egui::epaint::Primitive::Mesh(mesh) = &job.primitive else {
+                return None;
+            };
+            let bounds = mesh.calc_bounds().intersect(job.clip_rect);
+            if !bounds.is_positive() {
+                return None;
+            }
+            let px = |v: f32| (v * pixels_per_point).max(0.0);
+            let (x0, y0) = (px(bounds.min.x).floor() as u32, px(bounds.min.y).floor() as u32);
+            let (x1, y1) = (px(bounds.max.x).ceil() as u32, px(bounds.max.y).ceil() as u32);
+            let mut h = std::collections::hash_map::DefaultHasher::new();
+            bytemuck::cast_slice::<_, u8>(&[job.clip_rect.min, job.clip_rect.max]).hash(&mut h);
+            mesh.texture_id.hash(&mut h);
+            bytemuck::cast_slice::<_, u8>(&mesh.vertices).hash(&mut h);
+            mesh.indices.hash(&mut h);
+            Some(PrimitiveKey {
+                region_px: [x0, y0, x1.saturating_sub(x0).max(1), y1.saturating_sub(y0).max(1)],
+                hash: h.finish(),
+            })
+        })
+        .collect()
+}
+
+/// The regions (px) where two frames' primitives differ: where a primitive of one is not in the other, overlapping
+/// regions merged into their bounding box (so that no pixel is drawn twice).
+pub fn changed_regions(before: &[PrimitiveKey], after: &[PrimitiveKey]) -> Vec<[u32; 4]> {
+    let set = |keys: &[PrimitiveKey]| keys.iter().copied().collect::<std::collections::HashSet<_>>();
+    let (b, a) = (set(before), set(after));
+    let mut regions: Vec<[u32; 4]> = a.symmetric_difference(&b).map(|k| k.region_px).collect();
+    let bounding = |p: [u32; 4], q: [u32; 4]| {
+        let (x0, y0) = (p[0].min(q[0]), p[1].min(q[1]));
+        let x1 = (p[0] + p[2]).max(q[0] + q[2]);
+        let y1 = (p[1] + p[3]).max(q[1] + q[3]);
+        [x0, y0, x1 - x0, y1 - y0]
+    };
+    let mut merged = true;
+    while merged {
+        merged = false;
+        'pairs: for i in 0..regions.len() {
+            for j in i + 1..regions.len() {
+                if intersect(regions[i], regions[j]).is_some() {
+                    regions[i] = bounding(regions[i], regions[j]);
+                    regions.swap_remove(j);
+                    merged = true;
+                    break 'pairs;
+                }
+            }
+        }
+    }
+    regions
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rectangles_overlap_where_both_are() {
+        assert_eq!(intersect([0, 0, 10, 10], [5, 5, 10, 10]), Some([5, 5, 5, 5]));
+        assert_eq!(intersect([0, 0, 10, 10], [10, 0, 5, 5]), None);
+        assert_eq!(intersect([3, 4, 5, 6], [0, 0, u32::MAX, u32::MAX]), Some([3, 4, 5, 6]));
+    }
+
+    #[test]
+    fn only_what_changed_is_redrawn() {
+        let ctx = egui::Context::default();
+        let frame = |label: &str| {
+            let out = ctx.run_ui(Default::default(), |ui| {
+                // Two clip rectangles: two primitives (egui merges what shares a clip rectangle and a texture).
+                egui::Area::new(egui::Id::unique("stays"))
+                    .fixed_pos(egui::pos2(0.0, 0.0))
+                    .fade_in(false)
+                    .show(ui.ctx(), |ui| {
+                        ui.set_clip_rect(egui::Rect::from_min_size(egui::pos2(0.0, 0.0), egui::vec2(300.0, 50.0)));
+                        ui.label("a label that stays")
+                    });
+                egui::Area::new(egui::Id::unique("changes"))
+                    .fixed_pos(egui::pos2(0.0, 100.0))
+                    .fade_in(false)
+                    .show(ui.ctx(), |ui| {
+                        ui.set_clip_rect(egui::Rect::from_min_size(
+                            egui::pos2(0.0, 100.0),
+                            egui::vec2(300.0, 50.0),
+                        ));
+                        ui.label(label.to_string())
+                    });
+            });
+            let mut textures = out.textures_delta;
+            textures.set.clear();
+            textures.free.clear();
+            primitive_keys(&ctx.tessellate(out.shapes, 1.0), 1.0)
+        };
+        let _ = (frame("warm-up"), frame("one"));
+        let (a, b, c) = (frame("one"), frame("one"), frame("two"));
+        assert!(changed_regions(&a, &b).is_empty(), "the same frame changes nothing");
+        let changed = changed_regions(&b, &c);
+        assert!(
+            !changed.is_empty() && changed.iter().all(|r| r[1] >= 99),
+            "only the second label: {changed:?}"
+        );
     }
 }

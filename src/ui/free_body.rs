@@ -46,6 +46,8 @@ fn diagram(ui: &mut egui::Ui, settings: &ViewerSettings, view: &LabView, actions
     let plan = plan_forces(model, &forces, &settings.visible_forces);
     let (response, painter) = ui.allocate_painter(DIAGRAM_SIZE, egui::Sense::hover());
     let rect = response.rect;
+    // Its own clip rectangle: the diagram, which changes every frame, is a primitive of its own.
+    let painter = painter.with_clip_rect(rect.intersect(painter.clip_rect()));
     ui.ctx().data_mut(|d| d.insert_temp(diagram_id(), rect));
     painter.rect_filled(rect, 4.0, egui::Color32::from_rgb(8, 22, 34));
     let layout = PlanLayout::for_model(model, &plan, [rect.min.x, rect.min.y, rect.width(), rect.height()]);

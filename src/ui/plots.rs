@@ -20,6 +20,9 @@ const SERIES: [Series; 4] = [
 
 const SERIES_6DOF: Series = ("depth (m)", |s| s.state.position_m.z);
 
+/// Height of the plots panel (points).
+pub const PANEL_HEIGHT: f32 = 230.0;
+
 /// Most points drawn per line (older samples are thinned): egui's tessellation stays bounded.
 pub const MAX_PLOT_POINTS: usize = 600;
 
@@ -36,8 +39,9 @@ fn points(run: &LabRun, t_s: f64, value: fn(&RunSample) -> f64) -> Vec<[f64; 2]>
 pub fn panel(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabView, actions: &mut Actions) {
     let session = view.session;
     egui::Panel::bottom("plots")
-        .default_size(220.0)
-        .resizable(true)
+        // A fixed height: plots sized from the space left would otherwise grow the panel from frame to frame.
+        .exact_size(PANEL_HEIGHT)
+        .resizable(false)
         .show(ui, |ui| {
             timeline(ui, settings, view, actions);
             let mut series: Vec<Series> = SERIES.to_vec();
@@ -45,7 +49,7 @@ pub fn panel(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabView, a
                 series[3] = SERIES_6DOF;
             }
             let width = (ui.available_width() / series.len() as f32 - 8.0).max(60.0);
-            let height = (ui.available_height() - 24.0).max(60.0);
+            let height = (ui.available_height() - 30.0).max(60.0);
             ui.horizontal(|ui| {
                 for (name, value) in series {
                     ui.vertical(|ui| {
@@ -73,7 +77,10 @@ pub fn panel(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabView, a
 
 fn timeline(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabView, actions: &mut Actions) {
     let session = view.session;
-    ui.horizontal(|ui| {
+    // Its own clip rectangle: what changes every frame is then a primitive of its own, redrawn alone.
+    let row = egui::vec2(ui.available_width(), ui.spacing().interact_size.y + 4.0);
+    ui.allocate_ui_with_layout(row, egui::Layout::left_to_right(egui::Align::Center), |ui| {
+        ui.set_clip_rect(ui.max_rect().intersect(ui.clip_rect()));
         let label = if settings.paused { "Run" } else { "Pause" };
         if ui.button(label).on_hover_text("Space").clicked() {
             settings.paused = !settings.paused;

@@ -91,7 +91,6 @@ struct App {
     graphics: Option<Graphics>,
     egui_ctx: egui::Context,
     last_frame: Instant,
-    panels_drawn: Instant,
     dragging: bool,
     cursor: Option<(f64, f64)>,
     viewport_px: [f32; 4],
@@ -117,7 +116,6 @@ impl App {
             graphics: None,
             egui_ctx,
             last_frame: Instant::now(),
-            panels_drawn: Instant::now(),
             dragging: false,
             cursor: None,
             viewport_px: [0.0, 0.0, 1.0, 1.0],
@@ -278,9 +276,6 @@ impl App {
 
         let Some(g) = self.graphics.as_mut() else { return };
         let raw_input = g.egui_state.take_egui_input(&g.window);
-        // The panel layer is redrawn when the user acts, and often enough for the plots to move smoothly.
-        let refresh_panels = !raw_input.events.is_empty()
-            || self.panels_drawn.elapsed().as_secs_f64() >= paint::PANEL_REFRESH_INTERVAL_S;
         let frame = match g.surface.get_current_texture() {
             wgpu::CurrentSurfaceTexture::Success(f) | wgpu::CurrentSurfaceTexture::Suboptimal(f) => f,
             wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
@@ -300,11 +295,8 @@ impl App {
             &mut self.lab,
             &self.camera,
             &frame.texture,
-            refresh_panels,
+            false,
         );
-        if refresh_panels {
-            self.panels_drawn = Instant::now();
-        }
         g.egui_state.handle_platform_output(&g.window, painted.platform);
         g.gpu.queue.submit(buffers);
         g.gpu.queue.present(frame);

@@ -8,14 +8,11 @@
 //! [`ui::configure`]), so the copy is exact.
 
 use crate::render::camera::OrbitCamera;
-use crate::render::panels::PanelRenderer;
+use crate::render::panels::{changed_regions, primitive_keys, PanelRenderer, PrimitiveKey};
 use crate::render::scene::SceneRenderer;
 use crate::ui::{self, Actions};
 
 use super::lab::Lab;
-
-/// Longest time between two refreshes of the panel layer while nothing is touched (s).
-pub const PANEL_REFRESH_INTERVAL_S: f64 = 1.0 / 15.0;
 
 /// The scene renderer and the panels' renderer for one target format. The scene draws through the target's sRGB
 /// view (its shaders work in linear colour); the panels through its plain view (egui blends in gamma space, as it
@@ -34,6 +31,8 @@ struct PanelLayer {
     size_px: (u32, u32),
     /// The opaque rectangles the panels and windows cover: [x, y, width, height] (px).
     rects_px: Vec<[u32; 4]>,
+    /// What the layer shows, primitive by primitive.
+    drawn: Vec<PrimitiveKey>,
 }
 
 /// What one painted frame produced besides pixels.
@@ -111,7 +110,7 @@ pub fn layout(ctx: &egui::Context, raw_input: egui::RawInput, lab: &mut Lab, siz
             let y0 = (r.min.y * ppp).floor().clamp(0.0, h as f32) as u32;
             let x1 = (r.max.x * ppp).ceil().clamp(0.0, w as f32) as u32;
             let y1 = (r.max.y * ppp).ceil().clamp(0.0, h as f32) as u32;
-            (x1 > x0 && y1 > y0).then_some([x0, y0, x1 - x0, y1 - y0])
+            (x1 > x0 && y1 > y0).then(|| [x0, y0, x1 - x0, y1 - y0])
         })
         .collect();
     let jobs = ctx.tessellate(output.shapes, ppp);
@@ -150,8 +149,8 @@ impl LabPainter {
         }
     }
 
-    /// Runs the UI on `raw_input`, then encodes the frame into `target` (`size_px`), redrawing the panel layer
-    /// when `refresh_panels`; returns the command buffers to submit.
+    /// Runs the UI on `raw_input`, then encodes the frame into `target`, redrawing the whole panel layer when
+    /// `redraw_all` (else what changed); returns the command buffers to submit.
     #[allow(clippy::too_many_arguments)]
     pub fn paint(
         &mut self,
@@ -162,17 +161,17 @@ impl LabPainter {
         lab: &mut Lab,
         camera: &OrbitCamera,
         target: &wgpu::Texture,
-        refresh_panels: bool,
+        redraw_all: bool,
     ) -> (Painted, Vec<wgpu::CommandBuffer>) {
         let size_px = (target.width(), target.height());
         let laid = layout(ctx, raw_input, lab, size_px);
-        let buffers = self.encode(device, queue, &laid, lab, camera, target, refresh_panels);
+        let buffers = self.encode(device, queue, &laid, lab, camera, target, redraw_all);
         (laid.painted, buffers)
     }
 
-    /// Encodes a laid-out frame: egui's texture changes, the scene in its viewport, the panels over it (drawn into
-    /// the layer first when `refresh_panels`, or the layer is missing or stale; drawn straight onto a target that
-    /// cannot be copied into).
+    /// Encodes a laid-out frame: egui's texture changes, the scene in its viewport, the panels over it (their layer
+    /// updated where they changed, or wholly when `redraw_all`, the layer is new or a texture changed; drawn straight
+    /// onto a target that cannot be copied into).
     #[allow(clippy::too_many_arguments)]
     pub fn encode(
         &mut self,
@@ -182,7 +181,7 @@ impl LabPainter {
         lab: &Lab,
         camera: &OrbitCamera,
         target: &wgpu::Texture,
-        refresh_panels: bool,
+        redraw_all: bool,
     ) -> Vec<wgpu::CommandBuffer> {
         let size_px = (target.width(), target.height());
         for (id, delta) in &laid.texture_sets {
@@ -225,14 +224,31 @@ impl LabPainter {
                     }),
                     size_px,
                     rects_px: Vec::new(),
+                    drawn: Vec::new(),
                 });
             }
             let layer = self.layer.as_mut().expect("just made");
-            if refresh_panels || stale {
-                let view = layer.texture.create_view(&Default::default());
-                draw_panels(&self.panels, device, queue, &mut encoder, &view, laid, size_px, true);
-                layer.rects_px = laid.rects_px.clone();
+            let keys = primitive_keys(&laid.jobs, laid.pixels_per_point);
+            let view = layer.texture.create_view(&Default::default());
+            if redraw_all || stale || !laid.texture_sets.is_empty() {
+                draw_panels(&self.panels, device, queue, &mut encoder, &view, laid, size_px, None);
+            } else {
+                let regions = changed_regions(&layer.drawn, &keys);
+                if !regions.is_empty() {
+                    draw_panels(
+                        &self.panels,
+                        device,
+                        queue,
+                        &mut encoder,
+                        &view,
+                        laid,
+                        size_px,
+                        Some(&regions),
+                    );
+                }
             }
+            layer.drawn = keys;
+            layer.rects_px = laid.rects_px.clone();
             for &[x, y, w, h] in &layer.rects_px {
                 let origin = wgpu::Origin3d { x, y, z: 0 };
                 encoder.copy_texture_to_texture(
@@ -260,7 +276,16 @@ impl LabPainter {
                 format: Some(plain),
                 ..Default::default()
             });
-            draw_panels(&self.panels, device, queue, &mut encoder, &view, laid, size_px, false);
+            draw_panels(
+                &self.panels,
+                device,
+                queue,
+                &mut encoder,
+                &view,
+                laid,
+                size_px,
+                Some(&[]),
+            );
         }
         for id in &laid.texture_frees {
             self.panels.free_texture(id);
@@ -269,7 +294,8 @@ impl LabPainter {
     }
 }
 
-/// Draws the laid-out panels into `view` (cleared to transparent first when `clear`).
+/// Draws the laid-out panels into `view`: all of them over a transparent clear (`regions` None), all of them over
+/// what is there (an empty `regions`: a target drawn straight onto), or only within `regions`.
 #[allow(clippy::too_many_arguments)]
 fn draw_panels(
     panels: &PanelRenderer,
@@ -279,7 +305,7 @@ fn draw_panels(
     view: &wgpu::TextureView,
     laid: &Laid,
     size_px: (u32, u32),
-    clear: bool,
+    regions: Option<&[[u32; 4]]>,
 ) {
     let batch = panels.prepare(device, queue, &laid.jobs, laid.pixels_per_point, size_px);
     let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
@@ -289,7 +315,7 @@ fn draw_panels(
             depth_slice: None,
             resolve_target: None,
             ops: wgpu::Operations {
-                load: if clear {
+                load: if regions.is_none() {
                     wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT)
                 } else {
                     wgpu::LoadOp::Load
@@ -302,7 +328,7 @@ fn draw_panels(
         occlusion_query_set: None,
         multiview_mask: None,
     });
-    panels.render(&mut pass, &batch);
+    panels.render(&mut pass, &batch, regions.filter(|r| !r.is_empty()));
 }
 
 /// The whole lab window (panels and scene) rendered offscreen and read back: `dorsal screenshot --panel`, the
@@ -351,14 +377,14 @@ impl LabCapture {
         (self.read(gpu), actions)
     }
 
-    /// Paints one frame (the panel layer redrawn when `refresh_panels`) and waits for the device to finish it:
-    /// what a window's frame costs, without the readback.
+    /// Paints one frame (the whole panel layer redrawn when `redraw_all`, else what changed) and waits for the
+    /// device to finish it: what a window's frame costs, without the readback.
     pub fn paint(
         &mut self,
         gpu: &crate::render::gpu::Gpu,
         lab: &mut Lab,
         camera: &OrbitCamera,
-        refresh_panels: bool,
+        redraw_all: bool,
     ) -> Actions {
         let (w, h) = (self.texture.width(), self.texture.height());
         let raw = egui::RawInput {
@@ -376,7 +402,7 @@ impl LabCapture {
             lab,
             camera,
             &self.texture,
-            refresh_panels,
+            redraw_all,
         );
         gpu.queue.submit(buffers);
         gpu.device
