@@ -248,3 +248,35 @@ fn the_shipped_scenarios_load_and_run_with_their_ghosts() {
         );
     }
 }
+
+#[cfg(feature = "viewer")]
+#[test]
+fn the_stability_window_follows_the_fin_angle_slider() {
+    use dorsal::ui::settings::ViewerSettings;
+    use dorsal::ui::Actions;
+    use dorsal::viewer::lab::Lab;
+    let vehicle = finned();
+    let settings = ViewerSettings::from_vehicle(&vehicle, 0.0);
+    let mut lab = Lab::new(vehicle, "remus100-trakht2019".into(), settings).unwrap();
+    lab.tick(0.5);
+    // The slider moves the fin to −10° (a command at the playhead) …
+    lab.settings.dorsal_angle_deg = -10.0;
+    lab.apply(Actions {
+        commands: vec![Step {
+            dorsal_angle_deg: Some(-10.0),
+            ..Default::default()
+        }],
+        ..Default::default()
+    });
+    assert!(lab.status.is_empty(), "{}", lab.status);
+    // … and the window shows what `dorsal stability` says of that fin.
+    let o = dorsal(&["stability", "--json", "--dorsal-x", "0.15", "--dorsal-angle", "-10"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let cli = json(&o)["horizontal"]["eigenvalues"][0][0].as_f64().unwrap();
+    let shown = lab.session.stability.finned.as_ref().unwrap().horizontal.eigenvalues[0].re;
+    assert!((shown - cli).abs() < 1e-9, "{shown} vs {cli}");
+    let at_zero = json(&dorsal(&["stability", "--json", "--dorsal-x", "0.15"]))["horizontal"]["eigenvalues"][0][0]
+        .as_f64()
+        .unwrap();
+    assert!((cli - at_zero).abs() > 1e-4, "the angle matters: {cli} vs {at_zero}");
+}

@@ -8,7 +8,7 @@ use anyhow::{anyhow, Context, Result};
 use crate::lab::choice::ManeuverKind;
 use crate::lab::metrics::{live_metrics, MetricRow};
 use crate::lab::scenario::{Scenario, ScenarioGhost};
-use crate::lab::session::{GhostSpec, Session};
+use crate::lab::session::{GhostSpec, Session, StabilityPair};
 use crate::maneuver::prediction::Prediction;
 use crate::maneuver::program::{Maneuver, VehicleChoice};
 use crate::model::forces::Family;
@@ -177,8 +177,13 @@ impl Lab {
             let ghost = self.ghost()?;
             self.session.set_ghost(ghost)?;
         }
+        let turns_fin = actions.commands.iter().any(|c| c.dorsal_angle_deg.is_some());
         for step in actions.commands {
             self.session.command(step)?;
+        }
+        if turns_fin {
+            // The stability window follows the fin's angle as its slider moves (the trim changes with it).
+            self.session.stability = StabilityPair::of(&self.settings.vehicle(&self.base)?);
         }
         if let Some(t) = actions.seek_s {
             self.session.seek(t);
