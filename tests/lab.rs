@@ -280,3 +280,38 @@ fn the_stability_window_follows_the_fin_angle_slider() {
         .unwrap();
     assert!((cli - at_zero).abs() > 1e-4, "the angle matters: {cli} vs {at_zero}");
 }
+
+#[cfg(feature = "viewer")]
+#[test]
+fn opening_a_file_reads_what_it_is_from_its_contents() {
+    use dorsal::ui::settings::ViewerSettings;
+    use dorsal::viewer::lab::{Lab, Source};
+    let vehicle = Vehicle::default_remus();
+    let settings = ViewerSettings::from_vehicle(&vehicle, 0.0);
+    let mut lab = Lab::new(vehicle, "remus100-trakht2019".into(), settings).unwrap();
+    // A scenario: its maneuver, its caption, its ghost (the published preset).
+    lab.open(std::path::Path::new("assets/scenarios/sign-of-yrdot.toml"))
+        .unwrap();
+    assert!(matches!(lab.source, Source::Scenario(_)));
+    let ghost = lab.session.ghost.as_ref().expect("the scenario's ghost");
+    assert!(
+        ghost.vehicle.name.to_lowercase().contains("published"),
+        "{}",
+        ghost.vehicle.name
+    );
+    assert_eq!(lab.session.main.maneuver.steps[0].rudder_deg, Some(10.0));
+    // A maneuver file.
+    lab.open(std::path::Path::new("assets/maneuvers/zigzag-10-10.toml"))
+        .unwrap();
+    assert!(matches!(lab.source, Source::File(..)));
+    // A vehicle file: the base changes, the maneuver stays.
+    lab.open(std::path::Path::new("assets/vehicles/remus100-prestero2001.toml"))
+        .unwrap();
+    assert!(lab.base.name.contains("Prestero"), "{}", lab.base.name);
+    // Neither: an error naming the file, the session untouched.
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("notes.toml");
+    std::fs::write(&bad, "title = 3\n").unwrap();
+    let err = lab.open(&bad).unwrap_err().to_string();
+    assert!(err.contains("notes.toml") && err.contains("neither"), "{err}");
+}
