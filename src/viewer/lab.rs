@@ -64,10 +64,8 @@ pub struct Lab {
 
 impl Lab {
     /// A lab on `base` (named `base_name`) with `settings`, running the picked maneuver.
-    pub fn new(base: Vehicle, base_name: String, settings: ViewerSettings) -> Result<Self> {
-        let vehicle = settings.vehicle(&base)?;
-        let maneuver = settings.choice.maneuver(VehicleChoice::default());
-        let session = Session::start(vehicle, maneuver, true, None)?;
+    pub fn new(base: Vehicle, base_name: String, mut settings: ViewerSettings) -> Result<Self> {
+        let session = start_session(&base, &base_name, &mut settings, &Source::Picker, None)?;
         let mut lab = Self {
             base,
             base_name,
@@ -83,50 +81,24 @@ impl Lab {
             hovered: None,
             scenarios: Scenario::shipped(),
         };
-        lab.restart()?;
+        lab.vehicle_changed();
         Ok(lab)
     }
 
     /// The vehicle choice of a maneuver file that reproduces the vehicle.
     fn vehicle_choice(&self) -> VehicleChoice {
-        let s = &self.settings;
-        VehicleChoice {
-            preset: self.base_name.clone(),
-            dorsal_x_m: Some(s.dorsal_x_m),
-            dorsal_area_m2: Some(s.dorsal_area_m2),
-            dorsal_angle_deg: Some(s.dorsal_angle_deg),
-            dorsal_deployed: Some(s.dorsal_deployed),
-        }
-    }
-
-    fn ghost(&self) -> Result<Option<GhostSpec>> {
-        if let Some(v) = &self.ghost_override {
-            return Ok(Some(GhostSpec::Vehicle(Box::new(v.clone()))));
-        }
-        Ok(self.settings.ghost_spec(&self.session.main.vehicle)?)
+        vehicle_choice(&self.base_name, &self.settings)
     }
 
     /// Starts the current maneuver again from t = 0 (the picker's with its parameters, or the file's).
     pub fn restart(&mut self) -> Result<()> {
-        let vehicle = self.settings.vehicle(&self.base)?;
-        let (maneuver, open_ended) = match &self.source {
-            Source::Picker => {
-                let c = &self.settings.choice;
-                let mut m = c.maneuver(self.vehicle_choice());
-                if c.kind == ManeuverKind::FreeRun && c.dof() == crate::model::motion::Dof::Six {
-                    m.initial.depth_m = Some(self.settings.depth_setpoint_m);
-                    self.settings.heading_setpoint_deg = 0.0;
-                }
-                (m, c.kind == ManeuverKind::FreeRun)
-            }
-            Source::File(_, m) => ((**m).clone(), false),
-            Source::Scenario(s) => (s.maneuver.clone(), false),
-        };
-        let mut session = Session::start(vehicle.clone(), maneuver, open_ended, None)?;
-        session.ghost_spec = None;
-        self.session = session;
-        let ghost = self.ghost()?;
-        self.session.set_ghost(ghost)?;
+        self.session = start_session(
+            &self.base,
+            &self.base_name,
+            &mut self.settings,
+            &self.source,
+            self.ghost_override.as_ref(),
+        )?;
         self.vehicle_changed();
         Ok(())
     }
@@ -167,14 +139,14 @@ impl Lab {
         }
         if actions.vehicle_changed {
             let vehicle = self.settings.vehicle(&self.base)?;
+            // The ghost's spec first (a second fin is built on the new vehicle), so that one rerun serves both.
+            self.session.ghost_spec = ghost_spec(&self.settings, &vehicle, self.ghost_override.as_ref())?;
             self.session.set_vehicle(vehicle)?;
-            let ghost = self.ghost()?;
-            self.session.set_ghost(ghost)?;
             self.vehicle_changed();
         }
         if actions.ghost_changed {
             self.ghost_override = None;
-            let ghost = self.ghost()?;
+            let ghost = ghost_spec(&self.settings, &self.session.main.vehicle, None)?;
             self.session.set_ghost(ghost)?;
         }
         let turns_fin = actions.commands.iter().any(|c| c.dorsal_angle_deg.is_some());
@@ -411,6 +383,57 @@ impl Lab {
         drop(rec);
         out.commit()
     }
+}
+
+/// The vehicle choice of a maneuver file that reproduces the settings' vehicle on the base `base_name`.
+fn vehicle_choice(base_name: &str, s: &ViewerSettings) -> VehicleChoice {
+    VehicleChoice {
+        preset: base_name.to_string(),
+        dorsal_x_m: Some(s.dorsal_x_m),
+        dorsal_area_m2: Some(s.dorsal_area_m2),
+        dorsal_angle_deg: Some(s.dorsal_angle_deg),
+        dorsal_deployed: Some(s.dorsal_deployed),
+    }
+}
+
+/// The ghost beside `vehicle`: a scenario's vehicle when it set one, else what the settings ask for.
+fn ghost_spec(
+    settings: &ViewerSettings,
+    vehicle: &Vehicle,
+    scenario_ghost: Option<&Vehicle>,
+) -> Result<Option<GhostSpec>> {
+    Ok(match scenario_ghost {
+        Some(v) => Some(GhostSpec::Vehicle(Box::new(v.clone()))),
+        None => settings.ghost_spec(vehicle)?,
+    })
+}
+
+/// A session of `source`'s maneuver from t = 0 on the settings' vehicle, with its ghost (a 6-DOF free run starts
+/// at the depth setpoint, its heading setpoint back to 0).
+fn start_session(
+    base: &Vehicle,
+    base_name: &str,
+    settings: &mut ViewerSettings,
+    source: &Source,
+    scenario_ghost: Option<&Vehicle>,
+) -> Result<Session> {
+    let vehicle = settings.vehicle(base)?;
+    let (maneuver, open_ended) = match source {
+        Source::Picker => {
+            let c = &settings.choice;
+            let mut m = c.maneuver(vehicle_choice(base_name, settings));
+            let free = c.kind == ManeuverKind::FreeRun;
+            if free && c.dof() == crate::model::motion::Dof::Six {
+                m.initial.depth_m = Some(settings.depth_setpoint_m);
+                settings.heading_setpoint_deg = 0.0;
+            }
+            (m, free)
+        }
+        Source::File(_, m) => ((**m).clone(), false),
+        Source::Scenario(s) => (s.maneuver.clone(), false),
+    };
+    let ghost = ghost_spec(settings, &vehicle, scenario_ghost)?;
+    Ok(Session::start(vehicle, maneuver, open_ended, ghost)?)
 }
 
 /// Seconds since the Unix epoch, for file names.

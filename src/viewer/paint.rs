@@ -29,8 +29,6 @@ pub struct LabPainter {
 struct PanelLayer {
     texture: wgpu::Texture,
     size_px: (u32, u32),
-    /// The opaque rectangles the panels and windows cover: [x, y, width, height] (px).
-    rects_px: Vec<[u32; 4]>,
     /// What the layer shows, primitive by primitive.
     drawn: Vec<PrimitiveKey>,
 }
@@ -223,7 +221,6 @@ impl LabPainter {
                         view_formats: &[],
                     }),
                     size_px,
-                    rects_px: Vec::new(),
                     drawn: Vec::new(),
                 });
             }
@@ -248,22 +245,16 @@ impl LabPainter {
                 }
             }
             layer.drawn = keys;
-            layer.rects_px = laid.rects_px.clone();
-            for &[x, y, w, h] in &layer.rects_px {
-                let origin = wgpu::Origin3d { x, y, z: 0 };
+            for &[x, y, w, h] in &laid.rects_px {
+                let at = |texture| wgpu::TexelCopyTextureInfo {
+                    texture,
+                    mip_level: 0,
+                    origin: wgpu::Origin3d { x, y, z: 0 },
+                    aspect: wgpu::TextureAspect::All,
+                };
                 encoder.copy_texture_to_texture(
-                    wgpu::TexelCopyTextureInfo {
-                        texture: &layer.texture,
-                        mip_level: 0,
-                        origin,
-                        aspect: wgpu::TextureAspect::All,
-                    },
-                    wgpu::TexelCopyTextureInfo {
-                        texture: target,
-                        mip_level: 0,
-                        origin,
-                        aspect: wgpu::TextureAspect::All,
-                    },
+                    at(&layer.texture),
+                    at(target),
                     wgpu::Extent3d {
                         width: w,
                         height: h,
