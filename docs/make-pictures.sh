@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Regenerates every picture in the README and docs/ from the code (nothing is drawn by hand).
-# Needs: a release build, the CPU Vulkan driver and Xvfb (the packages of .ci/run), ImageMagick's `convert`,
+# Needs: a release build, the CPU Vulkan driver, Xvfb and Chromium (the packages of .ci/run), ImageMagick's `convert`,
 # and for the recording picture the rerun viewer (python3 -m venv v && v/bin/pip install rerun-sdk==0.36.3;
 # pass its path as RERUN=v/bin/rerun).
 set -euo pipefail
@@ -31,3 +31,9 @@ if [ -n "${RERUN:-}" ]; then
   test -s "$tmp/rerun.png"
   convert "$tmp/rerun.png" -resize 50% docs/images/rerun.png
 fi
+
+# The lab as a web page in headless Chromium (Debian's chromium, SwiftShader's WebGL2): the browser test's last frame,
+# the zig-zag it picked with the keyboard.
+web/build.sh
+(cd web/test && npm ci --no-audit --no-fund)
+node web/test/browser-test.mjs --screenshot docs/images/web.png

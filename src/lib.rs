@@ -4,16 +4,26 @@
 //! Layers, data flowing one way: [`model`] (pure physics) → [`maneuver`] (studies) → `record` / `report` / viewer.
 //! The model is deterministic and in SI units; degrees appear only at the edges.
 
+//!
+//! The web build (`wasm32`, feature `web`) has the model, the studies, the lab and the viewer; what needs a file
+//! system, threads or processes (the command line, the recording layer, the report, atomic output files) is
+//! native only, declared here and in [`maneuver`] and nowhere else.
+
+#[cfg(not(target_arch = "wasm32"))]
 pub mod cli;
+#[cfg(not(target_arch = "wasm32"))]
 pub mod interrupt;
 pub mod lab;
 pub mod maneuver;
 pub mod mesh;
 pub mod model;
+#[cfg(not(target_arch = "wasm32"))]
 pub mod output;
+#[cfg(not(target_arch = "wasm32"))]
 pub mod record;
 #[cfg(feature = "viewer")]
 pub mod render;
+#[cfg(not(target_arch = "wasm32"))]
 pub mod report;
 pub mod style;
 #[cfg(feature = "viewer")]

@@ -315,3 +315,43 @@ fn opening_a_file_reads_what_it_is_from_its_contents() {
     let err = lab.open(&bad).unwrap_err().to_string();
     assert!(err.contains("notes.toml") && err.contains("neither"), "{err}");
 }
+
+#[cfg(feature = "viewer")]
+#[test]
+fn a_file_handed_over_as_text_opens_as_from_its_path_and_the_session_saves_as_csv_and_maneuver() {
+    // The web page hands the lab a picked or dropped file's name and text; the desktop reads the path.
+    use dorsal::ui::settings::ViewerSettings;
+    use dorsal::viewer::lab::{Lab, Source};
+    let vehicle = Vehicle::default_remus();
+    let mut lab = Lab::new(
+        vehicle.clone(),
+        "remus100-trakht2019".into(),
+        ViewerSettings::from_vehicle(&vehicle, 0.0),
+    )
+    .unwrap();
+    let path = std::path::Path::new("assets/maneuvers/zigzag-10-10.toml");
+    let text = std::fs::read_to_string(path).unwrap();
+    lab.open_text(std::path::Path::new("zigzag-10-10.toml"), &text).unwrap();
+    assert!(matches!(lab.source, Source::File(..)));
+    let mut from_path = Lab::new(
+        vehicle.clone(),
+        "remus100-trakht2019".into(),
+        ViewerSettings::from_vehicle(&vehicle, 0.0),
+    )
+    .unwrap();
+    from_path.open(path).unwrap();
+    assert_eq!(lab.session.maneuver, from_path.session.maneuver);
+    lab.session.advance(8.0).unwrap();
+    // The CSV is the time history up to the playhead, with `dorsal run --csv`'s header.
+    let csv = lab.history_csv();
+    let mut lines = csv.lines();
+    assert!(lines.next().unwrap().starts_with("time_s,x_m,y_m,z_m,"));
+    let rows: Vec<f64> = lines.map(|l| l.split(',').next().unwrap().parse().unwrap()).collect();
+    assert_eq!(rows[0], 0.0);
+    let last = *rows.last().unwrap();
+    assert!((last - 8.0).abs() < 1e-9, "the last row at the playhead: {last}");
+    // The maneuver file runs again to the same program.
+    let saved = dorsal::maneuver::program::Maneuver::from_toml_str(&lab.maneuver_file()).unwrap();
+    assert_eq!(saved.steps, lab.session.maneuver.steps);
+    assert_eq!(saved.vehicle.preset, "remus100-trakht2019");
+}

@@ -288,6 +288,42 @@ fn the_panel_option_draws_the_panels_around_the_scene() {
 }
 
 #[test]
+fn a_target_with_only_its_srgb_view_shows_the_same_lab() {
+    // A WebGL2 canvas has no plain view: the panels draw in linear colour and the target encodes it back.
+    let (vehicle, _) = finned();
+    let Some(r) = offscreen(&vehicle) else { return };
+    let gpu = r.gpu;
+    let mut lab = lab_at(ManeuverKind::Zigzag, 6.0, None);
+    let camera = dorsal::cli::screenshot::camera(&lab);
+    let size = (1280, 720);
+    let (plain, _) = LabCapture::with_views(&gpu, &lab, size, true).render(&gpu, &mut lab, &camera, 3);
+    let (srgb, _) = LabCapture::with_views(&gpu, &lab, size, false).render(&gpu, &mut lab, &camera, 3);
+    let pixels = plain.rgba.len() / 4;
+    let differing = |levels: u8| {
+        plain
+            .rgba
+            .chunks(4)
+            .zip(srgb.rgba.chunks(4))
+            .filter(|(p, q)| p.iter().zip(q.iter()).any(|(a, b)| a.abs_diff(*b) > levels))
+            .count()
+    };
+    let (near, far) = (differing(3), differing(24));
+    eprintln!("{near} pixels differ by more than 3 levels, {far} by more than 24, of {pixels}");
+    // Opaque colours are the same; only what is blended (anti-aliased edges, translucent fills) blends in linear
+    // colour instead of gamma.
+    assert!(
+        near * 10 < pixels,
+        "{near} of {pixels} pixels differ by more than 3 levels"
+    );
+    assert!(
+        far * 100 < 3 * pixels,
+        "{far} of {pixels} pixels differ by more than 24 levels"
+    );
+    let p = srgb.pixel(1250, 690);
+    assert!(p[0].abs_diff(p[2]) < 6 && p[0] < 60, "the panel's grey: {p:?}");
+}
+
+#[test]
 fn redrawing_only_what_changed_gives_the_whole_redraw() {
     let (vehicle, _) = finned();
     let Some(r) = offscreen(&vehicle) else { return };

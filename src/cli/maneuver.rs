@@ -9,10 +9,10 @@ use clap::Args;
 use serde_json::Value;
 
 use super::args::{finite, positive, VehicleArgs};
-use super::history::run_csv;
 use super::recording::RecordingArgs;
 use super::turn::parse_dof;
 use crate::maneuver::engine::{self, models_for, RunResult};
+use crate::maneuver::history::run_csv;
 use crate::maneuver::program::{Maneuver, VehicleChoice, MAX_SAMPLE_RATE_HZ};
 use crate::model::motion::{Dof, FinnedModel};
 use crate::model::vehicle::Vehicle;

@@ -3,7 +3,6 @@
 pub mod args;
 pub mod coeffs;
 pub mod depth_change;
-pub mod history;
 pub mod maneuver;
 pub mod pullout;
 pub mod recording;
@@ -72,12 +71,12 @@ pub enum Command {
 /// The main job: the viewer where there is a display (and the viewer is built), else a headless turn.
 fn default_job() -> anyhow::Result<()> {
     #[cfg(feature = "viewer")]
-    if crate::viewer::display_available() {
+    if crate::viewer::platform::display_available() {
         use crate::model::vehicle::{Vehicle, DEFAULT_PRESET};
         let vehicle = Vehicle::default_remus();
         let settings = crate::ui::settings::ViewerSettings::from_vehicle(&vehicle, 10.0);
         let lab = crate::viewer::lab::Lab::new(vehicle, DEFAULT_PRESET.to_string(), settings)?;
-        return crate::viewer::run(lab, (1600, 900), None);
+        return crate::viewer::platform::run(lab, (1600, 900), None);
     }
     turn::run_default()
 }

@@ -8,12 +8,12 @@ use clap::Args;
 use serde_json::json;
 
 use super::args::load_vehicle;
-use super::history::run_csv;
 use super::maneuver::OutputArgs;
 use crate::maneuver::engine::{self, models_for, RunResult};
+use crate::maneuver::history::run_csv;
 use crate::maneuver::metrics::TurnMetrics;
 use crate::maneuver::program::Maneuver;
-use crate::model::vehicle::{DorsalOverride, Vehicle, VehicleError};
+use crate::model::vehicle::Vehicle;
 use crate::record;
 
 /// Flags of `dorsal run`.
@@ -42,23 +42,7 @@ pub fn maneuver_vehicle(maneuver: &Maneuver, file: &Path) -> Result<Vehicle> {
             load_vehicle(&path.to_string_lossy()).context("maneuver field `vehicle.preset`")?
         }
     };
-    let dorsal = DorsalOverride {
-        x_m: choice.dorsal_x_m,
-        area_m2: choice.dorsal_area_m2,
-        angle_deg: choice.dorsal_angle_deg,
-        retract: false,
-    };
-    let mut vehicle = dorsal.apply(&base).map_err(|e| match e {
-        VehicleError::OutOfRange { field, value, allowed } => anyhow::anyhow!(
-            "maneuver field `vehicle.{}` = {value}: out of range, allowed {allowed}",
-            field.replace("dorsal_fin.", "dorsal_")
-        ),
-        other => anyhow::Error::new(other),
-    })?;
-    if let Some(deployed) = choice.dorsal_deployed {
-        vehicle.dorsal_fin.deployed = deployed;
-    }
-    Ok(vehicle)
+    choice.apply_to(&base)
 }
 
 /// The `--json` object of a run: the events with the state at each, how it ended, the final state.

@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use super::autopilot::Gains;
 use crate::model::motion::Dof;
-use crate::model::vehicle::short_number;
+use crate::model::vehicle::{short_number, DorsalOverride, Vehicle, VehicleError};
 
 /// Longest simulated time of one maneuver (s).
 pub const MAX_DURATION_S: f64 = 7200.0;
@@ -74,6 +74,30 @@ pub struct VehicleChoice {
     /// Whether the fin starts erected, after the fields above (false keeps their geometry for a later `deploy`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub dorsal_deployed: Option<bool>,
+}
+
+impl VehicleChoice {
+    /// `base` (the vehicle `preset` names, found by the caller) with these fin settings applied; an out-of-range
+    /// setting names its maneuver field.
+    pub fn apply_to(&self, base: &Vehicle) -> anyhow::Result<Vehicle> {
+        let dorsal = DorsalOverride {
+            x_m: self.dorsal_x_m,
+            area_m2: self.dorsal_area_m2,
+            angle_deg: self.dorsal_angle_deg,
+            retract: false,
+        };
+        let mut vehicle = dorsal.apply(base).map_err(|e| match e {
+            VehicleError::OutOfRange { field, value, allowed } => anyhow::anyhow!(
+                "maneuver field `vehicle.{}` = {value}: out of range, allowed {allowed}",
+                field.replace("dorsal_fin.", "dorsal_")
+            ),
+            other => anyhow::Error::new(other),
+        })?;
+        if let Some(deployed) = self.dorsal_deployed {
+            vehicle.dorsal_fin.deployed = deployed;
+        }
+        Ok(vehicle)
+    }
 }
 
 impl Default for VehicleChoice {

@@ -34,11 +34,12 @@ pub struct PanelRenderer {
 pub struct PanelBatch {
     vertices: wgpu::Buffer,
     indices: wgpu::Buffer,
-    draws: Vec<([u32; 4], std::ops::Range<u32>, i32, egui::TextureId)>,
+    draws: Vec<([u32; 4], std::ops::Range<u32>, egui::TextureId)>,
 }
 
 impl PanelRenderer {
-    /// A renderer for targets of `format` (a non-sRGB format: egui's colours are gamma-encoded).
+    /// A renderer for targets of `format`: a plain format gets egui's gamma-encoded colours as they are, an sRGB one
+    /// (a WebGL2 canvas has no plain view) gets them decoded to linear, so that both show the same colours.
     pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat) -> Self {
         let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("panels"),
@@ -98,7 +99,7 @@ impl PanelRenderer {
             },
             fragment: Some(wgpu::FragmentState {
                 module: &shader,
-                entry_point: Some("fs_main"),
+                entry_point: Some(if format.is_srgb() { "fs_linear" } else { "fs_main" }),
                 compilation_options: Default::default(),
                 targets: &[Some(wgpu::ColorTargetState {
                     format,
@@ -246,15 +247,11 @@ impl PanelRenderer {
                 continue;
             }
             let first = indices.len() as u32;
-            let base = vertices.len() as i32;
+            // The vertex offset is in the indices: WebGL2 has no base vertex.
+            let base = vertices.len() as u32;
             vertices.extend_from_slice(&mesh.vertices);
-            indices.extend_from_slice(&mesh.indices);
-            draws.push((
-                [x0, y0, x1 - x0, y1 - y0],
-                first..indices.len() as u32,
-                base,
-                mesh.texture_id,
-            ));
+            indices.extend(mesh.indices.iter().map(|i| i + base));
+            draws.push(([x0, y0, x1 - x0, y1 - y0], first..indices.len() as u32, mesh.texture_id));
         }
         // A buffer is never empty (wgpu refuses a zero-sized one).
         vertices.push(egui::epaint::Vertex::default());
@@ -284,14 +281,14 @@ impl PanelRenderer {
         let everything = [[0, 0, u32::MAX, u32::MAX]];
         let regions = regions.unwrap_or(&everything);
         for region in regions {
-            for (scissor, range, base, texture) in &batch.draws {
+            for (scissor, range, texture) in &batch.draws {
                 let Some([x, y, w, h]) = intersect(*scissor, *region) else {
                     continue;
                 };
                 let Some(t) = self.textures.get(texture) else { continue };
                 pass.set_scissor_rect(x, y, w, h);
                 pass.set_bind_group(1, &t.group, &[]);
-                pass.draw_indexed(range.clone(), *base, 0..1);
+                pass.draw_indexed(range.clone(), 0, 0..1);
             }
         }
     }

@@ -32,9 +32,15 @@ pub fn panel(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabView, a
                 fin_and_ghost(ui, settings, actions);
                 ui.separator();
                 ui.horizontal_wrapped(|ui| {
-                    actions.record = ui
-                        .button("Save .rrd")
-                        .on_hover_text("the session (vehicle, ghost, maneuver) as a rerun recording")
+                    if view.platform.recordings {
+                        actions.record = ui
+                            .button("Save .rrd")
+                            .on_hover_text("the session (vehicle, ghost, maneuver) as a rerun recording")
+                            .clicked();
+                    }
+                    actions.save_csv = ui
+                        .button("Save CSV")
+                        .on_hover_text("the vehicle's time history up to the playhead (as `dorsal run --csv`)")
                         .clicked();
                     actions.save_maneuver = ui
                         .button("Save maneuver")
@@ -95,6 +101,13 @@ fn vehicle_picker(ui: &mut egui::Ui, view: &LabView, actions: &mut Actions) {
                 }
             });
     });
+    if !view.platform.paths {
+        actions.open_picker = ui
+            .button("Open file…")
+            .on_hover_text("a vehicle, maneuver or scenario .toml (or drop one on the page)")
+            .clicked();
+        return;
+    }
     let id = egui::Id::unique("open path");
     let mut path: String = ui.data_mut(|d| d.get_temp(id).unwrap_or_default());
     ui.horizontal(|ui| {

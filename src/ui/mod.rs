@@ -41,6 +41,17 @@ pub struct LabView<'a> {
     pub vehicle_name: &'a str,
     /// The force family hovered last frame (here or in 3-D).
     pub hovered: Option<Family>,
+    /// What the platform offers (files, recordings).
+    pub platform: Platform,
+}
+
+/// What the platform the lab runs on can do with files: the panels offer only what it can.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Platform {
+    /// Files are opened by typing a path (native); else by the browser's file picker.
+    pub paths: bool,
+    /// Sessions can be saved as rerun recordings (native only: the web build has no recording layer).
+    pub recordings: bool,
 }
 
 /// What the user asked for this frame, besides changing settings.
@@ -66,6 +77,10 @@ pub struct Actions {
     pub screenshot: bool,
     /// Save the session's program as a maneuver file.
     pub save_maneuver: bool,
+    /// Save the vehicle's time history as CSV.
+    pub save_csv: bool,
+    /// Ask the platform's file picker for a vehicle, maneuver or scenario file (the web page).
+    pub open_picker: bool,
     /// Run a shipped scenario (its index).
     pub scenario: Option<usize>,
     /// Open a vehicle, maneuver or scenario file.
@@ -87,8 +102,9 @@ const MAIN_COLOR: egui::Color32 = egui::Color32::from_rgb(60, 170, 255);
 const GHOST_COLOR: egui::Color32 = egui::Color32::from_rgb(235, 150, 255);
 
 /// The keyboard shortcuts, as the help window lists them.
-pub const SHORTCUTS: [(&str, &str); 9] = [
+pub const SHORTCUTS: [(&str, &str); 10] = [
     ("Space", "pause / run"),
+    ("1 – 6", "pick free run, turn, zig-zag, pull-out, spiral, depth change"),
     ("R", "restart the maneuver"),
     ("← / →", "rudder 1° to port / starboard (a command at the playhead)"),
     ("F", "erect / fold the dorsal fin"),
@@ -189,10 +205,19 @@ fn shortcuts(ctx: &egui::Context, settings: &mut ViewerSettings, view: &LabView,
     if pressed(Key::R) {
         actions.restart = true;
     }
+    const PICK_KEYS: [Key; 6] = [Key::Num1, Key::Num2, Key::Num3, Key::Num4, Key::Num5, Key::Num6];
+    for (key, kind) in PICK_KEYS.into_iter().zip(crate::lab::choice::ManeuverKind::ALL) {
+        if pressed(key) {
+            settings.choice.kind = kind;
+            actions.pick = true;
+        }
+    }
     let limit = view.session.main.vehicle.limits.max_rudder_deg;
     for (key, delta) in [(Key::ArrowLeft, -1.0), (Key::ArrowRight, 1.0)] {
-        if pressed(key) {
-            settings.rudder_deg = (settings.rudder_deg + delta).clamp(-limit, limit);
+        // Every press counts, however many arrive in one frame (a slow frame on a CPU renderer).
+        let presses = ctx.input(|i| i.num_presses(key));
+        if presses > 0 {
+            settings.rudder_deg = (settings.rudder_deg + delta * presses as f64).clamp(-limit, limit);
             actions.commands.push(rudder_command(settings));
         }
     }

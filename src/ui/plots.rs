@@ -93,7 +93,9 @@ fn timeline(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabView, ac
         let mut t = session.time_s;
         ui.spacing_mut().slider_width = (ui.available_width() - 200.0).max(100.0);
         let r = ui.add(egui::Slider::new(&mut t, 0.0..=end).text("t (s)").fixed_decimals(2));
-        if r.changed() {
+        // The slider rounds what it shows to its two decimals and may report that as a change: only a move of more
+        // than the rounding is the user's.
+        if r.changed() && (t - session.time_s).abs() > 0.005 {
             settings.paused = true;
             actions.seek_s = Some(t);
         }

@@ -5,10 +5,11 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{anyhow, Context, Result};
 
-use crate::lab::choice::ManeuverKind;
+use crate::lab::choice::{ManeuverChoice, ManeuverKind};
 use crate::lab::metrics::{live_metrics, MetricRow};
 use crate::lab::scenario::{Scenario, ScenarioGhost};
 use crate::lab::session::{GhostSpec, Session, StabilityPair};
+use crate::maneuver::history::run_csv;
 use crate::maneuver::prediction::Prediction;
 use crate::maneuver::program::{Maneuver, VehicleChoice};
 use crate::model::forces::Family;
@@ -18,6 +19,8 @@ use crate::render::camera::OrbitCamera;
 use crate::render::frame::{build, ArrowOptions, Frame, FrameInput, GhostInput};
 use crate::ui::settings::{GhostSetting, ViewerSettings};
 use crate::ui::{Actions, LabView};
+
+use super::platform;
 
 /// Where the running maneuver came from.
 #[derive(Debug, Clone, PartialEq)]
@@ -150,12 +153,17 @@ impl Lab {
             self.session.set_ghost(ghost)?;
         }
         let turns_fin = actions.commands.iter().any(|c| c.dorsal_angle_deg.is_some());
+        let moves_rudder = actions.commands.iter().any(|c| c.rudder_deg.is_some());
         for step in actions.commands {
             self.session.command(step)?;
         }
         if turns_fin {
             // The stability window follows the fin's angle as its slider moves (the trim changes with it).
             self.session.stability = StabilityPair::of(&self.settings.vehicle(&self.base)?);
+        }
+        if turns_fin || moves_rudder {
+            // The prediction is of a steady turn at the rudder and fin the sliders now hold.
+            self.prediction = self.settings.predict(&self.base).map_err(|e| e.to_string());
         }
         if let Some(t) = actions.seek_s {
             self.session.seek(t);
@@ -164,17 +172,17 @@ impl Lab {
             self.session.advance(1.0 / self.session.maneuver.sample_rate_hz)?;
         }
         if actions.record {
-            let path = PathBuf::from(format!("dorsal-session-{}.rrd", stamp()));
-            self.save_recording(&path)?;
-            self.status = format!("saved {}", path.display());
+            self.status = platform::save_recording(self, &format!("dorsal-session-{}.rrd", stamp()))?;
         }
         if actions.save_maneuver {
-            let path = PathBuf::from(format!("dorsal-session-{}.toml", stamp()));
-            let mut m = self.session.maneuver.clone();
-            m.vehicle = self.vehicle_choice();
-            let out = crate::output::AtomicOutput::reserve(&path, "maneuver file")?;
-            out.write_all(m.to_toml_string().as_bytes())?;
-            self.status = format!("saved {} (run it with `dorsal run {}`)", path.display(), path.display());
+            let name = format!("dorsal-session-{}.toml", stamp());
+            let text = self.maneuver_file();
+            self.status = platform::save(&name, "maneuver file", "application/toml", text.as_bytes())?;
+            self.status.push_str(&format!(" (run it with `dorsal run {name}`)"));
+        }
+        if actions.save_csv {
+            let name = format!("dorsal-session-{}.csv", stamp());
+            self.status = platform::save(&name, "time history", "text/csv", self.history_csv().as_bytes())?;
         }
         Ok(())
     }
@@ -194,12 +202,18 @@ impl Lab {
     /// Opens a scenario, maneuver or vehicle file (what it is, is read from its contents).
     pub fn open(&mut self, path: &Path) -> Result<()> {
         let text = std::fs::read_to_string(path).with_context(|| format!("{}: cannot read", path.display()))?;
-        if let Ok(scenario) = Scenario::from_toml_str(&text) {
+        self.open_text(path, &text)
+    }
+
+    /// Opens the contents `text` of a scenario, maneuver or vehicle file named `path` (a relative vehicle path in
+    /// it is read from beside it, where the platform has files).
+    pub fn open_text(&mut self, path: &Path, text: &str) -> Result<()> {
+        if let Ok(scenario) = Scenario::from_toml_str(text) {
             return self.load_scenario(scenario, path);
         }
-        let maneuver_error = match Maneuver::from_toml_str(&text) {
+        let maneuver_error = match Maneuver::from_toml_str(text) {
             Ok(maneuver) => {
-                let vehicle = crate::cli::run_file::maneuver_vehicle(&maneuver, path)?;
+                let vehicle = platform::maneuver_vehicle(&maneuver, path)?;
                 self.adopt_vehicle(vehicle, maneuver.vehicle.preset.clone());
                 self.source = Source::File(path.to_path_buf(), Box::new(maneuver));
                 self.ghost_override = None;
@@ -209,7 +223,7 @@ impl Lab {
             }
             Err(e) => e,
         };
-        match Vehicle::from_toml_str(&text) {
+        match Vehicle::from_toml_str(text) {
             Ok(vehicle) => {
                 self.set_base(vehicle, path.display().to_string())?;
                 self.status = format!("opened vehicle {}", path.display());
@@ -244,7 +258,7 @@ impl Lab {
 
     /// Runs a scenario (`beside` resolves a relative vehicle path).
     pub fn load_scenario(&mut self, scenario: Scenario, beside: &Path) -> Result<()> {
-        let vehicle = crate::cli::run_file::maneuver_vehicle(&scenario.maneuver, beside)?;
+        let vehicle = platform::maneuver_vehicle(&scenario.maneuver, beside)?;
         self.adopt_vehicle(vehicle, scenario.maneuver.vehicle.preset.clone());
         self.ghost_override = None;
         match &scenario.ghost {
@@ -254,7 +268,7 @@ impl Lab {
                     vehicle: choice.clone(),
                     ..scenario.maneuver.clone()
                 };
-                self.ghost_override = Some(crate::cli::run_file::maneuver_vehicle(&m, beside)?);
+                self.ghost_override = Some(platform::maneuver_vehicle(&m, beside)?);
             }
             None => self.settings.ghost = GhostSetting::Off,
         }
@@ -326,6 +340,7 @@ impl Lab {
             scenarios: &self.scenarios,
             vehicle_name: &self.base_name,
             hovered: self.hovered,
+            platform: platform::CAPABILITIES,
         };
         (&mut self.settings, view)
     }
@@ -370,18 +385,17 @@ impl Lab {
         })
     }
 
-    /// Saves the session (vehicle, ghost and the maneuver file) as a rerun recording.
-    pub fn save_recording(&self, path: &Path) -> Result<()> {
-        let out = crate::output::AtomicOutput::reserve(path, "recording")?;
-        let rec = rerun::RecordingStreamBuilder::new("dorsal")
-            .with_blueprint(rerun::blueprint::Blueprint::auto())
-            .save(out.temp_path())?;
+    /// The session's program so far as a maneuver file that reproduces it (`dorsal run`).
+    pub fn maneuver_file(&self) -> String {
         let mut maneuver = self.session.maneuver.clone();
         maneuver.vehicle = self.vehicle_choice();
-        crate::record::log_session(&rec, &self.session, &maneuver.to_toml_string())?;
-        rec.flush_blocking()?;
-        drop(rec);
-        out.commit()
+        maneuver.to_toml_string()
+    }
+
+    /// The vehicle's time history up to the playhead, as the CSV of `dorsal run --csv`.
+    pub fn history_csv(&self) -> String {
+        let main = &self.session.main;
+        run_csv(&main.models, &main.run.until(self.session.time_s))
     }
 }
 
@@ -420,9 +434,17 @@ fn start_session(
     let vehicle = settings.vehicle(base)?;
     let (maneuver, open_ended) = match source {
         Source::Picker => {
-            let c = &settings.choice;
+            let free = settings.choice.kind == ManeuverKind::FreeRun;
+            // A free run starts at the rudder slider's angle (the other maneuvers have their own).
+            let c = &ManeuverChoice {
+                rudder_deg: if free {
+                    settings.rudder_deg
+                } else {
+                    settings.choice.rudder_deg
+                },
+                ..settings.choice.clone()
+            };
             let mut m = c.maneuver(vehicle_choice(base_name, settings));
-            let free = c.kind == ManeuverKind::FreeRun;
             if free && c.dof() == crate::model::motion::Dof::Six {
                 m.initial.depth_m = Some(settings.depth_setpoint_m);
                 settings.heading_setpoint_deg = 0.0;
@@ -437,8 +459,8 @@ fn start_session(
 }
 
 /// Seconds since the Unix epoch, for file names.
-fn stamp() -> u64 {
-    std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
+pub fn stamp() -> u64 {
+    web_time::SystemTime::now()
+        .duration_since(web_time::UNIX_EPOCH)
         .map_or(0, |d| d.as_secs())
 }

@@ -1,16 +1,26 @@
 //! The interactive viewer: the only place that sees the lab, the renderer and the UI together. A winit window
-//! with a wgpu surface; the 3-D scene fills the area the egui panels leave free.
+//! (natively) or a canvas (the web page) with a wgpu surface; the 3-D scene fills the area the egui panels leave
+//! free. One app for both: what differs (how the window and the GPU are had, where files go) is in [`platform`].
 
 pub mod lab;
 pub mod paint;
 
-use std::sync::Arc;
-use std::time::Instant;
+#[cfg(not(target_arch = "wasm32"))]
+#[path = "native.rs"]
+pub mod platform;
+#[cfg(target_arch = "wasm32")]
+#[path = "web.rs"]
+pub mod platform;
 
-use anyhow::{anyhow, Result};
+use std::cell::RefCell;
+use std::rc::Rc;
+use std::sync::Arc;
+
+use anyhow::Result;
+use web_time::Instant;
 use winit::application::ApplicationHandler;
 use winit::event::{ElementState, MouseButton, MouseScrollDelta, WindowEvent};
-use winit::event_loop::{ActiveEventLoop, EventLoop};
+use winit::event_loop::ActiveEventLoop;
 use winit::window::{Window, WindowId};
 
 use crate::lab::choice::ManeuverKind;
@@ -48,27 +58,62 @@ struct Observed {
     ghost_done: bool,
 }
 
-/// Whether a display server is reachable (X11 or Wayland).
-pub fn display_available() -> bool {
-    std::env::var_os("DISPLAY").is_some_and(|d| !d.is_empty())
-        || std::env::var_os("WAYLAND_DISPLAY").is_some_and(|d| !d.is_empty())
+/// A window's surface on its device, configured: what [`connect`] finds, at once natively, asynchronously on the
+/// web.
+pub struct Connected {
+    window: Arc<Window>,
+    surface: wgpu::Surface<'static>,
+    gpu: Gpu,
+    config: wgpu::SurfaceConfiguration,
 }
 
-/// Opens the viewer on `lab` and runs until the window closes.
-pub fn run(lab: Lab, size: (u32, u32), script: Option<Script>) -> Result<()> {
-    if !display_available() {
-        return Err(anyhow!(
-            "no display (DISPLAY / WAYLAND_DISPLAY unset): the viewer needs a window; use the headless subcommands \
-             (dorsal turn, zigzag, run, sweep, report, screenshot) or run under xvfb-run"
-        ));
-    }
-    let event_loop = EventLoop::new().map_err(|e| anyhow!("cannot open the display: {e}"))?;
-    let mut app = App::new(lab, size, script)?;
-    event_loop.run_app(&mut app).map_err(|e| anyhow!("event loop: {e}"))?;
-    match app.error.take() {
-        Some(e) => Err(e),
-        None => Ok(()),
-    }
+/// Where a connection lands when it is ready.
+type Pending = Rc<RefCell<Option<Result<Connected>>>>;
+
+/// Finds a device for `window` on `instance` and configures its surface: an sRGB format, copies into it where the
+/// surface allows them, and its other sRGB view where the backend has surface view formats (WebGL2 has neither
+/// always: the painter then draws straight onto it).
+pub async fn connect(instance: wgpu::Instance, window: Arc<Window>) -> Result<Connected> {
+    let surface = instance.create_surface(window.clone())?;
+    let gpu = Gpu::request(instance, Some(&surface)).await?;
+    let caps = surface.get_capabilities(&gpu.adapter);
+    let format = caps
+        .formats
+        .iter()
+        .copied()
+        .find(|f| f.is_srgb())
+        .unwrap_or(caps.formats[0]);
+    let size = window.inner_size();
+    let view_formats = if gpu
+        .adapter
+        .get_downlevel_capabilities()
+        .flags
+        .contains(wgpu::DownlevelFlags::SURFACE_VIEW_FORMATS)
+    {
+        paint::view_formats(format)
+    } else {
+        Vec::new()
+    };
+    // Copies into the surface let the painter keep the panels in a layer (viewer::paint).
+    let copyable = caps.usages & wgpu::TextureUsages::COPY_DST;
+    let config = wgpu::SurfaceConfiguration {
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | copyable,
+        format,
+        width: size.width.max(1),
+        height: size.height.max(1),
+        present_mode: wgpu::PresentMode::AutoVsync,
+        desired_maximum_frame_latency: 2,
+        alpha_mode: caps.alpha_modes[0],
+        view_formats,
+        color_space: Default::default(),
+    };
+    surface.configure(&gpu.device, &config);
+    Ok(Connected {
+        window,
+        surface,
+        gpu,
+        config,
+    })
 }
 
 struct Graphics {
@@ -82,13 +127,29 @@ struct Graphics {
     hull: crate::model::hull::MyringHull,
 }
 
-struct App {
+impl Graphics {
+    /// Configures the surface to the window's size in pixels when it changed (a resize, a new device pixel ratio,
+    /// or a size the web page's canvas reached before the device was ready); a zero size (minimised) is left until
+    /// the next real one.
+    fn fit_surface(&mut self) {
+        let size = self.window.inner_size();
+        if size.width > 0 && size.height > 0 && (size.width, size.height) != (self.config.width, self.config.height) {
+            self.config.width = size.width;
+            self.config.height = size.height;
+            self.surface.configure(&self.gpu.device, &self.config);
+        }
+    }
+}
+
+/// The viewer app: the lab, the camera, the input state and, once connected, the graphics.
+pub struct App {
     lab: Lab,
     camera: OrbitCamera,
     size: (u32, u32),
     script: Option<Script>,
     observed: Observed,
     graphics: Option<Graphics>,
+    connecting: Option<Pending>,
     egui_ctx: egui::Context,
     last_frame: Instant,
     dragging: bool,
@@ -100,7 +161,8 @@ struct App {
 }
 
 impl App {
-    fn new(mut lab: Lab, size: (u32, u32), script: Option<Script>) -> Result<Self> {
+    /// An app on `lab` for a window of `size` (px; the web page's canvas sets its own), scripted or not.
+    pub fn new(mut lab: Lab, size: (u32, u32), script: Option<Script>) -> Result<Self> {
         if let Some(kind) = script.and_then(|s| s.maneuver) {
             lab.settings.choice.kind = kind;
             lab.pick()?;
@@ -114,6 +176,7 @@ impl App {
             script,
             observed: Observed::default(),
             graphics: None,
+            connecting: None,
             egui_ctx,
             last_frame: Instant::now(),
             dragging: false,
@@ -125,58 +188,51 @@ impl App {
         })
     }
 
-    fn init_graphics(&mut self, event_loop: &ActiveEventLoop) -> Result<()> {
-        let attributes = Window::default_attributes()
-            .with_title("dorsal — REMUS 100 maneuvering lab")
-            .with_inner_size(winit::dpi::PhysicalSize::new(self.size.0, self.size.1));
+    /// Opens the window and starts connecting it to a device.
+    fn open_window(&mut self, event_loop: &ActiveEventLoop) -> Result<()> {
+        let attributes = platform::window_attributes(self.size).with_title("dorsal — REMUS 100 maneuvering lab");
         let window = Arc::new(event_loop.create_window(attributes)?);
-        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_with_display_handle_from_env(Box::new(
-            event_loop.owned_display_handle(),
-        )));
-        let surface = instance.create_surface(window.clone())?;
-        let gpu = Gpu::with_instance(instance, Some(&surface))?;
-        let caps = surface.get_capabilities(&gpu.adapter);
-        let format = caps
-            .formats
-            .iter()
-            .copied()
-            .find(|f| f.is_srgb())
-            .unwrap_or(caps.formats[0]);
-        let size = window.inner_size();
-        // Copies into the surface let the painter keep the panels in a layer (viewer::paint).
-        let copyable = caps.usages & wgpu::TextureUsages::COPY_DST;
-        let config = wgpu::SurfaceConfiguration {
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | copyable,
-            format,
-            width: size.width.max(1),
-            height: size.height.max(1),
-            present_mode: wgpu::PresentMode::AutoVsync,
-            desired_maximum_frame_latency: 2,
-            alpha_mode: caps.alpha_modes[0],
-            view_formats: paint::view_formats(format),
-            color_space: Default::default(),
+        let pending = Pending::default();
+        platform::connect_window(event_loop, window.clone(), pending.clone());
+        self.connecting = Some(pending);
+        self.take_connection();
+        Ok(())
+    }
+
+    /// Builds the painter and egui's input state once the connection is ready; an error ends the app.
+    fn take_connection(&mut self) {
+        let Some(result) = self.connecting.as_ref().and_then(|p| p.borrow_mut().take()) else {
+            return;
         };
-        surface.configure(&gpu.device, &config);
-        let painter = LabPainter::new(&gpu, format, &self.lab);
+        self.connecting = None;
+        let c = match result {
+            Ok(c) => c,
+            Err(e) => {
+                platform::fail(&e);
+                self.error = Some(e);
+                return;
+            }
+        };
+        let plain_view = !c.config.format.is_srgb() || !c.config.view_formats.is_empty();
+        let painter = LabPainter::new(&c.gpu, c.config.format, plain_view, &self.lab);
         let egui_state = egui_winit::State::new(
             self.egui_ctx.clone(),
             egui::ViewportId::ROOT,
-            &window,
-            Some(window.scale_factor() as f32),
+            &c.window,
+            Some(c.window.scale_factor() as f32),
             None,
-            Some(gpu.device.limits().max_texture_dimension_2d as usize),
+            Some(c.gpu.device.limits().max_texture_dimension_2d as usize),
         );
-        eprintln!("dorsal viewer on {}", gpu.describe());
+        platform::log(&format!("dorsal viewer on {}", c.gpu.describe()));
         self.graphics = Some(Graphics {
-            window,
-            surface,
-            gpu,
-            config,
+            window: c.window,
+            surface: c.surface,
+            gpu: c.gpu,
+            config: c.config,
             painter,
             egui_state,
             hull: self.lab.session.main.vehicle.hull.clone(),
         });
-        Ok(())
     }
 
     /// The scripted check's work this frame: its actions, what it saw; true when it is time to close.
@@ -255,6 +311,12 @@ impl App {
         self.last_frame = now;
         let actions = std::mem::take(&mut self.pending);
         self.lab.apply(actions);
+        if let Some((name, text)) = platform::take_opened() {
+            self.lab.status = match self.lab.open_text(std::path::Path::new(&name), &text) {
+                Ok(()) => format!("opened {name}"),
+                Err(e) => format!("{e:#}"),
+            };
+        }
         if let Some(script) = self.script {
             // Scripted runs step a fixed amount per frame, so they do not depend on the frame rate.
             if self.script_step(script) {
@@ -275,6 +337,7 @@ impl App {
         }
 
         let Some(g) = self.graphics.as_mut() else { return };
+        g.fit_surface();
         let raw_input = g.egui_state.take_egui_input(&g.window);
         let frame = match g.surface.get_current_texture() {
             wgpu::CurrentSurfaceTexture::Success(f) | wgpu::CurrentSurfaceTexture::Suboptimal(f) => f,
@@ -313,10 +376,11 @@ impl App {
         }
         if std::mem::take(&mut actions.screenshot) {
             let size = (g.config.width, g.config.height);
-            self.lab.status = match save_screenshot(&g.gpu, &mut self.lab, &self.camera, size) {
-                Ok(path) => format!("saved {}", path.display()),
-                Err(e) => format!("screenshot failed: {e:#}"),
-            };
+            self.lab.status = platform::screenshot(&g.gpu, &g.window, &mut self.lab, &self.camera, size)
+                .unwrap_or_else(|e| format!("screenshot failed: {e:#}"));
+        }
+        if std::mem::take(&mut actions.open_picker) {
+            platform::ask_open();
         }
         let hull = &self.lab.session.main.vehicle.hull;
         if *hull != g.hull {
@@ -324,43 +388,62 @@ impl App {
             g.hull = hull.clone();
         }
         self.pending = actions;
+        platform::presented(self);
     }
 }
 
-/// The window's picture (the panels and the scene at the playhead) rendered offscreen on the window's device and
-/// saved as `dorsal-screenshot-<seconds>.png` in the working directory.
-fn save_screenshot(gpu: &Gpu, lab: &mut Lab, camera: &OrbitCamera, size: (u32, u32)) -> Result<std::path::PathBuf> {
-    let stamp = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map_or(0, |d| d.as_secs());
-    let path = std::path::PathBuf::from(format!("dorsal-screenshot-{stamp}.png"));
-    let out = crate::output::AtomicOutput::reserve_named(&path, "screenshot")?;
-    let (image, _) = paint::LabCapture::new(gpu, lab, size).render(gpu, lab, camera, 3);
-    out.write_all(&image.to_png())?;
-    Ok(path)
+impl App {
+    /// What the app shows now, for a page's test hook: time, maneuver, rudder, the predicted yaw rate the panel
+    /// shows, the trail's bend, the scene's viewport and the frames presented.
+    pub fn status(&self) -> serde_json::Value {
+        let session = &self.lab.session;
+        let t = session.time_s;
+        let trail = session.main.trail_until(t);
+        let s = session.state();
+        serde_json::json!({
+            "time_s": t,
+            "maneuver": session.maneuver.name,
+            "rudder_deg": self.lab.settings.rudder_deg,
+            "commanded_rudder_deg": session.main.sample_at(t).commanded.rudder_rad.to_degrees(),
+            "predicted_yaw_rate_deg_s": self.lab.prediction.as_ref().ok().map(|p| p.with_fin.yaw_rate_deg_s),
+            "heading_deg": s.attitude_rad.z.to_degrees(),
+            "x_m": s.position_m.x,
+            "y_m": s.position_m.y,
+            "trail_points": trail.len(),
+            "ghost": session.ghost.is_some(),
+            "viewport_px": self.viewport_px,
+            "frames_presented": self.frames_presented,
+            "backend": self.graphics.as_ref().map(|g| format!("{:?}", g.gpu.adapter.get_info().backend)),
+            "status": self.lab.status,
+            "error": self.error.as_ref().map(|e| format!("{e:#}")),
+        })
+    }
 }
 
 impl ApplicationHandler for App {
     fn resumed(&mut self, event_loop: &ActiveEventLoop) {
-        if self.graphics.is_none() {
-            if let Err(e) = self.init_graphics(event_loop) {
+        if self.graphics.is_none() && self.connecting.is_none() {
+            if let Err(e) = self.open_window(event_loop) {
+                platform::fail(&e);
                 self.error = Some(e);
-                event_loop.exit();
             }
+        }
+        if self.error.is_some() {
+            event_loop.exit();
         }
     }
 
     fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
+        if self.connecting.is_some() {
+            self.take_connection();
+            if self.error.is_some() {
+                event_loop.exit();
+            }
+        }
         let Some(g) = self.graphics.as_mut() else { return };
         let consumed = g.egui_state.on_window_event(&g.window, &event).consumed;
         match event {
             WindowEvent::CloseRequested => event_loop.exit(),
-            // A zero size (minimised) is not configured; rendering resumes at the next real size.
-            WindowEvent::Resized(size) if size.width > 0 && size.height > 0 => {
-                g.config.width = size.width;
-                g.config.height = size.height;
-                g.surface.configure(&g.gpu.device, &g.config);
-            }
             WindowEvent::RedrawRequested if g.window.inner_size().width > 0 && g.window.inner_size().height > 0 => {
                 self.frame(event_loop);
             }
@@ -393,7 +476,13 @@ impl ApplicationHandler for App {
         }
     }
 
-    fn about_to_wait(&mut self, _event_loop: &ActiveEventLoop) {
+    fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
+        if self.connecting.is_some() {
+            self.take_connection();
+            if self.error.is_some() {
+                event_loop.exit();
+            }
+        }
         if let Some(g) = &self.graphics {
             g.window.request_redraw();
         }

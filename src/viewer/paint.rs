@@ -16,12 +16,15 @@ use super::lab::Lab;
 
 /// The scene renderer and the panels' renderer for one target format. The scene draws through the target's sRGB
 /// view (its shaders work in linear colour); the panels through its plain view (egui blends in gamma space, as it
-/// is designed to).
+/// is designed to), or, on a target that has no plain view (a WebGL2 canvas), through the sRGB view with their
+/// colours decoded to linear.
 pub struct LabPainter {
     /// The 3-D scene.
     pub scene: SceneRenderer,
     /// The panels.
     pub panels: PanelRenderer,
+    /// The format the panels draw in (the target's plain view, or the target's own).
+    panel_format: wgpu::TextureFormat,
     layer: Option<PanelLayer>,
 }
 
@@ -135,14 +138,21 @@ pub fn layout(ctx: &egui::Context, raw_input: egui::RawInput, lab: &mut Lab, siz
 }
 
 impl LabPainter {
-    /// Renderers on `gpu` for targets of `format` (either srgb-ness; the target must allow a view of the other,
-    /// see [`view_formats`]), with the hull of the lab's vehicle.
-    pub fn new(gpu: &crate::render::gpu::Gpu, format: wgpu::TextureFormat, lab: &Lab) -> Self {
+    /// Renderers on `gpu` for targets of `format`, with the hull of the lab's vehicle. A target of a plain format
+    /// must allow its sRGB view; `plain_view` says whether an sRGB target allows its plain one (see
+    /// [`view_formats`]).
+    pub fn new(gpu: &crate::render::gpu::Gpu, format: wgpu::TextureFormat, plain_view: bool, lab: &Lab) -> Self {
         let device = &gpu.device;
         let hull = &lab.session.main.vehicle.hull;
+        let panel_format = if plain_view {
+            format.remove_srgb_suffix()
+        } else {
+            format
+        };
         Self {
             scene: SceneRenderer::new(device, format.add_srgb_suffix(), hull, gpu.scene_samples()),
-            panels: PanelRenderer::new(device, format.remove_srgb_suffix()),
+            panels: PanelRenderer::new(device, panel_format),
+            panel_format,
             layer: None,
         }
     }
@@ -201,7 +211,7 @@ impl LabPainter {
             Some(viewport),
             &frame,
         );
-        let plain = target.format().remove_srgb_suffix();
+        let plain = self.panel_format;
         if target.usage().contains(wgpu::TextureUsages::COPY_DST) {
             let stale = self.layer.as_ref().is_none_or(|l| l.size_px != size_px);
             if stale {
@@ -335,14 +345,21 @@ pub struct LabCapture {
 impl LabCapture {
     /// A capture of `size_px` pixels on `gpu`.
     pub fn new(gpu: &crate::render::gpu::Gpu, lab: &Lab, size_px: (u32, u32)) -> Self {
+        Self::with_views(gpu, lab, size_px, true)
+    }
+
+    /// A capture whose target allows its plain view (`plain_view`, as a desktop surface) or has only its sRGB one
+    /// (as a WebGL2 canvas: the panels then draw in linear colour).
+    pub fn with_views(gpu: &crate::render::gpu::Gpu, lab: &Lab, size_px: (u32, u32), plain_view: bool) -> Self {
         use crate::render::offscreen::{readback_buffer, target_texture, FORMAT};
         let (buffer, padded_row_bytes) = readback_buffer(&gpu.device, size_px);
         let ctx = egui::Context::default();
         ui::configure(&ctx);
+        let views = if plain_view { view_formats(FORMAT) } else { Vec::new() };
         Self {
-            painter: LabPainter::new(gpu, FORMAT, lab),
+            painter: LabPainter::new(gpu, FORMAT, plain_view, lab),
             ctx,
-            texture: target_texture(&gpu.device, size_px, FORMAT, &view_formats(FORMAT)),
+            texture: target_texture(&gpu.device, size_px, FORMAT, &views),
             buffer,
             padded_row_bytes,
         }
