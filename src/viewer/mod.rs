@@ -414,6 +414,11 @@ impl App {
             "viewport_px": self.viewport_px,
             "frames_presented": self.frames_presented,
             "backend": self.graphics.as_ref().map(|g| format!("{:?}", g.gpu.adapter.get_info().backend)),
+            "surface": self.graphics.as_ref().map(|g| serde_json::json!({
+                "format": format!("{:?}", g.config.format),
+                "view_formats": g.config.view_formats.len(),
+                "copies": g.config.usage.contains(wgpu::TextureUsages::COPY_DST),
+            })),
             "status": self.lab.status,
             "error": self.error.as_ref().map(|e| format!("{e:#}")),
         })

@@ -3,7 +3,7 @@
 //   node web/test/browser-test.mjs [--screenshot FILE.png]
 // Checks: the first frame shows the hull at the centre of the scene; the rudder keys change the predicted yaw rate
 // the panel shows and bend the trail; picking the zig-zag (key 3) switches the rudder's sign; the canvas follows a
-// resize and the device pixel ratio; no console error.
+// resize and the device pixel ratio; a maneuver file dropped on the page runs; no console error.
 // Prints one JSON line with what it measured (time to interactive, backend, wasm size).
 import { createServer } from "node:http";
 import { readFile, mkdtemp, rm, stat } from "node:fs/promises";
@@ -135,8 +135,10 @@ try {
   const before = s;
   await page.mouse.click(cx, cy);
   for (let i = 0; i < 10; i++) await page.keyboard.press("ArrowRight");
-  await page.waitForTimeout(4000);
+  const waitS = 4;
+  await page.waitForTimeout(waitS * 1000);
   s = await status();
+  const framesPerS = (s.frames_presented - before.frames_presented) / waitS;
   if (!(Math.abs(s.rudder_deg - 10) < 1e-6)) fail(`rudder ${s.rudder_deg} deg after ten presses of →`);
   if (!(Math.abs(s.predicted_yaw_rate_deg_s - before.predicted_yaw_rate_deg_s) > 1)) {
     fail(`predicted yaw rate ${before.predicted_yaw_rate_deg_s} → ${s.predicted_yaw_rate_deg_s} deg/s`);
@@ -164,6 +166,20 @@ try {
   if (signs.size < 2) fail(`the zig-zag's rudder did not switch sign by t = ${zigzag.time_s} s`);
   await page.waitForTimeout(1500);
   if (screenshotPath) writeFileSync(screenshotPath, await page.screenshot());
+
+  // A maneuver file dropped on the page runs (the lab reads its text; its name says what it is).
+  const dropped = await readFile(join(here, "..", "..", "assets", "maneuvers", "fin-deployed-mid-turn.toml"), "utf8");
+  await page.evaluate((text) => {
+    const data = new DataTransfer();
+    data.items.add(new File([text], "fin-deployed-mid-turn.toml"));
+    document.getElementById("dorsal-canvas").dispatchEvent(new DragEvent("drop", { dataTransfer: data }));
+  }, dropped);
+  await page.waitForTimeout(1000);
+  const opened = await status();
+  const droppedName = /^name = "(.*)"/m.exec(dropped)[1];
+  if (opened.maneuver !== droppedName || !opened.status.includes("opened")) {
+    fail(`the dropped maneuver file: running "${opened.maneuver}", status "${opened.status}"`);
+  }
 
   // The canvas follows the page: at 1000×640 CSS px it has as many pixels, and the scene's viewport is in them.
   await page.setViewportSize({ width: 1000, height: 640 });
@@ -212,12 +228,14 @@ try {
   result = {
     ok: true,
     backend: s.backend,
+    surface: s.surface,
     interactive_ms: Math.round(interactiveMs),
     test_s: (Date.now() - started) / 1000,
     wasm_bytes: (await stat(join(dist, "dorsal-web_bg.wasm"))).size,
     predicted_yaw_rate_deg_s: [before.predicted_yaw_rate_deg_s, s.predicted_yaw_rate_deg_s],
     heading_change_deg: bend,
     zigzag_switched_at_s: zigzag.time_s,
+    frames_per_s: framesPerS,
     frames: resized.frames_presented,
     resized_viewport_px: resized.viewport_px,
     hidpi: sharp,
