@@ -13,9 +13,9 @@ version=$(awk '/^name = "wasm-bindgen"$/ { getline; gsub(/version = |"/, ""); pr
 if ! wasm-bindgen --version 2>/dev/null | grep -qx "wasm-bindgen $version"; then
   # A registry mirror may lack one of the CLI's locked dependencies: then the newest compatible ones (the CLI itself
   # stays at the exact version, which is what must match the library).
-  cargo install --locked wasm-bindgen-cli --version "$version" ||
+  cargo install --locked --force wasm-bindgen-cli --version "$version" ||
     { echo "web/build.sh: --locked failed; installing wasm-bindgen-cli $version with resolved dependencies" >&2;
-      cargo install wasm-bindgen-cli --version "$version"; }
+      cargo install --force wasm-bindgen-cli --version "$version"; }
 fi
 cargo build --profile web --target wasm32-unknown-unknown --no-default-features --features web --bin dorsal-web
 rm -rf web/dist
