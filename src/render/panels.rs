@@ -5,8 +5,6 @@
 
 use std::collections::HashMap;
 
-use wgpu::util::DeviceExt;
-
 /// The uniform: the screen size in points.
 #[repr(C)]
 #[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
@@ -28,13 +26,26 @@ pub struct PanelRenderer {
     screen_group: wgpu::BindGroup,
     texture_layout: wgpu::BindGroupLayout,
     textures: HashMap<egui::TextureId, PanelTexture>,
-}
-
-/// What one frame draws: the buffers and, per primitive, its scissor, index range and texture.
-pub struct PanelBatch {
+    /// The frame's vertices and indices: kept from frame to frame, grown when a frame needs more, and written
+    /// through the queue (a buffer made mapped each frame is what a browser's WebGPU runs out of).
     vertices: wgpu::Buffer,
     indices: wgpu::Buffer,
+}
+
+/// What one frame draws, per primitive: its scissor, index range and texture (the vertices and indices are in the
+/// renderer's buffers until the next [`PanelRenderer::prepare`]).
+pub struct PanelBatch {
     draws: Vec<([u32; 4], std::ops::Range<u32>, egui::TextureId)>,
+}
+
+/// A vertex or index buffer of `bytes` (at least 4).
+fn stream_buffer(device: &wgpu::Device, label: &str, usage: wgpu::BufferUsages, bytes: u64) -> wgpu::Buffer {
+    device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size: bytes.max(4).next_multiple_of(wgpu::COPY_BUFFER_ALIGNMENT),
+        usage: usage | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    })
 }
 
 impl PanelRenderer {
@@ -132,6 +143,8 @@ impl PanelRenderer {
             pipeline,
             screen,
             screen_group,
+            vertices: stream_buffer(device, "panel vertices", wgpu::BufferUsages::VERTEX, 1 << 20),
+            indices: stream_buffer(device, "panel indices", wgpu::BufferUsages::INDEX, 1 << 19),
             texture_layout,
             textures: HashMap::new(),
         }
@@ -220,7 +233,7 @@ impl PanelRenderer {
     /// Uploads a frame's primitives (`pixels_per_point`, a target of `size_px`) into one vertex and one index
     /// buffer.
     pub fn prepare(
-        &self,
+        &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         jobs: &[egui::ClippedPrimitive],
@@ -253,22 +266,30 @@ impl PanelRenderer {
             indices.extend(mesh.indices.iter().map(|i| i + base));
             draws.push(([x0, y0, x1 - x0, y1 - y0], first..indices.len() as u32, mesh.texture_id));
         }
-        // A buffer is never empty (wgpu refuses a zero-sized one).
-        vertices.push(egui::epaint::Vertex::default());
-        indices.push(0);
-        PanelBatch {
-            vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("panel vertices"),
-                contents: bytemuck::cast_slice(&vertices),
-                usage: wgpu::BufferUsages::VERTEX,
-            }),
-            indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("panel indices"),
-                contents: bytemuck::cast_slice(&indices),
-                usage: wgpu::BufferUsages::INDEX,
-            }),
-            draws,
+        for (buffer, bytes, label, usage) in [
+            (
+                &mut self.vertices,
+                bytemuck::cast_slice(&vertices),
+                "panel vertices",
+                wgpu::BufferUsages::VERTEX,
+            ),
+            (
+                &mut self.indices,
+                bytemuck::cast_slice(&indices),
+                "panel indices",
+                wgpu::BufferUsages::INDEX,
+            ),
+        ] {
+            let bytes: &[u8] = bytes;
+            if bytes.len() as u64 > buffer.size() {
+                *buffer = stream_buffer(device, label, usage, (bytes.len() as u64).next_power_of_two());
+            }
+            // Writes are whole multiples of 4 bytes (vertices are 20 bytes, indices 4).
+            if !bytes.is_empty() {
+                queue.write_buffer(buffer, 0, bytes);
+            }
         }
+        PanelBatch { draws }
     }
 
     /// Draws a prepared frame into `pass`: everything (`regions` None), or only within `regions` ([x, y, width,
@@ -276,8 +297,8 @@ impl PanelRenderer {
     pub fn render(&self, pass: &mut wgpu::RenderPass<'_>, batch: &PanelBatch, regions: Option<&[[u32; 4]]>) {
         pass.set_pipeline(&self.pipeline);
         pass.set_bind_group(0, &self.screen_group, &[]);
-        pass.set_vertex_buffer(0, batch.vertices.slice(..));
-        pass.set_index_buffer(batch.indices.slice(..), wgpu::IndexFormat::Uint32);
+        pass.set_vertex_buffer(0, self.vertices.slice(..));
+        pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint32);
         let everything = [[0, 0, u32::MAX, u32::MAX]];
         let regions = regions.unwrap_or(&everything);
         for region in regions {

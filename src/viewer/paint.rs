@@ -238,12 +238,21 @@ impl LabPainter {
             let keys = primitive_keys(&laid.jobs, laid.pixels_per_point);
             let view = layer.texture.create_view(&Default::default());
             if redraw_all || stale || !laid.texture_sets.is_empty() {
-                draw_panels(&self.panels, device, queue, &mut encoder, &view, laid, size_px, None);
+                draw_panels(
+                    &mut self.panels,
+                    device,
+                    queue,
+                    &mut encoder,
+                    &view,
+                    laid,
+                    size_px,
+                    None,
+                );
             } else {
                 let regions = changed_regions(&layer.drawn, &keys);
                 if !regions.is_empty() {
                     draw_panels(
-                        &self.panels,
+                        &mut self.panels,
                         device,
                         queue,
                         &mut encoder,
@@ -278,7 +287,7 @@ impl LabPainter {
                 ..Default::default()
             });
             draw_panels(
-                &self.panels,
+                &mut self.panels,
                 device,
                 queue,
                 &mut encoder,
@@ -299,7 +308,7 @@ impl LabPainter {
 /// what is there (an empty `regions`: a target drawn straight onto), or only within `regions`.
 #[allow(clippy::too_many_arguments)]
 fn draw_panels(
-    panels: &PanelRenderer,
+    panels: &mut PanelRenderer,
     device: &wgpu::Device,
     queue: &wgpu::Queue,
     encoder: &mut wgpu::CommandEncoder,

@@ -89,9 +89,15 @@ pub fn window_attributes(_size: (u32, u32)) -> WindowAttributes {
 /// Connects `window` to a device in the background: WebGPU if the browser has an adapter for it, else WebGL2.
 pub fn connect_window(_event_loop: &ActiveEventLoop, window: Arc<Window>, pending: Pending) {
     wasm_bindgen_futures::spawn_local(async move {
+        // One backend only: a canvas has one kind of context, and a WebGL2 surface made beside a WebGPU one takes
+        // the canvas from it.
         let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
-        desc.backends = wgpu::Backends::BROWSER_WEBGPU | wgpu::Backends::GL;
-        let instance = wgpu::util::new_instance_with_webgpu_detection(desc).await;
+        desc.backends = if wgpu::util::is_browser_webgpu_supported().await {
+            wgpu::Backends::BROWSER_WEBGPU
+        } else {
+            wgpu::Backends::GL
+        };
+        let instance = wgpu::Instance::new(desc);
         *pending.borrow_mut() = Some(connect(instance, window.clone()).await);
         window.request_redraw();
     });

@@ -113,6 +113,9 @@ try {
   // The target: interactive within 5 s of the navigation, on the CPU-only browser.
   if (!(interactiveMs <= 5000)) fail(`the page took ${interactiveMs} ms to its first frame`);
   const status = () => page.evaluate(() => window.dorsal.status());
+  // This Chromium offers WebGPU without an adapter: the page must have fallen back to WebGL2.
+  const backend = (await status()).backend;
+  if (backend !== "Gl") fail(`backend ${backend}, not WebGL2's`);
   const shot = async () => decodePng(await page.screenshot());
   await page.waitForTimeout(500);
 
