@@ -336,6 +336,9 @@ impl App {
             self.camera.target_m = glam::Vec3::new(p.x as f32, p.y as f32, p.z as f32);
         }
 
+        // Published before drawing, so that a surface that stops giving frames shows as `frames_presented` standing
+        // while the time goes on.
+        platform::frame_started(self);
         let Some(g) = self.graphics.as_mut() else { return };
         g.fit_surface();
         let raw_input = g.egui_state.take_egui_input(&g.window);
@@ -388,7 +391,6 @@ impl App {
             g.hull = hull.clone();
         }
         self.pending = actions;
-        platform::presented(self);
     }
 }
 

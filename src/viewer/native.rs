@@ -68,7 +68,7 @@ pub fn log(line: &str) {
 }
 
 /// Nothing watches the frames of a desktop window.
-pub fn presented(_app: &App) {}
+pub fn frame_started(_app: &App) {}
 
 /// Files are opened by path on a desktop: there is no picker to ask.
 pub fn ask_open() {}

@@ -122,8 +122,8 @@ pub fn log(line: &str) {
     web_sys::console::log_1(&line.into());
 }
 
-/// Publishes the app's status for the page.
-pub fn presented(app: &App) {
+/// Publishes the app's status for the page, each frame once the lab has moved on.
+pub fn frame_started(app: &App) {
     let status = app.status().to_string();
     STATUS.with(|s| *s.borrow_mut() = status);
 }

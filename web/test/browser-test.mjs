@@ -102,7 +102,10 @@ try {
     logs.push(`${m.type()}: ${m.text()}`);
     if (m.type() === "error") errors.push(m.text());
   });
-  page.on("pageerror", (e) => errors.push(String(e)));
+  page.on("pageerror", (e) => {
+    logs.push(`pageerror: ${e}`);
+    errors.push(String(e));
+  });
   const started = Date.now();
   await page.goto(url);
   await page.waitForFunction(() => window.dorsalReadyMs !== undefined || window.dorsalError !== undefined,
@@ -166,7 +169,7 @@ try {
     }
   }
   if (!zigzag.maneuver.includes("zig")) fail(`key 3 picked ${zigzag.maneuver}, not the zig-zag`);
-  if (signs.size < 2) fail(`the zig-zag's rudder did not switch sign by t = ${zigzag.time_s} s`);
+  if (signs.size < 2) fail(`the zig-zag's rudder did not switch sign: ${JSON.stringify(zigzag)}`);
   await page.waitForTimeout(1500);
   if (screenshotPath) writeFileSync(screenshotPath, await page.screenshot());
 
