@@ -413,6 +413,8 @@ impl App {
             "y_m": s.position_m.y,
             "trail_points": trail.len(),
             "ghost": session.ghost.is_some(),
+            "paused": self.lab.settings.paused,
+            "end_time_s": session.end_time_s(),
             "viewport_px": self.viewport_px,
             "frames_presented": self.frames_presented,
             "backend": self.graphics.as_ref().map(|g| format!("{:?}", g.gpu.adapter.get_info().backend)),
