@@ -38,6 +38,24 @@ pub struct PanelBatch {
     draws: Vec<([u32; 4], std::ops::Range<u32>, egui::TextureId)>,
 }
 
+/// Writes `bytes` (a whole number of 4-byte words: vertices are 20 bytes, indices 4) to the start of `buffer`, first
+/// replacing it by one of the next power of two bytes when it is too small.
+fn upload(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    buffer: &mut wgpu::Buffer,
+    bytes: &[u8],
+    label: &str,
+    usage: wgpu::BufferUsages,
+) {
+    if bytes.len() as u64 > buffer.size() {
+        *buffer = stream_buffer(device, label, usage, (bytes.len() as u64).next_power_of_two());
+    }
+    if !bytes.is_empty() {
+        queue.write_buffer(buffer, 0, bytes);
+    }
+}
+
 /// A vertex or index buffer of `bytes` (at least 4).
 fn stream_buffer(device: &wgpu::Device, label: &str, usage: wgpu::BufferUsages, bytes: u64) -> wgpu::Buffer {
     device.create_buffer(&wgpu::BufferDescriptor {
@@ -266,29 +284,22 @@ impl PanelRenderer {
             indices.extend(mesh.indices.iter().map(|i| i + base));
             draws.push(([x0, y0, x1 - x0, y1 - y0], first..indices.len() as u32, mesh.texture_id));
         }
-        for (buffer, bytes, label, usage) in [
-            (
-                &mut self.vertices,
-                bytemuck::cast_slice(&vertices),
-                "panel vertices",
-                wgpu::BufferUsages::VERTEX,
-            ),
-            (
-                &mut self.indices,
-                bytemuck::cast_slice(&indices),
-                "panel indices",
-                wgpu::BufferUsages::INDEX,
-            ),
-        ] {
-            let bytes: &[u8] = bytes;
-            if bytes.len() as u64 > buffer.size() {
-                *buffer = stream_buffer(device, label, usage, (bytes.len() as u64).next_power_of_two());
-            }
-            // Writes are whole multiples of 4 bytes (vertices are 20 bytes, indices 4).
-            if !bytes.is_empty() {
-                queue.write_buffer(buffer, 0, bytes);
-            }
-        }
+        upload(
+            device,
+            queue,
+            &mut self.vertices,
+            bytemuck::cast_slice(&vertices),
+            "panel vertices",
+            wgpu::BufferUsages::VERTEX,
+        );
+        upload(
+            device,
+            queue,
+            &mut self.indices,
+            bytemuck::cast_slice(&indices),
+            "panel indices",
+            wgpu::BufferUsages::INDEX,
+        );
         PanelBatch { draws }
     }
 

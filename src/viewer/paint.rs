@@ -237,7 +237,10 @@ impl LabPainter {
             let layer = self.layer.as_mut().expect("just made");
             let keys = primitive_keys(&laid.jobs, laid.pixels_per_point);
             let view = layer.texture.create_view(&Default::default());
-            if redraw_all || stale || !laid.texture_sets.is_empty() {
+            // All of the layer (None), or only where the primitives changed (nothing to draw when none did).
+            let regions =
+                (!(redraw_all || stale || !laid.texture_sets.is_empty())).then(|| changed_regions(&layer.drawn, &keys));
+            if regions.as_ref().is_none_or(|r| !r.is_empty()) {
                 draw_panels(
                     &mut self.panels,
                     device,
@@ -246,22 +249,8 @@ impl LabPainter {
                     &view,
                     laid,
                     size_px,
-                    None,
+                    regions.as_deref(),
                 );
-            } else {
-                let regions = changed_regions(&layer.drawn, &keys);
-                if !regions.is_empty() {
-                    draw_panels(
-                        &mut self.panels,
-                        device,
-                        queue,
-                        &mut encoder,
-                        &view,
-                        laid,
-                        size_px,
-                        Some(&regions),
-                    );
-                }
             }
             layer.drawn = keys;
             for &[x, y, w, h] in &laid.rects_px {
