@@ -12,6 +12,8 @@
 #[cfg(not(target_arch = "wasm32"))]
 pub mod cli;
 #[cfg(not(target_arch = "wasm32"))]
+pub mod input;
+#[cfg(not(target_arch = "wasm32"))]
 pub mod interrupt;
 pub mod lab;
 pub mod maneuver;
@@ -26,6 +28,7 @@ pub mod render;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod report;
 pub mod style;
+pub mod toml_strict;
 #[cfg(feature = "viewer")]
 pub mod ui;
 #[cfg(feature = "viewer")]

@@ -110,6 +110,19 @@ fn special_kind(path: &Path) -> Option<&'static str> {
     })
 }
 
+/// Refuses an output that is the same file as an input read (under any spelling, a hard link included), naming
+/// both.
+fn refuse_input(target: &Path, flag: &str) -> Result<()> {
+    if let Some((input, path)) = crate::input::same_input(target) {
+        anyhow::bail!(
+            "{flag} {} and {input} {}: the same file; an output must not replace an input",
+            target.display(),
+            path.display()
+        );
+    }
+    Ok(())
+}
+
 /// Refuses `-` (standard output) for a file output of a subcommand whose standard output carries its summary.
 pub fn refuse_stdout(flag: &str, path: Option<&Path>) -> Result<()> {
     if path.is_some_and(|p| p.as_os_str() == "-") {
@@ -179,6 +192,7 @@ impl AtomicOutput {
                 target.display()
             );
         }
+        refuse_input(target, flag)?;
         // Keep the extension last, so encoders that go by it (PNG) still know the format.
         let suffix = target
             .extension()
@@ -231,6 +245,7 @@ impl AtomicOutput {
     /// Puts the (already written) temporary file into place: renames a named one; links an unnamed one under a
     /// fresh hidden name and renames that over the target (a rename replaces atomically, a link cannot).
     pub fn commit(self) -> Result<()> {
+        refuse_input(&self.target, &self.flag)?;
         let (target, flag) = (self.target, self.flag);
         let failed = |e: &dyn std::fmt::Display| anyhow::anyhow!("{flag} {}: cannot write: {e}", target.display());
         match self.temp {

@@ -236,7 +236,7 @@ fn bad_maneuver_flags_fail_naming_the_flag() {
     fails_naming(&["turn", "--rudder", "10", "--depth", "20"], "--depth");
     fails_naming(
         &["turn", "--rudder", "10", "--dof", "6", "--depth", "0"],
-        "initial.depth_m",
+        "--depth 0: the hull",
     );
     fails_naming(
         &["sweep", "--rudder", "5,10", "--maneuver", "zigzag", "--switch", "200"],

@@ -355,3 +355,34 @@ fn a_file_handed_over_as_text_opens_as_from_its_path_and_the_session_saves_as_cs
     assert_eq!(saved.steps, lab.session.maneuver.steps);
     assert_eq!(saved.vehicle.preset, "remus100-trakht2019");
 }
+
+#[cfg(feature = "viewer")]
+#[test]
+fn the_timeline_leaves_a_playhead_half_a_hundredth_from_its_two_decimals_running() {
+    // The timeline shows the playhead to two decimals; a playhead halfway between two of them (0.445 s: 0.45 is
+    // 0.0050000000000000044 away in binary) is no move of the user's. The web page's 0.1 ms clock put its playhead
+    // on one every hundred frames or so, and the lab paused there.
+    use dorsal::ui::settings::ViewerSettings;
+    use dorsal::viewer::lab::Lab;
+    use dorsal::viewer::paint::layout;
+    let vehicle = Vehicle::default_remus();
+    let mut lab = Lab::new(
+        vehicle.clone(),
+        "remus100-trakht2019".into(),
+        ViewerSettings::from_vehicle(&vehicle, 0.0),
+    )
+    .unwrap();
+    let ctx = egui::Context::default();
+    let raw = || egui::RawInput {
+        screen_rect: Some(egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(1280.0, 720.0))),
+        ..Default::default()
+    };
+    for t in [0.065, 0.125, 0.445, 8.045] {
+        lab.session.seek(t);
+        let laid = layout(&ctx, raw(), &mut lab, (1280, 720));
+        assert!(!lab.settings.paused, "the timeline paused the lab at t = {t} s");
+        let seek = laid.painted.actions.seek_s;
+        assert_eq!(seek, None, "the timeline moved the playhead from t = {t} s");
+        assert_eq!(lab.session.time_s, t);
+    }
+}

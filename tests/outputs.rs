@@ -105,6 +105,20 @@ fn standard_output_is_a_csv_target_only_where_it_carries_nothing_else() {
     assert!(!Path::new("-").exists());
     refused(&["zigzag", "--csv", "-"], "--csv -", "standard output");
     assert!(!Path::new("-").exists());
+    // The studies' CSV too goes to standard output, alone there.
+    for args in [
+        &["stability", "--dorsal-x", "0:0.2:0.1", "--csv", "-"][..],
+        &["stability", "--csv", "-"],
+        &["uncertainty", "--samples", "4", "--csv", "-"],
+    ] {
+        let o = dorsal(args);
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+        let text = String::from_utf8_lossy(&o.stdout);
+        let width = text.lines().next().unwrap().split(',').count();
+        assert!(width > 3 && text.lines().all(|l| l.split(',').count() == width), "{args:?}: {text}");
+        assert!(!Path::new("-").exists(), "{args:?} wrote a file named -");
+    }
+    refused(&["stability", "--csv", "-", "--json"], "--csv - and --json", "standard output");
 }
 
 #[test]

@@ -296,6 +296,13 @@ fn a_target_with_only_its_srgb_view_shows_the_same_lab() {
     let mut lab = lab_at(ManeuverKind::Zigzag, 6.0, None);
     let camera = dorsal::cli::screenshot::camera(&lab);
     let size = (1280, 720);
+    if !dorsal::viewer::paint::supports_view_formats(&gpu) {
+        eprintln!(
+            "skipped: {} has no view formats (OpenGL): no plain view to compare",
+            gpu.describe()
+        );
+        return;
+    }
     let (plain, _) = LabCapture::with_views(&gpu, &lab, size, true).render(&gpu, &mut lab, &camera, 3);
     let (srgb, _) = LabCapture::with_views(&gpu, &lab, size, false).render(&gpu, &mut lab, &camera, 3);
     let pixels = plain.rgba.len() / 4;
@@ -429,5 +436,42 @@ fn the_viewer_without_a_display_says_so_and_suggests_the_headless_subcommands() 
     assert!(
         stderr.contains("no display") && stderr.contains("dorsal turn"),
         "{stderr}"
+    );
+}
+
+#[test]
+fn the_whole_lab_renders_on_opengl_without_view_formats() {
+    // A machine with no Vulkan driver: wgpu falls back to OpenGL (mesa's llvmpipe through EGL), whose textures have
+    // no other views; `dorsal screenshot --panel` must still capture the lab (it once panicked: VIEW_FORMATS).
+    let gpu = match Gpu::headless_on(wgpu::Backends::GL) {
+        Ok(gpu) => gpu,
+        Err(e) if std::env::var("DORSAL_REQUIRE_RENDER").as_deref() == Ok("1") => {
+            panic!("DORSAL_REQUIRE_RENDER=1 but no OpenGL adapter: {e}")
+        }
+        Err(e) => {
+            eprintln!("skipped: no OpenGL adapter ({e})");
+            return;
+        }
+    };
+    assert_eq!(gpu.adapter.get_info().backend, wgpu::Backend::Gl, "{}", gpu.describe());
+    assert!(
+        !dorsal::viewer::paint::supports_view_formats(&gpu),
+        "{}",
+        gpu.describe()
+    );
+    let mut lab = lab_at(ManeuverKind::Zigzag, 6.0, None);
+    let camera = dorsal::cli::screenshot::camera(&lab);
+    let (image, _) = LabCapture::new(&gpu, &lab, (960, 540)).render(&gpu, &mut lab, &camera, 3);
+    // Panels (egui's dark grey) down the side and a scene in the middle: not one flat colour.
+    let pixel = |x: usize, y: usize| &image.rgba[(y * 960 + x) * 4..(y * 960 + x) * 4 + 3];
+    let distinct: std::collections::HashSet<&[u8]> = (0..540)
+        .step_by(9)
+        .flat_map(|y| (0..960).step_by(8).map(move |x| (x, y)))
+        .map(|(x, y)| pixel(x, y))
+        .collect();
+    assert!(
+        distinct.len() > 50,
+        "the capture shows the lab, not a blank target: {} colours",
+        distinct.len()
     );
 }

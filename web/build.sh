@@ -18,8 +18,11 @@ if ! wasm-bindgen --version 2>/dev/null | grep -qx "wasm-bindgen $version"; then
       cargo install --force wasm-bindgen-cli --version "$version"; }
 fi
 cargo build --profile web --target wasm32-unknown-unknown --no-default-features --features web --bin dorsal-web
+# Where cargo put it: its target directory, which CARGO_TARGET_DIR or build.target-dir may move from target/.
+target_dir=$(cargo metadata --format-version 1 --no-deps | sed -n 's/.*"target_directory":"\([^"]*\)".*/\1/p')
 rm -rf web/dist
 mkdir -p web/dist
-wasm-bindgen --target web --no-typescript --out-dir web/dist target/wasm32-unknown-unknown/web/dorsal-web.wasm
+wasm-bindgen --target web --no-typescript --out-dir web/dist \
+  "${target_dir:?web/build.sh: cargo metadata names no target directory}/wasm32-unknown-unknown/web/dorsal-web.wasm"
 cp web/index.html web/dist/
 echo "web/dist: $(du -b web/dist/dorsal-web_bg.wasm | cut -f1) bytes of wasm"

@@ -76,7 +76,7 @@ impl VehicleArgs {
 
     /// Loads the base vehicle (preset or file), without the dorsal flags.
     pub fn base_vehicle(&self) -> Result<Vehicle> {
-        load_vehicle(&self.vehicle)
+        load_vehicle("--vehicle", &self.vehicle)
     }
 
     /// Loads the vehicle and applies the dorsal flags, naming the flag whose value is out of range.
@@ -134,17 +134,20 @@ fn chord_exceeds_hull(dorsal: &DorsalOverride, base: &Vehicle) -> bool {
     area / base.dorsal_fin.span_m >= base.stations.nose_tip_x_m - base.stations.tail_end_x_m
 }
 
-/// A preset by name, or a TOML file by path.
-pub fn load_vehicle(name_or_path: &str) -> Result<Vehicle> {
+/// A preset by name, or a TOML file by path; `name` (a flag, or a maneuver file's field) is what gave it, and what
+/// a problem with the file is blamed on.
+pub fn load_vehicle(name: &str, name_or_path: &str) -> Result<Vehicle> {
     if let Ok(vehicle) = Vehicle::preset(name_or_path) {
         return Ok(vehicle);
     }
     let path = Path::new(name_or_path);
     if !path.exists() {
-        return Err(VehicleError::UnknownPreset(name_or_path.to_string()).into());
+        return Err(
+            anyhow::Error::new(VehicleError::UnknownPreset(name_or_path.to_string())).context(name.to_string()),
+        );
     }
-    let text = std::fs::read_to_string(path).with_context(|| format!("--vehicle {}: cannot read", path.display()))?;
-    Vehicle::from_toml_str(&text).with_context(|| format!("--vehicle {}", path.display()))
+    let text = crate::input::read_text(name, path)?;
+    Vehicle::from_toml_str(&text).with_context(|| format!("{name} {}", path.display()))
 }
 
 /// Checks a rudder angle against the vehicle's limit, naming the flag.

@@ -32,13 +32,13 @@ pub fn run(args: &CoeffsArgs) -> Result<()> {
             "overridden".into(),
             serde_json::json!(vehicle.coefficients.keys().collect::<Vec<_>>()),
         );
-        println!("{}", serde_json::to_string_pretty(&object)?);
+        crate::outln!("{}", serde_json::to_string_pretty(&object)?);
         return Ok(());
     }
-    println!("{}", vehicle.name);
-    println!("dorsal fin: {}", vehicle.dorsal_fin.describe());
+    crate::outln!("{}", vehicle.name);
+    crate::outln!("dorsal fin: {}", vehicle.dorsal_fin.describe());
     let o = &vehicle.model;
-    println!(
+    crate::outln!(
         "model readings: first-moment sign {:?}, Munk added mass {:?}, convective added mass {:?}, Xu̇ {:?}, fin tip {:?}, \
          fin inflow {:?}, roll-drag radius {:?}",
         o.first_moment_sign,
@@ -49,10 +49,14 @@ pub fn run(args: &CoeffsArgs) -> Result<()> {
         o.fin_inflow_speed,
         o.roll_drag_radius
     );
-    println!();
-    println!(
+    crate::outln!();
+    crate::outln!(
         "{:<18} {:>14} {:<12} {:>12}  {:<10}  description",
-        "coefficient", "value", "unit", "Prestero", "origin"
+        "coefficient",
+        "value",
+        "unit",
+        "Prestero",
+        "origin"
     );
     for e in &table {
         let published = e.prestero.map_or(String::from("—"), |p| format!("{p:.4}"));
@@ -61,9 +65,14 @@ pub fn run(args: &CoeffsArgs) -> Result<()> {
         } else {
             "derived"
         };
-        println!(
+        crate::outln!(
             "{:<18} {:>14.5} {:<12} {:>12}  {:<10}  {}",
-            e.key, e.value, e.unit, published, origin, e.description
+            e.key,
+            e.value,
+            e.unit,
+            published,
+            origin,
+            e.description
         );
     }
     Ok(())

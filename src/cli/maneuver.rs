@@ -27,12 +27,17 @@ pub struct ManeuverFlags {
     /// Degrees of freedom: 3 (horizontal plane) or 6 (at depth, the depth autopilot on).
     #[arg(long, value_name = "3|6", value_parser = parse_dof)]
     pub dof: Option<Dof>,
-    /// 6-DOF: the start depth that the depth autopilot holds (m, 0 to 11000; default the vehicle file's).
+    /// 6-DOF: the start depth that the depth autopilot holds (m, above the hull's radius and at most 11000; default
+    /// the vehicle file's).
     #[arg(long, value_name = "M", value_parser = finite, allow_negative_numbers = true)]
     pub depth: Option<f64>,
     /// 6-DOF: run open loop (no depth autopilot; the stern planes stay at 0).
     #[arg(long)]
     pub no_autopilot: bool,
+    /// 6-DOF: let the heading go where the propeller's roll torque takes it, instead of holding it with the rudder
+    /// (a maneuver that commands the rudder never holds its heading).
+    #[arg(long)]
+    pub no_heading_hold: bool,
     /// Output sample rate (Hz, at most 1000) of the time history, CSV and recording; metrics do not depend on it.
     #[arg(long, value_name = "HZ", default_value_t = 50.0, value_parser = positive, allow_negative_numbers = true)]
     pub sample_rate: f64,
@@ -134,11 +139,22 @@ fn short(v: &Value) -> String {
     }
 }
 
+/// How a maneuver file names the `--vehicle` given: a preset by its name, a file by its absolute path, so that the
+/// file runs from any folder.
+fn vehicle_reference(given: &str) -> String {
+    if crate::model::vehicle::PRESET_NAMES.contains(&given) {
+        return given.to_string();
+    }
+    std::path::Path::new(given)
+        .canonicalize()
+        .map_or_else(|_| given.to_string(), |p| p.to_string_lossy().into_owned())
+}
+
 impl ManeuverFlags {
     /// The vehicle choice these flags make (for maneuver files).
     pub fn choice(&self) -> VehicleChoice {
         VehicleChoice {
-            preset: self.vehicle.vehicle.clone(),
+            preset: vehicle_reference(&self.vehicle.vehicle),
             dorsal_x_m: self.vehicle.dorsal_x,
             dorsal_area_m2: self.vehicle.dorsal_area,
             dorsal_angle_deg: self.vehicle.dorsal_angle,
@@ -156,8 +172,16 @@ impl ManeuverFlags {
                 bail!("--depth {depth}: allowed [0, 11000] m");
             }
         }
-        if (self.depth.is_some() || self.no_autopilot) && self.dof.unwrap_or(default_dof) == Dof::Three {
-            bail!("--depth and --no-autopilot need --dof 6");
+        if self.dof.unwrap_or(default_dof) == Dof::Three {
+            for (given, flag) in [
+                (self.depth.is_some(), "--depth"),
+                (self.no_autopilot, "--no-autopilot"),
+                (self.no_heading_hold, "--no-heading-hold"),
+            ] {
+                if given {
+                    bail!("{flag}: needs --dof 6");
+                }
+            }
         }
         Ok(())
     }
@@ -173,6 +197,9 @@ impl ManeuverFlags {
         }
         if self.no_autopilot {
             maneuver.autopilot.depth_hold = Some(false);
+        }
+        if self.no_heading_hold {
+            maneuver.autopilot.heading_hold = Some(false);
         }
         maneuver
     }
@@ -231,10 +258,16 @@ fn metrics_with_ending(study: &dyn Study, runs: &[LabelledRun]) -> Value {
 pub fn execute(study: &dyn Study, flags: &ManeuverFlags) -> Result<()> {
     flags.check(study.default_dof())?;
     let vehicle = flags.vehicle.vehicle()?;
+    if let Some(depth) = flags.depth {
+        let radius = 0.5 * vehicle.hull.diameter_m;
+        if depth <= radius {
+            bail!("--depth {depth}: the hull (radius {radius} m) breaks the surface; allowed ({radius}, 11000] m");
+        }
+    }
     if flags.print_maneuver {
         let maneuver = flags.apply(study.primary(flags.choice()));
         maneuver.validate()?;
-        print!("{}", maneuver.to_toml_string());
+        crate::out!("{}", maneuver.to_toml_string());
         return Ok(());
     }
     let (csv, rrd) = flags.output.reserve()?;
@@ -274,11 +307,11 @@ pub fn execute(study: &dyn Study, flags: &ManeuverFlags) -> Result<()> {
     }
     let metrics = metrics_with_ending(study, &runs);
     match &bare_runs {
-        None if flags.output.json => println!("{}", serde_json::to_string_pretty(&metrics)?),
+        None if flags.output.json => crate::outln!("{}", serde_json::to_string_pretty(&metrics)?),
         None => {
-            print!("{}", study.summary(&vehicle, &runs, &metrics));
+            crate::out!("{}", study.summary(&vehicle, &runs, &metrics));
             for r in &runs {
-                println!("  {} ({})", r.run.ending_line(), r.label);
+                crate::outln!("  {} ({})", r.run.ending_line(), r.label);
             }
         }
         Some((bare, bare_runs)) => {
@@ -287,16 +320,16 @@ pub fn execute(study: &dyn Study, flags: &ManeuverFlags) -> Result<()> {
             if flags.output.json {
                 let all =
                     serde_json::json!({ "with_fin": metrics, "without_fin": without, "difference_pct": difference });
-                println!("{}", serde_json::to_string_pretty(&all)?);
+                crate::outln!("{}", serde_json::to_string_pretty(&all)?);
             } else {
-                println!("== with the dorsal fin ({})", vehicle.dorsal_fin.describe());
-                print!("{}", study.summary(&vehicle, &runs, &metrics));
-                println!("== without the fin");
-                print!("{}", study.summary(bare, bare_runs, &without));
-                println!("== difference, with vs without (%)");
+                crate::outln!("== with the dorsal fin ({})", vehicle.dorsal_fin.describe());
+                crate::out!("{}", study.summary(&vehicle, &runs, &metrics));
+                crate::outln!("== without the fin");
+                crate::out!("{}", study.summary(bare, bare_runs, &without));
+                crate::outln!("== difference, with vs without (%)");
                 let mut s = String::new();
                 lines(&mut s, "", &difference);
-                print!("{s}");
+                crate::out!("{s}");
             }
         }
     }

@@ -13,6 +13,7 @@ pub mod screenshot;
 pub mod sensitivity;
 pub mod spiral;
 pub mod stability;
+pub mod stdout;
 pub mod sweep;
 pub mod turn;
 pub mod uncertainty;
@@ -81,13 +82,30 @@ fn default_job() -> anyhow::Result<()> {
     turn::run_default()
 }
 
+/// A message with its control characters (ESC, CR, NUL, … from a file's labels or a flag's value) escaped, so that
+/// it prints as written and cannot move the cursor or recolour the terminal; line breaks stay.
+pub fn printable(message: &str) -> String {
+    message
+        .chars()
+        .map(|c| match c {
+            '\n' => "\n".to_string(),
+            c if c.is_control() => c.escape_default().to_string(),
+            c => c.to_string(),
+        })
+        .collect()
+}
+
 /// Runs the command line; returns the process exit code (0, or 2 on any error, with the message on stderr).
 pub fn main() -> std::process::ExitCode {
     crate::interrupt::install();
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => {
-            let _ = e.print();
+            // `--help` and `--version` print to standard output: a failed write is an error too.
+            if let Err(io) = e.print() {
+                eprintln!("error: standard output: cannot write: {io}");
+                return std::process::ExitCode::from(2);
+            }
             return std::process::ExitCode::from(if e.use_stderr() { 2 } else { 0 });
         }
     };
@@ -113,7 +131,7 @@ pub fn main() -> std::process::ExitCode {
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", printable(&format!("{e:#}")));
             std::process::ExitCode::from(2)
         }
     }

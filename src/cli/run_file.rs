@@ -9,6 +9,7 @@ use serde_json::json;
 
 use super::args::load_vehicle;
 use super::maneuver::OutputArgs;
+use crate::lab::scenario::Scenario;
 use crate::maneuver::engine::{self, models_for, RunResult};
 use crate::maneuver::history::run_csv;
 use crate::maneuver::metrics::TurnMetrics;
@@ -39,7 +40,7 @@ pub fn maneuver_vehicle(maneuver: &Maneuver, file: &Path) -> Result<Vehicle> {
             } else {
                 path.to_path_buf()
             };
-            load_vehicle(&path.to_string_lossy()).context("maneuver field `vehicle.preset`")?
+            load_vehicle("the maneuver file's vehicle.preset", &path.to_string_lossy())?
         }
     };
     choice.apply_to(&base)
@@ -74,10 +75,28 @@ pub fn run_json(run: &RunResult) -> serde_json::Value {
     })
 }
 
+/// A maneuver file, or a scenario (`assets/scenarios/`: a `[maneuver]` table with a title and a caption), whose
+/// maneuver is run and whose title is returned; a vehicle file is refused, saying what it is.
+pub fn parse(text: &str) -> Result<(Maneuver, Option<String>)> {
+    let table = text.parse::<toml::Table>().unwrap_or_default();
+    if table.contains_key("hull") && table.contains_key("dorsal_fin") {
+        anyhow::bail!(
+            "a vehicle file, not a maneuver: give it as --vehicle FILE to a maneuver subcommand, or name it in a \
+             maneuver file's [vehicle] preset"
+        );
+    }
+    if table.contains_key("maneuver") {
+        let scenario = Scenario::from_toml_str(text)?;
+        Ok((scenario.maneuver, Some(scenario.title)))
+    } else {
+        Ok((Maneuver::from_toml_str(text)?, None))
+    }
+}
+
 /// Runs `dorsal run`.
 pub fn run(args: &RunArgs) -> Result<()> {
-    let text = std::fs::read_to_string(&args.file).with_context(|| format!("{}: cannot read", args.file.display()))?;
-    let maneuver = Maneuver::from_toml_str(&text).with_context(|| format!("{}", args.file.display()))?;
+    let text = crate::input::read_text("the maneuver file", &args.file)?;
+    let (maneuver, scenario) = parse(&text).with_context(|| format!("{}", args.file.display()))?;
     let vehicle = maneuver_vehicle(&maneuver, &args.file).with_context(|| format!("{}", args.file.display()))?;
     let (csv, rrd) = args.output.reserve()?;
     let models = models_for(&vehicle, &maneuver);
@@ -91,12 +110,15 @@ pub fn run(args: &RunArgs) -> Result<()> {
         recording.finish()?;
     }
     if args.output.json {
-        println!("{}", serde_json::to_string_pretty(&run_json(&result))?);
+        crate::outln!("{}", serde_json::to_string_pretty(&run_json(&result))?);
     } else {
-        println!("{} — {}, {}-DOF", maneuver.name, vehicle.name, maneuver.dof);
+        if let Some(title) = &scenario {
+            crate::outln!("scenario: {title} (its ghost is the lab's: `dorsal view`, Open)");
+        }
+        crate::outln!("{} — {}, {}-DOF", maneuver.name, vehicle.name, maneuver.dof);
         for e in &result.events {
             let s = &e.state;
-            println!(
+            crate::outln!(
                 "  t = {:9.4} s  {:<40} heading change {:+8.3}°  yaw rate {:+7.3} deg/s  depth {:.2} m",
                 e.time_s,
                 e.label,
@@ -106,7 +128,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
             );
         }
         let last = &result.last().state;
-        println!(
+        crate::outln!(
             "  final: heading change {:+.3}°, yaw rate {:+.3} deg/s, speed {:.4} m/s, depth {:.3} m, pitch {:+.2}°",
             (last.attitude_rad.z - result.initial_heading_rad).to_degrees(),
             last.rate_rad_s.z.to_degrees(),
@@ -114,7 +136,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
             last.position_m.z,
             last.attitude_rad.y.to_degrees()
         );
-        println!("  {}", result.ending_line());
+        crate::outln!("  {}", result.ending_line());
     }
     Ok(())
 }

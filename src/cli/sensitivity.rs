@@ -10,7 +10,7 @@ use serde_json::{json, Value};
 use super::args::{check_rudder, finite, positive, VehicleArgs};
 use crate::maneuver::sensitivity::{sensitivity, Elasticities, Measured};
 use crate::model::vehicle::Vehicle;
-use crate::output::{check_distinct, AtomicOutput};
+use crate::output::check_distinct;
 
 /// The study a sensitivity or uncertainty run measures.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -37,7 +37,7 @@ pub struct StudyFlags {
     /// Print JSON instead of a table.
     #[arg(long)]
     pub json: bool,
-    /// Write a CSV here.
+    /// Write a CSV here (`-`: standard output).
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
 }
@@ -97,7 +97,7 @@ pub fn run(args: &SensitivityArgs) -> Result<()> {
         .study
         .csv
         .as_deref()
-        .map(|p| AtomicOutput::reserve(p, "--csv"))
+        .map(|p| super::stdout::TextOutput::reserve(p, "--csv", args.study.json))
         .transpose()?;
     let step = args.step / 100.0;
     let s = sensitivity(measured, &bare, &with_fin, step).map_err(|e| anyhow!(e))?;
@@ -133,7 +133,7 @@ pub fn run(args: &SensitivityArgs) -> Result<()> {
                 text.push('\n');
             }
         }
-        out.write_all(text.as_bytes())?;
+        out.write_all(&text)?;
     }
     if args.study.json {
         let inputs: Vec<Value> = s
@@ -158,34 +158,34 @@ pub fn run(args: &SensitivityArgs) -> Result<()> {
             "inputs": inputs,
             "skipped_zero": s.skipped_zero,
         });
-        println!("{}", serde_json::to_string_pretty(&value)?);
+        crate::outln!("{}", serde_json::to_string_pretty(&value)?);
         return Ok(());
     }
     if args.study.csv.is_some() {
         return Ok(());
     }
-    println!("{} — fin: {}", bare.name, with_fin.dorsal_fin.describe());
-    println!(
+    crate::outln!("{} — fin: {}", bare.name, with_fin.dorsal_fin.describe());
+    crate::outln!(
         "elasticity (∂y/∂p)·(p/y) by ±{} % central differences, bare | with the fin",
         args.step
     );
-    print!("{:<44}", "input");
+    crate::out!("{:<44}", "input");
     for o in outputs {
-        print!(" {o:>22}");
+        crate::out!(" {o:>22}");
     }
-    println!();
+    crate::outln!();
     for row in s.inputs.iter().filter(|r| r.largest() >= 1e-3) {
-        print!("{:<44}", row.input.name);
+        crate::out!("{:<44}", row.input.name);
         for i in 0..outputs.len() {
             let cell = |r: &Result<Elasticities, String>| {
                 r.as_ref().map_or("—".to_string(), |e| format!("{:+.3}", e.central[i]))
             };
-            print!(" {:>22}", format!("{} | {}", cell(&row.bare), cell(&row.with_fin)));
+            crate::out!(" {:>22}", format!("{} | {}", cell(&row.bare), cell(&row.with_fin)));
         }
-        println!();
+        crate::outln!();
     }
     let quiet = s.inputs.iter().filter(|r| r.largest() < 1e-3).count();
-    println!(
+    crate::outln!(
         "({quiet} inputs with |e| < 0.001 not shown; {} inputs at 0 not perturbed; --json lists all)",
         s.skipped_zero.len()
     );

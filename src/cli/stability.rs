@@ -16,7 +16,7 @@ use crate::maneuver::stability::{damping_ratio, period_s, time_constant_s, Stabi
 use crate::maneuver::trim::Trim;
 use crate::model::motion::Model;
 use crate::model::vehicle::{DorsalOverride, Vehicle, DEFAULT_PRESET};
-use crate::output::{check_distinct, AtomicOutput};
+use crate::output::check_distinct;
 
 /// Flags of `dorsal stability`. Each fin flag and `--speed` takes one value, `START:STOP:STEP` or a comma list.
 #[derive(Debug, Clone, Args)]
@@ -42,7 +42,7 @@ pub struct StabilityArgs {
     /// Print JSON (one object, or an array with one object per point).
     #[arg(long)]
     pub json: bool,
-    /// Write one CSV row per point here.
+    /// Write one CSV row per point here (`-`: standard output).
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
 }
@@ -68,7 +68,7 @@ nomoto_K_per_s,nomoto_T_s,trim_rudder_deg,vertical_criterion,vertical_stable,ver
 
 /// Runs `dorsal stability`.
 pub fn run(args: &StabilityArgs) -> Result<()> {
-    let base = load_vehicle(&args.vehicle)?;
+    let base = load_vehicle("--vehicle", &args.vehicle)?;
     let axis = |flag: &str, v: &Option<String>| -> Result<Vec<Option<f64>>> {
         Ok(match v {
             Some(text) => parse_range(flag, text)?.into_iter().map(Some).collect(),
@@ -115,8 +115,9 @@ pub fn run(args: &StabilityArgs) -> Result<()> {
     let csv = args
         .csv
         .as_deref()
-        .map(|p| AtomicOutput::reserve(p, "--csv"))
+        .map(|p| super::stdout::TextOutput::reserve(p, "--csv", args.json))
         .transpose()?;
+    let csv_to_stdout = matches!(csv, Some(super::stdout::TextOutput::Stdout));
 
     let results = points
         .par_iter()
@@ -134,7 +135,10 @@ pub fn run(args: &StabilityArgs) -> Result<()> {
             text.push_str(&csv_row(s, vehicle));
             text.push('\n');
         }
-        out.write_all(text.as_bytes())?;
+        out.write_all(&text)?;
+    }
+    if csv_to_stdout {
+        return Ok(());
     }
     if args.json {
         let objects: Vec<Value> = results.iter().map(|(s, v)| stability_json(s, v)).collect();
@@ -143,13 +147,13 @@ pub fn run(args: &StabilityArgs) -> Result<()> {
         } else {
             Value::Array(objects)
         };
-        println!("{}", serde_json::to_string_pretty(&value)?);
+        crate::outln!("{}", serde_json::to_string_pretty(&value)?);
     } else if results.len() == 1 {
-        print_report(&results[0].0, results[0].1);
+        print_report(&results[0].0, results[0].1)?;
     } else if args.csv.is_none() {
-        println!("{CSV_HEADER}");
+        crate::outln!("{CSV_HEADER}");
         for (s, vehicle) in &results {
-            println!("{}", csv_row(s, vehicle));
+            crate::outln!("{}", csv_row(s, vehicle));
         }
     }
     Ok(())
@@ -277,14 +281,14 @@ fn eigen_text(l: Complex<f64>) -> String {
 }
 
 /// The human-readable report of one configuration.
-fn print_report(s: &Stability, vehicle: &Vehicle) {
+fn print_report(s: &Stability, vehicle: &Vehicle) -> Result<()> {
     let h = &s.horizontal;
     let verdict = |stable: bool| if stable { "stable" } else { "UNSTABLE" };
-    println!("{}", vehicle.name);
-    println!("dorsal fin: {}", vehicle.dorsal_fin.describe());
-    println!("straight run at {:.4} m/s", s.speed_m_s);
+    crate::outln!("{}", vehicle.name);
+    crate::outln!("dorsal fin: {}", vehicle.dorsal_fin.describe());
+    crate::outln!("straight run at {:.4} m/s", s.speed_m_s);
     let t6 = &s.trim_6dof;
-    println!(
+    crate::outln!(
         "  trim (3-DOF): rudder {:+.3}°, sway {:+.4} m/s; (6-DOF): pitch {:+.3}°, roll {:+.3}°, stern planes {:+.3}°, \
          rudder {:+.3}°, thrust {:.3} N",
         h.trim.controls.rudder_rad.to_degrees(),
@@ -295,42 +299,42 @@ fn print_report(s: &Stability, vehicle: &Vehicle) {
         t6.controls.rudder_rad.to_degrees(),
         t6.thrust_n
     );
-    println!();
-    println!("horizontal plane (sway–yaw):");
+    crate::outln!();
+    crate::outln!("horizontal plane (sway–yaw):");
     for l in h.eigenvalues {
-        println!("  λ = {}", eigen_text(l));
+        crate::outln!("  λ = {}", eigen_text(l));
     }
-    println!(
+    crate::outln!(
         "  C = Y′v·N′r − N′v·Y′r = {:+.4e}  → {} (C > 0 is straight-line stable)",
         h.criterion,
         verdict(h.criterion > 0.0)
     );
-    println!("  neutral point x_np = N_v/Y_v = {:+.4} m", h.neutral_point_x_m);
+    crate::outln!("  neutral point x_np = N_v/Y_v = {:+.4} m", h.neutral_point_x_m);
     let [t1, t2, t3] = h.nomoto_t1_t2_t3_s;
-    println!(
+    crate::outln!(
         "  Nomoto: K = {:.4} 1/s, T = T1 + T2 − T3 = {:.3} s (T1 {t1:.3} s, T2 {t2:.3} s, T3 {t3:.3} s)",
         h.nomoto_k_per_s,
         h.nomoto_t_s()
     );
-    println!();
-    println!("vertical plane (heave–pitch with θ):");
+    crate::outln!();
+    crate::outln!("vertical plane (heave–pitch with θ):");
     for &l in &s.vertical.eigenvalues {
-        println!("  λ = {}", eigen_text(l));
+        crate::outln!("  λ = {}", eigen_text(l));
     }
-    println!(
+    crate::outln!(
         "  C_v = Z′w·M′q − M′w·Z′q = {:+.4e}  → {} at high speed; with the restoring moment: {}",
         s.vertical.criterion,
         verdict(s.vertical.criterion > 0.0),
         verdict(s.vertical.stable())
     );
-    println!();
-    println!("full 6-DOF system (the position and heading add four zero eigenvalues):");
+    crate::outln!();
+    crate::outln!("full 6-DOF system (the position and heading add four zero eigenvalues):");
     for m in &s.six_dof {
-        println!("  {:<12} λ = {}", m.kind.name(), eigen_text(m.eigenvalue));
+        crate::outln!("  {:<12} λ = {}", m.kind.name(), eigen_text(m.eigenvalue));
     }
-    println!();
+    crate::outln!();
     let d = &s.derivatives;
-    println!("linear derivatives (dimensional SI | prime):");
+    crate::outln!("linear derivatives (dimensional SI | prime):");
     for (name, dim, prime) in [
         ("Y_v", d.Y_v, d.Y_v_prime),
         ("Y_r", d.Y_r, d.Y_r_prime),
@@ -346,6 +350,7 @@ fn print_report(s: &Stability, vehicle: &Vehicle) {
         ("Z_δs", d.Z_delta_s, d.Z_delta_s_prime),
         ("M_δs", d.M_delta_s, d.M_delta_s_prime),
     ] {
-        println!("  {name:<5} {dim:>12.4} | {prime:>+12.5e}");
+        crate::outln!("  {name:<5} {dim:>12.4} | {prime:>+12.5e}");
     }
+    Ok(())
 }

@@ -156,7 +156,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         dorsal_area_ratio: opt("--dorsal-area-ratio", &args.dorsal_area_ratio)?,
         rudder_area_ratio: opt("--rudder-area-ratio", &args.rudder_area_ratio)?,
     };
-    let mut base = load_vehicle(&args.vehicle)?;
+    let mut base = load_vehicle("--vehicle", &args.vehicle)?;
     if args.no_dorsal {
         base.dorsal_fin.deployed = false;
     }
@@ -286,10 +286,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
             Some(out) => out
                 .append(text.as_bytes())
                 .map_err(|e| SweepError::Output(format!("--csv: {e:#}"))),
-            None => {
-                print!("{text}");
-                Ok(())
-            }
+            None => super::stdout::write(text).map_err(|e| SweepError::Output(format!("{e:#}"))),
         }
     };
     write(&format!("{PARAMETER_COLUMNS},{columns}\n"))?;

@@ -89,11 +89,11 @@ pub fn run_default() -> Result<()> {
     let vehicle = Vehicle::default_remus();
     let model = Model::new(&vehicle);
     let turn = run_turn(&model, &TurnSpec::default())?;
-    print!(
+    crate::out!(
         "{}",
         summary(&vehicle, &FinnedModel::fixed(model), &turn.run, turn.spec.rudder_deg)
     );
-    println!(
+    crate::outln!(
         "\n(no display or no viewer in this build: `dorsal --help` lists the maneuvers, coeffs, sweep, report and screenshot)"
     );
     Ok(())

@@ -4,14 +4,14 @@
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
-use anyhow::{anyhow, bail, Context, Result};
+use anyhow::{anyhow, bail, Result};
 use clap::Args;
 use serde_json::{json, Value};
 
 use super::sensitivity::StudyFlags;
 use crate::maneuver::uncertainty::{monte_carlo, Band};
 use crate::model::vehicle::{InputDistribution, Vehicle};
-use crate::output::{check_distinct, AtomicOutput};
+use crate::output::check_distinct;
 
 /// Flags of `dorsal uncertainty`.
 #[derive(Debug, Clone, Args)]
@@ -49,8 +49,7 @@ fn distributions(args: &UncertaintyArgs, vehicle: &Vehicle) -> Result<BTreeMap<S
         }
         return Ok(vehicle.uncertainty.clone());
     };
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("--uncertainty {}: cannot read", path.display()))?;
+    let text = crate::input::read_text("--uncertainty", path)?;
     let file: UncertaintyFile = toml::from_str(&text).map_err(|e| anyhow!("--uncertainty {}: {e}", path.display()))?;
     let mut checked = vehicle.clone();
     checked.uncertainty = file.uncertainty;
@@ -73,7 +72,7 @@ pub fn run(args: &UncertaintyArgs) -> Result<()> {
         .study
         .csv
         .as_deref()
-        .map(|p| AtomicOutput::reserve(p, "--csv"))
+        .map(|p| super::stdout::TextOutput::reserve(p, "--csv", args.study.json))
         .transpose()?;
     let u = monte_carlo(measured, &bare, &with_fin, &spread, args.samples, args.seed).map_err(|e| anyhow!(e))?;
     let outputs = measured.outputs();
@@ -90,7 +89,7 @@ pub fn run(args: &UncertaintyArgs) -> Result<()> {
                 text.push_str(&format!("{o},{label},{nominal},{},{},{}\n", b.p05, b.median, b.p95));
             }
         }
-        out.write_all(text.as_bytes())?;
+        out.write_all(&text)?;
     }
     let gain_nominal: Vec<f64> = (0..outputs.len())
         .map(|k| 100.0 * (u.nominal[1][k] / u.nominal[0][k] - 1.0))
@@ -116,29 +115,34 @@ pub fn run(args: &UncertaintyArgs) -> Result<()> {
             "with_fin": bands(1),
             "fin_gain_pct": bands(2),
         });
-        println!("{}", serde_json::to_string_pretty(&value)?);
+        crate::outln!("{}", serde_json::to_string_pretty(&value)?);
         return Ok(());
     }
     if args.study.csv.is_some() {
         return Ok(());
     }
-    println!("{} — fin: {}", bare.name, with_fin.dorsal_fin.describe());
-    println!(
+    crate::outln!("{} — fin: {}", bare.name, with_fin.dorsal_fin.describe());
+    crate::outln!(
         "{} paired samples (seed {}, {} failed) over {} uncertain inputs",
         u.samples,
         u.seed,
         u.failed,
         spread.len()
     );
-    println!(
+    crate::outln!(
         "{:<22} {:<14} {:>12} {:>12} {:>12} {:>12}",
-        "output", "", "nominal", "5 %", "median", "95 %"
+        "output",
+        "",
+        "nominal",
+        "5 %",
+        "median",
+        "95 %"
     );
     for (k, o) in outputs.iter().enumerate() {
         for (c, label) in ["bare", "with fin", "fin gain (%)"].iter().enumerate() {
             let b: Band = u.bands[c][k];
             let nominal = if c < 2 { u.nominal[c][k] } else { gain_nominal[k] };
-            println!(
+            crate::outln!(
                 "{:<22} {label:<14} {nominal:>12.4} {:>12.4} {:>12.4} {:>12.4}",
                 if c == 0 { o } else { &"" },
                 b.p05,

@@ -221,7 +221,7 @@ pub fn free_run(vehicle: VehicleChoice, dof: Dof, rudder_deg: f64) -> Maneuver {
         LAB_SAMPLE_RATE_HZ,
         steps,
     );
-    m.autopilot.heading_hold = dof == Dof::Six;
+    m.autopilot.heading_hold = Some(dof == Dof::Six);
     m
 }
 

@@ -1,12 +1,12 @@
 //! Lessons shipped in `assets/scenarios/`: a maneuver file (the `[maneuver]` table, the format of `dorsal run`)
 //! with a title, a caption of two or three sentences and what the ghost shows.
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 use crate::maneuver::program::{Maneuver, ProgramError, VehicleChoice};
 
 /// What a scenario's ghost is.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, rename_all = "kebab-case")]
 pub enum ScenarioGhost {
     /// The same vehicle without its dorsal fin.
@@ -16,7 +16,7 @@ pub enum ScenarioGhost {
 }
 
 /// One lesson.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Scenario {
     /// The menu entry.
@@ -57,9 +57,19 @@ pub const SHIPPED: [(&str, &str); 5] = [
 impl Scenario {
     /// Parses a scenario file (unknown fields refused, the maneuver validated).
     pub fn from_toml_str(text: &str) -> Result<Self, ProgramError> {
-        let scenario: Scenario = toml::from_str(text).map_err(|e| ProgramError {
+        let table: toml::Table = toml::from_str(text).map_err(|e| ProgramError {
             field: "(scenario)".into(),
             reason: e.to_string().trim_end().to_string(),
+        })?;
+        if let Some(toml::Value::Table(maneuver)) = table.get("maneuver") {
+            crate::maneuver::program::check_triggers(maneuver).map_err(|e| ProgramError {
+                field: format!("maneuver.{}", e.field),
+                reason: e.reason,
+            })?;
+        }
+        let scenario: Scenario = crate::toml_strict::from_str(text).map_err(|reason| ProgramError {
+            field: "(scenario)".into(),
+            reason,
         })?;
         scenario.maneuver.validate()?;
         Ok(scenario)

@@ -472,12 +472,32 @@ enum Watch {
 pub fn run(vehicle: &Vehicle, models: &FinnedModel, maneuver: &Maneuver) -> Result<RunResult, RunError> {
     maneuver.validate()?;
     maneuver.check_limits(vehicle.limits.max_rudder_deg, vehicle.limits.max_dorsal_angle_deg)?;
-    match maneuver.dof() {
+    let result = match maneuver.dof() {
         // A maneuver with neither autopilots nor rate-limited surfaces integrates the vehicle's states alone.
         Dof::Three if !needs_extra_states(vehicle, maneuver) => simulate::<6>(vehicle, models, maneuver),
         Dof::Three => simulate::<{ 6 + EXTRA_STATES }>(vehicle, models, maneuver),
         Dof::Six if !needs_extra_states(vehicle, maneuver) => simulate::<12>(vehicle, models, maneuver),
         Dof::Six => simulate::<{ 12 + EXTRA_STATES }>(vehicle, models, maneuver),
+    };
+    result.map_err(|e| blame_tolerance(e, maneuver))
+}
+
+/// An integrator that ran out of steps blames the maneuver's `tolerance` (a tight one, in range, can need more
+/// steps than the integrator may take); other errors pass unchanged.
+fn blame_tolerance(error: RunError, maneuver: &Maneuver) -> RunError {
+    match &error {
+        RunError::Integration(IntegrationError::Diverged { time_s, reason, .. }) if reason == "too many steps" => {
+            ProgramError {
+                field: "tolerance".into(),
+                reason: format!(
+                    "{:e}: the integrator needed more steps than it may take by t = {time_s:.3} s; loosen it (the \
+                     default is 1e-6)",
+                    maneuver.tolerance
+                ),
+            }
+            .into()
+        }
+        _ => error,
     }
 }
 
@@ -485,7 +505,7 @@ pub fn run(vehicle: &Vehicle, models: &FinnedModel, maneuver: &Maneuver) -> Resu
 fn needs_extra_states(vehicle: &Vehicle, maneuver: &Maneuver) -> bool {
     let a = &vehicle.actuators;
     let rate_limited = a.rudder_rate_deg_s > 0.0 || a.stern_plane_rate_deg_s > 0.0 || a.dorsal_rate_deg_s > 0.0;
-    let autopilot = maneuver.autopilot.heading_hold
+    let autopilot = maneuver.heading_hold_at_start()
         || maneuver.depth_hold_at_start()
         || maneuver.steps.iter().any(|s| {
             s.heading_hold_deg.is_some()
@@ -552,7 +572,7 @@ fn simulate<const N: usize>(
         }
     }
     let mut mode = Mode {
-        rudder: if maneuver.autopilot.heading_hold {
+        rudder: if maneuver.heading_hold_at_start() {
             RudderMode::Heading(engine.heading0_rad)
         } else {
             RudderMode::Fixed(0.0)
@@ -896,4 +916,34 @@ fn fire(engine: &Engine, mode: &mut Mode, y: &mut [f64], step: &Step, t: f64) ->
         mode.deploy_start_s = t;
     }
     step.stop
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_integrator_out_of_steps_blames_the_tolerance_and_other_errors_pass() {
+        let mut maneuver = Maneuver::new("m".into(), Default::default(), Dof::Six, 10.0, 10.0, Vec::new());
+        maneuver.tolerance = 1e-12;
+        let out_of_steps = |reason: &str| {
+            RunError::Integration(IntegrationError::Diverged {
+                time_s: 3.5,
+                state: vec![0.0; 12],
+                reason: reason.into(),
+            })
+        };
+        match blame_tolerance(out_of_steps("too many steps"), &maneuver) {
+            RunError::Program(e) => {
+                assert_eq!(e.field, "tolerance");
+                assert!(
+                    e.reason.starts_with("1e-12: ") && e.reason.contains("t = 3.500 s"),
+                    "{e}"
+                );
+            }
+            other => panic!("not blamed on the tolerance: {other}"),
+        }
+        let blown_up = out_of_steps("state beyond the admissible range");
+        assert_eq!(blame_tolerance(blown_up.clone(), &maneuver), blown_up);
+    }
 }

@@ -1,11 +1,11 @@
 //! The time history of any run as CSV: the state, the control angles, the setpoints and each force group's
-//! X, Y, N at every output sample.
+//! X, Y, N at every output sample (and in 6-DOF, after the setpoints, each group's Z, K, M).
 
 use std::fmt::Write as _;
 
 use crate::maneuver::balance::grouped;
 use crate::maneuver::engine::RunResult;
-use crate::model::motion::FinnedModel;
+use crate::model::motion::{Dof, FinnedModel};
 
 /// The CSV text: one header line, one row per sample. The first columns are those of the constant-rudder turn
 /// (`rudder_deg`, `dorsal_deg` are the actual angles); commanded angles, setpoints and the fin fraction follow
@@ -18,7 +18,15 @@ pub fn run_csv(models: &FinnedModel, run: &RunResult) -> String {
     for (name, _) in &groups {
         let _ = write!(s, ",{name}_X_n,{name}_Y_n,{name}_N_nm");
     }
-    s.push_str(",stern_plane_deg,rudder_cmd_deg,stern_plane_cmd_deg,dorsal_cmd_deg,fin_fraction,heading_setpoint_deg,yaw_rate_setpoint_deg_s,depth_setpoint_m,pitch_setpoint_deg\n");
+    s.push_str(",stern_plane_deg,rudder_cmd_deg,stern_plane_cmd_deg,dorsal_cmd_deg,fin_fraction,heading_setpoint_deg,yaw_rate_setpoint_deg_s,depth_setpoint_m,pitch_setpoint_deg");
+    // 6-DOF files add the vertical plane's loads at the end, so the columns of a 3-DOF file keep their places.
+    let six_dof = run.maneuver.dof() == Dof::Six;
+    if six_dof {
+        for (name, _) in &groups {
+            let _ = write!(s, ",{name}_Z_n,{name}_K_nm,{name}_M_nm");
+        }
+    }
+    s.push('\n');
     let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.6}"));
     for (i, sample) in run.samples.iter().enumerate() {
         let st = &sample.state;
@@ -44,11 +52,12 @@ pub fn run_csv(models: &FinnedModel, run: &RunResult) -> String {
             sample.actual.rudder_rad.to_degrees(),
             sample.actual.dorsal_rad.to_degrees(),
         );
-        for (_, f) in grouped(&run.forces_at(models, i)) {
+        let loads = grouped(&run.forces_at(models, i));
+        for (_, f) in &loads {
             let _ = write!(s, ",{:.6},{:.6},{:.6}", f[0], f[1], f[5]);
         }
         let sp = &sample.setpoints;
-        let _ = writeln!(
+        let _ = write!(
             s,
             ",{:.6},{:.6},{:.6},{:.6},{:.4},{},{},{},{}",
             sample.actual.stern_plane_rad.to_degrees(),
@@ -61,6 +70,12 @@ pub fn run_csv(models: &FinnedModel, run: &RunResult) -> String {
             opt(sp.depth_m),
             opt(sp.pitch_rad.map(f64::to_degrees)),
         );
+        if six_dof {
+            for (_, f) in &loads {
+                let _ = write!(s, ",{:.6},{:.6},{:.6}", f[2], f[3], f[4]);
+            }
+        }
+        s.push('\n');
     }
     s
 }

@@ -134,9 +134,10 @@ pub struct AutopilotSettings {
     /// Hold the initial depth with the stern planes (default: on in 6-DOF, off in 3-DOF where there is no depth).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub depth_hold: Option<bool>,
-    /// Hold the initial heading with the rudder (default off: the rudder is the program's).
-    #[serde(default)]
-    pub heading_hold: bool,
+    /// Hold the initial heading with the rudder (default: on in 6-DOF unless a step commands the rudder or a yaw
+    /// rate, where the propeller's roll torque would otherwise turn the vehicle; off in 3-DOF).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub heading_hold: Option<bool>,
     /// Controller gains.
     #[serde(default)]
     pub gains: Gains,
@@ -216,6 +217,50 @@ pub enum Trigger {
         /// Not before this long after the previous step (s).
         min_s: f64,
     },
+}
+
+/// The conditions a step's `when` table takes (exactly one), as written in a maneuver file.
+pub const TRIGGER_KEYS: [&str; 8] = [
+    "time_s",
+    "after_s",
+    "heading_change_deg",
+    "pitch_deg",
+    "depth_m",
+    "yaw_rate_deg_s",
+    "pitch_rate_deg_s",
+    "yaw_rate_steady",
+];
+
+/// Checks each `[step.when]` of a maneuver's table before serde reads it, so that two conditions or an unknown one
+/// are named with the conditions a trigger takes (serde would say only "wanted exactly 1 element").
+pub fn check_triggers(maneuver: &toml::Table) -> Result<(), ProgramError> {
+    let Some(toml::Value::Array(steps)) = maneuver.get("step") else {
+        return Ok(());
+    };
+    let takes = TRIGGER_KEYS.join(", ");
+    for (i, step) in steps.iter().enumerate() {
+        let Some(toml::Value::Table(when)) = step.get("when") else {
+            continue;
+        };
+        let keys: Vec<&str> = when.keys().map(String::as_str).collect();
+        if let Some(unknown) = keys.iter().find(|k| !TRIGGER_KEYS.contains(k)) {
+            return Err(bad(
+                format!("step[{i}].when.{unknown}"),
+                format!("unknown condition; a trigger takes exactly one of {takes}"),
+            ));
+        }
+        if keys.len() != 1 {
+            return Err(bad(
+                format!("step[{i}].when"),
+                format!(
+                    "{} conditions ({}); a trigger takes exactly one of {takes}",
+                    keys.len(),
+                    keys.join(", ")
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 impl Default for Trigger {
@@ -309,7 +354,9 @@ impl Maneuver {
 
     /// Parses a maneuver file, rejecting unknown fields (the message names the line and the key).
     pub fn from_toml_str(text: &str) -> Result<Self, ProgramError> {
-        let maneuver: Maneuver = toml::from_str(text).map_err(|e| bad("(file)", e.to_string().trim_end()))?;
+        let table: toml::Table = toml::from_str(text).map_err(|e| bad("(file)", e.to_string().trim_end()))?;
+        check_triggers(&table)?;
+        let maneuver: Maneuver = crate::toml_strict::from_str(text).map_err(|e| bad("(file)", e))?;
         maneuver.validate()?;
         Ok(maneuver)
     }
@@ -326,6 +373,17 @@ impl Maneuver {
         } else {
             Dof::Three
         }
+    }
+
+    /// Whether the heading autopilot holds the initial heading at t = 0 ([`AutopilotSettings::heading_hold`]).
+    pub fn heading_hold_at_start(&self) -> bool {
+        self.autopilot.heading_hold.unwrap_or_else(|| {
+            self.dof() == Dof::Six
+                && !self
+                    .steps
+                    .iter()
+                    .any(|s| s.rudder_deg.is_some() || s.yaw_rate_hold_deg_s.is_some())
+        })
     }
 
     /// Whether the depth autopilot is on at t = 0.
@@ -533,5 +591,84 @@ dorsal = "deploy"
         assert_eq!(e.field, "step[4].when.time_s", "{e}");
         let vertical = ZIGZAG.replace("heading_change_deg = 10.0", "pitch_deg = 5.0");
         assert_eq!(Maneuver::from_toml_str(&vertical).unwrap_err().field, "step[1].when");
+    }
+
+    #[test]
+    fn a_trigger_with_two_or_unknown_conditions_names_them_and_lists_the_conditions() {
+        let two = ZIGZAG.replace(
+            "when = { heading_change_deg = 10.0 }",
+            "when = { heading_change_deg = 10.0, time_s = 3.0 }",
+        );
+        let e = Maneuver::from_toml_str(&two).unwrap_err();
+        assert_eq!(e.field, "step[1].when", "{e}");
+        assert!(
+            e.reason.contains("2 conditions") && e.reason.contains("yaw_rate_steady"),
+            "{e}"
+        );
+        let unknown = ZIGZAG.replace("heading_change_deg = 10.0", "heading = 10.0");
+        let e = Maneuver::from_toml_str(&unknown).unwrap_err();
+        assert_eq!(e.field, "step[1].when.heading", "{e}");
+        assert!(e.reason.contains("exactly one of time_s, after_s"), "{e}");
+    }
+
+    #[test]
+    fn every_listed_condition_is_one_the_trigger_reads() {
+        for key in TRIGGER_KEYS {
+            let value = if key == "yaw_rate_steady" {
+                "{ tolerance_deg_s2 = 0.01, min_s = 1.0 }"
+            } else {
+                "1.0"
+            };
+            let text = format!("name = \"t\"\ndof = 6\nduration_s = 10.0\n[[step]]\nwhen = {{ {key} = {value} }}\n");
+            let m = Maneuver::from_toml_str(&text).unwrap_or_else(|e| panic!("{key}: {e}"));
+            let written = m.to_toml_string();
+            assert!(written.contains(key), "{key} is written back as such: {written}");
+        }
+    }
+
+    #[test]
+    fn arrays_for_tables_are_refused() {
+        for (from, to, field) in [
+            (
+                "duration_s = 60.0",
+                "duration_s = 60.0\ninitial = [0.3, 50.0, 45.0]",
+                "initial",
+            ),
+            (
+                "duration_s = 60.0",
+                "duration_s = 60.0\nautopilot = [true, true]",
+                "autopilot",
+            ),
+            (
+                "duration_s = 60.0",
+                "duration_s = 60.0\nvehicle = [\"remus100-trakht2019\"]",
+                "vehicle",
+            ),
+            ("min_s = 5.0 }", "min_s = 5.0 }\n", "(none)"),
+            (
+                "{ tolerance_deg_s2 = 0.01, min_s = 5.0 }",
+                "[0.01, 5.0]",
+                "step[2].when.yaw_rate_steady",
+            ),
+        ] {
+            let text = ZIGZAG.replace(from, to);
+            match Maneuver::from_toml_str(&text) {
+                Ok(_) => assert_eq!(field, "(none)", "{text} must be refused"),
+                Err(e) => assert!(
+                    e.reason.contains(&format!("field `{field}`: takes a table")),
+                    "{field}: {e}"
+                ),
+            }
+        }
+        let gains = ZIGZAG.replace("duration_s = 60.0", "duration_s = 60.0\n[autopilot]\ngains = [1.0]");
+        assert!(Maneuver::from_toml_str(&gains)
+            .unwrap_err()
+            .reason
+            .contains("`autopilot.gains`: takes a table"));
+        let steps = "name = \"s\"\ndof = 3\nduration_s = 10.0\nstep = [[\"turn\", { time_s = 0.0 }, 10.0]]\n";
+        assert!(Maneuver::from_toml_str(steps)
+            .unwrap_err()
+            .reason
+            .contains("`step[0]`: takes a table"));
     }
 }

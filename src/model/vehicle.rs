@@ -469,7 +469,7 @@ impl Range {
 impl Vehicle {
     /// Parses and validates a vehicle from TOML text.
     pub fn from_toml_str(text: &str) -> Result<Self, VehicleError> {
-        let vehicle: Vehicle = toml::from_str(text).map_err(|e| VehicleError::Parse(e.to_string()))?;
+        let vehicle: Vehicle = crate::toml_strict::from_str(text).map_err(VehicleError::Parse)?;
         vehicle.validate()?;
         super::consistency::check(&vehicle)?;
         Ok(vehicle)

@@ -4,7 +4,7 @@
 //! Entity paths, under an optional prefix (`runs/rudder_10/...` in a sweep):
 //! `world` (FRD axes), `world/trajectory`, `world/vehicle` (pose on the `sim_time` timeline, body axes),
 //! `world/vehicle/hull`, `world/vehicle/fins/<fin>`, `world/vehicle/forces/<family>` (arrows in the body frame,
-//! [`FORCE_ARROW_N_PER_M`] newtons per metre), `plots/motion`, `plots/forces/{X,Y,N}`, `info/parameters`.
+//! [`FORCE_ARROW_N_PER_M`] newtons per metre), `plots/motion`, `plots/forces/{X,Y,N}` (and `{Z,K,M}` in 6-DOF), `info/parameters`.
 
 use rerun::{RecordingStream, RecordingStreamResult};
 
@@ -144,7 +144,7 @@ fn fin_mounts(model: &Model) -> Vec<FinMount> {
 }
 
 /// A sampled maneuver to record: times with the state, controls and forces at each.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 pub struct Track {
     /// Sample times (s).
     pub times_s: Vec<f64>,
@@ -156,6 +156,8 @@ pub struct Track {
     pub forces: Vec<ForceBreakdown>,
     /// Erected fraction of the dorsal fin's span at each sample (its mesh's span follows it).
     pub fin_fractions: Vec<f64>,
+    /// Degrees of freedom: a 6-DOF track also has each family's Z, K and M series.
+    pub dof: Dof,
 }
 
 impl Track {
@@ -167,6 +169,7 @@ impl Track {
             controls: run.samples.iter().map(|s| s.actual).collect(),
             forces: (0..run.samples.len()).map(|i| run.forces_at(models, i)).collect(),
             fin_fractions: run.samples.iter().map(|s| s.fin_fraction).collect(),
+            dof: run.maneuver.dof(),
         }
     }
 }
@@ -326,6 +329,15 @@ pub fn log_sweep_run(
 /// The timeline of a sweep recording's metrics: the run's index.
 pub const SWEEP_TIMELINE: &str = "run";
 
+/// The force and moment axes recorded as `plots/forces/<axis>` series (the index in a [`Wrench`]): X, Y, N, and
+/// in 6-DOF also Z, K, M.
+pub fn force_axes(dof: Dof) -> &'static [(&'static str, usize)] {
+    match dof {
+        Dof::Three => &[("X", 0), ("Y", 1), ("N", 5)],
+        Dof::Six => &[("X", 0), ("Y", 1), ("N", 5), ("Z", 2), ("K", 3), ("M", 4)],
+    }
+}
+
 /// Logs any track under `prefix` with a parameters document.
 pub fn log_track(
     rec: &RecordingStream,
@@ -445,7 +457,18 @@ pub fn log_track(
         timeline(),
         rerun::Scalars::new(motion).columns(lengths)?,
     )?;
-    for (axis_name, axis) in [("X", 0), ("Y", 1), ("N", 5)] {
+    for &(axis_name, axis) in force_axes(track.dof) {
+        if axis_name == "Z" {
+            // The vertical plane's series are declared here, for 6-DOF tracks only.
+            for name in ["Z", "K", "M"] {
+                rec.log_static(
+                    join(prefix, &format!("plots/forces/{name}")),
+                    &rerun::SeriesLines::new()
+                        .with_names(Family::ALL.map(|f| f.label()))
+                        .with_colors(Family::ALL.map(|f| rgb(family_color(f)))),
+                )?;
+            }
+        }
         let values: Vec<f64> = breakdowns
             .iter()
             .flat_map(|b| b.wrenches.iter().map(move |w| w[axis]))

@@ -33,6 +33,13 @@ impl Gpu {
         pollster::block_on(Self::request(instance, None))
     }
 
+    /// A device for offscreen rendering on one of `backends` only (the render tests' OpenGL run).
+    pub fn headless_on(backends: wgpu::Backends) -> Result<Self, GpuError> {
+        let mut descriptor = wgpu::InstanceDescriptor::new_without_display_handle();
+        descriptor.backends = backends;
+        pollster::block_on(Self::request(wgpu::Instance::new(descriptor), None))
+    }
+
     /// A device that can present to `surface` (created from `instance`), within WebGL2's limits so that the same
     /// renderer runs in a browser.
     pub async fn request(instance: wgpu::Instance, surface: Option<&wgpu::Surface<'_>>) -> Result<Self, GpuError> {

@@ -92,10 +92,16 @@ fn timeline(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabView, ac
         let end = session.end_time_s().max(1e-3);
         let mut t = session.time_s;
         ui.spacing_mut().slider_width = (ui.available_width() - 200.0).max(100.0);
-        let r = ui.add(egui::Slider::new(&mut t, 0.0..=end).text("t (s)").fixed_decimals(2));
-        // The slider rounds what it shows to its two decimals and may report that as a change: only a move of more
-        // than the rounding is the user's.
-        if r.changed() && (t - session.time_s).abs() > 0.005 {
+        // Two decimals shown, the playhead held as it is, so that a change is the user's: a slider with fixed
+        // decimals stores its rounding every frame and reports it as a change, and no tolerance tells that from a
+        // move (0.445 s rounds to 0.45, 0.0050000000000000044 away in binary; the browser's 0.1 ms clock puts the
+        // playhead on such a midpoint every hundred frames or so, and the lab paused there).
+        let r = ui.add(
+            egui::Slider::new(&mut t, 0.0..=end)
+                .text("t (s)")
+                .custom_formatter(|v, _| format!("{v:.2}")),
+        );
+        if r.changed() {
             settings.paused = true;
             actions.seek_s = Some(t);
         }

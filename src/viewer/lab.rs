@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{anyhow, Context, Result};
+use anyhow::{anyhow, Result};
 
 use crate::lab::choice::{ManeuverChoice, ManeuverKind};
 use crate::lab::metrics::{live_metrics, MetricRow};
@@ -201,7 +201,10 @@ impl Lab {
 
     /// Opens a scenario, maneuver or vehicle file (what it is, is read from its contents).
     pub fn open(&mut self, path: &Path) -> Result<()> {
-        let text = std::fs::read_to_string(path).with_context(|| format!("{}: cannot read", path.display()))?;
+        #[cfg(not(target_arch = "wasm32"))]
+        let text = crate::input::read_text("the file", path)?;
+        #[cfg(target_arch = "wasm32")]
+        let text = std::fs::read_to_string(path).map_err(|e| anyhow!("{}: cannot read: {e}", path.display()))?;
         self.open_text(path, &text)
     }
 

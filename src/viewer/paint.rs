@@ -330,6 +330,14 @@ fn draw_panels(
     panels.render(&mut pass, &batch, regions.filter(|r| !r.is_empty()));
 }
 
+/// Whether `gpu`'s textures may be viewed in another format than their own (not on OpenGL).
+pub fn supports_view_formats(gpu: &crate::render::gpu::Gpu) -> bool {
+    gpu.adapter
+        .get_downlevel_capabilities()
+        .flags
+        .contains(wgpu::DownlevelFlags::VIEW_FORMATS)
+}
+
 /// The whole lab window (panels and scene) rendered offscreen and read back: `dorsal screenshot --panel`, the
 /// render tests and the frame benchmark. Its own egui context and painter, so a window's are not disturbed.
 pub struct LabCapture {
@@ -341,9 +349,10 @@ pub struct LabCapture {
 }
 
 impl LabCapture {
-    /// A capture of `size_px` pixels on `gpu`.
+    /// A capture of `size_px` pixels on `gpu`: with its plain view where the device allows a texture other views
+    /// (`VIEW_FORMATS`), else (OpenGL) with only its sRGB one, as the page's WebGL2 canvas.
     pub fn new(gpu: &crate::render::gpu::Gpu, lab: &Lab, size_px: (u32, u32)) -> Self {
-        Self::with_views(gpu, lab, size_px, true)
+        Self::with_views(gpu, lab, size_px, supports_view_formats(gpu))
     }
 
     /// A capture whose target allows its plain view (`plain_view`, as a desktop surface) or has only its sRGB one

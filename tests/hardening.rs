@@ -1,0 +1,310 @@
+//! The contract where it once broke (issue 20): a failed write to standard output is an error (exit 2), an output
+//! never replaces an input, a table field takes only a table, a FIFO is no input, every shipped maneuver and
+//! scenario file runs, a printed maneuver file runs from any folder, 6-DOF runs hold their heading and their
+//! files carry all six loads.
+
+use std::process::{Command, Output, Stdio};
+
+mod common;
+
+use common::{dorsal, json, stderr};
+
+const PRESET: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/vehicles/remus100-trakht2019.toml");
+
+/// Runs `dorsal` with its standard output on `/dev/full`.
+fn to_full_disk(args: &[&str]) -> Output {
+    let full = std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
+    Command::new(env!("CARGO_BIN_EXE_dorsal"))
+        .args(args)
+        .stdout(Stdio::from(full))
+        .output()
+        .unwrap()
+}
+
+fn fails_naming(o: &Output, args: &[&str], names: &[&str]) {
+    let message = stderr(o);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {message}");
+    assert!(!message.contains("panicked"), "{args:?}: {message}");
+    for name in names {
+        assert!(message.contains(name), "{args:?} should name {name}: {message}");
+    }
+}
+
+#[test]
+fn a_full_standard_output_is_an_error_naming_it_for_every_subcommand() {
+    let dir = tempfile::tempdir().unwrap();
+    let maneuver = dir.path().join("z.toml");
+    std::fs::write(&maneuver, dorsal(&["zigzag", "--print-maneuver"]).stdout).unwrap();
+    let m = maneuver.to_str().unwrap();
+    for args in [
+        &["coeffs"][..],
+        &["coeffs", "--json"],
+        &["turn", "--rudder", "10", "--json"],
+        &["turn", "--rudder", "10", "--duration", "5"],
+        &["zigzag"],
+        &["zigzag", "--print-maneuver"],
+        &["pullout", "--json"],
+        &["spiral", "--rudder", "10,-10", "--hold", "20"],
+        &["depth-change", "--to", "15", "--duration", "20"],
+        &["run", m],
+        &["run", m, "--json"],
+        &["stability"],
+        &["stability", "--json"],
+        &["stability", "--dorsal-x", "0:0.2:0.1", "--csv", "-"],
+        &["uncertainty", "--samples", "4"],
+        &["sweep", "--rudder", "5,10", "--csv", "-"],
+        &["--help"],
+        &["turn", "--help"],
+    ] {
+        fails_naming(&to_full_disk(args), args, &["standard output"]);
+    }
+}
+
+#[test]
+fn an_output_aimed_at_an_input_is_refused_before_any_work_naming_both() {
+    let dir = tempfile::tempdir().unwrap();
+    let vehicle = dir.path().join("v.toml");
+    std::fs::copy(PRESET, &vehicle).unwrap();
+    let hard = dir.path().join("hard.toml");
+    std::fs::hard_link(&vehicle, &hard).unwrap();
+    let original = std::fs::read(&vehicle).unwrap();
+    let v = vehicle.to_str().unwrap();
+    let spelled = format!("{}/./v.toml", dir.path().display());
+    let h = hard.to_str().unwrap();
+    let maneuver = dir.path().join("m.toml");
+    let printed = dorsal(&["zigzag", "--vehicle", v, "--print-maneuver"]);
+    std::fs::write(&maneuver, &printed.stdout).unwrap();
+    let m = maneuver.to_str().unwrap();
+    let maneuver_text = std::fs::read(&maneuver).unwrap();
+    let png = dir.path().join("v.png");
+    std::fs::copy(PRESET, &png).unwrap();
+    for (args, names) in [
+        (
+            vec!["turn", "--rudder", "5", "--vehicle", v, "--csv", v],
+            &["--csv", "--vehicle"][..],
+        ),
+        (
+            vec!["turn", "--rudder", "5", "--vehicle", v, "--rrd", &spelled],
+            &["--rrd", "--vehicle"],
+        ),
+        (
+            vec!["zigzag", "--vehicle", v, "--csv", h, "--compare"],
+            &["--csv", "--vehicle"],
+        ),
+        (
+            vec!["sweep", "--rudder", "5", "--vehicle", v, "--csv", h],
+            &["--csv", "--vehicle"],
+        ),
+        (vec!["stability", "--vehicle", v, "--csv", v], &["--csv", "--vehicle"]),
+        (vec!["sensitivity", "--vehicle", v, "--csv", h], &["--csv", "--vehicle"]),
+        (
+            vec!["uncertainty", "--samples", "4", "--vehicle", v, "--csv", v],
+            &["--csv", "--vehicle"],
+        ),
+        (vec!["run", m, "--csv", m], &["--csv", "the maneuver file"]),
+        (vec!["run", m, "--rrd", h], &["--rrd", "vehicle.preset"]),
+    ] {
+        let o = dorsal(&args);
+        fails_naming(&o, &args, names);
+        assert!(stderr(&o).contains("the same file"), "{args:?}: {}", stderr(&o));
+    }
+    assert_eq!(
+        std::fs::read(&vehicle).unwrap(),
+        original,
+        "the vehicle file is untouched"
+    );
+    assert_eq!(
+        std::fs::read(&maneuver).unwrap(),
+        maneuver_text,
+        "the maneuver file is untouched"
+    );
+}
+
+#[test]
+fn a_fifo_is_no_input_and_does_not_block() {
+    let dir = tempfile::tempdir().unwrap();
+    let fifo = dir.path().join("pipe.toml");
+    assert!(Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+    let f = fifo.to_str().unwrap();
+    for args in [
+        vec!["turn", "--rudder", "5", "--vehicle", f],
+        vec!["run", f],
+        vec!["coeffs", "--vehicle", f],
+    ] {
+        fails_naming(&dorsal(&args), &args, &["not a regular file"]);
+    }
+}
+
+#[test]
+fn arrays_for_tables_are_refused_in_vehicle_maneuver_and_scenario_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let preset = std::fs::read_to_string(PRESET).unwrap();
+    // A vehicle file whose [limits] table is written as an array.
+    let limits_start = preset.find("[limits]").expect("the preset has [limits]");
+    let rest = &preset[limits_start + "[limits]".len()..];
+    let limits_end = rest.find("\n[").unwrap_or(rest.len());
+    let numbers: Vec<&str> = rest[..limits_end]
+        .lines()
+        .filter_map(|l| l.split_once('=').map(|(_, v)| v.split('#').next().unwrap().trim()))
+        .collect();
+    let arrayed = format!(
+        "limits = [{}]\n{}{}",
+        numbers.join(", "),
+        &preset[..limits_start],
+        &rest[limits_end..]
+    );
+    let vehicle = dir.path().join("v.toml");
+    std::fs::write(&vehicle, arrayed).unwrap();
+    let args = ["coeffs", "--vehicle", vehicle.to_str().unwrap()];
+    fails_naming(&dorsal(&args), &args, &["`limits`", "takes a table"]);
+    // A maneuver file that starts at 50 m when read by position.
+    let maneuver = dir.path().join("m.toml");
+    std::fs::write(
+        &maneuver,
+        "name = \"m\"\ndof = 6\nduration_s = 5.0\ninitial = [0.3, 50.0, 45.0]\n",
+    )
+    .unwrap();
+    let args = ["run", maneuver.to_str().unwrap()];
+    fails_naming(&dorsal(&args), &args, &["`initial`", "takes a table"]);
+    // A scenario whose maneuver's trigger is an array.
+    let scenario = std::fs::read_to_string("assets/scenarios/fin-deployed-mid-turn.toml").unwrap();
+    let steady = scenario.replace(
+        "sample_rate_hz = 20.0",
+        "sample_rate_hz = 20.0\nautopilot = [true, true]",
+    );
+    let file = dir.path().join("s.toml");
+    std::fs::write(&file, steady).unwrap();
+    let args = ["run", file.to_str().unwrap()];
+    fails_naming(&dorsal(&args), &args, &["`maneuver.autopilot`", "takes a table"]);
+    // A trigger's table as an array, in a maneuver file.
+    let m = "name = \"m\"\ndof = 3\nduration_s = 9.0\n[[step]]\nwhen = { yaw_rate_steady = [0.01, 5.0] }\nrudder_deg = 5.0\n";
+    std::fs::write(&maneuver, m).unwrap();
+    let args = ["run", maneuver.to_str().unwrap()];
+    fails_naming(
+        &dorsal(&args),
+        &args,
+        &["`step[0].when.yaw_rate_steady`", "takes a table"],
+    );
+}
+
+#[test]
+fn every_shipped_maneuver_and_scenario_file_runs_and_a_vehicle_file_says_what_it_is() {
+    for folder in ["assets/maneuvers", "assets/scenarios"] {
+        for entry in std::fs::read_dir(folder).unwrap() {
+            let path = entry.unwrap().path();
+            let v = json(&dorsal(&["run", path.to_str().unwrap(), "--json"]));
+            assert!(v["end_time_s"].as_f64().unwrap() > 0.0, "{}: {v}", path.display());
+        }
+    }
+    for entry in std::fs::read_dir("assets/vehicles").unwrap() {
+        let path = entry.unwrap().path();
+        let args = ["run", path.to_str().unwrap()];
+        fails_naming(&dorsal(&args), &args, &["a vehicle file", "--vehicle"]);
+    }
+}
+
+#[test]
+fn a_printed_maneuver_file_names_its_vehicle_so_that_it_runs_from_any_folder() {
+    let dir = tempfile::tempdir().unwrap();
+    let vehicle = dir.path().join("v.toml");
+    std::fs::copy(PRESET, &vehicle).unwrap();
+    let printed = Command::new(env!("CARGO_BIN_EXE_dorsal"))
+        .args([
+            "turn",
+            "--rudder",
+            "10",
+            "--duration",
+            "5",
+            "--vehicle",
+            "v.toml",
+            "--print-maneuver",
+        ])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    assert!(printed.status.success(), "{}", stderr(&printed));
+    let elsewhere = tempfile::tempdir().unwrap();
+    let file = elsewhere.path().join("m.toml");
+    std::fs::write(&file, &printed.stdout).unwrap();
+    let v = json(&dorsal(&["run", file.to_str().unwrap(), "--json"]));
+    assert_eq!(v["end_time_s"].as_f64(), Some(5.0), "{v}");
+}
+
+#[test]
+fn a_trigger_with_two_conditions_names_them_and_the_conditions_it_takes() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("m.toml");
+    std::fs::write(
+        &file,
+        "name = \"m\"\ndof = 3\nduration_s = 5.0\n[[step]]\nrudder_deg = 5.0\n[step.when]\ntime_s = 1.0\nafter_s = 2.0\n",
+    )
+    .unwrap();
+    let args = ["run", file.to_str().unwrap()];
+    fails_naming(
+        &dorsal(&args),
+        &args,
+        &["step[0].when", "time_s, after_s", "heading_change_deg"],
+    );
+}
+
+/// The heading change at the end of a run (deg), from its JSON.
+fn final_heading_change_deg(args: &[&str]) -> f64 {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("h.csv");
+    let mut all = args.to_vec();
+    all.extend(["--csv", csv.to_str().unwrap(), "--json"]);
+    json(&dorsal(&all));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let column = header.iter().position(|c| *c == "heading_deg").unwrap();
+    let last: Vec<&str> = text.lines().last().unwrap().split(',').collect();
+    last[column].parse().unwrap()
+}
+
+#[test]
+fn six_dof_runs_hold_their_heading_unless_told_not_to() {
+    let held = final_heading_change_deg(&["depth-change", "--to", "20", "--duration", "120"]);
+    assert!(held.abs() < 2.0, "a depth change holds its heading: {held}°");
+    let free = final_heading_change_deg(&["depth-change", "--to", "20", "--duration", "120", "--no-heading-hold"]);
+    assert!(
+        free.abs() > 90.0,
+        "without the hold the propeller's roll torque turns it: {free}°"
+    );
+    let vertical = final_heading_change_deg(&["zigzag", "--plane", "vertical", "--rudder", "10", "--switch", "5"]);
+    assert!(
+        vertical.abs() < 2.0,
+        "a vertical zig-zag holds its heading: {vertical}°"
+    );
+    let o = dorsal(&["turn", "--rudder", "10", "--no-heading-hold"]);
+    fails_naming(&o, &["turn", "--no-heading-hold"], &["--no-heading-hold", "--dof 6"]);
+}
+
+#[test]
+fn six_dof_files_carry_all_six_loads_and_three_dof_files_keep_their_columns() {
+    let dir = tempfile::tempdir().unwrap();
+    let header = |args: &[&str]| -> Vec<String> {
+        let csv = dir.path().join("f.csv");
+        let mut all = args.to_vec();
+        all.extend(["--csv", csv.to_str().unwrap(), "--json"]);
+        json(&dorsal(&all));
+        let text = std::fs::read_to_string(&csv).unwrap();
+        text.lines().next().unwrap().split(',').map(str::to_string).collect()
+    };
+    let three = header(&["turn", "--rudder", "10", "--duration", "5"]);
+    assert!(three.iter().any(|c| c == "hull_Y_n") || three.iter().any(|c| c.ends_with("_Y_n")));
+    assert!(
+        !three.iter().any(|c| c.ends_with("_Z_n") || c.ends_with("_M_nm")),
+        "{three:?}"
+    );
+    let six = header(&["depth-change", "--to", "15", "--duration", "10"]);
+    assert_eq!(
+        &six[..three.len()],
+        &three[..],
+        "6-DOF files start with the 3-DOF columns"
+    );
+    for suffix in ["_Z_n", "_K_nm", "_M_nm"] {
+        let families = three.iter().filter(|c| c.ends_with("_Y_n")).count();
+        let count = six.iter().filter(|c| c.ends_with(suffix)).count();
+        assert_eq!(count, families, "one {suffix} per force family: {six:?}");
+    }
+}
