@@ -272,7 +272,28 @@ fn sweep_work_is_bounded_before_it_starts() {
     for (args, needle) in [
         (
             vec!["sweep", "--rudder", "10", "--duration", "3600", "--sample-rate", "1000"],
-            "samples per run, at most 1e6",
+            "--duration × --sample-rate: 3600 s × 1000 Hz = 3.600e6 samples",
+        ),
+        (
+            // Work large in time, not in samples: 29,001 hour-long runs at 0.01 Hz.
+            vec![
+                "sweep",
+                "--rudder",
+                "1:30:0.001",
+                "--duration",
+                "3600",
+                "--sample-rate",
+                "0.01",
+            ],
+            "29001 runs × 3600 s = 1.044e8 s of simulated time, at most 1e8 s (projected",
+        ),
+        (
+            vec!["sweep", "--rudder", "10", "--duration", "7200.0001"],
+            "--duration 7200.0001: allowed (0, 7200] s",
+        ),
+        (
+            vec!["sweep", "--rudder", "10", "--switch", "5:20:5"],
+            "--switch 5:20:5: not a parameter of --maneuver turn",
         ),
         (
             vec![
@@ -284,7 +305,7 @@ fn sweep_work_is_bounded_before_it_starts() {
                 "--sample-rate",
                 "10",
             ],
-            "samples, at most 1e9",
+            "of simulated time, at most 1e8 s",
         ),
         (vec!["sweep", "--rudder", "10", "--duration", "1e9"], "--duration"),
     ] {
@@ -293,4 +314,70 @@ fn sweep_work_is_bounded_before_it_starts() {
         assert!(stderr(&o).contains(needle), "{args:?}: {}", stderr(&o));
         assert!(o.stdout.is_empty(), "{args:?}: nothing written before the check");
     }
+}
+
+#[test]
+fn every_maneuver_parameter_is_a_sweep_axis_and_a_zigzag_is_estimated_by_its_own_length() {
+    let rows = |args: &[&str]| -> Vec<Vec<String>> {
+        let o = dorsal(args);
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+        String::from_utf8_lossy(&o.stdout)
+            .lines()
+            .map(|l| l.split(',').map(str::to_string).collect())
+            .collect()
+    };
+    let z = rows(&[
+        "sweep",
+        "--maneuver",
+        "zigzag",
+        "--rudder",
+        "10",
+        "--switch",
+        "5:20:5",
+        "--sample-rate",
+        "5",
+    ]);
+    let column = |rows: &[Vec<String>], name: &str| rows[0].iter().position(|c| c == name).unwrap();
+    let (switch, overshoot) = (column(&z, "switch_deg"), column(&z, "overshoot_1_deg"));
+    let switches: Vec<&str> = z[1..].iter().map(|r| r[switch].as_str()).collect();
+    assert_eq!(switches, ["5", "10", "15", "20"]);
+    let overshoots: Vec<f64> = z[1..].iter().map(|r| r[overshoot].parse().unwrap()).collect();
+    assert!(
+        overshoots.windows(2).all(|w| w[0] != w[1]),
+        "each switch its own zig-zag: {overshoots:?}"
+    );
+    let p = rows(&[
+        "sweep",
+        "--maneuver",
+        "pullout",
+        "--rudder",
+        "10",
+        "--turn-duration",
+        "30,60",
+        "--sample-rate",
+        "1",
+    ]);
+    let turn = column(&p, "turn_duration_s");
+    assert_eq!(
+        p[1..].iter().map(|r| r[turn].as_str()).collect::<Vec<_>>(),
+        ["30", "60"]
+    );
+    // A zig-zag lasts its own ten-odd seconds, not --duration's: at 1 kHz it is well within a run's memory.
+    let fast = rows(&[
+        "sweep",
+        "--maneuver",
+        "zigzag",
+        "--rudder",
+        "10,20",
+        "--sample-rate",
+        "1000",
+    ]);
+    assert_eq!(fast.len(), 3);
+    let o = dorsal(&["sweep", "--maneuver", "zigzag", "--rudder", "10", "--switches", "2.5"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("--switches 2.5: allowed whole numbers 1 to 100"),
+        "{}",
+        stderr(&o)
+    );
 }

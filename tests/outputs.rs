@@ -115,10 +115,17 @@ fn standard_output_is_a_csv_target_only_where_it_carries_nothing_else() {
         assert!(o.status.success(), "{args:?}: {}", stderr(&o));
         let text = String::from_utf8_lossy(&o.stdout);
         let width = text.lines().next().unwrap().split(',').count();
-        assert!(width > 3 && text.lines().all(|l| l.split(',').count() == width), "{args:?}: {text}");
+        assert!(
+            width > 3 && text.lines().all(|l| l.split(',').count() == width),
+            "{args:?}: {text}"
+        );
         assert!(!Path::new("-").exists(), "{args:?} wrote a file named -");
     }
-    refused(&["stability", "--csv", "-", "--json"], "--csv - and --json", "standard output");
+    refused(
+        &["stability", "--csv", "-", "--json"],
+        "--csv - and --json",
+        "standard output",
+    );
 }
 
 #[test]

@@ -5,7 +5,7 @@ use std::path::Path;
 use anyhow::{bail, Context, Result};
 use clap::Args;
 
-use crate::model::vehicle::{short_number, DorsalOverride, Vehicle, VehicleError, DEFAULT_PRESET};
+use crate::model::vehicle::{exact_number, short_number, DorsalOverride, Vehicle, VehicleError, DEFAULT_PRESET};
 
 /// Parses a finite number (NaN and infinities are rejected with the flag's name by clap).
 pub fn finite(text: &str) -> Result<f64, String> {
@@ -122,7 +122,7 @@ pub fn apply_dorsal(dorsal: &DorsalOverride, base: &Vehicle) -> Result<Vehicle> 
                 "dorsal_fin.angle_deg" => "--dorsal-angle",
                 _ => return anyhow::Error::new(e.clone()),
             };
-            anyhow::anyhow!("{flag} {}: out of range, allowed {allowed}", short_number(*value))
+            anyhow::anyhow!("{flag} {}: out of range, allowed {allowed}", exact_number(*value))
         }
         _ => anyhow::Error::new(e.clone()),
     })
@@ -156,7 +156,7 @@ pub fn check_rudder(flag: &str, rudder_deg: f64, vehicle: &Vehicle) -> Result<()
     if !rudder_deg.is_finite() || rudder_deg.abs() > limit {
         bail!(
             "{flag} {}: beyond the vehicle's rudder limit ±{limit}° (limits.max_rudder_deg)",
-            short_number(rudder_deg)
+            exact_number(rudder_deg)
         );
     }
     Ok(())

@@ -11,9 +11,9 @@ use serde_json::Value;
 use super::args::{finite, positive, VehicleArgs};
 use super::recording::RecordingArgs;
 use super::turn::parse_dof;
-use crate::maneuver::engine::{self, models_for, RunResult};
+use crate::maneuver::engine::{self, models_for, RunError, RunResult};
 use crate::maneuver::history::run_csv;
-use crate::maneuver::program::{Maneuver, VehicleChoice, MAX_SAMPLE_RATE_HZ};
+use crate::maneuver::program::{Maneuver, ProgramError, VehicleChoice, MAX_SAMPLE_RATE_HZ};
 use crate::model::motion::{Dof, FinnedModel};
 use crate::model::vehicle::Vehicle;
 use crate::output::{check_distinct, refuse_stdout, AtomicOutput};
@@ -205,6 +205,30 @@ impl ManeuverFlags {
     }
 }
 
+/// A maneuver's problem named by the flag that set the field, where a flag did (`sample_rate_hz` is
+/// `--sample-rate`); other errors pass unchanged.
+pub fn flag_error(e: anyhow::Error) -> anyhow::Error {
+    let program = e
+        .chain()
+        .find_map(|c| {
+            c.downcast_ref::<RunError>()
+                .map(|r| match r {
+                    RunError::Program(p) => Some(p.clone()),
+                    RunError::Integration(_) => None,
+                })
+                .or_else(|| c.downcast_ref::<ProgramError>().map(|p| Some(p.clone())))
+        })
+        .flatten();
+    let flag = match program.as_ref().map(|p| p.field.as_str()) {
+        Some("sample_rate_hz") => "--sample-rate",
+        Some("duration_s × sample_rate_hz") => "--duration × --sample-rate:",
+        Some("duration_s") => "--duration",
+        Some("initial.depth_m") => "--depth",
+        _ => return e,
+    };
+    anyhow::anyhow!("{flag} {}", program.expect("matched").reason)
+}
+
 /// Runs one maneuver on a vehicle, labelled, with a message naming the maneuver if it fails.
 pub fn run_one(vehicle: &Vehicle, maneuver: &Maneuver, label: &str) -> Result<LabelledRun> {
     let models = models_for(vehicle, maneuver);
@@ -264,14 +288,15 @@ pub fn execute(study: &dyn Study, flags: &ManeuverFlags) -> Result<()> {
             bail!("--depth {depth}: the hull (radius {radius} m) breaks the surface; allowed ({radius}, 11000] m");
         }
     }
+    let primary = flags.apply(study.primary(flags.choice()));
+    primary.validate().map_err(|e| flag_error(e.into()))?;
     if flags.print_maneuver {
-        let maneuver = flags.apply(study.primary(flags.choice()));
-        maneuver.validate()?;
+        let maneuver = primary;
         crate::out!("{}", maneuver.to_toml_string());
         return Ok(());
     }
     let (csv, rrd) = flags.output.reserve()?;
-    let runs = study.run(&vehicle, flags)?;
+    let runs = study.run(&vehicle, flags).map_err(flag_error)?;
     let bare_runs = if flags.compare {
         let mut bare = vehicle.clone();
         bare.dorsal_fin.deployed = false;

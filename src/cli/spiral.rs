@@ -9,7 +9,7 @@ use super::maneuver::{run_one, LabelledRun, ManeuverFlags, Study};
 use crate::maneuver::program::{Maneuver, VehicleChoice, MAX_DURATION_S};
 use crate::maneuver::spiral::{loop_width_deg, SpiralPoint, SpiralSpec};
 use crate::model::motion::Dof;
-use crate::model::vehicle::Vehicle;
+use crate::model::vehicle::{exact_number, short_number, Vehicle};
 
 /// Flags of `dorsal spiral`.
 #[derive(Debug, Clone, Args)]
@@ -22,7 +22,8 @@ pub struct SpiralArgs {
         allow_hyphen_values = true
     )]
     pub rudder: String,
-    /// How long each angle is held (s, at most 3600; the run is at most 7200 s).
+    /// How long each angle is held (s; the direct spiral holds 2 × angles − 1 of them, down and back up, at most
+    /// 7200 s in all).
     #[arg(long, value_name = "S", default_value_t = 60.0, value_parser = positive, allow_negative_numbers = true)]
     pub hold: f64,
     /// Also run Bech's reverse spiral over the yaw rates the direct spiral reached.
@@ -31,6 +32,9 @@ pub struct SpiralArgs {
     #[command(flatten)]
     pub flags: ManeuverFlags,
 }
+
+/// Most rudder angles a spiral's branch may hold.
+const MAX_SPIRAL_ANGLES: usize = 1000;
 
 /// Parses a spiral's rudder sequence: `START:STOP:STEP` in either direction, or a comma list; at least 2 angles.
 pub fn parse_sequence(text: &str) -> Result<Vec<f64>> {
@@ -46,8 +50,8 @@ pub fn parse_sequence(text: &str) -> Result<Vec<f64>> {
             bail!("{flag} {text}: STEP must be greater than 0");
         }
         let count = ((stop - start).abs() / step + 1e-9).floor();
-        if count > 1000.0 {
-            bail!("{flag} {text}: {count} angles, at most 1000");
+        if count + 1.0 > MAX_SPIRAL_ANGLES as f64 {
+            bail!("{flag} {text}: {} angles, at most {MAX_SPIRAL_ANGLES}", count + 1.0);
         }
         let direction = (stop - start).signum();
         (0..=count as usize)
@@ -121,15 +125,16 @@ pub fn run(args: &SpiralArgs) -> Result<()> {
     for &d in &spec.rudder_deg {
         check_rudder("--rudder", d, &vehicle)?;
     }
-    if args.hold > 3600.0 {
-        bail!("--hold {}: at most 3600 s", args.hold);
-    }
-    let total = args.hold * spec.sequence().len() as f64 * if args.reverse { 1.5 } else { 1.0 };
+    // The direct spiral is the longest run (the reverse one holds each of its yaw rates once).
+    let held = spec.sequence().len();
+    let total = args.hold * held as f64;
     if total > MAX_DURATION_S {
         bail!(
-            "--hold {} × {} angles = {total} s: at most {MAX_DURATION_S} s",
-            args.hold,
-            spec.sequence().len()
+            "--hold {} s × {held} held angles ({} down, {} back up) = {} s: at most {MAX_DURATION_S} s",
+            exact_number(args.hold),
+            spec.rudder_deg.len(),
+            held - spec.rudder_deg.len(),
+            short_number(total)
         );
     }
     super::maneuver::execute(args, &args.flags)

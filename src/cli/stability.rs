@@ -36,7 +36,8 @@ pub struct StabilityArgs {
     /// Retract the dorsal fin.
     #[arg(long, conflicts_with_all = ["dorsal_x", "dorsal_area", "dorsal_angle"])]
     pub no_dorsal: bool,
-    /// Speed of the straight run (m/s, in (0, 10]); default the vehicle's steady speed. The thrust is trimmed to suit.
+    /// Speed of the straight run (m/s, at most 10); default the vehicle's steady speed. The thrust is trimmed to
+    /// suit; below about 0.5 m/s (the presets) the stern planes cannot hold it level, and the speed is refused so.
     #[arg(long, value_name = "M_S|RANGE", allow_hyphen_values = true)]
     pub speed: Option<String>,
     /// Print JSON (one object, or an array with one object per point).

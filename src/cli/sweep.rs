@@ -6,17 +6,18 @@ use std::path::PathBuf;
 use anyhow::{bail, Result};
 use clap::{Args, ValueEnum};
 
-use super::args::{apply_dorsal, check_rudder, finite, load_vehicle, positive, range_number};
+use super::args::{apply_dorsal, check_rudder, load_vehicle, positive, range_number};
+use super::maneuver::flag_error;
 use super::recording::RecordingArgs;
 use super::turn::parse_dof;
 use crate::maneuver::engine::{self, RunError, RunResult};
-use crate::maneuver::program::{VehicleChoice, MAX_DURATION_S};
+use crate::maneuver::program::{Maneuver, Trigger, VehicleChoice, MAX_DURATION_S, MAX_SAMPLE_RATE_HZ};
 use crate::maneuver::pullout::{PulloutMetrics, PulloutSpec};
-use crate::maneuver::sweep::{for_each_point, turn_row, SweepAxes, SweepError, SweepPoint, SweepRow};
+use crate::maneuver::sweep::{for_each_point, turn_row, ManeuverAxes, SweepAxes, SweepError, SweepPoint, SweepRow};
 use crate::maneuver::turn::{run_turn, TurnSpec};
 use crate::maneuver::zigzag::{ZigzagMetrics, ZigzagSpec};
 use crate::model::motion::{Dof, FinnedModel, Model};
-use crate::model::vehicle::{DorsalOverride, DEFAULT_PRESET};
+use crate::model::vehicle::{exact_number, short_number, DorsalOverride, DEFAULT_PRESET};
 use crate::output::{check_distinct, refuse_stdout, AtomicOutput};
 use crate::record;
 
@@ -50,9 +51,9 @@ pub struct SweepArgs {
     /// Degrees of freedom: 3 or 6.
     #[arg(long, value_name = "3|6", default_value = "3", value_parser = parse_dof)]
     pub dof: Dof,
-    /// Simulated time of each run (s, at most 3600).
-    #[arg(long, value_name = "S", default_value_t = 65.0, value_parser = positive, allow_negative_numbers = true)]
-    pub duration: f64,
+    /// A turn's simulated time (s, at most 7200; a range sweeps it).
+    #[arg(long, value_name = "RANGE", default_value = "65")]
+    pub duration: String,
     /// Write the CSV here (default, or `-`: standard output).
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
@@ -62,18 +63,18 @@ pub struct SweepArgs {
     /// The maneuver run at every point: a turn (the default), a zig-zag (the rudder axis is δ) or a pull-out.
     #[arg(long, value_enum, default_value = "turn")]
     pub maneuver: SweptManeuver,
-    /// Zig-zag: the switching heading change ψs (deg, in (0, 180)).
-    #[arg(long, value_name = "DEG", default_value_t = 10.0, value_parser = finite, allow_negative_numbers = true)]
-    pub switch: f64,
-    /// Zig-zag: the number of switches (1 to 100).
-    #[arg(long, value_name = "N", default_value_t = 4)]
-    pub switches: usize,
-    /// Pull-out: the turn's length before the release (s).
-    #[arg(long, value_name = "S", default_value_t = 60.0, value_parser = positive, allow_negative_numbers = true)]
-    pub turn_duration: f64,
-    /// Pull-out: the time after the release (s, at least 10).
-    #[arg(long, value_name = "S", default_value_t = 60.0, value_parser = positive, allow_negative_numbers = true)]
-    pub after: f64,
+    /// Zig-zag: the switching heading change ψs (deg, in (0, 180); a range sweeps it).
+    #[arg(long, value_name = "RANGE", default_value = "10", allow_hyphen_values = true)]
+    pub switch: String,
+    /// Zig-zag: the number of switches (whole, 1 to 100; a range sweeps it).
+    #[arg(long, value_name = "RANGE", default_value = "4")]
+    pub switches: String,
+    /// Pull-out: the turn's length before the release (s; a range sweeps it).
+    #[arg(long, value_name = "RANGE", default_value = "60")]
+    pub turn_duration: String,
+    /// Pull-out: the time after the release (s, at least 10; turn + after at most 7200; a range sweeps it).
+    #[arg(long, value_name = "RANGE", default_value = "60")]
+    pub after: String,
     #[command(flatten)]
     pub recording: RecordingArgs,
     /// Record every run's full time series, scene and forces (as `turn --rrd` does) instead of each run's decimated
@@ -93,19 +94,21 @@ pub enum SweptManeuver {
     Pullout,
 }
 
-/// The metric columns of a zig-zag sweep.
-const ZIGZAG_COLUMNS: &str =
-    "overshoot_1_deg,overshoot_2_deg,initial_turning_time_s,time_to_check_1_s,period_s,max_yaw_rate_deg_s";
-/// The metric columns of a pull-out sweep.
-const PULLOUT_COLUMNS: &str =
-    "yaw_rate_steady_deg_s,yaw_rate_after_10s_deg_s,residual_yaw_rate_deg_s,decay_time_constant_s,stable";
+/// The metric columns of a zig-zag sweep, then its swept parameters.
+const ZIGZAG_COLUMNS: &str = "overshoot_1_deg,overshoot_2_deg,initial_turning_time_s,time_to_check_1_s,period_s,\
+max_yaw_rate_deg_s,switch_deg,switches";
+/// The metric columns of a pull-out sweep, then its swept parameters.
+const PULLOUT_COLUMNS: &str = "yaw_rate_steady_deg_s,yaw_rate_after_10s_deg_s,residual_yaw_rate_deg_s,\
+decay_time_constant_s,stable,turn_duration_s,after_s";
 
 /// Most runs one sweep may ask for.
 const MAX_RUNS: usize = 200_000;
-/// Most samples one run of a sweep may hold (--duration × --sample-rate): about 224 MB per worker thread.
-const MAX_SAMPLES_PER_RUN: f64 = 1e6;
-/// Most samples a whole sweep may compute (runs × samples per run).
+/// Most simulated time a whole sweep may ask for (s: runs × each run's length, estimated).
+const MAX_SWEEP_SIMULATED_S: f64 = 1e8;
+/// Most output samples a whole sweep may compute (runs × samples per run, estimated).
 const MAX_SWEEP_SAMPLES: f64 = 1e9;
+/// A sweep projected to take longer than this (s of wall time) says so before it starts.
+const ANNOUNCE_WALL_S: f64 = 20.0;
 /// Recording size per sample of a full run (bytes), measured on a 65 s turn (2.1 MB for 3251 samples).
 const FULL_BYTES_PER_SAMPLE: f64 = 650.0;
 /// Recording size per run of a compact sweep recording (bytes): trajectory, metrics, index; measured.
@@ -145,9 +148,225 @@ pub fn parse_range(flag: &str, text: &str) -> Result<Vec<f64>> {
     Ok(values)
 }
 
+/// The maneuver axes of the flags, each value checked, naming its flag.
+fn maneuver_axes(args: &SweepArgs) -> Result<ManeuverAxes> {
+    let all = |flag: &str, text: &str, ok: &dyn Fn(f64) -> bool, allowed: &str| -> Result<Vec<f64>> {
+        let values = parse_range(flag, text)?;
+        if let Some(bad) = values.iter().find(|v| !ok(**v)) {
+            bail!("{flag} {}: allowed {allowed}", exact_number(*bad));
+        }
+        Ok(values)
+    };
+    let (zigzag, pullout, turn) = (
+        args.maneuver == SweptManeuver::Zigzag,
+        args.maneuver == SweptManeuver::Pullout,
+        args.maneuver == SweptManeuver::Turn,
+    );
+    // The axes of another maneuver are left at their defaults, and refused when given as ranges.
+    let only = |flag: &str, text: &str, default: &str, applies: bool| -> Result<()> {
+        if !applies && text != default {
+            bail!(
+                "{flag} {text}: not a parameter of --maneuver {}",
+                args.maneuver
+                    .to_possible_value()
+                    .expect("no skipped variant")
+                    .get_name()
+            );
+        }
+        Ok(())
+    };
+    only("--duration", &args.duration, "65", turn)?;
+    only("--switch", &args.switch, "10", zigzag)?;
+    only("--switches", &args.switches, "4", zigzag)?;
+    only("--turn-duration", &args.turn_duration, "60", pullout)?;
+    only("--after", &args.after, "60", pullout)?;
+    let max = short_number(MAX_DURATION_S);
+    let axes = ManeuverAxes {
+        duration_s: all(
+            "--duration",
+            &args.duration,
+            &|v| v > 0.0 && v <= MAX_DURATION_S,
+            &format!("(0, {max}] s"),
+        )?,
+        switch_deg: all("--switch", &args.switch, &|v| v > 0.0 && v < 180.0, "(0, 180) deg")?,
+        switches: all(
+            "--switches",
+            &args.switches,
+            &|v| v.fract() == 0.0 && (1.0..=100.0).contains(&v),
+            "whole numbers 1 to 100",
+        )?
+        .into_iter()
+        .map(|v| v as usize)
+        .collect(),
+        turn_duration_s: all(
+            "--turn-duration",
+            &args.turn_duration,
+            &|v| v > 0.0 && v <= MAX_DURATION_S,
+            &format!("(0, {max}] s"),
+        )?,
+        after_s: all(
+            "--after",
+            &args.after,
+            &|v| (10.0..=MAX_DURATION_S).contains(&v),
+            &format!("[10, {max}] s"),
+        )?,
+    };
+    let longest_pullout =
+        axes.turn_duration_s.iter().copied().fold(0.0, f64::max) + axes.after_s.iter().copied().fold(0.0, f64::max);
+    if pullout && longest_pullout > MAX_DURATION_S {
+        bail!(
+            "--turn-duration + --after: {} s, at most {max} s",
+            short_number(longest_pullout)
+        );
+    }
+    Ok(axes)
+}
+
+/// The maneuver of a sweep point (for the turn: the maneuver [`run_turn`] runs).
+fn point_maneuver(args: &SweepArgs, p: &SweepPoint) -> Maneuver {
+    let m = &p.maneuver;
+    match args.maneuver {
+        SweptManeuver::Turn => turn_spec(args, p).maneuver(VehicleChoice::default()),
+        SweptManeuver::Zigzag => zigzag_spec(args, p).maneuver(VehicleChoice::default()),
+        SweptManeuver::Pullout => PulloutSpec {
+            rudder_deg: p.rudder_deg,
+            turn_duration_s: m.turn_duration_s,
+            after_s: m.after_s,
+            dof: args.dof,
+            sample_rate_hz: args.sample_rate,
+        }
+        .maneuver(VehicleChoice::default()),
+    }
+}
+
+fn turn_spec(args: &SweepArgs, p: &SweepPoint) -> TurnSpec {
+    TurnSpec {
+        rudder_deg: p.rudder_deg,
+        dof: args.dof,
+        duration_s: p.maneuver.duration_s,
+        sample_interval_s: 1.0 / args.sample_rate,
+        ..Default::default()
+    }
+}
+
+fn zigzag_spec(args: &SweepArgs, p: &SweepPoint) -> ZigzagSpec {
+    ZigzagSpec {
+        rudder_deg: p.rudder_deg,
+        switch_deg: p.maneuver.switch_deg,
+        switches: p.maneuver.switches,
+        dof: args.dof,
+        sample_rate_hz: args.sample_rate,
+        ..Default::default()
+    }
+}
+
+/// What a sweep asks for, estimated before it starts: the simulated time and output samples of all its runs, and
+/// the wall time projected from one probe run on this machine.
+struct Work {
+    runs: usize,
+    simulated_s: f64,
+    samples: f64,
+    wall_s: f64,
+}
+
+impl Work {
+    /// Estimates the work of `points`: a turn or a pull-out lasts its duration; a zig-zag ends at its last check of
+    /// yaw, whose time is measured on the base vehicle by a probe of its longest point (the smallest rudder, the
+    /// widest and most switches), run at the sweep's sample rate to time this machine.
+    fn estimate(args: &SweepArgs, base: &Model, points: &[SweepPoint]) -> Result<Self> {
+        let fixed_length = |p: &SweepPoint| match args.maneuver {
+            SweptManeuver::Turn => p.maneuver.duration_s,
+            SweptManeuver::Pullout => p.maneuver.turn_duration_s + p.maneuver.after_s,
+            SweptManeuver::Zigzag => 0.0,
+        };
+        let longest = points
+            .iter()
+            .max_by(|a, b| {
+                let key = |p: &SweepPoint| {
+                    (
+                        fixed_length(p),
+                        p.maneuver.switches as f64 * p.maneuver.switch_deg / p.rudder_deg.abs(),
+                    )
+                };
+                key(a).partial_cmp(&key(b)).unwrap_or(std::cmp::Ordering::Equal)
+            })
+            .expect("a sweep has points");
+        // The probe: the longest zig-zag whole; for the others, up to 30 s of the longest run, to time it.
+        let mut probe = point_maneuver(args, longest);
+        if args.maneuver != SweptManeuver::Zigzag {
+            probe.duration_s = probe.duration_s.min(30.0);
+            probe
+                .steps
+                .retain(|s| !matches!(s.when, Trigger::TimeS(t) if t > probe.duration_s));
+        }
+        let models = FinnedModel::fixed(base.clone());
+        let started = std::time::Instant::now();
+        let run = engine::run(&base.vehicle, &models, &probe).map_err(|e| flag_error(e.into()))?;
+        let wall_per_simulated = started.elapsed().as_secs_f64() / run.end_time_s.max(1e-3);
+        let length = |p: &SweepPoint| match args.maneuver {
+            // Zig-zags scale with the switches' heading changes over the rudder angle; the probe is the longest.
+            SweptManeuver::Zigzag => run.end_time_s,
+            _ => fixed_length(p),
+        };
+        let simulated_s: f64 = points.iter().map(length).sum();
+        let threads = rayon::current_num_threads().max(1) as f64;
+        Ok(Self {
+            runs: points.len(),
+            simulated_s,
+            samples: points.iter().map(|p| length(p) * args.sample_rate + 1.0).sum(),
+            wall_s: simulated_s * wall_per_simulated / threads,
+        })
+    }
+
+    /// Refuses work beyond the sweep's bounds, with the projected wall time.
+    fn check(&self) -> Result<()> {
+        let per_run = self.simulated_s / self.runs as f64;
+        if self.simulated_s > MAX_SWEEP_SIMULATED_S {
+            bail!(
+                "the sweep asks for {} runs × {} s = {:.3e} s of simulated time, at most {:e} s (projected {} \
+                 here); sweep fewer points or shorter runs",
+                self.runs,
+                short_number(per_run),
+                self.simulated_s,
+                MAX_SWEEP_SIMULATED_S,
+                duration_text(self.wall_s)
+            );
+        }
+        if self.samples > MAX_SWEEP_SAMPLES {
+            bail!(
+                "the sweep asks for {} runs × {:.3e} samples = {:.3e} output samples, at most {:e} (projected {} \
+                 here); lower --sample-rate (the metrics do not depend on it)",
+                self.runs,
+                self.samples / self.runs as f64,
+                self.samples,
+                MAX_SWEEP_SAMPLES,
+                duration_text(self.wall_s)
+            );
+        }
+        Ok(())
+    }
+}
+
+/// A wall time in words: `40 s`, `3.5 min`, `2.1 h`.
+fn duration_text(s: f64) -> String {
+    if s < 90.0 {
+        format!("{s:.0} s")
+    } else if s < 5400.0 {
+        format!("{:.1} min", s / 60.0)
+    } else {
+        format!("{:.1} h", s / 3600.0)
+    }
+}
+
 /// Runs `dorsal sweep`.
 pub fn run(args: &SweepArgs) -> Result<()> {
     let opt = |flag: &str, v: &Option<String>| v.as_deref().map(|t| parse_range(flag, t)).transpose();
+    if args.sample_rate > MAX_SAMPLE_RATE_HZ {
+        bail!(
+            "--sample-rate {}: at most {MAX_SAMPLE_RATE_HZ} Hz",
+            short_number(args.sample_rate)
+        );
+    }
     let axes = SweepAxes {
         rudder_deg: parse_range("--rudder", &args.rudder)?,
         dorsal_angle_deg: opt("--dorsal-angle", &args.dorsal_angle)?,
@@ -155,6 +374,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         dorsal_area_m2: opt("--dorsal-area", &args.dorsal_area)?,
         dorsal_area_ratio: opt("--dorsal-area-ratio", &args.dorsal_area_ratio)?,
         rudder_area_ratio: opt("--rudder-area-ratio", &args.rudder_area_ratio)?,
+        maneuver: maneuver_axes(args)?,
     };
     let mut base = load_vehicle("--vehicle", &args.vehicle)?;
     if args.no_dorsal {
@@ -162,6 +382,9 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     }
     for &r in &axes.rudder_deg {
         check_rudder("--rudder", r, &base)?;
+    }
+    if args.maneuver != SweptManeuver::Turn && axes.rudder_deg.contains(&0.0) {
+        bail!("--rudder: a zig-zag or pull-out needs a rudder angle, not 0");
     }
     for (flag, ratios) in [
         ("--rudder-area-ratio", &axes.rudder_area_ratio),
@@ -171,32 +394,21 @@ pub fn run(args: &SweepArgs) -> Result<()> {
             bail!("{flag} {bad}: allowed (0, 20] (a multiple of the vehicle file's rudder-fin area)");
         }
     }
+    let counts = [
+        axes.rudder_deg.len(),
+        axes.dorsal_angle_deg.as_ref().map_or(1, Vec::len),
+        axes.dorsal_x_m.as_ref().map_or(1, Vec::len),
+        axes.dorsal_area_m2.as_ref().map_or(1, Vec::len),
+        axes.dorsal_area_ratio.as_ref().map_or(1, Vec::len),
+        axes.rudder_area_ratio.as_ref().map_or(1, Vec::len),
+        axes.maneuver.combinations().len(),
+    ];
+    // Counted in floating point before the points are made: a product of long axes must not be built to be refused.
+    let runs = counts.iter().map(|&n| n as f64).product::<f64>();
+    if runs > MAX_RUNS as f64 {
+        bail!("the sweep asks for {runs} runs, at most {MAX_RUNS}");
+    }
     let points = axes.points();
-    if points.len() > MAX_RUNS {
-        bail!("the sweep asks for {} runs, at most {MAX_RUNS}", points.len());
-    }
-    if args.duration > MAX_DURATION_S {
-        bail!("--duration {}: at most {MAX_DURATION_S} s", args.duration);
-    }
-    // Bounded work: the samples of one run are held in memory, and the whole sweep's are computed.
-    let per_run = match args.maneuver {
-        SweptManeuver::Pullout => args.turn_duration + args.after,
-        _ => args.duration,
-    } * args.sample_rate
-        + 1.0;
-    if per_run > MAX_SAMPLES_PER_RUN {
-        bail!(
-            "--duration × --sample-rate: {per_run:.3e} samples per run, at most {MAX_SAMPLES_PER_RUN:e} (lower \
-             --sample-rate; the metrics do not depend on it)"
-        );
-    }
-    let total = per_run * points.len() as f64;
-    if total > MAX_SWEEP_SAMPLES {
-        bail!(
-            "the sweep asks for {} runs × {per_run:.3e} samples = {total:.3e} samples, at most {MAX_SWEEP_SAMPLES:e}",
-            points.len()
-        );
-    }
     // Check every distinct vehicle of the points before any work, naming the flag of a bad value.
     let mut checked = std::collections::HashSet::new();
     for p in points.iter().filter(|p| checked.insert(p.vehicle_key())) {
@@ -210,34 +422,23 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         apply_dorsal(&dorsal, &base)?;
         p.vehicle(&base)?;
     }
-    match args.maneuver {
-        SweptManeuver::Zigzag if !(args.switch > 0.0 && args.switch < 180.0) => {
-            bail!("--switch {}: allowed (0, 180) deg", args.switch)
-        }
-        SweptManeuver::Zigzag if !(1..=100).contains(&args.switches) => {
-            bail!("--switches {}: allowed 1 to 100", args.switches)
-        }
-        SweptManeuver::Zigzag | SweptManeuver::Pullout if axes.rudder_deg.contains(&0.0) => {
-            bail!("--rudder: a zig-zag or pull-out needs a rudder angle, not 0")
-        }
-        SweptManeuver::Pullout if args.after < 10.0 => bail!("--after {}: at least 10 s", args.after),
-        SweptManeuver::Pullout if args.turn_duration + args.after > MAX_DURATION_S => {
-            bail!("--turn-duration + --after: at most {MAX_DURATION_S} s")
-        }
-        _ => {}
+    // Each point's maneuver within a run's bounds (its memory), named by the flag.
+    for p in &points {
+        point_maneuver(args, p)
+            .validate()
+            .map_err(|e| flag_error(RunError::from(e).into()))?;
     }
+    let work = Work::estimate(args, &Model::new(&points[0].vehicle(&base)?), &points)?;
+    work.check()?;
     // `--csv -` is standard output, as no --csv.
     let csv_path = args.csv.as_deref().filter(|p| p.as_os_str() != "-");
     refuse_stdout("--rrd", args.recording.rrd.as_deref())?;
     check_distinct(&[("--csv", csv_path), ("--rrd", args.recording.rrd.as_deref())])?;
     let mut out = csv_path.map(|p| AtomicOutput::reserve(p, "--csv")).transpose()?;
-    if args.sample_rate > 1000.0 {
-        bail!("--sample-rate {}: at most 1000 Hz", args.sample_rate);
-    }
     let rrd = args.recording.reserve()?;
     if args.recording.wanted() {
         let bytes = if args.rrd_full {
-            total * FULL_BYTES_PER_SAMPLE
+            work.samples * FULL_BYTES_PER_SAMPLE
         } else {
             points.len() as f64 * COMPACT_BYTES_PER_RUN
         };
@@ -256,6 +457,15 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         true => Some(args.recording.open(rrd, rerun::blueprint::Blueprint::auto())?),
         false => None,
     };
+    if work.wall_s > ANNOUNCE_WALL_S {
+        eprintln!(
+            "sweep: {} runs, {:.3e} s simulated: projected {} on {} threads",
+            work.runs,
+            work.simulated_s,
+            duration_text(work.wall_s),
+            rayon::current_num_threads()
+        );
+    }
     let record_errors = std::sync::Mutex::new(Vec::new());
     let bar = indicatif::ProgressBar::new(points.len() as u64);
     bar.set_style(
@@ -299,28 +509,18 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         let run_maneuver = |maneuver| engine::run(&model.vehicle, &models, &maneuver).map_err(diverged);
         let (run, cells) = match args.maneuver {
             SweptManeuver::Turn => {
-                let spec = TurnSpec {
-                    rudder_deg: p.rudder_deg,
-                    dof: args.dof,
-                    duration_s: args.duration,
-                    sample_interval_s: 1.0 / args.sample_rate,
-                    ..Default::default()
-                };
-                let turn = run_turn(model, &spec).map_err(diverged)?;
-                let row = row_csv(&turn_row(p, model, &turn));
+                let turn = run_turn(model, &turn_spec(args, p)).map_err(diverged)?;
+                let row = format!(
+                    "{},{}\n",
+                    row_csv(&turn_row(p, model, &turn)).trim_end(),
+                    p.maneuver.duration_s
+                );
                 observe(p, &models, &turn.run, &row);
                 return Ok(row);
             }
             SweptManeuver::Zigzag => {
-                let spec = ZigzagSpec {
-                    rudder_deg: p.rudder_deg,
-                    switch_deg: args.switch,
-                    switches: args.switches,
-                    dof: args.dof,
-                    sample_rate_hz: args.sample_rate,
-                    ..Default::default()
-                };
-                let run = run_maneuver(spec.maneuver(VehicleChoice::default()))?;
+                let spec = zigzag_spec(args, p);
+                let run = run_maneuver(point_maneuver(args, p))?;
                 let m = ZigzagMetrics::from_run(&run, &spec);
                 let cells = [
                     m.overshoot_deg.first().copied(),
@@ -332,17 +532,20 @@ pub fn run(args: &SweepArgs) -> Result<()> {
                 ]
                 .map(cell)
                 .join(",");
-                (run, cells)
+                (
+                    run,
+                    format!("{cells},{},{}", p.maneuver.switch_deg, p.maneuver.switches),
+                )
             }
             SweptManeuver::Pullout => {
                 let spec = PulloutSpec {
                     rudder_deg: p.rudder_deg,
-                    turn_duration_s: args.turn_duration,
-                    after_s: args.after,
+                    turn_duration_s: p.maneuver.turn_duration_s,
+                    after_s: p.maneuver.after_s,
                     dof: args.dof,
                     sample_rate_hz: args.sample_rate,
                 };
-                let run = run_maneuver(spec.maneuver(VehicleChoice::default()))?;
+                let run = run_maneuver(point_maneuver(args, p))?;
                 let m = PulloutMetrics::from_run(&run, &spec);
                 let numbers = [
                     Some(m.yaw_rate_steady_deg_s),
@@ -352,7 +555,8 @@ pub fn run(args: &SweepArgs) -> Result<()> {
                 ]
                 .map(cell)
                 .join(",");
-                (run, format!("{numbers},{}", m.stable))
+                let (turn, after) = (p.maneuver.turn_duration_s, p.maneuver.after_s);
+                (run, format!("{numbers},{},{turn},{after}", m.stable))
             }
         };
         let row = format!("{},{cells}\n", parameter_cells(p, model));
@@ -390,8 +594,8 @@ fn cell(v: Option<f64>) -> String {
 /// The parameter columns every sweep row starts with.
 const PARAMETER_COLUMNS: &str =
     "rudder_deg,dorsal_deployed,dorsal_angle_deg,dorsal_x_m,dorsal_area_m2,rudder_area_ratio";
-/// The metric columns of a turn sweep.
-const TURN_COLUMNS: &str = "radius_m,radius_u_over_r_m,yaw_rate_deg_s,drift_deg,surge_m_s,speed_m_s,advance_m,transfer_m,time_to_90_deg_s,tactical_diameter_m,settle_time_s,rise_time_s,overshoot_pct";
+/// The metric columns of a turn sweep, then the turn's swept parameter.
+const TURN_COLUMNS: &str = "radius_m,radius_u_over_r_m,yaw_rate_deg_s,drift_deg,surge_m_s,speed_m_s,advance_m,transfer_m,time_to_90_deg_s,tactical_diameter_m,settle_time_s,rise_time_s,overshoot_pct,duration_s";
 
 /// The parameter cells of a point: the rudder, the fin as the point's model has it, the rudder area ratio.
 fn parameter_cells(p: &SweepPoint, model: &Model) -> String {

@@ -10,10 +10,10 @@ use super::maneuver::{run_one, LabelledRun, ManeuverFlags, Study};
 use crate::maneuver::balance::grouped;
 use crate::maneuver::engine::RunResult;
 use crate::maneuver::metrics::TurnMetrics;
-use crate::maneuver::program::{Maneuver, VehicleChoice};
+use crate::maneuver::program::{Maneuver, VehicleChoice, MAX_DURATION_S};
 use crate::maneuver::turn::{run_turn, TurnSpec};
 use crate::model::motion::{Dof, FinnedModel, Model};
-use crate::model::vehicle::Vehicle;
+use crate::model::vehicle::{exact_number, Vehicle};
 
 /// Flags of `dorsal turn`.
 #[derive(Debug, Clone, Args)]
@@ -21,7 +21,7 @@ pub struct TurnArgs {
     /// Rudder angle after the step at t = 0 (deg; positive turns to starboard).
     #[arg(long, value_name = "DEG", value_parser = finite, allow_negative_numbers = true)]
     pub rudder: f64,
-    /// Simulated time (s, at most 3600).
+    /// Simulated time (s, at most 7200).
     #[arg(long, value_name = "S", default_value_t = 65.0, value_parser = positive, allow_negative_numbers = true)]
     pub duration: f64,
     #[command(flatten)]
@@ -71,15 +71,12 @@ pub fn parse_dof(text: &str) -> Result<Dof, String> {
     }
 }
 
-/// Longest simulated time accepted (s).
-const MAX_DURATION_S: f64 = 3600.0;
-
 /// Runs `dorsal turn`.
 pub fn run(args: &TurnArgs) -> Result<()> {
     let vehicle = args.flags.vehicle.vehicle()?;
     check_rudder("--rudder", args.rudder, &vehicle)?;
     if args.duration > MAX_DURATION_S {
-        anyhow::bail!("--duration {}: at most {MAX_DURATION_S} s", args.duration);
+        anyhow::bail!("--duration {}: at most {MAX_DURATION_S} s", exact_number(args.duration));
     }
     super::maneuver::execute(args, &args.flags)
 }

@@ -10,7 +10,7 @@ use crate::maneuver::program::{Maneuver, VehicleChoice, MAX_DURATION_S};
 use crate::maneuver::stability::HorizontalStability;
 use crate::maneuver::zigzag::{nomoto_fit, Plane, ZigzagMetrics, ZigzagSpec};
 use crate::model::motion::Dof;
-use crate::model::vehicle::Vehicle;
+use crate::model::vehicle::{exact_number, Vehicle};
 
 /// The plane of a zig-zag, as a flag value.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -27,7 +27,7 @@ pub struct ZigzagArgs {
     /// Rudder (or stern-plane) angle δ (deg, within the vehicle's limit, not 0); its sign picks the first side.
     #[arg(long, value_name = "DEG", default_value_t = 10.0, value_parser = finite, allow_negative_numbers = true)]
     pub rudder: f64,
-    /// Switching heading change (or pitch) ψs (deg, in (0, 180); at most 60 for the vertical plane).
+    /// Switching heading change (or pitch) ψs (deg, in (0, 180); in (0, 60] for the vertical plane).
     #[arg(long, value_name = "DEG", default_value_t = 10.0, value_parser = finite, allow_negative_numbers = true)]
     pub switch: f64,
     /// Plane of the zig-zag.
@@ -133,9 +133,14 @@ pub fn run(args: &ZigzagArgs) -> Result<()> {
         bail!("--rudder 0: a zig-zag needs a rudder angle");
     }
     check_rudder("--rudder", args.rudder, &vehicle)?;
-    let max_switch = if args.plane == PlaneArg::Vertical { 60.0 } else { 180.0 };
-    if !(args.switch > 0.0 && args.switch < max_switch) {
-        bail!("--switch {}: allowed (0, {max_switch}) deg", args.switch);
+    // A heading change switches below a half turn; a pitch at most at 60° (the vertical plane's own bound).
+    let (allowed, ok) = if args.plane == PlaneArg::Vertical {
+        ("(0, 60]", args.switch > 0.0 && args.switch <= 60.0)
+    } else {
+        ("(0, 180)", args.switch > 0.0 && args.switch < 180.0)
+    };
+    if !ok {
+        bail!("--switch {}: allowed {allowed} deg", exact_number(args.switch));
     }
     if !(1..=100).contains(&args.switches) {
         bail!("--switches {}: allowed 1 to 100", args.switches);
@@ -143,7 +148,7 @@ pub fn run(args: &ZigzagArgs) -> Result<()> {
     if args.duration.is_some_and(|d| d > MAX_DURATION_S) {
         bail!(
             "--duration {}: at most {MAX_DURATION_S} s",
-            args.duration.unwrap_or_default()
+            exact_number(args.duration.unwrap_or_default())
         );
     }
     if args.plane == PlaneArg::Vertical && args.flags.dof == Some(Dof::Three) {

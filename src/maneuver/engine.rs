@@ -15,10 +15,10 @@ use crate::model::conventions::rad_from_deg;
 use crate::model::forces::{Controls, ForceBreakdown};
 use crate::model::integrate::{DenseStep, DormandPrince, IntegrationError, Stats, StepVerdict, Tolerances};
 use crate::model::motion::{Dof, FinnedModel, State};
-use crate::model::vehicle::Vehicle;
+use crate::model::vehicle::{short_number, Vehicle};
 
 use super::autopilot::{heading_error_rad, pid, Gains};
-use super::program::{FinCommand, Maneuver, ProgramError, Step, Trigger};
+use super::program::{FinCommand, Maneuver, ProgramError, Step, Trigger, MAX_RUN_BYTES};
 use super::trajectory::{illinois, Trajectory};
 
 /// Servo and integrator states appended to the vehicle's.
@@ -73,6 +73,9 @@ pub struct Setpoints {
     /// Pitch setpoint, given or commanded by the depth loop (rad).
     pub pitch_rad: Option<f64>,
 }
+
+/// The memory one output sample holds (bytes), for the run's memory bound ([`MAX_RUN_BYTES`]).
+pub const SAMPLE_BYTES: usize = std::mem::size_of::<RunSample>();
 
 /// One output sample of a run.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -611,7 +614,9 @@ fn simulate<const N: usize>(
     };
     let sample_count = (duration / interval - 1e-9).ceil().max(0.0) as usize + 1;
     let sample_time = |i: usize| (i as f64 * interval).min(duration);
-    let mut samples = Vec::with_capacity(sample_count + 1);
+    // Room for the samples a run of its whole duration takes, up to a run's memory bound (an event may end it early).
+    let mut samples = Vec::with_capacity((sample_count + 1).min(MAX_RUN_BYTES as usize / SAMPLE_BYTES / 4));
+    let mut over_memory: Option<f64> = None;
     let mut trajectory = Trajectory::default();
     let mut events = Vec::new();
     let mut stats = Stats::default();
@@ -788,6 +793,11 @@ fn simulate<const N: usize>(
                     samples.push(sample_at(ts, &step.state_at(ts), &segment_mode));
                     next_sample += 1;
                 }
+                let held = samples.len() * SAMPLE_BYTES + trajectory.len() * Trajectory::PIECE_BYTES;
+                if held as f64 > MAX_RUN_BYTES {
+                    over_memory = Some(until);
+                    return StepVerdict::StopAt(until);
+                }
                 match stop_at {
                     Some(found) => {
                         fired = Some(found);
@@ -799,6 +809,21 @@ fn simulate<const N: usize>(
         )?;
         if let Some(error) = diverged {
             return Err(error.into());
+        }
+        if let Some(time_s) = over_memory {
+            return Err(ProgramError {
+                field: "sample_rate_hz".into(),
+                reason: format!(
+                    "{} Hz: by t = {time_s:.1} s the run holds more than one run may ({:.0} MB: {} samples, {} \
+                     integrator steps); lower the sample rate, or loosen `tolerance` ({:e})",
+                    short_number(maneuver.sample_rate_hz),
+                    MAX_RUN_BYTES / 1e6,
+                    samples.len(),
+                    trajectory.len(),
+                    maneuver.tolerance
+                ),
+            }
+            .into());
         }
         t = end.time_s;
         y = end.state;

@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use super::autopilot::Gains;
 use crate::model::motion::Dof;
-use crate::model::vehicle::{short_number, DorsalOverride, Vehicle, VehicleError};
+use crate::model::vehicle::{exact_number, short_number, DorsalOverride, Vehicle, VehicleError};
 
 /// Longest simulated time of one maneuver (s).
 pub const MAX_DURATION_S: f64 = 7200.0;
@@ -14,6 +14,10 @@ pub const MAX_DURATION_S: f64 = 7200.0;
 pub const MAX_SAMPLE_RATE_HZ: f64 = 1000.0;
 /// Most steps in one program.
 pub const MAX_STEPS: usize = 10_000;
+/// Most memory one run may hold (bytes): its output samples and its continuous solution (one piece per integrator
+/// step). A run that would need more is refused before it starts where its length is known (no `stop` step), and
+/// stopped with an error naming `sample_rate_hz` and `tolerance` where it is not.
+pub const MAX_RUN_BYTES: f64 = 512e6;
 
 /// A complete maneuver, as in a maneuver file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -320,7 +324,7 @@ fn check_range(field: &str, value: f64, min: f64, max: f64, unit: &str) -> Resul
             field,
             format!(
                 "{} is out of range, allowed [{}, {}] {unit}",
-                short_number(value),
+                exact_number(value),
                 short_number(min),
                 short_number(max)
             ),
@@ -386,6 +390,33 @@ impl Maneuver {
         })
     }
 
+    /// The output samples of the whole duration (the initial one included).
+    pub fn sample_count(&self) -> f64 {
+        (self.duration_s * self.sample_rate_hz).ceil() + 1.0
+    }
+
+    /// Refuses a maneuver whose samples alone, over its whole duration, would hold more than [`MAX_RUN_BYTES`],
+    /// when nothing but a broach or the seabed can end it earlier (a `stop` step may: the engine then bounds it as
+    /// it runs).
+    pub fn check_memory(&self) -> Result<(), ProgramError> {
+        let bytes = self.sample_count() * crate::maneuver::engine::SAMPLE_BYTES as f64;
+        if bytes > MAX_RUN_BYTES && !self.steps.iter().any(|s| s.stop) {
+            return Err(bad(
+                "duration_s × sample_rate_hz",
+                format!(
+                    "{} s × {} Hz = {:.3e} samples, {:.0} MB, more than one run may hold ({:.0} MB); lower the sample \
+                     rate (the metrics do not depend on it)",
+                    short_number(self.duration_s),
+                    short_number(self.sample_rate_hz),
+                    self.sample_count(),
+                    bytes / 1e6,
+                    MAX_RUN_BYTES / 1e6
+                ),
+            ));
+        }
+        Ok(())
+    }
+
     /// Whether the depth autopilot is on at t = 0.
     pub fn depth_hold_at_start(&self) -> bool {
         self.dof() == Dof::Six && self.autopilot.depth_hold.unwrap_or(true)
@@ -411,6 +442,7 @@ impl Maneuver {
             check_range("seabed_depth_m", seabed, 0.1, 11_000.0, "m")?;
         }
         self.autopilot.gains.validate()?;
+        self.check_memory()?;
         if self.steps.len() > MAX_STEPS {
             return Err(bad("step", format!("{} steps: at most {MAX_STEPS}", self.steps.len())));
         }

@@ -1,5 +1,5 @@
-//! Sweeps of maneuvers (turning circles by default) over any product of rudder angle, dorsal-fin angle, x and area, and the area ratios of
-//! the thesis's Table 5, run in parallel.
+//! Sweeps of maneuvers (turning circles by default) over any product of rudder angle, dorsal-fin angle, x and
+//! area, the area ratios of the thesis's Table 5 and the maneuver's own parameters, run in parallel.
 
 use std::collections::HashMap;
 
@@ -28,6 +28,108 @@ pub struct SweepAxes {
     pub dorsal_area_ratio: Option<Vec<f64>>,
     /// Rudder area as a multiple of the vehicle file's (Table 5); the span is kept, the chord scales.
     pub rudder_area_ratio: Option<Vec<f64>>,
+    /// The swept maneuver's own parameters.
+    pub maneuver: ManeuverAxes,
+}
+
+/// The axes of the swept maneuver's own parameters (one value each unless swept).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ManeuverAxes {
+    /// A turn's simulated time (s).
+    pub duration_s: Vec<f64>,
+    /// A zig-zag's switching heading change ψs (deg).
+    pub switch_deg: Vec<f64>,
+    /// A zig-zag's number of switches.
+    pub switches: Vec<usize>,
+    /// A pull-out's turn before the release (s).
+    pub turn_duration_s: Vec<f64>,
+    /// A pull-out's time after the release (s).
+    pub after_s: Vec<f64>,
+}
+
+impl Default for ManeuverAxes {
+    fn default() -> Self {
+        let p = ManeuverParameters::default();
+        Self {
+            duration_s: vec![p.duration_s],
+            switch_deg: vec![p.switch_deg],
+            switches: vec![p.switches],
+            turn_duration_s: vec![p.turn_duration_s],
+            after_s: vec![p.after_s],
+        }
+    }
+}
+
+impl ManeuverAxes {
+    /// Every combination of the maneuver's parameters.
+    pub fn combinations(&self) -> Vec<ManeuverParameters> {
+        let mut out = Vec::new();
+        for &after_s in &self.after_s {
+            for &turn_duration_s in &self.turn_duration_s {
+                for &switches in &self.switches {
+                    for &switch_deg in &self.switch_deg {
+                        for &duration_s in &self.duration_s {
+                            out.push(ManeuverParameters {
+                                duration_s,
+                                switch_deg,
+                                switches,
+                                turn_duration_s,
+                                after_s,
+                            });
+                        }
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// The path parts of the parameters that are swept (more than one value), as `switch_10`.
+    fn path_parts(&self, p: &ManeuverParameters) -> Vec<String> {
+        let mut parts = Vec::new();
+        let mut part = |swept: bool, name: &str, value: String| {
+            if swept {
+                parts.push(format!("{name}_{value}"));
+            }
+        };
+        part(self.duration_s.len() > 1, "duration", p.duration_s.to_string());
+        part(self.switch_deg.len() > 1, "switch", p.switch_deg.to_string());
+        part(self.switches.len() > 1, "switches", p.switches.to_string());
+        part(
+            self.turn_duration_s.len() > 1,
+            "turn_duration",
+            p.turn_duration_s.to_string(),
+        );
+        part(self.after_s.len() > 1, "after", p.after_s.to_string());
+        parts
+    }
+}
+
+/// The swept maneuver's own parameters at one point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ManeuverParameters {
+    /// A turn's simulated time (s).
+    pub duration_s: f64,
+    /// A zig-zag's switching heading change ψs (deg).
+    pub switch_deg: f64,
+    /// A zig-zag's number of switches.
+    pub switches: usize,
+    /// A pull-out's turn before the release (s).
+    pub turn_duration_s: f64,
+    /// A pull-out's time after the release (s).
+    pub after_s: f64,
+}
+
+impl Default for ManeuverParameters {
+    fn default() -> Self {
+        Self {
+            duration_s: TurnSpec::default().duration_s,
+            switch_deg: 10.0,
+            switches: 4,
+            turn_duration_s: 60.0,
+            after_s: 60.0,
+        }
+    }
 }
 
 /// One point of a sweep.
@@ -43,6 +145,8 @@ pub struct SweepPoint {
     pub dorsal_area_ratio: Option<f64>,
     /// Rudder area multiple (1 = the vehicle file's).
     pub rudder_area_ratio: f64,
+    /// The maneuver's own parameters.
+    pub maneuver: ManeuverParameters,
 }
 
 impl SweepAxes {
@@ -53,24 +157,27 @@ impl SweepAxes {
                 .map_or(vec![None], |values| values.iter().copied().map(Some).collect())
         };
         let mut points = Vec::new();
-        for rudder_ratio in opt(&self.rudder_area_ratio) {
-            for area in opt(&self.dorsal_area_m2) {
-                for area_ratio in opt(&self.dorsal_area_ratio) {
-                    for x in opt(&self.dorsal_x_m) {
-                        for angle in opt(&self.dorsal_angle_deg) {
-                            for &rudder in &self.rudder_deg {
-                                points.push(SweepPoint {
-                                    index: points.len(),
-                                    rudder_deg: rudder,
-                                    dorsal: DorsalOverride {
-                                        x_m: x,
-                                        area_m2: area,
-                                        angle_deg: angle,
-                                        retract: false,
-                                    },
-                                    dorsal_area_ratio: area_ratio,
-                                    rudder_area_ratio: rudder_ratio.unwrap_or(1.0),
-                                });
+        for maneuver in self.maneuver.combinations() {
+            for rudder_ratio in opt(&self.rudder_area_ratio) {
+                for area in opt(&self.dorsal_area_m2) {
+                    for area_ratio in opt(&self.dorsal_area_ratio) {
+                        for x in opt(&self.dorsal_x_m) {
+                            for angle in opt(&self.dorsal_angle_deg) {
+                                for &rudder in &self.rudder_deg {
+                                    points.push(SweepPoint {
+                                        index: points.len(),
+                                        rudder_deg: rudder,
+                                        dorsal: DorsalOverride {
+                                            x_m: x,
+                                            area_m2: area,
+                                            angle_deg: angle,
+                                            retract: false,
+                                        },
+                                        dorsal_area_ratio: area_ratio,
+                                        rudder_area_ratio: rudder_ratio.unwrap_or(1.0),
+                                        maneuver,
+                                    });
+                                }
                             }
                         }
                     }
@@ -112,6 +219,7 @@ impl SweepPoint {
         if axes.rudder_area_ratio.is_some() {
             parts.push(format!("rudder_area_ratio_{}", self.rudder_area_ratio));
         }
+        parts.extend(axes.maneuver.path_parts(&self.maneuver));
         parts.join("/")
     }
 

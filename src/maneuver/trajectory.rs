@@ -26,6 +26,19 @@ pub struct Trajectory {
 }
 
 impl Trajectory {
+    /// The memory one piece of the solution holds (bytes): an accepted step's interpolant.
+    pub const PIECE_BYTES: usize = std::mem::size_of::<Piece>();
+
+    /// How many pieces (accepted steps) the solution has.
+    pub fn len(&self) -> usize {
+        self.pieces.len()
+    }
+
+    /// Whether the solution has no piece yet.
+    pub fn is_empty(&self) -> bool {
+        self.pieces.is_empty()
+    }
+
     /// Appends a step of the integrator, whose first `vehicle_states` components are the vehicle's (6 for the
     /// 3-DOF layout, 12 for 6-DOF), valid up to `end_s` (the step's end, or an event inside it).
     pub fn push<const N: usize>(&mut self, step: &DenseStep<N>, vehicle_states: usize, end_s: f64) {

@@ -355,6 +355,17 @@ pub fn short_number(value: f64) -> String {
     }
 }
 
+/// A value as given, for a message about it: [`short_number`] where that is the same number, else every digit
+/// it has (7200.0001 stays 7200.0001, so that a bound's violation does not round away).
+pub fn exact_number(value: f64) -> String {
+    let short = short_number(value);
+    if short.parse::<f64>().ok() == Some(value) {
+        short
+    } else {
+        format!("{value}")
+    }
+}
+
 /// A vehicle file that cannot be used, naming the field and what it allows.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum VehicleError {
@@ -362,7 +373,7 @@ pub enum VehicleError {
     #[error("vehicle file: {0}")]
     Parse(String),
     /// A number is NaN, infinite or outside its allowed range.
-    #[error("vehicle file: field `{field}` = {} is out of range: allowed {allowed}", short_number(*.value))]
+    #[error("vehicle file: field `{field}` = {} is out of range: allowed {allowed}", exact_number(*.value))]
     OutOfRange {
         /// Dotted path of the field, e.g. `hull.diameter_m`.
         field: String,
@@ -706,6 +717,9 @@ mod tests {
         assert_eq!(short_number(123456.7), "123457");
         assert_eq!(short_number(1234567.8), "1.23457e6");
         assert_eq!(short_number(0.0), "0");
+        assert_eq!(exact_number(7200.0001), "7200.0001");
+        assert_eq!(exact_number(30.0), "30");
+        assert_eq!(exact_number(1e300), "1e300");
     }
 
     #[test]
