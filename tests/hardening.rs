@@ -308,3 +308,40 @@ fn six_dof_files_carry_all_six_loads_and_three_dof_files_keep_their_columns() {
         assert_eq!(count, families, "one {suffix} per force family: {six:?}");
     }
 }
+
+#[test]
+fn the_maneuver_subcommands_print_a_readable_summary_not_a_key_dump() {
+    for (args, expected) in [
+        (
+            &["zigzag"][..],
+            &[
+                "zig-zag, rudder ±10° switching at ±10° of heading change",
+                "overshoots",
+                "deg",
+                "t =    0.908 s  switch 1",
+            ][..],
+        ),
+        (
+            &["pullout"],
+            &["pull-out after a 60 s turn", "residual yaw rate", "deg/s", "release"],
+        ),
+        (
+            &["spiral", "--rudder", "10,-10", "--hold", "20"],
+            &["direct spiral over 2 rudder angles", "loop width"],
+        ),
+        (
+            &["depth-change", "--to", "15", "--duration", "60"],
+            &["depth change 10 → 15 m", "settling time", "new depth setpoint"],
+        ),
+    ] {
+        let o = dorsal(args);
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+        let text = String::from_utf8_lossy(&o.stdout);
+        for e in expected {
+            assert!(text.contains(e), "{args:?} should say {e}: {text}");
+        }
+        for raw in ["nomoto_fit:", "ended_by", "\"stop\"", " values]", "_deg ", "_s "] {
+            assert!(!text.contains(raw), "{args:?} prints a raw key ({raw}): {text}");
+        }
+    }
+}

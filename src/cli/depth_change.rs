@@ -6,10 +6,11 @@ use serde_json::Value;
 
 use super::args::{finite, positive};
 use super::maneuver::{run_one, LabelledRun, ManeuverFlags, Study};
+use super::summary::Summary;
 use crate::maneuver::depth_change::{DepthChangeMetrics, DepthChangeSpec};
 use crate::maneuver::program::{Maneuver, VehicleChoice, MAX_DURATION_S};
 use crate::model::motion::Dof;
-use crate::model::vehicle::Vehicle;
+use crate::model::vehicle::{short_number, Vehicle};
 
 /// Flags of `dorsal depth-change`.
 #[derive(Debug, Clone, Args)]
@@ -55,6 +56,37 @@ impl Study for DepthChangeArgs {
 
     fn metrics(&self, runs: &[LabelledRun]) -> Value {
         serde_json::to_value(DepthChangeMetrics::from_run(&runs[0].run, &self.spec())).expect("metrics serialise")
+    }
+
+    fn summary(&self, vehicle: &Vehicle, runs: &[LabelledRun], m: &Value) -> String {
+        let from = m.get("from_m").and_then(Value::as_f64).unwrap_or_default();
+        let what = format!(
+            "depth change {} → {} m by the depth autopilot",
+            short_number(from),
+            short_number(self.to)
+        );
+        let mut s = Summary::new(vehicle, &what, runs);
+        let band = m.get("settle_band_m").and_then(Value::as_f64).unwrap_or_default();
+        s.metric("rise time", m.get("rise_time_s"), "s", "10 % to 90 % of the change");
+        s.metric(
+            "settling time",
+            m.get("settling_time_s"),
+            "s",
+            &format!("into ±{} m of the target for good", short_number(band)),
+        );
+        s.metric("depth overshoot", m.get("depth_overshoot_m"), "m", "beyond the target");
+        s.metric("depth overshoot", m.get("depth_overshoot_pct"), "%", "of the change");
+        s.metric("largest pitch", m.get("max_pitch_deg"), "deg", "largest |θ| on the way");
+        s.metric(
+            "pitch overshoot",
+            m.get("pitch_overshoot_deg"),
+            "deg",
+            "|θ| beyond the depth loop's pitch-command limit",
+        );
+        s.metric("final depth", m.get("final_depth_m"), "m", "at the end");
+        s.line("(the stern planes' history: --json, --csv)");
+        s.events(runs);
+        s.finish()
     }
 }
 

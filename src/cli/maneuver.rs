@@ -106,12 +106,8 @@ pub trait Study {
     fn run(&self, vehicle: &Vehicle, flags: &ManeuverFlags) -> Result<Vec<LabelledRun>>;
     /// The metrics as JSON (the subcommand's keys).
     fn metrics(&self, runs: &[LabelledRun]) -> Value;
-    /// The text summary; by default the metrics, one per line.
-    fn summary(&self, vehicle: &Vehicle, _runs: &[LabelledRun], metrics: &Value) -> String {
-        let mut s = format!("{}\n", vehicle.name);
-        lines(&mut s, "", metrics);
-        s
-    }
+    /// The text summary: what was run, each metric with its unit and meaning, the events ([`super::summary`]).
+    fn summary(&self, vehicle: &Vehicle, runs: &[LabelledRun], metrics: &Value) -> String;
 }
 
 fn lines(out: &mut String, indent: &str, value: &Value) {

@@ -6,11 +6,12 @@ use serde_json::Value;
 
 use super::args::{check_rudder, finite, positive};
 use super::maneuver::{run_one, LabelledRun, ManeuverFlags, Study};
+use super::summary::Summary;
 use crate::maneuver::program::{Maneuver, VehicleChoice, MAX_DURATION_S};
 use crate::maneuver::pullout::{PulloutMetrics, PulloutSpec};
 use crate::maneuver::stability::HorizontalStability;
 use crate::model::motion::Dof;
-use crate::model::vehicle::Vehicle;
+use crate::model::vehicle::{short_number, Vehicle};
 
 /// Flags of `dorsal pullout`.
 #[derive(Debug, Clone, Args)]
@@ -74,6 +75,53 @@ impl Study for PulloutArgs {
             Value::from(linear.map(|l| l.slow_time_constant_s())),
         );
         top
+    }
+
+    fn summary(&self, vehicle: &Vehicle, runs: &[LabelledRun], m: &Value) -> String {
+        let what = format!(
+            "pull-out after a {} s turn at rudder ±{}°, {} s after the release",
+            short_number(self.turn_duration),
+            short_number(self.rudder.abs()),
+            short_number(self.after)
+        );
+        let mut s = Summary::new(vehicle, &what, runs);
+        for (side, v) in [("starboard turn", Some(m)), ("port turn", m.get("port"))] {
+            let Some(v) = v else { continue };
+            s.line(&format!("{side}:"));
+            s.metric(
+                "steady yaw rate",
+                v.get("yaw_rate_steady_deg_s"),
+                "deg/s",
+                "in the turn, before the release",
+            );
+            s.metric(
+                "yaw rate after 10 s",
+                v.get("yaw_rate_after_10s_deg_s"),
+                "deg/s",
+                "10 s after the release",
+            );
+            s.metric(
+                "residual yaw rate",
+                v.get("residual_yaw_rate_deg_s"),
+                "deg/s",
+                "at the end (0: stable straight)",
+            );
+            s.metric(
+                "decay time constant",
+                v.get("decay_time_constant_s"),
+                "s",
+                "of the yaw rate's decay (fit)",
+            );
+            s.metric("stable", v.get("stable"), "", "the yaw rate decays to 0 (Bech)");
+        }
+        s.metric(
+            "linear time constant",
+            m.get("linear_time_constant_s"),
+            "s",
+            "of the slow sway–yaw mode",
+        );
+        s.events(runs);
+        s.finish()
     }
 }
 

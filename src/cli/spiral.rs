@@ -6,6 +6,7 @@ use serde_json::{json, Value};
 
 use super::args::{check_rudder, positive, range_number};
 use super::maneuver::{run_one, LabelledRun, ManeuverFlags, Study};
+use super::summary::Summary;
 use crate::maneuver::program::{Maneuver, VehicleChoice, MAX_DURATION_S};
 use crate::maneuver::spiral::{loop_width_deg, SpiralPoint, SpiralSpec};
 use crate::model::motion::Dof;
@@ -115,6 +116,41 @@ impl Study for SpiralArgs {
             points.extend(spec.reverse_points(&reverse.run, &rates));
         }
         json!({ "points": points, "loop_width_deg": width, "stable": width == 0.0 })
+    }
+
+    fn summary(&self, vehicle: &Vehicle, runs: &[LabelledRun], m: &Value) -> String {
+        let spec = self.spec().expect("checked before");
+        let what = format!(
+            "{} spiral over {} rudder angles held {} s each",
+            if self.reverse { "direct and reverse" } else { "direct" },
+            spec.rudder_deg.len(),
+            short_number(self.hold)
+        );
+        let mut s = Summary::new(vehicle, &what, runs);
+        s.line(&format!("{:<8} {:>10} {:>14}", "branch", "rudder", "yaw rate"));
+        for p in m.get("points").and_then(Value::as_array).into_iter().flatten() {
+            let (branch, rudder, rate) = (p.get("branch"), p.get("rudder_deg"), p.get("yaw_rate_deg_s"));
+            s.line(&format!(
+                "{:<8} {:>8.2} ° {:>9.3} deg/s",
+                branch.and_then(Value::as_str).unwrap_or("?"),
+                rudder.and_then(Value::as_f64).unwrap_or(f64::NAN),
+                rate.and_then(Value::as_f64).unwrap_or(f64::NAN)
+            ));
+        }
+        s.metric(
+            "loop width",
+            m.get("loop_width_deg"),
+            "deg",
+            "rudder range of the hysteresis loop (0: none)",
+        );
+        s.metric(
+            "stable",
+            m.get("stable"),
+            "",
+            "no loop: straight-line stable (Dieudonné)",
+        );
+        s.events(runs);
+        s.finish()
     }
 }
 

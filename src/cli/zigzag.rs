@@ -6,11 +6,12 @@ use serde_json::{json, Value};
 
 use super::args::{check_rudder, finite, positive};
 use super::maneuver::{run_one, LabelledRun, ManeuverFlags, Study};
+use super::summary::Summary;
 use crate::maneuver::program::{Maneuver, VehicleChoice, MAX_DURATION_S};
 use crate::maneuver::stability::HorizontalStability;
 use crate::maneuver::zigzag::{nomoto_fit, Plane, ZigzagMetrics, ZigzagSpec};
 use crate::model::motion::Dof;
-use crate::model::vehicle::{exact_number, Vehicle};
+use crate::model::vehicle::{exact_number, short_number, Vehicle};
 
 /// The plane of a zig-zag, as a flag value.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -123,6 +124,82 @@ impl Study for ZigzagArgs {
             );
         }
         v
+    }
+
+    fn summary(&self, vehicle: &Vehicle, runs: &[LabelledRun], m: &Value) -> String {
+        let vertical = self.plane == PlaneArg::Vertical;
+        let (plane, angle, switch, rate) = if vertical {
+            ("vertical zig-zag, stern planes", "pitch", "θs", "max_pitch_rate_deg_s")
+        } else {
+            ("zig-zag, rudder", "heading change", "ψs", "max_yaw_rate_deg_s")
+        };
+        let what = format!(
+            "{plane} ±{}° switching at ±{}° of {angle}, {} switches",
+            short_number(self.rudder.abs()),
+            short_number(self.switch),
+            self.switches
+        );
+        let mut s = Summary::new(vehicle, &what, runs);
+        s.metric(
+            "overshoots",
+            m.get("overshoot_deg"),
+            "deg",
+            &format!("{angle} beyond ±{switch} after each switch"),
+        );
+        if vertical {
+            s.metric(
+                "depth excursions",
+                m.get("depth_overshoot_m"),
+                "m",
+                "largest depth change after each switch",
+            );
+        }
+        s.metric(
+            "switch times",
+            m.get("switch_times_s"),
+            "s",
+            &format!("when the {angle} reached ±{switch}"),
+        );
+        s.metric(
+            "initial turning time",
+            m.get("initial_turning_time_s"),
+            "s",
+            "from the execute to the first switch",
+        );
+        s.metric(
+            "times to check",
+            m.get("time_to_check_s"),
+            "s",
+            &format!("each switch to the {angle} extreme after it"),
+        );
+        s.metric(
+            "period",
+            m.get("period_s"),
+            "s",
+            "one whole cycle (first to third switch)",
+        );
+        s.metric(
+            "largest rate",
+            m.get(rate),
+            "deg/s",
+            if vertical { "largest |q|" } else { "largest |r|" },
+        );
+        for (key, how) in [
+            ("nomoto_fit", "fitted to this response"),
+            ("nomoto_linear", "of the linear model"),
+        ] {
+            if let Some(n) = m.get(key) {
+                s.metric(
+                    "Nomoto K",
+                    n.get("K_per_s"),
+                    "1/s",
+                    &format!("steady yaw rate per rudder angle, {how}"),
+                );
+                s.metric("Nomoto T", n.get("T_s"), "s", &format!("time constant, {how}"));
+            }
+        }
+        s.events(runs);
+        s.finish()
     }
 }
 

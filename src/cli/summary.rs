@@ -1,0 +1,94 @@
+//! The text summaries of the maneuver subcommands: what was run (vehicle, fin, angles, DOF), each metric with its
+//! unit and what it means, and the program's events one line each. The numbers are the `--json` object's.
+
+use std::fmt::Write as _;
+
+use serde_json::Value;
+
+use super::maneuver::LabelledRun;
+use crate::model::vehicle::Vehicle;
+
+/// A summary being written.
+pub struct Summary {
+    text: String,
+}
+
+impl Summary {
+    /// Starts with what was run: `{vehicle} — {what}, dorsal fin {…}, {dof}-DOF`.
+    pub fn new(vehicle: &Vehicle, what: &str, runs: &[LabelledRun]) -> Self {
+        let dof = runs.first().map_or(3, |r| r.run.maneuver.dof);
+        let text = format!(
+            "{} — {what}, dorsal fin {}, {dof}-DOF\n",
+            vehicle.name,
+            vehicle.dorsal_fin.describe()
+        );
+        Self { text }
+    }
+
+    /// A metric: its name, its value(s) from the JSON, its unit and what it is.
+    pub fn metric(&mut self, name: &str, value: Option<&Value>, unit: &str, meaning: &str) {
+        let shown = value.map_or("—".to_string(), shown);
+        let _ = writeln!(self.text, "  {name:<24} {shown:>10} {unit:<6} {meaning}");
+    }
+
+    /// A line of its own (a heading, a note).
+    pub fn line(&mut self, text: &str) {
+        let _ = writeln!(self.text, "  {text}");
+    }
+
+    /// Every run's events, one line each (time, what fired).
+    pub fn events(&mut self, runs: &[LabelledRun]) {
+        for r in runs {
+            let _ = writeln!(self.text, "  events ({}):", r.label);
+            for e in &r.run.events {
+                let _ = writeln!(self.text, "    t = {:8.3} s  {}", e.time_s, e.label);
+            }
+        }
+    }
+
+    /// The summary's text.
+    pub fn finish(self) -> String {
+        self.text
+    }
+}
+
+/// A JSON value as a summary shows it: numbers to 4 significant figures, lists inline, null as —.
+fn shown(v: &Value) -> String {
+    match v {
+        Value::Number(n) => n.as_f64().map_or(n.to_string(), number),
+        Value::Array(items) => items.iter().map(shown).collect::<Vec<_>>().join(", "),
+        Value::Bool(b) => if *b { "yes" } else { "no" }.to_string(),
+        Value::Null => "—".to_string(),
+        Value::String(s) => s.clone(),
+        Value::Object(_) => "(see --json)".to_string(),
+    }
+}
+
+/// A number to 4 significant figures (no exponent in the usual range), a negative zero as 0.
+fn number(v: f64) -> String {
+    if v == 0.0 {
+        return "0".to_string();
+    }
+    let magnitude = v.abs().log10().floor();
+    if !(-3.0..6.0).contains(&magnitude) {
+        return format!("{v:.3e}");
+    }
+    let decimals = (3.0 - magnitude).max(0.0) as usize;
+    format!("{v:.decimals$}")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_read_at_a_glance() {
+        assert_eq!(number(4.96727), "4.967");
+        assert_eq!(number(-0.0), "0");
+        assert_eq!(number(123.456), "123.5");
+        assert_eq!(number(21846.7), "21847");
+        assert_eq!(number(1.5e-5), "1.500e-5");
+        assert_eq!(shown(&serde_json::json!([1.0, 2.5])), "1.000, 2.500");
+        assert_eq!(shown(&Value::Null), "—");
+    }
+}
