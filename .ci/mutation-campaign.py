@@ -37,7 +37,7 @@ exit 2 must say one `error:` line; no run may change a file it was given or leav
     python3 .ci/mutation-campaign.py [--dorsal target/release/dorsal] [--short N] [--seed S] [--keep DIR]
 
 `--short N` runs a seeded random sample of N cases (CI), at most one in 100 of them slow (a slow case may take up
-to 30 s); without it, every case (about 5,600). `--keep DIR` copies the files of each failing case to DIR.
+to 30 s); without it, every case (about 4,700). `--keep DIR` copies the files of each failing case to DIR.
 """
 
 import argparse
@@ -335,7 +335,8 @@ def structure_cases(doc, top):
     if isinstance(steps, list) and steps:
         path = at("step", len(steps) - 1, "when")
         yield (f"{spelled(path)} = {{ yaw_rate_steady = [0.01, 5.0] }}",
-               toml_text(replaced(doc, path, {"yaw_rate_steady": [0.01, 5.0]})), takes_table(path + ("yaw_rate_steady",)))
+               toml_text(replaced(doc, path, {"yaw_rate_steady": [0.01, 5.0]})),
+               takes_table(path + ("yaw_rate_steady",)))
     for key in ("initial", "vehicle", "autopilot"):
         if key not in maneuver:
             yield (f"{spelled(at(key))}.{BOGUS} (unknown, the table added)",
@@ -546,12 +547,13 @@ WORK = [
      "1000"],
     ["sweep", "--rudder", "10", "--duration", "7200"],
     ["sweep", "--rudder", "10", "--dof", "6", "--duration", "3600"],
-    ["sweep", "--rudder", "1:30:1", "--dof", "6", "--duration", "3600", "--sample-rate", "0.01"],
+    ["sweep", "--rudder", "1:30:0.1", "--dof", "6", "--duration", "3600", "--sample-rate", "0.01"],
     ["sweep", "--rudder", "1:30:0.1", "--dorsal-angle", "-45:45:1", "--duration", "3600", "--sample-rate", "0.01"],
     ["sweep", "--rudder", "1:30:0.01", "--maneuver", "pullout", "--turn-duration", "3600", "--after", "3600",
      "--sample-rate", "0.01"],
     ["uncertainty", "--samples", "100000", "--maneuver", "zigzag", "--json"],
-    ["stability", "--speed", "0.01:10:0.0001", "--json"],
+    ["stability", "--speed", "0.5:10:0.0001", "--json"],
+    ["stability", "--speed", "0.01:10:0.0001", "--json"],  # no trim at 0.01 m/s
     ["stability", "--dorsal-x", "-0.5:0.5:0.01", "--dorsal-angle", "-45:45:0.1", "--json"],
 ]
 
@@ -617,8 +619,11 @@ def judge(argv, proc):
 
 
 def first_line(text):
-    """The first line of a message, for a report."""
-    return text.strip().split("\n")[0][:300] if text.strip() else "(nothing)"
+    """A message's first line, and its last where it has more (a TOML parse error's reason), for a report."""
+    lines = [line.strip() for line in text.strip().split("\n")]
+    if not lines[0]:
+        return "(nothing)"
+    return lines[0][:300] + (f" … {lines[-1][:200]}" if len(lines) > 1 else "")
 
 
 def judge_required(case, proc, elapsed):

@@ -75,10 +75,93 @@ impl Drop for Pending {
     }
 }
 
-/// Removes the temporary file of every output not yet complete (on SIGINT or SIGTERM); returns how many.
+/// Removes the temporary file (or staging directory) of every output not yet complete (on SIGINT or SIGTERM);
+/// returns how many.
 pub fn remove_pending() -> usize {
     let pending = PENDING.lock().unwrap_or_else(|e| e.into_inner());
-    pending.iter().filter(|p| std::fs::remove_file(p).is_ok()).count()
+    pending
+        .iter()
+        .filter(|p| {
+            if p.is_dir() {
+                std::fs::remove_dir_all(p).is_ok()
+            } else {
+                std::fs::remove_file(p).is_ok()
+            }
+        })
+        .count()
+}
+
+/// An output directory written as a whole (`report --out`): its files are written into a hidden staging
+/// directory beside it and moved into place only when all of them are, so an error or an interrupt leaves the
+/// directory as it was; a message names the directory, never the staging one.
+pub struct AtomicDir {
+    target: PathBuf,
+    flag: String,
+    staging: tempfile::TempDir,
+    _pending: Pending,
+}
+
+impl AtomicDir {
+    /// Reserves `target` (a new path or a directory) by making its staging directory beside it.
+    pub fn reserve(target: &Path, flag: &str) -> Result<Self> {
+        if target.exists() && !target.is_dir() {
+            anyhow::bail!("{flag} {}: is not a directory", target.display());
+        }
+        let parent = directory_of(target);
+        std::fs::create_dir_all(&parent).with_context(|| format!("{flag} {}: cannot create", parent.display()))?;
+        let staging = tempfile::Builder::new()
+            .prefix(".dorsal-")
+            .suffix(".partial")
+            .tempdir_in(&parent)
+            .with_context(|| format!("{flag} {}: cannot write in {}", target.display(), parent.display()))?;
+        let pending = Pending::new(staging.path());
+        Ok(Self {
+            target: target.to_path_buf(),
+            flag: flag.to_string(),
+            staging,
+            _pending: pending,
+        })
+    }
+
+    /// Where the files are written until [`AtomicDir::commit`].
+    pub fn path(&self) -> &Path {
+        self.staging.path()
+    }
+
+    /// An error of writing into the staging directory, told of the target directory.
+    pub fn error(&self, e: &anyhow::Error) -> anyhow::Error {
+        let staging = self.staging.path().display().to_string();
+        let message = format!("{e:#}").replace(&staging, &self.target.display().to_string());
+        anyhow::anyhow!("{} {}: {message}", self.flag, self.target.display())
+    }
+
+    /// Moves the written files into place: the staging directory becomes the target when the target is new or
+    /// empty, else each file replaces its namesake (one rename each).
+    pub fn commit(self) -> Result<()> {
+        let failed = |e: std::io::Error| anyhow::anyhow!("{} {}: cannot write: {e}", self.flag, self.target.display());
+        let empty = std::fs::read_dir(&self.target).map_or(true, |mut d| d.next().is_none());
+        if empty {
+            if self.target.is_dir() {
+                std::fs::remove_dir(&self.target).map_err(failed)?;
+            }
+            let staging = self.staging.keep();
+            std::fs::rename(&staging, &self.target).map_err(|e| {
+                let _ = std::fs::remove_dir_all(&staging);
+                failed(e)
+            })?;
+            #[cfg(unix)]
+            {
+                use std::os::unix::fs::PermissionsExt;
+                let _ = std::fs::set_permissions(&self.target, std::fs::Permissions::from_mode(0o755));
+            }
+            return Ok(());
+        }
+        for entry in std::fs::read_dir(self.staging.path()).map_err(failed)? {
+            let entry = entry.map_err(failed)?;
+            std::fs::rename(entry.path(), self.target.join(entry.file_name())).map_err(failed)?;
+        }
+        Ok(())
+    }
 }
 
 /// What an existing output path is, when it is not a regular file that may be replaced.

@@ -345,3 +345,114 @@ fn the_maneuver_subcommands_print_a_readable_summary_not_a_key_dump() {
         }
     }
 }
+
+#[test]
+fn messages_name_the_flag_given_and_the_number_that_violates() {
+    let dir = tempfile::tempdir().unwrap();
+    for (args, expected) in [
+        (vec!["uncertainty", "--samples", "4", "--seed", "-1"], "--seed"),
+        (vec!["zigzag", "--switches", "-1"], "--switches"),
+        (
+            vec![
+                "sweep",
+                "--rudder",
+                "5",
+                "--dorsal-x",
+                "0.15",
+                "--dorsal-area",
+                "0.001:0.2:0.05",
+            ],
+            "--dorsal-x 0.15 with --dorsal-area 0.101: out of range, allowed x",
+        ),
+        (
+            vec!["turn", "--rudder", "5", "--duration", "7200.0001"],
+            "--duration 7200.0001",
+        ),
+        (
+            vec!["spiral", "--rudder", "10,-10", "--hold", "2401"],
+            "--hold 2401 s × 3 held angles (2 down, 1 back up) = 7203 s",
+        ),
+        (vec!["spiral", "--rudder", "30:-30:0.05"], "1201 angles, at most 1000"),
+        (
+            vec!["zigzag", "--plane", "vertical", "--switch", "60.5"],
+            "--switch 60.5: allowed (0, 60] deg",
+        ),
+    ] {
+        let o = dorsal(&args);
+        fails_naming(&o, &args, &[expected]);
+    }
+    let file = dir.path().join("m.toml");
+    std::fs::write(&file, "name = \"m\"\ndof = 3\nduration_s = 7200.0001\n").unwrap();
+    let args = ["run", file.to_str().unwrap()];
+    fails_naming(
+        &dorsal(&args),
+        &args,
+        &["duration_s", "7200.0001 is out of range, allowed [0.001, 7200]"],
+    );
+    // A control character a user typed is shown escaped, never sent to the terminal.
+    let o = dorsal(&["turn", "--rudder", "5", "--vehicle", "bad\u{1b}[31mname\r"]);
+    let message = stderr(&o);
+    assert!(!message.contains('\u{1b}') && !message.contains('\r'), "{message:?}");
+    assert!(message.contains("bad\\u{1b}[31mname\\r"), "{message:?}");
+    // The vertical zig-zag takes the 60° its help states.
+    json(&dorsal(&[
+        "zigzag",
+        "--plane",
+        "vertical",
+        "--rudder",
+        "10",
+        "--switch",
+        "60",
+        "--switches",
+        "1",
+        "--json",
+    ]));
+}
+
+#[cfg(feature = "viewer")]
+#[test]
+fn a_screenshot_past_the_end_says_the_end_once() {
+    let args = [
+        "screenshot",
+        "--maneuver",
+        "zigzag",
+        "--at",
+        "60",
+        "--out",
+        "/nonexistent/x.png",
+    ];
+    let o = dorsal(&args);
+    fails_naming(
+        &o,
+        &args,
+        &["--at 60: after the maneuver's end (ended: stop step at t = 9.256 s)"],
+    );
+    assert_eq!(stderr(&o).matches("9.2").count(), 1, "{}", stderr(&o));
+}
+
+#[test]
+fn compare_compares_metrics_not_time_series() {
+    let v = json(&dorsal(&[
+        "depth-change",
+        "--to",
+        "15",
+        "--duration",
+        "40",
+        "--dorsal-x",
+        "0.15",
+        "--compare",
+        "--json",
+    ]));
+    let difference = v["difference_pct"].as_object().unwrap();
+    assert!(!difference.contains_key("stern_plane_history"), "{difference:?}");
+    assert!(difference["rise_time_s"].is_f64(), "{difference:?}");
+    fn no_null(v: &serde_json::Value) -> bool {
+        match v {
+            serde_json::Value::Null => false,
+            serde_json::Value::Array(a) => a.iter().all(no_null),
+            serde_json::Value::Object(o) => o.values().all(no_null),
+            _ => true,
+        }
+    }
+    assert!(no_null(&v["difference_pct"]), "{}", v["difference_pct"]);
+}

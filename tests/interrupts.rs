@@ -68,3 +68,45 @@ fn sigkill_leaves_no_file_on_linux() {
     // Killed without a chance to clean up: the unnamed temporary files vanish with the process.
     interrupted_sweep_leaves_nothing(libc::SIGKILL, None);
 }
+
+#[test]
+fn an_interrupted_report_leaves_its_folder_as_it_was() {
+    // `report --out` is written as a whole: a new folder does not appear, an existing one keeps its files.
+    let dir = tempfile::tempdir().unwrap();
+    let existing = dir.path().join("old");
+    std::fs::create_dir(&existing).unwrap();
+    std::fs::write(existing.join("report.md"), "the old report").unwrap();
+    for out in [dir.path().join("new"), existing.clone()] {
+        let child = Command::new(env!("CARGO_BIN_EXE_dorsal"))
+            .args(["report", "--out"])
+            .arg(&out)
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        // The full report runs for many seconds in a debug build; its staging folder is made at once.
+        std::thread::sleep(Duration::from_millis(1500));
+        unsafe {
+            libc::kill(child.id() as i32, libc::SIGINT);
+        }
+        let output = child.wait_with_output().unwrap();
+        assert_eq!(
+            output.status.code(),
+            Some(130),
+            "{}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+    }
+    let mut left: Vec<String> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    left.sort();
+    assert_eq!(left, ["old"], "no new folder, no staging folder");
+    let kept: Vec<_> = std::fs::read_dir(&existing).unwrap().collect();
+    assert_eq!(kept.len(), 1);
+    assert_eq!(
+        std::fs::read_to_string(existing.join("report.md")).unwrap(),
+        "the old report"
+    );
+}

@@ -115,6 +115,16 @@ pub fn apply_dorsal(dorsal: &DorsalOverride, base: &Vehicle) -> Result<Vehicle> 
                 dorsal.x_m.unwrap_or(base.dorsal_fin.x_m)
             )
         }
+        // Both x and area given: the range of x depends on the area's chord, so both are named.
+        VehicleError::OutOfRange { field, value, allowed }
+            if field == "dorsal_fin.x_m" && dorsal.x_m.is_some() && dorsal.area_m2.is_some() =>
+        {
+            anyhow::anyhow!(
+                "--dorsal-x {} with --dorsal-area {}: out of range, allowed x {allowed} for this area",
+                exact_number(*value),
+                exact_number(dorsal.area_m2.unwrap_or_default())
+            )
+        }
         VehicleError::OutOfRange { field, value, allowed } => {
             let flag = match field.as_str() {
                 "dorsal_fin.x_m" => "--dorsal-x",

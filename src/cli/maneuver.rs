@@ -236,7 +236,8 @@ pub fn run_one(vehicle: &Vehicle, maneuver: &Maneuver, label: &str) -> Result<La
     })
 }
 
-/// 100·(a − b)/|b| for every number of `with` that `without` has too (arrays element by element).
+/// 100·(a − b)/|b| for every number of `with` that `without` has too (arrays of numbers element by element; time
+/// series and lists of points are left out).
 pub fn difference_pct(with: &Value, without: &Value) -> Value {
     match (with, without) {
         (Value::Number(a), Value::Number(b)) => {
@@ -248,7 +249,8 @@ pub fn difference_pct(with: &Value, without: &Value) -> Value {
                 Value::Null
             }
         }
-        (Value::Array(a), Value::Array(b)) => {
+        // A per-switch metric compares element by element; a time series or a list of points is not a metric.
+        (Value::Array(a), Value::Array(b)) if a.iter().chain(b).all(Value::is_number) => {
             Value::Array(a.iter().zip(b).map(|(x, y)| difference_pct(x, y)).collect())
         }
         (Value::Object(a), Value::Object(b)) => Value::Object(

@@ -8,6 +8,7 @@ use clap::Args;
 
 use super::args::{check_rudder, finite, VehicleArgs};
 use crate::lab::choice::ManeuverKind;
+use crate::model::vehicle::exact_number;
 use crate::output::AtomicOutput;
 use crate::render::camera::OrbitCamera;
 use crate::render::gpu::Gpu;
@@ -105,9 +106,8 @@ pub fn lab(args: &ScreenshotArgs) -> Result<Lab> {
     lab.session.advance(args.at).context("--at")?;
     if lab.session.time_s + 1e-9 < args.at {
         bail!(
-            "--at {}: the maneuver ends at {:.3} s ({})",
-            args.at,
-            lab.session.time_s,
+            "--at {}: after the maneuver's end ({})",
+            exact_number(args.at),
             lab.session.main.run.ending_line()
         );
     }

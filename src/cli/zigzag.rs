@@ -35,7 +35,7 @@ pub struct ZigzagArgs {
     #[arg(long, value_enum, default_value = "horizontal")]
     pub plane: PlaneArg,
     /// Number of switches (1 to 100).
-    #[arg(long, value_name = "N", default_value_t = 4)]
+    #[arg(long, value_name = "N", default_value_t = 4, allow_negative_numbers = true)]
     pub switches: usize,
     /// Run this long (s, at most 7200) instead of stopping at the check of yaw after the last switch.
     #[arg(long, value_name = "S", value_parser = positive, allow_negative_numbers = true)]

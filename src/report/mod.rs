@@ -13,7 +13,7 @@ use std::path::Path;
 use anyhow::Result;
 use rayon::prelude::*;
 
-use crate::output::AtomicOutput;
+use crate::output::AtomicDir;
 use studies::{run_studies, Studies, StudyGrid};
 
 /// The two models every study runs for: the default (strip-theory sign) and the thesis as published.
@@ -28,10 +28,16 @@ pub fn run_all(grid: &StudyGrid) -> Result<Vec<Studies>> {
 }
 
 /// Writes the report (`report.md` and its PNG figures) into `dir`, each file atomically; returns the studies.
-pub fn write_report(dir: &Path, grid: &StudyGrid) -> Result<Vec<Studies>> {
-    std::fs::create_dir_all(dir).map_err(|e| anyhow::anyhow!("--out {}: {e}", dir.display()))?;
-    // Fail before any work if the directory is not writable.
-    drop(AtomicOutput::reserve(&dir.join("report.md"), "--out")?);
+pub fn write_report(target: &Path, grid: &StudyGrid) -> Result<Vec<Studies>> {
+    // The whole report is written into a staging directory, reserved before any work, and put in place at the end.
+    let staged = AtomicDir::reserve(target, "--out")?;
+    let all = write_files(staged.path(), grid).map_err(|e| staged.error(&e))?;
+    staged.commit()?;
+    Ok(all)
+}
+
+/// Writes the report's files into `dir`.
+fn write_files(dir: &Path, grid: &StudyGrid) -> Result<Vec<Studies>> {
     let all = run_all(grid)?;
     let refs: Vec<&Studies> = all.iter().collect();
     let maneuvers = PRESETS
@@ -85,6 +91,6 @@ pub fn write_report(dir: &Path, grid: &StudyGrid) -> Result<Vec<Studies>> {
         + "\n"
         + &stability::markdown(&loci)?
         + &stability::markdown_more(&sensitivity, &bands, &models)?;
-    AtomicOutput::reserve(&dir.join("report.md"), "--out")?.write_all(text.as_bytes())?;
+    std::fs::write(dir.join("report.md"), text).map_err(|e| anyhow::anyhow!("cannot write report.md: {e}"))?;
     Ok(all)
 }

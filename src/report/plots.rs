@@ -10,7 +10,6 @@ use plotters::style::text_anchor;
 use super::studies::Studies;
 use crate::maneuver::balance::grouped;
 use crate::maneuver::metrics::TurnMetrics;
-use crate::output::AtomicOutput;
 
 /// Figure size of a 2 × 2 panel figure (px).
 const SIZE: (u32, u32) = (1400, 1000);
@@ -209,17 +208,27 @@ pub fn heatmap_panel(
     Ok(())
 }
 
-/// Renders a figure of `rows × cols` panels into `path`, written atomically.
+/// Renders a figure of `rows × cols` panels into `path` (in the report's staging directory, which makes the whole
+/// report atomic).
 pub fn figure(path: &Path, rows: usize, cols: usize, draw: &dyn Fn(&[Area]) -> Result<()>) -> Result<()> {
-    let out = AtomicOutput::reserve_named(path, "report")?;
-    {
-        let root = BitMapBackend::new(out.temp_path(), SIZE).into_drawing_area();
-        root.fill(&WHITE)?;
-        let panels = root.split_evenly((rows, cols));
-        draw(&panels)?;
-        root.present().map_err(|e| anyhow!("{}: {e}", path.display()))?;
-    }
-    out.commit()
+    let name = path.file_name().unwrap_or_default().to_string_lossy();
+    let root = BitMapBackend::new(path, SIZE).into_drawing_area();
+    root.fill(&WHITE)?;
+    let panels = root.split_evenly((rows, cols));
+    draw(&panels)?;
+    // The encoder's error is a debug dump of its I/O error: say what failed and why, plainly.
+    root.present()
+        .map_err(|e| anyhow!("cannot write {name}: {}", plain_reason(&e.to_string())))
+}
+
+/// The I/O reason inside the PNG encoder's debug-formatted error (`… error: "No space left on device (os error
+/// 28)" …`), or its first line.
+fn plain_reason(dump: &str) -> String {
+    let quoted = dump
+        .split_once("error: \"")
+        .and_then(|(_, rest)| rest.split_once('"'))
+        .map(|(reason, _)| reason.to_string());
+    quoted.unwrap_or_else(|| dump.lines().next().unwrap_or_default().to_string())
 }
 
 fn metric_series(
@@ -436,4 +445,14 @@ pub fn yaw_rate_histories(path: &Path, studies: &[&Studies]) -> Result<()> {
         }
         Ok(())
     })
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_encoders_debug_dump_becomes_its_plain_reason() {
+        let dump = r#"backend error: Drawing backend error: ImageError(IoError(Custom { kind: Other, error: "No space left on device (os error 28)" }))"#;
+        assert_eq!(super::plain_reason(dump), "No space left on device (os error 28)");
+        assert_eq!(super::plain_reason("plain words\nmore"), "plain words");
+    }
 }
