@@ -20,6 +20,9 @@ $bin screenshot --out docs/images/scene.png --rudder 10 --dorsal-x 0.15 --dorsal
 # without it, 8 s in.
 $bin screenshot --panel --maneuver zigzag --ghost --at 8 --dorsal-x 0.15 --dorsal-angle -10 --size 1600x900 \
   --out docs/images/viewer.png
+# The same at a classroom projector's 1280×720: the windows beside the vehicle, the side panel scrolling.
+$bin screenshot --panel --maneuver zigzag --ghost --at 8 --dorsal-x 0.15 --dorsal-angle -10 --size 1280x720 \
+  --out docs/images/viewer-1280x720.png
 
 # A recording in the rerun viewer under Xvfb (rerun's own --screenshot-to; halved from its 2x HiDPI capture).
 if [ -n "${RERUN:-}" ]; then

@@ -308,6 +308,14 @@ impl AtomicOutput {
         }
     }
 
+    /// `message` with this output's temporary path (an internal name) replaced by its target's.
+    pub fn without_temp_name(&self, message: &str) -> String {
+        message.replace(
+            &self.temp_path().display().to_string(),
+            &self.target.display().to_string(),
+        )
+    }
+
     /// Writes the whole content and renames it into place.
     pub fn write_all(mut self, bytes: &[u8]) -> Result<()> {
         self.temp

@@ -386,3 +386,74 @@ fn the_timeline_leaves_a_playhead_half_a_hundredth_from_its_two_decimals_running
         assert_eq!(lab.session.time_s, t);
     }
 }
+
+#[cfg(feature = "viewer")]
+#[test]
+fn at_1280_by_720_and_1600_by_900_no_text_overlaps_and_the_vehicle_stays_in_view() {
+    // A projector in class: the free-body and stability windows beside the vehicle, not over it; no label over
+    // another (free-body numbers, legends, plots, panel), whatever the maneuver.
+    use dorsal::lab::choice::ManeuverKind;
+    use dorsal::ui::settings::{GhostSetting, ViewerSettings};
+    use dorsal::viewer::lab::Lab;
+    use dorsal::viewer::paint::layout;
+    let vehicle = dorsal::model::vehicle::DorsalOverride {
+        x_m: Some(0.15),
+        angle_deg: Some(-10.0),
+        ..Default::default()
+    }
+    .apply(&Vehicle::default_remus())
+    .unwrap();
+    for (kind, t, (width, height)) in [
+        (ManeuverKind::Zigzag, 8.0, (1280, 720)),
+        (ManeuverKind::Turn, 20.0, (1280, 720)),
+        (ManeuverKind::FreeRun, 3.0, (1280, 720)),
+        (ManeuverKind::DepthChange, 15.0, (1280, 720)),
+        (ManeuverKind::Zigzag, 8.0, (1600, 900)),
+        (ManeuverKind::DepthChange, 15.0, (1600, 900)),
+    ] {
+        let mut settings = ViewerSettings::from_vehicle(&vehicle, 10.0);
+        settings.choice.kind = kind;
+        settings.ghost = GhostSetting::WithoutFin;
+        let mut lab = Lab::new(vehicle.clone(), "remus100-trakht2019".into(), settings).unwrap();
+        lab.session.advance(t).unwrap();
+        lab.refresh_metrics();
+        let ctx = egui::Context::default();
+        dorsal::ui::configure(&ctx);
+        let raw = || egui::RawInput {
+            screen_rect: Some(egui::Rect::from_min_size(
+                egui::Pos2::ZERO,
+                egui::vec2(width as f32, height as f32),
+            )),
+            ..Default::default()
+        };
+        let mut laid = layout(&ctx, raw(), &mut lab, (width, height));
+        for _ in 0..3 {
+            laid = layout(&ctx, raw(), &mut lab, (width, height));
+        }
+        let texts = &laid.text_rects;
+        assert!(
+            texts.len() > 50,
+            "{kind:?}: the lab's text is seen ({} pieces)",
+            texts.len()
+        );
+        for (i, (a, ta)) in texts.iter().enumerate() {
+            for (b, tb) in &texts[i + 1..] {
+                let overlap = a.intersect(*b);
+                assert!(
+                    !(overlap.width() > 1.0 && overlap.height() > 1.0),
+                    "{kind:?} at t = {t} s, {width}×{height}: {ta:?} {a:?} overlaps {tb:?} {b:?}"
+                );
+            }
+        }
+        // The vehicle sits at the scene's centre: no window covers it.
+        let [x, y, w, h] = laid.painted.viewport_px;
+        let centre = [x + 0.5 * w, y + 0.5 * h];
+        for r in &laid.rects_px {
+            let inside = |v: f32, lo: u32, len: u32| v >= lo as f32 && v <= (lo + len) as f32;
+            assert!(
+                !(inside(centre[0], r[0], r[2]) && inside(centre[1], r[1], r[3])),
+                "{kind:?}: a window {r:?} covers the vehicle at {centre:?}"
+            );
+        }
+    }
+}

@@ -49,9 +49,13 @@ impl RecordingArgs {
     pub fn open(&self, file: Option<AtomicOutput>, blueprint: rerun::blueprint::Blueprint) -> Result<Recording> {
         let builder = rerun::RecordingStreamBuilder::new("dorsal").with_blueprint(blueprint);
         let stream = if let Some(out) = &file {
-            builder
-                .save(out.temp_path())
-                .context("--rrd: cannot open the recording")?
+            builder.save(out.temp_path()).map_err(|e| {
+                anyhow::anyhow!(
+                    "--rrd {}: cannot open the recording: {}",
+                    out.target().display(),
+                    out.without_temp_name(&e.to_string())
+                )
+            })?
         } else if self.spawn {
             builder
                 .spawn()
@@ -77,8 +81,12 @@ impl Recording {
     pub fn finish(self) -> Result<()> {
         // A sink that failed (a full disk, a closed viewer) shows here: name the flag and the path.
         let target = &self.target;
+        let file = &self.file;
         self.stream.flush_blocking().map_err(|e| {
-            anyhow::anyhow!("{target}: cannot write the recording (is the disk full or the viewer gone?): {e}")
+            let why = file
+                .as_ref()
+                .map_or(e.to_string(), |f| f.without_temp_name(&e.to_string()));
+            anyhow::anyhow!("{target}: cannot write the recording (is the disk full or the viewer gone?): {why}")
         })?;
         drop(self.stream);
         if let Some(file) = self.file {

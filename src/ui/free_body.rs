@@ -6,8 +6,22 @@ use super::{color32, Actions, LabView};
 use crate::lab::free_body::{explanation, plan_forces, PlanLayout};
 use crate::style::family_color;
 
-/// Size of the diagram (points).
+/// Size of the diagram (points) where the scene is wide enough ([`diagram_size`]).
 pub const DIAGRAM_SIZE: egui::Vec2 = egui::vec2(420.0, 230.0);
+
+/// Where the scene is narrower than this (points; a 1280×720 projector's is 910) the free-body diagram takes at
+/// most [`COMPACT_SHARE`] of its width, so that the vehicle at the centre stays in view.
+pub const COMPACT_SCENE_WIDTH: f32 = 1100.0;
+/// The share of a compact scene's width the free-body diagram takes at most.
+pub const COMPACT_SHARE: f32 = 0.36;
+
+/// The diagram's size in a scene of `scene` (points).
+pub fn diagram_size(scene: egui::Rect) -> egui::Vec2 {
+    if scene.width() >= COMPACT_SCENE_WIDTH {
+        return DIAGRAM_SIZE;
+    }
+    DIAGRAM_SIZE * (COMPACT_SHARE * scene.width() / DIAGRAM_SIZE.x).min(1.0)
+}
 
 /// Where the diagram was drawn last (points), kept in the context's memory for tests and tools.
 pub fn diagram_rect(ctx: &egui::Context) -> Option<egui::Rect> {
@@ -26,25 +40,27 @@ pub fn window(
     scene: egui::Rect,
     actions: &mut Actions,
 ) {
-    egui::Window::new("Free-body diagram (plan view, forces at the playhead)")
+    let size = diagram_size(scene);
+    egui::Window::new("Free-body diagram (plan view)")
         .default_pos(scene.left_top() + egui::vec2(8.0, 8.0))
-        .default_width(DIAGRAM_SIZE.x)
+        .default_width(size.x)
+        .max_width(size.x)
         .resizable(false)
         .fade_in(false)
         .show(ctx, |ui| {
-            diagram(ui, settings, view, actions);
+            diagram(ui, settings, view, size, actions);
             ui.checkbox(&mut settings.free_body_numbers, "numbers");
         });
 }
 
-fn diagram(ui: &mut egui::Ui, settings: &ViewerSettings, view: &LabView, actions: &mut Actions) {
+fn diagram(ui: &mut egui::Ui, settings: &ViewerSettings, view: &LabView, size: egui::Vec2, actions: &mut Actions) {
     let run = &view.session.main;
     let t = view.session.time_s;
     let sample = run.sample_at(t);
     let model = run.models.nearest(sample.fin_fraction);
     let forces = run.forces_at(t);
     let plan = plan_forces(model, &forces, &settings.visible_forces);
-    let (response, painter) = ui.allocate_painter(DIAGRAM_SIZE, egui::Sense::hover());
+    let (response, painter) = ui.allocate_painter(size, egui::Sense::hover());
     let rect = response.rect;
     // Its own clip rectangle: the diagram, which changes every frame, is a primitive of its own.
     let painter = painter.with_clip_rect(rect.intersect(painter.clip_rect()));
@@ -66,11 +82,13 @@ fn diagram(ui: &mut egui::Ui, settings: &ViewerSettings, view: &LabView, actions
         egui::StrokeKind::Middle,
     );
     painter.circle_filled(pos(layout.origin_px), 3.0, egui::Color32::WHITE);
-    painter.text(
+    // The labels are placed last, each moved clear of those before it, so that no two overlap.
+    let mut labels = Labels::new(rect);
+    labels.add(
         pos(layout.origin_px) + egui::vec2(4.0, 12.0),
         egui::Align2::LEFT_TOP,
-        "CG",
-        egui::FontId::proportional(11.0),
+        "CG".into(),
+        11.0,
         egui::Color32::WHITE,
     );
     // The neutral point of the configuration shown, from the linearisation.
@@ -80,11 +98,11 @@ fn diagram(ui: &mut egui::Ui, settings: &ViewerSettings, view: &LabView, actions
             [pos(np) + egui::vec2(0.0, -18.0), pos(np) + egui::vec2(0.0, 18.0)],
             egui::Stroke::new(1.5, egui::Color32::LIGHT_GREEN),
         );
-        painter.text(
+        labels.add(
             pos(np) + egui::vec2(2.0, -30.0),
             egui::Align2::LEFT_TOP,
-            "neutral point",
-            egui::FontId::proportional(10.0),
+            "neutral point".into(),
+            10.0,
             egui::Color32::LIGHT_GREEN,
         );
     }
@@ -118,11 +136,11 @@ fn diagram(ui: &mut egui::Ui, settings: &ViewerSettings, view: &LabView, actions
         }
         let magnitude = f.force_n[0].hypot(f.force_n[1]);
         if settings.free_body_numbers && (highlight || view.hovered.is_none() && magnitude > 0.5) {
-            painter.text(
+            labels.add(
                 head + egui::vec2(3.0, -3.0),
                 egui::Align2::LEFT_BOTTOM,
                 format!("{magnitude:.1} N, N {:+.1} N·m", f.yaw_moment_n_m),
-                egui::FontId::proportional(10.0),
+                10.0,
                 color,
             );
         }
@@ -133,6 +151,7 @@ fn diagram(ui: &mut egui::Ui, settings: &ViewerSettings, view: &LabView, actions
             }
         }
     }
+    labels.paint(&painter);
     if hovered.is_some() {
         actions.hovered = hovered;
     }
@@ -142,6 +161,50 @@ fn diagram(ui: &mut egui::Ui, settings: &ViewerSettings, view: &LabView, actions
         }
         None => {
             ui.label(egui::RichText::new("x forward: right, y starboard: down; arcs: yaw moments (clockwise = bow to starboard). Hover an arrow.").small().weak());
+        }
+    }
+}
+
+/// The diagram's text labels, each placed where it does not overlap those before it (moved up or down by a line
+/// at a time, within the diagram).
+struct Labels {
+    bounds: egui::Rect,
+    wanted: Vec<(egui::Pos2, egui::Align2, String, f32, egui::Color32)>,
+}
+
+impl Labels {
+    fn new(bounds: egui::Rect) -> Self {
+        Self {
+            bounds,
+            wanted: Vec::new(),
+        }
+    }
+
+    /// A label anchored at `at` by `align`, in a proportional font of `size` points.
+    fn add(&mut self, at: egui::Pos2, align: egui::Align2, text: String, size: f32, color: egui::Color32) {
+        self.wanted.push((at, align, text, size, color));
+    }
+
+    /// Paints them, in the order added, each at the nearest free place.
+    fn paint(self, painter: &egui::Painter) {
+        let mut placed: Vec<egui::Rect> = Vec::new();
+        for (at, align, text, size, color) in self.wanted {
+            let galley = painter.layout_no_wrap(text, egui::FontId::proportional(size), color);
+            let first = align.anchor_size(at, galley.size());
+            let step = galley.size().y + 1.0;
+            let rect = (0..24)
+                .map(|k| {
+                    let shift = if k % 2 == 0 { k / 2 } else { -(k + 1) / 2 } as f32 * step;
+                    let r = first.translate(egui::vec2(0.0, shift));
+                    // Kept inside the diagram.
+                    let dx = (self.bounds.min.x - r.min.x).max(0.0) + (self.bounds.max.x - r.max.x).min(0.0);
+                    let dy = (self.bounds.min.y - r.min.y).max(0.0) + (self.bounds.max.y - r.max.y).min(0.0);
+                    r.translate(egui::vec2(dx, dy))
+                })
+                .find(|r| placed.iter().all(|p| !p.intersects(*r)))
+                .unwrap_or(first);
+            placed.push(rect);
+            painter.galley(rect.min, galley, color);
         }
     }
 }

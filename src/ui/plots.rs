@@ -1,7 +1,7 @@
-//! The bottom panel: live plots of the vehicle and the ghost (overlaid, with a legend) up to the playhead, and
-//! the timeline that scrubs back through the session, pauses and single-steps.
+//! The bottom panel: live plots of the vehicle and the ghost (overlaid; one legend above them, none over the
+//! curves) up to the playhead, and the timeline that scrubs back through the session, pauses and single-steps.
 
-use egui_plot::{Legend, Line, Plot, VLine};
+use egui_plot::{Line, Plot, VLine};
 
 use super::settings::ViewerSettings;
 use super::{Actions, LabView, GHOST_COLOR, MAIN_COLOR};
@@ -44,12 +44,13 @@ pub fn panel(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabView, a
         .resizable(false)
         .show(ui, |ui| {
             timeline(ui, settings, view, actions);
+            legend(ui, session.ghost.is_some());
             let mut series: Vec<Series> = SERIES.to_vec();
             if session.maneuver.dof == 6 {
                 series[3] = SERIES_6DOF;
             }
             let width = (ui.available_width() / series.len() as f32 - 8.0).max(60.0);
-            let height = (ui.available_height() - 30.0).max(60.0);
+            let height = (ui.available_height() - 24.0).max(60.0);
             ui.horizontal(|ui| {
                 for (name, value) in series {
                     ui.vertical(|ui| {
@@ -58,7 +59,6 @@ pub fn panel(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabView, a
                             .width(width)
                             .height(height)
                             .allow_scroll(false)
-                            .legend(Legend::default())
                             .show(ui, |plot| {
                                 plot.line(
                                     Line::new("vehicle", points(&session.main, session.time_s, value))
@@ -73,6 +73,21 @@ pub fn panel(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabView, a
                 }
             });
         });
+}
+
+/// The plots' one legend, in a row of its own above them: the vehicle's colour, the ghost's, the playhead's.
+fn legend(ui: &mut egui::Ui, ghost: bool) {
+    ui.horizontal(|ui| {
+        let entry = |ui: &mut egui::Ui, mark: &str, color: egui::Color32, name: &str| {
+            ui.label(egui::RichText::new(mark).color(color).strong());
+            ui.label(egui::RichText::new(name).small());
+        };
+        entry(ui, "——", MAIN_COLOR, "vehicle");
+        if ghost {
+            entry(ui, "——", GHOST_COLOR, "ghost");
+        }
+        entry(ui, "|", egui::Color32::GRAY, "now (the playhead)");
+    });
 }
 
 fn timeline(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabView, actions: &mut Actions) {
@@ -91,7 +106,8 @@ fn timeline(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabView, ac
         }
         let end = session.end_time_s().max(1e-3);
         let mut t = session.time_s;
-        ui.spacing_mut().slider_width = (ui.available_width() - 200.0).max(100.0);
+        // Room after the slider for its value and the state line (which may read "running · ends at 9.26 s (stop)").
+        ui.spacing_mut().slider_width = (ui.available_width() - 330.0).max(100.0);
         // Two decimals shown, the playhead held as it is, so that a change is the user's: a slider with fixed
         // decimals stores its rounding every frame and reports it as a change, and no tolerance tells that from a
         // move (0.445 s rounds to 0.45, 0.0050000000000000044 away in binary; the browser's 0.1 ms clock puts the

@@ -2,16 +2,19 @@
 //! the criterion C′ and its verdict, the neutral point and Nomoto's K and T, from [`crate::maneuver::stability`]
 //! (recomputed when the vehicle changes).
 
-use egui_plot::{Legend, Plot, Points, VLine};
+use egui_plot::{Plot, Points, VLine};
 
 use super::{LabView, GHOST_COLOR, MAIN_COLOR};
 use crate::maneuver::stability::Stability;
 
-/// The window, at the bottom left of the scene.
+/// The window's width (points).
+const WIDTH: f32 = 330.0;
+
+/// The window, at the bottom right of the scene (below the 6-DOF instruments, right of the vehicle at the centre).
 pub fn window(ctx: &egui::Context, view: &LabView, scene: egui::Rect) {
     egui::Window::new("Straight-line stability (sway–yaw)")
-        .default_pos(scene.right_bottom() + egui::vec2(-340.0, -330.0))
-        .default_width(330.0)
+        .default_pos(scene.right_bottom() + egui::vec2(-WIDTH - 10.0, -330.0))
+        .default_width(WIDTH)
         .fade_in(false)
         .show(ctx, |ui| {
             let pair = &view.session.stability;
@@ -23,7 +26,6 @@ pub fn window(ctx: &egui::Context, view: &LabView, scene: egui::Rect) {
             };
             Plot::new("eigenvalues")
                 .height(80.0)
-                .legend(Legend::default())
                 .include_x(0.0)
                 .include_y(-0.5)
                 .include_y(0.5)
@@ -37,6 +39,12 @@ pub fn window(ctx: &egui::Context, view: &LabView, scene: egui::Rect) {
                             .color(MAIN_COLOR),
                     );
                 });
+            // The legend below the plot, not over its points.
+            ui.horizontal(|ui| {
+                ui.label(egui::RichText::new("bare").color(GHOST_COLOR).small());
+                ui.label(egui::RichText::new("fin erected").color(MAIN_COLOR).small());
+                ui.label(egui::RichText::new("| Re = 0").color(egui::Color32::GRAY).small());
+            });
             egui::Grid::new("stability").striped(true).show(ui, |ui| {
                 ui.label("");
                 ui.strong("bare");

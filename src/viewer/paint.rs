@@ -64,6 +64,8 @@ pub struct Laid {
     pub pixels_per_point: f32,
     /// The opaque rectangles of the panels and windows (px).
     pub rects_px: Vec<[u32; 4]>,
+    /// Every text shown, with its visible rectangle (points): what a layout test checks for overlaps.
+    pub text_rects: Vec<(egui::Rect, String)>,
     texture_sets: Vec<(egui::TextureId, egui::epaint::ImageDelta)>,
     texture_frees: Vec<egui::TextureId>,
 }
@@ -114,6 +116,11 @@ pub fn layout(ctx: &egui::Context, raw_input: egui::RawInput, lab: &mut Lab, siz
             (x1 > x0 && y1 > y0).then(|| [x0, y0, x1 - x0, y1 - y0])
         })
         .collect();
+    let text_rects = output
+        .shapes
+        .iter()
+        .flat_map(|c| visible_text(&c.shape, c.clip_rect))
+        .collect();
     let jobs = ctx.tessellate(output.shapes, ppp);
     // egui's texture changes are taken every frame (an unapplied delta is a bug).
     let mut textures = output.textures_delta;
@@ -132,8 +139,26 @@ pub fn layout(ctx: &egui::Context, raw_input: egui::RawInput, lab: &mut Lab, siz
         jobs,
         pixels_per_point: ppp,
         rects_px,
+        text_rects,
         texture_sets,
         texture_frees,
+    }
+}
+
+/// The visible rectangles (points) of the text in `shape`, cut to its clip rectangle, with their text.
+fn visible_text(shape: &egui::Shape, clip: egui::Rect) -> Vec<(egui::Rect, String)> {
+    match shape {
+        egui::Shape::Text(t) => {
+            let rect = t.visual_bounding_rect().intersect(clip);
+            let text = t.galley.text().trim();
+            if rect.is_positive() && !text.is_empty() {
+                vec![(rect, text.to_string())]
+            } else {
+                Vec::new()
+            }
+        }
+        egui::Shape::Vec(shapes) => shapes.iter().flat_map(|s| visible_text(s, clip)).collect(),
+        _ => Vec::new(),
     }
 }
 
