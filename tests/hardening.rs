@@ -456,3 +456,24 @@ fn compare_compares_metrics_not_time_series() {
     }
     assert!(no_null(&v["difference_pct"]), "{}", v["difference_pct"]);
 }
+
+#[test]
+fn a_scenarios_ghost_vehicle_is_an_input_too() {
+    let dir = tempfile::tempdir().unwrap();
+    let ghost = dir.path().join("g.toml");
+    std::fs::copy(PRESET, &ghost).unwrap();
+    let scenario = dir.path().join("s.toml");
+    std::fs::write(
+        &scenario,
+        "title = \"t\"\ncaption = \"c\"\nghost = { vehicle = { preset = \"g.toml\" } }\n[maneuver]\nname = \"m\"\ndof = 3\nduration_s = 5.0\n",
+    )
+    .unwrap();
+    let s = scenario.to_str().unwrap();
+    let target = ghost.to_str().unwrap();
+    let args = ["run", s, "--csv", target];
+    fails_naming(&dorsal(&args), &args, &["the same file", "ghost.vehicle.preset"]);
+    assert_eq!(std::fs::read(&ghost).unwrap(), std::fs::read(PRESET).unwrap());
+    std::fs::remove_file(&ghost).unwrap();
+    let args = ["run", s];
+    fails_naming(&dorsal(&args), &args, &["ghost.vehicle.preset"]);
+}

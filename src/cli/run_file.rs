@@ -9,11 +9,11 @@ use serde_json::json;
 
 use super::args::load_vehicle;
 use super::maneuver::OutputArgs;
-use crate::lab::scenario::Scenario;
+use crate::lab::scenario::{Scenario, ScenarioGhost};
 use crate::maneuver::engine::{self, models_for, RunResult};
 use crate::maneuver::history::run_csv;
 use crate::maneuver::metrics::TurnMetrics;
-use crate::maneuver::program::Maneuver;
+use crate::maneuver::program::{Maneuver, VehicleChoice};
 use crate::model::vehicle::Vehicle;
 use crate::record;
 
@@ -30,7 +30,11 @@ pub struct RunArgs {
 /// The vehicle a maneuver file names, its fin settings applied; a relative vehicle path is read from beside the
 /// maneuver file.
 pub fn maneuver_vehicle(maneuver: &Maneuver, file: &Path) -> Result<Vehicle> {
-    let choice = &maneuver.vehicle;
+    choice_vehicle(&maneuver.vehicle, file, "the maneuver file's vehicle.preset")
+}
+
+/// The vehicle a file's `VehicleChoice` names (`name`: the field, for messages), its fin settings applied.
+fn choice_vehicle(choice: &VehicleChoice, file: &Path, name: &str) -> Result<Vehicle> {
     let base = match Vehicle::preset(&choice.preset) {
         Ok(v) => v,
         Err(_) => {
@@ -40,7 +44,7 @@ pub fn maneuver_vehicle(maneuver: &Maneuver, file: &Path) -> Result<Vehicle> {
             } else {
                 path.to_path_buf()
             };
-            load_vehicle("the maneuver file's vehicle.preset", &path.to_string_lossy())?
+            load_vehicle(name, &path.to_string_lossy())?
         }
     };
     choice.apply_to(&base)
@@ -75,9 +79,12 @@ pub fn run_json(run: &RunResult) -> serde_json::Value {
     })
 }
 
+/// What a scenario adds to its maneuver: its title and its ghost.
+pub type ScenarioParts = (String, Option<ScenarioGhost>);
+
 /// A maneuver file, or a scenario (`assets/scenarios/`: a `[maneuver]` table with a title and a caption), whose
-/// maneuver is run and whose title is returned; a vehicle file is refused, saying what it is.
-pub fn parse(text: &str) -> Result<(Maneuver, Option<String>)> {
+/// maneuver is run and whose title and ghost are returned; a vehicle file is refused, saying what it is.
+pub fn parse(text: &str) -> Result<(Maneuver, Option<ScenarioParts>)> {
     let table = text.parse::<toml::Table>().unwrap_or_default();
     if table.contains_key("hull") && table.contains_key("dorsal_fin") {
         anyhow::bail!(
@@ -87,7 +94,7 @@ pub fn parse(text: &str) -> Result<(Maneuver, Option<String>)> {
     }
     if table.contains_key("maneuver") {
         let scenario = Scenario::from_toml_str(text)?;
-        Ok((scenario.maneuver, Some(scenario.title)))
+        Ok((scenario.maneuver, Some((scenario.title, scenario.ghost))))
     } else {
         Ok((Maneuver::from_toml_str(text)?, None))
     }
@@ -98,6 +105,11 @@ pub fn run(args: &RunArgs) -> Result<()> {
     let text = crate::input::read_text("the maneuver file", &args.file)?;
     let (maneuver, scenario) = parse(&text).with_context(|| format!("{}", args.file.display()))?;
     let vehicle = maneuver_vehicle(&maneuver, &args.file).with_context(|| format!("{}", args.file.display()))?;
+    // A scenario's ghost vehicle is read and checked too (the lab runs it; no output may replace its file).
+    if let Some((_, Some(ScenarioGhost::Vehicle(ghost)))) = &scenario {
+        choice_vehicle(ghost, &args.file, "the scenario's ghost.vehicle.preset")
+            .with_context(|| format!("{}", args.file.display()))?;
+    }
     let (csv, rrd) = args.output.reserve()?;
     let models = models_for(&vehicle, &maneuver);
     let result = engine::run(&vehicle, &models, &maneuver).with_context(|| format!("{}", args.file.display()))?;
@@ -112,7 +124,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
     if args.output.json {
         crate::outln!("{}", serde_json::to_string_pretty(&run_json(&result))?);
     } else {
-        if let Some(title) = &scenario {
+        if let Some((title, _)) = &scenario {
             crate::outln!("scenario: {title} (its ghost is the lab's: `dorsal view`, Open)");
         }
         crate::outln!("{} — {}, {}-DOF", maneuver.name, vehicle.name, maneuver.dof);

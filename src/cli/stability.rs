@@ -13,7 +13,7 @@ use serde_json::{json, Value};
 use super::args::{apply_dorsal, load_vehicle};
 use super::sweep::parse_range;
 use crate::maneuver::stability::{damping_ratio, period_s, time_constant_s, Stability};
-use crate::maneuver::trim::Trim;
+use crate::maneuver::trim::{Trim, TrimError};
 use crate::model::motion::Model;
 use crate::model::vehicle::{DorsalOverride, Vehicle, DEFAULT_PRESET};
 use crate::output::check_distinct;
@@ -107,11 +107,20 @@ pub fn run(args: &StabilityArgs) -> Result<()> {
             }
         }
     }
-    // Every point's vehicle is checked before any work, naming the flag of a bad value.
-    let vehicles = points
-        .iter()
-        .map(|p| apply_dorsal(&p.dorsal, &base))
-        .collect::<Result<Vec<_>>>()?;
+    // Every point's vehicle is checked before any work, naming the flag of a bad value; once per distinct fin (a
+    // range of speeds shares one).
+    let mut checked: std::collections::HashMap<[u64; 4], Vehicle> = std::collections::HashMap::new();
+    let mut vehicles = Vec::with_capacity(points.len());
+    for p in &points {
+        let d = &p.dorsal;
+        let bits = |v: Option<f64>| v.map_or(u64::MAX, f64::to_bits);
+        let key = [bits(d.x_m), bits(d.area_m2), bits(d.angle_deg), d.retract as u64];
+        let vehicle = match checked.entry(key) {
+            std::collections::hash_map::Entry::Occupied(e) => e.into_mut(),
+            std::collections::hash_map::Entry::Vacant(e) => e.insert(apply_dorsal(d, &base)?),
+        };
+        vehicles.push(vehicle.clone());
+    }
     check_distinct(&[("--csv", args.csv.as_deref())])?;
     let csv = args
         .csv
@@ -120,14 +129,26 @@ pub fn run(args: &StabilityArgs) -> Result<()> {
         .transpose()?;
     let csv_to_stdout = matches!(csv, Some(super::stdout::TextOutput::Stdout));
 
-    let results = points
-        .par_iter()
-        .zip(&vehicles)
-        .map(|(point, vehicle)| {
-            let model = Model::new(vehicle);
-            Stability::analyse(&model, point.speed_m_s).map(|s| (s, vehicle))
-        })
-        .collect::<Result<Vec<_>, _>>()?;
+    fn analyse<'v>((point, vehicle): (&Point, &'v Vehicle)) -> Result<(Stability, &'v Vehicle), TrimError> {
+        let model = Model::new(vehicle);
+        Stability::analyse(&model, point.speed_m_s).map(|s| (s, vehicle))
+    }
+    // The first point alone first: a range that starts where no trim exists fails at once, and its time projects
+    // the whole range's, said before a long one starts.
+    let started = std::time::Instant::now();
+    let first = analyse((&points[0], &vehicles[0]))?;
+    let projected_s = started.elapsed().as_secs_f64() * points.len() as f64 / rayon::current_num_threads() as f64;
+    if projected_s > 20.0 {
+        eprintln!("stability: {} points, projected {projected_s:.0} s", points.len());
+    }
+    let mut results = vec![first];
+    results.extend(
+        points[1..]
+            .par_iter()
+            .zip(&vehicles[1..])
+            .map(analyse)
+            .collect::<Result<Vec<_>, _>>()?,
+    );
 
     if let Some(out) = csv {
         let mut text = String::from(CSV_HEADER);

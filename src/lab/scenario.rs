@@ -1,12 +1,12 @@
 //! Lessons shipped in `assets/scenarios/`: a maneuver file (the `[maneuver]` table, the format of `dorsal run`)
 //! with a title, a caption of two or three sentences and what the ghost shows.
 
-use serde::{Deserialize, Serialize};
+use serde::Deserialize;
 
 use crate::maneuver::program::{Maneuver, ProgramError, VehicleChoice};
 
 /// What a scenario's ghost is.
-#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields, rename_all = "kebab-case")]
 pub enum ScenarioGhost {
     /// The same vehicle without its dorsal fin.
@@ -16,7 +16,7 @@ pub enum ScenarioGhost {
 }
 
 /// One lesson.
-#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Scenario {
     /// The menu entry.
