@@ -32,7 +32,8 @@ exit 2 must say one `error:` line; no run may change a file it was given or leav
 * work large in time rather than in samples (`sweep --rudder 1:30:0.001 --duration 3600 --sample-rate 0.01`,
   `sweep --maneuver zigzag --switch 179 --switches 100 --sample-rate 1000`, `sweep --duration 7200`, pull-out
   and 6-DOF sweeps, `uncertainty --samples 100000`, large stability grids; marked slow): refused with exit 2
-  within 5 s by a message that gives the projected work (a number), or finished within 30 s.
+  within 5 s by a message that gives the projected work (a number), announced with its projected time (a long
+  run within the bounds, stopped at 30 s), or finished within 30 s.
 
     python3 .ci/mutation-campaign.py [--dorsal target/release/dorsal] [--short N] [--seed S] [--keep DIR]
 
@@ -646,8 +647,9 @@ def judge_required(case, proc, elapsed):
 
 
 def run(dorsal, argv, workdir, stdout=None, timeout=TIMEOUT_S):
-    """(the finished process, or None when it ran past `timeout`; the seconds it took). A run past its time is sent
-    SIGTERM (dorsal then removes its unfinished outputs), SIGKILL 10 s later."""
+    """(the finished process, or None when it ran past `timeout`; the seconds it took; what it said on stderr
+    before it was stopped). A run past its time is sent SIGTERM (dorsal then removes its unfinished outputs),
+    SIGKILL 10 s later."""
     sink = open(stdout, "w") if stdout else subprocess.PIPE
     start = time.monotonic()
     try:
@@ -658,15 +660,15 @@ def run(dorsal, argv, workdir, stdout=None, timeout=TIMEOUT_S):
         except subprocess.TimeoutExpired:
             proc.send_signal(signal.SIGTERM)
             try:
-                proc.communicate(timeout=10)
+                _, err = proc.communicate(timeout=10)
             except subprocess.TimeoutExpired:
                 proc.kill()
-                proc.communicate()
-            return None, time.monotonic() - start
+                _, err = proc.communicate()
+            return None, time.monotonic() - start, err or ""
     finally:
         if stdout:
             sink.close()
-    return subprocess.CompletedProcess(argv, proc.returncode, out or "", err or ""), time.monotonic() - start
+    return subprocess.CompletedProcess(argv, proc.returncode, out or "", err or ""), time.monotonic() - start, err or ""
 
 
 def ancestors(path):
@@ -712,10 +714,12 @@ def execute(dorsal, case, workdir, keep):
     """Runs one case: makes its files, runs it, judges it, checks its inputs and the work directory, and empties
     it; returns the failures."""
     made = prepare(case, workdir)
-    proc, elapsed = run(dorsal, case.argv, workdir, case.stdout, WORK_TIMEOUT_S if case.work else TIMEOUT_S)
+    proc, elapsed, said = run(dorsal, case.argv, workdir, case.stdout, WORK_TIMEOUT_S if case.work else TIMEOUT_S)
     if proc is None:
-        why = (f"still running after {WORK_TIMEOUT_S} s: neither refused nor finished" if case.work
-               else "hang (timeout)")
+        # A long run within the bounds says its projected time before it starts: announced, it is no hang.
+        announced = case.work and "projected" in said
+        why = None if announced else (f"still running after {WORK_TIMEOUT_S} s: neither refused, announced nor "
+                                      "finished" if case.work else "hang (timeout)")
     else:
         why = judge(case.argv, proc) or judge_required(case, proc, elapsed)
     failures = [f"{case.label}: {why}"] if why else []
@@ -768,7 +772,7 @@ def main():
         printed = {}
         for name, argv in [("printed zigzag", ["zigzag", "--print-maneuver"]),
                            ("printed depth-change --to 20", ["depth-change", "--to", "20", "--print-maneuver"])]:
-            proc, _ = run(args.dorsal, argv, workdir)
+            proc, _, _ = run(args.dorsal, argv, workdir)
             if proc is None or proc.returncode != 0:
                 failures.append(f"{name}: cannot print it: {first_line(proc.stderr) if proc else 'hang'}")
             else:

@@ -155,8 +155,20 @@ impl<'de, D: de::Deserializer<'de>> de::Deserializer<'de> for Strict<D> {
         variants: &'static [&'static str],
         visitor: V,
     ) -> Result<V::Value, D::Error> {
+        // toml says only "wanted string or table" of another value where an enum is expected: name the field.
+        let path = self.path.clone();
         self.inner
             .deserialize_enum(name, variants, Visit::new(visitor, &self.path, false))
+            .map_err(|e| {
+                if e.to_string().contains("wanted string or table") {
+                    de::Error::custom(format!(
+                        "field `{}`: takes a table (or, where it has one, a variant's name), not this value",
+                        path_text(&path)
+                    ))
+                } else {
+                    e
+                }
+            })
     }
 
     fn is_human_readable(&self) -> bool {
@@ -228,7 +240,8 @@ impl<'de, V: Visitor<'de>> Visitor<'de> for Visit<V> {
     }
 
     fn visit_seq<A: de::SeqAccess<'de>>(self, seq: A) -> Result<V::Value, A::Error> {
-        if self.table {
+        // An internally tagged enum is read through serde's buffer, which would take a sequence by position too.
+        if self.table || Expecting(&self.inner).to_string().starts_with("internally tagged enum") {
             return Err(not_a_table(&self.path));
         }
         self.inner.visit_seq(Seq {
@@ -250,6 +263,15 @@ impl<'de, V: Visitor<'de>> Visitor<'de> for Visit<V> {
             inner: data,
             path: self.path,
         })
+    }
+}
+
+/// What a visitor expects, as text.
+struct Expecting<'a, V>(&'a V);
+
+impl<'de, V: Visitor<'de>> std::fmt::Display for Expecting<'_, V> {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        self.0.expecting(f)
     }
 }
 

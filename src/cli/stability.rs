@@ -107,20 +107,6 @@ pub fn run(args: &StabilityArgs) -> Result<()> {
             }
         }
     }
-    // Every point's vehicle is checked before any work, naming the flag of a bad value; once per distinct fin (a
-    // range of speeds shares one).
-    let mut checked: std::collections::HashMap<[u64; 4], Vehicle> = std::collections::HashMap::new();
-    let mut vehicles = Vec::with_capacity(points.len());
-    for p in &points {
-        let d = &p.dorsal;
-        let bits = |v: Option<f64>| v.map_or(u64::MAX, f64::to_bits);
-        let key = [bits(d.x_m), bits(d.area_m2), bits(d.angle_deg), d.retract as u64];
-        let vehicle = match checked.entry(key) {
-            std::collections::hash_map::Entry::Occupied(e) => e.into_mut(),
-            std::collections::hash_map::Entry::Vacant(e) => e.insert(apply_dorsal(d, &base)?),
-        };
-        vehicles.push(vehicle.clone());
-    }
     check_distinct(&[("--csv", args.csv.as_deref())])?;
     let csv = args
         .csv
@@ -129,24 +115,37 @@ pub fn run(args: &StabilityArgs) -> Result<()> {
         .transpose()?;
     let csv_to_stdout = matches!(csv, Some(super::stdout::TextOutput::Stdout));
 
-    fn analyse<'v>((point, vehicle): (&Point, &'v Vehicle)) -> Result<(Stability, &'v Vehicle), TrimError> {
-        let model = Model::new(vehicle);
-        Stability::analyse(&model, point.speed_m_s).map(|s| (s, vehicle))
-    }
-    // The first point alone first: a range that starts where no trim exists fails at once, and its time projects
-    // the whole range's, said before a long one starts.
+    // The first point alone first: a range that starts where no trim exists fails at once, and its time (its
+    // vehicle's check, its analysis) projects the whole range's, said before a long one starts.
     let started = std::time::Instant::now();
-    let first = analyse((&points[0], &vehicles[0]))?;
-    let projected_s = started.elapsed().as_secs_f64() * points.len() as f64 / rayon::current_num_threads() as f64;
+    let first_vehicle = apply_dorsal(&points[0].dorsal, &base)?;
+    let first = analyse(&points[0], &first_vehicle)?;
+    let distinct: std::collections::HashSet<[u64; 4]> = points.iter().map(|p| fin_key(&p.dorsal)).collect();
+    let threads = rayon::current_num_threads() as f64;
+    let projected_s = started.elapsed().as_secs_f64() * (points.len() + distinct.len()) as f64 / threads;
     if projected_s > 20.0 {
         eprintln!("stability: {} points, projected {projected_s:.0} s", points.len());
     }
-    let mut results = vec![first];
+    // Every point's vehicle is checked before the analyses, naming the flag of a bad value; once per distinct fin
+    // (a range of speeds shares one).
+    let mut seen = std::collections::HashSet::new();
+    let fins: Vec<DorsalOverride> = points
+        .iter()
+        .map(|p| p.dorsal)
+        .filter(|d| seen.insert(fin_key(d)))
+        .collect();
+    let vehicles: std::collections::HashMap<[u64; 4], Vehicle> = fins
+        .par_iter()
+        .map(|d| apply_dorsal(d, &base).map(|v| (fin_key(d), v)))
+        .collect::<Result<_>>()?;
+    let mut results = vec![(first.0, &vehicles[&fin_key(&points[0].dorsal)])];
     results.extend(
         points[1..]
             .par_iter()
-            .zip(&vehicles[1..])
-            .map(analyse)
+            .map(|p| {
+                let vehicle = &vehicles[&fin_key(&p.dorsal)];
+                analyse(p, vehicle).map(|(s, _)| (s, vehicle))
+            })
             .collect::<Result<Vec<_>, _>>()?,
     );
 
@@ -179,6 +178,18 @@ pub fn run(args: &StabilityArgs) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// One point's analysis on its vehicle.
+fn analyse<'v>(point: &Point, vehicle: &'v Vehicle) -> Result<(Stability, &'v Vehicle), TrimError> {
+    let model = Model::new(vehicle);
+    Stability::analyse(&model, point.speed_m_s).map(|s| (s, vehicle))
+}
+
+/// A key of a point's fin settings (its vehicle), for checking each distinct one once.
+fn fin_key(d: &DorsalOverride) -> [u64; 4] {
+    let bits = |v: Option<f64>| v.map_or(u64::MAX, f64::to_bits);
+    [bits(d.x_m), bits(d.area_m2), bits(d.angle_deg), d.retract as u64]
 }
 
 /// An eigenvalue as `[re, im]` (1/s).

@@ -162,15 +162,16 @@ fn maneuver_axes(args: &SweepArgs) -> Result<ManeuverAxes> {
         args.maneuver == SweptManeuver::Pullout,
         args.maneuver == SweptManeuver::Turn,
     );
-    // The axes of another maneuver are left at their defaults, and refused when given as ranges.
+    // Another maneuver's parameter is not swept: a range of it is refused, a single value ignored with a warning.
     let only = |flag: &str, text: &str, default: &str, applies: bool| -> Result<()> {
         if !applies && text != default {
-            bail!(
-                "{flag} {text}: not a parameter of --maneuver {}",
-                args.maneuver
-                    .to_possible_value()
-                    .expect("no skipped variant")
-                    .get_name()
+            let name = args.maneuver.to_possible_value().expect("no skipped variant");
+            if parse_range(flag, text)?.len() > 1 {
+                bail!("{flag} {text}: not a parameter of --maneuver {}", name.get_name());
+            }
+            eprintln!(
+                "warning: {flag} {text}: not a parameter of --maneuver {}; ignored",
+                name.get_name()
             );
         }
         Ok(())
