@@ -373,6 +373,11 @@ fn every_maneuver_parameter_is_a_sweep_axis_and_a_zigzag_is_estimated_by_its_own
         "1000",
     ]);
     assert_eq!(fast.len(), 3);
+    // Another maneuver's single value is ignored, as before the parameters were axes.
+    assert_eq!(
+        rows(&["sweep", "--rudder", "10", "--switch", "20", "--sample-rate", "1"]).len(),
+        2
+    );
     let o = dorsal(&["sweep", "--maneuver", "zigzag", "--rudder", "10", "--switches", "2.5"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(

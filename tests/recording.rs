@@ -90,6 +90,9 @@ fn recording_holds_the_scene_the_series_and_a_blueprint() {
             "missing {expected}; have {paths:?}"
         );
     }
+    for absent in ["/plots/forces/Z", "/plots/forces/K", "/plots/forces/M"] {
+        assert!(!decoded.chunks.contains_key(absent), "a 3-DOF turn has no {absent}");
+    }
     for family in Family::ALL {
         let path = format!("/world/vehicle/forces/{}", family.key());
         let chunks = decoded.chunks.get(&path).unwrap_or_else(|| panic!("missing {path}"));
@@ -270,6 +273,22 @@ fn a_maneuver_recording_holds_controls_setpoints_events_and_the_surface() {
         (controls[i][8] - s.setpoints.depth_m.unwrap()).abs() < 1e-12,
         "the depth setpoint"
     );
+    // All six loads: each family's Z, K and M beside X, Y and N, one row per sample, as the breakdown has them.
+    let breakdown = run.forces_at(&models, i);
+    for (axis, index) in [("Z", 2), ("K", 3), ("M", 4)] {
+        let rows: Vec<Vec<f64>> = decoded.chunks[&format!("/plots/forces/{axis}")]
+            .iter()
+            .filter(|c| !c.is_static())
+            .flat_map(|c| c.iter_slices::<f64>(scalars).map(|s| s.to_vec()).collect::<Vec<_>>())
+            .collect();
+        assert_eq!(rows.len(), run.samples.len(), "{axis}");
+        for (k, family) in Family::ALL.iter().enumerate() {
+            assert!(
+                (rows[i][k] - breakdown.get(*family)[index]).abs() < 1e-9,
+                "{axis} of {family:?}"
+            );
+        }
+    }
 }
 
 #[test]

@@ -162,37 +162,35 @@ fn maneuver_axes(args: &SweepArgs) -> Result<ManeuverAxes> {
         args.maneuver == SweptManeuver::Pullout,
         args.maneuver == SweptManeuver::Turn,
     );
-    // Another maneuver's parameter is not swept: a range of it is refused, a single value ignored with a warning.
-    let only = |flag: &str, text: &str, default: &str, applies: bool| -> Result<()> {
-        if !applies && text != default {
-            let name = args.maneuver.to_possible_value().expect("no skipped variant");
-            if parse_range(flag, text)?.len() > 1 {
-                bail!("{flag} {text}: not a parameter of --maneuver {}", name.get_name());
-            }
-            eprintln!(
-                "warning: {flag} {text}: not a parameter of --maneuver {}; ignored",
-                name.get_name()
-            );
+    // Another maneuver's parameter is not swept: a range of it is refused, a single value ignored (its default
+    // stands), as before the parameters were axes.
+    let maneuver = args.maneuver.to_possible_value().expect("no skipped variant");
+    let only = |flag: &str, default: &'static str, given: &str, applies: bool| -> Result<String> {
+        if applies {
+            return Ok(given.to_string());
         }
-        Ok(())
+        if parse_range(flag, given)?.len() > 1 {
+            bail!("{flag} {given}: not a parameter of --maneuver {}", maneuver.get_name());
+        }
+        Ok(default.to_string())
     };
-    only("--duration", &args.duration, "65", turn)?;
-    only("--switch", &args.switch, "10", zigzag)?;
-    only("--switches", &args.switches, "4", zigzag)?;
-    only("--turn-duration", &args.turn_duration, "60", pullout)?;
-    only("--after", &args.after, "60", pullout)?;
+    let duration = only("--duration", "65", &args.duration, turn)?;
+    let switch = only("--switch", "10", &args.switch, zigzag)?;
+    let switches = only("--switches", "4", &args.switches, zigzag)?;
+    let turn_duration = only("--turn-duration", "60", &args.turn_duration, pullout)?;
+    let after = only("--after", "60", &args.after, pullout)?;
     let max = short_number(MAX_DURATION_S);
     let axes = ManeuverAxes {
         duration_s: all(
             "--duration",
-            &args.duration,
+            &duration,
             &|v| v > 0.0 && v <= MAX_DURATION_S,
             &format!("(0, {max}] s"),
         )?,
-        switch_deg: all("--switch", &args.switch, &|v| v > 0.0 && v < 180.0, "(0, 180) deg")?,
+        switch_deg: all("--switch", &switch, &|v| v > 0.0 && v < 180.0, "(0, 180) deg")?,
         switches: all(
             "--switches",
-            &args.switches,
+            &switches,
             &|v| v.fract() == 0.0 && (1.0..=100.0).contains(&v),
             "whole numbers 1 to 100",
         )?
@@ -201,13 +199,13 @@ fn maneuver_axes(args: &SweepArgs) -> Result<ManeuverAxes> {
         .collect(),
         turn_duration_s: all(
             "--turn-duration",
-            &args.turn_duration,
+            &turn_duration,
             &|v| v > 0.0 && v <= MAX_DURATION_S,
             &format!("(0, {max}] s"),
         )?,
         after_s: all(
             "--after",
-            &args.after,
+            &after,
             &|v| (10.0..=MAX_DURATION_S).contains(&v),
             &format!("[10, {max}] s"),
         )?,

@@ -124,7 +124,12 @@ pub fn log_static_scene(rec: &RecordingStream, prefix: &str, model: &Model) -> R
         join(prefix, "plots/motion"),
         &rerun::SeriesLines::new().with_names(MOTION_SERIES),
     )?;
-    for axis in ["X", "Y", "N"] {
+    declare_force_series(rec, prefix, &["X", "Y", "N"])
+}
+
+/// Declares the `plots/forces/<axis>` series of `axes`: one line per force family, named and coloured.
+fn declare_force_series(rec: &RecordingStream, prefix: &str, axes: &[&str]) -> RecordingStreamResult<()> {
+    for axis in axes {
         rec.log_static(
             join(prefix, &format!("plots/forces/{axis}")),
             &rerun::SeriesLines::new()
@@ -460,14 +465,7 @@ pub fn log_track(
     for &(axis_name, axis) in force_axes(track.dof) {
         if axis_name == "Z" {
             // The vertical plane's series are declared here, for 6-DOF tracks only.
-            for name in ["Z", "K", "M"] {
-                rec.log_static(
-                    join(prefix, &format!("plots/forces/{name}")),
-                    &rerun::SeriesLines::new()
-                        .with_names(Family::ALL.map(|f| f.label()))
-                        .with_colors(Family::ALL.map(|f| rgb(family_color(f)))),
-                )?;
-            }
+            declare_force_series(rec, prefix, &["Z", "K", "M"])?;
         }
         let values: Vec<f64> = breakdowns
             .iter()
