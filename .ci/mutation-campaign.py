@@ -504,15 +504,19 @@ def output_cases(vehicle, workdir):
 # Standard output on /dev/full.
 
 SUBCOMMANDS = ["coeffs", "turn", "zigzag", "pullout", "spiral", "depth-change", "run", "stability", "sensitivity",
-               "uncertainty", "sweep", "report", "view", "screenshot"]
+               "uncertainty", "sweep", "report"]
+# Only in a build with the viewer (a headless build, `--no-default-features`, has neither).
+VIEWER_SUBCOMMANDS = ["view", "screenshot"]
 
 
-def stdout_cases():
-    """Cases of every subcommand writing to a full standard output: refused naming it."""
+def stdout_cases(viewer):
+    """Cases of every subcommand the binary has (`viewer`: its viewer subcommands too) writing to a full standard
+    output: refused naming it."""
     zigzag = os.path.join(MANEUVERS, "zigzag-10-10.toml")
     scenario = os.path.join(SCENARIOS, "sign-of-yrdot.toml")
     argvs = [[], ["--help"], ["-h"], ["--version"], ["-V"], ["help"], ["help", "sweep"]]
-    argvs += [[sub, flag] for sub in SUBCOMMANDS for flag in ["--help", "-h"]]
+    subcommands = SUBCOMMANDS + (VIEWER_SUBCOMMANDS if viewer else [])
+    argvs += [[sub, flag] for sub in subcommands for flag in ["--help", "-h"]]
     argvs += [["coeffs"], ["coeffs", "--json"], ["turn", "--rudder", "10"], ["turn", "--rudder", "10", "--json"],
               ["turn", "--rudder", "10", "--compare"], ["turn", "--rudder", "10", "--dof", "6", "--duration", "5"],
               ["turn", "--rudder", "10", "--csv", "o.csv"]]
@@ -790,7 +794,8 @@ def main():
         all_runs += list(huge_cases(text))
         all_runs += list(output_cases(text, workdir))
         if os.path.exists("/dev/full"):
-            all_runs += list(stdout_cases())
+            listed = subprocess.run([args.dorsal, "--help"], capture_output=True, text=True).stdout
+            all_runs += list(stdout_cases(viewer="screenshot" in listed))
         all_runs += list(work_cases())
         if args.short:
             slow = [case for case in all_runs if case.slow]
