@@ -320,25 +320,13 @@ fn opening_a_file_reads_what_it_is_from_its_contents() {
 #[test]
 fn a_file_handed_over_as_text_opens_as_from_its_path_and_the_session_saves_as_csv_and_maneuver() {
     // The web page hands the lab a picked or dropped file's name and text; the desktop reads the path.
-    use dorsal::ui::settings::ViewerSettings;
-    use dorsal::viewer::lab::{Lab, Source};
-    let vehicle = Vehicle::default_remus();
-    let mut lab = Lab::new(
-        vehicle.clone(),
-        "remus100-trakht2019".into(),
-        ViewerSettings::from_vehicle(&vehicle, 0.0),
-    )
-    .unwrap();
+    use dorsal::viewer::lab::Source;
+    let mut lab = default_lab();
     let path = std::path::Path::new("assets/maneuvers/zigzag-10-10.toml");
     let text = std::fs::read_to_string(path).unwrap();
     lab.open_text(std::path::Path::new("zigzag-10-10.toml"), &text).unwrap();
     assert!(matches!(lab.source, Source::File(..)));
-    let mut from_path = Lab::new(
-        vehicle.clone(),
-        "remus100-trakht2019".into(),
-        ViewerSettings::from_vehicle(&vehicle, 0.0),
-    )
-    .unwrap();
+    let mut from_path = default_lab();
     from_path.open(path).unwrap();
     assert_eq!(lab.session.maneuver, from_path.session.maneuver);
     lab.session.advance(8.0).unwrap();
@@ -362,24 +350,12 @@ fn the_timeline_leaves_a_playhead_half_a_hundredth_from_its_two_decimals_running
     // The timeline shows the playhead to two decimals; a playhead halfway between two of them (0.445 s: 0.45 is
     // 0.0050000000000000044 away in binary) is no move of the user's. The web page's 0.1 ms clock put its playhead
     // on one every hundred frames or so, and the lab paused there.
-    use dorsal::ui::settings::ViewerSettings;
-    use dorsal::viewer::lab::Lab;
     use dorsal::viewer::paint::layout;
-    let vehicle = Vehicle::default_remus();
-    let mut lab = Lab::new(
-        vehicle.clone(),
-        "remus100-trakht2019".into(),
-        ViewerSettings::from_vehicle(&vehicle, 0.0),
-    )
-    .unwrap();
+    let mut lab = default_lab();
     let ctx = egui::Context::default();
-    let raw = || egui::RawInput {
-        screen_rect: Some(egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(1280.0, 720.0))),
-        ..Default::default()
-    };
     for t in [0.065, 0.125, 0.445, 8.045] {
         lab.session.seek(t);
-        let laid = layout(&ctx, raw(), &mut lab, (1280, 720));
+        let laid = layout(&ctx, screen(1280, 720), &mut lab, (1280, 720));
         assert!(!lab.settings.paused, "the timeline paused the lab at t = {t} s");
         let seek = laid.painted.actions.seek_s;
         assert_eq!(seek, None, "the timeline moved the playhead from t = {t} s");
@@ -419,16 +395,9 @@ fn at_1280_by_720_and_1600_by_900_no_text_overlaps_and_the_vehicle_stays_in_view
         lab.refresh_metrics();
         let ctx = egui::Context::default();
         dorsal::ui::configure(&ctx);
-        let raw = || egui::RawInput {
-            screen_rect: Some(egui::Rect::from_min_size(
-                egui::Pos2::ZERO,
-                egui::vec2(width as f32, height as f32),
-            )),
-            ..Default::default()
-        };
-        let mut laid = layout(&ctx, raw(), &mut lab, (width, height));
+        let mut laid = layout(&ctx, screen(width, height), &mut lab, (width, height));
         for _ in 0..3 {
-            laid = layout(&ctx, raw(), &mut lab, (width, height));
+            laid = layout(&ctx, screen(width, height), &mut lab, (width, height));
         }
         let texts = &laid.text_rects;
         assert!(
@@ -455,5 +424,25 @@ fn at_1280_by_720_and_1600_by_900_no_text_overlaps_and_the_vehicle_stays_in_view
                 "{kind:?}: a window {r:?} covers the vehicle at {centre:?}"
             );
         }
+    }
+}
+
+/// The lab on the default vehicle, its free run at 0° rudder.
+#[cfg(feature = "viewer")]
+fn default_lab() -> dorsal::viewer::lab::Lab {
+    let vehicle = Vehicle::default_remus();
+    let settings = dorsal::ui::settings::ViewerSettings::from_vehicle(&vehicle, 0.0);
+    dorsal::viewer::lab::Lab::new(vehicle, "remus100-trakht2019".into(), settings).unwrap()
+}
+
+/// egui's input for a window of `width × height` points.
+#[cfg(feature = "viewer")]
+fn screen(width: u32, height: u32) -> egui::RawInput {
+    egui::RawInput {
+        screen_rect: Some(egui::Rect::from_min_size(
+            egui::Pos2::ZERO,
+            egui::vec2(width as f32, height as f32),
+        )),
+        ..Default::default()
     }
 }
