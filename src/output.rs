@@ -92,32 +92,41 @@ pub fn remove_pending() -> usize {
 }
 
 /// An output directory written as a whole (`report --out`): its files are written into a hidden staging
-/// directory beside it and moved into place only when all of them are, so an error or an interrupt leaves the
-/// directory as it was; a message names the directory, never the staging one.
+/// directory and moved into place only when all of them are, so an error or an interrupt leaves the directory as
+/// it was; a message names the directory, never the staging one. The staging directory is made inside an existing
+/// target (its own file system, its own permissions; the target itself is never removed) and beside a new one.
 pub struct AtomicDir {
     target: PathBuf,
     flag: String,
+    /// Whether the target existed: its files are then replaced one by one; else the staging directory becomes it.
+    existed: bool,
     staging: tempfile::TempDir,
     _pending: Pending,
 }
 
 impl AtomicDir {
-    /// Reserves `target` (a new path or a directory) by making its staging directory beside it.
+    /// Reserves `target` (a new path or a directory, a link to one included) by making its staging directory.
     pub fn reserve(target: &Path, flag: &str) -> Result<Self> {
-        if target.exists() && !target.is_dir() {
+        let existed = target.exists();
+        if existed && !target.is_dir() {
             anyhow::bail!("{flag} {}: is not a directory", target.display());
         }
-        let parent = directory_of(target);
-        std::fs::create_dir_all(&parent).with_context(|| format!("{flag} {}: cannot create", parent.display()))?;
+        let home = if existed {
+            target.to_path_buf()
+        } else {
+            directory_of(target)
+        };
+        std::fs::create_dir_all(&home).with_context(|| format!("{flag} {}: cannot create", home.display()))?;
         let staging = tempfile::Builder::new()
             .prefix(".dorsal-")
             .suffix(".partial")
-            .tempdir_in(&parent)
-            .with_context(|| format!("{flag} {}: cannot write in {}", target.display(), parent.display()))?;
+            .tempdir_in(&home)
+            .map_err(|e| anyhow::anyhow!("{flag} {}: cannot write there: {}", target.display(), e.kind()))?;
         let pending = Pending::new(staging.path());
         Ok(Self {
             target: target.to_path_buf(),
             flag: flag.to_string(),
+            existed,
             staging,
             _pending: pending,
         })
@@ -135,30 +144,27 @@ impl AtomicDir {
         anyhow::anyhow!("{} {}: {message}", self.flag, self.target.display())
     }
 
-    /// Moves the written files into place: the staging directory becomes the target when the target is new or
-    /// empty, else each file replaces its namesake (one rename each).
+    /// Moves the written files into place: each replaces its namesake in an existing target (one rename each);
+    /// the staging directory becomes a new target.
     pub fn commit(self) -> Result<()> {
         let failed = |e: std::io::Error| anyhow::anyhow!("{} {}: cannot write: {e}", self.flag, self.target.display());
-        let empty = std::fs::read_dir(&self.target).map_or(true, |mut d| d.next().is_none());
-        if empty {
-            if self.target.is_dir() {
-                std::fs::remove_dir(&self.target).map_err(failed)?;
-            }
-            let staging = self.staging.keep();
-            std::fs::rename(&staging, &self.target).map_err(|e| {
-                let _ = std::fs::remove_dir_all(&staging);
-                failed(e)
-            })?;
-            #[cfg(unix)]
-            {
-                use std::os::unix::fs::PermissionsExt;
-                let _ = std::fs::set_permissions(&self.target, std::fs::Permissions::from_mode(0o755));
+        if self.existed {
+            for entry in std::fs::read_dir(self.staging.path()).map_err(failed)? {
+                let entry = entry.map_err(failed)?;
+                std::fs::rename(entry.path(), self.target.join(entry.file_name())).map_err(failed)?;
             }
             return Ok(());
         }
-        for entry in std::fs::read_dir(self.staging.path()).map_err(failed)? {
-            let entry = entry.map_err(failed)?;
-            std::fs::rename(entry.path(), self.target.join(entry.file_name())).map_err(failed)?;
+        let staging = self.staging.keep();
+        if let Err(e) = std::fs::rename(&staging, &self.target) {
+            let _ = std::fs::remove_dir_all(&staging);
+            return Err(failed(e));
+        }
+        // A new directory gets the usual 0755 (the staging one was private).
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            let _ = std::fs::set_permissions(&self.target, std::fs::Permissions::from_mode(0o755));
         }
         Ok(())
     }

@@ -12,7 +12,7 @@ use super::args::{finite, positive, VehicleArgs};
 use super::recording::RecordingArgs;
 use super::turn::parse_dof;
 use crate::maneuver::engine::{self, models_for, RunError, RunResult};
-use crate::maneuver::history::run_csv;
+use crate::maneuver::history::write_run_csv;
 use crate::maneuver::program::{Maneuver, ProgramError, VehicleChoice, MAX_SAMPLE_RATE_HZ};
 use crate::model::motion::{Dof, FinnedModel};
 use crate::model::vehicle::Vehicle;
@@ -99,6 +99,10 @@ pub trait Study {
     /// The DOF when `--dof` is not given.
     fn default_dof(&self) -> Dof {
         Dof::Three
+    }
+    /// The flag that sets the length of the study's runs, for messages.
+    fn duration_flag(&self) -> &'static str {
+        "--duration"
     }
     /// The study's first maneuver, before the flags are applied.
     fn primary(&self, vehicle: VehicleChoice) -> Maneuver;
@@ -202,8 +206,9 @@ impl ManeuverFlags {
 }
 
 /// A maneuver's problem named by the flag that set the field, where a flag did (`sample_rate_hz` is
-/// `--sample-rate`); other errors pass unchanged.
-pub fn flag_error(e: anyhow::Error) -> anyhow::Error {
+/// `--sample-rate`; `duration_s` is `duration_flag`, the study's own: `--duration`, `--hold`, …); other errors
+/// pass unchanged.
+pub fn flag_error(e: anyhow::Error, duration_flag: &str) -> anyhow::Error {
     let program = e
         .chain()
         .find_map(|c| {
@@ -216,10 +221,10 @@ pub fn flag_error(e: anyhow::Error) -> anyhow::Error {
         })
         .flatten();
     let flag = match program.as_ref().map(|p| p.field.as_str()) {
-        Some("sample_rate_hz") => "--sample-rate",
-        Some("duration_s × sample_rate_hz") => "--duration × --sample-rate:",
-        Some("duration_s") => "--duration",
-        Some("initial.depth_m") => "--depth",
+        Some("sample_rate_hz") => "--sample-rate".to_string(),
+        Some("duration_s × sample_rate_hz") => format!("{duration_flag} × --sample-rate:"),
+        Some("duration_s") => duration_flag.to_string(),
+        Some("initial.depth_m") => "--depth".to_string(),
         _ => return e,
     };
     anyhow::anyhow!("{flag} {}", program.expect("matched").reason)
@@ -287,14 +292,18 @@ pub fn execute(study: &dyn Study, flags: &ManeuverFlags) -> Result<()> {
         }
     }
     let primary = flags.apply(study.primary(flags.choice()));
-    primary.validate().map_err(|e| flag_error(e.into()))?;
+    primary
+        .validate()
+        .map_err(|e| flag_error(e.into(), study.duration_flag()))?;
     if flags.print_maneuver {
         let maneuver = primary;
         crate::out!("{}", maneuver.to_toml_string());
         return Ok(());
     }
     let (csv, rrd) = flags.output.reserve()?;
-    let runs = study.run(&vehicle, flags).map_err(flag_error)?;
+    let runs = study
+        .run(&vehicle, flags)
+        .map_err(|e| flag_error(e, study.duration_flag()))?;
     let bare_runs = if flags.compare {
         let mut bare = vehicle.clone();
         bare.dorsal_fin.deployed = false;
@@ -302,8 +311,11 @@ pub fn execute(study: &dyn Study, flags: &ManeuverFlags) -> Result<()> {
     } else {
         None
     };
-    if let (Some(out), Some(first)) = (csv, runs.first()) {
-        out.write_all(run_csv(&first.models, &first.run).as_bytes())?;
+    if let (Some(mut out), Some(first)) = (csv, runs.first()) {
+        write_run_csv(&first.models, &first.run, &mut |chunk: &str| {
+            out.append(chunk.as_bytes())
+        })?;
+        out.commit()?;
     }
     if flags.output.recording.wanted() {
         let single = runs.len() == 1 && bare_runs.is_none();

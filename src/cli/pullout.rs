@@ -46,6 +46,10 @@ fn side_json(run: &LabelledRun, spec: &PulloutSpec) -> Value {
 }
 
 impl Study for PulloutArgs {
+    fn duration_flag(&self) -> &'static str {
+        "--turn-duration + --after"
+    }
+
     fn primary(&self, vehicle: VehicleChoice) -> Maneuver {
         self.spec().maneuver(vehicle)
     }

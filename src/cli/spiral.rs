@@ -88,6 +88,10 @@ impl SpiralArgs {
 }
 
 impl Study for SpiralArgs {
+    fn duration_flag(&self) -> &'static str {
+        "--hold × the held angles"
+    }
+
     fn primary(&self, vehicle: VehicleChoice) -> Maneuver {
         self.spec().expect("checked before").direct(vehicle)
     }

@@ -10,8 +10,9 @@ use super::args::{apply_dorsal, check_rudder, load_vehicle, positive, range_numb
 use super::maneuver::flag_error;
 use super::recording::RecordingArgs;
 use super::turn::parse_dof;
+use crate::maneuver::engine::SAMPLE_BYTES;
 use crate::maneuver::engine::{self, RunError, RunResult};
-use crate::maneuver::program::{Maneuver, Trigger, VehicleChoice, MAX_DURATION_S, MAX_SAMPLE_RATE_HZ};
+use crate::maneuver::program::{Maneuver, Trigger, VehicleChoice, MAX_DURATION_S, MAX_RUN_BYTES, MAX_SAMPLE_RATE_HZ};
 use crate::maneuver::pullout::{PulloutMetrics, PulloutSpec};
 use crate::maneuver::sweep::{for_each_point, turn_row, ManeuverAxes, SweepAxes, SweepError, SweepPoint, SweepRow};
 use crate::maneuver::turn::{run_turn, TurnSpec};
@@ -52,7 +53,7 @@ pub struct SweepArgs {
     #[arg(long, value_name = "3|6", default_value = "3", value_parser = parse_dof)]
     pub dof: Dof,
     /// A turn's simulated time (s, at most 7200; a range sweeps it).
-    #[arg(long, value_name = "RANGE", default_value = "65")]
+    #[arg(long, value_name = "RANGE", default_value = "65", allow_hyphen_values = true)]
     pub duration: String,
     /// Write the CSV here (default, or `-`: standard output).
     #[arg(long, value_name = "FILE")]
@@ -67,13 +68,13 @@ pub struct SweepArgs {
     #[arg(long, value_name = "RANGE", default_value = "10", allow_hyphen_values = true)]
     pub switch: String,
     /// Zig-zag: the number of switches (whole, 1 to 100; a range sweeps it).
-    #[arg(long, value_name = "RANGE", default_value = "4")]
+    #[arg(long, value_name = "RANGE", default_value = "4", allow_hyphen_values = true)]
     pub switches: String,
     /// Pull-out: the turn's length before the release (s; a range sweeps it).
-    #[arg(long, value_name = "RANGE", default_value = "60")]
+    #[arg(long, value_name = "RANGE", default_value = "60", allow_hyphen_values = true)]
     pub turn_duration: String,
     /// Pull-out: the time after the release (s, at least 10; turn + after at most 7200; a range sweeps it).
-    #[arg(long, value_name = "RANGE", default_value = "60")]
+    #[arg(long, value_name = "RANGE", default_value = "60", allow_hyphen_values = true)]
     pub after: String,
     #[command(flatten)]
     pub recording: RecordingArgs,
@@ -221,6 +222,15 @@ fn maneuver_axes(args: &SweepArgs) -> Result<ManeuverAxes> {
     Ok(axes)
 }
 
+/// The flag that sets the length of the swept maneuver's runs.
+fn duration_flag(args: &SweepArgs) -> &'static str {
+    match args.maneuver {
+        SweptManeuver::Turn => "--duration",
+        SweptManeuver::Zigzag => "the zig-zag's length (--switches)",
+        SweptManeuver::Pullout => "--turn-duration + --after",
+    }
+}
+
 /// The maneuver of a sweep point (for the turn: the maneuver [`run_turn`] runs).
 fn point_maneuver(args: &SweepArgs, p: &SweepPoint) -> Maneuver {
     let m = &p.maneuver;
@@ -300,7 +310,7 @@ impl Work {
         }
         let models = FinnedModel::fixed(base.clone());
         let started = std::time::Instant::now();
-        let run = engine::run(&base.vehicle, &models, &probe).map_err(|e| flag_error(e.into()))?;
+        let run = engine::run(&base.vehicle, &models, &probe).map_err(|e| flag_error(e.into(), duration_flag(args)))?;
         let wall_per_simulated = started.elapsed().as_secs_f64() / run.end_time_s.max(1e-3);
         let length = |p: &SweepPoint| match args.maneuver {
             // Zig-zags scale with the switches' heading changes over the rudder angle; the probe is the longest.
@@ -400,7 +410,11 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         axes.dorsal_area_m2.as_ref().map_or(1, Vec::len),
         axes.dorsal_area_ratio.as_ref().map_or(1, Vec::len),
         axes.rudder_area_ratio.as_ref().map_or(1, Vec::len),
-        axes.maneuver.combinations().len(),
+        axes.maneuver.duration_s.len(),
+        axes.maneuver.switch_deg.len(),
+        axes.maneuver.switches.len(),
+        axes.maneuver.turn_duration_s.len(),
+        axes.maneuver.after_s.len(),
     ];
     // Counted in floating point before the points are made: a product of long axes must not be built to be refused.
     let runs = counts.iter().map(|&n| n as f64).product::<f64>();
@@ -421,11 +435,27 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         apply_dorsal(&dorsal, &base)?;
         p.vehicle(&base)?;
     }
-    // Each point's maneuver within a run's bounds (its memory), named by the flag.
+    // Each point's maneuver within a run's bounds (its memory), named by the flag; the worker threads hold a run
+    // each at once, so a sweep's run may hold a thread's share of one run's memory.
+    let share = MAX_RUN_BYTES / rayon::current_num_threads() as f64;
     for p in &points {
-        point_maneuver(args, p)
+        let maneuver = point_maneuver(args, p);
+        maneuver
             .validate()
-            .map_err(|e| flag_error(RunError::from(e).into()))?;
+            .map_err(|e| flag_error(RunError::from(e).into(), duration_flag(args)))?;
+        let bytes = maneuver.sample_count() * SAMPLE_BYTES as f64;
+        if args.maneuver != SweptManeuver::Zigzag && bytes > share {
+            bail!(
+                "{} × --sample-rate: {:.3e} samples per run, {:.0} MB, more than a sweep's run may hold ({:.0} MB: \
+                 {:.0} MB shared by {} threads); lower --sample-rate (the metrics do not depend on it)",
+                duration_flag(args),
+                maneuver.sample_count(),
+                bytes / 1e6,
+                share / 1e6,
+                MAX_RUN_BYTES / 1e6,
+                rayon::current_num_threads()
+            );
+        }
     }
     let work = Work::estimate(args, &Model::new(&points[0].vehicle(&base)?), &points)?;
     work.check()?;

@@ -50,7 +50,8 @@ fn distributions(args: &UncertaintyArgs, vehicle: &Vehicle) -> Result<BTreeMap<S
         return Ok(vehicle.uncertainty.clone());
     };
     let text = crate::input::read_text("--uncertainty", path)?;
-    let file: UncertaintyFile = toml::from_str(&text).map_err(|e| anyhow!("--uncertainty {}: {e}", path.display()))?;
+    let file: UncertaintyFile =
+        crate::toml_strict::from_str(&text).map_err(|e| anyhow!("--uncertainty {}: {e}", path.display()))?;
     let mut checked = vehicle.clone();
     checked.uncertainty = file.uncertainty;
     checked

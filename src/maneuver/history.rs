@@ -11,6 +11,28 @@ use crate::model::motion::{Dof, FinnedModel};
 /// (`rudder_deg`, `dorsal_deg` are the actual angles); commanded angles, setpoints and the fin fraction follow
 /// the force groups. An autopilot that is off leaves its setpoint cell empty.
 pub fn run_csv(models: &FinnedModel, run: &RunResult) -> String {
+    let mut text = String::new();
+    let _ = write_run_csv(
+        models,
+        run,
+        &mut |chunk: &str| -> Result<(), std::convert::Infallible> {
+            text.push_str(chunk);
+            Ok(())
+        },
+    );
+    text
+}
+
+/// Rows per chunk handed on by [`write_run_csv`]: a long run's CSV is never held whole.
+const CSV_CHUNK_ROWS: usize = 2048;
+
+/// The CSV of [`run_csv`], handed to `write` a chunk of rows at a time (the header first), so that writing a long
+/// run's history holds one chunk, not the whole text.
+pub fn write_run_csv<E>(
+    models: &FinnedModel,
+    run: &RunResult,
+    write: &mut dyn FnMut(&str) -> Result<(), E>,
+) -> Result<(), E> {
     let mut s = String::from(
         "time_s,x_m,y_m,z_m,roll_deg,pitch_deg,heading_deg,u_m_s,v_m_s,w_m_s,p_deg_s,q_deg_s,r_deg_s,speed_m_s,drift_deg,rudder_deg,dorsal_deg",
     );
@@ -76,6 +98,10 @@ pub fn run_csv(models: &FinnedModel, run: &RunResult) -> String {
             }
         }
         s.push('\n');
+        if (i + 1) % CSV_CHUNK_ROWS == 0 {
+            write(&s)?;
+            s.clear();
+        }
     }
-    s
+    write(&s)
 }
