@@ -230,6 +230,12 @@ pub fn flag_error(e: anyhow::Error, duration_flag: &str) -> anyhow::Error {
     anyhow::anyhow!("{flag} {}", program.expect("matched").reason)
 }
 
+/// Writes a run's time history ([`write_run_csv`]) into a reserved output, a chunk at a time, and puts it in place.
+pub fn write_csv(mut out: AtomicOutput, models: &FinnedModel, run: &RunResult) -> Result<()> {
+    write_run_csv(models, run, &mut |chunk: &str| out.append(chunk.as_bytes()))?;
+    out.commit()
+}
+
 /// Runs one maneuver on a vehicle, labelled, with a message naming the maneuver if it fails.
 pub fn run_one(vehicle: &Vehicle, maneuver: &Maneuver, label: &str) -> Result<LabelledRun> {
     let models = models_for(vehicle, maneuver);
@@ -311,11 +317,8 @@ pub fn execute(study: &dyn Study, flags: &ManeuverFlags) -> Result<()> {
     } else {
         None
     };
-    if let (Some(mut out), Some(first)) = (csv, runs.first()) {
-        write_run_csv(&first.models, &first.run, &mut |chunk: &str| {
-            out.append(chunk.as_bytes())
-        })?;
-        out.commit()?;
+    if let (Some(out), Some(first)) = (csv, runs.first()) {
+        write_csv(out, &first.models, &first.run)?;
     }
     if flags.output.recording.wanted() {
         let single = runs.len() == 1 && bare_runs.is_none();

@@ -8,10 +8,9 @@ use clap::Args;
 use serde_json::json;
 
 use super::args::load_vehicle;
-use super::maneuver::OutputArgs;
+use super::maneuver::{write_csv, OutputArgs};
 use crate::lab::scenario::{Scenario, ScenarioGhost};
 use crate::maneuver::engine::{self, models_for, RunResult};
-use crate::maneuver::history::write_run_csv;
 use crate::maneuver::metrics::TurnMetrics;
 use crate::maneuver::program::{Maneuver, VehicleChoice};
 use crate::model::vehicle::Vehicle;
@@ -113,9 +112,8 @@ pub fn run(args: &RunArgs) -> Result<()> {
     let (csv, rrd) = args.output.reserve()?;
     let models = models_for(&vehicle, &maneuver);
     let result = engine::run(&vehicle, &models, &maneuver).with_context(|| format!("{}", args.file.display()))?;
-    if let Some(mut out) = csv {
-        write_run_csv(&models, &result, &mut |chunk: &str| out.append(chunk.as_bytes()))?;
-        out.commit()?;
+    if let Some(out) = csv {
+        write_csv(out, &models, &result)?;
     }
     if args.output.recording.wanted() {
         let recording = args.output.recording.open(rrd, record::blueprint(""))?;

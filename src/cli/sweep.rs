@@ -279,30 +279,25 @@ struct Work {
 }
 
 impl Work {
-    /// Estimates the work of `points`: a turn or a pull-out lasts its duration; a zig-zag ends at its last check of
-    /// yaw, whose time is measured on the base vehicle by a probe of its longest point (the smallest rudder, the
-    /// widest and most switches), run at the sweep's sample rate to time this machine.
-    fn estimate(args: &SweepArgs, base: &Model, points: &[SweepPoint]) -> Result<Self> {
-        let fixed_length = |p: &SweepPoint| match args.maneuver {
-            SweptManeuver::Turn => p.maneuver.duration_s,
-            SweptManeuver::Pullout => p.maneuver.turn_duration_s + p.maneuver.after_s,
-            SweptManeuver::Zigzag => 0.0,
+    /// Estimates the work of `points`, whose maneuvers last `durations_s`: a turn or a pull-out lasts its duration;
+    /// a zig-zag ends at its last check of yaw (its duration is only a bound), whose time is measured on the base
+    /// vehicle by a probe of its longest point (the smallest rudder, the widest and most switches). The probe, run
+    /// at the sweep's sample rate, also times this machine (for the others up to 30 s of the longest run).
+    fn estimate(args: &SweepArgs, base: &Model, points: &[SweepPoint], durations_s: &[f64]) -> Result<Self> {
+        let zigzag = args.maneuver == SweptManeuver::Zigzag;
+        let key = |i: usize| {
+            let p = &points[i];
+            if zigzag {
+                p.maneuver.switches as f64 * p.maneuver.switch_deg / p.rudder_deg.abs()
+            } else {
+                durations_s[i]
+            }
         };
-        let longest = points
-            .iter()
-            .max_by(|a, b| {
-                let key = |p: &SweepPoint| {
-                    (
-                        fixed_length(p),
-                        p.maneuver.switches as f64 * p.maneuver.switch_deg / p.rudder_deg.abs(),
-                    )
-                };
-                key(a).partial_cmp(&key(b)).unwrap_or(std::cmp::Ordering::Equal)
-            })
+        let longest = (0..points.len())
+            .max_by(|&a, &b| key(a).partial_cmp(&key(b)).unwrap_or(std::cmp::Ordering::Equal))
             .expect("a sweep has points");
-        // The probe: the longest zig-zag whole; for the others, up to 30 s of the longest run, to time it.
-        let mut probe = point_maneuver(args, longest);
-        if args.maneuver != SweptManeuver::Zigzag {
+        let mut probe = point_maneuver(args, &points[longest]);
+        if !zigzag {
             probe.duration_s = probe.duration_s.min(30.0);
             probe
                 .steps
@@ -312,17 +307,14 @@ impl Work {
         let started = std::time::Instant::now();
         let run = engine::run(&base.vehicle, &models, &probe).map_err(|e| flag_error(e.into(), duration_flag(args)))?;
         let wall_per_simulated = started.elapsed().as_secs_f64() / run.end_time_s.max(1e-3);
-        let length = |p: &SweepPoint| match args.maneuver {
-            // Zig-zags scale with the switches' heading changes over the rudder angle; the probe is the longest.
-            SweptManeuver::Zigzag => run.end_time_s,
-            _ => fixed_length(p),
-        };
-        let simulated_s: f64 = points.iter().map(length).sum();
+        // Every zig-zag is given the probe's (the longest) length.
+        let length = |&d: &f64| if zigzag { run.end_time_s } else { d };
+        let simulated_s: f64 = durations_s.iter().map(length).sum();
         let threads = rayon::current_num_threads().max(1) as f64;
         Ok(Self {
             runs: points.len(),
             simulated_s,
-            samples: points.iter().map(|p| length(p) * args.sample_rate + 1.0).sum(),
+            samples: durations_s.iter().map(|d| length(d) * args.sample_rate + 1.0).sum(),
             wall_s: simulated_s * wall_per_simulated / threads,
         })
     }
@@ -403,21 +395,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
             bail!("{flag} {bad}: allowed (0, 20] (a multiple of the vehicle file's rudder-fin area)");
         }
     }
-    let counts = [
-        axes.rudder_deg.len(),
-        axes.dorsal_angle_deg.as_ref().map_or(1, Vec::len),
-        axes.dorsal_x_m.as_ref().map_or(1, Vec::len),
-        axes.dorsal_area_m2.as_ref().map_or(1, Vec::len),
-        axes.dorsal_area_ratio.as_ref().map_or(1, Vec::len),
-        axes.rudder_area_ratio.as_ref().map_or(1, Vec::len),
-        axes.maneuver.duration_s.len(),
-        axes.maneuver.switch_deg.len(),
-        axes.maneuver.switches.len(),
-        axes.maneuver.turn_duration_s.len(),
-        axes.maneuver.after_s.len(),
-    ];
-    // Counted in floating point before the points are made: a product of long axes must not be built to be refused.
-    let runs = counts.iter().map(|&n| n as f64).product::<f64>();
+    let runs = axes.count();
     if runs > MAX_RUNS as f64 {
         bail!("the sweep asks for {runs} runs, at most {MAX_RUNS}");
     }
@@ -438,8 +416,10 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     // Each point's maneuver within a run's bounds (its memory), named by the flag; the worker threads hold a run
     // each at once, so a sweep's run may hold a thread's share of one run's memory.
     let share = MAX_RUN_BYTES / rayon::current_num_threads() as f64;
+    let mut durations_s = Vec::with_capacity(points.len());
     for p in &points {
         let maneuver = point_maneuver(args, p);
+        durations_s.push(maneuver.duration_s);
         maneuver
             .validate()
             .map_err(|e| flag_error(RunError::from(e).into(), duration_flag(args)))?;
@@ -457,7 +437,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
             );
         }
     }
-    let work = Work::estimate(args, &Model::new(&points[0].vehicle(&base)?), &points)?;
+    let work = Work::estimate(args, &Model::new(&points[0].vehicle(&base)?), &points, &durations_s)?;
     work.check()?;
     // `--csv -` is standard output, as no --csv.
     let csv_path = args.csv.as_deref().filter(|p| p.as_os_str() != "-");

@@ -150,6 +150,29 @@ pub struct SweepPoint {
 }
 
 impl SweepAxes {
+    /// How many points [`SweepAxes::points`] would make, counted in floating point without making them (a product
+    /// of long axes must be refused before it is built).
+    pub fn count(&self) -> f64 {
+        let opt = |axis: &Option<Vec<f64>>| axis.as_ref().map_or(1, Vec::len);
+        let m = &self.maneuver;
+        [
+            self.rudder_deg.len(),
+            opt(&self.dorsal_angle_deg),
+            opt(&self.dorsal_x_m),
+            opt(&self.dorsal_area_m2),
+            opt(&self.dorsal_area_ratio),
+            opt(&self.rudder_area_ratio),
+            m.duration_s.len(),
+            m.switch_deg.len(),
+            m.switches.len(),
+            m.turn_duration_s.len(),
+            m.after_s.len(),
+        ]
+        .iter()
+        .map(|&n| n as f64)
+        .product()
+    }
+
     /// Every combination, rudder angle varying fastest.
     pub fn points(&self) -> Vec<SweepPoint> {
         let opt = |axis: &Option<Vec<f64>>| -> Vec<Option<f64>> {
