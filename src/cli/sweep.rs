@@ -304,9 +304,22 @@ impl Work {
                 .retain(|s| !matches!(s.when, Trigger::TimeS(t) if t > probe.duration_s));
         }
         let models = FinnedModel::fixed(base.clone());
-        let started = std::time::Instant::now();
-        let run = engine::run(&base.vehicle, &models, &probe).map_err(|e| flag_error(e.into(), duration_flag(args)))?;
-        let wall_per_simulated = started.elapsed().as_secs_f64() / run.end_time_s.max(1e-3);
+        let timed = |maneuver: &Maneuver| -> Result<(RunResult, f64)> {
+            let started = std::time::Instant::now();
+            let run =
+                engine::run(&base.vehicle, &models, maneuver).map_err(|e| flag_error(e.into(), duration_flag(args)))?;
+            let per_simulated = started.elapsed().as_secs_f64() / run.end_time_s.max(1e-3);
+            Ok((run, per_simulated))
+        };
+        let (run, mut wall_per_simulated) = timed(&probe)?;
+        if zigzag {
+            // The longest zig-zag may switch seldom; the largest rudder switches most often and costs the most per
+            // simulated second: the machine is timed on the slower of the two.
+            let busiest = (0..points.len())
+                .max_by(|&a, &b| points[a].rudder_deg.abs().total_cmp(&points[b].rudder_deg.abs()))
+                .expect("a sweep has points");
+            wall_per_simulated = wall_per_simulated.max(timed(&point_maneuver(args, &points[busiest]))?.1);
+        }
         // Every zig-zag is given the probe's (the longest) length.
         let length = |&d: &f64| if zigzag { run.end_time_s } else { d };
         let simulated_s: f64 = durations_s.iter().map(length).sum();
