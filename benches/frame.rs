@@ -5,7 +5,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use dorsal::lab::choice::ManeuverKind;
-use dorsal::maneuver::turn::{run_turn, TurnSpec};
+use dorsal::maneuvers::turn::{run_turn, TurnSpec};
 use dorsal::model::motion::Model;
 use dorsal::model::vehicle::{DorsalOverride, Vehicle};
 use dorsal::render::camera::OrbitCamera;

@@ -5,10 +5,10 @@
 use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use dorsal::maneuver::sweep::{run_sweep, SweepAxes};
-use dorsal::maneuver::turn::{run_turn, TurnSpec};
+use dorsal::maneuvers::turn::{run_turn, TurnSpec};
 use dorsal::model::motion::{Dof, Model, State};
 use dorsal::model::vehicle::Vehicle;
+use dorsal::studies::sweep::{run_sweep, SweepAxes};
 
 fn rhs(c: &mut Criterion) {
     let model = Model::new(&Vehicle::default_remus());
@@ -71,9 +71,9 @@ fn sweep(c: &mut Criterion) {
 }
 
 fn maneuvers(c: &mut Criterion) {
-    use dorsal::maneuver::engine::{self, models_for};
-    use dorsal::maneuver::spiral::SpiralSpec;
-    use dorsal::maneuver::zigzag::{ZigzagMetrics, ZigzagSpec};
+    use dorsal::engine::{self, models_for};
+    use dorsal::maneuvers::spiral::SpiralSpec;
+    use dorsal::maneuvers::zigzag::{ZigzagMetrics, ZigzagSpec};
     let vehicle = Vehicle::default_remus();
     let zigzag = ZigzagSpec::default();
     let zigzag_maneuver = zigzag.maneuver(Default::default());
@@ -100,8 +100,8 @@ fn maneuvers(c: &mut Criterion) {
         })
     });
     // 1,000 zig-zags over fin angle × x × rudder, in parallel on the machine's cores, metrics only.
-    use dorsal::maneuver::sweep::for_each_point;
     use dorsal::model::motion::FinnedModel;
+    use dorsal::studies::sweep::for_each_point;
     let axes = SweepAxes {
         rudder_deg: (1..=10).map(|r| 2.0 * f64::from(r)).collect(),
         dorsal_angle_deg: Some((-5..5).map(|a| 4.0 * f64::from(a)).collect()),
@@ -141,7 +141,7 @@ fn maneuvers(c: &mut Criterion) {
 }
 
 fn prediction(c: &mut Criterion) {
-    use dorsal::maneuver::prediction::predict;
+    use dorsal::analysis::prediction::predict;
     use dorsal::model::vehicle::DorsalOverride;
     let vehicle = DorsalOverride {
         x_m: Some(0.15),
@@ -180,10 +180,10 @@ fn recording(c: &mut Criterion) {
 }
 
 fn stability(c: &mut Criterion) {
-    use dorsal::maneuver::sensitivity::{sensitivity, Measured};
-    use dorsal::maneuver::stability::Stability;
-    use dorsal::maneuver::uncertainty::monte_carlo;
+    use dorsal::analysis::stability::Stability;
     use dorsal::model::vehicle::DorsalOverride;
+    use dorsal::studies::sensitivity::{sensitivity, Measured};
+    use dorsal::studies::uncertainty::monte_carlo;
     use rayon::prelude::*;
     let bare = Vehicle::default_remus();
     let mut fin = bare.clone();

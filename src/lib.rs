@@ -9,14 +9,16 @@
 //! system, threads or processes (the command line, the recording layer, the report, atomic output files) is
 //! native only, declared here and in [`maneuver`] and nowhere else.
 
+pub mod analysis;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod cli;
+pub mod engine;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod input;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod interrupt;
 pub mod lab;
-pub mod maneuver;
+pub mod maneuvers;
 pub mod mesh;
 pub mod model;
 #[cfg(not(target_arch = "wasm32"))]
@@ -27,6 +29,8 @@ pub mod record;
 pub mod render;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod report;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod studies;
 pub mod style;
 pub mod toml_strict;
 #[cfg(feature = "viewer")]

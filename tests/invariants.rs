@@ -1,7 +1,7 @@
 //! Invariants any faithful implementation must hold: mirror symmetry, the straight run, the retracted fin, the
 //! 3-DOF reduction, and what deploying the dorsal fin changes.
 
-use dorsal::maneuver::turn::{run_turn, TurnSpec};
+use dorsal::maneuvers::turn::{run_turn, TurnSpec};
 use dorsal::model::forces::{Controls, Family};
 use dorsal::model::integrate::Tolerances;
 use dorsal::model::motion::{Dof, Model, State};

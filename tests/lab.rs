@@ -5,13 +5,13 @@
 mod common;
 
 use common::{dorsal, json, stderr};
+use dorsal::engine::program::{Step, VehicleChoice};
+use dorsal::engine::{self, models_for};
 use dorsal::lab::choice::{ManeuverChoice, ManeuverKind, FREE_RUN_HORIZON_S};
 use dorsal::lab::metrics::live_metrics;
 use dorsal::lab::scenario::{Scenario, ScenarioGhost};
 use dorsal::lab::session::{GhostSpec, Session};
-use dorsal::maneuver::engine::{self, models_for};
-use dorsal::maneuver::program::{Step, VehicleChoice};
-use dorsal::maneuver::zigzag::ZigzagSpec;
+use dorsal::maneuvers::zigzag::ZigzagSpec;
 use dorsal::model::vehicle::{DorsalOverride, Vehicle};
 
 fn finned() -> Vehicle {
@@ -224,7 +224,7 @@ fn the_shipped_scenarios_load_and_run_with_their_ghosts() {
         let ghost = match &sc.ghost {
             Some(ScenarioGhost::WithoutFin) => Some(GhostSpec::WithoutFin),
             Some(ScenarioGhost::Vehicle(choice)) => {
-                let m = dorsal::maneuver::program::Maneuver {
+                let m = dorsal::engine::program::Maneuver {
                     vehicle: choice.clone(),
                     ..sc.maneuver.clone()
                 };
@@ -339,7 +339,7 @@ fn a_file_handed_over_as_text_opens_as_from_its_path_and_the_session_saves_as_cs
     let last = *rows.last().unwrap();
     assert!((last - 8.0).abs() < 1e-9, "the last row at the playhead: {last}");
     // The maneuver file runs again to the same program.
-    let saved = dorsal::maneuver::program::Maneuver::from_toml_str(&lab.maneuver_file()).unwrap();
+    let saved = dorsal::engine::program::Maneuver::from_toml_str(&lab.maneuver_file()).unwrap();
     assert_eq!(saved.steps, lab.session.maneuver.steps);
     assert_eq!(saved.vehicle.preset, "remus100-trakht2019");
 }

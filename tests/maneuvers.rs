@@ -3,7 +3,7 @@
 //! rate, mirror symmetry, the pull-out's decay, autopilots holding depth, actuator rate limits as computed by hand,
 //! and a fin deployed mid-turn.
 
-use dorsal::maneuver::turn::{run_turn, TurnSpec};
+use dorsal::maneuvers::turn::{run_turn, TurnSpec};
 use dorsal::model::motion::Model;
 use dorsal::model::vehicle::{DorsalOverride, Vehicle};
 
@@ -60,13 +60,13 @@ fn the_turn_through_the_engine_reproduces_the_recorded_3dof_history_to_1e_9() {
     assert_eq!(checked, 393);
 }
 
-use dorsal::maneuver::depth_change::{DepthChangeMetrics, DepthChangeSpec};
-use dorsal::maneuver::engine::{self, models_for, EndedBy, RunResult};
-use dorsal::maneuver::metrics::TurnMetrics;
-use dorsal::maneuver::program::{FinCommand, Maneuver, Step, Trigger};
-use dorsal::maneuver::pullout::{PulloutMetrics, PulloutSpec};
-use dorsal::maneuver::stability::HorizontalStability;
-use dorsal::maneuver::zigzag::{nomoto_fit, ZigzagMetrics, ZigzagSpec};
+use dorsal::analysis::stability::HorizontalStability;
+use dorsal::engine::program::{FinCommand, Maneuver, Step, Trigger};
+use dorsal::engine::{self, models_for, EndedBy, RunResult};
+use dorsal::maneuvers::depth_change::{DepthChangeMetrics, DepthChangeSpec};
+use dorsal::maneuvers::pullout::{PulloutMetrics, PulloutSpec};
+use dorsal::maneuvers::turn_metrics::TurnMetrics;
+use dorsal::maneuvers::zigzag::{nomoto_fit, ZigzagMetrics, ZigzagSpec};
 use dorsal::model::motion::Dof;
 
 fn run(vehicle: &Vehicle, maneuver: &Maneuver) -> RunResult {

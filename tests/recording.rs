@@ -2,7 +2,7 @@
 
 use std::collections::BTreeMap;
 
-use dorsal::maneuver::turn::{run_turn, Turn, TurnSpec};
+use dorsal::maneuvers::turn::{run_turn, Turn, TurnSpec};
 use dorsal::model::forces::Family;
 use dorsal::model::motion::{FinnedModel, Model};
 use dorsal::model::vehicle::{DorsalOverride, Vehicle};
@@ -224,8 +224,8 @@ fn cli_writes_a_decodable_rrd_file_and_reports_an_unwritable_path_before_running
 
 #[test]
 fn a_maneuver_recording_holds_controls_setpoints_events_and_the_surface() {
-    use dorsal::maneuver::engine::{self, models_for};
-    use dorsal::maneuver::zigzag::{Plane, ZigzagSpec};
+    use dorsal::engine::{self, models_for};
+    use dorsal::maneuvers::zigzag::{Plane, ZigzagSpec};
     use dorsal::model::motion::Dof;
     use dorsal::record::CONTROL_SERIES;
     let vehicle = Vehicle::default_remus();
@@ -382,7 +382,7 @@ fn a_lab_session_records_the_vehicle_the_ghost_and_the_maneuver_file() {
         );
     }
     // The maneuver file recorded replays: it parses back to the session's program.
-    let parsed = dorsal::maneuver::program::Maneuver::from_toml_str(&toml).unwrap();
+    let parsed = dorsal::engine::program::Maneuver::from_toml_str(&toml).unwrap();
     assert_eq!(parsed, session.maneuver);
     let vehicle_rows = temporal_rows(&decoded.chunks["/vehicle/world/vehicle"]);
     let ghost_rows = temporal_rows(&decoded.chunks["/ghost/world/vehicle"]);

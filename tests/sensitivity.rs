@@ -4,12 +4,12 @@
 
 use std::collections::BTreeMap;
 
-use dorsal::maneuver::sensitivity::{sensitivity, Measured};
-use dorsal::maneuver::stability::Stability;
-use dorsal::maneuver::uncertainty::monte_carlo;
+use dorsal::analysis::stability::Stability;
 use dorsal::model::inputs;
 use dorsal::model::motion::Model;
 use dorsal::model::vehicle::{InputDistribution, Vehicle};
+use dorsal::studies::sensitivity::{sensitivity, Measured};
+use dorsal::studies::uncertainty::monte_carlo;
 
 fn pair() -> (Vehicle, Vehicle) {
     let bare = Vehicle::default_remus();

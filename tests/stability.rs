@@ -1,9 +1,9 @@
 //! The linearisation against the nonlinear model and against independent expectations: the small-rudder response,
 //! a decaying perturbation, the criterion's sign over fin configurations, analytic derivatives, a retracted fin.
 
-use dorsal::maneuver::stability::{force_jacobian, rhs_jacobian, HorizontalStability, Stability};
-use dorsal::maneuver::trim::straight_run;
-use dorsal::maneuver::turn::{run_turn, TurnSpec};
+use dorsal::analysis::stability::{force_jacobian, rhs_jacobian, HorizontalStability, Stability};
+use dorsal::analysis::trim::straight_run;
+use dorsal::maneuvers::turn::{run_turn, TurnSpec};
 use dorsal::model::forces::Controls;
 use dorsal::model::integrate::{rk4_step, Tolerances};
 use dorsal::model::motion::{Dof, Model, State};

@@ -1,11 +1,11 @@
 //! The thesis's qualitative results (validation-public §3), as tests on the `remus100-trakht2019-published` preset
 //! that reproduces its figures (§4 there says why), and what physics says of the default model.
 
-use dorsal::maneuver::balance::grouped;
-use dorsal::maneuver::sweep::{run_sweep, SweepAxes, SweepRow};
-use dorsal::maneuver::turn::TurnSpec;
+use dorsal::analysis::balance::grouped;
+use dorsal::maneuvers::turn::TurnSpec;
 use dorsal::model::vehicle::Vehicle;
 use dorsal::report::studies::{run_studies, StudyGrid};
+use dorsal::studies::sweep::{run_sweep, SweepAxes, SweepRow};
 
 const PUBLISHED: &str = "remus100-trakht2019-published";
 

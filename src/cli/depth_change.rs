@@ -7,8 +7,8 @@ use serde_json::Value;
 use super::args::{finite, positive};
 use super::maneuver::{run_one, LabelledRun, ManeuverFlags, Study};
 use super::summary::Summary;
-use crate::maneuver::depth_change::{DepthChangeMetrics, DepthChangeSpec};
-use crate::maneuver::program::{Maneuver, VehicleChoice, MAX_DURATION_S};
+use crate::engine::program::{Maneuver, VehicleChoice, MAX_DURATION_S};
+use crate::maneuvers::depth_change::{DepthChangeMetrics, DepthChangeSpec};
 use crate::model::motion::Dof;
 use crate::model::vehicle::{short_number, Vehicle};
 

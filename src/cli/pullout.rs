@@ -7,9 +7,9 @@ use serde_json::Value;
 use super::args::{check_rudder, finite, positive};
 use super::maneuver::{run_one, LabelledRun, ManeuverFlags, Study};
 use super::summary::Summary;
-use crate::maneuver::program::{Maneuver, VehicleChoice, MAX_DURATION_S};
-use crate::maneuver::pullout::{PulloutMetrics, PulloutSpec};
-use crate::maneuver::stability::HorizontalStability;
+use crate::analysis::stability::HorizontalStability;
+use crate::engine::program::{Maneuver, VehicleChoice, MAX_DURATION_S};
+use crate::maneuvers::pullout::{PulloutMetrics, PulloutSpec};
 use crate::model::motion::Dof;
 use crate::model::vehicle::{short_number, Vehicle};
 

@@ -9,10 +9,10 @@ use serde_json::json;
 
 use super::args::load_vehicle;
 use super::maneuver::{write_csv, OutputArgs};
+use crate::engine::program::{Maneuver, VehicleChoice};
+use crate::engine::{self, models_for, RunResult};
 use crate::lab::scenario::{Scenario, ScenarioGhost};
-use crate::maneuver::engine::{self, models_for, RunResult};
-use crate::maneuver::metrics::TurnMetrics;
-use crate::maneuver::program::{Maneuver, VehicleChoice};
+use crate::maneuvers::turn_metrics::TurnMetrics;
 use crate::model::vehicle::Vehicle;
 use crate::record;
 

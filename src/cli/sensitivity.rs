@@ -8,9 +8,9 @@ use clap::{Args, ValueEnum};
 use serde_json::{json, Value};
 
 use super::args::{check_rudder, finite, positive, VehicleArgs};
-use crate::maneuver::sensitivity::{sensitivity, Elasticities, Measured};
 use crate::model::vehicle::Vehicle;
 use crate::output::check_distinct;
+use crate::studies::sensitivity::{sensitivity, Elasticities, Measured};
 
 /// The study a sensitivity or uncertainty run measures.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]

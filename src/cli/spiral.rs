@@ -7,8 +7,8 @@ use serde_json::{json, Value};
 use super::args::{check_rudder, positive, range_number};
 use super::maneuver::{run_one, LabelledRun, ManeuverFlags, Study};
 use super::summary::Summary;
-use crate::maneuver::program::{Maneuver, VehicleChoice, MAX_DURATION_S};
-use crate::maneuver::spiral::{loop_width_deg, SpiralPoint, SpiralSpec};
+use crate::engine::program::{Maneuver, VehicleChoice, MAX_DURATION_S};
+use crate::maneuvers::spiral::{loop_width_deg, SpiralPoint, SpiralSpec};
 use crate::model::motion::Dof;
 use crate::model::vehicle::{exact_number, short_number, Vehicle};
 

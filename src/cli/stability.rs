@@ -12,8 +12,8 @@ use serde_json::{json, Value};
 
 use super::args::{apply_dorsal, load_vehicle};
 use super::sweep::parse_range;
-use crate::maneuver::stability::{damping_ratio, period_s, time_constant_s, Stability};
-use crate::maneuver::trim::{Trim, TrimError};
+use crate::analysis::stability::{damping_ratio, period_s, time_constant_s, Stability};
+use crate::analysis::trim::{Trim, TrimError};
 use crate::model::motion::Model;
 use crate::model::vehicle::{DorsalOverride, Vehicle, DEFAULT_PRESET};
 use crate::output::check_distinct;

@@ -10,17 +10,17 @@ use super::args::{apply_dorsal, check_rudder, load_vehicle, positive, range_numb
 use super::maneuver::flag_error;
 use super::recording::RecordingArgs;
 use super::turn::parse_dof;
-use crate::maneuver::engine::SAMPLE_BYTES;
-use crate::maneuver::engine::{self, RunError, RunResult};
-use crate::maneuver::program::{Maneuver, Trigger, VehicleChoice, MAX_DURATION_S, MAX_RUN_BYTES, MAX_SAMPLE_RATE_HZ};
-use crate::maneuver::pullout::{PulloutMetrics, PulloutSpec};
-use crate::maneuver::sweep::{for_each_point, turn_row, ManeuverAxes, SweepAxes, SweepError, SweepPoint, SweepRow};
-use crate::maneuver::turn::{run_turn, TurnSpec};
-use crate::maneuver::zigzag::{ZigzagMetrics, ZigzagSpec};
+use crate::engine::program::{Maneuver, Trigger, VehicleChoice, MAX_DURATION_S, MAX_RUN_BYTES, MAX_SAMPLE_RATE_HZ};
+use crate::engine::SAMPLE_BYTES;
+use crate::engine::{self, RunError, RunResult};
+use crate::maneuvers::pullout::{PulloutMetrics, PulloutSpec};
+use crate::maneuvers::turn::{run_turn, TurnSpec};
+use crate::maneuvers::zigzag::{ZigzagMetrics, ZigzagSpec};
 use crate::model::motion::{Dof, FinnedModel, Model};
 use crate::model::vehicle::{exact_number, short_number, DorsalOverride, DEFAULT_PRESET};
 use crate::output::{check_distinct, refuse_stdout, AtomicOutput};
 use crate::record;
+use crate::studies::sweep::{for_each_point, turn_row, ManeuverAxes, SweepAxes, SweepError, SweepPoint, SweepRow};
 
 /// Flags of `dorsal sweep`. Each axis is `START:STOP:STEP` (inclusive) or a comma list.
 #[derive(Debug, Clone, Args)]

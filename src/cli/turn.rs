@@ -7,11 +7,11 @@ use clap::Args;
 
 use super::args::{check_rudder, finite, positive};
 use super::maneuver::{run_one, LabelledRun, ManeuverFlags, Study};
-use crate::maneuver::balance::grouped;
-use crate::maneuver::engine::RunResult;
-use crate::maneuver::metrics::TurnMetrics;
-use crate::maneuver::program::{Maneuver, VehicleChoice, MAX_DURATION_S};
-use crate::maneuver::turn::{run_turn, TurnSpec};
+use crate::analysis::balance::grouped;
+use crate::engine::program::{Maneuver, VehicleChoice, MAX_DURATION_S};
+use crate::engine::RunResult;
+use crate::maneuvers::turn::{run_turn, TurnSpec};
+use crate::maneuvers::turn_metrics::TurnMetrics;
 use crate::model::motion::{Dof, FinnedModel, Model};
 use crate::model::vehicle::{exact_number, Vehicle};
 

@@ -9,9 +9,9 @@ use clap::Args;
 use serde_json::{json, Value};
 
 use super::sensitivity::StudyFlags;
-use crate::maneuver::uncertainty::{monte_carlo, Band};
 use crate::model::vehicle::{InputDistribution, Vehicle};
 use crate::output::check_distinct;
+use crate::studies::uncertainty::{monte_carlo, Band};
 
 /// Flags of `dorsal uncertainty`.
 #[derive(Debug, Clone, Args)]

@@ -7,9 +7,9 @@ use serde_json::{json, Value};
 use super::args::{check_rudder, finite, positive};
 use super::maneuver::{run_one, LabelledRun, ManeuverFlags, Study};
 use super::summary::Summary;
-use crate::maneuver::program::{Maneuver, VehicleChoice, MAX_DURATION_S};
-use crate::maneuver::stability::HorizontalStability;
-use crate::maneuver::zigzag::{nomoto_fit, Plane, ZigzagMetrics, ZigzagSpec};
+use crate::analysis::stability::HorizontalStability;
+use crate::engine::program::{Maneuver, VehicleChoice, MAX_DURATION_S};
+use crate::maneuvers::zigzag::{nomoto_fit, Plane, ZigzagMetrics, ZigzagSpec};
 use crate::model::motion::Dof;
 use crate::model::vehicle::{exact_number, short_number, Vehicle};
 

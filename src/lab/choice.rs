@@ -3,12 +3,12 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::maneuver::depth_change::DepthChangeSpec;
-use crate::maneuver::program::{Maneuver, Step, Trigger, VehicleChoice};
-use crate::maneuver::pullout::PulloutSpec;
-use crate::maneuver::spiral::SpiralSpec;
-use crate::maneuver::turn::TurnSpec;
-use crate::maneuver::zigzag::{Plane, ZigzagSpec};
+use crate::engine::program::{Maneuver, Step, Trigger, VehicleChoice};
+use crate::maneuvers::depth_change::DepthChangeSpec;
+use crate::maneuvers::pullout::PulloutSpec;
+use crate::maneuvers::spiral::SpiralSpec;
+use crate::maneuvers::turn::TurnSpec;
+use crate::maneuvers::zigzag::{Plane, ZigzagSpec};
 use crate::model::motion::Dof;
 
 /// Output sample rate of the lab's runs (Hz): the trail, plots and timeline resolution.

@@ -1,11 +1,11 @@
 //! The metrics of the running maneuver as they become known: the maneuver's own metrics (the same functions as
 //! its subcommand) computed on the run as it stood at the playhead, as labelled rows for the panel.
 
-use crate::maneuver::depth_change::DepthChangeMetrics;
-use crate::maneuver::engine::RunResult;
-use crate::maneuver::metrics::TurnMetrics;
-use crate::maneuver::pullout::PulloutMetrics;
-use crate::maneuver::zigzag::ZigzagMetrics;
+use crate::engine::RunResult;
+use crate::maneuvers::depth_change::DepthChangeMetrics;
+use crate::maneuvers::pullout::PulloutMetrics;
+use crate::maneuvers::turn_metrics::TurnMetrics;
+use crate::maneuvers::zigzag::ZigzagMetrics;
 
 use super::choice::{ManeuverChoice, ManeuverKind};
 

@@ -3,7 +3,7 @@
 
 use serde::Deserialize;
 
-use crate::maneuver::program::{Maneuver, ProgramError, VehicleChoice};
+use crate::engine::program::{Maneuver, ProgramError, VehicleChoice};
 
 /// What a scenario's ghost is.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -62,7 +62,7 @@ impl Scenario {
             reason: e.to_string().trim_end().to_string(),
         })?;
         if let Some(toml::Value::Table(maneuver)) = table.get("maneuver") {
-            crate::maneuver::program::check_triggers(maneuver).map_err(|e| ProgramError {
+            crate::engine::program::check_triggers(maneuver).map_err(|e| ProgramError {
                 field: format!("maneuver.{}", e.field),
                 reason: e.reason,
             })?;

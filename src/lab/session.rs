@@ -6,9 +6,9 @@
 //! had fired by then, so the run up to the playhead is unchanged, and the engine runs it again for both vehicles.
 //! A free run is simulated [`FREE_RUN_HORIZON_S`] ahead of the playhead and extended as the playhead gets there.
 
-use crate::maneuver::engine::{self, models_for, RunError, RunResult, RunSample};
-use crate::maneuver::program::{Maneuver, Step, Trigger, MAX_DURATION_S};
-use crate::maneuver::stability::Stability;
+use crate::analysis::stability::Stability;
+use crate::engine::program::{Maneuver, Step, Trigger, MAX_DURATION_S};
+use crate::engine::{self, models_for, RunError, RunResult, RunSample};
 use crate::model::forces::ForceBreakdown;
 use crate::model::motion::{FinnedModel, Model, State};
 use crate::model::vehicle::Vehicle;

@@ -8,8 +8,8 @@
 
 use rerun::{RecordingStream, RecordingStreamResult};
 
+use crate::engine::RunResult;
 use crate::lab::session::Session;
-use crate::maneuver::engine::RunResult;
 use crate::mesh::{self, FinMount};
 use crate::model::forces::{Controls, Family, ForceBreakdown, Wrench};
 use crate::model::motion::{Dof, FinnedModel, Model, State};

@@ -4,7 +4,7 @@
 use glam::{Mat4, Quat, Vec3};
 
 use super::camera::OrbitCamera;
-use crate::maneuver::turn::Turn;
+use crate::maneuvers::turn::Turn;
 use crate::mesh::{body_from_fin_rotation, fin_mounts};
 use crate::model::forces::{Controls, Family, ForceBreakdown};
 use crate::model::motion::{Model, State};

@@ -8,15 +8,15 @@ use std::path::Path;
 use anyhow::Result;
 
 use super::plots::{figure, line_panel, Series};
-use crate::maneuver::depth_change::{DepthChangeMetrics, DepthChangeSpec};
-use crate::maneuver::engine::{self, RunError, RunResult};
-use crate::maneuver::metrics::TurnMetrics;
-use crate::maneuver::program::Maneuver;
-use crate::maneuver::pullout::{PulloutMetrics, PulloutSpec};
-use crate::maneuver::spiral::{loop_width_deg, SpiralPoint, SpiralSpec};
-use crate::maneuver::stability::HorizontalStability;
-use crate::maneuver::turn::TurnSpec;
-use crate::maneuver::zigzag::{ZigzagMetrics, ZigzagSpec};
+use crate::analysis::stability::HorizontalStability;
+use crate::engine::program::Maneuver;
+use crate::engine::{self, RunError, RunResult};
+use crate::maneuvers::depth_change::{DepthChangeMetrics, DepthChangeSpec};
+use crate::maneuvers::pullout::{PulloutMetrics, PulloutSpec};
+use crate::maneuvers::spiral::{loop_width_deg, SpiralPoint, SpiralSpec};
+use crate::maneuvers::turn::TurnSpec;
+use crate::maneuvers::turn_metrics::TurnMetrics;
+use crate::maneuvers::zigzag::{ZigzagMetrics, ZigzagSpec};
 use crate::model::motion::{Dof, FinnedModel};
 use crate::model::vehicle::{DorsalOverride, Vehicle, VehicleError};
 
@@ -146,7 +146,7 @@ pub fn run_maneuver_studies(preset: &str) -> Result<ManeuverStudies, ManeuverStu
     })
 }
 
-fn history(run: &RunResult, value: impl Fn(&crate::maneuver::engine::RunSample) -> f64) -> Vec<(f64, f64)> {
+fn history(run: &RunResult, value: impl Fn(&crate::engine::RunSample) -> f64) -> Vec<(f64, f64)> {
     run.samples.iter().map(|s| (s.time_s, value(s))).collect()
 }
 

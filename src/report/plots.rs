@@ -8,8 +8,8 @@ use plotters::prelude::*;
 use plotters::style::text_anchor;
 
 use super::studies::Studies;
-use crate::maneuver::balance::grouped;
-use crate::maneuver::metrics::TurnMetrics;
+use crate::analysis::balance::grouped;
+use crate::maneuvers::turn_metrics::TurnMetrics;
 
 /// Figure size of a 2 × 2 panel figure (px).
 const SIZE: (u32, u32) = (1400, 1000);

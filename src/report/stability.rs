@@ -8,12 +8,12 @@ use anyhow::{anyhow, Result};
 use rayon::prelude::*;
 
 use super::plots::{bar_panel, figure, line_panel, Series};
-use crate::maneuver::sensitivity::{sensitivity, Measured, Sensitivity};
-use crate::maneuver::stability::HorizontalStability;
-use crate::maneuver::turn::{run_turn, TurnSpec};
-use crate::maneuver::uncertainty::{monte_carlo, Band};
+use crate::analysis::stability::HorizontalStability;
+use crate::maneuvers::turn::{run_turn, TurnSpec};
 use crate::model::motion::Model;
 use crate::model::vehicle::{DorsalOverride, Vehicle};
+use crate::studies::sensitivity::{sensitivity, Measured, Sensitivity};
+use crate::studies::uncertainty::{monte_carlo, Band};
 
 /// The root locus of one preset: the bare vehicle and the fin (file area, 0°) at each x.
 pub struct RootLocus {
@@ -289,7 +289,7 @@ pub fn turn_sensitivity() -> Result<Sensitivity> {
 /// Tornado charts of the yaw rate's elasticities, bare and with the fin (the inputs the bare vehicle ranks highest).
 pub fn tornado_figure(path: &Path, s: &Sensitivity) -> Result<()> {
     let value =
-        |r: &Result<crate::maneuver::sensitivity::Elasticities, String>| r.as_ref().map_or(0.0, |e| e.central[0]);
+        |r: &Result<crate::studies::sensitivity::Elasticities, String>| r.as_ref().map_or(0.0, |e| e.central[0]);
     let mut rows: Vec<_> = s.inputs.iter().filter(|r| r.bare.is_ok()).collect();
     rows.sort_by(|a, b| value(&b.bare).abs().total_cmp(&value(&a.bare).abs()));
     rows.truncate(TORNADO_BARS);

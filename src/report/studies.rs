@@ -1,10 +1,10 @@
 //! The thesis's maneuvering studies (chapters 4–5, Appendix A), computed for one vehicle preset.
 
-use crate::maneuver::metrics::TurnMetrics;
-use crate::maneuver::sweep::{run_sweep, SweepAxes, SweepError, SweepRow};
-use crate::maneuver::turn::{run_turn, Turn, TurnSpec};
+use crate::maneuvers::turn::{run_turn, Turn, TurnSpec};
+use crate::maneuvers::turn_metrics::TurnMetrics;
 use crate::model::motion::Model;
 use crate::model::vehicle::{DorsalOverride, Vehicle};
+use crate::studies::sweep::{run_sweep, SweepAxes, SweepError, SweepRow};
 
 /// The grids of the studies.
 #[derive(Debug, Clone, PartialEq)]

@@ -4,16 +4,19 @@
 
 use super::settings::{GhostSetting, ViewerSettings};
 use super::{color32, fin_command, rudder_command, Actions, LabView};
+use crate::analysis::prediction::Prediction;
+use crate::engine::program::Step;
 use crate::lab::choice::{ManeuverChoice, ManeuverKind};
 use crate::lab::free_body::explanation;
-use crate::maneuver::prediction::Prediction;
-use crate::maneuver::program::Step;
 use crate::model::forces::Family;
 use crate::model::vehicle::PRESET_NAMES;
 use crate::style::family_color;
 
 /// A labelled metric of a steady turn.
-type MetricRow = (&'static str, fn(&crate::maneuver::metrics::TurnMetrics) -> Option<f64>);
+type MetricRow = (
+    &'static str,
+    fn(&crate::maneuvers::turn_metrics::TurnMetrics) -> Option<f64>,
+);
 
 /// The right-hand control panel.
 pub fn panel(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabView, actions: &mut Actions) {

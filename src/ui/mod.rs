@@ -12,11 +12,11 @@ mod stability;
 
 use std::path::PathBuf;
 
+use crate::analysis::prediction::Prediction;
+use crate::engine::program::{FinCommand, Step};
 use crate::lab::metrics::MetricRow;
 use crate::lab::scenario::Scenario;
 use crate::lab::session::Session;
-use crate::maneuver::prediction::Prediction;
-use crate::maneuver::program::{FinCommand, Step};
 use crate::model::forces::Family;
 use crate::model::table::Entry;
 use settings::{GhostSetting, ViewerSettings};

@@ -5,8 +5,8 @@ use egui_plot::{Line, Plot, VLine};
 
 use super::settings::ViewerSettings;
 use super::{Actions, LabView, GHOST_COLOR, MAIN_COLOR};
+use crate::engine::RunSample;
 use crate::lab::session::LabRun;
-use crate::maneuver::engine::RunSample;
 
 /// A labelled quantity of a run sample.
 type Series = (&'static str, fn(&RunSample) -> f64);

@@ -3,9 +3,9 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::analysis::prediction::{predict, Prediction, PredictionError};
 use crate::lab::choice::ManeuverChoice;
 use crate::lab::session::GhostSpec;
-use crate::maneuver::prediction::{predict, Prediction, PredictionError};
 use crate::model::forces::Family;
 use crate::model::vehicle::{Vehicle, VehicleError};
 use crate::style::FORCE_ARROW_N_PER_M;

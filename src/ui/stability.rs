@@ -1,11 +1,11 @@
 //! The stability window: the sway–yaw eigenvalues of the vehicle bare and with its fin in the complex plane,
-//! the criterion C′ and its verdict, the neutral point and Nomoto's K and T, from [`crate::maneuver::stability`]
+//! the criterion C′ and its verdict, the neutral point and Nomoto's K and T, from [`crate::analysis::stability`]
 //! (recomputed when the vehicle changes).
 
 use egui_plot::{Plot, Points, VLine};
 
 use super::{LabView, GHOST_COLOR, MAIN_COLOR};
-use crate::maneuver::stability::Stability;
+use crate::analysis::stability::Stability;
 
 /// The window's width (points).
 const WIDTH: f32 = 330.0;

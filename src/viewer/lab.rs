@@ -5,13 +5,13 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{anyhow, Result};
 
+use crate::analysis::prediction::Prediction;
+use crate::engine::history::run_csv;
+use crate::engine::program::{Maneuver, VehicleChoice};
 use crate::lab::choice::{ManeuverChoice, ManeuverKind};
 use crate::lab::metrics::{live_metrics, MetricRow};
 use crate::lab::scenario::{Scenario, ScenarioGhost};
 use crate::lab::session::{GhostSpec, Session, StabilityPair};
-use crate::maneuver::history::run_csv;
-use crate::maneuver::prediction::Prediction;
-use crate::maneuver::program::{Maneuver, VehicleChoice};
 use crate::model::forces::Family;
 use crate::model::table::{coefficient_table, Entry};
 use crate::model::vehicle::Vehicle;

@@ -257,7 +257,7 @@ impl App {
                 self.observed.rudder_done = true;
                 lab.settings.rudder_deg = deg;
                 lab.apply(Actions {
-                    commands: vec![crate::maneuver::program::Step {
+                    commands: vec![crate::engine::program::Step {
                         rudder_deg: Some(deg),
                         ..Default::default()
                     }],

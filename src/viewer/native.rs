@@ -10,7 +10,7 @@ use winit::window::{Window, WindowAttributes};
 
 use super::lab::Lab;
 use super::{connect, App, Pending, Script};
-use crate::maneuver::program::Maneuver;
+use crate::engine::program::Maneuver;
 use crate::model::vehicle::Vehicle;
 use crate::output::AtomicOutput;
 use crate::render::camera::OrbitCamera;

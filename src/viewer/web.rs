@@ -17,7 +17,7 @@ use winit::window::{Window, WindowAttributes};
 
 use super::lab::Lab;
 use super::{connect, App, Pending};
-use crate::maneuver::program::Maneuver;
+use crate::engine::program::Maneuver;
 use crate::model::vehicle::{Vehicle, DEFAULT_PRESET};
 use crate::render::camera::OrbitCamera;
 use crate::render::gpu::Gpu;

@@ -5,9 +5,9 @@ use crate::model::forces::{Controls, ForceBreakdown};
 use crate::model::integrate::Tolerances;
 use crate::model::motion::{Dof, FinnedModel, Model};
 
-use super::engine::{self, RunError, RunResult, RunSample};
-use super::metrics::TurnMetrics;
-use super::program::{Maneuver, Step, Trigger, VehicleChoice};
+use crate::engine::program::{Maneuver, Step, Trigger, VehicleChoice};
+use crate::engine::{self, RunError, RunResult, RunSample};
+use crate::maneuvers::turn_metrics::TurnMetrics;
 
 /// What to simulate.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -12,7 +12,7 @@
 use nalgebra::{Complex, Matrix2, Matrix3, SMatrix, Vector2};
 use serde::Serialize;
 
-use super::trim::{straight_run, Trim, TrimError};
+use crate::analysis::trim::{straight_run, Trim, TrimError};
 use crate::model::forces::Controls;
 use crate::model::motion::{Dof, Model, State};
 

@@ -4,8 +4,8 @@
 
 use serde::Serialize;
 
-use super::engine::RunResult;
-use super::program::{Maneuver, Step, Trigger, VehicleChoice};
+use crate::engine::program::{Maneuver, Step, Trigger, VehicleChoice};
+use crate::engine::RunResult;
 use crate::model::motion::Dof;
 
 /// A spiral to run.

@@ -4,11 +4,11 @@
 
 use rayon::prelude::*;
 
-use super::engine;
-use super::stability::HorizontalStability;
-use super::turn::{run_turn, TurnSpec};
-use super::zigzag::{ZigzagMetrics, ZigzagSpec};
-use crate::maneuver::program::VehicleChoice;
+use crate::analysis::stability::HorizontalStability;
+use crate::engine;
+use crate::engine::program::VehicleChoice;
+use crate::maneuvers::turn::{run_turn, TurnSpec};
+use crate::maneuvers::zigzag::{ZigzagMetrics, ZigzagSpec};
 use crate::model::inputs::{self, NamedInput};
 use crate::model::motion::{FinnedModel, Model};
 use crate::model::vehicle::Vehicle;

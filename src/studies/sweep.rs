@@ -5,13 +5,13 @@ use std::collections::HashMap;
 
 use rayon::prelude::*;
 
-use super::engine::RunError;
+use crate::engine::RunError;
 use crate::model::forces::ForceBreakdown;
 use crate::model::motion::Model;
 use crate::model::vehicle::{DorsalOverride, Vehicle, VehicleError};
 
-use super::metrics::TurnMetrics;
-use super::turn::{run_turn, Turn, TurnSpec};
+use crate::maneuvers::turn::{run_turn, Turn, TurnSpec};
+use crate::maneuvers::turn_metrics::TurnMetrics;
 
 /// The axes of a sweep; `None` leaves that parameter to the vehicle file.
 #[derive(Debug, Clone, Default, PartialEq)]

@@ -1,10 +1,11 @@
 //! A maneuver: initial conditions, autopilot settings and a command program (steps fired in order, each by a time
 //! or by an event on the state), as written in a maneuver file (`docs/maneuvers.md`) or built by the standard
-//! maneuvers. Pure data with its validation; [`super::engine`] runs it.
+//! maneuvers. Pure data with its validation; [`crate::engine`] runs it.
 
 use serde::{Deserialize, Serialize};
 
-use super::autopilot::Gains;
+use crate::engine::autopilot::Gains;
+pub use crate::engine::error::ProgramError;
 use crate::model::motion::Dof;
 use crate::model::vehicle::{exact_number, short_number, DorsalOverride, Vehicle, VehicleError};
 
@@ -299,16 +300,6 @@ impl Trigger {
     }
 }
 
-/// A maneuver that cannot be run, naming the field and why.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("maneuver field `{field}`: {reason}")]
-pub struct ProgramError {
-    /// Dotted path of the field, e.g. `step[2].when.time_s`.
-    pub field: String,
-    /// What is wrong and what is allowed.
-    pub reason: String,
-}
-
 fn bad(field: impl Into<String>, reason: impl Into<String>) -> ProgramError {
     ProgramError {
         field: field.into(),
@@ -399,7 +390,7 @@ impl Maneuver {
     /// when nothing but a broach or the seabed can end it earlier (a `stop` step may: the engine then bounds it as
     /// it runs).
     pub fn check_memory(&self) -> Result<(), ProgramError> {
-        let bytes = self.sample_count() * crate::maneuver::engine::SAMPLE_BYTES as f64;
+        let bytes = self.sample_count() * crate::engine::SAMPLE_BYTES as f64;
         if bytes > MAX_RUN_BYTES && !self.steps.iter().any(|s| s.stop) {
             return Err(bad(
                 "duration_s × sample_rate_hz",

@@ -11,15 +11,21 @@
 //!   servo angles of rate-limited surfaces and the four autopilot integrators. Only the components in use steer
 //!   the step size, so a plain constant-rudder turn takes exactly the steps it took before the engine existed.
 
+pub mod autopilot;
+pub mod error;
+pub mod history;
+pub mod program;
+pub mod trajectory;
+
 use crate::model::conventions::rad_from_deg;
 use crate::model::forces::{Controls, ForceBreakdown};
 use crate::model::integrate::{DenseStep, DormandPrince, IntegrationError, Stats, StepVerdict, Tolerances};
 use crate::model::motion::{Dof, FinnedModel, State};
 use crate::model::vehicle::{short_number, Vehicle};
 
-use super::autopilot::{heading_error_rad, pid, Gains};
-use super::program::{FinCommand, Maneuver, ProgramError, Step, Trigger, MAX_RUN_BYTES};
-use super::trajectory::{illinois, Trajectory};
+use autopilot::{heading_error_rad, pid, Gains};
+use program::{FinCommand, Maneuver, ProgramError, Step, Trigger, MAX_RUN_BYTES};
+use trajectory::{illinois, Trajectory};
 
 /// Servo and integrator states appended to the vehicle's.
 pub const EXTRA_STATES: usize = 7;

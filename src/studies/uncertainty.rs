@@ -9,10 +9,10 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
 use rayon::prelude::*;
 
-use super::sensitivity::Measured;
 use crate::model::inputs;
 use crate::model::motion::Model;
 use crate::model::vehicle::{Distribution, InputDistribution, Vehicle};
+use crate::studies::sensitivity::Measured;
 
 /// The median and the 5 % and 95 % quantiles of an output.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]

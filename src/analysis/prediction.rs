@@ -1,12 +1,12 @@
 //! The steady turn a configuration settles into, with the dorsal fin and without it: what the viewer's prediction
 //! panel shows on every slider change.
 
-use super::engine::RunError;
+use crate::engine::RunError;
 use crate::model::motion::{Dof, Model};
 use crate::model::vehicle::{DorsalOverride, Vehicle, VehicleError};
 
-use super::metrics::TurnMetrics;
-use super::turn::{run_turn, TurnSpec};
+use crate::maneuvers::turn::{run_turn, TurnSpec};
+use crate::maneuvers::turn_metrics::TurnMetrics;
 
 /// Steady-turn metrics with the fin as configured and with it retracted.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -11,7 +11,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::engine::RunResult;
+use crate::engine::RunResult;
 use crate::model::motion::{Dof, State};
 
 /// Metrics of one turn (SI, angles in degrees where the name says so). `None` when the run never got there.

@@ -8,10 +8,10 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::program::ProgramError;
+use crate::engine::error::ProgramError;
 
 /// Controller gains (SI: rad, m, s). The defaults give a well-damped response on the REMUS 100 presets; their
-/// step responses are measured by the tests of [`super::engine`] and written in `docs/maneuvers.md`.
+/// step responses are measured by the tests of [`crate::engine`] and written in `docs/maneuvers.md`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Gains {

@@ -3,8 +3,8 @@
 
 use std::fmt::Write as _;
 
-use crate::maneuver::balance::grouped;
-use crate::maneuver::engine::RunResult;
+use crate::analysis::balance::grouped;
+use crate::engine::RunResult;
 use crate::model::motion::{Dof, FinnedModel};
 
 /// The CSV text: one header line, one row per sample. The first columns are those of the constant-rudder turn

@@ -1,0 +1,9 @@
+//! The standard maneuvers (reference `maneuvering-tests.md`): each builds its engine program from typed
+//! parameters and computes its metrics from the run.
+
+pub mod depth_change;
+pub mod pullout;
+pub mod spiral;
+pub mod turn;
+pub mod turn_metrics;
+pub mod zigzag;

@@ -1,0 +1,6 @@
+//! Studies of many runs, on threads: sweeps over fin and rudder, sensitivity (elasticities) and Monte Carlo
+//! uncertainty. Native only (rayon).
+
+pub mod sensitivity;
+pub mod sweep;
+pub mod uncertainty;
