@@ -88,6 +88,7 @@ fn maneuvers(c: &mut Criterion) {
     // The direct spiral of 21 rudder angles (+25° to −25° and back: 41 holds of 60 s), sampled at 1 Hz.
     let spiral = SpiralSpec {
         rudder_deg: (0..21).map(|i| 25.0 - 2.5 * f64::from(i)).collect(),
+        reverse: false,
         hold_s: 60.0,
         dof: Dof::Three,
         sample_rate_hz: 1.0,

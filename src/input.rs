@@ -7,6 +7,9 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
 
+use crate::engine::program::{Maneuver, VehicleChoice};
+use crate::model::vehicle::{Vehicle, VehicleError};
+
 /// The largest vehicle, maneuver or scenario file read (bytes): 4 MiB, 40 times a maneuver file of the most steps
 /// a program takes (10,000), so a mistaken or hostile file is refused before it is parsed.
 pub const MAX_INPUT_BYTES: u64 = 4 << 20;
@@ -101,6 +104,45 @@ pub fn same_input(output: &Path) -> Option<(String, PathBuf)> {
         .iter()
         .find(|n| n.identity == out)
         .map(|n| (n.name.clone(), n.path.clone()))
+}
+
+/// A preset by name, or a TOML file by path; `name` (a flag, or a maneuver file's field) is what gave it, and what
+/// a problem with the file is blamed on.
+pub fn load_vehicle(name: &str, name_or_path: &str) -> Result<Vehicle> {
+    if let Ok(vehicle) = Vehicle::preset(name_or_path) {
+        return Ok(vehicle);
+    }
+    let path = Path::new(name_or_path);
+    if !path.exists() {
+        return Err(
+            anyhow::Error::new(VehicleError::UnknownPreset(name_or_path.to_string())).context(name.to_string()),
+        );
+    }
+    let text = crate::input::read_text(name, path)?;
+    Vehicle::from_toml_str(&text).with_context(|| format!("{name} {}", path.display()))
+}
+
+/// The vehicle a maneuver file names, its fin settings applied; a relative vehicle path is read from beside the
+/// maneuver file `file`.
+pub fn maneuver_vehicle(maneuver: &Maneuver, file: &Path) -> Result<Vehicle> {
+    choice_vehicle(&maneuver.vehicle, file, "the maneuver file's vehicle.preset")
+}
+
+/// The vehicle a file's `VehicleChoice` names (`name`: the field, for messages), its fin settings applied.
+pub fn choice_vehicle(choice: &VehicleChoice, file: &Path, name: &str) -> Result<Vehicle> {
+    let base = match Vehicle::preset(&choice.preset) {
+        Ok(v) => v,
+        Err(_) => {
+            let path = Path::new(&choice.preset);
+            let path = if path.is_relative() {
+                file.parent().unwrap_or(Path::new(".")).join(path)
+            } else {
+                path.to_path_buf()
+            };
+            load_vehicle(name, &path.to_string_lossy())?
+        }
+    };
+    choice.apply_to(&base)
 }
 
 #[cfg(test)]

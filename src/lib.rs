@@ -29,6 +29,7 @@ pub mod record;
 pub mod render;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod report;
+pub mod simulator;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod studies;
 pub mod style;

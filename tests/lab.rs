@@ -220,7 +220,7 @@ fn the_shipped_scenarios_load_and_run_with_their_ghosts() {
         let words = sc.caption.split_whitespace().count();
         assert!((25..=90).contains(&words), "{}: {words} words", sc.title);
         let file = std::path::Path::new("assets/scenarios/x.toml");
-        let vehicle = dorsal::cli::run_file::maneuver_vehicle(&sc.maneuver, file).unwrap();
+        let vehicle = dorsal::input::maneuver_vehicle(&sc.maneuver, file).unwrap();
         let ghost = match &sc.ghost {
             Some(ScenarioGhost::WithoutFin) => Some(GhostSpec::WithoutFin),
             Some(ScenarioGhost::Vehicle(choice)) => {
@@ -228,7 +228,7 @@ fn the_shipped_scenarios_load_and_run_with_their_ghosts() {
                     vehicle: choice.clone(),
                     ..sc.maneuver.clone()
                 };
-                let ghost = dorsal::cli::run_file::maneuver_vehicle(&m, file).unwrap();
+                let ghost = dorsal::input::maneuver_vehicle(&m, file).unwrap();
                 Some(GhostSpec::Vehicle(Box::new(ghost)))
             }
             None => None,

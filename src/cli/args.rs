@@ -1,8 +1,6 @@
 //! Command-line arguments shared by the subcommands: the vehicle and the dorsal-fin flags.
 
-use std::path::Path;
-
-use anyhow::{bail, Context, Result};
+use anyhow::{bail, Result};
 use clap::Args;
 
 use crate::model::vehicle::{exact_number, short_number, DorsalOverride, Vehicle, VehicleError, DEFAULT_PRESET};
@@ -144,21 +142,7 @@ fn chord_exceeds_hull(dorsal: &DorsalOverride, base: &Vehicle) -> bool {
     area / base.dorsal_fin.span_m >= base.stations.nose_tip_x_m - base.stations.tail_end_x_m
 }
 
-/// A preset by name, or a TOML file by path; `name` (a flag, or a maneuver file's field) is what gave it, and what
-/// a problem with the file is blamed on.
-pub fn load_vehicle(name: &str, name_or_path: &str) -> Result<Vehicle> {
-    if let Ok(vehicle) = Vehicle::preset(name_or_path) {
-        return Ok(vehicle);
-    }
-    let path = Path::new(name_or_path);
-    if !path.exists() {
-        return Err(
-            anyhow::Error::new(VehicleError::UnknownPreset(name_or_path.to_string())).context(name.to_string()),
-        );
-    }
-    let text = crate::input::read_text(name, path)?;
-    Vehicle::from_toml_str(&text).with_context(|| format!("{name} {}", path.display()))
-}
+pub use crate::input::load_vehicle;
 
 /// Checks a rudder angle against the vehicle's limit, naming the flag.
 pub fn check_rudder(flag: &str, rudder_deg: f64, vehicle: &Vehicle) -> Result<()> {
@@ -170,4 +154,13 @@ pub fn check_rudder(flag: &str, rudder_deg: f64, vehicle: &Vehicle) -> Result<()
         );
     }
     Ok(())
+}
+
+/// Parses `--dof`.
+pub fn parse_dof(text: &str) -> std::result::Result<crate::model::motion::Dof, String> {
+    match text {
+        "3" => Ok(crate::model::motion::Dof::Three),
+        "6" => Ok(crate::model::motion::Dof::Six),
+        _ => Err(format!("`{text}`: expected 3 or 6")),
+    }
 }

@@ -1,23 +1,26 @@
 //! What every maneuver subcommand shares: the flags (vehicle and fin, DOF, depth, autopilot, outputs, `--compare`,
-//! `--print-maneuver`) and one executor that runs a [`Study`] (one or more maneuvers) and writes its JSON, text,
-//! CSV and recording.
+//! `--print-maneuver`) and one executor that runs a standard maneuver of the catalogue (its primary run and its
+//! companions) and writes its JSON, text, CSV and recording.
 
 use std::path::PathBuf;
 
-use anyhow::{bail, Context, Result};
+use anyhow::{bail, Result};
 use clap::Args;
 use serde_json::Value;
 
+use super::args::parse_dof;
 use super::args::{finite, positive, VehicleArgs};
 use super::recording::RecordingArgs;
-use super::turn::parse_dof;
 use crate::engine::history::write_run_csv;
 use crate::engine::program::{Maneuver, ProgramError, VehicleChoice, MAX_SAMPLE_RATE_HZ};
-use crate::engine::{self, models_for, RunError, RunResult};
-use crate::model::motion::{Dof, FinnedModel};
+use crate::engine::RunError;
+use crate::maneuvers::catalogue::metrics_json;
+use crate::maneuvers::{LabelledRun, ParameterError, Standard, StandardError, StandardManeuver};
+use crate::model::motion::Dof;
 use crate::model::vehicle::Vehicle;
 use crate::output::{check_distinct, refuse_stdout, AtomicOutput};
 use crate::record;
+use crate::simulator::{Run, Simulator};
 
 /// The flags of every maneuver subcommand.
 #[derive(Debug, Clone, Args)]
@@ -84,34 +87,27 @@ impl OutputArgs {
     }
 }
 
-/// One run of a study: its label, its models and its result.
-pub struct LabelledRun {
-    /// A path-safe label (`starboard`, `direct`, …).
-    pub label: String,
-    /// The models it ran on.
-    pub models: FinnedModel,
-    /// The result.
-    pub run: RunResult,
+/// How a maneuver subcommand names what it sets: its DOF without `--dof`, the flag of its runs' length, and the
+/// flag of each of its parameters (`rudder_deg` is `--rudder`).
+pub struct FlagNames {
+    /// The DOF when `--dof` is not given.
+    pub default_dof: Dof,
+    /// The flag that sets the length of the runs, for messages.
+    pub duration: &'static str,
+    /// (parameter field, flag) pairs.
+    pub parameters: &'static [(&'static str, &'static str)],
 }
 
-/// A maneuver subcommand's work: its maneuvers, how to run them, and what to report.
-pub trait Study {
-    /// The DOF when `--dof` is not given.
-    fn default_dof(&self) -> Dof {
-        Dof::Three
+impl FlagNames {
+    /// A parameter's problem named by its flag (`--rudder 0: a zig-zag needs a rudder angle`).
+    pub fn parameter_error(&self, e: ParameterError) -> anyhow::Error {
+        let flag = self
+            .parameters
+            .iter()
+            .find(|(field, _)| *field == e.field)
+            .map_or(e.field, |(_, flag)| flag);
+        anyhow::anyhow!("{flag} {}: {}", e.value, e.reason)
     }
-    /// The flag that sets the length of the study's runs, for messages.
-    fn duration_flag(&self) -> &'static str {
-        "--duration"
-    }
-    /// The study's first maneuver, before the flags are applied.
-    fn primary(&self, vehicle: VehicleChoice) -> Maneuver;
-    /// Runs the study on a vehicle (each maneuver passed through [`ManeuverFlags::apply`]).
-    fn run(&self, vehicle: &Vehicle, flags: &ManeuverFlags) -> Result<Vec<LabelledRun>>;
-    /// The metrics as JSON (the subcommand's keys).
-    fn metrics(&self, runs: &[LabelledRun]) -> Value;
-    /// The text summary: what was run, each metric with its unit and meaning, the events ([`super::summary`]).
-    fn summary(&self, vehicle: &Vehicle, runs: &[LabelledRun], metrics: &Value) -> String;
 }
 
 fn lines(out: &mut String, indent: &str, value: &Value) {
@@ -231,20 +227,11 @@ pub fn flag_error(e: anyhow::Error, duration_flag: &str) -> anyhow::Error {
 }
 
 /// Writes a run's time history ([`write_run_csv`]) into a reserved output, a chunk at a time, and puts it in place.
-pub fn write_csv(mut out: AtomicOutput, models: &FinnedModel, run: &RunResult) -> Result<()> {
-    write_run_csv(models, run, &mut |chunk: &str| out.append(chunk.as_bytes()))?;
+pub fn write_csv(mut out: AtomicOutput, run: &Run) -> Result<()> {
+    write_run_csv(run.models(), run.result(), &mut |chunk: &str| {
+        out.append(chunk.as_bytes())
+    })?;
     out.commit()
-}
-
-/// Runs one maneuver on a vehicle, labelled, with a message naming the maneuver if it fails.
-pub fn run_one(vehicle: &Vehicle, maneuver: &Maneuver, label: &str) -> Result<LabelledRun> {
-    let models = models_for(vehicle, maneuver);
-    let run = engine::run(vehicle, &models, maneuver).with_context(|| maneuver.name.clone())?;
-    Ok(LabelledRun {
-        label: label.to_string(),
-        models,
-        run,
-    })
 }
 
 /// 100·(a − b)/|b| for every number of `with` that `without` has too (arrays of numbers element by element; time
@@ -276,20 +263,30 @@ pub fn difference_pct(with: &Value, without: &Value) -> Value {
     }
 }
 
-/// The metrics of a study with `ended_by` and `end_time_s` of its first run.
-fn metrics_with_ending(study: &dyn Study, runs: &[LabelledRun]) -> Value {
-    let mut metrics = study.metrics(runs);
+/// The metrics (JSON) with `ended_by` and `end_time_s` of the first run.
+pub fn with_ending(mut metrics: Value, runs: &[LabelledRun]) -> Value {
     if let (Value::Object(map), Some(first)) = (&mut metrics, runs.first()) {
-        map.insert("ended_by".into(), Value::from(first.run.ended_by.key()));
-        map.insert("end_time_s".into(), Value::from(first.run.end_time_s));
+        map.insert("ended_by".into(), Value::from(first.run.ended_by().key()));
+        map.insert("end_time_s".into(), Value::from(first.run.end_time_s()));
     }
     metrics
 }
 
-/// Runs a study with the shared flags: prints the maneuver file, or runs it (and without the fin for
-/// `--compare`), then writes the CSV, the recording and the JSON or text summary.
-pub fn execute(study: &dyn Study, flags: &ManeuverFlags) -> Result<()> {
-    flags.check(study.default_dof())?;
+/// The standard maneuver `params` as a maneuver file's `[standard]` table.
+pub fn standard_table<S: StandardManeuver>(params: &S) -> toml::Table {
+    toml::Table::try_from(Into::<Standard>::into(params.clone())).expect("parameters serialise as a table")
+}
+
+/// Runs a standard maneuver with the shared flags (`settle`: the flags applied to its program): prints the
+/// maneuver file, or runs it (and without the fin for `--compare`), then writes the CSV, the recording and the
+/// JSON or text summary.
+pub fn execute<S: StandardManeuver>(
+    params: &S,
+    flags: &ManeuverFlags,
+    names: &FlagNames,
+    settle: &dyn Fn(Maneuver) -> Maneuver,
+) -> Result<()> {
+    flags.check(names.default_dof)?;
     let vehicle = flags.vehicle.vehicle()?;
     if let Some(depth) = flags.depth {
         let radius = 0.5 * vehicle.hull.diameter_m;
@@ -297,28 +294,35 @@ pub fn execute(study: &dyn Study, flags: &ManeuverFlags) -> Result<()> {
             bail!("--depth {depth}: the hull (radius {radius} m) breaks the surface; allowed ({radius}, 11000] m");
         }
     }
-    let primary = flags.apply(study.primary(flags.choice()));
-    primary
-        .validate()
-        .map_err(|e| flag_error(e.into(), study.duration_flag()))?;
+    params.check(&vehicle).map_err(|e| names.parameter_error(e))?;
+    let mut primary = settle(params.maneuver(flags.choice()));
+    primary.standard = Some(standard_table(params));
+    primary.validate().map_err(|e| flag_error(e.into(), names.duration))?;
     if flags.print_maneuver {
-        let maneuver = primary;
-        crate::out!("{}", maneuver.to_toml_string());
+        crate::out!("{}", primary.to_toml_string());
         return Ok(());
     }
     let (csv, rrd) = flags.output.reserve()?;
-    let runs = study
-        .run(&vehicle, flags)
-        .map_err(|e| flag_error(e, study.duration_flag()))?;
+    let run_on = |vehicle: &Vehicle| -> Result<Vec<LabelledRun>> {
+        let simulator = Simulator::new(vehicle.clone())?;
+        params.run_program(&simulator, &primary).map_err(|e| {
+            let name = primary.name.clone();
+            match e {
+                StandardError::Run(e) => flag_error(anyhow::Error::new(e).context(name), names.duration),
+                StandardError::Parameter(e) => names.parameter_error(e),
+            }
+        })
+    };
+    let runs = run_on(&vehicle)?;
     let bare_runs = if flags.compare {
         let mut bare = vehicle.clone();
         bare.dorsal_fin.deployed = false;
-        Some((bare.clone(), study.run(&bare, flags)?))
+        Some((bare.clone(), run_on(&bare)?))
     } else {
         None
     };
     if let (Some(out), Some(first)) = (csv, runs.first()) {
-        write_csv(out, &first.models, &first.run)?;
+        write_csv(out, &first.run)?;
     }
     if flags.output.recording.wanted() {
         let single = runs.len() == 1 && bare_runs.is_none();
@@ -338,22 +342,24 @@ pub fn execute(study: &dyn Study, flags: &ManeuverFlags) -> Result<()> {
                 } else {
                     r.label.clone()
                 };
-                record::log_run(&recording.stream, &prefix, &r.models, &r.run)?;
+                record::log_run(&recording.stream, &prefix, r.run.models(), r.run.result())?;
             }
         }
         recording.finish()?;
     }
-    let metrics = metrics_with_ending(study, &runs);
+    let typed = params.metrics(&runs);
+    let metrics = with_ending(metrics_json(&typed), &runs);
     match &bare_runs {
         None if flags.output.json => crate::outln!("{}", serde_json::to_string_pretty(&metrics)?),
         None => {
-            crate::out!("{}", study.summary(&vehicle, &runs, &metrics));
+            crate::out!("{}", params.summary(&vehicle, &runs, &typed));
             for r in &runs {
-                crate::outln!("  {} ({})", r.run.ending_line(), r.label);
+                crate::outln!("  {} ({})", r.run.result().ending_line(), r.label);
             }
         }
         Some((bare, bare_runs)) => {
-            let without = metrics_with_ending(study, bare_runs);
+            let bare_typed = params.metrics(bare_runs);
+            let without = with_ending(metrics_json(&bare_typed), bare_runs);
             let difference = difference_pct(&metrics, &without);
             if flags.output.json {
                 let all =
@@ -361,9 +367,9 @@ pub fn execute(study: &dyn Study, flags: &ManeuverFlags) -> Result<()> {
                 crate::outln!("{}", serde_json::to_string_pretty(&all)?);
             } else {
                 crate::outln!("== with the dorsal fin ({})", vehicle.dorsal_fin.describe());
-                crate::out!("{}", study.summary(&vehicle, &runs, &metrics));
+                crate::out!("{}", params.summary(&vehicle, &runs, &typed));
                 crate::outln!("== without the fin");
-                crate::out!("{}", study.summary(bare, bare_runs, &without));
+                crate::out!("{}", params.summary(bare, bare_runs, &bare_typed));
                 crate::outln!("== difference, with vs without (%)");
                 let mut s = String::new();
                 lines(&mut s, "", &difference);

@@ -14,7 +14,6 @@ pub mod sensitivity;
 pub mod spiral;
 pub mod stability;
 pub mod stdout;
-pub mod summary;
 pub mod sweep;
 pub mod turn;
 pub mod uncertainty;

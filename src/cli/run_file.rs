@@ -1,20 +1,21 @@
 //! `dorsal run FILE.toml`: a maneuver written by the user (`docs/maneuvers.md`): its events, how it ended, the
 //! final state, and the CSV and recording of the standard maneuvers.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use clap::Args;
 use serde_json::json;
 
-use super::args::load_vehicle;
-use super::maneuver::{write_csv, OutputArgs};
-use crate::engine::program::{Maneuver, VehicleChoice};
-use crate::engine::{self, models_for, RunResult};
+use super::maneuver::{with_ending, write_csv, OutputArgs};
+use crate::engine::program::Maneuver;
+use crate::engine::RunResult;
+use crate::input::{choice_vehicle, maneuver_vehicle};
 use crate::lab::scenario::{Scenario, ScenarioGhost};
 use crate::maneuvers::turn_metrics::TurnMetrics;
-use crate::model::vehicle::Vehicle;
+use crate::maneuvers::{Standard, StandardError, StandardOutcome};
 use crate::record;
+use crate::simulator::Simulator;
 
 /// Flags of `dorsal run`.
 #[derive(Debug, Clone, Args)]
@@ -24,29 +25,6 @@ pub struct RunArgs {
     pub file: PathBuf,
     #[command(flatten)]
     pub output: OutputArgs,
-}
-
-/// The vehicle a maneuver file names, its fin settings applied; a relative vehicle path is read from beside the
-/// maneuver file.
-pub fn maneuver_vehicle(maneuver: &Maneuver, file: &Path) -> Result<Vehicle> {
-    choice_vehicle(&maneuver.vehicle, file, "the maneuver file's vehicle.preset")
-}
-
-/// The vehicle a file's `VehicleChoice` names (`name`: the field, for messages), its fin settings applied.
-fn choice_vehicle(choice: &VehicleChoice, file: &Path, name: &str) -> Result<Vehicle> {
-    let base = match Vehicle::preset(&choice.preset) {
-        Ok(v) => v,
-        Err(_) => {
-            let path = Path::new(&choice.preset);
-            let path = if path.is_relative() {
-                file.parent().unwrap_or(Path::new(".")).join(path)
-            } else {
-                path.to_path_buf()
-            };
-            load_vehicle(name, &path.to_string_lossy())?
-        }
-    };
-    choice.apply_to(&base)
 }
 
 /// The `--json` object of a run: the events with the state at each, how it ended, the final state.
@@ -109,19 +87,46 @@ pub fn run(args: &RunArgs) -> Result<()> {
         choice_vehicle(ghost, &args.file, "the scenario's ghost.vehicle.preset")
             .with_context(|| format!("{}", args.file.display()))?;
     }
+    let standard = Standard::of_maneuver(&maneuver).with_context(|| format!("{}", args.file.display()))?;
+    if let Some(standard) = &standard {
+        standard.check(&vehicle).map_err(|e| {
+            anyhow::anyhow!(
+                "{}: maneuver field `standard.{}` {}: {}",
+                args.file.display(),
+                e.field,
+                e.value,
+                e.reason
+            )
+        })?;
+    }
     let (csv, rrd) = args.output.reserve()?;
-    let models = models_for(&vehicle, &maneuver);
-    let result = engine::run(&vehicle, &models, &maneuver).with_context(|| format!("{}", args.file.display()))?;
+    let simulator = Simulator::new(vehicle.clone())?;
+    let in_file = |e: StandardError| anyhow::Error::new(e).context(format!("{}", args.file.display()));
+    let outcome: Option<StandardOutcome> = standard
+        .as_ref()
+        .map(|s| s.run_program(&simulator, &maneuver))
+        .transpose()
+        .map_err(in_file)?;
+    let run = match &outcome {
+        Some(o) => o.runs[0].run.clone(),
+        None => simulator.run(&maneuver).map_err(|e| in_file(e.into()))?,
+    };
+    let result = run.result();
     if let Some(out) = csv {
-        write_csv(out, &models, &result)?;
+        write_csv(out, &run)?;
     }
     if args.output.recording.wanted() {
         let recording = args.output.recording.open(rrd, record::blueprint(""))?;
-        record::log_run(&recording.stream, "", &models, &result)?;
+        record::log_run(&recording.stream, "", run.models(), result)?;
         recording.finish()?;
     }
     if args.output.json {
-        crate::outln!("{}", serde_json::to_string_pretty(&run_json(&result))?);
+        let mut json = run_json(result);
+        if let (Some(o), Some(standard), serde_json::Value::Object(map)) = (&outcome, &standard, &mut json) {
+            map.insert("standard".into(), serde_json::Value::from(standard.key()));
+            map.insert("metrics".into(), with_ending(o.json.clone(), &o.runs));
+        }
+        crate::outln!("{}", serde_json::to_string_pretty(&json)?);
     } else {
         if let Some((title, _)) = &scenario {
             crate::outln!("scenario: {title} (its ghost is the lab's: `dorsal view`, Open)");
@@ -148,6 +153,10 @@ pub fn run(args: &RunArgs) -> Result<()> {
             last.attitude_rad.y.to_degrees()
         );
         crate::outln!("  {}", result.ending_line());
+        if let Some(o) = &outcome {
+            crate::outln!("standard maneuver of the file's [standard] table:");
+            crate::out!("{}", o.summary);
+        }
     }
     Ok(())
 }

@@ -6,10 +6,10 @@ use std::path::PathBuf;
 use anyhow::{bail, Result};
 use clap::{Args, ValueEnum};
 
+use super::args::parse_dof;
 use super::args::{apply_dorsal, check_rudder, load_vehicle, positive, range_number};
 use super::maneuver::flag_error;
 use super::recording::RecordingArgs;
-use super::turn::parse_dof;
 use crate::engine::program::{Maneuver, Trigger, VehicleChoice, MAX_DURATION_S, MAX_RUN_BYTES, MAX_SAMPLE_RATE_HZ};
 use crate::engine::SAMPLE_BYTES;
 use crate::engine::{self, RunError, RunResult};

@@ -3,9 +3,9 @@
 use anyhow::{bail, Result};
 use clap::Args;
 
+use super::args::parse_dof;
 use super::args::{check_rudder, finite, VehicleArgs};
 use super::screenshot::parse_size;
-use super::turn::parse_dof;
 use crate::lab::choice::ManeuverKind;
 use crate::model::motion::Dof;
 use crate::ui::settings::ViewerSettings;

@@ -48,6 +48,11 @@ pub struct Maneuver {
     /// Depth of the seabed (m, z down); hitting it ends the run. None: no seabed.
     #[serde(default)]
     pub seabed_depth_m: Option<f64>,
+    /// The standard maneuver whose metrics `dorsal run` reports for this program (the table `--print-maneuver`
+    /// writes: `maneuver = "zigzag"` and its parameters). The engine does not read it; the catalogue
+    /// ([`crate::maneuvers::Standard`]) does.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub standard: Option<toml::Table>,
     /// The command program, fired in order.
     #[serde(default, rename = "step")]
     pub steps: Vec<Step>,
@@ -343,6 +348,7 @@ impl Maneuver {
             initial: Initial::default(),
             autopilot: AutopilotSettings::default(),
             seabed_depth_m: None,
+            standard: None,
             steps,
         }
     }

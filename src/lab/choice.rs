@@ -177,6 +177,7 @@ impl ManeuverChoice {
     pub fn spiral_spec(&self) -> SpiralSpec {
         SpiralSpec {
             rudder_deg: spiral_angles(self.spiral_max_deg, self.spiral_step_deg),
+            reverse: false,
             hold_s: self.spiral_hold_s,
             dof: self.dof(),
             sample_rate_hz: LAB_SAMPLE_RATE_HZ,

@@ -1,23 +1,43 @@
 //! A depth change in 6-DOF with the depth autopilot (reference `maneuvering-tests.md` §5; definitions in
 //! `docs/metrics.md`): the depth setpoint steps from the start depth to the target at t = 0.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
+use super::catalogue::{LabelledRun, ParameterError, StandardManeuver};
+use super::summary::Summary;
+use super::turn::check_duration;
 use crate::engine::program::{Maneuver, Step, Trigger, VehicleChoice};
 use crate::engine::RunResult;
 use crate::model::motion::Dof;
+use crate::model::vehicle::{short_number, Vehicle};
 
-/// A depth change to run.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// A depth change to run. In a maneuver file's `[standard]` table: `to_m`, `duration_s` (the start depth is the
+/// maneuver's `initial.depth_m`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
 pub struct DepthChangeSpec {
     /// Start depth (m); None: the vehicle file's default depth.
+    #[serde(skip)]
     pub from_m: Option<f64>,
     /// Target depth (m).
     pub to_m: f64,
     /// Simulated time (s).
     pub duration_s: f64,
     /// Output sample rate (Hz).
+    #[serde(skip)]
     pub sample_rate_hz: f64,
+}
+
+impl Default for DepthChangeSpec {
+    /// 20 m from the vehicle file's depth, 120 s.
+    fn default() -> Self {
+        Self {
+            from_m: None,
+            to_m: 20.0,
+            duration_s: 120.0,
+            sample_rate_hz: 50.0,
+        }
+    }
 }
 
 /// The settling band: ±max(2 % of the change, 0.1 m).
@@ -122,5 +142,72 @@ impl DepthChangeMetrics {
             final_depth_m: traj.state_at(end).position_m.z,
             stern_plane_history: history,
         }
+    }
+}
+
+impl StandardManeuver for DepthChangeSpec {
+    const KEY: &'static str = "depth-change";
+    type Metrics = DepthChangeMetrics;
+
+    fn check(&self, vehicle: &Vehicle) -> Result<(), ParameterError> {
+        let radius = 0.5 * vehicle.hull.diameter_m;
+        for (field, value) in [("to_m", Some(self.to_m)), ("from_m", self.from_m)] {
+            if let Some(v) = value {
+                if !(v > radius && v <= 11_000.0) {
+                    return Err(ParameterError::new(
+                        field,
+                        v,
+                        format!("allowed ({radius}, 11000] m (the hull must stay below the surface)"),
+                    ));
+                }
+            }
+        }
+        check_duration("duration_s", self.duration_s)
+    }
+
+    fn maneuver(&self, vehicle: VehicleChoice) -> Maneuver {
+        DepthChangeSpec::maneuver(self, vehicle)
+    }
+
+    fn label(&self) -> &'static str {
+        "depth_change"
+    }
+
+    fn metrics(&self, runs: &[LabelledRun]) -> DepthChangeMetrics {
+        DepthChangeMetrics::from_run(runs[0].run.result(), self)
+    }
+
+    fn summary(&self, vehicle: &Vehicle, runs: &[LabelledRun], m: &DepthChangeMetrics) -> String {
+        let what = format!(
+            "depth change {} → {} m by the depth autopilot",
+            short_number(m.from_m),
+            short_number(self.to_m)
+        );
+        let mut s = Summary::new(vehicle, &what, runs);
+        s.metric("rise time", &m.rise_time_s, "s", "10 % to 90 % of the change");
+        s.metric(
+            "settling time",
+            &m.settling_time_s,
+            "s",
+            &format!("into ±{} m of the target for good", short_number(m.settle_band_m)),
+        );
+        s.metric("depth overshoot", &m.depth_overshoot_m, "m", "beyond the target");
+        s.metric("depth overshoot", &m.depth_overshoot_pct, "%", "of the change");
+        s.metric("largest pitch", &m.max_pitch_deg, "deg", "largest |θ| on the way");
+        s.metric(
+            "pitch overshoot",
+            &m.pitch_overshoot_deg,
+            "deg",
+            "|θ| beyond the depth loop's pitch-command limit",
+        );
+        s.metric("final depth", &m.final_depth_m, "m", "at the end");
+        s.line("(the stern planes' history: --json, --csv)");
+        s.events(runs);
+        s.finish()
+    }
+
+    fn adopt(&mut self, maneuver: &Maneuver) {
+        self.from_m = maneuver.initial.depth_m;
+        self.sample_rate_hz = maneuver.sample_rate_hz;
     }
 }

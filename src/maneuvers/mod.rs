@@ -1,9 +1,13 @@
 //! The standard maneuvers (reference `maneuvering-tests.md`): each builds its engine program from typed
 //! parameters and computes its metrics from the run.
 
+pub mod catalogue;
 pub mod depth_change;
 pub mod pullout;
 pub mod spiral;
+pub mod summary;
 pub mod turn;
 pub mod turn_metrics;
 pub mod zigzag;
+
+pub use catalogue::{LabelledRun, ParameterError, Standard, StandardError, StandardManeuver, StandardOutcome};

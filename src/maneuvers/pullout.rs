@@ -2,14 +2,21 @@
 //! ±δ, then the rudder back to 0. A straight-line-stable vehicle's yaw rate decays to zero, roughly as
 //! exp(λ_slow·t); an unstable one keeps a residual yaw rate.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
+use super::catalogue::{with_settings_of, LabelledRun, ParameterError, StandardManeuver};
+use super::summary::Summary;
+use super::turn::{check_duration, check_rudder};
+use crate::analysis::stability::HorizontalStability;
 use crate::engine::program::{Maneuver, Step, Trigger, VehicleChoice};
-use crate::engine::RunResult;
+use crate::engine::{RunError, RunResult};
 use crate::model::motion::Dof;
+use crate::model::vehicle::{short_number, Vehicle};
+use crate::simulator::{Run, Simulator};
 
-/// A pull-out to run.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// A pull-out to run. In a maneuver file's `[standard]` table: `rudder_deg`, `turn_duration_s`, `after_s`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
 pub struct PulloutSpec {
     /// Rudder angle of the turn (deg).
     pub rudder_deg: f64,
@@ -18,8 +25,10 @@ pub struct PulloutSpec {
     /// Time after the release (s).
     pub after_s: f64,
     /// Degrees of freedom.
+    #[serde(skip)]
     pub dof: Dof,
     /// Output sample rate (Hz).
+    #[serde(skip)]
     pub sample_rate_hz: f64,
 }
 
@@ -131,5 +140,123 @@ impl PulloutMetrics {
             decay_time_constant_s,
             stable: residual.abs() < STABLE_RESIDUAL_DEG_S,
         }
+    }
+}
+
+/// The pull-out's report: the starboard turn's metrics, the port turn's, the linear model's time constant; the
+/// keys of `dorsal pullout --json`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PulloutReport {
+    /// The first side's metrics (starboard for a positive rudder).
+    #[serde(flatten)]
+    pub first: PulloutMetrics,
+    /// The mirrored turn's metrics (where it was run).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub port: Option<PulloutMetrics>,
+    /// The slow sway–yaw eigenvalue's time constant of the linear model (s); null where the fin's angle leaves no
+    /// straight-run trim within the rudder's limits.
+    pub linear_time_constant_s: Option<f64>,
+}
+
+impl StandardManeuver for PulloutSpec {
+    const KEY: &'static str = "pullout";
+    type Metrics = PulloutReport;
+
+    fn check(&self, vehicle: &Vehicle) -> Result<(), ParameterError> {
+        if self.rudder_deg == 0.0 {
+            return Err(ParameterError::new("rudder_deg", 0, "a pull-out needs a turn"));
+        }
+        check_rudder("rudder_deg", self.rudder_deg, vehicle)?;
+        if self.after_s.is_nan() || self.after_s < 10.0 {
+            return Err(ParameterError::new(
+                "after_s",
+                self.after_s,
+                "at least 10 s (the yaw rate 10 s after the release is reported)",
+            ));
+        }
+        check_duration("turn_duration_s", self.turn_duration_s)?;
+        check_duration("turn_duration_s + after_s", self.turn_duration_s + self.after_s)
+    }
+
+    fn maneuver(&self, vehicle: VehicleChoice) -> Maneuver {
+        PulloutSpec::maneuver(self, vehicle)
+    }
+
+    fn label(&self) -> &'static str {
+        "starboard"
+    }
+
+    fn companions(&self, simulator: &Simulator, primary: &Run) -> Result<Vec<LabelledRun>, RunError> {
+        let port = with_settings_of(primary.maneuver(), self.mirrored().maneuver(VehicleChoice::default()));
+        Ok(vec![LabelledRun {
+            label: "port".into(),
+            run: simulator.run(&port)?,
+        }])
+    }
+
+    fn metrics(&self, runs: &[LabelledRun]) -> PulloutReport {
+        let first = &runs[0].run;
+        // What the linear model predicts for the decay: the slow sway–yaw eigenvalue's time constant.
+        let model = first.models().nearest(first.result().last().fin_fraction);
+        let linear = HorizontalStability::of_straight_run(model).ok();
+        PulloutReport {
+            first: PulloutMetrics::from_run(first.result(), self),
+            port: runs
+                .get(1)
+                .map(|port| PulloutMetrics::from_run(port.run.result(), &self.mirrored())),
+            linear_time_constant_s: linear.map(|l| l.slow_time_constant_s()),
+        }
+    }
+
+    fn summary(&self, vehicle: &Vehicle, runs: &[LabelledRun], m: &PulloutReport) -> String {
+        let what = format!(
+            "pull-out after a {} s turn at rudder ±{}°, {} s after the release",
+            short_number(self.turn_duration_s),
+            short_number(self.rudder_deg.abs()),
+            short_number(self.after_s)
+        );
+        let mut s = Summary::new(vehicle, &what, runs);
+        for (side, v) in [("starboard turn", Some(&m.first)), ("port turn", m.port.as_ref())] {
+            let Some(v) = v else { continue };
+            s.line(&format!("{side}:"));
+            s.metric(
+                "steady yaw rate",
+                &v.yaw_rate_steady_deg_s,
+                "deg/s",
+                "in the turn, before the release",
+            );
+            s.metric(
+                "yaw rate after 10 s",
+                &v.yaw_rate_after_10s_deg_s,
+                "deg/s",
+                "10 s after the release",
+            );
+            s.metric(
+                "residual yaw rate",
+                &v.residual_yaw_rate_deg_s,
+                "deg/s",
+                "at the end (0: stable straight)",
+            );
+            s.metric(
+                "decay time constant",
+                &v.decay_time_constant_s,
+                "s",
+                "of the yaw rate's decay (fit)",
+            );
+            s.metric("stable", &v.stable, "", "the yaw rate decays to 0 (Bech)");
+        }
+        s.metric(
+            "linear time constant",
+            &m.linear_time_constant_s,
+            "s",
+            "of the slow sway–yaw mode",
+        );
+        s.events(runs);
+        s.finish()
+    }
+
+    fn adopt(&mut self, maneuver: &Maneuver) {
+        self.dof = maneuver.dof();
+        self.sample_rate_hz = maneuver.sample_rate_hz;
     }
 }

@@ -2,24 +2,51 @@
 //! (the rudder stepped from the first angle to the last and back, each held until the yaw rate is steady) and
 //! Bech's reverse spiral (a yaw-rate autopilot holds each commanded yaw rate; the mean rudder it needs is recorded).
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
-use crate::engine::program::{Maneuver, Step, Trigger, VehicleChoice};
-use crate::engine::RunResult;
+use super::catalogue::{with_settings_of, LabelledRun, ParameterError, StandardManeuver};
+use super::summary::Summary;
+use super::turn::check_rudder;
+use crate::engine::program::{Maneuver, Step, Trigger, VehicleChoice, MAX_DURATION_S};
+use crate::engine::{RunError, RunResult};
 use crate::model::motion::Dof;
+use crate::model::vehicle::{exact_number, short_number, Vehicle};
+use crate::simulator::{Run, Simulator};
 
-/// A spiral to run.
-#[derive(Debug, Clone, PartialEq)]
+/// A spiral to run. In a maneuver file's `[standard]` table: `rudder_deg` (a list), `hold_s`, `reverse`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
 pub struct SpiralSpec {
     /// Rudder angles of the first branch, in order (deg); the second branch runs them back.
     pub rudder_deg: Vec<f64>,
     /// How long each angle (or yaw rate) is held (s).
     pub hold_s: f64,
+    /// Also run Bech's reverse spiral over the yaw rates the direct spiral reached.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub reverse: bool,
     /// Degrees of freedom.
+    #[serde(skip)]
     pub dof: Dof,
     /// Output sample rate (Hz); the metrics do not depend on it.
+    #[serde(skip)]
     pub sample_rate_hz: f64,
 }
+
+impl Default for SpiralSpec {
+    /// `dorsal spiral`'s defaults: 25° to −25° in 2.5° steps, held 60 s each.
+    fn default() -> Self {
+        Self {
+            rudder_deg: (0..=20).map(|i| 25.0 - 2.5 * f64::from(i)).collect(),
+            hold_s: 60.0,
+            reverse: false,
+            dof: Dof::Three,
+            sample_rate_hz: 50.0,
+        }
+    }
+}
+
+/// Most rudder angles a spiral's branch may hold.
+pub const MAX_SPIRAL_ANGLES: usize = 1000;
 
 /// One point of a spiral curve.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -116,6 +143,129 @@ impl SpiralSpec {
                 }
             })
             .collect()
+    }
+}
+
+impl SpiralSpec {
+    /// The yaw rates the reverse spiral holds: as many as the direct branch has angles, over the range it reached.
+    pub fn reverse_rates(&self, direct: &[SpiralPoint]) -> Vec<f64> {
+        let (lo, hi) = direct.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+            (a.min(p.yaw_rate_deg_s), b.max(p.yaw_rate_deg_s))
+        });
+        let n = self.rudder_deg.len();
+        (0..n).map(|i| hi - (hi - lo) * i as f64 / (n - 1) as f64).collect()
+    }
+}
+
+/// The spiral's report: its points (the direct branches, then the reverse spiral's), the loop width and whether
+/// it is stable; the keys of `dorsal spiral --json`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SpiralReport {
+    /// Every point, direct branches first.
+    pub points: Vec<SpiralPoint>,
+    /// The direct spiral's hysteresis ([`loop_width_deg`], deg).
+    pub loop_width_deg: f64,
+    /// No loop: straight-line stable (Dieudonné).
+    pub stable: bool,
+}
+
+impl StandardManeuver for SpiralSpec {
+    const KEY: &'static str = "spiral";
+    type Metrics = SpiralReport;
+
+    fn check(&self, vehicle: &Vehicle) -> Result<(), ParameterError> {
+        if self.rudder_deg.len() < 2 || self.rudder_deg.len() > MAX_SPIRAL_ANGLES {
+            return Err(ParameterError::new(
+                "rudder_deg",
+                format!("({} angles)", self.rudder_deg.len()),
+                format!("a spiral needs 2 to {MAX_SPIRAL_ANGLES} rudder angles"),
+            ));
+        }
+        for &d in &self.rudder_deg {
+            check_rudder("rudder_deg", d, vehicle)?;
+        }
+        // The direct spiral is the longest run (the reverse one holds each of its yaw rates once).
+        let held = self.sequence().len();
+        let total = self.hold_s * held as f64;
+        if !(self.hold_s > 0.0 && total <= MAX_DURATION_S) {
+            return Err(ParameterError::new(
+                "hold_s",
+                format!(
+                    "{} s × {held} held angles ({} down, {} back up) = {} s",
+                    exact_number(self.hold_s),
+                    self.rudder_deg.len(),
+                    held - self.rudder_deg.len(),
+                    short_number(total)
+                ),
+                format!("at most {MAX_DURATION_S} s"),
+            ));
+        }
+        Ok(())
+    }
+
+    fn maneuver(&self, vehicle: VehicleChoice) -> Maneuver {
+        self.direct(vehicle)
+    }
+
+    fn label(&self) -> &'static str {
+        "direct"
+    }
+
+    fn companions(&self, simulator: &Simulator, primary: &Run) -> Result<Vec<LabelledRun>, RunError> {
+        if !self.reverse {
+            return Ok(Vec::new());
+        }
+        let rates = self.reverse_rates(&self.direct_points(primary.result()));
+        let reverse = with_settings_of(primary.maneuver(), self.reverse(VehicleChoice::default(), &rates));
+        Ok(vec![LabelledRun {
+            label: "reverse".into(),
+            run: simulator.run(&reverse)?,
+        }])
+    }
+
+    fn metrics(&self, runs: &[LabelledRun]) -> SpiralReport {
+        let mut points = self.direct_points(runs[0].run.result());
+        let width = loop_width_deg(&points);
+        if let Some(reverse) = runs.get(1) {
+            let rates = self.reverse_rates(&points);
+            points.extend(self.reverse_points(reverse.run.result(), &rates));
+        }
+        SpiralReport {
+            points,
+            loop_width_deg: width,
+            stable: width == 0.0,
+        }
+    }
+
+    fn summary(&self, vehicle: &Vehicle, runs: &[LabelledRun], m: &SpiralReport) -> String {
+        let what = format!(
+            "{} spiral over {} rudder angles held {} s each",
+            if self.reverse { "direct and reverse" } else { "direct" },
+            self.rudder_deg.len(),
+            short_number(self.hold_s)
+        );
+        let mut s = Summary::new(vehicle, &what, runs);
+        s.line(&format!("{:<8} {:>10} {:>14}", "branch", "rudder", "yaw rate"));
+        for p in &m.points {
+            s.line(&format!(
+                "{:<8} {:>8.2} ° {:>9.3} deg/s",
+                p.branch, p.rudder_deg, p.yaw_rate_deg_s
+            ));
+        }
+        s.metric(
+            "loop width",
+            &m.loop_width_deg,
+            "deg",
+            "rudder range of the hysteresis loop (0: none)",
+        );
+        s.metric("stable", &m.stable, "", "no loop: straight-line stable (Dieudonné)");
+        s.events(runs);
+        s.finish()
+    }
+
+    fn adopt(&mut self, maneuver: &Maneuver) {
+        self.dof = maneuver.dof();
+        self.sample_rate_hz = maneuver.sample_rate_hz;
     }
 }
 

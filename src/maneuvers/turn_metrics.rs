@@ -15,11 +15,12 @@ use crate::engine::RunResult;
 use crate::model::motion::{Dof, State};
 
 /// Metrics of one turn (SI, angles in degrees where the name says so). `None` when the run never got there.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
 pub struct TurnMetrics {
     /// Least-squares circle radius of the settled track (m).
     pub radius_m: Option<f64>,
     /// U/r at the end of the run (m).
+    #[serde(skip)]
     pub radius_u_over_r_m: f64,
     /// Steady yaw rate (deg/s).
     pub yaw_rate_deg_s: f64,
@@ -44,8 +45,10 @@ pub struct TurnMetrics {
     /// Yaw-rate overshoot (%).
     pub overshoot_pct: f64,
     /// 6-DOF: largest |z − z(0)| over the run (m).
+    #[serde(skip)]
     pub max_depth_deviation_m: Option<f64>,
     /// 6-DOF: largest |θ| over the run (deg).
+    #[serde(skip)]
     pub max_pitch_deg: Option<f64>,
 }
 

@@ -2,14 +2,19 @@
 //! `maneuvering-tests.md` §1; definitions in `docs/metrics.md`): the rudder is put to +δ at t = 0 and reversed
 //! each time the heading change reaches ±ψs; the switches are events located on the dense output.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
+use super::catalogue::{LabelledRun, ParameterError, StandardManeuver};
+use super::summary::Summary;
+use super::turn::{check_duration, check_rudder};
+use crate::analysis::stability::HorizontalStability;
 use crate::engine::program::{Maneuver, Step, Trigger, VehicleChoice};
 use crate::engine::RunResult;
 use crate::model::motion::{Dof, State};
+use crate::model::vehicle::{exact_number, short_number, Vehicle};
 
 /// Which plane the zig-zag is in.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Plane {
     /// Rudder ±δ, switching at heading change ±ψs.
@@ -18,8 +23,10 @@ pub enum Plane {
     Vertical,
 }
 
-/// A zig-zag to run.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// A zig-zag to run. In a maneuver file's `[standard]` table: `rudder_deg`, `switch_deg`, `plane`, `switches`,
+/// `duration_s`; the DOF and the sample rate are the maneuver's own.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
 pub struct ZigzagSpec {
     /// Rudder (or stern-plane) angle δ (deg); its sign sets the first turn's side.
     pub rudder_deg: f64,
@@ -30,10 +37,13 @@ pub struct ZigzagSpec {
     /// Number of switches.
     pub switches: usize,
     /// Degrees of freedom (3 by default, as the thesis's turns; 6 for the vertical plane).
+    #[serde(skip)]
     pub dof: Dof,
     /// Fixed duration (s); None: the run stops at the check of yaw after the last switch.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub duration_s: Option<f64>,
     /// Output sample rate (Hz).
+    #[serde(skip)]
     pub sample_rate_hz: f64,
 }
 
@@ -215,4 +225,210 @@ pub fn nomoto_fit(run: &RunResult) -> Option<(f64, f64)> {
     let a = (syr * sdd - syd * srd) / det;
     let b = (srr * syd - srd * syr) / det;
     (a < 0.0).then(|| (-b / a, -1.0 / a))
+}
+
+/// A Nomoto model's gain and time constant.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[allow(non_snake_case)]
+pub struct Nomoto {
+    /// Steady yaw rate per rudder angle (1/s).
+    pub K_per_s: f64,
+    /// Time constant (s).
+    pub T_s: f64,
+}
+
+/// What the zig-zag's plane adds to its report.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum ZigzagPlaneReport {
+    /// The horizontal zig-zag: the largest yaw rate and the Nomoto models.
+    Horizontal {
+        /// Largest |r| (deg/s).
+        max_yaw_rate_deg_s: f64,
+        /// Nomoto K, T fitted to this zig-zag (reference §4).
+        nomoto_fit: Option<Nomoto>,
+        /// Nomoto K, T of the linear model (null where there is no straight-run trim).
+        nomoto_linear: Option<Nomoto>,
+    },
+    /// The vertical zig-zag: the largest pitch rate and the depth excursions.
+    Vertical {
+        /// Largest |q| (deg/s).
+        max_pitch_rate_deg_s: f64,
+        /// The depth excursion after each switch (m).
+        depth_overshoot_m: Vec<f64>,
+    },
+}
+
+/// The zig-zag's report: the keys of `dorsal zigzag --json`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ZigzagReport {
+    /// Overshoot after each switch whose check was reached (deg).
+    pub overshoot_deg: Vec<f64>,
+    /// Time of each switch (s).
+    pub switch_times_s: Vec<f64>,
+    /// From t = 0 to the first switch (s).
+    pub initial_turning_time_s: Option<f64>,
+    /// From each switch to the extreme that follows it (s).
+    pub time_to_check_s: Vec<f64>,
+    /// From the 1st to the 3rd switch (s).
+    pub period_s: Option<f64>,
+    /// The plane's own metrics.
+    #[serde(flatten)]
+    pub plane: ZigzagPlaneReport,
+}
+
+impl ZigzagReport {
+    /// The report of a zig-zag run.
+    pub fn of(run: &crate::simulator::Run, spec: &ZigzagSpec) -> Self {
+        let m = ZigzagMetrics::from_run(run.result(), spec);
+        let plane = match spec.plane {
+            Plane::Horizontal => {
+                let fit = nomoto_fit(run.result()).map(|(k, t)| Nomoto { K_per_s: k, T_s: t });
+                let model = run.models().nearest(run.result().last().fin_fraction);
+                let linear = HorizontalStability::of_straight_run(model).ok().map(|l| Nomoto {
+                    K_per_s: l.nomoto_k_per_s,
+                    T_s: l.nomoto_t_s(),
+                });
+                ZigzagPlaneReport::Horizontal {
+                    max_yaw_rate_deg_s: m.max_rate_deg_s,
+                    nomoto_fit: fit,
+                    nomoto_linear: linear,
+                }
+            }
+            Plane::Vertical => ZigzagPlaneReport::Vertical {
+                max_pitch_rate_deg_s: m.max_rate_deg_s,
+                depth_overshoot_m: m.depth_overshoot_m.clone(),
+            },
+        };
+        Self {
+            overshoot_deg: m.overshoot_deg,
+            switch_times_s: m.switch_times_s,
+            initial_turning_time_s: m.initial_turning_time_s,
+            time_to_check_s: m.time_to_check_s,
+            period_s: m.period_s,
+            plane,
+        }
+    }
+}
+
+impl StandardManeuver for ZigzagSpec {
+    const KEY: &'static str = "zigzag";
+    type Metrics = ZigzagReport;
+
+    fn check(&self, vehicle: &Vehicle) -> Result<(), ParameterError> {
+        if self.rudder_deg == 0.0 {
+            return Err(ParameterError::new("rudder_deg", 0, "a zig-zag needs a rudder angle"));
+        }
+        check_rudder("rudder_deg", self.rudder_deg, vehicle)?;
+        // A heading change switches below a half turn; a pitch at most at 60° (the vertical plane's own bound).
+        let (allowed, ok) = if self.plane == Plane::Vertical {
+            ("(0, 60]", self.switch_deg > 0.0 && self.switch_deg <= 60.0)
+        } else {
+            ("(0, 180)", self.switch_deg > 0.0 && self.switch_deg < 180.0)
+        };
+        if !ok {
+            return Err(ParameterError::new(
+                "switch_deg",
+                exact_number(self.switch_deg),
+                format!("allowed {allowed} deg"),
+            ));
+        }
+        if !(1..=100).contains(&self.switches) {
+            return Err(ParameterError::new("switches", self.switches, "allowed 1 to 100"));
+        }
+        if let Some(d) = self.duration_s {
+            check_duration("duration_s", d)?;
+        }
+        Ok(())
+    }
+
+    fn maneuver(&self, vehicle: VehicleChoice) -> Maneuver {
+        ZigzagSpec::maneuver(self, vehicle)
+    }
+
+    fn metrics(&self, runs: &[LabelledRun]) -> ZigzagReport {
+        ZigzagReport::of(&runs[0].run, self)
+    }
+
+    fn summary(&self, vehicle: &Vehicle, runs: &[LabelledRun], m: &ZigzagReport) -> String {
+        let vertical = self.plane == Plane::Vertical;
+        let (plane, angle, switch) = if vertical {
+            ("vertical zig-zag, stern planes", "pitch", "θs")
+        } else {
+            ("zig-zag, rudder", "heading change", "ψs")
+        };
+        let what = format!(
+            "{plane} ±{}° switching at ±{}° of {angle}, {} switches",
+            short_number(self.rudder_deg.abs()),
+            short_number(self.switch_deg),
+            self.switches
+        );
+        let mut s = Summary::new(vehicle, &what, runs);
+        s.metric(
+            "overshoots",
+            &m.overshoot_deg,
+            "deg",
+            &format!("{angle} beyond ±{switch} after each switch"),
+        );
+        if let ZigzagPlaneReport::Vertical { depth_overshoot_m, .. } = &m.plane {
+            s.metric(
+                "depth excursions",
+                depth_overshoot_m,
+                "m",
+                "largest depth change after each switch",
+            );
+        }
+        s.metric(
+            "switch times",
+            &m.switch_times_s,
+            "s",
+            &format!("when the {angle} reached ±{switch}"),
+        );
+        s.metric(
+            "initial turning time",
+            &m.initial_turning_time_s,
+            "s",
+            "from the execute to the first switch",
+        );
+        s.metric(
+            "times to check",
+            &m.time_to_check_s,
+            "s",
+            &format!("each switch to the {angle} extreme after it"),
+        );
+        s.metric("period", &m.period_s, "s", "one whole cycle (first to third switch)");
+        match &m.plane {
+            ZigzagPlaneReport::Vertical {
+                max_pitch_rate_deg_s, ..
+            } => {
+                s.metric("largest rate", max_pitch_rate_deg_s, "deg/s", "largest |q|");
+            }
+            ZigzagPlaneReport::Horizontal {
+                max_yaw_rate_deg_s,
+                nomoto_fit,
+                nomoto_linear,
+            } => {
+                s.metric("largest rate", max_yaw_rate_deg_s, "deg/s", "largest |r|");
+                for (n, how) in [
+                    (nomoto_fit, "fitted to this response"),
+                    (nomoto_linear, "of the linear model"),
+                ] {
+                    s.metric(
+                        "Nomoto K",
+                        &n.map(|n| n.K_per_s),
+                        "1/s",
+                        &format!("steady yaw rate per rudder angle, {how}"),
+                    );
+                    s.metric("Nomoto T", &n.map(|n| n.T_s), "s", &format!("time constant, {how}"));
+                }
+            }
+        }
+        s.events(runs);
+        s.finish()
+    }
+
+    fn adopt(&mut self, maneuver: &Maneuver) {
+        self.dof = maneuver.dof();
+        self.sample_rate_hz = maneuver.sample_rate_hz;
+    }
 }

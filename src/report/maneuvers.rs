@@ -87,6 +87,7 @@ fn set(label: &'static str, vehicle: &Vehicle) -> Result<ManeuverSet, ManeuverSt
     let pull_run = simulate(&pull.maneuver(Default::default()))?;
     let spiral = SpiralSpec {
         rudder_deg: (0..21).map(|i| 25.0 - 2.5 * f64::from(i)).collect(),
+        reverse: false,
         hold_s: 60.0,
         dof: Dof::Three,
         sample_rate_hz: 1.0,

@@ -1,11 +1,12 @@
-//! The text summaries of the maneuver subcommands: what was run (vehicle, fin, angles, DOF), each metric with its
-//! unit and what it means, and the program's events one line each. The numbers are the `--json` object's.
+//! The text summaries of the standard maneuvers: what was run (vehicle, fin, angles, DOF), each metric with its
+//! unit and what it means, and the program's events one line each. The numbers are the metrics' own, shown as
+//! their `--json` serialisation.
 
 use std::fmt::Write as _;
 
 use serde_json::Value;
 
-use super::maneuver::LabelledRun;
+use super::catalogue::LabelledRun;
 use crate::model::vehicle::Vehicle;
 
 /// A summary being written.
@@ -16,7 +17,7 @@ pub struct Summary {
 impl Summary {
     /// Starts with what was run: `{vehicle} — {what}, dorsal fin {…}, {dof}-DOF`.
     pub fn new(vehicle: &Vehicle, what: &str, runs: &[LabelledRun]) -> Self {
-        let dof = runs.first().map_or(3, |r| r.run.maneuver.dof);
+        let dof = runs.first().map_or(3, |r| r.run.maneuver().dof);
         let text = format!(
             "{} — {what}, dorsal fin {}, {dof}-DOF\n",
             vehicle.name,
@@ -25,9 +26,9 @@ impl Summary {
         Self { text }
     }
 
-    /// A metric: its name, its value(s) from the JSON, its unit and what it is.
-    pub fn metric(&mut self, name: &str, value: Option<&Value>, unit: &str, meaning: &str) {
-        let shown = value.map_or("—".to_string(), shown);
+    /// A metric: its name, its value(s), its unit and what it is.
+    pub fn metric(&mut self, name: &str, value: &impl serde::Serialize, unit: &str, meaning: &str) {
+        let shown = serde_json::to_value(value).map_or("—".to_string(), |v| shown(&v));
         let _ = writeln!(self.text, "  {name:<24} {shown:>10} {unit:<6} {meaning}");
     }
 
@@ -40,7 +41,7 @@ impl Summary {
     pub fn events(&mut self, runs: &[LabelledRun]) {
         for r in runs {
             let _ = writeln!(self.text, "  events ({}):", r.label);
-            for e in &r.run.events {
+            for e in r.run.events() {
                 let _ = writeln!(self.text, "    t = {:8.3} s  {}", e.time_s, e.label);
             }
         }

@@ -1,0 +1,291 @@
+//! The catalogue of standard maneuvers: one trait ([`StandardManeuver`]) that every standard maneuver implements
+//! (its typed parameters, its program, its companion runs, its typed metrics, its text summary), and one
+//! registration ([`Standard`], the list the CLI, the maneuver files, the lab, the report and the studies dispatch
+//! through). Adding a maneuver is one module implementing the trait and one line in [`catalogue!`].
+
+use serde::de::DeserializeOwned;
+use serde::{Deserialize, Serialize};
+
+use crate::engine::program::{Maneuver, ProgramError, VehicleChoice};
+use crate::engine::RunError;
+use crate::model::vehicle::Vehicle;
+use crate::simulator::{Run, Simulator};
+
+use super::depth_change::DepthChangeSpec;
+use super::pullout::PulloutSpec;
+use super::spiral::SpiralSpec;
+use super::turn::TurnSpec;
+use super::zigzag::ZigzagSpec;
+
+/// One run of a standard maneuver, with the label its outputs carry (`turn`, `starboard`, `port`, `direct`, …).
+#[derive(Debug, Clone)]
+pub struct LabelledRun {
+    /// A path-safe label.
+    pub label: String,
+    /// The run.
+    pub run: Run,
+}
+
+/// A parameter of a standard maneuver that is out of range, named as its field is (`rudder_deg`).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("`{field}` {value}: {reason}")]
+pub struct ParameterError {
+    /// The parameter's field name.
+    pub field: &'static str,
+    /// The value given, as written.
+    pub value: String,
+    /// What is wrong and what is allowed.
+    pub reason: String,
+}
+
+impl ParameterError {
+    /// A parameter error for `field` = `value`.
+    pub fn new(field: &'static str, value: impl std::fmt::Display, reason: impl Into<String>) -> Self {
+        Self {
+            field,
+            value: value.to_string(),
+            reason: reason.into(),
+        }
+    }
+}
+
+/// Why a standard maneuver could not be run.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum StandardError {
+    /// A parameter is out of range.
+    #[error(transparent)]
+    Parameter(#[from] ParameterError),
+    /// The engine refused or could not finish a run.
+    #[error(transparent)]
+    Run(#[from] RunError),
+}
+
+/// A standard maneuver: typed parameters (serde: the `[standard]` table of a maneuver file), the program they
+/// build, the runs it takes, its metrics (serialised: the subcommand's `--json` keys) and its text summary.
+pub trait StandardManeuver:
+    Clone + std::fmt::Debug + PartialEq + Serialize + DeserializeOwned + Into<Standard>
+{
+    /// The name in files and on the command line (`turn`, `zigzag`, …).
+    const KEY: &'static str;
+    /// The metrics, serialised with the subcommand's JSON keys.
+    type Metrics: Serialize + Clone + std::fmt::Debug;
+
+    /// Checks the parameters against the vehicle (its rudder limit, …), naming the field.
+    fn check(&self, vehicle: &Vehicle) -> Result<(), ParameterError>;
+
+    /// The primary program: what `--print-maneuver` writes and what a maneuver file of it runs.
+    fn maneuver(&self, vehicle: VehicleChoice) -> Maneuver;
+
+    /// The label of the primary run.
+    fn label(&self) -> &'static str {
+        Self::KEY
+    }
+
+    /// The runs besides the primary one that the metrics need (the pull-out's mirrored turn, the reverse spiral),
+    /// built with the primary's settings (DOF, sample rate, autopilots, start).
+    fn companions(&self, _simulator: &Simulator, _primary: &Run) -> Result<Vec<LabelledRun>, RunError> {
+        Ok(Vec::new())
+    }
+
+    /// The metrics of the runs (the primary first, then the companions, where they were run).
+    fn metrics(&self, runs: &[LabelledRun]) -> Self::Metrics;
+
+    /// The text summary: what was run, each metric with its unit and meaning, the events.
+    fn summary(&self, vehicle: &Vehicle, runs: &[LabelledRun], metrics: &Self::Metrics) -> String;
+
+    /// Copies the maneuver-level settings a file holds outside its `[standard]` table (DOF, sample rate) into
+    /// the parameters, so that the metrics of a file's run see what the run did.
+    fn adopt(&mut self, _maneuver: &Maneuver) {}
+
+    /// Runs the maneuver on `simulator`: its primary program (the flags' settings applied by `settle`), then its
+    /// companions.
+    fn run_on(
+        &self,
+        simulator: &Simulator,
+        settle: &dyn Fn(Maneuver) -> Maneuver,
+    ) -> Result<Vec<LabelledRun>, StandardError> {
+        self.check(simulator.vehicle())?;
+        let primary = settle(self.maneuver(VehicleChoice::default()));
+        self.run_program(simulator, &primary)
+    }
+
+    /// Runs a given primary program (a file's, perhaps edited) and the companions.
+    fn run_program(&self, simulator: &Simulator, primary: &Maneuver) -> Result<Vec<LabelledRun>, StandardError> {
+        let run = simulator.run(primary)?;
+        let companions = self.companions(simulator, &run)?;
+        let mut runs = vec![LabelledRun {
+            label: self.label().to_string(),
+            run,
+        }];
+        runs.extend(companions);
+        Ok(runs)
+    }
+}
+
+/// Copies a primary program's settings (DOF, sample rate, tolerance, start, autopilots, seabed, vehicle) onto a
+/// companion program built from the same parameters.
+pub fn with_settings_of(primary: &Maneuver, mut companion: Maneuver) -> Maneuver {
+    companion.vehicle = primary.vehicle.clone();
+    companion.dof = primary.dof;
+    companion.sample_rate_hz = primary.sample_rate_hz;
+    companion.tolerance = primary.tolerance;
+    companion.initial = primary.initial.clone();
+    companion.autopilot = primary.autopilot.clone();
+    companion.seabed_depth_m = primary.seabed_depth_m;
+    companion
+}
+
+/// Registers the standard maneuvers: the [`Standard`] enum (a maneuver file's `[standard]` table, tagged by
+/// `maneuver`), its keys, and its dispatch.
+macro_rules! catalogue {
+    ($($variant:ident($spec:ty)),+ $(,)?) => {
+        /// Any standard maneuver with its parameters: what a maneuver file's `[standard]` table holds.
+        #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+        #[serde(tag = "maneuver", rename_all = "kebab-case")]
+        pub enum Standard {
+            $(
+                #[doc = concat!("A [`", stringify!($spec), "`].")]
+                $variant($spec),
+            )+
+        }
+
+        impl Standard {
+            /// The keys of every standard maneuver, in the catalogue's order.
+            pub const KEYS: &'static [&'static str] = &[$(<$spec as StandardManeuver>::KEY),+];
+
+            /// The default parameters of the maneuver named `key`.
+            pub fn default_of(key: &str) -> Option<Self> {
+                $(
+                    if key == <$spec as StandardManeuver>::KEY {
+                        return Some(Standard::$variant(<$spec>::default()));
+                    }
+                )+
+                None
+            }
+
+            /// Its key.
+            pub fn key(&self) -> &'static str {
+                match self {
+                    $(Standard::$variant(_) => <$spec as StandardManeuver>::KEY,)+
+                }
+            }
+
+            /// Its primary program.
+            pub fn maneuver(&self, vehicle: VehicleChoice) -> Maneuver {
+                match self {
+                    $(Standard::$variant(p) => p.maneuver(vehicle),)+
+                }
+            }
+
+            /// Checks its parameters against the vehicle.
+            pub fn check(&self, vehicle: &Vehicle) -> Result<(), ParameterError> {
+                match self {
+                    $(Standard::$variant(p) => p.check(vehicle),)+
+                }
+            }
+
+            /// Takes the file's maneuver-level settings into the parameters ([`StandardManeuver::adopt`]).
+            pub fn adopt(&mut self, maneuver: &Maneuver) {
+                match self {
+                    $(Standard::$variant(p) => p.adopt(maneuver),)+
+                }
+            }
+
+            /// Runs a primary program (a file's) and the companions; the metrics as JSON (the subcommand's keys)
+            /// and the text summary.
+            pub fn run_program(
+                &self,
+                simulator: &Simulator,
+                primary: &Maneuver,
+            ) -> Result<StandardOutcome, StandardError> {
+                match self {
+                    $(Standard::$variant(p) => {
+                        let runs = p.run_program(simulator, primary)?;
+                        let metrics = p.metrics(&runs);
+                        Ok(StandardOutcome {
+                            json: metrics_json(&metrics),
+                            summary: p.summary(simulator.vehicle(), &runs, &metrics),
+                            runs,
+                        })
+                    })+
+                }
+            }
+
+            /// The metrics of the runs as JSON (the subcommand's keys).
+            pub fn metrics_json(&self, runs: &[LabelledRun]) -> serde_json::Value {
+                match self {
+                    $(Standard::$variant(p) => metrics_json(&p.metrics(runs)),)+
+                }
+            }
+
+            /// The text summary of the runs.
+            pub fn summary(&self, vehicle: &Vehicle, runs: &[LabelledRun]) -> String {
+                match self {
+                    $(Standard::$variant(p) => p.summary(vehicle, runs, &p.metrics(runs)),)+
+                }
+            }
+        }
+
+        $(
+            impl From<$spec> for Standard {
+                fn from(spec: $spec) -> Self {
+                    Standard::$variant(spec)
+                }
+            }
+        )+
+    };
+}
+
+catalogue! {
+    Turn(TurnSpec),
+    Zigzag(ZigzagSpec),
+    Pullout(PulloutSpec),
+    Spiral(SpiralSpec),
+    DepthChange(DepthChangeSpec),
+}
+
+impl Standard {
+    /// The standard maneuver a maneuver file asks for (its `[standard]` table), its maneuver-level settings adopted;
+    /// `None` for a file without one. A bad table names the field (`standard.rudder_deg`).
+    pub fn of_maneuver(maneuver: &Maneuver) -> Result<Option<Self>, ProgramError> {
+        let Some(table) = &maneuver.standard else {
+            return Ok(None);
+        };
+        let bad = |reason: String| ProgramError {
+            field: "standard".into(),
+            reason,
+        };
+        match table.get("maneuver").map(|v| v.as_str()) {
+            None => return Err(bad(format!("names no `maneuver`; one of {}", Self::KEYS.join(", ")))),
+            Some(Some(key)) if Self::KEYS.contains(&key) => {}
+            Some(other) => {
+                return Err(bad(format!(
+                    "`maneuver` = {}: not a standard maneuver; one of {}",
+                    other.map_or_else(|| table["maneuver"].to_string(), |k| format!("\"{k}\"")),
+                    Self::KEYS.join(", ")
+                )))
+            }
+        }
+        let mut standard: Standard = toml::Value::Table(table.clone())
+            .try_into()
+            .map_err(|e: toml::de::Error| bad(e.message().trim_end().to_string()))?;
+        standard.adopt(maneuver);
+        Ok(Some(standard))
+    }
+}
+
+/// A standard maneuver's runs with its metrics (as JSON) and summary.
+#[derive(Debug, Clone)]
+pub struct StandardOutcome {
+    /// The runs, the primary first.
+    pub runs: Vec<LabelledRun>,
+    /// The metrics with the subcommand's `--json` keys.
+    pub json: serde_json::Value,
+    /// The text summary.
+    pub summary: String,
+}
+
+/// Metrics as a JSON value (keys sorted, as every JSON output of dorsal; a non-finite number is null).
+pub fn metrics_json(metrics: &impl Serialize) -> serde_json::Value {
+    serde_json::to_value(metrics).expect("metrics are plain numbers, strings and lists")
+}

@@ -1,0 +1,159 @@
+//! The front door of the library: a [`Simulator`] is a validated vehicle with its models derived once; it runs any
+//! [`Maneuver`] (a file, a program built in code, a standard maneuver of [`crate::maneuvers`]) into a [`Run`], which
+//! owns everything the run produced and the models it ran with, and answers the state and the forces at any time,
+//! its CSV table and its metrics.
+//!
+//! No precondition is left to the caller: the vehicle is checked when the simulator is made (field ranges and
+//! physical consistency), the maneuver when it is run (fields, limits, memory), and the models always match both.
+
+use std::sync::Arc;
+
+use crate::engine::history::run_csv;
+use crate::engine::program::Maneuver;
+use crate::engine::{self, EndedBy, FiredEvent, RunError, RunResult, RunSample};
+use crate::model::forces::ForceBreakdown;
+use crate::model::motion::{FinnedModel, Model, State};
+use crate::model::vehicle::{Vehicle, VehicleError};
+
+/// A vehicle ready to run maneuvers: validated, its models (the dorsal fin retracted and erected) derived once.
+#[derive(Debug, Clone)]
+pub struct Simulator {
+    vehicle: Arc<Vehicle>,
+    models: Arc<FinnedModel>,
+}
+
+impl Simulator {
+    /// Validates `vehicle` (every field's range, then the physical consistency checks) and derives its models.
+    pub fn new(vehicle: Vehicle) -> Result<Self, VehicleError> {
+        vehicle.validate()?;
+        crate::model::consistency::check(&vehicle)?;
+        Ok(Self {
+            models: Arc::new(FinnedModel::new(&vehicle, true)),
+            vehicle: Arc::new(vehicle),
+        })
+    }
+
+    /// The simulator of a preset vehicle (`remus100`, `remus100-thesis`, …).
+    pub fn preset(name: &str) -> Result<Self, VehicleError> {
+        Self::new(Vehicle::preset(name)?)
+    }
+
+    /// The vehicle as given (its dorsal fin erected or not, as its file says).
+    pub fn vehicle(&self) -> &Vehicle {
+        &self.vehicle
+    }
+
+    /// The model of the vehicle with its dorsal fin as the file has it (coefficients, mass matrix, forces).
+    pub fn model(&self) -> &Model {
+        let deployed = self.vehicle().dorsal_fin.deployed;
+        self.models.nearest(if deployed { 1.0 } else { 0.0 })
+    }
+
+    /// Both models (retracted and erected), for the engine and the force breakdowns.
+    pub fn models(&self) -> &FinnedModel {
+        &self.models
+    }
+
+    /// Runs a maneuver (validated first: a bad field is an error naming it, never a panic).
+    pub fn run(&self, maneuver: &Maneuver) -> Result<Run, RunError> {
+        let result = engine::run(self.vehicle(), &self.models, maneuver)?;
+        Ok(Run {
+            result,
+            models: Arc::clone(&self.models),
+        })
+    }
+}
+
+/// A finished run: its samples, events, ending, dense trajectory and the models it ran with.
+#[derive(Debug, Clone)]
+pub struct Run {
+    result: RunResult,
+    models: Arc<FinnedModel>,
+}
+
+impl Run {
+    /// The engine's result (samples, events, ending, trajectory, integrator statistics).
+    pub fn result(&self) -> &RunResult {
+        &self.result
+    }
+
+    /// The models it ran with.
+    pub fn models(&self) -> &FinnedModel {
+        &self.models
+    }
+
+    /// The maneuver it ran.
+    pub fn maneuver(&self) -> &Maneuver {
+        &self.result.maneuver
+    }
+
+    /// The output samples (at the maneuver's sample rate from t = 0, and one at the end).
+    pub fn samples(&self) -> &[RunSample] {
+        &self.result.samples
+    }
+
+    /// The program steps that fired, in order.
+    pub fn events(&self) -> &[FiredEvent] {
+        &self.result.events
+    }
+
+    /// How it ended.
+    pub fn ended_by(&self) -> EndedBy {
+        self.result.ended_by
+    }
+
+    /// When it ended (s).
+    pub fn end_time_s(&self) -> f64 {
+        self.result.end_time_s
+    }
+
+    /// The state at `t_s` on the dense output (clamped to the run), between samples as exactly as the integrator.
+    pub fn state_at(&self, t_s: f64) -> State {
+        self.result.trajectory.state_at(t_s.clamp(0.0, self.result.end_time_s))
+    }
+
+    /// The sample shown at `t_s`: the state on the dense output, the controls, setpoints and fin of the last
+    /// output sample at or before it.
+    pub fn sample_at(&self, t_s: f64) -> RunSample {
+        let t = t_s.clamp(0.0, self.result.end_time_s);
+        let samples = &self.result.samples;
+        let i = samples.partition_point(|s| s.time_s <= t + 1e-12).saturating_sub(1);
+        RunSample {
+            time_s: t,
+            state: self.result.trajectory.state_at(t),
+            ..samples[i]
+        }
+    }
+
+    /// The force breakdown at `t_s` (N, N·m, body axes): each force family, with the fin at its erected fraction.
+    pub fn forces_at(&self, t_s: f64) -> ForceBreakdown {
+        let s = self.sample_at(t_s);
+        self.models.forces(&s.state, &s.actual, s.fin_fraction)
+    }
+
+    /// The force breakdown at output sample `index` (its state, controls and fin fraction exactly).
+    pub fn forces_at_sample(&self, index: usize) -> ForceBreakdown {
+        self.result.forces_at(&self.models, index)
+    }
+
+    /// The time history as CSV (the columns of `--csv`, `docs/maneuvers.md`).
+    pub fn csv(&self) -> String {
+        run_csv(&self.models, &self.result)
+    }
+
+    /// The run as it stood at `t_s` (for the metrics of a run in progress).
+    pub fn until(&self, t_s: f64) -> Self {
+        Self {
+            result: self.result.until(t_s),
+            models: Arc::clone(&self.models),
+        }
+    }
+
+    /// The metrics of the standard maneuver `params` on this run.
+    pub fn metrics<S: crate::maneuvers::StandardManeuver>(&self, params: &S) -> S::Metrics {
+        params.metrics(std::slice::from_ref(&crate::maneuvers::LabelledRun {
+            label: params.label().to_string(),
+            run: self.clone(),
+        }))
+    }
+}
