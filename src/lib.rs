@@ -1,13 +1,33 @@
 //! dorsal: the REMUS 100 AUV of Trakht (MIT, 2019) and Prestero (MIT, 2001), with a retractable, rotatable dorsal
 //! fin, from its geometry to its maneuvers.
 //!
-//! Layers, data flowing one way: [`model`] (pure physics) → [`maneuver`] (studies) → `record` / `report` / viewer.
-//! The model is deterministic and in SI units; degrees appear only at the edges.
-
+//! The front door is [`Simulator`]: a validated vehicle whose hydrodynamic model is derived from its geometry once.
+//! It runs a [`Maneuver`] (a maneuver file, a program built in code, or a standard maneuver of the
+//! [`maneuvers`] catalogue) into a [`Run`], which answers the state and the forces at any time, its CSV table and
+//! its metrics. The 10°/10° zig-zag of the default vehicle and its overshoots:
 //!
-//! The web build (`wasm32`, feature `web`) has the model, the studies, the lab and the viewer; what needs a file
-//! system, threads or processes (the command line, the recording layer, the report, atomic output files) is
-//! native only, declared here and in [`maneuver`] and nowhere else.
+//! ```
+//! use dorsal::prelude::*;
+//!
+//! let simulator = Simulator::preset("remus100-trakht2019")?;
+//! let zigzag = ZigzagSpec::default(); // rudder ±10°, switching at ±10° of heading change
+//! let run = simulator.run(&zigzag.maneuver(VehicleChoice::default()))?;
+//! let metrics = run.metrics(&zigzag);
+//! println!("overshoots: {:?} deg", metrics.overshoot_deg);
+//! assert_eq!(metrics.overshoot_deg.len(), 4);
+//! assert!(metrics.overshoot_deg.iter().all(|o| *o > 0.0 && *o < 10.0));
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! Layers, data flowing one way (`docs/architecture.md`): [`model`] (pure physics: geometry → coefficients →
+//! forces → motion) → [`engine`] (a maneuver's program run on the model) → [`maneuvers`] (the standard maneuvers
+//! and their metrics), [`analysis`] (trim, linear stability) and `studies` (sweeps, sensitivity, uncertainty) →
+//! [`simulator`] (the front door) → `record` / `report` / `cli` / the viewer. The model is deterministic and in SI
+//! units; degrees appear only at the edges.
+//!
+//! The web build (`wasm32`, feature `web`) has the model, the engine, the maneuvers, the lab and the viewer; what
+//! needs a file system, threads or processes (the command line, the recording layer, the report, the studies,
+//! atomic output files) is native only, declared here and nowhere else.
 
 pub mod analysis;
 #[cfg(not(target_arch = "wasm32"))]
@@ -38,3 +58,24 @@ pub mod toml_strict;
 pub mod ui;
 #[cfg(feature = "viewer")]
 pub mod viewer;
+
+pub use engine::program::{Maneuver, Step, Trigger, VehicleChoice};
+pub use engine::{EndedBy, RunError, RunSample};
+pub use maneuvers::{Standard, StandardManeuver};
+pub use model::motion::{Dof, State};
+pub use model::vehicle::{Vehicle, VehicleError};
+pub use simulator::{Run, Simulator};
+
+/// What most programs need: the front door, the maneuver types and the standard maneuvers.
+pub mod prelude {
+    pub use crate::engine::program::{FinCommand, Maneuver, Step, Trigger, VehicleChoice};
+    pub use crate::maneuvers::depth_change::DepthChangeSpec;
+    pub use crate::maneuvers::pullout::PulloutSpec;
+    pub use crate::maneuvers::spiral::SpiralSpec;
+    pub use crate::maneuvers::turn::TurnSpec;
+    pub use crate::maneuvers::zigzag::{Plane, ZigzagSpec};
+    pub use crate::maneuvers::{Standard, StandardManeuver};
+    pub use crate::model::motion::{Dof, State};
+    pub use crate::model::vehicle::Vehicle;
+    pub use crate::simulator::{Run, Simulator};
+}

@@ -33,7 +33,7 @@ impl Simulator {
         })
     }
 
-    /// The simulator of a preset vehicle (`remus100`, `remus100-thesis`, …).
+    /// The simulator of a preset vehicle (`remus100-trakht2019`, …: [`crate::model::vehicle::PRESET_NAMES`]).
     pub fn preset(name: &str) -> Result<Self, VehicleError> {
         Self::new(Vehicle::preset(name)?)
     }

@@ -1,6 +1,8 @@
 //! Invariants any faithful implementation must hold: mirror symmetry, the straight run, the retracted fin, the
 //! 3-DOF reduction, and what deploying the dorsal fin changes.
 
+mod common;
+
 use dorsal::maneuvers::turn::{run_turn, TurnSpec};
 use dorsal::model::forces::{Controls, Family};
 use dorsal::model::integrate::Tolerances;
@@ -171,12 +173,7 @@ fn three_dof_agrees_with_six_dof_held_in_the_plane() {
 #[test]
 fn deploying_the_dorsal_fin_changes_added_mass_drag_and_adds_lift_at_its_station() {
     let bare = default_model();
-    let vehicle = DorsalOverride {
-        x_m: Some(0.15),
-        ..Default::default()
-    }
-    .apply(&Vehicle::default_remus())
-    .unwrap();
+    let vehicle = common::finned_vehicle();
     let finned = Model::new(&vehicle);
     let (a0, a1) = (bare.coefficients.added_mass, finned.coefficients.added_mass);
     assert!(

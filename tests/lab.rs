@@ -12,15 +12,10 @@ use dorsal::lab::metrics::live_metrics;
 use dorsal::lab::scenario::{Scenario, ScenarioGhost};
 use dorsal::lab::session::{GhostSpec, Session};
 use dorsal::maneuvers::zigzag::ZigzagSpec;
-use dorsal::model::vehicle::{DorsalOverride, Vehicle};
+use dorsal::model::vehicle::Vehicle;
 
 fn finned() -> Vehicle {
-    DorsalOverride {
-        x_m: Some(0.15),
-        ..Default::default()
-    }
-    .apply(&Vehicle::default_remus())
-    .unwrap()
+    common::finned_vehicle()
 }
 
 fn session(kind: ManeuverKind, vehicle: Vehicle, ghost: Option<GhostSpec>) -> Session {
@@ -175,13 +170,7 @@ fn the_ghost_without_the_fin_is_the_bare_vehicle_and_parts_from_a_finned_one() {
     let g = s.ghost.as_ref().unwrap();
     assert_eq!(g.sample_at(30.0).state, s.main.sample_at(30.0).state);
     // A counter-rotated fin: the two trails part.
-    let vehicle = DorsalOverride {
-        x_m: Some(0.15),
-        angle_deg: Some(-10.0),
-        ..Default::default()
-    }
-    .apply(&Vehicle::default_remus())
-    .unwrap();
+    let vehicle = common::counter_rotated_fin_vehicle();
     let mut s = session(ManeuverKind::Turn, vehicle, Some(GhostSpec::WithoutFin));
     s.advance(30.0).unwrap();
     let g = s.ghost.as_ref().unwrap();
@@ -372,13 +361,7 @@ fn at_1280_by_720_and_1600_by_900_no_text_overlaps_and_the_vehicle_stays_in_view
     use dorsal::ui::settings::{GhostSetting, ViewerSettings};
     use dorsal::viewer::lab::Lab;
     use dorsal::viewer::paint::layout;
-    let vehicle = dorsal::model::vehicle::DorsalOverride {
-        x_m: Some(0.15),
-        angle_deg: Some(-10.0),
-        ..Default::default()
-    }
-    .apply(&Vehicle::default_remus())
-    .unwrap();
+    let vehicle = common::counter_rotated_fin_vehicle();
     for (kind, t, (width, height)) in [
         (ManeuverKind::Zigzag, 8.0, (1280, 720)),
         (ManeuverKind::Turn, 20.0, (1280, 720)),

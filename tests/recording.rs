@@ -1,23 +1,19 @@
 //! Headless tests through recordings: record a maneuver, decode it, and check what a viewer would show.
 
+mod common;
+
 use std::collections::BTreeMap;
 
 use dorsal::maneuvers::turn::{run_turn, Turn, TurnSpec};
 use dorsal::model::forces::Family;
 use dorsal::model::motion::{FinnedModel, Model};
-use dorsal::model::vehicle::{DorsalOverride, Vehicle};
+use dorsal::model::vehicle::Vehicle;
 use dorsal::record::{self, MOTION_SERIES};
 use dorsal::style::arrow_vector;
 use rerun::log::{Chunk, LogMsg};
 
 fn finned_turn() -> (Model, Turn) {
-    let vehicle = DorsalOverride {
-        x_m: Some(0.15),
-        angle_deg: Some(-10.0),
-        ..Default::default()
-    }
-    .apply(&Vehicle::default_remus())
-    .unwrap();
+    let vehicle = common::counter_rotated_fin_vehicle();
     let model = Model::new(&vehicle);
     let turn = run_turn(
         &model,
@@ -351,12 +347,7 @@ fn a_sweep_recording_holds_decimated_trajectories_and_metrics_per_run_unless_ask
 fn a_lab_session_records_the_vehicle_the_ghost_and_the_maneuver_file() {
     use dorsal::lab::choice::{ManeuverChoice, ManeuverKind};
     use dorsal::lab::session::{GhostSpec, Session};
-    let vehicle = DorsalOverride {
-        x_m: Some(0.15),
-        ..Default::default()
-    }
-    .apply(&Vehicle::default_remus())
-    .unwrap();
+    let vehicle = common::finned_vehicle();
     let choice = ManeuverChoice {
         kind: ManeuverKind::Zigzag,
         ..Default::default()

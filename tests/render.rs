@@ -1,6 +1,9 @@
 //! Offscreen rendering on whatever adapter the machine has (CI: the CPU Vulkan driver that `.ci/run` installs).
 //! Without an adapter these tests say they skipped; with `DORSAL_REQUIRE_RENDER=1` a missing adapter fails them.
+
 #![cfg(feature = "viewer")]
+
+mod common;
 
 use dorsal::lab::choice::ManeuverKind;
 use dorsal::lab::free_body::{plan_forces, PlanLayout};
@@ -32,12 +35,7 @@ fn offscreen(vehicle: &Vehicle) -> Option<Offscreen> {
 }
 
 fn finned() -> (Vehicle, Model) {
-    let vehicle = DorsalOverride {
-        x_m: Some(0.15),
-        ..Default::default()
-    }
-    .apply(&Vehicle::default_remus())
-    .unwrap();
+    let vehicle = common::finned_vehicle();
     let model = Model::new(&vehicle);
     (vehicle, model)
 }

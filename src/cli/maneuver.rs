@@ -14,7 +14,7 @@ use super::recording::RecordingArgs;
 use crate::engine::history::write_run_csv;
 use crate::engine::program::{Maneuver, ProgramError, VehicleChoice, MAX_SAMPLE_RATE_HZ};
 use crate::engine::RunError;
-use crate::maneuvers::catalogue::metrics_json;
+use crate::maneuvers::catalogue::report_json;
 use crate::maneuvers::{LabelledRun, ParameterError, Standard, StandardError, StandardManeuver};
 use crate::model::motion::Dof;
 use crate::model::vehicle::Vehicle;
@@ -263,15 +263,6 @@ pub fn difference_pct(with: &Value, without: &Value) -> Value {
     }
 }
 
-/// The metrics (JSON) with `ended_by` and `end_time_s` of the first run.
-pub fn with_ending(mut metrics: Value, runs: &[LabelledRun]) -> Value {
-    if let (Value::Object(map), Some(first)) = (&mut metrics, runs.first()) {
-        map.insert("ended_by".into(), Value::from(first.run.ended_by().key()));
-        map.insert("end_time_s".into(), Value::from(first.run.end_time_s()));
-    }
-    metrics
-}
-
 /// The standard maneuver `params` as a maneuver file's `[standard]` table.
 pub fn standard_table<S: StandardManeuver>(params: &S) -> toml::Table {
     toml::Table::try_from(Into::<Standard>::into(params.clone())).expect("parameters serialise as a table")
@@ -348,7 +339,7 @@ pub fn execute<S: StandardManeuver>(
         recording.finish()?;
     }
     let typed = params.metrics(&runs);
-    let metrics = with_ending(metrics_json(&typed), &runs);
+    let metrics = report_json(&typed, &runs);
     match &bare_runs {
         None if flags.output.json => crate::outln!("{}", serde_json::to_string_pretty(&metrics)?),
         None => {
@@ -359,7 +350,7 @@ pub fn execute<S: StandardManeuver>(
         }
         Some((bare, bare_runs)) => {
             let bare_typed = params.metrics(bare_runs);
-            let without = with_ending(metrics_json(&bare_typed), bare_runs);
+            let without = report_json(&bare_typed, bare_runs);
             let difference = difference_pct(&metrics, &without);
             if flags.output.json {
                 let all =

@@ -7,7 +7,7 @@ use anyhow::{Context, Result};
 use clap::Args;
 use serde_json::json;
 
-use super::maneuver::{with_ending, write_csv, OutputArgs};
+use super::maneuver::{write_csv, OutputArgs};
 use crate::engine::program::Maneuver;
 use crate::engine::RunResult;
 use crate::input::{choice_vehicle, maneuver_vehicle};
@@ -124,7 +124,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
         let mut json = run_json(result);
         if let (Some(o), Some(standard), serde_json::Value::Object(map)) = (&outcome, &standard, &mut json) {
             map.insert("standard".into(), serde_json::Value::from(standard.key()));
-            map.insert("metrics".into(), with_ending(o.json.clone(), &o.runs));
+            map.insert("metrics".into(), o.json.clone());
         }
         crate::outln!("{}", serde_json::to_string_pretty(&json)?);
     } else {

@@ -1,5 +1,5 @@
 //! Standard output as an error, not a panic: `println!` panics when the write fails (a full disk, `> /dev/full`, a
-//! closed descriptor); every subcommand prints through [`write`] (or the [`out!`](crate::out) and
+//! closed descriptor); every subcommand prints through [`write()`] (or the [`out!`](crate::out) and
 //! [`outln!`](crate::outln) macros), which names standard output in the error (exit 2). A closed pipe still ends
 //! the process quietly by SIGPIPE (`main` restores its default), as other command-line tools do.
 

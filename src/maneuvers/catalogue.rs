@@ -1,7 +1,7 @@
 //! The catalogue of standard maneuvers: one trait ([`StandardManeuver`]) that every standard maneuver implements
 //! (its typed parameters, its program, its companion runs, its typed metrics, its text summary), and one
 //! registration ([`Standard`], the list the CLI, the maneuver files, the lab, the report and the studies dispatch
-//! through). Adding a maneuver is one module implementing the trait and one line in [`catalogue!`].
+//! through). Adding a maneuver is one module implementing the trait and one line in `catalogue!`.
 
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
@@ -203,7 +203,7 @@ macro_rules! catalogue {
                         let runs = p.run_program(simulator, primary)?;
                         let metrics = p.metrics(&runs);
                         Ok(StandardOutcome {
-                            json: metrics_json(&metrics),
+                            json: report_json(&metrics, &runs),
                             summary: p.summary(simulator.vehicle(), &runs, &metrics),
                             runs,
                         })
@@ -279,10 +279,20 @@ impl Standard {
 pub struct StandardOutcome {
     /// The runs, the primary first.
     pub runs: Vec<LabelledRun>,
-    /// The metrics with the subcommand's `--json` keys.
+    /// The metrics with the subcommand's `--json` keys (`ended_by` and `end_time_s` included).
     pub json: serde_json::Value,
     /// The text summary.
     pub summary: String,
+}
+
+/// A standard maneuver's `--json` object: its metrics with `ended_by` and `end_time_s` of the primary run.
+pub fn report_json(metrics: &impl Serialize, runs: &[LabelledRun]) -> serde_json::Value {
+    let mut json = metrics_json(metrics);
+    if let (serde_json::Value::Object(map), Some(first)) = (&mut json, runs.first()) {
+        map.insert("ended_by".into(), first.run.ended_by().key().into());
+        map.insert("end_time_s".into(), first.run.end_time_s().into());
+    }
+    json
 }
 
 /// Metrics as a JSON value (keys sorted, as every JSON output of dorsal; a non-finite number is null).

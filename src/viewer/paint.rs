@@ -2,7 +2,7 @@
 //! laid out (egui), the 3-D scene in the rectangle the panels leave, the panels over it.
 //!
 //! The panels are drawn into a layer of their own, refreshed when the user acts or every
-//! [`PANEL_REFRESH_INTERVAL_S`]; every frame draws the scene and copies the panels' rectangles from the layer. On
+//! `PANEL_REFRESH_INTERVAL_S`; every frame draws the scene and copies the panels' rectangles from the layer. On
 //! the CPU driver the panels cost three times the scene (docs/performance.md), and plots refreshed 15 times a
 //! second read as smoothly as at 60. Panels and windows are opaque rectangles (no shadows, square corners:
 //! [`ui::configure`]), so the copy is exact.

@@ -1,0 +1,304 @@
+//! The library's front door and catalogue: a simulator refuses a bad vehicle, a run answers the state and the forces
+//! at any time and equals the engine's samples, every standard maneuver's file reports the subcommand's metrics (an
+//! edited file too), the report keys are pinned, and no module but the CLI's imports the CLI.
+
+mod common;
+
+use common::{dorsal, json, stderr};
+use dorsal::maneuvers::catalogue::report_json;
+use dorsal::maneuvers::LabelledRun;
+use dorsal::prelude::*;
+
+/// The keys of each standard maneuver's `--json` object, as the issues named them (3-DOF, horizontal).
+const KEYS: &[(&str, &[&str])] = &[
+    (
+        "turn",
+        &[
+            "advance_m",
+            "dof",
+            "dorsal_angle_deg",
+            "dorsal_deployed",
+            "drift_deg",
+            "duration_s",
+            "end_time_s",
+            "ended_by",
+            "forces",
+            "overshoot_pct",
+            "radius_m",
+            "radius_u_over_r_m",
+            "rise_time_s",
+            "rudder_deg",
+            "settle_time_s",
+            "speed_m_s",
+            "surge_m_s",
+            "tactical_diameter_m",
+            "time_to_90_deg_s",
+            "transfer_m",
+            "vehicle",
+            "yaw_rate_deg_s",
+        ],
+    ),
+    (
+        "zigzag",
+        &[
+            "end_time_s",
+            "ended_by",
+            "initial_turning_time_s",
+            "max_yaw_rate_deg_s",
+            "nomoto_fit",
+            "nomoto_linear",
+            "overshoot_deg",
+            "period_s",
+            "switch_times_s",
+            "time_to_check_s",
+        ],
+    ),
+    (
+        "pullout",
+        &[
+            "decay_time_constant_s",
+            "end_time_s",
+            "ended_by",
+            "linear_time_constant_s",
+            "port",
+            "residual_yaw_rate_deg_s",
+            "stable",
+            "yaw_rate_after_10s_deg_s",
+            "yaw_rate_steady_deg_s",
+        ],
+    ),
+    (
+        "spiral",
+        &["end_time_s", "ended_by", "loop_width_deg", "points", "stable"],
+    ),
+    (
+        "depth-change",
+        &[
+            "depth_overshoot_m",
+            "depth_overshoot_pct",
+            "end_time_s",
+            "ended_by",
+            "final_depth_m",
+            "from_m",
+            "max_pitch_deg",
+            "pitch_overshoot_deg",
+            "rise_time_s",
+            "settle_band_m",
+            "settling_time_s",
+            "stern_plane_history",
+            "to_m",
+        ],
+    ),
+];
+
+/// Short forms of each standard maneuver's subcommand (a small spiral, so the test stays quick).
+fn subcommand(key: &str) -> Vec<&'static str> {
+    match key {
+        "turn" => vec!["turn", "--rudder", "15"],
+        "zigzag" => vec!["zigzag", "--rudder", "15", "--switch", "5"],
+        "pullout" => vec!["pullout", "--rudder", "10", "--turn-duration", "30", "--after", "40"],
+        "spiral" => vec!["spiral", "--rudder", "10:-10:10", "--hold", "30", "--reverse"],
+        "depth-change" => vec!["depth-change", "--to", "15", "--duration", "60"],
+        other => panic!("no subcommand for {other}"),
+    }
+}
+
+fn keys(v: &serde_json::Value) -> Vec<String> {
+    v.as_object().expect("an object").keys().cloned().collect()
+}
+
+/// Numbers equal to 1e-12 (relative), everything else exactly.
+fn assert_close(a: &serde_json::Value, b: &serde_json::Value, path: &str) {
+    use serde_json::Value;
+    match (a, b) {
+        (Value::Number(x), Value::Number(y)) => {
+            let (x, y) = (x.as_f64().unwrap(), y.as_f64().unwrap());
+            assert!((x - y).abs() <= 1e-12 * x.abs().max(1.0), "{path}: {x} vs {y}");
+        }
+        (Value::Array(x), Value::Array(y)) => {
+            assert_eq!(x.len(), y.len(), "{path}: lengths");
+            for (i, (x, y)) in x.iter().zip(y).enumerate() {
+                assert_close(x, y, &format!("{path}[{i}]"));
+            }
+        }
+        (Value::Object(x), Value::Object(y)) => {
+            assert_eq!(keys(a), keys(b), "{path}: keys");
+            for (k, v) in x {
+                assert_close(v, &y[k], &format!("{path}.{k}"));
+            }
+        }
+        _ => assert_eq!(a, b, "{path}"),
+    }
+}
+
+#[test]
+fn every_standard_maneuvers_file_reports_the_subcommands_metrics() {
+    assert_eq!(Standard::KEYS, KEYS.iter().map(|(k, _)| *k).collect::<Vec<_>>());
+    let dir = tempfile::tempdir().unwrap();
+    for (key, expected) in KEYS {
+        let args = subcommand(key);
+        let direct = json(&dorsal(&[args.as_slice(), &["--json"]].concat()));
+        assert_eq!(keys(&direct), *expected, "{key}: the --json keys");
+        let printed = dorsal(&[args.as_slice(), &["--print-maneuver"]].concat());
+        assert!(printed.status.success(), "{}", stderr(&printed));
+        let text = String::from_utf8(printed.stdout).unwrap();
+        assert!(text.contains(&format!("maneuver = \"{key}\"")), "{key}: {text}");
+        let file = dir.path().join(format!("{key}.toml"));
+        std::fs::write(&file, &text).unwrap();
+        let run = json(&dorsal(&["run", file.to_str().unwrap(), "--json"]));
+        assert_eq!(run["standard"], *key);
+        assert_close(&run["metrics"], &direct, key);
+    }
+}
+
+#[test]
+fn an_edited_zigzag_file_still_reports_its_metrics_and_they_see_the_edit() {
+    let printed = dorsal(&["zigzag", "--dorsal-x", "0.15", "--print-maneuver"]);
+    assert!(printed.status.success(), "{}", stderr(&printed));
+    let text = String::from_utf8(printed.stdout).unwrap();
+    // The fin's geometry is the file's, retracted at the start.
+    let text = text.replace("[vehicle]\n", "[vehicle]\ndorsal_deployed = false\n");
+    let mut maneuver: toml::Table = text.parse().unwrap();
+    // The fin is erected at the second switch.
+    let steps = maneuver["step"].as_array_mut().unwrap();
+    steps[2]
+        .as_table_mut()
+        .unwrap()
+        .insert("dorsal".into(), "deploy".into());
+    let dir = tempfile::tempdir().unwrap();
+    let (plain, edited) = (dir.path().join("plain.toml"), dir.path().join("edited.toml"));
+    std::fs::write(&plain, &text).unwrap();
+    std::fs::write(&edited, toml::to_string(&maneuver).unwrap()).unwrap();
+    let plain = json(&dorsal(&["run", plain.to_str().unwrap(), "--json"]));
+    let edited = json(&dorsal(&["run", edited.to_str().unwrap(), "--json"]));
+    let overshoots = |v: &serde_json::Value| -> Vec<f64> {
+        v["metrics"]["overshoot_deg"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|o| o.as_f64().unwrap())
+            .collect()
+    };
+    let (a, b) = (overshoots(&plain), overshoots(&edited));
+    assert_eq!((a.len(), b.len()), (4, 4));
+    // Up to the second switch nothing changed; after it the erected fin changes every overshoot.
+    assert_eq!(a[0], b[0]);
+    assert!(
+        a[2..].iter().zip(&b[2..]).all(|(x, y)| (x - y).abs() > 1e-3),
+        "{a:?} vs {b:?}"
+    );
+}
+
+#[test]
+fn a_file_may_ask_for_any_standard_maneuvers_metrics_and_a_bad_one_is_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("m.toml");
+    let base =
+        "name = \"rudder step\"\ndof = 3\nduration_s = 65.0\n[[step]]\nwhen = { time_s = 0.0 }\nrudder_deg = 10.0\n";
+    std::fs::write(
+        &file,
+        format!("{base}[standard]\nmaneuver = \"turn\"\nrudder_deg = 10.0\n"),
+    )
+    .unwrap();
+    let run = json(&dorsal(&["run", file.to_str().unwrap(), "--json"]));
+    let turn = json(&dorsal(&["turn", "--rudder", "10", "--json"]));
+    assert_close(&run["metrics"]["radius_m"], &turn["radius_m"], "radius_m");
+    for (table, named) in [
+        (
+            "maneuver = \"barrel-roll\"\n",
+            "`maneuver` = \"barrel-roll\": not a standard maneuver",
+        ),
+        ("rudder_deg = 10.0\n", "names no `maneuver`"),
+        ("maneuver = \"turn\"\nrudder = 10.0\n", "unknown field `rudder`"),
+        (
+            "maneuver = \"zigzag\"\nswitch_deg = 200.0\n",
+            "`standard.switch_deg` 200",
+        ),
+    ] {
+        std::fs::write(&file, format!("{base}[standard]\n{table}")).unwrap();
+        let o = dorsal(&["run", file.to_str().unwrap(), "--json"]);
+        assert_eq!(o.status.code(), Some(2), "{table}");
+        assert!(stderr(&o).contains(named), "{table}: {}", stderr(&o));
+        assert!(stderr(&o).contains("standard"), "{}", stderr(&o));
+    }
+}
+
+#[test]
+fn a_simulator_refuses_a_bad_vehicle_by_its_field() {
+    let mut vehicle = Vehicle::default_remus();
+    vehicle.hull.diameter_m = f64::NAN;
+    let e = Simulator::new(vehicle).unwrap_err().to_string();
+    assert!(e.contains("hull.diameter_m"), "{e}");
+    let mut vehicle = Vehicle::default_remus();
+    vehicle.dorsal_fin.span_m = 1e-6;
+    let e = Simulator::new(vehicle).unwrap_err().to_string();
+    assert!(e.contains("dorsal_fin.span_m"), "{e}");
+}
+
+#[test]
+fn a_run_answers_the_state_and_forces_at_any_time_as_its_samples_do() {
+    let simulator = Simulator::new(common::counter_rotated_fin_vehicle()).unwrap();
+    let turn = TurnSpec::default();
+    let run = simulator.run(&turn.maneuver(VehicleChoice::default())).unwrap();
+    let samples = run.samples();
+    assert_eq!(samples.len(), 3251);
+    for i in [0, 100, 1777, 3250] {
+        let s = &samples[i];
+        let dense = run.state_at(s.time_s);
+        let gap = (dense.to_array6()[0] - s.state.to_array6()[0]).abs();
+        assert!(gap < 1e-9, "sample {i}: {gap}");
+        let (a, b) = (run.forces_at(s.time_s).total(), run.forces_at_sample(i).total());
+        assert!(
+            (0..6).all(|k| (a[k] - b[k]).abs() < 1e-6 * (1.0 + b[k].abs())),
+            "{a:?} vs {b:?}"
+        );
+    }
+    // Between samples the dense output moves on smoothly (not held at the last sample).
+    let (a, b) = (run.state_at(10.0).position_m, run.state_at(10.01).position_m);
+    let moved = (b - a).norm();
+    assert!(moved > 0.005 && moved < 0.02, "{a:?} → {b:?}");
+    // The CSV has a header and one row per sample.
+    assert_eq!(run.csv().lines().count(), 1 + samples.len());
+    // The typed metrics are the CLI's report.
+    let runs = [LabelledRun {
+        label: "turn".into(),
+        run: run.clone(),
+    }];
+    let report = report_json(&run.metrics(&turn), &runs);
+    let cli = json(&dorsal(&[
+        "turn",
+        "--rudder",
+        "10",
+        "--dorsal-x",
+        "0.15",
+        "--dorsal-angle",
+        "-10",
+        "--json",
+    ]));
+    assert_close(&report["yaw_rate_deg_s"], &cli["yaw_rate_deg_s"], "yaw_rate_deg_s");
+    assert_close(&report["forces"], &cli["forces"], "forces");
+}
+
+#[test]
+fn no_module_but_the_command_lines_imports_it() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut offenders = Vec::new();
+    let mut stack = vec![root.clone()];
+    while let Some(dir) = stack.pop() {
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            let relative = path.strip_prefix(&root).unwrap().to_string_lossy().into_owned();
+            if path.is_dir() {
+                if relative != "cli" {
+                    stack.push(path);
+                }
+            } else if relative != "main.rs" && relative.ends_with(".rs") {
+                let text = std::fs::read_to_string(&path).unwrap();
+                if text.contains("crate::cli") || text.contains("dorsal::cli") {
+                    offenders.push(relative);
+                }
+            }
+        }
+    }
+    assert!(offenders.is_empty(), "these import the CLI: {offenders:?}");
+}
