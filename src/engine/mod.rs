@@ -19,7 +19,9 @@ pub mod trajectory;
 
 use crate::model::conventions::rad_from_deg;
 use crate::model::forces::{Controls, ForceBreakdown};
-use crate::model::integrate::{DenseStep, DormandPrince, IntegrationError, Stats, StepVerdict, Tolerances};
+use crate::model::integrate::{
+    DenseStep, DormandPrince, IntegrationError, SegmentEnd, Stats, StepVerdict, Tolerances,
+};
 use crate::model::motion::{Dof, FinnedModel, State};
 use crate::model::vehicle::{short_number, Vehicle};
 
@@ -477,18 +479,12 @@ enum Watch {
     Seabed(f64),
 }
 
-/// Runs a maneuver on a vehicle. `models` must come from [`models_for`] of the same vehicle and maneuver.
+/// Runs a maneuver on a vehicle, whole. `models` must describe `vehicle` (both fin states where the maneuver moves the
+/// fin: [`models_for`]); the front door ([`crate::simulator::Simulator`]) guarantees it.
 pub fn run(vehicle: &Vehicle, models: &FinnedModel, maneuver: &Maneuver) -> Result<RunResult, RunError> {
-    maneuver.validate()?;
-    maneuver.check_limits(vehicle.limits.max_rudder_deg, vehicle.limits.max_dorsal_angle_deg)?;
-    let result = match maneuver.dof() {
-        // A maneuver with neither autopilots nor rate-limited surfaces integrates the vehicle's states alone.
-        Dof::Three if !needs_extra_states(vehicle, maneuver) => simulate::<6>(vehicle, models, maneuver),
-        Dof::Three => simulate::<{ 6 + EXTRA_STATES }>(vehicle, models, maneuver),
-        Dof::Six if !needs_extra_states(vehicle, maneuver) => simulate::<12>(vehicle, models, maneuver),
-        Dof::Six => simulate::<{ 12 + EXTRA_STATES }>(vehicle, models, maneuver),
-    };
-    result.map_err(|e| blame_tolerance(e, maneuver))
+    let mut state = RunState::start(vehicle, models, maneuver)?;
+    state.advance(vehicle, models, maneuver, f64::INFINITY)?;
+    Ok(state.into_result(vehicle, models, maneuver))
 }
 
 /// An integrator that ran out of steps blames the maneuver's `tolerance` (a tight one, in range, can need more
@@ -525,110 +521,30 @@ fn needs_extra_states(vehicle: &Vehicle, maneuver: &Maneuver) -> bool {
     rate_limited || autopilot
 }
 
-fn simulate<const N: usize>(
-    vehicle: &Vehicle,
-    models: &FinnedModel,
-    maneuver: &Maneuver,
-) -> Result<RunResult, RunError> {
-    let a = &vehicle.actuators;
-    let hull = &vehicle.hull;
-    let engine = Engine {
-        models,
-        dof: maneuver.dof(),
-        gains: maneuver.autopilot.gains,
-        max_rudder_rad: rad_from_deg(vehicle.limits.max_rudder_deg),
-        max_dorsal_rad: rad_from_deg(vehicle.limits.max_dorsal_angle_deg),
-        rates_rad_s: [a.rudder_rate_deg_s, a.stern_plane_rate_deg_s, a.dorsal_rate_deg_s].map(rad_from_deg),
-        servo_time_constant_s: a.servo_time_constant_s,
-        deploy_time_s: a.dorsal_deploy_time_s,
-        heading0_rad: rad_from_deg(maneuver.initial.heading_deg),
-        hull_radius_m: 0.5 * hull.diameter_m,
-        hull_reach_m: hull.nose_x_m.abs().max(hull.tail_x_m().abs()),
-    };
-    let v = engine.vehicle_states();
-    let duration = maneuver.duration_s;
-    let interval = 1.0 / maneuver.sample_rate_hz;
-
-    // Initial state and mode.
-    let fin0 = if vehicle.dorsal_fin.deployed { 1.0 } else { 0.0 };
-    let speed = maneuver
-        .initial
-        .speed_m_s
-        .unwrap_or_else(|| models.nearest(fin0).steady_speed_m_s());
-    let mut initial = State::straight(speed);
-    initial.attitude_rad.z = engine.heading0_rad;
-    let depth0 = maneuver.initial.depth_m.unwrap_or(vehicle.environment.default_depth_m);
-    if engine.dof == Dof::Six {
-        initial.position_m.z = depth0;
-        if engine.surface_clearance(&initial) <= 0.0 {
-            return Err(ProgramError {
-                field: "initial.depth_m".into(),
-                reason: format!(
-                    "{depth0} m: the hull (radius {:.3} m) breaks the surface; start deeper",
-                    engine.hull_radius_m
-                ),
-            }
-            .into());
-        }
-        if let Some(seabed) = maneuver.seabed_depth_m {
-            if seabed - depth0 <= engine.hull_radius_m {
-                return Err(ProgramError {
-                    field: "seabed_depth_m".into(),
-                    reason: format!("{seabed} m: the vehicle starts at {depth0} m, on or below it"),
-                }
-                .into());
-            }
+impl<'a> Engine<'a> {
+    /// The engine's fixed numbers for a vehicle and a maneuver.
+    fn new(vehicle: &Vehicle, models: &'a FinnedModel, maneuver: &Maneuver) -> Self {
+        let a = &vehicle.actuators;
+        let hull = &vehicle.hull;
+        Engine {
+            models,
+            dof: maneuver.dof(),
+            gains: maneuver.autopilot.gains,
+            max_rudder_rad: rad_from_deg(vehicle.limits.max_rudder_deg),
+            max_dorsal_rad: rad_from_deg(vehicle.limits.max_dorsal_angle_deg),
+            rates_rad_s: [a.rudder_rate_deg_s, a.stern_plane_rate_deg_s, a.dorsal_rate_deg_s].map(rad_from_deg),
+            servo_time_constant_s: a.servo_time_constant_s,
+            deploy_time_s: a.dorsal_deploy_time_s,
+            heading0_rad: rad_from_deg(maneuver.initial.heading_deg),
+            hull_radius_m: 0.5 * hull.diameter_m,
+            hull_reach_m: hull.nose_x_m.abs().max(hull.tail_x_m().abs()),
         }
     }
-    let mut mode = Mode {
-        rudder: if maneuver.heading_hold_at_start() {
-            RudderMode::Heading(engine.heading0_rad)
-        } else {
-            RudderMode::Fixed(0.0)
-        },
-        plane: if maneuver.depth_hold_at_start() {
-            PlaneMode::Depth(depth0)
-        } else {
-            PlaneMode::Fixed(0.0)
-        },
-        // A fin that is never erected has no angle to show.
-        dorsal_rad: if fin0 > 0.0 || maneuver.steps.iter().any(|s| s.dorsal.is_some()) {
-            rad_from_deg(vehicle.dorsal_fin.angle_deg)
-        } else {
-            0.0
-        },
-        deploy_from: fin0,
-        deploy_target: fin0,
-        deploy_start_s: 0.0,
-    };
-    let mut y = [0.0; N];
-    match engine.dof {
-        Dof::Three => y[..6].copy_from_slice(&initial.to_array3()),
-        Dof::Six => y[..12].copy_from_slice(&initial.to_array6()),
-    }
-    if N > v {
-        y[v + SERVO_DORSAL] = mode.dorsal_rad;
-    }
 
-    let integrator = DormandPrince {
-        tolerances: Tolerances {
-            absolute: maneuver.tolerance,
-            relative: maneuver.tolerance,
-        },
-        state_limit: 1e7,
-        ..Default::default()
-    };
-    let sample_count = (duration / interval - 1e-9).ceil().max(0.0) as usize + 1;
-    let sample_time = |i: usize| (i as f64 * interval).min(duration);
-    // Room for the samples a run of its whole duration takes, up to a run's memory bound (an event may end it early).
-    let mut samples = Vec::with_capacity((sample_count + 1).min(MAX_RUN_BYTES as usize / SAMPLE_BYTES / 4));
-    let mut over_memory: Option<f64> = None;
-    let mut trajectory = Trajectory::default();
-    let mut events = Vec::new();
-    let mut stats = Stats::default();
-    let sample_at = |t: f64, y: &[f64], mode: &Mode| {
-        let state = engine.state_of(y);
-        let e = engine.evaluate(mode, t, y, &state);
+    /// The output sample at t.
+    fn sample_at(&self, t: f64, y: &[f64], mode: &Mode) -> RunSample {
+        let state = self.state_of(y);
+        let e = self.evaluate(mode, t, y, &state);
         RunSample {
             time_s: t,
             state,
@@ -637,87 +553,306 @@ fn simulate<const N: usize>(
             fin_fraction: e.fraction,
             setpoints: e.setpoints,
         }
-    };
-    let mut next_sample = 1usize;
-    let mut t = 0.0;
-    let mut cursor = 0usize;
-    let mut last_fire_s = 0.0;
-    let ended_by;
+    }
+}
 
-    'run: loop {
-        // Fire every step that is due now.
-        while let Some(step) = maneuver.steps.get(cursor) {
-            let due = match step.when {
-                Trigger::TimeS(at) => at <= t + 1e-9,
-                Trigger::AfterS(after) => last_fire_s + after <= t + 1e-9,
-                _ => false,
+/// Where a run stood at the start of one of its segments (after the steps due then had fired): what a resumed run
+/// goes back to.
+#[derive(Debug, Clone, PartialEq)]
+struct Checkpoint {
+    t: f64,
+    y: Vec<f64>,
+    mode: Mode,
+    cursor: usize,
+    last_fire_s: f64,
+    samples: usize,
+    next_sample: usize,
+    pieces: usize,
+    events: usize,
+    stats: Stats,
+}
+
+/// A run in progress, resumable: advanced segment by segment to any time, and taken back to a checkpoint where the
+/// program changes (a command at the playhead), so that the result equals running the changed program in one go.
+/// The engine's integration state; the vehicle, models and maneuver are handed to each call.
+#[derive(Debug, Clone)]
+pub struct RunState {
+    t: f64,
+    y: Vec<f64>,
+    mode: Mode,
+    cursor: usize,
+    last_fire_s: f64,
+    samples: Vec<RunSample>,
+    next_sample: usize,
+    trajectory: Trajectory,
+    events: Vec<FiredEvent>,
+    stats: Stats,
+    ended_by: Option<EndedBy>,
+    checkpoints: Vec<Checkpoint>,
+    initial_heading_rad: f64,
+}
+
+impl RunState {
+    /// Checks the maneuver against the vehicle and sets up the state at t = 0 (nothing integrated yet).
+    pub fn start(vehicle: &Vehicle, models: &FinnedModel, maneuver: &Maneuver) -> Result<Self, RunError> {
+        maneuver.validate()?;
+        maneuver.check_limits(vehicle.limits.max_rudder_deg, vehicle.limits.max_dorsal_angle_deg)?;
+        let engine = Engine::new(vehicle, models, maneuver);
+        let fin0 = if vehicle.dorsal_fin.deployed { 1.0 } else { 0.0 };
+        let speed = maneuver
+            .initial
+            .speed_m_s
+            .unwrap_or_else(|| models.nearest(fin0).steady_speed_m_s());
+        let mut initial = State::straight(speed);
+        initial.attitude_rad.z = engine.heading0_rad;
+        let depth0 = maneuver.initial.depth_m.unwrap_or(vehicle.environment.default_depth_m);
+        if engine.dof == Dof::Six {
+            initial.position_m.z = depth0;
+            if engine.surface_clearance(&initial) <= 0.0 {
+                return Err(ProgramError {
+                    field: "initial.depth_m".into(),
+                    reason: format!(
+                        "{depth0} m: the hull (radius {:.3} m) breaks the surface; start deeper",
+                        engine.hull_radius_m
+                    ),
+                }
+                .into());
+            }
+            if let Some(seabed) = maneuver.seabed_depth_m {
+                if seabed - depth0 <= engine.hull_radius_m {
+                    return Err(ProgramError {
+                        field: "seabed_depth_m".into(),
+                        reason: format!("{seabed} m: the vehicle starts at {depth0} m, on or below it"),
+                    }
+                    .into());
+                }
+            }
+        }
+        let mode = Mode {
+            rudder: if maneuver.heading_hold_at_start() {
+                RudderMode::Heading(engine.heading0_rad)
+            } else {
+                RudderMode::Fixed(0.0)
+            },
+            plane: if maneuver.depth_hold_at_start() {
+                PlaneMode::Depth(depth0)
+            } else {
+                PlaneMode::Fixed(0.0)
+            },
+            // A fin that is never erected has no angle to show.
+            dorsal_rad: if fin0 > 0.0 || maneuver.steps.iter().any(|s| s.dorsal.is_some()) {
+                rad_from_deg(vehicle.dorsal_fin.angle_deg)
+            } else {
+                0.0
+            },
+            deploy_from: fin0,
+            deploy_target: fin0,
+            deploy_start_s: 0.0,
+        };
+        let mut y = match engine.dof {
+            Dof::Three => initial.to_array3().to_vec(),
+            Dof::Six => initial.to_array6().to_vec(),
+        };
+        let interval = 1.0 / maneuver.sample_rate_hz;
+        let sample_count = (maneuver.duration_s / interval - 1e-9).ceil().max(0.0) as usize + 1;
+        let mut state = Self {
+            t: 0.0,
+            y: Vec::new(),
+            mode,
+            cursor: 0,
+            last_fire_s: 0.0,
+            // Room for the samples a run of its whole duration takes, up to a run's memory bound (an event may end
+            // it early).
+            samples: Vec::with_capacity((sample_count + 1).min(MAX_RUN_BYTES as usize / SAMPLE_BYTES / 4)),
+            next_sample: 1,
+            trajectory: Trajectory::default(),
+            events: Vec::new(),
+            stats: Stats::default(),
+            ended_by: None,
+            checkpoints: Vec::new(),
+            initial_heading_rad: engine.heading0_rad,
+        };
+        std::mem::swap(&mut state.y, &mut y);
+        state.fit_states(vehicle, maneuver);
+        Ok(state)
+    }
+
+    /// Widens the integrated state to the vehicle's and the extra states when the program (now) needs them: the
+    /// servos at their commanded angles, the autopilots' integrators at 0 (as at t = 0 of a program that had them).
+    fn fit_states(&mut self, vehicle: &Vehicle, maneuver: &Maneuver) {
+        let v = match maneuver.dof() {
+            Dof::Three => 6,
+            Dof::Six => 12,
+        };
+        if needs_extra_states(vehicle, maneuver) && self.y.len() == v {
+            self.y.extend([0.0; EXTRA_STATES]);
+            self.y[v + SERVO_DORSAL] = self.mode.dorsal_rad;
+        }
+    }
+
+    /// Simulated up to (s).
+    pub fn time_s(&self) -> f64 {
+        self.t
+    }
+
+    /// How the run ended, once it has.
+    pub fn ended_by(&self) -> Option<EndedBy> {
+        self.ended_by
+    }
+
+    /// The output samples so far (without the final one a finished run adds at its end).
+    pub fn samples(&self) -> &[RunSample] {
+        &self.samples
+    }
+
+    /// The continuous solution so far.
+    pub fn trajectory(&self) -> &Trajectory {
+        &self.trajectory
+    }
+
+    /// The steps fired so far.
+    pub fn events(&self) -> &[FiredEvent] {
+        &self.events
+    }
+
+    /// Runs whole segments until the run has reached `until_s` (s) or ended (its duration, a stop step, a broach,
+    /// the seabed). A segment is never cut at `until_s` (that would restart the integrator where the program has
+    /// no discontinuity): the run may go past it, to the end of the segment under way.
+    pub fn advance(
+        &mut self,
+        vehicle: &Vehicle,
+        models: &FinnedModel,
+        maneuver: &Maneuver,
+        until_s: f64,
+    ) -> Result<(), RunError> {
+        self.fit_states(vehicle, maneuver);
+        let engine = Engine::new(vehicle, models, maneuver);
+        let extra = self.y.len() > engine.vehicle_states();
+        while self.ended_by.is_none() && self.t < until_s {
+            let segment = match (engine.dof, extra) {
+                (Dof::Three, false) => self.segment::<6>(&engine, maneuver),
+                (Dof::Three, true) => self.segment::<{ 6 + EXTRA_STATES }>(&engine, maneuver),
+                (Dof::Six, false) => self.segment::<12>(&engine, maneuver),
+                (Dof::Six, true) => self.segment::<{ 12 + EXTRA_STATES }>(&engine, maneuver),
             };
-            if !due {
-                break;
-            }
-            if fire_next(
-                &engine,
-                &mut mode,
-                &mut y,
-                &maneuver.steps,
-                (&mut cursor, &mut last_fire_s),
-                t,
-                &mut events,
-            ) {
-                ended_by = EndedBy::Stop;
-                break 'run;
-            }
+            segment.map_err(|e| blame_tolerance(e, maneuver))?;
         }
-        if samples.is_empty() {
-            // The first sample shows the commands of the steps at t = 0 (a rudder step acts from t = 0 on).
-            samples.push(sample_at(t, &y, &mode));
-        }
-        if t >= duration - 1e-12 {
-            ended_by = EndedBy::Duration;
-            break;
-        }
-        // The segment ends at the next discontinuity in time.
-        let mut segment_end = duration;
-        let pending = maneuver.steps.get(cursor);
-        let mut armed = pending.is_some();
-        match pending.map(|s| s.when) {
-            Some(Trigger::TimeS(at)) => {
-                segment_end = segment_end.min(at);
-                armed = false;
-            }
-            Some(Trigger::AfterS(after)) => {
-                segment_end = segment_end.min(last_fire_s + after);
-                armed = false;
-            }
-            Some(Trigger::YawRateSteady { min_s, .. }) if last_fire_s + min_s > t + 1e-9 => {
-                segment_end = segment_end.min(last_fire_s + min_s);
-                armed = false;
-            }
-            _ => {}
-        }
-        if let Some(arrival) = engine.deploy_arrival_s(&mode, t) {
-            segment_end = segment_end.min(arrival);
-        }
+        Ok(())
+    }
 
+    /// Takes the run back to where the program's first `kept_steps` steps (and only they) had fired, at or before
+    /// `t_s`: the last checkpoint there. The caller then changes the program after those steps (the engine runs
+    /// the new one from the checkpoint on, exactly as it would from t = 0) and advances.
+    pub fn rewind(&mut self, t_s: f64, kept_steps: usize) {
+        let Some(i) = self
+            .checkpoints
+            .iter()
+            .rposition(|c| c.t <= t_s + 1e-12 && c.cursor <= kept_steps)
+        else {
+            return;
+        };
+        self.checkpoints.truncate(i + 1);
+        let c = self.checkpoints.pop().expect("kept");
+        self.t = c.t;
+        self.y = c.y;
+        self.mode = c.mode;
+        self.cursor = c.cursor;
+        self.last_fire_s = c.last_fire_s;
+        self.samples.truncate(c.samples);
+        self.next_sample = c.next_sample;
+        self.trajectory.truncate(c.pieces);
+        self.events.truncate(c.events);
+        self.stats = c.stats;
+        self.ended_by = None;
+    }
+
+    /// The run so far as a result (a run that has not ended yet is shown as ended by its duration, at the time it
+    /// has reached).
+    pub fn result(&self, vehicle: &Vehicle, models: &FinnedModel, maneuver: &Maneuver) -> RunResult {
+        let mut samples = self.samples.clone();
+        if samples.last().is_none_or(|s| s.time_s < self.t - 1e-12) {
+            samples.push(self.final_sample(vehicle, models, maneuver));
+        }
+        RunResult {
+            maneuver: maneuver.clone(),
+            samples,
+            events: self.events.clone(),
+            ended_by: self.ended_by.unwrap_or(EndedBy::Duration),
+            end_time_s: self.t,
+            trajectory: self.trajectory.clone(),
+            initial_heading_rad: self.initial_heading_rad,
+            stats: self.stats,
+        }
+    }
+
+    /// The finished run as its result, without copying its samples and solution.
+    fn into_result(mut self, vehicle: &Vehicle, models: &FinnedModel, maneuver: &Maneuver) -> RunResult {
+        if self.samples.last().is_none_or(|s| s.time_s < self.t - 1e-12) {
+            let last = self.final_sample(vehicle, models, maneuver);
+            self.samples.push(last);
+        }
+        RunResult {
+            maneuver: maneuver.clone(),
+            samples: self.samples,
+            events: self.events,
+            ended_by: self.ended_by.unwrap_or(EndedBy::Duration),
+            end_time_s: self.t,
+            trajectory: self.trajectory,
+            initial_heading_rad: self.initial_heading_rad,
+            stats: self.stats,
+        }
+    }
+
+    /// The sample at the time the run has reached, as the engine takes it at the end of a run.
+    pub fn final_sample(&self, vehicle: &Vehicle, models: &FinnedModel, maneuver: &Maneuver) -> RunSample {
+        Engine::new(vehicle, models, maneuver).sample_at(self.t, &self.y, &self.mode)
+    }
+
+    /// One pass of the run: fires the steps due now, then integrates one segment (to the next discontinuity, or an
+    /// event inside it), or ends the run.
+    fn segment<const N: usize>(&mut self, engine: &Engine, maneuver: &Maneuver) -> Result<(), RunError> {
+        let mut y: [f64; N] = self.y[..].try_into().expect("the state has the segment's size");
+        let fired_stop = self.fire_due(engine, maneuver, &mut y);
+        self.y.copy_from_slice(&y);
+        if fired_stop {
+            self.ended_by = Some(EndedBy::Stop);
+            return Ok(());
+        }
+        self.checkpoints.push(Checkpoint {
+            t: self.t,
+            y: self.y.clone(),
+            mode: self.mode,
+            cursor: self.cursor,
+            last_fire_s: self.last_fire_s,
+            samples: self.samples.len(),
+            next_sample: self.next_sample,
+            pieces: self.trajectory.len(),
+            events: self.events.len(),
+            stats: self.stats,
+        });
+        if self.samples.is_empty() {
+            // The first sample shows the commands of the steps at t = 0 (a rudder step acts from t = 0 on).
+            self.samples.push(engine.sample_at(self.t, &y, &self.mode));
+        }
+        let duration = maneuver.duration_s;
+        if self.t >= duration - 1e-12 {
+            self.ended_by = Some(EndedBy::Duration);
+            return Ok(());
+        }
+        let (segment_end, armed) = self.segment_end(engine, maneuver);
         let mut watches: Vec<(Watch, f64)> = Vec::new();
         if armed {
-            let trigger = pending.expect("armed means pending").when;
-            let g0 = engine.trigger_value(&trigger, &mode, t, &y).expect("a state trigger");
+            let trigger = maneuver.steps[self.cursor].when;
+            let g0 = engine.trigger_value(&trigger, &self.mode, self.t, &y).expect("a state trigger");
             if matches!(trigger, Trigger::YawRateSteady { .. }) && g0 <= 0.0 {
                 // Already steady when it became armed: fire now.
-                if fire_next(
-                    &engine,
-                    &mut mode,
-                    &mut y,
-                    &maneuver.steps,
-                    (&mut cursor, &mut last_fire_s),
-                    t,
-                    &mut events,
-                ) {
-                    ended_by = EndedBy::Stop;
-                    break;
+                let stop = self.fire_next(engine, maneuver, &mut y);
+                self.y.copy_from_slice(&y);
+                self.checkpoints.pop();
+                if stop {
+                    self.ended_by = Some(EndedBy::Stop);
                 }
-                continue;
+                return Ok(());
             }
             watches.push((Watch::Step, g0));
         }
@@ -725,29 +860,123 @@ fn simulate<const N: usize>(
             let s = engine.state_of(&y);
             watches.push((Watch::Broach, engine.surface_clearance(&s)));
             if let Some(seabed) = maneuver.seabed_depth_m {
-                watches.push((Watch::Seabed(seabed), seabed_gap(&engine, &s, seabed)));
+                watches.push((Watch::Seabed(seabed), seabed_gap(engine, &s, seabed)));
             }
         }
+        let (end, fired) = self.integrate::<N>(engine, maneuver, y, segment_end, watches)?;
+        self.t = end.time_s;
+        let mut y = end.state;
+        self.ended_by = match fired {
+            Some(Watch::Step) => self.fire_next(engine, maneuver, &mut y).then_some(EndedBy::Stop),
+            Some(Watch::Broach) => Some(EndedBy::Broached),
+            Some(Watch::Seabed(_)) => Some(EndedBy::Seabed),
+            None => None,
+        };
+        self.y.copy_from_slice(&y);
+        Ok(())
+    }
+
+    /// Fires every step that is due at the current time; returns whether one stopped the run.
+    fn fire_due(&mut self, engine: &Engine, maneuver: &Maneuver, y: &mut [f64]) -> bool {
+        while let Some(step) = maneuver.steps.get(self.cursor) {
+            let due = match step.when {
+                Trigger::TimeS(at) => at <= self.t + 1e-9,
+                Trigger::AfterS(after) => self.last_fire_s + after <= self.t + 1e-9,
+                _ => false,
+            };
+            if !due {
+                return false;
+            }
+            if self.fire_next(engine, maneuver, y) {
+                return true;
+            }
+        }
+        false
+    }
+
+    /// Fires the program's next step now: applies its commands, logs the event, advances the cursor; returns
+    /// whether the step stops the run.
+    fn fire_next(&mut self, engine: &Engine, maneuver: &Maneuver, y: &mut [f64]) -> bool {
+        let step = &maneuver.steps[self.cursor];
+        let stop = fire(engine, &mut self.mode, y, step, self.t);
+        self.events.push(event(self.cursor, step, self.t, engine, y));
+        self.cursor += 1;
+        self.last_fire_s = self.t;
+        stop
+    }
+
+    /// The segment's end in time (the duration, the pending step's time, the fin's arrival) and whether the pending
+    /// step's state trigger is armed in it.
+    fn segment_end(&self, engine: &Engine, maneuver: &Maneuver) -> (f64, bool) {
+        let mut segment_end = maneuver.duration_s;
+        let pending = maneuver.steps.get(self.cursor);
+        let mut armed = pending.is_some();
+        match pending.map(|s| s.when) {
+            Some(Trigger::TimeS(at)) => {
+                segment_end = segment_end.min(at);
+                armed = false;
+            }
+            Some(Trigger::AfterS(after)) => {
+                segment_end = segment_end.min(self.last_fire_s + after);
+                armed = false;
+            }
+            Some(Trigger::YawRateSteady { min_s, .. }) if self.last_fire_s + min_s > self.t + 1e-9 => {
+                segment_end = segment_end.min(self.last_fire_s + min_s);
+                armed = false;
+            }
+            _ => {}
+        }
+        if let Some(arrival) = engine.deploy_arrival_s(&self.mode, self.t) {
+            segment_end = segment_end.min(arrival);
+        }
+        (segment_end, armed)
+    }
+
+    /// Integrates one segment from the current time to `segment_end`, keeping its pieces and samples, stopping at
+    /// the earliest watched crossing; returns where it ended and what fired.
+    fn integrate<const N: usize>(
+        &mut self,
+        engine: &Engine,
+        maneuver: &Maneuver,
+        y: [f64; N],
+        segment_end: f64,
+        mut watches: Vec<(Watch, f64)>,
+    ) -> Result<(SegmentEnd<N>, Option<Watch>), RunError> {
+        let v = engine.vehicle_states();
+        let interval = 1.0 / maneuver.sample_rate_hz;
+        let duration = maneuver.duration_s;
+        let sample_count = (duration / interval - 1e-9).ceil().max(0.0) as usize + 1;
+        let sample_time = |i: usize| (i as f64 * interval).min(duration);
+        let integrator = DormandPrince {
+            tolerances: Tolerances {
+                absolute: maneuver.tolerance,
+                relative: maneuver.tolerance,
+            },
+            state_limit: 1e7,
+            ..Default::default()
+        };
+        let mode = self.mode;
+        let cursor = self.cursor;
         let watch_value = |watch: Watch, time: f64, y: &[f64; N]| -> f64 {
             match watch {
                 Watch::Step => engine
                     .trigger_value(&maneuver.steps[cursor].when, &mode, time, y)
                     .expect("a state trigger"),
                 Watch::Broach => engine.surface_clearance(&engine.state_of(y)),
-                Watch::Seabed(depth) => seabed_gap(&engine, &engine.state_of(y), depth),
+                Watch::Seabed(depth) => seabed_gap(engine, &engine.state_of(y), depth),
             }
         };
-
-        let mut fired: Option<(Watch, f64)> = None;
+        let (samples, trajectory, next_sample) = (&mut self.samples, &mut self.trajectory, &mut self.next_sample);
+        let mut fired: Option<Watch> = None;
         let mut diverged: Option<IntegrationError> = None;
-        let segment_mode = mode;
+        let mut over_memory: Option<f64> = None;
         let end = integrator.integrate_segment(
-            |time, y| engine.derivative(&segment_mode, time, y),
-            t,
+            |time, y| engine.derivative(&mode, time, y),
+            self.t,
             y,
             segment_end,
-            &engine.error_weights::<N>(&segment_mode),
-            &mut stats,
+            &engine.error_weights::<N>(&mode),
+            &mut self.stats,
             |step: &DenseStep<N>| {
                 // Events in this step: the earliest crossing wins.
                 let mut stop_at: Option<(Watch, f64)> = None;
@@ -791,13 +1020,13 @@ fn simulate<const N: usize>(
                 }
                 trajectory.push(step, v, until);
                 let slack = 1e-12 * step.size_s;
-                while next_sample < sample_count && sample_time(next_sample) <= until + slack {
-                    let ts = sample_time(next_sample);
+                while *next_sample < sample_count && sample_time(*next_sample) <= until + slack {
+                    let ts = sample_time(*next_sample);
                     if stop_at.is_some() && ts > until {
                         break;
                     }
-                    samples.push(sample_at(ts, &step.state_at(ts), &segment_mode));
-                    next_sample += 1;
+                    samples.push(engine.sample_at(ts, &step.state_at(ts), &mode));
+                    *next_sample += 1;
                 }
                 let held = samples.len() * SAMPLE_BYTES + trajectory.len() * Trajectory::PIECE_BYTES;
                 if held as f64 > MAX_RUN_BYTES {
@@ -806,7 +1035,7 @@ fn simulate<const N: usize>(
                 }
                 match stop_at {
                     Some(found) => {
-                        fired = Some(found);
+                        fired = Some(found.0);
                         StepVerdict::StopAt(found.1)
                     }
                     None => StepVerdict::Continue,
@@ -824,67 +1053,20 @@ fn simulate<const N: usize>(
                      integrator steps); lower the sample rate, or loosen `tolerance` ({:e})",
                     short_number(maneuver.sample_rate_hz),
                     MAX_RUN_BYTES / 1e6,
-                    samples.len(),
-                    trajectory.len(),
+                    self.samples.len(),
+                    self.trajectory.len(),
                     maneuver.tolerance
                 ),
             }
             .into());
         }
-        t = end.time_s;
-        y = end.state;
-        let ending = match fired {
-            Some((Watch::Step, _)) => {
-                let cursor = (&mut cursor, &mut last_fire_s);
-                fire_next(&engine, &mut mode, &mut y, &maneuver.steps, cursor, t, &mut events).then_some(EndedBy::Stop)
-            }
-            Some((Watch::Broach, _)) => Some(EndedBy::Broached),
-            Some((Watch::Seabed(_), _)) => Some(EndedBy::Seabed),
-            None => None,
-        };
-        if let Some(end) = ending {
-            ended_by = end;
-            break;
-        }
+        Ok((end, fired))
     }
-    if samples.last().is_none_or(|s| s.time_s < t - 1e-12) {
-        samples.push(sample_at(t, &y, &mode));
-    }
-    Ok(RunResult {
-        maneuver: maneuver.clone(),
-        samples,
-        events,
-        ended_by,
-        end_time_s: t,
-        trajectory,
-        initial_heading_rad: engine.heading0_rad,
-        stats,
-    })
 }
 
 /// Clearance of the hull's bottom above the seabed (m): > 0 clear.
 fn seabed_gap(engine: &Engine, s: &State, seabed_m: f64) -> f64 {
     seabed_m - s.position_m.z - engine.hull_radius_m - engine.hull_reach_m * s.attitude_rad.y.sin().abs()
-}
-
-/// Fires the program's next step at t: applies its commands, logs the event, advances the cursor (the next step's
-/// index and the time the last one fired); returns whether the step stops the run.
-fn fire_next(
-    engine: &Engine,
-    mode: &mut Mode,
-    y: &mut [f64],
-    steps: &[Step],
-    cursor: (&mut usize, &mut f64),
-    t: f64,
-    events: &mut Vec<FiredEvent>,
-) -> bool {
-    let (next, last_fire_s) = cursor;
-    let step = &steps[*next];
-    let stop = fire(engine, mode, y, step, t);
-    events.push(event(*next, step, t, engine, y));
-    *next += 1;
-    *last_fire_s = t;
-    stop
 }
 
 fn event(index: usize, step: &Step, t: f64, engine: &Engine, y: &[f64]) -> FiredEvent {

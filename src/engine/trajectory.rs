@@ -34,6 +34,11 @@ impl Trajectory {
         self.pieces.len()
     }
 
+    /// Keeps the first `len` pieces (a resumed run goes back to a checkpoint).
+    pub fn truncate(&mut self, len: usize) {
+        self.pieces.truncate(len);
+    }
+
     /// Whether the solution has no piece yet.
     pub fn is_empty(&self) -> bool {
         self.pieces.is_empty()
