@@ -234,5 +234,50 @@ fn stability(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, rhs, turns, sweep, maneuvers, prediction, recording, stability);
+/// A 600 s lab free run with 100 commands (one every 6 s, alternating rudder angles), resumed at each, against one
+/// 600 s run of the same final program from t = 0 (the bound: at most 3×).
+fn lab_session(c: &mut Criterion) {
+    use dorsal::engine::program::Step;
+    use dorsal::lab::choice::ManeuverChoice;
+    use dorsal::lab::session::Session;
+    let vehicle = Vehicle::default_remus();
+    let session = || {
+        let choice = ManeuverChoice::default();
+        let mut s = Session::start(vehicle.clone(), choice.maneuver(Default::default()), true, None).unwrap();
+        for i in 0..100 {
+            s.advance(6.0).unwrap();
+            let rudder = if i % 2 == 0 { 10.0 } else { -10.0 };
+            s.command(Step {
+                rudder_deg: Some(rudder),
+                ..Default::default()
+            })
+            .unwrap();
+        }
+        s
+    };
+    let finished = session();
+    let program = finished.maneuver.clone();
+    let mut group = c.benchmark_group("lab");
+    group.sample_size(10);
+    group.bench_function("lab_session_600s_100_commands", |b| b.iter(|| black_box(session())));
+    group.bench_function("run_600s_same_program", |b| {
+        b.iter(|| {
+            let models = dorsal::engine::models_for(&vehicle, &program);
+            dorsal::engine::run(&vehicle, &models, black_box(&program)).unwrap()
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(
+    benches,
+    lab_session,
+    rhs,
+    turns,
+    sweep,
+    maneuvers,
+    prediction,
+    recording,
+    stability
+);
 criterion_main!(benches);

@@ -429,3 +429,91 @@ fn screen(width: u32, height: u32) -> egui::RawInput {
         ..Default::default()
     }
 }
+
+/// A session resumed at every command equals the final program run in one go from t = 0 (1e-9 on every sample),
+/// for the vehicle and its ghost, in 3-DOF and 6-DOF, with merged commands, a fin deployed and horizons extended.
+#[test]
+fn a_resumed_session_equals_its_program_run_in_one_go() {
+    use dorsal::engine::program::FinCommand;
+    for (kind_six, ghost) in [(false, Some(GhostSpec::WithoutFin)), (true, None)] {
+        let choice = ManeuverChoice {
+            kind: ManeuverKind::FreeRun,
+            six_dof: kind_six,
+            ..Default::default()
+        };
+        let vehicle = common::counter_rotated_fin_vehicle();
+        let mut vehicle_retracted = vehicle.clone();
+        vehicle_retracted.dorsal_fin.deployed = false;
+        let mut s = Session::start(
+            vehicle_retracted.clone(),
+            choice.maneuver(VehicleChoice::default()),
+            true,
+            ghost,
+        )
+        .unwrap();
+        let commands: Vec<(f64, Step)> = vec![
+            (
+                3.0,
+                Step {
+                    rudder_deg: Some(12.0),
+                    ..Default::default()
+                },
+            ),
+            // Within the merge window: replaces the previous command.
+            (
+                0.1,
+                Step {
+                    rudder_deg: Some(15.0),
+                    ..Default::default()
+                },
+            ),
+            (
+                7.5,
+                Step {
+                    dorsal: Some(FinCommand::Deploy),
+                    ..Default::default()
+                },
+            ),
+            (
+                20.0,
+                Step {
+                    heading_hold_deg: Some(200.0),
+                    ..Default::default()
+                },
+            ),
+            (
+                40.0,
+                Step {
+                    rudder_deg: Some(-8.0),
+                    ..Default::default()
+                },
+            ),
+        ];
+        for (dt, step) in commands {
+            s.advance(dt).unwrap();
+            s.command(step).unwrap();
+        }
+        // Past the horizon: the run is extended (resumed) twice.
+        s.advance(50.0).unwrap();
+        let one_go = |v: &Vehicle, m: &dorsal::engine::program::Maneuver| engine::run(v, &models_for(v, m), m).unwrap();
+        let mut runs = vec![(&s.main, one_go(&vehicle_retracted, &s.main.maneuver))];
+        if let Some(g) = &s.ghost {
+            runs.push((g, one_go(&g.vehicle, &g.maneuver)));
+        }
+        for (resumed, direct) in runs {
+            let r = &resumed.run;
+            assert_eq!(r.samples.len(), direct.samples.len());
+            assert_eq!(r.events.len(), direct.events.len());
+            assert_eq!(r.end_time_s, direct.end_time_s);
+            for (a, b) in r.samples.iter().zip(&direct.samples) {
+                assert_eq!(a.time_s, b.time_s);
+                let (a, b) = (a.state.to_array6(), b.state.to_array6());
+                let gap = a.iter().zip(&b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+                assert!(gap <= 1e-9, "{gap}");
+            }
+            for t in [1.0, 33.3, 70.0, r.end_time_s] {
+                assert_eq!(r.trajectory.state_at(t), direct.trajectory.state_at(t));
+            }
+        }
+    }
+}

@@ -19,9 +19,7 @@ pub mod trajectory;
 
 use crate::model::conventions::rad_from_deg;
 use crate::model::forces::{Controls, ForceBreakdown};
-use crate::model::integrate::{
-    DenseStep, DormandPrince, IntegrationError, SegmentEnd, Stats, StepVerdict, Tolerances,
-};
+use crate::model::integrate::{DenseStep, DormandPrince, IntegrationError, SegmentEnd, Stats, StepVerdict, Tolerances};
 use crate::model::motion::{Dof, FinnedModel, State};
 use crate::model::vehicle::{short_number, Vehicle};
 
@@ -590,6 +588,8 @@ pub struct RunState {
     ended_by: Option<EndedBy>,
     checkpoints: Vec<Checkpoint>,
     initial_heading_rad: f64,
+    /// How many samples, pieces and events a result synchronised by [`RunState::sync`] shares with this state.
+    synced: [usize; 3],
 }
 
 impl RunState {
@@ -671,6 +671,7 @@ impl RunState {
             ended_by: None,
             checkpoints: Vec::new(),
             initial_heading_rad: engine.heading0_rad,
+            synced: [0; 3],
         };
         std::mem::swap(&mut state.y, &mut y);
         state.fit_states(vehicle, maneuver);
@@ -764,11 +765,37 @@ impl RunState {
         self.events.truncate(c.events);
         self.stats = c.stats;
         self.ended_by = None;
+        self.synced = [
+            self.synced[0].min(c.samples),
+            self.synced[1].min(c.pieces),
+            self.synced[2].min(c.events),
+        ];
+    }
+
+    /// Brings `result` (an earlier [`RunState::result`] of this run, or a later `sync`) up to date, copying only
+    /// what changed since: a command at the playhead costs the time from its checkpoint on, not the whole run.
+    pub fn sync(&mut self, vehicle: &Vehicle, models: &FinnedModel, maneuver: &Maneuver, result: &mut RunResult) {
+        let [samples, pieces, events] = self.synced;
+        result.samples.truncate(samples);
+        result.samples.extend_from_slice(&self.samples[samples..]);
+        if result.samples.last().is_none_or(|s| s.time_s < self.t - 1e-12) {
+            result.samples.push(self.final_sample(vehicle, models, maneuver));
+        }
+        result.trajectory.truncate(pieces);
+        result.trajectory.extend_from(&self.trajectory, pieces);
+        result.events.truncate(events);
+        result.events.extend_from_slice(&self.events[events..]);
+        result.maneuver.clone_from(maneuver);
+        result.ended_by = self.ended_by.unwrap_or(EndedBy::Duration);
+        result.end_time_s = self.t;
+        result.stats = self.stats;
+        self.synced = [self.samples.len(), self.trajectory.len(), self.events.len()];
     }
 
     /// The run so far as a result (a run that has not ended yet is shown as ended by its duration, at the time it
     /// has reached).
-    pub fn result(&self, vehicle: &Vehicle, models: &FinnedModel, maneuver: &Maneuver) -> RunResult {
+    pub fn result(&mut self, vehicle: &Vehicle, models: &FinnedModel, maneuver: &Maneuver) -> RunResult {
+        self.synced = [self.samples.len(), self.trajectory.len(), self.events.len()];
         let mut samples = self.samples.clone();
         if samples.last().is_none_or(|s| s.time_s < self.t - 1e-12) {
             samples.push(self.final_sample(vehicle, models, maneuver));
@@ -818,6 +845,15 @@ impl RunState {
             self.ended_by = Some(EndedBy::Stop);
             return Ok(());
         }
+        let duration = maneuver.duration_s;
+        if self.t >= duration - 1e-12 {
+            // No checkpoint at the end: a longer duration resumes from the last segment's start, as one run would.
+            if self.samples.is_empty() {
+                self.samples.push(engine.sample_at(self.t, &y, &self.mode));
+            }
+            self.ended_by = Some(EndedBy::Duration);
+            return Ok(());
+        }
         self.checkpoints.push(Checkpoint {
             t: self.t,
             y: self.y.clone(),
@@ -834,16 +870,13 @@ impl RunState {
             // The first sample shows the commands of the steps at t = 0 (a rudder step acts from t = 0 on).
             self.samples.push(engine.sample_at(self.t, &y, &self.mode));
         }
-        let duration = maneuver.duration_s;
-        if self.t >= duration - 1e-12 {
-            self.ended_by = Some(EndedBy::Duration);
-            return Ok(());
-        }
         let (segment_end, armed) = self.segment_end(engine, maneuver);
         let mut watches: Vec<(Watch, f64)> = Vec::new();
         if armed {
             let trigger = maneuver.steps[self.cursor].when;
-            let g0 = engine.trigger_value(&trigger, &self.mode, self.t, &y).expect("a state trigger");
+            let g0 = engine
+                .trigger_value(&trigger, &self.mode, self.t, &y)
+                .expect("a state trigger");
             if matches!(trigger, Trigger::YawRateSteady { .. }) && g0 <= 0.0 {
                 // Already steady when it became armed: fire now.
                 let stop = self.fire_next(engine, maneuver, &mut y);

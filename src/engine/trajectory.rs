@@ -39,6 +39,11 @@ impl Trajectory {
         self.pieces.truncate(len);
     }
 
+    /// Appends the pieces of `other` from index `from` on (a resumed run's new pieces).
+    pub fn extend_from(&mut self, other: &Trajectory, from: usize) {
+        self.pieces.extend_from_slice(&other.pieces[from..]);
+    }
+
     /// Whether the solution has no piece yet.
     pub fn is_empty(&self) -> bool {
         self.pieces.is_empty()

@@ -3,12 +3,13 @@
 //!
 //! Everything is the engine's: a session never integrates by itself. A command the user gives at the playhead
 //! (rudder, heading or depth setpoint, fin) becomes a program step at that time; the program keeps the steps that
-//! had fired by then, so the run up to the playhead is unchanged, and the engine runs it again for both vehicles.
+//! had fired by then, so the run up to the playhead is unchanged, and the engine resumes both vehicles' runs from
+//! their last checkpoint before the playhead (the result equals running the new program in one go).
 //! A free run is simulated [`FREE_RUN_HORIZON_S`] ahead of the playhead and extended as the playhead gets there.
 
 use crate::analysis::stability::Stability;
 use crate::engine::program::{Maneuver, Step, Trigger, MAX_DURATION_S};
-use crate::engine::{self, models_for, RunError, RunResult, RunSample};
+use crate::engine::{self, models_for, RunError, RunResult, RunSample, RunState};
 use crate::model::forces::ForceBreakdown;
 use crate::model::motion::{FinnedModel, Model, State};
 use crate::model::vehicle::Vehicle;
@@ -31,7 +32,8 @@ pub enum GhostSpec {
     Vehicle(Box<Vehicle>),
 }
 
-/// One vehicle's run in a session.
+/// One vehicle's run in a session: resumable, so that a command or a longer horizon costs the time from the
+/// playhead on, never the whole program again.
 #[derive(Debug, Clone)]
 pub struct LabRun {
     /// The vehicle.
@@ -40,20 +42,69 @@ pub struct LabRun {
     pub models: FinnedModel,
     /// The program it ran (the ghost's may leave out the fin commands).
     pub maneuver: Maneuver,
-    /// The engine's result.
+    /// The engine's result, kept up to date with `state`.
     pub run: RunResult,
+    /// The engine's state, resumable.
+    state: RunState,
 }
 
 impl LabRun {
     fn new(vehicle: Vehicle, maneuver: Maneuver) -> Result<Self, RunError> {
         let models = models_for(&vehicle, &maneuver);
-        let run = engine::run(&vehicle, &models, &maneuver)?;
+        let mut state = RunState::start(&vehicle, &models, &maneuver)?;
+        state.advance(&vehicle, &models, &maneuver, f64::INFINITY)?;
+        let run = state.result(&vehicle, &models, &maneuver);
         Ok(Self {
             vehicle,
             models,
             maneuver,
             run,
+            state,
         })
+    }
+
+    /// Runs a changed program (more or other steps after those that had fired by `at_s`, a longer duration):
+    /// from the engine's last checkpoint before the change when only the program's later steps or its duration
+    /// changed, else from t = 0. Either way the result is the changed program's, as if run in one go.
+    fn update(&mut self, maneuver: Maneuver, at_s: f64) -> Result<(), RunError> {
+        let settings_kept = Maneuver {
+            steps: Vec::new(),
+            duration_s: 0.0,
+            name: String::new(),
+            ..maneuver.clone()
+        } == Maneuver {
+            steps: Vec::new(),
+            duration_s: 0.0,
+            name: String::new(),
+            ..self.maneuver.clone()
+        };
+        // The models serve the new program unless it moves a fin the old one never moved ([`models_for`]).
+        let moves = |m: &Maneuver| m.steps.iter().any(|s| s.dorsal.is_some());
+        let models_kept = moves(&self.maneuver) || !moves(&maneuver);
+        if !(settings_kept && models_kept) {
+            *self = Self::new(self.vehicle.clone(), maneuver)?;
+            return Ok(());
+        }
+        let kept = self
+            .maneuver
+            .steps
+            .iter()
+            .zip(&maneuver.steps)
+            .take_while(|(a, b)| a == b)
+            .count();
+        let at_s = if kept == maneuver.steps.len() && kept == self.maneuver.steps.len() {
+            // Only the duration changed: resume from the last segment's start.
+            self.state.time_s()
+        } else {
+            at_s
+        };
+        self.state.rewind(at_s, kept);
+        self.maneuver = maneuver;
+        self.state
+            .advance(&self.vehicle, &self.models, &self.maneuver, f64::INFINITY)?;
+        self.state
+            .sync(&self.vehicle, &self.models, &self.maneuver, &mut self.run);
+        Ok(())
     }
 
     /// The sample shown at `t_s`: the state interpolated on the dense output, the controls, setpoints and fin of
@@ -190,11 +241,23 @@ impl Session {
         self.ghost_inputs().map(|(v, m)| LabRun::new(v, m)).transpose()
     }
 
-    /// Runs the program again on both vehicles (after a command or a change of vehicle).
+    /// Runs the program again on both vehicles from scratch (after a change of vehicle).
     fn rerun(&mut self) -> Result<(), RunError> {
         let main = LabRun::new(self.main.vehicle.clone(), self.maneuver.clone())?;
         self.main = main;
         self.ghost = self.run_ghost()?;
+        self.time_s = self.time_s.min(self.end_time_s());
+        Ok(())
+    }
+
+    /// Runs the changed program (a command at `at_s`, a longer horizon) on both vehicles, each resumed from its
+    /// last checkpoint before the change.
+    fn resume(&mut self, at_s: f64) -> Result<(), RunError> {
+        self.main.update(self.maneuver.clone(), at_s)?;
+        let ghost_program = self.ghost_inputs().map(|(_, maneuver)| maneuver);
+        if let (Some(ghost), Some(maneuver)) = (self.ghost.as_mut(), ghost_program) {
+            ghost.update(maneuver, at_s)?;
+        }
         self.time_s = self.time_s.min(self.end_time_s());
         Ok(())
     }
@@ -223,7 +286,7 @@ impl Session {
             if extended > self.maneuver.duration_s {
                 self.maneuver.duration_s = extended;
                 self.time_s = target;
-                self.rerun()?;
+                self.resume(target)?;
             }
         }
         self.time_s = target.min(self.end_time_s());
@@ -268,7 +331,7 @@ impl Session {
             self.open_ended = true;
         }
         self.maneuver.duration_s = (now + FREE_RUN_HORIZON_S).min(MAX_DURATION_S);
-        self.rerun()
+        self.resume(now)
     }
 
     /// Replaces the vehicle (a new fin geometry, another preset): the program so far runs again on it, as if the
