@@ -29,7 +29,7 @@ fn vehicle() -> Vehicle {
 fn lab() -> Lab {
     let v = vehicle();
     let mut settings = ViewerSettings::from_vehicle(&v, 10.0);
-    settings.choice.kind = ManeuverKind::Zigzag;
+    settings.choice.kind = ManeuverKind::Standard("zigzag");
     settings.ghost = GhostSetting::WithoutFin;
     let mut lab = Lab::new(v, "remus100-trakht2019".into(), settings).unwrap();
     lab.session.advance(8.0).unwrap();
@@ -64,7 +64,7 @@ fn frame(c: &mut Criterion) {
     {
         let mut offscreen = Offscreen::new(Gpu::headless().unwrap(), (1280, 720), &vehicle.hull);
         group.bench_function("offscreen_frame_1280x720", |b| {
-            b.iter(|| offscreen.render(&turn_end(&model, &turn, &camera, 1280.0 / 720.0)))
+            b.iter(|| offscreen.render(&turn_end(&model, &turn.run, &camera, 1280.0 / 720.0)))
         });
     }
     let mut lab = lab();

@@ -115,14 +115,7 @@ impl Run {
     /// The sample shown at `t_s`: the state on the dense output, the controls, setpoints and fin of the last
     /// output sample at or before it.
     pub fn sample_at(&self, t_s: f64) -> RunSample {
-        let t = t_s.clamp(0.0, self.result.end_time_s);
-        let samples = &self.result.samples;
-        let i = samples.partition_point(|s| s.time_s <= t + 1e-12).saturating_sub(1);
-        RunSample {
-            time_s: t,
-            state: self.result.trajectory.state_at(t),
-            ..samples[i]
-        }
+        self.result.sample_at(t_s)
     }
 
     /// The force breakdown at `t_s` (N, N·m, body axes): each force family, with the fin at its erected fraction.

@@ -36,7 +36,7 @@ fn session(kind: ManeuverKind, vehicle: Vehicle, ghost: Option<GhostSpec>) -> Se
 #[test]
 fn picking_the_zigzag_builds_and_runs_the_engines_zigzag() {
     let choice = ManeuverChoice {
-        kind: ManeuverKind::Zigzag,
+        kind: ManeuverKind::Standard("zigzag"),
         ..Default::default()
     };
     let m = choice.maneuver(VehicleChoice::default());
@@ -61,7 +61,7 @@ fn picking_the_zigzag_builds_and_runs_the_engines_zigzag() {
 
 #[test]
 fn every_kind_runs_and_its_metrics_appear_as_they_become_known() {
-    for kind in ManeuverKind::ALL {
+    for kind in ManeuverKind::all() {
         let s = session(kind, Vehicle::default_remus(), None);
         let choice = ManeuverChoice {
             kind,
@@ -77,9 +77,9 @@ fn every_kind_runs_and_its_metrics_appear_as_they_become_known() {
             "{kind:?}: {early:?} / {late:?}"
         );
     }
-    let s = session(ManeuverKind::Zigzag, Vehicle::default_remus(), None);
+    let s = session(ManeuverKind::Standard("zigzag"), Vehicle::default_remus(), None);
     let choice = ManeuverChoice {
-        kind: ManeuverKind::Zigzag,
+        kind: ManeuverKind::Standard("zigzag"),
         ..Default::default()
     };
     let overshoots = |t: f64| {
@@ -162,7 +162,7 @@ fn dragging_a_slider_while_running_merges_its_commands() {
 fn the_ghost_without_the_fin_is_the_bare_vehicle_and_parts_from_a_finned_one() {
     // A vehicle with no fin: the ghost runs the very same vehicle.
     let mut s = session(
-        ManeuverKind::Turn,
+        ManeuverKind::Standard("turn"),
         Vehicle::default_remus(),
         Some(GhostSpec::WithoutFin),
     );
@@ -171,7 +171,7 @@ fn the_ghost_without_the_fin_is_the_bare_vehicle_and_parts_from_a_finned_one() {
     assert_eq!(g.sample_at(30.0).state, s.main.sample_at(30.0).state);
     // A counter-rotated fin: the two trails part.
     let vehicle = common::counter_rotated_fin_vehicle();
-    let mut s = session(ManeuverKind::Turn, vehicle, Some(GhostSpec::WithoutFin));
+    let mut s = session(ManeuverKind::Standard("turn"), vehicle, Some(GhostSpec::WithoutFin));
     s.advance(30.0).unwrap();
     let g = s.ghost.as_ref().unwrap();
     let apart = (g.sample_at(30.0).state.position_m - s.main.sample_at(30.0).state.position_m).norm();
@@ -363,12 +363,12 @@ fn at_1280_by_720_and_1600_by_900_no_text_overlaps_and_the_vehicle_stays_in_view
     use dorsal::viewer::paint::layout;
     let vehicle = common::counter_rotated_fin_vehicle();
     for (kind, t, (width, height)) in [
-        (ManeuverKind::Zigzag, 8.0, (1280, 720)),
-        (ManeuverKind::Turn, 20.0, (1280, 720)),
+        (ManeuverKind::Standard("zigzag"), 8.0, (1280, 720)),
+        (ManeuverKind::Standard("turn"), 20.0, (1280, 720)),
         (ManeuverKind::FreeRun, 3.0, (1280, 720)),
-        (ManeuverKind::DepthChange, 15.0, (1280, 720)),
-        (ManeuverKind::Zigzag, 8.0, (1600, 900)),
-        (ManeuverKind::DepthChange, 15.0, (1600, 900)),
+        (ManeuverKind::Standard("depth-change"), 15.0, (1280, 720)),
+        (ManeuverKind::Standard("zigzag"), 8.0, (1600, 900)),
+        (ManeuverKind::Standard("depth-change"), 15.0, (1600, 900)),
     ] {
         let mut settings = ViewerSettings::from_vehicle(&vehicle, 10.0);
         settings.choice.kind = kind;

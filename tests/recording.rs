@@ -349,7 +349,7 @@ fn a_lab_session_records_the_vehicle_the_ghost_and_the_maneuver_file() {
     use dorsal::lab::session::{GhostSpec, Session};
     let vehicle = common::finned_vehicle();
     let choice = ManeuverChoice {
-        kind: ManeuverKind::Zigzag,
+        kind: ManeuverKind::Standard("zigzag"),
         ..Default::default()
     };
     let maneuver = choice.maneuver(Default::default());
@@ -357,7 +357,15 @@ fn a_lab_session_records_the_vehicle_the_ghost_and_the_maneuver_file() {
     session.advance(5.0).unwrap();
     let (rec, storage) = rerun::RecordingStreamBuilder::new("dorsal-test").memory().unwrap();
     let toml = session.maneuver.to_toml_string();
-    record::log_session(&rec, &session, &toml).unwrap();
+    let ghost = session.ghost.as_ref().map(|g| (&g.models, &g.run));
+    record::log_session(
+        &rec,
+        (&session.main.models, &session.main.run),
+        ghost,
+        session.time_s,
+        &toml,
+    )
+    .unwrap();
     rec.flush_blocking().unwrap();
     let decoded = decode(storage.take());
     for path in [

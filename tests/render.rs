@@ -270,7 +270,7 @@ fn the_panel_option_draws_the_panels_around_the_scene() {
     let (vehicle, _) = finned();
     let Some(r) = offscreen(&vehicle) else { return };
     let gpu = r.gpu;
-    let mut lab = lab_at(ManeuverKind::Turn, 12.0, None);
+    let mut lab = lab_at(ManeuverKind::Standard("turn"), 12.0, None);
     let camera = dorsal::cli::screenshot::camera(&lab);
     let size = (1280, 720);
     let (panel, _) = LabCapture::new(&gpu, &lab, size).render(&gpu, &mut lab, &camera, 3);
@@ -291,7 +291,7 @@ fn a_target_with_only_its_srgb_view_shows_the_same_lab() {
     let (vehicle, _) = finned();
     let Some(r) = offscreen(&vehicle) else { return };
     let gpu = r.gpu;
-    let mut lab = lab_at(ManeuverKind::Zigzag, 6.0, None);
+    let mut lab = lab_at(ManeuverKind::Standard("zigzag"), 6.0, None);
     let camera = dorsal::cli::screenshot::camera(&lab);
     let size = (1280, 720);
     if !dorsal::viewer::paint::supports_view_formats(&gpu) {
@@ -333,7 +333,7 @@ fn redrawing_only_what_changed_gives_the_whole_redraw() {
     let (vehicle, _) = finned();
     let Some(r) = offscreen(&vehicle) else { return };
     let gpu = r.gpu;
-    let mut lab = lab_at(ManeuverKind::Zigzag, 4.0, None);
+    let mut lab = lab_at(ManeuverKind::Standard("zigzag"), 4.0, None);
     let camera = dorsal::cli::screenshot::camera(&lab);
     let mut partial = LabCapture::new(&gpu, &lab, (1280, 720));
     partial.render(&gpu, &mut lab, &camera, 3);
@@ -360,7 +360,7 @@ fn the_free_body_arrows_point_and_scale_as_the_force_breakdown() {
     let Some(r) = offscreen(&vehicle) else { return };
     let gpu = r.gpu;
     let families = [Family::Rudder, Family::DorsalFin];
-    let mut lab = lab_at(ManeuverKind::Turn, 12.0, Some(&families));
+    let mut lab = lab_at(ManeuverKind::Standard("turn"), 12.0, Some(&families));
     let camera = dorsal::cli::screenshot::camera(&lab);
     let mut capture = LabCapture::new(&gpu, &lab, (1280, 720));
     let (image, _) = capture.render(&gpu, &mut lab, &camera, 3);
@@ -457,7 +457,7 @@ fn the_whole_lab_renders_on_opengl_without_view_formats() {
         "{}",
         gpu.describe()
     );
-    let mut lab = lab_at(ManeuverKind::Zigzag, 6.0, None);
+    let mut lab = lab_at(ManeuverKind::Standard("zigzag"), 6.0, None);
     let camera = dorsal::cli::screenshot::camera(&lab);
     let (image, _) = LabCapture::new(&gpu, &lab, (960, 540)).render(&gpu, &mut lab, &camera, 3);
     // Panels (egui's dark grey) down the side and a scene in the middle: not one flat colour.

@@ -8,6 +8,8 @@ use clap::Args;
 
 use super::args::{check_rudder, finite, VehicleArgs};
 use crate::lab::choice::ManeuverKind;
+use crate::maneuvers::turn::TurnSpec;
+use crate::maneuvers::Standard;
 use crate::model::vehicle::exact_number;
 use crate::output::AtomicOutput;
 use crate::render::camera::OrbitCamera;
@@ -71,9 +73,12 @@ pub fn lab(args: &ScreenshotArgs) -> Result<Lab> {
         bail!("--at {}: allowed (0, 7200] s", args.at);
     }
     let mut settings = ViewerSettings::from_vehicle(&vehicle, args.rudder);
+    settings.choice.set(Standard::Turn(TurnSpec {
+        rudder_deg: args.rudder,
+        duration_s: args.at.max(65.0),
+        ..TurnSpec::default()
+    }));
     settings.choice.rudder_deg = args.rudder;
-    settings.choice.kind = ManeuverKind::Turn;
-    settings.choice.turn_duration_s = args.at.max(65.0);
     if args.ghost {
         settings.ghost = GhostSetting::WithoutFin;
     }
@@ -87,7 +92,11 @@ pub fn lab(args: &ScreenshotArgs) -> Result<Lab> {
             None if Path::new(name).is_file() => Some(PathBuf::from(name)),
             None => bail!(
                 "--maneuver {name}: neither a maneuver ({}) nor a file",
-                ManeuverKind::ALL.map(|k| k.key()).join(", ")
+                ManeuverKind::all()
+                    .iter()
+                    .map(|k| k.key())
+                    .collect::<Vec<_>>()
+                    .join(", ")
             ),
         },
     };

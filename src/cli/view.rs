@@ -56,7 +56,11 @@ pub fn run(args: &ViewArgs) -> Result<()> {
         Some(name) => Some(ManeuverKind::from_key(name).ok_or_else(|| {
             anyhow::anyhow!(
                 "--script-maneuver {name}: not one of {}",
-                ManeuverKind::ALL.map(|k| k.key()).join(", ")
+                ManeuverKind::all()
+                    .iter()
+                    .map(|k| k.key())
+                    .collect::<Vec<_>>()
+                    .join(", ")
             )
         })?),
     };

@@ -196,6 +196,21 @@ impl RunResult {
         }
     }
 
+    /// The sample shown at `t_s`: the state interpolated on the dense output, the controls, setpoints and fin of
+    /// the last output sample at or before it.
+    pub fn sample_at(&self, t_s: f64) -> RunSample {
+        let t = t_s.clamp(0.0, self.end_time_s);
+        let i = self
+            .samples
+            .partition_point(|s| s.time_s <= t + 1e-12)
+            .saturating_sub(1);
+        RunSample {
+            time_s: t,
+            state: self.trajectory.state_at(t),
+            ..self.samples[i]
+        }
+    }
+
     /// The final sample.
     pub fn last(&self) -> &RunSample {
         self.samples.last().expect("a run has at least its initial sample")

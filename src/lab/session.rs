@@ -110,14 +110,7 @@ impl LabRun {
     /// The sample shown at `t_s`: the state interpolated on the dense output, the controls, setpoints and fin of
     /// the last output sample at or before it.
     pub fn sample_at(&self, t_s: f64) -> RunSample {
-        let t = t_s.clamp(0.0, self.run.end_time_s);
-        let samples = &self.run.samples;
-        let i = samples.partition_point(|s| s.time_s <= t + 1e-12).saturating_sub(1);
-        RunSample {
-            time_s: t,
-            state: self.run.trajectory.state_at(t),
-            ..samples[i]
-        }
+        self.run.sample_at(t_s)
     }
 
     /// The force breakdown at `t_s`.

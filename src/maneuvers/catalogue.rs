@@ -7,7 +7,7 @@ use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
 use crate::engine::program::{Maneuver, ProgramError, VehicleChoice};
-use crate::engine::RunError;
+use crate::engine::{RunError, RunResult};
 use crate::model::vehicle::Vehicle;
 use crate::simulator::{Run, Simulator};
 
@@ -93,6 +93,19 @@ pub trait StandardManeuver:
     /// The text summary: what was run, each metric with its unit and meaning, the events.
     fn summary(&self, vehicle: &Vehicle, runs: &[LabelledRun], metrics: &Self::Metrics) -> String;
 
+    /// The parameters a lab user sets with sliders (pure data: the UI draws them).
+    fn sliders(&self) -> Vec<Slider> {
+        Vec::new()
+    }
+
+    /// Sets the parameter of slider `index` (of [`StandardManeuver::sliders`]) to `value`.
+    fn set_slider(&mut self, _index: usize, _value: f64) {}
+
+    /// The metrics known so far of a run in progress (`run` cut at the playhead), as labelled rows for the lab.
+    fn live_rows(&self, _run: &RunResult) -> Vec<MetricRow> {
+        Vec::new()
+    }
+
     /// Copies the maneuver-level settings a file holds outside its `[standard]` table (DOF, sample rate) into
     /// the parameters, so that the metrics of a file's run see what the run did.
     fn adopt(&mut self, _maneuver: &Maneuver) {}
@@ -119,6 +132,27 @@ pub trait StandardManeuver:
         }];
         runs.extend(companions);
         Ok(runs)
+    }
+}
+
+/// One labelled metric of a run in progress; `None` while it is not known yet.
+pub type MetricRow = (String, Option<String>);
+
+/// A parameter the lab sets with a slider.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Slider {
+    /// What it sets, with its unit (`rudder (deg)`).
+    pub label: &'static str,
+    /// Its value now.
+    pub value: f64,
+    /// The slider's range.
+    pub range: std::ops::RangeInclusive<f64>,
+}
+
+impl Slider {
+    /// A slider labelled `label` over `range`, at `value`.
+    pub fn new(label: &'static str, value: f64, range: std::ops::RangeInclusive<f64>) -> Self {
+        Self { label, value, range }
     }
 }
 
@@ -222,6 +256,27 @@ macro_rules! catalogue {
             pub fn summary(&self, vehicle: &Vehicle, runs: &[LabelledRun]) -> String {
                 match self {
                     $(Standard::$variant(p) => p.summary(vehicle, runs, &p.metrics(runs)),)+
+                }
+            }
+
+            /// The lab's sliders ([`StandardManeuver::sliders`]).
+            pub fn sliders(&self) -> Vec<Slider> {
+                match self {
+                    $(Standard::$variant(p) => p.sliders(),)+
+                }
+            }
+
+            /// Sets a slider's parameter ([`StandardManeuver::set_slider`]).
+            pub fn set_slider(&mut self, index: usize, value: f64) {
+                match self {
+                    $(Standard::$variant(p) => p.set_slider(index, value),)+
+                }
+            }
+
+            /// The metrics known so far of a run in progress ([`StandardManeuver::live_rows`]).
+            pub fn live_rows(&self, run: &RunResult) -> Vec<MetricRow> {
+                match self {
+                    $(Standard::$variant(p) => p.live_rows(run),)+
                 }
             }
         }

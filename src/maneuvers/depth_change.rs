@@ -3,8 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::catalogue::{LabelledRun, ParameterError, StandardManeuver};
-use super::summary::Summary;
+use super::catalogue::{LabelledRun, MetricRow, ParameterError, Slider, StandardManeuver};
+use super::summary::{live_value, row, Summary};
 use super::turn::check_duration;
 use crate::engine::program::{Maneuver, Step, Trigger, VehicleChoice};
 use crate::engine::RunResult;
@@ -204,6 +204,31 @@ impl StandardManeuver for DepthChangeSpec {
         s.line("(the stern planes' history: --json, --csv)");
         s.events(runs);
         s.finish()
+    }
+
+    fn sliders(&self) -> Vec<Slider> {
+        vec![
+            Slider::new("new depth (m)", self.to_m, 1.0..=100.0),
+            Slider::new("duration (s)", self.duration_s, 10.0..=600.0),
+        ]
+    }
+
+    fn set_slider(&mut self, index: usize, value: f64) {
+        match index {
+            0 => self.to_m = value,
+            _ => self.duration_s = value,
+        }
+    }
+
+    fn live_rows(&self, run: &RunResult) -> Vec<MetricRow> {
+        let m = DepthChangeMetrics::from_run(run, self);
+        vec![
+            row("depth now", live_value(Some(m.final_depth_m), "m")),
+            row("overshoot", live_value(Some(m.depth_overshoot_m), "m")),
+            row("rise time", live_value(m.rise_time_s, "s")),
+            row("settling time", live_value(m.settling_time_s, "s")),
+            row("largest pitch", live_value(Some(m.max_pitch_deg), "deg")),
+        ]
     }
 
     fn adopt(&mut self, maneuver: &Maneuver) {

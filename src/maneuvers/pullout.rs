@@ -4,8 +4,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::catalogue::{with_settings_of, LabelledRun, ParameterError, StandardManeuver};
-use super::summary::Summary;
+use super::catalogue::{with_settings_of, LabelledRun, MetricRow, ParameterError, Slider, StandardManeuver};
+use super::summary::{live_value, row, Summary};
 use super::turn::{check_duration, check_rudder};
 use crate::analysis::stability::HorizontalStability;
 use crate::engine::program::{Maneuver, Step, Trigger, VehicleChoice};
@@ -253,6 +253,46 @@ impl StandardManeuver for PulloutSpec {
         );
         s.events(runs);
         s.finish()
+    }
+
+    fn sliders(&self) -> Vec<Slider> {
+        vec![
+            Slider::new("rudder (deg)", self.rudder_deg, -30.0..=30.0),
+            Slider::new("turn (s)", self.turn_duration_s, 5.0..=300.0),
+            Slider::new("after release (s)", self.after_s, 5.0..=300.0),
+        ]
+    }
+
+    fn set_slider(&mut self, index: usize, value: f64) {
+        match index {
+            0 => self.rudder_deg = value,
+            1 => self.turn_duration_s = value,
+            _ => self.after_s = value,
+        }
+    }
+
+    fn live_rows(&self, run: &RunResult) -> Vec<MetricRow> {
+        let released = run.end_time_s > self.turn_duration_s;
+        let m = PulloutMetrics::from_run(run, self);
+        vec![
+            row("steady yaw rate", live_value(Some(m.yaw_rate_steady_deg_s), "deg/s")),
+            row(
+                "yaw rate 10 s after release",
+                live_value(m.yaw_rate_after_10s_deg_s.filter(|_| released), "deg/s"),
+            ),
+            row(
+                "residual yaw rate",
+                live_value(Some(m.residual_yaw_rate_deg_s).filter(|_| released), "deg/s"),
+            ),
+            row(
+                "decay time constant",
+                live_value(m.decay_time_constant_s.filter(|_| released), "s"),
+            ),
+            row(
+                "straight-line stable",
+                released.then(|| if m.stable { "yes" } else { "no" }.to_string()),
+            ),
+        ]
     }
 
     fn adopt(&mut self, maneuver: &Maneuver) {

@@ -4,8 +4,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::catalogue::{with_settings_of, LabelledRun, ParameterError, StandardManeuver};
-use super::summary::Summary;
+use super::catalogue::{with_settings_of, LabelledRun, MetricRow, ParameterError, Slider, StandardManeuver};
+use super::summary::{live_value, Summary};
 use super::turn::check_rudder;
 use crate::engine::program::{Maneuver, Step, Trigger, VehicleChoice, MAX_DURATION_S};
 use crate::engine::{RunError, RunResult};
@@ -263,10 +263,58 @@ impl StandardManeuver for SpiralSpec {
         s.finish()
     }
 
+    fn sliders(&self) -> Vec<Slider> {
+        let largest = self.rudder_deg.iter().fold(0.0f64, |m, d| m.max(d.abs()));
+        let step = self
+            .rudder_deg
+            .windows(2)
+            .map(|w| (w[1] - w[0]).abs())
+            .fold(f64::INFINITY, f64::min);
+        vec![
+            Slider::new("largest rudder (deg)", largest, 2.0..=30.0),
+            Slider::new(
+                "rudder step (deg)",
+                if step.is_finite() { step } else { 5.0 },
+                1.0..=10.0,
+            ),
+            Slider::new("hold (s)", self.hold_s, 10.0..=120.0),
+        ]
+    }
+
+    fn set_slider(&mut self, index: usize, value: f64) {
+        let [largest, step, _] = [0, 1, 2].map(|i| self.sliders()[i].value);
+        match index {
+            0 => self.rudder_deg = spiral_angles(value, step),
+            1 => self.rudder_deg = spiral_angles(largest, value),
+            _ => self.hold_s = value,
+        }
+    }
+
+    fn live_rows(&self, run: &RunResult) -> Vec<MetricRow> {
+        let done = ((run.end_time_s / self.hold_s).floor() as usize).min(self.sequence().len());
+        self.direct_points(run)
+            .into_iter()
+            .take(done)
+            .map(|p| {
+                (
+                    format!("{} {:+.1}°", p.branch, p.rudder_deg),
+                    live_value(Some(p.yaw_rate_deg_s), "deg/s"),
+                )
+            })
+            .collect()
+    }
+
     fn adopt(&mut self, maneuver: &Maneuver) {
         self.dof = maneuver.dof();
         self.sample_rate_hz = maneuver.sample_rate_hz;
     }
+}
+
+/// A spiral's rudder angles: from +max down to −max in `step` (both ends included).
+pub fn spiral_angles(max_deg: f64, step_deg: f64) -> Vec<f64> {
+    let (max, step) = (max_deg.abs().max(step_deg.abs()), step_deg.abs().max(0.5));
+    let n = (2.0 * max / step).round() as usize;
+    (0..=n).map(|i| max - i as f64 * step).collect()
 }
 
 /// Yaw rates smaller than this (deg/s) count as zero when the branches are compared: the residue of a decay that

@@ -53,6 +53,24 @@ impl Summary {
     }
 }
 
+/// A metric as the lab's live panel shows it: three decimals and its unit; `None` while unknown or not finite.
+pub fn live_value(v: Option<f64>, unit: &str) -> Option<String> {
+    v.filter(|x| x.is_finite()).map(|x| format!("{x:.3} {unit}"))
+}
+
+/// A list of metrics (one per switch) as the lab's live panel shows it; `None` while empty.
+pub fn live_list(v: &[f64], unit: &str) -> Option<String> {
+    (!v.is_empty()).then(|| {
+        let items: Vec<String> = v.iter().map(|x| format!("{x:.2}")).collect();
+        format!("{} {unit}", items.join(", "))
+    })
+}
+
+/// A labelled live row.
+pub fn row(name: &str, v: Option<String>) -> super::catalogue::MetricRow {
+    (name.to_string(), v)
+}
+
 /// A JSON value as a summary shows it: numbers to 4 significant figures, lists inline, null as —.
 fn shown(v: &Value) -> String {
     match v {

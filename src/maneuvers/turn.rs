@@ -13,7 +13,8 @@ use crate::model::motion::{Dof, FinnedModel, Model};
 use crate::model::vehicle::{exact_number, Vehicle};
 use crate::simulator::Run;
 
-use super::catalogue::{LabelledRun, ParameterError, StandardManeuver};
+use super::catalogue::{LabelledRun, MetricRow, ParameterError, Slider, StandardManeuver};
+use super::summary::{live_value, row};
 use super::turn_metrics::TurnMetrics;
 use crate::engine::program::{Maneuver, Step, Trigger, VehicleChoice, MAX_DURATION_S};
 use crate::engine::{self, RunError, RunResult, RunSample};
@@ -261,6 +262,24 @@ impl StandardManeuver for TurnSpec {
         summary(vehicle, &runs[0].run, self.rudder_deg)
     }
 
+    fn sliders(&self) -> Vec<Slider> {
+        vec![
+            Slider::new("rudder (deg)", self.rudder_deg, -30.0..=30.0),
+            Slider::new("duration (s)", self.duration_s, 5.0..=600.0),
+        ]
+    }
+
+    fn set_slider(&mut self, index: usize, value: f64) {
+        match index {
+            0 => self.rudder_deg = value,
+            _ => self.duration_s = value,
+        }
+    }
+
+    fn live_rows(&self, run: &RunResult) -> Vec<MetricRow> {
+        live_rows(run, true)
+    }
+
     fn adopt(&mut self, maneuver: &Maneuver) {
         self.dof = maneuver.dof();
         self.sample_interval_s = 1.0 / maneuver.sample_rate_hz;
@@ -290,6 +309,26 @@ pub fn check_duration(field: &'static str, duration_s: f64) -> Result<(), Parame
         ));
     }
     Ok(())
+}
+
+/// The turn's metrics known so far (`circle_fit`: with the fitted radius, which only a held turn has).
+pub fn live_rows(run: &RunResult, circle_fit: bool) -> Vec<MetricRow> {
+    let m = TurnMetrics::from_run(run);
+    let mut rows = vec![
+        row("yaw rate (late mean)", live_value(Some(m.yaw_rate_deg_s), "deg/s")),
+        row("drift", live_value(Some(m.drift_deg), "deg")),
+        row("radius U/r", live_value(Some(m.radius_u_over_r_m), "m")),
+        row("advance at 90°", live_value(m.advance_m, "m")),
+        row("transfer at 90°", live_value(m.transfer_m, "m")),
+        row("tactical diameter", live_value(m.tactical_diameter_m, "m")),
+    ];
+    if circle_fit {
+        rows.insert(2, row("radius (circle fit)", live_value(m.radius_m, "m")));
+    }
+    if let Some(dz) = m.max_depth_deviation_m {
+        rows.push(row("largest depth change", live_value(Some(dz), "m")));
+    }
+    rows
 }
 
 fn fmt_opt(value: Option<f64>, unit: &str) -> String {

@@ -4,8 +4,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::catalogue::{LabelledRun, ParameterError, StandardManeuver};
-use super::summary::Summary;
+use super::catalogue::{LabelledRun, MetricRow, ParameterError, Slider, StandardManeuver};
+use super::summary::{live_list, live_value, row, Summary};
 use super::turn::{check_duration, check_rudder};
 use crate::analysis::stability::HorizontalStability;
 use crate::engine::program::{Maneuver, Step, Trigger, VehicleChoice};
@@ -425,6 +425,33 @@ impl StandardManeuver for ZigzagSpec {
         }
         s.events(runs);
         s.finish()
+    }
+
+    fn sliders(&self) -> Vec<Slider> {
+        vec![
+            Slider::new("switches", self.switches as f64, 1.0..=12.0),
+            Slider::new("rudder (deg)", self.rudder_deg, -30.0..=30.0),
+            Slider::new("switch heading (deg)", self.switch_deg, 1.0..=45.0),
+        ]
+    }
+
+    fn set_slider(&mut self, index: usize, value: f64) {
+        match index {
+            0 => self.switches = value.round().max(1.0) as usize,
+            1 => self.rudder_deg = value,
+            _ => self.switch_deg = value,
+        }
+    }
+
+    fn live_rows(&self, run: &RunResult) -> Vec<MetricRow> {
+        let m = ZigzagMetrics::from_run(run, self);
+        vec![
+            row("initial turning time", live_value(m.initial_turning_time_s, "s")),
+            row("overshoots", live_list(&m.overshoot_deg, "deg")),
+            row("switch times", live_list(&m.switch_times_s, "s")),
+            row("period", live_value(m.period_s, "s")),
+            row("largest yaw rate", live_value(Some(m.max_rate_deg_s), "deg/s")),
+        ]
     }
 
     fn adopt(&mut self, maneuver: &Maneuver) {

@@ -12,6 +12,8 @@ pub mod hull;
 pub mod inputs;
 pub mod integrate;
 pub mod motion;
+pub mod published;
 pub mod quadrature;
 pub mod table;
+pub mod validation;
 pub mod vehicle;

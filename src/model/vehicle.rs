@@ -5,10 +5,9 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
-use super::coefficients::{not_overridable_reason, OVERRIDABLE};
 use super::fin::TailFin;
-use super::forces::table::PublishedTable;
 use super::hull::MyringHull;
+use super::published::PublishedTable;
 
 /// A complete vehicle description, as stored in `assets/vehicles/*.toml`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -428,7 +427,7 @@ pub fn preset_toml(name: &str) -> Option<&'static str> {
 }
 
 /// A range check on one named field.
-struct Range {
+pub(super) struct Range {
     min: f64,
     max: f64,
     min_inclusive: bool,
@@ -444,7 +443,7 @@ impl Range {
             unit,
         }
     }
-    fn closed(min: f64, max: f64, unit: &'static str) -> Self {
+    pub(super) fn closed(min: f64, max: f64, unit: &'static str) -> Self {
         Self {
             min,
             max,
@@ -452,7 +451,7 @@ impl Range {
             unit,
         }
     }
-    fn check(&self, field: &str, value: f64) -> Result<(), VehicleError> {
+    pub(super) fn check(&self, field: &str, value: f64) -> Result<(), VehicleError> {
         let above_min = if self.min_inclusive {
             value >= self.min
         } else {
@@ -478,32 +477,14 @@ impl Range {
 }
 
 impl Vehicle {
-    /// Parses and validates a vehicle from TOML text.
-    pub fn from_toml_str(text: &str) -> Result<Self, VehicleError> {
-        let vehicle: Vehicle = crate::toml_strict::from_str(text).map_err(VehicleError::Parse)?;
-        vehicle.validate()?;
-        super::consistency::check(&vehicle)?;
-        Ok(vehicle)
-    }
-
-    /// A preset vehicle by name.
-    pub fn preset(name: &str) -> Result<Self, VehicleError> {
-        let text = preset_toml(name).ok_or_else(|| VehicleError::UnknownPreset(name.to_string()))?;
-        Self::from_toml_str(text)
-    }
-
-    /// The default vehicle (the bare REMUS 100 of the thesis, physically consistent signs).
-    pub fn default_remus() -> Self {
-        Self::preset(DEFAULT_PRESET).expect("the embedded default vehicle file is valid")
-    }
-
     /// Serialises the vehicle back to TOML.
     pub fn to_toml_string(&self) -> String {
         toml::to_string(self).expect("a vehicle always serialises")
     }
 
-    /// Checks every number against its allowed range, naming the first field that fails.
-    pub fn validate(&self) -> Result<(), VehicleError> {
+    /// Checks every number of the file against its allowed range, naming the first field that fails (the entries
+    /// that name coefficients or inputs are checked by [`Vehicle::validate`], which knows them).
+    pub(super) fn check_ranges(&self) -> Result<(), VehicleError> {
         let env = &self.environment;
         Range::open_closed(500.0, 2000.0, "kg/m³").check("environment.water_density_kg_m3", env.water_density_kg_m3)?;
         Range::open_closed(0.0, 30.0, "m/s²").check("environment.gravity_m_s2", env.gravity_m_s2)?;
@@ -628,30 +609,6 @@ impl Vehicle {
         if let RollDragRadius::Fixed { radius_m } = o.roll_drag_radius {
             Range::open_closed(0.0, 2.0, "m").check("model.roll_drag_radius.radius_m", radius_m)?;
         }
-        for (key, &value) in &self.coefficients {
-            let field = format!("coefficients.{key}");
-            if !OVERRIDABLE.contains(&key.as_str()) {
-                let reason = not_overridable_reason(key).map_or_else(
-                    || format!("unknown coefficient; overridable: {}", OVERRIDABLE.join(", ")),
-                    |why| format!("cannot be overridden: {why}"),
-                );
-                return Err(VehicleError::BadEntry { field, reason });
-            }
-            Range::closed(-1e6, 1e6, "(SI)").check(&field, value)?;
-        }
-        for (key, distribution) in &self.uncertainty {
-            let field = format!("uncertainty.{key}");
-            if !super::inputs::is_known(self, key) {
-                return Err(VehicleError::BadEntry {
-                    field,
-                    reason: "unknown input: name a number of the vehicle file by its path (e.g. \
-                             drag.hull_crossflow_cd, mass.center_of_gravity_m[2]) or an overridable coefficient \
-                             (e.g. coefficients.Yvdot)"
-                        .into(),
-                });
-            }
-            distribution.check(&field)?;
-        }
         Ok(())
     }
 }
@@ -676,32 +633,6 @@ pub struct DorsalOverride {
     pub angle_deg: Option<f64>,
     /// Retract the fin.
     pub retract: bool,
-}
-
-impl DorsalOverride {
-    /// Applies the override and re-validates, so an out-of-range value is reported by its field name.
-    pub fn apply(&self, vehicle: &Vehicle) -> Result<Vehicle, VehicleError> {
-        let mut out = vehicle.clone();
-        let fin = &mut out.dorsal_fin;
-        if let Some(x) = self.x_m {
-            fin.x_m = x;
-        }
-        if let Some(a) = self.area_m2 {
-            fin.area_m2 = a;
-        }
-        if let Some(angle) = self.angle_deg {
-            fin.angle_deg = angle;
-        }
-        if self.x_m.is_some() || self.area_m2.is_some() || self.angle_deg.is_some() {
-            fin.deployed = true;
-        }
-        if self.retract {
-            fin.deployed = false;
-        }
-        out.validate()?;
-        super::consistency::check(&out)?;
-        Ok(out)
-    }
 }
 
 #[cfg(test)]
@@ -846,7 +777,7 @@ pub enum Distribution {
 
 impl InputDistribution {
     /// Checks the spread and the source, naming the entry.
-    fn check(&self, field: &str) -> Result<(), VehicleError> {
+    pub(super) fn check(&self, field: &str) -> Result<(), VehicleError> {
         Range::closed(0.0, 100.0, "%").check(&format!("{field}.spread_pct"), self.spread_pct)?;
         if self.source.trim().is_empty() {
             return Err(VehicleError::BadEntry {

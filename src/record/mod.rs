@@ -9,7 +9,6 @@
 use rerun::{RecordingStream, RecordingStreamResult};
 
 use crate::engine::RunResult;
-use crate::lab::session::Session;
 use crate::mesh::{self, FinMount};
 use crate::model::forces::{Controls, Family, ForceBreakdown, Wrench};
 use crate::model::motion::{Dof, FinnedModel, Model, State};
@@ -194,13 +193,21 @@ pub const CONTROL_SERIES: [&str; 11] = [
     "depth (m)",
 ];
 
-/// Logs a lab session up to its playhead: the vehicle's run under `vehicle/`, the ghost's under `ghost/`, and the
-/// session's program as a maneuver file (`maneuver`, Markdown) that `dorsal run` replays.
-pub fn log_session(rec: &RecordingStream, session: &Session, maneuver_toml: &str) -> RecordingStreamResult<()> {
-    let t = session.time_s;
-    log_run(rec, "vehicle", &session.main.models, &session.main.run.until(t))?;
-    if let Some(g) = &session.ghost {
-        log_run(rec, "ghost", &g.models, &g.run.until(t))?;
+/// A run and the models it ran with.
+pub type ModelledRun<'a> = (&'a FinnedModel, &'a RunResult);
+
+/// Logs a lab session up to its playhead `t_s`: the vehicle's run under `vehicle/`, the ghost's under `ghost/`, and
+/// the session's program as a maneuver file (`maneuver`, Markdown) that `dorsal run` replays.
+pub fn log_session(
+    rec: &RecordingStream,
+    vehicle: ModelledRun,
+    ghost: Option<ModelledRun>,
+    t_s: f64,
+    maneuver_toml: &str,
+) -> RecordingStreamResult<()> {
+    log_run(rec, "vehicle", vehicle.0, &vehicle.1.until(t_s))?;
+    if let Some((models, run)) = ghost {
+        log_run(rec, "ghost", models, &run.until(t_s))?;
     }
     rec.log_static(
         "maneuver",

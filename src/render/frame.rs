@@ -4,7 +4,7 @@
 use glam::{Mat4, Quat, Vec3};
 
 use super::camera::OrbitCamera;
-use crate::maneuvers::turn::Turn;
+use crate::engine::RunResult;
 use crate::mesh::{body_from_fin_rotation, fin_mounts};
 use crate::model::forces::{Controls, Family, ForceBreakdown};
 use crate::model::motion::{Model, State};
@@ -137,14 +137,15 @@ pub fn world_from_body(state: &State) -> Mat4 {
 
 /// The last instant of a finished turn, every force arrow shown at the standard scale, the whole track as trail, seen
 /// by `camera` (for screenshots and the frame benchmark).
-pub fn turn_end(model: &Model, turn: &Turn, camera: &OrbitCamera, aspect: f32) -> Frame {
-    let state = turn.last().state;
-    let trail: Vec<[f64; 3]> = turn.samples().iter().map(|s| s.state.position_m.into()).collect();
-    let forces = model.forces(&state, &turn.controls());
+pub fn turn_end(model: &Model, turn: &RunResult, camera: &OrbitCamera, aspect: f32) -> Frame {
+    let last = turn.last();
+    let state = last.state;
+    let trail: Vec<[f64; 3]> = turn.samples.iter().map(|s| s.state.position_m.into()).collect();
+    let forces = model.forces(&state, &last.actual);
     build(&FrameInput {
         model,
         state: &state,
-        controls: &turn.controls(),
+        controls: &last.actual,
         dorsal_deploy: 1.0,
         forces: Some((
             &forces,

@@ -8,6 +8,7 @@ use crate::analysis::prediction::Prediction;
 use crate::engine::program::Step;
 use crate::lab::choice::{ManeuverChoice, ManeuverKind};
 use crate::lab::free_body::explanation;
+use crate::maneuvers::Standard;
 use crate::model::forces::Family;
 use crate::model::vehicle::PRESET_NAMES;
 use crate::style::family_color;
@@ -139,7 +140,7 @@ fn maneuver_picker(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabV
         egui::ComboBox::from_id_salt("maneuver")
             .selected_text(c.kind.key())
             .show_ui(ui, |ui| {
-                for k in ManeuverKind::ALL {
+                for k in ManeuverKind::all() {
                     ui.selectable_value(&mut c.kind, k, k.key());
                 }
             });
@@ -156,50 +157,31 @@ fn maneuver_picker(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabV
             });
     });
     ui.horizontal(|ui| {
-        let mut six = c.six_dof || c.kind == ManeuverKind::DepthChange;
-        ui.add_enabled_ui(c.kind != ManeuverKind::DepthChange, |ui| {
+        let depth_change = matches!(c.standard(), Some(Standard::DepthChange(_)));
+        let mut six = c.six_dof || depth_change;
+        ui.add_enabled_ui(!depth_change, |ui| {
             actions.pick |= ui.radio_value(&mut six, false, "3-DOF").changed();
             actions.pick |= ui.radio_value(&mut six, true, "6-DOF").changed();
         });
-        if c.kind != ManeuverKind::DepthChange {
+        if !depth_change {
             c.six_dof = six;
         }
         actions.restart |= ui.button("Restart (R)").clicked();
     });
     ui.label(egui::RichText::new(&view.session.maneuver.name).italics());
-    let edit = |ui: &mut egui::Ui, value: &mut f64, range: std::ops::RangeInclusive<f64>, text: &str| {
-        let r = ui.add(egui::Slider::new(value, range).text(text));
-        r.drag_stopped() || (r.changed() && !r.dragged())
-    };
-    let changed = match c.kind {
-        ManeuverKind::FreeRun => false,
-        ManeuverKind::Turn => {
-            edit(ui, &mut c.rudder_deg, -30.0..=30.0, "rudder (deg)")
-                | edit(ui, &mut c.turn_duration_s, 5.0..=600.0, "duration (s)")
+    // The picked maneuver's parameters, as the catalogue describes its sliders; a new run starts when a drag
+    // ends (or a value is typed), not at every step of the drag.
+    let mut changed = false;
+    if let Some(standard) = c.standard_mut() {
+        for (i, slider) in standard.sliders().into_iter().enumerate() {
+            let mut value = slider.value;
+            let r = ui.add(egui::Slider::new(&mut value, slider.range).text(slider.label));
+            if r.changed() {
+                standard.set_slider(i, value);
+            }
+            changed |= r.drag_stopped() || (r.changed() && !r.dragged());
         }
-        ManeuverKind::Zigzag => {
-            let mut switches = c.switches as f64;
-            let s = edit(ui, &mut switches, 1.0..=12.0, "switches");
-            c.switches = switches.round() as usize;
-            edit(ui, &mut c.rudder_deg, -30.0..=30.0, "rudder (deg)")
-                | edit(ui, &mut c.switch_deg, 1.0..=45.0, "switch heading (deg)")
-                | s
-        }
-        ManeuverKind::Pullout => {
-            edit(ui, &mut c.rudder_deg, -30.0..=30.0, "rudder (deg)")
-                | edit(ui, &mut c.pullout_turn_s, 5.0..=300.0, "turn (s)")
-                | edit(ui, &mut c.pullout_after_s, 5.0..=300.0, "after release (s)")
-        }
-        ManeuverKind::Spiral => {
-            edit(ui, &mut c.spiral_max_deg, 2.0..=30.0, "largest rudder (deg)")
-                | edit(ui, &mut c.spiral_step_deg, 1.0..=10.0, "rudder step (deg)")
-                | edit(ui, &mut c.spiral_hold_s, 10.0..=120.0, "hold (s)")
-        }
-        ManeuverKind::DepthChange => {
-            edit(ui, &mut c.depth_to_m, 1.0..=100.0, "new depth (m)")
-                | edit(ui, &mut c.depth_duration_s, 10.0..=600.0, "duration (s)")
-        }
-    };
+    }
     actions.pick |= changed;
 }
 

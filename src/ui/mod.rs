@@ -206,7 +206,7 @@ fn shortcuts(ctx: &egui::Context, settings: &mut ViewerSettings, view: &LabView,
         actions.restart = true;
     }
     const PICK_KEYS: [Key; 6] = [Key::Num1, Key::Num2, Key::Num3, Key::Num4, Key::Num5, Key::Num6];
-    for (key, kind) in PICK_KEYS.into_iter().zip(crate::lab::choice::ManeuverKind::ALL) {
+    for (key, kind) in PICK_KEYS.into_iter().zip(crate::lab::choice::ManeuverKind::all()) {
         if pressed(key) {
             settings.choice.kind = kind;
             actions.pick = true;

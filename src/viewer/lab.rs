@@ -440,11 +440,7 @@ fn start_session(
             let free = settings.choice.kind == ManeuverKind::FreeRun;
             // A free run starts at the rudder slider's angle (the other maneuvers have their own).
             let c = &ManeuverChoice {
-                rudder_deg: if free {
-                    settings.rudder_deg
-                } else {
-                    settings.choice.rudder_deg
-                },
+                rudder_deg: settings.rudder_deg,
                 ..settings.choice.clone()
             };
             let mut m = c.maneuver(vehicle_choice(base_name, settings));

@@ -91,7 +91,15 @@ pub fn save_recording(lab: &Lab, name: &str) -> Result<String> {
     let rec = rerun::RecordingStreamBuilder::new("dorsal")
         .with_blueprint(rerun::blueprint::Blueprint::auto())
         .save(out.temp_path())?;
-    crate::record::log_session(&rec, &lab.session, &lab.maneuver_file())?;
+    let session = &lab.session;
+    let ghost = session.ghost.as_ref().map(|g| (&g.models, &g.run));
+    crate::record::log_session(
+        &rec,
+        (&session.main.models, &session.main.run),
+        ghost,
+        session.time_s,
+        &lab.maneuver_file(),
+    )?;
     rec.flush_blocking()?;
     drop(rec);
     out.commit()?;
