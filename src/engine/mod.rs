@@ -272,6 +272,7 @@ struct Engine<'a> {
 }
 
 /// Controls, setpoints and the extra states' rates at one instant.
+#[derive(Clone, Copy)]
 struct Evaluation {
     commanded: Controls,
     actual: Controls,
@@ -305,6 +306,44 @@ impl Engine<'_> {
             (mode.deploy_from + moved).min(mode.deploy_target)
         } else {
             (mode.deploy_from - moved).max(mode.deploy_target)
+        }
+    }
+
+    /// Whether the controls of a segment in this mode are the same at every instant and state: no extra states
+    /// (no servo, no autopilot) and the fin's fraction not ramping.
+    fn holds_controls<const N: usize>(&self, mode: &Mode) -> bool {
+        N == self.vehicle_states() && (self.deploy_time_s <= 0.0 || mode.deploy_from == mode.deploy_target)
+    }
+
+    /// The vehicle's ẏ with the controls already evaluated (a segment whose controls are held).
+    fn vehicle_derivative<const N: usize>(&self, y: &[f64; N], e: &Evaluation) -> [f64; N] {
+        let mut out = [0.0; N];
+        match self.dof {
+            Dof::Three => {
+                let d = self
+                    .models
+                    .derivative_3dof(y[..6].try_into().expect("6 states"), &e.actual, e.fraction);
+                out[..6].copy_from_slice(&d);
+            }
+            Dof::Six => {
+                let d = self
+                    .models
+                    .derivative_6dof(y[..12].try_into().expect("12 states"), &e.actual, e.fraction);
+                out[..12].copy_from_slice(&d);
+            }
+        }
+        out
+    }
+
+    /// The output sample at t with held controls (as [`Engine::sample_at`] gives it in such a segment).
+    fn held_sample(&self, t: f64, y: &[f64], e: &Evaluation) -> RunSample {
+        RunSample {
+            time_s: t,
+            state: self.state_of(y),
+            commanded: e.commanded,
+            actual: e.actual,
+            fin_fraction: e.fraction,
+            setpoints: e.setpoints,
         }
     }
 
@@ -1014,12 +1053,23 @@ impl RunState {
                 Watch::Seabed(depth) => seabed_gap(engine, &engine.state_of(y), depth),
             }
         };
+        // Controls that cannot change within the segment are evaluated once (the same numbers `evaluate` gives).
+        let held = engine
+            .holds_controls::<N>(&mode)
+            .then(|| engine.evaluate(&mode, self.t, &y, &engine.state_of(&y)));
+        let sample = |ts: f64, y: &[f64; N]| match &held {
+            Some(e) => engine.held_sample(ts, y, e),
+            None => engine.sample_at(ts, y, &mode),
+        };
         let (samples, trajectory, next_sample) = (&mut self.samples, &mut self.trajectory, &mut self.next_sample);
         let mut fired: Option<Watch> = None;
         let mut diverged: Option<IntegrationError> = None;
         let mut over_memory: Option<f64> = None;
         let end = integrator.integrate_segment(
-            |time, y| engine.derivative(&mode, time, y),
+            |time, y| match &held {
+                Some(e) => engine.vehicle_derivative(y, e),
+                None => engine.derivative(&mode, time, y),
+            },
             self.t,
             y,
             segment_end,
@@ -1073,7 +1123,7 @@ impl RunState {
                     if stop_at.is_some() && ts > until {
                         break;
                     }
-                    samples.push(engine.sample_at(ts, &step.state_at(ts), &mode));
+                    samples.push(sample(ts, &step.state_at(ts)));
                     *next_sample += 1;
                 }
                 let held = samples.len() * SAMPLE_BYTES + trajectory.len() * Trajectory::PIECE_BYTES;

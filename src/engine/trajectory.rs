@@ -6,7 +6,8 @@ use crate::model::motion::State;
 
 /// One accepted step's 4th-order interpolant over [start_s, end_s], in the 12-state layout.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct Piece {
+#[doc(hidden)]
+pub struct Piece {
     start_s: f64,
     size_s: f64,
     end_s: f64,
@@ -16,8 +17,38 @@ struct Piece {
 
 /// Where the horizontal states [x, y, ψ, u, v, r] sit in the 12-state layout.
 const HORIZONTAL_IN_12: [usize; 6] = [0, 1, 5, 6, 7, 11];
-/// The 12-state layout itself.
-const ALL_12: [usize; 12] = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11];
+
+/// What the scans of a trajectory evaluate: a function of the whole state, or of one component alone
+/// ([`Component`], which evaluates only that component's polynomial: the same number, at a twelfth of the work).
+pub trait Probe {
+    /// The value at time t inside the piece.
+    #[doc(hidden)]
+    fn probe(&self, piece: &Piece, t: f64) -> f64;
+    /// The value at a state.
+    #[doc(hidden)]
+    fn of_state(&self, state: &State) -> f64;
+}
+
+impl<G: Fn(&State) -> f64> Probe for G {
+    fn probe(&self, piece: &Piece, t: f64) -> f64 {
+        self(&Trajectory::eval(piece, t))
+    }
+    fn of_state(&self, state: &State) -> f64 {
+        self(state)
+    }
+}
+
+/// A function of one component of the 12-state layout [x, y, z, φ, θ, ψ, u, v, w, p, q, r].
+pub struct Component<G>(pub usize, pub G);
+
+impl<G: Fn(f64) -> f64> Probe for Component<G> {
+    fn probe(&self, piece: &Piece, t: f64) -> f64 {
+        (self.1)(Trajectory::eval_component(piece, t, self.0))
+    }
+    fn of_state(&self, state: &State) -> f64 {
+        (self.1)(state.to_array6()[self.0])
+    }
+}
 
 /// The whole run's continuous solution (vehicle states only).
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -59,12 +90,19 @@ impl Trajectory {
             start: [0.0; 12],
             coefficients: [[0.0; 12]; 4],
         };
-        let layout: &[usize] = if vehicle_states == 6 {
-            &HORIZONTAL_IN_12
-        } else {
-            &ALL_12
-        };
-        for (i, &j) in layout.iter().enumerate() {
+        if vehicle_states == 12 {
+            // The 6-DOF layout is the pieces' own: copied whole.
+            piece.start.copy_from_slice(&step.start[..12]);
+            for k in 0..4 {
+                piece.coefficients[k].copy_from_slice(&step.coefficients[k][..12]);
+            }
+            if self.pieces.capacity() == 0 {
+                self.pieces.reserve(1024);
+            }
+            self.pieces.push(piece);
+            return;
+        }
+        for (i, &j) in HORIZONTAL_IN_12.iter().enumerate() {
             piece.start[j] = step.start[i];
             for k in 0..4 {
                 piece.coefficients[k][j] = step.coefficients[k][i];
@@ -103,6 +141,14 @@ impl Trajectory {
             .min(self.pieces.len().saturating_sub(1))
     }
 
+    /// One component of the interpolant (the same arithmetic as [`Self::eval`]).
+    fn eval_component(piece: &Piece, t: f64, i: usize) -> f64 {
+        let theta = ((t - piece.start_s) / piece.size_s).clamp(0.0, 1.0);
+        let c = &piece.coefficients;
+        let [r2, r3, r4, r5] = [c[0][i], c[1][i], c[2][i], c[3][i]];
+        piece.start[i] + theta * (r2 + (1.0 - theta) * (r3 + theta * (r4 + (1.0 - theta) * r5)))
+    }
+
     fn eval(piece: &Piece, t: f64) -> State {
         let theta = ((t - piece.start_s) / piece.size_s).clamp(0.0, 1.0);
         let c = &piece.coefficients;
@@ -134,7 +180,7 @@ impl Trajectory {
     }
 
     /// Every time in [from_s, to_s] at which g(state) changes sign, located by the Illinois method to ~1e-12 s.
-    pub fn crossings(&self, from_s: f64, to_s: f64, g: impl Fn(&State) -> f64) -> Vec<f64> {
+    fn crossings_probe(&self, from_s: f64, to_s: f64, g: impl Probe) -> Vec<f64> {
         let mut out = Vec::new();
         self.scan_crossings(from_s, to_s, &g, &mut |t| {
             out.push(t);
@@ -144,7 +190,7 @@ impl Trajectory {
     }
 
     /// The first sign change of g in [from_s, to_s].
-    pub fn first_crossing(&self, from_s: f64, to_s: f64, g: impl Fn(&State) -> f64) -> Option<f64> {
+    fn first_crossing_probe(&self, from_s: f64, to_s: f64, g: impl Probe) -> Option<f64> {
         let mut first = None;
         self.scan_crossings(from_s, to_s, &g, &mut |t| {
             first = Some(t);
@@ -154,19 +200,19 @@ impl Trajectory {
     }
 
     /// Hands every sign change of g to `found` (which returns whether to go on); g is evaluated once per piece end.
-    fn scan_crossings(&self, from_s: f64, to_s: f64, g: &dyn Fn(&State) -> f64, found: &mut dyn FnMut(f64) -> bool) {
+    fn scan_crossings(&self, from_s: f64, to_s: f64, g: &impl Probe, found: &mut dyn FnMut(f64) -> bool) {
         let mut previous: Option<(f64, f64)> = None;
         for (piece, a, b) in self.spans(from_s, to_s) {
             let ga = match previous {
                 Some((t, v)) if t == a => v,
-                _ => g(&Self::eval(piece, a)),
+                _ => g.probe(piece, a),
             };
-            let gb = g(&Self::eval(piece, b));
+            let gb = g.probe(piece, b);
             previous = Some((b, gb));
             let root = if ga == 0.0 {
                 Some(a)
             } else if ga * gb < 0.0 {
-                Some(illinois(|t| g(&Self::eval(piece, t)), a, b, ga, gb))
+                Some(illinois(|t| g.probe(piece, t), a, b, ga, gb))
             } else {
                 None
             };
@@ -180,7 +226,7 @@ impl Trajectory {
 
     /// The time mean of g over [from_s, to_s] (3-point Gauss–Legendre on each piece: exact for the interpolant's
     /// degree in a linear g).
-    pub fn mean(&self, from_s: f64, to_s: f64, g: impl Fn(&State) -> f64) -> f64 {
+    fn mean_probe(&self, from_s: f64, to_s: f64, g: impl Probe) -> f64 {
         const NODES: [(f64, f64); 3] = [
             (-0.774_596_669_241_483_4, 5.0 / 9.0),
             (0.0, 8.0 / 9.0),
@@ -191,7 +237,7 @@ impl Trajectory {
             let (mid, half) = (0.5 * (a + b), 0.5 * (b - a));
             sum += NODES
                 .iter()
-                .map(|&(x, w)| w * g(&Self::eval(piece, mid + half * x)))
+                .map(|&(x, w)| w * g.probe(piece, mid + half * x))
                 .sum::<f64>()
                 * half;
             span += b - a;
@@ -199,20 +245,20 @@ impl Trajectory {
         if span > 0.0 {
             sum / span
         } else {
-            g(&self.state_at(from_s))
+            g.of_state(&self.state_at(from_s))
         }
     }
 
     /// The largest value of g over [from_s, to_s] and its time: g at every piece's ends (the integrator's steps),
     /// the best of those refined by golden-section search over the pieces on either side of it.
-    pub fn max(&self, from_s: f64, to_s: f64, g: impl Fn(&State) -> f64) -> Option<(f64, f64)> {
+    fn max_probe(&self, from_s: f64, to_s: f64, g: impl Probe) -> Option<(f64, f64)> {
         let spans: Vec<(&Piece, f64, f64)> = self.spans(from_s, to_s).collect();
         let mut best: Option<(f64, f64, usize)> = None;
         for (i, &(piece, a, b)) in spans.iter().enumerate() {
             let candidates: &[f64] = if i == 0 { &[0.0, 1.0] } else { &[1.0] };
             for &f in candidates {
                 let t = a + f * (b - a);
-                let v = g(&Self::eval(piece, t));
+                let v = g.probe(piece, t);
                 if best.is_none_or(|(_, bv, _)| v > bv) {
                     best = Some((t, v, i));
                 }
@@ -224,19 +270,94 @@ impl Trajectory {
             let (mut lo, mut hi) = (a, b);
             for _ in 0..50 {
                 let (m1, m2) = (hi - ratio * (hi - lo), lo + ratio * (hi - lo));
-                if g(&Self::eval(piece, m1)) < g(&Self::eval(piece, m2)) {
+                if g.probe(piece, m1) < g.probe(piece, m2) {
                     lo = m1;
                 } else {
                     hi = m2;
                 }
             }
             let t = 0.5 * (lo + hi);
-            let v = g(&Self::eval(piece, t));
+            let v = g.probe(piece, t);
             if v > bv {
                 (bt, bv) = (t, v);
             }
         }
         Some((bt, bv))
+    }
+
+    /// Every time in [from_s, to_s] at which g(state) changes sign, located by the Illinois method to ~1e-12 s.
+    pub fn crossings(&self, from_s: f64, to_s: f64, g: impl Fn(&State) -> f64) -> Vec<f64> {
+        self.crossings_probe(from_s, to_s, g)
+    }
+
+    /// The first sign change of g in [from_s, to_s].
+    pub fn first_crossing(&self, from_s: f64, to_s: f64, g: impl Fn(&State) -> f64) -> Option<f64> {
+        self.first_crossing_probe(from_s, to_s, g)
+    }
+
+    /// The time mean of g over [from_s, to_s] (see [`Self::component_mean`]).
+    pub fn mean(&self, from_s: f64, to_s: f64, g: impl Fn(&State) -> f64) -> f64 {
+        self.mean_probe(from_s, to_s, g)
+    }
+
+    /// The largest value of g over [from_s, to_s] and its time (see [`Self::component_max`]).
+    pub fn max(&self, from_s: f64, to_s: f64, g: impl Fn(&State) -> f64) -> Option<(f64, f64)> {
+        self.max_probe(from_s, to_s, g)
+    }
+
+    /// [`Self::crossings`] of a function of one component.
+    pub fn component_crossings(&self, from_s: f64, to_s: f64, g: Component<impl Fn(f64) -> f64>) -> Vec<f64> {
+        self.crossings_probe(from_s, to_s, g)
+    }
+
+    /// [`Self::first_crossing`] of a function of one component.
+    pub fn component_first_crossing(&self, from_s: f64, to_s: f64, g: Component<impl Fn(f64) -> f64>) -> Option<f64> {
+        self.first_crossing_probe(from_s, to_s, g)
+    }
+
+    /// The time mean of a function of one component over [from_s, to_s] (3-point Gauss–Legendre on each piece).
+    pub fn component_mean(&self, from_s: f64, to_s: f64, g: Component<impl Fn(f64) -> f64>) -> f64 {
+        self.mean_probe(from_s, to_s, g)
+    }
+
+    /// The largest value of a function of one component over [from_s, to_s] and its time.
+    pub fn component_max(&self, from_s: f64, to_s: f64, g: Component<impl Fn(f64) -> f64>) -> Option<(f64, f64)> {
+        self.max_probe(from_s, to_s, g)
+    }
+
+    /// The horizontal position (x, y) on the regular grid of [`Self::grid`] (the same numbers), walking the pieces
+    /// in order and evaluating only those two components.
+    pub fn positions_on_grid(&self, from_s: f64, to_s: f64, interval_s: f64) -> Vec<(f64, f64)> {
+        if self.pieces.is_empty() {
+            return self
+                .grid(from_s, to_s, interval_s)
+                .iter()
+                .map(|s| (s.position_m.x, s.position_m.y))
+                .collect();
+        }
+        let count = ((to_s - from_s) / interval_s).floor().max(0.0) as usize;
+        let last = self.pieces.len() - 1;
+        let at = |index: usize, t: f64| {
+            let piece = &self.pieces[index];
+            (Self::eval_component(piece, t, 0), Self::eval_component(piece, t, 1))
+        };
+        let mut out = Vec::with_capacity(count + 2);
+        let mut index = 0;
+        let mut previous = f64::NEG_INFINITY;
+        for i in 0..=count {
+            let t = from_s + i as f64 * interval_s;
+            if t < previous {
+                index = 0;
+            }
+            previous = t;
+            // piece_index(t) for increasing t: the first piece whose end is not before t.
+            while index < self.pieces.len() && self.pieces[index].end_s < t {
+                index += 1;
+            }
+            out.push(at(index.min(last), t));
+        }
+        out.push(at(self.piece_index(to_s), to_s));
+        out
     }
 
     /// States on a regular grid from from_s to to_s (both included).

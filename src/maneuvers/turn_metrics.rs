@@ -11,6 +11,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
+use crate::engine::trajectory::Component;
 use crate::engine::RunResult;
 use crate::model::motion::{Dof, State};
 
@@ -60,23 +61,27 @@ impl TurnMetrics {
         let span = end - start;
         let last = traj.state_at(end);
         let tail_start = end - 0.1 * span;
-        let r_ss = traj.mean(tail_start, end, |s| s.rate_rad_s.z);
+        // Each function below reads one component (index in [x, y, z, φ, θ, ψ, u, v, w, p, q, r]): evaluated alone.
+        let r_ss = traj.component_mean(tail_start, end, Component(R, |r| r));
         let turning = r_ss.abs() > 1e-9;
         let ratio = |s: &State| s.rate_rad_s.z / r_ss;
+        let ratio_of = |level: f64| Component(R, move |r: f64| r / r_ss - level);
 
         let rise_time_s = turning
-            .then(|| traj.first_crossing(start, end, |s| ratio(s) - 0.9))
+            .then(|| traj.component_first_crossing(start, end, ratio_of(0.9)))
             .flatten();
         let overshoot_pct = if turning {
-            let peak = traj.max(start, end, ratio).map_or(1.0, |(_, v)| v);
+            let peak = traj
+                .component_max(start, end, Component(R, |r| r / r_ss))
+                .map_or(1.0, |(_, v)| v);
             ((peak - 1.0) * 100.0).max(0.0)
         } else {
             0.0
         };
         let settle_time_s = turning
             .then(|| {
-                let mut edges = traj.crossings(start, end, |s| ratio(s) - 1.02);
-                edges.extend(traj.crossings(start, end, |s| ratio(s) - 0.98));
+                let mut edges = traj.component_crossings(start, end, ratio_of(1.02));
+                edges.extend(traj.component_crossings(start, end, ratio_of(0.98)));
                 let outside_at_start = (ratio(&traj.state_at(start)) - 1.0).abs() > 0.02;
                 match edges.into_iter().reduce(f64::max) {
                     Some(t) if t < tail_start => Some(t),
@@ -90,7 +95,8 @@ impl TurnMetrics {
         let heading0 = run.initial_heading_rad;
         let heading_change = |deg: f64| -> Option<(f64, f64, f64)> {
             let target = deg.to_radians();
-            let t = traj.first_crossing(start, end, |s| (s.attitude_rad.z - heading0).abs() - target)?;
+            let t =
+                traj.component_first_crossing(start, end, Component(PSI, |psi: f64| (psi - heading0).abs() - target))?;
             let s = traj.state_at(t);
             Some((t, s.position_m.x, s.position_m.y.abs()))
         };
@@ -100,11 +106,7 @@ impl TurnMetrics {
         let settled_from = settle_time_s
             .filter(|&ts| (end - ts) / CIRCLE_FIT_INTERVAL_S >= 20.0)
             .unwrap_or(end - 0.3 * span);
-        let track: Vec<(f64, f64)> = traj
-            .grid(settled_from, end, CIRCLE_FIT_INTERVAL_S)
-            .iter()
-            .map(|s| (s.position_m.x, s.position_m.y))
-            .collect();
+        let track = traj.positions_on_grid(settled_from, end, CIRCLE_FIT_INTERVAL_S);
         let radius_m = turning.then(|| fit_circle_radius(&track)).flatten();
         let speed = last.speed_m_s();
         let six_dof = run.maneuver.dof() == Dof::Six;
@@ -128,17 +130,26 @@ impl TurnMetrics {
             rise_time_s,
             overshoot_pct,
             max_depth_deviation_m: six_dof
-                .then(|| traj.max(start, end, |s| (s.position_m.z - depth0).abs()).map(|m| m.1))
+                .then(|| {
+                    traj.component_max(start, end, Component(Z, |z: f64| (z - depth0).abs()))
+                        .map(|m| m.1)
+                })
                 .flatten(),
             max_pitch_deg: six_dof
                 .then(|| {
-                    traj.max(start, end, |s| s.attitude_rad.y.abs())
+                    traj.component_max(start, end, Component(THETA, |theta: f64| theta.abs()))
                         .map(|m| m.1.to_degrees())
                 })
                 .flatten(),
         }
     }
 }
+
+/// Indices of z, θ, ψ and r in the 12-state layout.
+const Z: usize = 2;
+const THETA: usize = 4;
+const PSI: usize = 5;
+const R: usize = 11;
 
 /// Spacing of the dense-output points the circle is fitted through (s).
 const CIRCLE_FIT_INTERVAL_S: f64 = 0.05;

@@ -202,7 +202,7 @@ impl DormandPrince {
         if span <= 0.0 {
             return Ok(SegmentEnd { time_s: t0, state: y0 });
         }
-        let weighted = |values: &dyn Fn(usize) -> f64| rms((0..N).filter(|&i| error_weight[i]).map(values));
+        let weighted = |values: &dyn Fn(usize) -> f64| weighted_rms(error_weight, values);
 
         // Initial step (Hairer's heuristic, simplified).
         let scale = |a: f64, b: f64| tol.absolute + tol.relative * a.abs().max(b.abs());
@@ -235,7 +235,8 @@ impl DormandPrince {
             let y_new = stage(&y, h, &[(A71, &k1), (A73, &k3), (A74, &k4), (A75, &k5), (A76, &k6)]);
             let k7 = f(t + h, &y_new);
             stats.evaluations += 6;
-            let err = weighted(&|i| {
+            // Statically dispatched (the error norm of every step).
+            let err = weighted_rms(error_weight, |i| {
                 let e = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
                 e / scale(y[i], y_new[i])
             });
@@ -293,6 +294,11 @@ impl DormandPrince {
         }
         Ok(SegmentEnd { time_s: t, state: y })
     }
+}
+
+/// The RMS over the components whose weight is true.
+fn weighted_rms<const N: usize>(error_weight: &[bool; N], values: impl Fn(usize) -> f64) -> f64 {
+    rms((0..N).filter(|&i| error_weight[i]).map(values))
 }
 
 fn rms(values: impl Iterator<Item = f64>) -> f64 {
