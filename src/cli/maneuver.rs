@@ -185,7 +185,7 @@ impl ManeuverFlags {
     /// Applies the flags to a maneuver: DOF (when given), sample rate, depth, autopilot.
     pub fn apply(&self, mut maneuver: Maneuver) -> Maneuver {
         if let Some(dof) = self.dof {
-            maneuver.dof = dof.count();
+            maneuver.dof = dof;
         }
         maneuver.sample_rate_hz = self.sample_rate;
         if self.depth.is_some() {

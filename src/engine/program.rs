@@ -30,7 +30,7 @@ pub struct Maneuver {
     #[serde(default)]
     pub vehicle: VehicleChoice,
     /// Degrees of freedom: 3 (the horizontal plane) or 6.
-    pub dof: u8,
+    pub dof: Dof,
     /// Simulated time (s); the run ends earlier on a `stop` step, a broach or the seabed.
     pub duration_s: f64,
     /// Output sample rate of the time history, CSV and recording (Hz); metrics do not depend on it.
@@ -341,7 +341,7 @@ impl Maneuver {
         Self {
             name,
             vehicle,
-            dof: dof.count(),
+            dof,
             duration_s,
             sample_rate_hz,
             tolerance: default_tolerance(),
@@ -369,11 +369,7 @@ impl Maneuver {
 
     /// Degrees of freedom.
     pub fn dof(&self) -> Dof {
-        if self.dof == 6 {
-            Dof::Six
-        } else {
-            Dof::Three
-        }
+        self.dof
     }
 
     /// Whether the heading autopilot holds the initial heading at t = 0 ([`AutopilotSettings::heading_hold`]).
@@ -422,9 +418,6 @@ impl Maneuver {
     /// Checks every number and the order of the time triggers, naming the first field that fails. Control
     /// angles are checked against the vehicle's limits by [`Maneuver::check_limits`].
     pub fn validate(&self) -> Result<(), ProgramError> {
-        if self.dof != 3 && self.dof != 6 {
-            return Err(bad("dof", format!("{}: expected 3 or 6", self.dof)));
-        }
         check_range("duration_s", self.duration_s, 1e-3, MAX_DURATION_S, "s")?;
         check_range("sample_rate_hz", self.sample_rate_hz, 0.01, MAX_SAMPLE_RATE_HZ, "Hz")?;
         check_range("tolerance", self.tolerance, 1e-12, 1e-2, "")?;

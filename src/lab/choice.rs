@@ -149,7 +149,7 @@ impl ManeuverChoice {
             None => free_run(vehicle, self.dof(), self.rudder_deg),
             Some(standard) => {
                 let mut m = standard.maneuver(vehicle);
-                m.dof = self.dof().count();
+                m.dof = self.dof();
                 m.sample_rate_hz = LAB_SAMPLE_RATE_HZ;
                 m
             }

@@ -17,7 +17,7 @@ pub struct Summary {
 impl Summary {
     /// Starts with what was run: `{vehicle} — {what}, dorsal fin {…}, {dof}-DOF`.
     pub fn new(vehicle: &Vehicle, what: &str, runs: &[LabelledRun]) -> Self {
-        let dof = runs.first().map_or(3, |r| r.run.maneuver().dof);
+        let dof = runs.first().map_or(3, |r| r.run.maneuver().dof.count());
         let text = format!(
             "{} — {what}, dorsal fin {}, {dof}-DOF\n",
             vehicle.name,

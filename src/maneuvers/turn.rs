@@ -233,7 +233,7 @@ impl TurnReport {
             rudder_deg,
             dorsal_deployed: last.fin_fraction > 0.0,
             dorsal_angle_deg: last.actual.dorsal_rad.to_degrees(),
-            dof: r.maneuver.dof,
+            dof: r.maneuver.dof.count(),
             duration_s: r.maneuver.duration_s,
             vehicle: run.models().nearest(last.fin_fraction).vehicle.name.clone(),
             depth,

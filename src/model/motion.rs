@@ -8,13 +8,37 @@ use super::conventions::AttitudeTrig;
 use super::forces::{Controls, ForceBreakdown, Kinematics};
 use super::vehicle::Vehicle;
 
-/// Degrees of freedom of a simulation.
+/// Degrees of freedom of a simulation; in files and JSON the number 3 or 6.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(try_from = "u8", into = "u8")]
 pub enum Dof {
     /// Horizontal plane: surge, sway, yaw (w = p = q = 0, φ = θ = 0), as the thesis's §4.2.
     Three,
     /// The full nonlinear model.
     Six,
+}
+
+impl TryFrom<u8> for Dof {
+    type Error = String;
+    fn try_from(count: u8) -> Result<Self, String> {
+        match count {
+            3 => Ok(Dof::Three),
+            6 => Ok(Dof::Six),
+            other => Err(format!("{other}: expected 3 or 6")),
+        }
+    }
+}
+
+impl From<Dof> for u8 {
+    fn from(dof: Dof) -> u8 {
+        dof.count()
+    }
+}
+
+impl std::fmt::Display for Dof {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}", self.count())
+    }
 }
 
 impl Dof {

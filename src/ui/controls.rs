@@ -194,7 +194,7 @@ fn commands(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabView, ac
     {
         actions.commands.push(rudder_command(settings));
     }
-    if view.session.maneuver.dof == 6 {
+    if view.session.maneuver.dof == crate::model::motion::Dof::Six {
         if ui
             .add(egui::Slider::new(&mut settings.heading_setpoint_deg, -180.0..=180.0).text("heading setpoint (deg)"))
             .on_hover_text("the heading autopilot steers to it (the rudder slider takes over again)")

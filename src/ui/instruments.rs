@@ -5,7 +5,7 @@ use super::LabView;
 /// Draws the instruments at the scene's top right (6-DOF runs only).
 pub fn overlay(ctx: &egui::Context, view: &LabView, scene: egui::Rect) {
     let session = view.session;
-    if session.maneuver.dof != 6 {
+    if session.maneuver.dof != crate::model::motion::Dof::Six {
         return;
     }
     let s = session.main.sample_at(session.time_s);

@@ -46,7 +46,7 @@ pub fn panel(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabView, a
             timeline(ui, settings, view, actions);
             legend(ui, session.ghost.is_some());
             let mut series: Vec<Series> = SERIES.to_vec();
-            if session.maneuver.dof == 6 {
+            if session.maneuver.dof == crate::model::motion::Dof::Six {
                 series[3] = SERIES_6DOF;
             }
             let width = (ui.available_width() / series.len() as f32 - 8.0).max(60.0);

@@ -383,7 +383,7 @@ impl Lab {
                 dorsal_deploy: s.fin_fraction as f32,
                 trail,
             }),
-            water_surface: self.session.maneuver.dof == 6,
+            water_surface: self.session.maneuver.dof == crate::model::motion::Dof::Six,
             highlight: self.hovered,
         })
     }
