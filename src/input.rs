@@ -142,7 +142,7 @@ pub fn choice_vehicle(choice: &VehicleChoice, file: &Path, name: &str) -> Result
             load_vehicle(name, &path.to_string_lossy())?
         }
     };
-    choice.apply_to(&base)
+    Ok(choice.apply_to(&base)?)
 }
 
 #[cfg(test)]

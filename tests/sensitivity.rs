@@ -88,6 +88,7 @@ fn an_override_at_the_derived_value_changes_nothing_and_others_change_the_model(
     assert!(b.horizontal.criterion > a.horizontal.criterion);
     assert!(inputs::with_input(&bare, "coefficients.Yvv", 1.0)
         .unwrap_err()
+        .to_string()
         .contains("coefficients.Yvv"));
 }
 

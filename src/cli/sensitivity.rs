@@ -10,7 +10,7 @@ use serde_json::{json, Value};
 use super::args::{check_rudder, finite, positive, VehicleArgs};
 use crate::model::vehicle::Vehicle;
 use crate::output::check_distinct;
-use crate::studies::sensitivity::{sensitivity, Elasticities, Measured};
+use crate::studies::sensitivity::{sensitivity, Elasticities, Measured, StudyError};
 
 /// The study a sensitivity or uncertainty run measures.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -111,9 +111,9 @@ pub fn run(args: &SensitivityArgs) -> Result<()> {
                 .collect(),
         )
     };
-    let config = |r: &Result<Elasticities, String>| match r {
+    let config = |r: &Result<Elasticities, StudyError>| match r {
         Ok(e) => by_output(&e.central),
-        Err(why) => json!({"error": why}),
+        Err(why) => json!({"error": why.to_string()}),
     };
     if let Some(out) = csv {
         let mut text = String::from("name,kind,value,configuration");
@@ -177,7 +177,7 @@ pub fn run(args: &SensitivityArgs) -> Result<()> {
     for row in s.inputs.iter().filter(|r| r.largest() >= 1e-3) {
         crate::out!("{:<44}", row.input.name);
         for i in 0..outputs.len() {
-            let cell = |r: &Result<Elasticities, String>| {
+            let cell = |r: &Result<Elasticities, StudyError>| {
                 r.as_ref().map_or("—".to_string(), |e| format!("{:+.3}", e.central[i]))
             };
             crate::out!(" {:>22}", format!("{} | {}", cell(&row.bare), cell(&row.with_fin)));

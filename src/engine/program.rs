@@ -89,7 +89,7 @@ pub struct VehicleChoice {
 impl VehicleChoice {
     /// `base` (the vehicle `preset` names, found by the caller) with these fin settings applied; an out-of-range
     /// setting names its maneuver field.
-    pub fn apply_to(&self, base: &Vehicle) -> anyhow::Result<Vehicle> {
+    pub fn apply_to(&self, base: &Vehicle) -> Result<Vehicle, ChoiceError> {
         let dorsal = DorsalOverride {
             x_m: self.dorsal_x_m,
             area_m2: self.dorsal_area_m2,
@@ -97,17 +97,36 @@ impl VehicleChoice {
             retract: false,
         };
         let mut vehicle = dorsal.apply(base).map_err(|e| match e {
-            VehicleError::OutOfRange { field, value, allowed } => anyhow::anyhow!(
-                "maneuver field `vehicle.{}` = {value}: out of range, allowed {allowed}",
-                field.replace("dorsal_fin.", "dorsal_")
-            ),
-            other => anyhow::Error::new(other),
+            VehicleError::OutOfRange { field, value, allowed } => ChoiceError::OutOfRange {
+                field: field.replace("dorsal_fin.", "dorsal_"),
+                value,
+                allowed,
+            },
+            other => ChoiceError::Vehicle(other),
         })?;
         if let Some(deployed) = self.dorsal_deployed {
             vehicle.dorsal_fin.deployed = deployed;
         }
         Ok(vehicle)
     }
+}
+
+/// Why a maneuver file's vehicle settings cannot be applied.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ChoiceError {
+    /// A fin setting out of range, named by its maneuver field.
+    #[error("maneuver field `vehicle.{field}` = {value}: out of range, allowed {allowed}")]
+    OutOfRange {
+        /// The field under `vehicle.` (`dorsal_x_m`).
+        field: String,
+        /// The value.
+        value: f64,
+        /// The allowed range in words.
+        allowed: String,
+    },
+    /// The vehicle with these settings is not valid.
+    #[error(transparent)]
+    Vehicle(#[from] VehicleError),
 }
 
 impl Default for VehicleChoice {

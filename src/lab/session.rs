@@ -8,6 +8,7 @@
 //! A free run is simulated [`FREE_RUN_HORIZON_S`] ahead of the playhead and extended as the playhead gets there.
 
 use crate::analysis::stability::Stability;
+use crate::analysis::trim::TrimError;
 use crate::engine::program::{Maneuver, Step, Trigger, MAX_DURATION_S};
 use crate::engine::{self, models_for, RunError, RunResult, RunSample, RunState};
 use crate::model::forces::ForceBreakdown;
@@ -141,9 +142,9 @@ impl LabRun {
 #[derive(Debug, Clone)]
 pub struct StabilityPair {
     /// The vehicle with the fin retracted.
-    pub bare: Result<Stability, String>,
+    pub bare: Result<Stability, TrimError>,
     /// The vehicle with the fin erected (its geometry and angle as the vehicle file sets them).
-    pub finned: Result<Stability, String>,
+    pub finned: Result<Stability, TrimError>,
 }
 
 impl StabilityPair {
@@ -153,7 +154,7 @@ impl StabilityPair {
         let analyse = |deployed: bool| {
             let mut v = vehicle.clone();
             v.dorsal_fin.deployed = deployed;
-            Stability::analyse(&Model::new(&v), None).map_err(|e| e.to_string())
+            Stability::analyse(&Model::new(&v), None)
         };
         Self {
             bare: analyse(false),
@@ -162,7 +163,7 @@ impl StabilityPair {
     }
 
     /// The analysis for the fin's erected fraction now (the nearer of the two).
-    pub fn current(&self, fin_fraction: f64) -> &Result<Stability, String> {
+    pub fn current(&self, fin_fraction: f64) -> &Result<Stability, TrimError> {
         if fin_fraction >= 0.5 {
             &self.finned
         } else {

@@ -6,7 +6,7 @@ use serde_json::Value;
 
 use super::coefficients::OVERRIDABLE;
 use super::motion::Model;
-use super::vehicle::Vehicle;
+use super::vehicle::{Vehicle, VehicleError};
 
 /// What an input is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
@@ -126,31 +126,48 @@ fn locate_mut<'a>(tree: &'a mut Value, name: &str) -> Option<&'a mut Value> {
     Some(node)
 }
 
+/// Why an input could not be set.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum InputError {
+    /// No number of the vehicle file has this path.
+    #[error("{0}: no such input")]
+    NoSuch(String),
+    /// The path names something that is not a number.
+    #[error("{0}: not a number")]
+    NotANumber(String),
+    /// The file's tree did not round-trip (a bug).
+    #[error("{0}")]
+    Tree(String),
+    /// The changed vehicle is out of range.
+    #[error(transparent)]
+    Vehicle(#[from] VehicleError),
+}
+
 /// The vehicle with one input set to `value`: a file number by its path, or a coefficient as an override. The
 /// result is validated again (a value out of range is an error naming the field).
-pub fn with_input(vehicle: &Vehicle, name: &str, value: f64) -> Result<Vehicle, String> {
+pub fn with_input(vehicle: &Vehicle, name: &str, value: f64) -> Result<Vehicle, InputError> {
     with_inputs(vehicle, &[(name, value)])
 }
 
 /// The vehicle with several inputs set at once (one round trip through the file's tree, one validation).
-pub fn with_inputs(vehicle: &Vehicle, changes: &[(&str, f64)]) -> Result<Vehicle, String> {
+pub fn with_inputs(vehicle: &Vehicle, changes: &[(&str, f64)]) -> Result<Vehicle, InputError> {
     let mut coefficients = Vec::new();
-    let mut tree = serde_json::to_value(vehicle).map_err(|e| e.to_string())?;
+    let mut tree = serde_json::to_value(vehicle).map_err(|e| InputError::Tree(e.to_string()))?;
     for &(name, value) in changes {
         if let Some(key) = name.strip_prefix(COEFFICIENT_PREFIX) {
             coefficients.push((key, value));
             continue;
         }
-        let node = locate_mut(&mut tree, name).ok_or_else(|| format!("{name}: no such input"))?;
+        let node = locate_mut(&mut tree, name).ok_or_else(|| InputError::NoSuch(name.to_string()))?;
         if !node.is_number() {
-            return Err(format!("{name}: not a number"));
+            return Err(InputError::NotANumber(name.to_string()));
         }
         *node = Value::from(value);
     }
-    let mut v: Vehicle = serde_json::from_value(tree).map_err(|e| e.to_string())?;
+    let mut v: Vehicle = serde_json::from_value(tree).map_err(|e| InputError::Tree(e.to_string()))?;
     for (key, value) in coefficients {
         v.coefficients.insert(key.to_string(), value);
     }
-    v.validate().map_err(|e| e.to_string())?;
+    v.validate()?;
     Ok(v)
 }

@@ -288,8 +288,9 @@ pub fn turn_sensitivity() -> Result<Sensitivity> {
 
 /// Tornado charts of the yaw rate's elasticities, bare and with the fin (the inputs the bare vehicle ranks highest).
 pub fn tornado_figure(path: &Path, s: &Sensitivity) -> Result<()> {
-    let value =
-        |r: &Result<crate::studies::sensitivity::Elasticities, String>| r.as_ref().map_or(0.0, |e| e.central[0]);
+    let value = |r: &Result<crate::studies::sensitivity::Elasticities, crate::studies::sensitivity::StudyError>| {
+        r.as_ref().map_or(0.0, |e| e.central[0])
+    };
     let mut rows: Vec<_> = s.inputs.iter().filter(|r| r.bare.is_ok()).collect();
     rows.sort_by(|a, b| value(&b.bare).abs().total_cmp(&value(&a.bare).abs()));
     rows.truncate(TORNADO_BARS);

@@ -5,13 +5,55 @@
 use rayon::prelude::*;
 
 use crate::analysis::stability::HorizontalStability;
-use crate::engine;
+use crate::analysis::trim::TrimError;
 use crate::engine::program::VehicleChoice;
+use crate::engine::{self, RunError};
 use crate::maneuvers::turn::{run_turn, TurnSpec};
 use crate::maneuvers::zigzag::{ZigzagMetrics, ZigzagSpec};
-use crate::model::inputs::{self, NamedInput};
+use crate::model::inputs::{self, InputError, NamedInput};
 use crate::model::motion::{FinnedModel, Model};
 use crate::model::vehicle::Vehicle;
+
+/// Why a study's output could not be measured.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum StudyError {
+    /// A perturbed input could not be set (out of range, unknown).
+    #[error(transparent)]
+    Input(#[from] InputError),
+    /// The run failed.
+    #[error(transparent)]
+    Run(#[from] RunError),
+    /// No straight-run trim exists.
+    #[error(transparent)]
+    Trim(#[from] TrimError),
+    /// The zig-zag ended before its second overshoot.
+    #[error("the zig-zag has fewer than two overshoots")]
+    TooFewOvershoots,
+    /// An `[uncertainty]` entry names no input of the vehicle.
+    #[error("uncertainty.{0}: unknown input")]
+    UnknownInput(String),
+    /// Every Monte Carlo sample failed.
+    #[error("no sample could be evaluated: the spreads draw values out of range")]
+    NoSample,
+    /// One configuration's nominal outputs failed.
+    #[error("{configuration}: {source}")]
+    Nominal {
+        /// `the bare vehicle` or `the vehicle with its fin`.
+        configuration: &'static str,
+        /// Why.
+        source: Box<StudyError>,
+    },
+}
+
+impl StudyError {
+    /// The error of a configuration's nominal outputs.
+    pub fn nominal(configuration: &'static str) -> impl Fn(StudyError) -> StudyError {
+        move |e| StudyError::Nominal {
+            configuration,
+            source: Box::new(e),
+        }
+    }
+}
 
 /// The result whose sensitivity is measured.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -41,7 +83,7 @@ impl Measured {
     }
 
     /// The outputs for one vehicle, or why they do not exist.
-    pub fn evaluate(self, vehicle: &Vehicle) -> Result<Vec<f64>, String> {
+    pub fn evaluate(self, vehicle: &Vehicle) -> Result<Vec<f64>, StudyError> {
         let model = Model::new(vehicle);
         match self {
             Measured::Turn { rudder_deg } => {
@@ -50,7 +92,7 @@ impl Measured {
                     sample_interval_s: 1.0,
                     ..Default::default()
                 };
-                let t = run_turn(&model, &spec).map_err(|e| e.to_string())?;
+                let t = run_turn(&model, &spec)?;
                 let m = &t.metrics;
                 Ok(vec![m.yaw_rate_deg_s, m.radius_u_over_r_m, m.drift_deg, m.surge_m_s])
             }
@@ -62,16 +104,15 @@ impl Measured {
                     ..Default::default()
                 };
                 let models = FinnedModel::fixed(model);
-                let run = engine::run(vehicle, &models, &spec.maneuver(VehicleChoice::default()))
-                    .map_err(|e| e.to_string())?;
+                let run = engine::run(vehicle, &models, &spec.maneuver(VehicleChoice::default()))?;
                 let m = ZigzagMetrics::from_run(&run, &spec);
                 match m.overshoot_deg.as_slice() {
                     [first, second, ..] => Ok(vec![*first, *second]),
-                    _ => Err("the zig-zag has fewer than two overshoots".into()),
+                    _ => Err(StudyError::TooFewOvershoots),
                 }
             }
             Measured::Stability => {
-                let s = HorizontalStability::of_straight_run(&model).map_err(|e| e.to_string())?;
+                let s = HorizontalStability::of_straight_run(&model)?;
                 Ok(vec![s.eigenvalues[0].re, s.criterion])
             }
         }
@@ -95,9 +136,9 @@ pub struct InputSensitivity {
     /// The input.
     pub input: NamedInput,
     /// For the bare vehicle, or why not (a perturbed value out of range, no trim, …).
-    pub bare: Result<Elasticities, String>,
+    pub bare: Result<Elasticities, StudyError>,
     /// With the fin.
-    pub with_fin: Result<Elasticities, String>,
+    pub with_fin: Result<Elasticities, StudyError>,
 }
 
 impl InputSensitivity {
@@ -141,16 +182,23 @@ pub struct Sensitivity {
 
 /// Measures the sensitivity of `measured` to every input of `bare` and of `with_fin` (the same vehicle with its fin
 /// erected), each perturbed by ±`step` (relative).
-pub fn sensitivity(measured: Measured, bare: &Vehicle, with_fin: &Vehicle, step: f64) -> Result<Sensitivity, String> {
-    let nominal_bare = measured.evaluate(bare).map_err(|e| format!("the bare vehicle: {e}"))?;
+pub fn sensitivity(
+    measured: Measured,
+    bare: &Vehicle,
+    with_fin: &Vehicle,
+    step: f64,
+) -> Result<Sensitivity, StudyError> {
+    let nominal_bare = measured
+        .evaluate(bare)
+        .map_err(StudyError::nominal("the bare vehicle"))?;
     let nominal_fin = measured
         .evaluate(with_fin)
-        .map_err(|e| format!("the vehicle with its fin: {e}"))?;
+        .map_err(StudyError::nominal("the vehicle with its fin"))?;
     let all = inputs::all(bare, &Model::new(bare));
     let (moving, zero): (Vec<NamedInput>, Vec<NamedInput>) = all.into_iter().partition(|i| i.value != 0.0);
     // A coefficient is perturbed about the value each configuration derives, a file input about its own.
     let tables = [bare, with_fin].map(|v| crate::model::table::coefficient_table(&Model::new(v)));
-    let elasticities = |config: usize, input: &NamedInput, nominal: &[f64]| -> Result<Elasticities, String> {
+    let elasticities = |config: usize, input: &NamedInput, nominal: &[f64]| -> Result<Elasticities, StudyError> {
         let vehicle = [bare, with_fin][config];
         let base_value = match input.kind {
             inputs::InputKind::Input => input.value,
@@ -163,7 +211,7 @@ pub fn sensitivity(measured: Measured, bare: &Vehicle, with_fin: &Vehicle, step:
                     .expect("an overridable coefficient is in the table")
             }
         };
-        let at = |sign: f64| -> Result<Vec<f64>, String> {
+        let at = |sign: f64| -> Result<Vec<f64>, StudyError> {
             let v = inputs::with_input(vehicle, &input.name, base_value * (1.0 + sign * step))?;
             measured.evaluate(&v)
         };

@@ -9,10 +9,10 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
 use rayon::prelude::*;
 
-use crate::model::inputs;
+use crate::model::inputs::{self, InputError};
 use crate::model::motion::Model;
 use crate::model::vehicle::{Distribution, InputDistribution, Vehicle};
-use crate::studies::sensitivity::Measured;
+use crate::studies::sensitivity::{Measured, StudyError};
 
 /// The median and the 5 % and 95 % quantiles of an output.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -88,7 +88,7 @@ fn draw(distributions: &BTreeMap<String, InputDistribution>, rng: &mut ChaCha8Rn
 }
 
 /// The vehicle with each input scaled by its factor (coefficients about the value this vehicle derives).
-fn perturbed(vehicle: &Vehicle, nominal: &BTreeMap<String, f64>, factors: &[f64]) -> Result<Vehicle, String> {
+fn perturbed(vehicle: &Vehicle, nominal: &BTreeMap<String, f64>, factors: &[f64]) -> Result<Vehicle, InputError> {
     let changes: Vec<(&str, f64)> = nominal
         .iter()
         .zip(factors)
@@ -106,14 +106,16 @@ pub fn monte_carlo(
     distributions: &BTreeMap<String, InputDistribution>,
     samples: usize,
     seed: u64,
-) -> Result<Uncertainty, String> {
-    let nominal_bare = measured.evaluate(bare).map_err(|e| format!("the bare vehicle: {e}"))?;
+) -> Result<Uncertainty, StudyError> {
+    let nominal_bare = measured
+        .evaluate(bare)
+        .map_err(StudyError::nominal("the bare vehicle"))?;
     let nominal_fin = measured
         .evaluate(with_fin)
-        .map_err(|e| format!("the vehicle with its fin: {e}"))?;
+        .map_err(StudyError::nominal("the vehicle with its fin"))?;
     // The nominal value of each entry per configuration (a coefficient's is the one that vehicle derives), in the
     // order of the distributions, as the factors are drawn.
-    let nominal_of = |v: &Vehicle| -> Result<BTreeMap<String, f64>, String> {
+    let nominal_of = |v: &Vehicle| -> Result<BTreeMap<String, f64>, StudyError> {
         let all = inputs::all(v, &Model::new(v));
         distributions
             .keys()
@@ -121,7 +123,7 @@ pub fn monte_carlo(
                 all.iter()
                     .find(|i| &i.name == name)
                     .map(|i| (name.clone(), i.value))
-                    .ok_or_else(|| format!("uncertainty.{name}: unknown input"))
+                    .ok_or_else(|| StudyError::UnknownInput(name.clone()))
             })
             .collect()
     };
@@ -141,7 +143,7 @@ pub fn monte_carlo(
         .collect();
     let good: Vec<PairedOutputs> = outcomes.into_iter().flatten().collect();
     if good.is_empty() {
-        return Err("no sample could be evaluated: the spreads draw values out of range".into());
+        return Err(StudyError::NoSample);
     }
     let outputs = nominal_bare.len();
     let column = |f: &dyn Fn(&PairedOutputs) -> f64| Band::of(good.iter().map(f).collect());

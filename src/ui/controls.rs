@@ -289,11 +289,11 @@ fn metrics(ui: &mut egui::Ui, view: &LabView) {
 }
 
 /// The steady turn with the fin and without it, and the difference.
-fn prediction_panel(ui: &mut egui::Ui, prediction: &Result<Prediction, String>) {
+fn prediction_panel(ui: &mut egui::Ui, prediction: &Result<Prediction, crate::analysis::prediction::PredictionError>) {
     ui.strong("Predicted steady turn at this rudder");
     match prediction {
         Err(e) => {
-            ui.colored_label(egui::Color32::LIGHT_RED, e);
+            ui.colored_label(egui::Color32::LIGHT_RED, e.to_string());
         }
         Ok(p) => {
             egui::Grid::new("prediction").striped(true).show(ui, |ui| {

@@ -26,7 +26,7 @@ pub struct LabView<'a> {
     /// The running session.
     pub session: &'a Session,
     /// The steady-turn prediction at the free run's rudder, or why there is none.
-    pub prediction: &'a Result<Prediction, String>,
+    pub prediction: &'a Result<Prediction, crate::analysis::prediction::PredictionError>,
     /// The derived coefficients of the current vehicle.
     pub coefficients: &'a [Entry],
     /// A status line (recording saved, errors).

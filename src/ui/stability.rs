@@ -19,7 +19,7 @@ pub fn window(ctx: &egui::Context, view: &LabView, scene: egui::Rect) {
         .show(ctx, |ui| {
             let pair = &view.session.stability;
             let fraction = view.session.main.sample_at(view.session.time_s).fin_fraction;
-            let points = |s: &Result<Stability, String>| -> Vec<[f64; 2]> {
+            let points = |s: &Result<Stability, crate::analysis::trim::TrimError>| -> Vec<[f64; 2]> {
                 s.as_ref()
                     .map(|s| s.horizontal.eigenvalues.iter().map(|l| [l.re, l.im]).collect())
                     .unwrap_or_default()
@@ -77,7 +77,7 @@ pub fn window(ctx: &egui::Context, view: &LabView, scene: egui::Rect) {
                 for (name, f) in rows {
                     ui.label(name);
                     for s in [&pair.bare, &pair.finned] {
-                        ui.label(s.as_ref().map_or_else(|e| e.clone(), f));
+                        ui.label(s.as_ref().map_or_else(|e| e.to_string(), f));
                     }
                     ui.end_row();
                 }

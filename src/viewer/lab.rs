@@ -51,7 +51,7 @@ pub struct Lab {
     /// A ghost vehicle set by a scenario (another preset), until the user changes the ghost.
     pub ghost_override: Option<Vehicle>,
     /// The steady-turn prediction.
-    pub prediction: Result<Prediction, String>,
+    pub prediction: Result<Prediction, crate::analysis::prediction::PredictionError>,
     /// The derived coefficients of the vehicle.
     pub coefficients: Vec<Entry>,
     /// The running maneuver's metrics known at `metrics_time_s`.
@@ -69,6 +69,7 @@ impl Lab {
     /// A lab on `base` (named `base_name`) with `settings`, running the picked maneuver.
     pub fn new(base: Vehicle, base_name: String, mut settings: ViewerSettings) -> Result<Self> {
         let session = start_session(&base, &base_name, &mut settings, &Source::Picker, None)?;
+        let prediction = settings.predict(&base);
         let mut lab = Self {
             base,
             base_name,
@@ -76,7 +77,7 @@ impl Lab {
             session,
             source: Source::Picker,
             ghost_override: None,
-            prediction: Err(String::new()),
+            prediction,
             coefficients: Vec::new(),
             metrics: Vec::new(),
             metrics_time_s: f64::NEG_INFINITY,
@@ -108,7 +109,7 @@ impl Lab {
 
     fn vehicle_changed(&mut self) {
         self.coefficients = coefficient_table(self.session.main.models.nearest(1.0));
-        self.prediction = self.settings.predict(&self.base).map_err(|e| e.to_string());
+        self.prediction = self.settings.predict(&self.base);
         self.metrics_time_s = f64::NEG_INFINITY;
     }
 
@@ -163,7 +164,7 @@ impl Lab {
         }
         if turns_fin || moves_rudder {
             // The prediction is of a steady turn at the rudder and fin the sliders now hold.
-            self.prediction = self.settings.predict(&self.base).map_err(|e| e.to_string());
+            self.prediction = self.settings.predict(&self.base);
         }
         if let Some(t) = actions.seek_s {
             self.session.seek(t);
