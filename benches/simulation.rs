@@ -2,6 +2,7 @@
 //! depth autopilot), the thesis-sized sweep (10 rudder × 21 fin angles × 5 fin positions), the standard maneuvers
 //! (zig-zag, direct spiral) and a 1,000-run zig-zag sweep. Medians go to docs/performance.md.
 
+use dorsal::engine::program::RudderCommand;
 use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -248,7 +249,7 @@ fn lab_session(c: &mut Criterion) {
             s.advance(6.0).unwrap();
             let rudder = if i % 2 == 0 { 10.0 } else { -10.0 };
             s.command(Step {
-                rudder_deg: Some(rudder),
+                rudder: Some(RudderCommand::AngleDeg(rudder)),
                 ..Default::default()
             })
             .unwrap();

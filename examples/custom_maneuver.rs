@@ -2,6 +2,7 @@
 //! when the heading has changed by 90°, a pull-out (the rudder back to 0) at 180°, and the end 30 s later. Prints
 //! the events with the state at each: `cargo run --example custom_maneuver`.
 
+use dorsal::engine::program::RudderCommand;
 use dorsal::prelude::*;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -17,7 +18,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         Step {
             label: Some("turn".into()),
             when: Trigger::TimeS(0.0),
-            rudder_deg: Some(15.0),
+            rudder: Some(RudderCommand::AngleDeg(15.0)),
             ..Step::default()
         },
         Step {
@@ -29,7 +30,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         Step {
             label: Some("pull out".into()),
             when: Trigger::HeadingChangeDeg(180.0),
-            rudder_deg: Some(0.0),
+            rudder: Some(RudderCommand::AngleDeg(0.0)),
             ..Step::default()
         },
         Step {

@@ -5,6 +5,7 @@
 mod common;
 
 use common::{dorsal, json, stderr};
+use dorsal::engine::program::RudderCommand;
 use dorsal::engine::program::{Step, VehicleChoice};
 use dorsal::engine::{self, models_for};
 use dorsal::lab::choice::{ManeuverChoice, ManeuverKind, FREE_RUN_HORIZON_S};
@@ -108,7 +109,7 @@ fn scrubbing_shows_the_state_recorded_then_and_a_command_keeps_the_past() {
     // A rudder command at t = 5 s: the past is kept, the future changes.
     let at_4 = s.main.sample_at(4.0).state;
     s.command(Step {
-        rudder_deg: Some(-20.0),
+        rudder: Some(RudderCommand::AngleDeg(-20.0)),
         ..Default::default()
     })
     .unwrap();
@@ -143,7 +144,7 @@ fn dragging_a_slider_while_running_merges_its_commands() {
     for i in 0..60 {
         s.advance(1.0 / 60.0).unwrap();
         s.command(Step {
-            rudder_deg: Some(i as f64 / 4.0),
+            rudder: Some(RudderCommand::AngleDeg(i as f64 / 4.0)),
             ..Default::default()
         })
         .unwrap();
@@ -155,7 +156,7 @@ fn dragging_a_slider_while_running_merges_its_commands() {
         .filter(|st| st.label.as_deref() == Some("user"))
         .count();
     assert!((3..=6).contains(&user), "{user} steps for one second of dragging");
-    assert_eq!(s.maneuver.steps.last().unwrap().rudder_deg, Some(59.0 / 4.0));
+    assert_eq!(s.maneuver.steps.last().unwrap().rudder_angle_deg(), Some(59.0 / 4.0));
 }
 
 #[test]
@@ -288,7 +289,7 @@ fn opening_a_file_reads_what_it_is_from_its_contents() {
         "{}",
         ghost.vehicle.name
     );
-    assert_eq!(lab.session.main.maneuver.steps[0].rudder_deg, Some(10.0));
+    assert_eq!(lab.session.main.maneuver.steps[0].rudder_angle_deg(), Some(10.0));
     // A maneuver file.
     lab.open(std::path::Path::new("assets/maneuvers/zigzag-10-10.toml"))
         .unwrap();
@@ -455,7 +456,7 @@ fn a_resumed_session_equals_its_program_run_in_one_go() {
             (
                 3.0,
                 Step {
-                    rudder_deg: Some(12.0),
+                    rudder: Some(RudderCommand::AngleDeg(12.0)),
                     ..Default::default()
                 },
             ),
@@ -463,7 +464,7 @@ fn a_resumed_session_equals_its_program_run_in_one_go() {
             (
                 0.1,
                 Step {
-                    rudder_deg: Some(15.0),
+                    rudder: Some(RudderCommand::AngleDeg(15.0)),
                     ..Default::default()
                 },
             ),
@@ -477,14 +478,14 @@ fn a_resumed_session_equals_its_program_run_in_one_go() {
             (
                 20.0,
                 Step {
-                    heading_hold_deg: Some(200.0),
+                    rudder: Some(RudderCommand::HeadingDeg(200.0)),
                     ..Default::default()
                 },
             ),
             (
                 40.0,
                 Step {
-                    rudder_deg: Some(-8.0),
+                    rudder: Some(RudderCommand::AngleDeg(-8.0)),
                     ..Default::default()
                 },
             ),

@@ -3,6 +3,7 @@
 //! rate, mirror symmetry, the pull-out's decay, autopilots holding depth, actuator rate limits as computed by hand,
 //! and a fin deployed mid-turn.
 
+use dorsal::engine::program::RudderCommand;
 use dorsal::maneuvers::turn::{run_turn, TurnSpec};
 use dorsal::model::motion::Model;
 use dorsal::model::vehicle::{DorsalOverride, Vehicle};
@@ -367,7 +368,7 @@ fn the_heading_autopilot_steps_without_much_overshoot() {
         .maneuver(Default::default());
         m.steps = vec![Step {
             when: Trigger::TimeS(0.0),
-            heading_hold_deg: Some(30.0),
+            rudder: Some(RudderCommand::HeadingDeg(30.0)),
             ..Default::default()
         }];
         let r = run(&vehicle, &m);

@@ -24,7 +24,7 @@ use crate::model::motion::{Dof, FinnedModel, State};
 use crate::model::vehicle::{short_number, Vehicle};
 
 use autopilot::{heading_error_rad, pid, Gains};
-use program::{FinCommand, Maneuver, ProgramError, Step, Trigger, MAX_RUN_BYTES};
+use program::{FinCommand, Maneuver, PlaneCommand, ProgramError, RudderCommand, Step, Trigger, MAX_RUN_BYTES};
 use trajectory::{illinois, Trajectory};
 
 /// Servo and integrator states appended to the vehicle's.
@@ -564,12 +564,7 @@ fn needs_extra_states(vehicle: &Vehicle, maneuver: &Maneuver) -> bool {
     let rate_limited = a.rudder_rate_deg_s > 0.0 || a.stern_plane_rate_deg_s > 0.0 || a.dorsal_rate_deg_s > 0.0;
     let autopilot = maneuver.heading_hold_at_start()
         || maneuver.depth_hold_at_start()
-        || maneuver.steps.iter().any(|s| {
-            s.heading_hold_deg.is_some()
-                || s.yaw_rate_hold_deg_s.is_some()
-                || s.depth_hold_m.is_some()
-                || s.pitch_hold_deg.is_some()
-        });
+        || maneuver.steps.iter().any(Step::engages_autopilot);
     rate_limited || autopilot
 }
 
@@ -1180,39 +1175,41 @@ fn event(index: usize, step: &Step, t: f64, engine: &Engine, y: &[f64]) -> Fired
 /// returns whether the step stops the run.
 fn fire(engine: &Engine, mode: &mut Mode, y: &mut [f64], step: &Step, t: f64) -> bool {
     let v = engine.vehicle_states();
-    if let Some(d) = step.rudder_deg {
-        mode.rudder = RudderMode::Fixed(rad_from_deg(d));
-    }
-    if let Some(h) = step.heading_hold_deg {
-        if !matches!(mode.rudder, RudderMode::Heading(_)) {
-            y[v + INT_HEADING] = 0.0;
+    match step.rudder {
+        None => {}
+        Some(RudderCommand::AngleDeg(d)) => mode.rudder = RudderMode::Fixed(rad_from_deg(d)),
+        Some(RudderCommand::HeadingDeg(h)) => {
+            if !matches!(mode.rudder, RudderMode::Heading(_)) {
+                y[v + INT_HEADING] = 0.0;
+            }
+            mode.rudder = RudderMode::Heading(rad_from_deg(h));
         }
-        mode.rudder = RudderMode::Heading(rad_from_deg(h));
-    }
-    if let Some(r) = step.yaw_rate_hold_deg_s {
-        if !matches!(mode.rudder, RudderMode::YawRate(_)) {
-            y[v + INT_YAW_RATE] = 0.0;
+        Some(RudderCommand::YawRateDegS(r)) => {
+            if !matches!(mode.rudder, RudderMode::YawRate(_)) {
+                y[v + INT_YAW_RATE] = 0.0;
+            }
+            mode.rudder = RudderMode::YawRate(rad_from_deg(r));
         }
-        mode.rudder = RudderMode::YawRate(rad_from_deg(r));
     }
     let engaged_plane = !matches!(mode.plane, PlaneMode::Fixed(_));
-    if let Some(d) = step.stern_plane_deg {
-        mode.plane = PlaneMode::Fixed(rad_from_deg(d));
-    }
-    if let Some(z) = step.depth_hold_m {
-        if !matches!(mode.plane, PlaneMode::Depth(_)) {
-            y[v + INT_DEPTH] = 0.0;
+    match step.plane {
+        None => {}
+        Some(PlaneCommand::AngleDeg(d)) => mode.plane = PlaneMode::Fixed(rad_from_deg(d)),
+        Some(PlaneCommand::DepthM(z)) => {
+            if !matches!(mode.plane, PlaneMode::Depth(_)) {
+                y[v + INT_DEPTH] = 0.0;
+            }
+            if !engaged_plane {
+                y[v + INT_PITCH] = 0.0;
+            }
+            mode.plane = PlaneMode::Depth(z);
         }
-        if !engaged_plane {
-            y[v + INT_PITCH] = 0.0;
+        Some(PlaneCommand::PitchDeg(p)) => {
+            if !engaged_plane {
+                y[v + INT_PITCH] = 0.0;
+            }
+            mode.plane = PlaneMode::Pitch(rad_from_deg(p));
         }
-        mode.plane = PlaneMode::Depth(z);
-    }
-    if let Some(p) = step.pitch_hold_deg {
-        if !engaged_plane {
-            y[v + INT_PITCH] = 0.0;
-        }
-        mode.plane = PlaneMode::Pitch(rad_from_deg(p));
     }
     if let Some(d) = step.dorsal_angle_deg {
         mode.dorsal_rad = rad_from_deg(d);

@@ -172,10 +172,54 @@ pub struct AutopilotSettings {
     pub gains: Gains,
 }
 
-/// One step of the program: it waits for its trigger, then applies its commands.
+/// What a step does to the rudder: one command at a time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum RudderCommand {
+    /// Hold this angle (deg, + turns to starboard); switches the heading and yaw-rate autopilots off.
+    AngleDeg(f64),
+    /// Hold this heading (deg, absolute) with the heading autopilot.
+    HeadingDeg(f64),
+    /// Hold this yaw rate (deg/s) with the yaw-rate autopilot (the reverse spiral's).
+    YawRateDegS(f64),
+}
+
+/// What a step does to the stern planes: one command at a time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PlaneCommand {
+    /// Hold this angle (deg, + pitches the nose down); switches the depth and pitch autopilots off.
+    AngleDeg(f64),
+    /// Hold this depth (m) with the depth autopilot (6-DOF).
+    DepthM(f64),
+    /// Hold this pitch (deg) with the pitch autopilot (6-DOF).
+    PitchDeg(f64),
+}
+
+/// One step of the program: it waits for its trigger, then applies its commands. In a file, the rudder's command
+/// is one of `rudder_deg`, `heading_hold_deg`, `yaw_rate_hold_deg_s`, the stern planes' one of `stern_plane_deg`,
+/// `depth_hold_m`, `pitch_hold_deg` ([`StepFields`]).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "StepFields", into = "StepFields")]
+pub struct Step {
+    /// A name for the event log.
+    pub label: Option<String>,
+    /// What fires it.
+    pub when: Trigger,
+    /// The rudder's new command.
+    pub rudder: Option<RudderCommand>,
+    /// The stern planes' new command.
+    pub plane: Option<PlaneCommand>,
+    /// Dorsal-fin angle (deg).
+    pub dorsal_angle_deg: Option<f64>,
+    /// Erect or retract the dorsal fin (over the vehicle's deploy time).
+    pub dorsal: Option<FinCommand>,
+    /// End the run here.
+    pub stop: bool,
+}
+
+/// A step as a maneuver file writes it: each command its own field.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Step {
+pub struct StepFields {
     /// A name for the event log.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub label: Option<String>,
@@ -208,6 +252,150 @@ pub struct Step {
     /// End the run here.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub stop: bool,
+}
+
+impl TryFrom<StepFields> for Step {
+    type Error = String;
+    fn try_from(f: StepFields) -> Result<Self, String> {
+        let one = |commands: [Option<f64>; 3], names: [&str; 3]| -> Result<Option<(usize, f64)>, String> {
+            let given: Vec<(usize, f64)> = commands
+                .iter()
+                .enumerate()
+                .filter_map(|(i, c)| c.map(|v| (i, v)))
+                .collect();
+            match given.as_slice() {
+                [] => Ok(None),
+                [one] => Ok(Some(*one)),
+                _ => Err(format!(
+                    "give at most one of {}, {} and {}",
+                    names[0], names[1], names[2]
+                )),
+            }
+        };
+        let rudder = one(
+            [f.rudder_deg, f.heading_hold_deg, f.yaw_rate_hold_deg_s],
+            ["rudder_deg", "heading_hold_deg", "yaw_rate_hold_deg_s"],
+        )?
+        .map(|(i, v)| match i {
+            0 => RudderCommand::AngleDeg(v),
+            1 => RudderCommand::HeadingDeg(v),
+            _ => RudderCommand::YawRateDegS(v),
+        });
+        let plane = one(
+            [f.stern_plane_deg, f.depth_hold_m, f.pitch_hold_deg],
+            ["stern_plane_deg", "depth_hold_m", "pitch_hold_deg"],
+        )?
+        .map(|(i, v)| match i {
+            0 => PlaneCommand::AngleDeg(v),
+            1 => PlaneCommand::DepthM(v),
+            _ => PlaneCommand::PitchDeg(v),
+        });
+        Ok(Step {
+            label: f.label,
+            when: f.when,
+            rudder,
+            plane,
+            dorsal_angle_deg: f.dorsal_angle_deg,
+            dorsal: f.dorsal,
+            stop: f.stop,
+        })
+    }
+}
+
+impl From<Step> for StepFields {
+    fn from(s: Step) -> Self {
+        let rudder = |want: fn(RudderCommand) -> Option<f64>| s.rudder.and_then(want);
+        let plane = |want: fn(PlaneCommand) -> Option<f64>| s.plane.and_then(want);
+        StepFields {
+            label: s.label.clone(),
+            when: s.when,
+            rudder_deg: rudder(|c| {
+                if let RudderCommand::AngleDeg(v) = c {
+                    Some(v)
+                } else {
+                    None
+                }
+            }),
+            heading_hold_deg: rudder(|c| {
+                if let RudderCommand::HeadingDeg(v) = c {
+                    Some(v)
+                } else {
+                    None
+                }
+            }),
+            yaw_rate_hold_deg_s: rudder(|c| {
+                if let RudderCommand::YawRateDegS(v) = c {
+                    Some(v)
+                } else {
+                    None
+                }
+            }),
+            stern_plane_deg: plane(|c| {
+                if let PlaneCommand::AngleDeg(v) = c {
+                    Some(v)
+                } else {
+                    None
+                }
+            }),
+            depth_hold_m: plane(|c| if let PlaneCommand::DepthM(v) = c { Some(v) } else { None }),
+            pitch_hold_deg: plane(|c| {
+                if let PlaneCommand::PitchDeg(v) = c {
+                    Some(v)
+                } else {
+                    None
+                }
+            }),
+            dorsal_angle_deg: s.dorsal_angle_deg,
+            dorsal: s.dorsal,
+            stop: s.stop,
+        }
+    }
+}
+
+impl Step {
+    /// The rudder angle it sets (deg), if it sets one.
+    pub fn rudder_angle_deg(&self) -> Option<f64> {
+        match self.rudder {
+            Some(RudderCommand::AngleDeg(v)) => Some(v),
+            _ => None,
+        }
+    }
+
+    /// The stern-plane angle it sets (deg), if it sets one.
+    pub fn plane_angle_deg(&self) -> Option<f64> {
+        match self.plane {
+            Some(PlaneCommand::AngleDeg(v)) => Some(v),
+            _ => None,
+        }
+    }
+
+    /// Whether it engages an autopilot (heading, yaw rate, depth or pitch).
+    pub fn engages_autopilot(&self) -> bool {
+        !matches!(self.rudder, None | Some(RudderCommand::AngleDeg(_)))
+            || !matches!(self.plane, None | Some(PlaneCommand::AngleDeg(_)))
+    }
+}
+
+impl RudderCommand {
+    /// The file field that gives it, and its value.
+    pub fn field(self) -> (&'static str, f64) {
+        match self {
+            RudderCommand::AngleDeg(v) => ("rudder_deg", v),
+            RudderCommand::HeadingDeg(v) => ("heading_hold_deg", v),
+            RudderCommand::YawRateDegS(v) => ("yaw_rate_hold_deg_s", v),
+        }
+    }
+}
+
+impl PlaneCommand {
+    /// The file field that gives it, and its value.
+    pub fn field(self) -> (&'static str, f64) {
+        match self {
+            PlaneCommand::AngleDeg(v) => ("stern_plane_deg", v),
+            PlaneCommand::DepthM(v) => ("depth_hold_m", v),
+            PlaneCommand::PitchDeg(v) => ("pitch_hold_deg", v),
+        }
+    }
 }
 
 /// Erect or retract the dorsal fin.
@@ -395,10 +583,12 @@ impl Maneuver {
     pub fn heading_hold_at_start(&self) -> bool {
         self.autopilot.heading_hold.unwrap_or_else(|| {
             self.dof() == Dof::Six
-                && !self
-                    .steps
-                    .iter()
-                    .any(|s| s.rudder_deg.is_some() || s.yaw_rate_hold_deg_s.is_some())
+                && !self.steps.iter().any(|s| {
+                    matches!(
+                        s.rudder,
+                        Some(RudderCommand::AngleDeg(_) | RudderCommand::YawRateDegS(_))
+                    )
+                })
         })
     }
 
@@ -501,49 +691,28 @@ impl Maneuver {
             if step.when.is_vertical() && self.dof() == Dof::Three {
                 return Err(bad(field("when"), "a pitch or depth trigger needs dof = 6"));
             }
-            if step.rudder_deg.is_some() as u8
-                + step.heading_hold_deg.is_some() as u8
-                + step.yaw_rate_hold_deg_s.is_some() as u8
-                > 1
-            {
-                return Err(bad(
-                    field("rudder_deg"),
-                    "give at most one of rudder_deg, heading_hold_deg and yaw_rate_hold_deg_s",
-                ));
-            }
-            if step.stern_plane_deg.is_some() as u8
-                + step.depth_hold_m.is_some() as u8
-                + step.pitch_hold_deg.is_some() as u8
-                > 1
-            {
-                return Err(bad(
-                    field("stern_plane_deg"),
-                    "give at most one of stern_plane_deg, depth_hold_m and pitch_hold_deg",
-                ));
-            }
             if self.dof() == Dof::Three {
-                for (name, given) in [
-                    ("stern_plane_deg", step.stern_plane_deg.is_some()),
-                    ("depth_hold_m", step.depth_hold_m.is_some()),
-                    ("pitch_hold_deg", step.pitch_hold_deg.is_some()),
-                ] {
-                    if given {
-                        return Err(bad(field(name), "the vertical plane needs dof = 6"));
-                    }
+                if let Some(plane) = step.plane {
+                    return Err(bad(field(plane.field().0), "the vertical plane needs dof = 6"));
                 }
             }
-            for (name, value, min, max, unit) in [
-                ("rudder_deg", step.rudder_deg, -90.0, 90.0, "deg"),
-                ("stern_plane_deg", step.stern_plane_deg, -90.0, 90.0, "deg"),
-                ("dorsal_angle_deg", step.dorsal_angle_deg, -90.0, 90.0, "deg"),
-                ("heading_hold_deg", step.heading_hold_deg, -1e5, 1e5, "deg"),
-                ("yaw_rate_hold_deg_s", step.yaw_rate_hold_deg_s, -90.0, 90.0, "deg/s"),
-                ("depth_hold_m", step.depth_hold_m, 0.0, 11_000.0, "m"),
-                ("pitch_hold_deg", step.pitch_hold_deg, -60.0, 60.0, "deg"),
-            ] {
-                if let Some(v) = value {
-                    check_range(&field(name), v, min, max, unit)?;
-                }
+            let (rudder, plane) = (
+                step.rudder.map(RudderCommand::field),
+                step.plane.map(PlaneCommand::field),
+            );
+            for (name, value) in rudder
+                .into_iter()
+                .chain(plane)
+                .chain(step.dorsal_angle_deg.map(|v| ("dorsal_angle_deg", v)))
+            {
+                let (min, max, unit) = match name {
+                    "heading_hold_deg" => (-1e5, 1e5, "deg"),
+                    "yaw_rate_hold_deg_s" => (-90.0, 90.0, "deg/s"),
+                    "depth_hold_m" => (0.0, 11_000.0, "m"),
+                    "pitch_hold_deg" => (-60.0, 60.0, "deg"),
+                    _ => (-90.0, 90.0, "deg"),
+                };
+                check_range(&field(name), value, min, max, unit)?;
             }
         }
         Ok(())
@@ -553,10 +722,15 @@ impl Maneuver {
     pub fn check_limits(&self, max_rudder_deg: f64, max_dorsal_deg: f64) -> Result<(), ProgramError> {
         for (i, step) in self.steps.iter().enumerate() {
             for (name, value, limit, field) in [
-                ("rudder_deg", step.rudder_deg, max_rudder_deg, "limits.max_rudder_deg"),
+                (
+                    "rudder_deg",
+                    step.rudder_angle_deg(),
+                    max_rudder_deg,
+                    "limits.max_rudder_deg",
+                ),
                 (
                     "stern_plane_deg",
-                    step.stern_plane_deg,
+                    step.plane_angle_deg(),
                     max_rudder_deg,
                     "limits.max_rudder_deg",
                 ),

@@ -1,6 +1,7 @@
 //! What the lab's maneuver picker offers: free run and the catalogue's standard maneuvers with their parameters,
 //! each turned into the engine's [`Maneuver`] by the catalogue, as the CLI subcommands are (never a second list).
 
+use crate::engine::program::RudderCommand;
 use serde::{Deserialize, Serialize};
 
 use crate::engine::program::{Maneuver, Step, Trigger, VehicleChoice};
@@ -164,7 +165,7 @@ pub fn free_run(vehicle: VehicleChoice, dof: Dof, rudder_deg: f64) -> Maneuver {
         Dof::Three => vec![Step {
             label: Some("rudder".into()),
             when: Trigger::TimeS(0.0),
-            rudder_deg: Some(rudder_deg),
+            rudder: Some(RudderCommand::AngleDeg(rudder_deg)),
             ..Default::default()
         }],
         Dof::Six => Vec::new(),

@@ -357,17 +357,14 @@ impl Session {
 /// Whether `new` may replace `last` instead of following it: both the user's, close in time, same fields set.
 fn mergeable(last: &Step, new: &Step, now: f64) -> bool {
     let Trigger::TimeS(at) = last.when else { return false };
+    // The same commands: the same kind of rudder and plane command (their values may differ), the same fin fields.
     let fields = |s: &Step| {
-        [
-            s.rudder_deg.is_some(),
-            s.stern_plane_deg.is_some(),
+        (
+            s.rudder.map(|c| c.field().0),
+            s.plane.map(|c| c.field().0),
             s.dorsal_angle_deg.is_some(),
             s.dorsal.is_some(),
-            s.heading_hold_deg.is_some(),
-            s.yaw_rate_hold_deg_s.is_some(),
-            s.depth_hold_m.is_some(),
-            s.pitch_hold_deg.is_some(),
-        ]
+        )
     };
     last.label.as_deref() == Some(USER_STEP_LABEL)
         && now - at <= MERGE_WINDOW_S

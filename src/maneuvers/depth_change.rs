@@ -1,6 +1,7 @@
 //! A depth change in 6-DOF with the depth autopilot (reference `maneuvering-tests.md` §5; definitions in
 //! `docs/metrics.md`): the depth setpoint steps from the start depth to the target at t = 0.
 
+use crate::engine::program::PlaneCommand;
 use serde::{Deserialize, Serialize};
 
 use super::catalogue::{LabelledRun, MetricRow, ParameterError, Slider, StandardManeuver};
@@ -51,7 +52,7 @@ impl DepthChangeSpec {
         let step = Step {
             label: Some("new depth setpoint".into()),
             when: Trigger::TimeS(0.0),
-            depth_hold_m: Some(self.to_m),
+            plane: Some(PlaneCommand::DepthM(self.to_m)),
             ..Default::default()
         };
         let name = format!("depth change to {} m", self.to_m);

@@ -2,6 +2,7 @@
 //! ±δ, then the rudder back to 0. A straight-line-stable vehicle's yaw rate decays to zero, roughly as
 //! exp(λ_slow·t); an unstable one keeps a residual yaw rate.
 
+use crate::engine::program::RudderCommand;
 use serde::{Deserialize, Serialize};
 
 use super::catalogue::{with_settings_of, LabelledRun, MetricRow, ParameterError, Slider, StandardManeuver};
@@ -60,13 +61,13 @@ impl PulloutSpec {
                 Step {
                     label: Some("turn".into()),
                     when: Trigger::TimeS(0.0),
-                    rudder_deg: Some(self.rudder_deg),
+                    rudder: Some(RudderCommand::AngleDeg(self.rudder_deg)),
                     ..Default::default()
                 },
                 Step {
                     label: Some("release".into()),
                     when: Trigger::TimeS(self.turn_duration_s),
-                    rudder_deg: Some(0.0),
+                    rudder: Some(RudderCommand::AngleDeg(0.0)),
                     ..Default::default()
                 },
             ],

@@ -2,6 +2,7 @@
 //! (the rudder stepped from the first angle to the last and back, each held until the yaw rate is steady) and
 //! Bech's reverse spiral (a yaw-rate autopilot holds each commanded yaw rate; the mean rudder it needs is recorded).
 
+use crate::engine::program::RudderCommand;
 use serde::{Deserialize, Serialize};
 
 use super::catalogue::{with_settings_of, LabelledRun, MetricRow, ParameterError, Slider, StandardManeuver};
@@ -81,7 +82,7 @@ impl SpiralSpec {
             .map(|(i, (rudder, branch))| Step {
                 label: Some(format!("{branch} {rudder:+}°")),
                 when: Trigger::TimeS(i as f64 * self.hold_s),
-                rudder_deg: Some(rudder),
+                rudder: Some(RudderCommand::AngleDeg(rudder)),
                 ..Default::default()
             })
             .collect();
@@ -96,7 +97,7 @@ impl SpiralSpec {
             .map(|(i, &rate)| Step {
                 label: Some(format!("hold {rate:+.3} deg/s")),
                 when: Trigger::TimeS(i as f64 * self.hold_s),
-                yaw_rate_hold_deg_s: Some(rate),
+                rudder: Some(RudderCommand::YawRateDegS(rate)),
                 ..Default::default()
             })
             .collect();

@@ -1,6 +1,7 @@
 //! A constant-rudder turning circle from the straight-run steady state (thesis §4.2): one maneuver of the engine
 //! (the rudder steps at t = 0 and is held), with the turn's metrics from the dense output.
 
+use crate::engine::program::RudderCommand;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
@@ -78,7 +79,7 @@ impl TurnSpec {
         let step = Step {
             label: Some("rudder step".into()),
             when: Trigger::TimeS(0.0),
-            rudder_deg: Some(self.rudder_deg),
+            rudder: Some(RudderCommand::AngleDeg(self.rudder_deg)),
             ..Default::default()
         };
         let name = format!("turn, rudder {:+}°", self.rudder_deg);

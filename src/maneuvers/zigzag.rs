@@ -2,6 +2,7 @@
 //! `maneuvering-tests.md` §1; definitions in `docs/metrics.md`): the rudder is put to +δ at t = 0 and reversed
 //! each time the heading change reaches ±ψs; the switches are events located on the dense output.
 
+use crate::engine::program::{PlaneCommand, RudderCommand};
 use serde::{Deserialize, Serialize};
 
 use super::catalogue::{LabelledRun, MetricRow, ParameterError, Slider, StandardManeuver};
@@ -76,12 +77,12 @@ impl ZigzagSpec {
         let deflect = |sign: f64| -> Step {
             if vertical {
                 Step {
-                    stern_plane_deg: Some(sign * delta),
+                    plane: Some(PlaneCommand::AngleDeg(sign * delta)),
                     ..Default::default()
                 }
             } else {
                 Step {
-                    rudder_deg: Some(sign * delta),
+                    rudder: Some(RudderCommand::AngleDeg(sign * delta)),
                     ..Default::default()
                 }
             }

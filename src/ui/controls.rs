@@ -6,6 +6,7 @@ use super::settings::{GhostSetting, ViewerSettings};
 use super::{color32, fin_command, rudder_command, Actions, LabView};
 use crate::analysis::prediction::Prediction;
 use crate::engine::program::Step;
+use crate::engine::program::{PlaneCommand, RudderCommand};
 use crate::lab::choice::{ManeuverChoice, ManeuverKind};
 use crate::lab::free_body::explanation;
 use crate::maneuvers::Standard;
@@ -201,7 +202,7 @@ fn commands(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabView, ac
             .changed()
         {
             actions.commands.push(Step {
-                heading_hold_deg: Some(settings.heading_setpoint_deg),
+                rudder: Some(RudderCommand::HeadingDeg(settings.heading_setpoint_deg)),
                 ..Default::default()
             });
         }
@@ -210,7 +211,7 @@ fn commands(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabView, ac
             .changed()
         {
             actions.commands.push(Step {
-                depth_hold_m: Some(settings.depth_setpoint_m),
+                plane: Some(PlaneCommand::DepthM(settings.depth_setpoint_m)),
                 ..Default::default()
             });
         }

@@ -10,6 +10,7 @@ mod plots;
 pub mod settings;
 mod stability;
 
+use crate::engine::program::RudderCommand;
 use std::path::PathBuf;
 
 use crate::analysis::prediction::Prediction;
@@ -175,7 +176,7 @@ pub fn draw(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabView) ->
 /// The rudder command of a free run: the rudder slider's angle.
 fn rudder_command(settings: &ViewerSettings) -> Step {
     Step {
-        rudder_deg: Some(settings.rudder_deg),
+        rudder: Some(RudderCommand::AngleDeg(settings.rudder_deg)),
         ..Default::default()
     }
 }

@@ -154,7 +154,7 @@ impl Lab {
             self.session.set_ghost(ghost)?;
         }
         let turns_fin = actions.commands.iter().any(|c| c.dorsal_angle_deg.is_some());
-        let moves_rudder = actions.commands.iter().any(|c| c.rudder_deg.is_some());
+        let moves_rudder = actions.commands.iter().any(|c| c.rudder_angle_deg().is_some());
         for step in actions.commands {
             self.session.command(step)?;
         }

@@ -12,6 +12,7 @@ pub mod platform;
 #[path = "web.rs"]
 pub mod platform;
 
+use crate::engine::program::RudderCommand;
 use std::cell::RefCell;
 use std::rc::Rc;
 use std::sync::Arc;
@@ -258,7 +259,7 @@ impl App {
                 lab.settings.rudder_deg = deg;
                 lab.apply(Actions {
                     commands: vec![crate::engine::program::Step {
-                        rudder_deg: Some(deg),
+                        rudder: Some(RudderCommand::AngleDeg(deg)),
                         ..Default::default()
                     }],
                     ..Default::default()
