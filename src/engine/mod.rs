@@ -19,7 +19,9 @@ pub mod trajectory;
 
 use crate::model::conventions::rad_from_deg;
 use crate::model::forces::{Controls, ForceBreakdown};
-use crate::model::integrate::{DenseStep, DormandPrince, IntegrationError, SegmentEnd, Stats, StepVerdict, Tolerances};
+use crate::model::integrate::{
+    DenseStep, DormandPrince, IntegrationError, SegmentEnd, Stats, StepVerdict, Stepper, Tolerances,
+};
 use crate::model::motion::{Dof, FinnedModel, State};
 use crate::model::vehicle::{short_number, Vehicle};
 
@@ -461,22 +463,8 @@ impl Engine<'_> {
     fn derivative<const N: usize>(&self, mode: &Mode, t: f64, y: &[f64; N]) -> [f64; N] {
         let state = self.state_of(y);
         let e = self.evaluate(mode, t, y, &state);
-        let mut out = [0.0; N];
+        let mut out = self.vehicle_derivative(y, &e);
         let v = self.vehicle_states();
-        match self.dof {
-            Dof::Three => {
-                let d = self
-                    .models
-                    .derivative_3dof(y[..6].try_into().expect("6 states"), &e.actual, e.fraction);
-                out[..6].copy_from_slice(&d);
-            }
-            Dof::Six => {
-                let d = self
-                    .models
-                    .derivative_6dof(y[..12].try_into().expect("12 states"), &e.actual, e.fraction);
-                out[..12].copy_from_slice(&d);
-            }
-        }
         out[v..].copy_from_slice(&e.extra_rates[..N - v]);
         out
     }
@@ -619,6 +607,19 @@ struct Checkpoint {
     stats: Stats,
 }
 
+/// Where a run that ended at its duration can go on from: the start of its last step, which was cut short to land
+/// on the end (a longer duration continues from there exactly as one run to it would).
+#[derive(Debug, Clone, PartialEq)]
+struct Tail {
+    t: f64,
+    y: Vec<f64>,
+    h: f64,
+    previous_err: f64,
+    rejected_last: bool,
+    samples: usize,
+    pieces: usize,
+}
+
 /// A run in progress, resumable: advanced segment by segment to any time, and taken back to a checkpoint where the
 /// program changes (a command at the playhead), so that the result equals running the changed program in one go.
 /// The engine's integration state; the vehicle, models and maneuver are handed to each call.
@@ -639,6 +640,10 @@ pub struct RunState {
     initial_heading_rad: f64,
     /// How many samples, pieces and events a result synchronised by [`RunState::sync`] shares with this state.
     synced: [usize; 3],
+    /// Where a run ended by its duration goes on from when the duration grows.
+    tail: Option<Tail>,
+    /// The tail the next segment continues from.
+    resuming: Option<Tail>,
 }
 
 impl RunState {
@@ -721,6 +726,8 @@ impl RunState {
             checkpoints: Vec::new(),
             initial_heading_rad: engine.heading0_rad,
             synced: [0; 3],
+            tail: None,
+            resuming: None,
         };
         std::mem::swap(&mut state.y, &mut y);
         state.fit_states(vehicle, maneuver);
@@ -776,6 +783,9 @@ impl RunState {
         until_s: f64,
     ) -> Result<(), RunError> {
         self.fit_states(vehicle, maneuver);
+        if self.ended_by == Some(EndedBy::Duration) && maneuver.duration_s > self.t + 1e-12 {
+            self.extend();
+        }
         let engine = Engine::new(vehicle, models, maneuver);
         let extra = self.y.len() > engine.vehicle_states();
         while self.ended_by.is_none() && self.t < until_s {
@@ -814,11 +824,31 @@ impl RunState {
         self.events.truncate(c.events);
         self.stats = c.stats;
         self.ended_by = None;
+        self.tail = None;
+        self.resuming = None;
         self.synced = [
             self.synced[0].min(c.samples),
             self.synced[1].min(c.pieces),
             self.synced[2].min(c.events),
         ];
+    }
+
+    /// Reopens a run that ended at its duration, for a longer one: back to the start of its last step (cut short
+    /// to land on the old end), from where the next segment goes on as one run to the new end would.
+    fn extend(&mut self) {
+        self.ended_by = None;
+        let Some(tail) = self.tail.take() else { return };
+        self.t = tail.t;
+        self.y.clone_from(&tail.y);
+        self.samples.truncate(tail.samples);
+        self.next_sample = tail.samples;
+        self.trajectory.truncate(tail.pieces);
+        self.synced = [
+            self.synced[0].min(tail.samples),
+            self.synced[1].min(tail.pieces),
+            self.synced[2],
+        ];
+        self.resuming = Some(tail);
     }
 
     /// Brings `result` (an earlier [`RunState::result`] of this run, or a later `sync`) up to date, copying only
@@ -834,7 +864,9 @@ impl RunState {
         result.trajectory.extend_from(&self.trajectory, pieces);
         result.events.truncate(events);
         result.events.extend_from_slice(&self.events[events..]);
-        result.maneuver.clone_from(maneuver);
+        if result.maneuver != *maneuver {
+            result.maneuver.clone_from(maneuver);
+        }
         result.ended_by = self.ended_by.unwrap_or(EndedBy::Duration);
         result.end_time_s = self.t;
         result.stats = self.stats;
@@ -888,6 +920,17 @@ impl RunState {
     /// event inside it), or ends the run.
     fn segment<const N: usize>(&mut self, engine: &Engine, maneuver: &Maneuver) -> Result<(), RunError> {
         let mut y: [f64; N] = self.y[..].try_into().expect("the state has the segment's size");
+        if let Some(tail) = self.resuming.take() {
+            // The segment under way at the old end goes on (no step is due inside it, no new checkpoint).
+            let resume = Stepper {
+                t: tail.t,
+                y,
+                h: tail.h,
+                previous_err: tail.previous_err,
+                rejected_last: tail.rejected_last,
+            };
+            return self.integrate_segment_from::<N>(engine, maneuver, y, Some(resume));
+        }
         let fired_stop = self.fire_due(engine, maneuver, &mut y);
         self.y.copy_from_slice(&y);
         if fired_stop {
@@ -919,6 +962,18 @@ impl RunState {
             // The first sample shows the commands of the steps at t = 0 (a rudder step acts from t = 0 on).
             self.samples.push(engine.sample_at(self.t, &y, &self.mode));
         }
+        self.integrate_segment_from::<N>(engine, maneuver, y, None)
+    }
+
+    /// Integrates the segment from the current time (or from `resume`, the start of a step of the same segment)
+    /// to its end, and fires the step or ends the run at what it found.
+    fn integrate_segment_from<const N: usize>(
+        &mut self,
+        engine: &Engine,
+        maneuver: &Maneuver,
+        mut y: [f64; N],
+        resume: Option<Stepper<N>>,
+    ) -> Result<(), RunError> {
         let (segment_end, armed) = self.segment_end(engine, maneuver);
         let mut watches: Vec<(Watch, f64)> = Vec::new();
         if armed {
@@ -926,8 +981,8 @@ impl RunState {
             let g0 = engine
                 .trigger_value(&trigger, &self.mode, self.t, &y)
                 .expect("a state trigger");
-            if matches!(trigger, Trigger::YawRateSteady { .. }) && g0 <= 0.0 {
-                // Already steady when it became armed: fire now.
+            if matches!(trigger, Trigger::YawRateSteady { .. }) && g0 <= 0.0 && resume.is_none() {
+                // Already steady when it became armed: fire now (the segment it would have started is none).
                 let stop = self.fire_next(engine, maneuver, &mut y);
                 self.y.copy_from_slice(&y);
                 self.checkpoints.pop();
@@ -945,7 +1000,19 @@ impl RunState {
                 watches.push((Watch::Seabed(seabed), seabed_gap(engine, &s, seabed)));
             }
         }
-        let (end, fired) = self.integrate::<N>(engine, maneuver, y, segment_end, watches)?;
+        let (end, fired) = self.integrate::<N>(engine, maneuver, y, resume, segment_end, watches)?;
+        self.tail = match (fired, end.last_step) {
+            (None, Some(last)) if segment_end == maneuver.duration_s => Some(Tail {
+                t: last.t,
+                y: last.y.to_vec(),
+                h: last.h,
+                previous_err: last.previous_err,
+                rejected_last: last.rejected_last,
+                samples: self.samples.partition_point(|s| s.time_s <= last.t),
+                pieces: self.trajectory.len() - 1,
+            }),
+            _ => None,
+        };
         self.t = end.time_s;
         let mut y = end.state;
         self.ended_by = match fired {
@@ -1021,6 +1088,7 @@ impl RunState {
         engine: &Engine,
         maneuver: &Maneuver,
         y: [f64; N],
+        resume: Option<Stepper<N>>,
         segment_end: f64,
         mut watches: Vec<(Watch, f64)>,
     ) -> Result<(SegmentEnd<N>, Option<Watch>), RunError> {
@@ -1067,6 +1135,7 @@ impl RunState {
             },
             self.t,
             y,
+            resume,
             segment_end,
             &engine.error_weights::<N>(&mode),
             &mut self.stats,

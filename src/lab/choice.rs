@@ -12,8 +12,9 @@ use crate::model::motion::Dof;
 /// Output sample rate of the lab's runs (Hz): the trail, plots and timeline resolution.
 pub const LAB_SAMPLE_RATE_HZ: f64 = 20.0;
 
-/// How far ahead of the playhead a free run is simulated (s); it is extended as the playhead gets there.
-pub const FREE_RUN_HORIZON_S: f64 = 30.0;
+/// How far ahead of the playhead a free run is simulated (s); it is extended as the playhead gets there (the run
+/// goes on from its last step, so an extension costs only the new stretch).
+pub const FREE_RUN_HORIZON_S: f64 = 10.0;
 
 /// What the picker has picked: the free run, or a standard maneuver of the catalogue (by its key).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

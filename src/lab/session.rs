@@ -68,17 +68,14 @@ impl LabRun {
     /// from the engine's last checkpoint before the change when only the program's later steps or its duration
     /// changed, else from t = 0. Either way the result is the changed program's, as if run in one go.
     fn update(&mut self, maneuver: Maneuver, at_s: f64) -> Result<(), RunError> {
-        let settings_kept = Maneuver {
-            steps: Vec::new(),
-            duration_s: 0.0,
-            name: String::new(),
-            ..maneuver.clone()
-        } == Maneuver {
-            steps: Vec::new(),
-            duration_s: 0.0,
-            name: String::new(),
-            ..self.maneuver.clone()
-        };
+        let (a, b) = (&self.maneuver, &maneuver);
+        let settings_kept = a.vehicle == b.vehicle
+            && a.dof == b.dof
+            && a.sample_rate_hz == b.sample_rate_hz
+            && a.tolerance == b.tolerance
+            && a.initial == b.initial
+            && a.autopilot == b.autopilot
+            && a.seabed_depth_m == b.seabed_depth_m;
         // The models serve the new program unless it moves a fin the old one never moved ([`models_for`]).
         let moves = |m: &Maneuver| m.steps.iter().any(|s| s.dorsal.is_some());
         let models_kept = moves(&self.maneuver) || !moves(&maneuver);
@@ -93,13 +90,10 @@ impl LabRun {
             .zip(&maneuver.steps)
             .take_while(|(a, b)| a == b)
             .count();
-        let at_s = if kept == maneuver.steps.len() && kept == self.maneuver.steps.len() {
-            // Only the duration changed: resume from the last segment's start.
-            self.state.time_s()
-        } else {
-            at_s
-        };
-        self.state.rewind(at_s, kept);
+        // Only the duration changed: the run goes on from its end (its last step, as one run would).
+        if kept != maneuver.steps.len() || kept != self.maneuver.steps.len() {
+            self.state.rewind(at_s, kept);
+        }
         self.maneuver = maneuver;
         self.state
             .advance(&self.vehicle, &self.models, &self.maneuver, f64::INFINITY)?;

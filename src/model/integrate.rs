@@ -167,25 +167,48 @@ pub struct SegmentEnd<const N: usize> {
     pub time_s: f64,
     /// State there.
     pub state: [f64; N],
+    /// Where its last step began, when that step was cut short to land on `t_end`: a later call may go on from
+    /// there towards a farther end exactly as one call to that end would have.
+    pub last_step: Option<Stepper<N>>,
+}
+
+/// The integrator at the start of a step: the time, the state, the step size it is about to try and its step
+/// controller's memory.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stepper<const N: usize> {
+    /// Time (s).
+    pub t: f64,
+    /// State.
+    pub y: [f64; N],
+    /// The step size it tries first (s).
+    pub h: f64,
+    /// The previous accepted step's error norm (the PI controller's memory).
+    pub previous_err: f64,
+    /// Whether the previous attempt was rejected.
+    pub rejected_last: bool,
 }
 
 impl DormandPrince {
     /// Integrates ẏ = f(t, y) from (t0, y0) towards t_end, handing every accepted step's dense output to `on_step`,
     /// which may stop the segment at a time inside that step. The error norm is the RMS over the components whose
     /// `error_weight` is true (the others are integrated but do not steer the step size). Each call starts afresh
-    /// (a new first stage, no first-same-as-last reuse), so a discontinuity belongs between two calls.
+    /// (a new first stage, no first-same-as-last reuse), so a discontinuity belongs between two calls; with
+    /// `resume` (a [`SegmentEnd::last_step`] of an earlier call) it goes on from that step instead, as if the
+    /// earlier call had been given this `t_end`.
     #[allow(clippy::too_many_arguments)]
     pub fn integrate_segment<const N: usize>(
         &self,
         f: impl Fn(f64, &[f64; N]) -> [f64; N],
         t0: f64,
         y0: [f64; N],
+        resume: Option<Stepper<N>>,
         t_end: f64,
         error_weight: &[bool; N],
         stats: &mut Stats,
         mut on_step: impl FnMut(&DenseStep<N>) -> StepVerdict,
     ) -> Result<SegmentEnd<N>, IntegrationError> {
         let tol = self.tolerances;
+        let (t0, y0) = resume.map_or((t0, y0), |r| (r.t, r.y));
         let mut t = t0;
         let mut y = y0;
         let mut k1 = f(t, &y);
@@ -200,7 +223,11 @@ impl DormandPrince {
         }
         let span = t_end - t0;
         if span <= 0.0 {
-            return Ok(SegmentEnd { time_s: t0, state: y0 });
+            return Ok(SegmentEnd {
+                time_s: t0,
+                state: y0,
+                last_step: None,
+            });
         }
         let weighted = |values: &dyn Fn(usize) -> f64| weighted_rms(error_weight, values);
 
@@ -212,12 +239,27 @@ impl DormandPrince {
         h = h.min(span.max(1e-12)).max(1e-10);
 
         let (mut previous_err, mut rejected_last) = (1e-4f64, false);
+        if let Some(r) = resume {
+            (h, previous_err, rejected_last) = (r.h, r.previous_err, r.rejected_last);
+        }
         let max_steps = stats.accepted_steps + stats.rejected_steps + self.max_steps;
+        // The first attempt from each step's start, kept when it is cut short to land on t_end.
+        let (mut fresh, mut last_step) = (true, None);
         while t < t_end {
             if stats.accepted_steps + stats.rejected_steps >= max_steps {
                 return Err(diverged(t, &y, "too many steps"));
             }
             let last = t + h >= t_end;
+            if last && fresh {
+                last_step = Some(Stepper {
+                    t,
+                    y,
+                    h,
+                    previous_err,
+                    rejected_last,
+                });
+            }
+            fresh = false;
             if last {
                 h = t_end - t;
             }
@@ -275,6 +317,7 @@ impl DormandPrince {
                 return Ok(SegmentEnd {
                     time_s: t_stop,
                     state: dense.state_at(t_stop),
+                    last_step: None,
                 });
             }
             t = if last { t_end } else { t + h };
@@ -291,8 +334,13 @@ impl DormandPrince {
             previous_err = err.max(1e-4);
             rejected_last = false;
             h *= factor;
+            fresh = true;
         }
-        Ok(SegmentEnd { time_s: t, state: y })
+        Ok(SegmentEnd {
+            time_s: t,
+            state: y,
+            last_step,
+        })
     }
 }
 
@@ -345,7 +393,7 @@ mod tests {
         let mut stats = Stats::default();
         sample(0.0, &y0);
         let mut next = 1usize;
-        let end = integrator.integrate_segment(f, 0.0, y0, t_end, &[true; N], &mut stats, |step| {
+        let end = integrator.integrate_segment(f, 0.0, y0, None, t_end, &[true; N], &mut stats, |step| {
             while (next as f64 * interval).min(t_end) <= step.end_s() + 1e-12
                 && next as f64 * interval < t_end + interval - 1e-9
             {
@@ -381,6 +429,41 @@ mod tests {
     }
 
     #[test]
+    fn a_segment_resumed_from_its_last_step_equals_one_call_to_the_farther_end() {
+        let oscillator = |_: f64, y: &[f64; 2]| [y[1], -y[0]];
+        let integrator = DormandPrince::default();
+        let run = |t_end: f64, resume: Option<Stepper<2>>, steps: &mut Vec<(f64, [f64; 2])>| {
+            let mut stats = Stats::default();
+            integrator
+                .integrate_segment(
+                    oscillator,
+                    0.0,
+                    [0.0, 1.0],
+                    resume,
+                    t_end,
+                    &[true; 2],
+                    &mut stats,
+                    |s| {
+                        steps.push((s.end_s(), s.end));
+                        StepVerdict::Continue
+                    },
+                )
+                .unwrap()
+        };
+        let (mut whole, mut first, mut rest) = (Vec::new(), Vec::new(), Vec::new());
+        let one_go = run(20.0, None, &mut whole);
+        let short = run(7.3, None, &mut first);
+        let last = short.last_step.expect("the last step was cut short to land on 7.3");
+        let resumed = run(20.0, Some(last), &mut rest);
+        assert_eq!(resumed.state, one_go.state);
+        // The steps before the cut-short one, then the resumed ones, are the one call's.
+        let kept = first.iter().filter(|(t, _)| *t <= last.t).count();
+        let mut joined = first[..kept].to_vec();
+        joined.extend(rest);
+        assert_eq!(joined, whole);
+    }
+
+    #[test]
     fn dense_output_samples_every_interval_including_both_ends() {
         let mut times = Vec::new();
         sampled(
@@ -407,6 +490,7 @@ mod tests {
                 |_, _: &[f64; 1]| [1.0],
                 0.0,
                 [0.0],
+                None,
                 1.0,
                 &[true],
                 &mut stats,

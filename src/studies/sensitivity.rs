@@ -82,6 +82,15 @@ impl Measured {
         }
     }
 
+    /// The nominal outputs for the bare vehicle and the one with its fin (an error names the configuration).
+    pub fn nominal(self, bare: &Vehicle, with_fin: &Vehicle) -> Result<[Vec<f64>; 2], StudyError> {
+        Ok([
+            self.evaluate(bare).map_err(StudyError::nominal("the bare vehicle"))?,
+            self.evaluate(with_fin)
+                .map_err(StudyError::nominal("the vehicle with its fin"))?,
+        ])
+    }
+
     /// The outputs for one vehicle, or why they do not exist.
     pub fn evaluate(self, vehicle: &Vehicle) -> Result<Vec<f64>, StudyError> {
         let model = Model::new(vehicle);
@@ -188,12 +197,7 @@ pub fn sensitivity(
     with_fin: &Vehicle,
     step: f64,
 ) -> Result<Sensitivity, StudyError> {
-    let nominal_bare = measured
-        .evaluate(bare)
-        .map_err(StudyError::nominal("the bare vehicle"))?;
-    let nominal_fin = measured
-        .evaluate(with_fin)
-        .map_err(StudyError::nominal("the vehicle with its fin"))?;
+    let [nominal_bare, nominal_fin] = measured.nominal(bare, with_fin)?;
     let all = inputs::all(bare, &Model::new(bare));
     let (moving, zero): (Vec<NamedInput>, Vec<NamedInput>) = all.into_iter().partition(|i| i.value != 0.0);
     // A coefficient is perturbed about the value each configuration derives, a file input about its own.

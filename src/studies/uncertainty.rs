@@ -107,12 +107,7 @@ pub fn monte_carlo(
     samples: usize,
     seed: u64,
 ) -> Result<Uncertainty, StudyError> {
-    let nominal_bare = measured
-        .evaluate(bare)
-        .map_err(StudyError::nominal("the bare vehicle"))?;
-    let nominal_fin = measured
-        .evaluate(with_fin)
-        .map_err(StudyError::nominal("the vehicle with its fin"))?;
+    let [nominal_bare, nominal_fin] = measured.nominal(bare, with_fin)?;
     // The nominal value of each entry per configuration (a coefficient's is the one that vehicle derives), in the
     // order of the distributions, as the factors are drawn.
     let nominal_of = |v: &Vehicle| -> Result<BTreeMap<String, f64>, StudyError> {
