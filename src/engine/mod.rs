@@ -620,6 +620,18 @@ struct Tail {
     pieces: usize,
 }
 
+/// The most states a run integrates (6-DOF and the extra states).
+const MAX_STATES: usize = 12 + EXTRA_STATES;
+
+/// An accepted step's start, with the integrator's state there: a command inside the step goes back to it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct StepStart {
+    y: [f64; MAX_STATES],
+    h: f64,
+    previous_err: f64,
+    rejected_last: bool,
+}
+
 /// A run in progress, resumable: advanced segment by segment to any time, and taken back to a checkpoint where the
 /// program changes (a command at the playhead), so that the result equals running the changed program in one go.
 /// The engine's integration state; the vehicle, models and maneuver are handed to each call.
@@ -644,6 +656,8 @@ pub struct RunState {
     tail: Option<Tail>,
     /// The tail the next segment continues from.
     resuming: Option<Tail>,
+    /// Each accepted step's start (one per piece of the trajectory), kept for a run that takes commands.
+    step_starts: Option<Vec<StepStart>>,
 }
 
 impl RunState {
@@ -728,9 +742,18 @@ impl RunState {
             synced: [0; 3],
             tail: None,
             resuming: None,
+            step_starts: None,
         };
         std::mem::swap(&mut state.y, &mut y);
         state.fit_states(vehicle, maneuver);
+        Ok(state)
+    }
+
+    /// A run that keeps each step's start, so that a command inside a segment goes back only to the start of the
+    /// step it falls in ([`RunState::rewind`]): what the lab's sessions use.
+    pub fn start_resumable(vehicle: &Vehicle, models: &FinnedModel, maneuver: &Maneuver) -> Result<Self, RunError> {
+        let mut state = Self::start(vehicle, models, maneuver)?;
+        state.step_starts = Some(Vec::new());
         Ok(state)
     }
 
@@ -811,24 +834,59 @@ impl RunState {
         else {
             return;
         };
+        // With the steps' starts kept, go back only to the start of the checkpoint's segment's last step that
+        // begins before t_s: one run of the changed program takes the same steps to there.
+        let segment_end = self.checkpoints.get(i + 1).map_or(self.trajectory.len(), |c| c.pieces);
+        let inside = self.step_starts.as_ref().and_then(|_| {
+            (self.checkpoints[i].pieces..segment_end)
+                .rev()
+                .find(|&j| self.trajectory.piece_start_s(j) < t_s - 1e-12)
+        });
         self.checkpoints.truncate(i + 1);
-        let c = self.checkpoints.pop().expect("kept");
-        self.t = c.t;
-        self.y = c.y;
+        let c = match inside {
+            Some(_) => self.checkpoints[i].clone(),
+            None => self.checkpoints.pop().expect("kept"),
+        };
+        let (t, samples, pieces) = match inside {
+            Some(j) => {
+                let t = self.trajectory.piece_start_s(j);
+                (t, self.samples.partition_point(|s| s.time_s <= t), j)
+            }
+            None => (c.t, c.samples, c.pieces),
+        };
+        self.t = t;
         self.mode = c.mode;
         self.cursor = c.cursor;
         self.last_fire_s = c.last_fire_s;
-        self.samples.truncate(c.samples);
-        self.next_sample = c.next_sample;
-        self.trajectory.truncate(c.pieces);
+        self.samples.truncate(samples);
+        self.next_sample = if inside.is_some() { samples } else { c.next_sample };
+        self.trajectory.truncate(pieces);
         self.events.truncate(c.events);
         self.stats = c.stats;
         self.ended_by = None;
         self.tail = None;
         self.resuming = None;
+        self.y = c.y;
+        if let Some(starts) = self.step_starts.as_mut() {
+            if let Some(j) = inside {
+                let start = starts[j];
+                let n = self.y.len();
+                self.y.copy_from_slice(&start.y[..n]);
+                self.resuming = Some(Tail {
+                    t,
+                    y: self.y.clone(),
+                    h: start.h,
+                    previous_err: start.previous_err,
+                    rejected_last: start.rejected_last,
+                    samples,
+                    pieces,
+                });
+            }
+            starts.truncate(pieces);
+        }
         self.synced = [
-            self.synced[0].min(c.samples),
-            self.synced[1].min(c.pieces),
+            self.synced[0].min(samples),
+            self.synced[1].min(pieces),
             self.synced[2].min(c.events),
         ];
     }
@@ -843,6 +901,9 @@ impl RunState {
         self.samples.truncate(tail.samples);
         self.next_sample = tail.samples;
         self.trajectory.truncate(tail.pieces);
+        if let Some(starts) = self.step_starts.as_mut() {
+            starts.truncate(tail.pieces);
+        }
         self.synced = [
             self.synced[0].min(tail.samples),
             self.synced[1].min(tail.pieces),
@@ -1125,6 +1186,7 @@ impl RunState {
             None => engine.sample_at(ts, y, &mode),
         };
         let (samples, trajectory, next_sample) = (&mut self.samples, &mut self.trajectory, &mut self.next_sample);
+        let step_starts = &mut self.step_starts;
         let mut fired: Option<Watch> = None;
         let mut diverged: Option<IntegrationError> = None;
         let mut over_memory: Option<f64> = None;
@@ -1181,6 +1243,16 @@ impl RunState {
                     return StepVerdict::StopAt(step.start_s);
                 }
                 trajectory.push(step, v, until);
+                if let Some(starts) = step_starts.as_mut() {
+                    let mut y = [0.0; MAX_STATES];
+                    y[..N].copy_from_slice(&step.start);
+                    starts.push(StepStart {
+                        y,
+                        h: step.stepper.h,
+                        previous_err: step.stepper.previous_err,
+                        rejected_last: step.stepper.rejected_last,
+                    });
+                }
                 let slack = 1e-12 * step.size_s;
                 while *next_sample < sample_count && sample_time(*next_sample) <= until + slack {
                     let ts = sample_time(*next_sample);

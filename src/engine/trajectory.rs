@@ -65,6 +65,11 @@ impl Trajectory {
         self.pieces.len()
     }
 
+    /// When piece `index` (an accepted step) starts (s).
+    pub fn piece_start_s(&self, index: usize) -> f64 {
+        self.pieces[index].start_s
+    }
+
     /// Keeps the first `len` pieces (a resumed run goes back to a checkpoint).
     pub fn truncate(&mut self, len: usize) {
         self.pieces.truncate(len);

@@ -52,7 +52,7 @@ pub struct LabRun {
 impl LabRun {
     fn new(vehicle: Vehicle, maneuver: Maneuver) -> Result<Self, RunError> {
         let models = models_for(&vehicle, &maneuver);
-        let mut state = RunState::start(&vehicle, &models, &maneuver)?;
+        let mut state = RunState::start_resumable(&vehicle, &models, &maneuver)?;
         state.advance(&vehicle, &models, &maneuver, f64::INFINITY)?;
         let run = state.result(&vehicle, &models, &maneuver);
         Ok(Self {
@@ -67,8 +67,8 @@ impl LabRun {
     /// Runs a changed program (more or other steps after those that had fired by `at_s`, a longer duration):
     /// from the engine's last checkpoint before the change when only the program's later steps or its duration
     /// changed, else from t = 0. Either way the result is the changed program's, as if run in one go.
-    fn update(&mut self, maneuver: Maneuver, at_s: f64) -> Result<(), RunError> {
-        let (a, b) = (&self.maneuver, &maneuver);
+    fn update(&mut self, maneuver: &Maneuver, at_s: f64) -> Result<(), RunError> {
+        let (a, b) = (&self.maneuver, maneuver);
         let settings_kept = a.vehicle == b.vehicle
             && a.dof == b.dof
             && a.sample_rate_hz == b.sample_rate_hz
@@ -78,9 +78,9 @@ impl LabRun {
             && a.seabed_depth_m == b.seabed_depth_m;
         // The models serve the new program unless it moves a fin the old one never moved ([`models_for`]).
         let moves = |m: &Maneuver| m.steps.iter().any(|s| s.dorsal.is_some());
-        let models_kept = moves(&self.maneuver) || !moves(&maneuver);
+        let models_kept = moves(&self.maneuver) || !moves(maneuver);
         if !(settings_kept && models_kept) {
-            *self = Self::new(self.vehicle.clone(), maneuver)?;
+            *self = Self::new(self.vehicle.clone(), maneuver.clone())?;
             return Ok(());
         }
         let kept = self
@@ -94,7 +94,7 @@ impl LabRun {
         if kept != maneuver.steps.len() || kept != self.maneuver.steps.len() {
             self.state.rewind(at_s, kept);
         }
-        self.maneuver = maneuver;
+        self.maneuver.clone_from(maneuver);
         self.state
             .advance(&self.vehicle, &self.models, &self.maneuver, f64::INFINITY)?;
         self.state
@@ -241,10 +241,10 @@ impl Session {
     /// Runs the changed program (a command at `at_s`, a longer horizon) on both vehicles, each resumed from its
     /// last checkpoint before the change.
     fn resume(&mut self, at_s: f64) -> Result<(), RunError> {
-        self.main.update(self.maneuver.clone(), at_s)?;
+        self.main.update(&self.maneuver, at_s)?;
         let ghost_program = self.ghost_inputs().map(|(_, maneuver)| maneuver);
         if let (Some(ghost), Some(maneuver)) = (self.ghost.as_mut(), ghost_program) {
-            ghost.update(maneuver, at_s)?;
+            ghost.update(&maneuver, at_s)?;
         }
         self.time_s = self.time_s.min(self.end_time_s());
         Ok(())
@@ -299,7 +299,8 @@ impl Session {
             .map(|e| e.step + 1)
             .max()
             .unwrap_or(0);
-        let mut steps: Vec<Step> = self.maneuver.steps[..fired].to_vec();
+        let mut steps = std::mem::take(&mut self.maneuver.steps);
+        steps.truncate(fired);
         steps.iter_mut().for_each(|s| s.stop = false);
         let new = Step {
             label: Some(USER_STEP_LABEL.into()),

@@ -130,6 +130,8 @@ pub struct DenseStep<const N: usize> {
     pub end: [f64; N],
     /// Hairer's continuous-extension coefficients r₂…r₅.
     pub coefficients: [[f64; N]; 4],
+    /// The integrator at this step's start, before its first attempt: a later call may go on from there.
+    pub stepper: Stepper<N>,
 }
 
 impl<const N: usize> DenseStep<N> {
@@ -245,19 +247,29 @@ impl DormandPrince {
         let max_steps = stats.accepted_steps + stats.rejected_steps + self.max_steps;
         // The first attempt from each step's start, kept when it is cut short to land on t_end.
         let (mut fresh, mut last_step) = (true, None);
+        let mut stepper = Stepper {
+            t,
+            y,
+            h,
+            previous_err,
+            rejected_last,
+        };
         while t < t_end {
             if stats.accepted_steps + stats.rejected_steps >= max_steps {
                 return Err(diverged(t, &y, "too many steps"));
             }
             let last = t + h >= t_end;
-            if last && fresh {
-                last_step = Some(Stepper {
+            if fresh {
+                stepper = Stepper {
                     t,
                     y,
                     h,
                     previous_err,
                     rejected_last,
-                });
+                };
+                if last {
+                    last_step = Some(stepper);
+                }
             }
             fresh = false;
             if last {
@@ -302,6 +314,7 @@ impl DormandPrince {
                 start: y,
                 end: y_new,
                 coefficients: [[0.0; N]; 4],
+                stepper,
             };
             for i in 0..N {
                 let r2 = y_new[i] - y[i];

@@ -207,5 +207,5 @@ pub fn maneuver_vehicle(maneuver: &Maneuver, _file: &Path) -> Result<Vehicle> {
             maneuver.vehicle.preset
         )
     })?;
-    maneuver.vehicle.apply_to(&base)
+    Ok(maneuver.vehicle.apply_to(&base)?)
 }
