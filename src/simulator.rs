@@ -58,16 +58,17 @@ impl Simulator {
     pub fn run(&self, maneuver: &Maneuver) -> Result<Run, RunError> {
         let result = engine::run(self.vehicle(), &self.models, maneuver)?;
         Ok(Run {
-            result,
+            result: Arc::new(result),
             models: Arc::clone(&self.models),
         })
     }
 }
 
-/// A finished run: its samples, events, ending, dense trajectory and the models it ran with.
+/// A finished run: its samples, events, ending, dense trajectory and the models it ran with (shared: a clone is
+/// cheap).
 #[derive(Debug, Clone)]
 pub struct Run {
-    result: RunResult,
+    result: Arc<RunResult>,
     models: Arc<FinnedModel>,
 }
 
@@ -137,7 +138,7 @@ impl Run {
     /// The run as it stood at `t_s` (for the metrics of a run in progress).
     pub fn until(&self, t_s: f64) -> Self {
         Self {
-            result: self.result.until(t_s),
+            result: Arc::new(self.result.until(t_s)),
             models: Arc::clone(&self.models),
         }
     }

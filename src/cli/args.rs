@@ -144,16 +144,10 @@ fn chord_exceeds_hull(dorsal: &DorsalOverride, base: &Vehicle) -> bool {
 
 pub use crate::input::load_vehicle;
 
-/// Checks a rudder angle against the vehicle's limit, naming the flag.
+/// Checks a rudder angle against the vehicle's limit ([`crate::maneuvers::turn::check_rudder`]), naming the flag.
 pub fn check_rudder(flag: &str, rudder_deg: f64, vehicle: &Vehicle) -> Result<()> {
-    let limit = vehicle.limits.max_rudder_deg;
-    if !rudder_deg.is_finite() || rudder_deg.abs() > limit {
-        bail!(
-            "{flag} {}: beyond the vehicle's rudder limit ±{limit}° (limits.max_rudder_deg)",
-            exact_number(rudder_deg)
-        );
-    }
-    Ok(())
+    crate::maneuvers::turn::check_rudder("rudder_deg", rudder_deg, vehicle)
+        .map_err(|e| anyhow::anyhow!("{flag} {}: {}", e.value, e.reason))
 }
 
 /// Parses `--dof`.

@@ -245,20 +245,6 @@ macro_rules! catalogue {
                 }
             }
 
-            /// The metrics of the runs as JSON (the subcommand's keys).
-            pub fn metrics_json(&self, runs: &[LabelledRun]) -> serde_json::Value {
-                match self {
-                    $(Standard::$variant(p) => metrics_json(&p.metrics(runs)),)+
-                }
-            }
-
-            /// The text summary of the runs.
-            pub fn summary(&self, vehicle: &Vehicle, runs: &[LabelledRun]) -> String {
-                match self {
-                    $(Standard::$variant(p) => p.summary(vehicle, runs, &p.metrics(runs)),)+
-                }
-            }
-
             /// The lab's sliders ([`StandardManeuver::sliders`]).
             pub fn sliders(&self) -> Vec<Slider> {
                 match self {
