@@ -217,12 +217,12 @@ fn stability(c: &mut Criterion) {
     let mut group = c.benchmark_group("studies");
     group.sample_size(10);
     group.bench_function("sensitivity_turn_10deg", |b| {
-        b.iter(|| sensitivity(Measured::Turn { rudder_deg: 10.0 }, &bare, &fin, 0.01).unwrap())
+        b.iter(|| sensitivity(Measured::maneuver("turn", 10.0).unwrap(), &bare, &fin, 0.01).unwrap())
     });
     group.bench_function("monte_carlo_1000_turns", |b| {
         b.iter(|| {
             monte_carlo(
-                Measured::Turn { rudder_deg: 10.0 },
+                Measured::maneuver("turn", 10.0).unwrap(),
                 &bare,
                 &fin,
                 &bare.uncertainty,

@@ -302,3 +302,75 @@ fn no_module_but_the_command_lines_imports_it() {
     }
     assert!(offenders.is_empty(), "these import the CLI: {offenders:?}");
 }
+
+#[test]
+fn the_sweep_and_the_studies_dispatch_through_the_catalogue_and_agree_with_the_subcommands() {
+    assert_eq!(Standard::swept_keys(), ["turn", "zigzag", "pullout"]);
+    assert_eq!(Standard::studied_keys(), ["turn", "zigzag"]);
+    // One sweep row of each swept maneuver: its metric columns equal the subcommand's metrics (to the CSV's 6
+    // decimals), and its parameter columns are the catalogue's swept fields.
+    let cases: [(&str, &[&str], &[(&str, &str)]); 3] = [
+        (
+            "turn",
+            &["--rudder", "15", "--duration", "65"],
+            &[
+                ("yaw_rate_deg_s", "yaw_rate_deg_s"),
+                ("tactical_diameter_m", "tactical_diameter_m"),
+            ],
+        ),
+        (
+            "zigzag",
+            &["--rudder", "15", "--switch", "5", "--switches", "4"],
+            &[("overshoot_1_deg", "overshoot_deg.0"), ("period_s", "period_s")],
+        ),
+        (
+            "pullout",
+            &["--rudder", "10", "--turn-duration", "30", "--after", "40"],
+            &[
+                ("residual_yaw_rate_deg_s", "residual_yaw_rate_deg_s"),
+                ("stable", "stable"),
+            ],
+        ),
+    ];
+    for (key, flags, pairs) in cases {
+        let mut args = vec!["sweep", "--maneuver", key];
+        args.extend(flags);
+        let o = dorsal(&args);
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+        let text = String::from_utf8_lossy(&o.stdout).to_string();
+        let lines: Vec<Vec<&str>> = text.lines().map(|l| l.split(',').collect()).collect();
+        assert_eq!(lines.len(), 2, "{key}: one row");
+        let swept = Standard::default_of(key).unwrap().swept();
+        assert_eq!(
+            &lines[0][lines[0].len() - swept.len()..],
+            swept,
+            "{key}: parameter columns"
+        );
+        let mut subcommand = vec![key];
+        subcommand.extend(flags);
+        subcommand.push("--json");
+        let metrics = json(&dorsal(&subcommand));
+        for (column, path) in pairs {
+            let i = lines[0].iter().position(|c| c == column).unwrap();
+            let mut value = &metrics;
+            for part in path.split('.') {
+                value = match part.parse::<usize>() {
+                    Ok(n) => &value[n],
+                    Err(_) => &value[part],
+                };
+            }
+            let cell = lines[1][i];
+            match value {
+                serde_json::Value::Bool(b) => assert_eq!(cell, b.to_string(), "{key} {column}"),
+                v => {
+                    let expected = v.as_f64().unwrap_or_else(|| panic!("{key} {path}: {v}"));
+                    let got: f64 = cell.parse().unwrap();
+                    assert!(
+                        (got - expected).abs() <= 5e-7,
+                        "{key} {column}: sweep {got}, subcommand {expected}"
+                    );
+                }
+            }
+        }
+    }
+}

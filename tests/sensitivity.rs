@@ -21,7 +21,7 @@ fn pair() -> (Vehicle, Vehicle) {
 #[test]
 fn central_differences_are_symmetric_and_unused_inputs_have_zero_sensitivity() {
     let (bare, fin) = pair();
-    let s = sensitivity(Measured::Turn { rudder_deg: 10.0 }, &bare, &fin, 0.01).unwrap();
+    let s = sensitivity(Measured::maneuver("turn", 10.0).unwrap(), &bare, &fin, 0.01).unwrap();
     let mut compared = 0;
     let mut kinked = Vec::new();
     for row in &s.inputs {
@@ -106,8 +106,8 @@ fn spread(scale: f64) -> BTreeMap<String, InputDistribution> {
 #[test]
 fn monte_carlo_is_reproducible_for_a_seed_and_its_band_shrinks_with_the_spread() {
     let (bare, fin) = pair();
-    let measured = Measured::Turn { rudder_deg: 15.0 };
-    let run = |scale: f64, seed: u64| monte_carlo(measured, &bare, &fin, &spread(scale), 120, seed).unwrap();
+    let measured = Measured::maneuver("turn", 15.0).unwrap();
+    let run = |scale: f64, seed: u64| monte_carlo(measured.clone(), &bare, &fin, &spread(scale), 120, seed).unwrap();
     let a = run(1.0, 7);
     let single = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
     assert_eq!(

@@ -4,23 +4,21 @@
 use std::path::PathBuf;
 
 use anyhow::{anyhow, bail, Result};
-use clap::{Args, ValueEnum};
+use clap::builder::PossibleValuesParser;
+use clap::Args;
 use serde_json::{json, Value};
 
 use super::args::{check_rudder, finite, positive, VehicleArgs};
+use crate::maneuvers::Standard;
 use crate::model::vehicle::Vehicle;
 use crate::output::check_distinct;
 use crate::studies::sensitivity::{sensitivity, Elasticities, Measured, StudyError};
 
-/// The study a sensitivity or uncertainty run measures.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum StudyKind {
-    /// A 3-DOF turn: steady yaw rate, radius, drift, surge.
-    Turn,
-    /// A 3-DOF zig-zag δ/δ: first and second overshoot.
-    Zigzag,
-    /// The straight run's linear stability: slow eigenvalue, criterion C.
-    Stability,
+/// The values of `--maneuver`: the catalogue's studied maneuvers (a 3-DOF turn: steady yaw rate, radius, drift,
+/// surge; a 3-DOF zig-zag δ/δ: first and second overshoot) and `stability` (the straight run's slow eigenvalue and
+/// criterion C).
+fn study_keys() -> PossibleValuesParser {
+    PossibleValuesParser::new(Standard::studied_keys().into_iter().chain(["stability"]))
 }
 
 /// The flags `sensitivity` and `uncertainty` share.
@@ -29,8 +27,8 @@ pub struct StudyFlags {
     #[command(flatten)]
     pub vehicle: VehicleArgs,
     /// What is measured.
-    #[arg(long, value_enum, default_value = "turn")]
-    pub maneuver: StudyKind,
+    #[arg(long, default_value = "turn", value_parser = study_keys())]
+    pub maneuver: String,
     /// Rudder angle of the turn or zig-zag (deg, within the vehicle's limit; not 0).
     #[arg(long, value_name = "DEG", default_value_t = 10.0, value_parser = finite, allow_negative_numbers = true)]
     pub rudder: f64,
@@ -57,21 +55,14 @@ impl StudyFlags {
 
     /// The measured study, its rudder checked.
     pub fn measured(&self, vehicle: &Vehicle) -> Result<Measured> {
-        if self.maneuver != StudyKind::Stability {
-            check_rudder("--rudder", self.rudder, vehicle)?;
-            if self.rudder == 0.0 {
-                bail!("--rudder 0: a turn or zig-zag needs a rudder angle");
-            }
+        let Some(measured) = Measured::maneuver(&self.maneuver, self.rudder) else {
+            return Ok(Measured::Stability);
+        };
+        check_rudder("--rudder", self.rudder, vehicle)?;
+        if self.rudder == 0.0 {
+            bail!("--rudder 0: a {} study needs a rudder angle", self.maneuver);
         }
-        Ok(match self.maneuver {
-            StudyKind::Turn => Measured::Turn {
-                rudder_deg: self.rudder,
-            },
-            StudyKind::Zigzag => Measured::Zigzag {
-                rudder_deg: self.rudder,
-            },
-            StudyKind::Stability => Measured::Stability,
-        })
+        Ok(measured)
     }
 }
 
@@ -100,8 +91,9 @@ pub fn run(args: &SensitivityArgs) -> Result<()> {
         .map(|p| super::stdout::TextOutput::reserve(p, "--csv", args.study.json))
         .transpose()?;
     let step = args.step / 100.0;
-    let s = sensitivity(measured, &bare, &with_fin, step).map_err(|e| anyhow!(e))?;
+    let s = sensitivity(measured.clone(), &bare, &with_fin, step).map_err(|e| anyhow!(e))?;
     let outputs = measured.outputs();
+    let outputs = outputs.as_slice();
     let by_output = |values: &[f64]| -> Value {
         Value::Object(
             outputs

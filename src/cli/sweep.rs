@@ -4,23 +4,22 @@
 use std::path::PathBuf;
 
 use anyhow::{bail, Result};
-use clap::{Args, ValueEnum};
+use clap::builder::PossibleValuesParser;
+use clap::Args;
 
 use super::args::parse_dof;
 use super::args::{apply_dorsal, check_rudder, load_vehicle, positive, range_number};
 use super::maneuver::flag_error;
 use super::recording::RecordingArgs;
-use crate::engine::program::{Maneuver, Trigger, VehicleChoice, MAX_DURATION_S, MAX_RUN_BYTES, MAX_SAMPLE_RATE_HZ};
+use crate::engine::program::{Maneuver, Trigger, VehicleChoice, MAX_RUN_BYTES, MAX_SAMPLE_RATE_HZ};
 use crate::engine::SAMPLE_BYTES;
 use crate::engine::{self, RunError, RunResult};
-use crate::maneuvers::pullout::{PulloutMetrics, PulloutSpec};
-use crate::maneuvers::turn::{run_turn, TurnSpec};
-use crate::maneuvers::zigzag::{ZigzagMetrics, ZigzagSpec};
+use crate::maneuvers::{ParameterError, Standard};
 use crate::model::motion::{Dof, FinnedModel, Model};
-use crate::model::vehicle::{exact_number, short_number, DorsalOverride, DEFAULT_PRESET};
+use crate::model::vehicle::{short_number, DorsalOverride, Vehicle, DEFAULT_PRESET};
 use crate::output::{check_distinct, refuse_stdout, AtomicOutput};
 use crate::record;
-use crate::studies::sweep::{for_each_point, turn_row, ManeuverAxes, SweepAxes, SweepError, SweepPoint, SweepRow};
+use crate::studies::sweep::{for_each_point, ParameterAxis, SweepAxes, SweepError, SweepPoint};
 
 /// Flags of `dorsal sweep`. Each axis is `START:STOP:STEP` (inclusive) or a comma list.
 #[derive(Debug, Clone, Args)]
@@ -61,9 +60,10 @@ pub struct SweepArgs {
     /// Output sample rate (Hz, at most 1000) of the recorded time histories.
     #[arg(long, value_name = "HZ", default_value_t = 50.0, value_parser = positive, allow_negative_numbers = true)]
     pub sample_rate: f64,
-    /// The maneuver run at every point: a turn (the default), a zig-zag (the rudder axis is δ) or a pull-out.
-    #[arg(long, value_enum, default_value = "turn")]
-    pub maneuver: SweptManeuver,
+    /// The maneuver run at every point: a turn (the default), a zig-zag (the rudder axis is δ) or a pull-out (the
+    /// catalogue's maneuvers with swept parameters).
+    #[arg(long, default_value = "turn", value_parser = PossibleValuesParser::new(Standard::swept_keys()))]
+    pub maneuver: String,
     /// Zig-zag: the switching heading change ψs (deg, in (0, 180); a range sweeps it).
     #[arg(long, value_name = "RANGE", default_value = "10", allow_hyphen_values = true)]
     pub switch: String,
@@ -83,24 +83,6 @@ pub struct SweepArgs {
     #[arg(long)]
     pub rrd_full: bool,
 }
-
-/// The maneuver of a sweep.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum SweptManeuver {
-    /// A constant-rudder turn (the turn metrics).
-    Turn,
-    /// A zig-zag δ/ψs (its overshoots and times).
-    Zigzag,
-    /// A pull-out from a starboard turn (its decay and residual).
-    Pullout,
-}
-
-/// The metric columns of a zig-zag sweep, then its swept parameters.
-const ZIGZAG_COLUMNS: &str = "overshoot_1_deg,overshoot_2_deg,initial_turning_time_s,time_to_check_1_s,period_s,\
-max_yaw_rate_deg_s,switch_deg,switches";
-/// The metric columns of a pull-out sweep, then its swept parameters.
-const PULLOUT_COLUMNS: &str = "yaw_rate_steady_deg_s,yaw_rate_after_10s_deg_s,residual_yaw_rate_deg_s,\
-decay_time_constant_s,stable,turn_duration_s,after_s";
 
 /// Most runs one sweep may ask for.
 const MAX_RUNS: usize = 200_000;
@@ -149,124 +131,78 @@ pub fn parse_range(flag: &str, text: &str) -> Result<Vec<f64>> {
     Ok(values)
 }
 
-/// The maneuver axes of the flags, each value checked, naming its flag.
-fn maneuver_axes(args: &SweepArgs) -> Result<ManeuverAxes> {
-    let all = |flag: &str, text: &str, ok: &dyn Fn(f64) -> bool, allowed: &str| -> Result<Vec<f64>> {
-        let values = parse_range(flag, text)?;
-        if let Some(bad) = values.iter().find(|v| !ok(**v)) {
-            bail!("{flag} {}: allowed {allowed}", exact_number(*bad));
+/// The flags of the swept maneuvers' own parameters, with the field each sets and the text given.
+fn parameter_flags(args: &SweepArgs) -> [(&'static str, &'static str, &str); 5] {
+    [
+        ("--duration", "duration_s", &args.duration),
+        ("--switch", "switch_deg", &args.switch),
+        ("--switches", "switches", &args.switches),
+        ("--turn-duration", "turn_duration_s", &args.turn_duration),
+        ("--after", "after_s", &args.after),
+    ]
+}
+
+/// The flag that sets a parameter field (`rudder_deg` is `--rudder`; a sum of fields is the sum of their flags).
+fn flag_of(args: &SweepArgs, field: &str) -> String {
+    field
+        .split(" + ")
+        .map(|f| match f {
+            "rudder_deg" => "--rudder".to_string(),
+            _ => parameter_flags(args)
+                .iter()
+                .find(|(_, name, _)| *name == f)
+                .map_or_else(|| f.to_string(), |(flag, _, _)| flag.to_string()),
+        })
+        .collect::<Vec<_>>()
+        .join(" + ")
+}
+
+/// A parameter error named by its flag.
+fn parameter_error(args: &SweepArgs, e: ParameterError) -> anyhow::Error {
+    anyhow::anyhow!("{} {}: {}", flag_of(args, e.field), e.value, e.reason)
+}
+
+/// The swept maneuver with the sweep's DOF and sample rate.
+fn base_standard(args: &SweepArgs) -> Standard {
+    let mut standard = Standard::default_of(&args.maneuver).expect("clap admits only the catalogue's keys");
+    standard.set_run_settings(args.dof, args.sample_rate);
+    standard
+}
+
+/// The axes of the swept maneuver's parameters from their flags, each value checked against the maneuver (naming
+/// its flag). Another maneuver's parameter is not swept: a range of it is refused, a single value ignored.
+fn parameter_axes(args: &SweepArgs, base: &Standard, vehicle: &Vehicle) -> Result<Vec<ParameterAxis>> {
+    let mut axes = Vec::new();
+    for (flag, field, given) in parameter_flags(args) {
+        let values = parse_range(flag, given)?;
+        if !base.swept().contains(&field) {
+            if values.len() > 1 {
+                bail!("{flag} {given}: not a parameter of --maneuver {}", args.maneuver);
+            }
+            continue;
         }
-        Ok(values)
-    };
-    let (zigzag, pullout, turn) = (
-        args.maneuver == SweptManeuver::Zigzag,
-        args.maneuver == SweptManeuver::Pullout,
-        args.maneuver == SweptManeuver::Turn,
-    );
-    // Another maneuver's parameter is not swept: a range of it is refused, a single value ignored (its default
-    // stands), as before the parameters were axes.
-    let maneuver = args.maneuver.to_possible_value().expect("no skipped variant");
-    let only = |flag: &str, default: &'static str, given: &str, applies: bool| -> Result<String> {
-        if applies {
-            return Ok(given.to_string());
+        for &v in &values {
+            let mut probe = base.clone();
+            probe
+                .set_parameter(field, v)
+                .and_then(|()| probe.check(vehicle))
+                .map_err(|e| parameter_error(args, e))?;
         }
-        if parse_range(flag, given)?.len() > 1 {
-            bail!("{flag} {given}: not a parameter of --maneuver {}", maneuver.get_name());
-        }
-        Ok(default.to_string())
-    };
-    let duration = only("--duration", "65", &args.duration, turn)?;
-    let switch = only("--switch", "10", &args.switch, zigzag)?;
-    let switches = only("--switches", "4", &args.switches, zigzag)?;
-    let turn_duration = only("--turn-duration", "60", &args.turn_duration, pullout)?;
-    let after = only("--after", "60", &args.after, pullout)?;
-    let max = short_number(MAX_DURATION_S);
-    let axes = ManeuverAxes {
-        duration_s: all(
-            "--duration",
-            &duration,
-            &|v| v > 0.0 && v <= MAX_DURATION_S,
-            &format!("(0, {max}] s"),
-        )?,
-        switch_deg: all("--switch", &switch, &|v| v > 0.0 && v < 180.0, "(0, 180) deg")?,
-        switches: all(
-            "--switches",
-            &switches,
-            &|v| v.fract() == 0.0 && (1.0..=100.0).contains(&v),
-            "whole numbers 1 to 100",
-        )?
-        .into_iter()
-        .map(|v| v as usize)
-        .collect(),
-        turn_duration_s: all(
-            "--turn-duration",
-            &turn_duration,
-            &|v| v > 0.0 && v <= MAX_DURATION_S,
-            &format!("(0, {max}] s"),
-        )?,
-        after_s: all(
-            "--after",
-            &after,
-            &|v| (10.0..=MAX_DURATION_S).contains(&v),
-            &format!("[10, {max}] s"),
-        )?,
-    };
-    let longest_pullout =
-        axes.turn_duration_s.iter().copied().fold(0.0, f64::max) + axes.after_s.iter().copied().fold(0.0, f64::max);
-    if pullout && longest_pullout > MAX_DURATION_S {
-        bail!(
-            "--turn-duration + --after: {} s, at most {max} s",
-            short_number(longest_pullout)
-        );
+        axes.push(ParameterAxis { field, values });
     }
+    // In the maneuver's own order (its columns').
+    axes.sort_by_key(|a| base.swept().iter().position(|f| *f == a.field));
     Ok(axes)
 }
 
-/// The flag that sets the length of the swept maneuver's runs.
-fn duration_flag(args: &SweepArgs) -> &'static str {
-    match args.maneuver {
-        SweptManeuver::Turn => "--duration",
-        SweptManeuver::Zigzag => "the zig-zag's length (--switches)",
-        SweptManeuver::Pullout => "--turn-duration + --after",
-    }
+/// The flags that set the length of the swept maneuver's runs.
+fn duration_flag(args: &SweepArgs, base: &Standard) -> String {
+    flag_of(args, &base.swept().join(" + "))
 }
 
-/// The maneuver of a sweep point (for the turn: the maneuver [`run_turn`] runs).
-fn point_maneuver(args: &SweepArgs, p: &SweepPoint) -> Maneuver {
-    let m = &p.maneuver;
-    match args.maneuver {
-        SweptManeuver::Turn => turn_spec(args, p).maneuver(VehicleChoice::default()),
-        SweptManeuver::Zigzag => zigzag_spec(args, p).maneuver(VehicleChoice::default()),
-        SweptManeuver::Pullout => PulloutSpec {
-            rudder_deg: p.rudder_deg,
-            turn_duration_s: m.turn_duration_s,
-            after_s: m.after_s,
-            dof: args.dof,
-            sample_rate_hz: args.sample_rate,
-        }
-        .maneuver(VehicleChoice::default()),
-    }
-}
-
-fn turn_spec(args: &SweepArgs, p: &SweepPoint) -> TurnSpec {
-    TurnSpec {
-        rudder_deg: p.rudder_deg,
-        dof: args.dof,
-        duration_s: p.maneuver.duration_s,
-        sample_interval_s: 1.0 / args.sample_rate,
-        ..Default::default()
-    }
-}
-
-fn zigzag_spec(args: &SweepArgs, p: &SweepPoint) -> ZigzagSpec {
-    ZigzagSpec {
-        rudder_deg: p.rudder_deg,
-        switch_deg: p.maneuver.switch_deg,
-        switches: p.maneuver.switches,
-        dof: args.dof,
-        sample_rate_hz: args.sample_rate,
-        ..Default::default()
-    }
+/// The program of a point's maneuver.
+fn point_maneuver(standard: &Standard) -> Maneuver {
+    standard.maneuver(VehicleChoice::default())
 }
 
 /// What a sweep asks for, estimated before it starts: the simulated time and output samples of all its runs, and
@@ -279,57 +215,81 @@ struct Work {
 }
 
 impl Work {
-    /// Estimates the work of `points`, whose maneuvers last `durations_s`: a turn or a pull-out lasts its duration;
-    /// a zig-zag ends at its last check of yaw (its duration is only a bound), whose time is measured on the base
-    /// vehicle by a probe of its longest point (the smallest rudder, the widest and most switches). The probe, run
-    /// at the sweep's sample rate, also times this machine (for the others up to 30 s of the longest run).
-    fn estimate(args: &SweepArgs, base: &Model, points: &[SweepPoint], durations_s: &[f64]) -> Result<Self> {
-        let zigzag = args.maneuver == SweptManeuver::Zigzag;
-        let key = |i: usize| {
-            let p = &points[i];
-            if zigzag {
-                p.maneuver.switches as f64 * p.maneuver.switch_deg / p.rudder_deg.abs()
-            } else {
-                durations_s[i]
-            }
+    /// Estimates the work of `points` (their maneuvers `standards`, lasting `durations_s`): a maneuver that ends
+    /// at its duration lasts it; one that ends by an event (the zig-zag at its last check of yaw: its duration is
+    /// only a bound) is measured on the base vehicle by a probe of its longest point (the smallest rudder, every
+    /// swept parameter at its largest). The probe, run at the sweep's sample rate, also times this machine (for the
+    /// others up to 30 s of the longest run). Returns the work and the probe's scalar output names.
+    fn estimate(
+        args: &SweepArgs,
+        model: &Model,
+        axes: &SweepAxes,
+        standards: &[Standard],
+        durations_s: &[f64],
+    ) -> Result<(Self, Vec<&'static str>)> {
+        let event_ended = point_maneuver(&standards[0]).steps.iter().any(|s| s.stop);
+        let length_flag = duration_flag(args, &standards[0]);
+        let by_rudder = |pick: fn(f64, f64) -> bool| {
+            axes.rudder_deg
+                .iter()
+                .copied()
+                .reduce(|a, b| if pick(b.abs(), a.abs()) { b } else { a })
+                .expect("a sweep has a rudder angle")
         };
-        let longest = (0..points.len())
-            .max_by(|&a, &b| key(a).partial_cmp(&key(b)).unwrap_or(std::cmp::Ordering::Equal))
-            .expect("a sweep has points");
-        let mut probe = point_maneuver(args, &points[longest]);
-        if !zigzag {
+        let probe_standard = if event_ended {
+            let mut longest = standards[0].clone();
+            longest
+                .set_parameter("rudder_deg", by_rudder(|b, a| b < a))
+                .map_err(|e| parameter_error(args, e))?;
+            for axis in &axes.parameters {
+                let largest = axis.values.iter().copied().fold(f64::MIN, f64::max);
+                longest
+                    .set_parameter(axis.field, largest)
+                    .map_err(|e| parameter_error(args, e))?;
+            }
+            longest
+        } else {
+            let longest = (0..durations_s.len())
+                .max_by(|&a, &b| durations_s[a].total_cmp(&durations_s[b]))
+                .expect("a sweep has points");
+            standards[longest].clone()
+        };
+        let mut probe = point_maneuver(&probe_standard);
+        if !event_ended {
             probe.duration_s = probe.duration_s.min(30.0);
             probe
                 .steps
                 .retain(|s| !matches!(s.when, Trigger::TimeS(t) if t > probe.duration_s));
         }
-        let models = FinnedModel::fixed(base.clone());
+        let models = FinnedModel::fixed(model.clone());
         let timed = |maneuver: &Maneuver| -> Result<(RunResult, f64)> {
             let started = std::time::Instant::now();
-            let run =
-                engine::run(&base.vehicle, &models, maneuver).map_err(|e| flag_error(e.into(), duration_flag(args)))?;
+            let run = engine::run(&model.vehicle, &models, maneuver).map_err(|e| flag_error(e.into(), &length_flag))?;
             let per_simulated = started.elapsed().as_secs_f64() / run.end_time_s.max(1e-3);
             Ok((run, per_simulated))
         };
         let (run, mut wall_per_simulated) = timed(&probe)?;
-        if zigzag {
-            // The longest zig-zag may switch seldom; the largest rudder switches most often and costs the most per
+        if event_ended {
+            // The longest run may switch seldom; the largest rudder switches most often and costs the most per
             // simulated second: the machine is timed on the slower of the two.
-            let busiest = (0..points.len())
-                .max_by(|&a, &b| points[a].rudder_deg.abs().total_cmp(&points[b].rudder_deg.abs()))
-                .expect("a sweep has points");
-            wall_per_simulated = wall_per_simulated.max(timed(&point_maneuver(args, &points[busiest]))?.1);
+            let mut busiest = standards[0].clone();
+            busiest
+                .set_parameter("rudder_deg", by_rudder(|b, a| b > a))
+                .map_err(|e| parameter_error(args, e))?;
+            wall_per_simulated = wall_per_simulated.max(timed(&point_maneuver(&busiest))?.1);
         }
-        // Every zig-zag is given the probe's (the longest) length.
-        let length = |&d: &f64| if zigzag { run.end_time_s } else { d };
+        let columns = probe_standard.scalars(&run).iter().map(|s| s.name).collect();
+        // Every event-ended run is given the probe's (the longest) length.
+        let length = |&d: &f64| if event_ended { run.end_time_s } else { d };
         let simulated_s: f64 = durations_s.iter().map(length).sum();
         let threads = rayon::current_num_threads().max(1) as f64;
-        Ok(Self {
-            runs: points.len(),
+        let work = Self {
+            runs: durations_s.len(),
             simulated_s,
             samples: durations_s.iter().map(|d| length(d) * args.sample_rate + 1.0).sum(),
             wall_s: simulated_s * wall_per_simulated / threads,
-        })
+        };
+        Ok((work, columns))
     }
 
     /// Refuses work beyond the sweep's bounds, with the projected wall time.
@@ -381,6 +341,11 @@ pub fn run(args: &SweepArgs) -> Result<()> {
             short_number(args.sample_rate)
         );
     }
+    let mut base = load_vehicle("--vehicle", &args.vehicle)?;
+    if args.no_dorsal {
+        base.dorsal_fin.deployed = false;
+    }
+    let standard = base_standard(args);
     let axes = SweepAxes {
         rudder_deg: parse_range("--rudder", &args.rudder)?,
         dorsal_angle_deg: opt("--dorsal-angle", &args.dorsal_angle)?,
@@ -388,17 +353,10 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         dorsal_area_m2: opt("--dorsal-area", &args.dorsal_area)?,
         dorsal_area_ratio: opt("--dorsal-area-ratio", &args.dorsal_area_ratio)?,
         rudder_area_ratio: opt("--rudder-area-ratio", &args.rudder_area_ratio)?,
-        maneuver: maneuver_axes(args)?,
+        parameters: parameter_axes(args, &standard, &base)?,
     };
-    let mut base = load_vehicle("--vehicle", &args.vehicle)?;
-    if args.no_dorsal {
-        base.dorsal_fin.deployed = false;
-    }
     for &r in &axes.rudder_deg {
         check_rudder("--rudder", r, &base)?;
-    }
-    if args.maneuver != SweptManeuver::Turn && axes.rudder_deg.contains(&0.0) {
-        bail!("--rudder: a zig-zag or pull-out needs a rudder angle, not 0");
     }
     for (flag, ratios) in [
         ("--rudder-area-ratio", &axes.rudder_area_ratio),
@@ -426,22 +384,29 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         apply_dorsal(&dorsal, &base)?;
         p.vehicle(&base)?;
     }
-    // Each point's maneuver within a run's bounds (its memory), named by the flag; the worker threads hold a run
-    // each at once, so a sweep's run may hold a thread's share of one run's memory.
+    // Each point's maneuver checked (its parameters together) and within a run's bounds (its memory), named by the
+    // flag; the worker threads hold a run each at once, so a sweep's run may hold a thread's share of one run's
+    // memory. An event-ended maneuver (a zig-zag) is bounded by its probe instead.
     let share = MAX_RUN_BYTES / rayon::current_num_threads() as f64;
+    let length_flag = duration_flag(args, &standard);
+    let event_ended = point_maneuver(&standard).steps.iter().any(|s| s.stop);
+    let mut standards = Vec::with_capacity(points.len());
     let mut durations_s = Vec::with_capacity(points.len());
     for p in &points {
-        let maneuver = point_maneuver(args, p);
+        let point_standard = p
+            .standard(&standard, &axes)
+            .and_then(|s| s.check(&base).map(|()| s))
+            .map_err(|e| parameter_error(args, e))?;
+        let maneuver = point_maneuver(&point_standard);
         durations_s.push(maneuver.duration_s);
         maneuver
             .validate()
-            .map_err(|e| flag_error(RunError::from(e).into(), duration_flag(args)))?;
+            .map_err(|e| flag_error(RunError::from(e).into(), &length_flag))?;
         let bytes = maneuver.sample_count() * SAMPLE_BYTES as f64;
-        if args.maneuver != SweptManeuver::Zigzag && bytes > share {
+        if !event_ended && bytes > share {
             bail!(
-                "{} × --sample-rate: {:.3e} samples per run, {:.0} MB, more than a sweep's run may hold ({:.0} MB: \
-                 {:.0} MB shared by {} threads); lower --sample-rate (the metrics do not depend on it)",
-                duration_flag(args),
+                "{length_flag} × --sample-rate: {:.3e} samples per run, {:.0} MB, more than a sweep's run may hold \
+                 ({:.0} MB: {:.0} MB shared by {} threads); lower --sample-rate (the metrics do not depend on it)",
                 maneuver.sample_count(),
                 bytes / 1e6,
                 share / 1e6,
@@ -449,8 +414,15 @@ pub fn run(args: &SweepArgs) -> Result<()> {
                 rayon::current_num_threads()
             );
         }
+        standards.push(point_standard);
     }
-    let work = Work::estimate(args, &Model::new(&points[0].vehicle(&base)?), &points, &durations_s)?;
+    let (work, columns) = Work::estimate(
+        args,
+        &Model::new(&points[0].vehicle(&base)?),
+        &axes,
+        &standards,
+        &durations_s,
+    )?;
     work.check()?;
     // `--csv -` is standard output, as no --csv.
     let csv_path = args.csv.as_deref().filter(|p| p.as_os_str() != "-");
@@ -496,7 +468,8 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     );
     let header: Vec<&str> = PARAMETER_COLUMNS
         .split(',')
-        .chain(columns_of(args.maneuver).split(','))
+        .chain(columns)
+        .chain(axes.parameters.iter().map(|a| a.field))
         .collect();
     let observe = |point: &SweepPoint, models: &FinnedModel, run: &RunResult, row: &str| {
         if let Some(rec) = &recording {
@@ -512,7 +485,6 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         }
         bar.inc(1);
     };
-    let columns = columns_of(args.maneuver);
     let mut write = |text: &str| -> Result<(), SweepError> {
         match out.as_mut() {
             Some(out) => out
@@ -521,67 +493,22 @@ pub fn run(args: &SweepArgs) -> Result<()> {
             None => super::stdout::write(text).map_err(|e| SweepError::Output(format!("{e:#}"))),
         }
     };
-    write(&format!("{PARAMETER_COLUMNS},{columns}\n"))?;
+    write(&format!("{}\n", header.join(",")))?;
     let each = |p: &SweepPoint, model: &Model| -> Result<String, SweepError> {
-        let diverged = |source: RunError| SweepError::Diverged {
-            rudder_deg: p.rudder_deg,
-            source,
-        };
+        let standard = &standards[p.index];
         let models = FinnedModel::fixed(model.clone());
-        let run_maneuver = |maneuver| engine::run(&model.vehicle, &models, &maneuver).map_err(diverged);
-        let (run, cells) = match args.maneuver {
-            SweptManeuver::Turn => {
-                let turn = run_turn(model, &turn_spec(args, p)).map_err(diverged)?;
-                let row = format!(
-                    "{},{}\n",
-                    row_csv(&turn_row(p, model, &turn)).trim_end(),
-                    p.maneuver.duration_s
-                );
-                observe(p, &models, &turn.run, &row);
-                return Ok(row);
-            }
-            SweptManeuver::Zigzag => {
-                let spec = zigzag_spec(args, p);
-                let run = run_maneuver(point_maneuver(args, p))?;
-                let m = ZigzagMetrics::from_run(&run, &spec);
-                let cells = [
-                    m.overshoot_deg.first().copied(),
-                    m.overshoot_deg.get(1).copied(),
-                    m.initial_turning_time_s,
-                    m.time_to_check_s.first().copied(),
-                    m.period_s,
-                    Some(m.max_rate_deg_s),
-                ]
-                .map(cell)
-                .join(",");
-                (
-                    run,
-                    format!("{cells},{},{}", p.maneuver.switch_deg, p.maneuver.switches),
-                )
-            }
-            SweptManeuver::Pullout => {
-                let spec = PulloutSpec {
-                    rudder_deg: p.rudder_deg,
-                    turn_duration_s: p.maneuver.turn_duration_s,
-                    after_s: p.maneuver.after_s,
-                    dof: args.dof,
-                    sample_rate_hz: args.sample_rate,
-                };
-                let run = run_maneuver(point_maneuver(args, p))?;
-                let m = PulloutMetrics::from_run(&run, &spec);
-                let numbers = [
-                    Some(m.yaw_rate_steady_deg_s),
-                    m.yaw_rate_after_10s_deg_s,
-                    Some(m.residual_yaw_rate_deg_s),
-                    m.decay_time_constant_s,
-                ]
-                .map(cell)
-                .join(",");
-                let (turn, after) = (p.maneuver.turn_duration_s, p.maneuver.after_s);
-                (run, format!("{numbers},{},{turn},{after}", m.stable))
-            }
-        };
-        let row = format!("{},{cells}\n", parameter_cells(p, model));
+        let run =
+            engine::run(&model.vehicle, &models, &point_maneuver(standard)).map_err(|source| SweepError::Diverged {
+                rudder_deg: p.rudder_deg,
+                source,
+            })?;
+        let cells: Vec<String> = standard
+            .scalars(&run)
+            .iter()
+            .map(|s| s.cell())
+            .chain(p.parameters[..axes.parameters.len()].iter().map(|v| v.to_string()))
+            .collect();
+        let row = format!("{},{}\n", parameter_cells(p, model), cells.join(","));
         observe(p, &models, &run, &row);
         Ok(row)
     };
@@ -599,26 +526,9 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     Ok(())
 }
 
-/// The metric columns of a swept maneuver.
-fn columns_of(maneuver: SweptManeuver) -> &'static str {
-    match maneuver {
-        SweptManeuver::Turn => TURN_COLUMNS,
-        SweptManeuver::Zigzag => ZIGZAG_COLUMNS,
-        SweptManeuver::Pullout => PULLOUT_COLUMNS,
-    }
-}
-
-/// A number cell (empty when not reached).
-fn cell(v: Option<f64>) -> String {
-    v.map_or(String::new(), |v| format!("{v:.6}"))
-}
-
 /// The parameter columns every sweep row starts with.
 const PARAMETER_COLUMNS: &str =
     "rudder_deg,dorsal_deployed,dorsal_angle_deg,dorsal_x_m,dorsal_area_m2,rudder_area_ratio";
-/// The metric columns of a turn sweep, then the turn's swept parameter.
-const TURN_COLUMNS: &str = "radius_m,radius_u_over_r_m,yaw_rate_deg_s,drift_deg,surge_m_s,speed_m_s,advance_m,transfer_m,time_to_90_deg_s,tactical_diameter_m,settle_time_s,rise_time_s,overshoot_pct,duration_s";
-
 /// The parameter cells of a point: the rudder, the fin as the point's model has it, the rudder area ratio.
 fn parameter_cells(p: &SweepPoint, model: &Model) -> String {
     let fin = &model.vehicle.dorsal_fin;
@@ -630,32 +540,5 @@ fn parameter_cells(p: &SweepPoint, model: &Model) -> String {
         fin.x_m,
         fin.area_m2,
         p.rudder_area_ratio
-    )
-}
-
-/// One CSV row of a turn sweep: the parameters and the turn metrics (empty cells where not reached).
-pub fn row_csv(r: &SweepRow) -> String {
-    let m = &r.metrics;
-    format!(
-        "{},{},{},{},{},{},{},{:.6},{:.6},{:.6},{:.6},{:.6},{},{},{},{},{},{},{:.4}\n",
-        r.point.rudder_deg,
-        r.dorsal_deployed,
-        r.dorsal_angle_deg,
-        r.dorsal_x_m,
-        r.dorsal_area_m2,
-        r.point.rudder_area_ratio,
-        cell(m.radius_m),
-        m.radius_u_over_r_m,
-        m.yaw_rate_deg_s,
-        m.drift_deg,
-        m.surge_m_s,
-        m.speed_m_s,
-        cell(m.advance_m),
-        cell(m.transfer_m),
-        cell(m.time_to_90_deg_s),
-        cell(m.tactical_diameter_m),
-        cell(m.settle_time_s),
-        cell(m.rise_time_s),
-        m.overshoot_pct
     )
 }

@@ -77,13 +77,15 @@ pub fn run(args: &UncertaintyArgs) -> Result<()> {
         .transpose()?;
     // One sample first times this machine: a long run says how long before it starts.
     let started = std::time::Instant::now();
-    monte_carlo(measured, &bare, &with_fin, &spread, 1, args.seed).map_err(|e| anyhow!(e))?;
+    monte_carlo(measured.clone(), &bare, &with_fin, &spread, 1, args.seed).map_err(|e| anyhow!(e))?;
     let projected_s = started.elapsed().as_secs_f64() * args.samples as f64 / rayon::current_num_threads() as f64;
     if projected_s > 20.0 {
         eprintln!("uncertainty: {} samples, projected {projected_s:.0} s", args.samples);
     }
-    let u = monte_carlo(measured, &bare, &with_fin, &spread, args.samples, args.seed).map_err(|e| anyhow!(e))?;
+    let u =
+        monte_carlo(measured.clone(), &bare, &with_fin, &spread, args.samples, args.seed).map_err(|e| anyhow!(e))?;
     let outputs = measured.outputs();
+    let outputs = outputs.as_slice();
     let labels = ["bare", "with_fin", "fin_gain_pct"];
     if let Some(out) = csv {
         let mut text = String::from("output,configuration,nominal,p05,median,p95\n");

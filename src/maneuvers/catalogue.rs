@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::engine::program::{Maneuver, ProgramError, VehicleChoice};
 use crate::engine::{RunError, RunResult};
+use crate::model::motion::Dof;
 use crate::model::vehicle::Vehicle;
 use crate::simulator::{Run, Simulator};
 
@@ -63,7 +64,7 @@ pub enum StandardError {
 /// A standard maneuver: typed parameters (serde: the `[standard]` table of a maneuver file), the program they
 /// build, the runs it takes, its metrics (serialised: the subcommand's `--json` keys) and its text summary.
 pub trait StandardManeuver:
-    Clone + std::fmt::Debug + PartialEq + Serialize + DeserializeOwned + Into<Standard>
+    Clone + Default + std::fmt::Debug + PartialEq + Serialize + DeserializeOwned + Into<Standard>
 {
     /// The name in files and on the command line (`turn`, `zigzag`, …).
     const KEY: &'static str;
@@ -106,9 +107,40 @@ pub trait StandardManeuver:
         Vec::new()
     }
 
+    /// The parameters a sweep may vary besides `rudder_deg`, by field name (the sweep's CSV columns and recording
+    /// paths name them so), in column order; empty: the maneuver is not swept.
+    const SWEPT: &'static [&'static str] = &[];
+
+    /// Sets parameter `field` (`rudder_deg` or one of [`StandardManeuver::SWEPT`]) to `value`, for a sweep; the
+    /// ranges are [`StandardManeuver::check`]'s.
+    fn set_parameter(&mut self, field: &str, _value: f64) -> Result<(), ParameterError> {
+        Err(unknown_parameter(field, Self::KEY))
+    }
+
+    /// The scalar outputs of one run of its primary program, in order: a sweep's metric columns, a study's
+    /// outputs.
+    fn scalars(&self, _primary: &RunResult) -> Vec<Scalar> {
+        Vec::new()
+    }
+
+    /// The outputs a study (`sensitivity`, `uncertainty`) measures, as (its key, the scalar it reads); empty: the
+    /// maneuver is not studied.
+    const STUDIED: &'static [(&'static str, &'static str)] = &[];
+
+    /// The maneuver a study measures at `rudder_deg` (3-DOF, sampled thinly: its outputs do not depend on the
+    /// sample rate); `None`: not studied.
+    fn studied_at(_rudder_deg: f64) -> Option<Self> {
+        None
+    }
+
+    /// Sets the run's degrees of freedom and output sample rate (Hz), where the maneuver has them.
+    fn set_run_settings(&mut self, dof: Dof, sample_rate_hz: f64);
+
     /// Copies the maneuver-level settings a file holds outside its `[standard]` table (DOF, sample rate) into
     /// the parameters, so that the metrics of a file's run see what the run did.
-    fn adopt(&mut self, _maneuver: &Maneuver) {}
+    fn adopt(&mut self, maneuver: &Maneuver) {
+        self.set_run_settings(maneuver.dof(), maneuver.sample_rate_hz);
+    }
 
     /// Runs the maneuver on `simulator`: its primary program (the flags' settings applied by `settle`), then its
     /// companions.
@@ -132,6 +164,82 @@ pub trait StandardManeuver:
         }];
         runs.extend(companions);
         Ok(runs)
+    }
+}
+
+/// The error of a parameter a maneuver does not have.
+pub fn unknown_parameter(field: &str, key: &str) -> ParameterError {
+    ParameterError::new("parameter", field, format!("not a parameter of {key}"))
+}
+
+/// One scalar output of a maneuver's run: a sweep's CSV cell, a study's output.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Scalar {
+    /// Its name, with its unit (`radius_m`): the sweep's column.
+    pub name: &'static str,
+    /// Its value.
+    pub value: ScalarValue,
+}
+
+/// The value of a [`Scalar`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ScalarValue {
+    /// A number, `None` where the run did not reach it, written with `decimals` decimals.
+    Number {
+        /// The number.
+        value: Option<f64>,
+        /// Decimals in a CSV cell.
+        decimals: usize,
+    },
+    /// A yes/no outcome.
+    Flag(bool),
+}
+
+impl Scalar {
+    /// A number written with 6 decimals.
+    pub fn number(name: &'static str, value: impl Into<Option<f64>>) -> Self {
+        Self {
+            name,
+            value: ScalarValue::Number {
+                value: value.into(),
+                decimals: 6,
+            },
+        }
+    }
+
+    /// A number written with `decimals` decimals.
+    pub fn with_decimals(name: &'static str, value: impl Into<Option<f64>>, decimals: usize) -> Self {
+        Self {
+            name,
+            value: ScalarValue::Number {
+                value: value.into(),
+                decimals,
+            },
+        }
+    }
+
+    /// A yes/no outcome.
+    pub fn flag(name: &'static str, value: bool) -> Self {
+        Self {
+            name,
+            value: ScalarValue::Flag(value),
+        }
+    }
+
+    /// Its CSV cell: the number to its decimals (empty where not reached), `true` or `false`.
+    pub fn cell(&self) -> String {
+        match self.value {
+            ScalarValue::Number { value, decimals } => value.map_or(String::new(), |v| format!("{v:.decimals$}")),
+            ScalarValue::Flag(b) => b.to_string(),
+        }
+    }
+
+    /// Its value as a number (`None` where not reached; a flag is 1 or 0).
+    pub fn value(&self) -> Option<f64> {
+        match self.value {
+            ScalarValue::Number { value, .. } => value,
+            ScalarValue::Flag(b) => Some(f64::from(u8::from(b))),
+        }
     }
 }
 
@@ -218,6 +326,13 @@ macro_rules! catalogue {
                 }
             }
 
+            /// Sets the run's DOF and sample rate ([`StandardManeuver::set_run_settings`]).
+            pub fn set_run_settings(&mut self, dof: Dof, sample_rate_hz: f64) {
+                match self {
+                    $(Standard::$variant(p) => p.set_run_settings(dof, sample_rate_hz),)+
+                }
+            }
+
             /// Takes the file's maneuver-level settings into the parameters ([`StandardManeuver::adopt`]).
             pub fn adopt(&mut self, maneuver: &Maneuver) {
                 match self {
@@ -243,6 +358,44 @@ macro_rules! catalogue {
                         })
                     })+
                 }
+            }
+
+            /// The parameters a sweep may vary besides the rudder ([`StandardManeuver::SWEPT`]).
+            pub fn swept(&self) -> &'static [&'static str] {
+                match self {
+                    $(Standard::$variant(_) => <$spec as StandardManeuver>::SWEPT,)+
+                }
+            }
+
+            /// Sets a parameter ([`StandardManeuver::set_parameter`]).
+            pub fn set_parameter(&mut self, field: &str, value: f64) -> Result<(), ParameterError> {
+                match self {
+                    $(Standard::$variant(p) => p.set_parameter(field, value),)+
+                }
+            }
+
+            /// The scalar outputs of one run of its primary program ([`StandardManeuver::scalars`]).
+            pub fn scalars(&self, primary: &RunResult) -> Vec<Scalar> {
+                match self {
+                    $(Standard::$variant(p) => p.scalars(primary),)+
+                }
+            }
+
+            /// The outputs a study of it measures ([`StandardManeuver::STUDIED`]).
+            pub fn studied(&self) -> &'static [(&'static str, &'static str)] {
+                match self {
+                    $(Standard::$variant(_) => <$spec as StandardManeuver>::STUDIED,)+
+                }
+            }
+
+            /// The maneuver named `key` as a study measures it at `rudder_deg` ([`StandardManeuver::studied_at`]).
+            pub fn studied_at(key: &str, rudder_deg: f64) -> Option<Self> {
+                $(
+                    if key == <$spec as StandardManeuver>::KEY {
+                        return <$spec as StandardManeuver>::studied_at(rudder_deg).map(Standard::$variant);
+                    }
+                )+
+                None
             }
 
             /// The lab's sliders ([`StandardManeuver::sliders`]).
@@ -312,6 +465,26 @@ impl Standard {
             .map_err(|e: toml::de::Error| bad(e.message().trim_end().to_string()))?;
         standard.adopt(maneuver);
         Ok(Some(standard))
+    }
+}
+
+impl Standard {
+    /// The keys of the maneuvers a sweep may run (those with [`StandardManeuver::SWEPT`] parameters).
+    pub fn swept_keys() -> Vec<&'static str> {
+        Self::keys_where(|s| !s.swept().is_empty())
+    }
+
+    /// The keys of the maneuvers a study may measure (those with [`StandardManeuver::STUDIED`] outputs).
+    pub fn studied_keys() -> Vec<&'static str> {
+        Self::keys_where(|s| !s.studied().is_empty())
+    }
+
+    fn keys_where(keep: impl Fn(&Standard) -> bool) -> Vec<&'static str> {
+        Self::KEYS
+            .iter()
+            .copied()
+            .filter(|k| Self::default_of(k).is_some_and(|s| keep(&s)))
+            .collect()
     }
 }
 

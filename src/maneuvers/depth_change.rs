@@ -232,6 +232,11 @@ impl StandardManeuver for DepthChangeSpec {
         ]
     }
 
+    /// A depth change is always 6-DOF.
+    fn set_run_settings(&mut self, _dof: Dof, sample_rate_hz: f64) {
+        self.sample_rate_hz = sample_rate_hz;
+    }
+
     fn adopt(&mut self, maneuver: &Maneuver) {
         self.from_m = maneuver.initial.depth_m;
         self.sample_rate_hz = maneuver.sample_rate_hz;

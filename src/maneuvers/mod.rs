@@ -10,4 +10,6 @@ pub mod turn;
 pub mod turn_metrics;
 pub mod zigzag;
 
-pub use catalogue::{LabelledRun, ParameterError, Standard, StandardError, StandardManeuver, StandardOutcome};
+pub use catalogue::{
+    LabelledRun, ParameterError, Scalar, ScalarValue, Standard, StandardError, StandardManeuver, StandardOutcome,
+};

@@ -5,7 +5,9 @@
 use crate::engine::program::RudderCommand;
 use serde::{Deserialize, Serialize};
 
-use super::catalogue::{with_settings_of, LabelledRun, MetricRow, ParameterError, Slider, StandardManeuver};
+use super::catalogue::{
+    unknown_parameter, with_settings_of, LabelledRun, MetricRow, ParameterError, Scalar, Slider, StandardManeuver,
+};
 use super::summary::{live_value, row, Summary};
 use super::turn::{check_duration, check_rudder};
 use crate::analysis::stability::HorizontalStability;
@@ -296,8 +298,32 @@ impl StandardManeuver for PulloutSpec {
         ]
     }
 
-    fn adopt(&mut self, maneuver: &Maneuver) {
-        self.dof = maneuver.dof();
-        self.sample_rate_hz = maneuver.sample_rate_hz;
+    fn set_run_settings(&mut self, dof: Dof, sample_rate_hz: f64) {
+        self.dof = dof;
+        self.sample_rate_hz = sample_rate_hz;
+    }
+
+    const SWEPT: &'static [&'static str] = &["turn_duration_s", "after_s"];
+
+    fn set_parameter(&mut self, field: &str, value: f64) -> Result<(), ParameterError> {
+        match field {
+            "rudder_deg" => self.rudder_deg = value,
+            "turn_duration_s" => self.turn_duration_s = value,
+            "after_s" => self.after_s = value,
+            _ => return Err(unknown_parameter(field, Self::KEY)),
+        }
+        Ok(())
+    }
+
+    /// The starboard turn's pull-out (a sweep runs no port companion).
+    fn scalars(&self, primary: &RunResult) -> Vec<Scalar> {
+        let m = PulloutMetrics::from_run(primary, self);
+        vec![
+            Scalar::number("yaw_rate_steady_deg_s", m.yaw_rate_steady_deg_s),
+            Scalar::number("yaw_rate_after_10s_deg_s", m.yaw_rate_after_10s_deg_s),
+            Scalar::number("residual_yaw_rate_deg_s", m.residual_yaw_rate_deg_s),
+            Scalar::number("decay_time_constant_s", m.decay_time_constant_s),
+            Scalar::flag("stable", m.stable),
+        ]
     }
 }

@@ -305,9 +305,9 @@ impl StandardManeuver for SpiralSpec {
             .collect()
     }
 
-    fn adopt(&mut self, maneuver: &Maneuver) {
-        self.dof = maneuver.dof();
-        self.sample_rate_hz = maneuver.sample_rate_hz;
+    fn set_run_settings(&mut self, dof: Dof, sample_rate_hz: f64) {
+        self.dof = dof;
+        self.sample_rate_hz = sample_rate_hz;
     }
 }
 

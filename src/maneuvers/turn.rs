@@ -14,7 +14,7 @@ use crate::model::motion::{Dof, FinnedModel, Model};
 use crate::model::vehicle::{exact_number, Vehicle};
 use crate::simulator::Run;
 
-use super::catalogue::{LabelledRun, MetricRow, ParameterError, Slider, StandardManeuver};
+use super::catalogue::{unknown_parameter, LabelledRun, MetricRow, ParameterError, Scalar, Slider, StandardManeuver};
 use super::summary::{live_value, row};
 use super::turn_metrics::TurnMetrics;
 use crate::engine::program::{Maneuver, Step, Trigger, VehicleChoice, MAX_DURATION_S};
@@ -281,9 +281,55 @@ impl StandardManeuver for TurnSpec {
         live_rows(run, true)
     }
 
-    fn adopt(&mut self, maneuver: &Maneuver) {
-        self.dof = maneuver.dof();
-        self.sample_interval_s = 1.0 / maneuver.sample_rate_hz;
+    fn set_run_settings(&mut self, dof: Dof, sample_rate_hz: f64) {
+        self.dof = dof;
+        self.sample_interval_s = 1.0 / sample_rate_hz;
+    }
+
+    const SWEPT: &'static [&'static str] = &["duration_s"];
+
+    fn set_parameter(&mut self, field: &str, value: f64) -> Result<(), ParameterError> {
+        match field {
+            "rudder_deg" => self.rudder_deg = value,
+            "duration_s" => self.duration_s = value,
+            _ => return Err(unknown_parameter(field, Self::KEY)),
+        }
+        Ok(())
+    }
+
+    fn scalars(&self, primary: &RunResult) -> Vec<Scalar> {
+        let m = TurnMetrics::from_run(primary);
+        vec![
+            Scalar::number("radius_m", m.radius_m),
+            Scalar::number("radius_u_over_r_m", m.radius_u_over_r_m),
+            Scalar::number("yaw_rate_deg_s", m.yaw_rate_deg_s),
+            Scalar::number("drift_deg", m.drift_deg),
+            Scalar::number("surge_m_s", m.surge_m_s),
+            Scalar::number("speed_m_s", m.speed_m_s),
+            Scalar::number("advance_m", m.advance_m),
+            Scalar::number("transfer_m", m.transfer_m),
+            Scalar::number("time_to_90_deg_s", m.time_to_90_deg_s),
+            Scalar::number("tactical_diameter_m", m.tactical_diameter_m),
+            Scalar::number("settle_time_s", m.settle_time_s),
+            Scalar::number("rise_time_s", m.rise_time_s),
+            Scalar::with_decimals("overshoot_pct", m.overshoot_pct, 4),
+        ]
+    }
+
+    /// The steady turn: its yaw rate, its radius U/r (`radius_m`: defined however short the run), drift, surge.
+    const STUDIED: &'static [(&'static str, &'static str)] = &[
+        ("yaw_rate_deg_s", "yaw_rate_deg_s"),
+        ("radius_m", "radius_u_over_r_m"),
+        ("drift_deg", "drift_deg"),
+        ("surge_m_s", "surge_m_s"),
+    ];
+
+    fn studied_at(rudder_deg: f64) -> Option<Self> {
+        Some(Self {
+            rudder_deg,
+            sample_interval_s: 1.0,
+            ..Default::default()
+        })
     }
 }
 

@@ -5,7 +5,7 @@
 use crate::engine::program::{PlaneCommand, RudderCommand};
 use serde::{Deserialize, Serialize};
 
-use super::catalogue::{LabelledRun, MetricRow, ParameterError, Slider, StandardManeuver};
+use super::catalogue::{unknown_parameter, LabelledRun, MetricRow, ParameterError, Scalar, Slider, StandardManeuver};
 use super::summary::{live_list, live_value, row, Summary};
 use super::turn::{check_duration, check_rudder};
 use crate::analysis::stability::HorizontalStability;
@@ -279,6 +279,16 @@ pub struct ZigzagReport {
 }
 
 impl ZigzagReport {
+    /// The largest |r| (deg/s) of a horizontal zig-zag, |q| of a vertical one.
+    pub fn max_rate_deg_s(&self) -> f64 {
+        match self.plane {
+            ZigzagPlaneReport::Horizontal { max_yaw_rate_deg_s, .. } => max_yaw_rate_deg_s,
+            ZigzagPlaneReport::Vertical {
+                max_pitch_rate_deg_s, ..
+            } => max_pitch_rate_deg_s,
+        }
+    }
+
     /// The report of a zig-zag run.
     pub fn of(run: &crate::simulator::Run, spec: &ZigzagSpec) -> Self {
         let m = ZigzagMetrics::from_run(run.result(), spec);
@@ -335,7 +345,7 @@ impl StandardManeuver for ZigzagSpec {
             ));
         }
         if !(1..=100).contains(&self.switches) {
-            return Err(ParameterError::new("switches", self.switches, "allowed 1 to 100"));
+            return Err(ParameterError::new("switches", self.switches, SWITCHES_ALLOWED));
         }
         if let Some(d) = self.duration_s {
             check_duration("duration_s", d)?;
@@ -455,8 +465,51 @@ impl StandardManeuver for ZigzagSpec {
         ]
     }
 
-    fn adopt(&mut self, maneuver: &Maneuver) {
-        self.dof = maneuver.dof();
-        self.sample_rate_hz = maneuver.sample_rate_hz;
+    fn set_run_settings(&mut self, dof: Dof, sample_rate_hz: f64) {
+        self.dof = dof;
+        self.sample_rate_hz = sample_rate_hz;
+    }
+
+    const SWEPT: &'static [&'static str] = &["switch_deg", "switches"];
+
+    fn set_parameter(&mut self, field: &str, value: f64) -> Result<(), ParameterError> {
+        match field {
+            "rudder_deg" => self.rudder_deg = value,
+            "switch_deg" => self.switch_deg = value,
+            "switches" if value.fract() == 0.0 && (1.0..=100.0).contains(&value) => self.switches = value as usize,
+            "switches" => return Err(ParameterError::new("switches", exact_number(value), SWITCHES_ALLOWED)),
+            _ => return Err(unknown_parameter(field, Self::KEY)),
+        }
+        Ok(())
+    }
+
+    fn scalars(&self, primary: &RunResult) -> Vec<Scalar> {
+        let m = ZigzagMetrics::from_run(primary, self);
+        vec![
+            Scalar::number("overshoot_1_deg", m.overshoot_deg.first().copied()),
+            Scalar::number("overshoot_2_deg", m.overshoot_deg.get(1).copied()),
+            Scalar::number("initial_turning_time_s", m.initial_turning_time_s),
+            Scalar::number("time_to_check_1_s", m.time_to_check_s.first().copied()),
+            Scalar::number("period_s", m.period_s),
+            Scalar::number("max_yaw_rate_deg_s", m.max_rate_deg_s),
+        ]
+    }
+
+    /// The δ/δ zig-zag's first and second overshoots.
+    const STUDIED: &'static [(&'static str, &'static str)] = &[
+        ("overshoot_1_deg", "overshoot_1_deg"),
+        ("overshoot_2_deg", "overshoot_2_deg"),
+    ];
+
+    fn studied_at(rudder_deg: f64) -> Option<Self> {
+        Some(Self {
+            rudder_deg,
+            switch_deg: rudder_deg,
+            sample_rate_hz: 1.0,
+            ..Default::default()
+        })
     }
 }
+
+/// The allowed numbers of switches.
+const SWITCHES_ALLOWED: &str = "allowed whole numbers 1 to 100";

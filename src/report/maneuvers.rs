@@ -9,16 +9,17 @@ use anyhow::Result;
 
 use super::plots::{figure, line_panel, Series};
 use crate::analysis::stability::HorizontalStability;
-use crate::engine::program::Maneuver;
-use crate::engine::{self, RunError, RunResult};
+use crate::engine::RunResult;
 use crate::maneuvers::depth_change::{DepthChangeMetrics, DepthChangeSpec};
 use crate::maneuvers::pullout::{PulloutMetrics, PulloutSpec};
 use crate::maneuvers::spiral::{loop_width_deg, SpiralPoint, SpiralSpec};
 use crate::maneuvers::turn::TurnSpec;
 use crate::maneuvers::turn_metrics::TurnMetrics;
-use crate::maneuvers::zigzag::{ZigzagMetrics, ZigzagSpec};
-use crate::model::motion::{Dof, FinnedModel};
+use crate::maneuvers::zigzag::{ZigzagReport, ZigzagSpec};
+use crate::maneuvers::{StandardError, StandardManeuver};
+use crate::model::motion::Dof;
 use crate::model::vehicle::{DorsalOverride, Vehicle, VehicleError};
+use crate::simulator::Simulator;
 
 /// The fin of the maneuver sections: erected at x = 0.15 m (Table 5's station) and not deflected, so that it
 /// changes the vehicle's stability without biasing the maneuver to one side.
@@ -30,9 +31,9 @@ pub struct ManeuverSet {
     /// `bare` or `fin`.
     pub label: &'static str,
     /// Zig-zag 10/10 run and metrics.
-    pub zigzag_10: (RunResult, ZigzagMetrics),
+    pub zigzag_10: (RunResult, ZigzagReport),
     /// Zig-zag 20/20 run and metrics.
-    pub zigzag_20: (RunResult, ZigzagMetrics),
+    pub zigzag_20: (RunResult, ZigzagReport),
     /// Pull-out from 10° starboard: run and metrics.
     pub pullout: (RunResult, PulloutMetrics),
     /// The direct spiral's points.
@@ -60,31 +61,37 @@ pub enum ManeuverStudyError {
     /// A preset could not be loaded or changed.
     #[error(transparent)]
     Vehicle(#[from] VehicleError),
-    /// A run failed.
+    /// A maneuver failed.
     #[error(transparent)]
-    Run(#[from] RunError),
+    Maneuver(#[from] StandardError),
+}
+
+/// Runs a standard maneuver through the catalogue (its program, its companions, its metrics); the primary run's
+/// result with the metrics.
+fn standard<S: StandardManeuver>(simulator: &Simulator, spec: &S) -> Result<(RunResult, S::Metrics), StandardError> {
+    let runs = spec.run_on(simulator, &|m| m)?;
+    let metrics = spec.metrics(&runs);
+    Ok((runs[0].run.result().clone(), metrics))
 }
 
 fn set(label: &'static str, vehicle: &Vehicle) -> Result<ManeuverSet, ManeuverStudyError> {
-    // No maneuver here moves the fin: one model, derived once, serves them all.
-    let models = FinnedModel::new(vehicle, false);
-    let simulate = |maneuver: &Maneuver| engine::run(vehicle, &models, maneuver);
-    let zig = |delta: f64| -> Result<(RunResult, ZigzagMetrics), RunError> {
+    let simulator = Simulator::new(vehicle.clone())?;
+    let zig = |delta: f64| {
         let spec = ZigzagSpec {
             rudder_deg: delta,
             switch_deg: delta,
             sample_rate_hz: 20.0,
             ..Default::default()
         };
-        let run = simulate(&spec.maneuver(Default::default()))?;
-        let m = ZigzagMetrics::from_run(&run, &spec);
-        Ok((run, m))
+        standard(&simulator, &spec)
     };
-    let pull = PulloutSpec {
-        sample_rate_hz: 10.0,
-        ..Default::default()
-    };
-    let pull_run = simulate(&pull.maneuver(Default::default()))?;
+    let (pull_run, pull) = standard(
+        &simulator,
+        &PulloutSpec {
+            sample_rate_hz: 10.0,
+            ..Default::default()
+        },
+    )?;
     let spiral = SpiralSpec {
         rudder_deg: (0..21).map(|i| 25.0 - 2.5 * f64::from(i)).collect(),
         reverse: false,
@@ -92,7 +99,6 @@ fn set(label: &'static str, vehicle: &Vehicle) -> Result<ManeuverSet, ManeuverSt
         dof: Dof::Three,
         sample_rate_hz: 1.0,
     };
-    let spiral_run = simulate(&spiral.direct(Default::default()))?;
     let turn = TurnSpec {
         rudder_deg: 20.0,
         dof: Dof::Six,
@@ -100,35 +106,23 @@ fn set(label: &'static str, vehicle: &Vehicle) -> Result<ManeuverSet, ManeuverSt
         sample_interval_s: 0.1,
         ..Default::default()
     };
-    let turn_run = simulate(&turn.maneuver(Default::default()))?;
     let depth = DepthChangeSpec {
         from_m: Some(10.0),
         to_m: 20.0,
         duration_s: 90.0,
         sample_rate_hz: 10.0,
     };
-    let depth_run = simulate(&depth.maneuver(Default::default()))?;
+    let (turn_run, turn_report) = standard(&simulator, &turn)?;
     Ok(ManeuverSet {
         label,
         zigzag_10: zig(10.0)?,
         zigzag_20: zig(20.0)?,
-        pullout: {
-            let m = PulloutMetrics::from_run(&pull_run, &pull);
-            (pull_run, m)
-        },
-        spiral: spiral.direct_points(&spiral_run),
-        linear_time_constant_s: {
-            let model = models.nearest(if vehicle.dorsal_fin.deployed { 1.0 } else { 0.0 });
-            HorizontalStability::of_straight_run(model).map_or(f64::NAN, |l| l.slow_time_constant_s())
-        },
-        turn_6dof: {
-            let m = TurnMetrics::from_run(&turn_run);
-            (turn_run, m)
-        },
-        depth_change: {
-            let m = DepthChangeMetrics::from_run(&depth_run, &depth);
-            (depth_run, m)
-        },
+        pullout: (pull_run, pull.first),
+        spiral: standard(&simulator, &spiral)?.1.points,
+        linear_time_constant_s: HorizontalStability::of_straight_run(simulator.model())
+            .map_or(f64::NAN, |l| l.slow_time_constant_s()),
+        turn_6dof: (turn_run, turn_report.metrics),
+        depth_change: standard(&simulator, &depth)?,
     })
 }
 
@@ -319,7 +313,7 @@ pub fn markdown(all: &[&ManeuverStudies]) -> String {
                     opt(m.overshoot_deg.get(1).copied()),
                     opt(m.initial_turning_time_s),
                     opt(m.period_s),
-                    m.max_rate_deg_s
+                    m.max_rate_deg_s()
                 );
             }
         }

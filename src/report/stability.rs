@@ -283,7 +283,13 @@ pub fn turn_sensitivity() -> Result<Sensitivity> {
     let bare = Vehicle::default_remus();
     let mut fin = bare.clone();
     fin.dorsal_fin.deployed = true;
-    sensitivity(Measured::Turn { rudder_deg: 10.0 }, &bare, &fin, 0.01).map_err(|e| anyhow!(e))
+    sensitivity(
+        Measured::maneuver("turn", 10.0).expect("the turn is studied"),
+        &bare,
+        &fin,
+        0.01,
+    )
+    .map_err(|e| anyhow!(e))
 }
 
 /// Tornado charts of the yaw rate's elasticities, bare and with the fin (the inputs the bare vehicle ranks highest).
@@ -347,7 +353,7 @@ pub fn gain_bands(preset: &'static str) -> Result<Vec<GainBand>> {
             }
             .apply(&bare)?;
             let u = monte_carlo(
-                Measured::Turn { rudder_deg: 10.0 },
+                Measured::maneuver("turn", 10.0).expect("the turn is studied"),
                 &bare,
                 &fin,
                 &bare.uncertainty,

@@ -8,8 +8,7 @@ use crate::analysis::stability::HorizontalStability;
 use crate::analysis::trim::TrimError;
 use crate::engine::program::VehicleChoice;
 use crate::engine::{self, RunError};
-use crate::maneuvers::turn::{run_turn, TurnSpec};
-use crate::maneuvers::zigzag::{ZigzagMetrics, ZigzagSpec};
+use crate::maneuvers::{Scalar, Standard};
 use crate::model::inputs::{self, InputError, NamedInput};
 use crate::model::motion::{FinnedModel, Model};
 use crate::model::vehicle::Vehicle;
@@ -26,9 +25,12 @@ pub enum StudyError {
     /// No straight-run trim exists.
     #[error(transparent)]
     Trim(#[from] TrimError),
-    /// The zig-zag ended before its second overshoot.
-    #[error("the zig-zag has fewer than two overshoots")]
-    TooFewOvershoots,
+    /// The run ended before it reached an output (a zig-zag before its second overshoot).
+    #[error("the run ended before its {output}")]
+    NotReached {
+        /// The output's key.
+        output: &'static str,
+    },
     /// An `[uncertainty]` entry names no input of the vehicle.
     #[error("uncertainty.{0}: unknown input")]
     UnknownInput(String),
@@ -56,34 +58,32 @@ impl StudyError {
 }
 
 /// The result whose sensitivity is measured.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum Measured {
-    /// A 3-DOF turn at this rudder angle (deg): its steady yaw rate, radius, drift and surge.
-    Turn {
-        /// Rudder angle (deg).
-        rudder_deg: f64,
-    },
-    /// A 3-DOF zig-zag δ/δ at this rudder angle (deg): its first and second overshoots.
-    Zigzag {
-        /// Rudder angle and switching heading (deg).
-        rudder_deg: f64,
-    },
+    /// A standard maneuver's study outputs ([`crate::maneuvers::StandardManeuver::STUDIED`]: a turn's steady yaw
+    /// rate, radius, drift and surge; a zig-zag δ/δ's first and second overshoots).
+    Maneuver(Standard),
     /// The straight run's linear stability: the slow sway–yaw eigenvalue and the criterion C.
     Stability,
 }
 
 impl Measured {
+    /// The catalogue's maneuver `key` as a study measures it at `rudder_deg` (3-DOF, thinly sampled); `None` for
+    /// a maneuver that is not studied.
+    pub fn maneuver(key: &str, rudder_deg: f64) -> Option<Self> {
+        Standard::studied_at(key, rudder_deg).map(Self::Maneuver)
+    }
+
     /// The output names (JSON keys), in the order [`Measured::evaluate`] returns them.
-    pub fn outputs(self) -> &'static [&'static str] {
+    pub fn outputs(&self) -> Vec<&'static str> {
         match self {
-            Measured::Turn { .. } => &["yaw_rate_deg_s", "radius_m", "drift_deg", "surge_m_s"],
-            Measured::Zigzag { .. } => &["overshoot_1_deg", "overshoot_2_deg"],
-            Measured::Stability => &["slow_eigenvalue_per_s", "criterion"],
+            Measured::Maneuver(standard) => standard.studied().iter().map(|(key, _)| *key).collect(),
+            Measured::Stability => vec!["slow_eigenvalue_per_s", "criterion"],
         }
     }
 
     /// The nominal outputs for the bare vehicle and the one with its fin (an error names the configuration).
-    pub fn nominal(self, bare: &Vehicle, with_fin: &Vehicle) -> Result<[Vec<f64>; 2], StudyError> {
+    pub fn nominal(&self, bare: &Vehicle, with_fin: &Vehicle) -> Result<[Vec<f64>; 2], StudyError> {
         Ok([
             self.evaluate(bare).map_err(StudyError::nominal("the bare vehicle"))?,
             self.evaluate(with_fin)
@@ -92,33 +92,24 @@ impl Measured {
     }
 
     /// The outputs for one vehicle, or why they do not exist.
-    pub fn evaluate(self, vehicle: &Vehicle) -> Result<Vec<f64>, StudyError> {
+    pub fn evaluate(&self, vehicle: &Vehicle) -> Result<Vec<f64>, StudyError> {
         let model = Model::new(vehicle);
         match self {
-            Measured::Turn { rudder_deg } => {
-                let spec = TurnSpec {
-                    rudder_deg,
-                    sample_interval_s: 1.0,
-                    ..Default::default()
-                };
-                let t = run_turn(&model, &spec)?;
-                let m = &t.metrics;
-                Ok(vec![m.yaw_rate_deg_s, m.radius_u_over_r_m, m.drift_deg, m.surge_m_s])
-            }
-            Measured::Zigzag { rudder_deg } => {
-                let spec = ZigzagSpec {
-                    rudder_deg,
-                    switch_deg: rudder_deg,
-                    sample_rate_hz: 1.0,
-                    ..Default::default()
-                };
+            Measured::Maneuver(standard) => {
                 let models = FinnedModel::fixed(model);
-                let run = engine::run(vehicle, &models, &spec.maneuver(VehicleChoice::default()))?;
-                let m = ZigzagMetrics::from_run(&run, &spec);
-                match m.overshoot_deg.as_slice() {
-                    [first, second, ..] => Ok(vec![*first, *second]),
-                    _ => Err(StudyError::TooFewOvershoots),
-                }
+                let run = engine::run(vehicle, &models, &standard.maneuver(VehicleChoice::default()))?;
+                let scalars = standard.scalars(&run);
+                standard
+                    .studied()
+                    .iter()
+                    .map(|&(output, scalar)| {
+                        scalars
+                            .iter()
+                            .find(|s| s.name == scalar)
+                            .and_then(Scalar::value)
+                            .ok_or(StudyError::NotReached { output })
+                    })
+                    .collect()
             }
             Measured::Stability => {
                 let s = HorizontalStability::of_straight_run(&model)?;

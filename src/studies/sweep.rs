@@ -1,5 +1,6 @@
-//! Sweeps of maneuvers (turning circles by default) over any product of rudder angle, dorsal-fin angle, x and
-//! area, the area ratios of the thesis's Table 5 and the maneuver's own parameters, run in parallel.
+//! Sweeps of maneuvers (turning circles by default, any standard maneuver with swept parameters) over any product
+//! of rudder angle, dorsal-fin angle, x and area, the area ratios of the thesis's Table 5 and the maneuver's own
+//! parameters, run in parallel.
 
 use std::collections::HashMap;
 
@@ -12,6 +13,7 @@ use crate::model::vehicle::{DorsalOverride, Vehicle, VehicleError};
 
 use crate::maneuvers::turn::{run_turn, Turn, TurnSpec};
 use crate::maneuvers::turn_metrics::TurnMetrics;
+use crate::maneuvers::{ParameterError, Standard};
 
 /// The axes of a sweep; `None` leaves that parameter to the vehicle file.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -28,107 +30,30 @@ pub struct SweepAxes {
     pub dorsal_area_ratio: Option<Vec<f64>>,
     /// Rudder area as a multiple of the vehicle file's (Table 5); the span is kept, the chord scales.
     pub rudder_area_ratio: Option<Vec<f64>>,
-    /// The swept maneuver's own parameters.
-    pub maneuver: ManeuverAxes,
+    /// The swept maneuver's own parameters ([`crate::maneuvers::StandardManeuver::SWEPT`]), the first varying fastest; a parameter
+    /// not here keeps the maneuver's value.
+    pub parameters: Vec<ParameterAxis>,
 }
 
-/// The axes of the swept maneuver's own parameters (one value each unless swept).
+/// Most maneuver parameters one sweep varies at once.
+pub const MAX_SWEPT_PARAMETERS: usize = 4;
+
+/// The values of one of the swept maneuver's parameters.
 #[derive(Debug, Clone, PartialEq)]
-pub struct ManeuverAxes {
-    /// A turn's simulated time (s).
-    pub duration_s: Vec<f64>,
-    /// A zig-zag's switching heading change ψs (deg).
-    pub switch_deg: Vec<f64>,
-    /// A zig-zag's number of switches.
-    pub switches: Vec<usize>,
-    /// A pull-out's turn before the release (s).
-    pub turn_duration_s: Vec<f64>,
-    /// A pull-out's time after the release (s).
-    pub after_s: Vec<f64>,
+pub struct ParameterAxis {
+    /// Its field name (`switch_deg`).
+    pub field: &'static str,
+    /// Its values.
+    pub values: Vec<f64>,
 }
 
-impl Default for ManeuverAxes {
-    fn default() -> Self {
-        let p = ManeuverParameters::default();
-        Self {
-            duration_s: vec![p.duration_s],
-            switch_deg: vec![p.switch_deg],
-            switches: vec![p.switches],
-            turn_duration_s: vec![p.turn_duration_s],
-            after_s: vec![p.after_s],
-        }
-    }
-}
-
-impl ManeuverAxes {
-    /// Every combination of the maneuver's parameters.
-    pub fn combinations(&self) -> Vec<ManeuverParameters> {
-        let mut out = Vec::new();
-        for &after_s in &self.after_s {
-            for &turn_duration_s in &self.turn_duration_s {
-                for &switches in &self.switches {
-                    for &switch_deg in &self.switch_deg {
-                        for &duration_s in &self.duration_s {
-                            out.push(ManeuverParameters {
-                                duration_s,
-                                switch_deg,
-                                switches,
-                                turn_duration_s,
-                                after_s,
-                            });
-                        }
-                    }
-                }
-            }
-        }
-        out
-    }
-
-    /// The path parts of the parameters that are swept (more than one value), as `switch_10`.
-    fn path_parts(&self, p: &ManeuverParameters) -> Vec<String> {
-        let mut parts = Vec::new();
-        let mut part = |swept: bool, name: &str, value: String| {
-            if swept {
-                parts.push(format!("{name}_{value}"));
-            }
-        };
-        part(self.duration_s.len() > 1, "duration", p.duration_s.to_string());
-        part(self.switch_deg.len() > 1, "switch", p.switch_deg.to_string());
-        part(self.switches.len() > 1, "switches", p.switches.to_string());
-        part(
-            self.turn_duration_s.len() > 1,
-            "turn_duration",
-            p.turn_duration_s.to_string(),
-        );
-        part(self.after_s.len() > 1, "after", p.after_s.to_string());
-        parts
-    }
-}
-
-/// The swept maneuver's own parameters at one point.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ManeuverParameters {
-    /// A turn's simulated time (s).
-    pub duration_s: f64,
-    /// A zig-zag's switching heading change ψs (deg).
-    pub switch_deg: f64,
-    /// A zig-zag's number of switches.
-    pub switches: usize,
-    /// A pull-out's turn before the release (s).
-    pub turn_duration_s: f64,
-    /// A pull-out's time after the release (s).
-    pub after_s: f64,
-}
-
-impl Default for ManeuverParameters {
-    fn default() -> Self {
-        Self {
-            duration_s: TurnSpec::default().duration_s,
-            switch_deg: 10.0,
-            switches: 4,
-            turn_duration_s: 60.0,
-            after_s: 60.0,
-        }
+impl ParameterAxis {
+    /// Its name in a point's path: the field without its unit (`switch_deg` is `switch`).
+    fn path_name(&self) -> &'static str {
+        ["_deg", "_s", "_m", "_hz"]
+            .iter()
+            .find_map(|unit| self.field.strip_suffix(unit))
+            .unwrap_or(self.field)
     }
 }
 
@@ -145,8 +70,8 @@ pub struct SweepPoint {
     pub dorsal_area_ratio: Option<f64>,
     /// Rudder area multiple (1 = the vehicle file's).
     pub rudder_area_ratio: f64,
-    /// The maneuver's own parameters.
-    pub maneuver: ManeuverParameters,
+    /// The maneuver's own parameters, in the order of [`SweepAxes::parameters`].
+    pub parameters: [f64; MAX_SWEPT_PARAMETERS],
 }
 
 impl SweepAxes {
@@ -154,7 +79,6 @@ impl SweepAxes {
     /// of long axes must be refused before it is built).
     pub fn count(&self) -> f64 {
         let opt = |axis: &Option<Vec<f64>>| axis.as_ref().map_or(1, Vec::len);
-        let m = &self.maneuver;
         [
             self.rudder_deg.len(),
             opt(&self.dorsal_angle_deg),
@@ -162,14 +86,10 @@ impl SweepAxes {
             opt(&self.dorsal_area_m2),
             opt(&self.dorsal_area_ratio),
             opt(&self.rudder_area_ratio),
-            m.duration_s.len(),
-            m.switch_deg.len(),
-            m.switches.len(),
-            m.turn_duration_s.len(),
-            m.after_s.len(),
         ]
-        .iter()
-        .map(|&n| n as f64)
+        .into_iter()
+        .chain(self.parameters.iter().map(|a| a.values.len()))
+        .map(|n| n as f64)
         .product()
     }
 
@@ -180,7 +100,7 @@ impl SweepAxes {
                 .map_or(vec![None], |values| values.iter().copied().map(Some).collect())
         };
         let mut points = Vec::new();
-        for maneuver in self.maneuver.combinations() {
+        for parameters in self.parameter_combinations() {
             for rudder_ratio in opt(&self.rudder_area_ratio) {
                 for area in opt(&self.dorsal_area_m2) {
                     for area_ratio in opt(&self.dorsal_area_ratio) {
@@ -198,7 +118,7 @@ impl SweepAxes {
                                         },
                                         dorsal_area_ratio: area_ratio,
                                         rudder_area_ratio: rudder_ratio.unwrap_or(1.0),
-                                        maneuver,
+                                        parameters,
                                     });
                                 }
                             }
@@ -209,9 +129,42 @@ impl SweepAxes {
         }
         points
     }
+
+    /// Every combination of the maneuver's parameters, the first varying fastest.
+    fn parameter_combinations(&self) -> Vec<[f64; MAX_SWEPT_PARAMETERS]> {
+        assert!(
+            self.parameters.len() <= MAX_SWEPT_PARAMETERS,
+            "a sweep varies at most {MAX_SWEPT_PARAMETERS} maneuver parameters"
+        );
+        let mut combinations = vec![[0.0; MAX_SWEPT_PARAMETERS]];
+        for (i, axis) in self.parameters.iter().enumerate() {
+            combinations = axis
+                .values
+                .iter()
+                .flat_map(|&v| {
+                    combinations.iter().map(move |c| {
+                        let mut c = *c;
+                        c[i] = v;
+                        c
+                    })
+                })
+                .collect();
+        }
+        combinations
+    }
 }
 
 impl SweepPoint {
+    /// The standard maneuver of this point: `base` with the point's rudder angle and parameters.
+    pub fn standard(&self, base: &Standard, axes: &SweepAxes) -> Result<Standard, ParameterError> {
+        let mut standard = base.clone();
+        standard.set_parameter("rudder_deg", self.rudder_deg)?;
+        for (axis, &value) in axes.parameters.iter().zip(&self.parameters) {
+            standard.set_parameter(axis.field, value)?;
+        }
+        Ok(standard)
+    }
+
     /// The vehicle of this point: the base with the rudder scaled and the dorsal changes applied.
     pub fn vehicle(&self, base: &Vehicle) -> Result<Vehicle, VehicleError> {
         let mut vehicle = base.clone();
@@ -242,7 +195,11 @@ impl SweepPoint {
         if axes.rudder_area_ratio.is_some() {
             parts.push(format!("rudder_area_ratio_{}", self.rudder_area_ratio));
         }
-        parts.extend(axes.maneuver.path_parts(&self.maneuver));
+        for (axis, value) in axes.parameters.iter().zip(self.parameters) {
+            if axis.values.len() > 1 {
+                parts.push(format!("{}_{value}", axis.path_name()));
+            }
+        }
         parts.join("/")
     }
 
