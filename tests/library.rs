@@ -303,13 +303,20 @@ fn no_module_but_the_command_lines_imports_it() {
     assert!(offenders.is_empty(), "these import the CLI: {offenders:?}");
 }
 
+/// A swept maneuver, its flags, and (sweep column, path in the subcommand's JSON) pairs.
+type SweepCase = (
+    &'static str,
+    &'static [&'static str],
+    &'static [(&'static str, &'static str)],
+);
+
 #[test]
 fn the_sweep_and_the_studies_dispatch_through_the_catalogue_and_agree_with_the_subcommands() {
     assert_eq!(Standard::swept_keys(), ["turn", "zigzag", "pullout"]);
     assert_eq!(Standard::studied_keys(), ["turn", "zigzag"]);
     // One sweep row of each swept maneuver: its metric columns equal the subcommand's metrics (to the CSV's 6
     // decimals), and its parameter columns are the catalogue's swept fields.
-    let cases: [(&str, &[&str], &[(&str, &str)]); 3] = [
+    let cases: [SweepCase; 3] = [
         (
             "turn",
             &["--rudder", "15", "--duration", "65"],
