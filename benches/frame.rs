@@ -44,7 +44,7 @@ fn frame(c: &mut Criterion) {
     };
     eprintln!("adapter: {}", gpu.describe());
     let vehicle = vehicle();
-    let model = Model::new(&vehicle);
+    let model = Model::new(&vehicle).expect("the vehicle has a model");
     let turn = run_turn(
         &model,
         &TurnSpec {

@@ -12,7 +12,7 @@ use dorsal::model::vehicle::Vehicle;
 use dorsal::studies::sweep::{run_sweep, SweepAxes};
 
 fn rhs(c: &mut Criterion) {
-    let model = Model::new(&Vehicle::default_remus());
+    let model = Model::new(&Vehicle::default_remus()).expect("the vehicle has a model");
     let mut state = State::straight(1.3);
     state.velocity_m_s.y = -0.05;
     state.rate_rad_s.z = 0.2;
@@ -25,7 +25,7 @@ fn rhs(c: &mut Criterion) {
 }
 
 fn turns(c: &mut Criterion) {
-    let model = Model::new(&Vehicle::default_remus());
+    let model = Model::new(&Vehicle::default_remus()).expect("the vehicle has a model");
     // The 6-DOF turn runs at the vehicle file's depth (10 m) with the depth autopilot holding it.
     for (name, dof) in [
         ("turn_65s_3dof", Dof::Three),
@@ -78,7 +78,7 @@ fn maneuvers(c: &mut Criterion) {
     let vehicle = Vehicle::default_remus();
     let zigzag = ZigzagSpec::default();
     let zigzag_maneuver = zigzag.maneuver(Default::default());
-    let models = models_for(&vehicle, &zigzag_maneuver);
+    let models = models_for(&vehicle, &zigzag_maneuver).expect("the vehicle has a model");
     // A 3-DOF 10/10 zig-zag with 4 switches, stopped at the check after the last, sampled at 50 Hz, with metrics.
     c.bench_function("zigzag_10_10_3dof_4_switches", |b| {
         b.iter(|| {
@@ -160,7 +160,7 @@ fn prediction(c: &mut Criterion) {
 
 fn recording(c: &mut Criterion) {
     use dorsal::record;
-    let model = Model::new(&Vehicle::default_remus());
+    let model = Model::new(&Vehicle::default_remus()).expect("the vehicle has a model");
     let turn = run_turn(
         &model,
         &TurnSpec {
@@ -193,7 +193,7 @@ fn stability(c: &mut Criterion) {
     // One configuration: the model derived from its file, both trims, every linearisation (what `dorsal stability`
     // computes per point).
     c.bench_function("stability_one_configuration", |b| {
-        b.iter(|| Stability::analyse(&Model::new(black_box(&fin)), None).unwrap())
+        b.iter(|| Stability::analyse(&Model::new(black_box(&fin)).expect("the vehicle has a model"), None).unwrap())
     });
     // The fin's root locus: 100 fin positions, in parallel as the CLI runs them.
     let locus: Vec<Vehicle> = (0..100)
@@ -210,7 +210,12 @@ fn stability(c: &mut Criterion) {
         b.iter(|| {
             locus
                 .par_iter()
-                .map(|v| Stability::analyse(&Model::new(v), None).unwrap().horizontal.criterion)
+                .map(|v| {
+                    Stability::analyse(&Model::new(v).expect("the vehicle has a model"), None)
+                        .unwrap()
+                        .horizontal
+                        .criterion
+                })
                 .sum::<f64>()
         })
     });
@@ -263,7 +268,7 @@ fn lab_session(c: &mut Criterion) {
     group.bench_function("lab_session_600s_100_commands", |b| b.iter(|| black_box(session())));
     group.bench_function("run_600s_same_program", |b| {
         b.iter(|| {
-            let models = dorsal::engine::models_for(&vehicle, &program);
+            let models = dorsal::engine::models_for(&vehicle, &program).expect("the vehicle has a model");
             dorsal::engine::run(&vehicle, &models, black_box(&program)).unwrap()
         })
     });

@@ -28,7 +28,7 @@ impl Simulator {
         vehicle.validate()?;
         crate::model::consistency::check(&vehicle)?;
         Ok(Self {
-            models: Arc::new(FinnedModel::new(&vehicle, true)),
+            models: Arc::new(FinnedModel::new(&vehicle, true)?),
             vehicle: Arc::new(vehicle),
         })
     }

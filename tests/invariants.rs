@@ -10,7 +10,7 @@ use dorsal::model::motion::{Dof, Model, State};
 use dorsal::model::vehicle::{DorsalOverride, Vehicle};
 
 fn default_model() -> Model {
-    Model::new(&Vehicle::default_remus())
+    Model::new(&Vehicle::default_remus()).expect("the vehicle has a model")
 }
 
 #[test]
@@ -19,7 +19,7 @@ fn rudder_minus_delta_mirrors_plus_delta() {
     // reduction drops it anyway (thesis §4.2).
     let mut vehicle = Vehicle::default_remus();
     vehicle.propulsion.steady_roll_deg = 0.0;
-    let model = Model::new(&vehicle);
+    let model = Model::new(&vehicle).expect("the vehicle has a model");
     for dof in [Dof::Three, Dof::Six] {
         let plus = run_turn(
             &model,
@@ -105,7 +105,10 @@ fn retracted_dorsal_fin_equals_a_vehicle_without_one() {
     }
     .apply(&changed)
     .unwrap();
-    let (a, b) = (Model::new(&bare), Model::new(&retracted));
+    let (a, b) = (
+        Model::new(&bare).expect("the vehicle has a model"),
+        Model::new(&retracted).expect("the vehicle has a model"),
+    );
     assert_eq!(a.coefficients, b.coefficients);
     assert_eq!(a.mass_matrix(), b.mass_matrix());
     let spec = TurnSpec {
@@ -124,7 +127,7 @@ fn three_dof_agrees_with_six_dof_held_in_the_plane() {
     vehicle.mass.center_of_gravity_m = [0.0, 0.0, 0.0];
     vehicle.mass.buoyancy_n = vehicle.mass.weight_n;
     vehicle.propulsion.steady_roll_deg = 0.0;
-    let model = Model::new(&vehicle);
+    let model = Model::new(&vehicle).expect("the vehicle has a model");
     let tolerances = Tolerances {
         absolute: 1e-10,
         relative: 1e-10,
@@ -174,7 +177,7 @@ fn three_dof_agrees_with_six_dof_held_in_the_plane() {
 fn deploying_the_dorsal_fin_changes_added_mass_drag_and_adds_lift_at_its_station() {
     let bare = default_model();
     let vehicle = common::finned_vehicle();
-    let finned = Model::new(&vehicle);
+    let finned = Model::new(&vehicle).expect("the vehicle has a model");
     let (a0, a1) = (bare.coefficients.added_mass, finned.coefficients.added_mass);
     assert!(
         a1.y_vdot < a0.y_vdot,
@@ -222,9 +225,11 @@ fn deploying_the_dorsal_fin_changes_added_mass_drag_and_adds_lift_at_its_station
 #[test]
 fn published_preset_flips_only_the_first_moment_sign() {
     let physical = Model::new(&Vehicle::preset("remus100-trakht2019").unwrap())
+        .expect("the vehicle has a model")
         .coefficients
         .added_mass;
     let published = Model::new(&Vehicle::preset("remus100-trakht2019-published").unwrap())
+        .expect("the vehicle has a model")
         .coefficients
         .added_mass;
     assert!(physical.y_rdot > 0.0 && published.y_rdot < 0.0);
@@ -244,7 +249,7 @@ fn physical_default_turns_harder_than_the_published_preset() {
     };
     let physical = run_turn(&default_model(), &spec).unwrap();
     let published = run_turn(
-        &Model::new(&Vehicle::preset("remus100-trakht2019-published").unwrap()),
+        &Model::new(&Vehicle::preset("remus100-trakht2019-published").unwrap()).expect("the vehicle has a model"),
         &spec,
     )
     .unwrap();
@@ -279,14 +284,23 @@ fn convective_added_mass_reading_is_an_option_that_matters() {
         rudder_deg: 10.0,
         ..Default::default()
     };
-    let a = run_turn(&Model::new(&base), &spec).unwrap().metrics.yaw_rate_deg_s;
-    let b = run_turn(&Model::new(&hull_only), &spec).unwrap().metrics.yaw_rate_deg_s;
+    let a = run_turn(&Model::new(&base).expect("the vehicle has a model"), &spec)
+        .unwrap()
+        .metrics
+        .yaw_rate_deg_s;
+    let b = run_turn(&Model::new(&hull_only).expect("the vehicle has a model"), &spec)
+        .unwrap()
+        .metrics
+        .yaw_rate_deg_s;
     let change = (b / a - 1.0).abs();
     assert!(
         change > 0.05,
         "hull-only convective terms change the yaw rate by {change}"
     );
-    let (ma, mb) = (Model::new(&base), Model::new(&hull_only));
+    let (ma, mb) = (
+        Model::new(&base).expect("the vehicle has a model"),
+        Model::new(&hull_only).expect("the vehicle has a model"),
+    );
     assert_eq!(
         ma.mass_matrix(),
         mb.mass_matrix(),

@@ -49,7 +49,12 @@ fn picking_the_zigzag_builds_and_runs_the_engines_zigzag() {
     assert_eq!(m, expected);
     let vehicle = Vehicle::default_remus();
     let s = Session::start(vehicle.clone(), m.clone(), false, None).unwrap();
-    let direct = engine::run(&vehicle, &models_for(&vehicle, &m), &m).unwrap();
+    let direct = engine::run(
+        &vehicle,
+        &models_for(&vehicle, &m).expect("the vehicle has a model"),
+        &m,
+    )
+    .unwrap();
     assert_eq!(s.main.run.end_time_s, direct.end_time_s);
     assert_eq!(s.main.run.last().state, direct.last().state);
     // The rudder switches sign where the heading has changed by +10°.
@@ -496,7 +501,9 @@ fn a_resumed_session_equals_its_program_run_in_one_go() {
         }
         // Past the horizon: the run is extended (resumed) twice.
         s.advance(50.0).unwrap();
-        let one_go = |v: &Vehicle, m: &dorsal::engine::program::Maneuver| engine::run(v, &models_for(v, m), m).unwrap();
+        let one_go = |v: &Vehicle, m: &dorsal::engine::program::Maneuver| {
+            engine::run(v, &models_for(v, m).expect("the vehicle has a model"), m).unwrap()
+        };
         let mut runs = vec![(&s.main, one_go(&vehicle_retracted, &s.main.maneuver))];
         if let Some(g) = &s.ghost {
             runs.push((g, one_go(&g.vehicle, &g.maneuver)));

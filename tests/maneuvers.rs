@@ -33,7 +33,7 @@ fn the_turn_through_the_engine_reproduces_the_recorded_3dof_history_to_1e_9() {
     let mut checked = 0;
     for (case, vehicle, rudder) in cases {
         let turn = run_turn(
-            &Model::new(&vehicle),
+            &Model::new(&vehicle).expect("the vehicle has a model"),
             &TurnSpec {
                 rudder_deg: rudder,
                 ..Default::default()
@@ -71,7 +71,12 @@ use dorsal::maneuvers::zigzag::{nomoto_fit, ZigzagMetrics, ZigzagSpec};
 use dorsal::model::motion::Dof;
 
 fn run(vehicle: &Vehicle, maneuver: &Maneuver) -> RunResult {
-    engine::run(vehicle, &models_for(vehicle, maneuver), maneuver).unwrap()
+    engine::run(
+        vehicle,
+        &models_for(vehicle, maneuver).expect("the vehicle has a model"),
+        maneuver,
+    )
+    .unwrap()
 }
 
 fn zigzag(vehicle: &Vehicle, spec: &ZigzagSpec) -> (RunResult, ZigzagMetrics) {
@@ -150,7 +155,7 @@ fn zigzags_of_opposite_rudder_mirror_each_other() {
 
 #[test]
 fn turn_metrics_do_not_depend_on_the_sample_rate() {
-    let model = Model::new(&Vehicle::default_remus());
+    let model = Model::new(&Vehicle::default_remus()).expect("the vehicle has a model");
     let at = |hz: f64| {
         run_turn(
             &model,
@@ -186,7 +191,7 @@ fn turn_metrics_do_not_depend_on_the_sample_rate() {
 #[test]
 fn the_pullout_decays_with_the_slow_sway_yaw_time_constant() {
     let vehicle = Vehicle::default_remus();
-    let model = Model::new(&vehicle);
+    let model = Model::new(&vehicle).expect("the vehicle has a model");
     let linear = HorizontalStability::of_straight_run(&model).unwrap();
     assert!(
         linear.stable() && linear.criterion > 0.0,
@@ -336,14 +341,20 @@ fn deploying_the_fin_mid_turn_changes_the_yaw_rate_continuously_over_the_deploy_
         worst_jump.to_degrees()
     );
     // The turn ends as the erected vehicle's steady turn: the counter-rotated fin speeds it up.
-    let bare_steady = run_turn(&Model::new(&bare), &TurnSpec::default())
-        .unwrap()
-        .metrics
-        .yaw_rate_deg_s;
-    let fin_steady = run_turn(&Model::new(&vehicle), &TurnSpec::default())
-        .unwrap()
-        .metrics
-        .yaw_rate_deg_s;
+    let bare_steady = run_turn(
+        &Model::new(&bare).expect("the vehicle has a model"),
+        &TurnSpec::default(),
+    )
+    .unwrap()
+    .metrics
+    .yaw_rate_deg_s;
+    let fin_steady = run_turn(
+        &Model::new(&vehicle).expect("the vehicle has a model"),
+        &TurnSpec::default(),
+    )
+    .unwrap()
+    .metrics
+    .yaw_rate_deg_s;
     let end = r.last().state.rate_rad_s.z.to_degrees();
     assert!(fin_steady > bare_steady + 0.5);
     assert!(

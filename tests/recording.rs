@@ -14,7 +14,7 @@ use rerun::log::{Chunk, LogMsg};
 
 fn finned_turn() -> (Model, Turn) {
     let vehicle = common::counter_rotated_fin_vehicle();
-    let model = Model::new(&vehicle);
+    let model = Model::new(&vehicle).expect("the vehicle has a model");
     let turn = run_turn(
         &model,
         &TurnSpec {
@@ -232,7 +232,7 @@ fn a_maneuver_recording_holds_controls_setpoints_events_and_the_surface() {
         ..Default::default()
     };
     let maneuver = spec.maneuver(Default::default());
-    let models = models_for(&vehicle, &maneuver);
+    let models = models_for(&vehicle, &maneuver).expect("the vehicle has a model");
     let run = engine::run(&vehicle, &models, &maneuver).unwrap();
     let (rec, storage) = rerun::RecordingStreamBuilder::new("dorsal-test").memory().unwrap();
     record::log_run(&rec, "", &models, &run).unwrap();

@@ -36,7 +36,7 @@ fn offscreen(vehicle: &Vehicle) -> Option<Offscreen> {
 
 fn finned() -> (Vehicle, Model) {
     let vehicle = common::finned_vehicle();
-    let model = Model::new(&vehicle);
+    let model = Model::new(&vehicle).expect("the vehicle has a model");
     (vehicle, model)
 }
 

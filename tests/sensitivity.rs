@@ -77,12 +77,15 @@ fn central_differences_are_symmetric_and_unused_inputs_have_zero_sensitivity() {
 #[test]
 fn an_override_at_the_derived_value_changes_nothing_and_others_change_the_model() {
     let bare = Vehicle::default_remus();
-    let model = Model::new(&bare);
+    let model = Model::new(&bare).expect("the vehicle has a model");
     let same = inputs::with_input(&bare, "coefficients.Yvdot", model.coefficients.added_mass.y_vdot).unwrap();
-    assert_eq!(Model::new(&same).coefficients, model.coefficients);
+    assert_eq!(
+        Model::new(&same).expect("the vehicle has a model").coefficients,
+        model.coefficients
+    );
     let a = Stability::analyse(&model, None).unwrap();
     let munk = inputs::with_input(&bare, "coefficients.Nuv_munk", 0.0).unwrap();
-    let b = Stability::analyse(&Model::new(&munk), None).unwrap();
+    let b = Stability::analyse(&Model::new(&munk).expect("the vehicle has a model"), None).unwrap();
     // Without the destabilising Munk moment the neutral point moves aft and the criterion grows.
     assert!(b.horizontal.neutral_point_x_m < a.horizontal.neutral_point_x_m - 0.2);
     assert!(b.horizontal.criterion > a.horizontal.criterion);

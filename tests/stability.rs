@@ -11,7 +11,7 @@ use dorsal::model::vehicle::{DorsalOverride, Vehicle, PRESET_NAMES};
 use nalgebra::{Matrix2, Vector2};
 
 fn model(preset: &str) -> Model {
-    Model::new(&Vehicle::preset(preset).unwrap())
+    Model::new(&Vehicle::preset(preset).unwrap()).expect("the vehicle has a model")
 }
 
 fn with_fin(preset: &str, x_m: f64, angle_deg: f64) -> Model {
@@ -20,7 +20,7 @@ fn with_fin(preset: &str, x_m: f64, angle_deg: f64) -> Model {
         angle_deg: Some(angle_deg),
         ..Default::default()
     };
-    Model::new(&dorsal.apply(&Vehicle::preset(preset).unwrap()).unwrap())
+    Model::new(&dorsal.apply(&Vehicle::preset(preset).unwrap()).unwrap()).expect("the vehicle has a model")
 }
 
 /// The relative gap between K·δ and the nonlinear model's steady yaw rate at δ.
@@ -128,7 +128,7 @@ fn the_criterion_is_positive_exactly_when_both_sway_yaw_eigenvalues_are_negative
                         retract: false,
                     };
                     let Ok(vehicle) = dorsal.apply(&base) else { continue };
-                    let m = Model::new(&vehicle);
+                    let m = Model::new(&vehicle).expect("the vehicle has a model");
                     let Ok(s) = HorizontalStability::of_straight_run(&m) else {
                         continue;
                     };
@@ -278,7 +278,7 @@ fn a_retracted_fin_leaves_every_eigenvalue_identical() {
         vehicle.dorsal_fin.angle_deg = 15.0;
         vehicle.dorsal_fin.area_m2 *= 2.0;
         vehicle.dorsal_fin.deployed = false;
-        let retracted = Stability::analyse(&Model::new(&vehicle), None).unwrap();
+        let retracted = Stability::analyse(&Model::new(&vehicle).expect("the vehicle has a model"), None).unwrap();
         assert_eq!(bare, retracted, "{preset}");
         // And an erected fin does change them.
         let erected = Stability::analyse(&with_fin(preset, 0.15, 0.0), None).unwrap();

@@ -16,11 +16,11 @@ fn within_pct(name: &str, value: f64, expected: f64, pct: f64) {
 }
 
 fn trakht() -> Model {
-    Model::new(&Vehicle::preset("remus100-trakht2019").unwrap())
+    Model::new(&Vehicle::preset("remus100-trakht2019").unwrap()).expect("the vehicle has a model")
 }
 
 fn prestero() -> Model {
-    Model::new(&Vehicle::preset("remus100-prestero2001").unwrap())
+    Model::new(&Vehicle::preset("remus100-prestero2001").unwrap()).expect("the vehicle has a model")
 }
 
 #[test]

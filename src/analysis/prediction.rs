@@ -2,7 +2,7 @@
 //! panel shows on every slider change.
 
 use crate::engine::RunError;
-use crate::model::motion::{Dof, Model};
+use crate::model::motion::{Dof, Model, ModelError};
 use crate::model::vehicle::{DorsalOverride, Vehicle, VehicleError};
 
 use crate::maneuvers::turn::{run_turn, TurnSpec};
@@ -26,6 +26,9 @@ pub enum PredictionError {
     /// The run diverged.
     #[error(transparent)]
     Diverged(#[from] RunError),
+    /// The vehicle's model cannot be formed (a singular mass matrix).
+    #[error(transparent)]
+    Model(#[from] ModelError),
 }
 
 impl Prediction {
@@ -44,14 +47,14 @@ pub fn predict(vehicle: &Vehicle, rudder_deg: f64, dof: Dof) -> Result<Predictio
         sample_interval_s: 0.1,
         ..Default::default()
     };
-    let with_fin = run_turn(&Model::new(vehicle), &spec)?.metrics;
+    let with_fin = run_turn(&Model::new(vehicle)?, &spec)?.metrics;
     let without_fin = if vehicle.dorsal_fin.deployed {
         let bare = DorsalOverride {
             retract: true,
             ..Default::default()
         }
         .apply(vehicle)?;
-        run_turn(&Model::new(&bare), &spec)?.metrics
+        run_turn(&Model::new(&bare)?, &spec)?.metrics
     } else {
         with_fin
     };

@@ -14,7 +14,7 @@
 use nalgebra::{DMatrix, DVector};
 
 use crate::model::forces::{Controls, Wrench};
-use crate::model::motion::{Dof, Model, State};
+use crate::model::motion::{Dof, Model, ModelError, State};
 
 /// Newton iterations before the trim is declared not found.
 const MAX_ITERATIONS: usize = 50;
@@ -62,6 +62,9 @@ pub enum TrimError {
         /// The limit (deg).
         limit_deg: f64,
     },
+    /// The vehicle's model cannot be formed (a singular mass matrix).
+    #[error(transparent)]
+    Model(#[from] ModelError),
 }
 
 /// Finds the straight-run trim at `speed_m_s` (the vehicle file's steady speed when `None`).
@@ -187,7 +190,7 @@ mod tests {
 
     #[test]
     fn the_bare_vehicle_trims_level_with_its_own_thrust_at_its_steady_speed() {
-        let model = Model::new(&Vehicle::default_remus());
+        let model = Model::new(&Vehicle::default_remus()).expect("the vehicle has a model");
         let trim = straight_run(&model, None, Dof::Three).unwrap();
         assert!((trim.thrust_n - model.coefficients.x_prop_n).abs() < 1e-9);
         assert!(trim.state.velocity_m_s.y.abs() < 1e-12 && trim.controls.rudder_rad.abs() < 1e-12);
@@ -195,7 +198,7 @@ mod tests {
 
     #[test]
     fn the_6dof_trim_balances_buoyancy_and_propeller_torque() {
-        let model = Model::new(&Vehicle::default_remus());
+        let model = Model::new(&Vehicle::default_remus()).expect("the vehicle has a model");
         let trim = straight_run(&model, None, Dof::Six).unwrap();
         let tau = model.forces(&trim.state, &trim.controls).total();
         assert!(tau.iter().skip(1).all(|l| l.abs() < 1e-8), "{tau:?}");

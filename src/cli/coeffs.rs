@@ -20,7 +20,7 @@ pub struct CoeffsArgs {
 /// Runs `dorsal coeffs`.
 pub fn run(args: &CoeffsArgs) -> Result<()> {
     let vehicle = args.vehicle.vehicle()?;
-    let model = Model::new(&vehicle);
+    let model = Model::new(&vehicle)?;
     let table = coefficient_table(&model);
     if args.json {
         let mut object: serde_json::Map<String, serde_json::Value> = table

@@ -211,7 +211,7 @@ pub fn flag_error(e: anyhow::Error, duration_flag: &str) -> anyhow::Error {
             c.downcast_ref::<RunError>()
                 .map(|r| match r {
                     RunError::Program(p) => Some(p.clone()),
-                    RunError::Integration(_) => None,
+                    RunError::Integration(_) | RunError::Model(_) => None,
                 })
                 .or_else(|| c.downcast_ref::<ProgramError>().map(|p| Some(p.clone())))
         })

@@ -182,7 +182,7 @@ pub fn run(args: &StabilityArgs) -> Result<()> {
 
 /// One point's analysis on its vehicle.
 fn analyse<'v>(point: &Point, vehicle: &'v Vehicle) -> Result<(Stability, &'v Vehicle), TrimError> {
-    let model = Model::new(vehicle);
+    let model = Model::new(vehicle)?;
     Stability::analyse(&model, point.speed_m_s).map(|s| (s, vehicle))
 }
 

@@ -450,7 +450,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
             );
         }
     }
-    let work = Work::estimate(args, &Model::new(&points[0].vehicle(&base)?), &points, &durations_s)?;
+    let work = Work::estimate(args, &Model::new(&points[0].vehicle(&base)?)?, &points, &durations_s)?;
     work.check()?;
     // `--csv -` is standard output, as no --csv.
     let csv_path = args.csv.as_deref().filter(|p| p.as_os_str() != "-");

@@ -22,7 +22,7 @@ use crate::model::forces::{Controls, ForceBreakdown};
 use crate::model::integrate::{
     DenseStep, DormandPrince, IntegrationError, SegmentEnd, Stats, StepVerdict, Stepper, Tolerances,
 };
-use crate::model::motion::{Dof, FinnedModel, State};
+use crate::model::motion::{Dof, FinnedModel, ModelError, State};
 use crate::model::vehicle::{short_number, Vehicle};
 
 use autopilot::{heading_error_rad, pid, Gains};
@@ -250,10 +250,14 @@ pub enum RunError {
     /// The simulation diverged.
     #[error(transparent)]
     Integration(#[from] IntegrationError),
+    /// The vehicle's model cannot be formed (a singular mass matrix).
+    #[error(transparent)]
+    Model(#[from] ModelError),
 }
 
-/// Which models a maneuver needs: the erected one when the fin starts erected or any step deploys it.
-pub fn models_for(vehicle: &Vehicle, maneuver: &Maneuver) -> FinnedModel {
+/// Which models a maneuver needs: the erected one when the fin starts erected or any step deploys it; fails when
+/// a needed model's mass matrix is singular.
+pub fn models_for(vehicle: &Vehicle, maneuver: &Maneuver) -> Result<FinnedModel, ModelError> {
     let deploys = maneuver.steps.iter().any(|s| s.dorsal.is_some());
     FinnedModel::new(vehicle, deploys)
 }

@@ -145,7 +145,7 @@ mod tests {
 
     #[test]
     fn arrows_point_along_their_forces_with_one_scale() {
-        let model = Model::new(&Vehicle::default_remus());
+        let model = Model::new(&Vehicle::default_remus()).expect("the vehicle has a model");
         let mut state = State::straight(1.4);
         state.velocity_m_s.y = -0.1;
         state.rate_rad_s.z = 0.2;

@@ -51,7 +51,7 @@ pub struct LabRun {
 
 impl LabRun {
     fn new(vehicle: Vehicle, maneuver: Maneuver) -> Result<Self, RunError> {
-        let models = models_for(&vehicle, &maneuver);
+        let models = models_for(&vehicle, &maneuver)?;
         let mut state = RunState::start_resumable(&vehicle, &models, &maneuver)?;
         state.advance(&vehicle, &models, &maneuver, f64::INFINITY)?;
         let run = state.result(&vehicle, &models, &maneuver);
@@ -148,7 +148,7 @@ impl StabilityPair {
         let analyse = |deployed: bool| {
             let mut v = vehicle.clone();
             v.dorsal_fin.deployed = deployed;
-            Stability::analyse(&Model::new(&v), None)
+            Stability::analyse(&Model::new(&v)?, None)
         };
         Self {
             bare: analyse(false),

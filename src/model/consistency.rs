@@ -43,7 +43,7 @@ pub fn check(vehicle: &Vehicle) -> Result<(), VehicleError> {
             ));
         }
     }
-    let model = Model::new(vehicle);
+    let model = Model::new(vehicle).map_err(|e| inconsistent("mass, hull.diameter_m", e.to_string()))?;
     let spheroid = model.coefficients.added_mass.ellipsoid;
     if !(spheroid.semi_minor_m > 0.0 && spheroid.semi_minor_m < spheroid.semi_major_m) {
         return Err(inconsistent(

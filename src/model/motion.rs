@@ -137,6 +137,20 @@ impl State {
     }
 }
 
+/// Why a vehicle cannot be made into a [`Model`].
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ModelError {
+    /// The mass matrix M_RB + M_A (the full 6×6 one, or its horizontal (u, v, r) block for 3 DOF) has no inverse.
+    #[error(
+        "the {dof}-DOF mass matrix M_RB + M_A of the vehicle is not invertible: its mass, inertias and added mass \
+         are inconsistent"
+    )]
+    SingularMassMatrix {
+        /// Which matrix: the 6-DOF one or the 3-DOF horizontal block.
+        dof: Dof,
+    },
+}
+
 /// A vehicle ready to simulate: its derived coefficients and its mass matrix, factorised once.
 #[derive(Debug, Clone)]
 pub struct Model {
@@ -153,26 +167,27 @@ pub struct Model {
 const HORIZONTAL: [usize; 3] = [0, 1, 5];
 
 impl Model {
-    /// Derives the coefficients and factorises the mass matrix (thesis eq. 86–91).
-    pub fn new(vehicle: &Vehicle) -> Self {
+    /// Derives the coefficients and factorises the mass matrix (thesis eq. 86–91); fails when the mass matrix or
+    /// its horizontal block is singular.
+    pub fn new(vehicle: &Vehicle) -> Result<Self, ModelError> {
         let coefficients = Coefficients::derive(vehicle);
         let mass_matrix = mass_matrix(&coefficients);
         let inverse_mass_6dof = mass_matrix
             .lu()
             .try_inverse()
-            .expect("the mass matrix is positive definite");
+            .ok_or(ModelError::SingularMassMatrix { dof: Dof::Six })?;
         let horizontal = Matrix3::from_fn(|i, j| mass_matrix[(HORIZONTAL[i], HORIZONTAL[j])]);
         let inverse_mass_3dof = horizontal
             .lu()
             .try_inverse()
-            .expect("the horizontal mass matrix is positive definite");
-        Self {
+            .ok_or(ModelError::SingularMassMatrix { dof: Dof::Three })?;
+        Ok(Self {
             coefficients,
             vehicle: vehicle.clone(),
             mass_matrix,
             inverse_mass_6dof,
             inverse_mass_3dof,
-        }
+        })
     }
 
     /// The 6×6 mass matrix M_RB + M_A (kg, kg·m, kg·m²), equations note §12.
@@ -267,18 +282,19 @@ pub struct FinnedModel {
 }
 
 impl FinnedModel {
-    /// The models a vehicle needs: only the one of its file's fin state, or both when the fin will `move`.
-    pub fn new(vehicle: &Vehicle, moves: bool) -> Self {
+    /// The models a vehicle needs: only the one of its file's fin state, or both when the fin will `move`; fails
+    /// when either needed model's mass matrix is singular.
+    pub fn new(vehicle: &Vehicle, moves: bool) -> Result<Self, ModelError> {
         let with_fin = |deployed: bool| {
             let mut v = vehicle.clone();
             v.dorsal_fin.deployed = deployed;
             Model::new(&v)
         };
         let deployed = vehicle.dorsal_fin.deployed;
-        Self {
-            retracted: (moves || !deployed).then(|| with_fin(false)),
-            erected: (moves || deployed).then(|| with_fin(true)),
-        }
+        Ok(Self {
+            retracted: (moves || !deployed).then(|| with_fin(false)).transpose()?,
+            erected: (moves || deployed).then(|| with_fin(true)).transpose()?,
+        })
     }
 
     /// A vehicle whose fin stays as its model has it.
@@ -397,4 +413,55 @@ fn mass_matrix(c: &Coefficients) -> Matrix6<f64> {
     mm[(5, 1)] -= a.n_vdot;
     mm[(5, 5)] -= a.n_rdot;
     mm
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The default vehicle with Xu̇ = m, so that the surge entry m − Xu̇ of the mass matrix is zero, and its
+    /// centre of gravity at `cg`.
+    fn surge_massless(cg: [f64; 3]) -> Vehicle {
+        let mut vehicle = Vehicle::default_remus();
+        vehicle.mass.center_of_gravity_m = cg;
+        let mass_kg = Coefficients::derive(&vehicle).mass_kg;
+        vehicle.coefficients.insert("Xudot".into(), mass_kg);
+        vehicle
+    }
+
+    #[test]
+    fn a_singular_mass_matrix_is_an_error() {
+        // r_G = 0: the surge row and column of M are zero.
+        let six = surge_massless([0.0; 3]);
+        assert_eq!(
+            Model::new(&six).unwrap_err(),
+            ModelError::SingularMassMatrix { dof: Dof::Six }
+        );
+        assert_eq!(
+            FinnedModel::new(&six, true).unwrap_err(),
+            ModelError::SingularMassMatrix { dof: Dof::Six }
+        );
+        // z_G ≠ 0 couples surge to pitch in 6 DOF, but the (u, v, r) block keeps its zero row.
+        let three = surge_massless([0.0, 0.0, 0.0196]);
+        assert_eq!(
+            Model::new(&three).unwrap_err(),
+            ModelError::SingularMassMatrix { dof: Dof::Three }
+        );
+        let message = ModelError::SingularMassMatrix { dof: Dof::Six }.to_string();
+        assert!(message.contains("6-DOF mass matrix M_RB + M_A") && message.contains("not invertible"));
+        // As a vehicle error the message is said once, with no source to repeat it.
+        let vehicle_error = super::super::vehicle::VehicleError::from(ModelError::SingularMassMatrix { dof: Dof::Six });
+        assert_eq!(vehicle_error.to_string(), format!("vehicle file: {message}"));
+        assert!(std::error::Error::source(&vehicle_error).is_none());
+        // The loading checks report it as an inconsistent vehicle, not a panic.
+        let err = super::super::consistency::check(&six).unwrap_err();
+        assert!(err.to_string().contains("not invertible"), "{err}");
+    }
+
+    #[test]
+    fn the_default_vehicle_has_a_model() {
+        let vehicle = Vehicle::default_remus();
+        assert!(Model::new(&vehicle).is_ok());
+        assert!(FinnedModel::new(&vehicle, true).is_ok());
+    }
 }

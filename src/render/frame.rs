@@ -363,7 +363,7 @@ mod tests {
         }
         .apply(&Vehicle::default_remus())
         .unwrap();
-        let model = Model::new(&vehicle);
+        let model = Model::new(&vehicle).expect("the vehicle has a model");
         let mut state = State::straight(1.4);
         state.velocity_m_s.y = -0.1;
         state.rate_rad_s.z = 0.2;
@@ -406,7 +406,7 @@ mod tests {
 
     #[test]
     fn the_arrow_under_the_pointer_names_its_family() {
-        let model = Model::new(&Vehicle::default_remus());
+        let model = Model::new(&Vehicle::default_remus()).expect("the vehicle has a model");
         let mut state = State::straight(1.4);
         state.rate_rad_s.z = 0.2;
         let controls = model.controls(0.3);

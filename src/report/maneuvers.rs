@@ -17,7 +17,7 @@ use crate::maneuvers::spiral::{loop_width_deg, SpiralPoint, SpiralSpec};
 use crate::maneuvers::turn::TurnSpec;
 use crate::maneuvers::turn_metrics::TurnMetrics;
 use crate::maneuvers::zigzag::{ZigzagMetrics, ZigzagSpec};
-use crate::model::motion::{Dof, FinnedModel};
+use crate::model::motion::{Dof, FinnedModel, ModelError};
 use crate::model::vehicle::{DorsalOverride, Vehicle, VehicleError};
 
 /// The fin of the maneuver sections: erected at x = 0.15 m (Table 5's station) and not deflected, so that it
@@ -63,11 +63,14 @@ pub enum ManeuverStudyError {
     /// A run failed.
     #[error(transparent)]
     Run(#[from] RunError),
+    /// A vehicle's model cannot be formed (a singular mass matrix).
+    #[error(transparent)]
+    Model(#[from] ModelError),
 }
 
 fn set(label: &'static str, vehicle: &Vehicle) -> Result<ManeuverSet, ManeuverStudyError> {
     // No maneuver here moves the fin: one model, derived once, serves them all.
-    let models = FinnedModel::new(vehicle, false);
+    let models = FinnedModel::new(vehicle, false)?;
     let simulate = |maneuver: &Maneuver| engine::run(vehicle, &models, maneuver);
     let zig = |delta: f64| -> Result<(RunResult, ZigzagMetrics), RunError> {
         let spec = ZigzagSpec {

@@ -36,7 +36,7 @@ pub fn root_locus(preset: &'static str) -> Result<RootLocus> {
         base.stations.tail_end_x_m + 0.5 * chord + 1e-3,
         base.stations.nose_tip_x_m - 0.5 * chord - 1e-3,
     );
-    let bare = HorizontalStability::of_straight_run(&Model::new(&base))?;
+    let bare = HorizontalStability::of_straight_run(&Model::new(&base)?)?;
     let points = (0..POINTS)
         .into_par_iter()
         .map(|i| {
@@ -46,7 +46,7 @@ pub fn root_locus(preset: &'static str) -> Result<RootLocus> {
                 ..Default::default()
             }
             .apply(&base)?;
-            Ok((x, HorizontalStability::of_straight_run(&Model::new(&vehicle))?))
+            Ok((x, HorizontalStability::of_straight_run(&Model::new(&vehicle)?)?))
         })
         .collect::<Result<Vec<_>>>()?;
     Ok(RootLocus { preset, bare, points })
@@ -207,7 +207,7 @@ pub struct FinSweeps {
 pub fn fin_sweeps(preset: &'static str) -> Result<FinSweeps> {
     let base = Vehicle::preset(preset)?;
     let slow_of = |dorsal: DorsalOverride| -> Result<(f64, f64)> {
-        let s = HorizontalStability::of_straight_run(&Model::new(&dorsal.apply(&base)?))?;
+        let s = HorizontalStability::of_straight_run(&Model::new(&dorsal.apply(&base)?)?)?;
         Ok((s.eigenvalues[0].re, s.criterion))
     };
     let by_area = (0..=19)
@@ -234,7 +234,7 @@ pub fn fin_sweeps(preset: &'static str) -> Result<FinSweeps> {
         .collect::<Result<Vec<_>>>()?;
     Ok(FinSweeps {
         preset,
-        bare_slow: HorizontalStability::of_straight_run(&Model::new(&base))?.eigenvalues[0].re,
+        bare_slow: HorizontalStability::of_straight_run(&Model::new(&base)?)?.eigenvalues[0].re,
         by_area,
         by_angle,
     })
@@ -377,7 +377,7 @@ pub struct ModelSummary {
 
 /// The numbers of one preset for the derived-versus-table comparison.
 pub fn model_summary(preset: &'static str) -> Result<ModelSummary> {
-    let model = Model::new(&Vehicle::preset(preset)?);
+    let model = Model::new(&Vehicle::preset(preset)?)?;
     let turns = [5.0, 10.0, 20.0]
         .into_iter()
         .map(|rudder_deg| {

@@ -154,7 +154,7 @@ impl Studies {
 /// Runs every study for a preset.
 pub fn run_studies(preset: &str, grid: &StudyGrid) -> Result<Studies, SweepError> {
     let base = Vehicle::preset(preset)?;
-    let bare_model = Model::new(&base);
+    let bare_model = Model::new(&base)?;
     let spec = TurnSpec {
         sample_interval_s: 0.05,
         ..Default::default()
@@ -237,7 +237,7 @@ pub fn run_studies(preset: &str, grid: &StudyGrid) -> Result<Studies, SweepError
             ..Default::default()
         }
         .apply(&base)?;
-        let turn = run_turn(&Model::new(&vehicle), &rudder_10).map_err(|source| SweepError::Diverged {
+        let turn = run_turn(&Model::new(&vehicle)?, &rudder_10).map_err(|source| SweepError::Diverged {
             rudder_deg: table_rudder,
             source,
         })?;

@@ -11,7 +11,7 @@ use crate::engine::{self, RunError};
 use crate::maneuvers::turn::{run_turn, TurnSpec};
 use crate::maneuvers::zigzag::{ZigzagMetrics, ZigzagSpec};
 use crate::model::inputs::{self, InputError, NamedInput};
-use crate::model::motion::{FinnedModel, Model};
+use crate::model::motion::{FinnedModel, Model, ModelError};
 use crate::model::vehicle::Vehicle;
 
 /// Why a study's output could not be measured.
@@ -26,6 +26,9 @@ pub enum StudyError {
     /// No straight-run trim exists.
     #[error(transparent)]
     Trim(#[from] TrimError),
+    /// The vehicle has no model (a singular mass matrix).
+    #[error(transparent)]
+    Model(#[from] ModelError),
     /// The zig-zag ended before its second overshoot.
     #[error("the zig-zag has fewer than two overshoots")]
     TooFewOvershoots,
@@ -93,7 +96,7 @@ impl Measured {
 
     /// The outputs for one vehicle, or why they do not exist.
     pub fn evaluate(self, vehicle: &Vehicle) -> Result<Vec<f64>, StudyError> {
-        let model = Model::new(vehicle);
+        let model = Model::new(vehicle)?;
         match self {
             Measured::Turn { rudder_deg } => {
                 let spec = TurnSpec {
@@ -198,10 +201,11 @@ pub fn sensitivity(
     step: f64,
 ) -> Result<Sensitivity, StudyError> {
     let [nominal_bare, nominal_fin] = measured.nominal(bare, with_fin)?;
-    let all = inputs::all(bare, &Model::new(bare));
+    let all = inputs::all(bare, &Model::new(bare)?);
     let (moving, zero): (Vec<NamedInput>, Vec<NamedInput>) = all.into_iter().partition(|i| i.value != 0.0);
     // A coefficient is perturbed about the value each configuration derives, a file input about its own.
-    let tables = [bare, with_fin].map(|v| crate::model::table::coefficient_table(&Model::new(v)));
+    let [bare_model, fin_model] = [bare, with_fin].map(Model::new);
+    let tables = [bare_model?, fin_model?].map(|m| crate::model::table::coefficient_table(&m));
     let elasticities = |config: usize, input: &NamedInput, nominal: &[f64]| -> Result<Elasticities, StudyError> {
         let vehicle = [bare, with_fin][config];
         let base_value = match input.kind {

@@ -7,7 +7,7 @@ use rayon::prelude::*;
 
 use crate::engine::RunError;
 use crate::model::forces::ForceBreakdown;
-use crate::model::motion::Model;
+use crate::model::motion::{Model, ModelError};
 use crate::model::vehicle::{DorsalOverride, Vehicle, VehicleError};
 
 use crate::maneuvers::turn::{run_turn, Turn, TurnSpec};
@@ -276,6 +276,9 @@ pub enum SweepError {
         /// The divergence.
         source: RunError,
     },
+    /// The point's vehicle has no model (a singular mass matrix).
+    #[error(transparent)]
+    Model(#[from] ModelError),
 }
 
 /// One row of a sweep's results.
@@ -318,7 +321,7 @@ pub fn for_each_point<T: Send>(
     }
     let models: HashMap<[u64; 5], Model> = vehicles
         .into_par_iter()
-        .map(|(key, p)| Ok((key, Model::new(&p.vehicle(base)?))))
+        .map(|(key, p)| Ok((key, Model::new(&p.vehicle(base)?)?)))
         .collect::<Result<_, VehicleError>>()?;
     for chunk in points.chunks(CHUNK_POINTS) {
         let results = chunk

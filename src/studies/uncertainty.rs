@@ -111,7 +111,7 @@ pub fn monte_carlo(
     // The nominal value of each entry per configuration (a coefficient's is the one that vehicle derives), in the
     // order of the distributions, as the factors are drawn.
     let nominal_of = |v: &Vehicle| -> Result<BTreeMap<String, f64>, StudyError> {
-        let all = inputs::all(v, &Model::new(v));
+        let all = inputs::all(v, &Model::new(v)?);
         distributions
             .keys()
             .map(|name| {

@@ -165,9 +165,16 @@ mod tests {
         settings.dorsal_x_m = 0.3;
         settings.dorsal_angle_deg = -10.0;
         settings.dorsal_deployed = true;
-        let finned = Model::new(&settings.vehicle(&base).unwrap());
+        let finned = Model::new(&settings.vehicle(&base).unwrap()).expect("the vehicle has a model");
         assert!(finned.coefficients.dorsal.is_some());
-        assert!(finned.coefficients.added_mass.y_vdot < Model::new(&base).coefficients.added_mass.y_vdot);
+        assert!(
+            finned.coefficients.added_mass.y_vdot
+                < Model::new(&base)
+                    .expect("the vehicle has a model")
+                    .coefficients
+                    .added_mass
+                    .y_vdot
+        );
         let p = settings.predict(&base).unwrap();
         let gain = p.change_pct(|m| Some(m.yaw_rate_deg_s)).unwrap();
         assert!(gain > 2.0, "a counter-rotated forward fin speeds the turn: {gain} %");
