@@ -5,10 +5,89 @@
 use std::io::Read;
 use std::path::{Path, PathBuf};
 
-use anyhow::{bail, Context, Result};
-
-use crate::engine::program::{Maneuver, VehicleChoice};
+use crate::engine::program::{ChoiceError, Maneuver, VehicleChoice};
 use crate::model::vehicle::{Vehicle, VehicleError};
+
+/// Why an input file (a vehicle, maneuver or scenario file) could not be read or used. Each message names the flag
+/// or file field that gave the file; a wrapped error is its [`std::error::Error::source`], so that `{:#}` (as the
+/// command line prints errors) shows `message: cause`.
+#[derive(Debug, thiserror::Error)]
+pub enum InputFileError {
+    /// The file's metadata or content could not be read.
+    #[error("{name} {}: cannot read", .path.display())]
+    Unreadable {
+        /// The flag or field that gave the file.
+        name: String,
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// A directory, a FIFO, a socket or a device instead of a regular file.
+    #[error("{name} {}: is {kind}; an input must be a regular file", .path.display())]
+    NotAFile {
+        /// The flag or field that gave the file.
+        name: String,
+        /// The file.
+        path: PathBuf,
+        /// What it is instead, in words (`a directory`, …).
+        kind: &'static str,
+    },
+    /// Larger than [`MAX_INPUT_BYTES`].
+    #[error(
+        "{name} {}: {:.1} MB, larger than an input file may be ({} MB)",
+        .path.display(),
+        *.bytes as f64 / 1e6,
+        MAX_INPUT_BYTES as f64 / 1e6
+    )]
+    TooLarge {
+        /// The flag or field that gave the file.
+        name: String,
+        /// The file.
+        path: PathBuf,
+        /// Its size (bytes).
+        bytes: u64,
+    },
+    /// The file grew past [`MAX_INPUT_BYTES`] while it was read.
+    #[error("{name} {}: grew beyond {} MB while read", .path.display(), MAX_INPUT_BYTES as f64 / 1e6)]
+    Grew {
+        /// The flag or field that gave the file.
+        name: String,
+        /// The file.
+        path: PathBuf,
+    },
+    /// The content is not UTF-8.
+    #[error("{name} {}: not UTF-8 text: {error}", .path.display())]
+    NotUtf8 {
+        /// The flag or field that gave the file.
+        name: String,
+        /// The file.
+        path: PathBuf,
+        /// Where the text stops being UTF-8 (part of the message, not a source).
+        error: std::str::Utf8Error,
+    },
+    /// Neither a preset nor an existing file.
+    #[error("{name}")]
+    UnknownVehicle {
+        /// The flag or field that named the vehicle.
+        name: String,
+        /// [`VehicleError::UnknownPreset`].
+        source: VehicleError,
+    },
+    /// The vehicle file is invalid.
+    #[error("{name} {}", .path.display())]
+    Vehicle {
+        /// The flag or field that gave the file.
+        name: String,
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        source: VehicleError,
+    },
+    /// The fin settings of a file's vehicle choice cannot be applied.
+    #[error(transparent)]
+    Choice(#[from] ChoiceError),
+}
 
 /// The largest vehicle, maneuver or scenario file read (bytes): 4 MiB, 40 times a maneuver file of the most steps
 /// a program takes (10,000), so a mistaken or hostile file is refused before it is parsed.
@@ -51,36 +130,48 @@ static NOTED: std::sync::Mutex<Vec<Noted>> = std::sync::Mutex::new(Vec::new());
 
 /// Reads the text file at `path`, which `name` (a flag such as `--vehicle`, or a file's field) gave: refuses what
 /// is not a regular file and what is larger than [`MAX_INPUT_BYTES`], before reading it, and notes it as an input.
-pub fn read_text(name: &str, path: &Path) -> Result<String> {
-    let shown = path.display();
-    let meta = std::fs::metadata(path).with_context(|| format!("{name} {shown}: cannot read"))?;
+pub fn read_text(name: &str, path: &Path) -> Result<String, InputFileError> {
+    let unreadable = |source| InputFileError::Unreadable {
+        name: name.to_string(),
+        path: path.to_path_buf(),
+        source,
+    };
+    let meta = std::fs::metadata(path).map_err(unreadable)?;
     if !meta.is_file() {
         let kind = if meta.is_dir() {
             "a directory"
         } else {
             "not a regular file (a FIFO, a socket or a device)"
         };
-        bail!("{name} {shown}: is {kind}; an input must be a regular file");
+        return Err(InputFileError::NotAFile {
+            name: name.to_string(),
+            path: path.to_path_buf(),
+            kind,
+        });
     }
     if meta.len() > MAX_INPUT_BYTES {
-        bail!(
-            "{name} {shown}: {:.1} MB, larger than an input file may be ({} MB)",
-            meta.len() as f64 / 1e6,
-            MAX_INPUT_BYTES as f64 / 1e6
-        );
+        return Err(InputFileError::TooLarge {
+            name: name.to_string(),
+            path: path.to_path_buf(),
+            bytes: meta.len(),
+        });
     }
-    let file = std::fs::File::open(path).with_context(|| format!("{name} {shown}: cannot read"))?;
+    let file = std::fs::File::open(path).map_err(unreadable)?;
     let mut bytes = Vec::new();
     file.take(MAX_INPUT_BYTES + 1)
         .read_to_end(&mut bytes)
-        .with_context(|| format!("{name} {shown}: cannot read"))?;
+        .map_err(unreadable)?;
     if bytes.len() as u64 > MAX_INPUT_BYTES {
-        bail!(
-            "{name} {shown}: grew beyond {} MB while read",
-            MAX_INPUT_BYTES as f64 / 1e6
-        );
+        return Err(InputFileError::Grew {
+            name: name.to_string(),
+            path: path.to_path_buf(),
+        });
     }
-    let text = String::from_utf8(bytes).map_err(|e| anyhow::anyhow!("{name} {shown}: not UTF-8 text: {e}"))?;
+    let text = String::from_utf8(bytes).map_err(|e| InputFileError::NotUtf8 {
+        name: name.to_string(),
+        path: path.to_path_buf(),
+        error: e.utf8_error(),
+    })?;
     note(name, path);
     Ok(text)
 }
@@ -108,28 +199,33 @@ pub fn same_input(output: &Path) -> Option<(String, PathBuf)> {
 
 /// A preset by name, or a TOML file by path; `name` (a flag, or a maneuver file's field) is what gave it, and what
 /// a problem with the file is blamed on.
-pub fn load_vehicle(name: &str, name_or_path: &str) -> Result<Vehicle> {
+pub fn load_vehicle(name: &str, name_or_path: &str) -> Result<Vehicle, InputFileError> {
     if let Ok(vehicle) = Vehicle::preset(name_or_path) {
         return Ok(vehicle);
     }
     let path = Path::new(name_or_path);
     if !path.exists() {
-        return Err(
-            anyhow::Error::new(VehicleError::UnknownPreset(name_or_path.to_string())).context(name.to_string()),
-        );
+        return Err(InputFileError::UnknownVehicle {
+            name: name.to_string(),
+            source: VehicleError::UnknownPreset(name_or_path.to_string()),
+        });
     }
     let text = crate::input::read_text(name, path)?;
-    Vehicle::from_toml_str(&text).with_context(|| format!("{name} {}", path.display()))
+    Vehicle::from_toml_str(&text).map_err(|source| InputFileError::Vehicle {
+        name: name.to_string(),
+        path: path.to_path_buf(),
+        source,
+    })
 }
 
 /// The vehicle a maneuver file names, its fin settings applied; a relative vehicle path is read from beside the
 /// maneuver file `file`.
-pub fn maneuver_vehicle(maneuver: &Maneuver, file: &Path) -> Result<Vehicle> {
+pub fn maneuver_vehicle(maneuver: &Maneuver, file: &Path) -> Result<Vehicle, InputFileError> {
     choice_vehicle(&maneuver.vehicle, file, "the maneuver file's vehicle.preset")
 }
 
 /// The vehicle a file's `VehicleChoice` names (`name`: the field, for messages), its fin settings applied.
-pub fn choice_vehicle(choice: &VehicleChoice, file: &Path, name: &str) -> Result<Vehicle> {
+pub fn choice_vehicle(choice: &VehicleChoice, file: &Path, name: &str) -> Result<Vehicle, InputFileError> {
     let base = match Vehicle::preset(&choice.preset) {
         Ok(v) => v,
         Err(_) => {
@@ -148,6 +244,49 @@ pub fn choice_vehicle(choice: &VehicleChoice, file: &Path, name: &str) -> Result
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The error and its sources joined by `: `, as the command line prints an error (`{:#}`).
+    fn chain(e: &dyn std::error::Error) -> String {
+        let mut text = e.to_string();
+        let mut source = e.source();
+        while let Some(s) = source {
+            text = format!("{text}: {s}");
+            source = s.source();
+        }
+        text
+    }
+
+    #[test]
+    fn messages_name_the_flag_the_path_and_the_cause() {
+        let dir = tempfile::tempdir().unwrap();
+        let missing = dir.path().join("missing.toml");
+        let name = missing.to_string_lossy();
+        assert_eq!(
+            chain(&load_vehicle("--vehicle", &name).unwrap_err()),
+            format!("--vehicle: {}", VehicleError::UnknownPreset(name.to_string()))
+        );
+        let io = std::fs::metadata(&missing).unwrap_err();
+        assert_eq!(
+            chain(&read_text("--vehicle", &missing).unwrap_err()),
+            format!("--vehicle {}: cannot read: {io}", missing.display())
+        );
+        let binary = dir.path().join("binary.toml");
+        std::fs::write(&binary, [b'a', 0xff]).unwrap();
+        assert_eq!(
+            chain(&read_text("--vehicle", &binary).unwrap_err()),
+            format!(
+                "--vehicle {}: not UTF-8 text: invalid utf-8 sequence of 1 bytes from index 1",
+                binary.display()
+            )
+        );
+        let invalid = dir.path().join("invalid.toml");
+        std::fs::write(&invalid, "x = 1\n").unwrap();
+        let why = Vehicle::from_toml_str("x = 1\n").unwrap_err();
+        assert_eq!(
+            chain(&load_vehicle("--vehicle", &invalid.to_string_lossy()).unwrap_err()),
+            format!("--vehicle {}: {why}", invalid.display())
+        );
+    }
 
     #[test]
     fn a_hard_link_and_another_spelling_are_the_same_input() {

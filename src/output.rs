@@ -6,7 +6,127 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result};
+/// Why an output file or directory could not be reserved or written. Each message names the flag (or what the
+/// viewer saves) and the path; a wrapped error is its [`std::error::Error::source`], so that `{:#}` (as the command
+/// line prints errors) shows `message: cause`.
+#[derive(Debug, thiserror::Error)]
+pub enum OutputError {
+    /// An output directory's path exists and is not a directory.
+    #[error("{flag} {}: is not a directory", .path.display())]
+    NotADirectory {
+        /// The flag that gave the path.
+        flag: String,
+        /// The path.
+        path: PathBuf,
+    },
+    /// An output directory (or the one it lies in) could not be created.
+    #[error("{flag} {}: cannot create", .path.display())]
+    CannotCreate {
+        /// The flag that gave the path.
+        flag: String,
+        /// The directory that could not be created.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// No staging directory could be made for an output directory.
+    #[error("{flag} {}: cannot write there: {kind}", .path.display())]
+    CannotWriteThere {
+        /// The flag that gave the path.
+        flag: String,
+        /// The output directory.
+        path: PathBuf,
+        /// The kind of the failure (part of the message, not a source).
+        kind: std::io::ErrorKind,
+    },
+    /// Writing into an output directory's staging directory failed; the message names the target, never the
+    /// staging directory.
+    #[error("{flag} {}: {message}", .path.display())]
+    Staged {
+        /// The flag that gave the path.
+        flag: String,
+        /// The output directory.
+        path: PathBuf,
+        /// The failure, rendered with its causes.
+        message: String,
+    },
+    /// A complete output could not be put in place.
+    #[error("{flag} {}: cannot write: {reason}", .path.display())]
+    CannotPlace {
+        /// The flag that gave the path.
+        flag: String,
+        /// The output.
+        path: PathBuf,
+        /// Why (part of the message, not a source).
+        reason: String,
+    },
+    /// The output's path is a device, a FIFO, a directory or a link.
+    #[error("{flag} {}: is {kind}; an output must be a new path or a regular file", .path.display())]
+    Special {
+        /// The flag that gave the path.
+        flag: String,
+        /// The path.
+        path: PathBuf,
+        /// What it is, in words (`a FIFO`, …).
+        kind: &'static str,
+    },
+    /// The output is the same file as an input read.
+    #[error(
+        "{flag} {} and {input} {}: the same file; an output must not replace an input",
+        .path.display(),
+        .input_path.display()
+    )]
+    SameAsInput {
+        /// The output's flag.
+        flag: String,
+        /// The output's path.
+        path: PathBuf,
+        /// The flag or field that gave the input.
+        input: String,
+        /// The input's path as given.
+        input_path: PathBuf,
+    },
+    /// `-` (standard output) given where standard output carries the summary.
+    #[error("{flag} -: standard output carries the summary here; give a file")]
+    Stdout {
+        /// The flag.
+        flag: String,
+    },
+    /// Two outputs name the same file.
+    #[error("{first_flag} {} and {second_flag} {}: the same file; give each output its own path", .first_path.display(), .second_path.display())]
+    SameOutput {
+        /// The first output's flag.
+        first_flag: String,
+        /// The first output's path as given.
+        first_path: PathBuf,
+        /// The second output's flag.
+        second_flag: String,
+        /// The second output's path as given.
+        second_path: PathBuf,
+    },
+    /// No temporary file could be created in the output's directory.
+    #[error("{flag} {}: cannot write in {}", .path.display(), .dir.display())]
+    CannotWriteIn {
+        /// The flag that gave the path.
+        flag: String,
+        /// The output.
+        path: PathBuf,
+        /// Its directory.
+        dir: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// Writing the temporary file failed.
+    #[error("{flag} {}: cannot write", .path.display())]
+    Write {
+        /// The flag that gave the path.
+        flag: String,
+        /// The output.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+}
 
 /// An output file reserved before any work, so an unwritable path fails first.
 pub struct AtomicOutput {
@@ -106,22 +226,33 @@ pub struct AtomicDir {
 
 impl AtomicDir {
     /// Reserves `target` (a new path or a directory, a link to one included) by making its staging directory.
-    pub fn reserve(target: &Path, flag: &str) -> Result<Self> {
+    pub fn reserve(target: &Path, flag: &str) -> Result<Self, OutputError> {
         let existed = target.exists();
         if existed && !target.is_dir() {
-            anyhow::bail!("{flag} {}: is not a directory", target.display());
+            return Err(OutputError::NotADirectory {
+                flag: flag.to_string(),
+                path: target.to_path_buf(),
+            });
         }
         let home = if existed {
             target.to_path_buf()
         } else {
             directory_of(target)
         };
-        std::fs::create_dir_all(&home).with_context(|| format!("{flag} {}: cannot create", home.display()))?;
+        std::fs::create_dir_all(&home).map_err(|source| OutputError::CannotCreate {
+            flag: flag.to_string(),
+            path: home.clone(),
+            source,
+        })?;
         let staging = tempfile::Builder::new()
             .prefix(".dorsal-")
             .suffix(".partial")
             .tempdir_in(&home)
-            .map_err(|e| anyhow::anyhow!("{flag} {}: cannot write there: {}", target.display(), e.kind()))?;
+            .map_err(|e| OutputError::CannotWriteThere {
+                flag: flag.to_string(),
+                path: target.to_path_buf(),
+                kind: e.kind(),
+            })?;
         let pending = Pending::new(staging.path());
         Ok(Self {
             target: target.to_path_buf(),
@@ -137,17 +268,26 @@ impl AtomicDir {
         self.staging.path()
     }
 
-    /// An error of writing into the staging directory, told of the target directory.
-    pub fn error(&self, e: &anyhow::Error) -> anyhow::Error {
+    /// An error of writing into the staging directory, told of the target directory: `e` rendered with `{:#}` (with
+    /// its causes, for an error type that renders them so), the staging path in it replaced by the target's.
+    pub fn error(&self, e: &dyn std::fmt::Display) -> OutputError {
         let staging = self.staging.path().display().to_string();
         let message = format!("{e:#}").replace(&staging, &self.target.display().to_string());
-        anyhow::anyhow!("{} {}: {message}", self.flag, self.target.display())
+        OutputError::Staged {
+            flag: self.flag.clone(),
+            path: self.target.clone(),
+            message,
+        }
     }
 
     /// Moves the written files into place: each replaces its namesake in an existing target (one rename each);
     /// the staging directory becomes a new target.
-    pub fn commit(self) -> Result<()> {
-        let failed = |e: std::io::Error| anyhow::anyhow!("{} {}: cannot write: {e}", self.flag, self.target.display());
+    pub fn commit(self) -> Result<(), OutputError> {
+        let failed = |e: std::io::Error| OutputError::CannotPlace {
+            flag: self.flag.clone(),
+            path: self.target.clone(),
+            reason: e.to_string(),
+        };
         if self.existed {
             for entry in std::fs::read_dir(self.staging.path()).map_err(failed)? {
                 let entry = entry.map_err(failed)?;
@@ -201,27 +341,28 @@ fn special_kind(path: &Path) -> Option<&'static str> {
 
 /// Refuses an output that is the same file as an input read (under any spelling, a hard link included), naming
 /// both.
-fn refuse_input(target: &Path, flag: &str) -> Result<()> {
-    if let Some((input, path)) = crate::input::same_input(target) {
-        anyhow::bail!(
-            "{flag} {} and {input} {}: the same file; an output must not replace an input",
-            target.display(),
-            path.display()
-        );
+fn refuse_input(target: &Path, flag: &str) -> Result<(), OutputError> {
+    if let Some((input, input_path)) = crate::input::same_input(target) {
+        return Err(OutputError::SameAsInput {
+            flag: flag.to_string(),
+            path: target.to_path_buf(),
+            input,
+            input_path,
+        });
     }
     Ok(())
 }
 
 /// Refuses `-` (standard output) for a file output of a subcommand whose standard output carries its summary.
-pub fn refuse_stdout(flag: &str, path: Option<&Path>) -> Result<()> {
+pub fn refuse_stdout(flag: &str, path: Option<&Path>) -> Result<(), OutputError> {
     if path.is_some_and(|p| p.as_os_str() == "-") {
-        anyhow::bail!("{flag} -: standard output carries the summary here; give a file");
+        return Err(OutputError::Stdout { flag: flag.to_string() });
     }
     Ok(())
 }
 
 /// Refuses two outputs that name the same file (after resolving the directories), naming both flags.
-pub fn check_distinct(outputs: &[(&str, Option<&Path>)]) -> Result<()> {
+pub fn check_distinct(outputs: &[(&str, Option<&Path>)]) -> Result<(), OutputError> {
     let resolve = |p: &Path| -> PathBuf {
         let dir = match p.parent() {
             Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
@@ -237,13 +378,12 @@ pub fn check_distinct(outputs: &[(&str, Option<&Path>)]) -> Result<()> {
     for (i, a) in given.iter().enumerate() {
         for b in &given[i + 1..] {
             if a.2 == b.2 {
-                anyhow::bail!(
-                    "{} {} and {} {}: the same file; give each output its own path",
-                    a.0,
-                    a.1.display(),
-                    b.0,
-                    b.1.display()
-                );
+                return Err(OutputError::SameOutput {
+                    first_flag: a.0.to_string(),
+                    first_path: a.1.to_path_buf(),
+                    second_flag: b.0.to_string(),
+                    second_path: b.1.to_path_buf(),
+                });
             }
         }
     }
@@ -261,7 +401,7 @@ fn directory_of(target: &Path) -> PathBuf {
 impl AtomicOutput {
     /// Reserves `target` by creating a temporary file in its directory (unnamed where the system allows); fails if
     /// the directory is not writable.
-    pub fn reserve(target: &Path, flag: &str) -> Result<Self> {
+    pub fn reserve(target: &Path, flag: &str) -> Result<Self, OutputError> {
         let mut out = Self::reserve_named(target, flag)?;
         #[cfg(target_os = "linux")]
         if let Some((file, proc_path)) = unnamed_in(&directory_of(target)) {
@@ -272,14 +412,15 @@ impl AtomicOutput {
 
     /// Reserves `target` with a named temporary file that keeps the target's extension, for writers that choose the
     /// format by it (a PNG encoder).
-    pub fn reserve_named(target: &Path, flag: &str) -> Result<Self> {
+    pub fn reserve_named(target: &Path, flag: &str) -> Result<Self, OutputError> {
         let dir = directory_of(target);
         // Only a new path or a regular file is replaced: never a device, a FIFO, a directory or a link.
         if let Some(kind) = special_kind(target) {
-            anyhow::bail!(
-                "{flag} {}: is {kind}; an output must be a new path or a regular file",
-                target.display()
-            );
+            return Err(OutputError::Special {
+                flag: flag.to_string(),
+                path: target.to_path_buf(),
+                kind,
+            });
         }
         refuse_input(target, flag)?;
         // Keep the extension last, so encoders that go by it (PNG) still know the format.
@@ -290,7 +431,12 @@ impl AtomicOutput {
             .prefix(".dorsal-")
             .suffix(&suffix)
             .tempfile_in(&dir)
-            .with_context(|| format!("{flag} {}: cannot write in {}", target.display(), dir.display()))?;
+            .map_err(|source| OutputError::CannotWriteIn {
+                flag: flag.to_string(),
+                path: target.to_path_buf(),
+                dir: dir.clone(),
+                source,
+            })?;
         let pending = Pending::new(temp.path());
         Ok(Self {
             target: target.to_path_buf(),
@@ -323,28 +469,30 @@ impl AtomicOutput {
     }
 
     /// Writes the whole content and renames it into place.
-    pub fn write_all(mut self, bytes: &[u8]) -> Result<()> {
-        self.temp
-            .file()
-            .write_all(bytes)
-            .with_context(|| format!("{} {}: cannot write", self.flag, self.target.display()))?;
+    pub fn write_all(mut self, bytes: &[u8]) -> Result<(), OutputError> {
+        self.append(bytes)?;
         self.commit()
     }
 
     /// Appends to the temporary file (for outputs written piece by piece; [`AtomicOutput::commit`] finishes).
-    pub fn append(&mut self, bytes: &[u8]) -> Result<()> {
-        self.temp
-            .file()
-            .write_all(bytes)
-            .with_context(|| format!("{} {}: cannot write", self.flag, self.target.display()))
+    pub fn append(&mut self, bytes: &[u8]) -> Result<(), OutputError> {
+        self.temp.file().write_all(bytes).map_err(|source| OutputError::Write {
+            flag: self.flag.clone(),
+            path: self.target.clone(),
+            source,
+        })
     }
 
     /// Puts the (already written) temporary file into place: renames a named one; links an unnamed one under a
     /// fresh hidden name and renames that over the target (a rename replaces atomically, a link cannot).
-    pub fn commit(self) -> Result<()> {
+    pub fn commit(self) -> Result<(), OutputError> {
         refuse_input(&self.target, &self.flag)?;
         let (target, flag) = (self.target, self.flag);
-        let failed = |e: &dyn std::fmt::Display| anyhow::anyhow!("{flag} {}: cannot write: {e}", target.display());
+        let failed = |e: &dyn std::fmt::Display| OutputError::CannotPlace {
+            flag: flag.clone(),
+            path: target.clone(),
+            reason: e.to_string(),
+        };
         match self.temp {
             Temp::Named(temp, _pending) => {
                 // Temporary files are private (0600); a finished output gets the usual 0644.
@@ -383,5 +531,54 @@ impl AtomicOutput {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn messages_name_the_flag_and_the_path() {
+        let dir = tempfile::tempdir().unwrap();
+        let file = dir.path().join("out.csv");
+        std::fs::write(&file, "x\n").unwrap();
+        let shown = file.display();
+        let e = AtomicDir::reserve(&file, "--out").err().unwrap();
+        assert_eq!(e.to_string(), format!("--out {shown}: is not a directory"));
+        let e = AtomicOutput::reserve(dir.path(), "--csv").err().unwrap();
+        assert_eq!(
+            e.to_string(),
+            format!(
+                "--csv {}: is a directory; an output must be a new path or a regular file",
+                dir.path().display()
+            )
+        );
+        let e = check_distinct(&[("--csv", Some(&file)), ("--rrd", None), ("--png", Some(&file))]).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            format!("--csv {shown} and --png {shown}: the same file; give each output its own path")
+        );
+        let e = refuse_stdout("--rrd", Some(Path::new("-"))).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "--rrd -: standard output carries the summary here; give a file"
+        );
+        // A failure inside a report's staging directory names the target directory instead.
+        let target = dir.path().join("report");
+        let staged = AtomicDir::reserve(&target, "--out").unwrap();
+        let inner = format!("{}/a.png: cannot write", staged.path().display());
+        assert_eq!(
+            staged.error(&inner).to_string(),
+            format!("--out {}: {}/a.png: cannot write", target.display(), target.display())
+        );
+        // A write failure's cause is its source, as a context was.
+        let e = OutputError::Write {
+            flag: "--csv".into(),
+            path: file.clone(),
+            source: std::io::Error::from(std::io::ErrorKind::StorageFull),
+        };
+        assert_eq!(e.to_string(), format!("--csv {shown}: cannot write"));
+        assert!(std::error::Error::source(&e).is_some());
     }
 }

@@ -74,7 +74,7 @@ impl VehicleArgs {
 
     /// Loads the base vehicle (preset or file), without the dorsal flags.
     pub fn base_vehicle(&self) -> Result<Vehicle> {
-        load_vehicle("--vehicle", &self.vehicle)
+        Ok(load_vehicle("--vehicle", &self.vehicle)?)
     }
 
     /// Loads the vehicle and applies the dorsal flags, naming the flag whose value is out of range.

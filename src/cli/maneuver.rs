@@ -231,7 +231,7 @@ pub fn write_csv(mut out: AtomicOutput, run: &Run) -> Result<()> {
     write_run_csv(run.models(), run.result(), &mut |chunk: &str| {
         out.append(chunk.as_bytes())
     })?;
-    out.commit()
+    Ok(out.commit()?)
 }
 
 /// 100·(a − b)/|b| for every number of `with` that `without` has too (arrays of numbers element by element; time

@@ -43,6 +43,7 @@ impl RecordingArgs {
             .as_deref()
             .map(|p| AtomicOutput::reserve(p, "--rrd"))
             .transpose()
+            .map_err(Into::into)
     }
 
     /// Opens the stream with `blueprint` as its default layout.

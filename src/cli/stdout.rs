@@ -58,7 +58,7 @@ impl TextOutput {
     pub fn write_all(self, text: &str) -> Result<()> {
         match self {
             Self::Stdout => write(text),
-            Self::File(out) => out.write_all(text.as_bytes()),
+            Self::File(out) => Ok(out.write_all(text.as_bytes())?),
         }
     }
 }

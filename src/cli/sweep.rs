@@ -517,7 +517,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         match out.as_mut() {
             Some(out) => out
                 .append(text.as_bytes())
-                .map_err(|e| SweepError::Output(format!("{e:#}"))),
+                .map_err(|e| SweepError::Output(format!("{:#}", anyhow::Error::from(e)))),
             None => super::stdout::write(text).map_err(|e| SweepError::Output(format!("{e:#}"))),
         }
     };

@@ -126,5 +126,5 @@ pub fn screenshot(
 
 /// The vehicle a maneuver or scenario file names (a vehicle path relative to `file` is read from beside it).
 pub fn maneuver_vehicle(maneuver: &Maneuver, file: &Path) -> Result<Vehicle> {
-    crate::input::maneuver_vehicle(maneuver, file)
+    Ok(crate::input::maneuver_vehicle(maneuver, file)?)
 }
