@@ -211,7 +211,7 @@ pub fn flag_error(e: anyhow::Error, duration_flag: &str) -> anyhow::Error {
             c.downcast_ref::<RunError>()
                 .map(|r| match r {
                     RunError::Program(p) => Some(p.clone()),
-                    RunError::Integration(_) => None,
+                    RunError::Integration(_) | RunError::Model(_) => None,
                 })
                 .or_else(|| c.downcast_ref::<ProgramError>().map(|p| Some(p.clone())))
         })
@@ -231,7 +231,7 @@ pub fn write_csv(mut out: AtomicOutput, run: &Run) -> Result<()> {
     write_run_csv(run.models(), run.result(), &mut |chunk: &str| {
         out.append(chunk.as_bytes())
     })?;
-    out.commit()
+    Ok(out.commit()?)
 }
 
 /// 100·(a − b)/|b| for every number of `with` that `without` has too (arrays of numbers element by element; time

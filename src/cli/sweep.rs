@@ -418,7 +418,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     }
     let (work, columns) = Work::estimate(
         args,
-        &Model::new(&points[0].vehicle(&base)?),
+        &Model::new(&points[0].vehicle(&base)?)?,
         &axes,
         &standards,
         &durations_s,
@@ -489,7 +489,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         match out.as_mut() {
             Some(out) => out
                 .append(text.as_bytes())
-                .map_err(|e| SweepError::Output(format!("{e:#}"))),
+                .map_err(|e| SweepError::Output(format!("{:#}", anyhow::Error::from(e)))),
             None => super::stdout::write(text).map_err(|e| SweepError::Output(format!("{e:#}"))),
         }
     };
