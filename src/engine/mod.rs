@@ -654,8 +654,8 @@ pub struct RunState {
     ended_by: Option<EndedBy>,
     checkpoints: Vec<Checkpoint>,
     initial_heading_rad: f64,
-    /// How many samples, pieces and events a result synchronised by [`RunState::sync`] shares with this state.
-    synced: [usize; 3],
+    /// Whether the samples lent by [`RunState::lend`] end in a sample it added (at the time reached).
+    lent_final_sample: bool,
     /// Where a run ended by its duration goes on from when the duration grows.
     tail: Option<Tail>,
     /// The tail the next segment continues from.
@@ -743,7 +743,7 @@ impl RunState {
             ended_by: None,
             checkpoints: Vec::new(),
             initial_heading_rad: engine.heading0_rad,
-            synced: [0; 3],
+            lent_final_sample: false,
             tail: None,
             resuming: None,
             step_starts: None,
@@ -888,11 +888,6 @@ impl RunState {
             }
             starts.truncate(pieces);
         }
-        self.synced = [
-            self.synced[0].min(samples),
-            self.synced[1].min(pieces),
-            self.synced[2].min(c.events),
-        ];
     }
 
     /// Reopens a run that ended at its duration, for a longer one: back to the start of its last step (cut short
@@ -908,54 +903,54 @@ impl RunState {
         if let Some(starts) = self.step_starts.as_mut() {
             starts.truncate(tail.pieces);
         }
-        self.synced = [
-            self.synced[0].min(tail.samples),
-            self.synced[1].min(tail.pieces),
-            self.synced[2],
-        ];
         self.resuming = Some(tail);
     }
 
-    /// Brings `result` (an earlier [`RunState::result`] of this run, or a later `sync`) up to date, copying only
-    /// what changed since: a command at the playhead costs the time from its checkpoint on, not the whole run.
-    pub fn sync(&mut self, vehicle: &Vehicle, models: &FinnedModel, maneuver: &Maneuver, result: &mut RunResult) {
-        let [samples, pieces, events] = self.synced;
-        result.samples.truncate(samples);
-        result.samples.extend_from_slice(&self.samples[samples..]);
-        if result.samples.last().is_none_or(|s| s.time_s < self.t - 1e-12) {
-            result.samples.push(self.final_sample(vehicle, models, maneuver));
-        }
-        result.trajectory.truncate(pieces);
-        result.trajectory.extend_from(&self.trajectory, pieces);
-        result.events.truncate(events);
-        result.events.extend_from_slice(&self.events[events..]);
+    /// The run so far as a result that borrows the state's samples, solution and events (moved, not copied; the
+    /// sample at the time reached appended): what the lab shows between commands. [`RunState::reclaim`] takes them
+    /// back before the run goes on, and [`RunState::lend`] lends them again.
+    pub fn lent(&mut self, vehicle: &Vehicle, models: &FinnedModel, maneuver: &Maneuver) -> RunResult {
+        let mut result = RunResult {
+            maneuver: maneuver.clone(),
+            samples: Vec::new(),
+            events: Vec::new(),
+            ended_by: EndedBy::Duration,
+            end_time_s: 0.0,
+            trajectory: Trajectory::default(),
+            initial_heading_rad: self.initial_heading_rad,
+            stats: Stats::default(),
+        };
+        self.lend(vehicle, models, maneuver, &mut result);
+        result
+    }
+
+    /// Lends the run so far to `result` (taken back by [`RunState::reclaim`] before), as [`RunState::lent`].
+    pub fn lend(&mut self, vehicle: &Vehicle, models: &FinnedModel, maneuver: &Maneuver, result: &mut RunResult) {
+        let last = (self.samples.last().is_none_or(|s| s.time_s < self.t - 1e-12))
+            .then(|| self.final_sample(vehicle, models, maneuver));
+        self.lent_final_sample = last.is_some();
+        result.samples = std::mem::take(&mut self.samples);
+        result.samples.extend(last);
+        result.trajectory = std::mem::take(&mut self.trajectory);
+        result.events = std::mem::take(&mut self.events);
         if result.maneuver != *maneuver {
             result.maneuver.clone_from(maneuver);
         }
         result.ended_by = self.ended_by.unwrap_or(EndedBy::Duration);
         result.end_time_s = self.t;
+        result.initial_heading_rad = self.initial_heading_rad;
         result.stats = self.stats;
-        self.synced = [self.samples.len(), self.trajectory.len(), self.events.len()];
     }
 
-    /// The run so far as a result (a run that has not ended yet is shown as ended by its duration, at the time it
-    /// has reached).
-    pub fn result(&mut self, vehicle: &Vehicle, models: &FinnedModel, maneuver: &Maneuver) -> RunResult {
-        self.synced = [self.samples.len(), self.trajectory.len(), self.events.len()];
-        let mut samples = self.samples.clone();
-        if samples.last().is_none_or(|s| s.time_s < self.t - 1e-12) {
-            samples.push(self.final_sample(vehicle, models, maneuver));
+    /// Takes back what [`RunState::lend`] lent to `result` (left without samples, solution and events), so that
+    /// the run can go on.
+    pub fn reclaim(&mut self, result: &mut RunResult) {
+        self.samples = std::mem::take(&mut result.samples);
+        if std::mem::take(&mut self.lent_final_sample) {
+            self.samples.pop();
         }
-        RunResult {
-            maneuver: maneuver.clone(),
-            samples,
-            events: self.events.clone(),
-            ended_by: self.ended_by.unwrap_or(EndedBy::Duration),
-            end_time_s: self.t,
-            trajectory: self.trajectory.clone(),
-            initial_heading_rad: self.initial_heading_rad,
-            stats: self.stats,
-        }
+        self.trajectory = std::mem::take(&mut result.trajectory);
+        self.events = std::mem::take(&mut result.events);
     }
 
     /// The finished run as its result, without copying its samples and solution.

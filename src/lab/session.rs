@@ -54,7 +54,7 @@ impl LabRun {
         let models = models_for(&vehicle, &maneuver)?;
         let mut state = RunState::start_resumable(&vehicle, &models, &maneuver)?;
         state.advance(&vehicle, &models, &maneuver, f64::INFINITY)?;
-        let run = state.result(&vehicle, &models, &maneuver);
+        let run = state.lent(&vehicle, &models, &maneuver);
         Ok(Self {
             vehicle,
             models,
@@ -90,16 +90,20 @@ impl LabRun {
             .zip(&maneuver.steps)
             .take_while(|(a, b)| a == b)
             .count();
+        // The result lent to the views comes back to the state, which goes on (or back) and lends it again, even
+        // when the run fails part-way (the views then show how far it got).
+        self.state.reclaim(&mut self.run);
         // Only the duration changed: the run goes on from its end (its last step, as one run would).
         if kept != maneuver.steps.len() || kept != self.maneuver.steps.len() {
             self.state.rewind(at_s, kept);
         }
         self.maneuver.clone_from(maneuver);
+        let advanced = self
+            .state
+            .advance(&self.vehicle, &self.models, &self.maneuver, f64::INFINITY);
         self.state
-            .advance(&self.vehicle, &self.models, &self.maneuver, f64::INFINITY)?;
-        self.state
-            .sync(&self.vehicle, &self.models, &self.maneuver, &mut self.run);
-        Ok(())
+            .lend(&self.vehicle, &self.models, &self.maneuver, &mut self.run);
+        advanced
     }
 
     /// The sample shown at `t_s`: the state interpolated on the dense output, the controls, setpoints and fin of
