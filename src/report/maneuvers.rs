@@ -5,9 +5,8 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use anyhow::Result;
-
 use super::plots::{figure, line_panel, Series};
+use super::Result;
 use crate::analysis::stability::HorizontalStability;
 use crate::engine::RunResult;
 use crate::maneuvers::depth_change::{DepthChangeMetrics, DepthChangeSpec};

@@ -2,12 +2,12 @@
 
 use std::path::Path;
 
-use anyhow::{anyhow, Result};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor;
 
 use super::studies::Studies;
+use super::{ReportError, Result};
 use crate::analysis::balance::grouped;
 use crate::maneuvers::turn_metrics::TurnMetrics;
 
@@ -218,7 +218,7 @@ pub fn figure(path: &Path, rows: usize, cols: usize, draw: &dyn Fn(&[Area]) -> R
     draw(&panels)?;
     // The encoder's error is a debug dump of its I/O error: say what failed and why, plainly.
     root.present()
-        .map_err(|e| anyhow!("cannot write {name}: {}", plain_reason(&e.to_string())))
+        .map_err(|e| ReportError::Write(format!("cannot write {name}: {}", plain_reason(&e.to_string()))))
 }
 
 /// The I/O reason inside the PNG encoder's debug-formatted error (`… error: "No space left on device (os error

@@ -4,10 +4,10 @@
 use std::fmt::Write;
 use std::path::Path;
 
-use anyhow::{anyhow, Result};
 use rayon::prelude::*;
 
 use super::plots::{bar_panel, figure, line_panel, Series};
+use super::{ReportError, Result};
 use crate::analysis::stability::HorizontalStability;
 use crate::maneuvers::turn::{run_turn, TurnSpec};
 use crate::model::motion::Model;
@@ -163,8 +163,7 @@ pub fn markdown(loci: &[RootLocus]) -> Result<String> {
             l.bare.neutral_point_x_m,
             np.0,
             np.1
-        )
-        .map_err(|e| anyhow!(e))?;
+        )?;
     }
     md.push('\n');
     for l in loci {
@@ -186,7 +185,7 @@ pub fn markdown(loci: &[RootLocus]) -> Result<String> {
                 ""
             }
         )
-        .map_err(|e| anyhow!(e))?;
+        ?;
     }
     Ok(md)
 }
@@ -289,7 +288,7 @@ pub fn turn_sensitivity() -> Result<Sensitivity> {
         &fin,
         0.01,
     )
-    .map_err(|e| anyhow!(e))
+    .map_err(ReportError::from)
 }
 
 /// Tornado charts of the yaw rate's elasticities, bare and with the fin (the inputs the bare vehicle ranks highest).
@@ -359,8 +358,7 @@ pub fn gain_bands(preset: &'static str) -> Result<Vec<GainBand>> {
                 &bare.uncertainty,
                 REPORT_SAMPLES,
                 1,
-            )
-            .map_err(|e| anyhow!(e))?;
+            )?;
             Ok(GainBand {
                 preset,
                 fin: format!("x = {x} m, {angle:+}°"),
@@ -417,21 +415,21 @@ pub fn markdown_more(s: &Sensitivity, bands: &[GainBand], models: &[ModelSummary
         .iter()
         .filter_map(|r| r.bare.as_ref().ok().map(|e| (r, e.central[0])))
         .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
-        .ok_or_else(|| anyhow!("no sensitivity"))?;
+        .ok_or_else(|| ReportError::Write("the sensitivity study has no input".into()))?;
     writeln!(
         md,
         "Elasticities of the default vehicle's 10° turn yaw rate (±1 %): the largest is `{}` ({:+.2}). `dorsal sensitivity` \
          lists every input and coefficient.\n\n![tornado](tornado.png)\n",
         top.0.input.name, top.1
     )
-    .map_err(|e| anyhow!(e))?;
+    ?;
     md.push_str("### Is the fin's gain larger than the model's own uncertainty?\n\n");
     writeln!(
         md,
         "{REPORT_SAMPLES} paired Monte Carlo samples over the preset's `[uncertainty]` table (all spreads assumed, see the \
          vehicle files), rudder 10°, yaw-rate gain of the fin over the bare vehicle on the same draw:\n"
     )
-    .map_err(|e| anyhow!(e))?;
+    ?;
     md.push_str("| preset | fin | nominal gain (%) | 5 % | median | 95 % | stands out of the band? |\n|---|---|---|---|---|---|---|\n");
     for b in bands {
         let verdict = if b.band.p05 > 0.0 {
@@ -445,8 +443,7 @@ pub fn markdown_more(s: &Sensitivity, bands: &[GainBand], models: &[ModelSummary
             md,
             "| {} | {} | {:+.2} | {:+.2} | {:+.2} | {:+.2} | {verdict} |",
             b.preset, b.fin, b.nominal_pct, b.band.p05, b.band.median, b.band.p95
-        )
-        .map_err(|e| anyhow!(e))?;
+        )?;
     }
     let counter: Vec<String> = bands
         .iter()
@@ -460,7 +457,7 @@ pub fn markdown_more(s: &Sensitivity, bands: &[GainBand], models: &[ModelSummary
          inputs allow.\n",
         counter.join(", ")
     )
-    .map_err(|e| anyhow!(e))?;
+    ?;
     md.push_str("### Prestero's model: derived from his geometry, and his published table\n\n");
     md.push_str("| preset | slow λ (1/s) | fast λ (1/s) | C | K (1/s) | yaw rate 5° / 10° / 20° (deg/s) | radius 5° / 10° / 20° (m) |\n|---|---|---|---|---|---|---|\n");
     for m in models {
@@ -477,8 +474,7 @@ pub fn markdown_more(s: &Sensitivity, bands: &[GainBand], models: &[ModelSummary
             m.stability.nomoto_k_per_s,
             rates.join(" / "),
             radii.join(" / ")
-        )
-        .map_err(|e| anyhow!(e))?;
+        )?;
     }
     if let Some(table) = models.iter().find(|m| m.preset.ends_with("-table")) {
         writeln!(
@@ -493,8 +489,7 @@ pub fn markdown_more(s: &Sensitivity, bands: &[GainBand], models: &[ModelSummary
                 "straight-line unstable"
             },
             table.stability.criterion
-        )
-        .map_err(|e| anyhow!(e))?;
+        )?;
     }
     Ok(md)
 }
