@@ -59,6 +59,7 @@ pub mod ui;
 #[cfg(feature = "viewer")]
 pub mod viewer;
 
+pub use engine::current::Current;
 pub use engine::program::{Maneuver, Step, Trigger, VehicleChoice};
 pub use engine::{EndedBy, RunError, RunSample};
 pub use maneuvers::{Standard, StandardManeuver};
@@ -68,6 +69,7 @@ pub use simulator::{Run, Simulator};
 
 /// What most programs need: the front door, the maneuver types and the standard maneuvers.
 pub mod prelude {
+    pub use crate::engine::current::Current;
     pub use crate::engine::program::{FinCommand, Maneuver, Step, Trigger, VehicleChoice};
     pub use crate::maneuvers::depth_change::DepthChangeSpec;
     pub use crate::maneuvers::pullout::PulloutSpec;

@@ -150,6 +150,22 @@ pub fn check_rudder(flag: &str, rudder_deg: f64, vehicle: &Vehicle) -> Result<()
         .map_err(|e| anyhow::anyhow!("{flag} {}: {}", e.value, e.reason))
 }
 
+/// Parses `--current SPEED@DIR`: a uniform current of SPEED m/s flowing toward DIR degrees clockwise from north
+/// (x), checked against its bounds.
+pub fn parse_current(text: &str) -> std::result::Result<crate::engine::current::Current, String> {
+    let (speed, direction) = text.split_once('@').ok_or_else(|| {
+        format!("`{text}`: expected SPEED@DIR (m/s @ degrees toward, clockwise from north), e.g. 0.3@90")
+    })?;
+    let number = |s: &str, what: &str| {
+        s.trim()
+            .parse::<f64>()
+            .map_err(|_| format!("`{text}`: the {what} `{s}` is not a number"))
+    };
+    let current = crate::engine::current::Current::uniform(number(speed, "speed")?, number(direction, "direction")?);
+    current.validate().map_err(|e| format!("`{text}`: {}", e.reason))?;
+    Ok(current)
+}
+
 /// Parses `--dof`.
 pub fn parse_dof(text: &str) -> std::result::Result<crate::model::motion::Dof, String> {
     match text {

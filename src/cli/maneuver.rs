@@ -2,6 +2,8 @@
 //! `--print-maneuver`) and one executor that runs a standard maneuver of the catalogue (its primary run and its
 //! companions) and writes its JSON, text, CSV and recording.
 
+use super::args::parse_current;
+use crate::engine::current::Current;
 use std::path::PathBuf;
 
 use anyhow::{bail, Result};
@@ -44,6 +46,11 @@ pub struct ManeuverFlags {
     /// Output sample rate (Hz, at most 1000) of the time history, CSV and recording; metrics do not depend on it.
     #[arg(long, value_name = "HZ", default_value_t = 50.0, value_parser = positive, allow_negative_numbers = true)]
     pub sample_rate: f64,
+    /// A uniform ocean current: SPEED (m/s, at most 3) @ the direction it flows toward (deg clockwise from north =
+    /// x); the velocities of the CSV are then over ground, with those through the water, the current, the course
+    /// and the crab angle added.
+    #[arg(long, value_name = "SPEED@DIR", value_parser = parse_current, allow_hyphen_values = true)]
+    pub current: Option<Current>,
     #[command(flatten)]
     pub output: OutputArgs,
     /// Also run without the dorsal fin; print both and the difference (%).
@@ -287,6 +294,9 @@ pub fn execute<S: StandardManeuver>(
     }
     params.check(&vehicle).map_err(|e| names.parameter_error(e))?;
     let mut primary = settle(params.maneuver(flags.choice()));
+    if flags.current.is_some() {
+        primary.current.clone_from(&flags.current);
+    }
     primary.standard = Some(standard_table(params));
     primary.validate().map_err(|e| flag_error(e.into(), names.duration))?;
     if flags.print_maneuver {

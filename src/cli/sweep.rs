@@ -7,10 +7,11 @@ use anyhow::{bail, Result};
 use clap::builder::PossibleValuesParser;
 use clap::Args;
 
-use super::args::parse_dof;
 use super::args::{apply_dorsal, check_rudder, load_vehicle, positive, range_number};
+use super::args::{parse_current, parse_dof};
 use super::maneuver::flag_error;
 use super::recording::RecordingArgs;
+use crate::engine::current::Current;
 use crate::engine::program::{Maneuver, Trigger, VehicleChoice, MAX_RUN_BYTES, MAX_SAMPLE_RATE_HZ};
 use crate::engine::SAMPLE_BYTES;
 use crate::engine::{self, RunError, RunResult};
@@ -76,6 +77,9 @@ pub struct SweepArgs {
     /// Pull-out: the time after the release (s, at least 10; turn + after at most 7200; a range sweeps it).
     #[arg(long, value_name = "RANGE", default_value = "60", allow_hyphen_values = true)]
     pub after: String,
+    /// A uniform ocean current at every point: SPEED (m/s) @ the direction it flows toward (deg clockwise from north).
+    #[arg(long, value_name = "SPEED@DIR", value_parser = parse_current, allow_hyphen_values = true)]
+    pub current: Option<Current>,
     #[command(flatten)]
     pub recording: RecordingArgs,
     /// Record every run's full time series, scene and forces (as `turn --rrd` does) instead of each run's decimated
@@ -200,9 +204,11 @@ fn duration_flag(args: &SweepArgs, base: &Standard) -> String {
     flag_of(args, &base.swept().join(" + "))
 }
 
-/// The program of a point's maneuver.
-fn point_maneuver(standard: &Standard) -> Maneuver {
-    standard.maneuver(VehicleChoice::default())
+/// The program of a point's maneuver, in the sweep's current.
+fn point_maneuver(args: &SweepArgs, standard: &Standard) -> Maneuver {
+    let mut maneuver = standard.maneuver(VehicleChoice::default());
+    maneuver.current.clone_from(&args.current);
+    maneuver
 }
 
 /// What a sweep asks for, estimated before it starts: the simulated time and output samples of all its runs, and
@@ -227,7 +233,7 @@ impl Work {
         standards: &[Standard],
         durations_s: &[f64],
     ) -> Result<(Self, Vec<&'static str>)> {
-        let event_ended = point_maneuver(&standards[0]).steps.iter().any(|s| s.stop);
+        let event_ended = point_maneuver(args, &standards[0]).steps.iter().any(|s| s.stop);
         let length_flag = duration_flag(args, &standards[0]);
         let by_rudder = |pick: fn(f64, f64) -> bool| {
             axes.rudder_deg
@@ -254,7 +260,7 @@ impl Work {
                 .expect("a sweep has points");
             standards[longest].clone()
         };
-        let mut probe = point_maneuver(&probe_standard);
+        let mut probe = point_maneuver(args, &probe_standard);
         if !event_ended {
             probe.duration_s = probe.duration_s.min(30.0);
             probe
@@ -276,7 +282,7 @@ impl Work {
             busiest
                 .set_parameter("rudder_deg", by_rudder(|b, a| b > a))
                 .map_err(|e| parameter_error(args, e))?;
-            wall_per_simulated = wall_per_simulated.max(timed(&point_maneuver(&busiest))?.1);
+            wall_per_simulated = wall_per_simulated.max(timed(&point_maneuver(args, &busiest))?.1);
         }
         let columns = probe_standard.scalars(&run).iter().map(|s| s.name).collect();
         // Every event-ended run is given the probe's (the longest) length.
@@ -389,7 +395,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     // memory. An event-ended maneuver (a zig-zag) is bounded by its probe instead.
     let share = MAX_RUN_BYTES / rayon::current_num_threads() as f64;
     let length_flag = duration_flag(args, &standard);
-    let event_ended = point_maneuver(&standard).steps.iter().any(|s| s.stop);
+    let event_ended = point_maneuver(args, &standard).steps.iter().any(|s| s.stop);
     let mut standards = Vec::with_capacity(points.len());
     let mut durations_s = Vec::with_capacity(points.len());
     for p in &points {
@@ -397,7 +403,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
             .standard(&standard, &axes)
             .and_then(|s| s.check(&base).map(|()| s))
             .map_err(|e| parameter_error(args, e))?;
-        let maneuver = point_maneuver(&point_standard);
+        let maneuver = point_maneuver(args, &point_standard);
         durations_s.push(maneuver.duration_s);
         maneuver
             .validate()
@@ -497,11 +503,12 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     let each = |p: &SweepPoint, model: &Model| -> Result<String, SweepError> {
         let standard = &standards[p.index];
         let models = FinnedModel::fixed(model.clone());
-        let run =
-            engine::run(&model.vehicle, &models, &point_maneuver(standard)).map_err(|source| SweepError::Diverged {
+        let run = engine::run(&model.vehicle, &models, &point_maneuver(args, standard)).map_err(|source| {
+            SweepError::Diverged {
                 rudder_deg: p.rudder_deg,
                 source,
-            })?;
+            }
+        })?;
         let cells: Vec<String> = standard
             .scalars(&run)
             .iter()

@@ -1,5 +1,6 @@
 //! The time history of any run as CSV: the state, the control angles, the setpoints and each force group's
-//! X, Y, N at every output sample (and in 6-DOF, after the setpoints, each group's Z, K, M).
+//! X, Y, N at every output sample (and in 6-DOF, after the setpoints, each group's Z, K, M; in a current, last,
+//! the velocity through the water, the current, the course and the crab angle).
 
 use std::fmt::Write as _;
 
@@ -48,11 +49,22 @@ pub fn write_run_csv<E>(
             let _ = write!(s, ",{name}_Z_n,{name}_K_nm,{name}_M_nm");
         }
     }
+    // A run in a current adds the velocity through the water, the current and the track's direction last.
+    let current = run.maneuver.current.is_some();
+    if current {
+        s.push_str(",u_r_m_s,v_r_m_s,w_r_m_s,current_north_m_s,current_east_m_s,current_down_m_s,course_deg,crab_deg");
+    }
     s.push('\n');
     let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.6}"));
     for (i, sample) in run.samples.iter().enumerate() {
         let st = &sample.state;
-        let (p, a, v, w) = (st.position_m, st.attitude_rad, st.velocity_m_s, st.rate_rad_s);
+        // The velocity columns are over ground (in still water, through the water too).
+        let (p, a, v, w) = (
+            st.position_m,
+            st.attitude_rad,
+            sample.ground_velocity_m_s(),
+            st.rate_rad_s,
+        );
         let _ = write!(
             s,
             "{:.4},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{},{}",
@@ -69,8 +81,8 @@ pub fn write_run_csv<E>(
             w.x.to_degrees(),
             w.y.to_degrees(),
             w.z.to_degrees(),
-            st.speed_m_s(),
-            st.drift_rad().to_degrees(),
+            v.norm(),
+            -v.y.atan2(v.x).to_degrees(),
             sample.actual.rudder_rad.to_degrees(),
             sample.actual.dorsal_rad.to_degrees(),
         );
@@ -96,6 +108,21 @@ pub fn write_run_csv<E>(
             for (_, f) in &loads {
                 let _ = write!(s, ",{:.6},{:.6},{:.6}", f[2], f[3], f[4]);
             }
+        }
+        if current {
+            let (r, c) = (st.velocity_m_s, sample.current_ned_m_s);
+            let _ = write!(
+                s,
+                ",{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6}",
+                r.x,
+                r.y,
+                r.z,
+                c.x,
+                c.y,
+                c.z,
+                sample.course_rad().to_degrees(),
+                sample.crab_rad().to_degrees()
+            );
         }
         s.push('\n');
         if (i + 1) % CSV_CHUNK_ROWS == 0 {

@@ -12,6 +12,7 @@
 //!   the step size, so a plain constant-rudder turn takes exactly the steps it took before the engine existed.
 
 pub mod autopilot;
+pub mod current;
 pub mod error;
 pub mod history;
 pub mod program;
@@ -26,6 +27,8 @@ use crate::model::motion::{Dof, FinnedModel, ModelError, State};
 use crate::model::vehicle::{short_number, Vehicle};
 
 use autopilot::{heading_error_rad, pid, Gains};
+use current::CurrentField;
+use nalgebra::Vector3;
 use program::{FinCommand, Maneuver, PlaneCommand, ProgramError, RudderCommand, Step, Trigger, MAX_RUN_BYTES};
 use trajectory::{illinois, Trajectory};
 
@@ -100,6 +103,39 @@ pub struct RunSample {
     pub fin_fraction: f64,
     /// Autopilot setpoints.
     pub setpoints: Setpoints,
+    /// The water's velocity at the vehicle in NED (m/s): zero in still water. `state`'s velocities are relative to
+    /// the water; over ground they are these plus the current in body axes ([`RunSample::ground_velocity_m_s`]).
+    pub current_ned_m_s: Vector3<f64>,
+}
+
+impl RunSample {
+    /// The body velocity over ground (u, v, w) (m/s): the velocity through the water plus the current, in body
+    /// axes.
+    pub fn ground_velocity_m_s(&self) -> Vector3<f64> {
+        if self.current_ned_m_s == Vector3::zeros() {
+            return self.state.velocity_m_s;
+        }
+        let world_from_body = self.state.kinematics().attitude.world_from_body();
+        self.state.velocity_m_s + world_from_body.transpose() * self.current_ned_m_s
+    }
+
+    /// The course over ground χ = atan2(ẏ, ẋ) (rad).
+    pub fn course_rad(&self) -> f64 {
+        let world_from_body = self.state.kinematics().attitude.world_from_body();
+        let track = world_from_body * self.state.velocity_m_s + self.current_ned_m_s;
+        track.y.atan2(track.x)
+    }
+
+    /// The crab angle χ − ψ, wrapped to (−π, π] (rad): how far the track over ground turns from the heading.
+    pub fn crab_rad(&self) -> f64 {
+        let d = self.course_rad() - self.state.attitude_rad.z;
+        let wrapped = d.rem_euclid(std::f64::consts::TAU);
+        if wrapped > std::f64::consts::PI {
+            wrapped - std::f64::consts::TAU
+        } else {
+            wrapped
+        }
+    }
 }
 
 /// A program step that fired.
@@ -265,6 +301,10 @@ pub fn models_for(vehicle: &Vehicle, maneuver: &Maneuver) -> Result<FinnedModel,
 /// The vehicle's fixed numbers the engine needs, in SI.
 struct Engine<'a> {
     models: &'a FinnedModel,
+    /// The current, where the water moves.
+    current: Option<CurrentField>,
+    /// A 3-DOF run's depth (m), where it meets a current's profile.
+    depth0_m: f64,
     dof: Dof,
     gains: Gains,
     max_rudder_rad: f64,
@@ -322,7 +362,7 @@ impl Engine<'_> {
     }
 
     /// The vehicle's ẏ with the controls already evaluated (a segment whose controls are held).
-    fn vehicle_derivative<const N: usize>(&self, y: &[f64; N], e: &Evaluation) -> [f64; N] {
+    fn vehicle_derivative<const N: usize>(&self, t: f64, y: &[f64; N], e: &Evaluation) -> [f64; N] {
         let mut out = [0.0; N];
         match self.dof {
             Dof::Three => {
@@ -338,14 +378,61 @@ impl Engine<'_> {
                 out[..12].copy_from_slice(&d);
             }
         }
+        if let Some(current) = &self.current {
+            self.add_current(current, t, y, e.fraction, &mut out);
+        }
         out
+    }
+
+    /// The current's part of ẏ (`current` module): the position moves with the water, ṗ = R·ν_r + v_c, and a
+    /// current that changes along the path adds −M⁻¹·M_RB·Rᵀ·a_c to the relative velocity's rates.
+    fn add_current(&self, current: &CurrentField, t: f64, y: &[f64], fraction: f64, out: &mut [f64]) {
+        let state = self.state_of(y);
+        let depth = match self.dof {
+            Dof::Three => self.depth0_m,
+            Dof::Six => state.position_m.z,
+        };
+        let water = current.velocity_ned(t, depth);
+        out[0] += water.x;
+        out[1] += water.y;
+        if self.dof == Dof::Six {
+            out[2] += water.z;
+        }
+        let depth_rate = if self.dof == Dof::Six { out[2] } else { 0.0 };
+        let a = current.acceleration_ned(t, depth, depth_rate);
+        if a == Vector3::zeros() {
+            return;
+        }
+        let body = state.kinematics().attitude.world_from_body().transpose() * a;
+        let rates = self.models.water_acceleration_rates(&body, fraction, self.dof);
+        // The relative velocity's rates: (u, v, r) at 3..6 of a 3-DOF state, (u, v, w, p, q, r) at 6..12 in 6-DOF.
+        let slots: &[(usize, usize)] = match self.dof {
+            Dof::Three => &[(3, 0), (4, 1), (5, 5)],
+            Dof::Six => &[(6, 0), (7, 1), (8, 2), (9, 3), (10, 4), (11, 5)],
+        };
+        for &(slot, k) in slots {
+            out[slot] += rates[k];
+        }
+    }
+
+    /// The water's velocity in NED at the vehicle (m/s): zero in still water.
+    fn current_at(&self, t: f64, state: &State) -> Vector3<f64> {
+        self.current.as_ref().map_or_else(Vector3::zeros, |c| {
+            let depth = match self.dof {
+                Dof::Three => self.depth0_m,
+                Dof::Six => state.position_m.z,
+            };
+            c.velocity_ned(t, depth)
+        })
     }
 
     /// The output sample at t with held controls (as [`Engine::sample_at`] gives it in such a segment).
     fn held_sample(&self, t: f64, y: &[f64], e: &Evaluation) -> RunSample {
+        let state = self.state_of(y);
         RunSample {
             time_s: t,
-            state: self.state_of(y),
+            current_ned_m_s: self.current_at(t, &state),
+            state,
             commanded: e.commanded,
             actual: e.actual,
             fin_fraction: e.fraction,
@@ -467,7 +554,7 @@ impl Engine<'_> {
     fn derivative<const N: usize>(&self, mode: &Mode, t: f64, y: &[f64; N]) -> [f64; N] {
         let state = self.state_of(y);
         let e = self.evaluate(mode, t, y, &state);
-        let mut out = self.vehicle_derivative(y, &e);
+        let mut out = self.vehicle_derivative(t, y, &e);
         let v = self.vehicle_states();
         out[v..].copy_from_slice(&e.extra_rates[..N - v]);
         out
@@ -567,6 +654,12 @@ impl<'a> Engine<'a> {
         let hull = &vehicle.hull;
         Engine {
             models,
+            current: maneuver
+                .current
+                .as_ref()
+                .map(CurrentField::new)
+                .filter(CurrentField::moves),
+            depth0_m: maneuver.initial.depth_m.unwrap_or(vehicle.environment.default_depth_m),
             dof: maneuver.dof(),
             gains: maneuver.autopilot.gains,
             max_rudder_rad: rad_from_deg(vehicle.limits.max_rudder_deg),
@@ -586,6 +679,7 @@ impl<'a> Engine<'a> {
         let e = self.evaluate(mode, t, y, &state);
         RunSample {
             time_s: t,
+            current_ned_m_s: self.current_at(t, &state),
             state,
             commanded: e.commanded,
             actual: e.actual,
@@ -1191,7 +1285,7 @@ impl RunState {
         let mut over_memory: Option<f64> = None;
         let end = integrator.integrate_segment(
             |time, y| match &held {
-                Some(e) => engine.vehicle_derivative(y, e),
+                Some(e) => engine.vehicle_derivative(time, y, e),
                 None => engine.derivative(&mode, time, y),
             },
             self.t,

@@ -2,6 +2,7 @@
 //! or by an event on the state), as written in a maneuver file (`docs/maneuvers.md`) or built by the standard
 //! maneuvers. Pure data with its validation; [`crate::engine`] runs it.
 
+use super::current::Current;
 use serde::{Deserialize, Serialize};
 
 use crate::engine::autopilot::Gains;
@@ -48,6 +49,9 @@ pub struct Maneuver {
     /// Depth of the seabed (m, z down); hitting it ends the run. None: no seabed.
     #[serde(default)]
     pub seabed_depth_m: Option<f64>,
+    /// The ocean current (`[current]`); none: still water.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub current: Option<Current>,
     /// The standard maneuver whose metrics `dorsal run` reports for this program (the table `--print-maneuver`
     /// writes: `maneuver = "zigzag"` and its parameters). The engine does not read it; the catalogue
     /// ([`crate::maneuvers::Standard`]) does.
@@ -536,7 +540,8 @@ fn check_range(field: &str, value: f64, min: f64, max: f64, unit: &str) -> Resul
 }
 
 impl Maneuver {
-    /// A maneuver from the straight run with the default autopilots (depth hold in 6-DOF) and tolerance, no seabed.
+    /// A maneuver from the straight run with the default autopilots (depth hold in 6-DOF) and tolerance, no seabed,
+    /// in still water.
     pub fn new(
         name: String,
         vehicle: VehicleChoice,
@@ -555,6 +560,7 @@ impl Maneuver {
             initial: Initial::default(),
             autopilot: AutopilotSettings::default(),
             seabed_depth_m: None,
+            current: None,
             standard: None,
             steps,
         }
@@ -637,6 +643,9 @@ impl Maneuver {
             check_range("initial.depth_m", depth, 0.0, 11_000.0, "m")?;
         }
         check_range("initial.heading_deg", self.initial.heading_deg, -360.0, 360.0, "deg")?;
+        if let Some(current) = &self.current {
+            current.validate()?;
+        }
         if let Some(seabed) = self.seabed_depth_m {
             check_range("seabed_depth_m", seabed, 0.1, 11_000.0, "m")?;
         }

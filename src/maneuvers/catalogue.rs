@@ -264,7 +264,7 @@ impl Slider {
     }
 }
 
-/// Copies a primary program's settings (DOF, sample rate, tolerance, start, autopilots, seabed, vehicle) onto a
+/// Copies a primary program's settings (DOF, sample rate, tolerance, start, autopilots, seabed, current, vehicle) onto a
 /// companion program built from the same parameters.
 pub fn with_settings_of(primary: &Maneuver, mut companion: Maneuver) -> Maneuver {
     companion.vehicle = primary.vehicle.clone();
@@ -274,6 +274,7 @@ pub fn with_settings_of(primary: &Maneuver, mut companion: Maneuver) -> Maneuver
     companion.initial = primary.initial.clone();
     companion.autopilot = primary.autopilot.clone();
     companion.seabed_depth_m = primary.seabed_depth_m;
+    companion.current.clone_from(&primary.current);
     companion
 }
 

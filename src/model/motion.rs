@@ -1,7 +1,7 @@
 //! Equations of motion: the nonlinear 6-DOF model (12 states) and the thesis's 3-DOF horizontal reduction as a
 //! constraint on the same forces (thesis eq. 86–98, §4.2; equations note §12–13).
 
-use nalgebra::{Matrix3, Matrix6, Vector3};
+use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
 use super::coefficients::Coefficients;
 use super::conventions::AttitudeTrig;
@@ -370,6 +370,34 @@ impl FinnedModel {
                 .solve(&tau)
                 .expect("the mixed mass matrix is positive definite")
         })
+    }
+
+    /// The rates of the relative velocity (u̇, v̇, ẇ, ṗ, q̇, ṙ) that an acceleration of the water `a_body_m_s2`
+    /// (body axes) adds: −M⁻¹·M_RB·[a; 0], the rigid body's share of the water's acceleration (Fossen 2021 §10.3,
+    /// `crate::engine::current`); in 3-DOF only the (u, v, r) rows, the others zero.
+    pub fn water_acceleration_rates(&self, a_body_m_s2: &Vector3<f64>, fraction: f64, dof: Dof) -> Vector6<f64> {
+        // The rigid body's mass and centre of gravity do not depend on the fin.
+        let c = &self.nearest(fraction).coefficients;
+        let m = c.mass_kg;
+        let mut load = Vector6::zeros();
+        load.fixed_rows_mut::<3>(0).copy_from(&(-m * a_body_m_s2));
+        load.fixed_rows_mut::<3>(3)
+            .copy_from(&(-m * c.center_of_gravity_m.cross(a_body_m_s2)));
+        let mass = match self.pure(fraction) {
+            Some(model) => model.mass_matrix,
+            None => self.mixed_mass(fraction),
+        };
+        match dof {
+            Dof::Six => mass.lu().solve(&load).unwrap_or_else(Vector6::zeros),
+            Dof::Three => {
+                let horizontal = Matrix3::from_fn(|i, j| mass[(HORIZONTAL[i], HORIZONTAL[j])]);
+                let rates = horizontal
+                    .lu()
+                    .solve(&Vector3::new(load[0], load[1], load[5]))
+                    .unwrap_or_else(Vector3::zeros);
+                Vector6::new(rates[0], rates[1], 0.0, 0.0, 0.0, rates[2])
+            }
+        }
     }
 
     /// The 3-DOF right-hand side with the fin erected to `fraction`.
