@@ -1,5 +1,5 @@
-//! Speed of the simulation core: one 6-DOF right-hand side, one 65 s turn in 3-DOF and 6-DOF (at depth, with the
-//! depth autopilot), the thesis-sized sweep (10 rudder × 21 fin angles × 5 fin positions), the standard maneuvers
+//! Speed of the simulation core: one 6-DOF right-hand side, one 65 s turn in 3-DOF (also in a current) and 6-DOF (at
+//! depth, with the depth autopilot), the thesis-sized sweep (10 rudder × 21 fin angles × 5 fin positions), the standard maneuvers
 //! (zig-zag, direct spiral) and a 1,000-run zig-zag sweep. Medians go to docs/performance.md.
 
 use dorsal::engine::program::RudderCommand;
@@ -49,6 +49,21 @@ fn turns(c: &mut Criterion) {
     };
     c.bench_function("turn_65s_6dof_open_loop", |b| {
         b.iter(|| run_turn(black_box(&model), black_box(&open)).unwrap())
+    });
+    // The 3-DOF turn in a uniform 0.3 m/s current (the bound: at most 1.2× the still-water turn).
+    let mut in_current = TurnSpec {
+        rudder_deg: 10.0,
+        ..Default::default()
+    }
+    .maneuver(Default::default());
+    in_current.current = Some(dorsal::Current::uniform(0.3, 90.0));
+    let models = dorsal::model::motion::FinnedModel::fixed(model.clone());
+    // The run and its metrics, as `run_turn` does for the still-water turn.
+    c.bench_function("turn_65s_3dof_in_current", |b| {
+        b.iter(|| {
+            let run = dorsal::engine::run(&model.vehicle, &models, black_box(&in_current)).unwrap();
+            dorsal::maneuvers::turn_metrics::TurnMetrics::from_run(&run)
+        })
     });
 }
 

@@ -51,7 +51,7 @@ fn assert_galilean(dof: Dof) {
     }
     // Over ground the vehicle crabs: its course differs from its heading by the current's push.
     let end = moving.samples().last().unwrap();
-    assert!((end.ground_velocity_m_s() - end.state.velocity_m_s).norm() > 0.39);
+    assert!((moving.result().ground_velocity_m_s(end) - end.state.velocity_m_s).norm() > 0.39);
 }
 
 #[test]
@@ -84,9 +84,9 @@ fn one_metre_per_second_over_ground_into_a_half_metre_head_current_accelerates_a
     let head = run(1.5, Some(Current::uniform(0.5, 180.0)));
     let start = &head.samples()[0];
     assert!(
-        (start.ground_velocity_m_s().x - 1.0).abs() < 1e-12,
+        (head.result().ground_velocity_m_s(start).x - 1.0).abs() < 1e-12,
         "{}",
-        start.ground_velocity_m_s()
+        head.result().ground_velocity_m_s(start)
     );
     for (a, b) in still.samples().windows(2).zip(head.samples().windows(2)) {
         let dt = a[1].time_s - a[0].time_s;
@@ -104,7 +104,7 @@ fn still_water_is_unchanged_bit_for_bit_and_a_zero_current_is_still_water() {
         assert!(still
             .samples()
             .iter()
-            .all(|s| s.current_ned_m_s == nalgebra::Vector3::zeros()));
+            .all(|s| still.result().current_at(s) == nalgebra::Vector3::zeros()));
     }
     // The still-water CSV has no current columns; a run in a current adds them last, its velocities over ground.
     let dir = tempfile::tempdir().unwrap();
@@ -178,7 +178,8 @@ fn a_depth_profile_carries_the_vehicle_with_the_water_at_its_depth() {
     // track.
     let carried = end.state.position_m - still_end.state.position_m;
     assert!((carried.y - 18.0).abs() < 0.1 && carried.x.abs() < 0.1, "{carried}");
-    assert!((end.current_ned_m_s.y - 0.3).abs() < 0.005, "{}", end.current_ned_m_s);
+    let water = run.result().current_at(end);
+    assert!((water.y - 0.3).abs() < 0.005, "{water}");
 }
 
 #[test]
@@ -219,4 +220,42 @@ fn bad_currents_exit_2_naming_the_flag_or_the_field_and_write_nothing() {
         assert!(stderr(&o).contains(field), "{table}: {}", stderr(&o));
         assert!(!std::path::Path::new(csv).exists());
     }
+}
+
+#[test]
+fn a_turn_in_a_current_reports_its_circles_drift_and_its_radius_relative_to_the_water() {
+    use dorsal::maneuvers::turn_metrics::TurnMetrics;
+    let (still, moving) = (
+        turn(Dof::Three, None),
+        turn(Dof::Three, Some(Current::uniform(0.3, 45.0))),
+    );
+    let (a, b) = (
+        TurnMetrics::from_run(still.result()),
+        TurnMetrics::from_run(moving.result()),
+    );
+    let (ra, rb) = (a.radius_m.unwrap(), b.radius_m.unwrap());
+    assert!((ra - rb).abs() < 1e-3 * ra, "still {ra} m, in the current {rb} m");
+    assert_eq!(a.circle_drift_m_s, None);
+    let drift = b.circle_drift_m_s.unwrap();
+    let expected = 0.3 * std::f64::consts::FRAC_1_SQRT_2;
+    assert!(
+        (drift[0] - expected).abs() < 1e-9 && (drift[1] - expected).abs() < 1e-9,
+        "{drift:?}"
+    );
+    // Over ground the track is no circle: fitted as one it is far off.
+    let ground = dorsal::maneuvers::turn_metrics::fit_circle_radius(
+        &moving
+            .samples()
+            .iter()
+            .filter(|s| s.time_s > 40.0)
+            .map(|s| (s.state.position_m.x, s.state.position_m.y))
+            .collect::<Vec<_>>(),
+    );
+    assert!(
+        ground.is_none_or(|g| (g - ra).abs() > 0.05 * ra),
+        "{ground:?} against {ra}"
+    );
+    let json = common::json(&dorsal(&["turn", "--rudder", "10", "--current", "0.3@45", "--json"]));
+    let cli = json["circle_drift_m_s"].as_array().unwrap();
+    assert!((cli[0].as_f64().unwrap() - expected).abs() < 1e-9, "{json}");
 }

@@ -17,6 +17,7 @@ use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 
 use super::program::{ProgramError, MAX_DURATION_S};
+use crate::model::motion::{Dof, State};
 
 /// The largest current speed a run accepts (m/s): twice the vehicle's own speed, well beyond any survey area's.
 pub const MAX_CURRENT_M_S: f64 = 3.0;
@@ -231,6 +232,8 @@ pub struct CurrentField {
     speed_deviation: Vec<f64>,
     /// The direction's deviation at each step (rad).
     direction_deviation: Vec<f64>,
+    /// The velocity of a current that is the same everywhere and always (m/s, NED).
+    uniform: Option<Vector3<f64>>,
 }
 
 impl CurrentField {
@@ -240,15 +243,23 @@ impl CurrentField {
             Some(g) => draw(g),
             None => (Vec::new(), Vec::new()),
         };
-        Self {
+        let mut field = Self {
             current: current.clone(),
             speed_deviation,
             direction_deviation,
+            uniform: None,
+        };
+        if current.profile.is_empty() && current.gauss_markov.is_none() {
+            field.uniform = Some(field.velocity_ned(0.0, 0.0));
         }
+        field
     }
 
     /// The water's velocity in NED at time `t_s` and depth `depth_m` (m/s).
     pub fn velocity_ned(&self, t_s: f64, depth_m: f64) -> Vector3<f64> {
+        if let Some(v) = self.uniform {
+            return v;
+        }
         let (mut speed, mut direction) = self.current.mean_at(depth_m);
         if let Some(g) = &self.current.gauss_markov {
             speed = (speed + smooth(&self.speed_deviation, t_s)).clamp(g.min_speed_m_s, g.max_speed_m_s);
@@ -262,7 +273,7 @@ impl CurrentField {
     /// The water's acceleration along the vehicle's path, d v_c(t, z(t))/dt in NED (m/s²), at depth `depth_m`
     /// moving down at `depth_rate_m_s`: zero for a current that is uniform and constant.
     pub fn acceleration_ned(&self, t_s: f64, depth_m: f64, depth_rate_m_s: f64) -> Vector3<f64> {
-        if self.current.gauss_markov.is_none() && self.current.profile.len() < 2 {
+        if self.uniform.is_some() || (self.current.gauss_markov.is_none() && self.current.profile.len() < 2) {
             return Vector3::zeros();
         }
         // A central difference over a millisecond: the interpolants are smooth in time and piecewise linear in
@@ -274,6 +285,11 @@ impl CurrentField {
         (ahead - behind) / (h + back)
     }
 
+    /// The velocity of a current that is the same everywhere and always (m/s, NED), if it is one.
+    pub fn uniform_velocity_ned(&self) -> Option<Vector3<f64>> {
+        self.uniform
+    }
+
     /// Whether the water moves at all (a current of zero speed, no profile, no noise is still water).
     pub fn moves(&self) -> bool {
         let c = &self.current;
@@ -281,6 +297,40 @@ impl CurrentField {
             || c.vertical_m_s != 0.0
             || c.profile.iter().any(|r| r[1] != 0.0)
             || c.gauss_markov.is_some()
+    }
+}
+
+/// A run's current: its field and the depth where a 3-DOF run (which has no depth state) meets it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunCurrent {
+    field: CurrentField,
+    plane_depth_m: Option<f64>,
+}
+
+impl RunCurrent {
+    /// The current of a run in `dof` starting at `depth0_m`; `None` where the water does not move (still water,
+    /// computed exactly as without a current).
+    pub fn new(current: &Current, dof: Dof, depth0_m: f64) -> Option<Self> {
+        let field = CurrentField::new(current);
+        field.moves().then(|| Self {
+            field,
+            plane_depth_m: (dof == Dof::Three).then_some(depth0_m),
+        })
+    }
+
+    /// The field.
+    pub fn field(&self) -> &CurrentField {
+        &self.field
+    }
+
+    /// The depth at which the vehicle in `state` meets the water (m).
+    pub fn depth_m(&self, state: &State) -> f64 {
+        self.plane_depth_m.unwrap_or(state.position_m.z)
+    }
+
+    /// The water's velocity in NED at the vehicle at time `t_s` (m/s).
+    pub fn velocity_at(&self, t_s: f64, state: &State) -> Vector3<f64> {
+        self.field.velocity_ned(t_s, self.depth_m(state))
     }
 }
 

@@ -62,7 +62,7 @@ pub fn write_run_csv<E>(
         let (p, a, v, w) = (
             st.position_m,
             st.attitude_rad,
-            sample.ground_velocity_m_s(),
+            run.ground_velocity_m_s(sample),
             st.rate_rad_s,
         );
         let _ = write!(
@@ -110,7 +110,7 @@ pub fn write_run_csv<E>(
             }
         }
         if current {
-            let (r, c) = (st.velocity_m_s, sample.current_ned_m_s);
+            let (r, c) = (st.velocity_m_s, run.current_at(sample));
             let _ = write!(
                 s,
                 ",{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6}",
@@ -120,8 +120,8 @@ pub fn write_run_csv<E>(
                 c.x,
                 c.y,
                 c.z,
-                sample.course_rad().to_degrees(),
-                sample.crab_rad().to_degrees()
+                run.course_rad(sample).to_degrees(),
+                run.crab_rad(sample).to_degrees()
             );
         }
         s.push('\n');

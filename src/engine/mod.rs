@@ -27,9 +27,10 @@ use crate::model::motion::{Dof, FinnedModel, ModelError, State};
 use crate::model::vehicle::{short_number, Vehicle};
 
 use autopilot::{heading_error_rad, pid, Gains};
-use current::CurrentField;
+use current::RunCurrent;
 use nalgebra::Vector3;
 use program::{FinCommand, Maneuver, PlaneCommand, ProgramError, RudderCommand, Step, Trigger, MAX_RUN_BYTES};
+use std::sync::Arc;
 use trajectory::{illinois, Trajectory};
 
 /// Servo and integrator states appended to the vehicle's.
@@ -103,39 +104,6 @@ pub struct RunSample {
     pub fin_fraction: f64,
     /// Autopilot setpoints.
     pub setpoints: Setpoints,
-    /// The water's velocity at the vehicle in NED (m/s): zero in still water. `state`'s velocities are relative to
-    /// the water; over ground they are these plus the current in body axes ([`RunSample::ground_velocity_m_s`]).
-    pub current_ned_m_s: Vector3<f64>,
-}
-
-impl RunSample {
-    /// The body velocity over ground (u, v, w) (m/s): the velocity through the water plus the current, in body
-    /// axes.
-    pub fn ground_velocity_m_s(&self) -> Vector3<f64> {
-        if self.current_ned_m_s == Vector3::zeros() {
-            return self.state.velocity_m_s;
-        }
-        let world_from_body = self.state.kinematics().attitude.world_from_body();
-        self.state.velocity_m_s + world_from_body.transpose() * self.current_ned_m_s
-    }
-
-    /// The course over ground χ = atan2(ẏ, ẋ) (rad).
-    pub fn course_rad(&self) -> f64 {
-        let world_from_body = self.state.kinematics().attitude.world_from_body();
-        let track = world_from_body * self.state.velocity_m_s + self.current_ned_m_s;
-        track.y.atan2(track.x)
-    }
-
-    /// The crab angle χ − ψ, wrapped to (−π, π] (rad): how far the track over ground turns from the heading.
-    pub fn crab_rad(&self) -> f64 {
-        let d = self.course_rad() - self.state.attitude_rad.z;
-        let wrapped = d.rem_euclid(std::f64::consts::TAU);
-        if wrapped > std::f64::consts::PI {
-            wrapped - std::f64::consts::TAU
-        } else {
-            wrapped
-        }
-    }
 }
 
 /// A program step that fired.
@@ -195,9 +163,46 @@ pub struct RunResult {
     pub initial_heading_rad: f64,
     /// Integrator work.
     pub stats: Stats,
+    /// The current it ran in (none: still water). The samples' velocities are relative to the water.
+    pub current: Option<Arc<RunCurrent>>,
 }
 
 impl RunResult {
+    /// The water's velocity in NED at the vehicle at `sample` (m/s): zero in still water.
+    pub fn current_at(&self, sample: &RunSample) -> Vector3<f64> {
+        self.current
+            .as_ref()
+            .map_or_else(Vector3::zeros, |c| c.velocity_at(sample.time_s, &sample.state))
+    }
+
+    /// The body velocity over ground (u, v, w) at `sample` (m/s): the velocity through the water plus the current,
+    /// in body axes.
+    pub fn ground_velocity_m_s(&self, sample: &RunSample) -> Vector3<f64> {
+        let Some(current) = &self.current else {
+            return sample.state.velocity_m_s;
+        };
+        let water = current.velocity_at(sample.time_s, &sample.state);
+        sample.state.velocity_m_s + sample.state.kinematics().attitude.world_from_body().transpose() * water
+    }
+
+    /// The course over ground χ = atan2(ẏ, ẋ) at `sample` (rad).
+    pub fn course_rad(&self, sample: &RunSample) -> f64 {
+        let world_from_body = sample.state.kinematics().attitude.world_from_body();
+        let track = world_from_body * sample.state.velocity_m_s + self.current_at(sample);
+        track.y.atan2(track.x)
+    }
+
+    /// The crab angle χ − ψ at `sample`, wrapped to (−π, π] (rad): how far the track over ground turns from the
+    /// heading.
+    pub fn crab_rad(&self, sample: &RunSample) -> f64 {
+        let d = (self.course_rad(sample) - sample.state.attitude_rad.z).rem_euclid(std::f64::consts::TAU);
+        if d > std::f64::consts::PI {
+            d - std::f64::consts::TAU
+        } else {
+            d
+        }
+    }
+
     /// The force breakdown at one sample (with the fin at its erected fraction).
     pub fn forces_at(&self, models: &FinnedModel, index: usize) -> ForceBreakdown {
         let s = &self.samples[index];
@@ -231,6 +236,7 @@ impl RunResult {
             trajectory,
             initial_heading_rad: self.initial_heading_rad,
             stats: self.stats,
+            current: self.current.clone(),
         }
     }
 
@@ -302,9 +308,7 @@ pub fn models_for(vehicle: &Vehicle, maneuver: &Maneuver) -> Result<FinnedModel,
 struct Engine<'a> {
     models: &'a FinnedModel,
     /// The current, where the water moves.
-    current: Option<CurrentField>,
-    /// A 3-DOF run's depth (m), where it meets a current's profile.
-    depth0_m: f64,
+    current: Option<Arc<RunCurrent>>,
     dof: Dof,
     gains: Gains,
     max_rudder_rad: f64,
@@ -386,20 +390,17 @@ impl Engine<'_> {
 
     /// The current's part of ẏ (`current` module): the position moves with the water, ṗ = R·ν_r + v_c, and a
     /// current that changes along the path adds −M⁻¹·M_RB·Rᵀ·a_c to the relative velocity's rates.
-    fn add_current(&self, current: &CurrentField, t: f64, y: &[f64], fraction: f64, out: &mut [f64]) {
+    fn add_current(&self, current: &RunCurrent, t: f64, y: &[f64], fraction: f64, out: &mut [f64]) {
         let state = self.state_of(y);
-        let depth = match self.dof {
-            Dof::Three => self.depth0_m,
-            Dof::Six => state.position_m.z,
-        };
-        let water = current.velocity_ned(t, depth);
+        let depth = current.depth_m(&state);
+        let water = current.field().velocity_ned(t, depth);
         out[0] += water.x;
         out[1] += water.y;
         if self.dof == Dof::Six {
             out[2] += water.z;
         }
         let depth_rate = if self.dof == Dof::Six { out[2] } else { 0.0 };
-        let a = current.acceleration_ned(t, depth, depth_rate);
+        let a = current.field().acceleration_ned(t, depth, depth_rate);
         if a == Vector3::zeros() {
             return;
         }
@@ -415,23 +416,11 @@ impl Engine<'_> {
         }
     }
 
-    /// The water's velocity in NED at the vehicle (m/s): zero in still water.
-    fn current_at(&self, t: f64, state: &State) -> Vector3<f64> {
-        self.current.as_ref().map_or_else(Vector3::zeros, |c| {
-            let depth = match self.dof {
-                Dof::Three => self.depth0_m,
-                Dof::Six => state.position_m.z,
-            };
-            c.velocity_ned(t, depth)
-        })
-    }
-
     /// The output sample at t with held controls (as [`Engine::sample_at`] gives it in such a segment).
     fn held_sample(&self, t: f64, y: &[f64], e: &Evaluation) -> RunSample {
         let state = self.state_of(y);
         RunSample {
             time_s: t,
-            current_ned_m_s: self.current_at(t, &state),
             state,
             commanded: e.commanded,
             actual: e.actual,
@@ -649,17 +638,12 @@ fn needs_extra_states(vehicle: &Vehicle, maneuver: &Maneuver) -> bool {
 
 impl<'a> Engine<'a> {
     /// The engine's fixed numbers for a vehicle and a maneuver.
-    fn new(vehicle: &Vehicle, models: &'a FinnedModel, maneuver: &Maneuver) -> Self {
+    fn new(vehicle: &Vehicle, models: &'a FinnedModel, maneuver: &Maneuver, current: Option<Arc<RunCurrent>>) -> Self {
         let a = &vehicle.actuators;
         let hull = &vehicle.hull;
         Engine {
             models,
-            current: maneuver
-                .current
-                .as_ref()
-                .map(CurrentField::new)
-                .filter(CurrentField::moves),
-            depth0_m: maneuver.initial.depth_m.unwrap_or(vehicle.environment.default_depth_m),
+            current,
             dof: maneuver.dof(),
             gains: maneuver.autopilot.gains,
             max_rudder_rad: rad_from_deg(vehicle.limits.max_rudder_deg),
@@ -679,7 +663,6 @@ impl<'a> Engine<'a> {
         let e = self.evaluate(mode, t, y, &state);
         RunSample {
             time_s: t,
-            current_ned_m_s: self.current_at(t, &state),
             state,
             commanded: e.commanded,
             actual: e.actual,
@@ -756,6 +739,8 @@ pub struct RunState {
     resuming: Option<Tail>,
     /// Each accepted step's start (one per piece of the trajectory), kept for a run that takes commands.
     step_starts: Option<Vec<StepStart>>,
+    /// The current (none: still water).
+    current: Option<Arc<RunCurrent>>,
 }
 
 impl RunState {
@@ -763,7 +748,13 @@ impl RunState {
     pub fn start(vehicle: &Vehicle, models: &FinnedModel, maneuver: &Maneuver) -> Result<Self, RunError> {
         maneuver.validate()?;
         maneuver.check_limits(vehicle.limits.max_rudder_deg, vehicle.limits.max_dorsal_angle_deg)?;
-        let engine = Engine::new(vehicle, models, maneuver);
+        let depth0 = maneuver.initial.depth_m.unwrap_or(vehicle.environment.default_depth_m);
+        let current = maneuver
+            .current
+            .as_ref()
+            .and_then(|c| RunCurrent::new(c, maneuver.dof(), depth0))
+            .map(Arc::new);
+        let engine = Engine::new(vehicle, models, maneuver, current.clone());
         let fin0 = if vehicle.dorsal_fin.deployed { 1.0 } else { 0.0 };
         let speed = maneuver
             .initial
@@ -771,7 +762,6 @@ impl RunState {
             .unwrap_or_else(|| models.nearest(fin0).steady_speed_m_s());
         let mut initial = State::straight(speed);
         initial.attitude_rad.z = engine.heading0_rad;
-        let depth0 = maneuver.initial.depth_m.unwrap_or(vehicle.environment.default_depth_m);
         if engine.dof == Dof::Six {
             initial.position_m.z = depth0;
             if engine.surface_clearance(&initial) <= 0.0 {
@@ -841,6 +831,7 @@ impl RunState {
             tail: None,
             resuming: None,
             step_starts: None,
+            current,
         };
         std::mem::swap(&mut state.y, &mut y);
         state.fit_states(vehicle, maneuver);
@@ -907,7 +898,7 @@ impl RunState {
         if self.ended_by == Some(EndedBy::Duration) && maneuver.duration_s > self.t + 1e-12 {
             self.extend();
         }
-        let engine = Engine::new(vehicle, models, maneuver);
+        let engine = Engine::new(vehicle, models, maneuver, self.current.clone());
         let extra = self.y.len() > engine.vehicle_states();
         while self.ended_by.is_none() && self.t < until_s {
             let segment = match (engine.dof, extra) {
@@ -1013,6 +1004,7 @@ impl RunState {
             trajectory: Trajectory::default(),
             initial_heading_rad: self.initial_heading_rad,
             stats: Stats::default(),
+            current: self.current.clone(),
         };
         self.lend(vehicle, models, maneuver, &mut result);
         result
@@ -1034,6 +1026,7 @@ impl RunState {
         result.end_time_s = self.t;
         result.initial_heading_rad = self.initial_heading_rad;
         result.stats = self.stats;
+        result.current.clone_from(&self.current);
     }
 
     /// Takes back what [`RunState::lend`] lent to `result` (left without samples, solution and events), so that
@@ -1062,12 +1055,13 @@ impl RunState {
             trajectory: self.trajectory,
             initial_heading_rad: self.initial_heading_rad,
             stats: self.stats,
+            current: self.current,
         }
     }
 
     /// The sample at the time the run has reached, as the engine takes it at the end of a run.
     pub fn final_sample(&self, vehicle: &Vehicle, models: &FinnedModel, maneuver: &Maneuver) -> RunSample {
-        Engine::new(vehicle, models, maneuver).sample_at(self.t, &self.y, &self.mode)
+        Engine::new(vehicle, models, maneuver, self.current.clone()).sample_at(self.t, &self.y, &self.mode)
     }
 
     /// One pass of the run: fires the steps due now, then integrates one segment (to the next discontinuity, or an

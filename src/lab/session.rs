@@ -75,7 +75,8 @@ impl LabRun {
             && a.tolerance == b.tolerance
             && a.initial == b.initial
             && a.autopilot == b.autopilot
-            && a.seabed_depth_m == b.seabed_depth_m;
+            && a.seabed_depth_m == b.seabed_depth_m
+            && a.current == b.current;
         // The models serve the new program unless it moves a fin the old one never moved ([`models_for`]).
         let moves = |m: &Maneuver| m.steps.iter().any(|s| s.dorsal.is_some());
         let models_kept = moves(&self.maneuver) || !moves(maneuver);

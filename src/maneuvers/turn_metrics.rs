@@ -18,8 +18,12 @@ use crate::model::motion::{Dof, State};
 /// Metrics of one turn (SI, angles in degrees where the name says so). `None` when the run never got there.
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
 pub struct TurnMetrics {
-    /// Least-squares circle radius of the settled track (m).
+    /// Least-squares circle radius of the settled track (m); in a current, of the track relative to the water.
     pub radius_m: Option<f64>,
+    /// In a current: how fast the circle drifts over ground (north, east) (m/s), the water's mean velocity at the
+    /// vehicle over the settled track.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub circle_drift_m_s: Option<[f64; 2]>,
     /// U/r at the end of the run (m).
     #[serde(skip)]
     pub radius_u_over_r_m: f64,
@@ -106,13 +110,34 @@ impl TurnMetrics {
         let settled_from = settle_time_s
             .filter(|&ts| (end - ts) / CIRCLE_FIT_INTERVAL_S >= 20.0)
             .unwrap_or(end - 0.3 * span);
-        let track = traj.positions_on_grid(settled_from, end, CIRCLE_FIT_INTERVAL_S);
+        let mut track = traj.positions_on_grid(settled_from, end, CIRCLE_FIT_INTERVAL_S);
+        // In a current the circle is drawn in the water: the track less the water's displacement is closed.
+        let circle_drift_m_s = (run.maneuver.current.is_some() && run.samples.len() >= 2).then(|| {
+            let times = (0..track.len() - 1)
+                .map(|i| settled_from + i as f64 * CIRCLE_FIT_INTERVAL_S)
+                .chain(std::iter::once(end));
+            let uniform = run.current.as_ref().and_then(|c| c.field().uniform_velocity_ned());
+            let displacement: Vec<(f64, f64)> = match uniform {
+                Some(v) => times.map(|t| (v.x * t, v.y * t)).collect(),
+                None => {
+                    let cumulative = water_displacements_m(run);
+                    times.map(|t| water_displacement_at(run, &cumulative, t)).collect()
+                }
+            };
+            for (p, d) in track.iter_mut().zip(&displacement) {
+                *p = (p.0 - d.0, p.1 - d.1);
+            }
+            let (first, last) = (displacement[0], displacement[displacement.len() - 1]);
+            let span = (end - settled_from).max(1e-9);
+            [(last.0 - first.0) / span, (last.1 - first.1) / span]
+        });
         let radius_m = turning.then(|| fit_circle_radius(&track)).flatten();
         let speed = last.speed_m_s();
         let six_dof = run.maneuver.dof() == Dof::Six;
         let depth0 = traj.state_at(start).position_m.z;
         Self {
             radius_m,
+            circle_drift_m_s,
             radius_u_over_r_m: if turning {
                 speed / last.rate_rad_s.z.abs()
             } else {
@@ -143,6 +168,34 @@ impl TurnMetrics {
                 .flatten(),
         }
     }
+}
+
+/// The water's displacement ∫₀ᵗ v_c dt (north, east) (m) at each sample of the run: the trapezoid rule (exact for
+/// a uniform current, to the sample interval for one that varies).
+fn water_displacements_m(run: &RunResult) -> Vec<(f64, f64)> {
+    let mut total = (0.0, 0.0);
+    let mut out = Vec::with_capacity(run.samples.len());
+    out.push(total);
+    for pair in run.samples.windows(2) {
+        let (a, b) = (&pair[0], &pair[1]);
+        let dt = b.time_s - a.time_s;
+        let mean = 0.5 * (run.current_at(a) + run.current_at(b));
+        total = (total.0 + mean.x * dt, total.1 + mean.y * dt);
+        out.push(total);
+    }
+    out
+}
+
+/// The water's displacement at `t_s`, linear between the samples' (`cumulative`: [`water_displacements_m`]).
+fn water_displacement_at(run: &RunResult, cumulative: &[(f64, f64)], t_s: f64) -> (f64, f64) {
+    let i = run
+        .samples
+        .partition_point(|s| s.time_s <= t_s)
+        .clamp(1, run.samples.len().max(2) - 1);
+    let (a, b) = (&run.samples[i - 1], &run.samples[i]);
+    let s = ((t_s - a.time_s) / (b.time_s - a.time_s).max(1e-12)).clamp(0.0, 1.0);
+    let (p, q) = (cumulative[i - 1], cumulative[i]);
+    (p.0 + s * (q.0 - p.0), p.1 + s * (q.1 - p.1))
 }
 
 /// Indices of z, θ, ψ and r in the 12-state layout.
