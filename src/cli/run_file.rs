@@ -12,6 +12,7 @@ use crate::engine::program::Maneuver;
 use crate::engine::RunResult;
 use crate::input::{choice_vehicle, maneuver_vehicle};
 use crate::lab::scenario::{Scenario, ScenarioGhost};
+use crate::maneuvers::mission::MissionReport;
 use crate::maneuvers::turn_metrics::TurnMetrics;
 use crate::maneuvers::{Standard, StandardError, StandardOutcome};
 use crate::record;
@@ -126,6 +127,9 @@ pub fn run(args: &RunArgs) -> Result<()> {
             map.insert("standard".into(), serde_json::Value::from(standard.key()));
             map.insert("metrics".into(), o.json.clone());
         }
+        if let (Some(mission), serde_json::Value::Object(map)) = (MissionReport::of(&run), &mut json) {
+            map.insert("mission".into(), serde_json::to_value(mission)?);
+        }
         crate::outln!("{}", serde_json::to_string_pretty(&json)?);
     } else {
         if let Some((title, _)) = &scenario {
@@ -153,6 +157,29 @@ pub fn run(args: &RunArgs) -> Result<()> {
             last.attitude_rad.y.to_degrees()
         );
         crate::outln!("  {}", result.ending_line());
+        if let Some(m) = MissionReport::of(&run) {
+            crate::outln!(
+                "  mission: {} in {:.1} s, {:.1} m over ground, cross-track RMS {:.3} m, energy {:.0} J ({:.1} % against the fin's drag)",
+                if m.completed { "completed" } else { "not completed" },
+                m.survey_time_s,
+                m.distance_m,
+                m.cross_track_rms_m,
+                m.energy_j,
+                100.0 * m.fin_drag_energy_share
+            );
+            for leg in &m.legs {
+                crate::outln!(
+                    "    leg {} → {}: {:.1} s, {:.1} m, cross-track RMS {:.3} m, max {:.3} m, final {:+.3} m",
+                    leg.from,
+                    leg.to,
+                    leg.time_s,
+                    leg.distance_m,
+                    leg.cross_track_rms_m,
+                    leg.cross_track_max_m,
+                    leg.cross_track_final_m
+                );
+            }
+        }
         if let Some(o) = &outcome {
             crate::outln!("standard maneuver of the file's [standard] table:");
             crate::out!("{}", o.summary);

@@ -1,10 +1,12 @@
 //! The time history of any run as CSV: the state, the control angles, the setpoints and each force group's
 //! X, Y, N at every output sample (and in 6-DOF, after the setpoints, each group's Z, K, M; in a current, last,
-//! the velocity through the water, the current, the course and the crab angle).
+//! the velocity through the water, the current, the course and the crab angle; in a mission, its leg and the
+//! cross- and along-track errors on it).
 
 use std::fmt::Write as _;
 
 use crate::analysis::balance::grouped;
+use crate::engine::guidance::{leg_errors, leg_of_each};
 use crate::engine::RunResult;
 use crate::model::motion::{Dof, FinnedModel};
 
@@ -53,6 +55,18 @@ pub fn write_run_csv<E>(
     let current = run.maneuver.current.is_some();
     if current {
         s.push_str(",u_r_m_s,v_r_m_s,w_r_m_s,current_north_m_s,current_east_m_s,current_down_m_s,course_deg,crab_deg");
+    }
+    // A mission adds, last, its leg and the errors on it.
+    let mission = run.maneuver.mission();
+    let legs = mission.map(|(waypoints, guidance)| {
+        leg_of_each(
+            waypoints,
+            &guidance,
+            run.samples.iter().map(|s| (s.state.position_m.x, s.state.position_m.y)),
+        )
+    });
+    if mission.is_some() {
+        s.push_str(",leg,cross_track_m,along_track_m");
     }
     s.push('\n');
     let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.6}"));
@@ -123,6 +137,11 @@ pub fn write_run_csv<E>(
                 run.course_rad(sample).to_degrees(),
                 run.crab_rad(sample).to_degrees()
             );
+        }
+        if let (Some((waypoints, _)), Some(legs)) = (mission, &legs) {
+            let k = legs[i];
+            let e = leg_errors(&waypoints[k], &waypoints[k + 1], p.x, p.y);
+            let _ = write!(s, ",{k},{:.6},{:.6}", e.cross_m, e.along_m);
         }
         s.push('\n');
         if (i + 1) % CSV_CHUNK_ROWS == 0 {

@@ -14,6 +14,7 @@
 pub mod autopilot;
 pub mod current;
 pub mod error;
+pub mod guidance;
 pub mod history;
 pub mod program;
 pub mod trajectory;
@@ -28,13 +29,14 @@ use crate::model::vehicle::{short_number, Vehicle};
 
 use autopilot::{heading_error_rad, pid, Gains};
 use current::RunCurrent;
+use guidance::{leg_errors, Guidance, Law, LegErrors, Waypoint};
 use nalgebra::Vector3;
 use program::{FinCommand, Maneuver, PlaneCommand, ProgramError, RudderCommand, Step, Trigger, MAX_RUN_BYTES};
 use std::sync::Arc;
 use trajectory::{illinois, Trajectory};
 
 /// Servo and integrator states appended to the vehicle's.
-pub const EXTRA_STATES: usize = 7;
+pub const EXTRA_STATES: usize = 8;
 const SERVO_RUDDER: usize = 0;
 const SERVO_PLANE: usize = 1;
 const SERVO_DORSAL: usize = 2;
@@ -42,6 +44,8 @@ const INT_HEADING: usize = 3;
 const INT_DEPTH: usize = 4;
 const INT_PITCH: usize = 5;
 const INT_YAW_RATE: usize = 6;
+/// The guidance law's integrator (ILOS's y_int, ALOS's crab-angle estimate).
+const INT_GUIDANCE: usize = 7;
 
 /// Largest plausible speed of the vehicle (m/s); faster means the model left its domain.
 const MAX_PLAUSIBLE_SPEED_M_S: f64 = 20.0;
@@ -52,6 +56,8 @@ enum RudderMode {
     Fixed(f64),
     Heading(f64),
     YawRate(f64),
+    /// The heading autopilot follows the mission's line-of-sight setpoint.
+    Guidance,
 }
 
 /// What the stern planes follow.
@@ -65,6 +71,8 @@ enum PlaneMode {
 /// The program's state between discontinuities.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Mode {
+    /// The mission's leg (from waypoint `leg` to `leg + 1`).
+    leg: usize,
     rudder: RudderMode,
     plane: PlaneMode,
     dorsal_rad: f64,
@@ -130,6 +138,8 @@ pub enum EndedBy {
     Broached,
     /// The hull touched the seabed.
     Seabed,
+    /// A mission reached its last waypoint (within the acceptance radius).
+    LastWaypoint,
 }
 
 impl EndedBy {
@@ -140,6 +150,7 @@ impl EndedBy {
             EndedBy::Stop => "stop",
             EndedBy::Broached => "broached",
             EndedBy::Seabed => "seabed",
+            EndedBy::LastWaypoint => "last_waypoint",
         }
     }
 }
@@ -279,6 +290,7 @@ impl RunResult {
                 self.end_time_s
             ),
             EndedBy::Seabed => format!("ended: HIT THE SEABED at t = {:.3} s", self.end_time_s),
+            EndedBy::LastWaypoint => format!("ended: reached the last waypoint at t = {:.3} s", self.end_time_s),
         }
     }
 }
@@ -309,6 +321,8 @@ struct Engine<'a> {
     models: &'a FinnedModel,
     /// The current, where the water moves.
     current: Option<Arc<RunCurrent>>,
+    /// A mission's waypoints and guidance.
+    mission: Option<(Vec<Waypoint>, Guidance)>,
     dof: Dof,
     gains: Gains,
     max_rudder_rad: f64,
@@ -466,6 +480,25 @@ impl Engine<'_> {
                 rates[INT_HEADING] = out.integrator_rate;
                 out.output
             }
+            RudderMode::Guidance => {
+                let (waypoints, guidance) = self.mission.as_ref().expect("guidance steers a mission");
+                let errors = self.leg_errors(waypoints, mode.leg, state);
+                let (sp, integral_rate) = guidance.heading_setpoint(&errors, extras[INT_GUIDANCE]);
+                rates[INT_GUIDANCE] = integral_rate;
+                setpoints.heading_rad = Some(sp);
+                let e = heading_error_rad(heading, sp);
+                let out = pid(
+                    e,
+                    r,
+                    extras[INT_HEADING],
+                    g.heading_kp,
+                    g.heading_kd,
+                    g.heading_ki,
+                    self.max_rudder_rad,
+                );
+                rates[INT_HEADING] = out.integrator_rate;
+                out.output
+            }
             RudderMode::YawRate(sp) => {
                 setpoints.yaw_rate_rad_s = Some(sp);
                 let out = pid(
@@ -561,7 +594,9 @@ impl Engine<'_> {
         for i in [SERVO_RUDDER, SERVO_PLANE, SERVO_DORSAL] {
             w[v + i] = self.rates_rad_s[i] > 0.0;
         }
-        w[v + INT_HEADING] = matches!(mode.rudder, RudderMode::Heading(_));
+        w[v + INT_HEADING] = matches!(mode.rudder, RudderMode::Heading(_) | RudderMode::Guidance);
+        w[v + INT_GUIDANCE] =
+            mode.rudder == RudderMode::Guidance && self.mission.as_ref().is_some_and(|(_, g)| g.law != Law::Los);
         w[v + INT_YAW_RATE] = matches!(mode.rudder, RudderMode::YawRate(_));
         w[v + INT_DEPTH] = matches!(mode.plane, PlaneMode::Depth(_));
         w[v + INT_PITCH] = !matches!(mode.plane, PlaneMode::Fixed(_));
@@ -586,6 +621,26 @@ impl Engine<'_> {
     }
 
     /// Clearance of the hull's top below the surface (m): > 0 submerged (6-DOF).
+    /// The errors of the vehicle in `state` on the mission's leg `leg`.
+    fn leg_errors(&self, waypoints: &[Waypoint], leg: usize, state: &State) -> LegErrors {
+        let last = waypoints.len() - 2;
+        let k = leg.min(last);
+        leg_errors(&waypoints[k], &waypoints[k + 1], state.position_m.x, state.position_m.y)
+    }
+
+    /// How far the vehicle is from ending its leg: the along-track distance left less the acceptance radius (m).
+    fn leg_gap(&self, mode: &Mode, state: &State) -> f64 {
+        let Some((waypoints, guidance)) = &self.mission else {
+            return f64::INFINITY;
+        };
+        self.leg_errors(waypoints, mode.leg, state).remaining_m - guidance.acceptance_radius_m
+    }
+
+    /// The depth of the waypoint leg `leg` goes to, if it names one (m).
+    fn leg_depth_m(&self, leg: usize) -> Option<f64> {
+        self.mission.as_ref().and_then(|(w, _)| w.get(leg + 1)?.depth_m)
+    }
+
     fn surface_clearance(&self, s: &State) -> f64 {
         s.position_m.z - self.hull_radius_m - self.hull_reach_m * s.attitude_rad.y.sin().abs()
     }
@@ -597,6 +652,8 @@ enum Watch {
     Step,
     Broach,
     Seabed(f64),
+    /// The mission's leg ends (the along-track distance left reaches the acceptance radius).
+    Waypoint,
 }
 
 /// Runs a maneuver on a vehicle, whole. `models` must describe `vehicle` (both fin states where the maneuver moves the
@@ -631,6 +688,7 @@ fn needs_extra_states(vehicle: &Vehicle, maneuver: &Maneuver) -> bool {
     let a = &vehicle.actuators;
     let rate_limited = a.rudder_rate_deg_s > 0.0 || a.stern_plane_rate_deg_s > 0.0 || a.dorsal_rate_deg_s > 0.0;
     let autopilot = maneuver.heading_hold_at_start()
+        || maneuver.mission().is_some()
         || maneuver.depth_hold_at_start()
         || maneuver.steps.iter().any(Step::engages_autopilot);
     rate_limited || autopilot
@@ -644,6 +702,7 @@ impl<'a> Engine<'a> {
         Engine {
             models,
             current,
+            mission: maneuver.mission().map(|(w, g)| (w.to_vec(), g)),
             dof: maneuver.dof(),
             gains: maneuver.autopilot.gains,
             max_rudder_rad: rad_from_deg(vehicle.limits.max_rudder_deg),
@@ -785,13 +844,16 @@ impl RunState {
             }
         }
         let mode = Mode {
-            rudder: if maneuver.heading_hold_at_start() {
+            leg: 0,
+            rudder: if maneuver.mission().is_some() {
+                RudderMode::Guidance
+            } else if maneuver.heading_hold_at_start() {
                 RudderMode::Heading(engine.heading0_rad)
             } else {
                 RudderMode::Fixed(0.0)
             },
             plane: if maneuver.depth_hold_at_start() {
-                PlaneMode::Depth(depth0)
+                PlaneMode::Depth(engine.leg_depth_m(0).unwrap_or(depth0))
             } else {
                 PlaneMode::Fixed(0.0)
             },
@@ -1080,9 +1142,14 @@ impl RunState {
             return self.integrate_segment_from::<N>(engine, maneuver, y, Some(resume));
         }
         let fired_stop = self.fire_due(engine, maneuver, &mut y);
+        let completed = self.legs_due(engine, &mut y);
         self.y.copy_from_slice(&y);
         if fired_stop {
             self.ended_by = Some(EndedBy::Stop);
+            return Ok(());
+        }
+        if completed {
+            self.ended_by = Some(EndedBy::LastWaypoint);
             return Ok(());
         }
         let duration = maneuver.duration_s;
@@ -1141,6 +1208,9 @@ impl RunState {
             }
             watches.push((Watch::Step, g0));
         }
+        if engine.mission.is_some() {
+            watches.push((Watch::Waypoint, engine.leg_gap(&self.mode, &engine.state_of(&y))));
+        }
         if engine.dof == Dof::Six {
             let s = engine.state_of(&y);
             watches.push((Watch::Broach, engine.surface_clearance(&s)));
@@ -1167,10 +1237,42 @@ impl RunState {
             Some(Watch::Step) => self.fire_next(engine, maneuver, &mut y).then_some(EndedBy::Stop),
             Some(Watch::Broach) => Some(EndedBy::Broached),
             Some(Watch::Seabed(_)) => Some(EndedBy::Seabed),
+            Some(Watch::Waypoint) => self.next_leg(engine, &mut y).then_some(EndedBy::LastWaypoint),
             None => None,
         };
         self.y.copy_from_slice(&y);
         Ok(())
+    }
+
+    /// Starts the mission's next leg (its guidance integrator from zero, the depth autopilot on its waypoint's
+    /// depth); returns whether the leg that ended was the last.
+    fn next_leg(&mut self, engine: &Engine, y: &mut [f64]) -> bool {
+        let Some((waypoints, _)) = &engine.mission else {
+            return false;
+        };
+        if self.mode.leg + 2 >= waypoints.len() {
+            return true;
+        }
+        self.mode.leg += 1;
+        let v = engine.vehicle_states();
+        if y.len() > v {
+            y[v + INT_GUIDANCE] = 0.0;
+        }
+        if let (PlaneMode::Depth(_), Some(depth)) = (self.mode.plane, engine.leg_depth_m(self.mode.leg)) {
+            self.mode.plane = PlaneMode::Depth(depth);
+        }
+        false
+    }
+
+    /// Starts every leg already ended at the current time (the vehicle within the acceptance radius of its end);
+    /// returns whether the mission is complete.
+    fn legs_due(&mut self, engine: &Engine, y: &mut [f64]) -> bool {
+        while engine.mission.is_some() && engine.leg_gap(&self.mode, &engine.state_of(y)) <= 0.0 {
+            if self.next_leg(engine, y) {
+                return true;
+            }
+        }
+        false
     }
 
     /// Fires every step that is due at the current time; returns whether one stopped the run.
@@ -1262,6 +1364,7 @@ impl RunState {
                     .expect("a state trigger"),
                 Watch::Broach => engine.surface_clearance(&engine.state_of(y)),
                 Watch::Seabed(depth) => seabed_gap(engine, &engine.state_of(y), depth),
+                Watch::Waypoint => engine.leg_gap(&mode, &engine.state_of(y)),
             }
         };
         // Controls that cannot change within the segment are evaluated once (the same numbers `evaluate` gives).

@@ -3,6 +3,7 @@
 //! maneuvers. Pure data with its validation; [`crate::engine`] runs it.
 
 use super::current::Current;
+use super::guidance::{Guidance, Waypoint};
 use serde::{Deserialize, Serialize};
 
 use crate::engine::autopilot::Gains;
@@ -52,6 +53,12 @@ pub struct Maneuver {
     /// The ocean current (`[current]`); none: still water.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub current: Option<Current>,
+    /// A mission's waypoints (`[[waypoint]]`): the rudder follows the guidance's heading setpoint from t = 0.
+    #[serde(default, rename = "waypoint", skip_serializing_if = "Vec::is_empty")]
+    pub waypoints: Vec<Waypoint>,
+    /// A mission's guidance law and gains (`[guidance]`; default: ALOS).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub guidance: Option<Guidance>,
     /// The standard maneuver whose metrics `dorsal run` reports for this program (the table `--print-maneuver`
     /// writes: `maneuver = "zigzag"` and its parameters). The engine does not read it; the catalogue
     /// ([`crate::maneuvers::Standard`]) does.
@@ -561,6 +568,8 @@ impl Maneuver {
             autopilot: AutopilotSettings::default(),
             seabed_depth_m: None,
             current: None,
+            waypoints: Vec::new(),
+            guidance: None,
             standard: None,
             steps,
         }
@@ -625,6 +634,11 @@ impl Maneuver {
         Ok(())
     }
 
+    /// The mission's waypoints and guidance, if it is one (waypoints given).
+    pub fn mission(&self) -> Option<(&[Waypoint], Guidance)> {
+        (!self.waypoints.is_empty()).then(|| (self.waypoints.as_slice(), self.guidance.unwrap_or_default()))
+    }
+
     /// Whether the depth autopilot is on at t = 0.
     pub fn depth_hold_at_start(&self) -> bool {
         self.dof() == Dof::Six && self.autopilot.depth_hold.unwrap_or(true)
@@ -645,6 +659,9 @@ impl Maneuver {
         check_range("initial.heading_deg", self.initial.heading_deg, -360.0, 360.0, "deg")?;
         if let Some(current) = &self.current {
             current.validate()?;
+        }
+        if !self.waypoints.is_empty() || self.guidance.is_some() {
+            self.guidance.unwrap_or_default().validate(&self.waypoints)?;
         }
         if let Some(seabed) = self.seabed_depth_m {
             check_range("seabed_depth_m", seabed, 0.1, 11_000.0, "m")?;

@@ -3,6 +3,7 @@
 
 pub mod catalogue;
 pub mod depth_change;
+pub mod mission;
 pub mod pullout;
 pub mod spiral;
 pub mod summary;

@@ -1,0 +1,232 @@
+//! Waypoint guidance (reference `currents-guidance.md` §2–3, §5): the LOS law's offset in a cross current, ILOS and
+//! ALOS converging, the switch at the acceptance radius, reversed legs turning the short way, the end at the last
+//! waypoint, the mission's metrics and CSV columns, and bad missions refused by their field.
+
+mod common;
+
+use common::{dorsal, json, stderr};
+use dorsal::engine::guidance::{leg_errors, Guidance, Law, Waypoint};
+use dorsal::maneuvers::mission::MissionReport;
+use dorsal::prelude::*;
+use dorsal::{EndedBy, RunSample};
+
+fn wp(x_m: f64, y_m: f64) -> Waypoint {
+    Waypoint {
+        x_m,
+        y_m,
+        depth_m: None,
+    }
+}
+
+/// A 3-DOF mission along `waypoints` with `law`, in `current`, for at most `duration_s`.
+fn mission(waypoints: Vec<Waypoint>, law: Law, current: Option<Current>, duration_s: f64) -> Run {
+    let mut m = Maneuver::new(
+        "mission".into(),
+        VehicleChoice::default(),
+        Dof::Three,
+        duration_s,
+        2.0,
+        vec![],
+    );
+    m.waypoints = waypoints;
+    m.guidance = Some(Guidance {
+        law,
+        ..Default::default()
+    });
+    m.current = current;
+    Simulator::new(Vehicle::default_remus()).unwrap().run(&m).unwrap()
+}
+
+/// The cross-track error of each sample on the single leg of `run`.
+fn cross_track(run: &Run) -> Vec<(f64, f64)> {
+    let (waypoints, _) = run.maneuver().mission().unwrap();
+    run.samples()
+        .iter()
+        .map(|s| {
+            let p = s.state.position_m;
+            (s.time_s, leg_errors(&waypoints[0], &waypoints[1], p.x, p.y).cross_m)
+        })
+        .collect()
+}
+
+#[test]
+fn los_settles_off_the_path_in_a_cross_current_by_the_lookahead_times_the_tangent_of_the_crab() {
+    // North along x in a 0.3 m/s current toward the east (to starboard).
+    let run = mission(
+        vec![wp(0.0, 0.0), wp(3000.0, 0.0)],
+        Law::Los,
+        Some(Current::uniform(0.3, 90.0)),
+        400.0,
+    );
+    let speed = run.samples().last().unwrap().state.speed_m_s();
+    let expected = Guidance::default().lookahead_m * (0.3f64 / speed).asin().tan();
+    let late: Vec<f64> = cross_track(&run)
+        .into_iter()
+        .filter(|(t, _)| *t > 300.0)
+        .map(|(_, y)| y)
+        .collect();
+    let mean = late.iter().sum::<f64>() / late.len() as f64;
+    assert!(
+        (mean - expected).abs() < 0.1 * expected,
+        "settles at {mean:.3} m, expected {expected:.3} m"
+    );
+}
+
+#[test]
+fn ilos_and_alos_bring_the_cross_current_offset_under_30_cm_within_300_s() {
+    for law in [Law::Ilos, Law::Alos] {
+        let run = mission(
+            vec![wp(0.0, 0.0), wp(3000.0, 0.0)],
+            law,
+            Some(Current::uniform(0.3, 90.0)),
+            420.0,
+        );
+        let track = cross_track(&run);
+        let worst_late = track
+            .iter()
+            .filter(|(t, _)| *t >= 300.0)
+            .fold(0.0, |m: f64, (_, y)| m.max(y.abs()));
+        let worst = track.iter().fold(0.0, |m: f64, (_, y)| m.max(y.abs()));
+        assert!(worst_late < 0.3, "{law:?}: |y_e| up to {worst_late:.3} m after 300 s");
+        assert!(worst > 0.5, "{law:?}: the current did push it off first ({worst:.3} m)");
+    }
+}
+
+#[test]
+fn the_next_leg_starts_at_the_acceptance_radius_and_the_run_ends_at_the_last_waypoint() {
+    let waypoints = vec![wp(0.0, 0.0), wp(150.0, 0.0), wp(150.0, 150.0)];
+    let run = mission(waypoints.clone(), Law::Los, None, 600.0);
+    assert_eq!(run.ended_by(), EndedBy::LastWaypoint);
+    let radius = Guidance::default().acceptance_radius_m;
+    let remaining = |s: &RunSample, k: usize| {
+        let p = s.state.position_m;
+        leg_errors(&waypoints[k], &waypoints[k + 1], p.x, p.y)
+    };
+    // The heading setpoint follows the second leg's path from the first sample past the acceptance radius on.
+    let samples = run.samples();
+    let i = samples
+        .iter()
+        .position(|s| remaining(s, 0).remaining_m < radius)
+        .unwrap();
+    assert!(remaining(&samples[i - 1], 0).remaining_m > radius);
+    let on_second = |s: &RunSample| {
+        let e = remaining(s, 1);
+        e.path_rad - (e.cross_m / Guidance::default().lookahead_m).atan()
+    };
+    let setpoint = |s: &RunSample| s.setpoints.heading_rad.unwrap();
+    assert!((setpoint(&samples[i]) - on_second(&samples[i])).abs() < 1e-9);
+    assert!((setpoint(&samples[i - 1]) - on_second(&samples[i - 1])).abs() > 0.1);
+    // It ends where the last leg's distance left reaches the radius.
+    let last = samples.last().unwrap();
+    assert!(
+        (remaining(last, 1).remaining_m - radius).abs() < 1e-6,
+        "{}",
+        remaining(last, 1).remaining_m
+    );
+    let report = MissionReport::of(&run).unwrap();
+    assert!(report.completed);
+    assert_eq!(
+        report.legs.iter().map(|l| (l.from, l.to)).collect::<Vec<_>>(),
+        [(0, 1), (1, 2)]
+    );
+    assert!((report.survey_time_s - run.end_time_s()).abs() < 1e-12);
+    let legs_time: f64 = report.legs.iter().map(|l| l.time_s).sum();
+    assert!((legs_time - report.survey_time_s).abs() < 1.0, "{legs_time}");
+    assert!(report.energy_j > 0.0 && report.fin_drag_energy_share == 0.0);
+}
+
+#[test]
+fn a_reversed_leg_turns_the_short_way() {
+    // The second leg comes back nearly on the first: 169° to starboard or to port, never the long way round.
+    for (side, sign) in [(20.0, 1.0), (-20.0, -1.0)] {
+        let run = mission(vec![wp(0.0, 0.0), wp(100.0, 0.0), wp(0.0, side)], Law::Los, None, 200.0);
+        let (waypoints, guidance) = run.maneuver().mission().unwrap();
+        let switch = run
+            .samples()
+            .iter()
+            .position(|s| {
+                let p = s.state.position_m;
+                leg_errors(&waypoints[0], &waypoints[1], p.x, p.y).remaining_m < guidance.acceptance_radius_m
+            })
+            .unwrap();
+        let turn: Vec<f64> = run.samples()[switch..switch + 20]
+            .iter()
+            .map(|s| s.state.rate_rad_s.z)
+            .collect();
+        assert!(
+            turn.iter().skip(2).all(|r| r * sign > 0.0),
+            "side {side}: yaw rates {turn:?}"
+        );
+        let heading = run.samples().last().unwrap().state.attitude_rad.z.to_degrees();
+        assert!(
+            heading * sign > 90.0 && heading.abs() < 200.0,
+            "side {side}: heading {heading}°"
+        );
+    }
+}
+
+#[test]
+fn a_mission_file_reports_its_legs_and_csv_columns_and_bad_missions_are_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("mission.toml");
+    let base = "name = \"two legs\"\ndof = 3\nduration_s = 600.0\nsample_rate_hz = 2.0\n";
+    let legs = "[[waypoint]]\nx_m = 0.0\ny_m = 0.0\n[[waypoint]]\nx_m = 120.0\ny_m = 0.0\n[[waypoint]]\nx_m = 120.0\ny_m = -120.0\n";
+    std::fs::write(&file, format!("{base}{legs}[guidance]\nlaw = \"ilos\"\n")).unwrap();
+    let path = file.to_str().unwrap();
+    let v = json(&dorsal(&["run", path, "--json"]));
+    assert_eq!(v["ended_by"], "last_waypoint", "{v}");
+    let mission = &v["mission"];
+    assert_eq!(mission["completed"], true);
+    assert_eq!(mission["legs"].as_array().unwrap().len(), 2);
+    for key in ["cross_track_rms_m", "survey_time_s", "distance_m", "energy_j"] {
+        assert!(mission[key].as_f64().unwrap() > 0.0, "{key}: {mission}");
+    }
+    let leg = &mission["legs"][0];
+    for key in [
+        "from",
+        "to",
+        "time_s",
+        "distance_m",
+        "cross_track_rms_m",
+        "cross_track_max_m",
+        "cross_track_final_m",
+    ] {
+        assert!(!leg[key].is_null(), "{key}: {leg}");
+    }
+    let csv = dir.path().join("m.csv");
+    let o = dorsal(&["run", path, "--csv", csv.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert!(text
+        .lines()
+        .next()
+        .unwrap()
+        .ends_with(",leg,cross_track_m,along_track_m"));
+    assert!(text.lines().last().unwrap().split(',').rev().nth(2) == Some("1"));
+    for (guidance, field) in [
+        ("[guidance]\nlaw = \"pursuit\"\n", "law"),
+        ("[guidance]\nlookahead_m = 0.0\n", "guidance.lookahead_m"),
+        (
+            "[guidance]\nacceptance_radius_m = -2.0\n",
+            "guidance.acceptance_radius_m",
+        ),
+        ("[guidance]\nacceptance_radius_m = 500.0\n", "waypoint[1]"),
+    ] {
+        std::fs::write(&file, format!("{base}{legs}{guidance}")).unwrap();
+        let o = dorsal(&["run", path, "--csv", csv.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "{guidance}");
+        assert!(stderr(&o).contains(field), "{guidance}: {}", stderr(&o));
+    }
+    std::fs::write(&file, format!("{base}[[waypoint]]\nx_m = 0.0\ny_m = 0.0\n")).unwrap();
+    let o = dorsal(&["run", path]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("waypoint"), "{}", stderr(&o));
+    std::fs::write(
+        &file,
+        format!("{base}{legs}[[waypoint]]\nx_m = 0.0\ny_m = 0.0\ndepth_m = -3.0\n"),
+    )
+    .unwrap();
+    let o = dorsal(&["run", path]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("waypoint[3].depth_m"), "{}", stderr(&o));
+}
