@@ -89,6 +89,22 @@ const KEYS: &[(&str, &[&str])] = &[
             "to_m",
         ],
     ),
+    (
+        "survey",
+        &[
+            "completed",
+            "cross_track_rms_m",
+            "distance_m",
+            "end_time_s",
+            "ended_by",
+            "energy_j",
+            "fin_drag_energy_share",
+            "lane_overshoot_m",
+            "legs",
+            "max_lane_overshoot_m",
+            "survey_time_s",
+        ],
+    ),
 ];
 
 /// Short forms of each standard maneuver's subcommand (a small spiral, so the test stays quick).
@@ -99,6 +115,17 @@ fn subcommand(key: &str) -> Vec<&'static str> {
         "pullout" => vec!["pullout", "--rudder", "10", "--turn-duration", "30", "--after", "40"],
         "spiral" => vec!["spiral", "--rudder", "10:-10:10", "--hold", "30", "--reverse"],
         "depth-change" => vec!["depth-change", "--to", "15", "--duration", "60"],
+        "survey" => vec![
+            "survey",
+            "--lanes",
+            "2",
+            "--length",
+            "40",
+            "--spacing",
+            "15",
+            "--sample-rate",
+            "2",
+        ],
         other => panic!("no subcommand for {other}"),
     }
 }
@@ -312,7 +339,7 @@ type SweepCase = (
 
 #[test]
 fn the_sweep_and_the_studies_dispatch_through_the_catalogue_and_agree_with_the_subcommands() {
-    assert_eq!(Standard::swept_keys(), ["turn", "zigzag", "pullout"]);
+    assert_eq!(Standard::swept_keys(), ["turn", "zigzag", "pullout", "survey"]);
     assert_eq!(Standard::studied_keys(), ["turn", "zigzag"]);
     // One sweep row of each swept maneuver: its metric columns equal the subcommand's metrics (to the CSV's 6
     // decimals), and its parameter columns are the catalogue's swept fields.

@@ -14,6 +14,7 @@ pub mod sensitivity;
 pub mod spiral;
 pub mod stability;
 pub mod stdout;
+pub mod survey;
 pub mod sweep;
 pub mod turn;
 pub mod uncertainty;
@@ -48,6 +49,9 @@ pub enum Command {
     Spiral(spiral::SpiralArgs),
     /// Run a 6-DOF depth change with the depth autopilot and report overshoot, rise and settling.
     DepthChange(depth_change::DepthChangeArgs),
+    /// Run a lawnmower survey by waypoint guidance (LOS, ILOS, ALOS) and report its legs, cross-track, time and
+    /// energy.
+    Survey(survey::SurveyArgs),
     /// Run a maneuver file (TOML: initial state, timed and event-triggered commands; docs/maneuvers.md).
     Run(run_file::RunArgs),
     /// Trim the straight run and report its linear stability: eigenvalues and modes, criteria, neutral point,
@@ -58,7 +62,7 @@ pub enum Command {
     /// Monte Carlo over the vehicle's input distributions: the bands of the outputs and of the fin's gain.
     Uncertainty(uncertainty::UncertaintyArgs),
     /// Run turning circles over a product of rudder angle and dorsal-fin angle, x and area, in parallel.
-    Sweep(sweep::SweepArgs),
+    Sweep(Box<sweep::SweepArgs>),
     /// Regenerate the thesis's studies for both models as PNG plots and a Markdown report.
     Report(report::ReportArgs),
     /// Open the interactive 3D viewer (the default with a display).
@@ -116,6 +120,7 @@ pub fn main() -> std::process::ExitCode {
         Some(Command::Pullout(a)) => pullout::run(&a),
         Some(Command::Spiral(a)) => spiral::run(&a),
         Some(Command::DepthChange(a)) => depth_change::run(&a),
+        Some(Command::Survey(a)) => survey::run(&a),
         Some(Command::Run(a)) => run_file::run(&a),
         Some(Command::Sweep(a)) => sweep::run(&a),
         Some(Command::Stability(a)) => stability::run(&a),

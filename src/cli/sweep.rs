@@ -80,6 +80,12 @@ pub struct SweepArgs {
     /// A uniform ocean current at every point: SPEED (m/s) @ the direction it flows toward (deg clockwise from north).
     #[arg(long, value_name = "SPEED@DIR", value_parser = parse_current, allow_hyphen_values = true)]
     pub current: Option<Current>,
+    /// Survey: the distance between lanes (m; a range sweeps it).
+    #[arg(long, value_name = "RANGE", default_value = "20")]
+    pub spacing: String,
+    /// Survey: the length of each lane (m; a range sweeps it).
+    #[arg(long, value_name = "RANGE", default_value = "100")]
+    pub length: String,
     #[command(flatten)]
     pub recording: RecordingArgs,
     /// Record every run's full time series, scene and forces (as `turn --rrd` does) instead of each run's decimated
@@ -136,13 +142,15 @@ pub fn parse_range(flag: &str, text: &str) -> Result<Vec<f64>> {
 }
 
 /// The flags of the swept maneuvers' own parameters, with the field each sets and the text given.
-fn parameter_flags(args: &SweepArgs) -> [(&'static str, &'static str, &str); 5] {
+fn parameter_flags(args: &SweepArgs) -> [(&'static str, &'static str, &str); 7] {
     [
         ("--duration", "duration_s", &args.duration),
         ("--switch", "switch_deg", &args.switch),
         ("--switches", "switches", &args.switches),
         ("--turn-duration", "turn_duration_s", &args.turn_duration),
         ("--after", "after_s", &args.after),
+        ("--spacing", "spacing_m", &args.spacing),
+        ("--length", "length_m", &args.length),
     ]
 }
 

@@ -15,6 +15,7 @@ use crate::simulator::{Run, Simulator};
 use super::depth_change::DepthChangeSpec;
 use super::pullout::PulloutSpec;
 use super::spiral::SpiralSpec;
+use super::survey::SurveySpec;
 use super::turn::TurnSpec;
 use super::zigzag::ZigzagSpec;
 
@@ -437,6 +438,7 @@ catalogue! {
     Pullout(PulloutSpec),
     Spiral(SpiralSpec),
     DepthChange(DepthChangeSpec),
+    Survey(SurveySpec),
 }
 
 impl Standard {

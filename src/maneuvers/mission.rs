@@ -52,6 +52,19 @@ pub struct MissionReport {
 }
 
 impl MissionReport {
+    /// The report of a run that had no waypoints: not completed, no legs.
+    pub fn empty(result: &crate::engine::RunResult) -> Self {
+        Self {
+            completed: false,
+            legs: Vec::new(),
+            cross_track_rms_m: 0.0,
+            survey_time_s: result.end_time_s,
+            distance_m: 0.0,
+            energy_j: 0.0,
+            fin_drag_energy_share: 0.0,
+        }
+    }
+
     /// The report of a mission's run; `None` for a run without waypoints.
     pub fn of(run: &Run) -> Option<Self> {
         let result = run.result();

@@ -7,6 +7,7 @@ pub mod mission;
 pub mod pullout;
 pub mod spiral;
 pub mod summary;
+pub mod survey;
 pub mod turn;
 pub mod turn_metrics;
 pub mod zigzag;

@@ -1,0 +1,332 @@
+//! A lawnmower survey (reference `currents-guidance.md` §4): N lanes of length L, spacing s, the first toward
+//! `heading_deg`, the others alternating, each next lane to starboard of the last; waypoints at the lane ends, the
+//! turn between lanes the short leg from one lane's end to the next one's start. The vehicle follows them by the
+//! mission's line-of-sight guidance ([`crate::engine::guidance`]). Its metrics are the mission's
+//! ([`MissionReport`]) and the overshoot into each new lane after a turn.
+
+use serde::{Deserialize, Serialize};
+
+use super::catalogue::{unknown_parameter, LabelledRun, MetricRow, ParameterError, Scalar, Slider, StandardManeuver};
+use super::mission::MissionReport;
+use super::summary::{live_value, row, Summary};
+use crate::engine::guidance::{leg_errors, leg_of_each, Guidance, Law, Waypoint};
+use crate::engine::program::{Maneuver, VehicleChoice, MAX_DURATION_S};
+use crate::engine::RunResult;
+use crate::model::motion::Dof;
+use crate::model::vehicle::{short_number, Vehicle};
+
+/// A survey to run. In a maneuver file's `[standard]` table: `lanes`, `spacing_m`, `length_m`, `heading_deg`,
+/// `law` (the file's own `[[waypoint]]` and `[guidance]` are what runs).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SurveySpec {
+    /// Number of lanes (2 to 50).
+    pub lanes: usize,
+    /// Distance between neighbouring lanes (m).
+    pub spacing_m: f64,
+    /// Length of each lane (m).
+    pub length_m: f64,
+    /// Heading of the first lane (deg, clockwise from north = x).
+    pub heading_deg: f64,
+    /// The line-of-sight law.
+    pub law: Law,
+    /// 3-DOF or 6-DOF (at depth, the depth autopilot on).
+    #[serde(skip)]
+    pub dof: Dof,
+    /// Output sample rate (Hz).
+    #[serde(skip)]
+    pub sample_rate_hz: f64,
+}
+
+impl Default for SurveySpec {
+    fn default() -> Self {
+        Self {
+            lanes: 4,
+            spacing_m: 20.0,
+            length_m: 100.0,
+            heading_deg: 0.0,
+            law: Law::Alos,
+            dof: Dof::Three,
+            sample_rate_hz: 5.0,
+        }
+    }
+}
+
+/// The fraction of a lane, from its start, in which the overshoot after the turn into it is measured.
+const OVERSHOOT_PART: f64 = 0.3;
+
+impl SurveySpec {
+    /// The waypoints: the ends of each lane, in the order the vehicle sails them.
+    pub fn waypoints(&self) -> Vec<Waypoint> {
+        let (s, c) = self.heading_deg.to_radians().sin_cos();
+        // Along the first lane (c, s); to its starboard (−s, c).
+        let point = |lane: usize, along: f64| {
+            let across = lane as f64 * self.spacing_m;
+            Waypoint {
+                x_m: along * c - across * s,
+                y_m: along * s + across * c,
+                depth_m: None,
+            }
+        };
+        (0..self.lanes)
+            .flat_map(|lane| {
+                let (a, b) = if lane % 2 == 0 {
+                    (0.0, self.length_m)
+                } else {
+                    (self.length_m, 0.0)
+                };
+                [point(lane, a), point(lane, b)]
+            })
+            .collect()
+    }
+
+    /// The simulated time allowed: twice the path's length at 1 m/s and two minutes, within the bound.
+    fn duration_s(&self) -> f64 {
+        let path = self.lanes as f64 * self.length_m + (self.lanes - 1) as f64 * self.spacing_m;
+        (2.0 * path + 120.0).min(MAX_DURATION_S)
+    }
+
+    /// The survey's program: its waypoints with the law's default gains.
+    pub fn maneuver(&self, vehicle: VehicleChoice) -> Maneuver {
+        let name = format!(
+            "survey: {} lanes of {} m, {} m apart ({})",
+            self.lanes,
+            short_number(self.length_m),
+            short_number(self.spacing_m),
+            law_name(self.law)
+        );
+        let mut m = Maneuver::new(
+            name,
+            vehicle,
+            self.dof,
+            self.duration_s(),
+            self.sample_rate_hz,
+            Vec::new(),
+        );
+        m.waypoints = self.waypoints();
+        m.guidance = Some(Guidance {
+            law: self.law,
+            ..Default::default()
+        });
+        m
+    }
+}
+
+fn law_name(law: Law) -> &'static str {
+    match law {
+        Law::Los => "LOS",
+        Law::Ilos => "ILOS",
+        Law::Alos => "ALOS",
+    }
+}
+
+/// A survey's metrics: the mission's, and the overshoot into each lane after a turn.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SurveyReport {
+    /// The mission's metrics.
+    #[serde(flatten)]
+    pub mission: MissionReport,
+    /// For each lane after the first that was reached: how far the vehicle went past its line, away from the turn,
+    /// in its first 30 % (m).
+    pub lane_overshoot_m: Vec<f64>,
+    /// The largest of them (m), null with one lane reached.
+    pub max_lane_overshoot_m: Option<f64>,
+}
+
+impl SurveyReport {
+    /// The report of a survey's run.
+    pub fn of(run: &crate::simulator::Run) -> Self {
+        let result = run.result();
+        let lane_overshoot_m = lane_overshoots(result);
+        Self {
+            mission: MissionReport::of(run).unwrap_or_else(|| MissionReport::empty(result)),
+            max_lane_overshoot_m: lane_overshoot_m.iter().copied().reduce(f64::max),
+            lane_overshoot_m,
+        }
+    }
+}
+
+/// The overshoot into each lane after the first (legs 2, 4, …): how far the vehicle goes past the lane's line, to
+/// the side away from the turn it came from, while less than 30 % along the lane (m; 0 when it never crosses).
+fn lane_overshoots(result: &RunResult) -> Vec<f64> {
+    let Some((waypoints, guidance)) = result.maneuver.mission() else {
+        return Vec::new();
+    };
+    let points = result
+        .samples
+        .iter()
+        .map(|s| (s.state.position_m.x, s.state.position_m.y));
+    let legs = leg_of_each(waypoints, &guidance, points);
+    // (leg, the side it came from, the overshoot so far)
+    let mut out: Vec<(usize, f64, f64)> = Vec::new();
+    for (s, &k) in result.samples.iter().zip(&legs) {
+        if k == 0 || k % 2 == 1 {
+            continue;
+        }
+        let (from, to) = (&waypoints[k], &waypoints[k + 1]);
+        let e = leg_errors(from, to, s.state.position_m.x, s.state.position_m.y);
+        let length = (to.x_m - from.x_m).hypot(to.y_m - from.y_m);
+        if e.along_m > OVERSHOOT_PART * length {
+            continue;
+        }
+        match out.last_mut() {
+            Some((leg, side, m)) if *leg == k => *m = m.max(-*side * e.cross_m),
+            _ => out.push((k, e.cross_m.signum(), 0.0)),
+        }
+    }
+    out.into_iter().map(|(_, _, m)| m).collect()
+}
+
+impl StandardManeuver for SurveySpec {
+    const KEY: &'static str = "survey";
+    type Metrics = SurveyReport;
+
+    fn check(&self, _vehicle: &Vehicle) -> Result<(), ParameterError> {
+        if !(2..=50).contains(&self.lanes) {
+            return Err(ParameterError::new("lanes", self.lanes, "allowed 2 to 50"));
+        }
+        let radius = Guidance::default().acceptance_radius_m;
+        for (field, value, max) in [
+            ("spacing_m", self.spacing_m, 1000.0),
+            ("length_m", self.length_m, 5000.0),
+        ] {
+            if !(value.is_finite() && value > radius && value <= max) {
+                return Err(ParameterError::new(
+                    field,
+                    value,
+                    format!("allowed ({radius}, {max}] m (longer than the acceptance radius)"),
+                ));
+            }
+        }
+        if !(self.heading_deg.is_finite() && self.heading_deg.abs() <= 360.0) {
+            return Err(ParameterError::new(
+                "heading_deg",
+                self.heading_deg,
+                "allowed [-360, 360] deg",
+            ));
+        }
+        Ok(())
+    }
+
+    fn maneuver(&self, vehicle: VehicleChoice) -> Maneuver {
+        SurveySpec::maneuver(self, vehicle)
+    }
+
+    fn metrics(&self, runs: &[LabelledRun]) -> SurveyReport {
+        SurveyReport::of(&runs[0].run)
+    }
+
+    fn summary(&self, vehicle: &Vehicle, runs: &[LabelledRun], m: &SurveyReport) -> String {
+        let what = format!(
+            "survey: {} lanes of {} m, {} m apart, first toward {}°, {} guidance",
+            self.lanes,
+            short_number(self.length_m),
+            short_number(self.spacing_m),
+            short_number(self.heading_deg),
+            law_name(self.law)
+        );
+        let mut s = Summary::new(vehicle, &what, runs);
+        let r = &m.mission;
+        s.line(if r.completed {
+            "completed: reached the last waypoint"
+        } else {
+            "NOT completed: the run ended first"
+        });
+        s.metric(
+            "survey time",
+            &Some(r.survey_time_s),
+            "s",
+            "to the last waypoint (or the run's end)",
+        );
+        s.metric("distance", &Some(r.distance_m), "m", "over ground");
+        s.metric(
+            "cross-track RMS",
+            &Some(r.cross_track_rms_m),
+            "m",
+            "over the whole survey",
+        );
+        s.metric(
+            "largest overshoot",
+            &m.max_lane_overshoot_m,
+            "m",
+            "past a new lane's line after a turn",
+        );
+        s.metric("energy", &Some(r.energy_j), "J", "propulsive work ∫ X_prop·u_r dt");
+        s.metric(
+            "fin drag share",
+            &Some(100.0 * r.fin_drag_energy_share),
+            "%",
+            "of the energy spent against the dorsal fin's drag",
+        );
+        s.events(runs);
+        s.finish()
+    }
+
+    fn sliders(&self) -> Vec<Slider> {
+        vec![
+            Slider::new("lanes", self.lanes as f64, 2.0..=10.0),
+            Slider::new("spacing (m)", self.spacing_m, 6.0..=100.0),
+            Slider::new("length (m)", self.length_m, 20.0..=500.0),
+        ]
+    }
+
+    fn set_slider(&mut self, index: usize, value: f64) {
+        match index {
+            0 => self.lanes = value.round().clamp(2.0, 50.0) as usize,
+            1 => self.spacing_m = value,
+            _ => self.length_m = value,
+        }
+    }
+
+    fn live_rows(&self, run: &RunResult) -> Vec<MetricRow> {
+        let Some((waypoints, guidance)) = run.maneuver.mission() else {
+            return Vec::new();
+        };
+        let points = run.samples.iter().map(|s| (s.state.position_m.x, s.state.position_m.y));
+        let k = leg_of_each(waypoints, &guidance, points).last().copied().unwrap_or(0);
+        let p = run.last().state.position_m;
+        let cross = leg_errors(&waypoints[k], &waypoints[k + 1], p.x, p.y).cross_m;
+        let overshoot = lane_overshoots(run).into_iter().reduce(f64::max);
+        let completed = run.ended_by == crate::engine::EndedBy::LastWaypoint;
+        vec![
+            row("leg", Some(format!("{} of {}", k + 1, waypoints.len() - 1))),
+            row("cross-track now", live_value(Some(cross), "m")),
+            row("largest overshoot", live_value(overshoot, "m")),
+            row("survey time", live_value(completed.then_some(run.end_time_s), "s")),
+        ]
+    }
+
+    fn set_run_settings(&mut self, dof: Dof, sample_rate_hz: f64) {
+        self.dof = dof;
+        self.sample_rate_hz = sample_rate_hz;
+    }
+
+    const SWEPT: &'static [&'static str] = &["spacing_m", "length_m"];
+
+    fn set_parameter(&mut self, field: &str, value: f64) -> Result<(), ParameterError> {
+        match field {
+            "spacing_m" => self.spacing_m = value,
+            "length_m" => self.length_m = value,
+            // A survey has no rudder angle of its own: the sweep's rudder axis must be a single 0.
+            "rudder_deg" if value == 0.0 => {}
+            "rudder_deg" => {
+                return Err(ParameterError::new(
+                    "rudder_deg",
+                    value,
+                    "a survey is steered by its guidance: sweep --rudder 0",
+                ))
+            }
+            _ => return Err(unknown_parameter(field, Self::KEY)),
+        }
+        Ok(())
+    }
+
+    fn scalars(&self, primary: &RunResult) -> Vec<Scalar> {
+        let overshoot = lane_overshoots(primary);
+        vec![
+            Scalar::flag("completed", primary.ended_by == crate::engine::EndedBy::LastWaypoint),
+            Scalar::number("survey_time_s", primary.end_time_s),
+            Scalar::number("max_lane_overshoot_m", overshoot.iter().copied().reduce(f64::max)),
+        ]
+    }
+}

@@ -1,0 +1,115 @@
+//! Surveys (reference `currents-guidance.md` §4): the lawnmower's waypoints, a survey completed lane by lane at
+//! narrow and wide spacings, in still water and in a cross current, the fin's cost and gain on it, and bad surveys
+//! refused by their flag.
+
+mod common;
+
+use common::{dorsal, stderr};
+use dorsal::maneuvers::survey::{SurveyReport, SurveySpec};
+use dorsal::prelude::*;
+
+#[test]
+fn the_lawnmowers_lanes_alternate_and_step_to_starboard() {
+    let spec = SurveySpec {
+        lanes: 3,
+        spacing_m: 10.0,
+        length_m: 50.0,
+        heading_deg: 90.0,
+        ..Default::default()
+    };
+    let w: Vec<(f64, f64)> = spec.waypoints().iter().map(|w| (w.x_m, w.y_m)).collect();
+    // Toward the east first; starboard of east is south (−x).
+    let expected = [
+        (0.0, 0.0),
+        (0.0, 50.0),
+        (-10.0, 50.0),
+        (-10.0, 0.0),
+        (-20.0, 0.0),
+        (-20.0, 50.0),
+    ];
+    for (got, want) in w.iter().zip(expected) {
+        assert!((got.0 - want.0).abs() < 1e-9 && (got.1 - want.1).abs() < 1e-9, "{w:?}");
+    }
+}
+
+#[test]
+fn a_survey_is_completed_lane_by_lane_at_narrow_and_wide_spacings_and_in_a_cross_current() {
+    let simulator = Simulator::new(Vehicle::default_remus()).unwrap();
+    let run = |spacing_m: f64, current: Option<Current>| {
+        let spec = SurveySpec {
+            spacing_m,
+            ..Default::default()
+        };
+        let mut m = spec.maneuver(VehicleChoice::default());
+        m.current = current;
+        let run = simulator.run(&m).unwrap();
+        SurveyReport::of(&run)
+    };
+    let (narrow, wide) = (run(8.0, None), run(40.0, None));
+    for r in [&narrow, &wide] {
+        assert!(r.mission.completed, "{r:?}");
+        assert_eq!(r.mission.legs.len(), 7, "4 lanes and the 3 turns between");
+        assert_eq!(r.lane_overshoot_m.len(), 3);
+    }
+    // A narrow spacing (a few tactical diameters) turns harder than the vehicle can: it overshoots farther.
+    assert!(narrow.max_lane_overshoot_m.unwrap() > wide.max_lane_overshoot_m.unwrap());
+    assert!(wide.mission.survey_time_s > narrow.mission.survey_time_s);
+    // ALOS holds the lanes in a cross current too: the lanes' cross-track error stays small.
+    let drifting = run(20.0, Some(Current::uniform(0.2, 90.0)));
+    assert!(drifting.mission.completed);
+    for lane in drifting.mission.legs.iter().step_by(2) {
+        assert!(lane.cross_track_final_m.abs() < 0.5, "{lane:?}");
+    }
+}
+
+#[test]
+fn the_fin_costs_drag_energy_on_a_survey_and_the_cli_compares_the_policies() {
+    let o = dorsal(&["survey", "--compare", "--json", "--sample-rate", "2"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let share = |k: &str| v[k]["fin_drag_energy_share"].as_f64().unwrap();
+    assert!(share("with_fin") > 0.0 && share("without_fin") == 0.0, "{v}");
+    assert!(v["with_fin"]["completed"].as_bool().unwrap());
+    let print = dorsal(&["survey", "--lanes", "2", "--print-maneuver"]);
+    let text = String::from_utf8_lossy(&print.stdout);
+    assert!(
+        text.contains("[[waypoint]]") && text.contains("maneuver = \"survey\""),
+        "{text}"
+    );
+    for (args, flag) in [
+        (vec!["survey", "--lanes", "1"], "--lanes"),
+        (vec!["survey", "--spacing", "3"], "--spacing"),
+        (vec!["survey", "--length", "-5"], "--length"),
+        (vec!["survey", "--fin", "never", "--dorsal-x", "0.1"], "--fin"),
+        (vec!["survey", "--guidance", "pursuit"], "--guidance"),
+    ] {
+        let o = dorsal(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        assert!(stderr(&o).contains(flag), "{args:?}: {}", stderr(&o));
+    }
+    let sweep = csv_rows(&dorsal(&[
+        "sweep",
+        "--maneuver",
+        "survey",
+        "--rudder",
+        "0",
+        "--spacing",
+        "10,30",
+        "--sample-rate",
+        "1",
+    ]));
+    assert_eq!(sweep.len(), 3, "{sweep:?}");
+    assert!(
+        sweep[0].contains(&"survey_time_s".to_string())
+            && sweep[0].ends_with(&["spacing_m".to_string(), "length_m".to_string()])
+    );
+}
+
+/// The rows of a CSV on standard output.
+fn csv_rows(o: &std::process::Output) -> Vec<Vec<String>> {
+    assert!(o.status.success(), "{}", stderr(o));
+    String::from_utf8_lossy(&o.stdout)
+        .lines()
+        .map(|l| l.split(',').map(str::to_string).collect())
+        .collect()
+}
