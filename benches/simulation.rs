@@ -67,6 +67,24 @@ fn turns(c: &mut Criterion) {
     });
 }
 
+/// A 4-lane, 100 m lawnmower survey by ALOS guidance, 3-DOF and 6-DOF (at depth, the depth autopilot on), to its
+/// last waypoint, with its metrics (the bounds: 20 ms and 100 ms).
+fn survey(c: &mut Criterion) {
+    use dorsal::maneuvers::survey::{SurveyReport, SurveySpec};
+    use dorsal::simulator::Simulator;
+    let simulator = Simulator::new(Vehicle::default_remus()).unwrap();
+    for (name, dof) in [("survey_4_lanes_100m_3dof", Dof::Three), ("survey_4_lanes_100m_6dof", Dof::Six)] {
+        let spec = SurveySpec {
+            dof,
+            ..Default::default()
+        };
+        let maneuver = spec.maneuver(Default::default());
+        c.bench_function(name, |b| {
+            b.iter(|| SurveyReport::of(&simulator.run(black_box(&maneuver)).unwrap()))
+        });
+    }
+}
+
 fn sweep(c: &mut Criterion) {
     let base = Vehicle::default_remus();
     let axes = SweepAxes {
@@ -295,6 +313,7 @@ criterion_group!(
     lab_session,
     rhs,
     turns,
+    survey,
     sweep,
     maneuvers,
     prediction,
