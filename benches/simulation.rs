@@ -73,7 +73,10 @@ fn survey(c: &mut Criterion) {
     use dorsal::maneuvers::survey::{SurveyReport, SurveySpec};
     use dorsal::simulator::Simulator;
     let simulator = Simulator::new(Vehicle::default_remus()).unwrap();
-    for (name, dof) in [("survey_4_lanes_100m_3dof", Dof::Three), ("survey_4_lanes_100m_6dof", Dof::Six)] {
+    for (name, dof) in [
+        ("survey_4_lanes_100m_3dof", Dof::Three),
+        ("survey_4_lanes_100m_6dof", Dof::Six),
+    ] {
         let spec = SurveySpec {
             dof,
             ..Default::default()

@@ -465,26 +465,18 @@ impl Engine<'_> {
         let (heading, r) = (state.attitude_rad.z, state.rate_rad_s.z);
         let rudder = match mode.rudder {
             RudderMode::Fixed(d) => d.clamp(-self.max_rudder_rad, self.max_rudder_rad),
-            RudderMode::Heading(sp) => {
-                setpoints.heading_rad = Some(sp);
-                let e = heading_error_rad(heading, sp);
-                let out = pid(
-                    e,
-                    r,
-                    extras[INT_HEADING],
-                    g.heading_kp,
-                    g.heading_kd,
-                    g.heading_ki,
-                    self.max_rudder_rad,
-                );
-                rates[INT_HEADING] = out.integrator_rate;
-                out.output
-            }
-            RudderMode::Guidance => {
-                let (waypoints, guidance) = self.mission.as_ref().expect("guidance steers a mission");
-                let errors = self.leg_errors(waypoints, mode.leg, state);
-                let (sp, integral_rate) = guidance.heading_setpoint(&errors, extras[INT_GUIDANCE]);
-                rates[INT_GUIDANCE] = integral_rate;
+            RudderMode::Heading(_) | RudderMode::Guidance => {
+                let sp = match mode.rudder {
+                    RudderMode::Heading(sp) => sp,
+                    _ => {
+                        // The mission's line-of-sight setpoint on its leg.
+                        let (waypoints, guidance) = self.mission.as_ref().expect("guidance steers a mission");
+                        let errors = self.leg_errors(waypoints, mode.leg, state);
+                        let (sp, integral_rate) = guidance.heading_setpoint(&errors, extras[INT_GUIDANCE]);
+                        rates[INT_GUIDANCE] = integral_rate;
+                        sp
+                    }
+                };
                 setpoints.heading_rad = Some(sp);
                 let e = heading_error_rad(heading, sp);
                 let out = pid(
