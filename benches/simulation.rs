@@ -67,18 +67,19 @@ fn turns(c: &mut Criterion) {
     });
 }
 
-/// A 4-lane, 100 m lawnmower survey by ALOS guidance, 3-DOF and 6-DOF (at depth, the depth autopilot on), to its
-/// last waypoint, with its metrics (the bounds: 20 ms and 100 ms).
+/// A 4-lane, 100 m lawnmower survey by ALOS guidance, 3-DOF and 6-DOF (at 10 m, by 3-D ALOS), to its last waypoint,
+/// with its metrics (the bounds: 20 ms and 100 ms).
 fn survey(c: &mut Criterion) {
     use dorsal::maneuvers::survey::{SurveyReport, SurveySpec};
     use dorsal::simulator::Simulator;
     let simulator = Simulator::new(Vehicle::default_remus()).unwrap();
-    for (name, dof) in [
-        ("survey_4_lanes_100m_3dof", Dof::Three),
-        ("survey_4_lanes_100m_6dof", Dof::Six),
+    for (name, dof, depth_m) in [
+        ("survey_4_lanes_100m_3dof", Dof::Three, None),
+        ("survey_4_lanes_100m_6dof_3d_alos", Dof::Six, Some(10.0)),
     ] {
         let spec = SurveySpec {
             dof,
+            depth_m,
             ..Default::default()
         };
         let maneuver = spec.maneuver(Default::default());

@@ -230,3 +230,48 @@ fn a_mission_file_reports_its_legs_and_csv_columns_and_bad_missions_are_named() 
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("waypoint[3].depth_m"), "{}", stderr(&o));
 }
+
+#[test]
+fn three_d_alos_follows_a_descending_leg_and_holds_the_level_one() {
+    let at = |x_m: f64, depth_m: f64| Waypoint {
+        x_m,
+        y_m: 0.0,
+        depth_m: Some(depth_m),
+    };
+    let mut m = Maneuver::new("dive".into(), VehicleChoice::default(), Dof::Six, 600.0, 5.0, vec![]);
+    m.waypoints = vec![at(0.0, 10.0), at(200.0, 20.0), at(400.0, 20.0)];
+    m.guidance = Some(Guidance::default());
+    m.initial.depth_m = Some(10.0);
+    let run = Simulator::new(Vehicle::default_remus()).unwrap().run(&m).unwrap();
+    assert_eq!(run.ended_by(), EndedBy::LastWaypoint);
+    let path = (-10.0f64).atan2(200.0);
+    let (waypoints, _) = run.maneuver().mission().unwrap();
+    let mid_descent: Vec<&RunSample> = run
+        .samples()
+        .iter()
+        .filter(|s| (60.0..140.0).contains(&s.state.position_m.x))
+        .collect();
+    for s in &mid_descent {
+        let depth = 10.0 + 10.0 * s.state.position_m.x / 200.0;
+        assert!(
+            (s.state.position_m.z - depth).abs() < 0.5,
+            "x {}: depth {}",
+            s.state.position_m.x,
+            s.state.position_m.z
+        );
+        assert_eq!(s.setpoints.depth_m.map(|d| (d - depth).abs() < 0.05), Some(true));
+    }
+    // The track descends at the path's angle (the pitch setpoint differs from it by the angle of attack, which the
+    // adaptive offset α̂ learns).
+    let (a, b) = (mid_descent[0].state.position_m, mid_descent[mid_descent.len() - 1].state.position_m);
+    let track = (-(b.z - a.z)).atan2(b.x - a.x);
+    assert!((track - path).abs() < 0.1 * path.abs(), "track {track} against the path's {path}");
+    let level: Vec<f64> = run
+        .samples()
+        .iter()
+        .filter(|s| s.state.position_m.x > 300.0)
+        .map(|s| s.state.position_m.z - waypoints[2].depth_m.unwrap())
+        .collect();
+    let rms = (level.iter().map(|e| e * e).sum::<f64>() / level.len() as f64).sqrt();
+    assert!(rms < 0.2, "the level leg's depth error RMS {rms}");
+}

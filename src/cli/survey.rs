@@ -95,6 +95,7 @@ pub fn run(args: &SurveyArgs) -> Result<()> {
             GuidanceFlag::Alos => Law::Alos,
         },
         dof: flags.dof.unwrap_or(Dof::Three),
+        depth_m: flags.depth,
         sample_rate_hz: flags.sample_rate,
     };
     let settle = |m| flags.apply(m);

@@ -11,6 +11,12 @@
 //!   ẏ_int = Δ·y_e / (Δ² + (y_e + κ·y_int)²).
 //! * `alos` (Fossen 2023): ψ_d = π_h − β̂ − atan(y_e/Δ), β̂̇ = γ·Δ·y_e / √(Δ² + y_e²), β̂ projected onto ±β_max.
 //!
+//! * 3-D ALOS (Fossen & Aguiar 2024), in 6-DOF when every waypoint has a depth and the law is `alos`: the leg's
+//!   vertical path angle π_v = atan2(−Δz, L_h) (positive climbing, as the pitch), the depth error z_e below the path,
+//!   and the pitch setpoint θ_d = π_v + α̂ + atan(z_e/Δ_v), α̂̇ = γ_v·Δ_v·z_e / √(Δ_v² + z_e²), α̂ projected onto
+//!   ±α_max, fed to the pitch loop of the depth autopilot (in place of its depth loop); θ_d is limited as that
+//!   loop's command is.
+//!
 //! Angles are wrapped by the heading autopilot, so a reversed leg turns the short way. The autopilot's derivative
 //! acts on the yaw rate, not on the error, so the step of ψ_d at a switch gives no derivative kick: no reference
 //! filter is used. The integrator of ILOS and ALOS starts from zero on each leg.
@@ -66,6 +72,15 @@ pub struct Guidance {
     /// ALOS projection bound on the crab-angle estimate β̂ (deg).
     #[serde(default = "default_max_crab")]
     pub alos_max_crab_deg: f64,
+    /// 3-D ALOS: the vertical look-ahead Δ_v (m).
+    #[serde(default = "default_lookahead")]
+    pub vertical_lookahead_m: f64,
+    /// 3-D ALOS: the adaptation gain γ_v of the pitch offset α̂ (1/s).
+    #[serde(default = "default_gamma")]
+    pub alos_pitch_gamma: f64,
+    /// 3-D ALOS: the projection bound on α̂ (deg).
+    #[serde(default = "default_max_pitch_offset")]
+    pub alos_max_pitch_offset_deg: f64,
 }
 
 fn default_law() -> Law {
@@ -86,6 +101,9 @@ fn default_gamma() -> f64 {
 fn default_max_crab() -> f64 {
     30.0
 }
+fn default_max_pitch_offset() -> f64 {
+    10.0
+}
 
 impl Default for Guidance {
     fn default() -> Self {
@@ -96,6 +114,9 @@ impl Default for Guidance {
             ilos_kappa: default_kappa(),
             alos_gamma: default_gamma(),
             alos_max_crab_deg: default_max_crab(),
+            vertical_lookahead_m: default_lookahead(),
+            alos_pitch_gamma: default_gamma(),
+            alos_max_pitch_offset_deg: default_max_pitch_offset(),
         }
     }
 }
@@ -126,6 +147,32 @@ pub fn leg_errors(from: &Waypoint, to: &Waypoint, x_m: f64, y_m: f64) -> LegErro
         cross_m: -px * s + py * c,
         remaining_m: dx.hypot(dy) - along_m,
     }
+}
+
+/// Where the vehicle is relative to a leg in the vertical plane (3-D ALOS).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VerticalErrors {
+    /// The vertical path angle π_v (rad, positive climbing).
+    pub path_rad: f64,
+    /// The path's depth at the vehicle's along-track position (m; the ends' depths beyond the leg).
+    pub path_depth_m: f64,
+    /// The depth error z_e (m, positive below the path), normal to the path.
+    pub depth_error_m: f64,
+}
+
+/// The vertical errors of the point (`x_m`, `y_m`, `depth_m`) on the leg from `from` to `to`; `None` unless both
+/// have a depth.
+pub fn vertical_errors(from: &Waypoint, to: &Waypoint, x_m: f64, y_m: f64, depth_m: f64) -> Option<VerticalErrors> {
+    let (z0, z1) = (from.depth_m?, to.depth_m?);
+    let length = (to.x_m - from.x_m).hypot(to.y_m - from.y_m);
+    let along = leg_errors(from, to, x_m, y_m).along_m;
+    let path_rad = (-(z1 - z0)).atan2(length);
+    let path_depth_m = z0 + (z1 - z0) * (along / length).clamp(0.0, 1.0);
+    Some(VerticalErrors {
+        path_rad,
+        path_depth_m,
+        depth_error_m: (depth_m - path_depth_m) * path_rad.cos(),
+    })
 }
 
 /// The leg of each point of a track, in order: the engine's switching rule replayed (a leg ends when the
@@ -175,6 +222,25 @@ impl Guidance {
         }
     }
 
+    /// Whether a 6-DOF mission on `waypoints` is steered in depth by 3-D ALOS (the law `alos`, every waypoint with
+    /// a depth).
+    pub fn steers_depth(&self, waypoints: &[Waypoint]) -> bool {
+        self.law == Law::Alos && waypoints.iter().all(|w| w.depth_m.is_some())
+    }
+
+    /// The pitch setpoint θ_d (rad, before the pitch command's limit) of 3-D ALOS and the rate of its offset α̂
+    /// (`offset`, rad).
+    pub fn pitch_setpoint(&self, e: &VerticalErrors, offset: f64) -> (f64, f64) {
+        let delta = self.vertical_lookahead_m;
+        let z = e.depth_error_m;
+        let bound = self.alos_max_pitch_offset_deg.to_radians();
+        let mut rate = self.alos_pitch_gamma * delta * z / (delta * delta + z * z).sqrt();
+        if (offset >= bound && rate > 0.0) || (offset <= -bound && rate < 0.0) {
+            rate = 0.0;
+        }
+        (e.path_rad + offset.clamp(-bound, bound) + (z / delta).atan(), rate)
+    }
+
     /// Checks the gains and the legs against the acceptance radius, naming the field.
     pub fn validate(&self, waypoints: &[Waypoint]) -> Result<(), ProgramError> {
         let bad = |field: &str, reason: String| ProgramError {
@@ -192,6 +258,13 @@ impl Guidance {
         positive("guidance.ilos_kappa", self.ilos_kappa, 100.0)?;
         positive("guidance.alos_gamma", self.alos_gamma, 10.0)?;
         positive("guidance.alos_max_crab_deg", self.alos_max_crab_deg, 90.0)?;
+        positive("guidance.vertical_lookahead_m", self.vertical_lookahead_m, 1000.0)?;
+        positive("guidance.alos_pitch_gamma", self.alos_pitch_gamma, 10.0)?;
+        positive(
+            "guidance.alos_max_pitch_offset_deg",
+            self.alos_max_pitch_offset_deg,
+            45.0,
+        )?;
         if waypoints.len() < 2 {
             return Err(bad(
                 "waypoint",

@@ -29,14 +29,14 @@ use crate::model::vehicle::{short_number, Vehicle};
 
 use autopilot::{heading_error_rad, pid, Gains};
 use current::RunCurrent;
-use guidance::{leg_errors, Guidance, Law, LegErrors, Waypoint};
+use guidance::{leg_errors, vertical_errors, Guidance, Law, LegErrors, Waypoint};
 use nalgebra::Vector3;
 use program::{FinCommand, Maneuver, PlaneCommand, ProgramError, RudderCommand, Step, Trigger, MAX_RUN_BYTES};
 use std::sync::Arc;
 use trajectory::{illinois, Trajectory};
 
 /// Servo and integrator states appended to the vehicle's.
-pub const EXTRA_STATES: usize = 8;
+pub const EXTRA_STATES: usize = 9;
 const SERVO_RUDDER: usize = 0;
 const SERVO_PLANE: usize = 1;
 const SERVO_DORSAL: usize = 2;
@@ -46,6 +46,8 @@ const INT_PITCH: usize = 5;
 const INT_YAW_RATE: usize = 6;
 /// The guidance law's integrator (ILOS's y_int, ALOS's crab-angle estimate).
 const INT_GUIDANCE: usize = 7;
+/// 3-D ALOS's pitch offset α̂.
+const INT_GUIDANCE_PITCH: usize = 8;
 
 /// Largest plausible speed of the vehicle (m/s); faster means the model left its domain.
 const MAX_PLAUSIBLE_SPEED_M_S: f64 = 20.0;
@@ -66,6 +68,8 @@ enum PlaneMode {
     Fixed(f64),
     Depth(f64),
     Pitch(f64),
+    /// The pitch loop follows 3-D ALOS's setpoint.
+    Guidance,
 }
 
 /// The program's state between discontinuities.
@@ -510,6 +514,18 @@ impl Engine<'_> {
         let pitch_setpoint = match mode.plane {
             PlaneMode::Fixed(_) => None,
             PlaneMode::Pitch(sp) => Some(sp),
+            PlaneMode::Guidance => {
+                let (waypoints, guidance) = self.mission.as_ref().expect("guidance steers a mission");
+                let k = mode.leg.min(waypoints.len() - 2);
+                let p = state.position_m;
+                vertical_errors(&waypoints[k], &waypoints[k + 1], p.x, p.y, p.z).map(|e| {
+                    setpoints.depth_m = Some(e.path_depth_m);
+                    let (sp, offset_rate) = guidance.pitch_setpoint(&e, extras[INT_GUIDANCE_PITCH]);
+                    rates[INT_GUIDANCE_PITCH] = offset_rate;
+                    let limit = rad_from_deg(g.max_pitch_command_deg);
+                    sp.clamp(-limit, limit)
+                })
+            }
             PlaneMode::Depth(sp) => {
                 setpoints.depth_m = Some(sp);
                 // θd = kp·(z − zd) + ki·∫(z − zd): deeper than wanted → nose up.
@@ -587,6 +603,7 @@ impl Engine<'_> {
             w[v + i] = self.rates_rad_s[i] > 0.0;
         }
         w[v + INT_HEADING] = matches!(mode.rudder, RudderMode::Heading(_) | RudderMode::Guidance);
+        w[v + INT_GUIDANCE_PITCH] = mode.plane == PlaneMode::Guidance;
         w[v + INT_GUIDANCE] =
             mode.rudder == RudderMode::Guidance && self.mission.as_ref().is_some_and(|(_, g)| g.law != Law::Los);
         w[v + INT_YAW_RATE] = matches!(mode.rudder, RudderMode::YawRate(_));
@@ -626,6 +643,11 @@ impl Engine<'_> {
             return f64::INFINITY;
         };
         self.leg_errors(waypoints, mode.leg, state).remaining_m - guidance.acceptance_radius_m
+    }
+
+    /// Whether 3-D ALOS steers the depth (a 6-DOF mission by `alos` whose waypoints all have depths).
+    fn steers_depth(&self) -> bool {
+        self.dof == Dof::Six && self.mission.as_ref().is_some_and(|(w, g)| g.steers_depth(w))
     }
 
     /// The depth of the waypoint leg `leg` goes to, if it names one (m).
@@ -844,7 +866,9 @@ impl RunState {
             } else {
                 RudderMode::Fixed(0.0)
             },
-            plane: if maneuver.depth_hold_at_start() {
+            plane: if maneuver.depth_hold_at_start() && engine.steers_depth() {
+                PlaneMode::Guidance
+            } else if maneuver.depth_hold_at_start() {
                 PlaneMode::Depth(engine.leg_depth_m(0).unwrap_or(depth0))
             } else {
                 PlaneMode::Fixed(0.0)
@@ -1249,6 +1273,7 @@ impl RunState {
         let v = engine.vehicle_states();
         if y.len() > v {
             y[v + INT_GUIDANCE] = 0.0;
+            y[v + INT_GUIDANCE_PITCH] = 0.0;
         }
         if let (PlaneMode::Depth(_), Some(depth)) = (self.mode.plane, engine.leg_depth_m(self.mode.leg)) {
             self.mode.plane = PlaneMode::Depth(depth);

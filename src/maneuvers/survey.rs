@@ -33,6 +33,10 @@ pub struct SurveySpec {
     /// 3-DOF or 6-DOF (at depth, the depth autopilot on).
     #[serde(skip)]
     pub dof: Dof,
+    /// 6-DOF: the survey's depth (m), given to every waypoint, so that ALOS steers the depth too (3-D ALOS); none:
+    /// the depth autopilot holds the start depth.
+    #[serde(skip)]
+    pub depth_m: Option<f64>,
     /// Output sample rate (Hz).
     #[serde(skip)]
     pub sample_rate_hz: f64,
@@ -47,6 +51,7 @@ impl Default for SurveySpec {
             heading_deg: 0.0,
             law: Law::Alos,
             dof: Dof::Three,
+            depth_m: None,
             sample_rate_hz: 5.0,
         }
     }
@@ -65,7 +70,7 @@ impl SurveySpec {
             Waypoint {
                 x_m: along * c - across * s,
                 y_m: along * s + across * c,
-                depth_m: None,
+                depth_m: self.depth_m.filter(|_| self.dof == Dof::Six),
             }
         };
         (0..self.lanes)
@@ -103,6 +108,9 @@ impl SurveySpec {
             self.sample_rate_hz,
             Vec::new(),
         );
+        if self.dof == Dof::Six {
+            m.initial.depth_m = self.depth_m;
+        }
         m.waypoints = self.waypoints();
         m.guidance = Some(Guidance {
             law: self.law,
