@@ -263,9 +263,15 @@ fn three_d_alos_follows_a_descending_leg_and_holds_the_level_one() {
     }
     // The track descends at the path's angle (the pitch setpoint differs from it by the angle of attack, which the
     // adaptive offset α̂ learns).
-    let (a, b) = (mid_descent[0].state.position_m, mid_descent[mid_descent.len() - 1].state.position_m);
+    let (a, b) = (
+        mid_descent[0].state.position_m,
+        mid_descent[mid_descent.len() - 1].state.position_m,
+    );
     let track = (-(b.z - a.z)).atan2(b.x - a.x);
-    assert!((track - path).abs() < 0.1 * path.abs(), "track {track} against the path's {path}");
+    assert!(
+        (track - path).abs() < 0.1 * path.abs(),
+        "track {track} against the path's {path}"
+    );
     let level: Vec<f64> = run
         .samples()
         .iter()
@@ -274,4 +280,37 @@ fn three_d_alos_follows_a_descending_leg_and_holds_the_level_one() {
         .collect();
     let rms = (level.iter().map(|e| e * e).sum::<f64>() / level.len() as f64).sqrt();
     assert!(rms < 0.2, "the level leg's depth error RMS {rms}");
+}
+
+#[test]
+fn the_mission_triggers_are_checked_against_the_mission() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("m.toml");
+    let base = "name = \"t\"\ndof = 3\nduration_s = 100.0\n";
+    let legs = "[[waypoint]]\nx_m = 0.0\ny_m = 0.0\n[[waypoint]]\nx_m = 100.0\ny_m = 0.0\n";
+    for (extra, field) in [
+        (
+            "[[step]]\nwhen = { leg_started = 1 }\nrudder_deg = 5.0\n",
+            "step[0].when.leg_started",
+        ),
+        (
+            "[[step]]\nwhen = { on_path = { cross_track_m = 0.0, heading_deg = 5.0 } }\nrudder_deg = 5.0\n",
+            "step[0].when.on_path.cross_track_m",
+        ),
+    ] {
+        std::fs::write(&file, format!("{base}{legs}{extra}")).unwrap();
+        let o = dorsal(&["run", file.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "{extra}");
+        assert!(stderr(&o).contains(field), "{extra}: {}", stderr(&o));
+    }
+    std::fs::write(
+        &file,
+        format!(
+            "{base}[[step]]\nwhen = {{ on_path = {{ cross_track_m = 1.0, heading_deg = 5.0 }} }}\nrudder_deg = 5.0\n"
+        ),
+    )
+    .unwrap();
+    let o = dorsal(&["run", file.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("needs a mission"), "{}", stderr(&o));
 }

@@ -113,3 +113,49 @@ fn csv_rows(o: &std::process::Output) -> Vec<Vec<String>> {
         .map(|l| l.split(',').map(str::to_string).collect())
         .collect()
 }
+
+#[test]
+fn the_fin_in_the_turns_is_erected_as_each_turn_starts_and_folded_on_the_new_lane() {
+    let o = dorsal(&["survey", "--fin", "turns", "--json", "--sample-rate", "5"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let turns: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let share = |args: &[&str]| {
+        let o = dorsal(args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        v["fin_drag_energy_share"].as_f64().unwrap()
+    };
+    let (never, always) = (
+        share(&["survey", "--fin", "never", "--json", "--sample-rate", "5"]),
+        share(&["survey", "--fin", "always", "--json", "--sample-rate", "5"]),
+    );
+    let in_turns = turns["fin_drag_energy_share"].as_f64().unwrap();
+    assert!(
+        never == 0.0 && 0.0 < in_turns && in_turns < 0.5 * always,
+        "{never} {in_turns} {always}"
+    );
+    assert!(turns["completed"].as_bool().unwrap());
+    // The events: each of the three turns erects the fin at its start, and it folds once on the next lane.
+    let simulator = Simulator::new({
+        let mut v = Vehicle::default_remus();
+        v.dorsal_fin.deployed = false;
+        v
+    })
+    .unwrap();
+    let spec = SurveySpec {
+        fin: dorsal::maneuvers::survey::FinPolicy::Turns,
+        ..Default::default()
+    };
+    let run = simulator.run(&spec.maneuver(VehicleChoice::default())).unwrap();
+    let labels: Vec<&str> = run.events().iter().map(|e| e.label.as_str()).collect();
+    assert_eq!(labels.iter().filter(|l| l.contains("erect")).count(), 3, "{labels:?}");
+    assert_eq!(labels.iter().filter(|l| l.contains("fold")).count(), 3, "{labels:?}");
+    for e in run.events().iter().filter(|e| e.label.contains("fold")) {
+        let sample = run.sample_at(e.time_s + 1e-6);
+        assert!(sample.fin_fraction > 0.0, "folding starts from erected");
+        let p = e.state.position_m;
+        // On a lane: within 1 m of one of the lanes' lines, y = 0, 20, 40, 60 m.
+        let lane_y = (p.y / 20.0).round() * 20.0;
+        assert!((p.y - lane_y).abs() < 1.0 + 1e-6, "folded at {p}");
+    }
+}

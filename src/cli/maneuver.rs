@@ -304,9 +304,9 @@ pub fn execute<S: StandardManeuver>(
         return Ok(());
     }
     let (csv, rrd) = flags.output.reserve()?;
-    let run_on = |vehicle: &Vehicle| -> Result<Vec<LabelledRun>> {
+    let run_on = |vehicle: &Vehicle, program: &Maneuver| -> Result<Vec<LabelledRun>> {
         let simulator = Simulator::new(vehicle.clone())?;
-        params.run_program(&simulator, &primary).map_err(|e| {
+        params.run_program(&simulator, program).map_err(|e| {
             let name = primary.name.clone();
             match e {
                 StandardError::Run(e) => flag_error(anyhow::Error::new(e).context(name), names.duration),
@@ -314,11 +314,17 @@ pub fn execute<S: StandardManeuver>(
             }
         })
     };
-    let runs = run_on(&vehicle)?;
+    let runs = run_on(&vehicle, &primary)?;
     let bare_runs = if flags.compare {
         let mut bare = vehicle.clone();
         bare.dorsal_fin.deployed = false;
-        Some((bare.clone(), run_on(&bare)?))
+        // Without the fin throughout: the program's fin commands (a survey's fin in the turns) left out too.
+        let mut bare_program = primary.clone();
+        for step in &mut bare_program.steps {
+            step.dorsal = None;
+            step.dorsal_angle_deg = None;
+        }
+        Some((bare.clone(), run_on(&bare, &bare_program)?))
     } else {
         None
     };

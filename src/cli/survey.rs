@@ -7,7 +7,7 @@ use clap::{Args, ValueEnum};
 use super::args::finite;
 use super::maneuver::{execute, FlagNames, ManeuverFlags};
 use crate::engine::guidance::Law;
-use crate::maneuvers::survey::SurveySpec;
+use crate::maneuvers::survey::{FinPolicy, SurveySpec};
 use crate::model::motion::Dof;
 
 /// The line-of-sight law of `--guidance`.
@@ -23,11 +23,13 @@ pub enum GuidanceFlag {
 
 /// When the dorsal fin is erected.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum FinPolicy {
+pub enum FinFlag {
     /// Retracted throughout (as `--no-dorsal`).
     Never,
     /// Erected throughout (the vehicle file's fin, or the one the dorsal flags give).
     Always,
+    /// Erected as each turn starts, folded once on the new lane (|y_e| < 1 m, heading within 10°).
+    Turns,
 }
 
 /// Flags of `dorsal survey`.
@@ -48,9 +50,9 @@ pub struct SurveyArgs {
     /// The line-of-sight law.
     #[arg(long, value_enum, default_value = "alos")]
     pub guidance: GuidanceFlag,
-    /// When the dorsal fin is erected (`--compare` runs both: always, then never).
+    /// When the dorsal fin is erected (`--compare`: `always`, or `turns`, against `never`).
     #[arg(long, value_enum, default_value = "never")]
-    pub fin: FinPolicy,
+    pub fin: FinFlag,
     #[command(flatten)]
     pub flags: ManeuverFlags,
 }
@@ -72,17 +74,29 @@ pub fn run(args: &SurveyArgs) -> Result<()> {
     let mut flags = args.flags.clone();
     let v = &flags.vehicle;
     let geometry = v.dorsal_x.is_some() || v.dorsal_area.is_some() || v.dorsal_angle.is_some();
-    // `--compare` sets the fin erected against it retracted.
-    let fin = if flags.compare { FinPolicy::Always } else { args.fin };
+    // `--compare` sets the fin erected (always, or in the turns) against it retracted.
+    let fin = match args.fin {
+        FinFlag::Never if flags.compare => FinFlag::Always,
+        other => other,
+    };
+    if fin != FinFlag::Never && v.no_dorsal {
+        bail!(
+            "--fin {}: conflicts with --no-dorsal",
+            if fin == FinFlag::Always { "always" } else { "turns" }
+        );
+    }
     match fin {
-        FinPolicy::Never if geometry => bail!("--fin never: the dorsal flags erect the fin; give --fin always"),
-        FinPolicy::Never => flags.vehicle.no_dorsal = true,
-        FinPolicy::Always if v.no_dorsal => bail!("--fin always: conflicts with --no-dorsal"),
-        FinPolicy::Always if !geometry => {
+        FinFlag::Never if geometry => bail!("--fin never: the dorsal flags erect the fin; give --fin always"),
+        FinFlag::Never => flags.vehicle.no_dorsal = true,
+        _ if !geometry => {
             // The vehicle file's own fin, erected.
             flags.vehicle.dorsal_x = Some(flags.vehicle.base_vehicle()?.dorsal_fin.x_m);
         }
-        FinPolicy::Always => {}
+        _ => {}
+    }
+    if fin == FinFlag::Turns {
+        // The fin's geometry kept, retracted at the start: the program erects it in the turns.
+        flags.vehicle.no_dorsal = true;
     }
     let spec = SurveySpec {
         lanes: args.lanes,
@@ -93,6 +107,13 @@ pub fn run(args: &SurveyArgs) -> Result<()> {
             GuidanceFlag::Los => Law::Los,
             GuidanceFlag::Ilos => Law::Ilos,
             GuidanceFlag::Alos => Law::Alos,
+        },
+        fin: if fin == FinFlag::Turns {
+            FinPolicy::Turns
+        } else if fin == FinFlag::Always {
+            FinPolicy::Always
+        } else {
+            FinPolicy::Never
         },
         dof: flags.dof.unwrap_or(Dof::Three),
         depth_m: flags.depth,

@@ -626,6 +626,16 @@ impl Engine<'_> {
                 let index = if self.dof == Dof::Three { 5 } else { 11 };
                 self.derivative(mode, t, y)[index].abs().to_degrees() - tolerance_deg_s2
             }
+            Trigger::LegStarted(_) => return None,
+            Trigger::OnPath {
+                cross_track_m,
+                heading_deg,
+            } => {
+                let (waypoints, _) = self.mission.as_ref()?;
+                let e = self.leg_errors(waypoints, mode.leg, &s);
+                let off_heading = heading_error_rad(s.attitude_rad.z, e.path_rad).abs();
+                (e.cross_m.abs() - cross_track_m).max(off_heading.to_degrees() - heading_deg)
+            }
         })
     }
 
@@ -1212,7 +1222,10 @@ impl RunState {
             let g0 = engine
                 .trigger_value(&trigger, &self.mode, self.t, &y)
                 .expect("a state trigger");
-            if matches!(trigger, Trigger::YawRateSteady { .. }) && g0 <= 0.0 && resume.is_none() {
+            if matches!(trigger, Trigger::YawRateSteady { .. } | Trigger::OnPath { .. })
+                && g0 <= 0.0
+                && resume.is_none()
+            {
                 // Already steady when it became armed: fire now (the segment it would have started is none).
                 let stop = self.fire_next(engine, maneuver, &mut y);
                 self.y.copy_from_slice(&y);
@@ -1298,6 +1311,7 @@ impl RunState {
             let due = match step.when {
                 Trigger::TimeS(at) => at <= self.t + 1e-9,
                 Trigger::AfterS(after) => self.last_fire_s + after <= self.t + 1e-9,
+                Trigger::LegStarted(k) => self.mode.leg >= k,
                 _ => false,
             };
             if !due {
@@ -1336,6 +1350,8 @@ impl RunState {
                 segment_end = segment_end.min(self.last_fire_s + after);
                 armed = false;
             }
+            // A leg starts at a segment's start (a switch ends the segment before it): not watched within one.
+            Some(Trigger::LegStarted(_)) => armed = false,
             Some(Trigger::YawRateSteady { min_s, .. }) if self.last_fire_s + min_s > self.t + 1e-9 => {
                 segment_end = segment_end.min(self.last_fire_s + min_s);
                 armed = false;

@@ -445,10 +445,20 @@ pub enum Trigger {
         /// Not before this long after the previous step (s).
         min_s: f64,
     },
+    /// When the mission's leg k starts (0-based: leg k runs from waypoint k to k + 1).
+    LegStarted(usize),
+    /// When the vehicle is on its mission leg's path: |cross-track error| below `cross_track_m` and its heading
+    /// within `heading_deg` of the path.
+    OnPath {
+        /// The largest |y_e| (m).
+        cross_track_m: f64,
+        /// The largest |ψ − π_h| (deg).
+        heading_deg: f64,
+    },
 }
 
 /// The conditions a step's `when` table takes (exactly one), as written in a maneuver file.
-pub const TRIGGER_KEYS: [&str; 8] = [
+pub const TRIGGER_KEYS: [&str; 10] = [
     "time_s",
     "after_s",
     "heading_change_deg",
@@ -457,6 +467,8 @@ pub const TRIGGER_KEYS: [&str; 8] = [
     "yaw_rate_deg_s",
     "pitch_rate_deg_s",
     "yaw_rate_steady",
+    "leg_started",
+    "on_path",
 ];
 
 /// Checks each `[step.when]` of a maneuver's table before serde reads it, so that two conditions or an unknown one
@@ -511,6 +523,11 @@ impl Trigger {
             Trigger::YawRateSteady { tolerance_deg_s2, .. } => {
                 format!("yaw rate steady (|ṙ| < {tolerance_deg_s2} deg/s²)")
             }
+            Trigger::LegStarted(k) => format!("leg {k} starts"),
+            Trigger::OnPath {
+                cross_track_m,
+                heading_deg,
+            } => format!("on the path (|y_e| < {cross_track_m} m, heading within {heading_deg}°)"),
         }
     }
 
@@ -713,6 +730,25 @@ impl Maneuver {
                     )?;
                     check_range(&field("when.yaw_rate_steady.min_s"), min_s, 0.0, self.duration_s, "s")?;
                 }
+                Trigger::LegStarted(k) => {
+                    let legs = self.waypoints.len().saturating_sub(1);
+                    if k >= legs {
+                        return Err(bad(
+                            field("when.leg_started"),
+                            format!("{k}: the mission has {legs} legs (0 to {})", legs.saturating_sub(1)),
+                        ));
+                    }
+                }
+                Trigger::OnPath {
+                    cross_track_m,
+                    heading_deg,
+                } => {
+                    if self.waypoints.is_empty() {
+                        return Err(bad(field("when.on_path"), "needs a mission: give [[waypoint]] entries"));
+                    }
+                    check_range(&field("when.on_path.cross_track_m"), cross_track_m, 1e-3, 1000.0, "m")?;
+                    check_range(&field("when.on_path.heading_deg"), heading_deg, 1e-3, 180.0, "deg")?;
+                }
             }
             if step.when.is_vertical() && self.dof() == Dof::Three {
                 return Err(bad(field("when"), "a pitch or depth trigger needs dof = 6"));
@@ -854,13 +890,19 @@ dorsal = "deploy"
 
     #[test]
     fn every_listed_condition_is_one_the_trigger_reads() {
+        // A mission, so that its triggers have legs to read.
+        let waypoints = "[[waypoint]]\nx_m = 0.0\ny_m = 0.0\n[[waypoint]]\nx_m = 100.0\ny_m = 0.0\n\
+                         [[waypoint]]\nx_m = 100.0\ny_m = 100.0\n";
         for key in TRIGGER_KEYS {
-            let value = if key == "yaw_rate_steady" {
-                "{ tolerance_deg_s2 = 0.01, min_s = 1.0 }"
-            } else {
-                "1.0"
+            let value = match key {
+                "yaw_rate_steady" => "{ tolerance_deg_s2 = 0.01, min_s = 1.0 }",
+                "leg_started" => "1",
+                "on_path" => "{ cross_track_m = 1.0, heading_deg = 5.0 }",
+                _ => "1.0",
             };
-            let text = format!("name = \"t\"\ndof = 6\nduration_s = 10.0\n[[step]]\nwhen = {{ {key} = {value} }}\n");
+            let text = format!(
+                "name = \"t\"\ndof = 6\nduration_s = 10.0\n[[step]]\nwhen = {{ {key} = {value} }}\n{waypoints}"
+            );
             let m = Maneuver::from_toml_str(&text).unwrap_or_else(|e| panic!("{key}: {e}"));
             let written = m.to_toml_string();
             assert!(written.contains(key), "{key} is written back as such: {written}");

@@ -10,7 +10,7 @@ use super::catalogue::{unknown_parameter, LabelledRun, MetricRow, ParameterError
 use super::mission::MissionReport;
 use super::summary::{live_value, row, Summary};
 use crate::engine::guidance::{leg_errors, leg_of_each, Guidance, Law, Waypoint};
-use crate::engine::program::{Maneuver, VehicleChoice, MAX_DURATION_S};
+use crate::engine::program::{FinCommand, Maneuver, Step, Trigger, VehicleChoice, MAX_DURATION_S};
 use crate::engine::RunResult;
 use crate::model::motion::Dof;
 use crate::model::vehicle::{short_number, Vehicle};
@@ -30,6 +30,9 @@ pub struct SurveySpec {
     pub heading_deg: f64,
     /// The line-of-sight law.
     pub law: Law,
+    /// When the dorsal fin is erected: `turns` erects it as each turn starts and folds it once on the new lane
+    /// (the vehicle's fin starting retracted); `never` and `always` leave it as the vehicle has it.
+    pub fin: FinPolicy,
     /// 3-DOF or 6-DOF (at depth, the depth autopilot on).
     #[serde(skip)]
     pub dof: Dof,
@@ -50,12 +53,31 @@ impl Default for SurveySpec {
             length_m: 100.0,
             heading_deg: 0.0,
             law: Law::Alos,
+            fin: FinPolicy::Never,
             dof: Dof::Three,
             depth_m: None,
             sample_rate_hz: 5.0,
         }
     }
 }
+
+/// When a survey erects its dorsal fin.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum FinPolicy {
+    /// Retracted throughout.
+    Never,
+    /// Erected throughout.
+    Always,
+    /// Erected as each turn starts, folded once the vehicle is on the new lane (within [`ON_LANE_M`] and
+    /// [`ON_LANE_DEG`]).
+    Turns,
+}
+
+/// `--fin turns` folds the fin once the vehicle is this close to the new lane (m) …
+pub const ON_LANE_M: f64 = 1.0;
+/// … and its heading this close to the lane's (deg).
+pub const ON_LANE_DEG: f64 = 10.0;
 
 /// The fraction of a lane, from its start, in which the overshoot after the turn into it is measured.
 const OVERSHOOT_PART: f64 = 0.3;
@@ -91,6 +113,38 @@ impl SurveySpec {
         (2.0 * path + 120.0).min(MAX_DURATION_S)
     }
 
+    /// The steps of `--fin turns`: at the start of each turn (the odd legs) erect the fin; when the next lane
+    /// starts, wait until the vehicle is on it, then fold the fin.
+    fn fin_steps(&self) -> Vec<Step> {
+        (1..2 * self.lanes - 1)
+            .step_by(2)
+            .flat_map(|turn| {
+                [
+                    Step {
+                        label: Some(format!("turn {}: erect the fin", turn.div_ceil(2))),
+                        when: Trigger::LegStarted(turn),
+                        dorsal: Some(FinCommand::Deploy),
+                        ..Default::default()
+                    },
+                    Step {
+                        label: Some(format!("lane {}", turn.div_ceil(2) + 1)),
+                        when: Trigger::LegStarted(turn + 1),
+                        ..Default::default()
+                    },
+                    Step {
+                        label: Some("on the lane: fold the fin".into()),
+                        when: Trigger::OnPath {
+                            cross_track_m: ON_LANE_M,
+                            heading_deg: ON_LANE_DEG,
+                        },
+                        dorsal: Some(FinCommand::Retract),
+                        ..Default::default()
+                    },
+                ]
+            })
+            .collect()
+    }
+
     /// The survey's program: its waypoints with the law's default gains.
     pub fn maneuver(&self, vehicle: VehicleChoice) -> Maneuver {
         let name = format!(
@@ -112,6 +166,9 @@ impl SurveySpec {
             m.initial.depth_m = self.depth_m;
         }
         m.waypoints = self.waypoints();
+        if self.fin == FinPolicy::Turns {
+            m.steps = self.fin_steps();
+        }
         m.guidance = Some(Guidance {
             law: self.law,
             ..Default::default()
