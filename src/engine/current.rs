@@ -3,13 +3,13 @@
 //! from north = x) and an optional vertical speed w_c; uniform, as a piecewise-linear depth profile, and slowly
 //! varying (a first-order Gauss–Markov process on speed and direction, seeded and saturated).
 //!
-//! How the engine uses it: the integrated body velocity is the velocity relative to the water,
-//! ν_r = ν − ν_c, so every hydrodynamic load (added-mass inertia and Coriolis, damping and cross-flow, body lift,
-//! fin lift and drag, the propeller) sees the relative flow. For a current constant in NED the rigid body's
-//! M_RB·ν̇ + C_RB(ν)·ν equals M_RB·ν̇_r + C_RB(ν_r)·ν_r (Fossen 2021, Property 10.1), so the relative motion is the
-//! still-water motion exactly (Galilean invariance) and the position moves by R·ν_r + v_c. A current that changes
-//! along the vehicle's path (in time or with depth) adds the rigid body's share of the water's acceleration,
-//! −M_RB·Rᵀ·a_c (Fossen's model: no Froude–Krylov force).
+//! How the engine uses it: the integrated body velocity is the velocity relative to the water, ν_r = ν − ν_c, so
+//! every hydrodynamic load (added-mass inertia and Coriolis, damping and cross-flow, body lift, fin lift and drag,
+//! the propeller) sees the relative flow. For a current constant in NED the rigid body's M_RB·ν̇ + C_RB(ν)·ν equals
+//! M_RB·ν̇_r + C_RB(ν_r)·ν_r (Fossen 2021 §10.3), so the relative motion is the still-water motion exactly (Galilean
+//! invariance) and the position moves by R·ν_r + v_c. A current that changes along the vehicle's path (in time or
+//! with depth) adds the rigid body's share of the water's acceleration, −M_RB·Rᵀ·a_c (Fossen's model: no
+//! Froude–Krylov force).
 
 use nalgebra::Vector3;
 use rand::SeedableRng;
