@@ -79,6 +79,17 @@ impl MissionReport {
             let (k, p) = (legs_of[i], samples[i].state.position_m);
             leg_errors(&waypoints[k], &waypoints[k + 1], p.x, p.y).cross_m
         };
+        // The propulsive power and the power against the fin's drag at each sample (W), each evaluated once.
+        let powers: Vec<(f64, f64)> = (0..samples.len())
+            .map(|i| {
+                let f = run.forces_at_sample(i);
+                let u = samples[i].state.velocity_m_s.x;
+                (
+                    f.get(Family::Propulsion)[0] * u,
+                    (-f.get(Family::DorsalFin)[0]).max(0.0) * u,
+                )
+            })
+            .collect();
         let mut legs: Vec<LegReport> = Vec::new();
         let (mut energy, mut fin_energy, mut distance, mut square_sum) = (0.0, 0.0, 0.0, 0.0);
         let mut start = 0;
@@ -86,15 +97,7 @@ impl MissionReport {
             square_sum += cross_of(i).powi(2);
             if i > 0 {
                 let dt = samples[i].time_s - samples[i - 1].time_s;
-                let (a, b) = (run.forces_at_sample(i - 1), run.forces_at_sample(i));
-                let power = |f: &crate::model::forces::ForceBreakdown, j: usize| {
-                    let u = samples[j].state.velocity_m_s.x;
-                    (
-                        f.get(Family::Propulsion)[0] * u,
-                        (-f.get(Family::DorsalFin)[0]).max(0.0) * u,
-                    )
-                };
-                let (pa, pb) = (power(&a, i - 1), power(&b, i));
+                let (pa, pb) = (powers[i - 1], powers[i]);
                 energy += 0.5 * (pa.0 + pb.0) * dt;
                 fin_energy += 0.5 * (pa.1 + pb.1) * dt;
                 distance += (samples[i].state.position_m.xy() - samples[i - 1].state.position_m.xy()).norm();
