@@ -33,6 +33,16 @@ pub const FIN_COLOR: [u8; 3] = [60, 60, 66];
 /// Dorsal-fin colour.
 pub const DORSAL_COLOR: [u8; 3] = [200, 40, 50];
 
+/// Colour of a mission's planned path and its waypoints (sRGB).
+pub const PATH_COLOR: [u8; 3] = [250, 240, 160];
+
+/// Colour of the ocean current's arrows (sRGB).
+pub const CURRENT_COLOR: [u8; 3] = [90, 230, 200];
+
+/// Current arrows are drawn this many metres long per m/s of current (10 m per m/s: a 0.3 m/s current's arrow is
+/// 3 m, twice the vehicle).
+pub const CURRENT_ARROW_M_PER_M_S: f64 = 10.0;
+
 /// Where each family's arrow starts, in the body frame (m): its point of application.
 pub fn application_point(model: &Model, family: Family, wrench: &Wrench) -> [f64; 3] {
     let c = &model.coefficients;

@@ -210,7 +210,7 @@ fn the_stability_panel_agrees_with_dorsal_stability() {
 #[test]
 fn the_shipped_scenarios_load_and_run_with_their_ghosts() {
     let scenarios = Scenario::shipped();
-    assert_eq!(scenarios.len(), 5);
+    assert_eq!(scenarios.len(), 7);
     for sc in scenarios {
         let words = sc.caption.split_whitespace().count();
         assert!((25..=90).contains(&words), "{}: {words} words", sc.title);
@@ -226,6 +226,7 @@ fn the_shipped_scenarios_load_and_run_with_their_ghosts() {
                 let ghost = dorsal::input::maneuver_vehicle(&m, file).unwrap();
                 Some(GhostSpec::Vehicle(Box::new(ghost)))
             }
+            Some(ScenarioGhost::Guidance(g)) => Some(GhostSpec::Guidance(*g)),
             None => None,
         };
         assert!(ghost.is_some(), "{}: every lesson compares", sc.title);
@@ -242,6 +243,42 @@ fn the_shipped_scenarios_load_and_run_with_their_ghosts() {
             sc.title
         );
     }
+}
+
+/// The cross-current lesson's numbers: the LOS ghost settles at Δ·tan(asin(V_c/U)) east of the path (reference
+/// `currents-guidance.md` §3, within 10 %), the ALOS vehicle within 0.3 m of it.
+#[test]
+fn the_cross_current_lesson_shows_the_los_offset_and_alos_removing_it() {
+    let sc = Scenario::shipped()
+        .into_iter()
+        .find(|s| s.title == "LOS vs ALOS in a cross current")
+        .expect("the lesson is shipped");
+    let Some(ScenarioGhost::Guidance(los)) = sc.ghost else {
+        panic!("its ghost flies another law")
+    };
+    let file = std::path::Path::new("assets/scenarios/x.toml");
+    let vehicle = dorsal::input::maneuver_vehicle(&sc.maneuver, file).unwrap();
+    let mut s = Session::start(vehicle, sc.maneuver.clone(), false, Some(GhostSpec::Guidance(los))).unwrap();
+    s.advance(1e9).unwrap();
+    let (alos, los) = (&s.main, s.ghost.as_ref().unwrap());
+    let t = s.time_s;
+    let (alos_y, los_y) = (
+        alos.track_at(t).unwrap().errors.cross_m,
+        los.track_at(t).unwrap().errors.cross_m,
+    );
+    // East of a leg heading north is to starboard: positive.
+    let current = sc.maneuver.current.as_ref().unwrap().speed_m_s.unwrap();
+    let u = los.sample_at(t).state.velocity_m_s.norm();
+    let expected = los.maneuver.mission().unwrap().1.lookahead_m * (current / u).asin().tan();
+    assert!(
+        (los_y - expected).abs() < 0.1 * expected,
+        "LOS {los_y} m vs {expected} m"
+    );
+    assert!(alos_y.abs() < 0.3, "ALOS {alos_y} m");
+    // The lab's ocean readings: the current at the vehicle flows east.
+    let c = alos.current_at(t);
+    assert!((c.y - current).abs() < 1e-12 && c.x.abs() < 1e-12, "{c:?}");
+    assert_eq!(alos.waypoints_m(), vec![[0.0, 0.0, 0.0], [400.0, 0.0, 0.0]]);
 }
 
 #[cfg(feature = "viewer")]

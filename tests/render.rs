@@ -60,6 +60,7 @@ fn frame(model: &Model, controls: Controls, camera: &OrbitCamera, arrows: bool, 
         ghost: None,
         water_surface: false,
         highlight: None,
+        ocean: None,
     })
 }
 
@@ -224,6 +225,7 @@ fn the_ghost_draws_a_second_translucent_hull_where_its_state_says() {
         }),
         water_surface: false,
         highlight: None,
+        ocean: None,
     });
     let (a, b) = (r.render(&alone), r.render(&with));
     let ghost_px = project(&with, &ghost_state, [0.3, 0.0, 0.0]);

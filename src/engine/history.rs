@@ -6,7 +6,6 @@
 use std::fmt::Write as _;
 
 use crate::analysis::balance::grouped;
-use crate::engine::guidance::{leg_errors, leg_of_each};
 use crate::engine::RunResult;
 use crate::model::motion::{Dof, FinnedModel};
 
@@ -57,15 +56,8 @@ pub fn write_run_csv<E>(
         s.push_str(",u_r_m_s,v_r_m_s,w_r_m_s,current_north_m_s,current_east_m_s,current_down_m_s,course_deg,crab_deg");
     }
     // A mission adds, last, its leg and the errors on it.
-    let mission = run.maneuver.mission();
-    let legs = mission.map(|(waypoints, guidance)| {
-        leg_of_each(
-            waypoints,
-            &guidance,
-            run.samples.iter().map(|s| (s.state.position_m.x, s.state.position_m.y)),
-        )
-    });
-    if mission.is_some() {
+    let track = run.track();
+    if track.is_some() {
         s.push_str(",leg,cross_track_m,along_track_m");
     }
     s.push('\n');
@@ -138,10 +130,9 @@ pub fn write_run_csv<E>(
                 run.crab_rad(sample).to_degrees()
             );
         }
-        if let (Some((waypoints, _)), Some(legs)) = (mission, &legs) {
-            let k = legs[i];
-            let e = leg_errors(&waypoints[k], &waypoints[k + 1], p.x, p.y);
-            let _ = write!(s, ",{k},{:.6},{:.6}", e.cross_m, e.along_m);
+        if let Some(track) = &track {
+            let t = &track[i];
+            let _ = write!(s, ",{},{:.6},{:.6}", t.leg, t.errors.cross_m, t.errors.along_m);
         }
         s.push('\n');
         if (i + 1) % CSV_CHUNK_ROWS == 0 {

@@ -118,6 +118,15 @@ pub struct RunSample {
     pub setpoints: Setpoints,
 }
 
+/// An output sample's place on its mission's path ([`RunResult::track`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrackPoint {
+    /// The leg it is on (0-based: from waypoint `leg` to `leg + 1`).
+    pub leg: usize,
+    /// Its errors on that leg (cross-track positive to starboard of the path, m).
+    pub errors: LegErrors,
+}
+
 /// A program step that fired.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FiredEvent {
@@ -216,6 +225,27 @@ impl RunResult {
         } else {
             d
         }
+    }
+
+    /// Where each output sample is on its mission's path: its leg (by the engine's switching rule) and the errors
+    /// on that leg; `None` for a run without waypoints.
+    pub fn track(&self) -> Option<Vec<TrackPoint>> {
+        let (waypoints, guidance) = self.maneuver.mission()?;
+        let position = |s: &RunSample| (s.state.position_m.x, s.state.position_m.y);
+        let legs = guidance::leg_of_each(waypoints, &guidance, self.samples.iter().map(position));
+        Some(
+            self.samples
+                .iter()
+                .zip(legs)
+                .map(|(s, leg)| {
+                    let (x, y) = position(s);
+                    TrackPoint {
+                        leg,
+                        errors: leg_errors(&waypoints[leg], &waypoints[leg + 1], x, y),
+                    }
+                })
+                .collect(),
+        )
     }
 
     /// The force breakdown at one sample (with the fin at its erected fraction).

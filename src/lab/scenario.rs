@@ -3,6 +3,7 @@
 
 use serde::Deserialize;
 
+use crate::engine::guidance::Guidance;
 use crate::engine::program::{Maneuver, ProgramError, VehicleChoice};
 
 /// What a scenario's ghost is.
@@ -13,6 +14,8 @@ pub enum ScenarioGhost {
     WithoutFin,
     /// Another vehicle (preset or file, and its fin).
     Vehicle(VehicleChoice),
+    /// The same vehicle flying the mission with another guidance (`ghost = { guidance = { law = "los" } }`).
+    Guidance(Guidance),
 }
 
 /// One lesson.
@@ -31,7 +34,7 @@ pub struct Scenario {
 }
 
 /// The scenarios shipped with dorsal, embedded at build time (file name, text).
-pub const SHIPPED: [(&str, &str); 5] = [
+pub const SHIPPED: [(&str, &str); 7] = [
     (
         "counter-rotated-fin.toml",
         include_str!("../../assets/scenarios/counter-rotated-fin.toml"),
@@ -51,6 +54,14 @@ pub const SHIPPED: [(&str, &str); 5] = [
     (
         "depth-keeping-in-a-tight-turn.toml",
         include_str!("../../assets/scenarios/depth-keeping-in-a-tight-turn.toml"),
+    ),
+    (
+        "los-vs-alos-in-a-cross-current.toml",
+        include_str!("../../assets/scenarios/los-vs-alos-in-a-cross-current.toml"),
+    ),
+    (
+        "the-fin-on-a-survey.toml",
+        include_str!("../../assets/scenarios/the-fin-on-a-survey.toml"),
     ),
 ];
 
@@ -72,6 +83,16 @@ impl Scenario {
             reason,
         })?;
         scenario.maneuver.validate()?;
+        if let Some(ScenarioGhost::Guidance(guidance)) = &scenario.ghost {
+            let (waypoints, _) = scenario.maneuver.mission().ok_or_else(|| ProgramError {
+                field: "ghost.guidance".into(),
+                reason: "a ghost with another guidance needs a mission ([[maneuver.waypoint]])".into(),
+            })?;
+            guidance.validate(waypoints).map_err(|e| ProgramError {
+                field: format!("ghost.guidance.{}", e.field.trim_start_matches("guidance.")),
+                reason: e.reason,
+            })?;
+        }
         Ok(scenario)
     }
 

@@ -9,8 +9,9 @@
 
 use crate::analysis::stability::Stability;
 use crate::analysis::trim::TrimError;
+use crate::engine::guidance::{leg_errors, leg_of_each, Guidance};
 use crate::engine::program::{Maneuver, Step, Trigger, MAX_DURATION_S};
-use crate::engine::{self, models_for, RunError, RunResult, RunSample, RunState};
+use crate::engine::{self, models_for, RunError, RunResult, RunSample, RunState, TrackPoint};
 use crate::model::forces::ForceBreakdown;
 use crate::model::motion::{FinnedModel, Model, State};
 use crate::model::vehicle::Vehicle;
@@ -31,6 +32,8 @@ pub enum GhostSpec {
     WithoutFin,
     /// Another vehicle (a second fin configuration, another preset) running the same program.
     Vehicle(Box<Vehicle>),
+    /// The same vehicle flying the mission with another guidance (law and gains).
+    Guidance(Guidance),
 }
 
 /// One vehicle's run in a session: resumable, so that a command or a longer horizon costs the time from the
@@ -123,6 +126,41 @@ impl LabRun {
     pub fn samples_until(&self, t_s: f64) -> &[RunSample] {
         let n = self.run.samples.partition_point(|s| s.time_s <= t_s + 1e-12);
         &self.run.samples[..n.max(1)]
+    }
+
+    /// The mission's waypoints in the earth frame (m), each at its depth or at the run's starting depth; empty
+    /// without a mission.
+    pub fn waypoints_m(&self) -> Vec<[f64; 3]> {
+        let Some((waypoints, _)) = self.maneuver.mission() else {
+            return Vec::new();
+        };
+        let start_depth_m = self.run.samples.first().map_or(0.0, |s| s.state.position_m.z);
+        waypoints
+            .iter()
+            .map(|w| [w.x_m, w.y_m, w.depth_m.unwrap_or(start_depth_m)])
+            .collect()
+    }
+
+    /// Where the vehicle is on its mission's path at `t_s`: the leg (the engine's switching rule replayed up to
+    /// then) and the errors on it; `None` without a mission.
+    pub fn track_at(&self, t_s: f64) -> Option<TrackPoint> {
+        let (waypoints, guidance) = self.maneuver.mission()?;
+        let now = self.sample_at(t_s).state.position_m;
+        let points = self
+            .samples_until(t_s)
+            .iter()
+            .map(|s| (s.state.position_m.x, s.state.position_m.y))
+            .chain(std::iter::once((now.x, now.y)));
+        let leg = leg_of_each(waypoints, &guidance, points).last().copied()?;
+        Some(TrackPoint {
+            leg,
+            errors: leg_errors(&waypoints[leg], &waypoints[leg + 1], now.x, now.y),
+        })
+    }
+
+    /// The water's velocity at the vehicle at `t_s` (earth frame, NED, m/s): zero in still water.
+    pub fn current_at(&self, t_s: f64) -> nalgebra::Vector3<f64> {
+        self.run.current_at(&self.sample_at(t_s))
     }
 
     /// The earth positions of the path up to `t_s`, ending at the state then (m).
@@ -227,6 +265,13 @@ impl Session {
                 Some((vehicle, m))
             }
             GhostSpec::Vehicle(v) => Some(((**v).clone(), self.maneuver.clone())),
+            GhostSpec::Guidance(g) => Some((
+                self.main.vehicle.clone(),
+                Maneuver {
+                    guidance: Some(*g),
+                    ..self.maneuver.clone()
+                },
+            )),
         }
     }
 

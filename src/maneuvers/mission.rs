@@ -1,13 +1,14 @@
 //! A mission's metrics (reference `currents-guidance.md` §4): per leg its time, distance over ground and
 //! cross-track error; for the whole mission whether it reached its last waypoint, its survey time, distance and
 //! propulsive energy E = ∫ X_prop·u_r dt with the share spent against the dorsal fin's drag. The leg of each output
-//! sample is found by the engine's own switching rule ([`crate::engine::guidance::leg_of_each`]); the statistics
+//! sample is found by the engine's own switching rule ([`crate::engine::RunResult::track`]); the statistics
 //! are over the output samples.
 
 use serde::Serialize;
 
-use crate::engine::guidance::{leg_errors, leg_of_each};
-use crate::engine::EndedBy;
+use super::catalogue::MetricRow;
+use super::summary::{live_value, row};
+use crate::engine::{EndedBy, RunResult, TrackPoint};
 use crate::model::forces::Family;
 use crate::simulator::Run;
 
@@ -68,17 +69,8 @@ impl MissionReport {
     /// The report of a mission's run; `None` for a run without waypoints.
     pub fn of(run: &Run) -> Option<Self> {
         let result = run.result();
-        let (waypoints, guidance) = result.maneuver.mission()?;
+        let track = result.track()?;
         let samples = &result.samples;
-        let legs_of = leg_of_each(
-            waypoints,
-            &guidance,
-            samples.iter().map(|s| (s.state.position_m.x, s.state.position_m.y)),
-        );
-        let cross_of = |i: usize| {
-            let (k, p) = (legs_of[i], samples[i].state.position_m);
-            leg_errors(&waypoints[k], &waypoints[k + 1], p.x, p.y).cross_m
-        };
         // The propulsive power and the power against the fin's drag at each sample (W), each evaluated once.
         let powers: Vec<(f64, f64)> = (0..samples.len())
             .map(|i| {
@@ -94,7 +86,7 @@ impl MissionReport {
         let (mut energy, mut fin_energy, mut distance, mut square_sum) = (0.0, 0.0, 0.0, 0.0);
         let mut start = 0;
         for i in 0..samples.len() {
-            square_sum += cross_of(i).powi(2);
+            square_sum += track[i].errors.cross_m.powi(2);
             if i > 0 {
                 let dt = samples[i].time_s - samples[i - 1].time_s;
                 let (pa, pb) = (powers[i - 1], powers[i]);
@@ -102,9 +94,9 @@ impl MissionReport {
                 fin_energy += 0.5 * (pa.1 + pb.1) * dt;
                 distance += (samples[i].state.position_m.xy() - samples[i - 1].state.position_m.xy()).norm();
             }
-            let leg_ends = i + 1 == samples.len() || legs_of[i + 1] != legs_of[i];
+            let leg_ends = i + 1 == samples.len() || track[i + 1].leg != track[i].leg;
             if leg_ends {
-                legs.push(leg_report(run, waypoints, &legs_of, start, i));
+                legs.push(leg_report(run, &track, start, i));
                 start = i;
             }
         }
@@ -122,23 +114,11 @@ impl MissionReport {
 }
 
 /// The metrics of the leg sailed from sample `first` to sample `last` (the samples on it, the switch between).
-fn leg_report(
-    run: &Run,
-    waypoints: &[crate::engine::guidance::Waypoint],
-    legs_of: &[usize],
-    first: usize,
-    last: usize,
-) -> LegReport {
+fn leg_report(run: &Run, track: &[TrackPoint], first: usize, last: usize) -> LegReport {
     let samples = run.samples();
-    let k = legs_of[last];
-    let on_leg: Vec<usize> = (first..=last).filter(|&i| legs_of[i] == k).collect();
-    let cross: Vec<f64> = on_leg
-        .iter()
-        .map(|&i| {
-            let p = samples[i].state.position_m;
-            leg_errors(&waypoints[k], &waypoints[k + 1], p.x, p.y).cross_m
-        })
-        .collect();
+    let k = track[last].leg;
+    let on_leg: Vec<usize> = (first..=last).filter(|&i| track[i].leg == k).collect();
+    let cross: Vec<f64> = on_leg.iter().map(|&i| track[i].errors.cross_m).collect();
     let depth_errors: Vec<f64> = on_leg
         .iter()
         .filter_map(|&i| samples[i].setpoints.depth_m.map(|d| samples[i].state.position_m.z - d))
@@ -156,4 +136,24 @@ fn leg_report(
         cross_track_final_m: cross.last().copied().unwrap_or(0.0),
         depth_error_rms_m: (!depth_errors.is_empty()).then(|| rms(&depth_errors)),
     }
+}
+
+/// What the lab shows of a mission as it goes (a run as it stood at the playhead): the leg, the cross-track error
+/// now and its RMS so far, and the survey time once the last waypoint is reached; empty for a run without
+/// waypoints.
+pub fn live_rows(run: &RunResult) -> Vec<MetricRow> {
+    let (Some((waypoints, _)), Some(track)) = (run.maneuver.mission(), run.track()) else {
+        return Vec::new();
+    };
+    let Some(now) = track.last() else {
+        return Vec::new();
+    };
+    let rms = (track.iter().map(|p| p.errors.cross_m.powi(2)).sum::<f64>() / track.len() as f64).sqrt();
+    let completed = run.ended_by == EndedBy::LastWaypoint;
+    vec![
+        row("leg", Some(format!("{} of {}", now.leg + 1, waypoints.len() - 1))),
+        row("cross-track now", live_value(Some(now.errors.cross_m), "m")),
+        row("cross-track RMS", live_value(Some(rms), "m")),
+        row("survey time", live_value(completed.then_some(run.end_time_s), "s")),
+    ]
 }

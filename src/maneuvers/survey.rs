@@ -9,9 +9,9 @@ use serde::{Deserialize, Serialize};
 use super::catalogue::{unknown_parameter, LabelledRun, MetricRow, ParameterError, Scalar, Slider, StandardManeuver};
 use super::mission::MissionReport;
 use super::summary::{live_value, row, Summary};
-use crate::engine::guidance::{leg_errors, leg_of_each, Guidance, Law, Waypoint};
+use crate::engine::guidance::{Guidance, Law, Waypoint};
 use crate::engine::program::{FinCommand, Maneuver, Step, Trigger, VehicleChoice, MAX_DURATION_S};
-use crate::engine::RunResult;
+use crate::engine::{RunResult, TrackPoint};
 use crate::model::motion::Dof;
 use crate::model::vehicle::{short_number, Vehicle};
 
@@ -214,22 +214,16 @@ impl SurveyReport {
 /// The overshoot into each lane after the first (legs 2, 4, …): how far the vehicle goes past the lane's line, to
 /// the side away from the turn it came from, while less than 30 % along the lane (m; 0 when it never crosses).
 fn lane_overshoots(result: &RunResult) -> Vec<f64> {
-    let Some((waypoints, guidance)) = result.maneuver.mission() else {
+    let (Some((waypoints, _)), Some(track)) = (result.maneuver.mission(), result.track()) else {
         return Vec::new();
     };
-    let points = result
-        .samples
-        .iter()
-        .map(|s| (s.state.position_m.x, s.state.position_m.y));
-    let legs = leg_of_each(waypoints, &guidance, points);
     // (leg, the side it came from, the overshoot so far)
     let mut out: Vec<(usize, f64, f64)> = Vec::new();
-    for (s, &k) in result.samples.iter().zip(&legs) {
+    for &TrackPoint { leg: k, errors: e } in &track {
         if k == 0 || k % 2 == 1 {
             continue;
         }
         let (from, to) = (&waypoints[k], &waypoints[k + 1]);
-        let e = leg_errors(from, to, s.state.position_m.x, s.state.position_m.y);
         let length = (to.x_m - from.x_m).hypot(to.y_m - from.y_m);
         if e.along_m > OVERSHOOT_PART * length {
             continue;
@@ -344,21 +338,12 @@ impl StandardManeuver for SurveySpec {
     }
 
     fn live_rows(&self, run: &RunResult) -> Vec<MetricRow> {
-        let Some((waypoints, guidance)) = run.maneuver.mission() else {
-            return Vec::new();
-        };
-        let points = run.samples.iter().map(|s| (s.state.position_m.x, s.state.position_m.y));
-        let k = leg_of_each(waypoints, &guidance, points).last().copied().unwrap_or(0);
-        let p = run.last().state.position_m;
-        let cross = leg_errors(&waypoints[k], &waypoints[k + 1], p.x, p.y).cross_m;
+        // The mission's rows, the overshoot into the lanes before the survey time.
+        let mut rows = super::mission::live_rows(run);
         let overshoot = lane_overshoots(run).into_iter().reduce(f64::max);
-        let completed = run.ended_by == crate::engine::EndedBy::LastWaypoint;
-        vec![
-            row("leg", Some(format!("{} of {}", k + 1, waypoints.len() - 1))),
-            row("cross-track now", live_value(Some(cross), "m")),
-            row("largest overshoot", live_value(overshoot, "m")),
-            row("survey time", live_value(completed.then_some(run.end_time_s), "s")),
-        ]
+        let at = rows.len().saturating_sub(1);
+        rows.insert(at, row("largest overshoot", live_value(overshoot, "m")));
+        rows
     }
 
     fn set_run_settings(&mut self, dof: Dof, sample_rate_hz: f64) {

@@ -8,7 +8,10 @@ use crate::engine::RunResult;
 use crate::mesh::{body_from_fin_rotation, fin_mounts};
 use crate::model::forces::{Controls, Family, ForceBreakdown};
 use crate::model::motion::{Model, State};
-use crate::style::{application_point, family_color, DORSAL_COLOR, FIN_COLOR, FORCE_ARROW_N_PER_M, HULL_COLOR};
+use crate::style::{
+    application_point, family_color, CURRENT_ARROW_M_PER_M_S, CURRENT_COLOR, DORSAL_COLOR, FIN_COLOR,
+    FORCE_ARROW_N_PER_M, HULL_COLOR, PATH_COLOR,
+};
 
 /// Which mesh an object draws.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -81,6 +84,30 @@ pub struct GhostInput<'a> {
     pub trail: &'a [[f64; 3]],
 }
 
+/// The vehicle's ocean: its mission's path and the current it is in.
+#[derive(Clone, Copy)]
+pub struct OceanInput<'a> {
+    /// The mission's waypoints (earth frame, m; empty without a mission).
+    pub waypoints: &'a [[f64; 3]],
+    /// Their acceptance radius (m).
+    pub acceptance_radius_m: f64,
+    /// The leg being sailed (from waypoint `leg` to `leg + 1`), drawn brighter.
+    pub leg: Option<usize>,
+    /// The water's velocity at the vehicle (earth frame, NED, m/s).
+    pub current_m_s: [f64; 3],
+    /// The simulated time (s): the current's arrows drift with the water.
+    pub time_s: f64,
+}
+
+/// Spacing of the current's arrows in the water (m): the seabed grid's cell.
+pub const CURRENT_ARROW_SPACING_M: f64 = 5.0;
+
+/// Longest current arrow drawn (m): a strong current's arrows stay shorter than their spacing.
+pub const CURRENT_ARROW_MAX_M: f64 = 4.0;
+
+/// Depth of the current's arrows below the vehicle (m): under its hull, above the seabed grid.
+pub const CURRENT_ARROW_BELOW_M: f64 = 1.0;
+
 /// Opacity of the ghost vehicle.
 pub const GHOST_ALPHA: f32 = 0.35;
 /// Colour of the vehicle's trail (sRGB).
@@ -112,6 +139,8 @@ pub struct FrameInput<'a> {
     pub water_surface: bool,
     /// A force family to highlight (the others' arrows are dimmed).
     pub highlight: Option<Family>,
+    /// The mission's path and the current, if the run has either.
+    pub ocean: Option<OceanInput<'a>>,
 }
 
 /// sRGB byte colour to linear RGBA.
@@ -160,6 +189,7 @@ pub fn turn_end(model: &Model, turn: &RunResult, camera: &OrbitCamera, aspect: f
         ghost: None,
         water_surface: false,
         highlight: None,
+        ocean: None,
     })
 }
 
@@ -249,6 +279,79 @@ fn grid(x: f64, y: f64, z: f32, color: [f32; 4], lines: &mut Vec<LineVertex>) {
     }
 }
 
+/// A flat arrow of line segments from `tail` along `vector` (m), its head a quarter of its length.
+fn line_arrow(tail: [f64; 3], vector: [f64; 3], color: [f32; 4], lines: &mut Vec<LineVertex>) {
+    let v = glam::DVec3::from(vector);
+    let length = v.length();
+    if length < 1e-6 {
+        return;
+    }
+    let tail = glam::DVec3::from(tail);
+    let tip = tail + v;
+    let along = v / length;
+    // The head's barbs lie in the horizontal plane (sideways of a horizontal current), or in a vertical one.
+    let side = along.cross(glam::DVec3::Z).try_normalize().unwrap_or(glam::DVec3::X);
+    let head = 0.25 * length;
+    let mut segment = |a: glam::DVec3, b: glam::DVec3| {
+        for p in [a, b] {
+            lines.push(LineVertex {
+                position: p.as_vec3().to_array(),
+                color,
+            });
+        }
+    };
+    segment(tail, tip);
+    segment(tip, tip - head * along + 0.5 * head * side);
+    segment(tip, tip - head * along - 0.5 * head * side);
+}
+
+/// The ocean's lines: the planned path (the leg being sailed brighter) with a ring of the acceptance radius at each
+/// waypoint, and a lattice of current arrows around the vehicle, just below it, drifting with the water (each
+/// [`CURRENT_ARROW_M_PER_M_S`] long per m/s, at most [`CURRENT_ARROW_MAX_M`]).
+fn ocean_lines(ocean: &OceanInput, vehicle_m: [f64; 3], lines: &mut Vec<LineVertex>) {
+    let w = ocean.waypoints;
+    for (k, pair) in w.windows(2).enumerate() {
+        let alpha = if ocean.leg == Some(k) { 1.0 } else { 0.45 };
+        polyline(pair, linear(PATH_COLOR, alpha), lines);
+    }
+    const RING_SEGMENTS: usize = 24;
+    for p in w {
+        let ring: Vec<[f64; 3]> = (0..=RING_SEGMENTS)
+            .map(|i| {
+                let a = i as f64 / RING_SEGMENTS as f64 * std::f64::consts::TAU;
+                [
+                    p[0] + ocean.acceptance_radius_m * a.cos(),
+                    p[1] + ocean.acceptance_radius_m * a.sin(),
+                    p[2],
+                ]
+            })
+            .collect();
+        polyline(&ring, linear(PATH_COLOR, 0.7), lines);
+    }
+    let c = ocean.current_m_s;
+    if c.iter().all(|v| v.abs() < 1e-9) {
+        return;
+    }
+    let speed = c.iter().map(|v| v * v).sum::<f64>().sqrt();
+    let scale = CURRENT_ARROW_M_PER_M_S.min(CURRENT_ARROW_MAX_M / speed);
+    let vector = c.map(|v| v * scale);
+    let spacing = CURRENT_ARROW_SPACING_M;
+    // The lattice moves with the water (wrapped to one cell), so the arrows drift past a vehicle holding station.
+    let drift = [0, 1].map(|i| (c[i] * ocean.time_s).rem_euclid(spacing));
+    let cell = [0, 1].map(|i| (vehicle_m[i] / spacing).floor() * spacing);
+    let color = linear(CURRENT_COLOR, 0.8);
+    for i in -6..=6 {
+        for j in -6..=6 {
+            let tail = [
+                cell[0] + i as f64 * spacing + drift[0],
+                cell[1] + j as f64 * spacing + drift[1],
+                vehicle_m[2] + CURRENT_ARROW_BELOW_M,
+            ];
+            line_arrow(tail, vector, color, lines);
+        }
+    }
+}
+
 /// Builds a frame.
 pub fn build(input: &FrameInput) -> Frame {
     let body = world_from_body(input.state);
@@ -292,6 +395,9 @@ pub fn build(input: &FrameInput) -> Frame {
     }
     // Seabed grid around the vehicle and a drop line from the vehicle to it: the depth cue.
     let centre = input.state.position_m;
+    if let Some(ocean) = &input.ocean {
+        ocean_lines(ocean, centre.into(), &mut lines);
+    }
     grid(
         centre.x,
         centre.y,
@@ -387,6 +493,7 @@ mod tests {
             ghost: None,
             water_surface: false,
             highlight: None,
+            ocean: None,
         };
         let frame = build(&input);
         let count = |k: MeshKind| frame.objects.iter().filter(|o| o.mesh == k).count();
@@ -402,6 +509,64 @@ mod tests {
         });
         assert_eq!(frame.objects.iter().filter(|o| o.mesh == MeshKind::Fin).count(), 4);
         assert_eq!(frame.objects.iter().filter(|o| o.mesh == MeshKind::Arrow).count(), 0);
+    }
+
+    #[test]
+    fn the_ocean_draws_the_path_its_rings_and_current_arrows_along_the_flow() {
+        let model = Model::new(&Vehicle::default_remus()).expect("the vehicle has a model");
+        let state = State::straight(1.5);
+        let controls = model.controls(0.0);
+        let camera = OrbitCamera::default();
+        let waypoints = [[0.0, 0.0, 0.0], [100.0, 0.0, 0.0], [100.0, 20.0, 0.0]];
+        let input = |current_m_s: [f64; 3]| FrameInput {
+            model: &model,
+            state: &state,
+            controls: &controls,
+            dorsal_deploy: 0.0,
+            forces: None,
+            trail: &[],
+            camera: &camera,
+            aspect: 1.5,
+            ghost: None,
+            water_surface: false,
+            highlight: None,
+            ocean: Some(OceanInput {
+                waypoints: &waypoints,
+                acceptance_radius_m: 5.0,
+                leg: Some(1),
+                current_m_s,
+                time_s: 3.0,
+            }),
+        };
+        let still = build(&input([0.0; 3])).lines;
+        let plain = build(&FrameInput {
+            ocean: None,
+            ..input([0.0; 3])
+        })
+        .lines;
+        // Two legs (2 vertices each) and a ring of 24 segments at each of the three waypoints.
+        assert_eq!(still.len() - plain.len(), 2 * 2 + 3 * 24 * 2);
+        let path = linear(PATH_COLOR, 1.0);
+        let bright: Vec<_> = still.iter().filter(|v| v.color == path).collect();
+        assert_eq!(bright.len(), 2, "the leg being sailed is the bright one");
+        assert_eq!(bright[1].position, [100.0, 20.0, 0.0]);
+        // A 0.2 m/s current toward the east: 13 × 13 arrows of three segments, each shaft 2 m east, 1 m below.
+        let flowing = build(&input([0.0, 0.2, 0.0])).lines;
+        let arrows = flowing.len() - still.len();
+        assert_eq!(arrows, 13 * 13 * 3 * 2);
+        let shaft = &flowing[still.len()..still.len() + 2];
+        let d: Vec<f32> = (0..3).map(|k| shaft[1].position[k] - shaft[0].position[k]).collect();
+        assert!(
+            d[0].abs() < 1e-5 && (d[1] - 2.0).abs() < 1e-5 && d[2].abs() < 1e-5,
+            "{d:?}"
+        );
+        assert!((shaft[0].position[2] - CURRENT_ARROW_BELOW_M as f32).abs() < 1e-6);
+        // The lattice drifts with the water: 0.6 m east after 3 s.
+        assert!(
+            ((shaft[0].position[1] + 30.0).rem_euclid(5.0) - 0.6).abs() < 1e-4,
+            "{:?}",
+            shaft[0]
+        );
     }
 
     #[test]
@@ -435,6 +600,7 @@ mod tests {
             ghost: None,
             water_surface: false,
             highlight: None,
+            ocean: None,
         });
         let arrow = frame.objects.iter().find(|o| o.family == Some(Family::Rudder)).unwrap();
         let size = [600.0, 400.0];

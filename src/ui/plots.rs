@@ -8,17 +8,52 @@ use super::{Actions, LabView, GHOST_COLOR, MAIN_COLOR};
 use crate::engine::RunSample;
 use crate::lab::session::LabRun;
 
-/// A labelled quantity of a run sample.
-type Series = (&'static str, fn(&RunSample) -> f64);
+/// A plotted quantity: a value of each run sample, with its setpoint as a second (dashed) line if it has one.
+#[derive(Clone, Copy)]
+struct Series {
+    name: &'static str,
+    value: fn(&RunSample) -> f64,
+    setpoint: Option<fn(&RunSample) -> Option<f64>>,
+}
+
+const fn series(name: &'static str, value: fn(&RunSample) -> f64) -> Series {
+    Series {
+        name,
+        value,
+        setpoint: None,
+    }
+}
+
+/// The heading (deg) and its setpoint drawn within ±180° of it (a setpoint is an angle, the heading runs on).
+const HEADING: Series = Series {
+    name: "heading (deg)",
+    value: |s| s.state.attitude_rad.z.to_degrees(),
+    setpoint: Some(|s| {
+        let heading = s.state.attitude_rad.z.to_degrees();
+        s.setpoints
+            .heading_rad
+            .map(|h| heading + (h.to_degrees() - heading + 180.0).rem_euclid(360.0) - 180.0)
+    }),
+};
 
 const SERIES: [Series; 4] = [
-    ("yaw rate (deg/s)", |s| s.state.rate_rad_s.z.to_degrees()),
-    ("rudder (deg)", |s| s.actual.rudder_rad.to_degrees()),
-    ("heading (deg)", |s| s.state.attitude_rad.z.to_degrees()),
-    ("speed (m/s)", |s| s.state.speed_m_s()),
+    series("yaw rate (deg/s)", |s| s.state.rate_rad_s.z.to_degrees()),
+    series("rudder (deg)", |s| s.actual.rudder_rad.to_degrees()),
+    HEADING,
+    series("speed (m/s)", |s| s.state.speed_m_s()),
 ];
 
-const SERIES_6DOF: Series = ("depth (m)", |s| s.state.position_m.z);
+const SERIES_6DOF: Series = Series {
+    name: "depth (m)",
+    value: |s| s.state.position_m.z,
+    setpoint: Some(|s| s.setpoints.depth_m),
+};
+
+/// On a mission the first plot is the cross-track error (m, positive to starboard of the path).
+const CROSS_TRACK: &str = "cross-track (m)";
+
+/// Colour of the setpoints' lines.
+const SETPOINT_COLOR: egui::Color32 = egui::Color32::from_rgb(250, 240, 160);
 
 /// Height of the plots panel (points).
 pub const PANEL_HEIGHT: f32 = 230.0;
@@ -26,13 +61,42 @@ pub const PANEL_HEIGHT: f32 = 230.0;
 /// Most points drawn per line (older samples are thinned): egui's tessellation stays bounded.
 pub const MAX_PLOT_POINTS: usize = 600;
 
-fn points(run: &LabRun, t_s: f64, value: fn(&RunSample) -> f64) -> Vec<[f64; 2]> {
+/// `value` of the run's samples up to `t_s` (thinned to [`MAX_PLOT_POINTS`]) and at `t_s`; samples where it is
+/// `None` are left out.
+fn points(run: &LabRun, t_s: f64, value: impl Fn(usize, &RunSample) -> Option<f64>) -> Vec<[f64; 2]> {
     let samples = run.samples_until(t_s);
     let stride = samples.len().div_ceil(MAX_PLOT_POINTS).max(1);
-    let mut out: Vec<[f64; 2]> = samples.iter().step_by(stride).map(|s| [s.time_s, value(s)]).collect();
+    let mut out: Vec<[f64; 2]> = samples
+        .iter()
+        .enumerate()
+        .step_by(stride)
+        .filter_map(|(i, s)| Some([s.time_s, value(i, s)?]))
+        .collect();
     let now = run.sample_at(t_s);
-    out.push([now.time_s, value(&now)]);
+    if let Some(v) = value(samples.len(), &now) {
+        out.push([now.time_s, v]);
+    }
     out
+}
+
+/// The lines of `series` for one run: the value, and the setpoint where there is one.
+fn lines(run: &LabRun, t_s: f64, series: Series) -> (Vec<[f64; 2]>, Vec<[f64; 2]>) {
+    if series.name == CROSS_TRACK {
+        // The leg of each sample by the engine's rule; the playhead's point (index past the samples) from its own.
+        let track = run.run.track().unwrap_or_default();
+        let now = run.track_at(t_s).map(|p| p.errors.cross_m);
+        let until = run.samples_until(t_s).len();
+        let cross = |i: usize, _: &RunSample| {
+            if i < until {
+                track.get(i).map(|p| p.errors.cross_m)
+            } else {
+                now
+            }
+        };
+        return (points(run, t_s, cross), Vec::new());
+    }
+    let setpoint = series.setpoint.map_or_else(Vec::new, |f| points(run, t_s, |_, s| f(s)));
+    (points(run, t_s, |_, s| Some((series.value)(s))), setpoint)
 }
 
 /// The plots and the timeline.
@@ -49,23 +113,33 @@ pub fn panel(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabView, a
             if session.maneuver.dof == crate::model::motion::Dof::Six {
                 series[3] = SERIES_6DOF;
             }
+            if session.maneuver.mission().is_some() {
+                series[0] = self::series(CROSS_TRACK, |_| 0.0);
+            }
             let width = (ui.available_width() / series.len() as f32 - 8.0).max(60.0);
             let height = (ui.available_height() - 24.0).max(60.0);
             ui.horizontal(|ui| {
-                for (name, value) in series {
+                for series in series {
                     ui.vertical(|ui| {
-                        ui.label(name);
-                        Plot::new(name)
+                        ui.label(series.name);
+                        Plot::new(series.name)
                             .width(width)
                             .height(height)
                             .allow_scroll(false)
                             .show(ui, |plot| {
-                                plot.line(
-                                    Line::new("vehicle", points(&session.main, session.time_s, value))
-                                        .color(MAIN_COLOR),
-                                );
+                                let (value, setpoint) = lines(&session.main, session.time_s, series);
+                                if !setpoint.is_empty() {
+                                    plot.line(
+                                        Line::new("setpoint", setpoint)
+                                            .color(SETPOINT_COLOR)
+                                            .style(egui_plot::LineStyle::dashed_loose()),
+                                    );
+                                }
+                                plot.line(Line::new("vehicle", value).color(MAIN_COLOR));
                                 if let Some(g) = &session.ghost {
-                                    plot.line(Line::new("ghost", points(g, session.time_s, value)).color(GHOST_COLOR));
+                                    plot.line(
+                                        Line::new("ghost", lines(g, session.time_s, series).0).color(GHOST_COLOR),
+                                    );
                                 }
                                 plot.vline(VLine::new("now", session.time_s).color(egui::Color32::GRAY));
                             });
@@ -86,6 +160,7 @@ fn legend(ui: &mut egui::Ui, ghost: bool) {
         if ghost {
             entry(ui, "——", GHOST_COLOR, "ghost");
         }
+        entry(ui, "- -", SETPOINT_COLOR, "setpoint");
         entry(ui, "|", egui::Color32::GRAY, "now (the playhead)");
     });
 }

@@ -16,7 +16,7 @@ use crate::model::forces::Family;
 use crate::model::table::{coefficient_table, Entry};
 use crate::model::vehicle::Vehicle;
 use crate::render::camera::OrbitCamera;
-use crate::render::frame::{build, ArrowOptions, Frame, FrameInput, GhostInput};
+use crate::render::frame::{build, ArrowOptions, Frame, FrameInput, GhostInput, OceanInput};
 use crate::ui::settings::{GhostSetting, ViewerSettings};
 use crate::ui::{Actions, LabView};
 
@@ -48,8 +48,8 @@ pub struct Lab {
     pub session: Session,
     /// Where the maneuver came from.
     pub source: Source,
-    /// A ghost vehicle set by a scenario (another preset), until the user changes the ghost.
-    pub ghost_override: Option<Vehicle>,
+    /// A ghost set by a scenario (another preset, another guidance law), until the user changes the ghost.
+    pub ghost_override: Option<GhostSpec>,
     /// The steady-turn prediction.
     pub prediction: Result<Prediction, crate::analysis::prediction::PredictionError>,
     /// The derived coefficients of the vehicle.
@@ -272,8 +272,10 @@ impl Lab {
                     vehicle: choice.clone(),
                     ..scenario.maneuver.clone()
                 };
-                self.ghost_override = Some(platform::maneuver_vehicle(&m, beside)?);
+                let vehicle = platform::maneuver_vehicle(&m, beside)?;
+                self.ghost_override = Some(GhostSpec::Vehicle(Box::new(vehicle)));
             }
+            Some(ScenarioGhost::Guidance(guidance)) => self.ghost_override = Some(GhostSpec::Guidance(*guidance)),
             None => self.settings.ghost = GhostSetting::Off,
         }
         self.source = Source::Scenario(Box::new(scenario));
@@ -362,6 +364,15 @@ impl Lab {
             .ghost
             .as_ref()
             .map(|g| (g, g.sample_at(t), g.trail_until(t)));
+        let waypoints = main.waypoints_m();
+        let current = main.current_at(t);
+        let ocean = (!waypoints.is_empty() || main.maneuver.current.is_some()).then(|| OceanInput {
+            waypoints: &waypoints,
+            acceptance_radius_m: main.maneuver.mission().map_or(0.0, |(_, g)| g.acceptance_radius_m),
+            leg: main.track_at(t).map(|p| p.leg),
+            current_m_s: current.into(),
+            time_s: t,
+        });
         build(&FrameInput {
             model,
             state: &sample.state,
@@ -386,6 +397,7 @@ impl Lab {
             }),
             water_surface: self.session.maneuver.dof == crate::model::motion::Dof::Six,
             highlight: self.hovered,
+            ocean,
         })
     }
 
@@ -414,14 +426,14 @@ fn vehicle_choice(base_name: &str, s: &ViewerSettings) -> VehicleChoice {
     }
 }
 
-/// The ghost beside `vehicle`: a scenario's vehicle when it set one, else what the settings ask for.
+/// The ghost beside `vehicle`: a scenario's when it set one, else what the settings ask for.
 fn ghost_spec(
     settings: &ViewerSettings,
     vehicle: &Vehicle,
-    scenario_ghost: Option<&Vehicle>,
+    scenario_ghost: Option<&GhostSpec>,
 ) -> Result<Option<GhostSpec>> {
     Ok(match scenario_ghost {
-        Some(v) => Some(GhostSpec::Vehicle(Box::new(v.clone()))),
+        Some(spec) => Some(spec.clone()),
         None => settings.ghost_spec(vehicle)?,
     })
 }
@@ -433,7 +445,7 @@ fn start_session(
     base_name: &str,
     settings: &mut ViewerSettings,
     source: &Source,
-    scenario_ghost: Option<&Vehicle>,
+    scenario_ghost: Option<&GhostSpec>,
 ) -> Result<Session> {
     let vehicle = settings.vehicle(base)?;
     let (maneuver, open_ended) = match source {
