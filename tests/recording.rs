@@ -390,3 +390,94 @@ fn a_lab_session_records_the_vehicle_the_ghost_and_the_maneuver_file() {
         "{vehicle_rows} vs {ghost_rows}"
     );
 }
+
+#[test]
+fn a_mission_recording_in_a_current_holds_the_waypoints_path_current_and_cross_track() {
+    use dorsal::engine::current::Current;
+    use dorsal::engine::{self, models_for};
+    use dorsal::maneuvers::survey::SurveySpec;
+    use dorsal::record::{CURRENT_SERIES, MISSION_SERIES};
+    let vehicle = Vehicle::default_remus();
+    let spec = SurveySpec {
+        lanes: 2,
+        length_m: 60.0,
+        ..Default::default()
+    };
+    let mut maneuver = spec.maneuver(Default::default());
+    maneuver.current = Some(Current::uniform(0.2, 90.0));
+    maneuver.sample_rate_hz = 5.0;
+    let models = models_for(&vehicle, &maneuver).expect("the vehicle has a model");
+    let run = engine::run(&vehicle, &models, &maneuver).unwrap();
+    let (rec, storage) = rerun::RecordingStreamBuilder::new("dorsal-test").memory().unwrap();
+    record::log_run(&rec, "", &models, &run).unwrap();
+    rec.flush_blocking().unwrap();
+    let decoded = decode(storage.take());
+    // The waypoints, as the mission has them.
+    let positions = rerun::Points3D::descriptor_positions().component;
+    let points: Vec<[f32; 3]> = decoded.chunks["/world/waypoints"]
+        .iter()
+        .flat_map(|c| {
+            c.iter_slices::<[f32; 3]>(positions)
+                .flat_map(|s| s.to_vec())
+                .collect::<Vec<_>>()
+        })
+        .collect();
+    let (waypoints, _) = maneuver.mission().unwrap();
+    assert_eq!(points.len(), waypoints.len());
+    assert_eq!(points[1], [waypoints[1].x_m as f32, waypoints[1].y_m as f32, 0.0]);
+    assert!(decoded.chunks.contains_key("/world/path"));
+    // The cross-track series is the CSV's (the run's track), sample by sample.
+    let scalars = rerun::Scalars::descriptor_scalars().component;
+    let rows = |path: &str| -> Vec<Vec<f64>> {
+        decoded.chunks[path]
+            .iter()
+            .filter(|c| !c.is_static())
+            .flat_map(|c| c.iter_slices::<f64>(scalars).map(|s| s.to_vec()).collect::<Vec<_>>())
+            .collect()
+    };
+    let mission = rows("/plots/mission");
+    let track = run.track().unwrap();
+    assert_eq!(mission.len(), run.samples.len());
+    assert_eq!(mission[0].len(), MISSION_SERIES.len());
+    let i = run.samples.len() / 2;
+    assert!((mission[i][0] - track[i].errors.cross_m).abs() < 1e-12);
+    assert_eq!(mission[i][2], track[i].leg as f64);
+    assert!(track.iter().any(|p| p.leg == 2), "the run reached the second lane");
+    // The current: 0.2 m/s east at every sample, its arrow from the vehicle.
+    let current = rows("/plots/current");
+    assert_eq!(current.len(), run.samples.len());
+    assert_eq!(current[i].len(), CURRENT_SERIES.len());
+    assert!((current[i][1] - 0.2).abs() < 1e-12 && current[i][0].abs() < 1e-12);
+    assert!((current[i][4] - run.crab_rad(&run.samples[i]).to_degrees()).abs() < 1e-9);
+    let vectors = rerun::Arrows3D::descriptor_vectors().component;
+    let arrows: Vec<[f32; 3]> = decoded.chunks["/world/current"]
+        .iter()
+        .filter(|c| !c.is_static())
+        .flat_map(|c| {
+            c.iter_slices::<[f32; 3]>(vectors)
+                .flat_map(|s| s.to_vec())
+                .collect::<Vec<_>>()
+        })
+        .collect();
+    assert_eq!(arrows.len(), run.samples.len());
+    let a = arrows[i];
+    assert!(
+        a[0].abs() < 1e-6 && (a[1] - 2.0).abs() < 1e-6 && a[2] == 0.0,
+        "10 m per m/s: {a:?}"
+    );
+}
+
+#[test]
+fn a_still_water_turn_records_no_ocean() {
+    let (model, turn) = finned_turn();
+    let decoded = record_in_memory(&model, &turn);
+    for path in [
+        "/world/waypoints",
+        "/world/path",
+        "/world/current",
+        "/plots/mission",
+        "/plots/current",
+    ] {
+        assert!(!decoded.chunks.contains_key(path), "{path}");
+    }
+}

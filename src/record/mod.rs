@@ -4,7 +4,8 @@
 //! Entity paths, under an optional prefix (`runs/rudder_10/...` in a sweep):
 //! `world` (FRD axes), `world/trajectory`, `world/vehicle` (pose on the `sim_time` timeline, body axes),
 //! `world/vehicle/hull`, `world/vehicle/fins/<fin>`, `world/vehicle/forces/<family>` (arrows in the body frame,
-//! [`FORCE_ARROW_N_PER_M`] newtons per metre), `plots/motion`, `plots/forces/{X,Y,N}` (and `{Z,K,M}` in 6-DOF), `info/parameters`.
+//! [`FORCE_ARROW_N_PER_M`] newtons per metre), `plots/motion`, `plots/forces/{X,Y,N}` (and `{Z,K,M}` in 6-DOF), `info/parameters`;
+//! on a mission `world/waypoints`, `world/path` and `plots/mission`; in a current `world/current` and `plots/current`.
 
 use rerun::{RecordingStream, RecordingStreamResult};
 
@@ -14,7 +15,8 @@ use crate::model::forces::{Controls, Family, ForceBreakdown, Wrench};
 use crate::model::motion::{Dof, FinnedModel, Model, State};
 use crate::model::table::coefficient_table;
 use crate::style::{
-    application_point, arrow_vector, family_color, DORSAL_COLOR, FIN_COLOR, FORCE_ARROW_N_PER_M, HULL_COLOR,
+    application_point, arrow_vector, family_color, CURRENT_ARROW_M_PER_M_S, CURRENT_COLOR, DORSAL_COLOR, FIN_COLOR,
+    FORCE_ARROW_N_PER_M, HULL_COLOR, PATH_COLOR,
 };
 
 /// The timeline every sample is logged on (a duration, seconds from the rudder step).
@@ -269,6 +271,7 @@ pub fn log_run(
     rec.set_duration_secs(TIMELINE, run.end_time_s);
     rec.log(join(prefix, "events"), &rerun::TextLog::new(run.ending_line()))?;
     rec.reset_time();
+    log_ocean(rec, prefix, run, &track.times_s)?;
     if run.maneuver.dof() == Dof::Six {
         let (x0, x1, y0, y1) = track.states.iter().fold(
             (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY),
@@ -294,6 +297,105 @@ pub fn log_run(
             &rerun::Mesh3D::new(corners)
                 .with_triangle_indices([[0u32, 1, 2], [0, 2, 3]].map(rerun::TriangleIndices::from))
                 .with_albedo_factor(rerun::Rgba32::from_unmultiplied_rgba(70, 150, 220, 70)),
+        )?;
+    }
+    Ok(())
+}
+
+/// Names of the mission series in `plots/mission`, in order, with their units.
+pub const MISSION_SERIES: [&str; 3] = ["cross-track (m)", "along-track (m)", "leg"];
+
+/// Names of the current series in `plots/current`, in order, with their units.
+pub const CURRENT_SERIES: [&str; 5] = [
+    "current north (m/s)",
+    "current east (m/s)",
+    "current down (m/s)",
+    "course (deg)",
+    "crab (deg)",
+];
+
+/// Logs a run's ocean under `prefix`: a mission's waypoints (`world/waypoints`, labelled, static), its planned path
+/// (`world/path`) and its leg, cross- and along-track errors (`plots/mission`); a current's vector at the vehicle
+/// (`world/current`, an arrow from the vehicle [`CURRENT_ARROW_M_PER_M_S`] long per m/s, on [`TIMELINE`]) and its
+/// components with the course and crab angle (`plots/current`). Nothing for a run in still water without waypoints.
+fn log_ocean(rec: &RecordingStream, prefix: &str, run: &RunResult, times_s: &[f64]) -> RecordingStreamResult<()> {
+    let timeline = || [rerun::TimeColumn::new_duration_secs(TIMELINE, times_s.iter().copied())];
+    if let (Some((waypoints, _)), Some(track)) = (run.maneuver.mission(), run.track()) {
+        let start_depth_m = run.samples.first().map_or(0.0, |s| s.state.position_m.z);
+        let points: Vec<[f32; 3]> = waypoints
+            .iter()
+            .map(|w| [w.x_m as f32, w.y_m as f32, w.depth_m.unwrap_or(start_depth_m) as f32])
+            .collect();
+        rec.log_static(
+            join(prefix, "world/waypoints"),
+            &rerun::Points3D::new(points.clone())
+                .with_radii([0.5])
+                .with_colors([rgb(PATH_COLOR)])
+                .with_labels((0..points.len()).map(|k| format!("WP{k}"))),
+        )?;
+        rec.log_static(
+            join(prefix, "world/path"),
+            &rerun::LineStrips3D::new([points]).with_colors([rgb(PATH_COLOR)]),
+        )?;
+        rec.log_static(
+            join(prefix, "plots/mission"),
+            &rerun::SeriesLines::new().with_names(MISSION_SERIES),
+        )?;
+        let values: Vec<f64> = track
+            .iter()
+            .flat_map(|p| [p.errors.cross_m, p.errors.along_m, p.leg as f64])
+            .collect();
+        rec.send_columns(
+            join(prefix, "plots/mission"),
+            timeline(),
+            rerun::Scalars::new(values).columns(vec![MISSION_SERIES.len(); track.len()])?,
+        )?;
+    }
+    if run.current.is_some() {
+        let currents: Vec<_> = run.samples.iter().map(|s| run.current_at(s)).collect();
+        let origins: Vec<[f32; 3]> = run
+            .samples
+            .iter()
+            .map(|s| s.state.position_m.cast::<f32>().into())
+            .collect();
+        let vectors: Vec<[f32; 3]> = currents
+            .iter()
+            .map(|c| (c * CURRENT_ARROW_M_PER_M_S).cast::<f32>().into())
+            .collect();
+        rec.log_static(
+            join(prefix, "world/current"),
+            &rerun::Arrows3D::update_fields().with_colors([rgb(CURRENT_COLOR)]),
+        )?;
+        rec.send_columns(
+            join(prefix, "world/current"),
+            timeline(),
+            rerun::Arrows3D::update_fields()
+                .with_vectors(vectors)
+                .with_origins(origins)
+                .columns_of_unit_batches()?,
+        )?;
+        rec.log_static(
+            join(prefix, "plots/current"),
+            &rerun::SeriesLines::new().with_names(CURRENT_SERIES),
+        )?;
+        let values: Vec<f64> = run
+            .samples
+            .iter()
+            .zip(&currents)
+            .flat_map(|(s, c)| {
+                [
+                    c.x,
+                    c.y,
+                    c.z,
+                    run.course_rad(s).to_degrees(),
+                    run.crab_rad(s).to_degrees(),
+                ]
+            })
+            .collect();
+        rec.send_columns(
+            join(prefix, "plots/current"),
+            timeline(),
+            rerun::Scalars::new(values).columns(vec![CURRENT_SERIES.len(); run.samples.len()])?,
         )?;
     }
     Ok(())
