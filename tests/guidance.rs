@@ -15,6 +15,7 @@ fn wp(x_m: f64, y_m: f64) -> Waypoint {
         x_m,
         y_m,
         depth_m: None,
+        speed_m_s: None,
     }
 }
 
@@ -237,6 +238,7 @@ fn three_d_alos_follows_a_descending_leg_and_holds_the_level_one() {
         x_m,
         y_m: 0.0,
         depth_m: Some(depth_m),
+        speed_m_s: None,
     };
     let mut m = Maneuver::new("dive".into(), VehicleChoice::default(), Dof::Six, 600.0, 5.0, vec![]);
     m.waypoints = vec![at(0.0, 10.0), at(200.0, 20.0), at(400.0, 20.0)];
@@ -313,4 +315,40 @@ fn the_mission_triggers_are_checked_against_the_mission() {
     let o = dorsal(&["run", file.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("needs a mission"), "{}", stderr(&o));
+}
+
+/// A leg's speed sets the propeller as the vehicle file's cruise speed does: on a leg at 1.0 m/s the vehicle settles
+/// at the steady speed of the same vehicle whose file cruises at 1.0 m/s.
+#[test]
+fn a_waypoints_speed_sets_the_legs_cruise_speed_as_a_vehicle_file_does() {
+    let mut m = Maneuver::new(
+        "slow leg".into(),
+        VehicleChoice::default(),
+        Dof::Three,
+        400.0,
+        5.0,
+        vec![],
+    );
+    m.waypoints = vec![
+        wp(0.0, 0.0),
+        wp(100.0, 0.0),
+        Waypoint {
+            speed_m_s: Some(1.0),
+            ..wp(400.0, 0.0)
+        },
+    ];
+    let run = Simulator::preset("remus100-trakht2019").unwrap().run(&m).unwrap();
+    let last = run.samples().last().unwrap();
+    assert_eq!(last.actual.thrust_fraction, (1.0_f64 / 1.5).powi(2));
+    let first_leg = run.samples().iter().find(|s| s.time_s > 60.0).unwrap();
+    assert_eq!(
+        first_leg.actual.thrust_fraction, 1.0,
+        "the file's thrust until the slow leg"
+    );
+    let mut slow = Vehicle::preset("remus100-trakht2019").unwrap();
+    slow.propulsion.cruise_speed_m_s = 1.0;
+    let expected = Simulator::new(slow).unwrap().model().steady_speed_m_s();
+    let u = last.state.velocity_m_s.x;
+    assert!((u - expected).abs() < 2e-3, "{u} m/s vs {expected} m/s");
+    assert!(u < 1.0 && u > 0.9, "{u}");
 }

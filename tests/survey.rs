@@ -159,3 +159,67 @@ fn the_fin_in_the_turns_is_erected_as_each_turn_starts_and_folded_on_the_new_lan
         assert!((p.y - lane_y).abs() < 1.0 + 1e-6, "folded at {p}");
     }
 }
+
+#[test]
+fn a_survey_sweep_runs_each_spacing_in_each_current_and_says_which() {
+    let o = dorsal(&[
+        "sweep",
+        "--maneuver",
+        "survey",
+        "--rudder",
+        "0",
+        "--spacing",
+        "10,20",
+        "--current",
+        "0,0.2@90",
+        "--sample-rate",
+        "2",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let rows = csv_rows(&o);
+    let header = &rows[0];
+    let col = |name: &str| {
+        header
+            .iter()
+            .position(|h| h == name)
+            .unwrap_or_else(|| panic!("{name} in {header:?}"))
+    };
+    assert_eq!(
+        &header[header.len() - 2..],
+        ["current_speed_m_s", "current_direction_deg"]
+    );
+    assert_eq!(rows.len(), 5, "2 spacings × 2 currents");
+    let cell = |r: usize, name: &str| rows[r][col(name)].parse::<f64>().unwrap();
+    // Spacing varies fastest, then the current.
+    assert_eq!(
+        [cell(1, "spacing_m"), cell(2, "spacing_m"), cell(3, "spacing_m")],
+        [10.0, 20.0, 10.0]
+    );
+    assert_eq!([cell(1, "current_speed_m_s"), cell(3, "current_speed_m_s")], [0.0, 0.2]);
+    // The still-water rows are the plain sweep's; the current changes the survey.
+    let plain = dorsal(&[
+        "sweep",
+        "--maneuver",
+        "survey",
+        "--rudder",
+        "0",
+        "--spacing",
+        "10,20",
+        "--sample-rate",
+        "2",
+    ]);
+    let plain = csv_rows(&plain);
+    for r in 1..=2 {
+        assert_eq!(rows[r][..plain[r].len()], plain[r][..], "row {r}");
+    }
+    assert!(
+        cell(3, "max_lane_overshoot_m") > 5.0 * cell(1, "max_lane_overshoot_m"),
+        "{rows:?}"
+    );
+    // Bad currents name the flag.
+    for bad in ["0.2", "9@90", "0.2@x"] {
+        let o = dorsal(&["sweep", "--maneuver", "survey", "--rudder", "0", "--current", bad]);
+        assert_eq!(o.status.code(), Some(2), "{bad}");
+        assert!(stderr(&o).contains("--current"), "{bad}: {}", stderr(&o));
+    }
+}

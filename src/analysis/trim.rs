@@ -100,6 +100,7 @@ pub fn straight_run(model: &Model, speed_m_s: Option<f64>, dof: Dof) -> Result<T
                 rudder_rad: rudder,
                 stern_plane_rad: plane,
                 dorsal_rad: fin_rad,
+                ..Default::default()
             },
         }
     };

@@ -20,7 +20,7 @@ use crate::model::motion::{Dof, FinnedModel, Model};
 use crate::model::vehicle::{short_number, DorsalOverride, Vehicle, DEFAULT_PRESET};
 use crate::output::{check_distinct, refuse_stdout, AtomicOutput};
 use crate::record;
-use crate::studies::sweep::{for_each_point, ParameterAxis, SweepAxes, SweepError, SweepPoint};
+use crate::studies::sweep::{for_each_point, CurrentAxis, ParameterAxis, SweepAxes, SweepError, SweepPoint};
 
 /// Flags of `dorsal sweep`. Each axis is `START:STOP:STEP` (inclusive) or a comma list.
 #[derive(Debug, Clone, Args)]
@@ -77,9 +77,10 @@ pub struct SweepArgs {
     /// Pull-out: the time after the release (s, at least 10; turn + after at most 7200; a range sweeps it).
     #[arg(long, value_name = "RANGE", default_value = "60", allow_hyphen_values = true)]
     pub after: String,
-    /// A uniform ocean current at every point: SPEED (m/s) @ the direction it flows toward (deg clockwise from north).
-    #[arg(long, value_name = "SPEED@DIR", value_parser = parse_current, allow_hyphen_values = true)]
-    pub current: Option<Current>,
+    /// A uniform ocean current at every point: SPEED (m/s) @ the direction it flows toward (deg clockwise from
+    /// north); either may be a range to sweep it (`0:0.4:0.1@90`, `0.3@0:180:45`).
+    #[arg(long, value_name = "SPEED@DIR", allow_hyphen_values = true)]
+    pub current: Option<String>,
     /// Survey: the distance between lanes (m; a range sweeps it).
     #[arg(long, value_name = "RANGE", default_value = "20")]
     pub spacing: String,
@@ -212,11 +213,29 @@ fn duration_flag(args: &SweepArgs, base: &Standard) -> String {
     flag_of(args, &base.swept().join(" + "))
 }
 
-/// The program of a point's maneuver, in the sweep's current.
-fn point_maneuver(args: &SweepArgs, standard: &Standard) -> Maneuver {
-    let mut maneuver = standard.maneuver(VehicleChoice::default());
-    maneuver.current.clone_from(&args.current);
-    maneuver
+/// The program of a point's maneuver, in its current.
+fn point_maneuver(standard: &Standard, current: Option<Current>) -> Maneuver {
+    Maneuver {
+        current,
+        ..standard.maneuver(VehicleChoice::default())
+    }
+}
+
+/// The currents of `--current SPEED@DIR`, either a range, each combination checked against a current's bounds.
+fn current_axis(text: &str) -> Result<CurrentAxis> {
+    let Some((speeds, directions)) = text.split_once('@') else {
+        bail!("--current {text}: expected SPEED@DIR (m/s @ degrees toward, clockwise from north; either a range), e.g. 0.3@90");
+    };
+    let axis = CurrentAxis {
+        speeds_m_s: parse_range("--current", speeds)?,
+        directions_deg: parse_range("--current", directions)?,
+    };
+    for &speed in &axis.speeds_m_s {
+        for &direction in &axis.directions_deg {
+            parse_current(&format!("{speed}@{direction}")).map_err(|e| anyhow::anyhow!("--current {e}"))?;
+        }
+    }
+    Ok(axis)
 }
 
 /// What a sweep asks for, estimated before it starts: the simulated time and output samples of all its runs, and
@@ -241,7 +260,15 @@ impl Work {
         standards: &[Standard],
         durations_s: &[f64],
     ) -> Result<(Self, Vec<&'static str>)> {
-        let event_ended = point_maneuver(args, &standards[0]).steps.iter().any(|s| s.stop);
+        // The probe runs in the fastest of the currents (the first direction).
+        let current = axes.current.as_ref().map(|c| {
+            let fastest = c.speeds_m_s.iter().copied().fold(0.0, f64::max);
+            Current::uniform(fastest, c.directions_deg[0])
+        });
+        let event_ended = point_maneuver(&standards[0], current.clone())
+            .steps
+            .iter()
+            .any(|s| s.stop);
         let length_flag = duration_flag(args, &standards[0]);
         let by_rudder = |pick: fn(f64, f64) -> bool| {
             axes.rudder_deg
@@ -268,7 +295,7 @@ impl Work {
                 .expect("a sweep has points");
             standards[longest].clone()
         };
-        let mut probe = point_maneuver(args, &probe_standard);
+        let mut probe = point_maneuver(&probe_standard, current.clone());
         if !event_ended {
             probe.duration_s = probe.duration_s.min(30.0);
             probe
@@ -290,7 +317,7 @@ impl Work {
             busiest
                 .set_parameter("rudder_deg", by_rudder(|b, a| b > a))
                 .map_err(|e| parameter_error(args, e))?;
-            wall_per_simulated = wall_per_simulated.max(timed(&point_maneuver(args, &busiest))?.1);
+            wall_per_simulated = wall_per_simulated.max(timed(&point_maneuver(&busiest, current))?.1);
         }
         let columns = probe_standard.scalars(&run).iter().map(|s| s.name).collect();
         // Every event-ended run is given the probe's (the longest) length.
@@ -368,6 +395,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         dorsal_area_ratio: opt("--dorsal-area-ratio", &args.dorsal_area_ratio)?,
         rudder_area_ratio: opt("--rudder-area-ratio", &args.rudder_area_ratio)?,
         parameters: parameter_axes(args, &standard, &base)?,
+        current: args.current.as_deref().map(current_axis).transpose()?,
     };
     for &r in &axes.rudder_deg {
         check_rudder("--rudder", r, &base)?;
@@ -403,7 +431,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     // memory. An event-ended maneuver (a zig-zag) is bounded by its probe instead.
     let share = MAX_RUN_BYTES / rayon::current_num_threads() as f64;
     let length_flag = duration_flag(args, &standard);
-    let event_ended = point_maneuver(args, &standard).steps.iter().any(|s| s.stop);
+    let event_ended = point_maneuver(&standard, None).steps.iter().any(|s| s.stop);
     let mut standards = Vec::with_capacity(points.len());
     let mut durations_s = Vec::with_capacity(points.len());
     for p in &points {
@@ -411,7 +439,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
             .standard(&standard, &axes)
             .and_then(|s| s.check(&base).map(|()| s))
             .map_err(|e| parameter_error(args, e))?;
-        let maneuver = point_maneuver(args, &point_standard);
+        let maneuver = point_maneuver(&point_standard, p.current());
         durations_s.push(maneuver.duration_s);
         maneuver
             .validate()
@@ -484,6 +512,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         .split(',')
         .chain(columns)
         .chain(axes.parameters.iter().map(|a| a.field))
+        .chain(CURRENT_COLUMNS.iter().copied().filter(|_| axes.current.is_some()))
         .collect();
     let observe = |point: &SweepPoint, models: &FinnedModel, run: &RunResult, row: &str| {
         if let Some(rec) = &recording {
@@ -511,7 +540,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     let each = |p: &SweepPoint, model: &Model| -> Result<String, SweepError> {
         let standard = &standards[p.index];
         let models = FinnedModel::fixed(model.clone());
-        let run = engine::run(&model.vehicle, &models, &point_maneuver(args, standard)).map_err(|source| {
+        let run = engine::run(&model.vehicle, &models, &point_maneuver(standard, p.current())).map_err(|source| {
             SweepError::Diverged {
                 rudder_deg: p.rudder_deg,
                 source,
@@ -522,6 +551,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
             .iter()
             .map(|s| s.cell())
             .chain(p.parameters[..axes.parameters.len()].iter().map(|v| v.to_string()))
+            .chain(p.current.iter().flatten().map(|v| v.to_string()))
             .collect();
         let row = format!("{},{}\n", parameter_cells(p, model), cells.join(","));
         observe(p, &models, &run, &row);
@@ -540,6 +570,9 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     }
     Ok(())
 }
+
+/// The columns a sweep in a current ends with: the point's current.
+const CURRENT_COLUMNS: [&str; 2] = ["current_speed_m_s", "current_direction_deg"];
 
 /// The parameter columns every sweep row starts with.
 const PARAMETER_COLUMNS: &str =

@@ -36,7 +36,15 @@ pub struct Waypoint {
     /// The depth the depth autopilot holds on the leg to it (m, 6-DOF); none: the depth it had.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub depth_m: Option<f64>,
+    /// The cruise speed on the leg to it (m/s): the propeller's thrust set to balance the hull's axial drag at this
+    /// speed, X_prop = −X_uu·u² (eq. 84), as the vehicle file's cruise speed sets it (the steady speed settles a few
+    /// per cent below, where the fins' drag is balanced too); none: the leg before's (the vehicle file's at first).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed_m_s: Option<f64>,
 }
+
+/// Slowest and fastest cruise speeds a waypoint may ask for (m/s): the REMUS 100's ~1 to 4.5 knots.
+pub const WAYPOINT_SPEED_RANGE_M_S: (f64, f64) = (0.5, 2.5);
 
 /// The line-of-sight law.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -197,6 +205,23 @@ pub fn leg_of_each(
         .collect()
 }
 
+/// The propeller's thrust fraction on each leg (from waypoint k to k + 1): (u_k+1/u_c)² for the cruise speed
+/// u_k+1 the leg's end waypoint asks for, carried on from the leg before where it names none (1 at first: the
+/// vehicle file's cruise speed `cruise_speed_m_s` = u_c).
+pub fn leg_thrust_fractions(waypoints: &[Waypoint], cruise_speed_m_s: f64) -> Vec<f64> {
+    let mut fraction = 1.0;
+    waypoints
+        .iter()
+        .skip(1)
+        .map(|w| {
+            if let Some(u) = w.speed_m_s {
+                fraction = (u / cruise_speed_m_s).powi(2);
+            }
+            fraction
+        })
+        .collect()
+}
+
 impl Guidance {
     /// The heading setpoint ψ_d (rad) of the law on a leg with errors `e`, and the rate of its integrator state
     /// (`integral`: ILOS's y_int in m, ALOS's β̂ in rad; unused by LOS).
@@ -288,6 +313,15 @@ impl Guidance {
                     ));
                 }
             }
+            if let Some(u) = w.speed_m_s {
+                let (lo, hi) = WAYPOINT_SPEED_RANGE_M_S;
+                if !(u.is_finite() && (lo..=hi).contains(&u)) {
+                    return Err(bad(
+                        &format!("waypoint[{i}].speed_m_s"),
+                        format!("{u}: allowed [{lo}, {hi}] m/s"),
+                    ));
+                }
+            }
         }
         for (i, pair) in waypoints.windows(2).enumerate() {
             let length = (pair[1].x_m - pair[0].x_m).hypot(pair[1].y_m - pair[0].y_m);
@@ -314,6 +348,7 @@ mod tests {
             x_m,
             y_m,
             depth_m: None,
+            speed_m_s: None,
         }
     }
 
@@ -370,5 +405,26 @@ mod tests {
             },
         ];
         assert_eq!(g.validate(&above).unwrap_err().field, "waypoint[1].depth_m");
+        for speed in [0.1, 3.0, f64::NAN] {
+            let fast = [
+                wp(0.0, 0.0),
+                Waypoint {
+                    speed_m_s: Some(speed),
+                    ..wp(50.0, 0.0)
+                },
+            ];
+            assert_eq!(g.validate(&fast).unwrap_err().field, "waypoint[1].speed_m_s", "{speed}");
+        }
+    }
+
+    #[test]
+    fn a_legs_thrust_follows_its_end_waypoints_speed_and_carries_on() {
+        let at = |speed_m_s: Option<f64>| Waypoint {
+            speed_m_s,
+            ..wp(0.0, 0.0)
+        };
+        let w = [at(Some(2.0)), at(None), at(Some(1.0)), at(None), at(Some(2.0))];
+        // The first waypoint's speed is no leg's: the vehicle starts at the file's cruise speed (2 m/s here).
+        assert_eq!(leg_thrust_fractions(&w, 2.0), vec![1.0, 0.25, 0.25, 1.0]);
     }
 }

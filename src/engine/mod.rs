@@ -357,6 +357,8 @@ struct Engine<'a> {
     current: Option<Arc<RunCurrent>>,
     /// A mission's waypoints and guidance.
     mission: Option<(Vec<Waypoint>, Guidance)>,
+    /// The propeller's thrust fraction on each of the mission's legs ([`guidance::leg_thrust_fractions`]).
+    leg_thrust: Vec<f64>,
     dof: Dof,
     gains: Gains,
     max_rudder_rad: f64,
@@ -588,6 +590,7 @@ impl Engine<'_> {
             rudder_rad: rudder,
             stern_plane_rad: plane,
             dorsal_rad: mode.dorsal_rad.clamp(-self.max_dorsal_rad, self.max_dorsal_rad),
+            thrust_fraction: self.leg_thrust.get(mode.leg).copied().unwrap_or(1.0),
         };
         let command = [commanded.rudder_rad, commanded.stern_plane_rad, commanded.dorsal_rad];
         let mut actual = command;
@@ -604,6 +607,7 @@ impl Engine<'_> {
                 rudder_rad: actual[0],
                 stern_plane_rad: actual[1],
                 dorsal_rad: actual[2],
+                thrust_fraction: commanded.thrust_fraction,
             },
             fraction: self.fraction(mode, t),
             setpoints,
@@ -757,6 +761,9 @@ impl<'a> Engine<'a> {
             models,
             current,
             mission: maneuver.mission().map(|(w, g)| (w.to_vec(), g)),
+            leg_thrust: maneuver.mission().map_or_else(Vec::new, |(w, _)| {
+                guidance::leg_thrust_fractions(w, vehicle.propulsion.cruise_speed_m_s)
+            }),
             dof: maneuver.dof(),
             gains: maneuver.autopilot.gains,
             max_rudder_rad: rad_from_deg(vehicle.limits.max_rudder_deg),

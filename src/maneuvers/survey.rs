@@ -93,6 +93,7 @@ impl SurveySpec {
                 x_m: along * c - across * s,
                 y_m: along * s + across * c,
                 depth_m: self.depth_m.filter(|_| self.dof == Dof::Six),
+                speed_m_s: None,
             }
         };
         (0..self.lanes)

@@ -201,6 +201,7 @@ impl Model {
             rudder_rad,
             stern_plane_rad: 0.0,
             dorsal_rad: self.coefficients.dorsal.map_or(0.0, |d| d.angle_rad),
+            ..Default::default()
         }
     }
 

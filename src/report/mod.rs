@@ -4,6 +4,7 @@
 
 pub mod maneuvers;
 pub mod markdown;
+pub mod ocean;
 pub mod plots;
 pub mod stability;
 pub mod studies;
@@ -39,6 +40,9 @@ pub enum ReportError {
     /// A standard maneuver failed.
     #[error(transparent)]
     Maneuvers(#[from] maneuvers::ManeuverStudyError),
+    /// The currents-and-guidance studies failed.
+    #[error(transparent)]
+    Ocean(#[from] ocean::OceanStudyError),
     /// The sensitivity or uncertainty study failed.
     #[error(transparent)]
     Study(#[from] StudyError),
@@ -97,6 +101,12 @@ fn write_files(dir: &Path, grid: &StudyGrid) -> Result<Vec<Studies>> {
     maneuvers::zigzag_figure(&dir.join("zigzag.png"), &maneuver_refs)?;
     maneuvers::pullout_spiral_figure(&dir.join("pullout_spiral.png"), &maneuver_refs)?;
     maneuvers::depth_figure(&dir.join("depth.png"), &maneuver_refs)?;
+    let oceans = PRESETS
+        .par_iter()
+        .map(|p| ocean::run_ocean_studies(p))
+        .collect::<Result<Vec<_>, _>>()?;
+    let ocean_refs: Vec<&ocean::OceanStudies> = oceans.iter().collect();
+    ocean::figure_ocean(&dir.join("currents_guidance.png"), &ocean_refs)?;
     let loci = PRESETS
         .par_iter()
         .map(|p| stability::root_locus(p))
@@ -137,6 +147,8 @@ fn write_files(dir: &Path, grid: &StudyGrid) -> Result<Vec<Studies>> {
     let text = markdown::report(&refs)
         + "\n"
         + &maneuvers::markdown(&maneuver_refs)
+        + "\n"
+        + &ocean::markdown(&ocean_refs)
         + "\n"
         + &stability::markdown(&loci)?
         + &stability::markdown_more(&sensitivity, &bands, &models)?;

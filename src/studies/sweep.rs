@@ -1,11 +1,12 @@
 //! Sweeps of maneuvers (turning circles by default, any standard maneuver with swept parameters) over any product
 //! of rudder angle, dorsal-fin angle, x and area, the area ratios of the thesis's Table 5 and the maneuver's own
-//! parameters, run in parallel.
+//! parameters, in uniform currents of any speeds and directions, run in parallel.
 
 use std::collections::HashMap;
 
 use rayon::prelude::*;
 
+use crate::engine::current::Current;
 use crate::engine::RunError;
 use crate::model::forces::ForceBreakdown;
 use crate::model::motion::{Model, ModelError};
@@ -33,6 +34,32 @@ pub struct SweepAxes {
     /// The swept maneuver's own parameters ([`crate::maneuvers::StandardManeuver::SWEPT`]), the first varying fastest; a parameter
     /// not here keeps the maneuver's value.
     pub parameters: Vec<ParameterAxis>,
+    /// The uniform currents the maneuver runs in (every speed with every direction); `None`: still water.
+    pub current: Option<CurrentAxis>,
+}
+
+/// The uniform currents of a sweep: every speed with every direction.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CurrentAxis {
+    /// Speeds (m/s).
+    pub speeds_m_s: Vec<f64>,
+    /// Directions the water flows toward (deg clockwise from north = x).
+    pub directions_deg: Vec<f64>,
+}
+
+impl CurrentAxis {
+    /// Every (speed, direction), the speed varying fastest.
+    fn combinations(&self) -> Vec<[f64; 2]> {
+        self.directions_deg
+            .iter()
+            .flat_map(|&d| self.speeds_m_s.iter().map(move |&s| [s, d]))
+            .collect()
+    }
+
+    /// Whether it varies (more than one speed or direction).
+    fn varies(&self) -> bool {
+        self.speeds_m_s.len() * self.directions_deg.len() > 1
+    }
 }
 
 /// Most maneuver parameters one sweep varies at once.
@@ -72,6 +99,8 @@ pub struct SweepPoint {
     pub rudder_area_ratio: f64,
     /// The maneuver's own parameters, in the order of [`SweepAxes::parameters`].
     pub parameters: [f64; MAX_SWEPT_PARAMETERS],
+    /// The uniform current, [speed (m/s), direction it flows toward (deg)]; `None`: still water.
+    pub current: Option<[f64; 2]>,
 }
 
 impl SweepAxes {
@@ -89,6 +118,7 @@ impl SweepAxes {
         ]
         .into_iter()
         .chain(self.parameters.iter().map(|a| a.values.len()))
+        .chain(self.current.iter().map(|c| c.speeds_m_s.len() * c.directions_deg.len()))
         .map(|n| n as f64)
         .product()
     }
@@ -100,26 +130,33 @@ impl SweepAxes {
                 .map_or(vec![None], |values| values.iter().copied().map(Some).collect())
         };
         let mut points = Vec::new();
-        for parameters in self.parameter_combinations() {
-            for rudder_ratio in opt(&self.rudder_area_ratio) {
-                for area in opt(&self.dorsal_area_m2) {
-                    for area_ratio in opt(&self.dorsal_area_ratio) {
-                        for x in opt(&self.dorsal_x_m) {
-                            for angle in opt(&self.dorsal_angle_deg) {
-                                for &rudder in &self.rudder_deg {
-                                    points.push(SweepPoint {
-                                        index: points.len(),
-                                        rudder_deg: rudder,
-                                        dorsal: DorsalOverride {
-                                            x_m: x,
-                                            area_m2: area,
-                                            angle_deg: angle,
-                                            retract: false,
-                                        },
-                                        dorsal_area_ratio: area_ratio,
-                                        rudder_area_ratio: rudder_ratio.unwrap_or(1.0),
-                                        parameters,
-                                    });
+        let currents: Vec<Option<[f64; 2]>> = self
+            .current
+            .as_ref()
+            .map_or(vec![None], |c| c.combinations().into_iter().map(Some).collect());
+        for current in currents {
+            for parameters in self.parameter_combinations() {
+                for rudder_ratio in opt(&self.rudder_area_ratio) {
+                    for area in opt(&self.dorsal_area_m2) {
+                        for area_ratio in opt(&self.dorsal_area_ratio) {
+                            for x in opt(&self.dorsal_x_m) {
+                                for angle in opt(&self.dorsal_angle_deg) {
+                                    for &rudder in &self.rudder_deg {
+                                        points.push(SweepPoint {
+                                            index: points.len(),
+                                            rudder_deg: rudder,
+                                            dorsal: DorsalOverride {
+                                                x_m: x,
+                                                area_m2: area,
+                                                angle_deg: angle,
+                                                retract: false,
+                                            },
+                                            dorsal_area_ratio: area_ratio,
+                                            rudder_area_ratio: rudder_ratio.unwrap_or(1.0),
+                                            parameters,
+                                            current,
+                                        });
+                                    }
                                 }
                             }
                         }
@@ -165,6 +202,12 @@ impl SweepPoint {
         Ok(standard)
     }
 
+    /// The uniform current of this point (`None`: still water).
+    pub fn current(&self) -> Option<Current> {
+        self.current
+            .map(|[speed, direction]| Current::uniform(speed, direction))
+    }
+
     /// The vehicle of this point: the base with the rudder scaled and the dorsal changes applied.
     pub fn vehicle(&self, base: &Vehicle) -> Result<Vehicle, VehicleError> {
         let mut vehicle = base.clone();
@@ -198,6 +241,11 @@ impl SweepPoint {
         for (axis, value) in axes.parameters.iter().zip(self.parameters) {
             if axis.values.len() > 1 {
                 parts.push(format!("{}_{value}", axis.path_name()));
+            }
+        }
+        if let (Some(axis), Some([speed, direction])) = (&axes.current, self.current) {
+            if axis.varies() {
+                parts.push(format!("current_{speed}_toward_{direction}"));
             }
         }
         parts.join("/")

@@ -34,8 +34,8 @@ pub struct Kinematics {
     pub attitude: AttitudeTrig,
 }
 
-/// Control-surface angles (rad), signs as in [`crate::model::conventions`].
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+/// Control-surface angles (rad), signs as in [`crate::model::conventions`], and the propeller's thrust.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Controls {
     /// Rudder angle δr (rad).
     pub rudder_rad: f64,
@@ -43,6 +43,21 @@ pub struct Controls {
     pub stern_plane_rad: f64,
     /// Dorsal-fin angle δd (rad); ignored when the fin is retracted.
     pub dorsal_rad: f64,
+    /// The propeller's thrust and torque as a fraction of the vehicle file's (1: the thrust that balances the hull's
+    /// axial drag at its cruise speed, eq. 84–85; a mission leg's speed sets (u/u_c)²).
+    pub thrust_fraction: f64,
+}
+
+impl Default for Controls {
+    /// Every surface at zero, the propeller at the vehicle file's thrust.
+    fn default() -> Self {
+        Self {
+            rudder_rad: 0.0,
+            stern_plane_rad: 0.0,
+            dorsal_rad: 0.0,
+            thrust_fraction: 1.0,
+        }
+    }
 }
 
 /// The force families of the model, in a fixed order.
@@ -143,7 +158,7 @@ impl ForceBreakdown {
                     table::stern_planes(t, k, controls.stern_plane_rad),
                     fins::dorsal(c, k, controls.dorsal_rad),
                     hydrostatics::restoring(c, k),
-                    propulsion::thrust_and_torque(c),
+                    propulsion::thrust_and_torque(c, controls.thrust_fraction),
                 ],
             };
         }
@@ -158,7 +173,7 @@ impl ForceBreakdown {
                 fins::stern_plane_pair(c, k, controls.stern_plane_rad),
                 fins::dorsal(c, k, controls.dorsal_rad),
                 hydrostatics::restoring(c, k),
-                propulsion::thrust_and_torque(c),
+                propulsion::thrust_and_torque(c, controls.thrust_fraction),
             ],
         }
     }
