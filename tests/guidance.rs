@@ -230,6 +230,34 @@ fn a_mission_file_reports_its_legs_and_csv_columns_and_bad_missions_are_named() 
     let o = dorsal(&["run", path]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("waypoint[3].depth_m"), "{}", stderr(&o));
+    // A waypoint below the seabed, a speed out of range: named, nothing written.
+    let fresh = dir.path().join("never.csv");
+    for (extra, field) in [
+        (
+            "seabed_depth_m = 30.0
+[[waypoint]]
+x_m = 0.0
+y_m = 0.0
+depth_m = 35.0
+",
+            "waypoint[3].depth_m",
+        ),
+        (
+            "[[waypoint]]
+x_m = 0.0
+y_m = 0.0
+speed_m_s = 4.0
+",
+            "waypoint[3].speed_m_s",
+        ),
+    ] {
+        let (head, tail) = extra.split_once("[[waypoint]]").unwrap();
+        std::fs::write(&file, format!("{base}{head}{legs}[[waypoint]]{tail}")).unwrap();
+        let o = dorsal(&["run", path, "--csv", fresh.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "{extra}");
+        assert!(stderr(&o).contains(field), "{extra}: {}", stderr(&o));
+        assert!(!fresh.exists(), "{extra}");
+    }
 }
 
 #[test]

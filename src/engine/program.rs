@@ -682,6 +682,17 @@ impl Maneuver {
         }
         if let Some(seabed) = self.seabed_depth_m {
             check_range("seabed_depth_m", seabed, 0.1, 11_000.0, "m")?;
+            if let Some((i, d)) = self
+                .waypoints
+                .iter()
+                .enumerate()
+                .find_map(|(i, w)| w.depth_m.filter(|&d| d >= seabed).map(|d| (i, d)))
+            {
+                return Err(bad(
+                    format!("waypoint[{i}].depth_m"),
+                    format!("{d} m: at or below the seabed (seabed_depth_m = {seabed} m)"),
+                ));
+            }
         }
         self.autopilot.gains.validate()?;
         self.check_memory()?;
