@@ -328,6 +328,10 @@ pub fn execute<S: StandardManeuver>(
     } else {
         None
     };
+    super::capture::keep_runs(None, &runs);
+    if let Some((_, bare)) = &bare_runs {
+        super::capture::keep_runs(Some("without_fin"), bare);
+    }
     if let (Some(out), Some(first)) = (csv, runs.first()) {
         write_csv(out, &first.run)?;
     }

@@ -1,6 +1,7 @@
 //! The `dorsal` command line: subcommands, flags and JSON keys are a contract that outside scripts rely on.
 
 pub mod args;
+pub mod capture;
 pub mod coeffs;
 pub mod depth_change;
 pub mod maneuver;
@@ -113,7 +114,18 @@ pub fn main() -> std::process::ExitCode {
             return std::process::ExitCode::from(if e.use_stderr() { 2 } else { 0 });
         }
     };
-    let result = match cli.command {
+    match dispatch(cli) {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {}", printable(&format!("{e:#}")));
+            std::process::ExitCode::from(2)
+        }
+    }
+}
+
+/// Runs a parsed command line.
+pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
+    match cli.command {
         Some(Command::Coeffs(a)) => coeffs::run(&a),
         Some(Command::Turn(a)) => turn::run(&a),
         Some(Command::Zigzag(a)) => zigzag::run(&a),
@@ -132,12 +144,5 @@ pub fn main() -> std::process::ExitCode {
         #[cfg(feature = "viewer")]
         Some(Command::View(a)) => view::run(&a),
         None => default_job(),
-    };
-    match result {
-        Ok(()) => std::process::ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("error: {}", printable(&format!("{e:#}")));
-            std::process::ExitCode::from(2)
-        }
     }
 }

@@ -112,6 +112,16 @@ pub fn run(args: &RunArgs) -> Result<()> {
         Some(o) => o.runs[0].run.clone(),
         None => simulator.run(&maneuver).map_err(|e| in_file(e.into()))?,
     };
+    match &outcome {
+        Some(o) => super::capture::keep_runs(None, &o.runs),
+        None => super::capture::keep_runs(
+            None,
+            &[crate::maneuvers::LabelledRun {
+                label: maneuver.name.clone(),
+                run: run.clone(),
+            }],
+        ),
+    }
     let result = run.result();
     if let Some(out) = csv {
         write_csv(out, &run)?;

@@ -9,6 +9,10 @@ use anyhow::{anyhow, Result};
 
 /// Writes `text` to standard output and flushes it, an error naming standard output when that fails.
 pub fn write(text: &str) -> Result<()> {
+    // An in-process invocation ([`super::capture`]) keeps the text instead.
+    if super::capture::keep_text(text) {
+        return Ok(());
+    }
     let mut out = std::io::stdout().lock();
     out.write_all(text.as_bytes())
         .and_then(|()| out.flush())

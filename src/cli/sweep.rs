@@ -89,6 +89,13 @@ pub struct SweepArgs {
     pub length: String,
     #[command(flatten)]
     pub recording: RecordingArgs,
+    /// Print the number of points of the sweep (the product of its axes) and exit, running nothing.
+    #[arg(long, conflicts_with_all = ["points", "csv", "rrd", "spawn", "connect"])]
+    pub count: bool,
+    /// Run only the points START to END of the product (0-based, END excluded; the rudder angle varies fastest):
+    /// a shard of the sweep, whose rows are those of the whole sweep (the header is printed with every shard).
+    #[arg(long, value_name = "START:END")]
+    pub points: Option<String>,
     /// Record every run's full time series, scene and forces (as `turn --rrd` does) instead of each run's decimated
     /// trajectory and metrics; about 0.7 kB per sample, so large for big sweeps.
     #[arg(long)]
@@ -362,6 +369,20 @@ impl Work {
     }
 }
 
+/// The points START:END of `--points` (0-based, END excluded, at least one), within a sweep of `count` points.
+fn parse_shard(text: &str, count: usize) -> Result<(usize, usize)> {
+    let parsed = text
+        .split_once(':')
+        .and_then(|(a, b)| Some((a.trim().parse::<usize>().ok()?, b.trim().parse::<usize>().ok()?)));
+    let Some((start, end)) = parsed else {
+        bail!("--points {text}: expected START:END (whole numbers, 0-based, END excluded)");
+    };
+    if start >= end || end > count {
+        bail!("--points {text}: allowed 0 <= START < END <= {count} (the sweep has {count} points)");
+    }
+    Ok((start, end))
+}
+
 /// A wall time in words: `40 s`, `3.5 min`, `2.1 h`.
 fn duration_text(s: f64) -> String {
     if s < 90.0 {
@@ -412,7 +433,20 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     if runs > MAX_RUNS as f64 {
         bail!("the sweep asks for {runs} runs, at most {MAX_RUNS}");
     }
-    let points = axes.points();
+    let mut points = axes.points();
+    if args.count {
+        crate::outln!("{}", points.len());
+        return Ok(());
+    }
+    // A shard keeps its points' indices (their rows and recording paths are the whole sweep's).
+    let first = match &args.points {
+        Some(text) => {
+            let (start, end) = parse_shard(text, points.len())?;
+            points = points[start..end].to_vec();
+            start
+        }
+        None => 0,
+    };
     // Check every distinct vehicle of the points before any work, naming the flag of a bad value.
     let mut checked = std::collections::HashSet::new();
     for p in points.iter().filter(|p| checked.insert(p.vehicle_key())) {
@@ -538,7 +572,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     };
     write(&format!("{}\n", header.join(",")))?;
     let each = |p: &SweepPoint, model: &Model| -> Result<String, SweepError> {
-        let standard = &standards[p.index];
+        let standard = &standards[p.index - first];
         let models = FinnedModel::fixed(model.clone());
         let run = engine::run(&model.vehicle, &models, &point_maneuver(standard, p.current())).map_err(|source| {
             SweepError::Diverged {

@@ -1,0 +1,199 @@
+"""The Python API against the command line: every function's result equals what the `dorsal` binary prints for the
+same flags; errors name the keyword; runs release the GIL and pickle."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import os
+import pickle
+import subprocess
+import threading
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import dorsal
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def cli_binary() -> str:
+    """The `dorsal` binary to compare with: $DORSAL_CLI, else the repository's debug or release build."""
+    given = os.environ.get("DORSAL_CLI")
+    if given:
+        return given
+    for profile in ("debug", "release"):
+        path = ROOT / "target" / profile / "dorsal"
+        if path.exists():
+            return str(path)
+    pytest.fail("no dorsal binary: build it (cargo build) or set DORSAL_CLI")
+
+
+def cli(*args: str) -> str:
+    out = subprocess.run([cli_binary(), *args], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    return out.stdout
+
+
+def cli_json(*args: str):
+    return json.loads(cli(*args, "--json"))
+
+
+def test_the_readme_line_prints_the_clis_overshoots():
+    run = dorsal.zigzag(rudder=10, switch=10)
+    assert run.metrics["overshoot_deg"] == cli_json("zigzag", "--rudder", "10", "--switch", "10")["overshoot_deg"]
+
+
+@pytest.mark.parametrize(
+    "call, args",
+    [
+        (lambda: dorsal.turn(rudder=10, dorsal_x=0.15, dorsal_angle=-10), ["turn", "--rudder", "10", "--dorsal-x", "0.15", "--dorsal-angle", "-10"]),
+        (lambda: dorsal.turn(20, dof=6, duration=40, sample_rate=10), ["turn", "--rudder", "20", "--dof", "6", "--duration", "40", "--sample-rate", "10"]),
+        (lambda: dorsal.turn(10, current=(0.3, 90)), ["turn", "--rudder", "10", "--current", "0.3@90"]),
+        (lambda: dorsal.zigzag(20, 20, vehicle="remus100-trakht2019-published"), ["zigzag", "--rudder", "20", "--switch", "20", "--vehicle", "remus100-trakht2019-published"]),
+        (lambda: dorsal.pullout(rudder=15, after=30), ["pullout", "--rudder", "15", "--after", "30"]),
+        (lambda: dorsal.spiral(rudder=[10, 0, -10], hold=20), ["spiral", "--rudder", "10,0,-10", "--hold", "20"]),
+        (lambda: dorsal.depth_change(15, from_=10, duration=40), ["depth-change", "--to", "15", "--from", "10", "--duration", "40"]),
+        (lambda: dorsal.survey(lanes=2, length=60, fin="turns", dorsal_x=0.15), ["survey", "--lanes", "2", "--length", "60", "--fin", "turns", "--dorsal-x", "0.15"]),
+    ],
+)
+def test_every_maneuver_returns_the_clis_json(call, args):
+    assert call().metrics == cli_json(*args)
+
+
+def test_a_runs_table_is_the_clis_csv(tmp_path):
+    run = dorsal.turn(rudder=10, dorsal_x=0.15, duration=20, sample_rate=5)
+    path = tmp_path / "cli.csv"
+    cli("turn", "--rudder", "10", "--dorsal-x", "0.15", "--duration", "20", "--sample-rate", "5", "--csv", str(path))
+    rows = list(csv.reader(path.open()))
+    assert list(run.table) == rows[0]
+    for k, name in enumerate(rows[0]):
+        column = np.array([float(r[k]) if r[k] else np.nan for r in rows[1:]])
+        np.testing.assert_array_equal(run.table[name], column, err_msg=name)
+    assert run.t is run.table["time_s"] and run.t[-1] == 20.0
+    assert run.ended_by == "duration" and run.end_time_s == 20.0
+    # save_csv writes the same file as --csv.
+    run.save_csv(tmp_path / "py.csv")
+    assert (tmp_path / "py.csv").read_bytes() == path.read_bytes()
+
+
+def test_events_companion_runs_and_recordings(tmp_path):
+    run = dorsal.pullout(rudder=10, sample_rate=5)
+    assert [r.label for r in run.runs][0] == run.label and len(run.runs) == 2
+    assert any("release" in label or "rudder" in label for _, label in run.events), run.events
+    z = dorsal.zigzag(sample_rate=5)
+    assert z.ended_by == "stop" and len(z.events) >= 4
+    z.save_rrd(tmp_path / "z.rrd")
+    assert (tmp_path / "z.rrd").read_bytes()[:4] == b"RRF2"
+
+
+def test_run_takes_a_path_a_toml_text_or_a_dict():
+    path = ROOT / "assets" / "maneuvers" / "zigzag-10-10.toml"
+    expected = cli_json("run", str(path))
+    assert dorsal.run(path).metrics == expected
+    assert dorsal.run(path.read_text()).metrics == expected
+    maneuver = {
+        "name": "held rudder",
+        "dof": 3,
+        "duration_s": 30.0,
+        "sample_rate_hz": 5.0,
+        "step": [{"when": {"time_s": 0.0}, "rudder_deg": 10.0}],
+    }
+    run = dorsal.run(maneuver)
+    assert run.t[-1] == 30.0 and run.table["rudder_deg"][-1] == pytest.approx(10.0)
+
+
+def test_stability_has_complex_eigenvalues_and_the_clis_numbers():
+    s = dorsal.stability(dorsal_x=0.15)
+    c = cli_json("stability", "--dorsal-x", "0.15")
+    eig = s["horizontal"]["eigenvalues"]
+    assert eig.dtype == complex
+    np.testing.assert_array_equal(eig, [complex(re, im) for re, im in c["horizontal"]["eigenvalues"]])
+    assert s["horizontal"]["criterion"] == c["horizontal"]["criterion"]
+    points = dorsal.stability(dorsal_x=[0.0, 0.15])
+    assert isinstance(points, list) and len(points) == 2
+
+
+def test_coeffs_sensitivity_uncertainty_and_the_vehicle_class():
+    assert dorsal.coeffs(dorsal_x=0.15) == cli_json("coeffs", "--dorsal-x", "0.15")
+    v = dorsal.Vehicle("remus100-trakht2019").with_fin(x=0.15, angle=-10)
+    assert v.coefficients() == cli_json("coeffs", "--dorsal-x", "0.15", "--dorsal-angle", "-10")
+    assert dorsal.turn(10, vehicle=v).metrics == cli_json("turn", "--rudder", "10", "--dorsal-x", "0.15", "--dorsal-angle", "-10")
+    # A stronger Munk moment (more negative: more destabilising to starboard) turns the vehicle faster.
+    munk = dorsal.Vehicle().with_coefficients(Nuv_munk=-40.0)
+    assert munk.coefficients()["Nuv_munk"] == -40.0
+    faster = dorsal.turn(10, vehicle=munk).metrics["yaw_rate_deg_s"]
+    assert faster > 1.01 * dorsal.turn(10).metrics["yaw_rate_deg_s"], faster
+    with pytest.raises(dorsal.DorsalError, match="Nrr"):
+        dorsal.turn(10, vehicle=dorsal.Vehicle().with_coefficients(Nrr=-20.0))
+    assert dorsal.sensitivity(maneuver="stability") == cli_json("sensitivity", "--maneuver", "stability")
+    assert dorsal.uncertainty(20, seed=3) == cli_json("uncertainty", "--samples", "20", "--seed", "3")
+
+
+def test_a_sweep_is_the_clis_csv_and_its_shards_add_up_to_it():
+    table = dorsal.sweep(rudder="5:15:5", dorsal_x=[0.0, 0.15], sample_rate=2)
+    text = cli("sweep", "--rudder", "5:15:5", "--dorsal-x", "0,0.15", "--sample-rate", "2")
+    rows = list(csv.reader(io.StringIO(text)))
+    assert list(table) == rows[0] and table.rows == 6
+    np.testing.assert_array_equal(table["yaw_rate_deg_s"], [float(r[rows[0].index("yaw_rate_deg_s")]) for r in rows[1:]])
+    assert table["dorsal_deployed"].dtype == bool
+    points = dorsal.sweep_points(rudder="5:15:5", dorsal_x=[0.0, 0.15], sample_rate=2)
+    assert len(points) == 6
+    shards = [dorsal.run_points(points[:4]), dorsal.run_points(pickle.loads(pickle.dumps(points[4:])))]
+    joined = dorsal.Table.concat(shards)
+    for name in table:
+        np.testing.assert_array_equal(joined[name], table[name], err_msg=name)
+    pd = pytest.importorskip("pandas")
+    assert isinstance(table.to_pandas(), pd.DataFrame)
+
+
+@pytest.mark.parametrize(
+    "call, keyword",
+    [
+        (lambda: dorsal.turn(rudder=45), "rudder 45"),
+        (lambda: dorsal.turn(rudder="abc"), "rudder"),
+        (lambda: dorsal.turn(rudder=10, vehicle="remus-9000"), "vehicle"),
+        (lambda: dorsal.turn(rudder=10, dorsal_x=3.0), "dorsal_x"),
+        (lambda: dorsal.turn(rudder=10, current=(9, 0)), "current"),
+        (lambda: dorsal.zigzag(rudder=10, switches=[1, 2]), "switches"),
+        (lambda: dorsal.depth_change(5, from_=-1), "from"),
+        (lambda: dorsal.run({"name": "x", "dof": 3, "duration_s": -1.0}), "duration_s"),
+        (lambda: dorsal.run({"name": "x", "dof": 3, "duration_s": 10.0, "warp": 1}), "warp"),
+        (lambda: dorsal.run(42), "maneuver"),
+        (lambda: dorsal.sweep(rudder=10, fin_x=0.1), "fin_x"),
+        (lambda: dorsal.Vehicle("remus-9000"), "remus-9000"),
+        (lambda: dorsal.turn(10, vehicle=dorsal.Vehicle().with_coefficients(Nxx=1.0)), "Nxx"),
+    ],
+)
+def test_bad_arguments_raise_a_dorsal_error_naming_them(call, keyword):
+    with pytest.raises(dorsal.DorsalError) as e:
+        call()
+    assert isinstance(e.value, ValueError)
+    message = str(e.value)
+    assert keyword in message, message
+    assert "--" not in message and "/tmp/dorsal-" not in message, message
+
+
+def test_runs_release_the_gil():
+    # While a long run goes on in a thread, this thread keeps running Python: the GIL is released.
+    done = threading.Event()
+    thread = threading.Thread(target=lambda: (dorsal.turn(10, duration=1500, sample_rate=1), done.set()))
+    ticks = 0
+    thread.start()
+    while not done.is_set():
+        ticks += 1
+    thread.join()
+    assert ticks > 10_000, ticks
+
+
+def test_results_pickle():
+    run = dorsal.turn(10, dorsal_x=0.15, duration=20, sample_rate=5)
+    back = pickle.loads(pickle.dumps(run))
+    assert back.metrics == run.metrics and back.events == run.events and back.ended_by == run.ended_by
+    for name in run.table:
+        np.testing.assert_array_equal(back.table[name], run.table[name])
+    v = dorsal.Vehicle().with_fin(x=0.1).with_coefficients(Yvv=-140.0)
+    assert pickle.loads(pickle.dumps(v)) == v

@@ -1,0 +1,118 @@
+//! The command line in process, for callers that are not a shell (the Python package): a subcommand run from its
+//! arguments on the calling thread, what it would print on standard output kept as text, and the runs it made kept
+//! as they are. The caller sees exactly what `dorsal … --json` prints, and the runs behind it; nothing is printed.
+
+use std::cell::RefCell;
+
+use clap::Parser;
+
+use super::{dispatch, Cli};
+use crate::maneuvers::LabelledRun;
+
+/// What one invocation printed and made.
+#[derive(Debug, Default)]
+pub struct Captured {
+    /// What it printed on standard output.
+    pub stdout: String,
+    /// The runs it made, in order (a maneuver's primary run first, then its companions; with `--compare` the runs
+    /// without the fin follow, their labels prefixed `without_fin/`).
+    pub runs: Vec<LabelledRun>,
+}
+
+/// Why an invocation failed: the command line's message (naming the flag, as the CLI's exit-2 message does).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{message}")]
+pub struct InvokeError {
+    /// The message, without the CLI's `error: ` prefix.
+    pub message: String,
+}
+
+thread_local! {
+    /// The invocation in progress on this thread, if any: standard output and runs go here instead.
+    static TAP: RefCell<Option<Captured>> = const { RefCell::new(None) };
+}
+
+/// Runs the command line `args` (without the program name) on this thread and returns what it printed and the
+/// runs it made; an error carries the message the CLI prints before exiting with 2. `--help` is an error too.
+pub fn invoke<I, T>(args: I) -> Result<Captured, InvokeError>
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    let argv = std::iter::once(std::ffi::OsString::from("dorsal")).chain(args.into_iter().map(Into::into));
+    let cli = Cli::try_parse_from(argv).map_err(|e| InvokeError {
+        message: clap_message(&e.to_string()),
+    })?;
+    TAP.with(|t| *t.borrow_mut() = Some(Captured::default()));
+    let result = dispatch(cli);
+    let captured = TAP.with(|t| t.borrow_mut().take()).unwrap_or_default();
+    result.map_err(|e| InvokeError {
+        message: super::printable(&format!("{e:#}")),
+    })?;
+    Ok(captured)
+}
+
+/// A command-line parse error's message without its `error: ` prefix and the usage and help pointers that follow
+/// it (they speak of the shell's flags).
+fn clap_message(text: &str) -> String {
+    text.trim()
+        .trim_start_matches("error: ")
+        .split("\n\n")
+        .filter(|p| !p.starts_with("Usage:") && !p.starts_with("For more information"))
+        .collect::<Vec<_>>()
+        .join("\n\n")
+}
+
+/// Keeps `text` if an invocation is in progress on this thread; returns whether it did (else it is for standard
+/// output).
+pub(crate) fn keep_text(text: &str) -> bool {
+    TAP.with(|t| match t.borrow_mut().as_mut() {
+        Some(c) => {
+            c.stdout.push_str(text);
+            true
+        }
+        None => false,
+    })
+}
+
+/// Keeps the runs a subcommand made (their labels prefixed with `prefix/` when given), if an invocation is in
+/// progress on this thread.
+pub(crate) fn keep_runs(prefix: Option<&str>, runs: &[LabelledRun]) {
+    TAP.with(|t| {
+        if let Some(c) = t.borrow_mut().as_mut() {
+            c.runs.extend(runs.iter().map(|r| LabelledRun {
+                label: prefix.map_or_else(|| r.label.clone(), |p| format!("{p}/{}", r.label)),
+                run: r.run.clone(),
+            }));
+        }
+    });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_invocation_returns_what_the_cli_prints_and_its_runs() {
+        let c = invoke(["zigzag", "--json", "--sample-rate", "5"]).unwrap();
+        let json: serde_json::Value = serde_json::from_str(&c.stdout).unwrap();
+        assert_eq!(json["overshoot_deg"].as_array().unwrap().len(), 4, "one per switch");
+        assert_eq!(c.runs.len(), 1);
+        let run = c.runs[0].run.result();
+        assert_eq!(json["end_time_s"].as_f64().unwrap(), run.end_time_s);
+        // Nothing is kept once the invocation is over.
+        assert!(!keep_text("x"));
+    }
+
+    #[test]
+    fn a_bad_flag_is_named_as_the_cli_names_it() {
+        let e = invoke(["turn", "--rudder", "45"]).unwrap_err();
+        assert!(e.message.starts_with("--rudder 45"), "{e}");
+        let e = invoke(["turn", "--rudder", "10", "--fin-x", "0.1"]).unwrap_err();
+        assert!(e.message.contains("--fin-x"), "{e}");
+        assert!(
+            !e.message.starts_with("error:") && !e.message.contains("For more information"),
+            "{e}"
+        );
+    }
+}
