@@ -65,7 +65,7 @@ pub use engine::{EndedBy, RunError, RunSample};
 pub use maneuvers::{Standard, StandardManeuver};
 pub use model::motion::{Dof, State};
 pub use model::vehicle::{Vehicle, VehicleError};
-pub use simulator::{Run, Simulator};
+pub use simulator::{ControlledRun, Run, Simulator};
 
 /// What most programs need: the front door, the maneuver types and the standard maneuvers.
 pub mod prelude {
@@ -79,5 +79,5 @@ pub mod prelude {
     pub use crate::maneuvers::{Standard, StandardManeuver};
     pub use crate::model::motion::{Dof, State};
     pub use crate::model::vehicle::Vehicle;
-    pub use crate::simulator::{Run, Simulator};
+    pub use crate::simulator::{ControlledRun, Run, Simulator};
 }

@@ -9,8 +9,8 @@
 use std::sync::Arc;
 
 use crate::engine::history::run_csv;
-use crate::engine::program::Maneuver;
-use crate::engine::{self, EndedBy, FiredEvent, RunError, RunResult, RunSample};
+use crate::engine::program::{Maneuver, Step, Trigger};
+use crate::engine::{self, EndedBy, FiredEvent, RunError, RunResult, RunSample, RunState};
 use crate::model::forces::ForceBreakdown;
 use crate::model::motion::{FinnedModel, Model, State};
 use crate::model::vehicle::{Vehicle, VehicleError};
@@ -63,6 +63,87 @@ impl Simulator {
         })
     }
 }
+
+/// A run driven from outside, step by step (a controller under test, a reinforcement-learning agent): each
+/// [`ControlledRun::step`] gives the commands from now on (a program step at the time reached) and advances the
+/// resumable engine by a time, from where it was; nothing before is run again but the last step's stretch (the
+/// engine goes back to the start of the segment the new command cuts, as the lab's commands do). The result equals
+/// running the program of all the commands in one go.
+#[derive(Debug, Clone)]
+pub struct ControlledRun {
+    simulator: Simulator,
+    maneuver: Maneuver,
+    state: RunState,
+}
+
+impl ControlledRun {
+    /// Starts `maneuver` (its DOF, initial state, current, autopilots and sample rate; its own steps are left out:
+    /// the commands replace them) on the simulator's vehicle, at t = 0, nothing integrated yet.
+    pub fn new(simulator: &Simulator, maneuver: &Maneuver) -> Result<Self, RunError> {
+        let mut maneuver = maneuver.clone();
+        maneuver.steps.clear();
+        maneuver.duration_s = MIN_STEP_S;
+        let state = RunState::start_resumable(simulator.vehicle(), simulator.models(), &maneuver)?;
+        Ok(Self {
+            simulator: simulator.clone(),
+            maneuver,
+            state,
+        })
+    }
+
+    /// The time reached (s).
+    pub fn time_s(&self) -> f64 {
+        self.state.time_s()
+    }
+
+    /// The sample at the time reached: the state, the controls and setpoints.
+    pub fn sample(&self) -> RunSample {
+        self.state
+            .final_sample(self.simulator.vehicle(), self.simulator.models(), &self.maneuver)
+    }
+
+    /// Whether the run has ended by itself (a broach, the seabed, a mission's last waypoint).
+    pub fn ended_by(&self) -> Option<EndedBy> {
+        self.state.ended_by().filter(|e| *e != EndedBy::Duration)
+    }
+
+    /// Applies `command` (its trigger ignored: it fires now; an empty step changes nothing) and advances by
+    /// `dt_s` (s, at least 1 ms); returns the sample reached. A command the vehicle cannot follow (a rudder over its
+    /// limit) is an error naming it, the run left as it was.
+    pub fn step(&mut self, command: Step, dt_s: f64) -> Result<RunSample, RunError> {
+        let now = self.state.time_s();
+        let mut next = self.maneuver.clone();
+        let commands = command.rudder.is_some()
+            || command.plane.is_some()
+            || command.dorsal_angle_deg.is_some()
+            || command.dorsal.is_some();
+        if commands {
+            next.steps.push(Step {
+                when: Trigger::TimeS(now),
+                stop: false,
+                ..command
+            });
+        }
+        next.duration_s = now + dt_s.max(MIN_STEP_S);
+        next.validate()?;
+        let limits = &self.simulator.vehicle().limits;
+        next.check_limits(limits.max_rudder_deg, limits.max_dorsal_angle_deg)?;
+        if commands && now > 0.0 {
+            self.state.rewind(now, self.maneuver.steps.len());
+        }
+        self.maneuver = next;
+        self.state.advance(
+            self.simulator.vehicle(),
+            self.simulator.models(),
+            &self.maneuver,
+            f64::INFINITY,
+        )?;
+        Ok(self.sample())
+    }
+}
+
+/// The shortest step of a [`ControlledRun`] (s).
+pub const MIN_STEP_S: f64 = 1e-3;
 
 /// A finished run: its samples, events, ending, dense trajectory and the models it ran with (shared: a clone is
 /// cheap).

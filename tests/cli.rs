@@ -224,6 +224,42 @@ fn sweep_writes_one_row_per_run() {
 }
 
 #[test]
+fn a_sweep_counts_its_points_and_its_shards_are_its_rows() {
+    let base = [
+        "sweep",
+        "--rudder",
+        "5,10,15",
+        "--dorsal-x",
+        "0,0.15",
+        "--duration",
+        "20",
+        "--sample-rate",
+        "2",
+    ];
+    let o = dorsal(&[&base[..], &["--count"]].concat());
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(String::from_utf8_lossy(&o.stdout).trim(), "6");
+    let whole = String::from_utf8(dorsal(&base).stdout).unwrap();
+    let lines: Vec<&str> = whole.lines().collect();
+    assert_eq!(lines.len(), 7);
+    let (a, b) = (
+        dorsal(&[&base[..], &["--points", "0:4"]].concat()),
+        dorsal(&[&base[..], &["--points", "4:6"]].concat()),
+    );
+    let (a, b) = (
+        String::from_utf8(a.stdout).unwrap(),
+        String::from_utf8(b.stdout).unwrap(),
+    );
+    // Each shard has the header and its rows, exactly the whole sweep's.
+    assert_eq!(a.lines().collect::<Vec<_>>(), lines[..5]);
+    assert_eq!(b.lines().next(), Some(lines[0]));
+    assert_eq!(b.lines().skip(1).collect::<Vec<_>>(), lines[5..]);
+    for bad in ["4:2", "0:7", "3:3", "a:b", "2"] {
+        assert_fails_naming(&[&base[..], &["--points", bad]].concat(), "--points");
+    }
+}
+
+#[test]
 fn streaming_to_a_missing_or_malformed_viewer_fails_naming_the_flag() {
     assert_fails_naming(&["turn", "--rudder", "5", "--connect", "bogus://x"], "--connect");
     let o = Command::new(env!("CARGO_BIN_EXE_dorsal"))

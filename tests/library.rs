@@ -408,3 +408,51 @@ fn the_sweep_and_the_studies_dispatch_through_the_catalogue_and_agree_with_the_s
         }
     }
 }
+
+/// A run driven step by step equals the program of all its commands run in one go, and refuses a command the
+/// vehicle cannot follow without losing its place.
+#[test]
+fn a_controlled_run_equals_its_commands_run_in_one_go() {
+    use dorsal::engine::program::RudderCommand;
+    let simulator = Simulator::preset("remus100-trakht2019").unwrap();
+    let mut m = Maneuver::new("driven".into(), VehicleChoice::default(), Dof::Three, 1.0, 10.0, vec![]);
+    m.current = Some(Current::uniform(0.2, 45.0));
+    let mut driven = ControlledRun::new(&simulator, &m).unwrap();
+    let mut steps = Vec::new();
+    for k in 0..100 {
+        let rudder = if (k / 20) % 2 == 0 { 10.0 } else { -5.0 + 0.1 * k as f64 };
+        let command = Step {
+            rudder: Some(RudderCommand::AngleDeg(rudder)),
+            ..Default::default()
+        };
+        steps.push(Step {
+            when: Trigger::TimeS(driven.time_s()),
+            ..command.clone()
+        });
+        driven.step(command, 0.1).unwrap();
+    }
+    assert!((driven.time_s() - 10.0).abs() < 1e-9);
+    let mut whole = m.clone();
+    whole.steps = steps;
+    whole.duration_s = 10.0;
+    let run = simulator.run(&whole).unwrap();
+    let (a, b) = (driven.sample().state, run.samples().last().unwrap().state);
+    assert!(
+        (a.position_m - b.position_m).norm() < 1e-9,
+        "{:?} vs {:?}",
+        a.position_m,
+        b.position_m
+    );
+    assert!((a.attitude_rad.z - b.attitude_rad.z).abs() < 1e-12);
+    // A rudder over the limit is refused, the run where it was.
+    let before = driven.sample();
+    let over = Step {
+        rudder: Some(RudderCommand::AngleDeg(45.0)),
+        ..Default::default()
+    };
+    assert!(driven.step(over, 0.1).is_err());
+    assert_eq!(driven.sample(), before);
+    // An empty step just goes on.
+    driven.step(Step::default(), 0.5).unwrap();
+    assert!((driven.time_s() - 10.5).abs() < 1e-9);
+}

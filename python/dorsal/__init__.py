@@ -462,3 +462,17 @@ def run_points(points: Sequence[SweepPoint]) -> Table:
         tables.append(Table(_dorsal.csv_table(out["stdout"])))
         i = j
     return Table.concat(tables)
+
+
+def _register_environments() -> None:
+    """Registers the Gymnasium environments (``dorsal/HeadingKeeping-v0``, ``dorsal/DepthKeeping-v0``) when
+    gymnasium is installed."""
+    import importlib.util
+
+    if importlib.util.find_spec("gymnasium") is not None:
+        from .gym import register
+
+        register()
+
+
+_register_environments()

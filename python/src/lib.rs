@@ -5,7 +5,7 @@
 
 use std::collections::BTreeMap;
 
-use numpy::IntoPyArray;
+use numpy::{IntoPyArray, PyArrayMethods};
 use pyo3::create_exception;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -223,10 +223,231 @@ fn vehicle_json(py: Python<'_>, base: String, coefficients: Option<BTreeMap<Stri
     })
 }
 
+/// Columns of [`Stepper`]'s state rows (SI, angles in rad): what a controller observes.
+const STATE_COLUMNS: [&str; 17] = [
+    "time_s",
+    "x_m",
+    "y_m",
+    "z_m",
+    "roll_rad",
+    "pitch_rad",
+    "heading_rad",
+    "u_m_s",
+    "v_m_s",
+    "w_m_s",
+    "p_rad_s",
+    "q_rad_s",
+    "r_rad_s",
+    "rudder_rad",
+    "stern_plane_rad",
+    "dorsal_rad",
+    "fin_fraction",
+];
+
+fn state_row(s: &dorsal::RunSample) -> [f64; 17] {
+    let (p, a, v, w) = (
+        s.state.position_m,
+        s.state.attitude_rad,
+        s.state.velocity_m_s,
+        s.state.rate_rad_s,
+    );
+    [
+        s.time_s,
+        p.x,
+        p.y,
+        p.z,
+        a.x,
+        a.y,
+        a.z,
+        v.x,
+        v.y,
+        v.z,
+        w.x,
+        w.y,
+        w.z,
+        s.actual.rudder_rad,
+        s.actual.stern_plane_rad,
+        s.actual.dorsal_rad,
+        s.fin_fraction,
+    ]
+}
+
+/// What a step returns: the state rows, and each vehicle's error (None if it went on).
+type Stepped<'py> = (Bound<'py, numpy::PyArray2<f64>>, Vec<Option<String>>);
+
+/// N vehicles driven step by step (the Gymnasium environments' engine): each a [`dorsal::ControlledRun`] of one
+/// vehicle, stepped together in parallel with the GIL released.
+#[pyclass(module = "dorsal._dorsal")]
+struct Stepper {
+    simulator: dorsal::Simulator,
+    dof: dorsal::Dof,
+    sample_rate_hz: f64,
+    runs: Vec<Option<dorsal::ControlledRun>>,
+}
+
+#[pymethods]
+impl Stepper {
+    /// `count` vehicles of `vehicle` (a preset name, a vehicle file's path or its TOML text) with the dorsal fin's
+    /// changes (`dorsal_x` m, `dorsal_area` m², `dorsal_angle` deg, `no_dorsal`), in `dof` 3 or 6, sampled at
+    /// `sample_rate_hz`.
+    #[new]
+    #[pyo3(signature = (vehicle, count, dof, sample_rate_hz, dorsal_x = None, dorsal_area = None, dorsal_angle = None, no_dorsal = false))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        py: Python<'_>,
+        vehicle: String,
+        count: usize,
+        dof: u8,
+        sample_rate_hz: f64,
+        dorsal_x: Option<f64>,
+        dorsal_area: Option<f64>,
+        dorsal_angle: Option<f64>,
+        no_dorsal: bool,
+    ) -> PyResult<Self> {
+        let dof = match dof {
+            3 => dorsal::Dof::Three,
+            6 => dorsal::Dof::Six,
+            other => return Err(DorsalError::new_err(format!("dof {other}: expected 3 or 6"))),
+        };
+        let simulator = detached(py, move || {
+            let base = if vehicle.contains('\n') {
+                dorsal::Vehicle::from_toml_str(&vehicle).map_err(|e| chain(&e))?
+            } else {
+                dorsal::input::load_vehicle("vehicle", &vehicle).map_err(|e| chain(&e))?
+            };
+            let changed = dorsal::model::vehicle::DorsalOverride {
+                x_m: dorsal_x,
+                area_m2: dorsal_area,
+                angle_deg: dorsal_angle,
+                retract: no_dorsal,
+            }
+            .apply(&base)
+            .map_err(|e| chain(&e))?;
+            dorsal::Simulator::new(changed).map_err(|e| chain(&e))
+        })?;
+        Ok(Self {
+            simulator,
+            dof,
+            sample_rate_hz,
+            runs: (0..count).map(|_| None).collect(),
+        })
+    }
+
+    /// The names of a state row's columns.
+    #[classattr]
+    fn columns() -> Vec<&'static str> {
+        STATE_COLUMNS.to_vec()
+    }
+
+    /// Starts vehicle `index` again at t = 0: heading `heading_deg` (deg), `depth_m` (6-DOF), a uniform `current`
+    /// (speed m/s, direction deg toward), the heading and depth autopilots on or off; returns its state row.
+    #[pyo3(signature = (index, heading_deg, depth_m = None, current = None, heading_hold = false, depth_hold = false))]
+    #[allow(clippy::too_many_arguments)]
+    fn reset<'py>(
+        &mut self,
+        py: Python<'py>,
+        index: usize,
+        heading_deg: f64,
+        depth_m: Option<f64>,
+        current: Option<(f64, f64)>,
+        heading_hold: bool,
+        depth_hold: bool,
+    ) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
+        if index >= self.runs.len() {
+            return Err(DorsalError::new_err(format!(
+                "index {index}: {} vehicles",
+                self.runs.len()
+            )));
+        }
+        let mut m = dorsal::Maneuver::new(
+            "driven".into(),
+            dorsal::VehicleChoice::default(),
+            self.dof,
+            1.0,
+            self.sample_rate_hz,
+            Vec::new(),
+        );
+        m.initial.heading_deg = heading_deg;
+        m.initial.depth_m = depth_m;
+        m.current = current.map(|(speed, direction)| dorsal::Current::uniform(speed, direction));
+        m.autopilot.heading_hold = Some(heading_hold);
+        m.autopilot.depth_hold = Some(depth_hold);
+        let simulator = self.simulator.clone();
+        let run = detached(py, move || {
+            dorsal::ControlledRun::new(&simulator, &m).map_err(|e| chain(&e))
+        })?;
+        let row = state_row(&run.sample());
+        self.runs[index] = Some(run);
+        Ok(row.to_vec().into_pyarray(py))
+    }
+
+    /// Steps every vehicle by `dt_s` (s) under `commands`, one row per vehicle of (rudder, stern plane, dorsal fin)
+    /// angles in deg (NaN: no new command); returns their state rows and, per vehicle, the error that stopped it
+    /// (None if it went on).
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        commands: numpy::PyReadonlyArray2<'py, f64>,
+        dt_s: f64,
+    ) -> PyResult<Stepped<'py>> {
+        use dorsal::engine::program::{PlaneCommand, RudderCommand};
+        use rayon::prelude::*;
+        let commands = commands.as_array().to_owned();
+        if commands.nrows() != self.runs.len() || commands.ncols() != 3 {
+            return Err(DorsalError::new_err(format!(
+                "commands: expected {} rows of (rudder, stern plane, dorsal) deg, got {:?}",
+                self.runs.len(),
+                commands.shape()
+            )));
+        }
+        let runs = &mut self.runs;
+        let outcomes: Vec<Result<[f64; 17], String>> = py.detach(|| {
+            runs.par_iter_mut()
+                .enumerate()
+                .map(|(i, run)| {
+                    let run = run.as_mut().ok_or_else(|| format!("vehicle {i}: reset it first"))?;
+                    let given = |c: f64| (!c.is_nan()).then_some(c);
+                    let row = commands.row(i);
+                    let step = dorsal::Step {
+                        rudder: given(row[0]).map(RudderCommand::AngleDeg),
+                        plane: given(row[1]).map(PlaneCommand::AngleDeg),
+                        dorsal_angle_deg: given(row[2]),
+                        ..Default::default()
+                    };
+                    run.step(step, dt_s).map(|s| state_row(&s)).map_err(|e| chain(&e))
+                })
+                .collect()
+        });
+        let mut rows = Vec::with_capacity(outcomes.len() * 17);
+        let mut errors = Vec::with_capacity(outcomes.len());
+        for (i, outcome) in outcomes.into_iter().enumerate() {
+            match outcome {
+                Ok(row) => {
+                    rows.extend(row);
+                    errors.push(None);
+                }
+                Err(e) => {
+                    let last = self.runs[i].as_ref().map_or([f64::NAN; 17], |r| state_row(&r.sample()));
+                    rows.extend(last);
+                    errors.push(Some(e));
+                }
+            }
+        }
+        let array = numpy::PyArray1::from_vec(py, rows).reshape([self.runs.len(), 17])?;
+        Ok((array, errors))
+    }
+
+    /// Whether vehicle `index` has ended by itself (broached, hit the seabed): its ending's key, else None.
+    fn ended_by(&self, index: usize) -> Option<&'static str> {
+        self.runs.get(index)?.as_ref()?.ended_by().map(dorsal::EndedBy::key)
+    }
+}
+
 /// The extension module.
 #[pymodule]
 fn _dorsal(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("DorsalError", m.py().get_type::<DorsalError>())?;
+    m.add_class::<Stepper>()?;
     m.add_function(wrap_pyfunction!(invoke, m)?)?;
     m.add_function(wrap_pyfunction!(csv_table, m)?)?;
     m.add_function(wrap_pyfunction!(toml_from_json, m)?)?;

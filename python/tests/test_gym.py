@@ -1,0 +1,94 @@
+"""The Gymnasium environments: the checker passes, episodes are deterministic per seed, the vector environment
+steps N vehicles as N single ones would."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+gymnasium = pytest.importorskip("gymnasium")
+from gymnasium.utils.env_checker import check_env  # noqa: E402
+
+import dorsal  # noqa: E402,F401  (registers the environments)
+from dorsal import gym as dgym  # noqa: E402
+
+
+@pytest.mark.parametrize("env_id", ["dorsal/HeadingKeeping-v0", "dorsal/DepthKeeping-v0"])
+def test_the_checker_passes(env_id):
+    check_env(gymnasium.make(env_id).unwrapped, skip_render_check=True)
+
+
+def test_the_fin_adds_an_action_and_an_observation():
+    env = dgym.HeadingKeeping(fin=True)
+    check_env(env, skip_render_check=True)
+    assert env.action_space.shape == (2,) and env.observation_space.shape == (6,)
+
+
+def episode(env, seed):
+    obs, _ = env.reset(seed=seed)
+    env.action_space.seed(seed)
+    trace, done, steps = [obs], False, 0
+    while not done:
+        obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
+        trace.append(np.append(obs, reward))
+        done = terminated or truncated
+        steps += 1
+    return trace, steps, info
+
+
+def test_episodes_are_deterministic_per_seed_and_last_60_s_at_10_hz():
+    a, steps, info = episode(gymnasium.make("dorsal/HeadingKeeping-v0"), 7)
+    b, _, _ = episode(gymnasium.make("dorsal/HeadingKeeping-v0"), 7)
+    c, _, _ = episode(gymnasium.make("dorsal/HeadingKeeping-v0"), 8)
+    assert steps == 600 and info["time_s"] == pytest.approx(60.0)
+    assert all(np.array_equal(x, y) for x, y in zip(a, b))
+    assert not np.array_equal(a[0], c[0])
+
+
+def test_a_heading_autopilot_earns_more_than_a_held_rudder():
+    env = dgym.HeadingKeeping()
+    totals = []
+    for policy in (lambda o: np.array([0.0]), lambda o: np.clip([-2.0 * o[0] - 3.0 * o[1]], -1, 1)):
+        obs, _ = env.reset(seed=3)
+        total, done = 0.0, False
+        while not done:
+            obs, r, term, trunc, _ = env.step(policy(obs))
+            total += r
+            done = term or trunc
+        totals.append(total)
+    held, controlled = totals
+    assert controlled > 0.5 * held, totals  # rewards are negative: the controller's penalty is under half
+    assert abs(obs[0]) < np.radians(2.0), obs
+
+
+def test_the_vector_environment_steps_each_vehicle_as_a_single_one():
+    n = 4
+    vec = dgym.HeadingKeepingVector(n)
+    obs, _ = vec.reset(seed=11)
+    assert obs.shape == (n, 5)
+    actions = np.tile(np.linspace(-0.5, 0.5, n)[:, None], (1, 1))
+    single = dgym.HeadingKeeping()
+    # Vehicle 0's start (the vector's first draws) replayed in a single environment with the same draws.
+    rng = np.random.default_rng(11)
+    expected = single._core.task.initial(rng)
+    single._core.stepper.reset(0, **expected)
+    for _ in range(20):
+        obs, rewards, term, trunc, _ = vec.step(actions)
+        r1, _, _ = single._core.step(actions[:1])
+    np.testing.assert_allclose(obs[0], single._core.task.observation(single._core.rows)[0], rtol=0, atol=1e-12)
+    assert rewards.shape == (n,) and not term.any() and not trunc.any()
+    # Next-step autoreset: after the 600th step each vehicle is truncated, the next step starts it again.
+    for _ in range(580):
+        obs, rewards, term, trunc, _ = vec.step(actions)
+    assert trunc.all()
+    obs, rewards, term, trunc, _ = vec.step(actions)
+    assert (rewards == 0).all() and not trunc.any()
+
+
+def test_depth_keeping_is_6_dof_with_the_heading_held():
+    env = gymnasium.make("dorsal/DepthKeeping-v0")
+    obs, _ = env.reset(seed=0)
+    assert abs(obs[0]) <= 3.0
+    for _ in range(50):
+        obs, *_ = env.step(np.array([-0.3], dtype=np.float32))
+    assert obs[5] == pytest.approx(-0.3 * np.radians(30.0), abs=1e-6)  # the float32 action's rounding
