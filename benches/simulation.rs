@@ -1,6 +1,7 @@
 //! Speed of the simulation core: one 6-DOF right-hand side, one 65 s turn in 3-DOF (also in a current) and 6-DOF (at
 //! depth, with the depth autopilot), the thesis-sized sweep (10 rudder × 21 fin angles × 5 fin positions), the standard maneuvers
-//! (zig-zag, direct spiral) and a 1,000-run zig-zag sweep. Medians go to docs/performance.md.
+//! (zig-zag, direct spiral), a 1,000-run zig-zag sweep, and what the Python package adds. Medians go to
+//! docs/performance.md.
 
 use dorsal::engine::program::RudderCommand;
 use std::hint::black_box;
@@ -312,8 +313,36 @@ fn lab_session(c: &mut Criterion) {
     group.finish();
 }
 
+/// What the Python package adds to a run: the command line in process (`dorsal turn --rudder 10 --json`, kept, not
+/// printed: the vehicle loaded and checked, its models derived, the turn, its metrics and JSON), beside the bare
+/// turn of `turn_65s_3dof`; and one 0.1 s step of a driven run (the Gymnasium environments' step).
+fn python(c: &mut Criterion) {
+    c.bench_function("turn_65s_3dof_command_line_in_process", |b| {
+        b.iter(|| dorsal::cli::capture::invoke(black_box(["turn", "--rudder", "10", "--json"])).unwrap())
+    });
+    let simulator = dorsal::Simulator::preset("remus100-trakht2019").unwrap();
+    let mut m = dorsal::Maneuver::new("driven".into(), Default::default(), Dof::Three, 1.0, 10.0, vec![]);
+    m.current = Some(dorsal::Current::uniform(0.2, 90.0));
+    let mut group = c.benchmark_group("python");
+    group.bench_function("controlled_run_600_steps_of_0_1s", |b| {
+        b.iter(|| {
+            let mut run = dorsal::ControlledRun::new(&simulator, &m).unwrap();
+            for k in 0..600 {
+                let command = dorsal::Step {
+                    rudder: Some(RudderCommand::AngleDeg(if (k / 50) % 2 == 0 { 5.0 } else { -5.0 })),
+                    ..Default::default()
+                };
+                run.step(command, 0.1).unwrap();
+            }
+            run
+        })
+    });
+    group.finish();
+}
+
 criterion_group!(
     benches,
+    python,
     lab_session,
     rhs,
     turns,

@@ -17,7 +17,10 @@ from __future__ import annotations
 
 import json
 import os
-from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
+from typing import TYPE_CHECKING, Any, Dict, List, Optional, Sequence, Tuple, TypedDict, Union
+
+if TYPE_CHECKING:  # Python 3.11+ has it in typing; editors and type checkers read it from here
+    from typing_extensions import Unpack
 
 import numpy as np
 
@@ -28,6 +31,7 @@ from .vehicle import PRESETS, Vehicle, vehicle_args
 
 __all__ = [
     "DorsalError",
+    "ManeuverOptions",
     "PRESETS",
     "Run",
     "SweepPoint",
@@ -55,20 +59,30 @@ VehicleLike = Union[None, str, "os.PathLike[str]", Vehicle]
 Current = Union[None, str, Tuple[float, float]]
 Range = Union[float, str, Sequence[float]]
 
-#: The keywords every maneuver takes beside its own (see :func:`turn`).
-_SHARED = (
-    "vehicle",
-    "dorsal_x",
-    "dorsal_area",
-    "dorsal_angle",
-    "no_dorsal",
-    "dof",
-    "depth",
-    "no_autopilot",
-    "no_heading_hold",
-    "sample_rate",
-    "current",
-)
+
+
+class ManeuverOptions(TypedDict, total=False):
+    """The keywords every maneuver takes beside its own, as the subcommands' shared flags.
+
+    ``vehicle``: a preset name, a vehicle file's path or a :class:`Vehicle`; ``dorsal_x``: the fin's centre (m,
+    positive forward of the CG), ``dorsal_area`` (m²), ``dorsal_angle`` (deg): any of the three erects the fin;
+    ``no_dorsal`` retracts it; ``dof``: 3 or 6; ``depth``: the 6-DOF start depth (m); ``no_autopilot``,
+    ``no_heading_hold``: 6-DOF open loop; ``sample_rate``: the time history's rate (Hz, default 50; the metrics do not
+    depend on it); ``current``: ``(speed_m_s, direction_deg)`` the water flows toward, clockwise from north, or
+    ``"0.3@90"``.
+    """
+
+    vehicle: VehicleLike
+    dorsal_x: float
+    dorsal_area: float
+    dorsal_angle: float
+    no_dorsal: bool
+    dof: int
+    depth: float
+    no_autopilot: bool
+    no_heading_hold: bool
+    sample_rate: float
+    current: Current
 
 
 def _current(value: Current) -> Optional[str]:
@@ -96,8 +110,18 @@ def _argv(command: str, kwargs: Dict[str, Any], renames: Optional[Dict[str, str]
     return [command] + vehicle_args(vehicle) + flag_args(kwargs)
 
 
-def _maneuver(command: str, kwargs: Dict[str, Any], renames: Optional[Dict[str, str]] = None) -> Run:
-    argv = _argv(command, kwargs, renames)
+def _own(names: Dict[str, Any]) -> Dict[str, Any]:
+    """A maneuver function's own keywords (its locals without ``options``)."""
+    return {k: v for k, v in names.items() if k != "options"}
+
+
+def _maneuver(
+    command: str, own: Dict[str, Any], options: Dict[str, Any], renames: Optional[Dict[str, str]] = None
+) -> Run:
+    unknown = sorted(set(options) - set(ManeuverOptions.__annotations__))
+    if unknown:
+        raise DorsalError(f"{unknown[0]}: unexpected keyword argument of {command.replace('-', '_')}")
+    argv = _argv(command, {**own, **options}, renames)
     metrics, runs = call_json(argv)
     return Run._of(argv, metrics, runs)
 
@@ -123,28 +147,14 @@ def turn(
     rudder: float,
     *,
     duration: Optional[float] = None,
-    vehicle: VehicleLike = None,
-    dorsal_x: Optional[float] = None,
-    dorsal_area: Optional[float] = None,
-    dorsal_angle: Optional[float] = None,
-    no_dorsal: bool = False,
-    dof: Optional[int] = None,
-    depth: Optional[float] = None,
-    no_autopilot: bool = False,
-    no_heading_hold: bool = False,
-    sample_rate: Optional[float] = None,
-    current: Current = None,
+    **options: "Unpack[ManeuverOptions]",
 ) -> Run:
     """A constant-rudder turning circle (``dorsal turn``).
 
     ``rudder``: the rudder angle after the step at t = 0 (deg, positive turns to starboard); ``duration``: simulated
-    time (s, default 65). Shared by every maneuver: ``vehicle`` (a preset name, a vehicle file's path or a
-    :class:`Vehicle`), ``dorsal_x`` (m, positive forward of the CG), ``dorsal_area`` (m²), ``dorsal_angle`` (deg;
-    any of the three erects the fin), ``no_dorsal``, ``dof`` (3 or 6), ``depth`` (m, 6-DOF), ``no_autopilot``,
-    ``no_heading_hold``, ``sample_rate`` (Hz of the time history, default 50), ``current`` (``(speed_m_s,
-    direction_deg)`` the water flows toward, clockwise from north, or ``"0.3@90"``).
+    time (s, default 65); the shared keywords: :class:`ManeuverOptions`.
     """
-    return _maneuver("turn", locals())
+    return _maneuver("turn", _own(locals()), options)
 
 
 def zigzag(
@@ -154,24 +164,14 @@ def zigzag(
     plane: Optional[str] = None,
     switches: Optional[int] = None,
     duration: Optional[float] = None,
-    vehicle: VehicleLike = None,
-    dorsal_x: Optional[float] = None,
-    dorsal_area: Optional[float] = None,
-    dorsal_angle: Optional[float] = None,
-    no_dorsal: bool = False,
-    dof: Optional[int] = None,
-    depth: Optional[float] = None,
-    no_autopilot: bool = False,
-    no_heading_hold: bool = False,
-    sample_rate: Optional[float] = None,
-    current: Current = None,
+    **options: "Unpack[ManeuverOptions]",
 ) -> Run:
     """A zig-zag (``dorsal zigzag``): ``rudder`` δ (deg, default 10), switched at ``switch`` ψs of heading change
     (deg, default 10), ``switches`` times (default 4); ``plane`` ``"horizontal"`` or ``"vertical"`` (stern planes,
     pitch; 6-DOF); ``duration`` bounds it (s). Metrics: overshoots (deg), initial turning time, period (s), ….
-    The shared keywords: see :func:`turn`.
+    The shared keywords: :class:`ManeuverOptions`.
     """
-    return _maneuver("zigzag", locals())
+    return _maneuver("zigzag", _own(locals()), options)
 
 
 def pullout(
@@ -179,23 +179,13 @@ def pullout(
     *,
     turn_duration: Optional[float] = None,
     after: Optional[float] = None,
-    vehicle: VehicleLike = None,
-    dorsal_x: Optional[float] = None,
-    dorsal_area: Optional[float] = None,
-    dorsal_angle: Optional[float] = None,
-    no_dorsal: bool = False,
-    dof: Optional[int] = None,
-    depth: Optional[float] = None,
-    no_autopilot: bool = False,
-    no_heading_hold: bool = False,
-    sample_rate: Optional[float] = None,
-    current: Current = None,
+    **options: "Unpack[ManeuverOptions]",
 ) -> Run:
     """A pull-out (``dorsal pullout``): a turn at ``rudder`` (deg, default 10) for ``turn_duration`` (s, default 60),
     the rudder back to 0 and ``after`` (s, default 60) more; and the same to port. The shared keywords: see
     :func:`turn`.
     """
-    return _maneuver("pullout", locals())
+    return _maneuver("pullout", _own(locals()), options)
 
 
 def spiral(
@@ -203,22 +193,12 @@ def spiral(
     *,
     hold: Optional[float] = None,
     reverse: bool = False,
-    vehicle: VehicleLike = None,
-    dorsal_x: Optional[float] = None,
-    dorsal_area: Optional[float] = None,
-    dorsal_angle: Optional[float] = None,
-    no_dorsal: bool = False,
-    dof: Optional[int] = None,
-    depth: Optional[float] = None,
-    no_autopilot: bool = False,
-    no_heading_hold: bool = False,
-    sample_rate: Optional[float] = None,
-    current: Current = None,
+    **options: "Unpack[ManeuverOptions]",
 ) -> Run:
     """Dieudonné's direct spiral (``dorsal spiral``): the rudder angles (deg; a list, or ``"25:-25:5"``), each held
-    ``hold`` s (default 60); ``reverse`` adds Bech's reverse spiral. The shared keywords: see :func:`turn`.
+    ``hold`` s (default 60); ``reverse`` adds Bech's reverse spiral. The shared keywords: :class:`ManeuverOptions`.
     """
-    return _maneuver("spiral", locals())
+    return _maneuver("spiral", _own(locals()), options)
 
 
 def depth_change(
@@ -226,23 +206,13 @@ def depth_change(
     *,
     from_: Optional[float] = None,
     duration: Optional[float] = None,
-    vehicle: VehicleLike = None,
-    dorsal_x: Optional[float] = None,
-    dorsal_area: Optional[float] = None,
-    dorsal_angle: Optional[float] = None,
-    no_dorsal: bool = False,
-    dof: Optional[int] = None,
-    depth: Optional[float] = None,
-    no_autopilot: bool = False,
-    no_heading_hold: bool = False,
-    sample_rate: Optional[float] = None,
-    current: Current = None,
+    **options: "Unpack[ManeuverOptions]",
 ) -> Run:
     """A step of the depth autopilot's setpoint from ``from_`` (m, the CLI's ``--from``; default the vehicle
     file's depth) ``to`` (m), simulated ``duration`` s (default 120), 6-DOF (``dorsal depth-change``). The shared
-    keywords: see :func:`turn`.
+    keywords: :class:`ManeuverOptions`.
     """
-    return _maneuver("depth-change", locals(), {"from_": "from"})
+    return _maneuver("depth-change", _own(locals()), options, {"from_": "from"})
 
 
 def survey(
@@ -253,17 +223,7 @@ def survey(
     heading: Optional[float] = None,
     guidance: Optional[str] = None,
     fin: Optional[str] = None,
-    vehicle: VehicleLike = None,
-    dorsal_x: Optional[float] = None,
-    dorsal_area: Optional[float] = None,
-    dorsal_angle: Optional[float] = None,
-    no_dorsal: bool = False,
-    dof: Optional[int] = None,
-    depth: Optional[float] = None,
-    no_autopilot: bool = False,
-    no_heading_hold: bool = False,
-    sample_rate: Optional[float] = None,
-    current: Current = None,
+    **options: "Unpack[ManeuverOptions]",
 ) -> Run:
     """A lawnmower survey (``dorsal survey``): ``lanes`` (default 4) of ``length`` m (100), ``spacing`` m apart
     (20), the first toward ``heading`` (deg, 0 = north), flown by ``guidance`` (``"los"``, ``"ilos"``, ``"alos"``);
@@ -271,7 +231,7 @@ def survey(
     cross-track errors (m), survey time (s), energy (J) and the lanes' overshoot (m). The shared keywords: see
     :func:`turn`.
     """
-    return _maneuver("survey", locals())
+    return _maneuver("survey", _own(locals()), options)
 
 
 def run(maneuver: Union[str, "os.PathLike[str]", Dict[str, Any]]) -> Run:

@@ -121,11 +121,11 @@ class _Core:
         self,
         task: type,
         num_envs: int,
-        vehicle: Any,
-        fin: bool,
-        duration_s: float,
-        rate_hz: float,
-        effort_weight: float,
+        vehicle: Any = None,
+        fin: bool = False,
+        duration_s: float = 60.0,
+        rate_hz: float = 10.0,
+        effort_weight: float = 0.01,
         max_heading_error_deg: float = 30.0,
         max_current_m_s: float = 0.3,
         target_depth_m: float = 10.0,
@@ -190,16 +190,11 @@ class _Env(gymnasium.Env):
     metadata = {"render_modes": []}
     _task: type = _Heading
 
-    def __init__(
-        self,
-        vehicle: Any = None,
-        fin: bool = False,
-        duration_s: float = 60.0,
-        rate_hz: float = 10.0,
-        effort_weight: float = 0.01,
-        **task: Any,
-    ) -> None:
-        self._core = _Core(self._task, 1, vehicle, fin, duration_s, rate_hz, effort_weight, **task)
+    def __init__(self, **config: Any) -> None:
+        """``config``: the keywords of the task (module docs): ``vehicle``, ``fin``, ``duration_s``, ``rate_hz``,
+        ``effort_weight``, and ``max_heading_error_deg``, ``max_current_m_s`` or ``target_depth_m``,
+        ``max_depth_error_m``."""
+        self._core = _Core(self._task, 1, **config)
         self.observation_space = self._core.observation_space()
         self.action_space = spaces.Box(-1.0, 1.0, shape=(self._core.action_dim(),), dtype=np.float32)
 
@@ -234,18 +229,10 @@ class _VectorEnv(VectorEnv):
     metadata = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
     _task: type = _Heading
 
-    def __init__(
-        self,
-        num_envs: int,
-        vehicle: Any = None,
-        fin: bool = False,
-        duration_s: float = 60.0,
-        rate_hz: float = 10.0,
-        effort_weight: float = 0.01,
-        **task: Any,
-    ) -> None:
+    def __init__(self, num_envs: int, **config: Any) -> None:
+        """``num_envs`` vehicles of the task, ``config`` as the single environment's."""
         self.num_envs = num_envs
-        self._core = _Core(self._task, num_envs, vehicle, fin, duration_s, rate_hz, effort_weight, **task)
+        self._core = _Core(self._task, num_envs, **config)
         self.single_observation_space = self._core.observation_space()
         self.single_action_space = spaces.Box(-1.0, 1.0, shape=(self._core.action_dim(),), dtype=np.float32)
         self.observation_space = spaces.Box(

@@ -125,15 +125,20 @@ fn set(label: &'static str, vehicle: &Vehicle) -> Result<ManeuverSet, ManeuverSt
     })
 }
 
-/// Runs every maneuver of a preset, bare and with the fin at [`FIN_X_M`], 0°.
-pub fn run_maneuver_studies(preset: &str) -> Result<ManeuverStudies, ManeuverStudyError> {
-    let bare = Vehicle::preset(preset)?;
-    let finned = DorsalOverride {
+/// The report's finned vehicle: `bare` with its fin erected at [`FIN_X_M`], not deflected.
+pub fn with_report_fin(bare: &Vehicle) -> Result<Vehicle, VehicleError> {
+    DorsalOverride {
         x_m: Some(FIN_X_M),
         angle_deg: Some(0.0),
         ..Default::default()
     }
-    .apply(&bare)?;
+    .apply(bare)
+}
+
+/// Runs every maneuver of a preset, bare and with the fin at [`FIN_X_M`], 0°.
+pub fn run_maneuver_studies(preset: &str) -> Result<ManeuverStudies, ManeuverStudyError> {
+    let bare = Vehicle::preset(preset)?;
+    let finned = with_report_fin(&bare)?;
     Ok(ManeuverStudies {
         preset: preset.to_string(),
         sets: [set("bare", &bare)?, set("fin", &finned)?],

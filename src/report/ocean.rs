@@ -6,7 +6,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use super::maneuvers::FIN_X_M;
+use super::maneuvers::{with_report_fin, FIN_X_M};
 use super::plots::{figure, line_panel, Series};
 use super::Result;
 use crate::engine::current::Current;
@@ -18,7 +18,7 @@ use crate::maneuvers::survey::{FinPolicy, SurveyReport, SurveySpec};
 use crate::maneuvers::turn::{TurnReport, TurnSpec};
 use crate::maneuvers::{StandardError, StandardManeuver};
 use crate::model::motion::Dof;
-use crate::model::vehicle::{DorsalOverride, Vehicle};
+use crate::model::vehicle::Vehicle;
 use crate::simulator::Simulator;
 
 /// The cross current of the guidance study and the survey: speed (m/s), flowing east (90°), across a leg north.
@@ -176,12 +176,7 @@ fn law_run(simulator: &Simulator, law: Law) -> Result<LawRun, OceanStudyError> {
 /// Runs the studies of one preset: the fin, where a survey erects it, at [`FIN_X_M`], not deflected.
 pub fn run_ocean_studies(preset: &str) -> Result<OceanStudies, OceanStudyError> {
     let bare = Vehicle::preset(preset)?;
-    let finned = DorsalOverride {
-        x_m: Some(FIN_X_M),
-        angle_deg: Some(0.0),
-        ..Default::default()
-    }
-    .apply(&bare)?;
+    let finned = with_report_fin(&bare)?;
     let mut folded = finned.clone();
     folded.dorsal_fin.deployed = false;
     let simulator = Simulator::new(bare.clone())?;
