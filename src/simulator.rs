@@ -112,26 +112,48 @@ impl ControlledRun {
     /// limit) is an error naming it, the run left as it was.
     pub fn step(&mut self, command: Step, dt_s: f64) -> Result<RunSample, RunError> {
         let now = self.state.time_s();
-        let mut next = self.maneuver.clone();
         let commands = command.rudder.is_some()
             || command.plane.is_some()
             || command.dorsal_angle_deg.is_some()
             || command.dorsal.is_some();
-        if commands {
-            next.steps.push(Step {
-                when: Trigger::TimeS(now),
-                stop: false,
-                ..command
-            });
-        }
-        next.duration_s = now + dt_s.max(MIN_STEP_S);
-        next.validate()?;
+        let step = Step {
+            when: Trigger::TimeS(now),
+            stop: false,
+            ..command
+        };
+        // The command checked alone, as the program's step would be (its fields, the vehicle's limits, the run's
+        // length and memory), without copying the history of steps.
+        let history = std::mem::take(&mut self.maneuver.steps);
+        let probe = Maneuver {
+            steps: if commands {
+                vec![Step {
+                    when: Trigger::TimeS(0.0),
+                    ..step.clone()
+                }]
+            } else {
+                Vec::new()
+            },
+            duration_s: now + dt_s.max(MIN_STEP_S),
+            ..self.maneuver.clone()
+        };
+        self.maneuver.steps = history;
         let limits = &self.simulator.vehicle().limits;
-        next.check_limits(limits.max_rudder_deg, limits.max_dorsal_angle_deg)?;
-        if commands && now > 0.0 {
-            self.state.rewind(now, self.maneuver.steps.len());
+        probe.validate()?;
+        probe.check_limits(limits.max_rudder_deg, limits.max_dorsal_angle_deg)?;
+        if commands && self.maneuver.steps.len() >= crate::engine::program::MAX_STEPS {
+            return Err(crate::engine::program::ProgramError {
+                field: "step".into(),
+                reason: format!("at most {} commands in one run", crate::engine::program::MAX_STEPS),
+            }
+            .into());
         }
-        self.maneuver = next;
+        if commands {
+            if now > 0.0 {
+                self.state.rewind(now, self.maneuver.steps.len());
+            }
+            self.maneuver.steps.push(step);
+        }
+        self.maneuver.duration_s = probe.duration_s;
         self.state.advance(
             self.simulator.vehicle(),
             self.simulator.models(),

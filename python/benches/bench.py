@@ -37,15 +37,23 @@ def main() -> None:
     p.add_argument("--pvs", help="the src/ folder of a Python Vehicle Simulator checkout")
     a = p.parse_args()
 
+    # The call against the extension's invoke of the same command line, interleaved (the machine's noise is larger
+    # than the difference): the median of the pairs' differences is what the Python layer adds.
     argv = ["turn", "--rudder", "10", "--json"]
-    invoke = median_s(lambda: _dorsal.invoke(argv), 30)
-    turn = median_s(lambda: dorsal.turn(10), 30)
+    pairs = []
+    for _ in range(300):
+        a0 = time.perf_counter()
+        _dorsal.invoke(argv)
+        a1 = time.perf_counter()
+        dorsal.turn(10)
+        a2 = time.perf_counter()
+        pairs.append((a1 - a0, a2 - a1))
+    invoke = statistics.median(p[0] for p in pairs)
+    turn = statistics.median(p[1] for p in pairs)
+    share = statistics.median(p[1] - p[0] for p in pairs)
     print(f"dorsal.turn(10), 65 s at 50 Hz:      {turn * 1e3:8.3f} ms")
-    print(f"  the extension's invoke alone:      {invoke * 1e3:8.3f} ms (the CLI in process + the run's table)")
-    print(f"  Python's share:                    {(turn - invoke) * 1e6:8.1f} µs")
-    slow = median_s(lambda: dorsal.turn(10, sample_rate=1), 30)
-    slow_invoke = median_s(lambda: _dorsal.invoke(["turn", "--rudder", "10", "--sample-rate", "1", "--json"]), 30)
-    print(f"dorsal.turn(10, sample_rate=1):      {slow * 1e3:8.3f} ms, Python's share {(slow - slow_invoke) * 1e6:.1f} µs")
+    print(f"  the extension's invoke alone:      {invoke * 1e3:8.3f} ms (the command line in process)")
+    print(f"  the Python layer's share:          {share * 1e6:8.1f} µs (median of 300 interleaved pairs)")
 
     axes = ["--rudder", "1:25:1", "--dorsal-x", "-0.3:0.35:0.05", "--dorsal-angle", "-10,0,10", "--sample-rate", "1"]
     n = int(subprocess.run([a.cli, "sweep", *axes, "--count"], capture_output=True, text=True).stdout)
@@ -55,17 +63,17 @@ def main() -> None:
     )
     print(f"sweep of {n} turns: dorsal sweep {cli:.3f} s, dorsal.sweep {py:.3f} s ({100 * (py / cli - 1):+.1f} %)")
 
-    one = median_s(lambda: dorsal.turn(10, duration=600, sample_rate=1), 5)
+    one = median_s(lambda: dorsal.survey(dof=6, depth=10, sample_rate=1), 5)
 
     def two_threads() -> None:
-        threads = [threading.Thread(target=lambda: dorsal.turn(10, duration=600, sample_rate=1)) for _ in range(2)]
+        threads = [threading.Thread(target=lambda: dorsal.survey(dof=6, depth=10, sample_rate=1)) for _ in range(2)]
         for t in threads:
             t.start()
         for t in threads:
             t.join()
 
     both = median_s(two_threads, 5)
-    print(f"two 600 s turns: one after the other {2 * one:.3f} s, in two threads {both:.3f} s ({both / (2 * one):.2f}×)")
+    print(f"two 6-DOF surveys: one after the other {2 * one:.3f} s, in two threads {both:.3f} s ({both / (2 * one):.2f}×)")
 
     try:
         import gymnasium

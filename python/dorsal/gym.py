@@ -33,6 +33,7 @@ from .vehicle import PRESETS, Vehicle
 __all__ = ["HeadingKeeping", "DepthKeeping", "HeadingKeepingVector", "DepthKeepingVector", "register"]
 
 _COLUMN = {name: i for i, name in enumerate(_dorsal.Stepper.columns)}
+_TIME = _COLUMN["time_s"]
 
 
 def _wrap(angle: np.ndarray) -> np.ndarray:
@@ -173,14 +174,11 @@ class _Core:
         commands[:, surface] = np.degrees(a[:, 0] * self.max_rudder_rad)
         if a.shape[1] > 1:
             commands[:, 2] = np.degrees(a[:, 1] * self.max_dorsal_rad)
-        rows, errors = self.stepper.step(commands, self.dt_s)
+        rows, terminated, _errors = self.stepper.step(commands, self.dt_s)
         self.rows = rows
         e = self.task.error(rows)
-        rewards = -(e**2) - self.effort_weight * np.sum(a**2, axis=1)
-        terminated = np.array(
-            [err is not None or self.stepper.ended_by(i) is not None for i, err in enumerate(errors)]
-        )
-        truncated = rows[:, _COLUMN["time_s"]] >= self.duration_s - 1e-9
+        rewards = -(e**2) - self.effort_weight * np.einsum("ij,ij->i", a, a)
+        truncated = rows[:, _TIME] >= self.duration_s - 1e-9
         return rewards, terminated, truncated & ~terminated
 
 

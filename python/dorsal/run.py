@@ -4,7 +4,7 @@ tables (a sweep's) as dicts of arrays."""
 from __future__ import annotations
 
 import os
-from typing import Any, Dict, List, Sequence, Tuple
+from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -41,7 +41,7 @@ class Run:
     - ``metrics``: a dict with exactly the keys and values of the CLI's ``--json``;
     - ``t``: the output times (s), a float64 array;
     - ``table``: the time history, a :class:`Table` keyed by the CSV's column names (``x_m``, ``heading_deg``, …;
-      ``docs/maneuvers.md``); an empty setpoint is NaN;
+      ``docs/maneuvers.md``); an empty setpoint is NaN; computed when first asked for;
     - ``events``: the program steps that fired, a list of ``(time_s, label)``;
     - ``ended_by``: ``duration``, ``stop``, ``broached``, ``seabed`` or ``last_waypoint``;
     - ``runs``: every run behind the metrics (a pull-out's turn to port, a spiral's branches), each a ``Run``.
@@ -49,25 +49,40 @@ class Run:
     A run pickles (its data, not the simulation) and saves its CSV and recording as the CLI writes them.
     """
 
-    def __init__(self, argv: Sequence[str], metrics: Dict[str, Any], run: Dict[str, Any], runs: List["Run"]):
+    def __init__(self, argv: Sequence[Any], metrics: Dict[str, Any], handle: Any, runs: List["Run"]):
         self._argv = list(argv)
+        self._handle = handle
+        self._table: Optional[Table] = None
         self.metrics: Dict[str, Any] = metrics
-        self.label: str = run["label"]
-        self.table: Table = Table(run["table"])
-        self.events: List[Tuple[float, str]] = [(float(t), str(label)) for t, label in run["events"]]
-        self.ended_by: str = run["ended_by"]
-        self.end_time_s: float = float(run["end_time_s"])
+        self.label: str = handle.label
+        self.events: List[Tuple[float, str]] = [(float(t), str(label)) for t, label in handle.events]
+        self.ended_by: str = handle.ended_by
+        self.end_time_s: float = float(handle.end_time_s)
         self.runs: List[Run] = runs
 
     @classmethod
-    def _of(cls, argv: Sequence[str], metrics: Dict[str, Any], runs: List[Dict[str, Any]]) -> "Run":
+    def _of(cls, argv: Sequence[Any], metrics: Dict[str, Any], handles: List[Any]) -> "Run":
         """The primary run (the first) with every run of the invocation beside it."""
-        all_runs = [cls(argv, metrics, r, []) for r in runs]
+        all_runs = [cls(argv, metrics, h, []) for h in handles]
         primary = all_runs[0]
         primary.runs = all_runs
         for r in all_runs[1:]:
             r.runs = [r]
         return primary
+
+    @property
+    def table(self) -> Table:
+        """The time history (computed from the run the first time it is asked for)."""
+        if self._table is None:
+            self._table = Table(self._handle.table())
+        return self._table
+
+    def __getstate__(self) -> Dict[str, Any]:
+        # The data travel, not the engine's run: the table is computed before pickling.
+        state = dict(self.__dict__)
+        state["_table"] = self.table
+        state["_handle"] = None
+        return state
 
     @property
     def t(self) -> np.ndarray:

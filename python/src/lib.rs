@@ -97,54 +97,59 @@ fn table<'py>(py: Python<'py>, columns: Vec<(String, Column)>) -> PyResult<Bound
     Ok(dict)
 }
 
-/// A run's time history (the CSV of `--csv`) and its events, computed off the GIL.
-struct RunData {
+/// One run an invocation made, kept as the engine left it: its label, events and ending at once, its time history
+/// (the CSV's columns) when asked for.
+#[pyclass(module = "dorsal._dorsal", frozen)]
+struct RunHandle {
     label: String,
-    columns: Vec<(String, Column)>,
-    events: Vec<(f64, String)>,
-    ended_by: &'static str,
-    end_time_s: f64,
+    run: dorsal::Run,
 }
 
-fn run_data(captured: &Captured) -> Vec<RunData> {
-    captured
-        .runs
-        .iter()
-        .map(|r| {
-            let result = r.run.result();
-            RunData {
-                label: r.label.clone(),
-                columns: columns(&run_csv(r.run.models(), result)),
-                events: result.events.iter().map(|e| (e.time_s, e.label.clone())).collect(),
-                ended_by: result.ended_by.key(),
-                end_time_s: result.end_time_s,
-            }
-        })
-        .collect()
+#[pymethods]
+impl RunHandle {
+    /// The run's label (the maneuver's name, or a companion's: `port`, `reverse`, …).
+    #[getter]
+    fn label(&self) -> &str {
+        &self.label
+    }
+
+    /// The program steps that fired: (time_s, label).
+    #[getter]
+    fn events(&self) -> Vec<(f64, String)> {
+        self.run.events().iter().map(|e| (e.time_s, e.label.clone())).collect()
+    }
+
+    /// How the run ended (`duration`, `stop`, `broached`, `seabed`, `last_waypoint`).
+    #[getter]
+    fn ended_by(&self) -> &'static str {
+        self.run.ended_by().key()
+    }
+
+    /// When it ended (s).
+    #[getter]
+    fn end_time_s(&self) -> f64 {
+        self.run.end_time_s()
+    }
+
+    /// The time history: the CSV of `--csv` as a dict of arrays keyed by its column names (computed off the GIL).
+    fn table<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let run = self.run.clone();
+        let parsed = py.detach(move || columns(&run_csv(run.models(), run.result())));
+        table(py, parsed)
+    }
 }
 
 /// Runs the command line `argv` (without the program name) in process, the GIL released: returns a dict with
-/// `stdout` (what the CLI prints) and `runs` (each: `label`, `table`, a dict of arrays keyed by the CSV's column
-/// names; `events`, a list of (time_s, label); `ended_by`; `end_time_s`). Raises `DorsalError` with the CLI's
+/// `stdout` (what the CLI prints) and `runs` (a [`RunHandle`] per run it made). Raises `DorsalError` with the CLI's
 /// message.
 #[pyfunction]
 fn invoke<'py>(py: Python<'py>, argv: Vec<String>) -> PyResult<Bound<'py, PyDict>> {
-    let (stdout, runs) = detached(py, move || {
-        let captured = capture::invoke(&argv).map_err(|e| e.message)?;
-        let runs = run_data(&captured);
-        Ok((captured.stdout, runs))
-    })?;
+    let captured: Captured = detached(py, move || capture::invoke(&argv).map_err(|e| e.message))?;
     let out = PyDict::new(py);
-    out.set_item("stdout", stdout)?;
+    out.set_item("stdout", captured.stdout)?;
     let list = PyList::empty(py);
-    for r in runs {
-        let d = PyDict::new(py);
-        d.set_item("label", r.label)?;
-        d.set_item("table", table(py, r.columns)?)?;
-        d.set_item("events", r.events)?;
-        d.set_item("ended_by", r.ended_by)?;
-        d.set_item("end_time_s", r.end_time_s)?;
-        list.append(d)?;
+    for r in captured.runs {
+        list.append(Bound::new(py, RunHandle { label: r.label, run: r.run })?)?;
     }
     out.set_item("runs", list)?;
     Ok(out)
@@ -272,8 +277,9 @@ fn state_row(s: &dorsal::RunSample) -> [f64; 17] {
     ]
 }
 
-/// What a step returns: the state rows, and each vehicle's error (None if it went on).
-type Stepped<'py> = (Bound<'py, numpy::PyArray2<f64>>, Vec<Option<String>>);
+/// What a step returns: the state rows, whether each vehicle's run has ended (by itself, or stopped by an error),
+/// and each one's error (None if it went on).
+type Stepped<'py> = (Bound<'py, numpy::PyArray2<f64>>, Bound<'py, numpy::PyArray1<bool>>, Vec<Option<String>>);
 
 /// N vehicles driven step by step (the Gymnasium environments' engine): each a [`dorsal::ControlledRun`] of one
 /// vehicle, stepped together in parallel with the GIL released.
@@ -382,8 +388,8 @@ impl Stepper {
     }
 
     /// Steps every vehicle by `dt_s` (s) under `commands`, one row per vehicle of (rudder, stern plane, dorsal fin)
-    /// angles in deg (NaN: no new command); returns their state rows and, per vehicle, the error that stopped it
-    /// (None if it went on).
+    /// angles in deg (NaN: no new command); returns their state rows, whether each has ended, and per vehicle the
+    /// error that stopped it (None if it went on).
     fn step<'py>(
         &mut self,
         py: Python<'py>,
@@ -419,22 +425,25 @@ impl Stepper {
                 .collect()
         });
         let mut rows = Vec::with_capacity(outcomes.len() * 17);
+        let mut ended = Vec::with_capacity(outcomes.len());
         let mut errors = Vec::with_capacity(outcomes.len());
         for (i, outcome) in outcomes.into_iter().enumerate() {
             match outcome {
                 Ok(row) => {
                     rows.extend(row);
+                    ended.push(self.ended_by(i).is_some());
                     errors.push(None);
                 }
                 Err(e) => {
                     let last = self.runs[i].as_ref().map_or([f64::NAN; 17], |r| state_row(&r.sample()));
                     rows.extend(last);
+                    ended.push(true);
                     errors.push(Some(e));
                 }
             }
         }
         let array = numpy::PyArray1::from_vec(py, rows).reshape([self.runs.len(), 17])?;
-        Ok((array, errors))
+        Ok((array, ended.into_pyarray(py), errors))
     }
 
     /// Whether vehicle `index` has ended by itself (broached, hit the seabed): its ending's key, else None.
@@ -448,6 +457,7 @@ impl Stepper {
 fn _dorsal(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("DorsalError", m.py().get_type::<DorsalError>())?;
     m.add_class::<Stepper>()?;
+    m.add_class::<RunHandle>()?;
     m.add_function(wrap_pyfunction!(invoke, m)?)?;
     m.add_function(wrap_pyfunction!(csv_table, m)?)?;
     m.add_function(wrap_pyfunction!(toml_from_json, m)?)?;
