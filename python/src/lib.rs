@@ -149,7 +149,13 @@ fn invoke<'py>(py: Python<'py>, argv: Vec<String>) -> PyResult<Bound<'py, PyDict
     out.set_item("stdout", captured.stdout)?;
     let list = PyList::empty(py);
     for r in captured.runs {
-        list.append(Bound::new(py, RunHandle { label: r.label, run: r.run })?)?;
+        list.append(Bound::new(
+            py,
+            RunHandle {
+                label: r.label,
+                run: r.run,
+            },
+        )?)?;
     }
     out.set_item("runs", list)?;
     Ok(out)
@@ -279,7 +285,11 @@ fn state_row(s: &dorsal::RunSample) -> [f64; 17] {
 
 /// What a step returns: the state rows, whether each vehicle's run has ended (by itself, or stopped by an error),
 /// and each one's error (None if it went on).
-type Stepped<'py> = (Bound<'py, numpy::PyArray2<f64>>, Bound<'py, numpy::PyArray1<bool>>, Vec<Option<String>>);
+type Stepped<'py> = (
+    Bound<'py, numpy::PyArray2<f64>>,
+    Bound<'py, numpy::PyArray1<bool>>,
+    Vec<Option<String>>,
+);
 
 /// N vehicles driven step by step (the Gymnasium environments' engine): each a [`dorsal::ControlledRun`] of one
 /// vehicle, stepped together in parallel with the GIL released.
