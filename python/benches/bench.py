@@ -53,7 +53,19 @@ def main() -> None:
     share = statistics.median(p[1] - p[0] for p in pairs)
     print(f"dorsal.turn(10), 65 s at 50 Hz:      {turn * 1e3:8.3f} ms")
     print(f"  the extension's invoke alone:      {invoke * 1e3:8.3f} ms (the command line in process)")
-    print(f"  the Python layer's share:          {share * 1e6:8.1f} µs (median of 300 interleaved pairs)")
+    print(f"  the difference:                    {share * 1e6:8.1f} µs (median of 300 interleaved pairs)")
+    # The Python layer alone: the same call with the extension's answer given at once (its argument handling, the
+    # JSON, the Run), timed without the machine's noise from the run.
+    from dorsal import _cli
+
+    answer = _dorsal.invoke(argv)
+    real = _cli._dorsal.invoke
+    _cli._dorsal.invoke = lambda args: answer
+    try:
+        layer = median_s(lambda: dorsal.turn(10), 2000)
+    finally:
+        _cli._dorsal.invoke = real
+    print(f"  the Python layer alone:            {layer * 1e6:8.1f} µs (the extension's answer given at once)")
 
     axes = ["--rudder", "1:25:1", "--dorsal-x", "-0.3:0.35:0.05", "--dorsal-angle", "-10,0,10", "--sample-rate", "1"]
     n = int(subprocess.run([a.cli, "sweep", *axes, "--count"], capture_output=True, text=True).stdout)
