@@ -211,26 +211,27 @@ fn resolve_vehicle_path(text: String, base_dir: String) -> String {
     }
 }
 
-/// The vehicle file (TOML) of a preset or a vehicle file `base`, with `coefficients` (name → value, SI) overriding
-/// its derived coefficients (checked when the file is used).
+/// A preset or a vehicle file `base` with `coefficients` (name → value, SI) overriding its derived coefficients
+/// (checked when the vehicle is used).
+fn overridden(base: &str, coefficients: Option<BTreeMap<String, f64>>) -> Result<dorsal::Vehicle, String> {
+    let mut vehicle = dorsal::input::load_vehicle("vehicle", base).map_err(|e| chain(&e))?;
+    vehicle.coefficients.extend(coefficients.unwrap_or_default());
+    Ok(vehicle)
+}
+
+/// The vehicle file (TOML) of [`overridden`].
 #[pyfunction]
 #[pyo3(signature = (base, coefficients = None))]
 fn vehicle_file(py: Python<'_>, base: String, coefficients: Option<BTreeMap<String, f64>>) -> PyResult<String> {
-    detached(py, move || {
-        let mut vehicle = dorsal::input::load_vehicle("vehicle", &base).map_err(|e| chain(&e))?;
-        vehicle.coefficients.extend(coefficients.unwrap_or_default());
-        Ok(vehicle.to_toml_string())
-    })
+    detached(py, move || Ok(overridden(&base, coefficients)?.to_toml_string()))
 }
 
-/// The vehicle of [`vehicle_file`] as JSON text (its tables as the vehicle file has them).
+/// The vehicle of [`overridden`] as JSON text (its tables as the vehicle file has them).
 #[pyfunction]
 #[pyo3(signature = (base, coefficients = None))]
 fn vehicle_json(py: Python<'_>, base: String, coefficients: Option<BTreeMap<String, f64>>) -> PyResult<String> {
     detached(py, move || {
-        let mut vehicle = dorsal::input::load_vehicle("vehicle", &base).map_err(|e| chain(&e))?;
-        vehicle.coefficients.extend(coefficients.unwrap_or_default());
-        serde_json::to_string(&vehicle).map_err(|e| e.to_string())
+        serde_json::to_string(&overridden(&base, coefficients)?).map_err(|e| e.to_string())
     })
 }
 
