@@ -13,7 +13,6 @@ import math
 import statistics
 import subprocess
 import sys
-import threading
 import time
 
 import numpy as np
@@ -75,17 +74,18 @@ def main() -> None:
     )
     print(f"sweep of {n} turns: dorsal sweep {cli:.3f} s, dorsal.sweep {py:.3f} s ({100 * (py / cli - 1):+.1f} %)")
 
-    one = median_s(lambda: dorsal.survey(dof=6, depth=10, sample_rate=1), 5)
+    # Two runs in a pool of two threads, warmed first (each thread keeps its last hull fit: a fresh thread derives
+    # it again), against one run.
+    from concurrent.futures import ThreadPoolExecutor
 
-    def two_threads() -> None:
-        threads = [threading.Thread(target=lambda: dorsal.survey(dof=6, depth=10, sample_rate=1)) for _ in range(2)]
-        for t in threads:
-            t.start()
-        for t in threads:
-            t.join()
+    def long_turn(_: object = None) -> None:
+        dorsal.turn(10, dof=6, duration=1800, sample_rate=1)
 
-    both = median_s(two_threads, 5)
-    print(f"two 6-DOF surveys: one after the other {2 * one:.3f} s, in two threads {both:.3f} s ({both / (2 * one):.2f}×)")
+    one = median_s(long_turn, 5)
+    with ThreadPoolExecutor(2) as pool:
+        list(pool.map(long_turn, range(4)))
+        both = median_s(lambda: list(pool.map(long_turn, range(2))), 5)
+    print(f"two 1800 s 6-DOF turns: one after the other {2 * one:.3f} s, in two threads {both:.3f} s ({both / (2 * one):.2f}×)")
 
     try:
         import gymnasium
