@@ -278,7 +278,7 @@ fn the_cross_current_lesson_shows_the_los_offset_and_alos_removing_it() {
     // The lab's ocean readings: the current at the vehicle flows east.
     let c = alos.current_at(t);
     assert!((c.y - current).abs() < 1e-12 && c.x.abs() < 1e-12, "{c:?}");
-    assert_eq!(alos.waypoints_m(), vec![[0.0, 0.0, 0.0], [400.0, 0.0, 0.0]]);
+    assert_eq!(alos.run.waypoints_m(), vec![[0.0, 0.0, 0.0], [400.0, 0.0, 0.0]]);
 }
 
 #[cfg(feature = "viewer")]

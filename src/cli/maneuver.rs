@@ -319,12 +319,7 @@ pub fn execute<S: StandardManeuver>(
         let mut bare = vehicle.clone();
         bare.dorsal_fin.deployed = false;
         // Without the fin throughout: the program's fin commands (a survey's fin in the turns) left out too.
-        let mut bare_program = primary.clone();
-        for step in &mut bare_program.steps {
-            step.dorsal = None;
-            step.dorsal_angle_deg = None;
-        }
-        Some((bare.clone(), run_on(&bare, &bare_program)?))
+        Some((bare.clone(), run_on(&bare, &primary.without_fin_commands())?))
     } else {
         None
     };

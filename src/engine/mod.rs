@@ -118,6 +118,23 @@ pub struct RunSample {
     pub setpoints: Setpoints,
 }
 
+/// Where each point (x, y) of a track is on the mission's path: its leg, by the engine's switching rule
+/// ([`guidance::leg_of_each`]), and the errors on that leg.
+pub fn track_of(
+    waypoints: &[Waypoint],
+    guidance: &Guidance,
+    points: impl Iterator<Item = (f64, f64)> + Clone,
+) -> Vec<TrackPoint> {
+    let legs = guidance::leg_of_each(waypoints, guidance, points.clone());
+    points
+        .zip(legs)
+        .map(|((x, y), leg)| TrackPoint {
+            leg,
+            errors: leg_errors(&waypoints[leg], &waypoints[leg + 1], x, y),
+        })
+        .collect()
+}
+
 /// An output sample's place on its mission's path ([`RunResult::track`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TrackPoint {
@@ -231,21 +248,24 @@ impl RunResult {
     /// on that leg; `None` for a run without waypoints.
     pub fn track(&self) -> Option<Vec<TrackPoint>> {
         let (waypoints, guidance) = self.maneuver.mission()?;
-        let position = |s: &RunSample| (s.state.position_m.x, s.state.position_m.y);
-        let legs = guidance::leg_of_each(waypoints, &guidance, self.samples.iter().map(position));
-        Some(
-            self.samples
-                .iter()
-                .zip(legs)
-                .map(|(s, leg)| {
-                    let (x, y) = position(s);
-                    TrackPoint {
-                        leg,
-                        errors: leg_errors(&waypoints[leg], &waypoints[leg + 1], x, y),
-                    }
-                })
-                .collect(),
-        )
+        let points = self
+            .samples
+            .iter()
+            .map(|s| (s.state.position_m.x, s.state.position_m.y));
+        Some(track_of(waypoints, &guidance, points))
+    }
+
+    /// The mission's waypoints in the earth frame (m), each at its depth or at the run's starting depth; empty
+    /// without a mission.
+    pub fn waypoints_m(&self) -> Vec<[f64; 3]> {
+        let Some((waypoints, _)) = self.maneuver.mission() else {
+            return Vec::new();
+        };
+        let start_depth_m = self.samples.first().map_or(0.0, |s| s.state.position_m.z);
+        waypoints
+            .iter()
+            .map(|w| [w.x_m, w.y_m, w.depth_m.unwrap_or(start_depth_m)])
+            .collect()
     }
 
     /// The force breakdown at one sample (with the fin at its erected fraction).

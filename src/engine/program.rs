@@ -656,6 +656,17 @@ impl Maneuver {
         (!self.waypoints.is_empty()).then(|| (self.waypoints.as_slice(), self.guidance.unwrap_or_default()))
     }
 
+    /// The program with its dorsal-fin commands (erect, retract, angle) left out: what the vehicle without its fin
+    /// runs beside it.
+    pub fn without_fin_commands(&self) -> Maneuver {
+        let mut m = self.clone();
+        for step in &mut m.steps {
+            step.dorsal = None;
+            step.dorsal_angle_deg = None;
+        }
+        m
+    }
+
     /// Whether the depth autopilot is on at t = 0.
     pub fn depth_hold_at_start(&self) -> bool {
         self.dof() == Dof::Six && self.autopilot.depth_hold.unwrap_or(true)

@@ -9,9 +9,9 @@
 
 use crate::analysis::stability::Stability;
 use crate::analysis::trim::TrimError;
-use crate::engine::guidance::{leg_errors, leg_of_each, Guidance};
+use crate::engine::guidance::Guidance;
 use crate::engine::program::{Maneuver, Step, Trigger, MAX_DURATION_S};
-use crate::engine::{self, models_for, RunError, RunResult, RunSample, RunState, TrackPoint};
+use crate::engine::{self, models_for, track_of, RunError, RunResult, RunSample, RunState, TrackPoint};
 use crate::model::forces::ForceBreakdown;
 use crate::model::motion::{FinnedModel, Model, State};
 use crate::model::vehicle::Vehicle;
@@ -128,19 +128,6 @@ impl LabRun {
         &self.run.samples[..n.max(1)]
     }
 
-    /// The mission's waypoints in the earth frame (m), each at its depth or at the run's starting depth; empty
-    /// without a mission.
-    pub fn waypoints_m(&self) -> Vec<[f64; 3]> {
-        let Some((waypoints, _)) = self.maneuver.mission() else {
-            return Vec::new();
-        };
-        let start_depth_m = self.run.samples.first().map_or(0.0, |s| s.state.position_m.z);
-        waypoints
-            .iter()
-            .map(|w| [w.x_m, w.y_m, w.depth_m.unwrap_or(start_depth_m)])
-            .collect()
-    }
-
     /// Where the vehicle is on its mission's path at `t_s`: the leg (the engine's switching rule replayed up to
     /// then) and the errors on it; `None` without a mission.
     pub fn track_at(&self, t_s: f64) -> Option<TrackPoint> {
@@ -151,11 +138,7 @@ impl LabRun {
             .iter()
             .map(|s| (s.state.position_m.x, s.state.position_m.y))
             .chain(std::iter::once((now.x, now.y)));
-        let leg = leg_of_each(waypoints, &guidance, points).last().copied()?;
-        Some(TrackPoint {
-            leg,
-            errors: leg_errors(&waypoints[leg], &waypoints[leg + 1], now.x, now.y),
-        })
+        track_of(waypoints, &guidance, points).last().copied()
     }
 
     /// The water's velocity at the vehicle at `t_s` (earth frame, NED, m/s): zero in still water.
@@ -257,12 +240,7 @@ impl Session {
             GhostSpec::WithoutFin => {
                 let mut vehicle = self.main.vehicle.clone();
                 vehicle.dorsal_fin.deployed = false;
-                let mut m = self.maneuver.clone();
-                for step in &mut m.steps {
-                    step.dorsal = None;
-                    step.dorsal_angle_deg = None;
-                }
-                Some((vehicle, m))
+                Some((vehicle, self.maneuver.without_fin_commands()))
             }
             GhostSpec::Vehicle(v) => Some(((**v).clone(), self.maneuver.clone())),
             GhostSpec::Guidance(g) => Some((

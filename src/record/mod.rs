@@ -320,12 +320,8 @@ pub const CURRENT_SERIES: [&str; 5] = [
 /// components with the course and crab angle (`plots/current`). Nothing for a run in still water without waypoints.
 fn log_ocean(rec: &RecordingStream, prefix: &str, run: &RunResult, times_s: &[f64]) -> RecordingStreamResult<()> {
     let timeline = || [rerun::TimeColumn::new_duration_secs(TIMELINE, times_s.iter().copied())];
-    if let (Some((waypoints, _)), Some(track)) = (run.maneuver.mission(), run.track()) {
-        let start_depth_m = run.samples.first().map_or(0.0, |s| s.state.position_m.z);
-        let points: Vec<[f32; 3]> = waypoints
-            .iter()
-            .map(|w| [w.x_m as f32, w.y_m as f32, w.depth_m.unwrap_or(start_depth_m) as f32])
-            .collect();
+    if let Some(track) = run.track() {
+        let points: Vec<[f32; 3]> = run.waypoints_m().iter().map(|p| p.map(|v| v as f32)).collect();
         rec.log_static(
             join(prefix, "world/waypoints"),
             &rerun::Points3D::new(points.clone())

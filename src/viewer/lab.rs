@@ -364,7 +364,7 @@ impl Lab {
             .ghost
             .as_ref()
             .map(|g| (g, g.sample_at(t), g.trail_until(t)));
-        let waypoints = main.waypoints_m();
+        let waypoints = main.run.waypoints_m();
         let current = main.current_at(t);
         let ocean = (!waypoints.is_empty() || main.maneuver.current.is_some()).then(|| OceanInput {
             waypoints: &waypoints,
