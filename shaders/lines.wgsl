@@ -30,3 +30,14 @@ fn vs_main(v: VertexIn) -> VertexOut {
 fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     return in.color;
 }
+
+// The sRGB transfer function (IEC 61966-2-1), per channel: for a target that has no sRGB view (a WebGL2 canvas in
+// its plain format).
+fn gamma_from_linear(c: vec3<f32>) -> vec3<f32> {
+    return select(1.055 * pow(c, vec3<f32>(1.0 / 2.4)) - 0.055, 12.92 * c, c <= vec3<f32>(0.0031308));
+}
+
+@fragment
+fn fs_gamma(in: VertexOut) -> @location(0) vec4<f32> {
+    return vec4<f32>(gamma_from_linear(in.color.rgb), in.color.a);
+}

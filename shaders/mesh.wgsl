@@ -36,8 +36,8 @@ fn vs_main(v: VertexIn) -> VertexOut {
     return out;
 }
 
-@fragment
-fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
+// The lit colour (linear).
+fn shade(in: VertexOut) -> vec4<f32> {
     let n = normalize(in.world_normal);
     let l = normalize(-globals.light_direction.xyz);
     let v = normalize(globals.camera_position.xyz - in.world_position);
@@ -48,4 +48,21 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     let ambient = 0.28;
     let color = object.color.rgb * (ambient + 0.72 * diffuse) + vec3<f32>(specular);
     return vec4<f32>(color, object.color.a);
+}
+
+@fragment
+fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
+    return shade(in);
+}
+
+// The sRGB transfer function (IEC 61966-2-1), per channel: for a target that has no sRGB view (a WebGL2 canvas in
+// its plain format), whose hardware would not encode the colour.
+fn gamma_from_linear(c: vec3<f32>) -> vec3<f32> {
+    return select(1.055 * pow(c, vec3<f32>(1.0 / 2.4)) - 0.055, 12.92 * c, c <= vec3<f32>(0.0031308));
+}
+
+@fragment
+fn fs_gamma(in: VertexOut) -> @location(0) vec4<f32> {
+    let c = shade(in);
+    return vec4<f32>(gamma_from_linear(c.rgb), c.a);
 }

@@ -33,6 +33,14 @@ pub const FIN_COLOR: [u8; 3] = [60, 60, 66];
 /// Dorsal-fin colour.
 pub const DORSAL_COLOR: [u8; 3] = [200, 40, 50];
 
+/// Colour of the vehicle: its trail in the scene, its lines in the lab's plots and, in the report's figures, the
+/// vehicle with its dorsal fin (sRGB).
+pub const VEHICLE_COLOR: [u8; 3] = [60, 170, 255];
+
+/// Colour of the ghost: its hull and trail in the scene, its lines in the lab's plots and, in the report's figures,
+/// the bare vehicle (the ghost is the vehicle without its fin unless a scenario says otherwise; sRGB).
+pub const GHOST_COLOR: [u8; 3] = [235, 150, 255];
+
 /// Colour of a mission's planned path and its waypoints (sRGB).
 pub const PATH_COLOR: [u8; 3] = [250, 240, 160];
 

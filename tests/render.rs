@@ -288,8 +288,9 @@ fn the_panel_option_draws_the_panels_around_the_scene() {
 }
 
 #[test]
-fn a_target_with_only_its_srgb_view_shows_the_same_lab() {
-    // A WebGL2 canvas has no plain view: the panels draw in linear colour and the target encodes it back.
+fn a_plain_target_without_views_or_copies_shows_the_same_lab() {
+    // The page's WebGL2 canvas, plain (it presents by a copy), has no sRGB view and takes no copies: the scene's
+    // shaders encode its colour and the panels' layer is composited by a draw.
     let (vehicle, _) = finned();
     let Some(r) = offscreen(&vehicle) else { return };
     let gpu = r.gpu;

@@ -34,7 +34,7 @@ pub enum PredictionError {
 impl Prediction {
     /// Relative change with the fin, in %, of a metric (positive: larger with the fin).
     pub fn change_pct(&self, metric: impl Fn(&TurnMetrics) -> Option<f64>) -> Option<f64> {
-        Some(100.0 * (metric(&self.with_fin)? / metric(&self.without_fin)? - 1.0))
+        crate::format::change_pct(metric(&self.with_fin)?, metric(&self.without_fin)?, 0.0)
     }
 }
 

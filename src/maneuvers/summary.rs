@@ -6,6 +6,8 @@ use std::fmt::Write as _;
 
 use serde_json::Value;
 
+use crate::format::{fixed, significant};
+
 use super::catalogue::LabelledRun;
 use crate::model::vehicle::Vehicle;
 
@@ -55,13 +57,13 @@ impl Summary {
 
 /// A metric as the lab's live panel shows it: three decimals and its unit; `None` while unknown or not finite.
 pub fn live_value(v: Option<f64>, unit: &str) -> Option<String> {
-    v.filter(|x| x.is_finite()).map(|x| format!("{x:.3} {unit}"))
+    v.filter(|x| x.is_finite()).map(|x| format!("{} {unit}", fixed(x, 3)))
 }
 
 /// A list of metrics (one per switch) as the lab's live panel shows it; `None` while empty.
 pub fn live_list(v: &[f64], unit: &str) -> Option<String> {
     (!v.is_empty()).then(|| {
-        let items: Vec<String> = v.iter().map(|x| format!("{x:.2}")).collect();
+        let items: Vec<String> = v.iter().map(|&x| fixed(x, 2)).collect();
         format!("{} {unit}", items.join(", "))
     })
 }
@@ -74,7 +76,7 @@ pub fn row(name: &str, v: Option<String>) -> super::catalogue::MetricRow {
 /// A JSON value as a summary shows it: numbers to 4 significant figures, lists inline, null as —.
 fn shown(v: &Value) -> String {
     match v {
-        Value::Number(n) => n.as_f64().map_or(n.to_string(), number),
+        Value::Number(n) => n.as_f64().map_or(n.to_string(), |v| significant(v, 4)),
         Value::Array(items) => items.iter().map(shown).collect::<Vec<_>>().join(", "),
         Value::Bool(b) => if *b { "yes" } else { "no" }.to_string(),
         Value::Null => "—".to_string(),
@@ -83,30 +85,14 @@ fn shown(v: &Value) -> String {
     }
 }
 
-/// A number to 4 significant figures (no exponent in the usual range), a negative zero as 0.
-fn number(v: f64) -> String {
-    if v == 0.0 {
-        return "0".to_string();
-    }
-    let magnitude = v.abs().log10().floor();
-    if !(-3.0..6.0).contains(&magnitude) {
-        return format!("{v:.3e}");
-    }
-    let decimals = (3.0 - magnitude).max(0.0) as usize;
-    format!("{v:.decimals$}")
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
     fn numbers_read_at_a_glance() {
-        assert_eq!(number(4.96727), "4.967");
-        assert_eq!(number(-0.0), "0");
-        assert_eq!(number(123.456), "123.5");
-        assert_eq!(number(21846.7), "21847");
-        assert_eq!(number(1.5e-5), "1.500e-5");
+        assert_eq!(shown(&serde_json::json!(4.96727)), "4.967");
+        assert_eq!(shown(&serde_json::json!(-0.0)), "0");
         assert_eq!(shown(&serde_json::json!([1.0, 2.5])), "1.000, 2.500");
         assert_eq!(shown(&Value::Null), "—");
     }

@@ -110,10 +110,6 @@ pub const CURRENT_ARROW_BELOW_M: f64 = 1.0;
 
 /// Opacity of the ghost vehicle.
 pub const GHOST_ALPHA: f32 = 0.35;
-/// Colour of the vehicle's trail (sRGB).
-pub const TRAIL_COLOR: [u8; 3] = [60, 170, 255];
-/// Colour of the ghost's hull and trail (sRGB).
-pub const GHOST_COLOR: [u8; 3] = [235, 150, 255];
 
 /// The inputs of one frame.
 pub struct FrameInput<'a> {
@@ -382,16 +378,16 @@ pub fn build(input: &FrameInput) -> Frame {
     }
 
     let mut lines = Vec::new();
-    polyline(input.trail, linear(TRAIL_COLOR, 1.0), &mut lines);
+    polyline(input.trail, linear(crate::style::VEHICLE_COLOR, 1.0), &mut lines);
     if let Some(g) = &input.ghost {
         objects.extend(vehicle_objects(
             g.model,
             g.state,
             g.controls,
             g.dorsal_deploy,
-            Some((GHOST_COLOR, GHOST_ALPHA)),
+            Some((crate::style::GHOST_COLOR, GHOST_ALPHA)),
         ));
-        polyline(g.trail, linear(GHOST_COLOR, 1.0), &mut lines);
+        polyline(g.trail, linear(crate::style::GHOST_COLOR, 1.0), &mut lines);
     }
     // Seabed grid around the vehicle and a drop line from the vehicle to it: the depth cue.
     let centre = input.state.position_m;

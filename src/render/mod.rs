@@ -5,6 +5,7 @@
 pub mod camera;
 pub mod frame;
 pub mod gpu;
+pub mod layer;
 pub mod offscreen;
 pub mod panels;
 pub mod scene;

@@ -53,7 +53,7 @@ impl Offscreen {
     /// A renderer of `size` pixels on a headless device.
     pub fn new(gpu: Gpu, size: (u32, u32), hull: &MyringHull) -> Self {
         let scene = SceneRenderer::new(&gpu.device, FORMAT, hull, gpu.scene_samples());
-        let texture = target_texture(&gpu.device, size, FORMAT, &[]);
+        let texture = target_texture(&gpu.device, size, FORMAT, &[], true);
         let (readback, padded_row_bytes) = readback_buffer(&gpu.device, size);
         Self {
             gpu,
@@ -79,13 +79,20 @@ impl Offscreen {
     }
 }
 
-/// A colour texture that can be rendered into and read back, of `size` pixels, viewable as `view_formats` too.
+/// A colour texture that can be rendered into and read back, of `size` pixels, viewable as `view_formats` too, and
+/// copied into when `copies` (as a desktop surface; a WebGL2 canvas is not).
 pub fn target_texture(
     device: &wgpu::Device,
     size: (u32, u32),
     format: wgpu::TextureFormat,
     view_formats: &[wgpu::TextureFormat],
+    copies: bool,
 ) -> wgpu::Texture {
+    let copy_dst = if copies {
+        wgpu::TextureUsages::COPY_DST
+    } else {
+        wgpu::TextureUsages::empty()
+    };
     device.create_texture(&wgpu::TextureDescriptor {
         label: Some("offscreen"),
         size: wgpu::Extent3d {
@@ -97,7 +104,7 @@ pub fn target_texture(
         sample_count: 1,
         dimension: wgpu::TextureDimension::D2,
         format,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC | wgpu::TextureUsages::COPY_DST,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC | copy_dst,
         view_formats,
     })
 }

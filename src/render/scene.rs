@@ -19,6 +19,27 @@ pub const BACKGROUND: wgpu::Color = wgpu::Color {
     a: 1.0,
 };
 
+/// The background as a target of `format` takes it: linear for an sRGB target (which encodes it), encoded for a
+/// plain one.
+fn clear_color(format: wgpu::TextureFormat) -> wgpu::Color {
+    if format.is_srgb() {
+        return BACKGROUND;
+    }
+    let encode = |c: f64| {
+        if c <= 0.0031308 {
+            12.92 * c
+        } else {
+            1.055 * c.powf(1.0 / 2.4) - 0.055
+        }
+    };
+    wgpu::Color {
+        r: encode(BACKGROUND.r),
+        g: encode(BACKGROUND.g),
+        b: encode(BACKGROUND.b),
+        a: BACKGROUND.a,
+    }
+}
+
 const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
 #[repr(C)]
@@ -159,7 +180,8 @@ fn pipeline(
         },
         fragment: Some(wgpu::FragmentState {
             module: &shader,
-            entry_point: Some("fs_main"),
+            // An sRGB target encodes the linear colour itself; a plain one gets it encoded by the shader.
+            entry_point: Some(if format.is_srgb() { "fs_main" } else { "fs_gamma" }),
             compilation_options: Default::default(),
             targets: &[Some(wgpu::ColorTargetState {
                 format,
@@ -190,8 +212,9 @@ fn pipeline(
 }
 
 impl SceneRenderer {
-    /// Builds the pipelines (multisampled `samples` times: 1 or [`MSAA_SAMPLES`]) and uploads the meshes (hull of
-    /// `hull`, unit fin, unit arrow) once.
+    /// Builds the pipelines for targets (or views) of `format` (an sRGB one encodes the shaders' linear colour; for a
+    /// plain one the shaders encode it), multisampled `samples` times (1 or [`MSAA_SAMPLES`]), and uploads the
+    /// meshes (hull of `hull`, unit fin, unit arrow) once.
     pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat, hull: &MyringHull, samples: u32) -> Self {
         let globals_layout = uniform_layout(device, false, std::mem::size_of::<Globals>() as u64);
         let object_layout = uniform_layout(device, true, std::mem::size_of::<ObjectUniform>() as u64);
@@ -386,7 +409,7 @@ impl SceneRenderer {
                 depth_slice: None,
                 resolve_target,
                 ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(BACKGROUND),
+                    load: wgpu::LoadOp::Clear(clear_color(self.format)),
                     store,
                 },
             })],

@@ -152,6 +152,7 @@ fn history(run: &RunResult, value: impl Fn(&crate::engine::RunSample) -> f64) ->
 /// The zig-zags: heading change and rudder against time, 10/10 (top) and 20/20 (bottom), one column per preset.
 pub fn zigzag_figure(path: &Path, all: &[&ManeuverStudies]) -> Result<()> {
     figure(path, 2, all.len(), &|panels| {
+        let mut layouts = Vec::new();
         for (row, name) in ["10/10", "20/20"].iter().enumerate() {
             for (col, st) in all.iter().enumerate() {
                 let mut series = Vec::new();
@@ -167,23 +168,24 @@ pub fn zigzag_figure(path: &Path, all: &[&ManeuverStudies]) -> Result<()> {
                         points: history(run, |s| s.actual.rudder_rad.to_degrees()),
                     });
                 }
-                line_panel(
+                layouts.push(line_panel(
                     &panels[row * all.len() + col],
                     &format!("{} — zig-zag {name}", st.preset),
                     "time (s)",
                     "angle (deg)",
                     &series,
                     false,
-                )?;
+                )?);
             }
         }
-        Ok(())
+        Ok(layouts)
     })
 }
 
 /// The pull-out (top: yaw rate against time) and the direct spiral (bottom: steady yaw rate against rudder).
 pub fn pullout_spiral_figure(path: &Path, all: &[&ManeuverStudies]) -> Result<()> {
     figure(path, 2, all.len(), &|panels| {
+        let mut layouts = Vec::new();
         for (col, st) in all.iter().enumerate() {
             let pull: Vec<Series> = st
                 .sets
@@ -193,14 +195,14 @@ pub fn pullout_spiral_figure(path: &Path, all: &[&ManeuverStudies]) -> Result<()
                     points: history(&set.pullout.0, |s| s.state.rate_rad_s.z.to_degrees()),
                 })
                 .collect();
-            line_panel(
+            layouts.push(line_panel(
                 &panels[col],
                 &format!("{} — pull-out from 10°", st.preset),
                 "time (s)",
                 "yaw rate (deg/s)",
                 &pull,
                 false,
-            )?;
+            )?);
             let mut spiral = Vec::new();
             for set in &st.sets {
                 for branch in ["down", "up"] {
@@ -215,22 +217,23 @@ pub fn pullout_spiral_figure(path: &Path, all: &[&ManeuverStudies]) -> Result<()
                     });
                 }
             }
-            line_panel(
+            layouts.push(line_panel(
                 &panels[all.len() + col],
                 &format!("{} — direct spiral", st.preset),
                 "rudder (deg)",
                 "steady yaw rate (deg/s)",
                 &spiral,
                 false,
-            )?;
+            )?);
         }
-        Ok(())
+        Ok(layouts)
     })
 }
 
 /// Depth keeping: the 6-DOF turn at 20° (top: depth) and the depth change 10 → 20 m (bottom: depth and pitch).
 pub fn depth_figure(path: &Path, all: &[&ManeuverStudies]) -> Result<()> {
     figure(path, 2, all.len(), &|panels| {
+        let mut layouts = Vec::new();
         for (col, st) in all.iter().enumerate() {
             let turn: Vec<Series> = st
                 .sets
@@ -240,14 +243,14 @@ pub fn depth_figure(path: &Path, all: &[&ManeuverStudies]) -> Result<()> {
                     points: history(&set.turn_6dof.0, |s| s.state.position_m.z),
                 })
                 .collect();
-            line_panel(
+            layouts.push(line_panel(
                 &panels[col],
                 &format!("{} — 6-DOF turn at 20°, depth autopilot", st.preset),
                 "time (s)",
                 "depth (m)",
                 &turn,
                 false,
-            )?;
+            )?);
             let mut change = Vec::new();
             for set in &st.sets {
                 change.push(Series {
@@ -263,16 +266,16 @@ pub fn depth_figure(path: &Path, all: &[&ManeuverStudies]) -> Result<()> {
                     points: history(&set.depth_change.0, |s| s.actual.stern_plane_rad.to_degrees()),
                 });
             }
-            line_panel(
+            layouts.push(line_panel(
                 &panels[all.len() + col],
                 &format!("{} — depth change 10 → 20 m", st.preset),
                 "time (s)",
                 "depth (m), angle (deg)",
                 &change,
                 false,
-            )?;
+            )?);
         }
-        Ok(())
+        Ok(layouts)
     })
 }
 

@@ -8,6 +8,7 @@ pub mod ocean;
 pub mod plots;
 pub mod stability;
 pub mod studies;
+pub mod style;
 
 use std::path::Path;
 

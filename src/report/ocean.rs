@@ -261,6 +261,7 @@ fn track(run: &RunResult) -> Vec<(f64, f64)> {
 pub fn figure_ocean(path: &Path, all: &[&OceanStudies]) -> Result<()> {
     let n = all.len();
     figure(path, 3, n, &|panels| {
+        let mut layouts = Vec::new();
         for (col, st) in all.iter().enumerate() {
             let mut series: Vec<Series> = st
                 .laws
@@ -286,14 +287,14 @@ pub fn figure_ocean(path: &Path, all: &[&OceanStudies]) -> Result<()> {
                     (LEG_DURATION_S, st.predicted_los_offset_m),
                 ],
             });
-            line_panel(
+            layouts.push(line_panel(
                 &panels[col],
                 &format!("{} — one leg, {CROSS_CURRENT_M_S} m/s cross current", st.preset),
                 "time (s)",
                 "cross-track error (m, east +)",
                 &series,
                 false,
-            )?;
+            )?);
             let turns: Vec<Series> = st
                 .turns
                 .iter()
@@ -303,14 +304,14 @@ pub fn figure_ocean(path: &Path, all: &[&OceanStudies]) -> Result<()> {
                     points: track(run),
                 })
                 .collect();
-            line_panel(
+            layouts.push(line_panel(
                 &panels[n + col],
                 &format!("20° turn, {TURN_CURRENT_M_S} m/s current toward east"),
                 "east (m)",
                 "north (m)",
                 &turns,
                 true,
-            )?;
+            )?);
             let surveys: Vec<Series> = st
                 .surveys
                 .iter()
@@ -320,16 +321,16 @@ pub fn figure_ocean(path: &Path, all: &[&OceanStudies]) -> Result<()> {
                     points: track(&s.run),
                 })
                 .collect();
-            line_panel(
+            layouts.push(line_panel(
                 &panels[2 * n + col],
                 &format!("survey, {SURVEY_CURRENT_M_S} m/s current across the lanes"),
                 "east (m)",
                 "north (m)",
                 &surveys,
                 true,
-            )?;
+            )?);
         }
-        Ok(())
+        Ok(layouts)
     })
 }
 

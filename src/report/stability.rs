@@ -55,6 +55,7 @@ pub fn root_locus(preset: &'static str) -> Result<RootLocus> {
 /// Three panels per preset: both eigenvalues, C, and the neutral point against fin x, each with the bare value.
 pub fn root_locus_figure(path: &Path, loci: &[RootLocus]) -> Result<()> {
     figure(path, loci.len(), 3, &|panels| {
+        let mut layouts = Vec::new();
         for (row, locus) in loci.iter().enumerate() {
             let along = |f: &dyn Fn(&HorizontalStability) -> f64| -> Vec<(f64, f64)> {
                 locus.points.iter().map(|(x, s)| (*x, f(s))).collect()
@@ -88,7 +89,7 @@ pub fn root_locus_figure(path: &Path, loci: &[RootLocus]) -> Result<()> {
                 ),
                 (
                     "criterion C = det N′",
-                    "C",
+                    "C (dimensionless)",
                     vec![
                         Series {
                             name: "with fin".into(),
@@ -116,17 +117,17 @@ pub fn root_locus_figure(path: &Path, loci: &[RootLocus]) -> Result<()> {
                 ),
             ];
             for (col, (title, y_label, series)) in panels_of.iter().enumerate() {
-                line_panel(
+                layouts.push(line_panel(
                     &panels[row * 3 + col],
                     &format!("{} — {title}", locus.preset),
                     "dorsal-fin x (m)",
                     y_label,
                     series,
                     false,
-                )?;
+                )?);
             }
         }
-        Ok(())
+        Ok(layouts)
     })
 }
 
@@ -242,6 +243,7 @@ pub fn fin_sweeps(preset: &'static str) -> Result<FinSweeps> {
 /// Two panels per preset: the slow eigenvalue against the fin's area and against its angle.
 pub fn fin_sweeps_figure(path: &Path, sweeps: &[FinSweeps]) -> Result<()> {
     figure(path, sweeps.len(), 2, &|panels| {
+        let mut layouts = Vec::new();
         for (row, s) in sweeps.iter().enumerate() {
             for (col, (points, label)) in [
                 (&s.by_area, "dorsal-fin area (m²), at x = 0.15 m, 0°"),
@@ -251,7 +253,7 @@ pub fn fin_sweeps_figure(path: &Path, sweeps: &[FinSweeps]) -> Result<()> {
             .enumerate()
             {
                 let (a, b) = (points[0].0, points[points.len() - 1].0);
-                line_panel(
+                layouts.push(line_panel(
                     &panels[row * 2 + col],
                     &format!("{} — slow sway–yaw eigenvalue", s.preset),
                     label,
@@ -267,10 +269,10 @@ pub fn fin_sweeps_figure(path: &Path, sweeps: &[FinSweeps]) -> Result<()> {
                         },
                     ],
                     false,
-                )?;
+                )?);
             }
         }
-        Ok(())
+        Ok(layouts)
     })
 }
 
@@ -300,6 +302,7 @@ pub fn tornado_figure(path: &Path, s: &Sensitivity) -> Result<()> {
     rows.sort_by(|a, b| value(&b.bare).abs().total_cmp(&value(&a.bare).abs()));
     rows.truncate(TORNADO_BARS);
     figure(path, 1, 2, &|panels| {
+        let mut layouts = Vec::new();
         for (i, (label, pick)) in [("bare", 0), ("with the fin (x = 0.15 m, 0°)", 1)]
             .into_iter()
             .enumerate()
@@ -313,14 +316,14 @@ pub fn tornado_figure(path: &Path, s: &Sensitivity) -> Result<()> {
                     )
                 })
                 .collect();
-            bar_panel(
+            layouts.push(bar_panel(
                 &panels[i],
                 &format!("10° turn yaw rate, {label}"),
-                "elasticity (∂y/∂p)(p/y)",
+                "elasticity (∂y/∂p)(p/y), dimensionless",
                 &bars,
-            )?;
+            )?);
         }
-        Ok(())
+        Ok(layouts)
     })
 }
 

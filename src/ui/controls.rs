@@ -7,6 +7,7 @@ use super::{color32, fin_command, rudder_command, Actions, LabView};
 use crate::analysis::prediction::Prediction;
 use crate::engine::program::Step;
 use crate::engine::program::{PlaneCommand, RudderCommand};
+use crate::format;
 use crate::lab::choice::{ManeuverChoice, ManeuverKind};
 use crate::lab::free_body::explanation;
 use crate::maneuvers::Standard;
@@ -82,8 +83,8 @@ pub fn panel(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabView, a
                         ui.end_row();
                         for e in view.coefficients {
                             ui.label(e.key).on_hover_text(e.description);
-                            ui.label(format!("{:.4} {}", e.value, e.unit));
-                            ui.label(e.prestero.map_or("—".to_string(), |p| format!("{p}")));
+                            ui.label(format::with_unit(Some(e.value), 4, e.unit));
+                            ui.label(e.prestero.map_or(format::UNDEFINED.to_string(), |p| format!("{p}")));
                             ui.end_row();
                         }
                     });
@@ -311,10 +312,12 @@ fn prediction_panel(ui: &mut egui::Ui, prediction: &Result<Prediction, crate::an
                 ];
                 for (name, metric) in rows {
                     ui.label(name);
-                    let fmt = |v: Option<f64>| v.map_or("—".to_string(), |v| format!("{v:.3}"));
-                    ui.label(fmt(metric(&p.with_fin)));
-                    ui.label(fmt(metric(&p.without_fin)));
-                    ui.label(p.change_pct(metric).map_or("—".to_string(), |d| format!("{d:+.1} %")));
+                    let (with, without) = (metric(&p.with_fin), metric(&p.without_fin));
+                    ui.label(format::with_unit(with, 3, ""));
+                    ui.label(format::with_unit(without, 3, ""));
+                    // Against what the row shows (3 decimals): a change from a zero it shows is undefined.
+                    let change = with.zip(without).and_then(|(a, b)| format::change_pct(a, b, 5e-4));
+                    ui.label(change.map_or(format::UNDEFINED.to_string(), |d| format!("{} %", format::signed(d, 1))));
                     ui.end_row();
                 }
             });

@@ -3,6 +3,7 @@
 
 use super::settings::ViewerSettings;
 use super::{color32, Actions, LabView};
+use crate::format::{fixed, signed};
 use crate::lab::free_body::{explanation, plan_forces, PlanLayout};
 use crate::style::family_color;
 
@@ -139,7 +140,7 @@ fn diagram(ui: &mut egui::Ui, settings: &ViewerSettings, view: &LabView, size: e
             labels.add(
                 head + egui::vec2(3.0, -3.0),
                 egui::Align2::LEFT_BOTTOM,
-                format!("{magnitude:.1} N, N {:+.1} N·m", f.yaw_moment_n_m),
+                format!("{} N, N {} N·m", fixed(magnitude, 1), signed(f.yaw_moment_n_m, 1)),
                 10.0,
                 color,
             );

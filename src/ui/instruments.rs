@@ -2,6 +2,7 @@
 //! current or on a mission, the current, the crab angle and the cross-track error.
 
 use super::LabView;
+use crate::format::{fixed, signed};
 use crate::lab::session::LabRun;
 
 /// Draws the instruments at the scene's top right (6-DOF runs, runs in a current, missions).
@@ -35,33 +36,33 @@ fn ocean_readout(ui: &mut egui::Ui, run: &LabRun, t_s: f64) {
     let speed = c.xy().norm();
     if speed > 1e-9 || c.z.abs() > 1e-9 {
         let toward = c.y.atan2(c.x).to_degrees().rem_euclid(360.0);
-        ui.strong(format!("current {speed:.2} m/s toward {toward:03.0}°"));
+        ui.strong(format!("current {} m/s toward {toward:03.0}°", fixed(speed, 2)));
         if c.z.abs() > 1e-9 {
-            ui.label(format!("vertical {:+.2} m/s (down +)", c.z));
+            ui.label(format!("vertical {} m/s (down +)", signed(c.z, 2)));
         }
         let sample = run.sample_at(t_s);
-        ui.label(format!("crab {:+.1}°", run.run.crab_rad(&sample).to_degrees()));
+        ui.label(format!("crab {}°", signed(run.run.crab_rad(&sample).to_degrees(), 1)));
     } else if run.maneuver.current.is_some() {
         ui.strong("current 0.00 m/s");
     }
     if let (Some(p), Some((waypoints, _))) = (run.track_at(t_s), run.maneuver.mission()) {
         ui.label(format!("leg {} of {}", p.leg + 1, waypoints.len() - 1));
-        ui.strong(format!("cross-track {:+.2} m", p.errors.cross_m));
+        ui.strong(format!("cross-track {} m", signed(p.errors.cross_m, 2)));
     }
 }
 
 /// The depth readout, the roll and pitch indicator and the setpoints (6-DOF).
 fn attitude(ui: &mut egui::Ui, run: &LabRun, t_s: f64) {
     let s = run.sample_at(t_s);
-    ui.strong(format!("depth {:.2} m", s.state.position_m.z));
+    ui.strong(format!("depth {} m", fixed(s.state.position_m.z, 2)));
     if let Some(d) = s.setpoints.depth_m {
-        ui.label(format!("setpoint {d:.1} m"));
+        ui.label(format!("setpoint {} m", fixed(d, 1)));
     }
     let (roll, pitch) = (s.state.attitude_rad.x, s.state.attitude_rad.y);
     ui.label(format!(
-        "roll {:+.1}°   pitch {:+.1}°",
-        roll.to_degrees(),
-        pitch.to_degrees()
+        "roll {}°   pitch {}°",
+        signed(roll.to_degrees(), 1),
+        signed(pitch.to_degrees(), 1)
     ));
     // An attitude indicator: the horizon line tilts with roll and moves with pitch.
     let (response, painter) = ui.allocate_painter(egui::vec2(160.0, 80.0), egui::Sense::hover());
@@ -75,6 +76,6 @@ fn attitude(ui: &mut egui::Ui, run: &LabRun, t_s: f64) {
         egui::Stroke::new(2.0, egui::Color32::YELLOW),
     );
     if let Some(h) = s.setpoints.heading_rad {
-        ui.label(format!("heading setpoint {:.1}°", h.to_degrees()));
+        ui.label(format!("heading setpoint {}°", fixed(h.to_degrees(), 1)));
     }
 }

@@ -3,6 +3,7 @@
 //! [`settings::ViewerSettings`] and report [`Actions`]; they never touch the session or the model directly.
 
 mod controls;
+pub mod fonts;
 mod free_body;
 pub use free_body::diagram_rect;
 mod instruments;
@@ -93,14 +94,14 @@ pub struct Actions {
 }
 
 /// sRGB bytes as an egui colour.
-fn color32(c: [u8; 3]) -> egui::Color32 {
+const fn color32(c: [u8; 3]) -> egui::Color32 {
     egui::Color32::from_rgb(c[0], c[1], c[2])
 }
 
-/// Colour of the vehicle's lines in the plots (the 3-D trail's).
-const MAIN_COLOR: egui::Color32 = egui::Color32::from_rgb(60, 170, 255);
-/// Colour of the ghost's lines (its hull's).
-const GHOST_COLOR: egui::Color32 = egui::Color32::from_rgb(235, 150, 255);
+/// Colour of the vehicle's lines in the plots (the 3-D trail's; the report's "with fin").
+const MAIN_COLOR: egui::Color32 = color32(crate::style::VEHICLE_COLOR);
+/// Colour of the ghost's lines (its hull's; the report's "bare").
+const GHOST_COLOR: egui::Color32 = color32(crate::style::GHOST_COLOR);
 
 /// The keyboard shortcuts, as the help window lists them.
 pub const SHORTCUTS: [(&str, &str); 10] = [
@@ -117,8 +118,10 @@ pub const SHORTCUTS: [(&str, &str); 10] = [
 ];
 
 /// Sets up a context for the lab's panels: windows and popups are opaque rectangles, without drop shadows or
-/// rounded corners, so that the painter can keep them in a layer and copy them (`viewer::paint`).
+/// rounded corners, so that the painter can keep them in a layer and copy them (`viewer::paint`); text in the lab's
+/// font ([`fonts`]).
 pub fn configure(ctx: &egui::Context) {
+    ctx.set_fonts(fonts::definitions());
     ctx.global_style_mut(|style| {
         let v = &mut style.visuals;
         v.window_shadow = egui::Shadow::NONE;

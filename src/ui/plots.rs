@@ -14,13 +14,16 @@ struct Series {
     name: &'static str,
     value: fn(&RunSample) -> f64,
     setpoint: Option<fn(&RunSample) -> Option<f64>>,
+    /// The least span of its axis (its unit): a flat line reads as flat, not as integrator noise magnified.
+    min_span: f64,
 }
 
-const fn series(name: &'static str, value: fn(&RunSample) -> f64) -> Series {
+const fn series(name: &'static str, value: fn(&RunSample) -> f64, min_span: f64) -> Series {
     Series {
         name,
         value,
         setpoint: None,
+        min_span,
     }
 }
 
@@ -34,19 +37,21 @@ const HEADING: Series = Series {
             .heading_rad
             .map(|h| heading + (h.to_degrees() - heading + 180.0).rem_euclid(360.0) - 180.0)
     }),
+    min_span: 1.0,
 };
 
 const SERIES: [Series; 4] = [
-    series("yaw rate (deg/s)", |s| s.state.rate_rad_s.z.to_degrees()),
-    series("rudder (deg)", |s| s.actual.rudder_rad.to_degrees()),
+    series("yaw rate (deg/s)", |s| s.state.rate_rad_s.z.to_degrees(), 0.1),
+    series("rudder (deg)", |s| s.actual.rudder_rad.to_degrees(), 1.0),
     HEADING,
-    series("speed (m/s)", |s| s.state.speed_m_s()),
+    series("speed (m/s)", |s| s.state.speed_m_s(), 0.01),
 ];
 
 const SERIES_6DOF: Series = Series {
     name: "depth (m)",
     value: |s| s.state.position_m.z,
     setpoint: Some(|s| s.setpoints.depth_m),
+    min_span: 0.1,
 };
 
 /// On a mission the first plot is the cross-track error (m, positive to starboard of the path).
@@ -114,7 +119,7 @@ pub fn panel(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabView, a
                 series[3] = SERIES_6DOF;
             }
             if session.maneuver.mission().is_some() {
-                series[0] = self::series(CROSS_TRACK, |_| 0.0);
+                series[0] = self::series(CROSS_TRACK, |_| 0.0, 0.1);
             }
             let width = (ui.available_width() / series.len() as f32 - 8.0).max(60.0);
             let height = (ui.available_height() - 24.0).max(60.0);
@@ -122,12 +127,27 @@ pub fn panel(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabView, a
                 for series in series {
                     ui.vertical(|ui| {
                         ui.label(series.name);
+                        let (value, setpoint) = lines(&session.main, session.time_s, series);
+                        let ghost = session.ghost.as_ref().map(|g| lines(g, session.time_s, series).0);
+                        let (lo, hi) = value
+                            .iter()
+                            .chain(&setpoint)
+                            .chain(ghost.iter().flatten())
+                            .map(|p| p[1])
+                            .filter(|v| v.is_finite())
+                            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+                        let (lo, hi) = if lo <= hi {
+                            crate::format::axis_range(lo, hi, series.min_span)
+                        } else {
+                            (-0.5 * series.min_span, 0.5 * series.min_span)
+                        };
                         Plot::new(series.name)
                             .width(width)
                             .height(height)
                             .allow_scroll(false)
+                            .include_y(lo)
+                            .include_y(hi)
                             .show(ui, |plot| {
-                                let (value, setpoint) = lines(&session.main, session.time_s, series);
                                 if !setpoint.is_empty() {
                                     plot.line(
                                         Line::new("setpoint", setpoint)
@@ -136,10 +156,8 @@ pub fn panel(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabView, a
                                     );
                                 }
                                 plot.line(Line::new("vehicle", value).color(MAIN_COLOR));
-                                if let Some(g) = &session.ghost {
-                                    plot.line(
-                                        Line::new("ghost", lines(g, session.time_s, series).0).color(GHOST_COLOR),
-                                    );
+                                if let Some(ghost) = ghost {
+                                    plot.line(Line::new("ghost", ghost).color(GHOST_COLOR));
                                 }
                                 plot.vline(VLine::new("now", session.time_s).color(egui::Color32::GRAY));
                             });
@@ -190,7 +208,7 @@ fn timeline(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabView, ac
         let r = ui.add(
             egui::Slider::new(&mut t, 0.0..=end)
                 .text("t (s)")
-                .custom_formatter(|v, _| format!("{v:.2}")),
+                .custom_formatter(|v, _| crate::format::fixed(v, 2)),
         );
         if r.changed() {
             settings.paused = true;
@@ -206,7 +224,11 @@ fn timeline(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabView, ac
         let plan = if session.open_ended {
             "open-ended".to_string()
         } else {
-            format!("ends at {:.2} s ({})", end, session.main.run.ended_by.key())
+            format!(
+                "ends at {} s ({})",
+                crate::format::fixed(end, 2),
+                session.main.run.ended_by.key()
+            )
         };
         ui.label(format!("{state} · {plan}"));
     });

@@ -2,6 +2,7 @@
 //! the criterion C′ and its verdict, the neutral point and Nomoto's K and T, from [`crate::analysis::stability`]
 //! (recomputed when the vehicle changes).
 
+use crate::format::{fixed, signed, significant};
 use egui_plot::{Plot, Points, VLine};
 
 use super::{LabView, GHOST_COLOR, MAIN_COLOR};
@@ -54,9 +55,9 @@ pub fn window(ctx: &egui::Context, view: &LabView, scene: egui::Rect) {
                 let rows: [Row; 6] = [
                     ("λ slow, fast (1/s)", |s| {
                         let [a, b] = s.horizontal.eigenvalues;
-                        format!("{:.4}, {:.3}", a.re, b.re)
+                        format!("{}, {}", fixed(a.re, 4), fixed(b.re, 3))
                     }),
-                    ("C' = Y'v N'r - N'v Y'r", |s| format!("{:.3e}", s.horizontal.criterion)),
+                    ("C' = Y'v N'r - N'v Y'r", |s| significant(s.horizontal.criterion, 4)),
                     ("verdict", |s| {
                         if s.horizontal.criterion > 0.0 {
                             "stable"
@@ -65,13 +66,11 @@ pub fn window(ctx: &egui::Context, view: &LabView, scene: egui::Rect) {
                         }
                         .to_string()
                     }),
-                    ("neutral point x (m)", |s| {
-                        format!("{:+.3}", s.horizontal.neutral_point_x_m)
-                    }),
-                    ("Nomoto K (1/s)", |s| format!("{:.2}", s.horizontal.nomoto_k_per_s)),
+                    ("neutral point x (m)", |s| signed(s.horizontal.neutral_point_x_m, 3)),
+                    ("Nomoto K (1/s)", |s| fixed(s.horizontal.nomoto_k_per_s, 2)),
                     ("Nomoto T (s)", |s| {
                         let [t1, t2, t3] = s.horizontal.nomoto_t1_t2_t3_s;
-                        format!("{:.2}", t1 + t2 - t3)
+                        fixed(t1 + t2 - t3, 2)
                     }),
                 ];
                 for (name, f) in rows {

@@ -71,30 +71,27 @@ pub struct Connected {
 /// Where a connection lands when it is ready.
 type Pending = Rc<RefCell<Option<Result<Connected>>>>;
 
-/// Finds a device for `window` on `instance` and configures its surface: an sRGB format, copies into it where the
-/// surface allows them, and its other sRGB view where the backend has surface view formats (WebGL2 has neither
-/// always: the painter then draws straight onto it).
+/// Finds a device for `window` on `instance` and configures its surface: an sRGB format with its plain view where
+/// the backend has surface view formats, else (WebGL2) a plain format, which presents by a copy (an sRGB canvas
+/// presents through a shader that re-encodes every pixel, which a CPU renderer pays for each frame); copies into it
+/// where the surface allows them (WebGL2 does not: the painter then composites its panel layer by a draw).
 pub async fn connect(instance: wgpu::Instance, window: Arc<Window>) -> Result<Connected> {
     let surface = instance.create_surface(window.clone())?;
     let gpu = Gpu::request(instance, Some(&surface)).await?;
     let caps = surface.get_capabilities(&gpu.adapter);
+    let views = gpu
+        .adapter
+        .get_downlevel_capabilities()
+        .flags
+        .contains(wgpu::DownlevelFlags::SURFACE_VIEW_FORMATS);
     let format = caps
         .formats
         .iter()
         .copied()
-        .find(|f| f.is_srgb())
+        .find(|f| f.is_srgb() == views)
         .unwrap_or(caps.formats[0]);
     let size = window.inner_size();
-    let view_formats = if gpu
-        .adapter
-        .get_downlevel_capabilities()
-        .flags
-        .contains(wgpu::DownlevelFlags::SURFACE_VIEW_FORMATS)
-    {
-        paint::view_formats(format)
-    } else {
-        Vec::new()
-    };
+    let view_formats = if views { paint::view_formats(format) } else { Vec::new() };
     // Copies into the surface let the painter keep the panels in a layer (viewer::paint).
     let copyable = caps.usages & wgpu::TextureUsages::COPY_DST;
     let config = wgpu::SurfaceConfiguration {
@@ -159,6 +156,9 @@ pub struct App {
     pending: Actions,
     error: Option<anyhow::Error>,
     frames_presented: u64,
+    /// The CPU time of the recent frames, from the lab's tick to the submission (ms, a running mean over about ten
+    /// frames): what the page's test reports beside the frame rate.
+    frame_work_ms: f64,
 }
 
 impl App {
@@ -186,6 +186,7 @@ impl App {
             pending: Actions::default(),
             error: None,
             frames_presented: 0,
+            frame_work_ms: 0.0,
         })
     }
 
@@ -214,8 +215,8 @@ impl App {
                 return;
             }
         };
-        let plain_view = !c.config.format.is_srgb() || !c.config.view_formats.is_empty();
-        let painter = LabPainter::new(&c.gpu, c.config.format, plain_view, &self.lab);
+        let other_view = !c.config.view_formats.is_empty();
+        let painter = LabPainter::new(&c.gpu, c.config.format, other_view, &self.lab);
         let egui_state = egui_winit::State::new(
             self.egui_ctx.clone(),
             egui::ViewportId::ROOT,
@@ -368,6 +369,8 @@ impl App {
         g.gpu.queue.submit(buffers);
         g.gpu.queue.present(frame);
         self.frames_presented += 1;
+        let work_ms = now.elapsed().as_secs_f64() * 1e3;
+        self.frame_work_ms += 0.1 * (work_ms - self.frame_work_ms);
         self.viewport_px = painted.viewport_px;
         let mut actions = painted.actions;
         // An arrow under the pointer in 3-D highlights its family (unless a panel already has one).
@@ -418,6 +421,7 @@ impl App {
             "end_time_s": session.end_time_s(),
             "viewport_px": self.viewport_px,
             "frames_presented": self.frames_presented,
+            "frame_work_ms": self.frame_work_ms,
             "backend": self.graphics.as_ref().map(|g| format!("{:?}", g.gpu.adapter.get_info().backend)),
             "surface": self.graphics.as_ref().map(|g| serde_json::json!({
                 "format": format!("{:?}", g.config.format),

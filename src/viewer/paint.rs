@@ -1,13 +1,15 @@
 //! One lab frame onto a colour target, for the window, `dorsal screenshot --panel` and the frame benchmark: the UI
 //! laid out (egui), the 3-D scene in the rectangle the panels leave, the panels over it.
 //!
-//! The panels are drawn into a layer of their own, refreshed when the user acts or every
-//! `PANEL_REFRESH_INTERVAL_S`; every frame draws the scene and copies the panels' rectangles from the layer. On
-//! the CPU driver the panels cost three times the scene (docs/performance.md), and plots refreshed 15 times a
-//! second read as smoothly as at 60. Panels and windows are opaque rectangles (no shadows, square corners:
+//! The panels are drawn into a layer of their own, redrawn only where their primitives changed since the last frame;
+//! every frame draws the scene and writes the panels' rectangles from the layer onto the target: by a copy where
+//! the target takes copies (a desktop surface, an offscreen texture), by a scissored draw where it does not (a
+//! WebGL2 canvas: [`LayerCompositor`]). On the CPU drivers the panels cost three times the scene
+//! (docs/performance.md). Panels and windows are opaque rectangles (no shadows, square corners:
 //! [`ui::configure`]), so the copy is exact.
 
 use crate::render::camera::OrbitCamera;
+use crate::render::layer::LayerCompositor;
 use crate::render::panels::{changed_regions, primitive_keys, PanelRenderer, PrimitiveKey};
 use crate::render::scene::SceneRenderer;
 use crate::ui::{self, Actions};
@@ -23,14 +25,20 @@ pub struct LabPainter {
     pub scene: SceneRenderer,
     /// The panels.
     pub panels: PanelRenderer,
+    /// The format the scene draws in (the target's sRGB view, or the target's own).
+    scene_format: wgpu::TextureFormat,
     /// The format the panels draw in (the target's plain view, or the target's own).
     panel_format: wgpu::TextureFormat,
+    /// Writes the layer onto a target that takes no copies.
+    compositor: LayerCompositor,
     layer: Option<PanelLayer>,
 }
 
 /// The panels as last drawn, and where they are.
 struct PanelLayer {
     texture: wgpu::Texture,
+    /// The texture bound for the compositor.
+    group: wgpu::BindGroup,
     size_px: (u32, u32),
     /// What the layer shows, primitive by primitive.
     drawn: Vec<PrimitiveKey>,
@@ -163,20 +171,28 @@ fn visible_text(shape: &egui::Shape, clip: egui::Rect) -> Vec<(egui::Rect, Strin
 }
 
 impl LabPainter {
-    /// Renderers on `gpu` for targets of `format`, with the hull of the lab's vehicle. A target of a plain format
-    /// must allow its sRGB view; `plain_view` says whether an sRGB target allows its plain one (see
-    /// [`view_formats`]).
-    pub fn new(gpu: &crate::render::gpu::Gpu, format: wgpu::TextureFormat, plain_view: bool, lab: &Lab) -> Self {
+    /// Renderers on `gpu` for targets of `format`, with the hull of the lab's vehicle; `other_view` says whether a
+    /// target allows its view of the other sRGB-ness (see [`view_formats`]). The scene draws through an sRGB view
+    /// where there is one (else, on a plain-only target, its shaders encode the colour); the panels through a plain
+    /// view where there is one (else, on an sRGB-only target, with their colours decoded to linear).
+    pub fn new(gpu: &crate::render::gpu::Gpu, format: wgpu::TextureFormat, other_view: bool, lab: &Lab) -> Self {
         let device = &gpu.device;
         let hull = &lab.session.main.vehicle.hull;
-        let panel_format = if plain_view {
+        let scene_format = if format.is_srgb() || other_view {
+            format.add_srgb_suffix()
+        } else {
+            format
+        };
+        let panel_format = if !format.is_srgb() || other_view {
             format.remove_srgb_suffix()
         } else {
             format
         };
         Self {
-            scene: SceneRenderer::new(device, format.add_srgb_suffix(), hull, gpu.scene_samples()),
+            scene: SceneRenderer::new(device, scene_format, hull, gpu.scene_samples()),
+            scene_format,
             panels: PanelRenderer::new(device, panel_format),
+            compositor: LayerCompositor::new(device, panel_format),
             panel_format,
             layer: None,
         }
@@ -203,8 +219,8 @@ impl LabPainter {
     }
 
     /// Encodes a laid-out frame: egui's texture changes, the scene in its viewport, the panels over it (their layer
-    /// updated where they changed, or wholly when `redraw_all`, the layer is new or a texture changed; drawn straight
-    /// onto a target that cannot be copied into).
+    /// updated where they changed, or wholly when `redraw_all`, the layer is new or a texture changed; copied onto
+    /// the target, or composited onto one that takes no copies).
     #[allow(clippy::too_many_arguments)]
     pub fn encode(
         &mut self,
@@ -224,7 +240,7 @@ impl LabPainter {
         let viewport = laid.painted.viewport_px;
         let frame = lab.frame(camera, viewport[2] / viewport[3]);
         let scene_view = target.create_view(&wgpu::TextureViewDescriptor {
-            format: Some(target.format().add_srgb_suffix()),
+            format: Some(self.scene_format),
             ..Default::default()
         });
         self.scene.render(
@@ -237,47 +253,51 @@ impl LabPainter {
             &frame,
         );
         let plain = self.panel_format;
+        let stale = self.layer.as_ref().is_none_or(|l| l.size_px != size_px);
+        if stale {
+            let texture = device.create_texture(&wgpu::TextureDescriptor {
+                label: Some("panel layer"),
+                size: wgpu::Extent3d {
+                    width: size_px.0,
+                    height: size_px.1,
+                    depth_or_array_layers: 1,
+                },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: plain,
+                usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+                    | wgpu::TextureUsages::COPY_SRC
+                    | wgpu::TextureUsages::TEXTURE_BINDING,
+                view_formats: &[],
+            });
+            self.layer = Some(PanelLayer {
+                group: self.compositor.bind(device, &texture),
+                texture,
+                size_px,
+                drawn: Vec::new(),
+            });
+        }
+        let layer = self.layer.as_mut().expect("just made");
+        let keys = primitive_keys(&laid.jobs, laid.pixels_per_point);
+        let view = layer.texture.create_view(&Default::default());
+        // All of the layer (None), or only where the primitives changed (nothing to draw when none did).
+        let regions =
+            (!(redraw_all || stale || !laid.texture_sets.is_empty())).then(|| changed_regions(&layer.drawn, &keys));
+        if regions.as_ref().is_none_or(|r| !r.is_empty()) {
+            draw_panels(
+                &mut self.panels,
+                device,
+                queue,
+                &mut encoder,
+                &view,
+                laid,
+                size_px,
+                regions.as_deref(),
+            );
+        }
+        layer.drawn = keys;
         if target.usage().contains(wgpu::TextureUsages::COPY_DST) {
-            let stale = self.layer.as_ref().is_none_or(|l| l.size_px != size_px);
-            if stale {
-                self.layer = Some(PanelLayer {
-                    texture: device.create_texture(&wgpu::TextureDescriptor {
-                        label: Some("panel layer"),
-                        size: wgpu::Extent3d {
-                            width: size_px.0,
-                            height: size_px.1,
-                            depth_or_array_layers: 1,
-                        },
-                        mip_level_count: 1,
-                        sample_count: 1,
-                        dimension: wgpu::TextureDimension::D2,
-                        format: plain,
-                        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-                        view_formats: &[],
-                    }),
-                    size_px,
-                    drawn: Vec::new(),
-                });
-            }
-            let layer = self.layer.as_mut().expect("just made");
-            let keys = primitive_keys(&laid.jobs, laid.pixels_per_point);
-            let view = layer.texture.create_view(&Default::default());
-            // All of the layer (None), or only where the primitives changed (nothing to draw when none did).
-            let regions =
-                (!(redraw_all || stale || !laid.texture_sets.is_empty())).then(|| changed_regions(&layer.drawn, &keys));
-            if regions.as_ref().is_none_or(|r| !r.is_empty()) {
-                draw_panels(
-                    &mut self.panels,
-                    device,
-                    queue,
-                    &mut encoder,
-                    &view,
-                    laid,
-                    size_px,
-                    regions.as_deref(),
-                );
-            }
-            layer.drawn = keys;
             for &[x, y, w, h] in &laid.rects_px {
                 let at = |texture| wgpu::TexelCopyTextureInfo {
                     texture,
@@ -296,20 +316,12 @@ impl LabPainter {
                 );
             }
         } else {
-            let view = target.create_view(&wgpu::TextureViewDescriptor {
+            let target_view = target.create_view(&wgpu::TextureViewDescriptor {
                 format: Some(plain),
                 ..Default::default()
             });
-            draw_panels(
-                &mut self.panels,
-                device,
-                queue,
-                &mut encoder,
-                &view,
-                laid,
-                size_px,
-                Some(&[]),
-            );
+            self.compositor
+                .composite(&mut encoder, &target_view, &layer.group, &laid.rects_px, size_px);
         }
         for id in &laid.texture_frees {
             self.panels.free_texture(id);
@@ -318,8 +330,8 @@ impl LabPainter {
     }
 }
 
-/// Draws the laid-out panels into `view`: all of them over a transparent clear (`regions` None), all of them over
-/// what is there (an empty `regions`: a target drawn straight onto), or only within `regions`.
+/// Draws the laid-out panels into the layer's `view`: all of them over a transparent clear (`regions` None), or only
+/// within `regions` (over what is there).
 #[allow(clippy::too_many_arguments)]
 fn draw_panels(
     panels: &mut PanelRenderer,
@@ -352,7 +364,7 @@ fn draw_panels(
         occlusion_query_set: None,
         multiview_mask: None,
     });
-    panels.render(&mut pass, &batch, regions.filter(|r| !r.is_empty()));
+    panels.render(&mut pass, &batch, regions);
 }
 
 /// Whether `gpu`'s textures may be viewed in another format than their own (not on OpenGL).
@@ -374,24 +386,29 @@ pub struct LabCapture {
 }
 
 impl LabCapture {
-    /// A capture of `size_px` pixels on `gpu`: with its plain view where the device allows a texture other views
-    /// (`VIEW_FORMATS`), else (OpenGL) with only its sRGB one, as the page's WebGL2 canvas.
+    /// A capture of `size_px` pixels on `gpu`: an sRGB target with its plain view where the device allows a texture
+    /// other views (`VIEW_FORMATS`), else (OpenGL) a plain one without, as the page's WebGL2 canvas.
     pub fn new(gpu: &crate::render::gpu::Gpu, lab: &Lab, size_px: (u32, u32)) -> Self {
         Self::with_views(gpu, lab, size_px, supports_view_formats(gpu))
     }
 
-    /// A capture whose target allows its plain view (`plain_view`, as a desktop surface) or has only its sRGB one
-    /// (as a WebGL2 canvas: the panels then draw in linear colour).
-    pub fn with_views(gpu: &crate::render::gpu::Gpu, lab: &Lab, size_px: (u32, u32), plain_view: bool) -> Self {
+    /// A capture whose target is sRGB with its plain view and takes copies (`desktop`, as a desktop surface), or is
+    /// plain with no other view and takes no copies (as the page's WebGL2 canvas: the scene's shaders then encode
+    /// its colour and the panels' layer is composited by a draw).
+    pub fn with_views(gpu: &crate::render::gpu::Gpu, lab: &Lab, size_px: (u32, u32), desktop: bool) -> Self {
         use crate::render::offscreen::{readback_buffer, target_texture, FORMAT};
         let (buffer, padded_row_bytes) = readback_buffer(&gpu.device, size_px);
         let ctx = egui::Context::default();
         ui::configure(&ctx);
-        let views = if plain_view { view_formats(FORMAT) } else { Vec::new() };
+        let (format, views) = if desktop {
+            (FORMAT, view_formats(FORMAT))
+        } else {
+            (FORMAT.remove_srgb_suffix(), Vec::new())
+        };
         Self {
-            painter: LabPainter::new(gpu, FORMAT, plain_view, lab),
+            painter: LabPainter::new(gpu, format, desktop, lab),
             ctx,
-            texture: target_texture(&gpu.device, size_px, FORMAT, &views),
+            texture: target_texture(&gpu.device, size_px, format, &views, desktop),
             buffer,
             padded_row_bytes,
         }

@@ -242,6 +242,7 @@ try {
     heading_change_deg: bend,
     zigzag_switched_at_s: zigzag.time_s,
     frames_per_s: framesPerS,
+    frame_work_ms: s.frame_work_ms,
     frames: resized.frames_presented,
     resized_viewport_px: resized.viewport_px,
     hidpi: sharp,
