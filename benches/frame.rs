@@ -92,6 +92,7 @@ fn frame(c: &mut Criterion) {
     group.bench_function("lab_frame_readback_1280x720", |b| b.iter(|| capture.read(&gpu)));
     group.bench_function("lab_scene_frame_build", |b| b.iter(|| lab.frame(&camera, 1.6)));
     let ctx = egui::Context::default();
+    dorsal::ui::configure(&ctx);
     let raw = || egui::RawInput {
         screen_rect: Some(egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(1280.0, 720.0))),
         ..Default::default()

@@ -385,6 +385,7 @@ fn the_timeline_leaves_a_playhead_half_a_hundredth_from_its_two_decimals_running
     use dorsal::viewer::paint::layout;
     let mut lab = default_lab();
     let ctx = egui::Context::default();
+    dorsal::ui::configure(&ctx);
     for t in [0.065, 0.125, 0.445, 8.045] {
         lab.session.seek(t);
         let laid = layout(&ctx, screen(1280, 720), &mut lab, (1280, 720));

@@ -415,6 +415,7 @@ mod tests {
     #[test]
     fn only_what_changed_is_redrawn() {
         let ctx = egui::Context::default();
+        crate::ui::configure(&ctx);
         let frame = |label: &str| {
             let out = ctx.run_ui(Default::default(), |ui| {
                 // Two clip rectangles: two primitives (egui merges what shares a clip rectangle and a texture).
