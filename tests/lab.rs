@@ -388,7 +388,7 @@ fn the_timeline_leaves_a_playhead_half_a_hundredth_from_its_two_decimals_running
     dorsal::ui::configure(&ctx);
     for t in [0.065, 0.125, 0.445, 8.045] {
         lab.session.seek(t);
-        let laid = layout(&ctx, screen(1280, 720), &mut lab, (1280, 720));
+        let laid = layout(&ctx, common::screen(1280, 720), &mut lab, (1280, 720));
         assert!(!lab.settings.paused, "the timeline paused the lab at t = {t} s");
         let seek = laid.painted.actions.seek_s;
         assert_eq!(seek, None, "the timeline moved the playhead from t = {t} s");
@@ -422,9 +422,9 @@ fn at_1280_by_720_and_1600_by_900_no_text_overlaps_and_the_vehicle_stays_in_view
         lab.refresh_metrics();
         let ctx = egui::Context::default();
         dorsal::ui::configure(&ctx);
-        let mut laid = layout(&ctx, screen(width, height), &mut lab, (width, height));
+        let mut laid = layout(&ctx, common::screen(width, height), &mut lab, (width, height));
         for _ in 0..3 {
-            laid = layout(&ctx, screen(width, height), &mut lab, (width, height));
+            laid = layout(&ctx, common::screen(width, height), &mut lab, (width, height));
         }
         let texts = &laid.text_rects;
         assert!(
@@ -460,18 +460,6 @@ fn default_lab() -> dorsal::viewer::lab::Lab {
     let vehicle = Vehicle::default_remus();
     let settings = dorsal::ui::settings::ViewerSettings::from_vehicle(&vehicle, 0.0);
     dorsal::viewer::lab::Lab::new(vehicle, "remus100-trakht2019".into(), settings).unwrap()
-}
-
-/// egui's input for a window of `width × height` points.
-#[cfg(feature = "viewer")]
-fn screen(width: u32, height: u32) -> egui::RawInput {
-    egui::RawInput {
-        screen_rect: Some(egui::Rect::from_min_size(
-            egui::Pos2::ZERO,
-            egui::vec2(width as f32, height as f32),
-        )),
-        ..Default::default()
-    }
 }
 
 /// A session resumed at every command equals the final program run in one go from t = 0 (1e-9 on every sample),

@@ -11,17 +11,6 @@ use dorsal::ui::settings::{GhostSetting, ViewerSettings};
 use dorsal::viewer::lab::Lab;
 use dorsal::viewer::paint::layout;
 
-/// egui's input for a window of `width × height` points.
-fn screen(width: u32, height: u32) -> egui::RawInput {
-    egui::RawInput {
-        screen_rect: Some(egui::Rect::from_min_size(
-            egui::Pos2::ZERO,
-            egui::vec2(width as f32, height as f32),
-        )),
-        ..Default::default()
-    }
-}
-
 /// A context set up as the window's and the page's.
 fn context() -> egui::Context {
     let ctx = egui::Context::default();
@@ -37,9 +26,9 @@ fn shown(ctx: &egui::Context, lab: &mut Lab, windows: bool) -> Vec<String> {
     lab.settings.show_free_body = windows;
     lab.settings.show_stability = windows;
     lab.settings.show_help = windows;
-    let mut laid = layout(ctx, screen(1280, 720), lab, (1280, 720));
+    let mut laid = layout(ctx, common::screen(1280, 720), lab, (1280, 720));
     for _ in 0..3 {
-        laid = layout(ctx, screen(1280, 720), lab, (1280, 720));
+        laid = layout(ctx, common::screen(1280, 720), lab, (1280, 720));
     }
     laid.text_rects.into_iter().map(|(_, t)| t).collect()
 }

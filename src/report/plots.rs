@@ -40,6 +40,17 @@ pub struct PanelLayout {
 }
 
 impl PanelLayout {
+    /// The layout of a panel of `area` with its title at `title_px` and no legend.
+    fn without_legend(title: &str, area: &Area, title_px: style::PixelRect) -> Self {
+        Self {
+            title: title.to_string(),
+            panel_px: panel_rect(area),
+            title_px,
+            legend_px: None,
+            lines_under_legend: 0,
+        }
+    }
+
     /// What is wrong with the layout, if anything: a title wider than its panel, a legend over a line.
     fn problem(&self) -> Option<String> {
         let [px, _, pw, _] = self.panel_px;
@@ -162,13 +173,7 @@ pub fn bar_panel(area: &Area, title: &str, x_label: &str, bars: &[(String, f64)]
         vec![(0.0, SegmentValue::Exact(0)), (0.0, SegmentValue::Exact(n))],
         BLACK,
     )))?;
-    Ok(PanelLayout {
-        title: title.to_string(),
-        panel_px: panel_rect(area),
-        title_px,
-        legend_px: None,
-        lines_under_legend: 0,
-    })
+    Ok(PanelLayout::without_legend(title, area, title_px))
 }
 
 /// The rectangle of `area` (px, in the figure).
@@ -285,13 +290,7 @@ pub fn line_panel(
                 chart.draw_series(pts.iter().map(|&p| Circle::new(p, 3, color.filled())))?;
             }
         }
-        let mut layout = PanelLayout {
-            title: title.to_string(),
-            panel_px: panel_rect(area),
-            title_px,
-            legend_px: None,
-            lines_under_legend: 0,
-        };
+        let mut layout = PanelLayout::without_legend(title, area, title_px);
         if let (Some(size), Some(place)) = (legend_size, place) {
             // The place found, or (crossed everywhere even with the room made) the upper right, counted.
             let rect = place.unwrap_or([
@@ -399,13 +398,7 @@ pub fn heatmap_panel(
             }
         }
     }
-    Ok(PanelLayout {
-        title: title.to_string(),
-        panel_px: panel_rect(area),
-        title_px,
-        legend_px: None,
-        lines_under_legend: 0,
-    })
+    Ok(PanelLayout::without_legend(title, area, title_px))
 }
 
 /// Renders a figure of `rows × cols` panels into `path` (in the report's staging directory, which makes the whole

@@ -43,3 +43,15 @@ pub fn fin_at(x_m: f64, angle_deg: Option<f64>) -> dorsal::model::vehicle::Vehic
     .apply(&dorsal::model::vehicle::Vehicle::default_remus())
     .expect("the fin at this station is in range")
 }
+
+/// egui's input for a window of `width × height` points.
+#[cfg(feature = "viewer")]
+pub fn screen(width: u32, height: u32) -> egui::RawInput {
+    egui::RawInput {
+        screen_rect: Some(egui::Rect::from_min_size(
+            egui::Pos2::ZERO,
+            egui::vec2(width as f32, height as f32),
+        )),
+        ..Default::default()
+    }
+}
