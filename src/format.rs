@@ -78,6 +78,46 @@ pub fn axis_range(lo: f64, hi: f64, min_span: f64) -> (f64, f64) {
     (mid - 0.5 * min_span, mid + 0.5 * min_span)
 }
 
+/// `text` (a summary, a report) with every number that reads as a signed zero unsigned ("-0.000 deg" → "0.000
+/// deg", "(+0.0 %)" → "(0.0 %)") and every `NaN`, `inf` or `-inf` read as "—": the one pass that the command
+/// line's text and the report's Markdown go through, so that no formatting site can show a student either.
+pub fn tidy_numbers(text: &str) -> String {
+    let chars: Vec<char> = text.chars().collect();
+    let mut out = String::with_capacity(text.len());
+    let starts_token = |i: usize| i == 0 || !(chars[i - 1].is_alphanumeric() || matches!(chars[i - 1], '.' | '_'));
+    let mut i = 0;
+    while i < chars.len() {
+        if starts_token(i) {
+            if matches!(chars[i], '-' | '+' | '−') {
+                let end = (i + 1..chars.len())
+                    .find(|&j| !matches!(chars[j], '0' | '.'))
+                    .unwrap_or(chars.len());
+                let zero = end > i + 1 && chars[i + 1] == '0';
+                let ends = chars.get(end).is_none_or(|c| !(c.is_ascii_digit() || *c == 'e'));
+                if zero && ends {
+                    out.extend(&chars[i + 1..end]);
+                    i = end;
+                    continue;
+                }
+            }
+            let word = ["-inf", "−inf", "inf", "NaN"].into_iter().find(|w| {
+                let n = w.chars().count();
+                chars.len() >= i + n
+                    && chars[i..i + n].iter().copied().eq(w.chars())
+                    && chars.get(i + n).is_none_or(|c| !c.is_alphanumeric())
+            });
+            if let Some(w) = word {
+                out.push_str(UNDEFINED);
+                i += w.chars().count();
+                continue;
+            }
+        }
+        out.push(chars[i]);
+        i += 1;
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -116,6 +156,24 @@ mod tests {
         assert_eq!(with_unit(None, 2, "m"), "—");
         assert_eq!(with_unit(Some(f64::NAN), 2, "m"), "—");
         assert_eq!(with_unit(Some(-0.001), 2, "m"), "0.00 m");
+    }
+
+    #[test]
+    fn text_loses_its_signed_zeros_and_undefined_numbers() {
+        assert_eq!(
+            tidy_numbers("drift angle      -0.000 deg"),
+            "drift angle      0.000 deg"
+        );
+        assert_eq!(
+            tidy_numbers("2.91 → 2.91 (-0.0 %) | +0 | -0.0000 |"),
+            "2.91 → 2.91 (0.0 %) | 0 | 0.0000 |"
+        );
+        assert_eq!(
+            tidy_numbers("radius inf m (U/r), yaw NaN, -inf"),
+            "radius — m (U/r), yaw —, —"
+        );
+        let kept = "-0.5 -0.05 x-0 2026-12-18 --rudder 0 information infer 1.5e-0 0:0.4:0.1 −3";
+        assert_eq!(tidy_numbers(kept), kept);
     }
 
     #[test]

@@ -139,6 +139,40 @@ fn the_fonts_check_finds_a_missing_glyph() {
     assert_eq!(dorsal::ui::fonts::missing_glyphs(&ctx, "船 (ship) ☃"), vec!['船']);
 }
 
+/// Whether `t` shows a negative zero ("-0.000 deg", "−0").
+fn negative_zero(t: &str) -> bool {
+    let chars: Vec<char> = t.chars().collect();
+    (0..chars.len()).any(|i| {
+        let minus = chars[i] == '-' || chars[i] == '−';
+        let starts_number = i == 0 || !chars[i - 1].is_alphanumeric();
+        let zeros = chars[i + 1..].iter().take_while(|c| **c == '0' || **c == '.').count();
+        let ends = chars.get(i + 1 + zeros).is_none_or(|c| !c.is_ascii_digit());
+        minus && starts_number && zeros > 0 && chars[i + 1] == '0' && ends
+    })
+}
+
+/// Whether `t` shows `NaN` or `inf` as a word.
+fn undefined_number(t: &str) -> bool {
+    t.split(|c: char| !c.is_alphanumeric())
+        .any(|w| w == "NaN" || w == "inf")
+}
+
+#[test]
+fn the_command_lines_text_for_a_straight_run_shows_no_nan_inf_or_negative_zero() {
+    // A 0° "turn" goes straight: no radius (U/r is infinite), a drift of zero give or take integrator noise.
+    for argv in [
+        &["turn", "--rudder", "0"][..],
+        &["turn", "--rudder", "0", "--dof", "6"],
+        &["stability"],
+    ] {
+        let out = dorsal::cli::capture::invoke(argv.iter().copied()).unwrap();
+        for line in out.stdout.lines() {
+            assert!(!negative_zero(line), "dorsal {}: {line:?}", argv.join(" "));
+            assert!(!undefined_number(line), "dorsal {}: {line:?}", argv.join(" "));
+        }
+    }
+}
+
 #[test]
 fn the_lab_at_rest_shows_no_nan_inf_or_negative_zero() {
     // The default free run: 0° rudder, the fin folded; the predicted yaw rates with and without the fin are both
@@ -152,16 +186,6 @@ fn the_lab_at_rest_shows_no_nan_inf_or_negative_zero() {
     let ctx = context();
     let texts = shown(&ctx, &mut lab, true);
     assert!(texts.len() > 50, "the lab's text is seen ({})", texts.len());
-    let negative_zero = |t: &str| {
-        let chars: Vec<char> = t.chars().collect();
-        (0..chars.len()).any(|i| {
-            let minus = chars[i] == '-' || chars[i] == '−';
-            let starts_number = i == 0 || !chars[i - 1].is_alphanumeric();
-            let zeros = chars[i + 1..].iter().take_while(|c| **c == '0' || **c == '.').count();
-            let ends = chars.get(i + 1 + zeros).is_none_or(|c| !c.is_ascii_digit());
-            minus && starts_number && zeros > 0 && chars[i + 1] == '0' && ends
-        })
-    };
     for t in &texts {
         let lower = t.to_lowercase();
         assert!(

@@ -32,7 +32,7 @@ pub fn run(args: &CoeffsArgs) -> Result<()> {
             "overridden".into(),
             serde_json::json!(vehicle.coefficients.keys().collect::<Vec<_>>()),
         );
-        crate::outln!("{}", serde_json::to_string_pretty(&object)?);
+        crate::cli::stdout::write_json(&object)?;
         return Ok(());
     }
     crate::outln!("{}", vehicle.name);

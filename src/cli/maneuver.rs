@@ -300,7 +300,8 @@ pub fn execute<S: StandardManeuver>(
     primary.standard = Some(standard_table(params));
     primary.validate().map_err(|e| flag_error(e.into(), names.duration))?;
     if flags.print_maneuver {
-        crate::out!("{}", primary.to_toml_string());
+        // A maneuver file, as it is.
+        crate::cli::stdout::write(&primary.to_toml_string())?;
         return Ok(());
     }
     let (csv, rrd) = flags.output.reserve()?;
@@ -356,7 +357,7 @@ pub fn execute<S: StandardManeuver>(
     let typed = params.metrics(&runs);
     let metrics = report_json(&typed, &runs);
     match &bare_runs {
-        None if flags.output.json => crate::outln!("{}", serde_json::to_string_pretty(&metrics)?),
+        None if flags.output.json => crate::cli::stdout::write_json(&metrics)?,
         None => {
             crate::out!("{}", params.summary(&vehicle, &runs, &typed));
             for r in &runs {
@@ -370,7 +371,7 @@ pub fn execute<S: StandardManeuver>(
             if flags.output.json {
                 let all =
                     serde_json::json!({ "with_fin": metrics, "without_fin": without, "difference_pct": difference });
-                crate::outln!("{}", serde_json::to_string_pretty(&all)?);
+                crate::cli::stdout::write_json(&all)?;
             } else {
                 crate::outln!("== with the dorsal fin ({})", vehicle.dorsal_fin.describe());
                 crate::out!("{}", params.summary(&vehicle, &runs, &typed));

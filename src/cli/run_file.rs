@@ -140,7 +140,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
         if let (Some(mission), serde_json::Value::Object(map)) = (MissionReport::of(&run), &mut json) {
             map.insert("mission".into(), serde_json::to_value(mission)?);
         }
-        crate::outln!("{}", serde_json::to_string_pretty(&json)?);
+        crate::cli::stdout::write_json(&json)?;
     } else {
         if let Some((title, _)) = &scenario {
             crate::outln!("scenario: {title} (its ghost is the lab's: `dorsal view`, Open)");

@@ -150,7 +150,7 @@ pub fn run(args: &SensitivityArgs) -> Result<()> {
             "inputs": inputs,
             "skipped_zero": s.skipped_zero,
         });
-        crate::outln!("{}", serde_json::to_string_pretty(&value)?);
+        crate::cli::stdout::write_json(&value)?;
         return Ok(());
     }
     if args.study.csv.is_some() {

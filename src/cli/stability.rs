@@ -168,14 +168,17 @@ pub fn run(args: &StabilityArgs) -> Result<()> {
         } else {
             Value::Array(objects)
         };
-        crate::outln!("{}", serde_json::to_string_pretty(&value)?);
+        crate::cli::stdout::write_json(&value)?;
     } else if results.len() == 1 {
         print_report(&results[0].0, results[0].1)?;
     } else if args.csv.is_none() {
-        crate::outln!("{CSV_HEADER}");
+        // CSV, as it is (the text's tidying is for people).
+        let mut csv = format!("{CSV_HEADER}\n");
         for (s, vehicle) in &results {
-            crate::outln!("{}", csv_row(s, vehicle));
+            csv.push_str(&csv_row(s, vehicle));
+            csv.push('\n');
         }
+        crate::cli::stdout::write(&csv)?;
     }
     Ok(())
 }

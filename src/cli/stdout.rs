@@ -1,7 +1,8 @@
 //! Standard output as an error, not a panic: `println!` panics when the write fails (a full disk, `> /dev/full`, a
 //! closed descriptor); every subcommand prints through [`write()`] (or the [`out!`](crate::out) and
 //! [`outln!`](crate::outln) macros), which names standard output in the error (exit 2). A closed pipe still ends
-//! the process quietly by SIGPIPE (`main` restores its default), as other command-line tools do.
+//! the process quietly by SIGPIPE (`main` restores its default), as other command-line tools do. Human-readable text
+//! goes through [`write_text`] (the macros), JSON through [`write_json`], CSV through [`write`] as it is.
 
 use std::io::Write;
 
@@ -19,22 +20,35 @@ pub fn write(text: &str) -> Result<()> {
         .map_err(|e| anyhow!("standard output: cannot write: {e}"))
 }
 
-/// `print!` to standard output, returning the write error from the enclosing function (`?`).
+/// Writes human-readable `text` to standard output as [`write`] does, its numbers tidied
+/// ([`crate::format::tidy_numbers`]: no signed zero, no `NaN` or `inf`).
+pub fn write_text(text: &str) -> Result<()> {
+    write(&crate::format::tidy_numbers(text))
+}
+
+/// Writes `value` to standard output as pretty JSON and a newline, exactly as serialised (`--json`).
+pub fn write_json(value: &impl serde::Serialize) -> Result<()> {
+    write(&format!("{}\n", serde_json::to_string_pretty(value)?))
+}
+
+/// `print!` of human-readable text to standard output ([`write_text`]), returning the write error from the
+/// enclosing function (`?`).
 #[macro_export]
 macro_rules! out {
     ($($arg:tt)*) => {
-        $crate::cli::stdout::write(&format!($($arg)*))?
+        $crate::cli::stdout::write_text(&format!($($arg)*))?
     };
 }
 
-/// `println!` to standard output, returning the write error from the enclosing function (`?`).
+/// `println!` of human-readable text to standard output ([`write_text`]), returning the write error from the
+/// enclosing function (`?`).
 #[macro_export]
 macro_rules! outln {
     () => {
         $crate::cli::stdout::write("\n")?
     };
     ($($arg:tt)*) => {
-        $crate::cli::stdout::write(&format!("{}\n", format_args!($($arg)*)))?
+        $crate::cli::stdout::write_text(&format!("{}\n", format_args!($($arg)*)))?
     };
 }
 

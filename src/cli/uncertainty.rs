@@ -125,7 +125,7 @@ pub fn run(args: &UncertaintyArgs) -> Result<()> {
             "with_fin": bands(1),
             "fin_gain_pct": bands(2),
         });
-        crate::outln!("{}", serde_json::to_string_pretty(&value)?);
+        crate::cli::stdout::write_json(&value)?;
         return Ok(());
     }
     if args.study.csv.is_some() {

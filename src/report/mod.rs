@@ -153,7 +153,7 @@ fn write_files(dir: &Path, grid: &StudyGrid) -> Result<Vec<Studies>> {
         + "\n"
         + &stability::markdown(&loci)?
         + &stability::markdown_more(&sensitivity, &bands, &models)?;
-    std::fs::write(dir.join("report.md"), text)
+    std::fs::write(dir.join("report.md"), crate::format::tidy_numbers(&text))
         .map_err(|e| ReportError::Write(format!("cannot write report.md: {e}")))?;
     Ok(all)
 }
