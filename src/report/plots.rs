@@ -651,6 +651,61 @@ pub fn yaw_rate_histories(path: &Path, studies: &[&Studies]) -> Result<()> {
 
 #[cfg(test)]
 mod tests {
+    use super::*;
+
+    #[test]
+    fn a_legend_over_a_line_or_a_title_wider_than_its_panel_is_a_problem() {
+        let fine = PanelLayout {
+            title: "t".into(),
+            panel_px: [0, 0, 400, 300],
+            title_px: [10, 6, 100, 20],
+            legend_px: Some([280, 8, 100, 40]),
+            lines_under_legend: 0,
+        };
+        assert_eq!(fine.problem(), None);
+        let covered = PanelLayout {
+            lines_under_legend: 1,
+            ..fine.clone()
+        };
+        assert!(covered.problem().unwrap().contains("covers 1"));
+        let wide = PanelLayout {
+            title_px: [-5, 6, 420, 20],
+            ..fine
+        };
+        assert!(wide.problem().unwrap().contains("wider"));
+    }
+
+    #[test]
+    fn a_legend_with_every_corner_crossed_goes_above_the_data() {
+        // Lines along the bottom and the top of the data, and a diagonal: every corner and edge middle is crossed.
+        let series = [
+            ("bare", vec![(0.0, 0.0), (10.0, 0.0)]),
+            ("with fin", vec![(0.0, 1.0), (10.0, 1.0)]),
+            ("rudder", vec![(0.0, 0.0), (10.0, 1.0)]),
+        ]
+        .map(|(name, points)| Series {
+            name: name.into(),
+            points,
+        });
+        let dir = tempfile::tempdir().unwrap();
+        let seen = std::cell::RefCell::new(None);
+        figure(&dir.path().join("f.png"), 1, 1, &|panels| {
+            let layout = line_panel(&panels[0], "every corner crossed", "x (m)", "y (m)", &series, false)?;
+            *seen.borrow_mut() = Some(layout.clone());
+            Ok(vec![layout])
+        })
+        .unwrap();
+        let layout = seen.into_inner().unwrap();
+        assert_eq!(layout.lines_under_legend, 0, "{layout:?}");
+        let [_, legend_top, _, _] = layout.legend_px.unwrap();
+        let [_, title_top, _, title_h] = layout.title_px;
+        assert!(
+            legend_top > title_top + title_h,
+            "the legend is below the title: {layout:?}"
+        );
+        assert!(dir.path().join("f.png").exists());
+    }
+
     #[test]
     fn the_encoders_debug_dump_becomes_its_plain_reason() {
         let dump = r#"backend error: Drawing backend error: ImageError(IoError(Custom { kind: Other, error: "No space left on device (os error 28)" }))"#;
