@@ -187,13 +187,16 @@ pub fn note(name: &str, path: &Path) {
     }
 }
 
-/// If `output` is the same file as an input read so far: that input's name and path as the user wrote them.
+/// If `output` is the same file as an input read so far: that input's name and path as the user wrote them. An
+/// input whose path no longer leads to the file read (deleted, moved or replaced since) is not matched: the system
+/// reuses a deleted file's inode for new files, and an in-process caller (the Python package, the tests) reads and
+/// deletes many temporary inputs in one process.
 pub fn same_input(output: &Path) -> Option<(String, PathBuf)> {
     let out = identity(output)?;
     let noted = NOTED.lock().unwrap_or_else(|e| e.into_inner());
     noted
         .iter()
-        .find(|n| n.identity == out)
+        .find(|n| n.identity == out && identity(&n.path) == Some(out))
         .map(|n| (n.name.clone(), n.path.clone()))
 }
 
@@ -302,6 +305,19 @@ mod tests {
         let spelled = dir.path().join(".").join("v.toml");
         assert_eq!(same_input(&spelled).map(|(_, p)| p), Some(file));
         assert!(same_input(&other).is_none());
+    }
+
+    #[test]
+    fn an_input_gone_from_its_path_no_longer_claims_its_inode() {
+        // The inode of a deleted input may be given to the next new file: a moved input stands for that here
+        // (its inode now under another name, nothing at the path read).
+        let dir = tempfile::tempdir().unwrap();
+        let read = dir.path().join("read.toml");
+        std::fs::write(&read, "x = 1\n").unwrap();
+        read_text("--vehicle", &read).unwrap();
+        let moved = dir.path().join("moved.toml");
+        std::fs::rename(&read, &moved).unwrap();
+        assert!(same_input(&moved).is_none());
     }
 
     #[test]
