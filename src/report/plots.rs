@@ -183,6 +183,25 @@ fn panel_rect(area: &Area) -> style::PixelRect {
     [x, y, w as i32, h as i32]
 }
 
+/// The axes of a line chart over `xr` × `yr` in `body`, its vertical axis's label area fitted to its tick labels.
+fn line_chart<'a>(
+    body: &Area<'a>,
+    xr: (f64, f64),
+    yr: (f64, f64),
+) -> Result<
+    ChartContext<
+        'a,
+        BitMapBackend<'a>,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
+> {
+    Ok(ChartBuilder::on(body)
+        .margin(10)
+        .x_label_area_size(44)
+        .y_label_area_size(tick_area_px(body, yr)?)
+        .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)?)
+}
+
 /// A line chart in one panel, its legend (with more than one series) in the first corner no line crosses, or, when
 /// every one is crossed, above the data in room the vertical axis makes for it.
 pub fn line_panel(
@@ -228,12 +247,7 @@ pub fn line_panel(
             body.fill(&WHITE)?;
         }
         let (mut xr, mut yr) = ((x0, x1), (y0, top));
-        let y_area = tick_area_px(&body, yr)?;
-        let mut chart = ChartBuilder::on(&body)
-            .margin(10)
-            .x_label_area_size(44)
-            .y_label_area_size(y_area)
-            .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)?;
+        let mut chart = line_chart(&body, xr, yr)?;
         if equal_axes {
             let (w, h) = chart.plotting_area().dim_in_pixel();
             let scale = ((xr.1 - xr.0) / w as f64).max((yr.1 - yr.0) / h as f64);
@@ -241,11 +255,7 @@ pub fn line_panel(
             xr = (cx - 0.5 * scale * w as f64, cx + 0.5 * scale * w as f64);
             yr = (cy - 0.5 * scale * h as f64, cy + 0.5 * scale * h as f64);
             body.fill(&WHITE)?;
-            chart = ChartBuilder::on(&body)
-                .margin(10)
-                .x_label_area_size(44)
-                .y_label_area_size(tick_area_px(&body, yr)?)
-                .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)?;
+            chart = line_chart(&body, xr, yr)?;
         }
         chart
             .configure_mesh()
