@@ -32,9 +32,10 @@ pub enum PredictionError {
 }
 
 impl Prediction {
-    /// Relative change with the fin, in %, of a metric (positive: larger with the fin).
-    pub fn change_pct(&self, metric: impl Fn(&TurnMetrics) -> Option<f64>) -> Option<f64> {
-        crate::format::change_pct(metric(&self.with_fin)?, metric(&self.without_fin)?, 0.0)
+    /// Relative change with the fin, in %, of a metric (positive: larger with the fin); None where it is undefined,
+    /// the value without the fin reading as zero at `resolution` ([`crate::format::change_pct`]).
+    pub fn change_pct(&self, metric: impl Fn(&TurnMetrics) -> Option<f64>, resolution: f64) -> Option<f64> {
+        crate::format::change_pct(metric(&self.with_fin)?, metric(&self.without_fin)?, resolution)
     }
 }
 

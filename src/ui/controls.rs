@@ -312,11 +312,10 @@ fn prediction_panel(ui: &mut egui::Ui, prediction: &Result<Prediction, crate::an
                 ];
                 for (name, metric) in rows {
                     ui.label(name);
-                    let (with, without) = (metric(&p.with_fin), metric(&p.without_fin));
-                    ui.label(format::with_unit(with, 3, ""));
-                    ui.label(format::with_unit(without, 3, ""));
+                    ui.label(format::with_unit(metric(&p.with_fin), 3, ""));
+                    ui.label(format::with_unit(metric(&p.without_fin), 3, ""));
                     // Against what the row shows (3 decimals): a change from a zero it shows is undefined.
-                    let change = with.zip(without).and_then(|(a, b)| format::change_pct(a, b, 5e-4));
+                    let change = p.change_pct(metric, 5e-4);
                     ui.label(change.map_or(format::UNDEFINED.to_string(), |d| format!("{} %", format::signed(d, 1))));
                     ui.end_row();
                 }

@@ -176,7 +176,7 @@ mod tests {
                     .y_vdot
         );
         let p = settings.predict(&base).unwrap();
-        let gain = p.change_pct(|m| Some(m.yaw_rate_deg_s)).unwrap();
+        let gain = p.change_pct(|m| Some(m.yaw_rate_deg_s), 0.0).unwrap();
         assert!(gain > 2.0, "a counter-rotated forward fin speeds the turn: {gain} %");
         settings.rudder_deg = 5.0;
         let p5 = settings.predict(&base).unwrap();
