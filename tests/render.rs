@@ -17,7 +17,7 @@ use dorsal::render::gpu::Gpu;
 use dorsal::render::offscreen::{Image, Offscreen};
 use dorsal::ui::settings::{GhostSetting, ViewerSettings};
 use dorsal::viewer::lab::Lab;
-use dorsal::viewer::paint::LabCapture;
+use dorsal::viewer::paint::{CaptureTarget, LabCapture, PanelRoute};
 
 const SIZE: (u32, u32) = (480, 320);
 
@@ -290,7 +290,8 @@ fn the_panel_option_draws_the_panels_around_the_scene() {
 #[test]
 fn a_plain_target_without_views_or_copies_shows_the_same_lab() {
     // The page's WebGL2 canvas, plain (it presents by a copy), has no sRGB view and takes no copies: the scene's
-    // shaders encode its colour and the panels' layer is composited by a draw.
+    // shaders encode its colour and the panels are drawn onto it in place. A native OpenGL swapchain is the same
+    // but keeps no pixels: the panels' layer is composited by a draw.
     let (vehicle, _) = finned();
     let Some(r) = offscreen(&vehicle) else { return };
     let gpu = r.gpu;
@@ -304,57 +305,82 @@ fn a_plain_target_without_views_or_copies_shows_the_same_lab() {
         );
         return;
     }
-    let (plain, _) = LabCapture::with_views(&gpu, &lab, size, true).render(&gpu, &mut lab, &camera, 3);
-    let (srgb, _) = LabCapture::with_views(&gpu, &lab, size, false).render(&gpu, &mut lab, &camera, 3);
+    let (plain, _) =
+        LabCapture::with_target(&gpu, &lab, size, CaptureTarget::Desktop).render(&gpu, &mut lab, &camera, 3);
     let pixels = plain.rgba.len() / 4;
-    let differing = |levels: u8| {
-        plain
-            .rgba
-            .chunks(4)
-            .zip(srgb.rgba.chunks(4))
-            .filter(|(p, q)| p.iter().zip(q.iter()).any(|(a, b)| a.abs_diff(*b) > levels))
-            .count()
-    };
-    let (near, far) = (differing(3), differing(24));
-    eprintln!("{near} pixels differ by more than 3 levels, {far} by more than 24, of {pixels}");
-    // Opaque colours are the same; only what is blended (anti-aliased edges, translucent fills) blends in linear
-    // colour instead of gamma.
-    assert!(
-        near * 10 < pixels,
-        "{near} of {pixels} pixels differ by more than 3 levels"
-    );
-    assert!(
-        far * 100 < 3 * pixels,
-        "{far} of {pixels} pixels differ by more than 24 levels"
-    );
-    let p = srgb.pixel(1250, 690);
-    assert!(p[0].abs_diff(p[2]) < 6 && p[0] < 60, "the panel's grey: {p:?}");
+    for kind in [CaptureTarget::Canvas, CaptureTarget::Swapchain] {
+        let (srgb, _) = LabCapture::with_target(&gpu, &lab, size, kind).render(&gpu, &mut lab, &camera, 3);
+        let differing = |levels: u8| {
+            plain
+                .rgba
+                .chunks(4)
+                .zip(srgb.rgba.chunks(4))
+                .filter(|(p, q)| p.iter().zip(q.iter()).any(|(a, b)| a.abs_diff(*b) > levels))
+                .count()
+        };
+        let (near, far) = (differing(3), differing(24));
+        eprintln!("{kind:?}: {near} pixels differ by more than 3 levels, {far} by more than 24, of {pixels}");
+        // Opaque colours are the same; only what is blended (anti-aliased edges, translucent fills) blends in
+        // linear colour instead of gamma.
+        assert!(
+            near * 10 < pixels,
+            "{kind:?}: {near} of {pixels} pixels differ by more than 3 levels"
+        );
+        assert!(
+            far * 100 < 3 * pixels,
+            "{kind:?}: {far} of {pixels} pixels differ by more than 24 levels"
+        );
+        let p = srgb.pixel(1250, 690);
+        assert!(
+            p[0].abs_diff(p[2]) < 6 && p[0] < 60,
+            "{kind:?}: the panel's grey: {p:?}"
+        );
+    }
 }
 
 #[test]
-fn redrawing_only_what_changed_gives_the_whole_redraw() {
+fn redrawing_only_what_changed_gives_the_whole_redraw_on_every_target() {
+    // The lab playing, the free-body and stability windows open over the scene: after frames that redraw only
+    // what changed (into the layer, or in place on the canvas, whose windows the scene pass drew over), the same
+    // state drawn once more that way and then wholly gives the same pixels.
     let (vehicle, _) = finned();
     let Some(r) = offscreen(&vehicle) else { return };
     let gpu = r.gpu;
-    let mut lab = lab_at(ManeuverKind::Standard("zigzag"), 4.0, None);
-    let camera = dorsal::cli::screenshot::camera(&lab);
-    let mut partial = LabCapture::new(&gpu, &lab, (1280, 720));
-    partial.render(&gpu, &mut lab, &camera, 3);
-    for _ in 0..5 {
-        lab.session.advance(0.05).unwrap();
-        lab.refresh_metrics();
-        partial.paint(&gpu, &mut lab, &camera, false);
+    let open_lab = || {
+        let mut lab = lab_at(ManeuverKind::Standard("zigzag"), 4.0, None);
+        lab.settings.show_free_body = true;
+        lab.settings.show_stability = true;
+        lab
+    };
+    let camera = dorsal::cli::screenshot::camera(&open_lab());
+    let mut kinds = vec![
+        (CaptureTarget::Canvas, PanelRoute::InPlace),
+        (CaptureTarget::Swapchain, PanelRoute::Composite),
+    ];
+    if dorsal::viewer::paint::supports_view_formats(&gpu) {
+        kinds.push((CaptureTarget::Desktop, PanelRoute::Copy));
     }
-    // The same state once more, through the partial path and then through the whole redraw.
-    partial.paint(&gpu, &mut lab, &camera, false);
-    let a = partial.read(&gpu);
-    partial.paint(&gpu, &mut lab, &camera, true);
-    let b = partial.read(&gpu);
-    let differ = a.rgba.chunks(4).zip(b.rgba.chunks(4)).filter(|(p, q)| p != q).count();
-    assert!(
-        differ < 200,
-        "{differ} pixels differ between the partial and the whole redraw"
-    );
+    for (kind, route) in kinds {
+        let mut lab = open_lab();
+        let mut partial = LabCapture::with_target(&gpu, &lab, (1280, 720), kind);
+        assert_eq!(partial.route(), route, "{kind:?}");
+        partial.render(&gpu, &mut lab, &camera, 3);
+        for _ in 0..5 {
+            lab.session.advance(0.05).unwrap();
+            lab.refresh_metrics();
+            partial.paint(&gpu, &mut lab, &camera, false);
+        }
+        // The same state once more, through the partial path and then through the whole redraw.
+        partial.paint(&gpu, &mut lab, &camera, false);
+        let a = partial.read(&gpu);
+        partial.paint(&gpu, &mut lab, &camera, true);
+        let b = partial.read(&gpu);
+        let differ = a.rgba.chunks(4).zip(b.rgba.chunks(4)).filter(|(p, q)| p != q).count();
+        assert!(
+            differ < 200,
+            "{kind:?}: {differ} pixels differ between the partial and the whole redraw"
+        );
+    }
 }
 
 #[test]

@@ -2,7 +2,7 @@
 
 use super::frame::Frame;
 use super::gpu::Gpu;
-use super::scene::SceneRenderer;
+use super::scene::{Coverage, SceneRenderer};
 use crate::model::hull::MyringHull;
 
 /// The offscreen colour format (sRGB, so the PNG looks as the window does).
@@ -72,8 +72,16 @@ impl Offscreen {
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("offscreen"),
         });
-        self.scene
-            .render(device, &self.gpu.queue, &mut encoder, &view, self.size, None, frame);
+        self.scene.render(
+            device,
+            &self.gpu.queue,
+            &mut encoder,
+            &view,
+            self.size,
+            None,
+            Coverage::Whole,
+            frame,
+        );
         self.gpu.queue.submit([encoder.finish()]);
         read_back(&self.gpu, &self.texture, &self.readback, self.padded_row_bytes)
     }

@@ -377,7 +377,12 @@ pub fn primitive_keys(jobs: &[egui::ClippedPrimitive], pixels_per_point: f32) ->
 pub fn changed_regions(before: &[PrimitiveKey], after: &[PrimitiveKey]) -> Vec<[u32; 4]> {
     let set = |keys: &[PrimitiveKey]| keys.iter().copied().collect::<std::collections::HashSet<_>>();
     let (b, a) = (set(before), set(after));
-    let mut regions: Vec<[u32; 4]> = a.symmetric_difference(&b).map(|k| k.region_px).collect();
+    merge_regions(a.symmetric_difference(&b).map(|k| k.region_px).collect())
+}
+
+/// `regions` (px) with those that overlap merged into their bounding box, until none overlap (so that no pixel is
+/// drawn twice).
+fn merge_regions(mut regions: Vec<[u32; 4]>) -> Vec<[u32; 4]> {
     let bounding = |p: [u32; 4], q: [u32; 4]| {
         let (x0, y0) = (p[0].min(q[0]), p[1].min(q[1]));
         let x1 = (p[0] + p[2]).max(q[0] + q[2]);
@@ -401,9 +406,67 @@ pub fn changed_regions(before: &[PrimitiveKey], after: &[PrimitiveKey]) -> Vec<[
     regions
 }
 
+/// The rectangles (px) that cover `area` less `holes`: disjoint, row band by row band, a band's neighbouring cells
+/// joined into one.
+pub fn subtract_regions(area: [u32; 4], holes: &[[u32; 4]]) -> Vec<[u32; 4]> {
+    let holes: Vec<[u32; 4]> = holes.iter().filter_map(|h| intersect(*h, area)).collect();
+    let edges = |start: usize| {
+        let mut e: Vec<u32> = holes
+            .iter()
+            .flat_map(|h| [h[start], h[start] + h[start + 2]])
+            .chain([area[start], area[start] + area[start + 2]])
+            .collect();
+        e.sort_unstable();
+        e.dedup();
+        e
+    };
+    let (xs, ys) = (edges(0), edges(1));
+    let covered = |x: u32, y: u32| {
+        holes
+            .iter()
+            .any(|h| (h[0]..h[0] + h[2]).contains(&x) && (h[1]..h[1] + h[3]).contains(&y))
+    };
+    let mut pieces = Vec::new();
+    for band in ys.windows(2) {
+        let mut run: Option<u32> = None;
+        for cell in xs.windows(2) {
+            match (covered(cell[0], band[0]), run) {
+                (false, None) => run = Some(cell[0]),
+                (true, Some(x0)) => {
+                    pieces.push([x0, band[0], cell[0] - x0, band[1] - band[0]]);
+                    run = None;
+                }
+                _ => {}
+            }
+        }
+        if let Some(x0) = run {
+            pieces.push([x0, band[0], xs[xs.len() - 1] - x0, band[1] - band[0]]);
+        }
+    }
+    pieces
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_area_less_its_holes_is_covered_once_by_the_pieces() {
+        let area = [10, 20, 60, 40];
+        let holes = [[0, 15, 25, 20], [40, 30, 10, 10], [45, 35, 30, 40], [200, 200, 5, 5]];
+        let pieces = subtract_regions(area, &holes);
+        let inside = |r: [u32; 4], x: u32, y: u32| (r[0]..r[0] + r[2]).contains(&x) && (r[1]..r[1] + r[3]).contains(&y);
+        for y in 0..100 {
+            for x in 0..100 {
+                let expected = inside(area, x, y) && !holes.iter().any(|h| inside(*h, x, y));
+                let count = pieces.iter().filter(|p| inside(**p, x, y)).count();
+                assert_eq!(count, usize::from(expected), "pixel ({x}, {y}) in {pieces:?}");
+            }
+        }
+        assert!(pieces.len() <= 10, "{pieces:?}");
+        assert_eq!(subtract_regions(area, &[]), vec![area]);
+        assert_eq!(subtract_regions(area, &[area]), Vec::<[u32; 4]>::new());
+    }
 
     #[test]
     fn rectangles_overlap_where_both_are() {

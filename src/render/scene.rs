@@ -108,6 +108,8 @@ pub struct SceneRenderer {
     samples: u32,
     mesh_pipeline: wgpu::RenderPipeline,
     line_pipeline: wgpu::RenderPipeline,
+    /// The background over the viewport, for a pass that keeps the pixels outside it.
+    background_pipeline: wgpu::RenderPipeline,
     globals: wgpu::Buffer,
     globals_group: wgpu::BindGroup,
     object_layout: wgpu::BindGroupLayout,
@@ -211,6 +213,73 @@ fn pipeline(
     })
 }
 
+/// Which pixels of its target the scene pass writes.
+#[derive(Debug, Clone, Copy)]
+pub enum Coverage<'a> {
+    /// All of them: the target is cleared, then the scene drawn in its viewport.
+    Whole,
+    /// Those of `rects_px` ([x, y, width, height] px, disjoint, within the viewport): each painted with the
+    /// background, then the scene drawn in it; the rest of the target is kept, as a texture holds it (`load`, the
+    /// target loaded) or, for the WebGL2 surface, left as the GL texture holds it without a load: wgpu takes each
+    /// frame's surface texture for a new one and would clear it on a load. Single-sampled scenes only.
+    Pieces {
+        /// The rectangles written.
+        rects_px: &'a [[u32; 4]],
+        /// Whether the target is loaded (else its memory is left as it is).
+        load: bool,
+    },
+}
+
+/// The pipeline that paints the background colour (as a target of `format` takes it) over the viewport, behind
+/// everything (`shaders/background.wgsl`): the clear of a pass that keeps the pixels outside its viewport.
+fn background_pipeline(device: &wgpu::Device, format: wgpu::TextureFormat, samples: u32) -> wgpu::RenderPipeline {
+    let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some("background"),
+        source: wgpu::ShaderSource::Wgsl(include_str!("../../shaders/background.wgsl").into()),
+    });
+    let c = clear_color(format);
+    let constants = [("red", c.r), ("green", c.g), ("blue", c.b)];
+    let options = wgpu::PipelineCompilationOptions {
+        constants: &constants,
+        ..Default::default()
+    };
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("background"),
+        layout: None,
+        vertex: wgpu::VertexState {
+            module: &shader,
+            entry_point: Some("vs_main"),
+            compilation_options: options.clone(),
+            buffers: &[],
+        },
+        fragment: Some(wgpu::FragmentState {
+            module: &shader,
+            entry_point: Some("fs_main"),
+            compilation_options: options,
+            targets: &[Some(wgpu::ColorTargetState {
+                format,
+                blend: None,
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
+        }),
+        primitive: wgpu::PrimitiveState::default(),
+        // Behind everything: it neither writes depth nor tests it (the depth is cleared to the far plane).
+        depth_stencil: Some(wgpu::DepthStencilState {
+            format: DEPTH_FORMAT,
+            depth_write_enabled: Some(false),
+            depth_compare: Some(wgpu::CompareFunction::Always),
+            stencil: wgpu::StencilState::default(),
+            bias: wgpu::DepthBiasState::default(),
+        }),
+        multisample: wgpu::MultisampleState {
+            count: samples,
+            ..Default::default()
+        },
+        multiview_mask: None,
+        cache: None,
+    })
+}
+
 impl SceneRenderer {
     /// Builds the pipelines for targets (or views) of `format` (an sRGB one encodes the shaders' linear colour; for a
     /// plain one the shaders encode it), multisampled `samples` times (1 or [`MSAA_SAMPLES`]), and uploads the
@@ -269,6 +338,7 @@ impl SceneRenderer {
             samples,
             mesh_pipeline,
             line_pipeline,
+            background_pipeline: background_pipeline(device, format, samples),
             globals,
             globals_group,
             object_layout,
@@ -355,8 +425,14 @@ impl SceneRenderer {
         });
     }
 
-    /// Draws `frame` into `target` (size in pixels, non-zero), clearing it first, confined to `viewport`
-    /// ([x, y, width, height] in pixels) when given.
+    /// Whether the scene is multisampled (a pass that keeps pixels of its target must not be: the resolve writes
+    /// the whole target).
+    pub fn multisampled(&self) -> bool {
+        self.samples > 1
+    }
+
+    /// Draws `frame` into `target` (size in pixels, non-zero), confined to `viewport` ([x, y, width, height] in
+    /// pixels) when given; `coverage` says which of the target's pixels it writes.
     #[allow(clippy::too_many_arguments)]
     pub fn render(
         &mut self,
@@ -366,8 +442,17 @@ impl SceneRenderer {
         target: &wgpu::TextureView,
         size: (u32, u32),
         viewport: Option<[f32; 4]>,
+        coverage: Coverage,
         frame: &Frame,
     ) {
+        let pieces = match coverage {
+            Coverage::Whole => None,
+            Coverage::Pieces { rects_px, .. } => Some(rects_px),
+        };
+        assert!(
+            pieces.is_none() || !self.multisampled(),
+            "a multisampled scene's resolve writes the whole target: it cannot keep any of its pixels"
+        );
         self.ensure_targets(device, size);
         let globals = Globals {
             clip_from_world: frame.clip_from_world.to_cols_array_2d(),
@@ -409,7 +494,16 @@ impl SceneRenderer {
                 depth_slice: None,
                 resolve_target,
                 ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(clear_color(self.format)),
+                    load: match coverage {
+                        Coverage::Whole => wgpu::LoadOp::Clear(clear_color(self.format)),
+                        Coverage::Pieces { load: true, .. } => wgpu::LoadOp::Load,
+                        // SAFETY: only for the WebGL2 surface (see `Coverage::Pieces`), one GL texture that keeps
+                        // what the last frame wrote into every pixel outside the pieces (WebGL zero-fills it when it
+                        // is made): no memory is read that was not written, and the pieces are written whole.
+                        Coverage::Pieces { load: false, .. } => {
+                            wgpu::LoadOp::DontCare(unsafe { wgpu::LoadOpDontCare::enabled() })
+                        }
+                    },
                     store,
                 },
             })],
@@ -425,9 +519,23 @@ impl SceneRenderer {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        if let Some([x, y, w, h]) = viewport {
+        let [x, y, w, h] = viewport.unwrap_or([0.0, 0.0, size.0 as f32, size.1 as f32]);
+        let whole = [[0, 0, size.0, size.1]];
+        for &[px, py, pw, ph] in pieces.unwrap_or(&whole) {
+            pass.set_scissor_rect(px, py, pw, ph);
+            if pieces.is_some() {
+                // The background over the whole piece (not only the viewport's pixels): every pixel written.
+                pass.set_viewport(0.0, 0.0, size.0 as f32, size.1 as f32, 0.0, 1.0);
+                pass.set_pipeline(&self.background_pipeline);
+                pass.draw(0..3, 0..1);
+            }
             pass.set_viewport(x, y, w, h, 0.0, 1.0);
+            self.draw(&mut pass, frame);
         }
+    }
+
+    /// The scene's draws in a pass: the meshes, then the lines.
+    fn draw(&self, pass: &mut wgpu::RenderPass<'_>, frame: &Frame) {
         pass.set_pipeline(&self.mesh_pipeline);
         pass.set_bind_group(0, &self.globals_group, &[]);
         for (i, o) in frame.objects.iter().enumerate() {

@@ -135,6 +135,7 @@ impl Graphics {
             self.config.width = size.width;
             self.config.height = size.height;
             self.surface.configure(&self.gpu.device, &self.config);
+            self.painter.forget_target();
         }
     }
 }
@@ -216,7 +217,8 @@ impl App {
             }
         };
         let other_view = !c.config.view_formats.is_empty();
-        let painter = LabPainter::new(&c.gpu, c.config.format, other_view, &self.lab);
+        let memory = platform::surface_memory(&c.gpu);
+        let painter = LabPainter::new(&c.gpu, c.config.format, other_view, memory, &self.lab);
         let egui_state = egui_winit::State::new(
             self.egui_ctx.clone(),
             egui::ViewportId::ROOT,
@@ -350,6 +352,7 @@ impl App {
                 // Reconfigure and try again next frame.
                 if g.config.width > 0 && g.config.height > 0 {
                     g.surface.configure(&g.gpu.device, &g.config);
+                    g.painter.forget_target();
                 }
                 return;
             }

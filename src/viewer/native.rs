@@ -9,6 +9,7 @@ use winit::event_loop::{ActiveEventLoop, EventLoop};
 use winit::window::{Window, WindowAttributes};
 
 use super::lab::Lab;
+use super::paint::TargetMemory;
 use super::{connect, App, Pending, Script};
 use crate::engine::program::Maneuver;
 use crate::model::vehicle::Vehicle;
@@ -69,6 +70,11 @@ pub fn log(line: &str) {
 
 /// Nothing watches the frames of a desktop window.
 pub fn frame_started(_app: &App) {}
+
+/// What a desktop surface holds at the start of a frame: a swapchain may hand back any of its buffers.
+pub fn surface_memory(_gpu: &Gpu) -> TargetMemory {
+    TargetMemory::Forgotten
+}
 
 /// Files are opened by path on a desktop: there is no picker to ask.
 pub fn ask_open() {}

@@ -1,16 +1,17 @@
 //! One lab frame onto a colour target, for the window, `dorsal screenshot --panel` and the frame benchmark: the UI
 //! laid out (egui), the 3-D scene in the rectangle the panels leave, the panels over it.
 //!
-//! The panels are drawn into a layer of their own, redrawn only where their primitives changed since the last frame;
-//! every frame draws the scene and writes the panels' rectangles from the layer onto the target: by a copy where
-//! the target takes copies (a desktop surface, an offscreen texture), by a scissored draw where it does not (a
-//! WebGL2 canvas: [`LayerCompositor`]). On the CPU drivers the panels cost three times the scene
-//! (docs/performance.md). Panels and windows are opaque rectangles (no shadows, square corners:
-//! [`ui::configure`]), so the copy is exact.
+//! The panels are redrawn only where their primitives changed since the last frame ([`PanelRoute`]): into a layer
+//! of their own, whose rectangles every frame writes onto the target after the scene (by a copy where the target
+//! takes copies, by a scissored draw where it does not: [`LayerCompositor`]), or, on a target that keeps its pixels
+//! from frame to frame (the page's WebGL2 canvas), straight onto the target, where they changed and where the
+//! scene was drawn under a window. On the CPU drivers the panels cost three times the scene (docs/performance.md).
+//! Panels and windows are opaque rectangles (no shadows, square corners: [`ui::configure`]), so the copy is exact.
 
 use crate::render::camera::OrbitCamera;
 use crate::render::layer::LayerCompositor;
-use crate::render::panels::{changed_regions, primitive_keys, PanelRenderer, PrimitiveKey};
+use crate::render::panels::{changed_regions, primitive_keys, subtract_regions, PanelRenderer, PrimitiveKey};
+use crate::render::scene::Coverage;
 use crate::render::scene::SceneRenderer;
 use crate::ui::{self, Actions};
 
@@ -32,6 +33,47 @@ pub struct LabPainter {
     /// Writes the layer onto a target that takes no copies.
     compositor: LayerCompositor,
     layer: Option<PanelLayer>,
+    /// What a target that takes no copies holds at the start of a frame.
+    memory: TargetMemory,
+    /// What a target drawn in place shows (None: unknown, all of it is drawn next).
+    in_place: Option<Shown>,
+}
+
+/// What a target that takes no copies holds at the start of a frame.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TargetMemory {
+    /// Anything (a swapchain's next buffer): the panels' layer is written onto it every frame.
+    Forgotten,
+    /// What the last frame drew, as a texture keeps it: a frame loads it and draws only what changed.
+    Kept,
+    /// What the last frame drew, in the WebGL2 canvas's surface: one texture, which every present blits onto the
+    /// canvas (wgpu-hal 30, `gles/web.rs`) and is made anew only when the surface is configured (the painter is
+    /// told: [`LabPainter::forget_target`]). wgpu takes each frame's surface texture for a new one and would clear
+    /// it on a load, so a frame leaves it as it is and draws only what changed.
+    KeptSurface,
+}
+
+/// How the panels reach a target, from what the target allows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PanelRoute {
+    /// Drawn into the panel layer, whose rectangles are copied onto the target after the scene: a target that takes
+    /// copies (a desktop surface, an offscreen texture).
+    Copy,
+    /// Drawn into the layer, whose rectangles are written onto the target after the scene by a scissored draw
+    /// ([`LayerCompositor`]): a target that takes no copies and may forget its pixels between frames (a native
+    /// OpenGL swapchain).
+    Composite,
+    /// Drawn straight onto the target, only where they changed; the scene pass paints only the part of its
+    /// viewport that no panel or window covers. For a target that takes no copies but keeps its pixels from frame
+    /// to frame (the page's WebGL2 canvas), under a single-sampled scene: no layer and no composite.
+    InPlace,
+}
+
+/// What a target drawn in place shows: its size, the scene's viewport and the panels' primitives.
+struct Shown {
+    size_px: (u32, u32),
+    viewport_px: [f32; 4],
+    drawn: Vec<PrimitiveKey>,
 }
 
 /// The panels as last drawn, and where they are.
@@ -172,10 +214,17 @@ fn visible_text(shape: &egui::Shape, clip: egui::Rect) -> Vec<(egui::Rect, Strin
 
 impl LabPainter {
     /// Renderers on `gpu` for targets of `format`, with the hull of the lab's vehicle; `other_view` says whether a
-    /// target allows its view of the other sRGB-ness (see [`view_formats`]). The scene draws through an sRGB view
-    /// where there is one (else, on a plain-only target, its shaders encode the colour); the panels through a plain
-    /// view where there is one (else, on an sRGB-only target, with their colours decoded to linear).
-    pub fn new(gpu: &crate::render::gpu::Gpu, format: wgpu::TextureFormat, other_view: bool, lab: &Lab) -> Self {
+    /// target allows its view of the other sRGB-ness (see [`view_formats`]), `memory` what a target that takes no
+    /// copies holds at the start of a frame (see [`PanelRoute`]). The scene draws through an
+    /// sRGB view where there is one (else, on a plain-only target, its shaders encode the colour); the panels
+    /// through a plain view where there is one (else, on an sRGB-only target, with their colours decoded to linear).
+    pub fn new(
+        gpu: &crate::render::gpu::Gpu,
+        format: wgpu::TextureFormat,
+        other_view: bool,
+        memory: TargetMemory,
+        lab: &Lab,
+    ) -> Self {
         let device = &gpu.device;
         let hull = &lab.session.main.vehicle.hull;
         let scene_format = if format.is_srgb() || other_view {
@@ -195,7 +244,26 @@ impl LabPainter {
             compositor: LayerCompositor::new(device, panel_format),
             panel_format,
             layer: None,
+            memory,
+            in_place: None,
         }
+    }
+
+    /// How the panels reach `target` (see [`PanelRoute`]).
+    pub fn route(&self, target: &wgpu::Texture) -> PanelRoute {
+        if target.usage().contains(wgpu::TextureUsages::COPY_DST) {
+            PanelRoute::Copy
+        } else if self.memory != TargetMemory::Forgotten && !self.scene.multisampled() {
+            PanelRoute::InPlace
+        } else {
+            PanelRoute::Composite
+        }
+    }
+
+    /// Says that the target no longer shows what was drawn (its surface was configured anew): the next frame
+    /// draws all of it.
+    pub fn forget_target(&mut self) {
+        self.in_place = None;
     }
 
     /// Runs the UI on `raw_input`, then encodes the frame into `target`, redrawing the whole panel layer when
@@ -218,9 +286,9 @@ impl LabPainter {
         (laid.painted, buffers)
     }
 
-    /// Encodes a laid-out frame: egui's texture changes, the scene in its viewport, the panels over it (their layer
-    /// updated where they changed, or wholly when `redraw_all`, the layer is new or a texture changed; copied onto
-    /// the target, or composited onto one that takes no copies).
+    /// Encodes a laid-out frame: egui's texture changes, the scene in its viewport, the panels over it, drawn where
+    /// they changed, or wholly when `redraw_all`, a texture changed or what the target shows is not known (see
+    /// [`PanelRoute`]).
     #[allow(clippy::too_many_arguments)]
     pub fn encode(
         &mut self,
@@ -243,6 +311,16 @@ impl LabPainter {
             format: Some(self.scene_format),
             ..Default::default()
         });
+        let route = self.route(target);
+        // In place, the scene is drawn only where no panel or window covers it.
+        let pieces = (route == PanelRoute::InPlace).then(|| subtract_regions(outer_px(viewport), &laid.rects_px));
+        let coverage = match &pieces {
+            None => Coverage::Whole,
+            Some(rects_px) => Coverage::Pieces {
+                rects_px,
+                load: self.memory == TargetMemory::Kept,
+            },
+        };
         self.scene.render(
             device,
             queue,
@@ -250,8 +328,73 @@ impl LabPainter {
             &scene_view,
             size_px,
             Some(viewport),
+            coverage,
             &frame,
         );
+        let whole = redraw_all || !laid.texture_sets.is_empty();
+        match route {
+            PanelRoute::InPlace => self.draw_in_place(device, queue, &mut encoder, laid, target, whole),
+            PanelRoute::Copy | PanelRoute::Composite => {
+                self.draw_through_layer(device, queue, &mut encoder, laid, target, route, whole)
+            }
+        }
+        for id in &laid.texture_frees {
+            self.panels.free_texture(id);
+        }
+        vec![encoder.finish()]
+    }
+
+    /// [`PanelRoute::InPlace`]: the panels drawn onto `target` where they changed since the frame it shows (or
+    /// wholly when `whole` or what it shows is not known).
+    fn draw_in_place(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        laid: &Laid,
+        target: &wgpu::Texture,
+        whole: bool,
+    ) {
+        let size_px = (target.width(), target.height());
+        let viewport = laid.painted.viewport_px;
+        let keys = primitive_keys(&laid.jobs, laid.pixels_per_point);
+        let known = self
+            .in_place
+            .as_ref()
+            .filter(|shown| !whole && shown.size_px == size_px && shown.viewport_px == viewport);
+        let regions = known.map(|shown| changed_regions(&shown.drawn, &keys));
+        if regions.as_ref().is_none_or(|r| !r.is_empty()) {
+            let view = target.create_view(&wgpu::TextureViewDescriptor {
+                format: Some(self.panel_format),
+                ..Default::default()
+            });
+            let batch = self
+                .panels
+                .prepare(device, queue, &laid.jobs, laid.pixels_per_point, size_px);
+            let mut pass = panel_pass(encoder, &view, wgpu::LoadOp::Load);
+            self.panels.render(&mut pass, &batch, regions.as_deref());
+        }
+        self.in_place = Some(Shown {
+            size_px,
+            viewport_px: viewport,
+            drawn: keys,
+        });
+    }
+
+    /// [`PanelRoute::Copy`] and [`PanelRoute::Composite`]: the panel layer updated where the panels changed (wholly
+    /// when `whole` or the layer is new), then its rectangles written onto `target`.
+    #[allow(clippy::too_many_arguments)]
+    fn draw_through_layer(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        laid: &Laid,
+        target: &wgpu::Texture,
+        route: PanelRoute,
+        whole: bool,
+    ) {
+        let size_px = (target.width(), target.height());
         let plain = self.panel_format;
         let stale = self.layer.as_ref().is_none_or(|l| l.size_px != size_px);
         if stale {
@@ -282,22 +425,21 @@ impl LabPainter {
         let keys = primitive_keys(&laid.jobs, laid.pixels_per_point);
         let view = layer.texture.create_view(&Default::default());
         // All of the layer (None), or only where the primitives changed (nothing to draw when none did).
-        let regions =
-            (!(redraw_all || stale || !laid.texture_sets.is_empty())).then(|| changed_regions(&layer.drawn, &keys));
+        let regions = (!(whole || stale)).then(|| changed_regions(&layer.drawn, &keys));
         if regions.as_ref().is_none_or(|r| !r.is_empty()) {
-            draw_panels(
-                &mut self.panels,
-                device,
-                queue,
-                &mut encoder,
-                &view,
-                laid,
-                size_px,
-                regions.as_deref(),
-            );
+            let batch = self
+                .panels
+                .prepare(device, queue, &laid.jobs, laid.pixels_per_point, size_px);
+            let load = if regions.is_none() {
+                wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT)
+            } else {
+                wgpu::LoadOp::Load
+            };
+            let mut pass = panel_pass(encoder, &view, load);
+            self.panels.render(&mut pass, &batch, regions.as_deref());
         }
         layer.drawn = keys;
-        if target.usage().contains(wgpu::TextureUsages::COPY_DST) {
+        if route == PanelRoute::Copy {
             for &[x, y, w, h] in &laid.rects_px {
                 let at = |texture| wgpu::TexelCopyTextureInfo {
                     texture,
@@ -321,41 +463,32 @@ impl LabPainter {
                 ..Default::default()
             });
             self.compositor
-                .composite(&mut encoder, &target_view, &layer.group, &laid.rects_px, size_px);
+                .composite(encoder, &target_view, &layer.group, &laid.rects_px, size_px);
         }
-        for id in &laid.texture_frees {
-            self.panels.free_texture(id);
-        }
-        vec![encoder.finish()]
     }
 }
 
-/// Draws the laid-out panels into the layer's `view`: all of them over a transparent clear (`regions` None), or only
-/// within `regions` (over what is there).
-#[allow(clippy::too_many_arguments)]
-fn draw_panels(
-    panels: &mut PanelRenderer,
-    device: &wgpu::Device,
-    queue: &wgpu::Queue,
-    encoder: &mut wgpu::CommandEncoder,
+/// The pixels (px) a viewport ([x, y, width, height], px) touches.
+fn outer_px([x, y, w, h]: [f32; 4]) -> [u32; 4] {
+    let (x0, y0) = (x.floor().max(0.0) as u32, y.floor().max(0.0) as u32);
+    let (x1, y1) = ((x + w).ceil() as u32, (y + h).ceil() as u32);
+    [x0, y0, x1.saturating_sub(x0), y1.saturating_sub(y0)]
+}
+
+/// The panels' render pass onto `view`, which `load` clears or keeps.
+fn panel_pass<'e>(
+    encoder: &'e mut wgpu::CommandEncoder,
     view: &wgpu::TextureView,
-    laid: &Laid,
-    size_px: (u32, u32),
-    regions: Option<&[[u32; 4]]>,
-) {
-    let batch = panels.prepare(device, queue, &laid.jobs, laid.pixels_per_point, size_px);
-    let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+    load: wgpu::LoadOp<wgpu::Color>,
+) -> wgpu::RenderPass<'e> {
+    encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
         label: Some("panels"),
         color_attachments: &[Some(wgpu::RenderPassColorAttachment {
             view,
             depth_slice: None,
             resolve_target: None,
             ops: wgpu::Operations {
-                load: if regions.is_none() {
-                    wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT)
-                } else {
-                    wgpu::LoadOp::Load
-                },
+                load,
                 store: wgpu::StoreOp::Store,
             },
         })],
@@ -363,8 +496,7 @@ fn draw_panels(
         timestamp_writes: None,
         occlusion_query_set: None,
         multiview_mask: None,
-    });
-    panels.render(&mut pass, &batch, regions);
+    })
 }
 
 /// Whether `gpu`'s textures may be viewed in another format than their own (not on OpenGL).
@@ -380,38 +512,72 @@ pub fn supports_view_formats(gpu: &crate::render::gpu::Gpu) -> bool {
 pub struct LabCapture {
     painter: LabPainter,
     ctx: egui::Context,
+    kind: CaptureTarget,
     texture: wgpu::Texture,
     buffer: wgpu::Buffer,
     padded_row_bytes: u32,
 }
 
+/// The target a capture paints, as one of the lab's targets.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CaptureTarget {
+    /// As a desktop surface: sRGB with its plain view, taking copies ([`PanelRoute::Copy`]).
+    Desktop,
+    /// As the page's WebGL2 canvas: plain, with no other view, taking no copies and keeping its pixels from frame to
+    /// frame (the scene's shaders encode its colour; [`PanelRoute::InPlace`]).
+    Canvas,
+    /// As a native OpenGL swapchain: plain, with no other view, taking no copies, and its pixels not kept (the
+    /// capture paints it magenta before each frame; [`PanelRoute::Composite`]).
+    Swapchain,
+}
+
+impl CaptureTarget {
+    /// What the target holds at the start of a frame.
+    fn memory(self) -> TargetMemory {
+        match self {
+            CaptureTarget::Desktop | CaptureTarget::Canvas => TargetMemory::Kept,
+            CaptureTarget::Swapchain => TargetMemory::Forgotten,
+        }
+    }
+}
+
 impl LabCapture {
-    /// A capture of `size_px` pixels on `gpu`: an sRGB target with its plain view where the device allows a texture
-    /// other views (`VIEW_FORMATS`), else (OpenGL) a plain one without, as the page's WebGL2 canvas.
+    /// A capture of `size_px` pixels on `gpu`: as a desktop surface where the device allows a texture other views
+    /// (`VIEW_FORMATS`), else (OpenGL) as the page's WebGL2 canvas.
     pub fn new(gpu: &crate::render::gpu::Gpu, lab: &Lab, size_px: (u32, u32)) -> Self {
-        Self::with_views(gpu, lab, size_px, supports_view_formats(gpu))
+        let kind = if supports_view_formats(gpu) {
+            CaptureTarget::Desktop
+        } else {
+            CaptureTarget::Canvas
+        };
+        Self::with_target(gpu, lab, size_px, kind)
     }
 
-    /// A capture whose target is sRGB with its plain view and takes copies (`desktop`, as a desktop surface), or is
-    /// plain with no other view and takes no copies (as the page's WebGL2 canvas: the scene's shaders then encode
-    /// its colour and the panels' layer is composited by a draw).
-    pub fn with_views(gpu: &crate::render::gpu::Gpu, lab: &Lab, size_px: (u32, u32), desktop: bool) -> Self {
+    /// A capture of `size_px` pixels on `gpu` whose target is of `kind`.
+    pub fn with_target(gpu: &crate::render::gpu::Gpu, lab: &Lab, size_px: (u32, u32), kind: CaptureTarget) -> Self {
         use crate::render::offscreen::{readback_buffer, target_texture, FORMAT};
         let (buffer, padded_row_bytes) = readback_buffer(&gpu.device, size_px);
         let ctx = egui::Context::default();
         ui::configure(&ctx);
+        let desktop = kind == CaptureTarget::Desktop;
         let (format, views) = if desktop {
             (FORMAT, view_formats(FORMAT))
         } else {
             (FORMAT.remove_srgb_suffix(), Vec::new())
         };
         Self {
-            painter: LabPainter::new(gpu, format, desktop, lab),
+            painter: LabPainter::new(gpu, format, desktop, kind.memory(), lab),
             ctx,
+            kind,
             texture: target_texture(&gpu.device, size_px, format, &views, desktop),
             buffer,
             padded_row_bytes,
         }
+    }
+
+    /// How the capture's panels reach its target.
+    pub fn route(&self) -> PanelRoute {
+        self.painter.route(&self.texture)
     }
 
     /// The egui context the capture draws with (its memory holds the panels' layout).
@@ -443,6 +609,9 @@ impl LabCapture {
         camera: &OrbitCamera,
         redraw_all: bool,
     ) -> Actions {
+        if self.kind == CaptureTarget::Swapchain {
+            self.forget(gpu);
+        }
         let (w, h) = (self.texture.width(), self.texture.height());
         let raw = egui::RawInput {
             screen_rect: Some(egui::Rect::from_min_size(
@@ -466,6 +635,25 @@ impl LabCapture {
             .poll(wgpu::PollType::wait_indefinitely())
             .expect("the device answers");
         painted.actions
+    }
+
+    /// Paints the target magenta, as a swapchain may hand back a buffer with anything in it.
+    fn forget(&self, gpu: &crate::render::gpu::Gpu) {
+        let mut encoder = gpu
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("forget") });
+        let view = self.texture.create_view(&Default::default());
+        drop(panel_pass(
+            &mut encoder,
+            &view,
+            wgpu::LoadOp::Clear(wgpu::Color {
+                r: 1.0,
+                g: 0.0,
+                b: 1.0,
+                a: 1.0,
+            }),
+        ));
+        gpu.queue.submit([encoder.finish()]);
     }
 
     /// Reads the last painted frame back.

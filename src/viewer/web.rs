@@ -16,6 +16,7 @@ use winit::platform::web::{EventLoopExtWebSys, WindowAttributesExtWebSys, Window
 use winit::window::{Window, WindowAttributes};
 
 use super::lab::Lab;
+use super::paint::TargetMemory;
 use super::{connect, App, Pending};
 use crate::engine::program::Maneuver;
 use crate::model::vehicle::{Vehicle, DEFAULT_PRESET};
@@ -140,6 +141,16 @@ pub fn log(line: &str) {
 pub fn frame_started(app: &App) {
     let status = app.status().to_string();
     STATUS.with(|s| *s.borrow_mut() = status);
+}
+
+/// What the canvas's surface holds at the start of a frame: on WebGL2 the last frame (see
+/// [`TargetMemory::KeptSurface`]); a WebGPU canvas hands out a new texture each frame.
+pub fn surface_memory(gpu: &Gpu) -> TargetMemory {
+    if gpu.adapter.get_info().backend == wgpu::Backend::Gl {
+        TargetMemory::KeptSurface
+    } else {
+        TargetMemory::Forgotten
+    }
 }
 
 /// Opens the browser's file picker (the page's hidden file input hands the file to [`dorsal_open`]).
