@@ -308,6 +308,7 @@ fn a_plain_target_without_views_or_copies_shows_the_same_lab() {
     let (plain, _) =
         LabCapture::with_target(&gpu, &lab, size, CaptureTarget::Desktop).render(&gpu, &mut lab, &camera, 3);
     let pixels = plain.rgba.len() / 4;
+    let mut images = Vec::new();
     for kind in [CaptureTarget::Canvas, CaptureTarget::Swapchain] {
         let (srgb, _) = LabCapture::with_target(&gpu, &lab, size, kind).render(&gpu, &mut lab, &camera, 3);
         let differing = |levels: u8| {
@@ -335,7 +336,20 @@ fn a_plain_target_without_views_or_copies_shows_the_same_lab() {
             p[0].abs_diff(p[2]) < 6 && p[0] < 60,
             "{kind:?}: the panel's grey: {p:?}"
         );
+        images.push(srgb);
     }
+    // The two plain targets draw with the same shaders, the canvas in place (the scene in the pieces the panels
+    // leave, each object only where it can reach), the swapchain through the layer: the same pixels.
+    let differ = images[0]
+        .rgba
+        .chunks(4)
+        .zip(images[1].rgba.chunks(4))
+        .filter(|(p, q)| p != q)
+        .count();
+    assert!(
+        differ < 200,
+        "{differ} pixels differ between the canvas and the swapchain"
+    );
 }
 
 #[test]

@@ -32,10 +32,30 @@ pub struct PanelRenderer {
     indices: wgpu::Buffer,
 }
 
-/// What one frame draws, per primitive: its scissor, index range and texture (the vertices and indices are in the
-/// renderer's buffers until the next [`PanelRenderer::prepare`]).
+/// What one frame draws, per primitive (the vertices and indices are in the renderer's buffers until the next
+/// [`PanelRenderer::prepare`]).
 pub struct PanelBatch {
-    draws: Vec<([u32; 4], std::ops::Range<u32>, egui::TextureId)>,
+    draws: Vec<Draw>,
+}
+
+/// One primitive's draw.
+struct Draw {
+    /// Its index among the frame's primitives.
+    job: usize,
+    /// Its clip rectangle (px).
+    scissor: [u32; 4],
+    /// Its indices in the index buffer.
+    range: std::ops::Range<u32>,
+    texture: egui::TextureId,
+}
+
+/// Where a frame is redrawn: `regions` ([x, y, width, height] px, disjoint), with the frame's chunks (from
+/// [`panel_chunks`]), so that a region is drawn with only the triangles that reach it.
+pub struct Redraw<'a> {
+    /// The regions redrawn.
+    pub regions: &'a [[u32; 4]],
+    /// The frame's chunks.
+    pub chunks: &'a [PanelChunk],
 }
 
 /// Writes `bytes` (a whole number of 4-byte words: vertices are 20 bytes, indices 4) to the start of `buffer`, first
@@ -266,7 +286,7 @@ impl PanelRenderer {
         let mut vertices: Vec<egui::epaint::Vertex> = Vec::new();
         let mut indices: Vec<u32> = Vec::new();
         let mut draws = Vec::new();
-        for job in jobs {
+        for (index, job) in jobs.iter().enumerate() {
             let egui::epaint::Primitive::Mesh(mesh) = &job.primitive else {
                 continue;
             };
@@ -282,7 +302,12 @@ impl PanelRenderer {
             let base = vertices.len() as u32;
             vertices.extend_from_slice(&mesh.vertices);
             indices.extend(mesh.indices.iter().map(|i| i + base));
-            draws.push(([x0, y0, x1 - x0, y1 - y0], first..indices.len() as u32, mesh.texture_id));
+            draws.push(Draw {
+                job: index,
+                scissor: [x0, y0, x1 - x0, y1 - y0],
+                range: first..indices.len() as u32,
+                texture: mesh.texture_id,
+            });
         }
         upload(
             device,
@@ -303,24 +328,56 @@ impl PanelRenderer {
         PanelBatch { draws }
     }
 
-    /// Draws a prepared frame into `pass`: everything (`regions` None), or only within `regions` ([x, y, width,
-    /// height] px; each primitive clipped to each region it meets, in egui's order).
-    pub fn render(&self, pass: &mut wgpu::RenderPass<'_>, batch: &PanelBatch, regions: Option<&[[u32; 4]]>) {
+    /// Draws a prepared frame into `pass`: everything (`redraw` None), or only within its regions, each with the
+    /// chunks of triangles that reach it, clipped to it, in egui's order.
+    pub fn render(&self, pass: &mut wgpu::RenderPass<'_>, batch: &PanelBatch, redraw: Option<&Redraw>) {
         pass.set_pipeline(&self.pipeline);
         pass.set_bind_group(0, &self.screen_group, &[]);
         pass.set_vertex_buffer(0, self.vertices.slice(..));
         pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint32);
-        let everything = [[0, 0, u32::MAX, u32::MAX]];
-        let regions = regions.unwrap_or(&everything);
-        for region in regions {
-            for (scissor, range, texture) in &batch.draws {
-                let Some([x, y, w, h]) = intersect(*scissor, *region) else {
-                    continue;
-                };
-                let Some(t) = self.textures.get(texture) else { continue };
+        let mut draw = |scissor: [u32; 4], texture: &egui::TextureId, range: std::ops::Range<u32>| {
+            if let Some(t) = self.textures.get(texture) {
+                let [x, y, w, h] = scissor;
                 pass.set_scissor_rect(x, y, w, h);
                 pass.set_bind_group(1, &t.group, &[]);
-                pass.draw_indexed(range.clone(), 0, 0..1);
+                pass.draw_indexed(range, 0, 0..1);
+            }
+        };
+        let Some(redraw) = redraw else {
+            for d in &batch.draws {
+                draw(d.scissor, &d.texture, d.range.clone());
+            }
+            return;
+        };
+        for region in redraw.regions {
+            // The chunks are in the primitives' order, as the draws are.
+            let mut chunks = redraw.chunks.iter().peekable();
+            for d in &batch.draws {
+                let Some(scissor) = intersect(d.scissor, *region) else {
+                    continue;
+                };
+                while chunks.next_if(|c| c.job < d.job).is_some() {}
+                // Consecutive chunks that reach the region drawn as one range.
+                let mut run: Option<std::ops::Range<u32>> = None;
+                while let Some(c) = chunks.next_if(|c| c.job == d.job) {
+                    let range = d.range.start + c.indices.start..d.range.start + c.indices.end;
+                    match (intersect(c.key.region_px, *region).is_some(), run.as_mut()) {
+                        (true, Some(r)) if r.end == range.start => r.end = range.end,
+                        (true, _) => {
+                            if let Some(r) = run.replace(range) {
+                                draw(scissor, &d.texture, r);
+                            }
+                        }
+                        (false, _) => {
+                            if let Some(r) = run.take() {
+                                draw(scissor, &d.texture, r);
+                            }
+                        }
+                    }
+                }
+                if let Some(r) = run {
+                    draw(scissor, &d.texture, r);
+                }
             }
         }
     }
@@ -334,48 +391,101 @@ pub fn intersect(a: [u32; 4], b: [u32; 4]) -> Option<[u32; 4]> {
     (x1 > x0 && y1 > y0).then(|| [x0, y0, x1 - x0, y1 - y0])
 }
 
-/// What a primitive looks like, to tell frame to frame which parts of the panels changed: where it draws (its
-/// triangles' bounds within its clip rectangle, px) and a hash of its clip, texture and mesh.
+/// What a chunk of a primitive's triangles looks like, to tell frame to frame which parts of the panels changed:
+/// where it draws (its triangles' bounds within their clip rectangle, px) and a hash of its clip, texture and
+/// triangles.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub struct PrimitiveKey {
+pub struct ChunkKey {
     /// [x, y, width, height] (px).
     pub region_px: [u32; 4],
     /// The hash of its clip rectangle, texture and triangles.
     pub hash: u64,
 }
 
-/// The keys of a frame's primitives (those that draw anything).
-pub fn primitive_keys(jobs: &[egui::ClippedPrimitive], pixels_per_point: f32) -> Vec<PrimitiveKey> {
-    use std::hash::{Hash, Hasher};
-    jobs.iter()
-        .filter_map(|job| {
-            let egui::epaint::Primitive::Mesh(mesh) = &job.primitive else {
-                return None;
-            };
-            let bounds = mesh.calc_bounds().intersect(job.clip_rect);
-            if !bounds.is_positive() {
-                return None;
-            }
-            let px = |v: f32| (v * pixels_per_point).max(0.0);
-            let (x0, y0) = (px(bounds.min.x).floor() as u32, px(bounds.min.y).floor() as u32);
-            let (x1, y1) = (px(bounds.max.x).ceil() as u32, px(bounds.max.y).ceil() as u32);
-            let mut h = std::collections::hash_map::DefaultHasher::new();
-            bytemuck::cast_slice::<_, u8>(&[job.clip_rect.min, job.clip_rect.max]).hash(&mut h);
-            mesh.texture_id.hash(&mut h);
-            bytemuck::cast_slice::<_, u8>(&mesh.vertices).hash(&mut h);
-            mesh.indices.hash(&mut h);
-            Some(PrimitiveKey {
-                region_px: [x0, y0, x1.saturating_sub(x0).max(1), y1.saturating_sub(y0).max(1)],
-                hash: h.finish(),
-            })
-        })
-        .collect()
+/// A run of consecutive triangles of one primitive: the unit in which two frames' panels are compared and in
+/// which a region is redrawn. A primitive is all that egui draws under one clip rectangle with one texture (a whole
+/// side panel); cut into chunks, one changed number marks its own few glyphs as changed, not the panel.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct PanelChunk {
+    /// What it looks like.
+    pub key: ChunkKey,
+    /// Its primitive's index among the frame's.
+    job: usize,
+    /// Its indices among its primitive's.
+    indices: std::ops::Range<u32>,
 }
 
-/// The regions (px) where two frames' primitives differ: where a primitive of one is not in the other, overlapping
-/// regions merged into their bounding box (so that no pixel is drawn twice).
-pub fn changed_regions(before: &[PrimitiveKey], after: &[PrimitiveKey]) -> Vec<[u32; 4]> {
-    let set = |keys: &[PrimitiveKey]| keys.iter().copied().collect::<std::collections::HashSet<_>>();
+/// The most triangles in a chunk.
+const CHUNK_TRIANGLES: usize = 64;
+
+/// One step of the chunks' hash (a multiply-xorshift mix of a 64-bit word into the state).
+fn mix(state: u64, word: u64) -> u64 {
+    let h = (state ^ word).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    h ^ (h >> 29)
+}
+
+/// A frame's primitives (those that draw anything) cut into chunks. A chunk ends after a triangle whose own hash
+/// says so (one in 16, so that the cuts follow the content: a glyph added to one label moves no other chunk's
+/// cuts), or at [`CHUNK_TRIANGLES`].
+pub fn panel_chunks(jobs: &[egui::ClippedPrimitive], pixels_per_point: f32) -> Vec<PanelChunk> {
+    use std::hash::{Hash, Hasher};
+    let mut chunks = Vec::new();
+    for (job_index, job) in jobs.iter().enumerate() {
+        let egui::epaint::Primitive::Mesh(mesh) = &job.primitive else {
+            continue;
+        };
+        let mut seed = std::collections::hash_map::DefaultHasher::new();
+        bytemuck::cast_slice::<_, u8>(&[job.clip_rect.min, job.clip_rect.max]).hash(&mut seed);
+        mesh.texture_id.hash(&mut seed);
+        let seed = seed.finish();
+        let words: &[u32] = bytemuck::cast_slice(&mesh.vertices);
+        let per_vertex = std::mem::size_of::<egui::epaint::Vertex>() / 4;
+        let px = |v: f32| (v * pixels_per_point).max(0.0);
+        let triangles = mesh.indices.len() / 3;
+        let (mut start, mut hash, mut count) = (0, seed, 0);
+        let mut bounds = egui::Rect::NOTHING;
+        for t in 0..triangles {
+            let mut own = 0u64;
+            for &i in &mesh.indices[3 * t..3 * t + 3] {
+                let v = &mesh.vertices[i as usize];
+                bounds.extend_with(v.pos);
+                for &w in &words[i as usize * per_vertex..(i as usize + 1) * per_vertex] {
+                    own = mix(own, u64::from(w));
+                }
+            }
+            hash = mix(hash, own);
+            count += 1;
+            if own & 15 == 0 || count == CHUNK_TRIANGLES || t + 1 == triangles {
+                let drawn = bounds.intersect(job.clip_rect);
+                if drawn.is_positive() {
+                    let (x0, y0) = (px(drawn.min.x).floor() as u32, px(drawn.min.y).floor() as u32);
+                    let (x1, y1) = (px(drawn.max.x).ceil() as u32, px(drawn.max.y).ceil() as u32);
+                    chunks.push(PanelChunk {
+                        key: ChunkKey {
+                            region_px: [x0, y0, x1.saturating_sub(x0).max(1), y1.saturating_sub(y0).max(1)],
+                            hash,
+                        },
+                        job: job_index,
+                        indices: 3 * start as u32..3 * (t + 1) as u32,
+                    });
+                }
+                (start, hash, count) = (t + 1, seed, 0);
+                bounds = egui::Rect::NOTHING;
+            }
+        }
+    }
+    chunks
+}
+
+/// The keys of a frame's chunks.
+pub fn chunk_keys(chunks: &[PanelChunk]) -> Vec<ChunkKey> {
+    chunks.iter().map(|c| c.key).collect()
+}
+
+/// The regions (px) where two frames' chunks differ: where a chunk of one is not in the other, overlapping regions
+/// merged into their bounding box (so that no pixel is drawn twice).
+pub fn changed_regions(before: &[ChunkKey], after: &[ChunkKey]) -> Vec<[u32; 4]> {
+    let set = |keys: &[ChunkKey]| keys.iter().copied().collect::<std::collections::HashSet<_>>();
     let (b, a) = (set(before), set(after));
     merge_regions(a.symmetric_difference(&b).map(|k| k.region_px).collect())
 }
@@ -503,7 +613,7 @@ mod tests {
             let mut textures = out.textures_delta;
             textures.set.clear();
             textures.free.clear();
-            primitive_keys(&ctx.tessellate(out.shapes, 1.0), 1.0)
+            chunk_keys(&panel_chunks(&ctx.tessellate(out.shapes, 1.0), 1.0))
         };
         let _ = (frame("warm-up"), frame("one"));
         let (a, b, c) = (frame("one"), frame("one"), frame("two"));
@@ -513,5 +623,49 @@ mod tests {
             !changed.is_empty() && changed.iter().all(|r| r[1] >= 99),
             "only the second label: {changed:?}"
         );
+    }
+
+    #[test]
+    fn one_changed_label_in_a_panel_marks_only_itself() {
+        // One clip rectangle, one texture: one primitive, its forty labels in one mesh. A number that changes marks
+        // its own chunk of triangles, not the panel.
+        let ctx = egui::Context::default();
+        crate::ui::configure(&ctx);
+        let frame = |value: f64| {
+            let out = ctx.run_ui(Default::default(), |ui| {
+                egui::Area::new(egui::Id::unique("panel"))
+                    .fixed_pos(egui::pos2(0.0, 0.0))
+                    .fade_in(false)
+                    .show(ui.ctx(), |ui| {
+                        for row in 0..40 {
+                            if row == 20 {
+                                ui.label(format!("speed {value:.3} m/s"));
+                            } else {
+                                ui.label(format!("row {row}: a label that stays"));
+                            }
+                        }
+                    });
+            });
+            let mut textures = out.textures_delta;
+            textures.set.clear();
+            textures.free.clear();
+            let jobs = ctx.tessellate(out.shapes, 1.0);
+            (jobs.len(), chunk_keys(&panel_chunks(&jobs, 1.0)))
+        };
+        let _ = (frame(1.0), frame(1.0));
+        let ((primitives, a), (_, b)) = (frame(1.438), frame(1.517));
+        assert_eq!(primitives, 1, "one primitive");
+        let changed = changed_regions(&a, &b);
+        let area: u32 = changed.iter().map(|r| r[2] * r[3]).sum();
+        let x1 = b.iter().map(|k| k.region_px[0] + k.region_px[2]).max().unwrap_or(0);
+        let y1 = b.iter().map(|k| k.region_px[1] + k.region_px[3]).max().unwrap_or(0);
+        let panel = x1 * y1;
+        assert!(!changed.is_empty(), "the number changed");
+        assert!(
+            area * 10 < panel,
+            "{area} px of the panel's {panel} px marked: {changed:?}"
+        );
+        let row_20_y = changed.iter().all(|r| r[1] > 200 && r[1] + r[3] < 600);
+        assert!(row_20_y, "near the twentieth row: {changed:?}");
     }
 }

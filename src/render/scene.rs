@@ -68,6 +68,34 @@ struct GpuMesh {
     vertices: wgpu::Buffer,
     indices: wgpu::Buffer,
     index_count: u32,
+    /// The corners of its bounding box (local coordinates).
+    bounds: [glam::Vec3; 2],
+}
+
+/// The pixels ([x0, y0, x1, y1], px, with a margin of 2 px) that a box (`bounds`, its corners in local coordinates)
+/// placed by `clip_from_local` can reach in `viewport` ([x, y, width, height] px): the bounds of its corners'
+/// projections; None where a corner is behind the camera (then anywhere).
+fn screen_rect(bounds: [glam::Vec3; 2], clip_from_local: glam::Mat4, viewport: [f32; 4]) -> Option<[f32; 4]> {
+    let [lo, hi] = bounds;
+    let [x, y, w, h] = viewport;
+    let mut rect = [f32::INFINITY, f32::INFINITY, f32::NEG_INFINITY, f32::NEG_INFINITY];
+    for corner in 0..8 {
+        let p = glam::Vec3::new(
+            if corner & 1 == 0 { lo.x } else { hi.x },
+            if corner & 2 == 0 { lo.y } else { hi.y },
+            if corner & 4 == 0 { lo.z } else { hi.z },
+        );
+        let clip = clip_from_local * p.extend(1.0);
+        if clip.w <= 1e-6 {
+            return None;
+        }
+        let (sx, sy) = (
+            x + (clip.x / clip.w * 0.5 + 0.5) * w,
+            y + (0.5 - clip.y / clip.w * 0.5) * h,
+        );
+        rect = [rect[0].min(sx), rect[1].min(sy), rect[2].max(sx), rect[3].max(sy)];
+    }
+    Some([rect[0] - 2.0, rect[1] - 2.0, rect[2] + 2.0, rect[3] + 2.0])
 }
 
 impl GpuMesh {
@@ -79,7 +107,12 @@ impl GpuMesh {
             .map(|(&position, &normal)| MeshVertex { position, normal })
             .collect();
         let indices: Vec<u32> = mesh.triangles.iter().flatten().copied().collect();
+        let bounds = mesh.positions.iter().fold(
+            [glam::Vec3::splat(f32::INFINITY), glam::Vec3::splat(f32::NEG_INFINITY)],
+            |[lo, hi], &p| [lo.min(p.into()), hi.max(p.into())],
+        );
         Self {
+            bounds,
             vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some(label),
                 contents: bytemuck::cast_slice(&vertices),
@@ -92,6 +125,11 @@ impl GpuMesh {
             }),
             index_count: indices.len() as u32,
         }
+    }
+
+    /// The pixels the mesh can reach, placed by `clip_from_local`, in `viewport` (see [`screen_rect`]).
+    fn screen_rect(&self, clip_from_local: glam::Mat4, viewport: [f32; 4]) -> Option<[f32; 4]> {
+        screen_rect(self.bounds, clip_from_local, viewport)
     }
 }
 
@@ -219,9 +257,10 @@ pub enum Coverage<'a> {
     /// All of them: the target is cleared, then the scene drawn in its viewport.
     Whole,
     /// Those of `rects_px` ([x, y, width, height] px, disjoint, within the viewport): each painted with the
-    /// background, then the scene drawn in it; the rest of the target is kept, as a texture holds it (`load`, the
-    /// target loaded) or, for the WebGL2 surface, left as the GL texture holds it without a load: wgpu takes each
-    /// frame's surface texture for a new one and would clear it on a load. Single-sampled scenes only.
+    /// background, then the scene drawn in it (each object only where its projected bounds reach); the rest of the
+    /// target is kept, as a texture holds it (`load`, the target loaded) or, for the WebGL2 surface, left as the GL
+    /// texture holds it without a load: wgpu takes each frame's surface texture for a new one and would clear it
+    /// on a load. Single-sampled scenes only.
     Pieces {
         /// The rectangles written.
         rects_px: &'a [[u32; 4]],
@@ -520,30 +559,62 @@ impl SceneRenderer {
             multiview_mask: None,
         });
         let [x, y, w, h] = viewport.unwrap_or([0.0, 0.0, size.0 as f32, size.1 as f32]);
-        let whole = [[0, 0, size.0, size.1]];
-        for &[px, py, pw, ph] in pieces.unwrap_or(&whole) {
-            pass.set_scissor_rect(px, py, pw, ph);
-            if pieces.is_some() {
-                // The background over the whole piece (not only the viewport's pixels): every pixel written.
-                pass.set_viewport(0.0, 0.0, size.0 as f32, size.1 as f32, 0.0, 1.0);
-                pass.set_pipeline(&self.background_pipeline);
-                pass.draw(0..3, 0..1);
-            }
+        let Some(pieces) = pieces else {
             pass.set_viewport(x, y, w, h, 0.0, 1.0);
-            self.draw(&mut pass, frame);
+            self.draw(&mut pass, frame, None, &[]);
+            return;
+        };
+        // Where each object can appear (px), so that a piece draws only the objects that reach it.
+        let reach: Vec<Option<[f32; 4]>> = frame
+            .objects
+            .iter()
+            .map(|o| {
+                self.mesh(o.mesh)
+                    .screen_rect(frame.clip_from_world * o.world_from_local, [x, y, w, h])
+            })
+            .collect();
+        for &piece in pieces {
+            let [px, py, pw, ph] = piece;
+            pass.set_scissor_rect(px, py, pw, ph);
+            // The background over the whole piece (not only the viewport's pixels): every pixel written.
+            pass.set_viewport(0.0, 0.0, size.0 as f32, size.1 as f32, 0.0, 1.0);
+            pass.set_pipeline(&self.background_pipeline);
+            pass.draw(0..3, 0..1);
+            pass.set_viewport(x, y, w, h, 0.0, 1.0);
+            self.draw(&mut pass, frame, Some(piece), &reach);
         }
     }
 
-    /// The scene's draws in a pass: the meshes, then the lines.
-    fn draw(&self, pass: &mut wgpu::RenderPass<'_>, frame: &Frame) {
+    /// The uploaded mesh of a kind.
+    fn mesh(&self, kind: MeshKind) -> &GpuMesh {
+        match kind {
+            MeshKind::Hull => &self.hull,
+            MeshKind::Fin => &self.fin,
+            MeshKind::Arrow => &self.arrow,
+        }
+    }
+
+    /// The scene's draws in a pass: the meshes, then the lines; within a piece (px) only the objects whose reach
+    /// (px, from [`GpuMesh::screen_rect`]; None: anywhere) meets it.
+    fn draw(
+        &self,
+        pass: &mut wgpu::RenderPass<'_>,
+        frame: &Frame,
+        piece: Option<[u32; 4]>,
+        reach: &[Option<[f32; 4]>],
+    ) {
         pass.set_pipeline(&self.mesh_pipeline);
         pass.set_bind_group(0, &self.globals_group, &[]);
         for (i, o) in frame.objects.iter().enumerate() {
-            let mesh = match o.mesh {
-                MeshKind::Hull => &self.hull,
-                MeshKind::Fin => &self.fin,
-                MeshKind::Arrow => &self.arrow,
-            };
+            if let Some([px, py, pw, ph]) = piece {
+                if let Some(&Some([x0, y0, x1, y1])) = reach.get(i) {
+                    let outside = x1 < px as f32 || x0 > (px + pw) as f32 || y1 < py as f32 || y0 > (py + ph) as f32;
+                    if outside {
+                        continue;
+                    }
+                }
+            }
+            let mesh = self.mesh(o.mesh);
             pass.set_bind_group(1, &self.objects_group, &[(i as u64 * self.object_stride) as u32]);
             pass.set_vertex_buffer(0, mesh.vertices.slice(..));
             pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
@@ -559,5 +630,41 @@ impl SceneRenderer {
             );
             pass.draw(0..frame.lines.len() as u32, 0..1);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_box_projects_inside_its_screen_rect() {
+        let bounds = [glam::Vec3::new(-0.8, -0.1, -0.1), glam::Vec3::new(0.9, 0.1, 0.1)];
+        let clip_from_world = glam::camera::rh::proj::directx::perspective(0.8, 1.6, 0.1, 100.0)
+            * glam::camera::rh::view::look_at_mat4(glam::Vec3::new(2.0, 3.0, -1.5), glam::Vec3::ZERO, glam::Vec3::Z);
+        let world_from_local = glam::Mat4::from_rotation_z(0.7) * glam::Mat4::from_translation(glam::Vec3::X * 0.3);
+        let clip_from_local = clip_from_world * world_from_local;
+        let viewport = [10.0, 20.0, 900.0, 500.0];
+        let [x0, y0, x1, y1] = screen_rect(bounds, clip_from_local, viewport).expect("in front of the camera");
+        assert!(
+            x1 - x0 > 20.0 && x1 - x0 < 900.0 && y1 - y0 > 5.0,
+            "{:?}",
+            [x0, y0, x1, y1]
+        );
+        // Points inside the box, projected as the rasteriser does, land inside the rectangle.
+        for i in 0..=10 {
+            for j in 0..=10 {
+                let t = glam::Vec3::new(i as f32 / 10.0, j as f32 / 10.0, ((i * j) % 11) as f32 / 10.0);
+                let p = clip_from_local * (bounds[0] + (bounds[1] - bounds[0]) * t).extend(1.0);
+                let (sx, sy) = (
+                    viewport[0] + (p.x / p.w * 0.5 + 0.5) * viewport[2],
+                    viewport[1] + (0.5 - p.y / p.w * 0.5) * viewport[3],
+                );
+                assert!(sx >= x0 && sx <= x1 && sy >= y0 && sy <= y1, "({sx}, {sy}) outside");
+            }
+        }
+        // A box behind the camera may be anywhere.
+        let behind = glam::Mat4::from_translation(glam::Vec3::new(6.0, 9.0, -4.5));
+        assert_eq!(screen_rect(bounds, clip_from_world * behind, viewport), None);
     }
 }

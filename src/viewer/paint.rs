@@ -1,16 +1,19 @@
 //! One lab frame onto a colour target, for the window, `dorsal screenshot --panel` and the frame benchmark: the UI
 //! laid out (egui), the 3-D scene in the rectangle the panels leave, the panels over it.
 //!
-//! The panels are redrawn only where their primitives changed since the last frame ([`PanelRoute`]): into a layer
-//! of their own, whose rectangles every frame writes onto the target after the scene (by a copy where the target
-//! takes copies, by a scissored draw where it does not: [`LayerCompositor`]), or, on a target that keeps its pixels
-//! from frame to frame (the page's WebGL2 canvas), straight onto the target, where they changed and where the
-//! scene was drawn under a window. On the CPU drivers the panels cost three times the scene (docs/performance.md).
-//! Panels and windows are opaque rectangles (no shadows, square corners: [`ui::configure`]), so the copy is exact.
+//! The panels are redrawn only where their chunks of triangles changed since the last frame ([`PanelRoute`]): into
+//! a layer of their own, whose rectangles every frame writes onto the target after the scene (by a copy where the
+//! target takes copies, by a scissored draw where it does not: [`LayerCompositor`]), or, on a target that keeps
+//! its pixels from frame to frame (the page's WebGL2 canvas), straight onto the target, the scene drawn only in the
+//! pieces of its viewport that no panel or window covers. On the CPU drivers the panels cost three times the scene
+//! (docs/performance.md). Panels and windows are opaque rectangles (no shadows, square corners:
+//! [`ui::configure`]), so the copy is exact.
 
 use crate::render::camera::OrbitCamera;
 use crate::render::layer::LayerCompositor;
-use crate::render::panels::{changed_regions, primitive_keys, subtract_regions, PanelRenderer, PrimitiveKey};
+use crate::render::panels::{
+    changed_regions, chunk_keys, panel_chunks, subtract_regions, ChunkKey, PanelRenderer, Redraw,
+};
 use crate::render::scene::Coverage;
 use crate::render::scene::SceneRenderer;
 use crate::ui::{self, Actions};
@@ -69,11 +72,11 @@ pub enum PanelRoute {
     InPlace,
 }
 
-/// What a target drawn in place shows: its size, the scene's viewport and the panels' primitives.
+/// What a target drawn in place shows: its size, the scene's viewport and the panels' chunks.
 struct Shown {
     size_px: (u32, u32),
     viewport_px: [f32; 4],
-    drawn: Vec<PrimitiveKey>,
+    drawn: Vec<ChunkKey>,
 }
 
 /// The panels as last drawn, and where they are.
@@ -82,8 +85,8 @@ struct PanelLayer {
     /// The texture bound for the compositor.
     group: wgpu::BindGroup,
     size_px: (u32, u32),
-    /// What the layer shows, primitive by primitive.
-    drawn: Vec<PrimitiveKey>,
+    /// What the layer shows, chunk by chunk.
+    drawn: Vec<ChunkKey>,
 }
 
 /// What one painted frame produced besides pixels.
@@ -357,7 +360,8 @@ impl LabPainter {
     ) {
         let size_px = (target.width(), target.height());
         let viewport = laid.painted.viewport_px;
-        let keys = primitive_keys(&laid.jobs, laid.pixels_per_point);
+        let chunks = panel_chunks(&laid.jobs, laid.pixels_per_point);
+        let keys = chunk_keys(&chunks);
         let known = self
             .in_place
             .as_ref()
@@ -372,7 +376,11 @@ impl LabPainter {
                 .panels
                 .prepare(device, queue, &laid.jobs, laid.pixels_per_point, size_px);
             let mut pass = panel_pass(encoder, &view, wgpu::LoadOp::Load);
-            self.panels.render(&mut pass, &batch, regions.as_deref());
+            let redraw = regions.as_deref().map(|regions| Redraw {
+                regions,
+                chunks: &chunks,
+            });
+            self.panels.render(&mut pass, &batch, redraw.as_ref());
         }
         self.in_place = Some(Shown {
             size_px,
@@ -422,9 +430,10 @@ impl LabPainter {
             });
         }
         let layer = self.layer.as_mut().expect("just made");
-        let keys = primitive_keys(&laid.jobs, laid.pixels_per_point);
+        let chunks = panel_chunks(&laid.jobs, laid.pixels_per_point);
+        let keys = chunk_keys(&chunks);
         let view = layer.texture.create_view(&Default::default());
-        // All of the layer (None), or only where the primitives changed (nothing to draw when none did).
+        // All of the layer (None), or only where the chunks changed (nothing to draw when none did).
         let regions = (!(whole || stale)).then(|| changed_regions(&layer.drawn, &keys));
         if regions.as_ref().is_none_or(|r| !r.is_empty()) {
             let batch = self
@@ -436,7 +445,11 @@ impl LabPainter {
                 wgpu::LoadOp::Load
             };
             let mut pass = panel_pass(encoder, &view, load);
-            self.panels.render(&mut pass, &batch, regions.as_deref());
+            let redraw = regions.as_deref().map(|regions| Redraw {
+                regions,
+                chunks: &chunks,
+            });
+            self.panels.render(&mut pass, &batch, redraw.as_ref());
         }
         layer.drawn = keys;
         if route == PanelRoute::Copy {
