@@ -189,6 +189,25 @@ struct PipelineSpec<'a> {
     topology: wgpu::PrimitiveTopology,
 }
 
+/// The scene's depth state: its depth format, written or not, compared by `compare`.
+fn depth_state(write: bool, compare: wgpu::CompareFunction) -> wgpu::DepthStencilState {
+    wgpu::DepthStencilState {
+        format: DEPTH_FORMAT,
+        depth_write_enabled: Some(write),
+        depth_compare: Some(compare),
+        stencil: wgpu::StencilState::default(),
+        bias: wgpu::DepthBiasState::default(),
+    }
+}
+
+/// `samples` samples a pixel, every sample covered.
+fn multisample(samples: u32) -> wgpu::MultisampleState {
+    wgpu::MultisampleState {
+        count: samples,
+        ..Default::default()
+    }
+}
+
 /// A depth-tested, multisampled, alpha-blended pipeline with entry points `vs_main` / `fs_main`.
 fn pipeline(
     device: &wgpu::Device,
@@ -235,17 +254,8 @@ fn pipeline(
             cull_mode: None,
             ..Default::default()
         },
-        depth_stencil: Some(wgpu::DepthStencilState {
-            format: DEPTH_FORMAT,
-            depth_write_enabled: Some(true),
-            depth_compare: Some(wgpu::CompareFunction::Less),
-            stencil: wgpu::StencilState::default(),
-            bias: wgpu::DepthBiasState::default(),
-        }),
-        multisample: wgpu::MultisampleState {
-            count: samples,
-            ..Default::default()
-        },
+        depth_stencil: Some(depth_state(true, wgpu::CompareFunction::Less)),
+        multisample: multisample(samples),
         multiview_mask: None,
         cache: None,
     })
@@ -303,17 +313,8 @@ fn background_pipeline(device: &wgpu::Device, format: wgpu::TextureFormat, sampl
         }),
         primitive: wgpu::PrimitiveState::default(),
         // Behind everything: it neither writes depth nor tests it (the depth is cleared to the far plane).
-        depth_stencil: Some(wgpu::DepthStencilState {
-            format: DEPTH_FORMAT,
-            depth_write_enabled: Some(false),
-            depth_compare: Some(wgpu::CompareFunction::Always),
-            stencil: wgpu::StencilState::default(),
-            bias: wgpu::DepthBiasState::default(),
-        }),
-        multisample: wgpu::MultisampleState {
-            count: samples,
-            ..Default::default()
-        },
+        depth_stencil: Some(depth_state(false, wgpu::CompareFunction::Always)),
+        multisample: multisample(samples),
         multiview_mask: None,
         cache: None,
     })
