@@ -367,21 +367,16 @@ impl LabPainter {
             .as_ref()
             .filter(|shown| !whole && shown.size_px == size_px && shown.viewport_px == viewport);
         let regions = known.map(|shown| changed_regions(&shown.drawn, &keys));
-        if regions.as_ref().is_none_or(|r| !r.is_empty()) {
-            let view = target.create_view(&wgpu::TextureViewDescriptor {
-                format: Some(self.panel_format),
-                ..Default::default()
-            });
-            let batch = self
-                .panels
-                .prepare(device, queue, &laid.jobs, laid.pixels_per_point, size_px);
-            let mut pass = panel_pass(encoder, &view, wgpu::LoadOp::Load);
-            let redraw = regions.as_deref().map(|regions| Redraw {
-                regions,
-                chunks: &chunks,
-            });
-            self.panels.render(&mut pass, &batch, redraw.as_ref());
-        }
+        let view = target.create_view(&wgpu::TextureViewDescriptor {
+            format: Some(self.panel_format),
+            ..Default::default()
+        });
+        let redraw = regions.as_deref().map(|regions| Redraw {
+            regions,
+            chunks: &chunks,
+        });
+        let panels = &mut self.panels;
+        draw_panels(panels, device, queue, encoder, &view, laid, redraw, wgpu::LoadOp::Load);
         self.in_place = Some(Shown {
             size_px,
             viewport_px: viewport,
@@ -435,22 +430,16 @@ impl LabPainter {
         let view = layer.texture.create_view(&Default::default());
         // All of the layer (None), or only where the chunks changed (nothing to draw when none did).
         let regions = (!(whole || stale)).then(|| changed_regions(&layer.drawn, &keys));
-        if regions.as_ref().is_none_or(|r| !r.is_empty()) {
-            let batch = self
-                .panels
-                .prepare(device, queue, &laid.jobs, laid.pixels_per_point, size_px);
-            let load = if regions.is_none() {
-                wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT)
-            } else {
-                wgpu::LoadOp::Load
-            };
-            let mut pass = panel_pass(encoder, &view, load);
-            let redraw = regions.as_deref().map(|regions| Redraw {
-                regions,
-                chunks: &chunks,
-            });
-            self.panels.render(&mut pass, &batch, redraw.as_ref());
-        }
+        let load = if regions.is_none() {
+            wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT)
+        } else {
+            wgpu::LoadOp::Load
+        };
+        let redraw = regions.as_deref().map(|regions| Redraw {
+            regions,
+            chunks: &chunks,
+        });
+        draw_panels(&mut self.panels, device, queue, encoder, &view, laid, redraw, load);
         layer.drawn = keys;
         if route == PanelRoute::Copy {
             for &[x, y, w, h] in &laid.rects_px {
@@ -479,6 +468,28 @@ impl LabPainter {
                 .composite(encoder, &target_view, &layer.group, &laid.rects_px, size_px);
         }
     }
+}
+
+/// Draws the laid-out panels into `view`, over what `load` leaves there: all of them (`redraw` None), or only within
+/// its regions (nothing when it has none).
+#[allow(clippy::too_many_arguments)]
+fn draw_panels(
+    panels: &mut PanelRenderer,
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    encoder: &mut wgpu::CommandEncoder,
+    view: &wgpu::TextureView,
+    laid: &Laid,
+    redraw: Option<Redraw>,
+    load: wgpu::LoadOp<wgpu::Color>,
+) {
+    if redraw.as_ref().is_some_and(|r| r.regions.is_empty()) {
+        return;
+    }
+    let size_px = (view.texture().width(), view.texture().height());
+    let batch = panels.prepare(device, queue, &laid.jobs, laid.pixels_per_point, size_px);
+    let mut pass = panel_pass(encoder, view, load);
+    panels.render(&mut pass, &batch, redraw.as_ref());
 }
 
 /// The pixels (px) a viewport ([x, y, width, height], px) touches.
