@@ -551,3 +551,25 @@ fn a_resumed_session_equals_its_program_run_in_one_go() {
         }
     }
 }
+
+/// Rudder presses one frame apart, as the lab takes them (the press's command applied at the next frame, then the
+/// tick): each one counts, at 60 and at 30 frames a second, whatever the output samples' spacing. The slider follows
+/// the program at the playhead, and a command sampled after the playhead would pull it back.
+#[cfg(feature = "viewer")]
+#[test]
+fn rudder_presses_a_frame_apart_all_count() {
+    for fps in [60.0, 30.0, 24.0] {
+        let mut lab = default_lab();
+        let mut pending = dorsal::ui::Actions::default();
+        for press in 1..=10 {
+            lab.apply(std::mem::take(&mut pending));
+            lab.tick(1.0 / fps);
+            lab.settings.rudder_deg += 1.0;
+            pending.commands.push(Step {
+                rudder: Some(RudderCommand::AngleDeg(lab.settings.rudder_deg)),
+                ..Default::default()
+            });
+            assert_eq!(lab.settings.rudder_deg, press as f64, "press {press} at {fps} frames/s");
+        }
+    }
+}

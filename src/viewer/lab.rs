@@ -63,6 +63,8 @@ pub struct Lab {
     pub hovered: Option<Family>,
     /// The shipped scenarios.
     pub scenarios: Vec<Scenario>,
+    /// The playhead when the user last commanded (s).
+    commanded_at_s: Option<f64>,
 }
 
 impl Lab {
@@ -84,6 +86,7 @@ impl Lab {
             status: String::new(),
             hovered: None,
             scenarios: Scenario::shipped(),
+            commanded_at_s: None,
         };
         lab.vehicle_changed();
         Ok(lab)
@@ -103,6 +106,7 @@ impl Lab {
             &self.source,
             self.ghost_override.as_ref(),
         )?;
+        self.commanded_at_s = None;
         self.vehicle_changed();
         Ok(())
     }
@@ -157,6 +161,7 @@ impl Lab {
         let moves_rudder = actions.commands.iter().any(|c| c.rudder_angle_deg().is_some());
         for step in actions.commands {
             self.session.command(step)?;
+            self.commanded_at_s = Some(self.session.time_s);
         }
         if turns_fin {
             // The stability window follows the fin's angle as its slider moves (the trim changes with it).
@@ -299,7 +304,18 @@ impl Lab {
     /// Puts the command sliders where the program has the controls at the playhead (a zig-zag's rudder flips on
     /// its slider; a scenario's rudder shows), so that a command starts from what the vehicle is doing.
     pub fn sync_controls(&mut self) {
-        let s = self.session.main.sample_at(self.session.time_s);
+        let t = self.session.time_s;
+        let held = self.session.main.samples_until(t).last().map_or(0.0, |s| s.time_s);
+        // The user's last command is in the output samples after its time only (one at that very time may have been
+        // recorded before it): following an older one would pull the slider back and lose the command (a second press
+        // of → a frame after the first).
+        if self
+            .commanded_at_s
+            .is_some_and(|at| held <= at + 1e-9 && t >= at - 1e-9)
+        {
+            return;
+        }
+        let s = self.session.main.sample_at(t);
         let settings = &mut self.settings;
         // A slider keeps the value the user typed unless the program's differs by more than the degree round trip.
         let follow = |slider: &mut f64, value: f64| {

@@ -160,6 +160,33 @@ pub struct App {
     /// The CPU time of the recent frames, from the lab's tick to the submission (ms, a running mean over about ten
     /// frames): what the page's test reports beside the frame rate.
     frame_work_ms: f64,
+    /// The same CPU time by phase (ms, running means like `frame_work_ms`).
+    frame_phases_ms: FramePhases,
+}
+
+/// A frame's CPU time by phase (ms, running means over about ten frames), for the page's test and
+/// docs/performance.md: the lab advanced (`tick`), the panels laid out and tessellated (`layout`), the scene and
+/// panels encoded (`encode`), the commands submitted and the frame presented (`submit`).
+#[derive(Clone, Copy, Debug, Default, serde::Serialize)]
+struct FramePhases {
+    tick: f64,
+    layout: f64,
+    encode: f64,
+    submit: f64,
+}
+
+impl FramePhases {
+    /// Moves each running mean a tenth of the way to this frame's `[tick, layout, encode, submit]` (ms).
+    fn add(&mut self, [tick, layout, encode, submit]: [f64; 4]) {
+        for (mean, ms) in [
+            (&mut self.tick, tick),
+            (&mut self.layout, layout),
+            (&mut self.encode, encode),
+            (&mut self.submit, submit),
+        ] {
+            *mean += 0.1 * (ms - *mean);
+        }
+    }
 }
 
 impl App {
@@ -188,6 +215,7 @@ impl App {
             error: None,
             frames_presented: 0,
             frame_work_ms: 0.0,
+            frame_phases_ms: FramePhases::default(),
         })
     }
 
@@ -330,6 +358,7 @@ impl App {
         } else {
             self.lab.tick(dt);
         }
+        let ticked = Instant::now();
         self.camera.mode = if self.lab.settings.follow_camera {
             CameraMode::Follow
         } else {
@@ -358,22 +387,34 @@ impl App {
             }
             _ => return,
         };
-        let (painted, buffers) = g.painter.paint(
+        let size_px = (frame.texture.width(), frame.texture.height());
+        let laid_out = Instant::now();
+        let laid = paint::layout(&self.egui_ctx, raw_input, &mut self.lab, size_px);
+        let encoded = Instant::now();
+        let buffers = g.painter.encode(
             &g.gpu.device,
             &g.gpu.queue,
-            &self.egui_ctx,
-            raw_input,
-            &mut self.lab,
+            &laid,
+            &self.lab,
             &self.camera,
             &frame.texture,
             false,
         );
+        let submitted = Instant::now();
+        let painted = laid.painted;
         g.egui_state.handle_platform_output(&g.window, painted.platform);
         g.gpu.queue.submit(buffers);
         g.gpu.queue.present(frame);
         self.frames_presented += 1;
-        let work_ms = now.elapsed().as_secs_f64() * 1e3;
-        self.frame_work_ms += 0.1 * (work_ms - self.frame_work_ms);
+        let ms = |from: Instant, to: Instant| to.duration_since(from).as_secs_f64() * 1e3;
+        let done = Instant::now();
+        self.frame_work_ms += 0.1 * (ms(now, done) - self.frame_work_ms);
+        self.frame_phases_ms.add([
+            ms(now, ticked),
+            ms(laid_out, encoded),
+            ms(encoded, submitted),
+            ms(submitted, done),
+        ]);
         self.viewport_px = painted.viewport_px;
         let mut actions = painted.actions;
         // An arrow under the pointer in 3-D highlights its family (unless a panel already has one).
@@ -425,6 +466,7 @@ impl App {
             "viewport_px": self.viewport_px,
             "frames_presented": self.frames_presented,
             "frame_work_ms": self.frame_work_ms,
+            "frame_phases_ms": self.frame_phases_ms,
             "backend": self.graphics.as_ref().map(|g| format!("{:?}", g.gpu.adapter.get_info().backend)),
             "surface": self.graphics.as_ref().map(|g| serde_json::json!({
                 "format": format!("{:?}", g.config.format),

@@ -141,10 +141,13 @@ try {
   const before = s;
   await page.mouse.click(cx, cy);
   for (let i = 0; i < 10; i++) await page.keyboard.press("ArrowRight");
-  const waitS = 4;
-  await page.waitForTimeout(waitS * 1000);
+  // The frame rate while the vehicle turns: frames presented over the page's own clock, from after the presses.
+  const counted = () => page.evaluate(() => [performance.now(), window.dorsal.status().frames_presented]);
+  const [fromMs, fromFrames] = await counted();
+  await page.waitForTimeout(4000);
+  const [toMs, toFrames] = await counted();
+  const framesPerS = (toFrames - fromFrames) / ((toMs - fromMs) / 1000);
   s = await status();
-  const framesPerS = (s.frames_presented - before.frames_presented) / waitS;
   if (!(Math.abs(s.rudder_deg - 10) < 1e-6)) fail(`rudder ${s.rudder_deg} deg after ten presses of →`);
   if (!(Math.abs(s.predicted_yaw_rate_deg_s - before.predicted_yaw_rate_deg_s) > 1)) {
     fail(`predicted yaw rate ${before.predicted_yaw_rate_deg_s} → ${s.predicted_yaw_rate_deg_s} deg/s`);
