@@ -33,8 +33,9 @@ pub struct LabPainter {
     scene_format: wgpu::TextureFormat,
     /// The format the panels draw in (the target's plain view, or the target's own).
     panel_format: wgpu::TextureFormat,
-    /// Writes the layer onto a target that takes no copies.
-    compositor: LayerCompositor,
+    /// Writes the layer onto a target that takes no copies; made at the layer's first use (the page, which draws in
+    /// place, never compiles its shaders).
+    compositor: Option<LayerCompositor>,
     layer: Option<PanelLayer>,
     /// What a target that takes no copies holds at the start of a frame.
     memory: TargetMemory,
@@ -244,7 +245,7 @@ impl LabPainter {
             scene: SceneRenderer::new(device, scene_format, hull, gpu.scene_samples()),
             scene_format,
             panels: PanelRenderer::new(device, panel_format),
-            compositor: LayerCompositor::new(device, panel_format),
+            compositor: None,
             panel_format,
             layer: None,
             memory,
@@ -417,8 +418,12 @@ impl LabPainter {
                     | wgpu::TextureUsages::TEXTURE_BINDING,
                 view_formats: &[],
             });
+            let format = self.panel_format;
+            let compositor = self
+                .compositor
+                .get_or_insert_with(|| LayerCompositor::new(device, format));
             self.layer = Some(PanelLayer {
-                group: self.compositor.bind(device, &texture),
+                group: compositor.bind(device, &texture),
                 texture,
                 size_px,
                 drawn: Vec::new(),
@@ -464,8 +469,8 @@ impl LabPainter {
                 format: Some(plain),
                 ..Default::default()
             });
-            self.compositor
-                .composite(encoder, &target_view, &layer.group, &laid.rects_px, size_px);
+            let compositor = self.compositor.as_ref().expect("made with the layer");
+            compositor.composite(encoder, &target_view, &layer.group, &laid.rects_px, size_px);
         }
     }
 }

@@ -93,14 +93,19 @@ pub fn connect_window(_event_loop: &ActiveEventLoop, window: Arc<Window>, pendin
         // One backend only: a canvas has one kind of context, and a WebGL2 surface made beside a WebGPU one takes
         // the canvas from it.
         let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
-        desc.backends = if wgpu::util::is_browser_webgpu_supported().await {
-            wgpu::Backends::BROWSER_WEBGPU
+        let connected = if wgpu::util::is_browser_webgpu_supported().await {
+            desc.backends = wgpu::Backends::BROWSER_WEBGPU;
+            connect(wgpu::Instance::new(desc), window.clone()).await
+        } else if opaque_webgl2_context(&window) {
+            desc.backends = wgpu::Backends::GL;
+            connect(wgpu::Instance::new(desc), window.clone()).await
         } else {
-            opaque_webgl2_context(&window);
-            wgpu::Backends::GL
+            Err(anyhow!(
+                "this browser gives the page neither WebGPU nor a WebGL2 context. Try a current Chrome, Edge, \
+                 Firefox or Safari, or turn hardware acceleration on"
+            ))
         };
-        let instance = wgpu::Instance::new(desc);
-        *pending.borrow_mut() = Some(connect(instance, window.clone()).await);
+        *pending.borrow_mut() = Some(connected);
         window.request_redraw();
     });
 }
@@ -108,14 +113,16 @@ pub fn connect_window(_event_loop: &ActiveEventLoop, window: Arc<Window>, pendin
 /// Makes the canvas's WebGL2 context before wgpu asks for one (a canvas keeps the context first made, with its
 /// attributes): opaque and without a depth buffer of its own. The lab paints every pixel, and wgpu draws into
 /// textures of its own and blits them onto the canvas; an opaque canvas spares the browser's compositor a blend of
-/// the page under it (on SwiftShader, 10–15 % more frames per second).
-fn opaque_webgl2_context(window: &Window) {
-    let Some(canvas) = window.canvas() else { return };
+/// the page under it (on SwiftShader, 10–15 % more frames per second). False where the browser gives none: the
+/// page's only check that WebGL2 works (a throwaway context to test it took 0.4 s on SwiftShader, and 0.15 s more to
+/// be torn down).
+fn opaque_webgl2_context(window: &Window) -> bool {
+    let Some(canvas) = window.canvas() else { return false };
     let options = js_sys::Object::new();
     for key in ["antialias", "alpha", "depth", "stencil"] {
         let _ = js_sys::Reflect::set(&options, &key.into(), &JsValue::FALSE);
     }
-    let _ = canvas.get_context_with_context_options("webgl2", &options);
+    matches!(canvas.get_context_with_context_options("webgl2", &options), Ok(Some(_)))
 }
 
 /// Shows an error that ends the app on the page (and in the console).
