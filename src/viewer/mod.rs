@@ -374,7 +374,6 @@ impl App {
         platform::frame_started(self);
         let Some(g) = self.graphics.as_mut() else { return };
         g.fit_surface();
-        let raw_input = g.egui_state.take_egui_input(&g.window);
         let frame = match g.surface.get_current_texture() {
             wgpu::CurrentSurfaceTexture::Success(f) | wgpu::CurrentSurfaceTexture::Suboptimal(f) => f,
             wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
@@ -387,6 +386,8 @@ impl App {
             }
             _ => return,
         };
+        // Taken once there is a frame to lay it out in: a frame given up above keeps its input for the next.
+        let raw_input = g.egui_state.take_egui_input(&g.window);
         let size_px = (frame.texture.width(), frame.texture.height());
         let laid_out = Instant::now();
         let laid = paint::layout(&self.egui_ctx, raw_input, &mut self.lab, size_px);
