@@ -389,9 +389,9 @@ impl App {
         // Taken once there is a frame to lay it out in: a frame given up above keeps its input for the next.
         let raw_input = g.egui_state.take_egui_input(&g.window);
         let size_px = (frame.texture.width(), frame.texture.height());
-        let laid_out = Instant::now();
+        let before_layout = Instant::now();
         let laid = paint::layout(&self.egui_ctx, raw_input, &mut self.lab, size_px);
-        let encoded = Instant::now();
+        let before_encode = Instant::now();
         let buffers = g.painter.encode(
             &g.gpu.device,
             &g.gpu.queue,
@@ -401,7 +401,7 @@ impl App {
             &frame.texture,
             false,
         );
-        let submitted = Instant::now();
+        let before_submit = Instant::now();
         let painted = laid.painted;
         g.egui_state.handle_platform_output(&g.window, painted.platform);
         g.gpu.queue.submit(buffers);
@@ -412,9 +412,9 @@ impl App {
         self.frame_work_ms += 0.1 * (ms(now, done) - self.frame_work_ms);
         self.frame_phases_ms.add([
             ms(now, ticked),
-            ms(laid_out, encoded),
-            ms(encoded, submitted),
-            ms(submitted, done),
+            ms(before_layout, before_encode),
+            ms(before_encode, before_submit),
+            ms(before_submit, done),
         ]);
         self.viewport_px = painted.viewport_px;
         let mut actions = painted.actions;

@@ -246,6 +246,7 @@ try {
     zigzag_switched_at_s: zigzag.time_s,
     frames_per_s: framesPerS,
     frame_work_ms: s.frame_work_ms,
+    frame_phases_ms: s.frame_phases_ms,
     frames: resized.frames_presented,
     resized_viewport_px: resized.viewport_px,
     hidpi: sharp,
