@@ -553,8 +553,8 @@ fn a_resumed_session_equals_its_program_run_in_one_go() {
 }
 
 /// Rudder presses one frame apart, as the lab takes them (the press's command applied at the next frame, then the
-/// tick): each one counts, at 60 and at 30 frames a second, whatever the output samples' spacing. The slider follows
-/// the program at the playhead, and a command sampled after the playhead would pull it back.
+/// tick): each one counts, at 60, 30 and 24 frames a second. The slider follows the output sample at the playhead,
+/// and one recorded before the last command would pull it back, so that the next press counts from the old value.
 #[cfg(feature = "viewer")]
 #[test]
 fn rudder_presses_a_frame_apart_all_count() {

@@ -176,7 +176,7 @@ struct FramePhases {
 }
 
 impl FramePhases {
-    /// Moves each running mean a tenth of the way to this frame's `[tick, layout, encode, submit]` (ms).
+    /// Moves each running mean towards this frame's `[tick, layout, encode, submit]` (ms).
     fn add(&mut self, [tick, layout, encode, submit]: [f64; 4]) {
         for (mean, ms) in [
             (&mut self.tick, tick),
@@ -184,9 +184,14 @@ impl FramePhases {
             (&mut self.encode, encode),
             (&mut self.submit, submit),
         ] {
-            *mean += 0.1 * (ms - *mean);
+            running_mean(mean, ms);
         }
     }
+}
+
+/// Moves a running mean over about ten frames a tenth of the way to this frame's `value`.
+fn running_mean(mean: &mut f64, value: f64) {
+    *mean += 0.1 * (value - *mean);
 }
 
 impl App {
@@ -409,7 +414,7 @@ impl App {
         self.frames_presented += 1;
         let ms = |from: Instant, to: Instant| to.duration_since(from).as_secs_f64() * 1e3;
         let done = Instant::now();
-        self.frame_work_ms += 0.1 * (ms(now, done) - self.frame_work_ms);
+        running_mean(&mut self.frame_work_ms, ms(now, done));
         self.frame_phases_ms.add([
             ms(now, ticked),
             ms(before_layout, before_encode),

@@ -93,17 +93,20 @@ pub fn connect_window(_event_loop: &ActiveEventLoop, window: Arc<Window>, pendin
         // One backend only: a canvas has one kind of context, and a WebGL2 surface made beside a WebGPU one takes
         // the canvas from it.
         let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
-        let connected = if wgpu::util::is_browser_webgpu_supported().await {
-            desc.backends = wgpu::Backends::BROWSER_WEBGPU;
-            connect(wgpu::Instance::new(desc), window.clone()).await
-        } else if opaque_webgl2_context(&window) {
-            desc.backends = wgpu::Backends::GL;
-            connect(wgpu::Instance::new(desc), window.clone()).await
+        let backends = if wgpu::util::is_browser_webgpu_supported().await {
+            Some(wgpu::Backends::BROWSER_WEBGPU)
         } else {
-            Err(anyhow!(
+            opaque_webgl2_context(&window).then_some(wgpu::Backends::GL)
+        };
+        let connected = match backends {
+            Some(backends) => {
+                desc.backends = backends;
+                connect(wgpu::Instance::new(desc), window.clone()).await
+            }
+            None => Err(anyhow!(
                 "this browser gives the page neither WebGPU nor a WebGL2 context. Try a current Chrome, Edge, \
                  Firefox or Safari, or turn hardware acceleration on"
-            ))
+            )),
         };
         *pending.borrow_mut() = Some(connected);
         window.request_redraw();
