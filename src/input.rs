@@ -179,7 +179,15 @@ pub fn read_text(name: &str, path: &Path) -> Result<String, InputFileError> {
 /// Notes `path` as an input that `name` gave (for files read by another reader).
 pub fn note(name: &str, path: &Path) {
     if let Some(identity) = identity(path) {
-        NOTED.lock().unwrap_or_else(|e| e.into_inner()).push(Noted {
+        let mut noted = NOTED.lock().unwrap_or_else(|e| e.into_inner());
+        // A file read again (a long-lived process, the Python package) is noted once: the list does not grow.
+        if noted
+            .iter()
+            .any(|n| n.identity == identity && n.path == path && n.name == name)
+        {
+            return;
+        }
+        noted.push(Noted {
             name: name.to_string(),
             path: path.to_path_buf(),
             identity,

@@ -450,6 +450,11 @@ impl AtomicOutput {
         &self.target
     }
 
+    /// The flag (or name) that gave it, for messages.
+    pub fn flag(&self) -> &str {
+        &self.flag
+    }
+
     /// The temporary path (for writers that want a path, e.g. a PNG encoder or a recording sink); for an unnamed
     /// file, its `/proc/self/fd` link.
     pub fn temp_path(&self) -> &Path {

@@ -8,7 +8,7 @@
 
 use std::sync::Arc;
 
-use crate::engine::history::run_csv;
+use crate::engine::history::{run_csv, RunTable};
 use crate::engine::program::{Maneuver, Step, Trigger};
 use crate::engine::{self, EndedBy, FiredEvent, RunError, RunResult, RunSample, RunState};
 use crate::model::forces::ForceBreakdown;
@@ -36,6 +36,22 @@ impl Simulator {
     /// The simulator of a preset vehicle (`remus100-trakht2019`, …: [`crate::model::vehicle::PRESET_NAMES`]).
     pub fn preset(name: &str) -> Result<Self, VehicleError> {
         Self::new(Vehicle::preset(name)?)
+    }
+
+    /// The simulator of the same vehicle with its dorsal fin erected or retracted at the start, the models shared
+    /// (both fin states are derived already); the vehicle checked again where the fin is erected.
+    pub fn with_fin_deployed(&self, deployed: bool) -> Result<Self, VehicleError> {
+        if self.vehicle.dorsal_fin.deployed == deployed {
+            return Ok(self.clone());
+        }
+        let mut vehicle = (*self.vehicle).clone();
+        vehicle.dorsal_fin.deployed = deployed;
+        vehicle.validate()?;
+        crate::model::consistency::check(&vehicle)?;
+        Ok(Self {
+            vehicle: Arc::new(vehicle),
+            models: Arc::clone(&self.models),
+        })
     }
 
     /// The vehicle as given (its dorsal fin erected or not, as its file says).
@@ -236,6 +252,11 @@ impl Run {
     /// The time history as CSV (the columns of `--csv`, `docs/maneuvers.md`).
     pub fn csv(&self) -> String {
         run_csv(&self.models, &self.result)
+    }
+
+    /// The time history as columns of numbers: the CSV's columns at full precision.
+    pub fn table(&self) -> RunTable {
+        RunTable::of(&self.models, &self.result)
     }
 
     /// The run as it stood at `t_s` (for the metrics of a run in progress).

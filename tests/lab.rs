@@ -10,8 +10,8 @@ use dorsal::engine::program::{Step, VehicleChoice};
 use dorsal::engine::{self, models_for};
 use dorsal::lab::choice::{ManeuverChoice, ManeuverKind, FREE_RUN_HORIZON_S};
 use dorsal::lab::metrics::live_metrics;
-use dorsal::lab::scenario::{Scenario, ScenarioGhost};
 use dorsal::lab::session::{GhostSpec, Session};
+use dorsal::maneuvers::scenario::{Scenario, ScenarioGhost};
 use dorsal::maneuvers::zigzag::ZigzagSpec;
 use dorsal::model::vehicle::Vehicle;
 

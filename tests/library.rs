@@ -6,7 +6,7 @@ mod common;
 
 use common::{dorsal, json, stderr};
 use dorsal::maneuvers::catalogue::report_json;
-use dorsal::maneuvers::LabelledRun;
+use dorsal::maneuvers::{LabelledRun, StandardError};
 use dorsal::prelude::*;
 
 /// The keys of each standard maneuver's `--json` object, as the issues named them (3-DOF, horizontal).
@@ -455,4 +455,94 @@ fn a_controlled_run_equals_its_commands_run_in_one_go() {
     // An empty step just goes on.
     driven.step(Step::default(), 0.5).unwrap();
     assert!((driven.time_s() - 10.5).abs() < 1e-9);
+}
+
+/// The keywords of each short subcommand of [`subcommand`]: its flags without `--` and hyphens.
+fn keywords_of(args: &[&str]) -> dorsal::maneuvers::keywords::Keywords {
+    use dorsal::maneuvers::keywords::{KeywordValue, Keywords};
+    let mut kw = Keywords::new();
+    let mut rest = args[1..].iter().peekable();
+    while let Some(flag) = rest.next() {
+        let name = flag.trim_start_matches("--").replace('-', "_");
+        let given = rest.next_if(|v| !v.starts_with("--"));
+        let value = match given.map(|v| (v, v.parse::<i64>(), v.parse::<f64>())) {
+            None => KeywordValue::Flag(true),
+            Some((_, Ok(i), _)) => KeywordValue::Integer(i),
+            Some((_, _, Ok(v))) => KeywordValue::Number(v),
+            Some((v, _, _)) => KeywordValue::Text(v.to_string()),
+        };
+        kw.insert(if name == "from" { "from_".to_string() } else { name }, value);
+    }
+    kw
+}
+
+#[test]
+fn every_standard_maneuver_from_keywords_reports_the_subcommands_metrics() {
+    // The route of the Python package: keywords → the catalogue's parameters and run settings → the front door.
+    let simulator = Simulator::preset("remus100-trakht2019").unwrap();
+    for (key, _) in KEYS {
+        let args = subcommand(key);
+        let direct = json(&dorsal(&[args.as_slice(), &["--json"]].concat()));
+        let (standard, options) = Standard::with_keywords(key, keywords_of(&args)).unwrap();
+        let outcome = standard.run_with(&simulator, &options).unwrap();
+        // To serde_json's parsing of the printed numbers (the Python tests compare them exactly).
+        assert_close(&outcome.json, &direct, key);
+    }
+}
+
+#[test]
+fn a_keyword_that_is_wrong_is_named_as_given() {
+    use dorsal::maneuvers::keywords::{KeywordError, KeywordValue, Keywords};
+    let simulator = Simulator::preset("remus100-trakht2019").unwrap();
+    let mut kw = Keywords::new();
+    kw.insert("rudder", KeywordValue::Integer(99));
+    let (turn, options) = Standard::with_keywords("turn", kw).unwrap();
+    let Err(StandardError::Parameter(e)) = turn.run_with(&simulator, &options) else {
+        panic!("a 99° rudder runs")
+    };
+    assert_eq!(turn.keyword_of(e.field), Some("rudder"), "{e}");
+    let mut kw = Keywords::new();
+    kw.insert("rudder", KeywordValue::Integer(10));
+    kw.insert("fin_x", KeywordValue::Number(0.1));
+    let e = Standard::with_keywords("turn", kw).unwrap_err();
+    assert_eq!(
+        e,
+        KeywordError::Unexpected {
+            keyword: "fin_x".into(),
+            of: "turn"
+        }
+    );
+    let mut kw = Keywords::new();
+    kw.insert("dof", KeywordValue::Integer(3));
+    kw.insert("depth", KeywordValue::Number(5.0));
+    kw.insert("rudder", KeywordValue::Integer(10));
+    let (turn, options) = Standard::with_keywords("turn", kw).unwrap();
+    let Err(StandardError::Parameter(e)) = turn.run_with(&simulator, &options) else {
+        panic!("a 3-DOF run at a depth runs")
+    };
+    assert_eq!(e.field, "depth", "{e}");
+}
+
+#[test]
+fn a_runs_table_holds_its_samples_exactly_and_the_csv_rounds_them() {
+    let simulator = Simulator::preset("remus100-trakht2019").unwrap();
+    let run = simulator
+        .run(&TurnSpec::default().maneuver(VehicleChoice::default()))
+        .unwrap();
+    let table = run.table();
+    let x = table.column("x_m").unwrap();
+    let heading = table.column("heading_deg").unwrap();
+    assert_eq!(x.len(), run.samples().len());
+    for (i, s) in run.samples().iter().enumerate() {
+        assert_eq!(x[i], s.state.position_m.x);
+        assert_eq!(heading[i], s.state.attitude_rad.z.to_degrees());
+    }
+    // The CSV has the same columns, each cell the table's number rounded to the column's decimals.
+    let csv = run.csv();
+    let mut lines = csv.lines();
+    assert_eq!(lines.next().unwrap().split(',').collect::<Vec<_>>(), table.names);
+    let last: Vec<&str> = lines.last().unwrap().split(',').collect();
+    let k = table.names.iter().position(|n| n == "x_m").unwrap();
+    assert_eq!(last[k], format!("{:.6}", x[x.len() - 1]));
+    assert!(table.column("leg").is_none(), "a turn has no mission columns");
 }

@@ -1,8 +1,8 @@
 //! The thesis's qualitative results (validation-public §3), as tests on the `remus100-trakht2019-published` preset
 //! that reproduces its figures (§4 there says why), and what physics says of the default model.
 
-use dorsal::analysis::balance::grouped;
 use dorsal::maneuvers::turn::TurnSpec;
+use dorsal::model::forces::groups::grouped;
 use dorsal::model::vehicle::Vehicle;
 use dorsal::report::studies::{run_studies, StudyGrid};
 use dorsal::studies::sweep::{run_sweep, SweepAxes, SweepRow};

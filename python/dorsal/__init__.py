@@ -1,42 +1,52 @@
 """dorsal for Python: the REMUS 100 AUV with a retractable, rotatable dorsal fin (Trakht 2019, Prestero 2001).
 
-Every function is a subcommand of the ``dorsal`` command line, run in process with the GIL released, its keyword
-arguments named as the CLI's flags (``--dorsal-x`` is ``dorsal_x``, ``--from`` is ``from_``); a maneuver returns a
-:class:`Run` whose ``metrics`` are exactly what ``dorsal … --json`` prints::
+The package stands on dorsal's library, not on its command line: a :class:`Simulator` checks a vehicle and
+derives its models once, then runs any number of maneuvers and studies; each function below is the same on a
+simulator kept for its vehicle. Keyword arguments are named as the CLI's flags (``--dorsal-x`` is ``dorsal_x``,
+``--from`` is ``from_``); a maneuver returns a :class:`Run` whose ``metrics`` are exactly what ``dorsal … --json``
+prints::
 
     import dorsal
     run = dorsal.zigzag(rudder=10, switch=10)
     run.metrics["overshoot_deg"]        # the CLI's numbers
     run.t, run.table["heading_deg"]     # the time history as NumPy arrays
 
-Units are SI with angles in degrees, as the flags have them. Bad arguments raise :class:`DorsalError` (a
-``ValueError``) naming the keyword.
+    sim = dorsal.Simulator(dorsal_x=0.15)   # models derived once
+    [sim.turn(r).metrics["radius_m"] for r in (5, 10, 15)]
+
+Units are SI with angles in degrees, as the flags have them. Bad arguments raise a :class:`DorsalError` (a
+``ValueError``): :class:`ParameterError`, :class:`VehicleError` or :class:`ManeuverError`, whose ``field`` is the
+keyword or the file field to change.
 """
 
 from __future__ import annotations
 
-import json
 import os
-from typing import TYPE_CHECKING, Any, Dict, List, Optional, Sequence, Tuple, TypedDict, Union
+from typing import TYPE_CHECKING, Any, Dict, List, Optional, Sequence, Union
 
 if TYPE_CHECKING:  # Python 3.11+ has it in typing; editors and type checkers read it from here
     from typing_extensions import Unpack
 
-import numpy as np
-
 from . import _dorsal
-from ._cli import DorsalError, Inline, call, call_json, flag_args
+from ._sweep import SweepPoint, run_points, sweep, sweep_points
+from .errors import DorsalError, ManeuverError, ParameterError, VehicleError
 from .run import Run, Table
-from .vehicle import PRESETS, Vehicle, vehicle_args
+from .simulator import Current, Range, RunOptions, Simulator, VehicleLike, simulator_for
+from .vehicle import FIN_KEYWORDS, PRESETS, Vehicle
 
 __all__ = [
     "DorsalError",
+    "ManeuverError",
     "ManeuverOptions",
     "PRESETS",
+    "ParameterError",
     "Run",
+    "RunOptions",
+    "Simulator",
     "SweepPoint",
     "Table",
     "Vehicle",
+    "VehicleError",
     "coeffs",
     "depth_change",
     "pullout",
@@ -55,21 +65,13 @@ __all__ = [
 
 __version__ = "0.1.0"
 
-VehicleLike = Union[None, str, "os.PathLike[str]", Vehicle]
-Current = Union[None, str, Tuple[float, float]]
-Range = Union[float, str, Sequence[float]]
 
-
-
-class ManeuverOptions(TypedDict, total=False):
-    """The keywords every maneuver takes beside its own, as the subcommands' shared flags.
+class ManeuverOptions(RunOptions, total=False):
+    """The keywords every maneuver function takes beside its own: the vehicle's and the run's (:class:`RunOptions`).
 
     ``vehicle``: a preset name, a vehicle file's path or a :class:`Vehicle`; ``dorsal_x``: the fin's centre (m,
     positive forward of the CG), ``dorsal_area`` (m²), ``dorsal_angle`` (deg): any of the three erects the fin;
-    ``no_dorsal`` retracts it; ``dof``: 3 or 6; ``depth``: the 6-DOF start depth (m); ``no_autopilot``,
-    ``no_heading_hold``: 6-DOF open loop; ``sample_rate``: the time history's rate (Hz, default 50; the metrics do not
-    depend on it); ``current``: ``(speed_m_s, direction_deg)`` the water flows toward, clockwise from north, or
-    ``"0.3@90"``.
+    ``no_dorsal`` retracts it.
     """
 
     vehicle: VehicleLike
@@ -77,53 +79,13 @@ class ManeuverOptions(TypedDict, total=False):
     dorsal_area: float
     dorsal_angle: float
     no_dorsal: bool
-    dof: int
-    depth: float
-    no_autopilot: bool
-    no_heading_hold: bool
-    sample_rate: float
-    current: Current
 
 
-def _current(value: Current) -> Optional[str]:
-    """``(speed, direction)`` (m/s, deg toward, clockwise from north) or ``"SPEED@DIR"``."""
-    if value is None or isinstance(value, str):
-        return value
-    try:
-        speed, direction = value
-    except (TypeError, ValueError):
-        raise DorsalError(f"current: expected (speed_m_s, direction_deg) or 'SPEED@DIR', got {value!r}") from None
-    from ._cli import _value
-
-    return f"{_value('current', speed)}@{_value('current', direction)}"
-
-
-def _argv(command: str, kwargs: Dict[str, Any], renames: Optional[Dict[str, str]] = None) -> List[Any]:
-    """The command line of ``command`` with ``kwargs`` (a function's locals): the vehicle's flags, then the rest."""
-    kwargs = dict(kwargs)
-    vehicle = kwargs.pop("vehicle", None)
-    if "current" in kwargs:
-        kwargs["current"] = _current(kwargs["current"])
-    for python, flag in (renames or {}).items():
-        if python in kwargs:
-            kwargs[flag] = kwargs.pop(python)
-    return [command] + vehicle_args(vehicle) + flag_args(kwargs)
-
-
-def _own(names: Dict[str, Any]) -> Dict[str, Any]:
-    """A maneuver function's own keywords (its locals without ``options``)."""
-    return {k: v for k, v in names.items() if k != "options"}
-
-
-def _maneuver(
-    command: str, own: Dict[str, Any], options: Dict[str, Any], renames: Optional[Dict[str, str]] = None
-) -> Run:
-    unknown = sorted(set(options) - set(ManeuverOptions.__annotations__))
-    if unknown:
-        raise DorsalError(f"{unknown[0]}: unexpected keyword argument of {command.replace('-', '_')}")
-    argv = _argv(command, {**own, **options}, renames)
-    metrics, runs = call_json(argv)
-    return Run._of(argv, metrics, runs)
+def _maneuver(name: str, own: Dict[str, Any], options: Dict[str, Any]) -> Run:
+    """Runs maneuver ``name`` on the kept simulator of the options' vehicle and fin."""
+    options = dict(options)
+    simulator = simulator_for(options.pop("vehicle", None), options)
+    return simulator.maneuver(name, **own, **options)
 
 
 def coeffs(
@@ -133,28 +95,23 @@ def coeffs(
     dorsal_area: Optional[float] = None,
     dorsal_angle: Optional[float] = None,
     no_dorsal: bool = False,
-) -> Dict[str, float]:
+) -> Dict[str, Any]:
     """Every derived hydrodynamic coefficient (SI, angles in rad): ``dorsal coeffs --json``.
 
     ``dorsal_x``: the fin's centre (m, positive forward of the CG); ``dorsal_area`` (m²); ``dorsal_angle`` (deg);
     any of them erects the fin; ``no_dorsal`` retracts it.
     """
-    values, _ = call_json(_argv("coeffs", locals()))
-    return values
+    fin = dict(dorsal_x=dorsal_x, dorsal_area=dorsal_area, dorsal_angle=dorsal_angle, no_dorsal=no_dorsal)
+    return simulator_for(vehicle, fin).coeffs()
 
 
-def turn(
-    rudder: float,
-    *,
-    duration: Optional[float] = None,
-    **options: "Unpack[ManeuverOptions]",
-) -> Run:
+def turn(rudder: float, *, duration: Optional[float] = None, **options: "Unpack[ManeuverOptions]") -> Run:
     """A constant-rudder turning circle (``dorsal turn``).
 
     ``rudder``: the rudder angle after the step at t = 0 (deg, positive turns to starboard); ``duration``: simulated
     time (s, default 65); the shared keywords: :class:`ManeuverOptions`.
     """
-    return _maneuver("turn", _own(locals()), options)
+    return _maneuver("turn", dict(rudder=rudder, duration=duration), options)
 
 
 def zigzag(
@@ -171,7 +128,8 @@ def zigzag(
     pitch; 6-DOF); ``duration`` bounds it (s). Metrics: overshoots (deg), initial turning time, period (s), ….
     The shared keywords: :class:`ManeuverOptions`.
     """
-    return _maneuver("zigzag", _own(locals()), options)
+    own = dict(rudder=rudder, switch=switch, plane=plane, switches=switches, duration=duration)
+    return _maneuver("zigzag", own, options)
 
 
 def pullout(
@@ -185,7 +143,7 @@ def pullout(
     the rudder back to 0 and ``after`` (s, default 60) more; and the same to port. The shared keywords: see
     :func:`turn`.
     """
-    return _maneuver("pullout", _own(locals()), options)
+    return _maneuver("pullout", dict(rudder=rudder, turn_duration=turn_duration, after=after), options)
 
 
 def spiral(
@@ -198,7 +156,7 @@ def spiral(
     """Dieudonné's direct spiral (``dorsal spiral``): the rudder angles (deg; a list, or ``"25:-25:5"``), each held
     ``hold`` s (default 60); ``reverse`` adds Bech's reverse spiral. The shared keywords: :class:`ManeuverOptions`.
     """
-    return _maneuver("spiral", _own(locals()), options)
+    return _maneuver("spiral", dict(rudder=rudder, hold=hold, reverse=reverse), options)
 
 
 def depth_change(
@@ -212,7 +170,7 @@ def depth_change(
     file's depth) ``to`` (m), simulated ``duration`` s (default 120), 6-DOF (``dorsal depth-change``). The shared
     keywords: :class:`ManeuverOptions`.
     """
-    return _maneuver("depth-change", _own(locals()), options, {"from_": "from"})
+    return _maneuver("depth-change", dict(to=to, from_=from_, duration=duration), options)
 
 
 def survey(
@@ -227,47 +185,51 @@ def survey(
 ) -> Run:
     """A lawnmower survey (``dorsal survey``): ``lanes`` (default 4) of ``length`` m (100), ``spacing`` m apart
     (20), the first toward ``heading`` (deg, 0 = north), flown by ``guidance`` (``"los"``, ``"ilos"``, ``"alos"``);
-    ``fin`` ``"never"``, ``"always"`` or ``"turns"`` (erected in each turn). Metrics: the mission's legs,
-    cross-track errors (m), survey time (s), energy (J) and the lanes' overshoot (m). The shared keywords: see
-    :func:`turn`.
+    ``fin`` ``"never"``, ``"always"`` or ``"turns"`` (erected in each turn; the fin keywords give its geometry).
+    Metrics: the mission's legs, cross-track errors (m), survey time (s), energy (J) and the lanes' overshoot (m).
+    The shared keywords: see :func:`turn`.
     """
-    return _maneuver("survey", _own(locals()), options)
+    geometry = [k for k in FIN_KEYWORDS[:3] if options.get(k) is not None]
+    if fin in ("always", "turns") and options.get("no_dorsal"):
+        raise ParameterError(f"fin {fin!r}: conflicts with no_dorsal", "fin")
+    if fin in (None, "never") and geometry:
+        raise ParameterError(f"fin 'never': {geometry[0]} erects the fin; give fin='always'", "fin")
+    own = dict(lanes=lanes, spacing=spacing, length=length, heading=heading, guidance=guidance, fin=fin)
+    return _maneuver("survey", own, options)
 
 
 def run(maneuver: Union[str, "os.PathLike[str]", Dict[str, Any]]) -> Run:
     """Runs a maneuver file (``dorsal run``): its path, its TOML text, or a dict of its tables (``docs/maneuvers.md``);
     a scenario file runs its maneuver. A relative vehicle path in a TOML text or dict is read from the current
-    directory.
+    directory. The metrics are what ``dorsal run --json`` prints.
     """
     if isinstance(maneuver, dict):
-        try:
-            text = _dorsal.toml_from_json(json.dumps(maneuver))
-        except (TypeError, ValueError) as e:
-            raise DorsalError(f"maneuver: {e}") from None
-        source: Any = Inline(_dorsal.resolve_vehicle_path(text, os.getcwd()), "maneuver")
+        outcome = _dorsal.run_maneuver(os.getcwd(), table=maneuver)
     elif isinstance(maneuver, os.PathLike) or (isinstance(maneuver, str) and "\n" not in maneuver and "=" not in maneuver):
-        source = os.fspath(maneuver)
+        outcome = _dorsal.run_file(os.fspath(maneuver))
     elif isinstance(maneuver, str):
-        source = Inline(_dorsal.resolve_vehicle_path(maneuver, os.getcwd()), "maneuver")
+        outcome = _dorsal.run_maneuver(os.getcwd(), text=maneuver)
     else:
-        raise DorsalError(f"maneuver: expected a path, a TOML text or a dict, got {type(maneuver).__name__}")
-    argv = ["run", source]
-    metrics, runs = call_json(argv)
-    return Run._of(argv, metrics, runs)
+        raise ParameterError(
+            f"maneuver: expected a path, a TOML text or a dict, got {type(maneuver).__name__}", "maneuver"
+        )
+    return Run._of(outcome)
 
 
-def _complex_eigenvalues(value: Any) -> Any:
-    """The CLI's JSON with every ``eigenvalues`` list of [re, im] pairs as a complex ndarray."""
-    if isinstance(value, dict):
-        return {
-            k: np.array([complex(re, im) for re, im in v], dtype=complex)
-            if k == "eigenvalues" and isinstance(v, list)
-            else _complex_eigenvalues(v)
-            for k, v in value.items()
-        }
-    if isinstance(value, list):
-        return [_complex_eigenvalues(v) for v in value]
-    return value
+def _axis(name: str, value: Any) -> List[Any]:
+    """One axis of a stability product: None (not given), a number, a list, or ``"START:STOP:STEP"``/``"a,b"``."""
+    if value is None:
+        return [None]
+    if isinstance(value, str):
+        return list(_dorsal.parse_range(name, value))
+    if isinstance(value, (list, tuple)) or type(value).__name__ == "ndarray":
+        if len(value) == 0:
+            raise ParameterError(f"{name}: an empty list", name)
+        return list(value)
+    return [value]
+
+
+_MAX_POINTS = 100_000
 
 
 def stability(
@@ -281,10 +243,34 @@ def stability(
 ) -> Any:
     """Straight-line stability (``dorsal stability --json``): the trim, the linear derivatives, the eigenvalues
     (complex ndarrays, 1/s) and modes, the criterion C′, the neutral point (m), Nomoto's K (1/s) and T (s). A range
-    of ``dorsal_x`` (m), ``dorsal_area`` (m²), ``dorsal_angle`` (deg) or ``speed`` (m/s) gives a list, one per point.
+    of ``dorsal_x`` (m), ``dorsal_area`` (m²), ``dorsal_angle`` (deg) or ``speed`` (m/s) gives a list, one per point
+    (the area varying slowest, then x, the angle, the speed).
     """
-    values, _ = call_json(_argv("stability", locals()))
-    return _complex_eigenvalues(values)
+    areas, xs, angles, speeds = (
+        _axis("dorsal_area", dorsal_area),
+        _axis("dorsal_x", dorsal_x),
+        _axis("dorsal_angle", dorsal_angle),
+        _axis("speed", speed),
+    )
+    count = len(areas) * len(xs) * len(angles) * len(speeds)
+    if count > _MAX_POINTS:
+        raise ParameterError(f"the axes ask for {count} points, at most {_MAX_POINTS}", "speed")
+    reports = []
+    for area in areas:
+        for x in xs:
+            for angle in angles:
+                fin = dict(dorsal_x=x, dorsal_area=area, dorsal_angle=angle, no_dorsal=no_dorsal)
+                simulator = simulator_for(vehicle, fin)
+                reports += [simulator.stability(s) for s in speeds]
+    return reports[0] if len(reports) == 1 else reports
+
+
+def _study_simulator(vehicle: VehicleLike, fin: Dict[str, Any]) -> Simulator:
+    if fin.get("no_dorsal"):
+        raise ParameterError(
+            "no_dorsal: the study compares the bare vehicle with the fin; give the fin's keywords instead", "no_dorsal"
+        )
+    return simulator_for(vehicle, fin)
 
 
 def sensitivity(
@@ -302,8 +288,8 @@ def sensitivity(
     ``rudder`` (deg), bare and with the fin: normalised central differences with a ``step`` (%), as ``dorsal
     sensitivity --json``.
     """
-    values, _ = call_json(_argv("sensitivity", locals()))
-    return values
+    fin = dict(dorsal_x=dorsal_x, dorsal_area=dorsal_area, dorsal_angle=dorsal_angle, no_dorsal=no_dorsal)
+    return _study_simulator(vehicle, fin).sensitivity(maneuver, rudder, step)
 
 
 def uncertainty(
@@ -323,105 +309,10 @@ def uncertainty(
     vehicle file's ``[uncertainty]`` inputs (or those of the file ``uncertainty``), seeded (``dorsal uncertainty
     --json``).
     """
-    values, _ = call_json(_argv("uncertainty", locals()))
-    return values
-
-
-_SWEEP_AXES = (
-    "dorsal_angle",
-    "dorsal_x",
-    "dorsal_area",
-    "dorsal_area_ratio",
-    "rudder_area_ratio",
-    "no_dorsal",
-    "vehicle",
-    "dof",
-    "duration",
-    "sample_rate",
-    "maneuver",
-    "switch",
-    "switches",
-    "turn_duration",
-    "after",
-    "current",
-    "spacing",
-    "length",
-)
-
-
-def _sweep_argv(kwargs: Dict[str, Any]) -> List[Any]:
-    unknown = sorted(set(kwargs) - set(_SWEEP_AXES) - {"rudder"})
-    if unknown:
-        raise DorsalError(f"{unknown[0]}: unexpected keyword argument of sweep")
-    return _argv("sweep", kwargs)
-
-
-def sweep(rudder: Range, **axes: Any) -> Table:
-    """A sweep (``dorsal sweep``) over the product of its axes, on all cores: ``rudder`` (deg) and any of
-    ``dorsal_angle`` (deg), ``dorsal_x`` (m), ``dorsal_area`` (m²), ``dorsal_area_ratio``, ``rudder_area_ratio``,
-    ``duration`` (s), ``switch`` (deg), ``switches``, ``turn_duration``, ``after`` (s), ``spacing``, ``length`` (m),
-    each a number, a list or ``"START:STOP:STEP"``; ``current`` ``"SPEED@DIR"`` (either a range); ``maneuver``
-    (``"turn"``, ``"zigzag"``, ``"pullout"``, ``"survey"``), ``vehicle``, ``dof``, ``sample_rate``. Returns the CSV as a
-    :class:`Table`, one row per point.
-    """
-    out = call(_sweep_argv(dict(axes, rudder=rudder)))
-    return Table(_dorsal.csv_table(out["stdout"]))
-
-
-class SweepPoint:
-    """One point of a sweep: its sweep's keywords and its index (rudder angle varying fastest). Points pickle, so
-    that shards of a sweep can run elsewhere (:func:`run_points`, :mod:`dorsal.dask`)."""
-
-    __slots__ = ("sweep", "index")
-
-    def __init__(self, sweep: Tuple[Tuple[str, Any], ...], index: int) -> None:
-        self.sweep = sweep
-        self.index = index
-
-    def __getstate__(self) -> Tuple[Any, int]:
-        return (self.sweep, self.index)
-
-    def __setstate__(self, state: Tuple[Any, int]) -> None:
-        self.sweep, self.index = state
-
-    def __repr__(self) -> str:
-        return f"SweepPoint({dict(self.sweep)!r}, {self.index})"
-
-
-def _frozen(value: Any) -> Any:
-    if isinstance(value, (list, np.ndarray)):
-        return tuple(value)
-    return value
-
-
-def sweep_points(rudder: Range, **axes: Any) -> List[SweepPoint]:
-    """The points of ``sweep(rudder, **axes)``, in its row order, without running them."""
-    kwargs = dict(axes, rudder=rudder)
-    count = _count(_sweep_argv(kwargs))
-    frozen = tuple(sorted((k, _frozen(v)) for k, v in kwargs.items()))
-    return [SweepPoint(frozen, i) for i in range(count)]
-
-
-def _count(argv: List[Any]) -> int:
-    """The number of points of a sweep's command line."""
-    return int(call(argv + ["--count"])["stdout"].strip())
-
-
-def run_points(points: Sequence[SweepPoint]) -> Table:
-    """Runs ``points`` (of one or more sweeps) and returns their rows in the order given: the same rows as the
-    whole sweep's."""
-    tables: List[Table] = []
-    i = 0
-    while i < len(points):
-        start = points[i]
-        j = i + 1
-        while j < len(points) and points[j].sweep == start.sweep and points[j].index == points[j - 1].index + 1:
-            j += 1
-        kwargs = {k: (list(v) if isinstance(v, tuple) else v) for k, v in start.sweep}
-        out = call(_sweep_argv(kwargs) + ["--points", f"{start.index}:{points[j - 1].index + 1}"])
-        tables.append(Table(_dorsal.csv_table(out["stdout"])))
-        i = j
-    return Table.concat(tables)
+    fin = dict(dorsal_x=dorsal_x, dorsal_area=dorsal_area, dorsal_angle=dorsal_angle, no_dorsal=no_dorsal)
+    return _study_simulator(vehicle, fin).uncertainty(
+        samples, seed=seed, maneuver=maneuver, rudder=rudder, uncertainty=uncertainty
+    )
 
 
 def _register_environments() -> None:

@@ -1,55 +1,80 @@
-"""Type stubs of the extension (python/src/lib.rs)."""
+"""Type stubs of the extension (python/src/lib.rs): the library's typed front door."""
 
 from typing import Any, Dict, List, Optional, Tuple
 
 import numpy as np
 
-class DorsalError(ValueError):
-    """A bad argument, file or maneuver, or a run that failed: the command line's message, the argument named."""
+class Vehicle:
+    """A preset or vehicle file, read and checked once, with any coefficient overrides."""
+
+    name: str
+    @staticmethod
+    def load(source: str) -> "Vehicle": ...
+    @staticmethod
+    def from_toml(text: str) -> "Vehicle": ...
+    def with_coefficients(self, coefficients: Dict[str, float]) -> "Vehicle": ...
+    def to_toml(self) -> str: ...
+    def as_dict(self) -> Dict[str, Any]: ...
 
 class RunHandle:
-    """One run an invocation made: its label, events and ending, its time history on demand."""
+    """One run: its label, events and ending, its time history on demand."""
 
     label: str
     events: List[Tuple[float, str]]
     ended_by: str
     end_time_s: float
     def table(self) -> Dict[str, np.ndarray]:
-        """The CSV's columns as arrays."""
+        """The CSV's columns as float64 arrays at full precision."""
+    def save_csv(self, path: str) -> None: ...
 
-def invoke(argv: List[str]) -> Dict[str, Any]:
-    """Runs the command line in process (GIL released): ``stdout`` and ``runs`` (a :class:`RunHandle` each)."""
+class Outcome:
+    """A maneuver's metrics and runs."""
 
-def csv_table(text: str) -> Dict[str, np.ndarray]:
-    """The columns of a CSV text as arrays (float64, or bool for true/false columns)."""
+    def metrics(self) -> Dict[str, Any]: ...
+    def runs(self) -> List[RunHandle]: ...
+    def save_rrd(self, path: str) -> None: ...
 
-def toml_from_json(json: str) -> str:
-    """A maneuver file's TOML text from a dict's JSON text."""
+class Simulator:
+    """A vehicle checked once, its models derived once."""
 
-def resolve_vehicle_path(text: str, base_dir: str) -> str:
-    """The text with a relative vehicle path made absolute from ``base_dir``."""
-
-def vehicle_file(base: str, coefficients: Optional[Dict[str, float]] = None) -> str:
-    """A preset's or vehicle file's TOML with coefficient overrides."""
-
-def vehicle_json(base: str, coefficients: Optional[Dict[str, float]] = None) -> str:
-    """The vehicle of :func:`vehicle_file` as JSON text."""
-
-class Stepper:
-    """N vehicles driven step by step (the Gymnasium environments' engine)."""
-
-    columns: List[str]
     def __init__(
         self,
-        vehicle: str,
-        count: int,
-        dof: int,
-        sample_rate_hz: float,
+        vehicle: Vehicle,
         dorsal_x: Optional[float] = None,
         dorsal_area: Optional[float] = None,
         dorsal_angle: Optional[float] = None,
         no_dorsal: bool = False,
     ) -> None: ...
+    def vehicle(self) -> Vehicle: ...
+    def maneuver(self, key: str, keywords: Dict[str, Any]) -> Outcome: ...
+    def coeffs(self) -> Dict[str, Any]: ...
+    def stability(self, speed: Optional[float] = None) -> Dict[str, Any]: ...
+    def sensitivity(self, maneuver: str = "turn", rudder: float = 10.0, step: float = 1.0) -> Dict[str, Any]: ...
+    def uncertainty(
+        self,
+        samples: int,
+        seed: int = 1,
+        maneuver: str = "turn",
+        rudder: float = 10.0,
+        uncertainty: Optional[str] = None,
+    ) -> Dict[str, Any]: ...
+
+def run_file(path: str) -> Outcome: ...
+def run_maneuver(base_dir: str, text: Optional[str] = None, table: Optional[Dict[str, Any]] = None) -> Outcome: ...
+def sweep_text(argv: List[str]) -> str:
+    """Runs a sweep's command line in process (GIL released): what it prints."""
+
+def csv_table(text: str) -> Dict[str, np.ndarray]:
+    """The columns of a CSV text as arrays (float64, or bool for true/false columns)."""
+
+def parse_range(name: str, text: str) -> List[float]: ...
+def maneuver_keywords() -> List[Tuple[str, List[str]]]: ...
+
+class Stepper:
+    """N vehicles driven step by step (the Gymnasium environments' engine)."""
+
+    columns: List[str]
+    def __init__(self, simulator: Simulator, count: int, dof: int, sample_rate_hz: float) -> None: ...
     def reset(
         self,
         index: int,

@@ -147,7 +147,7 @@ class _Core:
         limits = v.as_dict()["limits"]
         self.max_rudder_rad = math.radians(limits["max_rudder_deg"])
         self.max_dorsal_rad = math.radians(limits["max_dorsal_angle_deg"])
-        self.stepper = _dorsal.Stepper(v._file_text(), num_envs, self.task.dof, rate_hz, **v._fin)
+        self.stepper = _dorsal.Stepper(v.simulator(), num_envs, self.task.dof, rate_hz)
         self.rows = np.zeros((num_envs, len(_COLUMN)))
 
     def action_dim(self) -> int:

@@ -1,5 +1,5 @@
-"""What a run returns: its metrics (the CLI's ``--json``), its time history as NumPy arrays, its events; and
-tables (a sweep's) as dicts of arrays."""
+"""What a run returns: its metrics (exactly the CLI's ``--json``, as Python objects), its time history as NumPy
+arrays at full precision, its events; and tables (a sweep's) as dicts of arrays."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
-from ._cli import call
+from .errors import DorsalError
 
 __all__ = ["Run", "Table"]
 
@@ -41,34 +41,34 @@ class Run:
     - ``metrics``: a dict with exactly the keys and values of the CLI's ``--json``;
     - ``t``: the output times (s), a float64 array;
     - ``table``: the time history, a :class:`Table` keyed by the CSV's column names (``x_m``, ``heading_deg``, …;
-      ``docs/maneuvers.md``); an empty setpoint is NaN; computed when first asked for;
+      ``docs/maneuvers.md``) at full precision (the CSV rounds them); an absent setpoint is NaN; computed when
+      first asked for;
     - ``events``: the program steps that fired, a list of ``(time_s, label)``;
     - ``ended_by``: ``duration``, ``stop``, ``broached``, ``seabed`` or ``last_waypoint``;
     - ``runs``: every run behind the metrics (a pull-out's turn to port, a spiral's branches), each a ``Run``.
 
-    A run pickles (its data, not the simulation) and saves its CSV and recording as the CLI writes them.
+    A run saves its CSV and recording as the CLI writes them (from the run kept, not simulated again). It pickles
+    its data (metrics, events, table), not the simulation: a run unpickled cannot save.
     """
 
-    def __init__(self, argv: Sequence[Any], metrics: Dict[str, Any], handle: Any, runs: List["Run"]):
-        self._argv = list(argv)
+    def __init__(self, metrics: Dict[str, Any], handle: Any, outcome: Any):
         self._handle = handle
+        self._outcome = outcome
         self._table: Optional[Table] = None
         self.metrics: Dict[str, Any] = metrics
         self.label: str = handle.label
-        self.events: List[Tuple[float, str]] = [(float(t), str(label)) for t, label in handle.events]
+        self.events: List[Tuple[float, str]] = list(handle.events)
         self.ended_by: str = handle.ended_by
-        self.end_time_s: float = float(handle.end_time_s)
-        self.runs: List[Run] = runs
+        self.end_time_s: float = handle.end_time_s
+        self.runs: List[Run] = [self]
 
     @classmethod
-    def _of(cls, argv: Sequence[Any], metrics: Dict[str, Any], handles: List[Any]) -> "Run":
-        """The primary run (the first) with every run of the invocation beside it."""
-        all_runs = [cls(argv, metrics, h, []) for h in handles]
-        primary = all_runs[0]
-        primary.runs = all_runs
-        for r in all_runs[1:]:
-            r.runs = [r]
-        return primary
+    def _of(cls, outcome: Any) -> "Run":
+        """The primary run of an outcome (the extension's) with every run of it beside it."""
+        metrics = outcome.metrics()
+        all_runs = [cls(metrics, h, outcome) for h in outcome.runs()]
+        all_runs[0].runs = all_runs
+        return all_runs[0]
 
     @property
     def table(self) -> Table:
@@ -82,6 +82,7 @@ class Run:
         state = dict(self.__dict__)
         state["_table"] = self.table
         state["_handle"] = None
+        state["_outcome"] = None
         return state
 
     @property
@@ -93,18 +94,19 @@ class Run:
         """The time history as a ``pandas.DataFrame``."""
         return self.table.to_pandas()
 
-    def _save(self, flag: str, path: "os.PathLike[str] | str") -> None:
-        # The same invocation again, writing the file as the CLI writes it (atomically; the same numbers: the
-        # engine is deterministic).
-        call(self._argv + [flag, os.fspath(path)])
+    def _kept(self, what: str) -> Any:
+        if self._handle is None:
+            raise DorsalError(f"{what}: an unpickled run keeps its data, not its simulation; save before pickling")
+        return self._handle
 
     def save_csv(self, path: "os.PathLike[str] | str") -> None:
-        """Writes the time history as the CLI's ``--csv PATH`` does."""
-        self._save("--csv", path)
+        """Writes this run's time history as the CLI's ``--csv PATH`` does (atomically, the same bytes)."""
+        self._kept("save_csv").save_csv(os.fspath(path))
 
     def save_rrd(self, path: "os.PathLike[str] | str") -> None:
-        """Writes the rerun recording the CLI's ``--rrd PATH`` writes."""
-        self._save("--rrd", path)
+        """Writes the rerun recording of the maneuver's runs as the CLI's ``--rrd PATH`` writes it."""
+        self._kept("save_rrd")
+        self._outcome.save_rrd(os.fspath(path))
 
     def __repr__(self) -> str:
         return f"<dorsal.Run {self.label!r}: {len(self.t)} samples to {self.end_time_s:.2f} s, ended by {self.ended_by}>"

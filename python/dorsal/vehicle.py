@@ -2,14 +2,14 @@
 
 from __future__ import annotations
 
-import json
+import numbers
 import os
-from typing import Any, Dict, List, Optional, Union
+from typing import Any, Dict, Optional, Union
 
 from . import _dorsal
-from ._cli import DorsalError, Inline, call_json, flag_args, keyword_message
+from .errors import ParameterError
 
-__all__ = ["Vehicle", "PRESETS", "vehicle_args"]
+__all__ = ["Vehicle", "PRESETS", "FIN_KEYWORDS"]
 
 #: The presets dorsal ships (``dorsal --help`` lists them too).
 PRESETS = (
@@ -19,35 +19,60 @@ PRESETS = (
     "remus100-prestero2001-table",
 )
 
+#: The keywords that change the dorsal fin of a run's vehicle (the CLI's ``--dorsal-x``, …).
+FIN_KEYWORDS = ("dorsal_x", "dorsal_area", "dorsal_angle", "no_dorsal")
+
+
+def fin_changes(given: Dict[str, Any]) -> Dict[str, Any]:
+    """The dorsal fin's changes among keyword arguments, checked: numbers for the fin's x (m), area (m²) and angle
+    (deg), a bool for ``no_dorsal``, which conflicts with the others."""
+    fin: Dict[str, Any] = {}
+    for name in FIN_KEYWORDS[:3]:
+        value = given.get(name)
+        if value is None:
+            continue
+        if isinstance(value, bool) or not isinstance(value, numbers.Real):
+            raise ParameterError(f"{name}: expected a number, got {type(value).__name__} {value!r}", name)
+        fin[name] = float(value)
+    if given.get("no_dorsal"):
+        if fin:
+            first = next(iter(fin))
+            raise ParameterError(f"no_dorsal: conflicts with {first} (which erects the fin)", "no_dorsal")
+        fin["no_dorsal"] = True
+    return fin
+
 
 class Vehicle:
     """A vehicle: a preset name or a vehicle file (TOML), with the dorsal fin's changes and coefficient overrides.
 
     ``Vehicle("remus100-trakht2019").with_fin(x=0.15, angle=-10)`` is the vehicle of ``--dorsal-x 0.15
     --dorsal-angle -10``. A vehicle is immutable: ``with_*`` return a new one. Pass it as ``vehicle=`` to any
-    function.
+    function, or make a :class:`dorsal.Simulator` of it to run many maneuvers on models derived once. The file is
+    read (and checked) once, when the vehicle is made.
     """
 
     def __init__(self, source: Union[str, "os.PathLike[str]"] = PRESETS[0]) -> None:
         """``source``: a preset name (:data:`PRESETS`) or the path of a vehicle file."""
-        self._source = os.fspath(source) if not isinstance(source, str) else source
+        self._source = os.fspath(source)
+        self._base = _dorsal.Vehicle.load(self._source)
         self._fin: Dict[str, Any] = {}
         self._coefficients: Dict[str, float] = {}
-        # Checked now: an unknown preset or a bad file is named here, not at the first run.
-        self._file_text()
+        self._simulator: Optional[Any] = None
 
     @classmethod
     def preset(cls, name: str) -> "Vehicle":
         """The preset ``name``."""
         if name not in PRESETS:
-            raise DorsalError(f"vehicle {name!r}: not a preset (one of {', '.join(PRESETS)}) or a file")
+            raise ParameterError(f"vehicle {name!r}: not a preset (one of {', '.join(PRESETS)}) or a file", "vehicle")
         return cls(name)
 
     def _copy(self) -> "Vehicle":
         other = Vehicle.__new__(Vehicle)
         other._source = self._source
+        other._base = self._base
         other._fin = dict(self._fin)
         other._coefficients = dict(self._coefficients)
+        other._simulator = None
         return other
 
     def with_fin(
@@ -57,10 +82,9 @@ class Vehicle:
         planform area (m²), ``angle`` (deg, positive as a positive rudder); what is not given stays the file's."""
         other = self._copy()
         other._fin.pop("no_dorsal", None)
-        for key, value in (("dorsal_x", x), ("dorsal_area", area), ("dorsal_angle", angle)):
-            if value is not None:
-                other._fin[key] = value
-        if not any(k in other._fin for k in ("dorsal_x", "dorsal_area", "dorsal_angle")):
+        given = fin_changes({"dorsal_x": x, "dorsal_area": area, "dorsal_angle": angle})
+        other._fin.update(given)
+        if not any(k in other._fin for k in FIN_KEYWORDS[:3]):
             # Erected where the file puts it: its own x, given explicitly (as `--dorsal-x` does).
             other._fin["dorsal_x"] = self.as_dict()["dorsal_fin"]["x_m"]
         return other
@@ -73,34 +97,47 @@ class Vehicle:
 
     def with_coefficients(self, **values: float) -> "Vehicle":
         """The vehicle with derived coefficients overridden by name (SI, the keys of :meth:`coefficients`:
-        ``Yvv=-150.0``), as a vehicle file's ``[coefficients]`` table does."""
+        ``Yvv=-150.0``), as a vehicle file's ``[coefficients]`` table does (checked when it is run)."""
         other = self._copy()
+        for name, value in values.items():
+            if isinstance(value, bool) or not isinstance(value, numbers.Real):
+                raise ParameterError(f"{name}: expected a number, got {type(value).__name__} {value!r}", name)
         other._coefficients.update({k: float(v) for k, v in values.items()})
+        other._base = self._base.with_coefficients({k: float(v) for k, v in values.items()})
         return other
 
-    def _file_text(self) -> str:
-        """The vehicle file's TOML with the coefficient overrides (the fin's changes are flags)."""
-        try:
-            return _dorsal.vehicle_file(self._source, self._coefficients or None)
-        except DorsalError as e:
-            raise DorsalError(keyword_message(str(e))) from None
+    def simulator(self) -> Any:
+        """This vehicle's simulator (made once: the vehicle checked, its models derived): the extension's
+        ``Simulator``, shared by every run of this vehicle."""
+        if self._simulator is None:
+            self._simulator = _dorsal.Simulator(self._base, **self._fin)
+        return self._simulator
 
     def to_toml(self) -> str:
-        """The vehicle file (TOML) of this vehicle, the fin's changes not included."""
-        return self._file_text()
+        """The vehicle file (TOML) of this vehicle, with its coefficient overrides; the fin's changes not
+        included."""
+        return self._base.to_toml()
 
     def as_dict(self) -> Dict[str, Any]:
         """The vehicle file as a dict (its tables: ``hull``, ``dorsal_fin``, …; the fin's changes not included)."""
-        try:
-            return json.loads(_dorsal.vehicle_json(self._source, self._coefficients or None))
-        except DorsalError as e:
-            raise DorsalError(keyword_message(str(e))) from None
+        return self._base.as_dict()
 
     def coefficients(self) -> Dict[str, float]:
         """Every derived hydrodynamic coefficient: the keys and values of ``dorsal coeffs --json`` (SI, angles in
         rad)."""
-        values, _ = call_json(["coeffs"] + vehicle_args(self))
-        return values
+        return self.simulator().coeffs()
+
+    def __getstate__(self) -> Dict[str, Any]:
+        return {"source": self._source, "fin": self._fin, "coefficients": self._coefficients}
+
+    def __setstate__(self, state: Dict[str, Any]) -> None:
+        self._source = state["source"]
+        self._base = _dorsal.Vehicle.load(self._source)
+        if state["coefficients"]:
+            self._base = self._base.with_coefficients(state["coefficients"])
+        self._fin = dict(state["fin"])
+        self._coefficients = dict(state["coefficients"])
+        self._simulator = None
 
     def __repr__(self) -> str:
         parts = [repr(self._source)]
@@ -118,16 +155,3 @@ class Vehicle:
 
     def __hash__(self) -> int:
         return hash((self._source, tuple(sorted(self._fin.items())), tuple(sorted(self._coefficients.items()))))
-
-
-def vehicle_args(vehicle: Union[None, str, "os.PathLike[str]", Vehicle]) -> List[Any]:
-    """The flags that give ``vehicle`` to a subcommand: a preset, a file, or a :class:`Vehicle` (whose coefficient
-    overrides travel as a vehicle file's text, its fin as the dorsal flags)."""
-    if vehicle is None:
-        return []
-    if isinstance(vehicle, Vehicle):
-        source: Any = Inline(vehicle._file_text(), "(the Vehicle's file)") if vehicle._coefficients else vehicle._source
-        return ["--vehicle", source] + flag_args(vehicle._fin)
-    if isinstance(vehicle, (str, os.PathLike)):
-        return ["--vehicle", os.fspath(vehicle)]
-    raise DorsalError(f"vehicle: expected a preset name, a path or a dorsal.Vehicle, got {type(vehicle).__name__}")

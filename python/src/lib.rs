@@ -1,41 +1,142 @@
-//! `dorsal._dorsal`: the extension behind the Python package. It runs dorsal's command line in process
-//! ([`dorsal::cli::capture`]) with the GIL released and hands back what the CLI prints and the runs it made, their
-//! time histories as NumPy arrays keyed by the CSV's column names. The Python modules beside it build the command
-//! lines from keyword arguments and shape the results; nothing here duplicates the library.
+//! `dorsal._dorsal`: the extension behind the Python package, on the library's typed front door. A [`Vehicle`] is
+//! read once; a [`Simulator`] validates it and derives its models once, then runs any number of the catalogue's
+//! maneuvers from keyword arguments ([`dorsal::maneuvers::keywords`]: their names, defaults and checks are the
+//! library's), and the studies; results come back as Python objects straight from the library's `Serialize` types
+//! (no text between), time histories as NumPy arrays at full precision, and errors as the classes of
+//! `dorsal.errors` with the keyword or file field they blame. Every run releases the GIL.
+//!
+//! The sweep alone still goes through the command line in process ([`dorsal::cli::capture`]): its per-point loop
+//! has not moved into the library yet.
 
 use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
 
 use numpy::{IntoPyArray, PyArrayMethods};
-use pyo3::create_exception;
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
+use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString};
 
-use dorsal::cli::capture::{self, Captured};
-use dorsal::engine::history::run_csv;
+use dorsal::analysis::stability::Stability;
+use dorsal::analysis::stability_report::StabilityReport;
+use dorsal::engine::program::ProgramError;
+use dorsal::engine::RunError;
+use dorsal::input::InputFileError;
+use dorsal::maneuvers::keywords::{KeywordError, KeywordValue, Keywords};
+use dorsal::maneuvers::run_summary::ProgramRun;
+use dorsal::maneuvers::scenario::{parse_maneuver_file, ManeuverFileError};
+use dorsal::maneuvers::{LabelledRun, ParameterError, Standard, StandardError};
+use dorsal::model::table::CoefficientValues;
+use dorsal::model::validation::OverrideError;
+use dorsal::model::vehicle::{DorsalOverride, VehicleError};
+use dorsal::studies::sensitivity::{sensitivity, study_vehicles, Measured, SensitivityReport, MAX_STEP_PCT};
+use dorsal::studies::uncertainty::{
+    distributions_from_toml, monte_carlo, vehicle_distributions, DistributionsError, UncertaintyReport, MAX_SAMPLES,
+};
 
-create_exception!(
-    _dorsal,
-    DorsalError,
-    PyValueError,
-    "A bad argument, file or maneuver, or a run that failed: the command line's message, the argument named."
-);
+/// The fastest straight run a stability analysis trims (m/s), as `dorsal stability --speed`.
+const MAX_SPEED_M_S: f64 = 10.0;
 
-/// Runs `f` on this thread with the GIL released, a Rust panic turned into a `DorsalError`.
-fn detached<T: Send>(py: Python<'_>, f: impl FnOnce() -> Result<T, String> + Send) -> PyResult<T> {
-    let outcome = py.detach(|| std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)));
-    match outcome {
-        Ok(Ok(value)) => Ok(value),
-        Ok(Err(message)) => Err(DorsalError::new_err(message)),
-        Err(panic) => {
-            let what = panic
-                .downcast_ref::<String>()
-                .cloned()
-                .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
-                .unwrap_or_else(|| "unknown".into());
-            Err(DorsalError::new_err(format!(
-                "internal error (a bug in dorsal; please report it): {what}"
-            )))
+/// A failure as the Python package raises it: its class in `dorsal.errors`, its message and the keyword or file
+/// field it blames.
+struct Failure {
+    class: &'static str,
+    message: String,
+    field: Option<String>,
+}
+
+impl Failure {
+    fn new(class: &'static str, message: impl Into<String>, field: Option<String>) -> Self {
+        Self {
+            class,
+            message: message.into(),
+            field,
+        }
+    }
+
+    /// A keyword's problem: `keyword value: reason`.
+    fn parameter(keyword: &str, value: &str, reason: &str) -> Self {
+        let message = if value.is_empty() {
+            format!("{keyword}: {reason}")
+        } else {
+            format!("{keyword} {value}: {reason}")
+        };
+        Self::new("ParameterError", message, Some(keyword.to_string()))
+    }
+
+    /// A vehicle's problem, blaming its file field where it has one (else `vehicle`).
+    fn vehicle(e: &VehicleError) -> Self {
+        let field = e.field().unwrap_or("vehicle").to_string();
+        Self::new("VehicleError", chain(e), Some(field))
+    }
+
+    /// A vehicle file that could not be read or used.
+    fn input(e: &InputFileError) -> Self {
+        let field = match e {
+            InputFileError::Vehicle { source, .. } => source.field(),
+            _ => None,
+        };
+        Self::new("VehicleError", chain(e), Some(field.unwrap_or("vehicle").to_string()))
+    }
+
+    /// A dorsal-fin override that does not fit, blaming its keyword.
+    fn fin(e: &OverrideError) -> Self {
+        match e {
+            OverrideError::Vehicle(v) => Self::vehicle(v),
+            _ => Self::new(
+                "ParameterError",
+                e.message(|k| k.to_string()),
+                Some(e.keyword().unwrap_or("dorsal_area").to_string()),
+            ),
+        }
+    }
+
+    /// A maneuver file's problem, blaming its field.
+    fn program(e: &ProgramError) -> Self {
+        Self::new("ManeuverError", e.to_string(), Some(e.field.clone()))
+    }
+
+    /// A run that failed, its maneuver file's fields named by `keyword_of` where a keyword sets them.
+    fn run(e: &RunError, keyword_of: &dyn Fn(&str) -> Option<&'static str>) -> Self {
+        match e {
+            RunError::Program(p) => {
+                let keywords: Option<Vec<&str>> = p.field.split(" × ").map(keyword_of).collect();
+                match keywords {
+                    Some(k) => Self::new(
+                        "ParameterError",
+                        format!("{}: {}", k.join(" × "), p.reason),
+                        Some(k[0].to_string()),
+                    ),
+                    None => Self::program(p),
+                }
+            }
+            RunError::Model(m) => Self::new("VehicleError", m.to_string(), Some("vehicle".into())),
+            RunError::Integration(_) => Self::new("ManeuverError", chain(e), None),
+        }
+    }
+
+    /// A standard maneuver that could not be run, its parameters named by their keywords.
+    fn standard(e: &StandardError, standard: &Standard) -> Self {
+        let keyword_of = |field: &str| standard.keyword_of(field);
+        match e {
+            StandardError::Parameter(p) => Self::named(p, &keyword_of),
+            StandardError::Run(r) => Self::run(r, &keyword_of),
+            StandardError::Vehicle(v) => Self::vehicle(v),
+        }
+    }
+
+    /// A parameter's problem under its keyword.
+    fn named(p: &ParameterError, keyword_of: &dyn Fn(&str) -> Option<&'static str>) -> Self {
+        Self::parameter(keyword_of(p.field).unwrap_or(p.field), &p.value, &p.reason)
+    }
+
+    /// The Python exception.
+    fn into_py(self, py: Python<'_>) -> PyErr {
+        let made = py
+            .import("dorsal.errors")
+            .and_then(|m| m.getattr(self.class))
+            .and_then(|class| class.call1((self.message, self.field)));
+        match made {
+            Ok(instance) => PyErr::from_value(instance),
+            Err(e) => e,
         }
     }
 }
@@ -51,54 +152,463 @@ fn chain(e: &dyn std::error::Error) -> String {
     message
 }
 
-/// The columns of a CSV text: each a float64 array (an empty cell is NaN), or a bool array when every cell is
-/// `true` or `false`; in the header's order.
-fn columns(text: &str) -> Vec<(String, Column)> {
-    let mut lines = text.lines();
-    let Some(header) = lines.next() else {
-        return Vec::new();
+/// Runs `f` with the GIL released, a failure raised as its Python class and a Rust panic as a `DorsalError`.
+fn detached<T: Send>(py: Python<'_>, f: impl FnOnce() -> Result<T, Failure> + Send) -> PyResult<T> {
+    let outcome = py.detach(|| std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)));
+    match outcome {
+        Ok(Ok(value)) => Ok(value),
+        Ok(Err(failure)) => Err(failure.into_py(py)),
+        Err(panic) => {
+            let what = panic
+                .downcast_ref::<String>()
+                .cloned()
+                .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
+                .unwrap_or_else(|| "unknown".into());
+            Err(Failure::new(
+                "DorsalError",
+                format!("internal error (a bug in dorsal; please report it): {what}"),
+                None,
+            )
+            .into_py(py))
+        }
+    }
+}
+
+/// A serialised result as Python objects: objects as dicts, arrays as lists, numbers as int or float, null as
+/// None.
+fn to_py<'py>(py: Python<'py>, value: &serde_json::Value) -> PyResult<Bound<'py, PyAny>> {
+    use serde_json::Value;
+    Ok(match value {
+        Value::Null => py.None().into_bound(py),
+        Value::Bool(b) => PyBool::new(py, *b).to_owned().into_any(),
+        Value::Number(n) => match (n.as_i64(), n.as_u64()) {
+            (Some(i), _) => i.into_pyobject(py)?.into_any(),
+            (None, Some(u)) => u.into_pyobject(py)?.into_any(),
+            (None, None) => PyFloat::new(py, n.as_f64().unwrap_or(f64::NAN)).into_any(),
+        },
+        Value::String(s) => PyString::new(py, s).into_any(),
+        Value::Array(items) => {
+            let list = PyList::empty(py);
+            for item in items {
+                list.append(to_py(py, item)?)?;
+            }
+            list.into_any()
+        }
+        Value::Object(map) => {
+            let dict = PyDict::new(py);
+            for (k, v) in map {
+                dict.set_item(k, to_py(py, v)?)?;
+            }
+            dict.into_any()
+        }
+    })
+}
+
+/// A library result as Python objects ([`to_py`] of its serialisation).
+fn result_to_py<'py>(py: Python<'py>, value: &impl serde::Serialize) -> PyResult<Bound<'py, PyAny>> {
+    let value = serde_json::to_value(value)
+        .map_err(|e| Failure::new("DorsalError", format!("internal error: {e}"), None).into_py(py))?;
+    to_py(py, &value)
+}
+
+/// One keyword argument's value: None is not given; bool, int, float, str, a path, or a sequence of numbers.
+fn keyword_value(name: &str, value: &Bound<'_, PyAny>) -> Result<Option<KeywordValue>, Failure> {
+    if value.is_none() {
+        return Ok(None);
+    }
+    let wrong = || {
+        let kind = value
+            .get_type()
+            .name()
+            .map_or_else(|_| "?".to_string(), |n| n.to_string());
+        Failure::parameter(
+            name,
+            &format!("({kind})"),
+            "expected a number, a text, True/False or a list of numbers",
+        )
     };
-    let names: Vec<&str> = header.split(',').collect();
-    let mut cells: Vec<Vec<&str>> = vec![Vec::new(); names.len()];
-    for line in lines.filter(|l| !l.is_empty()) {
-        for (column, cell) in cells.iter_mut().zip(line.split(',')) {
-            column.push(cell);
+    if value.is_instance_of::<PyBool>() {
+        return Ok(Some(KeywordValue::Flag(value.extract::<bool>().map_err(|_| wrong())?)));
+    }
+    if value.is_instance_of::<PyInt>() {
+        return value
+            .extract::<i64>()
+            .map(|i| Some(KeywordValue::Integer(i)))
+            .map_err(|_| wrong());
+    }
+    if value.is_instance_of::<PyFloat>() {
+        return Ok(Some(KeywordValue::Number(value.extract::<f64>().map_err(|_| wrong())?)));
+    }
+    if let Ok(text) = value.extract::<String>() {
+        return Ok(Some(KeywordValue::Text(text)));
+    }
+    if let Ok(path) = value.extract::<PathBuf>() {
+        return Ok(Some(KeywordValue::Text(path.to_string_lossy().into_owned())));
+    }
+    // NumPy scalars: an integer type has __index__, a float type __float__.
+    if value.hasattr("__index__").unwrap_or(false) {
+        if let Ok(i) = value.extract::<i64>() {
+            return Ok(Some(KeywordValue::Integer(i)));
         }
     }
-    names
-        .into_iter()
-        .zip(cells)
-        .map(|(name, cells)| {
-            let column = if !cells.is_empty() && cells.iter().all(|c| *c == "true" || *c == "false") {
-                Column::Bool(cells.iter().map(|c| *c == "true").collect())
+    if let Ok(v) = value.extract::<f64>() {
+        return Ok(Some(KeywordValue::Number(v)));
+    }
+    value
+        .extract::<Vec<f64>>()
+        .map(|v| Some(KeywordValue::Numbers(v)))
+        .map_err(|_| wrong())
+}
+
+/// The keyword arguments of a call (None values left out).
+fn keywords_of(given: &Bound<'_, PyDict>) -> Result<Keywords, Failure> {
+    let mut kw = Keywords::new();
+    for (name, value) in given.iter() {
+        let name: String = name
+            .extract()
+            .map_err(|_| Failure::new("ParameterError", "keyword names must be text", None))?;
+        if let Some(v) = keyword_value(&name, &value)? {
+            kw.insert(name, v);
+        }
+    }
+    Ok(kw)
+}
+
+/// A maneuver given as a dict: its tables as a maneuver file's TOML.
+fn toml_of(value: &Bound<'_, PyAny>, path: &str) -> Result<toml::Value, Failure> {
+    let bad = |what: &str| {
+        Failure::new(
+            "ManeuverError",
+            format!("maneuver field `{path}`: {what}"),
+            Some(path.trim_start_matches('.').to_string()),
+        )
+    };
+    if let Ok(dict) = value.cast::<PyDict>() {
+        let mut table = toml::Table::new();
+        for (k, v) in dict.iter() {
+            let key: String = k.extract().map_err(|_| bad("a table's keys must be text"))?;
+            let here = if path.is_empty() {
+                key.clone()
             } else {
-                Column::Float(cells.iter().map(|c| c.parse::<f64>().unwrap_or(f64::NAN)).collect())
+                format!("{path}.{key}")
             };
-            (name.to_string(), column)
-        })
-        .collect()
-}
-
-/// One column of a table.
-enum Column {
-    Float(Vec<f64>),
-    Bool(Vec<bool>),
-}
-
-/// A table as a dict of NumPy arrays, in its column order.
-fn table<'py>(py: Python<'py>, columns: Vec<(String, Column)>) -> PyResult<Bound<'py, PyDict>> {
-    let dict = PyDict::new(py);
-    for (name, column) in columns {
-        match column {
-            Column::Float(v) => dict.set_item(name, v.into_pyarray(py))?,
-            Column::Bool(v) => dict.set_item(name, v.into_pyarray(py))?,
+            table.insert(key, toml_of(&v, &here)?);
+        }
+        return Ok(toml::Value::Table(table));
+    }
+    if value.is_instance_of::<PyBool>() {
+        return Ok(toml::Value::Boolean(value.extract().map_err(|_| bad("not a bool"))?));
+    }
+    if value.is_instance_of::<PyInt>() {
+        return Ok(toml::Value::Integer(
+            value.extract().map_err(|_| bad("an integer out of range"))?,
+        ));
+    }
+    if let Ok(v) = value.extract::<f64>() {
+        if value.is_instance_of::<PyFloat>() || value.hasattr("__float__").unwrap_or(false) {
+            return Ok(toml::Value::Float(v));
         }
     }
-    Ok(dict)
+    if let Ok(s) = value.extract::<String>() {
+        return Ok(toml::Value::String(s));
+    }
+    if let Ok(items) = value.extract::<Vec<Bound<'_, PyAny>>>() {
+        let array = items
+            .iter()
+            .enumerate()
+            .map(|(i, v)| toml_of(v, &format!("{path}[{i}]")))
+            .collect::<Result<_, _>>()?;
+        return Ok(toml::Value::Array(array));
+    }
+    if value.is_none() {
+        return Err(bad("None is not a value (leave the field out)"));
+    }
+    Err(bad("expected a table, a list, a number, a bool or a text"))
 }
 
-/// One run an invocation made, kept as the engine left it: its label, events and ending at once, its time history
-/// (the CSV's columns) when asked for.
+/// A vehicle: a preset or a vehicle file, with any coefficient overrides (checked when a simulator is made).
+#[pyclass(module = "dorsal._dorsal", frozen)]
+struct Vehicle {
+    vehicle: dorsal::Vehicle,
+}
+
+#[pymethods]
+impl Vehicle {
+    /// The preset `source`, or the vehicle file at that path (read and checked now).
+    #[staticmethod]
+    fn load(py: Python<'_>, source: PathBuf) -> PyResult<Self> {
+        let source = source.to_string_lossy().into_owned();
+        detached(py, move || {
+            dorsal::input::load_vehicle("vehicle", &source)
+                .map(|vehicle| Self { vehicle })
+                .map_err(|e| Failure::input(&e))
+        })
+    }
+
+    /// A vehicle file's TOML text, checked.
+    #[staticmethod]
+    fn from_toml(py: Python<'_>, text: String) -> PyResult<Self> {
+        detached(py, move || {
+            dorsal::Vehicle::from_toml_str(&text)
+                .map(|vehicle| Self { vehicle })
+                .map_err(|e| Failure::vehicle(&e))
+        })
+    }
+
+    /// The vehicle with derived coefficients overridden by name (SI), as a `[coefficients]` table does.
+    fn with_coefficients(&self, coefficients: BTreeMap<String, f64>) -> Self {
+        let mut vehicle = self.vehicle.clone();
+        vehicle.coefficients.extend(coefficients);
+        Self { vehicle }
+    }
+
+    /// The vehicle file (TOML).
+    fn to_toml(&self) -> String {
+        self.vehicle.to_toml_string()
+    }
+
+    /// The vehicle file's tables as a dict.
+    fn as_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        result_to_py(py, &self.vehicle)
+    }
+
+    /// Its name.
+    #[getter]
+    fn name(&self) -> &str {
+        &self.vehicle.name
+    }
+}
+
+/// A vehicle ready to run: validated, its models (fin retracted and erected) derived once; every method runs on
+/// them.
+#[pyclass(module = "dorsal._dorsal", frozen)]
+struct Simulator {
+    simulator: dorsal::Simulator,
+}
+
+#[pymethods]
+impl Simulator {
+    /// `vehicle` with its dorsal fin's changes (`dorsal_x` m, `dorsal_area` m², `dorsal_angle` deg: any erects it;
+    /// `no_dorsal` retracts it), checked; a value out of range names its keyword.
+    #[new]
+    #[pyo3(signature = (vehicle, dorsal_x = None, dorsal_area = None, dorsal_angle = None, no_dorsal = false))]
+    fn new(
+        py: Python<'_>,
+        vehicle: &Vehicle,
+        dorsal_x: Option<f64>,
+        dorsal_area: Option<f64>,
+        dorsal_angle: Option<f64>,
+        no_dorsal: bool,
+    ) -> PyResult<Self> {
+        let base = vehicle.vehicle.clone();
+        detached(py, move || {
+            for (name, v) in [
+                ("dorsal_x", dorsal_x),
+                ("dorsal_area", dorsal_area),
+                ("dorsal_angle", dorsal_angle),
+            ] {
+                if let Some(v) = v.filter(|v| !v.is_finite()) {
+                    return Err(Failure::parameter(name, &v.to_string(), "not a finite number"));
+                }
+            }
+            let fin = DorsalOverride {
+                x_m: dorsal_x,
+                area_m2: dorsal_area,
+                angle_deg: dorsal_angle,
+                retract: no_dorsal,
+            };
+            let vehicle = fin.apply_given(&base).map_err(|e| Failure::fin(&e))?;
+            dorsal::Simulator::new(vehicle)
+                .map(|simulator| Self { simulator })
+                .map_err(|e| Failure::vehicle(&e))
+        })
+    }
+
+    /// The vehicle as run (its fin's changes applied).
+    fn vehicle(&self) -> Vehicle {
+        Vehicle {
+            vehicle: self.simulator.vehicle().clone(),
+        }
+    }
+
+    /// Runs the catalogue's maneuver `key` (`turn`, `zigzag`, …) with `keywords` (its parameters and the shared
+    /// run settings; None is not given).
+    fn maneuver(&self, py: Python<'_>, key: String, keywords: &Bound<'_, PyDict>) -> PyResult<Outcome> {
+        let kw = keywords_of(keywords).map_err(|f| f.into_py(py))?;
+        let simulator = self.simulator.clone();
+        detached(py, move || {
+            let (standard, options) = Standard::with_keywords(&key, kw).map_err(|e| match e {
+                KeywordError::Parameter(p) => Failure::parameter(p.field, &p.value, &p.reason),
+                KeywordError::Unexpected { keyword, of } => Failure::new(
+                    "ParameterError",
+                    format!("{keyword}: unexpected keyword argument of {}", of.replace('-', "_")),
+                    Some(keyword),
+                ),
+                KeywordError::UnknownManeuver(_) => {
+                    Failure::new("ParameterError", e.to_string(), Some("maneuver".into()))
+                }
+            })?;
+            let outcome = standard
+                .run_with(&simulator, &options)
+                .map_err(|e| Failure::standard(&e, &standard))?;
+            Ok(Outcome {
+                metrics: outcome.json,
+                runs: outcome.runs,
+            })
+        })
+    }
+
+    /// Every derived coefficient (SI, angles in rad) and the names the vehicle file overrode: `dorsal coeffs
+    /// --json`.
+    fn coeffs<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let values = CoefficientValues::of(self.simulator.model(), self.simulator.vehicle());
+        result_to_py(py, &values)
+    }
+
+    /// The straight run's trim and linear stability at `speed` (m/s; the vehicle's steady speed when None):
+    /// `dorsal stability --json`.
+    #[pyo3(signature = (speed = None))]
+    fn stability<'py>(&self, py: Python<'py>, speed: Option<f64>) -> PyResult<Bound<'py, PyAny>> {
+        let simulator = self.simulator.clone();
+        let report = detached(py, move || {
+            if let Some(s) = speed.filter(|s| !(*s > 0.0 && *s <= MAX_SPEED_M_S)) {
+                return Err(Failure::parameter(
+                    "speed",
+                    &s.to_string(),
+                    &format!("allowed (0, {MAX_SPEED_M_S}] m/s"),
+                ));
+            }
+            let s = Stability::analyse(simulator.model(), speed).map_err(|e| {
+                Failure::new(
+                    "ParameterError",
+                    e.to_string().replacen("--speed ", "speed ", 1),
+                    Some("speed".into()),
+                )
+            })?;
+            Ok(StabilityReport::new(&s, simulator.vehicle()))
+        })?;
+        result_to_py(py, &report)
+    }
+
+    /// Which input decides study `maneuver` (`turn`, `zigzag`, `stability`) at `rudder` (deg), bare and with the
+    /// fin, by central differences of `step` (%): `dorsal sensitivity --json`.
+    #[pyo3(signature = (maneuver = "turn".to_string(), rudder = 10.0, step = 1.0))]
+    fn sensitivity<'py>(
+        &self,
+        py: Python<'py>,
+        maneuver: String,
+        rudder: f64,
+        step: f64,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let vehicle = self.simulator.vehicle().clone();
+        let report = detached(py, move || {
+            if !(step > 0.0 && step <= MAX_STEP_PCT) {
+                return Err(Failure::parameter(
+                    "step",
+                    &step.to_string(),
+                    &format!("allowed (0, {MAX_STEP_PCT}] %"),
+                ));
+            }
+            let (bare, with_fin) = study_vehicles(&vehicle);
+            let measured = Measured::checked(&maneuver, rudder, &bare)
+                .map_err(|p| Failure::parameter(p.field, &p.value, &p.reason))?;
+            let s = sensitivity(measured, &bare, &with_fin, step / 100.0)
+                .map_err(|e| Failure::new("DorsalError", chain(&e), None))?;
+            Ok(SensitivityReport::new(&s, step))
+        })?;
+        result_to_py(py, &report)
+    }
+
+    /// Monte Carlo bands of study `maneuver`'s outputs over `samples` paired draws seeded `seed`, drawn from the
+    /// vehicle file's `[uncertainty]` table or that of the file `uncertainty`: `dorsal uncertainty --json`.
+    #[pyo3(signature = (samples, seed = 1, maneuver = "turn".to_string(), rudder = 10.0, uncertainty = None))]
+    fn uncertainty<'py>(
+        &self,
+        py: Python<'py>,
+        samples: i64,
+        seed: u64,
+        maneuver: String,
+        rudder: f64,
+        uncertainty: Option<PathBuf>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let vehicle = self.simulator.vehicle().clone();
+        let report = detached(py, move || {
+            let samples = usize::try_from(samples)
+                .ok()
+                .filter(|n| (1..=MAX_SAMPLES).contains(n))
+                .ok_or_else(|| {
+                    Failure::parameter("samples", &samples.to_string(), &format!("allowed 1 to {MAX_SAMPLES}"))
+                })?;
+            let (bare, with_fin) = study_vehicles(&vehicle);
+            let measured = Measured::checked(&maneuver, rudder, &bare)
+                .map_err(|p| Failure::parameter(p.field, &p.value, &p.reason))?;
+            let spread = match &uncertainty {
+                None => vehicle_distributions(&bare).map_err(|e| match e {
+                    DistributionsError::NoTable => Failure::parameter(
+                        "uncertainty",
+                        "",
+                        "the vehicle file has no [uncertainty] table: add one or give uncertainty=FILE",
+                    ),
+                    other => Failure::new("VehicleError", other.to_string(), Some("uncertainty".into())),
+                })?,
+                Some(path) => {
+                    let text = dorsal::input::read_text("uncertainty", path)
+                        .map_err(|e| Failure::new("ParameterError", chain(&e), Some("uncertainty".into())))?;
+                    distributions_from_toml(&text, &bare).map_err(|e| {
+                        Failure::new(
+                            "ParameterError",
+                            format!("uncertainty {}: {e}", path.display()),
+                            Some("uncertainty".into()),
+                        )
+                    })?
+                }
+            };
+            let u = monte_carlo(measured, &bare, &with_fin, &spread, samples, seed)
+                .map_err(|e| Failure::new("DorsalError", chain(&e), None))?;
+            Ok(UncertaintyReport::new(&u, &spread))
+        })?;
+        result_to_py(py, &report)
+    }
+}
+
+/// What a maneuver made: its metrics (the CLI's `--json`) and every run behind them, the primary first.
+#[pyclass(module = "dorsal._dorsal", frozen)]
+struct Outcome {
+    metrics: serde_json::Value,
+    runs: Vec<LabelledRun>,
+}
+
+#[pymethods]
+impl Outcome {
+    /// The metrics as Python objects: exactly what `dorsal … --json` prints, parsed.
+    fn metrics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        to_py(py, &self.metrics)
+    }
+
+    /// Every run, the primary first.
+    fn runs(&self) -> Vec<RunHandle> {
+        self.runs
+            .iter()
+            .map(|r| RunHandle {
+                label: r.label.clone(),
+                run: r.run.clone(),
+            })
+            .collect()
+    }
+
+    /// Writes the rerun recording of every run as the CLI's `--rrd PATH` does (atomically).
+    fn save_rrd(&self, py: Python<'_>, path: PathBuf) -> PyResult<()> {
+        let runs = self.runs.clone();
+        detached(py, move || {
+            let out = dorsal::output::AtomicOutput::reserve(&path, "path")
+                .map_err(|e| Failure::new("DorsalError", e.to_string(), Some("path".into())))?;
+            dorsal::record::file::save_runs(out, &runs)
+                .map_err(|e| Failure::new("DorsalError", chain(&e), Some("path".into())))
+        })
+    }
+}
+
+/// One run, kept as the engine left it.
 #[pyclass(module = "dorsal._dorsal", frozen)]
 struct RunHandle {
     label: String,
@@ -131,108 +641,150 @@ impl RunHandle {
         self.run.end_time_s()
     }
 
-    /// The time history: the CSV of `--csv` as a dict of arrays keyed by its column names (computed off the GIL).
+    /// The time history: a dict of float64 arrays keyed by the CSV's column names, at full precision (an absent
+    /// setpoint is NaN), computed off the GIL.
     fn table<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let run = self.run.clone();
-        let parsed = py.detach(move || columns(&run_csv(run.models(), run.result())));
-        table(py, parsed)
+        let table = py.detach(move || run.table());
+        let dict = PyDict::new(py);
+        for (name, values) in table.names.into_iter().zip(table.values) {
+            dict.set_item(name, values.into_pyarray(py))?;
+        }
+        Ok(dict)
+    }
+
+    /// Writes the time history as the CLI's `--csv PATH` does (atomically, the same bytes).
+    fn save_csv(&self, py: Python<'_>, path: PathBuf) -> PyResult<()> {
+        let run = self.run.clone();
+        detached(py, move || {
+            let fail = |e: &dyn std::error::Error| Failure::new("DorsalError", chain(e), Some("path".into()));
+            let mut out = dorsal::output::AtomicOutput::reserve(&path, "path").map_err(|e| fail(&e))?;
+            dorsal::engine::history::write_run_csv(run.models(), run.result(), &mut |chunk: &str| {
+                out.append(chunk.as_bytes())
+            })
+            .map_err(|e| fail(&e))?;
+            out.commit().map_err(|e| fail(&e))
+        })
     }
 }
 
-/// Runs the command line `argv` (without the program name) in process, the GIL released: returns a dict with
-/// `stdout` (what the CLI prints) and `runs` (a [`RunHandle`] per run it made). Raises `DorsalError` with the CLI's
-/// message.
+/// Runs a maneuver file (or a scenario's maneuver) of `text`, its relative vehicle path read from beside `file`:
+/// the summary of `dorsal run --json` and the runs.
+fn run_maneuver_text(text: &str, file: &Path) -> Result<Outcome, Failure> {
+    let (maneuver, _) = parse_maneuver_file(text).map_err(|e| match e {
+        ManeuverFileError::Program(p) => Failure::program(&p),
+        other => Failure::new("ManeuverError", other.to_string(), None),
+    })?;
+    let vehicle = dorsal::input::maneuver_vehicle(&maneuver, file).map_err(|e| match &e {
+        InputFileError::Choice(dorsal::engine::program::ChoiceError::OutOfRange { field, .. }) => {
+            Failure::new("ManeuverError", chain(&e), Some(format!("vehicle.{field}")))
+        }
+        _ => Failure::input(&e),
+    })?;
+    let standard = Standard::of_maneuver(&maneuver).map_err(|p| Failure::program(&p))?;
+    if let Some(s) = &standard {
+        s.check(&vehicle).map_err(|e| {
+            let field = format!("standard.{}", e.field);
+            Failure::new(
+                "ManeuverError",
+                format!("maneuver field `{field}` {}: {}", e.value, e.reason),
+                Some(field),
+            )
+        })?;
+    }
+    let simulator = dorsal::Simulator::new(vehicle).map_err(|e| Failure::vehicle(&e))?;
+    let program = ProgramRun::of(&simulator, &maneuver, standard.as_ref()).map_err(|e| match &e {
+        StandardError::Run(r) => Failure::run(r, &|_| None),
+        StandardError::Parameter(p) => {
+            Failure::new("ManeuverError", p.to_string(), Some(format!("standard.{}", p.field)))
+        }
+        StandardError::Vehicle(v) => Failure::vehicle(v),
+    })?;
+    let metrics = serde_json::to_value(program.summary())
+        .map_err(|e| Failure::new("DorsalError", format!("internal error: {e}"), None))?;
+    Ok(Outcome {
+        metrics,
+        runs: program.runs(),
+    })
+}
+
+/// Runs the maneuver file at `path` (`dorsal run PATH --json`).
 #[pyfunction]
-fn invoke<'py>(py: Python<'py>, argv: Vec<String>) -> PyResult<Bound<'py, PyDict>> {
-    let captured: Captured = detached(py, move || capture::invoke(&argv).map_err(|e| e.message))?;
-    let out = PyDict::new(py);
-    out.set_item("stdout", captured.stdout)?;
-    let list = PyList::empty(py);
-    for r in captured.runs {
-        list.append(Bound::new(
-            py,
-            RunHandle {
-                label: r.label,
-                run: r.run,
-            },
-        )?)?;
-    }
-    out.set_item("runs", list)?;
-    Ok(out)
+fn run_file(py: Python<'_>, path: PathBuf) -> PyResult<Outcome> {
+    detached(py, move || {
+        let text = dorsal::input::read_text("maneuver", &path)
+            .map_err(|e| Failure::new("ManeuverError", chain(&e), Some("maneuver".into())))?;
+        run_maneuver_text(&text, &path)
+    })
 }
 
-/// The columns of a CSV text (a sweep's) as a dict of arrays: float64 (an empty cell is NaN), or bool where every
+/// Runs a maneuver given as TOML text (`text`) or as a dict of its tables (`table`), a relative vehicle path read
+/// from `base_dir`.
+#[pyfunction]
+#[pyo3(signature = (base_dir, text = None, table = None))]
+fn run_maneuver(
+    py: Python<'_>,
+    base_dir: PathBuf,
+    text: Option<String>,
+    table: Option<&Bound<'_, PyDict>>,
+) -> PyResult<Outcome> {
+    let text = match (text, table) {
+        (Some(t), _) => t,
+        (None, Some(table)) => {
+            let value = toml_of(table.as_any(), "").map_err(|f| f.into_py(py))?;
+            toml::to_string(&value).map_err(|e| {
+                Failure::new(
+                    "ManeuverError",
+                    format!("the maneuver dict: {e}"),
+                    Some("maneuver".into()),
+                )
+                .into_py(py)
+            })?
+        }
+        (None, None) => {
+            return Err(Failure::new("ParameterError", "maneuver: nothing given", Some("maneuver".into())).into_py(py))
+        }
+    };
+    detached(py, move || run_maneuver_text(&text, &base_dir.join("(maneuver)")))
+}
+
+/// Runs the command line `argv` (a sweep's, without the program name) in process, the GIL released: what it
+/// prints (the sweep's CSV, or its point count).
+#[pyfunction]
+fn sweep_text(py: Python<'_>, argv: Vec<String>) -> PyResult<String> {
+    detached(py, move || {
+        dorsal::cli::capture::invoke(&argv)
+            .map(|c| c.stdout)
+            .map_err(|e| Failure::new("DorsalError", e.message, None))
+    })
+}
+
+/// The columns of a sweep's CSV text as a dict of arrays: float64 (an empty cell is NaN), or bool where every
 /// cell is `true` or `false`.
 #[pyfunction]
 fn csv_table<'py>(py: Python<'py>, text: String) -> PyResult<Bound<'py, PyDict>> {
-    let parsed = py.detach(move || columns(&text));
-    table(py, parsed)
-}
-
-/// A maneuver file's TOML text from the JSON text of a dict (a maneuver given as a Python dict).
-#[pyfunction]
-fn toml_from_json(py: Python<'_>, json: String) -> PyResult<String> {
-    detached(py, move || {
-        let value: toml::Value = serde_json::from_str(&json).map_err(|e| format!("the maneuver dict: {e}"))?;
-        toml::to_string(&value).map_err(|e| format!("the maneuver dict: {e}"))
-    })
-}
-
-/// A maneuver or scenario file's text with a relative vehicle path (`vehicle.preset`, `maneuver.vehicle.preset`,
-/// `ghost.vehicle.preset`) made absolute from `base_dir`, so that a maneuver given as text reads its vehicle file
-/// from there; a text that does not parse, or names presets only, is returned as it is.
-#[pyfunction]
-fn resolve_vehicle_path(text: String, base_dir: String) -> String {
-    let Ok(mut table) = text.parse::<toml::Table>() else {
-        return text;
+    let mut lines = text.lines();
+    let dict = PyDict::new(py);
+    let Some(header) = lines.next() else {
+        return Ok(dict);
     };
-    let mut changed = false;
-    let tables: [&[&str]; 3] = [&["vehicle"], &["maneuver", "vehicle"], &["ghost", "vehicle"]];
-    for path in tables {
-        let mut t = Some(&mut table);
-        for key in path {
-            t = t.and_then(|t| t.get_mut(*key)).and_then(toml::Value::as_table_mut);
-        }
-        let Some(preset) = t.and_then(|t| t.get_mut("preset")) else {
-            continue;
-        };
-        if let Some(name) = preset.as_str() {
-            let relative = std::path::Path::new(name).is_relative();
-            if relative && !dorsal::model::vehicle::PRESET_NAMES.contains(&name) {
-                *preset = toml::Value::String(std::path::Path::new(&base_dir).join(name).to_string_lossy().into());
-                changed = true;
-            }
+    let names: Vec<&str> = header.split(',').collect();
+    let mut cells: Vec<Vec<&str>> = vec![Vec::new(); names.len()];
+    for line in lines.filter(|l| !l.is_empty()) {
+        for (column, cell) in cells.iter_mut().zip(line.split(',')) {
+            column.push(cell);
         }
     }
-    if changed {
-        toml::to_string(&table).unwrap_or(text)
-    } else {
-        text
+    for (name, cells) in names.into_iter().zip(cells) {
+        if !cells.is_empty() && cells.iter().all(|c| *c == "true" || *c == "false") {
+            let flags: Vec<bool> = cells.iter().map(|c| *c == "true").collect();
+            dict.set_item(name, flags.into_pyarray(py))?;
+        } else {
+            let numbers: Vec<f64> = cells.iter().map(|c| c.parse::<f64>().unwrap_or(f64::NAN)).collect();
+            dict.set_item(name, numbers.into_pyarray(py))?;
+        }
     }
-}
-
-/// A preset or a vehicle file `base` with `coefficients` (name → value, SI) overriding its derived coefficients
-/// (checked when the vehicle is used).
-fn overridden(base: &str, coefficients: Option<BTreeMap<String, f64>>) -> Result<dorsal::Vehicle, String> {
-    let mut vehicle = dorsal::input::load_vehicle("vehicle", base).map_err(|e| chain(&e))?;
-    vehicle.coefficients.extend(coefficients.unwrap_or_default());
-    Ok(vehicle)
-}
-
-/// The vehicle file (TOML) of [`overridden`].
-#[pyfunction]
-#[pyo3(signature = (base, coefficients = None))]
-fn vehicle_file(py: Python<'_>, base: String, coefficients: Option<BTreeMap<String, f64>>) -> PyResult<String> {
-    detached(py, move || Ok(overridden(&base, coefficients)?.to_toml_string()))
-}
-
-/// The vehicle of [`overridden`] as JSON text (its tables as the vehicle file has them).
-#[pyfunction]
-#[pyo3(signature = (base, coefficients = None))]
-fn vehicle_json(py: Python<'_>, base: String, coefficients: Option<BTreeMap<String, f64>>) -> PyResult<String> {
-    detached(py, move || {
-        serde_json::to_string(&overridden(&base, coefficients)?).map_err(|e| e.to_string())
-    })
+    Ok(dict)
 }
 
 /// Columns of [`Stepper`]'s state rows (SI, angles in rad): what a controller observes.
@@ -304,46 +856,16 @@ struct Stepper {
 
 #[pymethods]
 impl Stepper {
-    /// `count` vehicles of `vehicle` (a preset name, a vehicle file's path or its TOML text) with the dorsal fin's
-    /// changes (`dorsal_x` m, `dorsal_area` m², `dorsal_angle` deg, `no_dorsal`), in `dof` 3 or 6, sampled at
-    /// `sample_rate_hz`.
+    /// `count` vehicles of `simulator`'s vehicle in `dof` 3 or 6, sampled at `sample_rate_hz`.
     #[new]
-    #[pyo3(signature = (vehicle, count, dof, sample_rate_hz, dorsal_x = None, dorsal_area = None, dorsal_angle = None, no_dorsal = false))]
-    #[allow(clippy::too_many_arguments)]
-    fn new(
-        py: Python<'_>,
-        vehicle: String,
-        count: usize,
-        dof: u8,
-        sample_rate_hz: f64,
-        dorsal_x: Option<f64>,
-        dorsal_area: Option<f64>,
-        dorsal_angle: Option<f64>,
-        no_dorsal: bool,
-    ) -> PyResult<Self> {
+    fn new(py: Python<'_>, simulator: &Simulator, count: usize, dof: u8, sample_rate_hz: f64) -> PyResult<Self> {
         let dof = match dof {
             3 => dorsal::Dof::Three,
             6 => dorsal::Dof::Six,
-            other => return Err(DorsalError::new_err(format!("dof {other}: expected 3 or 6"))),
+            other => return Err(Failure::parameter("dof", &other.to_string(), "expected 3 or 6").into_py(py)),
         };
-        let simulator = detached(py, move || {
-            let base = if vehicle.contains('\n') {
-                dorsal::Vehicle::from_toml_str(&vehicle).map_err(|e| chain(&e))?
-            } else {
-                dorsal::input::load_vehicle("vehicle", &vehicle).map_err(|e| chain(&e))?
-            };
-            let changed = dorsal::model::vehicle::DorsalOverride {
-                x_m: dorsal_x,
-                area_m2: dorsal_area,
-                angle_deg: dorsal_angle,
-                retract: no_dorsal,
-            }
-            .apply(&base)
-            .map_err(|e| chain(&e))?;
-            dorsal::Simulator::new(changed).map_err(|e| chain(&e))
-        })?;
         Ok(Self {
-            simulator,
+            simulator: simulator.simulator.clone(),
             dof,
             sample_rate_hz,
             runs: (0..count).map(|_| None).collect(),
@@ -371,10 +893,8 @@ impl Stepper {
         depth_hold: bool,
     ) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
         if index >= self.runs.len() {
-            return Err(DorsalError::new_err(format!(
-                "index {index}: {} vehicles",
-                self.runs.len()
-            )));
+            let reason = format!("{} vehicles", self.runs.len());
+            return Err(Failure::parameter("index", &index.to_string(), &reason).into_py(py));
         }
         let mut m = dorsal::Maneuver::new(
             "driven".into(),
@@ -391,7 +911,7 @@ impl Stepper {
         m.autopilot.depth_hold = Some(depth_hold);
         let simulator = self.simulator.clone();
         let run = detached(py, move || {
-            dorsal::ControlledRun::new(&simulator, &m).map_err(|e| chain(&e))
+            dorsal::ControlledRun::new(&simulator, &m).map_err(|e| Failure::run(&e, &|_| None))
         })?;
         let row = state_row(&run.sample());
         self.runs[index] = Some(run);
@@ -411,11 +931,12 @@ impl Stepper {
         use rayon::prelude::*;
         let commands = commands.as_array().to_owned();
         if commands.nrows() != self.runs.len() || commands.ncols() != 3 {
-            return Err(DorsalError::new_err(format!(
-                "commands: expected {} rows of (rudder, stern plane, dorsal) deg, got {:?}",
+            let reason = format!(
+                "expected {} rows of (rudder, stern plane, dorsal) deg, got {:?}",
                 self.runs.len(),
                 commands.shape()
-            )));
+            );
+            return Err(Failure::parameter("commands", "", &reason).into_py(py));
         }
         let runs = &mut self.runs;
         let outcomes: Vec<Result<[f64; 17], String>> = py.detach(|| {
@@ -463,17 +984,37 @@ impl Stepper {
     }
 }
 
+/// The numbers of a range text `START:STOP:STEP`, a list `a,b,c` or one number; an error names `name`.
+#[pyfunction]
+fn parse_range(py: Python<'_>, name: String, text: String) -> PyResult<Vec<f64>> {
+    dorsal::studies::sweep::parse_range(&text).map_err(|reason| Failure::parameter(&name, &text, &reason).into_py(py))
+}
+
+/// The catalogue's maneuvers: each key with its keywords (keyword, the parameter field it sets), in order.
+#[pyfunction]
+fn maneuver_keywords() -> Vec<(&'static str, Vec<&'static str>)> {
+    Standard::KEYS
+        .iter()
+        .map(|key| {
+            let standard = Standard::default_of(key).expect("a key of the catalogue");
+            (*key, standard.keywords().iter().map(|(k, _)| *k).collect())
+        })
+        .collect()
+}
+
 /// The extension module.
 #[pymodule]
 fn _dorsal(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add("DorsalError", m.py().get_type::<DorsalError>())?;
-    m.add_class::<Stepper>()?;
+    m.add_class::<Vehicle>()?;
+    m.add_class::<Simulator>()?;
+    m.add_class::<Outcome>()?;
     m.add_class::<RunHandle>()?;
-    m.add_function(wrap_pyfunction!(invoke, m)?)?;
+    m.add_class::<Stepper>()?;
+    m.add_function(wrap_pyfunction!(run_file, m)?)?;
+    m.add_function(wrap_pyfunction!(run_maneuver, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep_text, m)?)?;
     m.add_function(wrap_pyfunction!(csv_table, m)?)?;
-    m.add_function(wrap_pyfunction!(toml_from_json, m)?)?;
-    m.add_function(wrap_pyfunction!(vehicle_file, m)?)?;
-    m.add_function(wrap_pyfunction!(vehicle_json, m)?)?;
-    m.add_function(wrap_pyfunction!(resolve_vehicle_path, m)?)?;
+    m.add_function(wrap_pyfunction!(maneuver_keywords, m)?)?;
+    m.add_function(wrap_pyfunction!(parse_range, m)?)?;
     Ok(())
 }

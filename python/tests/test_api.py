@@ -70,9 +70,16 @@ def test_a_runs_table_is_the_clis_csv(tmp_path):
     cli("turn", "--rudder", "10", "--dorsal-x", "0.15", "--duration", "20", "--sample-rate", "5", "--csv", str(path))
     rows = list(csv.reader(path.open()))
     assert list(run.table) == rows[0]
+    # The table holds the run's numbers at full precision; the CSV rounds each column to its decimals.
+    decimals = {"time_s": 4, "fin_fraction": 4, "rudder_deg": None, "dorsal_deg": None}
     for k, name in enumerate(rows[0]):
         column = np.array([float(r[k]) if r[k] else np.nan for r in rows[1:]])
-        np.testing.assert_array_equal(run.table[name], column, err_msg=name)
+        d = decimals.get(name, 6)
+        if d is None:
+            np.testing.assert_array_equal(run.table[name], column, err_msg=name)
+        else:
+            np.testing.assert_allclose(run.table[name], column, rtol=0, atol=0.5 * 10.0**-d * (1 + 1e-9), err_msg=name)
+    assert np.any(run.table["x_m"] != np.round(run.table["x_m"], 6)), "the table is not rounded"
     assert run.t is run.table["time_s"] and run.t[-1] == 20.0
     assert run.ended_by == "duration" and run.end_time_s == 20.0
     # save_csv writes the same file as --csv.

@@ -1,9 +1,10 @@
 //! Command-line arguments shared by the subcommands: the vehicle and the dorsal-fin flags.
 
-use anyhow::{bail, Result};
+use anyhow::Result;
 use clap::Args;
 
-use crate::model::vehicle::{exact_number, short_number, DorsalOverride, Vehicle, VehicleError, DEFAULT_PRESET};
+use crate::model::validation::OverrideError;
+use crate::model::vehicle::{DorsalOverride, Vehicle, DEFAULT_PRESET};
 
 /// Parses a finite number (NaN and infinities are rejected with the flag's name by clap).
 pub fn finite(text: &str) -> Result<f64, String> {
@@ -23,19 +24,6 @@ pub fn positive(text: &str) -> Result<f64, String> {
     } else {
         Err(format!("`{text}` must be greater than 0"))
     }
-}
-
-/// One number of a range or list flag (`--rudder 25:-25:2.5`), naming the flag and its whole value when the part
-/// is not a finite number.
-pub fn range_number(flag: &str, text: &str, part: &str) -> Result<f64> {
-    let v: f64 = part
-        .trim()
-        .parse()
-        .map_err(|_| anyhow::anyhow!("{flag} {text}: `{part}` is not a number"))?;
-    if !v.is_finite() {
-        bail!("{flag} {text}: `{part}` is not a finite number");
-    }
-    Ok(v)
 }
 
 /// The vehicle and its dorsal fin.
@@ -86,60 +74,10 @@ impl VehicleArgs {
 
 /// Applies dorsal-fin flags, reporting a range error under the flag's name.
 pub fn apply_dorsal(dorsal: &DorsalOverride, base: &Vehicle) -> Result<Vehicle> {
-    dorsal.apply(base).map_err(|e| match &e {
-        // A chord longer than the hull: the area given on the command line is to blame.
-        VehicleError::Inconsistent { fields, reason }
-            if fields.starts_with("dorsal_fin.area_m2") && dorsal.area_m2.is_some() =>
-        {
-            anyhow::anyhow!(
-                "--dorsal-area {}: {reason}",
-                short_number(dorsal.area_m2.unwrap_or_default())
-            )
-        }
-        // The fin's x is checked against its chord (area/span): a larger area than the hull can carry makes the
-        // x range empty, and the flag to blame is the area's when x was not given.
-        VehicleError::OutOfRange { field, .. }
-            if field == "dorsal_fin.x_m" && (dorsal.x_m.is_none() || chord_exceeds_hull(dorsal, base)) =>
-        {
-            let area = dorsal.area_m2.unwrap_or(base.dorsal_fin.area_m2);
-            let chord = area / base.dorsal_fin.span_m;
-            let flag = if dorsal.area_m2.is_some() {
-                "--dorsal-area"
-            } else {
-                "the vehicle file's dorsal_fin.area_m2"
-            };
-            anyhow::anyhow!(
-                "{flag} {area}: the fin's chord (area / span = {chord:.4} m) does not fit on the hull at x = {} m",
-                dorsal.x_m.unwrap_or(base.dorsal_fin.x_m)
-            )
-        }
-        // Both x and area given: the range of x depends on the area's chord, so both are named.
-        VehicleError::OutOfRange { field, value, allowed }
-            if field == "dorsal_fin.x_m" && dorsal.x_m.is_some() && dorsal.area_m2.is_some() =>
-        {
-            anyhow::anyhow!(
-                "--dorsal-x {} with --dorsal-area {}: out of range, allowed x {allowed} for this area",
-                exact_number(*value),
-                exact_number(dorsal.area_m2.unwrap_or_default())
-            )
-        }
-        VehicleError::OutOfRange { field, value, allowed } => {
-            let flag = match field.as_str() {
-                "dorsal_fin.x_m" => "--dorsal-x",
-                "dorsal_fin.area_m2" => "--dorsal-area",
-                "dorsal_fin.angle_deg" => "--dorsal-angle",
-                _ => return anyhow::Error::new(e.clone()),
-            };
-            anyhow::anyhow!("{flag} {}: out of range, allowed {allowed}", exact_number(*value))
-        }
-        _ => anyhow::Error::new(e.clone()),
+    dorsal.apply_given(base).map_err(|e| match e {
+        OverrideError::Vehicle(e) => anyhow::Error::new(e),
+        e => anyhow::anyhow!(e.message(super::maneuver::flag_of_keyword)),
     })
-}
-
-/// Whether the fin's chord (area / span) is longer than the stretch of hull the strip integrals cover.
-fn chord_exceeds_hull(dorsal: &DorsalOverride, base: &Vehicle) -> bool {
-    let area = dorsal.area_m2.unwrap_or(base.dorsal_fin.area_m2);
-    area / base.dorsal_fin.span_m >= base.stations.nose_tip_x_m - base.stations.tail_end_x_m
 }
 
 pub use crate::input::load_vehicle;
@@ -150,21 +88,8 @@ pub fn check_rudder(flag: &str, rudder_deg: f64, vehicle: &Vehicle) -> Result<()
         .map_err(|e| anyhow::anyhow!("{flag} {}: {}", e.value, e.reason))
 }
 
-/// Parses `--current SPEED@DIR`: a uniform current of SPEED m/s flowing toward DIR degrees clockwise from north
-/// (x), checked against its bounds.
-pub fn parse_current(text: &str) -> std::result::Result<crate::engine::current::Current, String> {
-    let (speed, direction) = text.split_once('@').ok_or_else(|| {
-        format!("`{text}`: expected SPEED@DIR (m/s @ degrees toward, clockwise from north), e.g. 0.3@90")
-    })?;
-    let number = |s: &str, what: &str| {
-        s.trim()
-            .parse::<f64>()
-            .map_err(|_| format!("`{text}`: the {what} `{s}` is not a number"))
-    };
-    let current = crate::engine::current::Current::uniform(number(speed, "speed")?, number(direction, "direction")?);
-    current.validate().map_err(|e| format!("`{text}`: {}", e.reason))?;
-    Ok(current)
-}
+/// Parses `--current SPEED@DIR` (the library's reading of the text).
+pub use crate::maneuvers::keywords::parse_current;
 
 /// Parses `--dof`.
 pub fn parse_dof(text: &str) -> std::result::Result<crate::model::motion::Dof, String> {

@@ -1,22 +1,18 @@
-//! The command line in process, for callers that are not a shell (the Python package): a subcommand run from its
-//! arguments on the calling thread, what it would print on standard output kept as text, and the runs it made kept
-//! as they are. The caller sees exactly what `dorsal … --json` prints, and the runs behind it; nothing is printed.
+//! The command line in process, for callers that are not a shell (the Python package's sweeps, whose per-point loop
+//! has not moved into the library yet; the tests): a subcommand run from its arguments on the calling thread, what
+//! it would print on standard output kept as text. Nothing is printed.
 
 use std::cell::RefCell;
 
 use clap::Parser;
 
 use super::{dispatch, Cli};
-use crate::maneuvers::LabelledRun;
 
-/// What one invocation printed and made.
+/// What one invocation printed.
 #[derive(Debug, Default)]
 pub struct Captured {
     /// What it printed on standard output.
     pub stdout: String,
-    /// The runs it made, in order (a maneuver's primary run first, then its companions; with `--compare` the runs
-    /// without the fin follow, their labels prefixed `without_fin/`).
-    pub runs: Vec<LabelledRun>,
 }
 
 /// Why an invocation failed: the command line's message (naming the flag, as the CLI's exit-2 message does).
@@ -28,12 +24,11 @@ pub struct InvokeError {
 }
 
 thread_local! {
-    /// The invocation in progress on this thread, if any: standard output and runs go here instead.
+    /// The invocation in progress on this thread, if any: standard output goes here instead.
     static TAP: RefCell<Option<Captured>> = const { RefCell::new(None) };
 }
 
-/// Runs the command line `args` (without the program name) on this thread and returns what it printed and the
-/// runs it made; an error carries the message the CLI prints before exiting with 2. `--help` is an error too.
+/// Runs the command line `args` (without the program name) on this thread and returns what it printed; an error carries the message the CLI prints before exiting with 2. `--help` is an error too.
 pub fn invoke<I, T>(args: I) -> Result<Captured, InvokeError>
 where
     I: IntoIterator<Item = T>,
@@ -75,31 +70,15 @@ pub(crate) fn keep_text(text: &str) -> bool {
     })
 }
 
-/// Keeps the runs a subcommand made (their labels prefixed with `prefix/` when given), if an invocation is in
-/// progress on this thread.
-pub(crate) fn keep_runs(prefix: Option<&str>, runs: &[LabelledRun]) {
-    TAP.with(|t| {
-        if let Some(c) = t.borrow_mut().as_mut() {
-            c.runs.extend(runs.iter().map(|r| LabelledRun {
-                label: prefix.map_or_else(|| r.label.clone(), |p| format!("{p}/{}", r.label)),
-                run: r.run.clone(),
-            }));
-        }
-    });
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
-    fn an_invocation_returns_what_the_cli_prints_and_its_runs() {
+    fn an_invocation_returns_what_the_cli_prints() {
         let c = invoke(["zigzag", "--json", "--sample-rate", "5"]).unwrap();
         let json: serde_json::Value = serde_json::from_str(&c.stdout).unwrap();
         assert_eq!(json["overshoot_deg"].as_array().unwrap().len(), 4, "one per switch");
-        assert_eq!(c.runs.len(), 1);
-        let run = c.runs[0].run.result();
-        assert_eq!(json["end_time_s"].as_f64().unwrap(), run.end_time_s);
         // Nothing is kept once the invocation is over.
         assert!(!keep_text("x"));
     }

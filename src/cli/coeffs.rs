@@ -5,7 +5,7 @@ use clap::Args;
 
 use super::args::VehicleArgs;
 use crate::model::motion::Model;
-use crate::model::table::coefficient_table;
+use crate::model::table::{coefficient_table, CoefficientValues};
 
 /// Flags of `dorsal coeffs`.
 #[derive(Debug, Clone, Args)]
@@ -21,20 +21,11 @@ pub struct CoeffsArgs {
 pub fn run(args: &CoeffsArgs) -> Result<()> {
     let vehicle = args.vehicle.vehicle()?;
     let model = Model::new(&vehicle)?;
-    let table = coefficient_table(&model);
     if args.json {
-        let mut object: serde_json::Map<String, serde_json::Value> = table
-            .iter()
-            .map(|e| (e.key.to_string(), serde_json::json!(e.value)))
-            .collect();
-        // The names a `[coefficients]` table set (the values above are the overridden ones).
-        object.insert(
-            "overridden".into(),
-            serde_json::json!(vehicle.coefficients.keys().collect::<Vec<_>>()),
-        );
-        crate::cli::stdout::write_json(&object)?;
+        crate::cli::stdout::write_json(&CoefficientValues::of(&model, &vehicle))?;
         return Ok(());
     }
+    let table = coefficient_table(&model);
     crate::outln!("{}", vehicle.name);
     crate::outln!("dorsal fin: {}", vehicle.dorsal_fin.describe());
     let o = &vehicle.model;

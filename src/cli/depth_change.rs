@@ -6,6 +6,7 @@ use clap::Args;
 use super::args::{finite, positive};
 use super::maneuver::{execute, FlagNames, ManeuverFlags};
 use crate::maneuvers::depth_change::DepthChangeSpec;
+use crate::maneuvers::StandardManeuver;
 use crate::model::motion::Dof;
 
 /// Flags of `dorsal depth-change`.
@@ -39,7 +40,7 @@ impl DepthChangeArgs {
 const NAMES: FlagNames = FlagNames {
     default_dof: Dof::Six,
     duration: "--duration",
-    parameters: &[("to_m", "--to"), ("from_m", "--from"), ("duration_s", "--duration")],
+    keywords: <DepthChangeSpec as StandardManeuver>::KEYWORDS,
 };
 
 /// Runs `dorsal depth-change`.

@@ -17,6 +17,7 @@ use crate::engine::history::write_run_csv;
 use crate::engine::program::{Maneuver, ProgramError, VehicleChoice, MAX_SAMPLE_RATE_HZ};
 use crate::engine::RunError;
 use crate::maneuvers::catalogue::report_json;
+use crate::maneuvers::comparison::Comparison;
 use crate::maneuvers::{LabelledRun, ParameterError, Standard, StandardError, StandardManeuver};
 use crate::model::motion::Dof;
 use crate::model::vehicle::Vehicle;
@@ -95,24 +96,29 @@ impl OutputArgs {
 }
 
 /// How a maneuver subcommand names what it sets: its DOF without `--dof`, the flag of its runs' length, and the
-/// flag of each of its parameters (`rudder_deg` is `--rudder`).
+/// flag of each of its parameters (the catalogue's keyword with `--`: `rudder_deg` is `--rudder`).
 pub struct FlagNames {
     /// The DOF when `--dof` is not given.
     pub default_dof: Dof,
     /// The flag that sets the length of the runs, for messages.
     pub duration: &'static str,
-    /// (parameter field, flag) pairs.
-    pub parameters: &'static [(&'static str, &'static str)],
+    /// (keyword, parameter field) pairs: [`StandardManeuver::KEYWORDS`].
+    pub keywords: &'static [(&'static str, &'static str)],
+}
+
+/// The flag of keyword `keyword` (`turn_duration` is `--turn-duration`, `from_` is `--from`).
+pub fn flag_of_keyword(keyword: &str) -> String {
+    format!("--{}", keyword.trim_end_matches('_').replace('_', "-"))
 }
 
 impl FlagNames {
     /// A parameter's problem named by its flag (`--rudder 0: a zig-zag needs a rudder angle`).
     pub fn parameter_error(&self, e: ParameterError) -> anyhow::Error {
         let flag = self
-            .parameters
+            .keywords
             .iter()
-            .find(|(field, _)| *field == e.field)
-            .map_or(e.field, |(_, flag)| flag);
+            .find(|(_, field)| *field == e.field)
+            .map_or(e.field.to_string(), |(keyword, _)| flag_of_keyword(keyword));
         anyhow::anyhow!("{flag} {}: {}", e.value, e.reason)
     }
 }
@@ -241,35 +247,6 @@ pub fn write_csv(mut out: AtomicOutput, run: &Run) -> Result<()> {
     Ok(out.commit()?)
 }
 
-/// 100·(a − b)/|b| for every number of `with` that `without` has too (arrays of numbers element by element; time
-/// series and lists of points are left out).
-pub fn difference_pct(with: &Value, without: &Value) -> Value {
-    match (with, without) {
-        (Value::Number(a), Value::Number(b)) => {
-            let (a, b) = (a.as_f64().unwrap_or(f64::NAN), b.as_f64().unwrap_or(f64::NAN));
-            let d = 100.0 * (a - b) / b.abs();
-            if d.is_finite() {
-                Value::from(d)
-            } else {
-                Value::Null
-            }
-        }
-        // A per-switch metric compares element by element; a time series or a list of points is not a metric.
-        (Value::Array(a), Value::Array(b)) if a.iter().chain(b).all(Value::is_number) => {
-            Value::Array(a.iter().zip(b).map(|(x, y)| difference_pct(x, y)).collect())
-        }
-        (Value::Object(a), Value::Object(b)) => Value::Object(
-            a.iter()
-                .filter_map(|(k, v)| {
-                    let d = difference_pct(v, b.get(k)?);
-                    (!d.is_null() && d != Value::Object(Default::default())).then(|| (k.clone(), d))
-                })
-                .collect(),
-        ),
-        _ => Value::Null,
-    }
-}
-
 /// The standard maneuver `params` as a maneuver file's `[standard]` table.
 pub fn standard_table<S: StandardManeuver>(params: &S) -> toml::Table {
     toml::Table::try_from(Into::<Standard>::into(params.clone())).expect("parameters serialise as a table")
@@ -312,6 +289,7 @@ pub fn execute<S: StandardManeuver>(
             match e {
                 StandardError::Run(e) => flag_error(anyhow::Error::new(e).context(name), names.duration),
                 StandardError::Parameter(e) => names.parameter_error(e),
+                StandardError::Vehicle(e) => anyhow::Error::new(e),
             }
         })
     };
@@ -324,34 +302,14 @@ pub fn execute<S: StandardManeuver>(
     } else {
         None
     };
-    super::capture::keep_runs(None, &runs);
-    if let Some((_, bare)) = &bare_runs {
-        super::capture::keep_runs(Some("without_fin"), bare);
-    }
     if let (Some(out), Some(first)) = (csv, runs.first()) {
         write_csv(out, &first.run)?;
     }
     if flags.output.recording.wanted() {
-        let single = runs.len() == 1 && bare_runs.is_none();
-        let blueprint = if single {
-            record::blueprint("")
-        } else {
-            rerun::blueprint::Blueprint::auto()
-        };
+        let bare = bare_runs.as_ref().map(|(_, r)| r.as_slice());
+        let blueprint = record::file::runs_blueprint(runs.len() == 1 && bare.is_none());
         let recording = flags.output.recording.open(rrd, blueprint)?;
-        let groups = std::iter::once(("with_fin", &runs)).chain(bare_runs.iter().map(|(_, r)| ("without_fin", r)));
-        for (group, group_runs) in groups {
-            for r in group_runs {
-                let prefix = if single {
-                    String::new()
-                } else if flags.compare {
-                    format!("{group}/{}", r.label)
-                } else {
-                    r.label.clone()
-                };
-                record::log_run(&recording.stream, &prefix, r.run.models(), r.run.result())?;
-            }
-        }
+        record::file::log_runs(&recording.stream, &runs, bare)?;
         recording.finish()?;
     }
     let typed = params.metrics(&runs);
@@ -367,11 +325,9 @@ pub fn execute<S: StandardManeuver>(
         Some((bare, bare_runs)) => {
             let bare_typed = params.metrics(bare_runs);
             let without = report_json(&bare_typed, bare_runs);
-            let difference = difference_pct(&metrics, &without);
+            let comparison = Comparison::new(metrics, without);
             if flags.output.json {
-                let all =
-                    serde_json::json!({ "with_fin": metrics, "without_fin": without, "difference_pct": difference });
-                crate::cli::stdout::write_json(&all)?;
+                crate::cli::stdout::write_json(&comparison)?;
             } else {
                 crate::outln!("== with the dorsal fin ({})", vehicle.dorsal_fin.describe());
                 crate::out!("{}", params.summary(&vehicle, &runs, &typed));
@@ -379,7 +335,7 @@ pub fn execute<S: StandardManeuver>(
                 crate::out!("{}", params.summary(bare, bare_runs, &bare_typed));
                 crate::outln!("== difference, with vs without (%)");
                 let mut s = String::new();
-                lines(&mut s, "", &difference);
+                lines(&mut s, "", &comparison.difference_pct);
                 crate::out!("{s}");
             }
         }

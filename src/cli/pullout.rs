@@ -6,6 +6,7 @@ use clap::Args;
 use super::args::{finite, positive};
 use super::maneuver::{execute, FlagNames, ManeuverFlags};
 use crate::maneuvers::pullout::PulloutSpec;
+use crate::maneuvers::StandardManeuver;
 use crate::model::motion::Dof;
 
 /// Flags of `dorsal pullout`.
@@ -40,12 +41,7 @@ impl PulloutArgs {
 const NAMES: FlagNames = FlagNames {
     default_dof: Dof::Three,
     duration: "--turn-duration + --after",
-    parameters: &[
-        ("rudder_deg", "--rudder"),
-        ("after_s", "--after"),
-        ("turn_duration_s", "--turn-duration"),
-        ("turn_duration_s + after_s", "--turn-duration + --after"),
-    ],
+    keywords: <PulloutSpec as StandardManeuver>::KEYWORDS,
 };
 
 /// Runs `dorsal pullout`.

@@ -48,21 +48,16 @@ impl RecordingArgs {
 
     /// Opens the stream with `blueprint` as its default layout.
     pub fn open(&self, file: Option<AtomicOutput>, blueprint: rerun::blueprint::Blueprint) -> Result<Recording> {
-        let builder = rerun::RecordingStreamBuilder::new("dorsal").with_blueprint(blueprint);
         let stream = if let Some(out) = &file {
-            builder.save(out.temp_path()).map_err(|e| {
-                anyhow::anyhow!(
-                    "--rrd {}: cannot open the recording: {}",
-                    out.target().display(),
-                    out.without_temp_name(&e.to_string())
-                )
-            })?
+            crate::record::file::open_file(out, blueprint)?
         } else if self.spawn {
-            builder
+            rerun::RecordingStreamBuilder::new("dorsal")
+                .with_blueprint(blueprint)
                 .spawn()
                 .context("--spawn: cannot start a rerun viewer (is `rerun` on PATH?)")?
         } else if let Some(addr) = &self.connect {
-            builder
+            rerun::RecordingStreamBuilder::new("dorsal")
+                .with_blueprint(blueprint)
                 .connect_grpc_opts(addr.clone())
                 .with_context(|| format!("--connect {addr}"))?
         } else {
@@ -81,18 +76,6 @@ impl Recording {
     /// Flushes the stream and, for a file, renames it into place.
     pub fn finish(self) -> Result<()> {
         // A sink that failed (a full disk, a closed viewer) shows here: name the flag and the path.
-        let target = &self.target;
-        let file = &self.file;
-        self.stream.flush_blocking().map_err(|e| {
-            let why = file
-                .as_ref()
-                .map_or(e.to_string(), |f| f.without_temp_name(&e.to_string()));
-            anyhow::anyhow!("{target}: cannot write the recording (is the disk full or the viewer gone?): {why}")
-        })?;
-        drop(self.stream);
-        if let Some(file) = self.file {
-            file.commit()?;
-        }
-        Ok(())
+        Ok(crate::record::file::finish(self.stream, self.file, &self.target)?)
     }
 }

@@ -5,16 +5,13 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use clap::Args;
-use serde_json::json;
 
 use super::maneuver::{write_csv, OutputArgs};
-use crate::engine::program::Maneuver;
-use crate::engine::RunResult;
 use crate::input::{choice_vehicle, maneuver_vehicle};
-use crate::lab::scenario::{Scenario, ScenarioGhost};
 use crate::maneuvers::mission::MissionReport;
-use crate::maneuvers::turn_metrics::TurnMetrics;
-use crate::maneuvers::{Standard, StandardError, StandardOutcome};
+use crate::maneuvers::run_summary::ProgramRun;
+use crate::maneuvers::scenario::{parse_maneuver_file, ScenarioGhost};
+use crate::maneuvers::{Standard, StandardError};
 use crate::record;
 use crate::simulator::Simulator;
 
@@ -28,60 +25,10 @@ pub struct RunArgs {
     pub output: OutputArgs,
 }
 
-/// The `--json` object of a run: the events with the state at each, how it ended, the final state.
-pub fn run_json(run: &RunResult) -> serde_json::Value {
-    let heading0 = run.initial_heading_rad;
-    let state_json = |s: &crate::model::motion::State| {
-        json!({
-            "x_m": s.position_m.x, "y_m": s.position_m.y, "depth_m": s.position_m.z,
-            "heading_change_deg": (s.attitude_rad.z - heading0).to_degrees(),
-            "pitch_deg": s.attitude_rad.y.to_degrees(), "roll_deg": s.attitude_rad.x.to_degrees(),
-            "speed_m_s": s.speed_m_s(), "yaw_rate_deg_s": s.rate_rad_s.z.to_degrees(),
-        })
-    };
-    let events: Vec<serde_json::Value> = run
-        .events
-        .iter()
-        .map(|e| json!({ "time_s": e.time_s, "step": e.step, "label": e.label, "state": state_json(&e.state) }))
-        .collect();
-    let m = TurnMetrics::from_run(run);
-    json!({
-        "name": run.maneuver.name,
-        "dof": run.maneuver.dof,
-        "ended_by": run.ended_by.key(),
-        "end_time_s": run.end_time_s,
-        "events": events,
-        "final": state_json(&run.last().state),
-        "max_depth_deviation_m": m.max_depth_deviation_m,
-        "max_pitch_deg": m.max_pitch_deg,
-    })
-}
-
-/// What a scenario adds to its maneuver: its title and its ghost.
-pub type ScenarioParts = (String, Option<ScenarioGhost>);
-
-/// A maneuver file, or a scenario (`assets/scenarios/`: a `[maneuver]` table with a title and a caption), whose
-/// maneuver is run and whose title and ghost are returned; a vehicle file is refused, saying what it is.
-pub fn parse(text: &str) -> Result<(Maneuver, Option<ScenarioParts>)> {
-    let table = text.parse::<toml::Table>().unwrap_or_default();
-    if table.contains_key("hull") && table.contains_key("dorsal_fin") {
-        anyhow::bail!(
-            "a vehicle file, not a maneuver: give it as --vehicle FILE to a maneuver subcommand, or name it in a \
-             maneuver file's [vehicle] preset"
-        );
-    }
-    if table.contains_key("maneuver") {
-        let scenario = Scenario::from_toml_str(text)?;
-        Ok((scenario.maneuver, Some((scenario.title, scenario.ghost))))
-    } else {
-        Ok((Maneuver::from_toml_str(text)?, None))
-    }
-}
-
 /// Runs `dorsal run`.
 pub fn run(args: &RunArgs) -> Result<()> {
     let text = crate::input::read_text("the maneuver file", &args.file)?;
-    let (maneuver, scenario) = parse(&text).with_context(|| format!("{}", args.file.display()))?;
+    let (maneuver, scenario) = parse_maneuver_file(&text).with_context(|| format!("{}", args.file.display()))?;
     let vehicle = maneuver_vehicle(&maneuver, &args.file).with_context(|| format!("{}", args.file.display()))?;
     // A scenario's ghost vehicle is read and checked too (the lab runs it; no output may replace its file).
     if let Some((_, Some(ScenarioGhost::Vehicle(ghost)))) = &scenario {
@@ -103,28 +50,11 @@ pub fn run(args: &RunArgs) -> Result<()> {
     let (csv, rrd) = args.output.reserve()?;
     let simulator = Simulator::new(vehicle.clone())?;
     let in_file = |e: StandardError| anyhow::Error::new(e).context(format!("{}", args.file.display()));
-    let outcome: Option<StandardOutcome> = standard
-        .as_ref()
-        .map(|s| s.run_program(&simulator, &maneuver))
-        .transpose()
-        .map_err(in_file)?;
-    let run = match &outcome {
-        Some(o) => o.runs[0].run.clone(),
-        None => simulator.run(&maneuver).map_err(|e| in_file(e.into()))?,
-    };
-    match &outcome {
-        Some(o) => super::capture::keep_runs(None, &o.runs),
-        None => super::capture::keep_runs(
-            None,
-            &[crate::maneuvers::LabelledRun {
-                label: maneuver.name.clone(),
-                run: run.clone(),
-            }],
-        ),
-    }
+    let program = ProgramRun::of(&simulator, &maneuver, standard.as_ref()).map_err(in_file)?;
+    let run = &program.run;
     let result = run.result();
     if let Some(out) = csv {
-        write_csv(out, &run)?;
+        write_csv(out, run)?;
     }
     if args.output.recording.wanted() {
         let recording = args.output.recording.open(rrd, record::blueprint(""))?;
@@ -132,15 +62,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
         recording.finish()?;
     }
     if args.output.json {
-        let mut json = run_json(result);
-        if let (Some(o), Some(standard), serde_json::Value::Object(map)) = (&outcome, &standard, &mut json) {
-            map.insert("standard".into(), serde_json::Value::from(standard.key()));
-            map.insert("metrics".into(), o.json.clone());
-        }
-        if let (Some(mission), serde_json::Value::Object(map)) = (MissionReport::of(&run), &mut json) {
-            map.insert("mission".into(), serde_json::to_value(mission)?);
-        }
-        crate::cli::stdout::write_json(&json)?;
+        crate::cli::stdout::write_json(&program.summary())?;
     } else {
         if let Some((title, _)) = &scenario {
             crate::outln!("scenario: {title} (its ghost is the lab's: `dorsal view`, Open)");
@@ -167,7 +89,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
             last.attitude_rad.y.to_degrees()
         );
         crate::outln!("  {}", result.ending_line());
-        if let Some(m) = MissionReport::of(&run) {
+        if let Some(m) = MissionReport::of(run) {
             crate::outln!(
                 "  mission: {} in {:.1} s, {:.1} m over ground, cross-track RMS {:.3} m, energy {:.0} J ({:.1} % against the fin's drag)",
                 if m.completed { "completed" } else { "not completed" },
@@ -190,7 +112,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
                 );
             }
         }
-        if let Some(o) = &outcome {
+        if let Some((_, o)) = &program.standard {
             crate::outln!("standard maneuver of the file's [standard] table:");
             crate::out!("{}", o.summary);
         }

@@ -6,13 +6,15 @@ use std::path::PathBuf;
 use anyhow::{anyhow, bail, Result};
 use clap::builder::PossibleValuesParser;
 use clap::Args;
-use serde_json::{json, Value};
 
-use super::args::{check_rudder, finite, positive, VehicleArgs};
+use super::args::{finite, positive, VehicleArgs};
+use super::maneuver::flag_of_keyword;
 use crate::maneuvers::Standard;
 use crate::model::vehicle::Vehicle;
 use crate::output::check_distinct;
-use crate::studies::sensitivity::{sensitivity, Elasticities, Measured, StudyError};
+use crate::studies::sensitivity::{
+    sensitivity, study_vehicles, Elasticities, Measured, SensitivityReport, StudyError, MAX_STEP_PCT,
+};
 
 /// The values of `--maneuver`: the catalogue's studied maneuvers (a 3-DOF turn: steady yaw rate, radius, drift,
 /// surge; a 3-DOF zig-zag δ/δ: first and second overshoot) and `stability` (the straight run's slow eigenvalue and
@@ -46,23 +48,13 @@ impl StudyFlags {
         if self.vehicle.no_dorsal {
             bail!("--no-dorsal: the study compares the bare vehicle with the fin; give the fin's flags instead");
         }
-        let mut with_fin = self.vehicle.vehicle()?;
-        with_fin.dorsal_fin.deployed = true;
-        let mut bare = with_fin.clone();
-        bare.dorsal_fin.deployed = false;
-        Ok((bare, with_fin))
+        Ok(study_vehicles(&self.vehicle.vehicle()?))
     }
 
     /// The measured study, its rudder checked.
     pub fn measured(&self, vehicle: &Vehicle) -> Result<Measured> {
-        let Some(measured) = Measured::maneuver(&self.maneuver, self.rudder) else {
-            return Ok(Measured::Stability);
-        };
-        check_rudder("--rudder", self.rudder, vehicle)?;
-        if self.rudder == 0.0 {
-            bail!("--rudder 0: a {} study needs a rudder angle", self.maneuver);
-        }
-        Ok(measured)
+        Measured::checked(&self.maneuver, self.rudder, vehicle)
+            .map_err(|e| anyhow!("{} {}: {}", flag_of_keyword(e.field), e.value, e.reason))
     }
 }
 
@@ -78,8 +70,8 @@ pub struct SensitivityArgs {
 
 /// Runs `dorsal sensitivity`.
 pub fn run(args: &SensitivityArgs) -> Result<()> {
-    if args.step > 20.0 {
-        bail!("--step {}: allowed (0, 20] %", args.step);
+    if args.step > MAX_STEP_PCT {
+        bail!("--step {}: allowed (0, {MAX_STEP_PCT}] %", args.step);
     }
     let (bare, with_fin) = args.study.vehicles()?;
     let measured = args.study.measured(&bare)?;
@@ -94,19 +86,6 @@ pub fn run(args: &SensitivityArgs) -> Result<()> {
     let s = sensitivity(measured.clone(), &bare, &with_fin, step).map_err(|e| anyhow!(e))?;
     let outputs = measured.outputs();
     let outputs = outputs.as_slice();
-    let by_output = |values: &[f64]| -> Value {
-        Value::Object(
-            outputs
-                .iter()
-                .zip(values)
-                .map(|(k, v)| (k.to_string(), json!(v)))
-                .collect(),
-        )
-    };
-    let config = |r: &Result<Elasticities, StudyError>| match r {
-        Ok(e) => by_output(&e.central),
-        Err(why) => json!({"error": why.to_string()}),
-    };
     if let Some(out) = csv {
         let mut text = String::from("name,kind,value,configuration");
         for o in outputs {
@@ -128,29 +107,7 @@ pub fn run(args: &SensitivityArgs) -> Result<()> {
         out.write_all(&text)?;
     }
     if args.study.json {
-        let inputs: Vec<Value> = s
-            .inputs
-            .iter()
-            .map(|row| {
-                json!({
-                    "name": row.input.name,
-                    "kind": row.input.kind,
-                    "value": row.input.value,
-                    "elasticity": config(&row.bare),
-                    "elasticity_with_fin": config(&row.with_fin),
-                    "fin_gain_pp_per_pct": row.gain_sensitivity_pp(step).map(|g| by_output(&g)),
-                })
-            })
-            .collect();
-        let value = json!({
-            "outputs": outputs,
-            "step_pct": args.step,
-            "nominal": by_output(&s.nominal[0]),
-            "nominal_with_fin": by_output(&s.nominal[1]),
-            "inputs": inputs,
-            "skipped_zero": s.skipped_zero,
-        });
-        crate::cli::stdout::write_json(&value)?;
+        crate::cli::stdout::write_json(&SensitivityReport::new(&s, args.step))?;
         return Ok(());
     }
     if args.study.csv.is_some() {

@@ -1,11 +1,12 @@
 //! `dorsal spiral`: Dieudonné's direct spiral (both branches) and, with `--reverse`, Bech's reverse spiral.
 
-use anyhow::{bail, Result};
+use anyhow::{anyhow, Result};
 use clap::Args;
 
-use super::args::{positive, range_number};
+use super::args::positive;
 use super::maneuver::{execute, FlagNames, ManeuverFlags};
-use crate::maneuvers::spiral::{SpiralSpec, MAX_SPIRAL_ANGLES};
+use crate::maneuvers::spiral::{parse_angles, SpiralSpec};
+use crate::maneuvers::StandardManeuver;
 use crate::model::motion::Dof;
 
 /// Flags of `dorsal spiral`.
@@ -30,34 +31,9 @@ pub struct SpiralArgs {
     pub flags: ManeuverFlags,
 }
 
-/// Parses a spiral's rudder sequence: `START:STOP:STEP` in either direction, or a comma list; at least 2 angles.
+/// Parses `--rudder` ([`parse_angles`]), naming the flag and its value in an error.
 pub fn parse_sequence(text: &str) -> Result<Vec<f64>> {
-    let flag = "--rudder";
-    let number = |s: &str| range_number(flag, text, s);
-    let values: Vec<f64> = if text.contains(':') {
-        let parts: Vec<&str> = text.split(':').collect();
-        if parts.len() != 3 {
-            bail!("{flag} {text}: a range is START:STOP:STEP");
-        }
-        let (start, stop, step) = (number(parts[0])?, number(parts[1])?, number(parts[2])?);
-        if step.is_nan() || step <= 0.0 {
-            bail!("{flag} {text}: STEP must be greater than 0");
-        }
-        let count = ((stop - start).abs() / step + 1e-9).floor();
-        if count + 1.0 > MAX_SPIRAL_ANGLES as f64 {
-            bail!("{flag} {text}: {} angles, at most {MAX_SPIRAL_ANGLES}", count + 1.0);
-        }
-        let direction = (stop - start).signum();
-        (0..=count as usize)
-            .map(|i| ((start + direction * i as f64 * step) * 1e12).round() / 1e12)
-            .collect()
-    } else {
-        text.split(',').map(number).collect::<Result<_>>()?
-    };
-    if values.len() < 2 {
-        bail!("{flag} {text}: a spiral needs at least two rudder angles (the range is empty or a single angle)");
-    }
-    Ok(values)
+    parse_angles(text).map_err(|reason| anyhow!("--rudder {text}: {reason}"))
 }
 
 impl SpiralArgs {
@@ -76,7 +52,7 @@ impl SpiralArgs {
 const NAMES: FlagNames = FlagNames {
     default_dof: Dof::Three,
     duration: "--hold × the held angles",
-    parameters: &[("rudder_deg", "--rudder"), ("hold_s", "--hold")],
+    keywords: <SpiralSpec as StandardManeuver>::KEYWORDS,
 };
 
 /// Runs `dorsal spiral`.

@@ -8,12 +8,12 @@ use anyhow::{bail, Result};
 use clap::Args;
 use nalgebra::Complex;
 use rayon::prelude::*;
-use serde_json::{json, Value};
 
 use super::args::{apply_dorsal, load_vehicle};
 use super::sweep::parse_range;
 use crate::analysis::stability::{damping_ratio, period_s, time_constant_s, Stability};
-use crate::analysis::trim::{Trim, TrimError};
+use crate::analysis::stability_report::StabilityReport;
+use crate::analysis::trim::TrimError;
 use crate::model::motion::Model;
 use crate::model::vehicle::{DorsalOverride, Vehicle, DEFAULT_PRESET};
 use crate::output::check_distinct;
@@ -162,13 +162,11 @@ pub fn run(args: &StabilityArgs) -> Result<()> {
         return Ok(());
     }
     if args.json {
-        let objects: Vec<Value> = results.iter().map(|(s, v)| stability_json(s, v)).collect();
-        let value = if objects.len() == 1 {
-            objects.into_iter().next().expect("one")
-        } else {
-            Value::Array(objects)
-        };
-        crate::cli::stdout::write_json(&value)?;
+        let reports: Vec<StabilityReport> = results.iter().map(|(s, v)| StabilityReport::new(s, v)).collect();
+        match reports.as_slice() {
+            [one] => crate::cli::stdout::write_json(one)?,
+            all => crate::cli::stdout::write_json(&all)?,
+        }
     } else if results.len() == 1 {
         print_report(&results[0].0, results[0].1)?;
     } else if args.csv.is_none() {
@@ -193,83 +191,6 @@ fn analyse<'v>(point: &Point, vehicle: &'v Vehicle) -> Result<(Stability, &'v Ve
 fn fin_key(d: &DorsalOverride) -> [u64; 4] {
     let bits = |v: Option<f64>| v.map_or(u64::MAX, f64::to_bits);
     [bits(d.x_m), bits(d.area_m2), bits(d.angle_deg), d.retract as u64]
-}
-
-/// An eigenvalue as `[re, im]` (1/s).
-fn pair(lambda: &Complex<f64>) -> Value {
-    json!([lambda.re, lambda.im])
-}
-
-/// Time constant (real eigenvalue) or period and damping ratio (complex pair) of each eigenvalue.
-fn describe(values: &[Complex<f64>]) -> Value {
-    Value::Array(
-        values
-            .iter()
-            .map(|&l| match period_s(l) {
-                Some(period) => json!({"period_s": period, "damping_ratio": damping_ratio(l)}),
-                None => json!({"time_constant_s": time_constant_s(l)}),
-            })
-            .collect(),
-    )
-}
-
-/// The fin's settings as written to JSON and CSV.
-fn dorsal_json(vehicle: &Vehicle) -> Value {
-    let d = &vehicle.dorsal_fin;
-    json!({"deployed": d.deployed, "x_m": d.x_m, "area_m2": d.area_m2, "angle_deg": d.angle_deg})
-}
-
-/// A trim's state and controls in degrees.
-fn trim_json(trim: &Trim) -> Value {
-    let s = &trim.state;
-    json!({
-        "thrust_n": trim.thrust_n,
-        "surge_m_s": s.velocity_m_s.x,
-        "sway_m_s": s.velocity_m_s.y,
-        "heave_m_s": s.velocity_m_s.z,
-        "roll_deg": s.attitude_rad.x.to_degrees(),
-        "pitch_deg": s.attitude_rad.y.to_degrees(),
-        "rudder_deg": trim.controls.rudder_rad.to_degrees(),
-        "stern_plane_deg": trim.controls.stern_plane_rad.to_degrees(),
-    })
-}
-
-/// The JSON object of one configuration (the contract keys of the stability issue).
-pub fn stability_json(s: &Stability, vehicle: &Vehicle) -> Value {
-    let h = &s.horizontal;
-    let [t1, t2, t3] = h.nomoto_t1_t2_t3_s;
-    let six: Vec<Complex<f64>> = s.six_dof.iter().map(|m| m.eigenvalue).collect();
-    json!({
-        "vehicle": vehicle.name,
-        "dorsal": dorsal_json(vehicle),
-        "speed_m_s": s.speed_m_s,
-        "trim": {"three_dof": trim_json(&h.trim), "six_dof": trim_json(&s.trim_6dof)},
-        "horizontal": {
-            "eigenvalues": h.eigenvalues.iter().map(pair).collect::<Vec<_>>(),
-            "time_constants_s": h.eigenvalues.iter().map(|&l| time_constant_s(l)).collect::<Vec<_>>(),
-            "criterion": h.criterion,
-            "stable": h.stable(),
-            "neutral_point_x_m": h.neutral_point_x_m,
-            "nomoto_K_per_s": h.nomoto_k_per_s,
-            "nomoto_T_s": h.nomoto_t_s(),
-            "nomoto_T1_s": t1,
-            "nomoto_T2_s": t2,
-            "nomoto_T3_s": t3,
-        },
-        "vertical": {
-            "eigenvalues": s.vertical.eigenvalues.iter().map(pair).collect::<Vec<_>>(),
-            "modes": describe(&s.vertical.eigenvalues),
-            "criterion": s.vertical.criterion,
-            "stable": s.vertical.stable(),
-        },
-        "six_dof": {
-            "eigenvalues": six.iter().map(pair).collect::<Vec<_>>(),
-            "modes": s.six_dof.iter().map(|m| m.kind.name()).collect::<Vec<_>>(),
-            "details": describe(&six),
-            "stable": six.iter().all(|l| l.re < 0.0),
-        },
-        "derivatives": s.derivatives,
-    })
 }
 
 /// One CSV row (the columns of [`CSV_HEADER`]).

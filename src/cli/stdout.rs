@@ -26,9 +26,13 @@ pub fn write_text(text: &str) -> Result<()> {
     write(&crate::format::tidy_numbers(text))
 }
 
-/// Writes `value` to standard output as pretty JSON and a newline, exactly as serialised (`--json`).
+/// Writes `value` to standard output as pretty JSON and a newline (`--json`), every object's keys in sorted order
+/// (the CLI's JSON has always been printed so; a typed result's field order is the library's).
 pub fn write_json(value: &impl serde::Serialize) -> Result<()> {
-    write(&format!("{}\n", serde_json::to_string_pretty(value)?))
+    write(&format!(
+        "{}\n",
+        serde_json::to_string_pretty(&serde_json::to_value(value)?)?
+    ))
 }
 
 /// `print!` of human-readable text to standard output ([`write_text`]), returning the write error from the

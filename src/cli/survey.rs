@@ -8,6 +8,7 @@ use super::args::finite;
 use super::maneuver::{execute, FlagNames, ManeuverFlags};
 use crate::engine::guidance::Law;
 use crate::maneuvers::survey::{FinPolicy, SurveySpec};
+use crate::maneuvers::StandardManeuver;
 use crate::model::motion::Dof;
 
 /// The line-of-sight law of `--guidance`.
@@ -61,12 +62,7 @@ pub struct SurveyArgs {
 const NAMES: FlagNames = FlagNames {
     default_dof: Dof::Three,
     duration: "--length",
-    parameters: &[
-        ("lanes", "--lanes"),
-        ("spacing_m", "--spacing"),
-        ("length_m", "--length"),
-        ("heading_deg", "--heading"),
-    ],
+    keywords: <SurveySpec as StandardManeuver>::KEYWORDS,
 };
 
 /// Runs `dorsal survey`.

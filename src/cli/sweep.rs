@@ -7,7 +7,7 @@ use anyhow::{bail, Result};
 use clap::builder::PossibleValuesParser;
 use clap::Args;
 
-use super::args::{apply_dorsal, check_rudder, load_vehicle, positive, range_number};
+use super::args::{apply_dorsal, check_rudder, load_vehicle, positive};
 use super::args::{parse_current, parse_dof};
 use super::maneuver::flag_error;
 use super::recording::RecordingArgs;
@@ -20,7 +20,7 @@ use crate::model::motion::{Dof, FinnedModel, Model};
 use crate::model::vehicle::{short_number, DorsalOverride, Vehicle, DEFAULT_PRESET};
 use crate::output::{check_distinct, refuse_stdout, AtomicOutput};
 use crate::record;
-use crate::studies::sweep::{for_each_point, CurrentAxis, ParameterAxis, SweepAxes, SweepError, SweepPoint};
+use crate::studies::sweep::{for_each_point, CurrentAxis, ParameterAxis, SweepAxes, SweepError, SweepPoint, MAX_RUNS};
 
 /// Flags of `dorsal sweep`. Each axis is `START:STOP:STEP` (inclusive) or a comma list.
 #[derive(Debug, Clone, Args)]
@@ -102,8 +102,6 @@ pub struct SweepArgs {
     pub rrd_full: bool,
 }
 
-/// Most runs one sweep may ask for.
-const MAX_RUNS: usize = 200_000;
 /// Most simulated time a whole sweep may ask for (s: runs × each run's length, estimated).
 const MAX_SWEEP_SIMULATED_S: f64 = 1e8;
 /// Most output samples a whole sweep may compute (runs × samples per run, estimated).
@@ -115,38 +113,10 @@ const FULL_BYTES_PER_SAMPLE: f64 = 650.0;
 /// Recording size per run of a compact sweep recording (bytes): trajectory, metrics, index; measured.
 const COMPACT_BYTES_PER_RUN: f64 = 6_000.0;
 
-/// Parses `START:STOP:STEP` (inclusive of STOP within rounding) or `a,b,c` or a single number.
+/// Parses `START:STOP:STEP` (inclusive of STOP within rounding) or `a,b,c` or a single number
+/// ([`crate::studies::sweep::parse_range`]), naming the flag and its value in an error.
 pub fn parse_range(flag: &str, text: &str) -> Result<Vec<f64>> {
-    let number = |s: &str| range_number(flag, text, s);
-    let values = if text.contains(':') {
-        let parts: Vec<&str> = text.split(':').collect();
-        if parts.len() != 3 {
-            bail!("{flag} {text}: a range is START:STOP:STEP");
-        }
-        let (start, stop, step) = (number(parts[0])?, number(parts[1])?, number(parts[2])?);
-        if step <= 0.0 {
-            bail!("{flag} {text}: STEP must be greater than 0");
-        }
-        if stop < start {
-            bail!("{flag} {text}: STOP is below START (the sweep would be empty)");
-        }
-        // Counted in floating point first: a tiny STEP must not overflow the count.
-        let count = ((stop - start) / step + 1e-9).floor() + 1.0;
-        if count.is_nan() || count > MAX_RUNS as f64 {
-            bail!("{flag} {text}: {count:.3e} values, at most {MAX_RUNS} (STEP {step:e} is too small)");
-        }
-        let count = count as usize;
-        // Rounded to 12 decimals so that 0:0.4:0.1 gives 0.3, not 0.30000000000000004.
-        (0..count)
-            .map(|i| ((start + i as f64 * step) * 1e12).round() / 1e12)
-            .collect()
-    } else {
-        text.split(',').map(number).collect::<Result<Vec<_>>>()?
-    };
-    if values.is_empty() {
-        bail!("{flag} {text}: empty sweep");
-    }
-    Ok(values)
+    crate::studies::sweep::parse_range(text).map_err(|reason| anyhow::anyhow!("{flag} {text}: {reason}"))
 }
 
 /// The flags of the swept maneuvers' own parameters, with the field each sets and the text given.

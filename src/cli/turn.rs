@@ -7,6 +7,7 @@ use super::args::{finite, positive};
 use super::maneuver::{execute, FlagNames, ManeuverFlags};
 use crate::engine::program::VehicleChoice;
 use crate::maneuvers::turn::{summary, TurnSpec};
+use crate::maneuvers::StandardManeuver;
 use crate::model::motion::Dof;
 use crate::model::vehicle::Vehicle;
 use crate::simulator::Simulator;
@@ -40,7 +41,7 @@ impl TurnArgs {
 const NAMES: FlagNames = FlagNames {
     default_dof: Dof::Three,
     duration: "--duration",
-    parameters: &[("rudder_deg", "--rudder"), ("duration_s", "--duration")],
+    keywords: <TurnSpec as StandardManeuver>::KEYWORDS,
 };
 
 /// Runs `dorsal turn`.

@@ -6,12 +6,13 @@ use std::path::PathBuf;
 
 use anyhow::{anyhow, bail, Result};
 use clap::Args;
-use serde_json::{json, Value};
 
 use super::sensitivity::StudyFlags;
 use crate::model::vehicle::{InputDistribution, Vehicle};
 use crate::output::check_distinct;
-use crate::studies::uncertainty::{monte_carlo, Band};
+use crate::studies::uncertainty::{
+    distributions_from_toml, monte_carlo, vehicle_distributions, Band, UncertaintyReport, MAX_SAMPLES,
+};
 
 /// Flags of `dorsal uncertainty`.
 #[derive(Debug, Clone, Args)]
@@ -29,35 +30,13 @@ pub struct UncertaintyArgs {
     pub uncertainty: Option<PathBuf>,
 }
 
-/// Most samples one run may ask for.
-const MAX_SAMPLES: usize = 100_000;
-
-/// A file holding only an `[uncertainty]` table.
-#[derive(Debug, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
-struct UncertaintyFile {
-    uncertainty: BTreeMap<String, InputDistribution>,
-}
-
 /// The distributions: the `--uncertainty` file's, checked against the vehicle, or the vehicle file's.
 fn distributions(args: &UncertaintyArgs, vehicle: &Vehicle) -> Result<BTreeMap<String, InputDistribution>> {
     let Some(path) = &args.uncertainty else {
-        if vehicle.uncertainty.is_empty() {
-            bail!(
-                "the vehicle file has no [uncertainty] table: add one or give --uncertainty FILE (docs/stability.md)"
-            );
-        }
-        return Ok(vehicle.uncertainty.clone());
+        return Ok(vehicle_distributions(vehicle)?);
     };
     let text = crate::input::read_text("--uncertainty", path)?;
-    let file: UncertaintyFile =
-        crate::toml_strict::from_str(&text).map_err(|e| anyhow!("--uncertainty {}: {e}", path.display()))?;
-    let mut checked = vehicle.clone();
-    checked.uncertainty = file.uncertainty;
-    checked
-        .validate()
-        .map_err(|e| anyhow!("--uncertainty {}: {e}", path.display()))?;
-    Ok(checked.uncertainty)
+    distributions_from_toml(&text, vehicle).map_err(|e| anyhow!("--uncertainty {}: {e}", path.display()))
 }
 
 /// Runs `dorsal uncertainty`.
@@ -101,31 +80,9 @@ pub fn run(args: &UncertaintyArgs) -> Result<()> {
         }
         out.write_all(&text)?;
     }
-    let gain_nominal: Vec<f64> = (0..outputs.len())
-        .map(|k| 100.0 * (u.nominal[1][k] / u.nominal[0][k] - 1.0))
-        .collect();
+    let gain_nominal = u.nominal_gain_pct();
     if args.study.json {
-        let bands = |c: usize| -> Value {
-            Value::Object(
-                outputs
-                    .iter()
-                    .zip(&u.bands[c])
-                    .map(|(o, b)| (o.to_string(), json!(b)))
-                    .collect(),
-            )
-        };
-        let value = json!({
-            "outputs": outputs,
-            "samples": u.samples,
-            "failed": u.failed,
-            "seed": u.seed,
-            "inputs": spread,
-            "nominal": {"bare": u.nominal[0], "with_fin": u.nominal[1], "fin_gain_pct": gain_nominal},
-            "bare": bands(0),
-            "with_fin": bands(1),
-            "fin_gain_pct": bands(2),
-        });
-        crate::cli::stdout::write_json(&value)?;
+        crate::cli::stdout::write_json(&UncertaintyReport::new(&u, &spread))?;
         return Ok(());
     }
     if args.study.csv.is_some() {

@@ -6,6 +6,7 @@ use clap::{Args, ValueEnum};
 use super::args::{finite, positive};
 use super::maneuver::{execute, FlagNames, ManeuverFlags};
 use crate::maneuvers::zigzag::{Plane, ZigzagSpec};
+use crate::maneuvers::StandardManeuver;
 use crate::model::motion::Dof;
 
 /// The plane of a zig-zag, as a flag value.
@@ -60,14 +61,6 @@ impl ZigzagArgs {
     }
 }
 
-/// The flags of the zig-zag's parameters.
-const PARAMETERS: &[(&str, &str)] = &[
-    ("rudder_deg", "--rudder"),
-    ("switch_deg", "--switch"),
-    ("switches", "--switches"),
-    ("duration_s", "--duration"),
-];
-
 /// Runs `dorsal zigzag`.
 pub fn run(args: &ZigzagArgs) -> Result<()> {
     if args.plane == PlaneArg::Vertical && args.flags.dof == Some(Dof::Three) {
@@ -77,7 +70,7 @@ pub fn run(args: &ZigzagArgs) -> Result<()> {
     let names = FlagNames {
         default_dof: spec.dof,
         duration: "--duration",
-        parameters: PARAMETERS,
+        keywords: <ZigzagSpec as StandardManeuver>::KEYWORDS,
     };
     execute(&spec, &args.flags, &names, &|m| args.flags.apply(m))
 }

@@ -1,12 +1,12 @@
-//! The time history of any run as CSV: the state, the control angles, the setpoints and each force group's
+//! The time history of any run, as CSV and as a table of numbers ([`RunTable`], exact): the state, the control angles, the setpoints and each force group's
 //! X, Y, N at every output sample (and in 6-DOF, after the setpoints, each group's Z, K, M; in a current, last,
 //! the velocity through the water, the current, the course and the crab angle; in a mission, its leg and the
 //! cross- and along-track errors on it).
 
 use std::fmt::Write as _;
 
-use crate::analysis::balance::grouped;
-use crate::engine::RunResult;
+use crate::engine::{RunResult, TrackPoint};
+use crate::model::forces::groups::grouped;
 use crate::model::motion::{Dof, FinnedModel};
 
 /// The CSV text: one header line, one row per sample. The first columns are those of the constant-rudder turn
@@ -28,52 +28,165 @@ pub fn run_csv(models: &FinnedModel, run: &RunResult) -> String {
 /// Rows per chunk handed on by [`write_run_csv`]: a long run's CSV is never held whole.
 const CSV_CHUNK_ROWS: usize = 2048;
 
-/// The CSV of [`run_csv`], handed to `write` a chunk of rows at a time (the header first), so that writing a long
-/// run's history holds one chunk, not the whole text.
-pub fn write_run_csv<E>(
-    models: &FinnedModel,
-    run: &RunResult,
-    write: &mut dyn FnMut(&str) -> Result<(), E>,
-) -> Result<(), E> {
-    let mut s = String::from(
-        "time_s,x_m,y_m,z_m,roll_deg,pitch_deg,heading_deg,u_m_s,v_m_s,w_m_s,p_deg_s,q_deg_s,r_deg_s,speed_m_s,drift_deg,rudder_deg,dorsal_deg",
-    );
-    let groups = grouped(&run.forces_at(models, 0));
-    for (name, _) in &groups {
-        let _ = write!(s, ",{name}_X_n,{name}_Y_n,{name}_N_nm");
-    }
-    s.push_str(",stern_plane_deg,rudder_cmd_deg,stern_plane_cmd_deg,dorsal_cmd_deg,fin_fraction,heading_setpoint_deg,yaw_rate_setpoint_deg_s,depth_setpoint_m,pitch_setpoint_deg");
-    // 6-DOF files add the vertical plane's loads at the end, so the columns of a 3-DOF file keep their places.
-    let six_dof = run.maneuver.dof() == Dof::Six;
-    if six_dof {
+/// How a column's numbers are written in the CSV (the table holds them at full precision).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CellFormat {
+    /// A fixed number of decimals.
+    Fixed(usize),
+    /// The shortest text that reads back as the same number.
+    Shortest,
+    /// A fixed number of decimals, or an empty cell where the value is absent (NaN in the table).
+    Optional(usize),
+    /// A whole number.
+    Whole,
+}
+
+/// One column of a run's time history: its name (with its unit) and how the CSV writes it.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Column {
+    /// The CSV header's name (`heading_deg`, `rudder_Y_n`, …).
+    pub name: String,
+    /// Its format in the CSV.
+    pub format: CellFormat,
+}
+
+/// The columns of a run's time history, fixed by the run (its DOF, current and mission), and each sample's row
+/// of numbers in that order: what the CSV writes (rounded per column) and what [`RunTable`] holds (exactly).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Layout {
+    /// The columns, in order.
+    pub columns: Vec<Column>,
+    six_dof: bool,
+    current: bool,
+    mission: bool,
+}
+
+impl Layout {
+    /// The columns of `run`. The first are those of the constant-rudder turn (`rudder_deg`, `dorsal_deg` are the
+    /// actual angles); commanded angles, setpoints and the fin fraction follow the force groups. An autopilot
+    /// that is off leaves its setpoint absent.
+    pub fn of(models: &FinnedModel, run: &RunResult) -> Self {
+        use CellFormat::{Fixed, Optional, Shortest, Whole};
+        let mut columns = Vec::new();
+        let mut add = |name: &str, format: CellFormat| {
+            columns.push(Column {
+                name: name.to_string(),
+                format,
+            })
+        };
+        add("time_s", Fixed(4));
+        for name in [
+            "x_m",
+            "y_m",
+            "z_m",
+            "roll_deg",
+            "pitch_deg",
+            "heading_deg",
+            "u_m_s",
+            "v_m_s",
+            "w_m_s",
+            "p_deg_s",
+            "q_deg_s",
+            "r_deg_s",
+            "speed_m_s",
+            "drift_deg",
+        ] {
+            add(name, Fixed(6));
+        }
+        add("rudder_deg", Shortest);
+        add("dorsal_deg", Shortest);
+        let groups = grouped(&run.forces_at(models, 0));
         for (name, _) in &groups {
-            let _ = write!(s, ",{name}_Z_n,{name}_K_nm,{name}_M_nm");
+            for axis in ["X_n", "Y_n", "N_nm"] {
+                add(&format!("{name}_{axis}"), Fixed(6));
+            }
+        }
+        for name in [
+            "stern_plane_deg",
+            "rudder_cmd_deg",
+            "stern_plane_cmd_deg",
+            "dorsal_cmd_deg",
+        ] {
+            add(name, Fixed(6));
+        }
+        add("fin_fraction", Fixed(4));
+        for name in [
+            "heading_setpoint_deg",
+            "yaw_rate_setpoint_deg_s",
+            "depth_setpoint_m",
+            "pitch_setpoint_deg",
+        ] {
+            add(name, Optional(6));
+        }
+        // 6-DOF files add the vertical plane's loads at the end, so the columns of a 3-DOF file keep their places.
+        let six_dof = run.maneuver.dof() == Dof::Six;
+        if six_dof {
+            for (name, _) in &groups {
+                for axis in ["Z_n", "K_nm", "M_nm"] {
+                    add(&format!("{name}_{axis}"), Fixed(6));
+                }
+            }
+        }
+        // A run in a current adds the velocity through the water, the current and the track's direction last.
+        let current = run.maneuver.current.is_some();
+        if current {
+            for name in [
+                "u_r_m_s",
+                "v_r_m_s",
+                "w_r_m_s",
+                "current_north_m_s",
+                "current_east_m_s",
+                "current_down_m_s",
+                "course_deg",
+                "crab_deg",
+            ] {
+                add(name, Fixed(6));
+            }
+        }
+        // A mission adds, last, its leg and the errors on it.
+        let mission = run.maneuver.mission().is_some();
+        if mission {
+            add("leg", Whole);
+            add("cross_track_m", Fixed(6));
+            add("along_track_m", Fixed(6));
+        }
+        Self {
+            columns,
+            six_dof,
+            current,
+            mission,
         }
     }
-    // A run in a current adds the velocity through the water, the current and the track's direction last.
-    let current = run.maneuver.current.is_some();
-    if current {
-        s.push_str(",u_r_m_s,v_r_m_s,w_r_m_s,current_north_m_s,current_east_m_s,current_down_m_s,course_deg,crab_deg");
+
+    /// The CSV header line (without its newline).
+    pub fn header(&self) -> String {
+        self.columns
+            .iter()
+            .map(|c| c.name.as_str())
+            .collect::<Vec<_>>()
+            .join(",")
     }
-    // A mission adds, last, its leg and the errors on it.
-    let track = run.track();
-    if track.is_some() {
-        s.push_str(",leg,cross_track_m,along_track_m");
-    }
-    s.push('\n');
-    let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.6}"));
-    for (i, sample) in run.samples.iter().enumerate() {
+
+    /// Appends sample `i`'s numbers to `row`, in the columns' order (SI, angles in deg; the velocities over
+    /// ground, which in still water are through the water too; an absent setpoint is NaN). `track` is the
+    /// mission's track of the run, where it has one.
+    pub fn row(
+        &self,
+        models: &FinnedModel,
+        run: &RunResult,
+        track: Option<&[TrackPoint]>,
+        i: usize,
+        row: &mut Vec<f64>,
+    ) {
+        let sample = &run.samples[i];
         let st = &sample.state;
-        // The velocity columns are over ground (in still water, through the water too).
         let (p, a, v, w) = (
             st.position_m,
             st.attitude_rad,
             run.ground_velocity_m_s(sample),
             st.rate_rad_s,
         );
-        let _ = write!(
-            s,
-            "{:.4},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{},{}",
+        row.extend([
             sample.time_s,
             p.x,
             p.y,
@@ -91,35 +204,32 @@ pub fn write_run_csv<E>(
             -v.y.atan2(v.x).to_degrees(),
             sample.actual.rudder_rad.to_degrees(),
             sample.actual.dorsal_rad.to_degrees(),
-        );
+        ]);
         let loads = grouped(&run.forces_at(models, i));
         for (_, f) in &loads {
-            let _ = write!(s, ",{:.6},{:.6},{:.6}", f[0], f[1], f[5]);
+            row.extend([f[0], f[1], f[5]]);
         }
         let sp = &sample.setpoints;
-        let _ = write!(
-            s,
-            ",{:.6},{:.6},{:.6},{:.6},{:.4},{},{},{},{}",
+        let absent = |v: Option<f64>| v.unwrap_or(f64::NAN);
+        row.extend([
             sample.actual.stern_plane_rad.to_degrees(),
             sample.commanded.rudder_rad.to_degrees(),
             sample.commanded.stern_plane_rad.to_degrees(),
             sample.commanded.dorsal_rad.to_degrees(),
             sample.fin_fraction,
-            opt(sp.heading_rad.map(f64::to_degrees)),
-            opt(sp.yaw_rate_rad_s.map(f64::to_degrees)),
-            opt(sp.depth_m),
-            opt(sp.pitch_rad.map(f64::to_degrees)),
-        );
-        if six_dof {
+            absent(sp.heading_rad.map(f64::to_degrees)),
+            absent(sp.yaw_rate_rad_s.map(f64::to_degrees)),
+            absent(sp.depth_m),
+            absent(sp.pitch_rad.map(f64::to_degrees)),
+        ]);
+        if self.six_dof {
             for (_, f) in &loads {
-                let _ = write!(s, ",{:.6},{:.6},{:.6}", f[2], f[3], f[4]);
+                row.extend([f[2], f[3], f[4]]);
             }
         }
-        if current {
+        if self.current {
             let (r, c) = (st.velocity_m_s, run.current_at(sample));
-            let _ = write!(
-                s,
-                ",{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6}",
+            row.extend([
                 r.x,
                 r.y,
                 r.z,
@@ -127,12 +237,47 @@ pub fn write_run_csv<E>(
                 c.y,
                 c.z,
                 run.course_rad(sample).to_degrees(),
-                run.crab_rad(sample).to_degrees()
-            );
+                run.crab_rad(sample).to_degrees(),
+            ]);
         }
-        if let Some(track) = &track {
+        if let (true, Some(track)) = (self.mission, track) {
             let t = &track[i];
-            let _ = write!(s, ",{},{:.6},{:.6}", t.leg, t.errors.cross_m, t.errors.along_m);
+            row.extend([t.leg as f64, t.errors.cross_m, t.errors.along_m]);
+        }
+    }
+}
+
+/// Writes `value` as column `format` writes it.
+fn write_cell(s: &mut String, format: CellFormat, value: f64) {
+    let _ = match format {
+        CellFormat::Fixed(decimals) => write!(s, "{value:.decimals$}"),
+        CellFormat::Shortest => write!(s, "{value}"),
+        CellFormat::Optional(_) if value.is_nan() => Ok(()),
+        CellFormat::Optional(decimals) => write!(s, "{value:.decimals$}"),
+        CellFormat::Whole => write!(s, "{}", value as usize),
+    };
+}
+
+/// The CSV of [`run_csv`], handed to `write` a chunk of rows at a time (the header first), so that writing a long
+/// run's history holds one chunk, not the whole text.
+pub fn write_run_csv<E>(
+    models: &FinnedModel,
+    run: &RunResult,
+    write: &mut dyn FnMut(&str) -> Result<(), E>,
+) -> Result<(), E> {
+    let layout = Layout::of(models, run);
+    let track = run.track();
+    let mut s = layout.header();
+    s.push('\n');
+    let mut row = Vec::with_capacity(layout.columns.len());
+    for i in 0..run.samples.len() {
+        row.clear();
+        layout.row(models, run, track.as_deref(), i, &mut row);
+        for (k, (column, value)) in layout.columns.iter().zip(&row).enumerate() {
+            if k > 0 {
+                s.push(',');
+            }
+            write_cell(&mut s, column.format, *value);
         }
         s.push('\n');
         if (i + 1) % CSV_CHUNK_ROWS == 0 {
@@ -141,4 +286,42 @@ pub fn write_run_csv<E>(
         }
     }
     write(&s)
+}
+
+/// A run's time history as columns of numbers at full precision: the CSV's columns and values before rounding
+/// (an absent setpoint is NaN, the mission's leg a whole number).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunTable {
+    /// The columns' names, in the CSV's order.
+    pub names: Vec<String>,
+    /// One vector per column, one value per output sample.
+    pub values: Vec<Vec<f64>>,
+}
+
+impl RunTable {
+    /// The table of `run`.
+    pub fn of(models: &FinnedModel, run: &RunResult) -> Self {
+        let layout = Layout::of(models, run);
+        let track = run.track();
+        let n = run.samples.len();
+        let mut values: Vec<Vec<f64>> = layout.columns.iter().map(|_| Vec::with_capacity(n)).collect();
+        let mut row = Vec::with_capacity(layout.columns.len());
+        for i in 0..n {
+            row.clear();
+            layout.row(models, run, track.as_deref(), i, &mut row);
+            for (column, value) in values.iter_mut().zip(&row) {
+                column.push(*value);
+            }
+        }
+        Self {
+            names: layout.columns.into_iter().map(|c| c.name).collect(),
+            values,
+        }
+    }
+
+    /// The column `name`, if the run has it.
+    pub fn column(&self, name: &str) -> Option<&[f64]> {
+        let k = self.names.iter().position(|n| n == name)?;
+        Some(&self.values[k])
+    }
 }

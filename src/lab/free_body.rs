@@ -22,7 +22,7 @@ pub struct PlanForce {
 }
 
 /// The horizontal part of every visible family's wrench (families listed in the order of [`Family::ALL`]).
-pub fn plan_forces(model: &Model, forces: &ForceBreakdown, visible: &[bool; 10]) -> Vec<PlanForce> {
+pub fn plan_forces(model: &Model, forces: &ForceBreakdown, visible: &[bool; Family::COUNT]) -> Vec<PlanForce> {
     Family::ALL
         .iter()
         .zip(visible)
@@ -150,7 +150,7 @@ mod tests {
         state.velocity_m_s.y = -0.1;
         state.rate_rad_s.z = 0.2;
         let forces = model.forces(&state, &model.controls(0.15));
-        let plan = plan_forces(&model, &forces, &[true; 10]);
+        let plan = plan_forces(&model, &forces, &[true; Family::COUNT]);
         let layout = PlanLayout::fit(-0.9, 0.9, &plan, [0.0, 0.0, 400.0, 200.0]);
         let mut ratios = Vec::new();
         for f in &plan {

@@ -9,8 +9,10 @@ use serde::{Deserialize, Serialize};
 use crate::engine::program::{Maneuver, ProgramError, VehicleChoice};
 use crate::engine::{RunError, RunResult};
 use crate::model::motion::Dof;
-use crate::model::vehicle::Vehicle;
+use crate::model::vehicle::{Vehicle, VehicleError};
 use crate::simulator::{Run, Simulator};
+
+use super::keywords::{KeywordError, Keywords, RunOptions};
 
 use super::depth_change::DepthChangeSpec;
 use super::pullout::PulloutSpec;
@@ -60,6 +62,9 @@ pub enum StandardError {
     /// The engine refused or could not finish a run.
     #[error(transparent)]
     Run(#[from] RunError),
+    /// The vehicle with the fin as the parameters set it is out of range.
+    #[error(transparent)]
+    Vehicle(#[from] VehicleError),
 }
 
 /// A standard maneuver: typed parameters (serde: the `[standard]` table of a maneuver file), the program they
@@ -71,6 +76,21 @@ pub trait StandardManeuver:
     const KEY: &'static str;
     /// The metrics, serialised with the subcommand's JSON keys.
     type Metrics: Serialize + Clone + std::fmt::Debug;
+
+    /// Its parameters by keyword, in order: (the keyword, the field it sets). The keywords are the Python
+    /// package's keyword arguments and, with `--` and hyphens (`turn_duration` is `--turn-duration`, `from_` is
+    /// `--from`), the command line's flags; a field's problem is reported under its keyword.
+    const KEYWORDS: &'static [(&'static str, &'static str)];
+
+    /// The parameters from keywords (those of [`StandardManeuver::KEYWORDS`] and any the maneuver reads beside
+    /// them) and the run's shared settings; what is not given is the [`Default`]'s.
+    fn from_keywords(kw: &mut Keywords, options: &RunOptions) -> Result<Self, ParameterError>;
+
+    /// Whether the dorsal fin is erected at the start, where the parameters decide it (a survey's fin policy);
+    /// `None`: as the vehicle has it.
+    fn fin_deployed(&self) -> Option<bool> {
+        None
+    }
 
     /// Checks the parameters against the vehicle (its rudder limit, …), naming the field.
     fn check(&self, vehicle: &Vehicle) -> Result<(), ParameterError>;
@@ -307,6 +327,35 @@ macro_rules! catalogue {
                 None
             }
 
+            /// The maneuver named `key` from keywords ([`StandardManeuver::from_keywords`]); `None`: no such
+            /// maneuver.
+            pub fn from_keywords(
+                key: &str,
+                kw: &mut Keywords,
+                options: &RunOptions,
+            ) -> Option<Result<Self, ParameterError>> {
+                $(
+                    if key == <$spec as StandardManeuver>::KEY {
+                        return Some(<$spec as StandardManeuver>::from_keywords(kw, options).map(Standard::$variant));
+                    }
+                )+
+                None
+            }
+
+            /// Its keywords ([`StandardManeuver::KEYWORDS`]).
+            pub fn keywords(&self) -> &'static [(&'static str, &'static str)] {
+                match self {
+                    $(Standard::$variant(_) => <$spec as StandardManeuver>::KEYWORDS,)+
+                }
+            }
+
+            /// Whether the fin is erected at the start, where it decides ([`StandardManeuver::fin_deployed`]).
+            pub fn fin_deployed(&self) -> Option<bool> {
+                match self {
+                    $(Standard::$variant(p) => p.fin_deployed(),)+
+                }
+            }
+
             /// Its key.
             pub fn key(&self) -> &'static str {
                 match self {
@@ -472,6 +521,42 @@ impl Standard {
 }
 
 impl Standard {
+    /// The maneuver named `key` and the run's settings from keywords, refusing a keyword neither takes.
+    pub fn with_keywords(key: &str, mut kw: Keywords) -> Result<(Self, RunOptions), KeywordError> {
+        let Some(&key) = Self::KEYS.iter().find(|k| **k == key) else {
+            return Err(KeywordError::UnknownManeuver(key.to_string()));
+        };
+        let options = RunOptions::from_keywords(&mut kw)?;
+        let standard = Self::from_keywords(key, &mut kw, &options).expect("a key of the catalogue")?;
+        kw.finish(key)?;
+        Ok((standard, options))
+    }
+
+    /// The keyword of parameter `field` (`rudder_deg` is `rudder`); the shared settings' fields too
+    /// (`sample_rate_hz` is `sample_rate`, `initial.depth_m` is `depth`).
+    pub fn keyword_of(&self, field: &str) -> Option<&'static str> {
+        match field {
+            "sample_rate_hz" => Some("sample_rate"),
+            "initial.depth_m" => Some("depth"),
+            "dof" => Some("dof"),
+            _ => self.keywords().iter().find(|(_, f)| *f == field).map(|(k, _)| *k),
+        }
+    }
+
+    /// Runs the maneuver on `simulator` with the shared settings `options`: its parameters checked against the
+    /// vehicle, its program with the settings applied, its companions; the metrics (as the subcommand's `--json`)
+    /// and the summary. The fin starts as the parameters decide ([`Standard::fin_deployed`]).
+    pub fn run_with(&self, simulator: &Simulator, options: &RunOptions) -> Result<StandardOutcome, StandardError> {
+        let simulator = match self.fin_deployed() {
+            Some(deployed) => simulator.with_fin_deployed(deployed)?,
+            None => simulator.clone(),
+        };
+        self.check(simulator.vehicle())?;
+        let program = self.maneuver(VehicleChoice::default());
+        options.check(program.dof())?;
+        self.run_program(&simulator, &options.apply(program))
+    }
+
     /// The keys of the maneuvers a sweep may run (those with [`StandardManeuver::SWEPT`] parameters).
     pub fn swept_keys() -> Vec<&'static str> {
         Self::keys_where(|s| !s.swept().is_empty())

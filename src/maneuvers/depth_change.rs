@@ -5,6 +5,7 @@ use crate::engine::program::PlaneCommand;
 use serde::{Deserialize, Serialize};
 
 use super::catalogue::{LabelledRun, MetricRow, ParameterError, Slider, StandardManeuver};
+use super::keywords::{Keywords, RunOptions};
 use super::summary::{live_value, row, Summary};
 use super::turn::check_duration;
 use crate::engine::program::{Maneuver, Step, Trigger, VehicleChoice};
@@ -148,6 +149,21 @@ impl DepthChangeMetrics {
 
 impl StandardManeuver for DepthChangeSpec {
     const KEY: &'static str = "depth-change";
+
+    const KEYWORDS: &'static [(&'static str, &'static str)] =
+        &[("to", "to_m"), ("from_", "from_m"), ("duration", "duration_s")];
+
+    fn from_keywords(kw: &mut Keywords, options: &RunOptions) -> Result<Self, ParameterError> {
+        let default = Self::default();
+        Ok(Self {
+            from_m: kw.number("from_")?.or(options.depth_m).or(default.from_m),
+            to_m: kw
+                .number("to")?
+                .ok_or_else(|| ParameterError::new("to", "", "required: the new depth (m)"))?,
+            duration_s: kw.positive("duration")?.unwrap_or(default.duration_s),
+            sample_rate_hz: options.sample_rate_hz,
+        })
+    }
     type Metrics = DepthChangeMetrics;
 
     fn check(&self, vehicle: &Vehicle) -> Result<(), ParameterError> {

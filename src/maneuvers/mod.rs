@@ -2,9 +2,13 @@
 //! parameters and computes its metrics from the run.
 
 pub mod catalogue;
+pub mod comparison;
 pub mod depth_change;
+pub mod keywords;
 pub mod mission;
 pub mod pullout;
+pub mod run_summary;
+pub mod scenario;
 pub mod spiral;
 pub mod summary;
 pub mod survey;

@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 use super::catalogue::{
     unknown_parameter, with_settings_of, LabelledRun, MetricRow, ParameterError, Scalar, Slider, StandardManeuver,
 };
+use super::keywords::{Keywords, RunOptions};
 use super::summary::{live_value, row, Summary};
 use super::turn::{check_duration, check_rudder};
 use crate::analysis::stability::HorizontalStability;
@@ -163,6 +164,24 @@ pub struct PulloutReport {
 
 impl StandardManeuver for PulloutSpec {
     const KEY: &'static str = "pullout";
+
+    const KEYWORDS: &'static [(&'static str, &'static str)] = &[
+        ("rudder", "rudder_deg"),
+        ("turn_duration", "turn_duration_s"),
+        ("after", "after_s"),
+    ];
+
+    fn from_keywords(kw: &mut Keywords, options: &RunOptions) -> Result<Self, ParameterError> {
+        let default = Self::default();
+        Ok(Self {
+            // The mirrored turn is run too: the sign of the angle does not matter.
+            rudder_deg: kw.number("rudder")?.unwrap_or(default.rudder_deg).abs(),
+            turn_duration_s: kw.positive("turn_duration")?.unwrap_or(default.turn_duration_s),
+            after_s: kw.positive("after")?.unwrap_or(default.after_s),
+            dof: options.dof.unwrap_or(default.dof),
+            sample_rate_hz: options.sample_rate_hz,
+        })
+    }
     type Metrics = PulloutReport;
 
     fn check(&self, vehicle: &Vehicle) -> Result<(), ParameterError> {

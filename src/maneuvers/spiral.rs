@@ -6,6 +6,7 @@ use crate::engine::program::RudderCommand;
 use serde::{Deserialize, Serialize};
 
 use super::catalogue::{with_settings_of, LabelledRun, MetricRow, ParameterError, Slider, StandardManeuver};
+use super::keywords::{Keywords, RunOptions};
 use super::summary::{live_value, Summary};
 use super::turn::check_rudder;
 use crate::engine::program::{Maneuver, Step, Trigger, VehicleChoice, MAX_DURATION_S};
@@ -172,6 +173,19 @@ pub struct SpiralReport {
 
 impl StandardManeuver for SpiralSpec {
     const KEY: &'static str = "spiral";
+
+    const KEYWORDS: &'static [(&'static str, &'static str)] = &[("rudder", "rudder_deg"), ("hold", "hold_s")];
+
+    fn from_keywords(kw: &mut Keywords, options: &RunOptions) -> Result<Self, ParameterError> {
+        let default = Self::default();
+        Ok(Self {
+            rudder_deg: kw.numbers("rudder", parse_angles)?.unwrap_or(default.rudder_deg),
+            hold_s: kw.positive("hold")?.unwrap_or(default.hold_s),
+            reverse: kw.flag("reverse")?,
+            dof: options.dof.unwrap_or(default.dof),
+            sample_rate_hz: options.sample_rate_hz,
+        })
+    }
     type Metrics = SpiralReport;
 
     fn check(&self, vehicle: &Vehicle) -> Result<(), ParameterError> {
@@ -309,6 +323,43 @@ impl StandardManeuver for SpiralSpec {
         self.dof = dof;
         self.sample_rate_hz = sample_rate_hz;
     }
+}
+
+/// A spiral's first-branch rudder angles from a text (deg): `START:STOP:STEP` in either direction (STEP > 0 walks
+/// from START towards STOP, both ends included) or a comma list; at least two angles. The error says what is wrong.
+pub fn parse_angles(text: &str) -> Result<Vec<f64>, String> {
+    let number = |part: &str| -> Result<f64, String> {
+        let v: f64 = part.trim().parse().map_err(|_| format!("`{part}` is not a number"))?;
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(format!("`{part}` is not a finite number"))
+        }
+    };
+    let values: Vec<f64> = if text.contains(':') {
+        let parts: Vec<&str> = text.split(':').collect();
+        if parts.len() != 3 {
+            return Err("a range is START:STOP:STEP".into());
+        }
+        let (start, stop, step) = (number(parts[0])?, number(parts[1])?, number(parts[2])?);
+        if step.is_nan() || step <= 0.0 {
+            return Err("STEP must be greater than 0".into());
+        }
+        let count = ((stop - start).abs() / step + 1e-9).floor();
+        if count + 1.0 > MAX_SPIRAL_ANGLES as f64 {
+            return Err(format!("{} angles, at most {MAX_SPIRAL_ANGLES}", count + 1.0));
+        }
+        let direction = (stop - start).signum();
+        (0..=count as usize)
+            .map(|i| ((start + direction * i as f64 * step) * 1e12).round() / 1e12)
+            .collect()
+    } else {
+        text.split(',').map(number).collect::<Result<_, _>>()?
+    };
+    if values.len() < 2 {
+        return Err("a spiral needs at least two rudder angles (the range is empty or a single angle)".into());
+    }
+    Ok(values)
 }
 
 /// A spiral's rudder angles: from +max down to −max in `step` (both ends included).

@@ -7,6 +7,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::catalogue::{unknown_parameter, LabelledRun, MetricRow, ParameterError, Scalar, Slider, StandardManeuver};
+use super::keywords::{Keywords, RunOptions};
 use super::mission::MissionReport;
 use super::summary::{live_value, row, Summary};
 use crate::engine::guidance::{Guidance, Law, Waypoint};
@@ -239,6 +240,45 @@ fn lane_overshoots(result: &RunResult) -> Vec<f64> {
 
 impl StandardManeuver for SurveySpec {
     const KEY: &'static str = "survey";
+
+    const KEYWORDS: &'static [(&'static str, &'static str)] = &[
+        ("lanes", "lanes"),
+        ("spacing", "spacing_m"),
+        ("length", "length_m"),
+        ("heading", "heading_deg"),
+    ];
+
+    fn from_keywords(kw: &mut Keywords, options: &RunOptions) -> Result<Self, ParameterError> {
+        let default = Self::default();
+        let law = match kw.choice("guidance", &["los", "ilos", "alos"])? {
+            Some("los") => Law::Los,
+            Some("ilos") => Law::Ilos,
+            Some(_) => Law::Alos,
+            None => default.law,
+        };
+        let fin = match kw.choice("fin", &["never", "always", "turns"])? {
+            Some("always") => FinPolicy::Always,
+            Some("turns") => FinPolicy::Turns,
+            Some(_) => FinPolicy::Never,
+            None => default.fin,
+        };
+        Ok(Self {
+            lanes: kw.count("lanes")?.unwrap_or(default.lanes),
+            spacing_m: kw.number("spacing")?.unwrap_or(default.spacing_m),
+            length_m: kw.number("length")?.unwrap_or(default.length_m),
+            heading_deg: kw.number("heading")?.unwrap_or(default.heading_deg),
+            law,
+            fin,
+            dof: options.dof.unwrap_or(default.dof),
+            depth_m: options.depth_m,
+            sample_rate_hz: options.sample_rate_hz,
+        })
+    }
+
+    fn fin_deployed(&self) -> Option<bool> {
+        // Erected throughout, or retracted at the start (the program erects it in each turn).
+        Some(self.fin == FinPolicy::Always)
+    }
     type Metrics = SurveyReport;
 
     fn check(&self, _vehicle: &Vehicle) -> Result<(), ParameterError> {

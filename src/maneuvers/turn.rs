@@ -7,7 +7,7 @@ use std::fmt::Write as _;
 
 use serde::{Deserialize, Serialize};
 
-use crate::analysis::balance::grouped;
+use crate::model::forces::groups::grouped;
 use crate::model::forces::{Controls, ForceBreakdown};
 use crate::model::integrate::Tolerances;
 use crate::model::motion::{Dof, FinnedModel, Model};
@@ -15,6 +15,7 @@ use crate::model::vehicle::{exact_number, Vehicle};
 use crate::simulator::Run;
 
 use super::catalogue::{unknown_parameter, LabelledRun, MetricRow, ParameterError, Scalar, Slider, StandardManeuver};
+use super::keywords::{Keywords, RunOptions};
 use super::summary::{live_value, row};
 use super::turn_metrics::TurnMetrics;
 use crate::engine::program::{Maneuver, Step, Trigger, VehicleChoice, MAX_DURATION_S};
@@ -244,6 +245,21 @@ impl TurnReport {
 
 impl StandardManeuver for TurnSpec {
     const KEY: &'static str = "turn";
+
+    const KEYWORDS: &'static [(&'static str, &'static str)] = &[("rudder", "rudder_deg"), ("duration", "duration_s")];
+
+    fn from_keywords(kw: &mut Keywords, options: &RunOptions) -> Result<Self, ParameterError> {
+        let default = Self::default();
+        Ok(Self {
+            rudder_deg: kw
+                .number("rudder")?
+                .ok_or_else(|| ParameterError::new("rudder", "", "required: the rudder angle (deg)"))?,
+            dof: options.dof.unwrap_or(default.dof),
+            duration_s: kw.positive("duration")?.unwrap_or(default.duration_s),
+            sample_interval_s: 1.0 / options.sample_rate_hz,
+            ..default
+        })
+    }
     type Metrics = TurnReport;
 
     fn check(&self, vehicle: &Vehicle) -> Result<(), ParameterError> {

@@ -6,6 +6,7 @@ use crate::engine::program::{PlaneCommand, RudderCommand};
 use serde::{Deserialize, Serialize};
 
 use super::catalogue::{unknown_parameter, LabelledRun, MetricRow, ParameterError, Scalar, Slider, StandardManeuver};
+use super::keywords::{Keywords, RunOptions};
 use super::summary::{live_list, live_value, row, Summary};
 use super::turn::{check_duration, check_rudder};
 use crate::analysis::stability::HorizontalStability;
@@ -324,6 +325,38 @@ impl ZigzagReport {
 
 impl StandardManeuver for ZigzagSpec {
     const KEY: &'static str = "zigzag";
+
+    const KEYWORDS: &'static [(&'static str, &'static str)] = &[
+        ("rudder", "rudder_deg"),
+        ("switch", "switch_deg"),
+        ("switches", "switches"),
+        ("duration", "duration_s"),
+    ];
+
+    fn from_keywords(kw: &mut Keywords, options: &RunOptions) -> Result<Self, ParameterError> {
+        let default = Self::default();
+        let plane = match kw.choice("plane", &["horizontal", "vertical"])? {
+            Some("vertical") => Plane::Vertical,
+            Some(_) => Plane::Horizontal,
+            None => default.plane,
+        };
+        if plane == Plane::Vertical && options.dof == Some(Dof::Three) {
+            return Err(ParameterError::new("plane", "\"vertical\"", "needs dof=6"));
+        }
+        Ok(Self {
+            rudder_deg: kw.number("rudder")?.unwrap_or(default.rudder_deg),
+            switch_deg: kw.number("switch")?.unwrap_or(default.switch_deg),
+            plane,
+            switches: kw.count("switches")?.unwrap_or(default.switches),
+            dof: options.dof.unwrap_or(if plane == Plane::Vertical {
+                Dof::Six
+            } else {
+                default.dof
+            }),
+            duration_s: kw.positive("duration")?.or(default.duration_s),
+            sample_rate_hz: options.sample_rate_hz,
+        })
+    }
     type Metrics = ZigzagReport;
 
     fn check(&self, vehicle: &Vehicle) -> Result<(), ParameterError> {

@@ -192,3 +192,24 @@ pub fn coefficient_table(model: &Model) -> Vec<Entry> {
         ),
     ]
 }
+
+/// What `dorsal coeffs --json` prints: every derived coefficient by its key (SI, angles in rad), and the names a
+/// vehicle file's `[coefficients]` table overrode (their values above are the overridden ones).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct CoefficientValues {
+    /// Each coefficient's value by its [`Entry::key`].
+    #[serde(flatten)]
+    pub values: std::collections::BTreeMap<&'static str, f64>,
+    /// The keys the vehicle file overrode.
+    pub overridden: Vec<String>,
+}
+
+impl CoefficientValues {
+    /// The coefficients of `model`, built from `vehicle`.
+    pub fn of(model: &Model, vehicle: &crate::model::vehicle::Vehicle) -> Self {
+        Self {
+            values: coefficient_table(model).iter().map(|e| (e.key, e.value)).collect(),
+            overridden: vehicle.coefficients.keys().cloned().collect(),
+        }
+    }
+}

@@ -4,7 +4,9 @@
 //! physical consistency checks that derive the model. The input data (`vehicle.rs`) imports none of these.
 
 use super::coefficients::{not_overridable_reason, OVERRIDABLE};
-use super::vehicle::{preset_toml, DorsalOverride, Range, Vehicle, VehicleError, DEFAULT_PRESET};
+use super::vehicle::{
+    exact_number, preset_toml, short_number, DorsalOverride, Range, Vehicle, VehicleError, DEFAULT_PRESET,
+};
 
 impl Vehicle {
     /// Parses and validates a vehicle from TOML text.
@@ -86,5 +88,136 @@ impl DorsalOverride {
         out.validate()?;
         super::consistency::check(&out)?;
         Ok(out)
+    }
+}
+
+/// Why a dorsal-fin override does not fit its vehicle, blaming what was given: the override's keywords are
+/// `dorsal_x`, `dorsal_area` and `dorsal_angle` (the command line's `--dorsal-x`, …).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum OverrideError {
+    /// One given value is out of range or does not fit: `{keyword} {value}: {reason}`.
+    #[error("{keyword} {value}: {reason}")]
+    Given {
+        /// The keyword of the value to blame.
+        keyword: &'static str,
+        /// The value as given.
+        value: String,
+        /// What is wrong and what is allowed.
+        reason: String,
+    },
+    /// The fin's x given with its area: the range of x depends on the area's chord.
+    #[error("dorsal_x {x} with dorsal_area {area}: out of range, allowed x {allowed} for this area")]
+    XForArea {
+        /// The x given (m).
+        x: String,
+        /// The area given (m²).
+        area: String,
+        /// The range of x for this area.
+        allowed: String,
+    },
+    /// The vehicle file's own fin area has a chord that does not fit at the x given.
+    #[error("the vehicle file's dorsal_fin.area_m2 {0}")]
+    FileArea(String),
+    /// The vehicle is out of range elsewhere.
+    #[error(transparent)]
+    Vehicle(VehicleError),
+}
+
+impl OverrideError {
+    /// The message with each keyword written by `name` (the command line's flags: `dorsal_x` is `--dorsal-x`).
+    pub fn message(&self, name: impl Fn(&str) -> String) -> String {
+        match self {
+            Self::Given { keyword, value, reason } => format!("{} {value}: {reason}", name(keyword)),
+            Self::XForArea { x, area, allowed } => format!(
+                "{} {x} with {} {area}: out of range, allowed x {allowed} for this area",
+                name("dorsal_x"),
+                name("dorsal_area")
+            ),
+            Self::FileArea(rest) => format!("the vehicle file's dorsal_fin.area_m2 {rest}"),
+            Self::Vehicle(e) => e.to_string(),
+        }
+    }
+
+    /// The keyword to blame, where a given value is.
+    pub fn keyword(&self) -> Option<&'static str> {
+        match self {
+            Self::Given { keyword, .. } => Some(keyword),
+            Self::XForArea { .. } => Some("dorsal_x"),
+            Self::FileArea(_) | Self::Vehicle(_) => None,
+        }
+    }
+}
+
+impl DorsalOverride {
+    /// [`DorsalOverride::apply`], a range error blamed on the value given ([`OverrideError`]).
+    pub fn apply_given(&self, base: &Vehicle) -> Result<Vehicle, OverrideError> {
+        self.apply(base).map_err(|e| self.blame(e, base))
+    }
+
+    /// The error of applying this override to `base`, blamed on what was given.
+    fn blame(&self, e: VehicleError, base: &Vehicle) -> OverrideError {
+        let chord_of = |area: f64| area / base.dorsal_fin.span_m;
+        match &e {
+            // A chord longer than the hull: the area given is to blame.
+            VehicleError::Inconsistent { fields, reason }
+                if fields.starts_with("dorsal_fin.area_m2") && self.area_m2.is_some() =>
+            {
+                OverrideError::Given {
+                    keyword: "dorsal_area",
+                    value: short_number(self.area_m2.unwrap_or_default()),
+                    reason: reason.clone(),
+                }
+            }
+            // The fin's x is checked against its chord (area/span): a larger area than the hull can carry makes
+            // the x range empty, and the area is to blame when x was not given.
+            VehicleError::OutOfRange { field, .. }
+                if field == "dorsal_fin.x_m" && (self.x_m.is_none() || self.chord_exceeds_hull(base)) =>
+            {
+                let area = self.area_m2.unwrap_or(base.dorsal_fin.area_m2);
+                let reason = format!(
+                    "the fin's chord (area / span = {:.4} m) does not fit on the hull at x = {} m",
+                    chord_of(area),
+                    self.x_m.unwrap_or(base.dorsal_fin.x_m)
+                );
+                if self.area_m2.is_some() {
+                    OverrideError::Given {
+                        keyword: "dorsal_area",
+                        value: area.to_string(),
+                        reason,
+                    }
+                } else {
+                    OverrideError::FileArea(format!("{area}: {reason}"))
+                }
+            }
+            VehicleError::OutOfRange { field, value, allowed }
+                if field == "dorsal_fin.x_m" && self.x_m.is_some() && self.area_m2.is_some() =>
+            {
+                OverrideError::XForArea {
+                    x: exact_number(*value),
+                    area: exact_number(self.area_m2.unwrap_or_default()),
+                    allowed: allowed.clone(),
+                }
+            }
+            VehicleError::OutOfRange { field, value, allowed } => {
+                let keyword = match field.as_str() {
+                    "dorsal_fin.x_m" => "dorsal_x",
+                    "dorsal_fin.area_m2" => "dorsal_area",
+                    "dorsal_fin.angle_deg" => "dorsal_angle",
+                    _ => return OverrideError::Vehicle(e.clone()),
+                };
+                OverrideError::Given {
+                    keyword,
+                    value: exact_number(*value),
+                    reason: format!("out of range, allowed {allowed}"),
+                }
+            }
+            _ => OverrideError::Vehicle(e),
+        }
+    }
+
+    /// Whether the fin's chord (area / span) is longer than the stretch of hull the strip integrals cover.
+    fn chord_exceeds_hull(&self, base: &Vehicle) -> bool {
+        let area = self.area_m2.unwrap_or(base.dorsal_fin.area_m2);
+        area / base.dorsal_fin.span_m >= base.stations.nose_tip_x_m - base.stations.tail_end_x_m
     }
 }

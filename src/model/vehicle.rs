@@ -406,6 +406,18 @@ pub enum VehicleError {
     UnknownPreset(String),
 }
 
+impl VehicleError {
+    /// The vehicle-file field the problem is in, where one is (`hull.diameter_m`, `coefficients.Yvv`; the first of
+    /// several inconsistent ones).
+    pub fn field(&self) -> Option<&str> {
+        match self {
+            Self::OutOfRange { field, .. } | Self::BadEntry { field, .. } => Some(field),
+            Self::Inconsistent { fields, .. } => fields.split([',', ' ']).next(),
+            Self::Parse(_) | Self::Model(_) | Self::UnknownPreset(_) => None,
+        }
+    }
+}
+
 impl From<super::motion::ModelError> for VehicleError {
     fn from(e: super::motion::ModelError) -> Self {
         VehicleError::Model(e)

@@ -7,6 +7,8 @@
 //! [`FORCE_ARROW_N_PER_M`] newtons per metre), `plots/motion`, `plots/forces/{X,Y,N}` (and `{Z,K,M}` in 6-DOF), `info/parameters`;
 //! on a mission `world/waypoints`, `world/path` and `plots/mission`; in a current `world/current` and `plots/current`.
 
+pub mod file;
+
 use rerun::{RecordingStream, RecordingStreamResult};
 
 use crate::engine::RunResult;

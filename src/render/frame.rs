@@ -64,7 +64,7 @@ pub struct Frame {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ArrowOptions {
     /// Visible families, in the order of [`Family::ALL`].
-    pub visible: [bool; 10],
+    pub visible: [bool; Family::COUNT],
     /// Newtons per metre of arrow.
     pub newtons_per_m: f64,
 }
@@ -175,7 +175,7 @@ pub fn turn_end(model: &Model, turn: &RunResult, camera: &OrbitCamera, aspect: f
         forces: Some((
             &forces,
             ArrowOptions {
-                visible: [true; 10],
+                visible: [true; Family::COUNT],
                 newtons_per_m: FORCE_ARROW_N_PER_M,
             },
         )),
@@ -474,7 +474,7 @@ mod tests {
         let camera = OrbitCamera::default();
         let trail = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [2.0, 0.1, 0.0]];
         let options = ArrowOptions {
-            visible: [true; 10],
+            visible: [true; Family::COUNT],
             newtons_per_m: 10.0,
         };
         let input = FrameInput {

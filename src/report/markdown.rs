@@ -3,8 +3,8 @@
 use std::fmt::Write as _;
 
 use super::studies::{Best, Studies};
-use crate::analysis::balance::grouped;
 use crate::maneuvers::turn_metrics::TurnMetrics;
+use crate::model::forces::groups::grouped;
 
 fn opt(v: Option<f64>) -> String {
     v.map_or("—".to_string(), |v| format!("{v:.2}"))

@@ -9,8 +9,8 @@ use plotters::style::text_anchor;
 use super::studies::Studies;
 use super::style;
 use super::{ReportError, Result};
-use crate::analysis::balance::grouped;
 use crate::maneuvers::turn_metrics::TurnMetrics;
+use crate::model::forces::groups::grouped;
 
 /// One line of a chart.
 pub struct Series {

@@ -8,7 +8,7 @@ use crate::analysis::stability::HorizontalStability;
 use crate::analysis::trim::TrimError;
 use crate::engine::program::VehicleChoice;
 use crate::engine::{self, RunError};
-use crate::maneuvers::{Scalar, Standard};
+use crate::maneuvers::{ParameterError, Scalar, Standard};
 use crate::model::inputs::{self, InputError, NamedInput};
 use crate::model::motion::{FinnedModel, Model, ModelError};
 use crate::model::vehicle::Vehicle;
@@ -70,7 +70,44 @@ pub enum Measured {
     Stability,
 }
 
+/// The largest relative step of a sensitivity study (%).
+pub const MAX_STEP_PCT: f64 = 20.0;
+
+/// The two configurations a study compares: the vehicle with its fin retracted and with it erected.
+pub fn study_vehicles(vehicle: &Vehicle) -> (Vehicle, Vehicle) {
+    let mut with_fin = vehicle.clone();
+    with_fin.dorsal_fin.deployed = true;
+    let mut bare = with_fin.clone();
+    bare.dorsal_fin.deployed = false;
+    (bare, with_fin)
+}
+
 impl Measured {
+    /// The study `key` (a studied maneuver, or `stability`) at `rudder_deg`, the rudder (parameter `rudder`)
+    /// checked against the vehicle and not 0 where a maneuver is measured.
+    pub fn checked(key: &str, rudder_deg: f64, vehicle: &Vehicle) -> Result<Self, ParameterError> {
+        if key == "stability" {
+            return Ok(Measured::Stability);
+        }
+        let Some(measured) = Measured::maneuver(key, rudder_deg) else {
+            let studied = Standard::studied_keys().join(", ");
+            return Err(ParameterError::new(
+                "maneuver",
+                format!("{key:?}"),
+                format!("not a study; one of {studied}, stability"),
+            ));
+        };
+        crate::maneuvers::turn::check_rudder("rudder", rudder_deg, vehicle)?;
+        if rudder_deg == 0.0 {
+            return Err(ParameterError::new(
+                "rudder",
+                "0",
+                format!("a {key} study needs a rudder angle"),
+            ));
+        }
+        Ok(measured)
+    }
+
     /// The catalogue's maneuver `key` as a study measures it at `rudder_deg` (3-DOF, thinly sampled); `None` for
     /// a maneuver that is not studied.
     pub fn maneuver(key: &str, rudder_deg: f64) -> Option<Self> {
@@ -241,4 +278,91 @@ pub fn sensitivity(
         inputs: rows,
         skipped_zero: zero.into_iter().map(|i| i.name).collect(),
     })
+}
+
+/// Numbers by the output they belong to (a study's output key → value).
+pub type ByOutput = std::collections::BTreeMap<&'static str, f64>;
+
+/// The outputs' values by key.
+fn by_output(outputs: &[&'static str], values: &[f64]) -> ByOutput {
+    outputs.iter().copied().zip(values.iter().copied()).collect()
+}
+
+/// What `dorsal sensitivity --json` prints: the study's outputs, the step, the nominal outputs and one row per
+/// input. Field names are the JSON keys.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct SensitivityReport {
+    /// The outputs' keys, in order.
+    pub outputs: Vec<&'static str>,
+    /// The step (%).
+    pub step_pct: f64,
+    /// The bare vehicle's outputs.
+    pub nominal: ByOutput,
+    /// The outputs with the fin.
+    pub nominal_with_fin: ByOutput,
+    /// One row per perturbed input, the most influential first.
+    pub inputs: Vec<InputReport>,
+    /// The inputs at 0, not perturbed.
+    pub skipped_zero: Vec<String>,
+}
+
+/// One input's row of a [`SensitivityReport`].
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct InputReport {
+    /// The vehicle-file path or `coefficients.NAME`.
+    pub name: String,
+    /// Input or coefficient.
+    pub kind: inputs::InputKind,
+    /// Its nominal value.
+    pub value: f64,
+    /// The elasticities of the bare vehicle's outputs.
+    pub elasticity: ElasticityOutcome,
+    /// The elasticities with the fin.
+    pub elasticity_with_fin: ElasticityOutcome,
+    /// The change of the fin's gain (percentage points per 1 % of the input); `None` where either configuration
+    /// failed.
+    pub fin_gain_pp_per_pct: Option<ByOutput>,
+}
+
+/// The elasticities of one configuration, or why there are none.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[serde(untagged)]
+pub enum ElasticityOutcome {
+    /// The central elasticity per output.
+    Values(ByOutput),
+    /// Why the perturbed runs failed.
+    Failed {
+        /// The message.
+        error: String,
+    },
+}
+
+impl SensitivityReport {
+    /// The report of study `s`, run with a step of `step_pct` % (as given: `s.step` is its hundredth).
+    pub fn new(s: &Sensitivity, step_pct: f64) -> Self {
+        let outputs = s.measured.outputs();
+        let outcome = |r: &Result<Elasticities, StudyError>| match r {
+            Ok(e) => ElasticityOutcome::Values(by_output(&outputs, &e.central)),
+            Err(why) => ElasticityOutcome::Failed { error: why.to_string() },
+        };
+        Self {
+            step_pct,
+            nominal: by_output(&outputs, &s.nominal[0]),
+            nominal_with_fin: by_output(&outputs, &s.nominal[1]),
+            inputs: s
+                .inputs
+                .iter()
+                .map(|row| InputReport {
+                    name: row.input.name.clone(),
+                    kind: row.input.kind,
+                    value: row.input.value,
+                    elasticity: outcome(&row.bare),
+                    elasticity_with_fin: outcome(&row.with_fin),
+                    fin_gain_pp_per_pct: row.gain_sensitivity_pp(s.step).map(|g| by_output(&outputs, &g)),
+                })
+                .collect(),
+            skipped_zero: s.skipped_zero.clone(),
+            outputs,
+        }
+    }
 }

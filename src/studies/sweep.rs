@@ -16,6 +16,53 @@ use crate::maneuvers::turn::{run_turn, Turn, TurnSpec};
 use crate::maneuvers::turn_metrics::TurnMetrics;
 use crate::maneuvers::{ParameterError, Standard};
 
+/// Most runs one sweep may ask for (and most values one range may give).
+pub const MAX_RUNS: usize = 200_000;
+
+/// Parses a range `START:STOP:STEP` (inclusive of STOP within rounding, STEP > 0, STOP ≥ START), a list `a,b,c`
+/// or a single number; the error says what is wrong with the text.
+pub fn parse_range(text: &str) -> Result<Vec<f64>, String> {
+    let number = |part: &str| -> Result<f64, String> {
+        let v: f64 = part.trim().parse().map_err(|_| format!("`{part}` is not a number"))?;
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(format!("`{part}` is not a finite number"))
+        }
+    };
+    let values = if text.contains(':') {
+        let parts: Vec<&str> = text.split(':').collect();
+        if parts.len() != 3 {
+            return Err("a range is START:STOP:STEP".into());
+        }
+        let (start, stop, step) = (number(parts[0])?, number(parts[1])?, number(parts[2])?);
+        if step <= 0.0 {
+            return Err("STEP must be greater than 0".into());
+        }
+        if stop < start {
+            return Err("STOP is below START (the sweep would be empty)".into());
+        }
+        // Counted in floating point first: a tiny STEP must not overflow the count.
+        let count = ((stop - start) / step + 1e-9).floor() + 1.0;
+        if count.is_nan() || count > MAX_RUNS as f64 {
+            return Err(format!(
+                "{count:.3e} values, at most {MAX_RUNS} (STEP {step:e} is too small)"
+            ));
+        }
+        let count = count as usize;
+        // Rounded to 12 decimals so that 0:0.4:0.1 gives 0.3, not 0.30000000000000004.
+        (0..count)
+            .map(|i| ((start + i as f64 * step) * 1e12).round() / 1e12)
+            .collect()
+    } else {
+        text.split(',').map(number).collect::<Result<Vec<_>, _>>()?
+    };
+    if values.is_empty() {
+        return Err("empty sweep".into());
+    }
+    Ok(values)
+}
+
 /// The axes of a sweep; `None` leaves that parameter to the vehicle file.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct SweepAxes {

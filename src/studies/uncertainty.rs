@@ -65,6 +65,50 @@ pub struct Uncertainty {
     pub bands: [Vec<Band>; 3],
 }
 
+/// Most samples one study may ask for.
+pub const MAX_SAMPLES: usize = 100_000;
+
+/// A file holding only an `[uncertainty]` table.
+#[derive(Debug, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct UncertaintyFile {
+    uncertainty: BTreeMap<String, InputDistribution>,
+}
+
+/// Why no distributions are there to draw from.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum DistributionsError {
+    /// The vehicle file has none.
+    #[error("the vehicle file has no [uncertainty] table: add one or give --uncertainty FILE (docs/stability.md)")]
+    NoTable,
+    /// The file is not an `[uncertainty]` table alone.
+    #[error("{0}")]
+    Parse(String),
+    /// An entry names nothing of the vehicle, or its spread is out of range.
+    #[error(transparent)]
+    Vehicle(#[from] crate::model::vehicle::VehicleError),
+}
+
+/// The vehicle file's own distributions (its `[uncertainty]` table).
+pub fn vehicle_distributions(vehicle: &Vehicle) -> Result<BTreeMap<String, InputDistribution>, DistributionsError> {
+    if vehicle.uncertainty.is_empty() {
+        return Err(DistributionsError::NoTable);
+    }
+    Ok(vehicle.uncertainty.clone())
+}
+
+/// The distributions of a file holding only an `[uncertainty]` table, checked against `vehicle`.
+pub fn distributions_from_toml(
+    text: &str,
+    vehicle: &Vehicle,
+) -> Result<BTreeMap<String, InputDistribution>, DistributionsError> {
+    let file: UncertaintyFile = crate::toml_strict::from_str(text).map_err(DistributionsError::Parse)?;
+    let mut checked = vehicle.clone();
+    checked.uncertainty = file.uncertainty;
+    checked.validate()?;
+    Ok(checked.uncertainty)
+}
+
 /// One sample's outputs: bare and with the fin.
 type PairedOutputs = (Vec<f64>, Vec<f64>);
 
@@ -157,4 +201,76 @@ pub fn monte_carlo(
         nominal: [nominal_bare, nominal_fin],
         bands,
     })
+}
+
+/// Bands by the output they belong to.
+pub type BandsByOutput = BTreeMap<&'static str, Band>;
+
+/// What `dorsal uncertainty --json` prints: the outputs, the draws, the distributions, the nominal values and each
+/// configuration's bands. Field names are the JSON keys.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct UncertaintyReport {
+    /// The outputs' keys, in order.
+    pub outputs: Vec<&'static str>,
+    /// Samples asked for.
+    pub samples: usize,
+    /// Samples that could not be evaluated.
+    pub failed: usize,
+    /// The seed.
+    pub seed: u64,
+    /// The distributions drawn from, by input.
+    pub inputs: BTreeMap<String, InputDistribution>,
+    /// The nominal outputs (in the outputs' order).
+    pub nominal: NominalOutputs,
+    /// The bare vehicle's bands.
+    pub bare: BandsByOutput,
+    /// The bands with the fin.
+    pub with_fin: BandsByOutput,
+    /// The bands of the fin's gain 100·(y_fin/y_bare − 1) (%).
+    pub fin_gain_pct: BandsByOutput,
+}
+
+/// The nominal outputs of an uncertainty study, in the outputs' order.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct NominalOutputs {
+    /// Bare.
+    pub bare: Vec<f64>,
+    /// With the fin.
+    pub with_fin: Vec<f64>,
+    /// The fin's gain (%).
+    pub fin_gain_pct: Vec<f64>,
+}
+
+impl Uncertainty {
+    /// The fin's nominal gain 100·(y_fin/y_bare − 1) per output (%).
+    pub fn nominal_gain_pct(&self) -> Vec<f64> {
+        self.nominal[0]
+            .iter()
+            .zip(&self.nominal[1])
+            .map(|(bare, fin)| 100.0 * (fin / bare - 1.0))
+            .collect()
+    }
+}
+
+impl UncertaintyReport {
+    /// The report of study `u`, drawn from `distributions`.
+    pub fn new(u: &Uncertainty, distributions: &BTreeMap<String, InputDistribution>) -> Self {
+        let outputs = u.measured.outputs();
+        let bands = |c: usize| outputs.iter().copied().zip(u.bands[c].iter().copied()).collect();
+        Self {
+            samples: u.samples,
+            failed: u.failed,
+            seed: u.seed,
+            inputs: distributions.clone(),
+            nominal: NominalOutputs {
+                bare: u.nominal[0].clone(),
+                with_fin: u.nominal[1].clone(),
+                fin_gain_pct: u.nominal_gain_pct(),
+            },
+            bare: bands(0),
+            with_fin: bands(1),
+            fin_gain_pct: bands(2),
+            outputs,
+        }
+    }
 }

@@ -53,7 +53,7 @@ pub struct ViewerSettings {
     /// Paused.
     pub paused: bool,
     /// Visible force families, in the order of [`Family::ALL`].
-    pub visible_forces: [bool; 10],
+    pub visible_forces: [bool; Family::COUNT],
     /// Arrow scale (N per m).
     pub newtons_per_m: f64,
     /// Camera follows the vehicle.
@@ -78,7 +78,7 @@ impl ViewerSettings {
     /// The settings that reproduce a vehicle file, with a rudder angle.
     pub fn from_vehicle(vehicle: &Vehicle, rudder_deg: f64) -> Self {
         let d = &vehicle.dorsal_fin;
-        let mut visible_forces = [true; 10];
+        let mut visible_forces = [true; Family::COUNT];
         // Hydrostatics and axial drag clutter the horizontal picture; on demand.
         for (i, f) in Family::ALL.iter().enumerate() {
             if matches!(f, Family::Hydrostatics | Family::AxialDrag) {

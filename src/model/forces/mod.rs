@@ -9,6 +9,7 @@ pub mod added_mass;
 pub mod body_lift;
 pub mod drag;
 pub mod fins;
+pub mod groups;
 pub mod hydrostatics;
 pub mod propulsion;
 pub mod rigid_body;
@@ -86,8 +87,11 @@ pub enum Family {
 }
 
 impl Family {
+    /// How many families there are: the size of every per-family array.
+    pub const COUNT: usize = 10;
+
     /// Every family, in display order.
-    pub const ALL: [Family; 10] = [
+    pub const ALL: [Family; Family::COUNT] = [
         Family::Gyroscopic,
         Family::AddedMass,
         Family::BodyLift,
@@ -137,7 +141,7 @@ impl Family {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ForceBreakdown {
     /// Wrenches in the order of [`Family::ALL`].
-    pub wrenches: [Wrench; 10],
+    pub wrenches: [Wrench; Family::COUNT],
 }
 
 impl ForceBreakdown {

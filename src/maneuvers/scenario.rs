@@ -1,5 +1,6 @@
 //! Lessons shipped in `assets/scenarios/`: a maneuver file (the `[maneuver]` table, the format of `dorsal run`)
-//! with a title, a caption of two or three sentences and what the ghost shows.
+//! with a title, a caption of two or three sentences and what the ghost shows; and the reading of a file that is
+//! either ([`parse_maneuver_file`]).
 
 use serde::Deserialize;
 
@@ -104,5 +105,37 @@ impl Scenario {
                 Self::from_toml_str(text).unwrap_or_else(|e| panic!("shipped scenario {name} is valid: {e}"))
             })
             .collect()
+    }
+}
+
+/// What a scenario adds to its maneuver: its title and its ghost.
+pub type ScenarioParts = (String, Option<ScenarioGhost>);
+
+/// Why a file is not a maneuver to run.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ManeuverFileError {
+    /// The file is a vehicle file.
+    #[error(
+        "a vehicle file, not a maneuver: give it as --vehicle FILE to a maneuver subcommand, or name it in a \
+         maneuver file's [vehicle] preset"
+    )]
+    VehicleFile,
+    /// The maneuver (or the scenario) is not valid.
+    #[error(transparent)]
+    Program(#[from] ProgramError),
+}
+
+/// A maneuver file, or a scenario (a `[maneuver]` table with a title and a caption), whose maneuver is returned
+/// with the scenario's title and ghost; a vehicle file is refused, saying what it is.
+pub fn parse_maneuver_file(text: &str) -> Result<(Maneuver, Option<ScenarioParts>), ManeuverFileError> {
+    let table = text.parse::<toml::Table>().unwrap_or_default();
+    if table.contains_key("hull") && table.contains_key("dorsal_fin") {
+        return Err(ManeuverFileError::VehicleFile);
+    }
+    if table.contains_key("maneuver") {
+        let scenario = Scenario::from_toml_str(text)?;
+        Ok((scenario.maneuver, Some((scenario.title, scenario.ghost))))
+    } else {
+        Ok((Maneuver::from_toml_str(text)?, None))
     }
 }

@@ -1,0 +1,273 @@
+"""The front door: a :class:`Simulator` is a vehicle checked once, its models derived once, that runs any number
+of maneuvers and studies. Its methods are the module's functions without the vehicle's keywords::
+
+    sim = dorsal.Simulator("remus100-trakht2019", dorsal_x=0.15)
+    for rudder in (5, 10, 15):
+        print(sim.turn(rudder).metrics["radius_m"])
+
+A maneuver's keywords, their defaults and their checks are the library's (its catalogue); ``None`` means not
+given, so the catalogue's default.
+"""
+
+from __future__ import annotations
+
+import os
+from collections import OrderedDict
+from typing import TYPE_CHECKING, Any, Dict, Optional, Sequence, Tuple, TypedDict, Union
+
+import numpy as np
+
+from . import _dorsal
+from .errors import ParameterError
+from .run import Run
+from .vehicle import FIN_KEYWORDS, Vehicle, fin_changes
+
+if TYPE_CHECKING:  # Python 3.11+ has it in typing; editors and type checkers read it from here
+    from typing_extensions import Unpack
+
+__all__ = ["RunOptions", "Simulator", "simulator_for"]
+
+VehicleLike = Union[None, str, "os.PathLike[str]", Vehicle]
+Current = Union[None, str, Tuple[float, float]]
+Range = Union[float, str, Sequence[float]]
+
+
+class RunOptions(TypedDict, total=False):
+    """The run's settings every maneuver takes beside its own keywords.
+
+    ``dof``: 3 or 6; ``depth``: the 6-DOF start depth (m); ``no_autopilot``, ``no_heading_hold``: 6-DOF open loop;
+    ``sample_rate``: the time history's rate (Hz, default 50; the metrics do not depend on it); ``current``:
+    ``(speed_m_s, direction_deg)`` the water flows toward, clockwise from north, or ``"0.3@90"``.
+    """
+
+    dof: int
+    depth: float
+    no_autopilot: bool
+    no_heading_hold: bool
+    sample_rate: float
+    current: Current
+
+
+def _complex_eigenvalues(value: Any) -> Any:
+    """A stability result with every ``eigenvalues`` list of [re, im] pairs as a complex ndarray."""
+    if isinstance(value, dict):
+        return {
+            k: np.array([complex(re, im) for re, im in v], dtype=complex)
+            if k == "eigenvalues" and isinstance(v, list)
+            else _complex_eigenvalues(v)
+            for k, v in value.items()
+        }
+    if isinstance(value, list):
+        return [_complex_eigenvalues(v) for v in value]
+    return value
+
+
+def _given(**keywords: Any) -> Dict[str, Any]:
+    """The keywords that were given (not None)."""
+    return {k: v for k, v in keywords.items() if v is not None}
+
+
+class Simulator:
+    """A vehicle ready to run: ``vehicle`` (a preset name, a vehicle file's path or a :class:`Vehicle`; default
+    the thesis's REMUS 100) with its dorsal fin's changes: ``dorsal_x`` (m, positive forward of the CG),
+    ``dorsal_area`` (m²), ``dorsal_angle`` (deg) erect it, ``no_dorsal`` retracts it. Checked and its models
+    derived once, here; a bad value raises :class:`dorsal.ParameterError` or :class:`dorsal.VehicleError` naming
+    it."""
+
+    def __init__(
+        self,
+        vehicle: VehicleLike = None,
+        *,
+        dorsal_x: Optional[float] = None,
+        dorsal_area: Optional[float] = None,
+        dorsal_angle: Optional[float] = None,
+        no_dorsal: bool = False,
+    ) -> None:
+        base = as_vehicle(vehicle)
+        changes = fin_changes(
+            {"dorsal_x": dorsal_x, "dorsal_area": dorsal_area, "dorsal_angle": dorsal_angle, "no_dorsal": no_dorsal}
+        )
+        if not changes:
+            self._sim = base.simulator()
+        elif "no_dorsal" in changes:
+            self._sim = _dorsal.Simulator(base._base, no_dorsal=True)
+        else:
+            # The keywords given change the vehicle's own fin settings.
+            kept = {k: v for k, v in base._fin.items() if k != "no_dorsal"}
+            self._sim = _dorsal.Simulator(base._base, **{**kept, **changes})
+        self.vehicle_name: str = self._sim.vehicle().name
+
+    def as_dict(self) -> Dict[str, Any]:
+        """The vehicle as run (its fin's changes applied), as a vehicle file's tables."""
+        return self._sim.vehicle().as_dict()
+
+    def maneuver(self, name: str, **keywords: Any) -> Run:
+        """Runs the catalogue's maneuver ``name`` (``turn``, ``zigzag``, ``pullout``, ``spiral``, ``depth-change``,
+        ``survey``) with its keywords and the :class:`RunOptions`."""
+        return Run._of(self._sim.maneuver(name, keywords))
+
+    def turn(self, rudder: float, *, duration: Optional[float] = None, **options: "Unpack[RunOptions]") -> Run:
+        """A constant-rudder turning circle (``dorsal turn``): ``rudder`` the angle after the step at t = 0 (deg,
+        positive turns to starboard); ``duration`` simulated time (s, default 65)."""
+        return self.maneuver("turn", rudder=rudder, duration=duration, **options)
+
+    def zigzag(
+        self,
+        rudder: Optional[float] = None,
+        switch: Optional[float] = None,
+        *,
+        plane: Optional[str] = None,
+        switches: Optional[int] = None,
+        duration: Optional[float] = None,
+        **options: "Unpack[RunOptions]",
+    ) -> Run:
+        """A zig-zag (``dorsal zigzag``): ``rudder`` δ (deg, default 10), switched at ``switch`` ψs of heading
+        change (deg, default 10), ``switches`` times (default 4); ``plane`` ``"horizontal"`` or ``"vertical"``
+        (stern planes, pitch; 6-DOF); ``duration`` bounds it (s)."""
+        return self.maneuver(
+            "zigzag", rudder=rudder, switch=switch, plane=plane, switches=switches, duration=duration, **options
+        )
+
+    def pullout(
+        self,
+        rudder: Optional[float] = None,
+        *,
+        turn_duration: Optional[float] = None,
+        after: Optional[float] = None,
+        **options: "Unpack[RunOptions]",
+    ) -> Run:
+        """A pull-out (``dorsal pullout``): a turn at ``rudder`` (deg, default 10) for ``turn_duration`` (s, default
+        60), the rudder back to 0 and ``after`` (s, default 60) more; and the same to port."""
+        return self.maneuver("pullout", rudder=rudder, turn_duration=turn_duration, after=after, **options)
+
+    def spiral(
+        self,
+        rudder: Optional[Range] = None,
+        *,
+        hold: Optional[float] = None,
+        reverse: bool = False,
+        **options: "Unpack[RunOptions]",
+    ) -> Run:
+        """Dieudonné's direct spiral (``dorsal spiral``): the rudder angles (deg; a list, or ``"25:-25:5"``), each
+        held ``hold`` s (default 60); ``reverse`` adds Bech's reverse spiral."""
+        return self.maneuver("spiral", rudder=rudder, hold=hold, reverse=reverse, **options)
+
+    def depth_change(
+        self,
+        to: float,
+        *,
+        from_: Optional[float] = None,
+        duration: Optional[float] = None,
+        **options: "Unpack[RunOptions]",
+    ) -> Run:
+        """A step of the depth autopilot's setpoint from ``from_`` (m, the CLI's ``--from``; default the vehicle
+        file's depth) ``to`` (m), simulated ``duration`` s (default 120), 6-DOF (``dorsal depth-change``)."""
+        return self.maneuver("depth-change", to=to, from_=from_, duration=duration, **options)
+
+    def survey(
+        self,
+        *,
+        lanes: Optional[int] = None,
+        spacing: Optional[float] = None,
+        length: Optional[float] = None,
+        heading: Optional[float] = None,
+        guidance: Optional[str] = None,
+        fin: Optional[str] = None,
+        **options: "Unpack[RunOptions]",
+    ) -> Run:
+        """A lawnmower survey (``dorsal survey``): ``lanes`` (default 4) of ``length`` m (100), ``spacing`` m
+        apart (20), the first toward ``heading`` (deg, 0 = north), flown by ``guidance`` (``"los"``, ``"ilos"``,
+        ``"alos"``); ``fin`` ``"never"``, ``"always"`` or ``"turns"`` (erected in each turn)."""
+        return self.maneuver(
+            "survey",
+            lanes=lanes,
+            spacing=spacing,
+            length=length,
+            heading=heading,
+            guidance=guidance,
+            fin=fin,
+            **options,
+        )
+
+    def coeffs(self) -> Dict[str, Any]:
+        """Every derived hydrodynamic coefficient (SI, angles in rad) and ``overridden``: ``dorsal coeffs
+        --json``."""
+        return self._sim.coeffs()
+
+    def stability(self, speed: Optional[float] = None) -> Dict[str, Any]:
+        """The straight run's trim and linear stability at ``speed`` (m/s; default the steady speed): the
+        eigenvalues (complex ndarrays, 1/s) and modes, the criteria, the neutral point (m), Nomoto's K and T, the
+        linear derivatives (``dorsal stability --json``)."""
+        return _complex_eigenvalues(self._sim.stability(speed))
+
+    def sensitivity(
+        self, maneuver: Optional[str] = None, rudder: Optional[float] = None, step: Optional[float] = None
+    ) -> Dict[str, Any]:
+        """Which input or coefficient decides a ``maneuver`` (``"turn"``, ``"zigzag"`` or ``"stability"``) at
+        ``rudder`` (deg), bare and with the fin: normalised central differences with a ``step`` (%)."""
+        return self._sim.sensitivity(**_given(maneuver=maneuver, rudder=rudder, step=step))
+
+    def uncertainty(
+        self,
+        samples: int,
+        *,
+        seed: Optional[int] = None,
+        maneuver: Optional[str] = None,
+        rudder: Optional[float] = None,
+        uncertainty: Union[None, str, "os.PathLike[str]"] = None,
+    ) -> Dict[str, Any]:
+        """Monte Carlo bands of a ``maneuver``'s metrics and of the fin's gain over ``samples`` paired draws of
+        the vehicle file's ``[uncertainty]`` inputs (or those of the file ``uncertainty``), seeded."""
+        path = None if uncertainty is None else os.fspath(uncertainty)
+        return self._sim.uncertainty(samples, **_given(seed=seed, maneuver=maneuver, rudder=rudder, uncertainty=path))
+
+    def __repr__(self) -> str:
+        return f"<dorsal.Simulator of {self.vehicle_name!r}>"
+
+
+def as_vehicle(vehicle: VehicleLike) -> Vehicle:
+    """``vehicle`` as a :class:`Vehicle`: a preset name or a vehicle file's path is read (a file once per version:
+    its path, size and modification time)."""
+    if vehicle is None:
+        vehicle = "remus100-trakht2019"
+    if isinstance(vehicle, Vehicle):
+        return vehicle
+    if not isinstance(vehicle, (str, os.PathLike)):
+        raise ParameterError(
+            f"vehicle: expected a preset name, a path or a dorsal.Vehicle, got {type(vehicle).__name__}", "vehicle"
+        )
+    source = os.fspath(vehicle)
+    try:
+        stat = os.stat(source)
+        key: Tuple[Any, ...] = (os.path.abspath(source), stat.st_size, stat.st_mtime_ns)
+    except OSError:
+        key = (source,)
+    found = _VEHICLES.get(key)
+    if found is None:
+        found = Vehicle(source)
+        _remember(_VEHICLES, key, found)
+    return found
+
+
+def simulator_for(vehicle: VehicleLike, options: Dict[str, Any]) -> Simulator:
+    """The simulator of ``vehicle`` with the fin's keywords taken from ``options`` (kept across calls: a
+    module-level function does not derive the same models twice)."""
+    fin = fin_changes({k: options.pop(k) for k in FIN_KEYWORDS if k in options})
+    base = as_vehicle(vehicle)
+    key = (base, tuple(sorted(fin.items())))
+    found = _SIMULATORS.get(key)
+    if found is None:
+        found = Simulator(base, **fin)
+        _remember(_SIMULATORS, key, found)
+    return found
+
+
+_CACHE_SIZE = 32
+_VEHICLES: "OrderedDict[Any, Vehicle]" = OrderedDict()
+_SIMULATORS: "OrderedDict[Any, Simulator]" = OrderedDict()
+
+
+def _remember(cache: "OrderedDict[Any, Any]", key: Any, value: Any) -> None:
+    cache[key] = value
+    while len(cache) > _CACHE_SIZE:
+        cache.popitem(last=False)
