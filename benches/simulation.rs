@@ -181,7 +181,7 @@ fn maneuvers(c: &mut Criterion) {
 }
 
 fn prediction(c: &mut Criterion) {
-    use dorsal::analysis::prediction::predict;
+    use dorsal::lab::prediction::predict;
     use dorsal::model::vehicle::DorsalOverride;
     let vehicle = DorsalOverride {
         x_m: Some(0.15),

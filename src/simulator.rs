@@ -156,10 +156,10 @@ impl ControlledRun {
         let limits = &self.simulator.vehicle().limits;
         probe.validate()?;
         probe.check_limits(limits.max_rudder_deg, limits.max_dorsal_angle_deg)?;
-        if commands && self.maneuver.steps.len() >= crate::engine::program::MAX_STEPS {
+        if commands && self.maneuver.steps.len() >= crate::engine::limits::MAX_STEPS {
             return Err(crate::engine::program::ProgramError {
                 field: "step".into(),
-                reason: format!("at most {} commands in one run", crate::engine::program::MAX_STEPS),
+                reason: format!("at most {} commands in one run", crate::engine::limits::MAX_STEPS),
             }
             .into());
         }
@@ -265,13 +265,5 @@ impl Run {
             result: Arc::new(self.result.until(t_s)),
             models: Arc::clone(&self.models),
         }
-    }
-
-    /// The metrics of the standard maneuver `params` on this run.
-    pub fn metrics<S: crate::maneuvers::StandardManeuver>(&self, params: &S) -> S::Metrics {
-        params.metrics(std::slice::from_ref(&crate::maneuvers::LabelledRun {
-            label: params.label().to_string(),
-            run: self.clone(),
-        }))
     }
 }

@@ -189,11 +189,6 @@ def survey(
     Metrics: the mission's legs, cross-track errors (m), survey time (s), energy (J) and the lanes' overshoot (m).
     The shared keywords: see :func:`turn`.
     """
-    geometry = [k for k in FIN_KEYWORDS[:3] if options.get(k) is not None]
-    if fin in ("always", "turns") and options.get("no_dorsal"):
-        raise ParameterError(f"fin {fin!r}: conflicts with no_dorsal", "fin")
-    if fin in (None, "never") and geometry:
-        raise ParameterError(f"fin 'never': {geometry[0]} erects the fin; give fin='always'", "fin")
     own = dict(lanes=lanes, spacing=spacing, length=length, heading=heading, guidance=guidance, fin=fin)
     return _maneuver("survey", own, options)
 

@@ -11,6 +11,7 @@ given, so the catalogue's default.
 
 from __future__ import annotations
 
+import numbers
 import os
 from collections import OrderedDict
 from typing import TYPE_CHECKING, Any, Dict, Optional, Sequence, Tuple, TypedDict, Union
@@ -67,6 +68,34 @@ def _given(**keywords: Any) -> Dict[str, Any]:
     return {k: v for k, v in keywords.items() if v is not None}
 
 
+def _real(name: str, value: Any) -> Optional[float]:
+    """A study's number keyword, checked here: the extension would raise a ``TypeError``, not a ParameterError."""
+    if value is None:
+        return None
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise ParameterError(f"{name}: expected a number, got {type(value).__name__} {value!r}", name)
+    return float(value)
+
+
+def _whole(name: str, value: Any, low: int, high: int) -> Optional[int]:
+    """A study's whole-number keyword within what the extension converts (``low`` to ``high``), checked here: the
+    extension would raise a ``TypeError`` or an ``OverflowError``, not a ParameterError."""
+    if value is None:
+        return None
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise ParameterError(f"{name}: expected a whole number, got {type(value).__name__} {value!r}", name)
+    if not low <= int(value) <= high:
+        raise ParameterError(f"{name} {int(value)}: out of range", name)
+    return int(value)
+
+
+def _text(name: str, value: Any) -> Optional[str]:
+    """A study's text keyword (``maneuver``), checked here: the extension would raise a ``TypeError``."""
+    if value is not None and not isinstance(value, str):
+        raise ParameterError(f"{name}: expected a text, got {type(value).__name__} {value!r}", name)
+    return value
+
+
 class Simulator:
     """A vehicle ready to run: ``vehicle`` (a preset name, a vehicle file's path or a :class:`Vehicle`; default
     the thesis's REMUS 100) with its dorsal fin's changes: ``dorsal_x`` (m, positive forward of the CG),
@@ -88,13 +117,16 @@ class Simulator:
             {"dorsal_x": dorsal_x, "dorsal_area": dorsal_area, "dorsal_angle": dorsal_angle, "no_dorsal": no_dorsal}
         )
         if not changes:
+            self._fin = dict(base._fin)
             self._sim = base.simulator()
         elif "no_dorsal" in changes:
+            self._fin = {"no_dorsal": True}
             self._sim = _dorsal.Simulator(base._base, no_dorsal=True)
         else:
             # The keywords given change the vehicle's own fin settings.
             kept = {k: v for k, v in base._fin.items() if k != "no_dorsal"}
-            self._sim = _dorsal.Simulator(base._base, **{**kept, **changes})
+            self._fin = {**kept, **changes}
+            self._sim = _dorsal.Simulator(base._base, **self._fin)
         self.vehicle_name: str = self._sim.vehicle().name
 
     def as_dict(self) -> Dict[str, Any]:
@@ -104,6 +136,14 @@ class Simulator:
     def maneuver(self, name: str, **keywords: Any) -> Run:
         """Runs the catalogue's maneuver ``name`` (``turn``, ``zigzag``, ``pullout``, ``spiral``, ``depth-change``,
         ``survey``) with its keywords and the :class:`RunOptions`."""
+        if name == "survey":
+            # As `dorsal survey`: the fin's changes (this simulator's, its Vehicle's) go with `fin`.
+            fin = keywords.get("fin")
+            geometry = [k for k in FIN_KEYWORDS[:3] if k in self._fin]
+            if fin in ("always", "turns") and self._fin.get("no_dorsal"):
+                raise ParameterError(f"fin {fin!r}: conflicts with no_dorsal", "fin")
+            if fin in (None, "never") and geometry:
+                raise ParameterError(f"fin 'never': {geometry[0]} erects the fin; give fin='always'", "fin")
         return Run._of(self._sim.maneuver(name, keywords))
 
     def turn(self, rudder: float, *, duration: Optional[float] = None, **options: "Unpack[RunOptions]") -> Run:
@@ -198,14 +238,16 @@ class Simulator:
         """The straight run's trim and linear stability at ``speed`` (m/s; default the steady speed): the
         eigenvalues (complex ndarrays, 1/s) and modes, the criteria, the neutral point (m), Nomoto's K and T, the
         linear derivatives (``dorsal stability --json``)."""
-        return _complex_eigenvalues(self._sim.stability(speed))
+        return _complex_eigenvalues(self._sim.stability(_real("speed", speed)))
 
     def sensitivity(
         self, maneuver: Optional[str] = None, rudder: Optional[float] = None, step: Optional[float] = None
     ) -> Dict[str, Any]:
         """Which input or coefficient decides a ``maneuver`` (``"turn"``, ``"zigzag"`` or ``"stability"``) at
         ``rudder`` (deg), bare and with the fin: normalised central differences with a ``step`` (%)."""
-        return self._sim.sensitivity(**_given(maneuver=maneuver, rudder=rudder, step=step))
+        return self._sim.sensitivity(
+            **_given(maneuver=_text("maneuver", maneuver), rudder=_real("rudder", rudder), step=_real("step", step))
+        )
 
     def uncertainty(
         self,
@@ -218,8 +260,19 @@ class Simulator:
     ) -> Dict[str, Any]:
         """Monte Carlo bands of a ``maneuver``'s metrics and of the fin's gain over ``samples`` paired draws of
         the vehicle file's ``[uncertainty]`` inputs (or those of the file ``uncertainty``), seeded."""
+        if uncertainty is not None and not isinstance(uncertainty, (str, os.PathLike)):
+            raise ParameterError(f"uncertainty: expected a file's path, got {type(uncertainty).__name__}", "uncertainty")
         path = None if uncertainty is None else os.fspath(uncertainty)
-        return self._sim.uncertainty(samples, **_given(seed=seed, maneuver=maneuver, rudder=rudder, uncertainty=path))
+        samples = _whole("samples", samples, -(2**63), 2**63 - 1)
+        return self._sim.uncertainty(
+            samples,
+            **_given(
+                seed=_whole("seed", seed, 0, 2**64 - 1),
+                maneuver=_text("maneuver", maneuver),
+                rudder=_real("rudder", rudder),
+                uncertainty=path,
+            ),
+        )
 
     def __repr__(self) -> str:
         return f"<dorsal.Simulator of {self.vehicle_name!r}>"
@@ -254,17 +307,20 @@ def simulator_for(vehicle: VehicleLike, options: Dict[str, Any]) -> Simulator:
     module-level function does not derive the same models twice)."""
     fin = fin_changes({k: options.pop(k) for k in FIN_KEYWORDS if k in options})
     base = as_vehicle(vehicle)
-    key = (base, tuple(sorted(fin.items())))
+    # Keyed by the Vehicle object, not by its equality (its source's name): a file read again after an edit is a
+    # new Vehicle with equal fields, whose models must not be the old file's. The entry keeps the object alive, so
+    # its id is not reused while the entry is there.
+    key = (id(base), tuple(sorted(fin.items())))
     found = _SIMULATORS.get(key)
-    if found is None:
-        found = Simulator(base, **fin)
+    if found is None or found[0] is not base:
+        found = (base, Simulator(base, **fin))
         _remember(_SIMULATORS, key, found)
-    return found
+    return found[1]
 
 
 _CACHE_SIZE = 32
 _VEHICLES: "OrderedDict[Any, Vehicle]" = OrderedDict()
-_SIMULATORS: "OrderedDict[Any, Simulator]" = OrderedDict()
+_SIMULATORS: "OrderedDict[Any, Tuple[Vehicle, Simulator]]" = OrderedDict()
 
 
 def _remember(cache: "OrderedDict[Any, Any]", key: Any, value: Any) -> None:

@@ -126,3 +126,53 @@ def test_a_long_loop_holds_its_memory_flat():
         dorsal.turn(10, duration=1, sample_rate=1)
     grown = _rss_kib() - before
     assert grown < 8 * 1024, f"{grown} KiB more after 10,000 calls"
+
+
+def test_an_edited_vehicle_file_is_read_again(tmp_path):
+    path = tmp_path / "v.toml"
+    text = dorsal.Vehicle().to_toml()
+    path.write_text(text)
+    before = dorsal.turn(10, vehicle=str(path), duration=10).metrics["radius_m"]
+    line = next(l for l in text.split("[rudder]")[1].splitlines() if l.startswith("area_m2"))
+    area = float(line.split("=")[1])
+    path.write_text(text.replace(line, f"area_m2 = {area * 1.5!r}", 1))
+    after = dorsal.turn(10, vehicle=str(path), duration=10).metrics["radius_m"]
+    assert after != before
+    assert after == cli_json("turn", "--rudder", "10", "--duration", "10", "--vehicle", str(path))["radius_m"]
+
+
+def test_a_depth_change_starts_at_from_and_refuses_what_the_cli_refuses():
+    assert dorsal.depth_change(10, depth=5, from_=3, duration=20).metrics == cli_json(
+        "depth-change", "--to", "10", "--depth", "5", "--from", "3", "--duration", "20"
+    )
+    for call, field in [(lambda: dorsal.depth_change(10, dof=3), "dof"), (lambda: dorsal.depth_change(10, no_autopilot=True), "no_autopilot")]:
+        with pytest.raises(dorsal.ParameterError) as e:
+            call()
+        assert e.value.field == field
+
+
+def test_a_survey_takes_the_fin_of_its_vehicle_as_the_cli_does():
+    with pytest.raises(dorsal.ParameterError) as e:
+        dorsal.survey(vehicle=dorsal.Vehicle().with_fin(x=0.1), lanes=2, length=40)
+    assert e.value.field == "fin"
+    with pytest.raises(dorsal.ParameterError):
+        dorsal.Simulator(no_dorsal=True).survey(fin="always", lanes=2, length=40)
+    assert dorsal.Simulator(dorsal_x=0.1).survey(fin="always", lanes=2, length=40, sample_rate=2).metrics == cli_json(
+        "survey", "--fin", "always", "--dorsal-x", "0.1", "--lanes", "2", "--length", "40", "--sample-rate", "2"
+    )
+
+
+@pytest.mark.parametrize(
+    "call, field",
+    [
+        (lambda: dorsal.uncertainty(2.0), "samples"),
+        (lambda: dorsal.uncertainty(2, seed=-1), "seed"),
+        (lambda: dorsal.sensitivity(rudder="10"), "rudder"),
+        (lambda: dorsal.sensitivity(maneuver=5), "maneuver"),
+        (lambda: dorsal.stability(speed=object()), "speed"),
+    ],
+)
+def test_a_study_keyword_of_the_wrong_type_is_a_parameter_error(call, field):
+    with pytest.raises(dorsal.ParameterError) as e:
+        call()
+    assert e.value.field == field

@@ -1,7 +1,6 @@
-//! Linear and steady analysis of the model: trim, straight-line stability, the viewer's
-//! prediction of a turn.
+//! Linear and steady analysis of the model: trim and straight-line stability (its report, the JSON of `dorsal
+//! stability`). Depends on the model alone.
 
-pub mod prediction;
 pub mod stability;
 pub mod stability_report;
 pub mod trim;

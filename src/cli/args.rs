@@ -72,11 +72,16 @@ impl VehicleArgs {
     }
 }
 
+/// The flag of keyword `keyword` (`turn_duration` is `--turn-duration`, `from_` is `--from`).
+pub fn flag_of_keyword(keyword: &str) -> String {
+    format!("--{}", keyword.trim_end_matches('_').replace('_', "-"))
+}
+
 /// Applies dorsal-fin flags, reporting a range error under the flag's name.
 pub fn apply_dorsal(dorsal: &DorsalOverride, base: &Vehicle) -> Result<Vehicle> {
     dorsal.apply_given(base).map_err(|e| match e {
         OverrideError::Vehicle(e) => anyhow::Error::new(e),
-        e => anyhow::anyhow!(e.message(super::maneuver::flag_of_keyword)),
+        e => anyhow::anyhow!(e.message(flag_of_keyword)),
     })
 }
 

@@ -2,10 +2,9 @@
 //! has not moved into the library yet; the tests): a subcommand run from its arguments on the calling thread, what
 //! it would print on standard output kept as text. Nothing is printed.
 
-use std::cell::RefCell;
-
 use clap::Parser;
 
+use super::stdout::{start_keeping, stop_keeping};
 use super::{dispatch, Cli};
 
 /// What one invocation printed.
@@ -23,11 +22,6 @@ pub struct InvokeError {
     pub message: String,
 }
 
-thread_local! {
-    /// The invocation in progress on this thread, if any: standard output goes here instead.
-    static TAP: RefCell<Option<Captured>> = const { RefCell::new(None) };
-}
-
 /// Runs the command line `args` (without the program name) on this thread and returns what it printed; an error carries the message the CLI prints before exiting with 2. `--help` is an error too.
 pub fn invoke<I, T>(args: I) -> Result<Captured, InvokeError>
 where
@@ -38,9 +32,9 @@ where
     let cli = Cli::try_parse_from(argv).map_err(|e| InvokeError {
         message: clap_message(&e.to_string()),
     })?;
-    TAP.with(|t| *t.borrow_mut() = Some(Captured::default()));
+    start_keeping();
     let result = dispatch(cli);
-    let captured = TAP.with(|t| t.borrow_mut().take()).unwrap_or_default();
+    let captured = Captured { stdout: stop_keeping() };
     result.map_err(|e| InvokeError {
         message: super::printable(&format!("{e:#}")),
     })?;
@@ -58,18 +52,6 @@ fn clap_message(text: &str) -> String {
         .join("\n\n")
 }
 
-/// Keeps `text` if an invocation is in progress on this thread; returns whether it did (else it is for standard
-/// output).
-pub(crate) fn keep_text(text: &str) -> bool {
-    TAP.with(|t| match t.borrow_mut().as_mut() {
-        Some(c) => {
-            c.stdout.push_str(text);
-            true
-        }
-        None => false,
-    })
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -80,7 +62,7 @@ mod tests {
         let json: serde_json::Value = serde_json::from_str(&c.stdout).unwrap();
         assert_eq!(json["overshoot_deg"].as_array().unwrap().len(), 4, "one per switch");
         // Nothing is kept once the invocation is over.
-        assert!(!keep_text("x"));
+        assert!(!super::super::stdout::keep_text("x"));
     }
 
     #[test]

@@ -11,10 +11,11 @@ use clap::Args;
 use serde_json::Value;
 
 use super::args::parse_dof;
-use super::args::{finite, positive, VehicleArgs};
+use super::args::{finite, flag_of_keyword, positive, VehicleArgs};
 use super::recording::RecordingArgs;
 use crate::engine::history::write_run_csv;
-use crate::engine::program::{Maneuver, ProgramError, VehicleChoice, MAX_SAMPLE_RATE_HZ};
+use crate::engine::limits::MAX_SAMPLE_RATE_HZ;
+use crate::engine::program::{Maneuver, ProgramError, VehicleChoice};
 use crate::engine::RunError;
 use crate::maneuvers::catalogue::report_json;
 use crate::maneuvers::comparison::Comparison;
@@ -104,11 +105,6 @@ pub struct FlagNames {
     pub duration: &'static str,
     /// (keyword, parameter field) pairs: [`StandardManeuver::KEYWORDS`].
     pub keywords: &'static [(&'static str, &'static str)],
-}
-
-/// The flag of keyword `keyword` (`turn_duration` is `--turn-duration`, `from_` is `--from`).
-pub fn flag_of_keyword(keyword: &str) -> String {
-    format!("--{}", keyword.trim_end_matches('_').replace('_', "-"))
 }
 
 impl FlagNames {
@@ -248,14 +244,14 @@ pub fn write_csv(mut out: AtomicOutput, run: &Run) -> Result<()> {
 }
 
 /// The standard maneuver `params` as a maneuver file's `[standard]` table.
-pub fn standard_table<S: StandardManeuver>(params: &S) -> toml::Table {
+pub fn standard_table<S: StandardManeuver + Into<Standard>>(params: &S) -> toml::Table {
     toml::Table::try_from(Into::<Standard>::into(params.clone())).expect("parameters serialise as a table")
 }
 
 /// Runs a standard maneuver with the shared flags (`settle`: the flags applied to its program): prints the
 /// maneuver file, or runs it (and without the fin for `--compare`), then writes the CSV, the recording and the
 /// JSON or text summary.
-pub fn execute<S: StandardManeuver>(
+pub fn execute<S: StandardManeuver + Into<Standard>>(
     params: &S,
     flags: &ManeuverFlags,
     names: &FlagNames,

@@ -7,8 +7,7 @@ use anyhow::{anyhow, bail, Result};
 use clap::builder::PossibleValuesParser;
 use clap::Args;
 
-use super::args::{finite, positive, VehicleArgs};
-use super::maneuver::flag_of_keyword;
+use super::args::{finite, flag_of_keyword, positive, VehicleArgs};
 use crate::maneuvers::Standard;
 use crate::model::vehicle::Vehicle;
 use crate::output::check_distinct;

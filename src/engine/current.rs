@@ -16,7 +16,8 @@ use rand::SeedableRng;
 use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 
-use super::program::{ProgramError, MAX_DURATION_S};
+use super::limits::MAX_DURATION_S;
+use super::program::ProgramError;
 use crate::model::motion::{Dof, State};
 
 /// The largest current speed a run accepts (m/s): twice the vehicle's own speed, well beyond any survey area's.

@@ -16,7 +16,9 @@ pub mod current;
 pub mod error;
 pub mod guidance;
 pub mod history;
+pub mod limits;
 pub mod program;
+pub mod sample;
 pub mod trajectory;
 
 use crate::model::conventions::rad_from_deg;
@@ -30,8 +32,9 @@ use crate::model::vehicle::{short_number, Vehicle};
 use autopilot::{heading_error_rad, pid, Gains};
 use current::RunCurrent;
 use guidance::{leg_errors, vertical_errors, Guidance, Law, LegErrors, Waypoint};
+use limits::MAX_RUN_BYTES;
 use nalgebra::Vector3;
-use program::{FinCommand, Maneuver, PlaneCommand, ProgramError, RudderCommand, Step, Trigger, MAX_RUN_BYTES};
+use program::{FinCommand, Maneuver, PlaneCommand, ProgramError, RudderCommand, Step, Trigger};
 use std::sync::Arc;
 use trajectory::{illinois, Trajectory};
 
@@ -85,38 +88,7 @@ struct Mode {
     deploy_start_s: f64,
 }
 
-/// Autopilot setpoints in force (None: that autopilot is off).
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct Setpoints {
-    /// Heading setpoint (rad).
-    pub heading_rad: Option<f64>,
-    /// Yaw-rate setpoint (rad/s).
-    pub yaw_rate_rad_s: Option<f64>,
-    /// Depth setpoint (m).
-    pub depth_m: Option<f64>,
-    /// Pitch setpoint, given or commanded by the depth loop (rad).
-    pub pitch_rad: Option<f64>,
-}
-
-/// The memory one output sample holds (bytes), for the run's memory bound ([`MAX_RUN_BYTES`]).
-pub const SAMPLE_BYTES: usize = std::mem::size_of::<RunSample>();
-
-/// One output sample of a run.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RunSample {
-    /// Simulation time (s).
-    pub time_s: f64,
-    /// The full state (3-DOF runs have the out-of-plane states at zero).
-    pub state: State,
-    /// Control angles asked for (by the program or an autopilot, saturated) (rad).
-    pub commanded: Controls,
-    /// Control angles the surfaces have (after their rate limits) (rad).
-    pub actual: Controls,
-    /// Erected fraction of the dorsal fin's span (0 retracted, 1 erected).
-    pub fin_fraction: f64,
-    /// Autopilot setpoints.
-    pub setpoints: Setpoints,
-}
+pub use sample::{RunSample, Setpoints, SAMPLE_BYTES};
 
 /// Where each point (x, y) of a track is on the mission's path: its leg, by the engine's switching rule
 /// ([`guidance::leg_of_each`]), and the errors on that leg.

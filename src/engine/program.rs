@@ -11,16 +11,7 @@ pub use crate::engine::error::ProgramError;
 use crate::model::motion::Dof;
 use crate::model::vehicle::{exact_number, short_number, DorsalOverride, Vehicle, VehicleError};
 
-/// Longest simulated time of one maneuver (s).
-pub const MAX_DURATION_S: f64 = 7200.0;
-/// Highest output sample rate (Hz).
-pub const MAX_SAMPLE_RATE_HZ: f64 = 1000.0;
-/// Most steps in one program.
-pub const MAX_STEPS: usize = 10_000;
-/// Most memory one run may hold (bytes): its output samples and its continuous solution (one piece per integrator
-/// step). A run that would need more is refused before it starts where its length is known (no `stop` step), and
-/// stopped with an error naming `sample_rate_hz` and `tolerance` where it is not.
-pub const MAX_RUN_BYTES: f64 = 512e6;
+use super::limits::{MAX_DURATION_S, MAX_RUN_BYTES, MAX_SAMPLE_RATE_HZ, MAX_STEPS};
 
 /// A complete maneuver, as in a maneuver file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -633,7 +624,7 @@ impl Maneuver {
     /// when nothing but a broach or the seabed can end it earlier (a `stop` step may: the engine then bounds it as
     /// it runs).
     pub fn check_memory(&self) -> Result<(), ProgramError> {
-        let bytes = self.sample_count() * crate::engine::SAMPLE_BYTES as f64;
+        let bytes = self.sample_count() * super::sample::SAMPLE_BYTES as f64;
         if bytes > MAX_RUN_BYTES && !self.steps.iter().any(|s| s.stop) {
             return Err(bad(
                 "duration_s × sample_rate_hz",

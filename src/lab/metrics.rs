@@ -6,7 +6,7 @@ use crate::maneuvers::{mission, turn};
 
 use super::choice::ManeuverChoice;
 
-pub use crate::maneuvers::catalogue::MetricRow;
+pub use crate::maneuvers::standard::MetricRow;
 
 /// Shortest run (s) whose metrics are shown: before it every metric is still unknown.
 pub const MIN_SPAN_S: f64 = 0.5;

@@ -10,7 +10,8 @@
 use crate::analysis::stability::Stability;
 use crate::analysis::trim::TrimError;
 use crate::engine::guidance::Guidance;
-use crate::engine::program::{Maneuver, Step, Trigger, MAX_DURATION_S};
+use crate::engine::limits::MAX_DURATION_S;
+use crate::engine::program::{Maneuver, Step, Trigger};
 use crate::engine::{self, models_for, track_of, RunError, RunResult, RunSample, RunState, TrackPoint};
 use crate::model::forces::ForceBreakdown;
 use crate::model::motion::{FinnedModel, Model, State};

@@ -4,8 +4,9 @@
 use crate::engine::program::PlaneCommand;
 use serde::{Deserialize, Serialize};
 
-use super::catalogue::{LabelledRun, MetricRow, ParameterError, Slider, StandardManeuver};
+use super::error::ParameterError;
 use super::keywords::{Keywords, RunOptions};
+use super::standard::{LabelledRun, MetricRow, Slider, StandardManeuver};
 use super::summary::{live_value, row, Summary};
 use super::turn::check_duration;
 use crate::engine::program::{Maneuver, Step, Trigger, VehicleChoice};
@@ -155,6 +156,16 @@ impl StandardManeuver for DepthChangeSpec {
 
     fn from_keywords(kw: &mut Keywords, options: &RunOptions) -> Result<Self, ParameterError> {
         let default = Self::default();
+        if options.dof == Some(Dof::Three) {
+            return Err(ParameterError::new("dof", "3", "a depth change is a 6-DOF maneuver"));
+        }
+        if options.no_autopilot {
+            return Err(ParameterError::new(
+                "no_autopilot",
+                "",
+                "a depth change is made by the depth autopilot",
+            ));
+        }
         Ok(Self {
             from_m: kw.number("from_")?.or(options.depth_m).or(default.from_m),
             to_m: kw

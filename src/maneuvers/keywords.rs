@@ -5,9 +5,10 @@
 
 use std::collections::BTreeMap;
 
-use super::catalogue::ParameterError;
+use super::error::ParameterError;
 use crate::engine::current::Current;
-use crate::engine::program::{Maneuver, MAX_SAMPLE_RATE_HZ};
+use crate::engine::limits::MAX_SAMPLE_RATE_HZ;
+use crate::engine::program::Maneuver;
 use crate::model::motion::Dof;
 
 /// One keyword's value.
@@ -275,13 +276,14 @@ impl RunOptions {
         Ok(())
     }
 
-    /// Applies the settings to a maneuver's program: DOF (where given), sample rate, depth, autopilots, current.
+    /// Applies the settings to a maneuver's program: DOF (where given), sample rate, the start depth (where the
+    /// program does not set its own: a depth change starts at its `from_`), autopilots, current.
     pub fn apply(&self, mut maneuver: Maneuver) -> Maneuver {
         if let Some(dof) = self.dof {
             maneuver.dof = dof;
         }
         maneuver.sample_rate_hz = self.sample_rate_hz;
-        if self.depth_m.is_some() {
+        if maneuver.initial.depth_m.is_none() {
             maneuver.initial.depth_m = self.depth_m;
         }
         if self.no_autopilot {

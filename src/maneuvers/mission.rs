@@ -6,7 +6,7 @@
 
 use serde::Serialize;
 
-use super::catalogue::MetricRow;
+use super::standard::MetricRow;
 use super::summary::{live_value, row};
 use crate::engine::{EndedBy, RunResult, TrackPoint};
 use crate::model::forces::Family;

@@ -4,18 +4,20 @@
 pub mod catalogue;
 pub mod comparison;
 pub mod depth_change;
+pub mod error;
 pub mod keywords;
 pub mod mission;
 pub mod pullout;
 pub mod run_summary;
 pub mod scenario;
 pub mod spiral;
+pub mod standard;
 pub mod summary;
 pub mod survey;
 pub mod turn;
 pub mod turn_metrics;
 pub mod zigzag;
 
-pub use catalogue::{
-    LabelledRun, ParameterError, Scalar, ScalarValue, Standard, StandardError, StandardManeuver, StandardOutcome,
-};
+pub use catalogue::{Standard, StandardOutcome};
+pub use error::{ParameterError, StandardError};
+pub use standard::{LabelledRun, Scalar, ScalarValue, StandardManeuver};

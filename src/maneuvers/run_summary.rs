@@ -4,8 +4,10 @@
 
 use serde::Serialize;
 
-use super::catalogue::{LabelledRun, Standard, StandardError, StandardOutcome};
+use super::catalogue::{Standard, StandardOutcome};
+use super::error::StandardError;
 use super::mission::MissionReport;
+use super::standard::LabelledRun;
 use super::turn_metrics::TurnMetrics;
 use crate::engine::program::Maneuver;
 use crate::engine::RunResult;

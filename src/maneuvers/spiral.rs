@@ -5,11 +5,13 @@
 use crate::engine::program::RudderCommand;
 use serde::{Deserialize, Serialize};
 
-use super::catalogue::{with_settings_of, LabelledRun, MetricRow, ParameterError, Slider, StandardManeuver};
+use super::error::ParameterError;
 use super::keywords::{Keywords, RunOptions};
+use super::standard::{with_settings_of, LabelledRun, MetricRow, Slider, StandardManeuver};
 use super::summary::{live_value, Summary};
 use super::turn::check_rudder;
-use crate::engine::program::{Maneuver, Step, Trigger, VehicleChoice, MAX_DURATION_S};
+use crate::engine::limits::MAX_DURATION_S;
+use crate::engine::program::{Maneuver, Step, Trigger, VehicleChoice};
 use crate::engine::{RunError, RunResult};
 use crate::model::motion::Dof;
 use crate::model::vehicle::{exact_number, short_number, Vehicle};

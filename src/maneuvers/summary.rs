@@ -8,7 +8,7 @@ use serde_json::Value;
 
 use crate::format::{fixed, significant};
 
-use super::catalogue::LabelledRun;
+use super::standard::LabelledRun;
 use crate::model::vehicle::Vehicle;
 
 /// A summary being written.
@@ -69,7 +69,7 @@ pub fn live_list(v: &[f64], unit: &str) -> Option<String> {
 }
 
 /// A labelled live row.
-pub fn row(name: &str, v: Option<String>) -> super::catalogue::MetricRow {
+pub fn row(name: &str, v: Option<String>) -> super::standard::MetricRow {
     (name.to_string(), v)
 }
 

@@ -6,12 +6,14 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::catalogue::{unknown_parameter, LabelledRun, MetricRow, ParameterError, Scalar, Slider, StandardManeuver};
+use super::error::ParameterError;
 use super::keywords::{Keywords, RunOptions};
 use super::mission::MissionReport;
+use super::standard::{unknown_parameter, LabelledRun, MetricRow, Scalar, Slider, StandardManeuver};
 use super::summary::{live_value, row, Summary};
 use crate::engine::guidance::{Guidance, Law, Waypoint};
-use crate::engine::program::{FinCommand, Maneuver, Step, Trigger, VehicleChoice, MAX_DURATION_S};
+use crate::engine::limits::MAX_DURATION_S;
+use crate::engine::program::{FinCommand, Maneuver, Step, Trigger, VehicleChoice};
 use crate::engine::{RunResult, TrackPoint};
 use crate::model::motion::Dof;
 use crate::model::vehicle::{short_number, Vehicle};

@@ -14,11 +14,13 @@ use crate::model::motion::{Dof, FinnedModel, Model};
 use crate::model::vehicle::{exact_number, Vehicle};
 use crate::simulator::Run;
 
-use super::catalogue::{unknown_parameter, LabelledRun, MetricRow, ParameterError, Scalar, Slider, StandardManeuver};
+use super::error::ParameterError;
 use super::keywords::{Keywords, RunOptions};
+use super::standard::{unknown_parameter, LabelledRun, MetricRow, Scalar, Slider, StandardManeuver};
 use super::summary::{live_value, row};
 use super::turn_metrics::TurnMetrics;
-use crate::engine::program::{Maneuver, Step, Trigger, VehicleChoice, MAX_DURATION_S};
+use crate::engine::limits::MAX_DURATION_S;
+use crate::engine::program::{Maneuver, Step, Trigger, VehicleChoice};
 use crate::engine::{self, RunError, RunResult, RunSample};
 
 /// What to simulate. In a maneuver file's `[standard]` table: `rudder_deg` and `duration_s`; the rest is the

@@ -5,8 +5,9 @@
 use crate::engine::program::{PlaneCommand, RudderCommand};
 use serde::{Deserialize, Serialize};
 
-use super::catalogue::{unknown_parameter, LabelledRun, MetricRow, ParameterError, Scalar, Slider, StandardManeuver};
+use super::error::ParameterError;
 use super::keywords::{Keywords, RunOptions};
+use super::standard::{unknown_parameter, LabelledRun, MetricRow, Scalar, Slider, StandardManeuver};
 use super::summary::{live_list, live_value, row, Summary};
 use super::turn::{check_duration, check_rudder};
 use crate::analysis::stability::HorizontalStability;

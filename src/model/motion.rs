@@ -6,7 +6,7 @@ use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 use super::coefficients::Coefficients;
 use super::conventions::AttitudeTrig;
 use super::forces::{Controls, ForceBreakdown, Kinematics};
-use super::vehicle::Vehicle;
+use super::vehicle::{Vehicle, VehicleError};
 
 /// Degrees of freedom of a simulation; in files and JSON the number 3 or 6.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -149,6 +149,12 @@ pub enum ModelError {
         /// Which matrix: the 6-DOF one or the 3-DOF horizontal block.
         dof: Dof,
     },
+}
+
+impl From<ModelError> for VehicleError {
+    fn from(e: ModelError) -> Self {
+        VehicleError::Model(e.to_string())
+    }
 }
 
 /// A vehicle ready to simulate: its derived coefficients and its mass matrix, factorised once.

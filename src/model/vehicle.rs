@@ -397,10 +397,10 @@ pub enum VehicleError {
         /// What is wrong.
         reason: String,
     },
-    /// The vehicle's model cannot be formed (a singular mass matrix). The model error is part of the message, not
-    /// a source, so that a rendering with causes (`{:#}`) does not repeat it.
+    /// The vehicle's model cannot be formed (a singular mass matrix): the model error's message, part of this
+    /// message and not a source, so that a rendering with causes (`{:#}`) does not repeat it.
     #[error("vehicle file: {0}")]
-    Model(super::motion::ModelError),
+    Model(String),
     /// No preset of this name, and no such file.
     #[error("unknown vehicle `{0}`: give a path to a TOML file or one of the presets {presets}", presets = PRESET_NAMES.join(", "))]
     UnknownPreset(String),
@@ -415,12 +415,6 @@ impl VehicleError {
             Self::Inconsistent { fields, .. } => fields.split([',', ' ']).next(),
             Self::Parse(_) | Self::Model(_) | Self::UnknownPreset(_) => None,
         }
-    }
-}
-
-impl From<super::motion::ModelError> for VehicleError {
-    fn from(e: super::motion::ModelError) -> Self {
-        VehicleError::Model(e)
     }
 }
 

@@ -5,8 +5,8 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
+use super::error::{ManeuverStudyError, Result};
 use super::plots::{figure, line_panel, Series};
-use super::Result;
 use crate::analysis::stability::HorizontalStability;
 use crate::engine::RunResult;
 use crate::maneuvers::depth_change::{DepthChangeMetrics, DepthChangeSpec};
@@ -52,17 +52,6 @@ pub struct ManeuverStudies {
     pub preset: String,
     /// Without and with the fin.
     pub sets: [ManeuverSet; 2],
-}
-
-/// Why the maneuver studies could not be run.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum ManeuverStudyError {
-    /// A preset could not be loaded or changed.
-    #[error(transparent)]
-    Vehicle(#[from] VehicleError),
-    /// A maneuver failed.
-    #[error(transparent)]
-    Maneuver(#[from] StandardError),
 }
 
 /// Runs a standard maneuver through the catalogue (its program, its companions, its metrics); the primary run's

@@ -2,6 +2,7 @@
 //! PNG plots and a Markdown report, for the physically consistent default model and the thesis as published, side by
 //! side.
 
+pub mod error;
 pub mod maneuvers;
 pub mod markdown;
 pub mod ocean;
@@ -14,61 +15,10 @@ use std::path::Path;
 
 use rayon::prelude::*;
 
-use crate::analysis::trim::TrimError;
-use crate::engine::RunError;
-use crate::model::motion::ModelError;
-use crate::model::vehicle::VehicleError;
-use crate::output::{AtomicDir, OutputError};
-use crate::studies::sensitivity::StudyError;
-use crate::studies::sweep::SweepError;
+use crate::output::AtomicDir;
 use studies::{run_studies, Studies, StudyGrid};
 
-/// Why the report could not be made: a study that failed (naming what), a file that could not be written.
-#[derive(Debug, thiserror::Error)]
-pub enum ReportError {
-    /// The staging directory or a file of it.
-    #[error(transparent)]
-    Output(#[from] OutputError),
-    /// A preset could not be loaded or changed.
-    #[error(transparent)]
-    Vehicle(#[from] VehicleError),
-    /// A vehicle has no model.
-    #[error(transparent)]
-    Model(#[from] ModelError),
-    /// A sweep of the studies failed.
-    #[error(transparent)]
-    Sweep(#[from] SweepError),
-    /// A standard maneuver failed.
-    #[error(transparent)]
-    Maneuvers(#[from] maneuvers::ManeuverStudyError),
-    /// The currents-and-guidance studies failed.
-    #[error(transparent)]
-    Ocean(#[from] ocean::OceanStudyError),
-    /// The sensitivity or uncertainty study failed.
-    #[error(transparent)]
-    Study(#[from] StudyError),
-    /// No straight-run trim.
-    #[error(transparent)]
-    Trim(#[from] TrimError),
-    /// A run failed.
-    #[error(transparent)]
-    Run(#[from] RunError),
-    /// The text could not be formatted.
-    #[error(transparent)]
-    Format(#[from] std::fmt::Error),
-    /// A figure could not be drawn or written, or the text could not be written (naming the file).
-    #[error("{0}")]
-    Write(String),
-}
-
-impl<E: std::error::Error + Send + Sync> From<plotters::drawing::DrawingAreaErrorKind<E>> for ReportError {
-    fn from(e: plotters::drawing::DrawingAreaErrorKind<E>) -> Self {
-        ReportError::Write(e.to_string())
-    }
-}
-
-/// A report step's result.
-pub type Result<T, E = ReportError> = std::result::Result<T, E>;
+pub use error::{ReportError, Result};
 
 /// The two models every study runs for: the default (strip-theory sign) and the thesis as published.
 pub const PRESETS: [&str; 2] = ["remus100-trakht2019", "remus100-trakht2019-published"];

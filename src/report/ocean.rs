@@ -6,13 +6,13 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
+use super::error::{OceanStudyError, Result};
 use super::maneuvers::{with_report_fin, FIN_X_M};
 use super::plots::{figure, line_panel, Series};
-use super::Result;
 use crate::engine::current::Current;
 use crate::engine::guidance::{Guidance, Law, Waypoint};
 use crate::engine::program::{Maneuver, VehicleChoice};
-use crate::engine::{RunError, RunResult};
+use crate::engine::RunResult;
 use crate::maneuvers::mission::MissionReport;
 use crate::maneuvers::survey::{FinPolicy, SurveyReport, SurveySpec};
 use crate::maneuvers::turn::{TurnReport, TurnSpec};
@@ -81,20 +81,6 @@ pub struct OceanStudies {
     pub turns: [(RunResult, TurnReport); 2],
     /// The surveys: each fin policy, in still water and in the current.
     pub surveys: Vec<SurveyRun>,
-}
-
-/// Why the studies could not be run.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum OceanStudyError {
-    /// A preset could not be loaded or changed.
-    #[error(transparent)]
-    Vehicle(#[from] crate::model::vehicle::VehicleError),
-    /// A standard maneuver failed.
-    #[error(transparent)]
-    Maneuver(#[from] StandardError),
-    /// A mission run failed.
-    #[error(transparent)]
-    Run(#[from] RunError),
 }
 
 fn eastward(speed_m_s: f64) -> Option<Current> {

@@ -6,9 +6,9 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor;
 
+use super::error::{ReportError, Result};
 use super::studies::Studies;
 use super::style;
-use super::{ReportError, Result};
 use crate::maneuvers::turn_metrics::TurnMetrics;
 use crate::model::forces::groups::grouped;
 

@@ -6,8 +6,8 @@ use std::path::Path;
 
 use rayon::prelude::*;
 
+use super::error::{ReportError, Result};
 use super::plots::{bar_panel, figure, line_panel, Series};
-use super::{ReportError, Result};
 use crate::analysis::stability::HorizontalStability;
 use crate::maneuvers::turn::{run_turn, TurnSpec};
 use crate::model::motion::Model;

@@ -3,13 +3,13 @@
 //! coefficient table.
 
 use super::settings::{GhostSetting, ViewerSettings};
-use super::{color32, fin_command, rudder_command, Actions, LabView};
-use crate::analysis::prediction::Prediction;
+use super::view::{color32, fin_command, rudder_command, Actions, LabView};
 use crate::engine::program::Step;
 use crate::engine::program::{PlaneCommand, RudderCommand};
 use crate::format;
 use crate::lab::choice::{ManeuverChoice, ManeuverKind};
 use crate::lab::free_body::explanation;
+use crate::lab::prediction::Prediction;
 use crate::maneuvers::Standard;
 use crate::model::forces::Family;
 use crate::model::vehicle::PRESET_NAMES;
@@ -291,7 +291,7 @@ fn metrics(ui: &mut egui::Ui, view: &LabView) {
 }
 
 /// The steady turn with the fin and without it, and the difference.
-fn prediction_panel(ui: &mut egui::Ui, prediction: &Result<Prediction, crate::analysis::prediction::PredictionError>) {
+fn prediction_panel(ui: &mut egui::Ui, prediction: &Result<Prediction, crate::lab::prediction::PredictionError>) {
     ui.strong("Predicted steady turn at this rudder");
     match prediction {
         Err(e) => {

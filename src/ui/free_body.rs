@@ -2,7 +2,7 @@
 //! application and its yaw moment as an arc, numbers beside them; hovering an arrow highlights its family.
 
 use super::settings::ViewerSettings;
-use super::{color32, Actions, LabView};
+use super::view::{color32, Actions, LabView};
 use crate::format::{fixed, signed};
 use crate::lab::free_body::{explanation, plan_forces, PlanLayout};
 use crate::style::family_color;

@@ -1,7 +1,7 @@
 //! The instruments over the scene: in 6-DOF the depth readout, roll and pitch indicators and setpoints; in a
 //! current or on a mission, the current, the crab angle and the cross-track error.
 
-use super::LabView;
+use super::view::LabView;
 use crate::format::{fixed, signed};
 use crate::lab::session::LabRun;
 

@@ -10,103 +10,25 @@ mod instruments;
 mod plots;
 pub mod settings;
 mod stability;
+mod view;
 
-use crate::engine::program::RudderCommand;
-use std::path::PathBuf;
-
-use crate::analysis::prediction::Prediction;
-use crate::engine::program::{FinCommand, Step};
-use crate::lab::metrics::MetricRow;
-use crate::lab::session::Session;
-use crate::maneuvers::scenario::Scenario;
-use crate::model::forces::Family;
-use crate::model::table::Entry;
 use settings::{GhostSetting, ViewerSettings};
+use view::{fin_command, rudder_command};
+pub use view::{Actions, LabView, Platform};
 
-/// What the panels show besides the settings.
-pub struct LabView<'a> {
-    /// The running session.
-    pub session: &'a Session,
-    /// The steady-turn prediction at the free run's rudder, or why there is none.
-    pub prediction: &'a Result<Prediction, crate::analysis::prediction::PredictionError>,
-    /// The derived coefficients of the current vehicle.
-    pub coefficients: &'a [Entry],
-    /// A status line (recording saved, errors).
-    pub status: &'a str,
-    /// The running scenario's title and caption.
-    pub caption: Option<(&'a str, &'a str)>,
-    /// The running maneuver's metrics known so far.
-    pub metrics: &'a [MetricRow],
-    /// The shipped scenarios.
-    pub scenarios: &'a [Scenario],
-    /// The vehicle's name or file.
-    pub vehicle_name: &'a str,
-    /// The force family hovered last frame (here or in 3-D).
-    pub hovered: Option<Family>,
-    /// What the platform offers (files, recordings).
-    pub platform: Platform,
-}
-
-/// What the platform the lab runs on can do with files: the panels offer only what it can.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Platform {
-    /// Files are opened by typing a path (native); else by the browser's file picker.
-    pub paths: bool,
-    /// Sessions can be saved as rerun recordings (native only: the web build has no recording layer).
-    pub recordings: bool,
-}
-
-/// What the user asked for this frame, besides changing settings.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct Actions {
-    /// The vehicle's geometry or speed changed (the program runs again on it).
-    pub vehicle_changed: bool,
-    /// The ghost changed.
-    pub ghost_changed: bool,
-    /// Restart the running maneuver from t = 0.
-    pub restart: bool,
-    /// The picker's maneuver or its parameters changed: run it from t = 0.
-    pub pick: bool,
-    /// Commands at the playhead (rudder, setpoints, fin).
-    pub commands: Vec<Step>,
-    /// Move the playhead here (s).
-    pub seek_s: Option<f64>,
-    /// Advance one output sample (paused).
-    pub single_step: bool,
-    /// Save the session as a rerun recording.
-    pub record: bool,
-    /// Save a screenshot of the window.
-    pub screenshot: bool,
-    /// Save the session's program as a maneuver file.
-    pub save_maneuver: bool,
-    /// Save the vehicle's time history as CSV.
-    pub save_csv: bool,
-    /// Ask the platform's file picker for a vehicle, maneuver or scenario file (the web page).
-    pub open_picker: bool,
-    /// Run a shipped scenario (its index).
-    pub scenario: Option<usize>,
-    /// Open a vehicle, maneuver or scenario file.
-    pub open_path: Option<PathBuf>,
-    /// Switch to a preset vehicle.
-    pub preset: Option<String>,
-    /// The force family under the pointer in a panel.
-    pub hovered: Option<Family>,
-}
-
-/// sRGB bytes as an egui colour.
-const fn color32(c: [u8; 3]) -> egui::Color32 {
-    egui::Color32::from_rgb(c[0], c[1], c[2])
-}
-
-/// Colour of the vehicle's lines in the plots (the 3-D trail's; the report's "with fin").
-const MAIN_COLOR: egui::Color32 = color32(crate::style::VEHICLE_COLOR);
-/// Colour of the ghost's lines (its hull's; the report's "bare").
-const GHOST_COLOR: egui::Color32 = color32(crate::style::GHOST_COLOR);
+/// The number keys that pick the picker's maneuvers, in its order (the free run, then the catalogue's).
+pub const PICK_KEYS: [egui::Key; 9] = {
+    use egui::Key::*;
+    [Num1, Num2, Num3, Num4, Num5, Num6, Num7, Num8, Num9]
+};
 
 /// The keyboard shortcuts, as the help window lists them.
 pub const SHORTCUTS: [(&str, &str); 10] = [
     ("Space", "pause / run"),
-    ("1 – 6", "pick free run, turn, zig-zag, pull-out, spiral, depth change"),
+    (
+        "1 – 7",
+        "pick free run, turn, zig-zag, pull-out, spiral, depth change, survey (the picker's order)",
+    ),
     ("R", "restart the maneuver"),
     ("← / →", "rudder 1° to port / starboard (a command at the playhead)"),
     ("F", "erect / fold the dorsal fin"),
@@ -176,26 +98,6 @@ pub fn draw(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabView) ->
     (actions, scene)
 }
 
-/// The rudder command of a free run: the rudder slider's angle.
-fn rudder_command(settings: &ViewerSettings) -> Step {
-    Step {
-        rudder: Some(RudderCommand::AngleDeg(settings.rudder_deg)),
-        ..Default::default()
-    }
-}
-
-/// The fin command that erects or folds it as the checkbox now says.
-fn fin_command(settings: &ViewerSettings) -> Step {
-    Step {
-        dorsal: Some(if settings.dorsal_deployed {
-            FinCommand::Deploy
-        } else {
-            FinCommand::Retract
-        }),
-        ..Default::default()
-    }
-}
-
 /// Keyboard shortcuts (ignored while a text field has the keyboard).
 fn shortcuts(ctx: &egui::Context, settings: &mut ViewerSettings, view: &LabView, actions: &mut Actions) {
     if ctx.egui_wants_keyboard_input() {
@@ -209,7 +111,6 @@ fn shortcuts(ctx: &egui::Context, settings: &mut ViewerSettings, view: &LabView,
     if pressed(Key::R) {
         actions.restart = true;
     }
-    const PICK_KEYS: [Key; 6] = [Key::Num1, Key::Num2, Key::Num3, Key::Num4, Key::Num5, Key::Num6];
     for (key, kind) in PICK_KEYS.into_iter().zip(crate::lab::choice::ManeuverKind::all()) {
         if pressed(key) {
             settings.choice.kind = kind;
@@ -247,5 +148,24 @@ fn shortcuts(ctx: &egui::Context, settings: &mut ViewerSettings, view: &LabView,
     if pressed(Key::Home) {
         settings.paused = true;
         actions.seek_s = Some(0.0);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_maneuver_in_the_picker_has_a_number_key_and_the_help_says_so() {
+        let kinds = crate::lab::choice::ManeuverKind::all();
+        assert!(
+            PICK_KEYS.len() >= kinds.len(),
+            "{} kinds, {} keys",
+            kinds.len(),
+            PICK_KEYS.len()
+        );
+        let (keys, what) = SHORTCUTS[1];
+        assert_eq!(keys, format!("1 – {}", kinds.len()));
+        assert_eq!(what.matches(", ").count() + 1, kinds.len(), "{what}");
     }
 }

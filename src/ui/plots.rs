@@ -4,7 +4,7 @@
 use egui_plot::{Line, Plot, VLine};
 
 use super::settings::ViewerSettings;
-use super::{Actions, LabView, GHOST_COLOR, MAIN_COLOR};
+use super::view::{Actions, LabView, GHOST_COLOR, MAIN_COLOR};
 use crate::engine::RunSample;
 use crate::lab::session::LabRun;
 

@@ -3,8 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::analysis::prediction::{predict, Prediction, PredictionError};
 use crate::lab::choice::ManeuverChoice;
+use crate::lab::prediction::{predict, Prediction, PredictionError};
 use crate::lab::session::GhostSpec;
 use crate::model::forces::Family;
 use crate::model::vehicle::{Vehicle, VehicleError};

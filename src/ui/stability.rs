@@ -5,7 +5,7 @@
 use crate::format::{fixed, signed, significant};
 use egui_plot::{Plot, Points, VLine};
 
-use super::{LabView, GHOST_COLOR, MAIN_COLOR};
+use super::view::{LabView, GHOST_COLOR, MAIN_COLOR};
 use crate::analysis::stability::Stability;
 
 /// The window's width (points).

@@ -5,11 +5,11 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{anyhow, Result};
 
-use crate::analysis::prediction::Prediction;
 use crate::engine::history::run_csv;
 use crate::engine::program::{Maneuver, VehicleChoice};
 use crate::lab::choice::{ManeuverChoice, ManeuverKind};
 use crate::lab::metrics::{live_metrics, MetricRow};
+use crate::lab::prediction::Prediction;
 use crate::lab::session::{GhostSpec, Session, StabilityPair};
 use crate::maneuvers::scenario::{Scenario, ScenarioGhost};
 use crate::model::forces::Family;
@@ -51,7 +51,7 @@ pub struct Lab {
     /// A ghost set by a scenario (another preset, another guidance law), until the user changes the ghost.
     pub ghost_override: Option<GhostSpec>,
     /// The steady-turn prediction.
-    pub prediction: Result<Prediction, crate::analysis::prediction::PredictionError>,
+    pub prediction: Result<Prediction, crate::lab::prediction::PredictionError>,
     /// The derived coefficients of the vehicle.
     pub coefficients: Vec<Entry>,
     /// The running maneuver's metrics known at `metrics_time_s`.

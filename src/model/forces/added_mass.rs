@@ -1,6 +1,6 @@
 //! Added-mass Coriolis and Munk terms (thesis eq. 32 and Table 4, equations note §5.3).
 
-use super::{wrench, Kinematics, Wrench};
+use super::kinematics::{wrench, Kinematics, Wrench};
 use crate::model::coefficients::Coefficients;
 
 /// The velocity-dependent added-mass forces (N, N·m), with the accelerations in the mass matrix:

@@ -1,6 +1,6 @@
 //! Hoerner body lift and its moment (thesis eq. 41–52, equations note §7).
 
-use super::{wrench, Kinematics, Wrench};
+use super::kinematics::{wrench, Kinematics, Wrench};
 use crate::model::coefficients::Coefficients;
 
 /// Body lift Y = Yuv_b·uv, Z = Zuw_b·uw at the centre of pressure x_cp: N = x_cp·Y, M = −x_cp·Z (N, N·m).

@@ -1,7 +1,7 @@
 //! Axial drag, cross-flow drag integrated along the hull with the local velocity, and roll drag
 //! (thesis eq. 33–40, equations note §6).
 
-use super::{wrench, Kinematics, Wrench};
+use super::kinematics::{wrench, Kinematics, Wrench};
 use crate::model::coefficients::{Coefficients, CrossflowStrip};
 
 /// Axial hull drag X = Xuu·u|u| (N), eq. 33–34.

@@ -1,7 +1,7 @@
 //! Lift and drag of the rudder pair, the stern-plane pair and the dorsal fin from their effective angle of
 //! attack (thesis eq. 53–73, equations note §8–9; the dorsal fin as §15 reads chapter 5).
 
-use super::{wrench, Kinematics, Wrench};
+use super::kinematics::{wrench, Kinematics, Wrench};
 use crate::model::coefficients::Coefficients;
 use crate::model::fin::LiftingSurface;
 use crate::model::vehicle::FinInflowSpeed;

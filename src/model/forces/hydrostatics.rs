@@ -1,6 +1,6 @@
 //! Weight and buoyancy resolved in the body frame (thesis eq. 75–83, equations note §10).
 
-use super::{wrench, Kinematics, Wrench};
+use super::kinematics::{wrench, Kinematics, Wrench};
 use crate::model::coefficients::Coefficients;
 
 /// Restoring forces (N, N·m): X = −(W − B)sinθ, Y = (W − B)cosθ·sinφ, Z = (W − B)cosθ·cosφ,

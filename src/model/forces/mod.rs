@@ -11,29 +11,16 @@ pub mod drag;
 pub mod fins;
 pub mod groups;
 pub mod hydrostatics;
+pub mod kinematics;
 pub mod propulsion;
 pub mod rigid_body;
 pub mod table;
 
-use nalgebra::{Vector3, Vector6};
 use serde::Serialize;
 
 use super::coefficients::Coefficients;
-use super::conventions::AttitudeTrig;
 
-/// A body-frame force and moment (X, Y, Z in N; K, M, N in N·m).
-pub type Wrench = Vector6<f64>;
-
-/// The motion the forces depend on: body velocities and attitude.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Kinematics {
-    /// Linear body velocity (u, v, w) (m/s).
-    pub velocity_m_s: Vector3<f64>,
-    /// Angular body rate (p, q, r) (rad/s).
-    pub rate_rad_s: Vector3<f64>,
-    /// Sines and cosines of the attitude (φ, θ, ψ).
-    pub attitude: AttitudeTrig,
-}
+pub use kinematics::{wrench, Kinematics, Wrench};
 
 /// Control-surface angles (rad), signs as in [`crate::model::conventions`], and the propeller's thrust.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -194,9 +181,4 @@ impl ForceBreakdown {
     pub fn total(&self) -> Wrench {
         self.wrenches.iter().sum()
     }
-}
-
-/// Builds a wrench from its six components (N, N·m).
-pub fn wrench(x: f64, y: f64, z: f64, k: f64, m: f64, n: f64) -> Wrench {
-    Wrench::new(x, y, z, k, m, n)
 }

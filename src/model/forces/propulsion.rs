@@ -1,6 +1,6 @@
 //! Constant thrust and propeller torque (thesis eq. 84–85, equations note §11).
 
-use super::{wrench, Wrench};
+use super::kinematics::{wrench, Wrench};
 use crate::model::coefficients::Coefficients;
 
 /// Propulsion (N, N·m): X = f·X_prop, K = f·K_prop, with `thrust_fraction` f of the vehicle file's thrust

@@ -1,6 +1,6 @@
 //! Rigid-body Coriolis and centripetal ("gyroscopic") terms (thesis eq. 14–18, equations note §4 and §12).
 
-use super::{Kinematics, Wrench};
+use super::kinematics::{Kinematics, Wrench};
 use crate::model::coefficients::Coefficients;
 
 /// −[m(ν₂×ν₁ + ν₂×(ν₂×r_G)); ν₂×(I·ν₂) + m·r_G×(ν₂×ν₁)] (N, N·m): the velocity terms of the Newton–Euler

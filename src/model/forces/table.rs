@@ -10,7 +10,7 @@
 //! Prestero's δr has the opposite sense to dorsal's (equations note §9): his +δr turns the vehicle to port. So his
 //! rudder terms enter with δr_Prestero = −δr. His δs has dorsal's sense.
 
-use super::{wrench, Kinematics, Wrench};
+use super::kinematics::{wrench, Kinematics, Wrench};
 
 pub use crate::model::published::PublishedTable;
 
