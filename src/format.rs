@@ -1,6 +1,6 @@
 //! Numbers as a student reads them, for every readout and axis of the lab, the web page, the report and the
 //! command line's text: no `NaN` or `inf` (an undefined value reads "—"), no negative zero (a value that rounds to
-//! zero has no sign), and digits that fit the quantity.
+//! zero has no sign), and digits that fit the quantity; and a number of a list or range text read back.
 
 /// What an undefined value reads (a difference of two zeros, a metric not reached).
 pub const UNDEFINED: &str = "—";
@@ -12,6 +12,17 @@ fn unsigned_zero(text: String) -> String {
         digits.to_string()
     } else {
         text
+    }
+}
+
+/// One number of a list or range text (`25:-25:2.5`, `0,0.15`): a finite number, or an error that quotes the
+/// part.
+pub fn parse_finite(part: &str) -> Result<f64, String> {
+    let v: f64 = part.trim().parse().map_err(|_| format!("`{part}` is not a number"))?;
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(format!("`{part}` is not a finite number"))
     }
 }
 

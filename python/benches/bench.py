@@ -1,5 +1,5 @@
-"""Speed of the Python package (medians go to docs/performance.md): the overhead of `dorsal.turn()` over the same
-invocation inside Rust, a 1,000-run sweep from Python against `dorsal sweep`, the Gymnasium environments' steps per
+"""Speed of the Python package (medians go to docs/performance.md): a turn on a held simulator and from the module
+function (against criterion's Rust turn), a run's table, a 1,000-run sweep from Python against `dorsal sweep`, the Gymnasium environments' steps per
 second, two threads against one, and the Python Vehicle Simulator's REMUS 100 on the same 65 s turn.
 
     python python/benches/bench.py --cli target/release/dorsal [--pvs PATH/TO/PythonVehicleSimulator/src]
@@ -18,7 +18,6 @@ import time
 import numpy as np
 
 import dorsal
-from dorsal import _dorsal
 
 
 def median_s(f, repeat: int) -> float:
@@ -36,35 +35,18 @@ def main() -> None:
     p.add_argument("--pvs", help="the src/ folder of a Python Vehicle Simulator checkout")
     a = p.parse_args()
 
-    # The call against the extension's invoke of the same command line, interleaved (the machine's noise is larger
-    # than the difference): the median of the pairs' differences is what the Python layer adds.
-    argv = ["turn", "--rudder", "10", "--json"]
-    pairs = []
-    for _ in range(300):
-        a0 = time.perf_counter()
-        _dorsal.invoke(argv)
-        a1 = time.perf_counter()
-        dorsal.turn(10)
-        a2 = time.perf_counter()
-        pairs.append((a1 - a0, a2 - a1))
-    invoke = statistics.median(p[0] for p in pairs)
-    turn = statistics.median(p[1] for p in pairs)
-    share = statistics.median(p[1] - p[0] for p in pairs)
-    print(f"dorsal.turn(10), 65 s at 50 Hz:      {turn * 1e3:8.3f} ms")
-    print(f"  the extension's invoke alone:      {invoke * 1e3:8.3f} ms (the command line in process)")
-    print(f"  the difference:                    {share * 1e6:8.1f} µs (median of 300 interleaved pairs)")
-    # The Python layer alone: the same call with the extension's answer given at once (its argument handling, the
-    # JSON, the Run), timed without the machine's noise from the run.
-    from dorsal import _cli
-
-    answer = _dorsal.invoke(argv)
-    real = _cli._dorsal.invoke
-    _cli._dorsal.invoke = lambda args: answer
-    try:
-        layer = median_s(lambda: dorsal.turn(10), 2000)
-    finally:
-        _cli._dorsal.invoke = real
-    print(f"  the Python layer alone:            {layer * 1e6:8.1f} µs (the extension's answer given at once)")
+    # A 65 s 3-DOF turn on a held simulator (its models derived once), and from the module-level function (a
+    # simulator kept for the vehicle): compare with criterion's `turn_65s_3dof` and
+    # `turn_65s_3dof_held_simulator_from_keywords` (benches/simulation.rs) on the same machine.
+    sim = dorsal.Simulator()
+    held = median_s(lambda: sim.turn(10), 2000)
+    module = median_s(lambda: dorsal.turn(10), 2000)
+    print(f"sim.turn(10) on a held Simulator:    {held * 1e3:8.3f} ms")
+    print(f"dorsal.turn(10):                     {module * 1e3:8.3f} ms")
+    # The time history of a 600 s 6-DOF run as NumPy arrays (no text between).
+    long = sim.turn(10, dof=6, duration=600)
+    table = median_s(lambda: long._handle.table(), 50)
+    print(f"table of a 600 s 6-DOF run:          {table * 1e3:8.3f} ms ({len(long.t)} samples)")
 
     axes = ["--rudder", "1:25:1", "--dorsal-x", "-0.3:0.35:0.05", "--dorsal-angle", "-10,0,10", "--sample-rate", "1"]
     n = int(subprocess.run([a.cli, "sweep", *axes, "--count"], capture_output=True, text=True).stdout)

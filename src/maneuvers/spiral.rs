@@ -330,14 +330,7 @@ impl StandardManeuver for SpiralSpec {
 /// A spiral's first-branch rudder angles from a text (deg): `START:STOP:STEP` in either direction (STEP > 0 walks
 /// from START towards STOP, both ends included) or a comma list; at least two angles. The error says what is wrong.
 pub fn parse_angles(text: &str) -> Result<Vec<f64>, String> {
-    let number = |part: &str| -> Result<f64, String> {
-        let v: f64 = part.trim().parse().map_err(|_| format!("`{part}` is not a number"))?;
-        if v.is_finite() {
-            Ok(v)
-        } else {
-            Err(format!("`{part}` is not a finite number"))
-        }
-    };
+    let number = crate::format::parse_finite;
     let values: Vec<f64> = if text.contains(':') {
         let parts: Vec<&str> = text.split(':').collect();
         if parts.len() != 3 {

@@ -22,14 +22,7 @@ pub const MAX_RUNS: usize = 200_000;
 /// Parses a range `START:STOP:STEP` (inclusive of STOP within rounding, STEP > 0, STOP ≥ START), a list `a,b,c`
 /// or a single number; the error says what is wrong with the text.
 pub fn parse_range(text: &str) -> Result<Vec<f64>, String> {
-    let number = |part: &str| -> Result<f64, String> {
-        let v: f64 = part.trim().parse().map_err(|_| format!("`{part}` is not a number"))?;
-        if v.is_finite() {
-            Ok(v)
-        } else {
-            Err(format!("`{part}` is not a finite number"))
-        }
-    };
+    let number = crate::format::parse_finite;
     let values = if text.contains(':') {
         let parts: Vec<&str> = text.split(':').collect();
         if parts.len() != 3 {
