@@ -2,7 +2,7 @@
 //! closed descriptor); every subcommand prints through [`write()`] (or the [`out!`](crate::out) and
 //! [`outln!`](crate::outln) macros), which names standard output in the error (exit 2). A closed pipe still ends
 //! the process quietly by SIGPIPE (`main` restores its default), as other command-line tools do. Human-readable text
-//! goes through [`write_text`] (the macros), JSON through [`write_json`], CSV through [`write`] as it is.
+//! goes through [`write_text`] (the macros), JSON through [`write_json`], CSV through [`write()`] as it is.
 
 use std::cell::RefCell;
 use std::io::Write;
@@ -48,7 +48,7 @@ pub fn write(text: &str) -> Result<()> {
         .map_err(|e| anyhow!("standard output: cannot write: {e}"))
 }
 
-/// Writes human-readable `text` to standard output as [`write`] does, its numbers tidied
+/// Writes human-readable `text` to standard output as [`write()`] does, its numbers tidied
 /// ([`crate::format::tidy_numbers`]: no signed zero, no `NaN` or `inf`).
 pub fn write_text(text: &str) -> Result<()> {
     write(&crate::format::tidy_numbers(text))

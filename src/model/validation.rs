@@ -1,5 +1,5 @@
 //! A vehicle file's whole validation, which needs what is derived from it: its field ranges
-//! ([`Vehicle::check_ranges`], in the input data's own module), its `[coefficients]` overrides against the
+//! (`Vehicle::check_ranges`, in the input data's own module), its `[coefficients]` overrides against the
 //! coefficients the model derives, its `[uncertainty]` entries against the model's inputs, and (on loading) the
 //! physical consistency checks that derive the model. The input data (`vehicle.rs`) imports none of these.
 

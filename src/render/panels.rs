@@ -426,7 +426,7 @@ fn mix(state: u64, word: u64) -> u64 {
 
 /// A frame's primitives (those that draw anything) cut into chunks. A chunk ends after a triangle whose own hash
 /// says so (one in 16, so that the cuts follow the content: a glyph added to one label moves no other chunk's
-/// cuts), or at [`CHUNK_TRIANGLES`].
+/// cuts), or at `CHUNK_TRIANGLES`.
 pub fn panel_chunks(jobs: &[egui::ClippedPrimitive], pixels_per_point: f32) -> Vec<PanelChunk> {
     use std::hash::{Hash, Hasher};
     let mut chunks = Vec::new();
