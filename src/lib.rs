@@ -68,17 +68,34 @@ pub use model::motion::{Dof, State};
 pub use model::vehicle::{Vehicle, VehicleError};
 pub use simulator::{ControlledRun, Run, Simulator};
 
-/// What most programs need: the front door, the maneuver types and the standard maneuvers.
+/// What most programs need to build and run anything the command line can: the front door, the maneuver types, the
+/// standard maneuvers with their keywords and metrics, the results and the errors.
 pub mod prelude {
+    pub use crate::analysis::stability::Stability;
+    pub use crate::analysis::stability_report::StabilityReport;
     pub use crate::engine::current::Current;
-    pub use crate::engine::program::{FinCommand, Maneuver, Step, Trigger, VehicleChoice};
-    pub use crate::maneuvers::depth_change::DepthChangeSpec;
-    pub use crate::maneuvers::pullout::PulloutSpec;
-    pub use crate::maneuvers::spiral::SpiralSpec;
-    pub use crate::maneuvers::turn::TurnSpec;
-    pub use crate::maneuvers::zigzag::{Plane, ZigzagSpec};
-    pub use crate::maneuvers::{Standard, StandardManeuver};
+    pub use crate::engine::history::RunTable;
+    pub use crate::engine::program::{FinCommand, Maneuver, PlaneCommand, RudderCommand, Step, Trigger, VehicleChoice};
+    pub use crate::engine::{EndedBy, FiredEvent, RunError, RunResult, RunSample};
+    pub use crate::maneuvers::comparison::Comparison;
+    pub use crate::maneuvers::depth_change::{DepthChangeMetrics, DepthChangeSpec};
+    pub use crate::maneuvers::keywords::{KeywordError, KeywordValue, Keywords, RunOptions};
+    pub use crate::maneuvers::mission::MissionReport;
+    pub use crate::maneuvers::pullout::{PulloutReport, PulloutSpec};
+    pub use crate::maneuvers::run_summary::{ProgramRun, RunSummary};
+    pub use crate::maneuvers::spiral::{SpiralReport, SpiralSpec};
+    pub use crate::maneuvers::survey::{SurveyReport, SurveySpec};
+    pub use crate::maneuvers::turn::{TurnReport, TurnSpec};
+    pub use crate::maneuvers::turn_metrics::TurnMetrics;
+    pub use crate::maneuvers::zigzag::{Plane, ZigzagReport, ZigzagSpec};
+    pub use crate::maneuvers::{
+        LabelledRun, ParameterError, Standard, StandardError, StandardManeuver, StandardOutcome,
+    };
+    pub use crate::model::forces::{Family, ForceBreakdown};
     pub use crate::model::motion::{Dof, State};
-    pub use crate::model::vehicle::Vehicle;
+    pub use crate::model::table::CoefficientValues;
+    pub use crate::model::vehicle::{Vehicle, VehicleError};
     pub use crate::simulator::{ControlledRun, Run, Simulator};
+    #[cfg(not(target_arch = "wasm32"))]
+    pub use crate::studies::{sensitivity::SensitivityReport, uncertainty::UncertaintyReport};
 }

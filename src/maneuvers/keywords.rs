@@ -30,7 +30,7 @@ impl std::fmt::Display for KeywordValue {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             Self::Integer(i) => write!(f, "{i}"),
-            Self::Number(v) => write!(f, "{v}"),
+            Self::Number(v) => write!(f, "{v:?}"),
             Self::Flag(b) => write!(f, "{b}"),
             Self::Text(t) => write!(f, "{t:?}"),
             Self::Numbers(v) => write!(f, "{v:?}"),
