@@ -19,11 +19,11 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 //!
-//! Layers, data flowing one way (`docs/architecture.md`): [`model`] (pure physics: geometry → coefficients →
-//! forces → motion) → [`engine`] (a maneuver's program run on the model) → [`maneuvers`] (the standard maneuvers
-//! and their metrics), [`analysis`] (trim, linear stability) and `studies` (sweeps, sensitivity, uncertainty) →
-//! [`simulator`] (the front door) → `record` / `report` / `cli` / the viewer. The model is deterministic and in SI
-//! units; degrees appear only at the edges.
+//! Layers, data flowing one way (`docs/architecture.md`, held by `tests/module_graph.rs`): [`model`] (pure physics:
+//! geometry → coefficients → forces → motion) → [`analysis`] (trim, linear stability) and [`engine`] (a maneuver's
+//! program run on the model) → [`simulator`] (the front door) → [`maneuvers`] (the standard maneuvers, their
+//! keywords and metrics) → `studies` (sweeps, sensitivity, uncertainty) → `record` / `report` / `cli` / the viewer /
+//! the Python binding. The model is deterministic and in SI units; degrees appear only at the edges.
 //!
 //! The web build (`wasm32`, feature `web`) has the model, the engine, the maneuvers, the lab and the viewer; what
 //! needs a file system, threads or processes (the command line, the recording layer, the report, the studies,
