@@ -19,6 +19,7 @@ use crate::engine::program::{Maneuver, ProgramError, VehicleChoice};
 use crate::engine::RunError;
 use crate::maneuvers::catalogue::report_json;
 use crate::maneuvers::comparison::Comparison;
+use crate::maneuvers::keywords::MAX_DEPTH_M;
 use crate::maneuvers::{LabelledRun, ParameterError, Standard, StandardError, StandardManeuver};
 use crate::model::motion::Dof;
 use crate::model::vehicle::Vehicle;
@@ -173,8 +174,8 @@ impl ManeuverFlags {
             bail!("--sample-rate {}: at most {MAX_SAMPLE_RATE_HZ} Hz", self.sample_rate);
         }
         if let Some(depth) = self.depth {
-            if !(0.0..=11_000.0).contains(&depth) {
-                bail!("--depth {depth}: allowed [0, 11000] m");
+            if !(0.0..=MAX_DEPTH_M).contains(&depth) {
+                bail!("--depth {depth}: allowed [0, {MAX_DEPTH_M}] m");
             }
         }
         if self.dof.unwrap_or(default_dof) == Dof::Three {
