@@ -315,13 +315,9 @@ fn lab_session(c: &mut Criterion) {
 
 /// What the Python package's routes cost in Rust: a held simulator's turn from keywords (the catalogue's
 /// parameters, the run, its metrics as a JSON value: what `sim.turn(10)` does below the Python layer), beside the
-/// command line in process (`dorsal turn --rudder 10 --json`: the vehicle loaded and checked, its models derived,
-/// the turn, its metrics and JSON text) and the bare turn of `turn_65s_3dof`; and one 0.1 s step of a driven run
+/// bare turn of `turn_65s_3dof`; and one 0.1 s step of a driven run
 /// (the Gymnasium environments' step).
 fn python(c: &mut Criterion) {
-    c.bench_function("turn_65s_3dof_command_line_in_process", |b| {
-        b.iter(|| dorsal::cli::capture::invoke(black_box(["turn", "--rudder", "10", "--json"])).unwrap())
-    });
     let simulator = dorsal::Simulator::preset("remus100-trakht2019").unwrap();
     c.bench_function("turn_65s_3dof_held_simulator_from_keywords", |b| {
         use dorsal::maneuvers::keywords::{KeywordValue, Keywords};

@@ -65,11 +65,7 @@ const LAYERS: &[(&str, u8)] = &[
 
 /// What the graph still has and the tests tolerate, each with why (issue 29's remaining work); a test fails when
 /// one of these is gone, so that the list stays true. Front-end imports: (importer, front end).
-const KNOWN_FRONT_END_IMPORTS: &[(&str, &str, &str)] = &[(
-    "python",
-    "cli",
-    "the Python package's sweeps still run `dorsal sweep` in process: its per-point loop is not in `studies` yet",
-)];
+const KNOWN_FRONT_END_IMPORTS: &[(&str, &str, &str)] = &[];
 
 /// File-level cycles tolerated, by folder, with why.
 const KNOWN_CYCLES: &[(&str, &str)] = &[(

@@ -94,12 +94,26 @@ fn user_visible_strings(ctx: &egui::Context) -> Vec<(String, String)> {
         &["zigzag", "--dof", "6"],
         &["stability", "--dorsal-x", "0.15"],
     ] {
-        let out = dorsal::cli::capture::invoke(argv.iter().copied()).unwrap();
-        for line in out.stdout.lines() {
+        for line in dorsal_stdout(argv).lines() {
             add(&format!("dorsal {}", argv.join(" ")), line);
         }
     }
     strings
+}
+
+/// What `dorsal ARGV` prints on standard output (it must succeed).
+fn dorsal_stdout(argv: &[&str]) -> String {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_dorsal"))
+        .args(argv)
+        .output()
+        .expect("the binary runs");
+    assert!(
+        out.status.success(),
+        "dorsal {}: {}",
+        argv.join(" "),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).expect("UTF-8")
 }
 
 #[test]
@@ -165,8 +179,7 @@ fn the_command_lines_text_for_a_straight_run_shows_no_nan_inf_or_negative_zero()
         &["turn", "--rudder", "0", "--dof", "6"],
         &["stability"],
     ] {
-        let out = dorsal::cli::capture::invoke(argv.iter().copied()).unwrap();
-        for line in out.stdout.lines() {
+        for line in dorsal_stdout(argv).lines() {
             assert!(!negative_zero(line), "dorsal {}: {line:?}", argv.join(" "));
             assert!(!undefined_number(line), "dorsal {}: {line:?}", argv.join(" "));
         }

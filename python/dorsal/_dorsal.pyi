@@ -61,11 +61,12 @@ class Simulator:
 
 def run_file(path: str) -> Outcome: ...
 def run_maneuver(base_dir: str, text: Optional[str] = None, table: Optional[Dict[str, Any]] = None) -> Outcome: ...
-def sweep_text(argv: List[str]) -> str:
-    """Runs a sweep's command line in process (GIL released): what it prints."""
+def sweep(vehicle: Vehicle, keywords: Dict[str, Any], points: Optional[Tuple[int, int]] = None) -> Dict[str, np.ndarray]:
+    """Runs the sweep of ``keywords`` on ``vehicle`` (GIL released): its columns as arrays at full precision
+    (float64, NaN where not reached; bool for a yes/no column); ``points`` a shard (start, end excluded)."""
 
-def csv_table(text: str) -> Dict[str, np.ndarray]:
-    """The columns of a CSV text as arrays (float64, or bool for true/false columns)."""
+def sweep_count(vehicle: Vehicle, keywords: Dict[str, Any]) -> int:
+    """The number of points of the sweep of ``keywords`` on ``vehicle`` (its axes checked, nothing run)."""
 
 def parse_range(name: str, text: str) -> List[float]: ...
 def maneuver_keywords() -> List[Tuple[str, List[str]]]: ...

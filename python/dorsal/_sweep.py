@@ -1,133 +1,47 @@
-"""Sweeps: the one part of the package that still runs the command line in process (``dorsal sweep``, whose
-per-point loop has not moved into the library yet). Keyword arguments become its flags (``dorsal_x`` is
-``--dorsal-x``), its CSV comes back as a :class:`Table`, and its messages name the keywords."""
+"""Sweeps: a standard maneuver run over the product of its axes, in parallel, by the library's sweep
+(``dorsal sweep``'s): its rows come back as a :class:`Table` at full precision (the CSV rounds the metrics), and
+its errors name the keywords."""
 
 from __future__ import annotations
 
-import math
-import numbers
-import os
-import re
-import tempfile
-from typing import Any, Dict, List, Sequence, Tuple
+from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
 from . import _dorsal
-from .errors import DorsalError, ParameterError
+from .errors import ParameterError
 from .run import Table
-from .vehicle import Vehicle
+from .simulator import as_vehicle
 
 __all__ = ["SweepPoint", "run_points", "sweep", "sweep_points"]
 
-_AXES = (
-    "rudder",
-    "dorsal_angle",
-    "dorsal_x",
-    "dorsal_area",
-    "dorsal_area_ratio",
-    "rudder_area_ratio",
-    "no_dorsal",
-    "vehicle",
-    "dof",
-    "duration",
-    "sample_rate",
-    "maneuver",
-    "switch",
-    "switches",
-    "turn_duration",
-    "after",
-    "current",
-    "spacing",
-    "length",
-)
+
+def _request(kwargs: Dict[str, Any]) -> Tuple[Any, Dict[str, Any]]:
+    """The library's vehicle and the sweep's keywords: the ``vehicle`` (a preset, a path or a :class:`Vehicle`)
+    read once, its fin's changes as single-valued axes (an axis of the same name given too is refused)."""
+    keywords = dict(kwargs)
+    vehicle = as_vehicle(keywords.pop("vehicle", None))
+    for name, value in vehicle._fin.items():
+        if keywords.get(name) is not None:
+            raise ParameterError(f"{name}: given both as an axis and by the vehicle's fin", name)
+        keywords[name] = value
+    return vehicle._base, {k: (list(v) if isinstance(v, np.ndarray) else v) for k, v in keywords.items()}
 
 
-def _number(name: str, value: Any) -> str:
-    """A number as the CLI reads it: ints as they are, floats by their shortest round-trip form."""
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise ParameterError(f"{name}: expected a number, got {type(value).__name__} {value!r}", name)
-    if isinstance(value, numbers.Integral):
-        return str(int(value))
-    v = float(value)
-    if not math.isfinite(v):
-        raise ParameterError(f"{name} {v}: not a finite number", name)
-    return repr(v)
-
-
-def _value(name: str, value: Any) -> str:
-    """A flag's value: a number, a text as given, a list or tuple as a comma list (an axis)."""
-    if isinstance(value, str):
-        return value
-    if isinstance(value, os.PathLike):
-        return os.fspath(value)
-    if isinstance(value, (list, tuple, np.ndarray)):
-        items = list(value)
-        if not items:
-            raise ParameterError(f"{name}: an empty list", name)
-        return ",".join(_number(name, v) for v in items)
-    return _number(name, value)
-
-
-_FLAG = re.compile(r"(?<![\w-])--([a-z][a-z0-9]*(?:-[a-z0-9]+)*)")
-
-
-def _argv(kwargs: Dict[str, Any], vehicle_file: str) -> List[str]:
-    """The sweep's command line: ``True`` gives the bare flag, ``False`` and ``None`` nothing; a current as
-    ``SPEED@DIR``; the vehicle as ``vehicle_file`` where it is a :class:`Vehicle`."""
-    unknown = sorted(set(kwargs) - set(_AXES))
-    if unknown:
-        raise ParameterError(f"{unknown[0]}: unexpected keyword argument of sweep", unknown[0])
-    argv = ["sweep"]
-    for name, value in kwargs.items():
-        if value is None or value is False:
-            continue
-        flag = "--" + name.replace("_", "-")
-        if isinstance(value, Vehicle):
-            argv += [flag, vehicle_file or value._source]
-            argv += [a for k, v in value._fin.items() for a in (["--" + k.replace("_", "-")] + ([] if v is True else [_value(k, v)]))]
-        elif value is True:
-            argv.append(flag)
-        elif name == "current" and isinstance(value, tuple) and len(value) == 2:
-            argv += [flag, f"{_value(name, value[0])}@{_value(name, value[1])}"]
-        else:
-            argv += [flag, _value(name, value)]
-    return argv
-
-
-def _call(kwargs: Dict[str, Any], extra: Sequence[str] = ()) -> str:
-    """Runs the sweep of ``kwargs`` (plus ``extra`` flags) in process: what it prints. A :class:`Vehicle` with
-    coefficient overrides travels as a temporary vehicle file, named in messages as the Vehicle's."""
-    vehicle = kwargs.get("vehicle")
-    path = None
-    try:
-        if isinstance(vehicle, Vehicle) and vehicle._coefficients:
-            fd, path = tempfile.mkstemp(prefix="dorsal-", suffix=".toml")
-            with os.fdopen(fd, "w", encoding="utf-8") as f:
-                f.write(vehicle.to_toml())
-        argv = _argv(kwargs, path or "") + list(extra)
-        try:
-            return _dorsal.sweep_text(argv)
-        except DorsalError as e:
-            message = str(e).replace(path, "(the Vehicle's file)") if path else str(e)
-            message = message.replace("unexpected argument", "unexpected keyword argument")
-            raise DorsalError(_FLAG.sub(lambda m: m.group(1).replace("-", "_"), message)) from None
-    finally:
-        if path:
-            try:
-                os.unlink(path)
-            except OSError:
-                pass
+def _run(kwargs: Dict[str, Any], points: Optional[Tuple[int, int]] = None) -> Table:
+    base, keywords = _request(kwargs)
+    return Table(_dorsal.sweep(base, keywords, points))
 
 
 def sweep(rudder: Any, **axes: Any) -> Table:
     """A sweep (``dorsal sweep``) over the product of its axes, on all cores: ``rudder`` (deg) and any of
     ``dorsal_angle`` (deg), ``dorsal_x`` (m), ``dorsal_area`` (m²), ``dorsal_area_ratio``, ``rudder_area_ratio``,
     ``duration`` (s), ``switch`` (deg), ``switches``, ``turn_duration``, ``after`` (s), ``spacing``, ``length`` (m),
-    each a number, a list or ``"START:STOP:STEP"``; ``current`` ``"SPEED@DIR"`` (either a range); ``maneuver``
-    (``"turn"``, ``"zigzag"``, ``"pullout"``, ``"survey"``), ``vehicle``, ``dof``, ``sample_rate``. Returns the CSV as a
-    :class:`Table`, one row per point."""
-    return Table(_dorsal.csv_table(_call(dict(axes, rudder=rudder))))
+    each a number, a list or ``"START:STOP:STEP"``; ``current`` ``"SPEED@DIR"`` (either a range) or ``(speed,
+    direction)``; ``maneuver`` (``"turn"``, ``"zigzag"``, ``"pullout"``, ``"survey"``), ``vehicle``, ``no_dorsal``,
+    ``dof``, ``sample_rate``. Returns the CSV's columns as a :class:`Table`, one row per point, at full
+    precision."""
+    return _run(dict(axes, rudder=rudder))
 
 
 class SweepPoint:
@@ -159,7 +73,8 @@ def _frozen(value: Any) -> Any:
 def sweep_points(rudder: Any, **axes: Any) -> List[SweepPoint]:
     """The points of ``sweep(rudder, **axes)``, in its row order, without running them."""
     kwargs = dict(axes, rudder=rudder)
-    count = int(_call(kwargs, ["--count"]).strip())
+    base, keywords = _request(kwargs)
+    count = _dorsal.sweep_count(base, keywords)
     frozen = tuple(sorted((k, _frozen(v)) for k, v in kwargs.items()))
     return [SweepPoint(frozen, i) for i in range(count)]
 
@@ -175,7 +90,6 @@ def run_points(points: Sequence[SweepPoint]) -> Table:
         while j < len(points) and points[j].sweep == start.sweep and points[j].index == points[j - 1].index + 1:
             j += 1
         kwargs = {k: (list(v) if isinstance(v, tuple) and k != "current" else v) for k, v in start.sweep}
-        text = _call(kwargs, ["--points", f"{start.index}:{points[j - 1].index + 1}"])
-        tables.append(Table(_dorsal.csv_table(text)))
+        tables.append(_run(kwargs, (start.index, points[j - 1].index + 1)))
         i = j
     return Table.concat(tables)

@@ -4,9 +4,6 @@
 //! library's), and the studies; results come back as Python objects straight from the library's `Serialize` types
 //! (no text between), time histories as NumPy arrays at full precision, and errors as the classes of
 //! `dorsal.errors` with the keyword or file field they blame. Every run releases the GIL.
-//!
-//! The sweep alone still goes through the command line in process ([`dorsal::cli::capture`]): its per-point loop
-//! has not moved into the library yet.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -23,11 +20,16 @@ use dorsal::input::InputFileError;
 use dorsal::maneuvers::keywords::{KeywordError, KeywordValue, Keywords};
 use dorsal::maneuvers::run_summary::ProgramRun;
 use dorsal::maneuvers::scenario::{parse_maneuver_file, ManeuverFileError};
+use dorsal::maneuvers::standard::ScalarValue;
 use dorsal::maneuvers::{LabelledRun, ParameterError, Standard, StandardError};
 use dorsal::model::table::CoefficientValues;
 use dorsal::model::validation::OverrideError;
 use dorsal::model::vehicle::{DorsalOverride, VehicleError};
+use dorsal::studies::maneuver_sweep::{
+    keyword_of_field, parameter_axes, ManeuverSweep, SweepCell, SweepInputError, SweepKeywords,
+};
 use dorsal::studies::sensitivity::{sensitivity, study_vehicles, Measured, SensitivityReport, MAX_STEP_PCT};
+use dorsal::studies::sweep::SweepError;
 use dorsal::studies::uncertainty::{
     distributions_from_toml, monte_carlo, vehicle_distributions, DistributionsError, UncertaintyReport, MAX_SAMPLES,
 };
@@ -86,6 +88,19 @@ impl Failure {
                 e.message(|k| k.to_string()),
                 Some(e.keyword().unwrap_or("dorsal_area").to_string()),
             ),
+        }
+    }
+
+    /// Keywords that do not make a maneuver (or a sweep), blaming the keyword.
+    fn keywords(e: &KeywordError) -> Self {
+        match e {
+            KeywordError::Parameter(p) => Self::parameter(p.field, &p.value, &p.reason),
+            KeywordError::Unexpected { keyword, of } => Self::new(
+                "ParameterError",
+                format!("{keyword}: unexpected keyword argument of {}", of.replace('-', "_")),
+                Some(keyword.clone()),
+            ),
+            KeywordError::UnknownManeuver(_) => Self::new("ParameterError", e.to_string(), Some("maneuver".into())),
         }
     }
 
@@ -437,17 +452,7 @@ impl Simulator {
         let kw = keywords_of(keywords).map_err(|f| f.into_py(py))?;
         let simulator = self.simulator.clone();
         detached(py, move || {
-            let (standard, options) = Standard::with_keywords(&key, kw).map_err(|e| match e {
-                KeywordError::Parameter(p) => Failure::parameter(p.field, &p.value, &p.reason),
-                KeywordError::Unexpected { keyword, of } => Failure::new(
-                    "ParameterError",
-                    format!("{keyword}: unexpected keyword argument of {}", of.replace('-', "_")),
-                    Some(keyword),
-                ),
-                KeywordError::UnknownManeuver(_) => {
-                    Failure::new("ParameterError", e.to_string(), Some("maneuver".into()))
-                }
-            })?;
+            let (standard, options) = Standard::with_keywords(&key, kw).map_err(|e| Failure::keywords(&e))?;
             let outcome = standard
                 .run_with(&simulator, &options)
                 .map_err(|e| Failure::standard(&e, &standard))?;
@@ -748,40 +753,125 @@ fn run_maneuver(
     detached(py, move || run_maneuver_text(&text, &base_dir.join("(maneuver)")))
 }
 
-/// Runs the command line `argv` (a sweep's, without the program name) in process, the GIL released: what it
-/// prints (the sweep's CSV, or its point count).
+/// A sweep's refusal under the keywords of `dorsal.sweep` ([`keyword_of_field`]).
+fn sweep_failure(e: SweepInputError, standard: &Standard) -> Failure {
+    let keyword_of = |field: &str| match field {
+        "sample_rate_hz" => Some("sample_rate"),
+        f => standard.keyword_of(f),
+    };
+    let length = keyword_of_field(&standard.swept().join(" + "));
+    match e {
+        SweepInputError::Parameter(p) => Failure::parameter(&keyword_of_field(p.field), &p.value, &p.reason),
+        SweepInputError::NotSwept { field, maneuver } => {
+            let keyword = keyword_of_field(field);
+            Failure::new(
+                "ParameterError",
+                format!("{keyword}: a range of a parameter that the maneuver {maneuver} does not have"),
+                Some(keyword),
+            )
+        }
+        SweepInputError::Current(reason) => {
+            Failure::new("ParameterError", format!("current {reason}"), Some("current".into()))
+        }
+        SweepInputError::Override(e) => Failure::fin(&e),
+        SweepInputError::Vehicle(e) => Failure::vehicle(&e),
+        SweepInputError::Model(e) => Failure::new("VehicleError", e.to_string(), Some("vehicle".into())),
+        SweepInputError::Program(e) => Failure::run(&RunError::Program(e), &keyword_of),
+        SweepInputError::Probe(e) => Failure::run(&e, &keyword_of),
+        e @ SweepInputError::RunTooLarge { .. } => Failure::new(
+            "ParameterError",
+            format!("{length} × sample_rate: {e}; lower sample_rate (the metrics do not depend on it)"),
+            Some("sample_rate".into()),
+        ),
+        e @ (SweepInputError::TooManyRuns { .. }
+        | SweepInputError::Shard { .. }
+        | SweepInputError::TooMuchSimulatedTime(_)
+        | SweepInputError::TooManySamples(_)) => Failure::new("ParameterError", e.to_string(), None),
+    }
+}
+
+/// The sweep of `keywords` ([`SweepKeywords`]) on `vehicle`: its base vehicle (the fin retracted where
+/// `no_dorsal` is given) and what was asked.
+fn sweep_request(vehicle: &dorsal::Vehicle, kw: Keywords) -> Result<(dorsal::Vehicle, SweepKeywords), Failure> {
+    let request = SweepKeywords::take(kw).map_err(|e| Failure::keywords(&e))?;
+    let mut base = vehicle.clone();
+    if request.no_dorsal {
+        base.dorsal_fin.deployed = false;
+    }
+    Ok((base, request))
+}
+
+/// The number of points of the sweep of `keywords` on `vehicle` (its axes checked, nothing run).
 #[pyfunction]
-fn sweep_text(py: Python<'_>, argv: Vec<String>) -> PyResult<String> {
+fn sweep_count(py: Python<'_>, vehicle: &Vehicle, keywords: &Bound<'_, PyDict>) -> PyResult<usize> {
+    let kw = keywords_of(keywords).map_err(|f| f.into_py(py))?;
+    let vehicle = vehicle.vehicle.clone();
     detached(py, move || {
-        dorsal::cli::capture::invoke(&argv)
-            .map(|c| c.stdout)
-            .map_err(|e| Failure::new("DorsalError", e.message, None))
+        let (base, request) = sweep_request(&vehicle, kw)?;
+        let mut axes = request.axes;
+        axes.parameters = parameter_axes(&request.standard, &base, std::mem::take(&mut axes.parameters))
+            .map_err(|e| sweep_failure(e, &request.standard))?;
+        ManeuverSweep::points(&base, &axes)
+            .map(|points| points.len())
+            .map_err(|e| sweep_failure(e, &request.standard))
     })
 }
 
-/// The columns of a sweep's CSV text as a dict of arrays: float64 (an empty cell is NaN), or bool where every
-/// cell is `true` or `false`.
+/// Runs the sweep of `keywords` on `vehicle` (only the points `start` to `end` where given, 0-based, `end`
+/// excluded; their rows are the whole sweep's), on all cores with the GIL released: its columns as a dict of
+/// arrays at full precision (float64, NaN where a run did not reach a metric; bool for a yes/no column).
 #[pyfunction]
-fn csv_table<'py>(py: Python<'py>, text: String) -> PyResult<Bound<'py, PyDict>> {
-    let mut lines = text.lines();
+#[pyo3(signature = (vehicle, keywords, points = None))]
+fn sweep<'py>(
+    py: Python<'py>,
+    vehicle: &Vehicle,
+    keywords: &Bound<'_, PyDict>,
+    points: Option<(usize, usize)>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let kw = keywords_of(keywords).map_err(|f| f.into_py(py))?;
+    let vehicle = vehicle.vehicle.clone();
+    let (columns, rows) = detached(py, move || {
+        let (base, request) = sweep_request(&vehicle, kw)?;
+        let standard = request.standard.clone();
+        let refused = |e| sweep_failure(e, &standard);
+        let mut axes = request.axes;
+        axes.parameters = parameter_axes(&standard, &base, std::mem::take(&mut axes.parameters)).map_err(refused)?;
+        let shard = points.map(|(start, end)| start..end);
+        let sweep = ManeuverSweep::plan(base, standard.clone(), axes, shard).map_err(refused)?;
+        let (_, names) = sweep.estimate().map_err(refused)?;
+        let mut rows = Vec::with_capacity(sweep.planned().len());
+        sweep
+            .run(&|_, _, _, _| {}, &mut |chunk| {
+                rows.extend(chunk);
+                Ok(())
+            })
+            .map_err(|e| match e {
+                SweepError::Vehicle(v) => Failure::vehicle(&v),
+                e => Failure::new("ManeuverError", chain(&e), None),
+            })?;
+        Ok((sweep.columns(&names), rows))
+    })?;
     let dict = PyDict::new(py);
-    let Some(header) = lines.next() else {
-        return Ok(dict);
-    };
-    let names: Vec<&str> = header.split(',').collect();
-    let mut cells: Vec<Vec<&str>> = vec![Vec::new(); names.len()];
-    for line in lines.filter(|l| !l.is_empty()) {
-        for (column, cell) in cells.iter_mut().zip(line.split(',')) {
-            column.push(cell);
-        }
-    }
-    for (name, cells) in names.into_iter().zip(cells) {
-        if !cells.is_empty() && cells.iter().all(|c| *c == "true" || *c == "false") {
-            let flags: Vec<bool> = cells.iter().map(|c| *c == "true").collect();
-            dict.set_item(name, flags.into_pyarray(py))?;
-        } else {
-            let numbers: Vec<f64> = cells.iter().map(|c| c.parse::<f64>().unwrap_or(f64::NAN)).collect();
-            dict.set_item(name, numbers.into_pyarray(py))?;
+    for (i, name) in columns.iter().enumerate() {
+        let cells = rows.iter().map(|r| r.cells[i]);
+        let flags: Option<Vec<bool>> = cells
+            .clone()
+            .map(|c| match c {
+                SweepCell::Metric(ScalarValue::Flag(b)) => Some(b),
+                _ => None,
+            })
+            .collect();
+        match flags.filter(|f| !f.is_empty()) {
+            Some(flags) => dict.set_item(name, flags.into_pyarray(py))?,
+            None => {
+                let numbers: Vec<f64> = cells
+                    .map(|c| match c {
+                        SweepCell::Given(v) => v,
+                        SweepCell::Metric(m) => m.number().unwrap_or(f64::NAN),
+                    })
+                    .collect();
+                dict.set_item(name, numbers.into_pyarray(py))?;
+            }
         }
     }
     Ok(dict)
@@ -1012,8 +1102,8 @@ fn _dorsal(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Stepper>()?;
     m.add_function(wrap_pyfunction!(run_file, m)?)?;
     m.add_function(wrap_pyfunction!(run_maneuver, m)?)?;
-    m.add_function(wrap_pyfunction!(sweep_text, m)?)?;
-    m.add_function(wrap_pyfunction!(csv_table, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep_count, m)?)?;
     m.add_function(wrap_pyfunction!(maneuver_keywords, m)?)?;
     m.add_function(wrap_pyfunction!(parse_range, m)?)?;
     Ok(())

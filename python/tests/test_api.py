@@ -145,7 +145,12 @@ def test_a_sweep_is_the_clis_csv_and_its_shards_add_up_to_it():
     text = cli("sweep", "--rudder", "5:15:5", "--dorsal-x", "0,0.15", "--sample-rate", "2")
     rows = list(csv.reader(io.StringIO(text)))
     assert list(table) == rows[0] and table.rows == 6
-    np.testing.assert_array_equal(table["yaw_rate_deg_s"], [float(r[rows[0].index("yaw_rate_deg_s")]) for r in rows[1:]])
+    # At full precision: the CLI's cells are the table's numbers written with their decimals.
+    column = rows[0].index("yaw_rate_deg_s")
+    assert [f"{v:.6f}" for v in table["yaw_rate_deg_s"]] == [r[column] for r in rows[1:]]
+    assert any(f"{v:.6f}" != repr(v) for v in table["yaw_rate_deg_s"])
+    for name in ("rudder_deg", "dorsal_x_m"):
+        assert [float(r[rows[0].index(name)]) for r in rows[1:]] == list(table[name]), name
     assert table["dorsal_deployed"].dtype == bool
     points = dorsal.sweep_points(rudder="5:15:5", dorsal_x=[0.0, 0.15], sample_rate=2)
     assert len(points) == 6

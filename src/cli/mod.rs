@@ -1,7 +1,6 @@
 //! The `dorsal` command line: subcommands, flags and JSON keys are a contract that outside scripts rely on.
 
 pub mod args;
-pub mod capture;
 pub mod coeffs;
 pub mod depth_change;
 pub mod maneuver;

@@ -4,44 +4,12 @@
 //! the process quietly by SIGPIPE (`main` restores its default), as other command-line tools do. Human-readable text
 //! goes through [`write_text`] (the macros), JSON through [`write_json`], CSV through [`write()`] as it is.
 
-use std::cell::RefCell;
 use std::io::Write;
 
 use anyhow::{anyhow, Result};
 
-thread_local! {
-    /// What an in-process invocation on this thread ([`super::capture`]) has printed so far, while one is in
-    /// progress: standard output goes here instead.
-    static KEPT: RefCell<Option<String>> = const { RefCell::new(None) };
-}
-
-/// Keeps what this thread prints from now on instead of printing it.
-pub(crate) fn start_keeping() {
-    KEPT.with(|k| *k.borrow_mut() = Some(String::new()));
-}
-
-/// Stops keeping, and returns what was kept.
-pub(crate) fn stop_keeping() -> String {
-    KEPT.with(|k| k.borrow_mut().take()).unwrap_or_default()
-}
-
-/// Keeps `text` if this thread is keeping what it prints; returns whether it did (else it is for standard output).
-pub(crate) fn keep_text(text: &str) -> bool {
-    KEPT.with(|k| match k.borrow_mut().as_mut() {
-        Some(kept) => {
-            kept.push_str(text);
-            true
-        }
-        None => false,
-    })
-}
-
 /// Writes `text` to standard output and flushes it, an error naming standard output when that fails.
 pub fn write(text: &str) -> Result<()> {
-    // An in-process invocation ([`super::capture`]) keeps the text instead.
-    if keep_text(text) {
-        return Ok(());
-    }
     let mut out = std::io::stdout().lock();
     out.write_all(text.as_bytes())
         .and_then(|()| out.flush())

@@ -1,27 +1,28 @@
 //! `dorsal sweep`: turns, zig-zags or pull-outs over a product of parameters, in parallel, as CSV (one row per
 //! run, streamed chunk by chunk).
 
+use std::ops::Range;
 use std::path::PathBuf;
 
 use anyhow::{bail, Result};
 use clap::builder::PossibleValuesParser;
 use clap::Args;
 
-use super::args::{apply_dorsal, check_rudder, load_vehicle, positive};
-use super::args::{parse_current, parse_dof};
+use super::args::{flag_of_keyword, load_vehicle, parse_dof, positive};
 use super::maneuver::flag_error;
 use super::recording::RecordingArgs;
-use crate::engine::current::Current;
-use crate::engine::limits::{MAX_RUN_BYTES, MAX_SAMPLE_RATE_HZ};
-use crate::engine::program::{Maneuver, Trigger, VehicleChoice};
-use crate::engine::SAMPLE_BYTES;
-use crate::engine::{self, RunError, RunResult};
+use crate::engine::limits::MAX_SAMPLE_RATE_HZ;
+use crate::engine::{RunError, RunResult};
 use crate::maneuvers::{ParameterError, Standard};
-use crate::model::motion::{Dof, FinnedModel, Model};
-use crate::model::vehicle::{short_number, DorsalOverride, Vehicle, DEFAULT_PRESET};
+use crate::model::motion::{Dof, FinnedModel};
+use crate::model::validation::OverrideError;
+use crate::model::vehicle::{short_number, DEFAULT_PRESET};
 use crate::output::{check_distinct, refuse_stdout, AtomicOutput};
 use crate::record;
-use crate::studies::sweep::{for_each_point, CurrentAxis, ParameterAxis, SweepAxes, SweepError, SweepPoint, MAX_RUNS};
+use crate::studies::maneuver_sweep::{
+    parameter_axes, ManeuverSweep, SweepInputError, SweepRecord, SweepWork, MAX_SWEEP_SAMPLES, MAX_SWEEP_SIMULATED_S,
+};
+use crate::studies::sweep::{CurrentAxis, ParameterAxis, SweepAxes, SweepError, SweepPoint};
 
 /// Flags of `dorsal sweep`. Each axis is `START:STOP:STEP` (inclusive) or a comma list.
 #[derive(Debug, Clone, Args)]
@@ -103,10 +104,6 @@ pub struct SweepArgs {
     pub rrd_full: bool,
 }
 
-/// Most simulated time a whole sweep may ask for (s: runs × each run's length, estimated).
-const MAX_SWEEP_SIMULATED_S: f64 = 1e8;
-/// Most output samples a whole sweep may compute (runs × samples per run, estimated).
-const MAX_SWEEP_SAMPLES: f64 = 1e9;
 /// A sweep projected to take longer than this (s of wall time) says so before it starts.
 const ANNOUNCE_WALL_S: f64 = 20.0;
 /// Recording size per sample of a full run (bytes), measured on a 65 s turn (2.1 MB for 3251 samples).
@@ -133,12 +130,13 @@ fn parameter_flags(args: &SweepArgs) -> [(&'static str, &'static str, &str); 7] 
     ]
 }
 
-/// The flag that sets a parameter field (`rudder_deg` is `--rudder`; a sum of fields is the sum of their flags).
+/// The flag that sets a field (`rudder_deg` is `--rudder`; a sum of fields is the sum of their flags).
 fn flag_of(args: &SweepArgs, field: &str) -> String {
     field
         .split(" + ")
         .map(|f| match f {
             "rudder_deg" => "--rudder".to_string(),
+            "rudder_area_ratio" | "dorsal_area_ratio" => flag_of_keyword(f),
             _ => parameter_flags(args)
                 .iter()
                 .find(|(_, name, _)| *name == f)
@@ -160,188 +158,92 @@ fn base_standard(args: &SweepArgs) -> Standard {
     standard
 }
 
-/// The axes of the swept maneuver's parameters from their flags, each value checked against the maneuver (naming
-/// its flag). Another maneuver's parameter is not swept: a range of it is refused, a single value ignored.
-fn parameter_axes(args: &SweepArgs, base: &Standard, vehicle: &Vehicle) -> Result<Vec<ParameterAxis>> {
-    let mut axes = Vec::new();
-    for (flag, field, given) in parameter_flags(args) {
-        let values = parse_range(flag, given)?;
-        if !base.swept().contains(&field) {
-            if values.len() > 1 {
-                bail!("{flag} {given}: not a parameter of --maneuver {}", args.maneuver);
-            }
-            continue;
-        }
-        for &v in &values {
-            let mut probe = base.clone();
-            probe
-                .set_parameter(field, v)
-                .and_then(|()| probe.check(vehicle))
-                .map_err(|e| parameter_error(args, e))?;
-        }
-        axes.push(ParameterAxis { field, values });
-    }
-    // In the maneuver's own order (its columns').
-    axes.sort_by_key(|a| base.swept().iter().position(|f| *f == a.field));
-    Ok(axes)
-}
-
 /// The flags that set the length of the swept maneuver's runs.
 fn duration_flag(args: &SweepArgs, base: &Standard) -> String {
     flag_of(args, &base.swept().join(" + "))
 }
 
-/// The program of a point's maneuver, in its current.
-fn point_maneuver(standard: &Standard, current: Option<Current>) -> Maneuver {
-    Maneuver {
-        current,
-        ..standard.maneuver(VehicleChoice::default())
-    }
-}
-
-/// The currents of `--current SPEED@DIR`, either a range, each combination checked against a current's bounds.
+/// The currents of `--current SPEED@DIR`, either a range (checked as currents by the sweep's plan).
 fn current_axis(text: &str) -> Result<CurrentAxis> {
     let Some((speeds, directions)) = text.split_once('@') else {
         bail!("--current {text}: expected SPEED@DIR (m/s @ degrees toward, clockwise from north; either a range), e.g. 0.3@90");
     };
-    let axis = CurrentAxis {
+    Ok(CurrentAxis {
         speeds_m_s: parse_range("--current", speeds)?,
         directions_deg: parse_range("--current", directions)?,
-    };
-    for &speed in &axis.speeds_m_s {
-        for &direction in &axis.directions_deg {
-            parse_current(&format!("{speed}@{direction}")).map_err(|e| anyhow::anyhow!("--current {e}"))?;
-        }
-    }
-    Ok(axis)
+    })
 }
 
-/// What a sweep asks for, estimated before it starts: the simulated time and output samples of all its runs, and
-/// the wall time projected from one probe run on this machine.
-struct Work {
-    runs: usize,
-    simulated_s: f64,
-    samples: f64,
-    wall_s: f64,
+/// The axes of the flags, each text read as a range naming its flag.
+fn axes_of(args: &SweepArgs) -> Result<SweepAxes> {
+    let opt = |flag: &str, v: &Option<String>| v.as_deref().map(|t| parse_range(flag, t)).transpose();
+    let parameters = parameter_flags(args)
+        .into_iter()
+        .map(|(flag, field, given)| {
+            Ok(ParameterAxis {
+                field,
+                values: parse_range(flag, given)?,
+            })
+        })
+        .collect::<Result<Vec<_>>>()?;
+    Ok(SweepAxes {
+        rudder_deg: parse_range("--rudder", &args.rudder)?,
+        dorsal_angle_deg: opt("--dorsal-angle", &args.dorsal_angle)?,
+        dorsal_x_m: opt("--dorsal-x", &args.dorsal_x)?,
+        dorsal_area_m2: opt("--dorsal-area", &args.dorsal_area)?,
+        dorsal_area_ratio: opt("--dorsal-area-ratio", &args.dorsal_area_ratio)?,
+        rudder_area_ratio: opt("--rudder-area-ratio", &args.rudder_area_ratio)?,
+        parameters,
+        current: args.current.as_deref().map(current_axis).transpose()?,
+    })
 }
 
-impl Work {
-    /// Estimates the work of `points` (their maneuvers `standards`, lasting `durations_s`): a maneuver that ends
-    /// at its duration lasts it; one that ends by an event (the zig-zag at its last check of yaw: its duration is
-    /// only a bound) is measured on the base vehicle by a probe of its longest point (the smallest rudder, every
-    /// swept parameter at its largest). The probe, run at the sweep's sample rate, also times this machine (for the
-    /// others up to 30 s of the longest run). Returns the work and the probe's scalar output names.
-    fn estimate(
-        args: &SweepArgs,
-        model: &Model,
-        axes: &SweepAxes,
-        standards: &[Standard],
-        durations_s: &[f64],
-    ) -> Result<(Self, Vec<&'static str>)> {
-        // The probe runs in the fastest of the currents (the first direction).
-        let current = axes.current.as_ref().map(|c| {
-            let fastest = c.speeds_m_s.iter().copied().fold(0.0, f64::max);
-            Current::uniform(fastest, c.directions_deg[0])
-        });
-        let event_ended = point_maneuver(&standards[0], current.clone())
-            .steps
-            .iter()
-            .any(|s| s.stop);
-        let length_flag = duration_flag(args, &standards[0]);
-        let by_rudder = |pick: fn(f64, f64) -> bool| {
-            axes.rudder_deg
-                .iter()
-                .copied()
-                .reduce(|a, b| if pick(b.abs(), a.abs()) { b } else { a })
-                .expect("a sweep has a rudder angle")
-        };
-        let probe_standard = if event_ended {
-            let mut longest = standards[0].clone();
-            longest
-                .set_parameter("rudder_deg", by_rudder(|b, a| b < a))
-                .map_err(|e| parameter_error(args, e))?;
-            for axis in &axes.parameters {
-                let largest = axis.values.iter().copied().fold(f64::MIN, f64::max);
-                longest
-                    .set_parameter(axis.field, largest)
-                    .map_err(|e| parameter_error(args, e))?;
-            }
-            longest
-        } else {
-            let longest = (0..durations_s.len())
-                .max_by(|&a, &b| durations_s[a].total_cmp(&durations_s[b]))
-                .expect("a sweep has points");
-            standards[longest].clone()
-        };
-        let mut probe = point_maneuver(&probe_standard, current.clone());
-        if !event_ended {
-            probe.duration_s = probe.duration_s.min(30.0);
-            probe
-                .steps
-                .retain(|s| !matches!(s.when, Trigger::TimeS(t) if t > probe.duration_s));
+/// A refused sweep in the command line's words: each field named by its flag.
+fn input_error(args: &SweepArgs, standard: &Standard, e: SweepInputError) -> anyhow::Error {
+    let length_flag = duration_flag(args, standard);
+    match e {
+        SweepInputError::Parameter(e) => parameter_error(args, e),
+        SweepInputError::NotSwept { field, .. } => {
+            let (flag, _, given) = parameter_flags(args)
+                .into_iter()
+                .find(|(_, f, _)| *f == field)
+                .expect("only the flags' fields are given");
+            anyhow::anyhow!("{flag} {given}: not a parameter of --maneuver {}", args.maneuver)
         }
-        let models = FinnedModel::fixed(model.clone());
-        let timed = |maneuver: &Maneuver| -> Result<(RunResult, f64)> {
-            let started = std::time::Instant::now();
-            let run = engine::run(&model.vehicle, &models, maneuver).map_err(|e| flag_error(e.into(), &length_flag))?;
-            let per_simulated = started.elapsed().as_secs_f64() / run.end_time_s.max(1e-3);
-            Ok((run, per_simulated))
-        };
-        let (run, mut wall_per_simulated) = timed(&probe)?;
-        if event_ended {
-            // The longest run may switch seldom; the largest rudder switches most often and costs the most per
-            // simulated second: the machine is timed on the slower of the two.
-            let mut busiest = standards[0].clone();
-            busiest
-                .set_parameter("rudder_deg", by_rudder(|b, a| b > a))
-                .map_err(|e| parameter_error(args, e))?;
-            wall_per_simulated = wall_per_simulated.max(timed(&point_maneuver(&busiest, current))?.1);
+        SweepInputError::Current(reason) => anyhow::anyhow!("--current {reason}"),
+        SweepInputError::Override(OverrideError::Vehicle(e)) | SweepInputError::Vehicle(e) => anyhow::Error::new(e),
+        SweepInputError::Override(e) => anyhow::anyhow!(e.message(flag_of_keyword)),
+        SweepInputError::Program(e) => flag_error(RunError::from(e).into(), &length_flag),
+        SweepInputError::Probe(e) => flag_error(e.into(), &length_flag),
+        SweepInputError::RunTooLarge { .. } => {
+            anyhow::anyhow!("{length_flag} × --sample-rate: {e}; lower --sample-rate (the metrics do not depend on it)")
         }
-        let columns = probe_standard.scalars(&run).iter().map(|s| s.name).collect();
-        // Every event-ended run is given the probe's (the longest) length.
-        let length = |&d: &f64| if event_ended { run.end_time_s } else { d };
-        let simulated_s: f64 = durations_s.iter().map(length).sum();
-        let threads = rayon::current_num_threads().max(1) as f64;
-        let work = Self {
-            runs: durations_s.len(),
-            simulated_s,
-            samples: durations_s.iter().map(|d| length(d) * args.sample_rate + 1.0).sum(),
-            wall_s: simulated_s * wall_per_simulated / threads,
-        };
-        Ok((work, columns))
-    }
-
-    /// Refuses work beyond the sweep's bounds, with the projected wall time.
-    fn check(&self) -> Result<()> {
-        let per_run = self.simulated_s / self.runs as f64;
-        if self.simulated_s > MAX_SWEEP_SIMULATED_S {
-            bail!(
-                "the sweep asks for {} runs × {} s = {:.3e} s of simulated time, at most {:e} s (projected {} \
-                 here); sweep fewer points or shorter runs",
-                self.runs,
-                short_number(per_run),
-                self.simulated_s,
-                MAX_SWEEP_SIMULATED_S,
-                duration_text(self.wall_s)
-            );
+        SweepInputError::TooMuchSimulatedTime(w) => anyhow::anyhow!(
+            "the sweep asks for {} runs × {} s = {:.3e} s of simulated time, at most {:e} s (projected {} here); \
+             sweep fewer points or shorter runs",
+            w.runs,
+            short_number(w.simulated_s / w.runs as f64),
+            w.simulated_s,
+            MAX_SWEEP_SIMULATED_S,
+            duration_text(w.wall_s)
+        ),
+        SweepInputError::TooManySamples(w) => anyhow::anyhow!(
+            "the sweep asks for {} runs × {:.3e} samples = {:.3e} output samples, at most {:e} (projected {} here); \
+             lower --sample-rate (the metrics do not depend on it)",
+            w.runs,
+            w.samples / w.runs as f64,
+            w.samples,
+            MAX_SWEEP_SAMPLES,
+            duration_text(w.wall_s)
+        ),
+        e @ (SweepInputError::TooManyRuns { .. } | SweepInputError::Shard { .. } | SweepInputError::Model(_)) => {
+            anyhow::Error::new(e)
         }
-        if self.samples > MAX_SWEEP_SAMPLES {
-            bail!(
-                "the sweep asks for {} runs × {:.3e} samples = {:.3e} output samples, at most {:e} (projected {} \
-                 here); lower --sample-rate (the metrics do not depend on it)",
-                self.runs,
-                self.samples / self.runs as f64,
-                self.samples,
-                MAX_SWEEP_SAMPLES,
-                duration_text(self.wall_s)
-            );
-        }
-        Ok(())
     }
 }
 
 /// The points START:END of `--points` (0-based, END excluded, at least one), within a sweep of `count` points.
-fn parse_shard(text: &str, count: usize) -> Result<(usize, usize)> {
+fn parse_shard(text: &str, count: usize) -> Result<Range<usize>> {
     let parsed = text
         .split_once(':')
         .and_then(|(a, b)| Some((a.trim().parse::<usize>().ok()?, b.trim().parse::<usize>().ok()?)));
@@ -351,7 +253,7 @@ fn parse_shard(text: &str, count: usize) -> Result<(usize, usize)> {
     if start >= end || end > count {
         bail!("--points {text}: allowed 0 <= START < END <= {count} (the sweep has {count} points)");
     }
-    Ok((start, end))
+    Ok(start..end)
 }
 
 /// A wall time in words: `40 s`, `3.5 min`, `2.1 h`.
@@ -365,9 +267,8 @@ fn duration_text(s: f64) -> String {
     }
 }
 
-/// Runs `dorsal sweep`.
-pub fn run(args: &SweepArgs) -> Result<()> {
-    let opt = |flag: &str, v: &Option<String>| v.as_deref().map(|t| parse_range(flag, t)).transpose();
+/// The planned sweep of the flags, or `None` where `--count` printed its points.
+fn plan(args: &SweepArgs) -> Result<Option<ManeuverSweep>> {
     if args.sample_rate > MAX_SAMPLE_RATE_HZ {
         bail!(
             "--sample-rate {}: at most {MAX_SAMPLE_RATE_HZ} Hz",
@@ -379,98 +280,48 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         base.dorsal_fin.deployed = false;
     }
     let standard = base_standard(args);
-    let axes = SweepAxes {
-        rudder_deg: parse_range("--rudder", &args.rudder)?,
-        dorsal_angle_deg: opt("--dorsal-angle", &args.dorsal_angle)?,
-        dorsal_x_m: opt("--dorsal-x", &args.dorsal_x)?,
-        dorsal_area_m2: opt("--dorsal-area", &args.dorsal_area)?,
-        dorsal_area_ratio: opt("--dorsal-area-ratio", &args.dorsal_area_ratio)?,
-        rudder_area_ratio: opt("--rudder-area-ratio", &args.rudder_area_ratio)?,
-        parameters: parameter_axes(args, &standard, &base)?,
-        current: args.current.as_deref().map(current_axis).transpose()?,
-    };
-    for &r in &axes.rudder_deg {
-        check_rudder("--rudder", r, &base)?;
-    }
-    for (flag, ratios) in [
-        ("--rudder-area-ratio", &axes.rudder_area_ratio),
-        ("--dorsal-area-ratio", &axes.dorsal_area_ratio),
-    ] {
-        if let Some(bad) = ratios.iter().flatten().find(|r| !(**r > 0.0 && **r <= 20.0)) {
-            bail!("{flag} {bad}: allowed (0, 20] (a multiple of the vehicle file's rudder-fin area)");
-        }
-    }
-    let runs = axes.count();
-    if runs > MAX_RUNS as f64 {
-        bail!("the sweep asks for {runs} runs, at most {MAX_RUNS}");
-    }
-    let mut points = axes.points();
+    let refused = |e| input_error(args, &standard, e);
+    let mut axes = axes_of(args)?;
+    axes.parameters = parameter_axes(&standard, &base, std::mem::take(&mut axes.parameters)).map_err(refused)?;
+    let count = ManeuverSweep::points(&base, &axes).map_err(refused)?.len();
     if args.count {
-        crate::outln!("{}", points.len());
-        return Ok(());
+        crate::outln!("{count}");
+        return Ok(None);
     }
-    // A shard keeps its points' indices (their rows and recording paths are the whole sweep's).
-    let first = match &args.points {
-        Some(text) => {
-            let (start, end) = parse_shard(text, points.len())?;
-            points = points[start..end].to_vec();
-            start
-        }
-        None => 0,
+    let shard = args
+        .points
+        .as_deref()
+        .map(|text| parse_shard(text, count))
+        .transpose()?;
+    ManeuverSweep::plan(base, standard.clone(), axes, shard)
+        .map(Some)
+        .map_err(refused)
+}
+
+/// Says how large the recording will be.
+fn announce_recording(args: &SweepArgs, runs: usize, work: &SweepWork) {
+    let bytes = if args.rrd_full {
+        work.samples * FULL_BYTES_PER_SAMPLE
+    } else {
+        runs as f64 * COMPACT_BYTES_PER_RUN
     };
-    // Check every distinct vehicle of the points before any work, naming the flag of a bad value.
-    let mut checked = std::collections::HashSet::new();
-    for p in points.iter().filter(|p| checked.insert(p.vehicle_key())) {
-        let mut dorsal = p.dorsal;
-        if let Some(ratio) = p.dorsal_area_ratio {
-            dorsal = DorsalOverride {
-                area_m2: Some(ratio * base.rudder.area_m2),
-                ..dorsal
-            };
+    eprintln!(
+        "recording: about {:.1} MB ({runs} runs, {})",
+        bytes / 1e6,
+        if args.rrd_full {
+            "full time series"
+        } else {
+            "decimated trajectories and metrics; --rrd-full for every sample"
         }
-        apply_dorsal(&dorsal, &base)?;
-        p.vehicle(&base)?;
-    }
-    // Each point's maneuver checked (its parameters together) and within a run's bounds (its memory), named by the
-    // flag; the worker threads hold a run each at once, so a sweep's run may hold a thread's share of one run's
-    // memory. An event-ended maneuver (a zig-zag) is bounded by its probe instead.
-    let share = MAX_RUN_BYTES / rayon::current_num_threads() as f64;
-    let length_flag = duration_flag(args, &standard);
-    let event_ended = point_maneuver(&standard, None).steps.iter().any(|s| s.stop);
-    let mut standards = Vec::with_capacity(points.len());
-    let mut durations_s = Vec::with_capacity(points.len());
-    for p in &points {
-        let point_standard = p
-            .standard(&standard, &axes)
-            .and_then(|s| s.check(&base).map(|()| s))
-            .map_err(|e| parameter_error(args, e))?;
-        let maneuver = point_maneuver(&point_standard, p.current());
-        durations_s.push(maneuver.duration_s);
-        maneuver
-            .validate()
-            .map_err(|e| flag_error(RunError::from(e).into(), &length_flag))?;
-        let bytes = maneuver.sample_count() * SAMPLE_BYTES as f64;
-        if !event_ended && bytes > share {
-            bail!(
-                "{length_flag} × --sample-rate: {:.3e} samples per run, {:.0} MB, more than a sweep's run may hold \
-                 ({:.0} MB: {:.0} MB shared by {} threads); lower --sample-rate (the metrics do not depend on it)",
-                maneuver.sample_count(),
-                bytes / 1e6,
-                share / 1e6,
-                MAX_RUN_BYTES / 1e6,
-                rayon::current_num_threads()
-            );
-        }
-        standards.push(point_standard);
-    }
-    let (work, columns) = Work::estimate(
-        args,
-        &Model::new(&points[0].vehicle(&base)?)?,
-        &axes,
-        &standards,
-        &durations_s,
-    )?;
-    work.check()?;
+    );
+}
+
+/// Runs `dorsal sweep`.
+pub fn run(args: &SweepArgs) -> Result<()> {
+    let Some(sweep) = plan(args)? else {
+        return Ok(());
+    };
+    let (work, metric_names) = sweep.estimate().map_err(|e| input_error(args, sweep.standard(), e))?;
     // `--csv -` is standard output, as no --csv.
     let csv_path = args.csv.as_deref().filter(|p| p.as_os_str() != "-");
     refuse_stdout("--rrd", args.recording.rrd.as_deref())?;
@@ -478,21 +329,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     let mut out = csv_path.map(|p| AtomicOutput::reserve(p, "--csv")).transpose()?;
     let rrd = args.recording.reserve()?;
     if args.recording.wanted() {
-        let bytes = if args.rrd_full {
-            work.samples * FULL_BYTES_PER_SAMPLE
-        } else {
-            points.len() as f64 * COMPACT_BYTES_PER_RUN
-        };
-        eprintln!(
-            "recording: about {:.1} MB ({} runs, {})",
-            bytes / 1e6,
-            points.len(),
-            if args.rrd_full {
-                "full time series"
-            } else {
-                "decimated trajectories and metrics; --rrd-full for every sample"
-            }
-        );
+        announce_recording(args, sweep.planned().len(), &work);
     }
     let recording = match args.recording.wanted() {
         true => Some(args.recording.open(rrd, rerun::blueprint::Blueprint::auto())?),
@@ -508,24 +345,19 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         );
     }
     let record_errors = std::sync::Mutex::new(Vec::new());
-    let bar = indicatif::ProgressBar::new(points.len() as u64);
+    let bar = indicatif::ProgressBar::new(sweep.planned().len() as u64);
     bar.set_style(
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {elapsed} elapsed, ETA {eta}")
             .expect("the template is valid"),
     );
-    let header: Vec<&str> = PARAMETER_COLUMNS
-        .split(',')
-        .chain(columns)
-        .chain(axes.parameters.iter().map(|a| a.field))
-        .chain(CURRENT_COLUMNS.iter().copied().filter(|_| axes.current.is_some()))
-        .collect();
-    let observe = |point: &SweepPoint, models: &FinnedModel, run: &RunResult, row: &str| {
+    let header = sweep.columns(&metric_names);
+    let observe = |point: &SweepPoint, models: &FinnedModel, run: &RunResult, record: &SweepRecord| {
         if let Some(rec) = &recording {
-            let path = point.path(&axes);
+            let path = point.path(sweep.axes());
             let logged = if args.rrd_full {
                 record::log_run(&rec.stream, &format!("runs/{path}"), models, run)
             } else {
-                record::log_sweep_run(&rec.stream, point.index, &path, run, &header, row)
+                record::log_sweep_run(&rec.stream, point.index, &path, run, &header, &record.csv_line())
             };
             if let Err(e) = logged {
                 record_errors.lock().expect("no poisoned lock").push(e.to_string());
@@ -542,27 +374,9 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         }
     };
     write(&format!("{}\n", header.join(",")))?;
-    let each = |p: &SweepPoint, model: &Model| -> Result<String, SweepError> {
-        let standard = &standards[p.index - first];
-        let models = FinnedModel::fixed(model.clone());
-        let run = engine::run(&model.vehicle, &models, &point_maneuver(standard, p.current())).map_err(|source| {
-            SweepError::Diverged {
-                rudder_deg: p.rudder_deg,
-                source,
-            }
-        })?;
-        let cells: Vec<String> = standard
-            .scalars(&run)
-            .iter()
-            .map(|s| s.cell())
-            .chain(p.parameters[..axes.parameters.len()].iter().map(|v| v.to_string()))
-            .chain(p.current.iter().flatten().map(|v| v.to_string()))
-            .collect();
-        let row = format!("{},{}\n", parameter_cells(p, model), cells.join(","));
-        observe(p, &models, &run, &row);
-        Ok(row)
-    };
-    for_each_point(&base, &points, &each, &mut |rows| write(&rows.concat()))?;
+    sweep.run(&observe, &mut |rows| {
+        write(&rows.iter().map(SweepRecord::csv_line).collect::<String>())
+    })?;
     bar.finish_and_clear();
     if let Some(e) = record_errors.into_inner().expect("no poisoned lock").into_iter().next() {
         bail!("--rrd: recording failed: {e}");
@@ -574,24 +388,4 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         out.commit()?;
     }
     Ok(())
-}
-
-/// The columns a sweep in a current ends with: the point's current.
-const CURRENT_COLUMNS: [&str; 2] = ["current_speed_m_s", "current_direction_deg"];
-
-/// The parameter columns every sweep row starts with.
-const PARAMETER_COLUMNS: &str =
-    "rudder_deg,dorsal_deployed,dorsal_angle_deg,dorsal_x_m,dorsal_area_m2,rudder_area_ratio";
-/// The parameter cells of a point: the rudder, the fin as the point's model has it, the rudder area ratio.
-fn parameter_cells(p: &SweepPoint, model: &Model) -> String {
-    let fin = &model.vehicle.dorsal_fin;
-    format!(
-        "{},{},{},{},{},{}",
-        p.rudder_deg,
-        fin.deployed,
-        if fin.deployed { fin.angle_deg } else { 0.0 },
-        fin.x_m,
-        fin.area_m2,
-        p.rudder_area_ratio
-    )
 }

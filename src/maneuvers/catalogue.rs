@@ -146,6 +146,13 @@ macro_rules! catalogue {
                 }
             }
 
+            /// The value of a swept parameter ([`StandardManeuver::parameter`]).
+            pub fn parameter(&self, field: &str) -> Option<f64> {
+                match self {
+                    $(Standard::$variant(p) => p.parameter(field),)+
+                }
+            }
+
             /// The scalar outputs of one run of its primary program ([`StandardManeuver::scalars`]).
             pub fn scalars(&self, primary: &RunResult) -> Vec<Scalar> {
                 match self {

@@ -144,6 +144,11 @@ impl Keywords {
         }
     }
 
+    /// Takes keyword `name` as given, for a reading of its own.
+    pub fn take(&mut self, name: &str) -> Option<KeywordValue> {
+        self.given.remove(name)
+    }
+
     /// Refuses any keyword not taken, as not one of maneuver `of`'s.
     pub fn finish(self, of: &'static str) -> Result<(), KeywordError> {
         match self.given.into_keys().next() {

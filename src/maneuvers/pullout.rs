@@ -333,6 +333,14 @@ impl StandardManeuver for PulloutSpec {
         Ok(())
     }
 
+    fn parameter(&self, field: &str) -> Option<f64> {
+        match field {
+            "turn_duration_s" => Some(self.turn_duration_s),
+            "after_s" => Some(self.after_s),
+            _ => None,
+        }
+    }
+
     /// The starboard turn's pull-out (a sweep runs no port companion).
     fn scalars(&self, primary: &RunResult) -> Vec<Scalar> {
         let m = PulloutMetrics::from_run(primary, self);

@@ -92,6 +92,11 @@ pub trait StandardManeuver: Clone + Default + std::fmt::Debug + PartialEq + Seri
         Err(unknown_parameter(field, Self::KEY))
     }
 
+    /// The value of swept parameter `field` (one of [`StandardManeuver::SWEPT`]); `None` for any other field.
+    fn parameter(&self, _field: &str) -> Option<f64> {
+        None
+    }
+
     /// The scalar outputs of one run of its primary program, in order: a sweep's metric columns, a study's
     /// outputs.
     fn scalars(&self, _primary: &RunResult) -> Vec<Scalar> {
@@ -211,17 +216,29 @@ impl Scalar {
         }
     }
 
+    /// Its CSV cell ([`ScalarValue::cell`]).
+    pub fn cell(&self) -> String {
+        self.value.cell()
+    }
+
+    /// Its value as a number ([`ScalarValue::number`]).
+    pub fn value(&self) -> Option<f64> {
+        self.value.number()
+    }
+}
+
+impl ScalarValue {
     /// Its CSV cell: the number to its decimals (empty where not reached), `true` or `false`.
     pub fn cell(&self) -> String {
-        match self.value {
+        match *self {
             ScalarValue::Number { value, decimals } => value.map_or(String::new(), |v| format!("{v:.decimals$}")),
             ScalarValue::Flag(b) => b.to_string(),
         }
     }
 
     /// Its value as a number (`None` where not reached; a flag is 1 or 0).
-    pub fn value(&self) -> Option<f64> {
-        match self.value {
+    pub fn number(&self) -> Option<f64> {
+        match *self {
             ScalarValue::Number { value, .. } => value,
             ScalarValue::Flag(b) => Some(f64::from(u8::from(b))),
         }

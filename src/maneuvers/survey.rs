@@ -414,6 +414,14 @@ impl StandardManeuver for SurveySpec {
         Ok(())
     }
 
+    fn parameter(&self, field: &str) -> Option<f64> {
+        match field {
+            "spacing_m" => Some(self.spacing_m),
+            "length_m" => Some(self.length_m),
+            _ => None,
+        }
+    }
+
     fn scalars(&self, primary: &RunResult) -> Vec<Scalar> {
         let overshoot = lane_overshoots(primary);
         vec![

@@ -315,6 +315,10 @@ impl StandardManeuver for TurnSpec {
         Ok(())
     }
 
+    fn parameter(&self, field: &str) -> Option<f64> {
+        (field == "duration_s").then_some(self.duration_s)
+    }
+
     fn scalars(&self, primary: &RunResult) -> Vec<Scalar> {
         let m = TurnMetrics::from_run(primary);
         vec![

@@ -517,6 +517,14 @@ impl StandardManeuver for ZigzagSpec {
         Ok(())
     }
 
+    fn parameter(&self, field: &str) -> Option<f64> {
+        match field {
+            "switch_deg" => Some(self.switch_deg),
+            "switches" => Some(self.switches as f64),
+            _ => None,
+        }
+    }
+
     fn scalars(&self, primary: &RunResult) -> Vec<Scalar> {
         let m = ZigzagMetrics::from_run(primary, self);
         vec![
