@@ -19,83 +19,37 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 //!
-//! Layers, data flowing one way (`docs/architecture.md`, held by `tests/module_graph.rs`): [`model`] (pure physics:
-//! geometry → coefficients → forces → motion) → [`analysis`] (trim, linear stability) and [`engine`] (a maneuver's
-//! program run on the model) → [`simulator`] (the front door) → [`maneuvers`] (the standard maneuvers, their
-//! keywords and metrics) → `studies` (sweeps, sensitivity, uncertainty) → `record` / `report` / `cli` / the viewer /
-//! the Python binding. The model is deterministic and in SI units; degrees appear only at the edges.
+//! This crate is the `dorsal` command line ([`cli`]) and the library's facade: the modules of the workspace's
+//! crates under one name, layers whose data flows one way (`docs/architecture.md`; Cargo holds the crates' order,
+//! `tests/module_graph.rs` the modules'):
 //!
-//! The web build (`wasm32`, feature `web`) has the model, the engine, the maneuvers, the lab and the viewer; what
-//! needs a file system, threads or processes (the command line, the recording layer, the report, the studies,
-//! atomic output files) is native only, declared here and nowhere else.
+//! - `dorsal-core` (crates/core): [`format`], [`toml_strict`] → [`model`] (pure physics: geometry → coefficients →
+//!   forces → motion) → [`analysis`] (trim, linear stability) and [`engine`] (a maneuver's program run on the model)
+//!   → [`simulator`] (the front door) → [`maneuvers`] (the standard maneuvers, their keywords and metrics) →
+//!   `studies` (sweeps, sensitivity, uncertainty);
+//! - `dorsal-outputs` (crates/outputs): `record` (rerun), `report`, `output`, `input`, `interrupt`, [`style`],
+//!   [`mesh`];
+//! - `dorsal-lab` (crates/lab): [`lab`], the lab's logic without a window;
+//! - `dorsal-viewer` (crates/viewer, feature `viewer`): `render`, `ui`, `viewer`;
+//! - this crate: [`cli`]; beside it, the Python binding (python/) on the core and the outputs.
+//!
+//! The model is deterministic and in SI units; degrees appear only at the edges. The web build (`wasm32`, feature
+//! `web`) has the core (but the studies), the lab and the viewer; what needs a file system, threads or processes
+//! (the command line, the recording layer, the report, the studies, atomic output files) is native only.
 
-pub mod analysis;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod cli;
-pub mod engine;
-pub mod format;
-#[cfg(not(target_arch = "wasm32"))]
-pub mod input;
-#[cfg(not(target_arch = "wasm32"))]
-pub mod interrupt;
-pub mod lab;
-pub mod maneuvers;
-pub mod mesh;
-pub mod model;
-#[cfg(not(target_arch = "wasm32"))]
-pub mod output;
-#[cfg(not(target_arch = "wasm32"))]
-pub mod record;
-#[cfg(feature = "viewer")]
-pub mod render;
-#[cfg(not(target_arch = "wasm32"))]
-pub mod report;
-pub mod simulator;
-#[cfg(not(target_arch = "wasm32"))]
-pub mod studies;
-pub mod style;
-pub mod toml_strict;
-#[cfg(feature = "viewer")]
-pub mod ui;
-#[cfg(feature = "viewer")]
-pub mod viewer;
 
-pub use engine::current::Current;
-pub use engine::program::{Maneuver, Step, Trigger, VehicleChoice};
-pub use engine::{EndedBy, RunError, RunSample};
-pub use maneuvers::{Standard, StandardManeuver};
-pub use model::motion::{Dof, State};
-pub use model::vehicle::{Vehicle, VehicleError};
-pub use simulator::{ControlledRun, Run, Simulator};
-
-/// What most programs need to build and run anything the command line can: the front door, the maneuver types, the
-/// standard maneuvers with their keywords and metrics, the results and the errors.
-pub mod prelude {
-    pub use crate::analysis::stability::Stability;
-    pub use crate::analysis::stability_report::StabilityReport;
-    pub use crate::engine::current::Current;
-    pub use crate::engine::history::RunTable;
-    pub use crate::engine::program::{FinCommand, Maneuver, PlaneCommand, RudderCommand, Step, Trigger, VehicleChoice};
-    pub use crate::engine::{EndedBy, FiredEvent, RunError, RunResult, RunSample};
-    pub use crate::maneuvers::comparison::Comparison;
-    pub use crate::maneuvers::depth_change::{DepthChangeMetrics, DepthChangeSpec};
-    pub use crate::maneuvers::keywords::{KeywordError, KeywordValue, Keywords, RunOptions};
-    pub use crate::maneuvers::mission::MissionReport;
-    pub use crate::maneuvers::pullout::{PulloutReport, PulloutSpec};
-    pub use crate::maneuvers::run_summary::{ProgramRun, RunSummary};
-    pub use crate::maneuvers::spiral::{SpiralReport, SpiralSpec};
-    pub use crate::maneuvers::survey::{SurveyReport, SurveySpec};
-    pub use crate::maneuvers::turn::{TurnReport, TurnSpec};
-    pub use crate::maneuvers::turn_metrics::TurnMetrics;
-    pub use crate::maneuvers::zigzag::{Plane, ZigzagReport, ZigzagSpec};
-    pub use crate::maneuvers::{
-        LabelledRun, ParameterError, Standard, StandardError, StandardManeuver, StandardOutcome,
-    };
-    pub use crate::model::forces::{Family, ForceBreakdown};
-    pub use crate::model::motion::{Dof, State};
-    pub use crate::model::table::CoefficientValues;
-    pub use crate::model::vehicle::{Vehicle, VehicleError};
-    pub use crate::simulator::{ControlledRun, Run, Simulator};
-    #[cfg(not(target_arch = "wasm32"))]
-    pub use crate::studies::{sensitivity::SensitivityReport, uncertainty::UncertaintyReport};
-}
+#[cfg(not(target_arch = "wasm32"))]
+pub use dorsal_core::studies;
+pub use dorsal_core::{analysis, engine, format, maneuvers, model, prelude, simulator, toml_strict};
+pub use dorsal_core::{
+    ControlledRun, Current, Dof, EndedBy, Maneuver, Run, RunError, RunSample, Simulator, Standard, StandardManeuver,
+    State, Step, Trigger, Vehicle, VehicleChoice, VehicleError,
+};
+pub use dorsal_lab::lab;
+#[cfg(not(target_arch = "wasm32"))]
+pub use dorsal_outputs::{input, interrupt, output, record, report};
+pub use dorsal_outputs::{mesh, style};
+#[cfg(feature = "viewer")]
+pub use dorsal_viewer::{render, ui, viewer};

@@ -63,6 +63,33 @@ const LAYERS: &[(&str, u8)] = &[
     ("python", 7),
 ];
 
+/// The workspace's crates in the order of the data flow, each with its top-level modules (a crate's modules are
+/// all in layers at or above the previous crate's): the simulation core, what shows its results, the lab's logic,
+/// the viewer, the command line (this package, `src/`), the Python binding.
+const CRATES: &[(&str, &[&str])] = &[
+    (
+        "crates/core",
+        &[
+            "format",
+            "toml_strict",
+            "model",
+            "analysis",
+            "engine",
+            "simulator",
+            "maneuvers",
+            "studies",
+        ],
+    ),
+    (
+        "crates/outputs",
+        &["record", "report", "output", "input", "interrupt", "style", "mesh"],
+    ),
+    ("crates/lab", &["lab"]),
+    ("crates/viewer", &["render", "ui", "viewer"]),
+    ("src", &["cli"]),
+    ("python", &["python"]),
+];
+
 /// What the graph still has and the tests tolerate, each with why (issue 29's remaining work); a test fails when
 /// one of these is gone, so that the list stays true. Front-end imports: (importer, front end).
 const KNOWN_FRONT_END_IMPORTS: &[(&str, &str, &str)] = &[];
@@ -672,6 +699,8 @@ struct Graph {
     unreached: Vec<String>,
     /// Files whose braces do not balance once tokenized (the scan misread them).
     unbalanced: Vec<String>,
+    /// The real path of each file of a member crate ([`workspace_files`]).
+    real: BTreeMap<String, String>,
 }
 
 /// The top-level module a file of the crate belongs to: `src/model/vehicle.rs` → `model`; `src/lib.rs`,
@@ -779,6 +808,7 @@ fn scan(files: &[(String, String)]) -> Graph {
         match first {
             "crate" if !foreign => out = segs[1..].to_vec(),
             "dorsal" if foreign => out = segs[1..].to_vec(),
+            c if WORKSPACE_CRATES.contains(&c) => out = segs[1..].to_vec(),
             "self" if !foreign => {
                 out = ctx.to_vec();
                 out.extend(segs[1..].iter().cloned());
@@ -1029,8 +1059,13 @@ fn cycles(edges: &Edges) -> Vec<Vec<String>> {
     t.out
 }
 
+/// The real paths of the member crates' files, for messages ([`Graph::real`]).
+static REAL_PATHS: std::sync::OnceLock<BTreeMap<String, String>> = std::sync::OnceLock::new();
+
 fn site_text(s: &Site) -> String {
-    format!("{}:{} uses {}", s.from.trim_start_matches("src/"), s.line, s.item)
+    let real = REAL_PATHS.get().and_then(|r| r.get(&s.from));
+    let shown = real.map_or_else(|| s.from.trim_start_matches("src/"), String::as_str);
+    format!("{}:{} uses {}", shown, s.line, s.item)
 }
 
 /// Each cycle: its members and every edge between them with one example site.
@@ -1085,19 +1120,52 @@ fn rust_files(root: &Path, dir: &Path, out: &mut Vec<(String, String)>) {
     }
 }
 
-fn crate_graph() -> Graph {
-    let root = repository_root();
+/// The workspace's library crates as their sources name them (`dorsal_core::model::…`): a path through one is a
+/// path to that module of the one library the crates make together.
+const WORKSPACE_CRATES: &[&str] = &["dorsal_core", "dorsal_outputs", "dorsal_lab", "dorsal_viewer"];
+
+/// The workspace's files in one view, as the modules of one library: each member crate's `src/…` under `src/`
+/// (the crates' roots joined into one `src/lib.rs`), the Python binding beside it. Returns the files and, for each
+/// file of a member crate, its real path (`src/model/vehicle.rs` → `crates/core/src/model/vehicle.rs`).
+fn workspace_files(root: &Path) -> (Vec<(String, String)>, BTreeMap<String, String>) {
     let mut files = Vec::new();
-    rust_files(&root, &root.join("src"), &mut files);
-    rust_files(&root, &root.join("python/src"), &mut files);
+    let mut real = BTreeMap::new();
+    rust_files(root, &root.join("src"), &mut files);
+    let mut roots = String::new();
     if let Ok(entries) = std::fs::read_dir(root.join("crates")) {
         let mut crates: Vec<PathBuf> = entries.map(|e| e.unwrap().path()).collect();
         crates.sort();
         for c in crates {
-            rust_files(&root, &c.join("src"), &mut files);
+            let mut member = Vec::new();
+            rust_files(root, &c.join("src"), &mut member);
+            let prefix = c.strip_prefix(root).unwrap().to_string_lossy().replace('\\', "/");
+            for (path, text) in member {
+                let inner = format!("src/{}", path.strip_prefix(&format!("{prefix}/src/")).unwrap());
+                if inner == "src/lib.rs" {
+                    roots.push_str(&text);
+                    roots.push('\n');
+                    continue;
+                }
+                assert!(!real.contains_key(&inner), "{inner} is in two crates");
+                real.insert(inner.clone(), path);
+                files.push((inner, text));
+            }
         }
     }
-    let graph = scan(&files);
+    if let Some((_, lib)) = files.iter_mut().find(|(f, _)| f == "src/lib.rs") {
+        lib.push('\n');
+        lib.push_str(&roots);
+    }
+    rust_files(root, &root.join("python/src"), &mut files);
+    (files, real)
+}
+
+fn crate_graph() -> Graph {
+    let root = repository_root();
+    let (files, real) = workspace_files(&root);
+    let mut graph = scan(&files);
+    REAL_PATHS.get_or_init(|| real.clone());
+    graph.real = real;
     for f in &graph.unreached {
         eprintln!("note: {f} is reached by no `mod` declaration (not compiled): left out");
     }
@@ -1171,6 +1239,33 @@ fn every_module_has_a_layer() {
         missing.is_empty(),
         "give these modules a layer in LAYERS (docs/architecture.md): {missing:?}"
     );
+}
+
+#[test]
+fn every_module_is_in_its_crate_and_the_crates_follow_the_layers() {
+    let g = crate_graph();
+    let mut misplaced = BTreeSet::new();
+    for (file, module) in &g.node_of {
+        let path = g.real.get(file).unwrap_or(file);
+        let Some((dir, _)) = CRATES.iter().find(|(_, modules)| modules.contains(&module.as_str())) else {
+            misplaced.insert(format!("{module}: in no crate of CRATES"));
+            continue;
+        };
+        if !path.starts_with(&format!("{dir}/")) {
+            misplaced.insert(format!("{module} ({path}) belongs in {dir}"));
+        }
+    }
+    assert!(misplaced.is_empty(), "modules out of their crate: {misplaced:?}");
+    for pair in CRATES.windows(2) {
+        let top = pair[0].1.iter().filter_map(|m| layer(m)).max().unwrap();
+        let bottom = pair[1].1.iter().filter_map(|m| layer(m)).min().unwrap();
+        assert!(
+            top <= bottom,
+            "{} (up to layer {top}) is above {} (from layer {bottom})",
+            pair[0].0,
+            pair[1].0
+        );
+    }
 }
 
 #[test]

@@ -4,6 +4,9 @@ from typing import Any, Dict, List, Optional, Tuple
 
 import numpy as np
 
+#: Whether ``save_rrd`` can write a recording (built with ``--features rrd``).
+HAS_RRD: bool
+
 class Vehicle:
     """A preset or vehicle file, read and checked once, with any coefficient overrides."""
 

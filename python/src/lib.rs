@@ -1,6 +1,6 @@
 //! `dorsal._dorsal`: the extension behind the Python package, on the library's typed front door. A [`Vehicle`] is
 //! read once; a [`Simulator`] validates it and derives its models once, then runs any number of the catalogue's
-//! maneuvers from keyword arguments ([`dorsal::maneuvers::keywords`]: their names, defaults and checks are the
+//! maneuvers from keyword arguments ([`dorsal_core::maneuvers::keywords`]: their names, defaults and checks are the
 //! library's), and the studies; results come back as Python objects straight from the library's `Serialize` types
 //! (no text between), time histories as NumPy arrays at full precision, and errors as the classes of
 //! `dorsal.errors` with the keyword or file field they blame. Every run releases the GIL.
@@ -12,27 +12,27 @@ use numpy::{IntoPyArray, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString};
 
-use dorsal::analysis::stability::Stability;
-use dorsal::analysis::stability_report::StabilityReport;
-use dorsal::engine::program::ProgramError;
-use dorsal::engine::RunError;
-use dorsal::input::InputFileError;
-use dorsal::maneuvers::keywords::{KeywordError, KeywordValue, Keywords};
-use dorsal::maneuvers::run_summary::ProgramRun;
-use dorsal::maneuvers::scenario::{parse_maneuver_file, ManeuverFileError};
-use dorsal::maneuvers::standard::ScalarValue;
-use dorsal::maneuvers::{LabelledRun, ParameterError, Standard, StandardError};
-use dorsal::model::table::CoefficientValues;
-use dorsal::model::validation::OverrideError;
-use dorsal::model::vehicle::{DorsalOverride, VehicleError};
-use dorsal::studies::maneuver_sweep::{
+use dorsal_core::analysis::stability::Stability;
+use dorsal_core::analysis::stability_report::StabilityReport;
+use dorsal_core::engine::program::ProgramError;
+use dorsal_core::engine::RunError;
+use dorsal_core::maneuvers::keywords::{KeywordError, KeywordValue, Keywords};
+use dorsal_core::maneuvers::run_summary::ProgramRun;
+use dorsal_core::maneuvers::scenario::{parse_maneuver_file, ManeuverFileError};
+use dorsal_core::maneuvers::standard::ScalarValue;
+use dorsal_core::maneuvers::{LabelledRun, ParameterError, Standard, StandardError};
+use dorsal_core::model::table::CoefficientValues;
+use dorsal_core::model::validation::OverrideError;
+use dorsal_core::model::vehicle::{DorsalOverride, VehicleError};
+use dorsal_core::studies::maneuver_sweep::{
     keyword_of_field, parameter_axes, ManeuverSweep, SweepCell, SweepInputError, SweepKeywords,
 };
-use dorsal::studies::sensitivity::{sensitivity, study_vehicles, Measured, SensitivityReport, MAX_STEP_PCT};
-use dorsal::studies::sweep::SweepError;
-use dorsal::studies::uncertainty::{
+use dorsal_core::studies::sensitivity::{sensitivity, study_vehicles, Measured, SensitivityReport, MAX_STEP_PCT};
+use dorsal_core::studies::sweep::SweepError;
+use dorsal_core::studies::uncertainty::{
     distributions_from_toml, monte_carlo, vehicle_distributions, DistributionsError, UncertaintyReport, MAX_SAMPLES,
 };
+use dorsal_outputs::input::InputFileError;
 
 /// The fastest straight run a stability analysis trims (m/s), as `dorsal stability --speed`.
 const MAX_SPEED_M_S: f64 = 10.0;
@@ -344,7 +344,7 @@ fn toml_of(value: &Bound<'_, PyAny>, path: &str) -> Result<toml::Value, Failure>
 /// A vehicle: a preset or a vehicle file, with any coefficient overrides (checked when a simulator is made).
 #[pyclass(module = "dorsal._dorsal", frozen)]
 struct Vehicle {
-    vehicle: dorsal::Vehicle,
+    vehicle: dorsal_core::Vehicle,
 }
 
 #[pymethods]
@@ -354,7 +354,7 @@ impl Vehicle {
     fn load(py: Python<'_>, source: PathBuf) -> PyResult<Self> {
         let source = source.to_string_lossy().into_owned();
         detached(py, move || {
-            dorsal::input::load_vehicle("vehicle", &source)
+            dorsal_outputs::input::load_vehicle("vehicle", &source)
                 .map(|vehicle| Self { vehicle })
                 .map_err(|e| Failure::input(&e))
         })
@@ -364,7 +364,7 @@ impl Vehicle {
     #[staticmethod]
     fn from_toml(py: Python<'_>, text: String) -> PyResult<Self> {
         detached(py, move || {
-            dorsal::Vehicle::from_toml_str(&text)
+            dorsal_core::Vehicle::from_toml_str(&text)
                 .map(|vehicle| Self { vehicle })
                 .map_err(|e| Failure::vehicle(&e))
         })
@@ -398,7 +398,7 @@ impl Vehicle {
 /// them.
 #[pyclass(module = "dorsal._dorsal", frozen)]
 struct Simulator {
-    simulator: dorsal::Simulator,
+    simulator: dorsal_core::Simulator,
 }
 
 #[pymethods]
@@ -433,7 +433,7 @@ impl Simulator {
                 retract: no_dorsal,
             };
             let vehicle = fin.apply_given(&base).map_err(|e| Failure::fin(&e))?;
-            dorsal::Simulator::new(vehicle)
+            dorsal_core::Simulator::new(vehicle)
                 .map(|simulator| Self { simulator })
                 .map_err(|e| Failure::vehicle(&e))
         })
@@ -557,7 +557,7 @@ impl Simulator {
                     other => Failure::new("VehicleError", other.to_string(), Some("uncertainty".into())),
                 })?,
                 Some(path) => {
-                    let text = dorsal::input::read_text("uncertainty", path)
+                    let text = dorsal_outputs::input::read_text("uncertainty", path)
                         .map_err(|e| Failure::new("ParameterError", chain(&e), Some("uncertainty".into())))?;
                     distributions_from_toml(&text, &bare).map_err(|e| {
                         Failure::new(
@@ -601,23 +601,39 @@ impl Outcome {
             .collect()
     }
 
-    /// Writes the rerun recording of every run as the CLI's `--rrd PATH` does (atomically).
+    /// Writes the rerun recording of every run as the CLI's `--rrd PATH` does (atomically); a build without the
+    /// `rrd` feature (the default `pip install ./python`, which compiles no recording stack) says how to get one.
     fn save_rrd(&self, py: Python<'_>, path: PathBuf) -> PyResult<()> {
         let runs = self.runs.clone();
-        detached(py, move || {
-            let out = dorsal::output::AtomicOutput::reserve(&path, "path")
-                .map_err(|e| Failure::new("DorsalError", e.to_string(), Some("path".into())))?;
-            dorsal::record::file::save_runs(out, &runs)
-                .map_err(|e| Failure::new("DorsalError", chain(&e), Some("path".into())))
-        })
+        detached(py, move || save_recording(&path, &runs))
     }
+}
+
+/// Writes the recording of `runs` to `path`, atomically.
+#[cfg(feature = "rrd")]
+fn save_recording(path: &Path, runs: &[LabelledRun]) -> Result<(), Failure> {
+    let out = dorsal_outputs::output::AtomicOutput::reserve(path, "path")
+        .map_err(|e| Failure::new("DorsalError", e.to_string(), Some("path".into())))?;
+    dorsal_outputs::record::file::save_runs(out, runs)
+        .map_err(|e| Failure::new("DorsalError", chain(&e), Some("path".into())))
+}
+
+/// Without the recording stack: nothing is written, and the error says how to build one.
+#[cfg(not(feature = "rrd"))]
+fn save_recording(_path: &Path, _runs: &[LabelledRun]) -> Result<(), Failure> {
+    Err(Failure::new(
+        "DorsalError",
+        "save_rrd: this build of dorsal has no recording support (rerun); install it with \
+         pip install ./python --config-settings=build-args=\"--features rrd\"",
+        Some("path".into()),
+    ))
 }
 
 /// One run, kept as the engine left it.
 #[pyclass(module = "dorsal._dorsal", frozen)]
 struct RunHandle {
     label: String,
-    run: dorsal::Run,
+    run: dorsal_core::Run,
 }
 
 #[pymethods]
@@ -663,8 +679,8 @@ impl RunHandle {
         let run = self.run.clone();
         detached(py, move || {
             let fail = |e: &dyn std::error::Error| Failure::new("DorsalError", chain(e), Some("path".into()));
-            let mut out = dorsal::output::AtomicOutput::reserve(&path, "path").map_err(|e| fail(&e))?;
-            dorsal::engine::history::write_run_csv(run.models(), run.result(), &mut |chunk: &str| {
+            let mut out = dorsal_outputs::output::AtomicOutput::reserve(&path, "path").map_err(|e| fail(&e))?;
+            dorsal_core::engine::history::write_run_csv(run.models(), run.result(), &mut |chunk: &str| {
                 out.append(chunk.as_bytes())
             })
             .map_err(|e| fail(&e))?;
@@ -680,8 +696,8 @@ fn run_maneuver_text(text: &str, file: &Path) -> Result<Outcome, Failure> {
         ManeuverFileError::Program(p) => Failure::program(&p),
         other => Failure::new("ManeuverError", other.to_string(), None),
     })?;
-    let vehicle = dorsal::input::maneuver_vehicle(&maneuver, file).map_err(|e| match &e {
-        InputFileError::Choice(dorsal::engine::program::ChoiceError::OutOfRange { field, .. }) => {
+    let vehicle = dorsal_outputs::input::maneuver_vehicle(&maneuver, file).map_err(|e| match &e {
+        InputFileError::Choice(dorsal_core::engine::program::ChoiceError::OutOfRange { field, .. }) => {
             Failure::new("ManeuverError", chain(&e), Some(format!("vehicle.{field}")))
         }
         _ => Failure::input(&e),
@@ -697,7 +713,7 @@ fn run_maneuver_text(text: &str, file: &Path) -> Result<Outcome, Failure> {
             )
         })?;
     }
-    let simulator = dorsal::Simulator::new(vehicle).map_err(|e| Failure::vehicle(&e))?;
+    let simulator = dorsal_core::Simulator::new(vehicle).map_err(|e| Failure::vehicle(&e))?;
     let program = ProgramRun::of(&simulator, &maneuver, standard.as_ref()).map_err(|e| match &e {
         StandardError::Run(r) => Failure::run(r, &|_| None),
         StandardError::Parameter(p) => {
@@ -717,7 +733,7 @@ fn run_maneuver_text(text: &str, file: &Path) -> Result<Outcome, Failure> {
 #[pyfunction]
 fn run_file(py: Python<'_>, path: PathBuf) -> PyResult<Outcome> {
     detached(py, move || {
-        let text = dorsal::input::read_text("maneuver", &path)
+        let text = dorsal_outputs::input::read_text("maneuver", &path)
             .map_err(|e| Failure::new("ManeuverError", chain(&e), Some("maneuver".into())))?;
         run_maneuver_text(&text, &path)
     })
@@ -792,7 +808,10 @@ fn sweep_failure(e: SweepInputError, standard: &Standard) -> Failure {
 
 /// The sweep of `keywords` ([`SweepKeywords`]) on `vehicle`: its base vehicle (the fin retracted where
 /// `no_dorsal` is given) and what was asked.
-fn sweep_request(vehicle: &dorsal::Vehicle, kw: Keywords) -> Result<(dorsal::Vehicle, SweepKeywords), Failure> {
+fn sweep_request(
+    vehicle: &dorsal_core::Vehicle,
+    kw: Keywords,
+) -> Result<(dorsal_core::Vehicle, SweepKeywords), Failure> {
     let request = SweepKeywords::take(kw).map_err(|e| Failure::keywords(&e))?;
     let mut base = vehicle.clone();
     if request.no_dorsal {
@@ -898,7 +917,7 @@ const STATE_COLUMNS: [&str; 17] = [
     "fin_fraction",
 ];
 
-fn state_row(s: &dorsal::RunSample) -> [f64; 17] {
+fn state_row(s: &dorsal_core::RunSample) -> [f64; 17] {
     let (p, a, v, w) = (
         s.state.position_m,
         s.state.attitude_rad,
@@ -934,14 +953,14 @@ type Stepped<'py> = (
     Vec<Option<String>>,
 );
 
-/// N vehicles driven step by step (the Gymnasium environments' engine): each a [`dorsal::ControlledRun`] of one
+/// N vehicles driven step by step (the Gymnasium environments' engine): each a [`dorsal_core::ControlledRun`] of one
 /// vehicle, stepped together in parallel with the GIL released.
 #[pyclass(module = "dorsal._dorsal")]
 struct Stepper {
-    simulator: dorsal::Simulator,
-    dof: dorsal::Dof,
+    simulator: dorsal_core::Simulator,
+    dof: dorsal_core::Dof,
     sample_rate_hz: f64,
-    runs: Vec<Option<dorsal::ControlledRun>>,
+    runs: Vec<Option<dorsal_core::ControlledRun>>,
 }
 
 #[pymethods]
@@ -950,8 +969,8 @@ impl Stepper {
     #[new]
     fn new(py: Python<'_>, simulator: &Simulator, count: usize, dof: u8, sample_rate_hz: f64) -> PyResult<Self> {
         let dof = match dof {
-            3 => dorsal::Dof::Three,
-            6 => dorsal::Dof::Six,
+            3 => dorsal_core::Dof::Three,
+            6 => dorsal_core::Dof::Six,
             other => return Err(Failure::parameter("dof", &other.to_string(), "expected 3 or 6").into_py(py)),
         };
         Ok(Self {
@@ -986,9 +1005,9 @@ impl Stepper {
             let reason = format!("{} vehicles", self.runs.len());
             return Err(Failure::parameter("index", &index.to_string(), &reason).into_py(py));
         }
-        let mut m = dorsal::Maneuver::new(
+        let mut m = dorsal_core::Maneuver::new(
             "driven".into(),
-            dorsal::VehicleChoice::default(),
+            dorsal_core::VehicleChoice::default(),
             self.dof,
             1.0,
             self.sample_rate_hz,
@@ -996,12 +1015,12 @@ impl Stepper {
         );
         m.initial.heading_deg = heading_deg;
         m.initial.depth_m = depth_m;
-        m.current = current.map(|(speed, direction)| dorsal::Current::uniform(speed, direction));
+        m.current = current.map(|(speed, direction)| dorsal_core::Current::uniform(speed, direction));
         m.autopilot.heading_hold = Some(heading_hold);
         m.autopilot.depth_hold = Some(depth_hold);
         let simulator = self.simulator.clone();
         let run = detached(py, move || {
-            dorsal::ControlledRun::new(&simulator, &m).map_err(|e| Failure::run(&e, &|_| None))
+            dorsal_core::ControlledRun::new(&simulator, &m).map_err(|e| Failure::run(&e, &|_| None))
         })?;
         let row = state_row(&run.sample());
         self.runs[index] = Some(run);
@@ -1017,7 +1036,7 @@ impl Stepper {
         commands: numpy::PyReadonlyArray2<'py, f64>,
         dt_s: f64,
     ) -> PyResult<Stepped<'py>> {
-        use dorsal::engine::program::{PlaneCommand, RudderCommand};
+        use dorsal_core::engine::program::{PlaneCommand, RudderCommand};
         use rayon::prelude::*;
         let commands = commands.as_array().to_owned();
         if commands.nrows() != self.runs.len() || commands.ncols() != 3 {
@@ -1036,7 +1055,7 @@ impl Stepper {
                     let run = run.as_mut().ok_or_else(|| format!("vehicle {i}: reset it first"))?;
                     let given = |c: f64| (!c.is_nan()).then_some(c);
                     let row = commands.row(i);
-                    let step = dorsal::Step {
+                    let step = dorsal_core::Step {
                         rudder: given(row[0]).map(RudderCommand::AngleDeg),
                         plane: given(row[1]).map(PlaneCommand::AngleDeg),
                         dorsal_angle_deg: given(row[2]),
@@ -1070,14 +1089,19 @@ impl Stepper {
 
     /// Whether vehicle `index` has ended by itself (broached, hit the seabed): its ending's key, else None.
     fn ended_by(&self, index: usize) -> Option<&'static str> {
-        self.runs.get(index)?.as_ref()?.ended_by().map(dorsal::EndedBy::key)
+        self.runs
+            .get(index)?
+            .as_ref()?
+            .ended_by()
+            .map(dorsal_core::EndedBy::key)
     }
 }
 
 /// The numbers of a range text `START:STOP:STEP`, a list `a,b,c` or one number; an error names `name`.
 #[pyfunction]
 fn parse_range(py: Python<'_>, name: String, text: String) -> PyResult<Vec<f64>> {
-    dorsal::studies::sweep::parse_range(&text).map_err(|reason| Failure::parameter(&name, &text, &reason).into_py(py))
+    dorsal_core::studies::sweep::parse_range(&text)
+        .map_err(|reason| Failure::parameter(&name, &text, &reason).into_py(py))
 }
 
 /// The catalogue's maneuvers: each key with its keywords (keyword, the parameter field it sets), in order.
@@ -1095,6 +1119,8 @@ fn maneuver_keywords() -> Vec<(&'static str, Vec<&'static str>)> {
 /// The extension module.
 #[pymodule]
 fn _dorsal(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    // Whether `save_rrd` can write a recording (the `rrd` feature).
+    m.add("HAS_RRD", cfg!(feature = "rrd"))?;
     m.add_class::<Vehicle>()?;
     m.add_class::<Simulator>()?;
     m.add_class::<Outcome>()?;

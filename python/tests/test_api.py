@@ -93,8 +93,15 @@ def test_events_companion_runs_and_recordings(tmp_path):
     assert any("release" in label or "rudder" in label for _, label in run.events), run.events
     z = dorsal.zigzag(sample_rate=5)
     assert z.ended_by == "stop" and len(z.events) >= 4
-    z.save_rrd(tmp_path / "z.rrd")
-    assert (tmp_path / "z.rrd").read_bytes()[:4] == b"RRF2"
+    if dorsal._dorsal.HAS_RRD:
+        z.save_rrd(tmp_path / "z.rrd")
+        assert (tmp_path / "z.rrd").read_bytes()[:4] == b"RRF2"
+    else:
+        # The default build has no recording stack: it says how to get one and writes nothing. CI builds with it.
+        assert not os.environ.get("DORSAL_REQUIRE_RRD"), "built without the rrd feature"
+        with pytest.raises(dorsal.DorsalError, match="--features rrd"):
+            z.save_rrd(tmp_path / "z.rrd")
+        assert not (tmp_path / "z.rrd").exists()
 
 
 def test_run_takes_a_path_a_toml_text_or_a_dict():

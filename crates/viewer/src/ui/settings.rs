@@ -1,0 +1,222 @@
+//! The viewer's whole UI state as one serde struct, and what it means for the lab: sliders → vehicle, ghost and
+//! commands; the steady-turn prediction. Pure logic, tested without a window.
+
+use serde::{Deserialize, Serialize};
+
+use dorsal_core::model::forces::Family;
+use dorsal_core::model::vehicle::{Vehicle, VehicleError};
+use dorsal_lab::lab::choice::ManeuverChoice;
+use dorsal_lab::lab::prediction::{predict, Prediction, PredictionError};
+use dorsal_lab::lab::session::GhostSpec;
+use dorsal_outputs::style::FORCE_ARROW_N_PER_M;
+
+/// What the ghost vehicle is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum GhostSetting {
+    /// No ghost.
+    Off,
+    /// The same vehicle without its dorsal fin.
+    WithoutFin,
+    /// The same vehicle with a second fin configuration (`ghost_fin_*`).
+    OtherFin,
+}
+
+/// Everything the panel controls. `#[serde(default)]` so that saved state survives new fields.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct ViewerSettings {
+    /// The picked maneuver and its parameters.
+    pub choice: ManeuverChoice,
+    /// Rudder angle commanded in a free run (deg).
+    pub rudder_deg: f64,
+    /// 6-DOF heading setpoint of a free run (deg).
+    pub heading_setpoint_deg: f64,
+    /// 6-DOF depth setpoint of a free run (m).
+    pub depth_setpoint_m: f64,
+    /// Dorsal fin erected (a command: it rises or folds over the deploy time).
+    pub dorsal_deployed: bool,
+    /// Dorsal-fin angle (deg; a command).
+    pub dorsal_angle_deg: f64,
+    /// Dorsal-fin centre x (m, forward of the CG; the vehicle's geometry).
+    pub dorsal_x_m: f64,
+    /// Dorsal-fin area (m²; the vehicle's geometry).
+    pub dorsal_area_m2: f64,
+    /// Cruise speed whose drag the thrust balances (m/s).
+    pub cruise_speed_m_s: f64,
+    /// The ghost.
+    pub ghost: GhostSetting,
+    /// The ghost's fin centre x (m), area (m²) and angle (deg) for [`GhostSetting::OtherFin`].
+    pub ghost_fin: [f64; 3],
+    /// Simulated seconds per real second.
+    pub time_scale: f64,
+    /// Paused.
+    pub paused: bool,
+    /// Visible force families, in the order of [`Family::ALL`].
+    pub visible_forces: [bool; Family::COUNT],
+    /// Arrow scale (N per m).
+    pub newtons_per_m: f64,
+    /// Camera follows the vehicle.
+    pub follow_camera: bool,
+    /// Show the free-body diagram.
+    pub show_free_body: bool,
+    /// Write the numbers beside the free-body diagram's arrows (off: a quiz).
+    pub free_body_numbers: bool,
+    /// Show the stability panel.
+    pub show_stability: bool,
+    /// Show the list of keyboard shortcuts.
+    pub show_help: bool,
+}
+
+impl Default for ViewerSettings {
+    fn default() -> Self {
+        Self::from_vehicle(&Vehicle::default_remus(), 0.0)
+    }
+}
+
+impl ViewerSettings {
+    /// The settings that reproduce a vehicle file, with a rudder angle.
+    pub fn from_vehicle(vehicle: &Vehicle, rudder_deg: f64) -> Self {
+        let d = &vehicle.dorsal_fin;
+        let mut visible_forces = [true; Family::COUNT];
+        // Hydrostatics and axial drag clutter the horizontal picture; on demand.
+        for (i, f) in Family::ALL.iter().enumerate() {
+            if matches!(f, Family::Hydrostatics | Family::AxialDrag) {
+                visible_forces[i] = false;
+            }
+        }
+        Self {
+            choice: ManeuverChoice::default(),
+            rudder_deg,
+            heading_setpoint_deg: 0.0,
+            depth_setpoint_m: vehicle.environment.default_depth_m,
+            dorsal_deployed: d.deployed,
+            dorsal_angle_deg: d.angle_deg,
+            dorsal_x_m: d.x_m,
+            dorsal_area_m2: d.area_m2,
+            cruise_speed_m_s: vehicle.propulsion.cruise_speed_m_s,
+            ghost: GhostSetting::Off,
+            ghost_fin: [d.x_m, d.area_m2, -d.angle_deg],
+            time_scale: 1.0,
+            paused: false,
+            visible_forces,
+            newtons_per_m: FORCE_ARROW_N_PER_M,
+            follow_camera: true,
+            show_free_body: true,
+            free_body_numbers: true,
+            show_stability: true,
+            show_help: false,
+        }
+    }
+
+    /// The vehicle these settings describe, from a base vehicle file (validated: a bad value names its field); its
+    /// fin starts erected when the fin is erected now.
+    pub fn vehicle(&self, base: &Vehicle) -> Result<Vehicle, VehicleError> {
+        let mut v = base.clone();
+        v.dorsal_fin.deployed = self.dorsal_deployed;
+        v.dorsal_fin.angle_deg = self.dorsal_angle_deg;
+        v.dorsal_fin.x_m = self.dorsal_x_m;
+        v.dorsal_fin.area_m2 = self.dorsal_area_m2;
+        v.propulsion.cruise_speed_m_s = self.cruise_speed_m_s;
+        v.validate()?;
+        Ok(v)
+    }
+
+    /// The ghost these settings ask for, beside `vehicle`.
+    pub fn ghost_spec(&self, vehicle: &Vehicle) -> Result<Option<GhostSpec>, VehicleError> {
+        Ok(match self.ghost {
+            GhostSetting::Off => None,
+            GhostSetting::WithoutFin => Some(GhostSpec::WithoutFin),
+            GhostSetting::OtherFin => {
+                let mut v = vehicle.clone();
+                let [x, area, angle] = self.ghost_fin;
+                v.dorsal_fin.deployed = true;
+                v.dorsal_fin.x_m = x;
+                v.dorsal_fin.area_m2 = area;
+                v.dorsal_fin.angle_deg = angle;
+                v.validate()?;
+                Some(GhostSpec::Vehicle(Box::new(v)))
+            }
+        })
+    }
+
+    /// The steady turn at the free run's rudder, with the fin and without.
+    pub fn predict(&self, base: &Vehicle) -> Result<Prediction, PredictionError> {
+        let mut v = self.vehicle(base)?;
+        v.dorsal_fin.deployed = true;
+        predict(&v, self.rudder_deg, self.choice.dof())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use dorsal_core::model::motion::Model;
+
+    #[test]
+    fn sliders_change_the_model_and_the_prediction() {
+        let base = Vehicle::default_remus();
+        let mut settings = ViewerSettings::from_vehicle(&base, 10.0);
+        assert_eq!(
+            settings.vehicle(&base).unwrap(),
+            base,
+            "untouched settings are the vehicle file"
+        );
+        settings.dorsal_x_m = 0.3;
+        settings.dorsal_angle_deg = -10.0;
+        settings.dorsal_deployed = true;
+        let finned = Model::new(&settings.vehicle(&base).unwrap()).expect("the vehicle has a model");
+        assert!(finned.coefficients.dorsal.is_some());
+        assert!(
+            finned.coefficients.added_mass.y_vdot
+                < Model::new(&base)
+                    .expect("the vehicle has a model")
+                    .coefficients
+                    .added_mass
+                    .y_vdot
+        );
+        let p = settings.predict(&base).unwrap();
+        let gain = p.change_pct(|m| Some(m.yaw_rate_deg_s), 0.0).unwrap();
+        assert!(gain > 2.0, "a counter-rotated forward fin speeds the turn: {gain} %");
+        settings.rudder_deg = 5.0;
+        let p5 = settings.predict(&base).unwrap();
+        assert!(p5.without_fin.yaw_rate_deg_s < p.without_fin.yaw_rate_deg_s);
+    }
+
+    #[test]
+    fn the_ghost_is_off_the_bare_vehicle_or_a_second_fin() {
+        let base = Vehicle::default_remus();
+        let mut settings = ViewerSettings::from_vehicle(&base, 0.0);
+        assert_eq!(settings.ghost_spec(&base).unwrap(), None);
+        settings.ghost = GhostSetting::WithoutFin;
+        assert_eq!(settings.ghost_spec(&base).unwrap(), Some(GhostSpec::WithoutFin));
+        settings.ghost = GhostSetting::OtherFin;
+        settings.ghost_fin = [0.2, 0.01, -15.0];
+        let Some(GhostSpec::Vehicle(v)) = settings.ghost_spec(&base).unwrap() else {
+            panic!("a second fin")
+        };
+        assert!(v.dorsal_fin.deployed && v.dorsal_fin.x_m == 0.2 && v.dorsal_fin.angle_deg == -15.0);
+        settings.ghost_fin[0] = 9.0;
+        let err = settings.ghost_spec(&base).unwrap_err().to_string();
+        assert!(err.contains("dorsal_fin.x_m"), "{err}");
+    }
+
+    #[test]
+    fn out_of_range_slider_values_are_refused_by_name() {
+        let base = Vehicle::default_remus();
+        let settings = ViewerSettings {
+            dorsal_x_m: 5.0,
+            dorsal_deployed: true,
+            ..ViewerSettings::from_vehicle(&base, 0.0)
+        };
+        let err = settings.vehicle(&base).unwrap_err().to_string();
+        assert!(err.contains("dorsal_fin.x_m"), "{err}");
+    }
+
+    #[test]
+    fn settings_survive_a_serde_round_trip_with_missing_fields() {
+        let s: ViewerSettings = serde_json::from_str(r#"{"rudder_deg": 7.5}"#).unwrap();
+        assert_eq!(s.rudder_deg, 7.5);
+        assert_eq!(s.newtons_per_m, FORCE_ARROW_N_PER_M);
+    }
+}
