@@ -23,7 +23,7 @@
 //! crates under one name, layers whose data flows one way (`docs/architecture.md`; Cargo holds the crates' order,
 //! `tests/module_graph.rs` the modules'):
 //!
-//! - `dorsal-core` (crates/core): [`format`], [`toml_strict`] → [`model`] (pure physics: geometry → coefficients →
+//! - `dorsal-core` (crates/core): [`format`](mod@format), [`toml_strict`] → [`model`] (pure physics: geometry → coefficients →
 //!   forces → motion) → [`analysis`] (trim, linear stability) and [`engine`] (a maneuver's program run on the model)
 //!   → [`simulator`] (the front door) → [`maneuvers`] (the standard maneuvers, their keywords and metrics) →
 //!   `studies` (sweeps, sensitivity, uncertainty);

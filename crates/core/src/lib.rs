@@ -16,7 +16,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 //!
-//! Layers, data flowing one way (`docs/architecture.md`, held by `tests/module_graph.rs`): [`format`] and
+//! Layers, data flowing one way (`docs/architecture.md`, held by `tests/module_graph.rs`): [`format`](mod@format) and
 //! [`toml_strict`] (the base) → [`model`] (pure physics: geometry → coefficients → forces → motion) → [`analysis`]
 //! (trim, linear stability) and [`engine`] (a maneuver's program run on the model) → [`simulator`] (the front
 //! door) → [`maneuvers`] (the standard maneuvers, their keywords and metrics) → `studies` (sweeps, sensitivity,
