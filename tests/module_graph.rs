@@ -95,11 +95,7 @@ const CRATES: &[(&str, &[&str])] = &[
 const KNOWN_FRONT_END_IMPORTS: &[(&str, &str, &str)] = &[];
 
 /// File-level cycles tolerated, by folder, with why.
-const KNOWN_CYCLES: &[(&str, &str)] = &[(
-    "viewer",
-    "the app (`mod.rs`) and the platforms (`native.rs`, `web.rs`) call each other: the platform runs the app and the \
-     app asks the platform for its window, files and screenshots",
-)];
+const KNOWN_CYCLES: &[(&str, &str)] = &[];
 
 /// The front ends: what a user drives. No other module of the library, nor the Python binding, may use them.
 const FRONT_ENDS: &[&str] = &["cli", "lab", "render", "ui", "viewer"];

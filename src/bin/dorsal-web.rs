@@ -2,5 +2,5 @@
 //! on the page's canvas.
 
 fn main() {
-    dorsal::viewer::platform::start();
+    dorsal::viewer::start();
 }

@@ -260,19 +260,7 @@ pub fn execute<S: StandardManeuver + Into<Standard>>(
 ) -> Result<()> {
     flags.check(names.default_dof)?;
     let vehicle = flags.vehicle.vehicle()?;
-    if let Some(depth) = flags.depth {
-        let radius = 0.5 * vehicle.hull.diameter_m;
-        if depth <= radius {
-            bail!("--depth {depth}: the hull (radius {radius} m) breaks the surface; allowed ({radius}, 11000] m");
-        }
-    }
-    params.check(&vehicle).map_err(|e| names.parameter_error(e))?;
-    let mut primary = settle(params.maneuver(flags.choice()));
-    if flags.current.is_some() {
-        primary.current.clone_from(&flags.current);
-    }
-    primary.standard = Some(standard_table(params));
-    primary.validate().map_err(|e| flag_error(e.into(), names.duration))?;
+    let primary = primary_program(params, flags, names, settle, &vehicle)?;
     if flags.print_maneuver {
         // A maneuver file, as it is.
         crate::cli::stdout::write(&primary.to_toml_string())?;
@@ -309,13 +297,55 @@ pub fn execute<S: StandardManeuver + Into<Standard>>(
         record::file::log_runs(&recording.stream, &runs, bare)?;
         recording.finish()?;
     }
-    let typed = params.metrics(&runs);
-    let metrics = report_json(&typed, &runs);
-    match &bare_runs {
+    print_results(
+        params,
+        flags,
+        &vehicle,
+        &runs,
+        bare_runs.as_ref().map(|(v, r)| (v, r.as_slice())),
+    )
+}
+
+/// The primary program of the flags (checked, with the flags' current and its `[standard]` table), naming the flag
+/// of a bad value.
+fn primary_program<S: StandardManeuver + Into<Standard>>(
+    params: &S,
+    flags: &ManeuverFlags,
+    names: &FlagNames,
+    settle: &dyn Fn(Maneuver) -> Maneuver,
+    vehicle: &Vehicle,
+) -> Result<Maneuver> {
+    if let Some(depth) = flags.depth {
+        let radius = 0.5 * vehicle.hull.diameter_m;
+        if depth <= radius {
+            bail!("--depth {depth}: the hull (radius {radius} m) breaks the surface; allowed ({radius}, 11000] m");
+        }
+    }
+    params.check(vehicle).map_err(|e| names.parameter_error(e))?;
+    let mut primary = settle(params.maneuver(flags.choice()));
+    if flags.current.is_some() {
+        primary.current.clone_from(&flags.current);
+    }
+    primary.standard = Some(standard_table(params));
+    primary.validate().map_err(|e| flag_error(e.into(), names.duration))?;
+    Ok(primary)
+}
+
+/// The JSON or the text summary of the runs, with the fin and, for `--compare`, without it.
+fn print_results<S: StandardManeuver>(
+    params: &S,
+    flags: &ManeuverFlags,
+    vehicle: &Vehicle,
+    runs: &[LabelledRun],
+    bare_runs: Option<(&Vehicle, &[LabelledRun])>,
+) -> Result<()> {
+    let typed = params.metrics(runs);
+    let metrics = report_json(&typed, runs);
+    match bare_runs {
         None if flags.output.json => crate::cli::stdout::write_json(&metrics)?,
         None => {
-            crate::out!("{}", params.summary(&vehicle, &runs, &typed));
-            for r in &runs {
+            crate::out!("{}", params.summary(vehicle, runs, &typed));
+            for r in runs {
                 crate::outln!("  {} ({})", r.run.result().ending_line(), r.label);
             }
         }
@@ -327,7 +357,7 @@ pub fn execute<S: StandardManeuver + Into<Standard>>(
                 crate::cli::stdout::write_json(&comparison)?;
             } else {
                 crate::outln!("== with the dorsal fin ({})", vehicle.dorsal_fin.describe());
-                crate::out!("{}", params.summary(&vehicle, &runs, &typed));
+                crate::out!("{}", params.summary(vehicle, runs, &typed));
                 crate::outln!("== without the fin");
                 crate::out!("{}", params.summary(bare, bare_runs, &bare_typed));
                 crate::outln!("== difference, with vs without (%)");

@@ -81,7 +81,7 @@ fn default_job() -> anyhow::Result<()> {
         let vehicle = Vehicle::default_remus();
         let settings = crate::ui::settings::ViewerSettings::from_vehicle(&vehicle, 10.0);
         let lab = crate::viewer::lab::Lab::new(vehicle, DEFAULT_PRESET.to_string(), settings)?;
-        return crate::viewer::platform::run(lab, (1600, 900), None);
+        return crate::viewer::run(lab, (1600, 900), None);
     }
     turn::run_default()
 }

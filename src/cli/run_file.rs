@@ -7,11 +7,13 @@ use anyhow::{Context, Result};
 use clap::Args;
 
 use super::maneuver::{write_csv, OutputArgs};
+use crate::engine::program::Maneuver;
 use crate::input::{choice_vehicle, maneuver_vehicle};
 use crate::maneuvers::mission::MissionReport;
 use crate::maneuvers::run_summary::ProgramRun;
 use crate::maneuvers::scenario::{parse_maneuver_file, ScenarioGhost};
 use crate::maneuvers::{Standard, StandardError};
+use crate::model::vehicle::Vehicle;
 use crate::record;
 use crate::simulator::Simulator;
 
@@ -63,59 +65,81 @@ pub fn run(args: &RunArgs) -> Result<()> {
     }
     if args.output.json {
         crate::cli::stdout::write_json(&program.summary())?;
-    } else {
-        if let Some((title, _)) = &scenario {
-            crate::outln!("scenario: {title} (its ghost is the lab's: `dorsal view`, Open)");
-        }
-        crate::outln!("{} — {}, {}-DOF", maneuver.name, vehicle.name, maneuver.dof);
-        for e in &result.events {
-            let s = &e.state;
-            crate::outln!(
-                "  t = {:9.4} s  {:<40} heading change {:+8.3}°  yaw rate {:+7.3} deg/s  depth {:.2} m",
-                e.time_s,
-                e.label,
-                (s.attitude_rad.z - result.initial_heading_rad).to_degrees(),
-                s.rate_rad_s.z.to_degrees(),
-                s.position_m.z
-            );
-        }
-        let last = &result.last().state;
+        return Ok(());
+    }
+    print_summary(
+        &maneuver,
+        &vehicle,
+        scenario.as_ref().map(|(title, _)| title.as_str()),
+        &program,
+    )
+}
+
+/// The text summary of a file's run: what ran, its events, its end, its mission's legs, its standard maneuver.
+fn print_summary(
+    maneuver: &Maneuver,
+    vehicle: &Vehicle,
+    scenario_title: Option<&str>,
+    program: &ProgramRun,
+) -> Result<()> {
+    let (run, result) = (&program.run, program.run.result());
+    if let Some(title) = scenario_title {
+        crate::outln!("scenario: {title} (its ghost is the lab's: `dorsal view`, Open)");
+    }
+    crate::outln!("{} — {}, {}-DOF", maneuver.name, vehicle.name, maneuver.dof);
+    for e in &result.events {
+        let s = &e.state;
         crate::outln!(
-            "  final: heading change {:+.3}°, yaw rate {:+.3} deg/s, speed {:.4} m/s, depth {:.3} m, pitch {:+.2}°",
-            (last.attitude_rad.z - result.initial_heading_rad).to_degrees(),
-            last.rate_rad_s.z.to_degrees(),
-            last.speed_m_s(),
-            last.position_m.z,
-            last.attitude_rad.y.to_degrees()
+            "  t = {:9.4} s  {:<40} heading change {:+8.3}°  yaw rate {:+7.3} deg/s  depth {:.2} m",
+            e.time_s,
+            e.label,
+            (s.attitude_rad.z - result.initial_heading_rad).to_degrees(),
+            s.rate_rad_s.z.to_degrees(),
+            s.position_m.z
         );
-        crate::outln!("  {}", result.ending_line());
-        if let Some(m) = MissionReport::of(run) {
-            crate::outln!(
-                "  mission: {} in {:.1} s, {:.1} m over ground, cross-track RMS {:.3} m, energy {:.0} J ({:.1} % against the fin's drag)",
-                if m.completed { "completed" } else { "not completed" },
-                m.survey_time_s,
-                m.distance_m,
-                m.cross_track_rms_m,
-                m.energy_j,
-                100.0 * m.fin_drag_energy_share
-            );
-            for leg in &m.legs {
-                crate::outln!(
-                    "    leg {} → {}: {:.1} s, {:.1} m, cross-track RMS {:.3} m, max {:.3} m, final {:+.3} m",
-                    leg.from,
-                    leg.to,
-                    leg.time_s,
-                    leg.distance_m,
-                    leg.cross_track_rms_m,
-                    leg.cross_track_max_m,
-                    leg.cross_track_final_m
-                );
-            }
-        }
-        if let Some((_, o)) = &program.standard {
-            crate::outln!("standard maneuver of the file's [standard] table:");
-            crate::out!("{}", o.summary);
-        }
+    }
+    let last = &result.last().state;
+    crate::outln!(
+        "  final: heading change {:+.3}°, yaw rate {:+.3} deg/s, speed {:.4} m/s, depth {:.3} m, pitch {:+.2}°",
+        (last.attitude_rad.z - result.initial_heading_rad).to_degrees(),
+        last.rate_rad_s.z.to_degrees(),
+        last.speed_m_s(),
+        last.position_m.z,
+        last.attitude_rad.y.to_degrees()
+    );
+    crate::outln!("  {}", result.ending_line());
+    if let Some(m) = MissionReport::of(run) {
+        print_mission(&m)?;
+    }
+    if let Some((_, o)) = &program.standard {
+        crate::outln!("standard maneuver of the file's [standard] table:");
+        crate::out!("{}", o.summary);
+    }
+    Ok(())
+}
+
+/// A mission's line and its legs'.
+fn print_mission(m: &MissionReport) -> Result<()> {
+    crate::outln!(
+        "  mission: {} in {:.1} s, {:.1} m over ground, cross-track RMS {:.3} m, energy {:.0} J ({:.1} % against the fin's drag)",
+        if m.completed { "completed" } else { "not completed" },
+        m.survey_time_s,
+        m.distance_m,
+        m.cross_track_rms_m,
+        m.energy_j,
+        100.0 * m.fin_drag_energy_share
+    );
+    for leg in &m.legs {
+        crate::outln!(
+            "    leg {} → {}: {:.1} s, {:.1} m, cross-track RMS {:.3} m, max {:.3} m, final {:+.3} m",
+            leg.from,
+            leg.to,
+            leg.time_s,
+            leg.distance_m,
+            leg.cross_track_rms_m,
+            leg.cross_track_max_m,
+            leg.cross_track_final_m
+        );
     }
     Ok(())
 }

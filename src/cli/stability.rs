@@ -70,6 +70,54 @@ nomoto_K_per_s,nomoto_T_s,trim_rudder_deg,vertical_criterion,vertical_stable,ver
 /// Runs `dorsal stability`.
 pub fn run(args: &StabilityArgs) -> Result<()> {
     let base = load_vehicle("--vehicle", &args.vehicle)?;
+    let points = points_of(args)?;
+    check_distinct(&[("--csv", args.csv.as_deref())])?;
+    let csv = args
+        .csv
+        .as_deref()
+        .map(|p| super::stdout::TextOutput::reserve(p, "--csv", args.json))
+        .transpose()?;
+    let csv_to_stdout = matches!(csv, Some(super::stdout::TextOutput::Stdout));
+    let (stabilities, vehicles) = analyse_points(&points, &base)?;
+    let results: Vec<(Stability, &Vehicle)> = stabilities
+        .into_iter()
+        .zip(&points)
+        .map(|(s, p)| (s, &vehicles[&fin_key(&p.dorsal)]))
+        .collect();
+    if let Some(out) = csv {
+        let mut text = String::from(CSV_HEADER);
+        text.push('\n');
+        for (s, vehicle) in &results {
+            text.push_str(&csv_row(s, vehicle));
+            text.push('\n');
+        }
+        out.write_all(&text)?;
+    }
+    if csv_to_stdout {
+        return Ok(());
+    }
+    if args.json {
+        let reports: Vec<StabilityReport> = results.iter().map(|(s, v)| StabilityReport::new(s, v)).collect();
+        match reports.as_slice() {
+            [one] => crate::cli::stdout::write_json(one)?,
+            all => crate::cli::stdout::write_json(&all)?,
+        }
+    } else if results.len() == 1 {
+        print_report(&results[0].0, results[0].1)?;
+    } else if args.csv.is_none() {
+        // CSV, as it is (the text's tidying is for people).
+        let mut csv = format!("{CSV_HEADER}\n");
+        for (s, vehicle) in &results {
+            csv.push_str(&csv_row(s, vehicle));
+            csv.push('\n');
+        }
+        crate::cli::stdout::write(&csv)?;
+    }
+    Ok(())
+}
+
+/// The points of the flags' axes (every fin × speed), within their bounds.
+fn points_of(args: &StabilityArgs) -> Result<Vec<Point>> {
     let axis = |flag: &str, v: &Option<String>| -> Result<Vec<Option<f64>>> {
         Ok(match v {
             Some(text) => parse_range(flag, text)?.into_iter().map(Some).collect(),
@@ -107,18 +155,22 @@ pub fn run(args: &StabilityArgs) -> Result<()> {
             }
         }
     }
-    check_distinct(&[("--csv", args.csv.as_deref())])?;
-    let csv = args
-        .csv
-        .as_deref()
-        .map(|p| super::stdout::TextOutput::reserve(p, "--csv", args.json))
-        .transpose()?;
-    let csv_to_stdout = matches!(csv, Some(super::stdout::TextOutput::Stdout));
+    Ok(points)
+}
 
+/// The vehicle of each distinct fin setting, by [`fin_key`].
+type FinVehicles = std::collections::HashMap<[u64; 4], Vehicle>;
+
+/// Every point's analysis, in order, and the vehicle of each distinct fin (checked before any analysis, naming
+/// the flag of a bad value).
+fn analyse_points(
+    points: &[Point],
+    base: &Vehicle,
+) -> Result<(Vec<Stability>, FinVehicles)> {
     // The first point alone first: a range that starts where no trim exists fails at once, and its time (its
     // vehicle's check, its analysis) projects the whole range's, said before a long one starts.
     let started = std::time::Instant::now();
-    let first_vehicle = apply_dorsal(&points[0].dorsal, &base)?;
+    let first_vehicle = apply_dorsal(&points[0].dorsal, base)?;
     let first = analyse(&points[0], &first_vehicle)?;
     let distinct: std::collections::HashSet<[u64; 4]> = points.iter().map(|p| fin_key(&p.dorsal)).collect();
     let threads = rayon::current_num_threads() as f64;
@@ -136,49 +188,16 @@ pub fn run(args: &StabilityArgs) -> Result<()> {
         .collect();
     let vehicles: std::collections::HashMap<[u64; 4], Vehicle> = fins
         .par_iter()
-        .map(|d| apply_dorsal(d, &base).map(|v| (fin_key(d), v)))
+        .map(|d| apply_dorsal(d, base).map(|v| (fin_key(d), v)))
         .collect::<Result<_>>()?;
-    let mut results = vec![(first.0, &vehicles[&fin_key(&points[0].dorsal)])];
-    results.extend(
+    let mut stabilities = vec![first.0];
+    stabilities.extend(
         points[1..]
             .par_iter()
-            .map(|p| {
-                let vehicle = &vehicles[&fin_key(&p.dorsal)];
-                analyse(p, vehicle).map(|(s, _)| (s, vehicle))
-            })
+            .map(|p| analyse(p, &vehicles[&fin_key(&p.dorsal)]).map(|(s, _)| s))
             .collect::<Result<Vec<_>, _>>()?,
     );
-
-    if let Some(out) = csv {
-        let mut text = String::from(CSV_HEADER);
-        text.push('\n');
-        for (s, vehicle) in &results {
-            text.push_str(&csv_row(s, vehicle));
-            text.push('\n');
-        }
-        out.write_all(&text)?;
-    }
-    if csv_to_stdout {
-        return Ok(());
-    }
-    if args.json {
-        let reports: Vec<StabilityReport> = results.iter().map(|(s, v)| StabilityReport::new(s, v)).collect();
-        match reports.as_slice() {
-            [one] => crate::cli::stdout::write_json(one)?,
-            all => crate::cli::stdout::write_json(&all)?,
-        }
-    } else if results.len() == 1 {
-        print_report(&results[0].0, results[0].1)?;
-    } else if args.csv.is_none() {
-        // CSV, as it is (the text's tidying is for people).
-        let mut csv = format!("{CSV_HEADER}\n");
-        for (s, vehicle) in &results {
-            csv.push_str(&csv_row(s, vehicle));
-            csv.push('\n');
-        }
-        crate::cli::stdout::write(&csv)?;
-    }
-    Ok(())
+    Ok((stabilities, vehicles))
 }
 
 /// One point's analysis on its vehicle.

@@ -78,5 +78,5 @@ pub fn run(args: &ViewArgs) -> Result<()> {
     let mut settings = ViewerSettings::from_vehicle(&vehicle, args.rudder);
     settings.choice.six_dof = args.dof == Dof::Six;
     let lab = Lab::new(vehicle, args.vehicle.vehicle.clone(), settings)?;
-    viewer::platform::run(lab, args.size, script)
+    viewer::run(lab, args.size, script)
 }

@@ -81,53 +81,19 @@ pub fn straight_run(model: &Model, speed_m_s: Option<f64>, dof: Dof) -> Result<T
         Dof::Three => 3,
         Dof::Six => 7,
     };
-    let trim_of = |x: &DVector<f64>| -> Trim {
-        let (v, w, roll, pitch, rudder, plane) = match dof {
-            Dof::Three => (x[1], 0.0, 0.0, 0.0, x[2], 0.0),
-            Dof::Six => (x[1], x[2], x[3], x[4], x[5], x[6]),
-        };
-        let mut state = State::straight((speed * speed - v * v - w * w).max(0.0).sqrt());
-        state.velocity_m_s.y = v;
-        state.velocity_m_s.z = w;
-        state.attitude_rad.x = roll;
-        state.attitude_rad.y = pitch;
-        Trim {
-            dof,
-            speed_m_s: speed,
-            thrust_n: x[0],
-            state,
-            controls: Controls {
-                rudder_rad: rudder,
-                stern_plane_rad: plane,
-                dorsal_rad: fin_rad,
-                ..Default::default()
-            },
-        }
+    let problem = TrimProblem {
+        model,
+        dof,
+        speed,
+        fin_rad,
+        nominal_thrust,
     };
-    let residual = |x: &DVector<f64>| -> DVector<f64> {
-        let trim = trim_of(x);
-        let tau: Wrench = model.forces(&trim.state, &trim.controls).total();
-        let x_load = tau[0] + x[0] - nominal_thrust;
-        match dof {
-            Dof::Three => DVector::from_vec(vec![x_load, tau[1], tau[5]]),
-            Dof::Six => {
-                // ż of the earth frame = −u·sinθ + v·cosθ·sinφ + w·cosθ·cosφ.
-                let s = &trim.state;
-                let (u, v, w) = (s.velocity_m_s.x, s.velocity_m_s.y, s.velocity_m_s.z);
-                let ((sp, cp), (st, ct)) = (s.attitude_rad.x.sin_cos(), s.attitude_rad.y.sin_cos());
-                let climb = -u * st + v * ct * sp + w * ct * cp;
-                DVector::from_vec(vec![x_load, tau[1], tau[2], tau[3], tau[4], tau[5], climb * 100.0])
-            }
-        }
-    };
-
     let mut x = DVector::zeros(n);
     x[0] = nominal_thrust;
-    let mut r = residual(&x);
+    let mut r = problem.residual(&x);
     for _ in 0..MAX_ITERATIONS {
         if r.amax() < RESIDUAL_TOLERANCE {
-            let trim = trim_of(&x);
-            return check_limits(model, trim);
+            return check_limits(model, problem.trim(&x));
         }
         let mut jacobian = DMatrix::zeros(n, n);
         for j in 0..n {
@@ -135,7 +101,7 @@ pub fn straight_run(model: &Model, speed_m_s: Option<f64>, dof: Dof) -> Result<T
             let (mut plus, mut minus) = (x.clone(), x.clone());
             plus[j] += h;
             minus[j] -= h;
-            jacobian.set_column(j, &((residual(&plus) - residual(&minus)) / (2.0 * h)));
+            jacobian.set_column(j, &((problem.residual(&plus) - problem.residual(&minus)) / (2.0 * h)));
         }
         let Some(step) = jacobian.lu().solve(&(-&r)) else {
             return Err(not_found("the trim equations are singular".into()));
@@ -144,7 +110,7 @@ pub fn straight_run(model: &Model, speed_m_s: Option<f64>, dof: Dof) -> Result<T
         let mut scale = 1.0;
         loop {
             let candidate = &x + &step * scale;
-            let rc = residual(&candidate);
+            let rc = problem.residual(&candidate);
             if rc.iter().all(|v| v.is_finite()) && rc.norm() < r.norm() {
                 x = candidate;
                 r = rc;
@@ -163,6 +129,63 @@ pub fn straight_run(model: &Model, speed_m_s: Option<f64>, dof: Dof) -> Result<T
         }
     }
     Err(not_found(format!("no convergence in {MAX_ITERATIONS} iterations")))
+}
+
+/// The straight-run trim's equations at one speed: the unknowns' trim and the residual loads.
+struct TrimProblem<'m> {
+    model: &'m Model,
+    dof: Dof,
+    /// The speed through the water (m/s).
+    speed: f64,
+    /// The dorsal fin's angle, as the vehicle holds it (rad).
+    fin_rad: f64,
+    /// The propeller's thrust at the file's steady speed (N).
+    nominal_thrust: f64,
+}
+
+impl TrimProblem<'_> {
+    /// The trim of the unknowns `x` (3-DOF [T, v, δr]; 6-DOF [T, v, w, φ, θ, δr, δs]; N, m/s, rad).
+    fn trim(&self, x: &DVector<f64>) -> Trim {
+        let (v, w, roll, pitch, rudder, plane) = match self.dof {
+            Dof::Three => (x[1], 0.0, 0.0, 0.0, x[2], 0.0),
+            Dof::Six => (x[1], x[2], x[3], x[4], x[5], x[6]),
+        };
+        let mut state = State::straight((self.speed * self.speed - v * v - w * w).max(0.0).sqrt());
+        state.velocity_m_s.y = v;
+        state.velocity_m_s.z = w;
+        state.attitude_rad.x = roll;
+        state.attitude_rad.y = pitch;
+        Trim {
+            dof: self.dof,
+            speed_m_s: self.speed,
+            thrust_n: x[0],
+            state,
+            controls: Controls {
+                rudder_rad: rudder,
+                stern_plane_rad: plane,
+                dorsal_rad: self.fin_rad,
+                ..Default::default()
+            },
+        }
+    }
+
+    /// The residual at `x`: the net loads with thrust T (and in 6-DOF the climb rate, scaled), zero at the trim.
+    fn residual(&self, x: &DVector<f64>) -> DVector<f64> {
+        let trim = self.trim(x);
+        let tau: Wrench = self.model.forces(&trim.state, &trim.controls).total();
+        let x_load = tau[0] + x[0] - self.nominal_thrust;
+        match self.dof {
+            Dof::Three => DVector::from_vec(vec![x_load, tau[1], tau[5]]),
+            Dof::Six => {
+                // ż of the earth frame = −u·sinθ + v·cosθ·sinφ + w·cosθ·cosφ.
+                let s = &trim.state;
+                let (u, v, w) = (s.velocity_m_s.x, s.velocity_m_s.y, s.velocity_m_s.z);
+                let ((sp, cp), (st, ct)) = (s.attitude_rad.x.sin_cos(), s.attitude_rad.y.sin_cos());
+                let climb = -u * st + v * ct * sp + w * ct * cp;
+                DVector::from_vec(vec![x_load, tau[1], tau[2], tau[3], tau[4], tau[5], climb * 100.0])
+            }
+        }
+    }
 }
 
 /// The trim, if its control angles are within the vehicle's limits.

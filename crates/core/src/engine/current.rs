@@ -113,51 +113,44 @@ impl Current {
 
     /// Checks every field, naming it (`current.profile[1]`).
     pub fn validate(&self) -> Result<(), ProgramError> {
-        let bad = |field: &str, reason: String| ProgramError {
-            field: format!("current.{field}"),
-            reason,
-        };
-        let speed = |field: &str, v: f64| -> Result<(), ProgramError> {
-            if !(v.is_finite() && (0.0..=MAX_CURRENT_M_S).contains(&v)) {
-                return Err(bad(field, format!("{v}: allowed [0, {MAX_CURRENT_M_S}] m/s")));
-            }
-            Ok(())
-        };
-        let direction = |field: &str, v: f64| -> Result<(), ProgramError> {
-            if !(v.is_finite() && v.abs() <= 360.0) {
-                return Err(bad(field, format!("{v}: allowed [-360, 360] deg")));
-            }
-            Ok(())
-        };
         if !self.profile.is_empty() && (self.speed_m_s.is_some() || self.direction_deg.is_some()) {
-            return Err(bad(
+            return Err(bad_current(
                 "profile",
                 "gives the speed and direction at each depth: leave out speed_m_s and direction_deg".into(),
             ));
         }
         if let Some(v) = self.speed_m_s {
-            speed("speed_m_s", v)?;
+            check_speed("speed_m_s", v)?;
         }
         if let Some(d) = self.direction_deg {
-            direction("direction_deg", d)?;
+            check_direction("direction_deg", d)?;
         }
         let w = self.vertical_m_s;
         if !(w.is_finite() && w.abs() <= MAX_VERTICAL_CURRENT_M_S) {
-            return Err(bad(
+            return Err(bad_current(
                 "vertical_m_s",
                 format!("{w}: allowed [-{MAX_VERTICAL_CURRENT_M_S}, {MAX_VERTICAL_CURRENT_M_S}] m/s"),
             ));
         }
+        self.validate_profile()?;
+        if let Some(g) = &self.gauss_markov {
+            validate_gauss_markov(g)?;
+        }
+        Ok(())
+    }
+
+    /// The profile's rows: depths increasing within range, speeds and directions in range.
+    fn validate_profile(&self) -> Result<(), ProgramError> {
         for (i, &[depth, v, d]) in self.profile.iter().enumerate() {
             let row = format!("profile[{i}]");
             if !(depth.is_finite() && (0.0..=MAX_PROFILE_DEPTH_M).contains(&depth)) {
-                return Err(bad(
+                return Err(bad_current(
                     &row,
                     format!("depth {depth}: allowed [0, {MAX_PROFILE_DEPTH_M}] m"),
                 ));
             }
             if i > 0 && depth <= self.profile[i - 1][0] {
-                return Err(bad(
+                return Err(bad_current(
                     &row,
                     format!(
                         "depth {depth}: the rows go by increasing depth (the row before is at {} m)",
@@ -165,37 +158,8 @@ impl Current {
                     ),
                 ));
             }
-            speed(&row, v)?;
-            direction(&row, d)?;
-        }
-        if let Some(g) = &self.gauss_markov {
-            let field = |name: &str| format!("gauss_markov.{name}");
-            if !(g.mu_per_s.is_finite() && g.mu_per_s > 0.0 && g.mu_per_s <= 10.0) {
-                return Err(bad(&field("mu_per_s"), format!("{}: allowed (0, 10] 1/s", g.mu_per_s)));
-            }
-            for (name, v) in [
-                ("speed_sigma", g.speed_sigma),
-                ("direction_sigma_deg", g.direction_sigma_deg),
-            ] {
-                if !(v.is_finite() && (0.0..=10.0).contains(&v)) {
-                    return Err(bad(&field(name), format!("{v}: allowed [0, 10]")));
-                }
-            }
-            speed(&field("min_speed_m_s"), g.min_speed_m_s)?;
-            speed(&field("max_speed_m_s"), g.max_speed_m_s)?;
-            if g.min_speed_m_s > g.max_speed_m_s {
-                return Err(bad(
-                    &field("min_speed_m_s"),
-                    format!("{}: above max_speed_m_s ({})", g.min_speed_m_s, g.max_speed_m_s),
-                ));
-            }
-            let change = g.max_direction_change_deg;
-            if !(change.is_finite() && (0.0..=180.0).contains(&change)) {
-                return Err(bad(
-                    &field("max_direction_change_deg"),
-                    format!("{change}: allowed [0, 180] deg"),
-                ));
-            }
+            check_speed(&row, v)?;
+            check_direction(&row, d)?;
         }
         Ok(())
     }
@@ -366,6 +330,65 @@ fn smooth(values: &[f64], t_s: f64) -> f64 {
     let (m0, m1) = (0.5 * (at(k + 1) - at(k - 1)), 0.5 * (at(k + 2) - at(k)));
     let (s2, s3) = (s * s, s * s * s);
     (2.0 * s3 - 3.0 * s2 + 1.0) * p0 + (s3 - 2.0 * s2 + s) * m0 + (-2.0 * s3 + 3.0 * s2) * p1 + (s3 - s2) * m1
+}
+
+/// A current's field that fails, named under `current.`.
+fn bad_current(field: &str, reason: String) -> ProgramError {
+    ProgramError {
+        field: format!("current.{field}"),
+        reason,
+    }
+}
+
+/// A current speed in [0, [`MAX_CURRENT_M_S`]] m/s.
+fn check_speed(field: &str, v: f64) -> Result<(), ProgramError> {
+    if !(v.is_finite() && (0.0..=MAX_CURRENT_M_S).contains(&v)) {
+        return Err(bad_current(field, format!("{v}: allowed [0, {MAX_CURRENT_M_S}] m/s")));
+    }
+    Ok(())
+}
+
+/// A direction in [-360, 360] deg.
+fn check_direction(field: &str, v: f64) -> Result<(), ProgramError> {
+    if !(v.is_finite() && v.abs() <= 360.0) {
+        return Err(bad_current(field, format!("{v}: allowed [-360, 360] deg")));
+    }
+    Ok(())
+}
+
+/// The Gauss–Markov variation's rates, spreads and bounds.
+fn validate_gauss_markov(g: &GaussMarkov) -> Result<(), ProgramError> {
+    let field = |name: &str| format!("gauss_markov.{name}");
+    if !(g.mu_per_s.is_finite() && g.mu_per_s > 0.0 && g.mu_per_s <= 10.0) {
+        return Err(bad_current(
+            &field("mu_per_s"),
+            format!("{}: allowed (0, 10] 1/s", g.mu_per_s),
+        ));
+    }
+    for (name, v) in [
+        ("speed_sigma", g.speed_sigma),
+        ("direction_sigma_deg", g.direction_sigma_deg),
+    ] {
+        if !(v.is_finite() && (0.0..=10.0).contains(&v)) {
+            return Err(bad_current(&field(name), format!("{v}: allowed [0, 10]")));
+        }
+    }
+    check_speed(&field("min_speed_m_s"), g.min_speed_m_s)?;
+    check_speed(&field("max_speed_m_s"), g.max_speed_m_s)?;
+    if g.min_speed_m_s > g.max_speed_m_s {
+        return Err(bad_current(
+            &field("min_speed_m_s"),
+            format!("{}: above max_speed_m_s ({})", g.min_speed_m_s, g.max_speed_m_s),
+        ));
+    }
+    let change = g.max_direction_change_deg;
+    if !(change.is_finite() && (0.0..=180.0).contains(&change)) {
+        return Err(bad_current(
+            &field("max_direction_change_deg"),
+            format!("{change}: allowed [0, 180] deg"),
+        ));
+    }
+    Ok(())
 }
 
 #[cfg(test)]

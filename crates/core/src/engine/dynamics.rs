@@ -211,11 +211,52 @@ impl Engine<'_> {
         } else {
             &[0.0; EXTRA_STATES]
         };
-        let g = &self.gains;
         let mut rates = [0.0; EXTRA_STATES];
         let mut setpoints = Setpoints::default();
+        let rudder = self.rudder_command(mode, state, extras, &mut rates, &mut setpoints);
+        let plane = self.plane_command(mode, state, extras, &mut rates, &mut setpoints);
+        let commanded = Controls {
+            rudder_rad: rudder,
+            stern_plane_rad: plane,
+            dorsal_rad: mode.dorsal_rad.clamp(-self.max_dorsal_rad, self.max_dorsal_rad),
+            thrust_fraction: self.leg_thrust.get(mode.leg).copied().unwrap_or(1.0),
+        };
+        let command = [commanded.rudder_rad, commanded.stern_plane_rad, commanded.dorsal_rad];
+        let mut actual = command;
+        for i in [SERVO_RUDDER, SERVO_PLANE, SERVO_DORSAL] {
+            let rate = self.rates_rad_s[i];
+            if rate > 0.0 {
+                actual[i] = extras[i];
+                rates[i] = ((command[i] - extras[i]) / self.servo_time_constant_s).clamp(-rate, rate);
+            }
+        }
+        Evaluation {
+            commanded,
+            actual: Controls {
+                rudder_rad: actual[0],
+                stern_plane_rad: actual[1],
+                dorsal_rad: actual[2],
+                thrust_fraction: commanded.thrust_fraction,
+            },
+            fraction: self.fraction(mode, t),
+            setpoints,
+            extra_rates: rates,
+        }
+    }
+
+    /// The rudder commanded (rad): held, or by the heading (a setpoint or the mission's line of sight) or the
+    /// yaw-rate autopilot, whose setpoints and integrator rates it writes.
+    fn rudder_command(
+        &self,
+        mode: &Mode,
+        state: &State,
+        extras: &[f64],
+        rates: &mut [f64; EXTRA_STATES],
+        setpoints: &mut Setpoints,
+    ) -> f64 {
+        let g = &self.gains;
         let (heading, r) = (state.attitude_rad.z, state.rate_rad_s.z);
-        let rudder = match mode.rudder {
+        match mode.rudder {
             RudderMode::Fixed(d) => d.clamp(-self.max_rudder_rad, self.max_rudder_rad),
             RudderMode::Heading(_) | RudderMode::Guidance => {
                 let sp = match mode.rudder {
@@ -257,7 +298,20 @@ impl Engine<'_> {
                 rates[INT_YAW_RATE] = out.integrator_rate;
                 out.output
             }
-        };
+        }
+    }
+
+    /// The stern planes commanded (rad): held, or by the pitch autopilot with its setpoint from a pitch, a depth
+    /// (its outer loop) or the mission's vertical guidance, whose setpoints and integrator rates it writes.
+    fn plane_command(
+        &self,
+        mode: &Mode,
+        state: &State,
+        extras: &[f64],
+        rates: &mut [f64; EXTRA_STATES],
+        setpoints: &mut Setpoints,
+    ) -> f64 {
+        let g = &self.gains;
         let (z, pitch, q) = (state.position_m.z, state.attitude_rad.y, state.rate_rad_s.y);
         let pitch_setpoint = match mode.plane {
             PlaneMode::Fixed(_) => None,
@@ -283,7 +337,7 @@ impl Engine<'_> {
                 Some(out.output)
             }
         };
-        let plane = match (mode.plane, pitch_setpoint) {
+        match (mode.plane, pitch_setpoint) {
             (PlaneMode::Fixed(d), _) => d.clamp(-self.max_rudder_rad, self.max_rudder_rad),
             (_, Some(sp)) => {
                 setpoints.pitch_rad = Some(sp);
@@ -301,33 +355,6 @@ impl Engine<'_> {
                 out.output
             }
             (_, None) => 0.0,
-        };
-        let commanded = Controls {
-            rudder_rad: rudder,
-            stern_plane_rad: plane,
-            dorsal_rad: mode.dorsal_rad.clamp(-self.max_dorsal_rad, self.max_dorsal_rad),
-            thrust_fraction: self.leg_thrust.get(mode.leg).copied().unwrap_or(1.0),
-        };
-        let command = [commanded.rudder_rad, commanded.stern_plane_rad, commanded.dorsal_rad];
-        let mut actual = command;
-        for i in [SERVO_RUDDER, SERVO_PLANE, SERVO_DORSAL] {
-            let rate = self.rates_rad_s[i];
-            if rate > 0.0 {
-                actual[i] = extras[i];
-                rates[i] = ((command[i] - extras[i]) / self.servo_time_constant_s).clamp(-rate, rate);
-            }
-        }
-        Evaluation {
-            commanded,
-            actual: Controls {
-                rudder_rad: actual[0],
-                stern_plane_rad: actual[1],
-                dorsal_rad: actual[2],
-                thrust_fraction: commanded.thrust_fraction,
-            },
-            fraction: self.fraction(mode, t),
-            setpoints,
-            extra_rates: rates,
         }
     }
 

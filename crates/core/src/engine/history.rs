@@ -61,6 +61,52 @@ pub struct Layout {
     mission: bool,
 }
 
+/// The state's columns after `time_s`: position, attitude, velocities, rates, speed and drift.
+const STATE_COLUMNS: [&str; 14] = [
+    "x_m",
+    "y_m",
+    "z_m",
+    "roll_deg",
+    "pitch_deg",
+    "heading_deg",
+    "u_m_s",
+    "v_m_s",
+    "w_m_s",
+    "p_deg_s",
+    "q_deg_s",
+    "r_deg_s",
+    "speed_m_s",
+    "drift_deg",
+];
+
+/// The controls' columns after the force groups: the planes, the commanded angles.
+const CONTROL_COLUMNS: [&str; 4] = [
+    "stern_plane_deg",
+    "rudder_cmd_deg",
+    "stern_plane_cmd_deg",
+    "dorsal_cmd_deg",
+];
+
+/// The autopilots' setpoints (absent where an autopilot is off).
+const SETPOINT_COLUMNS: [&str; 4] = [
+    "heading_setpoint_deg",
+    "yaw_rate_setpoint_deg_s",
+    "depth_setpoint_m",
+    "pitch_setpoint_deg",
+];
+
+/// A run in a current: the velocity through the water, the current and the track's direction.
+const CURRENT_COLUMNS: [&str; 8] = [
+    "u_r_m_s",
+    "v_r_m_s",
+    "w_r_m_s",
+    "current_north_m_s",
+    "current_east_m_s",
+    "current_down_m_s",
+    "course_deg",
+    "crab_deg",
+];
+
 impl Layout {
     /// The columns of `run`. The first are those of the constant-rudder turn (`rudder_deg`, `dorsal_deg` are the
     /// actual angles); commanded angles, setpoints and the fin fraction follow the force groups. An autopilot
@@ -75,22 +121,7 @@ impl Layout {
             })
         };
         add("time_s", Fixed(4));
-        for name in [
-            "x_m",
-            "y_m",
-            "z_m",
-            "roll_deg",
-            "pitch_deg",
-            "heading_deg",
-            "u_m_s",
-            "v_m_s",
-            "w_m_s",
-            "p_deg_s",
-            "q_deg_s",
-            "r_deg_s",
-            "speed_m_s",
-            "drift_deg",
-        ] {
+        for name in STATE_COLUMNS {
             add(name, Fixed(6));
         }
         add("rudder_deg", Shortest);
@@ -101,21 +132,11 @@ impl Layout {
                 add(&format!("{name}_{axis}"), Fixed(6));
             }
         }
-        for name in [
-            "stern_plane_deg",
-            "rudder_cmd_deg",
-            "stern_plane_cmd_deg",
-            "dorsal_cmd_deg",
-        ] {
+        for name in CONTROL_COLUMNS {
             add(name, Fixed(6));
         }
         add("fin_fraction", Fixed(4));
-        for name in [
-            "heading_setpoint_deg",
-            "yaw_rate_setpoint_deg_s",
-            "depth_setpoint_m",
-            "pitch_setpoint_deg",
-        ] {
+        for name in SETPOINT_COLUMNS {
             add(name, Optional(6));
         }
         // 6-DOF files add the vertical plane's loads at the end, so the columns of a 3-DOF file keep their places.
@@ -130,16 +151,7 @@ impl Layout {
         // A run in a current adds the velocity through the water, the current and the track's direction last.
         let current = run.maneuver.current.is_some();
         if current {
-            for name in [
-                "u_r_m_s",
-                "v_r_m_s",
-                "w_r_m_s",
-                "current_north_m_s",
-                "current_east_m_s",
-                "current_down_m_s",
-                "course_deg",
-                "crab_deg",
-            ] {
+            for name in CURRENT_COLUMNS {
                 add(name, Fixed(6));
             }
         }

@@ -666,6 +666,22 @@ impl Maneuver {
     /// Checks every number and the order of the time triggers, naming the first field that fails. Control
     /// angles are checked against the vehicle's limits by [`Maneuver::check_limits`].
     pub fn validate(&self) -> Result<(), ProgramError> {
+        self.validate_settings()?;
+        self.autopilot.gains.validate()?;
+        self.check_memory()?;
+        if self.steps.len() > MAX_STEPS {
+            return Err(bad("step", format!("{} steps: at most {MAX_STEPS}", self.steps.len())));
+        }
+        let mut last_time_s = 0.0;
+        for (i, step) in self.steps.iter().enumerate() {
+            self.validate_trigger(i, step, &mut last_time_s)?;
+            self.validate_commands(i, step)?;
+        }
+        Ok(())
+    }
+
+    /// The run's settings, its start, its water (current, seabed) and its mission.
+    fn validate_settings(&self) -> Result<(), ProgramError> {
         check_range("duration_s", self.duration_s, 1e-3, MAX_DURATION_S, "s")?;
         check_range("sample_rate_hz", self.sample_rate_hz, 0.01, MAX_SAMPLE_RATE_HZ, "Hz")?;
         check_range("tolerance", self.tolerance, 1e-12, 1e-2, "")?;
@@ -696,99 +712,102 @@ impl Maneuver {
                 ));
             }
         }
-        self.autopilot.gains.validate()?;
-        self.check_memory()?;
-        if self.steps.len() > MAX_STEPS {
-            return Err(bad("step", format!("{} steps: at most {MAX_STEPS}", self.steps.len())));
-        }
-        let mut last_time_s = 0.0;
-        for (i, step) in self.steps.iter().enumerate() {
-            let field = |name: &str| format!("step[{i}].{name}");
-            match step.when {
-                Trigger::TimeS(t) => {
-                    check_range(
-                        &field("when.time_s"),
-                        t,
-                        0.0,
-                        self.duration_s,
-                        "s (within the duration)",
-                    )?;
-                    if t < last_time_s {
-                        return Err(bad(
-                            field("when.time_s"),
-                            format!("{t} s is in the past: an earlier step fires at {last_time_s} s"),
-                        ));
-                    }
-                    last_time_s = t;
+        Ok(())
+    }
+
+    /// Step `i`'s trigger; a time trigger after the last one (`last_time_s`, advanced).
+    fn validate_trigger(&self, i: usize, step: &Step, last_time_s: &mut f64) -> Result<(), ProgramError> {
+        let field = |name: &str| format!("step[{i}].{name}");
+        match step.when {
+            Trigger::TimeS(t) => {
+                check_range(
+                    &field("when.time_s"),
+                    t,
+                    0.0,
+                    self.duration_s,
+                    "s (within the duration)",
+                )?;
+                if t < *last_time_s {
+                    return Err(bad(
+                        field("when.time_s"),
+                        format!("{t} s is in the past: an earlier step fires at {} s", *last_time_s),
+                    ));
                 }
-                Trigger::AfterS(t) => {
-                    check_range(&field("when.after_s"), t, 0.0, self.duration_s, "s")?;
-                    last_time_s += t;
-                }
-                Trigger::HeadingChangeDeg(v) => check_range(&field("when.heading_change_deg"), v, -1e5, 1e5, "deg")?,
-                Trigger::PitchDeg(v) => check_range(&field("when.pitch_deg"), v, -89.0, 89.0, "deg")?,
-                Trigger::DepthM(v) => check_range(&field("when.depth_m"), v, 0.0, 11_000.0, "m")?,
-                Trigger::YawRateDegS(v) => check_range(&field("when.yaw_rate_deg_s"), v, -360.0, 360.0, "deg/s")?,
-                Trigger::PitchRateDegS(v) => check_range(&field("when.pitch_rate_deg_s"), v, -360.0, 360.0, "deg/s")?,
-                Trigger::YawRateSteady {
+                *last_time_s = t;
+            }
+            Trigger::AfterS(t) => {
+                check_range(&field("when.after_s"), t, 0.0, self.duration_s, "s")?;
+                *last_time_s += t;
+            }
+            Trigger::HeadingChangeDeg(v) => check_range(&field("when.heading_change_deg"), v, -1e5, 1e5, "deg")?,
+            Trigger::PitchDeg(v) => check_range(&field("when.pitch_deg"), v, -89.0, 89.0, "deg")?,
+            Trigger::DepthM(v) => check_range(&field("when.depth_m"), v, 0.0, 11_000.0, "m")?,
+            Trigger::YawRateDegS(v) => check_range(&field("when.yaw_rate_deg_s"), v, -360.0, 360.0, "deg/s")?,
+            Trigger::PitchRateDegS(v) => check_range(&field("when.pitch_rate_deg_s"), v, -360.0, 360.0, "deg/s")?,
+            Trigger::YawRateSteady {
+                tolerance_deg_s2,
+                min_s,
+            } => {
+                check_range(
+                    &field("when.yaw_rate_steady.tolerance_deg_s2"),
                     tolerance_deg_s2,
-                    min_s,
-                } => {
-                    check_range(
-                        &field("when.yaw_rate_steady.tolerance_deg_s2"),
-                        tolerance_deg_s2,
-                        1e-9,
-                        100.0,
-                        "deg/s²",
-                    )?;
-                    check_range(&field("when.yaw_rate_steady.min_s"), min_s, 0.0, self.duration_s, "s")?;
-                }
-                Trigger::LegStarted(k) => {
-                    let legs = self.waypoints.len().saturating_sub(1);
-                    if k >= legs {
-                        return Err(bad(
-                            field("when.leg_started"),
-                            format!("{k}: the mission has {legs} legs (0 to {})", legs.saturating_sub(1)),
-                        ));
-                    }
-                }
-                Trigger::OnPath {
-                    cross_track_m,
-                    heading_deg,
-                } => {
-                    if self.waypoints.is_empty() {
-                        return Err(bad(field("when.on_path"), "needs a mission: give [[waypoint]] entries"));
-                    }
-                    check_range(&field("when.on_path.cross_track_m"), cross_track_m, 1e-3, 1000.0, "m")?;
-                    check_range(&field("when.on_path.heading_deg"), heading_deg, 1e-3, 180.0, "deg")?;
+                    1e-9,
+                    100.0,
+                    "deg/s²",
+                )?;
+                check_range(&field("when.yaw_rate_steady.min_s"), min_s, 0.0, self.duration_s, "s")?;
+            }
+            Trigger::LegStarted(k) => {
+                let legs = self.waypoints.len().saturating_sub(1);
+                if k >= legs {
+                    return Err(bad(
+                        field("when.leg_started"),
+                        format!("{k}: the mission has {legs} legs (0 to {})", legs.saturating_sub(1)),
+                    ));
                 }
             }
-            if step.when.is_vertical() && self.dof() == Dof::Three {
-                return Err(bad(field("when"), "a pitch or depth trigger needs dof = 6"));
-            }
-            if self.dof() == Dof::Three {
-                if let Some(plane) = step.plane {
-                    return Err(bad(field(plane.field().0), "the vertical plane needs dof = 6"));
+            Trigger::OnPath {
+                cross_track_m,
+                heading_deg,
+            } => {
+                if self.waypoints.is_empty() {
+                    return Err(bad(field("when.on_path"), "needs a mission: give [[waypoint]] entries"));
                 }
+                check_range(&field("when.on_path.cross_track_m"), cross_track_m, 1e-3, 1000.0, "m")?;
+                check_range(&field("when.on_path.heading_deg"), heading_deg, 1e-3, 180.0, "deg")?;
             }
-            let (rudder, plane) = (
-                step.rudder.map(RudderCommand::field),
-                step.plane.map(PlaneCommand::field),
-            );
-            for (name, value) in rudder
-                .into_iter()
-                .chain(plane)
-                .chain(step.dorsal_angle_deg.map(|v| ("dorsal_angle_deg", v)))
-            {
-                let (min, max, unit) = match name {
-                    "heading_hold_deg" => (-1e5, 1e5, "deg"),
-                    "yaw_rate_hold_deg_s" => (-90.0, 90.0, "deg/s"),
-                    "depth_hold_m" => (0.0, 11_000.0, "m"),
-                    "pitch_hold_deg" => (-60.0, 60.0, "deg"),
-                    _ => (-90.0, 90.0, "deg"),
-                };
-                check_range(&field(name), value, min, max, unit)?;
+        }
+        Ok(())
+    }
+
+    /// Step `i`'s commands: in range, and the vertical plane's only in 6-DOF.
+    fn validate_commands(&self, i: usize, step: &Step) -> Result<(), ProgramError> {
+        let field = |name: &str| format!("step[{i}].{name}");
+        if step.when.is_vertical() && self.dof() == Dof::Three {
+            return Err(bad(field("when"), "a pitch or depth trigger needs dof = 6"));
+        }
+        if self.dof() == Dof::Three {
+            if let Some(plane) = step.plane {
+                return Err(bad(field(plane.field().0), "the vertical plane needs dof = 6"));
             }
+        }
+        let (rudder, plane) = (
+            step.rudder.map(RudderCommand::field),
+            step.plane.map(PlaneCommand::field),
+        );
+        for (name, value) in rudder
+            .into_iter()
+            .chain(plane)
+            .chain(step.dorsal_angle_deg.map(|v| ("dorsal_angle_deg", v)))
+        {
+            let (min, max, unit) = match name {
+                "heading_hold_deg" => (-1e5, 1e5, "deg"),
+                "yaw_rate_hold_deg_s" => (-90.0, 90.0, "deg/s"),
+                "depth_hold_m" => (0.0, 11_000.0, "m"),
+                "pitch_hold_deg" => (-60.0, 60.0, "deg"),
+                _ => (-90.0, 90.0, "deg"),
+            };
+            check_range(&field(name), value, min, max, unit)?;
         }
         Ok(())
     }

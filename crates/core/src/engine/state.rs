@@ -72,6 +72,20 @@ pub(super) struct StepStart {
     pub(super) rejected_last: bool,
 }
 
+impl StepStart {
+    /// The start of accepted step `step`.
+    fn of<const N: usize>(step: &DenseStep<N>) -> Self {
+        let mut y = [0.0; MAX_STATES];
+        y[..N].copy_from_slice(&step.start);
+        Self {
+            y,
+            h: step.stepper.h,
+            previous_err: step.stepper.previous_err,
+            rejected_last: step.stepper.rejected_last,
+        }
+    }
+}
+
 /// A run in progress, resumable: advanced segment by segment to any time, and taken back to a checkpoint where the
 /// program changes (a command at the playhead), so that the result equals running the changed program in one go.
 /// The engine's integration state; the vehicle, models and maneuver are handed to each call.
@@ -115,60 +129,8 @@ impl RunState {
             .map(Arc::new);
         let engine = Engine::new(vehicle, models, maneuver, current.clone());
         let fin0 = if vehicle.dorsal_fin.deployed { 1.0 } else { 0.0 };
-        let speed = maneuver
-            .initial
-            .speed_m_s
-            .unwrap_or_else(|| models.nearest(fin0).steady_speed_m_s());
-        let mut initial = State::straight(speed);
-        initial.attitude_rad.z = engine.heading0_rad;
-        if engine.dof == Dof::Six {
-            initial.position_m.z = depth0;
-            if engine.surface_clearance(&initial) <= 0.0 {
-                return Err(ProgramError {
-                    field: "initial.depth_m".into(),
-                    reason: format!(
-                        "{depth0} m: the hull (radius {:.3} m) breaks the surface; start deeper",
-                        engine.hull_radius_m
-                    ),
-                }
-                .into());
-            }
-            if let Some(seabed) = maneuver.seabed_depth_m {
-                if seabed - depth0 <= engine.hull_radius_m {
-                    return Err(ProgramError {
-                        field: "seabed_depth_m".into(),
-                        reason: format!("{seabed} m: the vehicle starts at {depth0} m, on or below it"),
-                    }
-                    .into());
-                }
-            }
-        }
-        let mode = Mode {
-            leg: 0,
-            rudder: if maneuver.mission().is_some() {
-                RudderMode::Guidance
-            } else if maneuver.heading_hold_at_start() {
-                RudderMode::Heading(engine.heading0_rad)
-            } else {
-                RudderMode::Fixed(0.0)
-            },
-            plane: if maneuver.depth_hold_at_start() && engine.steers_depth() {
-                PlaneMode::Guidance
-            } else if maneuver.depth_hold_at_start() {
-                PlaneMode::Depth(engine.leg_depth_m(0).unwrap_or(depth0))
-            } else {
-                PlaneMode::Fixed(0.0)
-            },
-            // A fin that is never erected has no angle to show.
-            dorsal_rad: if fin0 > 0.0 || maneuver.steps.iter().any(|s| s.dorsal.is_some()) {
-                rad_from_deg(vehicle.dorsal_fin.angle_deg)
-            } else {
-                0.0
-            },
-            deploy_from: fin0,
-            deploy_target: fin0,
-            deploy_start_s: 0.0,
-        };
+        let initial = initial_state(&engine, models, maneuver, fin0, depth0)?;
+        let mode = initial_mode(&engine, vehicle, maneuver, fin0, depth0);
         let mut y = match engine.dof {
             Dof::Three => initial.to_array3().to_vec(),
             Dof::Six => initial.to_array6().to_vec(),
@@ -640,6 +602,23 @@ impl RunState {
         (segment_end, armed)
     }
 
+    /// The error of a run that, by `time_s`, holds more than one run may ([`MAX_RUN_BYTES`]).
+    fn memory_error(&self, maneuver: &Maneuver, time_s: f64) -> RunError {
+        ProgramError {
+            field: "sample_rate_hz".into(),
+            reason: format!(
+                "{} Hz: by t = {time_s:.1} s the run holds more than one run may ({:.0} MB: {} samples, {} \
+                 integrator steps); lower the sample rate, or loosen `tolerance` ({:e})",
+                short_number(maneuver.sample_rate_hz),
+                MAX_RUN_BYTES / 1e6,
+                self.samples.len(),
+                self.trajectory.len(),
+                maneuver.tolerance
+            ),
+        }
+        .into()
+    }
+
     /// Integrates one segment from the current time to `segment_end`, keeping its pieces and samples, stopping at
     /// the earliest watched crossing; returns where it ended and what fired.
     pub(super) fn integrate<const N: usize>(
@@ -656,26 +635,10 @@ impl RunState {
         let duration = maneuver.duration_s;
         let sample_count = (duration / interval - 1e-9).ceil().max(0.0) as usize + 1;
         let sample_time = |i: usize| (i as f64 * interval).min(duration);
-        let integrator = DormandPrince {
-            tolerances: Tolerances {
-                absolute: maneuver.tolerance,
-                relative: maneuver.tolerance,
-            },
-            state_limit: 1e7,
-            ..Default::default()
-        };
+        let integrator = integrator_for(maneuver);
         let mode = self.mode;
-        let cursor = self.cursor;
-        let watch_value = |watch: Watch, time: f64, y: &[f64; N]| -> f64 {
-            match watch {
-                Watch::Step => engine
-                    .trigger_value(&maneuver.steps[cursor].when, &mode, time, y)
-                    .expect("a state trigger"),
-                Watch::Broach => engine.surface_clearance(&engine.state_of(y)),
-                Watch::Seabed(depth) => seabed_gap(engine, &engine.state_of(y), depth),
-                Watch::Waypoint => engine.leg_gap(&mode, &engine.state_of(y)),
-            }
-        };
+        let trigger = maneuver.steps.get(self.cursor).map(|s| &s.when);
+        let watch_value = |watch: Watch, time: f64, y: &[f64; N]| watched(engine, &mode, trigger, watch, time, y);
         // Controls that cannot change within the segment are evaluated once (the same numbers `evaluate` gives).
         let held = engine
             .holds_controls::<N>(&mode)
@@ -701,56 +664,15 @@ impl RunState {
             &engine.error_weights::<N>(&mode),
             &mut self.stats,
             |step: &DenseStep<N>| {
-                // Events in this step: the earliest crossing wins.
-                let mut stop_at: Option<(Watch, f64)> = None;
-                for (watch, g_start) in watches.iter_mut() {
-                    let g_end = watch_value(*watch, step.end_s(), &step.end);
-                    let crossed = match watch {
-                        Watch::Step => (*g_start != 0.0 && g_start.signum() != g_end.signum()) || g_end == 0.0,
-                        _ => g_end <= 0.0,
-                    };
-                    if crossed {
-                        let te = if g_end == 0.0 {
-                            step.end_s()
-                        } else {
-                            illinois(
-                                |time| watch_value(*watch, time, &step.state_at(time)),
-                                step.start_s,
-                                step.end_s(),
-                                *g_start,
-                                g_end,
-                            )
-                        };
-                        if stop_at.is_none_or(|(_, t0)| te < t0) {
-                            stop_at = Some((*watch, te));
-                        }
-                    }
-                    *g_start = g_end;
-                }
+                let stop_at = earliest_crossing(&mut watches, step, &watch_value);
                 let until = stop_at.map_or(step.end_s(), |(_, te)| te);
-                let s = engine.state_of(&step.end);
-                if s.speed_m_s() > MAX_PLAUSIBLE_SPEED_M_S || s.velocity_m_s.x < 0.0 {
-                    diverged = Some(IntegrationError::Diverged {
-                        time_s: step.start_s,
-                        state: engine.state_of(&step.start).to_array6().to_vec(),
-                        reason: if s.velocity_m_s.x < 0.0 {
-                            "surge reversed".into()
-                        } else {
-                            "speed above 20 m/s".into()
-                        },
-                    });
+                if let Some(error) = implausible(engine, step) {
+                    diverged = Some(error);
                     return StepVerdict::StopAt(step.start_s);
                 }
                 trajectory.push(step, v, until);
                 if let Some(starts) = step_starts.as_mut() {
-                    let mut y = [0.0; MAX_STATES];
-                    y[..N].copy_from_slice(&step.start);
-                    starts.push(StepStart {
-                        y,
-                        h: step.stepper.h,
-                        previous_err: step.stepper.previous_err,
-                        rejected_last: step.stepper.rejected_last,
-                    });
+                    starts.push(StepStart::of(step));
                 }
                 let slack = 1e-12 * step.size_s;
                 while *next_sample < sample_count && sample_time(*next_sample) <= until + slack {
@@ -779,22 +701,164 @@ impl RunState {
             return Err(error.into());
         }
         if let Some(time_s) = over_memory {
+            return Err(self.memory_error(maneuver, time_s));
+        }
+        Ok((end, fired))
+    }
+}
+
+/// The state a run starts from: straight ahead at the maneuver's speed (the steady speed of the fin's starting
+/// state where none is given), on its heading and, in 6-DOF, at its depth, which must leave the hull under the
+/// surface and above the seabed.
+fn initial_state(
+    engine: &Engine,
+    models: &FinnedModel,
+    maneuver: &Maneuver,
+    fin0: f64,
+    depth0: f64,
+) -> Result<State, RunError> {
+    let speed = maneuver
+        .initial
+        .speed_m_s
+        .unwrap_or_else(|| models.nearest(fin0).steady_speed_m_s());
+    let mut initial = State::straight(speed);
+    initial.attitude_rad.z = engine.heading0_rad;
+    if engine.dof == Dof::Six {
+        initial.position_m.z = depth0;
+        if engine.surface_clearance(&initial) <= 0.0 {
             return Err(ProgramError {
-                field: "sample_rate_hz".into(),
+                field: "initial.depth_m".into(),
                 reason: format!(
-                    "{} Hz: by t = {time_s:.1} s the run holds more than one run may ({:.0} MB: {} samples, {} \
-                     integrator steps); lower the sample rate, or loosen `tolerance` ({:e})",
-                    short_number(maneuver.sample_rate_hz),
-                    MAX_RUN_BYTES / 1e6,
-                    self.samples.len(),
-                    self.trajectory.len(),
-                    maneuver.tolerance
+                    "{depth0} m: the hull (radius {:.3} m) breaks the surface; start deeper",
+                    engine.hull_radius_m
                 ),
             }
             .into());
         }
-        Ok((end, fired))
+        if let Some(seabed) = maneuver.seabed_depth_m {
+            if seabed - depth0 <= engine.hull_radius_m {
+                return Err(ProgramError {
+                    field: "seabed_depth_m".into(),
+                    reason: format!("{seabed} m: the vehicle starts at {depth0} m, on or below it"),
+                }
+                .into());
+            }
+        }
     }
+    Ok(initial)
+}
+
+/// The controls' modes a run starts in: the mission's guidance, or the heading and depth autopilots where they are
+/// on at the start, else the surfaces at zero; the fin at its starting state and angle.
+fn initial_mode(engine: &Engine, vehicle: &Vehicle, maneuver: &Maneuver, fin0: f64, depth0: f64) -> Mode {
+    Mode {
+        leg: 0,
+        rudder: if maneuver.mission().is_some() {
+            RudderMode::Guidance
+        } else if maneuver.heading_hold_at_start() {
+            RudderMode::Heading(engine.heading0_rad)
+        } else {
+            RudderMode::Fixed(0.0)
+        },
+        plane: if maneuver.depth_hold_at_start() && engine.steers_depth() {
+            PlaneMode::Guidance
+        } else if maneuver.depth_hold_at_start() {
+            PlaneMode::Depth(engine.leg_depth_m(0).unwrap_or(depth0))
+        } else {
+            PlaneMode::Fixed(0.0)
+        },
+        // A fin that is never erected has no angle to show.
+        dorsal_rad: if fin0 > 0.0 || maneuver.steps.iter().any(|s| s.dorsal.is_some()) {
+            rad_from_deg(vehicle.dorsal_fin.angle_deg)
+        } else {
+            0.0
+        },
+        deploy_from: fin0,
+        deploy_target: fin0,
+        deploy_start_s: 0.0,
+    }
+}
+
+/// The integrator of a maneuver: Dormand–Prince at its tolerance (absolute and relative).
+fn integrator_for(maneuver: &Maneuver) -> DormandPrince {
+    DormandPrince {
+        tolerances: Tolerances {
+            absolute: maneuver.tolerance,
+            relative: maneuver.tolerance,
+        },
+        state_limit: 1e7,
+        ..Default::default()
+    }
+}
+
+/// The value of a watched function at `time` with state `y`, zero at its crossing: the next step's state trigger
+/// (`trigger`), the hull's clearance of the surface or of the seabed, the distance left on the mission's leg.
+fn watched<const N: usize>(
+    engine: &Engine,
+    mode: &Mode,
+    trigger: Option<&Trigger>,
+    watch: Watch,
+    time: f64,
+    y: &[f64; N],
+) -> f64 {
+    match watch {
+        Watch::Step => engine
+            .trigger_value(trigger.expect("a step is next"), mode, time, y)
+            .expect("a state trigger"),
+        Watch::Broach => engine.surface_clearance(&engine.state_of(y)),
+        Watch::Seabed(depth) => seabed_gap(engine, &engine.state_of(y), depth),
+        Watch::Waypoint => engine.leg_gap(mode, &engine.state_of(y)),
+    }
+}
+
+/// The earliest of the watched crossings within `step` (each watch's value at the step's start in `watches`,
+/// advanced to its end), located by the Illinois root finder on the dense output; `None` where none crosses.
+fn earliest_crossing<const N: usize, F: Fn(Watch, f64, &[f64; N]) -> f64>(
+    watches: &mut [(Watch, f64)],
+    step: &DenseStep<N>,
+    value: &F,
+) -> Option<(Watch, f64)> {
+    let mut stop_at: Option<(Watch, f64)> = None;
+    for (watch, g_start) in watches.iter_mut() {
+        let g_end = value(*watch, step.end_s(), &step.end);
+        let crossed = match watch {
+            Watch::Step => (*g_start != 0.0 && g_start.signum() != g_end.signum()) || g_end == 0.0,
+            _ => g_end <= 0.0,
+        };
+        if crossed {
+            let te = if g_end == 0.0 {
+                step.end_s()
+            } else {
+                illinois(
+                    |time| value(*watch, time, &step.state_at(time)),
+                    step.start_s,
+                    step.end_s(),
+                    *g_start,
+                    g_end,
+                )
+            };
+            if stop_at.is_none_or(|(_, t0)| te < t0) {
+                stop_at = Some((*watch, te));
+            }
+        }
+        *g_start = g_end;
+    }
+    stop_at
+}
+
+/// The divergence of a step that ends beyond a plausible speed ([`MAX_PLAUSIBLE_SPEED_M_S`]) or with the surge
+/// reversed; `None` for a plausible one.
+fn implausible<const N: usize>(engine: &Engine, step: &DenseStep<N>) -> Option<IntegrationError> {
+    let s = engine.state_of(&step.end);
+    (s.speed_m_s() > MAX_PLAUSIBLE_SPEED_M_S || s.velocity_m_s.x < 0.0).then(|| IntegrationError::Diverged {
+        time_s: step.start_s,
+        state: engine.state_of(&step.start).to_array6().to_vec(),
+        reason: if s.velocity_m_s.x < 0.0 {
+            "surge reversed".into()
+        } else {
+            "speed above 20 m/s".into()
+        },
+    })
 }
 
 /// An integrator that ran out of steps blames the maneuver's `tolerance` (a tight one, in range, can need more

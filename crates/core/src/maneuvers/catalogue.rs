@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use super::error::{ParameterError, StandardError};
 use super::keywords::{KeywordError, Keywords, RunOptions};
-use super::standard::{LabelledRun, MetricRow, Scalar, Slider, StandardManeuver};
+use super::standard::{LabControls, LabelledRun, MetricRow, Scalar, Slider, StandardManeuver, Studied, Swept};
 use crate::engine::program::{Maneuver, ProgramError, VehicleChoice};
 use crate::engine::RunResult;
 use crate::model::motion::Dof;
@@ -132,21 +132,21 @@ macro_rules! catalogue {
                 }
             }
 
-            /// The parameters a sweep may vary besides the rudder ([`StandardManeuver::SWEPT`]).
+            /// The parameters a sweep may vary besides the rudder ([`Swept::SWEPT`]).
             pub fn swept(&self) -> &'static [&'static str] {
                 match self {
-                    $(Standard::$variant(_) => <$spec as StandardManeuver>::SWEPT,)+
+                    $(Standard::$variant(_) => <$spec as Swept>::SWEPT,)+
                 }
             }
 
-            /// Sets a parameter ([`StandardManeuver::set_parameter`]).
+            /// Sets a parameter ([`Swept::set_parameter`]).
             pub fn set_parameter(&mut self, field: &str, value: f64) -> Result<(), ParameterError> {
                 match self {
                     $(Standard::$variant(p) => p.set_parameter(field, value),)+
                 }
             }
 
-            /// The value of a swept parameter ([`StandardManeuver::parameter`]).
+            /// The value of a swept parameter ([`Swept::parameter`]).
             pub fn parameter(&self, field: &str) -> Option<f64> {
                 match self {
                     $(Standard::$variant(p) => p.parameter(field),)+
@@ -160,38 +160,38 @@ macro_rules! catalogue {
                 }
             }
 
-            /// The outputs a study of it measures ([`StandardManeuver::STUDIED`]).
+            /// The outputs a study of it measures ([`Studied::STUDIED`]).
             pub fn studied(&self) -> &'static [(&'static str, &'static str)] {
                 match self {
-                    $(Standard::$variant(_) => <$spec as StandardManeuver>::STUDIED,)+
+                    $(Standard::$variant(_) => <$spec as Studied>::STUDIED,)+
                 }
             }
 
-            /// The maneuver named `key` as a study measures it at `rudder_deg` ([`StandardManeuver::studied_at`]).
+            /// The maneuver named `key` as a study measures it at `rudder_deg` ([`Studied::studied_at`]).
             pub fn studied_at(key: &str, rudder_deg: f64) -> Option<Self> {
                 $(
                     if key == <$spec as StandardManeuver>::KEY {
-                        return <$spec as StandardManeuver>::studied_at(rudder_deg).map(Standard::$variant);
+                        return <$spec as Studied>::studied_at(rudder_deg).map(Standard::$variant);
                     }
                 )+
                 None
             }
 
-            /// The lab's sliders ([`StandardManeuver::sliders`]).
+            /// The lab's sliders ([`LabControls::sliders`]).
             pub fn sliders(&self) -> Vec<Slider> {
                 match self {
                     $(Standard::$variant(p) => p.sliders(),)+
                 }
             }
 
-            /// Sets a slider's parameter ([`StandardManeuver::set_slider`]).
+            /// Sets a slider's parameter ([`LabControls::set_slider`]).
             pub fn set_slider(&mut self, index: usize, value: f64) {
                 match self {
                     $(Standard::$variant(p) => p.set_slider(index, value),)+
                 }
             }
 
-            /// The metrics known so far of a run in progress ([`StandardManeuver::live_rows`]).
+            /// The metrics known so far of a run in progress ([`LabControls::live_rows`]).
             pub fn live_rows(&self, run: &RunResult) -> Vec<MetricRow> {
                 match self {
                     $(Standard::$variant(p) => p.live_rows(run),)+
@@ -285,12 +285,12 @@ impl Standard {
         self.run_program(&simulator, &options.apply(program))
     }
 
-    /// The keys of the maneuvers a sweep may run (those with [`StandardManeuver::SWEPT`] parameters).
+    /// The keys of the maneuvers a sweep may run (those with [`Swept::SWEPT`] parameters).
     pub fn swept_keys() -> Vec<&'static str> {
         Self::keys_where(|s| !s.swept().is_empty())
     }
 
-    /// The keys of the maneuvers a study may measure (those with [`StandardManeuver::STUDIED`] outputs).
+    /// The keys of the maneuvers a study may measure (those with [`Studied::STUDIED`] outputs).
     pub fn studied_keys() -> Vec<&'static str> {
         Self::keys_where(|s| !s.studied().is_empty())
     }

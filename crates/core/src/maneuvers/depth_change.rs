@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use super::error::ParameterError;
 use super::keywords::{Keywords, RunOptions};
-use super::standard::{LabelledRun, MetricRow, Slider, StandardManeuver};
+use super::standard::{LabControls, LabelledRun, MetricRow, Slider, StandardManeuver, Studied, Swept};
 use super::summary::{live_value, row, Summary};
 use super::turn::check_duration;
 use crate::engine::program::{Maneuver, Step, Trigger, VehicleChoice};
@@ -175,6 +175,7 @@ impl StandardManeuver for DepthChangeSpec {
             sample_rate_hz: options.sample_rate_hz,
         })
     }
+
     type Metrics = DepthChangeMetrics;
 
     fn check(&self, vehicle: &Vehicle) -> Result<(), ParameterError> {
@@ -234,6 +235,18 @@ impl StandardManeuver for DepthChangeSpec {
         s.finish()
     }
 
+    /// A depth change is always 6-DOF.
+    fn set_run_settings(&mut self, _dof: Dof, sample_rate_hz: f64) {
+        self.sample_rate_hz = sample_rate_hz;
+    }
+
+    fn adopt(&mut self, maneuver: &Maneuver) {
+        self.from_m = maneuver.initial.depth_m;
+        self.sample_rate_hz = maneuver.sample_rate_hz;
+    }
+}
+
+impl LabControls for DepthChangeSpec {
     fn sliders(&self) -> Vec<Slider> {
         vec![
             Slider::new("new depth (m)", self.to_m, 1.0..=100.0),
@@ -258,14 +271,8 @@ impl StandardManeuver for DepthChangeSpec {
             row("largest pitch", live_value(Some(m.max_pitch_deg), "deg")),
         ]
     }
-
-    /// A depth change is always 6-DOF.
-    fn set_run_settings(&mut self, _dof: Dof, sample_rate_hz: f64) {
-        self.sample_rate_hz = sample_rate_hz;
-    }
-
-    fn adopt(&mut self, maneuver: &Maneuver) {
-        self.from_m = maneuver.initial.depth_m;
-        self.sample_rate_hz = maneuver.sample_rate_hz;
-    }
 }
+
+impl Swept for DepthChangeSpec {}
+
+impl Studied for DepthChangeSpec {}

@@ -20,4 +20,4 @@ pub mod zigzag;
 
 pub use catalogue::{Standard, StandardOutcome};
 pub use error::{ParameterError, StandardError};
-pub use standard::{LabelledRun, Scalar, ScalarValue, StandardManeuver};
+pub use standard::{LabControls, LabelledRun, Scalar, ScalarValue, StandardManeuver, Studied, Swept};

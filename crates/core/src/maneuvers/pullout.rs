@@ -7,7 +7,10 @@ use serde::{Deserialize, Serialize};
 
 use super::error::ParameterError;
 use super::keywords::{Keywords, RunOptions};
-use super::standard::{unknown_parameter, with_settings_of, LabelledRun, MetricRow, Scalar, Slider, StandardManeuver};
+use super::standard::{
+    unknown_parameter, with_settings_of, LabControls, LabelledRun, MetricRow, Scalar, Slider, StandardManeuver,
+    Studied, Swept,
+};
 use super::summary::{live_value, row, Summary};
 use super::turn::{check_duration, check_rudder};
 use crate::analysis::stability::HorizontalStability;
@@ -181,6 +184,7 @@ impl StandardManeuver for PulloutSpec {
             sample_rate_hz: options.sample_rate_hz,
         })
     }
+
     type Metrics = PulloutReport;
 
     fn check(&self, vehicle: &Vehicle) -> Result<(), ParameterError> {
@@ -276,6 +280,25 @@ impl StandardManeuver for PulloutSpec {
         s.finish()
     }
 
+    fn set_run_settings(&mut self, dof: Dof, sample_rate_hz: f64) {
+        self.dof = dof;
+        self.sample_rate_hz = sample_rate_hz;
+    }
+
+    /// The starboard turn's pull-out (a sweep runs no port companion).
+    fn scalars(&self, primary: &RunResult) -> Vec<Scalar> {
+        let m = PulloutMetrics::from_run(primary, self);
+        vec![
+            Scalar::number("yaw_rate_steady_deg_s", m.yaw_rate_steady_deg_s),
+            Scalar::number("yaw_rate_after_10s_deg_s", m.yaw_rate_after_10s_deg_s),
+            Scalar::number("residual_yaw_rate_deg_s", m.residual_yaw_rate_deg_s),
+            Scalar::number("decay_time_constant_s", m.decay_time_constant_s),
+            Scalar::flag("stable", m.stable),
+        ]
+    }
+}
+
+impl LabControls for PulloutSpec {
     fn sliders(&self) -> Vec<Slider> {
         vec![
             Slider::new("rudder (deg)", self.rudder_deg, -30.0..=30.0),
@@ -315,12 +338,9 @@ impl StandardManeuver for PulloutSpec {
             ),
         ]
     }
+}
 
-    fn set_run_settings(&mut self, dof: Dof, sample_rate_hz: f64) {
-        self.dof = dof;
-        self.sample_rate_hz = sample_rate_hz;
-    }
-
+impl Swept for PulloutSpec {
     const SWEPT: &'static [&'static str] = &["turn_duration_s", "after_s"];
 
     fn set_parameter(&mut self, field: &str, value: f64) -> Result<(), ParameterError> {
@@ -340,16 +360,6 @@ impl StandardManeuver for PulloutSpec {
             _ => None,
         }
     }
-
-    /// The starboard turn's pull-out (a sweep runs no port companion).
-    fn scalars(&self, primary: &RunResult) -> Vec<Scalar> {
-        let m = PulloutMetrics::from_run(primary, self);
-        vec![
-            Scalar::number("yaw_rate_steady_deg_s", m.yaw_rate_steady_deg_s),
-            Scalar::number("yaw_rate_after_10s_deg_s", m.yaw_rate_after_10s_deg_s),
-            Scalar::number("residual_yaw_rate_deg_s", m.residual_yaw_rate_deg_s),
-            Scalar::number("decay_time_constant_s", m.decay_time_constant_s),
-            Scalar::flag("stable", m.stable),
-        ]
-    }
 }
+
+impl Studied for PulloutSpec {}

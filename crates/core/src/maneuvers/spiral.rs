@@ -7,7 +7,9 @@ use serde::{Deserialize, Serialize};
 
 use super::error::ParameterError;
 use super::keywords::{Keywords, RunOptions};
-use super::standard::{with_settings_of, LabelledRun, MetricRow, Slider, StandardManeuver};
+use super::standard::{
+    with_settings_of, LabControls, LabelledRun, MetricRow, Slider, StandardManeuver, Studied, Swept,
+};
 use super::summary::{live_value, Summary};
 use super::turn::check_rudder;
 use crate::engine::limits::MAX_DURATION_S;
@@ -188,6 +190,7 @@ impl StandardManeuver for SpiralSpec {
             sample_rate_hz: options.sample_rate_hz,
         })
     }
+
     type Metrics = SpiralReport;
 
     fn check(&self, vehicle: &Vehicle) -> Result<(), ParameterError> {
@@ -280,6 +283,13 @@ impl StandardManeuver for SpiralSpec {
         s.finish()
     }
 
+    fn set_run_settings(&mut self, dof: Dof, sample_rate_hz: f64) {
+        self.dof = dof;
+        self.sample_rate_hz = sample_rate_hz;
+    }
+}
+
+impl LabControls for SpiralSpec {
     fn sliders(&self) -> Vec<Slider> {
         let largest = self.rudder_deg.iter().fold(0.0f64, |m, d| m.max(d.abs()));
         let step = self
@@ -320,12 +330,11 @@ impl StandardManeuver for SpiralSpec {
             })
             .collect()
     }
-
-    fn set_run_settings(&mut self, dof: Dof, sample_rate_hz: f64) {
-        self.dof = dof;
-        self.sample_rate_hz = sample_rate_hz;
-    }
 }
+
+impl Swept for SpiralSpec {}
+
+impl Studied for SpiralSpec {}
 
 /// A spiral's first-branch rudder angles from a text (deg): `START:STOP:STEP` in either direction (STEP > 0 walks
 /// from START towards STOP, both ends included) or a comma list; at least two angles. The error says what is wrong.

@@ -24,10 +24,13 @@ pub struct LabelledRun {
 }
 
 /// A standard maneuver: typed parameters (serde: the `[standard]` table of a maneuver file), the program they
-/// build, the runs it takes, its metrics (serialised: the subcommand's `--json` keys) and its text summary.
+/// build, the runs it takes, its metrics (serialised: the subcommand's `--json` keys, and as named scalars) and its
+/// text summary. What the lab, the sweep and the studies ask besides are the capabilities [`LabControls`],
+/// [`Swept`] and [`Studied`], which the catalogue requires of every maneuver (an empty impl where it has none).
 pub trait StandardManeuver: Clone + Default + std::fmt::Debug + PartialEq + Serialize + DeserializeOwned {
     /// The name in files and on the command line (`turn`, `zigzag`, …).
     const KEY: &'static str;
+
     /// The metrics, serialised with the subcommand's JSON keys.
     type Metrics: Serialize + Clone + std::fmt::Debug;
 
@@ -69,48 +72,10 @@ pub trait StandardManeuver: Clone + Default + std::fmt::Debug + PartialEq + Seri
     /// The text summary: what was run, each metric with its unit and meaning, the events.
     fn summary(&self, vehicle: &Vehicle, runs: &[LabelledRun], metrics: &Self::Metrics) -> String;
 
-    /// The parameters a lab user sets with sliders (pure data: the UI draws them).
-    fn sliders(&self) -> Vec<Slider> {
-        Vec::new()
-    }
-
-    /// Sets the parameter of slider `index` (of [`StandardManeuver::sliders`]) to `value`.
-    fn set_slider(&mut self, _index: usize, _value: f64) {}
-
-    /// The metrics known so far of a run in progress (`run` cut at the playhead), as labelled rows for the lab.
-    fn live_rows(&self, _run: &RunResult) -> Vec<MetricRow> {
-        Vec::new()
-    }
-
-    /// The parameters a sweep may vary besides `rudder_deg`, by field name (the sweep's CSV columns and recording
-    /// paths name them so), in column order; empty: the maneuver is not swept.
-    const SWEPT: &'static [&'static str] = &[];
-
-    /// Sets parameter `field` (`rudder_deg` or one of [`StandardManeuver::SWEPT`]) to `value`, for a sweep; the
-    /// ranges are [`StandardManeuver::check`]'s.
-    fn set_parameter(&mut self, field: &str, _value: f64) -> Result<(), ParameterError> {
-        Err(unknown_parameter(field, Self::KEY))
-    }
-
-    /// The value of swept parameter `field` (one of [`StandardManeuver::SWEPT`]); `None` for any other field.
-    fn parameter(&self, _field: &str) -> Option<f64> {
-        None
-    }
-
     /// The scalar outputs of one run of its primary program, in order: a sweep's metric columns, a study's
     /// outputs.
     fn scalars(&self, _primary: &RunResult) -> Vec<Scalar> {
         Vec::new()
-    }
-
-    /// The outputs a study (`sensitivity`, `uncertainty`) measures, as (its key, the scalar it reads); empty: the
-    /// maneuver is not studied.
-    const STUDIED: &'static [(&'static str, &'static str)] = &[];
-
-    /// The maneuver a study measures at `rudder_deg` (3-DOF, sampled thinly: its outputs do not depend on the
-    /// sample rate); `None`: not studied.
-    fn studied_at(_rudder_deg: f64) -> Option<Self> {
-        None
     }
 
     /// Sets the run's degrees of freedom and output sample rate (Hz), where the maneuver has them.
@@ -144,6 +109,56 @@ pub trait StandardManeuver: Clone + Default + std::fmt::Debug + PartialEq + Seri
         }];
         runs.extend(companions);
         Ok(runs)
+    }
+}
+
+/// What the lab asks of a standard maneuver: the parameters its sliders set and the metrics it shows while the run
+/// goes on. Every maneuver of the catalogue implements it (an empty impl: no sliders, no live metrics).
+pub trait LabControls: StandardManeuver {
+    /// The parameters a lab user sets with sliders (pure data: the UI draws them).
+    fn sliders(&self) -> Vec<Slider> {
+        Vec::new()
+    }
+
+    /// Sets the parameter of slider `index` (of [`LabControls::sliders`]) to `value`.
+    fn set_slider(&mut self, _index: usize, _value: f64) {}
+
+    /// The metrics known so far of a run in progress (`run` cut at the playhead), as labelled rows for the lab.
+    fn live_rows(&self, _run: &RunResult) -> Vec<MetricRow> {
+        Vec::new()
+    }
+}
+
+/// A standard maneuver a sweep may vary (`dorsal sweep --maneuver`, `dorsal.sweep(maneuver=…)`): its swept
+/// parameters, set and read by field name. An empty impl: not swept.
+pub trait Swept: StandardManeuver {
+    /// The parameters a sweep may vary besides `rudder_deg`, by field name (the sweep's CSV columns and recording
+    /// paths name them so), in column order; empty: the maneuver is not swept.
+    const SWEPT: &'static [&'static str] = &[];
+
+    /// Sets parameter `field` (`rudder_deg` or one of [`Swept::SWEPT`]) to `value`, for a sweep; the
+    /// ranges are [`StandardManeuver::check`]'s.
+    fn set_parameter(&mut self, field: &str, _value: f64) -> Result<(), ParameterError> {
+        Err(unknown_parameter(field, Self::KEY))
+    }
+
+    /// The value of swept parameter `field` (one of [`Swept::SWEPT`]); `None` for any other field.
+    fn parameter(&self, _field: &str) -> Option<f64> {
+        None
+    }
+}
+
+/// A standard maneuver the studies measure (`sensitivity --maneuver`, `uncertainty --maneuver`): the scalars they
+/// read and the maneuver at a rudder angle. An empty impl: not studied.
+pub trait Studied: StandardManeuver {
+    /// The outputs a study (`sensitivity`, `uncertainty`) measures, as (its key, the scalar it reads); empty: the
+    /// maneuver is not studied.
+    const STUDIED: &'static [(&'static str, &'static str)] = &[];
+
+    /// The maneuver a study measures at `rudder_deg` (3-DOF, sampled thinly: its outputs do not depend on the
+    /// sample rate); `None`: not studied.
+    fn studied_at(_rudder_deg: f64) -> Option<Self> {
+        None
     }
 }
 

@@ -9,7 +9,9 @@ use serde::{Deserialize, Serialize};
 use super::error::ParameterError;
 use super::keywords::{Keywords, RunOptions};
 use super::mission::MissionReport;
-use super::standard::{unknown_parameter, LabelledRun, MetricRow, Scalar, Slider, StandardManeuver};
+use super::standard::{
+    unknown_parameter, LabControls, LabelledRun, MetricRow, Scalar, Slider, StandardManeuver, Studied, Swept,
+};
 use super::summary::{live_value, row, Summary};
 use crate::engine::guidance::{Guidance, Law, Waypoint};
 use crate::engine::limits::MAX_DURATION_S;
@@ -281,6 +283,7 @@ impl StandardManeuver for SurveySpec {
         // Erected throughout, or retracted at the start (the program erects it in each turn).
         Some(self.fin == FinPolicy::Always)
     }
+
     type Metrics = SurveyReport;
 
     fn check(&self, _vehicle: &Vehicle) -> Result<(), ParameterError> {
@@ -364,6 +367,22 @@ impl StandardManeuver for SurveySpec {
         s.finish()
     }
 
+    fn set_run_settings(&mut self, dof: Dof, sample_rate_hz: f64) {
+        self.dof = dof;
+        self.sample_rate_hz = sample_rate_hz;
+    }
+
+    fn scalars(&self, primary: &RunResult) -> Vec<Scalar> {
+        let overshoot = lane_overshoots(primary);
+        vec![
+            Scalar::flag("completed", primary.ended_by == crate::engine::EndedBy::LastWaypoint),
+            Scalar::number("survey_time_s", primary.end_time_s),
+            Scalar::number("max_lane_overshoot_m", overshoot.iter().copied().reduce(f64::max)),
+        ]
+    }
+}
+
+impl LabControls for SurveySpec {
     fn sliders(&self) -> Vec<Slider> {
         vec![
             Slider::new("lanes", self.lanes as f64, 2.0..=10.0),
@@ -388,12 +407,9 @@ impl StandardManeuver for SurveySpec {
         rows.insert(at, row("largest overshoot", live_value(overshoot, "m")));
         rows
     }
+}
 
-    fn set_run_settings(&mut self, dof: Dof, sample_rate_hz: f64) {
-        self.dof = dof;
-        self.sample_rate_hz = sample_rate_hz;
-    }
-
+impl Swept for SurveySpec {
     const SWEPT: &'static [&'static str] = &["spacing_m", "length_m"];
 
     fn set_parameter(&mut self, field: &str, value: f64) -> Result<(), ParameterError> {
@@ -421,13 +437,6 @@ impl StandardManeuver for SurveySpec {
             _ => None,
         }
     }
-
-    fn scalars(&self, primary: &RunResult) -> Vec<Scalar> {
-        let overshoot = lane_overshoots(primary);
-        vec![
-            Scalar::flag("completed", primary.ended_by == crate::engine::EndedBy::LastWaypoint),
-            Scalar::number("survey_time_s", primary.end_time_s),
-            Scalar::number("max_lane_overshoot_m", overshoot.iter().copied().reduce(f64::max)),
-        ]
-    }
 }
+
+impl Studied for SurveySpec {}

@@ -16,7 +16,9 @@ use crate::simulator::Run;
 
 use super::error::ParameterError;
 use super::keywords::{Keywords, RunOptions};
-use super::standard::{unknown_parameter, LabelledRun, MetricRow, Scalar, Slider, StandardManeuver};
+use super::standard::{
+    unknown_parameter, LabControls, LabelledRun, MetricRow, Scalar, Slider, StandardManeuver, Studied, Swept,
+};
 use super::summary::{live_value, row};
 use super::turn_metrics::TurnMetrics;
 use crate::engine::limits::MAX_DURATION_S;
@@ -262,6 +264,7 @@ impl StandardManeuver for TurnSpec {
             ..default
         })
     }
+
     type Metrics = TurnReport;
 
     fn check(&self, vehicle: &Vehicle) -> Result<(), ParameterError> {
@@ -281,42 +284,9 @@ impl StandardManeuver for TurnSpec {
         summary(vehicle, &runs[0].run, self.rudder_deg)
     }
 
-    fn sliders(&self) -> Vec<Slider> {
-        vec![
-            Slider::new("rudder (deg)", self.rudder_deg, -30.0..=30.0),
-            Slider::new("duration (s)", self.duration_s, 5.0..=600.0),
-        ]
-    }
-
-    fn set_slider(&mut self, index: usize, value: f64) {
-        match index {
-            0 => self.rudder_deg = value,
-            _ => self.duration_s = value,
-        }
-    }
-
-    fn live_rows(&self, run: &RunResult) -> Vec<MetricRow> {
-        live_rows(run, true)
-    }
-
     fn set_run_settings(&mut self, dof: Dof, sample_rate_hz: f64) {
         self.dof = dof;
         self.sample_interval_s = 1.0 / sample_rate_hz;
-    }
-
-    const SWEPT: &'static [&'static str] = &["duration_s"];
-
-    fn set_parameter(&mut self, field: &str, value: f64) -> Result<(), ParameterError> {
-        match field {
-            "rudder_deg" => self.rudder_deg = value,
-            "duration_s" => self.duration_s = value,
-            _ => return Err(unknown_parameter(field, Self::KEY)),
-        }
-        Ok(())
-    }
-
-    fn parameter(&self, field: &str) -> Option<f64> {
-        (field == "duration_s").then_some(self.duration_s)
     }
 
     fn scalars(&self, primary: &RunResult) -> Vec<Scalar> {
@@ -337,7 +307,46 @@ impl StandardManeuver for TurnSpec {
             Scalar::with_decimals("overshoot_pct", m.overshoot_pct, 4),
         ]
     }
+}
 
+impl LabControls for TurnSpec {
+    fn sliders(&self) -> Vec<Slider> {
+        vec![
+            Slider::new("rudder (deg)", self.rudder_deg, -30.0..=30.0),
+            Slider::new("duration (s)", self.duration_s, 5.0..=600.0),
+        ]
+    }
+
+    fn set_slider(&mut self, index: usize, value: f64) {
+        match index {
+            0 => self.rudder_deg = value,
+            _ => self.duration_s = value,
+        }
+    }
+
+    fn live_rows(&self, run: &RunResult) -> Vec<MetricRow> {
+        live_rows(run, true)
+    }
+}
+
+impl Swept for TurnSpec {
+    const SWEPT: &'static [&'static str] = &["duration_s"];
+
+    fn set_parameter(&mut self, field: &str, value: f64) -> Result<(), ParameterError> {
+        match field {
+            "rudder_deg" => self.rudder_deg = value,
+            "duration_s" => self.duration_s = value,
+            _ => return Err(unknown_parameter(field, Self::KEY)),
+        }
+        Ok(())
+    }
+
+    fn parameter(&self, field: &str) -> Option<f64> {
+        (field == "duration_s").then_some(self.duration_s)
+    }
+}
+
+impl Studied for TurnSpec {
     /// The steady turn: its yaw rate, its radius U/r (`radius_m`: defined however short the run), drift, surge.
     const STUDIED: &'static [(&'static str, &'static str)] = &[
         ("yaw_rate_deg_s", "yaw_rate_deg_s"),

@@ -11,9 +11,9 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use crate::engine::trajectory::Component;
+use crate::engine::trajectory::{Component, Trajectory};
 use crate::engine::RunResult;
-use crate::model::motion::{Dof, State};
+use crate::model::motion::Dof;
 
 /// Metrics of one turn (SI, angles in degrees where the name says so). `None` when the run never got there.
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
@@ -68,7 +68,6 @@ impl TurnMetrics {
         // Each function below reads one component (index in [x, y, z, φ, θ, ψ, u, v, w, p, q, r]): evaluated alone.
         let r_ss = traj.component_mean(tail_start, end, Component(R, |r| r));
         let turning = r_ss.abs() > 1e-9;
-        let ratio = |s: &State| s.rate_rad_s.z / r_ss;
         let ratio_of = |level: f64| Component(R, move |r: f64| r / r_ss - level);
 
         let rise_time_s = turning
@@ -83,17 +82,7 @@ impl TurnMetrics {
             0.0
         };
         let settle_time_s = turning
-            .then(|| {
-                let mut edges = traj.component_crossings(start, end, ratio_of(1.02));
-                edges.extend(traj.component_crossings(start, end, ratio_of(0.98)));
-                let outside_at_start = (ratio(&traj.state_at(start)) - 1.0).abs() > 0.02;
-                match edges.into_iter().reduce(f64::max) {
-                    Some(t) if t < tail_start => Some(t),
-                    Some(_) => None,
-                    None if outside_at_start => None,
-                    None => Some(0.0),
-                }
-            })
+            .then(|| settle_time_s(traj, (start, end), tail_start, r_ss))
             .flatten();
 
         let heading0 = run.initial_heading_rad;
@@ -112,25 +101,8 @@ impl TurnMetrics {
             .unwrap_or(end - 0.3 * span);
         let mut track = traj.positions_on_grid(settled_from, end, CIRCLE_FIT_INTERVAL_S);
         // In a current the circle is drawn in the water: the track less the water's displacement is closed.
-        let circle_drift_m_s = (run.maneuver.current.is_some() && run.samples.len() >= 2).then(|| {
-            let times = (0..track.len() - 1)
-                .map(|i| settled_from + i as f64 * CIRCLE_FIT_INTERVAL_S)
-                .chain(std::iter::once(end));
-            let uniform = run.current.as_ref().and_then(|c| c.field().uniform_velocity_ned());
-            let displacement: Vec<(f64, f64)> = match uniform {
-                Some(v) => times.map(|t| (v.x * t, v.y * t)).collect(),
-                None => {
-                    let cumulative = water_displacements_m(run);
-                    times.map(|t| water_displacement_at(run, &cumulative, t)).collect()
-                }
-            };
-            for (p, d) in track.iter_mut().zip(&displacement) {
-                *p = (p.0 - d.0, p.1 - d.1);
-            }
-            let (first, last) = (displacement[0], displacement[displacement.len() - 1]);
-            let span = (end - settled_from).max(1e-9);
-            [(last.0 - first.0) / span, (last.1 - first.1) / span]
-        });
+        let circle_drift_m_s = (run.maneuver.current.is_some() && run.samples.len() >= 2)
+            .then(|| circle_in_the_water(run, &mut track, settled_from, end));
         let radius_m = turning.then(|| fit_circle_radius(&track)).flatten();
         let speed = last.speed_m_s();
         let six_dof = run.maneuver.dof() == Dof::Six;
@@ -168,6 +140,44 @@ impl TurnMetrics {
                 .flatten(),
         }
     }
+}
+
+/// The settling time (s): after which the yaw rate stays within 2 % of its steady value `r_ss` for good, found
+/// over `span` before the steady tail (from `tail_start`); `None` where it settles only in the tail.
+fn settle_time_s(traj: &Trajectory, span: (f64, f64), tail_start: f64, r_ss: f64) -> Option<f64> {
+    let (start, end) = span;
+    let ratio_of = |level: f64| Component(R, move |r: f64| r / r_ss - level);
+    let mut edges = traj.component_crossings(start, end, ratio_of(1.02));
+    edges.extend(traj.component_crossings(start, end, ratio_of(0.98)));
+    let outside_at_start = (traj.state_at(start).rate_rad_s.z / r_ss - 1.0).abs() > 0.02;
+    match edges.into_iter().reduce(f64::max) {
+        Some(t) if t < tail_start => Some(t),
+        Some(_) => None,
+        None if outside_at_start => None,
+        None => Some(0.0),
+    }
+}
+
+/// In a current the circle is drawn in the water: `track` (sampled from `settled_from` to `end`) less the water's
+/// displacement, which closes it; returns the circle's drift over ground (m/s, north and east).
+fn circle_in_the_water(run: &RunResult, track: &mut [(f64, f64)], settled_from: f64, end: f64) -> [f64; 2] {
+    let times = (0..track.len() - 1)
+        .map(|i| settled_from + i as f64 * CIRCLE_FIT_INTERVAL_S)
+        .chain(std::iter::once(end));
+    let uniform = run.current.as_ref().and_then(|c| c.field().uniform_velocity_ned());
+    let displacement: Vec<(f64, f64)> = match uniform {
+        Some(v) => times.map(|t| (v.x * t, v.y * t)).collect(),
+        None => {
+            let cumulative = water_displacements_m(run);
+            times.map(|t| water_displacement_at(run, &cumulative, t)).collect()
+        }
+    };
+    for (p, d) in track.iter_mut().zip(&displacement) {
+        *p = (p.0 - d.0, p.1 - d.1);
+    }
+    let (first, last) = (displacement[0], displacement[displacement.len() - 1]);
+    let span = (end - settled_from).max(1e-9);
+    [(last.0 - first.0) / span, (last.1 - first.1) / span]
 }
 
 /// The water's displacement ∫₀ᵗ v_c dt (north, east) (m) at each sample of the run: the trapezoid rule (exact for

@@ -7,7 +7,9 @@ use serde::{Deserialize, Serialize};
 
 use super::error::ParameterError;
 use super::keywords::{Keywords, RunOptions};
-use super::standard::{unknown_parameter, LabelledRun, MetricRow, Scalar, Slider, StandardManeuver};
+use super::standard::{
+    unknown_parameter, LabControls, LabelledRun, MetricRow, Scalar, Slider, StandardManeuver, Studied, Swept,
+};
 use super::summary::{live_list, live_value, row, Summary};
 use super::turn::{check_duration, check_rudder};
 use crate::analysis::stability::HorizontalStability;
@@ -358,6 +360,7 @@ impl StandardManeuver for ZigzagSpec {
             sample_rate_hz: options.sample_rate_hz,
         })
     }
+
     type Metrics = ZigzagReport;
 
     fn check(&self, vehicle: &Vehicle) -> Result<(), ParameterError> {
@@ -472,6 +475,25 @@ impl StandardManeuver for ZigzagSpec {
         s.finish()
     }
 
+    fn set_run_settings(&mut self, dof: Dof, sample_rate_hz: f64) {
+        self.dof = dof;
+        self.sample_rate_hz = sample_rate_hz;
+    }
+
+    fn scalars(&self, primary: &RunResult) -> Vec<Scalar> {
+        let m = ZigzagMetrics::from_run(primary, self);
+        vec![
+            Scalar::number("overshoot_1_deg", m.overshoot_deg.first().copied()),
+            Scalar::number("overshoot_2_deg", m.overshoot_deg.get(1).copied()),
+            Scalar::number("initial_turning_time_s", m.initial_turning_time_s),
+            Scalar::number("time_to_check_1_s", m.time_to_check_s.first().copied()),
+            Scalar::number("period_s", m.period_s),
+            Scalar::number("max_yaw_rate_deg_s", m.max_rate_deg_s),
+        ]
+    }
+}
+
+impl LabControls for ZigzagSpec {
     fn sliders(&self) -> Vec<Slider> {
         vec![
             Slider::new("switches", self.switches as f64, 1.0..=12.0),
@@ -498,12 +520,9 @@ impl StandardManeuver for ZigzagSpec {
             row("largest yaw rate", live_value(Some(m.max_rate_deg_s), "deg/s")),
         ]
     }
+}
 
-    fn set_run_settings(&mut self, dof: Dof, sample_rate_hz: f64) {
-        self.dof = dof;
-        self.sample_rate_hz = sample_rate_hz;
-    }
-
+impl Swept for ZigzagSpec {
     const SWEPT: &'static [&'static str] = &["switch_deg", "switches"];
 
     fn set_parameter(&mut self, field: &str, value: f64) -> Result<(), ParameterError> {
@@ -524,19 +543,9 @@ impl StandardManeuver for ZigzagSpec {
             _ => None,
         }
     }
+}
 
-    fn scalars(&self, primary: &RunResult) -> Vec<Scalar> {
-        let m = ZigzagMetrics::from_run(primary, self);
-        vec![
-            Scalar::number("overshoot_1_deg", m.overshoot_deg.first().copied()),
-            Scalar::number("overshoot_2_deg", m.overshoot_deg.get(1).copied()),
-            Scalar::number("initial_turning_time_s", m.initial_turning_time_s),
-            Scalar::number("time_to_check_1_s", m.time_to_check_s.first().copied()),
-            Scalar::number("period_s", m.period_s),
-            Scalar::number("max_yaw_rate_deg_s", m.max_rate_deg_s),
-        ]
-    }
-
+impl Studied for ZigzagSpec {
     /// The δ/δ zig-zag's first and second overshoots.
     const STUDIED: &'static [(&'static str, &'static str)] = &[
         ("overshoot_1_deg", "overshoot_1_deg"),

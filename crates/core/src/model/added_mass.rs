@@ -81,10 +81,7 @@ impl AddedMass {
         let st = &vehicle.stations;
         let (aft, fwd) = (st.tail_end_x_m, st.nose_tip_x_m);
         let in_fin_section = |x: f64| x >= st.fin_section_aft_x_m && x <= st.fin_section_fwd_x_m;
-        let tip_height = |x: f64, span_m: f64| match vehicle.model.fin_tip_height {
-            FinTipHeight::HullRadiusPlusSpan {} => hull.radius_m(x) + span_m,
-            FinTipHeight::Fixed { height_m } => height_m,
-        };
+        let tip_height = |x: f64, span_m: f64| fin_tip_height_m(vehicle, x, span_m);
         let dorsal = &vehicle.dorsal_fin;
         let (dorsal_aft, dorsal_fwd) = (dorsal.x_m - 0.5 * dorsal.chord_m(), dorsal.x_m + 0.5 * dorsal.chord_m());
         let hull_section = |x: f64| circle_section_kg_m(rho, hull.radius_m(x));
@@ -126,32 +123,12 @@ impl AddedMass {
         let n_rdot = -integral(&|x| x * x * sway_section(x));
         let m_qdot = -integral(&|x| x * x * heave_section(x));
 
-        // Kṗ (eq. 24): −∫(2/π)ρ·a_f⁴ over the tail-fin section; one dorsal fin adds half of that over its chord.
-        let mut k_pdot = -quadrature::integrate(st.fin_section_aft_x_m, st.fin_section_fwd_x_m, &[], |x| {
-            2.0 / PI * rho * tip_height(x, vehicle.rudder.span_m).powi(4)
-        });
-        if dorsal.deployed {
-            k_pdot -= quadrature::integrate(dorsal_aft, dorsal_fwd, &hull.kinks_x_m(), |x| {
-                rho / PI * (hull.radius_m(x) + dorsal.span_m).powi(4)
-            });
-        }
+        let k_pdot = roll_added_inertia(vehicle, (dorsal_aft, dorsal_fwd));
 
         let hull_only = -integral(&hull_section);
         let hull_first = integral(&|x| x * hull_section(x));
         let ellipsoid = hull.ellipsoid_fit(aft, fwd);
-        let (x_udot, eccentricity) = match vehicle.model.axial_added_mass {
-            AxialAddedMass::SpheroidFit {} => {
-                let e = ellipsoid.eccentricity();
-                (spheroid_axial_kg(rho, ellipsoid, e), e)
-            }
-            AxialAddedMass::SpheroidEccentricity { eccentricity } => {
-                (spheroid_axial_kg(rho, ellipsoid, eccentricity), eccentricity)
-            }
-            AxialAddedMass::Blevins { beta } => (
-                blevins_axial_kg(rho, beta, hull.max_radius_m()),
-                ellipsoid.eccentricity(),
-            ),
-        };
+        let (x_udot, eccentricity) = axial_added_mass(vehicle, ellipsoid);
         Self {
             x_udot,
             y_vdot,
@@ -170,6 +147,52 @@ impl AddedMass {
             ellipsoid,
             eccentricity,
         }
+    }
+}
+
+/// The height of a tail fin's tip above the centre line at `x` (m): the hull's radius plus the span, or the
+/// vehicle file's fixed height (model option `fin_tip_height`; the finned sections of eq. 22–24).
+fn fin_tip_height_m(vehicle: &Vehicle, x: f64, span_m: f64) -> f64 {
+    match vehicle.model.fin_tip_height {
+        FinTipHeight::HullRadiusPlusSpan {} => vehicle.hull.radius_m(x) + span_m,
+        FinTipHeight::Fixed { height_m } => height_m,
+    }
+}
+
+/// Kṗ (eq. 24, kg·m²/rad): −∫(2/π)ρ·a_f⁴ over the tail-fin section; a deployed dorsal fin adds half of that over
+/// its chord (`dorsal_ends_m`: its aft and forward ends, m).
+fn roll_added_inertia(vehicle: &Vehicle, dorsal_ends_m: (f64, f64)) -> f64 {
+    let rho = vehicle.environment.water_density_kg_m3;
+    let (hull, st, fin) = (&vehicle.hull, &vehicle.stations, &vehicle.dorsal_fin);
+    let mut k_pdot = -quadrature::integrate(st.fin_section_aft_x_m, st.fin_section_fwd_x_m, &[], |x| {
+        2.0 / PI * rho * fin_tip_height_m(vehicle, x, vehicle.rudder.span_m).powi(4)
+    });
+    if fin.deployed {
+        let (aft, fwd) = dorsal_ends_m;
+        k_pdot -= quadrature::integrate(aft, fwd, &hull.kinks_x_m(), |x| {
+            rho / PI * (hull.radius_m(x) + fin.span_m).powi(4)
+        });
+    }
+    k_pdot
+}
+
+/// The axial added mass Xu̇ (kg, eq. 25–28) and the eccentricity it used: of the fitted spheroid, of a given
+/// eccentricity, or Blevins's.
+fn axial_added_mass(vehicle: &Vehicle, ellipsoid: Spheroid) -> (f64, f64) {
+    let rho = vehicle.environment.water_density_kg_m3;
+    let hull = &vehicle.hull;
+    match vehicle.model.axial_added_mass {
+        AxialAddedMass::SpheroidFit {} => {
+            let e = ellipsoid.eccentricity();
+            (spheroid_axial_kg(rho, ellipsoid, e), e)
+        }
+        AxialAddedMass::SpheroidEccentricity { eccentricity } => {
+            (spheroid_axial_kg(rho, ellipsoid, eccentricity), eccentricity)
+        }
+        AxialAddedMass::Blevins { beta } => (
+            blevins_axial_kg(rho, beta, hull.max_radius_m()),
+            ellipsoid.eccentricity(),
+        ),
     }
 }
 

@@ -209,6 +209,109 @@ pub fn not_overridable_reason(key: &str) -> Option<&'static str> {
     })
 }
 
+/// The added masses the convective (Munk-type Coriolis) terms use: with the fins' or the hull's alone (the model
+/// option `convective_added_mass`).
+fn convective_added_mass(vehicle: &Vehicle, a: &AddedMass) -> ConvectiveAddedMass {
+    match vehicle.model.convective_added_mass {
+        vehicle::ConvectiveAddedMass::WithFins => ConvectiveAddedMass {
+            y_vdot: a.y_vdot,
+            z_wdot: a.z_wdot,
+            y_rdot: a.y_rdot,
+            z_qdot: a.z_qdot,
+        },
+        vehicle::ConvectiveAddedMass::HullOnly => ConvectiveAddedMass {
+            y_vdot: a.y_vdot_hull,
+            z_wdot: a.z_wdot_hull,
+            y_rdot: a.y_rdot_hull,
+            z_qdot: a.z_qdot_hull,
+        },
+    }
+}
+
+/// The hull's cross-flow drag: the parallel midbody's exact term and the strips of the tapered nose and tail
+/// (the equations note §6, T35–T40: ½ρ·Cdc·2R(x) per strip, kg/m²·m).
+fn crossflow_strips(vehicle: &Vehicle) -> (ParallelMidbody, Vec<CrossflowStrip>) {
+    let rho = vehicle.environment.water_density_kg_m3;
+    let (hull, st) = (&vehicle.hull, &vehicle.stations);
+    let cdc = vehicle.drag.hull_crossflow_cd;
+    let (mid_aft, mid_fwd) = (
+        hull.tail_start_x_m().max(st.tail_end_x_m),
+        hull.nose_end_x_m().min(st.nose_tip_x_m),
+    );
+    let midbody = ParallelMidbody {
+        aft_x_m: mid_aft,
+        fwd_x_m: mid_fwd.max(mid_aft),
+        drag_factor_kg_m2: 0.5 * rho * cdc * 2.0 * hull.max_radius_m(),
+    };
+    let strip = |(x, w): (f64, f64)| CrossflowStrip {
+        x_m: x,
+        drag_factor_kg_m: 0.5 * rho * cdc * 2.0 * hull.radius_m(x) * w,
+    };
+    let crossflow_strips: Vec<CrossflowStrip> =
+        quadrature::composite_nodes(st.tail_end_x_m, midbody.aft_x_m, &[], CROSSFLOW_TAIL_NODES)
+            .into_iter()
+            .chain(quadrature::composite_nodes(
+                midbody.fwd_x_m,
+                st.nose_tip_x_m,
+                &[],
+                CROSSFLOW_NOSE_NODES,
+            ))
+            .filter(|&(_, w)| w > 0.0)
+            .map(strip)
+            .collect();
+    (midbody, crossflow_strips)
+}
+
+/// The erected dorsal fin as a lifting surface above the hull (the fin-lift model of the equations note §8,
+/// T53–T73, at the fin's own x and angle), where it is deployed.
+fn dorsal_surface(vehicle: &Vehicle) -> Option<DorsalSurface> {
+    let hull = &vehicle.hull;
+    let d = &vehicle.dorsal_fin;
+    d.deployed.then(|| DorsalSurface {
+        surface: LiftingSurface::from_planform(d.area_m2, d.span_m, d.lift_slope_a0, d.cd0, d.x_m),
+        z_m: -(hull.radius_m(d.x_m) + 0.5 * d.span_m),
+        crossflow_cd: d.crossflow_cd,
+        angle_rad: rad_from_deg(d.angle_deg),
+    })
+}
+
+/// The cross-flow drag's pure-motion reductions Yvv … Mqq (Prestero's, the equations note §6; kg/m, kg·m/rad², …):
+/// the hull's moments of its strips' drag and the fins' pairs at their stations (the dorsal fin one surface).
+fn drag_reductions(vehicle: &Vehicle, dorsal: Option<&DorsalSurface>) -> DragReductions {
+    let rho = vehicle.environment.water_density_kg_m3;
+    let (hull, st) = (&vehicle.hull, &vehicle.stations);
+    let cdc = vehicle.drag.hull_crossflow_cd;
+    let mut breaks = hull.kinks_x_m().to_vec();
+    breaks.push(0.0);
+    let hull_moment = |power: fn(f64) -> f64| -> f64 {
+        quadrature::integrate(st.tail_end_x_m, st.nose_tip_x_m, &breaks, |x| {
+            0.5 * rho * cdc * 2.0 * hull.radius_m(x) * power(x)
+        })
+    };
+    let fin_pair = |cd: f64, area: f64| 2.0 * 0.5 * rho * cd * area;
+    let rudder_pair = fin_pair(vehicle.rudder.crossflow_cd, vehicle.rudder.area_m2);
+    let stern_pair = fin_pair(vehicle.stern_plane.crossflow_cd, vehicle.stern_plane.area_m2);
+    let (xr, xs) = (vehicle.rudder.x_m, vehicle.stern_plane.x_m);
+    let (dorsal_factor, xd) = match dorsal {
+        Some(fin) => (0.5 * rho * fin.crossflow_cd * fin.surface.area_m2, fin.surface.x_m),
+        None => (0.0, 0.0),
+    };
+    let h0 = hull_moment(|_| 1.0);
+    let h1 = hull_moment(|x| x);
+    let h_sq = hull_moment(|x| x * x.abs());
+    let h3 = hull_moment(|x| x.abs().powi(3));
+    DragReductions {
+        yvv: -h0 - rudder_pair - dorsal_factor,
+        yrr: -h_sq - rudder_pair * xr * xr.abs() - dorsal_factor * xd * xd.abs(),
+        nvv: -h1 - rudder_pair * xr - dorsal_factor * xd,
+        nrr: -h3 - rudder_pair * xr.abs().powi(3) - dorsal_factor * xd.abs().powi(3),
+        zww: -h0 - stern_pair,
+        zqq: h_sq + stern_pair * xs * xs.abs(),
+        mww: h1 + stern_pair * xs,
+        mqq: -h3 - stern_pair * xs.abs().powi(3),
+    }
+}
+
 impl Coefficients {
     /// Derives every coefficient from the vehicle's geometry and inputs.
     pub fn derive(vehicle: &Vehicle) -> Self {
@@ -223,21 +326,7 @@ impl Coefficients {
             MunkAddedMass::WithFins => (added_mass.y_vdot, added_mass.z_wdot),
         };
         let x_udot = added_mass.x_udot;
-        let a = &added_mass;
-        let convective = match vehicle.model.convective_added_mass {
-            vehicle::ConvectiveAddedMass::WithFins => ConvectiveAddedMass {
-                y_vdot: a.y_vdot,
-                z_wdot: a.z_wdot,
-                y_rdot: a.y_rdot,
-                z_qdot: a.z_qdot,
-            },
-            vehicle::ConvectiveAddedMass::HullOnly => ConvectiveAddedMass {
-                y_vdot: a.y_vdot_hull,
-                z_wdot: a.z_wdot_hull,
-                y_rdot: a.y_rdot_hull,
-                z_qdot: a.z_qdot_hull,
-            },
-        };
+        let convective = convective_added_mass(vehicle, &added_mass);
 
         let r_max = hull.max_radius_m();
         let frontal_area_m2 = PI * r_max * r_max;
@@ -248,42 +337,11 @@ impl Coefficients {
         let yuv_body = -0.5 * cy_beta_per_rad * rho * hull.diameter_m * length_m;
         let x_cp_m = hull.nose_x_m - vehicle.body_lift.center_of_pressure_fraction * length_m;
 
-        let cdc = vehicle.drag.hull_crossflow_cd;
-        let (mid_aft, mid_fwd) = (
-            hull.tail_start_x_m().max(st.tail_end_x_m),
-            hull.nose_end_x_m().min(st.nose_tip_x_m),
-        );
-        let midbody = ParallelMidbody {
-            aft_x_m: mid_aft,
-            fwd_x_m: mid_fwd.max(mid_aft),
-            drag_factor_kg_m2: 0.5 * rho * cdc * 2.0 * hull.max_radius_m(),
-        };
-        let strip = |(x, w): (f64, f64)| CrossflowStrip {
-            x_m: x,
-            drag_factor_kg_m: 0.5 * rho * cdc * 2.0 * hull.radius_m(x) * w,
-        };
-        let crossflow_strips: Vec<CrossflowStrip> =
-            quadrature::composite_nodes(st.tail_end_x_m, midbody.aft_x_m, &[], CROSSFLOW_TAIL_NODES)
-                .into_iter()
-                .chain(quadrature::composite_nodes(
-                    midbody.fwd_x_m,
-                    st.nose_tip_x_m,
-                    &[],
-                    CROSSFLOW_NOSE_NODES,
-                ))
-                .filter(|&(_, w)| w > 0.0)
-                .map(strip)
-                .collect();
+        let (midbody, crossflow_strips) = crossflow_strips(vehicle);
 
         let rudder = vehicle.rudder.lifting_surface();
         let stern_plane = vehicle.stern_plane.lifting_surface();
-        let d = &vehicle.dorsal_fin;
-        let dorsal = d.deployed.then(|| DorsalSurface {
-            surface: LiftingSurface::from_planform(d.area_m2, d.span_m, d.lift_slope_a0, d.cd0, d.x_m),
-            z_m: -(hull.radius_m(d.x_m) + 0.5 * d.span_m),
-            crossflow_cd: d.crossflow_cd,
-            angle_rad: rad_from_deg(d.angle_deg),
-        });
+        let dorsal = dorsal_surface(vehicle);
 
         let roll_drag_radius_m = match vehicle.model.roll_drag_radius {
             RollDragRadius::FinMidSpan {} => hull.radius_m(vehicle.rudder.x_m) + 0.5 * vehicle.rudder.span_m,
@@ -295,35 +353,7 @@ impl Coefficients {
         let k_prop_nm =
             mass.center_of_gravity_m[2] * mass.weight_n * rad_from_deg(vehicle.propulsion.steady_roll_deg).sin();
 
-        let mut breaks = hull.kinks_x_m().to_vec();
-        breaks.push(0.0);
-        let hull_moment = |power: fn(f64) -> f64| -> f64 {
-            quadrature::integrate(st.tail_end_x_m, st.nose_tip_x_m, &breaks, |x| {
-                0.5 * rho * cdc * 2.0 * hull.radius_m(x) * power(x)
-            })
-        };
-        let fin_pair = |cd: f64, area: f64| 2.0 * 0.5 * rho * cd * area;
-        let rudder_pair = fin_pair(vehicle.rudder.crossflow_cd, vehicle.rudder.area_m2);
-        let stern_pair = fin_pair(vehicle.stern_plane.crossflow_cd, vehicle.stern_plane.area_m2);
-        let (xr, xs) = (vehicle.rudder.x_m, vehicle.stern_plane.x_m);
-        let (dorsal_factor, xd) = match &dorsal {
-            Some(fin) => (0.5 * rho * fin.crossflow_cd * fin.surface.area_m2, fin.surface.x_m),
-            None => (0.0, 0.0),
-        };
-        let h0 = hull_moment(|_| 1.0);
-        let h1 = hull_moment(|x| x);
-        let h_sq = hull_moment(|x| x * x.abs());
-        let h3 = hull_moment(|x| x.abs().powi(3));
-        let drag_reductions = DragReductions {
-            yvv: -h0 - rudder_pair - dorsal_factor,
-            yrr: -h_sq - rudder_pair * xr * xr.abs() - dorsal_factor * xd * xd.abs(),
-            nvv: -h1 - rudder_pair * xr - dorsal_factor * xd,
-            nrr: -h3 - rudder_pair * xr.abs().powi(3) - dorsal_factor * xd.abs().powi(3),
-            zww: -h0 - stern_pair,
-            zqq: h_sq + stern_pair * xs * xs.abs(),
-            mww: h1 + stern_pair * xs,
-            mqq: -h3 - stern_pair * xs.abs().powi(3),
-        };
+        let drag_reductions = drag_reductions(vehicle, dorsal.as_ref());
 
         let mut coefficients = Self {
             density_kg_m3: rho,

@@ -135,6 +135,32 @@ pub struct DenseStep<const N: usize> {
 }
 
 impl<const N: usize> DenseStep<N> {
+    /// The step from `span` = (its start (s), its size (s)) and `states` = (its start, its end), with its dense
+    /// output's coefficients from the stages `k` = [k1, k3, k4, k5, k6, k7] (k2 has no dense weight).
+    fn of_stages(span: (f64, f64), states: ([f64; N], [f64; N]), k: [&[f64; N]; 6], stepper: Stepper<N>) -> Self {
+        let ((t, h), (y, y_new)) = (span, states);
+        let [k1, k3, k4, k5, k6, k7] = k;
+        let mut coefficients = [[0.0; N]; 4];
+        for i in 0..N {
+            let r2 = y_new[i] - y[i];
+            let r3 = h * k1[i] - r2;
+            coefficients[0][i] = r2;
+            coefficients[1][i] = r3;
+            coefficients[2][i] = r2 - h * k7[i] - r3;
+            coefficients[3][i] = h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
+        }
+        Self {
+            start_s: t,
+            size_s: h,
+            start: y,
+            end: y_new,
+            coefficients,
+            stepper,
+        }
+    }
+}
+
+impl<const N: usize> DenseStep<N> {
     /// End of the step (s).
     pub fn end_s(&self) -> f64 {
         self.start_s + self.size_s
@@ -231,14 +257,8 @@ impl DormandPrince {
                 last_step: None,
             });
         }
-        let weighted = |values: &dyn Fn(usize) -> f64| weighted_rms(error_weight, values);
-
-        // Initial step (Hairer's heuristic, simplified).
         let scale = |a: f64, b: f64| tol.absolute + tol.relative * a.abs().max(b.abs());
-        let d0 = weighted(&|i| y[i] / scale(y[i], y[i]));
-        let d1 = weighted(&|i| k1[i] / scale(y[i], y[i]));
-        let mut h = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 };
-        h = h.min(span.max(1e-12)).max(1e-10);
+        let mut h = initial_step_s(&tol, error_weight, &y, &k1, span);
 
         let (mut previous_err, mut rejected_last) = (1e-4f64, false);
         if let Some(r) = resume {
@@ -275,19 +295,7 @@ impl DormandPrince {
             if last {
                 h = t_end - t;
             }
-            let k2 = f(t + C2 * h, &stage(&y, h, &[(A21, &k1)]));
-            let k3 = f(t + C3 * h, &stage(&y, h, &[(A31, &k1), (A32, &k2)]));
-            let k4 = f(t + C4 * h, &stage(&y, h, &[(A41, &k1), (A42, &k2), (A43, &k3)]));
-            let k5 = f(
-                t + C5 * h,
-                &stage(&y, h, &[(A51, &k1), (A52, &k2), (A53, &k3), (A54, &k4)]),
-            );
-            let k6 = f(
-                t + h,
-                &stage(&y, h, &[(A61, &k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)]),
-            );
-            let y_new = stage(&y, h, &[(A71, &k1), (A73, &k3), (A74, &k4), (A75, &k5), (A76, &k6)]);
-            let k7 = f(t + h, &y_new);
+            let (y_new, [k3, k4, k5, k6, k7]) = stages(&f, t, &y, h, &k1);
             stats.evaluations += 6;
             // Statically dispatched (the error norm of every step).
             let err = weighted_rms(error_weight, |i| {
@@ -308,23 +316,7 @@ impl DormandPrince {
             if y_new.iter().any(|v| v.abs() > self.state_limit) {
                 return Err(diverged(t, &y, "state exceeded its admissible range"));
             }
-            let mut dense = DenseStep {
-                start_s: t,
-                size_s: h,
-                start: y,
-                end: y_new,
-                coefficients: [[0.0; N]; 4],
-                stepper,
-            };
-            for i in 0..N {
-                let r2 = y_new[i] - y[i];
-                let r3 = h * k1[i] - r2;
-                dense.coefficients[0][i] = r2;
-                dense.coefficients[1][i] = r3;
-                dense.coefficients[2][i] = r2 - h * k7[i] - r3;
-                dense.coefficients[3][i] =
-                    h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
-            }
+            let dense = DenseStep::of_stages((t, h), (y, y_new), [&k1, &k3, &k4, &k5, &k6, &k7], stepper);
             if let StepVerdict::StopAt(t_stop) = on_step(&dense) {
                 let t_stop = t_stop.clamp(t, t + h);
                 return Ok(SegmentEnd {
@@ -336,14 +328,7 @@ impl DormandPrince {
             t = if last { t_end } else { t + h };
             y = y_new;
             k1 = k7;
-            // Hairer's PI step control (DOPRI5: exponents 0.2 − 0.75β and β = 0.04), no growth right after a
-            // rejection; it cuts rejected steps on the lightly damped roll mode of the 6-DOF model.
-            let max_growth = if rejected_last { 1.0 } else { 10.0 };
-            let factor = if err == 0.0 {
-                max_growth
-            } else {
-                (0.9 * err.powf(-0.17) * previous_err.powf(0.04)).clamp(0.2, max_growth)
-            };
+            let factor = step_factor(err, previous_err, rejected_last);
             previous_err = err.max(1e-4);
             rejected_last = false;
             h *= factor;
@@ -354,6 +339,61 @@ impl DormandPrince {
             state: y,
             last_step,
         })
+    }
+}
+
+/// The initial step size (s) of a segment `span` long from `y` with derivative `k1` (Hairer's heuristic,
+/// simplified).
+fn initial_step_s<const N: usize>(
+    tol: &Tolerances,
+    error_weight: &[bool; N],
+    y: &[f64; N],
+    k1: &[f64; N],
+    span: f64,
+) -> f64 {
+    let scale = |a: f64, b: f64| tol.absolute + tol.relative * a.abs().max(b.abs());
+    let weighted = |values: &dyn Fn(usize) -> f64| weighted_rms(error_weight, values);
+    let d0 = weighted(&|i| y[i] / scale(y[i], y[i]));
+    let d1 = weighted(&|i| k1[i] / scale(y[i], y[i]));
+    let h = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 };
+    h.min(span.max(1e-12)).max(1e-10)
+}
+
+/// One Dormand–Prince step of size `h` from (`t`, `y`) with k1 = f(t, y): the fifth-order solution at t + h and
+/// the stages k3 … k7 that the error estimate and the dense output weigh (k2 has no weight in either; k7 =
+/// f(t + h, y_new) is the next step's k1).
+#[inline]
+fn stages<const N: usize>(
+    f: &impl Fn(f64, &[f64; N]) -> [f64; N],
+    t: f64,
+    y: &[f64; N],
+    h: f64,
+    k1: &[f64; N],
+) -> ([f64; N], [[f64; N]; 5]) {
+    let k2 = f(t + C2 * h, &stage(y, h, &[(A21, k1)]));
+    let k3 = f(t + C3 * h, &stage(y, h, &[(A31, k1), (A32, &k2)]));
+    let k4 = f(t + C4 * h, &stage(y, h, &[(A41, k1), (A42, &k2), (A43, &k3)]));
+    let k5 = f(
+        t + C5 * h,
+        &stage(y, h, &[(A51, k1), (A52, &k2), (A53, &k3), (A54, &k4)]),
+    );
+    let k6 = f(
+        t + h,
+        &stage(y, h, &[(A61, k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)]),
+    );
+    let y_new = stage(y, h, &[(A71, k1), (A73, &k3), (A74, &k4), (A75, &k5), (A76, &k6)]);
+    let k7 = f(t + h, &y_new);
+    (y_new, [k3, k4, k5, k6, k7])
+}
+
+/// The next step's size factor: Hairer's PI step control (DOPRI5: exponents 0.2 − 0.75β and β = 0.04), no growth
+/// right after a rejection; it cuts rejected steps on the lightly damped roll mode of the 6-DOF model.
+fn step_factor(err: f64, previous_err: f64, rejected_last: bool) -> f64 {
+    let max_growth = if rejected_last { 1.0 } else { 10.0 };
+    if err == 0.0 {
+        max_growth
+    } else {
+        (0.9 * err.powf(-0.17) * previous_err.powf(0.04)).clamp(0.2, max_growth)
     }
 }
 

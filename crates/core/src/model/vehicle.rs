@@ -503,6 +503,21 @@ impl Vehicle {
     /// Checks every number of the file against its allowed range, naming the first field that fails (the entries
     /// that name coefficients or inputs are checked by [`Vehicle::validate`], which knows them).
     pub(super) fn check_ranges(&self) -> Result<(), VehicleError> {
+        self.check_environment_and_hull()?;
+        self.check_stations()?;
+        self.check_mass()?;
+        let h = &self.hull;
+        for (name, fin) in [("rudder", &self.rudder), ("stern_plane", &self.stern_plane)] {
+            check_fin(name, fin, h.tail_x_m(), h.nose_x_m)?;
+        }
+        self.check_forces_and_propulsion()?;
+        self.check_limits_and_actuators()?;
+        self.check_dorsal_fin()?;
+        self.check_model_options()
+    }
+
+    /// The water, gravity and the hull profile.
+    fn check_environment_and_hull(&self) -> Result<(), VehicleError> {
         let env = &self.environment;
         Range::open_closed(500.0, 2000.0, "kg/m³").check("environment.water_density_kg_m3", env.water_density_kg_m3)?;
         Range::open_closed(0.0, 30.0, "m/s²").check("environment.gravity_m_s2", env.gravity_m_s2)?;
@@ -519,7 +534,12 @@ impl Vehicle {
         Range::closed(0.0, 1.2, "rad").check("hull.tail_half_angle_rad", h.tail_half_angle_rad)?;
         Range::open_closed(0.0, 2.0, "m").check("hull.diameter_m", h.diameter_m)?;
         Range::closed(-20.0, 20.0, "m").check("hull.nose_x_m", h.nose_x_m)?;
+        Ok(())
+    }
 
+    /// The strip stations: within the hull, in order.
+    fn check_stations(&self) -> Result<(), VehicleError> {
+        let h = &self.hull;
         let (hull_aft, hull_fwd) = (h.tail_x_m(), h.nose_x_m);
         let s = &self.stations;
         Range::closed(hull_fwd - h.length_m() * 0.5, hull_fwd, "m (forward half of the hull)")
@@ -538,7 +558,11 @@ impl Vehicle {
             "m (forward of stations.fin_section_aft_x_m)",
         )
         .check("stations.fin_section_fwd_x_m", s.fin_section_fwd_x_m)?;
+        Ok(())
+    }
 
+    /// Weight, buoyancy, inertias and the centres of gravity and buoyancy.
+    fn check_mass(&self) -> Result<(), VehicleError> {
         let m = &self.mass;
         Range::open_closed(0.0, 1e6, "N").check("mass.weight_n", m.weight_n)?;
         Range::open_closed(0.0, 1e6, "N").check("mass.buoyancy_n", m.buoyancy_n)?;
@@ -555,11 +579,11 @@ impl Vehicle {
                 m.center_of_buoyancy_m[i],
             )?;
         }
+        Ok(())
+    }
 
-        for (name, fin) in [("rudder", &self.rudder), ("stern_plane", &self.stern_plane)] {
-            check_fin(name, fin, hull_aft, hull_fwd)?;
-        }
-
+    /// The drag and body-lift coefficients and the propulsion.
+    fn check_forces_and_propulsion(&self) -> Result<(), VehicleError> {
         Range::closed(0.0, 5.0, "").check("drag.axial_cd", self.drag.axial_cd)?;
         Range::closed(0.0, 5.0, "").check("drag.hull_crossflow_cd", self.drag.hull_crossflow_cd)?;
         Range::closed(0.0, 0.1, "per deg").check("body_lift.cy_beta_per_deg", self.body_lift.cy_beta_per_deg)?;
@@ -569,7 +593,12 @@ impl Vehicle {
         )?;
         Range::open_closed(0.0, 10.0, "m/s").check("propulsion.cruise_speed_m_s", self.propulsion.cruise_speed_m_s)?;
         Range::closed(-45.0, 45.0, "deg").check("propulsion.steady_roll_deg", self.propulsion.steady_roll_deg)?;
+        Ok(())
+    }
 
+    /// The control limits, the default depth and the actuators.
+    fn check_limits_and_actuators(&self) -> Result<(), VehicleError> {
+        let env = &self.environment;
         Range::open_closed(0.0, 60.0, "deg").check("limits.max_rudder_deg", self.limits.max_rudder_deg)?;
         Range::open_closed(0.0, 90.0, "deg").check("limits.max_dorsal_angle_deg", self.limits.max_dorsal_angle_deg)?;
         Range::closed(0.0, 11_000.0, "m").check("environment.default_depth_m", env.default_depth_m)?;
@@ -583,7 +612,12 @@ impl Vehicle {
         Range::closed(0.001, 10.0, "s").check("actuators.servo_time_constant_s", a.servo_time_constant_s)?;
         Range::closed(0.0, 600.0, "s (0 = instantaneous)")
             .check("actuators.dorsal_deploy_time_s", a.dorsal_deploy_time_s)?;
+        Ok(())
+    }
 
+    /// The dorsal fin: its numbers, its chord on the hull, its angle within the limit.
+    fn check_dorsal_fin(&self) -> Result<(), VehicleError> {
+        let s = &self.stations;
         let d = &self.dorsal_fin;
         Range::open_closed(0.0, 1.0, "m²").check("dorsal_fin.area_m2", d.area_m2)?;
         Range::open_closed(0.0, 1.0, "m").check("dorsal_fin.span_m", d.span_m)?;
@@ -609,7 +643,12 @@ impl Vehicle {
         .check("dorsal_fin.x_m", d.x_m)?;
         let limit = self.limits.max_dorsal_angle_deg;
         Range::closed(-limit, limit, "deg (limits.max_dorsal_angle_deg)").check("dorsal_fin.angle_deg", d.angle_deg)?;
+        Ok(())
+    }
 
+    /// The model options' own numbers.
+    fn check_model_options(&self) -> Result<(), VehicleError> {
+        let h = &self.hull;
         let o = &self.model;
         match o.axial_added_mass {
             AxialAddedMass::SpheroidFit {} => {}

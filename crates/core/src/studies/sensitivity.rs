@@ -63,7 +63,7 @@ impl StudyError {
 /// The result whose sensitivity is measured.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Measured {
-    /// A standard maneuver's study outputs ([`crate::maneuvers::StandardManeuver::STUDIED`]: a turn's steady yaw
+    /// A standard maneuver's study outputs ([`crate::maneuvers::Studied::STUDIED`]: a turn's steady yaw
     /// rate, radius, drift and surge; a zig-zag δ/δ's first and second overshoots).
     Maneuver(Standard),
     /// The straight run's linear stability: the slow sway–yaw eigenvalue and the criterion C.

@@ -71,7 +71,7 @@ pub struct SweepAxes {
     pub dorsal_area_ratio: Option<Vec<f64>>,
     /// Rudder area as a multiple of the vehicle file's (Table 5); the span is kept, the chord scales.
     pub rudder_area_ratio: Option<Vec<f64>>,
-    /// The swept maneuver's own parameters ([`crate::maneuvers::StandardManeuver::SWEPT`]), the first varying fastest; a parameter
+    /// The swept maneuver's own parameters ([`crate::maneuvers::Swept::SWEPT`]), the first varying fastest; a parameter
     /// not here keeps the maneuver's value.
     pub parameters: Vec<ParameterAxis>,
     /// The uniform currents the maneuver runs in (every speed with every direction); `None`: still water.

@@ -463,10 +463,19 @@ pub fn log_track(
         join(prefix, "info/parameters"),
         &rerun::TextDocument::from_markdown(parameters),
     )?;
-    let times = &track.times_s;
-    let timeline = || [rerun::TimeColumn::new_duration_secs(TIMELINE, times.iter().copied())];
-    let breakdowns = &track.forces;
+    log_vehicle_motion(rec, prefix, track)?;
+    log_fin_motion(rec, prefix, model, track)?;
+    log_force_arrows(rec, prefix, model, track)?;
+    log_track_plots(rec, prefix, track)
+}
 
+/// The simulated-time column of a track's samples.
+fn timeline(times_s: &[f64]) -> [rerun::TimeColumn; 1] {
+    [rerun::TimeColumn::new_duration_secs(TIMELINE, times_s.iter().copied())]
+}
+
+/// The trajectory and the vehicle's pose at every sample.
+fn log_vehicle_motion(rec: &RecordingStream, prefix: &str, track: &Track) -> RecordingStreamResult<()> {
     let positions: Vec<[f32; 3]> = track.states.iter().map(|s| s.position_m.cast::<f32>().into()).collect();
     rec.log_static(
         join(prefix, "world/trajectory"),
@@ -483,13 +492,17 @@ pub fn log_track(
         .collect();
     rec.send_columns(
         join(prefix, "world/vehicle"),
-        timeline(),
+        timeline(&track.times_s),
         rerun::Transform3D::update_fields()
             .with_many_translation(positions)
             .with_many_quaternion(rotations)
             .columns_of_unit_batches()?,
     )?;
+    Ok(())
+}
 
+/// Each fin's deflection (and the dorsal fin's erected span) at every sample.
+fn log_fin_motion(rec: &RecordingStream, prefix: &str, model: &Model, track: &Track) -> RecordingStreamResult<()> {
     for mount in fin_mounts(model) {
         let root = mount.root_m.map(|v| v as f32);
         let rotations: Vec<rerun::Quaternion> = track
@@ -522,17 +535,21 @@ pub fn log_track(
             .collect();
         rec.send_columns(
             join(prefix, &format!("world/vehicle/fins/{}", mount.name)),
-            timeline(),
+            timeline(&track.times_s),
             rerun::Transform3D::update_fields()
-                .with_many_translation(vec![root; times.len()])
+                .with_many_translation(vec![root; track.times_s.len()])
                 .with_many_quaternion(rotations)
                 .with_many_scale(spans)
                 .columns_of_unit_batches()?,
         )?;
     }
+    Ok(())
+}
 
+/// Each force family's arrow at every sample, at its point of application.
+fn log_force_arrows(rec: &RecordingStream, prefix: &str, model: &Model, track: &Track) -> RecordingStreamResult<()> {
     for family in Family::ALL {
-        let wrenches: Vec<Wrench> = breakdowns.iter().map(|b| b.get(family)).collect();
+        let wrenches: Vec<Wrench> = track.forces.iter().map(|b| b.get(family)).collect();
         let vectors: Vec<[f32; 3]> = wrenches.iter().map(arrow_vector).collect();
         let origins: Vec<[f32; 3]> = wrenches
             .iter()
@@ -540,15 +557,19 @@ pub fn log_track(
             .collect();
         rec.send_columns(
             join(prefix, &format!("world/vehicle/forces/{}", family.key())),
-            timeline(),
+            timeline(&track.times_s),
             rerun::Arrows3D::from_vectors(vectors)
                 .with_origins(origins)
                 .columns_of_unit_batches()?,
         )?;
     }
+    Ok(())
+}
 
+/// The motion's and the force families' time series (the plots).
+fn log_track_plots(rec: &RecordingStream, prefix: &str, track: &Track) -> RecordingStreamResult<()> {
     let per_sample = MOTION_SERIES.len();
-    let mut motion = Vec::with_capacity(times.len() * per_sample);
+    let mut motion = Vec::with_capacity(track.times_s.len() * per_sample);
     for (state, controls) in track.states.iter().zip(&track.controls) {
         let (v, r) = (state.velocity_m_s, state.rate_rad_s.z);
         motion.extend([
@@ -563,10 +584,10 @@ pub fn log_track(
             controls.dorsal_rad.to_degrees(),
         ]);
     }
-    let lengths = vec![per_sample; times.len()];
+    let lengths = vec![per_sample; track.times_s.len()];
     rec.send_columns(
         join(prefix, "plots/motion"),
-        timeline(),
+        timeline(&track.times_s),
         rerun::Scalars::new(motion).columns(lengths)?,
     )?;
     for &(axis_name, axis) in force_axes(track.dof) {
@@ -574,14 +595,15 @@ pub fn log_track(
             // The vertical plane's series are declared here, for 6-DOF tracks only.
             declare_force_series(rec, prefix, &["Z", "K", "M"])?;
         }
-        let values: Vec<f64> = breakdowns
+        let values: Vec<f64> = track
+            .forces
             .iter()
             .flat_map(|b| b.wrenches.iter().map(move |w| w[axis]))
             .collect();
-        let lengths = vec![Family::ALL.len(); times.len()];
+        let lengths = vec![Family::ALL.len(); track.times_s.len()];
         rec.send_columns(
             join(prefix, &format!("plots/forces/{axis_name}")),
-            timeline(),
+            timeline(&track.times_s),
             rerun::Scalars::new(values).columns(lengths)?,
         )?;
     }

@@ -294,6 +294,14 @@ pub fn markdown(all: &[&ManeuverStudies]) -> String {
         s,
         "Regenerated with the report. \"fin\" is the dorsal fin erected at x = {FIN_X_M} m, not deflected; definitions in [docs/metrics.md](../metrics.md), the maneuvers in [docs/maneuvers.md](../maneuvers.md). Zig-zags, pull-out and spiral are 3-DOF, as the thesis's turns; the turn at depth and the depth change are 6-DOF with the depth autopilot.\n"
     );
+    zigzags(&mut s, all);
+    pullout_and_spiral(&mut s, all);
+    depth_keeping(&mut s, all);
+    s
+}
+
+/// The zig-zags 10/10 and 20/20: the table and what the fin does to the first overshoot.
+fn zigzags(s: &mut String, all: &[&ManeuverStudies]) {
     let _ = writeln!(s, "### Zig-zag 10/10 and 20/20\n\n![zig-zags](zigzag.png)\n");
     let _ = writeln!(s, "| model | zig-zag | fin | 1st overshoot (deg) | 2nd overshoot (deg) | initial turning time (s) | period (s) | max yaw rate (deg/s) |\n|---|---|---|---|---|---|---|---|");
     for st in all {
@@ -340,6 +348,10 @@ pub fn markdown(all: &[&ManeuverStudies]) -> String {
             );
         }
     }
+}
+
+/// The pull-out and the direct spiral: the table and what the fin does to straight-line stability.
+fn pullout_and_spiral(s: &mut String, all: &[&ManeuverStudies]) {
     let _ = writeln!(
         s,
         "\n### Pull-out and direct spiral\n\n![pull-out and spiral](pullout_spiral.png)\n"
@@ -391,6 +403,10 @@ pub fn markdown(all: &[&ManeuverStudies]) -> String {
             opt(a)
         );
     }
+}
+
+/// Depth keeping: a 6-DOF turn at depth and a depth change.
+fn depth_keeping(s: &mut String, all: &[&ManeuverStudies]) {
     let _ = writeln!(
         s,
         "\n### Depth keeping: a 6-DOF turn at depth and a depth change\n\n![depth](depth.png)\n"
@@ -417,5 +433,4 @@ pub fn markdown(all: &[&ManeuverStudies]) -> String {
         s,
         "\nThe depth autopilot (docs/maneuvers.md) keeps the positively buoyant vehicle at its depth through the turn, where the open-loop 6-DOF run rises and broaches; the fin, acting in the horizontal plane, changes the turn's yaw rate and hence the roll and the vertical load the planes must hold, but not the depth loop's behaviour.\n"
     );
-    s
 }

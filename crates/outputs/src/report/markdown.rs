@@ -48,6 +48,19 @@ fn best_line(b: &Best) -> String {
 /// The whole report.
 pub fn report(all: &[&Studies]) -> String {
     let mut s = String::new();
+    headline(&mut s, all);
+    why_the_models_differ(&mut s);
+    turning_circles(&mut s, all);
+    force_balance(&mut s, all);
+    fin_location(&mut s, all);
+    fin_angle_maps(&mut s, all);
+    transients(&mut s, all);
+    area_ratios(&mut s, all);
+    s
+}
+
+/// The title, how the report was made, and the headline: the best fin at the top rudder angle and at every rudder angle.
+fn headline(s: &mut String, all: &[&Studies]) {
     let grid = &all[0].grid;
     let top = *grid.rudders_deg.last().unwrap_or(&10.0);
     let _ = writeln!(s, "# dorsal report: the REMUS 100 with a dorsal fin, both models\n");
@@ -58,16 +71,11 @@ pub fn report(all: &[&Studies]) -> String {
     );
     let _ = writeln!(s, "## Headline\n");
     let _ = writeln!(s, "The best fin configuration found at rudder {top}° (highest steady yaw rate over the grid), its gain over the bare vehicle, and its cost:\n");
-    s += COMPARISON_HEADER;
+    *s += COMPARISON_HEADER;
     for st in all {
         let best = st.best_per_rudder();
         if let Some(b) = best.last() {
-            comparison_row(
-                &mut s,
-                &format!("**{}**: {}", st.preset, best_line(b)),
-                &b.metrics,
-                &b.bare,
-            );
+            comparison_row(s, &format!("**{}**: {}", st.preset, best_line(b)), &b.metrics, &b.bare);
         }
         for (x, a) in [
             (grid.table_x_m, -top),
@@ -76,7 +84,7 @@ pub fn report(all: &[&Studies]) -> String {
         ] {
             if let Some(row) = st.finned_at(top, a, x) {
                 comparison_row(
-                    &mut s,
+                    s,
                     &format!("{}: fin at x = {x} m, angle {a:+}°", st.preset),
                     &row.metrics,
                     &st.bare_at(top).metrics,
@@ -108,13 +116,20 @@ pub fn report(all: &[&Studies]) -> String {
             .collect();
         let _ = writeln!(s, "| {r} | {} |", cells.join(" | "));
     }
+}
 
+/// Why the two models differ: the sign of Yṙ = Nv̇ (flag 2 of the equations note).
+fn why_the_models_differ(s: &mut String) {
     let _ = writeln!(s, "\n## Why the two models differ\n");
     let _ = writeln!(
         s,
         "The thesis's eq. 22 prints the first-moment strip integrals with the sign opposite to strip theory: Yṙ = Nv̇ = +∫x·m_a dx (about −2.75 kg·m with its stations) instead of −∫x·m_a dx (+2.75 kg·m, as Prestero's +1.93 with his stations). `remus100-trakht2019` (dorsal's default) uses the physically consistent sign; `remus100-trakht2019-published` uses the thesis's and reproduces its published trends. The sign enters the mass matrix (Yṙ, Nv̇), the Munk-type convective terms Nur_a = Yṙ and Xrr = −Yṙ. With the physical sign the coupling between sway and yaw acceleration and the convective moment Yṙ·u·r both push the turn on, so the vehicle turns markedly harder at every rudder angle, and the dorsal fin's effect changes: a fixed fin forward of the CG helps less or even hinders, because the vehicle is already less directionally stable. The published figures, and the thesis's chapter-5 conclusions, rest on the printed sign; both are shown here so that the difference is visible.\n"
     );
+}
 
+/// Section 1: turning circles and steady metrics against rudder angle (Figs. 11–15).
+fn turning_circles(s: &mut String, all: &[&Studies]) {
+    let grid = &all[0].grid;
     let _ = writeln!(
         s,
         "## 1. Turning circles and steady metrics against rudder angle (Figs. 11–15)\n"
@@ -144,7 +159,12 @@ pub fn report(all: &[&Studies]) -> String {
             .collect();
         let _ = writeln!(s, "| {r} | {} |", cells.join(" | "));
     }
+}
 
+/// Section 2: the steady force balance by group (Figs. 16–21).
+fn force_balance(s: &mut String, all: &[&Studies]) {
+    let grid = &all[0].grid;
+    let top = *grid.rudders_deg.last().unwrap_or(&10.0);
     let _ = writeln!(
         s,
         "\n## 2. Steady force balance (Figs. 16–21)\n\n![force balance](force_balance.png)\n"
@@ -158,18 +178,23 @@ pub fn report(all: &[&Studies]) -> String {
             s.push('\n');
         }
     }
+}
 
+/// Section 3: the fin at 0…0.4 m forward of the CG (Figs. 23–28).
+fn fin_location(s: &mut String, all: &[&Studies]) {
+    let grid = &all[0].grid;
+    let top = *grid.rudders_deg.last().unwrap_or(&10.0);
     let _ = writeln!(s, "## 3. The fin at 0…0.4 m forward of the CG (Figs. 23–28)\n");
     for st in all {
         let _ = writeln!(s, "![fin location {0}](fin_location_{0}.png)\n", st.preset);
     }
     let _ = writeln!(s, "At rudder {top}°, fin angle 0:\n");
-    s += COMPARISON_HEADER;
+    *s += COMPARISON_HEADER;
     for st in all {
         for &x in &grid.fin_xs_m {
             if let Some(row) = st.finned_at(top, 0.0, x) {
                 comparison_row(
-                    &mut s,
+                    s,
                     &format!("{}: x = {x} m", st.preset),
                     &row.metrics,
                     &st.bare_at(top).metrics,
@@ -177,7 +202,11 @@ pub fn report(all: &[&Studies]) -> String {
             }
         }
     }
+}
 
+/// Section 4: fin angle × rudder angle (Figs. 30–37).
+fn fin_angle_maps(s: &mut String, all: &[&Studies]) {
+    let grid = &all[0].grid;
     let _ = writeln!(
         s,
         "\n## 4. Fin angle × rudder angle (Figs. 30–37), fin at x = {} m\n",
@@ -186,14 +215,22 @@ pub fn report(all: &[&Studies]) -> String {
     for st in all {
         let _ = writeln!(s, "![fin angle maps {0}](fin_angle_maps_{0}.png)\n", st.preset);
     }
+}
 
+/// Section 5: transient performance (Figs. 38–44).
+fn transients(s: &mut String, all: &[&Studies]) {
     let _ = writeln!(s, "## 5. Transient performance (Figs. 38–44)\n");
     let _ = writeln!(s, "Definitions (the thesis's Fig. 38 was lost in OCR): rise time = first time the yaw rate reaches 90 % of its steady value after the rudder step; overshoot = (peak − steady)/steady; settling time = time after which the yaw rate stays within 2 % of steady; time to 90° = time to a 90° heading change (advance and transfer are measured there). Steady = mean over the last 10 % of the run. See `docs/metrics.md`.\n");
     for st in all {
         let _ = writeln!(s, "![transient {0}](transient_{0}.png)\n", st.preset);
     }
     let _ = writeln!(s, "![yaw-rate histories](yaw_rate_histories.png)\n");
+}
 
+/// Section 6: rudder and fin area ratios (Table 5).
+fn area_ratios(s: &mut String, all: &[&Studies]) {
+    let grid = &all[0].grid;
+    let top = *grid.rudders_deg.last().unwrap_or(&10.0);
     let _ = writeln!(
         s,
         "## 6. Rudder and fin area ratios, fin at x = {} m (Table 5)\n",
@@ -220,5 +257,4 @@ pub fn report(all: &[&Studies]) -> String {
             );
         }
     }
-    s
 }

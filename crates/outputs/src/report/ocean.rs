@@ -349,6 +349,23 @@ pub fn markdown(all: &[&OceanStudies]) -> String {
         "Regenerated with the report (definitions: `currents-guidance.md` of the reference; the mission format in [docs/maneuvers.md](../maneuvers.md)). All runs 3-DOF; currents uniform and steady, flowing toward the east (90°).\n"
     );
     let _ = writeln!(s, "![currents and guidance](currents_guidance.png)\n");
+    los_laws(&mut s, all);
+    turn_in_current(&mut s, all);
+    survey_table(&mut s, all);
+    let largest = survey_verdicts(&mut s, all);
+    let tightest = all
+        .iter()
+        .flat_map(|st| st.turns.iter().filter_map(|(_, r)| r.metrics.tactical_diameter_m))
+        .fold(f64::INFINITY, f64::min);
+    let _ = writeln!(
+        s,
+        "\nNo policy changes the survey time or energy by more than {largest:.1} %. The lane turns are set by the guidance (the look-ahead and the 20 m spacing), wider than the vehicle's own tightest turn (a {tightest:.1} m tactical diameter at 20° of rudder), so a fin that tightens the turn has little to give on this survey."
+    );
+    s
+}
+
+/// The LOS, ILOS and ALOS laws on one leg in a cross current: their table and what each does.
+fn los_laws(s: &mut String, all: &[&OceanStudies]) {
     let _ = writeln!(
         s,
         "### LOS, ILOS and ALOS on one leg in a cross current\n\nOne {LEG_M} m leg north in a {CROSS_CURRENT_M_S} m/s current toward the east, each law with its default gains (look-ahead Δ = {} m). Settled: the cross-track error averaged over the last 30 s; converged: when |y_e| falls below {CONVERGED_M} m for good.\n",
@@ -395,6 +412,10 @@ pub fn markdown(all: &[&OceanStudies]) -> String {
             compensating.join("; ")
         );
     }
+}
+
+/// A turning circle in still water and in a current: the table and the circle's drift.
+fn turn_in_current(s: &mut String, all: &[&OceanStudies]) {
     let _ = writeln!(
         s,
         "\n### A turning circle in a current\n\nA 20° turn for 120 s in still water and in a {TURN_CURRENT_M_S} m/s current. Relative to the water the circle is the same; over ground it drifts with the current.\n"
@@ -435,6 +456,10 @@ pub fn markdown(all: &[&OceanStudies]) -> String {
             );
         }
     }
+}
+
+/// The fin policies on a survey: the table of each run.
+fn survey_table(s: &mut String, all: &[&OceanStudies]) {
     let _ = writeln!(
         s,
         "\n### The fin on a survey\n\nA lawnmower of 4 lanes of 100 m, 20 m apart, flown by ALOS, in still water and in a {SURVEY_CURRENT_M_S} m/s current across the lanes. The fin (x = {FIN_X_M} m, not deflected) never erected, always erected, or erected in each turn and folded once on the new lane (`dorsal survey --fin turns`). Energy: the propulsive work ∫X_prop·u_r dt; overshoot: the largest excursion past a new lane's line.\n"
@@ -458,6 +483,11 @@ pub fn markdown(all: &[&OceanStudies]) -> String {
         }
     }
     s.push('\n');
+}
+
+/// What each fin policy does against the fin folded throughout; returns the largest change of the survey time
+/// or energy (%).
+fn survey_verdicts(s: &mut String, all: &[&OceanStudies]) -> f64 {
     // The largest change any fin policy makes to the survey time or energy (%).
     let mut largest = 0.0_f64;
     for st in all {
@@ -497,13 +527,5 @@ pub fn markdown(all: &[&OceanStudies]) -> String {
             );
         }
     }
-    let tightest = all
-        .iter()
-        .flat_map(|st| st.turns.iter().filter_map(|(_, r)| r.metrics.tactical_diameter_m))
-        .fold(f64::INFINITY, f64::min);
-    let _ = writeln!(
-        s,
-        "\nNo policy changes the survey time or energy by more than {largest:.1} %. The lane turns are set by the guidance (the look-ahead and the 20 m spacing), wider than the vehicle's own tightest turn (a {tightest:.1} m tactical diameter at 20° of rudder), so a fin that tightens the turn has little to give on this survey."
-    );
-    s
+    largest
 }

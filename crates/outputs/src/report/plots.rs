@@ -183,18 +183,15 @@ fn panel_rect(area: &Area) -> style::PixelRect {
     [x, y, w as i32, h as i32]
 }
 
+/// A line chart's axes over `x` × `y` (m, s, deg: any unit) in a panel.
+type LineChart<'a> = ChartContext<
+    'a,
+    BitMapBackend<'a>,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
 /// The axes of a line chart over `xr` × `yr` in `body`, its vertical axis's label area fitted to its tick labels.
-fn line_chart<'a>(
-    body: &Area<'a>,
-    xr: (f64, f64),
-    yr: (f64, f64),
-) -> Result<
-    ChartContext<
-        'a,
-        BitMapBackend<'a>,
-        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
-    >,
-> {
+fn line_chart<'a>(body: &Area<'a>, xr: (f64, f64), yr: (f64, f64)) -> Result<LineChart<'a>> {
     Ok(ChartBuilder::on(body)
         .margin(10)
         .x_label_area_size(44)
@@ -213,33 +210,12 @@ pub fn line_panel(
     equal_axes: bool,
 ) -> Result<PanelLayout> {
     let (body, title_px) = titled(area, title)?;
-    let finite: Vec<Vec<(f64, f64)>> = series
-        .iter()
-        .map(|s| {
-            s.points
-                .iter()
-                .copied()
-                .filter(|p| p.0.is_finite() && p.1.is_finite())
-                .collect()
-        })
-        .collect();
+    let finite = finite_points(series);
     let (x0, x1) = bounds(finite.iter().flatten().map(|p| p.0));
     let (y0, y1) = bounds(finite.iter().flatten().map(|p| p.1));
     let names: Vec<&str> = series.iter().map(|s| s.name.as_str()).collect();
     let looks = style::looks(&names);
-    let legend_font = TextStyle::from((style::FONT, style::LEGEND_PX));
-    let legend_size = if series.len() > 1 {
-        let widest = names
-            .iter()
-            .map(|n| body.estimate_text_size(n, &legend_font).map(|s| s.0 as i32))
-            .collect::<std::result::Result<Vec<_>, _>>()?
-            .into_iter()
-            .max()
-            .unwrap_or(0);
-        Some((widest + 46, style::LEGEND_ROW_PX * series.len() as i32 + 10))
-    } else {
-        None
-    };
+    let legend_size = legend_size_px(&body, &names)?;
     // The chart, drawn once or, when the legend finds no free corner, again with room above the data.
     let mut top = y1;
     for attempt in 0..2 {
@@ -257,17 +233,7 @@ pub fn line_panel(
             body.fill(&WHITE)?;
             chart = line_chart(&body, xr, yr)?;
         }
-        chart
-            .configure_mesh()
-            .x_desc(x_label)
-            .y_desc(y_label)
-            .x_labels(8)
-            .y_labels(8)
-            .x_label_formatter(&|v| tick(*v, xr.1 - xr.0))
-            .y_label_formatter(&|v| tick(*v, yr.1 - yr.0))
-            .label_style((style::FONT, style::LABEL_PX))
-            .axis_desc_style((style::FONT, style::LABEL_PX))
-            .draw()?;
+        draw_axes(&mut chart, (x_label, y_label), xr, yr)?;
         let plot = chart.plotting_area().clone();
         let (base_x, base_y) = plot.get_base_pixel();
         let (pw, ph) = plot.dim_in_pixel();
@@ -289,17 +255,7 @@ pub fn line_panel(
                 continue;
             }
         }
-        for (pts, &(color, dashed)) in finite.iter().zip(&looks) {
-            let stroke = color.stroke_width(style::LINE_PX);
-            if dashed {
-                chart.draw_series(DashedLineSeries::new(pts.clone(), 8, 5, stroke))?;
-            } else {
-                chart.draw_series(LineSeries::new(pts.clone(), stroke))?;
-            }
-            if pts.len() <= 25 {
-                chart.draw_series(pts.iter().map(|&p| Circle::new(p, 3, color.filled())))?;
-            }
-        }
+        draw_lines(&mut chart, &finite, &looks)?;
         let mut layout = PanelLayout::without_legend(title, area, title_px);
         if let (Some(size), Some(place)) = (legend_size, place) {
             // The place found, or (crossed everywhere even with the room made) the upper right, counted.
@@ -316,6 +272,68 @@ pub fn line_panel(
         return Ok(layout);
     }
     unreachable!("the second attempt returns")
+}
+
+/// Each series' finite points.
+fn finite_points(series: &[Series]) -> Vec<Vec<(f64, f64)>> {
+    series
+        .iter()
+        .map(|s| {
+            s.points
+                .iter()
+                .copied()
+                .filter(|p| p.0.is_finite() && p.1.is_finite())
+                .collect()
+        })
+        .collect()
+}
+
+/// The legend's size (px) for series named `names`: none for one series.
+fn legend_size_px(body: &Area, names: &[&str]) -> Result<Option<(i32, i32)>> {
+    if names.len() < 2 {
+        return Ok(None);
+    }
+    let legend_font = TextStyle::from((style::FONT, style::LEGEND_PX));
+    let widest = names
+        .iter()
+        .map(|n| body.estimate_text_size(n, &legend_font).map(|s| s.0 as i32))
+        .collect::<std::result::Result<Vec<_>, _>>()?
+        .into_iter()
+        .max()
+        .unwrap_or(0);
+    Ok(Some((widest + 46, style::LEGEND_ROW_PX * names.len() as i32 + 10)))
+}
+
+/// The axes' mesh, ticks and labels (`labels`: x, y) over `xr` × `yr`.
+fn draw_axes(chart: &mut LineChart, labels: (&str, &str), xr: (f64, f64), yr: (f64, f64)) -> Result<()> {
+    chart
+        .configure_mesh()
+        .x_desc(labels.0)
+        .y_desc(labels.1)
+        .x_labels(8)
+        .y_labels(8)
+        .x_label_formatter(&|v| tick(*v, xr.1 - xr.0))
+        .y_label_formatter(&|v| tick(*v, yr.1 - yr.0))
+        .label_style((style::FONT, style::LABEL_PX))
+        .axis_desc_style((style::FONT, style::LABEL_PX))
+        .draw()?;
+    Ok(())
+}
+
+/// Each series' line in its look (dashed or solid), with markers where it has few points.
+fn draw_lines(chart: &mut LineChart, finite: &[Vec<(f64, f64)>], looks: &[(RGBColor, bool)]) -> Result<()> {
+    for (pts, &(color, dashed)) in finite.iter().zip(looks) {
+        let stroke = color.stroke_width(style::LINE_PX);
+        if dashed {
+            chart.draw_series(DashedLineSeries::new(pts.clone(), 8, 5, stroke))?;
+        } else {
+            chart.draw_series(LineSeries::new(pts.clone(), stroke))?;
+        }
+        if pts.len() <= 25 {
+            chart.draw_series(pts.iter().map(|&p| Circle::new(p, 3, color.filled())))?;
+        }
+    }
+    Ok(())
 }
 
 /// A legend in `rect` (px, in `area`): a white box, and per series a sample of its line and its name.

@@ -427,6 +427,13 @@ pub fn markdown_more(s: &Sensitivity, bands: &[GainBand], models: &[ModelSummary
         top.0.input.name, top.1
     )
     ?;
+    monte_carlo_bands(&mut md, bands)?;
+    prestero_models(&mut md, models)?;
+    Ok(md)
+}
+
+/// The Monte Carlo bands of the fin's gain and whether each stands out of the model's own spread.
+fn monte_carlo_bands(md: &mut String, bands: &[GainBand]) -> Result<()> {
     md.push_str("### Is the fin's gain larger than the model's own uncertainty?\n\n");
     writeln!(
         md,
@@ -462,6 +469,11 @@ pub fn markdown_more(s: &Sensitivity, bands: &[GainBand], models: &[ModelSummary
         counter.join(", ")
     )
     ?;
+    Ok(())
+}
+
+/// Prestero's model derived from his geometry beside his published table.
+fn prestero_models(md: &mut String, models: &[ModelSummary]) -> Result<()> {
     md.push_str("### Prestero's model: derived from his geometry, and his published table\n\n");
     md.push_str("| preset | slow λ (1/s) | fast λ (1/s) | C | K (1/s) | yaw rate 5° / 10° / 20° (deg/s) | radius 5° / 10° / 20° (m) |\n|---|---|---|---|---|---|---|\n");
     for m in models {
@@ -495,5 +507,5 @@ pub fn markdown_more(s: &Sensitivity, bands: &[GainBand], models: &[ModelSummary
             table.stability.criterion
         )?;
     }
-    Ok(md)
+    Ok(())
 }

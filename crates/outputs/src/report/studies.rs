@@ -108,7 +108,7 @@ pub struct Studies {
     /// Table 5.
     pub area_table: Vec<AreaRow>,
     /// Yaw-rate histories (time s, yaw rate deg/s) at rudder 10° for the bare vehicle and fin −10° at 0.1 and 0.2 m.
-    pub yaw_rate_histories: Vec<(String, Vec<(f64, f64)>)>,
+    pub yaw_rate_histories: Vec<YawRateHistory>,
 }
 
 impl Studies {
@@ -151,6 +151,9 @@ impl Studies {
     }
 }
 
+/// A labelled yaw-rate history: (time (s), yaw rate (deg/s)) pairs.
+pub type YawRateHistory = (String, Vec<(f64, f64)>);
+
 /// Runs every study for a preset.
 pub fn run_studies(preset: &str, grid: &StudyGrid) -> Result<Studies, SweepError> {
     let base = Vehicle::preset(preset)?;
@@ -180,6 +183,29 @@ pub fn run_studies(preset: &str, grid: &StudyGrid) -> Result<Studies, SweepError
     })?;
 
     let table_rudder = *grid.rudders_deg.last().expect("at least one rudder angle");
+    let area_table = area_table(&base, grid, &spec, table_rudder)?;
+    let yaw_rate_histories = yaw_rate_histories(&base, &bare_model, &spec, table_rudder)?;
+    Ok(Studies {
+        preset: preset.to_string(),
+        name: base.name.clone(),
+        grid: grid.clone(),
+        bare_turns,
+        bare,
+        finned,
+        area_table,
+        yaw_rate_histories,
+    })
+}
+
+/// Table 5: the rudder and fin area ratios at the table's rudder angle, the fin at the table's x, not deflected
+/// and turned against the rudder, each against the bare vehicle with the same rudder.
+fn area_table(
+    base: &Vehicle,
+    grid: &StudyGrid,
+    spec: &TurnSpec,
+    table_rudder: f64,
+) -> Result<Vec<AreaRow>, SweepError> {
+    let sweep = |axes: SweepAxes| run_sweep(base, &axes.points(), spec, &|_, _, _| {});
     let bare_by_rudder_area = sweep(SweepAxes {
         rudder_deg: vec![table_rudder],
         rudder_area_ratio: Some(grid.area_ratios.clone()),
@@ -209,7 +235,17 @@ pub fn run_studies(preset: &str, grid: &StudyGrid) -> Result<Studies, SweepError
             });
         }
     }
+    Ok(area_table)
+}
 
+/// The yaw-rate histories (the first 30 s) of the bare vehicle and of the fin turned against the rudder at two
+/// positions, at the table's rudder angle.
+fn yaw_rate_histories(
+    base: &Vehicle,
+    bare_model: &Model,
+    spec: &TurnSpec,
+    table_rudder: f64,
+) -> Result<Vec<YawRateHistory>, SweepError> {
     let history = |turn: &Turn| -> Vec<(f64, f64)> {
         turn.samples()
             .iter()
@@ -219,12 +255,12 @@ pub fn run_studies(preset: &str, grid: &StudyGrid) -> Result<Studies, SweepError
     };
     let rudder_10 = TurnSpec {
         rudder_deg: table_rudder,
-        ..spec
+        ..*spec
     };
     let mut yaw_rate_histories = vec![(
         "bare".to_string(),
         history(
-            &run_turn(&bare_model, &rudder_10).map_err(|source| SweepError::Diverged {
+            &run_turn(bare_model, &rudder_10).map_err(|source| SweepError::Diverged {
                 rudder_deg: table_rudder,
                 source,
             })?,
@@ -236,22 +272,12 @@ pub fn run_studies(preset: &str, grid: &StudyGrid) -> Result<Studies, SweepError
             angle_deg: Some(-table_rudder),
             ..Default::default()
         }
-        .apply(&base)?;
+        .apply(base)?;
         let turn = run_turn(&Model::new(&vehicle)?, &rudder_10).map_err(|source| SweepError::Diverged {
             rudder_deg: table_rudder,
             source,
         })?;
         yaw_rate_histories.push((format!("fin {:+}° at x = {x} m", -table_rudder), history(&turn)));
     }
-
-    Ok(Studies {
-        preset: preset.to_string(),
-        name: base.name.clone(),
-        grid: grid.clone(),
-        bare_turns,
-        bare,
-        finned,
-        area_table,
-        yaw_rate_histories,
-    })
+    Ok(yaw_rate_histories)
 }

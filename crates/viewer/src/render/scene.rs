@@ -494,32 +494,7 @@ impl SceneRenderer {
             "a multisampled scene's resolve writes the whole target: it cannot keep any of its pixels"
         );
         self.ensure_targets(device, size);
-        let globals = Globals {
-            clip_from_world: frame.clip_from_world.to_cols_array_2d(),
-            camera_position: frame.camera_m.extend(1.0).to_array(),
-            light_direction: [0.3, 0.2, 1.0, 0.0],
-        };
-        queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
-        if frame.objects.len() > self.object_capacity {
-            self.object_capacity = frame.objects.len().next_power_of_two();
-            (self.objects, self.objects_group) =
-                Self::object_buffer(device, &self.object_layout, self.object_capacity, self.object_stride);
-        }
-        let mut bytes = vec![0u8; frame.objects.len() * self.object_stride as usize];
-        for (i, o) in frame.objects.iter().enumerate() {
-            let u = ObjectUniform {
-                world_from_local: o.world_from_local.to_cols_array_2d(),
-                color: o.color,
-            };
-            let start = i * self.object_stride as usize;
-            bytes[start..start + std::mem::size_of::<ObjectUniform>()].copy_from_slice(bytemuck::bytes_of(&u));
-        }
-        queue.write_buffer(&self.objects, 0, &bytes);
-        if frame.lines.len() > self.line_capacity {
-            self.line_capacity = frame.lines.len().next_power_of_two();
-            self.lines = Self::line_buffer(device, self.line_capacity);
-        }
-        queue.write_buffer(&self.lines, 0, bytemuck::cast_slice(&frame.lines));
+        self.upload(device, queue, frame);
 
         let targets = self.targets.as_ref().expect("targets were just ensured");
         // Multisampled: draw into the MSAA target and resolve into `target`; else draw into `target` itself.
@@ -565,6 +540,51 @@ impl SceneRenderer {
             self.draw(&mut pass, frame, None, &[]);
             return;
         };
+        self.draw_pieces(&mut pass, frame, pieces, [x, y, w, h], size);
+    }
+
+    /// Writes the frame's camera and light, its objects' transforms and colours, and its lines into their buffers
+    /// (grown to a power of two where the frame has more).
+    fn upload(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, frame: &Frame) {
+        let globals = Globals {
+            clip_from_world: frame.clip_from_world.to_cols_array_2d(),
+            camera_position: frame.camera_m.extend(1.0).to_array(),
+            light_direction: [0.3, 0.2, 1.0, 0.0],
+        };
+        queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
+        if frame.objects.len() > self.object_capacity {
+            self.object_capacity = frame.objects.len().next_power_of_two();
+            (self.objects, self.objects_group) =
+                Self::object_buffer(device, &self.object_layout, self.object_capacity, self.object_stride);
+        }
+        let mut bytes = vec![0u8; frame.objects.len() * self.object_stride as usize];
+        for (i, o) in frame.objects.iter().enumerate() {
+            let u = ObjectUniform {
+                world_from_local: o.world_from_local.to_cols_array_2d(),
+                color: o.color,
+            };
+            let start = i * self.object_stride as usize;
+            bytes[start..start + std::mem::size_of::<ObjectUniform>()].copy_from_slice(bytemuck::bytes_of(&u));
+        }
+        queue.write_buffer(&self.objects, 0, &bytes);
+        if frame.lines.len() > self.line_capacity {
+            self.line_capacity = frame.lines.len().next_power_of_two();
+            self.lines = Self::line_buffer(device, self.line_capacity);
+        }
+        queue.write_buffer(&self.lines, 0, bytemuck::cast_slice(&frame.lines));
+    }
+
+    /// Draws the frame in each piece (px) of the target only: the background over the whole piece, then the objects
+    /// that reach it, in `viewport` (px: x, y, width, height) of a target of `size`.
+    fn draw_pieces(
+        &self,
+        pass: &mut wgpu::RenderPass<'_>,
+        frame: &Frame,
+        pieces: &[[u32; 4]],
+        viewport: [f32; 4],
+        size: (u32, u32),
+    ) {
+        let [x, y, w, h] = viewport;
         // Where each object can appear (px), so that a piece draws only the objects that reach it.
         let reach: Vec<Option<[f32; 4]>> = frame
             .objects
@@ -582,7 +602,7 @@ impl SceneRenderer {
             pass.set_pipeline(&self.background_pipeline);
             pass.draw(0..3, 0..1);
             pass.set_viewport(x, y, w, h, 0.0, 1.0);
-            self.draw(&mut pass, frame, Some(piece), &reach);
+            self.draw(pass, frame, Some(piece), &reach);
         }
     }
 

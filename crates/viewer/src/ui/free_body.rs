@@ -4,6 +4,7 @@
 use super::settings::ViewerSettings;
 use super::view::{color32, Actions, LabView};
 use dorsal_core::format::{fixed, signed};
+use dorsal_core::model::motion::Model;
 use dorsal_lab::lab::free_body::{explanation, plan_forces, PlanLayout};
 use dorsal_outputs::style::family_color;
 
@@ -69,44 +70,8 @@ fn diagram(ui: &mut egui::Ui, settings: &ViewerSettings, view: &LabView, size: e
     painter.rect_filled(rect, 4.0, egui::Color32::from_rgb(8, 22, 34));
     let layout = PlanLayout::for_model(model, &plan, [rect.min.x, rect.min.y, rect.width(), rect.height()]);
     let pos = |p: [f32; 2]| egui::pos2(p[0], p[1]);
-    // The hull outline (its widest diameter) and the CG.
-    let radius = 0.5 * model.vehicle.hull.diameter_m;
-    let stations = &model.vehicle.stations;
-    let (a, b) = (
-        layout.point_px([stations.tail_end_x_m, -radius]),
-        layout.point_px([stations.nose_tip_x_m, radius]),
-    );
-    painter.rect_stroke(
-        egui::Rect::from_two_pos(pos(a), pos(b)),
-        egui::CornerRadius::same(12),
-        egui::Stroke::new(1.5, egui::Color32::from_rgb(230, 190, 60)),
-        egui::StrokeKind::Middle,
-    );
-    painter.circle_filled(pos(layout.origin_px), 3.0, egui::Color32::WHITE);
-    // The labels are placed last, each moved clear of those before it, so that no two overlap.
     let mut labels = Labels::new(rect);
-    labels.add(
-        pos(layout.origin_px) + egui::vec2(4.0, 12.0),
-        egui::Align2::LEFT_TOP,
-        "CG".into(),
-        11.0,
-        egui::Color32::WHITE,
-    );
-    // The neutral point of the configuration shown, from the linearisation.
-    if let Ok(s) = view.session.stability.current(sample.fin_fraction) {
-        let np = layout.point_px([s.horizontal.neutral_point_x_m, 0.0]);
-        painter.line_segment(
-            [pos(np) + egui::vec2(0.0, -18.0), pos(np) + egui::vec2(0.0, 18.0)],
-            egui::Stroke::new(1.5, egui::Color32::LIGHT_GREEN),
-        );
-        labels.add(
-            pos(np) + egui::vec2(2.0, -30.0),
-            egui::Align2::LEFT_TOP,
-            "neutral point".into(),
-            10.0,
-            egui::Color32::LIGHT_GREEN,
-        );
-    }
+    draw_hull_and_marks(&painter, &layout, model, view, sample.fin_fraction, &mut labels);
     let cursor = response.hover_pos();
     let mut hovered = None;
     for (i, f) in plan.iter().enumerate() {
@@ -120,21 +85,7 @@ fn diagram(ui: &mut egui::Ui, settings: &ViewerSettings, view: &LabView, size: e
         if (head - tail).length() > 1.0 {
             painter.arrow(tail, head - tail, egui::Stroke::new(width, color));
         }
-        // The yaw moment: an arc round the point of application (clockwise on the screen = bow to starboard).
-        let sweep = layout.arc_rad(f);
-        if sweep.abs() > 0.05 {
-            let r = 10.0 + 3.0 * i as f32;
-            let n = 24;
-            let arc: Vec<egui::Pos2> = (0..=n)
-                .map(|k| {
-                    let a = -std::f32::consts::FRAC_PI_2 + sweep * k as f32 / n as f32;
-                    tail + r * egui::vec2(a.cos(), a.sin())
-                })
-                .collect();
-            let end = *arc.last().expect("points");
-            painter.add(egui::Shape::line(arc, egui::Stroke::new(width * 0.7, color)));
-            painter.circle_filled(end, 2.5, color);
-        }
+        draw_moment_arc(&painter, tail, layout.arc_rad(f), i, width, color);
         let magnitude = f.force_n[0].hypot(f.force_n[1]);
         if settings.free_body_numbers && (highlight || view.hovered.is_none() && magnitude > 0.5) {
             labels.add(
@@ -163,6 +114,74 @@ fn diagram(ui: &mut egui::Ui, settings: &ViewerSettings, view: &LabView, size: e
         None => {
             ui.label(egui::RichText::new("x forward: right, y starboard: down; arcs: yaw moments (clockwise = bow to starboard). Hover an arrow.").small().weak());
         }
+    }
+}
+
+/// The hull's outline (its widest diameter), the CG and the neutral point of the configuration shown (from the
+/// linearisation at the fin's erected fraction `fin_fraction`), with their labels.
+fn draw_hull_and_marks(
+    painter: &egui::Painter,
+    layout: &PlanLayout,
+    model: &Model,
+    view: &LabView,
+    fin_fraction: f64,
+    labels: &mut Labels,
+) {
+    let pos = |p: [f32; 2]| egui::pos2(p[0], p[1]);
+    // The hull outline (its widest diameter) and the CG.
+    let radius = 0.5 * model.vehicle.hull.diameter_m;
+    let stations = &model.vehicle.stations;
+    let (a, b) = (
+        layout.point_px([stations.tail_end_x_m, -radius]),
+        layout.point_px([stations.nose_tip_x_m, radius]),
+    );
+    painter.rect_stroke(
+        egui::Rect::from_two_pos(pos(a), pos(b)),
+        egui::CornerRadius::same(12),
+        egui::Stroke::new(1.5, egui::Color32::from_rgb(230, 190, 60)),
+        egui::StrokeKind::Middle,
+    );
+    painter.circle_filled(pos(layout.origin_px), 3.0, egui::Color32::WHITE);
+    // The labels are placed last, each moved clear of those before it, so that no two overlap.
+    labels.add(
+        pos(layout.origin_px) + egui::vec2(4.0, 12.0),
+        egui::Align2::LEFT_TOP,
+        "CG".into(),
+        11.0,
+        egui::Color32::WHITE,
+    );
+    // The neutral point of the configuration shown, from the linearisation.
+    if let Ok(s) = view.session.stability.current(fin_fraction) {
+        let np = layout.point_px([s.horizontal.neutral_point_x_m, 0.0]);
+        painter.line_segment(
+            [pos(np) + egui::vec2(0.0, -18.0), pos(np) + egui::vec2(0.0, 18.0)],
+            egui::Stroke::new(1.5, egui::Color32::LIGHT_GREEN),
+        );
+        labels.add(
+            pos(np) + egui::vec2(2.0, -30.0),
+            egui::Align2::LEFT_TOP,
+            "neutral point".into(),
+            10.0,
+            egui::Color32::LIGHT_GREEN,
+        );
+    }
+}
+
+/// A yaw moment's arc round its point of application `tail` (clockwise on the screen = bow to starboard), `sweep`
+/// (rad) long, the `i`-th family's radius.
+fn draw_moment_arc(painter: &egui::Painter, tail: egui::Pos2, sweep: f32, i: usize, width: f32, color: egui::Color32) {
+    if sweep.abs() > 0.05 {
+        let r = 10.0 + 3.0 * i as f32;
+        let n = 24;
+        let arc: Vec<egui::Pos2> = (0..=n)
+            .map(|k| {
+                let a = -std::f32::consts::FRAC_PI_2 + sweep * k as f32 / n as f32;
+                tail + r * egui::vec2(a.cos(), a.sin())
+            })
+            .collect();
+        let end = *arc.last().expect("points");
+        painter.add(egui::Shape::line(arc, egui::Stroke::new(width * 0.7, color)));
+        painter.circle_filled(end, 2.5, color);
     }
 }
 

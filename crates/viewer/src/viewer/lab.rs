@@ -178,7 +178,11 @@ impl Lab {
             self.session.advance(1.0 / self.session.maneuver.sample_rate_hz)?;
         }
         if actions.record {
-            self.status = platform::save_recording(self, &format!("dorsal-session-{}.rrd", stamp()))?;
+            self.status = platform::save_recording(
+                &self.session,
+                &self.maneuver_file(),
+                &format!("dorsal-session-{}.rrd", stamp()),
+            )?;
         }
         if actions.save_maneuver {
             let name = format!("dorsal-session-{}.toml", stamp());

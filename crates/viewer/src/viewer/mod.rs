@@ -4,6 +4,7 @@
 
 pub mod lab;
 pub mod paint;
+pub mod surface;
 
 #[cfg(not(target_arch = "wasm32"))]
 #[path = "native.rs"]
@@ -13,8 +14,6 @@ pub mod platform;
 pub mod platform;
 
 use dorsal_core::engine::program::RudderCommand;
-use std::cell::RefCell;
-use std::rc::Rc;
 use std::sync::Arc;
 
 use anyhow::Result;
@@ -32,6 +31,51 @@ use crate::ui::Actions;
 use dorsal_lab::lab::choice::ManeuverKind;
 use lab::Lab;
 use paint::LabPainter;
+use surface::Pending;
+
+/// Opens the viewer on `lab` in a window of `size` (px) and runs until the window closes (`script`: a scripted
+/// session, for checks).
+#[cfg(not(target_arch = "wasm32"))]
+pub fn run(lab: Lab, size: (u32, u32), script: Option<Script>) -> Result<()> {
+    if !platform::display_available() {
+        return Err(anyhow::anyhow!(
+            "no display (DISPLAY / WAYLAND_DISPLAY unset): the viewer needs a window; use the headless subcommands \
+             (dorsal turn, zigzag, run, sweep, report, screenshot) or run under xvfb-run"
+        ));
+    }
+    let event_loop =
+        winit::event_loop::EventLoop::new().map_err(|e| anyhow::anyhow!("cannot open the display: {e}"))?;
+    let mut app = App::new(lab, size, script)?;
+    event_loop
+        .run_app(&mut app)
+        .map_err(|e| anyhow::anyhow!("event loop: {e}"))?;
+    match app.error.take() {
+        Some(e) => Err(e),
+        None => Ok(()),
+    }
+}
+
+/// Starts the lab on the web page's canvas: the default vehicle's free run at zero rudder.
+#[cfg(target_arch = "wasm32")]
+pub fn start() {
+    console_error_panic_hook::set_once();
+    let started = (|| -> Result<()> {
+        use winit::platform::web::EventLoopExtWebSys;
+        let vehicle = dorsal_core::model::vehicle::Vehicle::preset(dorsal_core::model::vehicle::DEFAULT_PRESET)?;
+        let settings = crate::ui::settings::ViewerSettings::from_vehicle(&vehicle, 0.0);
+        let lab = Lab::new(
+            vehicle,
+            dorsal_core::model::vehicle::DEFAULT_PRESET.to_string(),
+            settings,
+        )?;
+        let event_loop = winit::event_loop::EventLoop::new().map_err(|e| anyhow::anyhow!("event loop: {e}"))?;
+        event_loop.spawn_app(App::new(lab, (0, 0), None)?);
+        Ok(())
+    })();
+    if let Err(e) = started {
+        platform::fail(&e);
+    }
+}
 
 /// A scripted session for automated checks: through the UI state, pick a maneuver at the start, set the rudder
 /// and turn the ghost on at given times, then close and print what was seen as JSON.
@@ -57,61 +101,6 @@ struct Observed {
     ghost_separation_m: Vec<[f64; 2]>,
     rudder_done: bool,
     ghost_done: bool,
-}
-
-/// A window's surface on its device, configured: what [`connect`] finds, at once natively, asynchronously on the
-/// web.
-pub struct Connected {
-    window: Arc<Window>,
-    surface: wgpu::Surface<'static>,
-    gpu: Gpu,
-    config: wgpu::SurfaceConfiguration,
-}
-
-/// Where a connection lands when it is ready.
-type Pending = Rc<RefCell<Option<Result<Connected>>>>;
-
-/// Finds a device for `window` on `instance` and configures its surface: an sRGB format with its plain view where
-/// the backend has surface view formats, else (WebGL2) a plain format, which presents by a copy (an sRGB canvas
-/// presents through a shader that re-encodes every pixel, which a CPU renderer pays for each frame); copies into it
-/// where the surface allows them (WebGL2 does not: the painter then composites its panel layer by a draw).
-pub async fn connect(instance: wgpu::Instance, window: Arc<Window>) -> Result<Connected> {
-    let surface = instance.create_surface(window.clone())?;
-    let gpu = Gpu::request(instance, Some(&surface)).await?;
-    let caps = surface.get_capabilities(&gpu.adapter);
-    let views = gpu
-        .adapter
-        .get_downlevel_capabilities()
-        .flags
-        .contains(wgpu::DownlevelFlags::SURFACE_VIEW_FORMATS);
-    let format = caps
-        .formats
-        .iter()
-        .copied()
-        .find(|f| f.is_srgb() == views)
-        .unwrap_or(caps.formats[0]);
-    let size = window.inner_size();
-    let view_formats = if views { paint::view_formats(format) } else { Vec::new() };
-    // Copies into the surface let the painter keep the panels in a layer (viewer::paint).
-    let copyable = caps.usages & wgpu::TextureUsages::COPY_DST;
-    let config = wgpu::SurfaceConfiguration {
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | copyable,
-        format,
-        width: size.width.max(1),
-        height: size.height.max(1),
-        present_mode: wgpu::PresentMode::AutoVsync,
-        desired_maximum_frame_latency: 2,
-        alpha_mode: caps.alpha_modes[0],
-        view_formats,
-        color_space: Default::default(),
-    };
-    surface.configure(&gpu.device, &config);
-    Ok(Connected {
-        window,
-        surface,
-        gpu,
-        config,
-    })
 }
 
 struct Graphics {
@@ -344,24 +333,8 @@ impl App {
 
     fn frame(&mut self, event_loop: &ActiveEventLoop) {
         let now = Instant::now();
-        let dt = now.duration_since(self.last_frame).as_secs_f64().min(0.1);
-        self.last_frame = now;
-        let actions = std::mem::take(&mut self.pending);
-        self.lab.apply(actions);
-        if let Some((name, text)) = platform::take_opened() {
-            self.lab.status = match self.lab.open_text(std::path::Path::new(&name), &text) {
-                Ok(()) => format!("opened {name}"),
-                Err(e) => format!("{e:#}"),
-            };
-        }
-        if let Some(script) = self.script {
-            // Scripted runs step a fixed amount per frame, so they do not depend on the frame rate.
-            if self.script_step(script) {
-                event_loop.exit();
-                return;
-            }
-        } else {
-            self.lab.tick(dt);
+        if !self.step_lab(event_loop, now) {
+            return;
         }
         let ticked = Instant::now();
         self.camera.mode = if self.lab.settings.follow_camera {
@@ -376,8 +349,43 @@ impl App {
 
         // Published before drawing, so that a surface that stops giving frames shows as `frames_presented` standing
         // while the time goes on.
-        platform::frame_started(self);
-        let Some(g) = self.graphics.as_mut() else { return };
+        platform::frame_started(&|| self.status());
+        let Some((viewport_px, actions)) = self.present(now, ticked) else {
+            return;
+        };
+        self.viewport_px = viewport_px;
+        self.take_actions(actions);
+    }
+
+    /// The lab's step for this frame (`now`): the actions of the last frame, a file the page opened, the script's
+    /// fixed step or the wall-clock tick; false where a script has ended (the window closes).
+    fn step_lab(&mut self, event_loop: &ActiveEventLoop, now: Instant) -> bool {
+        let dt = now.duration_since(self.last_frame).as_secs_f64().min(0.1);
+        self.last_frame = now;
+        let actions = std::mem::take(&mut self.pending);
+        self.lab.apply(actions);
+        if let Some((name, text)) = platform::take_opened() {
+            self.lab.status = match self.lab.open_text(std::path::Path::new(&name), &text) {
+                Ok(()) => format!("opened {name}"),
+                Err(e) => format!("{e:#}"),
+            };
+        }
+        if let Some(script) = self.script {
+            // Scripted runs step a fixed amount per frame, so they do not depend on the frame rate.
+            if self.script_step(script) {
+                event_loop.exit();
+                return false;
+            }
+        } else {
+            self.lab.tick(dt);
+        }
+        true
+    }
+
+    /// Lays out, encodes and presents the frame on the surface (its phases timed from `now`; the lab stepped by
+    /// `ticked`): the scene's viewport (px) and the UI's actions, or None where the surface gave no frame.
+    fn present(&mut self, now: Instant, ticked: Instant) -> Option<([f32; 4], Actions)> {
+        let g = self.graphics.as_mut()?;
         g.fit_surface();
         let frame = match g.surface.get_current_texture() {
             wgpu::CurrentSurfaceTexture::Success(f) | wgpu::CurrentSurfaceTexture::Suboptimal(f) => f,
@@ -387,9 +395,9 @@ impl App {
                     g.surface.configure(&g.gpu.device, &g.config);
                     g.painter.forget_target();
                 }
-                return;
+                return None;
             }
-            _ => return,
+            _ => return None,
         };
         // Taken once there is a frame to lay it out in: a frame given up above keeps its input for the next.
         let raw_input = g.egui_state.take_egui_input(&g.window);
@@ -421,8 +429,12 @@ impl App {
             ms(before_encode, before_submit),
             ms(before_submit, done),
         ]);
-        self.viewport_px = painted.viewport_px;
-        let mut actions = painted.actions;
+        Some((painted.viewport_px, painted.actions))
+    }
+
+    /// What the frame's UI asked for: an arrow hovered in 3-D, a screenshot, the file picker, a new hull's mesh;
+    /// the rest waits for the next frame's lab step.
+    fn take_actions(&mut self, mut actions: Actions) {
         // An arrow under the pointer in 3-D highlights its family (unless a panel already has one).
         if actions.hovered.is_none() && !self.egui_ctx.egui_wants_pointer_input() {
             if let Some((x, y)) = self.cursor {
@@ -431,10 +443,23 @@ impl App {
                 actions.hovered = pick_arrow(&frame, [x as f32 - vx, y as f32 - vy], [vw, vh], 8.0);
             }
         }
+        let Some(g) = self.graphics.as_mut() else { return };
         if std::mem::take(&mut actions.screenshot) {
             let size = (g.config.width, g.config.height);
-            self.lab.status = platform::screenshot(&g.gpu, &g.window, &mut self.lab, &self.camera, size)
-                .unwrap_or_else(|e| format!("screenshot failed: {e:#}"));
+            let name = format!("dorsal-screenshot-{}.png", lab::stamp());
+            #[cfg(not(target_arch = "wasm32"))]
+            let saved = {
+                // The panels and the scene at the playhead, rendered offscreen on the window's device.
+                let (image, _) =
+                    paint::LabCapture::new(&g.gpu, &self.lab, size).render(&g.gpu, &mut self.lab, &self.camera, 3);
+                platform::save(&name, "screenshot", "image/png", &image.to_png())
+            };
+            #[cfg(target_arch = "wasm32")]
+            let saved = {
+                let _ = size;
+                platform::canvas_screenshot(&g.window, &name)
+            };
+            self.lab.status = saved.unwrap_or_else(|e| format!("screenshot failed: {e:#}"));
         }
         if std::mem::take(&mut actions.open_picker) {
             platform::ask_open();

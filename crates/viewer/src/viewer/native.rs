@@ -4,18 +4,16 @@
 use std::path::Path;
 use std::sync::Arc;
 
-use anyhow::{anyhow, Result};
-use winit::event_loop::{ActiveEventLoop, EventLoop};
+use anyhow::Result;
+use winit::event_loop::ActiveEventLoop;
 use winit::window::{Window, WindowAttributes};
 
-use super::lab::Lab;
-use super::paint::TargetMemory;
-use super::{connect, App, Pending, Script};
-use crate::render::camera::OrbitCamera;
+use super::surface::{connect, Pending, TargetMemory};
 use crate::render::gpu::Gpu;
 use crate::ui::Platform;
 use dorsal_core::engine::program::Maneuver;
 use dorsal_core::model::vehicle::Vehicle;
+use dorsal_lab::lab::session::Session;
 use dorsal_outputs::output::AtomicOutput;
 
 /// A desktop opens files by path and saves recordings.
@@ -28,23 +26,6 @@ pub const CAPABILITIES: Platform = Platform {
 pub fn display_available() -> bool {
     std::env::var_os("DISPLAY").is_some_and(|d| !d.is_empty())
         || std::env::var_os("WAYLAND_DISPLAY").is_some_and(|d| !d.is_empty())
-}
-
-/// Opens the viewer on `lab` in a window of `size` (px) and runs until the window closes.
-pub fn run(lab: Lab, size: (u32, u32), script: Option<Script>) -> Result<()> {
-    if !display_available() {
-        return Err(anyhow!(
-            "no display (DISPLAY / WAYLAND_DISPLAY unset): the viewer needs a window; use the headless subcommands \
-             (dorsal turn, zigzag, run, sweep, report, screenshot) or run under xvfb-run"
-        ));
-    }
-    let event_loop = EventLoop::new().map_err(|e| anyhow!("cannot open the display: {e}"))?;
-    let mut app = App::new(lab, size, script)?;
-    event_loop.run_app(&mut app).map_err(|e| anyhow!("event loop: {e}"))?;
-    match app.error.take() {
-        Some(e) => Err(e),
-        None => Ok(()),
-    }
 }
 
 /// A window of `size` (px).
@@ -69,7 +50,7 @@ pub fn log(line: &str) {
 }
 
 /// Nothing watches the frames of a desktop window.
-pub fn frame_started(_app: &App) {}
+pub fn frame_started(_status: &dyn Fn() -> serde_json::Value) {}
 
 /// What a desktop surface holds at the start of a frame: a swapchain may hand back any of its buffers.
 pub fn surface_memory(_gpu: &Gpu) -> TargetMemory {
@@ -91,43 +72,24 @@ pub fn save(name: &str, what: &str, _mime: &str, bytes: &[u8]) -> Result<String>
     Ok(format!("saved {name}"))
 }
 
-/// Saves the session (vehicle, ghost and the maneuver file) as a rerun recording `name`; the status line.
-pub fn save_recording(lab: &Lab, name: &str) -> Result<String> {
+/// Saves the session (vehicle, ghost and its maneuver file's text) as a rerun recording `name`; the status line.
+pub fn save_recording(session: &Session, maneuver_file: &str, name: &str) -> Result<String> {
     let out = AtomicOutput::reserve(Path::new(name), "recording")?;
     let rec = rerun::RecordingStreamBuilder::new("dorsal")
         .with_blueprint(rerun::blueprint::Blueprint::auto())
         .save(out.temp_path())?;
-    let session = &lab.session;
     let ghost = session.ghost.as_ref().map(|g| (&g.models, &g.run));
     dorsal_outputs::record::log_session(
         &rec,
         (&session.main.models, &session.main.run),
         ghost,
         session.time_s,
-        &lab.maneuver_file(),
+        maneuver_file,
     )?;
     rec.flush_blocking()?;
     drop(rec);
     out.commit()?;
     Ok(format!("saved {name}"))
-}
-
-/// The window's picture (the panels and the scene at the playhead) rendered offscreen on the window's device and
-/// saved as `dorsal-screenshot-<seconds>.png` in the working directory; the status line.
-pub fn screenshot(
-    gpu: &Gpu,
-    _window: &Window,
-    lab: &mut Lab,
-    camera: &OrbitCamera,
-    size: (u32, u32),
-) -> Result<String> {
-    let (image, _) = super::paint::LabCapture::new(gpu, lab, size).render(gpu, lab, camera, 3);
-    save(
-        &format!("dorsal-screenshot-{}.png", super::lab::stamp()),
-        "screenshot",
-        "image/png",
-        &image.to_png(),
-    )
 }
 
 /// The vehicle a maneuver or scenario file names (a vehicle path relative to `file` is read from beside it).

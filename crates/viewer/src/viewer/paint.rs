@@ -9,6 +9,7 @@
 //! (docs/performance.md). Panels and windows are opaque rectangles (no shadows, square corners:
 //! [`ui::configure`]), so the copy is exact.
 
+use super::surface::{view_formats, TargetMemory};
 use crate::render::camera::OrbitCamera;
 use crate::render::layer::LayerCompositor;
 use crate::render::panels::{
@@ -41,20 +42,6 @@ pub struct LabPainter {
     memory: TargetMemory,
     /// What a target drawn in place shows (None: unknown, all of it is drawn next).
     in_place: Option<Shown>,
-}
-
-/// What a target that takes no copies holds at the start of a frame.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum TargetMemory {
-    /// Anything (a swapchain's next buffer): the panels' layer is written onto it every frame.
-    Forgotten,
-    /// What the last frame drew, as a texture keeps it: a frame loads it and draws only what changed.
-    Kept,
-    /// What the last frame drew, in the WebGL2 canvas's surface: one texture, which every present blits onto the
-    /// canvas (wgpu-hal 30, `gles/web.rs`) and is made anew only when the surface is configured (the painter is
-    /// told: [`LabPainter::forget_target`]). wgpu takes each frame's surface texture for a new one and would clear
-    /// it on a load, so a frame leaves it as it is and draws only what changed.
-    KeptSurface,
 }
 
 /// How the panels reach a target, from what the target allows.
@@ -98,14 +85,6 @@ pub struct Painted {
     pub platform: egui::PlatformOutput,
     /// The scene's viewport (px): [x, y, width, height].
     pub viewport_px: [f32; 4],
-}
-
-/// The view formats a lab target of `format` must allow: its other srgb-ness.
-pub fn view_formats(format: wgpu::TextureFormat) -> Vec<wgpu::TextureFormat> {
-    [format.add_srgb_suffix(), format.remove_srgb_suffix()]
-        .into_iter()
-        .filter(|f| *f != format)
-        .collect()
 }
 
 /// A frame's UI, laid out and tessellated (CPU only), ready to encode.

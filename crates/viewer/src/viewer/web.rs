@@ -11,19 +11,16 @@ use std::sync::Arc;
 use anyhow::{anyhow, Result};
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
-use winit::event_loop::{ActiveEventLoop, EventLoop};
-use winit::platform::web::{EventLoopExtWebSys, WindowAttributesExtWebSys, WindowExtWebSys};
+use winit::event_loop::ActiveEventLoop;
+use winit::platform::web::{WindowAttributesExtWebSys, WindowExtWebSys};
 use winit::window::{Window, WindowAttributes};
 
-use super::lab::Lab;
-use super::paint::TargetMemory;
-use super::{connect, App, Pending};
-use crate::render::camera::OrbitCamera;
+use super::surface::{connect, Pending, TargetMemory};
 use crate::render::gpu::Gpu;
-use crate::ui::settings::ViewerSettings;
 use crate::ui::Platform;
 use dorsal_core::engine::program::Maneuver;
-use dorsal_core::model::vehicle::{Vehicle, DEFAULT_PRESET};
+use dorsal_core::model::vehicle::Vehicle;
+use dorsal_lab::lab::session::Session;
 
 /// A page opens files through the browser's picker and has no recording layer.
 pub const CAPABILITIES: Platform = Platform {
@@ -37,7 +34,7 @@ const CANVAS_ID: &str = "dorsal-canvas";
 const FILE_INPUT_ID: &str = "dorsal-open";
 
 thread_local! {
-    /// The app's status after its last frame, as JSON (see [`App::status`]).
+    /// The app's status after its last frame, as JSON (see `App::status`).
     static STATUS: RefCell<String> = RefCell::new("{}".to_string());
     /// Files the page read for the app (name, contents), oldest first.
     static OPENED: RefCell<VecDeque<(String, String)>> = const { RefCell::new(VecDeque::new()) };
@@ -54,23 +51,6 @@ pub fn dorsal_status() -> String {
 #[wasm_bindgen]
 pub fn dorsal_open(name: String, text: String) {
     OPENED.with(|o| o.borrow_mut().push_back((name, text)));
-}
-
-/// Starts the lab on the page's canvas: the default vehicle's free run at zero rudder.
-pub fn start() {
-    console_error_panic_hook::set_once();
-    if let Err(e) = try_start() {
-        fail(&e);
-    }
-}
-
-fn try_start() -> Result<()> {
-    let vehicle = Vehicle::preset(DEFAULT_PRESET)?;
-    let settings = ViewerSettings::from_vehicle(&vehicle, 0.0);
-    let lab = Lab::new(vehicle, DEFAULT_PRESET.to_string(), settings)?;
-    let event_loop = EventLoop::new().map_err(|e| anyhow!("event loop: {e}"))?;
-    event_loop.spawn_app(App::new(lab, (0, 0), None)?);
-    Ok(())
 }
 
 /// The page's canvas (it sizes itself with the page; winit follows it, device-pixel-ratio aware).
@@ -148,8 +128,8 @@ pub fn log(line: &str) {
 }
 
 /// Publishes the app's status for the page, each frame once the lab has moved on.
-pub fn frame_started(app: &App) {
-    let status = app.status().to_string();
+pub fn frame_started(status: &dyn Fn() -> serde_json::Value) {
+    let status = status().to_string();
     STATUS.with(|s| *s.borrow_mut() = status);
 }
 
@@ -203,25 +183,18 @@ fn download(blob: &web_sys::Blob, name: &str) -> Result<(), JsValue> {
 }
 
 /// The page has no recording layer (the desktop build saves `.rrd` files).
-pub fn save_recording(_lab: &Lab, _name: &str) -> Result<String> {
+pub fn save_recording(_session: &Session, _maneuver_file: &str, _name: &str) -> Result<String> {
     Err(anyhow!(
         "recordings are saved by the desktop build (`dorsal view`); the page saves CSV and maneuver files"
     ))
 }
 
-/// Downloads the canvas as it was just presented, as `dorsal-screenshot-<seconds>.png`; the status line.
-pub fn screenshot(
-    _gpu: &Gpu,
-    window: &Window,
-    _lab: &mut Lab,
-    _camera: &OrbitCamera,
-    _size: (u32, u32),
-) -> Result<String> {
+/// Downloads the canvas as it was just presented, as `name`; the status line.
+pub fn canvas_screenshot(window: &Window, name: &str) -> Result<String> {
     let canvas = window
         .canvas()
         .ok_or_else(|| anyhow!("screenshot: the page has no canvas"))?;
-    let name = format!("dorsal-screenshot-{}.png", super::lab::stamp());
-    let file = name.clone();
+    let file = name.to_string();
     let callback = Closure::once_into_js(move |blob: Option<web_sys::Blob>| {
         if let Some(blob) = blob {
             let _ = download(&blob, &file);
