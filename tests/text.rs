@@ -76,7 +76,7 @@ fn user_visible_strings(ctx: &egui::Context) -> Vec<(String, String)> {
     }
     for family in Family::ALL {
         add("a force family", family.label());
-        add("a force family", dorsal::lab::free_body::explanation(family));
+        add("a force family", family.explanation());
     }
     for (key, what) in dorsal::ui::SHORTCUTS {
         add("the shortcuts", key);

@@ -163,10 +163,7 @@ type FinVehicles = std::collections::HashMap<[u64; 4], Vehicle>;
 
 /// Every point's analysis, in order, and the vehicle of each distinct fin (checked before any analysis, naming
 /// the flag of a bad value).
-fn analyse_points(
-    points: &[Point],
-    base: &Vehicle,
-) -> Result<(Vec<Stability>, FinVehicles)> {
+fn analyse_points(points: &[Point], base: &Vehicle) -> Result<(Vec<Stability>, FinVehicles)> {
     // The first point alone first: a range that starts where no trim exists fails at once, and its time (its
     // vehicle's check, its analysis) projects the whole range's, said before a long one starts.
     let started = std::time::Instant::now();

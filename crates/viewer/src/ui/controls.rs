@@ -11,7 +11,6 @@ use dorsal_core::maneuvers::Standard;
 use dorsal_core::model::forces::Family;
 use dorsal_core::model::vehicle::PRESET_NAMES;
 use dorsal_lab::lab::choice::{ManeuverChoice, ManeuverKind};
-use dorsal_lab::lab::free_body::explanation;
 use dorsal_lab::lab::prediction::Prediction;
 use dorsal_outputs::style::family_color;
 
@@ -346,7 +345,7 @@ fn force_legend(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabView
             actions.hovered = Some(*family);
         }
         if view.hovered == Some(*family) {
-            ui.label(egui::RichText::new(explanation(*family)).small().weak());
+            ui.label(egui::RichText::new(family.explanation()).small().weak());
         }
     }
 }

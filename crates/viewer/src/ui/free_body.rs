@@ -5,7 +5,7 @@ use super::settings::ViewerSettings;
 use super::view::{color32, Actions, LabView};
 use dorsal_core::format::{fixed, signed};
 use dorsal_core::model::motion::Model;
-use dorsal_lab::lab::free_body::{explanation, plan_forces, PlanLayout};
+use dorsal_lab::lab::free_body::{plan_forces, PlanLayout};
 use dorsal_outputs::style::family_color;
 
 /// Size of the diagram (points) where the scene is wide enough ([`diagram_size`]).
@@ -109,7 +109,7 @@ fn diagram(ui: &mut egui::Ui, settings: &ViewerSettings, view: &LabView, size: e
     }
     match view.hovered {
         Some(family) => {
-            ui.label(egui::RichText::new(format!("{}: {}", family.label(), explanation(family))).small());
+            ui.label(egui::RichText::new(format!("{}: {}", family.label(), family.explanation())).small());
         }
         None => {
             ui.label(egui::RichText::new("x forward: right, y starboard: down; arcs: yaw moments (clockwise = bow to starboard). Hover an arrow.").small().weak());

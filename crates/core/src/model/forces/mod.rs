@@ -107,6 +107,31 @@ impl Family {
         }
     }
 
+    /// What the family is and where the thesis writes it (the lab shows it when an arrow is hovered).
+    pub fn explanation(self) -> &'static str {
+        match self {
+            Family::Gyroscopic => {
+                "Rigid-body Coriolis and centripetal terms: the vehicle's own mass carried round the turn (eq. 14–18)."
+            }
+            Family::AddedMass => {
+                "Added-mass Coriolis and Munk moment: the water accelerated with the hull; the Munk moment turns the \
+                 bow away from the flow (eq. 32; its Yṙ = Nv̇ sign is flag 2 of the equations note)."
+            }
+            Family::BodyLift => "Hoerner's hull lift at its centre of pressure, from the drift angle (eq. 41–52).",
+            Family::AxialDrag => "Axial hull drag Xuu·u|u| against the surge (eq. 33–34).",
+            Family::CrossflowDrag => {
+                "Cross-flow drag of the hull and fins: each strip's sway speed v + x·r squared (eq. 35–40)."
+            }
+            Family::Rudder => "The rudder pair's lift: the control force that starts the turn (eq. 53–68).",
+            Family::SternPlanes => "The stern planes' lift: pitch and depth control (eq. 69–73).",
+            Family::DorsalFin => {
+                "The dorsal fin's lift at its centre, from its angle and the local flow (thesis ch. 5)."
+            }
+            Family::Hydrostatics => "Weight and buoyancy: the restoring moments in roll and pitch (eq. 75–83).",
+            Family::Propulsion => "Propeller thrust and torque at the tail (eq. 84–85).",
+        }
+    }
+
     /// A human-readable label.
     pub fn label(self) -> &'static str {
         match self {
