@@ -28,7 +28,7 @@ use dorsal_core::studies::maneuver_sweep::{
     keyword_of_field, parameter_axes, ManeuverSweep, SweepCell, SweepInputError, SweepKeywords,
 };
 use dorsal_core::studies::sensitivity::{sensitivity, study_vehicles, Measured, SensitivityReport, MAX_STEP_PCT};
-use dorsal_core::studies::sweep::SweepError;
+use dorsal_core::studies::sweep::{SweepAxes, SweepError};
 use dorsal_core::studies::uncertainty::{
     distributions_from_toml, monte_carlo, vehicle_distributions, DistributionsError, UncertaintyReport, MAX_SAMPLES,
 };
@@ -806,18 +806,22 @@ fn sweep_failure(e: SweepInputError, standard: &Standard) -> Failure {
     }
 }
 
-/// The sweep of `keywords` ([`SweepKeywords`]) on `vehicle`: its base vehicle (the fin retracted where
-/// `no_dorsal` is given) and what was asked.
+/// The sweep of `keywords` ([`SweepKeywords`]) on `vehicle`, its maneuver's parameter axes checked
+/// ([`parameter_axes`]): its base vehicle (the fin retracted where `no_dorsal` is given), the swept maneuver and
+/// the axes.
 fn sweep_request(
     vehicle: &dorsal_core::Vehicle,
     kw: Keywords,
-) -> Result<(dorsal_core::Vehicle, SweepKeywords), Failure> {
+) -> Result<(dorsal_core::Vehicle, Standard, SweepAxes), Failure> {
     let request = SweepKeywords::take(kw).map_err(|e| Failure::keywords(&e))?;
     let mut base = vehicle.clone();
     if request.no_dorsal {
         base.dorsal_fin.deployed = false;
     }
-    Ok((base, request))
+    let (standard, mut axes) = (request.standard, request.axes);
+    axes.parameters = parameter_axes(&standard, &base, std::mem::take(&mut axes.parameters))
+        .map_err(|e| sweep_failure(e, &standard))?;
+    Ok((base, standard, axes))
 }
 
 /// The number of points of the sweep of `keywords` on `vehicle` (its axes checked, nothing run).
@@ -826,13 +830,10 @@ fn sweep_count(py: Python<'_>, vehicle: &Vehicle, keywords: &Bound<'_, PyDict>) 
     let kw = keywords_of(keywords).map_err(|f| f.into_py(py))?;
     let vehicle = vehicle.vehicle.clone();
     detached(py, move || {
-        let (base, request) = sweep_request(&vehicle, kw)?;
-        let mut axes = request.axes;
-        axes.parameters = parameter_axes(&request.standard, &base, std::mem::take(&mut axes.parameters))
-            .map_err(|e| sweep_failure(e, &request.standard))?;
+        let (base, standard, axes) = sweep_request(&vehicle, kw)?;
         ManeuverSweep::points(&base, &axes)
             .map(|points| points.len())
-            .map_err(|e| sweep_failure(e, &request.standard))
+            .map_err(|e| sweep_failure(e, &standard))
     })
 }
 
@@ -850,11 +851,8 @@ fn sweep<'py>(
     let kw = keywords_of(keywords).map_err(|f| f.into_py(py))?;
     let vehicle = vehicle.vehicle.clone();
     let (columns, rows) = detached(py, move || {
-        let (base, request) = sweep_request(&vehicle, kw)?;
-        let standard = request.standard.clone();
+        let (base, standard, axes) = sweep_request(&vehicle, kw)?;
         let refused = |e| sweep_failure(e, &standard);
-        let mut axes = request.axes;
-        axes.parameters = parameter_axes(&standard, &base, std::mem::take(&mut axes.parameters)).map_err(refused)?;
         let shard = points.map(|(start, end)| start..end);
         let sweep = ManeuverSweep::plan(base, standard.clone(), axes, shard).map_err(refused)?;
         let (_, names) = sweep.estimate().map_err(refused)?;
