@@ -28,6 +28,7 @@ if TYPE_CHECKING:  # Python 3.11+ has it in typing; editors and type checkers re
     from typing_extensions import Unpack
 
 from . import _dorsal
+from ._catalogue import CATALOGUE, function_name, maneuver_function
 from ._sweep import SweepPoint, run_points, sweep, sweep_points
 from .errors import DorsalError, ManeuverError, ParameterError, VehicleError
 from .run import Run, Table
@@ -48,19 +49,13 @@ __all__ = [
     "Vehicle",
     "VehicleError",
     "coeffs",
-    "depth_change",
-    "pullout",
     "run",
     "run_points",
     "sensitivity",
-    "spiral",
     "stability",
-    "survey",
     "sweep",
     "sweep_points",
-    "turn",
     "uncertainty",
-    "zigzag",
 ]
 
 __version__ = "0.1.0"
@@ -88,6 +83,25 @@ def _maneuver(name: str, own: Dict[str, Any], options: Dict[str, Any]) -> Run:
     return simulator.maneuver(name, **own, **options)
 
 
+# The maneuver functions (`turn`, `zigzag`, `pullout`, `spiral`, `depth_change`, `survey`, …), one per maneuver of
+# the library's catalogue, with its keywords, defaults and docstring.
+for _entry in CATALOGUE:
+    globals()[function_name(_entry["key"])] = maneuver_function(
+        _entry,
+        _maneuver,
+        method=False,
+        options="Unpack[ManeuverOptions]",
+        shared="The shared keywords: :class:`ManeuverOptions` (the vehicle's and the run's).",
+    )
+    __all__.append(function_name(_entry["key"]))
+del _entry
+
+
+def __getattr__(name: str) -> Any:
+    """Type checkers read the maneuver functions, built from the catalogue above, through this."""
+    raise AttributeError(f"module 'dorsal' has no attribute {name!r}")
+
+
 def coeffs(
     vehicle: VehicleLike = None,
     *,
@@ -103,94 +117,6 @@ def coeffs(
     """
     fin = dict(dorsal_x=dorsal_x, dorsal_area=dorsal_area, dorsal_angle=dorsal_angle, no_dorsal=no_dorsal)
     return simulator_for(vehicle, fin).coeffs()
-
-
-def turn(rudder: float, *, duration: Optional[float] = None, **options: "Unpack[ManeuverOptions]") -> Run:
-    """A constant-rudder turning circle (``dorsal turn``).
-
-    ``rudder``: the rudder angle after the step at t = 0 (deg, positive turns to starboard); ``duration``: simulated
-    time (s, default 65); the shared keywords: :class:`ManeuverOptions`.
-    """
-    return _maneuver("turn", dict(rudder=rudder, duration=duration), options)
-
-
-def zigzag(
-    rudder: Optional[float] = None,
-    switch: Optional[float] = None,
-    *,
-    plane: Optional[str] = None,
-    switches: Optional[int] = None,
-    duration: Optional[float] = None,
-    **options: "Unpack[ManeuverOptions]",
-) -> Run:
-    """A zig-zag (``dorsal zigzag``): ``rudder`` δ (deg, default 10), switched at ``switch`` ψs of heading change
-    (deg, default 10), ``switches`` times (default 4); ``plane`` ``"horizontal"`` or ``"vertical"`` (stern planes,
-    pitch; 6-DOF); ``duration`` bounds it (s). Metrics: overshoots (deg), initial turning time, period (s), ….
-    The shared keywords: :class:`ManeuverOptions`.
-    """
-    own = dict(rudder=rudder, switch=switch, plane=plane, switches=switches, duration=duration)
-    return _maneuver("zigzag", own, options)
-
-
-def pullout(
-    rudder: Optional[float] = None,
-    *,
-    turn_duration: Optional[float] = None,
-    after: Optional[float] = None,
-    **options: "Unpack[ManeuverOptions]",
-) -> Run:
-    """A pull-out (``dorsal pullout``): a turn at ``rudder`` (deg, default 10) for ``turn_duration`` (s, default 60),
-    the rudder back to 0 and ``after`` (s, default 60) more; and the same to port. The shared keywords: see
-    :func:`turn`.
-    """
-    return _maneuver("pullout", dict(rudder=rudder, turn_duration=turn_duration, after=after), options)
-
-
-def spiral(
-    rudder: Optional[Range] = None,
-    *,
-    hold: Optional[float] = None,
-    reverse: bool = False,
-    **options: "Unpack[ManeuverOptions]",
-) -> Run:
-    """Dieudonné's direct spiral (``dorsal spiral``): the rudder angles (deg; a list, or ``"25:-25:5"``), each held
-    ``hold`` s (default 60); ``reverse`` adds Bech's reverse spiral. The shared keywords: :class:`ManeuverOptions`.
-    """
-    return _maneuver("spiral", dict(rudder=rudder, hold=hold, reverse=reverse), options)
-
-
-def depth_change(
-    to: float,
-    *,
-    from_: Optional[float] = None,
-    duration: Optional[float] = None,
-    **options: "Unpack[ManeuverOptions]",
-) -> Run:
-    """A step of the depth autopilot's setpoint from ``from_`` (m, the CLI's ``--from``; default the vehicle
-    file's depth) ``to`` (m), simulated ``duration`` s (default 120), 6-DOF (``dorsal depth-change``). The shared
-    keywords: :class:`ManeuverOptions`.
-    """
-    return _maneuver("depth-change", dict(to=to, from_=from_, duration=duration), options)
-
-
-def survey(
-    *,
-    lanes: Optional[int] = None,
-    spacing: Optional[float] = None,
-    length: Optional[float] = None,
-    heading: Optional[float] = None,
-    guidance: Optional[str] = None,
-    fin: Optional[str] = None,
-    **options: "Unpack[ManeuverOptions]",
-) -> Run:
-    """A lawnmower survey (``dorsal survey``): ``lanes`` (default 4) of ``length`` m (100), ``spacing`` m apart
-    (20), the first toward ``heading`` (deg, 0 = north), flown by ``guidance`` (``"los"``, ``"ilos"``, ``"alos"``);
-    ``fin`` ``"never"``, ``"always"`` or ``"turns"`` (erected in each turn; the fin keywords give its geometry).
-    Metrics: the mission's legs, cross-track errors (m), survey time (s), energy (J) and the lanes' overshoot (m).
-    The shared keywords: see :func:`turn`.
-    """
-    own = dict(lanes=lanes, spacing=spacing, length=length, heading=heading, guidance=guidance, fin=fin)
-    return _maneuver("survey", own, options)
 
 
 def run(maneuver: Union[str, "os.PathLike[str]", Dict[str, Any]]) -> Run:

@@ -14,11 +14,12 @@ from __future__ import annotations
 import numbers
 import os
 from collections import OrderedDict
-from typing import TYPE_CHECKING, Any, Dict, Optional, Sequence, Tuple, TypedDict, Union
+from typing import TYPE_CHECKING, Any, Callable, Dict, Optional, Sequence, Tuple, TypedDict, Union
 
 import numpy as np
 
 from . import _dorsal
+from ._catalogue import CATALOGUE, function_name, maneuver_function
 from .errors import ParameterError
 from .run import Run
 from .vehicle import FIN_KEYWORDS, Vehicle, fin_changes
@@ -135,99 +136,15 @@ class Simulator:
 
     def maneuver(self, name: str, **keywords: Any) -> Run:
         """Runs the catalogue's maneuver ``name`` (``turn``, ``zigzag``, ``pullout``, ``spiral``, ``depth-change``,
-        ``survey``) with its keywords and the :class:`RunOptions`."""
-        if name == "survey":
-            # As `dorsal survey`: the fin's changes (this simulator's, its Vehicle's) go with `fin`.
-            fin = keywords.get("fin")
-            geometry = [k for k in FIN_KEYWORDS[:3] if k in self._fin]
-            if fin in ("always", "turns") and self._fin.get("no_dorsal"):
-                raise ParameterError(f"fin {fin!r}: conflicts with no_dorsal", "fin")
-            if fin in (None, "never") and geometry:
-                raise ParameterError(f"fin 'never': {geometry[0]} erects the fin; give fin='always'", "fin")
-        return Run._of(self._sim.maneuver(name, keywords))
+        ``survey``) with its keywords and the :class:`RunOptions`. A survey's ``fin`` that contradicts this
+        simulator's fin keywords (``no_dorsal``, or the fin's geometry) is refused, as ``dorsal survey`` does."""
+        retracted = bool(self._fin.get("no_dorsal"))
+        geometry = any(k in self._fin for k in FIN_KEYWORDS[:3])
+        return Run._of(self._sim.maneuver(name, keywords, retracted, geometry))
 
-    def turn(self, rudder: float, *, duration: Optional[float] = None, **options: "Unpack[RunOptions]") -> Run:
-        """A constant-rudder turning circle (``dorsal turn``): ``rudder`` the angle after the step at t = 0 (deg,
-        positive turns to starboard); ``duration`` simulated time (s, default 65)."""
-        return self.maneuver("turn", rudder=rudder, duration=duration, **options)
-
-    def zigzag(
-        self,
-        rudder: Optional[float] = None,
-        switch: Optional[float] = None,
-        *,
-        plane: Optional[str] = None,
-        switches: Optional[int] = None,
-        duration: Optional[float] = None,
-        **options: "Unpack[RunOptions]",
-    ) -> Run:
-        """A zig-zag (``dorsal zigzag``): ``rudder`` δ (deg, default 10), switched at ``switch`` ψs of heading
-        change (deg, default 10), ``switches`` times (default 4); ``plane`` ``"horizontal"`` or ``"vertical"``
-        (stern planes, pitch; 6-DOF); ``duration`` bounds it (s)."""
-        return self.maneuver(
-            "zigzag", rudder=rudder, switch=switch, plane=plane, switches=switches, duration=duration, **options
-        )
-
-    def pullout(
-        self,
-        rudder: Optional[float] = None,
-        *,
-        turn_duration: Optional[float] = None,
-        after: Optional[float] = None,
-        **options: "Unpack[RunOptions]",
-    ) -> Run:
-        """A pull-out (``dorsal pullout``): a turn at ``rudder`` (deg, default 10) for ``turn_duration`` (s, default
-        60), the rudder back to 0 and ``after`` (s, default 60) more; and the same to port."""
-        return self.maneuver("pullout", rudder=rudder, turn_duration=turn_duration, after=after, **options)
-
-    def spiral(
-        self,
-        rudder: Optional[Range] = None,
-        *,
-        hold: Optional[float] = None,
-        reverse: bool = False,
-        **options: "Unpack[RunOptions]",
-    ) -> Run:
-        """Dieudonné's direct spiral (``dorsal spiral``): the rudder angles (deg; a list, or ``"25:-25:5"``), each
-        held ``hold`` s (default 60); ``reverse`` adds Bech's reverse spiral."""
-        return self.maneuver("spiral", rudder=rudder, hold=hold, reverse=reverse, **options)
-
-    def depth_change(
-        self,
-        to: float,
-        *,
-        from_: Optional[float] = None,
-        duration: Optional[float] = None,
-        **options: "Unpack[RunOptions]",
-    ) -> Run:
-        """A step of the depth autopilot's setpoint from ``from_`` (m, the CLI's ``--from``; default the vehicle
-        file's depth) ``to`` (m), simulated ``duration`` s (default 120), 6-DOF (``dorsal depth-change``)."""
-        return self.maneuver("depth-change", to=to, from_=from_, duration=duration, **options)
-
-    def survey(
-        self,
-        *,
-        lanes: Optional[int] = None,
-        spacing: Optional[float] = None,
-        length: Optional[float] = None,
-        heading: Optional[float] = None,
-        guidance: Optional[str] = None,
-        fin: Optional[str] = None,
-        **options: "Unpack[RunOptions]",
-    ) -> Run:
-        """A lawnmower survey (``dorsal survey``): ``lanes`` (default 4) of ``length`` m (100), ``spacing`` m
-        apart (20), the first toward ``heading`` (deg, 0 = north), flown by ``guidance`` (``"los"``, ``"ilos"``,
-        ``"alos"``); ``fin`` ``"never"``, ``"always"`` or ``"turns"`` (erected in each turn)."""
-        return self.maneuver(
-            "survey",
-            lanes=lanes,
-            spacing=spacing,
-            length=length,
-            heading=heading,
-            guidance=guidance,
-            fin=fin,
-            **options,
-        )
+    if TYPE_CHECKING:
+        # The maneuver methods (`turn`, `zigzag`, …) are built from the catalogue below the class.
+        def __getattr__(self, name: str) -> Callable[..., Run]: ...
 
     def coeffs(self) -> Dict[str, Any]:
         """Every derived hydrodynamic coefficient (SI, angles in rad) and ``overridden``: ``dorsal coeffs
@@ -327,3 +244,19 @@ def _remember(cache: "OrderedDict[Any, Any]", key: Any, value: Any) -> None:
     cache[key] = value
     while len(cache) > _CACHE_SIZE:
         cache.popitem(last=False)
+
+
+def _run_on(simulator: Simulator, key: str, own: Dict[str, Any], options: Dict[str, Any]) -> Run:
+    """Runs maneuver ``key`` on ``simulator`` with its own keywords and the shared ones."""
+    return simulator.maneuver(key, **own, **options)
+
+
+for _entry in CATALOGUE:
+    setattr(
+        Simulator,
+        function_name(_entry["key"]),
+        maneuver_function(
+            _entry, _run_on, method=True, options="Unpack[RunOptions]", shared="The shared keywords: :class:`RunOptions`."
+        ),
+    )
+del _entry

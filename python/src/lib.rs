@@ -17,10 +17,11 @@ use dorsal_core::analysis::stability_report::StabilityReport;
 use dorsal_core::engine::program::ProgramError;
 use dorsal_core::engine::RunError;
 use dorsal_core::maneuvers::keywords::{KeywordError, KeywordValue, Keywords};
+use dorsal_core::maneuvers::parameter::name_keywords;
 use dorsal_core::maneuvers::run_summary::ProgramRun;
 use dorsal_core::maneuvers::scenario::{parse_maneuver_file, ManeuverFileError};
 use dorsal_core::maneuvers::standard::ScalarValue;
-use dorsal_core::maneuvers::{LabelledRun, ParameterError, Standard, StandardError};
+use dorsal_core::maneuvers::{FinGiven, LabelledRun, Parameter, ParameterError, Standard, StandardError};
 use dorsal_core::model::table::CoefficientValues;
 use dorsal_core::model::validation::OverrideError;
 use dorsal_core::model::vehicle::{DorsalOverride, VehicleError};
@@ -56,6 +57,8 @@ impl Failure {
 
     /// A keyword's problem: `keyword value: reason`.
     fn parameter(keyword: &str, value: &str, reason: &str) -> Self {
+        // Keywords in a reason are in backquotes: named here as they are written.
+        let reason = &name_keywords(reason, &all_parameters(), str::to_string);
         let message = if value.is_empty() {
             format!("{keyword}: {reason}")
         } else {
@@ -447,12 +450,24 @@ impl Simulator {
     }
 
     /// Runs the catalogue's maneuver `key` (`turn`, `zigzag`, …) with `keywords` (its parameters and the shared
-    /// run settings; None is not given).
-    fn maneuver(&self, py: Python<'_>, key: String, keywords: &Bound<'_, PyDict>) -> PyResult<Outcome> {
+    /// run settings; None is not given); `retracted` and `geometry` say whether the simulator's fin keywords
+    /// retracted the fin or gave its geometry (a survey's `fin` is refused where it contradicts them).
+    #[pyo3(signature = (key, keywords, retracted = false, geometry = false))]
+    fn maneuver(
+        &self,
+        py: Python<'_>,
+        key: String,
+        keywords: &Bound<'_, PyDict>,
+        retracted: bool,
+        geometry: bool,
+    ) -> PyResult<Outcome> {
         let kw = keywords_of(keywords).map_err(|f| f.into_py(py))?;
         let simulator = self.simulator.clone();
         detached(py, move || {
             let (standard, options) = Standard::with_keywords(&key, kw).map_err(|e| Failure::keywords(&e))?;
+            standard
+                .check_fin(FinGiven { retracted, geometry })
+                .map_err(|p| Failure::parameter(p.field, &p.value, &p.reason))?;
             let outcome = standard
                 .run_with(&simulator, &options)
                 .map_err(|e| Failure::standard(&e, &standard))?;
@@ -1102,16 +1117,45 @@ fn parse_range(py: Python<'_>, name: String, text: String) -> PyResult<Vec<f64>>
         .map_err(|reason| Failure::parameter(&name, &text, &reason).into_py(py))
 }
 
-/// The catalogue's maneuvers: each key with its keywords (keyword, the parameter field it sets), in order.
-#[pyfunction]
-fn maneuver_keywords() -> Vec<(&'static str, Vec<&'static str>)> {
+/// Every maneuver's parameters (the keywords a reason may name).
+fn all_parameters() -> Vec<Parameter> {
     Standard::KEYS
+        .iter()
+        .flat_map(|key| Standard::default_of(key).expect("a key of the catalogue").parameters())
+        .copied()
+        .collect()
+}
+
+/// One maneuver of the catalogue as the package builds its function from it.
+#[derive(serde::Serialize)]
+struct CatalogueEntry {
+    /// Its key (`depth-change`).
+    key: &'static str,
+    /// What it is, in one sentence.
+    description: &'static str,
+    /// Its parameters (keyword, field, kind, value name, help, presence, positional).
+    parameters: &'static [Parameter],
+    /// Its default parameters, by field.
+    defaults: serde_json::Value,
+}
+
+/// The catalogue's maneuvers, in order: each key, description, parameters and defaults, from which the package
+/// builds its maneuver functions and the simulator's methods.
+#[pyfunction]
+fn maneuvers(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
+    let entries: Vec<CatalogueEntry> = Standard::KEYS
         .iter()
         .map(|key| {
             let standard = Standard::default_of(key).expect("a key of the catalogue");
-            (*key, standard.keywords().iter().map(|(k, _)| *k).collect())
+            CatalogueEntry {
+                key,
+                description: standard.description(),
+                parameters: standard.parameters(),
+                defaults: serde_json::to_value(&standard).expect("parameters serialise"),
+            }
         })
-        .collect()
+        .collect();
+    result_to_py(py, &entries)
 }
 
 /// The extension module.
@@ -1128,7 +1172,7 @@ fn _dorsal(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run_maneuver, m)?)?;
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
     m.add_function(wrap_pyfunction!(sweep_count, m)?)?;
-    m.add_function(wrap_pyfunction!(maneuver_keywords, m)?)?;
+    m.add_function(wrap_pyfunction!(maneuvers, m)?)?;
     m.add_function(wrap_pyfunction!(parse_range, m)?)?;
     Ok(())
 }

@@ -37,24 +37,29 @@ def test_a_held_simulator_gives_the_module_functions_and_the_clis_results():
     assert s["derivatives"] == c["derivatives"]
 
 
-def test_the_python_functions_take_the_catalogues_keywords():
-    # The names of every maneuver function's own keywords are the library's catalogue's, so neither can drift.
-    functions = {
-        "turn": dorsal.turn,
-        "zigzag": dorsal.zigzag,
-        "pullout": dorsal.pullout,
-        "spiral": dorsal.spiral,
-        "depth-change": dorsal.depth_change,
-        "survey": dorsal.survey,
-    }
-    extra = {"zigzag": {"plane"}, "spiral": {"reverse"}, "survey": {"guidance", "fin"}}
-    catalogue = dict(_dorsal.maneuver_keywords())
-    assert set(catalogue) == set(functions)
-    for key, function in functions.items():
-        own = [p for p, v in inspect.signature(function).parameters.items() if v.kind != v.VAR_KEYWORD]
-        assert set(own) == set(catalogue[key]) | extra.get(key, set()), key
-        method = getattr(dorsal.Simulator, function.__name__)
-        assert list(inspect.signature(method).parameters)[1:-1] == own, key
+def test_the_python_functions_are_the_catalogues():
+    # One function and one simulator method per maneuver of the library's catalogue, with its keywords in order,
+    # the leading ones positional, and a docstring from its parameters' meanings: none is written in Python.
+    catalogue = _dorsal.maneuvers()
+    assert [e["key"] for e in catalogue] == ["turn", "zigzag", "pullout", "spiral", "depth-change", "survey"]
+    for entry in catalogue:
+        name = entry["key"].replace("-", "_")
+        function = getattr(dorsal, name)
+        assert name in dorsal.__all__
+        params = inspect.signature(function).parameters
+        own = [p for p, v in params.items() if v.kind != v.VAR_KEYWORD]
+        assert own == [p["keyword"] for p in entry["parameters"]], name
+        positional = [p for p, v in params.items() if v.kind == v.POSITIONAL_OR_KEYWORD]
+        assert positional == [p["keyword"] for p in entry["parameters"] if p["positional"]], name
+        method = getattr(dorsal.Simulator, name)
+        assert list(inspect.signature(method).parameters)[1:-1] == own, name
+        for p in entry["parameters"]:
+            assert f"``{p['keyword']}``" in function.__doc__, (name, p["keyword"])
+    assert inspect.signature(dorsal.turn).parameters["rudder"].default is inspect.Parameter.empty
+    assert "default 65.0" in dorsal.turn.__doc__
+    assert dorsal.zigzag(12, 8).metrics == dorsal.zigzag(rudder=12, switch=8).metrics
+    with pytest.raises(TypeError):
+        dorsal.survey(4)  # the survey's keywords are keyword-only
 
 
 @pytest.mark.parametrize(

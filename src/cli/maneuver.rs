@@ -1,26 +1,28 @@
-//! What every maneuver subcommand shares: the flags (vehicle and fin, DOF, depth, autopilot, outputs, `--compare`,
-//! `--print-maneuver`) and one executor that runs a standard maneuver of the catalogue (its primary run and its
-//! companions) and writes its JSON, text, CSV and recording.
+//! The maneuver subcommands, one per maneuver of the catalogue (`dorsal turn`, `dorsal zigzag`, …): their flags
+//! built from each maneuver's [`Parameter`]s (name, unit, default, help) beside the flags they share (vehicle and
+//! fin, DOF, depth, autopilot, outputs, `--compare`, `--print-maneuver`), and one executor that runs the maneuver
+//! (its primary run and its companions) and writes its JSON, text, CSV and recording.
 
-use super::args::parse_current;
-use crate::engine::current::Current;
 use std::path::PathBuf;
 
 use anyhow::{bail, Result};
-use clap::Args;
+use clap::builder::{PossibleValue, PossibleValuesParser};
+use clap::{Arg, ArgAction, ArgMatches, Args, Command, FromArgMatches};
 use serde_json::Value;
 
-use super::args::parse_dof;
-use super::args::{finite, flag_of_keyword, positive, VehicleArgs};
+use super::args::{finite, flag_of_keyword, parse_current, parse_dof, positive, VehicleArgs};
 use super::recording::RecordingArgs;
+use crate::engine::current::Current;
 use crate::engine::history::write_run_csv;
 use crate::engine::limits::MAX_SAMPLE_RATE_HZ;
 use crate::engine::program::{Maneuver, ProgramError, VehicleChoice};
 use crate::engine::RunError;
-use crate::maneuvers::catalogue::report_json;
 use crate::maneuvers::comparison::Comparison;
-use crate::maneuvers::keywords::MAX_DEPTH_M;
-use crate::maneuvers::{LabelledRun, ParameterError, Standard, StandardError, StandardManeuver};
+use crate::maneuvers::keywords::{KeywordValue, Keywords, RunOptions, MAX_DEPTH_M};
+use crate::maneuvers::parameter::{default_text, name_keywords};
+use crate::maneuvers::{
+    FinGiven, Parameter, ParameterError, ParameterKind, Presence, Standard, StandardError, StandardOutcome,
+};
 use crate::model::motion::Dof;
 use crate::model::vehicle::Vehicle;
 use crate::output::{check_distinct, refuse_stdout, AtomicOutput};
@@ -97,26 +99,122 @@ impl OutputArgs {
     }
 }
 
-/// How a maneuver subcommand names what it sets: its DOF without `--dof`, the flag of its runs' length, and the
-/// flag of each of its parameters (the catalogue's keyword with `--`: `rudder_deg` is `--rudder`).
-pub struct FlagNames {
-    /// The DOF when `--dof` is not given.
-    pub default_dof: Dof,
-    /// The flag that sets the length of the runs, for messages.
-    pub duration: &'static str,
-    /// (keyword, parameter field) pairs: [`StandardManeuver::KEYWORDS`].
-    pub keywords: &'static [(&'static str, &'static str)],
+/// The subcommand of each maneuver of the catalogue, in its order: `dorsal KEY`, its description, its parameters'
+/// flags (from [`Standard::parameters`]) and the shared [`ManeuverFlags`].
+pub fn commands() -> Vec<Command> {
+    Standard::KEYS
+        .iter()
+        .map(|key| {
+            let standard = Standard::default_of(key).expect("a key of the catalogue");
+            let defaults = serde_json::to_value(&standard).expect("parameters serialise");
+            let command = standard.parameters().iter().fold(Command::new(*key), |command, p| {
+                command.arg(parameter_arg(p, standard.parameters(), &defaults))
+            });
+            // After the shared flags, whose own doc comment would be the subcommand's help.
+            ManeuverFlags::augment_args(command).about(standard.description())
+        })
+        .collect()
 }
 
-impl FlagNames {
-    /// A parameter's problem named by its flag (`--rudder 0: a zig-zag needs a rudder angle`).
-    pub fn parameter_error(&self, e: ParameterError) -> anyhow::Error {
-        let flag = self
-            .keywords
+/// A parameter's flag: `--KEYWORD` with its value name, parser, default and help.
+fn parameter_arg(p: &Parameter, parameters: &[Parameter], defaults: &Value) -> Arg {
+    let arg = Arg::new(p.keyword)
+        .long(flag_of_keyword(p.keyword).trim_start_matches('-').to_string())
+        .help(name_keywords(p.help, parameters, flag_of_keyword))
+        .required(p.presence == Presence::Required);
+    let arg = match default_text(p, defaults) {
+        Some(default) => arg.default_value(default),
+        None => arg,
+    };
+    if p.kind == ParameterKind::Switch {
+        return arg.action(ArgAction::SetTrue);
+    }
+    let valued = arg.value_name(p.value_name).allow_negative_numbers(true);
+    match p.kind {
+        ParameterKind::Number => valued.value_parser(finite),
+        ParameterKind::Positive => valued.value_parser(positive),
+        ParameterKind::Count => valued.value_parser(clap::value_parser!(usize)),
+        ParameterKind::Choice { choices } => {
+            valued.value_parser(PossibleValuesParser::new(choices.iter().map(|c| {
+                PossibleValue::new(c.name).help(name_keywords(c.help, parameters, flag_of_keyword))
+            })))
+        }
+        ParameterKind::Switch | ParameterKind::Angles { .. } => valued.allow_hyphen_values(true),
+    }
+}
+
+/// The keywords of the parameters given on the command line (and of those with defaults).
+fn parameter_keywords(standard: &Standard, matches: &ArgMatches) -> Keywords {
+    let mut kw = Keywords::new();
+    for p in standard.parameters() {
+        let value = match p.kind {
+            ParameterKind::Number | ParameterKind::Positive => {
+                matches.get_one::<f64>(p.keyword).map(|v| KeywordValue::Number(*v))
+            }
+            ParameterKind::Count => matches
+                .get_one::<usize>(p.keyword)
+                .map(|n| KeywordValue::Integer(i64::try_from(*n).unwrap_or(i64::MAX))),
+            ParameterKind::Choice { .. } | ParameterKind::Angles { .. } => matches
+                .get_one::<String>(p.keyword)
+                .map(|t| KeywordValue::Text(t.clone())),
+            ParameterKind::Switch => matches.get_flag(p.keyword).then_some(KeywordValue::Flag(true)),
+        };
+        if let Some(value) = value {
+            kw.insert(p.keyword, value);
+        }
+    }
+    kw
+}
+
+/// Runs `dorsal KEY` (a maneuver of the catalogue) with its parsed flags.
+pub fn run(key: &str, matches: &ArgMatches) -> Result<()> {
+    let flags = ManeuverFlags::from_arg_matches(matches)?;
+    let default = Standard::default_of(key).expect("a subcommand of the catalogue");
+    let options = flags.options();
+    let mut kw = parameter_keywords(&default, matches);
+    let standard = Standard::from_keywords(key, &mut kw, &options)
+        .expect("a key of the catalogue")
+        .map_err(|mut e| {
+            // A text's value as typed (the keywords' reading quotes it).
+            if let Ok(Some(typed)) = matches.try_get_one::<String>(e.field) {
+                e.value.clone_from(typed);
+            }
+            parameter_error(&default, e)
+        })?;
+    let fin = FinGiven {
+        retracted: flags.vehicle.no_dorsal,
+        geometry: flags.vehicle.dorsal_x.is_some()
+            || flags.vehicle.dorsal_area.is_some()
+            || flags.vehicle.dorsal_angle.is_some(),
+    };
+    // `--compare` runs the parameters that erect the fin against the fin retracted.
+    let standard = if flags.compare { standard.with_fin() } else { standard };
+    standard.check_fin(fin).map_err(|e| parameter_error(&standard, e))?;
+    execute(&standard, &flags, &options)
+}
+
+/// A parameter's problem named by its flag (`--rudder 0: a zig-zag needs a rudder angle`): the field or keyword
+/// of a parameter, or a shared keyword (`dof`, `no_autopilot`); keywords in its reason named as flags too.
+fn parameter_error(standard: &Standard, e: ParameterError) -> anyhow::Error {
+    let flag_of = |field: &str| {
+        standard
+            .parameters()
             .iter()
-            .find(|(_, field)| *field == e.field)
-            .map_or(e.field.to_string(), |(keyword, _)| flag_of_keyword(keyword));
-        anyhow::anyhow!("{flag} {}: {}", e.value, e.reason)
+            .find(|p| p.field == field || p.keyword == field)
+            .map(|p| flag_of_keyword(p.keyword))
+            .unwrap_or_else(|| match field {
+                "dof" | "depth" | "sample_rate" | "current" | "no_autopilot" | "no_heading_hold" => {
+                    flag_of_keyword(field)
+                }
+                field => field.to_string(),
+            })
+    };
+    // A sum of fields (`turn_duration_s + after_s`) is the sum of their flags.
+    let flag = e.field.split(" + ").map(flag_of).collect::<Vec<_>>().join(" + ");
+    let reason = name_keywords(&e.reason, standard.parameters(), flag_of_keyword);
+    match e.value.as_str() {
+        "" => anyhow::anyhow!("{flag}: {reason}"),
+        value => anyhow::anyhow!("{flag} {value}: {reason}"),
     }
 }
 
@@ -192,22 +290,16 @@ impl ManeuverFlags {
         Ok(())
     }
 
-    /// Applies the flags to a maneuver: DOF (when given), sample rate, depth, autopilot.
-    pub fn apply(&self, mut maneuver: Maneuver) -> Maneuver {
-        if let Some(dof) = self.dof {
-            maneuver.dof = dof;
+    /// The run's shared settings these flags give (checked by [`ManeuverFlags::check`] in the flags' words).
+    pub fn options(&self) -> RunOptions {
+        RunOptions {
+            dof: self.dof,
+            depth_m: self.depth,
+            no_autopilot: self.no_autopilot,
+            no_heading_hold: self.no_heading_hold,
+            sample_rate_hz: self.sample_rate,
+            current: self.current.clone(),
         }
-        maneuver.sample_rate_hz = self.sample_rate;
-        if self.depth.is_some() {
-            maneuver.initial.depth_m = self.depth;
-        }
-        if self.no_autopilot {
-            maneuver.autopilot.depth_hold = Some(false);
-        }
-        if self.no_heading_hold {
-            maneuver.autopilot.heading_hold = Some(false);
-        }
-        maneuver
     }
 }
 
@@ -244,76 +336,64 @@ pub fn write_csv(mut out: AtomicOutput, run: &Run) -> Result<()> {
     Ok(out.commit()?)
 }
 
-/// The standard maneuver `params` as a maneuver file's `[standard]` table.
-pub fn standard_table<S: StandardManeuver + Into<Standard>>(params: &S) -> toml::Table {
-    toml::Table::try_from(Into::<Standard>::into(params.clone())).expect("parameters serialise as a table")
-}
-
-/// Runs a standard maneuver with the shared flags (`settle`: the flags applied to its program): prints the
-/// maneuver file, or runs it (and without the fin for `--compare`), then writes the CSV, the recording and the
-/// JSON or text summary.
-pub fn execute<S: StandardManeuver + Into<Standard>>(
-    params: &S,
-    flags: &ManeuverFlags,
-    names: &FlagNames,
-    settle: &dyn Fn(Maneuver) -> Maneuver,
-) -> Result<()> {
-    flags.check(names.default_dof)?;
-    let vehicle = flags.vehicle.vehicle()?;
-    let primary = primary_program(params, flags, names, settle, &vehicle)?;
+/// Runs a standard maneuver with the shared flags and their settings `options`: prints the maneuver file, or runs
+/// it (and without the fin for `--compare`), then writes the CSV, the recording and the JSON or text summary.
+fn execute(standard: &Standard, flags: &ManeuverFlags, options: &RunOptions) -> Result<()> {
+    let length_flag = name_keywords(standard.run_length(), standard.parameters(), flag_of_keyword);
+    let default_dof = standard.maneuver(VehicleChoice::default()).dof();
+    flags.check(default_dof)?;
+    let mut vehicle = flags.vehicle.vehicle()?;
+    if let Some(deployed) = standard.fin_deployed() {
+        vehicle.dorsal_fin.deployed = deployed;
+    }
+    let primary = primary_program(standard, flags, options, &vehicle, &length_flag)?;
     if flags.print_maneuver {
         // A maneuver file, as it is.
         crate::cli::stdout::write(&primary.to_toml_string())?;
         return Ok(());
     }
     let (csv, rrd) = flags.output.reserve()?;
-    let run_on = |vehicle: &Vehicle, program: &Maneuver| -> Result<Vec<LabelledRun>> {
+    let run_on = |vehicle: &Vehicle, program: &Maneuver| -> Result<StandardOutcome> {
         let simulator = Simulator::new(vehicle.clone())?;
-        params.run_program(&simulator, program).map_err(|e| {
+        standard.run_program(&simulator, program).map_err(|e| {
             let name = primary.name.clone();
             match e {
-                StandardError::Run(e) => flag_error(anyhow::Error::new(e).context(name), names.duration),
-                StandardError::Parameter(e) => names.parameter_error(e),
+                StandardError::Run(e) => flag_error(anyhow::Error::new(e).context(name), &length_flag),
+                StandardError::Parameter(e) => parameter_error(standard, e),
                 StandardError::Vehicle(e) => anyhow::Error::new(e),
             }
         })
     };
-    let runs = run_on(&vehicle, &primary)?;
-    let bare_runs = if flags.compare {
+    let outcome = run_on(&vehicle, &primary)?;
+    let bare = if flags.compare {
         let mut bare = vehicle.clone();
         bare.dorsal_fin.deployed = false;
         // Without the fin throughout: the program's fin commands (a survey's fin in the turns) left out too.
-        Some((bare.clone(), run_on(&bare, &primary.without_fin_commands())?))
+        Some(run_on(&bare, &primary.without_fin_commands())?)
     } else {
         None
     };
-    if let (Some(out), Some(first)) = (csv, runs.first()) {
+    if let (Some(out), Some(first)) = (csv, outcome.runs.first()) {
         write_csv(out, &first.run)?;
     }
     if flags.output.recording.wanted() {
-        let bare = bare_runs.as_ref().map(|(_, r)| r.as_slice());
-        let blueprint = record::file::runs_blueprint(runs.len() == 1 && bare.is_none());
+        let bare_runs = bare.as_ref().map(|o| o.runs.as_slice());
+        let blueprint = record::file::runs_blueprint(outcome.runs.len() == 1 && bare_runs.is_none());
         let recording = flags.output.recording.open(rrd, blueprint)?;
-        record::file::log_runs(&recording.stream, &runs, bare)?;
+        record::file::log_runs(&recording.stream, &outcome.runs, bare_runs)?;
         recording.finish()?;
     }
-    print_results(
-        params,
-        flags,
-        &vehicle,
-        &runs,
-        bare_runs.as_ref().map(|(v, r)| (v, r.as_slice())),
-    )
+    print_results(flags, &vehicle, outcome, bare)
 }
 
-/// The primary program of the flags (checked, with the flags' current and its `[standard]` table), naming the flag
-/// of a bad value.
-fn primary_program<S: StandardManeuver + Into<Standard>>(
-    params: &S,
+/// The primary program of the flags (checked, with the flags' settings and its `[standard]` table), naming the
+/// flag of a bad value.
+fn primary_program(
+    standard: &Standard,
     flags: &ManeuverFlags,
-    names: &FlagNames,
-    settle: &dyn Fn(Maneuver) -> Maneuver,
+    options: &RunOptions,
     vehicle: &Vehicle,
+    length_flag: &str,
 ) -> Result<Maneuver> {
     if let Some(depth) = flags.depth {
         let radius = 0.5 * vehicle.hull.diameter_m;
@@ -321,45 +401,41 @@ fn primary_program<S: StandardManeuver + Into<Standard>>(
             bail!("--depth {depth}: the hull (radius {radius} m) breaks the surface; allowed ({radius}, 11000] m");
         }
     }
-    params.check(vehicle).map_err(|e| names.parameter_error(e))?;
-    let mut primary = settle(params.maneuver(flags.choice()));
-    if flags.current.is_some() {
-        primary.current.clone_from(&flags.current);
+    standard.check(vehicle).map_err(|e| parameter_error(standard, e))?;
+    let mut choice = flags.choice();
+    if let Some(deployed) = standard.fin_deployed() {
+        choice.dorsal_deployed = Some(deployed);
     }
-    primary.standard = Some(standard_table(params));
-    primary.validate().map_err(|e| flag_error(e.into(), names.duration))?;
+    let mut primary = options.apply(standard.maneuver(choice));
+    primary.standard = Some(toml::Table::try_from(standard).expect("parameters serialise as a table"));
+    primary.validate().map_err(|e| flag_error(e.into(), length_flag))?;
     Ok(primary)
 }
 
 /// The JSON or the text summary of the runs, with the fin and, for `--compare`, without it.
-fn print_results<S: StandardManeuver>(
-    params: &S,
+fn print_results(
     flags: &ManeuverFlags,
     vehicle: &Vehicle,
-    runs: &[LabelledRun],
-    bare_runs: Option<(&Vehicle, &[LabelledRun])>,
+    outcome: StandardOutcome,
+    bare: Option<StandardOutcome>,
 ) -> Result<()> {
-    let typed = params.metrics(runs);
-    let metrics = report_json(&typed, runs);
-    match bare_runs {
-        None if flags.output.json => crate::cli::stdout::write_json(&metrics)?,
+    match bare {
+        None if flags.output.json => crate::cli::stdout::write_json(&outcome.json)?,
         None => {
-            crate::out!("{}", params.summary(vehicle, runs, &typed));
-            for r in runs {
+            crate::out!("{}", outcome.summary);
+            for r in &outcome.runs {
                 crate::outln!("  {} ({})", r.run.result().ending_line(), r.label);
             }
         }
-        Some((bare, bare_runs)) => {
-            let bare_typed = params.metrics(bare_runs);
-            let without = report_json(&bare_typed, bare_runs);
-            let comparison = Comparison::new(metrics, without);
+        Some(without) => {
+            let comparison = Comparison::new(outcome.json, without.json);
             if flags.output.json {
                 crate::cli::stdout::write_json(&comparison)?;
             } else {
                 crate::outln!("== with the dorsal fin ({})", vehicle.dorsal_fin.describe());
-                crate::out!("{}", params.summary(vehicle, runs, &typed));
+                crate::out!("{}", outcome.summary);
                 crate::outln!("== without the fin");
-                crate::out!("{}", params.summary(bare, bare_runs, &bare_typed));
+                crate::out!("{}", without.summary);
                 crate::outln!("== difference, with vs without (%)");
                 let mut s = String::new();
                 lines(&mut s, "", &comparison.difference_pct);

@@ -2,25 +2,19 @@
 
 pub mod args;
 pub mod coeffs;
-pub mod depth_change;
 pub mod maneuver;
-pub mod pullout;
 pub mod recording;
 pub mod report;
 pub mod run_file;
 #[cfg(feature = "viewer")]
 pub mod screenshot;
 pub mod sensitivity;
-pub mod spiral;
 pub mod stability;
 pub mod stdout;
-pub mod survey;
 pub mod sweep;
-pub mod turn;
 pub mod uncertainty;
 #[cfg(feature = "viewer")]
 pub mod view;
-pub mod zigzag;
 
 use clap::{Parser, Subcommand};
 
@@ -39,19 +33,6 @@ pub struct Cli {
 pub enum Command {
     /// Print every derived hydrodynamic coefficient with units, beside Prestero's published value.
     Coeffs(coeffs::CoeffsArgs),
-    /// Run a constant-rudder turning circle and report its steady and transient metrics and force balance.
-    Turn(turn::TurnArgs),
-    /// Run a zig-zag Z δ/ψs (horizontal, or vertical in 6-DOF) and report its overshoots, switch times and period.
-    Zigzag(zigzag::ZigzagArgs),
-    /// Run Bech's pull-out from starboard and port turns and report the yaw-rate decay and residual.
-    Pullout(pullout::PulloutArgs),
-    /// Run Dieudonné's direct spiral (and Bech's reverse spiral) and report the curve and its loop.
-    Spiral(spiral::SpiralArgs),
-    /// Run a 6-DOF depth change with the depth autopilot and report overshoot, rise and settling.
-    DepthChange(depth_change::DepthChangeArgs),
-    /// Run a lawnmower survey by waypoint guidance (LOS, ILOS, ALOS) and report its legs, cross-track, time and
-    /// energy.
-    Survey(survey::SurveyArgs),
     /// Run a maneuver file (TOML: initial state, timed and event-triggered commands; docs/maneuvers.md).
     Run(run_file::RunArgs),
     /// Trim the straight run and report its linear stability: eigenvalues and modes, criteria, neutral point,
@@ -73,7 +54,8 @@ pub enum Command {
     Screenshot(screenshot::ScreenshotArgs),
 }
 
-/// The main job: the viewer where there is a display (and the viewer is built), else a headless turn.
+/// The main job: the viewer where there is a display (and the viewer is built), else a 10° turning circle of the
+/// default vehicle, summarised.
 fn default_job() -> anyhow::Result<()> {
     #[cfg(feature = "viewer")]
     if crate::viewer::platform::display_available() {
@@ -83,7 +65,17 @@ fn default_job() -> anyhow::Result<()> {
         let lab = crate::viewer::lab::Lab::new(vehicle, DEFAULT_PRESET.to_string(), settings)?;
         return crate::viewer::run(lab, (1600, 900), None);
     }
-    turn::run_default()
+    let simulator = crate::simulator::Simulator::new(crate::model::vehicle::Vehicle::default_remus())?;
+    let spec = crate::maneuvers::turn::TurnSpec::default();
+    let run = simulator.run(&spec.maneuver(crate::engine::program::VehicleChoice::default()))?;
+    crate::out!(
+        "{}",
+        crate::maneuvers::turn::summary(simulator.vehicle(), &run, spec.rudder_deg)
+    );
+    crate::outln!(
+        "\n(no display or no viewer in this build: `dorsal --help` lists the maneuvers, coeffs, sweep, report and screenshot)"
+    );
+    Ok(())
 }
 
 /// A message with its control characters (ESC, CR, NUL, … from a file's labels or a flag's value) escaped, so that
@@ -99,21 +91,51 @@ pub fn printable(message: &str) -> String {
         .collect()
 }
 
+/// The command line: the subcommands above with one per maneuver of the catalogue after `coeffs`
+/// ([`maneuver::commands`]).
+pub fn command() -> clap::Command {
+    use clap::CommandFactory;
+    let derived = Cli::command();
+    let names: Vec<String> = derived.get_subcommands().map(|c| c.get_name().to_string()).collect();
+    let maneuvers = maneuver::commands();
+    let after = maneuvers.len();
+    let mut command = maneuvers
+        .into_iter()
+        .enumerate()
+        .fold(derived, |command, (i, m)| command.subcommand(m.display_order(1 + i)));
+    for (i, name) in names.iter().enumerate() {
+        let order = if i == 0 { 0 } else { after + i };
+        command = command.mut_subcommand(name, |s| s.display_order(order));
+    }
+    command
+}
+
+/// Prints a parse error or `--help`/`--version` and gives the exit code (0 for those, 2 for an error).
+fn parse_exit(e: clap::Error) -> std::process::ExitCode {
+    // `--help` and `--version` print to standard output: a failed write is an error too.
+    if let Err(io) = e.print() {
+        eprintln!("error: standard output: cannot write: {io}");
+        return std::process::ExitCode::from(2);
+    }
+    std::process::ExitCode::from(if e.use_stderr() { 2 } else { 0 })
+}
+
 /// Runs the command line; returns the process exit code (0, or 2 on any error, with the message on stderr).
 pub fn main() -> std::process::ExitCode {
+    use clap::FromArgMatches;
     crate::interrupt::install();
-    let cli = match Cli::try_parse() {
-        Ok(cli) => cli,
-        Err(e) => {
-            // `--help` and `--version` print to standard output: a failed write is an error too.
-            if let Err(io) = e.print() {
-                eprintln!("error: standard output: cannot write: {io}");
-                return std::process::ExitCode::from(2);
-            }
-            return std::process::ExitCode::from(if e.use_stderr() { 2 } else { 0 });
-        }
+    let matches = match command().try_get_matches() {
+        Ok(matches) => matches,
+        Err(e) => return parse_exit(e),
     };
-    match dispatch(cli) {
+    let done = match matches.subcommand() {
+        Some((key, sub)) if crate::maneuvers::Standard::KEYS.contains(&key) => maneuver::run(key, sub),
+        _ => match Cli::from_arg_matches(&matches) {
+            Ok(cli) => dispatch(cli),
+            Err(e) => return parse_exit(e),
+        },
+    };
+    match done {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {}", printable(&format!("{e:#}")));
@@ -126,12 +148,6 @@ pub fn main() -> std::process::ExitCode {
 pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Some(Command::Coeffs(a)) => coeffs::run(&a),
-        Some(Command::Turn(a)) => turn::run(&a),
-        Some(Command::Zigzag(a)) => zigzag::run(&a),
-        Some(Command::Pullout(a)) => pullout::run(&a),
-        Some(Command::Spiral(a)) => spiral::run(&a),
-        Some(Command::DepthChange(a)) => depth_change::run(&a),
-        Some(Command::Survey(a)) => survey::run(&a),
         Some(Command::Run(a)) => run_file::run(&a),
         Some(Command::Sweep(a)) => sweep::run(&a),
         Some(Command::Stability(a)) => stability::run(&a),

@@ -13,6 +13,7 @@ use super::maneuver::flag_error;
 use super::recording::RecordingArgs;
 use crate::engine::limits::MAX_SAMPLE_RATE_HZ;
 use crate::engine::{RunError, RunResult};
+use crate::maneuvers::parameter::name_keywords;
 use crate::maneuvers::{ParameterError, Standard};
 use crate::model::motion::{Dof, FinnedModel};
 use crate::model::validation::OverrideError;
@@ -20,7 +21,8 @@ use crate::model::vehicle::{short_number, DEFAULT_PRESET};
 use crate::output::{check_distinct, refuse_stdout, AtomicOutput};
 use crate::record;
 use crate::studies::maneuver_sweep::{
-    parameter_axes, ManeuverSweep, SweepInputError, SweepRecord, SweepWork, MAX_SWEEP_SAMPLES, MAX_SWEEP_SIMULATED_S,
+    parameter_axes, swept_parameters, ManeuverSweep, SweepInputError, SweepRecord, SweepWork, SweptParameter,
+    MAX_SWEEP_SAMPLES, MAX_SWEEP_SIMULATED_S,
 };
 use crate::studies::sweep::{CurrentAxis, ParameterAxis, SweepAxes, SweepError, SweepPoint};
 
@@ -54,9 +56,6 @@ pub struct SweepArgs {
     /// Degrees of freedom: 3 or 6.
     #[arg(long, value_name = "3|6", default_value = "3", value_parser = parse_dof)]
     pub dof: Dof,
-    /// A turn's simulated time (s, at most 7200; a range sweeps it).
-    #[arg(long, value_name = "RANGE", default_value = "65", allow_hyphen_values = true)]
-    pub duration: String,
     /// Write the CSV here (default, or `-`: standard output).
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
@@ -67,28 +66,12 @@ pub struct SweepArgs {
     /// catalogue's maneuvers with swept parameters).
     #[arg(long, default_value = "turn", value_parser = PossibleValuesParser::new(Standard::swept_keys()))]
     pub maneuver: String,
-    /// Zig-zag: the switching heading change ψs (deg, in (0, 180); a range sweeps it).
-    #[arg(long, value_name = "RANGE", default_value = "10", allow_hyphen_values = true)]
-    pub switch: String,
-    /// Zig-zag: the number of switches (whole, 1 to 100; a range sweeps it).
-    #[arg(long, value_name = "RANGE", default_value = "4", allow_hyphen_values = true)]
-    pub switches: String,
-    /// Pull-out: the turn's length before the release (s; a range sweeps it).
-    #[arg(long, value_name = "RANGE", default_value = "60", allow_hyphen_values = true)]
-    pub turn_duration: String,
-    /// Pull-out: the time after the release (s, at least 10; turn + after at most 7200; a range sweeps it).
-    #[arg(long, value_name = "RANGE", default_value = "60", allow_hyphen_values = true)]
-    pub after: String,
     /// A uniform ocean current at every point: SPEED (m/s) @ the direction it flows toward (deg clockwise from
     /// north); either may be a range to sweep it (`0:0.4:0.1@90`, `0.3@0:180:45`).
     #[arg(long, value_name = "SPEED@DIR", allow_hyphen_values = true)]
     pub current: Option<String>,
-    /// Survey: the distance between lanes (m; a range sweeps it).
-    #[arg(long, value_name = "RANGE", default_value = "20")]
-    pub spacing: String,
-    /// Survey: the length of each lane (m; a range sweeps it).
-    #[arg(long, value_name = "RANGE", default_value = "100")]
-    pub length: String,
+    #[command(flatten)]
+    pub parameters: SweptParameterFlags,
     #[command(flatten)]
     pub recording: RecordingArgs,
     /// Print the number of points of the sweep (the product of its axes) and exit, running nothing.
@@ -117,17 +100,63 @@ pub fn parse_range(flag: &str, text: &str) -> Result<Vec<f64>> {
     crate::studies::sweep::parse_range(text).map_err(|reason| anyhow::anyhow!("{flag} {text}: {reason}"))
 }
 
+/// The swept maneuvers' own parameters as flags, from the catalogue ([`swept_parameters`]): `--duration`,
+/// `--switch`, … each a range (`START:STOP:STEP` or a list) defaulting to the parameter's default.
+#[derive(Debug, Clone, Default)]
+pub struct SweptParameterFlags {
+    /// Each parameter with the text given (or its default), in the catalogue's order.
+    pub given: Vec<(SweptParameter, String)>,
+}
+
+impl clap::FromArgMatches for SweptParameterFlags {
+    fn from_arg_matches(matches: &clap::ArgMatches) -> Result<Self, clap::Error> {
+        let given = swept_parameters()
+            .into_iter()
+            .map(|s| {
+                let text = matches.get_one::<String>(s.parameter.keyword).cloned();
+                (s, text.unwrap_or_else(|| short_number(s.default)))
+            })
+            .collect();
+        Ok(Self { given })
+    }
+
+    fn update_from_arg_matches(&mut self, matches: &clap::ArgMatches) -> Result<(), clap::Error> {
+        *self = Self::from_arg_matches(matches)?;
+        Ok(())
+    }
+}
+
+impl Args for SweptParameterFlags {
+    fn augment_args(command: clap::Command) -> clap::Command {
+        swept_parameters().into_iter().fold(command, |command, s| {
+            let help = name_keywords(s.parameter.help, &[], flag_of_keyword);
+            let mut first = help.chars();
+            let help = first
+                .next()
+                .map_or(String::new(), |c| c.to_lowercase().chain(first).collect());
+            command.arg(
+                clap::Arg::new(s.parameter.keyword)
+                    .long(flag_of_keyword(s.parameter.keyword).trim_start_matches('-').to_string())
+                    .value_name("RANGE")
+                    .default_value(short_number(s.default))
+                    .allow_hyphen_values(true)
+                    .help(format!("--maneuver {}: {help}; a range sweeps it", s.maneuver)),
+            )
+        })
+    }
+
+    fn augment_args_for_update(command: clap::Command) -> clap::Command {
+        Self::augment_args(command)
+    }
+}
+
 /// The flags of the swept maneuvers' own parameters, with the field each sets and the text given.
-fn parameter_flags(args: &SweepArgs) -> [(&'static str, &'static str, &str); 7] {
-    [
-        ("--duration", "duration_s", &args.duration),
-        ("--switch", "switch_deg", &args.switch),
-        ("--switches", "switches", &args.switches),
-        ("--turn-duration", "turn_duration_s", &args.turn_duration),
-        ("--after", "after_s", &args.after),
-        ("--spacing", "spacing_m", &args.spacing),
-        ("--length", "length_m", &args.length),
-    ]
+fn parameter_flags(args: &SweepArgs) -> Vec<(String, &'static str, &str)> {
+    args.parameters
+        .given
+        .iter()
+        .map(|(s, text)| (flag_of_keyword(s.parameter.keyword), s.parameter.field, text.as_str()))
+        .collect()
 }
 
 /// The flag that sets a field (`rudder_deg` is `--rudder`; a sum of fields is the sum of their flags).
@@ -140,7 +169,7 @@ fn flag_of(args: &SweepArgs, field: &str) -> String {
             _ => parameter_flags(args)
                 .iter()
                 .find(|(_, name, _)| *name == f)
-                .map_or_else(|| f.to_string(), |(flag, _, _)| flag.to_string()),
+                .map_or_else(|| f.to_string(), |(flag, _, _)| flag.clone()),
         })
         .collect::<Vec<_>>()
         .join(" + ")
@@ -182,7 +211,7 @@ fn axes_of(args: &SweepArgs) -> Result<SweepAxes> {
         .map(|(flag, field, given)| {
             Ok(ParameterAxis {
                 field,
-                values: parse_range(flag, given)?,
+                values: parse_range(&flag, given)?,
             })
         })
         .collect::<Result<Vec<_>>>()?;

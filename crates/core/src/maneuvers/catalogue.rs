@@ -6,7 +6,10 @@ use serde::{Deserialize, Serialize};
 
 use super::error::{ParameterError, StandardError};
 use super::keywords::{KeywordError, Keywords, RunOptions};
-use super::standard::{LabControls, LabelledRun, MetricRow, Scalar, Slider, StandardManeuver, Studied, Swept};
+use super::parameter::Parameter;
+use super::standard::{
+    FinGiven, LabControls, LabelledRun, MetricRow, Scalar, Slider, StandardManeuver, Studied, Swept,
+};
 use crate::engine::program::{Maneuver, ProgramError, VehicleChoice};
 use crate::engine::RunResult;
 use crate::model::motion::Dof;
@@ -63,10 +66,24 @@ macro_rules! catalogue {
                 None
             }
 
-            /// Its keywords ([`StandardManeuver::KEYWORDS`]).
-            pub fn keywords(&self) -> &'static [(&'static str, &'static str)] {
+            /// Its parameters ([`StandardManeuver::PARAMETERS`]).
+            pub fn parameters(&self) -> &'static [Parameter] {
                 match self {
-                    $(Standard::$variant(_) => <$spec as StandardManeuver>::KEYWORDS,)+
+                    $(Standard::$variant(_) => <$spec as StandardManeuver>::PARAMETERS,)+
+                }
+            }
+
+            /// What it is, in one sentence ([`StandardManeuver::DESCRIPTION`]).
+            pub fn description(&self) -> &'static str {
+                match self {
+                    $(Standard::$variant(_) => <$spec as StandardManeuver>::DESCRIPTION,)+
+                }
+            }
+
+            /// The keywords that set its runs' length ([`StandardManeuver::RUN_LENGTH`]).
+            pub fn run_length(&self) -> &'static str {
+                match self {
+                    $(Standard::$variant(_) => <$spec as StandardManeuver>::RUN_LENGTH,)+
                 }
             }
 
@@ -74,6 +91,20 @@ macro_rules! catalogue {
             pub fn fin_deployed(&self) -> Option<bool> {
                 match self {
                     $(Standard::$variant(p) => p.fin_deployed(),)+
+                }
+            }
+
+            /// Refuses parameters that contradict the caller's fin ([`StandardManeuver::check_fin`]).
+            pub fn check_fin(&self, fin: FinGiven) -> Result<(), ParameterError> {
+                match self {
+                    $(Standard::$variant(p) => p.check_fin(fin),)+
+                }
+            }
+
+            /// The parameters a comparison runs with the fin ([`StandardManeuver::with_fin`]).
+            pub fn with_fin(&self) -> Self {
+                match self {
+                    $(Standard::$variant(p) => Standard::$variant(p.with_fin()),)+
                 }
             }
 
@@ -267,7 +298,7 @@ impl Standard {
             "sample_rate_hz" => Some("sample_rate"),
             "initial.depth_m" => Some("depth"),
             "dof" => Some("dof"),
-            _ => self.keywords().iter().find(|(_, f)| *f == field).map(|(k, _)| *k),
+            _ => self.parameters().iter().find(|p| p.field == field).map(|p| p.keyword),
         }
     }
 

@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use super::error::ParameterError;
 use super::keywords::{Keywords, RunOptions};
+use super::parameter::{Parameter, ParameterKind};
 use super::standard::{LabControls, LabelledRun, MetricRow, Slider, StandardManeuver, Studied, Swept};
 use super::summary::{live_value, row, Summary};
 use super::turn::check_duration;
@@ -151,8 +152,35 @@ impl DepthChangeMetrics {
 impl StandardManeuver for DepthChangeSpec {
     const KEY: &'static str = "depth-change";
 
-    const KEYWORDS: &'static [(&'static str, &'static str)] =
-        &[("to", "to_m"), ("from_", "from_m"), ("duration", "duration_s")];
+    const DESCRIPTION: &'static str =
+        "Run a 6-DOF depth change with the depth autopilot and report overshoot, rise and settling";
+
+    const PARAMETERS: &'static [Parameter] = &[
+        Parameter::new(
+            "to",
+            "to_m",
+            ParameterKind::Number,
+            "M",
+            "Target depth (m, 0 to 11000; the hull must stay below the surface)",
+        )
+        .required()
+        .positional(),
+        Parameter::new(
+            "from_",
+            "from_m",
+            ParameterKind::Number,
+            "M",
+            "Start depth (m; default `depth`, else the vehicle file's environment.default_depth_m)",
+        )
+        .optional(),
+        Parameter::new(
+            "duration",
+            "duration_s",
+            ParameterKind::Positive,
+            "S",
+            "Simulated time (s, at most 7200)",
+        ),
+    ];
 
     fn from_keywords(kw: &mut Keywords, options: &RunOptions) -> Result<Self, ParameterError> {
         let default = Self::default();

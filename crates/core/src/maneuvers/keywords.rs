@@ -274,7 +274,7 @@ impl RunOptions {
                 (self.no_heading_hold, "no_heading_hold"),
             ] {
                 if given {
-                    return Err(bad(name, "", "needs dof=6"));
+                    return Err(bad(name, "", "needs `dof` 6"));
                 }
             }
         }

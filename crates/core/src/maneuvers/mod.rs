@@ -7,6 +7,7 @@ pub mod depth_change;
 pub mod error;
 pub mod keywords;
 pub mod mission;
+pub mod parameter;
 pub mod pullout;
 pub mod run_summary;
 pub mod scenario;
@@ -20,4 +21,5 @@ pub mod zigzag;
 
 pub use catalogue::{Standard, StandardOutcome};
 pub use error::{ParameterError, StandardError};
-pub use standard::{LabControls, LabelledRun, Scalar, ScalarValue, StandardManeuver, Studied, Swept};
+pub use parameter::{Parameter, ParameterKind, Presence};
+pub use standard::{FinGiven, LabControls, LabelledRun, Scalar, ScalarValue, StandardManeuver, Studied, Swept};

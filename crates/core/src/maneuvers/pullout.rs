@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use super::error::ParameterError;
 use super::keywords::{Keywords, RunOptions};
+use super::parameter::{Parameter, ParameterKind};
 use super::standard::{
     unknown_parameter, with_settings_of, LabControls, LabelledRun, MetricRow, Scalar, Slider, StandardManeuver,
     Studied, Swept,
@@ -167,11 +168,35 @@ pub struct PulloutReport {
 impl StandardManeuver for PulloutSpec {
     const KEY: &'static str = "pullout";
 
-    const KEYWORDS: &'static [(&'static str, &'static str)] = &[
-        ("rudder", "rudder_deg"),
-        ("turn_duration", "turn_duration_s"),
-        ("after", "after_s"),
+    const DESCRIPTION: &'static str =
+        "Run Bech's pull-out from starboard and port turns and report the yaw-rate decay and residual";
+
+    const PARAMETERS: &'static [Parameter] = &[
+        Parameter::new(
+            "rudder",
+            "rudder_deg",
+            ParameterKind::Number,
+            "DEG",
+            "Rudder angle of the turn (deg, within the vehicle's limit, not 0)",
+        )
+        .positional(),
+        Parameter::new(
+            "turn_duration",
+            "turn_duration_s",
+            ParameterKind::Positive,
+            "S",
+            "Length of the turn before the rudder returns to 0 (s)",
+        ),
+        Parameter::new(
+            "after",
+            "after_s",
+            ParameterKind::Positive,
+            "S",
+            "Time simulated after the release (s, at least 10; turn + after at most 7200)",
+        ),
     ];
+
+    const RUN_LENGTH: &'static str = "`turn_duration` + `after`";
 
     fn from_keywords(kw: &mut Keywords, options: &RunOptions) -> Result<Self, ParameterError> {
         let default = Self::default();

@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use super::error::ParameterError;
 use super::keywords::{Keywords, RunOptions};
+use super::parameter::{Parameter, ParameterKind};
 use super::standard::{
     with_settings_of, LabControls, LabelledRun, MetricRow, Slider, StandardManeuver, Studied, Swept,
 };
@@ -178,7 +179,36 @@ pub struct SpiralReport {
 impl StandardManeuver for SpiralSpec {
     const KEY: &'static str = "spiral";
 
-    const KEYWORDS: &'static [(&'static str, &'static str)] = &[("rudder", "rudder_deg"), ("hold", "hold_s")];
+    const DESCRIPTION: &'static str =
+        "Run Dieudonné's direct spiral (and Bech's reverse spiral) and report the curve and its loop";
+
+    const PARAMETERS: &'static [Parameter] = &[
+        Parameter::new(
+            "rudder",
+            "rudder_deg",
+            ParameterKind::Angles { default: "25:-25:2.5" },
+            "START:STOP:STEP",
+            "The first branch's rudder angles, START:STOP:STEP (deg; STEP > 0 walks from START towards STOP) or a list",
+        )
+        .positional(),
+        Parameter::new(
+            "hold",
+            "hold_s",
+            ParameterKind::Positive,
+            "S",
+            "How long each angle is held (s; the direct spiral holds 2 × angles − 1 of them, down and back up, at most \
+             7200 s in all)",
+        ),
+        Parameter::new(
+            "reverse",
+            "reverse",
+            ParameterKind::Switch,
+            "",
+            "Also run Bech's reverse spiral over the yaw rates the direct spiral reached",
+        ),
+    ];
+
+    const RUN_LENGTH: &'static str = "`hold` × the held angles";
 
     fn from_keywords(kw: &mut Keywords, options: &RunOptions) -> Result<Self, ParameterError> {
         let default = Self::default();

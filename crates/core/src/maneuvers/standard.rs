@@ -8,11 +8,22 @@ use serde::Serialize;
 
 use super::error::{ParameterError, StandardError};
 use super::keywords::{Keywords, RunOptions};
+use super::parameter::Parameter;
 use crate::engine::program::{Maneuver, VehicleChoice};
 use crate::engine::{RunError, RunResult};
 use crate::model::motion::Dof;
 use crate::model::vehicle::Vehicle;
 use crate::simulator::{Run, Simulator};
+
+/// What a caller's vehicle keywords say of the dorsal fin: retracted (`no_dorsal`), or its geometry given
+/// (`dorsal_x`, `dorsal_area`, `dorsal_angle`: each erects it).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct FinGiven {
+    /// The fin retracted.
+    pub retracted: bool,
+    /// Its geometry or angle given.
+    pub geometry: bool,
+}
 
 /// One run of a standard maneuver, with the label its outputs carry (`turn`, `starboard`, `port`, `direct`, …).
 #[derive(Debug, Clone)]
@@ -34,19 +45,37 @@ pub trait StandardManeuver: Clone + Default + std::fmt::Debug + PartialEq + Seri
     /// The metrics, serialised with the subcommand's JSON keys.
     type Metrics: Serialize + Clone + std::fmt::Debug;
 
-    /// Its parameters by keyword, in order: (the keyword, the field it sets). The keywords are the Python
-    /// package's keyword arguments and, with `--` and hyphens (`turn_duration` is `--turn-duration`, `from_` is
-    /// `--from`), the command line's flags; a field's problem is reported under its keyword.
-    const KEYWORDS: &'static [(&'static str, &'static str)];
+    /// What it is and what it reports, in one sentence (the subcommand's help).
+    const DESCRIPTION: &'static str;
 
-    /// The parameters from keywords (those of [`StandardManeuver::KEYWORDS`] and any the maneuver reads beside
-    /// them) and the run's shared settings; what is not given is the [`Default`]'s.
+    /// Its parameters, in order ([`Parameter`]: keyword, field, kind, unit, meaning): the command line's flags, the
+    /// Python package's keyword arguments, the sweep's axes; a field's problem is reported under its keyword.
+    const PARAMETERS: &'static [Parameter];
+
+    /// The keywords that set the length of its runs, for messages (`` `duration` ``, `` `turn_duration` + `after` ``:
+    /// keywords in backquotes, [`super::parameter::name_keywords`]).
+    const RUN_LENGTH: &'static str = "`duration`";
+
+    /// The parameters from keywords (those of [`StandardManeuver::PARAMETERS`]) and the run's shared settings; what
+    /// is not given is the [`Default`]'s.
     fn from_keywords(kw: &mut Keywords, options: &RunOptions) -> Result<Self, ParameterError>;
 
     /// Whether the dorsal fin is erected at the start, where the parameters decide it (a survey's fin policy);
     /// `None`: as the vehicle has it.
     fn fin_deployed(&self) -> Option<bool> {
         None
+    }
+
+    /// Refuses parameters that contradict what the vehicle's keywords say of the fin (a survey that erects a fin
+    /// its caller retracted), naming the parameter.
+    fn check_fin(&self, _fin: FinGiven) -> Result<(), ParameterError> {
+        Ok(())
+    }
+
+    /// The parameters a comparison with the fin against without it runs with the fin (`--compare`): these, unless
+    /// they keep the fin retracted throughout.
+    fn with_fin(&self) -> Self {
+        self.clone()
     }
 
     /// Checks the parameters against the vehicle (its rudder limit, …), naming the field.

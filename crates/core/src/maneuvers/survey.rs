@@ -9,8 +9,9 @@ use serde::{Deserialize, Serialize};
 use super::error::ParameterError;
 use super::keywords::{Keywords, RunOptions};
 use super::mission::MissionReport;
+use super::parameter::{Choice, Parameter, ParameterKind};
 use super::standard::{
-    unknown_parameter, LabControls, LabelledRun, MetricRow, Scalar, Slider, StandardManeuver, Studied, Swept,
+    unknown_parameter, FinGiven, LabControls, LabelledRun, MetricRow, Scalar, Slider, StandardManeuver, Studied, Swept,
 };
 use super::summary::{live_value, row, Summary};
 use crate::engine::guidance::{Guidance, Law, Waypoint};
@@ -77,6 +78,17 @@ pub enum FinPolicy {
     /// Erected as each turn starts, folded once the vehicle is on the new lane (within [`ON_LANE_M`] and
     /// [`ON_LANE_DEG`]).
     Turns,
+}
+
+impl FinPolicy {
+    /// Its name in files and keywords.
+    pub fn key(self) -> &'static str {
+        match self {
+            FinPolicy::Never => "never",
+            FinPolicy::Always => "always",
+            FinPolicy::Turns => "turns",
+        }
+    }
 }
 
 /// `--fin turns` folds the fin once the vehicle is this close to the new lane (m) …
@@ -245,12 +257,81 @@ fn lane_overshoots(result: &RunResult) -> Vec<f64> {
 impl StandardManeuver for SurveySpec {
     const KEY: &'static str = "survey";
 
-    const KEYWORDS: &'static [(&'static str, &'static str)] = &[
-        ("lanes", "lanes"),
-        ("spacing", "spacing_m"),
-        ("length", "length_m"),
-        ("heading", "heading_deg"),
+    const DESCRIPTION: &'static str =
+        "Run a lawnmower survey by waypoint guidance (LOS, ILOS, ALOS) and report its legs, \
+         cross-track, time and energy";
+
+    const PARAMETERS: &'static [Parameter] = &[
+        Parameter::new("lanes", "lanes", ParameterKind::Count, "N", "Number of lanes (2 to 50)"),
+        Parameter::new(
+            "spacing",
+            "spacing_m",
+            ParameterKind::Number,
+            "M",
+            "Distance between neighbouring lanes (m, beyond the acceptance radius of 5 m, at most 1000)",
+        ),
+        Parameter::new(
+            "length",
+            "length_m",
+            ParameterKind::Number,
+            "M",
+            "Length of each lane (m, beyond 5, at most 5000)",
+        ),
+        Parameter::new(
+            "heading",
+            "heading_deg",
+            ParameterKind::Number,
+            "DEG",
+            "Heading of the first lane (deg, clockwise from north = x); the next lanes lie to its starboard",
+        ),
+        Parameter::new(
+            "guidance",
+            "law",
+            ParameterKind::Choice {
+                choices: &[
+                    Choice {
+                        name: "los",
+                        help: "Proportional LOS (no current compensation)",
+                    },
+                    Choice {
+                        name: "ilos",
+                        help: "Integral LOS",
+                    },
+                    Choice {
+                        name: "alos",
+                        help: "Adaptive LOS",
+                    },
+                ],
+            },
+            "GUIDANCE",
+            "The line-of-sight law",
+        ),
+        Parameter::new(
+            "fin",
+            "fin",
+            ParameterKind::Choice {
+                choices: &[
+                    Choice {
+                        name: "never",
+                        help: "Retracted throughout (as `no_dorsal`)",
+                    },
+                    Choice {
+                        name: "always",
+                        help: "Erected throughout (the vehicle file's fin, or the one the dorsal keywords give)",
+                    },
+                    Choice {
+                        name: "turns",
+                        help: "Erected as each turn starts, folded once on the new lane (|y_e| < 1 m, heading \
+                               within 10°)",
+                    },
+                ],
+            },
+            "FIN",
+            "When the dorsal fin is erected (compared with the fin and without it: always, or turns, against never)",
+        ),
     ];
+
+    const RUN_LENGTH: &'static str = "`length`";
 
     fn from_keywords(kw: &mut Keywords, options: &RunOptions) -> Result<Self, ParameterError> {
         let default = Self::default();
@@ -282,6 +363,28 @@ impl StandardManeuver for SurveySpec {
     fn fin_deployed(&self) -> Option<bool> {
         // Erected throughout, or retracted at the start (the program erects it in each turn).
         Some(self.fin == FinPolicy::Always)
+    }
+
+    fn check_fin(&self, fin: FinGiven) -> Result<(), ParameterError> {
+        match self.fin {
+            FinPolicy::Always | FinPolicy::Turns if fin.retracted => {
+                Err(ParameterError::new("fin", self.fin.key(), "conflicts with `no_dorsal`"))
+            }
+            FinPolicy::Never if fin.geometry => Err(ParameterError::new(
+                "fin",
+                "never",
+                "the fin's geometry (`dorsal_x`, `dorsal_area`, `dorsal_angle`) erects the fin; give `fin` always",
+            )),
+            _ => Ok(()),
+        }
+    }
+
+    fn with_fin(&self) -> Self {
+        let mut with = *self;
+        if with.fin == FinPolicy::Never {
+            with.fin = FinPolicy::Always;
+        }
+        with
     }
 
     type Metrics = SurveyReport;

@@ -16,6 +16,7 @@ use crate::simulator::Run;
 
 use super::error::ParameterError;
 use super::keywords::{Keywords, RunOptions};
+use super::parameter::{Parameter, ParameterKind};
 use super::standard::{
     unknown_parameter, LabControls, LabelledRun, MetricRow, Scalar, Slider, StandardManeuver, Studied, Swept,
 };
@@ -250,7 +251,27 @@ impl TurnReport {
 impl StandardManeuver for TurnSpec {
     const KEY: &'static str = "turn";
 
-    const KEYWORDS: &'static [(&'static str, &'static str)] = &[("rudder", "rudder_deg"), ("duration", "duration_s")];
+    const DESCRIPTION: &'static str =
+        "Run a constant-rudder turning circle and report its steady and transient metrics and force balance";
+
+    const PARAMETERS: &'static [Parameter] = &[
+        Parameter::new(
+            "rudder",
+            "rudder_deg",
+            ParameterKind::Number,
+            "DEG",
+            "Rudder angle after the step at t = 0 (deg; positive turns to starboard)",
+        )
+        .required()
+        .positional(),
+        Parameter::new(
+            "duration",
+            "duration_s",
+            ParameterKind::Positive,
+            "S",
+            "Simulated time (s, at most 7200)",
+        ),
+    ];
 
     fn from_keywords(kw: &mut Keywords, options: &RunOptions) -> Result<Self, ParameterError> {
         let default = Self::default();

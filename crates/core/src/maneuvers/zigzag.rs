@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use super::error::ParameterError;
 use super::keywords::{Keywords, RunOptions};
+use super::parameter::{Choice, Parameter, ParameterKind};
 use super::standard::{
     unknown_parameter, LabControls, LabelledRun, MetricRow, Scalar, Slider, StandardManeuver, Studied, Swept,
 };
@@ -329,11 +330,59 @@ impl ZigzagReport {
 impl StandardManeuver for ZigzagSpec {
     const KEY: &'static str = "zigzag";
 
-    const KEYWORDS: &'static [(&'static str, &'static str)] = &[
-        ("rudder", "rudder_deg"),
-        ("switch", "switch_deg"),
-        ("switches", "switches"),
-        ("duration", "duration_s"),
+    const DESCRIPTION: &'static str =
+        "Run a zig-zag Z δ/ψs (horizontal, or vertical in 6-DOF) and report its overshoots, switch times and period";
+
+    const PARAMETERS: &'static [Parameter] = &[
+        Parameter::new(
+            "rudder",
+            "rudder_deg",
+            ParameterKind::Number,
+            "DEG",
+            "Rudder (or stern-plane) angle δ (deg, within the vehicle's limit, not 0); its sign picks the first side",
+        )
+        .positional(),
+        Parameter::new(
+            "switch",
+            "switch_deg",
+            ParameterKind::Number,
+            "DEG",
+            "Switching heading change (or pitch) ψs (deg, in (0, 180); in (0, 60] for the vertical plane)",
+        )
+        .positional(),
+        Parameter::new(
+            "plane",
+            "plane",
+            ParameterKind::Choice {
+                choices: &[
+                    Choice {
+                        name: "horizontal",
+                        help: "Rudder, switching on the heading change",
+                    },
+                    Choice {
+                        name: "vertical",
+                        help: "Stern planes, switching on the pitch (6-DOF)",
+                    },
+                ],
+            },
+            "PLANE",
+            "Plane of the zig-zag",
+        ),
+        Parameter::new(
+            "switches",
+            "switches",
+            ParameterKind::Count,
+            "N",
+            "Number of switches (1 to 100)",
+        ),
+        Parameter::new(
+            "duration",
+            "duration_s",
+            ParameterKind::Positive,
+            "S",
+            "Run this long (s, at most 7200) instead of stopping at the check of yaw after the last switch",
+        )
+        .optional(),
     ];
 
     fn from_keywords(kw: &mut Keywords, options: &RunOptions) -> Result<Self, ParameterError> {
@@ -344,7 +393,7 @@ impl StandardManeuver for ZigzagSpec {
             None => default.plane,
         };
         if plane == Plane::Vertical && options.dof == Some(Dof::Three) {
-            return Err(ParameterError::new("plane", "\"vertical\"", "needs dof=6"));
+            return Err(ParameterError::new("plane", "vertical", "needs `dof` 6"));
         }
         Ok(Self {
             rudder_deg: kw.number("rudder")?.unwrap_or(default.rudder_deg),

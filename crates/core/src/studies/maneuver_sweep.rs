@@ -14,7 +14,7 @@ use crate::engine::{self, RunError, RunResult, SAMPLE_BYTES};
 use crate::maneuvers::keywords::{parse_current, KeywordError, KeywordValue, Keywords, DEFAULT_SAMPLE_RATE_HZ};
 use crate::maneuvers::standard::ScalarValue;
 use crate::maneuvers::turn::check_rudder;
-use crate::maneuvers::{ParameterError, Standard};
+use crate::maneuvers::{Parameter, ParameterError, Standard};
 use crate::model::motion::{Dof, FinnedModel, Model, ModelError};
 use crate::model::validation::OverrideError;
 use crate::model::vehicle::{DorsalOverride, Vehicle, VehicleError};
@@ -477,33 +477,51 @@ impl ManeuverSweep {
     }
 }
 
-/// The keywords of the swept maneuvers' own parameters with their fields (`("switch", "switch_deg")`): each swept
-/// maneuver's [`Standard::swept`] fields under its [`Standard::keywords`], from the catalogue.
-pub fn swept_parameter_keywords() -> Vec<(&'static str, &'static str)> {
-    let mut pairs: Vec<(&'static str, &'static str)> = Vec::new();
+/// A swept maneuver's own parameter that a sweep may vary: the parameter, the maneuver whose it is (the first of
+/// the catalogue that sweeps it) and its default there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SweptParameter {
+    /// The maneuver's key.
+    pub maneuver: &'static str,
+    /// The parameter (its keyword, field, unit and meaning).
+    pub parameter: &'static Parameter,
+    /// Its value in the maneuver's default parameters.
+    pub default: f64,
+}
+
+/// The swept maneuvers' own parameters (each swept maneuver's [`Standard::swept`] fields, under its
+/// [`Standard::parameters`]), from the catalogue, each once, in the catalogue's order.
+pub fn swept_parameters() -> Vec<SweptParameter> {
+    let mut swept: Vec<SweptParameter> = Vec::new();
     for key in Standard::swept_keys() {
         let standard = Standard::default_of(key).expect("a key of the catalogue");
-        for &(keyword, field) in standard.keywords() {
-            if standard.swept().contains(&field) && !pairs.contains(&(keyword, field)) {
-                pairs.push((keyword, field));
+        for parameter in standard.parameters() {
+            if standard.swept().contains(&parameter.field) && !swept.iter().any(|s| s.parameter == parameter) {
+                swept.push(SweptParameter {
+                    maneuver: key,
+                    parameter,
+                    default: standard
+                        .parameter(parameter.field)
+                        .expect("a swept parameter reads back"),
+                });
             }
         }
     }
-    pairs
+    swept
 }
 
 /// The keyword of a sweep's field (`rudder_deg` is `rudder`, `switch_deg` is `switch`; a sum of fields is the sum
 /// of their keywords); a field without one is itself.
 pub fn keyword_of_field(field: &str) -> String {
-    let pairs = swept_parameter_keywords();
+    let swept = swept_parameters();
     field
         .split(" + ")
         .map(|f| match f {
             "rudder_deg" => "rudder",
-            _ => pairs
+            _ => swept
                 .iter()
-                .find(|(_, name)| *name == f)
-                .map_or(f, |(keyword, _)| keyword),
+                .find(|s| s.parameter.field == f)
+                .map_or(f, |s| s.parameter.keyword),
         })
         .collect::<Vec<_>>()
         .join(" + ")
@@ -516,7 +534,7 @@ pub struct SweepKeywords {
     /// The swept maneuver (`maneuver`, default `turn`) with `dof` (default 3) and `sample_rate` (Hz, default 50).
     pub standard: Standard,
     /// The axes: `rudder` (required) and any of `dorsal_angle`, `dorsal_x`, `dorsal_area`, `dorsal_area_ratio`,
-    /// `rudder_area_ratio`, the swept parameters' keywords ([`swept_parameter_keywords`]), each a number, a list
+    /// `rudder_area_ratio`, the swept parameters' keywords ([`swept_parameters`]), each a number, a list
     /// or a text `START:STOP:STEP` / `a,b,c`; `current` a text `SPEED@DIR` (either a range) or `(speed,
     /// direction)`.
     pub axes: SweepAxes,
@@ -545,9 +563,12 @@ impl SweepKeywords {
         }
         standard.set_run_settings(dof, sample_rate_hz);
         let mut parameters = Vec::new();
-        for (keyword, field) in swept_parameter_keywords() {
-            if let Some(values) = kw.numbers(keyword, range)? {
-                parameters.push(ParameterAxis { field, values });
+        for swept in swept_parameters() {
+            if let Some(values) = kw.numbers(swept.parameter.keyword, range)? {
+                parameters.push(ParameterAxis {
+                    field: swept.parameter.field,
+                    values,
+                });
             }
         }
         let current = match kw.take("current") {
@@ -724,7 +745,7 @@ mod tests {
                 let value = standard.parameter(field).unwrap() + 1.0;
                 standard.set_parameter(field, value).unwrap();
                 assert_eq!(standard.parameter(field), Some(value), "{key} {field}");
-                assert!(swept_parameter_keywords().iter().any(|(_, f)| *f == field), "{field}");
+                assert!(swept_parameters().iter().any(|s| s.parameter.field == field), "{field}");
             }
             assert_eq!(standard.parameter("rudder_deg"), None, "{key}");
         }
