@@ -16,12 +16,6 @@ use crate::model::motion::Dof;
 use crate::model::vehicle::Vehicle;
 use crate::simulator::Simulator;
 
-use super::depth_change::DepthChangeSpec;
-use super::pullout::PulloutSpec;
-use super::spiral::SpiralSpec;
-use super::survey::SurveySpec;
-use super::turn::TurnSpec;
-use super::zigzag::ZigzagSpec;
 
 /// Registers the standard maneuvers: the [`Standard`] enum (a maneuver file's `[standard]` table, tagged by
 /// `maneuver`), its keys, and its dispatch.
@@ -32,7 +26,7 @@ macro_rules! catalogue {
         #[serde(tag = "maneuver", rename_all = "kebab-case")]
         pub enum Standard {
             $(
-                #[doc = concat!("A [`", stringify!($spec), "`].")]
+                #[doc = concat!("The maneuver `", stringify!($variant), "` with its parameters.")]
                 $variant($spec),
             )+
         }
@@ -240,13 +234,14 @@ macro_rules! catalogue {
     };
 }
 
+// One line per maneuver: its variant and its parameters' type.
 catalogue! {
-    Turn(TurnSpec),
-    Zigzag(ZigzagSpec),
-    Pullout(PulloutSpec),
-    Spiral(SpiralSpec),
-    DepthChange(DepthChangeSpec),
-    Survey(SurveySpec),
+    Turn(super::turn::TurnSpec),
+    Zigzag(super::zigzag::ZigzagSpec),
+    Pullout(super::pullout::PulloutSpec),
+    Spiral(super::spiral::SpiralSpec),
+    DepthChange(super::depth_change::DepthChangeSpec),
+    Survey(super::survey::SurveySpec),
 }
 
 impl Standard {
