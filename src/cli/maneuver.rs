@@ -422,20 +422,22 @@ fn print_results(
     match bare {
         None if flags.output.json => crate::cli::stdout::write_json(&outcome.json)?,
         None => {
-            crate::out!("{}", outcome.summary);
+            crate::out!("{}", outcome.summary(vehicle));
             for r in &outcome.runs {
                 crate::outln!("  {} ({})", r.run.result().ending_line(), r.label);
             }
         }
         Some(without) => {
-            let comparison = Comparison::new(outcome.json, without.json);
+            let comparison = Comparison::new(outcome.json.clone(), without.json.clone());
             if flags.output.json {
                 crate::cli::stdout::write_json(&comparison)?;
             } else {
                 crate::outln!("== with the dorsal fin ({})", vehicle.dorsal_fin.describe());
-                crate::out!("{}", outcome.summary);
+                crate::out!("{}", outcome.summary(vehicle));
                 crate::outln!("== without the fin");
-                crate::out!("{}", without.summary);
+                let mut bare = vehicle.clone();
+                bare.dorsal_fin.deployed = false;
+                crate::out!("{}", without.summary(&bare));
                 crate::outln!("== difference, with vs without (%)");
                 let mut s = String::new();
                 lines(&mut s, "", &comparison.difference_pct);

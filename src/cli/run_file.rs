@@ -113,7 +113,7 @@ fn print_summary(
     }
     if let Some((_, o)) = &program.standard {
         crate::outln!("standard maneuver of the file's [standard] table:");
-        crate::out!("{}", o.summary);
+        crate::out!("{}", o.summary(vehicle));
     }
     Ok(())
 }

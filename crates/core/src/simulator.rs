@@ -25,10 +25,18 @@ pub struct Simulator {
 impl Simulator {
     /// Validates `vehicle` (every field's range, then the physical consistency checks) and derives its models.
     pub fn new(vehicle: Vehicle) -> Result<Self, VehicleError> {
+        use crate::model::consistency;
         vehicle.validate()?;
-        crate::model::consistency::check(&vehicle)?;
+        consistency::check_fins(&vehicle)?;
+        // The consistency checks on the model derived here, not on one of their own.
+        let models = FinnedModel::new(&vehicle, true).map_err(consistency::model_error)?;
+        if !consistency::checked_last(&vehicle) {
+            let deployed = vehicle.dorsal_fin.deployed;
+            consistency::check_model(models.nearest(if deployed { 1.0 } else { 0.0 }))?;
+            consistency::remember_checked(&vehicle);
+        }
         Ok(Self {
-            models: Arc::new(FinnedModel::new(&vehicle, true)?),
+            models: Arc::new(models),
             vehicle: Arc::new(vehicle),
         })
     }

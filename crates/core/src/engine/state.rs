@@ -17,7 +17,7 @@ use super::error::RunError;
 use super::limits::MAX_RUN_BYTES;
 use super::program::{Maneuver, ProgramError, Trigger};
 use super::result::{EndedBy, FiredEvent, RunResult};
-use super::sample::{RunSample, SAMPLE_BYTES};
+use super::sample::{sample_buffer, RunSample, SAMPLE_BYTES};
 use super::trajectory::{illinois, Trajectory};
 use std::sync::Arc;
 
@@ -145,7 +145,7 @@ impl RunState {
             last_fire_s: 0.0,
             // Room for the samples a run of its whole duration takes, up to a run's memory bound (an event may end
             // it early).
-            samples: Vec::with_capacity((sample_count + 1).min(MAX_RUN_BYTES as usize / SAMPLE_BYTES / 4)),
+            samples: sample_buffer((sample_count + 1).min(MAX_RUN_BYTES as usize / SAMPLE_BYTES / 4)),
             next_sample: 1,
             trajectory: Trajectory::default(),
             events: Vec::new(),

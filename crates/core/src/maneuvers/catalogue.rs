@@ -16,7 +16,6 @@ use crate::model::motion::Dof;
 use crate::model::vehicle::Vehicle;
 use crate::simulator::Simulator;
 
-
 /// Registers the standard maneuvers: the [`Standard`] enum (a maneuver file's `[standard]` table, tagged by
 /// `maneuver`), its keys, and its dispatch.
 macro_rules! catalogue {
@@ -137,8 +136,7 @@ macro_rules! catalogue {
                 }
             }
 
-            /// Runs a primary program (a file's) and the companions; the metrics as JSON (the subcommand's keys)
-            /// and the text summary.
+            /// Runs a primary program (a file's) and the companions; the metrics as JSON (the subcommand's keys).
             pub fn run_program(
                 &self,
                 simulator: &Simulator,
@@ -147,13 +145,19 @@ macro_rules! catalogue {
                 match self {
                     $(Standard::$variant(p) => {
                         let runs = p.run_program(simulator, primary)?;
-                        let metrics = p.metrics(&runs);
                         Ok(StandardOutcome {
-                            json: report_json(&metrics, &runs),
-                            summary: p.summary(simulator.vehicle(), &runs, &metrics),
+                            json: report_json(&p.metrics(&runs), &runs),
                             runs,
+                            standard: self.clone(),
                         })
                     })+
+                }
+            }
+
+            /// The text summary of its runs on `vehicle` ([`StandardManeuver::summary`]).
+            pub fn summary(&self, vehicle: &Vehicle, runs: &[LabelledRun]) -> String {
+                match self {
+                    $(Standard::$variant(p) => p.summary(vehicle, runs, &p.metrics(runs)),)+
                 }
             }
 
@@ -330,15 +334,22 @@ impl Standard {
     }
 }
 
-/// A standard maneuver's runs with its metrics (as JSON) and summary.
+/// A standard maneuver's runs with its metrics (as JSON).
 #[derive(Debug, Clone)]
 pub struct StandardOutcome {
     /// The runs, the primary first.
     pub runs: Vec<LabelledRun>,
     /// The metrics with the subcommand's `--json` keys (`ended_by` and `end_time_s` included).
     pub json: serde_json::Value,
-    /// The text summary.
-    pub summary: String,
+    /// The maneuver that was run.
+    pub standard: Standard,
+}
+
+impl StandardOutcome {
+    /// The text summary of the runs on `vehicle` (made when asked: a JSON output needs none).
+    pub fn summary(&self, vehicle: &Vehicle) -> String {
+        self.standard.summary(vehicle, &self.runs)
+    }
 }
 
 /// A standard maneuver's `--json` object: its metrics with `ended_by` and `end_time_s` of the primary run.

@@ -5,7 +5,7 @@
 
 use nalgebra::Matrix6;
 
-use super::motion::{Model, State};
+use super::motion::{Model, ModelError, State};
 use super::table::coefficient_table;
 use super::vehicle::{Vehicle, VehicleError};
 
@@ -25,6 +25,39 @@ fn inconsistent(fields: &str, reason: String) -> VehicleError {
 /// Checks what the field ranges cannot: usable fins, a prolate fitted spheroid, finite coefficients, a
 /// positive-definite mass matrix, a straight-run speed that exists and a finite right-hand side there.
 pub fn check(vehicle: &Vehicle) -> Result<(), VehicleError> {
+    if checked_last(vehicle) {
+        return Ok(());
+    }
+    check_fins(vehicle)?;
+    check_model(&Model::new(vehicle).map_err(model_error)?)?;
+    remember_checked(vehicle);
+    Ok(())
+}
+
+thread_local! {
+    /// The last vehicle that passed the checks on this thread: a file loaded and then given to a simulator, or a
+    /// fin override that changes nothing, is checked once (the checks derive a model: most of a short run's
+    /// start-up).
+    static LAST_CHECKED: std::cell::RefCell<Option<Vehicle>> = const { std::cell::RefCell::new(None) };
+}
+
+/// Whether `vehicle` is the last one that passed the checks on this thread (the checks are a pure function of it).
+pub fn checked_last(vehicle: &Vehicle) -> bool {
+    LAST_CHECKED.with_borrow(|last| last.as_ref() == Some(vehicle))
+}
+
+/// Remembers `vehicle` as one that passed the checks.
+pub fn remember_checked(vehicle: &Vehicle) {
+    LAST_CHECKED.set(Some(vehicle.clone()));
+}
+
+/// A model that cannot be derived, as an inconsistency of the fields it comes from.
+pub fn model_error(e: ModelError) -> VehicleError {
+    inconsistent("mass, hull.diameter_m", e.to_string())
+}
+
+/// The fins' aspect ratios within the range where the fin lift holds.
+pub fn check_fins(vehicle: &Vehicle) -> Result<(), VehicleError> {
     let fins = [
         ("rudder", vehicle.rudder.span_m, vehicle.rudder.area_m2),
         ("stern_plane", vehicle.stern_plane.span_m, vehicle.stern_plane.area_m2),
@@ -43,7 +76,12 @@ pub fn check(vehicle: &Vehicle) -> Result<(), VehicleError> {
             ));
         }
     }
-    let model = Model::new(vehicle).map_err(|e| inconsistent("mass, hull.diameter_m", e.to_string()))?;
+    Ok(())
+}
+
+/// The checks of [`check`] that need the vehicle's derived model, on a model derived already (the fin as the
+/// vehicle has it).
+pub fn check_model(model: &Model) -> Result<(), VehicleError> {
     let spheroid = model.coefficients.added_mass.ellipsoid;
     if !(spheroid.semi_minor_m > 0.0 && spheroid.semi_minor_m < spheroid.semi_major_m) {
         return Err(inconsistent(
@@ -55,7 +93,7 @@ pub fn check(vehicle: &Vehicle) -> Result<(), VehicleError> {
             ),
         ));
     }
-    if let Some(bad) = coefficient_table(&model)
+    if let Some(bad) = coefficient_table(model)
         .iter()
         .find(|e| !e.value.is_finite() && e.key != "steady_speed")
     {

@@ -83,13 +83,13 @@ fn walk(value: &Value, path: String, out: &mut Vec<NamedInput>) {
     }
 }
 
-/// Whether `name` is a number of the vehicle file or an overridable coefficient.
-pub fn is_known(vehicle: &Vehicle, name: &str) -> bool {
+/// Whether `name` is a number of the vehicle file or an overridable coefficient; `tree` is the vehicle serialised
+/// (`serde_json::to_value`, made once for all the names to check).
+pub fn is_known(tree: &Value, name: &str) -> bool {
     if let Some(key) = name.strip_prefix(COEFFICIENT_PREFIX) {
         return OVERRIDABLE.contains(&key);
     }
-    let tree = serde_json::to_value(vehicle).expect("a vehicle serialises");
-    locate(&tree, name).is_some_and(Value::is_number)
+    locate(tree, name).is_some_and(Value::is_number)
 }
 
 /// The parts of a dotted path with `[i]` indices (`mass.center_of_gravity_m[2]`), `None` if malformed.

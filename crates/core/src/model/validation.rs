@@ -49,9 +49,10 @@ fn check_entries(vehicle: &Vehicle) -> Result<(), VehicleError> {
         }
         Range::closed(-1e6, 1e6, "(SI)").check(&field, value)?;
     }
+    let tree = (!vehicle.uncertainty.is_empty()).then(|| serde_json::to_value(vehicle).expect("a vehicle serialises"));
     for (key, distribution) in &vehicle.uncertainty {
         let field = format!("uncertainty.{key}");
-        if !super::inputs::is_known(vehicle, key) {
+        if !super::inputs::is_known(tree.as_ref().expect("made for a non-empty table"), key) {
             return Err(VehicleError::BadEntry {
                 field,
                 reason: "unknown input: name a number of the vehicle file by its path (e.g. \
@@ -68,6 +69,10 @@ fn check_entries(vehicle: &Vehicle) -> Result<(), VehicleError> {
 impl DorsalOverride {
     /// Applies the override and re-validates, so an out-of-range value is reported by its field name.
     pub fn apply(&self, vehicle: &Vehicle) -> Result<Vehicle, VehicleError> {
+        if *self == DorsalOverride::default() {
+            // Nothing to change: the vehicle as it is (checked when it was made).
+            return Ok(vehicle.clone());
+        }
         let mut out = vehicle.clone();
         let fin = &mut out.dorsal_fin;
         if let Some(x) = self.x_m {

@@ -1,28 +1,32 @@
 //! The force families grouped as the thesis's free-body diagrams (Figs. 16–21): the groups of the steady force
-//! balance, the CSV's load columns, the report and the lab. Every family is in exactly one group (tested), so
-//! none vanishes from them.
+//! balance, the CSV's load columns, the report and the lab. Every family names one group (tested), so none
+//! vanishes from them.
 
 use super::{Family, ForceBreakdown, Wrench};
 
 /// The thesis's force groups, in display order: rudder, dorsal fin, drag (axial + cross-flow), hydrodynamic
 /// (body lift + added mass / Munk), gyroscopic, propulsion; then the stern planes and hydrostatics, which close the
-/// balance (in 3-DOF the stern planes add only their skin drag to X, and hydrostatics nothing).
-pub const GROUPS: [(&str, &[Family]); 8] = [
-    ("rudder", &[Family::Rudder]),
-    ("dorsal_fin", &[Family::DorsalFin]),
-    ("drag", &[Family::AxialDrag, Family::CrossflowDrag]),
-    ("hydrodynamic", &[Family::BodyLift, Family::AddedMass]),
-    ("gyroscopic", &[Family::Gyroscopic]),
-    ("propulsion", &[Family::Propulsion]),
-    ("stern_planes", &[Family::SternPlanes]),
-    ("hydrostatics", &[Family::Hydrostatics]),
+/// balance (in 3-DOF the stern planes add only their skin drag to X, and hydrostatics nothing). Each family names
+/// its own ([`Family::group`]).
+pub const GROUP_NAMES: [&str; 8] = [
+    "rudder",
+    "dorsal_fin",
+    "drag",
+    "hydrodynamic",
+    "gyroscopic",
+    "propulsion",
+    "stern_planes",
+    "hydrostatics",
 ];
 
-/// Each group's wrench.
+/// Each group's wrench: the sum of its families'.
 pub fn grouped(breakdown: &ForceBreakdown) -> Vec<(&'static str, Wrench)> {
-    GROUPS
+    GROUP_NAMES
         .iter()
-        .map(|(name, families)| (*name, families.iter().map(|&f| breakdown.get(f)).sum()))
+        .map(|name| {
+            let families = Family::ALL.into_iter().filter(|f| f.group() == *name);
+            (*name, families.map(|f| breakdown.get(f)).sum())
+        })
         .collect()
 }
 
@@ -31,17 +35,20 @@ mod tests {
     use super::*;
 
     #[test]
-    fn every_family_is_in_exactly_one_group() {
+    fn every_family_is_in_a_group_and_every_group_has_a_family() {
         for family in Family::ALL {
-            let groups: Vec<&str> = GROUPS
-                .iter()
-                .filter(|(_, families)| families.contains(&family))
-                .map(|(name, _)| *name)
-                .collect();
-            assert_eq!(groups.len(), 1, "{family:?} is in the groups {groups:?}");
+            assert!(
+                GROUP_NAMES.contains(&family.group()),
+                "{family:?}'s group {}",
+                family.group()
+            );
         }
-        let listed: usize = GROUPS.iter().map(|(_, families)| families.len()).sum();
-        assert_eq!(listed, Family::COUNT, "a family is listed twice");
+        for name in GROUP_NAMES {
+            assert!(
+                Family::ALL.iter().any(|f| f.group() == name),
+                "group {name} has no family"
+            );
+        }
     }
 
     #[test]

@@ -132,6 +132,21 @@ impl Family {
         }
     }
 
+    /// Its group of the thesis's free-body diagrams (one of [`groups::GROUP_NAMES`]): the CSV's load columns, the
+    /// balance, the report.
+    pub fn group(self) -> &'static str {
+        match self {
+            Family::Gyroscopic => "gyroscopic",
+            Family::AddedMass | Family::BodyLift => "hydrodynamic",
+            Family::AxialDrag | Family::CrossflowDrag => "drag",
+            Family::Rudder => "rudder",
+            Family::SternPlanes => "stern_planes",
+            Family::DorsalFin => "dorsal_fin",
+            Family::Hydrostatics => "hydrostatics",
+            Family::Propulsion => "propulsion",
+        }
+    }
+
     /// A human-readable label.
     pub fn label(self) -> &'static str {
         match self {
