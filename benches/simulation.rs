@@ -328,6 +328,19 @@ fn python(c: &mut Criterion) {
             turn.run_with(black_box(&simulator), &options).unwrap().json
         })
     });
+    // `run.table` of a 600 s 6-DOF run at 50 Hz (30,001 rows × 88 columns, each row's loads a force breakdown).
+    let long = simulator
+        .run(
+            &TurnSpec {
+                rudder_deg: 10.0,
+                dof: Dof::Six,
+                duration_s: 600.0,
+                ..Default::default()
+            }
+            .maneuver(Default::default()),
+        )
+        .unwrap();
+    c.bench_function("run_table_600s_6dof", |b| b.iter(|| black_box(&long).table()));
     let mut m = dorsal::Maneuver::new("driven".into(), Default::default(), Dof::Three, 1.0, 10.0, vec![]);
     m.current = Some(dorsal::Current::uniform(0.2, 90.0));
     let mut group = c.benchmark_group("python");

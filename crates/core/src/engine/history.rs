@@ -310,21 +310,41 @@ pub struct RunTable {
     pub values: Vec<Vec<f64>>,
 }
 
+/// Rows per piece of a [`RunTable`] computed on one thread.
+const TABLE_CHUNK_ROWS: usize = 1024;
+
 impl RunTable {
-    /// The table of `run`.
+    /// The table of `run`. Its rows are computed in pieces on threads (natively): each row's load columns take
+    /// the force breakdown at its sample, most of the table's time.
     pub fn of(models: &FinnedModel, run: &RunResult) -> Self {
         let layout = Layout::of(models, run);
         let track = run.track();
         let n = run.samples.len();
-        let mut values: Vec<Vec<f64>> = layout.columns.iter().map(|_| Vec::with_capacity(n)).collect();
-        let mut row = Vec::with_capacity(layout.columns.len());
-        for i in 0..n {
-            row.clear();
-            layout.row(models, run, track.as_deref(), i, &mut row);
-            for (column, value) in values.iter_mut().zip(&row) {
-                column.push(*value);
+        let mut values: Vec<Vec<f64>> = vec![vec![0.0; n]; layout.columns.len()];
+        // Piece c of every column: the rows c·CHUNK … (c + 1)·CHUNK.
+        let mut pieces: Vec<Vec<&mut [f64]>> = (0..n.div_ceil(TABLE_CHUNK_ROWS)).map(|_| Vec::new()).collect();
+        for column in &mut values {
+            for (piece, rows) in pieces.iter_mut().zip(column.chunks_mut(TABLE_CHUNK_ROWS)) {
+                piece.push(rows);
             }
         }
+        let fill = |(c, mut columns): (usize, Vec<&mut [f64]>)| {
+            let mut row = Vec::with_capacity(columns.len());
+            for j in 0..columns.first().map_or(0, |rows| rows.len()) {
+                row.clear();
+                layout.row(models, run, track.as_deref(), c * TABLE_CHUNK_ROWS + j, &mut row);
+                for (column, value) in columns.iter_mut().zip(&row) {
+                    column[j] = *value;
+                }
+            }
+        };
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            use rayon::prelude::*;
+            pieces.into_par_iter().enumerate().for_each(fill);
+        }
+        #[cfg(target_arch = "wasm32")]
+        pieces.into_iter().enumerate().for_each(fill);
         Self {
             names: layout.columns.into_iter().map(|c| c.name).collect(),
             values,
