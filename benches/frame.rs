@@ -6,7 +6,6 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use dorsal::lab::choice::ManeuverKind;
 use dorsal::maneuvers::turn::{run_turn, TurnSpec};
-use dorsal::model::motion::Model;
 use dorsal::model::vehicle::{DorsalOverride, Vehicle};
 use dorsal::render::camera::OrbitCamera;
 use dorsal::render::frame::turn_end;
@@ -44,9 +43,10 @@ fn frame(c: &mut Criterion) {
     };
     eprintln!("adapter: {}", gpu.describe());
     let vehicle = vehicle();
-    let model = Model::new(&vehicle).expect("the vehicle has a model");
+    let simulator = dorsal::Simulator::new(vehicle.clone()).expect("the vehicle is valid");
+    let model = simulator.model();
     let turn = run_turn(
-        &model,
+        &simulator,
         &TurnSpec {
             rudder_deg: 10.0,
             duration_s: 30.0,
@@ -64,7 +64,7 @@ fn frame(c: &mut Criterion) {
     {
         let mut offscreen = Offscreen::new(Gpu::headless().unwrap(), (1280, 720), &vehicle.hull);
         group.bench_function("offscreen_frame_1280x720", |b| {
-            b.iter(|| offscreen.render(&turn_end(&model, &turn.run, &camera, 1280.0 / 720.0)))
+            b.iter(|| offscreen.render(&turn_end(model, &turn.run, &camera, 1280.0 / 720.0)))
         });
     }
     let mut lab = lab();

@@ -26,7 +26,7 @@ fn rhs(c: &mut Criterion) {
 }
 
 fn turns(c: &mut Criterion) {
-    let model = Model::new(&Vehicle::default_remus()).expect("the vehicle has a model");
+    let simulator = dorsal::Simulator::new(Vehicle::default_remus()).expect("the vehicle is valid");
     // The 6-DOF turn runs at the vehicle file's depth (10 m) with the depth autopilot holding it.
     for (name, dof) in [
         ("turn_65s_3dof", Dof::Three),
@@ -38,7 +38,7 @@ fn turns(c: &mut Criterion) {
             ..Default::default()
         };
         c.bench_function(name, |b| {
-            b.iter(|| run_turn(black_box(&model), black_box(&spec)).unwrap())
+            b.iter(|| run_turn(black_box(&simulator), black_box(&spec)).unwrap())
         });
     }
     // The same 6-DOF turn open loop (stern planes at 0), what the 6-DOF turn was before the autopilot.
@@ -49,7 +49,7 @@ fn turns(c: &mut Criterion) {
         ..Default::default()
     };
     c.bench_function("turn_65s_6dof_open_loop", |b| {
-        b.iter(|| run_turn(black_box(&model), black_box(&open)).unwrap())
+        b.iter(|| run_turn(black_box(&simulator), black_box(&open)).unwrap())
     });
     // The 3-DOF turn in a uniform 0.3 m/s current (the bound: at most 1.2× the still-water turn).
     let mut in_current = TurnSpec {
@@ -58,12 +58,11 @@ fn turns(c: &mut Criterion) {
     }
     .maneuver(Default::default());
     in_current.current = Some(dorsal::Current::uniform(0.3, 90.0));
-    let models = dorsal::model::motion::FinnedModel::fixed(model.clone());
     // The run and its metrics, as `run_turn` does for the still-water turn.
     c.bench_function("turn_65s_3dof_in_current", |b| {
         b.iter(|| {
-            let run = dorsal::engine::run(&model.vehicle, &models, black_box(&in_current)).unwrap();
-            dorsal::maneuvers::turn_metrics::TurnMetrics::from_run(&run)
+            let run = simulator.run(black_box(&in_current)).unwrap();
+            dorsal::maneuvers::turn_metrics::TurnMetrics::from_run(run.result())
         })
     });
 }
@@ -110,18 +109,17 @@ fn sweep(c: &mut Criterion) {
 }
 
 fn maneuvers(c: &mut Criterion) {
-    use dorsal::engine::{self, models_for};
     use dorsal::maneuvers::spiral::SpiralSpec;
     use dorsal::maneuvers::zigzag::{ZigzagMetrics, ZigzagSpec};
     let vehicle = Vehicle::default_remus();
+    let simulator = dorsal::Simulator::new(vehicle.clone()).expect("the vehicle is valid");
     let zigzag = ZigzagSpec::default();
     let zigzag_maneuver = zigzag.maneuver(Default::default());
-    let models = models_for(&vehicle, &zigzag_maneuver).expect("the vehicle has a model");
     // A 3-DOF 10/10 zig-zag with 4 switches, stopped at the check after the last, sampled at 50 Hz, with metrics.
     c.bench_function("zigzag_10_10_3dof_4_switches", |b| {
         b.iter(|| {
-            let run = engine::run(&vehicle, &models, black_box(&zigzag_maneuver)).unwrap();
-            ZigzagMetrics::from_run(&run, &zigzag)
+            let run = simulator.run(black_box(&zigzag_maneuver)).unwrap();
+            ZigzagMetrics::from_run(run.result(), &zigzag)
         })
     });
     // The direct spiral of 21 rudder angles (+25° to −25° and back: 41 holds of 60 s), sampled at 1 Hz.
@@ -135,12 +133,11 @@ fn maneuvers(c: &mut Criterion) {
     let direct = spiral.direct(Default::default());
     c.bench_function("spiral_direct_21_steps", |b| {
         b.iter(|| {
-            let run = engine::run(&vehicle, &models, black_box(&direct)).unwrap();
-            spiral.direct_points(&run)
+            let run = simulator.run(black_box(&direct)).unwrap();
+            spiral.direct_points(run.result())
         })
     });
     // 1,000 zig-zags over fin angle × x × rudder, in parallel on the machine's cores, metrics only.
-    use dorsal::model::motion::FinnedModel;
     use dorsal::studies::sweep::for_each_point;
     let axes = SweepAxes {
         rudder_deg: (1..=10).map(|r| 2.0 * f64::from(r)).collect(),
@@ -158,15 +155,14 @@ fn maneuvers(c: &mut Criterion) {
             for_each_point(
                 &vehicle,
                 &points,
-                &|p, model| {
+                &|p, simulator| {
                     let spec = ZigzagSpec {
                         rudder_deg: p.rudder_deg,
                         sample_rate_hz: 10.0,
                         ..Default::default()
                     };
-                    let models = FinnedModel::fixed(model.clone());
-                    let run = engine::run(&model.vehicle, &models, &spec.maneuver(Default::default())).unwrap();
-                    Ok(ZigzagMetrics::from_run(&run, &spec).overshoot_deg.len())
+                    let run = simulator.run(&spec.maneuver(Default::default())).unwrap();
+                    Ok(ZigzagMetrics::from_run(run.result(), &spec).overshoot_deg.len())
                 },
                 &mut |chunk| {
                     rows += chunk.len();
@@ -198,21 +194,21 @@ fn prediction(c: &mut Criterion) {
 
 fn recording(c: &mut Criterion) {
     use dorsal::record;
-    let model = Model::new(&Vehicle::default_remus()).expect("the vehicle has a model");
+    let simulator = dorsal::Simulator::new(Vehicle::default_remus()).expect("the vehicle is valid");
     let turn = run_turn(
-        &model,
+        &simulator,
         &TurnSpec {
             rudder_deg: 10.0,
             ..Default::default()
         },
     )
     .unwrap();
-    let models = dorsal::model::motion::FinnedModel::fixed(model.clone());
+    let models = simulator.models();
     // The cost recording adds to a 65 s turn at 50 Hz: the scene, 3251 samples of every entity, encoded in memory.
     c.bench_function("record_turn_65s_50hz", |b| {
         b.iter(|| {
             let (rec, storage) = rerun::RecordingStreamBuilder::new("bench").memory().unwrap();
-            record::log_run(&rec, "", &models, &turn.run).unwrap();
+            record::log_run(&rec, "", models, &turn.run).unwrap();
             rec.flush_blocking().unwrap();
             black_box(storage.take().len())
         })
@@ -285,6 +281,7 @@ fn lab_session(c: &mut Criterion) {
     use dorsal::lab::choice::ManeuverChoice;
     use dorsal::lab::session::Session;
     let vehicle = Vehicle::default_remus();
+    let simulator = dorsal::Simulator::new(vehicle.clone()).expect("the vehicle is valid");
     let session = || {
         let choice = ManeuverChoice::default();
         let mut s = Session::start(vehicle.clone(), choice.maneuver(Default::default()), true, None).unwrap();
@@ -305,10 +302,7 @@ fn lab_session(c: &mut Criterion) {
     group.sample_size(10);
     group.bench_function("lab_session_600s_100_commands", |b| b.iter(|| black_box(session())));
     group.bench_function("run_600s_same_program", |b| {
-        b.iter(|| {
-            let models = dorsal::engine::models_for(&vehicle, &program).expect("the vehicle has a model");
-            dorsal::engine::run(&vehicle, &models, black_box(&program)).unwrap()
-        })
+        b.iter(|| simulator.run(black_box(&program)).unwrap())
     });
     group.finish();
 }

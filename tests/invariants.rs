@@ -8,6 +8,7 @@ use dorsal::model::forces::{Controls, Family};
 use dorsal::model::integrate::Tolerances;
 use dorsal::model::motion::{Dof, Model, State};
 use dorsal::model::vehicle::{DorsalOverride, Vehicle};
+use dorsal::Simulator;
 
 fn default_model() -> Model {
     Model::new(&Vehicle::default_remus()).expect("the vehicle has a model")
@@ -22,7 +23,7 @@ fn rudder_minus_delta_mirrors_plus_delta() {
     let model = Model::new(&vehicle).expect("the vehicle has a model");
     for dof in [Dof::Three, Dof::Six] {
         let plus = run_turn(
-            &model,
+            &Simulator::new(model.vehicle.clone()).expect("the vehicle is valid"),
             &TurnSpec {
                 rudder_deg: 7.0,
                 dof,
@@ -31,7 +32,7 @@ fn rudder_minus_delta_mirrors_plus_delta() {
         )
         .unwrap();
         let minus = run_turn(
-            &model,
+            &Simulator::new(model.vehicle.clone()).expect("the vehicle is valid"),
             &TurnSpec {
                 rudder_deg: -7.0,
                 dof,
@@ -70,7 +71,7 @@ fn zero_rudder_goes_straight_at_the_steady_speed() {
     let model = default_model();
     let u0 = model.steady_speed_m_s();
     let turn = run_turn(
-        &model,
+        &Simulator::new(model.vehicle.clone()).expect("the vehicle is valid"),
         &TurnSpec {
             rudder_deg: 0.0,
             ..Default::default()
@@ -115,7 +116,10 @@ fn retracted_dorsal_fin_equals_a_vehicle_without_one() {
         rudder_deg: 10.0,
         ..Default::default()
     };
-    let (ta, tb) = (run_turn(&a, &spec).unwrap(), run_turn(&b, &spec).unwrap());
+    let (ta, tb) = (
+        run_turn(&Simulator::new(a.vehicle.clone()).expect("the vehicle is valid"), &spec).unwrap(),
+        run_turn(&Simulator::new(b.vehicle.clone()).expect("the vehicle is valid"), &spec).unwrap(),
+    );
     assert_eq!(ta.samples(), tb.samples());
 }
 
@@ -144,7 +148,18 @@ fn three_dof_agrees_with_six_dof_held_in_the_plane() {
         depth_m: Some(10.0),
         ..spec3
     };
-    let (t3, t6) = (run_turn(&model, &spec3).unwrap(), run_turn(&model, &spec6).unwrap());
+    let (t3, t6) = (
+        run_turn(
+            &Simulator::new(model.vehicle.clone()).expect("the vehicle is valid"),
+            &spec3,
+        )
+        .unwrap(),
+        run_turn(
+            &Simulator::new(model.vehicle.clone()).expect("the vehicle is valid"),
+            &spec6,
+        )
+        .unwrap(),
+    );
     for (a, b) in t3.samples().iter().zip(t6.samples()) {
         assert!(b.state.position_m.z == 10.0 && b.actual.stern_plane_rad.abs() < 1e-12);
         let mut b_position = b.state.position_m;
@@ -247,9 +262,19 @@ fn physical_default_turns_harder_than_the_published_preset() {
         rudder_deg: 10.0,
         ..Default::default()
     };
-    let physical = run_turn(&default_model(), &spec).unwrap();
+    let physical = run_turn(
+        &Simulator::new(default_model().vehicle.clone()).expect("the vehicle is valid"),
+        &spec,
+    )
+    .unwrap();
     let published = run_turn(
-        &Model::new(&Vehicle::preset("remus100-trakht2019-published").unwrap()).expect("the vehicle has a model"),
+        &Simulator::new(
+            Model::new(&Vehicle::preset("remus100-trakht2019-published").unwrap())
+                .expect("the vehicle has a model")
+                .vehicle
+                .clone(),
+        )
+        .expect("the vehicle is valid"),
         &spec,
     )
     .unwrap();
@@ -260,7 +285,7 @@ fn physical_default_turns_harder_than_the_published_preset() {
 fn steady_turn_forces_balance() {
     let model = default_model();
     let turn = run_turn(
-        &model,
+        &Simulator::new(model.vehicle.clone()).expect("the vehicle is valid"),
         &TurnSpec {
             rudder_deg: 10.0,
             ..Default::default()
@@ -284,11 +309,11 @@ fn convective_added_mass_reading_is_an_option_that_matters() {
         rudder_deg: 10.0,
         ..Default::default()
     };
-    let a = run_turn(&Model::new(&base).expect("the vehicle has a model"), &spec)
+    let a = run_turn(&Simulator::new(base.clone()).expect("the vehicle is valid"), &spec)
         .unwrap()
         .metrics
         .yaw_rate_deg_s;
-    let b = run_turn(&Model::new(&hull_only).expect("the vehicle has a model"), &spec)
+    let b = run_turn(&Simulator::new(hull_only.clone()).expect("the vehicle is valid"), &spec)
         .unwrap()
         .metrics
         .yaw_rate_deg_s;

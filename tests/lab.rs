@@ -7,13 +7,13 @@ mod common;
 use common::{dorsal, json, stderr};
 use dorsal::engine::program::RudderCommand;
 use dorsal::engine::program::{Step, VehicleChoice};
-use dorsal::engine::{self, models_for};
 use dorsal::lab::choice::{ManeuverChoice, ManeuverKind, FREE_RUN_HORIZON_S};
 use dorsal::lab::metrics::live_metrics;
 use dorsal::lab::session::{GhostSpec, Session};
 use dorsal::maneuvers::scenario::{Scenario, ScenarioGhost};
 use dorsal::maneuvers::zigzag::ZigzagSpec;
 use dorsal::model::vehicle::Vehicle;
+use dorsal::Simulator;
 
 fn finned() -> Vehicle {
     common::finned_vehicle()
@@ -49,12 +49,7 @@ fn picking_the_zigzag_builds_and_runs_the_engines_zigzag() {
     assert_eq!(m, expected);
     let vehicle = Vehicle::default_remus();
     let s = Session::start(vehicle.clone(), m.clone(), false, None).unwrap();
-    let direct = engine::run(
-        &vehicle,
-        &models_for(&vehicle, &m).expect("the vehicle has a model"),
-        &m,
-    )
-    .unwrap();
+    let direct = Simulator::new(vehicle.clone()).unwrap().run(&m).unwrap().into_result();
     assert_eq!(s.main.run.end_time_s, direct.end_time_s);
     assert_eq!(s.main.run.last().state, direct.last().state);
     // The rudder switches sign where the heading has changed by +10°.
@@ -528,7 +523,7 @@ fn a_resumed_session_equals_its_program_run_in_one_go() {
         // Past the horizon: the run is extended (resumed) twice.
         s.advance(50.0).unwrap();
         let one_go = |v: &Vehicle, m: &dorsal::engine::program::Maneuver| {
-            engine::run(v, &models_for(v, m).expect("the vehicle has a model"), m).unwrap()
+            Simulator::new(v.clone()).unwrap().run(m).unwrap().into_result()
         };
         let mut runs = vec![(&s.main, one_go(&vehicle_retracted, &s.main.maneuver))];
         if let Some(g) = &s.ghost {

@@ -7,6 +7,7 @@ use dorsal::engine::program::RudderCommand;
 use dorsal::maneuvers::turn::{run_turn, TurnSpec};
 use dorsal::model::motion::Model;
 use dorsal::model::vehicle::{DorsalOverride, Vehicle};
+use dorsal::Simulator;
 
 fn fin(x: f64, angle: f64) -> DorsalOverride {
     DorsalOverride {
@@ -33,7 +34,7 @@ fn the_turn_through_the_engine_reproduces_the_recorded_3dof_history_to_1e_9() {
     let mut checked = 0;
     for (case, vehicle, rudder) in cases {
         let turn = run_turn(
-            &Model::new(&vehicle).expect("the vehicle has a model"),
+            &Simulator::new(vehicle.clone()).expect("the vehicle is valid"),
             &TurnSpec {
                 rudder_deg: rudder,
                 ..Default::default()
@@ -63,7 +64,7 @@ fn the_turn_through_the_engine_reproduces_the_recorded_3dof_history_to_1e_9() {
 
 use dorsal::analysis::stability::HorizontalStability;
 use dorsal::engine::program::{FinCommand, Maneuver, Step, Trigger};
-use dorsal::engine::{self, models_for, EndedBy, RunResult};
+use dorsal::engine::{EndedBy, RunResult};
 use dorsal::maneuvers::depth_change::{DepthChangeMetrics, DepthChangeSpec};
 use dorsal::maneuvers::pullout::{PulloutMetrics, PulloutSpec};
 use dorsal::maneuvers::turn_metrics::TurnMetrics;
@@ -71,12 +72,11 @@ use dorsal::maneuvers::zigzag::{nomoto_fit, ZigzagMetrics, ZigzagSpec};
 use dorsal::model::motion::Dof;
 
 fn run(vehicle: &Vehicle, maneuver: &Maneuver) -> RunResult {
-    engine::run(
-        vehicle,
-        &models_for(vehicle, maneuver).expect("the vehicle has a model"),
-        maneuver,
-    )
-    .unwrap()
+    Simulator::new(vehicle.clone())
+        .unwrap()
+        .run(maneuver)
+        .unwrap()
+        .into_result()
 }
 
 fn zigzag(vehicle: &Vehicle, spec: &ZigzagSpec) -> (RunResult, ZigzagMetrics) {
@@ -158,7 +158,7 @@ fn turn_metrics_do_not_depend_on_the_sample_rate() {
     let model = Model::new(&Vehicle::default_remus()).expect("the vehicle has a model");
     let at = |hz: f64| {
         run_turn(
-            &model,
+            &Simulator::new(model.vehicle.clone()).expect("the vehicle is valid"),
             &TurnSpec {
                 sample_interval_s: 1.0 / hz,
                 ..Default::default()
@@ -342,14 +342,14 @@ fn deploying_the_fin_mid_turn_changes_the_yaw_rate_continuously_over_the_deploy_
     );
     // The turn ends as the erected vehicle's steady turn: the counter-rotated fin speeds it up.
     let bare_steady = run_turn(
-        &Model::new(&bare).expect("the vehicle has a model"),
+        &Simulator::new(bare.clone()).expect("the vehicle is valid"),
         &TurnSpec::default(),
     )
     .unwrap()
     .metrics
     .yaw_rate_deg_s;
     let fin_steady = run_turn(
-        &Model::new(&vehicle).expect("the vehicle has a model"),
+        &Simulator::new(vehicle.clone()).expect("the vehicle is valid"),
         &TurnSpec::default(),
     )
     .unwrap()

@@ -10,13 +10,14 @@ use dorsal::model::motion::{FinnedModel, Model};
 use dorsal::model::vehicle::Vehicle;
 use dorsal::record::{self, MOTION_SERIES};
 use dorsal::style::arrow_vector;
+use dorsal::Simulator;
 use rerun::log::{Chunk, LogMsg};
 
 fn finned_turn() -> (Model, Turn) {
     let vehicle = common::counter_rotated_fin_vehicle();
     let model = Model::new(&vehicle).expect("the vehicle has a model");
     let turn = run_turn(
-        &model,
+        &Simulator::new(model.vehicle.clone()).expect("the vehicle is valid"),
         &TurnSpec {
             rudder_deg: 10.0,
             ..Default::default()
@@ -220,7 +221,6 @@ fn cli_writes_a_decodable_rrd_file_and_reports_an_unwritable_path_before_running
 
 #[test]
 fn a_maneuver_recording_holds_controls_setpoints_events_and_the_surface() {
-    use dorsal::engine::{self, models_for};
     use dorsal::maneuvers::zigzag::{Plane, ZigzagSpec};
     use dorsal::model::motion::Dof;
     use dorsal::record::CONTROL_SERIES;
@@ -232,10 +232,10 @@ fn a_maneuver_recording_holds_controls_setpoints_events_and_the_surface() {
         ..Default::default()
     };
     let maneuver = spec.maneuver(Default::default());
-    let models = models_for(&vehicle, &maneuver).expect("the vehicle has a model");
-    let run = engine::run(&vehicle, &models, &maneuver).unwrap();
+    let done = Simulator::new(vehicle.clone()).unwrap().run(&maneuver).unwrap();
+    let (models, run) = (done.models(), done.result());
     let (rec, storage) = rerun::RecordingStreamBuilder::new("dorsal-test").memory().unwrap();
-    record::log_run(&rec, "", &models, &run).unwrap();
+    record::log_run(&rec, "", models, run).unwrap();
     rec.flush_blocking().unwrap();
     let decoded = decode(storage.take());
     assert!(
@@ -270,7 +270,7 @@ fn a_maneuver_recording_holds_controls_setpoints_events_and_the_surface() {
         "the depth setpoint"
     );
     // All six loads: each family's Z, K and M beside X, Y and N, one row per sample, as the breakdown has them.
-    let breakdown = run.forces_at(&models, i);
+    let breakdown = run.forces_at(models, i);
     for (axis, index) in [("Z", 2), ("K", 3), ("M", 4)] {
         let rows: Vec<Vec<f64>> = decoded.chunks[&format!("/plots/forces/{axis}")]
             .iter()
@@ -394,7 +394,6 @@ fn a_lab_session_records_the_vehicle_the_ghost_and_the_maneuver_file() {
 #[test]
 fn a_mission_recording_in_a_current_holds_the_waypoints_path_current_and_cross_track() {
     use dorsal::engine::current::Current;
-    use dorsal::engine::{self, models_for};
     use dorsal::maneuvers::survey::SurveySpec;
     use dorsal::record::{CURRENT_SERIES, MISSION_SERIES};
     let vehicle = Vehicle::default_remus();
@@ -406,10 +405,10 @@ fn a_mission_recording_in_a_current_holds_the_waypoints_path_current_and_cross_t
     let mut maneuver = spec.maneuver(Default::default());
     maneuver.current = Some(Current::uniform(0.2, 90.0));
     maneuver.sample_rate_hz = 5.0;
-    let models = models_for(&vehicle, &maneuver).expect("the vehicle has a model");
-    let run = engine::run(&vehicle, &models, &maneuver).unwrap();
+    let done = Simulator::new(vehicle.clone()).unwrap().run(&maneuver).unwrap();
+    let (models, run) = (done.models(), done.result());
     let (rec, storage) = rerun::RecordingStreamBuilder::new("dorsal-test").memory().unwrap();
-    record::log_run(&rec, "", &models, &run).unwrap();
+    record::log_run(&rec, "", models, run).unwrap();
     rec.flush_blocking().unwrap();
     let decoded = decode(storage.take());
     // The waypoints, as the mission has them.

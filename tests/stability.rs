@@ -8,6 +8,7 @@ use dorsal::model::forces::Controls;
 use dorsal::model::integrate::{rk4_step, Tolerances};
 use dorsal::model::motion::{Dof, Model, State};
 use dorsal::model::vehicle::{DorsalOverride, Vehicle, PRESET_NAMES};
+use dorsal::Simulator;
 use nalgebra::{Matrix2, Vector2};
 
 fn model(preset: &str) -> Model {
@@ -26,7 +27,7 @@ fn with_fin(preset: &str, x_m: f64, angle_deg: f64) -> Model {
 /// The relative gap between K·δ and the nonlinear model's steady yaw rate at δ.
 fn gain_gap(model: &Model, s: &HorizontalStability, rudder_deg: f64) -> f64 {
     let turn = run_turn(
-        model,
+        &Simulator::new(model.vehicle.clone()).expect("the vehicle is valid"),
         &TurnSpec {
             rudder_deg,
             duration_s: 40.0 * s.slow_time_constant_s(),

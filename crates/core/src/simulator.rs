@@ -41,6 +41,16 @@ impl Simulator {
         })
     }
 
+    /// The simulator of a model derived (and its vehicle checked) by the caller, the fin fixed as the model has it:
+    /// the studies' points, each a vehicle checked once when the study was planned.
+    #[cfg(not(target_arch = "wasm32"))]
+    pub(crate) fn of_model(model: Model) -> Self {
+        Self {
+            vehicle: Arc::new(model.vehicle.clone()),
+            models: Arc::new(FinnedModel::fixed(model)),
+        }
+    }
+
     /// The simulator of a preset vehicle (`remus100-trakht2019`, …: [`crate::model::vehicle::PRESET_NAMES`]).
     pub fn preset(name: &str) -> Result<Self, VehicleError> {
         Self::new(Vehicle::preset(name)?)
@@ -55,7 +65,8 @@ impl Simulator {
         let mut vehicle = (*self.vehicle).clone();
         vehicle.dorsal_fin.deployed = deployed;
         vehicle.validate()?;
-        crate::model::consistency::check(&vehicle)?;
+        // The checks on the model of that fin state, derived already.
+        crate::model::consistency::check_model(self.models.nearest(if deployed { 1.0 } else { 0.0 }))?;
         Ok(Self {
             vehicle: Arc::new(vehicle),
             models: Arc::clone(&self.models),
@@ -255,6 +266,11 @@ impl Run {
     /// The force breakdown at output sample `index` (its state, controls and fin fraction exactly).
     pub fn forces_at_sample(&self, index: usize) -> ForceBreakdown {
         self.result.forces_at(&self.models, index)
+    }
+
+    /// The run's result, owned (the run's own, not a copy, where nothing else holds it).
+    pub fn into_result(self) -> RunResult {
+        Arc::try_unwrap(self.result).unwrap_or_else(|shared| (*shared).clone())
     }
 
     /// The time history as CSV (the columns of `--csv`, `docs/maneuvers.md`).

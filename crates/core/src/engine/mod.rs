@@ -44,7 +44,7 @@ pub fn models_for(vehicle: &Vehicle, maneuver: &Maneuver) -> Result<FinnedModel,
 
 /// Runs a maneuver on a vehicle, whole. `models` must describe `vehicle` (both fin states where the maneuver moves the
 /// fin: [`models_for`]); the front door ([`crate::simulator::Simulator`]) guarantees it.
-pub fn run(vehicle: &Vehicle, models: &FinnedModel, maneuver: &Maneuver) -> Result<RunResult, RunError> {
+pub(crate) fn run(vehicle: &Vehicle, models: &FinnedModel, maneuver: &Maneuver) -> Result<RunResult, RunError> {
     let mut state = RunState::start(vehicle, models, maneuver)?;
     state.advance(vehicle, models, maneuver, f64::INFINITY)?;
     Ok(state.into_result(vehicle, models, maneuver))

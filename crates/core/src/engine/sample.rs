@@ -38,6 +38,7 @@ pub struct RunSample {
 }
 
 /// A buffer this large (bytes) or larger is asked to be backed by huge pages ([`sample_buffer`]).
+#[cfg(target_os = "linux")]
 const HUGE_PAGE_BUFFER_BYTES: usize = 4 << 20;
 
 /// An empty vector with room for `count` samples. On Linux a buffer of many megabytes (a long run at a high sample

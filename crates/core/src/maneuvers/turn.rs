@@ -10,9 +10,9 @@ use serde::{Deserialize, Serialize};
 use crate::model::forces::groups::grouped;
 use crate::model::forces::{Controls, ForceBreakdown};
 use crate::model::integrate::Tolerances;
-use crate::model::motion::{Dof, FinnedModel, Model};
+use crate::model::motion::{Dof, Model};
 use crate::model::vehicle::{exact_number, Vehicle};
-use crate::simulator::Run;
+use crate::simulator::{Run, Simulator};
 
 use super::error::ParameterError;
 use super::keywords::{Keywords, RunOptions};
@@ -24,7 +24,7 @@ use super::summary::{live_value, row};
 use super::turn_metrics::TurnMetrics;
 use crate::engine::limits::MAX_DURATION_S;
 use crate::engine::program::{Maneuver, Step, Trigger, VehicleChoice};
-use crate::engine::{self, RunError, RunResult, RunSample};
+use crate::engine::{RunError, RunResult, RunSample};
 
 /// What to simulate. In a maneuver file's `[standard]` table: `rudder_deg` and `duration_s`; the rest is the
 /// maneuver's own (`dof`, `sample_rate_hz`, `tolerance`, `initial`, `autopilot`).
@@ -140,11 +140,10 @@ impl Turn {
     }
 }
 
-/// Runs a turning circle: the vehicle cruises straight at its steady speed, the rudder steps at t = 0.
-pub fn run_turn(model: &Model, spec: &TurnSpec) -> Result<Turn, RunError> {
-    let maneuver = spec.maneuver(VehicleChoice::default());
-    let models = FinnedModel::fixed(model.clone());
-    let run = engine::run(&model.vehicle, &models, &maneuver)?;
+/// Runs a turning circle on `simulator`: the vehicle cruises straight at its steady speed, the rudder steps at
+/// t = 0.
+pub fn run_turn(simulator: &Simulator, spec: &TurnSpec) -> Result<Turn, RunError> {
+    let run = simulator.run(&spec.maneuver(VehicleChoice::default()))?.into_result();
     let metrics = TurnMetrics::from_run(&run);
     Ok(Turn {
         spec: *spec,

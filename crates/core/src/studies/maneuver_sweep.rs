@@ -10,7 +10,7 @@ use crate::engine::current::Current;
 use crate::engine::limits::MAX_RUN_BYTES;
 use crate::engine::limits::MAX_SAMPLE_RATE_HZ;
 use crate::engine::program::{Maneuver, ProgramError, Trigger, VehicleChoice};
-use crate::engine::{self, RunError, RunResult, SAMPLE_BYTES};
+use crate::engine::{RunError, RunResult, SAMPLE_BYTES};
 use crate::maneuvers::keywords::{parse_current, KeywordError, KeywordValue, Keywords, DEFAULT_SAMPLE_RATE_HZ};
 use crate::maneuvers::standard::ScalarValue;
 use crate::maneuvers::turn::check_rudder;
@@ -18,6 +18,7 @@ use crate::maneuvers::{Parameter, ParameterError, Standard};
 use crate::model::motion::{Dof, FinnedModel, Model, ModelError};
 use crate::model::validation::OverrideError;
 use crate::model::vehicle::{DorsalOverride, Vehicle, VehicleError};
+use crate::simulator::Simulator;
 
 use super::sweep::{for_each_point, CurrentAxis, ParameterAxis, SweepAxes, SweepError, SweepPoint, MAX_RUNS};
 
@@ -407,11 +408,12 @@ impl ManeuverSweep {
                 .steps
                 .retain(|s| !matches!(s.when, Trigger::TimeS(t) if t > probe.duration_s));
         }
-        let models = FinnedModel::fixed(model.clone());
+        let simulator = Simulator::of_model(model.clone());
         let timed = |maneuver: &Maneuver| -> Result<(RunResult, f64), RunError> {
             let started = std::time::Instant::now();
-            let run = engine::run(&model.vehicle, &models, maneuver)?;
-            Ok((run.clone(), started.elapsed().as_secs_f64() / run.end_time_s.max(1e-3)))
+            let run = simulator.run(maneuver)?.into_result();
+            let wall_per_simulated = started.elapsed().as_secs_f64() / run.end_time_s.max(1e-3);
+            Ok((run, wall_per_simulated))
         };
         let (run, mut wall_per_simulated) = timed(&probe)?;
         if by_event {
@@ -447,21 +449,21 @@ impl ManeuverSweep {
         sink: &mut dyn FnMut(Vec<SweepRecord>) -> Result<(), SweepError>,
     ) -> Result<(), SweepError> {
         let first = self.points.first().map_or(0, |p| p.index);
-        let each = |p: &SweepPoint, model: &Model| -> Result<SweepRecord, SweepError> {
+        let each = |p: &SweepPoint, simulator: &Simulator| -> Result<SweepRecord, SweepError> {
             let standard = &self.standards[p.index - first];
-            let models = FinnedModel::fixed(model.clone());
-            let run =
-                engine::run(&model.vehicle, &models, &point_maneuver(standard, p.current())).map_err(|source| {
-                    SweepError::Diverged {
-                        rudder_deg: p.rudder_deg,
-                        source,
-                    }
+            let model = simulator.model();
+            let done = simulator
+                .run(&point_maneuver(standard, p.current()))
+                .map_err(|source| SweepError::Diverged {
+                    rudder_deg: p.rudder_deg,
+                    source,
                 })?;
+            let run = done.result();
             let record = SweepRecord {
                 point: *p,
                 cells: parameter_cells(p, model)
                     .into_iter()
-                    .chain(standard.scalars(&run).iter().map(|s| SweepCell::Metric(s.value)))
+                    .chain(standard.scalars(run).iter().map(|s| SweepCell::Metric(s.value)))
                     .chain(
                         p.parameters[..self.axes.parameters.len()]
                             .iter()
@@ -470,7 +472,7 @@ impl ManeuverSweep {
                     .chain(p.current.iter().flatten().map(|v| SweepCell::Given(*v)))
                     .collect(),
             };
-            observe(p, &models, &run, &record);
+            observe(p, simulator.models(), run, &record);
             Ok(record)
         };
         for_each_point(&self.vehicle, &self.points, &each, sink)

@@ -7,11 +7,12 @@ use rayon::prelude::*;
 use crate::analysis::stability::HorizontalStability;
 use crate::analysis::trim::TrimError;
 use crate::engine::program::VehicleChoice;
-use crate::engine::{self, RunError};
+use crate::engine::RunError;
 use crate::maneuvers::{ParameterError, Scalar, Standard};
 use crate::model::inputs::{self, InputError, NamedInput};
-use crate::model::motion::{FinnedModel, Model, ModelError};
+use crate::model::motion::{Model, ModelError};
 use crate::model::vehicle::Vehicle;
+use crate::simulator::Simulator;
 
 /// Why a study's output could not be measured.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -136,9 +137,8 @@ impl Measured {
         let model = Model::new(vehicle)?;
         match self {
             Measured::Maneuver(standard) => {
-                let models = FinnedModel::fixed(model);
-                let run = engine::run(vehicle, &models, &standard.maneuver(VehicleChoice::default()))?;
-                let scalars = standard.scalars(&run);
+                let run = Simulator::of_model(model).run(&standard.maneuver(VehicleChoice::default()))?;
+                let scalars = standard.scalars(run.result());
                 standard
                     .studied()
                     .iter()

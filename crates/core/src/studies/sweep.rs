@@ -11,6 +11,7 @@ use crate::engine::RunError;
 use crate::model::forces::ForceBreakdown;
 use crate::model::motion::{Model, ModelError};
 use crate::model::vehicle::{DorsalOverride, Vehicle, VehicleError};
+use crate::simulator::Simulator;
 
 use crate::maneuvers::turn::{run_turn, Turn, TurnSpec};
 use crate::maneuvers::turn_metrics::TurnMetrics;
@@ -352,26 +353,27 @@ pub type SweepObserver<'a> = &'a (dyn Fn(&SweepPoint, &Model, &Turn) + Sync);
 /// sweep's memory is bounded by one chunk whatever its size.
 pub const CHUNK_POINTS: usize = 512;
 
-/// Runs `each` on every point in parallel (one model per distinct vehicle, derived once), chunk by chunk, and
-/// hands each chunk's results, in point order, to `sink`.
+/// Runs `each` on every point in parallel (one simulator per distinct vehicle, its model derived once), chunk by
+/// chunk, and hands each chunk's results, in point order, to `sink`.
 pub fn for_each_point<T: Send>(
     base: &Vehicle,
     points: &[SweepPoint],
-    each: &(dyn Fn(&SweepPoint, &Model) -> Result<T, SweepError> + Sync),
+    each: &(dyn Fn(&SweepPoint, &Simulator) -> Result<T, SweepError> + Sync),
     sink: &mut dyn FnMut(Vec<T>) -> Result<(), SweepError>,
 ) -> Result<(), SweepError> {
     let mut vehicles: HashMap<[u64; 5], SweepPoint> = HashMap::new();
     for p in points {
         vehicles.entry(p.vehicle_key()).or_insert(*p);
     }
-    let models: HashMap<[u64; 5], Model> = vehicles
+    // Each point's vehicle is checked as it is made (`SweepPoint::vehicle`): its model is the simulator's.
+    let simulators: HashMap<[u64; 5], Simulator> = vehicles
         .into_par_iter()
-        .map(|(key, p)| Ok((key, Model::new(&p.vehicle(base)?)?)))
+        .map(|(key, p)| Ok((key, Simulator::of_model(Model::new(&p.vehicle(base)?)?))))
         .collect::<Result<_, VehicleError>>()?;
     for chunk in points.chunks(CHUNK_POINTS) {
         let results = chunk
             .par_iter()
-            .map(|p| each(p, &models[&p.vehicle_key()]))
+            .map(|p| each(p, &simulators[&p.vehicle_key()]))
             .collect::<Result<Vec<T>, SweepError>>()?;
         sink(results)?;
     }
@@ -403,17 +405,17 @@ pub fn run_sweep(
     for_each_point(
         base,
         points,
-        &|p, model| {
+        &|p, simulator| {
             let turn_spec = TurnSpec {
                 rudder_deg: p.rudder_deg,
                 ..*spec
             };
-            let turn = run_turn(model, &turn_spec).map_err(|source| SweepError::Diverged {
+            let turn = run_turn(simulator, &turn_spec).map_err(|source| SweepError::Diverged {
                 rudder_deg: p.rudder_deg,
                 source,
             })?;
-            observer(p, model, &turn);
-            Ok(turn_row(p, model, &turn))
+            observer(p, simulator.model(), &turn);
+            Ok(turn_row(p, simulator.model(), &turn))
         },
         &mut |chunk| {
             rows.extend(chunk);

@@ -2,8 +2,9 @@
 //! panel shows on every slider change.
 
 use dorsal_core::engine::RunError;
-use dorsal_core::model::motion::{Dof, Model, ModelError};
-use dorsal_core::model::vehicle::{DorsalOverride, Vehicle, VehicleError};
+use dorsal_core::model::motion::Dof;
+use dorsal_core::model::vehicle::{Vehicle, VehicleError};
+use dorsal_core::simulator::Simulator;
 
 use dorsal_core::maneuvers::turn::{run_turn, TurnSpec};
 use dorsal_core::maneuvers::turn_metrics::TurnMetrics;
@@ -26,9 +27,6 @@ pub enum PredictionError {
     /// The run diverged.
     #[error(transparent)]
     Diverged(#[from] RunError),
-    /// The vehicle's model cannot be formed (a singular mass matrix).
-    #[error(transparent)]
-    Model(#[from] ModelError),
 }
 
 impl Prediction {
@@ -48,14 +46,11 @@ pub fn predict(vehicle: &Vehicle, rudder_deg: f64, dof: Dof) -> Result<Predictio
         sample_interval_s: 0.1,
         ..Default::default()
     };
-    let with_fin = run_turn(&Model::new(vehicle)?, &spec)?.metrics;
+    let simulator = Simulator::new(vehicle.clone())?;
+    let with_fin = run_turn(&simulator, &spec)?.metrics;
     let without_fin = if vehicle.dorsal_fin.deployed {
-        let bare = DorsalOverride {
-            retract: true,
-            ..Default::default()
-        }
-        .apply(vehicle)?;
-        run_turn(&Model::new(&bare)?, &spec)?.metrics
+        // The same models, the fin retracted at the start.
+        run_turn(&simulator.with_fin_deployed(false)?, &spec)?.metrics
     } else {
         with_fin
     };

@@ -12,6 +12,7 @@ use dorsal_core::analysis::stability::HorizontalStability;
 use dorsal_core::maneuvers::turn::{run_turn, TurnSpec};
 use dorsal_core::model::motion::Model;
 use dorsal_core::model::vehicle::{DorsalOverride, Vehicle};
+use dorsal_core::simulator::Simulator;
 use dorsal_core::studies::sensitivity::{sensitivity, Measured, Sensitivity};
 use dorsal_core::studies::uncertainty::{monte_carlo, Band};
 
@@ -385,12 +386,13 @@ pub struct ModelSummary {
 
 /// The numbers of one preset for the derived-versus-table comparison.
 pub fn model_summary(preset: &'static str) -> Result<ModelSummary> {
-    let model = Model::new(&Vehicle::preset(preset)?)?;
+    let simulator = Simulator::new(Vehicle::preset(preset)?)?;
+    let model = simulator.model();
     let turns = [5.0, 10.0, 20.0]
         .into_iter()
         .map(|rudder_deg| {
             let t = run_turn(
-                &model,
+                &simulator,
                 &TurnSpec {
                     rudder_deg,
                     ..Default::default()
@@ -401,7 +403,7 @@ pub fn model_summary(preset: &'static str) -> Result<ModelSummary> {
         .collect::<Result<Vec<_>>>()?;
     Ok(ModelSummary {
         preset,
-        stability: HorizontalStability::of_straight_run(&model)?,
+        stability: HorizontalStability::of_straight_run(model)?,
         turns,
     })
 }

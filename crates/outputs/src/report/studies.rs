@@ -2,8 +2,8 @@
 
 use dorsal_core::maneuvers::turn::{run_turn, Turn, TurnSpec};
 use dorsal_core::maneuvers::turn_metrics::TurnMetrics;
-use dorsal_core::model::motion::Model;
 use dorsal_core::model::vehicle::{DorsalOverride, Vehicle};
+use dorsal_core::simulator::Simulator;
 use dorsal_core::studies::sweep::{run_sweep, SweepAxes, SweepError, SweepRow};
 
 /// The grids of the studies.
@@ -157,7 +157,7 @@ pub type YawRateHistory = (String, Vec<(f64, f64)>);
 /// Runs every study for a preset.
 pub fn run_studies(preset: &str, grid: &StudyGrid) -> Result<Studies, SweepError> {
     let base = Vehicle::preset(preset)?;
-    let bare_model = Model::new(&base)?;
+    let bare_simulator = Simulator::new(base.clone())?;
     let spec = TurnSpec {
         sample_interval_s: 0.05,
         ..Default::default()
@@ -166,7 +166,7 @@ pub fn run_studies(preset: &str, grid: &StudyGrid) -> Result<Studies, SweepError
         .rudders_deg
         .iter()
         .map(|&rudder_deg| {
-            run_turn(&bare_model, &TurnSpec { rudder_deg, ..spec })
+            run_turn(&bare_simulator, &TurnSpec { rudder_deg, ..spec })
                 .map_err(|source| SweepError::Diverged { rudder_deg, source })
         })
         .collect::<Result<_, _>>()?;
@@ -184,7 +184,7 @@ pub fn run_studies(preset: &str, grid: &StudyGrid) -> Result<Studies, SweepError
 
     let table_rudder = *grid.rudders_deg.last().expect("at least one rudder angle");
     let area_table = area_table(&base, grid, &spec, table_rudder)?;
-    let yaw_rate_histories = yaw_rate_histories(&base, &bare_model, &spec, table_rudder)?;
+    let yaw_rate_histories = yaw_rate_histories(&base, &bare_simulator, &spec, table_rudder)?;
     Ok(Studies {
         preset: preset.to_string(),
         name: base.name.clone(),
@@ -242,7 +242,7 @@ fn area_table(
 /// positions, at the table's rudder angle.
 fn yaw_rate_histories(
     base: &Vehicle,
-    bare_model: &Model,
+    bare: &Simulator,
     spec: &TurnSpec,
     table_rudder: f64,
 ) -> Result<Vec<YawRateHistory>, SweepError> {
@@ -259,12 +259,10 @@ fn yaw_rate_histories(
     };
     let mut yaw_rate_histories = vec![(
         "bare".to_string(),
-        history(
-            &run_turn(bare_model, &rudder_10).map_err(|source| SweepError::Diverged {
-                rudder_deg: table_rudder,
-                source,
-            })?,
-        ),
+        history(&run_turn(bare, &rudder_10).map_err(|source| SweepError::Diverged {
+            rudder_deg: table_rudder,
+            source,
+        })?),
     )];
     for x in [0.1, 0.2] {
         let vehicle = DorsalOverride {
@@ -273,7 +271,7 @@ fn yaw_rate_histories(
             ..Default::default()
         }
         .apply(base)?;
-        let turn = run_turn(&Model::new(&vehicle)?, &rudder_10).map_err(|source| SweepError::Diverged {
+        let turn = run_turn(&Simulator::new(vehicle)?, &rudder_10).map_err(|source| SweepError::Diverged {
             rudder_deg: table_rudder,
             source,
         })?;
