@@ -62,7 +62,8 @@ pub mod prelude {
     pub use crate::maneuvers::turn_metrics::TurnMetrics;
     pub use crate::maneuvers::zigzag::{Plane, ZigzagReport, ZigzagSpec};
     pub use crate::maneuvers::{
-        LabelledRun, ParameterError, Standard, StandardError, StandardManeuver, StandardOutcome,
+        FinGiven, LabelledRun, Parameter, ParameterError, ParameterKind, Presence, Standard, StandardError,
+        StandardManeuver, StandardOutcome,
     };
     pub use crate::model::forces::{Family, ForceBreakdown};
     pub use crate::model::motion::{Dof, State};

@@ -14,13 +14,13 @@
 pub mod autopilot;
 pub mod current;
 mod dynamics;
-pub mod error;
+pub(crate) mod error;
 pub mod guidance;
 pub mod history;
 pub mod limits;
 pub mod program;
 mod result;
-pub mod sample;
+pub(crate) mod sample;
 mod state;
 pub mod trajectory;
 

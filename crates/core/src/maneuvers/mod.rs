@@ -13,7 +13,7 @@ pub mod run_summary;
 pub mod scenario;
 pub mod spiral;
 pub mod standard;
-pub mod summary;
+pub(crate) mod summary;
 pub mod survey;
 pub mod turn;
 pub mod turn_metrics;

@@ -4,7 +4,7 @@
 
 pub mod added_mass;
 pub mod coefficients;
-pub mod consistency;
+pub(crate) mod consistency;
 pub mod conventions;
 pub mod fin;
 pub mod forces;
@@ -13,7 +13,7 @@ pub mod inputs;
 pub mod integrate;
 pub mod motion;
 pub mod published;
-pub mod quadrature;
+pub(crate) mod quadrature;
 pub mod table;
 pub mod validation;
 pub mod vehicle;

@@ -41,7 +41,7 @@ pub fn connect_window(event_loop: &ActiveEventLoop, window: Arc<Window>, pending
     *pending.borrow_mut() = Some(pollster::block_on(connect(instance, window)));
 }
 
-/// An error that ends the app is returned by [`run`]; nothing to show here.
+/// An error that ends the app is returned by [`super::run`]; nothing to show here.
 pub fn fail(_error: &anyhow::Error) {}
 
 /// A line for the terminal.
