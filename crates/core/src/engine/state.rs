@@ -135,8 +135,7 @@ impl RunState {
             Dof::Three => initial.to_array3().to_vec(),
             Dof::Six => initial.to_array6().to_vec(),
         };
-        let interval = 1.0 / maneuver.sample_rate_hz;
-        let sample_count = (maneuver.duration_s / interval - 1e-9).ceil().max(0.0) as usize + 1;
+        let sample_count = SampleGrid::of(maneuver).count;
         let mut state = Self {
             t: 0.0,
             y: Vec::new(),
@@ -631,10 +630,7 @@ impl RunState {
         mut watches: Vec<(Watch, f64)>,
     ) -> Result<(SegmentEnd<N>, Option<Watch>), RunError> {
         let v = engine.vehicle_states();
-        let interval = 1.0 / maneuver.sample_rate_hz;
-        let duration = maneuver.duration_s;
-        let sample_count = (duration / interval - 1e-9).ceil().max(0.0) as usize + 1;
-        let sample_time = |i: usize| (i as f64 * interval).min(duration);
+        let grid = SampleGrid::of(maneuver);
         let integrator = integrator_for(maneuver);
         let mode = self.mode;
         let trigger = maneuver.steps.get(self.cursor).map(|s| &s.when);
@@ -674,15 +670,9 @@ impl RunState {
                 if let Some(starts) = step_starts.as_mut() {
                     starts.push(StepStart::of(step));
                 }
-                let slack = 1e-12 * step.size_s;
-                while *next_sample < sample_count && sample_time(*next_sample) <= until + slack {
-                    let ts = sample_time(*next_sample);
-                    if stop_at.is_some() && ts > until {
-                        break;
-                    }
+                grid.each_due(next_sample, until, stop_at.is_some(), step.size_s, |ts| {
                     samples.push(sample(ts, &step.state_at(ts)));
-                    *next_sample += 1;
-                }
+                });
                 let held = samples.len() * SAMPLE_BYTES + trajectory.len() * Trajectory::PIECE_BYTES;
                 if held as f64 > MAX_RUN_BYTES {
                     over_memory = Some(until);
@@ -704,6 +694,46 @@ impl RunState {
             return Err(self.memory_error(maneuver, time_s));
         }
         Ok((end, fired))
+    }
+}
+
+/// The output sample times of a maneuver: every 1/rate from 0, the last at its duration.
+struct SampleGrid {
+    /// Between two samples (s).
+    interval_s: f64,
+    /// The maneuver's duration (s).
+    duration_s: f64,
+    /// How many samples a run of the whole duration has.
+    count: usize,
+}
+
+impl SampleGrid {
+    fn of(maneuver: &Maneuver) -> Self {
+        let interval_s = 1.0 / maneuver.sample_rate_hz;
+        Self {
+            interval_s,
+            duration_s: maneuver.duration_s,
+            count: (maneuver.duration_s / interval_s - 1e-9).ceil().max(0.0) as usize + 1,
+        }
+    }
+
+    /// Sample `i`'s time (s).
+    fn time(&self, i: usize) -> f64 {
+        (i as f64 * self.interval_s).min(self.duration_s)
+    }
+
+    /// Hands `take` every sample time from `next` up to `until` (within rounding of a step `step_s` long; not past
+    /// `until` where the step stops there), advancing `next`.
+    fn each_due(&self, next: &mut usize, until: f64, stops: bool, step_s: f64, mut take: impl FnMut(f64)) {
+        let slack = 1e-12 * step_s;
+        while *next < self.count && self.time(*next) <= until + slack {
+            let ts = self.time(*next);
+            if stops && ts > until {
+                break;
+            }
+            take(ts);
+            *next += 1;
+        }
     }
 }
 

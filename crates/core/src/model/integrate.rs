@@ -200,6 +200,17 @@ pub struct SegmentEnd<const N: usize> {
     pub last_step: Option<Stepper<N>>,
 }
 
+impl<const N: usize> SegmentEnd<N> {
+    /// A segment that ended at (t, y) inside a step (or before any), with nothing to resume.
+    fn at(time_s: f64, state: [f64; N]) -> Self {
+        Self {
+            time_s,
+            state,
+            last_step: None,
+        }
+    }
+}
+
 /// The integrator at the start of a step: the time, the state, the step size it is about to try and its step
 /// controller's memory.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -237,108 +248,115 @@ impl DormandPrince {
     ) -> Result<SegmentEnd<N>, IntegrationError> {
         let tol = self.tolerances;
         let (t0, y0) = resume.map_or((t0, y0), |r| (r.t, r.y));
-        let mut t = t0;
-        let mut y = y0;
-        let mut k1 = f(t, &y);
+        let mut k1 = f(t0, &y0);
         stats.evaluations += 1;
-        let diverged = |t: f64, y: &[f64; N], reason: &str| IntegrationError::Diverged {
-            time_s: t,
-            state: y.to_vec(),
-            reason: reason.to_string(),
-        };
-        if y.iter().chain(k1.iter()).any(|v| !v.is_finite()) {
-            return Err(diverged(t, &y, "non-finite initial state or derivative"));
+        if y0.iter().chain(k1.iter()).any(|v| !v.is_finite()) {
+            return Err(diverged(t0, &y0, "non-finite initial state or derivative"));
         }
         let span = t_end - t0;
         if span <= 0.0 {
-            return Ok(SegmentEnd {
-                time_s: t0,
-                state: y0,
-                last_step: None,
-            });
+            return Ok(SegmentEnd::at(t0, y0));
         }
-        let scale = |a: f64, b: f64| tol.absolute + tol.relative * a.abs().max(b.abs());
-        let mut h = initial_step_s(&tol, error_weight, &y, &k1, span);
-
-        let (mut previous_err, mut rejected_last) = (1e-4f64, false);
-        if let Some(r) = resume {
-            (h, previous_err, rejected_last) = (r.h, r.previous_err, r.rejected_last);
-        }
+        // The step now tried (its start, size and controller memory); kept whole at each step's first attempt.
+        let mut now = resume.unwrap_or(Stepper {
+            t: t0,
+            y: y0,
+            h: initial_step_s(&tol, error_weight, &y0, &k1, span),
+            previous_err: 1e-4,
+            rejected_last: false,
+        });
         let max_steps = stats.accepted_steps + stats.rejected_steps + self.max_steps;
         // The first attempt from each step's start, kept when it is cut short to land on t_end.
-        let (mut fresh, mut last_step) = (true, None);
-        let mut stepper = Stepper {
-            t,
-            y,
-            h,
-            previous_err,
-            rejected_last,
-        };
-        while t < t_end {
+        let (mut fresh, mut last_step, mut started) = (true, None, now);
+        while now.t < t_end {
             if stats.accepted_steps + stats.rejected_steps >= max_steps {
-                return Err(diverged(t, &y, "too many steps"));
+                return Err(diverged(now.t, &now.y, "too many steps"));
             }
-            let last = t + h >= t_end;
+            let last = now.t + now.h >= t_end;
             if fresh {
-                stepper = Stepper {
-                    t,
-                    y,
-                    h,
-                    previous_err,
-                    rejected_last,
-                };
+                started = now;
                 if last {
-                    last_step = Some(stepper);
+                    last_step = Some(now);
                 }
             }
             fresh = false;
-            if last {
-                h = t_end - t;
-            }
-            let (y_new, [k3, k4, k5, k6, k7]) = stages(&f, t, &y, h, &k1);
+            let h = if last { t_end - now.t } else { now.h };
+            let (y_new, [k3, k4, k5, k6, k7]) = stages(&f, now.t, &now.y, h, &k1);
             stats.evaluations += 6;
-            // Statically dispatched (the error norm of every step).
-            let err = weighted_rms(error_weight, |i| {
-                let e = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
-                e / scale(y[i], y_new[i])
-            });
+            let err = self.error_norm(error_weight, h, &now.y, &y_new, [&k1, &k3, &k4, &k5, &k6, &k7]);
             let finite = err.is_finite() && y_new.iter().chain(k7.iter()).all(|v| v.is_finite());
             if !finite || err > 1.0 {
                 stats.rejected_steps += 1;
-                rejected_last = true;
-                h *= if finite { (0.9 * err.powf(-0.2)).max(0.2) } else { 0.25 };
-                if h < 1e-12 * (1.0 + t.abs()) {
-                    return Err(diverged(t, &y, "step size underflow"));
-                }
+                now.reject(h, err, finite)?;
                 continue;
             }
             stats.accepted_steps += 1;
             if y_new.iter().any(|v| v.abs() > self.state_limit) {
-                return Err(diverged(t, &y, "state exceeded its admissible range"));
+                return Err(diverged(now.t, &now.y, "state exceeded its admissible range"));
             }
-            let dense = DenseStep::of_stages((t, h), (y, y_new), [&k1, &k3, &k4, &k5, &k6, &k7], stepper);
+            let dense = DenseStep::of_stages((now.t, h), (now.y, y_new), [&k1, &k3, &k4, &k5, &k6, &k7], started);
             if let StepVerdict::StopAt(t_stop) = on_step(&dense) {
-                let t_stop = t_stop.clamp(t, t + h);
-                return Ok(SegmentEnd {
-                    time_s: t_stop,
-                    state: dense.state_at(t_stop),
-                    last_step: None,
-                });
+                let t_stop = t_stop.clamp(now.t, now.t + h);
+                return Ok(SegmentEnd::at(t_stop, dense.state_at(t_stop)));
             }
-            t = if last { t_end } else { t + h };
-            y = y_new;
+            let factor = step_factor(err, now.previous_err, now.rejected_last);
+            now = Stepper {
+                t: if last { t_end } else { now.t + h },
+                y: y_new,
+                h: h * factor,
+                previous_err: err.max(1e-4),
+                rejected_last: false,
+            };
             k1 = k7;
-            let factor = step_factor(err, previous_err, rejected_last);
-            previous_err = err.max(1e-4);
-            rejected_last = false;
-            h *= factor;
             fresh = true;
         }
         Ok(SegmentEnd {
-            time_s: t,
-            state: y,
+            time_s: now.t,
+            state: now.y,
             last_step,
         })
+    }
+
+    /// The RMS error norm of a step of size `h` from `y` to `y_new` with stages `k` (the weighted components
+    /// against the tolerances' scale): at most 1 for an accepted step.
+    #[inline]
+    fn error_norm<const N: usize>(
+        &self,
+        error_weight: &[bool; N],
+        h: f64,
+        y: &[f64; N],
+        y_new: &[f64; N],
+        [k1, k3, k4, k5, k6, k7]: [&[f64; N]; 6],
+    ) -> f64 {
+        let tol = self.tolerances;
+        let scale = |a: f64, b: f64| tol.absolute + tol.relative * a.abs().max(b.abs());
+        // Statically dispatched (the error norm of every step).
+        weighted_rms(error_weight, |i| {
+            let e = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
+            e / scale(y[i], y_new[i])
+        })
+    }
+}
+
+impl<const N: usize> Stepper<N> {
+    /// After a rejected attempt of size `h` with error norm `err` (not finite: the step blew up): the smaller
+    /// step to try next from the same start, or an error where the step underflows.
+    fn reject(&mut self, h: f64, err: f64, finite: bool) -> Result<(), IntegrationError> {
+        self.rejected_last = true;
+        self.h = h * if finite { (0.9 * err.powf(-0.2)).max(0.2) } else { 0.25 };
+        if self.h < 1e-12 * (1.0 + self.t.abs()) {
+            return Err(diverged(self.t, &self.y, "step size underflow"));
+        }
+        Ok(())
+    }
+}
+
+/// A segment that diverged at (t, y), and why.
+fn diverged<const N: usize>(t: f64, y: &[f64; N], reason: &str) -> IntegrationError {
+    IntegrationError::Diverged {
+        time_s: t,
+        state: y.to_vec(),
+        reason: reason.to_string(),
     }
 }
 

@@ -381,22 +381,7 @@ impl LabPainter {
         let plain = self.panel_format;
         let stale = self.layer.as_ref().is_none_or(|l| l.size_px != size_px);
         if stale {
-            let texture = device.create_texture(&wgpu::TextureDescriptor {
-                label: Some("panel layer"),
-                size: wgpu::Extent3d {
-                    width: size_px.0,
-                    height: size_px.1,
-                    depth_or_array_layers: 1,
-                },
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format: plain,
-                usage: wgpu::TextureUsages::RENDER_ATTACHMENT
-                    | wgpu::TextureUsages::COPY_SRC
-                    | wgpu::TextureUsages::TEXTURE_BINDING,
-                view_formats: &[],
-            });
+            let texture = layer_texture(device, size_px, plain);
             let format = self.panel_format;
             let compositor = self
                 .compositor
@@ -426,23 +411,7 @@ impl LabPainter {
         draw_panels(&mut self.panels, device, queue, encoder, &view, laid, redraw, load);
         layer.drawn = keys;
         if route == PanelRoute::Copy {
-            for &[x, y, w, h] in &laid.rects_px {
-                let at = |texture| wgpu::TexelCopyTextureInfo {
-                    texture,
-                    mip_level: 0,
-                    origin: wgpu::Origin3d { x, y, z: 0 },
-                    aspect: wgpu::TextureAspect::All,
-                };
-                encoder.copy_texture_to_texture(
-                    at(&layer.texture),
-                    at(target),
-                    wgpu::Extent3d {
-                        width: w,
-                        height: h,
-                        depth_or_array_layers: 1,
-                    },
-                );
-            }
+            copy_rects(encoder, &layer.texture, target, &laid.rects_px);
         } else {
             let target_view = target.create_view(&wgpu::TextureViewDescriptor {
                 format: Some(plain),
@@ -451,6 +420,47 @@ impl LabPainter {
             let compositor = self.compositor.as_ref().expect("made with the layer");
             compositor.composite(encoder, &target_view, &layer.group, &laid.rects_px, size_px);
         }
+    }
+}
+
+/// A panel layer of `size_px` in `format`: drawn into, copied from and sampled.
+fn layer_texture(device: &wgpu::Device, size_px: (u32, u32), format: wgpu::TextureFormat) -> wgpu::Texture {
+    device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("panel layer"),
+        size: wgpu::Extent3d {
+            width: size_px.0,
+            height: size_px.1,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+            | wgpu::TextureUsages::COPY_SRC
+            | wgpu::TextureUsages::TEXTURE_BINDING,
+        view_formats: &[],
+    })
+}
+
+/// Copies the rectangles `rects_px` ([x, y, width, height]) of `from` onto the same places of `to`.
+fn copy_rects(encoder: &mut wgpu::CommandEncoder, from: &wgpu::Texture, to: &wgpu::Texture, rects_px: &[[u32; 4]]) {
+    for &[x, y, w, h] in rects_px {
+        let at = |texture| wgpu::TexelCopyTextureInfo {
+            texture,
+            mip_level: 0,
+            origin: wgpu::Origin3d { x, y, z: 0 },
+            aspect: wgpu::TextureAspect::All,
+        };
+        encoder.copy_texture_to_texture(
+            at(from),
+            at(to),
+            wgpu::Extent3d {
+                width: w,
+                height: h,
+                depth_or_array_layers: 1,
+            },
+        );
     }
 }
 
