@@ -99,21 +99,28 @@ impl OutputArgs {
     }
 }
 
-/// The subcommand of each maneuver of the catalogue, in its order: `dorsal KEY`, its description, its parameters'
-/// flags (from [`Standard::parameters`]) and the shared [`ManeuverFlags`].
+/// The subcommand of each maneuver of the catalogue, in its order: `dorsal KEY` and its description; its flags
+/// are built when it is invoked ([`maneuver_flags`]).
 pub fn commands() -> Vec<Command> {
     Standard::KEYS
         .iter()
         .map(|key| {
             let standard = Standard::default_of(key).expect("a key of the catalogue");
-            let defaults = serde_json::to_value(&standard).expect("parameters serialise");
-            let command = standard.parameters().iter().fold(Command::new(*key), |command, p| {
-                command.arg(parameter_arg(p, standard.parameters(), &defaults))
-            });
-            // After the shared flags, whose own doc comment would be the subcommand's help.
-            ManeuverFlags::augment_args(command).about(standard.description())
+            Command::new(*key).about(standard.description()).defer(maneuver_flags)
         })
         .collect()
+}
+
+/// The flags of the maneuver subcommand `command`: its parameters' (from [`Standard::parameters`]) and the shared
+/// [`ManeuverFlags`].
+fn maneuver_flags(command: Command) -> Command {
+    let standard = Standard::default_of(command.get_name()).expect("a subcommand of the catalogue");
+    let defaults = serde_json::to_value(&standard).expect("parameters serialise");
+    let command = standard.parameters().iter().fold(command, |command, p| {
+        command.arg(parameter_arg(p, standard.parameters(), &defaults))
+    });
+    // After the shared flags, whose own doc comment would be the subcommand's help.
+    ManeuverFlags::augment_args(command).about(standard.description())
 }
 
 /// A parameter's flag: `--KEYWORD` with its value name, parser, default and help.

@@ -161,3 +161,23 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
         None => default_job(),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_command_line_is_well_formed_with_every_maneuver_after_coeffs() {
+        // clap's own checks of every subcommand and flag (the deferred maneuver flags built too).
+        let command = super::command();
+        command.clone().debug_assert();
+        let mut listed: Vec<(usize, String)> = command
+            .get_subcommands()
+            .map(|s| (s.get_display_order(), s.get_name().to_string()))
+            .collect();
+        listed.sort();
+        let names: Vec<&str> = listed.iter().map(|(_, n)| n.as_str()).collect();
+        let keys = crate::maneuvers::Standard::KEYS;
+        assert_eq!(names[0], "coeffs");
+        assert_eq!(&names[1..=keys.len()], keys);
+        assert_eq!(names[keys.len() + 1], "run");
+    }
+}
