@@ -208,8 +208,17 @@ fn bad_currents_exit_2_naming_the_flag_or_the_field_and_write_nothing() {
             "current.profile[1]",
         ),
         ("[current]\nspeed_m_s = 0.2\nwhirl = 1\n", "whirl"),
+        // Nothing taken for granted: a uniform current's speed and direction, a profile's rows of three.
+        ("[current]\nspeed_m_s = 0.2\n", "current.direction_deg`: missing"),
+        ("[current]\ndirection_deg = 90.0\n", "current.speed_m_s`: missing"),
+        ("[current]\n", "current.speed_m_s`: missing"),
+        ("[current]\nprofile = []\n", "current.speed_m_s`: missing"),
+        ("[current]\nvertical_m_s = 0.1\n", "current.speed_m_s`: missing"),
+        ("[current]\nprofile = [[0.0, 0.2, 0.0, \"x\"]]\n", "expected f64"),
+        ("[current]\nprofile = [[0.0, 0.2, 0.0, 5.0]]\n", "row 0 has 4 numbers"),
+        ("[current]\nprofile = [[0.0, 0.2]]\n", "row 0 has 2 numbers"),
         (
-            "[current]\nspeed_m_s = 0.2\ngauss_markov = { mu_per_s = -1.0, seed = 3 }\n",
+            "[current]\nspeed_m_s = 0.2\ndirection_deg = 0.0\ngauss_markov = { mu_per_s = -1.0, seed = 3 }\n",
             "current.gauss_markov.mu_per_s",
         ),
     ] {

@@ -45,7 +45,7 @@ pub struct Current {
     pub vertical_m_s: f64,
     /// A depth profile: rows `[depth_m, speed_m_s, direction_deg]`, by increasing depth, interpolated linearly and
     /// constant beyond its ends.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    #[serde(default, skip_serializing_if = "Vec::is_empty", deserialize_with = "profile_rows")]
     pub profile: Vec<[f64; 3]>,
     /// A slowly varying current: Gauss–Markov deviations of speed and direction about the uniform or profile values.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -54,6 +54,23 @@ pub struct Current {
 
 fn is_zero(v: &f64) -> bool {
     *v == 0.0
+}
+
+/// A profile's rows, each exactly three numbers `[depth_m, speed_m_s, direction_deg]` (a longer or shorter row is
+/// refused, not cut or padded).
+fn profile_rows<'de, D: serde::Deserializer<'de>>(deserializer: D) -> Result<Vec<[f64; 3]>, D::Error> {
+    let rows = Vec::<Vec<f64>>::deserialize(deserializer)?;
+    rows.into_iter()
+        .enumerate()
+        .map(|(i, row)| {
+            <[f64; 3]>::try_from(row.as_slice()).map_err(|_| {
+                serde::de::Error::custom(format!(
+                    "row {i} has {} numbers: a row is [depth_m, speed_m_s, direction_deg]",
+                    row.len()
+                ))
+            })
+        })
+        .collect()
 }
 
 /// First-order Gauss–Markov deviations δ of the current's speed and direction (Fossen 2021 §10.3.1):
@@ -131,6 +148,19 @@ impl Current {
                 "vertical_m_s",
                 format!("{w}: allowed [-{MAX_VERTICAL_CURRENT_M_S}, {MAX_VERTICAL_CURRENT_M_S}] m/s"),
             ));
+        }
+        // Without a profile the current is uniform: both its speed and its direction, none taken for granted.
+        if self.profile.is_empty() {
+            for (field, given) in [("speed_m_s", self.speed_m_s), ("direction_deg", self.direction_deg)] {
+                if given.is_none() {
+                    return Err(bad_current(
+                        field,
+                        "missing: a current gives speed_m_s and direction_deg (a uniform current), or a non-empty \
+                         profile of [depth_m, speed_m_s, direction_deg] rows"
+                            .into(),
+                    ));
+                }
+            }
         }
         self.validate_profile()?;
         if let Some(g) = &self.gauss_markov {
