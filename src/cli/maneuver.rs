@@ -19,7 +19,7 @@ use crate::engine::program::{Maneuver, ProgramError, VehicleChoice};
 use crate::engine::RunError;
 use crate::maneuvers::comparison::Comparison;
 use crate::maneuvers::keywords::{KeywordValue, Keywords, RunOptions, MAX_DEPTH_M};
-use crate::maneuvers::parameter::{default_text, name_keywords};
+use crate::maneuvers::parameter::{default_text, name_keywords, SHARED_KEYWORDS};
 use crate::maneuvers::{
     FinGiven, Parameter, ParameterError, ParameterKind, Presence, Standard, StandardError, StandardOutcome,
 };
@@ -209,11 +209,9 @@ fn parameter_error(standard: &Standard, e: ParameterError) -> anyhow::Error {
             .iter()
             .find(|p| p.field == field || p.keyword == field)
             .map(|p| flag_of_keyword(p.keyword))
-            .unwrap_or_else(|| match field {
-                "dof" | "depth" | "sample_rate" | "current" | "no_autopilot" | "no_heading_hold" => {
-                    flag_of_keyword(field)
-                }
-                field => field.to_string(),
+            .unwrap_or_else(|| match SHARED_KEYWORDS.contains(&field) {
+                true => flag_of_keyword(field),
+                false => field.to_string(),
             })
     };
     // A sum of fields (`turn_duration_s + after_s`) is the sum of their flags.

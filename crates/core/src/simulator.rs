@@ -32,7 +32,7 @@ impl Simulator {
         let models = FinnedModel::new(&vehicle, true).map_err(consistency::model_error)?;
         if !consistency::checked_last(&vehicle) {
             let deployed = vehicle.dorsal_fin.deployed;
-            consistency::check_model(models.nearest(if deployed { 1.0 } else { 0.0 }))?;
+            consistency::check_model(models.of_fin(deployed))?;
             consistency::remember_checked(&vehicle);
         }
         Ok(Self {
@@ -66,7 +66,7 @@ impl Simulator {
         vehicle.dorsal_fin.deployed = deployed;
         vehicle.validate()?;
         // The checks on the model of that fin state, derived already.
-        crate::model::consistency::check_model(self.models.nearest(if deployed { 1.0 } else { 0.0 }))?;
+        crate::model::consistency::check_model(self.models.of_fin(deployed))?;
         Ok(Self {
             vehicle: Arc::new(vehicle),
             models: Arc::clone(&self.models),
@@ -81,7 +81,7 @@ impl Simulator {
     /// The model of the vehicle with its dorsal fin as the file has it (coefficients, mass matrix, forces).
     pub fn model(&self) -> &Model {
         let deployed = self.vehicle().dorsal_fin.deployed;
-        self.models.nearest(if deployed { 1.0 } else { 0.0 })
+        self.models.of_fin(deployed)
     }
 
     /// Both models (retracted and erected), for the engine and the force breakdowns.

@@ -348,6 +348,11 @@ impl FinnedModel {
         }
     }
 
+    /// The model of the fin erected (`deployed`) or retracted: [`FinnedModel::nearest`] at 1 or 0.
+    pub fn of_fin(&self, deployed: bool) -> &Model {
+        self.nearest(if deployed { 1.0 } else { 0.0 })
+    }
+
     /// Every force family at a state with the fin erected to `fraction`.
     pub fn forces(&self, state: &State, controls: &Controls, fraction: f64) -> ForceBreakdown {
         if let Some(model) = self.pure(fraction) {
