@@ -104,7 +104,7 @@ fn frame(c: &mut Criterion) {
         b.iter(|| layout(&ctx, raw(), &mut lab, (1280, 720)))
     });
     group.bench_function("stability_recompute", |b| {
-        b.iter(|| dorsal::lab::session::StabilityPair::of(&lab.session.main.vehicle))
+        b.iter(|| dorsal::lab::session::StabilityPair::of(lab.session.main.vehicle()))
     });
     group.finish();
 }

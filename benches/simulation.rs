@@ -12,6 +12,11 @@ use dorsal::model::motion::{Dof, Model, State};
 use dorsal::model::vehicle::Vehicle;
 use dorsal::studies::sweep::{run_sweep, SweepAxes};
 
+/// The allocator the `dorsal` binary and the Python extension install (large buffers on huge pages), so that the
+/// benchmarks measure what they run.
+#[global_allocator]
+static ALLOCATOR: dorsal::memory::HugePageAllocator = dorsal::memory::HugePageAllocator;
+
 fn rhs(c: &mut Criterion) {
     let model = Model::new(&Vehicle::default_remus()).expect("the vehicle has a model");
     let mut state = State::straight(1.3);

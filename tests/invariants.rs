@@ -5,9 +5,9 @@ mod common;
 
 use dorsal::maneuvers::turn::{run_turn, TurnSpec};
 use dorsal::model::forces::{Controls, Family};
-use dorsal::model::integrate::Tolerances;
 use dorsal::model::motion::{Dof, Model, State};
 use dorsal::model::vehicle::{DorsalOverride, Vehicle};
+use dorsal::model::Tolerances;
 use dorsal::Simulator;
 
 fn default_model() -> Model {

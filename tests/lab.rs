@@ -50,10 +50,10 @@ fn picking_the_zigzag_builds_and_runs_the_engines_zigzag() {
     let vehicle = Vehicle::default_remus();
     let s = Session::start(vehicle.clone(), m.clone(), false, None).unwrap();
     let direct = Simulator::new(vehicle.clone()).unwrap().run(&m).unwrap().into_result();
-    assert_eq!(s.main.run.end_time_s, direct.end_time_s);
-    assert_eq!(s.main.run.last().state, direct.last().state);
+    assert_eq!(s.main.run().end_time_s, direct.end_time_s);
+    assert_eq!(s.main.run().last().state, direct.last().state);
     // The rudder switches sign where the heading has changed by +10°.
-    let switch = &s.main.run.events[1];
+    let switch = &s.main.run().events[1];
     assert!((switch.state.attitude_rad.z.to_degrees() - 10.0).abs() < 1e-6);
     let before = s.main.sample_at(switch.time_s - 0.1).commanded.rudder_rad;
     let after = s.main.sample_at(switch.time_s + 0.1).commanded.rudder_rad;
@@ -68,10 +68,10 @@ fn every_kind_runs_and_its_metrics_appear_as_they_become_known() {
             kind,
             ..Default::default()
         };
-        assert!(live_metrics(Some(&choice), &s.main.run, 0.1).is_empty(), "{kind:?}");
-        let end = s.main.run.end_time_s;
-        let early = live_metrics(Some(&choice), &s.main.run, 0.2 * end);
-        let late = live_metrics(Some(&choice), &s.main.run, end);
+        assert!(live_metrics(Some(&choice), s.main.run(), 0.1).is_empty(), "{kind:?}");
+        let end = s.main.run().end_time_s;
+        let early = live_metrics(Some(&choice), s.main.run(), 0.2 * end);
+        let late = live_metrics(Some(&choice), s.main.run(), end);
         let known = |rows: &[(String, Option<String>)]| rows.iter().filter(|r| r.1.is_some()).count();
         assert!(
             known(&late) >= known(&early) && known(&late) >= 1,
@@ -84,25 +84,25 @@ fn every_kind_runs_and_its_metrics_appear_as_they_become_known() {
         ..Default::default()
     };
     let overshoots = |t: f64| {
-        live_metrics(Some(&choice), &s.main.run, t)
+        live_metrics(Some(&choice), s.main.run(), t)
             .into_iter()
             .find(|r| r.0 == "overshoots")
             .and_then(|r| r.1)
     };
-    let first_check = s.main.run.events[1].time_s;
+    let first_check = s.main.run().events[1].time_s;
     assert_eq!(
         overshoots(first_check - 0.5),
         None,
         "no overshoot before the first check"
     );
-    assert!(overshoots(s.main.run.end_time_s).unwrap().matches(',').count() >= 2);
+    assert!(overshoots(s.main.run().end_time_s).unwrap().matches(',').count() >= 2);
 }
 
 #[test]
 fn scrubbing_shows_the_state_recorded_then_and_a_command_keeps_the_past() {
     let mut s = session(ManeuverKind::FreeRun, Vehicle::default_remus(), None);
     s.advance(12.0).unwrap();
-    let recorded = s.main.run.trajectory.state_at(5.0);
+    let recorded = s.main.run().trajectory.state_at(5.0);
     s.seek(5.0);
     assert_eq!(s.state(), recorded);
     assert_eq!(s.main.sample_at(5.0).time_s, 5.0);
@@ -121,7 +121,7 @@ fn scrubbing_shows_the_state_recorded_then_and_a_command_keeps_the_past() {
         "turning to port: {}",
         s.state().rate_rad_s.z
     );
-    assert!(s.main.run.end_time_s >= s.time_s);
+    assert!(s.main.run().end_time_s >= s.time_s);
 }
 
 #[test]
@@ -132,7 +132,7 @@ fn a_free_run_at_zero_rudder_goes_straight_and_is_extended_as_it_plays() {
         s.advance(1.0).unwrap();
     }
     assert!((s.time_s - 100.0).abs() < 1e-9, "{}", s.time_s);
-    assert!(s.main.run.end_time_s > 100.0 && s.main.run.end_time_s <= 100.0 + FREE_RUN_HORIZON_S + 1e-9);
+    assert!(s.main.run().end_time_s > 100.0 && s.main.run().end_time_s <= 100.0 + FREE_RUN_HORIZON_S + 1e-9);
     let st = s.state();
     assert!(st.position_m.y.abs() < 1e-6 && (st.velocity_m_s.x - u0).abs() < 1e-6);
     assert!((st.position_m.x - 100.0 * u0).abs() < 1e-3);
@@ -177,7 +177,7 @@ fn the_ghost_without_the_fin_is_the_bare_vehicle_and_parts_from_a_finned_one() {
     let g = s.ghost.as_ref().unwrap();
     let apart = (g.sample_at(30.0).state.position_m - s.main.sample_at(30.0).state.position_m).norm();
     assert!(apart > 1.0, "{apart} m apart");
-    assert!(g.models.nearest(1.0).coefficients.dorsal.is_none());
+    assert!(!g.vehicle().dorsal_fin.deployed && g.run().samples.iter().all(|s| s.fin_fraction == 0.0));
     assert_eq!(g.trail_until(30.0).len(), s.main.trail_until(30.0).len());
 }
 
@@ -264,7 +264,7 @@ fn the_cross_current_lesson_shows_the_los_offset_and_alos_removing_it() {
     // East of a leg heading north is to starboard: positive.
     let current = sc.maneuver.current.as_ref().unwrap().speed_m_s.unwrap();
     let u = los.sample_at(t).state.velocity_m_s.norm();
-    let expected = los.maneuver.mission().unwrap().1.lookahead_m * (current / u).asin().tan();
+    let expected = los.maneuver().mission().unwrap().1.lookahead_m * (current / u).asin().tan();
     assert!(
         (los_y - expected).abs() < 0.1 * expected,
         "LOS {los_y} m vs {expected} m"
@@ -273,7 +273,7 @@ fn the_cross_current_lesson_shows_the_los_offset_and_alos_removing_it() {
     // The lab's ocean readings: the current at the vehicle flows east.
     let c = alos.current_at(t);
     assert!((c.y - current).abs() < 1e-12 && c.x.abs() < 1e-12, "{c:?}");
-    assert_eq!(alos.run.waypoints_m(), vec![[0.0, 0.0, 0.0], [400.0, 0.0, 0.0]]);
+    assert_eq!(alos.run().waypoints_m(), vec![[0.0, 0.0, 0.0], [400.0, 0.0, 0.0]]);
 }
 
 #[cfg(feature = "viewer")]
@@ -322,11 +322,11 @@ fn opening_a_file_reads_what_it_is_from_its_contents() {
     assert!(matches!(lab.source, Source::Scenario(_)));
     let ghost = lab.session.ghost.as_ref().expect("the scenario's ghost");
     assert!(
-        ghost.vehicle.name.to_lowercase().contains("published"),
+        ghost.vehicle().name.to_lowercase().contains("published"),
         "{}",
-        ghost.vehicle.name
+        ghost.vehicle().name
     );
-    assert_eq!(lab.session.main.maneuver.steps[0].rudder_angle_deg(), Some(10.0));
+    assert_eq!(lab.session.main.maneuver().steps[0].rudder_angle_deg(), Some(10.0));
     // A maneuver file.
     lab.open(std::path::Path::new("assets/maneuvers/zigzag-10-10.toml"))
         .unwrap();
@@ -525,12 +525,12 @@ fn a_resumed_session_equals_its_program_run_in_one_go() {
         let one_go = |v: &Vehicle, m: &dorsal::engine::program::Maneuver| {
             Simulator::new(v.clone()).unwrap().run(m).unwrap().into_result()
         };
-        let mut runs = vec![(&s.main, one_go(&vehicle_retracted, &s.main.maneuver))];
+        let mut runs = vec![(&s.main, one_go(&vehicle_retracted, s.main.maneuver()))];
         if let Some(g) = &s.ghost {
-            runs.push((g, one_go(&g.vehicle, &g.maneuver)));
+            runs.push((g, one_go(g.vehicle(), g.maneuver())));
         }
         for (resumed, direct) in runs {
-            let r = &resumed.run;
+            let r = resumed.run();
             assert_eq!(r.samples.len(), direct.samples.len());
             assert_eq!(r.events.len(), direct.events.len());
             assert_eq!(r.end_time_s, direct.end_time_s);

@@ -540,9 +540,76 @@ fn a_runs_table_holds_its_samples_exactly_and_the_csv_rounds_them() {
     // The CSV has the same columns, each cell the table's number rounded to the column's decimals.
     let csv = run.csv();
     let mut lines = csv.lines();
-    assert_eq!(lines.next().unwrap().split(',').collect::<Vec<_>>(), table.names);
+    assert_eq!(lines.next().unwrap().split(',').collect::<Vec<_>>(), table.names());
     let last: Vec<&str> = lines.last().unwrap().split(',').collect();
-    let k = table.names.iter().position(|n| n == "x_m").unwrap();
+    let k = table.names().iter().position(|n| n == "x_m").unwrap();
     assert_eq!(last[k], format!("{:.6}", x[x.len() - 1]));
     assert!(table.column("leg").is_none(), "a turn has no mission columns");
+}
+
+#[test]
+fn a_resumable_run_changed_as_it_plays_equals_each_changed_program_run_in_one_go() {
+    use dorsal::engine::program::RudderCommand;
+    let simulator = Simulator::preset("remus100-trakht2019").unwrap();
+    let first = TurnSpec::default().maneuver(VehicleChoice::default());
+    let mut live = ResumableRun::new(&simulator, &first).unwrap();
+    let same = |live: &ResumableRun, program: &Maneuver| {
+        let direct = simulator.run(program).unwrap();
+        let resumed = live.result();
+        assert_eq!(resumed.samples, direct.samples(), "{}", program.name);
+        assert_eq!(resumed.events, direct.events(), "{}", program.name);
+        assert_eq!(resumed.end_time_s, direct.end_time_s());
+    };
+    same(&live, &first);
+    // A command at 30 s and a longer run: resumed from the checkpoint before 30 s.
+    let mut commanded = first.clone();
+    commanded.duration_s = 90.0;
+    commanded.steps.push(Step {
+        when: Trigger::TimeS(30.0),
+        rudder: Some(RudderCommand::AngleDeg(-5.0)),
+        ..Default::default()
+    });
+    live.update(&commanded, 30.0).unwrap();
+    same(&live, &commanded);
+    assert!(live.result().samples.iter().any(|s| s.actual.rudder_rad < 0.0));
+    // Only the duration grows: the run goes on from its end.
+    let longer = Maneuver {
+        duration_s: 120.0,
+        ..commanded.clone()
+    };
+    live.update(&longer, 90.0).unwrap();
+    same(&live, &longer);
+    // A setting changes (the sample rate): run again from t = 0.
+    let resampled = Maneuver {
+        sample_rate_hz: 5.0,
+        ..longer
+    };
+    live.update(&resampled, 60.0).unwrap();
+    same(&live, &resampled);
+    assert_eq!(live.maneuver(), &resampled);
+    // A command the vehicle cannot follow is refused, naming it.
+    let mut over = resampled.clone();
+    over.steps.push(Step {
+        when: Trigger::TimeS(100.0),
+        rudder: Some(RudderCommand::AngleDeg(60.0)),
+        ..Default::default()
+    });
+    let err = live.update(&over, 100.0).unwrap_err().to_string();
+    assert!(err.contains("rudder"), "{err}");
+    same(&live, &resampled);
+    // A program that starts erecting the fin (whose angle the engine then holds from t = 0) runs again from t = 0.
+    let mut vehicle = common::counter_rotated_fin_vehicle();
+    vehicle.dorsal_fin.deployed = false;
+    let finned = Simulator::new(vehicle).unwrap();
+    let mut live = ResumableRun::new(&finned, &first).unwrap();
+    let mut erecting = first.clone();
+    erecting.steps.push(Step {
+        when: Trigger::TimeS(20.0),
+        dorsal: Some(dorsal::engine::program::FinCommand::Deploy),
+        ..Default::default()
+    });
+    live.update(&erecting, 20.0).unwrap();
+    let direct = finned.run(&erecting).unwrap();
+    assert_eq!(live.result().samples, direct.samples());
+    assert!(direct.samples().last().unwrap().fin_fraction == 1.0);
 }

@@ -35,6 +35,7 @@ const LAYERS: &[(&str, u8)] = &[
     // base: used by every layer, depends on nothing in the crate
     ("format", 0),
     ("toml_strict", 0),
+    ("memory", 0),
     // physics
     ("model", 1),
     // the model's linear analysis, and the run-time
@@ -72,6 +73,7 @@ const CRATES: &[(&str, &[&str])] = &[
         &[
             "format",
             "toml_strict",
+            "memory",
             "model",
             "analysis",
             "engine",

@@ -357,10 +357,10 @@ fn a_lab_session_records_the_vehicle_the_ghost_and_the_maneuver_file() {
     session.advance(5.0).unwrap();
     let (rec, storage) = rerun::RecordingStreamBuilder::new("dorsal-test").memory().unwrap();
     let toml = session.maneuver.to_toml_string();
-    let ghost = session.ghost.as_ref().map(|g| (&g.models, &g.run));
+    let ghost = session.ghost.as_ref().map(|g| (g.models(), g.run()));
     record::log_session(
         &rec,
-        (&session.main.models, &session.main.run),
+        (session.main.models(), session.main.run()),
         ghost,
         session.time_s,
         &toml,

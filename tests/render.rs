@@ -411,7 +411,7 @@ fn the_free_body_arrows_point_and_scale_as_the_force_breakdown() {
     // The breakdown at the playhead, laid out as the panel does.
     let run = &lab.session.main;
     let t = lab.session.time_s;
-    let model = run.models.nearest(run.sample_at(t).fin_fraction);
+    let model = run.models().nearest(run.sample_at(t).fin_fraction);
     let forces = run.forces_at(t);
     let visible = Family::ALL.map(|f| families.contains(&f));
     let plan = plan_forces(model, &forces, &visible);

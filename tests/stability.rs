@@ -5,9 +5,9 @@ use dorsal::analysis::stability::{force_jacobian, rhs_jacobian, HorizontalStabil
 use dorsal::analysis::trim::straight_run;
 use dorsal::maneuvers::turn::{run_turn, TurnSpec};
 use dorsal::model::forces::Controls;
-use dorsal::model::integrate::{rk4_step, Tolerances};
 use dorsal::model::motion::{Dof, Model, State};
 use dorsal::model::vehicle::{DorsalOverride, Vehicle, PRESET_NAMES};
+use dorsal::model::Tolerances;
 use dorsal::Simulator;
 use nalgebra::{Matrix2, Vector2};
 
@@ -200,7 +200,7 @@ fn numerical_derivatives_equal_the_analytic_linear_terms_of_the_force_families()
             let j = force_jacobian(&m, &state, &Controls::default());
             let half_rho = 0.5 * c.density_kg_m3;
             // Each fin at 0°, V = 0: F = −½ρA·u·(CLα + CD0)·V_f and −½ρA·u²·CLα per rad.
-            let fin = |s: &dorsal::model::fin::LiftingSurface, area: f64| {
+            let fin = |s: &dorsal::model::LiftingSurface, area: f64| {
                 (
                     -half_rho * area * u * (s.lift_slope_per_rad + s.cd0),
                     -half_rho * area * u * u * s.lift_slope_per_rad,
@@ -356,4 +356,15 @@ fn sway_yaw_eigenvalues_match_an_independent_implementation() {
             );
         }
     }
+}
+
+/// One classical fourth-order Runge–Kutta step of size h: an integrator apart from the engine's, for the check
+/// against the linear model.
+fn rk4_step<const N: usize>(mut f: impl FnMut(f64, &[f64; N]) -> [f64; N], t: f64, y: &[f64; N], h: f64) -> [f64; N] {
+    let stage = |k: &[f64; N], c: f64| std::array::from_fn(|i| y[i] + c * h * k[i]);
+    let k1 = f(t, y);
+    let k2 = f(t + 0.5 * h, &stage(&k1, 0.5));
+    let k3 = f(t + 0.5 * h, &stage(&k2, 0.5));
+    let k4 = f(t + h, &stage(&k3, 1.0));
+    std::array::from_fn(|i| y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]))
 }

@@ -22,7 +22,7 @@ keyword or the file field to change.
 from __future__ import annotations
 
 import os
-from typing import TYPE_CHECKING, Any, Dict, List, Optional, Sequence, Union
+from typing import TYPE_CHECKING, Any, Dict, List, Optional, Union
 
 if TYPE_CHECKING:  # Python 3.11+ has it in typing; editors and type checkers read it from here
     from typing_extensions import Unpack

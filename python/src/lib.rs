@@ -9,6 +9,10 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use numpy::{IntoPyArray, PyArrayMethods};
+
+/// Large buffers (a run's samples and solution, its table) on huge pages, as in the `dorsal` binary.
+#[global_allocator]
+static ALLOCATOR: dorsal_core::memory::HugePageAllocator = dorsal_core::memory::HugePageAllocator;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString};
 
@@ -681,10 +685,14 @@ impl RunHandle {
     /// setpoint is NaN), computed off the GIL.
     fn table<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let run = self.run.clone();
-        let table = py.detach(move || run.table());
+        let (names, rows, values) = py.detach(move || run.table().into_parts());
+        // One 2-D array over the table's buffer (no copy); each column a view of its row.
+        let columns = numpy::ndarray::Array2::from_shape_vec((names.len(), rows), values)
+            .map_err(|e| Failure::new("DorsalError", format!("internal error: {e}"), None).into_py(py))?
+            .into_pyarray(py);
         let dict = PyDict::new(py);
-        for (name, values) in table.names.into_iter().zip(table.values) {
-            dict.set_item(name, values.into_pyarray(py))?;
+        for (k, name) in names.into_iter().enumerate() {
+            dict.set_item(name, columns.get_item(k)?)?;
         }
         Ok(dict)
     }

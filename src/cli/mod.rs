@@ -123,7 +123,7 @@ fn parse_exit(e: clap::Error) -> std::process::ExitCode {
 /// Runs the command line; returns the process exit code (0, or 2 on any error, with the message on stderr).
 pub fn main() -> std::process::ExitCode {
     use clap::FromArgMatches;
-    crate::interrupt::install();
+    crate::interrupt::enable();
     let matches = match command().try_get_matches() {
         Ok(matches) => matches,
         Err(e) => return parse_exit(e),

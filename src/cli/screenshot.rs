@@ -117,7 +117,7 @@ pub fn lab(args: &ScreenshotArgs) -> Result<Lab> {
         bail!(
             "--at {}: after the maneuver's end ({})",
             exact_number(args.at),
-            lab.session.main.run.ending_line()
+            lab.session.main.run().ending_line()
         );
     }
     lab.refresh_metrics();
@@ -156,7 +156,7 @@ pub fn run(args: &ScreenshotArgs) -> Result<()> {
             .render(&gpu, &mut lab, &camera, 3)
             .0
     } else {
-        let mut offscreen = Offscreen::new(gpu, args.size, &lab.session.main.vehicle.hull);
+        let mut offscreen = Offscreen::new(gpu, args.size, &lab.session.main.vehicle().hull);
         offscreen.render(&lab.frame(&camera, args.size.0 as f32 / args.size.1 as f32))
     };
     out.write_all(&image.to_png())?;

@@ -27,6 +27,7 @@ pub mod analysis;
 pub mod engine;
 pub mod format;
 pub mod maneuvers;
+pub mod memory;
 pub mod model;
 pub mod simulator;
 #[cfg(not(target_arch = "wasm32"))]
@@ -39,7 +40,7 @@ pub use engine::{EndedBy, RunError, RunSample};
 pub use maneuvers::{Standard, StandardManeuver};
 pub use model::motion::{Dof, State};
 pub use model::vehicle::{Vehicle, VehicleError};
-pub use simulator::{ControlledRun, Run, Simulator};
+pub use simulator::{ControlledRun, ResumableRun, Run, Simulator};
 
 /// What most programs need to build and run anything the command line can: the front door, the maneuver types, the
 /// standard maneuvers with their keywords and metrics, the results and the errors.
@@ -69,7 +70,7 @@ pub mod prelude {
     pub use crate::model::motion::{Dof, State};
     pub use crate::model::table::CoefficientValues;
     pub use crate::model::vehicle::{Vehicle, VehicleError};
-    pub use crate::simulator::{ControlledRun, Run, Simulator};
+    pub use crate::simulator::{ControlledRun, ResumableRun, Run, Simulator};
     #[cfg(not(target_arch = "wasm32"))]
     pub use crate::studies::{sensitivity::SensitivityReport, uncertainty::UncertaintyReport};
 }

@@ -202,6 +202,90 @@ impl ControlledRun {
 /// The shortest step of a [`ControlledRun`] (s).
 pub const MIN_STEP_S: f64 = 1e-3;
 
+/// A whole run kept resumable, for a program that changes as it plays (the lab's: a command at the playhead, a
+/// longer horizon): a changed program is run from the engine's last checkpoint before the change, never from the
+/// start again unless its settings changed. The result always equals running the current program in one go.
+#[derive(Debug, Clone)]
+pub struct ResumableRun {
+    simulator: Simulator,
+    maneuver: Maneuver,
+    /// The engine's result, lent by `state` after each change and taken back before the next.
+    result: RunResult,
+    state: RunState,
+}
+
+impl ResumableRun {
+    /// Runs `maneuver` whole on the simulator's vehicle (validated first, as [`Simulator::run`]).
+    pub fn new(simulator: &Simulator, maneuver: &Maneuver) -> Result<Self, RunError> {
+        let (vehicle, models) = (simulator.vehicle(), simulator.models());
+        let mut state = RunState::start_resumable(vehicle, models, maneuver)?;
+        state.advance(vehicle, models, maneuver, f64::INFINITY)?;
+        let result = state.lent(vehicle, models, maneuver);
+        Ok(Self {
+            simulator: simulator.clone(),
+            maneuver: maneuver.clone(),
+            result,
+            state,
+        })
+    }
+
+    /// The simulator it runs on.
+    pub fn simulator(&self) -> &Simulator {
+        &self.simulator
+    }
+
+    /// The program it ran.
+    pub fn maneuver(&self) -> &Maneuver {
+        &self.maneuver
+    }
+
+    /// The engine's result of the program as it stands (on an error of the last change: as far as it got).
+    pub fn result(&self) -> &RunResult {
+        &self.result
+    }
+
+    /// Runs a changed program (other steps after those that had fired by `at_s`, a longer duration): from the
+    /// engine's last checkpoint before the change when only the program's later steps or its duration changed,
+    /// from t = 0 when a setting did (the DOF, the sample rate, the tolerance, the start, the autopilots, the
+    /// seabed, the current) or the program erects the fin where the old one never did.
+    /// A changed program that is not valid (a field, the vehicle's limits) is refused, the run left as it was.
+    pub fn update(&mut self, maneuver: &Maneuver, at_s: f64) -> Result<(), RunError> {
+        let limits = &self.simulator.vehicle().limits;
+        maneuver.validate()?;
+        maneuver.check_limits(limits.max_rudder_deg, limits.max_dorsal_angle_deg)?;
+        let (a, b) = (&self.maneuver, maneuver);
+        let settings_kept = a.vehicle == b.vehicle
+            && a.dof == b.dof
+            && a.sample_rate_hz == b.sample_rate_hz
+            && a.tolerance == b.tolerance
+            && a.initial == b.initial
+            && a.autopilot == b.autopilot
+            && a.seabed_depth_m == b.seabed_depth_m
+            && a.current == b.current;
+        // A program that starts erecting the fin where the old one never did holds the fin's angle from t = 0
+        // (the engine's start sets it only for a program that erects the fin at some time).
+        let erects = |m: &Maneuver| m.steps.iter().any(|s| s.dorsal.is_some());
+        let fin_kept = erects(a) || !erects(b);
+        if !(settings_kept && fin_kept) {
+            *self = Self::new(&self.simulator, maneuver)?;
+            return Ok(());
+        }
+        let kept = a.steps.iter().zip(&b.steps).take_while(|(a, b)| a == b).count();
+        // The result lent comes back to the state, which goes on (or back) and lends it again, even when the run
+        // fails part-way.
+        self.state.reclaim(&mut self.result);
+        // Only the duration changed: the run goes on from its end (its last step, as one run would).
+        if kept != b.steps.len() || kept != a.steps.len() {
+            self.state.rewind(at_s, kept);
+        }
+        self.maneuver.clone_from(maneuver);
+        let (vehicle, models) = (self.simulator.vehicle(), self.simulator.models());
+        let advanced = self.state.advance(vehicle, models, &self.maneuver, f64::INFINITY);
+        self.state.lend(vehicle, models, &self.maneuver, &mut self.result);
+        advanced
+    }
+}
+
 /// A finished run: its samples, events, ending, dense trajectory and the models it ran with (shared: a clone is
 /// cheap).
 #[derive(Debug, Clone)]

@@ -6,6 +6,8 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
+use crate::interrupt::Pending;
+
 /// Why an output file or directory could not be reserved or written. Each message names the flag (or what the
 /// viewer saves) and the path; a wrapped error is its [`std::error::Error::source`], so that `{:#}` (as the command
 /// line prints errors) shows `message: cause`.
@@ -170,47 +172,6 @@ fn unnamed_in(dir: &Path) -> Option<(std::fs::File, PathBuf)> {
     Some((file, proc_path))
 }
 
-/// The temporary files of the outputs not yet complete, for [`remove_pending`] on an interrupt.
-static PENDING: std::sync::Mutex<Vec<PathBuf>> = std::sync::Mutex::new(Vec::new());
-
-/// A temporary path listed in [`PENDING`] while it lives.
-struct Pending(PathBuf);
-
-impl Pending {
-    fn new(path: &Path) -> Self {
-        PENDING
-            .lock()
-            .unwrap_or_else(|e| e.into_inner())
-            .push(path.to_path_buf());
-        Self(path.to_path_buf())
-    }
-}
-
-impl Drop for Pending {
-    fn drop(&mut self) {
-        PENDING
-            .lock()
-            .unwrap_or_else(|e| e.into_inner())
-            .retain(|p| p != &self.0);
-    }
-}
-
-/// Removes the temporary file (or staging directory) of every output not yet complete (on SIGINT or SIGTERM);
-/// returns how many.
-pub fn remove_pending() -> usize {
-    let pending = PENDING.lock().unwrap_or_else(|e| e.into_inner());
-    pending
-        .iter()
-        .filter(|p| {
-            if p.is_dir() {
-                std::fs::remove_dir_all(p).is_ok()
-            } else {
-                std::fs::remove_file(p).is_ok()
-            }
-        })
-        .count()
-}
-
 /// An output directory written as a whole (`report --out`): its files are written into a hidden staging
 /// directory and moved into place only when all of them are, so an error or an interrupt leaves the directory as
 /// it was; a message names the directory, never the staging one. The staging directory is made inside an existing
@@ -227,6 +188,7 @@ pub struct AtomicDir {
 impl AtomicDir {
     /// Reserves `target` (a new path or a directory, a link to one included) by making its staging directory.
     pub fn reserve(target: &Path, flag: &str) -> Result<Self, OutputError> {
+        crate::interrupt::arm();
         let existed = target.exists();
         if existed && !target.is_dir() {
             return Err(OutputError::NotADirectory {
@@ -413,6 +375,7 @@ impl AtomicOutput {
     /// Reserves `target` with a named temporary file that keeps the target's extension, for writers that choose the
     /// format by it (a PNG encoder).
     pub fn reserve_named(target: &Path, flag: &str) -> Result<Self, OutputError> {
+        crate::interrupt::arm();
         let dir = directory_of(target);
         // Only a new path or a regular file is replaced: never a device, a FIFO, a directory or a link.
         if let Some(kind) = special_kind(target) {

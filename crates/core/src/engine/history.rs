@@ -301,17 +301,18 @@ pub fn write_run_csv<E>(
 }
 
 /// A run's time history as columns of numbers at full precision: the CSV's columns and values before rounding
-/// (an absent setpoint is NaN, the mission's leg a whole number).
+/// (an absent setpoint is NaN, the mission's leg a whole number). The columns lie one after the other in one
+/// buffer (column-major), so that a front end can hand the whole table over as one 2-D array without copying.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunTable {
-    /// The columns' names, in the CSV's order.
-    pub names: Vec<String>,
-    /// One vector per column, one value per output sample.
-    pub values: Vec<Vec<f64>>,
+    names: Vec<String>,
+    rows: usize,
+    values: Vec<f64>,
 }
 
-/// Rows per piece of a [`RunTable`] computed on one thread.
-const TABLE_CHUNK_ROWS: usize = 1024;
+/// Rows per piece of a [`RunTable`] computed on one thread: a piece's rows, computed one after the other into a
+/// row-major scratch buffer (88 columns × 256 rows: 176 KiB, in the core's cache), are then copied column by column.
+const TABLE_CHUNK_ROWS: usize = 256;
 
 impl RunTable {
     /// The table of `run`. Its rows are computed in pieces on threads (natively): each row's load columns take
@@ -319,22 +320,25 @@ impl RunTable {
     pub fn of(models: &FinnedModel, run: &RunResult) -> Self {
         let layout = Layout::of(models, run);
         let track = run.track();
-        let n = run.samples.len();
-        let mut values: Vec<Vec<f64>> = vec![vec![0.0; n]; layout.columns.len()];
+        let (rows, width) = (run.samples.len(), layout.columns.len());
+        let mut values = vec![0.0; rows * width];
         // Piece c of every column: the rows c·CHUNK … (c + 1)·CHUNK.
-        let mut pieces: Vec<Vec<&mut [f64]>> = (0..n.div_ceil(TABLE_CHUNK_ROWS)).map(|_| Vec::new()).collect();
-        for column in &mut values {
-            for (piece, rows) in pieces.iter_mut().zip(column.chunks_mut(TABLE_CHUNK_ROWS)) {
-                piece.push(rows);
+        let mut pieces: Vec<Vec<&mut [f64]>> = (0..rows.div_ceil(TABLE_CHUNK_ROWS)).map(|_| Vec::new()).collect();
+        for column in values.chunks_mut(rows.max(1)) {
+            for (piece, part) in pieces.iter_mut().zip(column.chunks_mut(TABLE_CHUNK_ROWS)) {
+                piece.push(part);
             }
         }
         let fill = |(c, mut columns): (usize, Vec<&mut [f64]>)| {
-            let mut row = Vec::with_capacity(columns.len());
-            for j in 0..columns.first().map_or(0, |rows| rows.len()) {
-                row.clear();
-                layout.row(models, run, track.as_deref(), c * TABLE_CHUNK_ROWS + j, &mut row);
-                for (column, value) in columns.iter_mut().zip(&row) {
-                    column[j] = *value;
+            let first = c * TABLE_CHUNK_ROWS;
+            let count = columns.first().map_or(0, |part| part.len());
+            let mut scratch = Vec::with_capacity(count * width);
+            for j in 0..count {
+                layout.row(models, run, track.as_deref(), first + j, &mut scratch);
+            }
+            for (k, column) in columns.iter_mut().enumerate() {
+                for (j, cell) in column.iter_mut().enumerate() {
+                    *cell = scratch[j * width + k];
                 }
             }
         };
@@ -347,13 +351,39 @@ impl RunTable {
         pieces.into_iter().enumerate().for_each(fill);
         Self {
             names: layout.columns.into_iter().map(|c| c.name).collect(),
+            rows,
             values,
         }
+    }
+
+    /// The columns' names, in the CSV's order.
+    pub fn names(&self) -> &[String] {
+        &self.names
+    }
+
+    /// The number of rows: one per output sample.
+    pub fn rows(&self) -> usize {
+        self.rows
+    }
+
+    /// Each column's name and values, in the CSV's order.
+    pub fn columns(&self) -> impl Iterator<Item = (&str, &[f64])> {
+        let rows = self.rows;
+        self.names
+            .iter()
+            .enumerate()
+            .map(move |(k, name)| (name.as_str(), &self.values[k * rows..(k + 1) * rows]))
+    }
+
+    /// The names and the buffer of the columns one after the other (column k is `values[k·rows .. (k+1)·rows]`),
+    /// without copying.
+    pub fn into_parts(self) -> (Vec<String>, usize, Vec<f64>) {
+        (self.names, self.rows, self.values)
     }
 
     /// The column `name`, if the run has it.
     pub fn column(&self, name: &str) -> Option<&[f64]> {
         let k = self.names.iter().position(|n| n == name)?;
-        Some(&self.values[k])
+        Some(&self.values[k * self.rows..(k + 1) * self.rows])
     }
 }

@@ -11,7 +11,7 @@
 //!   servo angles of rate-limited surfaces and the four autopilot integrators. Only the components in use steer
 //!   the step size, so a plain constant-rudder turn takes exactly the steps it took before the engine existed.
 
-pub mod autopilot;
+pub(crate) mod autopilot;
 pub mod current;
 mod dynamics;
 pub(crate) mod error;
@@ -22,28 +22,23 @@ pub mod program;
 mod result;
 pub(crate) mod sample;
 mod state;
-pub mod trajectory;
+pub(crate) mod trajectory;
 
-use crate::model::motion::{FinnedModel, ModelError};
+use crate::model::motion::FinnedModel;
 use crate::model::vehicle::Vehicle;
 
 use program::Maneuver;
 
+pub use autopilot::Gains;
 pub use dynamics::EXTRA_STATES;
 pub use error::RunError;
 pub use result::{track_of, EndedBy, FiredEvent, RunResult, TrackPoint};
 pub use sample::{RunSample, Setpoints, SAMPLE_BYTES};
-pub use state::RunState;
-
-/// Which models a maneuver needs: the erected one when the fin starts erected or any step deploys it; fails when
-/// a needed model's mass matrix is singular.
-pub fn models_for(vehicle: &Vehicle, maneuver: &Maneuver) -> Result<FinnedModel, ModelError> {
-    let deploys = maneuver.steps.iter().any(|s| s.dorsal.is_some());
-    FinnedModel::new(vehicle, deploys)
-}
+pub(crate) use state::RunState;
+pub use trajectory::Trajectory;
 
 /// Runs a maneuver on a vehicle, whole. `models` must describe `vehicle` (both fin states where the maneuver moves the
-/// fin: [`models_for`]); the front door ([`crate::simulator::Simulator`]) guarantees it.
+/// fin); the front door ([`crate::simulator::Simulator`]) guarantees it.
 pub(crate) fn run(vehicle: &Vehicle, models: &FinnedModel, maneuver: &Maneuver) -> Result<RunResult, RunError> {
     let mut state = RunState::start(vehicle, models, maneuver)?;
     state.advance(vehicle, models, maneuver, f64::INFINITY)?;

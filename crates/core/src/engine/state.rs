@@ -17,7 +17,7 @@ use super::error::RunError;
 use super::limits::MAX_RUN_BYTES;
 use super::program::{Maneuver, ProgramError, Trigger};
 use super::result::{EndedBy, FiredEvent, RunResult};
-use super::sample::{sample_buffer, RunSample, SAMPLE_BYTES};
+use super::sample::{RunSample, SAMPLE_BYTES};
 use super::trajectory::{illinois, Trajectory};
 use std::sync::Arc;
 
@@ -144,7 +144,7 @@ impl RunState {
             last_fire_s: 0.0,
             // Room for the samples a run of its whole duration takes, up to a run's memory bound (an event may end
             // it early).
-            samples: sample_buffer((sample_count + 1).min(MAX_RUN_BYTES as usize / SAMPLE_BYTES / 4)),
+            samples: Vec::with_capacity((sample_count + 1).min(MAX_RUN_BYTES as usize / SAMPLE_BYTES / 4)),
             next_sample: 1,
             trajectory: Trajectory::default(),
             events: Vec::new(),
@@ -192,21 +192,6 @@ impl RunState {
     /// How the run ended, once it has.
     pub fn ended_by(&self) -> Option<EndedBy> {
         self.ended_by
-    }
-
-    /// The output samples so far (without the final one a finished run adds at its end).
-    pub fn samples(&self) -> &[RunSample] {
-        &self.samples
-    }
-
-    /// The continuous solution so far.
-    pub fn trajectory(&self) -> &Trajectory {
-        &self.trajectory
-    }
-
-    /// The steps fired so far.
-    pub fn events(&self) -> &[FiredEvent] {
-        &self.events
     }
 
     /// Runs whole segments until the run has reached `until_s` (s) or ended (its duration, a stop step, a broach,

@@ -425,24 +425,6 @@ fn rms(values: impl Iterator<Item = f64>) -> f64 {
     (sum / n.max(1) as f64).sqrt()
 }
 
-/// One classical fourth-order Runge–Kutta step of size h (for real-time stepping at a fixed frame rate).
-pub fn rk4_step<const N: usize>(
-    mut f: impl FnMut(f64, &[f64; N]) -> [f64; N],
-    t: f64,
-    y: &[f64; N],
-    h: f64,
-) -> [f64; N] {
-    let k1 = f(t, y);
-    let k2 = f(t + 0.5 * h, &stage(y, h, &[(0.5, &k1)]));
-    let k3 = f(t + 0.5 * h, &stage(y, h, &[(0.5, &k2)]));
-    let k4 = f(t + h, &stage(y, h, &[(1.0, &k3)]));
-    stage(
-        y,
-        h,
-        &[(1.0 / 6.0, &k1), (1.0 / 3.0, &k2), (1.0 / 3.0, &k3), (1.0 / 6.0, &k4)],
-    )
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -592,22 +574,5 @@ mod tests {
         let IntegrationError::Diverged { time_s, state, .. } = err;
         assert!(time_s > 0.9 && time_s < 1.0, "{time_s}");
         assert!(state[0] > 10.0);
-    }
-
-    #[test]
-    fn rk4_is_fourth_order() {
-        let error = |h: f64| {
-            let mut y = [0.0, 1.0];
-            let steps = (1.0 / h).round() as usize;
-            for i in 0..steps {
-                y = rk4_step(oscillator, i as f64 * h, &y, h);
-            }
-            (y[0] - 1f64.sin()).abs()
-        };
-        let ratio = error(0.1) / error(0.05);
-        assert!(
-            ratio > 14.0 && ratio < 18.0,
-            "halving h should cut the error ~16×, got {ratio}"
-        );
     }
 }

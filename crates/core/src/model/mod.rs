@@ -2,18 +2,25 @@
 //!
 //! Nothing here does I/O, reads a clock or knows that a window, a file or a recording exists.
 
-pub mod added_mass;
-pub mod coefficients;
+pub(crate) mod added_mass;
+pub(crate) mod coefficients;
 pub(crate) mod consistency;
 pub mod conventions;
-pub mod fin;
+pub(crate) mod fin;
 pub mod forces;
 pub mod hull;
 pub mod inputs;
-pub mod integrate;
+pub(crate) mod integrate;
 pub mod motion;
 pub mod published;
 pub(crate) mod quadrature;
 pub mod table;
 pub mod validation;
 pub mod vehicle;
+
+pub use added_mass::AddedMass;
+pub use coefficients::{
+    Coefficients, ConvectiveAddedMass, CrossflowStrip, DorsalSurface, DragReductions, ParallelMidbody,
+};
+pub use fin::{LiftingSurface, TailFin};
+pub use integrate::{IntegrationError, Stats, Tolerances};

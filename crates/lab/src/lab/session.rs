@@ -12,10 +12,11 @@ use dorsal_core::analysis::trim::TrimError;
 use dorsal_core::engine::guidance::Guidance;
 use dorsal_core::engine::limits::MAX_DURATION_S;
 use dorsal_core::engine::program::{Maneuver, Step, Trigger};
-use dorsal_core::engine::{self, models_for, track_of, RunError, RunResult, RunSample, RunState, TrackPoint};
+use dorsal_core::engine::{self, track_of, RunError, RunResult, RunSample, TrackPoint};
 use dorsal_core::model::forces::ForceBreakdown;
 use dorsal_core::model::motion::{FinnedModel, Model, State};
-use dorsal_core::model::vehicle::Vehicle;
+use dorsal_core::model::vehicle::{Vehicle, VehicleError};
+use dorsal_core::{ResumableRun, Simulator};
 
 use super::choice::FREE_RUN_HORIZON_S;
 
@@ -25,6 +26,17 @@ pub const USER_STEP_LABEL: &str = "user";
 /// Commands closer together than this (s) and setting the same fields are merged into one step, so that a slider
 /// dragged while the run goes does not add a step per frame.
 pub const MERGE_WINDOW_S: f64 = 0.25;
+
+/// Why a session could not start or take a change: its vehicle (or the ghost's) is refused, or the run failed.
+#[derive(Debug, thiserror::Error)]
+pub enum SessionError {
+    /// A vehicle failed its checks (a field's range, the physical consistency).
+    #[error(transparent)]
+    Vehicle(#[from] VehicleError),
+    /// The program cannot run on the vehicle, or the run diverged.
+    #[error(transparent)]
+    Run(#[from] RunError),
+}
 
 /// What the ghost vehicle is.
 #[derive(Debug, Clone, PartialEq)]
@@ -41,98 +53,63 @@ pub enum GhostSpec {
 /// playhead on, never the whole program again.
 #[derive(Debug, Clone)]
 pub struct LabRun {
-    /// The vehicle.
-    pub vehicle: Vehicle,
-    /// Its models (erected and retracted when the program moves the fin).
-    pub models: FinnedModel,
-    /// The program it ran (the ghost's may leave out the fin commands).
-    pub maneuver: Maneuver,
-    /// The engine's result, kept up to date with `state`.
-    pub run: RunResult,
-    /// The engine's state, resumable.
-    state: RunState,
+    run: ResumableRun,
 }
 
 impl LabRun {
-    fn new(vehicle: Vehicle, maneuver: Maneuver) -> Result<Self, RunError> {
-        let models = models_for(&vehicle, &maneuver)?;
-        let mut state = RunState::start_resumable(&vehicle, &models, &maneuver)?;
-        state.advance(&vehicle, &models, &maneuver, f64::INFINITY)?;
-        let run = state.lent(&vehicle, &models, &maneuver);
+    fn new(vehicle: Vehicle, maneuver: Maneuver) -> Result<Self, SessionError> {
+        Self::on(&Simulator::new(vehicle)?, maneuver)
+    }
+
+    fn on(simulator: &Simulator, maneuver: Maneuver) -> Result<Self, SessionError> {
         Ok(Self {
-            vehicle,
-            models,
-            maneuver,
-            run,
-            state,
+            run: ResumableRun::new(simulator, &maneuver)?,
         })
     }
 
-    /// Runs a changed program (more or other steps after those that had fired by `at_s`, a longer duration):
-    /// from the engine's last checkpoint before the change when only the program's later steps or its duration
-    /// changed, else from t = 0. Either way the result is the changed program's, as if run in one go.
-    fn update(&mut self, maneuver: &Maneuver, at_s: f64) -> Result<(), RunError> {
-        let (a, b) = (&self.maneuver, maneuver);
-        let settings_kept = a.vehicle == b.vehicle
-            && a.dof == b.dof
-            && a.sample_rate_hz == b.sample_rate_hz
-            && a.tolerance == b.tolerance
-            && a.initial == b.initial
-            && a.autopilot == b.autopilot
-            && a.seabed_depth_m == b.seabed_depth_m
-            && a.current == b.current;
-        // The models serve the new program unless it moves a fin the old one never moved ([`models_for`]).
-        let moves = |m: &Maneuver| m.steps.iter().any(|s| s.dorsal.is_some());
-        let models_kept = moves(&self.maneuver) || !moves(maneuver);
-        if !(settings_kept && models_kept) {
-            *self = Self::new(self.vehicle.clone(), maneuver.clone())?;
-            return Ok(());
-        }
-        let kept = self
-            .maneuver
-            .steps
-            .iter()
-            .zip(&maneuver.steps)
-            .take_while(|(a, b)| a == b)
-            .count();
-        // The result lent to the views comes back to the state, which goes on (or back) and lends it again, even
-        // when the run fails part-way (the views then show how far it got).
-        self.state.reclaim(&mut self.run);
-        // Only the duration changed: the run goes on from its end (its last step, as one run would).
-        if kept != maneuver.steps.len() || kept != self.maneuver.steps.len() {
-            self.state.rewind(at_s, kept);
-        }
-        self.maneuver.clone_from(maneuver);
-        let advanced = self
-            .state
-            .advance(&self.vehicle, &self.models, &self.maneuver, f64::INFINITY);
-        self.state
-            .lend(&self.vehicle, &self.models, &self.maneuver, &mut self.run);
-        advanced
+    /// The vehicle.
+    pub fn vehicle(&self) -> &Vehicle {
+        self.run.simulator().vehicle()
+    }
+
+    /// Its models (the fin retracted and erected).
+    pub fn models(&self) -> &FinnedModel {
+        self.run.simulator().models()
+    }
+
+    /// The program it ran (the ghost's may leave out the fin commands).
+    pub fn maneuver(&self) -> &Maneuver {
+        self.run.maneuver()
+    }
+
+    /// The engine's result of the program as it stands.
+    pub fn run(&self) -> &RunResult {
+        self.run.result()
     }
 
     /// The sample shown at `t_s`: the state interpolated on the dense output, the controls, setpoints and fin of
     /// the last output sample at or before it.
     pub fn sample_at(&self, t_s: f64) -> RunSample {
-        self.run.sample_at(t_s)
+        self.run().sample_at(t_s)
     }
 
     /// The force breakdown at `t_s`.
     pub fn forces_at(&self, t_s: f64) -> ForceBreakdown {
         let s = self.sample_at(t_s);
-        self.models.forces(&s.state, &s.actual, s.fin_fraction)
+        self.models().forces(&s.state, &s.actual, s.fin_fraction)
     }
 
     /// The output samples up to `t_s` (for plots and the trail).
     pub fn samples_until(&self, t_s: f64) -> &[RunSample] {
-        let n = self.run.samples.partition_point(|s| s.time_s <= t_s + 1e-12);
-        &self.run.samples[..n.max(1)]
+        let samples = &self.run().samples;
+        let n = samples.partition_point(|s| s.time_s <= t_s + 1e-12);
+        &samples[..n.max(1)]
     }
 
     /// Where the vehicle is on its mission's path at `t_s`: the leg (the engine's switching rule replayed up to
     /// then) and the errors on it; `None` without a mission.
     pub fn track_at(&self, t_s: f64) -> Option<TrackPoint> {
-        let (waypoints, guidance) = self.maneuver.mission()?;
+        let (waypoints, guidance) = self.maneuver().mission()?;
         let now = self.sample_at(t_s).state.position_m;
         let points = self
             .samples_until(t_s)
@@ -144,7 +121,7 @@ impl LabRun {
 
     /// The water's velocity at the vehicle at `t_s` (earth frame, NED, m/s): zero in still water.
     pub fn current_at(&self, t_s: f64) -> nalgebra::Vector3<f64> {
-        self.run.current_at(&self.sample_at(t_s))
+        self.run().current_at(&self.sample_at(t_s))
     }
 
     /// The earth positions of the path up to `t_s`, ending at the state then (m).
@@ -219,9 +196,9 @@ impl Session {
         maneuver: Maneuver,
         open_ended: bool,
         ghost: Option<GhostSpec>,
-    ) -> Result<Self, RunError> {
+    ) -> Result<Self, SessionError> {
         let main = LabRun::new(vehicle, maneuver.clone())?;
-        let stability = StabilityPair::of(&main.vehicle);
+        let stability = StabilityPair::of(main.vehicle());
         let mut session = Self {
             maneuver,
             main,
@@ -235,45 +212,42 @@ impl Session {
         Ok(session)
     }
 
-    /// The ghost's vehicle and program for the current program.
-    fn ghost_inputs(&self) -> Option<(Vehicle, Maneuver)> {
-        match self.ghost_spec.as_ref()? {
-            GhostSpec::WithoutFin => {
-                let mut vehicle = self.main.vehicle.clone();
-                vehicle.dorsal_fin.deployed = false;
-                Some((vehicle, self.maneuver.without_fin_commands()))
-            }
-            GhostSpec::Vehicle(v) => Some(((**v).clone(), self.maneuver.clone())),
-            GhostSpec::Guidance(g) => Some((
-                self.main.vehicle.clone(),
-                Maneuver {
-                    guidance: Some(*g),
-                    ..self.maneuver.clone()
-                },
-            )),
+    /// The ghost's program for the current program.
+    fn ghost_program(&self) -> Option<Maneuver> {
+        Some(match self.ghost_spec.as_ref()? {
+            GhostSpec::WithoutFin => self.maneuver.without_fin_commands(),
+            GhostSpec::Vehicle(_) => self.maneuver.clone(),
+            GhostSpec::Guidance(g) => Maneuver {
+                guidance: Some(*g),
+                ..self.maneuver.clone()
+            },
+        })
+    }
+
+    /// The ghost's simulator: the main one's (its fin retracted for [`GhostSpec::WithoutFin`], the models shared)
+    /// or another vehicle's.
+    fn ghost_simulator(&self) -> Option<Result<Simulator, VehicleError>> {
+        let main = self.main.run.simulator();
+        Some(match self.ghost_spec.as_ref()? {
+            GhostSpec::WithoutFin => main.with_fin_deployed(false),
+            GhostSpec::Vehicle(v) => Simulator::new((**v).clone()),
+            GhostSpec::Guidance(_) => Ok(main.clone()),
+        })
+    }
+
+    fn run_ghost(&self) -> Result<Option<LabRun>, SessionError> {
+        match (self.ghost_simulator(), self.ghost_program()) {
+            (Some(simulator), Some(maneuver)) => Ok(Some(LabRun::on(&simulator?, maneuver)?)),
+            _ => Ok(None),
         }
-    }
-
-    fn run_ghost(&self) -> Result<Option<LabRun>, RunError> {
-        self.ghost_inputs().map(|(v, m)| LabRun::new(v, m)).transpose()
-    }
-
-    /// Runs the program again on both vehicles from scratch (after a change of vehicle).
-    fn rerun(&mut self) -> Result<(), RunError> {
-        let main = LabRun::new(self.main.vehicle.clone(), self.maneuver.clone())?;
-        self.main = main;
-        self.ghost = self.run_ghost()?;
-        self.time_s = self.time_s.min(self.end_time_s());
-        Ok(())
     }
 
     /// Runs the changed program (a command at `at_s`, a longer horizon) on both vehicles, each resumed from its
     /// last checkpoint before the change.
     fn resume(&mut self, at_s: f64) -> Result<(), RunError> {
-        self.main.update(&self.maneuver, at_s)?;
-        let ghost_program = self.ghost_inputs().map(|(_, maneuver)| maneuver);
-        if let (Some(ghost), Some(maneuver)) = (self.ghost.as_mut(), ghost_program) {
-            ghost.update(&maneuver, at_s)?;
+        self.main.run.update(&self.maneuver, at_s)?;
+        if let (Some(maneuver), Some(ghost)) = (self.ghost_program(), self.ghost.as_mut()) {
+            ghost.run.update(&maneuver, at_s)?;
         }
         self.time_s = self.time_s.min(self.end_time_s());
         Ok(())
@@ -281,8 +255,8 @@ impl Session {
 
     /// When the shown run ends (s): the earlier of the two vehicles' ends.
     pub fn end_time_s(&self) -> f64 {
-        let main = self.main.run.end_time_s;
-        self.ghost.as_ref().map_or(main, |g| main.min(g.run.end_time_s))
+        let main = self.main.run().end_time_s;
+        self.ghost.as_ref().map_or(main, |g| main.min(g.run().end_time_s))
     }
 
     /// Whether the playhead has reached the end of a maneuver that does not go on.
@@ -293,11 +267,11 @@ impl Session {
     /// Moves the playhead on by `dt_s` of simulated time, extending an open-ended run ahead of it.
     pub fn advance(&mut self, dt_s: f64) -> Result<(), RunError> {
         let target = self.time_s + dt_s.max(0.0);
-        let ran_out = self.main.run.ended_by == engine::EndedBy::Duration
+        let ran_out = self.main.run().ended_by == engine::EndedBy::Duration
             && self
                 .ghost
                 .as_ref()
-                .is_none_or(|g| g.run.ended_by == engine::EndedBy::Duration);
+                .is_none_or(|g| g.run().ended_by == engine::EndedBy::Duration);
         if self.open_ended && ran_out && target > self.maneuver.duration_s - 0.2 * FREE_RUN_HORIZON_S {
             let extended = (target + FREE_RUN_HORIZON_S).min(MAX_DURATION_S);
             if extended > self.maneuver.duration_s {
@@ -321,7 +295,7 @@ impl Session {
         let now = self.time_s;
         let fired = self
             .main
-            .run
+            .run()
             .events
             .iter()
             .filter(|e| e.time_s <= now + 1e-9)
@@ -354,18 +328,23 @@ impl Session {
 
     /// Replaces the vehicle (a new fin geometry, another preset): the program so far runs again on it, as if the
     /// vehicle had always been so.
-    pub fn set_vehicle(&mut self, vehicle: Vehicle) -> Result<(), RunError> {
-        let previous = std::mem::replace(&mut self.main.vehicle, vehicle);
-        if let Err(e) = self.rerun() {
-            self.main.vehicle = previous;
-            return Err(e);
+    pub fn set_vehicle(&mut self, vehicle: Vehicle) -> Result<(), SessionError> {
+        let main = LabRun::new(vehicle, self.maneuver.clone())?;
+        let previous = std::mem::replace(&mut self.main, main);
+        match self.run_ghost() {
+            Ok(ghost) => self.ghost = ghost,
+            Err(e) => {
+                self.main = previous;
+                return Err(e);
+            }
         }
-        self.stability = StabilityPair::of(&self.main.vehicle);
+        self.time_s = self.time_s.min(self.end_time_s());
+        self.stability = StabilityPair::of(self.main.vehicle());
         Ok(())
     }
 
     /// Turns the ghost on (or changes it) or off.
-    pub fn set_ghost(&mut self, ghost: Option<GhostSpec>) -> Result<(), RunError> {
+    pub fn set_ghost(&mut self, ghost: Option<GhostSpec>) -> Result<(), SessionError> {
         self.ghost_spec = ghost;
         self.ghost = self.run_ghost()?;
         self.time_s = self.time_s.min(self.end_time_s());

@@ -188,7 +188,7 @@ fn maneuver_picker(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabV
 
 fn commands(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabView, actions: &mut Actions) {
     ui.strong("Commands (at the playhead)");
-    let limit = view.session.main.vehicle.limits.max_rudder_deg;
+    let limit = view.session.main.vehicle().limits.max_rudder_deg;
     if ui
         .add(egui::Slider::new(&mut settings.rudder_deg, -limit..=limit).text("rudder (deg)"))
         .changed()

@@ -59,7 +59,7 @@ fn diagram(ui: &mut egui::Ui, settings: &ViewerSettings, view: &LabView, size: e
     let run = &view.session.main;
     let t = view.session.time_s;
     let sample = run.sample_at(t);
-    let model = run.models.nearest(sample.fin_fraction);
+    let model = run.models().nearest(sample.fin_fraction);
     let forces = run.forces_at(t);
     let plan = plan_forces(model, &forces, &settings.visible_forces);
     let (response, painter) = ui.allocate_painter(size, egui::Sense::hover());

@@ -41,11 +41,11 @@ fn ocean_readout(ui: &mut egui::Ui, run: &LabRun, t_s: f64) {
             ui.label(format!("vertical {} m/s (down +)", signed(c.z, 2)));
         }
         let sample = run.sample_at(t_s);
-        ui.label(format!("crab {}°", signed(run.run.crab_rad(&sample).to_degrees(), 1)));
-    } else if run.maneuver.current.is_some() {
+        ui.label(format!("crab {}°", signed(run.run().crab_rad(&sample).to_degrees(), 1)));
+    } else if run.maneuver().current.is_some() {
         ui.strong("current 0.00 m/s");
     }
-    if let (Some(p), Some((waypoints, _))) = (run.track_at(t_s), run.maneuver.mission()) {
+    if let (Some(p), Some((waypoints, _))) = (run.track_at(t_s), run.maneuver().mission()) {
         ui.label(format!("leg {} of {}", p.leg + 1, waypoints.len() - 1));
         ui.strong(format!("cross-track {} m", signed(p.errors.cross_m, 2)));
     }

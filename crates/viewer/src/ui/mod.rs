@@ -117,7 +117,7 @@ fn shortcuts(ctx: &egui::Context, settings: &mut ViewerSettings, view: &LabView,
             actions.pick = true;
         }
     }
-    let limit = view.session.main.vehicle.limits.max_rudder_deg;
+    let limit = view.session.main.vehicle().limits.max_rudder_deg;
     for (key, delta) in [(Key::ArrowLeft, -1.0), (Key::ArrowRight, 1.0)] {
         // Every press counts, however many arrive in one frame (a slow frame on a CPU renderer).
         let presses = ctx.input(|i| i.num_presses(key));

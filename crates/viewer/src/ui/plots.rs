@@ -88,7 +88,7 @@ fn points(run: &LabRun, t_s: f64, value: impl Fn(usize, &RunSample) -> Option<f6
 fn lines(run: &LabRun, t_s: f64, series: Series) -> (Vec<[f64; 2]>, Vec<[f64; 2]>) {
     if series.name == CROSS_TRACK {
         // The leg of each sample by the engine's rule; the playhead's point (index past the samples) from its own.
-        let track = run.run.track().unwrap_or_default();
+        let track = run.run().track().unwrap_or_default();
         let now = run.track_at(t_s).map(|p| p.errors.cross_m);
         let until = run.samples_until(t_s).len();
         let cross = |i: usize, _: &RunSample| {
@@ -227,7 +227,7 @@ fn timeline(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabView, ac
             format!(
                 "ends at {} s ({})",
                 dorsal_core::format::fixed(end, 2),
-                session.main.run.ended_by.key()
+                session.main.run().ended_by.key()
             )
         };
         ui.label(format!("{state} · {plan}"));

@@ -112,7 +112,7 @@ impl Lab {
     }
 
     fn vehicle_changed(&mut self) {
-        self.coefficients = coefficient_table(self.session.main.models.nearest(1.0));
+        self.coefficients = coefficient_table(self.session.main.models().nearest(1.0));
         self.prediction = self.settings.predict(&self.base);
         self.metrics_time_s = f64::NEG_INFINITY;
     }
@@ -154,7 +154,7 @@ impl Lab {
         }
         if actions.ghost_changed {
             self.ghost_override = None;
-            let ghost = ghost_spec(&self.settings, &self.session.main.vehicle, None)?;
+            let ghost = ghost_spec(&self.settings, self.session.main.vehicle(), None)?;
             self.session.set_ghost(ghost)?;
         }
         let turns_fin = actions.commands.iter().any(|c| c.dorsal_angle_deg.is_some());
@@ -348,7 +348,7 @@ impl Lab {
         self.metrics_time_s = t;
         let standard = matches!(self.source, Source::Picker) && !self.session.maneuver.name.ends_with("then free run");
         let choice = standard.then_some(&self.settings.choice);
-        self.metrics = live_metrics(choice, &self.session.main.run, t);
+        self.metrics = live_metrics(choice, self.session.main.run(), t);
     }
 
     /// The settings for the panels to edit, beside what they show.
@@ -376,7 +376,7 @@ impl Lab {
         let t = self.session.time_s;
         let main = &self.session.main;
         let sample = main.sample_at(t);
-        let model = main.models.nearest(sample.fin_fraction);
+        let model = main.models().nearest(sample.fin_fraction);
         let forces = main.forces_at(t);
         let trail = main.trail_until(t);
         let ghost = self
@@ -384,11 +384,11 @@ impl Lab {
             .ghost
             .as_ref()
             .map(|g| (g, g.sample_at(t), g.trail_until(t)));
-        let waypoints = main.run.waypoints_m();
+        let waypoints = main.run().waypoints_m();
         let current = main.current_at(t);
-        let ocean = (!waypoints.is_empty() || main.maneuver.current.is_some()).then(|| OceanInput {
+        let ocean = (!waypoints.is_empty() || main.maneuver().current.is_some()).then(|| OceanInput {
             waypoints: &waypoints,
-            acceptance_radius_m: main.maneuver.mission().map_or(0.0, |(_, g)| g.acceptance_radius_m),
+            acceptance_radius_m: main.maneuver().mission().map_or(0.0, |(_, g)| g.acceptance_radius_m),
             leg: main.track_at(t).map(|p| p.leg),
             current_m_s: current.into(),
             time_s: t,
@@ -409,7 +409,7 @@ impl Lab {
             camera,
             aspect,
             ghost: ghost.as_ref().map(|(g, s, trail)| GhostInput {
-                model: g.models.nearest(s.fin_fraction),
+                model: g.models().nearest(s.fin_fraction),
                 state: &s.state,
                 controls: &s.actual,
                 dorsal_deploy: s.fin_fraction as f32,
@@ -431,7 +431,7 @@ impl Lab {
     /// The vehicle's time history up to the playhead, as the CSV of `dorsal run --csv`.
     pub fn history_csv(&self) -> String {
         let main = &self.session.main;
-        run_csv(&main.models, &main.run.until(self.session.time_s))
+        run_csv(main.models(), &main.run().until(self.session.time_s))
     }
 }
 

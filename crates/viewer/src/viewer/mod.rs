@@ -257,7 +257,7 @@ impl App {
             config: c.config,
             painter,
             egui_state,
-            hull: self.lab.session.main.vehicle.hull.clone(),
+            hull: self.lab.session.main.vehicle().hull.clone(),
         });
     }
 
@@ -464,7 +464,7 @@ impl App {
         if std::mem::take(&mut actions.open_picker) {
             platform::ask_open();
         }
-        let hull = &self.lab.session.main.vehicle.hull;
+        let hull = &self.lab.session.main.vehicle().hull;
         if *hull != g.hull {
             g.painter.scene.set_hull(&g.gpu.device, hull);
             g.hull = hull.clone();

@@ -78,10 +78,10 @@ pub fn save_recording(session: &Session, maneuver_file: &str, name: &str) -> Res
     let rec = rerun::RecordingStreamBuilder::new("dorsal")
         .with_blueprint(rerun::blueprint::Blueprint::auto())
         .save(out.temp_path())?;
-    let ghost = session.ghost.as_ref().map(|g| (&g.models, &g.run));
+    let ghost = session.ghost.as_ref().map(|g| (g.models(), g.run()));
     dorsal_outputs::record::log_session(
         &rec,
-        (&session.main.models, &session.main.run),
+        (session.main.models(), session.main.run()),
         ghost,
         session.time_s,
         maneuver_file,

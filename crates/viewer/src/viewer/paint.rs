@@ -209,7 +209,7 @@ impl LabPainter {
         lab: &Lab,
     ) -> Self {
         let device = &gpu.device;
-        let hull = &lab.session.main.vehicle.hull;
+        let hull = &lab.session.main.vehicle().hull;
         let scene_format = if format.is_srgb() || other_view {
             format.add_srgb_suffix()
         } else {

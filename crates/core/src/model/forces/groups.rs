@@ -19,15 +19,52 @@ pub const GROUP_NAMES: [&str; 8] = [
     "hydrostatics",
 ];
 
-/// Each group's wrench: the sum of its families'.
-pub fn grouped(breakdown: &ForceBreakdown) -> Vec<(&'static str, Wrench)> {
-    GROUP_NAMES
-        .iter()
-        .map(|name| {
-            let families = Family::ALL.into_iter().filter(|f| f.group() == *name);
-            (*name, families.map(|f| breakdown.get(f)).sum())
-        })
-        .collect()
+/// Each group's wrench: the sum of its families', added in [`Family::ALL`]'s order.
+pub fn grouped(breakdown: &ForceBreakdown) -> [(&'static str, Wrench); GROUP_NAMES.len()] {
+    let mut sums = [Wrench::zeros(); GROUP_NAMES.len()];
+    for (f, wrench) in breakdown.wrenches.iter().enumerate() {
+        sums[GROUP_OF[f]] += wrench;
+    }
+    std::array::from_fn(|g| (GROUP_NAMES[g], sums[g]))
+}
+
+/// The place of each family's group in [`GROUP_NAMES`], in [`Family::ALL`]'s order.
+const GROUP_OF: [usize; Family::COUNT] = {
+    let mut table = [0; Family::COUNT];
+    let mut f = 0;
+    while f < Family::COUNT {
+        table[f] = group_index(Family::ALL[f]);
+        f += 1;
+    }
+    table
+};
+
+/// The place of `family`'s group in [`GROUP_NAMES`].
+const fn group_index(family: Family) -> usize {
+    let group = family.group().as_bytes();
+    let mut g = 0;
+    while g < GROUP_NAMES.len() {
+        if same(GROUP_NAMES[g].as_bytes(), group) {
+            return g;
+        }
+        g += 1;
+    }
+    panic!("a family's group is one of GROUP_NAMES")
+}
+
+/// Whether two byte strings are equal (in a `const fn`).
+const fn same(a: &[u8], b: &[u8]) -> bool {
+    if a.len() != b.len() {
+        return false;
+    }
+    let mut i = 0;
+    while i < a.len() {
+        if a[i] != b[i] {
+            return false;
+        }
+        i += 1;
+    }
+    true
 }
 
 #[cfg(test)]

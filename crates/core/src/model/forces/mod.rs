@@ -134,7 +134,7 @@ impl Family {
 
     /// Its group of the thesis's free-body diagrams (one of [`groups::GROUP_NAMES`]): the CSV's load columns, the
     /// balance, the report.
-    pub fn group(self) -> &'static str {
+    pub const fn group(self) -> &'static str {
         match self {
             Family::Gyroscopic => "gyroscopic",
             Family::AddedMass | Family::BodyLift => "hydrodynamic",
