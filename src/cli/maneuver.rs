@@ -100,7 +100,7 @@ impl OutputArgs {
 }
 
 /// The subcommand of each maneuver of the catalogue, in its order: `dorsal KEY` and its description; its flags
-/// are built when it is invoked ([`maneuver_flags`]).
+/// are built when it is invoked (`maneuver_flags`).
 pub fn commands() -> Vec<Command> {
     Standard::KEYS
         .iter()

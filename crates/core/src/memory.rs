@@ -5,9 +5,11 @@
 //! 3,251 samples, 780 KiB; an hour: 43 MB), written once from start to end. Each 4 KiB page of a fresh buffer
 //! costs a page fault on its first write, about 2.5 µs on the CI's virtual machines, which made a short command's
 //! run a third slower than the engine's work (`docs/performance.md`). A 2 MiB huge page costs one fault and its
-//! zeroing, about 0.1 ms: less than 50 small pages.
+//! zeroing, about 0.1 ms: less than 50 small pages. A process that runs many maneuvers (a sweep, a Python session,
+//! the lab) reuses its freed large buffers, already backed, as the system allocator reuses its heap.
 
 use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::Mutex;
 
 /// An allocation of this many bytes or more is a large one ([`HugePageAllocator`]): more than the 50 small pages
 /// whose faults cost what one huge page does.
@@ -16,10 +18,44 @@ const LARGE_BYTES: usize = 256 << 10;
 /// The size and alignment of a huge page (x86-64 and AArch64 Linux).
 const HUGE_PAGE_BYTES: usize = 2 << 20;
 
+/// How many freed large buffers are kept for reuse: a few runs in flight on each core.
+const KEPT_BUFFERS: usize = 8;
+
+/// The most bytes the kept buffers hold in all: a few hour-long runs (43 MB of samples at 50 Hz).
+const KEPT_BYTES: usize = 128 << 20;
+
+/// The freed large buffers kept for reuse: (address, size in bytes), a size of 0 for an empty slot. The lock is
+/// never held while allocating.
+static KEPT: Mutex<[(usize, usize); KEPT_BUFFERS]> = Mutex::new([(0, 0); KEPT_BUFFERS]);
+
+/// A kept buffer of exactly `size` bytes, taken from the kept ones.
+fn take_kept(size: usize) -> Option<*mut u8> {
+    let mut kept = KEPT.lock().unwrap_or_else(|e| e.into_inner());
+    let slot = kept.iter_mut().find(|(_, s)| *s == size)?;
+    let (address, _) = std::mem::take(slot);
+    Some(address as *mut u8)
+}
+
+/// Keeps the freed buffer `ptr` of `size` bytes for reuse, where a slot and the byte budget allow.
+fn keep(ptr: *mut u8, size: usize) -> bool {
+    let mut kept = KEPT.lock().unwrap_or_else(|e| e.into_inner());
+    let held: usize = kept.iter().map(|(_, s)| s).sum();
+    if held + size > KEPT_BYTES {
+        return false;
+    }
+    let Some(slot) = kept.iter_mut().find(|(_, s)| *s == 0) else {
+        return false;
+    };
+    *slot = (ptr as usize, size);
+    true
+}
+
 /// The system allocator, except that (on Linux) an allocation of 256 KiB or more is rounded up to whole 2 MiB
 /// huge pages, aligned to one, and advised to be backed by transparent huge pages (`madvise(MADV_HUGEPAGE)`) before
 /// it is first written. Where the system has transparent huge pages off, the advice does nothing and the
-/// allocation is the system's, aligned. Elsewhere it is the system allocator.
+/// allocation is the system's, aligned. A freed large buffer is kept for the next one of its size (up to
+/// `KEPT_BUFFERS` of them, `KEPT_BYTES` in all), so that a process running maneuver after maneuver touches fresh
+/// memory only for its first. Elsewhere it is the system allocator.
 pub struct HugePageAllocator;
 
 /// The layout a large allocation is made with: whole huge pages, aligned to one.
@@ -51,6 +87,11 @@ unsafe impl GlobalAlloc for HugePageAllocator {
         let Some(large) = large_layout(layout) else {
             return unsafe { System.alloc(layout) };
         };
+        if large.align() == HUGE_PAGE_BYTES {
+            if let Some(kept) = take_kept(large.size()) {
+                return kept;
+            }
+        }
         let start = unsafe { System.alloc(large) };
         if !start.is_null() {
             advise_huge_pages(start, large.size());
@@ -71,7 +112,12 @@ unsafe impl GlobalAlloc for HugePageAllocator {
     }
 
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, large_layout(layout).unwrap_or(layout)) }
+        let Some(large) = large_layout(layout) else {
+            return unsafe { System.dealloc(ptr, layout) };
+        };
+        if large.align() != HUGE_PAGE_BYTES || !keep(ptr, large.size()) {
+            unsafe { System.dealloc(ptr, large) }
+        }
     }
 
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
@@ -140,6 +186,15 @@ mod tests {
                 size = new_size;
             }
             a.dealloc(p, Layout::from_size_align(size, 8).unwrap());
+            // A freed buffer of one huge page is the next one's, already backed.
+            let one = Layout::from_size_align(780 << 10, 8).unwrap();
+            let first = a.alloc(one);
+            a.dealloc(first, one);
+            let second = a.alloc(one);
+            if cfg!(target_os = "linux") {
+                assert_eq!(first, second);
+            }
+            a.dealloc(second, one);
         }
     }
 }

@@ -250,9 +250,6 @@ impl ResumableRun {
     /// seabed, the current) or the program erects the fin where the old one never did.
     /// A changed program that is not valid (a field, the vehicle's limits) is refused, the run left as it was.
     pub fn update(&mut self, maneuver: &Maneuver, at_s: f64) -> Result<(), RunError> {
-        let limits = &self.simulator.vehicle().limits;
-        maneuver.validate()?;
-        maneuver.check_limits(limits.max_rudder_deg, limits.max_dorsal_angle_deg)?;
         let (a, b) = (&self.maneuver, maneuver);
         let settings_kept = a.vehicle == b.vehicle
             && a.dof == b.dof
@@ -266,11 +263,20 @@ impl ResumableRun {
         // (the engine's start sets it only for a program that erects the fin at some time).
         let erects = |m: &Maneuver| m.steps.iter().any(|s| s.dorsal.is_some());
         let fin_kept = erects(a) || !erects(b);
+        // The steps kept were checked in the program before (the same settings, no longer a duration).
+        let kept = a.steps.iter().zip(&b.steps).take_while(|(a, b)| a == b).count();
+        let checked = if settings_kept && b.duration_s >= a.duration_s {
+            kept
+        } else {
+            0
+        };
+        let limits = &self.simulator.vehicle().limits;
+        b.validate_from(checked)?;
+        b.check_limits_from(checked, limits.max_rudder_deg, limits.max_dorsal_angle_deg)?;
         if !(settings_kept && fin_kept) {
             *self = Self::new(&self.simulator, maneuver)?;
             return Ok(());
         }
-        let kept = a.steps.iter().zip(&b.steps).take_while(|(a, b)| a == b).count();
         // The result lent comes back to the state, which goes on (or back) and lends it again, even when the run
         // fails part-way.
         self.state.reclaim(&mut self.result);

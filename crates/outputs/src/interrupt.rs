@@ -11,7 +11,7 @@ use std::sync::Once;
 static ENABLED: AtomicBool = AtomicBool::new(false);
 
 /// Asks for clean interrupts in this program (the command line does; a library's host, such as Python, keeps its
-/// own handling of signals). Nothing is installed yet: [`arm`] does it when the first output is reserved, so a
+/// own handling of signals). Nothing is installed yet: `arm` does it when the first output is reserved, so a
 /// command that writes no file (`--json` to standard output, `--version`) starts no thread.
 pub fn enable() {
     ENABLED.store(true, Ordering::Relaxed);

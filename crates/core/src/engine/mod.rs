@@ -1,7 +1,7 @@
 //! The maneuver engine: one general run of a [`Maneuver`] (command program + events + autopilots + actuators) on
 //! the model, giving one [`RunResult`] that metrics, CSV, recordings, the report and the viewer all read.
 //!
-//! * The integrator (adaptive Dormand–Prince, [`crate::model::integrate`]) runs in segments between
+//! * The integrator (adaptive Dormand–Prince, `model::integrate`) runs in segments between
 //!   discontinuities: a program step, a time trigger, the end of a fin deployment. Each segment restarts the
 //!   integrator (no first-same-as-last reuse across a discontinuity).
 //! * State triggers (heading change, pitch, depth, yaw or pitch rate crossing a value, yaw rate steady) and the

@@ -666,14 +666,26 @@ impl Maneuver {
     /// Checks every number and the order of the time triggers, naming the first field that fails. Control
     /// angles are checked against the vehicle's limits by [`Maneuver::check_limits`].
     pub fn validate(&self) -> Result<(), ProgramError> {
+        self.validate_from(0)
+    }
+
+    /// [`Maneuver::validate`] of a program whose first `first` steps were valid in a program with the same
+    /// settings and no longer a duration (a program changed as it plays): its settings and its later steps, the
+    /// first of them after the earlier steps' last time trigger.
+    pub fn validate_from(&self, first: usize) -> Result<(), ProgramError> {
         self.validate_settings()?;
         self.autopilot.gains.validate()?;
         self.check_memory()?;
         if self.steps.len() > MAX_STEPS {
             return Err(bad("step", format!("{} steps: at most {MAX_STEPS}", self.steps.len())));
         }
-        let mut last_time_s = 0.0;
-        for (i, step) in self.steps.iter().enumerate() {
+        let first = first.min(self.steps.len());
+        let mut last_time_s = self.steps[..first].iter().fold(0.0, |last, s| match s.when {
+            Trigger::TimeS(t) => t,
+            Trigger::AfterS(t) => last + t,
+            _ => last,
+        });
+        for (i, step) in self.steps.iter().enumerate().skip(first) {
             self.validate_trigger(i, step, &mut last_time_s)?;
             self.validate_commands(i, step)?;
         }
@@ -814,7 +826,17 @@ impl Maneuver {
 
     /// Checks the program's control angles against the vehicle's limits.
     pub fn check_limits(&self, max_rudder_deg: f64, max_dorsal_deg: f64) -> Result<(), ProgramError> {
-        for (i, step) in self.steps.iter().enumerate() {
+        self.check_limits_from(0, max_rudder_deg, max_dorsal_deg)
+    }
+
+    /// [`Maneuver::check_limits`] of the steps from `first` on.
+    pub fn check_limits_from(
+        &self,
+        first: usize,
+        max_rudder_deg: f64,
+        max_dorsal_deg: f64,
+    ) -> Result<(), ProgramError> {
+        for (i, step) in self.steps.iter().enumerate().skip(first) {
             for (name, value, limit, field) in [
                 (
                     "rudder_deg",
