@@ -359,8 +359,27 @@ fn python(c: &mut Criterion) {
     group.finish();
 }
 
+/// The towing tank: a PMM test of 5 cycles (1,000 readings, their first harmonic, the trims and the model's
+/// derivatives it is compared with), and a static drift sweep of 21 conditions.
+fn tank(c: &mut Criterion) {
+    use dorsal::tank::{run_tank, TankSpec, TankTest};
+    let model = Model::new(&Vehicle::default_remus()).unwrap();
+    let pmm = TankSpec {
+        cycles: 5,
+        ..TankSpec::new(TankTest::PureYaw)
+    };
+    c.bench_function("tank_pure_yaw_5_cycles", |b| {
+        b.iter(|| run_tank(black_box(&model), &pmm).unwrap())
+    });
+    let drift = TankSpec::new(TankTest::StaticDrift);
+    c.bench_function("tank_static_drift_21_points", |b| {
+        b.iter(|| run_tank(black_box(&model), &drift).unwrap())
+    });
+}
+
 criterion_group!(
     benches,
+    tank,
     python,
     lab_session,
     rhs,

@@ -41,8 +41,9 @@ const LAYERS: &[(&str, u8)] = &[
     // the model's linear analysis, and the run-time
     ("analysis", 2),
     ("engine", 2),
-    // the front door
+    // the front door, and the towing tank (the model's loads at prescribed motions, against its analysis)
     ("simulator", 3),
+    ("tank", 3),
     // the standard maneuvers
     ("maneuvers", 4),
     // studies of many runs
@@ -78,6 +79,7 @@ const CRATES: &[(&str, &[&str])] = &[
             "analysis",
             "engine",
             "simulator",
+            "tank",
             "maneuvers",
             "studies",
         ],

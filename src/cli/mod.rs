@@ -12,6 +12,7 @@ pub mod sensitivity;
 pub mod stability;
 pub mod stdout;
 pub mod sweep;
+pub mod tank;
 pub mod uncertainty;
 #[cfg(feature = "viewer")]
 pub mod view;
@@ -38,6 +39,9 @@ pub enum Command {
     /// Trim the straight run and report its linear stability: eigenvalues and modes, criteria, neutral point,
     /// Nomoto K and T, the linear derivatives; ranges of fin x, area, angle and speed give one row per point.
     Stability(stability::StabilityArgs),
+    /// A captive-model test in the virtual towing tank (static drift, rudder, fin, pitch and stern planes, the
+    /// rotating arm, the PMM's pure sway, yaw, heave and pitch): the derivatives it measures beside the model's.
+    Tank(tank::TankArgs),
     /// The elasticity of a turn's, zig-zag's or stability's outputs to every input and derived coefficient.
     Sensitivity(sensitivity::SensitivityArgs),
     /// Monte Carlo over the vehicle's input distributions: the bands of the outputs and of the fin's gain.
@@ -151,6 +155,7 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
         Some(Command::Run(a)) => run_file::run(&a),
         Some(Command::Sweep(a)) => sweep::run(&a),
         Some(Command::Stability(a)) => stability::run(&a),
+        Some(Command::Tank(a)) => tank::run(&a),
         Some(Command::Sensitivity(a)) => sensitivity::run(&a),
         Some(Command::Uncertainty(a)) => uncertainty::run(&a),
         Some(Command::Report(a)) => report::run(&a),

@@ -32,6 +32,7 @@ pub mod model;
 pub mod simulator;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod studies;
+pub mod tank;
 pub mod toml_strict;
 
 pub use engine::current::Current;

@@ -114,3 +114,51 @@ pub fn save_runs(out: AtomicOutput, runs: &[LabelledRun]) -> Result<(), RecordEr
     })?;
     finish(stream, Some(out), &target)
 }
+
+/// The loads' entity names of a tank recording, in the reading's order (X, Y, Z, K, M, N).
+const TANK_LOADS: [&str; 6] = ["X_n", "Y_n", "Z_n", "K_nm", "M_nm", "N_nm"];
+
+/// Writes a captive test's readings to the reserved file `out`: each load and the prescribed body velocities as
+/// scalar series on the `time` timeline (a PMM test's time; a static test's condition index), the swept condition
+/// beside them, and the derivatives as a text document.
+pub fn save_tank(out: AtomicOutput, report: &dorsal_core::tank::TankReport) -> Result<(), RecordError> {
+    let stream = open_file(&out, rerun::blueprint::Blueprint::auto())?;
+    let target = target_of(&out);
+    log_tank(&stream, report).map_err(|e| RecordError::Log {
+        target: target.clone(),
+        why: e.to_string(),
+    })?;
+    finish(stream, Some(out), &target)
+}
+
+fn log_tank(stream: &RecordingStream, report: &dorsal_core::tank::TankReport) -> rerun::RecordingStreamResult<()> {
+    let mut text = format!(
+        "# {} ({} convention, U = {:.4} m/s)\n\n",
+        report.test, report.convention, report.speed_m_s
+    );
+    for (name, d) in &report.derivatives {
+        text.push_str(&format!(
+            "- {name}: {:.6} ± {:.2e} (model {:.6}, {:+.4} %)\n",
+            d.value, d.std_error, d.model, d.error_pct
+        ));
+    }
+    stream.log_static("tank/derivatives", &rerun::TextDocument::from_markdown(text))?;
+    for r in &report.readings {
+        stream.set_duration_secs("time", r.time_s);
+        for (name, value) in TANK_LOADS.iter().zip(r.loads) {
+            stream.log(format!("tank/loads/{name}"), &rerun::Scalars::single(value))?;
+        }
+        let s = &r.motion.state;
+        for (name, value) in [
+            ("u_m_s", s.velocity_m_s.x),
+            ("v_m_s", s.velocity_m_s.y),
+            ("w_m_s", s.velocity_m_s.z),
+            ("q_rad_s", s.rate_rad_s.y),
+            ("r_rad_s", s.rate_rad_s.z),
+        ] {
+            stream.log(format!("tank/motion/{name}"), &rerun::Scalars::single(value))?;
+        }
+        stream.log("tank/condition", &rerun::Scalars::single(r.condition))?;
+    }
+    Ok(())
+}

@@ -1,0 +1,251 @@
+//! `dorsal tank TEST`: a captive-model test in the virtual towing tank (static drift, rudder, fin angle, pitch and
+//! stern planes, the rotating arm, the PMM's pure sway, yaw, heave and pitch): the derivatives it measures beside
+//! the model's own (`crate::tank`), as text or `--json`, its readings as `--csv` (the SIMMAN channels) and `--rrd`.
+
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+use anyhow::{anyhow, Result};
+use clap::{Args, ValueEnum};
+
+use super::args::{positive, VehicleArgs};
+use crate::model::motion::Model;
+use crate::output::check_distinct;
+use crate::tank::dynamometer::Convention;
+use crate::tank::{run_tank, TankError, TankReport, TankSpec, TankTest};
+
+/// The captive tests.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum TestArg {
+    /// Drift angle β swept (Y_v, N_v).
+    StaticDrift,
+    /// Rudder angle swept (Y_delta_r, N_delta_r).
+    StaticRudder,
+    /// The dorsal fin's angle swept, the fin erected (Y_delta_d, N_delta_d).
+    StaticFin,
+    /// Yaw rate swept on a rotating arm (Y_r, N_r).
+    RotatingArm,
+    /// Angle of attack swept (Z_w, M_w).
+    StaticPitch,
+    /// Stern-plane angle swept (Z_delta_s, M_delta_s).
+    StaticSternPlanes,
+    /// PMM pure sway (Y_v, N_v, Yvdot, Nvdot).
+    PureSway,
+    /// PMM pure yaw (Y_r, N_r, Yrdot, Nrdot).
+    PureYaw,
+    /// PMM pure heave (Z_w, M_w, Zwdot, Mwdot).
+    PureHeave,
+    /// PMM pure pitch (Z_q, M_q, Zqdot, Mqdot).
+    PurePitch,
+}
+
+impl TestArg {
+    fn test(self) -> TankTest {
+        TankTest::ALL[self as usize]
+    }
+}
+
+/// What the readings include.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ConventionArg {
+    /// The water's loads alone, added-mass inertia included, the rigid body's terms subtracted (as a tank does).
+    Hydrodynamic,
+    /// With the rigid body's Coriolis and centripetal terms, as `dorsal stability`'s derivatives.
+    Stability,
+}
+
+/// Flags of `dorsal tank`.
+#[derive(Debug, Clone, Args)]
+pub struct TankArgs {
+    /// The test.
+    #[arg(value_enum)]
+    pub test: TestArg,
+    /// The vehicle and its dorsal fin.
+    #[command(flatten)]
+    pub vehicle: VehicleArgs,
+    /// Carriage speed (m/s, in [0.1, 10]); default the vehicle's steady speed.
+    #[arg(long, value_name = "M_S", value_parser = positive)]
+    pub speed: Option<f64>,
+    /// What the readings include.
+    #[arg(long, value_enum, default_value = "hydrodynamic")]
+    pub convention: ConventionArg,
+    /// Static tests: the half-range swept (deg, at most 20; r′ = rL/U for the rotating arm, at most 1); default 2°
+    /// (drift, pitch), 3° (rudder, fin, stern planes), r′ 0.05.
+    #[arg(long, value_name = "DEG|R'", value_parser = positive)]
+    pub range: Option<f64>,
+    /// Static tests: the number of conditions across the range.
+    #[arg(long, value_name = "N", default_value_t = 21)]
+    pub points: usize,
+    /// PMM: the path's amplitude (m): sway or heave, or the lateral (vertical) excursion of yaw (pitch); default
+    /// 0.01 m.
+    #[arg(long, value_name = "M", value_parser = positive)]
+    pub amplitude: Option<f64>,
+    /// PMM: the frequency (Hz); default 0.025 Hz (sway, heave), ω′ = ωL/U = 1 (yaw, pitch).
+    #[arg(long, value_name = "HZ", value_parser = positive)]
+    pub frequency: Option<f64>,
+    /// PMM: whole cycles analysed.
+    #[arg(long, value_name = "N", default_value_t = 3)]
+    pub cycles: usize,
+    /// Print JSON.
+    #[arg(long)]
+    pub json: bool,
+    /// Write the readings here (`-`: standard output): time, the swept condition, the loads X Y Z K M N, the
+    /// position and attitude, the body velocities and accelerations.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+    /// Record the readings (the loads and the motion as series, the derivatives as a document) to this `.rrd`.
+    #[arg(long, value_name = "FILE")]
+    pub rrd: Option<PathBuf>,
+}
+
+/// The CSV's header: the SIMMAN 2014 channels (t, X, Y, N, x, y, ψ, u, v, r, u̇, v̇, ṙ) with the vertical plane's.
+pub const CSV_HEADER: &str = "t_s,condition,X_n,Y_n,Z_n,K_nm,M_nm,N_nm,x_m,y_m,z_m,pitch_deg,heading_deg,u_m_s,v_m_s,\
+w_m_s,q_deg_s,r_deg_s,udot_m_s2,vdot_m_s2,wdot_m_s2,qdot_deg_s2,rdot_deg_s2";
+
+/// The flag that sets a field of [`TankSpec`].
+fn flag_of(field: &str) -> &'static str {
+    match field {
+        "speed_m_s" => "--speed",
+        "range" => "--range",
+        "points" => "--points",
+        "amplitude_m" => "--amplitude",
+        "frequency_hz" => "--frequency",
+        "cycles" => "--cycles",
+        "dorsal" => "--no-dorsal",
+        _ => "--vehicle",
+    }
+}
+
+/// Runs `dorsal tank`.
+pub fn run(args: &TankArgs) -> Result<()> {
+    check_distinct(&[("--csv", args.csv.as_deref()), ("--rrd", args.rrd.as_deref())])?;
+    let vehicle = args.vehicle.vehicle()?;
+    let model = Model::new(&vehicle)?;
+    let spec = TankSpec {
+        test: args.test.test(),
+        speed_m_s: args.speed,
+        convention: match args.convention {
+            ConventionArg::Hydrodynamic => Convention::Hydrodynamic,
+            ConventionArg::Stability => Convention::Stability,
+        },
+        range: args.range,
+        points: args.points,
+        amplitude_m: args.amplitude,
+        frequency_hz: args.frequency,
+        cycles: args.cycles,
+        ..TankSpec::new(args.test.test())
+    };
+    let report = run_tank(&model, &spec).map_err(|e| match e {
+        TankError::Setting {
+            field: "dorsal",
+            value,
+            reason,
+        } => anyhow!(
+            "{}: the dorsal fin is {value}; {reason} (give --dorsal-angle, --dorsal-x or --dorsal-area, or a \
+             vehicle with it erected)",
+            args.test.test().key()
+        ),
+        TankError::Setting { field, value, reason } => anyhow!("{} {value}: {reason}", flag_of(field)),
+        TankError::Trim(t) => anyhow!("the carriage's straight run: {t}"),
+    })?;
+    let csv = args
+        .csv
+        .as_deref()
+        .map(|p| super::stdout::TextOutput::reserve(p, "--csv", args.json))
+        .transpose()?;
+    let rrd = args
+        .rrd
+        .as_deref()
+        .map(|p| crate::output::AtomicOutput::reserve(p, "--rrd"))
+        .transpose()?;
+    let csv_to_stdout = matches!(csv, Some(super::stdout::TextOutput::Stdout));
+    if let Some(out) = rrd {
+        crate::record::file::save_tank(out, &report)?;
+    }
+    if let Some(out) = csv {
+        out.write_all(&csv_text(&report))?;
+    }
+    if csv_to_stdout {
+        return Ok(());
+    }
+    if args.json {
+        super::stdout::write_json(&report)
+    } else {
+        super::stdout::write_text(&summary(&report))
+    }
+}
+
+/// The readings as CSV (angles in deg).
+fn csv_text(report: &TankReport) -> String {
+    let mut text = format!("{CSV_HEADER}\n");
+    for r in &report.readings {
+        let s = &r.motion.state;
+        let a = r.motion.acceleration;
+        let cells = [
+            r.time_s,
+            r.condition,
+            r.loads[0],
+            r.loads[1],
+            r.loads[2],
+            r.loads[3],
+            r.loads[4],
+            r.loads[5],
+            s.position_m.x,
+            s.position_m.y,
+            s.position_m.z,
+            s.attitude_rad.y.to_degrees(),
+            s.attitude_rad.z.to_degrees(),
+            s.velocity_m_s.x,
+            s.velocity_m_s.y,
+            s.velocity_m_s.z,
+            s.rate_rad_s.y.to_degrees(),
+            s.rate_rad_s.z.to_degrees(),
+            a[0],
+            a[1],
+            a[2],
+            a[4].to_degrees(),
+            a[5].to_degrees(),
+        ];
+        let row: Vec<String> = cells.iter().map(|v| format!("{v:.9e}")).collect();
+        text.push_str(&row.join(","));
+        text.push('\n');
+    }
+    text
+}
+
+/// The text summary: the test, the carriage and each derivative beside the model's.
+fn summary(report: &TankReport) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "{} at U = {:.4} m/s (fin {}), {} convention",
+        report.test,
+        report.speed_m_s,
+        if report.dorsal_deployed { "erected" } else { "retracted" },
+        report.convention
+    );
+    if let Some(range) = report.range {
+        let _ = writeln!(s, "  swept ±{range} ({} conditions)", report.readings.len());
+    }
+    if let (Some(a), Some(f), Some(w)) = (report.amplitude_m, report.frequency_hz, report.frequency_prime) {
+        let _ = writeln!(
+            s,
+            "  amplitude {a} m, {f:.4} Hz (ω′ = {w:.3}), {} readings",
+            report.readings.len()
+        );
+    }
+    let _ = writeln!(
+        s,
+        "  {:<12} {:>14} {:>12} {:>14} {:>10}",
+        "derivative", "measured", "std error", "model", "error"
+    );
+    for (name, d) in &report.derivatives {
+        let _ = writeln!(
+            s,
+            "  {name:<12} {:>14.6} {:>12.2e} {:>14.6} {:>9.4}%",
+            d.value, d.std_error, d.model, d.error_pct
+        );
+    }
+    let _ = writeln!(s, "  residual rms {:.3e}", report.residual_rms);
+    s
+}

@@ -1,0 +1,244 @@
+//! The virtual towing tank (issue 30, item 1): static tests and the rotating arm recover the model's linear
+//! derivatives (`dorsal stability`'s) within 0.5 %, bare and with the fin at three positions; the PMM inside the
+//! accurate envelope recovers the damping derivatives within 1 % and the added masses (`dorsal coeffs`'s) within
+//! 2 %; the two conventions differ by the rigid body's terms; bad settings are refused, naming the flag.
+
+mod common;
+
+use common::{dorsal, json, stderr};
+use dorsal::analysis::stability::Stability;
+use dorsal::model::motion::Model;
+use dorsal::model::vehicle::Vehicle;
+use dorsal::tank::dynamometer::Convention;
+use dorsal::tank::{run_tank, TankSpec, TankTest};
+
+fn vehicles() -> Vec<(String, Vehicle)> {
+    let mut all = vec![("bare".to_string(), Vehicle::default_remus())];
+    for x in [-0.4, 0.0, 0.3] {
+        all.push((format!("fin at x = {x} m"), common::fin_at(x, None)));
+    }
+    all
+}
+
+#[test]
+fn static_tests_and_the_arm_recover_the_stability_derivatives_within_half_a_percent() {
+    for (label, vehicle) in vehicles() {
+        let model = Model::new(&vehicle).unwrap();
+        let d = Stability::analyse(&model, None).unwrap().derivatives;
+        let expected = [
+            (TankTest::StaticDrift, [("Y_v", d.Y_v), ("N_v", d.N_v)]),
+            (TankTest::RotatingArm, [("Y_r", d.Y_r), ("N_r", d.N_r)]),
+            (
+                TankTest::StaticRudder,
+                [("Y_delta_r", d.Y_delta_r), ("N_delta_r", d.N_delta_r)],
+            ),
+            (TankTest::StaticPitch, [("Z_w", d.Z_w), ("M_w", d.M_w)]),
+            (
+                TankTest::StaticSternPlanes,
+                [("Z_delta_s", d.Z_delta_s), ("M_delta_s", d.M_delta_s)],
+            ),
+        ];
+        for (test, pairs) in expected {
+            let spec = TankSpec {
+                convention: Convention::Stability,
+                ..TankSpec::new(test)
+            };
+            let report = run_tank(&model, &spec).unwrap();
+            for (name, stability) in pairs {
+                let measured = report.derivatives[name];
+                let error = (measured.value - stability).abs() / stability.abs();
+                // The acceptance is 0.5 %; the fit reaches about 1e-8 relative, so a bias (such as a surge speed that
+                // moves with the swept angle) shows.
+                assert!(
+                    error < 1e-4,
+                    "{label} {}: {name} {} against {stability}",
+                    test.key(),
+                    measured.value
+                );
+                assert_eq!(
+                    measured.model, stability,
+                    "{label} {name}: the model column is stability's"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn the_hydrodynamic_reading_leaves_out_the_rigid_bodys_centripetal_terms() {
+    // Y_r of the tank (hydrodynamic) = stability's Y_r + m·u0 (reference: the rigid body's −m·u·r).
+    let vehicle = Vehicle::default_remus();
+    let model = Model::new(&vehicle).unwrap();
+    let arm = |convention| {
+        let spec = TankSpec {
+            convention,
+            ..TankSpec::new(TankTest::RotatingArm)
+        };
+        run_tank(&model, &spec).unwrap()
+    };
+    let (hydro, stab) = (arm(Convention::Hydrodynamic), arm(Convention::Stability));
+    let m_u0 = vehicle.mass.weight_n / vehicle.environment.gravity_m_s2 * hydro.speed_m_s;
+    let gap = hydro.derivatives["Y_r"].value - stab.derivatives["Y_r"].value;
+    assert!((gap - m_u0).abs() < 1e-3 * m_u0, "Y_r gap {gap} against m·u0 {m_u0}");
+    assert!(hydro.derivatives["Y_r"].error_pct.abs() < 0.5);
+    // The drift's Y_v has no rigid-body term: the two conventions agree.
+    let drift = |convention| {
+        let spec = TankSpec {
+            convention,
+            ..TankSpec::new(TankTest::StaticDrift)
+        };
+        run_tank(&model, &spec).unwrap().derivatives["Y_v"].value
+    };
+    let (h, s) = (drift(Convention::Hydrodynamic), drift(Convention::Stability));
+    assert!((h - s).abs() < 1e-9 * s.abs(), "{h} {s}");
+}
+
+#[test]
+fn the_pmm_inside_the_envelope_recovers_damping_and_added_mass() {
+    for (label, vehicle) in vehicles() {
+        let model = Model::new(&vehicle).unwrap();
+        let a = model.coefficients.added_mass;
+        let d = Stability::analyse(&model, None).unwrap().derivatives;
+        let cases = [
+            (
+                TankTest::PureSway,
+                [("Y_v", d.Y_v), ("N_v", d.N_v)],
+                [("Yvdot", a.y_vdot), ("Nvdot", a.n_vdot)],
+            ),
+            (
+                TankTest::PureYaw,
+                [("Y_r", d.Y_r), ("N_r", d.N_r)],
+                [("Yrdot", a.y_rdot), ("Nrdot", a.n_rdot)],
+            ),
+            (
+                TankTest::PureHeave,
+                [("Z_w", d.Z_w), ("M_w", d.M_w)],
+                [("Zwdot", a.z_wdot), ("Mwdot", a.m_wdot)],
+            ),
+            (
+                TankTest::PurePitch,
+                [("Z_q", d.Z_q), ("M_q", d.M_q)],
+                [("Zqdot", a.z_qdot), ("Mqdot", a.m_qdot)],
+            ),
+        ];
+        for (test, damping, added) in cases {
+            let spec = TankSpec {
+                convention: Convention::Stability,
+                ..TankSpec::new(test)
+            };
+            let report = run_tank(&model, &spec).unwrap();
+            for (name, expected) in damping {
+                let got = report.derivatives[name].value;
+                assert!(
+                    (got - expected).abs() < 0.01 * expected.abs(),
+                    "{label} {}: {name} {got} against {expected}",
+                    test.key()
+                );
+            }
+            for (name, expected) in added {
+                let got = report.derivatives[name].value;
+                assert!(
+                    (got - expected).abs() < 0.02 * expected.abs(),
+                    "{label} {}: {name} {got} against {expected}",
+                    test.key()
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn a_drift_to_port_mirrors_a_drift_to_starboard_and_a_wide_sweep_bends_the_fit() {
+    let model = Model::new(&Vehicle::default_remus()).unwrap();
+    let report = run_tank(&model, &TankSpec::new(TankTest::StaticDrift)).unwrap();
+    let r = &report.readings;
+    let n = r.len();
+    for k in 0..n / 2 {
+        let (port, starboard) = (&r[k], &r[n - 1 - k]);
+        assert_eq!(port.condition, -starboard.condition);
+        assert!(
+            (port.loads[1] + starboard.loads[1]).abs() < 1e-9,
+            "Y at ±{}°",
+            starboard.condition
+        );
+        assert!((port.loads[5] + starboard.loads[5]).abs() < 1e-9);
+    }
+    // ±15° of drift: the cross-flow drag's v|v| and the fins' curvature leave a larger residual.
+    let wide = TankSpec {
+        range: Some(15.0),
+        ..TankSpec::new(TankTest::StaticDrift)
+    };
+    assert!(run_tank(&model, &wide).unwrap().residual_rms > 10.0 * report.residual_rms);
+}
+
+#[test]
+fn the_command_line_reports_derivatives_beside_dorsal_stability() {
+    let out = dorsal(&["tank", "static-drift", "--convention", "stability", "--json"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let tank = json(&out);
+    let stability = json(&dorsal(&["stability", "--json"]));
+    for name in ["Y_v", "N_v"] {
+        let d = &tank["derivatives"][name];
+        let model = stability["derivatives"][name].as_f64().unwrap();
+        assert_eq!(d["model"].as_f64().unwrap(), model, "{name}");
+        let value = d["value"].as_f64().unwrap();
+        assert!(
+            (value - model).abs() < 0.005 * model.abs(),
+            "{name}: {value} against {model}"
+        );
+        for key in ["std_error", "error_pct"] {
+            assert!(d[key].is_number(), "{name}.{key}");
+        }
+    }
+    assert_eq!(tank["test"], "static-drift");
+    assert_eq!(tank["convention"], "stability");
+    // The PMM's added masses beside `dorsal coeffs`.
+    let pmm = json(&dorsal(&["tank", "pure-sway", "--json"]));
+    let coeffs = json(&dorsal(&["coeffs", "--json"]));
+    let yvdot = pmm["derivatives"]["Yvdot"]["value"].as_f64().unwrap();
+    let text = coeffs.to_string();
+    assert!(text.contains("Yvdot"), "coeffs names Yvdot");
+    assert!(yvdot < 0.0 && pmm["frequency_hz"].as_f64().unwrap() == 0.025);
+    // The readings as CSV: one row per condition.
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("drift.csv");
+    let out = dorsal(&["tank", "static-drift", "--csv", csv.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert_eq!(text.lines().count(), 22);
+    assert!(text.starts_with("t_s,condition,X_n,Y_n,"));
+    // And as a recording.
+    let rrd = dir.path().join("yaw.rrd");
+    let out = dorsal(&["tank", "pure-yaw", "--rrd", rrd.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(std::fs::metadata(&rrd).unwrap().len() > 1000);
+}
+
+#[test]
+fn bad_settings_are_refused_naming_the_flag_and_write_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let (csv, rrd) = (dir.path().join("out.csv"), dir.path().join("out.rrd"));
+    let (csv, rrd) = (csv.to_str().unwrap(), rrd.to_str().unwrap());
+    for (args, flag) in [
+        (vec!["tank", "pure-sway", "--frequency", "0"], "--frequency"),
+        (vec!["tank", "pure-sway", "--amplitude", "NaN"], "--amplitude"),
+        (vec!["tank", "pure-heave", "--amplitude", "2"], "--amplitude"),
+        (vec!["tank", "pure-yaw", "--cycles", "0"], "--cycles"),
+        (vec!["tank", "static-drift", "--range", "25"], "--range"),
+        (vec!["tank", "rotating-arm", "--range", "3"], "--range"),
+        (vec!["tank", "static-drift", "--points", "3"], "--points"),
+        (vec!["tank", "static-fin", "--no-dorsal"], "dorsal fin"),
+        (vec!["tank", "static-drift", "--speed", "20"], "--speed"),
+        (vec!["tank", "towing"], "towing"),
+    ] {
+        let mut all = args.clone();
+        all.extend(["--csv", csv, "--rrd", rrd]);
+        let out = dorsal(&all);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let message = stderr(&out);
+        assert!(message.contains(flag), "{args:?}: {message}");
+        assert!(!message.contains("panicked"), "{message}");
+        assert!(!std::path::Path::new(csv).exists(), "{args:?} wrote its CSV");
+        assert!(!std::path::Path::new(rrd).exists(), "{args:?} wrote its recording");
+    }
+}
