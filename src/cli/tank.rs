@@ -6,7 +6,8 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use anyhow::{anyhow, Result};
-use clap::{Args, ValueEnum};
+use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
+use clap::Args;
 
 use super::args::{positive, VehicleArgs};
 use crate::model::motion::Model;
@@ -14,52 +15,29 @@ use crate::output::check_distinct;
 use crate::tank::dynamometer::Convention;
 use crate::tank::{run_tank, TankError, TankReport, TankSpec, TankTest};
 
-/// The captive tests.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum TestArg {
-    /// Drift angle β swept (Y_v, N_v).
-    StaticDrift,
-    /// Rudder angle swept (Y_delta_r, N_delta_r).
-    StaticRudder,
-    /// The dorsal fin's angle swept, the fin erected (Y_delta_d, N_delta_d).
-    StaticFin,
-    /// Yaw rate swept on a rotating arm (Y_r, N_r).
-    RotatingArm,
-    /// Angle of attack swept (Z_w, M_w).
-    StaticPitch,
-    /// Stern-plane angle swept (Z_delta_s, M_delta_s).
-    StaticSternPlanes,
-    /// PMM pure sway (Y_v, N_v, Yvdot, Nvdot).
-    PureSway,
-    /// PMM pure yaw (Y_r, N_r, Yrdot, Nrdot).
-    PureYaw,
-    /// PMM pure heave (Z_w, M_w, Zwdot, Mwdot).
-    PureHeave,
-    /// PMM pure pitch (Z_q, M_q, Zqdot, Mqdot).
-    PurePitch,
+/// The tests, each with its description, as clap's possible values (the core's list, not a copy).
+fn test_parser() -> impl clap::builder::TypedValueParser<Value = TankTest> {
+    let values = TankTest::ALL.map(|t| PossibleValue::new(t.key()).help(t.description()));
+    PossibleValuesParser::new(values).map(|key| TankTest::from_key(&key).expect("a listed test"))
 }
 
-impl TestArg {
-    fn test(self) -> TankTest {
-        TankTest::ALL[self as usize]
-    }
-}
-
-/// What the readings include.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum ConventionArg {
-    /// The water's loads alone, added-mass inertia included, the rigid body's terms subtracted (as a tank does).
-    Hydrodynamic,
-    /// With the rigid body's Coriolis and centripetal terms, as `dorsal stability`'s derivatives.
-    Stability,
+/// The conventions as clap's possible values.
+fn convention_parser() -> impl clap::builder::TypedValueParser<Value = Convention> {
+    let values = Convention::ALL.map(|c| PossibleValue::new(c.key()).help(c.description()));
+    PossibleValuesParser::new(values).map(|key| {
+        Convention::ALL
+            .into_iter()
+            .find(|c| c.key() == key)
+            .expect("a listed convention")
+    })
 }
 
 /// Flags of `dorsal tank`.
 #[derive(Debug, Clone, Args)]
 pub struct TankArgs {
     /// The test.
-    #[arg(value_enum)]
-    pub test: TestArg,
+    #[arg(value_parser = test_parser())]
+    pub test: TankTest,
     /// The vehicle and its dorsal fin.
     #[command(flatten)]
     pub vehicle: VehicleArgs,
@@ -67,8 +45,8 @@ pub struct TankArgs {
     #[arg(long, value_name = "M_S", value_parser = positive)]
     pub speed: Option<f64>,
     /// What the readings include.
-    #[arg(long, value_enum, default_value = "hydrodynamic")]
-    pub convention: ConventionArg,
+    #[arg(long, value_parser = convention_parser(), default_value = "hydrodynamic")]
+    pub convention: Convention,
     /// Static tests: the half-range swept (deg, at most 20; r′ = rL/U for the rotating arm, at most 1); default 2°
     /// (drift, pitch), 3° (rudder, fin, stern planes), r′ 0.05.
     #[arg(long, value_name = "DEG|R'", value_parser = positive)]
@@ -122,18 +100,15 @@ pub fn run(args: &TankArgs) -> Result<()> {
     let vehicle = args.vehicle.vehicle()?;
     let model = Model::new(&vehicle)?;
     let spec = TankSpec {
-        test: args.test.test(),
+        test: args.test,
         speed_m_s: args.speed,
-        convention: match args.convention {
-            ConventionArg::Hydrodynamic => Convention::Hydrodynamic,
-            ConventionArg::Stability => Convention::Stability,
-        },
+        convention: args.convention,
         range: args.range,
         points: args.points,
         amplitude_m: args.amplitude,
         frequency_hz: args.frequency,
         cycles: args.cycles,
-        ..TankSpec::new(args.test.test())
+        ..TankSpec::new(args.test)
     };
     let report = run_tank(&model, &spec).map_err(|e| match e {
         TankError::Setting {
@@ -143,7 +118,7 @@ pub fn run(args: &TankArgs) -> Result<()> {
         } => anyhow!(
             "{}: the dorsal fin is {value}; {reason} (give --dorsal-angle, --dorsal-x or --dorsal-area, or a \
              vehicle with it erected)",
-            args.test.test().key()
+            args.test.key()
         ),
         TankError::Setting { field, value, reason } => anyhow!("{} {value}: {reason}", flag_of(field)),
         TankError::Trim(t) => anyhow!("the carriage's straight run: {t}"),

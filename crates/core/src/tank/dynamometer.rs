@@ -23,6 +23,19 @@ pub enum Convention {
 }
 
 impl Convention {
+    /// Both, the default first.
+    pub const ALL: [Convention; 2] = [Convention::Hydrodynamic, Convention::Stability];
+
+    /// What the readings include, in a line.
+    pub fn description(self) -> &'static str {
+        match self {
+            Convention::Hydrodynamic => {
+                "the water's loads alone, added-mass inertia included, the rigid body's terms subtracted (as a tank does)"
+            }
+            Convention::Stability => "with the rigid body's Coriolis and centripetal terms, as `dorsal stability`'s derivatives",
+        }
+    }
+
     /// Its name on the command line and in the JSON.
     pub fn key(self) -> &'static str {
         match self {

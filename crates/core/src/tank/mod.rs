@@ -87,6 +87,27 @@ impl TankTest {
         }
     }
 
+    /// The test of a key ([`TankTest::key`]).
+    pub fn from_key(key: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|t| t.key() == key)
+    }
+
+    /// What it does and what it gives, in a line.
+    pub fn description(self) -> &'static str {
+        match self {
+            TankTest::StaticDrift => "drift angle β swept (Y_v, N_v)",
+            TankTest::StaticRudder => "rudder angle swept (Y_delta_r, N_delta_r)",
+            TankTest::StaticFin => "the dorsal fin's angle swept, the fin erected (Y_delta_d, N_delta_d)",
+            TankTest::RotatingArm => "yaw rate swept on a rotating arm (Y_r, N_r)",
+            TankTest::StaticPitch => "angle of attack swept (Z_w, M_w)",
+            TankTest::StaticSternPlanes => "stern-plane angle swept (Z_delta_s, M_delta_s)",
+            TankTest::PureSway => "PMM pure sway (Y_v, N_v, Yvdot, Nvdot)",
+            TankTest::PureYaw => "PMM pure yaw (Y_r, N_r, Yrdot, Nrdot)",
+            TankTest::PureHeave => "PMM pure heave (Z_w, M_w, Zwdot, Mwdot)",
+            TankTest::PurePitch => "PMM pure pitch (Z_q, M_q, Zqdot, Mqdot)",
+        }
+    }
+
     /// Whether it is a PMM test (harmonic motion), else a static one (a sweep of conditions).
     pub fn is_dynamic(self) -> bool {
         matches!(
@@ -621,4 +642,19 @@ fn pmm(carriage: &Carriage, spec: &TankSpec) -> Result<TankReport, TankError> {
         frequency_prime: Some(omega * length / u0),
         readings,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_test_is_found_by_its_key_and_the_keys_are_distinct() {
+        for (i, test) in TankTest::ALL.into_iter().enumerate() {
+            assert_eq!(TankTest::from_key(test.key()), Some(test));
+            assert!(TankTest::ALL[..i].iter().all(|t| t.key() != test.key()));
+            assert!(test.is_dynamic() == test.key().starts_with("pure-"), "{}", test.key());
+        }
+        assert_eq!(TankTest::from_key("towing"), None);
+    }
 }
