@@ -221,6 +221,7 @@ fn bad_settings_are_refused_naming_the_flag_and_write_nothing() {
     let (csv, rrd) = (csv.to_str().unwrap(), rrd.to_str().unwrap());
     for (args, flag) in [
         (vec!["tank", "pure-sway", "--frequency", "0"], "--frequency"),
+        (vec!["tank", "pure-sway", "--frequency", "1e300"], "--frequency"),
         (vec!["tank", "pure-sway", "--amplitude", "NaN"], "--amplitude"),
         (vec!["tank", "pure-heave", "--amplitude", "2"], "--amplitude"),
         (vec!["tank", "pure-yaw", "--cycles", "0"], "--cycles"),

@@ -58,7 +58,7 @@ pub struct TankArgs {
     /// 0.01 m.
     #[arg(long, value_name = "M", value_parser = positive)]
     pub amplitude: Option<f64>,
-    /// PMM: the frequency (Hz); default 0.025 Hz (sway, heave), ω′ = ωL/U = 1 (yaw, pitch).
+    /// PMM: the frequency (Hz, at most 10); default 0.025 Hz (sway, heave), ω′ = ωL/U = 1 (yaw, pitch).
     #[arg(long, value_name = "HZ", value_parser = positive)]
     pub frequency: Option<f64>,
     /// PMM: whole cycles analysed.
@@ -122,6 +122,7 @@ pub fn run(args: &TankArgs) -> Result<()> {
         ),
         TankError::Setting { field, value, reason } => anyhow!("{} {value}: {reason}", flag_of(field)),
         TankError::Trim(t) => anyhow!("the carriage's straight run: {t}"),
+        e @ TankError::NotFinite { .. } => anyhow!("{e} (--amplitude, --frequency)"),
     })?;
     let csv = args
         .csv

@@ -141,6 +141,9 @@ pub const MAX_ANGLE_DEG: f64 = 20.0;
 /// Greatest half-range of the rotating arm's r′ = rL/U.
 pub const MAX_R_PRIME: f64 = 1.0;
 
+/// Fastest PMM frequency (Hz): ω′ = ωL/U of about 40 for the default vehicle, far past any tank's.
+pub const MAX_FREQUENCY_HZ: f64 = 10.0;
+
 /// A captive test's settings. `None` takes the test's default (inside the accurate envelope of Ardeshiri et al.
 /// 2020 for the PMM: sway and heave amplitude 0.01 m ≈ 0.0075 L at 0.025 Hz; yaw and pitch a path amplitude of
 /// 0.01 m at ω′ = ωL/U = 1, where the cross-flow drag's r|r| adds under 1 % to the in-phase moment).
@@ -199,12 +202,24 @@ pub enum TankError {
     /// The carriage's straight run cannot be trimmed.
     #[error(transparent)]
     Trim(#[from] TrimError),
+    /// The readings give no finite value of a derivative: the motion too small or too fast to measure.
+    #[error("the readings give no finite {derivative}: the motion is too small or too fast to measure")]
+    NotFinite {
+        /// The derivative.
+        derivative: &'static str,
+    },
 }
 
+/// A refused setting, its value as given (in exponent form when very large or small).
 fn refuse(field: &'static str, value: f64, reason: impl Into<String>) -> TankError {
+    let value = if value != 0.0 && !(1e-4..1e6).contains(&value.abs()) {
+        format!("{value:e}")
+    } else {
+        value.to_string()
+    };
     TankError::Setting {
         field,
-        value: value.to_string(),
+        value,
         reason: reason.into(),
     }
 }
@@ -339,6 +354,13 @@ pub fn run_tank(model: &Model, spec: &TankSpec) -> Result<TankReport, TankError>
         static_test(&carriage, spec)?
     };
     report.dorsal_deployed = deployed;
+    if let Some((name, _)) = report
+        .derivatives
+        .iter()
+        .find(|(_, d)| !(d.value.is_finite() && d.std_error.is_finite()))
+    {
+        return Err(TankError::NotFinite { derivative: name });
+    }
     Ok(report)
 }
 
@@ -496,8 +518,12 @@ fn pmm(carriage: &Carriage, spec: &TankSpec) -> Result<TankReport, TankError> {
             ),
         ));
     }
-    if !(frequency.is_finite() && frequency > 0.0) {
-        return Err(refuse("frequency_hz", frequency, "the frequency is positive (Hz)"));
+    if !(frequency.is_finite() && frequency > 0.0 && frequency <= MAX_FREQUENCY_HZ) {
+        return Err(refuse(
+            "frequency_hz",
+            frequency,
+            format!("the frequency is in (0, {MAX_FREQUENCY_HZ}] Hz"),
+        ));
     }
     let omega = std::f64::consts::TAU * frequency;
     // ψ₀ (or θ₀) of the model tangent to a path of lateral (or vertical) amplitude a.
