@@ -44,8 +44,9 @@ const LAYERS: &[(&str, u8)] = &[
     // the front door, and the towing tank (the model's loads at prescribed motions, against its analysis)
     ("simulator", 3),
     ("tank", 3),
-    // the standard maneuvers
+    // the standard maneuvers, and identification from trials (its zig-zag trial is the catalogue's)
     ("maneuvers", 4),
+    ("ident", 4),
     // studies of many runs
     ("studies", 5),
     // outputs, and the utilities that build on the physics for them
@@ -81,6 +82,7 @@ const CRATES: &[(&str, &[&str])] = &[
             "simulator",
             "tank",
             "maneuvers",
+            "ident",
             "studies",
         ],
     ),

@@ -60,6 +60,25 @@ impl VehicleArgs {
         }
     }
 
+    /// The vehicle choice of a maneuver file these flags make: a preset by its name, a file by its absolute path
+    /// (so that the file runs from any folder), and the dorsal flags.
+    pub fn choice(&self) -> crate::engine::program::VehicleChoice {
+        let preset = if crate::model::vehicle::PRESET_NAMES.contains(&self.vehicle.as_str()) {
+            self.vehicle.clone()
+        } else {
+            std::path::Path::new(&self.vehicle)
+                .canonicalize()
+                .map_or_else(|_| self.vehicle.clone(), |p| p.to_string_lossy().into_owned())
+        };
+        crate::engine::program::VehicleChoice {
+            preset,
+            dorsal_x_m: self.dorsal_x,
+            dorsal_area_m2: self.dorsal_area,
+            dorsal_angle_deg: self.dorsal_angle,
+            dorsal_deployed: self.no_dorsal.then_some(false),
+        }
+    }
+
     /// Loads the base vehicle (preset or file), without the dorsal flags.
     pub fn base_vehicle(&self) -> Result<Vehicle> {
         Ok(load_vehicle("--vehicle", &self.vehicle)?)

@@ -248,27 +248,10 @@ fn short(v: &Value) -> String {
     }
 }
 
-/// How a maneuver file names the `--vehicle` given: a preset by its name, a file by its absolute path, so that the
-/// file runs from any folder.
-fn vehicle_reference(given: &str) -> String {
-    if crate::model::vehicle::PRESET_NAMES.contains(&given) {
-        return given.to_string();
-    }
-    std::path::Path::new(given)
-        .canonicalize()
-        .map_or_else(|_| given.to_string(), |p| p.to_string_lossy().into_owned())
-}
-
 impl ManeuverFlags {
     /// The vehicle choice these flags make (for maneuver files).
     pub fn choice(&self) -> VehicleChoice {
-        VehicleChoice {
-            preset: vehicle_reference(&self.vehicle.vehicle),
-            dorsal_x_m: self.vehicle.dorsal_x,
-            dorsal_area_m2: self.vehicle.dorsal_area,
-            dorsal_angle_deg: self.vehicle.dorsal_angle,
-            dorsal_deployed: self.vehicle.no_dorsal.then_some(false),
-        }
+        self.vehicle.choice()
     }
 
     /// Checks the flags that every study shares (`default_dof`: the study's DOF without `--dof`).

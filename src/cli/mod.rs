@@ -2,6 +2,7 @@
 
 pub mod args;
 pub mod coeffs;
+pub mod identify;
 pub mod maneuver;
 pub mod recording;
 pub mod report;
@@ -13,6 +14,7 @@ pub mod stability;
 pub mod stdout;
 pub mod sweep;
 pub mod tank;
+pub mod trial;
 pub mod uncertainty;
 #[cfg(feature = "viewer")]
 pub mod view;
@@ -42,6 +44,12 @@ pub enum Command {
     /// A captive-model test in the virtual towing tank (static drift, rudder, fin, pitch and stern planes, the
     /// rotating arm, the PMM's pure sway, yaw, heave and pitch): the derivatives it measures beside the model's.
     Tank(tank::TankArgs),
+    /// Design a free-running trial that excites the dynamics (the 3-2-1-1 multistep, a PRBS, a zig-zag) and print
+    /// it as a maneuver file.
+    Trial(trial::TrialArgs),
+    /// Identify Nomoto's K and T or the linear model's A and B from a trial's record (equation error refined by
+    /// output error, bootstrap intervals, correlation), scored on a second trial.
+    Identify(identify::IdentifyArgs),
     /// The elasticity of a turn's, zig-zag's or stability's outputs to every input and derived coefficient.
     Sensitivity(sensitivity::SensitivityArgs),
     /// Monte Carlo over the vehicle's input distributions: the bands of the outputs and of the fin's gain.
@@ -156,6 +164,8 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
         Some(Command::Sweep(a)) => sweep::run(&a),
         Some(Command::Stability(a)) => stability::run(&a),
         Some(Command::Tank(a)) => tank::run(&a),
+        Some(Command::Trial(a)) => trial::run(&a),
+        Some(Command::Identify(a)) => identify::run(&a),
         Some(Command::Sensitivity(a)) => sensitivity::run(&a),
         Some(Command::Uncertainty(a)) => uncertainty::run(&a),
         Some(Command::Report(a)) => report::run(&a),

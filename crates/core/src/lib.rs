@@ -19,13 +19,15 @@
 //! Layers, data flowing one way (`docs/architecture.md`, held by `tests/module_graph.rs`): [`format`](mod@format) and
 //! [`toml_strict`] (the base) → [`model`] (pure physics: geometry → coefficients → forces → motion) → [`analysis`]
 //! (trim, linear stability) and [`engine`] (a maneuver's program run on the model) → [`simulator`] (the front
-//! door) → [`maneuvers`] (the standard maneuvers, their keywords and metrics) → `studies` (sweeps, sensitivity,
+//! door) and [`tank`] (captive tests) → [`maneuvers`] (the standard maneuvers, their keywords and metrics) and
+//! [`ident`] (identification from trials) → `studies` (sweeps, sensitivity,
 //! uncertainty; native only: threads). The model is deterministic and in SI units; degrees appear only at the
 //! edges.
 
 pub mod analysis;
 pub mod engine;
 pub mod format;
+pub mod ident;
 pub mod maneuvers;
 pub mod memory;
 pub mod model;

@@ -33,12 +33,12 @@ pub enum InputFileError {
         /// What it is instead, in words (`a directory`, …).
         kind: &'static str,
     },
-    /// Larger than [`MAX_INPUT_BYTES`].
+    /// Larger than its kind of file may be ([`MAX_INPUT_BYTES`], [`MAX_RECORD_BYTES`]).
     #[error(
         "{name} {}: {:.1} MB, larger than an input file may be ({} MB)",
         .path.display(),
         *.bytes as f64 / 1e6,
-        MAX_INPUT_BYTES as f64 / 1e6
+        *.limit as f64 / 1e6
     )]
     TooLarge {
         /// The flag or field that gave the file.
@@ -47,14 +47,18 @@ pub enum InputFileError {
         path: PathBuf,
         /// Its size (bytes).
         bytes: u64,
+        /// The limit (bytes).
+        limit: u64,
     },
-    /// The file grew past [`MAX_INPUT_BYTES`] while it was read.
-    #[error("{name} {}: grew beyond {} MB while read", .path.display(), MAX_INPUT_BYTES as f64 / 1e6)]
+    /// The file grew past its limit while it was read.
+    #[error("{name} {}: grew beyond {} MB while read", .path.display(), *.limit as f64 / 1e6)]
     Grew {
         /// The flag or field that gave the file.
         name: String,
         /// The file.
         path: PathBuf,
+        /// The limit (bytes).
+        limit: u64,
     },
     /// The content is not UTF-8.
     #[error("{name} {}: not UTF-8 text: {error}", .path.display())]
@@ -92,6 +96,9 @@ pub enum InputFileError {
 /// The largest vehicle, maneuver or scenario file read (bytes): 4 MiB, 40 times a maneuver file of the most steps
 /// a program takes (10,000), so a mistaken or hostile file is refused before it is parsed.
 pub const MAX_INPUT_BYTES: u64 = 4 << 20;
+
+/// The largest trial record read (`dorsal identify`, bytes): 256 MiB, a 100 Hz log of 50 columns over 10 hours.
+pub const MAX_RECORD_BYTES: u64 = 256 << 20;
 
 /// An input file read in this process: what named it (a flag or a file field) and its identity on disk.
 struct Noted {
@@ -131,6 +138,16 @@ static NOTED: std::sync::Mutex<Vec<Noted>> = std::sync::Mutex::new(Vec::new());
 /// Reads the text file at `path`, which `name` (a flag such as `--vehicle`, or a file's field) gave: refuses what
 /// is not a regular file and what is larger than [`MAX_INPUT_BYTES`], before reading it, and notes it as an input.
 pub fn read_text(name: &str, path: &Path) -> Result<String, InputFileError> {
+    read_text_at_most(name, path, MAX_INPUT_BYTES)
+}
+
+/// Reads a trial's record as [`read_text`] does a vehicle file, up to [`MAX_RECORD_BYTES`].
+pub fn read_record(name: &str, path: &Path) -> Result<String, InputFileError> {
+    read_text_at_most(name, path, MAX_RECORD_BYTES)
+}
+
+/// Reads the text file at `path` of at most `limit` bytes ([`read_text`]).
+fn read_text_at_most(name: &str, path: &Path, limit: u64) -> Result<String, InputFileError> {
     let unreadable = |source| InputFileError::Unreadable {
         name: name.to_string(),
         path: path.to_path_buf(),
@@ -149,22 +166,22 @@ pub fn read_text(name: &str, path: &Path) -> Result<String, InputFileError> {
             kind,
         });
     }
-    if meta.len() > MAX_INPUT_BYTES {
+    if meta.len() > limit {
         return Err(InputFileError::TooLarge {
             name: name.to_string(),
             path: path.to_path_buf(),
             bytes: meta.len(),
+            limit,
         });
     }
     let file = std::fs::File::open(path).map_err(unreadable)?;
     let mut bytes = Vec::new();
-    file.take(MAX_INPUT_BYTES + 1)
-        .read_to_end(&mut bytes)
-        .map_err(unreadable)?;
-    if bytes.len() as u64 > MAX_INPUT_BYTES {
+    file.take(limit + 1).read_to_end(&mut bytes).map_err(unreadable)?;
+    if bytes.len() as u64 > limit {
         return Err(InputFileError::Grew {
             name: name.to_string(),
             path: path.to_path_buf(),
+            limit,
         });
     }
     let text = String::from_utf8(bytes).map_err(|e| InputFileError::NotUtf8 {

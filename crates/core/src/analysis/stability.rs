@@ -285,11 +285,7 @@ impl HorizontalStability {
         let disc = Complex::new(trace * trace - 4.0 * det, 0.0).sqrt();
         let mut eigenvalues = [(Complex::from(trace) - disc) / 2.0, (Complex::from(trace) + disc) / 2.0];
         eigenvalues.sort_by(|p, q| p.re.abs().total_cmp(&q.re.abs()));
-        // r/δ(s) = (b_r·s + (a_rv·b_v − a_vv·b_r)) / (s² − tr·s + det).
-        let numerator0 = a[(1, 0)] * b.x - a[(0, 0)] * b.y;
-        let t1_t2_sum = -trace / det;
-        let t1_t2_product = 1.0 / det;
-        let root = (t1_t2_sum * t1_t2_sum - 4.0 * t1_t2_product).max(0.0).sqrt();
+        let (nomoto_k_per_s, nomoto_t1_t2_t3_s) = nomoto_of_sway_yaw(&a, &b);
         Self {
             trim: *trim,
             n_h,
@@ -297,8 +293,8 @@ impl HorizontalStability {
             eigenvalues,
             criterion,
             neutral_point_x_m: n_h[(1, 0)] / n_h[(0, 0)],
-            nomoto_k_per_s: numerator0 / det,
-            nomoto_t1_t2_t3_s: [0.5 * (t1_t2_sum + root), 0.5 * (t1_t2_sum - root), b.y / numerator0],
+            nomoto_k_per_s,
+            nomoto_t1_t2_t3_s,
         }
     }
 
@@ -317,6 +313,24 @@ impl HorizontalStability {
         let [t1, t2, t3] = self.nomoto_t1_t2_t3_s;
         t1 + t2 - t3
     }
+}
+
+/// Nomoto's gain K (1/s) and time constants [T1, T2, T3] (s) of a yaw-rate transfer function
+/// r/δ(s) = (b1·s + b0) / (s² + a1·s + a0) = K(1 + T3·s) / ((1 + T1·s)(1 + T2·s)) (Nomoto 1957; Fossen 2021,
+/// §7.2): K = b0/a0, T1·T2 = 1/a0, T1 + T2 = a1/a0, T3 = b1/b0. A complex pair of poles (an oscillatory yaw) has no
+/// real T1, T2: both are then their real part, (T1 + T2)/2.
+pub fn nomoto_of_transfer(a1: f64, a0: f64, b1: f64, b0: f64) -> (f64, [f64; 3]) {
+    let sum = a1 / a0;
+    let product = 1.0 / a0;
+    let root = (sum * sum - 4.0 * product).max(0.0).sqrt();
+    (b0 / a0, [0.5 * (sum + root), 0.5 * (sum - root), b1 / b0])
+}
+
+/// Nomoto's K (1/s) and [T1, T2, T3] (s) of the linear sway–yaw model ν̇ = A·ν + B·δ, ν = (v, r): its r/δ(s) is
+/// (B_r·s + (A_rv·B_v − A_vv·B_r)) / (s² − tr A·s + det A) ([`nomoto_of_transfer`]).
+pub fn nomoto_of_sway_yaw(a: &Matrix2<f64>, b: &Vector2<f64>) -> (f64, [f64; 3]) {
+    let b0 = a[(1, 0)] * b.x - a[(0, 0)] * b.y;
+    nomoto_of_transfer(-a.trace(), a.determinant(), b.y, b0)
 }
 
 /// The vertical plane's linear stability (heave–pitch with θ) about the 6-DOF trim.
@@ -488,7 +502,7 @@ fn eigenvector(a: &SMatrix<f64, 8, 8>, lambda: Complex<f64>) -> SMatrix<Complex<
 }
 
 /// Sorts eigenvalues by |Re λ| (the slowest first), then by Im λ.
-fn sort_slow_first(values: &mut [Complex<f64>]) {
+pub fn sort_slow_first(values: &mut [Complex<f64>]) {
     values.sort_by(|p, q| p.re.abs().total_cmp(&q.re.abs()).then(p.im.total_cmp(&q.im)));
 }
 
