@@ -377,8 +377,47 @@ fn tank(c: &mut Criterion) {
     });
 }
 
+/// Identification: the linear sway–yaw model from a 300 s 3-2-1-1 trial at 20 Hz (6,001 samples) with 1 % noise, by
+/// equation error and output error with a bootstrap of 200 replicates (on every core), and without the bootstrap.
+fn identification(c: &mut Criterion) {
+    use dorsal::engine::program::VehicleChoice;
+    use dorsal::ident::record::{ColumnMap, Record};
+    use dorsal::ident::structure::ModelKind;
+    use dorsal::ident::trial::{TrialInput, TrialSpec};
+    use dorsal::ident::{identify, IdentSpec};
+    use dorsal::maneuvers::zigzag::Plane;
+    let simulator = dorsal::simulator::Simulator::new(Vehicle::default_remus()).unwrap();
+    let trial = TrialSpec::new(TrialInput::ThreeTwoOneOne, Plane::Horizontal, 0.05)
+        .maneuver(simulator.model(), VehicleChoice::default(), 30.0)
+        .unwrap();
+    let spec = IdentSpec::new(ModelKind::Linear, Plane::Horizontal);
+    let csv = simulator.run(&trial).unwrap().csv();
+    let record = Record::from_csv(
+        &csv,
+        &ColumnMap::default(),
+        &spec.needed_channels(),
+        &spec.optional_channels(),
+    )
+    .unwrap()
+    .with_noise(0.01, 1);
+    let mut group = c.benchmark_group("identification");
+    group.sample_size(10);
+    group.bench_function("identify_linear_300s_20hz_bootstrap_200", |b| {
+        b.iter(|| identify(black_box(&record), &spec).unwrap())
+    });
+    let single = IdentSpec {
+        replicates: 0,
+        ..spec.clone()
+    };
+    group.bench_function("identify_linear_300s_20hz_no_bootstrap", |b| {
+        b.iter(|| identify(black_box(&record), &single).unwrap())
+    });
+    group.finish();
+}
+
 criterion_group!(
     benches,
+    identification,
     tank,
     python,
     lab_session,

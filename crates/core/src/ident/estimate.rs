@@ -118,6 +118,11 @@ impl<'a> Data<'a> {
             .simulate(self.time_s, &self.input, self.initial_state(p))
     }
 
+    /// The number of residuals: every output at every sample after the first.
+    fn residual_count(&self) -> usize {
+        (self.time_s.len() - 1) * self.outputs.len()
+    }
+
     /// The scaled misfit (simulated − measured)/scale of every output at every sample after the first.
     fn residuals(&self, p: &[f64]) -> Option<Vec<f64>> {
         let states = self.simulate(p)?;
@@ -131,6 +136,9 @@ impl<'a> Data<'a> {
         Some(r)
     }
 }
+
+/// The scaled misfit given to a diverging simulation.
+const DIVERGED_MISFIT: f64 = 1e6;
 
 /// An equation-error estimate: the parameters and the standardised regressors' condition number.
 #[derive(Debug, Clone, PartialEq)]
@@ -367,8 +375,14 @@ impl LeastSquaresProblem<f64, na::Dyn, na::Dyn> for Problem<'_, '_> {
         na::DVector::from_column_slice(&self.p)
     }
 
+    /// A trial step where the model diverges gets a misfit far above any fit's, so that the step is refused
+    /// (Levenberg–Marquardt would stop at an unanswered step).
     fn residuals(&self) -> Option<na::DVector<f64>> {
-        self.data.residuals(&self.p).map(na::DVector::from_vec)
+        let misfit = self
+            .data
+            .residuals(&self.p)
+            .unwrap_or_else(|| vec![DIVERGED_MISFIT; self.data.residual_count()]);
+        Some(na::DVector::from_vec(misfit))
     }
 
     fn jacobian(&self) -> Option<na::DMatrix<f64>> {
