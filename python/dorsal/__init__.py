@@ -29,6 +29,7 @@ if TYPE_CHECKING:  # Python 3.11+ has it in typing; editors and type checkers re
 
 from . import _dorsal
 from ._catalogue import CATALOGUE, function_name, maneuver_function
+from ._identify import identify
 from ._sweep import SweepPoint, run_points, sweep, sweep_points
 from .errors import DorsalError, ManeuverError, ParameterError, VehicleError
 from .run import Run, Table
@@ -49,6 +50,7 @@ __all__ = [
     "Vehicle",
     "VehicleError",
     "coeffs",
+    "identify",
     "run",
     "run_points",
     "sensitivity",

@@ -53,6 +53,31 @@ class Simulator:
     def coeffs(self) -> Dict[str, Any]: ...
     def stability(self, speed: Optional[float] = None) -> Dict[str, Any]: ...
     def sensitivity(self, maneuver: str = "turn", rudder: float = 10.0, step: float = 1.0) -> Dict[str, Any]: ...
+    def tank(
+        self,
+        test: str,
+        speed: Optional[float] = None,
+        convention: str = "hydrodynamic",
+        range: Optional[float] = None,
+        points: int = 21,
+        amplitude: Optional[float] = None,
+        frequency: Optional[float] = None,
+        cycles: int = 3,
+    ) -> Tuple[Dict[str, Any], List[str], np.ndarray]:
+        """A captive test: its report, the readings' channel names and a 2-D array of one row per reading."""
+    def trial(
+        self,
+        input: str,
+        amplitude: float,
+        plane: str = "horizontal",
+        step: float = 1.0,
+        start: float = 5.0,
+        duration: float = 300.0,
+        sample_rate: float = 20.0,
+        dof: Optional[int] = None,
+        bits: int = 7,
+        switch: Optional[float] = None,
+    ) -> Outcome: ...
     def uncertainty(
         self,
         samples: int,
@@ -72,6 +97,20 @@ def sweep_count(vehicle: Vehicle, keywords: Dict[str, Any]) -> int:
     """The number of points of the sweep of ``keywords`` on ``vehicle`` (its axes checked, nothing run)."""
 
 def parse_range(name: str, text: str) -> List[float]: ...
+def identify(
+    record: Any,
+    model: str,
+    plane: str = "horizontal",
+    columns: List[str] = ...,
+    bootstrap: int = 200,
+    seed: int = 1,
+    confidence: float = 0.95,
+    smoothing: float = 0.5,
+    noise: Optional[float] = None,
+    noise_seed: int = 1,
+    validate: Optional[Any] = None,
+) -> Dict[str, Any]:
+    """Identifies ``model`` from a record: a CSV file's path or (names, values) of its columns."""
 def maneuvers() -> List[Dict[str, Any]]:
     """The catalogue's maneuvers: key, description, parameters and defaults."""
 

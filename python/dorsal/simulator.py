@@ -21,7 +21,7 @@ import numpy as np
 from . import _dorsal
 from ._catalogue import CATALOGUE, function_name, maneuver_function
 from .errors import ParameterError
-from .run import Run
+from .run import Run, Table
 from .vehicle import FIN_KEYWORDS, Vehicle, fin_changes
 
 if TYPE_CHECKING:  # Python 3.11+ has it in typing; editors and type checkers read it from here
@@ -156,6 +156,74 @@ class Simulator:
         eigenvalues (complex ndarrays, 1/s) and modes, the criteria, the neutral point (m), Nomoto's K and T, the
         linear derivatives (``dorsal stability --json``)."""
         return _complex_eigenvalues(self._sim.stability(_real("speed", speed)))
+
+    def tank(
+        self,
+        test: str,
+        *,
+        speed: Optional[float] = None,
+        convention: str = "hydrodynamic",
+        range: Optional[float] = None,
+        points: int = 21,
+        amplitude: Optional[float] = None,
+        frequency: Optional[float] = None,
+        cycles: int = 3,
+    ) -> Dict[str, Any]:
+        """A captive-model test in the virtual towing tank (``dorsal tank TEST --json``): ``test`` one of
+        ``static-drift``, ``static-rudder``, ``static-fin``, ``rotating-arm``, ``static-pitch``,
+        ``static-stern-planes``, ``pure-sway``, ``pure-yaw``, ``pure-heave``, ``pure-pitch``; the ``derivatives``
+        measured (``value``, ``std_error``, ``model``, ``error_pct``) and ``readings``, a :class:`Table` of the
+        dynamometer's channels (``dorsal tank --csv``'s columns) as arrays."""
+        report, names, rows = self._sim.tank(
+            _text("test", test),
+            **_given(
+                speed=_real("speed", speed),
+                convention=_text("convention", convention),
+                range=_real("range", range),
+                points=_whole("points", points, -(2**63), 2**63 - 1),
+                amplitude=_real("amplitude", amplitude),
+                frequency=_real("frequency", frequency),
+                cycles=_whole("cycles", cycles, -(2**63), 2**63 - 1),
+            ),
+        )
+        report["readings"] = Table({name: np.ascontiguousarray(rows[:, i]) for i, name in enumerate(names)})
+        return report
+
+    def trial(
+        self,
+        input: str,
+        amplitude: float,
+        *,
+        plane: str = "horizontal",
+        step: float = 1.0,
+        start: float = 5.0,
+        duration: float = 300.0,
+        sample_rate: float = 20.0,
+        dof: Optional[int] = None,
+        bits: int = 7,
+        switch: Optional[float] = None,
+    ) -> Run:
+        """Flies a trial that excites the dynamics (``dorsal trial`` then ``dorsal run``): ``input`` ``"3211"``
+        (the 3-2-1-1 multistep), ``"prbs"`` or ``"zigzag"`` of ``amplitude`` deg about trim on the rudder
+        (``plane="horizontal"``) or the stern planes (``"vertical"``, 6-DOF), unit ``step`` s from ``start`` s, for
+        ``duration`` s at ``sample_rate`` Hz; ``bits`` the PRBS's register, ``switch`` the zig-zag's angle. The
+        run's table is the record :func:`dorsal.identify` reads."""
+        return Run._of(
+            self._sim.trial(
+                _text("input", input),
+                _real("amplitude", amplitude),
+                **_given(
+                    plane=_text("plane", plane),
+                    step=_real("step", step),
+                    start=_real("start", start),
+                    duration=_real("duration", duration),
+                    sample_rate=_real("sample_rate", sample_rate),
+                    dof=_whole("dof", dof, 0, 255),
+                    bits=_whole("bits", bits, 0, 2**32 - 1),
+                    switch=_real("switch", switch),
+                ),
+            )
+        )
 
     def sensitivity(
         self, maneuver: Optional[str] = None, rudder: Optional[float] = None, step: Optional[float] = None

@@ -18,14 +18,20 @@ use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString};
 
 use dorsal_core::analysis::stability::Stability;
 use dorsal_core::analysis::stability_report::StabilityReport;
-use dorsal_core::engine::program::ProgramError;
+use dorsal_core::engine::program::{ProgramError, VehicleChoice};
 use dorsal_core::engine::RunError;
+use dorsal_core::ident::record::{ColumnMap, Record};
+use dorsal_core::ident::structure::ModelKind;
+use dorsal_core::ident::trial::{TrialError, TrialInput, TrialSpec};
+use dorsal_core::ident::{self, IdentError, IdentSpec};
 use dorsal_core::maneuvers::keywords::{KeywordError, KeywordValue, Keywords};
 use dorsal_core::maneuvers::parameter::name_keywords;
 use dorsal_core::maneuvers::run_summary::ProgramRun;
 use dorsal_core::maneuvers::scenario::{parse_maneuver_file, ManeuverFileError};
 use dorsal_core::maneuvers::standard::ScalarValue;
+use dorsal_core::maneuvers::zigzag::Plane;
 use dorsal_core::maneuvers::{FinGiven, LabelledRun, Parameter, ParameterError, Standard, StandardError};
+use dorsal_core::model::motion::Dof;
 use dorsal_core::model::table::CoefficientValues;
 use dorsal_core::model::validation::OverrideError;
 use dorsal_core::model::vehicle::{DorsalOverride, VehicleError};
@@ -37,6 +43,8 @@ use dorsal_core::studies::sweep::{SweepAxes, SweepError};
 use dorsal_core::studies::uncertainty::{
     distributions_from_toml, monte_carlo, vehicle_distributions, DistributionsError, UncertaintyReport, MAX_SAMPLES,
 };
+use dorsal_core::tank::dynamometer::Convention;
+use dorsal_core::tank::{run_tank, TankError, TankSpec, TankTest, READING_CHANNELS};
 use dorsal_outputs::input::InputFileError;
 
 /// The fastest straight run a stability analysis trims (m/s), as `dorsal stability --speed`.
@@ -512,6 +520,151 @@ impl Simulator {
             Ok(StabilityReport::new(&s, simulator.vehicle()))
         })?;
         result_to_py(py, &report)
+    }
+
+    /// A captive-model test in the virtual towing tank (`dorsal tank TEST --json`), and its readings: the names of
+    /// `dorsal tank --csv`'s columns and a 2-D array of one row per reading.
+    #[pyo3(signature = (test, speed = None, convention = "hydrodynamic".to_string(), range = None, points = 21,
+        amplitude = None, frequency = None, cycles = 3))]
+    #[allow(clippy::too_many_arguments)]
+    fn tank<'py>(
+        &self,
+        py: Python<'py>,
+        test: String,
+        speed: Option<f64>,
+        convention: String,
+        range: Option<f64>,
+        points: i64,
+        amplitude: Option<f64>,
+        frequency: Option<f64>,
+        cycles: i64,
+    ) -> PyResult<(Bound<'py, PyAny>, Vec<&'static str>, Bound<'py, PyAny>)> {
+        let model = self.simulator.model().clone();
+        let report = detached(py, move || {
+            let choices = |all: Vec<&str>| all.join(", ");
+            let test = TankTest::from_key(&test).ok_or_else(|| {
+                let keys = TankTest::ALL.iter().map(|t| t.key()).collect();
+                Failure::parameter("test", &test, &format!("one of {}", choices(keys)))
+            })?;
+            let convention = Convention::ALL
+                .into_iter()
+                .find(|c| c.key() == convention)
+                .ok_or_else(|| {
+                    let keys = Convention::ALL.iter().map(|c| c.key()).collect();
+                    Failure::parameter("convention", &convention, &format!("one of {}", choices(keys)))
+                })?;
+            let count = |name: &str, n: i64| {
+                usize::try_from(n).map_err(|_| Failure::parameter(name, &n.to_string(), "a count of at least 0"))
+            };
+            let spec = TankSpec {
+                test,
+                speed_m_s: speed,
+                convention,
+                range,
+                points: count("points", points)?,
+                amplitude_m: amplitude,
+                frequency_hz: frequency,
+                cycles: count("cycles", cycles)?,
+                ..TankSpec::new(test)
+            };
+            run_tank(&model, &spec).map_err(|e| match e {
+                TankError::Setting { field, value, reason } => {
+                    let keyword = match field {
+                        "speed_m_s" => "speed",
+                        "amplitude_m" => "amplitude",
+                        "frequency_hz" => "frequency",
+                        "dorsal" => "dorsal_x",
+                        other => other,
+                    };
+                    Failure::parameter(keyword, &value, &reason)
+                }
+                e @ TankError::NotFinite { .. } => {
+                    Failure::new("ParameterError", e.to_string(), Some("amplitude".into()))
+                }
+                e @ TankError::Trim(_) => Failure::new("DorsalError", chain(&e), Some("speed".into())),
+            })
+        })?;
+        let rows: Vec<f64> = report.readings.iter().flat_map(|r| r.channels()).collect();
+        let readings = numpy::ndarray::Array2::from_shape_vec((report.readings.len(), READING_CHANNELS.len()), rows)
+            .expect("one row of channels per reading")
+            .into_pyarray(py)
+            .into_any();
+        Ok((result_to_py(py, &report)?, READING_CHANNELS.to_vec(), readings))
+    }
+
+    /// Flies a trial that excites the dynamics (`dorsal trial`, then `dorsal run`): the input `input` (`3211`,
+    /// `prbs`, `zigzag`) of `amplitude` deg about trim on the rudder (`plane` horizontal) or the stern planes
+    /// (vertical), unit `step` s from `start` s, for `duration` s sampled at `sample_rate` Hz.
+    #[pyo3(signature = (input, amplitude, plane = "horizontal".to_string(), step = 1.0, start = 5.0, duration = 300.0,
+        sample_rate = 20.0, dof = None, bits = 7, switch = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn trial(
+        &self,
+        py: Python<'_>,
+        input: String,
+        amplitude: f64,
+        plane: String,
+        step: f64,
+        start: f64,
+        duration: f64,
+        sample_rate: f64,
+        dof: Option<u8>,
+        bits: u32,
+        switch: Option<f64>,
+    ) -> PyResult<Outcome> {
+        let simulator = self.simulator.clone();
+        detached(py, move || {
+            let input = TrialInput::from_key(&input)
+                .ok_or_else(|| Failure::parameter("input", &input, "one of 3211, prbs, zigzag"))?;
+            let plane = plane_of(&plane)?;
+            let defaults = TrialSpec::new(input, plane, amplitude);
+            let dof = match dof {
+                None => defaults.dof,
+                Some(3) => Dof::Three,
+                Some(6) => Dof::Six,
+                Some(n) => return Err(Failure::parameter("dof", &n.to_string(), "3 or 6")),
+            };
+            let spec = TrialSpec {
+                step_s: step,
+                start_s: start,
+                duration_s: duration,
+                sample_rate_hz: sample_rate,
+                dof,
+                prbs_bits: bits,
+                switch_deg: switch,
+                ..defaults
+            };
+            let limit = simulator.vehicle().limits.max_rudder_deg;
+            let maneuver = spec
+                .maneuver(simulator.model(), VehicleChoice::default(), limit)
+                .map_err(|e| match e {
+                    TrialError::Setting { field, value, reason } => {
+                        let keyword = match field {
+                            "amplitude_deg" => "amplitude",
+                            "step_s" => "step",
+                            "start_s" => "start",
+                            "duration_s" => "duration",
+                            "sample_rate_hz" => "sample_rate",
+                            "prbs_bits" => "bits",
+                            "switch_deg" => "switch",
+                            other => other,
+                        };
+                        Failure::parameter(keyword, &value.to_string(), &reason)
+                    }
+                    e @ TrialError::Trim(_) => Failure::new("DorsalError", chain(&e), None),
+                })?;
+            let program = ProgramRun::of(&simulator, &maneuver, None).map_err(|e| match &e {
+                StandardError::Run(r) => Failure::run(r, &|_| None),
+                StandardError::Parameter(p) => Failure::new("ManeuverError", p.to_string(), None),
+                StandardError::Vehicle(v) => Failure::vehicle(v),
+            })?;
+            let metrics = serde_json::to_value(program.summary())
+                .map_err(|e| Failure::new("DorsalError", format!("internal error: {e}"), None))?;
+            Ok(Outcome {
+                metrics,
+                runs: program.runs(),
+            })
+        })
     }
 
     /// Which input decides study `maneuver` (`turn`, `zigzag`, `stability`) at `rudder` (deg), bare and with the
@@ -1166,7 +1319,139 @@ fn maneuvers(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
     result_to_py(py, &entries)
 }
 
-/// The extension module.
+/// `horizontal` or `vertical`.
+fn plane_of(plane: &str) -> Result<Plane, Failure> {
+    match plane {
+        "horizontal" => Ok(Plane::Horizontal),
+        "vertical" => Ok(Plane::Vertical),
+        other => Err(Failure::parameter("plane", other, "horizontal or vertical")),
+    }
+}
+
+/// A trial's record as Python gives it: a CSV file's path, or the columns' names and values.
+enum RecordSource {
+    /// A CSV file.
+    File(PathBuf),
+    /// Named columns.
+    Columns(Vec<String>, Vec<Vec<f64>>),
+}
+
+impl RecordSource {
+    /// From a path, or a pair (names, values).
+    fn of(value: &Bound<'_, PyAny>, keyword: &str) -> Result<Self, Failure> {
+        if let Ok(path) = value.extract::<PathBuf>() {
+            return Ok(Self::File(path));
+        }
+        value
+            .extract::<(Vec<String>, Vec<Vec<f64>>)>()
+            .map(|(names, values)| Self::Columns(names, values))
+            .map_err(|_| {
+                Failure::parameter(
+                    keyword,
+                    "",
+                    "expected a CSV file's path, a Run, or columns by name (a dict)",
+                )
+            })
+    }
+
+    /// The record of the channels `spec` uses, mapped by `columns`.
+    fn read(&self, keyword: &str, columns: &ColumnMap, spec: &IdentSpec) -> Result<Record, Failure> {
+        let fail = |e: &dyn std::error::Error| {
+            Failure::new(
+                "ParameterError",
+                format!("{keyword}: {}", chain(e)),
+                Some(keyword.into()),
+            )
+        };
+        let (needed, optional) = (spec.needed_channels(), spec.optional_channels());
+        match self {
+            Self::File(path) => {
+                let text = dorsal_outputs::input::read_record(keyword, path).map_err(|e| fail(&e))?;
+                Record::from_csv(&text, columns, &needed, &optional).map_err(|e| fail(&e))
+            }
+            Self::Columns(names, values) => {
+                let names: Vec<&str> = names.iter().map(String::as_str).collect();
+                let values: Vec<&[f64]> = values.iter().map(Vec::as_slice).collect();
+                Record::from_named_columns(&names, &values, columns, &needed, &optional).map_err(|e| fail(&e))
+            }
+        }
+    }
+}
+
+/// Identifies `model` from a trial's `record` (`dorsal identify FILE --json`): a CSV file's path or (names, values)
+/// of its columns, mapped by `columns` (`KEY=COLUMN[:deg|rad]`), scored on the record `validate`.
+#[pyfunction]
+#[pyo3(signature = (record, model, plane = "horizontal".to_string(), columns = Vec::new(), bootstrap = 200,
+    seed = 1, confidence = 0.95, smoothing = 0.5, noise = None, noise_seed = 1, validate = None))]
+#[allow(clippy::too_many_arguments)]
+fn identify<'py>(
+    py: Python<'py>,
+    record: &Bound<'py, PyAny>,
+    model: String,
+    plane: String,
+    columns: Vec<String>,
+    bootstrap: i64,
+    seed: u64,
+    confidence: f64,
+    smoothing: f64,
+    noise: Option<f64>,
+    noise_seed: u64,
+    validate: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let source = RecordSource::of(record, "record").map_err(|f| f.into_py(py))?;
+    let second = validate
+        .map(|v| RecordSource::of(v, "validate"))
+        .transpose()
+        .map_err(|f| f.into_py(py))?;
+    let identification = detached(py, move || {
+        let model = ModelKind::from_key(&model)
+            .ok_or_else(|| Failure::parameter("model", &model, "one of nomoto1, nomoto2, linear"))?;
+        let replicates = usize::try_from(bootstrap)
+            .map_err(|_| Failure::parameter("bootstrap", &bootstrap.to_string(), "a count of at least 0"))?;
+        if let Some(n) = noise.filter(|n| !(0.0..=1.0).contains(n)) {
+            return Err(Failure::parameter("noise", &n.to_string(), "a fraction in [0, 1]"));
+        }
+        let spec = IdentSpec {
+            replicates,
+            seed,
+            confidence,
+            smoothing_s: smoothing,
+            ..IdentSpec::new(model, plane_of(&plane)?)
+        };
+        let mut map = ColumnMap::default();
+        for mapping in &columns {
+            map.set(mapping)
+                .map_err(|e| Failure::new("ParameterError", e.to_string(), Some("columns".into())))?;
+        }
+        let noisy = |r: Record, seed: u64| match noise {
+            Some(f) if f > 0.0 => r.with_noise(f, seed),
+            _ => r,
+        };
+        let record = noisy(source.read("record", &map, &spec)?, noise_seed);
+        let explain = |e: IdentError, keyword: &str| match e {
+            IdentError::Setting { field, value, reason } => {
+                let keyword = match field {
+                    "replicates" => "bootstrap",
+                    "smoothing_s" => "smoothing",
+                    other => other,
+                };
+                Failure::parameter(keyword, &value, &reason)
+            }
+            e => Failure::new("ParameterError", format!("{keyword}: {e}"), Some(keyword.into())),
+        };
+        let mut identification = ident::identify(&record, &spec).map_err(|e| explain(e, "record"))?;
+        if let Some(second) = &second {
+            let record = noisy(second.read("validate", &map, &spec)?, noise_seed.wrapping_add(1));
+            identification
+                .validate(&record, &spec)
+                .map_err(|e| explain(e, "validate"))?;
+        }
+        Ok(identification)
+    })?;
+    result_to_py(py, &identification)
+}
+
+/// The extension module./// The extension module.
 #[pymodule]
 fn _dorsal(m: &Bound<'_, PyModule>) -> PyResult<()> {
     // Whether `save_rrd` can write a recording (the `rrd` feature).
@@ -1182,5 +1467,6 @@ fn _dorsal(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep_count, m)?)?;
     m.add_function(wrap_pyfunction!(maneuvers, m)?)?;
     m.add_function(wrap_pyfunction!(parse_range, m)?)?;
+    m.add_function(wrap_pyfunction!(identify, m)?)?;
     Ok(())
 }

@@ -13,7 +13,7 @@ use super::args::{positive, VehicleArgs};
 use crate::model::motion::Model;
 use crate::output::check_distinct;
 use crate::tank::dynamometer::Convention;
-use crate::tank::{run_tank, TankError, TankReport, TankSpec, TankTest};
+use crate::tank::{run_tank, TankError, TankReport, TankSpec, TankTest, READING_CHANNELS};
 
 /// The tests, each with its description, as clap's possible values (the core's list, not a copy).
 fn test_parser() -> impl clap::builder::TypedValueParser<Value = TankTest> {
@@ -75,10 +75,6 @@ pub struct TankArgs {
     #[arg(long, value_name = "FILE")]
     pub rrd: Option<PathBuf>,
 }
-
-/// The CSV's header: the SIMMAN 2014 channels (t, X, Y, N, x, y, ψ, u, v, r, u̇, v̇, ṙ) with the vertical plane's.
-pub const CSV_HEADER: &str = "t_s,condition,X_n,Y_n,Z_n,K_nm,M_nm,N_nm,x_m,y_m,z_m,pitch_deg,heading_deg,u_m_s,v_m_s,\
-w_m_s,q_deg_s,r_deg_s,udot_m_s2,vdot_m_s2,wdot_m_s2,qdot_deg_s2,rdot_deg_s2";
 
 /// The flag that sets a field of [`TankSpec`].
 fn flag_of(field: &str) -> &'static str {
@@ -151,38 +147,11 @@ pub fn run(args: &TankArgs) -> Result<()> {
     }
 }
 
-/// The readings as CSV (angles in deg).
+/// The readings as CSV (angles in deg), one row per reading in the channels of [`READING_CHANNELS`].
 fn csv_text(report: &TankReport) -> String {
-    let mut text = format!("{CSV_HEADER}\n");
+    let mut text = format!("{}\n", READING_CHANNELS.join(","));
     for r in &report.readings {
-        let s = &r.motion.state;
-        let a = r.motion.acceleration;
-        let cells = [
-            r.time_s,
-            r.condition,
-            r.loads[0],
-            r.loads[1],
-            r.loads[2],
-            r.loads[3],
-            r.loads[4],
-            r.loads[5],
-            s.position_m.x,
-            s.position_m.y,
-            s.position_m.z,
-            s.attitude_rad.y.to_degrees(),
-            s.attitude_rad.z.to_degrees(),
-            s.velocity_m_s.x,
-            s.velocity_m_s.y,
-            s.velocity_m_s.z,
-            s.rate_rad_s.y.to_degrees(),
-            s.rate_rad_s.z.to_degrees(),
-            a[0],
-            a[1],
-            a[2],
-            a[4].to_degrees(),
-            a[5].to_degrees(),
-        ];
-        let row: Vec<String> = cells.iter().map(|v| format!("{v:.9e}")).collect();
+        let row: Vec<String> = r.channels().iter().map(|v| format!("{v:.9e}")).collect();
         text.push_str(&row.join(","));
         text.push('\n');
     }

@@ -366,52 +366,66 @@ impl Record {
             .split(',')
             .map(str::trim)
             .collect();
-        let mut wanted = vec![(Channel::Time, true)];
-        wanted.extend(needed.iter().map(|&c| (c, true)));
-        // A channel mapped explicitly is needed: a mis-mapped column is an error, never silently dropped.
-        wanted.extend(
-            optional
-                .iter()
-                .map(|&c| (c, columns.mapped.contains(&c)))
-                .filter(|(c, _)| !needed.contains(c)),
-        );
-        let mut found = Vec::new();
-        for (channel, required) in wanted {
-            let (name, scale) = columns.column(channel)?;
-            match header.iter().position(|h| *h == name) {
-                Some(index) => found.push((channel, name.to_string(), index, scale)),
-                None if required => {
-                    return Err(RecordError::MissingColumn {
-                        channel: channel.key(),
-                        description: channel.description(),
-                        column: name.to_string(),
-                    })
-                }
-                None => {}
-            }
-        }
+        let found = locate(&header, columns, needed, optional)?;
         let mut values: Vec<Vec<f64>> = vec![Vec::new(); found.len()];
         for (row, line) in lines.enumerate() {
             let cells: Vec<&str> = line.split(',').collect();
-            for ((_, name, index, scale), column) in found.iter().zip(values.iter_mut()) {
-                let text = cells.get(*index).map_or("", |c| c.trim());
+            for (column, values) in found.iter().zip(values.iter_mut()) {
+                let text = cells.get(column.index).map_or("", |c| c.trim());
                 let value: f64 = text.parse().map_err(|_| RecordError::Cell {
                     row: row + 1,
-                    column: name.clone(),
+                    column: column.name.clone(),
                     text: text.to_string(),
                 })?;
-                if !value.is_finite() {
-                    return Err(RecordError::NotFinite {
-                        row: row + 1,
-                        column: name.clone(),
-                    });
-                }
-                column.push(value * scale);
+                values.push(value);
             }
         }
+        Self::of_located(&found, values)
+    }
+
+    /// Reads the channels as [`Record::from_csv`] does from named columns of numbers (a table in memory: the
+    /// columns' names, and one vector of values per name).
+    pub fn from_named_columns(
+        names: &[&str],
+        values: &[&[f64]],
+        columns: &ColumnMap,
+        needed: &[Channel],
+        optional: &[Channel],
+    ) -> Result<Self, RecordError> {
+        if values.len() != names.len() {
+            return Err(RecordError::Length {
+                channel: "(the columns)",
+                len: values.len(),
+                samples: names.len(),
+            });
+        }
+        let found = locate(names, columns, needed, optional)?;
+        let picked = found.iter().map(|c| values[c.index].to_vec()).collect();
+        Self::of_located(&found, picked)
+    }
+
+    /// The record of the located columns' raw values (scaled to SI and radians here), checked.
+    fn of_located(found: &[Located], mut values: Vec<Vec<f64>>) -> Result<Self, RecordError> {
+        let samples = values[0].len();
+        for (column, v) in found.iter().zip(values.iter_mut()) {
+            if v.len() != samples {
+                return Err(RecordError::Length {
+                    channel: column.channel.key(),
+                    len: v.len(),
+                    samples,
+                });
+            }
+            if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+                return Err(RecordError::NotFinite {
+                    row: i + 1,
+                    column: column.name.clone(),
+                });
+            }
+            v.iter_mut().for_each(|x| *x *= column.scale);
+        }
         let time_s = values.remove(0);
-        check_time(&time_s, &found[0].1)?;
-        let channels = found.iter().skip(1).map(|(c, ..)| *c).zip(values).collect();
+        check_time(&time_s, &found[0].name)?;
+        let channels = found.iter().skip(1).map(|c| c.channel).zip(values).collect();
         let mut record = Self { time_s, channels };
         record.unwrap_heading();
         Ok(record)
@@ -480,6 +494,53 @@ impl Record {
             }
         }
     }
+}
+
+/// A channel found among a table's columns: its column's name and index, and the scale to SI and radians.
+struct Located {
+    channel: Channel,
+    name: String,
+    index: usize,
+    scale: f64,
+}
+
+/// Finds time, the channels `needed` (an error names a missing one) and `optional` (those mapped explicitly are
+/// needed: a mis-mapped column is an error, never silently dropped) among the columns `header`.
+fn locate<S: AsRef<str>>(
+    header: &[S],
+    columns: &ColumnMap,
+    needed: &[Channel],
+    optional: &[Channel],
+) -> Result<Vec<Located>, RecordError> {
+    let mut wanted = vec![(Channel::Time, true)];
+    wanted.extend(needed.iter().map(|&c| (c, true)));
+    wanted.extend(
+        optional
+            .iter()
+            .map(|&c| (c, columns.mapped.contains(&c)))
+            .filter(|(c, _)| !needed.contains(c)),
+    );
+    let mut found = Vec::new();
+    for (channel, required) in wanted {
+        let (name, scale) = columns.column(channel)?;
+        match header.iter().position(|h| h.as_ref() == name) {
+            Some(index) => found.push(Located {
+                channel,
+                name: name.to_string(),
+                index,
+                scale,
+            }),
+            None if required => {
+                return Err(RecordError::MissingColumn {
+                    channel: channel.key(),
+                    description: channel.description(),
+                    column: name.to_string(),
+                })
+            }
+            None => {}
+        }
+    }
+    Ok(found)
 }
 
 /// The standard deviation of values about their mean.

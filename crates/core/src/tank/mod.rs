@@ -262,6 +262,67 @@ pub struct Reading {
     pub loads: [f64; 6],
 }
 
+/// The readings' channels, as `dorsal tank --csv` writes them and Python's arrays are named: the SIMMAN 2014 set
+/// (t, X, Y, N, x, y, ψ, u, v, r, u̇, v̇, ṙ) with the vertical plane's (Z, K, M, z, θ, w, q, ẇ, q̇), angles in deg.
+pub const READING_CHANNELS: [&str; 23] = [
+    "t_s",
+    "condition",
+    "X_n",
+    "Y_n",
+    "Z_n",
+    "K_nm",
+    "M_nm",
+    "N_nm",
+    "x_m",
+    "y_m",
+    "z_m",
+    "pitch_deg",
+    "heading_deg",
+    "u_m_s",
+    "v_m_s",
+    "w_m_s",
+    "q_deg_s",
+    "r_deg_s",
+    "udot_m_s2",
+    "vdot_m_s2",
+    "wdot_m_s2",
+    "qdot_deg_s2",
+    "rdot_deg_s2",
+];
+
+impl Reading {
+    /// Its values in the order of [`READING_CHANNELS`].
+    pub fn channels(&self) -> [f64; 23] {
+        let s = &self.motion.state;
+        let a = self.motion.acceleration;
+        [
+            self.time_s,
+            self.condition,
+            self.loads[0],
+            self.loads[1],
+            self.loads[2],
+            self.loads[3],
+            self.loads[4],
+            self.loads[5],
+            s.position_m.x,
+            s.position_m.y,
+            s.position_m.z,
+            s.attitude_rad.y.to_degrees(),
+            s.attitude_rad.z.to_degrees(),
+            s.velocity_m_s.x,
+            s.velocity_m_s.y,
+            s.velocity_m_s.z,
+            s.rate_rad_s.y.to_degrees(),
+            s.rate_rad_s.z.to_degrees(),
+            a[0],
+            a[1],
+            a[2],
+            a[4].to_degrees(),
+            a[5].to_degrees(),
+        ]
+    }
+}
+
 /// What a captive test gives.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct TankReport {
