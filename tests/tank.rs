@@ -243,3 +243,26 @@ fn bad_settings_are_refused_naming_the_flag_and_write_nothing() {
         assert!(!std::path::Path::new(rrd).exists(), "{args:?} wrote its recording");
     }
 }
+
+#[test]
+fn a_pmm_derivatives_error_depends_on_the_velocity_amplitude_alone_and_grows_with_it() {
+    // The model is quasi-steady: pure sway at (a, f) and (a/2, 2f) has one velocity amplitude aω and one error; the
+    // error of Y_v grows with aω (the cross-flow drag's v|v|), passes 5 % near v′ = aω/U ≈ 0.02, and the fin's
+    // linear lift makes it a smaller share of the force (the report's amplitude study).
+    let bare = Model::new(&Vehicle::default_remus()).unwrap();
+    let finned = Model::new(&common::fin_at(0.15, None)).unwrap();
+    let error = |model: &Model, a: f64, f: f64| {
+        let spec = TankSpec {
+            amplitude_m: Some(a),
+            frequency_hz: Some(f),
+            ..TankSpec::new(TankTest::PureSway)
+        };
+        run_tank(model, &spec).unwrap().derivatives["Y_v"].error_pct
+    };
+    let (one, other) = (error(&bare, 0.1, 0.0125), error(&bare, 0.05, 0.025));
+    assert!((one - other).abs() < 1e-6, "{one} vs {other}");
+    let growing: Vec<f64> = [0.01, 0.05, 0.1, 0.2].iter().map(|&a| error(&bare, a, 0.025).abs()).collect();
+    assert!(growing.windows(2).all(|w| w[1] > w[0]), "{growing:?}");
+    assert!(growing[2] < 5.0 && growing[3] > 5.0, "5 % between v′ 0.011 and 0.022: {growing:?}");
+    assert!(error(&finned, 0.2, 0.025).abs() < growing[3]);
+}

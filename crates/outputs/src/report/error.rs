@@ -43,6 +43,9 @@ pub enum ReportError {
     #[error(transparent)]
     Format(#[from] std::fmt::Error),
     /// A figure could not be drawn or written, or the text could not be written (naming the file).
+    /// A towing-tank test failed.
+    #[error(transparent)]
+    Tank(#[from] dorsal_core::tank::TankError),
     #[error("{0}")]
     Write(String),
 }

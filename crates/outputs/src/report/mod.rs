@@ -10,6 +10,7 @@ pub mod plots;
 pub mod stability;
 pub mod studies;
 pub mod style;
+pub mod tank;
 
 use std::path::Path;
 
@@ -95,6 +96,9 @@ fn write_files(dir: &Path, grid: &StudyGrid) -> Result<Vec<Studies>> {
             &plots::TRANSIENT_METRICS,
         )?;
     }
+    let tank = tank::run_tank_studies()?;
+    tank::tank_figure(&dir.join("tank.png"), &tank)?;
+    tank::amplitude_figure(&dir.join("tank_amplitude.png"), &tank)?;
     let text = markdown::report(&refs)
         + "\n"
         + &maneuvers::markdown(&maneuver_refs)
@@ -102,7 +106,9 @@ fn write_files(dir: &Path, grid: &StudyGrid) -> Result<Vec<Studies>> {
         + &ocean::markdown(&ocean_refs)
         + "\n"
         + &stability::markdown(&loci)?
-        + &stability::markdown_more(&sensitivity, &bands, &models)?;
+        + &stability::markdown_more(&sensitivity, &bands, &models)?
+        + "\n"
+        + &tank::markdown(&tank);
     std::fs::write(dir.join("report.md"), dorsal_core::format::tidy_numbers(&text))
         .map_err(|e| ReportError::Write(format!("cannot write report.md: {e}")))?;
     Ok(all)
