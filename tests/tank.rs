@@ -221,6 +221,9 @@ fn bad_settings_are_refused_naming_the_flag_and_write_nothing() {
     let (csv, rrd) = (csv.to_str().unwrap(), rrd.to_str().unwrap());
     for (args, flag) in [
         (vec!["tank", "pure-sway", "--frequency", "0"], "--frequency"),
+        (vec!["tank", "static-drift", "--drift", "2"], "--drift"),
+        (vec!["tank", "rotating-arm", "--drift", "30"], "--drift"),
+        (vec!["tank", "rotating-arm", "--drift", "0"], "--drift"),
         (vec!["tank", "pure-sway", "--frequency", "1e300"], "--frequency"),
         (vec!["tank", "pure-sway", "--amplitude", "NaN"], "--amplitude"),
         (vec!["tank", "pure-heave", "--amplitude", "2"], "--amplitude"),
@@ -261,8 +264,47 @@ fn a_pmm_derivatives_error_depends_on_the_velocity_amplitude_alone_and_grows_wit
     };
     let (one, other) = (error(&bare, 0.1, 0.0125), error(&bare, 0.05, 0.025));
     assert!((one - other).abs() < 1e-6, "{one} vs {other}");
-    let growing: Vec<f64> = [0.01, 0.05, 0.1, 0.2].iter().map(|&a| error(&bare, a, 0.025).abs()).collect();
+    let growing: Vec<f64> = [0.01, 0.05, 0.1, 0.2]
+        .iter()
+        .map(|&a| error(&bare, a, 0.025).abs())
+        .collect();
     assert!(growing.windows(2).all(|w| w[1] > w[0]), "{growing:?}");
-    assert!(growing[2] < 5.0 && growing[3] > 5.0, "5 % between v′ 0.011 and 0.022: {growing:?}");
+    assert!(
+        growing[2] < 5.0 && growing[3] > 5.0,
+        "5 % between v′ 0.011 and 0.022: {growing:?}"
+    );
     assert!(error(&finned, 0.2, 0.025).abs() < growing[3]);
+}
+
+#[test]
+fn the_rotating_arm_at_a_drift_measures_the_models_slopes_there_and_its_cross_terms_are_even_in_beta() {
+    let model = Model::new(&common::fin_at(0.15, None)).unwrap();
+    let at = |drift: f64| {
+        let spec = TankSpec {
+            drift_deg: Some(drift),
+            ..TankSpec::new(TankTest::RotatingArm)
+        };
+        run_tank(&model, &spec).unwrap().derivatives
+    };
+    let (port, starboard) = (at(-3.0), at(3.0));
+    for name in ["Y_r", "N_r", "Y_r_abs_v", "N_r_abs_v"] {
+        let (p, s) = (&port[name], &starboard[name]);
+        assert!(s.error_pct.abs() < 0.01, "{name}: {s:?}");
+        assert!(
+            (p.value - s.value).abs() < 1e-6 * s.value.abs(),
+            "{name}: {} vs {}",
+            p.value,
+            s.value
+        );
+    }
+    // The drift steepens the yaw moment's slope: the cross-flow drag along the hull grows with |v|.
+    let straight = run_tank(&model, &TankSpec::new(TankTest::RotatingArm))
+        .unwrap()
+        .derivatives;
+    assert!(starboard["N_r"].value < straight["N_r"].value);
+    let refused = TankSpec {
+        drift_deg: Some(2.0),
+        ..TankSpec::new(TankTest::StaticDrift)
+    };
+    assert!(run_tank(&model, &refused).is_err());
 }

@@ -63,6 +63,7 @@ class Simulator:
         amplitude: Optional[float] = None,
         frequency: Optional[float] = None,
         cycles: int = 3,
+        drift: Optional[float] = None,
     ) -> Tuple[Dict[str, Any], List[str], np.ndarray]:
         """A captive test: its report, the readings' channel names and a 2-D array of one row per reading."""
     def trial(

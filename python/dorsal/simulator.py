@@ -168,12 +168,14 @@ class Simulator:
         amplitude: Optional[float] = None,
         frequency: Optional[float] = None,
         cycles: int = 3,
+        drift: Optional[float] = None,
     ) -> Dict[str, Any]:
         """A captive-model test in the virtual towing tank (``dorsal tank TEST --json``): ``test`` one of
         ``static-drift``, ``static-rudder``, ``static-fin``, ``rotating-arm``, ``static-pitch``,
         ``static-stern-planes``, ``pure-sway``, ``pure-yaw``, ``pure-heave``, ``pure-pitch``; the ``derivatives``
         measured (``value``, ``std_error``, ``model``, ``error_pct``) and ``readings``, a :class:`Table` of the
-        dynamometer's channels (``dorsal tank --csv``'s columns) as arrays."""
+        dynamometer's channels (``dorsal tank --csv``'s columns) as arrays; ``drift`` (deg) holds the rotating arm at a
+        drift angle (its cross terms ``Y_r_abs_v``, ``N_r_abs_v``: the change of Y_r, N_r per \|v\|)."""
         report, names, rows = self._sim.tank(
             _text("test", test),
             **_given(
@@ -184,6 +186,7 @@ class Simulator:
                 amplitude=_real("amplitude", amplitude),
                 frequency=_real("frequency", frequency),
                 cycles=_whole("cycles", cycles, -(2**63), 2**63 - 1),
+                drift=_real("drift", drift),
             ),
         )
         report["readings"] = Table({name: np.ascontiguousarray(rows[:, i]) for i, name in enumerate(names)})

@@ -525,7 +525,7 @@ impl Simulator {
     /// A captive-model test in the virtual towing tank (`dorsal tank TEST --json`), and its readings: the names of
     /// `dorsal tank --csv`'s columns and a 2-D array of one row per reading.
     #[pyo3(signature = (test, speed = None, convention = "hydrodynamic".to_string(), range = None, points = 21,
-        amplitude = None, frequency = None, cycles = 3))]
+        amplitude = None, frequency = None, cycles = 3, drift = None))]
     #[allow(clippy::too_many_arguments)]
     fn tank<'py>(
         &self,
@@ -538,6 +538,7 @@ impl Simulator {
         amplitude: Option<f64>,
         frequency: Option<f64>,
         cycles: i64,
+        drift: Option<f64>,
     ) -> PyResult<(Bound<'py, PyAny>, Vec<&'static str>, Bound<'py, PyAny>)> {
         let model = self.simulator.model().clone();
         let report = detached(py, move || {
@@ -565,6 +566,7 @@ impl Simulator {
                 amplitude_m: amplitude,
                 frequency_hz: frequency,
                 cycles: count("cycles", cycles)?,
+                drift_deg: drift,
                 ..TankSpec::new(test)
             };
             run_tank(&model, &spec).map_err(|e| match e {
@@ -573,6 +575,7 @@ impl Simulator {
                         "speed_m_s" => "speed",
                         "amplitude_m" => "amplitude",
                         "frequency_hz" => "frequency",
+                        "drift_deg" => "drift",
                         "dorsal" => "dorsal_x",
                         other => other,
                     };

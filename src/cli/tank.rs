@@ -61,6 +61,10 @@ pub struct TankArgs {
     /// PMM: the frequency (Hz, at most 10); default 0.025 Hz (sway, heave), ω′ = ωL/U = 1 (yaw, pitch).
     #[arg(long, value_name = "HZ", value_parser = positive)]
     pub frequency: Option<f64>,
+    /// Rotating arm: a drift angle held on the arm (deg, + to starboard, at most 20° either way): Y_r, N_r at that
+    /// drift and the cross terms Y_r_abs_v, N_r_abs_v (their change per |v|).
+    #[arg(long, value_name = "DEG", value_parser = super::args::finite, allow_negative_numbers = true)]
+    pub drift: Option<f64>,
     /// PMM: whole cycles analysed.
     #[arg(long, value_name = "N", default_value_t = 3)]
     pub cycles: usize,
@@ -85,6 +89,7 @@ fn flag_of(field: &str) -> &'static str {
         "amplitude_m" => "--amplitude",
         "frequency_hz" => "--frequency",
         "cycles" => "--cycles",
+        "drift_deg" => "--drift",
         "dorsal" => "--no-dorsal",
         _ => "--vehicle",
     }
@@ -104,6 +109,7 @@ pub fn run(args: &TankArgs) -> Result<()> {
         amplitude_m: args.amplitude,
         frequency_hz: args.frequency,
         cycles: args.cycles,
+        drift_deg: args.drift,
         ..TankSpec::new(args.test)
     };
     let report = run_tank(&model, &spec).map_err(|e| match e {

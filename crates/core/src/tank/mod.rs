@@ -98,7 +98,9 @@ impl TankTest {
             TankTest::StaticDrift => "drift angle β swept (Y_v, N_v)",
             TankTest::StaticRudder => "rudder angle swept (Y_delta_r, N_delta_r)",
             TankTest::StaticFin => "the dorsal fin's angle swept, the fin erected (Y_delta_d, N_delta_d)",
-            TankTest::RotatingArm => "yaw rate swept on a rotating arm (Y_r, N_r)",
+            TankTest::RotatingArm => {
+                "yaw rate swept on a rotating arm (Y_r, N_r; with --drift, at a drift angle, and Y_r_abs_v, N_r_abs_v)"
+            }
             TankTest::StaticPitch => "angle of attack swept (Z_w, M_w)",
             TankTest::StaticSternPlanes => "stern-plane angle swept (Z_delta_s, M_delta_s)",
             TankTest::PureSway => "PMM pure sway (Y_v, N_v, Yvdot, Nvdot)",
@@ -167,6 +169,9 @@ pub struct TankSpec {
     pub cycles: usize,
     /// PMM: readings per cycle.
     pub samples_per_cycle: usize,
+    /// Rotating arm: a drift angle β held on the arm (deg, + to starboard, at most 20° either way): the yaw-rate
+    /// derivatives at that drift, and the cross terms `Y_r_abs_v`, `N_r_abs_v` (their change per |v| from β = 0).
+    pub drift_deg: Option<f64>,
 }
 
 impl TankSpec {
@@ -182,6 +187,7 @@ impl TankSpec {
             frequency_hz: None,
             cycles: 3,
             samples_per_cycle: 200,
+            drift_deg: None,
         }
     }
 }
@@ -449,6 +455,19 @@ fn static_test(carriage: &Carriage, spec: &TankSpec) -> Result<TankReport, TankE
             "a static test takes 5 to 10001 conditions",
         ));
     }
+    let drift = match spec.drift_deg {
+        Some(b) if test != TankTest::RotatingArm => {
+            return Err(refuse("drift_deg", b, "a drift angle is held on the rotating arm only"));
+        }
+        Some(b) if !(b.is_finite() && b != 0.0 && b.abs() <= MAX_ANGLE_DEG) => {
+            return Err(refuse(
+                "drift_deg",
+                b,
+                format!("the arm's drift angle is in [−{MAX_ANGLE_DEG}, {MAX_ANGLE_DEG}]°, not 0"),
+            ));
+        }
+        other => other.map(f64::to_radians),
+    };
     let d = &carriage.stability.derivatives;
     let model = carriage.model;
     let trim = carriage.trim;
@@ -481,7 +500,13 @@ fn static_test(carriage: &Carriage, spec: &TankSpec) -> Result<TankReport, TankE
             // the whole flow by α would also change u by −w0·α, at first order where the 6-DOF trim has w0 ≠ 0,
             // and bias Z_w by Z_u·w0/u0: 0.47 % for the default vehicle.)
             TankTest::StaticPitch => m.state.velocity_m_s.z += u0 * a.tan(),
-            TankTest::RotatingArm => m.state.rate_rad_s.z = c * u0 / length,
+            TankTest::RotatingArm => {
+                m.state.rate_rad_s.z = c * u0 / length;
+                if let Some(beta) = drift {
+                    m.state.velocity_m_s.x = u0 * beta.cos();
+                    m.state.velocity_m_s.y = u0 * beta.sin();
+                }
+            }
             TankTest::StaticRudder => m.controls.rudder_rad += a,
             TankTest::StaticFin => m.controls.dorsal_rad += a,
             _ => m.controls.stern_plane_rad += a,
@@ -517,7 +542,34 @@ fn static_test(carriage: &Carriage, spec: &TankSpec) -> Result<TankReport, TankE
             TankTest::StaticFin => c.dorsal_rad += h,
             _ => c.stern_plane_rad += h,
         });
+        let model_value = match drift {
+            // The model's own slope at the drift: a central difference of the dynamometer's reading in r.
+            Some(_) => {
+                let h = 1e-6;
+                let at = |r: f64| carriage.read(&motion_at(r * length / u0))[row];
+                (at(h) - at(-h)) / (2.0 * h)
+            }
+            None => model_value,
+        };
         derivatives.insert(name, Derivative::new(fitted.slope, fitted.slope_std_error, model_value));
+    }
+    if let Some(beta) = drift {
+        // The cross terms: the yaw-rate derivatives' change per |v| from the arm without drift (even in β: the
+        // vehicle is symmetric port–starboard, so a drift either way changes Y_r and N_r alike).
+        let straight = static_test(
+            carriage,
+            &TankSpec {
+                drift_deg: None,
+                ..*spec
+            },
+        )?;
+        let v = (u0 * beta.sin()).abs();
+        for (name, cross) in [("Y_r", "Y_r_abs_v"), ("N_r", "N_r_abs_v")] {
+            let (at, zero) = (&derivatives[name], &straight.derivatives[name]);
+            let std_error = (at.std_error.powi(2) + zero.std_error.powi(2)).sqrt() / v;
+            let value = Derivative::new((at.value - zero.value) / v, std_error, (at.model - zero.model) / v);
+            derivatives.insert(cross, value);
+        }
     }
     Ok(TankReport {
         test: test.key(),
