@@ -568,3 +568,48 @@ fn rudder_presses_a_frame_apart_all_count() {
         }
     }
 }
+
+#[cfg(feature = "viewer")]
+#[test]
+fn the_tank_window_plays_the_pmm_beside_the_model_and_identifies_the_sessions_run() {
+    use dorsal::lab::choice::ManeuverKind;
+    use dorsal::ui::settings::ViewerSettings;
+    use dorsal::ui::Actions;
+    use dorsal::viewer::lab::Lab;
+    use dorsal::viewer::paint::layout;
+    let vehicle = finned();
+    let mut settings = ViewerSettings::from_vehicle(&vehicle, 10.0);
+    settings.choice.kind = ManeuverKind::Standard("zigzag");
+    settings.show_tank = true;
+    let mut lab = Lab::new(vehicle, "remus100-trakht2019".into(), settings).unwrap();
+    lab.session.advance(60.0).unwrap();
+    // The window's test is the tank's own, for the vehicle as it is now (its fin erected).
+    let report = lab.session.tank.current(lab.settings.tank_test, 1.0).as_ref().unwrap();
+    let cli = json(&dorsal(&["tank", "pure-sway", "--dorsal-x", "0.15", "--json"]));
+    let shown = report.derivatives["Y_v"].value;
+    assert!((shown - cli["derivatives"]["Y_v"]["value"].as_f64().unwrap()).abs() < 1e-9);
+    let ctx = egui::Context::default();
+    dorsal::ui::configure(&ctx);
+    let mut laid = layout(&ctx, common::screen(1600, 900), &mut lab, (1600, 900));
+    for _ in 0..3 {
+        laid = layout(&ctx, common::screen(1600, 900), &mut lab, (1600, 900));
+    }
+    let texts: Vec<&str> = laid.text_rects.iter().map(|(_, t)| t.as_str()).collect();
+    for expected in ["Towing tank (PMM)", "whole test", "Identify this run", "Yvdot"] {
+        assert!(
+            texts.iter().any(|t| t.contains(expected)),
+            "{expected} not drawn: {texts:?}"
+        );
+    }
+    // The run identified: a 10/10 zig-zag's Nomoto K is the nonlinear vehicle's, far below the linear model's.
+    lab.apply(Actions {
+        identify_run: true,
+        ..Default::default()
+    });
+    assert!(lab.status.is_empty(), "{}", lab.status);
+    let id = lab.identification.as_ref().unwrap();
+    assert_eq!(id.until_s, lab.session.time_s);
+    let k = id.nomoto.as_ref().unwrap().derived.nomoto_k_per_s.unwrap();
+    let linear = lab.session.stability.finned.as_ref().unwrap().horizontal.nomoto_k_per_s;
+    assert!(k > 1.0 && k < linear / 3.0, "K {k} against the linear model's {linear}");
+}

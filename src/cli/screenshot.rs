@@ -46,6 +46,9 @@ pub struct ScreenshotArgs {
     /// Render the whole window: the egui panels (controls, plots, timeline, free-body diagram, stability) too.
     #[arg(long)]
     pub panel: bool,
+    /// With --panel: open the towing tank's window (its PMM test at the playhead) and identify the run so far.
+    #[arg(long, requires = "panel")]
+    pub tank: bool,
 }
 
 /// Parses `WIDTHxHEIGHT`.
@@ -113,6 +116,13 @@ pub fn lab(args: &ScreenshotArgs) -> Result<Lab> {
         }
     }
     lab.session.advance(args.at).context("--at")?;
+    if args.tank {
+        lab.settings.show_tank = true;
+        lab.apply(crate::ui::Actions {
+            identify_run: true,
+            ..Default::default()
+        });
+    }
     if lab.session.time_s + 1e-9 < args.at {
         bail!(
             "--at {}: after the maneuver's end ({})",

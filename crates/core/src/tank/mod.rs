@@ -31,8 +31,9 @@ use crate::model::forces::Controls;
 use crate::model::motion::{Dof, Model, State};
 use dynamometer::{Convention, Motion};
 
-/// One captive test.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// One captive test (serialised by its key, `pure-sway`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum TankTest {
     /// Drift angle β swept.
     StaticDrift,

@@ -19,6 +19,7 @@ use dorsal_core::model::vehicle::{Vehicle, VehicleError};
 use dorsal_core::{ResumableRun, Simulator};
 
 use super::choice::FREE_RUN_HORIZON_S;
+use super::tank::TankPair;
 
 /// Label of the program steps the user's commands add.
 pub const USER_STEP_LABEL: &str = "user";
@@ -187,6 +188,8 @@ pub struct Session {
     pub open_ended: bool,
     /// The straight-line stability of the vehicle (bare and with its fin).
     pub stability: StabilityPair,
+    /// The towing tank's PMM tests of the vehicle (bare and with its fin).
+    pub tank: TankPair,
 }
 
 impl Session {
@@ -199,6 +202,7 @@ impl Session {
     ) -> Result<Self, SessionError> {
         let main = LabRun::new(vehicle, maneuver.clone())?;
         let stability = StabilityPair::of(main.vehicle());
+        let tank = TankPair::of(main.vehicle());
         let mut session = Self {
             maneuver,
             main,
@@ -207,6 +211,7 @@ impl Session {
             time_s: 0.0,
             open_ended,
             stability,
+            tank,
         };
         session.ghost = session.run_ghost()?;
         Ok(session)
@@ -340,6 +345,7 @@ impl Session {
         }
         self.time_s = self.time_s.min(self.end_time_s());
         self.stability = StabilityPair::of(self.main.vehicle());
+        self.tank = TankPair::of(self.main.vehicle());
         Ok(())
     }
 

@@ -62,6 +62,7 @@ pub fn panel(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabView, a
                 ui.horizontal(|ui| {
                     ui.checkbox(&mut settings.show_free_body, "free-body diagram");
                     ui.checkbox(&mut settings.show_stability, "stability");
+                    ui.checkbox(&mut settings.show_tank, "towing tank");
                     ui.checkbox(&mut settings.show_help, "help (H)");
                 });
                 if !view.status.is_empty() {

@@ -1,5 +1,5 @@
 //! The egui panels of the viewer lab: controls and the maneuver picker, live plots with the timeline, the
-//! free-body diagram, the stability panel, the 6-DOF instruments and the shortcuts. They edit
+//! free-body diagram, the stability panel, the towing tank, the 6-DOF instruments and the shortcuts. They edit
 //! [`settings::ViewerSettings`] and report [`Actions`]; they never touch the session or the model directly.
 
 mod controls;
@@ -10,6 +10,7 @@ mod instruments;
 mod plots;
 pub mod settings;
 mod stability;
+mod tank;
 mod view;
 
 use settings::{GhostSetting, ViewerSettings};
@@ -66,6 +67,9 @@ pub fn draw(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabView) ->
     }
     if settings.show_stability {
         stability::window(&ctx, view, scene);
+    }
+    if settings.show_tank {
+        tank::window(&ctx, settings, view, scene, &mut actions);
     }
     instruments::overlay(&ctx, view, scene);
     if let Some((title, caption)) = view.caption {

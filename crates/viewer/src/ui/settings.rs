@@ -5,10 +5,16 @@ use serde::{Deserialize, Serialize};
 
 use dorsal_core::model::forces::Family;
 use dorsal_core::model::vehicle::{Vehicle, VehicleError};
+use dorsal_core::tank::TankTest;
 use dorsal_lab::lab::choice::ManeuverChoice;
 use dorsal_lab::lab::prediction::{predict, Prediction, PredictionError};
 use dorsal_lab::lab::session::GhostSpec;
 use dorsal_outputs::style::FORCE_ARROW_N_PER_M;
+
+/// The tank window's first test: pure sway.
+fn default_tank_test() -> TankTest {
+    TankTest::PureSway
+}
 
 /// What the ghost vehicle is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -64,6 +70,12 @@ pub struct ViewerSettings {
     pub free_body_numbers: bool,
     /// Show the stability panel.
     pub show_stability: bool,
+    /// Show the towing tank's window.
+    #[serde(default)]
+    pub show_tank: bool,
+    /// The PMM test the tank's window plays.
+    #[serde(default = "default_tank_test")]
+    pub tank_test: TankTest,
     /// Show the list of keyboard shortcuts.
     pub show_help: bool,
 }
@@ -105,6 +117,8 @@ impl ViewerSettings {
             show_free_body: true,
             free_body_numbers: true,
             show_stability: true,
+            show_tank: false,
+            tank_test: default_tank_test(),
             show_help: false,
         }
     }

@@ -11,6 +11,7 @@ use dorsal_core::model::table::Entry;
 use dorsal_lab::lab::metrics::MetricRow;
 use dorsal_lab::lab::prediction::Prediction;
 use dorsal_lab::lab::session::Session;
+use dorsal_lab::lab::tank::RunIdentification;
 
 /// What the panels show besides the settings.
 pub struct LabView<'a> {
@@ -34,6 +35,8 @@ pub struct LabView<'a> {
     pub hovered: Option<Family>,
     /// What the platform offers (files, recordings).
     pub platform: Platform,
+    /// The last identification of the session's run (the tank window's).
+    pub identification: Option<&'a RunIdentification>,
 }
 
 /// What the platform the lab runs on can do with files: the panels offer only what it can.
@@ -80,6 +83,8 @@ pub struct Actions {
     pub preset: Option<String>,
     /// The force family under the pointer in a panel.
     pub hovered: Option<Family>,
+    /// Identify the session's run up to the playhead (the tank window's button).
+    pub identify_run: bool,
 }
 
 /// sRGB bytes as an egui colour.

@@ -19,6 +19,7 @@ use dorsal_lab::lab::choice::{ManeuverChoice, ManeuverKind};
 use dorsal_lab::lab::metrics::{live_metrics, MetricRow};
 use dorsal_lab::lab::prediction::Prediction;
 use dorsal_lab::lab::session::{GhostSpec, Session, StabilityPair};
+use dorsal_lab::lab::tank::{identify_run, RunIdentification, TankPair};
 
 use super::platform;
 
@@ -65,6 +66,8 @@ pub struct Lab {
     pub scenarios: Vec<Scenario>,
     /// The playhead when the user last commanded (s).
     commanded_at_s: Option<f64>,
+    /// The last identification of the run (asked for in the tank window; cleared when the run starts again).
+    pub identification: Option<RunIdentification>,
 }
 
 impl Lab {
@@ -87,6 +90,7 @@ impl Lab {
             hovered: None,
             scenarios: Scenario::shipped(),
             commanded_at_s: None,
+            identification: None,
         };
         lab.vehicle_changed();
         Ok(lab)
@@ -112,6 +116,7 @@ impl Lab {
     }
 
     fn vehicle_changed(&mut self) {
+        self.identification = None;
         self.coefficients = coefficient_table(self.session.main.models().nearest(1.0));
         self.prediction = self.settings.predict(&self.base);
         self.metrics_time_s = f64::NEG_INFINITY;
@@ -165,11 +170,16 @@ impl Lab {
         }
         if turns_fin {
             // The stability window follows the fin's angle as its slider moves (the trim changes with it).
-            self.session.stability = StabilityPair::of(&self.settings.vehicle(&self.base)?);
+            let vehicle = self.settings.vehicle(&self.base)?;
+            self.session.stability = StabilityPair::of(&vehicle);
+            self.session.tank = TankPair::of(&vehicle);
         }
         if turns_fin || moves_rudder {
             // The prediction is of a steady turn at the rudder and fin the sliders now hold.
             self.prediction = self.settings.predict(&self.base);
+        }
+        if actions.identify_run {
+            self.identification = Some(identify_run(self.session.main.run(), self.session.time_s));
         }
         if let Some(t) = actions.seek_s {
             self.session.seek(t);
@@ -263,6 +273,8 @@ impl Lab {
             show_free_body: keep.show_free_body,
             free_body_numbers: keep.free_body_numbers,
             show_stability: keep.show_stability,
+            show_tank: keep.show_tank,
+            tank_test: keep.tank_test,
             ..ViewerSettings::from_vehicle(&vehicle, keep.rudder_deg)
         };
         self.base = vehicle;
@@ -367,6 +379,7 @@ impl Lab {
             vehicle_name: &self.base_name,
             hovered: self.hovered,
             platform: platform::CAPABILITIES,
+            identification: self.identification.as_ref(),
         };
         (&mut self.settings, view)
     }
