@@ -136,6 +136,74 @@ def flag_cases():
         yield f"sensitivity --step={value}", ["sensitivity", "--step", value, "--maneuver", "stability", "--json"]
 
 
+def tank_and_trial_cases():
+    """(label, argv) pairs of extreme `dorsal tank` and `dorsal trial` flag values."""
+    for test in ["static-drift", "rotating-arm", "static-pitch", "pure-sway", "pure-yaw", "pure-pitch"]:
+        for flag in ["--speed", "--range", "--points", "--amplitude", "--frequency", "--cycles", "--drift"]:
+            for value in FLAG_VALUES:
+                yield f"tank {test} {flag}={value}", ["tank", test, flag, value, "--json"]
+    for flag in ["--amplitude", "--step", "--start", "--duration", "--sample-rate", "--bits", "--switch", "--dof"]:
+        for value in FLAG_VALUES:
+            for input_ in ["3211", "prbs", "zigzag"]:
+                yield f"trial {input_} {flag}={value}", ["trial", "--input", input_, "--amplitude", "1", flag, value]
+
+
+def trial_csv(rows=400):
+    """A synthetic trial's record in `dorsal run --csv`'s columns: a 3-2-1-1 rudder and a first-order yaw response."""
+    lines = ["time_s,u_m_s,v_m_s,r_deg_s,heading_deg,rudder_deg"]
+    r = psi = 0.0
+    for k in range(rows):
+        t = 0.05 * k
+        step = t - 5.0
+        rudder = 0.0
+        for start, end, sign in [(0, 3, 1), (3, 5, -1), (5, 6, 1), (6, 7, -1)]:
+            if start <= step < end:
+                rudder = 0.5 * sign
+        r += 0.05 * (2.0 * rudder - r) / 2.0
+        psi += 0.05 * r
+        lines.append(f"{t:.4f},1.4,{-0.02 * r:.6f},{r:.6f},{psi:.6f},{rudder}")
+    return "\n".join(lines) + "\n"
+
+
+def identify_cases(rng):
+    """Cases of `dorsal identify` on a synthetic record: extreme flag values, mis-mapped columns, and the record's
+    bytes flipped, cells emptied or made non-finite, rows dropped or reordered."""
+    body = trial_csv()
+    base = ["identify", "t.csv", "--bootstrap", "3"]
+    for model in ["nomoto1", "nomoto2", "linear"]:
+        yield Case(f"identify {model}", base + ["--model", model, "--json"], files={"t.csv": body})
+    for flag in ["--bootstrap", "--seed", "--confidence", "--smoothing", "--noise", "--noise-seed"]:
+        for value in FLAG_VALUES:
+            yield Case(f"identify {flag}={value}", ["identify", "t.csv", "--model", "nomoto1", "--bootstrap", "2",
+                                                    flag, value, "--json"], files={"t.csv": body})
+    for mapping in ["r=heading_deg", "r=nothing", "r=r_deg_s:grad", "x=r_deg_s", "r=", "=r_deg_s", "time=u_m_s",
+                    "rudder=v_m_s:rad", "heading=r_deg_s"]:
+        yield Case(f"identify --column {mapping}", base + ["--model", "linear", "--column", mapping, "--json"],
+                   files={"t.csv": body})
+    yield Case("identify --validate itself", base + ["--model", "linear", "--validate", "t.csv", "--json"],
+               files={"t.csv": body})
+    yield Case("identify --plane vertical", base + ["--model", "linear", "--plane", "vertical"], files={"t.csv": body})
+    lines = body.split("\n")
+    mutated = []
+    for i in range(40):
+        data = bytearray(body.encode())
+        at = rng.randrange(len(data))
+        data[at] ^= 1 << rng.randrange(8)
+        mutated.append((f"byteflip@{at}", bytes(data)))
+    for row in [1, 57, 200, 399]:
+        for cell in ["", "nan", "inf", "-1e309", "x", "1,2"]:
+            edited = list(lines)
+            cells = edited[row].split(",")
+            cells[rng.randrange(len(cells))] = cell
+            edited[row] = ",".join(cells)
+            mutated.append((f"row {row} cell {cell!r}", "\n".join(edited)))
+    mutated += [("header only", lines[0] + "\n"), ("empty", ""), ("reversed rows", "\n".join([lines[0]] + lines[1:][::-1])),
+                ("duplicated row", "\n".join(lines[:100] + [lines[99]] + lines[100:])),
+                ("30 rows", "\n".join(lines[:31])), ("constant rudder", body.replace(",0.5\n", ",0.0\n").replace(",-0.5\n", ",0.0\n"))]
+    for label, data in mutated:
+        yield Case(f"identify record {label}", base + ["--model", "linear", "--json"], files={"t.csv": data})
+
+
 class Case:
     """One run of the binary, in the work directory: its arguments; the files it is given (written before it,
     removed after): `files` must keep their bytes, `scratch` may change; `links` (hard or symbolic) and `dirs` made
@@ -503,8 +571,8 @@ def output_cases(vehicle, workdir):
 
 # Standard output on /dev/full.
 
-SUBCOMMANDS = ["coeffs", "turn", "zigzag", "pullout", "spiral", "depth-change", "run", "stability", "sensitivity",
-               "uncertainty", "sweep", "report"]
+SUBCOMMANDS = ["coeffs", "turn", "zigzag", "pullout", "spiral", "depth-change", "run", "stability", "tank", "trial",
+               "identify", "sensitivity", "uncertainty", "sweep", "report"]
 # Only in a build with the viewer (a headless build, `--no-default-features`, has neither).
 VIEWER_SUBCOMMANDS = ["view", "screenshot"]
 
@@ -789,6 +857,8 @@ def main():
             all_runs.append(Case(label + " turn", ["turn", "--rudder", "10", "--vehicle", path, "--json"],
                                  files={name: body}))
         all_runs += [Case(label, argv) for label, argv in flag_cases()]
+        all_runs += [Case(label, argv) for label, argv in tank_and_trial_cases()]
+        all_runs += list(identify_cases(rng))
         all_runs += list(maneuver_file_cases(printed))
         all_runs += list(vehicle_structure_cases(text))
         all_runs += list(huge_cases(text))

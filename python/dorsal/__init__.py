@@ -57,6 +57,7 @@ __all__ = [
     "stability",
     "sweep",
     "sweep_points",
+    "tank_tests",
     "uncertainty",
 ]
 
@@ -102,6 +103,12 @@ del _entry
 def __getattr__(name: str) -> Any:
     """Type checkers read the maneuver functions, built from the catalogue above, through this."""
     raise AttributeError(f"module 'dorsal' has no attribute {name!r}")
+
+
+def tank_tests() -> List[Dict[str, Any]]:
+    """The towing tank's tests (``dorsal tank TEST``, :meth:`Simulator.tank`): each a dict of ``key``,
+    ``description``, ``dynamic`` (a PMM test, else a static sweep) and ``vertical`` (the heave–pitch plane)."""
+    return _dorsal.tank_tests()
 
 
 def coeffs(

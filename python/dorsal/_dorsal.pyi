@@ -98,6 +98,9 @@ def sweep_count(vehicle: Vehicle, keywords: Dict[str, Any]) -> int:
     """The number of points of the sweep of ``keywords`` on ``vehicle`` (its axes checked, nothing run)."""
 
 def parse_range(name: str, text: str) -> List[float]: ...
+def tank_tests() -> List[Dict[str, Any]]:
+    """The towing tank's tests: key, description, dynamic (a PMM test), vertical."""
+
 def identify(
     record: Any,
     model: str,

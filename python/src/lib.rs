@@ -1322,6 +1322,29 @@ fn maneuvers(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
     result_to_py(py, &entries)
 }
 
+/// The towing tank's tests, the catalogue `dorsal tank TEST` takes: key, description, whether it is a PMM test and
+/// whether it is in the vertical plane.
+#[pyfunction]
+fn tank_tests(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
+    #[derive(serde::Serialize)]
+    struct Entry {
+        key: &'static str,
+        description: &'static str,
+        dynamic: bool,
+        vertical: bool,
+    }
+    let entries: Vec<Entry> = TankTest::ALL
+        .iter()
+        .map(|t| Entry {
+            key: t.key(),
+            description: t.description(),
+            dynamic: t.is_dynamic(),
+            vertical: t.is_vertical(),
+        })
+        .collect();
+    result_to_py(py, &entries)
+}
+
 /// `horizontal` or `vertical`.
 fn plane_of(plane: &str) -> Result<Plane, Failure> {
     match plane {
@@ -1471,5 +1494,6 @@ fn _dorsal(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(maneuvers, m)?)?;
     m.add_function(wrap_pyfunction!(parse_range, m)?)?;
     m.add_function(wrap_pyfunction!(identify, m)?)?;
+    m.add_function(wrap_pyfunction!(tank_tests, m)?)?;
     Ok(())
 }

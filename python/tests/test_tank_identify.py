@@ -29,6 +29,19 @@ def test_a_tank_test_gives_the_clis_derivatives_and_its_readings_as_arrays():
     assert list(readings)[:3] == ["t_s", "condition", "X_n"]
 
 
+def test_the_tank_tests_are_the_clis_catalogue():
+    tests = dorsal.tank_tests()
+    keys = [t["key"] for t in tests]
+    assert keys[:2] == ["static-drift", "static-rudder"] and "pure-pitch" in keys
+    help_text = cli("tank", "--help")
+    assert all(k in help_text for k in keys)
+    sim = dorsal.Simulator(dorsal_x=0.15)
+    for t in tests:
+        report = sim.tank(t["key"])
+        assert ("amplitude_m" in report) == t["dynamic"]
+        assert all(abs(d["error_pct"]) < 2 for d in report["derivatives"].values()), t["key"]
+
+
 def test_a_trial_identified_in_python_is_the_clis_identification(tmp_path):
     sim = dorsal.Simulator()
     trial = sim.trial("3211", 0.05)
