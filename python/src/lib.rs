@@ -656,17 +656,7 @@ impl Simulator {
                     }
                     e @ TrialError::Trim(_) => Failure::new("DorsalError", chain(&e), None),
                 })?;
-            let program = ProgramRun::of(&simulator, &maneuver, None).map_err(|e| match &e {
-                StandardError::Run(r) => Failure::run(r, &|_| None),
-                StandardError::Parameter(p) => Failure::new("ManeuverError", p.to_string(), None),
-                StandardError::Vehicle(v) => Failure::vehicle(v),
-            })?;
-            let metrics = serde_json::to_value(program.summary())
-                .map_err(|e| Failure::new("DorsalError", format!("internal error: {e}"), None))?;
-            Ok(Outcome {
-                metrics,
-                runs: program.runs(),
-            })
+            program_outcome(&simulator, &maneuver, None)
         })
     }
 
@@ -893,7 +883,17 @@ fn run_maneuver_text(text: &str, file: &Path) -> Result<Outcome, Failure> {
         })?;
     }
     let simulator = dorsal_core::Simulator::new(vehicle).map_err(|e| Failure::vehicle(&e))?;
-    let program = ProgramRun::of(&simulator, &maneuver, standard.as_ref()).map_err(|e| match &e {
+    program_outcome(&simulator, &maneuver, standard.as_ref())
+}
+
+/// Runs a maneuver file's program (of the standard maneuver `standard`, if it is one) on `simulator`: the summary
+/// of `dorsal run --json` and the runs.
+fn program_outcome(
+    simulator: &dorsal_core::Simulator,
+    maneuver: &dorsal_core::Maneuver,
+    standard: Option<&Standard>,
+) -> Result<Outcome, Failure> {
+    let program = ProgramRun::of(simulator, maneuver, standard).map_err(|e| match &e {
         StandardError::Run(r) => Failure::run(r, &|_| None),
         StandardError::Parameter(p) => {
             Failure::new("ManeuverError", p.to_string(), Some(format!("standard.{}", p.field)))

@@ -162,34 +162,9 @@ fn summary(id: &Identification) -> String {
         let i = intervals.map(|i| i.eigenvalues_interval[k][0]);
         let _ = writeln!(s, "  eigenvalue {}: {re:.6} {im:+.6}i 1/s{}", k + 1, interval(i));
     }
-    let named = [
-        (
-            "K (1/s)",
-            id.derived.nomoto_k_per_s,
-            intervals.and_then(|i| i.nomoto_k_per_s_interval),
-        ),
-        (
-            "T (s)",
-            id.derived.nomoto_t_s,
-            intervals.and_then(|i| i.nomoto_t_s_interval),
-        ),
-        (
-            "T1 (s)",
-            id.derived.nomoto_t1_s,
-            intervals.and_then(|i| i.nomoto_t1_s_interval),
-        ),
-        (
-            "T2 (s)",
-            id.derived.nomoto_t2_s,
-            intervals.and_then(|i| i.nomoto_t2_s_interval),
-        ),
-        (
-            "T3 (s)",
-            id.derived.nomoto_t3_s,
-            intervals.and_then(|i| i.nomoto_t3_s_interval),
-        ),
-    ];
-    for (name, value, i) in named {
+    let interval_of = intervals.map(|i| i.nomoto());
+    for (k, (name, value)) in id.derived.nomoto().into_iter().enumerate() {
+        let i = interval_of.and_then(|i| i[k]);
         if let Some(v) = value {
             let _ = writeln!(s, "  Nomoto {name:<8} {v:.6}{}", interval(i));
         }

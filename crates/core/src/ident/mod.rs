@@ -179,6 +179,17 @@ impl Derived {
         }
     }
 
+    /// Nomoto's K (1/s), T, T1, T2 and T3 (s) by name, those the model has.
+    pub fn nomoto(&self) -> [(&'static str, Option<f64>); 5] {
+        [
+            ("K (1/s)", self.nomoto_k_per_s),
+            ("T (s)", self.nomoto_t_s),
+            ("T1 (s)", self.nomoto_t1_s),
+            ("T2 (s)", self.nomoto_t2_s),
+            ("T3 (s)", self.nomoto_t3_s),
+        ]
+    }
+
     /// Every number, flattened in a fixed order (for the intervals).
     fn flatten(&self) -> Vec<f64> {
         let mut v: Vec<f64> = self.eigenvalues.iter().flatten().copied().collect();
@@ -233,6 +244,17 @@ pub struct DerivedIntervals {
 }
 
 impl DerivedIntervals {
+    /// The intervals of Nomoto's K, T, T1, T2 and T3, in the order of [`Derived::nomoto`].
+    pub fn nomoto(&self) -> [Option<[f64; 2]>; 5] {
+        [
+            self.nomoto_k_per_s_interval,
+            self.nomoto_t_s_interval,
+            self.nomoto_t1_s_interval,
+            self.nomoto_t2_s_interval,
+            self.nomoto_t3_s_interval,
+        ]
+    }
+
     /// From the flattened intervals, shaped as `like`.
     fn shaped(like: &Derived, flat: &[[f64; 2]]) -> Self {
         let mut it = flat.iter().copied();
