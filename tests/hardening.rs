@@ -477,3 +477,39 @@ fn a_scenarios_ghost_vehicle_is_an_input_too() {
     let args = ["run", s];
     fails_naming(&dorsal(&args), &args, &["ghost.vehicle.preset"]);
 }
+
+#[test]
+fn messages_keep_numbers_short_negative_exponents_parse_and_a_failed_trim_says_what_to_change() {
+    // Issue 32, item 5. A huge value is printed as written (1e308), not as its 309 digits.
+    let args = ["turn", "--rudder", "10", "--current", "0.3@1e308"];
+    let o = dorsal(&args);
+    fails_naming(&o, &args, &["--current", "1e308", "[-360, 360] deg"]);
+    let longest_digits = stderr(&o)
+        .split(|c: char| !c.is_ascii_digit())
+        .map(str::len)
+        .max()
+        .unwrap_or(0);
+    assert!(longest_digits < 12, "{}", stderr(&o));
+    // A negative number with a negative exponent is a value, not a cluster of short flags (clap alone says
+    // "unexpected argument '-1'"); a flag left without its value is named.
+    let tiny = json(&dorsal(&["turn", "--rudder", "-1e-5", "--duration", "5", "--json"]));
+    assert!(tiny["yaw_rate_deg_s"].as_f64().unwrap().abs() < 1e-3);
+    let args = ["turn", "--rudder", "--json"];
+    fails_naming(&dorsal(&args), &args, &["--rudder", "--json"]);
+    // A speed too slow to trim names the speed that trims.
+    let args = ["stability", "--speed", "0.2"];
+    let o = dorsal(&args);
+    fails_naming(&o, &args, &["--speed 0.2 m/s", "the nearest speed that trims is about"]);
+    let message = stderr(&o);
+    let nearest: f64 = message
+        .split("is about ")
+        .nth(1)
+        .and_then(|t| t.split(' ').next())
+        .and_then(|t| t.parse().ok())
+        .unwrap_or_else(|| panic!("{message}"));
+    assert!(
+        dorsal(&["stability", "--speed", &format!("{}", nearest * 1.01), "--json"])
+            .status
+            .success()
+    );
+}

@@ -14,12 +14,15 @@ and advances the run by one control interval; nothing is run again. :class:`Head
   planes' angle (rad). Action: the stern-plane command in [−1, 1] of its limit. Reward: −(z − z_d)² − 0.01·a² (m²).
 
 Episodes last 60 s at 10 Hz (600 steps, then truncated); a broach or the seabed terminates one. Deterministic per
-seed.
+seed. Every setting is checked with the command line's bounds (a current at most 3 m/s, a rate at most 1000 Hz, a
+duration at most 7200 s) and an action that is not finite numbers of the action space's shape is refused: both raise
+:class:`dorsal.ParameterError` naming the keyword or ``action``.
 """
 
 from __future__ import annotations
 
 import math
+import numbers
 from typing import Any, Dict, Optional, Tuple
 
 import gymnasium
@@ -28,12 +31,34 @@ from gymnasium import spaces
 from gymnasium.vector import AutoresetMode, VectorEnv
 
 from . import _dorsal
+from .errors import ParameterError
 from .vehicle import PRESETS, Vehicle
 
 __all__ = ["HeadingKeeping", "DepthKeeping", "HeadingKeepingVector", "DepthKeepingVector", "register"]
 
 _COLUMN = {name: i for i, name in enumerate(_dorsal.Stepper.columns)}
 _TIME = _COLUMN["time_s"]
+
+
+# The settings' bounds, the command line's where it has them: a run lasts at most 7200 s and samples at most 1000 Hz,
+# a current is at most 3 m/s, a depth at most 11,000 m.
+MAX_DURATION_S = 7200.0
+MAX_RATE_HZ = 1000.0
+MAX_CURRENT_M_S = 3.0
+MAX_DEPTH_M = 11_000.0
+MAX_ENVS = 65_536
+
+
+def _setting(name: str, value: Any, low: float, high: float, *, low_open: bool = False) -> float:
+    """A number setting within [low, high] (or (low, high] with ``low_open``), else a ParameterError naming it."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise ParameterError(f"{name}: expected a number, got {type(value).__name__} {value!r}", name)
+    v = float(value)
+    inside = (low < v if low_open else low <= v) and v <= high
+    if not (math.isfinite(v) and inside):
+        bracket = "(" if low_open else "["
+        raise ParameterError(f"{name} {value!r}: allowed {bracket}{low:g}, {high:g}]", name)
+    return v
 
 
 def _wrap(angle: np.ndarray) -> np.ndarray:
@@ -133,14 +158,24 @@ class _Core:
         max_depth_error_m: float = 3.0,
     ) -> None:
         self.task: _Task = task(self)
+        if isinstance(num_envs, bool) or not isinstance(num_envs, numbers.Integral) or not 1 <= num_envs <= MAX_ENVS:
+            raise ParameterError(f"num_envs {num_envs!r}: a whole number in [1, {MAX_ENVS}]", "num_envs")
+        if not isinstance(fin, bool):
+            raise ParameterError(f"fin: expected True or False, got {type(fin).__name__} {fin!r}", "fin")
         self.fin = fin
-        self.duration_s = duration_s
+        self.duration_s = _setting("duration_s", duration_s, 0.0, MAX_DURATION_S, low_open=True)
+        rate_hz = _setting("rate_hz", rate_hz, 0.0, MAX_RATE_HZ, low_open=True)
         self.dt_s = 1.0 / rate_hz
-        self.effort_weight = effort_weight
-        self.max_heading_error_deg = max_heading_error_deg
-        self.max_current_m_s = max_current_m_s
-        self.target_depth_m = target_depth_m
-        self.max_depth_error_m = max_depth_error_m
+        if self.dt_s > self.duration_s:
+            raise ParameterError(
+                f"rate_hz {rate_hz:g}: one step ({self.dt_s:g} s) is longer than duration_s {self.duration_s:g}",
+                "rate_hz",
+            )
+        self.effort_weight = _setting("effort_weight", effort_weight, 0.0, 1e6)
+        self.max_heading_error_deg = _setting("max_heading_error_deg", max_heading_error_deg, 0.0, 180.0)
+        self.max_current_m_s = _setting("max_current_m_s", max_current_m_s, 0.0, MAX_CURRENT_M_S)
+        self.target_depth_m = _setting("target_depth_m", target_depth_m, 0.0, MAX_DEPTH_M, low_open=True)
+        self.max_depth_error_m = _setting("max_depth_error_m", max_depth_error_m, 0.0, self.target_depth_m)
         v = vehicle if isinstance(vehicle, Vehicle) else Vehicle(vehicle or PRESETS[0])
         if fin and not any(k in v._fin for k in ("dorsal_x", "dorsal_area", "dorsal_angle")):
             v = v.with_fin(x=0.15)
@@ -166,9 +201,24 @@ class _Core:
     def reset_one(self, i: int, rng: np.random.Generator) -> None:
         self.rows[i] = self.stepper.reset(i, **self.task.initial(rng))
 
-    def step(self, actions: np.ndarray) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Steps every vehicle; returns the rewards, the terminations and the truncations."""
-        a = np.clip(np.asarray(actions, dtype=np.float64).reshape(len(self.rows), -1), -1.0, 1.0)
+    def checked_actions(self, actions: Any, shape: Tuple[int, ...]) -> np.ndarray:
+        """The actions as an (N, action_dim) array: numbers of the action space's ``shape``, finite, else a
+        ParameterError naming the action (out-of-range values are clipped to [−1, 1], as the space's bounds)."""
+        try:
+            a = np.asarray(actions, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise ParameterError(
+                f"action: expected numbers of shape {shape}, got {type(actions).__name__} {actions!r}", "action"
+            ) from None
+        if a.shape != shape:
+            raise ParameterError(f"action: expected the shape {shape}, got {a.shape}", "action")
+        if not np.isfinite(a).all():
+            raise ParameterError(f"action {a.tolist()!r}: every value must be a finite number", "action")
+        return np.clip(a.reshape(len(self.rows), -1), -1.0, 1.0)
+
+    def step(self, a: np.ndarray) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Steps every vehicle with checked actions ([`checked_actions`]); returns the rewards, the terminations and
+        the truncations."""
         commands = np.full((len(self.rows), 3), np.nan)
         surface = 0 if self.task.surface == "rudder" else 1
         commands[:, surface] = np.degrees(a[:, 0] * self.max_rudder_rad)
@@ -202,7 +252,8 @@ class _Env(gymnasium.Env):
         return self._core.task.observation(self._core.rows)[0], {"time_s": 0.0}
 
     def step(self, action: np.ndarray):
-        rewards, terminated, truncated = self._core.step(np.asarray(action)[None, :])
+        a = self._core.checked_actions(action, self.action_space.shape)
+        rewards, terminated, truncated = self._core.step(a)
         obs = self._core.task.observation(self._core.rows)[0]
         info = {"time_s": float(self._core.rows[0, _COLUMN["time_s"]])}
         return obs, float(rewards[0]), bool(terminated[0]), bool(truncated[0]), info
@@ -250,7 +301,8 @@ class _VectorEnv(VectorEnv):
         return self._core.task.observation(self._core.rows), {}
 
     def step(self, actions: np.ndarray):
-        rewards, terminated, truncated = self._core.step(actions)
+        a = self._core.checked_actions(actions, self.action_space.shape)
+        rewards, terminated, truncated = self._core.step(a)
         if self._done.any():
             for i in np.flatnonzero(self._done):
                 self._core.reset_one(i, self._np_random)

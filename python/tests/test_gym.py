@@ -92,3 +92,47 @@ def test_depth_keeping_is_6_dof_with_the_heading_held():
     for _ in range(50):
         obs, *_ = env.step(np.array([-0.3], dtype=np.float32))
     assert obs[5] == pytest.approx(-0.3 * np.radians(30.0), abs=1e-6)  # the float32 action's rounding
+
+
+@pytest.mark.parametrize("env_id", ["dorsal/HeadingKeeping-v0", "dorsal/DepthKeeping-v0"])
+@pytest.mark.parametrize("action", [np.array([np.nan]), np.array([np.inf]), np.array([0.1, 0.2]), "left", None, [[0.1]]])
+def test_an_invalid_action_is_refused_naming_the_action(env_id, action):
+    env = gymnasium.make(env_id).unwrapped
+    env.reset(seed=1)
+    with pytest.raises(dorsal.ParameterError) as raised:
+        env.step(action)
+    assert raised.value.field == "action", str(raised.value)
+
+
+def test_a_vector_environments_actions_are_checked_as_one_batch():
+    env = dgym.HeadingKeepingVector(3)
+    env.reset(seed=2)
+    good = np.zeros((3, 1))
+    env.step(good)
+    for bad in (np.zeros((2, 1)), np.array([[0.0], [np.nan], [0.0]]), np.zeros(3)):
+        with pytest.raises(dorsal.ParameterError, match="action"):
+            env.step(bad)
+
+
+@pytest.mark.parametrize(
+    "make, field",
+    [
+        (lambda: dgym.HeadingKeeping(rate_hz=0), "rate_hz"),
+        (lambda: dgym.HeadingKeeping(rate_hz=1e9), "rate_hz"),
+        (lambda: dgym.HeadingKeeping(duration_s=-1), "duration_s"),
+        (lambda: dgym.HeadingKeeping(duration_s=float("nan")), "duration_s"),
+        (lambda: dgym.HeadingKeeping(duration_s=0.05), "rate_hz"),
+        (lambda: dgym.HeadingKeeping(max_current_m_s=10), "max_current_m_s"),
+        (lambda: dgym.HeadingKeeping(max_heading_error_deg=1e9), "max_heading_error_deg"),
+        (lambda: dgym.HeadingKeeping(effort_weight=-1), "effort_weight"),
+        (lambda: dgym.HeadingKeeping(fin="yes"), "fin"),
+        (lambda: dgym.DepthKeeping(target_depth_m=0), "target_depth_m"),
+        (lambda: dgym.DepthKeeping(max_depth_error_m=20), "max_depth_error_m"),
+        (lambda: dgym.HeadingKeepingVector(0), "num_envs"),
+        (lambda: dgym.DepthKeepingVector(2.5), "num_envs"),
+    ],
+)
+def test_every_environment_setting_is_checked_with_the_clis_bounds(make, field):
+    with pytest.raises(dorsal.ParameterError) as raised:
+        make()
+    assert raised.value.field == field, str(raised.value)

@@ -35,14 +35,14 @@ pub struct VehicleArgs {
     pub vehicle: String,
     /// x of the dorsal fin's centre in the body frame (m, positive forward of the CG; the fin's chord must lie
     /// between the hull's stations, about −0.69 … +0.58 m for the default vehicle); deploys the fin.
-    #[arg(long, value_name = "M", value_parser = finite, allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", value_parser = finite, allow_hyphen_values = true)]
     pub dorsal_x: Option<f64>,
     /// Dorsal-fin planform area (m², in (0, 1]; its chord area/span must fit on the hull); deploys the fin.
     #[arg(long, value_name = "M2", value_parser = positive)]
     pub dorsal_area: Option<f64>,
     /// Dorsal-fin angle (deg, positive as a positive rudder; within the vehicle's limit, ±45° for the presets);
     /// deploys the fin.
-    #[arg(long, value_name = "DEG", value_parser = finite, allow_negative_numbers = true)]
+    #[arg(long, value_name = "DEG", value_parser = finite, allow_hyphen_values = true)]
     pub dorsal_angle: Option<f64>,
     /// Retract the dorsal fin.
     #[arg(long, conflicts_with_all = ["dorsal_x", "dorsal_area", "dorsal_angle"])]

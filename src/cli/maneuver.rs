@@ -39,7 +39,7 @@ pub struct ManeuverFlags {
     pub dof: Option<Dof>,
     /// 6-DOF: the start depth that the depth autopilot holds (m, above the hull's radius and at most 11000; default
     /// the vehicle file's).
-    #[arg(long, value_name = "M", value_parser = finite, allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", value_parser = finite, allow_hyphen_values = true)]
     pub depth: Option<f64>,
     /// 6-DOF: run open loop (no depth autopilot; the stern planes stay at 0).
     #[arg(long)]
@@ -49,7 +49,7 @@ pub struct ManeuverFlags {
     #[arg(long)]
     pub no_heading_hold: bool,
     /// Output sample rate (Hz, at most 1000) of the time history, CSV and recording; metrics do not depend on it.
-    #[arg(long, value_name = "HZ", default_value_t = 50.0, value_parser = positive, allow_negative_numbers = true)]
+    #[arg(long, value_name = "HZ", default_value_t = 50.0, value_parser = positive, allow_hyphen_values = true)]
     pub sample_rate: f64,
     /// A uniform ocean current: SPEED (m/s, at most 3) @ the direction it flows toward (deg clockwise from north =
     /// x); the velocities of the CSV are then over ground, with those through the water, the current, the course
@@ -136,7 +136,9 @@ fn parameter_arg(p: &Parameter, parameters: &[Parameter], defaults: &Value) -> A
     if p.kind == ParameterKind::Switch {
         return arg.action(ArgAction::SetTrue);
     }
-    let valued = arg.value_name(p.value_name).allow_negative_numbers(true);
+    // Values may start with a hyphen: a negative number in any form (clap's own test misses −1e-5), or a bad
+    // value refused by its parser, naming the flag.
+    let valued = arg.value_name(p.value_name).allow_hyphen_values(true);
     match p.kind {
         ParameterKind::Number => valued.value_parser(finite),
         ParameterKind::Positive => valued.value_parser(positive),
@@ -146,7 +148,7 @@ fn parameter_arg(p: &Parameter, parameters: &[Parameter], defaults: &Value) -> A
                 PossibleValue::new(c.name).help(name_keywords(c.help, parameters, flag_of_keyword))
             })))
         }
-        ParameterKind::Switch | ParameterKind::Angles { .. } => valued.allow_hyphen_values(true),
+        ParameterKind::Switch | ParameterKind::Angles { .. } => valued,
     }
 }
 

@@ -26,7 +26,7 @@ pub struct ScreenshotArgs {
     #[arg(long, value_name = "FILE.png")]
     pub out: PathBuf,
     /// Rudder angle (deg) of the maneuver shown (a turn unless --maneuver says otherwise).
-    #[arg(long, value_name = "DEG", default_value_t = 10.0, value_parser = finite, allow_negative_numbers = true)]
+    #[arg(long, value_name = "DEG", default_value_t = 10.0, value_parser = finite, allow_hyphen_values = true)]
     pub rudder: f64,
     #[command(flatten)]
     pub vehicle: VehicleArgs,
@@ -34,7 +34,7 @@ pub struct ScreenshotArgs {
     #[arg(long, value_name = "WxH", default_value = "1280x720", value_parser = parse_size)]
     pub size: (u32, u32),
     /// The simulated time to render (s).
-    #[arg(long, alias = "time", value_name = "S", default_value_t = 12.0, value_parser = finite, allow_negative_numbers = true)]
+    #[arg(long, alias = "time", value_name = "S", default_value_t = 12.0, value_parser = finite, allow_hyphen_values = true)]
     pub at: f64,
     /// The maneuver: free-run, turn, zigzag, pullout, spiral, depth-change (with its default parameters and
     /// --rudder), or a maneuver or scenario file.

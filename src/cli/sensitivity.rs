@@ -31,7 +31,7 @@ pub struct StudyFlags {
     #[arg(long, default_value = "turn", value_parser = study_keys())]
     pub maneuver: String,
     /// Rudder angle of the turn or zig-zag (deg, within the vehicle's limit; not 0).
-    #[arg(long, value_name = "DEG", default_value_t = 10.0, value_parser = finite, allow_negative_numbers = true)]
+    #[arg(long, value_name = "DEG", default_value_t = 10.0, value_parser = finite, allow_hyphen_values = true)]
     pub rudder: f64,
     /// Print JSON instead of a table.
     #[arg(long)]
@@ -63,7 +63,7 @@ pub struct SensitivityArgs {
     #[command(flatten)]
     pub study: StudyFlags,
     /// The relative step of the central differences (%, in (0, 20]).
-    #[arg(long, value_name = "PCT", default_value_t = 1.0, value_parser = positive, allow_negative_numbers = true)]
+    #[arg(long, value_name = "PCT", default_value_t = 1.0, value_parser = positive, allow_hyphen_values = true)]
     pub step: f64,
 }
 

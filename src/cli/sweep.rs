@@ -60,7 +60,7 @@ pub struct SweepArgs {
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
     /// Output sample rate (Hz, at most 1000) of the recorded time histories.
-    #[arg(long, value_name = "HZ", default_value_t = 50.0, value_parser = positive, allow_negative_numbers = true)]
+    #[arg(long, value_name = "HZ", default_value_t = 50.0, value_parser = positive, allow_hyphen_values = true)]
     pub sample_rate: f64,
     /// The maneuver run at every point: a turn (the default), a zig-zag (the rudder axis is δ) or a pull-out (the
     /// catalogue's maneuvers with swept parameters).

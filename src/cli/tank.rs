@@ -63,7 +63,7 @@ pub struct TankArgs {
     pub frequency: Option<f64>,
     /// Rotating arm: a drift angle held on the arm (deg, + to starboard, at most 20° either way): Y_r, N_r at that
     /// drift and the cross terms Y_r_abs_v, N_r_abs_v (their change per |v|).
-    #[arg(long, value_name = "DEG", value_parser = super::args::finite, allow_negative_numbers = true)]
+    #[arg(long, value_name = "DEG", value_parser = super::args::finite, allow_hyphen_values = true)]
     pub drift: Option<f64>,
     /// PMM: whole cycles analysed.
     #[arg(long, value_name = "N", default_value_t = 3)]

@@ -34,7 +34,7 @@ pub struct TrialArgs {
     #[arg(long, value_name = "S", default_value_t = 1.0, value_parser = positive)]
     pub step: f64,
     /// When the input starts (s).
-    #[arg(long, value_name = "S", default_value_t = 5.0, value_parser = finite, allow_negative_numbers = true)]
+    #[arg(long, value_name = "S", default_value_t = 5.0, value_parser = finite, allow_hyphen_values = true)]
     pub start: f64,
     /// The trial's duration (s, at most 3600).
     #[arg(long, value_name = "S", default_value_t = 300.0, value_parser = positive)]

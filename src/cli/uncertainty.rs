@@ -20,10 +20,10 @@ pub struct UncertaintyArgs {
     #[command(flatten)]
     pub study: StudyFlags,
     /// Number of paired samples (1 to 100000).
-    #[arg(long, value_name = "N", allow_negative_numbers = true)]
+    #[arg(long, value_name = "N", allow_hyphen_values = true)]
     pub samples: usize,
     /// Seed of the random draws (0 to 2⁶⁴ − 1; the same seed gives the same result).
-    #[arg(long, value_name = "S", default_value_t = 1, allow_negative_numbers = true)]
+    #[arg(long, value_name = "S", default_value_t = 1, allow_hyphen_values = true)]
     pub seed: u64,
     /// A TOML file whose `[uncertainty]` table replaces the vehicle file's.
     #[arg(long, value_name = "FILE")]

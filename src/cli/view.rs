@@ -18,7 +18,7 @@ pub struct ViewArgs {
     #[command(flatten)]
     pub vehicle: VehicleArgs,
     /// Initial rudder angle (deg).
-    #[arg(long, value_name = "DEG", default_value_t = 0.0, value_parser = finite, allow_negative_numbers = true)]
+    #[arg(long, value_name = "DEG", default_value_t = 0.0, value_parser = finite, allow_hyphen_values = true)]
     pub rudder: f64,
     /// Degrees of freedom: 3 or 6.
     #[arg(long, value_name = "3|6", default_value = "3", value_parser = parse_dof)]
@@ -28,7 +28,7 @@ pub struct ViewArgs {
     pub size: (u32, u32),
     /// Scripted check: set the rudder to this angle (deg) through the UI state at --script-at, close at --exit-after,
     /// and print what was seen as JSON.
-    #[arg(long, value_name = "DEG", value_parser = finite, allow_negative_numbers = true, requires = "exit_after")]
+    #[arg(long, value_name = "DEG", value_parser = finite, allow_hyphen_values = true, requires = "exit_after")]
     pub script_rudder: Option<f64>,
     /// Simulated time of the scripted rudder change (s).
     #[arg(long, value_name = "S", default_value_t = 2.0, value_parser = finite)]

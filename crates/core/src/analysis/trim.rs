@@ -11,6 +11,7 @@
 //! vehicle file's steady speed it equals the file's thrust X_prop. The propulsion force is a constant, so the
 //! linearisation about the trim does not depend on it.
 
+use crate::model::vehicle::{exact_number, short_number};
 use nalgebra::{DMatrix, DVector};
 
 use crate::model::forces::{Controls, Wrench};
@@ -40,12 +41,19 @@ pub struct Trim {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum TrimError {
     /// Newton's method did not converge.
-    #[error("--speed {speed_m_s} m/s: no straight-run trim found ({why})")]
+    #[error(
+        "--speed {} m/s: no straight-run trim found ({why}){}",
+        exact_number(*.speed_m_s),
+        .nearest_m_s.map_or(String::new(), |v| format!("; the nearest speed that trims is about {} m/s", short_number(v)))
+    )]
     NotFound {
         /// The speed asked for (m/s).
         speed_m_s: f64,
         /// What went wrong.
         why: String,
+        /// The speed nearest to it at which the straight run trims, between it and the steady speed (found to 1 %,
+        /// given to two significant digits on the side that trims): what to ask for instead.
+        nearest_m_s: Option<f64>,
     },
     /// The trim needs more deflection than the surface has.
     #[error(
@@ -67,10 +75,51 @@ pub enum TrimError {
     Model(#[from] ModelError),
 }
 
-/// Finds the straight-run trim at `speed_m_s` (the vehicle file's steady speed when `None`).
+/// Finds the straight-run trim at `speed_m_s` (the vehicle file's steady speed when `None`). Where none is found at
+/// a speed asked for, the error names the nearest speed toward the steady one that trims (bisection to 1 %).
 pub fn straight_run(model: &Model, speed_m_s: Option<f64>, dof: Dof) -> Result<Trim, TrimError> {
+    match solve_straight_run(model, speed_m_s, dof) {
+        Err(TrimError::NotFound {
+            speed_m_s: asked, why, ..
+        }) if speed_m_s.is_some() && asked.is_finite() && asked > 0.0 => {
+            let steady = model.steady_speed_m_s();
+            let trims = |u: f64| solve_straight_run(model, Some(u), dof).is_ok();
+            let nearest = trims(steady).then(|| {
+                let (mut fails, mut works) = (asked, steady);
+                while (works - fails).abs() > 0.01 * works.abs() {
+                    let mid = 0.5 * (fails + works);
+                    if trims(mid) {
+                        works = mid;
+                    } else {
+                        fails = mid;
+                    }
+                }
+                // Two significant digits, rounded away from the speed that failed (still on the side that trims).
+                let scale = 10f64.powf(works.abs().log10().floor() - 1.0);
+                if works > asked {
+                    (works / scale).ceil() * scale
+                } else {
+                    (works / scale).floor() * scale
+                }
+            });
+            Err(TrimError::NotFound {
+                speed_m_s: asked,
+                why,
+                nearest_m_s: nearest,
+            })
+        }
+        other => other,
+    }
+}
+
+/// The straight-run trim at a speed by Newton's method, without the search for a speed that trims.
+fn solve_straight_run(model: &Model, speed_m_s: Option<f64>, dof: Dof) -> Result<Trim, TrimError> {
     let speed = speed_m_s.unwrap_or_else(|| model.steady_speed_m_s());
-    let not_found = |why: String| TrimError::NotFound { speed_m_s: speed, why };
+    let not_found = |why: String| TrimError::NotFound {
+        speed_m_s: speed,
+        why,
+        nearest_m_s: None,
+    };
     if !(speed.is_finite() && speed > 0.0) {
         return Err(not_found("the speed must be positive".into()));
     }

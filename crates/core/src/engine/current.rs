@@ -11,6 +11,7 @@
 //! with depth) adds the rigid body's share of the water's acceleration, −M_RB·Rᵀ·a_c (Fossen's model: no
 //! Froude–Krylov force).
 
+use crate::model::vehicle::exact_number;
 use nalgebra::Vector3;
 use rand::SeedableRng;
 use rand_distr::{Distribution, StandardNormal};
@@ -373,7 +374,10 @@ fn bad_current(field: &str, reason: String) -> ProgramError {
 /// A current speed in [0, [`MAX_CURRENT_M_S`]] m/s.
 fn check_speed(field: &str, v: f64) -> Result<(), ProgramError> {
     if !(v.is_finite() && (0.0..=MAX_CURRENT_M_S).contains(&v)) {
-        return Err(bad_current(field, format!("{v}: allowed [0, {MAX_CURRENT_M_S}] m/s")));
+        return Err(bad_current(
+            field,
+            format!("{}: allowed [0, {MAX_CURRENT_M_S}] m/s", exact_number(v)),
+        ));
     }
     Ok(())
 }
@@ -381,7 +385,10 @@ fn check_speed(field: &str, v: f64) -> Result<(), ProgramError> {
 /// A direction in [-360, 360] deg.
 fn check_direction(field: &str, v: f64) -> Result<(), ProgramError> {
     if !(v.is_finite() && v.abs() <= 360.0) {
-        return Err(bad_current(field, format!("{v}: allowed [-360, 360] deg")));
+        return Err(bad_current(
+            field,
+            format!("{}: allowed [-360, 360] deg", exact_number(v)),
+        ));
     }
     Ok(())
 }
@@ -392,15 +399,18 @@ fn validate_gauss_markov(g: &GaussMarkov) -> Result<(), ProgramError> {
     if !(g.mu_per_s.is_finite() && g.mu_per_s > 0.0 && g.mu_per_s <= 10.0) {
         return Err(bad_current(
             &field("mu_per_s"),
-            format!("{}: allowed (0, 10] 1/s", g.mu_per_s),
+            format!("{}: allowed (0, 10] 1/s", exact_number(g.mu_per_s)),
         ));
     }
-    for (name, v) in [
-        ("speed_sigma", g.speed_sigma),
-        ("direction_sigma_deg", g.direction_sigma_deg),
+    for (name, v, unit) in [
+        ("speed_sigma", g.speed_sigma, "m/s per √s"),
+        ("direction_sigma_deg", g.direction_sigma_deg, "deg per √s"),
     ] {
         if !(v.is_finite() && (0.0..=10.0).contains(&v)) {
-            return Err(bad_current(&field(name), format!("{v}: allowed [0, 10]")));
+            return Err(bad_current(
+                &field(name),
+                format!("{}: allowed [0, 10] {unit}", exact_number(v)),
+            ));
         }
     }
     check_speed(&field("min_speed_m_s"), g.min_speed_m_s)?;

@@ -21,6 +21,7 @@
 //! acts on the yaw rate, not on the error, so the step of ψ_d at a switch gives no derivative kick: no reference
 //! filter is used. The integrator of ILOS and ALOS starts from zero on each leg.
 
+use crate::model::vehicle::exact_number;
 use serde::{Deserialize, Serialize};
 
 use super::program::ProgramError;
@@ -274,7 +275,7 @@ impl Guidance {
         };
         let positive = |field: &str, v: f64, max: f64| -> Result<(), ProgramError> {
             if !(v.is_finite() && v > 0.0 && v <= max) {
-                return Err(bad(field, format!("{v}: allowed (0, {max}]")));
+                return Err(bad(field, format!("{}: allowed (0, {max}]", exact_number(v))));
             }
             Ok(())
         };
@@ -301,7 +302,7 @@ impl Guidance {
                 if !(v.is_finite() && v.abs() <= 1e6) {
                     return Err(bad(
                         &format!("waypoint[{i}].{name}"),
-                        format!("{v}: allowed [-1e6, 1e6] m"),
+                        format!("{}: allowed [-1e6, 1e6] m", exact_number(v)),
                     ));
                 }
             }
