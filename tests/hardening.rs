@@ -513,3 +513,21 @@ fn messages_keep_numbers_short_negative_exponents_parse_and_a_failed_trim_says_w
             .success()
     );
 }
+
+#[test]
+fn a_comparison_of_zero_against_zero_differs_by_zero_percent() {
+    // Issue 32, item 2: a survey's first lane overshoots by 0 m with the fin and without; `--compare` said null.
+    let v = json(&dorsal(&["survey", "--compare", "--json"]));
+    let overshoots = (
+        &v["with_fin"]["lane_overshoot_m"][0],
+        &v["without_fin"]["lane_overshoot_m"][0],
+    );
+    assert_eq!(
+        overshoots.0.as_f64(),
+        Some(0.0),
+        "{}",
+        v["with_fin"]["lane_overshoot_m"]
+    );
+    assert_eq!(overshoots.1.as_f64(), Some(0.0));
+    assert_eq!(v["difference_pct"]["lane_overshoot_m"][0].as_f64(), Some(0.0));
+}

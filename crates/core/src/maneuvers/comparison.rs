@@ -28,12 +28,13 @@ impl Comparison {
 }
 
 /// 100·(a − b)/|b| for every number of `with` that `without` has too (arrays of numbers element by element; time
-/// series and lists of points are left out).
+/// series and lists of points are left out); equal numbers differ by 0 % (0 against 0 included), a number against 0
+/// by no percentage (null).
 pub fn difference_pct(with: &Value, without: &Value) -> Value {
     match (with, without) {
         (Value::Number(a), Value::Number(b)) => {
             let (a, b) = (a.as_f64().unwrap_or(f64::NAN), b.as_f64().unwrap_or(f64::NAN));
-            let d = 100.0 * (a - b) / b.abs();
+            let d = if a == b { 0.0 } else { 100.0 * (a - b) / b.abs() };
             if d.is_finite() {
                 Value::from(d)
             } else {
