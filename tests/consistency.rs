@@ -48,7 +48,18 @@ fn every_preset_is_consistent_and_coeffs_prints_only_finite_numbers() {
         assert!(o.status.success(), "{preset}: {}", stderr(&o));
         let v = json(&o);
         for (key, value) in v.as_object().unwrap() {
-            assert!(value.is_f64() || key == "overridden", "{preset}: {key} = {value}");
+            assert!(
+                value.is_f64() || key == "overridden" || key == "fins",
+                "{preset}: {key} = {value}"
+            );
+        }
+        for fin in v["fins"].as_array().unwrap() {
+            for (key, value) in fin.as_object().unwrap() {
+                assert!(
+                    value.is_f64() || matches!(key.as_str(), "name" | "erected"),
+                    "{preset}: fins.{key} = {value}"
+                );
+            }
         }
     }
 }

@@ -14,7 +14,7 @@ fn fin(x: f64, angle: f64) -> DorsalOverride {
         x_m: Some(x),
         area_m2: None,
         angle_deg: Some(angle),
-        retract: false,
+        ..Default::default()
     }
 }
 

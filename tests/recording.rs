@@ -87,10 +87,18 @@ fn recording_holds_the_scene_the_series_and_a_blueprint() {
             "missing {expected}; have {paths:?}"
         );
     }
-    for absent in ["/plots/forces/Z", "/plots/forces/K", "/plots/forces/M"] {
-        assert!(!decoded.chunks.contains_key(absent), "a 3-DOF turn has no {absent}");
+    for absent in [
+        "/plots/forces/Z",
+        "/plots/forces/K",
+        "/plots/forces/M",
+        "/world/vehicle/forces/ventral_fin",
+    ] {
+        assert!(
+            !decoded.chunks.contains_key(absent),
+            "a 3-DOF turn of the bare vehicle has no {absent}"
+        );
     }
-    for family in Family::ALL {
+    for family in Family::ALL.into_iter().filter(|&f| f != Family::VentralFin) {
         let path = format!("/world/vehicle/forces/{}", family.key());
         let chunks = decoded.chunks.get(&path).unwrap_or_else(|| panic!("missing {path}"));
         assert_eq!(
@@ -278,11 +286,10 @@ fn a_maneuver_recording_holds_controls_setpoints_events_and_the_surface() {
             .flat_map(|c| c.iter_slices::<f64>(scalars).map(|s| s.to_vec()).collect::<Vec<_>>())
             .collect();
         assert_eq!(rows.len(), run.samples.len(), "{axis}");
-        for (k, family) in Family::ALL.iter().enumerate() {
-            assert!(
-                (rows[i][k] - breakdown.get(*family)[index]).abs() < 1e-9,
-                "{axis} of {family:?}"
-            );
+        // The families the vehicle has (no ventral fin here): one column each.
+        assert_eq!(rows[i].len(), breakdown.families().count());
+        for (k, (family, wrench)) in breakdown.families().enumerate() {
+            assert!((rows[i][k] - wrench[index]).abs() < 1e-9, "{axis} of {family:?}");
         }
     }
 }

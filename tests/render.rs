@@ -50,7 +50,7 @@ fn frame(model: &Model, controls: Controls, camera: &OrbitCamera, arrows: bool, 
         forces: arrows.then_some((
             &forces,
             ArrowOptions {
-                visible: [true; 10],
+                visible: [true; Family::COUNT],
                 newtons_per_m: 5.0,
             },
         )),

@@ -126,7 +126,7 @@ fn the_criterion_is_positive_exactly_when_both_sway_yaw_eigenvalues_are_negative
                         x_m: Some(x_m.clamp(aft + 1e-3, fwd - 1e-3)),
                         area_m2: Some(area_m2),
                         angle_deg: Some(angle_deg),
-                        retract: false,
+                        ..Default::default()
                     };
                     let Ok(vehicle) = dorsal.apply(&base) else { continue };
                     let m = Model::new(&vehicle).expect("the vehicle has a model");

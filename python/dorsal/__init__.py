@@ -34,7 +34,7 @@ from ._sweep import SweepPoint, run_points, sweep, sweep_points
 from .errors import DorsalError, ManeuverError, ParameterError, VehicleError
 from .run import Run, Table
 from .simulator import Current, Range, RunOptions, Simulator, VehicleLike, simulator_for
-from .vehicle import FIN_KEYWORDS, PRESETS, Vehicle
+from .vehicle import FIN_KEYWORDS, PRESETS, Vehicle, fin_changes
 
 __all__ = [
     "DorsalError",
@@ -67,16 +67,31 @@ __version__ = "0.1.0"
 class ManeuverOptions(RunOptions, total=False):
     """The keywords every maneuver function takes beside its own: the vehicle's and the run's (:class:`RunOptions`).
 
-    ``vehicle``: a preset name, a vehicle file's path or a :class:`Vehicle`; ``dorsal_x``: the fin's centre (m,
-    positive forward of the CG), ``dorsal_area`` (m²), ``dorsal_angle`` (deg): any of the three erects the fin;
-    ``no_dorsal`` retracts it.
+    ``vehicle``: a preset name, a vehicle file's path or a :class:`Vehicle`; ``dorsal_x``: the fin's station (m,
+    positive forward of the CG), ``dorsal_area`` (m²), ``dorsal_angle`` (deg), ``dorsal_span``,
+    ``dorsal_root_chord``, ``dorsal_tip_chord`` (m), ``dorsal_sweep`` (deg): any erects the fin; ``no_dorsal``
+    retracts it. The ventral (anal) fin below the hull: the same with ``ventral_``, ``ventral_linked`` (its angle
+    and erection follow the dorsal's), ``no_ventral``.
     """
 
     vehicle: VehicleLike
     dorsal_x: float
     dorsal_area: float
     dorsal_angle: float
+    dorsal_span: float
+    dorsal_root_chord: float
+    dorsal_tip_chord: float
+    dorsal_sweep: float
     no_dorsal: bool
+    ventral_x: float
+    ventral_area: float
+    ventral_angle: float
+    ventral_span: float
+    ventral_root_chord: float
+    ventral_tip_chord: float
+    ventral_sweep: float
+    ventral_linked: bool
+    no_ventral: bool
 
 
 def _maneuver(name: str, own: Dict[str, Any], options: Dict[str, Any]) -> Run:
@@ -118,13 +133,15 @@ def coeffs(
     dorsal_area: Optional[float] = None,
     dorsal_angle: Optional[float] = None,
     no_dorsal: bool = False,
+    **fins: Any,
 ) -> Dict[str, Any]:
-    """Every derived hydrodynamic coefficient (SI, angles in rad): ``dorsal coeffs --json``.
+    """Every derived hydrodynamic coefficient (SI, angles in rad) and the fins (``fins``): ``dorsal coeffs --json``.
 
-    ``dorsal_x``: the fin's centre (m, positive forward of the CG); ``dorsal_area`` (m²); ``dorsal_angle`` (deg);
-    any of them erects the fin; ``no_dorsal`` retracts it.
+    ``dorsal_x``: the fin's station (m, positive forward of the CG); ``dorsal_area`` (m²); ``dorsal_angle`` (deg);
+    any of them erects the fin; ``no_dorsal`` retracts it; the planform and the ventral fin by the other keywords of
+    :class:`ManeuverOptions`.
     """
-    fin = dict(dorsal_x=dorsal_x, dorsal_area=dorsal_area, dorsal_angle=dorsal_angle, no_dorsal=no_dorsal)
+    fin = fin_changes(dict(dorsal_x=dorsal_x, dorsal_area=dorsal_area, dorsal_angle=dorsal_angle, no_dorsal=no_dorsal, **fins))
     return simulator_for(vehicle, fin).coeffs()
 
 

@@ -32,7 +32,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 
 from . import _dorsal
 from .errors import ParameterError
-from .vehicle import PRESETS, Vehicle
+from .vehicle import DORSAL_KEYWORDS, PRESETS, Vehicle
 
 __all__ = ["HeadingKeeping", "DepthKeeping", "HeadingKeepingVector", "DepthKeepingVector", "register"]
 
@@ -177,7 +177,7 @@ class _Core:
         self.target_depth_m = _setting("target_depth_m", target_depth_m, 0.0, MAX_DEPTH_M, low_open=True)
         self.max_depth_error_m = _setting("max_depth_error_m", max_depth_error_m, 0.0, self.target_depth_m)
         v = vehicle if isinstance(vehicle, Vehicle) else Vehicle(vehicle or PRESETS[0])
-        if fin and not any(k in v._fin for k in ("dorsal_x", "dorsal_area", "dorsal_angle")):
+        if fin and not any(k in v._fin for k in DORSAL_KEYWORDS):
             v = v.with_fin(x=0.15)
         limits = v.as_dict()["limits"]
         self.max_rudder_rad = math.radians(limits["max_rudder_deg"])

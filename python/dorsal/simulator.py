@@ -22,7 +22,7 @@ from . import _dorsal
 from ._catalogue import CATALOGUE, function_name, maneuver_function
 from .errors import ParameterError
 from .run import Run, Table
-from .vehicle import FIN_KEYWORDS, Vehicle, fin_changes
+from .vehicle import DORSAL_KEYWORDS, FIN_KEYWORDS, VENTRAL_KEYWORDS, Vehicle, fin_changes
 
 if TYPE_CHECKING:  # Python 3.11+ has it in typing; editors and type checkers read it from here
     from typing_extensions import Unpack
@@ -99,10 +99,12 @@ def _text(name: str, value: Any) -> Optional[str]:
 
 class Simulator:
     """A vehicle ready to run: ``vehicle`` (a preset name, a vehicle file's path or a :class:`Vehicle`; default
-    the thesis's REMUS 100) with its dorsal fin's changes: ``dorsal_x`` (m, positive forward of the CG),
-    ``dorsal_area`` (m²), ``dorsal_angle`` (deg) erect it, ``no_dorsal`` retracts it. Checked and its models
-    derived once, here; a bad value raises :class:`dorsal.ParameterError` or :class:`dorsal.VehicleError` naming
-    it."""
+    the thesis's REMUS 100) with its fins' changes: ``dorsal_x`` (m, positive forward of the CG),
+    ``dorsal_area`` (m²), ``dorsal_angle`` (deg) and the planform's ``dorsal_span``, ``dorsal_root_chord``,
+    ``dorsal_tip_chord`` (m) and ``dorsal_sweep`` (deg) erect it, ``no_dorsal`` retracts it; the ventral (anal)
+    fin's ``ventral_x``, … likewise, ``ventral_linked``, ``no_ventral`` (:data:`dorsal.FIN_KEYWORDS`). Checked
+    and its models derived once, here; a bad value raises :class:`dorsal.ParameterError` or
+    :class:`dorsal.VehicleError` naming it."""
 
     def __init__(
         self,
@@ -112,20 +114,24 @@ class Simulator:
         dorsal_area: Optional[float] = None,
         dorsal_angle: Optional[float] = None,
         no_dorsal: bool = False,
+        **fins: Any,
     ) -> None:
         base = as_vehicle(vehicle)
         changes = fin_changes(
-            {"dorsal_x": dorsal_x, "dorsal_area": dorsal_area, "dorsal_angle": dorsal_angle, "no_dorsal": no_dorsal}
+            {"dorsal_x": dorsal_x, "dorsal_area": dorsal_area, "dorsal_angle": dorsal_angle, "no_dorsal": no_dorsal, **fins}
         )
         if not changes:
             self._fin = dict(base._fin)
             self._sim = base.simulator()
-        elif "no_dorsal" in changes:
-            self._fin = {"no_dorsal": True}
-            self._sim = _dorsal.Simulator(base._base, no_dorsal=True)
         else:
-            # The keywords given change the vehicle's own fin settings.
-            kept = {k: v for k, v in base._fin.items() if k != "no_dorsal"}
+            # The keywords given change the vehicle's own fin settings: a retraction drops its dorsal geometry, a
+            # geometry its retraction (and likewise for the ventral fin).
+            kept = dict(base._fin)
+            for switch, own in (("no_dorsal", DORSAL_KEYWORDS), ("no_ventral", VENTRAL_KEYWORDS + ("ventral_linked",))):
+                if switch in changes:
+                    kept = {k: v for k, v in kept.items() if k not in own}
+                elif any(k in changes for k in own):
+                    kept.pop(switch, None)
             self._fin = {**kept, **changes}
             self._sim = _dorsal.Simulator(base._base, **self._fin)
         self.vehicle_name: str = self._sim.vehicle().name
@@ -139,7 +145,7 @@ class Simulator:
         ``survey``) with its keywords and the :class:`RunOptions`. A survey's ``fin`` that contradicts this
         simulator's fin keywords (``no_dorsal``, or the fin's geometry) is refused, as ``dorsal survey`` does."""
         retracted = bool(self._fin.get("no_dorsal"))
-        geometry = any(k in self._fin for k in FIN_KEYWORDS[:3])
+        geometry = any(k in self._fin for k in DORSAL_KEYWORDS)
         return Run._of(self._sim.maneuver(name, keywords, retracted, geometry))
 
     if TYPE_CHECKING:

@@ -9,7 +9,7 @@ from typing import Any, Dict, Optional, Union
 from . import _dorsal
 from .errors import ParameterError
 
-__all__ = ["Vehicle", "PRESETS", "FIN_KEYWORDS"]
+__all__ = ["Vehicle", "PRESETS", "FIN_KEYWORDS", "DORSAL_KEYWORDS", "VENTRAL_KEYWORDS"]
 
 #: The presets dorsal ships (``dorsal --help`` lists them too).
 PRESETS = (
@@ -19,26 +19,60 @@ PRESETS = (
     "remus100-prestero2001-table",
 )
 
-#: The keywords that change the dorsal fin of a run's vehicle (the CLI's ``--dorsal-x``, …).
-FIN_KEYWORDS = ("dorsal_x", "dorsal_area", "dorsal_angle", "no_dorsal")
+#: The keywords that give the dorsal fin's geometry or angle (any erects it): the CLI's ``--dorsal-x``, …
+DORSAL_KEYWORDS = (
+    "dorsal_x",
+    "dorsal_area",
+    "dorsal_angle",
+    "dorsal_span",
+    "dorsal_root_chord",
+    "dorsal_tip_chord",
+    "dorsal_sweep",
+)
+
+#: The keywords that give the ventral (anal) fin's geometry or angle (a vehicle without one gets a copy of its
+#: dorsal fin below the hull): the CLI's ``--ventral-x``, …
+VENTRAL_KEYWORDS = (
+    "ventral_x",
+    "ventral_area",
+    "ventral_angle",
+    "ventral_span",
+    "ventral_root_chord",
+    "ventral_tip_chord",
+    "ventral_sweep",
+)
+
+#: Every keyword that changes a run's fins: the numbers above and the switches ``no_dorsal`` (retract the dorsal
+#: fin), ``ventral_linked`` (the ventral fin's angle and erection follow the dorsal's) and ``no_ventral``.
+FIN_KEYWORDS = DORSAL_KEYWORDS + ("no_dorsal",) + VENTRAL_KEYWORDS + ("ventral_linked", "no_ventral")
 
 
 def fin_changes(given: Dict[str, Any]) -> Dict[str, Any]:
-    """The dorsal fin's changes among keyword arguments, checked: numbers for the fin's x (m), area (m²) and angle
-    (deg), a bool for ``no_dorsal``, which conflicts with the others."""
+    """The fins' changes among keyword arguments, checked: numbers for the fins' x (m), area (m²), angle (deg),
+    span (m), chords (m) and sweep (deg), bools for the switches; ``no_dorsal`` conflicts with the dorsal fin's
+    numbers, ``no_ventral`` with the ventral fin's."""
     fin: Dict[str, Any] = {}
-    for name in FIN_KEYWORDS[:3]:
+    unknown = [k for k in given if k not in FIN_KEYWORDS]
+    if unknown:
+        raise ParameterError(f"{unknown[0]}: not a fin keyword (one of {', '.join(FIN_KEYWORDS)})", unknown[0])
+    for name in DORSAL_KEYWORDS + VENTRAL_KEYWORDS:
         value = given.get(name)
         if value is None:
             continue
         if isinstance(value, bool) or not isinstance(value, numbers.Real):
             raise ParameterError(f"{name}: expected a number, got {type(value).__name__} {value!r}", name)
         fin[name] = float(value)
-    if given.get("no_dorsal"):
-        if fin:
-            first = next(iter(fin))
-            raise ParameterError(f"no_dorsal: conflicts with {first} (which erects the fin)", "no_dorsal")
-        fin["no_dorsal"] = True
+    for switch, numbers_of in (("no_dorsal", DORSAL_KEYWORDS), ("no_ventral", VENTRAL_KEYWORDS + ("ventral_linked",))):
+        if not given.get(switch):
+            continue
+        clash = next((k for k in numbers_of if fin.get(k) is not None or (k == "ventral_linked" and given.get(k))), None)
+        if clash is not None:
+            raise ParameterError(f"{switch}: conflicts with {clash}", switch)
+        fin[switch] = True
+    if given.get("ventral_linked"):
+        if "ventral_angle" in fin:
+            raise ParameterError("ventral_linked: conflicts with ventral_angle (a linked fin takes the dorsal's)", "ventral_linked")
+        fin["ventral_linked"] = True
     return fin
 
 
@@ -76,23 +110,86 @@ class Vehicle:
         return other
 
     def with_fin(
-        self, x: Optional[float] = None, area: Optional[float] = None, angle: Optional[float] = None
+        self,
+        x: Optional[float] = None,
+        area: Optional[float] = None,
+        angle: Optional[float] = None,
+        *,
+        span: Optional[float] = None,
+        root_chord: Optional[float] = None,
+        tip_chord: Optional[float] = None,
+        sweep: Optional[float] = None,
     ) -> "Vehicle":
-        """The vehicle with its dorsal fin erected: ``x`` its centre (m, positive forward of the CG), ``area`` its
-        planform area (m²), ``angle`` (deg, positive as a positive rudder); what is not given stays the file's."""
+        """The vehicle with its dorsal fin erected: ``x`` its station (m, positive forward of the CG), ``area`` its
+        planform area (m²), ``angle`` (deg, positive as a positive rudder), ``span`` (m), ``root_chord`` and
+        ``tip_chord`` (m; with the area, at most one of them), ``sweep`` (deg, quarter chord, the tip aft when
+        positive); what is not given stays the file's."""
         other = self._copy()
         other._fin.pop("no_dorsal", None)
-        given = fin_changes({"dorsal_x": x, "dorsal_area": area, "dorsal_angle": angle})
+        given = fin_changes(
+            {
+                "dorsal_x": x,
+                "dorsal_area": area,
+                "dorsal_angle": angle,
+                "dorsal_span": span,
+                "dorsal_root_chord": root_chord,
+                "dorsal_tip_chord": tip_chord,
+                "dorsal_sweep": sweep,
+            }
+        )
         other._fin.update(given)
-        if not any(k in other._fin for k in FIN_KEYWORDS[:3]):
+        if not any(k in other._fin for k in DORSAL_KEYWORDS):
             # Erected where the file puts it: its own x, given explicitly (as `--dorsal-x` does).
             other._fin["dorsal_x"] = self.as_dict()["dorsal_fin"]["x_m"]
         return other
 
-    def without_fin(self) -> "Vehicle":
-        """The vehicle with its dorsal fin retracted (``--no-dorsal``)."""
+    def with_ventral(
+        self,
+        x: Optional[float] = None,
+        area: Optional[float] = None,
+        angle: Optional[float] = None,
+        *,
+        span: Optional[float] = None,
+        root_chord: Optional[float] = None,
+        tip_chord: Optional[float] = None,
+        sweep: Optional[float] = None,
+        linked: bool = False,
+    ) -> "Vehicle":
+        """The vehicle with a ventral (anal) fin below the hull (the tuna's pair): a copy of its dorsal fin where it
+        has none, changed by the keywords as :meth:`with_fin`'s; ``linked``: its angle and erection follow the
+        dorsal fin's (``--ventral-linked``)."""
         other = self._copy()
-        other._fin = {"no_dorsal": True}
+        other._fin.pop("no_ventral", None)
+        given = fin_changes(
+            {
+                "ventral_x": x,
+                "ventral_area": area,
+                "ventral_angle": angle,
+                "ventral_span": span,
+                "ventral_root_chord": root_chord,
+                "ventral_tip_chord": tip_chord,
+                "ventral_sweep": sweep,
+                "ventral_linked": linked,
+            }
+        )
+        if not given:
+            # A copy of the dorsal fin, erected: its own x, given explicitly.
+            given = {"ventral_x": self.as_dict()["dorsal_fin"]["x_m"]}
+        other._fin.update(given)
+        return other
+
+    def without_fin(self) -> "Vehicle":
+        """The vehicle with its dorsal fin retracted (``--no-dorsal``); a ventral fin stays as it is."""
+        other = self._copy()
+        other._fin = {k: v for k, v in self._fin.items() if k in VENTRAL_KEYWORDS + ("ventral_linked", "no_ventral")}
+        other._fin["no_dorsal"] = True
+        return other
+
+    def without_ventral(self) -> "Vehicle":
+        """The vehicle with no ventral fin (``--no-ventral``)."""
+        other = self._copy()
+        other._fin = {k: v for k, v in self._fin.items() if k not in VENTRAL_KEYWORDS + ("ventral_linked",)}
+        other._fin["no_ventral"] = True
         return other
 
     def with_coefficients(self, **values: float) -> "Vehicle":

@@ -34,7 +34,7 @@ use dorsal_core::maneuvers::{FinGiven, LabelledRun, Parameter, ParameterError, S
 use dorsal_core::model::motion::Dof;
 use dorsal_core::model::table::CoefficientValues;
 use dorsal_core::model::validation::OverrideError;
-use dorsal_core::model::vehicle::{DorsalOverride, VehicleError};
+use dorsal_core::model::vehicle::{DorsalOverride, PlanformChange, VehicleError, VentralOverride};
 use dorsal_core::studies::maneuver_sweep::{
     keyword_of_field, parameter_axes, ManeuverSweep, SweepCell, SweepInputError, SweepKeywords,
 };
@@ -418,10 +418,18 @@ struct Simulator {
 
 #[pymethods]
 impl Simulator {
-    /// `vehicle` with its dorsal fin's changes (`dorsal_x` m, `dorsal_area` m², `dorsal_angle` deg: any erects it;
-    /// `no_dorsal` retracts it), checked; a value out of range names its keyword.
+    /// `vehicle` with its fins' changes, checked; a value out of range names its keyword. The dorsal fin:
+    /// `dorsal_x` m, `dorsal_area` m², `dorsal_angle` deg and its planform `dorsal_span` m, `dorsal_root_chord` m,
+    /// `dorsal_tip_chord` m, `dorsal_sweep` deg (any erects it; `no_dorsal` retracts it). The ventral fin: the same
+    /// with `ventral_`, `ventral_linked` (its angle and erection follow the dorsal's) and `no_ventral` (none).
     #[new]
-    #[pyo3(signature = (vehicle, dorsal_x = None, dorsal_area = None, dorsal_angle = None, no_dorsal = false))]
+    #[pyo3(signature = (
+        vehicle, dorsal_x = None, dorsal_area = None, dorsal_angle = None, no_dorsal = false, dorsal_span = None,
+        dorsal_root_chord = None, dorsal_tip_chord = None, dorsal_sweep = None, ventral_x = None, ventral_area = None,
+        ventral_angle = None, ventral_span = None, ventral_root_chord = None, ventral_tip_chord = None,
+        ventral_sweep = None, ventral_linked = false, no_ventral = false
+    ))]
+    #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
         vehicle: &Vehicle,
@@ -429,6 +437,19 @@ impl Simulator {
         dorsal_area: Option<f64>,
         dorsal_angle: Option<f64>,
         no_dorsal: bool,
+        dorsal_span: Option<f64>,
+        dorsal_root_chord: Option<f64>,
+        dorsal_tip_chord: Option<f64>,
+        dorsal_sweep: Option<f64>,
+        ventral_x: Option<f64>,
+        ventral_area: Option<f64>,
+        ventral_angle: Option<f64>,
+        ventral_span: Option<f64>,
+        ventral_root_chord: Option<f64>,
+        ventral_tip_chord: Option<f64>,
+        ventral_sweep: Option<f64>,
+        ventral_linked: bool,
+        no_ventral: bool,
     ) -> PyResult<Self> {
         let base = vehicle.vehicle.clone();
         detached(py, move || {
@@ -436,6 +457,17 @@ impl Simulator {
                 ("dorsal_x", dorsal_x),
                 ("dorsal_area", dorsal_area),
                 ("dorsal_angle", dorsal_angle),
+                ("dorsal_span", dorsal_span),
+                ("dorsal_root_chord", dorsal_root_chord),
+                ("dorsal_tip_chord", dorsal_tip_chord),
+                ("dorsal_sweep", dorsal_sweep),
+                ("ventral_x", ventral_x),
+                ("ventral_area", ventral_area),
+                ("ventral_angle", ventral_angle),
+                ("ventral_span", ventral_span),
+                ("ventral_root_chord", ventral_root_chord),
+                ("ventral_tip_chord", ventral_tip_chord),
+                ("ventral_sweep", ventral_sweep),
             ] {
                 if let Some(v) = v.filter(|v| !v.is_finite()) {
                     return Err(Failure::parameter(name, &v.to_string(), "not a finite number"));
@@ -446,6 +478,25 @@ impl Simulator {
                 area_m2: dorsal_area,
                 angle_deg: dorsal_angle,
                 retract: no_dorsal,
+                planform: PlanformChange {
+                    span_m: dorsal_span,
+                    root_chord_m: dorsal_root_chord,
+                    tip_chord_m: dorsal_tip_chord,
+                    sweep_deg: dorsal_sweep,
+                },
+                ventral: VentralOverride {
+                    x_m: ventral_x,
+                    area_m2: ventral_area,
+                    angle_deg: ventral_angle,
+                    planform: PlanformChange {
+                        span_m: ventral_span,
+                        root_chord_m: ventral_root_chord,
+                        tip_chord_m: ventral_tip_chord,
+                        sweep_deg: ventral_sweep,
+                    },
+                    linked: ventral_linked,
+                    remove: no_ventral,
+                },
             };
             let vehicle = fin.apply_given(&base).map_err(|e| Failure::fin(&e))?;
             dorsal_core::Simulator::new(vehicle)

@@ -4,7 +4,7 @@ use anyhow::Result;
 use clap::Args;
 
 use crate::model::validation::OverrideError;
-use crate::model::vehicle::{DorsalOverride, Vehicle, DEFAULT_PRESET};
+use crate::model::vehicle::{DorsalOverride, PlanformChange, Vehicle, VentralOverride, DEFAULT_PRESET};
 
 /// Parses a finite number (NaN and infinities are rejected with the flag's name by clap).
 pub fn finite(text: &str) -> Result<f64, String> {
@@ -23,6 +23,96 @@ pub fn positive(text: &str) -> Result<f64, String> {
         Ok(value)
     } else {
         Err(format!("`{text}` must be greater than 0"))
+    }
+}
+
+/// Parses a finite number at least 0.
+pub fn nonnegative(text: &str) -> Result<f64, String> {
+    let value = finite(text)?;
+    if value >= 0.0 {
+        Ok(value)
+    } else {
+        Err(format!("`{text}` must be 0 or more"))
+    }
+}
+
+/// The fins' planforms and the ventral (anal) fin (`docs/fins.md`).
+#[derive(Debug, Clone, Default, Args)]
+pub struct FinShapeArgs {
+    /// Dorsal-fin span from the hull to the tip (m, in (0, 1]; the thesis's 0.0943): with --dorsal-area it sets the
+    /// chords, alone it keeps them (the area grows); deploys the fin.
+    #[arg(long, value_name = "M", value_parser = positive, allow_hyphen_values = true)]
+    pub dorsal_span: Option<f64>,
+    /// Dorsal-fin root chord on the hull (m; with --dorsal-area the tip chord follows, else the tip keeps its
+    /// chord); deploys the fin.
+    #[arg(long, value_name = "M", value_parser = positive, allow_hyphen_values = true)]
+    pub dorsal_root_chord: Option<f64>,
+    /// Dorsal-fin tip chord (m, from 0, a pointed tip, up to the root chord); deploys the fin.
+    #[arg(long, value_name = "M", value_parser = nonnegative, allow_hyphen_values = true)]
+    pub dorsal_tip_chord: Option<f64>,
+    /// Dorsal-fin quarter-chord sweep (deg, in (−90, 90), the tip aft when positive); deploys the fin.
+    #[arg(long, value_name = "DEG", value_parser = finite, allow_hyphen_values = true)]
+    pub dorsal_sweep: Option<f64>,
+    /// Ventral (anal) fin station x (m, as --dorsal-x; a vehicle without one gets a copy of its dorsal fin below
+    /// the hull, erected).
+    #[arg(long, value_name = "M", value_parser = finite, allow_hyphen_values = true)]
+    pub ventral_x: Option<f64>,
+    /// Ventral-fin planform area (m², as --dorsal-area).
+    #[arg(long, value_name = "M2", value_parser = positive, allow_hyphen_values = true)]
+    pub ventral_area: Option<f64>,
+    /// Ventral-fin angle (deg, positive as a positive rudder; a linked fin takes the dorsal's).
+    #[arg(long, value_name = "DEG", value_parser = finite, allow_hyphen_values = true)]
+    pub ventral_angle: Option<f64>,
+    /// Ventral-fin span from the hull down to the tip (m, as --dorsal-span).
+    #[arg(long, value_name = "M", value_parser = positive, allow_hyphen_values = true)]
+    pub ventral_span: Option<f64>,
+    /// Ventral-fin root chord (m, as --dorsal-root-chord).
+    #[arg(long, value_name = "M", value_parser = positive, allow_hyphen_values = true)]
+    pub ventral_root_chord: Option<f64>,
+    /// Ventral-fin tip chord (m, as --dorsal-tip-chord).
+    #[arg(long, value_name = "M", value_parser = nonnegative, allow_hyphen_values = true)]
+    pub ventral_tip_chord: Option<f64>,
+    /// Ventral-fin quarter-chord sweep (deg, as --dorsal-sweep).
+    #[arg(long, value_name = "DEG", value_parser = finite, allow_hyphen_values = true)]
+    pub ventral_sweep: Option<f64>,
+    /// The ventral fin's angle and erection follow the dorsal fin's (the tuna's pair; a vehicle without one gets a
+    /// copy of its dorsal fin below the hull).
+    #[arg(long, conflicts_with = "ventral_angle")]
+    pub ventral_linked: bool,
+    /// No ventral fin.
+    #[arg(long, conflicts_with_all = [
+        "ventral_x", "ventral_area", "ventral_angle", "ventral_span", "ventral_root_chord", "ventral_tip_chord",
+        "ventral_sweep", "ventral_linked",
+    ])]
+    pub no_ventral: bool,
+}
+
+impl FinShapeArgs {
+    /// The dorsal fin's planform changes.
+    pub fn dorsal_planform(&self) -> PlanformChange {
+        PlanformChange {
+            span_m: self.dorsal_span,
+            root_chord_m: self.dorsal_root_chord,
+            tip_chord_m: self.dorsal_tip_chord,
+            sweep_deg: self.dorsal_sweep,
+        }
+    }
+
+    /// The ventral fin's changes.
+    pub fn ventral(&self) -> VentralOverride {
+        VentralOverride {
+            x_m: self.ventral_x,
+            area_m2: self.ventral_area,
+            angle_deg: self.ventral_angle,
+            planform: PlanformChange {
+                span_m: self.ventral_span,
+                root_chord_m: self.ventral_root_chord,
+                tip_chord_m: self.ventral_tip_chord,
+                sweep_deg: self.ventral_sweep,
+            },
+            linked: self.ventral_linked,
+            remove: self.no_ventral,
+        }
     }
 }
 
@@ -45,8 +135,14 @@ pub struct VehicleArgs {
     #[arg(long, value_name = "DEG", value_parser = finite, allow_hyphen_values = true)]
     pub dorsal_angle: Option<f64>,
     /// Retract the dorsal fin.
-    #[arg(long, conflicts_with_all = ["dorsal_x", "dorsal_area", "dorsal_angle"])]
+    #[arg(long, conflicts_with_all = [
+        "dorsal_x", "dorsal_area", "dorsal_angle", "dorsal_span", "dorsal_root_chord", "dorsal_tip_chord",
+        "dorsal_sweep",
+    ])]
     pub no_dorsal: bool,
+    /// The fins' planforms and the ventral fin.
+    #[command(flatten)]
+    pub fins: FinShapeArgs,
 }
 
 impl VehicleArgs {
@@ -57,6 +153,8 @@ impl VehicleArgs {
             area_m2: self.dorsal_area,
             angle_deg: self.dorsal_angle,
             retract: self.no_dorsal,
+            planform: self.fins.dorsal_planform(),
+            ventral: self.fins.ventral(),
         }
     }
 
@@ -76,6 +174,8 @@ impl VehicleArgs {
             dorsal_area_m2: self.dorsal_area,
             dorsal_angle_deg: self.dorsal_angle,
             dorsal_deployed: self.no_dorsal.then_some(false),
+            dorsal_planform: self.fins.dorsal_planform(),
+            ventral: self.fins.ventral(),
         }
     }
 

@@ -356,8 +356,7 @@ fn execute(standard: &Standard, flags: &ManeuverFlags, options: &RunOptions) -> 
     };
     let outcome = run_on(&vehicle, &primary)?;
     let bare = if flags.compare {
-        let mut bare = vehicle.clone();
-        bare.dorsal_fin.deployed = false;
+        let bare = vehicle.without_fins();
         // Without the fin throughout: the program's fin commands (a survey's fin in the turns) left out too.
         Some(run_on(&bare, &primary.without_fin_commands())?)
     } else {
@@ -425,8 +424,7 @@ fn print_results(
                 crate::outln!("== with the dorsal fin ({})", vehicle.dorsal_fin.describe());
                 crate::out!("{}", outcome.summary(vehicle));
                 crate::outln!("== without the fin");
-                let mut bare = vehicle.clone();
-                bare.dorsal_fin.deployed = false;
+                let bare = vehicle.without_fins();
                 crate::out!("{}", without.summary(&bare));
                 crate::outln!("== difference, with vs without (%)");
                 let mut s = String::new();

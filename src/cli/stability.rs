@@ -36,6 +36,9 @@ pub struct StabilityArgs {
     /// Retract the dorsal fin.
     #[arg(long, conflicts_with_all = ["dorsal_x", "dorsal_area", "dorsal_angle"])]
     pub no_dorsal: bool,
+    /// The fins' planforms and the ventral fin.
+    #[command(flatten)]
+    pub fins: super::args::FinShapeArgs,
     /// Speed of the straight run (m/s, at most 10); default the vehicle's steady speed. The thrust is trimmed to
     /// suit; below about 0.5 m/s (the presets) the stern planes cannot hold it level, and the speed is refused so.
     #[arg(long, value_name = "M_S|RANGE", allow_hyphen_values = true)]
@@ -148,6 +151,8 @@ fn points_of(args: &StabilityArgs) -> Result<Vec<Point>> {
                             area_m2,
                             angle_deg,
                             retract: args.no_dorsal,
+                            planform: args.fins.dorsal_planform(),
+                            ventral: args.fins.ventral(),
                         },
                         speed_m_s,
                     });

@@ -1,6 +1,7 @@
 //! Triangle meshes of the vehicle, built from the same geometry as the model: the revolved Myring hull and the fin
 //! plates. One builder, two consumers (the recordings and the renderer). Body frame, metres, z down.
 
+use dorsal_core::model::forces::Controls;
 use dorsal_core::model::hull::MyringHull;
 use dorsal_core::model::vehicle::Vehicle;
 
@@ -153,7 +154,7 @@ pub struct FinMount {
     pub span_m: f64,
 }
 
-/// The four tail fins and (if given) the dorsal fin of a vehicle, as mounts for [`fin_plate`].
+/// The four tail fins, the dorsal fin and (where the vehicle has one) the ventral fin, as mounts for [`fin_plate`].
 pub fn fin_mounts(vehicle: &Vehicle) -> Vec<FinMount> {
     let h = &vehicle.hull;
     let (r, s) = (&vehicle.rudder, &vehicle.stern_plane);
@@ -162,7 +163,14 @@ pub fn fin_mounts(vehicle: &Vehicle) -> Vec<FinMount> {
     let d = &vehicle.dorsal_fin;
     let rd = h.radius_m(d.x_m);
     let half_pi = std::f64::consts::FRAC_PI_2;
-    vec![
+    let ventral = vehicle.ventral_fin.as_ref().map(|v| FinMount {
+        name: "ventral",
+        root_m: [v.x_m, 0.0, h.radius_m(v.x_m)],
+        roll_rad: std::f64::consts::PI,
+        chord_m: v.chord_m(),
+        span_m: v.span_m,
+    });
+    let mut mounts = vec![
         FinMount {
             name: "rudder_upper",
             root_m: [r.x_m, 0.0, -rr],
@@ -198,7 +206,32 @@ pub fn fin_mounts(vehicle: &Vehicle) -> Vec<FinMount> {
             chord_m: d.chord_m(),
             span_m: d.span_m,
         },
-    ]
+    ];
+    mounts.extend(ventral);
+    mounts
+}
+
+/// A mounted fin's deflection under `controls` (rad): the rudder's, the stern planes', the dorsal fin's, and the
+/// ventral fin's (the dorsal's when linked, its own vehicle-file angle otherwise).
+pub fn mount_deflection_rad(vehicle: &Vehicle, mount: &FinMount, controls: &Controls) -> f64 {
+    match mount.name {
+        "rudder_upper" | "rudder_lower" => controls.rudder_rad,
+        "dorsal" => controls.dorsal_rad,
+        "ventral" => match &vehicle.ventral_fin {
+            Some(v) if !v.linked => v.angle_deg.to_radians(),
+            _ => controls.dorsal_rad,
+        },
+        _ => controls.stern_plane_rad,
+    }
+}
+
+/// Whether a mounted fin rises and folds with the dorsal fin's erected fraction (the dorsal, a linked ventral).
+pub fn erects_with_dorsal(vehicle: &Vehicle, mount: &FinMount) -> bool {
+    match mount.name {
+        "dorsal" => true,
+        "ventral" => vehicle.ventral_fin.as_ref().is_some_and(|v| v.linked),
+        _ => false,
+    }
 }
 
 /// Body-from-fin rotation of a mounted fin deflected by `deflection_rad` (a quaternion [x, y, z, w]): first the
@@ -211,7 +244,7 @@ pub fn body_from_fin_rotation(mount: &FinMount, deflection_rad: f64) -> [f32; 4]
     // maps local y to body +y (upper rudder, dorsal), −y (lower rudder), +z (starboard plane), −z (port plane);
     // the trailing edge must go to body +y for the vertical fins and +z for the horizontal ones.
     let local_y_sign = match mount.name {
-        "rudder_lower" | "stern_port" => -1.0,
+        "rudder_lower" | "stern_port" | "ventral" => -1.0,
         _ => 1.0,
     };
     let spin = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), -local_y_sign * deflection_rad);

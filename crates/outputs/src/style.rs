@@ -21,6 +21,7 @@ pub fn family_color(family: Family) -> [u8; 3] {
         Family::DorsalFin => [220, 30, 60],
         Family::Hydrostatics => [0, 114, 178],
         Family::Propulsion => [120, 80, 200],
+        Family::VentralFin => [160, 20, 110],
     }
 }
 
@@ -68,6 +69,7 @@ pub fn application_point(model: &Model, family: Family, wrench: &Wrench) -> [f64
         Family::Rudder => [c.rudder.x_m, 0.0, 0.0],
         Family::SternPlanes => [c.stern_plane.x_m, 0.0, 0.0],
         Family::DorsalFin => c.dorsal.map_or([0.0; 3], |d| [d.surface.x_m, 0.0, d.z_m]),
+        Family::VentralFin => c.ventral.map_or([0.0; 3], |d| [d.surface.x_m, 0.0, d.z_m]),
         Family::BodyLift => [c.x_cp_m, 0.0, 0.0],
         Family::CrossflowDrag | Family::AddedMass => [lateral_centre(), 0.0, 0.0],
         Family::Gyroscopic | Family::Hydrostatics => [cg.x, cg.y, cg.z],

@@ -9,7 +9,9 @@ use serde::{Deserialize, Serialize};
 use crate::engine::autopilot::Gains;
 pub use crate::engine::error::ProgramError;
 use crate::model::motion::Dof;
-use crate::model::vehicle::{exact_number, short_number, DorsalOverride, Vehicle, VehicleError};
+use crate::model::vehicle::{
+    exact_number, short_number, DorsalOverride, PlanformChange, Vehicle, VehicleError, VentralOverride,
+};
 
 use super::limits::{MAX_DURATION_S, MAX_RUN_BYTES, MAX_SAMPLE_RATE_HZ, MAX_STEPS};
 
@@ -86,6 +88,14 @@ pub struct VehicleChoice {
     /// Whether the fin starts erected, after the fields above (false keeps their geometry for a later `deploy`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub dorsal_deployed: Option<bool>,
+    /// The dorsal fin's span, chords and sweep (`[vehicle.dorsal_planform]`: `span_m`, `root_chord_m`,
+    /// `tip_chord_m`, `sweep_deg`); any deploys the fin.
+    #[serde(default, skip_serializing_if = "PlanformChange::is_empty")]
+    pub dorsal_planform: PlanformChange,
+    /// The ventral fin's changes (`[vehicle.ventral]`: `x_m`, `area_m2`, `angle_deg`, `planform`, `linked`,
+    /// `remove`).
+    #[serde(default, skip_serializing_if = "VentralOverride::is_empty")]
+    pub ventral: VentralOverride,
 }
 
 impl VehicleChoice {
@@ -97,10 +107,14 @@ impl VehicleChoice {
             area_m2: self.dorsal_area_m2,
             angle_deg: self.dorsal_angle_deg,
             retract: false,
+            planform: self.dorsal_planform,
+            ventral: self.ventral,
         };
         let mut vehicle = dorsal.apply(base).map_err(|e| match e {
             VehicleError::OutOfRange { field, value, allowed } => ChoiceError::OutOfRange {
-                field: field.replace("dorsal_fin.", "dorsal_"),
+                field: field
+                    .replace("dorsal_fin.", "dorsal_")
+                    .replace("ventral_fin.", "ventral."),
                 value,
                 allowed,
             },
@@ -139,6 +153,8 @@ impl Default for VehicleChoice {
             dorsal_area_m2: None,
             dorsal_angle_deg: None,
             dorsal_deployed: None,
+            dorsal_planform: PlanformChange::default(),
+            ventral: VentralOverride::default(),
         }
     }
 }

@@ -164,7 +164,7 @@ pub struct PlanarLoads {
     pub N: f64,
 }
 
-/// What a 6-DOF turn adds: where the depth went.
+/// What a 6-DOF turn adds: where the depth went, and the steady roll.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct TurnDepth {
     /// Depth at the end (m).
@@ -173,6 +173,8 @@ pub struct TurnDepth {
     pub max_depth_deviation_m: Option<f64>,
     /// Largest |θ| (deg).
     pub max_pitch_deg: Option<f64>,
+    /// The steady roll angle φ_ss (deg, positive starboard down): the mean over the last 10 % of the run.
+    pub roll_deg: f64,
     /// Whether the depth autopilot held it.
     pub depth_autopilot: bool,
 }
@@ -227,6 +229,7 @@ impl TurnReport {
             depth_m: last.state.position_m.z,
             max_depth_deviation_m: metrics.max_depth_deviation_m,
             max_pitch_deg: metrics.max_pitch_deg,
+            roll_deg: metrics.roll_deg.unwrap_or(0.0),
             depth_autopilot: r.maneuver.depth_hold_at_start(),
         });
         Self {

@@ -1,7 +1,7 @@
 //! Steady-turn and transient metrics of a turning-circle run (thesis §4.2 and Fig. 38), computed on the dense output.
 //!
 //! Definitions (also in `docs/metrics.md`):
-//! * steady yaw rate r_ss: mean r over the last 10 % of the run;
+//! * steady yaw rate r_ss: mean r over the last 10 % of the run (and in 6-DOF the steady roll φ_ss likewise);
 //! * rise time: first time r reaches 90 % of r_ss after the rudder step at t = 0;
 //! * overshoot: (max r − r_ss)/r_ss in %, 0 when r never exceeds r_ss;
 //! * settling time: the time after which r stays within 2 % of r_ss;
@@ -55,6 +55,9 @@ pub struct TurnMetrics {
     /// 6-DOF: largest |θ| over the run (deg).
     #[serde(skip)]
     pub max_pitch_deg: Option<f64>,
+    /// 6-DOF: the steady roll angle φ_ss, the mean φ over the last 10 % of the run as r_ss is (deg).
+    #[serde(skip)]
+    pub roll_deg: Option<f64>,
 }
 
 impl TurnMetrics {
@@ -132,6 +135,10 @@ impl TurnMetrics {
                         .map(|m| m.1)
                 })
                 .flatten(),
+            roll_deg: six_dof.then(|| {
+                traj.component_mean(tail_start, end, Component(PHI, |phi| phi))
+                    .to_degrees()
+            }),
             max_pitch_deg: six_dof
                 .then(|| {
                     traj.component_max(start, end, Component(THETA, |theta: f64| theta.abs()))
@@ -210,6 +217,7 @@ fn water_displacement_at(run: &RunResult, cumulative: &[(f64, f64)], t_s: f64) -
 
 /// Indices of z, θ, ψ and r in the 12-state layout.
 const Z: usize = 2;
+const PHI: usize = 3;
 const THETA: usize = 4;
 const PSI: usize = 5;
 const R: usize = 11;

@@ -1,11 +1,13 @@
 //! Added mass from strip theory and the prolate spheroid (thesis eq. 19–28, equations note §5).
 //!
 //! Sectional added mass m_a(x) (kg/m) is integrated over the stations: the hull is a circle, the tail-fin
-//! section a circle with two fins (Blevins), and a deployed dorsal fin adds half the two-fin increment over its
-//! chord (one fin instead of two) to the sway sections only.
+//! section a circle with two fins (Blevins), and each erected fin (the dorsal, the ventral) adds half the two-fin
+//! increment (one fin instead of two) to the sway sections only, of the height of fin each strip meets: its span
+//! over a rectangle's chord, less where a tapered or swept planform's edges leave the strip.
 
 use std::f64::consts::PI;
 
+use super::fin::Planform;
 use super::hull::Spheroid;
 use super::quadrature;
 use super::vehicle::{AxialAddedMass, FinTipHeight, FirstMomentSign, Vehicle};
@@ -82,8 +84,7 @@ impl AddedMass {
         let (aft, fwd) = (st.tail_end_x_m, st.nose_tip_x_m);
         let in_fin_section = |x: f64| x >= st.fin_section_aft_x_m && x <= st.fin_section_fwd_x_m;
         let tip_height = |x: f64, span_m: f64| fin_tip_height_m(vehicle, x, span_m);
-        let dorsal = &vehicle.dorsal_fin;
-        let (dorsal_aft, dorsal_fwd) = (dorsal.x_m - 0.5 * dorsal.chord_m(), dorsal.x_m + 0.5 * dorsal.chord_m());
+        let fins = erected_fins(vehicle);
         let hull_section = |x: f64| circle_section_kg_m(rho, hull.radius_m(x));
         let tail_section = |x: f64, span_m: f64| {
             if in_fin_section(x) {
@@ -92,12 +93,16 @@ impl AddedMass {
                 hull_section(x)
             }
         };
-        // Sway sections: rudders in the tail-fin section; a deployed dorsal fin adds half the two-fin increment.
+        // Sway sections: rudders in the tail-fin section; each erected fin adds half the two-fin increment of the
+        // height of fin its strip meets.
         let sway_section = |x: f64| {
             let mut m = tail_section(x, vehicle.rudder.span_m);
-            if dorsal.deployed && x >= dorsal_aft && x <= dorsal_fwd {
-                let r = hull.radius_m(x);
-                m += 0.5 * (finned_section_kg_m(rho, r, r + dorsal.span_m) - circle_section_kg_m(rho, r));
+            for fin in &fins {
+                let height = fin.height_at_m(x);
+                if height > 0.0 {
+                    let r = hull.radius_m(x);
+                    m += 0.5 * (finned_section_kg_m(rho, r, r + height) - circle_section_kg_m(rho, r));
+                }
             }
             m
         };
@@ -105,8 +110,8 @@ impl AddedMass {
 
         let mut breaks = vec![st.fin_section_aft_x_m, st.fin_section_fwd_x_m];
         breaks.extend(hull.kinks_x_m());
-        if dorsal.deployed {
-            breaks.extend([dorsal_aft, dorsal_fwd]);
+        for fin in &fins {
+            breaks.extend(fin.corners_x_m());
         }
         let integral = |f: &dyn Fn(f64) -> f64| quadrature::integrate(aft, fwd, &breaks, f);
 
@@ -123,7 +128,7 @@ impl AddedMass {
         let n_rdot = -integral(&|x| x * x * sway_section(x));
         let m_qdot = -integral(&|x| x * x * heave_section(x));
 
-        let k_pdot = roll_added_inertia(vehicle, (dorsal_aft, dorsal_fwd));
+        let k_pdot = roll_added_inertia(vehicle, &fins);
 
         let hull_only = -integral(&hull_section);
         let hull_first = integral(&|x| x * hull_section(x));
@@ -159,18 +164,60 @@ fn fin_tip_height_m(vehicle: &Vehicle, x: f64, span_m: f64) -> f64 {
     }
 }
 
-/// Kṗ (eq. 24, kg·m²/rad): −∫(2/π)ρ·a_f⁴ over the tail-fin section; a deployed dorsal fin adds half of that over
-/// its chord (`dorsal_ends_m`: its aft and forward ends, m).
-fn roll_added_inertia(vehicle: &Vehicle, dorsal_ends_m: (f64, f64)) -> f64 {
+/// An erected fin's planform at its station, for the strip integrals.
+struct StationedFin {
+    planform: Planform,
+    station_x_m: f64,
+}
+
+impl StationedFin {
+    /// The height of fin the strip at `x_m` meets (m).
+    fn height_at_m(&self, x_m: f64) -> f64 {
+        self.planform.height_at_m(self.station_x_m, x_m)
+    }
+
+    /// The planform's corners (m): the strip integrals' breakpoints.
+    fn corners_x_m(&self) -> [f64; 4] {
+        self.planform.corners_x_m(self.station_x_m)
+    }
+
+    /// The fin's extent along the hull (aft, forward; m).
+    fn extent_x_m(&self) -> (f64, f64) {
+        let c = self.corners_x_m();
+        (c[0].min(c[2]), c[1].max(c[3]))
+    }
+}
+
+/// The vehicle's erected fins (dorsal, ventral) at their stations.
+fn erected_fins(vehicle: &Vehicle) -> Vec<StationedFin> {
+    vehicle
+        .erected_fins()
+        .map(|(_, fin, _)| StationedFin {
+            planform: fin.planform(),
+            station_x_m: fin.x_m,
+        })
+        .collect()
+}
+
+/// Kṗ (eq. 24, kg·m²/rad): −∫(2/π)ρ·a_f⁴ over the tail-fin section; each erected fin adds half of that over its
+/// extent, a_f = R + its height at the strip.
+fn roll_added_inertia(vehicle: &Vehicle, fins: &[StationedFin]) -> f64 {
     let rho = vehicle.environment.water_density_kg_m3;
-    let (hull, st, fin) = (&vehicle.hull, &vehicle.stations, &vehicle.dorsal_fin);
+    let (hull, st) = (&vehicle.hull, &vehicle.stations);
     let mut k_pdot = -quadrature::integrate(st.fin_section_aft_x_m, st.fin_section_fwd_x_m, &[], |x| {
         2.0 / PI * rho * fin_tip_height_m(vehicle, x, vehicle.rudder.span_m).powi(4)
     });
-    if fin.deployed {
-        let (aft, fwd) = dorsal_ends_m;
-        k_pdot -= quadrature::integrate(aft, fwd, &hull.kinks_x_m(), |x| {
-            rho / PI * (hull.radius_m(x) + fin.span_m).powi(4)
+    for fin in fins {
+        let (aft, fwd) = fin.extent_x_m();
+        let mut breaks = hull.kinks_x_m().to_vec();
+        breaks.extend(fin.corners_x_m());
+        k_pdot -= quadrature::integrate(aft, fwd, &breaks, |x| {
+            let height = fin.height_at_m(x);
+            if height > 0.0 {
+                rho / PI * (hull.radius_m(x) + height).powi(4)
+            } else {
+                0.0
+            }
         });
     }
     k_pdot

@@ -10,7 +10,7 @@ use super::fin::LiftingSurface;
 use super::forces::table::PublishedTable;
 use super::hull::Spheroid;
 use super::quadrature;
-use super::vehicle::{self, FinInflowSpeed, MunkAddedMass, RollDragRadius, Vehicle};
+use super::vehicle::{self, ErectableFin, FinInflowSpeed, MunkAddedMass, RollDragRadius, Vehicle};
 
 /// Gauss nodes of the cross-flow drag integral over the tail and over the nose, evaluated at every step (the
 /// parallel mid-body is integrated exactly, see [`ParallelMidbody`]).
@@ -51,17 +51,21 @@ pub struct ConvectiveAddedMass {
     pub z_qdot: f64,
 }
 
-/// The dorsal fin as the force model sees it (when deployed).
+/// An erected fin (the dorsal or the ventral) as the force model sees it.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct DorsalSurface {
-    /// Planform, lift slope and station of the fin.
+pub struct FinSurface {
+    /// Area, lift slope and centre of pressure x of the fin: the mean aerodynamic chord's quarter-chord point,
+    /// `Planform::sweep_offset_m` aft of the fin's station.
     pub surface: LiftingSurface,
-    /// Body z of the fin's centre of pressure, above the hull (m, negative: z is down).
+    /// Body z of the fin's centre of pressure (m): −(R + ȳ) above the hull (z is down), +(R + ȳ) below it, ȳ the
+    /// mean aerodynamic chord's height (`Planform::mean_chord_height_m`).
     pub z_m: f64,
     /// Cross-flow drag coefficient Cdf.
     pub crossflow_cd: f64,
     /// Default fin angle from the vehicle file (rad).
     pub angle_rad: f64,
+    /// Whether the fin's angle follows the dorsal fin's command (a linked ventral fin) rather than its own.
+    pub linked: bool,
 }
 
 /// Pure-motion reductions of the cross-flow drag integral, for the coefficient tables (Prestero's Yvv, …).
@@ -131,7 +135,11 @@ pub struct Coefficients {
     /// Stern-plane cross-flow drag coefficient Cdf.
     pub stern_plane_crossflow_cd: f64,
     /// The dorsal fin, when deployed.
-    pub dorsal: Option<DorsalSurface>,
+    pub dorsal: Option<FinSurface>,
+    /// The ventral fin, when the vehicle has one and it is erected.
+    pub ventral: Option<FinSurface>,
+    /// Whether the vehicle has a ventral fin at all (erected or not): its force family is shown where it has.
+    pub has_ventral_fin: bool,
     /// Prestero's published table, when the vehicle file gives one: it replaces the added-mass cross terms, the
     /// lift, the cross-flow drag and the tail fins' families (`forces::table`).
     pub published_table: Option<PublishedTable>,
@@ -262,22 +270,25 @@ fn crossflow_strips(vehicle: &Vehicle) -> (ParallelMidbody, Vec<CrossflowStrip>)
     (midbody, crossflow_strips)
 }
 
-/// The erected dorsal fin as a lifting surface above the hull (the fin-lift model of the equations note §8,
-/// T53–T73, at the fin's own x and angle), where it is deployed.
-fn dorsal_surface(vehicle: &Vehicle) -> Option<DorsalSurface> {
-    let hull = &vehicle.hull;
-    let d = &vehicle.dorsal_fin;
-    d.deployed.then(|| DorsalSurface {
-        surface: LiftingSurface::from_planform(d.area_m2, d.span_m, d.lift_slope_a0, d.cd0, d.x_m),
-        z_m: -(hull.radius_m(d.x_m) + 0.5 * d.span_m),
-        crossflow_cd: d.crossflow_cd,
-        angle_rad: rad_from_deg(d.angle_deg),
-    })
+/// An erected fin as a lifting surface (the fin-lift model of the equations note §8, T53–T73, at the fin's own
+/// angle), its force at its mean aerodynamic chord's quarter-chord point: x = x_station − ȳ·tan Λ, at the height
+/// R(x) + ȳ above (`below` false) or below the hull's axis.
+pub fn fin_surface(vehicle: &Vehicle, fin: &ErectableFin, below: bool) -> FinSurface {
+    let planform = fin.planform();
+    let x_m = fin.x_m - planform.sweep_offset_m();
+    let height_m = vehicle.hull.radius_m(x_m) + planform.mean_chord_height_m();
+    FinSurface {
+        surface: LiftingSurface::from_planform(&planform, fin.lift_slope_a0, fin.cd0, x_m),
+        z_m: if below { height_m } else { -height_m },
+        crossflow_cd: fin.crossflow_cd,
+        angle_rad: rad_from_deg(fin.angle_deg),
+        linked: fin.linked,
+    }
 }
 
 /// The cross-flow drag's pure-motion reductions Yvv … Mqq (Prestero's, the equations note §6; kg/m, kg·m/rad², …):
 /// the hull's moments of its strips' drag and the fins' pairs at their stations (the dorsal fin one surface).
-fn drag_reductions(vehicle: &Vehicle, dorsal: Option<&DorsalSurface>) -> DragReductions {
+fn drag_reductions(vehicle: &Vehicle, fins: [Option<&FinSurface>; 2]) -> DragReductions {
     let rho = vehicle.environment.water_density_kg_m3;
     let (hull, st) = (&vehicle.hull, &vehicle.stations);
     let cdc = vehicle.drag.hull_crossflow_cd;
@@ -292,19 +303,22 @@ fn drag_reductions(vehicle: &Vehicle, dorsal: Option<&DorsalSurface>) -> DragRed
     let rudder_pair = fin_pair(vehicle.rudder.crossflow_cd, vehicle.rudder.area_m2);
     let stern_pair = fin_pair(vehicle.stern_plane.crossflow_cd, vehicle.stern_plane.area_m2);
     let (xr, xs) = (vehicle.rudder.x_m, vehicle.stern_plane.x_m);
-    let (dorsal_factor, xd) = match dorsal {
-        Some(fin) => (0.5 * rho * fin.crossflow_cd * fin.surface.area_m2, fin.surface.x_m),
-        None => (0.0, 0.0),
+    // Σ over the erected fins of ½ρ·Cdf·S·g(x_cp): each one surface at its centre of pressure.
+    let fins_sum = |g: fn(f64, f64) -> f64| -> f64 {
+        fins.iter()
+            .flatten()
+            .map(|fin| g(0.5 * rho * fin.crossflow_cd * fin.surface.area_m2, fin.surface.x_m))
+            .fold(0.0, |a, b| a + b)
     };
     let h0 = hull_moment(|_| 1.0);
     let h1 = hull_moment(|x| x);
     let h_sq = hull_moment(|x| x * x.abs());
     let h3 = hull_moment(|x| x.abs().powi(3));
     DragReductions {
-        yvv: -h0 - rudder_pair - dorsal_factor,
-        yrr: -h_sq - rudder_pair * xr * xr.abs() - dorsal_factor * xd * xd.abs(),
-        nvv: -h1 - rudder_pair * xr - dorsal_factor * xd,
-        nrr: -h3 - rudder_pair * xr.abs().powi(3) - dorsal_factor * xd.abs().powi(3),
+        yvv: -h0 - rudder_pair - fins_sum(|f, _| f),
+        yrr: -h_sq - rudder_pair * xr * xr.abs() - fins_sum(|f, x| f * x * x.abs()),
+        nvv: -h1 - rudder_pair * xr - fins_sum(|f, x| f * x),
+        nrr: -h3 - rudder_pair * xr.abs().powi(3) - fins_sum(|f, x| f * x.abs().powi(3)),
         zww: -h0 - stern_pair,
         zqq: h_sq + stern_pair * xs * xs.abs(),
         mww: h1 + stern_pair * xs,
@@ -341,7 +355,11 @@ impl Coefficients {
 
         let rudder = vehicle.rudder.lifting_surface();
         let stern_plane = vehicle.stern_plane.lifting_surface();
-        let dorsal = dorsal_surface(vehicle);
+        let dorsal = vehicle
+            .dorsal_fin
+            .deployed
+            .then(|| fin_surface(vehicle, &vehicle.dorsal_fin, false));
+        let ventral = vehicle.erected_ventral_fin().map(|fin| fin_surface(vehicle, fin, true));
 
         let roll_drag_radius_m = match vehicle.model.roll_drag_radius {
             RollDragRadius::FinMidSpan {} => hull.radius_m(vehicle.rudder.x_m) + 0.5 * vehicle.rudder.span_m,
@@ -353,7 +371,7 @@ impl Coefficients {
         let k_prop_nm =
             mass.center_of_gravity_m[2] * mass.weight_n * rad_from_deg(vehicle.propulsion.steady_roll_deg).sin();
 
-        let drag_reductions = drag_reductions(vehicle, dorsal.as_ref());
+        let drag_reductions = drag_reductions(vehicle, [dorsal.as_ref(), ventral.as_ref()]);
 
         let mut coefficients = Self {
             density_kg_m3: rho,
@@ -378,6 +396,8 @@ impl Coefficients {
             rudder_crossflow_cd: vehicle.rudder.crossflow_cd,
             stern_plane_crossflow_cd: vehicle.stern_plane.crossflow_cd,
             dorsal,
+            ventral,
+            has_ventral_fin: vehicle.ventral_fin.is_some(),
             published_table: vehicle.published_table,
             fin_inflow_speed: vehicle.model.fin_inflow_speed,
             crossflow_strips,

@@ -58,12 +58,16 @@ pub fn model_error(e: ModelError) -> VehicleError {
 
 /// The fins' aspect ratios within the range where the fin lift holds.
 pub fn check_fins(vehicle: &Vehicle) -> Result<(), VehicleError> {
+    let ventral = vehicle
+        .ventral_fin
+        .as_ref()
+        .map(|f| ("ventral_fin", f.span_m, f.area_m2));
     let fins = [
         ("rudder", vehicle.rudder.span_m, vehicle.rudder.area_m2),
         ("stern_plane", vehicle.stern_plane.span_m, vehicle.stern_plane.area_m2),
         ("dorsal_fin", vehicle.dorsal_fin.span_m, vehicle.dorsal_fin.area_m2),
     ];
-    for (name, span, area) in fins {
+    for (name, span, area) in fins.into_iter().chain(ventral) {
         let aspect = 2.0 * span * span / area;
         if !(aspect >= ASPECT_RATIO.0 && aspect <= ASPECT_RATIO.1) {
             return Err(inconsistent(

@@ -20,7 +20,7 @@ pub mod vehicle;
 
 pub use added_mass::AddedMass;
 pub use coefficients::{
-    Coefficients, ConvectiveAddedMass, CrossflowStrip, DorsalSurface, DragReductions, ParallelMidbody,
+    Coefficients, ConvectiveAddedMass, CrossflowStrip, DragReductions, FinSurface, ParallelMidbody,
 };
-pub use fin::{LiftingSurface, TailFin};
+pub use fin::{LiftingSurface, Planform, TailFin};
 pub use integrate::{IntegrationError, Stats, Tolerances};

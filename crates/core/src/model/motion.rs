@@ -362,6 +362,7 @@ impl FinnedModel {
         let (a, b) = (retracted.forces(state, controls), erected.forces(state, controls));
         ForceBreakdown {
             wrenches: std::array::from_fn(|i| a.wrenches[i] * (1.0 - fraction) + b.wrenches[i] * fraction),
+            has_ventral_fin: b.has_ventral_fin,
         }
     }
 

@@ -254,6 +254,71 @@ pub struct CoefficientValues {
     pub values: std::collections::BTreeMap<&'static str, f64>,
     /// The keys the vehicle file overrode.
     pub overridden: Vec<String>,
+    /// The erectable fins (the dorsal, then the ventral where the vehicle has one), erected or not.
+    pub fins: Vec<FinEntry>,
+}
+
+/// One erectable fin's planform and lift as `dorsal coeffs --json` lists it under `fins`.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct FinEntry {
+    /// The fin's table and force family: `dorsal_fin` or `ventral_fin`.
+    pub name: &'static str,
+    /// Whether it is erected.
+    pub erected: bool,
+    /// Span b from the hull to the tip (m).
+    pub span_m: f64,
+    /// Planform area S (m²).
+    pub area_m2: f64,
+    /// Root chord c_r (m).
+    pub root_chord_m: f64,
+    /// Tip chord c_t (m).
+    pub tip_chord_m: f64,
+    /// Quarter-chord sweep Λ (deg).
+    pub sweep_deg: f64,
+    /// Mean aerodynamic chord c̄ (m).
+    pub mean_chord_m: f64,
+    /// Effective aspect ratio 2b²/S (eq. 62).
+    pub aspect_ratio: f64,
+    /// Lift slope CLα (1/rad; eq. 61 with the sweep factor, `model::fin::Planform::lift_slope_per_rad`).
+    pub lift_slope: f64,
+    /// Body x of the centre of pressure, the mean aerodynamic chord's quarter-chord point (m).
+    pub x_cp_m: f64,
+    /// Body z of the centre of pressure (m; negative above the axis, z down).
+    pub z_cp_m: f64,
+}
+
+impl FinEntry {
+    /// The entries of `vehicle`'s erectable fins.
+    pub fn of(vehicle: &crate::model::vehicle::Vehicle) -> Vec<Self> {
+        let dorsal = Some(("dorsal_fin", &vehicle.dorsal_fin, false));
+        let ventral = vehicle.ventral_fin.as_ref().map(|fin| ("ventral_fin", fin, true));
+        dorsal
+            .into_iter()
+            .chain(ventral)
+            .map(|(name, fin, below)| {
+                let planform = fin.planform();
+                let surface = crate::model::coefficients::fin_surface(vehicle, fin, below);
+                let erected = match name {
+                    "dorsal_fin" => fin.deployed,
+                    _ => vehicle.erected_ventral_fin().is_some(),
+                };
+                Self {
+                    name,
+                    erected,
+                    span_m: planform.span_m,
+                    area_m2: planform.area_m2,
+                    root_chord_m: planform.root_chord_m,
+                    tip_chord_m: planform.tip_chord_m,
+                    sweep_deg: fin.sweep_deg,
+                    mean_chord_m: planform.mean_aerodynamic_chord_m(),
+                    aspect_ratio: surface.surface.aspect_ratio,
+                    lift_slope: surface.surface.lift_slope_per_rad,
+                    x_cp_m: surface.surface.x_m,
+                    z_cp_m: surface.z_m,
+                }
+            })
+            .collect()
+    }
 }
 
 impl CoefficientValues {
@@ -262,6 +327,7 @@ impl CoefficientValues {
         Self {
             values: coefficient_table(model).iter().map(|e| (e.key, e.value)).collect(),
             overridden: vehicle.coefficients.keys().cloned().collect(),
+            fins: FinEntry::of(vehicle),
         }
     }
 }

@@ -5,7 +5,8 @@
 
 use super::coefficients::{not_overridable_reason, OVERRIDABLE};
 use super::vehicle::{
-    exact_number, preset_toml, short_number, DorsalOverride, Range, Vehicle, VehicleError, DEFAULT_PRESET,
+    exact_number, preset_toml, short_number, DorsalOverride, ErectableFin, PlanformChange, Range, Vehicle,
+    VehicleError, DEFAULT_PRESET,
 };
 
 impl Vehicle {
@@ -75,25 +76,92 @@ impl DorsalOverride {
         }
         let mut out = vehicle.clone();
         let fin = &mut out.dorsal_fin;
-        if let Some(x) = self.x_m {
-            fin.x_m = x;
-        }
-        if let Some(a) = self.area_m2 {
-            fin.area_m2 = a;
-        }
-        if let Some(angle) = self.angle_deg {
-            fin.angle_deg = angle;
-        }
-        if self.x_m.is_some() || self.area_m2.is_some() || self.angle_deg.is_some() {
+        change_fin(
+            fin,
+            "dorsal_fin",
+            self.x_m,
+            self.area_m2,
+            self.angle_deg,
+            &self.planform,
+        )?;
+        if self.x_m.is_some() || self.area_m2.is_some() || self.angle_deg.is_some() || !self.planform.is_empty() {
             fin.deployed = true;
         }
         if self.retract {
             fin.deployed = false;
         }
+        let v = &self.ventral;
+        if v.remove {
+            out.ventral_fin = None;
+        } else if !v.is_empty() {
+            // A vehicle without a ventral fin gets the dorsal's mirror image, erected (the tuna's equal pair).
+            let mut ventral = out.ventral_fin.take().unwrap_or_else(|| ErectableFin {
+                deployed: true,
+                ..out.dorsal_fin.clone()
+            });
+            change_fin(&mut ventral, "ventral_fin", v.x_m, v.area_m2, v.angle_deg, &v.planform)?;
+            if v.gives_fin() {
+                ventral.deployed = true;
+            }
+            ventral.linked |= v.linked;
+            out.ventral_fin = Some(ventral);
+        }
         out.validate()?;
         super::consistency::check(&out)?;
         Ok(out)
     }
+}
+
+/// Applies one fin's changes (`table`: its vehicle-file table, for the messages): x, angle, sweep as given; the
+/// area with at most one chord (the other follows from S = b·(c_r + c_t)/2), or chords and span alone (the area
+/// follows).
+fn change_fin(
+    fin: &mut ErectableFin,
+    table: &str,
+    x_m: Option<f64>,
+    area_m2: Option<f64>,
+    angle_deg: Option<f64>,
+    planform: &PlanformChange,
+) -> Result<(), VehicleError> {
+    if let Some(x) = x_m {
+        fin.x_m = x;
+    }
+    if let Some(angle) = angle_deg {
+        fin.angle_deg = angle;
+    }
+    if let Some(sweep) = planform.sweep_deg {
+        fin.sweep_deg = sweep;
+    }
+    let now = fin.planform();
+    let span = planform.span_m.unwrap_or(fin.span_m);
+    match (area_m2, planform.root_chord_m, planform.tip_chord_m) {
+        (Some(_), Some(_), Some(_)) => {
+            return Err(VehicleError::Inconsistent {
+                fields: format!("{table}.area_m2, {table}.root_chord, {table}.tip_chord"),
+                reason: "the area, the root chord and the tip chord given together: with the span, two of them fix \
+                         the third (S = b·(c_r + c_t)/2)"
+                    .into(),
+            })
+        }
+        (Some(area), None, None) => fin.area_m2 = area,
+        (Some(area), Some(root), None) => {
+            fin.area_m2 = area;
+            fin.taper_ratio = (2.0 * area / span - root) / root;
+        }
+        (Some(area), None, Some(tip)) => {
+            fin.area_m2 = area;
+            fin.taper_ratio = tip / (2.0 * area / span - tip);
+        }
+        (None, root, tip) => {
+            if root.is_some() || tip.is_some() || planform.span_m.is_some() {
+                let (root, tip) = (root.unwrap_or(now.root_chord_m), tip.unwrap_or(now.tip_chord_m));
+                fin.area_m2 = 0.5 * span * (root + tip);
+                fin.taper_ratio = tip / root;
+            }
+        }
+    }
+    fin.span_m = span;
+    Ok(())
 }
 
 /// Why a dorsal-fin override does not fit its vehicle, blaming what was given: the override's keywords are
@@ -204,19 +272,85 @@ impl DorsalOverride {
                 }
             }
             VehicleError::OutOfRange { field, value, allowed } => {
-                let keyword = match field.as_str() {
-                    "dorsal_fin.x_m" => "dorsal_x",
-                    "dorsal_fin.area_m2" => "dorsal_area",
-                    "dorsal_fin.angle_deg" => "dorsal_angle",
-                    _ => return OverrideError::Vehicle(e.clone()),
+                let Some(keyword) = self.keyword_of(field) else {
+                    return OverrideError::Vehicle(e.clone());
+                };
+                // A taper is the chords' ratio: the chord given is blamed, with its own value.
+                let value = if field.ends_with(".taper_ratio") {
+                    self.given(keyword).map_or_else(|| exact_number(*value), exact_number)
+                } else {
+                    exact_number(*value)
                 };
                 OverrideError::Given {
                     keyword,
-                    value: exact_number(*value),
+                    value,
                     reason: format!("out of range, allowed {allowed}"),
                 }
             }
+            VehicleError::Inconsistent { fields, reason } => {
+                let blamed = fields.split(", ").find_map(|f| self.keyword_of(f));
+                match blamed {
+                    Some(keyword) => OverrideError::Given {
+                        keyword,
+                        value: self.given(keyword).map_or_else(String::new, exact_number),
+                        reason: reason.clone(),
+                    },
+                    None => OverrideError::Vehicle(e),
+                }
+            }
             _ => OverrideError::Vehicle(e),
+        }
+    }
+
+    /// The keyword of a vehicle-file field that this override gave a value for (`dorsal_fin.span_m` is
+    /// `dorsal_span` where a span was given; a taper is blamed on the chord given).
+    fn keyword_of(&self, field: &str) -> Option<&'static str> {
+        let (table, name) = field.split_once('.')?;
+        let keyword = match (table, name) {
+            ("dorsal_fin", "x_m") => "dorsal_x",
+            ("dorsal_fin", "area_m2") => "dorsal_area",
+            ("dorsal_fin", "angle_deg") => "dorsal_angle",
+            ("dorsal_fin", "span_m") => "dorsal_span",
+            ("dorsal_fin", "sweep_deg") => "dorsal_sweep",
+            ("dorsal_fin", "root_chord") => "dorsal_root_chord",
+            ("dorsal_fin", "taper_ratio" | "tip_chord") if self.planform.tip_chord_m.is_some() => "dorsal_tip_chord",
+            ("dorsal_fin", "taper_ratio") if self.planform.root_chord_m.is_some() => "dorsal_root_chord",
+            ("dorsal_fin", "taper_ratio") => "dorsal_area",
+            ("ventral_fin", "x_m") => "ventral_x",
+            ("ventral_fin", "area_m2") => "ventral_area",
+            ("ventral_fin", "angle_deg") => "ventral_angle",
+            ("ventral_fin", "span_m") => "ventral_span",
+            ("ventral_fin", "sweep_deg") => "ventral_sweep",
+            ("ventral_fin", "root_chord") => "ventral_root_chord",
+            ("ventral_fin", "taper_ratio" | "tip_chord") if self.ventral.planform.tip_chord_m.is_some() => {
+                "ventral_tip_chord"
+            }
+            ("ventral_fin", "taper_ratio") if self.ventral.planform.root_chord_m.is_some() => "ventral_root_chord",
+            ("ventral_fin", "taper_ratio") => "ventral_area",
+            _ => return None,
+        };
+        self.given(keyword).is_some().then_some(keyword)
+    }
+
+    /// The value given for `keyword`.
+    fn given(&self, keyword: &str) -> Option<f64> {
+        let (d, v) = (&self.planform, &self.ventral);
+        match keyword {
+            "dorsal_x" => self.x_m,
+            "dorsal_area" => self.area_m2,
+            "dorsal_angle" => self.angle_deg,
+            "dorsal_span" => d.span_m,
+            "dorsal_root_chord" => d.root_chord_m,
+            "dorsal_tip_chord" => d.tip_chord_m,
+            "dorsal_sweep" => d.sweep_deg,
+            "ventral_x" => v.x_m,
+            "ventral_area" => v.area_m2,
+            "ventral_angle" => v.angle_deg,
+            "ventral_span" => v.planform.span_m,
+            "ventral_root_chord" => v.planform.root_chord_m,
+            "ventral_tip_chord" => v.planform.tip_chord_m,
+            "ventral_sweep" => v.planform.sweep_deg,
+            _ => None,
         }
     }
 

@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
-use super::fin::TailFin;
+use super::fin::{Planform, TailFin};
 use super::hull::MyringHull;
 use super::published::PublishedTable;
 
@@ -34,7 +34,10 @@ pub struct Vehicle {
     /// Thrust and propeller torque.
     pub propulsion: Propulsion,
     /// The retractable, rotatable dorsal fin.
-    pub dorsal_fin: DorsalFin,
+    pub dorsal_fin: ErectableFin,
+    /// A ventral (anal) fin below the hull, the dorsal fin's partner (the tuna's pair); absent by default.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ventral_fin: Option<ErectableFin>,
     /// Readings of the thesis's ambiguities (equations note §14–15).
     pub model: ModelOptions,
     /// Actuator limits.
@@ -143,44 +146,83 @@ pub struct Propulsion {
     pub steady_roll_deg: f64,
 }
 
-/// The dorsal fin: one fin above the hull, rudder-like, its chord set by its area (thesis ch. 5).
+/// An erectable fin on the hull's centre plane: the dorsal fin above it (thesis ch. 5) or the ventral (anal) fin below
+/// it, rudder-like, a trapezoid of area S, span b, taper λ and quarter-chord sweep Λ ([`Planform`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct DorsalFin {
+pub struct ErectableFin {
     /// Whether the fin is erected; a retracted fin changes nothing.
     pub deployed: bool,
-    /// Planform area S_d (m²).
+    /// Planform area S (m²).
     pub area_m2: f64,
-    /// Body x of the fin's centre (m), positive forward of the origin (the CG in x).
+    /// Body x of the fin's station (m), positive forward of the origin (the CG in x): the centre of its root chord,
+    /// where the thesis applies the lift of an unswept fin.
     pub x_m: f64,
-    /// Fin angle δd (deg); positive turns the trailing edge as a positive rudder does.
+    /// Fin angle δ (deg); positive turns the trailing edge as a positive rudder does.
     pub angle_deg: f64,
-    /// Span from the hull to the tip (m); the chord is area/span.
+    /// Span b from the hull to the tip (m).
     pub span_m: f64,
+    /// Taper λ = c_t/c_r, in [0, 1] (1, a rectangle of chord S/b, when absent).
+    #[serde(default = "one", skip_serializing_if = "is_one")]
+    pub taper_ratio: f64,
+    /// Quarter-chord sweep Λ (deg, the tip aft when positive; 0 when absent).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub sweep_deg: f64,
     /// Section lift-slope factor a0 (dimensionless).
     pub lift_slope_a0: f64,
     /// Cross-flow drag coefficient Cdf (dimensionless).
     pub crossflow_cd: f64,
     /// Zero-lift drag coefficient CD0 (dimensionless).
     pub cd0: f64,
+    /// The ventral fin only: its angle and its erection follow the dorsal fin's (false when absent).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub linked: bool,
 }
 
-impl DorsalFin {
-    /// Chord = area / span (m).
-    pub fn chord_m(&self) -> f64 {
-        self.area_m2 / self.span_m
+/// Serde's default of a taper: 1.
+fn one() -> f64 {
+    1.0
+}
+
+/// Whether a taper is the default 1 (left out of a written file).
+fn is_one(value: &f64) -> bool {
+    *value == 1.0
+}
+
+/// Whether a sweep is the default 0 (left out of a written file).
+fn is_zero(value: &f64) -> bool {
+    *value == 0.0
+}
+
+impl ErectableFin {
+    /// The fin's planform (area, span, chords, sweep).
+    pub fn planform(&self) -> Planform {
+        Planform::from_area(self.area_m2, self.span_m, self.taper_ratio, self.sweep_deg)
     }
 
-    /// One line for summaries and recordings: where the fin is, or that it is retracted.
+    /// The root chord c_r = 2S/(b·(1 + λ)) (m): area/span for a rectangle.
+    pub fn chord_m(&self) -> f64 {
+        self.planform().root_chord_m
+    }
+
+    /// One line for summaries and recordings: where the fin is, or that it is retracted (its span, taper and
+    /// sweep where it is not a rectangle).
     pub fn describe(&self) -> String {
         if self.deployed {
-            format!(
+            let mut line = format!(
                 "erected at x = {:+.3} m, area {:.5} m², angle {:+.1}°, chord {:.4} m",
                 self.x_m,
                 self.area_m2,
                 self.angle_deg,
                 self.chord_m()
-            )
+            );
+            if self.taper_ratio != 1.0 || self.sweep_deg != 0.0 {
+                line += &format!(
+                    ", span {:.4} m, taper {:.2}, sweep {:.1}°",
+                    self.span_m, self.taper_ratio, self.sweep_deg
+                );
+            }
+            line
         } else {
             "retracted".to_string()
         }
@@ -449,6 +491,7 @@ pub(super) struct Range {
     min: f64,
     max: f64,
     min_inclusive: bool,
+    max_inclusive: bool,
     unit: &'static str,
 }
 
@@ -458,6 +501,17 @@ impl Range {
             min,
             max,
             min_inclusive: false,
+            max_inclusive: true,
+            unit,
+        }
+    }
+    /// Both ends excluded.
+    pub(super) fn open(min: f64, max: f64, unit: &'static str) -> Self {
+        Self {
+            min,
+            max,
+            min_inclusive: false,
+            max_inclusive: false,
             unit,
         }
     }
@@ -466,6 +520,7 @@ impl Range {
             min,
             max,
             min_inclusive: true,
+            max_inclusive: true,
             unit,
         }
     }
@@ -475,15 +530,21 @@ impl Range {
         } else {
             value > self.min
         };
-        if value.is_finite() && above_min && value <= self.max {
+        let below_max = if self.max_inclusive {
+            value <= self.max
+        } else {
+            value < self.max
+        };
+        if value.is_finite() && above_min && below_max {
             return Ok(());
         }
         let open = if self.min_inclusive { "[" } else { "(" };
+        let close = if self.max_inclusive { "]" } else { ")" };
         Err(VehicleError::OutOfRange {
             field: field.to_string(),
             value,
             allowed: format!(
-                "{open}{}, {}] {}",
+                "{open}{}, {}{close} {}",
                 short_number(self.min),
                 short_number(self.max),
                 self.unit
@@ -495,6 +556,37 @@ impl Range {
 }
 
 impl Vehicle {
+    /// The ventral fin where it is erected: its own `deployed`, or the dorsal fin's when it is linked.
+    pub fn erected_ventral_fin(&self) -> Option<&ErectableFin> {
+        self.ventral_fin.as_ref().filter(|fin| {
+            if fin.linked {
+                self.dorsal_fin.deployed
+            } else {
+                fin.deployed
+            }
+        })
+    }
+
+    /// The erected fins with their table names and whether each stands below the hull: the dorsal fin, then the
+    /// ventral fin.
+    pub fn erected_fins(&self) -> impl Iterator<Item = (&'static str, &ErectableFin, bool)> {
+        let dorsal = self
+            .dorsal_fin
+            .deployed
+            .then_some(("dorsal_fin", &self.dorsal_fin, false));
+        let ventral = self.erected_ventral_fin().map(|fin| ("ventral_fin", fin, true));
+        dorsal.into_iter().chain(ventral)
+    }
+
+    /// The vehicle without its erectable fins: the dorsal fin retracted, no ventral fin (the bare vehicle of
+    /// `--compare`, the ghost and the studies).
+    pub fn without_fins(&self) -> Vehicle {
+        let mut bare = self.clone();
+        bare.dorsal_fin.deployed = false;
+        bare.ventral_fin = None;
+        bare
+    }
+
     /// Serialises the vehicle back to TOML.
     pub fn to_toml_string(&self) -> String {
         toml::to_string(self).expect("a vehicle always serialises")
@@ -615,23 +707,45 @@ impl Vehicle {
         Ok(())
     }
 
-    /// The dorsal fin: its numbers, its chord on the hull, its angle within the limit.
+    /// The erectable fins: each one's numbers, its planform on the hull, its angle within the limit; only the
+    /// ventral fin may follow another (the dorsal's).
     fn check_dorsal_fin(&self) -> Result<(), VehicleError> {
-        let s = &self.stations;
-        let d = &self.dorsal_fin;
-        Range::open_closed(0.0, 1.0, "m²").check("dorsal_fin.area_m2", d.area_m2)?;
-        Range::open_closed(0.0, 1.0, "m").check("dorsal_fin.span_m", d.span_m)?;
-        Range::open_closed(0.0, 2.0, "").check("dorsal_fin.lift_slope_a0", d.lift_slope_a0)?;
-        Range::closed(0.0, 5.0, "").check("dorsal_fin.crossflow_cd", d.crossflow_cd)?;
-        Range::closed(0.0, 1.0, "").check("dorsal_fin.cd0", d.cd0)?;
-        let half_chord = 0.5 * d.chord_m();
-        if 2.0 * half_chord >= s.nose_tip_x_m - s.tail_end_x_m {
+        self.check_erectable_fin("dorsal_fin", &self.dorsal_fin)?;
+        if self.dorsal_fin.linked {
             return Err(VehicleError::Inconsistent {
-                fields: "dorsal_fin.area_m2, dorsal_fin.span_m".into(),
+                fields: "dorsal_fin.linked".into(),
+                reason: "the dorsal fin drives itself: only the ventral fin follows another (the dorsal's); a \
+                         dorsal fin linked would follow itself"
+                    .into(),
+            });
+        }
+        if let Some(ventral) = &self.ventral_fin {
+            self.check_erectable_fin("ventral_fin", ventral)?;
+        }
+        Ok(())
+    }
+
+    /// One erectable fin (`name`: its table).
+    fn check_erectable_fin(&self, name: &str, d: &ErectableFin) -> Result<(), VehicleError> {
+        let s = &self.stations;
+        let field = |f: &str| format!("{name}.{f}");
+        Range::open_closed(0.0, 1.0, "m²").check(&field("area_m2"), d.area_m2)?;
+        Range::open_closed(0.0, 1.0, "m").check(&field("span_m"), d.span_m)?;
+        Range::closed(0.0, 1.0, "(tip chord / root chord: the tip no longer than the root)")
+            .check(&field("taper_ratio"), d.taper_ratio)?;
+        Range::open(-90.0, 90.0, "deg").check(&field("sweep_deg"), d.sweep_deg)?;
+        Range::open_closed(0.0, 2.0, "").check(&field("lift_slope_a0"), d.lift_slope_a0)?;
+        Range::closed(0.0, 5.0, "").check(&field("crossflow_cd"), d.crossflow_cd)?;
+        Range::closed(0.0, 1.0, "").check(&field("cd0"), d.cd0)?;
+        let half_chord = 0.5 * d.chord_m();
+        let hull_length = s.nose_tip_x_m - s.tail_end_x_m;
+        if 2.0 * half_chord >= hull_length {
+            return Err(VehicleError::Inconsistent {
+                fields: format!("{name}.area_m2, {name}.span_m"),
                 reason: format!(
                     "the fin's chord area/span = {} m is longer than the hull between the stations ({} m)",
                     short_number(2.0 * half_chord),
-                    short_number(s.nose_tip_x_m - s.tail_end_x_m)
+                    short_number(hull_length)
                 ),
             });
         }
@@ -640,9 +754,22 @@ impl Vehicle {
             s.nose_tip_x_m - half_chord,
             "m (the fin's chord must lie on the hull)",
         )
-        .check("dorsal_fin.x_m", d.x_m)?;
+        .check(&field("x_m"), d.x_m)?;
+        let corners = d.planform().corners_x_m(d.x_m);
+        if corners.iter().any(|&x| x < s.tail_end_x_m || x > s.nose_tip_x_m) {
+            return Err(VehicleError::Inconsistent {
+                fields: format!("{name}.sweep_deg, {name}.span_m"),
+                reason: format!(
+                    "the swept tip reaches x = {} … {} m, beyond the hull between the stations ({} … {} m)",
+                    short_number(corners[2]),
+                    short_number(corners[3]),
+                    short_number(s.tail_end_x_m),
+                    short_number(s.nose_tip_x_m)
+                ),
+            });
+        }
         let limit = self.limits.max_dorsal_angle_deg;
-        Range::closed(-limit, limit, "deg (limits.max_dorsal_angle_deg)").check("dorsal_fin.angle_deg", d.angle_deg)?;
+        Range::closed(-limit, limit, "deg (limits.max_dorsal_angle_deg)").check(&field("angle_deg"), d.angle_deg)?;
         Ok(())
     }
 
@@ -679,7 +806,8 @@ fn check_fin(name: &str, fin: &TailFin, hull_aft: f64, hull_fwd: f64) -> Result<
     Range::closed(0.0, 1.0, "").check(&format!("{name}.cd0"), fin.cd0)
 }
 
-/// Command-line changes to the dorsal fin; giving any of x, area or angle deploys it.
+/// Command-line changes to the dorsal fin; giving any of its x, area, angle or planform deploys it. The ventral
+/// fin's changes ride along ([`VentralOverride`]).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct DorsalOverride {
     /// New centre x (m).
@@ -690,6 +818,75 @@ pub struct DorsalOverride {
     pub angle_deg: Option<f64>,
     /// Retract the fin.
     pub retract: bool,
+    /// New span or chords or sweep.
+    pub planform: PlanformChange,
+    /// Changes to the ventral fin.
+    pub ventral: VentralOverride,
+}
+
+/// Changes to a fin's planform (`--dorsal-span`, `--dorsal-root-chord`, `--dorsal-tip-chord`, `--dorsal-sweep`):
+/// with the area, at most two of area, root chord and tip chord; a chord not given keeps its value, and a span
+/// alone keeps both chords (the area grows with it).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlanformChange {
+    /// New span (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub span_m: Option<f64>,
+    /// New root chord (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub root_chord_m: Option<f64>,
+    /// New tip chord (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tip_chord_m: Option<f64>,
+    /// New quarter-chord sweep (deg).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sweep_deg: Option<f64>,
+}
+
+impl PlanformChange {
+    /// Whether anything is changed.
+    pub fn is_empty(&self) -> bool {
+        *self == Self::default()
+    }
+}
+
+/// Changes to the ventral (anal) fin (`--ventral-x`, `--ventral-area`, `--ventral-angle`, its planform flags,
+/// `--ventral-linked`, `--no-ventral`). A vehicle without one gets a copy of its dorsal fin below the hull, erected,
+/// before the changes apply.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VentralOverride {
+    /// New station x (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub x_m: Option<f64>,
+    /// New area (m²).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub area_m2: Option<f64>,
+    /// New angle (deg), for a fin that is not linked.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub angle_deg: Option<f64>,
+    /// New span, chords or sweep.
+    #[serde(default, skip_serializing_if = "PlanformChange::is_empty")]
+    pub planform: PlanformChange,
+    /// Its angle and erection follow the dorsal fin's.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub linked: bool,
+    /// No ventral fin.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub remove: bool,
+}
+
+impl VentralOverride {
+    /// Whether anything is changed.
+    pub fn is_empty(&self) -> bool {
+        *self == Self::default()
+    }
+
+    /// Whether a fin's geometry or angle is given (which erects it, or adds one).
+    pub fn gives_fin(&self) -> bool {
+        self.x_m.is_some() || self.area_m2.is_some() || self.angle_deg.is_some() || !self.planform.is_empty()
+    }
 }
 
 #[cfg(test)]

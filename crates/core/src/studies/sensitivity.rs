@@ -78,8 +78,7 @@ pub const MAX_STEP_PCT: f64 = 20.0;
 pub fn study_vehicles(vehicle: &Vehicle) -> (Vehicle, Vehicle) {
     let mut with_fin = vehicle.clone();
     with_fin.dorsal_fin.deployed = true;
-    let mut bare = with_fin.clone();
-    bare.dorsal_fin.deployed = false;
+    let bare = with_fin.without_fins();
     (bare, with_fin)
 }
 

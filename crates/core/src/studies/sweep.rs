@@ -190,7 +190,7 @@ impl SweepAxes {
                                                 x_m: x,
                                                 area_m2: area,
                                                 angle_deg: angle,
-                                                retract: false,
+                                                ..DorsalOverride::default()
                                             },
                                             dorsal_area_ratio: area_ratio,
                                             rudder_area_ratio: rudder_ratio.unwrap_or(1.0),

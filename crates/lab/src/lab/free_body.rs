@@ -21,12 +21,13 @@ pub struct PlanForce {
     pub yaw_moment_n_m: f64,
 }
 
-/// The horizontal part of every visible family's wrench (families listed in the order of [`Family::ALL`]).
+/// The horizontal part of every visible family's wrench (families listed in the order of [`Family::ALL`]; the
+/// ventral fin's where the vehicle has one).
 pub fn plan_forces(model: &Model, forces: &ForceBreakdown, visible: &[bool; Family::COUNT]) -> Vec<PlanForce> {
     Family::ALL
         .iter()
         .zip(visible)
-        .filter(|(_, &shown)| shown)
+        .filter(|(&family, &shown)| shown && forces.has(family))
         .map(|(&family, _)| {
             let w = forces.get(family);
             let p = application_point(model, family, &w);

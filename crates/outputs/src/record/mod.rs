@@ -105,7 +105,7 @@ pub fn log_static_scene(rec: &RecordingStream, prefix: &str, model: &Model) -> R
         &mesh3d(&mesh::hull(&model.vehicle.hull), HULL_COLOR),
     )?;
     for mount in fin_mounts(model) {
-        let color = if mount.name == "dorsal" {
+        let color = if matches!(mount.name, "dorsal" | "ventral") {
             DORSAL_COLOR
         } else {
             FIN_COLOR
@@ -115,7 +115,7 @@ pub fn log_static_scene(rec: &RecordingStream, prefix: &str, model: &Model) -> R
             &mesh3d(&mesh::fin_plate(mount.chord_m, mount.span_m), color),
         )?;
     }
-    for family in Family::ALL {
+    for family in families(model) {
         rec.log_static(
             join(prefix, &format!("world/vehicle/forces/{}", family.key())),
             &rerun::Arrows3D::update_fields()
@@ -127,27 +127,46 @@ pub fn log_static_scene(rec: &RecordingStream, prefix: &str, model: &Model) -> R
         join(prefix, "plots/motion"),
         &rerun::SeriesLines::new().with_names(MOTION_SERIES),
     )?;
-    declare_force_series(rec, prefix, &["X", "Y", "N"])
+    declare_force_series(rec, prefix, model, &["X", "Y", "N"])
 }
 
-/// Declares the `plots/forces/<axis>` series of `axes`: one line per force family, named and coloured.
-fn declare_force_series(rec: &RecordingStream, prefix: &str, axes: &[&str]) -> RecordingStreamResult<()> {
+/// Declares the `plots/forces/<axis>` series of `axes`: one line per force family the model has, named and
+/// coloured.
+fn declare_force_series(
+    rec: &RecordingStream,
+    prefix: &str,
+    model: &Model,
+    axes: &[&str],
+) -> RecordingStreamResult<()> {
+    let families = families(model);
     for axis in axes {
         rec.log_static(
             join(prefix, &format!("plots/forces/{axis}")),
             &rerun::SeriesLines::new()
-                .with_names(Family::ALL.map(|f| f.label()))
-                .with_colors(Family::ALL.map(|f| rgb(family_color(f)))),
+                .with_names(families.iter().map(|f| f.label()))
+                .with_colors(families.iter().map(|&f| rgb(family_color(f)))),
         )?;
     }
     Ok(())
+}
+
+/// The force families the model has: every one, the ventral fin's only where the vehicle has that fin.
+fn families(model: &Model) -> Vec<Family> {
+    Family::ALL
+        .into_iter()
+        .filter(|&f| f != Family::VentralFin || model.coefficients.has_ventral_fin)
+        .collect()
 }
 
 /// The fins shown: the four tail fins, and the dorsal fin when deployed.
 fn fin_mounts(model: &Model) -> Vec<FinMount> {
     mesh::fin_mounts(&model.vehicle)
         .into_iter()
-        .filter(|m| m.name != "dorsal" || model.coefficients.dorsal.is_some())
+        .filter(|m| match m.name {
+            "dorsal" => model.coefficients.dorsal.is_some(),
+            "ventral" => model.coefficients.ventral.is_some(),
+            _ => true,
+        })
         .collect()
 }
 
@@ -466,7 +485,7 @@ pub fn log_track(
     log_vehicle_motion(rec, prefix, track)?;
     log_fin_motion(rec, prefix, model, track)?;
     log_force_arrows(rec, prefix, model, track)?;
-    log_track_plots(rec, prefix, track)
+    log_track_plots(rec, prefix, model, track)
 }
 
 /// The simulated-time column of a track's samples.
@@ -509,11 +528,7 @@ fn log_fin_motion(rec: &RecordingStream, prefix: &str, model: &Model, track: &Tr
             .controls
             .iter()
             .map(|c| {
-                let deflection = match mount.name {
-                    "rudder_upper" | "rudder_lower" => c.rudder_rad,
-                    "dorsal" => c.dorsal_rad,
-                    _ => c.stern_plane_rad,
-                };
+                let deflection = mesh::mount_deflection_rad(&model.vehicle, &mount, c);
                 rerun::Quaternion::from_xyzw(mesh::body_from_fin_rotation(&mount, deflection))
             })
             .collect();
@@ -524,7 +539,7 @@ fn log_fin_motion(rec: &RecordingStream, prefix: &str, model: &Model, track: &Tr
             .map(|&f| {
                 [
                     1.0,
-                    if mount.name == "dorsal" {
+                    if mesh::erects_with_dorsal(&model.vehicle, &mount) {
                         f.max(1e-3) as f32
                     } else {
                         1.0
@@ -548,7 +563,7 @@ fn log_fin_motion(rec: &RecordingStream, prefix: &str, model: &Model, track: &Tr
 
 /// Each force family's arrow at every sample, at its point of application.
 fn log_force_arrows(rec: &RecordingStream, prefix: &str, model: &Model, track: &Track) -> RecordingStreamResult<()> {
-    for family in Family::ALL {
+    for family in families(model) {
         let wrenches: Vec<Wrench> = track.forces.iter().map(|b| b.get(family)).collect();
         let vectors: Vec<[f32; 3]> = wrenches.iter().map(arrow_vector).collect();
         let origins: Vec<[f32; 3]> = wrenches
@@ -567,7 +582,7 @@ fn log_force_arrows(rec: &RecordingStream, prefix: &str, model: &Model, track: &
 }
 
 /// The motion's and the force families' time series (the plots).
-fn log_track_plots(rec: &RecordingStream, prefix: &str, track: &Track) -> RecordingStreamResult<()> {
+fn log_track_plots(rec: &RecordingStream, prefix: &str, model: &Model, track: &Track) -> RecordingStreamResult<()> {
     let per_sample = MOTION_SERIES.len();
     let mut motion = Vec::with_capacity(track.times_s.len() * per_sample);
     for (state, controls) in track.states.iter().zip(&track.controls) {
@@ -593,14 +608,14 @@ fn log_track_plots(rec: &RecordingStream, prefix: &str, track: &Track) -> Record
     for &(axis_name, axis) in force_axes(track.dof) {
         if axis_name == "Z" {
             // The vertical plane's series are declared here, for 6-DOF tracks only.
-            declare_force_series(rec, prefix, &["Z", "K", "M"])?;
+            declare_force_series(rec, prefix, model, &["Z", "K", "M"])?;
         }
         let values: Vec<f64> = track
             .forces
             .iter()
-            .flat_map(|b| b.wrenches.iter().map(move |w| w[axis]))
+            .flat_map(|b| b.families().map(move |(_, w)| w[axis]))
             .collect();
-        let lengths = vec![Family::ALL.len(); track.times_s.len()];
+        let lengths = vec![families(model).len(); track.times_s.len()];
         rec.send_columns(
             join(prefix, &format!("plots/forces/{axis_name}")),
             timeline(&track.times_s),

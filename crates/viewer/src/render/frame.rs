@@ -7,7 +7,7 @@ use super::camera::OrbitCamera;
 use dorsal_core::engine::RunResult;
 use dorsal_core::model::forces::{Controls, Family, ForceBreakdown};
 use dorsal_core::model::motion::{Model, State};
-use dorsal_outputs::mesh::{body_from_fin_rotation, fin_mounts};
+use dorsal_outputs::mesh::{body_from_fin_rotation, erects_with_dorsal, fin_mounts, mount_deflection_rad};
 use dorsal_outputs::style::{
     application_point, family_color, CURRENT_ARROW_M_PER_M_S, CURRENT_COLOR, DORSAL_COLOR, FIN_COLOR,
     FORCE_ARROW_N_PER_M, HULL_COLOR, PATH_COLOR,
@@ -212,16 +212,18 @@ fn vehicle_objects(
         family: None,
     }];
     for mount in fin_mounts(&model.vehicle) {
-        let is_dorsal = mount.name == "dorsal";
-        let deploy = if is_dorsal { dorsal_deploy } else { 1.0 };
+        let is_dorsal = matches!(mount.name, "dorsal" | "ventral");
+        let deploy = if erects_with_dorsal(&model.vehicle, &mount) {
+            dorsal_deploy
+        } else if mount.name == "ventral" && model.coefficients.ventral.is_none() {
+            0.0
+        } else {
+            1.0
+        };
         if deploy <= 0.01 {
             continue;
         }
-        let deflection = match mount.name {
-            "rudder_upper" | "rudder_lower" => controls.rudder_rad,
-            "dorsal" => controls.dorsal_rad,
-            _ => controls.stern_plane_rad,
-        };
+        let deflection = mount_deflection_rad(&model.vehicle, &mount, controls);
         let q = body_from_fin_rotation(&mount, deflection);
         let root = Vec3::new(mount.root_m[0] as f32, mount.root_m[1] as f32, mount.root_m[2] as f32);
         let chord = mount.chord_m as f32;
@@ -354,7 +356,7 @@ pub fn build(input: &FrameInput) -> Frame {
     let mut objects = vehicle_objects(input.model, input.state, input.controls, input.dorsal_deploy, None);
     if let Some((forces, options)) = input.forces {
         for (i, family) in Family::ALL.iter().enumerate() {
-            if !options.visible[i] {
+            if !options.visible[i] || !forces.has(*family) {
                 continue;
             }
             let w = forces.get(*family);

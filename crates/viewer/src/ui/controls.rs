@@ -332,6 +332,9 @@ fn force_legend(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabView
             .text("N per m"),
     );
     for (i, family) in Family::ALL.iter().enumerate() {
+        if *family == Family::VentralFin && view.session.main.vehicle().ventral_fin.is_none() {
+            continue;
+        }
         let row = ui.horizontal(|ui| {
             let (rect, _) = ui.allocate_exact_size(egui::vec2(14.0, 14.0), egui::Sense::hover());
             ui.painter().rect_filled(rect, 2.0, color32(family_color(*family)));

@@ -456,6 +456,7 @@ fn vehicle_choice(base_name: &str, s: &ViewerSettings) -> VehicleChoice {
         dorsal_area_m2: Some(s.dorsal_area_m2),
         dorsal_angle_deg: Some(s.dorsal_angle_deg),
         dorsal_deployed: Some(s.dorsal_deployed),
+        ..VehicleChoice::default()
     }
 }
 

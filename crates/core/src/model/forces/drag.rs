@@ -31,7 +31,7 @@ pub fn signed_square_integrals(a: f64, b: f64, s0: f64, slope: f64) -> (f64, f64
 
 /// Cross-flow drag (N, N·m), eq. 35–40: the hull strips with v_a = v + x·r, w_a = w − x·q,
 /// Y = −Σ½ρCdc·2R·v_a|v_a|·dx, Z likewise, N = ∫x·dY, M = −∫x·dZ; the rudder pair (2S·Cdf at x_r, sway),
-/// the stern-plane pair (2S·Cdf at x_s, heave), the dorsal fin (S·Cdf at x_d, sway; its height gives K) and the
+/// the stern-plane pair (2S·Cdf at x_s, heave), each erected fin (S·Cdf at its x, sway; its height gives K) and the
 /// roll drag K = Kpp·p|p|.
 pub fn crossflow(c: &Coefficients, k: &Kinematics) -> Wrench {
     let (v, w) = (k.velocity_m_s.y, k.velocity_m_s.z);
@@ -79,7 +79,7 @@ pub fn crossflow(c: &Coefficients, k: &Kinematics) -> Wrench {
     z += dz_stern;
     m -= xs * dz_stern;
     let mut roll = c.kpp * p * p.abs();
-    if let Some(fin) = &c.dorsal {
+    for fin in c.dorsal.iter().chain(&c.ventral) {
         let xd = fin.surface.x_m;
         let vd = v + xd * r;
         let dy = -half_rho * fin.crossflow_cd * fin.surface.area_m2 * vd * vd.abs();

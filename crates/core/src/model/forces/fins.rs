@@ -1,8 +1,8 @@
 //! Lift and drag of the rudder pair, the stern-plane pair and the dorsal fin from their effective angle of
-//! attack (thesis eq. 53–73, equations note §8–9; the dorsal fin as §15 reads chapter 5).
+//! attack (thesis eq. 53–73, equations note §8–9; the dorsal and ventral fins as §15 reads chapter 5).
 
 use super::kinematics::{wrench, Kinematics, Wrench};
-use crate::model::coefficients::Coefficients;
+use crate::model::coefficients::{Coefficients, FinSurface};
 use crate::model::fin::LiftingSurface;
 use crate::model::vehicle::FinInflowSpeed;
 
@@ -69,14 +69,28 @@ pub fn stern_plane_pair(c: &Coefficients, k: &Kinematics, stern_plane_rad: f64) 
     wrench(f.axial_n, 0.0, f.cross_n, 0.0, -s.x_m * f.cross_n, 0.0)
 }
 
-/// The dorsal fin (one fin, area S_d) at x_d with V = v + r·x_d and α = β + δd (ch. 5, flag 11): X, Y, N = x_d·Y,
-/// and the roll moment K = −z_d·Y of a fin standing above the axis. Zero when retracted.
-pub fn dorsal(c: &Coefficients, k: &Kinematics, dorsal_rad: f64) -> Wrench {
-    let Some(fin) = &c.dorsal else {
-        return Wrench::zeros();
-    };
+/// One erected fin (area S) at its centre of pressure x_f, z_f with V = v + r·x_f and α = β + δ (ch. 5, flag 11):
+/// X, Y, N = x_f·Y and the roll moment K = −z_f·Y (a fin above the axis, z_f < 0, rolls the vehicle one way, one
+/// below it the other).
+fn erected_fin(c: &Coefficients, k: &Kinematics, fin: &FinSurface, angle_rad: f64) -> Wrench {
     let s = &fin.surface;
     let (u, v, r) = (k.velocity_m_s.x, k.velocity_m_s.y, k.rate_rad_s.z);
-    let f = in_plane(c, s, s.area_m2, u, v + r * s.x_m, dorsal_rad);
+    let f = in_plane(c, s, s.area_m2, u, v + r * s.x_m, angle_rad);
     wrench(f.axial_n, f.cross_n, 0.0, -fin.z_m * f.cross_n, 0.0, s.x_m * f.cross_n)
+}
+
+/// The dorsal fin at its angle δd: [`erected_fin`]; zero when retracted.
+pub fn dorsal(c: &Coefficients, k: &Kinematics, dorsal_rad: f64) -> Wrench {
+    c.dorsal
+        .as_ref()
+        .map_or_else(Wrench::zeros, |fin| erected_fin(c, k, fin, dorsal_rad))
+}
+
+/// The ventral (anal) fin below the hull: [`erected_fin`] at the dorsal fin's angle δd when linked, at its own
+/// vehicle-file angle otherwise; zero when absent or retracted.
+pub fn ventral(c: &Coefficients, k: &Kinematics, dorsal_rad: f64) -> Wrench {
+    c.ventral.as_ref().map_or_else(Wrench::zeros, |fin| {
+        let angle = if fin.linked { dorsal_rad } else { fin.angle_rad };
+        erected_fin(c, k, fin, angle)
+    })
 }

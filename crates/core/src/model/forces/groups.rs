@@ -6,9 +6,9 @@ use super::{Family, ForceBreakdown, Wrench};
 
 /// The thesis's force groups, in display order: rudder, dorsal fin, drag (axial + cross-flow), hydrodynamic
 /// (body lift + added mass / Munk), gyroscopic, propulsion; then the stern planes and hydrostatics, which close the
-/// balance (in 3-DOF the stern planes add only their skin drag to X, and hydrostatics nothing). Each family names
-/// its own ([`Family::group`]).
-pub const GROUP_NAMES: [&str; 8] = [
+/// balance (in 3-DOF the stern planes add only their skin drag to X, and hydrostatics nothing); last the ventral
+/// fin, where the vehicle has one. Each family names its own ([`Family::group`]).
+pub const GROUP_NAMES: [&str; 9] = [
     "rudder",
     "dorsal_fin",
     "drag",
@@ -17,15 +17,53 @@ pub const GROUP_NAMES: [&str; 8] = [
     "propulsion",
     "stern_planes",
     "hydrostatics",
+    "ventral_fin",
 ];
 
-/// Each group's wrench: the sum of its families', added in [`Family::ALL`]'s order.
-pub fn grouped(breakdown: &ForceBreakdown) -> [(&'static str, Wrench); GROUP_NAMES.len()] {
+/// The groups of one breakdown: each group's name and wrench, the ventral fin's only where the vehicle has one.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Groups {
+    sums: [(&'static str, Wrench); GROUP_NAMES.len()],
+    len: usize,
+}
+
+impl std::ops::Deref for Groups {
+    type Target = [(&'static str, Wrench)];
+
+    fn deref(&self) -> &Self::Target {
+        &self.sums[..self.len]
+    }
+}
+
+impl<'a> IntoIterator for &'a Groups {
+    type Item = &'a (&'static str, Wrench);
+    type IntoIter = std::slice::Iter<'a, (&'static str, Wrench)>;
+
+    fn into_iter(self) -> Self::IntoIter {
+        self.iter()
+    }
+}
+
+impl IntoIterator for Groups {
+    type Item = (&'static str, Wrench);
+    type IntoIter = std::iter::Take<std::array::IntoIter<(&'static str, Wrench), { GROUP_NAMES.len() }>>;
+
+    fn into_iter(self) -> Self::IntoIter {
+        self.sums.into_iter().take(self.len)
+    }
+}
+
+/// Each group's wrench: the sum of its families', added in [`Family::ALL`]'s order (the ventral fin's group, the
+/// last, only where the vehicle has one).
+pub fn grouped(breakdown: &ForceBreakdown) -> Groups {
     let mut sums = [Wrench::zeros(); GROUP_NAMES.len()];
     for (f, wrench) in breakdown.wrenches.iter().enumerate() {
         sums[GROUP_OF[f]] += wrench;
     }
-    std::array::from_fn(|g| (GROUP_NAMES[g], sums[g]))
+    Groups {
+        sums: std::array::from_fn(|g| (GROUP_NAMES[g], sums[g])),
+        len: GROUP_NAMES.len() - usize::from(!breakdown.has_ventral_fin),
+    }
 }
 
 /// The place of each family's group in [`GROUP_NAMES`], in [`Family::ALL`]'s order.
@@ -92,6 +130,7 @@ mod tests {
     fn the_groups_sum_to_the_total() {
         let mut breakdown = ForceBreakdown {
             wrenches: [Wrench::zeros(); Family::COUNT],
+            has_ventral_fin: true,
         };
         for (i, w) in breakdown.wrenches.iter_mut().enumerate() {
             w[i % 6] = (i + 1) as f64;

@@ -71,11 +71,13 @@ pub enum Family {
     Hydrostatics,
     /// Thrust and propeller torque, eq. 84–85.
     Propulsion,
+    /// The ventral (anal) fin below the hull, the dorsal fin's partner; shown only where the vehicle has one.
+    VentralFin,
 }
 
 impl Family {
     /// How many families there are: the size of every per-family array.
-    pub const COUNT: usize = 10;
+    pub const COUNT: usize = 11;
 
     /// Every family, in display order.
     pub const ALL: [Family; Family::COUNT] = [
@@ -89,6 +91,7 @@ impl Family {
         Family::DorsalFin,
         Family::Hydrostatics,
         Family::Propulsion,
+        Family::VentralFin,
     ];
 
     /// A snake_case name for files, entity paths and keys.
@@ -104,6 +107,7 @@ impl Family {
             Family::DorsalFin => "dorsal_fin",
             Family::Hydrostatics => "hydrostatics",
             Family::Propulsion => "propulsion",
+            Family::VentralFin => "ventral_fin",
         }
     }
 
@@ -129,6 +133,10 @@ impl Family {
             }
             Family::Hydrostatics => "Weight and buoyancy: the restoring moments in roll and pitch (eq. 75–83).",
             Family::Propulsion => "Propeller thrust and torque at the tail (eq. 84–85).",
+            Family::VentralFin => {
+                "The ventral (anal) fin's lift below the hull: the dorsal fin's partner, whose roll moment it cancels \
+                 (the tuna's pair; ch. 5)."
+            }
         }
     }
 
@@ -144,6 +152,7 @@ impl Family {
             Family::DorsalFin => "dorsal_fin",
             Family::Hydrostatics => "hydrostatics",
             Family::Propulsion => "propulsion",
+            Family::VentralFin => "ventral_fin",
         }
     }
 
@@ -160,6 +169,7 @@ impl Family {
             Family::DorsalFin => "dorsal fin",
             Family::Hydrostatics => "hydrostatics",
             Family::Propulsion => "propulsion",
+            Family::VentralFin => "ventral fin",
         }
     }
 }
@@ -169,6 +179,8 @@ impl Family {
 pub struct ForceBreakdown {
     /// Wrenches in the order of [`Family::ALL`].
     pub wrenches: [Wrench; Family::COUNT],
+    /// Whether the vehicle has a ventral fin (erected or not): its family is one of [`ForceBreakdown::families`].
+    pub has_ventral_fin: bool,
 }
 
 impl ForceBreakdown {
@@ -190,7 +202,9 @@ impl ForceBreakdown {
                     fins::dorsal(c, k, controls.dorsal_rad),
                     hydrostatics::restoring(c, k),
                     propulsion::thrust_and_torque(c, controls.thrust_fraction),
+                    fins::ventral(c, k, controls.dorsal_rad),
                 ],
+                has_ventral_fin: c.has_ventral_fin,
             };
         }
         Self {
@@ -205,8 +219,25 @@ impl ForceBreakdown {
                 fins::dorsal(c, k, controls.dorsal_rad),
                 hydrostatics::restoring(c, k),
                 propulsion::thrust_and_torque(c, controls.thrust_fraction),
+                fins::ventral(c, k, controls.dorsal_rad),
             ],
+            has_ventral_fin: c.has_ventral_fin,
         }
+    }
+
+    /// The families the vehicle has, with their wrenches, in [`Family::ALL`]'s order (the ventral fin only where
+    /// the vehicle has one).
+    pub fn families(&self) -> impl Iterator<Item = (Family, Wrench)> + '_ {
+        Family::ALL
+            .iter()
+            .zip(&self.wrenches)
+            .filter(|(f, _)| self.has(**f))
+            .map(|(f, w)| (*f, *w))
+    }
+
+    /// Whether the vehicle has `family` (every family but the ventral fin's always).
+    pub fn has(&self, family: Family) -> bool {
+        family != Family::VentralFin || self.has_ventral_fin
     }
 
     /// The wrench of one family.

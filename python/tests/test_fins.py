@@ -1,0 +1,62 @@
+"""The fins' planform and the dorsal + ventral pair through Python: the same names as the CLI's flags, the same
+numbers as its JSON, bad fins refused naming the keyword."""
+
+import math
+import pytest
+
+import dorsal
+from test_api import cli_json
+
+
+def eq61(span, area):
+    return 1.0 / (1.0 / (2.0 * math.pi * 0.9) + 1.0 / (math.pi * 2.0 * span * span / area))
+
+
+def test_coeffs_lists_every_fin_with_the_lift_slope_of_its_planform():
+    c = dorsal.coeffs(dorsal_x=0.15, dorsal_span=0.13, dorsal_area=0.0071, ventral_area=0.004)
+    names = [f["name"] for f in c["fins"]]
+    assert names == ["dorsal_fin", "ventral_fin"]
+    assert abs(c["fins"][0]["lift_slope"] - eq61(0.13, 0.0071)) < 1e-12
+    assert c["fins"][1]["z_cp_m"] > 0 > c["fins"][0]["z_cp_m"]
+    assert c == cli_json(*["coeffs", "--dorsal-x", "0.15", "--dorsal-span", "0.13", "--dorsal-area", "0.0071", "--ventral-area", "0.004"])
+
+
+def test_the_linked_pair_turns_as_the_cli_and_cancels_its_roll():
+    run = dorsal.turn(15, dof=6, dorsal_x=0.15, ventral_linked=True)
+    assert run.metrics == cli_json(*["turn", "--rudder", "15", "--dof", "6", "--dorsal-x", "0.15", "--ventral-linked"])
+    k_dorsal, k_ventral = run.table["dorsal_fin_K_nm"], run.table["ventral_fin_K_nm"]
+    erected = run.table["fin_fraction"] >= 1.0
+    assert erected.sum() > 1000
+    assert (abs(k_dorsal + k_ventral)[erected] <= 0.01 * abs(k_dorsal)[erected] + 1e-12).all()
+    vehicle = dorsal.Vehicle().with_fin(x=0.15).with_ventral(linked=True)
+    same = dorsal.turn(15, dof=6, vehicle=vehicle)
+    assert same.metrics["roll_deg"] == run.metrics["roll_deg"]
+    assert "ventral_fin_Y_n" not in dorsal.turn(15, dorsal_x=0.15).table
+
+
+def test_a_swept_tapered_fin_matches_the_cli():
+    vehicle = dorsal.Vehicle().with_fin(x=0.1, span=0.12, root_chord=0.08, tip_chord=0.03, sweep=30)
+    mine = dorsal.Simulator(vehicle).coeffs()["fins"][0]
+    theirs = cli_json(*["coeffs", "--dorsal-x", "0.1", "--dorsal-span", "0.12", "--dorsal-root-chord", "0.08",
+         "--dorsal-tip-chord", "0.03", "--dorsal-sweep", "30"])["fins"][0]
+    assert mine == theirs
+    assert abs(mine["area_m2"] - 0.12 * (0.08 + 0.03) / 2) < 1e-15
+
+
+@pytest.mark.parametrize(
+    "keywords, field",
+    [
+        (dict(dorsal_tip_chord=0.09), "dorsal_tip_chord"),
+        (dict(dorsal_sweep=90.0), "dorsal_sweep"),
+        (dict(dorsal_span=1.5), "dorsal_span"),
+        (dict(ventral_x=5.0), "ventral_x"),
+        (dict(ventral_span="tall"), "ventral_span"),
+        (dict(no_ventral=True, ventral_x=0.1), "no_ventral"),
+        (dict(ventral_linked=True, ventral_angle=3.0), "ventral_linked"),
+        (dict(dorsal_spam=0.1), "dorsal_spam"),
+    ],
+)
+def test_bad_fins_name_the_keyword(keywords, field):
+    with pytest.raises(dorsal.ParameterError) as e:
+        dorsal.coeffs(**keywords)
+    assert e.value.field == field, str(e.value)
