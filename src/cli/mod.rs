@@ -2,6 +2,7 @@
 
 pub mod args;
 pub mod coeffs;
+pub mod design;
 pub mod identify;
 pub mod maneuver;
 pub mod recording;
@@ -56,6 +57,9 @@ pub enum Command {
     Uncertainty(uncertainty::UncertaintyArgs),
     /// Run turning circles over a product of rudder angle and dorsal-fin angle, x and area, in parallel.
     Sweep(Box<sweep::SweepArgs>),
+    /// Design a fin: the fin variables within bounds that minimise or maximise a maneuver's metric under bounds on
+    /// others (Nelder–Mead from a space-filling start, in parallel), and a Pareto front against a second objective.
+    Design(Box<design::DesignArgs>),
     /// Regenerate the thesis's studies for both models as PNG plots and a Markdown report.
     Report(report::ReportArgs),
     /// Open the interactive 3D viewer (the default with a display).
@@ -162,6 +166,7 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
         Some(Command::Coeffs(a)) => coeffs::run(&a),
         Some(Command::Run(a)) => run_file::run(&a),
         Some(Command::Sweep(a)) => sweep::run(&a),
+        Some(Command::Design(a)) => design::run(&a),
         Some(Command::Stability(a)) => stability::run(&a),
         Some(Command::Tank(a)) => tank::run(&a),
         Some(Command::Trial(a)) => trial::run(&a),

@@ -126,21 +126,27 @@ impl clap::FromArgMatches for SweptParameterFlags {
     }
 }
 
+/// The flag of a swept maneuver's parameter `s` (`--duration`, …): its help from the catalogue, for
+/// `--maneuver KEY`, with `suffix` after it.
+pub fn parameter_arg(s: &SweptParameter, value_name: &'static str, suffix: &str) -> clap::Arg {
+    let help = name_keywords(s.parameter.help, &[], flag_of_keyword);
+    let mut first = help.chars();
+    let help = first
+        .next()
+        .map_or(String::new(), |c| c.to_lowercase().chain(first).collect());
+    clap::Arg::new(s.parameter.keyword)
+        .long(flag_of_keyword(s.parameter.keyword).trim_start_matches('-').to_string())
+        .value_name(value_name)
+        .help(format!("--maneuver {}: {help}{suffix}", s.maneuver))
+}
+
 impl Args for SweptParameterFlags {
     fn augment_args(command: clap::Command) -> clap::Command {
         swept_parameters().into_iter().fold(command, |command, s| {
-            let help = name_keywords(s.parameter.help, &[], flag_of_keyword);
-            let mut first = help.chars();
-            let help = first
-                .next()
-                .map_or(String::new(), |c| c.to_lowercase().chain(first).collect());
             command.arg(
-                clap::Arg::new(s.parameter.keyword)
-                    .long(flag_of_keyword(s.parameter.keyword).trim_start_matches('-').to_string())
-                    .value_name("RANGE")
+                parameter_arg(&s, "RANGE", "; a range sweeps it")
                     .default_value(short_number(s.default))
-                    .allow_hyphen_values(true)
-                    .help(format!("--maneuver {}: {help}; a range sweeps it", s.maneuver)),
+                    .allow_hyphen_values(true),
             )
         })
     }

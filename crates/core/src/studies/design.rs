@@ -316,13 +316,18 @@ struct Evaluator<'a> {
     bare_speed_m_s: f64,
     bare_drag_n: f64,
     runs: AtomicUsize,
-    history: Mutex<Vec<DesignPoint>>,
+    /// Every run with its tag (the search that made it, its place in that search), sorted by it at the end so that
+    /// the history does not depend on the threads' timing.
+    history: Mutex<Vec<((usize, usize), DesignPoint)>>,
 }
 
 impl Evaluator<'_> {
     /// Runs the design at `values` (in the variables' units); `None` where the vehicle refuses it (not a run) or
     /// the budget is spent.
-    fn evaluate(&self, values: &[f64]) -> Option<DesignPoint> {
+    fn evaluate(&self, values: &[f64], tag: (usize, usize)) -> Option<DesignPoint> {
+        if self.spent() {
+            return None;
+        }
         let named: BTreeMap<String, f64> = self
             .spec
             .variables
@@ -367,7 +372,7 @@ impl Evaluator<'_> {
             metrics,
             feasible,
         };
-        self.history.lock().expect("no run panics").push(point.clone());
+        self.history.lock().expect("no run panics").push((tag, point.clone()));
         Some(point)
     }
 
@@ -375,6 +380,10 @@ impl Evaluator<'_> {
         self.runs.load(Ordering::SeqCst) >= self.spec.budget
     }
 }
+
+/// The cost of a design that is refused, does not reach the metric or comes after the budget is spent: finite, so
+/// that the simplex's statistics stay numbers.
+const WORST_COST: f64 = 1e300;
 
 /// The penalised cost of a point (minimised): the objective (negated to maximise) plus a static penalty of the
 /// constraints' violations scaled by `scale` (the objective's spread in the start), `extra` the ε bound of a front.
@@ -411,6 +420,12 @@ struct UnitCube<'a, 'b> {
     objective: &'a Objective,
     constraints: &'a [Constraint],
     scale: f64,
+    /// The runs this search may make (a fixed share, so that parallel searches are deterministic).
+    allowance: usize,
+    /// The runs it made.
+    used: AtomicUsize,
+    /// Its tag among the searches.
+    task: usize,
 }
 
 impl CostFunction for UnitCube<'_, '_> {
@@ -418,12 +433,16 @@ impl CostFunction for UnitCube<'_, '_> {
     type Output = f64;
 
     fn cost(&self, unit: &Vec<f64>) -> Result<f64, argmin::core::Error> {
-        if self.evaluator.spent() {
-            return Err(argmin::core::Error::msg("the budget is spent"));
+        // A spent budget, a design the vehicle refuses: the worst finite cost (argmin's simplex needs numbers; the
+        // search runs out of iterations at once, making no more runs).
+        if self.used.load(Ordering::SeqCst) >= self.allowance {
+            return Ok(WORST_COST);
         }
         let values = scaled(&self.evaluator.spec.variables, unit);
-        Ok(self.evaluator.evaluate(&values).map_or(f64::INFINITY, |p| {
-            cost(&p, self.objective, self.constraints, self.scale)
+        let tag = (self.task, self.used.load(Ordering::SeqCst));
+        Ok(self.evaluator.evaluate(&values, tag).map_or(WORST_COST, |p| {
+            self.used.fetch_add(1, Ordering::SeqCst);
+            cost(&p, self.objective, self.constraints, self.scale).min(WORST_COST)
         }))
     }
 }
@@ -486,8 +505,11 @@ fn local_search(problem: UnitCube<'_, '_>, start: &[f64], edge: f64) {
     let Ok(solver) = NelderMead::new(simplex).with_sd_tolerance(1e-10) else {
         return;
     };
-    // A spent budget ends the search with an error: the runs made are kept by the evaluator.
-    let _ = Executor::new(problem, solver).configure(|s| s.max_iters(10_000)).run();
+    // Every iteration makes at least one run until the budget is spent: the budget bounds the iterations.
+    let iterations = 2 * problem.allowance as u64 + 10;
+    let _ = Executor::new(problem, solver)
+        .configure(|s| s.max_iters(iterations))
+        .run();
 }
 
 /// Runs the design on `base`.
@@ -522,10 +544,13 @@ pub fn design(base: &Vehicle, spec: &DesignSpec) -> Result<Design, DesignError> 
     let mut problems: Vec<(Objective, Vec<Constraint>)> = vec![(spec.objective.clone(), spec.constraints.clone())];
     // 1. The start: a quarter of the budget (at least 4 per variable), space-filling, in parallel.
     let start_count = (spec.budget / 4).max(4 * dims).min(spec.budget);
-    halton(start_count, dims, spec.seed).par_iter().for_each(|unit| {
-        evaluator.evaluate(&scaled(&spec.variables, unit));
-    });
-    let start: Vec<DesignPoint> = evaluator.history.lock().expect("no run panics").clone();
+    halton(start_count, dims, spec.seed)
+        .par_iter()
+        .enumerate()
+        .for_each(|(k, unit)| {
+            evaluator.evaluate(&scaled(&spec.variables, unit), (0, k));
+        });
+    let start: Vec<DesignPoint> = sorted(&evaluator.history.lock().expect("no run panics"));
     let spread = |objective: &Objective| {
         let values: Vec<f64> = start.iter().filter_map(|p| signed_objective(p, objective)).collect();
         let (lo, hi) = values
@@ -585,7 +610,8 @@ pub fn design(base: &Vehicle, spec: &DesignSpec) -> Result<Design, DesignError> 
             chosen.into_iter().map(move |u| (i, u))
         })
         .collect();
-    tasks.par_iter().for_each(|(i, unit)| {
+    let share = (spec.budget - evaluator.runs.load(Ordering::SeqCst)) / tasks.len().max(1);
+    tasks.par_iter().enumerate().for_each(|(task, (i, unit))| {
         let (objective, constraints) = &problems[*i];
         local_search(
             UnitCube {
@@ -593,6 +619,9 @@ pub fn design(base: &Vehicle, spec: &DesignSpec) -> Result<Design, DesignError> 
                 objective,
                 constraints,
                 scale: spread(objective),
+                allowance: share,
+                used: AtomicUsize::new(0),
+                task: 1 + task,
             },
             unit,
             0.15,
@@ -602,7 +631,7 @@ pub fn design(base: &Vehicle, spec: &DesignSpec) -> Result<Design, DesignError> 
     let mut restarts = 0;
     while !evaluator.spent() && restarts < 8 {
         restarts += 1;
-        let history = evaluator.history.lock().expect("no run panics").clone();
+        let history = sorted(&evaluator.history.lock().expect("no run panics"));
         let Some(best) = best_of(&history, &spec.objective) else {
             break;
         };
@@ -613,6 +642,9 @@ pub fn design(base: &Vehicle, spec: &DesignSpec) -> Result<Design, DesignError> 
                 objective: &spec.objective,
                 constraints: &spec.constraints,
                 scale: spread(&spec.objective),
+                allowance: spec.budget - before,
+                used: AtomicUsize::new(0),
+                task: 1 + tasks.len() + restarts as usize,
             },
             &unit_of(&spec.variables, &best),
             0.05 / f64::from(restarts),
@@ -621,7 +653,7 @@ pub fn design(base: &Vehicle, spec: &DesignSpec) -> Result<Design, DesignError> 
             break;
         }
     }
-    let history = evaluator.history.into_inner().expect("no run panics");
+    let history = sorted(&evaluator.history.into_inner().expect("no run panics"));
     let runs = evaluator.runs.load(Ordering::SeqCst);
     let best = best_of(&history, &spec.objective).ok_or(DesignError::NoFeasible { runs })?;
     let front = spec
@@ -658,6 +690,13 @@ pub fn design(base: &Vehicle, spec: &DesignSpec) -> Result<Design, DesignError> 
 
 /// The ε levels of a front (the unconstrained problem and `FRONT_LEVELS − 1` bounds of the second objective).
 const FRONT_LEVELS: usize = 6;
+
+/// The runs in the order of their tags.
+fn sorted(tagged: &[((usize, usize), DesignPoint)]) -> Vec<DesignPoint> {
+    let mut list: Vec<&((usize, usize), DesignPoint)> = tagged.iter().collect();
+    list.sort_by_key(|(tag, _)| *tag);
+    list.into_iter().map(|(_, p)| p.clone()).collect()
+}
 
 /// Euclidean distance in the unit cube.
 fn distance(a: &[f64], b: &[f64]) -> f64 {
