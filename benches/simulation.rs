@@ -415,8 +415,73 @@ fn identification(c: &mut Criterion) {
     group.finish();
 }
 
+/// The fin designer (issue 31): a 15° turn with the dorsal fin alone and with the dorsal + ventral pair (the
+/// bound: within 1.15×), and a 200-run optimisation of the report's space (the bound: 2 s on 2 cores).
+fn fins(c: &mut Criterion) {
+    use dorsal::model::vehicle::{DorsalOverride, VentralOverride};
+    let fin = |ventral: VentralOverride| {
+        DorsalOverride {
+            x_m: Some(0.15),
+            ventral,
+            ..Default::default()
+        }
+        .apply(&Vehicle::default_remus())
+        .expect("the fins are in range")
+    };
+    let spec = TurnSpec {
+        rudder_deg: 15.0,
+        dof: Dof::Six,
+        ..Default::default()
+    };
+    let one = dorsal::Simulator::new(fin(VentralOverride::default())).expect("valid");
+    let two = dorsal::Simulator::new(fin(VentralOverride {
+        linked: true,
+        ..Default::default()
+    }))
+    .expect("valid");
+    c.bench_function("turn_15deg_6dof_dorsal_fin", |b| {
+        b.iter(|| run_turn(black_box(&one), black_box(&spec)).unwrap())
+    });
+    c.bench_function("turn_15deg_6dof_dorsal_and_ventral_fins", |b| {
+        b.iter(|| run_turn(black_box(&two), black_box(&spec)).unwrap())
+    });
+    use dorsal::studies::design::{design, DesignSpec, Goal, Objective, Variable};
+    let mut standard = dorsal::maneuvers::Standard::default_of("turn").expect("the turn");
+    standard.set_parameter("rudder_deg", 15.0).expect("in range");
+    standard.set_run_settings(Dof::Three, 10.0);
+    let variable = |name: &str, min: f64, max: f64| Variable {
+        name: name.into(),
+        min,
+        max,
+    };
+    let design_spec = DesignSpec {
+        standard,
+        options: dorsal::maneuvers::keywords::RunOptions {
+            sample_rate_hz: 10.0,
+            ..Default::default()
+        },
+        objective: Objective {
+            metric: "radius_m".into(),
+            goal: Goal::Minimize,
+        },
+        variables: vec![variable("dorsal_x", 0.0, 0.4), variable("dorsal_angle", -20.0, 20.0)],
+        constraints: Vec::new(),
+        budget: 200,
+        seed: 1,
+        pair: false,
+        second: None,
+    };
+    let mut group = c.benchmark_group("design");
+    group.sample_size(10);
+    group.bench_function("design_200_runs_turn_15deg", |b| {
+        b.iter(|| design(&Vehicle::default_remus(), black_box(&design_spec)).unwrap())
+    });
+    group.finish();
+}
+
 criterion_group!(
     benches,
+    fins,
     identification,
     tank,
     python,

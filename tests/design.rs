@@ -5,6 +5,7 @@
 use std::collections::BTreeMap;
 
 use dorsal::engine::program::VehicleChoice;
+use dorsal::maneuvers::keywords::RunOptions;
 use dorsal::maneuvers::standard::ScalarValue;
 use dorsal::maneuvers::Standard;
 use dorsal::model::vehicle::Vehicle;
@@ -54,6 +55,10 @@ fn variable(name: &str, min: f64, max: f64) -> Variable {
 fn spec(variables: Vec<Variable>, budget: usize, seed: u64) -> DesignSpec {
     DesignSpec {
         standard: turn_15(),
+        options: RunOptions {
+            sample_rate_hz: 10.0,
+            ..RunOptions::default()
+        },
         objective: Objective {
             metric: "radius_m".into(),
             goal: Goal::Minimize,

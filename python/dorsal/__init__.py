@@ -30,6 +30,7 @@ if TYPE_CHECKING:  # Python 3.11+ has it in typing; editors and type checkers re
 from . import _dorsal
 from ._catalogue import CATALOGUE, function_name, maneuver_function
 from ._identify import identify
+from ._design import design
 from ._sweep import SweepPoint, run_points, sweep, sweep_points
 from .errors import DorsalError, ManeuverError, ParameterError, VehicleError
 from .run import Run, Table
@@ -56,6 +57,7 @@ __all__ = [
     "sensitivity",
     "stability",
     "sweep",
+    "design",
     "sweep_points",
     "tank_tests",
     "uncertainty",

@@ -541,6 +541,94 @@ impl Simulator {
         })
     }
 
+    /// The fin designer (`dorsal design --json`): the catalogue's maneuver `key` with `keywords` (its parameters,
+    /// `dof`, `sample_rate`), the objective `metric` to `goal` ("min" or "max") over `vary` (a dict of variable →
+    /// (min, max)), `constraints` (texts `METRIC<=BOUND`), the budget, the seed, `pair`, and a second objective
+    /// `second` ((goal, metric)) for a front; the result with `history`, every run.
+    #[pyo3(signature = (key, keywords, metric, goal, vary, constraints, budget, seed, pair, second = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn design<'py>(
+        &self,
+        py: Python<'py>,
+        key: String,
+        keywords: &Bound<'_, PyDict>,
+        metric: String,
+        goal: String,
+        vary: Vec<(String, f64, f64)>,
+        constraints: Vec<String>,
+        budget: usize,
+        seed: u64,
+        pair: bool,
+        second: Option<(String, String)>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        use dorsal_core::studies::design::{design, Constraint, DesignError, DesignSpec, Goal, Objective, Variable};
+        let kw = keywords_of(keywords).map_err(|f| f.into_py(py))?;
+        let simulator = self.simulator.clone();
+        let result = detached(py, move || {
+            let (standard, options) = Standard::with_keywords(&key, kw).map_err(|e| Failure::keywords(&e))?;
+            standard
+                .check(simulator.vehicle())
+                .map_err(|p| Failure::parameter(p.field, &p.value, &p.reason))?;
+            let goal_of = |keyword: &str, text: &str| match text {
+                "min" => Ok(Goal::Minimize),
+                "max" => Ok(Goal::Maximize),
+                _ => Err(Failure::parameter(keyword, text, "expected \"min\" or \"max\"")),
+            };
+            let objective = Objective {
+                metric: metric.clone(),
+                goal: goal_of("goal", &goal)?,
+            };
+            let second = second
+                .map(|(g, m)| {
+                    Ok::<_, Failure>(Objective {
+                        metric: m,
+                        goal: goal_of("pareto", &g)?,
+                    })
+                })
+                .transpose()?;
+            let constraints = constraints
+                .iter()
+                .map(|c| Constraint::parse(c).map_err(|reason| Failure::parameter("constraints", "", &reason)))
+                .collect::<Result<Vec<_>, _>>()?;
+            let spec = DesignSpec {
+                standard,
+                options,
+                objective,
+                variables: vary
+                    .into_iter()
+                    .map(|(name, min, max)| Variable { name, min, max })
+                    .collect(),
+                constraints,
+                budget,
+                seed,
+                pair,
+                second,
+            };
+            let design = design(simulator.vehicle(), &spec).map_err(|e| match &e {
+                DesignError::Variable { name, reason } => Failure::parameter("vary", name, reason),
+                DesignError::Budget { budget, reason } => Failure::parameter("budget", &budget.to_string(), reason),
+                DesignError::UnknownMetric { metric: m, .. } => {
+                    let keyword = if *m == spec.objective.metric {
+                        "metric"
+                    } else if spec.second.as_ref().is_some_and(|s| s.metric == *m) {
+                        "pareto"
+                    } else {
+                        "constraints"
+                    };
+                    Failure::parameter(keyword, m, &e.to_string())
+                }
+                DesignError::Vehicle(v) => Failure::vehicle(v),
+                DesignError::NoFeasible { .. } | DesignError::Bare(_) => {
+                    Failure::new("DorsalError", e.to_string(), None)
+                }
+            })?;
+            let mut json = serde_json::to_value(&design).expect("a design serialises");
+            json["history"] = serde_json::to_value(&design.history).expect("points serialise");
+            Ok(json)
+        })?;
+        to_py(py, &result)
+    }
+
     /// Every derived coefficient (SI, angles in rad) and the names the vehicle file overrode: `dorsal coeffs
     /// --json`.
     fn coeffs<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {

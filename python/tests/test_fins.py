@@ -60,3 +60,36 @@ def test_bad_fins_name_the_keyword(keywords, field):
     with pytest.raises(dorsal.ParameterError) as e:
         dorsal.coeffs(**keywords)
     assert e.value.field == field, str(e.value)
+
+
+def test_design_is_the_clis_and_names_bad_keywords():
+    mine = dorsal.design(
+        "turn",
+        rudder=15,
+        minimize="radius_m",
+        vary={"dorsal_x": (0.0, 0.4), "dorsal_angle": (-20.0, 20.0)},
+        constraints=["drag_increase_pct<=3"],
+        budget=60,
+        sample_rate=10,
+    )
+    theirs = cli_json(
+        "design", "--rudder", "15", "--minimize", "radius_m", "--vary", "dorsal-x=0:0.4,dorsal-angle=-20:20",
+        "--constraint", "drag_increase_pct<=3", "--budget", "60",
+    )
+    history = mine.pop("history")
+    assert mine == theirs
+    assert len(history) == mine["runs"] <= 60
+    assert mine["best"]["metrics"]["drag_increase_pct"] <= 3
+    assert mine["best"]["metrics"]["radius_m"] == min(
+        p["metrics"]["radius_m"] for p in history if p["feasible"]
+    )
+    for kwargs, field in [
+        (dict(vary={"dorsal_height": (0, 1)}, minimize="radius_m"), "vary"),
+        (dict(vary={"dorsal_x": (0, 0.4)}, minimize="radius"), "metric"),
+        (dict(vary={"dorsal_x": (0, 0.4)}), "minimize"),
+        (dict(vary={"dorsal_x": (0, 0.4)}, minimize="radius_m", budget=3), "budget"),
+        (dict(vary={"dorsal_x": (0, 0.4)}, minimize="radius_m", pareto="less:drag"), "pareto"),
+    ]:
+        with pytest.raises(dorsal.ParameterError) as e:
+            dorsal.design("turn", rudder=15, **kwargs)
+        assert e.value.field == field, str(e.value)

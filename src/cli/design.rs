@@ -10,6 +10,7 @@ use clap::builder::PossibleValuesParser;
 use clap::Args;
 
 use super::args::{finite, flag_of_keyword, parse_dof, positive, VehicleArgs};
+use crate::maneuvers::keywords::RunOptions;
 use crate::maneuvers::Standard;
 use crate::model::motion::Dof;
 use crate::output::{check_distinct, refuse_stdout, AtomicOutput};
@@ -229,8 +230,14 @@ pub fn run(args: &DesignArgs) -> Result<()> {
         .filter(|c| !c.trim().is_empty())
         .map(|c| Constraint::parse(c).map_err(|reason| anyhow!("--constraint {reason}")))
         .collect::<Result<Vec<_>>>()?;
+    let options = RunOptions {
+        dof: Some(args.dof),
+        sample_rate_hz: args.sample_rate,
+        ..RunOptions::default()
+    };
     let spec = DesignSpec {
         standard,
+        options,
         objective,
         variables: parse_vary(&args.vary)?,
         constraints,

@@ -21,9 +21,9 @@ use argmin::solver::neldermead::NelderMead;
 use rand::{Rng, SeedableRng};
 use rayon::prelude::*;
 
-use crate::engine::program::VehicleChoice;
+use crate::maneuvers::keywords::RunOptions;
 use crate::maneuvers::standard::ScalarValue;
-use crate::maneuvers::Standard;
+use crate::maneuvers::{Standard, StandardOutcome};
 use crate::model::forces::Controls;
 use crate::model::motion::{Model, State};
 use crate::model::validation::OverrideError;
@@ -135,6 +135,8 @@ impl Constraint {
 pub struct DesignSpec {
     /// The maneuver run at every design (its parameters set, e.g. a 15° turn).
     pub standard: Standard,
+    /// The run settings (DOF, sample rate, depth, current) applied to every run.
+    pub options: RunOptions,
     /// The objective.
     pub objective: Objective,
     /// The varied variables.
@@ -184,6 +186,9 @@ pub enum DesignError {
     /// The base vehicle is not valid.
     #[error(transparent)]
     Vehicle(#[from] VehicleError),
+    /// The maneuver does not run on the bare vehicle (its parameters do not fit it).
+    #[error("the maneuver on the bare vehicle: {0}")]
+    Bare(String),
     /// No run of the design was feasible.
     #[error(
         "no design of the {runs} runs met the constraints (or reached the metric): widen the bounds or the constraints"
@@ -238,17 +243,27 @@ pub struct Design {
     pub history: Vec<DesignPoint>,
 }
 
-/// The metric names a maneuver's design offers: its scalars, the variables and [`DESIGN_METRICS`].
-pub fn metric_names(standard: &Standard, bare: &Simulator) -> Result<Vec<String>, crate::engine::RunError> {
-    let run = bare.run(&standard.maneuver(VehicleChoice::default()))?;
-    let mut names: Vec<String> = standard
-        .scalars(run.result())
-        .iter()
-        .map(|s| s.name.to_string())
-        .collect();
-    names.extend(DESIGN_METRICS.iter().map(|s| s.to_string()));
-    names.extend(VARIABLES.iter().map(|(v, _)| v.to_string()));
-    Ok(names)
+/// The metrics of one run of the maneuver: its scalars (the sweep's columns), then every other number at the top of
+/// its `--json` (`energy_j`, …).
+fn outcome_metrics(standard: &Standard, outcome: &StandardOutcome) -> BTreeMap<String, Option<f64>> {
+    let mut metrics = BTreeMap::new();
+    if let Some(primary) = outcome.runs.first() {
+        for s in standard.scalars(primary.run.result()) {
+            let value = match s.value {
+                ScalarValue::Number { value, .. } => value,
+                ScalarValue::Flag(b) => Some(f64::from(u8::from(b))),
+            };
+            metrics.insert(s.name.to_string(), value);
+        }
+    }
+    if let Some(object) = outcome.json.as_object() {
+        for (key, value) in object {
+            if let Some(v) = value.as_f64() {
+                metrics.entry(key.clone()).or_insert(Some(v));
+            }
+        }
+    }
+    metrics
 }
 
 /// The vehicle of one design: the base with the variables' values as fin changes (a pair mirrors the dorsal's to a
@@ -341,16 +356,10 @@ impl Evaluator<'_> {
             self.runs.fetch_sub(1, Ordering::SeqCst);
             return None;
         }
-        let mut metrics: BTreeMap<String, Option<f64>> = BTreeMap::new();
-        if let Ok(run) = simulator.run(&self.spec.standard.maneuver(VehicleChoice::default())) {
-            for s in self.spec.standard.scalars(run.result()) {
-                let value = match s.value {
-                    ScalarValue::Number { value, .. } => value,
-                    ScalarValue::Flag(b) => Some(f64::from(u8::from(b))),
-                };
-                metrics.insert(s.name.to_string(), value);
-            }
-        }
+        let mut metrics = match self.spec.standard.run_with(&simulator, &self.spec.options) {
+            Ok(outcome) => outcome_metrics(&self.spec.standard, &outcome),
+            Err(_) => BTreeMap::new(),
+        };
         let model = simulator.model();
         let drag = straight_drag_n(model, self.bare_speed_m_s);
         metrics.insert(
@@ -517,8 +526,14 @@ pub fn design(base: &Vehicle, spec: &DesignSpec) -> Result<Design, DesignError> 
     check(spec)?;
     let bare_vehicle = base.without_fins();
     let bare = Simulator::new(bare_vehicle)?;
-    let bare_run = bare.run(&spec.standard.maneuver(VehicleChoice::default()));
-    let known = metric_names(&spec.standard, &bare).unwrap_or_default();
+    let bare_outcome = spec
+        .standard
+        .run_with(&bare, &spec.options)
+        .map_err(|e| DesignError::Bare(e.to_string()))?;
+    let mut bare_metrics = outcome_metrics(&spec.standard, &bare_outcome);
+    let mut known: Vec<String> = bare_metrics.keys().cloned().collect();
+    known.extend(DESIGN_METRICS.iter().map(|s| s.to_string()));
+    known.extend(VARIABLES.iter().map(|(v, _)| v.to_string()));
     for metric in std::iter::once(&spec.objective.metric)
         .chain(spec.second.iter().map(|s| &s.metric))
         .chain(spec.constraints.iter().map(|c| &c.metric))
@@ -661,14 +676,6 @@ pub fn design(base: &Vehicle, spec: &DesignSpec) -> Result<Design, DesignError> 
         .as_ref()
         .map(|second| pareto_front(&history, &spec.objective, second))
         .unwrap_or_default();
-    let mut bare_metrics = BTreeMap::new();
-    if let Ok(run) = bare_run {
-        for s in spec.standard.scalars(run.result()) {
-            if let ScalarValue::Number { value, .. } = s.value {
-                bare_metrics.insert(s.name.to_string(), value);
-            }
-        }
-    }
     bare_metrics.insert("drag_increase_pct".into(), Some(0.0));
     bare_metrics.insert("steady_speed_m_s".into(), Some(bare_speed_m_s));
     Ok(Design {
