@@ -148,8 +148,9 @@ fn constraints_hold_at_the_best_and_the_front_is_non_dominated() {
     for pair in front.front.windows(2) {
         let (a, b) = (&pair[0].metrics, &pair[1].metrics);
         assert!(a["radius_m"].unwrap() <= b["radius_m"].unwrap());
+        // Non-dominated to ε, a thousandth of the drag's spread on the front (under 0.02 % here).
         assert!(
-            a["drag_increase_pct"].unwrap() > b["drag_increase_pct"].unwrap(),
+            a["drag_increase_pct"].unwrap() + 0.02 > b["drag_increase_pct"].unwrap(),
             "non-dominated"
         );
     }
@@ -161,6 +162,7 @@ fn the_cli_prints_the_best_writes_its_vehicle_and_refuses_bad_designs() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("best.toml");
     let front = dir.path().join("front.csv");
+    let plot = dir.path().join("front.png");
     let result = json(&dorsal(&[
         "design",
         "--maneuver",
@@ -180,7 +182,13 @@ fn the_cli_prints_the_best_writes_its_vehicle_and_refuses_bad_designs() {
         out.to_str().unwrap(),
         "--front",
         front.to_str().unwrap(),
+        "--plot",
+        plot.to_str().unwrap(),
     ]));
+    assert!(
+        std::fs::read(&plot).unwrap().starts_with(b"\x89PNG"),
+        "the front's figure"
+    );
     assert!(result["runs"].as_u64().unwrap() <= 120);
     let best = &result["best"];
     let (x, angle) = (

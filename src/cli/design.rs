@@ -82,6 +82,10 @@ pub struct DesignArgs {
     /// Write the Pareto front as CSV here (needs --pareto).
     #[arg(long, value_name = "FILE", requires = "pareto")]
     pub front: Option<PathBuf>,
+    /// Draw the front (or, without --pareto, every feasible run against the straight-run drag) with the best
+    /// design and the bare vehicle marked, as a PNG here.
+    #[arg(long, value_name = "FILE.png")]
+    pub plot: Option<PathBuf>,
     /// The base vehicle and its fins (the variables not varied stay as these flags set them).
     #[command(flatten)]
     pub vehicle: VehicleArgs,
@@ -202,10 +206,12 @@ pub fn run(args: &DesignArgs) -> Result<()> {
     refuse_stdout("--out", args.out.as_deref())?;
     refuse_stdout("--csv", args.csv.as_deref())?;
     refuse_stdout("--front", args.front.as_deref())?;
+    refuse_stdout("--plot", args.plot.as_deref())?;
     check_distinct(&[
         ("--out", args.out.as_deref()),
         ("--csv", args.csv.as_deref()),
         ("--front", args.front.as_deref()),
+        ("--plot", args.plot.as_deref()),
     ])?;
     let base = args.vehicle.vehicle()?;
     let standard = standard(args)?;
@@ -260,8 +266,23 @@ pub fn run(args: &DesignArgs) -> Result<()> {
             .map(|p| AtomicOutput::reserve(p, "--front"))
             .transpose()?,
     ];
+    let plot = args
+        .plot
+        .as_deref()
+        .map(|p| AtomicOutput::reserve_named(p, "--plot"))
+        .transpose()?;
     let result = design(&base, &spec).map_err(design_error)?;
     let [out, csv, front] = outputs;
+    if let Some(plot) = plot {
+        crate::report::fins::design_figure(plot.temp_path(), &result).map_err(|e| {
+            anyhow!(
+                "--plot {}: {}",
+                plot.target().display(),
+                plot.without_temp_name(&e.to_string())
+            )
+        })?;
+        plot.commit()?;
+    }
     if let Some(out) = out {
         let vehicle = design_vehicle(&base, &result.best.variables, spec.pair)
             .map_err(|e| anyhow!("the best design's vehicle: {}", e.message(flag_of_keyword)))?;

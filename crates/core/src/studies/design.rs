@@ -315,6 +315,14 @@ fn set_variable(change: &mut DorsalOverride, name: &str, value: f64) {
     }
 }
 
+/// `drag_increase_pct` of `vehicle` against the bare `base`: the straight run's drag at the bare vehicle's steady
+/// speed, the fins at their angles, in % over the bare vehicle's.
+pub fn drag_increase_pct(bare: &Model, vehicle: &Model) -> f64 {
+    let speed = bare.steady_speed_m_s();
+    let reference = straight_drag_n(bare, speed);
+    100.0 * (straight_drag_n(vehicle, speed) - reference) / reference
+}
+
 /// The straight run's drag (N) of `model` at `speed_m_s`, its fins at their file's angles, no thrust: −ΣX.
 fn straight_drag_n(model: &Model, speed_m_s: f64) -> f64 {
     let controls = Controls {
@@ -328,8 +336,7 @@ fn straight_drag_n(model: &Model, speed_m_s: f64) -> f64 {
 struct Evaluator<'a> {
     spec: &'a DesignSpec,
     base: &'a Vehicle,
-    bare_speed_m_s: f64,
-    bare_drag_n: f64,
+    bare: &'a Model,
     runs: AtomicUsize,
     /// Every run with its tag (the search that made it, its place in that search), sorted by it at the end so that
     /// the history does not depend on the threads' timing.
@@ -361,11 +368,7 @@ impl Evaluator<'_> {
             Err(_) => BTreeMap::new(),
         };
         let model = simulator.model();
-        let drag = straight_drag_n(model, self.bare_speed_m_s);
-        metrics.insert(
-            "drag_increase_pct".into(),
-            Some(100.0 * (drag - self.bare_drag_n) / self.bare_drag_n),
-        );
+        metrics.insert("drag_increase_pct".into(), Some(drag_increase_pct(self.bare, model)));
         metrics.insert("steady_speed_m_s".into(), Some(model.steady_speed_m_s()));
         for (name, value) in &named {
             metrics.insert(name.clone(), Some(*value));
@@ -550,8 +553,7 @@ pub fn design(base: &Vehicle, spec: &DesignSpec) -> Result<Design, DesignError> 
     let evaluator = Evaluator {
         spec,
         base,
-        bare_speed_m_s,
-        bare_drag_n: straight_drag_n(bare.model(), bare_speed_m_s),
+        bare: bare.model(),
         runs: AtomicUsize::new(0),
         history: Mutex::new(Vec::new()),
     };
@@ -720,17 +722,29 @@ fn best_of(history: &[DesignPoint], objective: &Objective) -> Option<DesignPoint
         .map(|(_, p)| p.clone())
 }
 
-/// The feasible points of `history` that no other feasible point dominates in the two objectives, sorted by the
-/// first.
+/// The feasible points of `history` that no other feasible point ε-dominates in the two objectives (ε a thousandth
+/// of each one's spread), sorted by the first.
 pub fn pareto_front(history: &[DesignPoint], first: &Objective, second: &Objective) -> Vec<DesignPoint> {
     let scored: Vec<(f64, f64, &DesignPoint)> = history
         .iter()
         .filter(|p| p.feasible)
         .filter_map(|p| Some((signed_objective(p, first)?, signed_objective(p, second)?, p)))
         .collect();
+    // ε-dominance, ε a thousandth of each objective's spread: a point better by less than that in one objective
+    // does not keep a point that is clearly worse in the other on the front.
+    let spread = |k: usize| {
+        let values = scored.iter().map(|p| if k == 0 { p.0 } else { p.1 });
+        let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+        1e-3 * (hi - lo).max(0.0)
+    };
+    let (e1, e2) = (spread(0), spread(1));
     let mut front: Vec<(f64, f64, &DesignPoint)> = scored
         .iter()
-        .filter(|(a, b, _)| !scored.iter().any(|(c, d, _)| c <= a && d <= b && (c < a || d < b)))
+        .filter(|(a, b, _)| {
+            !scored
+                .iter()
+                .any(|(c, d, _)| *c <= a + e1 && *d <= b + e2 && (*c < a - e1 || *d < b - e2))
+        })
         .copied()
         .collect();
     front.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.total_cmp(&y.1)));

@@ -3,6 +3,7 @@
 //! side.
 
 pub mod error;
+pub mod fins;
 pub mod maneuvers;
 pub mod markdown;
 pub mod ocean;
@@ -97,6 +98,8 @@ fn write_files(dir: &Path, grid: &StudyGrid) -> Result<Vec<Studies>> {
         )?;
     }
     let tank = tank::run_tank_studies()?;
+    let fin_studies = fins::run_fin_studies()?;
+    fins::fins_figure(&dir.join("fins.png"), &fin_studies)?;
     tank::tank_figure(&dir.join("tank.png"), &tank)?;
     tank::amplitude_figure(&dir.join("tank_amplitude.png"), &tank)?;
     let text = markdown::report(&refs)
@@ -108,7 +111,9 @@ fn write_files(dir: &Path, grid: &StudyGrid) -> Result<Vec<Studies>> {
         + &stability::markdown(&loci)?
         + &stability::markdown_more(&sensitivity, &bands, &models)?
         + "\n"
-        + &tank::markdown(&tank);
+        + &tank::markdown(&tank)
+        + "\n"
+        + &fins::markdown(&fin_studies);
     std::fs::write(dir.join("report.md"), dorsal_core::format::tidy_numbers(&text))
         .map_err(|e| ReportError::Write(format!("cannot write report.md: {e}")))?;
     Ok(all)
