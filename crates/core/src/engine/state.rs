@@ -750,6 +750,36 @@ fn initial_state(
             }
             .into());
         }
+        // An erected fin's tip (the dorsal's above, the ventral's below): the fin's span stays in the water.
+        let erected = models.of_fin(true);
+        let v = &erected.vehicle;
+        let tip = |fin: &crate::model::vehicle::ErectableFin| v.hull.radius_m(fin.x_m) + fin.span_m;
+        if erected.coefficients.dorsal.is_some() && depth0 - tip(&v.dorsal_fin) <= 0.0 {
+            return Err(ProgramError {
+                field: "initial.depth_m".into(),
+                reason: format!(
+                    "{depth0} m: the dorsal fin's tip ({:.4} m above the axis: the hull's radius and \
+                     dorsal_fin.span_m {}) breaks the surface; start deeper or give the fin a shorter span",
+                    tip(&v.dorsal_fin),
+                    v.dorsal_fin.span_m
+                ),
+            }
+            .into());
+        }
+        if let (Some(seabed), Some(ventral)) = (maneuver.seabed_depth_m, v.erected_ventral_fin()) {
+            if seabed - depth0 <= tip(ventral) {
+                return Err(ProgramError {
+                    field: "seabed_depth_m".into(),
+                    reason: format!(
+                        "{seabed} m: the ventral fin's tip ({:.4} m below the axis, ventral_fin.span_m {}) at \
+                         {depth0} m reaches the seabed",
+                        tip(ventral),
+                        ventral.span_m
+                    ),
+                }
+                .into());
+            }
+        }
         if let Some(seabed) = maneuver.seabed_depth_m {
             if seabed - depth0 <= engine.hull_radius_m {
                 return Err(ProgramError {

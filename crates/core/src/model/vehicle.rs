@@ -721,6 +721,24 @@ impl Vehicle {
         }
         if let Some(ventral) = &self.ventral_fin {
             self.check_erectable_fin("ventral_fin", ventral)?;
+            // Below the hull it shares the centre plane with the lower rudder fin: not in the same place.
+            let c = ventral.planform().corners_x_m(ventral.x_m);
+            let (aft, fwd) = (c[0].min(c[2]), c[1].max(c[3]));
+            let r = &self.rudder;
+            let half = 0.5 * r.area_m2 / r.span_m;
+            if aft < r.x_m + half && fwd > r.x_m - half {
+                return Err(VehicleError::Inconsistent {
+                    fields: "ventral_fin.x_m".into(),
+                    reason: format!(
+                        "the ventral fin (x {} … {} m) and the lower rudder fin (x {} … {} m) occupy the same place \
+                         below the hull",
+                        short_number(aft),
+                        short_number(fwd),
+                        short_number(r.x_m - half),
+                        short_number(r.x_m + half)
+                    ),
+                });
+            }
         }
         Ok(())
     }
