@@ -350,8 +350,24 @@ fn bad_fins_are_refused_naming_the_flag_or_the_field() {
             &["--no-ventral", "--ventral-x"],
         ),
         (&["coeffs", "--dorsal-span", "NaN"], &["--dorsal-span"]),
-        (&["coeffs", "--ventral-x", "-0.6"], &["--ventral-x", "lower rudder", "same place"]),
-        (&["turn", "--rudder", "10", "--dof", "6", "--depth", "0.5", "--dorsal-span", "0.6"], &["--depth", "dorsal fin's tip", "surface"]),
+        (
+            &["coeffs", "--ventral-x", "-0.6"],
+            &["--ventral-x", "lower rudder", "same place"],
+        ),
+        (
+            &[
+                "turn",
+                "--rudder",
+                "10",
+                "--dof",
+                "6",
+                "--depth",
+                "0.5",
+                "--dorsal-span",
+                "0.6",
+            ],
+            &["--depth", "dorsal fin's tip", "surface"],
+        ),
     ] {
         let o = dorsal(args);
         let message = stderr(&o);

@@ -247,6 +247,24 @@ fn fin_and_ghost(ui: &mut egui::Ui, settings: &mut ViewerSettings, actions: &mut
         )
         .on_hover_text(geometry)
         .changed();
+    ui.collapsing("Planform and the anal fin", |ui| {
+        actions.vehicle_changed |= ui
+            .add(egui::Slider::new(&mut settings.dorsal_span_m, 0.03..=0.19).text("fin span (m)"))
+            .on_hover_text("at the fin's area: a taller fin is narrower (a larger aspect ratio 2b²/S, more lift)")
+            .changed();
+        actions.vehicle_changed |= ui
+            .add(egui::Slider::new(&mut settings.dorsal_taper, 0.0..=1.0).text("taper (tip / root chord)"))
+            .on_hover_text(geometry)
+            .changed();
+        actions.vehicle_changed |= ui
+            .add(egui::Slider::new(&mut settings.dorsal_sweep_deg, 0.0..=60.0).text("sweep (deg)"))
+            .on_hover_text("the quarter chord's sweep: the force moves aft, the lift slope falls")
+            .changed();
+        actions.vehicle_changed |= ui
+            .checkbox(&mut settings.ventral_pair, "anal fin below, linked (the tuna's pair)")
+            .on_hover_text("a copy of the dorsal fin below the hull: the same side force, the opposite roll moment")
+            .changed();
+    });
     actions.vehicle_changed |= ui
         .add(egui::Slider::new(&mut settings.cruise_speed_m_s, 0.5..=2.5).text("cruise speed (m/s)"))
         .on_hover_text(geometry)

@@ -48,6 +48,18 @@ pub struct ViewerSettings {
     pub dorsal_x_m: f64,
     /// Dorsal-fin area (m²; the vehicle's geometry).
     pub dorsal_area_m2: f64,
+    /// Dorsal-fin span (m; the vehicle's geometry, `docs/fins.md`).
+    #[serde(default = "default_span_m")]
+    pub dorsal_span_m: f64,
+    /// Dorsal-fin taper, tip chord / root chord (the vehicle's geometry).
+    #[serde(default = "default_taper")]
+    pub dorsal_taper: f64,
+    /// Dorsal-fin quarter-chord sweep (deg; the vehicle's geometry).
+    #[serde(default)]
+    pub dorsal_sweep_deg: f64,
+    /// A ventral (anal) fin below the hull, a linked copy of the dorsal fin (the tuna's pair).
+    #[serde(default)]
+    pub ventral_pair: bool,
     /// Cruise speed whose drag the thrust balances (m/s).
     pub cruise_speed_m_s: f64,
     /// The ghost.
@@ -80,6 +92,16 @@ pub struct ViewerSettings {
     pub show_help: bool,
 }
 
+/// Serde's default of a saved setting without the fin's span: the thesis's.
+fn default_span_m() -> f64 {
+    Vehicle::default_remus().dorsal_fin.span_m
+}
+
+/// Serde's default of a saved setting without the fin's taper: a rectangle.
+fn default_taper() -> f64 {
+    1.0
+}
+
 impl Default for ViewerSettings {
     fn default() -> Self {
         Self::from_vehicle(&Vehicle::default_remus(), 0.0)
@@ -106,6 +128,10 @@ impl ViewerSettings {
             dorsal_angle_deg: d.angle_deg,
             dorsal_x_m: d.x_m,
             dorsal_area_m2: d.area_m2,
+            dorsal_span_m: d.span_m,
+            dorsal_taper: d.taper_ratio,
+            dorsal_sweep_deg: d.sweep_deg,
+            ventral_pair: vehicle.ventral_fin.as_ref().is_some_and(|v| v.linked),
             cruise_speed_m_s: vehicle.propulsion.cruise_speed_m_s,
             ghost: GhostSetting::Off,
             ghost_fin: [d.x_m, d.area_m2, -d.angle_deg],
@@ -131,6 +157,17 @@ impl ViewerSettings {
         v.dorsal_fin.angle_deg = self.dorsal_angle_deg;
         v.dorsal_fin.x_m = self.dorsal_x_m;
         v.dorsal_fin.area_m2 = self.dorsal_area_m2;
+        v.dorsal_fin.span_m = self.dorsal_span_m;
+        v.dorsal_fin.taper_ratio = self.dorsal_taper;
+        v.dorsal_fin.sweep_deg = self.dorsal_sweep_deg;
+        if self.ventral_pair {
+            v.ventral_fin = Some(dorsal_core::model::vehicle::ErectableFin {
+                linked: true,
+                ..v.dorsal_fin.clone()
+            });
+        } else if v.ventral_fin.as_ref().is_some_and(|f| f.linked) {
+            v.ventral_fin = None;
+        }
         v.propulsion.cruise_speed_m_s = self.cruise_speed_m_s;
         v.validate()?;
         Ok(v)
@@ -166,6 +203,35 @@ impl ViewerSettings {
 mod tests {
     use super::*;
     use dorsal_core::model::motion::Model;
+
+    #[test]
+    fn the_planform_and_the_anal_fin_reach_the_vehicle_and_come_back() {
+        let base = Vehicle::default_remus();
+        let mut settings = ViewerSettings::from_vehicle(&base, 10.0);
+        settings.dorsal_deployed = true;
+        settings.dorsal_span_m = 0.15;
+        settings.dorsal_taper = 0.5;
+        settings.dorsal_sweep_deg = 20.0;
+        settings.ventral_pair = true;
+        let v = settings.vehicle(&base).unwrap();
+        let ventral = v.ventral_fin.as_ref().expect("the pair's anal fin");
+        assert!(ventral.linked && ventral.span_m == 0.15 && ventral.sweep_deg == 20.0);
+        assert_eq!((v.dorsal_fin.span_m, v.dorsal_fin.taper_ratio), (0.15, 0.5));
+        let model = Model::new(&v).unwrap();
+        assert!(model.coefficients.ventral.is_some());
+        let back = ViewerSettings::from_vehicle(&v, 10.0);
+        assert_eq!(
+            (
+                back.dorsal_span_m,
+                back.dorsal_taper,
+                back.dorsal_sweep_deg,
+                back.ventral_pair
+            ),
+            (0.15, 0.5, 20.0, true)
+        );
+        settings.ventral_pair = false;
+        assert!(settings.vehicle(&base).unwrap().ventral_fin.is_none());
+    }
 
     #[test]
     fn sliders_change_the_model_and_the_prediction() {

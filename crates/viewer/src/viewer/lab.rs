@@ -14,7 +14,7 @@ use dorsal_core::engine::program::{Maneuver, VehicleChoice};
 use dorsal_core::maneuvers::scenario::{Scenario, ScenarioGhost};
 use dorsal_core::model::forces::Family;
 use dorsal_core::model::table::{coefficient_table, Entry};
-use dorsal_core::model::vehicle::Vehicle;
+use dorsal_core::model::vehicle::{PlanformChange, Vehicle, VentralOverride};
 use dorsal_lab::lab::choice::{ManeuverChoice, ManeuverKind};
 use dorsal_lab::lab::metrics::{live_metrics, MetricRow};
 use dorsal_lab::lab::prediction::Prediction;
@@ -98,7 +98,7 @@ impl Lab {
 
     /// The vehicle choice of a maneuver file that reproduces the vehicle.
     fn vehicle_choice(&self) -> VehicleChoice {
-        vehicle_choice(&self.base_name, &self.settings)
+        vehicle_choice(&self.base, &self.base_name, &self.settings)
     }
 
     /// Starts the current maneuver again from t = 0 (the picker's with its parameters, or the file's).
@@ -448,14 +448,30 @@ impl Lab {
     }
 }
 
-/// The vehicle choice of a maneuver file that reproduces the settings' vehicle on the base `base_name`.
-fn vehicle_choice(base_name: &str, s: &ViewerSettings) -> VehicleChoice {
+/// The vehicle choice of a maneuver file that reproduces the settings' vehicle on the base `base_name` (`base`): the
+/// planform and the anal fin only where they differ from the base's.
+fn vehicle_choice(base: &Vehicle, base_name: &str, s: &ViewerSettings) -> VehicleChoice {
+    let d = &base.dorsal_fin;
+    let changed = |a: f64, b: f64| (a != b).then_some(a);
+    // With the area given, the taper is given by the tip chord (the root follows, `DorsalOverride`).
+    let tip_chord_m = (s.dorsal_taper != d.taper_ratio)
+        .then(|| s.dorsal_taper * 2.0 * s.dorsal_area_m2 / (s.dorsal_span_m * (1.0 + s.dorsal_taper)));
     VehicleChoice {
         preset: base_name.to_string(),
         dorsal_x_m: Some(s.dorsal_x_m),
         dorsal_area_m2: Some(s.dorsal_area_m2),
         dorsal_angle_deg: Some(s.dorsal_angle_deg),
         dorsal_deployed: Some(s.dorsal_deployed),
+        dorsal_planform: PlanformChange {
+            span_m: changed(s.dorsal_span_m, d.span_m),
+            root_chord_m: None,
+            tip_chord_m,
+            sweep_deg: changed(s.dorsal_sweep_deg, d.sweep_deg),
+        },
+        ventral: VentralOverride {
+            linked: s.ventral_pair,
+            ..VentralOverride::default()
+        },
         ..VehicleChoice::default()
     }
 }
@@ -490,7 +506,7 @@ fn start_session(
                 rudder_deg: settings.rudder_deg,
                 ..settings.choice.clone()
             };
-            let mut m = c.maneuver(vehicle_choice(base_name, settings));
+            let mut m = c.maneuver(vehicle_choice(base, base_name, settings));
             if free && c.dof() == dorsal_core::model::motion::Dof::Six {
                 m.initial.depth_m = Some(settings.depth_setpoint_m);
                 settings.heading_setpoint_deg = 0.0;
