@@ -472,7 +472,6 @@ fn vehicle_choice(base: &Vehicle, base_name: &str, s: &ViewerSettings) -> Vehicl
             linked: s.ventral_pair,
             ..VentralOverride::default()
         },
-        ..VehicleChoice::default()
     }
 }
 
