@@ -163,6 +163,7 @@ fn the_cli_prints_the_best_writes_its_vehicle_and_refuses_bad_designs() {
     let out = dir.path().join("best.toml");
     let front = dir.path().join("front.csv");
     let plot = dir.path().join("front.png");
+    let rrd = dir.path().join("best.rrd");
     let result = json(&dorsal(&[
         "design",
         "--maneuver",
@@ -184,7 +185,13 @@ fn the_cli_prints_the_best_writes_its_vehicle_and_refuses_bad_designs() {
         front.to_str().unwrap(),
         "--plot",
         plot.to_str().unwrap(),
+        "--rrd",
+        rrd.to_str().unwrap(),
     ]));
+    assert!(
+        std::fs::metadata(&rrd).unwrap().len() > 10_000,
+        "the best design beside the bare vehicle"
+    );
     assert!(
         std::fs::read(&plot).unwrap().starts_with(b"\x89PNG"),
         "the front's figure"

@@ -10,6 +10,7 @@ use clap::builder::PossibleValuesParser;
 use clap::Args;
 
 use super::args::{finite, flag_of_keyword, parse_dof, positive, VehicleArgs};
+use super::recording::RecordingArgs;
 use crate::maneuvers::keywords::RunOptions;
 use crate::maneuvers::Standard;
 use crate::model::motion::Dof;
@@ -86,6 +87,9 @@ pub struct DesignArgs {
     /// design and the bare vehicle marked, as a PNG here.
     #[arg(long, value_name = "FILE.png")]
     pub plot: Option<PathBuf>,
+    /// The best design's maneuver beside the bare vehicle's (`with_fin/…`, `without_fin/…`), as `--compare` records.
+    #[command(flatten)]
+    pub recording: RecordingArgs,
     /// The base vehicle and its fins (the variables not varied stay as these flags set them).
     #[command(flatten)]
     pub vehicle: VehicleArgs,
@@ -207,11 +211,13 @@ pub fn run(args: &DesignArgs) -> Result<()> {
     refuse_stdout("--csv", args.csv.as_deref())?;
     refuse_stdout("--front", args.front.as_deref())?;
     refuse_stdout("--plot", args.plot.as_deref())?;
+    refuse_stdout("--rrd", args.recording.rrd.as_deref())?;
     check_distinct(&[
         ("--out", args.out.as_deref()),
         ("--csv", args.csv.as_deref()),
         ("--front", args.front.as_deref()),
         ("--plot", args.plot.as_deref()),
+        ("--rrd", args.recording.rrd.as_deref()),
     ])?;
     let base = args.vehicle.vehicle()?;
     let standard = standard(args)?;
@@ -271,8 +277,21 @@ pub fn run(args: &DesignArgs) -> Result<()> {
         .as_deref()
         .map(|p| AtomicOutput::reserve_named(p, "--plot"))
         .transpose()?;
+    let rrd = args.recording.reserve()?;
     let result = design(&base, &spec).map_err(design_error)?;
     let [out, csv, front] = outputs;
+    if args.recording.wanted() {
+        let best = design_vehicle(&base, &result.best.variables, spec.pair)
+            .map_err(|e| anyhow!("the best design's vehicle: {}", e.message(flag_of_keyword)))?;
+        let run = |vehicle: crate::model::vehicle::Vehicle| -> Result<_> {
+            let simulator = crate::simulator::Simulator::new(vehicle)?;
+            Ok(spec.standard.run_with(&simulator, &spec.options)?)
+        };
+        let (with, without) = (run(best)?, run(base.without_fins())?);
+        let recording = args.recording.open(rrd, crate::record::file::runs_blueprint(false))?;
+        crate::record::file::log_runs(&recording.stream, &with.runs, Some(&without.runs))?;
+        recording.finish()?;
+    }
     if let Some(plot) = plot {
         crate::report::fins::design_figure(plot.temp_path(), &result).map_err(|e| {
             anyhow!(
