@@ -568,11 +568,33 @@ def output_cases(vehicle, workdir):
     yield Case("run m.toml --csv vcopy.toml (a copy of its vehicle)", ["run", "m.toml", "--csv", "vcopy.toml"],
                **copy_of)
 
+def fin_and_design_cases():
+    """(label, argv) pairs of extreme planform, ventral-fin and `dorsal design` values (issue 31)."""
+    for flag in ["--dorsal-span", "--dorsal-root-chord", "--dorsal-tip-chord", "--dorsal-sweep", "--ventral-x",
+                 "--ventral-area", "--ventral-angle", "--ventral-span", "--ventral-tip-chord", "--ventral-sweep"]:
+        for value in FLAG_VALUES:
+            yield f"coeffs {flag}={value}", ["coeffs", flag, value, "--json"]
+            yield f"turn 6-DOF {flag}={value}", ["turn", "--rudder", "10", "--dof", "6", "--duration", "5", flag,
+                                                 value, "--ventral-linked" if "ventral" not in flag else "--json",
+                                                 "--json"]
+    for flag in ["--budget", "--seed", "--rudder"]:
+        for value in FLAG_VALUES:
+            yield f"design {flag}={value}", ["design", "--minimize", "radius_m", "--vary", "dorsal-x=0:0.4",
+                                             "--duration", "5", "--budget", "12", flag, value, "--json"]
+    for vary in ["dorsal-x=0:0.4,dorsal-span=1e-300:1e300", "dorsal-sweep=-90:90", "dorsal-tip-chord=-1:1",
+                 "ventral-x=-9:9", "dorsal-area=0:0", "dorsal-angle=-1e300:1e300", "x=0:1", ",", "dorsal-x=1:2:3"]:
+        yield f"design --vary {vary}", ["design", "--minimize", "radius_m", "--vary", vary, "--duration", "5",
+                                        "--budget", "20", "--json"]
+    for constraint in ["radius_m<=0", "radius_m>=1e300", "drag_increase_pct<=-1", "nothing<=1", "radius_m<1"]:
+        yield f"design --constraint {constraint}", ["design", "--minimize", "radius_m", "--vary", "dorsal-x=0:0.4",
+                                                    "--duration", "5", "--budget", "12", "--constraint",
+                                                    constraint, "--json"]
+
 
 # Standard output on /dev/full.
 
 SUBCOMMANDS = ["coeffs", "turn", "zigzag", "pullout", "spiral", "depth-change", "run", "stability", "tank", "trial",
-               "identify", "sensitivity", "uncertainty", "sweep", "report"]
+               "identify", "sensitivity", "uncertainty", "sweep", "design", "report"]
 # Only in a build with the viewer (a headless build, `--no-default-features`, has neither).
 VIEWER_SUBCOMMANDS = ["view", "screenshot"]
 
@@ -598,6 +620,8 @@ def stdout_cases(viewer):
                 ["uncertainty", "--samples", "2", "--maneuver", "stability"]]:
         argvs += [sub, sub + ["--json"], sub + ["--csv", "-"]]
     argvs += [["sensitivity"]]
+    design = ["design", "--minimize", "radius_m", "--vary", "dorsal-x=0:0.4", "--duration", "5", "--budget", "12"]
+    argvs += [design, design + ["--json"]]
     seen = []
     for argv in argvs:
         if argv in seen:
@@ -858,6 +882,7 @@ def main():
                                  files={name: body}))
         all_runs += [Case(label, argv) for label, argv in flag_cases()]
         all_runs += [Case(label, argv) for label, argv in tank_and_trial_cases()]
+        all_runs += [Case(label, argv) for label, argv in fin_and_design_cases()]
         all_runs += list(identify_cases(rng))
         all_runs += list(maneuver_file_cases(printed))
         all_runs += list(vehicle_structure_cases(text))

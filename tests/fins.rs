@@ -355,6 +355,10 @@ fn bad_fins_are_refused_naming_the_flag_or_the_field() {
             &["--ventral-x", "lower rudder", "same place"],
         ),
         (
+            &["coeffs", "--dorsal-root-chord", "5"],
+            &["--dorsal-root-chord", "longer than the hull"],
+        ),
+        (
             &[
                 "turn",
                 "--rudder",
@@ -384,4 +388,42 @@ fn bad_fins_are_refused_naming_the_flag_or_the_field() {
     let taper = text.replace("[dorsal_fin]", "[dorsal_fin]\ntaper_ratio = 1.2");
     let e = Vehicle::from_toml_str(&taper).unwrap_err().to_string();
     assert!(e.contains("dorsal_fin.taper_ratio"), "{e}");
+}
+
+#[test]
+fn a_sweep_takes_the_planform_and_the_pair_at_every_point() {
+    let csv = String::from_utf8(
+        dorsal(&[
+            "sweep",
+            "--rudder",
+            "15",
+            "--dorsal-x",
+            "0.15",
+            "--ventral-linked",
+            "--dorsal-span",
+            "0.12",
+        ])
+        .stdout,
+    )
+    .unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let row: Vec<&str> = csv.lines().nth(1).unwrap().split(',').collect();
+    let yaw = row[header.iter().position(|h| *h == "yaw_rate_deg_s").unwrap()]
+        .parse::<f64>()
+        .unwrap();
+    let turn = json(&dorsal(&[
+        "turn",
+        "--rudder",
+        "15",
+        "--dorsal-x",
+        "0.15",
+        "--ventral-linked",
+        "--dorsal-span",
+        "0.12",
+        "--json",
+    ]));
+    assert!(
+        (yaw - turn["yaw_rate_deg_s"].as_f64().unwrap()).abs() < 1e-5,
+        "{yaw} against {turn}"
+    );
 }

@@ -72,6 +72,9 @@ pub struct SweepArgs {
     pub current: Option<String>,
     #[command(flatten)]
     pub parameters: SweptParameterFlags,
+    /// The fins' planforms and the ventral fin, the same at every point.
+    #[command(flatten)]
+    pub fins: super::args::FinShapeArgs,
     #[command(flatten)]
     pub recording: RecordingArgs,
     /// Print the number of points of the sweep (the product of its axes) and exit, running nothing.
@@ -311,6 +314,13 @@ fn plan(args: &SweepArgs) -> Result<Option<ManeuverSweep>> {
         );
     }
     let mut base = load_vehicle("--vehicle", &args.vehicle)?;
+    // The fins' planforms and the ventral fin: fixed at every point (the base the axes change).
+    let shape = crate::model::vehicle::DorsalOverride {
+        planform: args.fins.dorsal_planform(),
+        ventral: args.fins.ventral(),
+        ..Default::default()
+    };
+    base = super::args::apply_dorsal(&shape, &base)?;
     if args.no_dorsal {
         base.dorsal_fin.deployed = false;
     }

@@ -276,14 +276,19 @@ impl DorsalOverride {
                     return OverrideError::Vehicle(e.clone());
                 };
                 // A taper is the chords' ratio: the chord given is blamed, with its own value.
-                let value = if field.ends_with(".taper_ratio") {
-                    self.given(keyword).map_or_else(|| exact_number(*value), exact_number)
-                } else {
-                    exact_number(*value)
-                };
+                if field.ends_with(".taper_ratio") {
+                    return OverrideError::Given {
+                        keyword,
+                        value: self.given(keyword).map_or_else(|| exact_number(*value), exact_number),
+                        reason: format!(
+                            "the tip chord must lie between 0 and the root chord: tip / root = {}, allowed [0, 1]",
+                            short_number(*value)
+                        ),
+                    };
+                }
                 OverrideError::Given {
                     keyword,
-                    value,
+                    value: exact_number(*value),
                     reason: format!("out of range, allowed {allowed}"),
                 }
             }
@@ -308,6 +313,11 @@ impl DorsalOverride {
         let (table, name) = field.split_once('.')?;
         let keyword = match (table, name) {
             ("dorsal_fin", "x_m") => "dorsal_x",
+            ("dorsal_fin", "area_m2") if self.area_m2.is_some() => "dorsal_area",
+            // An area the chords or the span set: the chord, else the span, is blamed.
+            ("dorsal_fin", "area_m2") if self.planform.root_chord_m.is_some() => "dorsal_root_chord",
+            ("dorsal_fin", "area_m2") if self.planform.tip_chord_m.is_some() => "dorsal_tip_chord",
+            ("dorsal_fin", "area_m2") if self.planform.span_m.is_some() => "dorsal_span",
             ("dorsal_fin", "area_m2") => "dorsal_area",
             ("dorsal_fin", "angle_deg") => "dorsal_angle",
             ("dorsal_fin", "span_m") => "dorsal_span",
@@ -317,6 +327,10 @@ impl DorsalOverride {
             ("dorsal_fin", "taper_ratio") if self.planform.root_chord_m.is_some() => "dorsal_root_chord",
             ("dorsal_fin", "taper_ratio") => "dorsal_area",
             ("ventral_fin", "x_m") => "ventral_x",
+            ("ventral_fin", "area_m2") if self.ventral.area_m2.is_some() => "ventral_area",
+            ("ventral_fin", "area_m2") if self.ventral.planform.root_chord_m.is_some() => "ventral_root_chord",
+            ("ventral_fin", "area_m2") if self.ventral.planform.tip_chord_m.is_some() => "ventral_tip_chord",
+            ("ventral_fin", "area_m2") if self.ventral.planform.span_m.is_some() => "ventral_span",
             ("ventral_fin", "area_m2") => "ventral_area",
             ("ventral_fin", "angle_deg") => "ventral_angle",
             ("ventral_fin", "span_m") => "ventral_span",
