@@ -613,3 +613,53 @@ fn the_tank_window_plays_the_pmm_beside_the_model_and_identifies_the_sessions_ru
     let linear = lab.session.stability.finned.as_ref().unwrap().horizontal.nomoto_k_per_s;
     assert!(k > 1.0 && k < linear / 3.0, "K {k} against the linear model's {linear}");
 }
+
+#[cfg(feature = "viewer")]
+#[test]
+fn the_fin_designer_window_draws_its_front_and_a_design_loads_its_fin() {
+    use dorsal::lab::design::nearest;
+    use dorsal::ui::settings::ViewerSettings;
+    use dorsal::ui::Actions;
+    use dorsal::viewer::lab::Lab;
+    use dorsal::viewer::paint::layout;
+    let vehicle = dorsal::model::vehicle::Vehicle::default_remus();
+    let mut settings = ViewerSettings::from_vehicle(&vehicle, 15.0);
+    settings.show_design = true;
+    let mut lab = Lab::new(vehicle, "remus100-trakht2019".into(), settings).unwrap();
+    lab.apply(Actions {
+        design_rudder_deg: Some(15.0),
+        ..Default::default()
+    });
+    assert!(lab.status.is_empty(), "{}", lab.status);
+    let front = lab.design.clone().unwrap().unwrap();
+    assert!(front.points.len() >= 5 && front.rudder_deg == 15.0);
+    let ctx = egui::Context::default();
+    dorsal::ui::configure(&ctx);
+    let mut laid = layout(&ctx, common::screen(1600, 900), &mut lab, (1600, 900));
+    for _ in 0..3 {
+        laid = layout(&ctx, common::screen(1600, 900), &mut lab, (1600, 900));
+    }
+    let texts: Vec<&str> = laid.text_rects.iter().map(|(_, t)| t.as_str()).collect();
+    for expected in ["Fin designer", "click one to load its fin"] {
+        assert!(
+            texts.iter().any(|t| t.contains(expected)),
+            "{expected} not drawn: {texts:?}"
+        );
+    }
+    // What a click on the front's tightest design does: the fin's x and angle into the settings, the vehicle
+    // rebuilt, its turn the design's.
+    let tightest = nearest(&front, 100.0, 0.0).unwrap();
+    lab.settings.dorsal_x_m = tightest.x_m;
+    lab.settings.dorsal_angle_deg = tightest.angle_deg;
+    lab.settings.dorsal_deployed = true;
+    lab.apply(Actions {
+        vehicle_changed: true,
+        ..Default::default()
+    });
+    assert!(lab.status.is_empty(), "{}", lab.status);
+    let fin = &lab.session.main.vehicle().dorsal_fin;
+    assert_eq!(
+        (fin.x_m, fin.angle_deg, fin.deployed),
+        (tightest.x_m, tightest.angle_deg, true)
+    );
+}

@@ -5,6 +5,7 @@
 //! [`dorsal_core::maneuvers::scenario`]).
 
 pub mod choice;
+pub mod design;
 pub mod free_body;
 pub mod metrics;
 pub mod prediction;

@@ -264,6 +264,7 @@ fn fin_and_ghost(ui: &mut egui::Ui, settings: &mut ViewerSettings, actions: &mut
             .checkbox(&mut settings.ventral_pair, "anal fin below, linked (the tuna's pair)")
             .on_hover_text("a copy of the dorsal fin below the hull: the same side force, the opposite roll moment")
             .changed();
+        ui.checkbox(&mut settings.show_design, "the fin designer (its window)");
     });
     actions.vehicle_changed |= ui
         .add(egui::Slider::new(&mut settings.cruise_speed_m_s, 0.5..=2.5).text("cruise speed (m/s)"))

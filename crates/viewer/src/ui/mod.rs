@@ -6,6 +6,7 @@ mod controls;
 pub mod fonts;
 mod free_body;
 pub use free_body::diagram_rect;
+mod design;
 mod instruments;
 mod plots;
 pub mod settings;
@@ -70,6 +71,9 @@ pub fn draw(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabView) ->
     }
     if settings.show_tank {
         tank::window(&ctx, settings, view, scene, &mut actions);
+    }
+    if settings.show_design {
+        design::window(&ctx, settings, view, scene, &mut actions);
     }
     instruments::overlay(&ctx, view, scene);
     if let Some((title, caption)) = view.caption {

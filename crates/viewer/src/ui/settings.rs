@@ -90,6 +90,9 @@ pub struct ViewerSettings {
     pub tank_test: TankTest,
     /// Show the list of keyboard shortcuts.
     pub show_help: bool,
+    /// Show the fin designer's window (the Pareto front of turning against drag).
+    #[serde(default)]
+    pub show_design: bool,
 }
 
 /// Serde's default of a saved setting without the fin's span: the thesis's.
@@ -146,6 +149,7 @@ impl ViewerSettings {
             show_tank: false,
             tank_test: default_tank_test(),
             show_help: false,
+            show_design: false,
         }
     }
 

@@ -8,6 +8,7 @@ use dorsal_core::engine::program::{FinCommand, RudderCommand, Step};
 use dorsal_core::maneuvers::scenario::Scenario;
 use dorsal_core::model::forces::Family;
 use dorsal_core::model::table::Entry;
+use dorsal_lab::lab::design::DesignFront;
 use dorsal_lab::lab::metrics::MetricRow;
 use dorsal_lab::lab::prediction::Prediction;
 use dorsal_lab::lab::session::Session;
@@ -37,6 +38,8 @@ pub struct LabView<'a> {
     pub platform: Platform,
     /// The last identification of the session's run (the tank window's).
     pub identification: Option<&'a RunIdentification>,
+    /// The fin designer's last front (its window's), or why there is none.
+    pub design: Option<&'a Result<DesignFront, String>>,
 }
 
 /// What the platform the lab runs on can do with files: the panels offer only what it can.
@@ -85,6 +88,8 @@ pub struct Actions {
     pub hovered: Option<Family>,
     /// Identify the session's run up to the playhead (the tank window's button).
     pub identify_run: bool,
+    /// Design the fin for the tightest turn at this rudder against drag (the designer window's button).
+    pub design_rudder_deg: Option<f64>,
 }
 
 /// sRGB bytes as an egui colour.

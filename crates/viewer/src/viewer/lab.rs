@@ -16,6 +16,7 @@ use dorsal_core::model::forces::Family;
 use dorsal_core::model::table::{coefficient_table, Entry};
 use dorsal_core::model::vehicle::{PlanformChange, Vehicle, VentralOverride};
 use dorsal_lab::lab::choice::{ManeuverChoice, ManeuverKind};
+use dorsal_lab::lab::design::{design_front, DesignFront};
 use dorsal_lab::lab::metrics::{live_metrics, MetricRow};
 use dorsal_lab::lab::prediction::Prediction;
 use dorsal_lab::lab::session::{GhostSpec, Session, StabilityPair};
@@ -68,6 +69,8 @@ pub struct Lab {
     commanded_at_s: Option<f64>,
     /// The last identification of the run (asked for in the tank window; cleared when the run starts again).
     pub identification: Option<RunIdentification>,
+    /// The fin designer's last front (asked for in its window).
+    pub design: Option<Result<DesignFront, String>>,
 }
 
 impl Lab {
@@ -91,6 +94,7 @@ impl Lab {
             scenarios: Scenario::shipped(),
             commanded_at_s: None,
             identification: None,
+            design: None,
         };
         lab.vehicle_changed();
         Ok(lab)
@@ -177,6 +181,9 @@ impl Lab {
         if turns_fin || moves_rudder {
             // The prediction is of a steady turn at the rudder and fin the sliders now hold.
             self.prediction = self.settings.predict(&self.base);
+        }
+        if let Some(rudder_deg) = actions.design_rudder_deg {
+            self.design = Some(design_front(self.session.main.vehicle(), rudder_deg));
         }
         if actions.identify_run {
             self.identification = Some(identify_run(self.session.main.run(), self.session.time_s));
@@ -380,6 +387,7 @@ impl Lab {
             hovered: self.hovered,
             platform: platform::CAPABILITIES,
             identification: self.identification.as_ref(),
+            design: self.design.as_ref(),
         };
         (&mut self.settings, view)
     }
