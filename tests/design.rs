@@ -5,9 +5,7 @@
 use std::collections::BTreeMap;
 
 use dorsal::engine::program::VehicleChoice;
-use dorsal::maneuvers::keywords::RunOptions;
 use dorsal::maneuvers::standard::ScalarValue;
-use dorsal::maneuvers::Standard;
 use dorsal::model::vehicle::Vehicle;
 use dorsal::studies::design::{design, design_vehicle, Constraint, DesignSpec, Goal, Objective, Variable};
 use dorsal::Simulator;
@@ -17,19 +15,11 @@ mod common;
 
 use common::{dorsal, json, stderr};
 
-/// A 15° turn at 10 Hz output, 3-DOF.
-fn turn_15() -> Standard {
-    let mut standard = Standard::default_of("turn").unwrap();
-    standard.set_parameter("rudder_deg", 15.0).unwrap();
-    standard.set_run_settings(dorsal::model::motion::Dof::Three, 10.0);
-    standard
-}
-
 /// The radius of a 15° turn of the default vehicle with these fin variables (None: refused or unreached).
 fn radius(values: &[(&str, f64)]) -> Option<f64> {
     let named: BTreeMap<String, f64> = values.iter().map(|(k, v)| (k.to_string(), *v)).collect();
     let vehicle = design_vehicle(&Vehicle::default_remus(), &named, false).ok()?;
-    let standard = turn_15();
+    let standard = DesignSpec::tightest_turn(15.0, Vec::new(), 1).unwrap().standard;
     let run = Simulator::new(vehicle)
         .ok()?
         .run(&standard.maneuver(VehicleChoice::default()))
@@ -44,32 +34,10 @@ fn radius(values: &[(&str, f64)]) -> Option<f64> {
         })
 }
 
-fn variable(name: &str, min: f64, max: f64) -> Variable {
-    Variable {
-        name: name.into(),
-        min,
-        max,
-    }
-}
-
 fn spec(variables: Vec<Variable>, budget: usize, seed: u64) -> DesignSpec {
-    DesignSpec {
-        standard: turn_15(),
-        options: RunOptions {
-            sample_rate_hz: 10.0,
-            ..RunOptions::default()
-        },
-        objective: Objective {
-            metric: "radius_m".into(),
-            goal: Goal::Minimize,
-        },
-        variables,
-        constraints: Vec::new(),
-        budget,
-        seed,
-        pair: false,
-        second: None,
-    }
+    let mut spec = DesignSpec::tightest_turn(15.0, variables, budget).unwrap();
+    spec.seed = seed;
+    spec
 }
 
 #[test]
@@ -84,7 +52,10 @@ fn the_optimiser_matches_a_1000_point_grid_with_200_runs() {
             }
         }
     }
-    let space = vec![variable("dorsal_x", 0.0, 0.4), variable("dorsal_angle", -20.0, 20.0)];
+    let space = vec![
+        Variable::new("dorsal_x", 0.0, 0.4),
+        Variable::new("dorsal_angle", -20.0, 20.0),
+    ];
     let found = design(&Vehicle::default_remus(), &spec(space, 200, 1)).unwrap();
     assert!(found.runs <= 200, "{} runs", found.runs);
     let best = found.best.metrics["radius_m"].unwrap();
@@ -97,10 +68,10 @@ fn the_optimiser_matches_a_1000_point_grid_with_200_runs() {
 #[test]
 fn over_four_variables_the_optimiser_beats_a_random_search_of_its_budget() {
     let space = vec![
-        variable("dorsal_x", -0.3, 0.4),
-        variable("dorsal_angle", -20.0, 20.0),
-        variable("dorsal_span", 0.05, 0.19),
-        variable("dorsal_sweep", 0.0, 45.0),
+        Variable::new("dorsal_x", -0.3, 0.4),
+        Variable::new("dorsal_angle", -20.0, 20.0),
+        Variable::new("dorsal_span", 0.05, 0.19),
+        Variable::new("dorsal_sweep", 0.0, 45.0),
     ];
     for seed in 1..=5 {
         let found = design(&Vehicle::default_remus(), &spec(space.clone(), 200, seed)).unwrap();
@@ -128,7 +99,10 @@ fn over_four_variables_the_optimiser_beats_a_random_search_of_its_budget() {
 #[test]
 fn constraints_hold_at_the_best_and_the_front_is_non_dominated() {
     let mut s = spec(
-        vec![variable("dorsal_x", 0.0, 0.4), variable("dorsal_angle", -20.0, 20.0)],
+        vec![
+            Variable::new("dorsal_x", 0.0, 0.4),
+            Variable::new("dorsal_angle", -20.0, 20.0),
+        ],
         150,
         3,
     );

@@ -32,7 +32,6 @@ pub mod maneuvers;
 pub mod memory;
 pub mod model;
 pub mod simulator;
-#[cfg(not(target_arch = "wasm32"))]
 pub mod studies;
 pub mod tank;
 pub mod toml_strict;
@@ -74,6 +73,5 @@ pub mod prelude {
     pub use crate::model::table::CoefficientValues;
     pub use crate::model::vehicle::{Vehicle, VehicleError};
     pub use crate::simulator::{ControlledRun, ResumableRun, Run, Simulator};
-    #[cfg(not(target_arch = "wasm32"))]
     pub use crate::studies::{sensitivity::SensitivityReport, uncertainty::UncertaintyReport};
 }

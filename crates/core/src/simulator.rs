@@ -43,7 +43,6 @@ impl Simulator {
 
     /// The simulator of a model derived (and its vehicle checked) by the caller, the fin fixed as the model has it:
     /// the studies' points, each a vehicle checked once when the study was planned.
-    #[cfg(not(target_arch = "wasm32"))]
     pub(crate) fn of_model(model: Model) -> Self {
         Self {
             vehicle: Arc::new(model.vehicle.clone()),

@@ -342,13 +342,10 @@ impl RunTable {
                 }
             }
         };
-        #[cfg(not(target_arch = "wasm32"))]
         {
             use rayon::prelude::*;
             pieces.into_par_iter().enumerate().for_each(fill);
         }
-        #[cfg(target_arch = "wasm32")]
-        pieces.into_iter().enumerate().for_each(fill);
         Self {
             names: layout.columns.into_iter().map(|c| c.name).collect(),
             rows,

@@ -690,15 +690,8 @@ fn percentile(sorted: &[f64], q: f64) -> f64 {
     sorted[i] + frac * (next - sorted[i])
 }
 
-/// `f` of 0..count, on every core where there are threads.
+/// `f` of 0..count, on every core (one thread on the page).
 fn map_indices<T: Send>(count: usize, f: impl Fn(usize) -> T + Sync + Send) -> Vec<T> {
-    #[cfg(not(target_arch = "wasm32"))]
-    {
-        use rayon::prelude::*;
-        (0..count).into_par_iter().map(f).collect()
-    }
-    #[cfg(target_arch = "wasm32")]
-    {
-        (0..count).map(f).collect()
-    }
+    use rayon::prelude::*;
+    (0..count).into_par_iter().map(f).collect()
 }

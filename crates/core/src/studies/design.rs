@@ -154,6 +154,50 @@ pub struct DesignSpec {
     pub second: Option<Objective>,
 }
 
+impl DesignSpec {
+    /// The tightest turn: a 3-DOF turn at `rudder_deg` (10 Hz output) whose `radius_m` is minimised over
+    /// `variables`, no constraint, seed 1, one fin, no second objective (the report's, the lab's and the tests'
+    /// design; set the other fields after). Refused where the rudder is beyond the catalogue's range.
+    pub fn tightest_turn(rudder_deg: f64, variables: Vec<Variable>, budget: usize) -> Result<Self, DesignError> {
+        let mut standard = Standard::default_of("turn").expect("the catalogue has the turn");
+        standard
+            .set_parameter("rudder_deg", rudder_deg)
+            .map_err(|e| DesignError::Variable {
+                name: "rudder".into(),
+                reason: e.reason,
+            })?;
+        standard.set_run_settings(crate::model::motion::Dof::Three, 10.0);
+        Ok(Self {
+            standard,
+            options: RunOptions {
+                sample_rate_hz: 10.0,
+                ..RunOptions::default()
+            },
+            objective: Objective {
+                metric: "radius_m".into(),
+                goal: Goal::Minimize,
+            },
+            variables,
+            constraints: Vec::new(),
+            budget,
+            seed: 1,
+            pair: false,
+            second: None,
+        })
+    }
+}
+
+impl Variable {
+    /// A variable by its keyword (`dorsal_x`, …) and bounds.
+    pub fn new(name: &str, min: f64, max: f64) -> Self {
+        Self {
+            name: name.into(),
+            min,
+            max,
+        }
+    }
+}
+
 /// Why a design cannot start.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum DesignError {

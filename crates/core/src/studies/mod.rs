@@ -1,5 +1,5 @@
-//! Studies of many runs, on threads: sweeps over fin and rudder, sensitivity (elasticities), Monte Carlo
-//! uncertainty and the fin designer's optimiser. Native only (rayon).
+//! Studies of many runs, on threads (rayon; on the page, one thread): sweeps over fin and rudder, sensitivity
+//! (elasticities), Monte Carlo uncertainty and the fin designer's optimiser.
 
 pub mod design;
 pub mod maneuver_sweep;

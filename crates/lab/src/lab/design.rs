@@ -1,6 +1,6 @@
 //! The lab's fin designer (issue 31, `docs/design.md`): the Pareto front of a turn's radius against the straight
 //! run's drag over the dorsal fin's x and angle, for the session's vehicle, from the optimiser of `dorsal design`
-//! (native only: the page has no threads; it says so).
+//! (on the page, on its one thread).
 
 use dorsal_core::model::vehicle::Vehicle;
 
@@ -41,44 +41,22 @@ pub const ANGLE_BOUNDS_DEG: (f64, f64) = (-20.0, 20.0);
 
 /// The front of `vehicle`'s turn at `rudder_deg` (3-DOF, 10 Hz output) over the dorsal fin's x and angle, its
 /// planform and any ventral fin as the vehicle has them.
-#[cfg(not(target_arch = "wasm32"))]
 pub fn design_front(vehicle: &Vehicle, rudder_deg: f64) -> Result<DesignFront, String> {
-    use dorsal_core::maneuvers::keywords::RunOptions;
-    use dorsal_core::maneuvers::Standard;
     use dorsal_core::studies::design::{design, DesignSpec, Goal, Objective, Variable};
-    let mut standard = Standard::default_of("turn").expect("the catalogue's turn");
-    standard
-        .set_parameter("rudder_deg", rudder_deg)
-        .map_err(|e| format!("rudder {rudder_deg}: {}", e.reason))?;
-    standard.set_run_settings(dorsal_core::model::motion::Dof::Three, 10.0);
-    let variable = |name: &str, (min, max): (f64, f64)| Variable {
-        name: name.into(),
-        min,
-        max,
-    };
-    let spec = DesignSpec {
-        standard,
-        options: RunOptions {
-            sample_rate_hz: 10.0,
-            ..RunOptions::default()
-        },
-        objective: Objective {
-            metric: "radius_m".into(),
-            goal: Goal::Minimize,
-        },
-        variables: vec![
-            variable("dorsal_x", X_BOUNDS_M),
-            variable("dorsal_angle", ANGLE_BOUNDS_DEG),
+    let (x, angle) = (X_BOUNDS_M, ANGLE_BOUNDS_DEG);
+    let mut spec = DesignSpec::tightest_turn(
+        rudder_deg,
+        vec![
+            Variable::new("dorsal_x", x.0, x.1),
+            Variable::new("dorsal_angle", angle.0, angle.1),
         ],
-        constraints: Vec::new(),
-        budget: LAB_BUDGET,
-        seed: 1,
-        pair: false,
-        second: Some(Objective {
-            metric: "drag_increase_pct".into(),
-            goal: Goal::Minimize,
-        }),
-    };
+        LAB_BUDGET,
+    )
+    .map_err(|e| e.to_string())?;
+    spec.second = Some(Objective {
+        metric: "drag_increase_pct".into(),
+        goal: Goal::Minimize,
+    });
     let d = design(vehicle, &spec).map_err(|e| e.to_string())?;
     let value = |p: &dorsal_core::studies::design::DesignPoint, k: &str| p.metrics.get(k).copied().flatten();
     let points = d
@@ -101,12 +79,6 @@ pub fn design_front(vehicle: &Vehicle, rudder_deg: f64) -> Result<DesignFront, S
     })
 }
 
-/// The page has no threads for the optimiser: it says where the designer runs.
-#[cfg(target_arch = "wasm32")]
-pub fn design_front(_vehicle: &Vehicle, _rudder_deg: f64) -> Result<DesignFront, String> {
-    Err("the fin designer runs in the native lab (`dorsal view`) and in `dorsal design`".into())
-}
-
 /// The front's design nearest to (`drag_increase_pct`, `radius_m`) on the window's plot, in units of each axis's
 /// span (so a click picks what it looks nearest to).
 pub fn nearest(front: &DesignFront, drag_increase_pct: f64, radius_m: f64) -> Option<FrontPoint> {
@@ -127,7 +99,7 @@ pub fn nearest(front: &DesignFront, drag_increase_pct: f64, radius_m: f64) -> Op
     })
 }
 
-#[cfg(all(test, not(target_arch = "wasm32")))]
+#[cfg(test)]
 mod tests {
     use super::*;
 

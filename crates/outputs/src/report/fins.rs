@@ -9,9 +9,7 @@ use rayon::prelude::*;
 
 use super::error::{ReportError, Result};
 use super::plots::{figure, line_panel, Series};
-use dorsal_core::maneuvers::keywords::RunOptions;
 use dorsal_core::maneuvers::turn::{run_turn, TurnSpec};
-use dorsal_core::maneuvers::Standard;
 use dorsal_core::model::motion::Dof;
 use dorsal_core::model::table::FinEntry;
 use dorsal_core::model::vehicle::{DorsalOverride, PlanformChange, Vehicle, VentralOverride};
@@ -76,16 +74,6 @@ fn fin(x_m: f64, angle_deg: f64, planform: PlanformChange, ventral: VentralOverr
         ..Default::default()
     }
     .apply(&Vehicle::default_remus())?)
-}
-
-/// The 15° turn of the design (3-DOF, 10 Hz).
-fn turn_standard() -> Standard {
-    let mut standard = Standard::default_of("turn").expect("the catalogue's turn");
-    standard
-        .set_parameter("rudder_deg", 15.0)
-        .expect("15° is within the presets' limit");
-    standard.set_run_settings(Dof::Three, 10.0);
-    standard
 }
 
 /// A design's point's metric.
@@ -156,37 +144,19 @@ pub fn run_fin_studies() -> Result<FinStudies> {
             Ok((rudder, row))
         })
         .collect::<Result<Vec<_>>>()?;
-    let spec = DesignSpec {
-        standard: turn_standard(),
-        options: RunOptions {
-            sample_rate_hz: 10.0,
-            ..RunOptions::default()
-        },
-        objective: Objective {
-            metric: "radius_m".into(),
-            goal: Goal::Minimize,
-        },
-        variables: vec![
-            Variable {
-                name: "dorsal_x".into(),
-                min: 0.0,
-                max: 0.4,
-            },
-            Variable {
-                name: "dorsal_angle".into(),
-                min: -20.0,
-                max: 20.0,
-            },
+    let mut spec = DesignSpec::tightest_turn(
+        15.0,
+        vec![
+            Variable::new("dorsal_x", 0.0, 0.4),
+            Variable::new("dorsal_angle", -20.0, 20.0),
         ],
-        constraints: Vec::new(),
-        budget: BUDGET,
-        seed: 1,
-        pair: false,
-        second: Some(Objective {
-            metric: "drag_increase_pct".into(),
-            goal: Goal::Minimize,
-        }),
-    };
+        BUDGET,
+    )
+    .map_err(|e| ReportError::Write(e.to_string()))?;
+    spec.second = Some(Objective {
+        metric: "drag_increase_pct".into(),
+        goal: Goal::Minimize,
+    });
     let designed = design(&Vehicle::default_remus(), &spec).map_err(|e| ReportError::Write(e.to_string()))?;
     // The grid over the same space, each point a one-run design of its own (the same metrics).
     let points: Vec<(f64, f64)> = (0..GRID.0)
