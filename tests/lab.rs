@@ -663,3 +663,73 @@ fn the_fin_designer_window_draws_its_front_and_a_design_loads_its_fin() {
         (tightest.x_m, tightest.angle_deg, true)
     );
 }
+
+#[cfg(feature = "viewer")]
+#[test]
+fn dragging_the_fins_tip_in_the_side_view_makes_it_taller_and_the_vehicle_follows() {
+    use dorsal::lab::fin_editor::Handle;
+    use dorsal::ui::settings::ViewerSettings;
+    use dorsal::viewer::lab::Lab;
+    use dorsal::viewer::paint::layout;
+    let vehicle = finned();
+    let mut settings = ViewerSettings::from_vehicle(&vehicle, 10.0);
+    settings.show_fin_editor = true;
+    settings.ventral_pair = true;
+    let mut lab = Lab::new(vehicle.clone(), "remus100-trakht2019".into(), settings).unwrap();
+    let ctx = egui::Context::default();
+    dorsal::ui::configure(&ctx);
+    let frame = |lab: &mut Lab, events: Vec<egui::Event>| {
+        let mut input = common::screen(1600, 900);
+        input.events = events;
+        let laid = layout(&ctx, input, lab, (1600, 900));
+        lab.apply(laid.painted.actions.clone());
+        laid
+    };
+    let mut laid = frame(&mut lab, Vec::new());
+    for _ in 0..3 {
+        laid = frame(&mut lab, Vec::new());
+    }
+    let texts: Vec<&str> = laid.text_rects.iter().map(|(_, t)| t.as_str()).collect();
+    assert!(texts.iter().any(|t| t.contains("Fin on the hull")), "{texts:?}");
+    let handles = dorsal::ui::handle_positions(&ctx);
+    let at = |handle: Handle, sign: f64| {
+        handles
+            .iter()
+            .find(|(h, s, _)| *h == handle && *s == sign)
+            .map(|(_, _, p)| *p)
+            .unwrap()
+    };
+    // The dorsal fin's tip is above its root, the anal fin's below; both at the fin's x.
+    let (tip, anal_tip, body) = (at(Handle::Tip, 1.0), at(Handle::Tip, -1.0), at(Handle::Body, 1.0));
+    assert!(tip.y < body.y && anal_tip.y > body.y && (tip.x - anal_tip.x).abs() < 0.5);
+    // Drag the tip 24 points up: the span grows by 24 points of the view's scale, the chord and x stay.
+    let button = |pos: egui::Pos2, pressed: bool| egui::Event::PointerButton {
+        pos,
+        button: egui::PointerButton::Primary,
+        pressed,
+        modifiers: egui::Modifiers::NONE,
+    };
+    let span_before = lab.settings.dorsal_span_m;
+    frame(&mut lab, vec![egui::Event::PointerMoved(tip)]);
+    frame(&mut lab, vec![button(tip, true)]);
+    for k in 1..=4 {
+        frame(
+            &mut lab,
+            vec![egui::Event::PointerMoved(tip - egui::vec2(0.0, 6.0 * k as f32))],
+        );
+    }
+    frame(&mut lab, vec![button(tip - egui::vec2(0.0, 24.0), false)]);
+    assert!(lab.status.is_empty(), "{}", lab.status);
+    let fin = &lab.session.main.vehicle().dorsal_fin;
+    assert!(
+        fin.span_m > span_before + 0.03,
+        "span {} from {span_before}",
+        fin.span_m
+    );
+    assert_eq!(fin.span_m, lab.settings.dorsal_span_m);
+    let chord = |f: &dorsal::model::vehicle::ErectableFin| f.area_m2 / f.span_m;
+    assert!((chord(fin) - chord(&vehicle.dorsal_fin)).abs() < 1e-9 && fin.x_m == vehicle.dorsal_fin.x_m);
+    // The anal fin is the dorsal's linked copy: taller with it.
+    let anal = lab.session.main.vehicle().ventral_fin.as_ref().unwrap();
+    assert!(anal.linked && anal.span_m == fin.span_m);
+}

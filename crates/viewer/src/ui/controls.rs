@@ -11,6 +11,7 @@ use dorsal_core::maneuvers::Standard;
 use dorsal_core::model::forces::Family;
 use dorsal_core::model::vehicle::PRESET_NAMES;
 use dorsal_lab::lab::choice::{ManeuverChoice, ManeuverKind};
+use dorsal_lab::lab::fin_editor::{AREA_BOUNDS_M2, SPAN_BOUNDS_M, SWEEP_BOUNDS_DEG, X_BOUNDS_M};
 use dorsal_lab::lab::prediction::Prediction;
 use dorsal_outputs::style::family_color;
 
@@ -236,12 +237,12 @@ fn fin_and_ghost(ui: &mut egui::Ui, settings: &mut ViewerSettings, actions: &mut
     }
     let geometry = "the vehicle's geometry: the run so far is simulated again with it";
     actions.vehicle_changed |= ui
-        .add(egui::Slider::new(&mut settings.dorsal_x_m, -0.5..=0.5).text("fin x (m fwd of CG)"))
+        .add(egui::Slider::new(&mut settings.dorsal_x_m, range(X_BOUNDS_M)).text("fin x (m fwd of CG)"))
         .on_hover_text(geometry)
         .changed();
     actions.vehicle_changed |= ui
         .add(
-            egui::Slider::new(&mut settings.dorsal_area_m2, 0.001..=0.03)
+            egui::Slider::new(&mut settings.dorsal_area_m2, range(AREA_BOUNDS_M2))
                 .logarithmic(true)
                 .text("fin area (m²)"),
         )
@@ -249,7 +250,7 @@ fn fin_and_ghost(ui: &mut egui::Ui, settings: &mut ViewerSettings, actions: &mut
         .changed();
     ui.collapsing("Planform and the anal fin", |ui| {
         actions.vehicle_changed |= ui
-            .add(egui::Slider::new(&mut settings.dorsal_span_m, 0.03..=0.19).text("fin span (m)"))
+            .add(egui::Slider::new(&mut settings.dorsal_span_m, range(SPAN_BOUNDS_M)).text("fin span (m)"))
             .on_hover_text("at the fin's area: a taller fin is narrower (a larger aspect ratio 2b²/S, more lift)")
             .changed();
         actions.vehicle_changed |= ui
@@ -257,13 +258,14 @@ fn fin_and_ghost(ui: &mut egui::Ui, settings: &mut ViewerSettings, actions: &mut
             .on_hover_text(geometry)
             .changed();
         actions.vehicle_changed |= ui
-            .add(egui::Slider::new(&mut settings.dorsal_sweep_deg, 0.0..=60.0).text("sweep (deg)"))
+            .add(egui::Slider::new(&mut settings.dorsal_sweep_deg, range(SWEEP_BOUNDS_DEG)).text("sweep (deg)"))
             .on_hover_text("the quarter chord's sweep: the force moves aft, the lift slope falls")
             .changed();
         actions.vehicle_changed |= ui
             .checkbox(&mut settings.ventral_pair, "anal fin below, linked (the tuna's pair)")
             .on_hover_text("a copy of the dorsal fin below the hull: the same side force, the opposite roll moment")
             .changed();
+        ui.checkbox(&mut settings.show_fin_editor, "the fin on the hull (drag its corners)");
         ui.checkbox(&mut settings.show_design, "the fin designer (its window)");
     });
     actions.vehicle_changed |= ui
@@ -283,11 +285,11 @@ fn fin_and_ghost(ui: &mut egui::Ui, settings: &mut ViewerSettings, actions: &mut
     if settings.ghost == GhostSetting::OtherFin {
         let [x, area, angle] = &mut settings.ghost_fin;
         actions.ghost_changed |= ui
-            .add(egui::Slider::new(x, -0.5..=0.5).text("ghost fin x (m)"))
+            .add(egui::Slider::new(x, range(X_BOUNDS_M)).text("ghost fin x (m)"))
             .changed();
         actions.ghost_changed |= ui
             .add(
-                egui::Slider::new(area, 0.001..=0.03)
+                egui::Slider::new(area, range(AREA_BOUNDS_M2))
                     .logarithmic(true)
                     .text("ghost fin area (m²)"),
             )
@@ -296,6 +298,11 @@ fn fin_and_ghost(ui: &mut egui::Ui, settings: &mut ViewerSettings, actions: &mut
             .add(egui::Slider::new(angle, -45.0..=45.0).text("ghost fin angle (deg)"))
             .changed();
     }
+}
+
+/// A slider's range from the fin editor's bounds (one set for the sliders and the editor's handles).
+fn range((min, max): (f64, f64)) -> std::ops::RangeInclusive<f64> {
+    min..=max
 }
 
 fn metrics(ui: &mut egui::Ui, view: &LabView) {

@@ -7,6 +7,8 @@ pub mod fonts;
 mod free_body;
 pub use free_body::diagram_rect;
 mod design;
+mod fin_editor;
+pub use fin_editor::handle_positions;
 mod instruments;
 mod plots;
 pub mod settings;
@@ -74,6 +76,9 @@ pub fn draw(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabView) ->
     }
     if settings.show_design {
         design::window(&ctx, settings, view, scene, &mut actions);
+    }
+    if settings.show_fin_editor {
+        fin_editor::window(&ctx, settings, view, scene, &mut actions);
     }
     instruments::overlay(&ctx, view, scene);
     if let Some((title, caption)) = view.caption {

@@ -93,6 +93,9 @@ pub struct ViewerSettings {
     /// Show the fin designer's window (the Pareto front of turning against drag).
     #[serde(default)]
     pub show_design: bool,
+    /// Show the fin editor's window (the hull's side view with the fin's handles).
+    #[serde(default)]
+    pub show_fin_editor: bool,
 }
 
 /// Serde's default of a saved setting without the fin's span: the thesis's.
@@ -150,6 +153,7 @@ impl ViewerSettings {
             tank_test: default_tank_test(),
             show_help: false,
             show_design: false,
+            show_fin_editor: false,
         }
     }
 
