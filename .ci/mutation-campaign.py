@@ -577,6 +577,9 @@ def fin_and_design_cases():
             yield f"turn 6-DOF {flag}={value}", ["turn", "--rudder", "10", "--dof", "6", "--duration", "5", flag,
                                                  value, "--ventral-linked" if "ventral" not in flag else "--json",
                                                  "--json"]
+    for flag in ["--dorsal-span", "--dorsal-tip-chord", "--dorsal-sweep", "--ventral-area", "--ventral-sweep"]:
+        for axis in ["0:1:0.5", "1e-300,1e300", "-1:1:1", "nan,1", "0.05:0.06:1e-9", ","]:
+            yield f"sweep {flag} {axis}", ["sweep", "--rudder", "10", "--duration", "5", flag, axis]
     for flag in ["--budget", "--seed", "--rudder"]:
         for value in FLAG_VALUES:
             yield f"design {flag}={value}", ["design", "--minimize", "radius_m", "--vary", "dorsal-x=0:0.4",

@@ -427,3 +427,76 @@ fn a_sweep_takes_the_planform_and_the_pair_at_every_point() {
         "{yaw} against {turn}"
     );
 }
+
+#[test]
+fn a_sweep_varies_each_fins_planform_and_each_row_is_its_own_turn() {
+    let out = dorsal(&[
+        "sweep",
+        "--rudder",
+        "15",
+        "--dorsal-x",
+        "0.15",
+        "--dorsal-span",
+        "0.06,0.14",
+        "--dorsal-sweep",
+        "0:40:40",
+        "--ventral-area",
+        "0.004",
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let csv = String::from_utf8(out.stdout).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    // The fin axes' columns, after the maneuver's parameters, in the order of the flags' table.
+    let at = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let (span, sweep, ventral) = (at("dorsal_span_m"), at("dorsal_sweep_deg"), at("ventral_area_m2"));
+    assert!(at("duration_s") < span && span < sweep && sweep < ventral && ventral == header.len() - 1);
+    let rows: Vec<Vec<&str>> = csv.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 4, "2 spans × 2 sweeps");
+    let mut radii = Vec::new();
+    for (i, row) in rows.iter().enumerate() {
+        // The first axis varies fastest.
+        let (b, s) = (["0.06", "0.14"][i % 2], ["0", "40"][i / 2]);
+        assert_eq!((row[span], row[sweep], row[ventral]), (b, s, "0.004"), "{row:?}");
+        let turn = json(&dorsal(&[
+            "turn",
+            "--rudder",
+            "15",
+            "--dorsal-x",
+            "0.15",
+            "--dorsal-span",
+            b,
+            "--dorsal-sweep",
+            s,
+            "--ventral-area",
+            "0.004",
+            "--json",
+        ]));
+        let radius: f64 = row[at("radius_m")].parse().unwrap();
+        assert!(
+            (radius - turn["radius_m"].as_f64().unwrap()).abs() < 1e-6,
+            "{row:?} vs {turn}"
+        );
+        radii.push(radius);
+    }
+    // Every point is its own vehicle.
+    assert!(radii.windows(2).all(|w| w[0] != w[1]), "{radii:?}");
+    // A value out of range is refused naming its flag, before anything runs.
+    let bad = dorsal(&["sweep", "--rudder", "15", "--ventral-sweep", "0,90"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(stderr(&bad).contains("--ventral-sweep 90"), "{}", stderr(&bad));
+    assert!(bad.stdout.is_empty());
+    let zero = dorsal(&["sweep", "--rudder", "15", "--dorsal-span", "0,0.1"]);
+    assert_eq!(zero.status.code(), Some(2));
+    assert!(
+        stderr(&zero).contains("--dorsal-span 0: must be greater than 0"),
+        "{}",
+        stderr(&zero)
+    );
+    // A chord that makes the area too large names the chord as given and the area it makes.
+    let long = dorsal(&["sweep", "--rudder", "15", "--dorsal-tip-chord", "0.01,1e300"]);
+    assert!(
+        stderr(&long).contains("--dorsal-tip-chord 1e300: makes the fin's area"),
+        "{}",
+        stderr(&long)
+    );
+}

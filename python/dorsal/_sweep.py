@@ -36,6 +36,9 @@ def _run(kwargs: Dict[str, Any], points: Optional[Tuple[int, int]] = None) -> Ta
 def sweep(rudder: Any, **axes: Any) -> Table:
     """A sweep (``dorsal sweep``) over the product of its axes, on all cores: ``rudder`` (deg) and any of
     ``dorsal_angle`` (deg), ``dorsal_x`` (m), ``dorsal_area`` (m²), ``dorsal_area_ratio``, ``rudder_area_ratio``,
+    the planforms and the ventral fin (``dorsal_span``, ``dorsal_root_chord``, ``dorsal_tip_chord`` (m),
+    ``dorsal_sweep`` (deg), ``ventral_x``, ``ventral_angle``, ``ventral_area``, ``ventral_span``,
+    ``ventral_root_chord``, ``ventral_tip_chord``, ``ventral_sweep``: columns ``dorsal_span_m``, … where given),
     ``duration`` (s), ``switch`` (deg), ``switches``, ``turn_duration``, ``after`` (s), ``spacing``, ``length`` (m),
     each a number, a list or ``"START:STOP:STEP"``; ``current`` ``"SPEED@DIR"`` (either a range) or ``(speed,
     direction)``; ``maneuver`` (``"turn"``, ``"zigzag"``, ``"pullout"``, ``"survey"``), ``vehicle``, ``no_dorsal``,

@@ -93,3 +93,20 @@ def test_design_is_the_clis_and_names_bad_keywords():
         with pytest.raises(dorsal.ParameterError) as e:
             dorsal.design("turn", rudder=15, **kwargs)
         assert e.value.field == field, str(e.value)
+
+
+def test_a_sweep_takes_the_planform_keywords_as_axes_as_the_cli():
+    table = dorsal.sweep(15, dorsal_x=0.15, dorsal_span=[0.06, 0.14], dorsal_sweep="0:40:40", ventral_linked=True)
+    assert list(table["dorsal_span_m"]) == [0.06, 0.14, 0.06, 0.14]
+    assert list(table["dorsal_sweep_deg"]) == [0.0, 0.0, 40.0, 40.0]
+    for i in range(4):
+        run = dorsal.turn(15, dorsal_x=0.15, dorsal_span=float(table["dorsal_span_m"][i]),
+                          dorsal_sweep=float(table["dorsal_sweep_deg"][i]), ventral_linked=True)
+        assert abs(table["radius_m"][i] - run.metrics["radius_m"]) < 1e-12
+    with pytest.raises(dorsal.ParameterError) as e:
+        dorsal.sweep(15, ventral_area=[0.004, 0.005], no_ventral=True)
+    assert e.value.field == "no_ventral", str(e.value)
+    for bad in (dict(dorsal_sweep=[0, 95]), dict(dorsal_span=[0.0, 0.1]), dict(dorsal_tip_chord="-1:1:1")):
+        with pytest.raises(dorsal.ParameterError) as e:
+            dorsal.sweep(15, **bad)
+        assert e.value.field == next(iter(bad)), str(e.value)

@@ -24,7 +24,7 @@ use crate::studies::maneuver_sweep::{
     parameter_axes, swept_parameters, ManeuverSweep, SweepInputError, SweepRecord, SweepWork, SweptParameter,
     MAX_SWEEP_SAMPLES, MAX_SWEEP_SIMULATED_S,
 };
-use crate::studies::sweep::{CurrentAxis, ParameterAxis, SweepAxes, SweepError, SweepPoint};
+use crate::studies::sweep::{CurrentAxis, FinAxis, ParameterAxis, SweepAxes, SweepError, SweepPoint, FIN_AXES};
 
 /// Flags of `dorsal sweep`. Each axis is `START:STOP:STEP` (inclusive) or a comma list.
 #[derive(Debug, Clone, Args)]
@@ -72,9 +72,9 @@ pub struct SweepArgs {
     pub current: Option<String>,
     #[command(flatten)]
     pub parameters: SweptParameterFlags,
-    /// The fins' planforms and the ventral fin, the same at every point.
+    /// The fins' planforms and the ventral fin: each a value or a range to sweep it.
     #[command(flatten)]
-    pub fins: super::args::FinShapeArgs,
+    pub fins: FinAxisFlags,
     #[command(flatten)]
     pub recording: RecordingArgs,
     /// Print the number of points of the sweep (the product of its axes) and exit, running nothing.
@@ -143,6 +143,86 @@ pub fn parameter_arg(s: &SweptParameter, value_name: &'static str, suffix: &str)
         .help(format!("--maneuver {}: {help}{suffix}", s.maneuver))
 }
 
+/// The fins' variables as flags (`--dorsal-span`, …, `--ventral-sweep`, [`FIN_AXES`]), each a value or a range
+/// that sweeps it, and the ventral fin's `--ventral-linked` and `--no-ventral` (the same at every point).
+#[derive(Debug, Clone, Default)]
+pub struct FinAxisFlags {
+    /// Each fin variable given, by its keyword, with its text.
+    pub given: Vec<(&'static str, String)>,
+    /// The ventral fin follows the dorsal's.
+    pub ventral_linked: bool,
+    /// No ventral fin.
+    pub no_ventral: bool,
+}
+
+impl clap::FromArgMatches for FinAxisFlags {
+    fn from_arg_matches(matches: &clap::ArgMatches) -> Result<Self, clap::Error> {
+        Ok(Self {
+            given: FIN_AXES
+                .iter()
+                .filter_map(|&(name, _)| matches.get_one::<String>(name).map(|text| (name, text.clone())))
+                .collect(),
+            ventral_linked: matches.get_flag("ventral_linked"),
+            no_ventral: matches.get_flag("no_ventral"),
+        })
+    }
+
+    fn update_from_arg_matches(&mut self, matches: &clap::ArgMatches) -> Result<(), clap::Error> {
+        *self = Self::from_arg_matches(matches)?;
+        Ok(())
+    }
+}
+
+impl Args for FinAxisFlags {
+    fn augment_args(command: clap::Command) -> clap::Command {
+        let units: std::collections::HashMap<&str, &str> = crate::studies::design::VARIABLES.into_iter().collect();
+        let command = FIN_AXES.iter().fold(command, |command, &(name, _)| {
+            let (fin, what) = name.split_once('_').expect("a fin variable is FIN_WHAT");
+            let flag = flag_of_keyword(name);
+            command.arg(
+                clap::Arg::new(name)
+                    .long(flag.trim_start_matches('-').to_string())
+                    .value_name("RANGE")
+                    .allow_hyphen_values(true)
+                    .help(format!(
+                        "{}{}-fin {} ({}, as `dorsal turn`'s {flag}) at every point; a range sweeps it",
+                        fin[..1].to_uppercase(),
+                        &fin[1..],
+                        what.replace('_', " "),
+                        units[name]
+                    )),
+            )
+        });
+        let ventral: Vec<&str> = FIN_AXES
+            .iter()
+            .map(|(n, _)| *n)
+            .filter(|n| n.starts_with("ventral_"))
+            .collect();
+        command
+            .arg(
+                clap::Arg::new("ventral_linked")
+                    .long("ventral-linked")
+                    .action(clap::ArgAction::SetTrue)
+                    .conflicts_with("ventral_angle")
+                    .help(
+                        "The ventral fin's angle and erection follow the dorsal fin's (the tuna's pair; a vehicle \
+                         without one gets a copy of its dorsal fin below the hull)",
+                    ),
+            )
+            .arg(
+                clap::Arg::new("no_ventral")
+                    .long("no-ventral")
+                    .action(clap::ArgAction::SetTrue)
+                    .conflicts_with_all(ventral.into_iter().chain(["ventral_linked"]))
+                    .help("No ventral fin"),
+            )
+    }
+
+    fn augment_args_for_update(command: clap::Command) -> clap::Command {
+        Self::augment_args(command)
+    }
+}
+
 impl Args for SweptParameterFlags {
     fn augment_args(command: clap::Command) -> clap::Command {
         swept_parameters().into_iter().fold(command, |command, s| {
@@ -175,6 +255,7 @@ fn flag_of(args: &SweepArgs, field: &str) -> String {
         .map(|f| match f {
             "rudder_deg" => "--rudder".to_string(),
             "rudder_area_ratio" | "dorsal_area_ratio" => flag_of_keyword(f),
+            _ if FIN_AXES.iter().any(|(name, _)| *name == f) => flag_of_keyword(f),
             _ => parameter_flags(args)
                 .iter()
                 .find(|(_, name, _)| *name == f)
@@ -233,6 +314,22 @@ fn axes_of(args: &SweepArgs) -> Result<SweepAxes> {
         rudder_area_ratio: opt("--rudder-area-ratio", &args.rudder_area_ratio)?,
         parameters,
         current: args.current.as_deref().map(current_axis).transpose()?,
+        fins: args
+            .fins
+            .given
+            .iter()
+            .map(|&(name, ref text)| {
+                Ok(FinAxis {
+                    name,
+                    values: parse_range(&flag_of_keyword(name), text)?,
+                })
+            })
+            .collect::<Result<_>>()?,
+        ventral: crate::model::vehicle::VentralOverride {
+            linked: args.fins.ventral_linked,
+            remove: args.fins.no_ventral,
+            ..Default::default()
+        },
     })
 }
 
@@ -314,13 +411,6 @@ fn plan(args: &SweepArgs) -> Result<Option<ManeuverSweep>> {
         );
     }
     let mut base = load_vehicle("--vehicle", &args.vehicle)?;
-    // The fins' planforms and the ventral fin: fixed at every point (the base the axes change).
-    let shape = crate::model::vehicle::DorsalOverride {
-        planform: args.fins.dorsal_planform(),
-        ventral: args.fins.ventral(),
-        ..Default::default()
-    };
-    base = super::args::apply_dorsal(&shape, &base)?;
     if args.no_dorsal {
         base.dorsal_fin.deployed = false;
     }

@@ -286,6 +286,17 @@ impl DorsalOverride {
                         ),
                     };
                 }
+                // An area a chord or the span set: that value is blamed, with the area it makes.
+                if field.ends_with(".area_m2") && !keyword.ends_with("_area") {
+                    return OverrideError::Given {
+                        keyword,
+                        value: self.given(keyword).map_or_else(|| exact_number(*value), exact_number),
+                        reason: format!(
+                            "makes the fin's area {} m², out of range, allowed {allowed}",
+                            short_number(*value)
+                        ),
+                    };
+                }
                 OverrideError::Given {
                     keyword,
                     value: exact_number(*value),

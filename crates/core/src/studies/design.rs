@@ -337,8 +337,8 @@ pub fn design_vehicle(base: &Vehicle, values: &BTreeMap<String, f64>, pair: bool
     change.apply_given(base)
 }
 
-/// Sets one variable of a fin change.
-fn set_variable(change: &mut DorsalOverride, name: &str, value: f64) {
+/// Sets one variable of a fin change (a keyword of [`VARIABLES`]).
+pub(crate) fn set_variable(change: &mut DorsalOverride, name: &str, value: f64) {
     let v = Some(value);
     match name {
         "dorsal_x" => change.x_m = v,

@@ -20,7 +20,9 @@ use crate::model::validation::OverrideError;
 use crate::model::vehicle::{DorsalOverride, Vehicle, VehicleError};
 use crate::simulator::Simulator;
 
-use super::sweep::{for_each_point, CurrentAxis, ParameterAxis, SweepAxes, SweepError, SweepPoint, MAX_RUNS};
+use super::sweep::{
+    for_each_point, CurrentAxis, FinAxis, ParameterAxis, SweepAxes, SweepError, SweepPoint, FIN_AXES, MAX_RUNS,
+};
 
 /// Most simulated time a whole sweep may ask for (s: runs × each run's length, estimated).
 pub const MAX_SWEEP_SIMULATED_S: f64 = 1e8;
@@ -246,6 +248,19 @@ fn check_axes(axes: &SweepAxes, vehicle: &Vehicle) -> Result<(), SweepInputError
             .into());
         }
     }
+    for axis in &axes.fins {
+        // The signs the fin flags' own parsers hold (a span, a root chord, an area above 0; a tip chord from 0).
+        let tip = axis.name.ends_with("_tip_chord");
+        let sized = tip || ["_span", "_root_chord", "_area"].iter().any(|s| axis.name.ends_with(s));
+        if let Some(bad) = axis.values.iter().find(|&&v| sized && !(v > 0.0 || (tip && v == 0.0))) {
+            let allowed = if tip {
+                "must be 0 or more"
+            } else {
+                "must be greater than 0"
+            };
+            return Err(ParameterError::new(axis.name, bad.to_string(), allowed).into());
+        }
+    }
     if let Some(CurrentAxis {
         speeds_m_s,
         directions_deg,
@@ -353,13 +368,15 @@ impl ManeuverSweep {
     }
 
     /// The columns of the rows: the parameters, the maneuver's scalars (named by `metric_names`, those of
-    /// [`ManeuverSweep::estimate`]), the swept maneuver parameters and, in a current, the current.
+    /// [`ManeuverSweep::estimate`]), the swept maneuver parameters, the fin variables swept (only where there are)
+    /// and, in a current, the current.
     pub fn columns(&self, metric_names: &[&'static str]) -> Vec<&'static str> {
         PARAMETER_COLUMNS
             .iter()
             .copied()
             .chain(metric_names.iter().copied())
             .chain(self.axes.parameters.iter().map(|a| a.field))
+            .chain(self.axes.fins.iter().map(FinAxis::column))
             .chain(CURRENT_COLUMNS.iter().copied().filter(|_| self.axes.current.is_some()))
             .collect()
     }
@@ -469,6 +486,7 @@ impl ManeuverSweep {
                             .iter()
                             .map(|v| SweepCell::Given(*v)),
                     )
+                    .chain(p.fins[..self.axes.fins.len()].iter().map(|v| SweepCell::Given(*v)))
                     .chain(p.current.iter().flatten().map(|v| SweepCell::Given(*v)))
                     .collect(),
             };
@@ -536,7 +554,8 @@ pub struct SweepKeywords {
     /// The swept maneuver (`maneuver`, default `turn`) with `dof` (default 3) and `sample_rate` (Hz, default 50).
     pub standard: Standard,
     /// The axes: `rudder` (required) and any of `dorsal_angle`, `dorsal_x`, `dorsal_area`, `dorsal_area_ratio`,
-    /// `rudder_area_ratio`, the swept parameters' keywords ([`swept_parameters`]), each a number, a list
+    /// `rudder_area_ratio`, the fins' variables ([`FIN_AXES`]: `dorsal_span`, …, `ventral_sweep`; with
+    /// `ventral_linked` or `no_ventral`), the swept parameters' keywords ([`swept_parameters`]), each a number, a list
     /// or a text `START:STOP:STEP` / `a,b,c`; `current` a text `SPEED@DIR` (either a range) or `(speed,
     /// direction)`.
     pub axes: SweepAxes,
@@ -603,7 +622,27 @@ impl SweepKeywords {
             rudder_area_ratio: kw.numbers("rudder_area_ratio", range)?,
             parameters,
             current,
+            fins: FIN_AXES
+                .iter()
+                .filter_map(|&(name, _)| {
+                    Some(
+                        kw.numbers(name, range)
+                            .transpose()?
+                            .map(|values| FinAxis { name, values }),
+                    )
+                })
+                .collect::<Result<_, _>>()?,
+            ventral: crate::model::vehicle::VentralOverride {
+                linked: kw.flag("ventral_linked")?,
+                remove: kw.flag("no_ventral")?,
+                ..Default::default()
+            },
         };
+        let ventral_given = axes.fins.iter().map(|a| a.name).filter(|n| n.starts_with("ventral_"));
+        let linked = axes.ventral.linked.then_some("ventral_linked");
+        if let Some(name) = ventral_given.chain(linked).find(|_| axes.ventral.remove) {
+            return Err(ParameterError::new("no_ventral", "", format!("conflicts with {name}")).into());
+        }
         if axes.dorsal_area_m2.is_some() && axes.dorsal_area_ratio.is_some() {
             return Err(ParameterError::new("dorsal_area", "", "conflicts with dorsal_area_ratio").into());
         }
@@ -614,7 +653,9 @@ impl SweepKeywords {
             ("dorsal_area", axes.dorsal_area_m2.is_some()),
             ("dorsal_area_ratio", axes.dorsal_area_ratio.is_some()),
         ];
-        if let Some((name, _)) = fin_axes.iter().find(|(_, given)| no_dorsal && *given) {
+        let dorsal_planform = axes.fins.iter().find(|a| a.name.starts_with("dorsal_")).map(|a| a.name);
+        let fin_axes = fin_axes.into_iter().chain(dorsal_planform.map(|name| (name, true)));
+        if let Some((name, _)) = fin_axes.clone().find(|(_, given)| no_dorsal && *given) {
             let reason = format!("conflicts with {name} (which erects the fin)");
             return Err(ParameterError::new("no_dorsal", "", reason).into());
         }

@@ -1,5 +1,5 @@
 //! Sweeps of maneuvers (turning circles by default, any standard maneuver with swept parameters) over any product
-//! of rudder angle, dorsal-fin angle, x and area, the area ratios of the thesis's Table 5 and the maneuver's own
+//! of rudder angle, dorsal-fin angle, x and area, the fins' planforms and the ventral fin, the area ratios of the thesis's Table 5 and the maneuver's own
 //! parameters, in uniform currents of any speeds and directions, run in parallel.
 
 use std::collections::HashMap;
@@ -10,7 +10,7 @@ use crate::engine::current::Current;
 use crate::engine::RunError;
 use crate::model::forces::ForceBreakdown;
 use crate::model::motion::{Model, ModelError};
-use crate::model::vehicle::{DorsalOverride, Vehicle, VehicleError};
+use crate::model::vehicle::{DorsalOverride, Vehicle, VehicleError, VentralOverride};
 use crate::simulator::Simulator;
 
 use crate::maneuvers::turn::{run_turn, Turn, TurnSpec};
@@ -77,6 +77,52 @@ pub struct SweepAxes {
     pub parameters: Vec<ParameterAxis>,
     /// The uniform currents the maneuver runs in (every speed with every direction); `None`: still water.
     pub current: Option<CurrentAxis>,
+    /// The fins' planforms and the ventral fin ([`FIN_AXES`]), the first varying fastest, all of them slower than
+    /// the maneuver's parameters.
+    pub fins: Vec<FinAxis>,
+    /// The ventral fin at every point: linked to the dorsal fin or removed (applied with each point's fin
+    /// variables, so that a linked copy is made of the point's dorsal fin).
+    pub ventral: VentralOverride,
+}
+
+/// The fin variables a sweep varies beside the dorsal fin's angle, x and area: the planforms and the ventral
+/// (anal) fin, by their keywords (the design's, [`super::design::VARIABLES`]) with their columns in the rows.
+pub const FIN_AXES: [(&str, &str); 11] = [
+    ("dorsal_span", "dorsal_span_m"),
+    ("dorsal_root_chord", "dorsal_root_chord_m"),
+    ("dorsal_tip_chord", "dorsal_tip_chord_m"),
+    ("dorsal_sweep", "dorsal_sweep_deg"),
+    ("ventral_x", "ventral_x_m"),
+    ("ventral_angle", "ventral_angle_deg"),
+    ("ventral_area", "ventral_area_m2"),
+    ("ventral_span", "ventral_span_m"),
+    ("ventral_root_chord", "ventral_root_chord_m"),
+    ("ventral_tip_chord", "ventral_tip_chord_m"),
+    ("ventral_sweep", "ventral_sweep_deg"),
+];
+
+/// What tells one sweep point's vehicle from another's: the bits of its fin's x, area, angle, area ratio, rudder
+/// area ratio and fin variables.
+pub type VehicleKey = [u64; 5 + FIN_AXES.len()];
+
+/// The values of one fin variable of [`FIN_AXES`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct FinAxis {
+    /// Its keyword (`dorsal_span`).
+    pub name: &'static str,
+    /// Its values.
+    pub values: Vec<f64>,
+}
+
+impl FinAxis {
+    /// Its column in the rows (`dorsal_span_m`).
+    pub fn column(&self) -> &'static str {
+        FIN_AXES
+            .iter()
+            .find(|(name, _)| *name == self.name)
+            .map(|(_, column)| *column)
+            .expect("a fin axis is one of FIN_AXES")
+    }
 }
 
 /// The uniform currents of a sweep: every speed with every direction.
@@ -142,6 +188,8 @@ pub struct SweepPoint {
     pub parameters: [f64; MAX_SWEPT_PARAMETERS],
     /// The uniform current, [speed (m/s), direction it flows toward (deg)]; `None`: still water.
     pub current: Option<[f64; 2]>,
+    /// The fin variables' values, in the order of [`SweepAxes::fins`] (also set in `dorsal`).
+    pub fins: [f64; FIN_AXES.len()],
 }
 
 impl SweepAxes {
@@ -160,6 +208,7 @@ impl SweepAxes {
         .into_iter()
         .chain(self.parameters.iter().map(|a| a.values.len()))
         .chain(self.current.iter().map(|c| c.speeds_m_s.len() * c.directions_deg.len()))
+        .chain(self.fins.iter().map(|a| a.values.len()))
         .map(|n| n as f64)
         .product()
     }
@@ -176,27 +225,30 @@ impl SweepAxes {
             .as_ref()
             .map_or(vec![None], |c| c.combinations().into_iter().map(Some).collect());
         for current in currents {
-            for parameters in self.parameter_combinations() {
-                for rudder_ratio in opt(&self.rudder_area_ratio) {
-                    for area in opt(&self.dorsal_area_m2) {
-                        for area_ratio in opt(&self.dorsal_area_ratio) {
-                            for x in opt(&self.dorsal_x_m) {
-                                for angle in opt(&self.dorsal_angle_deg) {
-                                    for &rudder in &self.rudder_deg {
-                                        points.push(SweepPoint {
-                                            index: points.len(),
-                                            rudder_deg: rudder,
-                                            dorsal: DorsalOverride {
-                                                x_m: x,
-                                                area_m2: area,
-                                                angle_deg: angle,
-                                                ..DorsalOverride::default()
-                                            },
-                                            dorsal_area_ratio: area_ratio,
-                                            rudder_area_ratio: rudder_ratio.unwrap_or(1.0),
-                                            parameters,
-                                            current,
-                                        });
+            for (fins, fin_change) in self.fin_combinations() {
+                for parameters in self.parameter_combinations() {
+                    for rudder_ratio in opt(&self.rudder_area_ratio) {
+                        for area in opt(&self.dorsal_area_m2) {
+                            for area_ratio in opt(&self.dorsal_area_ratio) {
+                                for x in opt(&self.dorsal_x_m) {
+                                    for angle in opt(&self.dorsal_angle_deg) {
+                                        for &rudder in &self.rudder_deg {
+                                            points.push(SweepPoint {
+                                                index: points.len(),
+                                                rudder_deg: rudder,
+                                                dorsal: DorsalOverride {
+                                                    x_m: x,
+                                                    area_m2: area,
+                                                    angle_deg: angle,
+                                                    ..fin_change
+                                                },
+                                                dorsal_area_ratio: area_ratio,
+                                                rudder_area_ratio: rudder_ratio.unwrap_or(1.0),
+                                                parameters,
+                                                current,
+                                                fins,
+                                            });
+                                        }
                                     }
                                 }
                             }
@@ -206,6 +258,30 @@ impl SweepAxes {
             }
         }
         points
+    }
+
+    /// Every combination of the fin variables, the first varying fastest: the values and the fin change they make.
+    fn fin_combinations(&self) -> Vec<([f64; FIN_AXES.len()], DorsalOverride)> {
+        let fixed = DorsalOverride {
+            ventral: self.ventral,
+            ..DorsalOverride::default()
+        };
+        let mut combinations = vec![([0.0; FIN_AXES.len()], fixed)];
+        for (i, axis) in self.fins.iter().enumerate() {
+            combinations = axis
+                .values
+                .iter()
+                .flat_map(|&v| {
+                    combinations.iter().map(move |(values, change)| {
+                        let (mut values, mut change) = (*values, *change);
+                        values[i] = v;
+                        super::design::set_variable(&mut change, axis.name, v);
+                        (values, change)
+                    })
+                })
+                .collect();
+        }
+        combinations
     }
 
     /// Every combination of the maneuver's parameters, the first varying fastest.
@@ -284,6 +360,11 @@ impl SweepPoint {
                 parts.push(format!("{}_{value}", axis.path_name()));
             }
         }
+        for (axis, value) in axes.fins.iter().zip(self.fins) {
+            if axis.values.len() > 1 {
+                parts.push(format!("{}_{value}", axis.name));
+            }
+        }
         if let (Some(axis), Some([speed, direction])) = (&axes.current, self.current) {
             if axis.varies() {
                 parts.push(format!("current_{speed}_toward_{direction}"));
@@ -293,15 +374,20 @@ impl SweepPoint {
     }
 
     /// A key for the vehicle of this point (everything but the rudder angle, which is a control).
-    pub fn vehicle_key(&self) -> [u64; 5] {
+    pub fn vehicle_key(&self) -> VehicleKey {
         let bits = |v: Option<f64>| v.map_or(u64::MAX, f64::to_bits);
-        [
+        let mut key = [0; 5 + FIN_AXES.len()];
+        key[..5].copy_from_slice(&[
             bits(self.dorsal.x_m),
             bits(self.dorsal.area_m2),
             bits(self.dorsal.angle_deg),
             bits(self.dorsal_area_ratio),
             self.rudder_area_ratio.to_bits(),
-        ]
+        ]);
+        for (k, v) in key[5..].iter_mut().zip(self.fins) {
+            *k = v.to_bits();
+        }
+        key
     }
 }
 
@@ -361,12 +447,12 @@ pub fn for_each_point<T: Send>(
     each: &(dyn Fn(&SweepPoint, &Simulator) -> Result<T, SweepError> + Sync),
     sink: &mut dyn FnMut(Vec<T>) -> Result<(), SweepError>,
 ) -> Result<(), SweepError> {
-    let mut vehicles: HashMap<[u64; 5], SweepPoint> = HashMap::new();
+    let mut vehicles: HashMap<VehicleKey, SweepPoint> = HashMap::new();
     for p in points {
         vehicles.entry(p.vehicle_key()).or_insert(*p);
     }
     // Each point's vehicle is checked as it is made (`SweepPoint::vehicle`): its model is the simulator's.
-    let simulators: HashMap<[u64; 5], Simulator> = vehicles
+    let simulators: HashMap<VehicleKey, Simulator> = vehicles
         .into_par_iter()
         .map(|(key, p)| Ok((key, Simulator::of_model(Model::new(&p.vehicle(base)?)?))))
         .collect::<Result<_, VehicleError>>()?;
