@@ -500,3 +500,104 @@ fn a_sweep_varies_each_fins_planform_and_each_row_is_its_own_turn() {
         stderr(&long)
     );
 }
+
+/// The default vehicle file with its erectable fins as a `[[fin]]` list: `entries` in place of `[dorsal_fin]`.
+fn listed(entries: &str) -> String {
+    let preset = dorsal::model::vehicle::preset_toml("remus100-trakht2019").unwrap();
+    let start = preset.find("[dorsal_fin]").unwrap();
+    let end = start + preset[start..].find("\n[model]").unwrap();
+    format!("{}{entries}\n{}", &preset[..start], &preset[end..])
+}
+
+/// One `[[fin]]` entry: the thesis's fin at 0.15 m, erected, with `extra` lines.
+fn entry(name: &str, mount: &str, extra: &str) -> String {
+    format!(
+        "[[fin]]\nname = \"{name}\"\nmount = \"{mount}\"\n{extra}\ndeployed = true\narea_m2 = 0.0062\nx_m = 0.15\n\
+         angle_deg = 0.0\nspan_m = 0.0943\nlift_slope_a0 = 0.9\ncrossflow_cd = 0.56\ncd0 = 0.02\n"
+    )
+}
+
+#[test]
+fn a_fin_list_names_the_tunas_pair_and_its_links_and_is_the_tables_vehicle() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("pair.toml");
+    let text = listed(&format!(
+        "{}\n{}",
+        entry("dorsal", "above", ""),
+        entry("anal", "below", "linked_to = \"dorsal\"")
+    ));
+    std::fs::write(&path, &text).unwrap();
+    let file = path.to_str().unwrap();
+    // The list's vehicle is the tables' (the dorsal fin at 0.15 m, its linked copy below): the same model.
+    let from_list = Vehicle::from_toml_str(&text).unwrap();
+    let tables = DorsalOverride {
+        x_m: Some(0.15),
+        ventral: VentralOverride {
+            linked: true,
+            ..Default::default()
+        },
+        ..Default::default()
+    }
+    .apply(&Vehicle::default_remus())
+    .unwrap();
+    assert_eq!(from_list, tables);
+    let listed_coeffs = json(&dorsal(&["coeffs", "--vehicle", file, "--json"]));
+    let flagged = json(&dorsal(&["coeffs", "--dorsal-x", "0.15", "--ventral-linked", "--json"]));
+    assert_eq!(listed_coeffs["fins"], flagged["fins"]);
+    // Refusals name the entry and its key.
+    let dorsal_entry = entry("dorsal", "above", "");
+    for (entries, field, why) in [
+        (
+            format!("{dorsal_entry}\n{}", entry("anal", "below", "linked_to = \"caudal\"")),
+            "fin[1].linked_to",
+            "no fin is named `caudal`",
+        ),
+        (
+            format!(
+                "{}\n{}",
+                entry("dorsal", "above", "linked_to = \"anal\""),
+                entry("anal", "below", "linked_to = \"dorsal\"")
+            ),
+            "fin[0].linked_to",
+            "circular link",
+        ),
+        (
+            format!("{dorsal_entry}\n{}", entry("second", "above", "")),
+            "fin[1].mount",
+            "occupy the same place",
+        ),
+        (
+            format!("{dorsal_entry}\n{}", entry("dorsal", "below", "")),
+            "fin[1].name",
+            "names two fins",
+        ),
+        (entry("side", "45", ""), "fin[0].mount", "not modelled"),
+        (entry("anal", "below", ""), "fin", "no fin above"),
+        (
+            format!("{dorsal_entry}\n{}", entry("anal", "below", "x_m_typo = 1.0")),
+            "fin[1]",
+            "x_m_typo",
+        ),
+    ] {
+        std::fs::write(&path, listed(&entries)).unwrap();
+        let out = dorsal(&["coeffs", "--vehicle", file]);
+        assert_eq!(out.status.code(), Some(2), "{entries}");
+        let err = stderr(&out);
+        assert!(err.contains(field) && err.contains(why), "{field} / {why}: {err}");
+        assert!(!err.contains("ventral_fin") && !err.contains("dorsal_fin."), "{err}");
+    }
+    // A number out of range in an entry is named by the entry, not by the table it becomes.
+    let far = format!(
+        "{dorsal_entry}\n{}",
+        entry("anal", "below", "").replace("x_m = 0.15", "x_m = 5.0")
+    );
+    std::fs::write(&path, listed(&far)).unwrap();
+    let err = stderr(&dorsal(&["coeffs", "--vehicle", file]));
+    assert!(err.contains("fin[1].x_m"), "{err}");
+    // Both forms at once are refused.
+    let both = listed(&dorsal_entry).replace("[[fin]]", "[dorsal_fin]\ndeployed = false\n\n[[fin]]");
+    assert!(Vehicle::from_toml_str(&both)
+        .unwrap_err()
+        .to_string()
+        .contains("not both"));
+}

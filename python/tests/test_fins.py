@@ -110,3 +110,22 @@ def test_a_sweep_takes_the_planform_keywords_as_axes_as_the_cli():
         with pytest.raises(dorsal.ParameterError) as e:
             dorsal.sweep(15, **bad)
         assert e.value.field == next(iter(bad)), str(e.value)
+
+
+def test_a_vehicle_file_with_a_fin_list_is_the_pair(tmp_path):
+    preset = dorsal.Vehicle().to_toml()
+    start = preset.index("[dorsal_fin]")
+    end = preset.index("\n[", start + 1)
+    fin = ("deployed = true\narea_m2 = 0.0062\nx_m = 0.15\nangle_deg = 0.0\nspan_m = 0.0943\nlift_slope_a0 = 0.9\n"
+           "crossflow_cd = 0.56\ncd0 = 0.02\n")
+    listed = (preset[:start] + '[[fin]]\nname = "dorsal"\nmount = "above"\n' + fin
+              + '\n[[fin]]\nname = "anal"\nmount = "below"\nlinked_to = "dorsal"\n' + fin + preset[end:])
+    path = tmp_path / "pair.toml"
+    path.write_text(listed)
+    mine = dorsal.turn(15, dof=6, vehicle=dorsal.Vehicle(path))
+    theirs = dorsal.turn(15, dof=6, vehicle=dorsal.Vehicle().with_fin(x=0.15).with_ventral(linked=True))
+    assert mine.metrics["roll_deg"] == theirs.metrics["roll_deg"]
+    path.write_text(listed.replace('linked_to = "dorsal"', 'linked_to = "caudal"'))
+    with pytest.raises(dorsal.VehicleError) as e:
+        dorsal.Vehicle(path)
+    assert "fin[1].linked_to" in str(e.value)

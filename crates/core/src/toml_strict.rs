@@ -18,6 +18,15 @@ pub fn from_str<T: DeserializeOwned>(text: &str) -> Result<T, String> {
     T::deserialize(strict).map_err(|e| e.to_string().trim_end().to_string())
 }
 
+/// Reads a parsed table as a `T`, as strictly as [`from_str`] (the errors name fields, not lines).
+pub fn from_table<T: DeserializeOwned>(table: toml::Table) -> Result<T, String> {
+    let strict = Strict {
+        inner: toml::Value::Table(table),
+        path: Rc::default(),
+    };
+    T::deserialize(strict).map_err(|e| e.to_string().trim_end().to_string())
+}
+
 /// The path of the value being read: keys, and `[i]` for the elements of an array.
 type Path = Rc<RefCell<Vec<String>>>;
 

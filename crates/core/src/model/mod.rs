@@ -7,6 +7,7 @@ pub(crate) mod coefficients;
 pub(crate) mod consistency;
 pub mod conventions;
 pub(crate) mod fin;
+pub(crate) mod fin_list;
 pub mod forces;
 pub mod hull;
 pub mod inputs;

@@ -10,12 +10,31 @@ use super::vehicle::{
 };
 
 impl Vehicle {
-    /// Parses and validates a vehicle from TOML text.
+    /// Parses and validates a vehicle from TOML text. Its erectable fins are `[dorsal_fin]` and `[ventral_fin]`
+    /// tables or a `[[fin]]` list ([`super::fin_list`]), whose errors name its entries.
     pub fn from_toml_str(text: &str) -> Result<Self, VehicleError> {
-        let vehicle: Vehicle = crate::toml_strict::from_str(text).map_err(VehicleError::Parse)?;
-        vehicle.validate()?;
-        super::consistency::check(&vehicle)?;
-        Ok(vehicle)
+        // A `[[fin]]` section or a `fin = […]` key (the other files are read as they always were).
+        let has_list = text.lines().any(|l| {
+            let l = l.trim_start();
+            l.starts_with("[[fin]]")
+                || l.strip_prefix("fin")
+                    .is_some_and(|rest| rest.trim_start().starts_with('='))
+        });
+        if !has_list {
+            let vehicle: Vehicle = crate::toml_strict::from_str(text).map_err(VehicleError::Parse)?;
+            vehicle.validate()?;
+            super::consistency::check(&vehicle)?;
+            return Ok(vehicle);
+        }
+        let table: toml::Table = toml::from_str(text).map_err(|e| VehicleError::Parse(e.to_string()))?;
+        let (table, names) = super::fin_list::into_tables(table)?;
+        let checked = || -> Result<Vehicle, VehicleError> {
+            let vehicle: Vehicle = crate::toml_strict::from_table(table).map_err(VehicleError::Parse)?;
+            vehicle.validate()?;
+            super::consistency::check(&vehicle)?;
+            Ok(vehicle)
+        };
+        checked().map_err(|e| names.rename(e))
     }
 
     /// A preset vehicle by name.
