@@ -331,6 +331,15 @@ fn sweep_work_is_bounded_before_it_starts() {
             vec!["sweep", "--rudder", "10", "--switch", "5:20:5"],
             "--switch 5:20:5: not a parameter of --maneuver turn",
         ),
+        // A single value of another maneuver's parameter is refused as a range is (it used to be ignored).
+        (
+            vec!["sweep", "--maneuver", "survey", "--rudder", "0", "--duration", "100"],
+            "--duration 100: not a parameter of --maneuver survey",
+        ),
+        (
+            vec!["sweep", "--rudder", "10", "--spacing", "30"],
+            "--spacing 30: not a parameter of --maneuver turn",
+        ),
         (
             vec![
                 "sweep",
@@ -350,6 +359,31 @@ fn sweep_work_is_bounded_before_it_starts() {
         assert!(stderr(&o).contains(needle), "{args:?}: {}", stderr(&o));
         assert!(o.stdout.is_empty(), "{args:?}: nothing written before the check");
     }
+}
+
+#[test]
+fn a_pullout_sweep_checks_its_turn_and_after_sum_with_the_after_given() {
+    // `dorsal pullout --turn-duration 7190 --after 10` runs (7200 s): so does its sweep, not checked at the default
+    // 60 s after.
+    let args = [
+        "--rudder",
+        "10",
+        "--turn-duration",
+        "7190",
+        "--after",
+        "10",
+        "--sample-rate",
+        "0.1",
+    ];
+    let o = dorsal(&[&["sweep", "--maneuver", "pullout", "--count"], &args[..]].concat());
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(String::from_utf8_lossy(&o.stdout).trim(), "1");
+    // A point beyond 7200 s is still refused, naming the sum.
+    let mut longer = args.to_vec();
+    longer[5] = "10:20:10";
+    let o = dorsal(&[&["sweep", "--maneuver", "pullout", "--count"], &longer[..]].concat());
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--turn-duration + --after 7210"), "{}", stderr(&o));
 }
 
 #[test]
@@ -409,11 +443,10 @@ fn every_maneuver_parameter_is_a_sweep_axis_and_a_zigzag_is_estimated_by_its_own
         "1000",
     ]);
     assert_eq!(fast.len(), 3);
-    // Another maneuver's single value is ignored, as before the parameters were axes.
-    assert_eq!(
-        rows(&["sweep", "--rudder", "10", "--switch", "20", "--sample-rate", "1"]).len(),
-        2
-    );
+    // Another maneuver's single value is refused, as its range is (issue 32: it used to be ignored).
+    let other = dorsal(&["sweep", "--rudder", "10", "--switch", "20", "--sample-rate", "1"]);
+    assert_eq!(other.status.code(), Some(2));
+    assert!(stderr(&other).contains("--switch 20: not a parameter of --maneuver turn"));
     let o = dorsal(&["sweep", "--maneuver", "zigzag", "--rudder", "10", "--switches", "2.5"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(

@@ -223,3 +223,97 @@ fn a_survey_sweep_runs_each_spacing_in_each_current_and_says_which() {
         assert!(stderr(&o).contains("--current"), "{bad}: {}", stderr(&o));
     }
 }
+
+/// The survey's `--json` at `rate` Hz with `extra` flags.
+fn survey_json(rate: &str, extra: &[&str]) -> serde_json::Value {
+    let o = dorsal(&[&["survey", "--sample-rate", rate, "--json"], extra].concat());
+    assert!(o.status.success(), "{}", stderr(&o));
+    serde_json::from_slice(&o.stdout).unwrap()
+}
+
+#[test]
+fn mission_and_survey_metrics_do_not_depend_on_the_sample_rate_and_list_every_leg() {
+    // The metrics are of the dense output between the located leg switches: the same at 0.01 Hz (one sample per
+    // 100 s) as at 1000 Hz, to rounding (issue 32: 1 leg, 158.8 m and 43 m RMS at 0.01 Hz before).
+    let keys = [
+        "distance_m",
+        "cross_track_rms_m",
+        "energy_j",
+        "survey_time_s",
+        "max_lane_overshoot_m",
+    ];
+    for extra in [
+        &[][..],
+        &["--spacing", "5.0001"][..],
+        &["--current", "0.3@90", "--guidance", "ilos", "--dof", "6"][..],
+    ] {
+        let reference = survey_json("1000", extra);
+        for rate in ["0.01", "0.5", "50"] {
+            let other = survey_json(rate, extra);
+            for key in keys {
+                let (a, b) = (reference[key].as_f64().unwrap(), other[key].as_f64().unwrap());
+                assert!(
+                    (a - b).abs() <= 1e-9 * a.abs().max(1.0),
+                    "{extra:?} {key} at {rate} Hz: {b} vs {a}"
+                );
+            }
+            let (a, b) = (reference["legs"].as_array().unwrap(), other["legs"].as_array().unwrap());
+            assert_eq!(a.len(), b.len(), "{extra:?} at {rate} Hz");
+            for (la, lb) in a.iter().zip(b) {
+                for key in ["time_s", "distance_m", "cross_track_rms_m", "cross_track_max_m"] {
+                    let (x, y) = (la[key].as_f64().unwrap(), lb[key].as_f64().unwrap());
+                    assert!(
+                        (x - y).abs() <= 1e-9 * x.abs().max(1.0),
+                        "{extra:?} leg {la} at {rate} Hz"
+                    );
+                }
+            }
+        }
+    }
+    // Every leg flown, in order, a leg accepted the instant it starts with no time and no distance (5 of 7 before).
+    let close = survey_json("50", &["--spacing", "5.0001"]);
+    let legs = close["legs"].as_array().unwrap();
+    let froms: Vec<u64> = legs.iter().map(|l| l["from"].as_u64().unwrap()).collect();
+    assert_eq!(froms, (0..7).collect::<Vec<u64>>());
+    assert!(legs
+        .iter()
+        .any(|l| l["time_s"].as_f64().unwrap() == 0.0 && l["distance_m"].as_f64().unwrap() == 0.0));
+    let total: f64 = legs.iter().map(|l| l["time_s"].as_f64().unwrap()).sum();
+    assert!((total - close["survey_time_s"].as_f64().unwrap()).abs() < 1e-9);
+    // In a 1 m/s current, 13 lanes' 13 legs (7 of 13 before).
+    let drifted = survey_json(
+        "50",
+        &["--lanes", "7", "--spacing", "6", "--length", "60", "--current", "1@90"],
+    );
+    assert_eq!(drifted["legs"].as_array().unwrap().len(), 13, "{drifted}");
+    // A 3-DOF mission has no depth metric at all (not a null).
+    assert!(legs.iter().all(|l| l.get("depth_error_rms_m").is_none()));
+}
+
+#[test]
+fn the_los_against_alos_scenario_reports_the_same_cross_track_at_any_sample_rate() {
+    let (_, text) = dorsal::maneuvers::scenario::SHIPPED
+        .iter()
+        .find(|(name, _)| *name == "los-vs-alos-in-a-cross-current.toml")
+        .unwrap();
+    let scenario = dorsal::maneuvers::scenario::Scenario::from_toml_str(text).unwrap();
+    let simulator = Simulator::new(Vehicle::default_remus()).unwrap();
+    let report = |rate: f64| {
+        let maneuver = Maneuver {
+            sample_rate_hz: rate,
+            ..scenario.maneuver.clone()
+        };
+        dorsal::maneuvers::mission::MissionReport::of(&simulator.run(&maneuver).unwrap()).unwrap()
+    };
+    let reference = report(1000.0);
+    for rate in [0.05, 20.0] {
+        let other = report(rate);
+        assert_eq!(other.legs.len(), reference.legs.len());
+        for (a, b) in reference.legs.iter().zip(&other.legs) {
+            assert!(
+                (a.cross_track_max_m - b.cross_track_max_m).abs() < 1e-9,
+                "{rate} Hz: {b:?} vs {a:?}"
+            );
+        }
+    }
+}

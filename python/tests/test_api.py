@@ -183,6 +183,7 @@ def test_a_sweep_is_the_clis_csv_and_its_shards_add_up_to_it():
         (lambda: dorsal.run({"name": "x", "dof": 3, "duration_s": 10.0, "warp": 1}), "warp"),
         (lambda: dorsal.run(42), "maneuver"),
         (lambda: dorsal.sweep(rudder=10, fin_x=0.1), "fin_x"),
+        (lambda: dorsal.sweep(rudder=10, spacing=30), "spacing"),
         (lambda: dorsal.turn(10, fin_x=0.1), "fin_x"),
         (lambda: dorsal.zigzag(dof="six"), "dof"),
         (lambda: dorsal.Vehicle("remus-9000"), "remus-9000"),

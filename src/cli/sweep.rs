@@ -107,18 +107,17 @@ pub fn parse_range(flag: &str, text: &str) -> Result<Vec<f64>> {
 /// `--switch`, … each a range (`START:STOP:STEP` or a list) defaulting to the parameter's default.
 #[derive(Debug, Clone, Default)]
 pub struct SweptParameterFlags {
-    /// Each parameter with the text given (or its default), in the catalogue's order.
+    /// Each parameter given on the command line, with its text, in the catalogue's order.
     pub given: Vec<(SweptParameter, String)>,
 }
 
 impl clap::FromArgMatches for SweptParameterFlags {
     fn from_arg_matches(matches: &clap::ArgMatches) -> Result<Self, clap::Error> {
+        // Only the flags given: one the maneuver does not have is refused; one not given is the maneuver's own.
         let given = swept_parameters()
             .into_iter()
-            .map(|s| {
-                let text = matches.get_one::<String>(s.parameter.keyword).cloned();
-                (s, text.unwrap_or_else(|| short_number(s.default)))
-            })
+            .filter(|s| matches.value_source(s.parameter.keyword) == Some(clap::parser::ValueSource::CommandLine))
+            .filter_map(|s| Some((s, matches.get_one::<String>(s.parameter.keyword)?.clone())))
             .collect();
         Ok(Self { given })
     }
@@ -249,25 +248,25 @@ fn parameter_flags(args: &SweepArgs) -> Vec<(String, &'static str, &str)> {
 }
 
 /// The flag that sets a field (`rudder_deg` is `--rudder`; a sum of fields is the sum of their flags).
-fn flag_of(args: &SweepArgs, field: &str) -> String {
+fn flag_of(field: &str) -> String {
     field
         .split(" + ")
         .map(|f| match f {
             "rudder_deg" => "--rudder".to_string(),
             "rudder_area_ratio" | "dorsal_area_ratio" => flag_of_keyword(f),
             _ if FIN_AXES.iter().any(|(name, _)| *name == f) => flag_of_keyword(f),
-            _ => parameter_flags(args)
+            _ => swept_parameters()
                 .iter()
-                .find(|(_, name, _)| *name == f)
-                .map_or_else(|| f.to_string(), |(flag, _, _)| flag.clone()),
+                .find(|s| s.parameter.field == f)
+                .map_or_else(|| f.to_string(), |s| flag_of_keyword(s.parameter.keyword)),
         })
         .collect::<Vec<_>>()
         .join(" + ")
 }
 
 /// A parameter error named by its flag.
-fn parameter_error(args: &SweepArgs, e: ParameterError) -> anyhow::Error {
-    anyhow::anyhow!("{} {}: {}", flag_of(args, e.field), e.value, e.reason)
+fn parameter_error(e: ParameterError) -> anyhow::Error {
+    anyhow::anyhow!("{} {}: {}", flag_of(e.field), e.value, e.reason)
 }
 
 /// The swept maneuver with the sweep's DOF and sample rate.
@@ -278,8 +277,8 @@ fn base_standard(args: &SweepArgs) -> Standard {
 }
 
 /// The flags that set the length of the swept maneuver's runs.
-fn duration_flag(args: &SweepArgs, base: &Standard) -> String {
-    flag_of(args, &base.swept().join(" + "))
+fn duration_flag(base: &Standard) -> String {
+    flag_of(&base.swept().join(" + "))
 }
 
 /// The currents of `--current SPEED@DIR`, either a range (checked as currents by the sweep's plan).
@@ -335,9 +334,9 @@ fn axes_of(args: &SweepArgs) -> Result<SweepAxes> {
 
 /// A refused sweep in the command line's words: each field named by its flag.
 fn input_error(args: &SweepArgs, standard: &Standard, e: SweepInputError) -> anyhow::Error {
-    let length_flag = duration_flag(args, standard);
+    let length_flag = duration_flag(standard);
     match e {
-        SweepInputError::Parameter(e) => parameter_error(args, e),
+        SweepInputError::Parameter(e) => parameter_error(e),
         SweepInputError::NotSwept { field, .. } => {
             let (flag, _, given) = parameter_flags(args)
                 .into_iter()

@@ -32,7 +32,7 @@ use program::Maneuver;
 pub use autopilot::Gains;
 pub use dynamics::EXTRA_STATES;
 pub use error::RunError;
-pub use result::{track_of, EndedBy, FiredEvent, RunResult, TrackPoint};
+pub use result::{track_of, EndedBy, FiredEvent, LegSpan, RunResult, TrackPoint};
 pub use sample::{RunSample, Setpoints, SAMPLE_BYTES};
 pub(crate) use state::RunState;
 pub use trajectory::Trajectory;

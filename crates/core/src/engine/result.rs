@@ -39,6 +39,17 @@ pub struct TrackPoint {
     pub errors: LegErrors,
 }
 
+/// One leg of a mission as flown ([`RunResult::leg_spans`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LegSpan {
+    /// The leg (0-based: from waypoint `leg` to `leg + 1`).
+    pub leg: usize,
+    /// When it started (s).
+    pub start_s: f64,
+    /// When it ended: the next leg's start, or the run's end (s).
+    pub end_s: f64,
+}
+
 /// A program step that fired.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FiredEvent {
@@ -137,6 +148,42 @@ impl RunResult {
         } else {
             d
         }
+    }
+
+    /// The legs of its mission flown, in order, each with the times it started and ended, located on the dense
+    /// output by the engine's switching rule (a leg ends when the along-track distance left falls to the acceptance
+    /// radius; a leg accepted the instant it starts is flown for no time); `None` for a run without waypoints.
+    pub fn leg_spans(&self) -> Option<Vec<LegSpan>> {
+        let (waypoints, guidance) = self.maneuver.mission()?;
+        let last = waypoints.len().saturating_sub(2);
+        let end = self.end_time_s;
+        let mut spans = Vec::new();
+        let mut start = 0.0;
+        for leg in 0..=last {
+            let gap = |s: &State| {
+                let (from, to) = (&waypoints[leg], &waypoints[leg + 1]);
+                super::guidance::leg_errors(from, to, s.position_m.x, s.position_m.y).remaining_m
+                    - guidance.acceptance_radius_m
+            };
+            let switch = if leg == last {
+                None
+            } else if gap(&self.trajectory.state_at(start)) <= 0.0 {
+                Some(start)
+            } else {
+                self.trajectory.first_crossing(start, end, gap)
+            };
+            let end_s = switch.unwrap_or(end);
+            spans.push(LegSpan {
+                leg,
+                start_s: start,
+                end_s,
+            });
+            match switch {
+                Some(t) => start = t,
+                None => break,
+            }
+        }
+        Some(spans)
     }
 
     /// Where each output sample is on its mission's path: its leg (by the engine's switching rule) and the errors

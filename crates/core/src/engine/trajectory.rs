@@ -330,6 +330,49 @@ impl Trajectory {
         self.max_probe(from_s, to_s, g)
     }
 
+    /// ∫ g(t, state) dt over [from_s, to_s] (3-point Gauss–Legendre on each piece), for an integrand that also
+    /// depends on time (a control held between output samples).
+    pub fn integral(&self, from_s: f64, to_s: f64, g: impl Fn(f64, &State) -> f64) -> f64 {
+        const NODES: [(f64, f64); 3] = [
+            (-0.774_596_669_241_483_4, 5.0 / 9.0),
+            (0.0, 8.0 / 9.0),
+            (0.774_596_669_241_483_4, 5.0 / 9.0),
+        ];
+        self.spans(from_s, to_s)
+            .map(|(piece, a, b)| {
+                let (mid, half) = (0.5 * (a + b), 0.5 * (b - a));
+                NODES
+                    .iter()
+                    .map(|&(x, w)| {
+                        let t = mid + half * x;
+                        w * g(t, &Self::eval(piece, t))
+                    })
+                    .sum::<f64>()
+                    * half
+            })
+            .sum()
+    }
+
+    /// The horizontal distance travelled over [from_s, to_s] (m): the length of the dense output's path, each
+    /// piece (an accepted step) as 16 chords.
+    pub fn path_length_m(&self, from_s: f64, to_s: f64) -> f64 {
+        const CHORDS: usize = 16;
+        self.spans(from_s, to_s)
+            .map(|(piece, a, b)| {
+                let at = |k: usize| {
+                    let t = a + (b - a) * k as f64 / CHORDS as f64;
+                    (Self::eval_component(piece, t, 0), Self::eval_component(piece, t, 1))
+                };
+                (1..=CHORDS)
+                    .map(|k| {
+                        let ((x0, y0), (x1, y1)) = (at(k - 1), at(k));
+                        (x1 - x0).hypot(y1 - y0)
+                    })
+                    .sum::<f64>()
+            })
+            .sum()
+    }
+
     /// The horizontal position (x, y) on the regular grid of [`Self::grid`] (the same numbers), walking the pieces
     /// in order and evaluating only those two components.
     pub fn positions_on_grid(&self, from_s: f64, to_s: f64, interval_s: f64) -> Vec<(f64, f64)> {

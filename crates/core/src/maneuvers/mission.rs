@@ -1,15 +1,18 @@
 //! A mission's metrics (reference `currents-guidance.md` §4): per leg its time, distance over ground and
 //! cross-track error; for the whole mission whether it reached its last waypoint, its survey time, distance and
-//! propulsive energy E = ∫ X_prop·u_r dt with the share spent against the dorsal fin's drag. The leg of each output
-//! sample is found by the engine's own switching rule ([`crate::engine::RunResult::track`]); the statistics
-//! are over the output samples.
+//! propulsive energy E = ∫ X_prop·u_r dt with the share spent against the dorsal fin's drag. The leg switches are located on the dense output by the engine's own switching rule
+//! ([`crate::engine::RunResult::leg_spans`]), and every statistic is of the dense output between them (time
+//! averages, the path's length, Gauss–Legendre integrals), so that none depends on the output's sample rate.
 
 use serde::Serialize;
 
 use super::standard::MetricRow;
 use super::summary::{live_value, row};
-use crate::engine::{EndedBy, RunResult, TrackPoint};
+use crate::engine::guidance::{leg_errors, leg_thrust_fractions};
+use crate::engine::{EndedBy, LegSpan, RunResult};
+use crate::model::forces::Controls;
 use crate::model::forces::Family;
+use crate::model::motion::{Dof, State};
 use crate::simulator::Run;
 
 /// One leg's metrics.
@@ -29,7 +32,8 @@ pub struct LegReport {
     pub cross_track_max_m: f64,
     /// Cross-track error at the leg's end (m, positive to starboard).
     pub cross_track_final_m: f64,
-    /// RMS depth error from the depth setpoint (m, 6-DOF with the depth autopilot), else null.
+    /// RMS depth error from the depth setpoint (m): 6-DOF with the depth autopilot only (absent otherwise).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub depth_error_rms_m: Option<f64>,
 }
 
@@ -66,75 +70,82 @@ impl MissionReport {
         }
     }
 
-    /// The report of a mission's run; `None` for a run without waypoints.
+    /// The report of a mission's run; `None` for a run without waypoints. Every number is of the dense output
+    /// between the located leg switches ([`RunResult::leg_spans`]), so none depends on the output's sample rate.
     pub fn of(run: &Run) -> Option<Self> {
         let result = run.result();
-        let track = result.track()?;
-        let samples = &result.samples;
-        // The propulsive power and the power against the fin's drag at each sample (W), each evaluated once.
-        let powers: Vec<(f64, f64)> = (0..samples.len())
-            .map(|i| {
-                let f = run.forces_at_sample(i);
-                let u = samples[i].state.velocity_m_s.x;
-                (
-                    f.get(Family::Propulsion)[0] * u,
-                    (-f.get(Family::DorsalFin)[0]).max(0.0) * u,
-                )
-            })
-            .collect();
-        let mut legs: Vec<LegReport> = Vec::new();
-        let (mut energy, mut fin_energy, mut distance, mut square_sum) = (0.0, 0.0, 0.0, 0.0);
-        let mut start = 0;
-        for i in 0..samples.len() {
-            square_sum += track[i].errors.cross_m.powi(2);
-            if i > 0 {
-                let dt = samples[i].time_s - samples[i - 1].time_s;
-                let (pa, pb) = (powers[i - 1], powers[i]);
-                energy += 0.5 * (pa.0 + pb.0) * dt;
-                fin_energy += 0.5 * (pa.1 + pb.1) * dt;
-                distance += (samples[i].state.position_m.xy() - samples[i - 1].state.position_m.xy()).norm();
-            }
-            let leg_ends = i + 1 == samples.len() || track[i + 1].leg != track[i].leg;
-            if leg_ends {
-                legs.push(leg_report(run, &track, start, i));
-                start = i;
-            }
+        let (waypoints, _) = result.maneuver.mission()?;
+        let spans = result.leg_spans()?;
+        let legs: Vec<LegReport> = spans.iter().map(|span| leg_report(result, span)).collect();
+        let total_s: f64 = legs.iter().map(|l| l.time_s).sum();
+        let cross_track_rms_m = if total_s > 0.0 {
+            (legs.iter().map(|l| l.cross_track_rms_m.powi(2) * l.time_s).sum::<f64>() / total_s).sqrt()
+        } else {
+            legs.first().map_or(0.0, |l| l.cross_track_final_m.abs())
+        };
+        // The propulsive power X_prop·u and the power against the fin's drag max(0, −X_fin)·u (W), the thrust
+        // the leg's (set at each switch), the fin's angle and erection held from the output sample before.
+        let thrust = leg_thrust_fractions(waypoints, run.models().nearest(1.0).vehicle.propulsion.cruise_speed_m_s);
+        let (mut energy, mut fin_energy) = (0.0, 0.0);
+        for span in &spans {
+            let power = |family: Family, t: f64, state: &State| {
+                let sample = result.sample_at(t);
+                let controls = Controls {
+                    thrust_fraction: thrust.get(span.leg).copied().unwrap_or(1.0),
+                    ..sample.actual
+                };
+                let x = run.models().forces(state, &controls, sample.fin_fraction).get(family)[0];
+                let x = if family == Family::Propulsion { x } else { (-x).max(0.0) };
+                x * state.velocity_m_s.x
+            };
+            energy += result
+                .trajectory
+                .integral(span.start_s, span.end_s, |t, s| power(Family::Propulsion, t, s));
+            fin_energy += result
+                .trajectory
+                .integral(span.start_s, span.end_s, |t, s| power(Family::DorsalFin, t, s));
         }
-        let completed = result.ended_by == EndedBy::LastWaypoint;
         Some(Self {
-            completed,
-            legs,
-            cross_track_rms_m: (square_sum / samples.len().max(1) as f64).sqrt(),
+            completed: result.ended_by == EndedBy::LastWaypoint,
+            cross_track_rms_m,
             survey_time_s: result.end_time_s,
-            distance_m: distance,
+            distance_m: legs.iter().map(|l| l.distance_m).sum(),
+            legs,
             energy_j: energy,
             fin_drag_energy_share: if energy > 0.0 { fin_energy / energy } else { 0.0 },
         })
     }
 }
 
-/// The metrics of the leg sailed from sample `first` to sample `last` (the samples on it, the switch between).
-fn leg_report(run: &Run, track: &[TrackPoint], first: usize, last: usize) -> LegReport {
-    let samples = run.samples();
-    let k = track[last].leg;
-    let on_leg: Vec<usize> = (first..=last).filter(|&i| track[i].leg == k).collect();
-    let cross: Vec<f64> = on_leg.iter().map(|&i| track[i].errors.cross_m).collect();
-    let depth_errors: Vec<f64> = on_leg
+/// The metrics of one leg flown, on the dense output over its span: the time, the distance over ground, the
+/// cross-track error's time RMS, largest magnitude and final value, and the depth error's time RMS from the leg's
+/// depth setpoint in 6-DOF (its waypoint's depth, else the depth held before).
+fn leg_report(result: &RunResult, span: &LegSpan) -> LegReport {
+    let (waypoints, _) = result.maneuver.mission().expect("a mission's leg");
+    let (from, to) = (&waypoints[span.leg], &waypoints[span.leg + 1]);
+    let cross = |s: &State| leg_errors(from, to, s.position_m.x, s.position_m.y).cross_m;
+    let trajectory = &result.trajectory;
+    let (a, b) = (span.start_s, span.end_s);
+    let at_end = cross(&trajectory.state_at(b));
+    let depth_setpoint = waypoints[..=span.leg + 1]
         .iter()
-        .filter_map(|&i| samples[i].setpoints.depth_m.map(|d| samples[i].state.position_m.z - d))
-        .collect();
-    let rms = |v: &[f64]| (v.iter().map(|x| x * x).sum::<f64>() / v.len().max(1) as f64).sqrt();
+        .rev()
+        .find_map(|w| w.depth_m)
+        .or(result.samples.first().and_then(|s| s.setpoints.depth_m));
+    let six_dof = result.maneuver.dof() == Dof::Six;
     LegReport {
-        from: k,
-        to: k + 1,
-        time_s: samples[last].time_s - samples[first].time_s,
-        distance_m: (first + 1..=last)
-            .map(|i| (samples[i].state.position_m.xy() - samples[i - 1].state.position_m.xy()).norm())
-            .sum(),
-        cross_track_rms_m: rms(&cross),
-        cross_track_max_m: cross.iter().fold(0.0, |m: f64, c| m.max(c.abs())),
-        cross_track_final_m: cross.last().copied().unwrap_or(0.0),
-        depth_error_rms_m: (!depth_errors.is_empty()).then(|| rms(&depth_errors)),
+        from: span.leg,
+        to: span.leg + 1,
+        time_s: b - a,
+        distance_m: trajectory.path_length_m(a, b),
+        cross_track_rms_m: trajectory.mean(a, b, |s| cross(s).powi(2)).sqrt(),
+        cross_track_max_m: trajectory
+            .max(a, b, |s| cross(s).abs())
+            .map_or(at_end.abs(), |(_, m)| m),
+        cross_track_final_m: at_end,
+        depth_error_rms_m: depth_setpoint
+            .filter(|_| six_dof)
+            .map(|d| trajectory.mean(a, b, |s| (s.position_m.z - d).powi(2)).sqrt()),
     }
 }
 

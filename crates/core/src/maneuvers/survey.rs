@@ -14,11 +14,11 @@ use super::standard::{
     unknown_parameter, FinGiven, LabControls, LabelledRun, MetricRow, Scalar, Slider, StandardManeuver, Studied, Swept,
 };
 use super::summary::{live_value, row, Summary};
-use crate::engine::guidance::{Guidance, Law, Waypoint};
+use crate::engine::guidance::{leg_errors, Guidance, Law, Waypoint};
 use crate::engine::limits::MAX_DURATION_S;
 use crate::engine::program::{FinCommand, Maneuver, Step, Trigger, VehicleChoice};
-use crate::engine::{RunResult, TrackPoint};
-use crate::model::motion::Dof;
+use crate::engine::RunResult;
+use crate::model::motion::{Dof, State};
 use crate::model::vehicle::{short_number, Vehicle};
 
 /// A survey to run. In a maneuver file's `[standard]` table: `lanes`, `spacing_m`, `length_m`, `heading_deg`,
@@ -230,28 +230,31 @@ impl SurveyReport {
 }
 
 /// The overshoot into each lane after the first (legs 2, 4, …): how far the vehicle goes past the lane's line, to
-/// the side away from the turn it came from, while less than 30 % along the lane (m; 0 when it never crosses).
+/// the side away from the turn it came from (the side it was on as the lane began), while less than 30 % along the
+/// lane (m; 0 when it never crosses), on the dense output over the lane's located span.
 fn lane_overshoots(result: &RunResult) -> Vec<f64> {
-    let (Some((waypoints, _)), Some(track)) = (result.maneuver.mission(), result.track()) else {
+    let (Some((waypoints, _)), Some(spans)) = (result.maneuver.mission(), result.leg_spans()) else {
         return Vec::new();
     };
-    // (leg, the side it came from, the overshoot so far)
-    let mut out: Vec<(usize, f64, f64)> = Vec::new();
-    for &TrackPoint { leg: k, errors: e } in &track {
-        if k == 0 || k % 2 == 1 {
-            continue;
-        }
-        let (from, to) = (&waypoints[k], &waypoints[k + 1]);
-        let length = (to.x_m - from.x_m).hypot(to.y_m - from.y_m);
-        if e.along_m > OVERSHOOT_PART * length {
-            continue;
-        }
-        match out.last_mut() {
-            Some((leg, side, m)) if *leg == k => *m = m.max(-*side * e.cross_m),
-            _ => out.push((k, e.cross_m.signum(), 0.0)),
-        }
-    }
-    out.into_iter().map(|(_, _, m)| m).collect()
+    let trajectory = &result.trajectory;
+    spans
+        .iter()
+        .filter(|span| span.leg > 0 && span.leg % 2 == 0)
+        .map(|span| {
+            let (from, to) = (&waypoints[span.leg], &waypoints[span.leg + 1]);
+            let errors = |s: &State| leg_errors(from, to, s.position_m.x, s.position_m.y);
+            let length = (to.x_m - from.x_m).hypot(to.y_m - from.y_m);
+            let side = errors(&trajectory.state_at(span.start_s)).cross_m.signum();
+            let early_end = trajectory
+                .first_crossing(span.start_s, span.end_s, |s| {
+                    errors(s).along_m - OVERSHOOT_PART * length
+                })
+                .unwrap_or(span.end_s);
+            trajectory
+                .max(span.start_s, early_end, |s| -side * errors(s).cross_m)
+                .map_or(0.0, |(_, m)| m.max(0.0))
+        })
+        .collect()
 }
 
 impl StandardManeuver for SurveySpec {

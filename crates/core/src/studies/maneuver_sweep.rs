@@ -49,7 +49,7 @@ pub enum SweepInputError {
     /// A value of an axis or a point's maneuver parameter is out of range.
     #[error(transparent)]
     Parameter(#[from] ParameterError),
-    /// A range of a parameter that the swept maneuver does not have.
+    /// A value (or range) of a parameter that the swept maneuver does not have.
     #[error("{field}: not a parameter of the maneuver {maneuver}")]
     NotSwept {
         /// The field (`switch_deg`).
@@ -192,30 +192,32 @@ fn event_ended(standard: &Standard) -> bool {
 /// The swept maneuver's own parameter axes among `given` (any of the catalogue's swept fields), each value checked
 /// against the maneuver, in the maneuver's own order; a swept parameter not given is a single value, the
 /// maneuver's own (so that the rows always name every swept parameter). A parameter the maneuver does not have is
-/// refused as a range and left out as a single value.
+/// refused, a single value as a range.
 pub fn parameter_axes(
     standard: &Standard,
     vehicle: &Vehicle,
     given: Vec<ParameterAxis>,
 ) -> Result<Vec<ParameterAxis>, SweepInputError> {
-    let mut axes = Vec::new();
-    for axis in given {
-        if !standard.swept().contains(&axis.field) {
-            if axis.values.len() > 1 {
-                return Err(SweepInputError::NotSwept {
-                    field: axis.field,
-                    maneuver: standard.key(),
-                });
-            }
-            continue;
-        }
+    if let Some(axis) = given.iter().find(|a| !standard.swept().contains(&a.field)) {
+        return Err(SweepInputError::NotSwept {
+            field: axis.field,
+            maneuver: standard.key(),
+        });
+    }
+    // Each value is checked with the other axes at their smallest (a sum of parameters, the pull-out's turn and
+    // after, is refused only where no point can hold it; each point is checked again as it is planned).
+    let mut smallest = standard.clone();
+    for axis in &given {
+        smallest.set_parameter(axis.field, axis.values.iter().copied().fold(f64::INFINITY, f64::min))?;
+    }
+    for axis in &given {
         for &v in &axis.values {
-            let mut probe = standard.clone();
+            let mut probe = smallest.clone();
             probe.set_parameter(axis.field, v)?;
             probe.check(vehicle)?;
         }
-        axes.push(axis);
     }
+    let mut axes = given;
     for &field in standard.swept() {
         if !axes.iter().any(|a| a.field == field) {
             let value = standard.parameter(field).expect("a swept parameter has a value");
@@ -756,27 +758,26 @@ mod tests {
     }
 
     #[test]
-    fn a_range_of_another_maneuvers_parameter_is_refused_and_a_single_value_left_out() {
+    fn another_maneuvers_parameter_is_refused_a_single_value_as_a_range_and_the_rest_default() {
         let turn = Standard::default_of("turn").unwrap();
         let axis = |values: Vec<f64>| ParameterAxis {
             field: "switch_deg",
             values,
         };
-        assert_eq!(
-            parameter_axes(&turn, &vehicle(), vec![axis(vec![10.0, 20.0])]),
-            Err(SweepInputError::NotSwept {
-                field: "switch_deg",
-                maneuver: "turn"
-            })
-        );
+        for values in [vec![10.0, 20.0], vec![10.0]] {
+            assert_eq!(
+                parameter_axes(&turn, &vehicle(), vec![axis(values)]),
+                Err(SweepInputError::NotSwept {
+                    field: "switch_deg",
+                    maneuver: "turn"
+                })
+            );
+        }
         let duration = ParameterAxis {
             field: "duration_s",
             values: vec![turn.parameter("duration_s").unwrap()],
         };
-        assert_eq!(
-            parameter_axes(&turn, &vehicle(), vec![axis(vec![10.0])]),
-            Ok(vec![duration])
-        );
+        assert_eq!(parameter_axes(&turn, &vehicle(), Vec::new()), Ok(vec![duration]));
     }
 
     #[test]
