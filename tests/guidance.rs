@@ -207,6 +207,15 @@ fn a_mission_file_reports_its_legs_and_csv_columns_and_bad_missions_are_named() 
     for (guidance, field) in [
         ("[guidance]\nlaw = \"pursuit\"\n", "law"),
         ("[guidance]\nlookahead_m = 0.0\n", "guidance.lookahead_m"),
+        // A look-ahead far below the vehicle's length circles about the path (issue 32: 1e-9 was accepted).
+        (
+            "[guidance]\nlookahead_m = 1e-9\n",
+            "`guidance.lookahead_m`: 1e-9: allowed [1, 1000] m",
+        ),
+        (
+            "[guidance]\nvertical_lookahead_m = 0.5\n",
+            "guidance.vertical_lookahead_m",
+        ),
         (
             "[guidance]\nacceptance_radius_m = -2.0\n",
             "guidance.acceptance_radius_m",
@@ -379,4 +388,33 @@ fn a_waypoints_speed_sets_the_legs_cruise_speed_as_a_vehicle_file_does() {
     let u = last.state.velocity_m_s.x;
     assert!((u - expected).abs() < 2e-3, "{u} m/s vs {expected} m/s");
     assert!(u < 1.0 && u > 0.9, "{u}");
+}
+
+#[test]
+fn a_waypoint_is_reached_in_three_dimensions_within_the_acceptance_cylinder() {
+    // A 6-DOF leg to a waypoint 11 km down ends on the horizontal rule (it "completed" at 75 m before, issue 32):
+    // the leg reports the depth missed and the mission is not completed; a reachable depth completes.
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("deep.toml");
+    let mission = |depth: f64| {
+        format!(
+            "name = \"deep\"\ndof = 6\nduration_s = 400.0\n[initial]\ndepth_m = 20.0\n[[waypoint]]\nx_m = 0.0\n\
+             y_m = 0.0\ndepth_m = 20.0\n[[waypoint]]\nx_m = 150.0\ny_m = 0.0\ndepth_m = {depth}\n"
+        )
+    };
+    for (depth, completed) in [(11_000.0, false), (24.0, true)] {
+        std::fs::write(&file, mission(depth)).unwrap();
+        let out = json(&dorsal(&["run", file.to_str().unwrap(), "--json"]));
+        let m = &out["mission"];
+        assert_eq!(out["ended_by"], "last_waypoint", "{out}");
+        assert_eq!(m["completed"], completed, "{m}");
+        let miss = m["legs"][0]["depth_miss_m"].as_f64().unwrap();
+        assert_eq!(miss.abs() <= 5.0, completed, "{miss}");
+        let text = String::from_utf8(dorsal(&["run", file.to_str().unwrap()]).stdout).unwrap();
+        assert_eq!(
+            text.contains("depth missed by more than the acceptance radius"),
+            !completed,
+            "{text}"
+        );
+    }
 }

@@ -317,3 +317,34 @@ fn the_los_against_alos_scenario_reports_the_same_cross_track_at_any_sample_rate
         }
     }
 }
+
+#[test]
+fn a_survey_too_long_for_a_run_is_refused_before_the_work_naming_what_makes_it_long() {
+    // 50 lanes of 5 km: 167,320 s at 1.5 m/s where a run lasts at most 7200 s (it ran and reported "NOT completed"
+    // before, issue 32).
+    let o = dorsal(&["survey", "--lanes", "50", "--length", "5000", "--json"]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = stderr(&o);
+    assert!(
+        err.contains("--lanes + --length + --spacing 250980 m") && err.contains("7200 s"),
+        "{err}"
+    );
+    assert!(o.stdout.is_empty());
+    // Its sample bound names the survey's time and what sets it, not `--length` alone.
+    let o = dorsal(&["survey", "--lanes", "20", "--length", "500", "--sample-rate", "1000"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("the survey's time (from --lanes, --length and --spacing) × --sample-rate"));
+    // A sweep over a length that makes it too long says so by the flags too.
+    let o = dorsal(&[
+        "sweep",
+        "--maneuver",
+        "survey",
+        "--rudder",
+        "0",
+        "--length",
+        "100,5000",
+        "--count",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--lanes + --length + --spacing"), "{}", stderr(&o));
+}

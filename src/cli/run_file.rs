@@ -122,7 +122,7 @@ fn print_summary(
 fn print_mission(m: &MissionReport) -> Result<()> {
     crate::outln!(
         "  mission: {} in {:.1} s, {:.1} m over ground, cross-track RMS {:.3} m, energy {:.0} J ({:.1} % against the fin's drag)",
-        if m.completed { "completed" } else { "not completed" },
+        m.incomplete_reason().map_or("completed".to_string(), |why| format!("not completed ({why})")),
         m.survey_time_s,
         m.distance_m,
         m.cross_track_rms_m,
@@ -130,8 +130,11 @@ fn print_mission(m: &MissionReport) -> Result<()> {
         100.0 * m.fin_drag_energy_share
     );
     for leg in &m.legs {
+        let depth = leg
+            .depth_miss_m
+            .map_or(String::new(), |d| format!(", depth missed by {d:+.3} m"));
         crate::outln!(
-            "    leg {} → {}: {:.1} s, {:.1} m, cross-track RMS {:.3} m, max {:.3} m, final {:+.3} m",
+            "    leg {} → {}: {:.1} s, {:.1} m, cross-track RMS {:.3} m, max {:.3} m, final {:+.3} m{depth}",
             leg.from,
             leg.to,
             leg.time_s,

@@ -255,10 +255,12 @@ fn flag_of(field: &str) -> String {
             "rudder_deg" => "--rudder".to_string(),
             "rudder_area_ratio" | "dorsal_area_ratio" => flag_of_keyword(f),
             _ if FIN_AXES.iter().any(|(name, _)| *name == f) => flag_of_keyword(f),
-            _ => swept_parameters()
+            // Any of the catalogue's parameters (a survey's `lanes`, which is no axis, named in its path's length).
+            _ => Standard::swept_keys()
                 .iter()
-                .find(|s| s.parameter.field == f)
-                .map_or_else(|| f.to_string(), |s| flag_of_keyword(s.parameter.keyword)),
+                .flat_map(|key| Standard::default_of(key).expect("a key of the catalogue").parameters())
+                .find(|p| p.field == f)
+                .map_or_else(|| f.to_string(), |p| flag_of_keyword(p.keyword)),
         })
         .collect::<Vec<_>>()
         .join(" + ")

@@ -59,6 +59,12 @@ pub enum Law {
     Alos,
 }
 
+/// The shortest look-ahead Δ (and Δ_v) a mission accepts (m): three quarters of the REMUS 100's 1.33 m hull. LOS
+/// steers toward a point Δ along the path; with Δ far below the vehicle's length (and its turning radius, about
+/// 3 m at full rudder) the commanded heading swings through ±90° with every centimetre of cross-track error and
+/// the vehicle circles about the path instead of following it (issue 32: `lookahead_m = 1e-9` circled).
+pub const MIN_LOOKAHEAD_M: f64 = 1.0;
+
 /// A mission's guidance (`[guidance]`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -279,12 +285,25 @@ impl Guidance {
             }
             Ok(())
         };
-        positive("guidance.lookahead_m", self.lookahead_m, 1000.0)?;
+        for (field, delta) in [
+            ("guidance.lookahead_m", self.lookahead_m),
+            ("guidance.vertical_lookahead_m", self.vertical_lookahead_m),
+        ] {
+            if !(delta.is_finite() && (MIN_LOOKAHEAD_M..=1000.0).contains(&delta)) {
+                return Err(bad(
+                    field,
+                    format!(
+                        "{}: allowed [{MIN_LOOKAHEAD_M}, 1000] m (a look-ahead shorter than about the vehicle's length \
+                         steers it in circles about the path)",
+                        exact_number(delta)
+                    ),
+                ));
+            }
+        }
         positive("guidance.acceptance_radius_m", self.acceptance_radius_m, 1000.0)?;
         positive("guidance.ilos_kappa", self.ilos_kappa, 100.0)?;
         positive("guidance.alos_gamma", self.alos_gamma, 10.0)?;
         positive("guidance.alos_max_crab_deg", self.alos_max_crab_deg, 90.0)?;
-        positive("guidance.vertical_lookahead_m", self.vertical_lookahead_m, 1000.0)?;
         positive("guidance.alos_pitch_gamma", self.alos_pitch_gamma, 10.0)?;
         positive(
             "guidance.alos_max_pitch_offset_deg",

@@ -35,13 +35,22 @@ pub struct LegReport {
     /// RMS depth error from the depth setpoint (m): 6-DOF with the depth autopilot only (absent otherwise).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub depth_error_rms_m: Option<f64>,
+    /// How far the leg's end is from its waypoint's depth (m, positive below it): 6-DOF with a waypoint depth only
+    /// (absent otherwise). A waypoint is reached within the acceptance cylinder: the acceptance radius R_a
+    /// horizontally (the switching rule) and R_a of its depth.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub depth_miss_m: Option<f64>,
 }
 
 /// A mission's metrics: the keys of its `--json`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct MissionReport {
-    /// Whether it reached its last waypoint.
+    /// Whether it reached its last waypoint, and every waypoint with a depth (6-DOF) within the acceptance
+    /// radius of that depth (the acceptance cylinder; [`LegReport::depth_miss_m`]).
     pub completed: bool,
+    /// Whether it reached its last waypoint's acceptance circle (the run ended there), whatever the depths.
+    #[serde(skip)]
+    pub reached_last_waypoint: bool,
     /// The legs it sailed, in order.
     pub legs: Vec<LegReport>,
     /// RMS cross-track error over the whole mission (m).
@@ -57,10 +66,20 @@ pub struct MissionReport {
 }
 
 impl MissionReport {
+    /// Why it is not completed, in words (`None` when it is).
+    pub fn incomplete_reason(&self) -> Option<&'static str> {
+        match (self.completed, self.reached_last_waypoint) {
+            (true, _) => None,
+            (false, true) => Some("a waypoint's depth missed by more than the acceptance radius"),
+            (false, false) => Some("the run ended first"),
+        }
+    }
+
     /// The report of a run that had no waypoints: not completed, no legs.
     pub fn empty(result: &crate::engine::RunResult) -> Self {
         Self {
             completed: false,
+            reached_last_waypoint: false,
             legs: Vec::new(),
             cross_track_rms_m: 0.0,
             survey_time_s: result.end_time_s,
@@ -74,7 +93,7 @@ impl MissionReport {
     /// between the located leg switches ([`RunResult::leg_spans`]), so none depends on the output's sample rate.
     pub fn of(run: &Run) -> Option<Self> {
         let result = run.result();
-        let (waypoints, _) = result.maneuver.mission()?;
+        let (waypoints, guidance) = result.maneuver.mission()?;
         let spans = result.leg_spans()?;
         let legs: Vec<LegReport> = spans.iter().map(|span| leg_report(result, span)).collect();
         let total_s: f64 = legs.iter().map(|l| l.time_s).sum();
@@ -105,8 +124,11 @@ impl MissionReport {
                 .trajectory
                 .integral(span.start_s, span.end_s, |t, s| power(Family::DorsalFin, t, s));
         }
+        let radius = guidance.acceptance_radius_m;
+        let depths_reached = legs.iter().all(|l| l.depth_miss_m.is_none_or(|m| m.abs() <= radius));
         Some(Self {
-            completed: result.ended_by == EndedBy::LastWaypoint,
+            completed: result.ended_by == EndedBy::LastWaypoint && depths_reached,
+            reached_last_waypoint: result.ended_by == EndedBy::LastWaypoint,
             cross_track_rms_m,
             survey_time_s: result.end_time_s,
             distance_m: legs.iter().map(|l| l.distance_m).sum(),
@@ -146,6 +168,10 @@ fn leg_report(result: &RunResult, span: &LegSpan) -> LegReport {
         depth_error_rms_m: depth_setpoint
             .filter(|_| six_dof)
             .map(|d| trajectory.mean(a, b, |s| (s.position_m.z - d).powi(2)).sqrt()),
+        depth_miss_m: to
+            .depth_m
+            .filter(|_| six_dof)
+            .map(|d| trajectory.state_at(b).position_m.z - d),
     }
 }
 

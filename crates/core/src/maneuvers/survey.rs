@@ -125,10 +125,14 @@ impl SurveySpec {
             .collect()
     }
 
+    /// The path's length: the lanes and the turns between them (m).
+    fn path_m(&self) -> f64 {
+        self.lanes as f64 * self.length_m + (self.lanes - 1) as f64 * self.spacing_m
+    }
+
     /// The simulated time allowed: twice the path's length at 1 m/s and two minutes, within the bound.
     fn duration_s(&self) -> f64 {
-        let path = self.lanes as f64 * self.length_m + (self.lanes - 1) as f64 * self.spacing_m;
-        (2.0 * path + 120.0).min(MAX_DURATION_S)
+        (2.0 * self.path_m() + 120.0).min(MAX_DURATION_S)
     }
 
     /// The steps of `--fin turns`: at the start of each turn (the odd legs) erect the fin; when the next lane
@@ -334,7 +338,7 @@ impl StandardManeuver for SurveySpec {
         ),
     ];
 
-    const RUN_LENGTH: &'static str = "`length`";
+    const RUN_LENGTH: &'static str = "the survey's time (from `lanes`, `length` and `spacing`)";
 
     fn from_keywords(kw: &mut Keywords, options: &RunOptions) -> Result<Self, ParameterError> {
         let default = Self::default();
@@ -392,7 +396,7 @@ impl StandardManeuver for SurveySpec {
 
     type Metrics = SurveyReport;
 
-    fn check(&self, _vehicle: &Vehicle) -> Result<(), ParameterError> {
+    fn check(&self, vehicle: &Vehicle) -> Result<(), ParameterError> {
         if !(2..=50).contains(&self.lanes) {
             return Err(ParameterError::new("lanes", self.lanes, "allowed 2 to 50"));
         }
@@ -414,6 +418,23 @@ impl StandardManeuver for SurveySpec {
                 "heading_deg",
                 self.heading_deg,
                 "allowed [-360, 360] deg",
+            ));
+        }
+        // A path the vehicle cannot fly within a run's longest time at its cruise speed is refused before the work.
+        let path = self.path_m();
+        let speed = vehicle.propulsion.cruise_speed_m_s;
+        if path / speed > MAX_DURATION_S {
+            return Err(ParameterError::new(
+                "lanes + length_m + spacing_m",
+                format!("{} m", short_number(path)),
+                format!(
+                    "a path of lanes × length + (lanes − 1) × spacing = {} m takes {} s at the cruise speed of {} \
+                     m/s, beyond the {} s a run may last: fewer, shorter or closer lanes",
+                    short_number(path),
+                    short_number(path / speed),
+                    short_number(speed),
+                    short_number(MAX_DURATION_S)
+                ),
             ));
         }
         Ok(())
@@ -438,10 +459,9 @@ impl StandardManeuver for SurveySpec {
         );
         let mut s = Summary::new(vehicle, &what, runs);
         let r = &m.mission;
-        s.line(if r.completed {
-            "completed: reached the last waypoint"
-        } else {
-            "NOT completed: the run ended first"
+        s.line(&match r.incomplete_reason() {
+            None => "completed: reached the last waypoint".to_string(),
+            Some(why) => format!("NOT completed: {why}"),
         });
         s.metric(
             "survey time",
