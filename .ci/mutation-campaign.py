@@ -580,6 +580,16 @@ def fin_and_design_cases():
     for flag in ["--dorsal-span", "--dorsal-tip-chord", "--dorsal-sweep", "--ventral-area", "--ventral-sweep"]:
         for axis in ["0:1:0.5", "1e-300,1e300", "-1:1:1", "nan,1", "0.05:0.06:1e-9", ","]:
             yield f"sweep {flag} {axis}", ["sweep", "--rudder", "10", "--duration", "5", flag, axis]
+    # Issue 32: missions at any sample rate, long surveys, another maneuver's single value in a sweep.
+    for rate in ["1e-9", "0.01", "0.5", "1000", "1000.1"]:
+        yield f"survey --sample-rate {rate}", ["survey", "--sample-rate", rate, "--json"]
+    for flag in ["--lanes", "--length", "--spacing"]:
+        for value in ["50", "5000", "5.0001", "1e300", "-1"]:
+            many = ["--lanes", "50"] if flag != "--lanes" else []
+            yield f"survey {flag}={value}", ["survey", flag, value, *many, "--json"]
+    for maneuver, flag in [("survey", "--duration"), ("turn", "--spacing"), ("zigzag", "--after"),
+                           ("pullout", "--switch")]:
+        yield f"sweep {maneuver} {flag}", ["sweep", "--maneuver", maneuver, "--rudder", "10", flag, "20", "--count"]
     for flag in ["--budget", "--seed", "--rudder"]:
         for value in FLAG_VALUES:
             yield f"design {flag}={value}", ["design", "--minimize", "radius_m", "--vary", "dorsal-x=0:0.4",
