@@ -628,7 +628,7 @@ def stdout_cases(viewer):
         argvs += [sub, sub + ["--json"], sub + ["--print-maneuver"]]
     argvs += [["run", zigzag], ["run", zigzag, "--json"], ["run", scenario], ["run", scenario, "--json"]]
     sweep = ["sweep", "--rudder", "5,10", "--duration", "5", "--sample-rate", "1"]
-    argvs += [sweep, sweep + ["--csv", "-"], sweep + ["--maneuver", "zigzag"]]
+    argvs += [sweep, sweep + ["--csv", "-"], ["sweep", "--rudder", "5,10", "--sample-rate", "1", "--maneuver", "zigzag"]]
     for sub in [["stability"], ["stability", "--speed", "1:2:0.5"], ["sensitivity", "--maneuver", "stability"],
                 ["uncertainty", "--samples", "2", "--maneuver", "stability"]]:
         argvs += [sub, sub + ["--json"], sub + ["--csv", "-"]]
