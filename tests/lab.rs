@@ -733,3 +733,52 @@ fn dragging_the_fins_tip_in_the_side_view_makes_it_taller_and_the_vehicle_follow
     let anal = lab.session.main.vehicle().ventral_fin.as_ref().unwrap();
     assert!(anal.linked && anal.span_m == fin.span_m);
 }
+
+#[cfg(feature = "viewer")]
+#[test]
+fn every_scenario_at_1280_by_720_and_1600_by_900_has_no_text_covered_and_free_body_labels_clear_of_the_arcs() {
+    // Issue 32: the caption covered the stability window's table ("The sign of Yṙ" at 20 s); free-body labels
+    // overlapped each other and the moment arcs.
+    use dorsal::ui::settings::ViewerSettings;
+    use dorsal::viewer::lab::Lab;
+    use dorsal::viewer::paint::layout;
+    for scenario in Scenario::shipped() {
+        for (width, height) in [(1280, 720), (1600, 900)] {
+            let vehicle = Vehicle::default_remus();
+            let settings = ViewerSettings::from_vehicle(&vehicle, 10.0);
+            let mut lab = Lab::new(vehicle, "remus100-trakht2019".into(), settings).unwrap();
+            lab.load_scenario(scenario.clone(), std::path::Path::new("assets/scenarios/x.toml"))
+                .unwrap();
+            lab.session.advance(20.0).unwrap();
+            lab.refresh_metrics();
+            let ctx = egui::Context::default();
+            dorsal::ui::configure(&ctx);
+            let mut laid = layout(&ctx, common::screen(width, height), &mut lab, (width, height));
+            for _ in 0..3 {
+                laid = layout(&ctx, common::screen(width, height), &mut lab, (width, height));
+            }
+            let what = format!("{} at {width}×{height}", scenario.title);
+            let texts = &laid.text_rects;
+            assert!(
+                texts.iter().any(|(_, t)| t.contains(&scenario.title)),
+                "{what}: its caption is shown"
+            );
+            for (i, (a, ta)) in texts.iter().enumerate() {
+                for (b, tb) in &texts[i + 1..] {
+                    let o = a.intersect(*b);
+                    assert!(
+                        !(o.width() > 1.0 && o.height() > 1.0),
+                        "{what}: {ta:?} {a:?} overlaps {tb:?} {b:?}"
+                    );
+                }
+            }
+            let (labels, arcs) = dorsal::ui::label_rects(&ctx);
+            assert!(!labels.is_empty(), "{what}: the free-body numbers are drawn");
+            for (i, a) in labels.iter().enumerate() {
+                for b in labels[i + 1..].iter().chain(&arcs) {
+                    assert!(!a.intersects(*b), "{what}: a free-body label {a:?} covers {b:?}");
+                }
+            }
+        }
+    }
+}

@@ -85,7 +85,9 @@ fn diagram(ui: &mut egui::Ui, settings: &ViewerSettings, view: &LabView, size: e
         if (head - tail).length() > 1.0 {
             painter.arrow(tail, head - tail, egui::Stroke::new(width, color));
         }
-        draw_moment_arc(&painter, tail, layout.arc_rad(f), i, width, color);
+        if let Some(arc) = draw_moment_arc(&painter, tail, layout.arc_rad(f), i, width, color) {
+            labels.avoid(arc);
+        }
         let magnitude = f.force_n[0].hypot(f.force_n[1]);
         if settings.free_body_numbers && (highlight || view.hovered.is_none() && magnitude > 0.5) {
             labels.add(
@@ -168,8 +170,15 @@ fn draw_hull_and_marks(
 }
 
 /// A yaw moment's arc round its point of application `tail` (clockwise on the screen = bow to starboard), `sweep`
-/// (rad) long, the `i`-th family's radius.
-fn draw_moment_arc(painter: &egui::Painter, tail: egui::Pos2, sweep: f32, i: usize, width: f32, color: egui::Color32) {
+/// (rad) long, the `i`-th family's radius; returns the arc's bounding rectangle where one is drawn.
+fn draw_moment_arc(
+    painter: &egui::Painter,
+    tail: egui::Pos2,
+    sweep: f32,
+    i: usize,
+    width: f32,
+    color: egui::Color32,
+) -> Option<egui::Rect> {
     if sweep.abs() > 0.05 {
         let r = 10.0 + 3.0 * i as f32;
         let n = 24;
@@ -180,16 +189,20 @@ fn draw_moment_arc(painter: &egui::Painter, tail: egui::Pos2, sweep: f32, i: usi
             })
             .collect();
         let end = *arc.last().expect("points");
+        let bounds = egui::Rect::from_points(&arc).expand(2.5);
         painter.add(egui::Shape::line(arc, egui::Stroke::new(width * 0.7, color)));
         painter.circle_filled(end, 2.5, color);
+        return Some(bounds);
     }
+    None
 }
 
-/// The diagram's text labels, each placed where it does not overlap those before it (moved up or down by a line
-/// at a time, within the diagram).
+/// The diagram's text labels, each placed where it overlaps neither those before it nor the moment arcs (moved up
+/// or down by a line at a time, within the diagram).
 struct Labels {
     bounds: egui::Rect,
     wanted: Vec<(egui::Pos2, egui::Align2, String, f32, egui::Color32)>,
+    obstacles: Vec<egui::Rect>,
 }
 
 impl Labels {
@@ -197,7 +210,13 @@ impl Labels {
         Self {
             bounds,
             wanted: Vec::new(),
+            obstacles: Vec::new(),
         }
+    }
+
+    /// A drawing no label may cover (a moment's arc).
+    fn avoid(&mut self, rect: egui::Rect) {
+        self.obstacles.push(rect);
     }
 
     /// A label anchored at `at` by `align`, in a proportional font of `size` points.
@@ -205,9 +224,10 @@ impl Labels {
         self.wanted.push((at, align, text, size, color));
     }
 
-    /// Paints them, in the order added, each at the nearest free place.
+    /// Paints them, in the order added, each at the nearest free place; their rectangles are kept in the context's
+    /// memory for tests ([`label_rects`]).
     fn paint(self, painter: &egui::Painter) {
-        let mut placed: Vec<egui::Rect> = Vec::new();
+        let mut placed: Vec<egui::Rect> = self.obstacles.clone();
         for (at, align, text, size, color) in self.wanted {
             let galley = painter.layout_no_wrap(text, egui::FontId::proportional(size), color);
             let first = align.anchor_size(at, galley.size());
@@ -226,7 +246,20 @@ impl Labels {
             placed.push(rect);
             painter.galley(rect.min, galley, color);
         }
+        let labels = placed.split_off(self.obstacles.len());
+        painter
+            .ctx()
+            .data_mut(|d| d.insert_temp(labels_id(), (labels, self.obstacles)));
     }
+}
+
+fn labels_id() -> egui::Id {
+    egui::Id::unique("free-body labels")
+}
+
+/// The free-body diagram's label rectangles and its moment arcs' bounding rectangles as painted last (points).
+pub fn label_rects(ctx: &egui::Context) -> (Vec<egui::Rect>, Vec<egui::Rect>) {
+    ctx.data(|d| d.get_temp(labels_id())).unwrap_or_default()
 }
 
 fn distance_to_segment(p: egui::Pos2, a: egui::Pos2, b: egui::Pos2) -> f32 {

@@ -5,7 +5,7 @@
 mod controls;
 pub mod fonts;
 mod free_body;
-pub use free_body::diagram_rect;
+pub use free_body::{diagram_rect, label_rects};
 mod design;
 mod fin_editor;
 pub use fin_editor::handle_positions;
@@ -42,6 +42,9 @@ pub const SHORTCUTS: [(&str, &str); 10] = [
     ("H", "this help"),
     ("drag / wheel", "orbit / zoom the camera"),
 ];
+
+/// The widest a scenario's caption is (points).
+const CAPTION_WIDTH: f32 = 520.0;
 
 /// Sets up a context for the lab's panels: windows and popups are opaque rectangles, without drop shadows or
 /// rounded corners, so that the painter can keep them in a layer and copy them (`viewer::paint`); text in the lab's
@@ -82,12 +85,21 @@ pub fn draw(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabView) ->
     }
     instruments::overlay(&ctx, view, scene);
     if let Some((title, caption)) = view.caption {
+        // Docked at the scene's bottom left, below the free-body diagram and left of the stability window (at the
+        // bottom right), so that it covers neither at 1280×720.
+        let beside = if settings.show_stability {
+            stability::WIDTH + 10.0
+        } else {
+            0.0
+        };
+        let width = (scene.width() - beside - 40.0).clamp(240.0, CAPTION_WIDTH);
         egui::Area::new(egui::Id::unique("caption"))
-            .fixed_pos(scene.center_bottom() + egui::vec2(-260.0, -96.0))
+            .pivot(egui::Align2::LEFT_BOTTOM)
+            .fixed_pos(scene.left_bottom() + egui::vec2(8.0, -8.0))
             .fade_in(false)
             .show(&ctx, |ui| {
                 egui::Frame::popup(ui.style()).show(ui, |ui| {
-                    ui.set_max_width(520.0);
+                    ui.set_max_width(width);
                     ui.strong(title);
                     ui.label(caption);
                 });

@@ -9,7 +9,7 @@ use super::view::{LabView, GHOST_COLOR, MAIN_COLOR};
 use dorsal_core::analysis::stability::Stability;
 
 /// The window's width (points).
-const WIDTH: f32 = 330.0;
+pub(super) const WIDTH: f32 = 330.0;
 
 /// The window, at the bottom right of the scene (below the 6-DOF instruments, right of the vehicle at the centre).
 pub fn window(ctx: &egui::Context, view: &LabView, scene: egui::Rect) {
