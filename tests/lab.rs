@@ -759,6 +759,16 @@ fn every_scenario_at_1280_by_720_and_1600_by_900_has_no_text_covered_and_free_bo
             }
             let what = format!("{} at {width}×{height}", scenario.title);
             let texts = &laid.text_rects;
+            // The picker names what runs: a mission, not the picker's last maneuver.
+            let picked = if scenario.maneuver.mission().is_some() {
+                "mission"
+            } else {
+                "scenario"
+            };
+            assert!(
+                texts.iter().any(|(_, t)| t == picked),
+                "{what}: the picker says {picked}"
+            );
             assert!(
                 texts.iter().any(|(_, t)| t.contains(&scenario.title)),
                 "{what}: its caption is shown"

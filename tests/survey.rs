@@ -348,3 +348,20 @@ fn a_survey_too_long_for_a_run_is_refused_before_the_work_naming_what_makes_it_l
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--lanes + --length + --spacing"), "{}", stderr(&o));
 }
+
+#[test]
+fn the_surveys_text_lists_its_leg_switches_as_its_events() {
+    // "events (survey):" had nothing under it (issue 32): the leg switches are its events, at the located times.
+    let o = dorsal(&["survey"]);
+    let text = String::from_utf8(o.stdout).unwrap();
+    let report = survey_json("50", &[]);
+    let legs = report["legs"].as_array().unwrap();
+    let switches: Vec<&str> = text.lines().filter(|l| l.contains(" ends, leg ")).collect();
+    assert_eq!(switches.len(), legs.len() - 1, "{text}");
+    let first_end = legs[0]["time_s"].as_f64().unwrap();
+    assert!(
+        switches[0].contains(&format!("{first_end:8.3} s  leg 0 → 1 ends")),
+        "{}",
+        switches[0]
+    );
+}

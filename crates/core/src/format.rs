@@ -34,6 +34,19 @@ pub fn fixed(v: f64, decimals: usize) -> String {
     unsigned_zero(format!("{v:.decimals$}"))
 }
 
+/// `v` with the fewest decimals in `decimals` that show it exactly (to 1e-9 of a unit of the last), else the most:
+/// a slider's readout (`0.15`, `10.0`, `0.0062`), a zero unsigned; "—" when not finite.
+pub fn readout(v: f64, decimals: std::ops::RangeInclusive<usize>) -> String {
+    let (fewest, most) = (*decimals.start(), *decimals.end().max(decimals.start()));
+    let shown = (fewest..=most)
+        .find(|&d| {
+            let scale = 10f64.powi(d as i32);
+            ((v * scale).round() - v * scale).abs() < 1e-9
+        })
+        .unwrap_or(most);
+    fixed(v, shown)
+}
+
 /// `v` with `decimals` decimals and its sign (+ or -), a zero unsigned; "—" when not finite.
 pub fn signed(v: f64, decimals: usize) -> String {
     if !v.is_finite() {
@@ -131,6 +144,17 @@ pub fn tidy_numbers(text: &str) -> String {
 
 #[cfg(test)]
 mod tests {
+
+    #[test]
+    fn a_readout_shows_the_fewest_decimals_that_hold_the_value_and_no_negative_zero() {
+        assert_eq!(readout(0.15, 1..=6), "0.15");
+        assert_eq!(readout(10.0, 1..=6), "10.0");
+        assert_eq!(readout(-1e-12, 0..=3), "0");
+        assert_eq!(readout(-0.0004, 1..=3), "0.000");
+        assert_eq!(readout(1.0 / 3.0, 0..=4), "0.3333");
+        assert_eq!(readout(f64::NAN, 0..=2), UNDEFINED);
+    }
+
     use super::*;
 
     #[test]

@@ -39,12 +39,33 @@ impl Summary {
         let _ = writeln!(self.text, "  {text}");
     }
 
-    /// Every run's events, one line each (time, what fired).
+    /// Every run's events, one line each (time, what fired), in time order: the program's steps that fired and a
+    /// mission's leg switches (located on the dense output); a run with none says so.
     pub fn events(&mut self, runs: &[LabelledRun]) {
         for r in runs {
+            let mut events: Vec<(f64, String)> = r.run.events().iter().map(|e| (e.time_s, e.label.clone())).collect();
+            let spans = r.run.result().leg_spans().unwrap_or_default();
+            for pair in spans.windows(2) {
+                let (ended, next) = (pair[0], pair[1]);
+                events.push((
+                    ended.end_s,
+                    format!(
+                        "leg {} → {} ends, leg {} → {} starts",
+                        ended.leg,
+                        ended.leg + 1,
+                        next.leg,
+                        next.leg + 1
+                    ),
+                ));
+            }
+            events.sort_by(|a, b| a.0.total_cmp(&b.0));
+            if events.is_empty() {
+                let _ = writeln!(self.text, "  events ({}): none", r.label);
+                continue;
+            }
             let _ = writeln!(self.text, "  events ({}):", r.label);
-            for e in r.run.events() {
-                let _ = writeln!(self.text, "    t = {:8.3} s  {}", e.time_s, e.label);
+            for (t, label) in events {
+                let _ = writeln!(self.text, "    t = {t:8.3} s  {label}");
             }
         }
     }

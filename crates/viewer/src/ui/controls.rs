@@ -3,7 +3,7 @@
 //! coefficient table.
 
 use super::settings::{GhostSetting, ViewerSettings};
-use super::view::{color32, fin_command, rudder_command, Actions, LabView};
+use super::view::{color32, fin_command, rudder_command, slider, Actions, LabView};
 use dorsal_core::engine::program::Step;
 use dorsal_core::engine::program::{PlaneCommand, RudderCommand};
 use dorsal_core::format;
@@ -55,7 +55,7 @@ pub fn panel(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabView, a
                     actions.screenshot = ui.button("Screenshot").clicked();
                 });
                 ui.add(
-                    egui::Slider::new(&mut settings.time_scale, 0.1..=20.0)
+                    slider(&mut settings.time_scale, 0.1..=20.0)
                         .logarithmic(true)
                         .text("time ×"),
                 );
@@ -141,7 +141,7 @@ fn maneuver_picker(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabV
         ui.strong("Maneuver");
         let before = c.kind;
         egui::ComboBox::from_id_salt("maneuver")
-            .selected_text(c.kind.key())
+            .selected_text(view.running.as_deref().unwrap_or(c.kind.key()))
             .show_ui(ui, |ui| {
                 for k in ManeuverKind::all() {
                     ui.selectable_value(&mut c.kind, k, k.key());
@@ -176,9 +176,9 @@ fn maneuver_picker(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabV
     // ends (or a value is typed), not at every step of the drag.
     let mut changed = false;
     if let Some(standard) = c.standard_mut() {
-        for (i, slider) in standard.sliders().into_iter().enumerate() {
-            let mut value = slider.value;
-            let r = ui.add(egui::Slider::new(&mut value, slider.range).text(slider.label));
+        for (i, parameter) in standard.sliders().into_iter().enumerate() {
+            let mut value = parameter.value;
+            let r = ui.add(slider(&mut value, parameter.range).text(parameter.label));
             if r.changed() {
                 standard.set_slider(i, value);
             }
@@ -192,14 +192,14 @@ fn commands(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabView, ac
     ui.strong("Commands (at the playhead)");
     let limit = view.session.main.vehicle().limits.max_rudder_deg;
     if ui
-        .add(egui::Slider::new(&mut settings.rudder_deg, -limit..=limit).text("rudder (deg)"))
+        .add(slider(&mut settings.rudder_deg, -limit..=limit).text("rudder (deg)"))
         .changed()
     {
         actions.commands.push(rudder_command(settings));
     }
     if view.session.maneuver.dof == dorsal_core::model::motion::Dof::Six {
         if ui
-            .add(egui::Slider::new(&mut settings.heading_setpoint_deg, -180.0..=180.0).text("heading setpoint (deg)"))
+            .add(slider(&mut settings.heading_setpoint_deg, -180.0..=180.0).text("heading setpoint (deg)"))
             .on_hover_text("the heading autopilot steers to it (the rudder slider takes over again)")
             .changed()
         {
@@ -209,7 +209,7 @@ fn commands(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabView, ac
             });
         }
         if ui
-            .add(egui::Slider::new(&mut settings.depth_setpoint_m, 1.0..=100.0).text("depth setpoint (m)"))
+            .add(slider(&mut settings.depth_setpoint_m, 1.0..=100.0).text("depth setpoint (m)"))
             .changed()
         {
             actions.commands.push(Step {
@@ -226,7 +226,7 @@ fn fin_and_ghost(ui: &mut egui::Ui, settings: &mut ViewerSettings, actions: &mut
         actions.commands.push(fin_command(settings));
     }
     if ui
-        .add(egui::Slider::new(&mut settings.dorsal_angle_deg, -45.0..=45.0).text("fin angle (deg)"))
+        .add(slider(&mut settings.dorsal_angle_deg, -45.0..=45.0).text("fin angle (deg)"))
         .on_hover_text("a command: the fin turns to it at the playhead")
         .changed()
     {
@@ -237,12 +237,12 @@ fn fin_and_ghost(ui: &mut egui::Ui, settings: &mut ViewerSettings, actions: &mut
     }
     let geometry = "the vehicle's geometry: the run so far is simulated again with it";
     actions.vehicle_changed |= ui
-        .add(egui::Slider::new(&mut settings.dorsal_x_m, range(X_BOUNDS_M)).text("fin x (m fwd of CG)"))
+        .add(slider(&mut settings.dorsal_x_m, range(X_BOUNDS_M)).text("fin x (m fwd of CG)"))
         .on_hover_text(geometry)
         .changed();
     actions.vehicle_changed |= ui
         .add(
-            egui::Slider::new(&mut settings.dorsal_area_m2, range(AREA_BOUNDS_M2))
+            slider(&mut settings.dorsal_area_m2, range(AREA_BOUNDS_M2))
                 .logarithmic(true)
                 .text("fin area (m²)"),
         )
@@ -250,15 +250,15 @@ fn fin_and_ghost(ui: &mut egui::Ui, settings: &mut ViewerSettings, actions: &mut
         .changed();
     ui.collapsing("Planform and the anal fin", |ui| {
         actions.vehicle_changed |= ui
-            .add(egui::Slider::new(&mut settings.dorsal_span_m, range(SPAN_BOUNDS_M)).text("fin span (m)"))
+            .add(slider(&mut settings.dorsal_span_m, range(SPAN_BOUNDS_M)).text("fin span (m)"))
             .on_hover_text("at the fin's area: a taller fin is narrower (a larger aspect ratio 2b²/S, more lift)")
             .changed();
         actions.vehicle_changed |= ui
-            .add(egui::Slider::new(&mut settings.dorsal_taper, 0.0..=1.0).text("taper (tip / root chord)"))
+            .add(slider(&mut settings.dorsal_taper, 0.0..=1.0).text("taper (tip / root chord)"))
             .on_hover_text(geometry)
             .changed();
         actions.vehicle_changed |= ui
-            .add(egui::Slider::new(&mut settings.dorsal_sweep_deg, range(SWEEP_BOUNDS_DEG)).text("sweep (deg)"))
+            .add(slider(&mut settings.dorsal_sweep_deg, range(SWEEP_BOUNDS_DEG)).text("sweep (deg)"))
             .on_hover_text("the quarter chord's sweep: the force moves aft, the lift slope falls")
             .changed();
         actions.vehicle_changed |= ui
@@ -269,7 +269,7 @@ fn fin_and_ghost(ui: &mut egui::Ui, settings: &mut ViewerSettings, actions: &mut
         ui.checkbox(&mut settings.show_design, "the fin designer (its window)");
     });
     actions.vehicle_changed |= ui
-        .add(egui::Slider::new(&mut settings.cruise_speed_m_s, 0.5..=2.5).text("cruise speed (m/s)"))
+        .add(slider(&mut settings.cruise_speed_m_s, 0.5..=2.5).text("cruise speed (m/s)"))
         .on_hover_text(geometry)
         .changed();
     ui.horizontal(|ui| {
@@ -284,18 +284,16 @@ fn fin_and_ghost(ui: &mut egui::Ui, settings: &mut ViewerSettings, actions: &mut
     });
     if settings.ghost == GhostSetting::OtherFin {
         let [x, area, angle] = &mut settings.ghost_fin;
-        actions.ghost_changed |= ui
-            .add(egui::Slider::new(x, range(X_BOUNDS_M)).text("ghost fin x (m)"))
-            .changed();
+        actions.ghost_changed |= ui.add(slider(x, range(X_BOUNDS_M)).text("ghost fin x (m)")).changed();
         actions.ghost_changed |= ui
             .add(
-                egui::Slider::new(area, range(AREA_BOUNDS_M2))
+                slider(area, range(AREA_BOUNDS_M2))
                     .logarithmic(true)
                     .text("ghost fin area (m²)"),
             )
             .changed();
         actions.ghost_changed |= ui
-            .add(egui::Slider::new(angle, -45.0..=45.0).text("ghost fin angle (deg)"))
+            .add(slider(angle, -45.0..=45.0).text("ghost fin angle (deg)"))
             .changed();
     }
 }
@@ -353,7 +351,7 @@ fn prediction_panel(ui: &mut egui::Ui, prediction: &Result<Prediction, dorsal_la
 fn force_legend(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabView, actions: &mut Actions) {
     ui.strong("Force arrows");
     ui.add(
-        egui::Slider::new(&mut settings.newtons_per_m, 2.0..=50.0)
+        slider(&mut settings.newtons_per_m, 2.0..=50.0)
             .logarithmic(true)
             .text("N per m"),
     );

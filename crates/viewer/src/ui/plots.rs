@@ -199,21 +199,6 @@ fn timeline(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabView, ac
         }
         let end = session.end_time_s().max(1e-3);
         let mut t = session.time_s;
-        // Room after the slider for its value and the state line (which may read "running · ends at 9.26 s (stop)").
-        ui.spacing_mut().slider_width = (ui.available_width() - 330.0).max(100.0);
-        // Two decimals shown, the playhead held as it is, so that a change is the user's: a slider with fixed
-        // decimals stores its rounding every frame and reports it as a change, and no tolerance tells that from a
-        // move (0.445 s rounds to 0.45, 0.0050000000000000044 away in binary; the browser's 0.1 ms clock puts the
-        // playhead on such a midpoint every hundred frames or so, and the lab paused there).
-        let r = ui.add(
-            egui::Slider::new(&mut t, 0.0..=end)
-                .text("t (s)")
-                .custom_formatter(|v, _| dorsal_core::format::fixed(v, 2)),
-        );
-        if r.changed() {
-            settings.paused = true;
-            actions.seek_s = Some(t);
-        }
         let state = if session.finished() {
             "ended"
         } else if settings.paused {
@@ -230,6 +215,29 @@ fn timeline(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabView, ac
                 session.main.run().ended_by.key()
             )
         };
-        ui.label(format!("{state} · {plan}"));
+        let line = format!("{state} · {plan}");
+        // Room after the slider for its value box and the whole state line ("running · ends at 280.45 s
+        // (last_waypoint)" was cut).
+        let font = egui::TextStyle::Body.resolve(ui.style());
+        let line_width = ui
+            .painter()
+            .layout_no_wrap(line.clone(), font, egui::Color32::WHITE)
+            .size()
+            .x;
+        ui.spacing_mut().slider_width = (ui.available_width() - line_width - 130.0).max(100.0);
+        // Two decimals shown, the playhead held as it is, so that a change is the user's: a slider with fixed
+        // decimals stores its rounding every frame and reports it as a change, and no tolerance tells that from a
+        // move (0.445 s rounds to 0.45, 0.0050000000000000044 away in binary; the browser's 0.1 ms clock puts the
+        // playhead on such a midpoint every hundred frames or so, and the lab paused there).
+        let r = ui.add(
+            egui::Slider::new(&mut t, 0.0..=end)
+                .text("t (s)")
+                .custom_formatter(|v, _| dorsal_core::format::fixed(v, 2)),
+        );
+        if r.changed() {
+            settings.paused = true;
+            actions.seek_s = Some(t);
+        }
+        ui.label(line);
     });
 }

@@ -40,6 +40,8 @@ pub struct LabView<'a> {
     pub identification: Option<&'a RunIdentification>,
     /// The fin designer's last front (its window's), or why there is none.
     pub design: Option<&'a Result<DesignFront, String>>,
+    /// What runs where it is not the picker's maneuver (`mission`, `scenario`, `file`).
+    pub running: Option<String>,
 }
 
 /// What the platform the lab runs on can do with files: the panels offer only what it can.
@@ -90,6 +92,11 @@ pub struct Actions {
     pub identify_run: bool,
     /// Design the fin for the tightest turn at this rudder against drag (the designer window's button).
     pub design_rudder_deg: Option<f64>,
+}
+
+/// A slider whose readout is the one formatter's ([`dorsal_core::format::readout`]: no `-0.000`).
+pub(super) fn slider(value: &mut f64, range: std::ops::RangeInclusive<f64>) -> egui::Slider<'_> {
+    egui::Slider::new(value, range).custom_formatter(|v, decimals| dorsal_core::format::readout(v, decimals))
 }
 
 /// sRGB bytes as an egui colour.

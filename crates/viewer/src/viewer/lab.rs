@@ -370,6 +370,17 @@ impl Lab {
         self.metrics = live_metrics(choice, self.session.main.run(), t);
     }
 
+    /// What runs where it is not the picker's maneuver, for the picker to say: a scenario's or a file's maneuver
+    /// (`scenario`, `file`), `mission` where it has waypoints (its title is the caption's, its file the status's).
+    fn running(&self) -> Option<String> {
+        let (what, maneuver) = match &self.source {
+            Source::Picker => return None,
+            Source::File(_, m) => ("file", m.as_ref()),
+            Source::Scenario(s) => ("scenario", &s.maneuver),
+        };
+        Some(if maneuver.mission().is_some() { "mission" } else { what }.to_string())
+    }
+
     /// The settings for the panels to edit, beside what they show.
     pub fn split(&mut self) -> (&mut ViewerSettings, LabView<'_>) {
         let view = LabView {
@@ -388,6 +399,7 @@ impl Lab {
             platform: platform::CAPABILITIES,
             identification: self.identification.as_ref(),
             design: self.design.as_ref(),
+            running: self.running(),
         };
         (&mut self.settings, view)
     }
