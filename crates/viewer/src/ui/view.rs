@@ -96,7 +96,7 @@ pub struct Actions {
 
 /// A slider whose readout is the one formatter's ([`dorsal_core::format::readout`]: no `-0.000`).
 pub(super) fn slider(value: &mut f64, range: std::ops::RangeInclusive<f64>) -> egui::Slider<'_> {
-    egui::Slider::new(value, range).custom_formatter(|v, decimals| dorsal_core::format::readout(v, decimals))
+    egui::Slider::new(value, range).custom_formatter(dorsal_core::format::readout)
 }
 
 /// sRGB bytes as an egui colour.
