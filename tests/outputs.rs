@@ -188,3 +188,102 @@ fn a_full_disk_names_the_flag_and_the_path_and_leaves_no_file() {
     let _ = std::process::Command::new("umount").arg(dir.path()).status();
     assert!(left.is_empty(), "left behind: {left:?}");
 }
+
+/// The keys `docs/metrics.md` documents as possibly `null` (its "Undefined values" table's first column).
+fn documented_nullable_keys() -> Vec<String> {
+    let doc = std::fs::read_to_string("docs/metrics.md").unwrap();
+    let table = doc
+        .split("<!-- nullable keys")
+        .nth(1)
+        .expect("the table of nullable keys");
+    table
+        .lines()
+        .skip(1)
+        .take_while(|l| l.starts_with('|'))
+        .filter_map(|l| l.split('|').nth(1))
+        .map(|cell| cell.trim().trim_matches('`').to_string())
+        .filter(|k| !k.is_empty() && k != "key" && !k.starts_with("---"))
+        .collect()
+}
+
+/// Every path of `value` that holds `null` (`legs[].depth_error_rms_m`).
+fn null_paths(value: &serde_json::Value, path: String, out: &mut Vec<String>) {
+    match value {
+        serde_json::Value::Null => out.push(path),
+        serde_json::Value::Object(map) => {
+            for (k, v) in map {
+                let sub = if path.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{path}.{k}")
+                };
+                null_paths(v, sub, out);
+            }
+        }
+        serde_json::Value::Array(items) => items.iter().for_each(|v| null_paths(v, format!("{path}[]"), out)),
+        _ => {}
+    }
+}
+
+#[test]
+fn every_null_in_every_subcommands_json_is_a_documented_one() {
+    // Issue 32: nulls no document mentioned (a 3-DOF run's depth metrics, a leg's depth error, a short zig-zag's
+    // period, a design's missing second objective, a failed sensitivity's fin gain).
+    let documented = documented_nullable_keys();
+    assert!(documented.len() >= 10, "{documented:?}");
+    let scenario = "assets/scenarios/los-vs-alos-in-a-cross-current.toml";
+    let zigzag_file = "assets/maneuvers/zigzag-10-10.toml";
+    let grid: Vec<Vec<&str>> = vec![
+        vec!["coeffs"],
+        vec!["turn", "--rudder", "0"],
+        vec!["turn", "--rudder", "10", "--dof", "6"],
+        vec!["turn", "--rudder", "1", "--duration", "3", "--compare"],
+        vec!["zigzag", "--switches", "1"],
+        vec!["zigzag", "--switches", "2", "--compare"],
+        vec!["pullout", "--after", "10", "--compare"],
+        vec!["spiral", "--compare"],
+        vec!["depth-change", "--to", "20", "--compare"],
+        vec!["survey", "--compare", "--fin", "always"],
+        vec!["survey", "--dof", "6", "--depth", "10", "--lanes", "2"],
+        vec!["run", scenario],
+        vec!["run", zigzag_file],
+        vec!["stability", "--dorsal-x", "0.15"],
+        vec!["sensitivity", "--maneuver", "stability"],
+        vec!["uncertainty", "--samples", "20"],
+        vec!["tank", "pure-yaw"],
+        vec![
+            "design",
+            "--minimize",
+            "radius_m",
+            "--vary",
+            "dorsal-x=0:0.4",
+            "--budget",
+            "12",
+            "--duration",
+            "10",
+        ],
+    ];
+    for args in grid {
+        let o = dorsal(&[&args[..], &["--json"]].concat());
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+        let mut nulls = Vec::new();
+        null_paths(&json(&o), String::new(), &mut nulls);
+        for path in nulls {
+            let key = if path.contains("difference_pct") {
+                "difference_pct".to_string()
+            } else {
+                path.rsplit('.').next().unwrap().trim_end_matches("[]").to_string()
+            };
+            assert!(
+                documented.contains(&key),
+                "{args:?}: `{path}` is null and not in docs/metrics.md"
+            );
+        }
+    }
+    // A 3-DOF run has no depth metric at all.
+    let run = json(&dorsal(&["run", zigzag_file, "--json"]));
+    assert!(
+        run.get("max_depth_deviation_m").is_none() && run.get("max_pitch_deg").is_none(),
+        "{run}"
+    );
+}

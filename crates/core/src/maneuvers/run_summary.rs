@@ -30,9 +30,11 @@ pub struct RunSummary {
     /// The state at the end.
     #[serde(rename = "final")]
     pub final_state: StateSummary,
-    /// The largest depth excursion from the start (m); `None` in 3-DOF.
+    /// The largest depth excursion from the start (m); 6-DOF only (absent in 3-DOF).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub max_depth_deviation_m: Option<f64>,
-    /// The largest |pitch| (deg); `None` in 3-DOF.
+    /// The largest |pitch| (deg); 6-DOF only (absent in 3-DOF).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub max_pitch_deg: Option<f64>,
     /// The standard maneuver of the file's `[standard]` table, where it has one.
     #[serde(skip_serializing_if = "Option::is_none")]

@@ -261,7 +261,8 @@ pub struct Design {
     pub maneuver: &'static str,
     /// The objective.
     pub objective: Objective,
-    /// The second objective of the front, if any.
+    /// The second objective of the front, if any (absent without one).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub second: Option<Objective>,
     /// The variables and bounds.
     pub variables: Vec<Variable>,

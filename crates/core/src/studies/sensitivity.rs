@@ -318,8 +318,9 @@ pub struct InputReport {
     pub elasticity: ElasticityOutcome,
     /// The elasticities with the fin.
     pub elasticity_with_fin: ElasticityOutcome,
-    /// The change of the fin's gain (percentage points per 1 % of the input); `None` where either configuration
-    /// failed.
+    /// The change of the fin's gain (percentage points per 1 % of the input); absent where either configuration
+    /// failed (its elasticity says why).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub fin_gain_pp_per_pct: Option<ByOutput>,
 }
 
