@@ -530,17 +530,7 @@ fn a_fin_list_names_the_tunas_pair_and_its_links_and_is_the_tables_vehicle() {
     let file = path.to_str().unwrap();
     // The list's vehicle is the tables' (the dorsal fin at 0.15 m, its linked copy below): the same model.
     let from_list = Vehicle::from_toml_str(&text).unwrap();
-    let tables = DorsalOverride {
-        x_m: Some(0.15),
-        ventral: VentralOverride {
-            linked: true,
-            ..Default::default()
-        },
-        ..Default::default()
-    }
-    .apply(&Vehicle::default_remus())
-    .unwrap();
-    assert_eq!(from_list, tables);
+    assert_eq!(from_list, pair());
     let listed_coeffs = json(&dorsal(&["coeffs", "--vehicle", file, "--json"]));
     let flagged = json(&dorsal(&["coeffs", "--dorsal-x", "0.15", "--ventral-linked", "--json"]));
     assert_eq!(listed_coeffs["fins"], flagged["fins"]);

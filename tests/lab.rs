@@ -399,7 +399,6 @@ fn at_1280_by_720_and_1600_by_900_no_text_overlaps_and_the_vehicle_stays_in_view
     use dorsal::lab::choice::ManeuverKind;
     use dorsal::ui::settings::{GhostSetting, ViewerSettings};
     use dorsal::viewer::lab::Lab;
-    use dorsal::viewer::paint::layout;
     let vehicle = common::counter_rotated_fin_vehicle();
     for (kind, t, (width, height)) in [
         (ManeuverKind::Standard("zigzag"), 8.0, (1280, 720)),
@@ -416,11 +415,7 @@ fn at_1280_by_720_and_1600_by_900_no_text_overlaps_and_the_vehicle_stays_in_view
         lab.session.advance(t).unwrap();
         lab.refresh_metrics();
         let ctx = egui::Context::default();
-        dorsal::ui::configure(&ctx);
-        let mut laid = layout(&ctx, common::screen(width, height), &mut lab, (width, height));
-        for _ in 0..3 {
-            laid = layout(&ctx, common::screen(width, height), &mut lab, (width, height));
-        }
+        let laid = settled_layout(&ctx, &mut lab, (width, height));
         let texts = &laid.text_rects;
         assert!(
             texts.len() > 50,
@@ -447,6 +442,21 @@ fn at_1280_by_720_and_1600_by_900_no_text_overlaps_and_the_vehicle_stays_in_view
             );
         }
     }
+}
+
+/// The lab's UI laid out at `size` (px) in `ctx` (configured), after four frames so that the windows settle.
+#[cfg(feature = "viewer")]
+fn settled_layout(
+    ctx: &egui::Context,
+    lab: &mut dorsal::viewer::lab::Lab,
+    (width, height): (u32, u32),
+) -> dorsal::viewer::paint::Laid {
+    dorsal::ui::configure(ctx);
+    let mut laid = dorsal::viewer::paint::layout(ctx, common::screen(width, height), lab, (width, height));
+    for _ in 0..3 {
+        laid = dorsal::viewer::paint::layout(ctx, common::screen(width, height), lab, (width, height));
+    }
+    laid
 }
 
 /// The lab on the default vehicle, its free run at 0° rudder.
@@ -576,7 +586,6 @@ fn the_tank_window_plays_the_pmm_beside_the_model_and_identifies_the_sessions_ru
     use dorsal::ui::settings::ViewerSettings;
     use dorsal::ui::Actions;
     use dorsal::viewer::lab::Lab;
-    use dorsal::viewer::paint::layout;
     let vehicle = finned();
     let mut settings = ViewerSettings::from_vehicle(&vehicle, 10.0);
     settings.choice.kind = ManeuverKind::Standard("zigzag");
@@ -589,11 +598,7 @@ fn the_tank_window_plays_the_pmm_beside_the_model_and_identifies_the_sessions_ru
     let shown = report.derivatives["Y_v"].value;
     assert!((shown - cli["derivatives"]["Y_v"]["value"].as_f64().unwrap()).abs() < 1e-9);
     let ctx = egui::Context::default();
-    dorsal::ui::configure(&ctx);
-    let mut laid = layout(&ctx, common::screen(1600, 900), &mut lab, (1600, 900));
-    for _ in 0..3 {
-        laid = layout(&ctx, common::screen(1600, 900), &mut lab, (1600, 900));
-    }
+    let laid = settled_layout(&ctx, &mut lab, (1600, 900));
     let texts: Vec<&str> = laid.text_rects.iter().map(|(_, t)| t.as_str()).collect();
     for expected in ["Towing tank (PMM)", "whole test", "Identify this run", "Yvdot"] {
         assert!(
@@ -621,7 +626,6 @@ fn the_fin_designer_window_draws_its_front_and_a_design_loads_its_fin() {
     use dorsal::ui::settings::ViewerSettings;
     use dorsal::ui::Actions;
     use dorsal::viewer::lab::Lab;
-    use dorsal::viewer::paint::layout;
     let vehicle = dorsal::model::vehicle::Vehicle::default_remus();
     let mut settings = ViewerSettings::from_vehicle(&vehicle, 15.0);
     settings.show_design = true;
@@ -634,11 +638,7 @@ fn the_fin_designer_window_draws_its_front_and_a_design_loads_its_fin() {
     let front = lab.design.clone().unwrap().unwrap();
     assert!(front.points.len() >= 5 && front.rudder_deg == 15.0);
     let ctx = egui::Context::default();
-    dorsal::ui::configure(&ctx);
-    let mut laid = layout(&ctx, common::screen(1600, 900), &mut lab, (1600, 900));
-    for _ in 0..3 {
-        laid = layout(&ctx, common::screen(1600, 900), &mut lab, (1600, 900));
-    }
+    let laid = settled_layout(&ctx, &mut lab, (1600, 900));
     let texts: Vec<&str> = laid.text_rects.iter().map(|(_, t)| t.as_str()).collect();
     for expected in ["Fin designer", "click one to load its fin"] {
         assert!(
@@ -741,7 +741,6 @@ fn every_scenario_at_1280_by_720_and_1600_by_900_has_no_text_covered_and_free_bo
     // overlapped each other and the moment arcs.
     use dorsal::ui::settings::ViewerSettings;
     use dorsal::viewer::lab::Lab;
-    use dorsal::viewer::paint::layout;
     for scenario in Scenario::shipped() {
         for (width, height) in [(1280, 720), (1600, 900)] {
             let vehicle = Vehicle::default_remus();
@@ -752,11 +751,7 @@ fn every_scenario_at_1280_by_720_and_1600_by_900_has_no_text_covered_and_free_bo
             lab.session.advance(20.0).unwrap();
             lab.refresh_metrics();
             let ctx = egui::Context::default();
-            dorsal::ui::configure(&ctx);
-            let mut laid = layout(&ctx, common::screen(width, height), &mut lab, (width, height));
-            for _ in 0..3 {
-                laid = layout(&ctx, common::screen(width, height), &mut lab, (width, height));
-            }
+            let laid = settled_layout(&ctx, &mut lab, (width, height));
             let what = format!("{} at {width}×{height}", scenario.title);
             let texts = &laid.text_rects;
             // The picker names what runs: a mission, not the picker's last maneuver.
