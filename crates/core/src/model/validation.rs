@@ -20,16 +20,16 @@ impl Vehicle {
                 || l.strip_prefix("fin")
                     .is_some_and(|rest| rest.trim_start().starts_with('='))
         });
-        if !has_list {
-            let vehicle: Vehicle = crate::toml_strict::from_str(text).map_err(VehicleError::Parse)?;
-            vehicle.validate()?;
-            super::consistency::check(&vehicle)?;
-            return Ok(vehicle);
-        }
-        let table: toml::Table = toml::from_str(text).map_err(|e| VehicleError::Parse(e.to_string()))?;
-        let (table, names) = super::fin_list::into_tables(table)?;
+        let (parsed, names) = if has_list {
+            let table: toml::Table = toml::from_str(text).map_err(|e| VehicleError::Parse(e.to_string()))?;
+            let (table, names) = super::fin_list::into_tables(table)?;
+            (crate::toml_strict::from_table::<Vehicle>(table), names)
+        } else {
+            (crate::toml_strict::from_str::<Vehicle>(text), Default::default())
+        };
+        // One validation for both forms; a list's errors name its entries (`fin[1].x_m`).
         let checked = || -> Result<Vehicle, VehicleError> {
-            let vehicle: Vehicle = crate::toml_strict::from_table(table).map_err(VehicleError::Parse)?;
+            let vehicle = parsed.map_err(VehicleError::Parse)?;
             vehicle.validate()?;
             super::consistency::check(&vehicle)?;
             Ok(vehicle)
