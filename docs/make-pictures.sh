@@ -24,6 +24,14 @@ $bin screenshot --panel --maneuver zigzag --ghost --at 8 --dorsal-x 0.15 --dorsa
 $bin screenshot --panel --maneuver zigzag --ghost --at 8 --dorsal-x 0.15 --dorsal-angle -10 --size 1280x720 \
   --out docs/images/viewer-1280x720.png
 
+# Every scenario of the lab's menu at a classroom projector's 1280×720, 20 s in (the time tests/lab.rs checks them
+# at: no window covers another's text, the free-body labels clear of each other and of the arcs).
+mkdir -p docs/images/scenarios
+for scenario in assets/scenarios/*.toml; do
+  $bin screenshot --panel --maneuver "$scenario" --at 20 --size 1280x720 \
+    --out "docs/images/scenarios/$(basename "$scenario" .toml).png"
+done
+
 # A recording in the rerun viewer under Xvfb (rerun's own --screenshot-to; halved from its 2x HiDPI capture).
 if [ -n "${RERUN:-}" ]; then
   tmp=$(mktemp -d)

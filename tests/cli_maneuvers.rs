@@ -229,6 +229,17 @@ fn bad_maneuver_flags_fail_naming_the_flag() {
     fails_naming(&["spiral", "--rudder", "10:-10:0"], "--rudder");
     fails_naming(&["spiral", "--rudder", "10:-10:abc"], "--rudder");
     fails_naming(&["spiral", "--hold", "5000"], "--hold");
+    // A hold too short to settle (issue 32's Python campaign: 1e-300 s was blamed on the maneuver file's field).
+    fails_naming(&["spiral", "--hold", "1e-300"], "--hold 1e-300: at least 1 s");
+    // A rudder too small to turn has no metrics to study (1e-300° said "the run ended before its radius_m" twice).
+    fails_naming(
+        &["sensitivity", "--rudder", "1e-300"],
+        "--rudder 1e-300: a turn study needs a rudder of at least",
+    );
+    fails_naming(
+        &["uncertainty", "--samples", "4", "--rudder", "-0.05"],
+        "--rudder -0.05",
+    );
     fails_naming(&["pullout", "--after", "5"], "--after");
     fails_naming(&["pullout", "--rudder", "0"], "--rudder");
     fails_naming(&["depth-change", "--to", "0"], "--to");

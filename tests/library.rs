@@ -444,6 +444,20 @@ fn a_controlled_run_equals_its_commands_run_in_one_go() {
         b.position_m
     );
     assert!((a.attitude_rad.z - b.attitude_rad.z).abs() < 1e-12);
+    // Its velocity over ground: through the water turned to the world plus the current (0.2 m/s toward NE), the
+    // course the run in one go reports.
+    let last = driven.sample();
+    let track = driven.track_ned_m_s(&last);
+    let (psi, v) = (last.state.attitude_rad.z, last.state.velocity_m_s);
+    let c = 0.2 * std::f64::consts::FRAC_1_SQRT_2;
+    let north = v.x * psi.cos() - v.y * psi.sin() + c;
+    let east = v.x * psi.sin() + v.y * psi.cos() + c;
+    assert!(
+        (track.x - north).abs() < 1e-12 && (track.y - east).abs() < 1e-12,
+        "{track:?}"
+    );
+    let course = run.result().course_rad(run.samples().last().unwrap());
+    assert!((track.y.atan2(track.x) - course).abs() < 1e-9, "{course}");
     // A rudder over the limit is refused, the run where it was.
     let before = driven.sample();
     let over = Step {

@@ -82,6 +82,12 @@ fn the_fin_costs_drag_energy_on_a_survey_and_the_cli_compares_the_policies() {
         (vec!["survey", "--length", "-5"], "--length"),
         (vec!["survey", "--fin", "never", "--dorsal-x", "0.1"], "--fin"),
         (vec!["survey", "--guidance", "pursuit"], "--guidance"),
+        // Every planform flag erects the fin, and the message names the one given.
+        (vec!["survey", "--dorsal-sweep", "10"], "--dorsal-sweep erects the fin"),
+        (
+            vec!["survey", "--dorsal-tip-chord", "0.02"],
+            "--dorsal-tip-chord erects the fin",
+        ),
     ] {
         let o = dorsal(&args);
         assert_eq!(o.status.code(), Some(2), "{args:?}");

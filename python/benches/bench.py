@@ -72,7 +72,7 @@ def main() -> None:
     try:
         import gymnasium
 
-        for env_id in ("dorsal/HeadingKeeping-v0", "dorsal/DepthKeeping-v0"):
+        for env_id in ("dorsal/HeadingKeeping-v0", "dorsal/PathFollowing-v0", "dorsal/DepthKeeping-v0"):
             env = gymnasium.make(env_id).unwrapped
             env.reset(seed=0)
             action = np.zeros(env.action_space.shape, dtype=np.float32)

@@ -265,8 +265,8 @@ def uncertainty(
 
 
 def _register_environments() -> None:
-    """Registers the Gymnasium environments (``dorsal/HeadingKeeping-v0``, ``dorsal/DepthKeeping-v0``) when
-    gymnasium is installed."""
+    """Registers the Gymnasium environments (``dorsal/HeadingKeeping-v0``, ``dorsal/PathFollowing-v0``,
+    ``dorsal/DepthKeeping-v0``) when gymnasium is installed."""
     import importlib.util
 
     if importlib.util.find_spec("gymnasium") is not None:

@@ -145,8 +145,8 @@ class Simulator:
         ``survey``) with its keywords and the :class:`RunOptions`. A survey's ``fin`` that contradicts this
         simulator's fin keywords (``no_dorsal``, or the fin's geometry) is refused, as ``dorsal survey`` does."""
         retracted = bool(self._fin.get("no_dorsal"))
-        geometry = any(k in self._fin for k in DORSAL_KEYWORDS)
-        return Run._of(self._sim.maneuver(name, keywords, retracted, geometry))
+        erected_by = next((k for k in DORSAL_KEYWORDS if k in self._fin), None)
+        return Run._of(self._sim.maneuver(name, keywords, retracted, erected_by))
 
     if TYPE_CHECKING:
         # The maneuver methods (`turn`, `zigzag`, …) are built from the catalogue below the class.

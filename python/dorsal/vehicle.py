@@ -4,10 +4,12 @@ from __future__ import annotations
 
 import numbers
 import os
-from typing import Any, Dict, Optional, Union
+from typing import Any, Callable, Dict, Optional, TypeVar, Union
 
 from . import _dorsal
 from .errors import ParameterError
+
+T = TypeVar("T")
 
 __all__ = ["Vehicle", "PRESETS", "FIN_KEYWORDS", "DORSAL_KEYWORDS", "VENTRAL_KEYWORDS"]
 
@@ -76,6 +78,25 @@ def fin_changes(given: Dict[str, Any]) -> Dict[str, Any]:
     return fin
 
 
+def _as_written(prefix: str, f: Callable[..., T]) -> Callable[..., T]:
+    """``f``, whose ``ParameterError`` on a fin keyword (``dorsal_x``) names it as :meth:`Vehicle.with_fin` or
+    :meth:`Vehicle.with_ventral` takes it (``x``)."""
+
+    def written(*args: Any) -> T:
+        try:
+            return f(*args)
+        except ParameterError as e:
+            field = e.field or ""
+            if not field.startswith(prefix):
+                raise
+            keyword = field[len(prefix) :]
+            message = str(e)
+            message = keyword + message[len(field) :] if message.startswith(field) else message
+            raise ParameterError(message, keyword) from None
+
+    return written
+
+
 class Vehicle:
     """A vehicle: a preset name or a vehicle file (TOML), with the dorsal fin's changes and coefficient overrides.
 
@@ -87,7 +108,13 @@ class Vehicle:
 
     def __init__(self, source: Union[str, "os.PathLike[str]"] = PRESETS[0]) -> None:
         """``source``: a preset name (:data:`PRESETS`) or the path of a vehicle file."""
-        self._source = os.fspath(source)
+        try:
+            self._source = os.fspath(source)
+        except TypeError:
+            raise ParameterError(
+                f"vehicle: expected a preset name or a vehicle file's path, got {type(source).__name__} {source!r}",
+                "vehicle",
+            ) from None
         self._base = _dorsal.Vehicle.load(self._source)
         self._fin: Dict[str, Any] = {}
         self._coefficients: Dict[str, float] = {}
@@ -126,7 +153,7 @@ class Vehicle:
         positive); what is not given stays the file's."""
         other = self._copy()
         other._fin.pop("no_dorsal", None)
-        given = fin_changes(
+        given = _as_written("dorsal_", fin_changes)(
             {
                 "dorsal_x": x,
                 "dorsal_area": area,
@@ -141,7 +168,7 @@ class Vehicle:
         if not any(k in other._fin for k in DORSAL_KEYWORDS):
             # Erected where the file puts it: its own x, given explicitly (as `--dorsal-x` does).
             other._fin["dorsal_x"] = self.as_dict()["dorsal_fin"]["x_m"]
-        return other
+        return other._checked("dorsal_")
 
     def with_ventral(
         self,
@@ -160,7 +187,7 @@ class Vehicle:
         dorsal fin's (``--ventral-linked``)."""
         other = self._copy()
         other._fin.pop("no_ventral", None)
-        given = fin_changes(
+        given = _as_written("ventral_", fin_changes)(
             {
                 "ventral_x": x,
                 "ventral_area": area,
@@ -176,7 +203,13 @@ class Vehicle:
             # A copy of the dorsal fin, erected: its own x, given explicitly.
             given = {"ventral_x": self.as_dict()["dorsal_fin"]["x_m"]}
         other._fin.update(given)
-        return other
+        return other._checked("ventral_")
+
+    def _checked(self, prefix: str) -> "Vehicle":
+        """This vehicle once its simulator is made (the fin checked against the vehicle's bounds now, not at its
+        first run), an error naming the keyword as ``with_fin``/``with_ventral`` took it (:func:`_as_written`)."""
+        _as_written(prefix, lambda: self.simulator())()
+        return self
 
     def without_fin(self) -> "Vehicle":
         """The vehicle with its dorsal fin retracted (``--no-dorsal``); a ventral fin stays as it is."""

@@ -154,8 +154,10 @@ impl Failure {
     }
 
     /// A parameter's problem under its keyword.
+    /// (A sum of fields, `turn_duration_s + after_s`, is the sum of their keywords.)
     fn named(p: &ParameterError, keyword_of: &dyn Fn(&str) -> Option<&'static str>) -> Self {
-        Self::parameter(keyword_of(p.field).unwrap_or(p.field), &p.value, &p.reason)
+        let keywords: Vec<&str> = p.field.split(" + ").map(|f| keyword_of(f).unwrap_or(f)).collect();
+        Self::parameter(&keywords.join(" + "), &p.value, &p.reason)
     }
 
     /// The Python exception.
@@ -513,23 +515,24 @@ impl Simulator {
     }
 
     /// Runs the catalogue's maneuver `key` (`turn`, `zigzag`, …) with `keywords` (its parameters and the shared
-    /// run settings; None is not given); `retracted` and `geometry` say whether the simulator's fin keywords
-    /// retracted the fin or gave its geometry (a survey's `fin` is refused where it contradicts them).
-    #[pyo3(signature = (key, keywords, retracted = false, geometry = false))]
+    /// run settings; None is not given); `retracted` says whether the simulator's fin keywords retracted the fin,
+    /// `erected_by` the first of them that gave its geometry (a survey's `fin` is refused where they contradict
+    /// it).
+    #[pyo3(signature = (key, keywords, retracted = false, erected_by = None))]
     fn maneuver(
         &self,
         py: Python<'_>,
         key: String,
         keywords: &Bound<'_, PyDict>,
         retracted: bool,
-        geometry: bool,
+        erected_by: Option<String>,
     ) -> PyResult<Outcome> {
         let kw = keywords_of(keywords).map_err(|f| f.into_py(py))?;
         let simulator = self.simulator.clone();
         detached(py, move || {
             let (standard, options) = Standard::with_keywords(&key, kw).map_err(|e| Failure::keywords(&e))?;
             standard
-                .check_fin(FinGiven { retracted, geometry })
+                .check_fin(FinGiven { retracted, erected_by })
                 .map_err(|p| Failure::parameter(p.field, &p.value, &p.reason))?;
             let outcome = standard
                 .run_with(&simulator, &options)
@@ -1213,7 +1216,7 @@ fn sweep<'py>(
 }
 
 /// Columns of [`Stepper`]'s state rows (SI, angles in rad): what a controller observes.
-const STATE_COLUMNS: [&str; 17] = [
+const STATE_COLUMNS: [&str; ROW] = [
     "time_s",
     "x_m",
     "y_m",
@@ -1231,9 +1234,17 @@ const STATE_COLUMNS: [&str; 17] = [
     "stern_plane_rad",
     "dorsal_rad",
     "fin_fraction",
+    "track_north_m_s",
+    "track_east_m_s",
 ];
 
-fn state_row(s: &dorsal_core::RunSample) -> [f64; 17] {
+/// The length of a state row.
+const ROW: usize = 19;
+
+/// The state row of `run` at the time reached: its sample and its velocity over ground (north, east).
+fn state_row(run: &dorsal_core::ControlledRun) -> [f64; ROW] {
+    let s = run.sample();
+    let track = run.track_ned_m_s(&s);
     let (p, a, v, w) = (
         s.state.position_m,
         s.state.attitude_rad,
@@ -1258,6 +1269,8 @@ fn state_row(s: &dorsal_core::RunSample) -> [f64; 17] {
         s.actual.stern_plane_rad,
         s.actual.dorsal_rad,
         s.fin_fraction,
+        track.x,
+        track.y,
     ]
 }
 
@@ -1338,7 +1351,7 @@ impl Stepper {
         let run = detached(py, move || {
             dorsal_core::ControlledRun::new(&simulator, &m).map_err(|e| Failure::run(&e, &|_| None))
         })?;
-        let row = state_row(&run.sample());
+        let row = state_row(&run);
         self.runs[index] = Some(run);
         Ok(row.to_vec().into_pyarray(py))
     }
@@ -1364,7 +1377,7 @@ impl Stepper {
             return Err(Failure::parameter("commands", "", &reason).into_py(py));
         }
         let runs = &mut self.runs;
-        let outcomes: Vec<Result<[f64; 17], String>> = py.detach(|| {
+        let outcomes: Vec<Result<[f64; ROW], String>> = py.detach(|| {
             runs.par_iter_mut()
                 .enumerate()
                 .map(|(i, run)| {
@@ -1377,11 +1390,11 @@ impl Stepper {
                         dorsal_angle_deg: given(row[2]),
                         ..Default::default()
                     };
-                    run.step(step, dt_s).map(|s| state_row(&s)).map_err(|e| chain(&e))
+                    run.step(step, dt_s).map(|_| state_row(run)).map_err(|e| chain(&e))
                 })
                 .collect()
         });
-        let mut rows = Vec::with_capacity(outcomes.len() * 17);
+        let mut rows = Vec::with_capacity(outcomes.len() * ROW);
         let mut ended = Vec::with_capacity(outcomes.len());
         let mut errors = Vec::with_capacity(outcomes.len());
         for (i, outcome) in outcomes.into_iter().enumerate() {
@@ -1392,14 +1405,14 @@ impl Stepper {
                     errors.push(None);
                 }
                 Err(e) => {
-                    let last = self.runs[i].as_ref().map_or([f64::NAN; 17], |r| state_row(&r.sample()));
+                    let last = self.runs[i].as_ref().map_or([f64::NAN; ROW], state_row);
                     rows.extend(last);
                     ended.push(true);
                     errors.push(Some(e));
                 }
             }
         }
-        let array = numpy::PyArray1::from_vec(py, rows).reshape([self.runs.len(), 17])?;
+        let array = numpy::PyArray1::from_vec(py, rows).reshape([self.runs.len(), ROW])?;
         Ok((array, ended.into_pyarray(py), errors))
     }
 

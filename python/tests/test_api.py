@@ -8,6 +8,7 @@ import io
 import json
 import os
 import pickle
+import re
 import subprocess
 import threading
 from pathlib import Path
@@ -219,3 +220,25 @@ def test_results_pickle():
         np.testing.assert_array_equal(back.table[name], run.table[name])
     v = dorsal.Vehicle().with_fin(x=0.1).with_coefficients(Yvv=-140.0)
     assert pickle.loads(pickle.dumps(v)) == v
+
+
+@pytest.mark.parametrize(
+    "call, keyword",
+    [
+        (lambda: dorsal.Vehicle(3), "vehicle"),
+        (lambda: dorsal.Vehicle().with_fin(x="x"), "x"),
+        (lambda: dorsal.Vehicle().with_ventral(area=True), "area"),
+        (lambda: dorsal.spiral(hold=1e-300), "hold"),
+        (lambda: dorsal.sensitivity(rudder=1e-300), "rudder"),
+        (lambda: dorsal.survey(dorsal_sweep=10.0), "dorsal_sweep"),
+        (lambda: dorsal.pullout(after=1e300), "after"),
+    ],
+)
+def test_the_python_campaigns_findings_name_the_keyword_as_written(call, keyword):
+    """Issue 32's Python mutation campaign (.ci/mutation-campaign-python.py): each was a TypeError, a field of
+    another name, or a message without the keyword."""
+    with pytest.raises(dorsal.ParameterError) as raised:
+        call()
+    message = str(raised.value)
+    assert re.search(rf"(?<![a-z_]){keyword}(?![a-z_])", message), message
+    assert keyword in (raised.value.field or ""), (raised.value.field, message)

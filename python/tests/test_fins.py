@@ -129,3 +129,19 @@ def test_a_vehicle_file_with_a_fin_list_is_the_pair(tmp_path):
     with pytest.raises(dorsal.VehicleError) as e:
         dorsal.Vehicle(path)
     assert "fin[1].linked_to" in str(e.value)
+
+
+@pytest.mark.parametrize(
+    "make, keyword",
+    [
+        (lambda: dorsal.Vehicle().with_fin(x=float("inf")), "x"),
+        (lambda: dorsal.Vehicle().with_fin(x=0.1, area=5.0), "area"),
+        (lambda: dorsal.Vehicle().with_fin(x=0.1, span=-0.1), "span"),
+        (lambda: dorsal.Vehicle().with_ventral(sweep=89.0), "sweep"),
+    ],
+)
+def test_a_bad_fin_is_refused_by_with_fin_naming_its_keyword(make, keyword):
+    """Refused when the fin is made, not at its first run, naming the method's keyword (``x``, not ``dorsal_x``)."""
+    with pytest.raises(dorsal.ParameterError) as raised:
+        make()
+    assert raised.value.field == keyword and str(raised.value).startswith(keyword + " "), str(raised.value)

@@ -13,15 +13,19 @@ import dorsal  # noqa: E402,F401  (registers the environments)
 from dorsal import gym as dgym  # noqa: E402
 
 
-@pytest.mark.parametrize("env_id", ["dorsal/HeadingKeeping-v0", "dorsal/DepthKeeping-v0"])
+ENV_IDS = ["dorsal/HeadingKeeping-v0", "dorsal/PathFollowing-v0", "dorsal/DepthKeeping-v0"]
+
+
+@pytest.mark.parametrize("env_id", ENV_IDS)
 def test_the_checker_passes(env_id):
     check_env(gymnasium.make(env_id).unwrapped, skip_render_check=True)
 
 
-def test_the_fin_adds_an_action_and_an_observation():
-    env = dgym.HeadingKeeping(fin=True)
+@pytest.mark.parametrize("env, shape", [(dgym.HeadingKeeping, 6), (dgym.PathFollowing, 8)])
+def test_the_fin_adds_an_action_and_an_observation(env, shape):
+    env = env(fin=True)
     check_env(env, skip_render_check=True)
-    assert env.action_space.shape == (2,) and env.observation_space.shape == (6,)
+    assert env.action_space.shape == (2,) and env.observation_space.shape == (shape,)
 
 
 def episode(env, seed):
@@ -69,9 +73,7 @@ def test_the_vector_environment_steps_each_vehicle_as_a_single_one():
     actions = np.tile(np.linspace(-0.5, 0.5, n)[:, None], (1, 1))
     single = dgym.HeadingKeeping()
     # Vehicle 0's start (the vector's first draws) replayed in a single environment with the same draws.
-    rng = np.random.default_rng(11)
-    expected = single._core.task.initial(rng)
-    single._core.stepper.reset(0, **expected)
+    single._core.reset_one(0, np.random.default_rng(11))
     for _ in range(20):
         obs, rewards, term, trunc, _ = vec.step(actions)
         r1, _, _ = single._core.step(actions[:1])
@@ -94,7 +96,7 @@ def test_depth_keeping_is_6_dof_with_the_heading_held():
     assert obs[5] == pytest.approx(-0.3 * np.radians(30.0), abs=1e-6)  # the float32 action's rounding
 
 
-@pytest.mark.parametrize("env_id", ["dorsal/HeadingKeeping-v0", "dorsal/DepthKeeping-v0"])
+@pytest.mark.parametrize("env_id", ENV_IDS)
 @pytest.mark.parametrize("action", [np.array([np.nan]), np.array([np.inf]), np.array([0.1, 0.2]), "left", None, [[0.1]]])
 def test_an_invalid_action_is_refused_naming_the_action(env_id, action):
     env = gymnasium.make(env_id).unwrapped
@@ -122,7 +124,13 @@ def test_a_vector_environments_actions_are_checked_as_one_batch():
         (lambda: dgym.HeadingKeeping(duration_s=-1), "duration_s"),
         (lambda: dgym.HeadingKeeping(duration_s=float("nan")), "duration_s"),
         (lambda: dgym.HeadingKeeping(duration_s=0.05), "rate_hz"),
-        (lambda: dgym.HeadingKeeping(max_current_m_s=10), "max_current_m_s"),
+        (lambda: dgym.PathFollowing(max_current_m_s=10), "max_current_m_s"),
+        (lambda: dgym.PathFollowing(max_cross_track_m=-1), "max_cross_track_m"),
+        (lambda: dgym.PathFollowing(max_cross_track_m=float("inf")), "max_cross_track_m"),
+        (lambda: dgym.PathFollowingVector(2, max_heading_error_deg=181), "max_heading_error_deg"),
+        (lambda: dgym.HeadingKeeping(max_current_m_s=0.3), "max_current_m_s"),
+        (lambda: dgym.HeadingKeeping(target_depth_m=5), "target_depth_m"),
+        (lambda: dgym.DepthKeeping(max_cross_track_m=5), "max_cross_track_m"),
         (lambda: dgym.HeadingKeeping(max_heading_error_deg=1e9), "max_heading_error_deg"),
         (lambda: dgym.HeadingKeeping(effort_weight=-1), "effort_weight"),
         (lambda: dgym.HeadingKeeping(fin="yes"), "fin"),
@@ -136,3 +144,64 @@ def test_every_environment_setting_is_checked_with_the_clis_bounds(make, field):
     with pytest.raises(dorsal.ParameterError) as raised:
         make()
     assert raised.value.field == field, str(raised.value)
+
+
+def held_offset_return(offset_deg, current):
+    """Path following's return over 120 s on the path, heading along it, for a policy holding the heading at
+    `offset_deg` off the path (a PD law on the observed heading), in `current` (speed, direction) or still water."""
+    env = dgym.PathFollowing(max_cross_track_m=0, max_heading_error_deg=0, max_current_m_s=0, duration_s=120)
+    core = env._core
+    core.rows[0] = core.stepper.reset(0, heading_deg=0.0, current=current)
+    obs, total = core.task.observation(core.rows)[0], 0.0
+    for _ in range(1200):
+        action = np.clip([[-2.0 * (obs[2] - np.radians(offset_deg)) - 3.0 * obs[3]]], -1, 1)
+        rewards, _, _ = core.step(action)
+        obs = core.task.observation(core.rows)[0]
+        total += rewards[0]
+    return total
+
+
+def test_the_current_changes_path_followings_best_action():
+    """In still water the best held heading is along the path; in 0.5 m/s across it, the crab into the current,
+    −asin(V_c/U) = −20.3° at the 1.44 m/s the vehicle makes (Fossen 2021 §12.4)."""
+    still = max(range(-8, 9, 2), key=lambda c: held_offset_return(c, None))
+    crossed = max(range(-30, 1, 2), key=lambda c: held_offset_return(c, (0.5, 90.0)))
+    assert still == 0
+    assert abs(crossed - np.degrees(-np.arcsin(0.5 / 1.44))) <= 2.0, crossed
+
+
+def test_path_following_observes_the_current_over_ground_and_nothing_else_of_it():
+    """The same start in still water and in a current: the motion through the water is the same (a uniform
+    current changes nothing through the water), the cross-track error and the course over ground are not."""
+    runs = []
+    for max_current in (0.0, 1.0):
+        env = dgym.PathFollowing(max_current_m_s=max_current)
+        obs, info = env.reset(seed=5)
+        for _ in range(100):
+            obs, *_ = env.step(np.array([0.2], dtype=np.float32))
+        runs.append((obs, info["start"]))
+    (still, s0), (moving, s1) = runs
+    assert s0["current"] is None and s1["current"][0] > 0.1
+    assert s0["path_east_m"] == s1["path_east_m"] and s0["heading_deg"] == s1["heading_deg"]
+    np.testing.assert_allclose(still[2:], moving[2:], rtol=0, atol=1e-9)  # heading, r, v, u, rudder
+    assert abs(still[0] - moving[0]) > 1.0 and abs(still[1] - moving[1]) > 0.05
+    speed, direction = s1["current"]
+    psi, v, u, beta = moving[2], moving[4], moving[5], np.radians(direction)
+    north = u * np.cos(psi) - v * np.sin(psi) + speed * np.cos(beta)
+    east = u * np.sin(psi) + v * np.cos(psi) + speed * np.sin(beta)
+    course = np.arctan2(east, north)
+    assert course == pytest.approx(moving[1], abs=1e-9)  # χ = atan2(ẏ, ẋ) of the velocity over ground
+
+
+def test_the_path_following_vector_steps_each_vehicle_as_a_single_one():
+    vec = dgym.PathFollowingVector(3)
+    obs, _ = vec.reset(seed=4)
+    single = dgym.PathFollowing()
+    rng = np.random.default_rng(4)
+    start = single._core.reset_one(0, rng)
+    assert start["path_east_m"] == vec._core.task.path_east_m[0]
+    actions = np.array([[0.3], [-0.2], [0.0]])
+    for _ in range(30):
+        obs, *_ = vec.step(actions)
+        single._core.step(actions[:1])
+    np.testing.assert_allclose(obs[0], single._core.task.observation(single._core.rows)[0], rtol=0, atol=1e-12)

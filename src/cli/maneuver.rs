@@ -190,11 +190,20 @@ pub fn run(key: &str, matches: &ArgMatches) -> Result<()> {
             }
             parameter_error(&default, e)
         })?;
+    let v = &flags.vehicle;
     let fin = FinGiven {
-        retracted: flags.vehicle.no_dorsal,
-        geometry: flags.vehicle.dorsal_x.is_some()
-            || flags.vehicle.dorsal_area.is_some()
-            || flags.vehicle.dorsal_angle.is_some(),
+        retracted: v.no_dorsal,
+        erected_by: [
+            ("dorsal_x", v.dorsal_x),
+            ("dorsal_area", v.dorsal_area),
+            ("dorsal_angle", v.dorsal_angle),
+            ("dorsal_span", v.fins.dorsal_span),
+            ("dorsal_root_chord", v.fins.dorsal_root_chord),
+            ("dorsal_tip_chord", v.fins.dorsal_tip_chord),
+            ("dorsal_sweep", v.fins.dorsal_sweep),
+        ]
+        .into_iter()
+        .find_map(|(keyword, value)| value.map(|_| keyword.to_string())),
     };
     // `--compare` runs the parameters that erect the fin against the fin retracted.
     let standard = if flags.compare { standard.with_fin() } else { standard };
@@ -387,6 +396,7 @@ fn primary_program(
     if let Some(depth) = flags.depth {
         let radius = 0.5 * vehicle.hull.diameter_m;
         if depth <= radius {
+            let depth = dorsal_core::model::vehicle::exact_number(depth);
             bail!("--depth {depth}: the hull (radius {radius} m) breaks the surface; allowed ({radius}, 11000] m");
         }
     }

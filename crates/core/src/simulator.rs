@@ -136,6 +136,11 @@ impl ControlledRun {
             .final_sample(self.simulator.vehicle(), self.simulator.models(), &self.maneuver)
     }
 
+    /// The velocity over ground in NED at `sample` of this run (m/s): through the water plus the run's current.
+    pub fn track_ned_m_s(&self, sample: &RunSample) -> nalgebra::Vector3<f64> {
+        sample.track_ned_m_s(self.state.current_at(sample))
+    }
+
     /// Whether the run has ended by itself (a broach, the seabed, a mission's last waypoint).
     pub fn ended_by(&self) -> Option<EndedBy> {
         self.state.ended_by().filter(|e| *e != EndedBy::Duration)

@@ -330,6 +330,11 @@ impl RunCurrent {
     }
 }
 
+/// The water's velocity in NED at the vehicle at `sample` in a run's `current` (m/s): zero in still water.
+pub fn water_at(current: Option<&RunCurrent>, sample: &super::sample::RunSample) -> Vector3<f64> {
+    current.map_or_else(Vector3::zeros, |c| c.velocity_at(sample.time_s, &sample.state))
+}
+
 /// The Gauss–Markov deviations of speed and direction at each step of [`GAUSS_MARKOV_STEP_S`] up to the longest
 /// run: the exact discretisation δ_{k+1} = e^{−μh}·δ_k + σ·√((1 − e^{−2μh})/(2μ))·n_k, n_k standard normal,
 /// from δ_0 = 0.

@@ -117,9 +117,7 @@ pub struct RunResult {
 impl RunResult {
     /// The water's velocity in NED at the vehicle at `sample` (m/s): zero in still water.
     pub fn current_at(&self, sample: &RunSample) -> Vector3<f64> {
-        self.current
-            .as_ref()
-            .map_or_else(Vector3::zeros, |c| c.velocity_at(sample.time_s, &sample.state))
+        super::current::water_at(self.current.as_deref(), sample)
     }
 
     /// The body velocity over ground (u, v, w) at `sample` (m/s): the velocity through the water plus the current,
@@ -134,8 +132,7 @@ impl RunResult {
 
     /// The course over ground χ = atan2(ẏ, ẋ) at `sample` (rad).
     pub fn course_rad(&self, sample: &RunSample) -> f64 {
-        let world_from_body = sample.state.kinematics().attitude.world_from_body();
-        let track = world_from_body * sample.state.velocity_m_s + self.current_at(sample);
+        let track = sample.track_ned_m_s(self.current_at(sample));
         track.y.atan2(track.x)
     }
 

@@ -1,6 +1,8 @@
 //! One output sample of a run: the time, the state, the controls asked for and those the surfaces have, the fin's
 //! erected fraction and the autopilots' setpoints.
 
+use nalgebra::Vector3;
+
 use crate::model::forces::Controls;
 use crate::model::motion::State;
 
@@ -35,4 +37,12 @@ pub struct RunSample {
     pub fin_fraction: f64,
     /// Autopilot setpoints.
     pub setpoints: Setpoints,
+}
+
+impl RunSample {
+    /// The velocity over ground in NED (m/s): the body velocity through the water turned to the world
+    /// (`world_from_body`, Fossen 2011 eq. 2.18), plus the water's velocity `water_ned_m_s` at the vehicle.
+    pub fn track_ned_m_s(&self, water_ned_m_s: Vector3<f64>) -> Vector3<f64> {
+        self.state.kinematics().attitude.world_from_body() * self.state.velocity_m_s + water_ned_m_s
+    }
 }

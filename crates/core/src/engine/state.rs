@@ -8,7 +8,7 @@ use crate::model::integrate::{
 use crate::model::motion::{Dof, FinnedModel, State};
 use crate::model::vehicle::{short_number, Vehicle};
 
-use super::current::RunCurrent;
+use super::current::{water_at, RunCurrent};
 use super::dynamics::{
     event, fire, needs_extra_states, seabed_gap, Engine, Mode, PlaneMode, RudderMode, EXTRA_STATES, INT_GUIDANCE,
     INT_GUIDANCE_PITCH, MAX_PLAUSIBLE_SPEED_M_S, SERVO_DORSAL,
@@ -19,6 +19,7 @@ use super::program::{Maneuver, ProgramError, Trigger};
 use super::result::{EndedBy, FiredEvent, RunResult};
 use super::sample::{RunSample, SAMPLE_BYTES};
 use super::trajectory::{illinois, Trajectory};
+use nalgebra::Vector3;
 use std::sync::Arc;
 
 /// What one segment watches for on the dense output.
@@ -367,6 +368,11 @@ impl RunState {
             stats: self.stats,
             current: self.current,
         }
+    }
+
+    /// The water's velocity in NED at the vehicle in `sample` (m/s): zero in still water.
+    pub fn current_at(&self, sample: &RunSample) -> Vector3<f64> {
+        water_at(self.current.as_deref(), sample)
     }
 
     /// The sample at the time the run has reached, as the engine takes it at the end of a run.
@@ -744,7 +750,8 @@ fn initial_state(
             return Err(ProgramError {
                 field: "initial.depth_m".into(),
                 reason: format!(
-                    "{depth0} m: the hull (radius {:.3} m) breaks the surface; start deeper",
+                    "{} m: the hull (radius {:.3} m) breaks the surface; start deeper",
+                    short_number(depth0),
                     engine.hull_radius_m
                 ),
             }
@@ -758,8 +765,9 @@ fn initial_state(
             return Err(ProgramError {
                 field: "initial.depth_m".into(),
                 reason: format!(
-                    "{depth0} m: the dorsal fin's tip ({:.4} m above the axis: the hull's radius and \
+                    "{} m: the dorsal fin's tip ({:.4} m above the axis: the hull's radius and \
                      dorsal_fin.span_m {}) breaks the surface; start deeper or give the fin a shorter span",
+                    short_number(depth0),
                     tip(&v.dorsal_fin),
                     v.dorsal_fin.span_m
                 ),

@@ -208,13 +208,21 @@ impl StandardManeuver for DepthChangeSpec {
 
     fn check(&self, vehicle: &Vehicle) -> Result<(), ParameterError> {
         let radius = 0.5 * vehicle.hull.diameter_m;
-        for (field, value) in [("to_m", Some(self.to_m)), ("from_m", self.from_m)] {
+        let whose = [
+            ("to_m", Some(self.to_m), "the target depth"),
+            (
+                "from_m",
+                self.from_m,
+                "the start depth (`from_`, or `depth` where `from_` is not given)",
+            ),
+        ];
+        for (field, value, what) in whose {
             if let Some(v) = value {
                 if !(v > radius && v <= 11_000.0) {
                     return Err(ParameterError::new(
                         field,
                         v,
-                        format!("allowed ({radius}, 11000] m (the hull must stay below the surface)"),
+                        format!("{what} is allowed in ({radius}, 11000] m (the hull must stay below the surface)"),
                     ));
                 }
             }

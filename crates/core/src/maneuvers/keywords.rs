@@ -5,7 +5,7 @@
 
 use std::collections::BTreeMap;
 
-use super::error::ParameterError;
+use super::error::{ParameterError, Shown};
 use crate::engine::current::Current;
 use crate::engine::limits::MAX_SAMPLE_RATE_HZ;
 use crate::engine::program::Maneuver;
@@ -38,6 +38,18 @@ impl std::fmt::Display for KeywordValue {
     }
 }
 
+impl Shown for KeywordValue {
+    fn shown(&self) -> String {
+        self.to_string()
+    }
+}
+
+impl Shown for &KeywordValue {
+    fn shown(&self) -> String {
+        self.to_string()
+    }
+}
+
 /// The keywords given, each taken (and so checked) once; [`Keywords::finish`] refuses any left over.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Keywords {
@@ -45,7 +57,7 @@ pub struct Keywords {
 }
 
 /// A keyword's problem.
-fn bad(name: &'static str, value: impl std::fmt::Display, reason: impl Into<String>) -> ParameterError {
+fn bad(name: &'static str, value: impl Shown, reason: impl Into<String>) -> ParameterError {
     ParameterError::new(name, value, reason)
 }
 
@@ -132,7 +144,7 @@ impl Keywords {
         match self.given.remove(name) {
             None => Ok(None),
             Some(KeywordValue::Numbers(v)) => match v.iter().find(|x| !x.is_finite()) {
-                Some(x) => Err(bad(name, x, "not a finite number")),
+                Some(x) => Err(bad(name, *x, "not a finite number")),
                 None => Ok(Some(v)),
             },
             Some(KeywordValue::Number(v)) if v.is_finite() => Ok(Some(vec![v])),

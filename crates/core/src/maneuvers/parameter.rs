@@ -143,7 +143,20 @@ pub const SHARED_KEYWORDS: &[&str] = &[
     "dorsal_x",
     "dorsal_area",
     "dorsal_angle",
+    "dorsal_span",
+    "dorsal_root_chord",
+    "dorsal_tip_chord",
+    "dorsal_sweep",
     "no_dorsal",
+    "ventral_x",
+    "ventral_area",
+    "ventral_angle",
+    "ventral_span",
+    "ventral_root_chord",
+    "ventral_tip_chord",
+    "ventral_sweep",
+    "ventral_linked",
+    "no_ventral",
 ];
 
 /// `text` with each keyword written in backquotes (`` `no_dorsal` ``: one of `parameters`' keywords or of

@@ -20,6 +20,9 @@ use crate::model::motion::Dof;
 use crate::model::vehicle::{exact_number, short_number, Vehicle};
 use crate::simulator::{Run, Simulator};
 
+/// The shortest hold of one angle (s): each angle's steady yaw rate is the mean over its hold's last tenth.
+pub const MIN_HOLD_S: f64 = 1.0;
+
 /// A spiral to run. In a maneuver file's `[standard]` table: `rudder_deg` (a list), `hold_s`, `reverse`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -196,8 +199,8 @@ impl StandardManeuver for SpiralSpec {
             "hold_s",
             ParameterKind::Positive,
             "S",
-            "How long each angle is held (s; the direct spiral holds 2 × angles − 1 of them, down and back up, at most \
-             7200 s in all)",
+            "How long each angle is held (s, at least 1; the direct spiral holds 2 × angles − 1 of them, down and back \
+             up, at most 7200 s in all)",
         ),
         Parameter::new(
             "reverse",
@@ -235,9 +238,16 @@ impl StandardManeuver for SpiralSpec {
             check_rudder("rudder_deg", d, vehicle)?;
         }
         // The direct spiral is the longest run (the reverse one holds each of its yaw rates once).
+        if self.hold_s.is_nan() || self.hold_s < MIN_HOLD_S {
+            return Err(ParameterError::new(
+                "hold_s",
+                exact_number(self.hold_s),
+                format!("at least {MIN_HOLD_S} s (each angle's yaw rate is the mean of its hold's last tenth)"),
+            ));
+        }
         let held = self.sequence().len();
         let total = self.hold_s * held as f64;
-        if !(self.hold_s > 0.0 && total <= MAX_DURATION_S) {
+        if total > MAX_DURATION_S {
             return Err(ParameterError::new(
                 "hold_s",
                 format!(

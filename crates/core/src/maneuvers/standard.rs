@@ -16,13 +16,14 @@ use crate::model::vehicle::Vehicle;
 use crate::simulator::{Run, Simulator};
 
 /// What a caller's vehicle keywords say of the dorsal fin: retracted (`no_dorsal`), or its geometry given
-/// (`dorsal_x`, `dorsal_area`, `dorsal_angle`: each erects it).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+/// (`dorsal_x`, `dorsal_area`, `dorsal_angle`, `dorsal_span`, `dorsal_root_chord`, `dorsal_tip_chord`,
+/// `dorsal_sweep`: each erects it).
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
 pub struct FinGiven {
     /// The fin retracted.
     pub retracted: bool,
-    /// Its geometry or angle given.
-    pub geometry: bool,
+    /// The first of its geometry's keywords given (each erects the fin), if any.
+    pub erected_by: Option<String>,
 }
 
 /// One run of a standard maneuver, with the label its outputs carry (`turn`, `starboard`, `port`, `direct`, …).

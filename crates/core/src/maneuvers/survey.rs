@@ -377,11 +377,14 @@ impl StandardManeuver for SurveySpec {
             FinPolicy::Always | FinPolicy::Turns if fin.retracted => {
                 Err(ParameterError::new("fin", self.fin.key(), "conflicts with `no_dorsal`"))
             }
-            FinPolicy::Never if fin.geometry => Err(ParameterError::new(
-                "fin",
-                "never",
-                "the fin's geometry (`dorsal_x`, `dorsal_area`, `dorsal_angle`) erects the fin; give `fin` always",
-            )),
+            FinPolicy::Never => match &fin.erected_by {
+                Some(keyword) => Err(ParameterError::new(
+                    "fin",
+                    "never",
+                    format!("`{keyword}` erects the fin; give `fin` always (or leave the fin's geometry out)"),
+                )),
+                None => Ok(()),
+            },
             _ => Ok(()),
         }
     }

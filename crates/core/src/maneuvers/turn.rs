@@ -233,10 +233,7 @@ impl TurnReport {
             depth_autopilot: r.maneuver.depth_hold_at_start(),
         });
         Self {
-            radius_u_over_r_m: metrics
-                .radius_u_over_r_m
-                .is_finite()
-                .then_some(metrics.radius_u_over_r_m),
+            radius_u_over_r_m: metrics.radius_u_over_r_m,
             metrics,
             forces,
             rudder_deg,
@@ -418,7 +415,7 @@ pub fn live_rows(run: &RunResult, circle_fit: bool) -> Vec<MetricRow> {
     let mut rows = vec![
         row("yaw rate (late mean)", live_value(Some(m.yaw_rate_deg_s), "deg/s")),
         row("drift", live_value(Some(m.drift_deg), "deg")),
-        row("radius U/r", live_value(Some(m.radius_u_over_r_m), "m")),
+        row("radius U/r", live_value(m.radius_u_over_r_m, "m")),
         row("advance at 90°", live_value(m.advance_m, "m")),
         row("transfer at 90°", live_value(m.transfer_m, "m")),
         row("tactical diameter", live_value(m.tactical_diameter_m, "m")),
@@ -450,9 +447,10 @@ pub fn summary(vehicle: &Vehicle, run: &Run, rudder_deg: f64) -> String {
     );
     let _ = writeln!(
         s,
-        "  turning radius   {} (circle fit), {:.2} m (U/r)",
+        "  turning radius   {} (circle fit), {} (U/r)",
         fmt_opt(m.radius_m, "m"),
         m.radius_u_over_r_m
+            .map_or("infinite (no yaw rate)".to_string(), |v| format!("{v:.2} m"))
     );
     let _ = writeln!(s, "  yaw rate         {:.3} deg/s", m.yaw_rate_deg_s);
     let _ = writeln!(s, "  drift angle      {:.3} deg", m.drift_deg);

@@ -24,9 +24,9 @@ pub struct TurnMetrics {
     /// vehicle over the settled track.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub circle_drift_m_s: Option<[f64; 2]>,
-    /// U/r at the end of the run (m).
+    /// U/r at the end of the run (m); None where r = 0 (a straight run).
     #[serde(skip)]
-    pub radius_u_over_r_m: f64,
+    pub radius_u_over_r_m: Option<f64>,
     /// Steady yaw rate (deg/s).
     pub yaw_rate_deg_s: f64,
     /// Steady drift angle (deg).
@@ -113,11 +113,7 @@ impl TurnMetrics {
         Self {
             radius_m,
             circle_drift_m_s,
-            radius_u_over_r_m: if turning {
-                speed / last.rate_rad_s.z.abs()
-            } else {
-                f64::INFINITY
-            },
+            radius_u_over_r_m: turning.then(|| speed / last.rate_rad_s.z.abs()),
             yaw_rate_deg_s: r_ss.to_degrees(),
             drift_deg: last.drift_rad().to_degrees(),
             surge_m_s: last.velocity_m_s.x,

@@ -14,6 +14,9 @@ use crate::model::motion::{Model, ModelError};
 use crate::model::vehicle::Vehicle;
 use crate::simulator::Simulator;
 
+/// The smallest rudder angle a study measures (deg): a rudder under it barely turns the vehicle (the yaw rate of
+/// 1e-4° is 4e-7 rad/s), so the radius, the times to 90° and the overshoots it measures are not defined.
+pub const MIN_STUDY_RUDDER_DEG: f64 = 0.1;
 /// Why a study's output could not be measured.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum StudyError {
@@ -103,6 +106,16 @@ impl Measured {
                 "rudder",
                 "0",
                 format!("a {key} study needs a rudder angle"),
+            ));
+        }
+        if rudder_deg.abs() < MIN_STUDY_RUDDER_DEG {
+            return Err(ParameterError::new(
+                "rudder",
+                crate::model::vehicle::short_number(rudder_deg),
+                format!(
+                    "a {key} study needs a rudder of at least {MIN_STUDY_RUDDER_DEG}° either way (a smaller one \
+                     barely turns the vehicle: the metrics it measures are not defined)"
+                ),
             ));
         }
         Ok(measured)

@@ -398,7 +398,8 @@ pub fn model_summary(preset: &'static str) -> Result<ModelSummary> {
                     ..Default::default()
                 },
             )?;
-            Ok((rudder_deg, t.metrics.yaw_rate_deg_s, t.metrics.radius_u_over_r_m))
+            let radius = t.metrics.radius_u_over_r_m.unwrap_or(f64::INFINITY);
+            Ok((rudder_deg, t.metrics.yaw_rate_deg_s, radius))
         })
         .collect::<Result<Vec<_>>>()?;
     Ok(ModelSummary {

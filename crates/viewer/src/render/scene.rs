@@ -21,7 +21,7 @@ pub const BACKGROUND: wgpu::Color = wgpu::Color {
 
 /// The background as a target of `format` takes it: linear for an sRGB target (which encodes it), encoded for a
 /// plain one.
-fn clear_color(format: wgpu::TextureFormat) -> wgpu::Color {
+pub fn clear_color(format: wgpu::TextureFormat) -> wgpu::Color {
     if format.is_srgb() {
         return BACKGROUND;
     }

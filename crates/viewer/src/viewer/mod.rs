@@ -146,6 +146,8 @@ pub struct App {
     pending: Actions,
     error: Option<anyhow::Error>,
     frames_presented: u64,
+    /// The present-only floor ([`platform::floor_page`]): frames that clear and present, nothing else.
+    floor: bool,
     /// The CPU time of the recent frames, from the lab's tick to the submission (ms, a running mean over about ten
     /// frames): what the page's test reports beside the frame rate.
     frame_work_ms: f64,
@@ -208,6 +210,7 @@ impl App {
             pending: Actions::default(),
             error: None,
             frames_presented: 0,
+            floor: platform::floor_page(),
             frame_work_ms: 0.0,
             frame_phases_ms: FramePhases::default(),
         })
@@ -333,6 +336,11 @@ impl App {
 
     fn frame(&mut self, event_loop: &ActiveEventLoop) {
         let now = Instant::now();
+        if self.floor {
+            platform::frame_started(&|| self.status());
+            self.present_floor();
+            return;
+        }
         if !self.step_lab(event_loop, now) {
             return;
         }
@@ -432,6 +440,40 @@ impl App {
         Some((painted.viewport_px, painted.actions))
     }
 
+    /// The present-only floor's frame: the canvas cleared to the scene's background and presented.
+    fn present_floor(&mut self) {
+        let Some(g) = self.graphics.as_mut() else {
+            return;
+        };
+        g.fit_surface();
+        let (wgpu::CurrentSurfaceTexture::Success(frame) | wgpu::CurrentSurfaceTexture::Suboptimal(frame)) =
+            g.surface.get_current_texture()
+        else {
+            return;
+        };
+        let view = frame.texture.create_view(&wgpu::TextureViewDescriptor::default());
+        let mut encoder = g
+            .gpu
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("floor") });
+        encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("floor"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: &view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(crate::render::scene::clear_color(g.config.format)),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            ..Default::default()
+        });
+        g.gpu.queue.submit([encoder.finish()]);
+        g.gpu.queue.present(frame);
+        self.frames_presented += 1;
+    }
+
     /// What the frame's UI asked for: an arrow hovered in 3-D, a screenshot, the file picker, a new hull's mesh;
     /// the rest waits for the next frame's lab step.
     fn take_actions(&mut self, mut actions: Actions) {
@@ -482,6 +524,7 @@ impl App {
         let trail = session.main.trail_until(t);
         let s = session.state();
         serde_json::json!({
+            "floor": self.floor,
             "time_s": t,
             "maneuver": session.maneuver.name,
             "rudder_deg": self.lab.settings.rudder_deg,

@@ -44,6 +44,11 @@ pub fn connect_window(event_loop: &ActiveEventLoop, window: Arc<Window>, pending
 /// An error that ends the app is returned by [`super::run`]; nothing to show here.
 pub fn fail(_error: &anyhow::Error) {}
 
+/// A desktop window always shows the lab (the present-only floor is the page's, for its test).
+pub fn floor_page() -> bool {
+    false
+}
+
 /// A line for the terminal.
 pub fn log(line: &str) {
     eprintln!("{line}");

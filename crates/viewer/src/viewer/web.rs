@@ -122,6 +122,16 @@ pub fn fail(error: &anyhow::Error) {
     STATUS.with(|s| *s.borrow_mut() = serde_json::json!({ "error": message }).to_string());
 }
 
+/// Whether the page asks for the present-only floor (`?floor` in its address): every frame clears the canvas and
+/// presents it, no lab, no panels, no scene, so that the browser test can measure the lab's frame rate and first
+/// frame against what this browser and machine give a canvas that does nothing.
+pub fn floor_page() -> bool {
+    web_sys::window()
+        .and_then(|w| w.location().search().ok())
+        .and_then(|q| web_sys::UrlSearchParams::new_with_str(&q).ok())
+        .is_some_and(|p| p.has("floor"))
+}
+
 /// A line for the browser's console.
 pub fn log(line: &str) {
     web_sys::console::log_1(&line.into());
