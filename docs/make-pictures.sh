@@ -25,11 +25,14 @@ $bin screenshot --panel --maneuver zigzag --ghost --at 8 --dorsal-x 0.15 --dorsa
   --out docs/images/viewer-1280x720.png
 
 # Every scenario of the lab's menu at a classroom projector's 1280×720, 20 s in (the time tests/lab.rs checks them
-# at: no window covers another's text, the free-body labels clear of each other and of the arcs).
+# at: no window covers another's text, the free-body labels clear of each other and of the arcs), or at its end
+# where it stops sooner (the zig-zag's overshoot stops at its last check, 9.3 s).
 mkdir -p docs/images/scenarios
 for scenario in assets/scenarios/*.toml; do
-  $bin screenshot --panel --maneuver "$scenario" --at 20 --size 1280x720 \
-    --out "docs/images/scenarios/$(basename "$scenario" .toml).png"
+  name=$(basename "$scenario" .toml)
+  at=20
+  [ "$name" = zigzag-overshoot ] && at=9
+  $bin screenshot --panel --maneuver "$scenario" --at $at --size 1280x720 --out "docs/images/scenarios/$name.png"
 done
 
 # A recording in the rerun viewer under Xvfb (rerun's own --screenshot-to; halved from its 2x HiDPI capture).

@@ -38,6 +38,7 @@ const LAYERS: &[(&str, u8)] = &[
     ("memory", 0),
     // physics
     ("model", 1),
+    ("waves", 1),
     // the model's linear analysis, and the run-time
     ("analysis", 2),
     ("engine", 2),
@@ -77,6 +78,7 @@ const CRATES: &[(&str, &[&str])] = &[
             "toml_strict",
             "memory",
             "model",
+            "waves",
             "analysis",
             "engine",
             "simulator",

@@ -35,6 +35,7 @@ pub mod simulator;
 pub mod studies;
 pub mod tank;
 pub mod toml_strict;
+pub mod waves;
 
 pub use engine::current::Current;
 pub use engine::program::{Maneuver, Step, Trigger, VehicleChoice};

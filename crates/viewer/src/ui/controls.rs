@@ -161,12 +161,17 @@ fn maneuver_picker(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabV
     });
     ui.horizontal(|ui| {
         let depth_change = matches!(c.standard(), Some(Standard::DepthChange(_)));
-        let mut six = c.six_dof || depth_change;
+        // A scenario, a mission or a file shows its own DOF (picking one switches back to the picker's maneuver).
+        let mut six = match view.running {
+            Some(_) => view.session.maneuver.dof() == dorsal_core::model::motion::Dof::Six,
+            None => c.six_dof || depth_change,
+        };
+        let chosen = six;
         ui.add_enabled_ui(!depth_change, |ui| {
             actions.pick |= ui.radio_value(&mut six, false, "3-DOF").changed();
             actions.pick |= ui.radio_value(&mut six, true, "6-DOF").changed();
         });
-        if !depth_change {
+        if !depth_change && six != chosen {
             c.six_dof = six;
         }
         actions.restart |= ui.button("Restart (R)").clicked();

@@ -1,0 +1,337 @@
+//! The first-order wave loads on a body of revolution held in the sea (reference `waves.md`, first-order loads):
+//! the Froude–Krylov force and moment of the undisturbed pressure, F = −∫_V ∇p dV and M = ∫_V r × (−∇p) dV, and
+//! the long-wave (ka ≪ 1) diffraction force, each section's added mass times the water's acceleration at it.
+//!
+//! Both are integrated along the axis, section by section. For one term p̂·e^(a·r) of the pressure
+//! ([`super::WaveComponent::pressure_terms`]), with b the term's wave vector in body axes, the section at x of
+//! radius R contributes exactly (a harmonic exponential's integral over a disc):
+//! ∫_disc e^(b_y·y + b_z·z) dA = π·R²·D(R²·q), D(u) = Σ (u/4)ⁿ/(n!(n + 1)!) = 2·I₁(√u)/√u, q = b_y² + b_z², and its
+//! first moments ∫ y·e^(…) dA = π·R²·2·b_y·R²·D′(R²·q) (z alike). In beam seas q = 0 and a section's mean is its
+//! centre's value (the mean-value property); a spheroid's strips sum to the closed form with Φ(k·e·cos β).
+//! Fins are thin plates: their volume, and so their Froude–Krylov share, is neglected.
+
+use nalgebra::Vector3;
+
+use super::{Cx, Sea, WaveComponent};
+use crate::model::added_mass::circle_section_kg_m;
+use crate::model::hull::MyringHull;
+use crate::model::quadrature::composite_nodes;
+
+/// Equal pieces the axis is cut into (besides the profile's kinks), each with [`NODES_PER_PIECE`] Gauss nodes:
+/// exact to machine precision for the profiles' polynomials and the waves' e^(ik·x) down to periods of 1 s.
+const PIECES: usize = 8;
+/// Gauss–Legendre nodes per piece.
+const NODES_PER_PIECE: usize = 16;
+
+/// A body of revolution about its x axis: its radius R(x) (m) between two stations.
+pub struct Revolution<'a> {
+    radius_m: Box<dyn Fn(f64) -> f64 + 'a>,
+    /// The nodes (x, weight) of the axial quadrature.
+    nodes: Vec<(f64, f64)>,
+}
+
+impl<'a> Revolution<'a> {
+    /// A body of radius `radius_m(x)` from `aft_x_m` to `fwd_x_m`, its profile's kinks at `kinks_x_m`.
+    pub fn new(radius_m: impl Fn(f64) -> f64 + 'a, aft_x_m: f64, fwd_x_m: f64, kinks_x_m: &[f64]) -> Self {
+        let step = (fwd_x_m - aft_x_m) / PIECES as f64;
+        let cuts: Vec<f64> = kinks_x_m
+            .iter()
+            .copied()
+            .chain((1..PIECES).map(|i| aft_x_m + i as f64 * step))
+            .collect();
+        Self {
+            radius_m: Box::new(radius_m),
+            nodes: composite_nodes(aft_x_m, fwd_x_m, &cuts, NODES_PER_PIECE),
+        }
+    }
+
+    /// The vehicle's Myring hull (its origin the centre of buoyancy).
+    pub fn hull(hull: &'a MyringHull) -> Self {
+        Self::new(|x| hull.radius_m(x), hull.tail_x_m(), hull.nose_x_m, &hull.kinks_x_m())
+    }
+
+    /// A prolate spheroid of semi-axes `a_m` (along x) and `b_m`, centred on the origin.
+    pub fn spheroid(a_m: f64, b_m: f64) -> Self {
+        Self::new(
+            move |x: f64| b_m * (1.0 - (x / a_m).powi(2)).max(0.0).sqrt(),
+            -a_m,
+            a_m,
+            &[],
+        )
+    }
+
+    /// The volume ∫πR² dx (m³).
+    pub fn volume_m3(&self) -> f64 {
+        self.nodes
+            .iter()
+            .map(|&(x, w)| w * std::f64::consts::PI * (self.radius_m)(x).powi(2))
+            .sum()
+    }
+}
+
+/// D(u) = Σ (u/4)ⁿ/(n!(n + 1)!) = 2·I₁(√u)/√u and its derivative D′(u), for complex u (a disc's mean of a harmonic
+/// exponential, module docs). The series converges for every u; |u| < 1 here needs a few terms.
+fn disc_mean(u: Cx) -> (Cx, Cx) {
+    let quarter = u / 4.0;
+    let (mut term, mut d) = (Cx::new(1.0, 0.0), Cx::new(1.0, 0.0));
+    // D′(u) = ¼·Σ_{n≥1} (u/4)^(n−1)/((n − 1)!(n + 1)!).
+    let mut dterm = Cx::new(0.125, 0.0);
+    let mut dd = dterm;
+    for n in 1..40 {
+        term *= quarter / (n as f64 * (n + 1) as f64);
+        d += term;
+        dterm *= quarter / (n as f64 * (n + 2) as f64);
+        dd += dterm;
+        if term.norm() < 1e-17 * d.norm() && dterm.norm() < 1e-17 * dd.norm() {
+            break;
+        }
+    }
+    (d, dd)
+}
+
+/// The complex amplitudes of one component's loads on a body held at rest, in body axes (x forward, y starboard,
+/// z down; moments about the body's origin): [X, Y, Z, K, M, N] (N, N·m); the load is Re(amplitude·e^(i(ωt + ε))).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ComponentLoads {
+    /// The Froude–Krylov wrench of the undisturbed pressure.
+    pub froude_krylov: [Cx; 6],
+    /// The long-wave diffraction wrench: the added mass times the water's acceleration.
+    pub diffraction: [Cx; 6],
+}
+
+/// Where and how a body is held: its origin's NED position (m) and its heading (rad), level.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Held {
+    /// The body origin's position in NED (m).
+    pub position_m: Vector3<f64>,
+    /// Heading ψ (rad).
+    pub heading_rad: f64,
+}
+
+/// What the diffraction force needs of the body besides its profile: the water's density (kg/m³) and the axial
+/// added mass −Xu̇ (kg); each section's cross-flow added mass is the circle's ρ·π·R² (the model's strips).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BodyWater {
+    /// Water density ρ (kg/m³).
+    pub density_kg_m3: f64,
+    /// The axial added mass −Xu̇ (kg).
+    pub axial_added_mass_kg: f64,
+}
+
+/// One component's loads on `body` held at `held` in water `water_depth_m` deep (None: deep) (module docs).
+pub fn component_loads(
+    component: &WaveComponent,
+    water_depth_m: Option<f64>,
+    body: &Revolution,
+    held: Held,
+    water: BodyWater,
+) -> ComponentLoads {
+    let rho = water.density_kg_m3;
+    let (sin_psi, cos_psi) = held.heading_rad.sin_cos();
+    let mut fk = [Cx::new(0.0, 0.0); 6];
+    let mut diffraction = [Cx::new(0.0, 0.0); 6];
+    for (weight, a) in component.pressure_terms(water_depth_m) {
+        // p̂ at the body's origin, and the wave vector in body axes (b = Rᵀ·a, R the heading's rotation).
+        let at_origin = a.x * held.position_m.x + a.y * held.position_m.y + a.z * held.position_m.z;
+        let p = at_origin.exp() * (rho * super::GRAVITY_M_S2 * component.amplitude_m * weight);
+        let b = Vector3::new(a.x * cos_psi + a.y * sin_psi, -a.x * sin_psi + a.y * cos_psi, a.z);
+        let q = b.y * b.y + b.z * b.z;
+        // ∫ e^(b·ρ) dV and its first moments ∫ ρ·e^(b·ρ) dV, section by section.
+        let (mut i0, mut i1) = (Cx::new(0.0, 0.0), Vector3::<Cx>::zeros());
+        // The water's acceleration −∇p/ρ at each section's centre, weighted by its added mass: ∫ m_a·e^(b_x·x) dx
+        // and ∫ x·m_a·e^(b_x·x) dx.
+        let (mut m0, mut m1) = (Cx::new(0.0, 0.0), Cx::new(0.0, 0.0));
+        for &(x, w) in &body.nodes {
+            let r = (body.radius_m)(x);
+            let along = (b.x * x).exp() * w;
+            let area = std::f64::consts::PI * r * r;
+            let (d, dd) = disc_mean(q * (r * r));
+            let section = along * area * d;
+            i0 += section;
+            i1.x += section * x;
+            let first = along * area * dd * (2.0 * r * r);
+            i1.y += first * b.y;
+            i1.z += first * b.z;
+            let added = along * circle_section_kg_m(rho, r);
+            m0 += added;
+            m1 += added * x;
+        }
+        let force = -b * (p * i0);
+        let moment = -(i1.cross(&b)) * p;
+        for k in 0..3 {
+            fk[k] += force[k];
+            fk[k + 3] += moment[k];
+        }
+        // Acceleration amplitude per unit e^(b_x x) at a section: −b·p̂/ρ.
+        let acc = -b * (p / rho);
+        diffraction[0] += acc.x * water.axial_added_mass_kg;
+        diffraction[1] += acc.y * m0;
+        diffraction[2] += acc.z * m0;
+        diffraction[4] -= acc.z * m1;
+        diffraction[5] += acc.y * m1;
+    }
+    ComponentLoads {
+        froude_krylov: fk,
+        diffraction,
+    }
+}
+
+/// The sea's loads on `body` held at `held` at time `t_s`: the Froude–Krylov and the diffraction wrenches in body
+/// axes, [X, Y, Z, K, M, N] (N, N·m), each component's amplitude taken at its phase.
+pub fn loads_at(sea: &Sea, body: &Revolution, held: Held, water: BodyWater, t_s: f64) -> ([f64; 6], [f64; 6]) {
+    let (mut fk, mut diffraction) = ([0.0; 6], [0.0; 6]);
+    for c in &sea.components {
+        let loads = component_loads(c, sea.water_depth_m, body, held, water);
+        let turn = Cx::from_polar(1.0, c.angular_frequency_rad_s * t_s + c.phase_rad);
+        for k in 0..6 {
+            fk[k] += (loads.froude_krylov[k] * turn).re;
+            diffraction[k] += (loads.diffraction[k] * turn).re;
+        }
+    }
+    (fk, diffraction)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::waves::{wavenumber, Sea};
+
+    const RHO: f64 = 1025.0;
+    /// MSS's REMUS spheroid (reference `waves.md`, check numbers).
+    const A: f64 = 0.8077;
+    const B: f64 = 0.0959;
+
+    fn phi(l: f64) -> f64 {
+        if l.abs() < 1e-4 {
+            return 1.0 - l * l / 10.0;
+        }
+        3.0 * (l.sin() - l * l.cos()) / l.powi(3)
+    }
+
+    fn psi(l: f64) -> f64 {
+        if l.abs() < 1e-2 {
+            return 0.2 - l * l / 70.0;
+        }
+        3.0 * ((3.0 - l * l) * l.sin() - 3.0 * l * l.cos()) / l.powi(5)
+    }
+
+    fn water() -> BodyWater {
+        BodyWater {
+            density_kg_m3: RHO,
+            axial_added_mass_kg: 0.0,
+        }
+    }
+
+    /// Held at `depth` heading north, a unit-amplitude wave of `period` toward `direction_deg`.
+    fn loads(
+        body: &Revolution,
+        period: f64,
+        direction_deg: f64,
+        depth: f64,
+        water_depth: Option<f64>,
+    ) -> ComponentLoads {
+        let sea = Sea::regular(2.0, period, direction_deg, water_depth).unwrap();
+        let held = Held {
+            position_m: Vector3::new(0.0, 0.0, depth),
+            heading_rad: 0.0,
+        };
+        component_loads(&sea.components[0], water_depth, body, held, water())
+    }
+
+    #[test]
+    fn the_spheroids_strips_give_its_closed_form_froude_krylov_heave_and_pitch() {
+        // Head seas (β = 0, the wave toward north along the axis), periods 3–12 s, depths 1–10 m: within 1 % of
+        // F = ρgkVΦ(ke)e^(−kz), M = ρgk²Ve²Ψ(ke)e^(−kz) (reference `waves.md`).
+        let body = Revolution::spheroid(A, B);
+        let volume = 4.0 / 3.0 * std::f64::consts::PI * A * B * B;
+        assert!((body.volume_m3() / volume - 1.0).abs() < 1e-10, "{}", body.volume_m3());
+        let e = (A * A - B * B).sqrt();
+        for period in [3.0, 4.0, 6.0, 9.0, 12.0] {
+            for depth in [1.0, 2.0, 5.0, 10.0] {
+                let k = wavenumber(std::f64::consts::TAU / period, None);
+                let l = loads(&body, period, 0.0, depth, None);
+                let decay = (-k * depth).exp();
+                let heave = RHO * 9.81 * k * volume * phi(k * e) * decay;
+                let pitch = RHO * 9.81 * k * k * volume * e * e * psi(k * e) * decay;
+                let (z, m) = (l.froude_krylov[2].norm(), l.froude_krylov[4].norm());
+                assert!(
+                    (z / heave - 1.0).abs() < 1e-6,
+                    "T {period} z {depth}: heave {z} vs {heave}"
+                );
+                assert!(
+                    (m / pitch - 1.0).abs() < 1e-6,
+                    "T {period} z {depth}: pitch {m} vs {pitch}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn the_check_numbers_of_the_reference_per_metre_of_amplitude() {
+        // ρV = 31.90 kg; head seas at 2 m: T = 6 s 28.0 N, T = 4 s 47.4 N; at 1 m, 6 s: 31.3 N.
+        let body = Revolution::spheroid(A, B);
+        assert!(
+            (RHO * body.volume_m3() - 31.90).abs() < 0.01,
+            "{}",
+            RHO * body.volume_m3()
+        );
+        for (period, depth, newtons) in [(6.0, 2.0, 28.0), (4.0, 2.0, 47.4), (6.0, 1.0, 31.3), (4.0, 1.0, 61.0)] {
+            let z = loads(&body, period, 0.0, depth, None).froude_krylov[2].norm();
+            assert!((z - newtons).abs() < 0.06, "T {period} s at {depth} m: {z} N");
+        }
+    }
+
+    #[test]
+    fn in_beam_seas_any_body_of_revolution_has_the_centre_value_heave_and_the_depth_decay() {
+        // ρ·g·k·V·A·e^(−kz) exactly for the REMUS hull; between 2 m and 4 m the ratio is e^(−2k).
+        let hull = crate::model::vehicle::Vehicle::default_remus().hull;
+        let body = Revolution::hull(&hull);
+        let k = wavenumber(std::f64::consts::TAU / 6.0, None);
+        let volume = hull.volume_m3(hull.tail_x_m(), hull.nose_x_m);
+        let at = |depth| loads(&body, 6.0, 90.0, depth, None).froude_krylov[2].norm();
+        let expected = RHO * 9.81 * k * volume * (-2.0 * k).exp();
+        assert!((at(2.0) / expected - 1.0).abs() < 1e-9, "{} vs {expected}", at(2.0));
+        assert!((at(4.0) / at(2.0) / (-2.0 * k).exp() - 1.0).abs() < 1e-9);
+        // Beam seas push sideways, not along: the surge force and the pitch moment vanish.
+        let l = loads(&body, 6.0, 90.0, 2.0, None);
+        assert!(l.froude_krylov[0].norm() < 1e-9 * at(2.0), "{:?}", l.froude_krylov);
+    }
+
+    #[test]
+    fn long_waves_add_the_added_mass_to_the_heave_force_and_deep_water_is_the_long_depth_limit() {
+        // ka ≪ 1 (T = 40 s): FK tends to ρV·a, diffraction to m_a·a with m_a = ρ∫πR² (strips): their ratio → 1.
+        let body = Revolution::spheroid(A, B);
+        let l = loads(&body, 40.0, 0.0, 2.0, None);
+        let ratio = l.diffraction[2].norm() / l.froude_krylov[2].norm();
+        assert!((ratio - 1.0).abs() < 1e-3, "{ratio}");
+        // Water 1000 m deep is deep water for a 6 s wave (k·h ≈ 112).
+        let deep = loads(&body, 6.0, 30.0, 2.0, None);
+        let finite = loads(&body, 6.0, 30.0, 2.0, Some(1000.0));
+        for k in 0..6 {
+            assert!(
+                (deep.froude_krylov[k] - finite.froude_krylov[k]).norm() < 1e-9 * (1.0 + deep.froude_krylov[k].norm())
+            );
+        }
+        // In 5 m of water, beam seas (each term's section mean is its centre value): the heave force is
+        // ρ·g·V·k·sinh(k(h − z))/cosh(kh), k from ω² = g·k·tanh(kh) (0.165 1/m at 6 s, against 0.112 deep).
+        let shallow = loads(&body, 6.0, 90.0, 2.0, Some(5.0)).froude_krylov[2].norm();
+        let k = wavenumber(std::f64::consts::TAU / 6.0, Some(5.0));
+        assert!(
+            (k - 0.165).abs() < 1e-3
+                && (9.81 * k * (5.0 * k).tanh() - (std::f64::consts::TAU / 6.0).powi(2)).abs() < 1e-12
+        );
+        let expected = RHO * 9.81 * body.volume_m3() * k * (k * 3.0).sinh() / (k * 5.0).cosh();
+        assert!((shallow / expected - 1.0).abs() < 1e-9, "{shallow} vs {expected}");
+    }
+
+    #[test]
+    fn a_mirrored_wave_mirrors_the_loads() {
+        // A wave toward 30° and one toward −30° on a body heading north: the same heave, opposite sway and yaw.
+        let hull = crate::model::vehicle::Vehicle::default_remus().hull;
+        let body = Revolution::hull(&hull);
+        let (p, s) = (loads(&body, 5.0, 30.0, 3.0, None), loads(&body, 5.0, -30.0, 3.0, None));
+        let close = |a: Cx, b: Cx| (a - b).norm() < 1e-9 * (1.0 + a.norm());
+        assert!(close(p.froude_krylov[2], s.froude_krylov[2]) && close(p.froude_krylov[1], -s.froude_krylov[1]));
+        assert!(close(p.froude_krylov[5], -s.froude_krylov[5]) && close(p.froude_krylov[4], s.froude_krylov[4]));
+    }
+}
