@@ -308,3 +308,71 @@ fn the_rotating_arm_at_a_drift_measures_the_models_slopes_there_and_its_cross_te
     };
     assert!(run_tank(&model, &refused).is_err());
 }
+
+/// `dorsal tank waves` (issue 33): the REMUS held in beam seas heaves by ρ·g·k·V·A·e^(−kz), V the volume
+/// `dorsal coeffs --json` reports, within 1 %, and its 2 m / 4 m ratio is e^(−2k); the CSV holds whole periods.
+#[test]
+fn the_wave_test_heaves_the_held_remus_by_the_closed_form_and_refuses_a_wave_that_cannot_be() {
+    let coeffs = json(&dorsal(&["coeffs", "--json"]));
+    let volume = coeffs["volume"]
+        .as_f64()
+        .or_else(|| coeffs["volume"]["value"].as_f64())
+        .expect("volume");
+    let at = |depth: &str| {
+        json(&dorsal(&[
+            "tank",
+            "waves",
+            "--height",
+            "1",
+            "--period",
+            "6",
+            "--direction",
+            "90",
+            "--depth",
+            depth,
+            "--json",
+        ]))
+    };
+    let (two, four) = (at("2"), at("4"));
+    let k = two["wavenumber_rad_m"].as_f64().unwrap();
+    assert!(
+        (k - std::f64::consts::TAU.powi(2) / (36.0 * 9.81)).abs() < 1e-12,
+        "deep water: k = ω²/g"
+    );
+    let expected = 1025.0 * 9.81 * k * volume * 0.5 * (-2.0 * k).exp();
+    let fk = two["froude_krylov_heave_n"].as_f64().unwrap();
+    assert!((fk / expected - 1.0).abs() < 0.01, "{fk} vs {expected}");
+    let ratio = four["froude_krylov_heave_n"].as_f64().unwrap() / fk;
+    assert!((ratio / (-2.0 * k).exp() - 1.0).abs() < 0.01, "{ratio}");
+    for key in [
+        "heave_force_amplitude_n",
+        "pitch_moment_amplitude_nm",
+        "surge_force_amplitude_n",
+        "sway_force_amplitude_n",
+    ] {
+        assert!(two[key].as_f64().is_some(), "{key}: {two}");
+    }
+    // Beam seas: the wave pushes sideways, the long-wave diffraction adds the added mass (near ρV again).
+    assert!(two["surge_force_amplitude_n"].as_f64().unwrap() < 1e-6 * fk);
+    let both = two["heave_force_amplitude_n"].as_f64().unwrap();
+    assert!(both > 1.8 * fk && both < 2.1 * fk, "{both} vs {fk}");
+    // The CSV: the channels and 3 periods at 40 readings a period.
+    let csv = dorsal(&["tank", "waves", "--csv", "-"]);
+    let text = String::from_utf8_lossy(&csv.stdout);
+    assert!(text.starts_with("time_s,elevation_m,froude_krylov_X_n"), "{text}");
+    assert_eq!(text.lines().count(), 1 + 121);
+    for (args, flag) in [
+        (vec!["tank", "waves", "--height", "-1"], "--height -1"),
+        (vec!["tank", "waves", "--period", "0"], "--period 0"),
+        (vec!["tank", "waves", "--height", "1", "--period", "2"], "too steep"),
+        (vec!["tank", "waves", "--direction", "nan"], "--direction"),
+        (vec!["tank", "waves", "--depth", "0.05"], "--depth 0.05"),
+        (vec!["tank", "waves", "--water-depth", "2"], "--depth 2"),
+        (vec!["tank", "waves", "--speed", "1"], "--speed"),
+        (vec!["tank", "static-drift", "--height", "1"], "--height"),
+    ] {
+        let o = dorsal(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(flag), "{args:?}: {}", stderr(&o));
+    }
+}

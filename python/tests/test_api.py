@@ -223,22 +223,23 @@ def test_results_pickle():
 
 
 @pytest.mark.parametrize(
-    "call, keyword",
+    "call, keyword, field",
     [
-        (lambda: dorsal.Vehicle(3), "vehicle"),
-        (lambda: dorsal.Vehicle().with_fin(x="x"), "x"),
-        (lambda: dorsal.Vehicle().with_ventral(area=True), "area"),
-        (lambda: dorsal.spiral(hold=1e-300), "hold"),
-        (lambda: dorsal.sensitivity(rudder=1e-300), "rudder"),
-        (lambda: dorsal.survey(dorsal_sweep=10.0), "dorsal_sweep"),
-        (lambda: dorsal.pullout(after=1e300), "after"),
+        (lambda: dorsal.Vehicle(3), "vehicle", "vehicle"),
+        (lambda: dorsal.Vehicle().with_fin(x="x"), "x", "x"),
+        (lambda: dorsal.Vehicle().with_ventral(area=True), "area", "area"),
+        (lambda: dorsal.spiral(hold=1e-300), "hold", "hold"),
+        (lambda: dorsal.sensitivity(rudder=1e-300), "rudder", "rudder"),
+        # A conflict: the survey's `fin` (never, the default) against the planform keyword given, both named.
+        (lambda: dorsal.survey(dorsal_sweep=10.0), "dorsal_sweep", "fin"),
+        (lambda: dorsal.pullout(after=1e300), "after", "turn_duration + after"),
     ],
 )
-def test_the_python_campaigns_findings_name_the_keyword_as_written(call, keyword):
+def test_the_python_campaigns_findings_name_the_keyword_as_written(call, keyword, field):
     """Issue 32's Python mutation campaign (.ci/mutation-campaign-python.py): each was a TypeError, a field of
     another name, or a message without the keyword."""
     with pytest.raises(dorsal.ParameterError) as raised:
         call()
     message = str(raised.value)
     assert re.search(rf"(?<![a-z_]){keyword}(?![a-z_])", message), message
-    assert keyword in (raised.value.field or ""), (raised.value.field, message)
+    assert raised.value.field == field, (raised.value.field, message)

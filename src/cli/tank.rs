@@ -1,6 +1,8 @@
 //! `dorsal tank TEST`: a captive-model test in the virtual towing tank (static drift, rudder, fin angle, pitch and
 //! stern planes, the rotating arm, the PMM's pure sway, yaw, heave and pitch): the derivatives it measures beside
-//! the model's own (`crate::tank`), as text or `--json`, its readings as `--csv` (the SIMMAN channels) and `--rrd`.
+//! the model's own (`crate::tank`), as text or `--json`, its readings as `--csv` (the SIMMAN channels) and `--rrd`;
+//! and `dorsal tank waves`, the vehicle held in a regular wave: the amplitudes of its wave loads
+//! (`crate::tank::waves`), its readings as `--csv`.
 
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -13,12 +15,35 @@ use super::args::{positive, VehicleArgs};
 use crate::model::motion::Model;
 use crate::output::check_distinct;
 use crate::tank::dynamometer::Convention;
+use crate::tank::waves::{run_wave_tank, WaveTankError, WaveTankReport, WaveTankSpec, WAVE_CHANNELS};
 use crate::tank::{run_tank, TankError, TankReport, TankSpec, TankTest, READING_CHANNELS};
 
-/// The tests, each with its description, as clap's possible values (the core's list, not a copy).
-fn test_parser() -> impl clap::builder::TypedValueParser<Value = TankTest> {
-    let values = TankTest::ALL.map(|t| PossibleValue::new(t.key()).help(t.description()));
-    PossibleValuesParser::new(values).map(|key| TankTest::from_key(&key).expect("a listed test"))
+/// What `dorsal tank` runs: a captive test of the model's derivatives, or the vehicle held in a wave.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TankChoice {
+    /// A captive test on the carriage.
+    Captive(TankTest),
+    /// The wave test.
+    Waves,
+}
+
+/// The wave test's key and description.
+const WAVES: (&str, &str) = (
+    "waves",
+    "the vehicle held at --depth heading north in a regular wave: the amplitudes of its Froude–Krylov and \
+     diffraction loads",
+);
+
+/// The tests, each with its description, as clap's possible values (the core's list and the wave test).
+fn test_parser() -> impl clap::builder::TypedValueParser<Value = TankChoice> {
+    let values = TankTest::ALL
+        .map(|t| PossibleValue::new(t.key()).help(t.description()))
+        .into_iter()
+        .chain(std::iter::once(PossibleValue::new(WAVES.0).help(WAVES.1)));
+    PossibleValuesParser::new(values).map(|key| match TankTest::from_key(&key) {
+        Some(test) => TankChoice::Captive(test),
+        None => TankChoice::Waves,
+    })
 }
 
 /// The conventions as clap's possible values.
@@ -37,7 +62,7 @@ fn convention_parser() -> impl clap::builder::TypedValueParser<Value = Conventio
 pub struct TankArgs {
     /// The test.
     #[arg(value_parser = test_parser())]
-    pub test: TankTest,
+    pub test: TankChoice,
     /// The vehicle and its dorsal fin.
     #[command(flatten)]
     pub vehicle: VehicleArgs,
@@ -78,6 +103,22 @@ pub struct TankArgs {
     /// Record the readings (the loads and the motion as series, the derivatives as a document) to this `.rrd`.
     #[arg(long, value_name = "FILE")]
     pub rrd: Option<PathBuf>,
+    /// Waves: the wave's height, crest to trough (m, 0 for still water; at most 1/7 of its length); default 1 m.
+    #[arg(long, value_name = "M", value_parser = super::args::finite, allow_hyphen_values = true)]
+    pub height: Option<f64>,
+    /// Waves: the wave's period (s); default 6 s.
+    #[arg(long, value_name = "S", value_parser = super::args::finite, allow_hyphen_values = true)]
+    pub period: Option<f64>,
+    /// Waves: the direction the wave travels toward (deg, clockwise from north; the vehicle heads north: 180 is
+    /// head seas, 90 beam seas); default 180.
+    #[arg(long, value_name = "DEG", value_parser = super::args::finite, allow_hyphen_values = true)]
+    pub direction: Option<f64>,
+    /// Waves: the depth of the vehicle's centre of buoyancy (m); default 2 m.
+    #[arg(long, value_name = "M", value_parser = super::args::finite, allow_hyphen_values = true)]
+    pub depth: Option<f64>,
+    /// Waves: the water's depth (m; default deep water).
+    #[arg(long, value_name = "M", value_parser = positive)]
+    pub water_depth: Option<f64>,
 }
 
 /// The flag that sets a field of [`TankSpec`].
@@ -97,11 +138,28 @@ fn flag_of(field: &str) -> &'static str {
 
 /// Runs `dorsal tank`.
 pub fn run(args: &TankArgs) -> Result<()> {
+    let test = match args.test {
+        TankChoice::Waves => return run_waves(args),
+        TankChoice::Captive(test) => test,
+    };
+    let waves_only = [
+        ("--height", args.height.is_some()),
+        ("--period", args.period.is_some()),
+        ("--direction", args.direction.is_some()),
+        ("--depth", args.depth.is_some()),
+        ("--water-depth", args.water_depth.is_some()),
+    ];
+    if let Some((flag, _)) = waves_only.iter().find(|(_, given)| *given) {
+        return Err(anyhow!(
+            "{flag}: a setting of the waves test (`dorsal tank waves`), not of {}",
+            test.key()
+        ));
+    }
     check_distinct(&[("--csv", args.csv.as_deref()), ("--rrd", args.rrd.as_deref())])?;
     let vehicle = args.vehicle.vehicle()?;
     let model = Model::new(&vehicle)?;
     let spec = TankSpec {
-        test: args.test,
+        test,
         speed_m_s: args.speed,
         convention: args.convention,
         range: args.range,
@@ -110,7 +168,7 @@ pub fn run(args: &TankArgs) -> Result<()> {
         frequency_hz: args.frequency,
         cycles: args.cycles,
         drift_deg: args.drift,
-        ..TankSpec::new(args.test)
+        ..TankSpec::new(test)
     };
     let report = run_tank(&model, &spec).map_err(|e| match e {
         TankError::Setting {
@@ -120,7 +178,7 @@ pub fn run(args: &TankArgs) -> Result<()> {
         } => anyhow!(
             "{}: the dorsal fin is {value}; {reason} (give --dorsal-angle, --dorsal-x or --dorsal-area, or a \
              vehicle with it erected)",
-            args.test.key()
+            test.key()
         ),
         TankError::Setting { field, value, reason } => anyhow!("{} {value}: {reason}", flag_of(field)),
         TankError::Trim(t) => anyhow!("the carriage's straight run: {t}"),
@@ -151,6 +209,99 @@ pub fn run(args: &TankArgs) -> Result<()> {
     } else {
         super::stdout::write_text(&summary(&report))
     }
+}
+
+/// Runs `dorsal tank waves`: the wave test's amplitudes as text or `--json`, its readings as `--csv`.
+fn run_waves(args: &TankArgs) -> Result<()> {
+    let captive_only = [
+        ("--speed", args.speed.is_some()),
+        ("--range", args.range.is_some()),
+        ("--amplitude", args.amplitude.is_some()),
+        ("--frequency", args.frequency.is_some()),
+        ("--drift", args.drift.is_some()),
+        ("--rrd", args.rrd.is_some()),
+    ];
+    if let Some((flag, _)) = captive_only.iter().find(|(_, given)| *given) {
+        return Err(anyhow!(
+            "{flag}: not a setting of the waves test (the vehicle is held at rest)"
+        ));
+    }
+    let vehicle = args.vehicle.vehicle()?;
+    let model = Model::new(&vehicle)?;
+    let default = WaveTankSpec::default();
+    let spec = WaveTankSpec {
+        height_m: args.height.unwrap_or(default.height_m),
+        period_s: args.period.unwrap_or(default.period_s),
+        direction_deg: args.direction.unwrap_or(default.direction_deg),
+        depth_m: args.depth.unwrap_or(default.depth_m),
+        water_depth_m: args.water_depth,
+    };
+    let report = run_wave_tank(&model, &spec).map_err(|e| match e {
+        WaveTankError::Sea(w) => {
+            let flag = match w.field {
+                "height_m" => "--height",
+                "period_s" => "--period",
+                "direction_deg" => "--direction",
+                "water_depth_m" => "--water-depth",
+                other => other,
+            };
+            anyhow!("{flag} {}: {}", w.value, w.reason)
+        }
+        WaveTankError::Depth { value, reason } => anyhow!("--depth {value}: {reason}"),
+    })?;
+    let csv = args
+        .csv
+        .as_deref()
+        .map(|p| super::stdout::TextOutput::reserve(p, "--csv", args.json))
+        .transpose()?;
+    let csv_to_stdout = matches!(csv, Some(super::stdout::TextOutput::Stdout));
+    if let Some(out) = csv {
+        let mut text = format!("{}\n", WAVE_CHANNELS.join(","));
+        for r in &report.readings {
+            let row: Vec<String> = r.channels().iter().map(|v| format!("{v:.9e}")).collect();
+            text.push_str(&row.join(","));
+            text.push('\n');
+        }
+        out.write_all(&text)?;
+    }
+    if csv_to_stdout {
+        return Ok(());
+    }
+    if args.json {
+        super::stdout::write_json(&report)
+    } else {
+        super::stdout::write_text(&waves_summary(&report))
+    }
+}
+
+/// The wave test's text summary.
+fn waves_summary(r: &WaveTankReport) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "waves: H = {} m, T = {} s toward {}°, the vehicle held at {} m heading north",
+        r.height_m, r.period_s, r.direction_deg, r.depth_m
+    );
+    let _ = writeln!(
+        s,
+        "  k = {:.4} rad/m, λ = {:.2} m{}",
+        r.wavenumber_rad_m,
+        r.wavelength_m,
+        r.water_depth_m
+            .map_or(" (deep water)".to_string(), |h| format!(" in {h} m of water"))
+    );
+    for (what, value, unit) in [
+        ("heave, Froude–Krylov", r.froude_krylov_heave_n, "N"),
+        ("heave, diffraction", r.diffraction_heave_n, "N"),
+        ("heave, both", r.heave_force_amplitude_n, "N"),
+        ("surge", r.surge_force_amplitude_n, "N"),
+        ("sway", r.sway_force_amplitude_n, "N"),
+        ("pitch moment", r.pitch_moment_amplitude_nm, "N·m"),
+        ("yaw moment", r.yaw_moment_amplitude_nm, "N·m"),
+    ] {
+        let _ = writeln!(s, "  {what:<22} {value:>10.3} {unit} (amplitude)");
+    }
+    s
 }
 
 /// The readings as CSV (angles in deg), one row per reading in the channels of [`READING_CHANNELS`].

@@ -20,6 +20,7 @@
 
 pub mod dynamometer;
 pub mod fit;
+pub mod waves;
 
 use std::collections::BTreeMap;
 

@@ -45,9 +45,10 @@ impl<'a> Revolution<'a> {
         }
     }
 
-    /// The vehicle's Myring hull (its origin the centre of buoyancy).
-    pub fn hull(hull: &'a MyringHull) -> Self {
-        Self::new(|x| hull.radius_m(x), hull.tail_x_m(), hull.nose_x_m, &hull.kinks_x_m())
+    /// The vehicle's Myring hull between two stations (the model's tail end and nose tip, as its volume), its
+    /// origin the centre of buoyancy.
+    pub fn hull(hull: &'a MyringHull, aft_x_m: f64, fwd_x_m: f64) -> Self {
+        Self::new(|x| hull.radius_m(x), aft_x_m, fwd_x_m, &hull.kinks_x_m())
     }
 
     /// A prolate spheroid of semi-axes `a_m` (along x) and `b_m`, centred on the origin.
@@ -285,7 +286,7 @@ mod tests {
     fn in_beam_seas_any_body_of_revolution_has_the_centre_value_heave_and_the_depth_decay() {
         // ρ·g·k·V·A·e^(−kz) exactly for the REMUS hull; between 2 m and 4 m the ratio is e^(−2k).
         let hull = crate::model::vehicle::Vehicle::default_remus().hull;
-        let body = Revolution::hull(&hull);
+        let body = Revolution::hull(&hull, hull.tail_x_m(), hull.nose_x_m);
         let k = wavenumber(std::f64::consts::TAU / 6.0, None);
         let volume = hull.volume_m3(hull.tail_x_m(), hull.nose_x_m);
         let at = |depth| loads(&body, 6.0, 90.0, depth, None).froude_krylov[2].norm();
@@ -328,7 +329,7 @@ mod tests {
     fn a_mirrored_wave_mirrors_the_loads() {
         // A wave toward 30° and one toward −30° on a body heading north: the same heave, opposite sway and yaw.
         let hull = crate::model::vehicle::Vehicle::default_remus().hull;
-        let body = Revolution::hull(&hull);
+        let body = Revolution::hull(&hull, hull.tail_x_m(), hull.nose_x_m);
         let (p, s) = (loads(&body, 5.0, 30.0, 3.0, None), loads(&body, 5.0, -30.0, 3.0, None));
         let close = |a: Cx, b: Cx| (a - b).norm() < 1e-9 * (1.0 + a.norm());
         assert!(close(p.froude_krylov[2], s.froude_krylov[2]) && close(p.froude_krylov[1], -s.froude_krylov[1]));
