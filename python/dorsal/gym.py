@@ -86,6 +86,12 @@ def _setting(name: str, value: Any, low: float, high: float, *, low_open: bool =
     return v
 
 
+def _horizontal_motion(rows: np.ndarray, fin: bool) -> list:
+    """The horizontal tasks' motion columns: r, v and u through the water, the rudder's angle [and the fin's]."""
+    names = ["r_rad_s", "v_m_s", "u_m_s", "rudder_rad"] + (["dorsal_rad"] if fin else [])
+    return [rows[:, _COLUMN[n]] for n in names]
+
+
 def _wrap(angle: np.ndarray) -> np.ndarray:
     return (angle + np.pi) % (2 * np.pi) - np.pi
 
@@ -153,17 +159,7 @@ class _Heading(_Task):
         return {"heading_deg": float(heading)}
 
     def observation(self, rows: np.ndarray) -> np.ndarray:
-        c = _COLUMN
-        columns = [
-            _wrap(rows[:, c["heading_rad"]]),
-            rows[:, c["r_rad_s"]],
-            rows[:, c["v_m_s"]],
-            rows[:, c["u_m_s"]],
-            rows[:, c["rudder_rad"]],
-        ]
-        if self.env.fin:
-            columns.append(rows[:, c["dorsal_rad"]])
-        return np.stack(columns, axis=1)
+        return np.stack([_wrap(rows[:, _COLUMN["heading_rad"]])] + _horizontal_motion(rows, self.env.fin), axis=1)
 
     def error(self, rows: np.ndarray) -> np.ndarray:
         return _wrap(rows[:, _COLUMN["heading_rad"]])
@@ -199,18 +195,8 @@ class _Path(_Task):
     def observation(self, rows: np.ndarray) -> np.ndarray:
         c = _COLUMN
         course = np.arctan2(rows[:, c["track_east_m_s"]], rows[:, c["track_north_m_s"]])
-        columns = [
-            rows[:, c["y_m"]] - self.path_east_m,
-            course,
-            _wrap(rows[:, c["heading_rad"]]),
-            rows[:, c["r_rad_s"]],
-            rows[:, c["v_m_s"]],
-            rows[:, c["u_m_s"]],
-            rows[:, c["rudder_rad"]],
-        ]
-        if self.env.fin:
-            columns.append(rows[:, c["dorsal_rad"]])
-        return np.stack(columns, axis=1)
+        columns = [rows[:, c["y_m"]] - self.path_east_m, course, _wrap(rows[:, c["heading_rad"]])]
+        return np.stack(columns + _horizontal_motion(rows, self.env.fin), axis=1)
 
     def error(self, rows: np.ndarray) -> np.ndarray:
         return (rows[:, _COLUMN["y_m"]] - self.path_east_m) / PATH_ERROR_SCALE_M

@@ -149,7 +149,7 @@ pub fn run(args: &TankArgs) -> Result<()> {
         ("--depth", args.depth.is_some()),
         ("--water-depth", args.water_depth.is_some()),
     ];
-    if let Some((flag, _)) = waves_only.iter().find(|(_, given)| *given) {
+    if let Some(flag) = first_given(&waves_only) {
         return Err(anyhow!(
             "{flag}: a setting of the waves test (`dorsal tank waves`), not of {}",
             test.key()
@@ -184,30 +184,47 @@ pub fn run(args: &TankArgs) -> Result<()> {
         TankError::Trim(t) => anyhow!("the carriage's straight run: {t}"),
         e @ TankError::NotFinite { .. } => anyhow!("{e} (--amplitude, --frequency)"),
     })?;
-    let csv = args
-        .csv
-        .as_deref()
-        .map(|p| super::stdout::TextOutput::reserve(p, "--csv", args.json))
-        .transpose()?;
     let rrd = args
         .rrd
         .as_deref()
         .map(|p| crate::output::AtomicOutput::reserve(p, "--rrd"))
         .transpose()?;
-    let csv_to_stdout = matches!(csv, Some(super::stdout::TextOutput::Stdout));
     if let Some(out) = rrd {
         crate::record::file::save_tank(out, &report)?;
     }
-    if let Some(out) = csv {
-        out.write_all(&csv_text(&report))?;
+    let csv = || csv_text(&READING_CHANNELS, report.readings.iter().map(|r| r.channels()));
+    write_outputs(args, csv, &report, || summary(&report))
+}
+
+/// The first of `flags` given, if any.
+fn first_given(flags: &[(&'static str, bool)]) -> Option<&'static str> {
+    flags.iter().find(|(_, given)| *given).map(|(flag, _)| *flag)
+}
+
+/// Writes a test's readings to `--csv` (`csv`), then, unless the CSV went to standard output, its `report` as
+/// `--json` or its text `summary`.
+fn write_outputs(
+    args: &TankArgs,
+    csv: impl FnOnce() -> String,
+    report: &impl serde::Serialize,
+    summary: impl FnOnce() -> String,
+) -> Result<()> {
+    let out = args
+        .csv
+        .as_deref()
+        .map(|p| super::stdout::TextOutput::reserve(p, "--csv", args.json))
+        .transpose()?;
+    let csv_to_stdout = matches!(out, Some(super::stdout::TextOutput::Stdout));
+    if let Some(out) = out {
+        out.write_all(&csv())?;
     }
     if csv_to_stdout {
         return Ok(());
     }
     if args.json {
-        super::stdout::write_json(&report)
+        super::stdout::write_json(report)
     } else {
-        super::stdout::write_text(&summary(&report))
+        super::stdout::write_text(&summary())
     }
 }
 
@@ -221,7 +238,7 @@ fn run_waves(args: &TankArgs) -> Result<()> {
         ("--drift", args.drift.is_some()),
         ("--rrd", args.rrd.is_some()),
     ];
-    if let Some((flag, _)) = captive_only.iter().find(|(_, given)| *given) {
+    if let Some(flag) = first_given(&captive_only) {
         return Err(anyhow!(
             "{flag}: not a setting of the waves test (the vehicle is held at rest)"
         ));
@@ -249,29 +266,8 @@ fn run_waves(args: &TankArgs) -> Result<()> {
         }
         WaveTankError::Depth { value, reason } => anyhow!("--depth {value}: {reason}"),
     })?;
-    let csv = args
-        .csv
-        .as_deref()
-        .map(|p| super::stdout::TextOutput::reserve(p, "--csv", args.json))
-        .transpose()?;
-    let csv_to_stdout = matches!(csv, Some(super::stdout::TextOutput::Stdout));
-    if let Some(out) = csv {
-        let mut text = format!("{}\n", WAVE_CHANNELS.join(","));
-        for r in &report.readings {
-            let row: Vec<String> = r.channels().iter().map(|v| format!("{v:.9e}")).collect();
-            text.push_str(&row.join(","));
-            text.push('\n');
-        }
-        out.write_all(&text)?;
-    }
-    if csv_to_stdout {
-        return Ok(());
-    }
-    if args.json {
-        super::stdout::write_json(&report)
-    } else {
-        super::stdout::write_text(&waves_summary(&report))
-    }
+    let csv = || csv_text(&WAVE_CHANNELS, report.readings.iter().map(|r| r.channels()));
+    write_outputs(args, csv, &report, || waves_summary(&report))
 }
 
 /// The wave test's text summary.
@@ -304,11 +300,11 @@ fn waves_summary(r: &WaveTankReport) -> String {
     s
 }
 
-/// The readings as CSV (angles in deg), one row per reading in the channels of [`READING_CHANNELS`].
-fn csv_text(report: &TankReport) -> String {
-    let mut text = format!("{}\n", READING_CHANNELS.join(","));
-    for r in &report.readings {
-        let row: Vec<String> = r.channels().iter().map(|v| format!("{v:.9e}")).collect();
+/// Readings as CSV: the `channels`' names, then one row per reading (angles in deg).
+fn csv_text<R: AsRef<[f64]>>(channels: &[&str], rows: impl Iterator<Item = R>) -> String {
+    let mut text = format!("{}\n", channels.join(","));
+    for r in rows {
+        let row: Vec<String> = r.as_ref().iter().map(|v| format!("{v:.9e}")).collect();
         text.push_str(&row.join(","));
         text.push('\n');
     }
