@@ -10,7 +10,8 @@ panic's ``PanicException``, NumPy's errors), a NaN in a result or a call over 20
 * maneuver functions (each of the catalogue's, built from it): each of their own keywords, and the shared ones
   (``dof``, ``depth``, ``sample_rate``, ``current``, ``vehicle``, every fin keyword), set to 0, −1, ±1e300, 1e-300,
   ±NaN, ±inf, True, a string, a list, a dict, a complex number; an unknown keyword;
-* ``coeffs``, ``stability``, ``sensitivity``, ``uncertainty``, ``sweep``, ``Simulator.tank``: their keywords alike
+* ``coeffs``, ``stability``, ``sensitivity``, ``uncertainty``, ``sweep``, ``Simulator.tank`` (the wave test's too):
+  their keywords alike
   (with range texts for the sweep's: empty, reversed, a step of 0, 10⁷ points, ``1:2:x``);
 * ``Vehicle``: a source that is not a preset or a file, ``with_fin``/``with_ventral`` keywords,
   ``with_coefficients`` names and values;
@@ -18,7 +19,7 @@ panic's ``PanicException``, NumPy's errors), a NaN in a result or a call over 20
 
     python3 .ci/mutation-campaign-python.py [--short N] [--seed S]
 
-``--short N`` runs a seeded random sample of N cases (CI); without it, every case (about 1,500).
+``--short N`` runs a seeded random sample of N cases; without it, every case (about 3,000, seconds: CI runs them all).
 """
 
 from __future__ import annotations
@@ -123,6 +124,12 @@ def study_cases() -> Iterator[Case]:
                 f"Simulator.tank(static-drift, {keyword}={bad!r})",
                 keyword,
                 lambda k=keyword, b=bad: dorsal.Simulator().tank("static-drift", **{k: b}),
+            )
+        for keyword in ("height", "period", "direction", "depth", "water_depth"):
+            yield (
+                f"Simulator.tank(waves, {keyword}={bad!r})",
+                keyword,
+                lambda k=keyword, b=bad: dorsal.Simulator().tank("waves", **{k: b}),
             )
     for bad in BAD_RANGES:
         yield (f"sweep(rudder={bad!r})", "rudder", lambda b=bad: dorsal.sweep(b))

@@ -367,7 +367,7 @@ fn the_wave_test_heaves_the_held_remus_by_the_closed_form_and_refuses_a_wave_tha
         (vec!["tank", "waves", "--height", "1", "--period", "2"], "too steep"),
         (vec!["tank", "waves", "--direction", "nan"], "--direction"),
         (vec!["tank", "waves", "--depth", "0.05"], "--depth 0.05"),
-        (vec!["tank", "waves", "--water-depth", "2"], "--depth 2"),
+        (vec!["tank", "waves", "--water-depth", "2"], "--water-depth 2"),
         (vec!["tank", "waves", "--speed", "1"], "--speed"),
         (vec!["tank", "static-drift", "--height", "1"], "--height"),
     ] {

@@ -68,6 +68,15 @@ class Simulator:
         drift: Optional[float] = None,
     ) -> Tuple[Dict[str, Any], List[str], np.ndarray]:
         """A captive test: its report, the readings' channel names and a 2-D array of one row per reading."""
+    def wave_tank(
+        self,
+        height: Optional[float] = None,
+        period: Optional[float] = None,
+        direction: Optional[float] = None,
+        depth: Optional[float] = None,
+        water_depth: Optional[float] = None,
+    ) -> Tuple[Dict[str, Any], List[str], np.ndarray]:
+        """The wave test: its report, the readings' channel names and a 2-D array of one row per reading."""
     def trial(
         self,
         input: str,

@@ -175,26 +175,53 @@ class Simulator:
         frequency: Optional[float] = None,
         cycles: int = 3,
         drift: Optional[float] = None,
+        height: Optional[float] = None,
+        period: Optional[float] = None,
+        direction: Optional[float] = None,
+        depth: Optional[float] = None,
+        water_depth: Optional[float] = None,
     ) -> Dict[str, Any]:
         """A captive-model test in the virtual towing tank (``dorsal tank TEST --json``): ``test`` one of
         ``static-drift``, ``static-rudder``, ``static-fin``, ``rotating-arm``, ``static-pitch``,
         ``static-stern-planes``, ``pure-sway``, ``pure-yaw``, ``pure-heave``, ``pure-pitch``; the ``derivatives``
         measured (``value``, ``std_error``, ``model``, ``error_pct``) and ``readings``, a :class:`Table` of the
         dynamometer's channels (``dorsal tank --csv``'s columns) as arrays; ``drift`` (deg) holds the rotating arm at a
-        drift angle (its cross terms ``Y_r_abs_v``, ``N_r_abs_v``: the change of Y_r, N_r per \|v\|)."""
-        report, names, rows = self._sim.tank(
-            _text("test", test),
-            **_given(
-                speed=_real("speed", speed),
-                convention=_text("convention", convention),
-                range=_real("range", range),
-                points=_whole("points", points, -(2**63), 2**63 - 1),
-                amplitude=_real("amplitude", amplitude),
-                frequency=_real("frequency", frequency),
-                cycles=_whole("cycles", cycles, -(2**63), 2**63 - 1),
-                drift=_real("drift", drift),
-            ),
+        drift angle (its cross terms ``Y_r_abs_v``, ``N_r_abs_v``: the change of Y_r, N_r per \|v\|).
+
+        ``test="waves"`` (``dorsal tank waves``): the vehicle held at ``depth`` (m, default 2) heading north in a
+        regular wave of ``height`` (m, 1) and ``period`` (s, 6) toward ``direction`` (deg, 180: head seas), in
+        ``water_depth`` (m, default deep water): the amplitudes of its Froude–Krylov and diffraction loads
+        (``froude_krylov_heave_n``, ``heave_force_amplitude_n``, ``pitch_moment_amplitude_nm``, …) and the readings
+        over three periods. Each test's keywords are refused by the other kind, naming them."""
+        test = _text("test", test)
+        waves = _given(
+            height=_real("height", height),
+            period=_real("period", period),
+            direction=_real("direction", direction),
+            depth=_real("depth", depth),
+            water_depth=_real("water_depth", water_depth),
         )
+        captive = _given(
+            speed=_real("speed", speed),
+            convention=_text("convention", convention),
+            range=_real("range", range),
+            points=_whole("points", points, -(2**63), 2**63 - 1),
+            amplitude=_real("amplitude", amplitude),
+            frequency=_real("frequency", frequency),
+            cycles=_whole("cycles", cycles, -(2**63), 2**63 - 1),
+            drift=_real("drift", drift),
+        )
+        if test == "waves":
+            defaults = {"convention": "hydrodynamic", "points": 21, "cycles": 3}
+            given = next((k for k, v in captive.items() if defaults.get(k, None) != v), None)
+            if given is not None:
+                raise ParameterError(f"{given}: not a setting of the waves test (the vehicle is held at rest)", given)
+            report, names, rows = self._sim.wave_tank(**waves)
+        else:
+            if waves:
+                given = next(iter(waves))
+                raise ParameterError(f"{given}: a setting of the waves test (tank('waves')), not of {test}", given)
+            report, names, rows = self._sim.tank(test, **captive)
         report["readings"] = Table({name: np.ascontiguousarray(rows[:, i]) for i, name in enumerate(names)})
         return report
 

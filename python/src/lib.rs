@@ -44,6 +44,7 @@ use dorsal_core::studies::uncertainty::{
     distributions_from_toml, monte_carlo, vehicle_distributions, DistributionsError, UncertaintyReport, MAX_SAMPLES,
 };
 use dorsal_core::tank::dynamometer::Convention;
+use dorsal_core::tank::waves::{run_wave_tank, WaveTankError, WaveTankSpec, WAVE_CHANNELS};
 use dorsal_core::tank::{run_tank, TankError, TankSpec, TankTest, READING_CHANNELS};
 use dorsal_outputs::input::InputFileError;
 
@@ -735,6 +736,52 @@ impl Simulator {
             .into_pyarray(py)
             .into_any();
         Ok((result_to_py(py, &report)?, READING_CHANNELS.to_vec(), readings))
+    }
+
+    /// The wave test (`dorsal tank waves --json`): the vehicle held at `depth` (m) heading north in a regular wave
+    /// of `height` (m) and `period` (s) toward `direction` (deg), in water `water_depth` deep (None: deep), each
+    /// None its default; and its readings: the names of `dorsal tank waves --csv`'s columns and a 2-D array.
+    #[pyo3(signature = (height = None, period = None, direction = None, depth = None, water_depth = None))]
+    fn wave_tank<'py>(
+        &self,
+        py: Python<'py>,
+        height: Option<f64>,
+        period: Option<f64>,
+        direction: Option<f64>,
+        depth: Option<f64>,
+        water_depth: Option<f64>,
+    ) -> PyResult<(Bound<'py, PyAny>, Vec<&'static str>, Bound<'py, PyAny>)> {
+        let model = self.simulator.model().clone();
+        let report = detached(py, move || {
+            let default = WaveTankSpec::default();
+            let spec = WaveTankSpec {
+                height_m: height.unwrap_or(default.height_m),
+                period_s: period.unwrap_or(default.period_s),
+                direction_deg: direction.unwrap_or(default.direction_deg),
+                depth_m: depth.unwrap_or(default.depth_m),
+                water_depth_m: water_depth,
+            };
+            run_wave_tank(&model, &spec).map_err(|e| match e {
+                WaveTankError::Sea(w) => {
+                    let keyword = match w.field {
+                        "height_m" => "height",
+                        "period_s" => "period",
+                        "direction_deg" => "direction",
+                        "water_depth_m" => "water_depth",
+                        other => other,
+                    };
+                    Failure::parameter(keyword, &w.value, &w.reason)
+                }
+                WaveTankError::Depth { value, reason } => Failure::parameter("depth", &value, &reason),
+                WaveTankError::Seabed { value, reason } => Failure::parameter("water_depth", &value, &reason),
+            })
+        })?;
+        let rows: Vec<f64> = report.readings.iter().flat_map(|r| r.channels()).collect();
+        let readings = numpy::ndarray::Array2::from_shape_vec((report.readings.len(), WAVE_CHANNELS.len()), rows)
+            .expect("one row of channels per reading")
+            .into_pyarray(py)
+            .into_any();
+        Ok((result_to_py(py, &report)?, WAVE_CHANNELS.to_vec(), readings))
     }
 
     /// Flies a trial that excites the dynamics (`dorsal trial`, then `dorsal run`): the input `input` (`3211`,

@@ -103,3 +103,27 @@ def test_a_flat_rudder_excites_nothing():
     run = dorsal.Simulator().turn(0.0, duration=60.0)
     with pytest.raises(dorsal.ParameterError, match="the rudder does not excite the yaw dynamics"):
         dorsal.identify(run, "nomoto1", bootstrap=0)
+
+
+def test_the_wave_test_is_the_clis_and_refuses_the_other_kinds_keywords():
+    """``tank("waves")`` (issue 33) gives ``dorsal tank waves --json``'s amplitudes and its CSV's channels."""
+    sim = dorsal.Simulator()
+    report = sim.tank("waves", direction=90, depth=3)
+    theirs = cli_json("tank", "waves", "--direction", "90", "--depth", "3")
+    for key in ("froude_krylov_heave_n", "heave_force_amplitude_n", "pitch_moment_amplitude_nm", "wavenumber_rad_m"):
+        assert report[key] == theirs[key], key
+    k, volume = report["wavenumber_rad_m"], report["volume_m3"]
+    assert report["froude_krylov_heave_n"] == pytest.approx(1025 * 9.81 * k * volume * 0.5 * np.exp(-3 * k), rel=1e-6)
+    readings = report["readings"]
+    assert list(readings)[:3] == ["time_s", "elevation_m", "froude_krylov_X_n"] and readings.rows == 121
+    for call, keyword in (
+        (lambda: sim.tank("waves", height=-1), "height"),
+        (lambda: sim.tank("waves", depth=0.01), "depth"),
+        (lambda: sim.tank("waves", speed=1.0), "speed"),
+        (lambda: sim.tank("waves", points=5), "points"),
+        (lambda: sim.tank("static-drift", period=6), "period"),
+        (lambda: sim.tank("waves", period="6"), "period"),
+    ):
+        with pytest.raises(dorsal.ParameterError) as raised:
+            call()
+        assert raised.value.field == keyword, str(raised.value)

@@ -265,6 +265,7 @@ fn run_waves(args: &TankArgs) -> Result<()> {
             anyhow!("{flag} {}: {}", w.value, w.reason)
         }
         WaveTankError::Depth { value, reason } => anyhow!("--depth {value}: {reason}"),
+        WaveTankError::Seabed { value, reason } => anyhow!("--water-depth {value}: {reason}"),
     })?;
     let csv = || csv_text(&WAVE_CHANNELS, report.readings.iter().map(|r| r.channels()));
     write_outputs(args, csv, &report, || waves_summary(&report))

@@ -142,10 +142,18 @@ pub enum WaveTankError {
     /// The wave cannot be.
     #[error(transparent)]
     Sea(#[from] WaveError),
-    /// The vehicle held too shallow (its hull or its erected fin breaks the surface) or below the seabed.
+    /// The vehicle held too shallow (its hull or its erected fin breaks the surface).
     #[error("depth_m {value}: {reason}")]
     Depth {
         /// The depth given.
+        value: String,
+        /// What is allowed.
+        reason: String,
+    },
+    /// Water too shallow for the vehicle held in it.
+    #[error("water_depth_m {value}: {reason}")]
+    Seabed {
+        /// The water depth given.
         value: String,
         /// What is allowed.
         reason: String,
@@ -155,8 +163,21 @@ pub enum WaveTankError {
 /// Runs the wave test on `model`'s vehicle (its hull; an erected fin is held below the surface but its thin plate's
 /// wave loads are neglected, module docs of [`crate::waves::loads`]).
 pub fn run_wave_tank(model: &Model, spec: &WaveTankSpec) -> Result<WaveTankReport, WaveTankError> {
-    let sea = Sea::regular(spec.height_m, spec.period_s, spec.direction_deg, spec.water_depth_m)?;
     let hull = &model.vehicle.hull;
+    if let Some(h) = spec.water_depth_m {
+        let bottom = spec.depth_m + hull.max_radius_m();
+        if h.is_finite() && h > 0.0 && bottom >= h {
+            return Err(WaveTankError::Seabed {
+                value: crate::model::vehicle::exact_number(h),
+                reason: format!(
+                    "the hull held at {} m reaches {} m down: the water must be deeper",
+                    crate::model::vehicle::short_number(spec.depth_m),
+                    crate::model::vehicle::short_number(bottom)
+                ),
+            });
+        }
+    }
+    let sea = Sea::regular(spec.height_m, spec.period_s, spec.direction_deg, spec.water_depth_m)?;
     let fin = &model.vehicle.dorsal_fin;
     let fin_top = if fin.deployed {
         (hull.radius_m(fin.x_m) + fin.span_m).max(hull.max_radius_m())
@@ -177,17 +198,6 @@ pub fn run_wave_tank(model: &Model, spec: &WaveTankSpec) -> Result<WaveTankRepor
                 }
             ),
         });
-    }
-    if let Some(h) = spec.water_depth_m {
-        if spec.depth_m + hull.max_radius_m() >= h {
-            return Err(WaveTankError::Depth {
-                value: depth_text,
-                reason: format!(
-                    "the hull reaches the seabed at {} m",
-                    crate::model::vehicle::short_number(h)
-                ),
-            });
-        }
     }
     let stations = &model.vehicle.stations;
     let body = Revolution::hull(hull, stations.tail_end_x_m, stations.nose_tip_x_m);
@@ -336,6 +346,6 @@ mod tests {
                 ..Default::default()
             },
         );
-        assert!(matches!(deep, Err(WaveTankError::Depth { .. })));
+        assert!(matches!(deep, Err(WaveTankError::Seabed { .. })), "{deep:?}");
     }
 }

@@ -177,7 +177,8 @@ impl Sea {
                 "height_m",
                 height_m,
                 format!(
-                    "too steep for a {} s wave: H/λ = {} over the breaking limit 1/7 (λ = {} m: at most {} m high)",
+                    "too steep for a wave of period {} s: H/λ = {} over the breaking limit 1/7 (λ = {} m: at most {} \
+                     m high; or a longer period)",
                     crate::model::vehicle::short_number(period_s),
                     crate::model::vehicle::short_number(steepness),
                     crate::model::vehicle::short_number(std::f64::consts::TAU / k),

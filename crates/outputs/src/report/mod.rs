@@ -12,6 +12,7 @@ pub mod stability;
 pub mod studies;
 pub mod style;
 pub mod tank;
+pub mod waves;
 
 use std::path::Path;
 
@@ -102,6 +103,8 @@ fn write_files(dir: &Path, grid: &StudyGrid) -> Result<Vec<Studies>> {
     fins::fins_figure(&dir.join("fins.png"), &fin_studies)?;
     tank::tank_figure(&dir.join("tank.png"), &tank)?;
     tank::amplitude_figure(&dir.join("tank_amplitude.png"), &tank)?;
+    let wave_studies = waves::run_wave_studies()?;
+    waves::waves_figure(&dir.join("waves.png"), &wave_studies)?;
     let text = markdown::report(&refs)
         + "\n"
         + &maneuvers::markdown(&maneuver_refs)
@@ -113,7 +116,9 @@ fn write_files(dir: &Path, grid: &StudyGrid) -> Result<Vec<Studies>> {
         + "\n"
         + &tank::markdown(&tank)
         + "\n"
-        + &fins::markdown(&fin_studies);
+        + &fins::markdown(&fin_studies)
+        + "\n"
+        + &waves::markdown(&wave_studies);
     std::fs::write(dir.join("report.md"), dorsal_core::format::tidy_numbers(&text))
         .map_err(|e| ReportError::Write(format!("cannot write report.md: {e}")))?;
     Ok(all)
