@@ -12,7 +12,7 @@
 
 use nalgebra::Vector3;
 
-use super::{Cx, Sea, WaveComponent};
+use super::{Cx, WaveComponent};
 use crate::model::added_mass::circle_section_kg_m;
 use crate::model::hull::MyringHull;
 use crate::model::quadrature::composite_nodes;
@@ -175,21 +175,6 @@ pub fn component_loads(
         froude_krylov: fk,
         diffraction,
     }
-}
-
-/// The sea's loads on `body` held at `held` at time `t_s`: the Froude–Krylov and the diffraction wrenches in body
-/// axes, [X, Y, Z, K, M, N] (N, N·m), each component's amplitude taken at its phase.
-pub fn loads_at(sea: &Sea, body: &Revolution, held: Held, water: BodyWater, t_s: f64) -> ([f64; 6], [f64; 6]) {
-    let (mut fk, mut diffraction) = ([0.0; 6], [0.0; 6]);
-    for c in &sea.components {
-        let loads = component_loads(c, sea.water_depth_m, body, held, water);
-        let turn = Cx::from_polar(1.0, c.angular_frequency_rad_s * t_s + c.phase_rad);
-        for k in 0..6 {
-            fk[k] += (loads.froude_krylov[k] * turn).re;
-            diffraction[k] += (loads.diffraction[k] * turn).re;
-        }
-    }
-    (fk, diffraction)
 }
 
 #[cfg(test)]
