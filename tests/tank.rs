@@ -356,6 +356,13 @@ fn the_wave_test_heaves_the_held_remus_by_the_closed_form_and_refuses_a_wave_tha
     assert!(two["surge_force_amplitude_n"].as_f64().unwrap() < 1e-6 * fk);
     let both = two["heave_force_amplitude_n"].as_f64().unwrap();
     assert!(both > 1.8 * fk && both < 2.1 * fk, "{both} vs {fk}");
+    // The text through the one formatter: a tiny height in significant digits, not 300 of them.
+    let text = dorsal(&["tank", "waves", "--height", "1e-300"]);
+    assert!(
+        String::from_utf8_lossy(&text.stdout).starts_with("waves: H = 1e-300 m, T = 6 s"),
+        "{}",
+        stderr(&text)
+    );
     // The CSV: the channels and 3 periods at 40 readings a period.
     let csv = dorsal(&["tank", "waves", "--csv", "-"]);
     let text = String::from_utf8_lossy(&csv.stdout);

@@ -13,6 +13,7 @@ use clap::Args;
 
 use super::args::{positive, VehicleArgs};
 use crate::model::motion::Model;
+use crate::model::vehicle::exact_number;
 use crate::output::check_distinct;
 use crate::tank::dynamometer::Convention;
 use crate::tank::waves::{run_wave_tank, WaveTankError, WaveTankReport, WaveTankSpec, WAVE_CHANNELS};
@@ -277,15 +278,20 @@ fn waves_summary(r: &WaveTankReport) -> String {
     let _ = writeln!(
         s,
         "waves: H = {} m, T = {} s toward {}°, the vehicle held at {} m heading north",
-        r.height_m, r.period_s, r.direction_deg, r.depth_m
+        exact_number(r.height_m),
+        exact_number(r.period_s),
+        exact_number(r.direction_deg),
+        exact_number(r.depth_m)
     );
     let _ = writeln!(
         s,
         "  k = {:.4} rad/m, λ = {:.2} m{}",
         r.wavenumber_rad_m,
         r.wavelength_m,
-        r.water_depth_m
-            .map_or(" (deep water)".to_string(), |h| format!(" in {h} m of water"))
+        r.water_depth_m.map_or(" (deep water)".to_string(), |h| format!(
+            " in {} m of water",
+            exact_number(h)
+        ))
     );
     for (what, value, unit) in [
         ("heave, Froude–Krylov", r.froude_krylov_heave_n, "N"),
