@@ -43,7 +43,7 @@ pub mod cli;
 #[cfg(not(target_arch = "wasm32"))]
 pub use dorsal_core::studies;
 pub use dorsal_core::{
-    analysis, engine, format, ident, maneuvers, memory, model, prelude, simulator, tank, toml_strict,
+    analysis, engine, format, ident, maneuvers, memory, model, prelude, simulator, tank, toml_strict, waves,
 };
 pub use dorsal_core::{
     ControlledRun, Current, Dof, EndedBy, Maneuver, Run, RunError, RunSample, Simulator, Standard, StandardManeuver,

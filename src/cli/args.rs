@@ -215,6 +215,11 @@ pub fn check_rudder(flag: &str, rudder_deg: f64, vehicle: &Vehicle) -> Result<()
 /// Parses `--current SPEED@DIR` (the library's reading of the text).
 pub use crate::maneuvers::keywords::parse_current;
 
+/// Parses `--waves KEY=VALUE,…` ([`crate::waves::SeaState::parse`]).
+pub fn parse_waves(text: &str) -> std::result::Result<crate::waves::SeaState, String> {
+    crate::waves::SeaState::parse(text)
+}
+
 /// Parses `--dof`.
 pub fn parse_dof(text: &str) -> std::result::Result<crate::model::motion::Dof, String> {
     match text {

@@ -10,7 +10,7 @@ use clap::builder::{PossibleValue, PossibleValuesParser};
 use clap::{Arg, ArgAction, ArgMatches, Args, Command, FromArgMatches};
 use serde_json::Value;
 
-use super::args::{finite, flag_of_keyword, parse_current, parse_dof, positive, VehicleArgs};
+use super::args::{finite, flag_of_keyword, parse_current, parse_dof, parse_waves, positive, VehicleArgs};
 use super::recording::RecordingArgs;
 use crate::engine::current::Current;
 use crate::engine::history::write_run_csv;
@@ -28,6 +28,7 @@ use crate::model::vehicle::Vehicle;
 use crate::output::{check_distinct, refuse_stdout, AtomicOutput};
 use crate::record;
 use crate::simulator::{Run, Simulator};
+use crate::waves::SeaState;
 
 /// The flags of every maneuver subcommand.
 #[derive(Debug, Clone, Args)]
@@ -56,6 +57,11 @@ pub struct ManeuverFlags {
     /// and the crab angle added.
     #[arg(long, value_name = "SPEED@DIR", value_parser = parse_current, allow_hyphen_values = true)]
     pub current: Option<Current>,
+    /// Waves (docs/waves.md): a regular wave `height=H,period=T[,direction=DEG]` (m, s, deg toward, clockwise from
+    /// north) or an irregular sea `spectrum=jonswap|pm,hs=H,tp=T[,gamma=G,direction=DEG,spreading=S,seed=N,
+    /// components=N]`; the water is as deep as the maneuver's seabed (deep without one).
+    #[arg(long, value_name = "KEY=VALUE,…", value_parser = parse_waves, allow_hyphen_values = true)]
+    pub waves: Option<SeaState>,
     #[command(flatten)]
     pub output: OutputArgs,
     /// Also run without the dorsal fin; print both and the difference (%).
@@ -298,6 +304,7 @@ impl ManeuverFlags {
             no_heading_hold: self.no_heading_hold,
             sample_rate_hz: self.sample_rate,
             current: self.current.clone(),
+            waves: self.waves.clone(),
         }
     }
 }
@@ -322,6 +329,14 @@ pub fn flag_error(e: anyhow::Error, duration_flag: &str) -> anyhow::Error {
         Some("duration_s × sample_rate_hz") => format!("{duration_flag} × --sample-rate:"),
         Some("duration_s") => duration_flag.to_string(),
         Some("initial.depth_m") => "--depth".to_string(),
+        Some(field) if field.starts_with("waves.") => {
+            let field = &field["waves.".len()..];
+            let key = crate::waves::SEA_STATE_KEYS
+                .iter()
+                .find(|(_, f)| *f == field)
+                .map_or(field, |(k, _)| *k);
+            format!("--waves {key}")
+        }
         _ => return e,
     };
     anyhow::anyhow!("{flag} {}", program.expect("matched").reason)

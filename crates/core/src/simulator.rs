@@ -353,8 +353,7 @@ impl Run {
 
     /// The force breakdown at `t_s` (N, N·m, body axes): each force family, with the fin at its erected fraction.
     pub fn forces_at(&self, t_s: f64) -> ForceBreakdown {
-        let s = self.sample_at(t_s);
-        self.models.forces(&s.state, &s.actual, s.fin_fraction)
+        self.result.forces_of(&self.models, &self.sample_at(t_s))
     }
 
     /// The force breakdown at output sample `index` (its state, controls and fin fraction exactly).

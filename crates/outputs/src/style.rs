@@ -22,6 +22,8 @@ pub fn family_color(family: Family) -> [u8; 3] {
         Family::Hydrostatics => [0, 114, 178],
         Family::Propulsion => [120, 80, 200],
         Family::VentralFin => [160, 20, 110],
+        Family::FroudeKrylov => [30, 60, 160],
+        Family::Diffraction => [140, 220, 250],
     }
 }
 
@@ -75,6 +77,14 @@ pub fn application_point(model: &Model, family: Family, wrench: &Wrench) -> [f64
         Family::Gyroscopic | Family::Hydrostatics => [cg.x, cg.y, cg.z],
         Family::Propulsion => [aft, 0.0, 0.0],
         Family::AxialDrag => [fwd, 0.0, 0.0],
+        // The waves' loads act where their moment puts their larger cross force: x = −M/Z in heave, N/Y in sway.
+        Family::FroudeKrylov | Family::Diffraction => {
+            if wrench[2].abs() > wrench[1].abs() && wrench[2].abs() > 1e-9 {
+                [(-wrench[4] / wrench[2]).clamp(aft, fwd), 0.0, 0.0]
+            } else {
+                [lateral_centre(), 0.0, 0.0]
+            }
+        }
     }
 }
 

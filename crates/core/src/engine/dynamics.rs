@@ -13,6 +13,7 @@ use super::guidance::{leg_errors, vertical_errors, Guidance, Law, LegErrors, Way
 use super::program::{FinCommand, Maneuver, PlaneCommand, RudderCommand, Step, Trigger};
 use super::result::FiredEvent;
 use super::sample::{RunSample, Setpoints};
+use super::waves::RunWaves;
 use nalgebra::Vector3;
 use std::sync::Arc;
 
@@ -71,6 +72,8 @@ pub(super) struct Engine<'a> {
     pub(super) models: &'a FinnedModel,
     /// The current, where the water moves.
     pub(super) current: Option<Arc<RunCurrent>>,
+    /// The waves, where the sea is not calm.
+    pub(super) waves: Option<Arc<RunWaves>>,
     /// A mission's waypoints and guidance.
     pub(super) mission: Option<(Vec<Waypoint>, Guidance)>,
     /// The propeller's thrust fraction on each of the mission's legs ([`super::guidance::leg_thrust_fractions`]).
@@ -151,7 +154,37 @@ impl Engine<'_> {
         if let Some(current) = &self.current {
             self.add_current(current, t, y, e.fraction, &mut out);
         }
+        if let Some(waves) = &self.waves {
+            self.add_waves(waves, t, y, e.fraction, &mut out);
+        }
         out
+    }
+
+    /// The waves' part of ẏ (`waves` module): the position moves with the orbital velocity too, and the relative
+    /// velocity's rates gain M⁻¹·(FK + D − M·[a_w; 0]). `out` holds ṗ so far (R·ν_r and the current's).
+    pub(super) fn add_waves(&self, waves: &RunWaves, t: f64, y: &[f64], fraction: f64, out: &mut [f64]) {
+        let state = self.state_of(y);
+        let path = Vector3::new(out[0], out[1], if self.dof == Dof::Six { out[2] } else { 0.0 });
+        let world_from_body = state.kinematics().attitude.world_from_body();
+        let action = waves.action(t, &state.position_m, &world_from_body, &path);
+        out[0] += action.water_velocity_ned_m_s.x;
+        out[1] += action.water_velocity_ned_m_s.y;
+        if self.dof == Dof::Six {
+            out[2] += action.water_velocity_ned_m_s.z;
+        }
+        let rates = action.relative_rates(self.models, fraction, self.dof);
+        for &(slot, k) in self.relative_slots() {
+            out[slot] += rates[k];
+        }
+    }
+
+    /// Where the relative velocity's rates sit in ẏ: (slot, index in (u, v, w, p, q, r)), (u, v, r) at 3..6 of a
+    /// 3-DOF state, (u, v, w, p, q, r) at 6..12 in 6-DOF.
+    fn relative_slots(&self) -> &'static [(usize, usize)] {
+        match self.dof {
+            Dof::Three => &[(3, 0), (4, 1), (5, 5)],
+            Dof::Six => &[(6, 0), (7, 1), (8, 2), (9, 3), (10, 4), (11, 5)],
+        }
     }
 
     /// The current's part of ẏ (`current` module): the position moves with the water, ṗ = R·ν_r + v_c, and a
@@ -172,12 +205,7 @@ impl Engine<'_> {
         }
         let body = state.kinematics().attitude.world_from_body().transpose() * a;
         let rates = self.models.water_acceleration_rates(&body, fraction, self.dof);
-        // The relative velocity's rates: (u, v, r) at 3..6 of a 3-DOF state, (u, v, w, p, q, r) at 6..12 in 6-DOF.
-        let slots: &[(usize, usize)] = match self.dof {
-            Dof::Three => &[(3, 0), (4, 1), (5, 5)],
-            Dof::Six => &[(6, 0), (7, 1), (8, 2), (9, 3), (10, 4), (11, 5)],
-        };
-        for &(slot, k) in slots {
+        for &(slot, k) in self.relative_slots() {
             out[slot] += rates[k];
         }
     }
@@ -448,8 +476,11 @@ impl Engine<'_> {
         self.mission.as_ref().and_then(|(w, _)| w.get(leg + 1)?.depth_m)
     }
 
-    pub(super) fn surface_clearance(&self, s: &State) -> f64 {
-        s.position_m.z - self.hull_radius_m - self.hull_reach_m * s.attitude_rad.y.sin().abs()
+    /// The hull's clearance below the surface at `t` (m; > 0 submerged): its top's depth below the mean surface
+    /// plus the waves' elevation over it.
+    pub(super) fn surface_clearance(&self, s: &State, t: f64) -> f64 {
+        let elevation = self.waves.as_ref().map_or(0.0, |w| w.elevation_m(&s.position_m, t));
+        s.position_m.z - self.hull_radius_m - self.hull_reach_m * s.attitude_rad.y.sin().abs() + elevation
     }
 }
 
@@ -471,12 +502,14 @@ impl<'a> Engine<'a> {
         models: &'a FinnedModel,
         maneuver: &Maneuver,
         current: Option<Arc<RunCurrent>>,
+        waves: Option<Arc<RunWaves>>,
     ) -> Self {
         let a = &vehicle.actuators;
         let hull = &vehicle.hull;
         Engine {
             models,
             current,
+            waves,
             mission: maneuver.mission().map(|(w, g)| (w.to_vec(), g)),
             leg_thrust: maneuver.mission().map_or_else(Vec::new, |(w, _)| {
                 super::guidance::leg_thrust_fractions(w, vehicle.propulsion.cruise_speed_m_s)

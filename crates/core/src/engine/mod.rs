@@ -23,6 +23,7 @@ mod result;
 pub(crate) mod sample;
 mod state;
 pub(crate) mod trajectory;
+pub mod waves;
 
 use crate::model::motion::FinnedModel;
 use crate::model::vehicle::Vehicle;

@@ -46,6 +46,9 @@ pub struct Maneuver {
     /// The ocean current (`[current]`); none: still water.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub current: Option<Current>,
+    /// The waves (`[waves]`, docs/waves.md); none: a calm sea. Their water depth is `seabed_depth_m`'s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub waves: Option<crate::waves::SeaState>,
     /// A mission's waypoints (`[[waypoint]]`): the rudder follows the guidance's heading setpoint from t = 0.
     #[serde(default, rename = "waypoint", skip_serializing_if = "Vec::is_empty")]
     pub waypoints: Vec<Waypoint>,
@@ -554,6 +557,21 @@ fn bad(field: impl Into<String>, reason: impl Into<String>) -> ProgramError {
     }
 }
 
+/// A sea's refusal as the maneuver's: `waves.FIELD` (the water's depth is `seabed_depth_m`).
+pub(crate) fn wave_error(e: &crate::waves::WaveError) -> ProgramError {
+    let field = if e.field == "water_depth_m" {
+        "seabed_depth_m".to_string()
+    } else {
+        format!("waves.{}", e.field)
+    };
+    let value = if e.value.is_empty() {
+        String::new()
+    } else {
+        format!("{} ", e.value)
+    };
+    bad(field, format!("{value}{}", e.reason))
+}
+
 fn check_range(field: &str, value: f64, min: f64, max: f64, unit: &str) -> Result<(), ProgramError> {
     if value.is_finite() && value >= min && value <= max {
         Ok(())
@@ -592,6 +610,7 @@ impl Maneuver {
             autopilot: AutopilotSettings::default(),
             seabed_depth_m: None,
             current: None,
+            waves: None,
             waypoints: Vec::new(),
             guidance: None,
             standard: None,
@@ -722,6 +741,9 @@ impl Maneuver {
         check_range("initial.heading_deg", self.initial.heading_deg, -360.0, 360.0, "deg")?;
         if let Some(current) = &self.current {
             current.validate()?;
+        }
+        if let Some(waves) = &self.waves {
+            waves.sea(self.seabed_depth_m).map_err(|e| wave_error(&e))?;
         }
         if !self.waypoints.is_empty() || self.guidance.is_some() {
             self.guidance.unwrap_or_default().validate(&self.waypoints)?;

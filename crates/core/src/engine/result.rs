@@ -10,6 +10,7 @@ use super::guidance::{leg_errors, Guidance, LegErrors, Waypoint};
 use super::program::Maneuver;
 use super::sample::RunSample;
 use super::trajectory::Trajectory;
+use super::waves::RunWaves;
 use nalgebra::Vector3;
 use std::sync::Arc;
 
@@ -112,6 +113,8 @@ pub struct RunResult {
     pub stats: Stats,
     /// The current it ran in (none: still water). The samples' velocities are relative to the water.
     pub current: Option<Arc<RunCurrent>>,
+    /// The waves it ran in (none: a calm sea).
+    pub waves: Option<Arc<RunWaves>>,
 }
 
 impl RunResult {
@@ -209,8 +212,17 @@ impl RunResult {
 
     /// The force breakdown at one sample (with the fin at its erected fraction).
     pub fn forces_at(&self, models: &FinnedModel, index: usize) -> ForceBreakdown {
-        let s = &self.samples[index];
-        models.forces(&s.state, &s.actual, s.fin_fraction)
+        self.forces_of(models, &self.samples[index])
+    }
+
+    /// The force breakdown at `sample` of this run: the model's families, and in waves theirs (at the sample's
+    /// time and place, the vehicle moving as the sample has it).
+    pub fn forces_of(&self, models: &FinnedModel, sample: &RunSample) -> ForceBreakdown {
+        let forces = models.forces(&sample.state, &sample.actual, sample.fin_fraction);
+        match &self.waves {
+            None => forces,
+            Some(waves) => waves.with_loads(forces, models, sample, self.current_at(sample)),
+        }
     }
 
     /// The run as it stood at `t_s` (samples, events and solution up to then; ended by its duration when cut
@@ -241,6 +253,7 @@ impl RunResult {
             initial_heading_rad: self.initial_heading_rad,
             stats: self.stats,
             current: self.current.clone(),
+            waves: self.waves.clone(),
         }
     }
 

@@ -15,10 +15,12 @@ use super::dynamics::{
 };
 use super::error::RunError;
 use super::limits::MAX_RUN_BYTES;
+use super::program::wave_error;
 use super::program::{Maneuver, ProgramError, Trigger};
 use super::result::{EndedBy, FiredEvent, RunResult};
 use super::sample::{RunSample, SAMPLE_BYTES};
 use super::trajectory::{illinois, Trajectory};
+use super::waves::RunWaves;
 use nalgebra::Vector3;
 use std::sync::Arc;
 
@@ -115,6 +117,8 @@ pub struct RunState {
     step_starts: Option<Vec<StepStart>>,
     /// The current (none: still water).
     current: Option<Arc<RunCurrent>>,
+    /// The waves (none: a calm sea).
+    waves: Option<Arc<RunWaves>>,
 }
 
 impl RunState {
@@ -128,7 +132,17 @@ impl RunState {
             .as_ref()
             .and_then(|c| RunCurrent::new(c, maneuver.dof(), depth0))
             .map(Arc::new);
-        let engine = Engine::new(vehicle, models, maneuver, current.clone());
+        let waves = match &maneuver.waves {
+            None => None,
+            Some(spec) => {
+                let sea = spec.sea(maneuver.seabed_depth_m).map_err(|e| wave_error(&e))?;
+                let density = models.nearest(0.0).coefficients.density_kg_m3;
+                RunWaves::new(sea, vehicle, density, maneuver.dof(), depth0, spec.is_irregular())
+                    .map_err(|e| wave_error(&e))?
+                    .map(Arc::new)
+            }
+        };
+        let engine = Engine::new(vehicle, models, maneuver, current.clone(), waves.clone());
         let fin0 = if vehicle.dorsal_fin.deployed { 1.0 } else { 0.0 };
         let initial = initial_state(&engine, models, maneuver, fin0, depth0)?;
         let mode = initial_mode(&engine, vehicle, maneuver, fin0, depth0);
@@ -158,6 +172,7 @@ impl RunState {
             resuming: None,
             step_starts: None,
             current,
+            waves,
         };
         std::mem::swap(&mut state.y, &mut y);
         state.fit_states(vehicle, maneuver);
@@ -209,7 +224,7 @@ impl RunState {
         if self.ended_by == Some(EndedBy::Duration) && maneuver.duration_s > self.t + 1e-12 {
             self.extend();
         }
-        let engine = Engine::new(vehicle, models, maneuver, self.current.clone());
+        let engine = Engine::new(vehicle, models, maneuver, self.current.clone(), self.waves.clone());
         let extra = self.y.len() > engine.vehicle_states();
         while self.ended_by.is_none() && self.t < until_s {
             let segment = match (engine.dof, extra) {
@@ -316,6 +331,7 @@ impl RunState {
             initial_heading_rad: self.initial_heading_rad,
             stats: Stats::default(),
             current: self.current.clone(),
+            waves: self.waves.clone(),
         };
         self.lend(vehicle, models, maneuver, &mut result);
         result
@@ -338,6 +354,7 @@ impl RunState {
         result.initial_heading_rad = self.initial_heading_rad;
         result.stats = self.stats;
         result.current.clone_from(&self.current);
+        result.waves.clone_from(&self.waves);
     }
 
     /// Takes back what [`RunState::lend`] lent to `result` (left without samples, solution and events), so that
@@ -367,6 +384,7 @@ impl RunState {
             initial_heading_rad: self.initial_heading_rad,
             stats: self.stats,
             current: self.current,
+            waves: self.waves,
         }
     }
 
@@ -377,7 +395,8 @@ impl RunState {
 
     /// The sample at the time the run has reached, as the engine takes it at the end of a run.
     pub fn final_sample(&self, vehicle: &Vehicle, models: &FinnedModel, maneuver: &Maneuver) -> RunSample {
-        Engine::new(vehicle, models, maneuver, self.current.clone()).sample_at(self.t, &self.y, &self.mode)
+        Engine::new(vehicle, models, maneuver, self.current.clone(), self.waves.clone())
+            .sample_at(self.t, &self.y, &self.mode)
     }
 
     /// One pass of the run: fires the steps due now, then integrates one segment (to the next discontinuity, or an
@@ -470,7 +489,7 @@ impl RunState {
         }
         if engine.dof == Dof::Six {
             let s = engine.state_of(&y);
-            watches.push((Watch::Broach, engine.surface_clearance(&s)));
+            watches.push((Watch::Broach, engine.surface_clearance(&s, self.t)));
             if let Some(seabed) = maneuver.seabed_depth_m {
                 watches.push((Watch::Seabed(seabed), seabed_gap(engine, &s, seabed)));
             }
@@ -746,7 +765,7 @@ fn initial_state(
     initial.attitude_rad.z = engine.heading0_rad;
     if engine.dof == Dof::Six {
         initial.position_m.z = depth0;
-        if engine.surface_clearance(&initial) <= 0.0 {
+        if engine.surface_clearance(&initial, 0.0) <= 0.0 {
             return Err(ProgramError {
                 field: "initial.depth_m".into(),
                 reason: format!(
@@ -858,7 +877,7 @@ fn watched<const N: usize>(
         Watch::Step => engine
             .trigger_value(trigger.expect("a step is next"), mode, time, y)
             .expect("a state trigger"),
-        Watch::Broach => engine.surface_clearance(&engine.state_of(y)),
+        Watch::Broach => engine.surface_clearance(&engine.state_of(y), time),
         Watch::Seabed(depth) => seabed_gap(engine, &engine.state_of(y), depth),
         Watch::Waypoint => engine.leg_gap(mode, &engine.state_of(y)),
     }

@@ -205,6 +205,8 @@ pub struct RunOptions {
     pub sample_rate_hz: f64,
     /// A current, where given.
     pub current: Option<Current>,
+    /// The waves, where given (docs/waves.md).
+    pub waves: Option<crate::waves::SeaState>,
 }
 
 impl Default for RunOptions {
@@ -216,6 +218,7 @@ impl Default for RunOptions {
             no_heading_hold: false,
             sample_rate_hz: DEFAULT_SAMPLE_RATE_HZ,
             current: None,
+            waves: None,
         }
     }
 }
@@ -228,7 +231,8 @@ pub const MAX_DEPTH_M: f64 = 11_000.0;
 
 impl RunOptions {
     /// Takes the shared keywords: `dof` (3 or 6), `depth` (m), `no_autopilot`, `no_heading_hold`, `sample_rate`
-    /// (Hz) and `current` (`(speed m/s, direction deg toward)`, or a text `SPEED@DIR`).
+    /// (Hz), `current` (`(speed m/s, direction deg toward)`, or a text `SPEED@DIR`) and `waves` (a text
+    /// `KEY=VALUE,…`, [`crate::waves::SeaState::parse`]).
     pub fn from_keywords(kw: &mut Keywords) -> Result<Self, ParameterError> {
         let dof = match kw.given.remove("dof") {
             None => None,
@@ -267,6 +271,19 @@ impl RunOptions {
         if let Some(c) = &current {
             c.validate().map_err(|e| bad("current", "", e.reason))?;
         }
+        let waves = match kw.given.remove("waves") {
+            None => None,
+            Some(KeywordValue::Text(t)) => {
+                Some(crate::waves::SeaState::parse(&t).map_err(|reason| bad("waves", format!("{t:?}"), reason))?)
+            }
+            Some(other) => {
+                return Err(bad(
+                    "waves",
+                    other,
+                    "expected 'height=H,period=T[,direction=DEG]' or 'spectrum=jonswap|pm,hs=H,tp=T[,…]'",
+                ))
+            }
+        };
         Ok(Self {
             dof,
             depth_m,
@@ -274,6 +291,7 @@ impl RunOptions {
             no_heading_hold: kw.flag("no_heading_hold")?,
             sample_rate_hz,
             current,
+            waves,
         })
     }
 
@@ -311,6 +329,9 @@ impl RunOptions {
         }
         if self.current.is_some() {
             maneuver.current.clone_from(&self.current);
+        }
+        if self.waves.is_some() {
+            maneuver.waves.clone_from(&self.waves);
         }
         maneuver
     }

@@ -139,6 +139,7 @@ pub const SHARED_KEYWORDS: &[&str] = &[
     "no_heading_hold",
     "sample_rate",
     "current",
+    "waves",
     "vehicle",
     "dorsal_x",
     "dorsal_area",

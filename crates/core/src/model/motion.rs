@@ -363,6 +363,7 @@ impl FinnedModel {
         ForceBreakdown {
             wrenches: std::array::from_fn(|i| a.wrenches[i] * (1.0 - fraction) + b.wrenches[i] * fraction),
             has_ventral_fin: b.has_ventral_fin,
+            has_waves: false,
         }
     }
 
@@ -396,12 +397,28 @@ impl FinnedModel {
         load.fixed_rows_mut::<3>(0).copy_from(&(-m * a_body_m_s2));
         load.fixed_rows_mut::<3>(3)
             .copy_from(&(-m * c.center_of_gravity_m.cross(a_body_m_s2)));
-        let mass = match self.pure(fraction) {
+        self.load_rates(&load, fraction, dof)
+    }
+
+    /// The mass matrix M = M_RB + M_A with the fin erected to `fraction` (equations note §12).
+    pub fn total_mass(&self, fraction: f64) -> Matrix6<f64> {
+        match self.pure(fraction) {
             Some(model) => model.mass_matrix,
             None => self.mixed_mass(fraction),
-        };
+        }
+    }
+
+    /// The added-mass matrix M_A = M − M_RB with the fin erected to `fraction` (kg, kg·m, kg·m²).
+    pub fn added_mass(&self, fraction: f64) -> Matrix6<f64> {
+        self.total_mass(fraction) - rigid_body_mass(&self.nearest(fraction).coefficients)
+    }
+
+    /// The rates M⁻¹·τ that a body-axes wrench `load` adds to (u̇, v̇, ẇ, ṗ, q̇, ṙ) with the fin erected to
+    /// `fraction`; in 3-DOF only the (u, v, r) rows, solved with the horizontal block of M, the others zero.
+    pub fn load_rates(&self, load: &Vector6<f64>, fraction: f64, dof: Dof) -> Vector6<f64> {
+        let mass = self.total_mass(fraction);
         match dof {
-            Dof::Six => mass.lu().solve(&load).unwrap_or_else(Vector6::zeros),
+            Dof::Six => mass.lu().solve(load).unwrap_or_else(Vector6::zeros),
             Dof::Three => {
                 let horizontal = Matrix3::from_fn(|i, j| mass[(HORIZONTAL[i], HORIZONTAL[j])]);
                 let rates = horizontal
@@ -430,18 +447,23 @@ impl FinnedModel {
     }
 }
 
-/// M_tot = M_RB + M_A (equations note §12): M_RB = [m·I, −m·S(r_G); m·S(r_G), I_o] and
-/// M_A = −diag-blocks of (Xu̇; Yv̇, Yṙ; Zẇ, Zq̇; Kṗ; Mẇ, Mq̇; Nv̇, Nṙ).
-fn mass_matrix(c: &Coefficients) -> Matrix6<f64> {
+/// M_RB = [m·I, −m·S(r_G); m·S(r_G), I_o] (equations note §12; thesis eq. 14–18).
+fn rigid_body_mass(c: &Coefficients) -> Matrix6<f64> {
     let m = c.mass_kg;
-    let rg = c.center_of_gravity_m;
-    let skew = rg.cross_matrix();
+    let skew = c.center_of_gravity_m.cross_matrix();
     let mut mm = Matrix6::zeros();
     mm.fixed_view_mut::<3, 3>(0, 0).copy_from(&(Matrix3::identity() * m));
     mm.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-m * skew));
     mm.fixed_view_mut::<3, 3>(3, 0).copy_from(&(m * skew));
     mm.fixed_view_mut::<3, 3>(3, 3)
         .copy_from(&Matrix3::from_diagonal(&c.inertia_kg_m2));
+    mm
+}
+
+/// M_tot = M_RB + M_A (equations note §12): M_RB = [m·I, −m·S(r_G); m·S(r_G), I_o] and
+/// M_A = −diag-blocks of (Xu̇; Yv̇, Yṙ; Zẇ, Zq̇; Kṗ; Mẇ, Mq̇; Nv̇, Nṙ).
+fn mass_matrix(c: &Coefficients) -> Matrix6<f64> {
+    let mut mm = rigid_body_mass(c);
     let a = &c.added_mass;
     mm[(0, 0)] -= a.x_udot;
     mm[(1, 1)] -= a.y_vdot;

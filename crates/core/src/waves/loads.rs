@@ -61,6 +61,31 @@ impl<'a> Revolution<'a> {
         )
     }
 
+    /// For a term of body-axes wave vector `b`: i0 = ∫e^(b·ρ) dV and i1 = ∫ρ·e^(b·ρ) dV, section by section
+    /// (module docs), and the circle sections' added mass per unit density weighted by e^(b_x·x): ∫πR²·e^(b_x x) dx
+    /// and ∫x·πR²·e^(b_x x) dx (m³, m⁴).
+    fn integrals(&self, b: &Vector3<Cx>) -> (Cx, Vector3<Cx>, Cx, Cx) {
+        let q = b.y * b.y + b.z * b.z;
+        let (mut i0, mut i1) = (Cx::new(0.0, 0.0), Vector3::<Cx>::zeros());
+        let (mut m0, mut m1) = (Cx::new(0.0, 0.0), Cx::new(0.0, 0.0));
+        for &(x, w) in &self.nodes {
+            let r = (self.radius_m)(x);
+            let along = (b.x * x).exp() * w;
+            let area = std::f64::consts::PI * r * r;
+            let (d, dd) = disc_mean(q * (r * r));
+            let section = along * area * d;
+            i0 += section;
+            i1.x += section * x;
+            let first = along * area * dd * (2.0 * r * r);
+            i1.y += first * b.y;
+            i1.z += first * b.z;
+            let added = along * circle_section_kg_m(1.0, r);
+            m0 += added;
+            m1 += added * x;
+        }
+        (i0, i1, m0, m1)
+    }
+
     /// The volume ∫πR² dx (m³).
     pub fn volume_m3(&self) -> f64 {
         self.nodes
@@ -136,32 +161,11 @@ pub fn component_loads(
         let at_origin = a.x * held.position_m.x + a.y * held.position_m.y + a.z * held.position_m.z;
         let p = at_origin.exp() * (rho * super::GRAVITY_M_S2 * component.amplitude_m * weight);
         let b = Vector3::new(a.x * cos_psi + a.y * sin_psi, -a.x * sin_psi + a.y * cos_psi, a.z);
-        let q = b.y * b.y + b.z * b.z;
-        // ∫ e^(b·ρ) dV and its first moments ∫ ρ·e^(b·ρ) dV, section by section.
-        let (mut i0, mut i1) = (Cx::new(0.0, 0.0), Vector3::<Cx>::zeros());
-        // The water's acceleration −∇p/ρ at each section's centre, weighted by its added mass: ∫ m_a·e^(b_x·x) dx
-        // and ∫ x·m_a·e^(b_x·x) dx.
-        let (mut m0, mut m1) = (Cx::new(0.0, 0.0), Cx::new(0.0, 0.0));
-        for &(x, w) in &body.nodes {
-            let r = (body.radius_m)(x);
-            let along = (b.x * x).exp() * w;
-            let area = std::f64::consts::PI * r * r;
-            let (d, dd) = disc_mean(q * (r * r));
-            let section = along * area * d;
-            i0 += section;
-            i1.x += section * x;
-            let first = along * area * dd * (2.0 * r * r);
-            i1.y += first * b.y;
-            i1.z += first * b.z;
-            let added = along * circle_section_kg_m(rho, r);
-            m0 += added;
-            m1 += added * x;
-        }
-        let force = -b * (p * i0);
-        let moment = -(i1.cross(&b)) * p;
-        for k in 0..3 {
-            fk[k] += force[k];
-            fk[k + 3] += moment[k];
+        let (i0, i1, m0, m1) = body.integrals(&b);
+        let (m0, m1) = (m0 * rho, m1 * rho);
+        let term = pressure_wrench(p, &b, i0, &i1);
+        for k in 0..6 {
+            fk[k] += term[k];
         }
         // Acceleration amplitude per unit e^(b_x x) at a section: −b·p̂/ρ.
         let acc = -b * (p / rho);
@@ -174,6 +178,110 @@ pub fn component_loads(
     ComponentLoads {
         froude_krylov: fk,
         diffraction,
+    }
+}
+
+/// The Froude–Krylov wrench [X, Y, Z, K, M, N] of one pressure term p̂·e^(b·ρ) (p̂ at the body's origin, b its
+/// wave vector in body axes) on a body whose integrals are i0 = ∫e^(b·ρ) dV and i1 = ∫ρ·e^(b·ρ) dV:
+/// F = −∫∇p dV = −b·p̂·i0, M = ∫ρ × (−∇p) dV = −(i1 × b)·p̂.
+fn pressure_wrench(p: Cx, b: &Vector3<Cx>, i0: Cx, i1: &Vector3<Cx>) -> [Cx; 6] {
+    let force = -b * (p * i0);
+    let moment = -(i1.cross(b)) * p;
+    [force.x, force.y, force.z, moment.x, moment.y, moment.z]
+}
+
+/// The highest power of the axial wave number kept in [`FroudeKrylovSeries`].
+const SERIES_ORDER: usize = 40;
+
+/// A body of revolution's Froude–Krylov integrals as power series of one complex number, for a vehicle that moves
+/// (the run's waves, [`crate::engine`]): a pressure term's wave vector has b·b = 0, so a section's disc factor
+/// D(q·R²) has q = −b_x², and i0, i1 (module docs) are entire functions of β = b_x alone:
+/// i0 = Σ c0ₙ·βⁿ, i1 = (Σ c1ₙ·βⁿ, b_y·Σ c2ₙ·βⁿ, b_z·Σ c2ₙ·βⁿ), their coefficients summed once over the axial
+/// quadrature. Evaluated by Horner's rule to the order where (|β|·reach)ⁿ/n! < 10⁻¹⁶, they equal the quadrature
+/// of [`component_loads`] to rounding (tested) at a few multiplications per term.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FroudeKrylovSeries {
+    volume: [f64; SERIES_ORDER + 1],
+    first: [f64; SERIES_ORDER + 1],
+    side: [f64; SERIES_ORDER + 1],
+    /// The farthest station from the origin (m).
+    reach_m: f64,
+}
+
+impl FroudeKrylovSeries {
+    /// The series of `body`.
+    pub fn new(body: &Revolution) -> Self {
+        let mut volume = [0.0; SERIES_ORDER + 1];
+        let mut first = [0.0; SERIES_ORDER + 1];
+        let mut side = [0.0; SERIES_ORDER + 1];
+        let mut reach_m: f64 = 0.0;
+        for &(x, w) in &body.nodes {
+            reach_m = reach_m.max(x.abs());
+            let r2 = (body.radius_m)(x).powi(2);
+            let area = std::f64::consts::PI * r2 * w;
+            // e^(βx) = Σ xʲβʲ/j!; D(−β²R²) = Σ (−R²/4)ᵐβ²ᵐ/(m!(m+1)!); D′(−β²R²) = ¼Σ (−R²/4)ᵐβ²ᵐ/(m!(m+2)!).
+            let mut axial = [0.0; SERIES_ORDER + 1];
+            axial[0] = 1.0;
+            for j in 1..=SERIES_ORDER {
+                axial[j] = axial[j - 1] * x / j as f64;
+            }
+            let (mut d, mut dd) = (1.0, 0.125);
+            for m in 0..=SERIES_ORDER / 2 {
+                if m > 0 {
+                    d *= -r2 / 4.0 / (m as f64 * (m + 1) as f64);
+                    dd *= -r2 / 4.0 / (m as f64 * (m + 2) as f64);
+                }
+                for (j, power) in axial[..=SERIES_ORDER - 2 * m].iter().enumerate() {
+                    let n = j + 2 * m;
+                    volume[n] += area * power * d;
+                    first[n] += area * x * power * d;
+                    side[n] += area * 2.0 * r2 * power * dd;
+                }
+            }
+        }
+        Self {
+            volume,
+            first,
+            side,
+            reach_m,
+        }
+    }
+
+    /// The Froude–Krylov wrench of one pressure term p̂·e^(b·ρ) (p̂ at the body's origin, `b` in body axes) (N, N·m).
+    pub fn wrench(&self, p: Cx, b: &Vector3<Cx>) -> [Cx; 6] {
+        let beta = b.x;
+        let order = self.order(beta.norm());
+        let horner = |c: &[f64; SERIES_ORDER + 1]| {
+            c[..=order]
+                .iter()
+                .rev()
+                .fold(Cx::new(0.0, 0.0), |acc, &c| acc * beta + c)
+        };
+        let i0 = horner(&self.volume);
+        let side = horner(&self.side);
+        let i1 = Vector3::new(horner(&self.first), b.y * side, b.z * side);
+        pressure_wrench(p, b, i0, &i1)
+    }
+
+    /// The order where the series' terms fall below 10⁻¹⁶ of the first for |β| = `beta_rad_m` (at most
+    /// [`SERIES_ORDER`]: wavelengths down to about the body's length).
+    fn order(&self, beta_rad_m: f64) -> usize {
+        let x = beta_rad_m * self.reach_m;
+        let mut term = 1.0;
+        for n in 1..=SERIES_ORDER {
+            term *= x / n as f64;
+            if term < 1e-16 {
+                return n;
+            }
+        }
+        SERIES_ORDER
+    }
+
+    /// The shortest wavelength whose series converges to rounding within [`SERIES_ORDER`] terms (m): k·reach ≤ 6,
+    /// λ ≥ π·reach/3 (6⁴⁰/40! ≈ 2·10⁻¹⁷), about the body's half-length; far beyond the long-wave diffraction's
+    /// domain (docs/waves.md), which the run's waves warn of no further.
+    pub fn shortest_wavelength_m(&self) -> f64 {
+        std::f64::consts::PI * self.reach_m / 3.0
     }
 }
 
@@ -308,6 +416,34 @@ mod tests {
         );
         let expected = RHO * 9.81 * body.volume_m3() * k * (k * 3.0).sinh() / (k * 5.0).cosh();
         assert!((shallow / expected - 1.0).abs() < 1e-9, "{shallow} vs {expected}");
+    }
+
+    #[test]
+    fn the_series_equals_the_quadrature_at_any_attitude_and_wavelength() {
+        // Body-axes wave vectors of a deep-water term (b·b = 0) turned by heading, pitch and roll, for wavelengths
+        // from 200 m down to the series' shortest: the series' wrench equals the section-by-section quadrature.
+        let hull = crate::model::vehicle::Vehicle::default_remus().hull;
+        let body = Revolution::hull(&hull, hull.tail_x_m(), hull.nose_x_m);
+        let series = FroudeKrylovSeries::new(&body);
+        let shortest = series.shortest_wavelength_m();
+        assert!(shortest > 0.2 && shortest < 1.0, "{shortest}");
+        for wavelength in [200.0, 56.2, 10.0, 3.0, 1.2 * shortest] {
+            let k = std::f64::consts::TAU / wavelength;
+            for (heading, pitch, roll) in [(0.0, 0.0, 0.0), (0.5, 0.2, 0.0), (-2.0, -0.4, 0.3), (1.3, 1.0, -1.0)] {
+                let attitude = crate::model::conventions::AttitudeTrig::new(roll, pitch, heading);
+                let body_from_world = attitude.world_from_body().transpose().map(|x| Cx::new(x, 0.0));
+                let a = Vector3::new(Cx::new(0.0, -k * 0.6), Cx::new(0.0, -k * 0.8), Cx::new(-k, 0.0));
+                let b = body_from_world * a;
+                let p = Cx::new(300.0, -120.0);
+                let (i0, i1, _, _) = body.integrals(&b);
+                let exact = pressure_wrench(p, &b, i0, &i1);
+                let fast = series.wrench(p, &b);
+                let scale = exact.iter().map(|c| c.norm()).fold(0.0, f64::max);
+                for (e, f) in exact.iter().zip(&fast) {
+                    assert!((e - f).norm() < 1e-9 * scale, "λ {wavelength} m: {e} vs {f}");
+                }
+            }
+        }
     }
 
     #[test]

@@ -88,6 +88,200 @@ pub struct IrregularSea {
     pub components: usize,
 }
 
+/// A sea as a maneuver file's `[waves]` table or the `--waves` flag gives it: a regular wave (`height_m`,
+/// `period_s`) or an irregular sea (`spectrum`, `hs_m`, `tp_s`, and optionally `gamma`, `spreading`, `seed`,
+/// `components`), travelling toward `direction_deg` (clockwise from north, as a current's). The water's depth is
+/// the run's seabed (`seabed_depth_m`; none: deep water).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SeaState {
+    /// A regular wave's height H (m, crest to trough; 0: still water).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub height_m: Option<f64>,
+    /// A regular wave's period T (s).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub period_s: Option<f64>,
+    /// The direction the waves travel toward (deg clockwise from north; default 0).
+    #[serde(default)]
+    pub direction_deg: f64,
+    /// An irregular sea's spectrum: `"pm"` (Pierson–Moskowitz) or `"jonswap"`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spectrum: Option<String>,
+    /// Significant height H_s (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hs_m: Option<f64>,
+    /// Peak period T_p (s).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tp_s: Option<f64>,
+    /// JONSWAP's peak enhancement γ (default 3.3).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gamma: Option<f64>,
+    /// The directional spreading exponent s of cos^(2s) (none: long-crested).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spreading: Option<f64>,
+    /// The seed of the phases and frequencies (default 1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seed: Option<u64>,
+    /// The number of components (default [`DEFAULT_COMPONENTS`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub components: Option<usize>,
+}
+
+/// The keys of `--waves KEY=VALUE,…` and the [`SeaState`] fields they set.
+pub const SEA_STATE_KEYS: [(&str, &str); 10] = [
+    ("height", "height_m"),
+    ("period", "period_s"),
+    ("direction", "direction_deg"),
+    ("spectrum", "spectrum"),
+    ("hs", "hs_m"),
+    ("tp", "tp_s"),
+    ("gamma", "gamma"),
+    ("spreading", "spreading"),
+    ("seed", "seed"),
+    ("components", "components"),
+];
+
+impl SeaState {
+    /// Whether it is an irregular sea (a spectrum given).
+    pub fn is_irregular(&self) -> bool {
+        self.spectrum.is_some()
+    }
+
+    /// The sea in water `water_depth_m` deep (None: deep). Refused, naming the field: a regular wave without its
+    /// height or period or with a spectrum's field; a spectrum other than `pm` or `jonswap`, without `hs_m` or
+    /// `tp_s`, or with a regular wave's field or a `gamma` that is not JONSWAP's; and what [`Sea::regular`] and
+    /// [`Sea::irregular`] refuse.
+    pub fn sea(&self, water_depth_m: Option<f64>) -> Result<Sea, WaveError> {
+        let missing = |field: &'static str, reason: &str| WaveError {
+            field,
+            value: String::new(),
+            reason: reason.into(),
+        };
+        let Some(spectrum) = &self.spectrum else {
+            for (given, field) in [
+                (self.hs_m.is_some(), "hs_m"),
+                (self.tp_s.is_some(), "tp_s"),
+                (self.gamma.is_some(), "gamma"),
+                (self.spreading.is_some(), "spreading"),
+                (self.seed.is_some(), "seed"),
+                (self.components.is_some(), "components"),
+            ] {
+                if given {
+                    return Err(missing(
+                        field,
+                        "belongs to an irregular sea: give its spectrum (pm or jonswap)",
+                    ));
+                }
+            }
+            let height = self
+                .height_m
+                .ok_or_else(|| missing("height_m", "missing: a regular wave needs its height and period"))?;
+            let period = self
+                .period_s
+                .ok_or_else(|| missing("period_s", "missing: a regular wave needs its height and period"))?;
+            return Sea::regular(height, period, self.direction_deg, water_depth_m);
+        };
+        for (given, field) in [
+            (self.height_m.is_some(), "height_m"),
+            (self.period_s.is_some(), "period_s"),
+        ] {
+            if given {
+                return Err(missing(
+                    field,
+                    "belongs to a regular wave: an irregular sea takes hs and tp",
+                ));
+            }
+        }
+        let spectrum = match spectrum.as_str() {
+            "pm" => {
+                if self.gamma.is_some() {
+                    return Err(missing("gamma", "belongs to the jonswap spectrum, not pm"));
+                }
+                Spectrum::PiersonMoskowitz
+            }
+            "jonswap" => Spectrum::Jonswap {
+                gamma: self.gamma.unwrap_or(3.3),
+            },
+            other => {
+                return Err(WaveError {
+                    field: "spectrum",
+                    value: format!("{other:?}"),
+                    reason: "allowed: pm or jonswap".into(),
+                })
+            }
+        };
+        let irregular = IrregularSea {
+            spectrum,
+            significant_height_m: self
+                .hs_m
+                .ok_or_else(|| missing("hs_m", "missing: an irregular sea needs hs and tp"))?,
+            peak_period_s: self
+                .tp_s
+                .ok_or_else(|| missing("tp_s", "missing: an irregular sea needs hs and tp"))?,
+            direction_deg: self.direction_deg,
+            spreading: self.spreading,
+            seed: self.seed.unwrap_or(1),
+            components: self.components.unwrap_or(DEFAULT_COMPONENTS),
+        };
+        Sea::irregular(&irregular, water_depth_m)
+    }
+
+    /// Reads `KEY=VALUE,…` (the keys of [`SEA_STATE_KEYS`]): `height=1,period=6,direction=90` or
+    /// `spectrum=jonswap,hs=1.5,tp=7,seed=3`; the error names the key.
+    pub fn parse(text: &str) -> Result<Self, String> {
+        let mut table = toml::Table::new();
+        for pair in text.split(',') {
+            let (key, value) = pair
+                .split_once('=')
+                .ok_or_else(|| format!("`{pair}`: expected KEY=VALUE (e.g. height=1,period=6)"))?;
+            let key = key.trim();
+            let value = value.trim();
+            let (_, field) = SEA_STATE_KEYS.iter().find(|(k, _)| *k == key).ok_or_else(|| {
+                let keys: Vec<&str> = SEA_STATE_KEYS.iter().map(|(k, _)| *k).collect();
+                format!("`{key}` is not a key: expected one of {}", keys.join(", "))
+            })?;
+            if table.contains_key(*field) {
+                return Err(format!("{key} is given twice"));
+            }
+            let parsed = match *field {
+                "spectrum" => toml::Value::String(value.to_string()),
+                "seed" | "components" => toml::Value::Integer(
+                    value
+                        .parse::<i64>()
+                        .ok()
+                        .filter(|n| *n >= 0)
+                        .ok_or_else(|| format!("{key} `{value}`: expected a whole number ≥ 0"))?,
+                ),
+                _ => toml::Value::Float(
+                    value
+                        .parse::<f64>()
+                        .ok()
+                        .filter(|x| x.is_finite())
+                        .ok_or_else(|| format!("{key} `{value}`: not a finite number"))?,
+                ),
+            };
+            table.insert(field.to_string(), parsed);
+        }
+        let state: Self = table.try_into().map_err(|e: toml::de::Error| e.message().to_string())?;
+        state.sea(None).map_err(|e| {
+            let key = SEA_STATE_KEYS
+                .iter()
+                .find(|(_, f)| *f == e.field)
+                .map_or(e.field, |(k, _)| *k);
+            format!(
+                "{key}{}: {}",
+                if e.value.is_empty() {
+                    String::new()
+                } else {
+                    format!(" {}", e.value)
+                },
+                e.reason
+            )
+        })?;
+        Ok(state)
+    }
+}
+
 /// Why a sea cannot be: the field named, the value given, what is allowed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{field} {value}: {reason}")]
@@ -287,6 +481,66 @@ impl Sea {
     }
 }
 
+/// One harmonic-exponential term of a sea's undisturbed dynamic pressure per unit density (m²/s²): p/ρ =
+/// Re(c·e^(a·r)·e^(i(ωt + ε))), with r in NED (m) and a·a = 0 ([`WaveComponent::pressure_terms`]). The flow
+/// follows from the linearised Euler equation ∂u/∂t = −∇p/ρ: û = i·a·(p̂/ρ)/ω.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PressureTerm {
+    /// The real coefficient c = g·A·(the term's weight) (m²/s²).
+    pub coefficient_m2_s2: f64,
+    /// The complex wave vector a (1/m).
+    pub wave_vector: Vector3<Cx>,
+    /// ω (rad/s).
+    pub angular_frequency_rad_s: f64,
+    /// ε (rad).
+    pub phase_rad: f64,
+}
+
+impl PressureTerm {
+    /// p̂/ρ at NED position `r_m` and time `t_s`, the time's phase included (m²/s²): p/ρ is its real part.
+    pub fn kinematic_pressure(&self, r_m: &Vector3<f64>, t_s: f64) -> Cx {
+        let a = &self.wave_vector;
+        let exponent =
+            a.x * r_m.x + a.y * r_m.y + a.z * r_m.z + Cx::new(0.0, self.angular_frequency_rad_s * t_s + self.phase_rad);
+        exponent.exp() * self.coefficient_m2_s2
+    }
+
+    /// The water's complex velocity û = i·a·(p̂/ρ)/ω for a kinematic pressure `p` at the point (m/s, NED).
+    pub fn velocity(&self, p: Cx) -> Vector3<Cx> {
+        self.wave_vector * (Cx::new(0.0, 1.0) * p / self.angular_frequency_rad_s)
+    }
+}
+
+impl Sea {
+    /// Every component's pressure terms, flattened (the run's waves sum them at each instant).
+    pub fn terms(&self) -> Vec<PressureTerm> {
+        self.components
+            .iter()
+            .flat_map(|c| {
+                c.pressure_terms(self.water_depth_m)
+                    .into_iter()
+                    .map(move |(weight, a)| PressureTerm {
+                        coefficient_m2_s2: GRAVITY_M_S2 * c.amplitude_m * weight,
+                        wave_vector: a,
+                        angular_frequency_rad_s: c.angular_frequency_rad_s,
+                        phase_rad: c.phase_rad,
+                    })
+            })
+            .collect()
+    }
+
+    /// The undisturbed water's velocity (m/s) and local acceleration ∂u/∂t (m/s²) in NED at `r_m`, time `t_s`.
+    pub fn flow_at(&self, r_m: &Vector3<f64>, t_s: f64) -> (Vector3<f64>, Vector3<f64>) {
+        let (mut velocity, mut acceleration) = (Vector3::zeros(), Vector3::zeros());
+        for term in self.terms() {
+            let u = term.velocity(term.kinematic_pressure(r_m, t_s));
+            velocity += u.map(|c| c.re);
+            acceleration += u.map(|c| (c * Cx::new(0.0, term.angular_frequency_rad_s)).re);
+        }
+        (velocity, acceleration)
+    }
+}
+
 fn check_depth(water_depth_m: Option<f64>) -> Result<(), WaveError> {
     match water_depth_m {
         Some(h) if !(h.is_finite() && h > 0.0) => Err(refuse("water_depth_m", h, "allowed: more than 0 m")),
@@ -340,6 +594,40 @@ mod tests {
             Sea::regular(1.0, 6.0, 0.0, Some(0.0)).unwrap_err().field,
             "water_depth_m"
         );
+    }
+
+    #[test]
+    fn the_flow_is_airys_and_obeys_the_euler_equation() {
+        // Deep water, a 1 m high 6 s wave toward north, at 3 m depth: u = ωA·e^(−kz)·cos θ along the travel and
+        // w (down) = ωA·e^(−kz)·sin θ (Airy: up is −ωA·e^(kz_up)·sin θ, and ∂η/∂t is the surface's up velocity).
+        let sea = Sea::regular(1.0, 6.0, 0.0, None).unwrap();
+        let c = sea.components[0];
+        let (w, k, a) = (c.angular_frequency_rad_s, c.wavenumber_rad_m, c.amplitude_m);
+        for t in [0.0, 0.7, 2.1, 4.4] {
+            let r = Vector3::new(5.0, -3.0, 3.0);
+            let theta = c.phase_at(r.x, r.y, t);
+            let (u, acc) = sea.flow_at(&r, t);
+            let scale = w * a * (-k * 3.0).exp();
+            assert!((u.x - scale * theta.cos()).abs() < 1e-12, "{u:?}");
+            assert!(u.y.abs() < 1e-12 && (u.z - scale * theta.sin()).abs() < 1e-12, "{u:?}");
+            // ∂u/∂t = −∇p/ρ, the gradient by central differences of p/ρ = Re(Σ p̂/ρ).
+            let p = |r: Vector3<f64>| -> f64 { sea.terms().iter().map(|term| term.kinematic_pressure(&r, t).re).sum() };
+            for axis in 0..3 {
+                let mut step = Vector3::zeros();
+                step[axis] = 1e-4;
+                let gradient = (p(r + step) - p(r - step)) / 2e-4;
+                assert!(
+                    (acc[axis] + gradient).abs() < 1e-6,
+                    "axis {axis}: {} vs {}",
+                    acc[axis],
+                    -gradient
+                );
+            }
+            // The surface rises at the water's up velocity there (z = 0, linear theory).
+            let up = -sea.flow_at(&Vector3::new(r.x, r.y, 0.0), t).0.z;
+            let rise = (sea.elevation_m(r.x, r.y, t + 1e-5) - sea.elevation_m(r.x, r.y, t - 1e-5)) / 2e-5;
+            assert!((up - rise).abs() < 1e-6, "{up} vs {rise}");
+        }
     }
 
     #[test]

@@ -96,8 +96,7 @@ impl LabRun {
 
     /// The force breakdown at `t_s`.
     pub fn forces_at(&self, t_s: f64) -> ForceBreakdown {
-        let s = self.sample_at(t_s);
-        self.models().forces(&s.state, &s.actual, s.fin_fraction)
+        self.run().forces_of(self.models(), &self.sample_at(t_s))
     }
 
     /// The output samples up to `t_s` (for plots and the trail).

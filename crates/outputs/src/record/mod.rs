@@ -97,7 +97,7 @@ pub fn parameters_markdown(model: &Model, run: &RunResult) -> String {
 }
 
 /// Logs the static scene of a vehicle under `prefix`: axes, hull, fin meshes, series styles.
-pub fn log_static_scene(rec: &RecordingStream, prefix: &str, model: &Model) -> RecordingStreamResult<()> {
+pub fn log_static_scene(rec: &RecordingStream, prefix: &str, model: &Model, waves: bool) -> RecordingStreamResult<()> {
     rec.log_static(join(prefix, "world"), &rerun::ViewCoordinates::FRD())?;
     rec.log_static(join(prefix, "world/vehicle"), &rerun::TransformAxes3D::new(0.25))?;
     rec.log_static(
@@ -115,7 +115,7 @@ pub fn log_static_scene(rec: &RecordingStream, prefix: &str, model: &Model) -> R
             &mesh3d(&mesh::fin_plate(mount.chord_m, mount.span_m), color),
         )?;
     }
-    for family in families(model) {
+    for family in families(model, waves) {
         rec.log_static(
             join(prefix, &format!("world/vehicle/forces/{}", family.key())),
             &rerun::Arrows3D::update_fields()
@@ -127,7 +127,7 @@ pub fn log_static_scene(rec: &RecordingStream, prefix: &str, model: &Model) -> R
         join(prefix, "plots/motion"),
         &rerun::SeriesLines::new().with_names(MOTION_SERIES),
     )?;
-    declare_force_series(rec, prefix, model, &["X", "Y", "N"])
+    declare_force_series(rec, prefix, model, waves, &["X", "Y", "N"])
 }
 
 /// Declares the `plots/forces/<axis>` series of `axes`: one line per force family the model has, named and
@@ -136,9 +136,10 @@ fn declare_force_series(
     rec: &RecordingStream,
     prefix: &str,
     model: &Model,
+    waves: bool,
     axes: &[&str],
 ) -> RecordingStreamResult<()> {
-    let families = families(model);
+    let families = families(model, waves);
     for axis in axes {
         rec.log_static(
             join(prefix, &format!("plots/forces/{axis}")),
@@ -150,11 +151,16 @@ fn declare_force_series(
     Ok(())
 }
 
-/// The force families the model has: every one, the ventral fin's only where the vehicle has that fin.
-fn families(model: &Model) -> Vec<Family> {
+/// The force families the model has: every one, the ventral fin's only where the vehicle has that fin, the waves'
+/// only in `waves`.
+fn families(model: &Model, waves: bool) -> Vec<Family> {
     Family::ALL
         .into_iter()
-        .filter(|&f| f != Family::VentralFin || model.coefficients.has_ventral_fin)
+        .filter(|&f| match f {
+            Family::VentralFin => model.coefficients.has_ventral_fin,
+            Family::FroudeKrylov | Family::Diffraction => waves,
+            _ => true,
+        })
         .collect()
 }
 
@@ -188,6 +194,11 @@ pub struct Track {
 }
 
 impl Track {
+    /// Whether the track ran in waves (its breakdowns have the waves' families).
+    pub fn in_waves(&self) -> bool {
+        self.forces.first().is_some_and(|b| b.has_waves)
+    }
+
     /// The track of a finished run (the actual control angles, the fin at its erected fraction).
     pub fn of_run(models: &FinnedModel, run: &RunResult) -> Self {
         Self {
@@ -477,7 +488,7 @@ pub fn log_track(
     track: &Track,
     parameters: &str,
 ) -> RecordingStreamResult<()> {
-    log_static_scene(rec, prefix, model)?;
+    log_static_scene(rec, prefix, model, track.in_waves())?;
     rec.log_static(
         join(prefix, "info/parameters"),
         &rerun::TextDocument::from_markdown(parameters),
@@ -563,7 +574,7 @@ fn log_fin_motion(rec: &RecordingStream, prefix: &str, model: &Model, track: &Tr
 
 /// Each force family's arrow at every sample, at its point of application.
 fn log_force_arrows(rec: &RecordingStream, prefix: &str, model: &Model, track: &Track) -> RecordingStreamResult<()> {
-    for family in families(model) {
+    for family in families(model, track.in_waves()) {
         let wrenches: Vec<Wrench> = track.forces.iter().map(|b| b.get(family)).collect();
         let vectors: Vec<[f32; 3]> = wrenches.iter().map(arrow_vector).collect();
         let origins: Vec<[f32; 3]> = wrenches
@@ -608,14 +619,14 @@ fn log_track_plots(rec: &RecordingStream, prefix: &str, model: &Model, track: &T
     for &(axis_name, axis) in force_axes(track.dof) {
         if axis_name == "Z" {
             // The vertical plane's series are declared here, for 6-DOF tracks only.
-            declare_force_series(rec, prefix, model, &["Z", "K", "M"])?;
+            declare_force_series(rec, prefix, model, track.in_waves(), &["Z", "K", "M"])?;
         }
         let values: Vec<f64> = track
             .forces
             .iter()
             .flat_map(|b| b.families().map(move |(_, w)| w[axis]))
             .collect();
-        let lengths = vec![families(model).len(); track.times_s.len()];
+        let lengths = vec![families(model, track.in_waves()).len(); track.times_s.len()];
         rec.send_columns(
             join(prefix, &format!("plots/forces/{axis_name}")),
             timeline(&track.times_s),

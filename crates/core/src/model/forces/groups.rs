@@ -6,9 +6,10 @@ use super::{Family, ForceBreakdown, Wrench};
 
 /// The thesis's force groups, in display order: rudder, dorsal fin, drag (axial + cross-flow), hydrodynamic
 /// (body lift + added mass / Munk), gyroscopic, propulsion; then the stern planes and hydrostatics, which close the
-/// balance (in 3-DOF the stern planes add only their skin drag to X, and hydrostatics nothing); last the ventral
-/// fin, where the vehicle has one. Each family names its own ([`Family::group`]).
-pub const GROUP_NAMES: [&str; 9] = [
+/// balance (in 3-DOF the stern planes add only their skin drag to X, and hydrostatics nothing); then the ventral
+/// fin, where the vehicle has one, and the waves (Froude–Krylov + diffraction), where the sea is not calm. Each
+/// family names its own ([`Family::group`]).
+pub const GROUP_NAMES: [&str; 10] = [
     "rudder",
     "dorsal_fin",
     "drag",
@@ -18,9 +19,11 @@ pub const GROUP_NAMES: [&str; 9] = [
     "stern_planes",
     "hydrostatics",
     "ventral_fin",
+    "waves",
 ];
 
-/// The groups of one breakdown: each group's name and wrench, the ventral fin's only where the vehicle has one.
+/// The groups of one breakdown: each group's name and wrench, the ventral fin's only where the vehicle has one, the
+/// waves' only in waves.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Groups {
     sums: [(&'static str, Wrench); GROUP_NAMES.len()],
@@ -53,17 +56,27 @@ impl IntoIterator for Groups {
     }
 }
 
-/// Each group's wrench: the sum of its families', added in [`Family::ALL`]'s order (the ventral fin's group, the
-/// last, only where the vehicle has one).
+/// Each group's wrench: the sum of its families', added in [`Family::ALL`]'s order (the ventral fin's group only
+/// where the vehicle has one, the waves' only in waves).
 pub fn grouped(breakdown: &ForceBreakdown) -> Groups {
     let mut sums = [Wrench::zeros(); GROUP_NAMES.len()];
     for (f, wrench) in breakdown.wrenches.iter().enumerate() {
         sums[GROUP_OF[f]] += wrench;
     }
-    Groups {
-        sums: std::array::from_fn(|g| (GROUP_NAMES[g], sums[g])),
-        len: GROUP_NAMES.len() - usize::from(!breakdown.has_ventral_fin),
+    let shown = |name: &str| match name {
+        "ventral_fin" => breakdown.has_ventral_fin,
+        "waves" => breakdown.has_waves,
+        _ => true,
+    };
+    let mut kept = [("", Wrench::zeros()); GROUP_NAMES.len()];
+    let mut len = 0;
+    for (name, sum) in GROUP_NAMES.iter().zip(sums) {
+        if shown(name) {
+            kept[len] = (name, sum);
+            len += 1;
+        }
     }
+    Groups { sums: kept, len }
 }
 
 /// The place of each family's group in [`GROUP_NAMES`], in [`Family::ALL`]'s order.
@@ -131,6 +144,7 @@ mod tests {
         let mut breakdown = ForceBreakdown {
             wrenches: [Wrench::zeros(); Family::COUNT],
             has_ventral_fin: true,
+            has_waves: true,
         };
         for (i, w) in breakdown.wrenches.iter_mut().enumerate() {
             w[i % 6] = (i + 1) as f64;
@@ -138,5 +152,12 @@ mod tests {
         let total: Wrench = grouped(&breakdown).iter().map(|(_, w)| *w).sum();
         let expected: Wrench = breakdown.wrenches.iter().sum();
         assert_eq!(total, expected);
+        assert_eq!(breakdown.total(), expected);
+        assert_eq!(grouped(&breakdown).last().unwrap().0, "waves");
+        // Without waves or a ventral fin their groups are not shown, and the others keep their order.
+        breakdown.has_waves = false;
+        breakdown.has_ventral_fin = false;
+        let names: Vec<&str> = grouped(&breakdown).iter().map(|g| g.0).collect();
+        assert_eq!(names, GROUP_NAMES[..8]);
     }
 }

@@ -73,11 +73,17 @@ pub enum Family {
     Propulsion,
     /// The ventral (anal) fin below the hull, the dorsal fin's partner; shown only where the vehicle has one.
     VentralFin,
+    /// The waves' Froude–Krylov wrench: their undisturbed pressure over the hull (docs/waves.md); shown only in
+    /// waves.
+    FroudeKrylov,
+    /// The waves' long-wave diffraction: the added mass times the water's acceleration (docs/waves.md); shown only
+    /// in waves.
+    Diffraction,
 }
 
 impl Family {
     /// How many families there are: the size of every per-family array.
-    pub const COUNT: usize = 11;
+    pub const COUNT: usize = 13;
 
     /// Every family, in display order.
     pub const ALL: [Family; Family::COUNT] = [
@@ -92,6 +98,8 @@ impl Family {
         Family::Hydrostatics,
         Family::Propulsion,
         Family::VentralFin,
+        Family::FroudeKrylov,
+        Family::Diffraction,
     ];
 
     /// A snake_case name for files, entity paths and keys.
@@ -108,6 +116,8 @@ impl Family {
             Family::Hydrostatics => "hydrostatics",
             Family::Propulsion => "propulsion",
             Family::VentralFin => "ventral_fin",
+            Family::FroudeKrylov => "froude_krylov",
+            Family::Diffraction => "diffraction",
         }
     }
 
@@ -137,6 +147,14 @@ impl Family {
                 "The ventral (anal) fin's lift below the hull: the dorsal fin's partner, whose roll moment it cancels \
                  (the tuna's pair; ch. 5)."
             }
+            Family::FroudeKrylov => {
+                "The waves' pressure over the hull: the undisturbed sea's pressure gradient, integrated section by \
+                 section (Froude–Krylov; docs/waves.md)."
+            }
+            Family::Diffraction => {
+                "The waves' diffraction: the added mass of each strip and fin times the water's acceleration there \
+                 (long waves, ka ≪ 1; docs/waves.md)."
+            }
         }
     }
 
@@ -153,6 +171,7 @@ impl Family {
             Family::Hydrostatics => "hydrostatics",
             Family::Propulsion => "propulsion",
             Family::VentralFin => "ventral_fin",
+            Family::FroudeKrylov | Family::Diffraction => "waves",
         }
     }
 
@@ -170,6 +189,8 @@ impl Family {
             Family::Hydrostatics => "hydrostatics",
             Family::Propulsion => "propulsion",
             Family::VentralFin => "ventral fin",
+            Family::FroudeKrylov => "Froude–Krylov",
+            Family::Diffraction => "diffraction",
         }
     }
 }
@@ -181,6 +202,9 @@ pub struct ForceBreakdown {
     pub wrenches: [Wrench; Family::COUNT],
     /// Whether the vehicle has a ventral fin (erected or not): its family is one of [`ForceBreakdown::families`].
     pub has_ventral_fin: bool,
+    /// Whether the vehicle is in waves: their two families are among [`ForceBreakdown::families`] (zero and hidden
+    /// in a calm sea).
+    pub has_waves: bool,
 }
 
 impl ForceBreakdown {
@@ -203,8 +227,11 @@ impl ForceBreakdown {
                     hydrostatics::restoring(c, k),
                     propulsion::thrust_and_torque(c, controls.thrust_fraction),
                     fins::ventral(c, k, controls.dorsal_rad),
+                    Wrench::zeros(),
+                    Wrench::zeros(),
                 ],
                 has_ventral_fin: c.has_ventral_fin,
+                has_waves: false,
             };
         }
         Self {
@@ -220,8 +247,11 @@ impl ForceBreakdown {
                 hydrostatics::restoring(c, k),
                 propulsion::thrust_and_torque(c, controls.thrust_fraction),
                 fins::ventral(c, k, controls.dorsal_rad),
+                Wrench::zeros(),
+                Wrench::zeros(),
             ],
             has_ventral_fin: c.has_ventral_fin,
+            has_waves: false,
         }
     }
 
@@ -235,9 +265,21 @@ impl ForceBreakdown {
             .map(|(f, w)| (*f, *w))
     }
 
-    /// Whether the vehicle has `family` (every family but the ventral fin's always).
+    /// Whether the vehicle has `family` (every family but the ventral fin's and the waves' always).
     pub fn has(&self, family: Family) -> bool {
-        family != Family::VentralFin || self.has_ventral_fin
+        match family {
+            Family::VentralFin => self.has_ventral_fin,
+            Family::FroudeKrylov | Family::Diffraction => self.has_waves,
+            _ => true,
+        }
+    }
+
+    /// The breakdown with the waves' two families set (body axes, N and N·m).
+    pub fn with_waves(mut self, froude_krylov: Wrench, diffraction: Wrench) -> Self {
+        self.wrenches[Family::COUNT - 2] = froude_krylov;
+        self.wrenches[Family::COUNT - 1] = diffraction;
+        self.has_waves = true;
+        self
     }
 
     /// The wrench of one family.
@@ -250,6 +292,12 @@ impl ForceBreakdown {
 
     /// The sum of all families: the right-hand side of M·ν̇ = τ.
     pub fn total(&self) -> Wrench {
-        self.wrenches.iter().sum()
+        // In a calm sea the waves' (zero) families are not added: the sum is bit for bit the model's.
+        let families = if self.has_waves {
+            Family::COUNT
+        } else {
+            Family::COUNT - 2
+        };
+        self.wrenches[..families].iter().sum()
     }
 }
