@@ -479,8 +479,35 @@ fn fins(c: &mut Criterion) {
     group.finish();
 }
 
+/// 600 s of 6-DOF depth keeping at 5 m (depth and heading autopilots) in still water and in a JONSWAP sea of 50
+/// components (H_s 1 m, T_p 8 s, head seas; the bound: at most 20× still water).
+fn waves(c: &mut Criterion) {
+    let simulator = dorsal::Simulator::new(Vehicle::default_remus()).unwrap();
+    let mut still = dorsal::Maneuver::new(
+        "depth keeping".into(),
+        Default::default(),
+        Dof::Six,
+        600.0,
+        10.0,
+        Vec::new(),
+    );
+    still.initial.depth_m = Some(5.0);
+    let mut sea = still.clone();
+    sea.waves = Some(dorsal::waves::SeaState::parse("spectrum=jonswap,hs=1,tp=8,direction=180,components=50").unwrap());
+    let mut group = c.benchmark_group("waves");
+    group.sample_size(10);
+    group.bench_function("depth_keeping_600s_6dof_still_water", |b| {
+        b.iter(|| simulator.run(black_box(&still)).unwrap())
+    });
+    group.bench_function("depth_keeping_600s_6dof_jonswap_50_components", |b| {
+        b.iter(|| simulator.run(black_box(&sea)).unwrap())
+    });
+    group.finish();
+}
+
 criterion_group!(
     benches,
+    waves,
     fins,
     identification,
     tank,

@@ -205,7 +205,7 @@ fn the_stability_panel_agrees_with_dorsal_stability() {
 #[test]
 fn the_shipped_scenarios_load_and_run_with_their_ghosts() {
     let scenarios = Scenario::shipped();
-    assert_eq!(scenarios.len(), 7);
+    assert_eq!(scenarios.len(), 8);
     for sc in scenarios {
         let words = sc.caption.split_whitespace().count();
         assert!((25..=90).contains(&words), "{}: {words} words", sc.title);
@@ -222,6 +222,7 @@ fn the_shipped_scenarios_load_and_run_with_their_ghosts() {
                 Some(GhostSpec::Vehicle(Box::new(ghost)))
             }
             Some(ScenarioGhost::Guidance(g)) => Some(GhostSpec::Guidance(*g)),
+            Some(ScenarioGhost::CalmSea) => Some(GhostSpec::CalmSea),
             None => None,
         };
         assert!(ghost.is_some(), "{}: every lesson compares", sc.title);

@@ -98,8 +98,13 @@ fn recording_holds_the_scene_the_series_and_a_blueprint() {
             "a 3-DOF turn of the bare vehicle has no {absent}"
         );
     }
-    for family in Family::ALL.into_iter().filter(|&f| f != Family::VentralFin) {
+    // Every family of a vehicle without a ventral fin in a calm sea; the waves' are absent.
+    for family in Family::ALL {
         let path = format!("/world/vehicle/forces/{}", family.key());
+        if matches!(family, Family::VentralFin | Family::FroudeKrylov | Family::Diffraction) {
+            assert!(!decoded.chunks.contains_key(&path), "{path} in a calm sea");
+            continue;
+        }
         let chunks = decoded.chunks.get(&path).unwrap_or_else(|| panic!("missing {path}"));
         assert_eq!(
             temporal_rows(chunks),

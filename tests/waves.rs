@@ -7,6 +7,7 @@ mod common;
 use common::{dorsal, stderr};
 use dorsal::engine::program::Maneuver;
 use dorsal::prelude::*;
+use dorsal::studies::sea_keeping::depth_keeping_in_waves;
 use dorsal::waves::SeaState;
 
 /// A regular wave of `height_m`, `period_s` toward `direction_deg`.
@@ -51,25 +52,6 @@ fn passive(waves: Option<SeaState>, current: Option<Current>) -> Run {
     maneuver.waves = waves;
     maneuver.current = current;
     simulator.run(&maneuver).unwrap()
-}
-
-/// The RMS of the depth error and the pitch (m, deg) after `from_s` (the start's transient gone).
-fn rms_errors(run: &Run, depth_m: f64, from_s: f64) -> (f64, f64) {
-    let kept: Vec<&RunSample> = run.samples().iter().filter(|s| s.time_s >= from_s).collect();
-    let n = kept.len() as f64;
-    let depth = (kept
-        .iter()
-        .map(|s| (s.state.position_m.z - depth_m).powi(2))
-        .sum::<f64>()
-        / n)
-        .sqrt();
-    let pitch = (kept
-        .iter()
-        .map(|s| s.state.attitude_rad.y.to_degrees().powi(2))
-        .sum::<f64>()
-        / n)
-        .sqrt();
-    (depth, pitch)
 }
 
 #[test]
@@ -126,29 +108,32 @@ fn a_very_long_wave_is_a_slowly_varying_current() {
 #[test]
 fn depth_keeping_near_the_surface_suffers_as_e_to_the_minus_kz() {
     // A 1 m, 8 s head sea (k = 0.0629 1/m): the depth and pitch errors at 2, 5 and 10 m, after the start.
-    let waves = regular(1.0, 8.0, 180.0);
+    let simulator = Simulator::new(Vehicle::default_remus()).unwrap();
+    let errors = depth_keeping_in_waves(&simulator, &regular(1.0, 8.0, 180.0), &[2.0, 5.0, 10.0]).unwrap();
     let k = dorsal::waves::wavenumber(std::f64::consts::TAU / 8.0, None);
-    let errors: Vec<(f64, f64)> = [2.0, 5.0, 10.0]
-        .iter()
-        .map(|&d| rms_errors(&depth_keeping(d, 120.0, Some(waves.clone())), d, 40.0))
-        .collect();
     // Linear in the wave, the errors scale with its flow at depth: between 2 and 5 m and between 5 and 10 m they
-    // fall by e^(−k·Δz) (0.828 and 0.730) within 2 % (measured: 0.823 and 0.725 in depth, 0.834 and 0.750 in pitch).
-    for (i, j) in [(0, 1), (1, 2)] {
-        let decay = (-k * ([2.0, 5.0, 10.0][j] - [2.0, 5.0, 10.0][i])).exp();
-        let (depth, pitch) = (errors[j].0 / errors[i].0, errors[j].1 / errors[i].1);
+    // fall by e^(−k·Δz) (0.828 and 0.730) within 2 % (docs/waves.md has the numbers).
+    for (a, b) in [(errors[0], errors[1]), (errors[1], errors[2])] {
+        let decay = (-k * (b.depth_m - a.depth_m)).exp();
+        let (depth, pitch) = (b.depth_rms_m / a.depth_rms_m, b.pitch_rms_deg / a.pitch_rms_deg);
         assert!(
             (depth / decay - 1.0).abs() < 0.02,
-            "depth {i}→{j}: {depth} vs {decay} ({errors:?})"
+            "depth: {depth} vs {decay} ({errors:?})"
         );
         assert!(
             (pitch / decay - 1.0).abs() < 0.03,
-            "pitch {i}→{j}: {pitch} vs {decay} ({errors:?})"
+            "pitch: {pitch} vs {decay} ({errors:?})"
         );
     }
     // And they are real: at 2 m the vehicle heaves by more than the water's orbit there (A·e^(−2k)/√2 = 0.31 m RMS)
     // and pitches to follow the orbital flow's angle (ωA·e^(−2k)/U ≈ 14°).
-    assert!(errors[0].0 > 0.3 && errors[0].1 > 10.0, "{errors:?}");
+    assert!(
+        errors[0].depth_rms_m > 0.3 && errors[0].pitch_rms_deg > 10.0,
+        "{errors:?}"
+    );
+    // In a calm sea it holds its depth.
+    let calm = depth_keeping_in_waves(&simulator, &regular(0.0, 8.0, 180.0), &[2.0]).unwrap();
+    assert!(calm[0].depth_rms_m < 1e-3, "{calm:?}");
 }
 
 #[test]

@@ -20,7 +20,9 @@ and advances the run by one control interval; nothing is run again. :class:`Head
   HeadingKeeping's. Reward: −(y_e / 10 m)² − 0.01·|a|² per step. To hold the path in a current across it the
   vehicle must crab by asin(V_c⊥/U) into it: the current changes the best action.
 - **DepthKeeping** (6-DOF, the heading held by its autopilot): hold ``target_depth_m`` (10 m) from a random start
-  (``max_depth_error_m``, ±3 m). Observation: depth error z − z_d (m), pitch θ (rad), pitch rate q (rad/s), heave w
+  (``max_depth_error_m``, ±3 m), in calm water or in ``waves`` (a sea state as the command line's ``--waves``:
+  ``"height=1,period=8,direction=180"``, or ``"spectrum=jonswap,hs=1,tp=8"``, a new realisation every episode unless
+  it gives its ``seed``; docs/waves.md). Observation: depth error z − z_d (m), pitch θ (rad), pitch rate q (rad/s), heave w
   and surge u (m/s), the stern planes' angle (rad). Action: the stern-plane command in [−1, 1] of its limit.
   Reward: −(z − z_d)² − 0.01·a² (m²).
 
@@ -210,9 +212,27 @@ class _Depth(_Task):
         "max_depth_error_m": _Bound(3.0, 0.0, "target_depth_m"),
     }
 
+    def __init__(self, env: "_Core", num_envs: int, settings: Dict[str, Any]) -> None:
+        settings = dict(settings)
+        self.waves = settings.pop("waves", None)
+        if self.waves is not None:
+            if not isinstance(self.waves, str):
+                raise ParameterError(
+                    f"waves: expected a text 'height=H,period=T[,direction=DEG]' or 'spectrum=jonswap|pm,hs=H,tp=T[,…]', "
+                    f"got {type(self.waves).__name__} {self.waves!r}",
+                    "waves",
+                )
+            _dorsal.check_waves(self.waves)
+        super().__init__(env, num_envs, settings)
+
     def initial(self, i: int, rng: np.random.Generator) -> Dict[str, Any]:
         depth = self.target_depth_m + rng.uniform(-self.max_depth_error_m, self.max_depth_error_m)
-        return {"heading_deg": 0.0, "depth_m": float(depth), "heading_hold": True}
+        start = {"heading_deg": 0.0, "depth_m": float(depth), "heading_hold": True}
+        if self.waves is not None:
+            # An irregular sea without its own seed is a new realisation every episode, drawn from the episode's rng.
+            irregular = "spectrum=" in self.waves and "seed=" not in self.waves
+            start["waves"] = self.waves + (f",seed={int(rng.integers(2**31))}" if irregular else "")
+        return start
 
     def observation(self, rows: np.ndarray) -> np.ndarray:
         c = _COLUMN

@@ -1097,6 +1097,18 @@ fn program_outcome(
     })
 }
 
+/// A sea state `KEY=VALUE,…` (docs/waves.md), or the ParameterError naming `waves`.
+fn sea_state(text: &str) -> Result<dorsal_core::waves::SeaState, Failure> {
+    dorsal_core::waves::SeaState::parse(text)
+        .map_err(|reason| Failure::parameter("waves", &format!("{text:?}"), &reason))
+}
+
+/// Checks a sea state `KEY=VALUE,…` (docs/waves.md): a ParameterError naming `waves` if it cannot be.
+#[pyfunction]
+fn check_waves(py: Python<'_>, text: &str) -> PyResult<()> {
+    sea_state(text).map(|_| ()).map_err(|f| f.into_py(py))
+}
+
 /// Runs the maneuver file at `path` (`dorsal run PATH --json`).
 #[pyfunction]
 fn run_file(py: Python<'_>, path: PathBuf) -> PyResult<Outcome> {
@@ -1365,7 +1377,9 @@ impl Stepper {
 
     /// Starts vehicle `index` again at t = 0: heading `heading_deg` (deg), `depth_m` (6-DOF), a uniform `current`
     /// (speed m/s, direction deg toward), the heading and depth autopilots on or off; returns its state row.
-    #[pyo3(signature = (index, heading_deg, depth_m = None, current = None, heading_hold = false, depth_hold = false))]
+    #[pyo3(signature = (
+        index, heading_deg, depth_m = None, current = None, heading_hold = false, depth_hold = false, waves = None
+    ))]
     #[allow(clippy::too_many_arguments)]
     fn reset<'py>(
         &mut self,
@@ -1376,6 +1390,7 @@ impl Stepper {
         current: Option<(f64, f64)>,
         heading_hold: bool,
         depth_hold: bool,
+        waves: Option<String>,
     ) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
         if index >= self.runs.len() {
             let reason = format!("{} vehicles", self.runs.len());
@@ -1394,6 +1409,7 @@ impl Stepper {
         m.current = current.map(|(speed, direction)| dorsal_core::Current::uniform(speed, direction));
         m.autopilot.heading_hold = Some(heading_hold);
         m.autopilot.depth_hold = Some(depth_hold);
+        m.waves = waves.as_deref().map(sea_state).transpose().map_err(|f| f.into_py(py))?;
         let simulator = self.simulator.clone();
         let run = detached(py, move || {
             dorsal_core::ControlledRun::new(&simulator, &m).map_err(|e| Failure::run(&e, &|_| None))
@@ -1687,6 +1703,7 @@ fn _dorsal(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<RunHandle>()?;
     m.add_class::<Stepper>()?;
     m.add_function(wrap_pyfunction!(run_file, m)?)?;
+    m.add_function(wrap_pyfunction!(check_waves, m)?)?;
     m.add_function(wrap_pyfunction!(run_maneuver, m)?)?;
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
     m.add_function(wrap_pyfunction!(sweep_count, m)?)?;

@@ -96,6 +96,34 @@ def test_depth_keeping_is_6_dof_with_the_heading_held():
     assert obs[5] == pytest.approx(-0.3 * np.radians(30.0), abs=1e-6)  # the float32 action's rounding
 
 
+def depth_keeping_rms(waves, target_depth_m):
+    """The RMS depth error of a plain proportional planes law over the last 40 s of 60 s, starting on depth."""
+    env = dgym.DepthKeeping(target_depth_m=target_depth_m, max_depth_error_m=0, waves=waves)
+    obs, _ = env.reset(seed=3)
+    errors = []
+    for step in range(600):
+        obs, _, terminated, truncated, _ = env.step(np.clip([2.0 * obs[0] + 4.0 * obs[1]], -1, 1))
+        assert not terminated
+        if step >= 200:
+            errors.append(obs[0])
+    return float(np.sqrt(np.mean(np.square(errors))))
+
+
+def test_depth_keeping_in_waves_is_harder_near_the_surface():
+    # A 1 m, 8 s head sea: in calm water the law holds depth, in the sea the error falls with depth as e^(−kz).
+    calm = depth_keeping_rms(None, 3.0)
+    shallow = depth_keeping_rms("height=1,period=8,direction=180", 3.0)
+    deep = depth_keeping_rms("height=1,period=8,direction=180", 8.0)
+    assert calm < 0.02 and shallow > 10 * calm, (calm, shallow)
+    k = (2 * np.pi / 8.0) ** 2 / 9.81
+    assert deep / shallow == pytest.approx(np.exp(-k * 5.0), rel=0.1), (shallow, deep)
+    # An irregular sea without a seed is a new sea every episode; with one, the same.
+    env = dgym.DepthKeeping(waves="spectrum=jonswap,hs=1,tp=8")
+    _, a = env.reset(seed=1)
+    _, b = env.reset(seed=2)
+    assert a["start"]["waves"] != b["start"]["waves"]
+
+
 @pytest.mark.parametrize("env_id", ENV_IDS)
 @pytest.mark.parametrize("action", [np.array([np.nan]), np.array([np.inf]), np.array([0.1, 0.2]), "left", None, [[0.1]]])
 def test_an_invalid_action_is_refused_naming_the_action(env_id, action):
@@ -138,6 +166,9 @@ def test_a_vector_environments_actions_are_checked_as_one_batch():
         (lambda: dgym.DepthKeeping(max_depth_error_m=20), "max_depth_error_m"),
         (lambda: dgym.HeadingKeepingVector(0), "num_envs"),
         (lambda: dgym.DepthKeepingVector(2.5), "num_envs"),
+        (lambda: dgym.DepthKeeping(waves="height=-1,period=8"), "waves"),
+        (lambda: dgym.DepthKeeping(waves=1.0), "waves"),
+        (lambda: dgym.HeadingKeeping(waves="height=1,period=8"), "waves"),
     ],
 )
 def test_every_environment_setting_is_checked_with_the_clis_bounds(make, field):

@@ -70,6 +70,10 @@ pub struct SweepArgs {
     /// north); either may be a range to sweep it (`0:0.4:0.1@90`, `0.3@0:180:45`).
     #[arg(long, value_name = "SPEED@DIR", allow_hyphen_values = true)]
     pub current: Option<String>,
+    /// Waves at every point (docs/waves.md): `height=H,period=T[,direction=DEG]` or
+    /// `spectrum=jonswap|pm,hs=H,tp=T[,…]`, as on the maneuver subcommands.
+    #[arg(long, value_name = "KEY=VALUE,…", value_parser = super::args::parse_waves, allow_hyphen_values = true)]
+    pub waves: Option<crate::waves::SeaState>,
     #[command(flatten)]
     pub parameters: SweptParameterFlags,
     /// The fins' planforms and the ventral fin: each a value or a range to sweep it.
@@ -315,6 +319,7 @@ fn axes_of(args: &SweepArgs) -> Result<SweepAxes> {
         rudder_area_ratio: opt("--rudder-area-ratio", &args.rudder_area_ratio)?,
         parameters,
         current: args.current.as_deref().map(current_axis).transpose()?,
+        waves: args.waves.clone(),
         fins: args
             .fins
             .given

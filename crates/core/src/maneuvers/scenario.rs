@@ -17,6 +17,8 @@ pub enum ScenarioGhost {
     Vehicle(VehicleChoice),
     /// The same vehicle flying the mission with another guidance (`ghost = { guidance = { law = "los" } }`).
     Guidance(Guidance),
+    /// The same vehicle and program in a calm sea (`ghost = "calm-sea"`; the maneuver has `[waves]`).
+    CalmSea,
 }
 
 /// One lesson.
@@ -35,7 +37,7 @@ pub struct Scenario {
 }
 
 /// The scenarios shipped with dorsal, embedded at build time (file name, text).
-pub const SHIPPED: [(&str, &str); 7] = [
+pub const SHIPPED: [(&str, &str); 8] = [
     (
         "counter-rotated-fin.toml",
         include_str!("../../../../assets/scenarios/counter-rotated-fin.toml"),
@@ -63,6 +65,10 @@ pub const SHIPPED: [(&str, &str); 7] = [
     (
         "the-fin-on-a-survey.toml",
         include_str!("../../../../assets/scenarios/the-fin-on-a-survey.toml"),
+    ),
+    (
+        "periscope-depth.toml",
+        include_str!("../../../../assets/scenarios/periscope-depth.toml"),
     ),
 ];
 
@@ -93,6 +99,12 @@ impl Scenario {
                 field: format!("ghost.guidance.{}", e.field.trim_start_matches("guidance.")),
                 reason: e.reason,
             })?;
+        }
+        if scenario.ghost == Some(ScenarioGhost::CalmSea) && scenario.maneuver.waves.is_none() {
+            return Err(ProgramError {
+                field: "ghost".into(),
+                reason: "a ghost in a calm sea needs waves ([maneuver.waves])".into(),
+            });
         }
         Ok(scenario)
     }

@@ -19,6 +19,7 @@ use crate::model::motion::{Dof, FinnedModel, Model, ModelError};
 use crate::model::validation::OverrideError;
 use crate::model::vehicle::{DorsalOverride, Vehicle, VehicleError};
 use crate::simulator::Simulator;
+use crate::waves::SeaState;
 
 use super::sweep::{
     for_each_point, CurrentAxis, FinAxis, ParameterAxis, SweepAxes, SweepError, SweepPoint, FIN_AXES, MAX_RUNS,
@@ -176,17 +177,18 @@ pub struct ManeuverSweep {
     durations_s: Vec<f64>,
 }
 
-/// The program of a point's maneuver, in its current.
-fn point_maneuver(standard: &Standard, current: Option<Current>) -> Maneuver {
+/// The program of a point's maneuver, in its current and the sweep's waves.
+fn point_maneuver(standard: &Standard, current: Option<Current>, waves: &Option<SeaState>) -> Maneuver {
     Maneuver {
         current,
+        waves: waves.clone(),
         ..standard.maneuver(VehicleChoice::default())
     }
 }
 
 /// Whether the maneuver ends by an event (a zig-zag at its last check of yaw: its duration is only a bound).
 fn event_ended(standard: &Standard) -> bool {
-    point_maneuver(standard, None).steps.iter().any(|s| s.stop)
+    point_maneuver(standard, None, &None).steps.iter().any(|s| s.stop)
 }
 
 /// The swept maneuver's own parameter axes among `given` (any of the catalogue's swept fields), each value checked
@@ -329,7 +331,7 @@ impl ManeuverSweep {
         for p in &points {
             let point_standard = p.standard(&standard, &axes)?;
             point_standard.check(&vehicle)?;
-            let maneuver = point_maneuver(&point_standard, p.current());
+            let maneuver = point_maneuver(&point_standard, p.current(), &axes.waves);
             maneuver.validate()?;
             let samples = maneuver.sample_count();
             let bytes = samples * SAMPLE_BYTES as f64;
@@ -420,7 +422,7 @@ impl ManeuverSweep {
                 .expect("a sweep has points");
             self.standards[longest].clone()
         };
-        let mut probe = point_maneuver(&probe_standard, current.clone());
+        let mut probe = point_maneuver(&probe_standard, current.clone(), &self.axes.waves);
         if !by_event {
             probe.duration_s = probe.duration_s.min(30.0);
             probe
@@ -438,7 +440,7 @@ impl ManeuverSweep {
         if by_event {
             let mut busiest = self.standards[0].clone();
             busiest.set_parameter("rudder_deg", by_rudder(|b, a| b > a))?;
-            wall_per_simulated = wall_per_simulated.max(timed(&point_maneuver(&busiest, current))?.1);
+            wall_per_simulated = wall_per_simulated.max(timed(&point_maneuver(&busiest, current, &self.axes.waves))?.1);
         }
         let names = probe_standard.scalars(&run).iter().map(|s| s.name).collect();
         // Every event-ended run is given the probe's (the longest) length.
@@ -472,7 +474,7 @@ impl ManeuverSweep {
             let standard = &self.standards[p.index - first];
             let model = simulator.model();
             let done = simulator
-                .run(&point_maneuver(standard, p.current()))
+                .run(&point_maneuver(standard, p.current(), &self.axes.waves))
                 .map_err(|source| SweepError::Diverged {
                     rudder_deg: p.rudder_deg,
                     source,
@@ -624,6 +626,16 @@ impl SweepKeywords {
             rudder_area_ratio: kw.numbers("rudder_area_ratio", range)?,
             parameters,
             current,
+            waves: match kw.take("waves") {
+                None => None,
+                Some(KeywordValue::Text(text)) => Some(
+                    SeaState::parse(&text)
+                        .map_err(|reason| ParameterError::new("waves", format!("{text:?}"), reason))?,
+                ),
+                Some(other) => {
+                    return Err(ParameterError::new("waves", other, "expected 'height=H,period=T[,…]'").into())
+                }
+            },
             fins: FIN_AXES
                 .iter()
                 .filter_map(|&(name, _)| {

@@ -3,6 +3,7 @@
 
 pub mod design;
 pub mod maneuver_sweep;
+pub mod sea_keeping;
 pub mod sensitivity;
 pub mod sweep;
 pub mod uncertainty;

@@ -77,6 +77,8 @@ pub struct SweepAxes {
     pub parameters: Vec<ParameterAxis>,
     /// The uniform currents the maneuver runs in (every speed with every direction); `None`: still water.
     pub current: Option<CurrentAxis>,
+    /// The waves every point runs in (docs/waves.md); `None`: a calm sea.
+    pub waves: Option<crate::waves::SeaState>,
     /// The fins' planforms and the ventral fin ([`FIN_AXES`]), the first varying fastest, all of them slower than
     /// the maneuver's parameters.
     pub fins: Vec<FinAxis>,

@@ -48,6 +48,8 @@ pub enum GhostSpec {
     Vehicle(Box<Vehicle>),
     /// The same vehicle flying the mission with another guidance (law and gains).
     Guidance(Guidance),
+    /// The same vehicle and program in a calm sea.
+    CalmSea,
 }
 
 /// One vehicle's run in a session: resumable, so that a command or a longer horizon costs the time from the
@@ -225,6 +227,10 @@ impl Session {
                 guidance: Some(*g),
                 ..self.maneuver.clone()
             },
+            GhostSpec::CalmSea => Maneuver {
+                waves: None,
+                ..self.maneuver.clone()
+            },
         })
     }
 
@@ -235,7 +241,7 @@ impl Session {
         Some(match self.ghost_spec.as_ref()? {
             GhostSpec::WithoutFin => main.with_fin_deployed(false),
             GhostSpec::Vehicle(v) => Simulator::new((**v).clone()),
-            GhostSpec::Guidance(_) => Ok(main.clone()),
+            GhostSpec::Guidance(_) | GhostSpec::CalmSea => Ok(main.clone()),
         })
     }
 

@@ -9,7 +9,10 @@ use super::error::Result;
 use super::plots::{figure, line_panel, Series};
 use dorsal_core::model::motion::Model;
 use dorsal_core::model::vehicle::Vehicle;
+use dorsal_core::simulator::Simulator;
+use dorsal_core::studies::sea_keeping::{depth_keeping_in_waves, DepthKeepingErrors};
 use dorsal_core::tank::waves::{run_wave_tank, WaveTankReport, WaveTankSpec};
+use dorsal_core::waves::SeaState;
 
 /// The periods of the sweep (s): 3 to 12 s in steps of 0.5 s.
 const PERIODS_S: std::ops::RangeInclusive<u32> = 6..=24;
@@ -26,7 +29,18 @@ pub struct WaveStudies {
     pub sweeps: Vec<(&'static str, f64, Vec<WaveTankReport>)>,
     /// The water's density (kg/m³).
     pub density_kg_m3: f64,
+    /// Depth keeping in two seas at [`DEPTHS_M`]: (the sea's name, its wavenumber at the peak 1/m, the errors).
+    pub depth_keeping: Vec<(&'static str, f64, Vec<DepthKeepingErrors>)>,
 }
+
+/// The seas of the depth-keeping runs: a regular 1 m, 8 s head sea and a JONSWAP sea of the same height and peak.
+const KEEPING_SEAS: [(&str, &str); 2] = [
+    ("regular, H 1 m, T 8 s, head seas", "height=1,period=8,direction=180"),
+    (
+        "JONSWAP, Hs 1 m, Tp 8 s, head seas",
+        "spectrum=jonswap,hs=1,tp=8,direction=180",
+    ),
+];
 
 /// Runs the sweep on the default preset, bare.
 pub fn run_wave_studies() -> Result<WaveStudies> {
@@ -49,9 +63,21 @@ pub fn run_wave_studies() -> Result<WaveStudies> {
             sweeps.push((name, depth_m, reports));
         }
     }
+    let simulator = Simulator::new(Vehicle::default_remus())?;
+    let depth_keeping = KEEPING_SEAS
+        .iter()
+        .map(|&(name, text)| {
+            let sea = SeaState::parse(text).map_err(super::ReportError::Write)?;
+            let errors = depth_keeping_in_waves(&simulator, &sea, &DEPTHS_M)
+                .map_err(|e| super::ReportError::Write(format!("depth keeping in waves: {e}")))?;
+            let k = dorsal_core::waves::wavenumber(std::f64::consts::TAU / 8.0, None);
+            Ok((name, k, errors))
+        })
+        .collect::<Result<Vec<_>>>()?;
     Ok(WaveStudies {
         sweeps,
         density_kg_m3: model.coefficients.density_kg_m3,
+        depth_keeping,
     })
 }
 
@@ -139,6 +165,34 @@ pub fn markdown(s: &WaveStudies) -> String {
                 r.pitch_moment_amplitude_nm,
                 r.surge_force_amplitude_n,
                 r.sway_force_amplitude_n
+            );
+        }
+    }
+    let _ = writeln!(md, "\n### Depth keeping near the surface\n");
+    let _ = writeln!(
+        md,
+        "The default vehicle running straight north, its depth and heading autopilots on, at 2, 5 and 10 m for \
+         140 s in each sea (`dorsal_core::studies::sea_keeping`); RMS errors over the last 80 s. The orbital flow \
+         heaves and pitches it, and the errors fall with depth as e^(−kz) (k at the 8 s period: the ratio column).\n"
+    );
+    let _ = writeln!(
+        md,
+        "| sea | depth (m) | RMS depth error (m) | RMS pitch (deg) | ratio to the shallower | e^(−kΔz) |"
+    );
+    let _ = writeln!(md, "|---|---|---|---|---|---|");
+    for (name, k, errors) in &s.depth_keeping {
+        for (i, e) in errors.iter().enumerate() {
+            let (ratio, decay) = match i.checked_sub(1).map(|j| errors[j]) {
+                Some(p) => (
+                    format!("{:.3}", e.depth_rms_m / p.depth_rms_m),
+                    format!("{:.3}", (-k * (e.depth_m - p.depth_m)).exp()),
+                ),
+                None => ("—".into(), "—".into()),
+            };
+            let _ = writeln!(
+                md,
+                "| {name} | {} | {:.3} | {:.2} | {ratio} | {decay} |",
+                e.depth_m, e.depth_rms_m, e.pitch_rms_deg
             );
         }
     }

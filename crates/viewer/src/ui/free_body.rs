@@ -232,10 +232,14 @@ impl Labels {
             let galley = painter.layout_no_wrap(text, egui::FontId::proportional(size), color);
             let first = align.anchor_size(at, galley.size());
             let step = galley.size().y + 1.0;
-            let rect = (0..24)
-                .map(|k| {
+            // Up and down first, then beside: a crowded diagram (the waves' two families more) still finds room.
+            let across = galley.size().x + 4.0;
+            let rect = [0.0, -across, across]
+                .into_iter()
+                .flat_map(|dx| (0..24).map(move |k| (dx, k)))
+                .map(|(dx, k)| {
                     let shift = if k % 2 == 0 { k / 2 } else { -(k + 1) / 2 } as f32 * step;
-                    let r = first.translate(egui::vec2(0.0, shift));
+                    let r = first.translate(egui::vec2(dx, shift));
                     // Kept inside the diagram.
                     let dx = (self.bounds.min.x - r.min.x).max(0.0) + (self.bounds.max.x - r.max.x).min(0.0);
                     let dy = (self.bounds.min.y - r.min.y).max(0.0) + (self.bounds.max.y - r.max.y).min(0.0);

@@ -304,6 +304,7 @@ impl Lab {
                 self.ghost_override = Some(GhostSpec::Vehicle(Box::new(vehicle)));
             }
             Some(ScenarioGhost::Guidance(guidance)) => self.ghost_override = Some(GhostSpec::Guidance(*guidance)),
+            Some(ScenarioGhost::CalmSea) => self.ghost_override = Some(GhostSpec::CalmSea),
             None => self.settings.ghost = GhostSetting::Off,
         }
         self.source = Source::Scenario(Box::new(scenario));
