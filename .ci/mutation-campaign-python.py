@@ -60,6 +60,26 @@ BAD_NUMBERS: List[Any] = [
 #: Bad currents (speed m/s, direction deg toward), beside the bad numbers.
 BAD_CURRENTS: List[Any] = [(float("nan"), 0.0), (10.0, 0.0), (0.3,), (0.3, 1e300), {"speed_m_s": 0.3}, "0.3@90"]
 
+#: Bad seas (`waves`), beside the bad numbers: negative, zero, too steep, too short for the hull, no energy, unknown
+#: or repeated keys, a spectrum's key on a regular wave, numbers where a text is wanted.
+BAD_WAVES: List[Any] = [
+    "height=-1,period=6",
+    "height=1,period=0",
+    "height=1,period=2",
+    "height=0.01,period=0.3",
+    "spectrum=pm,hs=0,tp=8",
+    "spectrum=jonswap,hs=1,tp=8,gamma=0.5",
+    "height=1,period=6,period=7",
+    "height=1,period=6,hs=1",
+    "height=nan,period=6",
+    "height=1e300,period=6",
+    "swell=1",
+    "height",
+    "",
+    (1.0, 6.0),
+    {"height": 1.0},
+]
+
 #: Bad range texts for the sweep's axes.
 BAD_RANGES: List[Any] = ["", "30:1:1", "1:30:0", "0:1:0.0000001", "1:2:x", "1,,2", "nan", "1e400"]
 
@@ -85,7 +105,8 @@ def names(message: str, keyword: str) -> bool:
 def maneuver_cases() -> Iterator[Case]:
     """Each maneuver function's keywords, its own and the shared ones."""
     required = {"turn": {"rudder": 10.0}, "depth-change": {"to": 20.0}}
-    shared = {"dof": [0, 4, 3.5, "6"], "depth": [], "sample_rate": [], "current": BAD_CURRENTS, "vehicle": ["nope", 3]}
+    shared = {"dof": [0, 4, 3.5, "6"], "depth": [], "sample_rate": [], "current": BAD_CURRENTS, "waves": BAD_WAVES,
+              "vehicle": ["nope", 3]}
     for entry in CATALOGUE:
         name = function_name(entry["key"])
         fn = getattr(dorsal, name)
@@ -180,6 +201,10 @@ def environment_cases() -> Iterator[Case]:
                     continue
                 yield (f"{env.__name__}({keyword}={bad!r})", keyword, lambda e=env, k=keyword, b=bad: e(**{k: b}))
         yield (f"{env.__name__}(bogus=1)", "bogus", lambda e=env: e(bogus=1))
+        for bad in BAD_WAVES + [1.0, None if env is not dgym.DepthKeeping else 3]:
+            if bad is None:
+                continue
+            yield (f"{env.__name__}(waves={bad!r})", "waves", lambda e=env, b=bad: e(waves=b))
         for bad in (np.array([np.nan]), np.array([np.inf]), np.zeros(3), "left", None, [[0.1]], {"a": 1}, 1 + 2j):
 
             def step(e=env, b=bad):

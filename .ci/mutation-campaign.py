@@ -130,6 +130,20 @@ def flag_cases():
         for value in FLAG_VALUES + ["0:1:1e-300", "1:0:0.1", "1,2,x", "nan:1:0.1"]:
             yield f"sweep {flag}={value}", ["sweep", "--rudder", "5", flag, value, "--duration", "5",
                                             "--sample-rate", "1"]
+    # The sea (`--waves KEY=VALUE,…`): each key given each extreme value, on a 6-DOF turn and a sweep.
+    for key in ["height", "period", "direction", "hs", "tp", "gamma", "spreading", "seed", "components"]:
+        regular = key in ("height", "period", "direction")
+        for value in FLAG_VALUES:
+            if regular:
+                sea = ",".join(f"{k}={value if k == key else v}" for k, v in [("height", "0.5"), ("period", "6")])
+                sea += f",direction={value}" if key == "direction" else ""
+            else:
+                sea = f"spectrum=jonswap,hs=0.5,tp=7,{key}={value}" if key not in ("hs", "tp") else \
+                    ",".join(["spectrum=pm"] + [f"{k}={value if k == key else v}" for k, v in [("hs", "0.5"), ("tp", "7")]])
+            yield f"turn --waves {sea}", ["turn", "--rudder", "10", "--dof", "6", "--duration", "10", "--waves", sea,
+                                          "--json"]
+            yield f"sweep --waves {sea}", ["sweep", "--rudder", "5", "--duration", "5", "--sample-rate", "1",
+                                           "--waves", sea]
     for value in FLAG_VALUES:
         yield f"sweep --rudder={value}", ["sweep", "--rudder", value, "--duration", "5", "--sample-rate", "1"]
         yield f"uncertainty --samples={value}", ["uncertainty", "--samples", value, "--json"]

@@ -58,7 +58,7 @@ fn frame(model: &Model, controls: Controls, camera: &OrbitCamera, arrows: bool, 
         camera,
         aspect: SIZE.0 as f32 / SIZE.1 as f32,
         ghost: None,
-        water_surface: false,
+        water_surface: None,
         highlight: None,
         ocean: None,
     })
@@ -223,7 +223,7 @@ fn the_ghost_draws_a_second_translucent_hull_where_its_state_says() {
             dorsal_deploy: 1.0,
             trail: &[[-3.0, 1.0, 0.0], [0.0, 1.0, 0.0]],
         }),
-        water_surface: false,
+        water_surface: None,
         highlight: None,
         ocean: None,
     });

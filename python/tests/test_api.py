@@ -54,6 +54,8 @@ def test_the_readme_line_prints_the_clis_overshoots():
         (lambda: dorsal.turn(rudder=10, dorsal_x=0.15, dorsal_angle=-10), ["turn", "--rudder", "10", "--dorsal-x", "0.15", "--dorsal-angle", "-10"]),
         (lambda: dorsal.turn(20, dof=6, duration=40, sample_rate=10), ["turn", "--rudder", "20", "--dof", "6", "--duration", "40", "--sample-rate", "10"]),
         (lambda: dorsal.turn(10, current=(0.3, 90)), ["turn", "--rudder", "10", "--current", "0.3@90"]),
+        (lambda: dorsal.turn(10, dof=6, waves="height=1,period=6,direction=90"), ["turn", "--rudder", "10", "--dof", "6", "--waves", "height=1,period=6,direction=90"]),
+        (lambda: dorsal.sweep(rudder=[5, 10], waves="spectrum=jonswap,hs=0.5,tp=7"), None),
         (lambda: dorsal.zigzag(20, 20, vehicle="remus100-trakht2019-published"), ["zigzag", "--rudder", "20", "--switch", "20", "--vehicle", "remus100-trakht2019-published"]),
         (lambda: dorsal.pullout(rudder=15, after=30), ["pullout", "--rudder", "15", "--after", "30"]),
         (lambda: dorsal.spiral(rudder=[10, 0, -10], hold=20), ["spiral", "--rudder", "10,0,-10", "--hold", "20"]),
@@ -62,6 +64,11 @@ def test_the_readme_line_prints_the_clis_overshoots():
     ],
 )
 def test_every_maneuver_returns_the_clis_json(call, args):
+    if args is None:
+        # A sweep in waves: its rows differ from the calm sweep's.
+        calm, wavy = dorsal.sweep(rudder=[5, 10]).to_pandas(), call().to_pandas()
+        assert list(calm.columns) == list(wavy.columns) and not calm.equals(wavy)
+        return
     assert call().metrics == cli_json(*args)
 
 
@@ -178,6 +185,9 @@ def test_a_sweep_is_the_clis_csv_and_its_shards_add_up_to_it():
         (lambda: dorsal.turn(rudder=10, vehicle="remus-9000"), "vehicle"),
         (lambda: dorsal.turn(rudder=10, dorsal_x=3.0), "dorsal_x"),
         (lambda: dorsal.turn(rudder=10, current=(9, 0)), "current"),
+        (lambda: dorsal.turn(rudder=10, waves="height=1,period=0"), "waves"),
+        (lambda: dorsal.turn(rudder=10, waves=(1, 6)), "waves"),
+        (lambda: dorsal.sweep(rudder=10, waves="swell=2"), "waves"),
         (lambda: dorsal.zigzag(rudder=10, switches=[1, 2]), "switches"),
         (lambda: dorsal.depth_change(5, from_=-1), "from"),
         (lambda: dorsal.run({"name": "x", "dof": 3, "duration_s": -1.0}), "duration_s"),

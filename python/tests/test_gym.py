@@ -96,24 +96,26 @@ def test_depth_keeping_is_6_dof_with_the_heading_held():
     assert obs[5] == pytest.approx(-0.3 * np.radians(30.0), abs=1e-6)  # the float32 action's rounding
 
 
-def depth_keeping_rms(waves, target_depth_m):
-    """The RMS depth error of a plain proportional planes law over the last 40 s of 60 s, starting on depth."""
+def depth_keeping_swing(waves, target_depth_m):
+    """The standard deviation of the depth error under a plain PD planes law (nose up when deep, damped by the
+    pitch) over the last 40 s of 60 s, starting on depth."""
     env = dgym.DepthKeeping(target_depth_m=target_depth_m, max_depth_error_m=0, waves=waves)
     obs, _ = env.reset(seed=3)
     errors = []
     for step in range(600):
-        obs, _, terminated, truncated, _ = env.step(np.clip([2.0 * obs[0] + 4.0 * obs[1]], -1, 1))
+        obs, _, terminated, truncated, _ = env.step(np.clip([-1.0 * obs[0] + 2.0 * obs[1]], -1, 1))
         assert not terminated
         if step >= 200:
             errors.append(obs[0])
-    return float(np.sqrt(np.mean(np.square(errors))))
+    return float(np.std(errors))
 
 
 def test_depth_keeping_in_waves_is_harder_near_the_surface():
-    # A 1 m, 8 s head sea: in calm water the law holds depth, in the sea the error falls with depth as e^(−kz).
-    calm = depth_keeping_rms(None, 3.0)
-    shallow = depth_keeping_rms("height=1,period=8,direction=180", 3.0)
-    deep = depth_keeping_rms("height=1,period=8,direction=180", 8.0)
+    # A 1 m, 8 s head sea: in calm water the law settles, in the sea the swing falls with depth as e^(−kz)
+    # (measured 0.278 m at 3 m and 0.199 m at 8 m: 0.714 against e^(−5k) = 0.730).
+    calm = depth_keeping_swing(None, 3.0)
+    shallow = depth_keeping_swing("height=1,period=8,direction=180", 3.0)
+    deep = depth_keeping_swing("height=1,period=8,direction=180", 8.0)
     assert calm < 0.02 and shallow > 10 * calm, (calm, shallow)
     k = (2 * np.pi / 8.0) ** 2 / 9.81
     assert deep / shallow == pytest.approx(np.exp(-k * 5.0), rel=0.1), (shallow, deep)

@@ -7,6 +7,7 @@ use super::camera::OrbitCamera;
 use dorsal_core::engine::RunResult;
 use dorsal_core::model::forces::{Controls, Family, ForceBreakdown};
 use dorsal_core::model::motion::{Model, State};
+use dorsal_core::waves::Sea;
 use dorsal_outputs::mesh::{body_from_fin_rotation, erects_with_dorsal, fin_mounts, mount_deflection_rad};
 use dorsal_outputs::style::{
     application_point, family_color, CURRENT_ARROW_M_PER_M_S, CURRENT_COLOR, DORSAL_COLOR, FIN_COLOR,
@@ -99,6 +100,22 @@ pub struct OceanInput<'a> {
     pub time_s: f64,
 }
 
+/// The water surface above a 6-DOF vehicle: the mean surface z = 0, or in waves the sea's elevation at the time
+/// shown (the lab's animated sea).
+#[derive(Clone, Copy)]
+pub struct WaterSurface<'a> {
+    /// The sea, in waves (none: a flat surface).
+    pub sea: Option<&'a Sea>,
+    /// The simulated time (s).
+    pub time_s: f64,
+}
+
+/// Half the side of the animated sea's square around the vehicle (m) and the length of its segments (m): fine
+/// enough for a 1 s wave (1.6 m long) to show as a wave, coarse enough that a 50-component sea costs well under a
+/// millisecond a frame.
+const SEA_HALF_M: f32 = 30.0;
+const SEA_SEGMENT_M: f32 = 0.75;
+
 /// Spacing of the current's arrows in the water (m): the seabed grid's cell.
 pub const CURRENT_ARROW_SPACING_M: f64 = 5.0;
 
@@ -131,8 +148,8 @@ pub struct FrameInput<'a> {
     pub aspect: f32,
     /// The ghost vehicle, if shown.
     pub ghost: Option<GhostInput<'a>>,
-    /// Draw the water surface (z = 0) above the vehicle (6-DOF).
-    pub water_surface: bool,
+    /// Draw the water surface above the vehicle (6-DOF): flat at z = 0, or the sea's.
+    pub water_surface: Option<WaterSurface<'a>>,
     /// A force family to highlight (the others' arrows are dimmed).
     pub highlight: Option<Family>,
     /// The mission's path and the current, if the run has either.
@@ -183,7 +200,7 @@ pub fn turn_end(model: &Model, turn: &RunResult, camera: &OrbitCamera, aspect: f
         camera,
         aspect,
         ghost: None,
-        water_surface: false,
+        water_surface: None,
         highlight: None,
         ocean: None,
     })
@@ -272,6 +289,38 @@ fn grid(x: f64, y: f64, z: f32, color: [f32; 4], lines: &mut Vec<LineVertex>) {
                 position: [b[0], b[1], z],
                 color,
             });
+        }
+        k += 5.0;
+    }
+}
+
+/// The sea's surface as a grid around (x, y), each line a polyline at z = −η(x, y, t) (NED: up is −z), its lines
+/// 5 m apart as the flat grid's, fixed to the earth so that the waves run through them.
+fn sea_grid(sea: &Sea, time_s: f64, x: f64, y: f64, color: [f32; 4], lines: &mut Vec<LineVertex>) {
+    let (cx, cy) = ((x / 5.0).round() as f32 * 5.0, (y / 5.0).round() as f32 * 5.0);
+    let steps = (2.0 * SEA_HALF_M / SEA_SEGMENT_M).round() as usize;
+    let point = |px: f32, py: f32| LineVertex {
+        position: [px, py, -sea.elevation_m(f64::from(px), f64::from(py), time_s) as f32],
+        color,
+    };
+    let mut k = -SEA_HALF_M;
+    while k <= SEA_HALF_M {
+        for along_north in [true, false] {
+            let at = |i: usize| {
+                let s = -SEA_HALF_M + i as f32 * SEA_SEGMENT_M;
+                if along_north {
+                    point(cx + s, cy + k)
+                } else {
+                    point(cx + k, cy + s)
+                }
+            };
+            let mut previous = at(0);
+            for i in 1..=steps {
+                let next = at(i);
+                lines.push(previous);
+                lines.push(next);
+                previous = next;
+            }
         }
         k += 5.0;
     }
@@ -407,12 +456,20 @@ pub fn build(input: &FrameInput) -> Frame {
         linear([70, 110, 130], 1.0),
         &mut lines,
     );
-    if input.water_surface {
-        grid(centre.x, centre.y, 0.0, linear([150, 210, 235], 0.5), &mut lines);
-    }
+    let surface_color = linear([150, 210, 235], 0.5);
+    let top = match input.water_surface {
+        None => centre.z as f32,
+        Some(WaterSurface { sea: None, .. }) => {
+            grid(centre.x, centre.y, 0.0, surface_color, &mut lines);
+            0.0
+        }
+        Some(WaterSurface { sea: Some(sea), time_s }) => {
+            sea_grid(sea, time_s, centre.x, centre.y, surface_color, &mut lines);
+            -sea.elevation_m(centre.x, centre.y, time_s) as f32
+        }
+    };
     let drop_color = linear([200, 220, 230], 0.6);
     let v = [centre.x as f32, centre.y as f32, centre.z as f32];
-    let top = if input.water_surface { 0.0 } else { v[2] };
     lines.push(LineVertex {
         position: [v[0], v[1], top],
         color: drop_color,
@@ -493,7 +550,7 @@ mod tests {
             camera: &camera,
             aspect: 16.0 / 9.0,
             ghost: None,
-            water_surface: false,
+            water_surface: None,
             highlight: None,
             ocean: None,
         };
@@ -530,7 +587,7 @@ mod tests {
             camera: &camera,
             aspect: 1.5,
             ghost: None,
-            water_surface: false,
+            water_surface: None,
             highlight: None,
             ocean: Some(OceanInput {
                 waypoints: &waypoints,
@@ -572,6 +629,51 @@ mod tests {
     }
 
     #[test]
+    fn the_sea_surface_is_the_waves_elevation_and_a_calm_one_is_flat() {
+        let model = Model::new(&Vehicle::default_remus()).expect("the vehicle has a model");
+        let mut state = State::straight(1.4);
+        state.position_m = nalgebra::Vector3::new(3.0, -2.0, 2.0);
+        let controls = model.controls(0.0);
+        let camera = OrbitCamera::default();
+        let sea = Sea::regular(1.0, 8.0, 210.0, None).unwrap();
+        let frame_with = |surface: Option<WaterSurface>| {
+            build(&FrameInput {
+                model: &model,
+                state: &state,
+                controls: &controls,
+                dorsal_deploy: 0.0,
+                forces: None,
+                trail: &[],
+                camera: &camera,
+                aspect: 1.5,
+                ghost: None,
+                water_surface: surface,
+                highlight: None,
+                ocean: None,
+            })
+        };
+        let flat = frame_with(Some(WaterSurface { sea: None, time_s: 0.0 }));
+        let wavy = frame_with(Some(WaterSurface {
+            sea: Some(&sea),
+            time_s: 2.5,
+        }));
+        // The lines above the seabed (z < 6 m, the surface's): flat at 0, or at −η there and then (±0.5 m).
+        let surface =
+            |f: &Frame| -> Vec<[f32; 3]> { f.lines.iter().map(|l| l.position).filter(|p| p[2] < 1.0).collect() };
+        assert!(surface(&flat).iter().all(|p| p[2] == 0.0));
+        let points = surface(&wavy);
+        assert!(points.len() > 1000, "{}", points.len());
+        let (lo, hi) = points
+            .iter()
+            .fold((f32::MAX, f32::MIN), |(a, b), p| (a.min(p[2]), b.max(p[2])));
+        assert!(lo < -0.45 && hi > 0.45, "{lo} {hi}");
+        for p in points.iter().step_by(97) {
+            let eta = sea.elevation_m(f64::from(p[0]), f64::from(p[1]), 2.5);
+            assert!((f64::from(p[2]) + eta).abs() < 1e-5, "{p:?} vs η {eta}");
+        }
+    }
+
+    #[test]
     fn the_arrow_under_the_pointer_names_its_family() {
         let model = Model::new(&Vehicle::default_remus()).expect("the vehicle has a model");
         let mut state = State::straight(1.4);
@@ -600,7 +702,7 @@ mod tests {
             camera: &camera,
             aspect: 1.5,
             ghost: None,
-            water_surface: false,
+            water_surface: None,
             highlight: None,
             ocean: None,
         });

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{anyhow, Result};
 
 use crate::render::camera::OrbitCamera;
-use crate::render::frame::{build, ArrowOptions, Frame, FrameInput, GhostInput, OceanInput};
+use crate::render::frame::{build, ArrowOptions, Frame, FrameInput, GhostInput, OceanInput, WaterSurface};
 use crate::ui::settings::{GhostSetting, ViewerSettings};
 use crate::ui::{Actions, LabView};
 use dorsal_core::engine::history::run_csv;
@@ -449,7 +449,10 @@ impl Lab {
                 dorsal_deploy: s.fin_fraction as f32,
                 trail,
             }),
-            water_surface: self.session.maneuver.dof == dorsal_core::model::motion::Dof::Six,
+            water_surface: (self.session.maneuver.dof == dorsal_core::model::motion::Dof::Six).then(|| WaterSurface {
+                sea: main.run().waves.as_deref().map(|w| w.sea()),
+                time_s: t,
+            }),
             highlight: self.hovered,
             ocean,
         })
