@@ -356,6 +356,20 @@ fn the_wave_test_heaves_the_held_remus_by_the_closed_form_and_refuses_a_wave_tha
     assert!(two["surge_force_amplitude_n"].as_f64().unwrap() < 1e-6 * fk);
     let both = two["heave_force_amplitude_n"].as_f64().unwrap();
     assert!(both > 1.8 * fk && both < 2.1 * fk, "{both} vs {fk}");
+    // The reference's exact spheroid (Lamb's added mass on its strips): 28.0 N/m Froude–Krylov and 54.5 N/m with
+    // diffraction at 2 m in a 6 s head sea.
+    let spheroid = json(&dorsal(&[
+        "tank",
+        "waves",
+        "--height",
+        "2",
+        "--spheroid",
+        "0.8077,0.0959",
+        "--json",
+    ]));
+    let heave = |key: &str| spheroid[key].as_f64().unwrap();
+    assert!((heave("froude_krylov_heave_n") - 28.0).abs() < 0.06, "{spheroid}");
+    assert!((heave("heave_force_amplitude_n") - 54.5).abs() < 0.1, "{spheroid}");
     // The text through the one formatter: a tiny height in significant digits, not 300 of them.
     let text = dorsal(&["tank", "waves", "--height", "1e-300"]);
     assert!(
@@ -377,6 +391,9 @@ fn the_wave_test_heaves_the_held_remus_by_the_closed_form_and_refuses_a_wave_tha
         (vec!["tank", "waves", "--water-depth", "2"], "--water-depth 2"),
         (vec!["tank", "waves", "--speed", "1"], "--speed"),
         (vec!["tank", "static-drift", "--height", "1"], "--height"),
+        (vec!["tank", "waves", "--spheroid", "0.1,0.2"], "--spheroid 0.1,0.2"),
+        (vec!["tank", "waves", "--spheroid", "0.8"], "--spheroid"),
+        (vec!["tank", "static-drift", "--spheroid", "0.8,0.1"], "--spheroid"),
     ] {
         let o = dorsal(&args);
         assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));

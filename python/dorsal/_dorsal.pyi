@@ -75,6 +75,7 @@ class Simulator:
         direction: Optional[float] = None,
         depth: Optional[float] = None,
         water_depth: Optional[float] = None,
+        spheroid: Optional[Tuple[float, float]] = None,
     ) -> Tuple[Dict[str, Any], List[str], np.ndarray]:
         """The wave test: its report, the readings' channel names and a 2-D array of one row per reading."""
     def trial(

@@ -69,6 +69,18 @@ def _given(**keywords: Any) -> Dict[str, Any]:
     return {k: v for k, v in keywords.items() if v is not None}
 
 
+def _semi_axes(value: Any) -> Optional[Tuple[float, float]]:
+    """``spheroid``: None or two real numbers (a, b), else a ParameterError naming it."""
+    if value is None:
+        return None
+    if isinstance(value, (str, bytes)) or not hasattr(value, "__len__") or len(value) != 2:
+        raise ParameterError(f"spheroid {value!r}: expected (a, b), the semi-axes in m", "spheroid")
+    a, b = _real("spheroid", value[0]), _real("spheroid", value[1])
+    if a is None or b is None:
+        raise ParameterError(f"spheroid {value!r}: expected (a, b), the semi-axes in m", "spheroid")
+    return (a, b)
+
+
 def _real(name: str, value: Any) -> Optional[float]:
     """A study's number keyword, checked here: the extension would raise a ``TypeError``, not a ParameterError."""
     if value is None:
@@ -180,6 +192,7 @@ class Simulator:
         direction: Optional[float] = None,
         depth: Optional[float] = None,
         water_depth: Optional[float] = None,
+        spheroid: Optional[Tuple[float, float]] = None,
     ) -> Dict[str, Any]:
         """A captive-model test in the virtual towing tank (``dorsal tank TEST --json``): ``test`` one of
         ``static-drift``, ``static-rudder``, ``static-fin``, ``rotating-arm``, ``static-pitch``,
@@ -192,7 +205,9 @@ class Simulator:
         regular wave of ``height`` (m, 1) and ``period`` (s, 6) toward ``direction`` (deg, 180: head seas), in
         ``water_depth`` (m, default deep water): the amplitudes of its Froude–Krylov and diffraction loads
         (``froude_krylov_heave_n``, ``heave_force_amplitude_n``, ``pitch_moment_amplitude_nm``, …) and the readings
-        over three periods. Each test's keywords are refused by the other kind, naming them."""
+        over three periods; ``spheroid=(a, b)`` (m) holds an exact prolate spheroid with Lamb's added mass instead of
+        the vehicle (the reference's check body: ``(0.8077, 0.0959)``). Each test's keywords are refused by the other
+        kind, naming them."""
         test = _text("test", test)
         waves = _given(
             height=_real("height", height),
@@ -200,6 +215,7 @@ class Simulator:
             direction=_real("direction", direction),
             depth=_real("depth", depth),
             water_depth=_real("water_depth", water_depth),
+            spheroid=_semi_axes(spheroid),
         )
         captive = _given(
             speed=_real("speed", speed),

@@ -740,8 +740,10 @@ impl Simulator {
 
     /// The wave test (`dorsal tank waves --json`): the vehicle held at `depth` (m) heading north in a regular wave
     /// of `height` (m) and `period` (s) toward `direction` (deg), in water `water_depth` deep (None: deep), each
-    /// None its default; and its readings: the names of `dorsal tank waves --csv`'s columns and a 2-D array.
-    #[pyo3(signature = (height = None, period = None, direction = None, depth = None, water_depth = None))]
+    /// None its default (`spheroid`: an exact spheroid's semi-axes (a, b) held instead of the vehicle); and its
+    /// readings: the names of `dorsal tank waves --csv`'s columns and a 2-D array.
+    #[pyo3(signature = (height = None, period = None, direction = None, depth = None, water_depth = None, spheroid = None))]
+    #[allow(clippy::too_many_arguments)]
     fn wave_tank<'py>(
         &self,
         py: Python<'py>,
@@ -750,6 +752,7 @@ impl Simulator {
         direction: Option<f64>,
         depth: Option<f64>,
         water_depth: Option<f64>,
+        spheroid: Option<(f64, f64)>,
     ) -> PyResult<(Bound<'py, PyAny>, Vec<&'static str>, Bound<'py, PyAny>)> {
         let model = self.simulator.model().clone();
         let report = detached(py, move || {
@@ -760,6 +763,7 @@ impl Simulator {
                 direction_deg: direction.unwrap_or(default.direction_deg),
                 depth_m: depth.unwrap_or(default.depth_m),
                 water_depth_m: water_depth,
+                spheroid_m: spheroid.map(|(a, b)| [a, b]),
             };
             run_wave_tank(&model, &spec).map_err(|e| match e {
                 WaveTankError::Sea(w) => {
@@ -774,6 +778,7 @@ impl Simulator {
                 }
                 WaveTankError::Depth { value, reason } => Failure::parameter("depth", &value, &reason),
                 WaveTankError::Seabed { value, reason } => Failure::parameter("water_depth", &value, &reason),
+                WaveTankError::Spheroid { value, reason } => Failure::parameter("spheroid", &value, &reason),
             })
         })?;
         let rows: Vec<f64> = report.readings.iter().flat_map(|r| r.channels()).collect();

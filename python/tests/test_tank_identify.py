@@ -116,7 +116,18 @@ def test_the_wave_test_is_the_clis_and_refuses_the_other_kinds_keywords():
     assert report["froude_krylov_heave_n"] == pytest.approx(1025 * 9.81 * k * volume * 0.5 * np.exp(-3 * k), rel=1e-6)
     readings = report["readings"]
     assert list(readings)[:3] == ["time_s", "elevation_m", "froude_krylov_X_n"] and readings.rows == 121
+    # The reference's check body, an exact spheroid with Lamb's added mass: 28.0 and 54.5 N per metre at 2 m, 6 s.
+    spheroid = sim.tank("waves", height=2, spheroid=(0.8077, 0.0959))
+    theirs = cli_json("tank", "waves", "--height", "2", "--spheroid", "0.8077,0.0959")
+    assert theirs["spheroid_m"] == [0.8077, 0.0959]
+    for key in ("froude_krylov_heave_n", "heave_force_amplitude_n", "pitch_moment_amplitude_nm", "volume_m3"):
+        assert spheroid[key] == theirs[key], key
+    assert spheroid["froude_krylov_heave_n"] == pytest.approx(28.0, abs=0.06)
+    assert spheroid["heave_force_amplitude_n"] == pytest.approx(54.5, abs=0.1)
     for call, keyword in (
+        (lambda: sim.tank("waves", spheroid=(0.1, 0.2)), "spheroid"),
+        (lambda: sim.tank("waves", spheroid="0.8,0.1"), "spheroid"),
+        (lambda: sim.tank("static-drift", spheroid=(0.8, 0.1)), "spheroid"),
         (lambda: sim.tank("waves", height=-1), "height"),
         (lambda: sim.tank("waves", depth=0.01), "depth"),
         (lambda: sim.tank("waves", speed=1.0), "speed"),

@@ -120,6 +120,20 @@ pub struct TankArgs {
     /// Waves: the water's depth (m; default deep water).
     #[arg(long, value_name = "M", value_parser = positive)]
     pub water_depth: Option<f64>,
+    /// Waves: hold an exact prolate spheroid of semi-axes A,B (m) instead of the vehicle, with Lamb's added mass
+    /// (the reference's check body is 0.8077,0.0959).
+    #[arg(long, value_name = "A,B", value_parser = parse_semi_axes, allow_hyphen_values = true)]
+    pub spheroid: Option<[f64; 2]>,
+}
+
+/// Parses `--spheroid A,B`: two numbers (checked as a spheroid by the wave test).
+fn parse_semi_axes(text: &str) -> std::result::Result<[f64; 2], String> {
+    let parts: Vec<&str> = text.split(',').collect();
+    let numbers: Vec<f64> = parts.iter().filter_map(|p| p.trim().parse::<f64>().ok()).collect();
+    match numbers[..] {
+        [a, b] if parts.len() == 2 => Ok([a, b]),
+        _ => Err(format!("`{text}`: expected A,B, the semi-axes (m), e.g. 0.8077,0.0959")),
+    }
 }
 
 /// The flag that sets a field of [`TankSpec`].
@@ -149,6 +163,7 @@ pub fn run(args: &TankArgs) -> Result<()> {
         ("--direction", args.direction.is_some()),
         ("--depth", args.depth.is_some()),
         ("--water-depth", args.water_depth.is_some()),
+        ("--spheroid", args.spheroid.is_some()),
     ];
     if let Some(flag) = first_given(&waves_only) {
         return Err(anyhow!(
@@ -253,6 +268,7 @@ fn run_waves(args: &TankArgs) -> Result<()> {
         direction_deg: args.direction.unwrap_or(default.direction_deg),
         depth_m: args.depth.unwrap_or(default.depth_m),
         water_depth_m: args.water_depth,
+        spheroid_m: args.spheroid,
     };
     let report = run_wave_tank(&model, &spec).map_err(|e| match e {
         WaveTankError::Sea(w) => {
@@ -267,6 +283,7 @@ fn run_waves(args: &TankArgs) -> Result<()> {
         }
         WaveTankError::Depth { value, reason } => anyhow!("--depth {value}: {reason}"),
         WaveTankError::Seabed { value, reason } => anyhow!("--water-depth {value}: {reason}"),
+        WaveTankError::Spheroid { value, reason } => anyhow!("--spheroid {value}: {reason}"),
     })?;
     let csv = || csv_text(&WAVE_CHANNELS, report.readings.iter().map(|r| r.channels()));
     write_outputs(args, csv, &report, || waves_summary(&report))

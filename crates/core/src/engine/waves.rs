@@ -28,6 +28,8 @@ use super::sample::RunSample;
 pub struct RunWaves {
     sea: Sea,
     terms: Vec<PressureTerm>,
+    /// Each term's order of the Froude–Krylov series (for any attitude).
+    orders: Vec<usize>,
     series: FroudeKrylovSeries,
     density_kg_m3: f64,
     /// The depth where a 3-DOF run (which has no depth state) meets the waves (m).
@@ -88,8 +90,10 @@ impl RunWaves {
                 ),
             });
         }
+        let terms = sea.terms();
         Ok(Some(Self {
-            terms: sea.terms(),
+            orders: terms.iter().map(|t| series.order_for(&t.wave_vector)).collect(),
+            terms,
             sea,
             series,
             density_kg_m3,
@@ -132,28 +136,37 @@ impl RunWaves {
         path_velocity_ned_m_s: &Vector3<f64>,
     ) -> WaveAction {
         let r = self.origin_m(position_m);
-        let body_from_world = world_from_body.transpose().map(|x| Cx::new(x, 0.0));
-        let path = path_velocity_ned_m_s.map(|x| Cx::new(x, 0.0));
+        let body_from_world = world_from_body.transpose();
+        // A complex vector turned by a real matrix: its real and imaginary parts each.
+        let turn = |v: &Vector3<Cx>| {
+            let re = body_from_world * v.map(|c| c.re);
+            let im = body_from_world * v.map(|c| c.im);
+            re.zip_map(&im, Cx::new)
+        };
         let mut velocity = Vector3::zeros();
-        let mut acceleration = Vector3::<Cx>::zeros();
+        let mut acceleration = Vector3::zeros();
         let mut angular = Vector3::zeros();
         let mut fk = Wrench::zeros();
-        for term in &self.terms {
+        for (term, &order) in self.terms.iter().zip(&self.orders) {
             let p = term.kinematic_pressure(&r, t_s);
             let u = term.velocity(p);
             velocity += u.map(|c| c.re);
             // d/dt along the path of a field ∝ e^(a·r + iωt): (iω + a·ṗ)·û.
-            let rate = Cx::new(0.0, term.angular_frequency_rad_s) + term.wave_vector.dot(&path);
-            let a_body = body_from_world * (u * rate);
-            acceleration += a_body;
-            let b = body_from_world * term.wave_vector;
+            let a = &term.wave_vector;
+            let rate = Cx::new(0.0, term.angular_frequency_rad_s)
+                + a.x * path_velocity_ned_m_s.x
+                + a.y * path_velocity_ned_m_s.y
+                + a.z * path_velocity_ned_m_s.z;
+            let a_body = turn(&(u * rate));
+            acceleration += a_body.map(|c| c.re);
+            let b = turn(a);
             angular += Vector3::new(0.0, -(b.x * a_body.z).re, (b.x * a_body.y).re);
-            let wrench = self.series.wrench(p * self.density_kg_m3, &b);
-            fk += Vector6::from_fn(|i, _| wrench[i].re);
+            let wrench = self.series.wrench_to_order(p * self.density_kg_m3, &b, order);
+            fk += Wrench::from_fn(|i, _| wrench[i].re);
         }
         WaveAction {
             water_velocity_ned_m_s: velocity,
-            water_acceleration_body_m_s2: acceleration.map(|c| c.re),
+            water_acceleration_body_m_s2: acceleration,
             water_angular_acceleration_body_rad_s2: angular,
             froude_krylov: fk,
         }
@@ -235,6 +248,7 @@ mod tests {
         let water = BodyWater {
             density_kg_m3: density,
             axial_added_mass_kg: 0.0,
+            cross_flow_factor: 1.0,
         };
         let tank = component_loads(&sea.components[0], sea.water_depth_m, &body, held, water);
         let attitude = crate::model::conventions::AttitudeTrig::new(0.0, 0.0, held.heading_rad);

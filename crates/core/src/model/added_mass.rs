@@ -33,6 +33,15 @@ pub fn spheroid_axial_kg(density_kg_m3: f64, spheroid: Spheroid, eccentricity: f
     -alpha0 / (2.0 - alpha0) * mass
 }
 
+/// Lamb's cross-flow added-mass coefficient k₂ of a prolate spheroid of eccentricity e (Lamb 1932 §373; Newman
+/// 1977 §4.15): k₂ = β0/(2 − β0), β0 = 1/e² − (1 − e²)/(2e³)·ln((1 + e)/(1 − e)); its lateral added mass is
+/// k₂·ρ·V (strips of circles give k₂ = 1; 0.9487 for a/b = 8.42, the MSS REMUS spheroid).
+pub fn spheroid_lateral_coefficient(eccentricity: f64) -> f64 {
+    let e = eccentricity;
+    let beta0 = 1.0 / (e * e) - (1.0 - e * e) / (2.0 * e.powi(3)) * ((1.0 + e) / (1.0 - e)).ln();
+    beta0 / (2.0 - beta0)
+}
+
 /// Blevins' axial added mass of an ellipsoid (Prestero): Xu̇ = −4β·ρ·π/3·(d/2)³ (kg).
 pub fn blevins_axial_kg(density_kg_m3: f64, beta: f64, max_radius_m: f64) -> f64 {
     -4.0 * beta * density_kg_m3 * PI / 3.0 * max_radius_m.powi(3)

@@ -29,6 +29,10 @@ pub struct WaveTankSpec {
     pub depth_m: f64,
     /// The water's depth (m; None: deep water).
     pub water_depth_m: Option<f64>,
+    /// Hold an exact prolate spheroid of these semi-axes (a along x, b; m) instead of the vehicle: its strips carry
+    /// Lamb's added mass (axial k₁·ρV, cross-flow k₂·ρ·πR²), so that its loads are the closed form's (the reference's
+    /// check body: a = 0.8077 m, b = 0.0959 m).
+    pub spheroid_m: Option<[f64; 2]>,
 }
 
 impl Default for WaveTankSpec {
@@ -39,6 +43,7 @@ impl Default for WaveTankSpec {
             direction_deg: 180.0,
             depth_m: 2.0,
             water_depth_m: None,
+            spheroid_m: None,
         }
     }
 }
@@ -59,6 +64,9 @@ pub struct WaveTankReport {
     /// The water's depth (m); absent in deep water.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub water_depth_m: Option<f64>,
+    /// The exact spheroid's semi-axes (m), where one was held instead of the vehicle; absent otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub spheroid_m: Option<[f64; 2]>,
     /// Wavenumber k (rad/m).
     pub wavenumber_rad_m: f64,
     /// Wavelength λ = 2π/k (m).
@@ -158,14 +166,35 @@ pub enum WaveTankError {
         /// What is allowed.
         reason: String,
     },
+    /// A spheroid that is not a prolate one.
+    #[error("spheroid_m {value}: {reason}")]
+    Spheroid {
+        /// The semi-axes given.
+        value: String,
+        /// What is allowed.
+        reason: String,
+    },
 }
 
 /// Runs the wave test on `model`'s vehicle (its hull; an erected fin is held below the surface but its thin plate's
 /// wave loads are neglected, module docs of [`crate::waves::loads`]).
 pub fn run_wave_tank(model: &Model, spec: &WaveTankSpec) -> Result<WaveTankReport, WaveTankError> {
     let hull = &model.vehicle.hull;
+    if let Some([a, b]) = spec.spheroid_m {
+        if !(a.is_finite() && b.is_finite() && b > 0.0 && a > b && a <= 100.0) {
+            return Err(WaveTankError::Spheroid {
+                value: format!(
+                    "{},{}",
+                    crate::model::vehicle::exact_number(a),
+                    crate::model::vehicle::exact_number(b)
+                ),
+                reason: "allowed: semi-axes A,B (m) of a prolate spheroid, 0 < B < A ≤ 100".into(),
+            });
+        }
+    }
+    let half_height = spec.spheroid_m.map_or(hull.max_radius_m(), |[_, b]| b);
     if let Some(h) = spec.water_depth_m {
-        let bottom = spec.depth_m + hull.max_radius_m();
+        let bottom = spec.depth_m + half_height;
         if h.is_finite() && h > 0.0 && bottom >= h {
             return Err(WaveTankError::Seabed {
                 value: crate::model::vehicle::exact_number(h),
@@ -179,7 +208,9 @@ pub fn run_wave_tank(model: &Model, spec: &WaveTankSpec) -> Result<WaveTankRepor
     }
     let sea = Sea::regular(spec.height_m, spec.period_s, spec.direction_deg, spec.water_depth_m)?;
     let fin = &model.vehicle.dorsal_fin;
-    let fin_top = if fin.deployed {
+    let fin_top = if spec.spheroid_m.is_some() {
+        half_height
+    } else if fin.deployed {
         (hull.radius_m(fin.x_m) + fin.span_m).max(hull.max_radius_m())
     } else {
         hull.max_radius_m()
@@ -200,15 +231,38 @@ pub fn run_wave_tank(model: &Model, spec: &WaveTankSpec) -> Result<WaveTankRepor
         });
     }
     let stations = &model.vehicle.stations;
-    let body = Revolution::hull(hull, stations.tail_end_x_m, stations.nose_tip_x_m);
+    let c = &model.coefficients;
+    let (body, water, volume_m3) = match spec.spheroid_m {
+        None => (
+            Revolution::hull(hull, stations.tail_end_x_m, stations.nose_tip_x_m),
+            BodyWater {
+                density_kg_m3: c.density_kg_m3,
+                axial_added_mass_kg: -c.added_mass.x_udot,
+                cross_flow_factor: 1.0,
+            },
+            c.volume_m3,
+        ),
+        Some([a, b]) => {
+            use crate::model::added_mass::{spheroid_axial_kg, spheroid_lateral_coefficient};
+            let e = (1.0 - (b / a).powi(2)).sqrt();
+            let shape = crate::model::hull::Spheroid {
+                semi_major_m: a,
+                semi_minor_m: b,
+            };
+            (
+                Revolution::spheroid(a, b),
+                BodyWater {
+                    density_kg_m3: c.density_kg_m3,
+                    axial_added_mass_kg: -spheroid_axial_kg(c.density_kg_m3, shape, e),
+                    cross_flow_factor: spheroid_lateral_coefficient(e),
+                },
+                4.0 / 3.0 * std::f64::consts::PI * a * b * b,
+            )
+        }
+    };
     let held = Held {
         position_m: Vector3::new(0.0, 0.0, spec.depth_m),
         heading_rad: 0.0,
-    };
-    let c = &model.coefficients;
-    let water = BodyWater {
-        density_kg_m3: c.density_kg_m3,
-        axial_added_mass_kg: -c.added_mass.x_udot,
     };
     let zero = [Cx::new(0.0, 0.0); 6];
     let (loads, w, k) = match sea.components.first() {
@@ -248,9 +302,10 @@ pub fn run_wave_tank(model: &Model, spec: &WaveTankSpec) -> Result<WaveTankRepor
         direction_deg: spec.direction_deg,
         depth_m: spec.depth_m,
         water_depth_m: spec.water_depth_m,
+        spheroid_m: spec.spheroid_m,
         wavenumber_rad_m: k,
         wavelength_m: std::f64::consts::TAU / k,
-        volume_m3: c.volume_m3,
+        volume_m3,
         froude_krylov_heave_n: loads.froude_krylov[2].norm(),
         diffraction_heave_n: loads.diffraction[2].norm(),
         heave_force_amplitude_n: total[2].norm(),
@@ -325,6 +380,38 @@ mod tests {
             .readings
             .iter()
             .all(|x| x.channels()[1..].iter().all(|v| *v == 0.0)));
+    }
+
+    #[test]
+    fn the_exact_spheroid_held_in_the_tank_gives_the_references_check_numbers() {
+        // The MSS spheroid at 2 m in a 6 s head sea, per metre of amplitude: 28.0 N Froude–Krylov, 54.5 N with
+        // diffraction (Lamb's k₂); its volume ρV = 31.90 kg.
+        let m = model();
+        let r = run_wave_tank(
+            &m,
+            &WaveTankSpec {
+                height_m: 2.0,
+                spheroid_m: Some([0.8077, 0.0959]),
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        assert!(
+            (m.coefficients.density_kg_m3 * r.volume_m3 - 31.90).abs() < 0.01,
+            "{r:?}"
+        );
+        assert!((r.froude_krylov_heave_n - 28.0).abs() < 0.06, "{r:?}");
+        assert!((r.heave_force_amplitude_n - 54.5).abs() < 0.1, "{r:?}");
+        for bad in [[0.1, 0.2], [0.5, 0.0], [f64::NAN, 0.1], [0.1, 0.1]] {
+            let spec = WaveTankSpec {
+                spheroid_m: Some(bad),
+                ..Default::default()
+            };
+            assert!(
+                matches!(run_wave_tank(&m, &spec), Err(WaveTankError::Spheroid { .. })),
+                "{bad:?}"
+            );
+        }
     }
 
     #[test]

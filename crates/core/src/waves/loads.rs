@@ -134,14 +134,17 @@ pub struct Held {
     pub heading_rad: f64,
 }
 
-/// What the diffraction force needs of the body besides its profile: the water's density (kg/m³) and the axial
-/// added mass −Xu̇ (kg); each section's cross-flow added mass is the circle's ρ·π·R² (the model's strips).
+/// What the diffraction force needs of the body besides its profile: the water's density (kg/m³), the axial
+/// added mass −Xu̇ (kg) and the factor on each section's cross-flow added mass, the circle's ρ·π·R²: 1 for the
+/// model's strips, Lamb's k₂ for an exact spheroid ([`crate::model::added_mass::spheroid_lateral_coefficient`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BodyWater {
     /// Water density ρ (kg/m³).
     pub density_kg_m3: f64,
     /// The axial added mass −Xu̇ (kg).
     pub axial_added_mass_kg: f64,
+    /// The factor on the strips' cross-flow added mass (1: strips).
+    pub cross_flow_factor: f64,
 }
 
 /// One component's loads on `body` held at `held` in water `water_depth_m` deep (None: deep) (module docs).
@@ -162,7 +165,7 @@ pub fn component_loads(
         let p = at_origin.exp() * (rho * super::GRAVITY_M_S2 * component.amplitude_m * weight);
         let b = Vector3::new(a.x * cos_psi + a.y * sin_psi, -a.x * sin_psi + a.y * cos_psi, a.z);
         let (i0, i1, m0, m1) = body.integrals(&b);
-        let (m0, m1) = (m0 * rho, m1 * rho);
+        let (m0, m1) = (m0 * rho * water.cross_flow_factor, m1 * rho * water.cross_flow_factor);
         let term = pressure_wrench(p, &b, i0, &i1);
         for k in 0..6 {
             fk[k] += term[k];
@@ -197,13 +200,12 @@ const SERIES_ORDER: usize = 40;
 /// (the run's waves, [`crate::engine`]): a pressure term's wave vector has b·b = 0, so a section's disc factor
 /// D(q·R²) has q = −b_x², and i0, i1 (module docs) are entire functions of β = b_x alone:
 /// i0 = Σ c0ₙ·βⁿ, i1 = (Σ c1ₙ·βⁿ, b_y·Σ c2ₙ·βⁿ, b_z·Σ c2ₙ·βⁿ), their coefficients summed once over the axial
-/// quadrature. Evaluated by Horner's rule to the order where (|β|·reach)ⁿ/n! < 10⁻¹⁶, they equal the quadrature
-/// of [`component_loads`] to rounding (tested) at a few multiplications per term.
+/// quadrature. Evaluated by Horner's rule (the three series side by side) to the order where (|β|·reach)ⁿ/n! <
+/// 10⁻¹⁴, they equal the quadrature of [`component_loads`] within 10⁻⁹ (tested) at a few multiplications per term.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FroudeKrylovSeries {
-    volume: [f64; SERIES_ORDER + 1],
-    first: [f64; SERIES_ORDER + 1],
-    side: [f64; SERIES_ORDER + 1],
+    /// (c0ₙ, c1ₙ, c2ₙ) for n = 0..=[`SERIES_ORDER`].
+    coefficients: [[f64; 3]; SERIES_ORDER + 1],
     /// The farthest station from the origin (m).
     reach_m: f64,
 }
@@ -211,9 +213,7 @@ pub struct FroudeKrylovSeries {
 impl FroudeKrylovSeries {
     /// The series of `body`.
     pub fn new(body: &Revolution) -> Self {
-        let mut volume = [0.0; SERIES_ORDER + 1];
-        let mut first = [0.0; SERIES_ORDER + 1];
-        let mut side = [0.0; SERIES_ORDER + 1];
+        let mut coefficients = [[0.0; 3]; SERIES_ORDER + 1];
         let mut reach_m: f64 = 0.0;
         for &(x, w) in &body.nodes {
             reach_m = reach_m.max(x.abs());
@@ -233,44 +233,48 @@ impl FroudeKrylovSeries {
                 }
                 for (j, power) in axial[..=SERIES_ORDER - 2 * m].iter().enumerate() {
                     let n = j + 2 * m;
-                    volume[n] += area * power * d;
-                    first[n] += area * x * power * d;
-                    side[n] += area * 2.0 * r2 * power * dd;
+                    coefficients[n][0] += area * power * d;
+                    coefficients[n][1] += area * x * power * d;
+                    coefficients[n][2] += area * 2.0 * r2 * power * dd;
                 }
             }
         }
-        Self {
-            volume,
-            first,
-            side,
-            reach_m,
-        }
+        Self { coefficients, reach_m }
     }
 
     /// The Froude–Krylov wrench of one pressure term p̂·e^(b·ρ) (p̂ at the body's origin, `b` in body axes) (N, N·m).
     pub fn wrench(&self, p: Cx, b: &Vector3<Cx>) -> [Cx; 6] {
+        self.wrench_to_order(p, b, self.order(b.x.norm()))
+    }
+
+    /// The order that holds at every attitude for a term of wave vector `a` (|b_x| ≤ |a|, its Hermitian norm:
+    /// √2·k for a wave of wavenumber k).
+    pub fn order_for(&self, a: &Vector3<Cx>) -> usize {
+        self.order(a.norm())
+    }
+
+    /// [`FroudeKrylovSeries::wrench`] summed to `order` (from [`FroudeKrylovSeries::order_for`]).
+    pub fn wrench_to_order(&self, p: Cx, b: &Vector3<Cx>, order: usize) -> [Cx; 6] {
         let beta = b.x;
-        let order = self.order(beta.norm());
-        let horner = |c: &[f64; SERIES_ORDER + 1]| {
-            c[..=order]
-                .iter()
-                .rev()
-                .fold(Cx::new(0.0, 0.0), |acc, &c| acc * beta + c)
-        };
-        let i0 = horner(&self.volume);
-        let side = horner(&self.side);
-        let i1 = Vector3::new(horner(&self.first), b.y * side, b.z * side);
+        let zero = Cx::new(0.0, 0.0);
+        let [i0, first, side] = self.coefficients[..=order]
+            .iter()
+            .rev()
+            .fold([zero; 3], |[a, b, c], k| {
+                [a * beta + k[0], b * beta + k[1], c * beta + k[2]]
+            });
+        let i1 = Vector3::new(first, b.y * side, b.z * side);
         pressure_wrench(p, b, i0, &i1)
     }
 
-    /// The order where the series' terms fall below 10⁻¹⁶ of the first for |β| = `beta_rad_m` (at most
+    /// The order where the series' terms fall below 10⁻¹⁴ of the first for |β| = `beta_rad_m` (at most
     /// [`SERIES_ORDER`]: wavelengths down to about the body's length).
     fn order(&self, beta_rad_m: f64) -> usize {
         let x = beta_rad_m * self.reach_m;
         let mut term = 1.0;
         for n in 1..=SERIES_ORDER {
             term *= x / n as f64;
-            if term < 1e-16 {
+            if term < 1e-14 {
                 return n;
             }
         }
@@ -313,6 +317,7 @@ mod tests {
         BodyWater {
             density_kg_m3: RHO,
             axial_added_mass_kg: 0.0,
+            cross_flow_factor: 1.0,
         }
     }
 
@@ -358,6 +363,35 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn the_exact_spheroids_diffraction_gives_the_reference_heave_with_lambs_added_mass() {
+        // Lamb's k₂ = 0.9487 for the MSS spheroid (a/b = 8.42); with it the long-wave heave force tends to
+        // (1 + k₂) times the Froude–Krylov force, and at 2 m, 6 s it is 54.5 N per metre of amplitude.
+        let e = (1.0 - (B / A).powi(2)).sqrt();
+        let k2 = crate::model::added_mass::spheroid_lateral_coefficient(e);
+        assert!((k2 - 0.9487).abs() < 1e-4, "{k2}");
+        let exact = BodyWater {
+            cross_flow_factor: k2,
+            ..water()
+        };
+        let body = Revolution::spheroid(A, B);
+        let at = |period: f64| {
+            let sea = Sea::regular(2.0, period, 0.0, None).unwrap();
+            let held = Held {
+                position_m: Vector3::new(0.0, 0.0, 2.0),
+                heading_rad: 0.0,
+            };
+            component_loads(&sea.components[0], None, &body, held, exact)
+        };
+        let long = at(40.0);
+        let ratio = (long.froude_krylov[2] + long.diffraction[2]).norm() / long.froude_krylov[2].norm();
+        assert!((ratio - (1.0 + k2)).abs() < 1e-3, "{ratio}");
+        let six = at(6.0);
+        let heave = (six.froude_krylov[2] + six.diffraction[2]).norm();
+        assert!((heave - 54.5).abs() < 0.1, "{heave} N");
+        assert!((six.froude_krylov[2].norm() - 28.0).abs() < 0.06);
     }
 
     #[test]

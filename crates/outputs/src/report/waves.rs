@@ -56,6 +56,7 @@ pub fn run_wave_studies() -> Result<WaveStudies> {
                         direction_deg,
                         depth_m,
                         water_depth_m: None,
+                        spheroid_m: None,
                     };
                     run_wave_tank(&model, &spec).map_err(|e| super::ReportError::Write(format!("wave test: {e}")))
                 })
