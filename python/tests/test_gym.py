@@ -112,7 +112,7 @@ def depth_keeping_swing(waves, target_depth_m):
 
 def test_depth_keeping_in_waves_is_harder_near_the_surface():
     # A 1 m, 8 s head sea: in calm water the law settles, in the sea the swing falls with depth as e^(−kz)
-    # (measured 0.278 m at 3 m and 0.199 m at 8 m: 0.714 against e^(−5k) = 0.730).
+    # (measured 0.283 m at 3 m and 0.202 m at 8 m: 0.713 against e^(−5k) = 0.730).
     calm = depth_keeping_swing(None, 3.0)
     shallow = depth_keeping_swing("height=1,period=8,direction=180", 3.0)
     deep = depth_keeping_swing("height=1,period=8,direction=180", 8.0)

@@ -155,14 +155,14 @@ impl Engine<'_> {
             self.add_current(current, t, y, e.fraction, &mut out);
         }
         if let Some(waves) = &self.waves {
-            self.add_waves(waves, t, y, e.fraction, &mut out);
+            self.add_waves(waves, t, y, e, &mut out);
         }
         out
     }
 
     /// The waves' part of ẏ (`waves` module): the position moves with the orbital velocity too, and the relative
     /// velocity's rates gain M⁻¹·(FK + D − M·[a_w; 0]). `out` holds ṗ so far (R·ν_r and the current's).
-    pub(super) fn add_waves(&self, waves: &RunWaves, t: f64, y: &[f64], fraction: f64, out: &mut [f64]) {
+    pub(super) fn add_waves(&self, waves: &RunWaves, t: f64, y: &[f64], e: &Evaluation, out: &mut [f64]) {
         let state = self.state_of(y);
         let path = Vector3::new(out[0], out[1], if self.dof == Dof::Six { out[2] } else { 0.0 });
         let world_from_body = state.kinematics().attitude.world_from_body();
@@ -172,7 +172,7 @@ impl Engine<'_> {
         if self.dof == Dof::Six {
             out[2] += action.water_velocity_ned_m_s.z;
         }
-        let rates = action.relative_rates(self.models, fraction, self.dof);
+        let rates = action.relative_rates(self.models, &state, &e.actual, e.fraction, self.dof);
         for &(slot, k) in self.relative_slots() {
             out[slot] += rates[k];
         }

@@ -2,8 +2,10 @@
 //! first-order loads it brings, as the engine adds them to the equations of motion.
 //!
 //! * The orbital velocity at the body's origin enters the relative velocity of every velocity-dependent term
-//!   exactly as a current does (`current` module): ṗ = R·ν_r + v_c + u_w. Its variation over the hull (of relative
-//!   order k·L/2, 0.09 at 6 s for the REMUS) is left out of those terms.
+//!   exactly as a current does (`current` module): ṗ = R·ν_r + v_c + u_w. Its variation along the hull, to first
+//!   order the gradient g = ∂u_w/∂x (body axes), enters the strips and the fins ([`STRIP_FAMILIES`]): the strip at
+//!   x meets v + x·r − x·g_y sideways and w − x·q − x·g_z vertically, so those families see the body rates shifted
+//!   to (p, q + g_z, r − g_y). The Munk, lift and rigid-body terms keep the body's own rates.
 //! * The water's acceleration a_w along the vehicle's path (∂u/∂t + (ṗ·∇)u, linear in the wave) and its gradient
 //!   along the body's axis give the long-wave diffraction force D = M_A·[a_w; α_w], α_w = (0, −∂a_z/∂x, ∂a_y/∂x)
 //!   in body axes: each strip's and each fin's added mass times the water's acceleration there, to first order in
@@ -15,13 +17,23 @@
 
 use nalgebra::{Matrix3, Vector3, Vector6};
 
-use crate::model::forces::{ForceBreakdown, Wrench};
-use crate::model::motion::{Dof, FinnedModel};
+use crate::model::forces::{Controls, Family, ForceBreakdown, Wrench};
+use crate::model::motion::{Dof, FinnedModel, State};
 use crate::model::vehicle::Vehicle;
 use crate::waves::loads::{FroudeKrylovSeries, Revolution};
 use crate::waves::{Cx, PressureTerm, Sea, WaveError};
 
 use super::sample::RunSample;
+
+/// The families whose loads come from the local cross-flow of each strip or fin, and so from the orbital flow's
+/// variation along the hull (module docs).
+pub const STRIP_FAMILIES: [Family; 5] = [
+    Family::CrossflowDrag,
+    Family::Rudder,
+    Family::SternPlanes,
+    Family::DorsalFin,
+    Family::VentralFin,
+];
 
 /// A run's sea and what the vehicle's hull needs to feel it.
 #[derive(Debug, Clone, PartialEq)]
@@ -46,6 +58,9 @@ pub struct WaveAction {
     /// The gradient of that acceleration along the body's axis as an angular acceleration, (0, −∂a_z/∂x, ∂a_y/∂x)
     /// (rad/s², module docs).
     pub water_angular_acceleration_body_rad_s2: Vector3<f64>,
+    /// The shift of the body rates that the strips and fins see, (0, g_z, −g_y) with g = ∂u_w/∂x in body axes
+    /// (rad/s, module docs).
+    pub strip_rate_shift_rad_s: Vector3<f64>,
     /// The Froude–Krylov wrench on the hull, body axes (N, N·m).
     pub froude_krylov: Wrench,
 }
@@ -146,6 +161,7 @@ impl RunWaves {
         let mut velocity = Vector3::zeros();
         let mut acceleration = Vector3::zeros();
         let mut angular = Vector3::zeros();
+        let mut gradient = Vector3::<Cx>::zeros();
         let mut fk = Wrench::zeros();
         for (term, &order) in self.terms.iter().zip(&self.orders) {
             let p = term.kinematic_pressure(&r, t_s);
@@ -161,6 +177,7 @@ impl RunWaves {
             acceleration += a_body.map(|c| c.re);
             let b = turn(a);
             angular += Vector3::new(0.0, -(b.x * a_body.z).re, (b.x * a_body.y).re);
+            gradient += u * b.x;
             let wrench = self.series.wrench_to_order(p * self.density_kg_m3, &b, order);
             fk += Wrench::from_fn(|i, _| wrench[i].re);
         }
@@ -168,6 +185,10 @@ impl RunWaves {
             water_velocity_ned_m_s: velocity,
             water_acceleration_body_m_s2: acceleration,
             water_angular_acceleration_body_rad_s2: angular,
+            strip_rate_shift_rad_s: {
+                let g = body_from_world * gradient.map(|c| c.re);
+                Vector3::new(0.0, g.z, -g.y)
+            },
             froude_krylov: fk,
         }
     }
@@ -186,6 +207,11 @@ impl RunWaves {
         let world_from_body = sample.state.kinematics().attitude.world_from_body();
         let path = world_from_body * sample.state.velocity_m_s + current_ned_m_s;
         let action = self.action(sample.time_s, &sample.state.position_m, &world_from_body, &path);
+        let local = action.strip_forces(models, &sample.state, &sample.actual, sample.fin_fraction);
+        let mut forces = forces;
+        for family in STRIP_FAMILIES {
+            forces.set(family, local.get(family));
+        }
         forces.with_waves(action.froude_krylov, action.diffraction(models, sample.fin_fraction))
     }
 }
@@ -204,14 +230,45 @@ impl WaveAction {
         models.added_mass(fraction) * accel
     }
 
-    /// What the waves add to the relative velocity's rates (u̇, v̇, ẇ, ṗ, q̇, ṙ): M⁻¹·(FK + D − M·[a_w; 0])
-    /// (module docs); in 3-DOF the (u, v, r) rows.
-    pub fn relative_rates(&self, models: &FinnedModel, fraction: f64, dof: Dof) -> Vector6<f64> {
+    /// Every force family of `models` at `state` and `controls` with the body rates shifted as the strips and fins
+    /// see them in the orbital flow (module docs); only [`STRIP_FAMILIES`] of it are the waves' local flow.
+    pub fn strip_forces(
+        &self,
+        models: &FinnedModel,
+        state: &State,
+        controls: &Controls,
+        fraction: f64,
+    ) -> ForceBreakdown {
+        let mut kinematics = state.kinematics();
+        kinematics.rate_rad_s += self.strip_rate_shift_rad_s;
+        models.forces_with(&kinematics, controls, fraction)
+    }
+
+    /// What the waves add to the relative velocity's rates (u̇, v̇, ẇ, ṗ, q̇, ṙ): M⁻¹·(FK + D − M·[a_w; 0] + ΔS),
+    /// ΔS the strips' and fins' change in the local flow (module docs); in 3-DOF the (u, v, r) rows.
+    pub fn relative_rates(
+        &self,
+        models: &FinnedModel,
+        state: &State,
+        controls: &Controls,
+        fraction: f64,
+        dof: Dof,
+    ) -> Vector6<f64> {
         let mut linear = Vector6::zeros();
         linear
             .fixed_rows_mut::<3>(0)
             .copy_from(&self.water_acceleration_body_m_s2);
-        let load = self.froude_krylov + self.diffraction(models, fraction) - models.total_mass(fraction) * linear;
+        let (local, plain) = (
+            self.strip_forces(models, state, controls, fraction),
+            models.forces(state, controls, fraction),
+        );
+        let strips: Wrench = STRIP_FAMILIES
+            .iter()
+            .filter(|&&f| plain.has(f))
+            .map(|&f| local.get(f) - plain.get(f))
+            .sum();
+        let load =
+            self.froude_krylov + self.diffraction(models, fraction) - models.total_mass(fraction) * linear + strips;
         models.load_rates(&load, fraction, dof)
     }
 }
@@ -294,6 +351,49 @@ mod tests {
         assert!((moving.water_velocity_ned_m_s - u).norm() < 1e-15);
         // The Froude–Krylov wrench is the undisturbed pressure's: the vehicle's speed does not change it.
         assert_eq!(moving.froude_krylov, still.froude_krylov);
+    }
+
+    #[test]
+    fn the_strips_see_the_orbital_flows_gradient_along_the_hull() {
+        // Pitched 10° and heading 40° in a 4 s wave toward 120°: the shift (0, g_z, −g_y) is the body-axes gradient
+        // of the orbital velocity along the hull, by central differences over ±1 cm.
+        let (vehicle, models) = remus();
+        let density = models.nearest(0.0).coefficients.density_kg_m3;
+        let sea = Sea::regular(0.8, 4.0, 120.0, None).unwrap();
+        let waves = RunWaves::new(sea, &vehicle, density, Dof::Six, 3.0, false)
+            .unwrap()
+            .unwrap();
+        let attitude = crate::model::conventions::AttitudeTrig::new(0.1, 10f64.to_radians(), 40f64.to_radians());
+        let world_from_body = attitude.world_from_body();
+        let position = Vector3::new(1.0, 2.0, 3.0);
+        let t = 1.3;
+        let action = waves.action(t, &position, &world_from_body, &Vector3::zeros());
+        let axis = world_from_body * Vector3::x();
+        let h = 0.01;
+        let g_ned =
+            (waves.velocity_ned(&(position + axis * h), t) - waves.velocity_ned(&(position - axis * h), t)) / (2.0 * h);
+        let g = world_from_body.transpose() * g_ned;
+        let shift = action.strip_rate_shift_rad_s;
+        assert!(
+            shift.x == 0.0 && (shift.y - g.z).abs() < 1e-6 && (shift.z + g.y).abs() < 1e-6,
+            "{shift:?} vs {g:?}"
+        );
+        assert!(g.norm() > 0.01, "{g:?}");
+        // With the shift, the strip families' loads change (only they are taken from it: the gyroscopic and Munk
+        // terms keep the body's own rates); the body lift, of the velocity alone, does not.
+        let state = State {
+            position_m: position,
+            attitude_rad: Vector3::new(0.1, 10f64.to_radians(), 40f64.to_radians()),
+            ..State::straight(1.4)
+        };
+        let controls = Controls::default();
+        let (local, plain) = (
+            action.strip_forces(&models, &state, &controls, 0.0),
+            models.forces(&state, &controls, 0.0),
+        );
+        assert_ne!(local.get(Family::CrossflowDrag), plain.get(Family::CrossflowDrag));
+        assert_ne!(local.get(Family::Rudder), plain.get(Family::Rudder));
+        assert_eq!(local.get(Family::BodyLift), plain.get(Family::BodyLift));
     }
 
     #[test]

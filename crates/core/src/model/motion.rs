@@ -216,6 +216,12 @@ impl Model {
         ForceBreakdown::evaluate(&self.coefficients, &state.kinematics(), controls)
     }
 
+    /// Every force family at a motion given as its kinematics (the waves' local flow shifts the rates the strips
+    /// and fins see, `crate::engine::waves`).
+    pub fn forces_with(&self, kinematics: &Kinematics, controls: &Controls) -> ForceBreakdown {
+        ForceBreakdown::evaluate(&self.coefficients, kinematics, controls)
+    }
+
     /// Right-hand side of the 6-DOF model, ẏ for y = [η; ν] (eq. T98): η̇ = J(η)·ν, ν̇ = M⁻¹·τ.
     pub fn derivative_6dof(&self, y: &[f64; 12], controls: &Controls) -> [f64; 12] {
         rates_6dof(y, |kinematics| {
@@ -355,11 +361,19 @@ impl FinnedModel {
 
     /// Every force family at a state with the fin erected to `fraction`.
     pub fn forces(&self, state: &State, controls: &Controls, fraction: f64) -> ForceBreakdown {
+        self.forces_with(&state.kinematics(), controls, fraction)
+    }
+
+    /// Every force family at a motion given as its kinematics, with the fin erected to `fraction`.
+    pub fn forces_with(&self, kinematics: &Kinematics, controls: &Controls, fraction: f64) -> ForceBreakdown {
         if let Some(model) = self.pure(fraction) {
-            return model.forces(state, controls);
+            return model.forces_with(kinematics, controls);
         }
         let (retracted, erected) = self.pair();
-        let (a, b) = (retracted.forces(state, controls), erected.forces(state, controls));
+        let (a, b) = (
+            retracted.forces_with(kinematics, controls),
+            erected.forces_with(kinematics, controls),
+        );
         ForceBreakdown {
             wrenches: std::array::from_fn(|i| a.wrenches[i] * (1.0 - fraction) + b.wrenches[i] * fraction),
             has_ventral_fin: b.has_ventral_fin,

@@ -274,6 +274,15 @@ impl ForceBreakdown {
         }
     }
 
+    /// Sets one family's wrench.
+    pub fn set(&mut self, family: Family, wrench: Wrench) {
+        let i = Family::ALL
+            .iter()
+            .position(|&f| f == family)
+            .expect("every family is listed");
+        self.wrenches[i] = wrench;
+    }
+
     /// The breakdown with the waves' two families set (body axes, N and N·m).
     pub fn with_waves(mut self, froude_krylov: Wrench, diffraction: Wrench) -> Self {
         self.wrenches[Family::COUNT - 2] = froude_krylov;
