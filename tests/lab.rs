@@ -788,3 +788,50 @@ fn every_scenario_at_1280_by_720_and_1600_by_900_has_no_text_covered_and_free_bo
         }
     }
 }
+
+/// The sea control: the picker's maneuver runs in the regular wave it sets (the free-body diagram then shows the
+/// waves' families and the scene its surface at −η), and a height of 0 is a calm sea again.
+#[cfg(feature = "viewer")]
+#[test]
+fn the_sea_control_puts_the_picked_maneuver_in_waves() {
+    use dorsal::render::camera::OrbitCamera;
+    use dorsal::ui::Actions;
+    let mut lab = default_lab();
+    lab.settings.choice.six_dof = true;
+    lab.settings.sea.height_m = 1.0;
+    lab.apply(Actions {
+        pick: true,
+        ..Default::default()
+    });
+    assert!(lab.status.is_empty(), "{}", lab.status);
+    lab.tick(2.0);
+    let run = lab.session.main.run();
+    let sea = run.waves.as_ref().expect("in waves").sea().clone();
+    assert_eq!(sea.components.len(), 1);
+    assert!(lab.session.main.forces_at(lab.session.time_s).has_waves);
+    let frame = lab.frame(&OrbitCamera::default(), 1.5);
+    let t = lab.session.time_s;
+    let surface: Vec<[f32; 3]> = frame.lines.iter().map(|l| l.position).filter(|p| p[2] < 1.0).collect();
+    assert!(surface.iter().any(|p| p[2].abs() > 0.3), "the surface moves");
+    for p in surface.iter().step_by(101) {
+        let eta = sea.elevation_m(f64::from(p[0]), f64::from(p[1]), t);
+        assert!((f64::from(p[2]) + eta).abs() < 1e-4, "{p:?} vs η {eta}");
+    }
+    // Too steep a wave is refused on the status line, the session going on.
+    lab.settings.sea = dorsal::ui::settings::SeaSetting {
+        height_m: 3.0,
+        period_s: 2.0,
+        direction_deg: 180.0,
+    };
+    lab.apply(Actions {
+        pick: true,
+        ..Default::default()
+    });
+    assert!(lab.status.contains("too steep"), "{}", lab.status);
+    lab.settings.sea.height_m = 0.0;
+    lab.apply(Actions {
+        pick: true,
+        ..Default::default()
+    });
+    assert!(lab.session.main.run().waves.is_none(), "calm again");
+}

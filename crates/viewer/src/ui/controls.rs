@@ -190,6 +190,20 @@ fn maneuver_picker(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabV
             changed |= r.drag_stopped() || (r.changed() && !r.dragged());
         }
     }
+    // The sea the picked maneuver runs in (a file or a lesson brings its own).
+    egui::CollapsingHeader::new("Sea (regular waves)")
+        .id_salt("sea")
+        .show(ui, |ui| {
+            let sea = &mut settings.sea;
+            for (value, range, label) in [
+                (&mut sea.height_m, 0.0..=3.0, "height (m, 0: calm)"),
+                (&mut sea.period_s, 2.0..=16.0, "period (s)"),
+                (&mut sea.direction_deg, 0.0..=359.0, "toward (deg)"),
+            ] {
+                let r = ui.add(slider(value, range).text(label));
+                changed |= r.drag_stopped() || (r.changed() && !r.dragged());
+            }
+        });
     actions.pick |= changed;
 }
 

@@ -96,6 +96,49 @@ pub struct ViewerSettings {
     /// Show the fin editor's window (the hull's side view with the fin's handles).
     #[serde(default)]
     pub show_fin_editor: bool,
+    /// The sea the picker's maneuvers run in (a regular wave; height 0: calm).
+    #[serde(default)]
+    pub sea: SeaSetting,
+}
+
+/// A regular wave for the picker's maneuvers (docs/waves.md): height 0 is a calm sea.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SeaSetting {
+    /// Wave height, crest to trough (m; 0: calm).
+    pub height_m: f64,
+    /// Period (s).
+    pub period_s: f64,
+    /// The direction the waves travel toward (deg, clockwise from north; 180: from ahead of a vehicle heading
+    /// north).
+    pub direction_deg: f64,
+}
+
+impl Default for SeaSetting {
+    fn default() -> Self {
+        Self {
+            height_m: 0.0,
+            period_s: 8.0,
+            direction_deg: 180.0,
+        }
+    }
+}
+
+impl SeaSetting {
+    /// The sea state of a maneuver: none when calm.
+    pub fn state(&self) -> Option<dorsal_core::waves::SeaState> {
+        (self.height_m > 0.0).then_some(dorsal_core::waves::SeaState {
+            height_m: Some(self.height_m),
+            period_s: Some(self.period_s),
+            direction_deg: self.direction_deg,
+            spectrum: None,
+            hs_m: None,
+            tp_s: None,
+            gamma: None,
+            spreading: None,
+            seed: None,
+            components: None,
+        })
+    }
 }
 
 /// Serde's default of a saved setting without the fin's span: the thesis's.
@@ -154,6 +197,7 @@ impl ViewerSettings {
             show_help: false,
             show_design: false,
             show_fin_editor: false,
+            sea: SeaSetting::default(),
         }
     }
 

@@ -534,6 +534,7 @@ fn start_session(
                 m.initial.depth_m = Some(settings.depth_setpoint_m);
                 settings.heading_setpoint_deg = 0.0;
             }
+            m.waves = settings.sea.state();
             (m, free)
         }
         Source::File(_, m) => ((**m).clone(), false),
