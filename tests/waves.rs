@@ -106,6 +106,31 @@ fn a_very_long_wave_is_a_slowly_varying_current() {
 }
 
 #[test]
+fn a_very_long_wave_and_a_current_add() {
+    // The same 20000 s wave's crest (0.188 m/s toward 60°) with a 0.3 m/s current toward 150° (at right angles): the
+    // vehicle is carried as by one current of their sum, 0.354 m/s toward 60° + atan(0.3/0.188).
+    let (period, amplitude) = (20000.0, 600.0);
+    let crest = std::f64::consts::TAU / period * amplitude;
+    let current = |speed: f64, direction: f64| Current {
+        vertical_m_s: 0.0,
+        ..Current::uniform(speed, direction)
+    };
+    let both = passive(Some(regular(2.0 * amplitude, period, 60.0)), Some(current(0.3, 150.0)));
+    let sum = passive(
+        None,
+        Some(current(crest.hypot(0.3), 60.0 + (0.3 / crest).atan().to_degrees())),
+    );
+    for (a, b) in both.samples().iter().zip(sum.samples()).skip(1) {
+        let (pa, pb) = (a.state.position_m, b.state.position_m);
+        assert!(
+            (pa - pb).norm() < 0.01 * pb.norm(),
+            "t = {}: {pa:?} vs {pb:?}",
+            a.time_s
+        );
+    }
+}
+
+#[test]
 fn depth_keeping_near_the_surface_suffers_as_e_to_the_minus_kz() {
     // A 1 m, 8 s head sea (k = 0.0629 1/m): the depth and pitch errors at 2, 5 and 10 m, after the start.
     let simulator = Simulator::new(Vehicle::default_remus()).unwrap();
