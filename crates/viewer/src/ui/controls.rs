@@ -90,6 +90,7 @@ pub fn panel(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabView, a
                         }
                     });
                 });
+                sea(ui, settings, actions);
             });
         });
 }
@@ -190,7 +191,12 @@ fn maneuver_picker(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabV
             changed |= r.drag_stopped() || (r.changed() && !r.dragged());
         }
     }
-    // The sea the picked maneuver runs in (a file or a lesson brings its own).
+    actions.pick |= changed;
+}
+
+/// The sea the picked maneuver runs in, a regular wave (a file or a lesson brings its own); folded, at the panel's
+/// foot, so that it moves nothing above it.
+fn sea(ui: &mut egui::Ui, settings: &mut ViewerSettings, actions: &mut Actions) {
     egui::CollapsingHeader::new("Sea (regular waves)")
         .id_salt("sea")
         .show(ui, |ui| {
@@ -201,10 +207,9 @@ fn maneuver_picker(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabV
                 (&mut sea.direction_deg, 0.0..=359.0, "toward (deg)"),
             ] {
                 let r = ui.add(slider(value, range).text(label));
-                changed |= r.drag_stopped() || (r.changed() && !r.dragged());
+                actions.pick |= r.drag_stopped() || (r.changed() && !r.dragged());
             }
         });
-    actions.pick |= changed;
 }
 
 fn commands(ui: &mut egui::Ui, settings: &mut ViewerSettings, view: &LabView, actions: &mut Actions) {
