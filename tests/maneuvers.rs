@@ -435,3 +435,35 @@ fn the_nomoto_model_fitted_to_a_zigzag_reproduces_its_heading() {
         );
     }
 }
+
+#[test]
+fn a_quarter_of_the_thrust_settles_at_half_the_speed_and_an_out_of_range_thrust_is_named() {
+    // The hull's axial drag is quadratic in speed (eq. 84–85): a quarter of the cruise thrust balances it at half
+    // the cruise speed, within the few per cent the fins' and the hull's other drag terms move it.
+    let vehicle = Vehicle::default_remus();
+    let straight = |thrust: Option<f64>| {
+        let mut m = Maneuver::new("thrust".into(), Default::default(), Dof::Three, 200.0, 1.0, Vec::new());
+        m.steps.push(Step {
+            when: Trigger::TimeS(0.0),
+            thrust_fraction: thrust,
+            ..Default::default()
+        });
+        let r = run(&vehicle, &m);
+        let last = r.samples.last().unwrap();
+        (last.state.velocity_m_s.x, last.actual.thrust_fraction)
+    };
+    let (cruise, one) = straight(None);
+    let (quarter, fraction) = straight(Some(0.25));
+    assert_eq!((one, fraction), (1.0, 0.25));
+    assert!((quarter / cruise - 0.5).abs() < 0.03, "{quarter} / {cruise} m/s");
+    for bad in [-0.1, 3.5, f64::NAN] {
+        let mut m = Maneuver::new("thrust".into(), Default::default(), Dof::Three, 10.0, 1.0, Vec::new());
+        m.steps.push(Step {
+            when: Trigger::TimeS(0.0),
+            thrust_fraction: Some(bad),
+            ..Default::default()
+        });
+        let e = Simulator::new(vehicle.clone()).unwrap().run(&m).unwrap_err().to_string();
+        assert!(e.contains("step[0].thrust_fraction"), "{bad}: {e}");
+    }
+}

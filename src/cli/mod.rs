@@ -3,6 +3,7 @@
 pub mod args;
 pub mod coeffs;
 pub mod design;
+pub mod fmu;
 pub mod identify;
 pub mod maneuver;
 pub mod recording;
@@ -62,6 +63,9 @@ pub enum Command {
     Design(Box<design::DesignArgs>),
     /// Regenerate the thesis's studies for both models as PNG plots and a Markdown report.
     Report(report::ReportArgs),
+    /// Export the vehicle as an FMI 3.0 co-simulation FMU (its inputs the rudder, stern planes, propeller and fin;
+    /// its outputs the CSV's columns), for FMPy, OpenModelica or the Open Simulation Platform (docs/fmu.md).
+    Fmu(fmu::FmuArgs),
     /// Open the interactive 3D viewer (the default with a display).
     #[cfg(feature = "viewer")]
     View(view::ViewArgs),
@@ -174,6 +178,7 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
         Some(Command::Sensitivity(a)) => sensitivity::run(&a),
         Some(Command::Uncertainty(a)) => uncertainty::run(&a),
         Some(Command::Report(a)) => report::run(&a),
+        Some(Command::Fmu(a)) => fmu::run(&a),
         #[cfg(feature = "viewer")]
         Some(Command::Screenshot(a)) => screenshot::run(&a),
         #[cfg(feature = "viewer")]

@@ -8,7 +8,7 @@
 
 use std::sync::Arc;
 
-use crate::engine::history::{run_csv, RunTable};
+use crate::engine::history::{run_csv, Layout, RunTable};
 use crate::engine::program::{Maneuver, Step, Trigger};
 use crate::engine::{self, EndedBy, FiredEvent, RunError, RunResult, RunSample, RunState};
 use crate::model::forces::ForceBreakdown;
@@ -141,6 +141,18 @@ impl ControlledRun {
         sample.track_ned_m_s(self.state.current_at(sample))
     }
 
+    /// The time history's columns ([`Layout`]: the CSV's) and the numbers of the time reached in their order, exact
+    /// (the CSV's last row before rounding): what the FMU outputs.
+    pub fn latest_row(&mut self) -> (Layout, Vec<f64>) {
+        let (vehicle, models) = (self.simulator.vehicle(), self.simulator.models());
+        let mut run = self.state.lent(vehicle, models, &self.maneuver);
+        let layout = Layout::of(models, &run);
+        let mut row = Vec::with_capacity(layout.columns.len());
+        layout.row(models, &run, None, run.samples.len() - 1, &mut row);
+        self.state.reclaim(&mut run);
+        (layout, row)
+    }
+
     /// Whether the run has ended by itself (a broach, the seabed, a mission's last waypoint).
     pub fn ended_by(&self) -> Option<EndedBy> {
         self.state.ended_by().filter(|e| *e != EndedBy::Duration)
@@ -154,7 +166,8 @@ impl ControlledRun {
         let commands = command.rudder.is_some()
             || command.plane.is_some()
             || command.dorsal_angle_deg.is_some()
-            || command.dorsal.is_some();
+            || command.dorsal.is_some()
+            || command.thrust_fraction.is_some();
         let step = Step {
             when: Trigger::TimeS(now),
             stop: false,

@@ -65,6 +65,8 @@ pub(super) struct Mode {
     pub(super) deploy_from: f64,
     pub(super) deploy_target: f64,
     pub(super) deploy_start_s: f64,
+    /// The propeller's thrust fraction a step set (none: the mission leg's, else 1).
+    pub(super) thrust_fraction: Option<f64>,
 }
 
 /// The vehicle's fixed numbers the engine needs, in SI.
@@ -247,7 +249,9 @@ impl Engine<'_> {
             rudder_rad: rudder,
             stern_plane_rad: plane,
             dorsal_rad: mode.dorsal_rad.clamp(-self.max_dorsal_rad, self.max_dorsal_rad),
-            thrust_fraction: self.leg_thrust.get(mode.leg).copied().unwrap_or(1.0),
+            thrust_fraction: mode
+                .thrust_fraction
+                .unwrap_or_else(|| self.leg_thrust.get(mode.leg).copied().unwrap_or(1.0)),
         };
         let command = [commanded.rudder_rad, commanded.stern_plane_rad, commanded.dorsal_rad];
         let mut actual = command;
@@ -598,6 +602,9 @@ pub(super) fn fire(engine: &Engine, mode: &mut Mode, y: &mut [f64], step: &Step,
     }
     if let Some(d) = step.dorsal_angle_deg {
         mode.dorsal_rad = rad_from_deg(d);
+    }
+    if let Some(f) = step.thrust_fraction {
+        mode.thrust_fraction = Some(f);
     }
     if let Some(command) = step.dorsal {
         let now = engine.fraction(mode, t);

@@ -233,9 +233,16 @@ pub struct Step {
     pub dorsal_angle_deg: Option<f64>,
     /// Erect or retract the dorsal fin (over the vehicle's deploy time).
     pub dorsal: Option<FinCommand>,
+    /// The propeller's thrust and torque as a fraction of the vehicle file's (1: cruise; [`THRUST_FRACTION_RANGE`]),
+    /// held until the next; replaces a mission leg's.
+    pub thrust_fraction: Option<f64>,
     /// End the run here.
     pub stop: bool,
 }
+
+/// The thrust fractions a step may set: none to three times the cruise thrust (√3 ≈ 1.7 times the cruise speed,
+/// past the waypoints' fastest, 2.5 m/s against REMUS's 1.5 m/s).
+pub const THRUST_FRACTION_RANGE: (f64, f64) = (0.0, 3.0);
 
 /// A step as a maneuver file writes it: each command its own field.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -258,6 +265,9 @@ pub struct StepFields {
     /// Erect or retract the dorsal fin (over the vehicle's deploy time).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub dorsal: Option<FinCommand>,
+    /// The propeller's thrust fraction (1: the vehicle file's cruise thrust).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub thrust_fraction: Option<f64>,
     /// Hold this heading (deg, absolute) with the heading autopilot.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub heading_hold_deg: Option<f64>,
@@ -318,6 +328,7 @@ impl TryFrom<StepFields> for Step {
             plane,
             dorsal_angle_deg: f.dorsal_angle_deg,
             dorsal: f.dorsal,
+            thrust_fraction: f.thrust_fraction,
             stop: f.stop,
         })
     }
@@ -368,6 +379,7 @@ impl From<Step> for StepFields {
             }),
             dorsal_angle_deg: s.dorsal_angle_deg,
             dorsal: s.dorsal,
+            thrust_fraction: s.thrust_fraction,
             stop: s.stop,
         }
     }
@@ -858,6 +870,10 @@ impl Maneuver {
                 _ => (-90.0, 90.0, "deg"),
             };
             check_range(&field(name), value, min, max, unit)?;
+        }
+        if let Some(f) = step.thrust_fraction {
+            let (min, max) = THRUST_FRACTION_RANGE;
+            check_range(&field("thrust_fraction"), f, min, max, "of the cruise thrust")?;
         }
         Ok(())
     }

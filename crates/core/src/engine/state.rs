@@ -848,6 +848,7 @@ fn initial_mode(engine: &Engine, vehicle: &Vehicle, maneuver: &Maneuver, fin0: f
         deploy_from: fin0,
         deploy_target: fin0,
         deploy_start_s: 0.0,
+        thrust_fraction: None,
     }
 }
 
