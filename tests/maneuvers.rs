@@ -463,7 +463,11 @@ fn a_quarter_of_the_thrust_settles_at_half_the_speed_and_an_out_of_range_thrust_
             thrust_fraction: Some(bad),
             ..Default::default()
         });
-        let e = Simulator::new(vehicle.clone()).unwrap().run(&m).unwrap_err().to_string();
+        let e = Simulator::new(vehicle.clone())
+            .unwrap()
+            .run(&m)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("step[0].thrust_fraction"), "{bad}: {e}");
     }
 }

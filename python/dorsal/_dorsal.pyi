@@ -4,7 +4,7 @@ from typing import Any, Dict, List, Optional, Tuple
 
 import numpy as np
 
-#: Whether ``save_rrd`` can write a recording (built with ``--features rrd``).
+#: Whether ``save_rrd`` and ``save_mcap`` can write a recording (built with ``--features rrd``).
 HAS_RRD: bool
 
 class Vehicle:
@@ -36,6 +36,7 @@ class Outcome:
     def metrics(self) -> Dict[str, Any]: ...
     def runs(self) -> List[RunHandle]: ...
     def save_rrd(self, path: str) -> None: ...
+    def save_mcap(self, path: str) -> None: ...
 
 class Simulator:
     """A vehicle checked once, its models derived once."""

@@ -108,5 +108,11 @@ class Run:
         self._kept("save_rrd")
         self._outcome.save_rrd(os.fspath(path))
 
+    def save_mcap(self, path: "os.PathLike[str] | str") -> None:
+        """Writes the MCAP log (ROS 2 messages: pose, tf, twist, wrenches, controls, path, events, the hull) of the
+        maneuver's runs as the CLI's ``--mcap PATH`` writes it (``docs/mcap.md``)."""
+        self._kept("save_mcap")
+        self._outcome.save_mcap(os.fspath(path))
+
     def __repr__(self) -> str:
         return f"<dorsal.Run {self.label!r}: {len(self.t)} samples to {self.end_time_s:.2f} s, ended by {self.ended_by}>"

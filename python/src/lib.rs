@@ -966,6 +966,33 @@ impl Outcome {
         let runs = self.runs.clone();
         detached(py, move || save_recording(&path, &runs))
     }
+
+    /// Writes the MCAP log with ROS 2 messages of every run as the CLI's `--mcap PATH` does (atomically); a build
+    /// without the `rrd` feature says how to get one.
+    fn save_mcap(&self, py: Python<'_>, path: PathBuf) -> PyResult<()> {
+        let runs = self.runs.clone();
+        detached(py, move || save_mcap_log(&path, &runs))
+    }
+}
+
+/// Writes the MCAP log of `runs` to `path`, atomically.
+#[cfg(feature = "rrd")]
+fn save_mcap_log(path: &Path, runs: &[LabelledRun]) -> Result<(), Failure> {
+    let out = dorsal_outputs::output::AtomicOutput::reserve(path, "path")
+        .map_err(|e| Failure::new("DorsalError", e.to_string(), Some("path".into())))?;
+    dorsal_outputs::mcap::save_runs(out, runs, None)
+        .map_err(|e| Failure::new("DorsalError", chain(&e), Some("path".into())))
+}
+
+/// Without the recording stack: nothing is written, and the error says how to build one.
+#[cfg(not(feature = "rrd"))]
+fn save_mcap_log(_path: &Path, _runs: &[LabelledRun]) -> Result<(), Failure> {
+    Err(Failure::new(
+        "DorsalError",
+        "save_mcap: this build of dorsal has no recording support (MCAP); install it with \
+         pip install ./python --config-settings=build-args=\"--features rrd\"",
+        Some("path".into()),
+    ))
 }
 
 /// Writes the recording of `runs` to `path`, atomically.

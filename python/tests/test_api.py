@@ -104,12 +104,23 @@ def test_events_companion_runs_and_recordings(tmp_path):
     if dorsal._dorsal.HAS_RRD:
         z.save_rrd(tmp_path / "z.rrd")
         assert (tmp_path / "z.rrd").read_bytes()[:4] == b"RRF2"
+        # The MCAP log: its magic, and (where the reader is installed) its poses are the run's samples.
+        z.save_mcap(tmp_path / "z.mcap")
+        assert (tmp_path / "z.mcap").read_bytes()[:8] == b"\x89MCAP0\r\n"
+        mcap_reader = pytest.importorskip("mcap.reader")
+        decoder = pytest.importorskip("mcap_ros2.decoder")
+        with open(tmp_path / "z.mcap", "rb") as f:
+            reader = mcap_reader.make_reader(f, decoder_factories=[decoder.DecoderFactory()])
+            x = [m.pose.position.x for _, _, _, m in reader.iter_decoded_messages(topics=["/pose"])]
+        assert np.allclose(x, z.table["x_m"], atol=1e-12) and len(x) == len(z.t)
     else:
         # The default build has no recording stack: it says how to get one and writes nothing. CI builds with it.
         assert not os.environ.get("DORSAL_REQUIRE_RRD"), "built without the rrd feature"
         with pytest.raises(dorsal.DorsalError, match="--features rrd"):
             z.save_rrd(tmp_path / "z.rrd")
-        assert not (tmp_path / "z.rrd").exists()
+        with pytest.raises(dorsal.DorsalError, match="--features rrd"):
+            z.save_mcap(tmp_path / "z.mcap")
+        assert not (tmp_path / "z.rrd").exists() and not (tmp_path / "z.mcap").exists()
 
 
 def test_run_takes_a_path_a_toml_text_or_a_dict():

@@ -211,13 +211,15 @@ pub fn run(args: &DesignArgs) -> Result<()> {
     refuse_stdout("--csv", args.csv.as_deref())?;
     refuse_stdout("--front", args.front.as_deref())?;
     refuse_stdout("--plot", args.plot.as_deref())?;
-    refuse_stdout("--rrd", args.recording.rrd.as_deref())?;
+    args.recording.refuse_stdout()?;
+    let [rrd_path, mcap_path] = args.recording.files();
     check_distinct(&[
         ("--out", args.out.as_deref()),
         ("--csv", args.csv.as_deref()),
         ("--front", args.front.as_deref()),
         ("--plot", args.plot.as_deref()),
-        ("--rrd", args.recording.rrd.as_deref()),
+        rrd_path,
+        mcap_path,
     ])?;
     let base = args.vehicle.vehicle()?;
     let standard = standard(args)?;
@@ -278,9 +280,10 @@ pub fn run(args: &DesignArgs) -> Result<()> {
         .map(|p| AtomicOutput::reserve_named(p, "--plot"))
         .transpose()?;
     let rrd = args.recording.reserve()?;
+    let mcap = args.recording.reserve_mcap()?;
     let result = design(&base, &spec).map_err(design_error)?;
     let [out, csv, front] = outputs;
-    if args.recording.wanted() {
+    if args.recording.wanted() || mcap.is_some() {
         let best = design_vehicle(&base, &result.best.variables, spec.pair)
             .map_err(|e| anyhow!("the best design's vehicle: {}", e.message(flag_of_keyword)))?;
         let run = |vehicle: crate::model::vehicle::Vehicle| -> Result<_> {
@@ -288,9 +291,12 @@ pub fn run(args: &DesignArgs) -> Result<()> {
             Ok(spec.standard.run_with(&simulator, &spec.options)?)
         };
         let (with, without) = (run(best)?, run(base.without_fins())?);
-        let recording = args.recording.open(rrd, crate::record::file::runs_blueprint(false))?;
-        crate::record::file::log_runs(&recording.stream, &with.runs, Some(&without.runs))?;
-        recording.finish()?;
+        if args.recording.wanted() {
+            let recording = args.recording.open(rrd, crate::record::file::runs_blueprint(false))?;
+            crate::record::file::log_runs(&recording.stream, &with.runs, Some(&without.runs))?;
+            recording.finish()?;
+        }
+        super::recording::save_mcap(mcap, |w| w.write_runs(&with.runs, Some(&without.runs)))?;
     }
     if let Some(plot) = plot {
         crate::report::fins::design_figure(plot.temp_path(), &result).map_err(|e| {

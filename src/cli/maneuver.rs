@@ -11,7 +11,7 @@ use clap::{Arg, ArgAction, ArgMatches, Args, Command, FromArgMatches};
 use serde_json::Value;
 
 use super::args::{finite, flag_of_keyword, parse_current, parse_dof, parse_waves, positive, VehicleArgs};
-use super::recording::RecordingArgs;
+use super::recording::{save_mcap, RecordingArgs};
 use crate::engine::current::Current;
 use crate::engine::history::write_run_csv;
 use crate::engine::limits::MAX_SAMPLE_RATE_HZ;
@@ -85,23 +85,23 @@ pub struct OutputArgs {
     pub recording: RecordingArgs,
 }
 
-/// The reserved CSV file and recording file of [`OutputArgs`].
-pub type ReservedOutputs = (Option<AtomicOutput>, Option<AtomicOutput>);
+/// The reserved CSV file, recording file and MCAP log of [`OutputArgs`].
+pub type ReservedOutputs = (Option<AtomicOutput>, Option<AtomicOutput>, Option<AtomicOutput>);
 
 impl OutputArgs {
     /// Checks the targets (files only: standard output carries the summary; two outputs never one file) and
     /// reserves them before any work.
     pub fn reserve(&self) -> Result<ReservedOutputs> {
-        let rrd_path = self.recording.rrd.as_deref();
         refuse_stdout("--csv", self.csv.as_deref())?;
-        refuse_stdout("--rrd", rrd_path)?;
-        check_distinct(&[("--csv", self.csv.as_deref()), ("--rrd", rrd_path)])?;
+        self.recording.refuse_stdout()?;
+        let [rrd_path, mcap_path] = self.recording.files();
+        check_distinct(&[("--csv", self.csv.as_deref()), rrd_path, mcap_path])?;
         let csv = self
             .csv
             .as_deref()
             .map(|p| AtomicOutput::reserve(p, "--csv"))
             .transpose()?;
-        Ok((csv, self.recording.reserve()?))
+        Ok((csv, self.recording.reserve()?, self.recording.reserve_mcap()?))
     }
 }
 
@@ -366,7 +366,7 @@ fn execute(standard: &Standard, flags: &ManeuverFlags, options: &RunOptions) -> 
         crate::cli::stdout::write(&primary.to_toml_string())?;
         return Ok(());
     }
-    let (csv, rrd) = flags.output.reserve()?;
+    let (csv, rrd, mcap) = flags.output.reserve()?;
     let run_on = |vehicle: &Vehicle, program: &Maneuver| -> Result<StandardOutcome> {
         let simulator = Simulator::new(vehicle.clone())?;
         standard.run_program(&simulator, program).map_err(|e| {
@@ -396,6 +396,8 @@ fn execute(standard: &Standard, flags: &ManeuverFlags, options: &RunOptions) -> 
         record::file::log_runs(&recording.stream, &outcome.runs, bare_runs)?;
         recording.finish()?;
     }
+    let bare_runs = bare.as_ref().map(|o| o.runs.as_slice());
+    save_mcap(mcap, |w| w.write_runs(&outcome.runs, bare_runs))?;
     print_results(flags, &vehicle, outcome, bare)
 }
 

@@ -49,7 +49,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
             )
         })?;
     }
-    let (csv, rrd) = args.output.reserve()?;
+    let (csv, rrd, mcap) = args.output.reserve()?;
     let simulator = Simulator::new(vehicle.clone())?;
     let in_file = |e: StandardError| anyhow::Error::new(e).context(format!("{}", args.file.display()));
     let program = ProgramRun::of(&simulator, &maneuver, standard.as_ref()).map_err(in_file)?;
@@ -63,6 +63,8 @@ pub fn run(args: &RunArgs) -> Result<()> {
         record::log_run(&recording.stream, "", run.models(), result)?;
         recording.finish()?;
     }
+    let label = args.file.file_stem().map_or("run".into(), |s| s.to_string_lossy());
+    super::recording::save_mcap(mcap, |w| w.write_run(&label, "", run.models(), result))?;
     if args.output.json {
         crate::cli::stdout::write_json(&program.summary())?;
         return Ok(());

@@ -18,7 +18,7 @@ use crate::maneuvers::{ParameterError, Standard};
 use crate::model::motion::{Dof, FinnedModel};
 use crate::model::validation::OverrideError;
 use crate::model::vehicle::{short_number, DEFAULT_PRESET};
-use crate::output::{check_distinct, refuse_stdout, AtomicOutput};
+use crate::output::{check_distinct, AtomicOutput};
 use crate::record;
 use crate::studies::maneuver_sweep::{
     parameter_axes, swept_parameters, ManeuverSweep, SweepInputError, SweepRecord, SweepWork, SweptParameter,
@@ -82,7 +82,7 @@ pub struct SweepArgs {
     #[command(flatten)]
     pub recording: RecordingArgs,
     /// Print the number of points of the sweep (the product of its axes) and exit, running nothing.
-    #[arg(long, conflicts_with_all = ["points", "csv", "rrd", "spawn", "connect"])]
+    #[arg(long, conflicts_with_all = ["points", "csv", "rrd", "spawn", "connect", "mcap"])]
     pub count: bool,
     /// Run only the points START to END of the product (0-based, END excluded; the rudder angle varies fastest):
     /// a shard of the sweep, whose rows are those of the whole sweep (the header is printed with every shard).
@@ -100,6 +100,10 @@ const ANNOUNCE_WALL_S: f64 = 20.0;
 const FULL_BYTES_PER_SAMPLE: f64 = 650.0;
 /// Recording size per run of a compact sweep recording (bytes): trajectory, metrics, index; measured.
 const COMPACT_BYTES_PER_RUN: f64 = 6_000.0;
+/// MCAP log size per sample of a run (bytes), measured on a finned 65 s turn (1.79 MB for 3251 samples).
+const MCAP_BYTES_PER_SAMPLE: f64 = 550.0;
+/// MCAP log size per run besides its samples (bytes): the hull's and fins' markers, the metadata; measured.
+const MCAP_BYTES_PER_RUN: f64 = 27_000.0;
 
 /// Parses `START:STOP:STEP` (inclusive of STOP within rounding) or `a,b,c` or a single number
 /// ([`crate::studies::sweep::parse_range`]), naming the flag and its value in an error.
@@ -465,10 +469,23 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     let (work, metric_names) = sweep.estimate().map_err(|e| input_error(args, sweep.standard(), e))?;
     // `--csv -` is standard output, as no --csv.
     let csv_path = args.csv.as_deref().filter(|p| p.as_os_str() != "-");
-    refuse_stdout("--rrd", args.recording.rrd.as_deref())?;
-    check_distinct(&[("--csv", csv_path), ("--rrd", args.recording.rrd.as_deref())])?;
+    args.recording.refuse_stdout()?;
+    let [rrd_path, mcap_path] = args.recording.files();
+    check_distinct(&[("--csv", csv_path), rrd_path, mcap_path])?;
     let mut out = csv_path.map(|p| AtomicOutput::reserve(p, "--csv")).transpose()?;
     let rrd = args.recording.reserve()?;
+    // Every run in full, under `/runs/<point's path>`, written one run at a time as the runs finish.
+    let mcap = args
+        .recording
+        .reserve_mcap()?
+        .map(dorsal_outputs::mcap::McapWriter::create)
+        .transpose()?
+        .map(std::sync::Mutex::new);
+    if mcap.is_some() {
+        let runs = sweep.planned().len();
+        let bytes = work.samples * MCAP_BYTES_PER_SAMPLE + runs as f64 * MCAP_BYTES_PER_RUN;
+        eprintln!("mcap: about {:.1} MB ({runs} runs, every sample)", bytes / 1e6);
+    }
     if args.recording.wanted() {
         announce_recording(args, sweep.planned().len(), &work);
     }
@@ -486,6 +503,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         );
     }
     let record_errors = std::sync::Mutex::new(Vec::new());
+    let mcap_errors = std::sync::Mutex::new(Vec::new());
     let bar = indicatif::ProgressBar::new(sweep.planned().len() as u64);
     bar.set_style(
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {elapsed} elapsed, ETA {eta}")
@@ -502,6 +520,16 @@ pub fn run(args: &SweepArgs) -> Result<()> {
             };
             if let Err(e) = logged {
                 record_errors.lock().expect("no poisoned lock").push(e.to_string());
+            }
+        }
+        if let Some(mcap) = &mcap {
+            let path = point.path(sweep.axes());
+            let written = mcap
+                .lock()
+                .expect("no poisoned lock")
+                .write_run(&path, &path, models, run);
+            if let Err(e) = written {
+                mcap_errors.lock().expect("no poisoned lock").push(e.to_string());
             }
         }
         bar.inc(1);
@@ -522,8 +550,14 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     if let Some(e) = record_errors.into_inner().expect("no poisoned lock").into_iter().next() {
         bail!("--rrd: recording failed: {e}");
     }
+    if let Some(e) = mcap_errors.into_inner().expect("no poisoned lock").into_iter().next() {
+        bail!("{e}");
+    }
     if let Some(rec) = recording {
         rec.finish()?;
+    }
+    if let Some(mcap) = mcap {
+        mcap.into_inner().expect("no poisoned lock").finish()?;
     }
     if let Some(out) = out {
         out.commit()?;

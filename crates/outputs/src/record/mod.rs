@@ -9,16 +9,19 @@
 
 pub mod file;
 
+pub use crate::track::Track;
+
 use rerun::{RecordingStream, RecordingStreamResult};
 
-use crate::mesh::{self, FinMount};
+use crate::mesh;
 use crate::style::{
     application_point, arrow_vector, family_color, CURRENT_ARROW_M_PER_M_S, CURRENT_COLOR, DORSAL_COLOR, FIN_COLOR,
     FORCE_ARROW_N_PER_M, HULL_COLOR, PATH_COLOR,
 };
+use crate::track::{families, fin_mounts};
 use dorsal_core::engine::RunResult;
-use dorsal_core::model::forces::{Controls, Family, ForceBreakdown, Wrench};
-use dorsal_core::model::motion::{Dof, FinnedModel, Model, State};
+use dorsal_core::model::forces::Wrench;
+use dorsal_core::model::motion::{Dof, FinnedModel, Model};
 use dorsal_core::model::table::coefficient_table;
 
 /// The timeline every sample is logged on (a duration, seconds from the rudder step).
@@ -151,67 +154,6 @@ fn declare_force_series(
     Ok(())
 }
 
-/// The force families the model has: every one, the ventral fin's only where the vehicle has that fin, the waves'
-/// only in `waves`.
-fn families(model: &Model, waves: bool) -> Vec<Family> {
-    Family::ALL
-        .into_iter()
-        .filter(|&f| match f {
-            Family::VentralFin => model.coefficients.has_ventral_fin,
-            Family::FroudeKrylov | Family::Diffraction => waves,
-            _ => true,
-        })
-        .collect()
-}
-
-/// The fins shown: the four tail fins, and the dorsal fin when deployed.
-fn fin_mounts(model: &Model) -> Vec<FinMount> {
-    mesh::fin_mounts(&model.vehicle)
-        .into_iter()
-        .filter(|m| match m.name {
-            "dorsal" => model.coefficients.dorsal.is_some(),
-            "ventral" => model.coefficients.ventral.is_some(),
-            _ => true,
-        })
-        .collect()
-}
-
-/// A sampled maneuver to record: times with the state, controls and forces at each.
-#[derive(Debug, Clone)]
-pub struct Track {
-    /// Sample times (s).
-    pub times_s: Vec<f64>,
-    /// States.
-    pub states: Vec<State>,
-    /// Controls in force at each sample.
-    pub controls: Vec<Controls>,
-    /// Force breakdown at each sample.
-    pub forces: Vec<ForceBreakdown>,
-    /// Erected fraction of the dorsal fin's span at each sample (its mesh's span follows it).
-    pub fin_fractions: Vec<f64>,
-    /// Degrees of freedom: a 6-DOF track also has each family's Z, K and M series.
-    pub dof: Dof,
-}
-
-impl Track {
-    /// Whether the track ran in waves (its breakdowns have the waves' families).
-    pub fn in_waves(&self) -> bool {
-        self.forces.first().is_some_and(|b| b.has_waves)
-    }
-
-    /// The track of a finished run (the actual control angles, the fin at its erected fraction).
-    pub fn of_run(models: &FinnedModel, run: &RunResult) -> Self {
-        Self {
-            times_s: run.samples.iter().map(|s| s.time_s).collect(),
-            states: run.samples.iter().map(|s| s.state).collect(),
-            controls: run.samples.iter().map(|s| s.actual).collect(),
-            forces: (0..run.samples.len()).map(|i| run.forces_at(models, i)).collect(),
-            fin_fractions: run.samples.iter().map(|s| s.fin_fraction).collect(),
-            dof: run.maneuver.dof(),
-        }
-    }
-}
-
 /// Names of the control series in `plots/controls`, in order.
 pub const CONTROL_SERIES: [&str; 11] = [
     "rudder commanded (deg)",
@@ -259,8 +201,7 @@ pub fn log_run(
     models: &FinnedModel,
     run: &RunResult,
 ) -> RecordingStreamResult<()> {
-    let erected = run.samples.iter().any(|s| s.fin_fraction > 0.0);
-    let model = models.nearest(if erected { 1.0 } else { 0.0 });
+    let model = crate::track::display_model(models, run);
     let track = Track::of_run(models, run);
     log_track(rec, prefix, model, &track, &parameters_markdown(model, run))?;
     rec.log_static(
@@ -515,8 +456,7 @@ fn log_vehicle_motion(rec: &RecordingStream, prefix: &str, track: &Track) -> Rec
         .states
         .iter()
         .map(|s| {
-            let a = s.attitude_rad;
-            let q = nalgebra::UnitQuaternion::from_euler_angles(a.x, a.y, a.z);
+            let q = crate::track::world_from_body(s);
             rerun::Quaternion::from_xyzw([q.i as f32, q.j as f32, q.k as f32, q.w as f32])
         })
         .collect();
