@@ -46,6 +46,13 @@ if [ -n "${RERUN:-}" ]; then
   convert "$tmp/rerun.png" -resize 50% docs/images/rerun.png
 fi
 
+# The FMU in FMPy (notebook 9's figure): a PID heading loop written around the exported FMU against dorsal's own
+# autopilot. Needs a Python with the package and FMPy (pip install ./python[test]; pass it as PYTHON=venv/bin/python).
+if [ -n "${PYTHON:-}" ]; then
+  DORSAL_CLI="$PWD/$bin" DORSAL_FIGURE="$PWD/docs/images/fmu-pid-loop.png" \
+    "$PYTHON" -m pytest --nbmake notebooks/09-your-own-autopilot-around-the-fmu.ipynb -q -p no:cacheprovider
+fi
+
 # The lab as a web page in headless Chromium (Debian's chromium, SwiftShader's WebGL2): the browser test's last frame,
 # the zig-zag it picked with the keyboard.
 web/build.sh
