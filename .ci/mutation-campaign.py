@@ -22,7 +22,7 @@ exit 2 must say one `error:` line; no run may change a file it was given or leav
     maneuver or given as --vehicle or --uncertainty): exit 2 within 2 s; 10,000 steps (the limit, slow) and a
     4 MB file need only exit 0 or 2;
   - each file written back with every table inline: exit 0 (the control of the writer);
-* outputs aimed at inputs: `--csv` or `--rrd` of turn, zigzag, sweep, stability, sensitivity, uncertainty and run
+* outputs aimed at inputs: `--csv`, `--rrd` or `--mcap` of turn, zigzag, sweep (and `fmu --out`), stability, sensitivity, uncertainty and run
   naming the `--vehicle` file (the same path, `./`, absolute, `sub/../`, a hard link, or the vehicle given through
   a symbolic link), the `--uncertainty` file, the maneuver or scenario file (also through `./` and a hard link),
   the vehicle file a maneuver or scenario names (a scenario's ghost's too): exit 2, "the same file" in the
@@ -144,6 +144,10 @@ def flag_cases():
                                           "--json"]
             yield f"sweep --waves {sea}", ["sweep", "--rudder", "5", "--duration", "5", "--sample-rate", "1",
                                            "--waves", sea]
+    # The FMU's export: its fin flags and --dof given extreme values (the instance's own refusals: .ci/check-fmu.py).
+    for flag in ["--dof", "--dorsal-x", "--dorsal-area", "--dorsal-angle"]:
+        for value in FLAG_VALUES:
+            yield f"fmu {flag}={value}", ["fmu", "--out", "o.fmu", flag, value]
     for value in FLAG_VALUES:
         yield f"sweep --rudder={value}", ["sweep", "--rudder", value, "--duration", "5", "--sample-rate", "1"]
         yield f"uncertainty --samples={value}", ["uncertainty", "--samples", value, "--json"]
@@ -543,9 +547,10 @@ def output_cases(vehicle, workdir):
              ("hard", "sc.toml", "sclink.toml")]
     same = dict(files=files, links=links, dirs=["sub"], exit=2, says=["the same file"])
     commands = [
-        ("turn", ["turn", "--rudder", "10", "--duration", "5", "--sample-rate", "10"], ["--csv", "--rrd"]),
-        ("zigzag", ["zigzag", "--sample-rate", "10"], ["--csv", "--rrd"]),
-        ("sweep", ["sweep", "--rudder", "10", "--duration", "5", "--sample-rate", "1"], ["--csv", "--rrd"]),
+        ("turn", ["turn", "--rudder", "10", "--duration", "5", "--sample-rate", "10"], ["--csv", "--rrd", "--mcap"]),
+        ("zigzag", ["zigzag", "--sample-rate", "10"], ["--csv", "--rrd", "--mcap"]),
+        ("sweep", ["sweep", "--rudder", "10", "--duration", "5", "--sample-rate", "1"], ["--csv", "--rrd", "--mcap"]),
+        ("fmu", ["fmu"], ["--out"]),
         ("stability", ["stability"], ["--csv"]),
         ("sensitivity", ["sensitivity", "--maneuver", "stability"], ["--csv"]),
         ("uncertainty", ["uncertainty", "--samples", "2", "--maneuver", "stability"], ["--csv"]),
@@ -562,7 +567,7 @@ def output_cases(vehicle, workdir):
     argv = ["uncertainty", "--samples", "2", "--maneuver", "stability", "--uncertainty", "u.toml"]
     for how, target in spellings("u.toml"):
         yield Case(f"uncertainty --uncertainty u.toml --csv {how}", argv + ["--csv", target], **same)
-    for flag in ["--csv", "--rrd"]:
+    for flag in ["--csv", "--rrd", "--mcap"]:
         for how, target in spellings("m.toml") + [("a hard link", "mlink.toml")]:
             yield Case(f"run m.toml {flag} the maneuver file ({how})", ["run", "m.toml", flag, target], **same)
         for how, target in spellings("v.toml") + [("a hard link", "vlink.toml")]:
@@ -621,7 +626,7 @@ def fin_and_design_cases():
 # Standard output on /dev/full.
 
 SUBCOMMANDS = ["coeffs", "turn", "zigzag", "pullout", "spiral", "depth-change", "run", "stability", "tank", "trial",
-               "identify", "sensitivity", "uncertainty", "sweep", "design", "report"]
+               "identify", "sensitivity", "uncertainty", "sweep", "design", "report", "fmu"]
 # Only in a build with the viewer (a headless build, `--no-default-features`, has neither).
 VIEWER_SUBCOMMANDS = ["view", "screenshot"]
 
@@ -907,7 +912,7 @@ def main():
             all_runs.append(Case(label + " coeffs", ["coeffs", "--vehicle", path, "--json"], files={name: body}))
             all_runs.append(Case(label + " turn", ["turn", "--rudder", "10", "--vehicle", path, "--json"],
                                  files={name: body}))
-        all_runs += [Case(label, argv) for label, argv in flag_cases()]
+        all_runs += [Case(label, argv, outputs=["o.fmu"] if argv[0] == "fmu" else ()) for label, argv in flag_cases()]
         all_runs += [Case(label, argv) for label, argv in tank_and_trial_cases()]
         all_runs += [Case(label, argv) for label, argv in fin_and_design_cases()]
         all_runs += list(identify_cases(rng))

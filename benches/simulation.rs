@@ -505,8 +505,47 @@ fn waves(c: &mut Criterion) {
     group.finish();
 }
 
+/// The bridges to other tools: the FMU stepping a 65 s 10° turn at FMPy's default step (650 communication points,
+/// each an input check, a program step and the outputs' row), and an MCAP log of the same turn at 50 Hz (3251
+/// samples of pose, tf, twist, 13 wrenches and controls, encoded, compressed and written to a file).
+fn bridges(c: &mut Criterion) {
+    use dorsal_fmu::instance::{Exported, Instance};
+    use dorsal_fmu::variables::Kind;
+    let exported = Exported::new(Vehicle::default_remus(), Dof::Three).unwrap();
+    let rudder = exported.variables.iter().find(|v| v.name == "rudder_deg").unwrap().value_reference;
+    let mut group = c.benchmark_group("bridges");
+    group.bench_function("fmu_turn_65s_3dof_650_steps_of_0_1s", |b| {
+        b.iter(|| {
+            let mut fmu = Instance::new(exported.clone());
+            fmu.set(rudder, Kind::Float64, 10.0).unwrap();
+            fmu.enter_initialization(None, 0.0, Some(65.0)).unwrap();
+            fmu.exit_initialization().unwrap();
+            for k in 0..650 {
+                fmu.do_step(k as f64 * 0.1, 0.1).unwrap();
+            }
+            black_box(fmu.get(0, Kind::Float64).unwrap())
+        })
+    });
+    let simulator = dorsal::Simulator::new(Vehicle::default_remus()).unwrap();
+    let turn = simulator
+        .run(&TurnSpec::default().maneuver(Default::default()))
+        .unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("turn.mcap");
+    group.bench_function("mcap_turn_65s_50hz", |b| {
+        b.iter(|| {
+            let out = dorsal::output::AtomicOutput::reserve(&path, "--mcap").unwrap();
+            let mut writer = dorsal::mcap::McapWriter::create(out).unwrap();
+            writer.write_run("turn", "", turn.models(), turn.result()).unwrap();
+            writer.finish().unwrap();
+        })
+    });
+    group.finish();
+}
+
 criterion_group!(
     benches,
+    bridges,
     waves,
     fins,
     identification,

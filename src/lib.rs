@@ -51,7 +51,7 @@ pub use dorsal_core::{
 };
 pub use dorsal_lab::lab;
 #[cfg(not(target_arch = "wasm32"))]
-pub use dorsal_outputs::{input, interrupt, output, record, report};
+pub use dorsal_outputs::{input, interrupt, mcap, output, record, report};
 pub use dorsal_outputs::{mesh, style};
 #[cfg(feature = "viewer")]
 pub use dorsal_viewer::{render, ui, viewer};

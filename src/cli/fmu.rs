@@ -26,8 +26,8 @@ pub struct FmuArgs {
     /// Degrees of freedom: 3 (the horizontal plane) or 6.
     #[arg(long, value_name = "3|6", default_value = "3", value_parser = parse_dof)]
     dof: Dof,
-    /// The FMU's shared library to pack (default: `libdorsal_fmu.so` beside this executable, or
-    /// $DORSAL_FMU_LIBRARY).
+    /// The FMU's shared library to pack (default: $DORSAL_FMU_LIBRARY, else the `libdorsal_fmu.so` that Cargo
+    /// built beside this executable or in its `deps/`).
     #[arg(long, value_name = "FILE")]
     library: Option<PathBuf>,
 }
@@ -66,9 +66,17 @@ fn find_library(given: Option<&Path>) -> Result<PathBuf> {
         return Ok(path);
     }
     let exe = std::env::current_exe().context("cannot locate the dorsal executable")?;
+    // Cargo puts the library beside the executable when it builds the FMU's crate itself, and in `deps/` when it
+    // builds it as the command line's dependency: the newer of the two.
     let beside = exe.with_file_name(library_file_name());
-    if beside.is_file() {
-        return Ok(beside);
+    let in_deps = exe.with_file_name("deps").join(library_file_name());
+    let modified = |p: &PathBuf| std::fs::metadata(p).and_then(|m| m.modified()).ok();
+    if let Some(newest) = [beside, in_deps]
+        .into_iter()
+        .filter(|p| p.is_file())
+        .max_by_key(|p| modified(p))
+    {
+        return Ok(newest);
     }
     bail!(
         "the FMU's shared library {} is not built beside {}: run `cargo build --release -p dorsal-fmu` (or give \
@@ -81,10 +89,12 @@ fn find_library(given: Option<&Path>) -> Result<PathBuf> {
 /// Runs `dorsal fmu`.
 pub fn run(args: &FmuArgs) -> Result<()> {
     crate::output::refuse_stdout("--out", Some(&args.out))?;
-    let out = AtomicOutput::reserve(&args.out, "--out")?;
+    // The inputs first (noted, so that `--out` may not replace one), then the output reserved before the work.
+    let vehicle = args.vehicle.vehicle()?;
     let library = find_library(args.library.as_deref())?;
     let binary = std::fs::read(&library).with_context(|| format!("cannot read {}", library.display()))?;
-    let vehicle = args.vehicle.vehicle()?;
+    crate::input::note("--library", &library);
+    let out = AtomicOutput::reserve(&args.out, "--out")?;
     let exported = Exported::new(vehicle, args.dof).map_err(|e| anyhow::anyhow!("{e}"))?;
     let description = model_description(&exported, None);
 
