@@ -512,7 +512,12 @@ fn bridges(c: &mut Criterion) {
     use dorsal_fmu::instance::{Exported, Instance};
     use dorsal_fmu::variables::Kind;
     let exported = Exported::new(Vehicle::default_remus(), Dof::Three).unwrap();
-    let rudder = exported.variables.iter().find(|v| v.name == "rudder_deg").unwrap().value_reference;
+    let rudder = exported
+        .variables
+        .iter()
+        .find(|v| v.name == "rudder_deg")
+        .unwrap()
+        .value_reference;
     let mut group = c.benchmark_group("bridges");
     group.bench_function("fmu_turn_65s_3dof_650_steps_of_0_1s", |b| {
         b.iter(|| {

@@ -27,25 +27,43 @@ fn unzip(path: &std::path::Path) -> std::collections::BTreeMap<String, Vec<u8>> 
 fn the_fmu_holds_its_description_library_and_vehicle_with_one_token() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("remus.fmu");
-    let o = dorsal(&["fmu", "--out", path.to_str().unwrap(), "--dof", "6", "--dorsal-x", "0.15"]);
+    let o = dorsal(&[
+        "fmu",
+        "--out",
+        path.to_str().unwrap(),
+        "--dof",
+        "6",
+        "--dorsal-x",
+        "0.15",
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let files = unzip(&path);
     let platform = format!("{}-{}", std::env::consts::ARCH, std::env::consts::OS);
     let library = format!("binaries/{platform}/dorsal_fmu{}", std::env::consts::DLL_SUFFIX);
-    for name in ["modelDescription.xml", library.as_str(), "resources/vehicle.toml", "resources/setup.toml"] {
-        assert!(files.contains_key(name), "{name} in {:?}", files.keys().collect::<Vec<_>>());
+    for name in [
+        "modelDescription.xml",
+        library.as_str(),
+        "resources/vehicle.toml",
+        "resources/setup.toml",
+    ] {
+        assert!(
+            files.contains_key(name),
+            "{name} in {:?}",
+            files.keys().collect::<Vec<_>>()
+        );
     }
     let xml = String::from_utf8(files["modelDescription.xml"].clone()).unwrap();
     assert!(xml.contains(r#"fmiVersion="3.0""#) && xml.contains(r#"modelIdentifier="dorsal_fmu""#));
-    let vehicle = dorsal::model::vehicle::Vehicle::from_toml_str(
-        std::str::from_utf8(&files["resources/vehicle.toml"]).unwrap(),
-    )
-    .unwrap();
+    let vehicle =
+        dorsal::model::vehicle::Vehicle::from_toml_str(std::str::from_utf8(&files["resources/vehicle.toml"]).unwrap())
+            .unwrap();
     assert_eq!(vehicle.dorsal_fin.x_m, 0.15);
     let exported = Exported::new(vehicle, dorsal::model::motion::Dof::Six).unwrap();
     let token = exported.token();
     assert!(xml.contains(&format!(r#"instantiationToken="{token}""#)));
-    assert!(std::str::from_utf8(&files["resources/setup.toml"]).unwrap().contains(&token));
+    assert!(std::str::from_utf8(&files["resources/setup.toml"])
+        .unwrap()
+        .contains(&token));
     // The fin's parameter starts where the flag put it.
     assert!(xml.contains(r#"name="dorsal_x_m""#) && xml.contains(r#"start="0.15""#));
 }
@@ -56,7 +74,11 @@ fn bad_fmu_flags_exit_2_naming_the_flag_and_write_nothing() {
     let out = dir.path().join("x.fmu");
     let out_s = out.to_str().unwrap();
     let vehicle = dir.path().join("v.toml");
-    std::fs::write(&vehicle, dorsal::model::vehicle::Vehicle::default_remus().to_toml_string()).unwrap();
+    std::fs::write(
+        &vehicle,
+        dorsal::model::vehicle::Vehicle::default_remus().to_toml_string(),
+    )
+    .unwrap();
     let cases: Vec<(Vec<&str>, &str)> = vec![
         (vec!["fmu", "--out", "/nonexistent/dir/x.fmu"], "--out"),
         (vec!["fmu", "--out", "-"], "--out"),
@@ -65,7 +87,13 @@ fn bad_fmu_flags_exit_2_naming_the_flag_and_write_nothing() {
         (vec!["fmu", "--out", out_s, "--dorsal-x", "5"], "--dorsal-x"),
         (vec!["fmu"], "--out"),
         (
-            vec!["fmu", "--out", vehicle.to_str().unwrap(), "--vehicle", vehicle.to_str().unwrap()],
+            vec![
+                "fmu",
+                "--out",
+                vehicle.to_str().unwrap(),
+                "--vehicle",
+                vehicle.to_str().unwrap(),
+            ],
             "the same file",
         ),
     ];
@@ -100,7 +128,14 @@ fn the_c_functions_refuse_bad_input_with_fmi3_error_and_a_logged_name() {
     for (name, text) in exported.resources() {
         std::fs::write(dir.path().join(name), text).unwrap();
     }
-    let vr = |name: &str| exported.variables.iter().find(|v| v.name == name).unwrap().value_reference;
+    let vr = |name: &str| {
+        exported
+            .variables
+            .iter()
+            .find(|v| v.name == name)
+            .unwrap()
+            .value_reference
+    };
     let resources = CString::new(format!("{}/", dir.path().display())).unwrap();
     let token = CString::new(exported.token()).unwrap();
     let name = CString::new("test").unwrap();
@@ -127,7 +162,12 @@ fn the_c_functions_refuse_bad_input_with_fmi3_error_and_a_logged_name() {
     let fmu = instantiate(&token);
     assert!(!fmu.is_null());
     let set = |r: u32, v: f64| unsafe { abi::fmi3SetFloat64(fmu, &r, 1, &v, 1) };
-    let logged = |needle: &str| LOG.lock().unwrap().iter().any(|m| m.starts_with("3: ") && m.contains(needle));
+    let logged = |needle: &str| {
+        LOG.lock()
+            .unwrap()
+            .iter()
+            .any(|m| m.starts_with("3: ") && m.contains(needle))
+    };
     assert_eq!(set(vr("rudder_deg"), 99.0), ERROR);
     assert!(logged("rudder_deg: 99 is out of range"));
     assert_eq!(set(vr("tolerance"), f64::NAN), ERROR);
@@ -137,10 +177,7 @@ fn the_c_functions_refuse_bad_input_with_fmi3_error_and_a_logged_name() {
     assert!(logged("value reference 9999"));
     // The instance lives on: a good run after the refusals.
     assert_eq!(set(vr("rudder_deg"), 10.0), OK);
-    assert_eq!(
-        abi::fmi3EnterInitializationMode(fmu, false, 0.0, 0.0, true, 10.0),
-        OK
-    );
+    assert_eq!(abi::fmi3EnterInitializationMode(fmu, false, 0.0, 0.0, true, 10.0), OK);
     assert_eq!(abi::fmi3ExitInitializationMode(fmu), OK);
     let step = |t: f64, h: f64| unsafe {
         let (mut event, mut terminate, mut early, mut last) = (false, false, false, 0.0);
@@ -152,7 +189,11 @@ fn the_c_functions_refuse_bad_input_with_fmi3_error_and_a_logged_name() {
     assert!(logged("communicationStepSize"));
     assert_eq!(step(0.0, 1.0), OK);
     assert_eq!(step(0.5, 1.0), ERROR, "not the time reached");
-    assert_eq!(set(vr("dorsal_area_m2"), 0.01), ERROR, "a parameter after initialization");
+    assert_eq!(
+        set(vr("dorsal_area_m2"), 0.01),
+        ERROR,
+        "a parameter after initialization"
+    );
     let mut heading = 0.0;
     let r = vr("r_deg_s");
     assert_eq!(unsafe { abi::fmi3GetFloat64(fmu, &r, 1, &mut heading, 1) }, OK);
@@ -161,5 +202,8 @@ fn the_c_functions_refuse_bad_input_with_fmi3_error_and_a_logged_name() {
     assert_eq!(abi::fmi3GetFloat32(std::ptr::null_mut()), ERROR);
     assert_eq!(abi::fmi3Terminate(fmu), OK);
     unsafe { abi::fmi3FreeInstance(fmu) };
-    assert_eq!(unsafe { CStr::from_ptr(abi::fmi3GetVersion()) }.to_str().unwrap(), "3.0");
+    assert_eq!(
+        unsafe { CStr::from_ptr(abi::fmi3GetVersion()) }.to_str().unwrap(),
+        "3.0"
+    );
 }
