@@ -103,11 +103,12 @@ pub fn model_description(exported: &Exported, generated_at: Option<&str>) -> Str
         if let Some(unit) = var.unit {
             let _ = write!(x, r#" unit="{}""#, escape(unit));
         }
+        // FMI's bounds are closed: an open one is left out (the instance refuses the bound itself, naming the range).
         if var.kind == Kind::Float64 {
-            if let Some(min) = var.min {
+            if let (Some(min), false) = (var.min, var.open.0) {
                 let _ = write!(x, r#" min="{}""#, number(min));
             }
-            if let Some(max) = var.max {
+            if let (Some(max), false) = (var.max, var.open.1) {
                 let _ = write!(x, r#" max="{}""#, number(max));
             }
         }

@@ -4,7 +4,7 @@
 //! integrator stopping exactly at every communication point.
 
 use dorsal_core::engine::program::{FinCommand, Maneuver, PlaneCommand, RudderCommand, Step, VehicleChoice};
-use dorsal_core::model::vehicle::DorsalOverride;
+use dorsal_core::model::vehicle::{DorsalOverride, PlanformChange};
 use dorsal_core::{ControlledRun, Current, Dof, EndedBy, Simulator, Vehicle};
 use serde::{Deserialize, Serialize};
 
@@ -355,17 +355,33 @@ impl Instance {
     /// The vehicle with the parameters' fin and the fin erected as the input says (at the start).
     fn vehicle(&self) -> Result<Vehicle, FmuError> {
         let base = &self.exported.vehicle;
-        let (x, area) = (self.value_of(Role::DorsalX), self.value_of(Role::DorsalArea));
-        let changed = |now: f64, was: f64| (now != was).then_some(now);
+        let fin = &base.dorsal_fin;
+        let changed = |role: Role, was: f64| {
+            let now = self.value_of(role);
+            (now != was).then_some(now)
+        };
         let change = DorsalOverride {
-            x_m: changed(x, base.dorsal_fin.x_m),
-            area_m2: changed(area, base.dorsal_fin.area_m2),
+            x_m: changed(Role::DorsalX, fin.x_m),
+            area_m2: changed(Role::DorsalArea, fin.area_m2),
+            planform: PlanformChange {
+                span_m: changed(Role::DorsalSpan, fin.span_m),
+                sweep_deg: changed(Role::DorsalSweep, fin.sweep_deg),
+                ..Default::default()
+            },
             ..Default::default()
         };
-        let mut vehicle = change.apply(base).map_err(|e| match e.field() {
-            Some(field) if field.starts_with("dorsal_fin.x_m") => fail(Some("dorsal_x_m"), e.to_string()),
-            Some(field) if field.starts_with("dorsal_fin.") => fail(Some("dorsal_area_m2"), e.to_string()),
-            _ => fail(None, e.to_string()),
+        // The vehicle file's field as the parameter that set it (`dorsal_fin.span_m` → `dorsal_span_m`; a chord,
+        // which the area and the span give, → `dorsal_area_m2`).
+        let mut vehicle = change.apply(base).map_err(|e| {
+            let parameter = e.field().and_then(|f| f.strip_prefix("dorsal_fin.")).map(|f| {
+                let name = format!("dorsal_{f}");
+                if self.exported.variables.iter().any(|v| v.name == name) {
+                    name
+                } else {
+                    "dorsal_area_m2".to_string()
+                }
+            });
+            fail(parameter.as_deref(), e.to_string())
         })?;
         vehicle.dorsal_fin.deployed = self.value_of(Role::DorsalErected) != 0.0;
         Ok(vehicle)
@@ -565,10 +581,59 @@ mod tests {
 
     #[test]
     fn a_fin_parameter_out_of_range_is_refused_at_initialization_naming_it() {
-        let mut fmu = instance(Dof::Three);
-        fmu.set(vr(&fmu, "dorsal_x_m"), Kind::Float64, 50.0).unwrap();
-        fmu.enter_initialization(None, 0.0, None).unwrap();
-        let e = fmu.exit_initialization().unwrap_err();
-        assert_eq!(e.variable.as_deref(), Some("dorsal_x_m"), "{e}");
+        // Out of the variable's own range: refused when set.
+        for (name, bad) in [
+            ("dorsal_span_m", -1.0),
+            ("dorsal_span_m", 0.0),
+            ("dorsal_sweep_deg", 90.0),
+            ("dorsal_area_m2", 5.0),
+        ] {
+            let mut fmu = instance(Dof::Three);
+            let e = fmu.set(vr(&fmu, name), Kind::Float64, bad).unwrap_err();
+            assert_eq!(e.variable.as_deref(), Some(name), "{e}");
+        }
+        // In range alone but not on this hull: refused at initialization, naming it.
+        for (name, bad) in [("dorsal_x_m", 50.0), ("dorsal_area_m2", 0.9)] {
+            let mut fmu = instance(Dof::Three);
+            fmu.set(vr(&fmu, name), Kind::Float64, bad).unwrap();
+            fmu.enter_initialization(None, 0.0, None).unwrap();
+            let e = fmu.exit_initialization().unwrap_err();
+            assert_eq!(e.variable.as_deref(), Some(name), "{e}");
+        }
+    }
+
+    #[test]
+    fn a_longer_span_erected_turns_tighter_as_the_same_vehicle_built_with_it() {
+        // The span parameter against the vehicle the planform flag builds: the same yaw rate after 30 s.
+        let yaw_rate = |fmu: &mut Instance| {
+            let (r, f, out) = (vr(fmu, "rudder_deg"), vr(fmu, "dorsal_erected"), vr(fmu, "r_deg_s"));
+            fmu.set(r, Kind::Float64, 10.0).unwrap();
+            fmu.set(f, Kind::Boolean, 1.0).unwrap();
+            fmu.enter_initialization(None, 0.0, None).unwrap();
+            fmu.exit_initialization().unwrap();
+            for k in 0..30 {
+                fmu.do_step(k as f64, 1.0).unwrap();
+            }
+            fmu.get(out, Kind::Float64).unwrap()
+        };
+        let base = Vehicle::preset("remus100-trakht2019").unwrap();
+        let longer = DorsalOverride {
+            planform: PlanformChange {
+                span_m: Some(base.dorsal_fin.span_m * 1.5),
+                ..Default::default()
+            },
+            ..Default::default()
+        }
+        .apply(&base)
+        .unwrap();
+        let mut by_parameter = instance(Dof::Three);
+        let span = vr(&by_parameter, "dorsal_span_m");
+        by_parameter
+            .set(span, Kind::Float64, base.dorsal_fin.span_m * 1.5)
+            .unwrap();
+        let mut built = Instance::new(Exported::new(longer, Dof::Three).unwrap());
+        let (a, b) = (yaw_rate(&mut by_parameter), yaw_rate(&mut built));
+        assert_eq!(a, b);
+        assert_ne!(a, yaw_rate(&mut instance(Dof::Three)));
     }
 }

@@ -48,6 +48,10 @@ pub enum Role {
     DorsalX,
     /// The dorsal fin's planform area (m²).
     DorsalArea,
+    /// The dorsal fin's span (m).
+    DorsalSpan,
+    /// The dorsal fin's leading-edge sweep (deg).
+    DorsalSweep,
     /// The current's speed (m/s).
     CurrentSpeed,
     /// The direction the current flows toward (deg, clockwise from north).
@@ -81,6 +85,8 @@ pub struct Variable {
     pub min: Option<f64>,
     /// The largest value it takes, where one is known before the run.
     pub max: Option<f64>,
+    /// Whether `min` and `max` themselves are left out (an open bound: a span above 0, a sweep below 90°).
+    pub open: (bool, bool),
     /// A line of description.
     pub description: String,
 }
@@ -88,14 +94,21 @@ pub struct Variable {
 impl Variable {
     /// Whether `value` is allowed: finite, and within `min`/`max` where they are given.
     pub fn allows(&self, value: f64) -> bool {
-        value.is_finite() && self.min.is_none_or(|m| value >= m) && self.max.is_none_or(|m| value <= m)
+        let above = |m: f64| if self.open.0 { value > m } else { value >= m };
+        let below = |m: f64| if self.open.1 { value < m } else { value <= m };
+        value.is_finite() && self.min.is_none_or(above) && self.max.is_none_or(below)
     }
 
-    /// The allowed range in words (`[-30, 30] deg`).
+    /// The allowed range in words (`[-30, 30] deg`, `(0, 1] m`).
     pub fn range_text(&self) -> String {
         let bound = |b: Option<f64>, inf: &str| b.map_or(inf.to_string(), dorsal_core::model::vehicle::short_number);
         let unit = self.unit.map_or(String::new(), |u| format!(" {u}"));
-        format!("[{}, {}]{unit}", bound(self.min, "-inf"), bound(self.max, "inf"))
+        let (open, close) = (if self.open.0 { "(" } else { "[" }, if self.open.1 { ")" } else { "]" });
+        format!(
+            "{open}{}, {}{close}{unit}",
+            bound(self.min, "-inf"),
+            bound(self.max, "inf")
+        )
     }
 }
 
@@ -157,6 +170,7 @@ pub fn variables(vehicle: &Vehicle, dof: Dof, default_tolerance: f64, columns: &
             start,
             min: range.0,
             max: range.1,
+            open: (false, false),
             description: description.to_string(),
         })
     }
@@ -204,8 +218,30 @@ pub fn variables(vehicle: &Vehicle, dof: Dof, default_tolerance: f64, columns: &
         Role::DorsalArea,
         Some("m2"),
         Some(fin.area_m2),
-        any,
+        (Some(0.0), Some(1.0)),
         "the dorsal fin's planform area (its span kept: the chords scale)",
+    );
+    add(
+        &mut list,
+        "dorsal_span_m",
+        Float64,
+        Parameter,
+        Role::DorsalSpan,
+        Some("m"),
+        Some(fin.span_m),
+        (Some(0.0), Some(1.0)),
+        "the dorsal fin's span (alone: the chords kept, the area grows with it; with the area: the chords scale)",
+    );
+    add(
+        &mut list,
+        "dorsal_sweep_deg",
+        Float64,
+        Parameter,
+        Role::DorsalSweep,
+        Some("deg"),
+        Some(fin.sweep_deg),
+        (Some(-90.0), Some(90.0)),
+        "the dorsal fin's leading-edge sweep",
     );
     add(
         &mut list,
@@ -312,6 +348,14 @@ pub fn variables(vehicle: &Vehicle, dof: Dof, default_tolerance: f64, columns: &
         any,
         "the dorsal fin erected (at the start: from the start; later: over the vehicle's deploy time)",
     );
+    // The vehicle file's open bounds (`Vehicle::check_ranges`): an area and a span above 0, a sweep inside ±90°.
+    for v in &mut list {
+        v.open = match v.role {
+            Role::DorsalArea | Role::DorsalSpan => (true, false),
+            Role::DorsalSweep => (true, true),
+            _ => (false, false),
+        };
+    }
     for (i, column) in columns.iter().enumerate().skip(1) {
         // The CSV's actual rudder angle shares its name with the rudder's input: as an output it is the actual one.
         let taken = list.iter().any(|v| v.name == *column);
