@@ -141,16 +141,33 @@ impl ControlledRun {
         sample.track_ned_m_s(self.state.current_at(sample))
     }
 
-    /// The time history's columns ([`Layout`]: the CSV's) and the numbers of the time reached in their order, exact
-    /// (the CSV's last row before rounding): what the FMU outputs.
-    pub fn latest_row(&mut self) -> (Layout, Vec<f64>) {
+    /// The columns of this run's time history ([`Layout`]: the CSV's).
+    pub fn layout(&mut self) -> Layout {
+        self.with_result(Layout::of)
+    }
+
+    /// The numbers of the time reached in `layout`'s columns, exact (the CSV's last row before rounding), and the
+    /// force breakdown there (every family's wrench about the body origin, N and N·m): what the FMU outputs.
+    pub fn latest_row(&mut self, layout: &Layout) -> (Vec<f64>, ForceBreakdown) {
+        self.with_result(|models, run| {
+            let last = run.samples.len() - 1;
+            let forces = run.forces_at(models, last);
+            let mut row = Vec::with_capacity(layout.columns.len());
+            layout.row_with_forces(run, None, last, &forces, &mut row);
+            (row, forces)
+        })
+    }
+
+    /// `f` of the run so far as a result (its samples lent, not copied; its program left out, not copied: what
+    /// the columns and loads need is the run's settings).
+    fn with_result<T>(&mut self, f: impl FnOnce(&FinnedModel, &RunResult) -> T) -> T {
         let (vehicle, models) = (self.simulator.vehicle(), self.simulator.models());
+        let steps = std::mem::take(&mut self.maneuver.steps);
         let mut run = self.state.lent(vehicle, models, &self.maneuver);
-        let layout = Layout::of(models, &run);
-        let mut row = Vec::with_capacity(layout.columns.len());
-        layout.row(models, &run, None, run.samples.len() - 1, &mut row);
+        self.maneuver.steps = steps;
+        let out = f(models, &run);
         self.state.reclaim(&mut run);
-        (layout, row)
+        out
     }
 
     /// Whether the run has ended by itself (a broach, the seabed, a mission's last waypoint).

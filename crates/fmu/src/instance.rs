@@ -3,7 +3,9 @@
 //! `dorsal turn` starts, each input applied as a program step at the communication point where it changed, the
 //! integrator stopping exactly at every communication point.
 
+use dorsal_core::engine::history::Layout;
 use dorsal_core::engine::program::{FinCommand, Maneuver, PlaneCommand, RudderCommand, Step, VehicleChoice};
+use dorsal_core::model::forces::{Family, ForceBreakdown};
 use dorsal_core::model::vehicle::{DorsalOverride, PlanformChange};
 use dorsal_core::{ControlledRun, Current, Dof, EndedBy, Simulator, Vehicle};
 use serde::{Deserialize, Serialize};
@@ -39,6 +41,8 @@ pub struct Exported {
     pub dof: Dof,
     /// Its variables, value reference = index.
     pub variables: Vec<Variable>,
+    /// The time history's columns its outputs read.
+    layout: Layout,
 }
 
 /// Why a call fails: the variable it concerns (where one does) and what is wrong, as the host's log shows it.
@@ -91,13 +95,24 @@ impl Exported {
         let simulator = Simulator::new(vehicle.clone()).map_err(|e| fail(None, e.to_string()))?;
         let m = maneuver(dof, default_tolerance(), None, true, None);
         let mut run = ControlledRun::new(&simulator, &m).map_err(|e| fail(None, e.to_string()))?;
-        let (layout, _) = run.latest_row();
-        let columns: Vec<String> = layout.columns.into_iter().map(|c| c.name).collect();
-        let variables = variables(&vehicle, dof, default_tolerance(), &columns);
+        let layout = run.layout();
+        let columns: Vec<String> = layout.columns.iter().map(|c| c.name.clone()).collect();
+        // Every family of the model in calm water (the ventral fin's where the vehicle has one).
+        let (_, forces) = run.latest_row(&layout);
+        let families: Vec<Family> = Family::ALL
+            .into_iter()
+            .filter(|&f| match f {
+                Family::VentralFin => forces.has_ventral_fin,
+                Family::FroudeKrylov | Family::Diffraction => false,
+                _ => true,
+            })
+            .collect();
+        let variables = variables(&vehicle, dof, default_tolerance(), &columns, &families);
         Ok(Self {
             vehicle,
             dof,
             variables,
+            layout,
         })
     }
 
@@ -191,6 +206,7 @@ pub struct Instance {
     run: Option<ControlledRun>,
     applied: Option<Applied>,
     outputs: Vec<f64>,
+    forces: Option<ForceBreakdown>,
     stop_time_s: Option<f64>,
 }
 
@@ -205,6 +221,7 @@ impl Instance {
             run: None,
             applied: None,
             outputs: Vec::new(),
+            forces: None,
             stop_time_s: None,
         }
     }
@@ -298,6 +315,12 @@ impl Instance {
                     self.start_run()?;
                 }
                 Ok(self.outputs[column])
+            }
+            Role::Force(family, axis) => {
+                if self.outputs.is_empty() {
+                    self.start_run()?;
+                }
+                Ok(self.forces.as_ref().map_or(f64::NAN, |b| b.get(family)[axis]))
             }
             _ => Ok(self.values[value_reference as usize]),
         }
@@ -401,7 +424,10 @@ impl Instance {
         let hold = self.has(Role::DepthHold) && self.value_of(Role::DepthHold) != 0.0;
         let m = maneuver(self.exported.dof, self.value_of(Role::Tolerance), depth, hold, current);
         let mut run = ControlledRun::new(&simulator, &m).map_err(|e| self.run_error(&e))?;
-        self.outputs = run.latest_row().1;
+        (self.outputs, self.forces) = {
+            let (row, forces) = run.latest_row(&self.exported.layout);
+            (row, Some(forces))
+        };
         self.run = Some(run);
         self.applied = None;
         Ok(())
@@ -513,7 +539,10 @@ impl Instance {
             return Err(self.run_error(&e));
         }
         let run = self.run.as_mut().expect("a run in step mode");
-        self.outputs = run.latest_row().1;
+        (self.outputs, self.forces) = {
+            let (row, forces) = run.latest_row(&self.exported.layout);
+            (row, Some(forces))
+        };
         self.applied = Some(now);
         Ok(run.ended_by().is_some_and(|e| e != EndedBy::Duration))
     }
@@ -599,6 +628,47 @@ mod tests {
             fmu.enter_initialization(None, 0.0, None).unwrap();
             let e = fmu.exit_initialization().unwrap_err();
             assert_eq!(e.variable.as_deref(), Some(name), "{e}");
+        }
+    }
+
+    #[test]
+    fn the_families_wrenches_sum_to_the_groups_and_the_rudder_is_its_own_family() {
+        for dof in [Dof::Three, Dof::Six] {
+            let mut fmu = instance(dof);
+            let rudder = vr(&fmu, "rudder_deg");
+            fmu.set(rudder, Kind::Float64, 10.0).unwrap();
+            fmu.enter_initialization(None, 0.0, None).unwrap();
+            fmu.exit_initialization().unwrap();
+            fmu.do_step(0.0, 5.0).unwrap();
+            let outputs: Vec<(String, u32)> = fmu
+                .variables()
+                .iter()
+                .filter(|v| v.causality == Causality::Output)
+                .map(|v| (v.name.clone(), v.value_reference))
+                .collect();
+            let mut sum = |pick: &dyn Fn(&str) -> bool| {
+                let refs: Vec<u32> = outputs.iter().filter(|(n, _)| pick(n)).map(|(_, r)| *r).collect();
+                assert!(refs.len() >= 8, "{refs:?}");
+                refs.iter().map(|&r| fmu.get(r, Kind::Float64).unwrap()).sum::<f64>()
+            };
+            for axis in ["_X_n", "_Y_n", "_N_nm"] {
+                let families = sum(&|n: &str| n.starts_with("force_") && n.ends_with(axis));
+                let groups = sum(&|n: &str| !n.starts_with("force_") && n.ends_with(axis));
+                assert!(
+                    (families - groups).abs() < 1e-9 * (1.0 + groups.abs()),
+                    "{dof:?}{axis}: {families} vs {groups}"
+                );
+            }
+            let (family, group) = (vr(&fmu, "force_rudder_Y_n"), vr(&fmu, "rudder_Y_n"));
+            let (a, b) = (
+                fmu.get(family, Kind::Float64).unwrap(),
+                fmu.get(group, Kind::Float64).unwrap(),
+            );
+            assert!(a != 0.0 && a == b, "{a} vs {b}");
+            assert_eq!(
+                fmu.variables().iter().any(|v| v.name == "force_rudder_K_nm"),
+                dof == Dof::Six
+            );
         }
     }
 

@@ -4,6 +4,7 @@
 //! the outputs (the CSV's columns of [`dorsal_core::engine::history::Layout`], by the same names).
 
 use dorsal_core::engine::program::THRUST_FRACTION_RANGE;
+use dorsal_core::model::forces::Family;
 use dorsal_core::{Dof, Vehicle};
 
 /// An FMI 3.0 variable's type: dorsal's are all 64-bit floats but the fin's erected flag.
@@ -34,6 +35,8 @@ pub enum Causality {
 pub enum Role {
     /// The time, or an output (its column in the row of [`dorsal_core::ControlledRun::latest_row`]).
     Read(usize),
+    /// An output: one axis (0–5: X, Y, Z, K, M, N) of a force family's wrench about the body origin.
+    Force(Family, usize),
     /// The rudder's angle (deg, + turns to starboard).
     Rudder,
     /// The stern planes' angle (deg, + pitches the bow down); held by the depth autopilot where `depth_hold`.
@@ -142,9 +145,34 @@ pub const UNITS: [(&str, [i32; 4], f64); 9] = [
     ("1", [0, 0, 0, 0], 1.0),
 ];
 
-/// The variables of an FMU of `vehicle` in `dof`, its outputs named by `columns` (the CSV's, `time_s` first):
-/// value reference 0 is the time, then the parameters, the inputs and the outputs, in that order.
-pub fn variables(vehicle: &Vehicle, dof: Dof, default_tolerance: f64, columns: &[String]) -> Vec<Variable> {
+/// The wrench axes an output has in `dof`: the CSV's load columns' (X, Y, N in 3-DOF; all six in 6-DOF), each with
+/// its index in a wrench and its name's suffix.
+fn wrench_axes(dof: Dof) -> &'static [(usize, &'static str)] {
+    const THREE: [(usize, &str); 3] = [(0, "X_n"), (1, "Y_n"), (5, "N_nm")];
+    const SIX: [(usize, &str); 6] = [
+        (0, "X_n"),
+        (1, "Y_n"),
+        (2, "Z_n"),
+        (3, "K_nm"),
+        (4, "M_nm"),
+        (5, "N_nm"),
+    ];
+    match dof {
+        Dof::Three => &THREE,
+        Dof::Six => &SIX,
+    }
+}
+
+/// The variables of an FMU of `vehicle` in `dof`, its outputs named by `columns` (the CSV's, `time_s` first) and
+/// then each of `families`' wrench (`force_<family>_<axis>`): value reference 0 is the time, then the parameters,
+/// the inputs and the outputs, in that order.
+pub fn variables(
+    vehicle: &Vehicle,
+    dof: Dof,
+    default_tolerance: f64,
+    columns: &[String],
+    families: &[Family],
+) -> Vec<Variable> {
     let fin = &vehicle.dorsal_fin;
     let limits = &vehicle.limits;
     let mut list = Vec::new();
@@ -378,6 +406,23 @@ pub fn variables(vehicle: &Vehicle, dof: Dof, default_tolerance: f64, columns: &
             &description,
         );
     }
+    for &family in families {
+        for &(axis, suffix) in wrench_axes(dof) {
+            let name = format!("force_{}_{suffix}", family.key());
+            let what = ["X", "Y", "Z", "K", "M", "N"][axis];
+            add(
+                &mut list,
+                &name,
+                Float64,
+                Causality::Output,
+                Role::Force(family, axis),
+                column_unit(&name),
+                None,
+                any,
+                &format!("the {} family's {what} about the body origin (body axes)", family.key()),
+            );
+        }
+    }
     list
 }
 
@@ -403,7 +448,7 @@ mod tests {
         let vehicle = Vehicle::preset("remus100-trakht2019").unwrap();
         let columns: Vec<String> = ["time_s", "x_m", "y_m"].map(String::from).to_vec();
         for dof in [Dof::Three, Dof::Six] {
-            let vars = variables(&vehicle, dof, 1e-6, &columns);
+            let vars = variables(&vehicle, dof, 1e-6, &columns, &Family::ALL);
             for (i, v) in vars.iter().enumerate() {
                 assert_eq!(v.value_reference as usize, i);
             }
@@ -418,7 +463,7 @@ mod tests {
     #[test]
     fn a_rudder_beyond_its_limit_or_nan_is_not_allowed() {
         let vehicle = Vehicle::preset("remus100-trakht2019").unwrap();
-        let vars = variables(&vehicle, Dof::Three, 1e-6, &["time_s".to_string()]);
+        let vars = variables(&vehicle, Dof::Three, 1e-6, &["time_s".to_string()], &[]);
         let rudder = vars.iter().find(|v| v.name == "rudder_deg").unwrap();
         let max = vehicle.limits.max_rudder_deg;
         assert!(rudder.allows(max) && rudder.allows(-max));

@@ -7,8 +7,33 @@ use nalgebra::UnitQuaternion;
 
 use crate::mesh::{self, FinMount};
 use dorsal_core::engine::RunResult;
+use dorsal_core::maneuvers::LabelledRun;
 use dorsal_core::model::forces::{Controls, Family, ForceBreakdown};
 use dorsal_core::model::motion::{Dof, FinnedModel, Model, State};
+
+/// How a maneuver's runs are laid out in a recording (`without_fin`: `--compare`'s runs without the fin): each run
+/// with its label (its own, or `with_fin/LABEL` and `without_fin/LABEL` in a comparison) and its prefix (empty for a
+/// single run, which goes at the root; else the label).
+pub fn laid_out<'a>(
+    runs: &'a [LabelledRun],
+    without_fin: Option<&'a [LabelledRun]>,
+) -> Vec<(String, String, &'a LabelledRun)> {
+    let single = runs.len() == 1 && without_fin.is_none();
+    let groups = std::iter::once(("with_fin", runs)).chain(without_fin.map(|r| ("without_fin", r)));
+    let mut out = Vec::new();
+    for (group, group_runs) in groups {
+        for r in group_runs {
+            let label = if without_fin.is_some() {
+                format!("{group}/{}", r.label)
+            } else {
+                r.label.clone()
+            };
+            let prefix = if single { String::new() } else { label.clone() };
+            out.push((label, prefix, r));
+        }
+    }
+    out
+}
 
 /// The force families the model has: every one, the ventral fin's only where the vehicle has that fin, the waves'
 /// only in `waves`.

@@ -7,6 +7,7 @@ use std::fmt::Write as _;
 
 use crate::engine::{RunResult, TrackPoint};
 use crate::model::forces::groups::grouped;
+use crate::model::forces::ForceBreakdown;
 use crate::model::motion::{Dof, FinnedModel};
 
 /// The CSV text: one header line, one row per sample. The first columns are those of the constant-rudder turn
@@ -190,6 +191,19 @@ impl Layout {
         i: usize,
         row: &mut Vec<f64>,
     ) {
+        self.row_with_forces(run, track, i, &run.forces_at(models, i), row);
+    }
+
+    /// [`Layout::row`] with sample `i`'s force breakdown `forces` given (a caller that wants it too computes it
+    /// once).
+    pub fn row_with_forces(
+        &self,
+        run: &RunResult,
+        track: Option<&[TrackPoint]>,
+        i: usize,
+        forces: &ForceBreakdown,
+        row: &mut Vec<f64>,
+    ) {
         let sample = &run.samples[i];
         let st = &sample.state;
         let (p, a, v, w) = (
@@ -217,7 +231,7 @@ impl Layout {
             sample.actual.rudder_rad.to_degrees(),
             sample.actual.dorsal_rad.to_degrees(),
         ]);
-        let loads = grouped(&run.forces_at(models, i));
+        let loads = grouped(forces);
         for (_, f) in &loads {
             row.extend([f[0], f[1], f[5]]);
         }

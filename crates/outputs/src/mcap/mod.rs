@@ -25,7 +25,7 @@ use std::io::BufWriter;
 use crate::mesh;
 use crate::output::{AtomicOutput, OutputError};
 use crate::style::{DORSAL_COLOR, FIN_COLOR, HULL_COLOR};
-use crate::track::{display_model, families, fin_mounts, world_from_body, Track};
+use crate::track::{display_model, families, fin_mounts, laid_out, world_from_body, Track};
 use dorsal_core::engine::{EndedBy, RunResult};
 use dorsal_core::maneuvers::LabelledRun;
 use dorsal_core::model::motion::{FinnedModel, Model};
@@ -488,24 +488,8 @@ impl McapWriter {
     /// runs without the fin): a single run at the root, several under `/runs/<label>`, compared ones under
     /// `/runs/with_fin/<label>` and `/runs/without_fin/<label>`.
     pub fn write_runs(&mut self, runs: &[LabelledRun], without_fin: Option<&[LabelledRun]>) -> Result<(), McapError> {
-        let single = runs.len() == 1 && without_fin.is_none();
-        let groups = std::iter::once(("with_fin", runs)).chain(without_fin.map(|r| ("without_fin", r)));
-        for (group, group_runs) in groups {
-            for r in group_runs {
-                let prefix = if single {
-                    String::new()
-                } else if without_fin.is_some() {
-                    format!("{group}/{}", r.label)
-                } else {
-                    r.label.clone()
-                };
-                let label = if without_fin.is_some() {
-                    format!("{group}/{}", r.label)
-                } else {
-                    r.label.clone()
-                };
-                self.write_run(&label, &prefix, r.run.models(), r.run.result())?;
-            }
+        for (label, prefix, r) in laid_out(runs, without_fin) {
+            self.write_run(&label, &prefix, r.run.models(), r.run.result())?;
         }
         Ok(())
     }

@@ -87,19 +87,8 @@ pub fn log_runs(
     runs: &[LabelledRun],
     without_fin: Option<&[LabelledRun]>,
 ) -> rerun::RecordingStreamResult<()> {
-    let single = runs.len() == 1 && without_fin.is_none();
-    let groups = std::iter::once(("with_fin", runs)).chain(without_fin.map(|r| ("without_fin", r)));
-    for (group, group_runs) in groups {
-        for r in group_runs {
-            let prefix = if single {
-                String::new()
-            } else if without_fin.is_some() {
-                format!("{group}/{}", r.label)
-            } else {
-                r.label.clone()
-            };
-            super::log_run(stream, &prefix, r.run.models(), r.run.result())?;
-        }
+    for (_, prefix, r) in crate::track::laid_out(runs, without_fin) {
+        super::log_run(stream, &prefix, r.run.models(), r.run.result())?;
     }
     Ok(())
 }
