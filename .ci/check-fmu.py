@@ -109,13 +109,14 @@ def main():
 
     # 4. Bad input: FMPy's run fails with the FMI error status and the log names the variable.
     cases = [
-        ("a rudder beyond its limit", {"rudder_deg": 99.0}, {}, "rudder_deg"),
-        ("a NaN rudder", {"rudder_deg": float("nan")}, {}, "rudder_deg"),
-        ("a tolerance out of range", {"tolerance": 0.5}, {}, "tolerance"),
-        ("a current too strong", {"current_speed_m_s": 10.0}, {}, "current_speed_m_s"),
-        ("a fin off the hull", {"dorsal_x_m": 5.0}, {}, "dorsal_x_m"),
+        ("a rudder beyond its limit", {"rudder_deg": 99.0}, "rudder_deg"),
+        ("a NaN rudder", {"rudder_deg": float("nan")}, "rudder_deg"),
+        ("a tolerance out of range", {"tolerance": 0.5}, "tolerance"),
+        ("a current too strong", {"current_speed_m_s": 10.0}, "current_speed_m_s"),
+        ("a fin off the hull", {"dorsal_x_m": 5.0}, "dorsal_x_m"),
+        ("a span of zero", {"dorsal_span_m": 0.0}, "dorsal_span_m"),
     ]
-    for what, start, kwargs, variable in cases:
+    for what, start, variable in cases:
         messages = []
 
         def logger(*args):  # FMI 3.0: (instanceEnvironment, status, category, message)
@@ -123,7 +124,7 @@ def main():
             messages.append(message.decode() if isinstance(message, bytes) else str(message))
 
         try:
-            fmpy.simulate_fmu(str(fmus[3]), stop_time=5, start_values=start, logger=logger, **kwargs)
+            fmpy.simulate_fmu(str(fmus[3]), stop_time=5, start_values=start, logger=logger)
             failed, error = False, ""
         except Exception as e:  # FMPy raises on an FMI error status
             failed, error = True, f"{type(e).__name__}: {e}"

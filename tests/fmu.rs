@@ -38,7 +38,11 @@ fn the_fmu_holds_its_description_library_and_vehicle_with_one_token() {
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let files = unzip(&path);
-    let platform = format!("{}-{}", std::env::consts::ARCH, std::env::consts::OS);
+    let os = match std::env::consts::OS {
+        "macos" => "darwin",
+        other => other,
+    };
+    let platform = format!("{}-{os}", std::env::consts::ARCH);
     let library = format!("binaries/{platform}/dorsal_fmu{}", std::env::consts::DLL_SUFFIX);
     for name in [
         "modelDescription.xml",
@@ -65,7 +69,8 @@ fn the_fmu_holds_its_description_library_and_vehicle_with_one_token() {
         .unwrap()
         .contains(&token));
     // The fin's parameter starts where the flag put it.
-    assert!(xml.contains(r#"name="dorsal_x_m""#) && xml.contains(r#"start="0.15""#));
+    let x = xml.lines().find(|l| l.contains(r#"name="dorsal_x_m""#)).unwrap();
+    assert!(x.contains(r#"start="0.15""#), "{x}");
 }
 
 #[test]

@@ -20,7 +20,8 @@ pub struct FmuArgs {
     /// The FMU to write (.fmu).
     #[arg(long, value_name = "FILE")]
     out: PathBuf,
-    /// The vehicle and its fins, as every maneuver takes them; the fin's x and area stay parameters of the FMU.
+    /// The vehicle and its fins, as every maneuver takes them; the dorsal fin's x, area, span and sweep stay
+    /// parameters of the FMU.
     #[command(flatten)]
     vehicle: VehicleArgs,
     /// Degrees of freedom: 3 (the horizontal plane) or 6.

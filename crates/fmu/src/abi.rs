@@ -329,15 +329,17 @@ pub unsafe extern "C" fn fmi3SetBoolean(
     instance: *mut c_void,
     value_references: *const u32,
     n_refs: usize,
-    values: *const bool,
+    values: *const u8,
     n_values: usize,
 ) -> c_int {
     with(instance, "fmi3SetBoolean", |h| {
         same_length(n_refs, n_values)?;
-        // SAFETY: as the caller promises.
+        // SAFETY: as the caller promises. A host's fmi3Boolean is read as its byte (any non-zero one true), never
+        // as a Rust `bool`, which may only hold 0 or 1.
         let (refs, values) = unsafe { (items(value_references, n_refs)?, items(values, n_values)?) };
         for (vr, value) in refs.iter().zip(values) {
-            h.instance.set(*vr, Kind::Boolean, if *value { 1.0 } else { 0.0 })?;
+            h.instance
+                .set(*vr, Kind::Boolean, if *value != 0 { 1.0 } else { 0.0 })?;
         }
         Ok(OK)
     })

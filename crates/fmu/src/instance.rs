@@ -93,7 +93,10 @@ impl Exported {
     /// The model of `vehicle` in `dof`: its outputs are the columns of its time history.
     pub fn new(vehicle: Vehicle, dof: Dof) -> Result<Self, FmuError> {
         let simulator = Simulator::new(vehicle.clone()).map_err(|e| fail(None, e.to_string()))?;
-        let m = maneuver(dof, default_tolerance(), None, true, None);
+        // The columns of a run in a current (of zero speed: still water), so that the outputs are the same whatever
+        // the current's parameters: the velocity through the water, the current, the course and the crab angle.
+        let still = Current::uniform(0.0, 0.0);
+        let m = maneuver(dof, default_tolerance(), None, true, Some(still));
         let mut run = ControlledRun::new(&simulator, &m).map_err(|e| fail(None, e.to_string()))?;
         let layout = run.layout();
         let columns: Vec<String> = layout.columns.iter().map(|c| c.name.clone()).collect();
@@ -208,6 +211,8 @@ pub struct Instance {
     outputs: Vec<f64>,
     forces: Option<ForceBreakdown>,
     stop_time_s: Option<f64>,
+    /// Whether the `tolerance` parameter was set (then the host's tolerance does not replace it).
+    tolerance_set: bool,
 }
 
 impl Instance {
@@ -223,6 +228,7 @@ impl Instance {
             outputs: Vec::new(),
             forces: None,
             stop_time_s: None,
+            tolerance_set: false,
         }
     }
 
@@ -268,7 +274,7 @@ impl Instance {
     /// variable and its range.
     pub fn set(&mut self, value_reference: u32, kind: Kind, value: f64) -> Result<(), FmuError> {
         let v = self.variable(value_reference, kind)?;
-        let name = v.name.clone();
+        let (name, role) = (v.name.clone(), v.role);
         match (v.causality, self.phase) {
             (Causality::Independent | Causality::Output, _) => {
                 return Err(fail(
@@ -301,6 +307,7 @@ impl Instance {
             self.run = None;
             self.outputs.clear();
         }
+        self.tolerance_set |= role == Role::Tolerance;
         self.values[value_reference as usize] = value;
         Ok(())
     }
@@ -349,7 +356,8 @@ impl Instance {
                 return Err(fail(Some("time"), format!("stopTime {stop}: allowed (0, {longest}] s")));
             }
         }
-        if let Some(tol) = tolerance {
+        // The host's tolerance (FMPy passes its default experiment's) replaces the default, not one set explicitly.
+        if let (Some(tol), false) = (tolerance, self.tolerance_set) {
             let vr = self
                 .exported
                 .variables
@@ -357,6 +365,7 @@ impl Instance {
                 .position(|v| v.role == Role::Tolerance)
                 .unwrap_or(0);
             self.set(vr as u32, Kind::Float64, tol)?;
+            self.tolerance_set = false;
         }
         self.stop_time_s = stop_time_s;
         self.phase = Phase::Initialization;
@@ -670,6 +679,49 @@ mod tests {
                 dof == Dof::Six
             );
         }
+    }
+
+    #[test]
+    fn the_hosts_tolerance_replaces_the_default_not_a_tolerance_set() {
+        let tolerance = |set: Option<f64>| {
+            let mut fmu = instance(Dof::Three);
+            let t = vr(&fmu, "tolerance");
+            if let Some(value) = set {
+                fmu.set(t, Kind::Float64, value).unwrap();
+            }
+            fmu.enter_initialization(Some(1e-7), 0.0, None).unwrap();
+            fmu.get(t, Kind::Float64).unwrap()
+        };
+        assert_eq!(tolerance(None), 1e-7);
+        assert_eq!(tolerance(Some(1e-9)), 1e-9);
+    }
+
+    #[test]
+    fn the_current_is_an_output_whatever_its_parameters() {
+        let current = |speed: f64| {
+            let mut fmu = instance(Dof::Three);
+            let (s, d) = (vr(&fmu, "current_speed_m_s"), vr(&fmu, "current_direction_deg"));
+            fmu.set(s, Kind::Float64, speed).unwrap();
+            fmu.set(d, Kind::Float64, 90.0).unwrap();
+            fmu.enter_initialization(None, 0.0, None).unwrap();
+            fmu.exit_initialization().unwrap();
+            fmu.do_step(0.0, 10.0).unwrap();
+            let [north, east, v_r, v] = ["current_north_m_s", "current_east_m_s", "v_r_m_s", "v_m_s"].map(|n| {
+                let r = vr(&fmu, n);
+                fmu.get(r, Kind::Float64).unwrap()
+            });
+            (north, east, v_r, v)
+        };
+        let (north, east, v_r, v) = current(0.0);
+        assert_eq!((north, east), (0.0, 0.0));
+        assert_eq!(v_r, v, "in still water through the water is over ground");
+        // Heading north, the 0.5 m/s current toward the east is the sway over ground less that through the water.
+        let (north, east, v_r, v) = current(0.5);
+        assert!(north.abs() < 1e-12 && (east - 0.5).abs() < 1e-12, "{north}, {east}");
+        assert!(
+            (v - v_r - 0.5).abs() < 0.01,
+            "sway over ground {v}, through the water {v_r} m/s"
+        );
     }
 
     #[test]

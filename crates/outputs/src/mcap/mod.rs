@@ -83,9 +83,35 @@ fn nanos(t_s: f64) -> u64 {
 fn topic(prefix: &str, name: &str) -> String {
     match prefix.trim_matches('/') {
         "" => format!("/{name}"),
-        p => format!("/runs/{p}/{name}"),
+        p => {
+            let namespace: Vec<String> = p.split('/').map(ros_name_token).collect();
+            format!("/runs/{}/{name}", namespace.join("/"))
+        }
     }
 }
+
+/// A label's path segment as a ROS 2 name's token (letters, digits and `_`, not starting with a digit): `-` becomes
+/// `m` (minus), `.` `p` (point), anything else `_`, and a leading digit gets `n` before it (`fin_-10` → `fin_m10`,
+/// `x_0.15` → `x_0p15`). The run's exact label stays in its `run` metadata record.
+fn ros_name_token(segment: &str) -> String {
+    let mut token: String = segment
+        .chars()
+        .map(|c| match c {
+            'a'..='z' | 'A'..='Z' | '0'..='9' | '_' => c,
+            '-' => 'm',
+            '.' => 'p',
+            _ => '_',
+        })
+        .collect();
+    if token.is_empty() || token.starts_with(|c: char| c.is_ascii_digit()) {
+        token.insert(0, 'n');
+    }
+    token
+}
+
+/// The most poses `/path` holds: a long run's trajectory thinned to every k-th sample (and its last), so that one
+/// message stays a few hundred kilobytes (10,000 poses of 88 bytes: 0.9 MB).
+const MAX_PATH_POSES: usize = 10_000;
 
 /// A run's frame `name` under `prefix` (`base_link`, `<prefix>/base_link`).
 fn frame(prefix: &str, name: &str) -> String {
@@ -264,14 +290,18 @@ impl McapWriter {
             p => format!("dorsal/{p}"),
         };
         let mut path = msg::Path::default();
-        for i in 0..track.times_s.len() {
+        let samples = track.times_s.len();
+        let every = samples.div_ceil(MAX_PATH_POSES).max(1);
+        for i in 0..samples {
             let t_ns = nanos(track.times_s[i]);
             // The events up to this sample first, each at its own time: the file stays in time order.
             while let Some((t_s, line, level)) = events.next_if(|e| nanos(e.0) <= t_ns) {
                 self.write_event(prefix, &logger, nanos(t_s), line, level)?;
             }
             let pose = self.write_sample(prefix, model, &track, run, i)?;
-            path.poses.push(pose);
+            if i % every == 0 || i + 1 == samples {
+                path.poses.push(pose);
+            }
         }
         let end_ns = nanos(run.end_time_s.max(track.times_s.last().copied().unwrap_or(0.0)));
         for (t_s, line, level) in events {
@@ -662,7 +692,24 @@ mod tests {
         for (pose, sample) in poses.iter().zip(samples) {
             assert_eq!(pose.pose.position.x, sample.state.position_m.x);
             assert_eq!(pose.pose.position.y, sample.state.position_m.y);
+            // The attitude: the quaternion's z-y-x Euler angles are the sample's roll, pitch and heading (wrapped).
+            let o = pose.pose.orientation;
+            let q = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(o.w, o.x, o.y, o.z));
+            let (roll, pitch, yaw) = q.euler_angles();
+            let a = sample.state.attitude_rad;
+            let wrapped = |d: f64| (d + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
+            for (got, want) in [(roll, a.x), (pitch, a.y), (yaw, a.z)] {
+                assert!(
+                    wrapped(got - want).abs() < 1e-9,
+                    "{got} vs {want} at {} s",
+                    sample.time_s
+                );
+            }
         }
+        assert!(
+            samples.last().unwrap().state.attitude_rad.z > 0.05,
+            "the vehicle turned"
+        );
         let metadata: Vec<_> = summary
             .metadata_indexes
             .iter()
@@ -708,6 +755,31 @@ mod tests {
             .map(|m| m.metadata["label"].clone())
             .collect();
         assert_eq!(labels, ["rudder_5", "rudder_10"]);
+    }
+
+    #[test]
+    fn mcap_topics_are_ros2_names_whatever_the_labels() {
+        assert_eq!(ros_name_token("fin_-10"), "fin_m10");
+        assert_eq!(ros_name_token("x_0.15"), "x_0p15");
+        assert_eq!(ros_name_token("10"), "n10");
+        assert_eq!(topic("rudder_-5/x_1e-05", "pose"), "/runs/rudder_m5/x_1em05/pose");
+        assert_eq!(topic("", "pose"), "/pose");
+        // ROS 2's rule: each token letters, digits and `_`, not starting with a digit.
+        let valid = |t: &str| {
+            t.split('/').skip(1).all(|s| {
+                !s.is_empty()
+                    && !s.starts_with(|c: char| c.is_ascii_digit())
+                    && s.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+            })
+        };
+        for label in ["rudder_-5/fin_-10/x_0.15", "with_fin/rudder_10", "3.5", "a b/c"] {
+            assert!(
+                valid(&topic(label, "forces/dorsal_fin")),
+                "{label}: {}",
+                topic(label, "pose")
+            );
+        }
+        assert!(!valid("/runs/fin_-10/pose"));
     }
 
     #[test]
