@@ -389,14 +389,13 @@ fn execute(standard: &Standard, flags: &ManeuverFlags, options: &RunOptions) -> 
     if let (Some(out), Some(first)) = (csv, outcome.runs.first()) {
         write_csv(out, &first.run)?;
     }
+    let bare_runs = bare.as_ref().map(|o| o.runs.as_slice());
     if flags.output.recording.wanted() {
-        let bare_runs = bare.as_ref().map(|o| o.runs.as_slice());
         let blueprint = record::file::runs_blueprint(outcome.runs.len() == 1 && bare_runs.is_none());
         let recording = flags.output.recording.open(rrd, blueprint)?;
         record::file::log_runs(&recording.stream, &outcome.runs, bare_runs)?;
         recording.finish()?;
     }
-    let bare_runs = bare.as_ref().map(|o| o.runs.as_slice());
     save_mcap(mcap, |w| w.write_runs(&outcome.runs, bare_runs))?;
     print_results(flags, &vehicle, outcome, bare)
 }

@@ -79,14 +79,39 @@ fn nanos(t_s: f64) -> u64 {
     (t_s.max(0.0) * 1e9).round() as u64
 }
 
-/// A run's topic `name` under `prefix` (`/pose`, `/runs/<prefix>/pose`).
-fn topic(prefix: &str, name: &str) -> String {
-    match prefix.trim_matches('/') {
-        "" => format!("/{name}"),
-        p => {
-            let namespace: Vec<String> = p.split('/').map(ros_name_token).collect();
-            format!("/runs/{}/{name}", namespace.join("/"))
+/// A run's names in the file, made once per run: its topics' namespace (empty at the root, else `/runs/` and its
+/// prefix's segments as ROS 2 tokens) and its frames' prefix (empty, or the prefix and `/`).
+struct RunNames {
+    namespace: String,
+    frame_prefix: String,
+}
+
+impl RunNames {
+    /// The names of a run under `prefix` (empty: at the root).
+    fn of(prefix: &str) -> Self {
+        match prefix.trim_matches('/') {
+            "" => Self {
+                namespace: String::new(),
+                frame_prefix: String::new(),
+            },
+            p => {
+                let tokens: Vec<String> = p.split('/').map(ros_name_token).collect();
+                Self {
+                    namespace: format!("/runs/{}", tokens.join("/")),
+                    frame_prefix: format!("{p}/"),
+                }
+            }
         }
+    }
+
+    /// The run's topic `name` (`/pose`, `/runs/<namespace>/pose`).
+    fn topic(&self, name: &str) -> String {
+        format!("{}/{name}", self.namespace)
+    }
+
+    /// The run's frame `name` (`base_link`, `<prefix>/base_link`).
+    fn frame(&self, name: &str) -> String {
+        format!("{}{name}", self.frame_prefix)
     }
 }
 
@@ -112,14 +137,6 @@ fn ros_name_token(segment: &str) -> String {
 /// The most poses `/path` holds: a long run's trajectory thinned to every k-th sample (and its last), so that one
 /// message stays a few hundred kilobytes (10,000 poses of 88 bytes: 0.9 MB).
 const MAX_PATH_POSES: usize = 10_000;
-
-/// A run's frame `name` under `prefix` (`base_link`, `<prefix>/base_link`).
-fn frame(prefix: &str, name: &str) -> String {
-    match prefix.trim_matches('/') {
-        "" => name.to_string(),
-        p => format!("{p}/{name}"),
-    }
-}
 
 /// An MCAP file being written into a reserved output: runs go in with [`McapWriter::write_run`], and
 /// [`McapWriter::finish`] writes the summary and puts the file in place (an error before leaves no file).
@@ -249,14 +266,12 @@ impl McapWriter {
     ) -> Result<(), McapError> {
         let model = display_model(models, run);
         let track = Track::of_run(models, run);
+        let names = RunNames::of(prefix);
         let m = &run.maneuver;
         let description = BTreeMap::from([
             ("label".to_string(), label.to_string()),
-            (
-                "namespace".to_string(),
-                topic(prefix, "").trim_end_matches('/').to_string(),
-            ),
-            ("frame_prefix".to_string(), frame(prefix, "")),
+            ("namespace".to_string(), names.namespace.clone()),
+            ("frame_prefix".to_string(), names.frame_prefix.clone()),
             ("vehicle".to_string(), model.vehicle.name.clone()),
             ("maneuver".to_string(), m.name.clone()),
             ("dof".to_string(), m.dof.to_string()),
@@ -271,7 +286,7 @@ impl McapWriter {
         }
         self.single = self.labels.is_empty().then_some(description);
         self.labels.push(label.to_string());
-        self.write_markers(prefix, model)?;
+        self.write_markers(&names, model)?;
         let mut events = run
             .events
             .iter()
@@ -296,22 +311,22 @@ impl McapWriter {
             let t_ns = nanos(track.times_s[i]);
             // The events up to this sample first, each at its own time: the file stays in time order.
             while let Some((t_s, line, level)) = events.next_if(|e| nanos(e.0) <= t_ns) {
-                self.write_event(prefix, &logger, nanos(t_s), line, level)?;
+                self.write_event(&names, &logger, nanos(t_s), line, level)?;
             }
-            let pose = self.write_sample(prefix, model, &track, run, i)?;
+            let pose = self.write_sample(&names, model, &track, run, i)?;
             if i % every == 0 || i + 1 == samples {
                 path.poses.push(pose);
             }
         }
         let end_ns = nanos(run.end_time_s.max(track.times_s.last().copied().unwrap_or(0.0)));
         for (t_s, line, level) in events {
-            self.write_event(prefix, &logger, nanos(t_s), line, level)?;
+            self.write_event(&names, &logger, nanos(t_s), line, level)?;
         }
         path.header = msg::Header {
             stamp: msg::Time::from_nanos(end_ns),
             frame_id: WORLD_FRAME.to_string(),
         };
-        self.publish(&topic(prefix, "path"), "nav_msgs/msg/Path", end_ns, &path)
+        self.publish(&names.topic("path"), "nav_msgs/msg/Path", end_ns, &path)
     }
 
     /// `/tf_static`: `map` (ENU) → `world` (NED), the half turn about the bisector of north and east
@@ -339,7 +354,14 @@ impl McapWriter {
         self.publish("/tf_static", "tf2_msgs/msg/TFMessage", 0, &tf)
     }
 
-    fn write_event(&mut self, prefix: &str, logger: &str, t_ns: u64, line: String, level: u8) -> Result<(), McapError> {
+    fn write_event(
+        &mut self,
+        names: &RunNames,
+        logger: &str,
+        t_ns: u64,
+        line: String,
+        level: u8,
+    ) -> Result<(), McapError> {
         let log = msg::Log {
             stamp: msg::Time::from_nanos(t_ns),
             level,
@@ -347,11 +369,11 @@ impl McapWriter {
             msg: line,
             ..Default::default()
         };
-        self.publish(&topic(prefix, "events"), "rcl_interfaces/msg/Log", t_ns, &log)
+        self.publish(&names.topic("events"), "rcl_interfaces/msg/Log", t_ns, &log)
     }
 
     /// The hull's and the fins' triangle-list markers, at t = 0, locked to their frames.
-    fn write_markers(&mut self, prefix: &str, model: &Model) -> Result<(), McapError> {
+    fn write_markers(&mut self, names: &RunNames, model: &Model) -> Result<(), McapError> {
         let marker = |frame_id: String, ns: &str, id: i32, m: &mesh::Mesh, color: [u8; 3]| msg::Marker {
             header: msg::Header {
                 stamp: msg::Time::default(),
@@ -373,18 +395,13 @@ impl McapWriter {
             ..Default::default()
         };
         let hull = marker(
-            frame(prefix, "base_link"),
+            names.frame("base_link"),
             "hull",
             0,
             &mesh::hull(&model.vehicle.hull),
             HULL_COLOR,
         );
-        self.publish(
-            &topic(prefix, "vehicle/hull"),
-            "visualization_msgs/msg/Marker",
-            0,
-            &hull,
-        )?;
+        self.publish(&names.topic("vehicle/hull"), "visualization_msgs/msg/Marker", 0, &hull)?;
         for (id, mount) in fin_mounts(model).iter().enumerate() {
             let color = if matches!(mount.name, "dorsal" | "ventral") {
                 DORSAL_COLOR
@@ -392,13 +409,13 @@ impl McapWriter {
                 FIN_COLOR
             };
             let fin = marker(
-                frame(prefix, &format!("fin/{}", mount.name)),
+                names.frame(&format!("fin/{}", mount.name)),
                 mount.name,
                 id as i32,
                 &mesh::fin_plate(mount.chord_m, mount.span_m),
                 color,
             );
-            self.publish(&topic(prefix, "vehicle/fins"), "visualization_msgs/msg/Marker", 0, &fin)?;
+            self.publish(&names.topic("vehicle/fins"), "visualization_msgs/msg/Marker", 0, &fin)?;
         }
         Ok(())
     }
@@ -406,7 +423,7 @@ impl McapWriter {
     /// Sample `i`'s pose, transforms, twist, wrenches and controls; returns its pose for the path.
     fn write_sample(
         &mut self,
-        prefix: &str,
+        names: &RunNames,
         model: &Model,
         track: &Track,
         run: &RunResult,
@@ -422,8 +439,8 @@ impl McapWriter {
             header: header(WORLD_FRAME.to_string()),
             pose: msg::Pose { position, orientation },
         };
-        self.publish(&topic(prefix, "pose"), "geometry_msgs/msg/PoseStamped", t_ns, &pose)?;
-        let base_link = frame(prefix, "base_link");
+        self.publish(&names.topic("pose"), "geometry_msgs/msg/PoseStamped", t_ns, &pose)?;
+        let base_link = names.frame("base_link");
         let mut tf = msg::TfMessage {
             transforms: vec![msg::TransformStamped {
                 header: header(WORLD_FRAME.to_string()),
@@ -453,14 +470,14 @@ impl McapWriter {
             }
             tf.transforms.push(msg::TransformStamped {
                 header: header(base_link.clone()),
-                child_frame_id: frame(prefix, &format!("fin/{}", mount.name)),
+                child_frame_id: names.frame(&format!("fin/{}", mount.name)),
                 transform: msg::Transform {
                     translation: root.into(),
                     rotation: rotation.into(),
                 },
             });
         }
-        self.publish(&topic(prefix, "tf"), "tf2_msgs/msg/TFMessage", t_ns, &tf)?;
+        self.publish(&names.topic("tf"), "tf2_msgs/msg/TFMessage", t_ns, &tf)?;
         let twist = msg::TwistStamped {
             header: header(base_link.clone()),
             twist: msg::Twist {
@@ -468,7 +485,7 @@ impl McapWriter {
                 angular: state.rate_rad_s.into(),
             },
         };
-        self.publish(&topic(prefix, "twist"), "geometry_msgs/msg/TwistStamped", t_ns, &twist)?;
+        self.publish(&names.topic("twist"), "geometry_msgs/msg/TwistStamped", t_ns, &twist)?;
         for family in families(model, track.in_waves()) {
             let w = track.forces[i].get(family);
             let wrench = msg::WrenchStamped {
@@ -487,7 +504,7 @@ impl McapWriter {
                 },
             };
             self.publish(
-                &topic(prefix, &format!("forces/{}", family.key())),
+                &names.topic(&format!("forces/{}", family.key())),
                 "geometry_msgs/msg/WrenchStamped",
                 t_ns,
                 &wrench,
@@ -510,7 +527,7 @@ impl McapWriter {
             depth_setpoint_m: s.setpoints.depth_m.unwrap_or(f64::NAN),
             pitch_setpoint_deg: deg(s.setpoints.pitch_rad),
         };
-        self.publish(&topic(prefix, "controls"), "dorsal_msgs/msg/Controls", t_ns, &controls)?;
+        self.publish(&names.topic("controls"), "dorsal_msgs/msg/Controls", t_ns, &controls)?;
         Ok(pose)
     }
 
@@ -762,8 +779,12 @@ mod tests {
         assert_eq!(ros_name_token("fin_-10"), "fin_m10");
         assert_eq!(ros_name_token("x_0.15"), "x_0p15");
         assert_eq!(ros_name_token("10"), "n10");
-        assert_eq!(topic("rudder_-5/x_1e-05", "pose"), "/runs/rudder_m5/x_1em05/pose");
-        assert_eq!(topic("", "pose"), "/pose");
+        assert_eq!(
+            RunNames::of("rudder_-5/x_1e-05").topic("pose"),
+            "/runs/rudder_m5/x_1em05/pose"
+        );
+        assert_eq!(RunNames::of("").topic("pose"), "/pose");
+        assert_eq!(RunNames::of("a.b/c").frame("base_link"), "a.b/c/base_link");
         // ROS 2's rule: each token letters, digits and `_`, not starting with a digit.
         let valid = |t: &str| {
             t.split('/').skip(1).all(|s| {
@@ -774,9 +795,9 @@ mod tests {
         };
         for label in ["rudder_-5/fin_-10/x_0.15", "with_fin/rudder_10", "3.5", "a b/c"] {
             assert!(
-                valid(&topic(label, "forces/dorsal_fin")),
+                valid(&RunNames::of(label).topic("forces/dorsal_fin")),
                 "{label}: {}",
-                topic(label, "pose")
+                RunNames::of(label).topic("pose")
             );
         }
         assert!(!valid("/runs/fin_-10/pose"));
