@@ -398,6 +398,74 @@ fn redrawing_only_what_changed_gives_the_whole_redraw_on_every_target() {
 }
 
 #[test]
+fn a_frame_between_layouts_draws_the_scene_anew_under_the_kept_panels_on_every_target() {
+    // A CPU driver lays the panels out at most CPU_PANEL_RATE_HZ times a second: the frames between draw the scene
+    // only. After a second of them, the panels are still the last layout's, pixel for pixel, and the scene is the
+    // one a whole frame draws at the new time (the vehicle has moved in it).
+    let (vehicle, _) = finned();
+    let Some(r) = offscreen(&vehicle) else { return };
+    let gpu = r.gpu;
+    let open_lab = || {
+        let mut lab = lab_at(ManeuverKind::Standard("turn"), 4.0, None);
+        lab.settings.show_free_body = true;
+        lab.settings.show_stability = true;
+        lab
+    };
+    let camera = dorsal::cli::screenshot::camera(&open_lab());
+    let mut kinds = vec![CaptureTarget::Canvas, CaptureTarget::Swapchain];
+    if dorsal::viewer::paint::supports_view_formats(&gpu) {
+        kinds.push(CaptureTarget::Desktop);
+    }
+    for kind in kinds {
+        let mut lab = open_lab();
+        let mut capture = LabCapture::with_target(&gpu, &lab, (1280, 720), kind);
+        let (laid_out, _) = capture.render(&gpu, &mut lab, &camera, 3);
+        for _ in 0..10 {
+            lab.session.advance(0.1).unwrap();
+            lab.refresh_metrics();
+            capture.paint_scene_only(&gpu, &lab, &camera);
+        }
+        let between = capture.read(&gpu);
+        let (rects, viewport) = capture.panel_rects_px();
+        let (rects, viewport) = (rects.to_vec(), viewport);
+        let mut fresh = LabCapture::with_target(&gpu, &lab, (1280, 720), kind);
+        let (whole, _) = fresh.render(&gpu, &mut lab, &camera, 3);
+        assert_eq!(fresh.panel_rects_px().1, viewport, "{kind:?}: the same layout");
+        let in_panels = |x: u32, y: u32| {
+            rects
+                .iter()
+                .any(|r| x >= r[0] && x < r[0] + r[2] && y >= r[1] && y < r[1] + r[3])
+        };
+        let in_scene = |x: u32, y: u32| {
+            let (x, y) = (x as f32 + 0.5, y as f32 + 0.5);
+            x > viewport[0] && x < viewport[0] + viewport[2] && y > viewport[1] && y < viewport[1] + viewport[3]
+        };
+        let (mut panels_changed, mut scene_differs, mut scene_moved) = (0, 0, 0);
+        for y in 0..720 {
+            for x in 0..1280 {
+                let i = 4 * (y * 1280 + x) as usize;
+                let (b, w, l) = (&between.rgba[i..i + 4], &whole.rgba[i..i + 4], &laid_out.rgba[i..i + 4]);
+                if in_panels(x, y) {
+                    panels_changed += usize::from(b != l);
+                } else if in_scene(x, y) {
+                    scene_differs += usize::from(b != w);
+                    scene_moved += usize::from(b != l);
+                }
+            }
+        }
+        assert_eq!(panels_changed, 0, "{kind:?}: the kept panels changed");
+        assert!(
+            scene_differs < 200,
+            "{kind:?}: {scene_differs} scene pixels differ from a whole frame's"
+        );
+        assert!(
+            scene_moved > 500,
+            "{kind:?}: the scene did not move ({scene_moved} pixels)"
+        );
+    }
+}
+
+#[test]
 fn the_free_body_arrows_point_and_scale_as_the_force_breakdown() {
     let (vehicle, _) = finned();
     let Some(r) = offscreen(&vehicle) else { return };

@@ -25,10 +25,9 @@ const args = process.argv.slice(2);
 const screenshotPath = args.includes("--screenshot") ? args[args.indexOf("--screenshot") + 1] : null;
 const types = { ".html": "text/html", ".js": "text/javascript", ".wasm": "application/wasm" };
 
-/** The lab's frame rate over the floor's, below which the test fails. The issue asks 0.6 of a lab that holds 0.8;
- * measured fairly (the floor in a fresh browser, each over 6 s) the lab holds 0.61–0.79 here (docs/performance.md),
- * so 0.6 would fail on a bad window: the bound is 0.5 until the lab is faster. */
-const FRAME_RATIO_FLOOR = 0.5;
+/** The lab's frame rate over the floor's, below which the test fails (the issue's 0.6: the lab measures 0.72–0.85
+ * here, docs/performance.md, so only a frame that lost much fails). */
+const FRAME_RATIO_FLOOR = 0.6;
 /** How long each page's frame rate is counted (ms). */
 const FRAME_WINDOW_MS = 6000;
 /** The lab's first frame over the floor page's first frame, above which the test fails. */

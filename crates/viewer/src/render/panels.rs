@@ -465,8 +465,10 @@ pub fn panel_chunks(jobs: &[egui::ClippedPrimitive], pixels_per_point: f32) -> V
             for &i in &mesh.indices[3 * t..3 * t + 3] {
                 let v = &mesh.vertices[i as usize];
                 bounds.extend_with(v.pos);
-                for &w in &words[i as usize * per_vertex..(i as usize + 1) * per_vertex] {
-                    own = mix(own, u64::from(w));
+                // The vertex's words two by two (position, texture coordinates, colour).
+                for pair in words[i as usize * per_vertex..(i as usize + 1) * per_vertex].chunks(2) {
+                    let high = pair.get(1).map_or(0, |&w| u64::from(w) << 32);
+                    own = mix(own, u64::from(pair[0]) | high);
                 }
             }
             hash = mix(hash, own);
@@ -501,35 +503,58 @@ pub fn chunk_keys(chunks: &[PanelChunk]) -> Vec<ChunkKey> {
 /// The regions (px) where two frames' chunks differ: where a chunk of one is not in the other, overlapping regions
 /// merged into their bounding box (so that no pixel is drawn twice).
 pub fn changed_regions(before: &[ChunkKey], after: &[ChunkKey]) -> Vec<[u32; 4]> {
-    let set = |keys: &[ChunkKey]| keys.iter().copied().collect::<std::collections::HashSet<_>>();
+    let set = |keys: &[ChunkKey]| keys.iter().copied().collect::<ChunkSet>();
     let (b, a) = (set(before), set(after));
-    merge_regions(a.symmetric_difference(&b).map(|k| k.region_px).collect())
+    merge_regions(a.symmetric_difference(&b).map(|k| k.region_px))
+}
+
+/// A set of chunk keys hashed by their own hash (already mixed: [`mix`]), not by SipHash again.
+type ChunkSet = std::collections::HashSet<ChunkKey, std::hash::BuildHasherDefault<MixHasher>>;
+
+/// A hasher that folds each word written into it with [`mix`].
+#[derive(Default)]
+struct MixHasher(u64);
+
+impl std::hash::Hasher for MixHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for chunk in bytes.chunks(8) {
+            let mut word = [0u8; 8];
+            word[..chunk.len()].copy_from_slice(chunk);
+            self.0 = mix(self.0, u64::from_le_bytes(word));
+        }
+    }
+    fn write_u32(&mut self, word: u32) {
+        self.0 = mix(self.0, u64::from(word));
+    }
+    fn write_u64(&mut self, word: u64) {
+        self.0 = mix(self.0, word);
+    }
+    fn write_usize(&mut self, word: usize) {
+        self.0 = mix(self.0, word as u64);
+    }
 }
 
 /// `regions` (px) with those that overlap merged into their bounding box, until none overlap (so that no pixel is
-/// drawn twice).
-fn merge_regions(mut regions: Vec<[u32; 4]>) -> Vec<[u32; 4]> {
+/// drawn twice). Each region joins the disjoint ones so far: it swallows every one it overlaps, growing, until it
+/// overlaps none.
+fn merge_regions(regions: impl IntoIterator<Item = [u32; 4]>) -> Vec<[u32; 4]> {
     let bounding = |p: [u32; 4], q: [u32; 4]| {
         let (x0, y0) = (p[0].min(q[0]), p[1].min(q[1]));
         let x1 = (p[0] + p[2]).max(q[0] + q[2]);
         let y1 = (p[1] + p[3]).max(q[1] + q[3]);
         [x0, y0, x1 - x0, y1 - y0]
     };
-    let mut merged = true;
-    while merged {
-        merged = false;
-        'pairs: for i in 0..regions.len() {
-            for j in i + 1..regions.len() {
-                if intersect(regions[i], regions[j]).is_some() {
-                    regions[i] = bounding(regions[i], regions[j]);
-                    regions.swap_remove(j);
-                    merged = true;
-                    break 'pairs;
-                }
-            }
+    let mut disjoint: Vec<[u32; 4]> = Vec::new();
+    for mut region in regions {
+        while let Some(k) = disjoint.iter().position(|&d| intersect(d, region).is_some()) {
+            region = bounding(region, disjoint.swap_remove(k));
         }
+        disjoint.push(region);
     }
-    regions
+    disjoint
 }
 
 /// The rectangles (px) that cover `area` less `holes`: disjoint, row band by row band, a band's neighbouring cells
@@ -575,6 +600,30 @@ pub fn subtract_regions(area: [u32; 4], holes: &[[u32; 4]]) -> Vec<[u32; 4]> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn merged_regions_cover_every_region_and_overlap_none() {
+        // A chain that only merges through regions met later (1 meets 3, 3 meets 0), one apart, one inside another.
+        let regions = [
+            [0, 0, 10, 10],
+            [30, 0, 10, 10],
+            [100, 100, 5, 5],
+            [8, 5, 25, 2],
+            [2, 2, 3, 3],
+        ];
+        let merged = merge_regions(regions);
+        for r in regions {
+            let inside =
+                |m: &[u32; 4]| m[0] <= r[0] && m[1] <= r[1] && r[0] + r[2] <= m[0] + m[2] && r[1] + r[3] <= m[1] + m[3];
+            assert!(merged.iter().any(inside), "{r:?} not in {merged:?}");
+        }
+        for (i, a) in merged.iter().enumerate() {
+            for b in &merged[i + 1..] {
+                assert_eq!(intersect(*a, *b), None, "{a:?} and {b:?} overlap");
+            }
+        }
+        assert_eq!(merged.len(), 2, "{merged:?}");
+    }
 
     #[test]
     fn an_area_less_its_holes_is_covered_once_by_the_pieces() {

@@ -30,7 +30,7 @@ use crate::ui::settings::GhostSetting;
 use crate::ui::Actions;
 use dorsal_lab::lab::choice::ManeuverKind;
 use lab::Lab;
-use paint::LabPainter;
+use paint::{LabPainter, Laid};
 use surface::Pending;
 
 /// Opens the viewer on `lab` in a window of `size` (px) and runs until the window closes (`script`: a scripted
@@ -103,6 +103,18 @@ struct Observed {
     ghost_done: bool,
 }
 
+/// How often the panels are laid out and redrawn on a CPU driver (Hz) while no input comes: there they cost more
+/// than the scene (docs/performance.md), so the scene moves every frame and the panels' readouts and plots follow
+/// at this rate. Any input lays them out at once, and for the frame after it; on a GPU they are laid out every frame.
+const CPU_PANEL_RATE_HZ: f64 = 10.0;
+
+/// The last layout of the UI, kept for the frames that draw the scene only.
+struct KeptLayout {
+    laid: Laid,
+    at: Instant,
+    size_px: (u32, u32),
+}
+
 struct Graphics {
     window: Arc<Window>,
     surface: wgpu::Surface<'static>,
@@ -112,9 +124,31 @@ struct Graphics {
     egui_state: egui_winit::State,
     /// The hull the scene's mesh was built from (a new vehicle rebuilds it).
     hull: dorsal_core::model::hull::MyringHull,
+    /// The shortest time between two layouts of the UI while no input comes: on a CPU driver only
+    /// ([`CPU_PANEL_RATE_HZ`]).
+    panel_interval_s: Option<f64>,
+    /// The last layout, for frames that draw the scene only.
+    kept: Option<KeptLayout>,
+    /// Frames to come that lay the UI out whatever the time (set by input: its frame and the one after it, which
+    /// shows what its actions did).
+    layouts_due: u8,
 }
 
 impl Graphics {
+    /// Whether this frame lays the UI out anew (else it draws the scene under the kept panels): always on a GPU;
+    /// on a CPU driver where input came, where the size changed, where none is kept, or once the panel interval
+    /// has passed.
+    fn layout_due(&self, now: Instant, size_px: (u32, u32)) -> bool {
+        match (&self.kept, self.panel_interval_s) {
+            (Some(kept), Some(interval_s)) => {
+                self.layouts_due > 0
+                    || kept.size_px != size_px
+                    || now.duration_since(kept.at).as_secs_f64() >= interval_s
+            }
+            _ => true,
+        }
+    }
+
     /// Configures the surface to the window's size in pixels when it changed (a resize, a new device pixel ratio,
     /// or a size the web page's canvas reached before the device was ready); a zero size (minimised) is left until
     /// the next real one.
@@ -253,7 +287,11 @@ impl App {
             Some(c.gpu.device.limits().max_texture_dimension_2d as usize),
         );
         platform::log(&format!("dorsal viewer on {}", c.gpu.describe()));
+        let cpu = c.gpu.adapter.get_info().device_type == wgpu::DeviceType::Cpu;
         self.graphics = Some(Graphics {
+            panel_interval_s: cpu.then_some(1.0 / CPU_PANEL_RATE_HZ),
+            kept: None,
+            layouts_due: 0,
             window: c.window,
             surface: c.surface,
             gpu: c.gpu,
@@ -377,6 +415,9 @@ impl App {
                 Ok(()) => format!("opened {name}"),
                 Err(e) => format!("{e:#}"),
             };
+            if let Some(g) = self.graphics.as_mut() {
+                g.layouts_due = 2;
+            }
         }
         if let Some(script) = self.script {
             // Scripted runs step a fixed amount per frame, so they do not depend on the frame rate.
@@ -407,24 +448,56 @@ impl App {
             }
             _ => return None,
         };
-        // Taken once there is a frame to lay it out in: a frame given up above keeps its input for the next.
-        let raw_input = g.egui_state.take_egui_input(&g.window);
         let size_px = (frame.texture.width(), frame.texture.height());
         let before_layout = Instant::now();
-        let laid = paint::layout(&self.egui_ctx, raw_input, &mut self.lab, size_px);
-        let before_encode = Instant::now();
-        let buffers = g.painter.encode(
-            &g.gpu.device,
-            &g.gpu.queue,
-            &laid,
-            &self.lab,
-            &self.camera,
-            &frame.texture,
-            false,
-        );
-        let before_submit = Instant::now();
-        let painted = laid.painted;
-        g.egui_state.handle_platform_output(&g.window, painted.platform);
+        let fresh = g.layout_due(before_layout, size_px);
+        let (buffers, before_encode, before_submit, painted) = if fresh {
+            // Taken once there is a frame to lay it out in: a frame given up above keeps its input for the next.
+            let raw_input = g.egui_state.take_egui_input(&g.window);
+            let mut laid = paint::layout(&self.egui_ctx, raw_input, &mut self.lab, size_px);
+            let before_encode = Instant::now();
+            let buffers = g.painter.encode(
+                &g.gpu.device,
+                &g.gpu.queue,
+                &laid,
+                &self.lab,
+                &self.camera,
+                &frame.texture,
+                false,
+            );
+            let before_submit = Instant::now();
+            let painted = laid.take_painted();
+            g.egui_state.handle_platform_output(&g.window, painted.platform);
+            g.layouts_due = g.layouts_due.saturating_sub(1);
+            g.kept = Some(KeptLayout {
+                laid,
+                at: before_layout,
+                size_px,
+            });
+            (
+                buffers,
+                before_encode,
+                before_submit,
+                (painted.viewport_px, painted.actions),
+            )
+        } else {
+            let kept = &g.kept.as_ref().expect("a layout is due where none is kept").laid;
+            let buffers = g.painter.encode_scene_only(
+                &g.gpu.device,
+                &g.gpu.queue,
+                kept,
+                &self.lab,
+                &self.camera,
+                &frame.texture,
+            );
+            let viewport_px = kept.painted.viewport_px;
+            (
+                buffers,
+                before_layout,
+                Instant::now(),
+                (viewport_px, Actions::default()),
+            )
+        };
         g.gpu.queue.submit(buffers);
         g.gpu.queue.present(frame);
         self.frames_presented += 1;
@@ -437,7 +510,7 @@ impl App {
             ms(before_encode, before_submit),
             ms(before_submit, done),
         ]);
-        Some((painted.viewport_px, painted.actions))
+        Some(painted)
     }
 
     /// The present-only floor's frame: the canvas cleared to the scene's background and presented.
@@ -575,6 +648,9 @@ impl ApplicationHandler for App {
         }
         let Some(g) = self.graphics.as_mut() else { return };
         let consumed = g.egui_state.on_window_event(&g.window, &event).consumed;
+        if !matches!(event, WindowEvent::RedrawRequested) {
+            g.layouts_due = 2;
+        }
         match event {
             WindowEvent::CloseRequested => event_loop.exit(),
             WindowEvent::RedrawRequested if g.window.inner_size().width > 0 && g.window.inner_size().height > 0 => {

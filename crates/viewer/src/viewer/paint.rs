@@ -5,8 +5,9 @@
 //! a layer of their own, whose rectangles every frame writes onto the target after the scene (by a copy where the
 //! target takes copies, by a scissored draw where it does not: [`LayerCompositor`]), or, on a target that keeps
 //! its pixels from frame to frame (the page's WebGL2 canvas), straight onto the target, the scene drawn only in the
-//! pieces of its viewport that no panel or window covers. On the CPU drivers the panels cost three times the scene
-//! (docs/performance.md). Panels and windows are opaque rectangles (no shadows, square corners:
+//! pieces of its viewport that no panel or window covers. On the CPU drivers the panels cost
+//! three times the scene (docs/performance.md), so there a frame may draw the scene only, under the panels as last
+//! drawn ([`LabPainter::encode_scene_only`]). Panels and windows are opaque rectangles (no shadows, square corners:
 //! [`ui::configure`]), so the copy is exact.
 
 use super::surface::{view_formats, TargetMemory};
@@ -60,6 +61,15 @@ pub enum PanelRoute {
     InPlace,
 }
 
+/// What a frame does with the panels.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum PanelWork {
+    /// The UI was laid out anew: redraw where its chunks changed, or wholly (`whole`).
+    Changed { whole: bool },
+    /// The UI was not laid out again: the panels as last drawn.
+    Kept,
+}
+
 /// What a target drawn in place shows: its size, the scene's viewport and the panels' chunks.
 struct Shown {
     size_px: (u32, u32),
@@ -101,6 +111,21 @@ pub struct Laid {
     pub text_rects: Vec<(egui::Rect, String)>,
     texture_sets: Vec<(egui::TextureId, egui::epaint::ImageDelta)>,
     texture_frees: Vec<egui::TextureId>,
+}
+
+impl Laid {
+    /// Takes what the frame produced besides pixels (its actions and platform output; the viewport stays) once it
+    /// is encoded, and drops its texture changes, which the encoding applied: what is left is the layout as kept
+    /// for the frames that draw the scene only ([`LabPainter::encode_scene_only`]).
+    pub fn take_painted(&mut self) -> Painted {
+        self.texture_sets.clear();
+        self.texture_frees.clear();
+        Painted {
+            actions: std::mem::take(&mut self.painted.actions),
+            platform: std::mem::take(&mut self.painted.platform),
+            viewport_px: self.painted.viewport_px,
+        }
+    }
 }
 
 /// Runs the lab's UI on `raw_input` and tessellates it for a target of `size_px`.
@@ -249,26 +274,6 @@ impl LabPainter {
         self.in_place = None;
     }
 
-    /// Runs the UI on `raw_input`, then encodes the frame into `target`, redrawing the whole panel layer when
-    /// `redraw_all` (else what changed); returns the command buffers to submit.
-    #[allow(clippy::too_many_arguments)]
-    pub fn paint(
-        &mut self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        ctx: &egui::Context,
-        raw_input: egui::RawInput,
-        lab: &mut Lab,
-        camera: &OrbitCamera,
-        target: &wgpu::Texture,
-        redraw_all: bool,
-    ) -> (Painted, Vec<wgpu::CommandBuffer>) {
-        let size_px = (target.width(), target.height());
-        let laid = layout(ctx, raw_input, lab, size_px);
-        let buffers = self.encode(device, queue, &laid, lab, camera, target, redraw_all);
-        (laid.painted, buffers)
-    }
-
     /// Encodes a laid-out frame: egui's texture changes, the scene in its viewport, the panels over it, drawn where
     /// they changed, or wholly when `redraw_all`, a texture changed or what the target shows is not known (see
     /// [`PanelRoute`]).
@@ -283,10 +288,46 @@ impl LabPainter {
         target: &wgpu::Texture,
         redraw_all: bool,
     ) -> Vec<wgpu::CommandBuffer> {
-        let size_px = (target.width(), target.height());
         for (id, delta) in &laid.texture_sets {
             self.panels.update_texture(device, queue, *id, delta);
         }
+        let whole = redraw_all || !laid.texture_sets.is_empty();
+        let buffers = self.encode_frame(device, queue, laid, lab, camera, target, PanelWork::Changed { whole });
+        for id in &laid.texture_frees {
+            self.panels.free_texture(id);
+        }
+        buffers
+    }
+
+    /// Encodes a frame whose UI was not laid out again: `laid` is the last layout, already encoded once by
+    /// [`LabPainter::encode`]. The scene is drawn anew in its viewport; the panels stay as they were drawn (left as
+    /// they are on a target drawn in place, the layer's rectangles written again onto any other), unless the target
+    /// no longer shows them (a new size), when they are drawn whole.
+    pub fn encode_scene_only(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        laid: &Laid,
+        lab: &Lab,
+        camera: &OrbitCamera,
+        target: &wgpu::Texture,
+    ) -> Vec<wgpu::CommandBuffer> {
+        self.encode_frame(device, queue, laid, lab, camera, target, PanelWork::Kept)
+    }
+
+    /// The scene in `laid`'s viewport, then the panels as `work` says.
+    #[allow(clippy::too_many_arguments)]
+    fn encode_frame(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        laid: &Laid,
+        lab: &Lab,
+        camera: &OrbitCamera,
+        target: &wgpu::Texture,
+        work: PanelWork,
+    ) -> Vec<wgpu::CommandBuffer> {
+        let size_px = (target.width(), target.height());
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("lab") });
         let viewport = laid.painted.viewport_px;
         let frame = lab.frame(camera, viewport[2] / viewport[3]);
@@ -314,17 +355,26 @@ impl LabPainter {
             coverage,
             &frame,
         );
-        let whole = redraw_all || !laid.texture_sets.is_empty();
-        match route {
-            PanelRoute::InPlace => self.draw_in_place(device, queue, &mut encoder, laid, target, whole),
-            PanelRoute::Copy | PanelRoute::Composite => {
-                self.draw_through_layer(device, queue, &mut encoder, laid, target, route, whole)
+        match (route, work) {
+            (PanelRoute::InPlace, PanelWork::Kept) if self.shows(size_px, viewport) => {}
+            (PanelRoute::InPlace, PanelWork::Kept) => {
+                self.draw_in_place(device, queue, &mut encoder, laid, target, true)
+            }
+            (PanelRoute::InPlace, PanelWork::Changed { whole }) => {
+                self.draw_in_place(device, queue, &mut encoder, laid, target, whole)
+            }
+            (PanelRoute::Copy | PanelRoute::Composite, work) => {
+                self.draw_through_layer(device, queue, &mut encoder, laid, target, route, work)
             }
         }
-        for id in &laid.texture_frees {
-            self.panels.free_texture(id);
-        }
         vec![encoder.finish()]
+    }
+
+    /// Whether a target drawn in place shows the panels as last drawn, at `size_px` with the scene at `viewport`.
+    fn shows(&self, size_px: (u32, u32), viewport: [f32; 4]) -> bool {
+        self.in_place
+            .as_ref()
+            .is_some_and(|shown| shown.size_px == size_px && shown.viewport_px == viewport)
     }
 
     /// [`PanelRoute::InPlace`]: the panels drawn onto `target` where they changed since the frame it shows (or
@@ -364,8 +414,9 @@ impl LabPainter {
         });
     }
 
-    /// [`PanelRoute::Copy`] and [`PanelRoute::Composite`]: the panel layer updated where the panels changed (wholly
-    /// when `whole` or the layer is new), then its rectangles written onto `target`.
+    /// [`PanelRoute::Copy`] and [`PanelRoute::Composite`]: the panel layer updated as `work` says (where the panels
+    /// changed, wholly when asked; kept as it is) and wholly where it is new, then its rectangles written onto
+    /// `target`.
     #[allow(clippy::too_many_arguments)]
     fn draw_through_layer(
         &mut self,
@@ -375,7 +426,7 @@ impl LabPainter {
         laid: &Laid,
         target: &wgpu::Texture,
         route: PanelRoute,
-        whole: bool,
+        work: PanelWork,
     ) {
         let size_px = (target.width(), target.height());
         let plain = self.panel_format;
@@ -394,22 +445,28 @@ impl LabPainter {
             });
         }
         let layer = self.layer.as_mut().expect("just made");
-        let chunks = panel_chunks(&laid.jobs, laid.pixels_per_point);
-        let keys = chunk_keys(&chunks);
-        let view = layer.texture.create_view(&Default::default());
-        // All of the layer (None), or only where the chunks changed (nothing to draw when none did).
-        let regions = (!(whole || stale)).then(|| changed_regions(&layer.drawn, &keys));
-        let load = if regions.is_none() {
-            wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT)
-        } else {
-            wgpu::LoadOp::Load
+        let whole = match work {
+            PanelWork::Changed { whole } => Some(whole || stale),
+            PanelWork::Kept => stale.then_some(true),
         };
-        let redraw = regions.as_deref().map(|regions| Redraw {
-            regions,
-            chunks: &chunks,
-        });
-        draw_panels(&mut self.panels, device, queue, encoder, &view, laid, redraw, load);
-        layer.drawn = keys;
+        if let Some(whole) = whole {
+            let chunks = panel_chunks(&laid.jobs, laid.pixels_per_point);
+            let keys = chunk_keys(&chunks);
+            let view = layer.texture.create_view(&Default::default());
+            // All of the layer (None), or only where the chunks changed (nothing to draw when none did).
+            let regions = (!whole).then(|| changed_regions(&layer.drawn, &keys));
+            let load = if regions.is_none() {
+                wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT)
+            } else {
+                wgpu::LoadOp::Load
+            };
+            let redraw = regions.as_deref().map(|regions| Redraw {
+                regions,
+                chunks: &chunks,
+            });
+            draw_panels(&mut self.panels, device, queue, encoder, &view, laid, redraw, load);
+            layer.drawn = keys;
+        }
         if route == PanelRoute::Copy {
             copy_rects(encoder, &layer.texture, target, &laid.rects_px);
         } else {
@@ -529,6 +586,8 @@ pub fn supports_view_formats(gpu: &crate::render::gpu::Gpu) -> bool {
 /// render tests and the frame benchmark. Its own egui context and painter, so a window's are not disturbed.
 pub struct LabCapture {
     painter: LabPainter,
+    /// The last frame's layout (for [`LabCapture::paint_scene_only`]).
+    laid: Option<Laid>,
     ctx: egui::Context,
     kind: CaptureTarget,
     texture: wgpu::Texture,
@@ -585,6 +644,7 @@ impl LabCapture {
         };
         Self {
             painter: LabPainter::new(gpu, format, desktop, kind.memory(), lab),
+            laid: None,
             ctx,
             kind,
             texture: target_texture(&gpu.device, size_px, format, &views, desktop),
@@ -638,21 +698,41 @@ impl LabCapture {
             )),
             ..Default::default()
         };
-        let (painted, buffers) = self.painter.paint(
-            &gpu.device,
-            &gpu.queue,
-            &self.ctx,
-            raw,
-            lab,
-            camera,
-            &self.texture,
-            redraw_all,
-        );
+        let mut laid = layout(&self.ctx, raw, lab, (w, h));
+        let buffers = self
+            .painter
+            .encode(&gpu.device, &gpu.queue, &laid, lab, camera, &self.texture, redraw_all);
+        let painted = laid.take_painted();
+        self.laid = Some(laid);
+        self.finish(gpu, buffers);
+        painted.actions
+    }
+
+    /// Paints one frame as a window on a CPU driver does between layouts: the scene anew under the panels of the
+    /// last [`LabCapture::paint`] ([`LabPainter::encode_scene_only`]).
+    pub fn paint_scene_only(&mut self, gpu: &crate::render::gpu::Gpu, lab: &Lab, camera: &OrbitCamera) {
+        if self.kind == CaptureTarget::Swapchain {
+            self.forget(gpu);
+        }
+        let laid = self.laid.as_ref().expect("a frame painted before");
+        let buffers = self
+            .painter
+            .encode_scene_only(&gpu.device, &gpu.queue, laid, lab, camera, &self.texture);
+        self.finish(gpu, buffers);
+    }
+
+    /// The rectangles (px) of the panels and windows of the last frame laid out, and its scene's viewport.
+    pub fn panel_rects_px(&self) -> (&[[u32; 4]], [f32; 4]) {
+        let laid = self.laid.as_ref().expect("a frame painted before");
+        (&laid.rects_px, laid.painted.viewport_px)
+    }
+
+    /// Submits a frame's commands and waits for the device to finish them.
+    fn finish(&self, gpu: &crate::render::gpu::Gpu, buffers: Vec<wgpu::CommandBuffer>) {
         gpu.queue.submit(buffers);
         gpu.device
             .poll(wgpu::PollType::wait_indefinitely())
             .expect("the device answers");
-        painted.actions
     }
 
     /// Paints the target magenta, as a swapchain may hand back a buffer with anything in it.
