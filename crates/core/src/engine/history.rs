@@ -4,6 +4,7 @@
 //! cross- and along-track errors on it).
 
 use std::fmt::Write as _;
+use std::mem::MaybeUninit;
 
 use crate::engine::{RunResult, TrackPoint};
 use crate::model::forces::groups::grouped;
@@ -335,31 +336,43 @@ impl RunTable {
         let layout = Layout::of(models, run);
         let track = run.track();
         let (rows, width) = (run.samples.len(), layout.columns.len());
-        let mut values = vec![0.0; rows * width];
-        // Piece c of every column: the rows c·CHUNK … (c + 1)·CHUNK.
-        let mut pieces: Vec<Vec<&mut [f64]>> = (0..rows.div_ceil(TABLE_CHUNK_ROWS)).map(|_| Vec::new()).collect();
-        for column in values.chunks_mut(rows.max(1)) {
-            for (piece, part) in pieces.iter_mut().zip(column.chunks_mut(TABLE_CHUNK_ROWS)) {
-                piece.push(part);
-            }
-        }
-        let fill = |(c, mut columns): (usize, Vec<&mut [f64]>)| {
-            let first = c * TABLE_CHUNK_ROWS;
-            let count = columns.first().map_or(0, |part| part.len());
-            let mut scratch = Vec::with_capacity(count * width);
-            for j in 0..count {
-                layout.row(models, run, track.as_deref(), first + j, &mut scratch);
-            }
-            for (k, column) in columns.iter_mut().enumerate() {
-                for (j, cell) in column.iter_mut().enumerate() {
-                    *cell = scratch[j * width + k];
+        // Every cell is written once below, so the buffer is not zeroed first (21 MB for a 600 s 6-DOF run).
+        let mut values: Vec<f64> = Vec::with_capacity(rows * width);
+        {
+            let cells = &mut values.spare_capacity_mut()[..rows * width];
+            // Piece c of every column: the rows c·CHUNK … (c + 1)·CHUNK.
+            let mut pieces: Vec<Vec<&mut [MaybeUninit<f64>]>> =
+                (0..rows.div_ceil(TABLE_CHUNK_ROWS)).map(|_| Vec::new()).collect();
+            for column in cells.chunks_mut(rows.max(1)) {
+                for (piece, part) in pieces.iter_mut().zip(column.chunks_mut(TABLE_CHUNK_ROWS)) {
+                    piece.push(part);
                 }
             }
-        };
-        {
+            let fill = |(c, mut columns): (usize, Vec<&mut [MaybeUninit<f64>]>)| {
+                let first = c * TABLE_CHUNK_ROWS;
+                let count = columns.first().map_or(0, |part| part.len());
+                let mut scratch = Vec::with_capacity(count * width);
+                for j in 0..count {
+                    layout.row(models, run, track.as_deref(), first + j, &mut scratch);
+                }
+                assert_eq!(
+                    scratch.len(),
+                    count * columns.len(),
+                    "a row has a value for every column"
+                );
+                for (k, column) in columns.iter_mut().enumerate() {
+                    for (j, cell) in column.iter_mut().enumerate() {
+                        cell.write(scratch[j * width + k]);
+                    }
+                }
+            };
             use rayon::prelude::*;
             pieces.into_par_iter().enumerate().for_each(fill);
         }
+        // SAFETY: the pieces cover the `rows * width` cells (each column's rows, in pieces of TABLE_CHUNK_ROWS),
+        // and each piece wrote every cell of its rows in every column (its rows had a value for every column:
+        // asserted above).
+        unsafe { values.set_len(rows * width) };
         Self {
             names: layout.columns.into_iter().map(|c| c.name).collect(),
             rows,
