@@ -71,11 +71,16 @@ impl Gpu {
     /// How many samples the 3-D scene takes: [`MSAA_SAMPLES`](super::scene::MSAA_SAMPLES) on a GPU, 1 on a CPU
     /// driver (where resolving the multisampled target dominates the frame).
     pub fn scene_samples(&self) -> u32 {
-        if self.adapter.get_info().device_type == wgpu::DeviceType::Cpu {
+        if self.is_cpu() {
             1
         } else {
             super::scene::MSAA_SAMPLES
         }
+    }
+
+    /// Whether the adapter is a CPU driver (llvmpipe, SwiftShader), where every pixel is shaded on the CPU.
+    pub fn is_cpu(&self) -> bool {
+        self.adapter.get_info().device_type == wgpu::DeviceType::Cpu
     }
 
     /// The adapter's name and backend, for logs.

@@ -129,8 +129,7 @@ struct Graphics {
     panel_interval_s: Option<f64>,
     /// The last layout, for frames that draw the scene only.
     kept: Option<KeptLayout>,
-    /// Frames to come that lay the UI out whatever the time (set by input: its frame and the one after it, which
-    /// shows what its actions did).
+    /// Frames to come that lay the UI out whatever the time ([`Graphics::lay_out_soon`]).
     layouts_due: u8,
 }
 
@@ -147,6 +146,12 @@ impl Graphics {
             }
             _ => true,
         }
+    }
+
+    /// Lays the UI out this frame and the next, whatever the panel interval: input came, or the lab changed by
+    /// something other than time (the next frame shows what its actions did).
+    fn lay_out_soon(&mut self) {
+        self.layouts_due = 2;
     }
 
     /// Configures the surface to the window's size in pixels when it changed (a resize, a new device pixel ratio,
@@ -287,9 +292,8 @@ impl App {
             Some(c.gpu.device.limits().max_texture_dimension_2d as usize),
         );
         platform::log(&format!("dorsal viewer on {}", c.gpu.describe()));
-        let cpu = c.gpu.adapter.get_info().device_type == wgpu::DeviceType::Cpu;
         self.graphics = Some(Graphics {
-            panel_interval_s: cpu.then_some(1.0 / CPU_PANEL_RATE_HZ),
+            panel_interval_s: c.gpu.is_cpu().then_some(1.0 / CPU_PANEL_RATE_HZ),
             kept: None,
             layouts_due: 0,
             window: c.window,
@@ -416,7 +420,7 @@ impl App {
                 Err(e) => format!("{e:#}"),
             };
             if let Some(g) = self.graphics.as_mut() {
-                g.layouts_due = 2;
+                g.lay_out_soon();
             }
         }
         if let Some(script) = self.script {
@@ -649,7 +653,7 @@ impl ApplicationHandler for App {
         let Some(g) = self.graphics.as_mut() else { return };
         let consumed = g.egui_state.on_window_event(&g.window, &event).consumed;
         if !matches!(event, WindowEvent::RedrawRequested) {
-            g.layouts_due = 2;
+            g.lay_out_soon();
         }
         match event {
             WindowEvent::CloseRequested => event_loop.exit(),
