@@ -325,9 +325,37 @@ pub struct RunTable {
     values: Vec<f64>,
 }
 
-/// Rows per piece of a [`RunTable`] computed on one thread: a piece's rows, computed one after the other into a
-/// row-major scratch buffer (88 columns × 256 rows: 176 KiB, in the core's cache), are then copied column by column.
+/// Rows per piece of a [`RunTable`] computed on one thread, in blocks of [`TABLE_BLOCK_ROWS`].
 const TABLE_CHUNK_ROWS: usize = 256;
+
+/// Rows of a piece computed, one after the other, into a row-major scratch buffer before they are copied column by
+/// column: a block of them (88 columns × 32 rows: 22 KiB) stays in the core's first-level cache, which the copy's
+/// strided reads need.
+const TABLE_BLOCK_ROWS: usize = 32;
+
+/// Writes `value` into `cell`, on x86-64 by a streaming store: one that does not read the cell's cache line first
+/// (the table's cells are written once and are not read back while it is made: reading each line first would
+/// double the memory traffic of its 21 MB). [`streamed`] orders them before the piece is done.
+#[inline(always)]
+fn write_streaming(cell: &mut MaybeUninit<f64>, value: f64) {
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: `cell` is a valid f64 slot, 8-byte aligned as the streaming store of 64 bits needs.
+    unsafe {
+        std::arch::x86_64::_mm_stream_si64(cell.as_mut_ptr().cast(), value.to_bits() as i64)
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    cell.write(value);
+}
+
+/// Orders the streaming stores of [`write_streaming`] before every later store (x86-64's store fence), so that the
+/// piece's cells are written when the threads join.
+fn streamed() {
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: SSE, which the fence needs, is part of every x86-64 CPU.
+    unsafe {
+        std::arch::x86_64::_mm_sfence()
+    }
+}
 
 impl RunTable {
     /// The table of `run`. Its rows are computed in pieces on threads (natively): each row's load columns take
@@ -351,20 +379,25 @@ impl RunTable {
             let fill = |(c, mut columns): (usize, Vec<&mut [MaybeUninit<f64>]>)| {
                 let first = c * TABLE_CHUNK_ROWS;
                 let count = columns.first().map_or(0, |part| part.len());
-                let mut scratch = Vec::with_capacity(count * width);
-                for j in 0..count {
-                    layout.row(models, run, track.as_deref(), first + j, &mut scratch);
-                }
-                assert_eq!(
-                    scratch.len(),
-                    count * columns.len(),
-                    "a row has a value for every column"
-                );
-                for (k, column) in columns.iter_mut().enumerate() {
-                    for (j, cell) in column.iter_mut().enumerate() {
-                        cell.write(scratch[j * width + k]);
+                let mut scratch = Vec::with_capacity(TABLE_BLOCK_ROWS * width);
+                for start in (0..count).step_by(TABLE_BLOCK_ROWS) {
+                    let block = TABLE_BLOCK_ROWS.min(count - start);
+                    scratch.clear();
+                    for j in start..start + block {
+                        layout.row(models, run, track.as_deref(), first + j, &mut scratch);
+                    }
+                    assert_eq!(
+                        scratch.len(),
+                        block * columns.len(),
+                        "a row has a value for every column"
+                    );
+                    for (k, column) in columns.iter_mut().enumerate() {
+                        for (cell, row) in column[start..start + block].iter_mut().zip(scratch.chunks_exact(width)) {
+                            write_streaming(cell, row[k]);
+                        }
                     }
                 }
+                streamed();
             };
             use rayon::prelude::*;
             pieces.into_par_iter().enumerate().for_each(fill);

@@ -59,25 +59,34 @@ impl IntoIterator for Groups {
 /// Each group's wrench: the sum of its families', added in [`Family::ALL`]'s order (the ventral fin's group only
 /// where the vehicle has one, the waves' only in waves).
 pub fn grouped(breakdown: &ForceBreakdown) -> Groups {
-    let mut sums = [Wrench::zeros(); GROUP_NAMES.len()];
+    let mut sums = [("", Wrench::zeros()); GROUP_NAMES.len()];
+    for (sum, name) in sums.iter_mut().zip(GROUP_NAMES) {
+        sum.0 = name;
+    }
     for (f, wrench) in breakdown.wrenches.iter().enumerate() {
-        sums[GROUP_OF[f]] += wrench;
+        sums[GROUP_OF[f]].1 += wrench;
     }
-    let shown = |name: &str| match name {
-        "ventral_fin" => breakdown.has_ventral_fin,
-        "waves" => breakdown.has_waves,
-        _ => true,
-    };
-    let mut kept = [("", Wrench::zeros()); GROUP_NAMES.len()];
-    let mut len = 0;
-    for (name, sum) in GROUP_NAMES.iter().zip(sums) {
-        if shown(name) {
-            kept[len] = (name, sum);
-            len += 1;
+    // The two groups a breakdown may lack are the last two (tested): the kept groups are a prefix, but for the
+    // waves' group shown without the ventral fin's, which moves down one place.
+    let len = match (breakdown.has_ventral_fin, breakdown.has_waves) {
+        (true, true) => GROUP_NAMES.len(),
+        (true, false) => VENTRAL_FIN_GROUP + 1,
+        (false, true) => {
+            sums[VENTRAL_FIN_GROUP] = sums[WAVES_GROUP];
+            VENTRAL_FIN_GROUP + 1
         }
-    }
-    Groups { sums: kept, len }
+        (false, false) => VENTRAL_FIN_GROUP,
+    };
+    Groups { sums, len }
 }
+
+/// The place of the ventral fin's group in [`GROUP_NAMES`]: the last but one.
+const VENTRAL_FIN_GROUP: usize = group_index(Family::VentralFin);
+
+/// The place of the waves' group in [`GROUP_NAMES`]: the last.
+const WAVES_GROUP: usize = group_index(Family::FroudeKrylov);
+
+const _: () = assert!(VENTRAL_FIN_GROUP == GROUP_NAMES.len() - 2 && WAVES_GROUP == GROUP_NAMES.len() - 1);
 
 /// The place of each family's group in [`GROUP_NAMES`], in [`Family::ALL`]'s order.
 const GROUP_OF: [usize; Family::COUNT] = {
@@ -159,5 +168,17 @@ mod tests {
         breakdown.has_ventral_fin = false;
         let names: Vec<&str> = grouped(&breakdown).iter().map(|g| g.0).collect();
         assert_eq!(names, GROUP_NAMES[..8]);
+        // Waves without a ventral fin: the waves' group follows the hydrostatics, its sum kept.
+        breakdown.has_waves = true;
+        let groups = grouped(&breakdown);
+        let names: Vec<&str> = groups.iter().map(|g| g.0).collect();
+        assert_eq!(names, [&GROUP_NAMES[..8], &["waves"][..]].concat());
+        let waves = breakdown.wrenches[Family::COUNT - 2] + breakdown.wrenches[Family::COUNT - 1];
+        assert_eq!(groups.last().unwrap().1, Wrench::zeros() + waves);
+        // A ventral fin in a calm sea: every group but the waves'.
+        breakdown.has_waves = false;
+        breakdown.has_ventral_fin = true;
+        let names: Vec<&str> = grouped(&breakdown).iter().map(|g| g.0).collect();
+        assert_eq!(names, GROUP_NAMES[..9]);
     }
 }
