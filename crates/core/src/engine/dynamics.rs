@@ -167,7 +167,7 @@ impl Engine<'_> {
     pub(super) fn add_waves(&self, waves: &RunWaves, t: f64, y: &[f64], e: &Evaluation, out: &mut [f64]) {
         let state = self.state_of(y);
         let path = Vector3::new(out[0], out[1], if self.dof == Dof::Six { out[2] } else { 0.0 });
-        let world_from_body = state.attitude_trig().world_from_body();
+        let world_from_body = state.kinematics().attitude.world_from_body();
         let action = waves.action(t, &state.position_m, &world_from_body, &path);
         out[0] += action.water_velocity_ned_m_s.x;
         out[1] += action.water_velocity_ned_m_s.y;
@@ -205,7 +205,7 @@ impl Engine<'_> {
         if a == Vector3::zeros() {
             return;
         }
-        let body = state.attitude_trig().world_from_body().transpose() * a;
+        let body = state.kinematics().attitude.world_from_body().transpose() * a;
         let rates = self.models.water_acceleration_rates(&body, fraction, self.dof);
         for &(slot, k) in self.relative_slots() {
             out[slot] += rates[k];

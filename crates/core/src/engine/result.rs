@@ -130,7 +130,7 @@ impl RunResult {
             return sample.state.velocity_m_s;
         };
         let water = current.velocity_at(sample.time_s, &sample.state);
-        sample.state.velocity_m_s + sample.state.attitude_trig().world_from_body().transpose() * water
+        sample.state.velocity_m_s + sample.state.kinematics().attitude.world_from_body().transpose() * water
     }
 
     /// The course over ground χ = atan2(ẏ, ẋ) at `sample` (rad).

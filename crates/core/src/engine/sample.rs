@@ -43,6 +43,6 @@ impl RunSample {
     /// The velocity over ground in NED (m/s): the body velocity through the water turned to the world
     /// (`world_from_body`, Fossen 2011 eq. 2.18), plus the water's velocity `water_ned_m_s` at the vehicle.
     pub fn track_ned_m_s(&self, water_ned_m_s: Vector3<f64>) -> Vector3<f64> {
-        self.state.attitude_trig().world_from_body() * self.state.velocity_m_s + water_ned_m_s
+        self.state.kinematics().attitude.world_from_body() * self.state.velocity_m_s + water_ned_m_s
     }
 }

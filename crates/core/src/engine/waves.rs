@@ -204,7 +204,7 @@ impl RunWaves {
         sample: &RunSample,
         current_ned_m_s: Vector3<f64>,
     ) -> ForceBreakdown {
-        let world_from_body = sample.state.attitude_trig().world_from_body();
+        let world_from_body = sample.state.kinematics().attitude.world_from_body();
         let path = world_from_body * sample.state.velocity_m_s + current_ned_m_s;
         let action = self.action(sample.time_s, &sample.state.position_m, &world_from_body, &path);
         let local = action.strip_forces(models, &sample.state, &sample.actual, sample.fin_fraction);

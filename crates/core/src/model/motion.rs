@@ -122,14 +122,8 @@ impl State {
         Kinematics {
             velocity_m_s: self.velocity_m_s,
             rate_rad_s: self.rate_rad_s,
-            roll: self.attitude_rad.x.sin_cos(),
-            pitch: self.attitude_rad.y.sin_cos(),
+            attitude: AttitudeTrig::new(self.attitude_rad.x, self.attitude_rad.y, self.attitude_rad.z),
         }
-    }
-
-    /// The sines and cosines of the attitude (φ, θ, ψ): its rotations.
-    pub fn attitude_trig(&self) -> AttitudeTrig {
-        AttitudeTrig::new(self.attitude_rad.x, self.attitude_rad.y, self.attitude_rad.z)
     }
 
     /// Total speed through the water (m/s).
@@ -270,15 +264,9 @@ impl Model {
 /// ẏ of the 12 states from ν̇ = `acceleration(kinematics)`: η̇ = J(η)·ν (eq. T98).
 fn rates_6dof(y: &[f64; 12], acceleration: impl FnOnce(&Kinematics) -> nalgebra::Vector6<f64>) -> [f64; 12] {
     let state = State::from_array6(y);
-    let attitude = state.attitude_trig();
-    let kinematics = Kinematics {
-        velocity_m_s: state.velocity_m_s,
-        rate_rad_s: state.rate_rad_s,
-        roll: attitude.roll,
-        pitch: attitude.pitch,
-    };
-    let position_rate = attitude.world_from_body() * state.velocity_m_s;
-    let attitude_rate = attitude.euler_rates_from_body_rates(state.rate_rad_s);
+    let kinematics = state.kinematics();
+    let position_rate = kinematics.attitude.world_from_body() * state.velocity_m_s;
+    let attitude_rate = kinematics.attitude.euler_rates_from_body_rates(state.rate_rad_s);
     let accel = acceleration(&kinematics);
     let mut out = [0.0; 12];
     out[0..3].copy_from_slice(position_rate.as_slice());

@@ -9,7 +9,7 @@ use crate::model::coefficients::Coefficients;
 pub fn restoring(c: &Coefficients, k: &Kinematics) -> Wrench {
     let (w, b) = (c.weight_n, c.buoyancy_n);
     let (g, bc) = (c.center_of_gravity_m, c.center_of_buoyancy_m);
-    let ((sp, cp), (st, ct)) = (k.roll, k.pitch);
+    let ((sp, cp), (st, ct)) = (k.attitude.roll, k.attitude.pitch);
     let (mx, my, mz) = (g.x * w - bc.x * b, g.y * w - bc.y * b, g.z * w - bc.z * b);
     wrench(
         -(w - b) * st,
