@@ -59,10 +59,7 @@ impl IntoIterator for Groups {
 /// Each group's wrench: the sum of its families', added in [`Family::ALL`]'s order (the ventral fin's group only
 /// where the vehicle has one, the waves' only in waves).
 pub fn grouped(breakdown: &ForceBreakdown) -> Groups {
-    let mut sums = [("", Wrench::zeros()); GROUP_NAMES.len()];
-    for (sum, name) in sums.iter_mut().zip(GROUP_NAMES) {
-        sum.0 = name;
-    }
+    let mut sums = GROUP_NAMES.map(|name| (name, Wrench::zeros()));
     for (f, wrench) in breakdown.wrenches.iter().enumerate() {
         sums[GROUP_OF[f]].1 += wrench;
     }
