@@ -4,11 +4,15 @@
 // Checks: the first frame shows the hull at the centre of the scene; the rudder keys change the predicted yaw rate
 // the panel shows and bend the trail; picking the zig-zag (key 3) switches the rudder's sign; the canvas follows a
 // resize and the device pixel ratio; a maneuver file dropped on the page runs; no console error. Its frame rate and
-// its first frame are measured against the present-only floor (the page at `?floor`: every frame clears the canvas
-// and presents it, nothing else), loaded after it in a browser started afresh as the lab's was: what this browser
-// and machine give a canvas that does nothing, so that the limits hold on a loaded machine as on an idle one. The test fails where the lab's
-// frame rate is under FRAME_RATIO_FLOOR of the floor's, where its first frame takes over FIRST_FRAME_RATIO_LIMIT
-// times the floor's, or where either page shows no frame within FIRST_FRAME_TIMEOUT_MS.
+// its first frame are measured against the present-only floor (every frame clears the canvas and presents it,
+// nothing else): what this browser and machine give a canvas that does nothing, so that the limits hold on a loaded
+// machine as on an idle one. The frame rates are measured in the same page, in turns (`window.dorsal.floor(on)`
+// switches it): RATE_CYCLES windows of the lab turning and of the floor, one after the other, each rate the median
+// of its windows, so that both meet the same state of the machine (a floor measured once, in a browser of its own,
+// gave ratios from 0.63 to 0.92 for one build). The first frame is measured against the page at `?floor`, loaded
+// after the lab in a browser started afresh as the lab's was. The test fails where the lab's frame rate is under
+// FRAME_RATIO_FLOOR of the floor's, where its first frame takes over FIRST_FRAME_RATIO_LIMIT times the floor's, or
+// where either page shows no frame within FIRST_FRAME_TIMEOUT_MS.
 // Prints one JSON line with what it measured (time to interactive, frame rates and their ratio, backend, wasm size).
 import { createServer } from "node:http";
 import { readFile, mkdtemp, rm, stat } from "node:fs/promises";
@@ -25,11 +29,15 @@ const args = process.argv.slice(2);
 const screenshotPath = args.includes("--screenshot") ? args[args.indexOf("--screenshot") + 1] : null;
 const types = { ".html": "text/html", ".js": "text/javascript", ".wasm": "application/wasm" };
 
-/** The lab's frame rate over the floor's, below which the test fails (the issue's 0.6: the lab measures 0.72–0.85
+/** The lab's frame rate over the floor's, below which the test fails (the issue's 0.6: the lab measures 0.69–0.79
  * here, docs/performance.md, so only a frame that lost much fails). */
 const FRAME_RATIO_FLOOR = 0.6;
-/** How long each page's frame rate is counted (ms). */
-const FRAME_WINDOW_MS = 6000;
+/** Windows of each kind (the lab turning, the floor) in the turns that measure their frame rates. */
+const RATE_CYCLES = 5;
+/** How long each window counts frames (ms), after RATE_SETTLE_MS from its switch (the lab's first frame back
+ * draws its panels whole). */
+const RATE_WINDOW_MS = 1500;
+const RATE_SETTLE_MS = 300;
 /** The lab's first frame over the floor page's first frame, above which the test fails. */
 const FIRST_FRAME_RATIO_LIMIT = 3.0;
 /** No frame at all within this time is a page that does not work (ms). */
@@ -129,6 +137,25 @@ async function framesPerSecond(page, ms) {
   const [toMs, toFrames] = await counted();
   return (toFrames - fromFrames) / ((toMs - fromMs) / 1000);
 }
+
+const median = (values) => {
+  const sorted = [...values].sort((a, b) => a - b), mid = sorted.length >> 1;
+  return sorted.length % 2 ? sorted[mid] : (sorted[mid - 1] + sorted[mid]) / 2;
+};
+
+/** The lab's and the floor's frame rates in `page` (frames/s, each the median of its RATE_CYCLES windows), taken in
+ * turns, the floor first and the lab last, so that the page is the lab's when they are done. */
+async function alternatedRates(page) {
+  const rates = { lab: [], floor: [] };
+  for (let i = 0; i < RATE_CYCLES; i++) {
+    for (const kind of ["floor", "lab"]) {
+      await page.evaluate((on) => window.dorsal.floor(on), kind === "floor");
+      await page.waitForTimeout(RATE_SETTLE_MS);
+      rates[kind].push(await framesPerSecond(page, RATE_WINDOW_MS));
+    }
+  }
+  return { lab: median(rates.lab), floor: median(rates.floor), windows: rates };
+}
 try {
   const page = context.pages()[0] ?? (await context.newPage());
   page.on("console", (m) => {
@@ -168,10 +195,13 @@ try {
   const before = s;
   await page.mouse.click(cx, cy);
   for (let i = 0; i < 10; i++) await page.keyboard.press("ArrowRight");
-  // The frame rate while the vehicle turns: frames presented over the page's own clock, from a second after the
-  // presses (each press restarts the run and its prediction: those frames are the slider's cost, not the turn's).
+  // The frame rate while the vehicle turns, against the floor's in the same page: frames presented over the page's
+  // own clock, from a second after the presses (each press restarts the run and its prediction: those frames are
+  // the slider's cost, not the turn's). The lab's time stands while the floor's frames run.
   await page.waitForTimeout(1000);
-  const framesPerS = await framesPerSecond(page, FRAME_WINDOW_MS);
+  const rates = await alternatedRates(page);
+  const [framesPerS, floorFramesPerS] = [rates.lab, rates.floor];
+  if ((await status()).floor) fail("the page is still showing the floor's frames");
   s = await status();
   if (!(Math.abs(s.rudder_deg - 10) < 1e-6)) fail(`rudder ${s.rudder_deg} deg after ten presses of →`);
   if (!(Math.abs(s.predicted_yaw_rate_deg_s - before.predicted_yaw_rate_deg_s) > 1)) {
@@ -182,6 +212,8 @@ try {
                  Math.round(first.height * 0.6)];
   const panelChange = changed(first, turned, panel);
   if (!(panelChange > 0.002)) fail(`the panel did not change with the rudder (${panelChange})`);
+  // Back from the floor's frames (which clear the canvas), the panels are drawn again: most of them as they were.
+  if (!(panelChange < 0.5)) fail(`the panels were not drawn again after the floor's frames (${panelChange})`);
   const bend = Math.abs(s.heading_deg - before.heading_deg);
   if (!(bend > 5)) fail(`the trail did not bend: heading ${before.heading_deg} → ${s.heading_deg} deg`);
 
@@ -238,15 +270,13 @@ try {
     headless: true,
     args: browserArgs,
   });
-  let floorInteractiveMs, floorFramesPerS;
+  let floorInteractiveMs;
   try {
     const floor = await (await floorBrowser.newContext({ viewport: { width: 1280, height: 720 } })).newPage();
     floor.on("pageerror", (e) => errors.push(String(e)));
     await floor.goto(`${url}?floor`);
     floorInteractiveMs = await firstFrame(floor);
     if (!(await floor.evaluate(() => window.dorsal.status().floor))) fail("the page at ?floor is not the floor");
-    await floor.waitForTimeout(1000);
-    floorFramesPerS = await framesPerSecond(floor, FRAME_WINDOW_MS);
   } finally {
     await floorBrowser.close();
   }
@@ -303,6 +333,7 @@ try {
     frames_per_s: framesPerS,
     floor_frames_per_s: floorFramesPerS,
     frame_ratio: frameRatio,
+    rate_windows: Object.fromEntries(Object.entries(rates.windows).map(([k, v]) => [k, v.map((f) => +f.toFixed(1))])),
     frame_work_ms: s.frame_work_ms,
     frame_phases_ms: s.frame_phases_ms,
     frames: resized.frames_presented,

@@ -187,6 +187,9 @@ pub struct App {
     frames_presented: u64,
     /// The present-only floor ([`platform::floor_page`]): frames that clear and present, nothing else.
     floor: bool,
+    /// Whether the last frame was the floor's (the page switched to it, [`platform::floor_asked`]): its clear
+    /// wiped the panels, which the next lab frame draws whole.
+    floored: bool,
     /// The CPU time of the recent frames, from the lab's tick to the submission (ms, a running mean over about ten
     /// frames): what the page's test reports beside the frame rate.
     frame_work_ms: f64,
@@ -250,6 +253,7 @@ impl App {
             error: None,
             frames_presented: 0,
             floor: platform::floor_page(),
+            floored: false,
             frame_work_ms: 0.0,
             frame_phases_ms: FramePhases::default(),
         })
@@ -378,10 +382,19 @@ impl App {
 
     fn frame(&mut self, event_loop: &ActiveEventLoop) {
         let now = Instant::now();
-        if self.floor {
+        if self.floor || platform::floor_asked() {
+            // The lab's time stands while the floor's frames run; its panels are drawn whole when it is back.
+            self.last_frame = now;
+            self.floored = true;
             platform::frame_started(&|| self.status());
             self.present_floor();
             return;
+        }
+        if std::mem::take(&mut self.floored) {
+            if let Some(g) = self.graphics.as_mut() {
+                g.painter.forget_target();
+                g.lay_out_soon();
+            }
         }
         if !self.step_lab(event_loop, now) {
             return;
@@ -601,7 +614,7 @@ impl App {
         let trail = session.main.trail_until(t);
         let s = session.state();
         serde_json::json!({
-            "floor": self.floor,
+            "floor": self.floor || platform::floor_asked(),
             "time_s": t,
             "maneuver": session.maneuver.name,
             "rudder_deg": self.lab.settings.rudder_deg,

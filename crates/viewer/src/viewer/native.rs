@@ -49,6 +49,11 @@ pub fn floor_page() -> bool {
     false
 }
 
+/// A desktop window is never switched to the floor's frames.
+pub fn floor_asked() -> bool {
+    false
+}
+
 /// A line for the terminal.
 pub fn log(line: &str) {
     eprintln!("{line}");

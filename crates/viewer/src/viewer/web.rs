@@ -38,6 +38,7 @@ thread_local! {
     static STATUS: RefCell<String> = RefCell::new("{}".to_string());
     /// Files the page read for the app (name, contents), oldest first.
     static OPENED: RefCell<VecDeque<(String, String)>> = const { RefCell::new(VecDeque::new()) };
+    static FLOOR_ASKED: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
 }
 
 /// The app's status after its last frame, as JSON: `frames_presented`, `maneuver`, `rudder_deg`,
@@ -45,6 +46,13 @@ thread_local! {
 #[wasm_bindgen]
 pub fn dorsal_status() -> String {
     STATUS.with(|s| s.borrow().clone())
+}
+
+/// Switches the lab to the present-only floor's frames (`on`) or back to its own, in the same page: how the
+/// browser test measures the lab's frame rate against the floor's in turns, on one browser and one machine state.
+#[wasm_bindgen]
+pub fn dorsal_floor(on: bool) {
+    FLOOR_ASKED.with(|f| f.set(on));
 }
 
 /// Hands the app a file the page read (picked or dropped): its name and its text.
@@ -130,6 +138,11 @@ pub fn floor_page() -> bool {
         .and_then(|w| w.location().search().ok())
         .and_then(|q| web_sys::UrlSearchParams::new_with_str(&q).ok())
         .is_some_and(|p| p.has("floor"))
+}
+
+/// Whether the page's script asked for the floor's frames now (`window.dorsal.floor(true)`, [`dorsal_floor`]).
+pub fn floor_asked() -> bool {
+    FLOOR_ASKED.with(|f| f.get())
 }
 
 /// A line for the browser's console.
