@@ -382,7 +382,7 @@ impl App {
 
     fn frame(&mut self, event_loop: &ActiveEventLoop) {
         let now = Instant::now();
-        if self.floor || platform::floor_asked() {
+        if self.shows_floor() {
             // The lab's time stands while the floor's frames run; its panels are drawn whole when it is back.
             self.last_frame = now;
             self.floored = true;
@@ -530,6 +530,11 @@ impl App {
         Some(painted)
     }
 
+    /// Whether the frames are the present-only floor's: the page at `?floor`, or switched to them by its script.
+    fn shows_floor(&self) -> bool {
+        self.floor || platform::floor_asked()
+    }
+
     /// The present-only floor's frame: the canvas cleared to the scene's background and presented.
     fn present_floor(&mut self) {
         let Some(g) = self.graphics.as_mut() else {
@@ -614,7 +619,7 @@ impl App {
         let trail = session.main.trail_until(t);
         let s = session.state();
         serde_json::json!({
-            "floor": self.floor || platform::floor_asked(),
+            "floor": self.shows_floor(),
             "time_s": t,
             "maneuver": session.maneuver.name,
             "rudder_deg": self.lab.settings.rudder_deg,

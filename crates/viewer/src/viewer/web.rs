@@ -38,6 +38,7 @@ thread_local! {
     static STATUS: RefCell<String> = RefCell::new("{}".to_string());
     /// Files the page read for the app (name, contents), oldest first.
     static OPENED: RefCell<VecDeque<(String, String)>> = const { RefCell::new(VecDeque::new()) };
+    /// Whether the page's script switched the lab to the floor's frames ([`dorsal_floor`]).
     static FLOOR_ASKED: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
 }
 
